@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.22)
+project(magnav VERSION 0.1.0 LANGUAGES CXX)
+
+# One CMake library per folder; data flows core <- firmware <- sim <- analysis <- render <- CLI.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MAGNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MAGNAV_WERROR "Treat warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(MagnavWarnings)
+
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(apps/magnav)
+
+if(MAGNAV_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,6 @@
+add_executable(magnav main.cpp cmd_track.cpp)
+target_link_libraries(magnav PRIVATE magnav_core CLI11::CLI11)
+target_include_directories(magnav PRIVATE ${PROJECT_SOURCE_DIR})
+magnav_warnings(magnav)
+# The CLI lives at build/magnav so that scripts and tests find it in one place.
+set_target_properties(magnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,15 @@
+// Each sub-command registers its options on the CLI and, when chosen, sets the action
+// that main() runs after parsing. Actions return the process exit code.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace magnav::cli {
+
+using Action = std::function<int()>;
+
+void add_track_command(CLI::App& app, Action& action);
+
+}  // namespace magnav::cli

@@ -1,0 +1,10 @@
+add_library(magnav_core
+  atomic_file.cpp
+  json_reader.cpp
+  telemetry.cpp
+  track.cpp
+  track_json.cpp
+)
+target_include_directories(magnav_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json)
+magnav_warnings(magnav_core)

@@ -1,0 +1,47 @@
+// Plane geometry on the floor, in millimetres and radians.
+// World frame: x right, y up (left of a robot heading +x), angles counter-clockwise.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+namespace magnav {
+
+inline constexpr double kPi = std::numbers::pi;
+
+constexpr double deg_to_rad(double deg) { return deg * (kPi / 180.0); }
+constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }
+
+struct Vec2 {
+  double x_mm = 0.0;
+  double y_mm = 0.0;
+};
+
+constexpr Vec2 operator+(Vec2 a, Vec2 b) { return {a.x_mm + b.x_mm, a.y_mm + b.y_mm}; }
+constexpr Vec2 operator-(Vec2 a, Vec2 b) { return {a.x_mm - b.x_mm, a.y_mm - b.y_mm}; }
+constexpr Vec2 operator*(double k, Vec2 a) { return {k * a.x_mm, k * a.y_mm}; }
+constexpr double dot(Vec2 a, Vec2 b) { return a.x_mm * b.x_mm + a.y_mm * b.y_mm; }
+// z of the 3-D cross product: > 0 when b points to the left of a.
+constexpr double cross(Vec2 a, Vec2 b) { return a.x_mm * b.y_mm - a.y_mm * b.x_mm; }
+inline double norm(Vec2 a) { return std::hypot(a.x_mm, a.y_mm); }
+
+inline Vec2 unit_from_heading(double heading_rad) {
+  return {std::cos(heading_rad), std::sin(heading_rad)};
+}
+// Left-hand normal of a heading (the direction of positive lateral offset).
+inline Vec2 left_normal(double heading_rad) {
+  return {-std::sin(heading_rad), std::cos(heading_rad)};
+}
+
+// Wraps an angle into (-pi, pi].
+inline double wrap_angle_rad(double a) {
+  a = std::remainder(a, 2.0 * kPi);
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+
+struct Pose2 {
+  Vec2 position;
+  double heading_rad = 0.0;
+};
+
+}  // namespace magnav

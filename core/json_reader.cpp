@@ -1,0 +1,213 @@
+#include "core/json_reader.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace magnav {
+
+namespace {
+
+std::string type_name(const nlohmann::json& v) {
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_array()) return "an array";
+  if (v.is_object()) return "an object";
+  return "null";
+}
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Line and column (1-based) of a byte offset.
+std::pair<std::size_t, std::size_t> line_col(std::string_view text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return {line, col};
+}
+
+}  // namespace
+
+nlohmann::json parse_json_text(std::string_view text, const std::string& source_name) {
+  try {
+    return nlohmann::json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann's byte is 1-based and points just past the offending character.
+    std::size_t byte = e.byte > 0 ? e.byte - 1 : 0;
+    auto [line, col] = line_col(text, byte);
+    std::string what = e.what();
+    auto colon = what.find(": ", what.find("parse error"));
+    std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
+    throw InputError(source_name + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                     ": invalid JSON: " + detail);
+  } catch (const nlohmann::json::exception& e) {
+    // Number overflow (1e999) and the like carry no position.
+    std::string what = e.what();
+    auto bracket = what.find("] ");
+    throw InputError(source_name + ": invalid JSON: " +
+                     (bracket == std::string::npos ? what : what.substr(bracket + 2)));
+  }
+}
+
+nlohmann::json parse_json_file(const std::string& path) {
+  return parse_json_text(read_file_to_string(path), path);
+}
+
+std::string bounds_violation(double v, const Bounds& b) {
+  if (!std::isfinite(v)) return "must be a finite number";
+  if (b.gt && !(v > *b.gt)) return "must be > " + format_number(*b.gt) + " (got " + format_number(v) + ")";
+  if (b.ge && !(v >= *b.ge)) return "must be >= " + format_number(*b.ge) + " (got " + format_number(v) + ")";
+  if (b.lt && !(v < *b.lt)) return "must be < " + format_number(*b.lt) + " (got " + format_number(v) + ")";
+  if (b.le && !(v <= *b.le)) return "must be <= " + format_number(*b.le) + " (got " + format_number(v) + ")";
+  return {};
+}
+
+JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path)
+    : value_(&value), source_(std::move(source)), path_(std::move(path)) {
+  if (!value.is_object()) fail_here("expected an object, got " + type_name(value));
+}
+
+void JsonObject::fail_here(const std::string& message) const {
+  throw InputError(source_ + ": " + (path_.empty() ? "/" : path_) + ": " + message);
+}
+
+void JsonObject::fail(std::string_view key, const std::string& message) const {
+  throw InputError(source_ + ": " + key_path(key) + ": " + message);
+}
+
+std::string JsonObject::key_path(std::string_view key) const {
+  return path_ + "/" + std::string(key);
+}
+
+bool JsonObject::has(std::string_view key) const { return value_->contains(key); }
+
+const nlohmann::json& JsonObject::get(std::string_view key) const {
+  auto it = value_->find(key);
+  if (it == value_->end()) fail(key, "missing required key");
+  return *it;
+}
+
+double JsonObject::number(std::string_view key, const Bounds& bounds) {
+  read_.emplace(key);
+  const auto& v = get(key);
+  if (!v.is_number()) fail(key, "expected a number, got " + type_name(v));
+  double d = v.get<double>();
+  if (auto why = bounds_violation(d, bounds); !why.empty()) fail(key, why);
+  return d;
+}
+
+std::optional<double> JsonObject::optional_number(std::string_view key, const Bounds& bounds) {
+  if (!has(key)) return std::nullopt;
+  return number(key, bounds);
+}
+
+double JsonObject::number_or(std::string_view key, double fallback, const Bounds& bounds) {
+  return optional_number(key, bounds).value_or(fallback);
+}
+
+long long JsonObject::integer(std::string_view key, long long min, long long max) {
+  read_.emplace(key);
+  const auto& v = get(key);
+  if (!v.is_number_integer()) fail(key, "expected an integer, got " + type_name(v));
+  long long i = v.get<long long>();
+  if (i < min || i > max) {
+    fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "] (got " +
+                  std::to_string(i) + ")");
+  }
+  return i;
+}
+
+std::string JsonObject::string(std::string_view key) {
+  read_.emplace(key);
+  const auto& v = get(key);
+  if (!v.is_string()) fail(key, "expected a string, got " + type_name(v));
+  return v.get<std::string>();
+}
+
+std::optional<std::string> JsonObject::optional_string(std::string_view key) {
+  if (!has(key)) return std::nullopt;
+  return string(key);
+}
+
+std::string JsonObject::choice(std::string_view key,
+                               std::initializer_list<std::string_view> allowed) {
+  std::string s = string(key);
+  std::string list;
+  for (auto a : allowed) {
+    if (s == a) return s;
+    list += (list.empty() ? "" : ", ") + std::string(a);
+  }
+  fail(key, "must be one of " + list + " (got \"" + s + "\")");
+}
+
+bool JsonObject::boolean_or(std::string_view key, bool fallback) {
+  if (!has(key)) return fallback;
+  read_.emplace(key);
+  const auto& v = get(key);
+  if (!v.is_boolean()) fail(key, "expected a boolean, got " + type_name(v));
+  return v.get<bool>();
+}
+
+JsonObject JsonObject::object(std::string_view key) {
+  read_.emplace(key);
+  return JsonObject(get(key), source_, key_path(key));
+}
+
+std::optional<JsonObject> JsonObject::optional_object(std::string_view key) {
+  if (!has(key)) return std::nullopt;
+  return object(key);
+}
+
+JsonArray JsonObject::array(std::string_view key) {
+  read_.emplace(key);
+  return JsonArray(get(key), source_, key_path(key));
+}
+
+std::optional<JsonArray> JsonObject::optional_array(std::string_view key) {
+  if (!has(key)) return std::nullopt;
+  return array(key);
+}
+
+void JsonObject::finish() const {
+  for (auto it = value_->begin(); it != value_->end(); ++it) {
+    // Keys starting with '_' are comments (units, sources), free for people to add.
+    if (!read_.contains(it.key()) && !it.key().starts_with('_')) fail(it.key(), "unknown key");
+  }
+}
+
+JsonArray::JsonArray(const nlohmann::json& value, std::string source, std::string path)
+    : value_(&value), source_(std::move(source)), path_(std::move(path)) {
+  if (!value.is_array()) fail_here("expected an array, got " + type_name(value));
+}
+
+void JsonArray::fail_here(const std::string& message) const {
+  throw InputError(source_ + ": " + path_ + ": " + message);
+}
+
+JsonObject JsonArray::object(std::size_t i) const {
+  return JsonObject((*value_)[i], source_, path_ + "/" + std::to_string(i));
+}
+
+double JsonArray::number(std::size_t i, const Bounds& bounds) const {
+  const auto& v = (*value_)[i];
+  std::string p = path_ + "/" + std::to_string(i);
+  if (!v.is_number()) throw InputError(source_ + ": " + p + ": expected a number, got " + type_name(v));
+  double d = v.get<double>();
+  if (auto why = bounds_violation(d, bounds); !why.empty()) throw InputError(source_ + ": " + p + ": " + why);
+  return d;
+}
+
+}  // namespace magnav

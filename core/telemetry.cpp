@@ -1,0 +1,228 @@
+#include "core/telemetry.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <optional>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace magnav {
+
+int TelemetryTable::find(std::string_view name) const {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+const std::vector<double>* TelemetryTable::column(std::string_view name) const {
+  int i = find(name);
+  return i < 0 ? nullptr : &columns[static_cast<std::size_t>(i)];
+}
+
+int TelemetryTable::add_column(std::string_view name) {
+  if (int i = find(name); i >= 0) return i;
+  names.emplace_back(name);
+  columns.emplace_back(rows(), 0.0);
+  return static_cast<int>(names.size()) - 1;
+}
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+bool is_contract_column(std::string_view name) {
+  return std::find(kTelemetryColumns.begin(), kTelemetryColumns.end(), name) != kTelemetryColumns.end();
+}
+
+class CsvParser {
+ public:
+  CsvParser(std::string_view text, const std::string& source) : text_(text), source_(source) {}
+
+  [[noreturn]] void fail(std::size_t line, std::size_t col, const std::string& what) const {
+    std::string where = source_ + ":" + std::to_string(line);
+    if (col > 0) where += ":" + std::to_string(col);
+    throw InputError(where + ": " + what);
+  }
+
+  // Next line without its terminator; false at the end of the text.
+  bool next_line(std::string_view& line, bool& terminated) {
+    if (pos_ >= text_.size()) return false;
+    const char* begin = text_.data() + pos_;
+    const void* nl = std::memchr(begin, '\n', text_.size() - pos_);
+    std::size_t len = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - begin) : text_.size() - pos_;
+    line = std::string_view(begin, len);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    terminated = nl != nullptr;
+    pos_ += len + (nl ? 1 : 0);
+    ++line_no_;
+    return true;
+  }
+
+  std::size_t line_no() const { return line_no_; }
+
+ private:
+  std::string_view text_;
+  const std::string& source_;
+  std::size_t pos_ = 0;
+  std::size_t line_no_ = 0;
+};
+
+std::optional<double> parse_number(std::string_view field) {
+  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  double v = 0.0;
+  auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+  if (ec != std::errc() || end != field.data() + field.size() || field.empty()) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source,
+                                   const TelemetryReadOptions& options) {
+  CsvParser csv(text, source);
+  std::string_view line;
+  bool terminated = false;
+  // The header is the first line that is neither blank nor a '#' comment.
+  bool have_header = false;
+  while (csv.next_line(line, terminated)) {
+    std::string_view t = trim(line);
+    if (!t.empty() && t.front() != '#') {
+      have_header = true;
+      break;
+    }
+  }
+  if (!have_header) throw InputError(source + ": empty file (no header line)");
+  const std::size_t header_line = csv.line_no();
+
+  TelemetryTable table;
+  std::vector<int> target;  // field index -> column index, or -1 to skip
+  for (std::size_t start = 0;;) {
+    std::size_t comma = line.find(',', start);
+    std::string_view name = trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    if (name.empty()) csv.fail(header_line, start + 1, "empty column name in header");
+    if (table.has(name)) csv.fail(header_line, start + 1, "duplicate column '" + std::string(name) + "'");
+    if (options.keep_extra_columns || is_contract_column(name)) {
+      target.push_back(table.add_column(name));
+    } else {
+      target.push_back(-1);
+      table.names.emplace_back(name);  // remembered for duplicate checks, dropped below
+      table.columns.emplace_back();
+    }
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  const std::size_t n_fields = target.size();
+  if (!table.has("t_s")) csv.fail(header_line, 0, "missing required column 't_s'");
+  if (!table.has("e_true_mm") && !table.has("e_est_mm")) {
+    csv.fail(header_line, 0, "missing required column: need 'e_true_mm' or 'e_est_mm'");
+  }
+
+  // Reserve from a newline count: cheap next to parsing, and avoids regrowth on big logs.
+  std::size_t expected_rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  for (std::size_t i = 0; i < n_fields; ++i) {
+    if (target[i] >= 0) table.columns[static_cast<std::size_t>(target[i])].reserve(expected_rows);
+  }
+  const std::size_t t_field = static_cast<std::size_t>(std::find(table.names.begin(), table.names.end(), "t_s") - table.names.begin());
+  double last_t = -INFINITY;
+
+  while (csv.next_line(line, terminated)) {
+    std::string_view t = trim(line);
+    if (t.empty() || t.front() == '#') continue;
+    std::size_t field = 0, start = 0;
+    std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+    if (count != n_fields) {
+      if (!terminated && count < n_fields) {
+        csv.fail(csv.line_no(), 0, "truncated last line (" + std::to_string(count) + " of " +
+                                       std::to_string(n_fields) + " fields)");
+      }
+      csv.fail(csv.line_no(), 0, "expected " + std::to_string(n_fields) + " fields, got " + std::to_string(count));
+    }
+    for (;; ++field) {
+      std::size_t comma = line.find(',', start);
+      std::size_t end = comma == std::string_view::npos ? line.size() : comma;
+      int col = target[field];
+      if (col >= 0 || field == t_field) {
+        std::string_view raw = trim(line.substr(start, end - start));
+        std::optional<double> v = parse_number(raw);
+        const std::string& name = table.names[field];
+        if (!v) {
+          csv.fail(csv.line_no(), start + 1,
+                   (raw.empty() ? std::string("empty field") : "non-numeric value '" + std::string(raw) + "'") +
+                       " in column '" + name + "'");
+        }
+        if (!std::isfinite(*v)) {
+          csv.fail(csv.line_no(), start + 1, "non-finite value '" + std::string(raw) + "' in column '" + name + "'");
+        }
+        if (field == t_field) {
+          if (*v < last_t) {
+            csv.fail(csv.line_no(), start + 1, "time goes backwards (t_s " + std::string(raw) + " after an earlier, larger value)");
+          }
+          last_t = *v;
+        }
+        if (col >= 0) table.columns[static_cast<std::size_t>(col)].push_back(*v);
+      }
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+  }
+
+  if (!options.keep_extra_columns) {
+    // Drop the placeholder columns kept only for header checks.
+    TelemetryTable kept;
+    for (std::size_t i = 0; i < n_fields; ++i) {
+      if (target[i] >= 0) {
+        kept.names.push_back(std::move(table.names[i]));
+        kept.columns.push_back(std::move(table.columns[i]));
+      }
+    }
+    return kept;
+  }
+  return table;
+}
+
+TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOptions& options) {
+  return parse_telemetry_csv(read_file_to_string(path), path, options);
+}
+
+void append_csv_number(std::string& out, double v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, ec == std::errc() ? end : buf);
+}
+
+void append_csv_row(std::string& out, std::span<const double> values) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) out.push_back(',');
+    append_csv_number(out, values[i]);
+  }
+  out.push_back('\n');
+}
+
+std::string format_telemetry_csv(const TelemetryTable& table) {
+  std::string out;
+  for (std::size_t i = 0; i < table.names.size(); ++i) {
+    if (i > 0) out.push_back(',');
+    out += table.names[i];
+  }
+  out.push_back('\n');
+  std::vector<double> row(table.names.size());
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    for (std::size_t c = 0; c < row.size(); ++c) row[c] = table.columns[c][r];
+    append_csv_row(out, row);
+  }
+  return out;
+}
+
+void write_telemetry_csv(const std::string& path, const TelemetryTable& table) {
+  write_file_atomically(path, format_telemetry_csv(table));
+}
+
+}  // namespace magnav

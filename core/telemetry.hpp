@@ -1,0 +1,53 @@
+// Telemetry CSV: one header row naming the columns (units in the names), then one row of
+// numbers per sample. The simulator writes it every balance tick; a real robot's serial
+// log has the same format with fewer columns. Reading is header-driven: optional columns
+// may be absent, extra columns are kept (or skipped), and every problem is reported as
+// "FILE:LINE:COL: what is wrong".
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace magnav {
+
+// The columns of the contract (README "Telemetry CSV"). Required: t_s, and e_true_mm or
+// e_est_mm.
+inline constexpr std::array<std::string_view, 15> kTelemetryColumns = {
+    "t_s",        "s_odom_mm",   "x_mm",      "y_mm",           "heading_rad",
+    "sx_mm",      "sy_mm",       "pitch_deg", "e_est_mm",       "line_state",
+    "e_true_mm",  "pitch_true_deg", "v_left_sps", "v_right_sps", "lux"};
+
+// Column-major samples: columns[c][row].
+struct TelemetryTable {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+
+  std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+  // Index of a column, or -1 when the log does not have it.
+  int find(std::string_view name) const;
+  const std::vector<double>* column(std::string_view name) const;
+  bool has(std::string_view name) const { return find(name) >= 0; }
+  // Adds an empty column (or returns the existing one) and returns its index.
+  int add_column(std::string_view name);
+};
+
+struct TelemetryReadOptions {
+  bool keep_extra_columns = true;  // columns outside the contract: keep, or skip unparsed
+};
+
+TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source_name,
+                                   const TelemetryReadOptions& options = {});
+TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOptions& options = {});
+
+// Shortest decimal text that reads back to the same double, so write -> read is exact.
+void append_csv_number(std::string& out, double v);
+void append_csv_row(std::string& out, std::span<const double> values);
+std::string format_telemetry_csv(const TelemetryTable& table);
+// Atomic: the file appears complete or not at all.
+void write_telemetry_csv(const std::string& path, const TelemetryTable& table);
+
+}  // namespace magnav

@@ -1,0 +1,223 @@
+#include "core/track.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace magnav {
+
+const char* piece_kind_name(PieceKind k) {
+  switch (k) {
+    case PieceKind::straight: return "straight";
+    case PieceKind::vertex: return "vertex";
+    case PieceKind::arc: return "arc";
+  }
+  return "?";
+}
+
+const char* region_kind_name(RegionKind k) {
+  switch (k) {
+    case RegionKind::straight: return "straight";
+    case RegionKind::turn90: return "turn90";
+    case RegionKind::light_zone: return "light_zone";
+    case RegionKind::curve: return "curve";
+  }
+  return "?";
+}
+
+namespace {
+
+double arc_sign(const TrackPiece& p) { return p.turn_rad >= 0.0 ? 1.0 : -1.0; }
+
+Vec2 arc_centre(const TrackPiece& p) {
+  return p.start.position + (arc_sign(p) * p.radius_mm) * left_normal(p.start.heading_rad);
+}
+
+// Pose at distance d (0..length) into a piece.
+Pose2 piece_pose_at(const TrackPiece& p, double d) {
+  switch (p.kind) {
+    case PieceKind::straight:
+      return {p.start.position + d * unit_from_heading(p.start.heading_rad), p.start.heading_rad};
+    case PieceKind::vertex:
+      return {p.start.position, p.start.heading_rad + p.turn_rad};
+    case PieceKind::arc: {
+      double sg = arc_sign(p);
+      double h = p.start.heading_rad + sg * d / p.radius_mm;
+      return {arc_centre(p) - (sg * p.radius_mm) * left_normal(h), h};
+    }
+  }
+  return p.start;
+}
+
+// Closest point on one piece with the in-piece distance limited to [d_lo, d_hi].
+struct Candidate {
+  double d = 0.0;        // distance into the piece
+  Pose2 pose;            // closest point and tangent
+  bool clamped_lo = false;
+  bool clamped_hi = false;
+};
+
+Candidate clamp_candidate(const TrackPiece& p, double d, double d_lo, double d_hi) {
+  Candidate c;
+  c.clamped_lo = d < d_lo;
+  c.clamped_hi = d > d_hi;
+  c.d = std::clamp(d, d_lo, d_hi);
+  c.pose = piece_pose_at(p, c.d);
+  return c;
+}
+
+Candidate closest_on_piece(const TrackPiece& p, Vec2 q, double d_lo, double d_hi) {
+  switch (p.kind) {
+    case PieceKind::vertex: {
+      Candidate c;
+      // The incoming tangent: on the outside wedge it gives the same side as the outgoing.
+      c.pose = {p.start.position, p.start.heading_rad};
+      return c;
+    }
+    case PieceKind::straight:
+      return clamp_candidate(p, dot(q - p.start.position, unit_from_heading(p.start.heading_rad)),
+                             d_lo, d_hi);
+    case PieceKind::arc: {
+      Vec2 v = q - arc_centre(p);
+      double sg = arc_sign(p);
+      // The radial direction from the centre at heading h is -sg * left_normal(h).
+      double phi = std::atan2(v.y_mm, v.x_mm);
+      double h = phi + sg * kPi / 2.0;
+      double delta = std::fmod(sg * (h - p.start.heading_rad), 2.0 * kPi);
+      if (delta < 0.0) delta += 2.0 * kPi;
+      double d = delta * p.radius_mm;
+      double len = p.s_end_mm - p.s_start_mm;
+      if (d > len) {
+        // In the gap of the circle the arc does not cover: the nearer end is closest.
+        double to_start = norm(q - piece_pose_at(p, 0.0).position);
+        double to_end = norm(q - piece_pose_at(p, len).position);
+        d = to_start <= to_end ? 0.0 : len;
+      }
+      if (d < d_lo || d > d_hi) {
+        // Outside the window the nearer window end is the closest allowed point.
+        double to_lo = norm(q - piece_pose_at(p, d_lo).position);
+        double to_hi = norm(q - piece_pose_at(p, d_hi).position);
+        Candidate c = clamp_candidate(p, to_lo <= to_hi ? d_lo : d_hi, d_lo, d_hi);
+        c.clamped_lo = to_lo <= to_hi;
+        c.clamped_hi = !c.clamped_lo;
+        return c;
+      }
+      return clamp_candidate(p, d, d_lo, d_hi);
+    }
+  }
+  return {};
+}
+
+TrackProjection project_in_window(const Track& track, Vec2 q, double s_lo, double s_hi) {
+  TrackProjection best;
+  best.distance_mm = std::numeric_limits<double>::infinity();
+  const int n = static_cast<int>(track.pieces.size());
+  for (int i = 0; i < n; ++i) {
+    const TrackPiece& p = track.pieces[i];
+    if (p.s_end_mm < s_lo || p.s_start_mm > s_hi) continue;
+    double len = p.s_end_mm - p.s_start_mm;
+    double d_lo = std::max(0.0, s_lo - p.s_start_mm);
+    double d_hi = std::min(len, s_hi - p.s_start_mm);
+    Candidate c = closest_on_piece(p, q, d_lo, d_hi);
+    Vec2 offset = q - c.pose.position;
+    double side = cross(unit_from_heading(c.pose.heading_rad), offset);
+    double dist = norm(offset);
+    if (dist < best.distance_mm - 1e-12) {
+      best.s_mm = p.s_start_mm + c.d;
+      best.lateral_mm = side >= 0.0 ? dist : -dist;
+      best.distance_mm = dist;
+      best.piece = i;
+      // d_lo > 0 (d_hi < len): the window, not the piece, ends there.
+      best.at_window_edge = (c.clamped_lo && d_lo > 0.0) || (c.clamped_hi && d_hi < len);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+Track build_track(const std::string& name, Pose2 start, const std::vector<PieceSpec>& specs) {
+  Track t;
+  t.name = name;
+  t.start = start;
+  Pose2 pose = start;
+  double s = 0.0;
+  for (const PieceSpec& spec : specs) {
+    TrackPiece p;
+    p.kind = spec.kind;
+    p.start = pose;
+    p.s_start_mm = s;
+    p.turn_rad = spec.kind == PieceKind::straight ? 0.0 : spec.turn_rad;
+    double len = spec.kind == PieceKind::vertex ? 0.0 : spec.length_mm;
+    if (spec.kind == PieceKind::arc) p.radius_mm = len / std::abs(spec.turn_rad);
+    p.s_end_mm = s + len;
+    pose = piece_pose_at(p, len);
+    s = p.s_end_mm;
+    t.pieces.push_back(p);
+  }
+  t.length_mm = s;
+  return t;
+}
+
+Pose2 track_pose_at(const Track& track, double s_mm) {
+  if (track.pieces.empty()) return track.start;
+  s_mm = std::clamp(s_mm, 0.0, track.length_mm);
+  // Last piece whose start is <= s: at a vertex that is the vertex, whose pose turns.
+  auto it = std::upper_bound(track.pieces.begin(), track.pieces.end(), s_mm,
+                             [](double s, const TrackPiece& p) { return s < p.s_start_mm; });
+  const TrackPiece& p = *std::prev(it);
+  if (p.kind == PieceKind::vertex || s_mm >= p.s_end_mm) {
+    // s sits on the piece's end: use its end pose (after any turn).
+    return piece_pose_at(p, p.s_end_mm - p.s_start_mm);
+  }
+  return piece_pose_at(p, s_mm - p.s_start_mm);
+}
+
+TrackProjection project_to_track(const Track& track, Vec2 p) {
+  TrackProjection r = project_in_window(track, p, 0.0, track.length_mm);
+  r.at_window_edge = false;
+  return r;
+}
+
+TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm,
+                                      double s_hi_mm) {
+  s_lo_mm = std::max(0.0, s_lo_mm);
+  s_hi_mm = std::min(track.length_mm, s_hi_mm);
+  if (s_hi_mm < s_lo_mm) s_hi_mm = s_lo_mm;
+  return project_in_window(track, p, s_lo_mm, s_hi_mm);
+}
+
+double distance_to_centreline_mm(const Track& track, Vec2 p) {
+  return project_to_track(track, p).distance_mm;
+}
+
+std::vector<Vec2> track_polyline(const Track& track, double max_step_mm) {
+  std::vector<Vec2> pts;
+  pts.push_back(track.start.position);
+  for (const TrackPiece& p : track.pieces) {
+    double len = p.s_end_mm - p.s_start_mm;
+    if (len <= 0.0) continue;
+    int n = std::max(1, static_cast<int>(std::ceil(len / max_step_mm)));
+    for (int k = 1; k <= n; ++k) pts.push_back(piece_pose_at(p, len * k / n).position);
+  }
+  return pts;
+}
+
+double illuminance_lux(const Track& track, Vec2 p) {
+  double lux = track.ambient_lux;
+  for (const LightZone& z : track.light_zones) {
+    double r = norm(p - z.centre);
+    double f = 0.0;
+    if (z.edge_mm <= 0.0) {
+      f = r <= z.radius_mm ? 1.0 : 0.0;
+    } else {
+      // Smoothstep across the edge band [radius - edge/2, radius + edge/2].
+      double u = std::clamp((z.radius_mm + z.edge_mm / 2.0 - r) / z.edge_mm, 0.0, 1.0);
+      f = u * u * (3.0 - 2.0 * u);
+    }
+    lux = std::max(lux, track.ambient_lux + f * (z.lux - track.ambient_lux));
+  }
+  return lux;
+}
+
+}  // namespace magnav

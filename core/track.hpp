@@ -1,0 +1,101 @@
+// Track geometry: a centreline of straights, sharp vertices and circular arcs laid end to
+// end from a start pose, with metric regions and light zones along it. A Track is
+// immutable once built; every query is a pure function of (track, arguments).
+//
+// Arc length s runs from 0 at the start pose to length_mm at the end. Lateral offsets are
+// signed, positive to the LEFT of the direction of travel.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/geometry.hpp"
+
+namespace magnav {
+
+enum class PieceKind { straight, vertex, arc };
+enum class RegionKind { straight, turn90, light_zone, curve };
+
+const char* piece_kind_name(PieceKind k);
+const char* region_kind_name(RegionKind k);
+
+// What a track file declares for one piece, before it is laid out.
+struct PieceSpec {
+  PieceKind kind = PieceKind::straight;
+  double length_mm = 0.0;  // straight and arc
+  double turn_rad = 0.0;   // vertex and arc: signed, left positive
+};
+
+// One laid-out piece. A vertex has zero length: it only turns the heading.
+struct TrackPiece {
+  PieceKind kind = PieceKind::straight;
+  double s_start_mm = 0.0;
+  double s_end_mm = 0.0;
+  Pose2 start;            // pose entering the piece
+  double turn_rad = 0.0;  // signed heading change over the piece
+  double radius_mm = 0.0; // arc only
+};
+
+struct TrackRegion {
+  std::string name;
+  RegionKind kind = RegionKind::straight;
+  double s_start_mm = 0.0;
+  double s_end_mm = 0.0;
+};
+
+// A disc of light on the floor: full `lux` inside, ambient outside, blended over a soft
+// edge of width edge_mm centred on the radius.
+struct LightZone {
+  std::string name;
+  Vec2 centre;
+  double radius_mm = 0.0;
+  double lux = 0.0;
+  double edge_mm = 0.0;
+};
+
+struct Track {
+  std::string name;
+  Pose2 start;
+  double line_width_mm = 15.0;
+  double ambient_lux = 500.0;
+  double length_mm = 0.0;
+  std::vector<TrackPiece> pieces;
+  std::vector<TrackRegion> regions;
+  std::vector<LightZone> light_zones;
+};
+
+// Lays the pieces out end to end from `start`. Regions and light zones are left empty.
+Track build_track(const std::string& name, Pose2 start, const std::vector<PieceSpec>& pieces);
+
+// Pose on the centreline at arc length s (clamped to [0, length]). At a vertex the
+// heading is the one after the turn.
+Pose2 track_pose_at(const Track& track, double s_mm);
+
+struct TrackProjection {
+  double s_mm = 0.0;          // arc length of the closest centreline point
+  double lateral_mm = 0.0;    // signed offset of the point, left positive
+  double distance_mm = 0.0;   // |lateral_mm|
+  int piece = -1;             // index of the piece the closest point lies on
+  bool at_window_edge = false;  // near-projection: the closest point was cut by the window
+};
+
+// Closest centreline point over the whole track. Past either end of the track the end
+// point is the closest point (the line, and a magnetic strip, stop there).
+TrackProjection project_to_track(const Track& track, Vec2 p);
+
+// Closest centreline point with s restricted to [s_lo_mm, s_hi_mm]: a tracker that knows
+// where it was uses this so that a point near a sharp corner or a crossing cannot snap
+// onto a distant piece of the track.
+TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm,
+                                      double s_hi_mm);
+
+// Unsigned distance from p to the nearest point of the centreline (sensor models).
+double distance_to_centreline_mm(const Track& track, Vec2 p);
+
+// Centreline points at most max_step_mm apart, for drawing.
+std::vector<Vec2> track_polyline(const Track& track, double max_step_mm);
+
+// Illuminance on the floor at p: ambient, raised inside each light zone.
+double illuminance_lux(const Track& track, Vec2 p);
+
+}  // namespace magnav
