@@ -12,6 +12,7 @@ endif()
 
 option(MAGNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MAGNAV_WERROR "Treat warnings as errors" OFF)
+option(MAGNAV_BUILD_BENCH "Build the benchmarks" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MagnavWarnings)
@@ -20,7 +21,12 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(analysis)
 add_subdirectory(apps/magnav)
+
+if(MAGNAV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(MAGNAV_BUILD_TESTS)
   enable_testing()

@@ -23,7 +23,9 @@ constexpr Vec2 operator*(double k, Vec2 a) { return {k * a.x_mm, k * a.y_mm}; }
 constexpr double dot(Vec2 a, Vec2 b) { return a.x_mm * b.x_mm + a.y_mm * b.y_mm; }
 // z of the 3-D cross product: > 0 when b points to the left of a.
 constexpr double cross(Vec2 a, Vec2 b) { return a.x_mm * b.y_mm - a.y_mm * b.x_mm; }
-inline double norm(Vec2 a) { return std::hypot(a.x_mm, a.y_mm); }
+// sqrt of the sum, not std::hypot: millimetre magnitudes cannot overflow, and hypot's
+// care costs several times as much on the projection hot path.
+inline double norm(Vec2 a) { return std::sqrt(a.x_mm * a.x_mm + a.y_mm * a.y_mm); }
 
 inline Vec2 unit_from_heading(double heading_rad) {
   return {std::cos(heading_rad), std::sin(heading_rad)};

@@ -133,32 +133,28 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   const std::size_t t_field = static_cast<std::size_t>(std::find(table.names.begin(), table.names.end(), "t_s") - table.names.begin());
   double last_t = -INFINITY;
 
+  // Fields are parsed into a row buffer and committed only once the count is right, so
+  // that a short row is reported as such, not as a parse error in a later column.
+  std::vector<double> row(n_fields);
   while (csv.next_line(line, terminated)) {
-    std::string_view t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
+    if (line.empty() || line.front() == '#' || trim(line).empty()) continue;
     std::size_t field = 0, start = 0;
-    std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-    if (count != n_fields) {
-      if (!terminated && count < n_fields) {
-        csv.fail(csv.line_no(), 0, "truncated last line (" + std::to_string(count) + " of " +
-                                       std::to_string(n_fields) + " fields)");
-      }
-      csv.fail(csv.line_no(), 0, "expected " + std::to_string(n_fields) + " fields, got " + std::to_string(count));
-    }
-    for (;; ++field) {
-      std::size_t comma = line.find(',', start);
-      std::size_t end = comma == std::string_view::npos ? line.size() : comma;
-      int col = target[field];
-      if (col >= 0 || field == t_field) {
+    for (;;) {
+      const char* begin = line.data() + start;
+      const void* comma = std::memchr(begin, ',', line.size() - start);
+      std::size_t end = comma ? static_cast<std::size_t>(static_cast<const char*>(comma) - line.data()) : line.size();
+      if (field < n_fields && (target[field] >= 0 || field == t_field)) {
         std::string_view raw = trim(line.substr(start, end - start));
         std::optional<double> v = parse_number(raw);
         const std::string& name = table.names[field];
-        if (!v) {
-          csv.fail(csv.line_no(), start + 1,
-                   (raw.empty() ? std::string("empty field") : "non-numeric value '" + std::string(raw) + "'") +
-                       " in column '" + name + "'");
-        }
-        if (!std::isfinite(*v)) {
+        if (!v || !std::isfinite(*v)) {
+          std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+          if (count != n_fields) break;  // the count error below says more
+          if (!v) {
+            csv.fail(csv.line_no(), start + 1,
+                     (raw.empty() ? std::string("empty field") : "non-numeric value '" + std::string(raw) + "'") +
+                         " in column '" + name + "'");
+          }
           csv.fail(csv.line_no(), start + 1, "non-finite value '" + std::string(raw) + "' in column '" + name + "'");
         }
         if (field == t_field) {
@@ -167,10 +163,22 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
           }
           last_t = *v;
         }
-        if (col >= 0) table.columns[static_cast<std::size_t>(col)].push_back(*v);
+        row[field] = *v;
       }
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
+      ++field;
+      if (!comma) break;
+      start = end + 1;
+    }
+    std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+    if (count != n_fields) {
+      if (!terminated && count < n_fields) {
+        csv.fail(csv.line_no(), 0, "truncated last line (" + std::to_string(count) + " of " +
+                                       std::to_string(n_fields) + " fields)");
+      }
+      csv.fail(csv.line_no(), 0, "expected " + std::to_string(n_fields) + " fields, got " + std::to_string(count));
+    }
+    for (std::size_t f = 0; f < n_fields; ++f) {
+      if (target[f] >= 0) table.columns[static_cast<std::size_t>(target[f])].push_back(row[f]);
     }
   }
 

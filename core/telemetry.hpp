@@ -15,11 +15,11 @@
 namespace magnav {
 
 // The columns of the contract (README "Telemetry CSV"). Required: t_s, and e_true_mm or
-// e_est_mm.
-inline constexpr std::array<std::string_view, 15> kTelemetryColumns = {
+// e_est_mm. line_lost (0/1, the robot's own lost flag) is MagNav's addition.
+inline constexpr std::array<std::string_view, 16> kTelemetryColumns = {
     "t_s",        "s_odom_mm",   "x_mm",      "y_mm",           "heading_rad",
     "sx_mm",      "sy_mm",       "pitch_deg", "e_est_mm",       "line_state",
-    "e_true_mm",  "pitch_true_deg", "v_left_sps", "v_right_sps", "lux"};
+    "e_true_mm",  "pitch_true_deg", "v_left_sps", "v_right_sps", "lux", "line_lost"};
 
 // Column-major samples: columns[c][row].
 struct TelemetryTable {

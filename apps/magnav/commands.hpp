@@ -11,5 +11,6 @@ namespace magnav::cli {
 using Action = std::function<int()>;
 
 void add_track_command(CLI::App& app, Action& action);
+void add_analyze_commands(CLI::App& app, Action& action);
 
 }  // namespace magnav::cli

@@ -1,0 +1,9 @@
+add_library(magnav_analysis
+  align.cpp
+  analyze.cpp
+  limits.cpp
+  metrics.cpp
+  report.cpp
+)
+target_link_libraries(magnav_analysis PUBLIC magnav_core)
+magnav_warnings(magnav_analysis)

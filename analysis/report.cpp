@@ -1,0 +1,231 @@
+#include "analysis/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace magnav {
+
+namespace {
+
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+nlohmann::json stats_json(const ErrorStats& s) {
+  return {{"max_abs_mm", opt(s.max_abs_mm)}, {"rmse_mm", opt(s.rmse_mm)},     {"mean_abs_mm", opt(s.mean_abs_mm)},
+          {"samples", s.samples},            {"time_s", s.time_s}};
+}
+
+nlohmann::json channel_json(const ChannelMetrics& c) {
+  nlohmann::json j;
+  j["error_channel"] = c.channel;
+  nlohmann::json overall = stats_json(c.overall);
+  overall["iae_mm_s"] = c.overall.samples ? nlohmann::json(c.overall.iae_mm_s) : nlohmann::json(nullptr);
+  j["overall"] = overall;
+  nlohmann::json by_kind;
+  for (RegionKind k : {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve}) {
+    const KindMetrics& km = kind_metrics(c, k);
+    nlohmann::json e = stats_json(km.stats);
+    if (k == RegionKind::curve) e["steady_state_mm"] = opt(km.steady_state_mm);
+    by_kind[region_kind_name(k)] = e;
+  }
+  j["by_kind"] = by_kind;
+  nlohmann::json segs = nlohmann::json::array();
+  for (const SegmentMetrics& s : c.segments) {
+    nlohmann::json e = stats_json(s.stats);
+    e["name"] = s.name;
+    e["kind"] = region_kind_name(s.kind);
+    e["s_start_mm"] = s.s_start_mm;
+    e["s_end_mm"] = s.s_end_mm;
+    e["completed"] = s.completed;
+    if (s.kind == RegionKind::curve) e["steady_state_mm"] = opt(s.steady_state_mm);
+    segs.push_back(e);
+  }
+  j["segments"] = segs;
+  return j;
+}
+
+std::string number(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// One table cell in plain text and LaTeX.
+struct Cell {
+  std::string text, latex;
+};
+
+// "±1.8 mm" and "$\\pm 1.8$ mm". Built by append: GCC 12 misreads chained operator+ here
+// as an overlapping memcpy (-Wrestrict, GCC bug 105329).
+Cell with_unit(const std::string& v, const char* unit_text, const char* unit_latex, bool plus_minus) {
+  Cell c;
+  c.text.append(plus_minus ? "±" : "").append(v).append(" ").append(unit_text);
+  c.latex.append("$").append(plus_minus ? "\\pm " : "").append(v).append("$ ").append(unit_latex);
+  return c;
+}
+
+const char* ended_label(const RunMetrics& m) { return m.status == "fell" ? "Fell" : "Track lost (failed)"; }
+
+// A window cell: the number (over what was run) once the run has passed at least one
+// window of this kind; the failure where it ended in, or just before, such a window
+// without passing any; N/A where it never got there.
+Cell window_cell(const RunMetrics& m, const Track& track, RegionKind kind, const std::optional<double>& value,
+                 const char* f, const char* unit_text, const char* unit_latex, bool plus_minus) {
+  bool any = false, one_done = false, ended_inside = false;
+  for (const TrackRegion& r : track.regions) {
+    if (r.kind != kind) continue;
+    any = true;
+    one_done = one_done || m.max_s_mm >= r.s_end_mm - 1e-9;
+    ended_inside = ended_inside || (m.distance_mm >= r.s_start_mm - 50.0 && m.distance_mm <= r.s_end_mm);
+  }
+  if (!any) return {"N/A (no such region)", "N/A (no such region)"};
+  bool failed = m.status != "completed";
+  if (failed && !one_done) {
+    if (ended_inside) return {ended_label(m), ended_label(m)};
+    return {"N/A (failed prior)", "N/A (failed prior)"};
+  }
+  if (!value) return {"N/A", "N/A"};
+  return with_unit(number(f, *value), unit_text, unit_latex, plus_minus);
+}
+
+Cell whole_run_cell(const RunMetrics& m, const std::optional<double>& value, const char* f, const char* unit_text,
+                    const char* unit_latex) {
+  if (m.status != "completed") return {"N/A (incomplete run)", "N/A (incomplete run)"};
+  if (!value) return {"N/A", "N/A"};
+  return with_unit(number(f, *value), unit_text, unit_latex, false);
+}
+
+Cell completion_cell(const RunMetrics& m) {
+  std::string d = number("%.0f", m.distance_mm);
+  if (m.status == "completed") return {"Completed (" + d + " mm)", "Completed ($" + d + "$ mm)"};
+  if (m.status == "fell") return {"Fell at " + d + " mm", "Fell at $" + d + "$ mm"};
+  return {"Aborted at " + d + " mm", "Aborted at $" + d + "$ mm"};
+}
+
+std::string latex_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '&' || c == '%' || c == '$' || c == '#' || c == '_' || c == '{' || c == '}') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string csv_quote(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
+  nlohmann::json j = channel_json(m.primary);
+  j["schema_version"] = kMetricsSchemaVersion;
+  j["name"] = in.name;
+  j["inputs"] = {{"telemetry", in.telemetry}, {"track", in.track}};
+  j["status"] = m.status;
+  j["status_reason"] = m.status_reason;
+  j["distance_mm"] = m.distance_mm;
+  j["max_s_mm"] = m.max_s_mm;
+  j["track_length_mm"] = m.track_length_mm;
+  j["duration_s"] = m.duration_s;
+  j["s_source"] = m.s_source;
+  j["samples"] = {{"total", m.samples_total}, {"used", m.samples_used}, {"scored", m.samples_scored}};
+  j["pitch"] = {{"std_deg", opt(m.pitch_std_deg)}, {"max_abs_deg", opt(m.pitch_max_abs_deg)}, {"source", m.pitch_source}};
+  nlohmann::json by_channel;
+  by_channel[m.primary.channel] = channel_json(m.primary);
+  if (m.other) by_channel[m.other->channel] = channel_json(*m.other);
+  for (auto& [k, v] : by_channel.items()) v.erase("segments");
+  j["by_channel"] = by_channel;
+  return j;
+}
+
+ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names,
+                                 const Track& track) {
+  ResultsTable t;
+  t.run_names = names;
+  auto row = [&](const std::string& name, const std::string& latex, auto make) {
+    t.metric_names.push_back(name);
+    t.metric_names_latex.push_back(latex);
+    std::vector<std::string> text, tex;
+    for (const RunMetrics& m : runs) {
+      Cell c = make(m);
+      text.push_back(c.text);
+      tex.push_back(c.latex);
+    }
+    t.cells.push_back(text);
+    t.cells_latex.push_back(tex);
+  };
+  row("Max Error: Straightaway", "Max Error: Straightaway", [&](const RunMetrics& m) {
+    return window_cell(m, track, RegionKind::straight, m.primary.straight.stats.max_abs_mm, "%.1f", "mm", "mm", true);
+  });
+  row("Max Error: 90° Turn", "Max Error: 90$^{\\circ}$ Turn", [&](const RunMetrics& m) {
+    return window_cell(m, track, RegionKind::turn90, m.primary.turn90.stats.max_abs_mm, "%.1f", "mm", "mm", false);
+  });
+  row("Max Error: Light Zone", "Max Error: Light Zone", [&](const RunMetrics& m) {
+    return window_cell(m, track, RegionKind::light_zone, m.primary.light_zone.stats.max_abs_mm, "%.1f", "mm", "mm", false);
+  });
+  row("Steady-State Curve Error", "Steady-State Curve Error", [&](const RunMetrics& m) {
+    return window_cell(m, track, RegionKind::curve, m.primary.curve.steady_state_mm, "%.1f", "mm", "mm", false);
+  });
+  row("Overall RMSE", "Overall RMSE", [&](const RunMetrics& m) {
+    return whole_run_cell(m, m.primary.overall.rmse_mm, "%.2f", "mm", "mm");
+  });
+  row("Overall IAE", "Overall IAE", [&](const RunMetrics& m) {
+    std::optional<double> iae;
+    if (m.primary.overall.samples) iae = m.primary.overall.iae_mm_s;
+    return whole_run_cell(m, iae, "%.1f", "mm·s", "mm$\\cdot$s");
+  });
+  row("Pitch Std. Dev.", "Pitch Std.\\ Dev.", [&](const RunMetrics& m) {
+    if (!m.pitch_std_deg) return Cell{"N/A", "N/A"};
+    std::string v = number("%.2f", *m.pitch_std_deg);
+    return Cell{v + "°", "$" + v + "^{\\circ}$"};
+  });
+  row("Completion Status", "Completion Status", [](const RunMetrics& m) { return completion_cell(m); });
+  return t;
+}
+
+std::string table_to_markdown(const ResultsTable& t) {
+  std::string s = "| Performance Metric |";
+  for (const auto& n : t.run_names) s += " " + n + " |";
+  s += "\n|---|";
+  for (std::size_t i = 0; i < t.run_names.size(); ++i) s += "---|";
+  s += "\n";
+  for (std::size_t r = 0; r < t.metric_names.size(); ++r) {
+    s += "| " + t.metric_names[r] + " |";
+    for (const auto& c : t.cells[r]) s += " " + c + " |";
+    s += "\n";
+  }
+  return s;
+}
+
+std::string table_to_csv(const ResultsTable& t) {
+  std::string s = "metric";
+  for (const auto& n : t.run_names) s.append(",").append(csv_quote(n));
+  s += "\n";
+  for (std::size_t r = 0; r < t.metric_names.size(); ++r) {
+    s += csv_quote(t.metric_names[r]);
+    for (const auto& c : t.cells[r]) s.append(",").append(csv_quote(c));
+    s += "\n";
+  }
+  return s;
+}
+
+std::string table_to_latex(const ResultsTable& t) {
+  std::string cols = "|l|";
+  for (std::size_t i = 0; i < t.run_names.size(); ++i) cols += "c|";
+  std::string s = "% Generated by magnav analyze; needs no package beyond IEEEtran's defaults.\n";
+  s += "\\begin{tabular}{" + cols + "}\n\\hline\n\\textbf{Performance Metric}";
+  for (const auto& n : t.run_names) s += " & \\textbf{" + latex_escape(n) + "}";
+  s += " \\\\\n\\hline\n";
+  for (std::size_t r = 0; r < t.metric_names.size(); ++r) {
+    s += t.metric_names_latex[r];
+    for (const auto& c : t.cells_latex[r]) s += " & " + c;
+    s += " \\\\\n";
+  }
+  s += "\\hline\n\\end{tabular}\n";
+  return s;
+}
+
+}  // namespace magnav

@@ -1,0 +1,41 @@
+// What analysis writes: metrics.json (schema below) and the paper's Table I in Markdown,
+// CSV and a LaTeX tabular for IEEEtran.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/metrics.hpp"
+
+namespace magnav {
+
+inline constexpr int kMetricsSchemaVersion = 1;
+
+struct RunInputs {
+  std::string name;       // shown in the table header
+  std::string telemetry;  // file names, recorded in metrics.json
+  std::string track;
+};
+
+nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& inputs);
+
+// Table I: one column per run. Cells are derived from the data: a number, "Track lost
+// (failed)" where the run ended inside a window, "N/A (failed prior)" where it never got
+// there, "N/A (incomplete run)" for whole-run figures of an incomplete run.
+struct ResultsTable {
+  std::vector<std::string> run_names;
+  std::vector<std::string> metric_names;        // plain text
+  std::vector<std::string> metric_names_latex;
+  std::vector<std::vector<std::string>> cells;        // [metric][run], plain text
+  std::vector<std::vector<std::string>> cells_latex;  // [metric][run]
+};
+
+ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names,
+                                 const Track& track);
+std::string table_to_markdown(const ResultsTable& t);
+std::string table_to_csv(const ResultsTable& t);
+std::string table_to_latex(const ResultsTable& t);
+
+}  // namespace magnav

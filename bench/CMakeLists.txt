@@ -1,0 +1,7 @@
+# Benchmarks: speed goals live here, not in timed unit tests (shared machines are noisy).
+# Run them with scripts/bench.sh.
+find_package(benchmark REQUIRED)
+add_executable(magnav_bench_analysis bench_analysis.cpp)
+target_link_libraries(magnav_bench_analysis PRIVATE magnav_analysis benchmark::benchmark)
+target_compile_definitions(magnav_bench_analysis PRIVATE MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+magnav_warnings(magnav_bench_analysis)

@@ -1,0 +1,84 @@
+// Analysis throughput on a one-million-row log (the size of a long real-robot session):
+// parsing alone, alignment + metrics alone, and the whole path from CSV text.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "analysis/analyze.hpp"
+#include "core/telemetry.hpp"
+#include "core/track_json.hpp"
+
+namespace {
+
+using namespace magnav;
+
+const Track& paper() {
+  static const Track t = load_track_file(MAGNAV_SOURCE_DIR "/scenarios/tracks/paper.json");
+  return t;
+}
+
+// A posed log at 200 Hz that laps the paper track with a wobble; the pose stays near the
+// line so every sample aligns, as in a real run.
+const std::string& million_row_csv() {
+  static const std::string csv = [] {
+    const Track& t = paper();
+    TelemetryTable log;
+    for (auto c : kTelemetryColumns) log.add_column(c);
+    const std::size_t n = 1'000'000;
+    for (auto& c : log.columns) c.reserve(n);
+    // Slow enough that a million rows at 200 Hz cover the track once.
+    const double dt = 0.005, v = t.length_mm / (n * dt);
+    for (std::size_t i = 0; i < n; ++i) {
+      double time = dt * static_cast<double>(i), s = v * time;
+      double e = 2.0 * std::sin(time * 3.0);
+      Pose2 p = track_pose_at(t, s);
+      Vec2 q = p.position + e * left_normal(p.heading_rad);
+      double row[] = {time, s, p.position.x_mm, p.position.y_mm, p.heading_rad, q.x_mm, q.y_mm, 0.4 * std::sin(time),
+                      e + 0.1, 1, e, 0.4 * std::sin(time), 500, 500, 500, 0};
+      for (std::size_t c = 0; c < log.columns.size(); ++c) log.columns[c].push_back(std::round(row[c] * 1e4) / 1e4);
+    }
+    return format_telemetry_csv(log);
+  }();
+  return csv;
+}
+
+void BM_ParseTelemetry(benchmark::State& state) {
+  const std::string& csv = million_row_csv();
+  std::size_t rows = 0;
+  for (auto _ : state) {
+    TelemetryTable t = parse_telemetry_csv(csv, "bench.csv");
+    rows = t.rows();
+    benchmark::DoNotOptimize(t.columns.data());
+  }
+  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["fields/s"] = benchmark::Counter(static_cast<double>(rows * kTelemetryColumns.size()),
+                                                  benchmark::Counter::kIsIterationInvariantRate);
+  state.SetBytesProcessed(static_cast<int64_t>(csv.size()) * state.iterations());
+}
+
+void BM_AlignAndMetrics(benchmark::State& state) {
+  TelemetryTable t = parse_telemetry_csv(million_row_csv(), "bench.csv");
+  for (auto _ : state) {
+    RunMetrics m = analyze_telemetry(t, paper(), {}, "bench.csv");
+    benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
+  }
+  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(t.rows()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_AnalyzeFromCsvText(benchmark::State& state) {
+  const std::string& csv = million_row_csv();
+  for (auto _ : state) {
+    TelemetryTable t = parse_telemetry_csv(csv, "bench.csv", {.keep_extra_columns = false});
+    RunMetrics m = analyze_telemetry(t, paper(), {}, "bench.csv");
+    benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
+  }
+  state.counters["rows/s"] = benchmark::Counter(1e6, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+BENCHMARK(BM_ParseTelemetry)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AlignAndMetrics)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeFromCsvText)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,105 @@
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/track_json.hpp"
+#include "tests/synthetic_log.hpp"
+#include "tests/test_support.hpp"
+
+namespace magnav {
+namespace {
+
+using test::run_magnav;
+
+class CliAnalyze : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    track_path = test::source_path("scenarios/tracks/paper.json");
+    Track track = load_track_file(track_path);
+    test::SyntheticLog ok;
+    ok.e_true = [](double s, double) { return s > 400 && s < 420 ? 8.0 : 0.5; };
+    ok.pitch_deg = [](double t) { return 0.3 * std::sin(t); };
+    write_telemetry_csv(dir.file("magnetic.csv"), make_log(track, ok));
+    test::SyntheticLog ir;
+    ir.s_end_mm = 789;
+    write_telemetry_csv(dir.file("ir.csv"), make_log(track, ir));
+    test::SyntheticLog posed;
+    posed.pose = true;
+    write_telemetry_csv(dir.file("posed.csv"), make_log(track, posed));
+  }
+  test::TempDir dir;
+  std::string track_path;
+};
+
+TEST_F(CliAnalyze, TwoRunsGiveTwoMetricsFilesAndTheTable) {
+  auto r = run_magnav("analyze '" + dir.file("ir.csv") + "' '" + dir.file("magnetic.csv") + "' --track '" + track_path +
+                      "' --name 'IR Optical (Control)' --name 'Magnetic (Proposed)' --out '" + dir.file("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Aborted at 789 mm"), std::string::npos) << r.out;
+  for (const char* f : {"ir-optical-control/metrics.json", "magnetic-proposed/metrics.json", "table1.md", "table1.csv",
+                        "table1.tex"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file("out/") + f)) << f;
+  }
+  auto m = nlohmann::json::parse(test::slurp(dir.file("out/magnetic-proposed/metrics.json")));
+  // The keys other tools rely on.
+  for (const char* ptr : {"/status", "/distance_mm", "/track_length_mm", "/error_channel", "/overall/rmse_mm",
+                          "/overall/iae_mm_s", "/overall/max_abs_mm", "/by_kind/straight/max_abs_mm",
+                          "/by_kind/turn90/max_abs_mm", "/by_kind/light_zone/max_abs_mm",
+                          "/by_kind/curve/steady_state_mm", "/pitch/std_deg", "/segments/0/name", "/segments/0/kind",
+                          "/segments/0/s_start_mm", "/segments/0/s_end_mm", "/segments/0/max_abs_mm",
+                          "/segments/0/rmse_mm", "/segments/0/mean_abs_mm", "/schema_version", "/inputs/telemetry"}) {
+    EXPECT_TRUE(m.contains(nlohmann::json::json_pointer(ptr))) << ptr;
+  }
+  EXPECT_EQ(m["status"], "completed");
+  EXPECT_NEAR(m["by_kind"]["turn90"]["max_abs_mm"].get<double>(), 8.0, 1e-9);
+}
+
+TEST_F(CliAnalyze, SingleRunWritesMetricsJsonAtTheTop) {
+  auto r = run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" + dir.file("one") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("one/metrics.json")));
+}
+
+TEST_F(CliAnalyze, BadInputExits2AndWritesNothing) {
+  std::string bad = dir.write("bad.csv", "t_s,e_true_mm\n0,1\n0.005,x\n");
+  auto r = run_magnav("analyze '" + dir.file("magnetic.csv") + "' '" + bad + "' --track '" + track_path + "' --out '" +
+                      dir.file("never") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(bad + ":3:7: non-numeric value 'x'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("never")));
+
+  std::string eight = test::source_path("scenarios/tracks/figure-eight.json");
+  auto mismatch = run_magnav("analyze '" + dir.file("posed.csv") + "' --track '" + eight + "'");
+  EXPECT_EQ(mismatch.exit_code, 2);
+  EXPECT_NE(mismatch.err.find("is this the right track?"), std::string::npos) << mismatch.err;
+
+  EXPECT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "'").exit_code, 2);  // no --track
+  EXPECT_EQ(run_magnav("analyze /nonexistent.csv --track '" + track_path + "'").exit_code, 2);
+  EXPECT_EQ(run_magnav("analyze '" + dir.file("ir.csv") + "' --track '" + track_path + "' --name a --name b").exit_code, 2);
+  EXPECT_EQ(run_magnav("analyze '" + dir.file("ir.csv") + "' --track '" + track_path + "' --channel guess").exit_code, 2);
+}
+
+TEST_F(CliAnalyze, CheckExitCodes) {
+  ASSERT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" +
+                       dir.file("m") + "'").exit_code, 0);
+  std::string metrics = dir.file("m/metrics.json");
+  std::string pass = dir.write("pass.json", R"({"limits": [{"path": "status", "equals": "completed"},
+                                                 {"path": "overall.rmse_mm", "max": 5}]})");
+  std::string fail = dir.write("fail.json", R"({"limits": [{"path": "overall.rmse_mm", "max": 0.1},
+                                                 {"path": "by_kind.turn90.max_abs_mm", "max": 1}]})");
+  std::string typo = dir.write("typo.json", R"({"limits": [{"path": "overall.rmse", "max": 5}]})");
+  auto ok = run_magnav("check '" + metrics + "' --limits '" + pass + "'");
+  EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+  auto bad = run_magnav("check '" + metrics + "' --limits '" + fail + "'");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("FAIL overall.rmse_mm"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("FAIL by_kind.turn90.max_abs_mm = 8 > max 1"), std::string::npos) << bad.out;
+  auto t = run_magnav("check '" + metrics + "' --limits '" + typo + "'");
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find(typo + ": /limits/0/path"), std::string::npos) << t.err;
+  EXPECT_EQ(run_magnav("check '" + metrics + "' --limits /nonexistent.json").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace magnav
