@@ -21,6 +21,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(firmware)
 add_subdirectory(analysis)
 add_subdirectory(apps/magnav)
 

@@ -1,0 +1,64 @@
+#include "firmware/tasks.hpp"
+
+namespace magnav::fw {
+
+void NavigationTask::init(const FirmwareParams& p, Hal& hal, SteeringQueue& queue) {
+  p_ = &p;
+  hal_ = &hal;
+  queue_ = &queue;
+  hall_.configure(p.hall);
+  ir_.configure(p.ir);
+  PidGains g;
+  g.kp = p.steering.kp_mm_s_per_mm;
+  g.ki = p.steering.ki_mm_s_per_mm_s;
+  g.kd = p.steering.kd_mm_s_per_mm_per_s;
+  g.d_filter_tau_s = p.steering.d_filter_tau_s;
+  g.out_min = -p.steering.max_mm_s;
+  g.out_max = p.steering.max_mm_s;
+  steering_.set_gains(g);
+  period_us_ = static_cast<uint32_t>(1e6f / p.steering.rate_hz);
+}
+
+void NavigationTask::tick() {
+  const uint64_t now = hal_->now_us();
+  const float dt = first_ ? static_cast<float>(period_us_) * 1e-6f : static_cast<float>(now - last_us_) * 1e-6f;
+  first_ = false;
+  last_us_ = now;
+
+  LineEstimate est;
+  int8_t line_state = 0;
+  if (p_->modality == static_cast<int32_t>(Modality::hall)) {
+    // Oversampling: average several conversions per channel (the slow part of the loop).
+    const int32_t n = p_->hall.channels;
+    float volts[kMaxHallChannels] = {};
+    uint16_t counts[kMaxHallChannels] = {};
+    bool ok = true;
+    for (int32_t k = 0; k < p_->hall.oversample; ++k) {
+      ok = hal_->read_adc(counts, n) == HalStatus::ok && ok;
+      for (int32_t i = 0; i < n; ++i) volts[i] += static_cast<float>(counts[i]);
+    }
+    const float v_per_count =
+        p_->hall.adc_full_scale_v / static_cast<float>((1 << p_->hall.adc_bits) - 1) / static_cast<float>(p_->hall.oversample);
+    for (int32_t i = 0; i < n; ++i) volts[i] *= v_per_count;
+    est = hall_.update(volts);
+    if (!ok) est.present = false;
+    line_state = est.present ? 1 : 0;
+  } else {
+    est = ir_.update(hal_->read_digital());
+    line_state = ir_.state();
+  }
+
+  lost_s_ = est.present ? 0.0f : lost_s_ + dt;
+  SteeringCommand cmd;
+  cmd.t_us = now;
+  cmd.e_est_mm = -est.line_mm;  // the line to the left means the robot is right of it
+  cmd.line_state = line_state;
+  cmd.line_lost = lost_s_ >= p_->safety.line_lost_timeout_s ? 1 : 0;
+  // Steer right (positive) when the robot is left of the line: error = e_est.
+  cmd.steer_mm_s = steering_.update(0.0f, -cmd.e_est_mm, dt);
+  if (cmd.line_lost) steering_.reset();
+  last_ = cmd;
+  if (!queue_->send(cmd)) ++dropped_;  // full: the balance task has not drained; drop the newest
+}
+
+}  // namespace magnav::fw

@@ -1,0 +1,110 @@
+// The two FreeRTOS tasks of the paper, as plain classes whose tick() is one loop pass:
+//  - BalanceTask (core 0, 200 Hz): IMU -> complementary filter -> speed/balance cascade
+//    -> mixer -> step rates, plus safety and telemetry.
+//  - NavigationTask (core 1, 50 Hz): ADC polling of the Hall array (or the IR inputs)
+//    -> line estimate -> steering PID -> a SteeringCommand on the queue.
+// Nothing here allocates; both run unchanged in the simulator.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/balance_controller.hpp"
+#include "firmware/complementary_filter.hpp"
+#include "firmware/gyro_calibration.hpp"
+#include "firmware/hal.hpp"
+#include "firmware/hall_estimator.hpp"
+#include "firmware/ir_estimator.hpp"
+#include "firmware/mixer.hpp"
+#include "firmware/params.hpp"
+#include "firmware/pid.hpp"
+#include "firmware/safety.hpp"
+#include "firmware/spsc_queue.hpp"
+
+namespace magnav::fw {
+
+struct SteeringCommand {
+  uint64_t t_us = 0;
+  float steer_mm_s = 0.0f;
+  float e_est_mm = 0.0f;   // robot's lateral offset from the line, +left
+  int8_t line_state = 0;
+  uint8_t line_lost = 0;   // lost for longer than the timeout: brake to a standstill
+};
+
+using SteeringQueue = SpscQueue<SteeringCommand, 4>;
+
+class NavigationTask {
+ public:
+  void init(const FirmwareParams& p, Hal& hal, SteeringQueue& queue);
+  void tick();
+  const SteeringCommand& last_command() const { return last_; }
+  uint32_t period_us() const { return period_us_; }
+
+ private:
+  const FirmwareParams* p_ = nullptr;
+  Hal* hal_ = nullptr;
+  SteeringQueue* queue_ = nullptr;
+  HallEstimator hall_;
+  IrEstimator ir_;
+  Pid steering_;
+  SteeringCommand last_;
+  uint64_t last_us_ = 0;
+  bool first_ = true;
+  float lost_s_ = 0.0f;
+  uint32_t period_us_ = 20000;
+  uint32_t dropped_ = 0;
+};
+
+class BalanceTask {
+ public:
+  void init(const FirmwareParams& p, Hal& hal, SteeringQueue& queue);
+  void tick();
+  SafetyState safety_state() const { return safety_.state(); }
+  float pitch_deg() const { return filter_.pitch_deg(); }
+  float gyro_bias_dps() const { return bias_.bias_dps(); }
+  float steering_mm_s() const { return steer_mm_s_; }
+  float speed_command_mm_s() const { return v_cmd_mm_s_; }
+  const StepOdometry& odometry() const { return odometry_; }
+  const GyroCalibrator& calibrator() const { return calibrator_; }
+  uint32_t period_us() const { return period_us_; }
+
+ private:
+  const FirmwareParams* p_ = nullptr;
+  Hal* hal_ = nullptr;
+  SteeringQueue* queue_ = nullptr;
+  GyroCalibrator calibrator_;
+  GyroBiasTracker bias_;
+  ComplementaryFilter filter_;
+  BalanceController balance_;
+  SafetyMonitor safety_;
+  StepOdometry odometry_;
+  SteeringCommand latest_;
+  uint64_t last_us_ = 0;
+  uint64_t last_cmd_us_ = 0;
+  bool first_ = true;
+  bool was_armed_ = false;
+  float steer_mm_s_ = 0.0f;
+  float v_cmd_mm_s_ = 0.0f;
+  float speed_est_mm_s_ = 0.0f;
+  float rate_dps_ = 0.0f;
+  uint32_t period_us_ = 5000;
+};
+
+// Both tasks and the queue between them: what app_main() would create.
+class RobotFirmware {
+ public:
+  // Validates the parameters first; on failure writes why and returns false.
+  bool init(const FirmwareParams& p, Hal& hal, char* why, unsigned why_size);
+  void balance_tick() { balance_.tick(); }
+  void navigation_tick() { navigation_.tick(); }
+  const BalanceTask& balance() const { return balance_; }
+  const NavigationTask& navigation() const { return navigation_; }
+  const FirmwareParams& params() const { return params_; }
+
+ private:
+  FirmwareParams params_;
+  SteeringQueue queue_;
+  BalanceTask balance_;
+  NavigationTask navigation_;
+};
+
+}  // namespace magnav::fw

@@ -1,0 +1,131 @@
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "firmware/complementary_filter.hpp"
+#include "firmware/gyro_calibration.hpp"
+#include "firmware/mixer.hpp"
+#include "firmware/pid.hpp"
+
+namespace magnav::fw {
+namespace {
+
+constexpr double kPi = 3.14159265358979;
+
+// A known pitch trajectory seen through a biased, noisy gyro and an accelerometer shaken
+// by stepper vibration: 0.05 g rms, what is left after the MPU6050's 44 Hz DLPF.
+TEST(ComplementaryFilter, TracksAKnownPitchWithCalibratedBias) {
+  const float dt = 0.005f, bias = 2.0f;
+  std::mt19937 rng(11);
+  std::normal_distribution<float> gyro_noise(0.0f, 0.05f * std::sqrt(100.0f));  // 0.005 dps/rtHz at 200 Hz
+  std::normal_distribution<float> vib(0.0f, 0.05f);
+  GyroCalibrator cal;
+  cal.configure({});
+  while (!cal.add(bias + gyro_noise(rng), vib(rng) * 0.05f, 1.0f + vib(rng) * 0.05f)) {
+  }
+  EXPECT_NEAR(cal.bias_dps(), bias, 0.05f);
+
+  ComplementaryFilter f;
+  EXPECT_NEAR(ComplementaryFilter::alpha(1.0f, dt), 1.0f / 1.005f, 1e-6f);
+  double worst = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    double t = i * static_cast<double>(dt);
+    double theta = 5.0 * std::sin(2 * kPi * 0.5 * t) + 2.0 * std::sin(2 * kPi * 2.0 * t);
+    double rate = 5.0 * 2 * kPi * 0.5 * std::cos(2 * kPi * 0.5 * t) + 2.0 * 2 * kPi * 2.0 * std::cos(2 * kPi * 2.0 * t);
+    double r = theta * kPi / 180;
+    float ax = static_cast<float>(-std::sin(r)) + vib(rng), az = static_cast<float>(std::cos(r)) + vib(rng) * 0.3f;
+    float est = f.update(static_cast<float>(rate) + bias + gyro_noise(rng) - cal.bias_dps(),
+                         static_cast<float>(std::atan2(-ax, az) * 180 / kPi), dt, 1.0f);
+    if (t > 2.0) worst = std::max(worst, std::abs(est - theta));
+  }
+  // The stated bound: half a degree.
+  EXPECT_LT(worst, 0.5);
+}
+
+TEST(ComplementaryFilter, UncorrectedBiasGivesBiasTimesTau) {
+  ComplementaryFilter f;
+  for (int i = 0; i < 4000; ++i) f.update(1.5f, 0.0f, 0.005f, 1.0f);
+  EXPECT_NEAR(f.pitch_deg(), 1.5f * 1.0f, 0.02f);
+}
+
+TEST(GyroCalibration, RestartsWhenMovedAndStillConverges) {
+  GyroCalibrator cal;
+  cal.configure({.samples = 100, .still_gyro_dps = 2.0f, .still_accel_g = 0.05f});
+  for (int i = 0; i < 50; ++i) cal.add(1.0f, 0.0f, 1.0f);
+  cal.add(30.0f, 0.0f, 1.0f);  // bumped
+  EXPECT_FALSE(cal.done());
+  EXPECT_EQ(cal.restarts(), 1);
+  int n = 0;
+  while (!cal.add(1.0f, 0.0f, 1.0f)) ++n;
+  EXPECT_GE(n, 98);  // a fresh window, not the old one
+  EXPECT_NEAR(cal.bias_dps(), 1.0f, 1e-4f);
+}
+
+TEST(GyroBiasTracker, ConvergesToTheDrift) {
+  GyroBiasTracker t;
+  t.configure(10.0f);
+  t.reset(0.0f);
+  for (int i = 0; i < 200 * 50; ++i) t.update(0.8f, 0.005f);  // 5 time constants
+  EXPECT_NEAR(t.bias_dps(), 0.8f, 0.8f * 0.01f);
+}
+
+TEST(Pid, IntegralStopsGrowingUnderSaturationAndRecoversFast) {
+  Pid pid({.kp = 1.0f, .ki = 5.0f, .kd = 0.0f, .d_filter_tau_s = 0.0f, .out_min = -10.0f, .out_max = 10.0f});
+  const float dt = 0.01f;
+  for (int i = 0; i < 100; ++i) pid.update(100.0f, 0.0f, dt);  // error 100: P alone saturates
+  float after_1s = pid.integral();
+  for (int i = 0; i < 900; ++i) pid.update(100.0f, 0.0f, dt);
+  EXPECT_FLOAT_EQ(pid.integral(), after_1s);
+  EXPECT_LE(pid.integral(), 10.0f);
+  EXPECT_FLOAT_EQ(pid.last_output(), 10.0f);
+  // Error reverses: the output must leave +saturation at once, not unwind for seconds.
+  int ticks = 0;
+  while (pid.update(-1.0f, 0.0f, dt) > 0.0f && ticks < 1000) ++ticks;
+  EXPECT_LT(static_cast<float>(ticks) * dt, 0.1f);
+}
+
+TEST(Pid, NoDerivativeKickOnSetpointSteps) {
+  Pid pid({.kp = 2.0f, .ki = 0.0f, .kd = 5.0f, .d_filter_tau_s = 0.0f, .out_min = -1e6f, .out_max = 1e6f});
+  pid.update(0.0f, 0.0f, 0.01f);
+  float out = pid.update(10.0f, 0.0f, 0.01f);
+  EXPECT_FLOAT_EQ(out, 20.0f);  // kp * 10, no kd * 10 / 0.01
+  // A measurement step does produce the derivative.
+  out = pid.update(10.0f, 1.0f, 0.01f);
+  EXPECT_FLOAT_EQ(out, 2.0f * 9.0f - 5.0f * 100.0f);
+  pid.reset();
+  EXPECT_FLOAT_EQ(pid.integral(), 0.0f);
+}
+
+TEST(Pid, DerivativeFilterSmoothsAStep) {
+  Pid pid({.kp = 0.0f, .ki = 0.0f, .kd = 1.0f, .d_filter_tau_s = 0.05f, .out_min = -1e6f, .out_max = 1e6f});
+  pid.update(0.0f, 0.0f, 0.01f);
+  float first = pid.update(0.0f, -1.0f, 0.01f);
+  EXPECT_NEAR(first, 100.0f * 0.01f / 0.06f, 1e-3f);  // a fraction of the raw 100
+}
+
+TEST(Mixer, PositiveSteeringTurnsClockwiseAndRatesClamp) {
+  FirmwareParams p;
+  StepRates r = mix_to_step_rates(100.0f, 20.0f, p);
+  EXPECT_GT(r.left_sps, r.right_sps);
+  const float k = 3200.0f / (2.0f * 3.14159265f * 42.0f);
+  EXPECT_NEAR(steps_per_mm(p), k, 1e-3f);
+  EXPECT_NEAR(r.left_sps, 120.0f * k, 1e-2f);
+  EXPECT_NEAR(r.right_sps, 80.0f * k, 1e-2f);
+  // Yaw rate from the difference: (v_right - v_left) / track width < 0 is clockwise.
+  StepOdometry odo;
+  odo.configure(p);
+  odo.update(r, 1.0f);
+  EXPECT_LT(odo.heading_rad(), 0.0f);
+  EXPECT_NEAR(odo.distance_mm(), 100.0f, 1e-3f);
+  EXPECT_NEAR(odo.heading_rad(), -40.0f / 180.0f, 1e-4f);
+  r = mix_to_step_rates(5000.0f, 0.0f, p);
+  EXPECT_FLOAT_EQ(r.left_sps, p.motor.max_step_rate_sps);
+  r = mix_to_step_rates(-5000.0f, 0.0f, p);
+  EXPECT_FLOAT_EQ(r.right_sps, -p.motor.max_step_rate_sps);
+  p.motor.microsteps = 8;  // microstep-aware: half the steps per mm
+  EXPECT_NEAR(steps_per_mm(p), k / 2, 1e-3f);
+}
+
+}  // namespace
+}  // namespace magnav::fw

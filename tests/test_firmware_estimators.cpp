@@ -1,0 +1,133 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "firmware/hall_estimator.hpp"
+#include "firmware/ir_estimator.hpp"
+
+namespace magnav::fw {
+namespace {
+
+// Bz of a 15 mm strip, 2 mm thick, magnetised through its thickness, 5 mm below the
+// sensors (the paper's mounting), in gauss for Br = 0.22 T; u = lateral distance.
+double strip_gauss(double u) {
+  auto F = [](double x, double z) { return std::atan((x + 7.5) / z) - std::atan((x - 7.5) / z); };
+  return 2200.0 / 3.14159265358979 * (F(u, 5.0) - F(u, 7.0));
+}
+
+// Five SS49E at 3.3 V with unit-to-unit spread in null and sensitivity.
+struct Array {
+  float positions[5] = {18, 9, 0, -9, -18};
+  float null_v[5] = {1.60f, 1.66f, 1.70f, 1.63f, 1.68f};
+  float mv_per_gauss[5] = {0.80f, 1.02f, 0.93f, 0.88f, 1.05f};
+  void volts(double line_mm, float* out, bool field = true) const {
+    for (int i = 0; i < 5; ++i) {
+      out[i] = null_v[i] + (field ? static_cast<float>(strip_gauss(positions[i] - line_mm)) * mv_per_gauss[i] * 1e-3f : 0.0f);
+    }
+  }
+};
+
+HallParams calibrated(const Array& a) {
+  HallParams p;
+  HallCalibrator cal;
+  cal.start(5);
+  float v[5];
+  for (int k = 0; k < 20; ++k) {
+    a.volts(0, v, false);
+    cal.add_null_sample(v);
+  }
+  for (double u = -40; u <= 40; u += 0.5) {
+    a.volts(u, v);
+    cal.add_sweep_sample(v);
+  }
+  EXPECT_TRUE(cal.finish(p));
+  return p;
+}
+
+TEST(HallEstimator, CalibratedIsMonotonicAndWithin1mmOverTheCentralSpan) {
+  Array a;
+  HallEstimator est;
+  est.configure(calibrated(a));
+  float v[5];
+  double prev = -1e9, worst = 0;
+  for (double u = -15; u <= 15; u += 0.25) {
+    a.volts(u, v);
+    LineEstimate e = est.update(v);
+    ASSERT_TRUE(e.present) << u;
+    EXPECT_GT(e.line_mm, prev) << "not monotonic at " << u;
+    prev = e.line_mm;
+    worst = std::max(worst, std::abs(e.line_mm - u));
+  }
+  EXPECT_LT(worst, 1.0);
+}
+
+// The printed formula on raw voltages: every weight carries the ~1.65 V null, so the
+// estimate is compressed toward zero. Measured here: about 1/30 of the true offset.
+TEST(HallEstimator, RawFormulaIsCompressedByTheNull) {
+  Array a;
+  HallParams p = calibrated(a);
+  p.mode = static_cast<int32_t>(HallMode::raw);
+  HallEstimator est;
+  est.configure(p);
+  float v[5];
+  a.volts(10, v);
+  float at10 = est.update(v).line_mm;
+  a.volts(0, v);
+  float at0 = est.update(v).line_mm;  // not 0 either: the nulls differ sensor to sensor
+  double slope = (at10 - at0) / 10.0;
+  EXPECT_GT(slope, 0.01);
+  EXPECT_LT(slope, 0.08);
+  EXPECT_GT(std::abs(at0), 0.05) << "the spread in nulls biases the raw estimate";
+}
+
+TEST(HallEstimator, LineLossIsDetectedAndTheLastSideKept) {
+  Array a;
+  HallEstimator est;
+  est.configure(calibrated(a));
+  float v[5];
+  a.volts(-18, v);
+  EXPECT_TRUE(est.update(v).present);
+  a.volts(-60, v);
+  LineEstimate lost = est.update(v);
+  EXPECT_FALSE(lost.present);
+  EXPECT_EQ(est.last_side(), -1);
+  EXPECT_FLOAT_EQ(lost.line_mm, -23.0f);
+  a.volts(0, v, false);  // no strip at all
+  EXPECT_FALSE(est.update(v).present);
+}
+
+TEST(HallCalibrator, ASensorThatNeverSawTheStripFails) {
+  HallCalibrator cal;
+  cal.start(5);
+  float v[5] = {1.65f, 1.65f, 1.65f, 1.65f, 1.65f};
+  cal.add_null_sample(v);
+  v[0] = 1.9f;
+  cal.add_sweep_sample(v);
+  HallParams p;
+  EXPECT_FALSE(cal.finish(p));
+  EXPECT_NEAR(p.gain_per_v[0], 4.0f, 1e-3f);
+  EXPECT_FLOAT_EQ(p.gain_per_v[1], 0.0f);
+}
+
+TEST(IrEstimator, DiscreteStatesAndLost) {
+  IrEstimator ir;
+  IrParams p;
+  ir.configure(p);
+  EXPECT_FLOAT_EQ(ir.update(0b11).line_mm, 0.0f);  // both on the line
+  EXPECT_EQ(ir.state(), 0);
+  LineEstimate left = ir.update(0b01);  // only the left module on the line
+  EXPECT_EQ(ir.state(), 1);
+  EXPECT_FLOAT_EQ(left.line_mm, p.error_step_mm);
+  EXPECT_TRUE(left.present);
+  LineEstimate lost = ir.update(0b00);
+  EXPECT_FALSE(lost.present);
+  EXPECT_FLOAT_EQ(lost.line_mm, p.lost_states * p.error_step_mm);  // held toward the left
+  EXPECT_EQ(ir.update(0b10).line_mm, -p.error_step_mm);
+  // Modules that pull low on black.
+  p.line_level = 0;
+  ir.configure(p);
+  EXPECT_EQ(ir.update(0b00).line_mm, 0.0f);
+}
+
+}  // namespace
+}  // namespace magnav::fw
