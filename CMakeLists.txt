@@ -22,6 +22,7 @@ find_package(CLI11 2.1 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(firmware)
+add_subdirectory(sim)
 add_subdirectory(analysis)
 add_subdirectory(apps/magnav)
 

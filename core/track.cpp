@@ -121,8 +121,14 @@ TrackProjection project_in_window(const Track& track, Vec2 q, double s_lo, doubl
     Candidate c = closest_on_piece(p, q, d_lo, d_hi);
     Vec2 offset = q - c.pose.position;
     double side = cross(unit_from_heading(c.pose.heading_rad), offset);
+    // At a vertex neither leg's tangent alone decides the side of a point straight ahead
+    // of the incoming leg; their sum (the bisector's normal) does.
+    if (p.kind == PieceKind::vertex) side += cross(unit_from_heading(p.start.heading_rad + p.turn_rad), offset);
     double dist = norm(offset);
-    if (dist < best.distance_mm - 1e-12) {
+    // A leg clamped at its end ties with the vertex there; the vertex knows the side.
+    const bool wins = dist < best.distance_mm - 1e-12 ||
+                      (p.kind == PieceKind::vertex && dist <= best.distance_mm + 1e-12);
+    if (wins) {
       best.s_mm = p.s_start_mm + c.d;
       best.lateral_mm = side >= 0.0 ? dist : -dist;
       best.distance_mm = dist;

@@ -22,13 +22,16 @@ float BalanceController::update(float pitch_deg, float pitch_rate_dps, float spe
   target_pitch_deg_ = p_.pitch_offset_deg + speed_pid_.update(speed_cmd_mm_s, speed_measured_mm_s, dt_s);
   float accel = p_.kp_mm_s2_per_deg * (pitch_deg - target_pitch_deg_) + p_.kd_mm_s2_per_dps * pitch_rate_dps;
   accel = clampf(accel, -p_.max_accel_mm_s2, p_.max_accel_mm_s2);
+  const float before = wheel_speed_mm_s_;
   wheel_speed_mm_s_ = clampf(wheel_speed_mm_s_ + accel * dt_s, -p_.max_speed_mm_s, p_.max_speed_mm_s);
+  accel_mm_s2_ = dt_s > 0.0f ? (wheel_speed_mm_s_ - before) / dt_s : 0.0f;
   return wheel_speed_mm_s_;
 }
 
 void BalanceController::reset() {
   speed_pid_.reset();
   wheel_speed_mm_s_ = 0.0f;
+  accel_mm_s2_ = 0.0f;
   target_pitch_deg_ = p_.pitch_offset_deg;
 }
 

@@ -20,12 +20,15 @@ class BalanceController {
   void reset();
   float wheel_speed_mm_s() const { return wheel_speed_mm_s_; }
   float target_pitch_deg() const { return target_pitch_deg_; }
+  // The wheel acceleration commanded by the last update, mm/s^2.
+  float accel_mm_s2() const { return accel_mm_s2_; }
 
  private:
   BalanceParams p_;
   Pid speed_pid_;
   float wheel_speed_mm_s_ = 0.0f;
   float target_pitch_deg_ = 0.0f;
+  float accel_mm_s2_ = 0.0f;
 };
 
 }  // namespace magnav::fw

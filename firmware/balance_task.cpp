@@ -36,7 +36,9 @@ void BalanceTask::tick() {
   const float ax_g = p.imu.axis_sign * static_cast<float>(raw.ax) / p.imu.accel_lsb_per_g;
   const float az_g = static_cast<float>(raw.az) / p.imu.accel_lsb_per_g;
   const float gy_dps = p.imu.axis_sign * static_cast<float>(raw.gy) / p.imu.gyro_lsb_per_dps;
-  const float accel_pitch_deg = std::atan2(-ax_g, az_g) * kRadToDeg;
+  // The axle's own acceleration is known (we command it): take it out of the tilt reading.
+  const float ax_tilt_g = ax_g - p.estimation.accel_compensation * balance_.accel_mm_s2() / 9810.0f;
+  const float accel_pitch_deg = std::atan2(-ax_tilt_g, az_g) * kRadToDeg;
 
   // Messages from the navigation task: keep only the newest.
   SteeringCommand cmd;

@@ -38,6 +38,7 @@ const ParamSpec kTable[] = {
     INT("imu.fail_ticks", "ticks", 1, 1000, imu.fail_ticks),
     REAL("estimation.filter_tau_s", "s", 0.01f, 20, estimation.filter_tau_s),
     REAL("estimation.disarmed_tau_s", "s", 0.001f, 20, estimation.disarmed_tau_s),
+    REAL("estimation.accel_compensation", "fraction", 0, 1.5f, estimation.accel_compensation),
     INT("estimation.calib_samples", "samples", 10, 10000, estimation.calib_samples),
     REAL("estimation.calib_still_gyro_dps", "deg/s", 0.01f, 50, estimation.calib_still_gyro_dps),
     REAL("estimation.calib_still_accel_g", "g", 0.001f, 1, estimation.calib_still_accel_g),

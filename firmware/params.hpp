@@ -37,6 +37,10 @@ struct ImuParams {
 struct EstimationParams {
   float filter_tau_s = 1.0f;
   float disarmed_tau_s = 0.1f;  // while not balancing: follow the accelerometer quickly
+  // Share of the commanded wheel acceleration removed from the accelerometer before it
+  // is read as tilt. Without it the filter drifts toward the "apparent vertical" while the
+  // robot accelerates, which softens the balance loop at low frequency.
+  float accel_compensation = 1.0f;
   int32_t calib_samples = 200;
   float calib_still_gyro_dps = 2.0f;
   float calib_still_accel_g = 0.05f;
@@ -84,7 +88,7 @@ struct HallParams {
 };
 
 struct IrParams {
-  float positions_mm[kIrChannels] = {5.0f, -5.0f};  // left module, right module
+  float positions_mm[kIrChannels] = {6.5f, -6.5f};  // left module, right module
   int32_t line_level = 1;            // input level that means "on the black line"
   float error_step_mm = 4.0f;        // lateral error one state stands for
   float lost_states = 2.0f;          // |state| held toward the last side while lost

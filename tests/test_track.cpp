@@ -90,6 +90,9 @@ TEST(Track, OutsideAVertexTheCornerIsClosestAndTheSideIsRight) {
   TrackProjection pr = project_to_track(t, {404 + 3, -4});
   EXPECT_NEAR(pr.s_mm, 404, 1e-9);
   EXPECT_NEAR(pr.lateral_mm, -5, 1e-9);
+  // Straight ahead of the incoming leg, past the corner: outside, so right.
+  pr = project_to_track(t, {404 + 4, 0});
+  EXPECT_NEAR(pr.lateral_mm, -4, 1e-9);
   // Inside the corner, on the left: positive, to the nearer leg.
   pr = project_to_track(t, {400, 7});
   EXPECT_NEAR(pr.lateral_mm, 4, 1e-9);

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   magnav::cli::Action action;
   magnav::cli::add_track_command(app, action);
   magnav::cli::add_analyze_commands(app, action);
+  magnav::cli::add_simulate_command(app, action);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,23 @@
+// A simulated run scored by the analysis library, shared by simulate, sweep and figures.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/metrics.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
+
+namespace magnav::cli {
+
+struct ScoredRun {
+  RunMetrics run_metrics;
+  nlohmann::json metrics;  // metrics.json, with a "simulation" section added
+};
+
+// A run too short to analyse (it fell at once, or never armed) still gets a metrics
+// object: status from the simulator, every window null.
+ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry_name);
+
+}  // namespace magnav::cli

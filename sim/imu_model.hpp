@@ -1,0 +1,52 @@
+// MPU6050 on the body, h above the axle: the accelerometer reads the specific force of
+// its own mounting point (gravity, the axle's acceleration, and the tangential and
+// centripetal terms h theta'' and h theta'^2) in the tilted body frame; the gyro reads the
+// pitch rate plus a bias that starts random and wanders. Both get white noise, the
+// accelerometer the steppers' vibration while the drivers are on, then a first-order DLPF
+// and 16-bit quantisation at the configured full scale.
+#pragma once
+
+#include "firmware/hal.hpp"
+#include "sim/rng.hpp"
+
+namespace magnav::sim {
+
+struct ImuParams {
+  double height_m = 0.02;
+  double gyro_noise_dps_rthz = 0.005;
+  double gyro_bias_sigma_dps = 2.0;      // unit-to-unit zero-rate offset
+  double gyro_bias_walk_dps_rts = 0.002;
+  double gyro_g_sensitivity_dps_per_g = 0.1;
+  double accel_noise_g_rthz = 400e-6;
+  double vibration_g_rms = 0.02;         // stepper vibration reaching the sensor
+  double dlpf_hz = 44.0;
+  double accel_lsb_per_g = 16384.0;
+  double gyro_lsb_per_dps = 131.0;
+  double read_failure_probability = 0.0;
+};
+
+// The body's motion at one instant, as the IMU needs it.
+struct ImuKinematics {
+  double theta = 0, theta_dot = 0, theta_ddot = 0;  // rad, rad/s, rad/s^2
+  double axle_accel_m_s2 = 0;                        // forward
+  bool motors_on = false;
+};
+
+class ImuModel {
+ public:
+  void init(const ImuParams& p, Rng rng);
+  // Advances the DLPF and the bias walk by dt with the truth at the end of the step.
+  void update(const ImuKinematics& k, double dt_s);
+  // What a register read returns now; false for a failed I2C transaction.
+  bool read(fw::ImuRaw& out);
+  double gyro_bias_dps() const { return bias_dps_; }
+
+ private:
+  ImuParams p_;
+  Rng rng_;
+  double bias_dps_ = 0;
+  double ax_g_ = 0, az_g_ = 1, gy_dps_ = 0;  // after the DLPF
+  bool primed_ = false;
+};
+
+}  // namespace magnav::sim

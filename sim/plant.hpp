@@ -1,0 +1,66 @@
+// The robot's body: a two-wheeled inverted pendulum with yaw (TWIP), driven by the
+// torques of the two motors, which act between each wheel and the body.
+//
+// Generalised coordinates: axle position (x, y), heading psi, pitch theta (> 0 leans
+// forward), and each wheel's angle alpha relative to the body (the stepper shaft angle).
+// Rolling without slip: forward speed v = r (mean alpha_dot + theta_dot), and
+// psi_dot = r (alpha_dot_R - alpha_dot_L) / d.
+//
+// From the Lagrangian, with A = (m + 2 m_w) r^2 + 2 J, B = m l r, C = I2 + m l^2 and
+// phi the mean absolute wheel angle, tau_sum = tau_L + tau_R:
+//   A phi'' + B cos(th) th''  = tau_sum + B sin(th) (th'^2 + psi'^2)
+//   B cos(th) phi'' + C th''  = m g l sin(th) + (I1 - I3 + m l^2) sin(th) cos(th) psi'^2 - tau_sum
+// and for yaw, (I_psi(th) + J d^2 / (2 r^2)) psi'' = (tau_R - tau_L) d / (2 r) - I_psi'(th) th' psi'
+//   - m l sin(th) v psi'.
+// Eliminating tau_sum gives the form in which the wheels' relative acceleration is the
+// input (pitch_accel_for_wheel_accel): the motor torque cancels.
+#pragma once
+
+#include <array>
+
+namespace magnav::sim {
+
+struct PlantParams {
+  double body_mass_kg = 1.25;
+  double com_height_m = 0.045;      // COM above the axle
+  double pitch_inertia_kg_m2 = 0.00366;  // I2, about the COM
+  double roll_inertia_kg_m2 = 0.0040;    // I1
+  double yaw_inertia_kg_m2 = 0.0036;     // I3
+  double wheel_mass_kg = 0.06;
+  double wheel_radius_m = 0.042;
+  double wheel_inertia_kg_m2 = 5.8e-5;   // J per wheel, rotor included
+  double track_width_m = 0.19;
+  double gravity_m_s2 = 9.81;
+};
+
+// x, y in metres, angles in radians.
+struct PlantState {
+  double x = 0, y = 0, psi = 0;
+  double theta = 0, theta_dot = 0;
+  double alpha_l = 0, alpha_r = 0;
+  double alpha_dot_l = 0, alpha_dot_r = 0;
+};
+
+struct PlantAccel {
+  double theta_ddot = 0;
+  double alpha_ddot_l = 0, alpha_ddot_r = 0;
+};
+
+// Accelerations for given motor torques (N m on each wheel, the body takes the reaction).
+PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, double tau_r);
+
+// theta'' when the wheels' mean acceleration relative to the body is prescribed (the
+// torque-free form): (A + 2B cos + C) th'' = m g l sin + B sin (th'^2 + psi'^2)
+//   + (I1 - I3 + m l^2) psi'^2 sin cos - (A + B cos) alpha_bar''.
+double pitch_accel_for_wheel_accel(const PlantParams& p, const PlantState& s, double alpha_bar_ddot);
+
+double forward_speed_m_s(const PlantParams& p, const PlantState& s);
+double yaw_rate_rad_s(const PlantParams& p, const PlantState& s);
+
+// Kinetic + potential energy (J), potential zero with the COM at axle height.
+double plant_energy_j(const PlantParams& p, const PlantState& s);
+
+// Time derivative of the state for motor torques held over the step.
+PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r);
+
+}  // namespace magnav::sim

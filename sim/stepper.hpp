@@ -1,0 +1,46 @@
+// A NEMA 17 hybrid stepper on an A4988 driver. The driver advances the commanded shaft
+// angle one microstep per STEP pulse; the rotor is pulled toward it by a torque that is
+// sinusoidal in the electrical angle, T(w) sin(N_r (theta_cmd - alpha)), whose amplitude
+// (the pull-out torque) falls with speed as back-EMF eats the drive voltage. When the
+// motion asks for more torque than that, the rotor falls behind; past half an electrical
+// cycle it snaps to the next equilibrium and the motor has lost four full steps, which
+// the robot's step-count odometry never learns about.
+#pragma once
+
+#include <cstdint>
+
+namespace magnav::sim {
+
+struct StepperParams {
+  int full_steps_per_rev = 200;
+  int microsteps = 16;
+  double holding_torque_nm = 0.32;   // at the A4988's current limit
+  double corner_speed_rad_s = 25.0;  // T = T_hold / sqrt(1 + (w / w_c)^2): half at sqrt(3) w_c
+  double damping_nm_s = 0.085;       // viscous, relative to the commanded motion
+  int rotor_teeth = 50;              // 200 full steps = 50 electrical cycles
+  double free_drag_nm_s = 0.002;     // drivers disabled: bearings and detent only
+};
+
+struct StepperState {
+  double rate_sps = 0.0;     // commanded microsteps per second (signed)
+  double phase_steps = 0.0;  // commanded position, fractional microsteps
+  int64_t steps = 0;         // STEP pulses issued (signed): floor(phase)
+  bool enabled = false;
+};
+
+// Emits the STEP pulses due over dt at the commanded rate.
+void stepper_advance(StepperState& s, double dt_s);
+
+double stepper_commanded_angle_rad(const StepperParams& p, const StepperState& s);
+
+// Torque on the wheel (N m) for shaft angle alpha and rate alpha_dot, both relative to
+// the body.
+double stepper_torque_nm(const StepperParams& p, const StepperState& s, double alpha, double alpha_dot);
+
+double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad_s);
+
+// Full steps lost so far: how far the rotor sits from the commanded angle, in whole
+// electrical cycles (4 full steps each).
+int64_t stepper_full_steps_lost(const StepperParams& p, const StepperState& s, double alpha);
+
+}  // namespace magnav::sim

@@ -1,0 +1,33 @@
+// Vertical field of the magnetic strip under a sensor. The strip is magnetised through its
+// thickness, so it acts as two sheets of magnetic charge (+Br on top, -Br at the bottom);
+// a uniform sheet gives Bz = (Br / 4 pi) * (sum of corner solid-angle terms).
+//  - Infinitely long strip (2-D): with a = w/2, u the lateral distance and h the height above
+//    the top face, Bz = (Br / 2 pi) [F(h) - F(h + t)], F(z) = atan((u+a)/z) - atan((u-a)/z).
+//    (Some notes print Br / pi; a wide strip's field must tend to Br / 2 above a charge sheet,
+//    which fixes the factor.)
+//  - Near a sharp vertex the two legs are superposed as semi-infinite strips, the incoming
+//    one running w/2 past the vertex so that the corner square is covered once.
+#pragma once
+
+#include "core/track.hpp"
+
+namespace magnav::sim {
+
+struct StripParams {
+  double remanence_t = 0.22;  // bonded ferrite (flexible magnetic tape)
+  double width_mm = 15.0;
+  double thickness_mm = 2.0;
+};
+
+// Infinitely long strip, lateral distance u, height h above the top face.
+double strip_bz_gauss(const StripParams& p, double lateral_mm, double height_above_top_mm);
+
+// A strip starting at along = 0 and running to +infinity; `along` is the point's
+// coordinate along it, `lateral` across it.
+double semi_infinite_strip_bz_gauss(const StripParams& p, double along_mm, double lateral_mm, double height_above_top_mm);
+
+// The field at floor point p, h above the strip's top face, for the strip laid along the
+// track's centreline.
+double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 point, double height_above_top_mm);
+
+}  // namespace magnav::sim

@@ -1,0 +1,12 @@
+// trace.json: the task timeline of a run (for the paper's Fig. 8) and its jitter.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "sim/simulator.hpp"
+
+namespace magnav::sim {
+
+nlohmann::json trace_to_json(const RunResult& run, const Scenario& scenario);
+
+}  // namespace magnav::sim
