@@ -10,8 +10,10 @@ add_executable(magnav_tests
   test_firmware_control.cpp
   test_firmware_estimators.cpp
   test_firmware_tasks.cpp
+  test_sim_physics.cpp
+  test_sim_runs.cpp
 )
-target_link_libraries(magnav_tests PRIVATE magnav_analysis magnav_firmware_params GTest::gtest_main)
+target_link_libraries(magnav_tests PRIVATE magnav_analysis magnav_sim GTest::gtest_main)
 target_include_directories(magnav_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(magnav_tests PRIVATE
   MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

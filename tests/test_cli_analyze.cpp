@@ -103,3 +103,40 @@ TEST_F(CliAnalyze, CheckExitCodes) {
 
 }  // namespace
 }  // namespace magnav
+
+namespace magnav {
+namespace {
+
+TEST(CliSimulate, WritesTheThreeFilesDeterministically) {
+  test::TempDir dir;
+  std::string sc = test::source_path("scenarios/paper-magnetic.json");
+  auto a = test::run_magnav("simulate '" + sc + "' --seed 3 --out '" + dir.file("a") + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  auto b = test::run_magnav("simulate '" + sc + "' --seed 3 --out '" + dir.file("b") + "'");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  for (const char* f : {"telemetry.csv", "trace.json"}) {
+    EXPECT_EQ(test::slurp(dir.file("a/") + f), test::slurp(dir.file("b/") + f)) << f;
+  }
+  auto m = nlohmann::json::parse(test::slurp(dir.file("a/metrics.json")));
+  EXPECT_EQ(m["status"], "completed");
+  EXPECT_EQ(m["simulation"]["seed"], 3);
+  auto trace = nlohmann::json::parse(test::slurp(dir.file("a/trace.json")));
+  EXPECT_GT(trace["spans"].size(), 10u);
+  // The telemetry reads back through the same reader users' logs go through.
+  EXPECT_GT(read_telemetry_csv(dir.file("a/telemetry.csv")).rows(), 3000u);
+}
+
+TEST(CliSimulate, BadScenarioExits2WithThePath) {
+  test::TempDir dir;
+  std::string bad = dir.write("bad.json", R"({"robot": {"plant": {"wheel_radius_m": 0}}, "track": ")" +
+                                              test::source_path("scenarios/tracks/paper.json") + R"(", "seed": 1})");
+  auto r = test::run_magnav("simulate '" + bad + "' --out '" + dir.file("o") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(bad + ": /robot/plant/wheel_radius_m: must be >= 0.005"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o")));
+  EXPECT_EQ(test::run_magnav("simulate /nonexistent.json").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("simulate '" + test::source_path("scenarios/paper-ir.json") + "' --seed x").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace magnav

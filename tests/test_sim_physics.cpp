@@ -1,0 +1,209 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "sim/imu_model.hpp"
+#include "sim/ir_model.hpp"
+#include "sim/plant.hpp"
+#include "sim/stepper.hpp"
+#include "sim/strip_field.hpp"
+
+namespace magnav::sim {
+namespace {
+
+PlantState add(const PlantState& a, const PlantState& b, double k) {
+  PlantState r;
+  r.x = a.x + k * b.x, r.y = a.y + k * b.y, r.psi = a.psi + k * b.psi;
+  r.theta = a.theta + k * b.theta, r.theta_dot = a.theta_dot + k * b.theta_dot;
+  r.alpha_l = a.alpha_l + k * b.alpha_l, r.alpha_r = a.alpha_r + k * b.alpha_r;
+  r.alpha_dot_l = a.alpha_dot_l + k * b.alpha_dot_l, r.alpha_dot_r = a.alpha_dot_r + k * b.alpha_dot_r;
+  return r;
+}
+
+PlantState rk4(const PlantParams& p, const PlantState& s, double dt) {
+  auto f = [&](const PlantState& x) { return plant_derivative(p, x, 0.0, 0.0); };
+  PlantState k1 = f(s), k2 = f(add(s, k1, dt / 2)), k3 = f(add(s, k2, dt / 2)), k4 = f(add(s, k3, dt));
+  PlantState inc = add(add(add(k1, k2, 2.0), k3, 2.0), k4, 1.0);
+  return add(s, inc, dt / 6);
+}
+
+// Free wheels, no damping: the robot falls while rolling and yawing; nothing dissipates.
+TEST(Plant, EnergyIsConservedWithoutTorque) {
+  PlantParams p;
+  PlantState s;
+  s.theta = 0.1;
+  s.alpha_dot_l = 2.0;   // rolling and yawing at once: every coupling term is exercised
+  s.alpha_dot_r = 5.0;
+  const double e0 = plant_energy_j(p, s);
+  for (int i = 0; i < 2000 && std::abs(s.theta) < 1.2; ++i) s = rk4(p, s, 2e-4);
+  EXPECT_GT(std::abs(s.theta), 0.5) << "it should have fallen a good way";
+  EXPECT_NEAR(plant_energy_j(p, s), e0, 1e-7 * std::abs(e0) + 1e-9);
+}
+
+// With the motors holding the wheels (alpha fixed), the whole robot rolls as one body:
+// 1/2 (A + 2B cos + C) th'^2 + m g l cos th is conserved.
+TEST(Plant, EnergyIsConservedWithTheWheelsLocked) {
+  PlantParams p;
+  const double m = p.body_mass_kg, l = p.com_height_m, r = p.wheel_radius_m;
+  const double A = (m + 2 * p.wheel_mass_kg) * r * r + 2 * p.wheel_inertia_kg_m2, B = m * l * r,
+               C = p.pitch_inertia_kg_m2 + m * l * l;
+  auto energy = [&](double th, double w) { return 0.5 * (A + 2 * B * std::cos(th) + C) * w * w + m * 9.81 * l * std::cos(th); };
+  double th = 0.05, w = 0.0;
+  const double e0 = energy(th, w), dt = 1e-4;
+  for (int i = 0; i < 5000; ++i) {
+    auto acc = [&](double t, double v) {
+      PlantState s;
+      s.theta = t;
+      s.theta_dot = v;
+      return pitch_accel_for_wheel_accel(p, s, 0.0);
+    };
+    double k1t = w, k1w = acc(th, w);
+    double k2t = w + dt / 2 * k1w, k2w = acc(th + dt / 2 * k1t, k2t);
+    double k3t = w + dt / 2 * k2w, k3w = acc(th + dt / 2 * k2t, k3t);
+    double k4t = w + dt * k3w, k4w = acc(th + dt * k3t, k4t);
+    th += dt / 6 * (k1t + 2 * k2t + 2 * k3t + k4t);
+    w += dt / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
+  }
+  EXPECT_GT(th, 0.3);
+  EXPECT_NEAR(energy(th, w), e0, 1e-9 * e0);
+}
+
+// The torque-driven form and the wheel-acceleration form are the same physics; near
+// upright, without yaw, both reduce to the cart-pole with wheel inertia:
+//   (B + C) th'' = m g l th - (A + B) x'' / r.
+TEST(Plant, TorqueFormMatchesWheelAccelerationFormAndTheLinearModel) {
+  PlantParams p;
+  const double m = p.body_mass_kg, l = p.com_height_m, r = p.wheel_radius_m;
+  const double A = (m + 2 * p.wheel_mass_kg) * r * r + 2 * p.wheel_inertia_kg_m2, B = m * l * r,
+               C = p.pitch_inertia_kg_m2 + m * l * l;
+  for (double th : {-0.3, -0.01, 0.0, 0.002, 0.2}) {
+    for (double tau : {-0.2, 0.0, 0.05, 0.3}) {
+      PlantState s;
+      s.theta = th;
+      s.theta_dot = 0.4;
+      PlantAccel a = plant_accel(p, s, tau / 2, tau / 2);
+      EXPECT_NEAR(a.alpha_ddot_l, a.alpha_ddot_r, 1e-12);
+      EXPECT_NEAR(pitch_accel_for_wheel_accel(p, s, a.alpha_ddot_l), a.theta_ddot, 1e-9);
+      if (std::abs(th) < 0.01) {
+        s.theta_dot = 0.0;
+        a = plant_accel(p, s, tau / 2, tau / 2);
+        const double x_ddot = r * (a.alpha_ddot_l + a.theta_ddot);
+        EXPECT_NEAR((B + C) * a.theta_ddot, m * 9.81 * l * th - (A + B) * x_ddot / r, 1e-3 * std::abs(tau) + 1e-6);
+      }
+    }
+  }
+}
+
+TEST(Plant, LeftRightSymmetry) {
+  PlantParams p;
+  PlantState s;
+  s.theta = 0.05;
+  s.alpha_dot_l = 3.0;
+  s.alpha_dot_r = 5.0;
+  PlantState m = s;
+  std::swap(m.alpha_dot_l, m.alpha_dot_r);
+  PlantAccel a = plant_accel(p, s, 0.02, 0.1), b = plant_accel(p, m, 0.1, 0.02);
+  EXPECT_NEAR(a.theta_ddot, b.theta_ddot, 1e-12);
+  EXPECT_NEAR(a.alpha_ddot_l, b.alpha_ddot_r, 1e-12);
+  EXPECT_NEAR(yaw_rate_rad_s(p, s), -yaw_rate_rad_s(p, m), 1e-12);
+  // Equal torques, equal wheels: no yaw acceleration.
+  PlantAccel e = plant_accel(p, PlantState{}, 0.1, 0.1);
+  EXPECT_NEAR(e.alpha_ddot_l, e.alpha_ddot_r, 1e-12);
+  // Upright is unstable: a forward lean falls forward.
+  PlantState lean;
+  lean.theta = 0.01;
+  EXPECT_GT(plant_accel(p, lean, 0, 0).theta_ddot, 0.0);
+}
+
+TEST(Stepper, PulloutTorqueQuantisationAndLostSteps) {
+  StepperParams p;
+  EXPECT_NEAR(stepper_pullout_torque_nm(p, 0.0), p.holding_torque_nm, 1e-12);
+  EXPECT_NEAR(stepper_pullout_torque_nm(p, std::sqrt(3.0) * p.corner_speed_rad_s), p.holding_torque_nm / 2, 1e-12);
+  StepperState s;
+  s.enabled = true;
+  s.rate_sps = 1500.0;
+  stepper_advance(s, 0.001);  // 1.5 microsteps due: one pulse issued
+  EXPECT_EQ(s.steps, 1);
+  const double step = 2 * 3.14159265358979 / 3200;
+  EXPECT_NEAR(stepper_commanded_angle_rad(p, s), step, 1e-12);
+  s.rate_sps = 0.0;
+  // The rotor is pulled toward the commanded angle from either side.
+  EXPECT_GT(stepper_torque_nm(p, s, 0.0, 0.0), 0.0);
+  EXPECT_LT(stepper_torque_nm(p, s, 2 * step, 0.0), 0.0);
+  // Half an electrical cycle behind, the pull reverses: the rotor snaps a cycle back.
+  const double cycle = 2 * 3.14159265358979 / p.rotor_teeth;
+  EXPECT_LT(stepper_torque_nm(p, s, step - 0.6 * cycle, 0.0), 0.0);
+  EXPECT_EQ(stepper_full_steps_lost(p, s, step - cycle), 4);
+  EXPECT_EQ(stepper_full_steps_lost(p, s, step), 0);
+  s.enabled = false;
+  EXPECT_NEAR(stepper_torque_nm(p, s, 1.0, 0.0), 0.0, 1e-12);
+}
+
+TEST(StripField, ClosedFormsAndTheirLimits) {
+  StripParams p;
+  const double a = 7.5, h = 5.0, t = 2.0;
+  const double centre = p.remanence_t / (2 * 3.14159265358979) * (2 * std::atan(a / h) - 2 * std::atan(a / (h + t))) * 1e4;
+  EXPECT_NEAR(strip_bz_gauss(p, 0.0, h), centre, 1e-9);
+  EXPECT_NEAR(centre, 114.1, 0.5);  // about 114 G above a 0.22 T, 15 x 2 mm strip at 5 mm
+  EXPECT_NEAR(strip_bz_gauss(p, 4.0, h), strip_bz_gauss(p, -4.0, h), 1e-12);
+  EXPECT_LT(strip_bz_gauss(p, 4.0, h), centre);
+  EXPECT_LT(strip_bz_gauss(p, 14.0, h), 0.0) << "the return flux reverses the field beyond the edge";
+  // A semi-infinite strip far from its end is the infinite strip; at its end, half of it.
+  for (double u : {0.0, 3.0, 9.0}) {
+    EXPECT_NEAR(semi_infinite_strip_bz_gauss(p, 1e5, u, h), strip_bz_gauss(p, u, h), 1e-6);
+    EXPECT_NEAR(semi_infinite_strip_bz_gauss(p, 0.0, u, h), strip_bz_gauss(p, u, h) / 2, 1e-9);
+  }
+  EXPECT_LT(semi_infinite_strip_bz_gauss(p, -30.0, 0.0, h), 0.05 * centre);
+  // Closer is stronger (the pitch changes the gap).
+  EXPECT_GT(strip_bz_gauss(p, 0.0, 3.0), strip_bz_gauss(p, 0.0, 5.0));
+}
+
+TEST(IrModule, StrongLightSaturatesTheDetector) {
+  IrSensorParams p;
+  p.threshold_spread_v = 0.0;
+  p.noise_v_rms = 0.0;
+  auto reads_line = [&](double u, double lux) {
+    IrModuleModel m;
+    m.init(p, Rng(1));
+    return m.update(u, 15.0, lux);
+  };
+  EXPECT_TRUE(reads_line(0.0, 500));     // tape
+  EXPECT_FALSE(reads_line(30.0, 500));   // floor
+  EXPECT_FALSE(reads_line(0.0, 12000));  // the spotlight: tape looks like floor
+  // The crossover for tape lies just under 10 klux for these parameters.
+  double lux = 500;
+  while (reads_line(0.0, lux)) lux += 50;
+  EXPECT_GT(lux, 8000);
+  EXPECT_LT(lux, 11000);
+  IrModuleModel m;
+  m.init(p, Rng(1));
+  m.update(0.0, 15.0, 1e6);
+  EXPECT_NEAR(m.node_v(), p.vce_sat_v, 1e-9);
+  EXPECT_NEAR(tape_coverage(0.0, 15.0, 2.0), 1.0, 2e-4);
+  EXPECT_NEAR(tape_coverage(7.5, 15.0, 2.0), 0.5, 1e-6);
+}
+
+TEST(ImuModel, ReadsTiltAndAcceleration) {
+  ImuParams p;
+  p.gyro_bias_sigma_dps = 0;
+  p.vibration_g_rms = 0;
+  p.accel_noise_g_rthz = 0;
+  p.gyro_noise_dps_rthz = 0;
+  p.gyro_bias_walk_dps_rts = 0;
+  ImuModel imu;
+  imu.init(p, Rng(3));
+  for (int i = 0; i < 200; ++i) imu.update({0.1, 0, 0, 0, false}, 0.001);
+  fw::ImuRaw raw;
+  ASSERT_TRUE(imu.read(raw));
+  EXPECT_NEAR(raw.ax / 16384.0, -std::sin(0.1), 2e-4);
+  EXPECT_NEAR(raw.az / 16384.0, std::cos(0.1), 2e-4);
+  ImuModel acc;
+  acc.init(p, Rng(3));
+  for (int i = 0; i < 200; ++i) acc.update({0, 0.5, 0, 0.981, false}, 0.001);
+  ASSERT_TRUE(acc.read(raw));
+  EXPECT_NEAR(raw.ax / 16384.0, 0.1, 2e-4);        // 0.1 g forward
+  EXPECT_NEAR(raw.gy / 131.0, 0.5 * 57.2958, 0.1);  // 0.5 rad/s of pitch rate
+}
+
+}  // namespace
+}  // namespace magnav::sim

@@ -1,0 +1,134 @@
+// End-to-end: the paper's scenarios through the simulator, the firmware inside it, and
+// the analysis. The bands are the paper's numbers where the model reaches them; see the
+// notes on issue 5 for those it does not reach yet.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "analysis/analyze.hpp"
+#include "core/error.hpp"
+#include "core/telemetry.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
+#include "tests/test_support.hpp"
+
+namespace magnav {
+namespace {
+
+struct Outcome {
+  sim::RunResult run;
+  RunMetrics metrics;
+};
+
+Outcome simulate(const std::string& scenario, const std::function<void(nlohmann::json&)>& edit = {}) {
+  nlohmann::json doc = sim::resolve_scenario_file(test::source_path("scenarios/" + scenario));
+  if (edit) edit(doc);
+  sim::Scenario sc = sim::scenario_from_resolved(doc, scenario);
+  Outcome o;
+  o.run = sim::run_scenario(sc);
+  o.metrics = analyze_telemetry(o.run.telemetry, sc.track, {}, scenario);
+  return o;
+}
+
+TEST(SimRuns, MagneticCompletesThePaperTrackBalanced) {
+  Outcome o = simulate("paper-magnetic.json");
+  EXPECT_EQ(o.run.end_reason, "completed");
+  EXPECT_EQ(o.metrics.status, "completed");
+  EXPECT_NEAR(o.metrics.distance_mm, 2742, 5);
+  EXPECT_TRUE(o.run.hall_calibrated);
+  // Paper: steady curve error 1.5 mm, pitch std < 1.1 deg, about 20 s for the run.
+  EXPECT_NEAR(*o.metrics.primary.curve.steady_state_mm, 1.5, 0.375);
+  EXPECT_LT(*o.metrics.pitch_std_deg, 1.1);
+  EXPECT_NEAR(o.metrics.duration_s, 20.0, 2.0);
+  EXPECT_NEAR(o.metrics.primary.overall.iae_mm_s, 30.9, 0.25 * 30.9);
+  // Tracking stays well inside the array's reach everywhere.
+  EXPECT_LT(*o.metrics.primary.overall.max_abs_mm, 25.0);
+}
+
+TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
+  Outcome o = simulate("paper-ir.json");
+  EXPECT_EQ(o.metrics.status, "track_lost");
+  // Paper: track lost at 789 mm; the band the issue asks for is 700-880 mm.
+  EXPECT_GE(o.metrics.distance_mm, 700);
+  EXPECT_LE(o.metrics.distance_mm, 880);
+  // Paper: first 90-degree turn max 16 mm (+-25 %).
+  EXPECT_NEAR(*o.metrics.primary.turn90.stats.max_abs_mm, 16.0, 4.0);
+}
+
+TEST(SimRuns, TheLightIsTheMechanism) {
+  // IR with the spotlight switched off completes.
+  Outcome dark = simulate("paper-ir.json", [](nlohmann::json& d) { d["environment"]["light_zones_enabled"] = false; });
+  EXPECT_EQ(dark.metrics.status, "completed");
+  // Magnetic under 100,000 lux behaves exactly as under 12,000: light has no path in.
+  Outcome base = simulate("paper-magnetic.json");
+  Outcome bright = simulate("paper-magnetic.json", [](nlohmann::json& d) { d["environment"]["light_zone_lux"] = 100000; });
+  EXPECT_EQ(bright.metrics.status, "completed");
+  EXPECT_DOUBLE_EQ(*bright.metrics.primary.overall.rmse_mm, *base.metrics.primary.overall.rmse_mm);
+  EXPECT_DOUBLE_EQ(*bright.metrics.primary.light_zone.stats.max_abs_mm, *base.metrics.primary.light_zone.stats.max_abs_mm);
+}
+
+TEST(SimRuns, SameSeedSameBytesOtherSeedOtherRun) {
+  auto csv = [](int seed) {
+    Outcome o = simulate("paper-magnetic.json", [seed](nlohmann::json& d) { d["seed"] = seed; });
+    return format_telemetry_csv(o.run.telemetry);
+  };
+  const std::string a = csv(5), b = csv(5), c = csv(6);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(SimRuns, SingleCoreSchedulingCostsBalanceJitter) {
+  auto with = [](bool dual, double nav_us) {
+    return simulate("paper-magnetic.json", [=](nlohmann::json& d) {
+      d["robot"]["scheduler"]["dual_core"] = dual;
+      d["robot"]["scheduler"]["nav_exec_override_us"] = nav_us;
+    });
+  };
+  Outcome dual = with(true, 8000), single = with(false, 8000), single_fast = with(false, 1000);
+  // Dual core: the balance period sees only interrupt latency, whatever navigation costs.
+  EXPECT_LT(dual.run.max_balance_period_jitter_us, 100);
+  EXPECT_LT(with(true, 15000).run.max_balance_period_jitter_us, 100);
+  // Single core: every fourth tick starts late by the navigation time.
+  EXPECT_GT(single.run.max_balance_period_jitter_us, 7000);
+  EXPECT_GT(single_fast.run.max_balance_period_jitter_us, 900);
+  EXPECT_LT(single_fast.run.max_balance_period_jitter_us, 1200);
+  // The robot still balances: the controller integrates over the real dt, and the
+  // pendulum (~1 Hz) is slow next to even a stretched loop. (Measured, not assumed.)
+  EXPECT_EQ(single.metrics.status, "completed");
+}
+
+TEST(SimRuns, ADivergentControllerEndsAsFellNeverNaN) {
+  Outcome o = simulate("paper-magnetic.json", [](nlohmann::json& d) {
+    d["robot"]["firmware"]["balance"]["kp_mm_s2_per_deg"] = 0.0;  // no balance at all
+    d["robot"]["firmware"]["balance"]["kd_mm_s2_per_dps"] = 0.0;
+  });
+  EXPECT_EQ(o.run.end_reason, "fell");
+  EXPECT_LT(o.run.duration_s, 5.0);
+  for (const auto& col : o.run.telemetry.columns) {
+    for (double v : col) ASSERT_TRUE(std::isfinite(v));
+  }
+}
+
+TEST(SimRuns, BadScenarioFilesNameTheJsonPath) {
+  auto err = [](const std::function<void(nlohmann::json&)>& edit) {
+    try {
+      nlohmann::json doc = sim::resolve_scenario_file(test::source_path("scenarios/paper-magnetic.json"));
+      edit(doc);
+      sim::scenario_from_resolved(doc, "s.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(err([](auto& d) { d["robot"]["plant"]["body_mass_kg"] = -1; }).find("s.json: /robot/plant/body_mass_kg: must be > 0"),
+            std::string::npos);
+  EXPECT_NE(err([](auto& d) { d["robot"]["plant"]["bodymass"] = 1; }).find("/robot/plant/bodymass: unknown key"), std::string::npos);
+  EXPECT_NE(err([](auto& d) { d["robot"]["firmware"]["steering"]["kp"] = 1; }).find("/robot/firmware/steering/kp: unknown key"),
+            std::string::npos);
+  EXPECT_NE(err([](auto& d) { d["seed"] = "one"; }).find("s.json: /seed: expected an integer"), std::string::npos);
+  EXPECT_NE(err([](auto& d) { d.erase("track"); }).find("/track: missing required key"), std::string::npos);
+  EXPECT_NE(err([](auto& d) { d["environment"]["light_zone_lux"] = -5; }).find("/environment/light_zone_lux"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace magnav
