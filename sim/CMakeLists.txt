@@ -6,8 +6,11 @@ add_library(magnav_sim
   scenario.cpp
   simulator.cpp
   stepper.cpp
+  sweep.cpp
   trace_json.cpp
   strip_field.cpp
 )
 target_link_libraries(magnav_sim PUBLIC magnav_firmware_params magnav_core)
 magnav_warnings(magnav_sim)
+find_package(Threads REQUIRED)
+target_link_libraries(magnav_sim PUBLIC Threads::Threads)

@@ -197,6 +197,7 @@ Scenario scenario_from_resolved(const nlohmann::json& doc, const std::string& so
   opt(o, "physics_rate_hz", sc.physics_rate_hz, Bounds::closed(1000, 20000));
   opt(o, "initial_pitch_sigma_deg", sc.initial_pitch_sigma_deg, Bounds::closed(0, 10));
   opt(o, "hold_time_max_s", sc.hold_time_max_s, Bounds::closed(0.1, 60));
+  opt(o, "start_s_mm", sc.start_s_mm, Bounds::non_negative());
   if (auto e = o.optional_object("environment")) {
     if (auto s = e->optional_object("strip")) {
       opt(*s, "remanence_t", sc.environment.strip.remanence_t, Bounds::closed(0, 2));
@@ -209,6 +210,7 @@ Scenario scenario_from_resolved(const nlohmann::json& doc, const std::string& so
     e->finish();
   }
   sc.environment.strip.width_mm = sc.track.line_width_mm;
+  if (sc.start_s_mm >= sc.track.length_mm) o.fail("start_s_mm", "must lie on the track (shorter than its length)");
   if (auto e = o.optional_object("end")) {
     opt(*e, "time_limit_s", sc.end.time_limit_s, Bounds::closed(0.1, 3600));
     opt(*e, "lost_threshold_mm", sc.end.lost_threshold_mm, Bounds::positive());

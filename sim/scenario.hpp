@@ -79,6 +79,9 @@ struct Scenario {
   double physics_rate_hz = 1000.0;
   double initial_pitch_sigma_deg = 0.3;
   double hold_time_max_s = 5.0;
+  // Where the active sensor starts along the track: a little way onto the line, so that
+  // the backward first move of a balancing start does not back the sensor off its end.
+  double start_s_mm = 30.0;
 };
 
 // Loads a scenario file and inlines its robot (with overrides merged) and track path.

@@ -127,8 +127,9 @@ Simulation::Simulation(const Scenario& sc) : sc_(sc), rng_(sc.seed), sched_rng_(
   hall_.init(sc.robot.hall, sc.robot.geometry.hall_channels, rng_.fork(2));
   ir_[0].init(sc.robot.ir, rng_.fork(3));
   ir_[1].init(sc.robot.ir, rng_.fork(4));
-  // The robot starts with its active sensor on the start of the line, upright.
-  const Pose2 start = sc.track.start;
+  // The robot starts upright with its active sensor on the line, start_s_mm along it.
+  const Pose2 start = track_pose_at(sc.track, sc.start_s_mm);
+  track_s_ = sc.start_s_mm;
   const double back_mm = sc.robot.geometry.lookahead_mm;
   const Vec2 axle = start.position - back_mm * unit_from_heading(start.heading_rad);
   x_.x = axle.x_mm / 1000.0;

@@ -140,3 +140,53 @@ TEST(CliSimulate, BadScenarioExits2WithThePath) {
 
 }  // namespace
 }  // namespace magnav
+
+namespace magnav {
+namespace {
+
+TEST(CliSweep, GridTimesSeedsSameResultsForAnyJobCountAndShards) {
+  test::TempDir dir;
+  std::string sweep = dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-ir.json") +
+                                              R"(", "seeds": {"first": 1, "count": 3},
+      "grid": {"environment.light_zone_lux": [500, 20000]}, "columns": ["status", "distance_mm"]})");
+  auto one = test::run_magnav("sweep '" + sweep + "' --jobs 1 --out '" + dir.file("j1") + "'");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  auto two = test::run_magnav("sweep '" + sweep + "' --jobs 2 --out '" + dir.file("j2") + "'");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const std::string rows = test::slurp(dir.file("j1/runs.csv"));
+  EXPECT_EQ(rows, test::slurp(dir.file("j2/runs.csv")));
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 1 + 6);
+  auto summary = nlohmann::json::parse(test::slurp(dir.file("j1/summary.json")));
+  ASSERT_EQ(summary["points"].size(), 2u);
+  // In the dark IR completes; under 20 klux it never does.
+  EXPECT_DOUBLE_EQ(summary["points"][0]["completion_rate"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(summary["points"][1]["completion_rate"].get<double>(), 0.0);
+  // Shards split the runs by index and together give the same rows.
+  ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --shard 0/2 --out '" + dir.file("s0") + "'").exit_code, 0);
+  ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --shard 1/2 --out '" + dir.file("s1") + "'").exit_code, 0);
+  const std::string s0 = test::slurp(dir.file("s0/runs.csv")), s1 = test::slurp(dir.file("s1/runs.csv"));
+  EXPECT_EQ(std::count(s0.begin(), s0.end(), '\n') + std::count(s1.begin(), s1.end(), '\n'), 2 + 6);
+  EXPECT_NE(s0.find("\n0,1,"), std::string::npos);
+  EXPECT_NE(s1.find("\n1,2,"), std::string::npos);
+}
+
+TEST(CliSweep, BadSweepsExit2) {
+  test::TempDir dir;
+  std::string sc = test::source_path("scenarios/paper-ir.json");
+  std::string typo = dir.write("t.json", R"({"scenario": ")" + sc + R"(", "seeds": {"first": 1, "count": 1},
+      "grid": {"robot.firmware.steering.kpp": [1]}})");
+  auto r = test::run_magnav("sweep '" + typo + "' --out '" + dir.file("o") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(typo + ": /grid/robot.firmware.steering.kpp/0:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown key"), std::string::npos) << r.err;
+  std::string ok = dir.write("ok.json", R"({"scenario": ")" + sc + R"(", "seeds": {"first": 1, "count": 1}})");
+  EXPECT_EQ(test::run_magnav("sweep '" + ok + "' --shard 2/2").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("sweep '" + ok + "' --shard x").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("sweep '" + ok + "' --jobs 0").exit_code, 2);
+  std::string noseeds = dir.write("n.json", R"({"scenario": ")" + sc + R"("})");
+  EXPECT_EQ(test::run_magnav("sweep '" + noseeds + "'").exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o")));
+}
+
+}  // namespace
+}  // namespace magnav

@@ -13,5 +13,6 @@ using Action = std::function<int()>;
 void add_track_command(CLI::App& app, Action& action);
 void add_analyze_commands(CLI::App& app, Action& action);
 void add_simulate_command(CLI::App& app, Action& action);
+void add_sweep_command(CLI::App& app, Action& action);
 
 }  // namespace magnav::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   magnav::cli::add_track_command(app, action);
   magnav::cli::add_analyze_commands(app, action);
   magnav::cli::add_simulate_command(app, action);
+  magnav::cli::add_sweep_command(app, action);
 
   try {
     app.parse(argc, argv);
