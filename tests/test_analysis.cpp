@@ -62,7 +62,7 @@ TEST(Analysis, SinusoidOverWholePeriodsGivesAOverRoot2) {
 
 TEST(Analysis, AStepAtAKnownSLandsInTheRightRegion) {
   SyntheticLog spec;
-  spec.e_true = [](double s, double) { return s >= 650 && s <= 660 ? -5.0 : 0.5; };
+  spec.e_true = [](double s, double) { return s >= 700 && s <= 710 ? -5.0 : 0.5; };
   RunMetrics m = analyze(make_log(paper(), spec));
   EXPECT_NEAR(*m.primary.straight.stats.max_abs_mm, 5.0, 1e-12);
   EXPECT_NEAR(*m.primary.turn90.stats.max_abs_mm, 0.5, 1e-12);
