@@ -5,3 +5,8 @@ add_executable(magnav_bench_analysis bench_analysis.cpp)
 target_link_libraries(magnav_bench_analysis PRIVATE magnav_analysis benchmark::benchmark)
 target_compile_definitions(magnav_bench_analysis PRIVATE MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 magnav_warnings(magnav_bench_analysis)
+
+add_executable(magnav_bench_sim bench_sim.cpp)
+target_link_libraries(magnav_bench_sim PRIVATE magnav_sim benchmark::benchmark)
+target_compile_definitions(magnav_bench_sim PRIVATE MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+magnav_warnings(magnav_bench_sim)

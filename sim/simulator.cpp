@@ -345,7 +345,7 @@ bool Simulation::ended() {
   const bool finite = std::isfinite(x_.theta) && std::isfinite(x_.x) && std::isfinite(x_.y);
   if (!finite || std::abs(x_.theta) * kRadToDeg > sc_.end.fall_deg) {
     end_reason_ = "fell";
-  } else if (track_s_ >= sc_.track.length_mm - 1.0) {
+  } else if (track_s_ >= sc_.track.length_mm - 1e-6) {
     end_reason_ = "completed";
   } else if (lost_at_s_ >= 0 && now - lost_at_s_ >= sc_.end.after_loss_s) {
     end_reason_ = "track_lost";

@@ -1,0 +1,42 @@
+// One paper run: simulate (plant, sensors, firmware, scheduler) and, separately, what
+// writing its telemetry costs. Reports the real-time factor (simulated s per wall s).
+#include <benchmark/benchmark.h>
+
+#include "core/telemetry.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
+
+namespace {
+
+using namespace magnav;
+
+const sim::Scenario& scenario(const char* name) {
+  static sim::Scenario mag = sim::load_scenario_file(MAGNAV_SOURCE_DIR "/scenarios/paper-magnetic.json");
+  static sim::Scenario ir = sim::load_scenario_file(MAGNAV_SOURCE_DIR "/scenarios/paper-ir.json");
+  return std::string(name) == "ir" ? ir : mag;
+}
+
+void run_paper(benchmark::State& state, const char* which, bool csv) {
+  const sim::Scenario& sc = scenario(which);
+  double simulated = 0.0;
+  for (auto _ : state) {
+    sim::RunResult r = sim::run_scenario(sc);
+    simulated = r.release_time_s + r.duration_s;
+    if (csv) benchmark::DoNotOptimize(format_telemetry_csv(r.telemetry).size());
+    benchmark::DoNotOptimize(r.telemetry.rows());
+  }
+  state.counters["sim_s"] = simulated;
+  state.counters["realtime_x"] = benchmark::Counter(simulated, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_PaperMagneticRun(benchmark::State& s) { run_paper(s, "magnetic", false); }
+void BM_PaperMagneticRunWithCsv(benchmark::State& s) { run_paper(s, "magnetic", true); }
+void BM_PaperIrRun(benchmark::State& s) { run_paper(s, "ir", false); }
+
+BENCHMARK(BM_PaperMagneticRun)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperMagneticRunWithCsv)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperIrRun)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
