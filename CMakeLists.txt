@@ -24,6 +24,7 @@ add_subdirectory(core)
 add_subdirectory(firmware)
 add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(render)
 add_subdirectory(apps/magnav)
 
 if(MAGNAV_BUILD_BENCH)

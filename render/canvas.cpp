@@ -1,0 +1,257 @@
+#include "render/canvas.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+#include <ft2build.h>
+#include FT_FREETYPE_H
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace magnav::render {
+
+struct Font::Impl {
+  FT_Library lib = nullptr;
+  FT_Face regular = nullptr, bold = nullptr;
+};
+
+namespace {
+
+// UTF-8 to code points (the figures use degree, plus-minus, middle dot and Greek).
+std::vector<char32_t> decode_utf8(const std::string& s) {
+  std::vector<char32_t> out;
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    int n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : 4;
+    char32_t cp = n == 1 ? c : n == 2 ? (c & 0x1F) : n == 3 ? (c & 0x0F) : (c & 0x07);
+    for (int k = 1; k < n && i + static_cast<std::size_t>(k) < s.size(); ++k) cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+    out.push_back(cp);
+    i += static_cast<std::size_t>(n);
+  }
+  return out;
+}
+
+FT_Face open_face(FT_Library lib, const char* file) {
+  FT_Face face = nullptr;
+  if (FT_New_Face(lib, file, 0, &face) != 0) {
+    throw std::runtime_error(std::string("cannot load font ") + file + " (Debian: fonts-dejavu-core)");
+  }
+  return face;
+}
+
+std::string hex(Rgb c) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c.r, c.g, c.b);
+  return buf;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
+// Sub-pixel coordinates for OpenCV's anti-aliased drawing (4 fractional bits).
+constexpr int kShift = 4;
+cv::Point fixed(const cv::Point2d& p) { return {static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16))}; }
+
+}  // namespace
+
+std::shared_ptr<Font> Font::load_default() {
+  std::shared_ptr<Font> f(new Font());
+  f->impl_ = std::make_unique<Impl>();
+  if (FT_Init_FreeType(&f->impl_->lib) != 0) throw std::runtime_error("FreeType did not initialise");
+  const char* dir = std::getenv("MAGNAV_FONT_DIR");
+  const std::string base = dir ? dir : "/usr/share/fonts/truetype/dejavu";
+  f->impl_->regular = open_face(f->impl_->lib, (base + "/DejaVuSans.ttf").c_str());
+  f->impl_->bold = open_face(f->impl_->lib, (base + "/DejaVuSans-Bold.ttf").c_str());
+  return f;
+}
+
+Font::~Font() {
+  if (!impl_) return;
+  if (impl_->regular) FT_Done_Face(impl_->regular);
+  if (impl_->bold) FT_Done_Face(impl_->bold);
+  if (impl_->lib) FT_Done_FreeType(impl_->lib);
+}
+
+double Font::text_width(const std::string& s, double size_px, bool bold) const {
+  FT_Face face = bold ? impl_->bold : impl_->regular;
+  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(std::lround(size_px)));
+  double w = 0;
+  for (char32_t cp : decode_utf8(s)) {
+    if (FT_Load_Char(face, cp, FT_LOAD_DEFAULT) == 0) w += static_cast<double>(face->glyph->advance.x) / 64.0;
+  }
+  return w;
+}
+
+cv::Mat Font::render(const std::string& s, double size_px, bool bold, int& ascent) const {
+  FT_Face face = bold ? impl_->bold : impl_->regular;
+  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(std::lround(size_px)));
+  ascent = static_cast<int>(face->size->metrics.ascender / 64);
+  const int descent = static_cast<int>(-face->size->metrics.descender / 64);
+  const int w = static_cast<int>(std::ceil(text_width(s, size_px, bold))) + 2;
+  cv::Mat out = cv::Mat::zeros(ascent + descent + 1, std::max(w, 1), CV_8UC1);
+  int pen = 0;
+  for (char32_t cp : decode_utf8(s)) {
+    if (FT_Load_Char(face, cp, FT_LOAD_RENDER) != 0) continue;
+    const FT_GlyphSlot g = face->glyph;
+    for (unsigned row = 0; row < g->bitmap.rows; ++row) {
+      for (unsigned col = 0; col < g->bitmap.width; ++col) {
+        const int x = pen + g->bitmap_left + static_cast<int>(col), y = ascent - g->bitmap_top + static_cast<int>(row);
+        if (x < 0 || y < 0 || x >= out.cols || y >= out.rows) continue;
+        uint8_t& px = out.at<uint8_t>(y, x);
+        px = std::max(px, g->bitmap.buffer[row * static_cast<unsigned>(g->bitmap.pitch) + col]);
+      }
+    }
+    pen += static_cast<int>(g->advance.x / 64);
+  }
+  return out;
+}
+
+void Canvas::rect(const cv::Rect2d& r, Rgb c, double alpha) {
+  fill_polygon({{r.x, r.y}, {r.x + r.width, r.y}, {r.x + r.width, r.y + r.height}, {r.x, r.y + r.height}}, c, alpha);
+}
+
+void Canvas::rect_outline(const cv::Rect2d& r, Rgb c, double w) {
+  polyline({{r.x, r.y}, {r.x + r.width, r.y}, {r.x + r.width, r.y + r.height}, {r.x, r.y + r.height}, {r.x, r.y}}, c, w);
+}
+
+RasterCanvas::RasterCanvas(int w, int h, std::shared_ptr<Font> font, Rgb bg)
+    : Canvas(std::move(font)), img_(h, w, CV_8UC3, cv::Scalar(bg.b, bg.g, bg.r)) {}
+
+void RasterCanvas::polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width, bool dashed) {
+  const cv::Scalar col(c.b, c.g, c.r);
+  const int t = std::max(1, static_cast<int>(std::lround(width)));
+  const double dash = 6.0 * width, gap = 4.0 * width;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    if (!dashed) {
+      cv::line(img_, fixed(pts[i - 1]), fixed(pts[i]), col, t, cv::LINE_AA, kShift);
+      continue;
+    }
+    const cv::Point2d d = pts[i] - pts[i - 1];
+    const double len = std::hypot(d.x, d.y);
+    for (double s = 0; s < len; s += dash + gap) {
+      const double e = std::min(len, s + dash);
+      cv::line(img_, fixed(pts[i - 1] + d * (s / len)), fixed(pts[i - 1] + d * (e / len)), col, t, cv::LINE_AA, kShift);
+    }
+  }
+}
+
+void RasterCanvas::fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) {
+  std::vector<cv::Point> p;
+  for (const auto& q : pts) p.push_back(fixed(q));
+  const cv::Scalar col(c.b, c.g, c.r);
+  if (alpha >= 1.0) {
+    cv::fillPoly(img_, std::vector<std::vector<cv::Point>>{p}, col, cv::LINE_AA, kShift);
+    return;
+  }
+  cv::Mat layer = img_.clone();
+  cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{p}, col, cv::LINE_AA, kShift);
+  cv::addWeighted(layer, alpha, img_, 1.0 - alpha, 0.0, img_);
+}
+
+void RasterCanvas::text(cv::Point2d anchor, const std::string& s, double size, Rgb c, Align a, bool vertical, bool bold) {
+  int ascent = 0;
+  cv::Mat mask = font_->render(s, size, bold, ascent);
+  const double w = font_->text_width(s, size, bold);
+  const double shift = a == Align::left ? 0 : a == Align::center ? w / 2 : w;
+  int x0 = 0, y0 = 0;
+  if (vertical) {
+    cv::rotate(mask, mask, cv::ROTATE_90_COUNTERCLOCKWISE);
+    x0 = static_cast<int>(std::lround(anchor.x)) - ascent;
+    y0 = static_cast<int>(std::lround(anchor.y + shift)) - mask.rows;
+  } else {
+    x0 = static_cast<int>(std::lround(anchor.x - shift));
+    y0 = static_cast<int>(std::lround(anchor.y)) - ascent;
+  }
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 0; x < mask.cols; ++x) {
+      const int px = x0 + x, py = y0 + y;
+      if (px < 0 || py < 0 || px >= img_.cols || py >= img_.rows) continue;
+      const double k = mask.at<uint8_t>(y, x) / 255.0;
+      if (k <= 0) continue;
+      cv::Vec3b& dst = img_.at<cv::Vec3b>(py, px);
+      dst[0] = static_cast<uint8_t>(dst[0] * (1 - k) + c.b * k);
+      dst[1] = static_cast<uint8_t>(dst[1] * (1 - k) + c.g * k);
+      dst[2] = static_cast<uint8_t>(dst[2] * (1 - k) + c.r * k);
+    }
+  }
+}
+
+void RasterCanvas::image(const cv::Rect2d& r, const cv::Mat& bgr) {
+  cv::Mat scaled;
+  const cv::Rect dst(static_cast<int>(std::lround(r.x)), static_cast<int>(std::lround(r.y)),
+                     static_cast<int>(std::lround(r.width)), static_cast<int>(std::lround(r.height)));
+  cv::resize(bgr, scaled, dst.size(), 0, 0, cv::INTER_AREA);
+  const cv::Rect clip = dst & cv::Rect(0, 0, img_.cols, img_.rows);
+  scaled(cv::Rect(clip.x - dst.x, clip.y - dst.y, clip.width, clip.height)).copyTo(img_(clip));
+}
+
+SvgCanvas::SvgCanvas(int w, int h, std::shared_ptr<Font> font, Rgb bg) : Canvas(std::move(font)), w_(w), h_(h) {
+  body_ += "<rect x=\"0\" y=\"0\" width=\"" + std::to_string(w) + "\" height=\"" + std::to_string(h) + "\" fill=\"" + hex(bg) + "\"/>\n";
+}
+
+void SvgCanvas::polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width, bool dashed) {
+  if (pts.size() < 2) return;
+  std::string d;
+  for (std::size_t i = 0; i < pts.size(); ++i) d += (i ? " L" : "M") + num(pts[i].x) + " " + num(pts[i].y);
+  body_ += "<path d=\"" + d + "\" fill=\"none\" stroke=\"" + hex(c) + "\" stroke-width=\"" + num(width) +
+           "\" stroke-linejoin=\"round\" stroke-linecap=\"round\"" +
+           (dashed ? " stroke-dasharray=\"" + num(6 * width) + " " + num(4 * width) + "\"" : std::string()) + "/>\n";
+}
+
+void SvgCanvas::fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) {
+  if (pts.size() < 3) return;
+  std::string d;
+  for (std::size_t i = 0; i < pts.size(); ++i) d += (i ? " L" : "M") + num(pts[i].x) + " " + num(pts[i].y);
+  body_ += "<path d=\"" + d + " Z\" fill=\"" + hex(c) + "\"" + (alpha < 1 ? " fill-opacity=\"" + num(alpha) + "\"" : std::string()) + "/>\n";
+}
+
+void SvgCanvas::text(cv::Point2d p, const std::string& s, double size, Rgb c, Align a, bool vertical, bool bold) {
+  const char* anchor = a == Align::left ? "start" : a == Align::center ? "middle" : "end";
+  body_ += "<text x=\"" + num(p.x) + "\" y=\"" + num(p.y) + "\" font-family=\"DejaVu Sans\" font-size=\"" + num(size) +
+           "\" fill=\"" + hex(c) + "\" text-anchor=\"" + anchor + "\"" + (bold ? " font-weight=\"bold\"" : "") +
+           (vertical ? " transform=\"rotate(-90 " + num(p.x) + " " + num(p.y) + ")\"" : std::string()) + ">" + xml_escape(s) + "</text>\n";
+}
+
+void SvgCanvas::image(const cv::Rect2d& r, const cv::Mat& bgr) {
+  std::vector<uchar> png;
+  cv::imencode(".png", bgr, png);
+  static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string enc;
+  for (std::size_t i = 0; i < png.size(); i += 3) {
+    const uint32_t n = (static_cast<uint32_t>(png[i]) << 16) | (i + 1 < png.size() ? png[i + 1] << 8 : 0) |
+                       (i + 2 < png.size() ? png[i + 2] : 0);
+    enc += b64[(n >> 18) & 63];
+    enc += b64[(n >> 12) & 63];
+    enc += i + 1 < png.size() ? b64[(n >> 6) & 63] : '=';
+    enc += i + 2 < png.size() ? b64[n & 63] : '=';
+  }
+  body_ += "<image x=\"" + num(r.x) + "\" y=\"" + num(r.y) + "\" width=\"" + num(r.width) + "\" height=\"" + num(r.height) +
+           "\" href=\"data:image/png;base64," + enc + "\"/>\n";
+}
+
+std::string SvgCanvas::str() const {
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(w_) +
+         "\" height=\"" + std::to_string(h_) + "\" viewBox=\"0 0 " + std::to_string(w_) + " " + std::to_string(h_) + "\">\n" +
+         body_ + "</svg>\n";
+}
+
+}  // namespace magnav::render

@@ -1,0 +1,91 @@
+// One drawing surface, two back-ends: RasterCanvas draws anti-aliased into a cv::Mat
+// (PNG figures, video frames) with real glyphs from FreeType; SvgCanvas writes vector SVG
+// for LaTeX (the paper uses the svg package). Coordinates are pixels, y down. Both use the
+// same font metrics, so a layout is identical in PNG and SVG.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace magnav::render {
+
+struct Rgb {
+  uint8_t r = 0, g = 0, b = 0;
+};
+
+enum class Align { left, center, right };
+
+// Glyph metrics and bitmaps of DejaVu Sans (regular and bold).
+class Font {
+ public:
+  // Throws std::runtime_error naming the font file when it cannot be loaded.
+  static std::shared_ptr<Font> load_default();
+  ~Font();
+  double text_width(const std::string& s, double size_px, bool bold = false) const;
+  // Renders `s` into an 8-bit coverage image (baseline at `ascent` from the top).
+  cv::Mat render(const std::string& s, double size_px, bool bold, int& ascent) const;
+
+ private:
+  Font() = default;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class Canvas {
+ public:
+  virtual ~Canvas() = default;
+  virtual int width() const = 0;
+  virtual int height() const = 0;
+  virtual void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed = false) = 0;
+  virtual void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha = 1.0) = 0;
+  // `anchor` is on the baseline; vertical text reads bottom to top (y-axis labels).
+  virtual void text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical = false,
+                    bool bold = false) = 0;
+  virtual void image(const cv::Rect2d& where, const cv::Mat& bgr) = 0;
+  double text_width(const std::string& s, double size_px, bool bold = false) const { return font_->text_width(s, size_px, bold); }
+  void rect(const cv::Rect2d& r, Rgb c, double alpha = 1.0);
+  void rect_outline(const cv::Rect2d& r, Rgb c, double width_px);
+
+ protected:
+  explicit Canvas(std::shared_ptr<Font> font) : font_(std::move(font)) {}
+  std::shared_ptr<Font> font_;
+};
+
+class RasterCanvas : public Canvas {
+ public:
+  RasterCanvas(int w, int h, std::shared_ptr<Font> font, Rgb background = {255, 255, 255});
+  // Draws over an existing BGR image (video frames).
+  RasterCanvas(cv::Mat image, std::shared_ptr<Font> font) : Canvas(std::move(font)), img_(std::move(image)) {}
+  int width() const override { return img_.cols; }
+  int height() const override { return img_.rows; }
+  void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
+  void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
+  void text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
+  void image(const cv::Rect2d& where, const cv::Mat& bgr) override;
+  const cv::Mat& mat() const { return img_; }
+
+ private:
+  cv::Mat img_;
+};
+
+class SvgCanvas : public Canvas {
+ public:
+  SvgCanvas(int w, int h, std::shared_ptr<Font> font, Rgb background = {255, 255, 255});
+  int width() const override { return w_; }
+  int height() const override { return h_; }
+  void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
+  void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
+  void text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
+  void image(const cv::Rect2d& where, const cv::Mat& bgr) override;
+  std::string str() const;
+
+ private:
+  int w_, h_;
+  std::string body_;
+};
+
+}  // namespace magnav::render

@@ -1,0 +1,66 @@
+// A small plotting layer over Canvas: a rectangular frame mapping data to pixels, nice
+// ticks, axis labels, lines, steps, shaded spans, reference lines, annotations, a legend.
+// Sizes are in pixels of the output; PlotStyle::for_width picks print sizes for a figure
+// of that many pixels at 300 dpi.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "render/canvas.hpp"
+
+namespace magnav::render {
+
+struct PlotStyle {
+  double font_px = 30, small_px = 25, line_px = 3, axis_px = 2;
+  static PlotStyle for_width(int px);
+};
+
+namespace palette {
+inline constexpr Rgb blue{31, 119, 180}, orange{255, 127, 14}, green{44, 160, 44}, red{214, 39, 40},
+    purple{148, 103, 189}, brown{140, 86, 75}, grey{127, 127, 127}, black{20, 20, 20}, light{235, 235, 235};
+}
+
+enum class Corner { top_right, top_left, bottom_right, bottom_left };
+
+class Plot {
+ public:
+  Plot(Canvas& canvas, cv::Rect2d frame, PlotStyle style);
+  void set_limits(double x0, double x1, double y0, double y1);
+  double px(double x) const;
+  double py(double y) const;
+  const cv::Rect2d& frame() const { return frame_; }
+
+  void axes(const std::string& xlabel, const std::string& ylabel, const std::string& title = "");
+  void line(const std::vector<double>& xs, const std::vector<double>& ys, Rgb c, const std::string& label = "",
+            double width_scale = 1.0, bool dashed = false);
+  void step(const std::vector<double>& xs, const std::vector<double>& ys, Rgb c, const std::string& label = "");
+  void shade_x(double x0, double x1, Rgb c, double alpha, const std::string& label = "");
+  // `text_row` moves the label down by whole lines, to keep neighbours apart.
+  void vline(double x, Rgb c, const std::string& text = "", bool dashed = true, double text_row = 0);
+  void hline(double y, Rgb c, bool dashed = true);
+  void marker(double x, double y, Rgb c, const std::string& text = "");
+  void legend(Corner corner = Corner::top_right);
+  void set_y_ticks(const std::vector<double>& ticks, const std::vector<std::string>& labels);
+
+  // "Nice" tick positions covering [lo, hi] with about `target` steps of 1, 2 or 5 x 10^k.
+  static std::vector<double> nice_ticks(double lo, double hi, int target = 5);
+
+ private:
+  struct Entry {
+    std::string label;
+    Rgb color;
+    bool patch;
+  };
+  Canvas& c_;
+  cv::Rect2d frame_;
+  PlotStyle s_;
+  double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
+  std::vector<Entry> legend_;
+  std::vector<double> y_ticks_;
+  std::vector<std::string> y_labels_;
+};
+
+std::string format_tick(double v, double step);
+
+}  // namespace magnav::render

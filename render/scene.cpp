@@ -1,0 +1,346 @@
+#include "render/scene.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace magnav::render {
+
+namespace {
+
+using Vec3f = Eigen::Vector3f;
+constexpr double kPi = 3.14159265358979323846;
+
+// Interleaved vertex: position (3), normal (3), colour (3).
+void push(std::vector<float>& v, const Vec3f& p, const Vec3f& n, const std::array<float, 3>& c) {
+  v.insert(v.end(), {p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), c[0], c[1], c[2]});
+}
+
+void quad(std::vector<float>& v, const Vec3f& a, const Vec3f& b, const Vec3f& c, const Vec3f& d,
+          const std::array<float, 3>& col) {
+  const Vec3f n = (b - a).cross(c - a).normalized();
+  for (const Vec3f* p : {&a, &b, &c, &a, &c, &d}) push(v, *p, n, col);
+}
+
+// An axis-aligned box given by its centre and half sizes, in the robot's body frame.
+void box(std::vector<float>& v, const Vec3f& c, const Vec3f& h, const std::array<float, 3>& col) {
+  const float x0 = c.x() - h.x(), x1 = c.x() + h.x(), y0 = c.y() - h.y(), y1 = c.y() + h.y(), z0 = c.z() - h.z(),
+              z1 = c.z() + h.z();
+  quad(v, {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}, col);  // top
+  quad(v, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}, {x0, y0, z0}, col);  // bottom
+  quad(v, {x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}, col);  // front
+  quad(v, {x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, col);  // back
+  quad(v, {x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}, col);  // right
+  quad(v, {x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, col);  // left
+}
+
+// A wheel: a cylinder about the body y axis at lateral offset y, with a light spoke mark so
+// that its rotation shows.
+void wheel(std::vector<float>& v, float y, float r, float half_w) {
+  const int n = 32;
+  for (int i = 0; i < n; ++i) {
+    const float a0 = static_cast<float>(2 * kPi * i / n), a1 = static_cast<float>(2 * kPi * (i + 1) / n);
+    const Vec3f p0{r * std::cos(a0), 0, r * std::sin(a0)}, p1{r * std::cos(a1), 0, r * std::sin(a1)};
+    const Vec3f yo{0, y - half_w, 0}, yi{0, y + half_w, 0};
+    quad(v, p0 + yo, p1 + yo, p1 + yi, p0 + yi, Colors::wheel);
+    const auto cap = i == 0 ? Colors::sensor : Colors::wheel;  // one bright sector: the spoke
+    for (const Vec3f& side : {yo, yi}) {
+      const Vec3f normal{0, side.y() > y ? 1.0f : -1.0f, 0};
+      push(v, side, normal, cap);
+      push(v, p0 + side, normal, cap);
+      push(v, p1 + side, normal, cap);
+    }
+  }
+}
+
+GLuint compile(const GlApi& g, GLenum type, const char* src) {
+  GLuint s = g.CreateShader(type);
+  g.ShaderSource(s, 1, &src, nullptr);
+  g.CompileShader(s);
+  GLint ok = 0;
+  g.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[1024];
+    g.GetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("shader: ") + log);
+  }
+  return s;
+}
+
+const char* kVertex = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 color;
+uniform mat4 mvp;
+uniform mat4 model;
+out vec3 v_normal;
+out vec3 v_color;
+void main() {
+  gl_Position = mvp * vec4(position, 1.0);
+  v_normal = mat3(model) * normal;
+  v_color = color;
+})";
+
+const char* kFragment = R"(#version 330 core
+in vec3 v_normal;
+in vec3 v_color;
+uniform float unlit;
+out vec4 frag;
+void main() {
+  vec3 light = normalize(vec3(0.35, 0.25, 0.9));
+  float diffuse = max(dot(normalize(v_normal), light), 0.0);
+  vec3 lit = v_color * (0.45 + 0.6 * diffuse);
+  frag = vec4(mix(lit, v_color, unlit), 1.0);
+})";
+
+Eigen::Matrix4f look_at(const Vec3f& eye, const Vec3f& target, const Vec3f& up) {
+  const Vec3f f = (target - eye).normalized(), s = f.cross(up).normalized(), u = s.cross(f);
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(eye);
+  m(1, 3) = -u.dot(eye);
+  m(2, 3) = f.dot(eye);
+  return m;
+}
+
+}  // namespace
+
+cv::Point2f Camera::project(const Vec3f& p, int w, int h) const {
+  const Eigen::Vector4f c = projection * view * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.0f);
+  const float x = c.x() / c.w(), y = c.y() / c.w();
+  return {(x * 0.5f + 0.5f) * static_cast<float>(w), (1.0f - (y * 0.5f + 0.5f)) * static_cast<float>(h)};
+}
+
+namespace {
+
+Camera ortho_down(double x0, double x1, double y0, double y1, int w, int h) {
+  // Keep square pixels: widen the tighter axis.
+  const double aspect = static_cast<double>(w) / h;
+  if ((x1 - x0) / (y1 - y0) < aspect) {
+    const double extra = ((y1 - y0) * aspect - (x1 - x0)) / 2;
+    x0 -= extra, x1 += extra;
+  } else {
+    const double extra = ((x1 - x0) / aspect - (y1 - y0)) / 2;
+    y0 -= extra, y1 += extra;
+  }
+  Camera c;
+  c.view = look_at({static_cast<float>((x0 + x1) / 2), static_cast<float>((y0 + y1) / 2), 2000.0f},
+                   {static_cast<float>((x0 + x1) / 2), static_cast<float>((y0 + y1) / 2), 0.0f}, {0, 1, 0});
+  const float hw = static_cast<float>((x1 - x0) / 2), hh = static_cast<float>((y1 - y0) / 2), n = 1.0f, f = 4000.0f;
+  c.projection << 1 / hw, 0, 0, 0, 0, 1 / hh, 0, 0, 0, 0, -2 / (f - n), -(f + n) / (f - n), 0, 0, 0, 1;
+  return c;
+}
+
+}  // namespace
+
+Camera top_camera(const Track& track, int w, int h, double margin) {
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  auto grow = [&](double x, double y, double r) {
+    x0 = std::min(x0, x - r), x1 = std::max(x1, x + r), y0 = std::min(y0, y - r), y1 = std::max(y1, y + r);
+  };
+  for (const Vec2& p : track_polyline(track, 20.0)) grow(p.x_mm, p.y_mm, margin);
+  for (const LightZone& z : track.light_zones) grow(z.centre.x_mm, z.centre.y_mm, z.radius_mm + 20);
+  return ortho_down(x0, x1, y0, y1, w, h);
+}
+
+Camera top_camera_at(Vec2 c, double span, int w, int h) {
+  const double half_h = span / 2 * h / w;
+  return ortho_down(c.x_mm - span / 2, c.x_mm + span / 2, c.y_mm - half_h, c.y_mm + half_h, w, h);
+}
+
+std::vector<RobotPose> poses_from_telemetry(const TelemetryTable& t, double steps_per_rev) {
+  std::vector<RobotPose> out;
+  const auto* time = t.column("t_s");
+  const auto* x = t.column("x_mm");
+  const auto* y = t.column("y_mm");
+  const auto* h = t.column("heading_rad");
+  const auto* pitch = t.column("pitch_true_deg") ? t.column("pitch_true_deg") : t.column("pitch_deg");
+  const auto* vl = t.column("v_left_sps");
+  const auto* vr = t.column("v_right_sps");
+  if (!time || !x || !y || !h) return out;
+  double wl = 0, wr = 0;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (i > 0 && vl && vr) {
+      const double dt = (*time)[i] - (*time)[i - 1];
+      wl += (*vl)[i - 1] * dt * 2 * kPi / steps_per_rev;
+      wr += (*vr)[i - 1] * dt * 2 * kPi / steps_per_rev;
+    }
+    out.push_back({(*x)[i], (*y)[i], (*h)[i], pitch ? (*pitch)[i] * kPi / 180 : 0.0, wl, wr});
+  }
+  return out;
+}
+
+Camera chase_camera(const RobotPose& pose, int w, int h) {
+  const float c = static_cast<float>(std::cos(pose.heading_rad)), s = static_cast<float>(std::sin(pose.heading_rad));
+  const Vec3f robot{static_cast<float>(pose.x_mm), static_cast<float>(pose.y_mm), 60.0f};
+  Camera cam;
+  cam.view = look_at(robot + Vec3f{-420 * c, -420 * s, 330}, robot + Vec3f{160 * c, 160 * s, -40}, {0, 0, 1});
+  const float fov = static_cast<float>(50.0 * kPi / 180.0), aspect = static_cast<float>(w) / static_cast<float>(h), n = 20.0f, f = 8000.0f;
+  const float t = 1.0f / std::tan(fov / 2);
+  cam.projection << t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, -(f + n) / (f - n), -2 * f * n / (f - n), 0, 0, -1, 0;
+  return cam;
+}
+
+SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic) : gl_(gl) {
+  const GlApi& g = gl.gl();
+  GLuint vs = compile(g, GL_VERTEX_SHADER, kVertex), fs = compile(g, GL_FRAGMENT_SHADER, kFragment);
+  program_ = g.CreateProgram();
+  g.AttachShader(program_, vs);
+  g.AttachShader(program_, fs);
+  g.LinkProgram(program_);
+  GLint ok = 0;
+  g.GetProgramiv(program_, GL_LINK_STATUS, &ok);
+  g.DeleteShader(vs);
+  g.DeleteShader(fs);
+  if (!ok) throw std::runtime_error("shader program did not link");
+  u_mvp_ = g.GetUniformLocation(program_, "mvp");
+  u_model_ = g.GetUniformLocation(program_, "model");
+  u_unlit_ = g.GetUniformLocation(program_, "unlit");
+
+  // Floor, then the line as a ribbon along the centreline, a hair above it.
+  std::vector<float> v;
+  const float big = 6000.0f;
+  quad(v, {-big, -big, 0}, {big, -big, 0}, {big, big, 0}, {-big, big, 0}, Colors::floor);
+  const auto pts = track_polyline(track, 5.0);
+  const float hw = static_cast<float>(track.line_width_mm / 2), z = magnetic ? 2.0f : 0.3f;
+  const auto col = magnetic ? Colors::strip : Colors::tape;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const Vec3f a{static_cast<float>(pts[i - 1].x_mm), static_cast<float>(pts[i - 1].y_mm), z};
+    const Vec3f b{static_cast<float>(pts[i].x_mm), static_cast<float>(pts[i].y_mm), z};
+    const Vec3f d = (b - a).normalized(), n{-d.y(), d.x(), 0};
+    // Extend each piece by half a width so that sharp corners are filled.
+    const Vec3f a2 = a - d * hw, b2 = b + d * hw;
+    quad(v, a2 - n * hw, b2 - n * hw, b2 + n * hw, a2 + n * hw, col);
+  }
+  world_ = upload(v, GL_TRIANGLES);
+  // Light pools: unlit bright discs over the floor, brightness growing with lux.
+  std::vector<float> l;
+  for (const LightZone& zone : track.light_zones) {
+    const float k = static_cast<float>(std::min(1.0, zone.lux / 20000.0));
+    const std::array<float, 3> glow{1.0f, 0.97f, 0.80f - 0.2f * k};
+    const int n = 64;
+    const Vec3f c{static_cast<float>(zone.centre.x_mm), static_cast<float>(zone.centre.y_mm), 0.15f};
+    for (int i = 0; i < n; ++i) {
+      const float a0 = static_cast<float>(2 * kPi * i / n), a1 = static_cast<float>(2 * kPi * (i + 1) / n);
+      const float r = static_cast<float>(zone.radius_mm);
+      push(l, c, {0, 0, 1}, glow);
+      push(l, c + Vec3f{r * std::cos(a0), r * std::sin(a0), 0}, {0, 0, 1}, glow);
+      push(l, c + Vec3f{r * std::cos(a1), r * std::sin(a1), 0}, {0, 0, 1}, glow);
+    }
+  }
+  light_ = upload(l, GL_TRIANGLES);
+}
+
+SceneRenderer::~SceneRenderer() {
+  const GlApi& g = gl_.gl();
+  for (Mesh* m : {&world_, &light_}) {
+    g.DeleteBuffers(1, &m->vbo);
+    g.DeleteVertexArrays(1, &m->vao);
+  }
+  g.DeleteProgram(program_);
+}
+
+SceneRenderer::Mesh SceneRenderer::upload(const std::vector<float>& v, unsigned mode) {
+  const GlApi& g = gl_.gl();
+  Mesh m;
+  m.mode = mode;
+  m.count = static_cast<int>(v.size() / 9);
+  g.GenVertexArrays(1, &m.vao);
+  g.BindVertexArray(m.vao);
+  g.GenBuffers(1, &m.vbo);
+  g.BindBuffer(GL_ARRAY_BUFFER, m.vbo);
+  g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+  for (unsigned i = 0; i < 3; ++i) {
+    g.VertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(i * 3 * sizeof(float)));
+    g.EnableVertexAttribArray(i);
+  }
+  return m;
+}
+
+void SceneRenderer::draw(const Mesh& m, const Eigen::Matrix4f& model, const Camera& cam, float unlit) {
+  if (m.count == 0) return;
+  const GlApi& g = gl_.gl();
+  const Eigen::Matrix4f mvp = cam.projection * cam.view * model;
+  g.UniformMatrix4fv(u_mvp_, 1, GL_FALSE, mvp.data());
+  g.UniformMatrix4fv(u_model_, 1, GL_FALSE, model.data());
+  g.Uniform1f(u_unlit_, unlit);
+  g.BindVertexArray(m.vao);
+  g.DrawArrays(m.mode, 0, m.count);
+}
+
+std::vector<float> SceneRenderer::robot_body(const RobotLook& k) const {
+  // Body frame: x toward the leading sensor, y left, z up, origin on the axle.
+  std::vector<float> v;
+  const float r = static_cast<float>(k.wheel_radius_mm), half_track = static_cast<float>(k.track_width_mm / 2);
+  const float len = static_cast<float>(k.lookahead_mm) + 10;
+  box(v, {0, 0, 8}, {len, half_track - 18, 3}, Colors::pcb);           // lower deck with the PCB
+  box(v, {0, 0, 95}, {len * 0.8f, half_track - 18, 3}, Colors::deck);  // upper deck
+  box(v, {0, 0, 120}, {70, 35, 22}, Colors::battery);                  // 12 V 5000 mAh pack
+  for (float y : {half_track - 45.0f, -(half_track - 45.0f)}) box(v, {0, y, 0}, {21, 20, 21}, Colors::wheel);  // NEMA 17s
+  box(v, {0, 0, 50}, {4, half_track - 20, 42}, Colors::deck);          // standoffs, as one plate
+  const float zs = static_cast<float>(k.sensor_height_mm) - r + 2;
+  if (k.magnetic) {
+    for (float y : {18.0f, 9.0f, 0.0f, -9.0f, -18.0f}) box(v, {static_cast<float>(k.lookahead_mm), y, zs}, {3, 2, 2}, Colors::sensor);
+    box(v, {-static_cast<float>(k.lookahead_mm), 0, zs}, {5, 12, 2}, Colors::pcb);
+  } else {
+    for (float y : {6.5f, -6.5f}) box(v, {static_cast<float>(k.lookahead_mm), y, zs}, {4, 3, 3}, Colors::sensor);
+    box(v, {-static_cast<float>(k.lookahead_mm), 0, zs}, {4, 22, 2}, Colors::pcb);
+  }
+  return v;
+}
+
+cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const RobotLook& look,
+                              const std::vector<Vec2>& path) {
+  const GlApi& g = gl_.gl();
+  gl_.begin_frame();
+  g.ClearColor(0.93f, 0.93f, 0.95f, 1.0f);
+  g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  g.Enable(GL_DEPTH_TEST);
+  g.DepthFunc(GL_LEQUAL);
+  g.UseProgram(program_);
+  const Eigen::Matrix4f identity = Eigen::Matrix4f::Identity();
+  draw(world_, identity, cam, 0.0f);
+  draw(light_, identity, cam, 1.0f);
+
+  // The path so far as a thin ribbon just above the floor.
+  std::vector<float> p;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Vec3f a{static_cast<float>(path[i - 1].x_mm), static_cast<float>(path[i - 1].y_mm), 2.5f};
+    const Vec3f b{static_cast<float>(path[i].x_mm), static_cast<float>(path[i].y_mm), 2.5f};
+    if ((b - a).norm() < 1e-3f) continue;
+    const Vec3f d = (b - a).normalized(), n{-d.y() * 2.5f, d.x() * 2.5f, 0};
+    quad(p, a - n, b - n, b + n, a + n, Colors::path);
+  }
+  Mesh path_mesh = upload(p, GL_TRIANGLES);
+  draw(path_mesh, identity, cam, 1.0f);
+
+  Eigen::Affine3f body = Eigen::Affine3f::Identity();
+  body.translate(Vec3f(static_cast<float>(pose.x_mm), static_cast<float>(pose.y_mm), static_cast<float>(look.wheel_radius_mm)));
+  body.rotate(Eigen::AngleAxisf(static_cast<float>(pose.heading_rad), Vec3f::UnitZ()));
+  Eigen::Affine3f chassis = body;
+  chassis.rotate(Eigen::AngleAxisf(static_cast<float>(pose.pitch_rad), Vec3f::UnitY()));
+  Mesh body_mesh = upload(robot_body(look), GL_TRIANGLES);
+  draw(body_mesh, chassis.matrix(), cam, 0.0f);
+  for (int side = 0; side < 2; ++side) {
+    std::vector<float> w;
+    const float y = static_cast<float>(look.track_width_mm / 2) * (side == 0 ? 1.0f : -1.0f);
+    wheel(w, y, static_cast<float>(look.wheel_radius_mm), 12.0f);
+    Mesh wheel_mesh = upload(w, GL_TRIANGLES);
+    Eigen::Affine3f wt = body;
+    // Wheels turn with the body's pitch plus their own angle relative to it.
+    const double angle = pose.pitch_rad + (side == 0 ? pose.wheel_left_rad : pose.wheel_right_rad);
+    wt.rotate(Eigen::AngleAxisf(static_cast<float>(angle), Vec3f::UnitY()));
+    draw(wheel_mesh, wt.matrix(), cam, 0.0f);
+    g.DeleteBuffers(1, &wheel_mesh.vbo);
+    g.DeleteVertexArrays(1, &wheel_mesh.vao);
+  }
+  for (Mesh* m : {&path_mesh, &body_mesh}) {
+    g.DeleteBuffers(1, &m->vbo);
+    g.DeleteVertexArrays(1, &m->vao);
+  }
+  return gl_.read_bgr();
+}
+
+}  // namespace magnav::render

@@ -1,0 +1,32 @@
+// Videos of runs: frames rendered off-screen from telemetry (chase or top view), a HUD
+// with the error readout and progress, encoded with OpenCV's VideoWriter through FFmpeg.
+// Codec: H.264 where the FFmpeg build has an encoder for it, else MPEG-4 part 2, else
+// Motion-JPEG in .avi; the choice is reported. Every frame's size is checked, and the file
+// is reopened afterwards to count its frames.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "render/figures.hpp"
+
+namespace magnav::render {
+
+struct VideoOptions {
+  int width = 1280, height = 720;
+  double fps = 30.0;
+  bool chase = true;
+  double max_seconds = 0.0;  // > 0: stop after this much run time
+};
+
+struct VideoResult {
+  std::string path;   // may end in .avi if only MJPG was available
+  std::string codec;  // "H.264 (avc1)", "MPEG-4 (mp4v)" or "Motion-JPEG (MJPG)"
+  int frames = 0;
+};
+
+// Throws std::runtime_error when no codec opens or the written file does not read back.
+VideoResult write_run_video(OffscreenGl& gl, const RunData& run, const std::string& path, const VideoOptions& options,
+                            const std::function<void(int, int)>& progress);
+
+}  // namespace magnav::render
