@@ -282,7 +282,7 @@ void draw_run_figure(Canvas& c, const RunData& r, const std::vector<std::pair<cv
 void draw_trajectories(Canvas& c, const Track& t, const std::vector<const RunData*>& runs, const std::vector<std::string>& names) {
   const PlotStyle st = PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), m = st.font_px;
-  Plot p(c, {m * 3.5, m * 1.8, W - m * 4.5, H - m * 5}, st);
+  Plot p(c, {m * 4.6, m * 1.8, W - m * 5.6, H - m * 5}, st);
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
   for (const Vec2& q : track_polyline(t, 20)) x0 = std::min(x0, q.x_mm), x1 = std::max(x1, q.x_mm), y0 = std::min(y0, q.y_mm), y1 = std::max(y1, q.y_mm);
   equal_aspect(p, x0 - 150, x1 + 250, y0 - 150, y1 + 250);

@@ -29,12 +29,11 @@ std::string format_tick(double v, double step) {
 std::vector<double> Plot::nice_ticks(double lo, double hi, int target) {
   const double raw = (hi - lo) / std::max(1, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
+  // The 1-2-5 step whose count of intervals is nearest the target.
+  double step = mag, best = 1e18;
   for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * mag >= raw) {
-      step = m * mag;
-      break;
-    }
+    const double miss = std::abs((hi - lo) / (m * mag) - target);
+    if (miss < best) best = miss, step = m * mag;
   }
   std::vector<double> t;
   for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) t.push_back(v);

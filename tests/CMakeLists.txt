@@ -12,8 +12,9 @@ add_executable(magnav_tests
   test_firmware_tasks.cpp
   test_sim_physics.cpp
   test_sim_runs.cpp
+  test_render.cpp
 )
-target_link_libraries(magnav_tests PRIVATE magnav_analysis magnav_sim GTest::gtest_main)
+target_link_libraries(magnav_tests PRIVATE magnav_render GTest::gtest_main)
 target_include_directories(magnav_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(magnav_tests PRIVATE
   MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -190,3 +190,29 @@ TEST(CliSweep, BadSweepsExit2) {
 
 }  // namespace
 }  // namespace magnav
+
+namespace magnav {
+namespace {
+
+TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
+  test::TempDir dir;
+  auto r = test::run_magnav("figures --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("out") +
+                            "' --no-videos");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"fig5", "fig6", "fig8", "fig9", "fig10", "trajectories", "table1"}) {
+    for (const char* ext : {".png", ".svg"}) {
+      const std::string path = dir.file("out/figures/") + f + ext;
+      ASSERT_TRUE(std::filesystem::exists(path)) << path;
+      EXPECT_GT(std::filesystem::file_size(path), 2000u) << path;
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir.file("out/table1/table1.tex")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("out/runs/paper-ir/telemetry.csv")));
+  EXPECT_NE(r.out.find("Aborted at"), std::string::npos);
+  EXPECT_EQ(test::run_magnav("figures --scenarios /nonexistent --no-videos").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("video /nonexistent --out x.mp4").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("video '" + dir.file("out/runs/paper-ir") + "' --out x.mp4 --size 13x7").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace magnav
