@@ -10,3 +10,8 @@ add_executable(magnav_bench_sim bench_sim.cpp)
 target_link_libraries(magnav_bench_sim PRIVATE magnav_sim benchmark::benchmark)
 target_compile_definitions(magnav_bench_sim PRIVATE MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 magnav_warnings(magnav_bench_sim)
+
+add_executable(magnav_bench_render bench_render.cpp)
+target_link_libraries(magnav_bench_render PRIVATE magnav_render benchmark::benchmark)
+target_compile_definitions(magnav_bench_render PRIVATE MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+magnav_warnings(magnav_bench_render)

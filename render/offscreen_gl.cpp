@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
@@ -137,8 +138,12 @@ std::unique_ptr<OffscreenGl> OffscreenGl::create(int width, int height, int samp
     gl->provider_ = label;
     return true;
   };
-  if (!try_provider(std::make_unique<OsmesaProvider>(), "OSMesa") &&
-      !try_provider(std::make_unique<EglProvider>(), "EGL surfaceless")) {
+  // MAGNAV_GL_PROVIDER=egl (or osmesa) picks one provider, to test each path.
+  const char* only = std::getenv("MAGNAV_GL_PROVIDER");
+  const bool osmesa = !only || std::string(only) == "osmesa", egl = !only || std::string(only) == "egl";
+  if (!(osmesa && try_provider(std::make_unique<OsmesaProvider>(), "OSMesa")) &&
+      !(egl && try_provider(std::make_unique<EglProvider>(), "EGL surfaceless"))) {
+    if (reasons.empty()) reasons = std::string("MAGNAV_GL_PROVIDER=") + only + " names no provider (osmesa, egl)";
     throw std::runtime_error("no off-screen OpenGL: " + reasons);
   }
   if (const char* missing = gl->gl_.load(&Provider::get_proc)) {

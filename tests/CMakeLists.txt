@@ -34,3 +34,7 @@ add_test(NAME Firmware.NoHeapAfterInit COMMAND magnav_firmware_heap_test)
 # no exception machinery in the library itself (params_json is the host-side loader).
 add_test(NAME Firmware.NoHostOnlyHeaders
   COMMAND sh -c "cd '${PROJECT_SOURCE_DIR}/firmware' && ! grep -nE '#include <(iostream|fstream|sstream|string|vector|map|unordered_map|memory|functional|exception|stdexcept|thread|mutex)>' $(ls *.hpp *.cpp | grep -v params_json)")
+
+# The EGL fallback (for Mesa without OSMesa): the same render tests through EGL surfaceless.
+add_test(NAME Render.ThroughEglSurfaceless COMMAND magnav_tests --gtest_filter=Render.*)
+set_tests_properties(Render.ThroughEglSurfaceless PROPERTIES ENVIRONMENT "MAGNAV_GL_PROVIDER=egl")

@@ -210,6 +210,11 @@ TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("out/runs/paper-ir/telemetry.csv")));
   EXPECT_NE(r.out.find("Aborted at"), std::string::npos);
   EXPECT_EQ(test::run_magnav("figures --scenarios /nonexistent --no-videos").exit_code, 2);
+  // No GL provider at all: a clear message, not a crash.
+  auto nogl = test::run_magnav("figures --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("x") +
+                               "' --no-videos", "MAGNAV_GL_PROVIDER=none");
+  EXPECT_EQ(nogl.exit_code, 2);
+  EXPECT_NE(nogl.err.find("no off-screen OpenGL"), std::string::npos) << nogl.err;
   EXPECT_EQ(test::run_magnav("video /nonexistent --out x.mp4").exit_code, 2);
   EXPECT_EQ(test::run_magnav("video '" + dir.file("out/runs/paper-ir") + "' --out x.mp4 --size 13x7").exit_code, 2);
 }

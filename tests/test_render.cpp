@@ -33,6 +33,9 @@ double blueness(const cv::Mat& img, cv::Point2f p) {
 
 TEST(Render, ContextIsCoreProfile33OrNewer) {
   EXPECT_FALSE(gl().provider().empty());
+  if (const char* only = std::getenv("MAGNAV_GL_PROVIDER")) {
+    EXPECT_EQ(gl().provider(), std::string(only) == "egl" ? "EGL surfaceless" : "OSMesa");
+  }
   EXPECT_NE(gl().version().find("Core"), std::string::npos) << gl().version();
 }
 

@@ -50,9 +50,9 @@ inline std::string slurp(const std::string& path) {
 }
 
 // Runs `magnav ARGS` through the shell; ARGS are passed verbatim (quote them yourself).
-inline CommandResult run_magnav(const std::string& args) {
+inline CommandResult run_magnav(const std::string& args, const std::string& env = "") {
   TempDir tmp;
-  std::string cmd = std::string("'") + MAGNAV_BINARY + "' " + args + " >'" + tmp.file("out") + "' 2>'" +
+  std::string cmd = env + (env.empty() ? "" : " ") + std::string("'") + MAGNAV_BINARY + "' " + args + " >'" + tmp.file("out") + "' 2>'" +
                     tmp.file("err") + "' </dev/null";
   int status = std::system(cmd.c_str());
   CommandResult r;
