@@ -63,4 +63,19 @@ double plant_energy_j(const PlantParams& p, const PlantState& s);
 // Time derivative of the state for motor torques held over the step.
 PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r);
 
+// a + k b, component by component (for Runge-Kutta stages).
+PlantState plant_add(const PlantState& a, const PlantState& b, double k);
+
+// One classical RK4 step of dt with torques from `torques(state, tau_l, tau_r)` at each stage.
+template <class TorqueFn>
+PlantState plant_rk4_step(const PlantParams& p, const PlantState& s, double dt, TorqueFn torques) {
+  auto f = [&](const PlantState& x) {
+    double tl = 0.0, tr = 0.0;
+    torques(x, tl, tr);
+    return plant_derivative(p, x, tl, tr);
+  };
+  const PlantState k1 = f(s), k2 = f(plant_add(s, k1, dt / 2)), k3 = f(plant_add(s, k2, dt / 2)), k4 = f(plant_add(s, k3, dt));
+  return plant_add(s, plant_add(plant_add(plant_add(k1, k2, 2.0), k3, 2.0), k4, 1.0), dt / 6.0);
+}
+
 }  // namespace magnav::sim

@@ -156,30 +156,13 @@ MountedPoint Simulation::mounted(double forward_mm, double lateral_mm) const {
 void Simulation::rk4_step(double dt) {
   const PlantParams& pp = sc_.robot.plant;
   const StepperParams& sp = sc_.robot.stepper;
-  auto deriv = [&](const PlantState& s) {
-    const double tl = stepper_torque_nm(sp, stepper_[0], s.alpha_l, s.alpha_dot_l);
-    const double tr = stepper_torque_nm(sp, stepper_[1], s.alpha_r, s.alpha_dot_r);
-    return plant_derivative(pp, s, tl, tr);
-  };
-  auto add = [](const PlantState& a, const PlantState& b, double k) {
-    PlantState r;
-    r.x = a.x + k * b.x, r.y = a.y + k * b.y, r.psi = a.psi + k * b.psi;
-    r.theta = a.theta + k * b.theta, r.theta_dot = a.theta_dot + k * b.theta_dot;
-    r.alpha_l = a.alpha_l + k * b.alpha_l, r.alpha_r = a.alpha_r + k * b.alpha_r;
-    r.alpha_dot_l = a.alpha_dot_l + k * b.alpha_dot_l, r.alpha_dot_r = a.alpha_dot_r + k * b.alpha_dot_r;
-    return r;
-  };
   // Accelerations for the IMU as mean changes over the step: an RK stage's derivative is
   // not the motion's (with the stiff stepper spring it is biased).
   const double v0 = forward_speed_m_s(pp, x_), w0 = x_.theta_dot;
-  const PlantState k1 = deriv(x_);
-  const PlantState k2 = deriv(add(x_, k1, dt / 2));
-  const PlantState k3 = deriv(add(x_, k2, dt / 2));
-  const PlantState k4 = deriv(add(x_, k3, dt));
-  PlantState incr = add(k1, k2, 2.0);  // k1 + 2 k2 + 2 k3 + k4
-  incr = add(incr, k3, 2.0);
-  incr = add(incr, k4, 1.0);
-  x_ = add(x_, incr, dt / 6.0);
+  x_ = plant_rk4_step(pp, x_, dt, [&](const PlantState& s, double& tl, double& tr) {
+    tl = stepper_torque_nm(sp, stepper_[0], s.alpha_l, s.alpha_dot_l);
+    tr = stepper_torque_nm(sp, stepper_[1], s.alpha_r, s.alpha_dot_r);
+  });
   theta_ddot_ = (x_.theta_dot - w0) / dt;
   axle_accel_ = (forward_speed_m_s(pp, x_) - v0) / dt;
 }

@@ -215,6 +215,7 @@ TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
                                "' --no-videos", "MAGNAV_GL_PROVIDER=none");
   EXPECT_EQ(nogl.exit_code, 2);
   EXPECT_NE(nogl.err.find("no off-screen OpenGL"), std::string::npos) << nogl.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x"))) << "nothing is written when rendering cannot start";
   EXPECT_EQ(test::run_magnav("video /nonexistent --out x.mp4").exit_code, 2);
   EXPECT_EQ(test::run_magnav("video '" + dir.file("out/runs/paper-ir") + "' --out x.mp4 --size 13x7").exit_code, 2);
 }

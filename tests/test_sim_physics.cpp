@@ -11,20 +11,8 @@
 namespace magnav::sim {
 namespace {
 
-PlantState add(const PlantState& a, const PlantState& b, double k) {
-  PlantState r;
-  r.x = a.x + k * b.x, r.y = a.y + k * b.y, r.psi = a.psi + k * b.psi;
-  r.theta = a.theta + k * b.theta, r.theta_dot = a.theta_dot + k * b.theta_dot;
-  r.alpha_l = a.alpha_l + k * b.alpha_l, r.alpha_r = a.alpha_r + k * b.alpha_r;
-  r.alpha_dot_l = a.alpha_dot_l + k * b.alpha_dot_l, r.alpha_dot_r = a.alpha_dot_r + k * b.alpha_dot_r;
-  return r;
-}
-
 PlantState rk4(const PlantParams& p, const PlantState& s, double dt) {
-  auto f = [&](const PlantState& x) { return plant_derivative(p, x, 0.0, 0.0); };
-  PlantState k1 = f(s), k2 = f(add(s, k1, dt / 2)), k3 = f(add(s, k2, dt / 2)), k4 = f(add(s, k3, dt));
-  PlantState inc = add(add(add(k1, k2, 2.0), k3, 2.0), k4, 1.0);
-  return add(s, inc, dt / 6);
+  return plant_rk4_step(p, s, dt, [](const PlantState&, double& tl, double& tr) { tl = tr = 0.0; });
 }
 
 // Free wheels, no damping: the robot falls while rolling and yawing; nothing dissipates.

@@ -58,6 +58,10 @@ int run_figures(const FiguresArgs& a) {
   sim::Scenario mag_sc = sim::load_scenario_file(sdir + "/paper-magnetic.json");
   sim::Scenario ir_sc = sim::load_scenario_file(sdir + "/paper-ir.json");
   const auto [vw, vh] = parse_size(a.size);
+  // Everything that can fail for want of a font or OpenGL fails before any file is written.
+  auto font = render::Font::load_default();
+  auto gl = render::OffscreenGl::create(800, 600);
+  std::fprintf(stderr, "figures: OpenGL %s via %s\n", gl->version().c_str(), gl->provider().c_str());
   std::fprintf(stderr, "figures: simulating %s and %s\n", mag_sc.name.c_str(), ir_sc.name.c_str());
   render::RunData mag = run_data(mag_sc, sim::run_scenario(mag_sc));
   render::RunData ir = run_data(ir_sc, sim::run_scenario(ir_sc));
@@ -67,11 +71,7 @@ int run_figures(const FiguresArgs& a) {
   const sim::RunResult single = sim::run_scenario(single_sc);
 
   for (const render::RunData* r : {&ir, &mag}) {
-    const std::string dir = a.out + "/runs/" + r->scenario.name;
-    ScoredRun scored = score_run(r->run, r->scenario, dir + "/telemetry.csv");
-    write_telemetry_csv(dir + "/telemetry.csv", r->run.telemetry);
-    write_file_atomically(dir + "/metrics.json", scored.metrics.dump(2) + "\n");
-    write_file_atomically(dir + "/trace.json", sim::trace_to_json(r->run, r->scenario).dump(1) + "\n");
+    write_run_folder(a.out + "/runs/" + r->scenario.name, r->run, r->scenario);
   }
   const std::vector<std::string> names = {"IR Optical (Control)", "Magnetic (Proposed)"};
   ResultsTable table = build_results_table({ir.metrics, mag.metrics}, names, mag_sc.track);
@@ -80,9 +80,6 @@ int run_figures(const FiguresArgs& a) {
   write_file_atomically(a.out + "/table1/table1.tex", table_to_latex(table));
 
   std::fprintf(stderr, "figures: rendering\n");
-  auto font = render::Font::load_default();
-  auto gl = render::OffscreenGl::create(800, 600);
-  std::fprintf(stderr, "figures: OpenGL %s via %s\n", gl->version().c_str(), gl->provider().c_str());
   const std::string fig = a.out + "/figures";
   render::write_figure(fig, "fig5", 1050, 1300, font, [&](render::Canvas& c) { render::draw_fig5_hall_array(c, mag_sc); });
   render::write_figure(fig, "fig6", 1050, 900, font, [&](render::Canvas& c) { render::draw_fig6_track(c, mag_sc.track); });

@@ -31,11 +31,7 @@ int run_simulate(const SimulateArgs& a) {
   sim::Scenario sc = sim::scenario_from_resolved(doc, a.scenario);
   std::fprintf(stderr, "simulate: %s (seed %llu)\n", sc.name.c_str(), static_cast<unsigned long long>(sc.seed));
   sim::RunResult run = sim::run_scenario(sc);
-  ScoredRun scored = score_run(run, sc, a.out + "/telemetry.csv");
-  // Telemetry first, then the files that describe it; each appears whole or not at all.
-  write_telemetry_csv(a.out + "/telemetry.csv", run.telemetry);
-  write_file_atomically(a.out + "/metrics.json", scored.metrics.dump(2) + "\n");
-  write_file_atomically(a.out + "/trace.json", sim::trace_to_json(run, sc).dump(1) + "\n");
+  ScoredRun scored = write_run_folder(a.out, run, sc);
   std::printf("%s: %s, %s after %.2f s, %.0f of %.0f mm, RMSE %s mm\n", sc.name.c_str(),
               scored.metrics["status"].get<std::string>().c_str(), run.end_reason.c_str(), run.duration_s,
               scored.metrics["distance_mm"].get<double>(), sc.track.length_mm,

@@ -2,7 +2,10 @@
 
 #include "analysis/analyze.hpp"
 #include "analysis/report.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/telemetry.hpp"
+#include "sim/trace_json.hpp"
 
 namespace magnav::cli {
 
@@ -35,6 +38,14 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
                                {"hall_calibrated", run.hall_calibrated},
                                {"max_balance_period_jitter_us", run.max_balance_period_jitter_us}};
   return out;
+}
+
+ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc) {
+  ScoredRun scored = score_run(run, sc, dir + "/telemetry.csv");
+  write_telemetry_csv(dir + "/telemetry.csv", run.telemetry);
+  write_file_atomically(dir + "/metrics.json", scored.metrics.dump(2) + "\n");
+  write_file_atomically(dir + "/trace.json", sim::trace_to_json(run, sc).dump(1) + "\n");
+  return scored;
 }
 
 }  // namespace magnav::cli

@@ -20,4 +20,8 @@ struct ScoredRun {
 // object: status from the simulator, every window null.
 ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry_name);
 
+// A run folder: telemetry.csv, then metrics.json and trace.json (each file atomic).
+// Returns the scored run.
+ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc);
+
 }  // namespace magnav::cli
