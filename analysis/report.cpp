@@ -96,7 +96,11 @@ Cell whole_run_cell(const RunMetrics& m, const std::optional<double>& value, con
 
 Cell completion_cell(const RunMetrics& m) {
   std::string d = number("%.0f", m.distance_mm);
-  if (m.status == "completed") return {"Completed (" + d + " mm)", "Completed ($" + d + "$ mm)"};
+  if (m.status == "completed") {
+    // Completed means the whole track (to within the completion tolerance): say its length.
+    const std::string len = number("%.0f", m.track_length_mm);
+    return {"Completed (" + len + " mm)", "Completed ($" + len + "$ mm)"};
+  }
   if (m.status == "fell") return {"Fell at " + d + " mm", "Fell at $" + d + "$ mm"};
   return {"Aborted at " + d + " mm", "Aborted at $" + d + "$ mm"};
 }

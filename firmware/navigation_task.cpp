@@ -11,7 +11,8 @@ void NavigationTask::init(const FirmwareParams& p, Hal& hal, SteeringQueue& queu
   PidGains g;
   g.kp = p.steering.kp_mm_s_per_mm;
   g.ki = p.steering.ki_mm_s_per_mm_s;
-  g.kd = p.steering.kd_mm_s_per_mm_per_s;
+  const bool ir = p.modality == static_cast<int32_t>(Modality::ir);
+  g.kd = ir && !p.ir.use_derivative ? 0.0f : p.steering.kd_mm_s_per_mm_per_s;
   g.d_filter_tau_s = p.steering.d_filter_tau_s;
   g.out_min = -p.steering.max_mm_s;
   g.out_max = p.steering.max_mm_s;

@@ -76,6 +76,7 @@ const ParamSpec kTable[] = {
     INT("ir.line_level", "0|1", 0, 1, ir.line_level),
     REAL("ir.error_step_mm", "mm", 0.1f, 100, ir.error_step_mm),
     REAL("ir.lost_states", "states", 1, 10, ir.lost_states),
+    INT("ir.use_derivative", "0|1", 0, 1, ir.use_derivative),
     REAL("steering.rate_hz", "Hz", 1, 1000, steering.rate_hz),
     REAL("steering.kp_mm_s_per_mm", "(mm/s)/mm", 0, 1000, steering.kp_mm_s_per_mm),
     REAL("steering.ki_mm_s_per_mm_s", "(mm/s)/(mm s)", 0, 1000, steering.ki_mm_s_per_mm_s),

@@ -92,6 +92,9 @@ struct IrParams {
   int32_t line_level = 1;            // input level that means "on the black line"
   float error_step_mm = 4.0f;        // lateral error one state stands for
   float lost_states = 2.0f;          // |state| held toward the last side while lost
+  // The derivative of a three-level signal is a train of impulses, each a steering kick
+  // that feeds the limit cycle; by default the IR loop steers on P (and I) only.
+  int32_t use_derivative = 0;
 };
 
 struct SteeringParams {
