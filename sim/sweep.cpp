@@ -1,10 +1,12 @@
 #include "sim/sweep.hpp"
 
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <thread>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
 
@@ -104,21 +106,57 @@ Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run) {
   return scenario_from_resolved(d, spec.scenario_source);
 }
 
-std::vector<nlohmann::json> run_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, int jobs,
-                                      const ScoreFn& score, const ProgressFn& progress) {
-  std::vector<nlohmann::json> results(runs.size());
-  std::atomic<std::size_t> next{0}, done{0};
+std::string sweep_fingerprint(const SweepSpec& spec) {
+  nlohmann::json what = {{"scenario", spec.scenario}, {"seeds", spec.seeds}, {"columns", spec.columns}};
+  for (const GridAxis& a : spec.grid) what["grid"].push_back({a.path, a.values});
+  // FNV-1a over the canonical dump: stable across runs and machines.
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : what.dump()) h = (h ^ c) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+SweepOutcome run_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, int jobs, const ScoreFn& score,
+                       const ProgressFn& progress, const SweepControl& control) {
+  SweepOutcome out;
+  out.results.assign(runs.size(), nullptr);
+  const std::string fingerprint = sweep_fingerprint(spec);
+  auto cache_file = [&](const SweepRun& r) { return control.cache_dir + "/run-" + std::to_string(r.index) + ".json"; };
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!control.cache_dir.empty() && std::filesystem::exists(cache_file(runs[i]))) {
+      try {
+        nlohmann::json cached = parse_json_file(cache_file(runs[i]));
+        if (cached.value("sweep_fingerprint", "") == fingerprint && cached.contains("metrics")) {
+          out.results[i] = cached["metrics"];
+          ++out.resumed;
+          continue;
+        }
+      } catch (const InputError&) {
+        // Unreadable: run it again.
+      }
+    }
+    todo.push_back(i);
+  }
+  std::atomic<std::size_t> next{0}, done{out.resumed};
   std::mutex mutex;
   std::exception_ptr failure;
   auto worker = [&] {
-    for (std::size_t i = next++; i < runs.size(); i = next++) {
+    for (std::size_t k = next++; k < todo.size(); k = next++) {
+      if (control.stop && control.stop->load()) return;
+      const std::size_t i = todo[k];
       try {
         const Scenario sc = sweep_scenario(spec, runs[i]);
-        results[i] = score(sc, run_scenario(sc));
+        out.results[i] = score(sc, run_scenario(sc));
+        if (!control.cache_dir.empty()) {
+          const nlohmann::json cached = {{"sweep_fingerprint", fingerprint}, {"run", runs[i].index}, {"metrics", out.results[i]}};
+          write_file_atomically(cache_file(runs[i]), cached.dump() + "\n");
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
-        next = runs.size();  // stop handing out work
+        next = todo.size();  // stop handing out work
         return;
       }
       const std::size_t d = ++done;
@@ -133,7 +171,8 @@ std::vector<nlohmann::json> run_sweep(const SweepSpec& spec, const std::vector<S
   worker();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  return results;
+  for (const auto& r : out.results) out.complete = out.complete && !r.is_null();
+  return out;
 }
 
 }  // namespace magnav::sim

@@ -4,6 +4,7 @@
 // are reproducible and shards can be merged by a batch scheduler.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -48,8 +49,26 @@ void set_json_path(nlohmann::json& doc, const std::string& dotted, const nlohman
 using ScoreFn = std::function<nlohmann::json(const Scenario&, const RunResult&)>;
 using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 
+struct SweepControl {
+  // Each finished run is also written to cache_dir/run-<index>.json (atomically) and, on
+  // a later call, read back instead of being run again: a killed sweep resumes.
+  std::string cache_dir;
+  // Set (e.g. by a SIGTERM handler) to stop handing out runs; runs in flight finish.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct SweepOutcome {
+  std::vector<nlohmann::json> results;  // null for runs not done (stopped)
+  std::size_t resumed = 0;              // read back from the cache
+  bool complete = true;
+};
+
 // Runs `runs` on `jobs` threads; result i is score(run i). Deterministic.
-std::vector<nlohmann::json> run_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, int jobs,
-                                      const ScoreFn& score, const ProgressFn& progress);
+SweepOutcome run_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, int jobs, const ScoreFn& score,
+                       const ProgressFn& progress, const SweepControl& control = {});
+
+// A fingerprint of what a sweep computes (scenario, grid, seeds, columns), so that cached
+// runs of a different sweep are never reused.
+std::string sweep_fingerprint(const SweepSpec& spec);
 
 }  // namespace magnav::sim

@@ -222,3 +222,44 @@ TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
 
 }  // namespace
 }  // namespace magnav
+
+namespace magnav {
+namespace {
+
+// SIGTERM in the middle of a sweep keeps only complete files; a rerun resumes from them
+// and ends with the same rows as a sweep that was never interrupted.
+TEST(CliSweep, SigtermKeepsCompleteRunsAndARerunResumes) {
+  test::TempDir dir;
+  std::string sweep = dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-magnetic.json") +
+                                              R"(", "seeds": {"first": 1, "count": 40}, "columns": ["status", "overall.rmse_mm"]})");
+  ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --jobs 2 --out '" + dir.file("whole") + "'").exit_code, 0);
+
+  const pid_t pid = test::spawn_magnav({"sweep", sweep, "--jobs", "1", "--out", dir.file("cut")}, dir.file("err"));
+  // Wait until some runs are on disk, then stop it.
+  for (int i = 0; i < 400; ++i) {
+    std::error_code ec;
+    if (std::filesystem::exists(dir.file("cut/runs/run-5.json"), ec)) break;
+    ::usleep(10000);
+  }
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(test::wait_exit_code(pid), 143) << test::slurp(dir.file("err"));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("cut/runs.csv")));
+  int kept = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir.file("cut/runs"))) {
+    const std::string name = e.path().filename().string();
+    EXPECT_EQ(name.find(".tmp"), std::string::npos) << "temporary file left behind: " << name;
+    nlohmann::json j;
+    EXPECT_NO_THROW(j = nlohmann::json::parse(test::slurp(e.path().string()))) << name;
+    ++kept;
+  }
+  ASSERT_GT(kept, 0);
+  ASSERT_LT(kept, 40) << "the sweep finished before it could be stopped";
+
+  auto resumed = test::run_magnav("sweep '" + sweep + "' --jobs 2 --out '" + dir.file("cut") + "'");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resumed " + std::to_string(kept) + " runs"), std::string::npos) << resumed.err;
+  EXPECT_EQ(test::slurp(dir.file("cut/runs.csv")), test::slurp(dir.file("whole/runs.csv")));
+}
+
+}  // namespace
+}  // namespace magnav

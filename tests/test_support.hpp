@@ -7,8 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace magnav::test {
 
@@ -60,6 +63,30 @@ inline CommandResult run_magnav(const std::string& args, const std::string& env 
   r.out = slurp(tmp.file("out"));
   r.err = slurp(tmp.file("err"));
   return r;
+}
+
+// Starts `magnav ARGS` in the background (no shell between: signals reach it directly).
+inline pid_t spawn_magnav(const std::vector<std::string>& args, const std::string& err_file) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::FILE* err = std::freopen(err_file.c_str(), "w", stderr);
+    (void)err;
+    std::FILE* out = std::freopen("/dev/null", "w", stdout);
+    (void)out;
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(MAGNAV_BINARY));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(MAGNAV_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+inline int wait_exit_code(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 }  // namespace magnav::test

@@ -1,6 +1,8 @@
 // magnav sweep SWEEP.json --jobs N [--shard i/n] [--out DIR]: seeds x grid on a thread
 // pool; runs.csv (one row per run) and summary.json (per grid point).
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -16,6 +18,10 @@
 namespace magnav::cli {
 
 namespace {
+
+// Set by SIGTERM/SIGINT: the sweep stops handing out runs and keeps what it finished.
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop = true; }
 
 struct SweepArgs {
   std::string file;
@@ -72,7 +78,13 @@ int run_sweep_command(const SweepArgs& a) {
   std::fprintf(stderr, "sweep %s: %zu runs (shard %zu/%zu of %zu), %d jobs\n", spec.name.c_str(), runs.size(), shard,
                shards, all.size(), a.jobs);
   std::size_t last_pct = 101;
-  auto results = sim::run_sweep(
+  g_stop = false;
+  std::signal(SIGTERM, on_stop_signal);
+  std::signal(SIGINT, on_stop_signal);
+  sim::SweepControl control;
+  control.cache_dir = a.out + "/runs";
+  control.stop = &g_stop;
+  sim::SweepOutcome outcome = sim::run_sweep(
       spec, runs, a.jobs,
       [](const sim::Scenario& sc, const sim::RunResult& run) { return score_run(run, sc, "(in memory)").metrics; },
       [&](std::size_t done, std::size_t total) {
@@ -81,7 +93,19 @@ int run_sweep_command(const SweepArgs& a) {
           std::fprintf(stderr, "sweep: %zu/%zu runs\n", done, total);
           last_pct = pct;
         }
-      });
+      },
+      control);
+  std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGINT, SIG_DFL);
+  if (outcome.resumed > 0) std::fprintf(stderr, "sweep: resumed %zu runs already in %s\n", outcome.resumed, control.cache_dir.c_str());
+  if (!outcome.complete) {
+    std::size_t kept = 0;
+    for (const auto& r : outcome.results) kept += !r.is_null();
+    std::fprintf(stderr, "sweep: stopped with %zu of %zu runs done (kept in %s); run again to resume\n", kept, runs.size(),
+                 control.cache_dir.c_str());
+    return 143;
+  }
+  const std::vector<nlohmann::json>& results = outcome.results;
 
   std::string csv = "run,seed";
   for (const auto& ax : spec.grid) csv += "," + ax.path;

@@ -1,0 +1,21 @@
+# libFuzzer targets, built with clang as their own project (scripts/fuzz.sh):
+#   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++
+cmake_minimum_required(VERSION 3.22)
+project(magnav_fuzz LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+find_package(nlohmann_json 3.10 REQUIRED)
+set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_library(fuzz_sut STATIC
+  ${root}/core/atomic_file.cpp ${root}/core/json_reader.cpp ${root}/core/telemetry.cpp
+  ${root}/core/track.cpp ${root}/core/track_json.cpp ${root}/analysis/limits.cpp
+  ${root}/firmware/params.cpp ${root}/firmware/params_json.cpp)
+target_include_directories(fuzz_sut PUBLIC ${root})
+target_link_libraries(fuzz_sut PUBLIC nlohmann_json::nlohmann_json)
+target_compile_options(fuzz_sut PUBLIC -fsanitize=fuzzer-no-link,address,undefined -g -O1)
+foreach(t telemetry_csv track_json limits firmware_params)
+  add_executable(fuzz_${t} fuzz_${t}.cpp)
+  target_link_libraries(fuzz_${t} PRIVATE fuzz_sut)
+  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined -g -O1)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
