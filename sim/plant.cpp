@@ -19,8 +19,8 @@ Coefficients coefficients(const PlantParams& p) {
 
 // Yaw inertia of the whole robot about the vertical through the axle centre; the wheels
 // count as point masses at +-d/2 plus their inertia about a diameter (J / 2 each).
-double yaw_inertia(const PlantParams& p, double theta) {
-  const double s = std::sin(theta), c = std::cos(theta), half = p.track_width_m / 2;
+double yaw_inertia(const PlantParams& p, double s, double c) {
+  const double half = p.track_width_m / 2;
   const double body = p.yaw_inertia_kg_m2 * c * c + (p.roll_inertia_kg_m2 + p.body_mass_kg * p.com_height_m * p.com_height_m) * s * s;
   return body + 2 * p.wheel_mass_kg * half * half + p.wheel_inertia_kg_m2;
 }
@@ -52,7 +52,7 @@ PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, 
   const double theta_ddot = (k.A * f2 - m12 * f1) / det;
   // Yaw: d/dt(I_psi psi') = torque from the wheel forces; the wheels' spin inertia adds.
   const double d = p.track_width_m, r = p.wheel_radius_m;
-  const double i_psi = yaw_inertia(p, s.theta);
+  const double i_psi = yaw_inertia(p, sn, cs);
   const double di_psi = 2 * k.I_tilt * sn * cs;
   // The COM sits l sin(th) ahead of the axle: yawing with forward speed v costs
   // m l sin(th) v psi' (the Chaplygin-sleigh coupling; the centrifugal force in f1 is its twin).
@@ -85,7 +85,7 @@ double plant_energy_j(const PlantParams& p, const PlantState& s) {
   const double psi_dot = yaw_rate_rad_s(p, s);
   const double d = p.track_width_m, r = p.wheel_radius_m;
   const double kinetic = 0.5 * k.A * phi_dot * phi_dot + k.B * cs * phi_dot * s.theta_dot + 0.5 * k.C * s.theta_dot * s.theta_dot +
-                         0.5 * (yaw_inertia(p, s.theta) + p.wheel_inertia_kg_m2 * d * d / (2 * r * r)) * psi_dot * psi_dot;
+                         0.5 * (yaw_inertia(p, std::sin(s.theta), cs) + p.wheel_inertia_kg_m2 * d * d / (2 * r * r)) * psi_dot * psi_dot;
   return kinetic + k.mgl * cs;
 }
 

@@ -43,6 +43,11 @@ TEST(SimRuns, MagneticCompletesThePaperTrackBalanced) {
   EXPECT_NEAR(o.metrics.primary.overall.iae_mm_s, 30.9, 0.25 * 30.9);
   // Tracking stays well inside the array's reach everywhere.
   EXPECT_LT(*o.metrics.primary.overall.max_abs_mm, 25.0);
+  // The rest of the paper's magnetic column, each within 25 %.
+  EXPECT_NEAR(*o.metrics.primary.straight.stats.max_abs_mm, 0.6, 0.15);
+  EXPECT_NEAR(*o.metrics.primary.turn90.stats.max_abs_mm, 8.0, 2.0);
+  EXPECT_NEAR(*o.metrics.primary.light_zone.stats.max_abs_mm, 8.2, 2.05);
+  EXPECT_NEAR(*o.metrics.primary.overall.rmse_mm, 2.14, 0.535);
 }
 
 TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
@@ -51,8 +56,26 @@ TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
   // Paper: track lost at 789 mm; the band the issue asks for is 700-880 mm.
   EXPECT_GE(o.metrics.distance_mm, 700);
   EXPECT_LE(o.metrics.distance_mm, 880);
-  // Paper: first 90-degree turn max 16 mm (+-25 %).
+  // Paper: first 90-degree turn max 16 mm and straightaway 1.8 mm (+-25 %).
   EXPECT_NEAR(*o.metrics.primary.turn90.stats.max_abs_mm, 16.0, 4.0);
+  EXPECT_NEAR(*o.metrics.primary.straight.stats.max_abs_mm, 1.8, 0.45);
+}
+
+// Over 100 seeds (sensor spreads, noise, biases, start tilt): magnetic completes in at
+// least 99 %, IR fails in the light zone in at least 95 %.
+TEST(SimRuns, RobustnessOverAHundredSeeds) {
+  auto count = [](const std::string& scenario, const std::function<bool(const RunMetrics&)>& pred) {
+    int n = 0;
+    for (int seed = 1; seed <= 100; ++seed) {
+      Outcome o = simulate(scenario, [seed](nlohmann::json& d) { d["seed"] = seed; });
+      n += pred(o.metrics);
+    }
+    return n;
+  };
+  EXPECT_GE(count("paper-magnetic.json", [](const RunMetrics& m) { return m.status == "completed"; }), 99);
+  EXPECT_GE(count("paper-ir.json", [](const RunMetrics& m) {
+              return m.status == "track_lost" && m.distance_mm >= 740 && m.distance_mm <= 1163;
+            }), 95);
 }
 
 TEST(SimRuns, TheLightIsTheMechanism) {
