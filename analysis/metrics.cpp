@@ -126,7 +126,6 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   for (RegionKind k : kKinds) {
     KindMetrics& km = select_kind(m, k);
     const std::size_t ki = static_cast<std::size_t>(k);
-    km.present = std::any_of(track.regions.begin(), track.regions.end(), [k](const TrackRegion& r) { return r.kind == k; });
     km.stats = acc[kKind + ki].result();
     if (k == RegionKind::curve) km.steady_state_mm = abs_mean(acc[kKindSteady + ki].result());
   }

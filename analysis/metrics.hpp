@@ -42,7 +42,6 @@ struct SegmentMetrics {
 struct KindMetrics {
   ErrorStats stats;                        // all samples in regions of this kind
   std::optional<double> steady_state_mm;   // curve: over all curve regions
-  bool present = false;                    // the track declares a region of this kind
 };
 
 struct ChannelMetrics {
