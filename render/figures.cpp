@@ -133,7 +133,6 @@ void draw_fig6_track(Canvas& c, const Track& t) {
   for (const LightZone& z : t.light_zones) y1 = std::max(y1, z.centre.y_mm + z.radius_mm), x1 = std::max(x1, z.centre.x_mm + z.radius_mm);
   equal_aspect(p, x0 - 250, x1 + 520, y0 - 120, y1 + 80);
   draw_light_zones(p, c, t);
-  const double mm_px = p.frame().width / 3000.0;
   draw_track_line(p, c, t, palette::black, std::max(2.0, t.line_width_mm * (p.px(1) - p.px(0))));
   for (const LightZone& z : t.light_zones) {
     c.text({p.px(z.centre.x_mm), p.py(z.centre.y_mm + z.radius_mm) - st.small_px * 0.4},
@@ -166,7 +165,6 @@ void draw_fig6_track(Canvas& c, const Track& t) {
   const double sb = p.px(200) - p.px(0), bx = p.frame().x + st.font_px, by = p.frame().y + p.frame().height - st.font_px;
   c.polyline({{bx, by}, {bx + sb, by}}, palette::black, st.line_px);
   c.text({bx + sb / 2, by - st.small_px * 0.4}, "200 mm", st.small_px, palette::black, Align::center);
-  (void)mm_px;
 }
 
 void draw_fig8_timeline(Canvas& c, const sim::Trace& dual, const sim::Trace& single, int64_t w0) {

@@ -103,15 +103,19 @@ TEST_F(FirmwareTest, LeaningForwardDrivesTheWheelsForward) {
 
 TEST_F(FirmwareTest, StaleSteeringDecaysToZero) {
   calibrate_and_arm();
-  // Drive the queue by hand: one command, then silence (no navigation ticks).
-  SteeringQueue* q = nullptr;
-  (void)q;
-  hal.adc[0] = hal.adc[1] = hal.adc[2] = hal.adc[3] = hal.adc[4] = 2048;
-  run_ticks(4);  // navigation sends commands; with no line the robot sees "lost"
-  float before = fw.balance().steering_mm_s();
+  // The line under the left sensors: the robot is right of it and steers left (< 0).
+  for (int i = 0; i < 5; ++i) hal.adc[i] = static_cast<uint16_t>(1.65 / 3.3 * 4095);
+  hal.adc[0] = hal.adc[1] = static_cast<uint16_t>(1.95 / 3.3 * 4095);
+  run_ticks(40);
+  const float steering = fw.balance().steering_mm_s();
+  ASSERT_LT(steering, -10.0f);
+  // The navigation task goes quiet: the last command holds until the timeout ...
+  const int hold = static_cast<int>(params.safety.steer_timeout_s * 200) - 2;
+  run_ticks(hold, /*navigation=*/false);
+  EXPECT_FLOAT_EQ(fw.balance().steering_mm_s(), steering);
+  // ... then decays with steer_decay_tau_s toward zero.
   run_ticks(200, /*navigation=*/false);
-  EXPECT_LE(std::abs(fw.balance().steering_mm_s()), std::abs(before));
-  EXPECT_NEAR(fw.balance().steering_mm_s(), 0.0f, 1e-3f);
+  EXPECT_NEAR(fw.balance().steering_mm_s(), 0.0f, 1e-3f * std::abs(steering));
 }
 
 TEST_F(FirmwareTest, LineLostBrakesToAStandstillWhileBalancing) {
