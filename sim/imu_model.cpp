@@ -28,33 +28,37 @@ void ImuModel::update(const ImuKinematics& k, double dt) {
   const double a_up = -h * (s * k.theta_ddot + c * k.theta_dot * k.theta_dot);
   // Specific force = a - g, seen in the body frame.
   const double f_fwd = a_fwd, f_up = a_up + kG;
-  double ax = (f_fwd * c - f_up * s) / kG;
-  double az = (f_fwd * s + f_up * c) / kG;
-  // White noise sampled at this step's rate, before the DLPF narrows it.
-  const double bw = 0.5 / dt;
-  const double vib = k.motors_on ? p_.vibration_g_rms * std::sqrt(bw / p_.dlpf_hz) : 0.0;
-  ax += rng_.normal(0.0, p_.accel_noise_g_rthz * std::sqrt(bw)) + rng_.normal(0.0, vib);
-  az += rng_.normal(0.0, p_.accel_noise_g_rthz * std::sqrt(bw)) + rng_.normal(0.0, vib);
-  bias_dps_ += rng_.normal(0.0, p_.gyro_bias_walk_dps_rts * std::sqrt(dt));
-  double gy = k.theta_dot * kRadToDeg + bias_dps_ + p_.gyro_g_sensitivity_dps_per_g * (ax) +
-              rng_.normal(0.0, p_.gyro_noise_dps_rthz * std::sqrt(bw));
+  const double ax = (f_fwd * c - f_up * s) / kG;
+  const double az = (f_fwd * s + f_up * c) / kG;
+  const double gy = k.theta_dot * kRadToDeg + p_.gyro_g_sensitivity_dps_per_g * ax;
   if (!primed_) {
     ax_g_ = ax, az_g_ = az, gy_dps_ = gy;
     primed_ = true;
   }
+  // The DLPF on the motion; noise is added at read time (see read()).
   const double a = dt / (dt + 1.0 / (2.0 * 3.14159265358979 * p_.dlpf_hz));
   ax_g_ += a * (ax - ax_g_);
   az_g_ += a * (az - az_g_);
   gy_dps_ += a * (gy - gy_dps_);
+  motors_on_ = k.motors_on;
+  since_read_s_ += dt;
 }
 
 bool ImuModel::read(fw::ImuRaw& out) {
   if (p_.read_failure_probability > 0.0 && rng_.uniform() < p_.read_failure_probability) return false;
-  out.ax = quantise(ax_g_, p_.accel_lsb_per_g);
+  // White noise through the first-order DLPF has the variance of its noise bandwidth,
+  // pi/2 fc; its correlation time (1/(2 pi fc) = 3.6 ms at 44 Hz) is under the 5 ms between
+  // reads, so independent draws per read are the same process, 15x cheaper than per step.
+  const double enbw = 3.14159265358979 / 2 * p_.dlpf_hz;
+  const double vib = motors_on_ ? p_.vibration_g_rms : 0.0;
+  const double sa = std::sqrt(p_.accel_noise_g_rthz * p_.accel_noise_g_rthz * enbw + vib * vib);
+  bias_dps_ += rng_.normal(0.0, p_.gyro_bias_walk_dps_rts * std::sqrt(since_read_s_));
+  since_read_s_ = 0.0;
+  out.ax = quantise(ax_g_ + rng_.normal(0.0, sa), p_.accel_lsb_per_g);
   out.ay = 0;
-  out.az = quantise(az_g_, p_.accel_lsb_per_g);
+  out.az = quantise(az_g_ + rng_.normal(0.0, sa), p_.accel_lsb_per_g);
   out.gx = 0;
-  out.gy = quantise(gy_dps_, p_.gyro_lsb_per_dps);
+  out.gy = quantise(gy_dps_ + bias_dps_ + rng_.normal(0.0, p_.gyro_noise_dps_rthz * std::sqrt(enbw)), p_.gyro_lsb_per_dps);
   out.gz = 0;
   return true;
 }

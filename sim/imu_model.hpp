@@ -18,7 +18,7 @@ struct ImuParams {
   double gyro_bias_walk_dps_rts = 0.002;
   double gyro_g_sensitivity_dps_per_g = 0.1;
   double accel_noise_g_rthz = 400e-6;
-  double vibration_g_rms = 0.02;         // stepper vibration reaching the sensor
+  double vibration_g_rms = 0.02;         // stepper vibration in the readings (after the DLPF)
   double dlpf_hz = 44.0;
   double accel_lsb_per_g = 16384.0;
   double gyro_lsb_per_dps = 131.0;
@@ -35,7 +35,7 @@ struct ImuKinematics {
 class ImuModel {
  public:
   void init(const ImuParams& p, Rng rng);
-  // Advances the DLPF and the bias walk by dt with the truth at the end of the step.
+  // Advances the DLPF by dt with the truth at the end of the step.
   void update(const ImuKinematics& k, double dt_s);
   // What a register read returns now; false for a failed I2C transaction.
   bool read(fw::ImuRaw& out);
@@ -45,7 +45,9 @@ class ImuModel {
   ImuParams p_;
   Rng rng_;
   double bias_dps_ = 0;
-  double ax_g_ = 0, az_g_ = 1, gy_dps_ = 0;  // after the DLPF
+  double ax_g_ = 0, az_g_ = 1, gy_dps_ = 0;  // the motion after the DLPF, noise-free
+  double since_read_s_ = 0.0;
+  bool motors_on_ = false;
   bool primed_ = false;
 };
 
