@@ -233,7 +233,18 @@ SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic)
   light_ = upload(l, GL_TRIANGLES);
 }
 
+void SceneRenderer::release_robot() {
+  if (!robot_) return;
+  const GlApi& g = gl_.gl();
+  for (Mesh* m : {&robot_body_, &robot_wheels_[0], &robot_wheels_[1]}) {
+    g.DeleteBuffers(1, &m->vbo);
+    g.DeleteVertexArrays(1, &m->vao);
+  }
+  robot_ = false;
+}
+
 SceneRenderer::~SceneRenderer() {
+  release_robot();
   const GlApi& g = gl_.gl();
   for (Mesh* m : {&world_, &light_}) {
     g.DeleteBuffers(1, &m->vbo);
@@ -321,25 +332,29 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
   body.rotate(Eigen::AngleAxisf(static_cast<float>(pose.heading_rad), Vec3f::UnitZ()));
   Eigen::Affine3f chassis = body;
   chassis.rotate(Eigen::AngleAxisf(static_cast<float>(pose.pitch_rad), Vec3f::UnitY()));
-  Mesh body_mesh = upload(robot_body(look), GL_TRIANGLES);
-  draw(body_mesh, chassis.matrix(), cam, 0.0f);
+  // The robot's meshes depend only on its look: built once, reused every frame.
+  if (!robot_ || !(robot_look_ == look)) {
+    release_robot();
+    robot_body_ = upload(robot_body(look), GL_TRIANGLES);
+    for (int side = 0; side < 2; ++side) {
+      std::vector<float> w;
+      const float y = static_cast<float>(look.track_width_mm / 2) * (side == 0 ? 1.0f : -1.0f);
+      wheel(w, y, static_cast<float>(look.wheel_radius_mm), 12.0f);
+      robot_wheels_[side] = upload(w, GL_TRIANGLES);
+    }
+    robot_ = true;
+    robot_look_ = look;
+  }
+  draw(robot_body_, chassis.matrix(), cam, 0.0f);
   for (int side = 0; side < 2; ++side) {
-    std::vector<float> w;
-    const float y = static_cast<float>(look.track_width_mm / 2) * (side == 0 ? 1.0f : -1.0f);
-    wheel(w, y, static_cast<float>(look.wheel_radius_mm), 12.0f);
-    Mesh wheel_mesh = upload(w, GL_TRIANGLES);
     Eigen::Affine3f wt = body;
     // Wheels turn with the body's pitch plus their own angle relative to it.
     const double angle = pose.pitch_rad + (side == 0 ? pose.wheel_left_rad : pose.wheel_right_rad);
     wt.rotate(Eigen::AngleAxisf(static_cast<float>(angle), Vec3f::UnitY()));
-    draw(wheel_mesh, wt.matrix(), cam, 0.0f);
-    g.DeleteBuffers(1, &wheel_mesh.vbo);
-    g.DeleteVertexArrays(1, &wheel_mesh.vao);
+    draw(robot_wheels_[side], wt.matrix(), cam, 0.0f);
   }
-  for (Mesh* m : {&path_mesh, &body_mesh}) {
-    g.DeleteBuffers(1, &m->vbo);
-    g.DeleteVertexArrays(1, &m->vao);
-  }
+  g.DeleteBuffers(1, &path_mesh.vbo);
+  g.DeleteVertexArrays(1, &path_mesh.vao);
   return gl_.read_bgr();
 }
 

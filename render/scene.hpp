@@ -23,6 +23,7 @@ struct RobotPose {
 struct RobotLook {
   double wheel_radius_mm = 42, track_width_mm = 190, lookahead_mm = 80, sensor_height_mm = 7;
   bool magnetic = true;  // which end leads: the Hall array (magnetic) or the IR modules
+  bool operator==(const RobotLook&) const = default;
 };
 
 struct Camera {
@@ -74,12 +75,15 @@ class SceneRenderer {
   Mesh upload(const std::vector<float>& vertices, unsigned mode);
   void draw(const Mesh& m, const Eigen::Matrix4f& model, const Camera& cam, float unlit);
   std::vector<float> robot_body(const RobotLook& look) const;
+  void release_robot();
 
   OffscreenGl& gl_;
   unsigned program_ = 0;
   int u_mvp_ = -1, u_model_ = -1, u_unlit_ = -1;
   Mesh world_, light_;
-  std::vector<Mesh> garbage_;
+  Mesh robot_body_, robot_wheels_[2];
+  RobotLook robot_look_;
+  bool robot_ = false;
 };
 
 }  // namespace magnav::render
