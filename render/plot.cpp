@@ -54,17 +54,24 @@ void Plot::set_y_ticks(const std::vector<double>& ticks, const std::vector<std::
   y_labels_ = labels;
 }
 
+void Plot::set_x_ticks(const std::vector<double>& ticks, const std::vector<std::string>& labels) {
+  x_ticks_ = ticks;
+  x_labels_ = labels;
+}
+
 void Plot::axes(const std::string& xlabel, const std::string& ylabel, const std::string& title) {
   const Rgb grid{225, 225, 225};
-  const auto xt = nice_ticks(x0_, x1_, std::max(3, static_cast<int>(frame_.width / (5 * s_.font_px))));
+  const auto xt = x_ticks_.empty() ? nice_ticks(x0_, x1_, std::max(3, static_cast<int>(frame_.width / (5 * s_.font_px))))
+                                   : x_ticks_;
   const auto yt = y_ticks_.empty() ? nice_ticks(y0_, y1_, 5) : y_ticks_;
   const double xs = xt.size() > 1 ? xt[1] - xt[0] : 1, ys = yt.size() > 1 ? yt[1] - yt[0] : 1;
   const double tick = s_.font_px * 0.3;
-  for (double x : xt) {
+  for (std::size_t i = 0; i < xt.size(); ++i) {
+    const double x = xt[i];
     c_.polyline({{px(x), frame_.y}, {px(x), frame_.y + frame_.height}}, grid, s_.axis_px * 0.6);
     c_.polyline({{px(x), frame_.y + frame_.height}, {px(x), frame_.y + frame_.height + tick}}, palette::black, s_.axis_px);
-    c_.text({px(x), frame_.y + frame_.height + tick + s_.small_px * 1.05}, format_tick(x, xs), s_.small_px, palette::black,
-            Align::center);
+    c_.text({px(x), frame_.y + frame_.height + tick + s_.small_px * 1.05}, x_labels_.empty() ? format_tick(x, xs) : x_labels_[i],
+            s_.small_px, palette::black, Align::center);
   }
   for (std::size_t i = 0; i < yt.size(); ++i) {
     const double y = yt[i];

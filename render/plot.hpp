@@ -42,6 +42,8 @@ class Plot {
   void marker(double x, double y, Rgb c, const std::string& text = "");
   void legend(Corner corner = Corner::top_right);
   void set_y_ticks(const std::vector<double>& ticks, const std::vector<std::string>& labels);
+  // Explicit x ticks (e.g. decades on a log10 axis).
+  void set_x_ticks(const std::vector<double>& ticks, const std::vector<std::string>& labels);
 
   // "Nice" tick positions covering [lo, hi] with about `target` steps of 1, 2 or 5 x 10^k.
   static std::vector<double> nice_ticks(double lo, double hi, int target = 5);
@@ -57,8 +59,8 @@ class Plot {
   PlotStyle s_;
   double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
   std::vector<Entry> legend_;
-  std::vector<double> y_ticks_;
-  std::vector<std::string> y_labels_;
+  std::vector<double> y_ticks_, x_ticks_;
+  std::vector<std::string> y_labels_, x_labels_;
 };
 
 std::string format_tick(double v, double step);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build, and regenerate everything into out/ (or
 # the folder given as the first argument): the paper's two runs, its figures (PNG + SVG),
-# Table I, the videos of both runs, the robustness sweeps and the tracks' geometry.
+# Table I, the videos of both runs, the robustness sweeps, the studies beyond the paper
+# (MAGNAV_SKIP_STUDIES=1 skips them) and the tracks' geometry.
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$repo_root/scripts/setup.sh"
@@ -14,6 +15,11 @@ scenarios="$repo_root/scenarios"
 for sweep in robustness-magnetic robustness-ir; do
   "$magnav" sweep "$scenarios/sweeps/$sweep.json" --jobs "${MAGNAV_JOBS:-2}" --out "$out/sweeps/$sweep"
 done
+
+if [ "${MAGNAV_SKIP_STUDIES:-0}" != 1 ]; then
+  "$magnav" studies --scenarios "$scenarios" --out "$out/studies" --seeds "${MAGNAV_STUDY_SEEDS:-30}" \
+    --jobs "${MAGNAV_JOBS:-2}" > /dev/null
+fi
 
 mkdir -p "$out/tracks"
 for track in "$scenarios"/tracks/*.json; do

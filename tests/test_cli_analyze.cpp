@@ -263,3 +263,27 @@ TEST(CliSweep, SigtermKeepsCompleteRunsAndARerunResumes) {
 
 }  // namespace
 }  // namespace magnav
+
+namespace magnav {
+namespace {
+
+TEST(CliStudies, TheLightStudyFindsWhereIrBreaksAndMagneticIsFlat) {
+  test::TempDir dir;
+  auto r = test::run_magnav("studies --scenarios '" + test::source_path("scenarios") + "' --seeds 2 --out '" + dir.file("s") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"lux/lux.png", "lux/lux.svg", "lux/summary.md"}) EXPECT_TRUE(std::filesystem::exists(dir.file("s/") + f)) << f;
+  const std::string md = test::slurp(dir.file("s/lux/summary.md"));
+  EXPECT_NE(md.find("| 100 | 100 % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 100000 | 0 % |"), std::string::npos) << md;
+  // The crossing comes from the IR model's saturation, between 4 and 12 klux.
+  const auto at = md.find("falls below 50 % at about ");
+  ASSERT_NE(at, std::string::npos) << md;
+  const double lux = std::stod(md.substr(at + 26));
+  EXPECT_GT(lux, 4000);
+  EXPECT_LT(lux, 12000);
+  EXPECT_NE(md.find("Magnetic completion stays above 50 % everywhere"), std::string::npos) << md;
+  EXPECT_EQ(test::run_magnav("studies --seeds 0").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace magnav
