@@ -267,7 +267,7 @@ TEST(CliSweep, SigtermKeepsCompleteRunsAndARerunResumes) {
 namespace magnav {
 namespace {
 
-TEST(CliStudies, TheLightStudyFindsWhereIrBreaksAndMagneticIsFlat) {
+TEST(CliStudies, LightSpeedAndSchedulingStudies) {
   test::TempDir dir;
   auto r = test::run_magnav("studies --scenarios '" + test::source_path("scenarios") + "' --seeds 2 --out '" + dir.file("s") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -282,6 +282,19 @@ TEST(CliStudies, TheLightStudyFindsWhereIrBreaksAndMagneticIsFlat) {
   EXPECT_GT(lux, 4000);
   EXPECT_LT(lux, 12000);
   EXPECT_NE(md.find("Magnetic completion stays above 50 % everywhere"), std::string::npos) << md;
+  // Speed (lights off): IR loses a corner somewhere above the paper's speed; magnetic does not.
+  const std::string speed = test::slurp(dir.file("s/speed/summary.md"));
+  const auto ir_at = speed.find("IR completion falls below 50 % at about ");
+  ASSERT_NE(ir_at, std::string::npos) << speed;
+  const double v = std::stod(speed.substr(ir_at + 40));
+  EXPECT_GT(v, 140);
+  EXPECT_LT(v, 400);
+  EXPECT_NE(speed.find("magnetic completes in at least half the runs up to 400 mm/s"), std::string::npos) << speed;
+  // Scheduling: on one core the balance jitter is the navigation time; on two it is not.
+  const std::string sched = test::slurp(dir.file("s/scheduling/summary.md"));
+  EXPECT_NE(sched.find("| 8000 | 14.00 |"), std::string::npos) << sched;
+  EXPECT_NE(sched.find("| 8014.00 |"), std::string::npos) << sched;
+  for (const char* f : {"speed/speed.png", "scheduling/scheduling.svg"}) EXPECT_TRUE(std::filesystem::exists(dir.file("s/") + f)) << f;
   EXPECT_EQ(test::run_magnav("studies --seeds 0").exit_code, 2);
 }
 

@@ -1,8 +1,12 @@
-// magnav studies: questions the paper leaves open, each a sweep, a figure and a summary.
-// So far: the light study (where does each modality break as the spotlight brightens?).
+// magnav studies: questions the paper leaves open, each a sweep over one scenario field,
+// a figure and a Markdown summary. Light (where does each modality break as the spotlight
+// brightens?), speed (where does each first fail the corners?) and scheduling (what does
+// the dual-core split buy as navigation grows slower?).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,66 +30,13 @@ struct StudiesArgs {
   int jobs = 2;
 };
 
-struct LuxPoint {
-  double lux = 0;
-  double completion = 0;       // fraction of seeds that completed the track
-  double median_rmse_mm = 0;   // over what was run
+// One curve of a study: per x, the completion rate and the median of each metric.
+struct Curve {
+  std::string name;
+  render::Rgb color;
+  std::vector<double> x, completion;
+  std::map<std::string, std::vector<double>> median;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-// Completion rate and RMSE of one scenario over the spotlight's lux, `seeds` runs a point.
-std::vector<LuxPoint> lux_curve(const std::string& scenario, const std::vector<double>& lux, int seeds, int jobs,
-                                const std::string& cache) {
-  sim::SweepSpec spec;
-  spec.name = "lux";
-  spec.scenario_source = scenario;
-  spec.scenario = sim::resolve_scenario_file(scenario);
-  for (int s = 1; s <= seeds; ++s) spec.seeds.push_back(static_cast<uint64_t>(s));
-  sim::GridAxis axis{"environment.light_zone_lux", {}};
-  for (double l : lux) axis.values.emplace_back(l);
-  spec.grid.push_back(axis);
-  spec.columns = {"status", "overall.rmse_mm"};
-  const auto runs = sim::expand_sweep(spec);
-  sim::SweepControl control;
-  control.cache_dir = cache;
-  const auto outcome = sim::run_sweep(
-      spec, runs, jobs, [](const sim::Scenario& sc, const sim::RunResult& r) { return score_run(r, sc, "(study)").metrics; },
-      [&](std::size_t d, std::size_t t) {
-        if (d == t || d % std::max<std::size_t>(1, t / 5) == 0) std::fprintf(stderr, "studies: lux, %s: %zu/%zu runs\n", scenario.c_str(), d, t);
-      },
-      control);
-  std::vector<LuxPoint> out;
-  for (std::size_t p = 0; p < lux.size(); ++p) {
-    LuxPoint pt{lux[p], 0, 0};
-    std::vector<double> rmse;
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      if (runs[k].grid_values[0].get<double>() != lux[p]) continue;
-      const auto& m = outcome.results[k];
-      pt.completion += m["status"] == "completed" ? 1.0 / seeds : 0.0;
-      if (m["overall"]["rmse_mm"].is_number()) rmse.push_back(m["overall"]["rmse_mm"].get<double>());
-    }
-    pt.median_rmse_mm = median(rmse);
-    out.push_back(pt);
-  }
-  return out;
-}
-
-// Lux at which completion first falls through 50 %, interpolated in log10(lux); < 0 if never.
-double half_completion_lux(const std::vector<LuxPoint>& c) {
-  for (std::size_t i = 1; i < c.size(); ++i) {
-    if (c[i - 1].completion >= 0.5 && c[i].completion < 0.5) {
-      const double a = std::log10(c[i - 1].lux), b = std::log10(c[i].lux);
-      const double f = (c[i - 1].completion - 0.5) / (c[i - 1].completion - c[i].completion);
-      return std::pow(10.0, a + f * (b - a));
-    }
-  }
-  return -1;
-}
 
 std::string fmt(const char* f, double v) {
   char buf[256];
@@ -93,70 +44,220 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-int run_studies(const StudiesArgs& a) {
-  std::vector<double> lux;
-  for (int k = 0; k <= 15; ++k) lux.push_back(std::round(100.0 * std::pow(10.0, k / 5.0)));  // 100 .. 100,000, 5 a decade
-  const std::string dir = a.out + "/lux";
-  auto font = render::Font::load_default();
-  const auto ir = lux_curve(a.scenarios + "/paper-ir.json", lux, a.seeds, a.jobs, dir + "/runs-ir");
-  const auto mag = lux_curve(a.scenarios + "/paper-magnetic.json", lux, a.seeds, a.jobs, dir + "/runs-magnetic");
-  const double ir_half = half_completion_lux(ir), mag_half = half_completion_lux(mag);
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
 
-  render::write_figure(dir, "lux", 1050, 1200, font, [&](render::Canvas& c) {
-    const auto st = render::PlotStyle::for_width(c.width());
-    const double W = c.width(), H = c.height(), left = st.font_px * 4.2;
-    std::vector<double> ticks;
-    std::vector<std::string> labels;
-    for (int d = 2; d <= 5; ++d) {
-      ticks.push_back(d);
-      labels.push_back(d == 2 ? "100" : d == 3 ? "1,000" : d == 4 ? "10,000" : "100,000");
+Curve study_curve(const std::string& name, render::Rgb color, const std::string& scenario, const std::string& path,
+                  const std::vector<double>& xs, const std::function<void(nlohmann::json&)>& base,
+                  const std::vector<std::string>& metrics, const StudiesArgs& a, const std::string& cache) {
+  sim::SweepSpec spec;
+  spec.name = name;
+  spec.scenario_source = scenario;
+  spec.scenario = sim::resolve_scenario_file(scenario);
+  if (base) base(spec.scenario);
+  for (int s = 1; s <= a.seeds; ++s) spec.seeds.push_back(static_cast<uint64_t>(s));
+  sim::GridAxis axis{path, {}};
+  for (double x : xs) axis.values.emplace_back(x);
+  spec.grid.push_back(axis);
+  spec.columns = metrics;
+  const auto runs = sim::expand_sweep(spec);
+  sim::SweepControl control;
+  control.cache_dir = cache;
+  const auto outcome = sim::run_sweep(
+      spec, runs, a.jobs, [](const sim::Scenario& sc, const sim::RunResult& r) { return score_run(r, sc, "(study)").metrics; },
+      [&](std::size_t d, std::size_t t) {
+        if (d == t || d % std::max<std::size_t>(1, t / 4) == 0) std::fprintf(stderr, "studies: %s: %zu/%zu runs\n", name.c_str(), d, t);
+      },
+      control);
+  Curve c{name, color, xs, {}, {}};
+  for (double x : xs) {
+    double done = 0;
+    std::map<std::string, std::vector<double>> values;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runs[k].grid_values[0].get<double>() != x) continue;
+      const nlohmann::json& m = outcome.results[k];
+      done += m["status"] == "completed";
+      for (const std::string& p : metrics) {
+        if (const nlohmann::json* v = json_at(m, p); v && v->is_number()) values[p].push_back(v->get<double>());
+      }
     }
-    auto series = [&](const std::vector<LuxPoint>& v, auto get) {
-      std::pair<std::vector<double>, std::vector<double>> xy;
-      for (const auto& p : v) xy.first.push_back(std::log10(p.lux)), xy.second.push_back(get(p));
-      return xy;
-    };
-    render::Plot top(c, {left, st.font_px * 1.8, W - left - st.font_px * 2.4, H * 0.42}, st);
-    top.set_limits(2, 5, -0.05, 1.05);
-    top.set_x_ticks(ticks, labels);
-    auto [xi, yi] = series(ir, [](const LuxPoint& p) { return p.completion; });
-    auto [xm, ym] = series(mag, [](const LuxPoint& p) { return p.completion; });
-    top.line(xm, ym, render::palette::blue, "magnetic");
-    top.line(xi, yi, render::palette::orange, "IR");
-    if (ir_half > 0) top.vline(std::log10(ir_half), render::palette::red, fmt("IR 50 %% at %.0f lux", ir_half));
-    top.axes("", "completion rate", fmt("(a) Completion over %.0f seeds a point", a.seeds));
-    top.legend(render::Corner::bottom_left);
-    render::Plot bottom(c, {left, H * 0.42 + st.font_px * 4.6, W - left - st.font_px * 2.4, H * 0.58 - st.font_px * 7.8}, st);
-    double ymax = 1;
-    for (const auto& p : ir) ymax = std::max(ymax, std::isfinite(p.median_rmse_mm) ? p.median_rmse_mm : 0.0);
-    for (const auto& p : mag) ymax = std::max(ymax, std::isfinite(p.median_rmse_mm) ? p.median_rmse_mm : 0.0);
-    bottom.set_limits(2, 5, 0, ymax * 1.15);
-    bottom.set_x_ticks(ticks, labels);
-    auto [xir, yir] = series(ir, [](const LuxPoint& p) { return p.median_rmse_mm; });
-    auto [xmr, ymr] = series(mag, [](const LuxPoint& p) { return p.median_rmse_mm; });
-    bottom.line(xmr, ymr, render::palette::blue, "magnetic");
-    bottom.line(xir, yir, render::palette::orange, "IR (over what was run)");
-    bottom.axes("spotlight illuminance (lux)", "median RMSE (mm)", "(b) Tracking error");
-    bottom.legend(render::Corner::top_left);
-  });
-
-  std::string md = "# Light study: where does each modality break?\n\n";
-  md += fmt("The paper's run with the spotlight at 100 to 100,000 lux, %.0f seeds a point.\n\n", a.seeds);
-  md += "| lux | IR completion | IR median RMSE (mm) | magnetic completion | magnetic median RMSE (mm) |\n|---|---|---|---|---|\n";
-  for (std::size_t i = 0; i < lux.size(); ++i) {
-    md += "| " + fmt("%.0f", lux[i]) + " | " + fmt("%.0f %%", 100 * ir[i].completion) + " | " + fmt("%.2f", ir[i].median_rmse_mm) +
-          " | " + fmt("%.0f %%", 100 * mag[i].completion) + " | " + fmt("%.2f", mag[i].median_rmse_mm) + " |\n";
+    c.completion.push_back(done / a.seeds);
+    for (const std::string& p : metrics) c.median[p].push_back(median(values[p]));
   }
-  double mag_lo = 1e9, mag_hi = -1e9;
-  for (const auto& p : mag) mag_lo = std::min(mag_lo, p.median_rmse_mm), mag_hi = std::max(mag_hi, p.median_rmse_mm);
-  md += "\n";
+  return c;
+}
+
+// First x at which completion falls through 50 %, interpolated (in log10 x if asked); < 0: never.
+double half_completion(const Curve& c, bool log_x) {
+  for (std::size_t i = 1; i < c.x.size(); ++i) {
+    if (c.completion[i - 1] >= 0.5 && c.completion[i] < 0.5) {
+      const double a = log_x ? std::log10(c.x[i - 1]) : c.x[i - 1], b = log_x ? std::log10(c.x[i]) : c.x[i];
+      const double f = (c.completion[i - 1] - 0.5) / (c.completion[i - 1] - c.completion[i]);
+      return log_x ? std::pow(10.0, a + f * (b - a)) : a + f * (b - a);
+    }
+  }
+  return -1;
+}
+
+struct Panel {
+  std::string metric;  // "completion" or a metric path
+  std::string label;
+};
+
+void draw_study(render::Canvas& c, const std::string& title, const std::string& xlabel, bool log_x,
+                const std::vector<Curve>& curves, const std::vector<Panel>& panels) {
+  const auto st = render::PlotStyle::for_width(c.width());
+  const double W = c.width(), H = c.height(), left = st.font_px * 4.6, right = st.font_px * 2.4;
+  const double gap = st.font_px * 3.6, top0 = st.font_px * 2.6;
+  const double ph = (H - top0 - st.font_px * 3.4 - gap * static_cast<double>(panels.size() - 1)) / static_cast<double>(panels.size());
+  c.text({st.font_px * 0.5, st.font_px * 1.3}, title, st.font_px, render::palette::black, render::Align::left, false, true);
+  const auto tx = [&](double x) { return log_x ? std::log10(x) : x; };
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    render::Plot p(c, {left, top0 + static_cast<double>(i) * (ph + gap), W - left - right, ph}, st);
+    double lo = 1e18, hi = -1e18;
+    for (const Curve& cv : curves) {
+      const auto& ys = panels[i].metric == "completion" ? cv.completion : cv.median.at(panels[i].metric);
+      for (double y : ys) {
+        if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
+      }
+    }
+    if (panels[i].metric == "completion") lo = 0, hi = 1;
+    if (!(hi > lo)) hi = lo + 1;
+    const double pad = (hi - lo) * 0.08;
+    const double x0 = tx(curves.front().x.front()), x1 = tx(curves.front().x.back());
+    p.set_limits(x0, x1, std::min(0.0, lo - pad), hi + pad);
+    if (log_x) {
+      std::vector<double> ticks;
+      std::vector<std::string> labels;
+      for (int d = static_cast<int>(std::ceil(x0)); d <= static_cast<int>(std::floor(x1)); ++d) {
+        ticks.push_back(d);
+        std::string s = fmt("%.0f", std::pow(10.0, d));
+        for (int k = static_cast<int>(s.size()) - 3; k > 0; k -= 3) s.insert(static_cast<std::size_t>(k), ",");
+        labels.push_back(s);
+      }
+      p.set_x_ticks(ticks, labels);
+    }
+    for (const Curve& cv : curves) {
+      std::vector<double> xs;
+      for (double x : cv.x) xs.push_back(tx(x));
+      p.line(xs, panels[i].metric == "completion" ? cv.completion : cv.median.at(panels[i].metric), cv.color, cv.name);
+    }
+    p.axes(i + 1 == panels.size() ? xlabel : "", panels[i].label);
+    if (i == 0) p.legend(render::Corner::bottom_left);
+  }
+}
+
+std::string study_table(const std::string& xname, const std::vector<Curve>& curves, const std::vector<Panel>& panels) {
+  std::string md = "| " + xname + " |";
+  std::string rule = "|---|";
+  for (const Curve& c : curves) {
+    for (const Panel& p : panels) {
+      md += " " + c.name + ": " + p.label + " |";
+      rule += "---|";
+    }
+  }
+  md += "\n" + rule + "\n";
+  for (std::size_t i = 0; i < curves.front().x.size(); ++i) {
+    md += "| " + fmt("%g", curves.front().x[i]) + " |";
+    for (const Curve& c : curves) {
+      for (const Panel& p : panels) {
+        const double v = p.metric == "completion" ? c.completion[i] : c.median.at(p.metric)[i];
+        md += " " + (p.metric == "completion" ? fmt("%.0f %%", 100 * v) : fmt("%.2f", v)) + " |";
+      }
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+void write_study(const std::string& dir, const std::string& name, const std::string& md,
+                 const std::function<void(render::Canvas&)>& draw) {
+  static auto font = render::Font::load_default();
+  render::write_figure(dir, name, 1050, 1300, font, draw);
+  write_file_atomically(dir + "/summary.md", md);
+  std::printf("%s\n", md.c_str());
+}
+
+void light_study(const StudiesArgs& a) {
+  std::vector<double> lux;
+  for (int k = 0; k <= 15; ++k) lux.push_back(std::round(100.0 * std::pow(10.0, k / 5.0)));  // 100 .. 100,000
+  const std::string dir = a.out + "/lux", path = "environment.light_zone_lux";
+  const std::vector<std::string> metrics = {"overall.rmse_mm"};
+  std::vector<Curve> curves = {
+      study_curve("IR", render::palette::orange, a.scenarios + "/paper-ir.json", path, lux, {}, metrics, a, dir + "/runs-ir"),
+      study_curve("magnetic", render::palette::blue, a.scenarios + "/paper-magnetic.json", path, lux, {}, metrics, a,
+                  dir + "/runs-magnetic")};
+  const std::vector<Panel> panels = {{"completion", "completion"}, {"overall.rmse_mm", "median RMSE (mm)"}};
+  const double ir_half = half_completion(curves[0], true), mag_half = half_completion(curves[1], true);
+  const auto& mr = curves[1].median["overall.rmse_mm"];
+  std::string md = "# Light study: where does each modality break?\n\n";
+  md += fmt("The paper's runs with the spotlight at 100 to 100,000 lux, %.0f seeds a point.\n\n", a.seeds);
+  md += study_table("lux", curves, panels) + "\n";
   md += ir_half > 0 ? fmt("IR completion falls below 50 %% at about %.0f lux (log-interpolated).\n", ir_half)
                     : std::string("IR completion never falls below 50 % over this range.\n");
   md += mag_half > 0 ? fmt("Magnetic completion falls below 50 %% at about %.0f lux.\n", mag_half)
-                     : fmt("Magnetic completion stays above 50 %% everywhere; its median RMSE spans %.2f", mag_lo) +
-                           fmt("-%.2f mm: the light has no path into the Hall sensors.\n", mag_hi);
-  write_file_atomically(dir + "/summary.md", md);
-  std::printf("%s", md.c_str());
+                     : fmt("Magnetic completion stays above 50 %% everywhere; its median RMSE spans %.2f",
+                           *std::min_element(mr.begin(), mr.end())) +
+                           fmt("-%.2f mm: the light has no path into the Hall sensors.\n", *std::max_element(mr.begin(), mr.end()));
+  write_study(dir, "lux", md, [&](render::Canvas& c) {
+    draw_study(c, fmt("Light study: %.0f seeds a point", a.seeds), "spotlight illuminance (lux)", true, curves, panels);
+  });
+}
+
+void speed_study(const StudiesArgs& a) {
+  const std::vector<double> speeds = {50, 100, 140, 200, 250, 300, 350, 400};
+  const std::string dir = a.out + "/speed", path = "robot.firmware.balance.cruise_speed_mm_s";
+  // Lights off: the corners, not the spotlight, are what this study asks about.
+  auto dark = [](nlohmann::json& d) { d["environment"]["light_zones_enabled"] = false; };
+  const std::vector<std::string> metrics = {"by_kind.turn90.max_abs_mm", "overall.rmse_mm", "pitch.std_deg"};
+  std::vector<Curve> curves = {
+      study_curve("IR", render::palette::orange, a.scenarios + "/paper-ir.json", path, speeds, dark, metrics, a, dir + "/runs-ir"),
+      study_curve("magnetic", render::palette::blue, a.scenarios + "/paper-magnetic.json", path, speeds, dark, metrics, a,
+                  dir + "/runs-magnetic")};
+  const std::vector<Panel> panels = {{"completion", "completion"},
+                                     {"by_kind.turn90.max_abs_mm", "90° turn max (mm)"},
+                                     {"pitch.std_deg", "pitch std (deg)"}};
+  std::string md = "# Speed study: where does each modality first fail the corners?\n\n";
+  md += fmt("The paper's track with the spotlight off, cruise speed 50 to 400 mm/s, %.0f seeds a point.\n\n", a.seeds);
+  md += study_table("mm/s", curves, panels) + "\n";
+  for (const Curve& c : curves) {
+    const double v = half_completion(c, false);
+    md += v > 0 ? c.name + fmt(" completion falls below 50 %% at about %.0f mm/s.\n", v)
+                : c.name + " completes in at least half the runs up to 400 mm/s.\n";
+  }
+  write_study(dir, "speed", md, [&](render::Canvas& c) {
+    draw_study(c, fmt("Speed study (lights off): %.0f seeds a point", a.seeds), "cruise speed (mm/s)", false, curves, panels);
+  });
+}
+
+void scheduling_study(const StudiesArgs& a) {
+  const std::vector<double> nav_us = {500, 1000, 2000, 4000, 8000, 12000, 15000};
+  const std::string dir = a.out + "/scheduling", path = "robot.scheduler.nav_exec_override_us";
+  auto cores = [](bool dual) { return [dual](nlohmann::json& d) { d["robot"]["scheduler"]["dual_core"] = dual; }; };
+  const std::vector<std::string> metrics = {"simulation.max_balance_period_jitter_us", "pitch.std_deg", "overall.rmse_mm"};
+  const std::string sc = a.scenarios + "/paper-magnetic.json";
+  std::vector<Curve> curves = {
+      study_curve("dual core", render::palette::blue, sc, path, nav_us, cores(true), metrics, a, dir + "/runs-dual"),
+      study_curve("single core", render::palette::red, sc, path, nav_us, cores(false), metrics, a, dir + "/runs-single")};
+  const std::vector<Panel> panels = {{"simulation.max_balance_period_jitter_us", "balance jitter (µs)"},
+                                     {"pitch.std_deg", "pitch std (deg)"},
+                                     {"overall.rmse_mm", "RMSE (mm)"}};
+  std::string md = "# Scheduling study: what does the dual-core split buy?\n\n";
+  md += fmt("The paper's magnetic run with the navigation task taking 0.5 to 15 ms (ADC oversampling), %.0f seeds a point.\n\n", a.seeds);
+  md += study_table("nav µs", curves, panels) + "\n";
+  md += "The balance period's worst jitter follows the navigation time on one core and stays at interrupt latency on two.\n";
+  write_study(dir, "scheduling", md, [&](render::Canvas& c) {
+    draw_study(c, fmt("Scheduling study: %.0f seeds a point", a.seeds), "navigation task time (µs)", false, curves, panels);
+  });
+}
+
+int run_studies(const StudiesArgs& a) {
+  light_study(a);
+  speed_study(a);
+  scheduling_study(a);
   return 0;
 }
 
@@ -164,7 +265,7 @@ int run_studies(const StudiesArgs& a) {
 
 void add_studies_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<StudiesArgs>();
-  CLI::App* c = app.add_subcommand("studies", "Studies beyond the paper (so far: the light study)");
+  CLI::App* c = app.add_subcommand("studies", "Studies beyond the paper: light, speed, scheduling");
   c->add_option("--scenarios", a->scenarios, "folder with paper-magnetic.json and paper-ir.json")->capture_default_str();
   c->add_option("--out", a->out, "output folder")->capture_default_str();
   c->add_option("--seeds", a->seeds, "seeds per point")->check(CLI::Range(1, 10000))->capture_default_str();

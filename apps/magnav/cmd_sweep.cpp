@@ -44,19 +44,6 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& s) {
   return {i, n};
 }
 
-const nlohmann::json* at_path(const nlohmann::json& j, const std::string& dotted) {
-  const nlohmann::json* cur = &j;
-  std::size_t start = 0;
-  while (true) {
-    const auto dot = dotted.find('.', start);
-    const std::string key = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!cur->is_object() || !cur->contains(key)) return nullptr;
-    cur = &(*cur)[key];
-    if (dot == std::string::npos) return cur;
-    start = dot + 1;
-  }
-}
-
 std::string cell(const nlohmann::json* v) {
   if (!v || v->is_null()) return "";
   if (v->is_string()) return v->get<std::string>();
@@ -133,7 +120,7 @@ int run_sweep_command(const SweepArgs& a) {
     const std::string status = results[k]["status"].get<std::string>();
     p["status"][status] = p["status"].value(status, 0) + 1;
     for (const auto& c : spec.columns) {
-      const nlohmann::json* v = at_path(results[k], c);
+      const nlohmann::json* v = json_at(results[k], c);
       csv += "," + cell(v);
       if (v && v->is_number()) {
         p["sum"][c] = p["sum"].value(c, 0.0) + v->get<double>();

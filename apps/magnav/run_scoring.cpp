@@ -40,6 +40,19 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
   return out;
 }
 
+const nlohmann::json* json_at(const nlohmann::json& j, const std::string& dotted) {
+  const nlohmann::json* cur = &j;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = dotted.find('.', start);
+    const std::string key = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!cur->is_object() || !cur->contains(key)) return nullptr;
+    cur = &(*cur)[key];
+    if (dot == std::string::npos) return cur;
+    start = dot + 1;
+  }
+}
+
 ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc) {
   ScoredRun scored = score_run(run, sc, dir + "/telemetry.csv");
   write_telemetry_csv(dir + "/telemetry.csv", run.telemetry);

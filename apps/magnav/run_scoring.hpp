@@ -20,6 +20,9 @@ struct ScoredRun {
 // object: status from the simulator, every window null.
 ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry_name);
 
+// The value at a dotted path ("overall.rmse_mm"), or nullptr.
+const nlohmann::json* json_at(const nlohmann::json& j, const std::string& dotted);
+
 // A run folder: telemetry.csv, then metrics.json and trace.json (each file atomic).
 // Returns the scored run.
 ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc);
