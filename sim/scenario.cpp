@@ -198,10 +198,12 @@ Scenario scenario_from_resolved(const nlohmann::json& doc, const std::string& so
   opt(o, "initial_pitch_sigma_deg", sc.initial_pitch_sigma_deg, Bounds::closed(0, 10));
   opt(o, "hold_time_max_s", sc.hold_time_max_s, Bounds::closed(0.1, 60));
   opt(o, "start_s_mm", sc.start_s_mm, Bounds::non_negative());
+  double strip_width = -1.0;
   if (auto e = o.optional_object("environment")) {
     if (auto s = e->optional_object("strip")) {
       opt(*s, "remanence_t", sc.environment.strip.remanence_t, Bounds::closed(0, 2));
       opt(*s, "thickness_mm", sc.environment.strip.thickness_mm, Bounds::positive());
+      strip_width = s->number_or("width_mm", -1.0, {.ge = -1.0, .le = 200.0});
       s->finish();
     }
     sc.environment.light_zones_enabled = e->boolean_or("light_zones_enabled", true);
@@ -209,7 +211,8 @@ Scenario scenario_from_resolved(const nlohmann::json& doc, const std::string& so
     opt(*e, "ambient_lux", sc.environment.ambient_lux, {.ge = -1.0, .le = 1e6});
     e->finish();
   }
-  sc.environment.strip.width_mm = sc.track.line_width_mm;
+  // The strip is as wide as the track's line unless the scenario says otherwise.
+  sc.environment.strip.width_mm = strip_width > 0 ? strip_width : sc.track.line_width_mm;
   if (sc.start_s_mm >= sc.track.length_mm) o.fail("start_s_mm", "must lie on the track (shorter than its length)");
   if (auto e = o.optional_object("end")) {
     opt(*e, "time_limit_s", sc.end.time_limit_s, Bounds::closed(0.1, 3600));

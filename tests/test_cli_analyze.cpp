@@ -294,7 +294,14 @@ TEST(CliStudies, LightSpeedAndSchedulingStudies) {
   const std::string sched = test::slurp(dir.file("s/scheduling/summary.md"));
   EXPECT_NE(sched.find("| 8000 | 14.00 |"), std::string::npos) << sched;
   EXPECT_NE(sched.find("| 8014.00 |"), std::string::npos) << sched;
-  for (const char* f : {"speed/speed.png", "scheduling/scheduling.svg"}) EXPECT_TRUE(std::filesystem::exists(dir.file("s/") + f)) << f;
+  for (const char* f : {"speed/speed.png", "scheduling/scheduling.svg", "air-gap/air-gap.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file("s/") + f)) << f;
+  }
+  // Air gap: the calibrated estimator holds the paper's 5 mm and more; the printed formula,
+  // compressed ~30x by the sensors' null, never steers hard enough for the corners.
+  const std::string gap = test::slurp(dir.file("s/air-gap/summary.md"));
+  EXPECT_NE(gap.find("| 5 | 100 % |"), std::string::npos) << gap;
+  EXPECT_NE(gap.find("15 mm, raw formula: fails even at 2 mm."), std::string::npos) << gap;
   EXPECT_EQ(test::run_magnav("studies --seeds 0").exit_code, 2);
 }
 

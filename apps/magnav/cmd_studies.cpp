@@ -1,6 +1,7 @@
 // magnav studies: questions the paper leaves open, each a sweep over one scenario field,
 // a figure and a Markdown summary. Light (where does each modality break as the spotlight
-// brightens?), speed (where does each first fail the corners?) and scheduling (what does
+// brightens?), air gap (how far can the array sit from the strip, with which strip and
+// estimator?), speed (where does each first fail the corners?) and scheduling (what does
 // the dual-core split buy as navigation grows slower?).
 #include <algorithm>
 #include <cmath>
@@ -254,8 +255,46 @@ void scheduling_study(const StudiesArgs& a) {
   });
 }
 
+void air_gap_study(const StudiesArgs& a) {
+  // Gap = mount height above the floor - strip thickness (2 mm): 2 ... 20 mm.
+  const std::vector<double> gaps = {2, 3, 4, 5, 6, 8, 10, 12, 15, 20};
+  std::vector<double> heights;
+  for (double g : gaps) heights.push_back(g + 2.0);
+  const std::string dir = a.out + "/air-gap", path = "robot.geometry.mount_height_mm";
+  const std::string sc = a.scenarios + "/paper-magnetic.json";
+  auto strip = [](double w, bool raw) {
+    return [w, raw](nlohmann::json& d) {
+      d["environment"]["strip"]["width_mm"] = w;
+      if (raw) d["robot"]["firmware"]["hall"]["mode"] = "raw";
+    };
+  };
+  const std::vector<std::string> metrics = {"overall.rmse_mm", "by_kind.turn90.max_abs_mm"};
+  std::vector<Curve> curves = {
+      study_curve("10 mm strip", render::palette::green, sc, path, heights, strip(10, false), metrics, a, dir + "/runs-w10"),
+      study_curve("15 mm strip", render::palette::blue, sc, path, heights, strip(15, false), metrics, a, dir + "/runs-w15"),
+      study_curve("25 mm strip", render::palette::purple, sc, path, heights, strip(25, false), metrics, a, dir + "/runs-w25"),
+      study_curve("15 mm, raw formula", render::palette::red, sc, path, heights, strip(15, true), metrics, a, dir + "/runs-raw")};
+  for (Curve& c : curves) c.x = gaps;  // report against the gap, not the mounting height
+  const std::vector<Panel> panels = {{"completion", "completion"},
+                                     {"overall.rmse_mm", "median RMSE (mm)"},
+                                     {"by_kind.turn90.max_abs_mm", "90° turn max (mm)"}};
+  std::string md = "# Air-gap study: how far can the Hall array sit from the strip?\n\n";
+  md += fmt("The paper's magnetic run with the air gap 2 to 20 mm (the paper: 5 mm), strips 10, 15 and 25 mm wide, "
+            "the calibrated estimator and the formula as printed; %.0f seeds a point.\n\n", a.seeds);
+  md += study_table("gap mm", curves, panels) + "\n";
+  for (const Curve& c : curves) {
+    const double g = half_completion(c, false);
+    md += g > 0 ? c.name + fmt(": completion falls below 50 %% at a gap of about %.1f mm.\n", g)
+                : c.name + (c.completion.front() < 0.5 ? ": fails even at 2 mm.\n" : ": completes in at least half the runs up to 20 mm.\n");
+  }
+  write_study(dir, "air-gap", md, [&](render::Canvas& c) {
+    draw_study(c, fmt("Air-gap study: %.0f seeds a point", a.seeds), "air gap (mm)", false, curves, panels);
+  });
+}
+
 int run_studies(const StudiesArgs& a) {
   light_study(a);
+  air_gap_study(a);
   speed_study(a);
   scheduling_study(a);
   return 0;
@@ -265,7 +304,7 @@ int run_studies(const StudiesArgs& a) {
 
 void add_studies_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<StudiesArgs>();
-  CLI::App* c = app.add_subcommand("studies", "Studies beyond the paper: light, speed, scheduling");
+  CLI::App* c = app.add_subcommand("studies", "Studies beyond the paper: light, air gap, speed, scheduling");
   c->add_option("--scenarios", a->scenarios, "folder with paper-magnetic.json and paper-ir.json")->capture_default_str();
   c->add_option("--out", a->out, "output folder")->capture_default_str();
   c->add_option("--seeds", a->seeds, "seeds per point")->check(CLI::Range(1, 10000))->capture_default_str();
