@@ -203,7 +203,7 @@ Scenario scenario_from_resolved(const nlohmann::json& doc, const std::string& so
     if (auto s = e->optional_object("strip")) {
       opt(*s, "remanence_t", sc.environment.strip.remanence_t, Bounds::closed(0, 2));
       opt(*s, "thickness_mm", sc.environment.strip.thickness_mm, Bounds::positive());
-      strip_width = s->number_or("width_mm", -1.0, {.ge = -1.0, .le = 200.0});
+      strip_width = s->number_or("width_mm", -1.0, {.gt = 0.0, .le = 200.0});
       s->finish();
     }
     sc.environment.light_zones_enabled = e->boolean_or("light_zones_enabled", true);

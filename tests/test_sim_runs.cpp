@@ -151,6 +151,8 @@ TEST(SimRuns, BadScenarioFilesNameTheJsonPath) {
   EXPECT_NE(err([](auto& d) { d["seed"] = "one"; }).find("s.json: /seed: expected an integer"), std::string::npos);
   EXPECT_NE(err([](auto& d) { d.erase("track"); }).find("/track: missing required key"), std::string::npos);
   EXPECT_NE(err([](auto& d) { d["environment"]["light_zone_lux"] = -5; }).find("/environment/light_zone_lux"), std::string::npos);
+  EXPECT_NE(err([](auto& d) { d["environment"]["strip"]["width_mm"] = 0; }).find("/environment/strip/width_mm: must be > 0"),
+            std::string::npos);
 }
 
 }  // namespace
