@@ -1,3 +1,4 @@
+#include "core/format.hpp"
 #include "analysis/metrics.hpp"
 
 #include <algorithm>
@@ -67,12 +68,6 @@ class StatsAccumulator {
   double max_abs_ = 0.0, sum_e_ = 0.0, sum_abs_ = 0.0, sum_sq_ = 0.0;
   double time_ = 0.0, int_abs_ = 0.0, int_sq_ = 0.0, int_e_ = 0.0;
 };
-
-std::string fmt(const char* f, double a, double b = 0.0) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, f, a, b);
-  return buf;
-}
 
 std::optional<double> abs_mean(const ErrorStats& s) {
   if (!s.mean_signed_mm) return std::nullopt;
@@ -150,7 +145,7 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   for (std::size_t i = 0; i < n; ++i) {
     if (!run.pitch_deg.empty() && std::abs(run.pitch_deg[i]) > opt.fall_deg) {
       r.status = "fell";
-      r.status_reason = fmt("|pitch| %.1f deg beyond the %.0f deg fall limit", std::abs(run.pitch_deg[i]), opt.fall_deg);
+      r.status_reason = format("|pitch| %.1f deg beyond the %.0f deg fall limit", std::abs(run.pitch_deg[i]), opt.fall_deg);
       end = i + 1;
       break;
     }
@@ -163,7 +158,7 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
     }
     if (lost_since < n && run.t_s[i] - run.t_s[lost_since] >= opt.lost_time_s) {
       r.status = "track_lost";
-      r.status_reason = fmt("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[lost_since], run.s_mm[lost_since]);
+      r.status_reason = format("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[lost_since], run.s_mm[lost_since]);
       end = std::max<std::size_t>(lost_since, 1);  // score up to the loss, not the wandering after it
       break;
     }
@@ -176,9 +171,9 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   r.duration_s = end > 0 ? run.t_s[end - 1] - run.t_s[0] : 0.0;
   if (r.status == "completed" && max_s < track.length_mm - opt.completion_tolerance_mm) {
     r.status = "track_lost";
-    r.status_reason = fmt("the log ends at s = %.0f mm, short of the %.0f mm track", max_s, track.length_mm);
+    r.status_reason = format("the log ends at s = %.0f mm, short of the %.0f mm track", max_s, track.length_mm);
   } else if (r.status == "completed") {
-    r.status_reason = fmt("reached s = %.0f mm of %.0f mm", max_s, track.length_mm);
+    r.status_reason = format("reached s = %.0f mm of %.0f mm", max_s, track.length_mm);
   }
 
   r.primary = channel_metrics(run, run.e_mm, run.channel, end, max_s, track, opt);

@@ -1,3 +1,4 @@
+#include "core/format.hpp"
 #include "analysis/report.hpp"
 
 #include <cmath>
@@ -43,12 +44,6 @@ nlohmann::json channel_json(const ChannelMetrics& c) {
   return j;
 }
 
-std::string number(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 // One table cell in plain text and LaTeX.
 struct Cell {
   std::string text, latex;
@@ -84,21 +79,21 @@ Cell window_cell(const RunMetrics& m, const Track& track, RegionKind kind, const
     return {"N/A (failed prior)", "N/A (failed prior)"};
   }
   if (!value) return {"N/A", "N/A"};
-  return with_unit(number(f, *value), unit_text, unit_latex, plus_minus);
+  return with_unit(format(f, *value), unit_text, unit_latex, plus_minus);
 }
 
 Cell whole_run_cell(const RunMetrics& m, const std::optional<double>& value, const char* f, const char* unit_text,
                     const char* unit_latex) {
   if (m.status != "completed") return {"N/A (incomplete run)", "N/A (incomplete run)"};
   if (!value) return {"N/A", "N/A"};
-  return with_unit(number(f, *value), unit_text, unit_latex, false);
+  return with_unit(format(f, *value), unit_text, unit_latex, false);
 }
 
 Cell completion_cell(const RunMetrics& m) {
-  std::string d = number("%.0f", m.distance_mm);
+  std::string d = format("%.0f", m.distance_mm);
   if (m.status == "completed") {
     // Completed means the whole track (to within the completion tolerance): say its length.
-    const std::string len = number("%.0f", m.track_length_mm);
+    const std::string len = format("%.0f", m.track_length_mm);
     return {"Completed (" + len + " mm)", "Completed ($" + len + "$ mm)"};
   }
   if (m.status == "fell") return {"Fell at " + d + " mm", "Fell at $" + d + "$ mm"};
@@ -183,7 +178,7 @@ ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std:
   });
   row("Pitch Std. Dev.", "Pitch Std.\\ Dev.", [&](const RunMetrics& m) {
     if (!m.pitch_std_deg) return Cell{"N/A", "N/A"};
-    std::string v = number("%.2f", *m.pitch_std_deg);
+    std::string v = format("%.2f", *m.pitch_std_deg);
     return Cell{v + "°", "$" + v + "^{\\circ}$"};
   });
   row("Completion Status", "Completion Status", [](const RunMetrics& m) { return completion_cell(m); });

@@ -1,5 +1,6 @@
 add_library(magnav_core
   atomic_file.cpp
+  format.cpp
   json_reader.cpp
   telemetry.cpp
   track.cpp

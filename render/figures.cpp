@@ -1,3 +1,4 @@
+#include "core/format.hpp"
 #include "render/figures.hpp"
 
 #include <algorithm>
@@ -16,12 +17,6 @@
 namespace magnav::render {
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 RobotLook look_of(const sim::Scenario& sc) {
   RobotLook k;
@@ -111,7 +106,7 @@ void draw_fig5_hall_array(Canvas& c, const sim::Scenario& sc) {
   const Rgb colors[] = {palette::blue, palette::orange, palette::green, palette::red, palette::purple, palette::brown,
                         palette::grey, palette::black};
   for (int i = 0; i < g.hall_channels; ++i) {
-    top.line(u, volts[static_cast<std::size_t>(i)], colors[i % 8], "V" + std::to_string(i + 1) + " at x = " + fmt("%.0f mm", g.hall_positions_mm[i]));
+    top.line(u, volts[static_cast<std::size_t>(i)], colors[i % 8], "V" + std::to_string(i + 1) + " at x = " + format("%.0f mm", g.hall_positions_mm[i]));
   }
   top.axes("", "SS49E output (V)", "(a) Five Hall voltages vs lateral offset of the strip");
   top.legend();
@@ -136,30 +131,30 @@ void draw_fig6_track(Canvas& c, const Track& t) {
   draw_track_line(p, c, t, palette::black, std::max(2.0, t.line_width_mm * (p.px(1) - p.px(0))));
   for (const LightZone& z : t.light_zones) {
     c.text({p.px(z.centre.x_mm), p.py(z.centre.y_mm + z.radius_mm) - st.small_px * 0.4},
-           z.name + ": " + fmt("%.0f", z.lux) + " lux", st.small_px, palette::brown, Align::center);
+           z.name + ": " + format("%.0f", z.lux) + " lux", st.small_px, palette::brown, Align::center);
   }
   for (const TrackPiece& piece : t.pieces) {
     const Vec2 a = piece.start.position;
     if (piece.kind == PieceKind::vertex) {
-      p.marker(a.x_mm, a.y_mm, palette::red, fmt("90° vertex, s = %.0f mm", piece.s_start_mm));
+      p.marker(a.x_mm, a.y_mm, palette::red, format("90° vertex, s = %.0f mm", piece.s_start_mm));
     } else if (piece.kind == PieceKind::arc) {
       const Pose2 mid = track_pose_at(t, (piece.s_start_mm + piece.s_end_mm) / 2);
       c.text({p.px(mid.position.x_mm) + st.small_px * 0.6, p.py(mid.position.y_mm)},
-             fmt("semicircle r = %.1f mm", piece.radius_mm), st.small_px, palette::blue, Align::left);
+             format("semicircle r = %.1f mm", piece.radius_mm), st.small_px, palette::blue, Align::left);
       c.text({p.px(mid.position.x_mm) + st.small_px * 0.6, p.py(mid.position.y_mm) + st.small_px * 1.2},
-             fmt("s = %.0f", piece.s_start_mm) + fmt("-%.0f mm", piece.s_end_mm), st.small_px, palette::blue, Align::left);
+             format("s = %.0f", piece.s_start_mm) + format("-%.0f mm", piece.s_end_mm), st.small_px, palette::blue, Align::left);
     } else {
       const Pose2 mid = track_pose_at(t, (piece.s_start_mm + piece.s_end_mm) / 2);
       const Vec2 n = left_normal(mid.heading_rad);
       const double off = piece.s_end_mm - piece.s_start_mm > 200 ? -60 : 45;
       c.text({p.px(mid.position.x_mm + off * n.x_mm), p.py(mid.position.y_mm + off * n.y_mm) + st.small_px * 0.35},
-             fmt("%.0f mm", piece.s_end_mm - piece.s_start_mm), st.small_px, palette::black, Align::center);
+             format("%.0f mm", piece.s_end_mm - piece.s_start_mm), st.small_px, palette::black, Align::center);
     }
   }
   p.marker(t.start.position.x_mm, t.start.position.y_mm, palette::green, "start");
   const Pose2 end = track_pose_at(t, t.length_mm);
-  p.marker(end.position.x_mm, end.position.y_mm, palette::green, fmt("end, %.0f mm", t.length_mm));
-  c.text({m, m * 1.2}, fmt("Benchmark track: %.0f mm wide line", t.line_width_mm) + fmt(", %.0f mm long", t.length_mm),
+  p.marker(end.position.x_mm, end.position.y_mm, palette::green, format("end, %.0f mm", t.length_mm));
+  c.text({m, m * 1.2}, format("Benchmark track: %.0f mm wide line", t.line_width_mm) + format(", %.0f mm long", t.length_mm),
          st.font_px, palette::black, Align::left, false, true);
   // Scale bar: 200 mm.
   const double sb = p.px(200) - p.px(0), bx = p.frame().x + st.font_px, by = p.frame().y + p.frame().height - st.font_px;
@@ -245,7 +240,7 @@ void draw_run_figure(Canvas& c, const RunData& r, const std::vector<std::pair<cv
     if (reg.kind == RegionKind::curve && reg.s_start_mm < xmax) p.shade_x(reg.s_start_mm, std::min(xmax, reg.s_end_mm), palette::blue, 0.10, "continuous curve");
   }
   for (const TrackPiece& piece : r.scenario.track.pieces) {
-    if (piece.kind == PieceKind::vertex && piece.s_start_mm < xmax) p.vline(piece.s_start_mm, palette::grey, fmt("90° at %.0f", piece.s_start_mm));
+    if (piece.kind == PieceKind::vertex && piece.s_start_mm < xmax) p.vline(piece.s_start_mm, palette::grey, format("90° at %.0f", piece.s_start_mm));
   }
   std::vector<double> s, e_true, e_est;
   const auto* est = r.run.telemetry.column("e_est_mm");
@@ -268,9 +263,9 @@ void draw_run_figure(Canvas& c, const RunData& r, const std::vector<std::pair<cv
     if (s[i] < 354 || s[i] > 654) continue;
     if (std::abs(e_true[i]) > best) best = std::abs(e_true[i]), best_s = s[i], best_e = e_true[i];
   }
-  if (best > 0) p.marker(best_s, std::clamp(best_e, -ylim, ylim), palette::red, fmt("overshoot %.1f mm", best) + fmt(" at %.0f mm", best_s));
+  if (best > 0) p.marker(best_s, std::clamp(best_e, -ylim, ylim), palette::red, format("overshoot %.1f mm", best) + format(" at %.0f mm", best_s));
   if (r.metrics.status != "completed") {
-    p.vline(r.metrics.distance_mm, palette::red, fmt("track lost at %.0f mm", r.metrics.distance_mm), false, 1.0);
+    p.vline(r.metrics.distance_mm, palette::red, format("track lost at %.0f mm", r.metrics.distance_mm), false, 1.0);
   }
   p.axes("distance travelled along the track (mm)", "lateral error (mm)",
          ir ? "(b) Telemetry: discrete IR error state vs distance" : "(b) Telemetry: error over the whole 2742 mm, same scale as Fig. 9");
@@ -350,7 +345,7 @@ std::vector<std::pair<cv::Mat, std::string>> filmstrip(OffscreenGl& gl, const Ru
     cv::Mat small;
     cv::resize(img, small, {frame_px, frame_px * gl.height() / gl.width()}, 0, 0, cv::INTER_AREA);
     const double t = r.run.telemetry.columns[0][best];
-    out.emplace_back(small, fmt("t = %.1f s", t) + fmt(", s = %.0f mm", r.aligned.s_mm[std::min(best, r.aligned.s_mm.size() - 1)]));
+    out.emplace_back(small, format("t = %.1f s", t) + format(", s = %.0f mm", r.aligned.s_mm[std::min(best, r.aligned.s_mm.size() - 1)]));
   }
   return out;
 }

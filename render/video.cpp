@@ -1,3 +1,4 @@
+#include "core/format.hpp"
 #include "render/video.hpp"
 
 #include <cmath>
@@ -19,12 +20,6 @@ struct Codec {
   const char* name;
   const char* extension;
 };
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 }  // namespace
 
@@ -86,11 +81,11 @@ VideoResult write_run_video(OffscreenGl& gl, const RunData& r, const std::string
     const double s = row < r.aligned.s_mm.size() ? r.aligned.s_mm[row] : 0.0;
     const double w = static_cast<double>(o.width), h = static_cast<double>(o.height);
     hud.rect({0, 0, w, px * 1.8}, {255, 255, 255}, 0.75);
-    hud.text({px * 0.5, px * 1.25}, r.scenario.name + fmt("   t = %.2f s", now) + fmt("   error %+.1f mm", e_true ? (*e_true)[row] : 0.0),
+    hud.text({px * 0.5, px * 1.25}, r.scenario.name + format("   t = %.2f s", now) + format("   error %+.1f mm", e_true ? (*e_true)[row] : 0.0),
              px, palette::black, Align::left);
     const double frac = std::clamp(s / r.scenario.track.length_mm, 0.0, 1.0);
     hud.rect({0, h - px * 0.5, w * frac, px * 0.5}, palette::blue);
-    hud.text({w - px * 0.5, px * 1.25}, fmt("%.0f", s) + fmt(" / %.0f mm", r.scenario.track.length_mm), px, palette::black, Align::right);
+    hud.text({w - px * 0.5, px * 1.25}, format("%.0f", s) + format(" / %.0f mm", r.scenario.track.length_mm), px, palette::black, Align::right);
     const cv::Mat& out = raster.mat();
     if (out.cols != o.width || out.rows != o.height || out.type() != CV_8UC3) throw std::runtime_error("frame of the wrong size");
     writer.write(out);

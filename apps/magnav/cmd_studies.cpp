@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/format.hpp"
 #include "apps/magnav/commands.hpp"
 #include "apps/magnav/run_scoring.hpp"
 #include "core/atomic_file.hpp"
@@ -38,12 +39,6 @@ struct Curve {
   std::vector<double> x, completion;
   std::map<std::string, std::vector<double>> median;
 };
-
-std::string fmt(const char* f, double v) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -135,7 +130,7 @@ void draw_study(render::Canvas& c, const std::string& title, const std::string& 
       std::vector<std::string> labels;
       for (int d = static_cast<int>(std::ceil(x0)); d <= static_cast<int>(std::floor(x1)); ++d) {
         ticks.push_back(d);
-        std::string s = fmt("%.0f", std::pow(10.0, d));
+        std::string s = format("%.0f", std::pow(10.0, d));
         for (int k = static_cast<int>(s.size()) - 3; k > 0; k -= 3) s.insert(static_cast<std::size_t>(k), ",");
         labels.push_back(s);
       }
@@ -162,11 +157,11 @@ std::string study_table(const std::string& xname, const std::vector<Curve>& curv
   }
   md += "\n" + rule + "\n";
   for (std::size_t i = 0; i < curves.front().x.size(); ++i) {
-    md += "| " + fmt("%g", curves.front().x[i]) + " |";
+    md += "| " + format("%g", curves.front().x[i]) + " |";
     for (const Curve& c : curves) {
       for (const Panel& p : panels) {
         const double v = p.metric == "completion" ? c.completion[i] : c.median.at(p.metric)[i];
-        md += " " + (p.metric == "completion" ? fmt("%.0f %%", 100 * v) : fmt("%.2f", v)) + " |";
+        md += " " + (p.metric == "completion" ? format("%.0f %%", 100 * v) : format("%.2f", v)) + " |";
       }
     }
     md += "\n";
@@ -195,16 +190,16 @@ void light_study(const StudiesArgs& a) {
   const double ir_half = half_completion(curves[0], true), mag_half = half_completion(curves[1], true);
   const auto& mr = curves[1].median["overall.rmse_mm"];
   std::string md = "# Light study: where does each modality break?\n\n";
-  md += fmt("The paper's runs with the spotlight at 100 to 100,000 lux, %.0f seeds a point.\n\n", a.seeds);
+  md += format("The paper's runs with the spotlight at 100 to 100,000 lux, %d seeds a point.\n\n", a.seeds);
   md += study_table("lux", curves, panels) + "\n";
-  md += ir_half > 0 ? fmt("IR completion falls below 50 %% at about %.0f lux (log-interpolated).\n", ir_half)
+  md += ir_half > 0 ? format("IR completion falls below 50 %% at about %.0f lux (log-interpolated).\n", ir_half)
                     : std::string("IR completion never falls below 50 % over this range.\n");
-  md += mag_half > 0 ? fmt("Magnetic completion falls below 50 %% at about %.0f lux.\n", mag_half)
-                     : fmt("Magnetic completion stays above 50 %% everywhere; its median RMSE spans %.2f",
+  md += mag_half > 0 ? format("Magnetic completion falls below 50 %% at about %.0f lux.\n", mag_half)
+                     : format("Magnetic completion stays above 50 %% everywhere; its median RMSE spans %.2f",
                            *std::min_element(mr.begin(), mr.end())) +
-                           fmt("-%.2f mm: the light has no path into the Hall sensors.\n", *std::max_element(mr.begin(), mr.end()));
+                           format("-%.2f mm: the light has no path into the Hall sensors.\n", *std::max_element(mr.begin(), mr.end()));
   write_study(dir, "lux", md, [&](render::Canvas& c) {
-    draw_study(c, fmt("Light study: %.0f seeds a point", a.seeds), "spotlight illuminance (lux)", true, curves, panels);
+    draw_study(c, format("Light study: %d seeds a point", a.seeds), "spotlight illuminance (lux)", true, curves, panels);
   });
 }
 
@@ -222,15 +217,15 @@ void speed_study(const StudiesArgs& a) {
                                      {"by_kind.turn90.max_abs_mm", "90° turn max (mm)"},
                                      {"pitch.std_deg", "pitch std (deg)"}};
   std::string md = "# Speed study: where does each modality first fail the corners?\n\n";
-  md += fmt("The paper's track with the spotlight off, cruise speed 50 to 400 mm/s, %.0f seeds a point.\n\n", a.seeds);
+  md += format("The paper's track with the spotlight off, cruise speed 50 to 400 mm/s, %d seeds a point.\n\n", a.seeds);
   md += study_table("mm/s", curves, panels) + "\n";
   for (const Curve& c : curves) {
     const double v = half_completion(c, false);
-    md += v > 0 ? c.name + fmt(" completion falls below 50 %% at about %.0f mm/s.\n", v)
+    md += v > 0 ? c.name + format(" completion falls below 50 %% at about %.0f mm/s.\n", v)
                 : c.name + " completes in at least half the runs up to 400 mm/s.\n";
   }
   write_study(dir, "speed", md, [&](render::Canvas& c) {
-    draw_study(c, fmt("Speed study (lights off): %.0f seeds a point", a.seeds), "cruise speed (mm/s)", false, curves, panels);
+    draw_study(c, format("Speed study (lights off): %d seeds a point", a.seeds), "cruise speed (mm/s)", false, curves, panels);
   });
 }
 
@@ -247,11 +242,11 @@ void scheduling_study(const StudiesArgs& a) {
                                      {"pitch.std_deg", "pitch std (deg)"},
                                      {"overall.rmse_mm", "RMSE (mm)"}};
   std::string md = "# Scheduling study: what does the dual-core split buy?\n\n";
-  md += fmt("The paper's magnetic run with the navigation task taking 0.5 to 15 ms (ADC oversampling), %.0f seeds a point.\n\n", a.seeds);
+  md += format("The paper's magnetic run with the navigation task taking 0.5 to 15 ms (ADC oversampling), %d seeds a point.\n\n", a.seeds);
   md += study_table("nav µs", curves, panels) + "\n";
   md += "The balance period's worst jitter follows the navigation time on one core and stays at interrupt latency on two.\n";
   write_study(dir, "scheduling", md, [&](render::Canvas& c) {
-    draw_study(c, fmt("Scheduling study: %.0f seeds a point", a.seeds), "navigation task time (µs)", false, curves, panels);
+    draw_study(c, format("Scheduling study: %d seeds a point", a.seeds), "navigation task time (µs)", false, curves, panels);
   });
 }
 
@@ -279,16 +274,16 @@ void air_gap_study(const StudiesArgs& a) {
                                      {"overall.rmse_mm", "median RMSE (mm)"},
                                      {"by_kind.turn90.max_abs_mm", "90° turn max (mm)"}};
   std::string md = "# Air-gap study: how far can the Hall array sit from the strip?\n\n";
-  md += fmt("The paper's magnetic run with the air gap 2 to 20 mm (the paper: 5 mm), strips 10, 15 and 25 mm wide, "
-            "the calibrated estimator and the formula as printed; %.0f seeds a point.\n\n", a.seeds);
+  md += format("The paper's magnetic run with the air gap 2 to 20 mm (the paper: 5 mm), strips 10, 15 and 25 mm wide, "
+            "the calibrated estimator and the formula as printed; %d seeds a point.\n\n", a.seeds);
   md += study_table("gap mm", curves, panels) + "\n";
   for (const Curve& c : curves) {
     const double g = half_completion(c, false);
-    md += g > 0 ? c.name + fmt(": completion falls below 50 %% at a gap of about %.1f mm.\n", g)
+    md += g > 0 ? c.name + format(": completion falls below 50 %% at a gap of about %.1f mm.\n", g)
                 : c.name + (c.completion.front() < 0.5 ? ": fails even at 2 mm.\n" : ": completes in at least half the runs up to 20 mm.\n");
   }
   write_study(dir, "air-gap", md, [&](render::Canvas& c) {
-    draw_study(c, fmt("Air-gap study: %.0f seeds a point", a.seeds), "air gap (mm)", false, curves, panels);
+    draw_study(c, format("Air-gap study: %d seeds a point", a.seeds), "air gap (mm)", false, curves, panels);
   });
 }
 
