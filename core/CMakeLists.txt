@@ -2,6 +2,7 @@ add_library(magnav_core
   atomic_file.cpp
   format.cpp
   json_reader.cpp
+  nelder_mead.cpp
   telemetry.cpp
   track.cpp
   track_json.cpp

@@ -55,6 +55,11 @@ void NavigationTask::tick() {
   cmd.e_est_mm = -est.line_mm;  // the line to the left means the robot is right of it
   cmd.line_state = line_state;
   cmd.line_lost = lost_s_ >= p_->safety.line_lost_timeout_s ? 1 : 0;
+  if (p_->steering.schedule != static_cast<int32_t>(SteeringSchedule::fixed)) {
+    PidGains g = steering_.gains();
+    g.kp = steering_kp(p_->steering, cmd.e_est_mm);
+    steering_.set_gains(g);
+  }
   // Steer right (positive) when the robot is left of the line: error = e_est.
   cmd.steer_mm_s = steering_.update(0.0f, -cmd.e_est_mm, dt);
   if (cmd.line_lost) steering_.reset();

@@ -83,6 +83,9 @@ const ParamSpec kTable[] = {
     REAL("steering.kd_mm_s_per_mm_per_s", "(mm/s)/(mm/s)", 0, 100, steering.kd_mm_s_per_mm_per_s),
     REAL("steering.d_filter_tau_s", "s", 0, 10, steering.d_filter_tau_s),
     REAL("steering.max_mm_s", "mm/s", 0, 5000, steering.max_mm_s),
+    CHOICE("steering.schedule", "fixed|error", steering.schedule),
+    REAL("steering.kp_far_mm_s_per_mm", "(mm/s)/mm", 0, 1000, steering.kp_far_mm_s_per_mm),
+    REAL("steering.schedule_error_mm", "mm", 0.1f, 200, steering.schedule_error_mm),
 };
 
 #undef REAL
@@ -148,6 +151,12 @@ bool validate_params(const FirmwareParams& params, char* why, std::size_t why_si
     return false;
   }
   return true;
+}
+
+float steering_kp(const SteeringParams& s, float error_mm) {
+  if (s.schedule != static_cast<int32_t>(SteeringSchedule::error)) return s.kp_mm_s_per_mm;
+  const float share = std::fmin(std::fabs(error_mm) / s.schedule_error_mm, 1.0f);
+  return s.kp_mm_s_per_mm + (s.kp_far_mm_s_per_mm - s.kp_mm_s_per_mm) * share;
 }
 
 float steps_per_mm(const FirmwareParams& p) {

@@ -14,6 +14,7 @@ inline constexpr int kIrChannels = 2;
 
 enum class Modality : int32_t { hall = 0, ir = 1 };
 enum class HallMode : int32_t { raw = 0, calibrated = 1 };
+enum class SteeringSchedule : int32_t { fixed = 0, error = 1 };
 
 struct GeometryParams {
   float wheel_radius_mm = 42.0f;
@@ -104,6 +105,12 @@ struct SteeringParams {
   float kd_mm_s_per_mm_per_s = 0.4f;
   float d_filter_tau_s = 0.03f;
   float max_mm_s = 250.0f;
+  // Gain scheduling on the estimated error: kp near the line, rising linearly to
+  // kp_far_mm_s_per_mm at |error| >= schedule_error_mm. A soft gain on the straights
+  // passes less sensor noise to the wheels; a stiff one in the corners cuts the overshoot.
+  int32_t schedule = static_cast<int32_t>(SteeringSchedule::fixed);
+  float kp_far_mm_s_per_mm = 6.0f;
+  float schedule_error_mm = 10.0f;
 };
 
 struct FirmwareParams {
@@ -140,6 +147,9 @@ const ParamSpec* param_table(std::size_t* count);
 // Checks every field against the table. On failure writes "path: why" into `why`
 // (truncated to `why_size`) and returns false. No heap, no exceptions.
 bool validate_params(const FirmwareParams& p, char* why, std::size_t why_size);
+
+// The proportional steering gain for an estimated error of error_mm, per the schedule.
+float steering_kp(const SteeringParams& s, float error_mm);
 
 // Microsteps per millimetre of wheel travel.
 float steps_per_mm(const FirmwareParams& p);

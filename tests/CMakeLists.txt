@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(magnav_tests
   test_track.cpp
   test_track_json.cpp
+  test_nelder_mead.cpp
   test_telemetry.cpp
   test_cli.cpp
   test_analysis.cpp

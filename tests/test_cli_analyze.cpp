@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -303,6 +304,57 @@ TEST(CliStudies, LightSpeedAndSchedulingStudies) {
   EXPECT_NE(gap.find("| 5 | 100 % |"), std::string::npos) << gap;
   EXPECT_NE(gap.find("15 mm, raw formula: fails even at 2 mm."), std::string::npos) << gap;
   EXPECT_EQ(test::run_magnav("studies --seeds 0").exit_code, 2);
+  // Tuning: both searches beat the paper gains on their training seeds; the figure exists.
+  const std::string tune = test::slurp(dir.file("s/tune/summary.md"));
+  EXPECT_NE(tune.find("## fixed gains"), std::string::npos) << tune;
+  EXPECT_NE(tune.find("## error-scheduled kp"), std::string::npos) << tune;
+  for (const char* variant : {"fixed", "scheduled"}) {
+    const auto j = nlohmann::json::parse(test::slurp(dir.file("s/tune/") + variant + "/tune.json"));
+    EXPECT_LT(j["checks"][0]["tuned"]["objective"].get<double>(), j["checks"][0]["start"]["objective"].get<double>()) << variant;
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir.file("s/tune/tune.svg")));
+}
+
+// A small tuning run: the search stays in its box, improves on its start on the training
+// seeds, writes a mergeable patch and gives the same bytes twice.
+TEST(CliTune, ImprovesWithinBoundsDeterministically) {
+  test::TempDir dir;
+  const std::string base = "tune '" + test::source_path("scenarios/paper-magnetic.json") +
+                           "' --param robot.firmware.steering.kp_mm_s_per_mm=8:30"
+                           " --param robot.firmware.steering.kd_mm_s_per_mm_per_s=0.5:3 --objective rmse"
+                           " --seeds 2 --held-out 1 --second-track none --evaluations 10 --out ";
+  auto r = test::run_magnav(base + "'" + dir.file("a") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(test::run_magnav(base + "'" + dir.file("b") + "'").exit_code, 0);
+  EXPECT_EQ(test::slurp(dir.file("a/tune.json")), test::slurp(dir.file("b/tune.json")));
+  const auto j = nlohmann::json::parse(test::slurp(dir.file("a/tune.json")));
+  EXPECT_LE(j["search"]["evaluations"].get<int>(), 10);
+  EXPECT_EQ(j["params"][0]["start"].get<double>(), 16.0);  // the robot file's gain
+  const double lo[] = {8, 0.5}, hi[] = {30, 3};
+  for (const auto& e : j["history"]) {
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_GE(e["x"][i].get<double>(), lo[i]);
+      EXPECT_LE(e["x"][i].get<double>(), hi[i]);
+    }
+  }
+  ASSERT_EQ(j["checks"].size(), 2u);  // training, held-out; no second track
+  EXPECT_LT(j["checks"][0]["tuned"]["objective"].get<double>(), j["checks"][0]["start"]["objective"].get<double>());
+  const auto patch = nlohmann::json::parse(test::slurp(dir.file("a/tuned-patch.json")));
+  EXPECT_EQ(patch["overrides"]["firmware"]["steering"]["kp_mm_s_per_mm"], j["params"][0]["tuned"]);
+  // Bad input: exit 2, one line, nothing written.
+  const std::string sc = " '" + test::source_path("scenarios/paper-magnetic.json") + "'";
+  for (const std::string& bad : {std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=9:3",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:x",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:9 --objective speed",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.no_such_gain=1:9",
+                                 std::string("tune") + sc + " --param robot.name=1:9",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:9 --set robot.firmware.steering.schedule=sometimes"}) {
+    const auto b = test::run_magnav(bad + " --evaluations 3 --seeds 1 --held-out 0 --out '" + dir.file("bad") + "'");
+    EXPECT_EQ(b.exit_code, 2) << bad << "\n" << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad")));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "firmware/complementary_filter.hpp"
 #include "firmware/gyro_calibration.hpp"
 #include "firmware/mixer.hpp"
+#include "firmware/params.hpp"
 #include "firmware/pid.hpp"
 
 namespace magnav::fw {
@@ -125,6 +126,27 @@ TEST(Mixer, PositiveSteeringTurnsClockwiseAndRatesClamp) {
   EXPECT_FLOAT_EQ(r.right_sps, -p.motor.max_step_rate_sps);
   p.motor.microsteps = 8;  // microstep-aware: half the steps per mm
   EXPECT_NEAR(steps_per_mm(p), k / 2, 1e-3f);
+}
+
+TEST(SteeringSchedule, GainRisesWithErrorAndSaturatesSymmetrically) {
+  SteeringParams s;
+  s.kp_mm_s_per_mm = 8.0f;
+  s.kp_far_mm_s_per_mm = 24.0f;
+  s.schedule_error_mm = 10.0f;
+  EXPECT_FLOAT_EQ(steering_kp(s, 30.0f), 8.0f);  // fixed: the schedule is off
+  s.schedule = static_cast<int32_t>(SteeringSchedule::error);
+  EXPECT_FLOAT_EQ(steering_kp(s, 0.0f), 8.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, 5.0f), 16.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, -5.0f), 16.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, 10.0f), 24.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, -40.0f), 24.0f);
+  // The command kp(e)*e stays monotonic in e while kp_far >= kp / 2.
+  float prev = -1e9f;
+  for (float e = -30.0f; e <= 30.0f; e += 0.25f) {
+    const float u = steering_kp(s, e) * e;
+    EXPECT_GT(u, prev);
+    prev = u;
+  }
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-add_executable(magnav main.cpp cmd_track.cpp cmd_analyze.cpp cmd_simulate.cpp cmd_sweep.cpp cmd_figures.cpp cmd_studies.cpp run_scoring.cpp)
+add_executable(magnav main.cpp cmd_track.cpp cmd_analyze.cpp cmd_simulate.cpp cmd_sweep.cpp cmd_figures.cpp cmd_studies.cpp cmd_tune.cpp tuning.cpp run_scoring.cpp)
 target_link_libraries(magnav PRIVATE magnav_render CLI11::CLI11)
 target_include_directories(magnav PRIVATE ${PROJECT_SOURCE_DIR})
 magnav_warnings(magnav)

@@ -15,6 +15,7 @@
 #include "core/format.hpp"
 #include "apps/magnav/commands.hpp"
 #include "apps/magnav/run_scoring.hpp"
+#include "apps/magnav/tuning.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "render/figures.hpp"
@@ -123,7 +124,8 @@ void draw_study(render::Canvas& c, const std::string& title, const std::string& 
     if (panels[i].metric == "completion") lo = 0, hi = 1;
     if (!(hi > lo)) hi = lo + 1;
     const double pad = (hi - lo) * 0.08;
-    const double x0 = tx(curves.front().x.front()), x1 = tx(curves.front().x.back());
+    double x0 = 1e300, x1 = -1e300;
+    for (const Curve& cv : curves) x0 = std::min(x0, tx(cv.x.front())), x1 = std::max(x1, tx(cv.x.back()));
     p.set_limits(x0, x1, std::min(0.0, lo - pad), hi + pad);
     if (log_x) {
       std::vector<double> ticks;
@@ -287,11 +289,82 @@ void air_gap_study(const StudiesArgs& a) {
   });
 }
 
+// Auto-tuned steering: the paper's fixed gains against Nelder–Mead-tuned fixed gains and a
+// tuned error-scheduled kp, trained on a few seeds, judged on held-out seeds and a second track.
+void tune_study(const StudiesArgs& a) {
+  const std::string dir = a.out + "/tune", sc = a.scenarios + "/paper-magnetic.json";
+  const std::string kp = "robot.firmware.steering.kp_mm_s_per_mm=4:150", kd = "robot.firmware.steering.kd_mm_s_per_mm_per_s=0:6";
+  struct Variant {
+    std::string name, folder;
+    std::vector<std::string> params, sets;
+    int evaluations;
+    render::Rgb color;
+  };
+  const std::vector<Variant> variants = {
+      {"fixed gains", "fixed", {kp, kd}, {}, 40, render::palette::blue},
+      {"error-scheduled kp", "scheduled", {kp, "robot.firmware.steering.kp_far_mm_s_per_mm=4:150", kd},
+       {"robot.firmware.steering.schedule=error"}, 50, render::palette::purple}};
+  std::string md = "# Auto-tuned steering: the paper's gains against tuned ones\n\n";
+  md += "The paper's magnetic run; the start of each search is the paper robot's steering (kp 16, kd 2, fixed). "
+        "Training and held-out seeds are disjoint; the second track is the figure-eight (smooth loops, no corners).\n\n";
+  std::vector<Curve> curves;
+  std::vector<TuneResult> results;
+  for (const Variant& v : variants) {
+    TuneSpec s = tune_spec_from(sc, v.params, v.sets);
+    s.objective = "iae";
+    const int train = std::min(4, std::max(2, a.seeds / 6));
+    for (int k = 1; k <= train; ++k) s.train_seeds.push_back(static_cast<uint64_t>(k));
+    for (int k = 0; k < a.seeds; ++k) s.held_out_seeds.push_back(static_cast<uint64_t>(1001 + k));
+    s.second_track = a.scenarios + "/tracks/figure-eight.json";
+    s.evaluations = v.evaluations;
+    s.jobs = a.jobs;
+    const TuneResult r = run_tune(s, [&](int k, double, double best) {
+      if (k % 10 == 0) std::fprintf(stderr, "studies: tune %s: evaluation %d, best IAE %.3g\n", v.name.c_str(), k, best);
+    });
+    write_file_atomically(dir + "/" + v.folder + "/tune.json", tune_to_json(s, r).dump(2) + "\n");
+    write_file_atomically(dir + "/" + v.folder + "/tuned-patch.json", tuned_patch(s, r).dump(2) + "\n");
+    md += "## " + v.name + "\n\n" + tune_summary_md(s, r) + "\n";
+    Curve c{v.name, v.color, {}, {}, {}};
+    double best = INFINITY;
+    for (std::size_t k = 0; k < r.search.history.size(); ++k) {
+      best = std::min(best, r.search.history[k].f);
+      c.x.push_back(static_cast<double>(k + 1));
+      c.median["best"].push_back(best);
+      c.median["f"].push_back(r.search.history[k].f);
+      c.completion.push_back(NAN);
+    }
+    curves.push_back(std::move(c));
+    results.push_back(r);
+  }
+  // checks: 0 training, 1 held-out paper track, 2 held-out figure-eight.
+  const auto change = [&](std::size_t check) {
+    return 100.0 * (results[1].checks[check].objective_tuned / results[0].checks[check].objective_tuned - 1.0);
+  };
+  md += format("Scheduled against tuned fixed gains, held-out IAE: %+.1f %% on the paper track, %+.1f %% on the figure-eight.\n",
+               change(1), change(2));
+  bool generalises = true;
+  for (const TuneResult& r : results) {
+    for (std::size_t k = 1; k < r.checks.size(); ++k) generalises = generalises && r.checks[k].objective_tuned < r.checks[k].objective_start;
+  }
+  md += generalises ? "Both tunings beat the paper gains on the held-out seeds and on the second track: what they found is "
+                      "not an artefact of the training runs.\n"
+                    : "At least one tuning does not beat the paper gains on held-out runs (see the tables): it overfits.\n";
+  if (change(1) < 0 && change(2) > change(1)) {
+    md += "The schedule's extra stiffness at large error pays where the error grows large, at the paper track's sharp "
+          "corners, and less or not at all on the figure-eight's smooth loops.\n";
+  }
+  const std::vector<Panel> panels = {{"best", "best IAE so far (mm·s)"}, {"f", "candidate IAE (mm·s)"}};
+  write_study(dir, "tune", md, [&](render::Canvas& c) {
+    draw_study(c, "Steering auto-tuning (Nelder–Mead, IAE)", "evaluation", false, curves, panels);
+  });
+}
+
 int run_studies(const StudiesArgs& a) {
   light_study(a);
   air_gap_study(a);
   speed_study(a);
   scheduling_study(a);
+  tune_study(a);
   return 0;
 }
 
@@ -299,7 +372,7 @@ int run_studies(const StudiesArgs& a) {
 
 void add_studies_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<StudiesArgs>();
-  CLI::App* c = app.add_subcommand("studies", "Studies beyond the paper: light, air gap, speed, scheduling");
+  CLI::App* c = app.add_subcommand("studies", "Studies beyond the paper: light, air gap, speed, scheduling, auto-tuned steering");
   c->add_option("--scenarios", a->scenarios, "folder with paper-magnetic.json and paper-ir.json")->capture_default_str();
   c->add_option("--out", a->out, "output folder")->capture_default_str();
   c->add_option("--seeds", a->seeds, "seeds per point")->check(CLI::Range(1, 10000))->capture_default_str();

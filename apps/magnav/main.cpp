@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   magnav::cli::add_sweep_command(app, action);
   magnav::cli::add_figures_commands(app, action);
   magnav::cli::add_studies_command(app, action);
+  magnav::cli::add_tune_command(app, action);
 
   try {
     app.parse(argc, argv);
