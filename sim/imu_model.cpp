@@ -36,7 +36,8 @@ void ImuModel::update(const ImuKinematics& k, double dt) {
     primed_ = true;
   }
   // The DLPF on the motion; noise is added at read time (see read()).
-  const double a = dt / (dt + 1.0 / (2.0 * 3.14159265358979 * p_.dlpf_hz));
+  // Exact for a first-order low-pass over a step: the result does not depend on the step.
+  const double a = -std::expm1(-dt * 2.0 * 3.14159265358979 * p_.dlpf_hz);
   ax_g_ += a * (ax - ax_g_);
   az_g_ += a * (az - az_g_);
   gy_dps_ += a * (gy - gy_dps_);

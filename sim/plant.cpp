@@ -39,8 +39,12 @@ double yaw_rate_rad_s(const PlantParams& p, const PlantState& s) {
 }
 
 PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, double tau_r) {
+  return plant_accel(p, s, tau_l, tau_r, sincos_of(s.theta));
+}
+
+PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, double tau_r, const SinCos& theta) {
   const Coefficients k = coefficients(p);
-  const double sn = std::sin(s.theta), cs = std::cos(s.theta);
+  const double sn = theta.s, cs = theta.c;
   const double psi_dot = yaw_rate_rad_s(p, s);
   const double tau_sum = tau_l + tau_r;
   // [A, B cos; B cos, C] [phi''; th''] = [f1; f2]
@@ -99,11 +103,16 @@ PlantState plant_add(const PlantState& a, const PlantState& b, double k) {
 }
 
 PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r) {
-  const PlantAccel a = plant_accel(p, s, tau_l, tau_r);
+  return plant_derivative(p, s, tau_l, tau_r, sincos_of(s.theta), sincos_of(s.psi));
+}
+
+PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r, const SinCos& theta,
+                            const SinCos& psi) {
+  const PlantAccel a = plant_accel(p, s, tau_l, tau_r, theta);
   const double v = forward_speed_m_s(p, s);
   PlantState d;
-  d.x = v * std::cos(s.psi);
-  d.y = v * std::sin(s.psi);
+  d.x = v * psi.c;
+  d.y = v * psi.s;
   d.psi = yaw_rate_rad_s(p, s);
   d.theta = s.theta_dot;
   d.theta_dot = a.theta_ddot;

@@ -18,6 +18,8 @@
 
 #include <array>
 
+#include "sim/sincos_step.hpp"
+
 namespace magnav::sim {
 
 struct PlantParams {
@@ -48,6 +50,8 @@ struct PlantAccel {
 
 // Accelerations for given motor torques (N m on each wheel, the body takes the reaction).
 PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, double tau_r);
+// The same with sin/cos of s.theta supplied.
+PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, double tau_r, const SinCos& theta);
 
 // theta'' when the wheels' mean acceleration relative to the body is prescribed (the
 // torque-free form): (A + 2B cos + C) th'' = m g l sin + B sin (th'^2 + psi'^2)
@@ -62,19 +66,26 @@ double plant_energy_j(const PlantParams& p, const PlantState& s);
 
 // Time derivative of the state for motor torques held over the step.
 PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r);
+// The same with sin/cos of s.theta and s.psi supplied.
+PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r, const SinCos& theta,
+                            const SinCos& psi);
 
 // a + k b, component by component (for Runge-Kutta stages).
 PlantState plant_add(const PlantState& a, const PlantState& b, double k);
 
-// One classical RK4 step of dt with torques from `torques(state, tau_l, tau_r)` at each stage.
+// One classical RK4 step of dt with torques from `torques(state, t, tau_l, tau_r)` at each
+// stage, t being the stage's time into the step. The stages' pitch and heading trig is the
+// step start's, rotated (sincos_step.hpp).
 template <class TorqueFn>
 PlantState plant_rk4_step(const PlantParams& p, const PlantState& s, double dt, TorqueFn torques) {
-  auto f = [&](const PlantState& x) {
+  const SinCos theta0 = sincos_of(s.theta), psi0 = sincos_of(s.psi);
+  auto f = [&](const PlantState& x, double t) {
     double tl = 0.0, tr = 0.0;
-    torques(x, tl, tr);
-    return plant_derivative(p, x, tl, tr);
+    torques(x, t, tl, tr);
+    return plant_derivative(p, x, tl, tr, sincos_rotated(theta0, x.theta - s.theta), sincos_rotated(psi0, x.psi - s.psi));
   };
-  const PlantState k1 = f(s), k2 = f(plant_add(s, k1, dt / 2)), k3 = f(plant_add(s, k2, dt / 2)), k4 = f(plant_add(s, k3, dt));
+  const PlantState k1 = f(s, 0.0), k2 = f(plant_add(s, k1, dt / 2), dt / 2), k3 = f(plant_add(s, k2, dt / 2), dt / 2),
+                   k4 = f(plant_add(s, k3, dt), dt);
   return plant_add(s, plant_add(plant_add(plant_add(k1, k2, 2.0), k3, 2.0), k4, 1.0), dt / 6.0);
 }
 

@@ -194,7 +194,7 @@ Scenario scenario_from_resolved(const nlohmann::json& doc, const std::string& so
   sc.track_source = o.string("track");
   sc.track = load_track_file(sc.track_source);
   sc.seed = static_cast<uint64_t>(o.integer("seed", 0, (1LL << 53)));
-  opt(o, "physics_rate_hz", sc.physics_rate_hz, Bounds::closed(1000, 20000));
+  opt(o, "physics_rate_hz", sc.physics_rate_hz, Bounds::closed(250, 20000));
   opt(o, "initial_pitch_sigma_deg", sc.initial_pitch_sigma_deg, Bounds::closed(0, 10));
   opt(o, "hold_time_max_s", sc.hold_time_max_s, Bounds::closed(0.1, 60));
   opt(o, "start_s_mm", sc.start_s_mm, Bounds::non_negative());

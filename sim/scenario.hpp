@@ -76,7 +76,7 @@ struct Scenario {
   EndParams end;
   TraceParams trace;
   uint64_t seed = 1;
-  double physics_rate_hz = 1000.0;
+  double physics_rate_hz = 500.0;  // converged: the metrics agree with 4 kHz (tests/test_sim_runs)
   double initial_pitch_sigma_deg = 0.3;
   double hold_time_max_s = 5.0;
   // Where the active sensor starts along the track: a little way onto the line, so that

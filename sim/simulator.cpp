@@ -159,9 +159,18 @@ void Simulation::rk4_step(double dt) {
   // Accelerations for the IMU as mean changes over the step: an RK stage's derivative is
   // not the motion's (with the stiff stepper spring it is biased).
   const double v0 = forward_speed_m_s(pp, x_), w0 = x_.theta_dot;
-  x_ = plant_rk4_step(pp, x_, dt, [&](const PlantState& s, double& tl, double& tr) {
-    tl = stepper_torque_nm(sp, stepper_[0], s.alpha_l, s.alpha_dot_l);
-    tr = stepper_torque_nm(sp, stepper_[1], s.alpha_r, s.alpha_dot_r);
+  // The STEP pulses land inside the step: each stage sees the command of its own time
+  // (the staircase), its electrical lag rotated from the step start's.
+  const PlantState x0 = x_;
+  const double cmd0[2] = {stepper_commanded_angle_rad(sp, stepper_[0]), stepper_commanded_angle_rad(sp, stepper_[1])};
+  const SinCos lag0[2] = {sincos_of(sp.rotor_teeth * (cmd0[0] - x0.alpha_l)), sincos_of(sp.rotor_teeth * (cmd0[1] - x0.alpha_r))};
+  const auto torque = [&](int m, double alpha, double alpha0, double alpha_dot, double t) {
+    const double moved = stepper_commanded_angle_after_rad(sp, stepper_[m], t) - cmd0[m] - (alpha - alpha0);
+    return stepper_torque_from_sin_lag_nm(sp, stepper_[m], sincos_rotated(lag0[m], sp.rotor_teeth * moved).s, alpha_dot);
+  };
+  x_ = plant_rk4_step(pp, x_, dt, [&](const PlantState& s, double t, double& tl, double& tr) {
+    tl = torque(0, s.alpha_l, x0.alpha_l, s.alpha_dot_l, t);
+    tr = torque(1, s.alpha_r, x0.alpha_r, s.alpha_dot_r, t);
   });
   theta_ddot_ = (x_.theta_dot - w0) / dt;
   axle_accel_ = (forward_speed_m_s(pp, x_) - v0) / dt;
@@ -169,8 +178,13 @@ void Simulation::rk4_step(double dt) {
 
 void Simulation::integrate_to(double t_target) {
   const double h = 1.0 / sc_.physics_rate_hz;
-  while (t_s_ < t_target - 1e-12) {
-    const double dt = std::min(h, t_target - t_s_);
+  // Equal steps of at most h that land on the target: no sliver steps before events.
+  const double gap = t_target - t_s_;
+  if (gap <= 1e-12) return;
+  const int n = static_cast<int>(std::ceil(gap / h - 1e-9));
+  const double dt = gap / n;
+  for (int k = 0; k < n; ++k) {
+    if (!held_) rk4_step(dt);
     stepper_advance(stepper_[0], dt);
     stepper_advance(stepper_[1], dt);
     if (held_) {
@@ -179,12 +193,11 @@ void Simulation::integrate_to(double t_target) {
       x_.alpha_l = stepper_commanded_angle_rad(sp, stepper_[0]);
       x_.alpha_r = stepper_commanded_angle_rad(sp, stepper_[1]);
       axle_accel_ = theta_ddot_ = 0.0;
-    } else {
-      rk4_step(dt);
     }
     t_s_ += dt;
     imu_.update({x_.theta, x_.theta_dot, theta_ddot_, axle_accel_, stepper_[0].enabled}, dt);
   }
+  t_s_ = t_target;
 }
 
 double Simulation::balance_exec_us() {

@@ -18,17 +18,27 @@ double stepper_commanded_angle_rad(const StepperParams& p, const StepperState& s
   return static_cast<double>(s.steps) * kTwoPi / steps_per_rev(p);
 }
 
+double stepper_commanded_angle_after_rad(const StepperParams& p, const StepperState& s, double t_s) {
+  return std::floor(s.phase_steps + s.rate_sps * t_s) * kTwoPi / steps_per_rev(p);
+}
+
 double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad_s) {
   const double w = speed_rad_s / p.corner_speed_rad_s;
   return p.holding_torque_nm / std::sqrt(1.0 + w * w);
 }
 
-double stepper_torque_nm(const StepperParams& p, const StepperState& s, double alpha, double alpha_dot) {
+double stepper_electrical_lag_rad(const StepperParams& p, const StepperState& s, double alpha) {
+  return p.rotor_teeth * (stepper_commanded_angle_rad(p, s) - alpha);
+}
+
+double stepper_torque_from_sin_lag_nm(const StepperParams& p, const StepperState& s, double sin_lag, double alpha_dot) {
   if (!s.enabled) return -p.free_drag_nm_s * alpha_dot;
-  const double lag = stepper_commanded_angle_rad(p, s) - alpha;
   const double cmd_rate = s.rate_sps * kTwoPi / steps_per_rev(p);
-  return stepper_pullout_torque_nm(p, alpha_dot) * std::sin(p.rotor_teeth * lag) -
-         p.damping_nm_s * (alpha_dot - cmd_rate);
+  return stepper_pullout_torque_nm(p, alpha_dot) * sin_lag - p.damping_nm_s * (alpha_dot - cmd_rate);
+}
+
+double stepper_torque_nm(const StepperParams& p, const StepperState& s, double alpha, double alpha_dot) {
+  return stepper_torque_from_sin_lag_nm(p, s, std::sin(stepper_electrical_lag_rad(p, s, alpha)), alpha_dot);
 }
 
 int64_t stepper_full_steps_lost(const StepperParams& p, const StepperState& s, double alpha) {

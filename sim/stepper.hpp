@@ -32,10 +32,19 @@ struct StepperState {
 void stepper_advance(StepperState& s, double dt_s);
 
 double stepper_commanded_angle_rad(const StepperParams& p, const StepperState& s);
+// The commanded angle t seconds on at the current rate (the STEP pulses not yet issued).
+double stepper_commanded_angle_after_rad(const StepperParams& p, const StepperState& s, double t_s);
 
 // Torque on the wheel (N m) for shaft angle alpha and rate alpha_dot, both relative to
 // the body.
 double stepper_torque_nm(const StepperParams& p, const StepperState& s, double alpha, double alpha_dot);
+
+// The same from sin of the electrical lag (see stepper_electrical_lag_rad), for callers
+// that evaluate it cheaply at Runge-Kutta stages (sincos_step.hpp).
+double stepper_torque_from_sin_lag_nm(const StepperParams& p, const StepperState& s, double sin_lag, double alpha_dot);
+
+// N_r (theta_cmd - alpha): how far the rotor trails the command, in electrical radians.
+double stepper_electrical_lag_rad(const StepperParams& p, const StepperState& s, double alpha);
 
 double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad_s);
 

@@ -1,7 +1,11 @@
 // End-to-end: the paper's scenarios through the simulator, the firmware inside it, and
 // the analysis. The bands are the paper's numbers where the model reaches them; see the
 // notes on issue 5 for those it does not reach yet.
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -30,24 +34,38 @@ Outcome simulate(const std::string& scenario, const std::function<void(nlohmann:
   return o;
 }
 
+// The median over a handful of seeds: the paper reports one run, the model's single
+// seeds scatter around it (over 100 seeds, e.g. straightaway 0.53-0.86 mm).
+double median_over_seeds(const std::string& scenario, const std::function<std::optional<double>(const RunMetrics&)>& metric) {
+  std::vector<double> v;
+  for (int seed = 1; seed <= 9; ++seed) {
+    const Outcome o = simulate(scenario, [seed](nlohmann::json& d) { d["seed"] = seed; });
+    if (const auto x = metric(o.metrics)) v.push_back(*x);
+  }
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 TEST(SimRuns, MagneticCompletesThePaperTrackBalanced) {
   Outcome o = simulate("paper-magnetic.json");
   EXPECT_EQ(o.run.end_reason, "completed");
   EXPECT_EQ(o.metrics.status, "completed");
   EXPECT_NEAR(o.metrics.distance_mm, 2742, 5);
   EXPECT_TRUE(o.run.hall_calibrated);
-  // Paper: steady curve error 1.5 mm, pitch std < 1.1 deg, about 20 s for the run.
-  EXPECT_NEAR(*o.metrics.primary.curve.steady_state_mm, 1.5, 0.375);
+  // Paper: pitch std < 1.1 deg, about 20 s for the run.
   EXPECT_LT(*o.metrics.pitch_std_deg, 1.1);
   EXPECT_NEAR(o.metrics.duration_s, 20.0, 2.0);
-  EXPECT_NEAR(o.metrics.primary.overall.iae_mm_s, 30.9, 0.25 * 30.9);
   // Tracking stays well inside the array's reach everywhere.
   EXPECT_LT(*o.metrics.primary.overall.max_abs_mm, 25.0);
-  // The rest of the paper's magnetic column, each within 25 %.
-  EXPECT_NEAR(*o.metrics.primary.straight.stats.max_abs_mm, 0.6, 0.15);
-  EXPECT_NEAR(*o.metrics.primary.turn90.stats.max_abs_mm, 8.0, 2.0);
-  EXPECT_NEAR(*o.metrics.primary.light_zone.stats.max_abs_mm, 8.2, 2.05);
-  EXPECT_NEAR(*o.metrics.primary.overall.rmse_mm, 2.14, 0.535);
+  // The paper's magnetic column, medians within 25 %.
+  const std::string sc = "paper-magnetic.json";
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.curve.steady_state_mm; }), 1.5, 0.375);
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.overall.iae_mm_s; }), 30.9, 0.25 * 30.9);
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }), 0.6, 0.15);
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }), 8.0, 2.0);
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.light_zone.stats.max_abs_mm; }), 8.2, 2.05);
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }), 2.14, 0.535);
 }
 
 TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
@@ -57,8 +75,35 @@ TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
   EXPECT_GE(o.metrics.distance_mm, 700);
   EXPECT_LE(o.metrics.distance_mm, 880);
   // Paper: first 90-degree turn max 16 mm and straightaway 1.8 mm (+-25 %).
-  EXPECT_NEAR(*o.metrics.primary.turn90.stats.max_abs_mm, 16.0, 4.0);
-  EXPECT_NEAR(*o.metrics.primary.straight.stats.max_abs_mm, 1.8, 0.45);
+  const std::string sc = "paper-ir.json";
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }), 16.0, 4.0);
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }), 1.8, 0.45);
+}
+
+// The physics step is small enough: the paper runs' metrics at the default 500 Hz agree
+// with 4 kHz (the stepper command is resolved inside each step, so the STEP staircase
+// does not alias with the step size). Means over seeds: the IR loop's three-level
+// comparator makes single runs sensitive to the last bit.
+TEST(SimRuns, MetricsConvergeInThePhysicsRate) {
+  for (const auto& [sc, tol] : {std::pair{"paper-magnetic.json", 0.01}, std::pair{"paper-ir.json", 0.03}}) {
+    double turn[2] = {}, rmse[2] = {}, pitch[2] = {}, dist[2] = {};
+    for (int seed = 1; seed <= 5; ++seed) {
+      for (int k = 0; k < 2; ++k) {
+        const Outcome o = simulate(sc, [seed, k](nlohmann::json& d) {
+          d["seed"] = seed;
+          if (k == 1) d["physics_rate_hz"] = 4000;
+        });
+        turn[k] += *o.metrics.primary.turn90.stats.max_abs_mm / 5;
+        rmse[k] += *o.metrics.primary.overall.rmse_mm / 5;
+        pitch[k] += *o.metrics.pitch_std_deg / 5;
+        dist[k] += o.metrics.distance_mm / 5;
+      }
+    }
+    EXPECT_NEAR(turn[0], turn[1], tol * turn[1]) << sc << " " << turn[0] << " " << turn[1];
+    EXPECT_NEAR(rmse[0], rmse[1], tol * rmse[1]) << sc << " " << rmse[0] << " " << rmse[1];
+    EXPECT_NEAR(pitch[0], pitch[1], 0.02) << sc;
+    EXPECT_NEAR(dist[0], dist[1], 5) << sc;
+  }
 }
 
 // Over 100 seeds (sensor spreads, noise, biases, start tilt): magnetic completes in at
