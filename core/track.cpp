@@ -29,21 +29,17 @@ namespace {
 
 double arc_sign(const TrackPiece& p) { return p.turn_rad >= 0.0 ? 1.0 : -1.0; }
 
-Vec2 arc_centre(const TrackPiece& p) {
-  return p.start.position + (arc_sign(p) * p.radius_mm) * left_normal(p.start.heading_rad);
-}
-
 // Pose at distance d (0..length) into a piece.
 Pose2 piece_pose_at(const TrackPiece& p, double d) {
   switch (p.kind) {
     case PieceKind::straight:
-      return {p.start.position + d * unit_from_heading(p.start.heading_rad), p.start.heading_rad};
+      return {p.start.position + d * p.start_dir, p.start.heading_rad};
     case PieceKind::vertex:
       return {p.start.position, p.start.heading_rad + p.turn_rad};
     case PieceKind::arc: {
       double sg = arc_sign(p);
       double h = p.start.heading_rad + sg * d / p.radius_mm;
-      return {arc_centre(p) - (sg * p.radius_mm) * left_normal(h), h};
+      return {p.centre - (sg * p.radius_mm) * left_normal(h), h};
     }
   }
   return p.start;
@@ -75,10 +71,9 @@ Candidate closest_on_piece(const TrackPiece& p, Vec2 q, double d_lo, double d_hi
       return c;
     }
     case PieceKind::straight:
-      return clamp_candidate(p, dot(q - p.start.position, unit_from_heading(p.start.heading_rad)),
-                             d_lo, d_hi);
+      return clamp_candidate(p, dot(q - p.start.position, p.start_dir), d_lo, d_hi);
     case PieceKind::arc: {
-      Vec2 v = q - arc_centre(p);
+      Vec2 v = q - p.centre;
       double sg = arc_sign(p);
       // The radial direction from the centre at heading h is -sg * left_normal(h).
       double phi = std::atan2(v.y_mm, v.x_mm);
@@ -120,10 +115,11 @@ TrackProjection project_in_window(const Track& track, Vec2 q, double s_lo, doubl
     double d_hi = std::min(len, s_hi - p.s_start_mm);
     Candidate c = closest_on_piece(p, q, d_lo, d_hi);
     Vec2 offset = q - c.pose.position;
-    double side = cross(unit_from_heading(c.pose.heading_rad), offset);
+    const Vec2 tangent = p.kind == PieceKind::arc ? unit_from_heading(c.pose.heading_rad) : p.start_dir;
+    double side = cross(tangent, offset);
     // At a vertex neither leg's tangent alone decides the side of a point straight ahead
     // of the incoming leg; their sum (the bisector's normal) does.
-    if (p.kind == PieceKind::vertex) side += cross(unit_from_heading(p.start.heading_rad + p.turn_rad), offset);
+    if (p.kind == PieceKind::vertex) side += cross(p.end_dir, offset);
     double dist = norm(offset);
     // A leg clamped at its end ties with the vertex there; the vertex knows the side.
     const bool wins = dist < best.distance_mm - 1e-12 ||
@@ -156,6 +152,9 @@ Track build_track(const std::string& name, Pose2 start, const std::vector<PieceS
     p.turn_rad = spec.kind == PieceKind::straight ? 0.0 : spec.turn_rad;
     double len = spec.kind == PieceKind::vertex ? 0.0 : spec.length_mm;
     if (spec.kind == PieceKind::arc) p.radius_mm = len / std::abs(spec.turn_rad);
+    p.start_dir = unit_from_heading(pose.heading_rad);
+    p.end_dir = unit_from_heading(pose.heading_rad + p.turn_rad);
+    p.centre = pose.position + (arc_sign(p) * p.radius_mm) * left_normal(pose.heading_rad);
     p.s_end_mm = s + len;
     pose = piece_pose_at(p, len);
     s = p.s_end_mm;

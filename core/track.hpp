@@ -34,6 +34,10 @@ struct TrackPiece {
   Pose2 start;            // pose entering the piece
   double turn_rad = 0.0;  // signed heading change over the piece
   double radius_mm = 0.0; // arc only
+  // Derived by build_track, so that queries need no trigonometry on straights:
+  Vec2 start_dir;         // unit tangent entering the piece
+  Vec2 end_dir;           // unit tangent leaving it
+  Vec2 centre;            // arc only: the circle's centre
 };
 
 struct TrackRegion {

@@ -1,6 +1,7 @@
-// A small deterministic random source: splitmix64 for uniform bits, Box-Muller for
-// normals. Unlike std::normal_distribution its sequence is fixed by this code alone, so a
-// seed gives the same run on every standard library.
+// A small deterministic random source: splitmix64 for uniform bits, Marsaglia's polar
+// method for normals (Box-Muller without the sine and cosine; both values are used).
+// Unlike std::normal_distribution its sequence is fixed by this code alone, so a seed
+// gives the same run on every standard library.
 #pragma once
 
 #include <cmath>
@@ -25,13 +26,16 @@ class Rng {
       has_spare_ = false;
       return mean + sigma * spare_;
     }
-    double u1 = 0.0;
-    while (u1 <= 0.0) u1 = uniform();
-    const double u2 = uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * 3.14159265358979323846 * u2);
+    double u = 0.0, v = 0.0, s = 0.0;
+    do {
+      u = 2.0 * uniform() - 1.0;
+      v = 2.0 * uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * f;
     has_spare_ = true;
-    return mean + sigma * r * std::cos(2.0 * 3.14159265358979323846 * u2);
+    return mean + sigma * u * f;
   }
   // An independent stream for one component, so that adding a sensor does not shift
   // every other random draw.

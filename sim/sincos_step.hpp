@@ -19,9 +19,13 @@ inline SinCos sincos_of(double a) { return {std::sin(a), std::cos(a)}; }
 inline SinCos sincos_rotated(const SinCos& b, double d) {
   double sd, cd;
   if (std::abs(d) <= 0.25) {
+    // Taylor series in Horner form, coefficients 1/n! (multiplications only).
+    constexpr double s3 = -1.0 / 6, s5 = 1.0 / 120, s7 = -1.0 / 5040, s9 = 1.0 / 362880, s11 = -1.0 / 39916800;
+    constexpr double c2 = -1.0 / 2, c4 = 1.0 / 24, c6 = -1.0 / 720, c8 = 1.0 / 40320, c10 = -1.0 / 3628800,
+                     c12 = 1.0 / 479001600;
     const double d2 = d * d;
-    sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0 * (1.0 - d2 / 110.0)))));
-    cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0 * (1.0 - d2 / 132.0)))));
+    sd = d * (1.0 + d2 * (s3 + d2 * (s5 + d2 * (s7 + d2 * (s9 + d2 * s11)))));
+    cd = 1.0 + d2 * (c2 + d2 * (c4 + d2 * (c6 + d2 * (c8 + d2 * (c10 + d2 * c12)))));
   } else {
     sd = std::sin(d);
     cd = std::cos(d);

@@ -53,11 +53,11 @@ double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, do
     if (in.kind != PieceKind::straight || out.kind != PieceKind::straight) break;
     const Vec2 d = q - v.start.position;
     // Incoming leg, seen from the vertex looking back along it; it reaches w/2 past V.
-    const Vec2 t_in = -1.0 * unit_from_heading(in.start.heading_rad);
+    const Vec2 t_in = -1.0 * in.start_dir;
     const double b_in = semi_infinite_strip_bz_gauss(p, dot(d, t_in) + p.width_mm / 2.0,
                                                      cross(t_in, d), h);
     // Outgoing leg, starting w/2 after V.
-    const Vec2 t_out = unit_from_heading(out.start.heading_rad);
+    const Vec2 t_out = out.start_dir;
     const double b_out = semi_infinite_strip_bz_gauss(p, dot(d, t_out) - p.width_mm / 2.0,
                                                       cross(t_out, d), h);
     return b_in + b_out;

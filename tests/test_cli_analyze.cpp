@@ -171,6 +171,20 @@ TEST(CliSweep, GridTimesSeedsSameResultsForAnyJobCountAndShards) {
   EXPECT_NE(s1.find("\n1,2,"), std::string::npos);
 }
 
+// A grid over an array field: its cells hold commas and are quoted, so every row keeps
+// the header's column count.
+TEST(CliSweep, ArrayGridValuesAreQuotedInRunsCsv) {
+  test::TempDir dir;
+  std::string sweep = dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-ir.json") +
+                                              R"(", "seeds": {"first": 1, "count": 1},
+      "grid": {"robot.geometry.ir_positions_mm": [[6, -6], [5.5, -5.5]]}, "columns": ["status"]})");
+  auto r = test::run_magnav("sweep '" + sweep + "' --out '" + dir.file("o") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string rows = test::slurp(dir.file("o/runs.csv"));
+  EXPECT_NE(rows.find(",\"[6,-6]\","), std::string::npos) << rows;
+  EXPECT_NE(rows.find(",\"[5.5,-5.5]\","), std::string::npos) << rows;
+}
+
 TEST(CliSweep, BadSweepsExit2) {
   test::TempDir dir;
   std::string sc = test::source_path("scenarios/paper-ir.json");

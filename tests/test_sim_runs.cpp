@@ -36,9 +36,10 @@ Outcome simulate(const std::string& scenario, const std::function<void(nlohmann:
 
 // The median over a handful of seeds: the paper reports one run, the model's single
 // seeds scatter around it (over 100 seeds, e.g. straightaway 0.53-0.86 mm).
-double median_over_seeds(const std::string& scenario, const std::function<std::optional<double>(const RunMetrics&)>& metric) {
+double median_over_seeds(const std::string& scenario, const std::function<std::optional<double>(const RunMetrics&)>& metric,
+                         int seeds = 9) {
   std::vector<double> v;
-  for (int seed = 1; seed <= 9; ++seed) {
+  for (int seed = 1; seed <= seeds; ++seed) {
     const Outcome o = simulate(scenario, [seed](nlohmann::json& d) { d["seed"] = seed; });
     if (const auto x = metric(o.metrics)) v.push_back(*x);
   }
@@ -74,10 +75,11 @@ TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
   // Paper: track lost at 789 mm; the band the issue asks for is 700-880 mm.
   EXPECT_GE(o.metrics.distance_mm, 700);
   EXPECT_LE(o.metrics.distance_mm, 880);
-  // Paper: first 90-degree turn max 16 mm and straightaway 1.8 mm (+-25 %).
+  // Paper: first 90-degree turn max 16 mm and straightaway 1.8 mm (+-25 %). The IR runs
+  // are short and scatter more (a three-level limit cycle): 25 seeds.
   const std::string sc = "paper-ir.json";
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }), 16.0, 4.0);
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }), 1.8, 0.45);
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }, 25), 16.0, 4.0);
+  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }, 25), 1.8, 0.45);
 }
 
 // The physics step is small enough: the paper runs' metrics at the default 500 Hz agree

@@ -52,7 +52,10 @@ std::string cell(const nlohmann::json* v) {
     append_csv_number(s, v->get<double>());
     return s;
   }
-  return v->dump();
+  // Arrays and objects hold commas: quote them (RFC 4180) so the row keeps its columns.
+  std::string quoted = "\"";
+  for (char ch : v->dump()) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
 }
 
 int run_sweep_command(const SweepArgs& a) {
