@@ -1,6 +1,9 @@
 // Analysis throughput on a one-million-row log (the size of a long real-robot session):
 // parsing alone, alignment + metrics alone, and the whole path from CSV text.
+// vs_target is rows/s over the 5 M rows/s (>= 1: met).
 #include <benchmark/benchmark.h>
+
+#include "bench/bench_target.hpp"
 
 #include <cmath>
 
@@ -58,21 +61,27 @@ void BM_ParseTelemetry(benchmark::State& state) {
 
 void BM_AlignAndMetrics(benchmark::State& state) {
   TelemetryTable t = parse_telemetry_csv(million_row_csv(), "bench.csv");
+  bench::TargetClock clock(static_cast<double>(t.rows()) / 5e6);
+  clock.start();
   for (auto _ : state) {
     RunMetrics m = analyze_telemetry(t, paper(), {}, "bench.csv");
     benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
   }
   state.counters["rows/s"] = benchmark::Counter(static_cast<double>(t.rows()), benchmark::Counter::kIsIterationInvariantRate);
+  clock.stop_and_report(state);
 }
 
 void BM_AnalyzeFromCsvText(benchmark::State& state) {
   const std::string& csv = million_row_csv();
+  bench::TargetClock clock(1e6 / 5e6);
+  clock.start();
   for (auto _ : state) {
     TelemetryTable t = parse_telemetry_csv(csv, "bench.csv", {.keep_extra_columns = false});
     RunMetrics m = analyze_telemetry(t, paper(), {}, "bench.csv");
     benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
   }
   state.counters["rows/s"] = benchmark::Counter(1e6, benchmark::Counter::kIsIterationInvariantRate);
+  clock.stop_and_report(state);
 }
 
 BENCHMARK(BM_ParseTelemetry)->Unit(benchmark::kMillisecond);
