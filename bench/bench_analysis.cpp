@@ -49,7 +49,7 @@ void BM_ParseTelemetry(benchmark::State& state) {
   const std::string& csv = million_row_csv();
   std::size_t rows = 0;
   for (auto _ : state) {
-    TelemetryTable t = parse_telemetry_csv(csv, "bench.csv");
+    TelemetryTable t = parse_telemetry_csv(csv, "bench.csv", {.keep_extra_columns = false});
     rows = t.rows();
     benchmark::DoNotOptimize(t.columns.data());
   }

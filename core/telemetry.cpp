@@ -83,6 +83,45 @@ std::optional<double> parse_number(std::string_view field) {
   return v;
 }
 
+// The common case without from_chars: [+-]digits[.digits][(e|E)[+-]digits] with at most
+// 19 significant digits whose value fits in 53 bits and a decimal exponent within 22.
+// Then the mantissa and the power of ten are both exact doubles and one division or
+// multiplication is correctly rounded (Clinger's fast path): the same double as
+// from_chars. Returns the end of the number, or nullptr to ask for the general parser.
+const char* parse_plain_number(const char* p, const char* end, double& out) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  bool negative = false;
+  if (p < end && (*p == '-' || *p == '+')) negative = *p++ == '-';
+  uint64_t m = 0;
+  int digits = 0, exp10 = 0;
+  const char* first = p;
+  for (; p < end && static_cast<unsigned>(*p - '0') < 10; ++p, ++digits) m = m * 10 + static_cast<unsigned>(*p - '0');
+  bool any = p > first;
+  if (p < end && *p == '.') {
+    const char* frac = ++p;
+    for (; p < end && static_cast<unsigned>(*p - '0') < 10; ++p, ++digits) m = m * 10 + static_cast<unsigned>(*p - '0');
+    exp10 -= static_cast<int>(p - frac);
+    any = any || p > frac;
+  }
+  if (!any || digits > 19) return nullptr;
+  if (p < end && (*p == 'e' || *p == 'E')) {
+    ++p;
+    bool eneg = false;
+    if (p < end && (*p == '-' || *p == '+')) eneg = *p++ == '-';
+    const char* e0 = p;
+    int e = 0;
+    for (; p < end && static_cast<unsigned>(*p - '0') < 10 && e < 1000; ++p) e = e * 10 + (*p - '0');
+    if (p == e0 || e >= 1000) return nullptr;
+    exp10 += eneg ? -e : e;
+  }
+  if (m > (uint64_t{1} << 53) || exp10 < -22 || exp10 > 22) return nullptr;
+  const double v = static_cast<double>(m);
+  out = exp10 < 0 ? v / kPow10[-exp10] : v * kPow10[exp10];
+  if (negative) out = -out;
+  return p;
+}
+
 }  // namespace
 
 TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source,
@@ -126,7 +165,11 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   }
 
   // Reserve from a newline count: cheap next to parsing, and avoids regrowth on big logs.
-  std::size_t expected_rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  std::size_t expected_rows = 0;
+  for (const char *p = text.data(), *e = p + text.size(); p < e; ++p, ++expected_rows) {
+    p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
+    if (!p) break;
+  }
   for (std::size_t i = 0; i < n_fields; ++i) {
     if (target[i] >= 0) table.columns[static_cast<std::size_t>(target[i])].reserve(expected_rows);
   }
@@ -139,13 +182,18 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   while (csv.next_line(line, terminated)) {
     if (line.empty() || line.front() == '#' || trim(line).empty()) continue;
     std::size_t field = 0, start = 0;
+    const char* const line_end = line.data() + line.size();
     for (;;) {
       const char* begin = line.data() + start;
-      const void* comma = std::memchr(begin, ',', line.size() - start);
+      // A plain number that ends at a comma or the line's end needs no search and no trim.
+      double fast = 0.0;
+      const char* after = parse_plain_number(begin, line_end, fast);
+      const bool plain = after && (after == line_end || *after == ',');
+      const void* comma = plain ? (after == line_end ? nullptr : after) : std::memchr(begin, ',', line.size() - start);
       std::size_t end = comma ? static_cast<std::size_t>(static_cast<const char*>(comma) - line.data()) : line.size();
       if (field < n_fields && (target[field] >= 0 || field == t_field)) {
-        std::string_view raw = trim(line.substr(start, end - start));
-        std::optional<double> v = parse_number(raw);
+        const std::string_view raw = plain ? line.substr(start, end - start) : trim(line.substr(start, end - start));
+        std::optional<double> v = plain ? std::optional<double>(fast) : parse_number(raw);
         const std::string& name = table.names[field];
         if (!v || !std::isfinite(*v)) {
           std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
@@ -169,7 +217,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
       if (!comma) break;
       start = end + 1;
     }
-    std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+    const std::size_t count = field;
     if (count != n_fields) {
       if (!terminated && count < n_fields) {
         csv.fail(csv.line_no(), 0, "truncated last line (" + std::to_string(count) + " of " +

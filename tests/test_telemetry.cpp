@@ -1,4 +1,7 @@
+#include <bit>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -49,6 +52,40 @@ TEST(Telemetry, WriteReadRoundTripIsExact) {
   }
   // Same table, same bytes.
   EXPECT_EQ(format_telemetry_csv(back), test::slurp(dir.file("t.csv")));
+}
+
+// The reader's fast path for plain decimals must give the very double from_chars gives,
+// for every spelling: short and long mantissas, exponents, signs, leading zeros, and
+// the edges of the fast path (2^53, 19 digits, 10^+-22) where it must hand over.
+TEST(Telemetry, FastNumberPathAgreesWithFromChars) {
+  std::mt19937_64 rng(7);
+  std::vector<std::string> spellings = {"0", "-0", "+0", "007", "0.1", "-.5", "5.", "9007199254740992",
+                                        "9007199254740993", "1234567890123456789", "12345678901234567890",
+                                        "1e22", "1e23", "1e-22", "1e-23", "2.5E+3", "-7e-0", "0.30000000000000004",
+                                        "123456.789e-5", "4.9e-324", "1.7976931348623157e308"};
+  for (int i = 0; i < 20000; ++i) {
+    const double v = std::ldexp(static_cast<double>(rng() >> 11), static_cast<int>(rng() % 120) - 90) *
+                     ((rng() & 1) ? -1.0 : 1.0);
+    char buf[64];
+    auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest, like the writer
+    spellings.emplace_back(buf, r.ptr);
+    std::snprintf(buf, sizeof buf, "%.*f", static_cast<int>(rng() % 8), v / 1e6);
+    spellings.emplace_back(buf);
+    std::snprintf(buf, sizeof buf, "%.*e", static_cast<int>(rng() % 18), v);
+    spellings.emplace_back(buf);
+  }
+  std::string csv = "t_s,e_true_mm\n";
+  for (const std::string& s : spellings) csv += "0," + s + "\n";
+  const TelemetryTable t = parse_telemetry_csv(csv, "numbers.csv");
+  const auto& e = *t.column("e_true_mm");
+  ASSERT_EQ(e.size(), spellings.size());
+  for (std::size_t i = 0; i < spellings.size(); ++i) {
+    std::string_view sv = spellings[i];
+    if (sv.front() == '+') sv.remove_prefix(1);
+    double want = 0;
+    std::from_chars(sv.data(), sv.data() + sv.size(), want);
+    EXPECT_EQ(std::bit_cast<uint64_t>(e[i]), std::bit_cast<uint64_t>(want)) << spellings[i];
+  }
 }
 
 TEST(Telemetry, HeaderDrivenOptionalAndExtraColumns) {
