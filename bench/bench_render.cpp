@@ -19,9 +19,9 @@ namespace {
 
 using namespace magnav;
 
-void render_frames(benchmark::State& state, bool chase) {
+void render_frames(benchmark::State& state, bool chase, int samples) {
   const Track t = load_track_file(MAGNAV_SOURCE_DIR "/scenarios/tracks/paper.json");
-  auto gl = render::OffscreenGl::create(1280, 720);
+  auto gl = render::OffscreenGl::create(1280, 720, samples);
   render::SceneRenderer scene(*gl, t, true);
   std::vector<Vec2> path;
   for (double s = 0; s < 1500; s += 4) path.push_back(track_pose_at(t, s).position);
@@ -72,10 +72,14 @@ void BM_EncodeVideo1280x720(benchmark::State& state) {
   state.SetLabel(used);
 }
 
-void BM_RenderChase1280x720(benchmark::State& s) { render_frames(s, true); }
-void BM_RenderTop1280x720(benchmark::State& s) { render_frames(s, false); }
+// 4x MSAA, as the figures and videos render by default; and without anti-aliasing
+// (llvmpipe's multisampled draw and resolve cost ~3x the plain frame).
+void BM_RenderChase1280x720(benchmark::State& s) { render_frames(s, true, 4); }
+void BM_RenderTop1280x720(benchmark::State& s) { render_frames(s, false, 4); }
+void BM_RenderChase1280x720NoMsaa(benchmark::State& s) { render_frames(s, true, 1); }
 BENCHMARK(BM_RenderChase1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderTop1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderChase1280x720NoMsaa)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EncodeVideo1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

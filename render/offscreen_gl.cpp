@@ -17,6 +17,7 @@ struct OffscreenGl::Provider {
   static void* get_proc(const char* name);
   static Provider* current;
   virtual void* proc(const char* name) = 0;
+  virtual bool make_current() = 0;
 };
 
 OffscreenGl::Provider* OffscreenGl::Provider::current = nullptr;
@@ -37,6 +38,7 @@ struct OsmesaProvider : OffscreenGl::Provider {
   void* ctx = nullptr;
   DestroyFn destroy = nullptr;
   ProcFn get = nullptr;
+  MakeCurrentFn make_current_fn = nullptr;
   std::vector<unsigned char> buffer = std::vector<unsigned char>(16 * 16 * 4);
 
   bool open(std::string& why) {
@@ -53,11 +55,13 @@ struct OsmesaProvider : OffscreenGl::Provider {
                            kOsmesaMajor, 3, kOsmesaMinor, 3, 0};
     ctx = create(attribs, nullptr);
     if (!ctx) return why = "OSMesa could not create a 3.3 core context", false;
-    // The real target is our framebuffer object; this small buffer only satisfies OSMesa.
-    if (!make_current(ctx, buffer.data(), GL_UNSIGNED_BYTE, 16, 16)) return why = "OSMesaMakeCurrent failed", false;
+    make_current_fn = make_current;
+    if (!this->make_current()) return why = "OSMesaMakeCurrent failed", false;
     return true;
   }
   void* proc(const char* name) override { return get(name); }
+  // The real target is our framebuffer object; this small buffer only satisfies OSMesa.
+  bool make_current() override { return make_current_fn(ctx, buffer.data(), GL_UNSIGNED_BYTE, 16, 16) != 0; }
   ~OsmesaProvider() override {
     if (ctx && destroy) destroy(ctx);
     // libOSMesa stays loaded: unloading Mesa while LLVM threads linger is not worth it.
@@ -77,11 +81,13 @@ struct EglProvider : OffscreenGl::Provider {
   using CreateCtxFn = void* (*)(void*, void*, void*, const int*);
   using MakeCurrentFn = unsigned (*)(void*, void*, void*, void*);
   using ProcFn = void* (*)(const char*);
-  using TerminateFn = unsigned (*)(void*);
+  using DestroyCtxFn = unsigned (*)(void*, void*);
   void* lib = nullptr;
   void* dpy = nullptr;
+  void* ctx = nullptr;
   ProcFn get = nullptr;
-  TerminateFn terminate = nullptr;
+  MakeCurrentFn make_current_fn = nullptr;
+  DestroyCtxFn destroy = nullptr;
 
   bool open(std::string& why) {
     for (const char* name : {"libEGL.so.1", "libEGL.so"}) {
@@ -89,7 +95,7 @@ struct EglProvider : OffscreenGl::Provider {
     }
     if (!lib) return why = "libEGL not found (Debian: libegl1)", false;
     get = reinterpret_cast<ProcFn>(dlsym(lib, "eglGetProcAddress"));
-    terminate = reinterpret_cast<TerminateFn>(dlsym(lib, "eglTerminate"));
+    destroy = reinterpret_cast<DestroyCtxFn>(dlsym(lib, "eglDestroyContext"));
     if (!get) return why = "libEGL lacks eglGetProcAddress", false;
     auto platform_display = reinterpret_cast<GetPlatformDisplayFn>(get("eglGetPlatformDisplayEXT"));
     auto init = reinterpret_cast<InitFn>(dlsym(lib, "eglInitialize"));
@@ -109,14 +115,21 @@ struct EglProvider : OffscreenGl::Provider {
     if (!choose(dpy, cfg_attribs, &config, 1, &n) || n < 1) return why = "EGL has no OpenGL config", false;
     if (!bind_api(kEglOpenglApi)) return why = "EGL cannot bind the OpenGL API", false;
     const int ctx_attribs[] = {kEglContextMajor, 3, kEglContextMinor, 3, kEglProfileMask, kEglCoreBit, kEglNone};
-    void* ctx = create(dpy, config, nullptr, ctx_attribs);
+    ctx = create(dpy, config, nullptr, ctx_attribs);
     if (!ctx) return why = "EGL could not create a 3.3 core context", false;
-    if (!make_current(dpy, nullptr, nullptr, ctx)) return why = "eglMakeCurrent (surfaceless) failed", false;
+    make_current_fn = make_current;
+    if (!this->make_current()) return why = "eglMakeCurrent (surfaceless) failed", false;
     return true;
   }
   void* proc(const char* name) override { return get(name); }
+  bool make_current() override { return make_current_fn(dpy, nullptr, nullptr, ctx) != 0; }
+  // The display is shared by every context on it (eglGetPlatformDisplay returns the same
+  // one), so only this context goes; terminating the display would end the others too.
   ~EglProvider() override {
-    if (dpy && terminate) terminate(dpy);
+    if (dpy && ctx && destroy) {
+      if (make_current_fn) make_current_fn(dpy, nullptr, nullptr, nullptr);
+      destroy(dpy, ctx);
+    }
   }
 };
 
@@ -163,6 +176,10 @@ std::unique_ptr<OffscreenGl> OffscreenGl::create(int width, int height, int samp
 
 void OffscreenGl::make_framebuffers(int samples) {
   const GlApi& g = gl_;
+  // One sample: draw straight into a plain framebuffer and skip the resolve, which on
+  // llvmpipe costs as much as drawing the frame.
+  multisampled_ = samples > 1;
+  if (!multisampled_) samples = 0;
   g.GenRenderbuffers(1, &color_rb_);
   g.BindRenderbuffer(GL_RENDERBUFFER, color_rb_);
   g.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width_, height_);
@@ -187,17 +204,26 @@ void OffscreenGl::make_framebuffers(int samples) {
   }
 }
 
+void OffscreenGl::make_current() {
+  if (Provider::current == provider_impl_.get()) return;
+  if (!provider_impl_->make_current()) throw std::runtime_error(provider_ + ": could not make the context current");
+  Provider::current = provider_impl_.get();
+}
+
 void OffscreenGl::begin_frame() {
+  make_current();
   gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
   gl_.Viewport(0, 0, width_, height_);
 }
 
 cv::Mat OffscreenGl::read_bgr() {
   const GlApi& g = gl_;
-  g.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
-  g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-  g.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  g.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+  if (multisampled_) {
+    g.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
+    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+    g.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  g.BindFramebuffer(GL_READ_FRAMEBUFFER, multisampled_ ? resolve_fbo_ : msaa_fbo_);
   cv::Mat rgba(height_, width_, CV_8UC4);
   g.PixelStorei(GL_PACK_ALIGNMENT, 1);
   g.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
@@ -209,7 +235,7 @@ cv::Mat OffscreenGl::read_bgr() {
 
 OffscreenGl::~OffscreenGl() {
   if (provider_impl_) {
-    Provider::current = provider_impl_.get();
+    if (provider_impl_->make_current()) Provider::current = provider_impl_.get();
     gl_.DeleteFramebuffers(1, &msaa_fbo_);
     gl_.DeleteFramebuffers(1, &resolve_fbo_);
     gl_.DeleteRenderbuffers(1, &color_rb_);

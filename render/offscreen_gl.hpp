@@ -17,6 +17,7 @@ namespace magnav::render {
 class OffscreenGl {
  public:
   // Throws std::runtime_error with every provider's reason when none works.
+  // samples: MSAA samples per pixel; 1 draws without anti-aliasing and without the resolve.
   static std::unique_ptr<OffscreenGl> create(int width, int height, int samples = 4);
   ~OffscreenGl();
   OffscreenGl(const OffscreenGl&) = delete;
@@ -28,7 +29,10 @@ class OffscreenGl {
   const std::string& provider() const { return provider_; }  // "OSMesa" or "EGL surfaceless"
   const std::string& version() const { return version_; }
 
-  // Binds the multisampled framebuffer as the render target.
+  // Several contexts may live at once; GL calls go to the current one. begin_frame()
+  // makes this one current; code that touches GL objects outside a frame calls this first.
+  void make_current();
+  // Makes the context current and binds its framebuffer as the render target.
   void begin_frame();
   // Resolves the samples and reads the image back as BGR, top row first (GL is y-up).
   cv::Mat read_bgr();
@@ -45,6 +49,7 @@ class OffscreenGl {
   int width_ = 0, height_ = 0;
   std::string provider_, version_;
   GLuint msaa_fbo_ = 0, resolve_fbo_ = 0, color_rb_ = 0, depth_rb_ = 0, resolve_rb_ = 0;
+  bool multisampled_ = true;  // false: one sample, msaa_fbo_ is read directly
 };
 
 }  // namespace magnav::render

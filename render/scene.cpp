@@ -184,6 +184,7 @@ Camera chase_camera(const RobotPose& pose, int w, int h) {
 }
 
 SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic) : gl_(gl) {
+  gl.make_current();
   const GlApi& g = gl.gl();
   GLuint vs = compile(g, GL_VERTEX_SHADER, kVertex), fs = compile(g, GL_FRAGMENT_SHADER, kFragment);
   program_ = g.CreateProgram();
@@ -244,6 +245,7 @@ void SceneRenderer::release_robot() {
 }
 
 SceneRenderer::~SceneRenderer() {
+  gl_.make_current();
   release_robot();
   const GlApi& g = gl_.gl();
   for (Mesh* m : {&world_, &light_}) {

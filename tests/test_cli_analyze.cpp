@@ -233,6 +233,7 @@ TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("x"))) << "nothing is written when rendering cannot start";
   EXPECT_EQ(test::run_magnav("video /nonexistent --out x.mp4").exit_code, 2);
   EXPECT_EQ(test::run_magnav("video '" + dir.file("out/runs/paper-ir") + "' --out x.mp4 --size 13x7").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("video '" + dir.file("out/runs/paper-ir") + "' --out x.mp4 --msaa 3").exit_code, 2);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include <cmath>
 #include <filesystem>
 #include <regex>
+#include <set>
 #include <stack>
 
 #include <gtest/gtest.h>
@@ -59,6 +60,37 @@ TEST(Render, TheRobotIsWhereTheCameraProjectionSaysAndFramesAreNeverBlank) {
     // ... and the floor well away from the robot is not.
     EXPECT_LT(blueness(img, cam.project({200 + 250, 100 + 180, 0}, img.cols, img.rows)), 20);
   }
+}
+
+// One sample skips the multisample buffer and its resolve: the same scene, with the
+// edges stair-stepped (fewer in-between colours) instead of blended.
+TEST(Render, SingleSampleDrawsTheSameSceneWithoutBlendedEdges) {
+  Track t = paper();
+  RobotPose pose{200, 100, 0.7, 0.05, 0, 0};
+  const Camera cam = chase_camera(pose, 320, 240);
+  // Both contexts alive at once: each render makes its own current.
+  auto one = OffscreenGl::create(320, 240, 1);
+  auto four = OffscreenGl::create(320, 240, 4);
+  SceneRenderer scene_one(*one, t, true), scene_four(*four, t, true);
+  const cv::Mat a = scene_one.render(cam, pose, {}, {}).clone();
+  const cv::Mat b = scene_four.render(cam, pose, {}, {}).clone();
+  const cv::Mat again = scene_one.render(cam, pose, {}, {});
+  EXPECT_EQ(cv::norm(a, again, cv::NORM_INF), 0.0) << "a context switch changed the picture";
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  const cv::Scalar mean_diff = cv::mean(diff);
+  EXPECT_LT(mean_diff[0] + mean_diff[1] + mean_diff[2], 6.0) << "the two pictures differ beyond their edges";
+  const auto colours = [](const cv::Mat& img) {
+    std::set<uint32_t> c;
+    for (int y = 0; y < img.rows; ++y) {
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3b v = img.at<cv::Vec3b>(y, x);
+        c.insert(static_cast<uint32_t>(v[0]) << 16 | static_cast<uint32_t>(v[1]) << 8 | v[2]);
+      }
+    }
+    return c.size();
+  };
+  EXPECT_GT(colours(b), colours(a) + 50) << "4x MSAA should blend edge pixels";
 }
 
 TEST(Render, TheTrajectoryOverlayLiesOnTheProjectedPath) {

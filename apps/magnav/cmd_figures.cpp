@@ -119,6 +119,7 @@ struct VideoArgs {
   double fps = 30;
   std::string view = "chase";
   double max_seconds = 0;
+  int msaa = 4;
 };
 
 int run_video(const VideoArgs& a) {
@@ -133,7 +134,7 @@ int run_video(const VideoArgs& a) {
   sim::RunResult run;
   run.telemetry = read_telemetry_csv(a.run_dir + "/telemetry.csv");
   render::RunData data = run_data(sc, std::move(run));
-  auto gl = render::OffscreenGl::create(w, h);
+  auto gl = render::OffscreenGl::create(w, h, a.msaa);
   render::VideoOptions vo;
   vo.width = w, vo.height = h, vo.fps = a.fps, vo.chase = a.view == "chase", vo.max_seconds = a.max_seconds;
   auto res = render::write_run_video(*gl, data, a.out, vo, [](int d, int t) { progress_line("video", d, t); });
@@ -161,6 +162,9 @@ void add_figures_commands(CLI::App& app, Action& action) {
   vc->add_option("--fps", v->fps, "frames per second")->check(CLI::Range(1.0, 120.0))->capture_default_str();
   vc->add_option("--view", v->view, "chase or top")->check(CLI::IsMember({"chase", "top"}))->capture_default_str();
   vc->add_option("--max-seconds", v->max_seconds, "stop after this much run time (0: whole run)")->check(CLI::NonNegativeNumber);
+  vc->add_option("--msaa", v->msaa, "anti-aliasing samples per pixel; 1 renders ~3x faster on llvmpipe, with jagged edges")
+      ->check(CLI::IsMember({1, 2, 4, 8}))
+      ->capture_default_str();
   vc->callback([&action, v] { action = [v] { return run_video(*v); }; });
 }
 
