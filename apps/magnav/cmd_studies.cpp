@@ -41,12 +41,6 @@ struct Curve {
   std::map<std::string, std::vector<double>> median;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 Curve study_curve(const std::string& name, render::Rgb color, const std::string& scenario, const std::string& path,
                   const std::vector<double>& xs, const std::function<void(nlohmann::json&)>& base,
                   const std::vector<std::string>& metrics, const StudiesArgs& a, const std::string& cache) {
@@ -82,7 +76,7 @@ Curve study_curve(const std::string& name, render::Rgb color, const std::string&
       }
     }
     c.completion.push_back(done / a.seeds);
-    for (const std::string& p : metrics) c.median[p].push_back(median(values[p]));
+    for (const std::string& p : metrics) c.median[p].push_back(median_of(values[p]));
   }
   return c;
 }

@@ -1,5 +1,8 @@
 #include "apps/magnav/run_scoring.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "analysis/analyze.hpp"
 #include "analysis/report.hpp"
 #include "core/atomic_file.hpp"
@@ -38,6 +41,12 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
                                {"hall_calibrated", run.hall_calibrated},
                                {"max_balance_period_jitter_us", run.max_balance_period_jitter_us}};
   return out;
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
 }
 
 const nlohmann::json* json_at(const nlohmann::json& j, const std::string& dotted) {

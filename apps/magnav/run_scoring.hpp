@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,9 @@ struct ScoredRun {
 // A run too short to analyse (it fell at once, or never armed) still gets a metrics
 // object: status from the simulator, every window null.
 ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry_name);
+
+// The median (upper median for an even count), NAN for none.
+double median_of(std::vector<double> v);
 
 // The value at a dotted path ("overall.rmse_mm"), or nullptr.
 const nlohmann::json* json_at(const nlohmann::json& j, const std::string& dotted);

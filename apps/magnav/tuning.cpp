@@ -24,12 +24,6 @@ double penalty(const std::string& objective, const sim::Scenario& sc) {
   return e * sc.track.length_mm / sc.robot.firmware.balance.cruise_speed_mm_s;
 }
 
-double median_or_nan(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 struct Scores {
   std::vector<nlohmann::json> metrics;  // one per seed
   double objective = 0;                 // mean per-run value, penalties included
@@ -71,8 +65,8 @@ Scores score_point(const nlohmann::json& doc, const std::string& source, const s
   const double n = static_cast<double>(std::max<std::size_t>(1, out.metrics.size()));
   out.objective /= n;
   out.completion /= n;
-  out.rmse_median = median_or_nan(rmse);
-  out.pitch_std_median = median_or_nan(pitch);
+  out.rmse_median = median_of(rmse);
+  out.pitch_std_median = median_of(pitch);
   return out;
 }
 
