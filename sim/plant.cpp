@@ -93,15 +93,6 @@ double plant_energy_j(const PlantParams& p, const PlantState& s) {
   return kinetic + k.mgl * cs;
 }
 
-PlantState plant_add(const PlantState& a, const PlantState& b, double k) {
-  PlantState r;
-  r.x = a.x + k * b.x, r.y = a.y + k * b.y, r.psi = a.psi + k * b.psi;
-  r.theta = a.theta + k * b.theta, r.theta_dot = a.theta_dot + k * b.theta_dot;
-  r.alpha_l = a.alpha_l + k * b.alpha_l, r.alpha_r = a.alpha_r + k * b.alpha_r;
-  r.alpha_dot_l = a.alpha_dot_l + k * b.alpha_dot_l, r.alpha_dot_r = a.alpha_dot_r + k * b.alpha_dot_r;
-  return r;
-}
-
 PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r) {
   return plant_derivative(p, s, tau_l, tau_r, sincos_of(s.theta), sincos_of(s.psi));
 }

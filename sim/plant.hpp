@@ -70,8 +70,15 @@ PlantState plant_derivative(const PlantParams& p, const PlantState& s, double ta
 PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r, const SinCos& theta,
                             const SinCos& psi);
 
-// a + k b, component by component (for Runge-Kutta stages).
-PlantState plant_add(const PlantState& a, const PlantState& b, double k);
+// a + k b, component by component (for Runge-Kutta stages; inline, called at each).
+inline PlantState plant_add(const PlantState& a, const PlantState& b, double k) {
+  PlantState r;
+  r.x = a.x + k * b.x, r.y = a.y + k * b.y, r.psi = a.psi + k * b.psi;
+  r.theta = a.theta + k * b.theta, r.theta_dot = a.theta_dot + k * b.theta_dot;
+  r.alpha_l = a.alpha_l + k * b.alpha_l, r.alpha_r = a.alpha_r + k * b.alpha_r;
+  r.alpha_dot_l = a.alpha_dot_l + k * b.alpha_dot_l, r.alpha_dot_r = a.alpha_dot_r + k * b.alpha_dot_r;
+  return r;
+}
 
 // One classical RK4 step of dt with torques from `torques(state, t, tau_l, tau_r)` at each
 // stage, t being the stage's time into the step. The stages' pitch and heading trig is the

@@ -7,6 +7,7 @@
 // the robot's step-count odometry never learns about.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace magnav::sim {
@@ -32,24 +33,46 @@ struct StepperState {
 void stepper_advance(StepperState& s, double dt_s);
 
 double stepper_commanded_angle_rad(const StepperParams& p, const StepperState& s);
-// The commanded angle t seconds on at the current rate (the STEP pulses not yet issued).
-double stepper_commanded_angle_after_rad(const StepperParams& p, const StepperState& s, double t_s);
+
 
 // Torque on the wheel (N m) for shaft angle alpha and rate alpha_dot, both relative to
 // the body.
 double stepper_torque_nm(const StepperParams& p, const StepperState& s, double alpha, double alpha_dot);
 
-// The same from sin of the electrical lag (see stepper_electrical_lag_rad), for callers
-// that evaluate it cheaply at Runge-Kutta stages (sincos_step.hpp).
-double stepper_torque_from_sin_lag_nm(const StepperParams& p, const StepperState& s, double sin_lag, double alpha_dot);
+
 
 // N_r (theta_cmd - alpha): how far the rotor trails the command, in electrical radians.
 double stepper_electrical_lag_rad(const StepperParams& p, const StepperState& s, double alpha);
 
-double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad_s);
+
 
 // Full steps lost so far: how far the rotor sits from the commanded angle, in whole
 // electrical cycles (4 full steps each).
 int64_t stepper_full_steps_lost(const StepperParams& p, const StepperState& s, double alpha);
+
+// Called at every Runge-Kutta stage, hence defined here, inline.
+
+inline double stepper_rad_per_step(const StepperParams& p) {
+  return 6.283185307179586 / static_cast<double>(p.full_steps_per_rev * p.microsteps);
+}
+
+// The commanded angle t seconds on at the current rate (the STEP pulses not yet issued).
+inline double stepper_commanded_angle_after_rad(const StepperParams& p, const StepperState& s, double t_s) {
+  return std::floor(s.phase_steps + s.rate_sps * t_s) * stepper_rad_per_step(p);
+}
+
+inline double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad_s) {
+  const double w = speed_rad_s / p.corner_speed_rad_s;
+  return p.holding_torque_nm / std::sqrt(1.0 + w * w);
+}
+
+// stepper_torque_nm from sin of the electrical lag (see stepper_electrical_lag_rad), for
+// callers that evaluate it cheaply at Runge-Kutta stages (sincos_step.hpp).
+inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, const StepperState& s, double sin_lag,
+                                             double alpha_dot) {
+  if (!s.enabled) return -p.free_drag_nm_s * alpha_dot;
+  const double cmd_rate = s.rate_sps * stepper_rad_per_step(p);
+  return stepper_pullout_torque_nm(p, alpha_dot) * sin_lag - p.damping_nm_s * (alpha_dot - cmd_rate);
+}
 
 }  // namespace magnav::sim
