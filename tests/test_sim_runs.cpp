@@ -125,6 +125,20 @@ TEST(SimRuns, RobustnessOverAHundredSeeds) {
             }), 95);
 }
 
+// Steps are lost only when a motion asks more torque than the motor has: never with the
+// paper's motors at its speed, but with motors a tenth as strong driven at 400 mm/s.
+TEST(SimRuns, WeakMotorsDrivenHardLoseSteps) {
+  const Outcome paper = simulate("paper-magnetic.json");
+  EXPECT_EQ(paper.run.full_steps_lost[0] + paper.run.full_steps_lost[1], 0);
+  const Outcome weak = simulate("paper-magnetic.json", [](nlohmann::json& d) {
+    d["robot"]["stepper"]["holding_torque_nm"] = 0.03;
+    d["robot"]["firmware"]["balance"]["cruise_speed_mm_s"] = 400;
+  });
+  const auto lost = std::abs(weak.run.full_steps_lost[0]) + std::abs(weak.run.full_steps_lost[1]);
+  EXPECT_GE(lost, 4);
+  EXPECT_EQ(lost % 4, 0) << "a hybrid stepper slips whole electrical cycles, four full steps each";
+}
+
 TEST(SimRuns, TheLightIsTheMechanism) {
   // IR with the spotlight switched off completes.
   Outcome dark = simulate("paper-ir.json", [](nlohmann::json& d) { d["environment"]["light_zones_enabled"] = false; });
