@@ -251,8 +251,9 @@ void draw_run_figure(Canvas& c, const RunData& r, const std::vector<std::pair<cv
     e_est.push_back((*est)[i]);
   }
   if (ir) {
-    p.step(s, e_est, palette::orange, "discrete error state (robot's belief, x 6.5 mm)");
-    p.line(s, e_true, palette::black, "true lateral error", 0.6);
+    p.step(s, e_est, palette::orange,
+           format("IR state x %.0f mm (belief)", r.scenario.robot.firmware.ir.error_step_mm));
+    p.line(s, e_true, palette::black, "true error", 0.6);
   } else {
     p.line(s, e_true, palette::blue, "true lateral error");
     p.line(s, e_est, palette::orange, "estimated (weighted average)", 0.5);
@@ -269,6 +270,7 @@ void draw_run_figure(Canvas& c, const RunData& r, const std::vector<std::pair<cv
   }
   p.axes("distance travelled along the track (mm)", "lateral error (mm)",
          ir ? "(b) Telemetry: discrete IR error state vs distance" : "(b) Telemetry: error over the whole 2742 mm, same scale as Fig. 9");
+  // Short labels: the IR legend must end before the first turn's overshoot at ~440 mm.
   p.legend(ir ? Corner::bottom_left : Corner::top_right);
 }
 

@@ -137,7 +137,10 @@ void Plot::shade_x(double x0, double x1, Rgb c, double alpha, const std::string&
 void Plot::vline(double x, Rgb c, const std::string& text, bool dashed, double text_row) {
   c_.polyline({{px(x), frame_.y}, {px(x), frame_.y + frame_.height}}, c, s_.axis_px, dashed);
   if (!text.empty()) {
-    c_.text({px(x) + s_.small_px * 0.25, frame_.y + s_.small_px * (1.1 + 1.2 * text_row)}, text, s_.small_px, c, Align::left);
+    // Right of the line, unless that runs past the frame: then left of it.
+    const double y = frame_.y + s_.small_px * (1.1 + 1.2 * text_row), gap = s_.small_px * 0.25;
+    const bool fits = px(x) + gap + c_.text_width(text, s_.small_px) <= frame_.x + frame_.width;
+    c_.text({fits ? px(x) + gap : px(x) - gap, y}, text, s_.small_px, c, fits ? Align::left : Align::right);
   }
 }
 
