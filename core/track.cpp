@@ -110,6 +110,8 @@ TrackProjection project_in_window(const Track& track, Vec2 q, double s_lo, doubl
   for (int i = 0; i < n; ++i) {
     const TrackPiece& p = track.pieces[i];
     if (p.s_end_mm < s_lo || p.s_start_mm > s_hi) continue;
+    // No point of this piece can beat the best so far (ties still go through: a vertex wins them).
+    if (norm(q - p.bound_centre) - p.bound_radius_mm > best.distance_mm + 1e-9) continue;
     double len = p.s_end_mm - p.s_start_mm;
     double d_lo = std::max(0.0, s_lo - p.s_start_mm);
     double d_hi = std::min(len, s_hi - p.s_start_mm);
@@ -156,6 +158,10 @@ Track build_track(const std::string& name, Pose2 start, const std::vector<PieceS
     p.end_dir = unit_from_heading(pose.heading_rad + p.turn_rad);
     p.centre = pose.position + (arc_sign(p) * p.radius_mm) * left_normal(pose.heading_rad);
     p.s_end_mm = s + len;
+    // Around the piece's middle: the farthest points are its ends (an arc's distance from
+    // its midpoint grows along it up to half a turn, and no arc spans more than a turn).
+    p.bound_centre = piece_pose_at(p, len / 2.0).position;
+    p.bound_radius_mm = spec.kind == PieceKind::arc ? 2.0 * p.radius_mm * std::sin(std::abs(p.turn_rad) / 4.0) : len / 2.0;
     pose = piece_pose_at(p, len);
     s = p.s_end_mm;
     t.pieces.push_back(p);

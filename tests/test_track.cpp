@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -80,6 +81,29 @@ TEST(Track, ProjectionInvertsPoseAndNormal) {
         }
         EXPECT_LE(g.distance_mm, std::abs(lat) + 1e-9);
       }
+    }
+  }
+}
+
+// Anywhere in the plane, near or far, the projection's distance is the least distance to
+// a dense polyline of the centreline (pieces that cannot be nearest are skipped early;
+// that must never skip the nearest).
+TEST(Track, ProjectionDistanceIsTheLeastDistanceToTheCentreline) {
+  std::mt19937 rng(5);
+  for (const Track& t : {paper_track(), figure_eight()}) {
+    const std::vector<Vec2> line = track_polyline(t, 0.5);
+    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+    for (Vec2 p : line) x0 = std::min(x0, p.x_mm), x1 = std::max(x1, p.x_mm), y0 = std::min(y0, p.y_mm), y1 = std::max(y1, p.y_mm);
+    std::uniform_real_distribution<double> ux(x0 - 300, x1 + 300), uy(y0 - 300, y1 + 300);
+    for (int i = 0; i < 400; ++i) {
+      const Vec2 q{ux(rng), uy(rng)};
+      double least = 1e18;
+      for (std::size_t k = 1; k < line.size(); ++k) {
+        const Vec2 a = line[k - 1], d = line[k] - a;
+        const double u = std::clamp(dot(q - a, d) / dot(d, d), 0.0, 1.0);
+        least = std::min(least, norm(q - (a + u * d)));
+      }
+      EXPECT_NEAR(project_to_track(t, q).distance_mm, least, 1e-3) << t.name << " at " << q.x_mm << ", " << q.y_mm;
     }
   }
 }
