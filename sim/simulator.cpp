@@ -163,7 +163,8 @@ void Simulation::rk4_step(double dt) {
   // (the staircase), its electrical lag rotated from the step start's.
   const PlantState x0 = x_;
   const double cmd0[2] = {stepper_commanded_angle_rad(sp, stepper_[0]), stepper_commanded_angle_rad(sp, stepper_[1])};
-  const SinCos lag0[2] = {sincos_of(sp.rotor_teeth * (cmd0[0] - x0.alpha_l)), sincos_of(sp.rotor_teeth * (cmd0[1] - x0.alpha_r))};
+  const SinCos lag0[2] = {sincos_of(stepper_electrical_lag_rad(sp, stepper_[0], x0.alpha_l)),
+                          sincos_of(stepper_electrical_lag_rad(sp, stepper_[1], x0.alpha_r))};
   const auto torque = [&](int m, double alpha, double alpha0, double alpha_dot, double t) {
     const double moved = stepper_commanded_angle_after_rad(sp, stepper_[m], t) - cmd0[m] - (alpha - alpha0);
     return stepper_torque_from_sin_lag_nm(sp, stepper_[m], sincos_rotated(lag0[m], sp.rotor_teeth * moved).s, alpha_dot);

@@ -8,7 +8,7 @@
 #include "apps/magnav/run_scoring.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "firmware/params.hpp"
+#include "firmware/params_json.hpp"
 #include "sim/scenario.hpp"
 #include "sim/sweep.hpp"
 
@@ -88,20 +88,14 @@ void apply_set(nlohmann::json& doc, const std::string& text) {
 }
 
 // The value the run would use: the scenario's, else for firmware fields the firmware's
-// default through the declared parameter table; NAN when neither is known.
+// default as the parameter table reports it; NAN when neither is known.
 double effective_value(const nlohmann::json& doc, const sim::Scenario& sc, const std::string& path) {
   if (const nlohmann::json* v = json_at(doc, path); v && v->is_number()) return v->get<double>();
   const std::string prefix = "robot.firmware.";
   if (path.rfind(prefix, 0) != 0) return NAN;
-  fw::FirmwareParams p = sc.robot.firmware;
-  std::size_t n = 0;
-  const fw::ParamSpec* table = fw::param_table(&n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (path.substr(prefix.size()) != table[i].path) continue;
-    if (table[i].type == fw::ParamType::real) return *table[i].real(p);
-    if (table[i].type == fw::ParamType::integer) return *table[i].integer(p);
-  }
-  return NAN;
+  const nlohmann::json all = fw::firmware_params_to_json(sc.robot.firmware);
+  const auto it = all.find(path.substr(prefix.size()));
+  return it != all.end() && (*it)["value"].is_number() ? (*it)["value"].get<double>() : NAN;
 }
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
