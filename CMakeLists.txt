@@ -1,7 +1,9 @@
 cmake_minimum_required(VERSION 3.22)
 project(magnav VERSION 0.1.0 LANGUAGES CXX)
 
-# One CMake library per folder; data flows core <- firmware <- sim <- analysis <- render <- CLI.
+# One CMake library per folder, layered as README "Layout" states (a test checks the
+# includes): core; firmware over core; sim over firmware; analysis over core; render over
+# core; experiments over sim and analysis; paper over experiments and render; the CLI.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -13,6 +15,9 @@ endif()
 option(MAGNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MAGNAV_WERROR "Treat warnings as errors" OFF)
 option(MAGNAV_BUILD_BENCH "Build the benchmarks" ON)
+# OFF: only core, firmware, sim, analysis and experiments with their tests, without
+# OpenCV, Mesa or FreeType (e.g. for the firmware's tests on a bare machine).
+option(MAGNAV_WITH_RENDER "Build the renderer, the paper's figures and the magnav program" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MagnavWarnings)
@@ -24,8 +29,12 @@ add_subdirectory(core)
 add_subdirectory(firmware)
 add_subdirectory(sim)
 add_subdirectory(analysis)
-add_subdirectory(render)
-add_subdirectory(apps/magnav)
+add_subdirectory(experiments)
+if(MAGNAV_WITH_RENDER)
+  add_subdirectory(render)
+  add_subdirectory(paper)
+  add_subdirectory(apps/magnav)
+endif()
 
 if(MAGNAV_BUILD_BENCH)
   add_subdirectory(bench)

@@ -1,6 +1,7 @@
 add_library(magnav_analysis
   align.cpp
   analyze.cpp
+  analyze_job.cpp
   limits.cpp
   metrics.cpp
   report.cpp

@@ -3,24 +3,12 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/json_path.hpp"
 #include "core/json_reader.hpp"
 
 namespace magnav {
 
 namespace {
-
-nlohmann::json::json_pointer to_pointer(const std::string& path) {
-  if (!path.empty() && path.front() == '/') return nlohmann::json::json_pointer(path);
-  std::string p;
-  std::stringstream ss(path);
-  for (std::string part; std::getline(ss, part, '.');) {
-    // Escape as RFC 6901 asks, so that keys with '/' or '~' still resolve.
-    std::string esc;
-    for (char c : part) esc += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
-    p += "/" + esc;
-  }
-  return nlohmann::json::json_pointer(p);
-}
 
 std::string show(double v) {
   std::ostringstream os;
@@ -40,7 +28,7 @@ std::vector<Limit> limits_from_json(const nlohmann::json& doc, const std::string
     l.path = o.string("path");
     if (l.path.empty()) o.fail("path", "must not be empty");
     try {
-      to_pointer(l.path);
+      json_pointer_of(l.path);
     } catch (const nlohmann::json::exception&) {
       o.fail("path", "not a valid JSON pointer: \"" + l.path + "\"");
     }
@@ -61,11 +49,11 @@ std::vector<std::string> check_limits(const nlohmann::json& metrics, const std::
   std::vector<std::string> violations;
   for (std::size_t i = 0; i < limits.size(); ++i) {
     const Limit& l = limits[i];
-    auto ptr = to_pointer(l.path);
-    if (!metrics.contains(ptr)) {
+    const nlohmann::json* found = json_at(metrics, l.path);
+    if (!found) {
       throw InputError(source + ": /limits/" + std::to_string(i) + "/path: the metrics have no \"" + l.path + "\"");
     }
-    const nlohmann::json& v = metrics.at(ptr);
+    const nlohmann::json& v = *found;
     if (l.equals) {
       if (!v.is_string() || v.get<std::string>() != *l.equals) {
         violations.push_back(l.path + " = " + v.dump() + ", expected \"" + *l.equals + "\"");

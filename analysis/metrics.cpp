@@ -140,26 +140,22 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
 
   // Find the first event that ends the run: a fall, or the line lost for long enough.
   std::size_t end = n;
-  r.status = "completed";
-  std::size_t lost_since = n;
+  r.status = RunStatus::completed;
+  LineLossDetector loss(opt.end.lost_time_s);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!run.pitch_deg.empty() && std::abs(run.pitch_deg[i]) > opt.fall_deg) {
-      r.status = "fell";
-      r.status_reason = format("|pitch| %.1f deg beyond the %.0f deg fall limit", std::abs(run.pitch_deg[i]), opt.fall_deg);
+    if (!run.pitch_deg.empty() && fallen_at(opt.end, run.pitch_deg[i])) {
+      r.status = RunStatus::fell;
+      r.status_reason = format("|pitch| %.1f deg beyond the %.0f deg fall limit", std::abs(run.pitch_deg[i]), opt.end.fall_deg);
       end = i + 1;
       break;
     }
-    bool lost = (!run.e_true_mm.empty() && std::abs(run.e_true_mm[i]) > opt.lost_threshold_mm) ||
-                (!run.lost_flag.empty() && run.lost_flag[i]);
-    if (!lost) {
-      lost_since = n;
-    } else if (lost_since == n) {
-      lost_since = i;
-    }
-    if (lost_since < n && run.t_s[i] - run.t_s[lost_since] >= opt.lost_time_s) {
-      r.status = "track_lost";
-      r.status_reason = format("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[lost_since], run.s_mm[lost_since]);
-      end = std::max<std::size_t>(lost_since, 1);  // score up to the loss, not the wandering after it
+    const bool flag = !run.lost_flag.empty() && run.lost_flag[i];
+    const std::optional<double> e_true = run.e_true_mm.empty() ? std::nullopt : std::optional<double>(run.e_true_mm[i]);
+    if (loss.update(i, run.t_s[i], line_lost_at(opt.end, flag, e_true))) {
+      const std::size_t since = loss.onset_sample();
+      r.status = RunStatus::track_lost;
+      r.status_reason = format("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[since], run.s_mm[since]);
+      end = std::max<std::size_t>(since, 1);  // score up to the loss, not the wandering after it
       break;
     }
   }
@@ -167,12 +163,12 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   double max_s = 0.0;
   for (std::size_t i = 0; i < end; ++i) max_s = std::max(max_s, run.s_mm[i]);
   r.max_s_mm = max_s;
-  r.distance_mm = end > 0 ? (r.status == "completed" ? max_s : run.s_mm[end - 1]) : 0.0;
+  r.distance_mm = end > 0 ? (r.status == RunStatus::completed ? max_s : run.s_mm[end - 1]) : 0.0;
   r.duration_s = end > 0 ? run.t_s[end - 1] - run.t_s[0] : 0.0;
-  if (r.status == "completed" && max_s < track.length_mm - opt.completion_tolerance_mm) {
-    r.status = "track_lost";
+  if (r.status == RunStatus::completed && max_s < track.length_mm - opt.completion_tolerance_mm) {
+    r.status = RunStatus::track_lost;
     r.status_reason = format("the log ends at s = %.0f mm, short of the %.0f mm track", max_s, track.length_mm);
-  } else if (r.status == "completed") {
+  } else if (r.status == RunStatus::completed) {
     r.status_reason = format("reached s = %.0f mm of %.0f mm", max_s, track.length_mm);
   }
 

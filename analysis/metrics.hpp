@@ -10,14 +10,13 @@
 #include <vector>
 
 #include "analysis/align.hpp"
+#include "core/run_status.hpp"
 #include "core/track.hpp"
 
 namespace magnav {
 
 struct MetricsOptions {
-  double lost_threshold_mm = 40.0;   // |e_true| beyond the sensor's reach: the line is lost
-  double lost_time_s = 0.5;          // ... for at least this long
-  double fall_deg = 45.0;            // |pitch| beyond: the robot fell
+  EndRule end;                       // when the line is lost and the robot has fallen
   double steady_skip_mm = 150.0;     // curve steady state starts this far into the curve
   double completion_tolerance_mm = 15.0;  // reaching length - this counts as the end
 };
@@ -52,7 +51,7 @@ struct ChannelMetrics {
 };
 
 struct RunMetrics {
-  std::string status;         // "completed" | "track_lost" | "fell"
+  RunStatus status = RunStatus::completed;
   std::string status_reason;  // one sentence with the numbers behind the status
   double distance_mm = 0.0;   // where the run ended (loss onset, fall, or end of track)
   double max_s_mm = 0.0;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/error.hpp"
+
 namespace magnav {
 
 namespace {
@@ -58,7 +60,7 @@ Cell with_unit(const std::string& v, const char* unit_text, const char* unit_lat
   return c;
 }
 
-const char* ended_label(const RunMetrics& m) { return m.status == "fell" ? "Fell" : "Track lost (failed)"; }
+const char* ended_label(const RunMetrics& m) { return m.status == RunStatus::fell ? "Fell" : "Track lost (failed)"; }
 
 // A window cell: the number (over what was run) once the run has passed at least one
 // window of this kind; the failure where it ended in, or just before, such a window
@@ -73,7 +75,7 @@ Cell window_cell(const RunMetrics& m, const Track& track, RegionKind kind, const
     ended_inside = ended_inside || (m.distance_mm >= r.s_start_mm - 50.0 && m.distance_mm <= r.s_end_mm);
   }
   if (!any) return {"N/A (no such region)", "N/A (no such region)"};
-  bool failed = m.status != "completed";
+  bool failed = m.status != RunStatus::completed;
   if (failed && !one_done) {
     if (ended_inside) return {ended_label(m), ended_label(m)};
     return {"N/A (failed prior)", "N/A (failed prior)"};
@@ -84,19 +86,19 @@ Cell window_cell(const RunMetrics& m, const Track& track, RegionKind kind, const
 
 Cell whole_run_cell(const RunMetrics& m, const std::optional<double>& value, const char* f, const char* unit_text,
                     const char* unit_latex) {
-  if (m.status != "completed") return {"N/A (incomplete run)", "N/A (incomplete run)"};
+  if (m.status != RunStatus::completed) return {"N/A (incomplete run)", "N/A (incomplete run)"};
   if (!value) return {"N/A", "N/A"};
   return with_unit(format(f, *value), unit_text, unit_latex, false);
 }
 
 Cell completion_cell(const RunMetrics& m) {
   std::string d = format("%.0f", m.distance_mm);
-  if (m.status == "completed") {
+  if (m.status == RunStatus::completed) {
     // Completed means the whole track (to within the completion tolerance): say its length.
     const std::string len = format("%.0f", m.track_length_mm);
     return {"Completed (" + len + " mm)", "Completed ($" + len + "$ mm)"};
   }
-  if (m.status == "fell") return {"Fell at " + d + " mm", "Fell at $" + d + "$ mm"};
+  if (m.status == RunStatus::fell) return {"Fell at " + d + " mm", "Fell at $" + d + "$ mm"};
   return {"Aborted at " + d + " mm", "Aborted at $" + d + "$ mm"};
 }
 
@@ -123,7 +125,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
   j["schema_version"] = kMetricsSchemaVersion;
   j["name"] = in.name;
   j["inputs"] = {{"telemetry", in.telemetry}, {"track", in.track}};
-  j["status"] = m.status;
+  j["status"] = run_status_name(m.status);
   j["status_reason"] = m.status_reason;
   j["distance_mm"] = m.distance_mm;
   j["max_s_mm"] = m.max_s_mm;
@@ -138,6 +140,137 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
   for (auto& [k, v] : by_channel.items()) v.erase("segments");
   j["by_channel"] = by_channel;
   return j;
+}
+
+namespace {
+
+// A strict reader of the fields metrics_to_json writes; errors name the JSON path.
+class MetricsReader {
+ public:
+  explicit MetricsReader(const std::string& source) : source_(source) {}
+  const nlohmann::json& at(const nlohmann::json& j, const char* key, const std::string& path) const {
+    if (!j.is_object() || !j.contains(key)) fail(path + "/" + key, "missing");
+    return j[key];
+  }
+  double number(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (!v.is_number()) fail(path + "/" + key, "expected a number");
+    return v.get<double>();
+  }
+  std::optional<double> optional_number(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (v.is_null()) return std::nullopt;
+    if (!v.is_number()) fail(path + "/" + key, "expected a number or null");
+    return v.get<double>();
+  }
+  std::size_t count(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (!v.is_number_unsigned()) fail(path + "/" + key, "expected a count");
+    return v.get<std::size_t>();
+  }
+  std::string text(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (!v.is_string()) fail(path + "/" + key, "expected a string");
+    return v.get<std::string>();
+  }
+  [[noreturn]] void fail(const std::string& path, const std::string& why) const {
+    throw InputError(source_ + ": " + path + ": " + why);
+  }
+
+  ErrorStats stats(const nlohmann::json& j, const std::string& path) const {
+    ErrorStats s;
+    s.max_abs_mm = optional_number(j, "max_abs_mm", path);
+    s.rmse_mm = optional_number(j, "rmse_mm", path);
+    s.mean_abs_mm = optional_number(j, "mean_abs_mm", path);
+    s.samples = count(j, "samples", path);
+    s.time_s = number(j, "time_s", path);
+    return s;
+  }
+
+  RegionKind kind(const nlohmann::json& j, const std::string& path) const {
+    const std::string name = text(j, "kind", path);
+    for (RegionKind k : {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve}) {
+      if (name == region_kind_name(k)) return k;
+    }
+    fail(path + "/kind", "unknown region kind \"" + name + "\"");
+  }
+
+  // One channel: its overall and per-kind figures, and the segments when present.
+  ChannelMetrics channel(const nlohmann::json& j, const std::string& path) const {
+    ChannelMetrics c;
+    c.channel = text(j, "error_channel", path);
+    c.overall = stats(at(j, "overall", path), path + "/overall");
+    if (const auto iae = optional_number(at(j, "overall", path), "iae_mm_s", path + "/overall")) c.overall.iae_mm_s = *iae;
+    const nlohmann::json& by_kind = at(j, "by_kind", path);
+    for (RegionKind k : {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve}) {
+      const std::string kp = path + "/by_kind/" + region_kind_name(k);
+      const nlohmann::json& e = at(by_kind, region_kind_name(k), path + "/by_kind");
+      KindMetrics& km = k == RegionKind::straight ? c.straight : k == RegionKind::turn90 ? c.turn90
+                        : k == RegionKind::light_zone ? c.light_zone : c.curve;
+      km.stats = stats(e, kp);
+      if (k == RegionKind::curve) km.steady_state_mm = optional_number(e, "steady_state_mm", kp);
+    }
+    if (j.contains("segments")) {
+      const nlohmann::json& segs = j["segments"];
+      if (!segs.is_array()) fail(path + "/segments", "expected an array");
+      for (std::size_t i = 0; i < segs.size(); ++i) {
+        const std::string sp = path + "/segments/" + std::to_string(i);
+        SegmentMetrics seg;
+        seg.name = text(segs[i], "name", sp);
+        seg.kind = kind(segs[i], sp);
+        seg.s_start_mm = number(segs[i], "s_start_mm", sp);
+        seg.s_end_mm = number(segs[i], "s_end_mm", sp);
+        const nlohmann::json& done = at(segs[i], "completed", sp);
+        if (!done.is_boolean()) fail(sp + "/completed", "expected a boolean");
+        seg.completed = done.get<bool>();
+        seg.stats = stats(segs[i], sp);
+        if (seg.kind == RegionKind::curve) seg.steady_state_mm = optional_number(segs[i], "steady_state_mm", sp);
+        c.segments.push_back(seg);
+      }
+    }
+    return c;
+  }
+
+ private:
+  const std::string& source_;
+};
+
+}  // namespace
+
+RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source, RunInputs* inputs) {
+  const MetricsReader r(source);
+  if (!j.is_object()) r.fail("/", "expected a metrics object");
+  RunMetrics m;
+  const std::string status = r.text(j, "status", "");
+  const auto parsed = run_status_from_name(status);
+  if (!parsed) r.fail("/status", "expected completed, track_lost or fell (got \"" + status + "\")");
+  m.status = *parsed;
+  m.status_reason = r.text(j, "status_reason", "");
+  m.distance_mm = r.number(j, "distance_mm", "");
+  m.max_s_mm = r.number(j, "max_s_mm", "");
+  m.track_length_mm = r.number(j, "track_length_mm", "");
+  m.duration_s = r.number(j, "duration_s", "");
+  m.s_source = r.text(j, "s_source", "");
+  const nlohmann::json& samples = r.at(j, "samples", "");
+  m.samples_total = r.count(samples, "total", "/samples");
+  m.samples_used = r.count(samples, "used", "/samples");
+  m.samples_scored = r.count(samples, "scored", "/samples");
+  const nlohmann::json& pitch = r.at(j, "pitch", "");
+  m.pitch_std_deg = r.optional_number(pitch, "std_deg", "/pitch");
+  m.pitch_max_abs_deg = r.optional_number(pitch, "max_abs_deg", "/pitch");
+  m.pitch_source = r.text(pitch, "source", "/pitch");
+  m.primary = r.channel(j, "");
+  const nlohmann::json& by_channel = r.at(j, "by_channel", "");
+  for (auto it = by_channel.begin(); it != by_channel.end(); ++it) {
+    if (it.key() != m.primary.channel) m.other = r.channel(it.value(), "/by_channel/" + it.key());
+  }
+  if (inputs) {
+    inputs->name = r.text(j, "name", "");
+    const nlohmann::json& in = r.at(j, "inputs", "");
+    inputs->telemetry = r.text(in, "telemetry", "/inputs");
+    inputs->track = r.text(in, "track", "/inputs");
+  }
+  return m;
 }
 
 ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names,

@@ -21,6 +21,12 @@ struct RunInputs {
 
 nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& inputs);
 
+// metrics.json read back (a sweep's resume cache, a baseline): the inverse of
+// metrics_to_json over what it writes, so that metrics_to_json(metrics_from_json(j)) == j.
+// What metrics.json leaves out comes back empty: per-kind IAE, the mean signed error, the
+// second channel's segments. Throws InputError naming `source` and the JSON path.
+RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source, RunInputs* inputs = nullptr);
+
 // Table I: one column per run. Cells are derived from the data: a number, "Track lost
 // (failed)" where the run ended inside a window, "N/A (failed prior)" where it never got
 // there, "N/A (incomplete run)" for whole-run figures of an incomplete run.

@@ -1,8 +1,10 @@
 add_library(magnav_core
   atomic_file.cpp
   format.cpp
+  json_path.cpp
   json_reader.cpp
   nelder_mead.cpp
+  run_status.cpp
   telemetry.cpp
   track.cpp
   track_json.cpp

@@ -10,15 +10,6 @@ namespace magnav {
 
 namespace {
 
-std::string type_name(const nlohmann::json& v) {
-  if (v.is_number()) return "a number";
-  if (v.is_string()) return "a string";
-  if (v.is_boolean()) return "a boolean";
-  if (v.is_array()) return "an array";
-  if (v.is_object()) return "an object";
-  return "null";
-}
-
 std::string format_number(double v) {
   std::ostringstream os;
   os << v;
@@ -66,6 +57,15 @@ nlohmann::json parse_json_file(const std::string& path) {
   return parse_json_text(read_file_to_string(path), path);
 }
 
+std::string json_type_name(const nlohmann::json& v) {
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_array()) return "an array";
+  if (v.is_object()) return "an object";
+  return "null";
+}
+
 std::string bounds_violation(double v, const Bounds& b) {
   if (!std::isfinite(v)) return "must be a finite number";
   if (b.gt && !(v > *b.gt)) return "must be > " + format_number(*b.gt) + " (got " + format_number(v) + ")";
@@ -77,7 +77,7 @@ std::string bounds_violation(double v, const Bounds& b) {
 
 JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path)
     : value_(&value), source_(std::move(source)), path_(std::move(path)) {
-  if (!value.is_object()) fail_here("expected an object, got " + type_name(value));
+  if (!value.is_object()) fail_here("expected an object, got " + json_type_name(value));
 }
 
 void JsonObject::fail_here(const std::string& message) const {
@@ -103,7 +103,7 @@ const nlohmann::json& JsonObject::get(std::string_view key) const {
 double JsonObject::number(std::string_view key, const Bounds& bounds) {
   read_.emplace(key);
   const auto& v = get(key);
-  if (!v.is_number()) fail(key, "expected a number, got " + type_name(v));
+  if (!v.is_number()) fail(key, "expected a number, got " + json_type_name(v));
   double d = v.get<double>();
   if (auto why = bounds_violation(d, bounds); !why.empty()) fail(key, why);
   return d;
@@ -121,7 +121,7 @@ double JsonObject::number_or(std::string_view key, double fallback, const Bounds
 long long JsonObject::integer(std::string_view key, long long min, long long max) {
   read_.emplace(key);
   const auto& v = get(key);
-  if (!v.is_number_integer()) fail(key, "expected an integer, got " + type_name(v));
+  if (!v.is_number_integer()) fail(key, "expected an integer, got " + json_type_name(v));
   long long i = v.get<long long>();
   if (i < min || i > max) {
     fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "] (got " +
@@ -133,7 +133,7 @@ long long JsonObject::integer(std::string_view key, long long min, long long max
 std::string JsonObject::string(std::string_view key) {
   read_.emplace(key);
   const auto& v = get(key);
-  if (!v.is_string()) fail(key, "expected a string, got " + type_name(v));
+  if (!v.is_string()) fail(key, "expected a string, got " + json_type_name(v));
   return v.get<std::string>();
 }
 
@@ -157,7 +157,7 @@ bool JsonObject::boolean_or(std::string_view key, bool fallback) {
   if (!has(key)) return fallback;
   read_.emplace(key);
   const auto& v = get(key);
-  if (!v.is_boolean()) fail(key, "expected a boolean, got " + type_name(v));
+  if (!v.is_boolean()) fail(key, "expected a boolean, got " + json_type_name(v));
   return v.get<bool>();
 }
 
@@ -190,7 +190,7 @@ void JsonObject::finish() const {
 
 JsonArray::JsonArray(const nlohmann::json& value, std::string source, std::string path)
     : value_(&value), source_(std::move(source)), path_(std::move(path)) {
-  if (!value.is_array()) fail_here("expected an array, got " + type_name(value));
+  if (!value.is_array()) fail_here("expected an array, got " + json_type_name(value));
 }
 
 void JsonArray::fail_here(const std::string& message) const {
@@ -204,7 +204,7 @@ JsonObject JsonArray::object(std::size_t i) const {
 double JsonArray::number(std::size_t i, const Bounds& bounds) const {
   const auto& v = (*value_)[i];
   std::string p = path_ + "/" + std::to_string(i);
-  if (!v.is_number()) throw InputError(source_ + ": " + p + ": expected a number, got " + type_name(v));
+  if (!v.is_number()) throw InputError(source_ + ": " + p + ": expected a number, got " + json_type_name(v));
   double d = v.get<double>();
   if (auto why = bounds_violation(d, bounds); !why.empty()) throw InputError(source_ + ": " + p + ": " + why);
   return d;

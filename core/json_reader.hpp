@@ -84,6 +84,9 @@ class JsonArray {
   std::string path_;
 };
 
+// "a number", "a string", "a boolean", "an array", "an object", "null": for messages.
+std::string json_type_name(const nlohmann::json& v);
+
 // Checks a number against bounds; returns an empty string when it holds, else why not.
 std::string bounds_violation(double v, const Bounds& bounds);
 

@@ -14,12 +14,23 @@
 
 namespace magnav {
 
-// The columns of the contract (README "Telemetry CSV"). Required: t_s, and e_true_mm or
-// e_est_mm. line_lost (0/1, the robot's own lost flag) is MagNav's addition.
-inline constexpr std::array<std::string_view, 16> kTelemetryColumns = {
-    "t_s",        "s_odom_mm",   "x_mm",      "y_mm",           "heading_rad",
-    "sx_mm",      "sy_mm",       "pitch_deg", "e_est_mm",       "line_state",
-    "e_true_mm",  "pitch_true_deg", "v_left_sps", "v_right_sps", "lux", "line_lost"};
+// The columns of the contract (README "Telemetry CSV"), the one list every reader and
+// writer uses. Required: t_s, and e_true_mm or e_est_mm. line_lost (0/1, the robot's own
+// lost flag) and steps_lost (full steps the motors slipped, simulation only) are
+// MagNav's additions.
+enum class TelemetryColumn : int {
+  t_s, s_odom_mm, x_mm, y_mm, heading_rad, sx_mm, sy_mm, pitch_deg, e_est_mm, line_state,
+  e_true_mm, pitch_true_deg, v_left_sps, v_right_sps, lux, line_lost, steps_lost,
+};
+inline constexpr std::size_t kTelemetryColumnCount = 17;
+inline constexpr std::array<std::string_view, kTelemetryColumnCount> kTelemetryColumns = {
+    "t_s",        "s_odom_mm",      "x_mm",       "y_mm",        "heading_rad", "sx_mm",
+    "sy_mm",      "pitch_deg",      "e_est_mm",   "line_state",  "e_true_mm",   "pitch_true_deg",
+    "v_left_sps", "v_right_sps",    "lux",        "line_lost",   "steps_lost"};
+
+constexpr std::string_view telemetry_column_name(TelemetryColumn c) {
+  return kTelemetryColumns[static_cast<std::size_t>(c)];
+}
 
 // Column-major samples: columns[c][row].
 struct TelemetryTable {
@@ -30,6 +41,7 @@ struct TelemetryTable {
   // Index of a column, or -1 when the log does not have it.
   int find(std::string_view name) const;
   const std::vector<double>* column(std::string_view name) const;
+  const std::vector<double>* column(TelemetryColumn c) const { return column(telemetry_column_name(c)); }
   bool has(std::string_view name) const { return find(name) >= 0; }
   // Adds an empty column (or returns the existing one) and returns its index.
   int add_column(std::string_view name);

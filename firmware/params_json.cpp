@@ -1,8 +1,11 @@
 #include "firmware/params_json.hpp"
 
 #include <cstring>
+#include <optional>
+#include <string_view>
 
 #include "core/error.hpp"
+#include "core/json_path.hpp"
 #include "core/json_reader.hpp"
 
 namespace magnav::fw {
@@ -18,20 +21,6 @@ const ParamSpec* find_spec(const std::string& path) {
   return nullptr;
 }
 
-// The JSON value at "group.key" (or "key"), or nullptr.
-const nlohmann::json* lookup(const nlohmann::json& j, const std::string& path) {
-  const nlohmann::json* v = &j;
-  std::size_t start = 0;
-  while (true) {
-    std::size_t dot = path.find('.', start);
-    std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!v->is_object() || !v->contains(key)) return nullptr;
-    v = &(*v)[key];
-    if (dot == std::string::npos) return v;
-    start = dot + 1;
-  }
-}
-
 std::vector<std::string> split_choices(const char* names) {
   std::vector<std::string> out(1);
   for (const char* c = names; *c; ++c) {
@@ -42,6 +31,83 @@ std::vector<std::string> split_choices(const char* names) {
     }
   }
   return out;
+}
+
+// Reads one parameter's JSON value into `p`. On failure returns where inside the value
+// ("" for the value itself, "/2" for an array element) and why.
+struct ParamError {
+  std::string at;
+  std::string why;
+};
+
+std::optional<ParamError> apply_param(FirmwareParams& p, const ParamSpec& s, const nlohmann::json& v) {
+  const Bounds bounds{.ge = s.min, .le = s.max};
+  switch (s.type) {
+    case ParamType::real:
+      if (!v.is_number()) return ParamError{"", "expected a number (" + std::string(s.unit) + ")"};
+      if (auto why = bounds_violation(v.get<double>(), bounds); !why.empty()) return ParamError{"", why + " " + s.unit};
+      *s.real(p) = v.get<float>();
+      return std::nullopt;
+    case ParamType::integer:
+      if (!v.is_number_integer()) return ParamError{"", "expected an integer"};
+      if (auto why = bounds_violation(v.get<double>(), bounds); !why.empty()) return ParamError{"", why};
+      *s.integer(p) = v.get<int32_t>();
+      return std::nullopt;
+    case ParamType::choice: {
+      auto names = split_choices(s.choices);
+      if (!v.is_string()) return ParamError{"", "expected one of " + std::string(s.choices)};
+      int32_t k = 0;
+      while (k < static_cast<int32_t>(names.size()) && names[k] != v.get<std::string>()) ++k;
+      if (k == static_cast<int32_t>(names.size())) {
+        return ParamError{"", "must be one of " + std::string(s.choices) + " (got " + v.dump() + ")"};
+      }
+      *s.integer(p) = k;
+      return std::nullopt;
+    }
+    case ParamType::real_array: {
+      const int32_t len = s.length(p);
+      if (!v.is_array() || static_cast<int32_t>(v.size()) != len) {
+        return ParamError{"", "expected an array of " + std::to_string(len) + " numbers (" + s.unit + ")"};
+      }
+      for (int32_t k = 0; k < len; ++k) {
+        const auto& e = v[static_cast<std::size_t>(k)];
+        if (!e.is_number()) return ParamError{"/" + std::to_string(k), "expected a number"};
+        if (auto why = bounds_violation(e.get<double>(), bounds); !why.empty()) return ParamError{"/" + std::to_string(k), why};
+        s.real(p)[k] = e.get<float>();
+      }
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
+bool is_group(const std::string& path) {
+  std::size_t n = 0;
+  const ParamSpec* t = param_table(&n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::string_view(t[i].path).starts_with(path + ".")) return true;
+  }
+  return false;
+}
+
+void set_leaves(FirmwareParams& p, const std::string& path, const nlohmann::json& value, const std::string& source,
+                const std::string& json_path) {
+  const auto fail = [&](const std::string& at, const std::string& why) {
+    throw InputError(source + ": " + (at.empty() ? "" : at + ": ") + why);
+  };
+  if (const ParamSpec* spec = find_spec(path)) {
+    if (auto e = apply_param(p, *spec, value)) fail(json_path + e->at, e->why);
+    return;
+  }
+  if (!is_group(path)) fail(json_path, "unknown key");
+  if (!value.is_object()) fail(json_path, "expected an object (a group of parameters)");
+  // Scalars first: an array's length may follow a count set beside it (hall.channels).
+  for (bool arrays : {false, true}) {
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      if (it.key().starts_with('_') || it.value().is_array() != arrays) continue;
+      set_leaves(p, path + "." + it.key(), it.value(), source, json_path + "/" + it.key());
+    }
+  }
 }
 
 }  // namespace
@@ -67,49 +133,26 @@ FirmwareParams firmware_params_from_json(const nlohmann::json& j, const std::str
   const ParamSpec* table = param_table(&n);
   for (std::size_t i = 0; i < n; ++i) {
     const ParamSpec& s = table[i];
-    const nlohmann::json* v = lookup(j, s.path);
+    const nlohmann::json* v = json_at(j, s.path);
     if (!v) continue;
     std::string at = s.path;
     for (char& c : at) c = c == '.' ? '/' : c;
-    const Bounds bounds{.ge = s.min, .le = s.max};
-    switch (s.type) {
-      case ParamType::real:
-        if (!v->is_number()) fail(at, "expected a number (" + std::string(s.unit) + ")");
-        if (auto why = bounds_violation(v->get<double>(), bounds); !why.empty()) fail(at, why + " " + s.unit);
-        *s.real(p) = v->get<float>();
-        break;
-      case ParamType::integer:
-        if (!v->is_number_integer()) fail(at, "expected an integer");
-        if (auto why = bounds_violation(v->get<double>(), bounds); !why.empty()) fail(at, why);
-        *s.integer(p) = v->get<int32_t>();
-        break;
-      case ParamType::choice: {
-        auto names = split_choices(s.choices);
-        if (!v->is_string()) fail(at, "expected one of " + std::string(s.choices));
-        int32_t k = 0;
-        while (k < static_cast<int32_t>(names.size()) && names[k] != v->get<std::string>()) ++k;
-        if (k == static_cast<int32_t>(names.size())) fail(at, "must be one of " + std::string(s.choices) + " (got " + v->dump() + ")");
-        *s.integer(p) = k;
-        break;
-      }
-      case ParamType::real_array: {
-        const int32_t len = s.length(p);
-        if (!v->is_array() || static_cast<int32_t>(v->size()) != len) {
-          fail(at, "expected an array of " + std::to_string(len) + " numbers (" + s.unit + ")");
-        }
-        for (int32_t k = 0; k < len; ++k) {
-          const auto& e = (*v)[static_cast<std::size_t>(k)];
-          if (!e.is_number()) fail(at + "/" + std::to_string(k), "expected a number");
-          if (auto why = bounds_violation(e.get<double>(), bounds); !why.empty()) fail(at + "/" + std::to_string(k), why);
-          s.real(p)[k] = e.get<float>();
-        }
-        break;
-      }
-    }
+    if (auto e = apply_param(p, s, *v)) fail(at + e->at, e->why);
   }
   char why[160];
   if (!validate_params(p, why, sizeof why)) throw InputError(source + ": " + path + ": " + why);
   return p;
+}
+
+void set_firmware_param(FirmwareParams& p, const std::string& path, const nlohmann::json& value, const std::string& source,
+                        const std::string& json_path) {
+  FirmwareParams next = p;
+  set_leaves(next, path, value, source, json_path);
+  char why[160];
+  if (!validate_params(next, why, sizeof why)) {
+    throw InputError(source + ": " + (json_path.empty() ? "" : json_path + ": ") + why);
+  }
+  p = next;
 }
 
 nlohmann::json firmware_params_to_json(const FirmwareParams& params) {

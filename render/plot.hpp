@@ -19,7 +19,12 @@ struct PlotStyle {
 namespace palette {
 inline constexpr Rgb blue{31, 119, 180}, orange{255, 127, 14}, green{44, 160, 44}, red{214, 39, 40},
     purple{148, 103, 189}, brown{140, 86, 75}, grey{127, 127, 127}, black{20, 20, 20}, light{235, 235, 235};
+// The colour cycle, as matplotlib's C0, C1, ...: blue, orange, green, red, purple, brown.
+inline Rgb cycle(int i) {
+  constexpr Rgb colors[] = {blue, orange, green, red, purple, brown};
+  return colors[((i % 6) + 6) % 6];
 }
+}  // namespace palette
 
 enum class Corner { top_right, top_left, bottom_right, bottom_left };
 

@@ -37,8 +37,10 @@ struct Camera {
 Camera top_camera(const Track& track, int w, int h, double margin_mm = 120);
 // Orthographic, straight down, centred on a floor point, `span_mm` across the image width.
 Camera top_camera_at(Vec2 centre, double span_mm, int w, int h);
-// Robot poses from telemetry rows (wheel angles from the integrated step rates).
-std::vector<RobotPose> poses_from_telemetry(const TelemetryTable& t, double steps_per_rev = 3200);
+// Robot poses from telemetry rows: the axle pose, pitch (pitch_true_deg, else pitch_deg,
+// else upright) and wheel angles integrated from the step rates at `steps_per_rev`
+// (microsteps per wheel revolution). Empty when the log has no axle pose.
+std::vector<RobotPose> poses_from_telemetry(const TelemetryTable& t, double steps_per_rev);
 // Perspective, behind and above the robot, looking where it goes.
 Camera chase_camera(const RobotPose& pose, int w, int h);
 

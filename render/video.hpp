@@ -8,7 +8,8 @@
 #include <functional>
 #include <string>
 
-#include "render/figures.hpp"
+#include "render/offscreen_gl.hpp"
+#include "render/playback.hpp"
 
 namespace magnav::render {
 
@@ -26,7 +27,7 @@ struct VideoResult {
 };
 
 // Throws std::runtime_error when no codec opens or the written file does not read back.
-VideoResult write_run_video(OffscreenGl& gl, const RunData& run, const std::string& path, const VideoOptions& options,
+VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& run, const std::string& path, const VideoOptions& options,
                             const std::function<void(int, int)>& progress);
 
 }  // namespace magnav::render

@@ -1,16 +1,22 @@
+# The robot, its sensors, the track and the light, simulated; the firmware runs inside.
 add_library(magnav_sim
+  end_monitor.cpp
+  ground_truth.cpp
   hall_model.cpp
   imu_model.cpp
   ir_model.cpp
+  line_sensors.cpp
   plant.cpp
+  robot_physics.cpp
+  run_result.cpp
   scenario.cpp
+  scenario_fields.cpp
+  scheduler.cpp
   simulator.cpp
   stepper.cpp
-  sweep.cpp
-  trace_json.cpp
   strip_field.cpp
+  telemetry_recorder.cpp
+  trace_json.cpp
 )
 target_link_libraries(magnav_sim PUBLIC magnav_firmware_params magnav_core)
 magnav_warnings(magnav_sim)
-find_package(Threads REQUIRED)
-target_link_libraries(magnav_sim PUBLIC Threads::Threads)

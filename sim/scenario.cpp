@@ -6,6 +6,7 @@
 #include "core/json_reader.hpp"
 #include "core/track_json.hpp"
 #include "firmware/params_json.hpp"
+#include "sim/scenario_fields.hpp"
 
 namespace magnav::sim {
 
@@ -13,230 +14,235 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Reads an optional number into a field that already holds its default.
-void opt(JsonObject& o, const char* key, double& field, const Bounds& b = {}) { field = o.number_or(key, field, b); }
-void opt_int(JsonObject& o, const char* key, int& field, int lo, int hi) {
-  if (o.has(key)) field = static_cast<int>(o.integer(key, lo, hi));
+[[noreturn]] void fail(const ValueSource& where, const std::string& why) {
+  throw InputError(where.file + ": " + (where.json_path.empty() ? std::string() : where.json_path + ": ") + why);
 }
 
-void read_plant(JsonObject o, PlantParams& p) {
-  const Bounds pos = Bounds::positive();
-  opt(o, "body_mass_kg", p.body_mass_kg, pos);
-  opt(o, "com_height_m", p.com_height_m, Bounds::closed(-0.5, 0.5));
-  opt(o, "pitch_inertia_kg_m2", p.pitch_inertia_kg_m2, pos);
-  opt(o, "roll_inertia_kg_m2", p.roll_inertia_kg_m2, pos);
-  opt(o, "yaw_inertia_kg_m2", p.yaw_inertia_kg_m2, pos);
-  opt(o, "wheel_mass_kg", p.wheel_mass_kg, pos);
-  opt(o, "wheel_radius_m", p.wheel_radius_m, Bounds::closed(0.005, 0.5));
-  opt(o, "wheel_inertia_kg_m2", p.wheel_inertia_kg_m2, pos);
-  opt(o, "track_width_m", p.track_width_m, Bounds::closed(0.02, 2.0));
-  opt(o, "gravity_m_s2", p.gravity_m_s2, pos);
-  o.finish();
+ValueSource child(const ValueSource& where, const std::string& key) { return {where.file, where.json_path + "/" + key}; }
+
+const ScenarioField* find_field(const std::string& path) {
+  for (const ScenarioField& f : scenario_fields()) {
+    if (path == f.path) return &f;
+  }
+  return nullptr;
 }
 
-void read_stepper(JsonObject o, StepperParams& p) {
-  opt_int(o, "full_steps_per_rev", p.full_steps_per_rev, 24, 400);
-  opt_int(o, "microsteps", p.microsteps, 1, 256);
-  opt(o, "holding_torque_nm", p.holding_torque_nm, Bounds::positive());
-  opt(o, "corner_speed_rad_s", p.corner_speed_rad_s, Bounds::positive());
-  opt(o, "damping_nm_s", p.damping_nm_s, Bounds::non_negative());
-  opt_int(o, "rotor_teeth", p.rotor_teeth, 1, 200);
-  opt(o, "free_drag_nm_s", p.free_drag_nm_s, Bounds::non_negative());
-  o.finish();
+// A path that fields lie under ("robot.plant"), not a field itself.
+bool is_group(const std::string& path) {
+  if (path.empty()) return true;
+  for (const ScenarioField& f : scenario_fields()) {
+    if (std::string_view(f.path).starts_with(path + ".")) return true;
+  }
+  return path == kFirmwareGroup;
 }
 
-void read_positions(JsonObject& o, const char* key, double* out, int count) {
-  if (auto arr = o.optional_array(key)) {
-    if (static_cast<int>(arr->size()) != count) {
-      arr->fail_here("expected " + std::to_string(count) + " positions (mm, +left)");
+bool in_firmware(const std::string& path) {
+  return path == kFirmwareGroup || path.starts_with(std::string(kFirmwareGroup) + ".");
+}
+
+std::string join(const std::string& prefix, const std::string& key) { return prefix.empty() ? key : prefix + "." + key; }
+
+void set_field(Scenario& sc, const ScenarioField& f, const nlohmann::json& v, const ValueSource& where) {
+  void* at = f.at(sc);
+  switch (f.type) {
+    case FieldType::real: {
+      if (!v.is_number()) fail(where, "expected a number, got " + json_type_name(v));
+      const double d = v.get<double>();
+      if (auto why = bounds_violation(d, f.bounds); !why.empty()) fail(where, why);
+      *static_cast<double*>(at) = d;
+      return;
     }
-    for (int i = 0; i < count; ++i) out[i] = arr->number(static_cast<std::size_t>(i), Bounds::closed(-300, 300));
+    case FieldType::integer:
+    case FieldType::seed: {
+      if (!v.is_number_integer()) fail(where, "expected an integer, got " + json_type_name(v));
+      const long long i = v.get<long long>(), lo = static_cast<long long>(*f.bounds.ge), hi = static_cast<long long>(*f.bounds.le);
+      if (i < lo || i > hi) {
+        fail(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + std::to_string(i) + ")");
+      }
+      if (f.type == FieldType::seed) {
+        *static_cast<uint64_t*>(at) = static_cast<uint64_t>(i);
+      } else {
+        *static_cast<int*>(at) = static_cast<int>(i);
+      }
+      return;
+    }
+    case FieldType::boolean:
+      if (!v.is_boolean()) fail(where, "expected a boolean, got " + json_type_name(v));
+      *static_cast<bool*>(at) = v.get<bool>();
+      return;
+    case FieldType::text:
+      if (!v.is_string()) fail(where, "expected a string, got " + json_type_name(v));
+      *static_cast<std::string*>(at) = v.get<std::string>();
+      return;
+    case FieldType::real_array: {
+      const int n = f.length(sc);
+      if (!v.is_array()) fail(where, "expected an array, got " + json_type_name(v));
+      if (static_cast<int>(v.size()) != n) fail(where, "expected " + std::to_string(n) + " values (" + f.unit + ")");
+      double* out = static_cast<double*>(at);
+      for (int i = 0; i < n; ++i) {
+        const nlohmann::json& e = v[static_cast<std::size_t>(i)];
+        const ValueSource here = child(where, std::to_string(i));
+        if (!e.is_number()) fail(here, "expected a number, got " + json_type_name(e));
+        if (auto why = bounds_violation(e.get<double>(), f.bounds); !why.empty()) fail(here, why);
+        out[i] = e.get<double>();
+      }
+      return;
+    }
   }
 }
 
-void read_geometry(JsonObject o, SensorGeometry& g) {
-  opt(o, "lookahead_mm", g.lookahead_mm, Bounds::closed(0, 500));
-  opt(o, "mount_height_mm", g.mount_height_mm, Bounds::positive());
-  opt_int(o, "hall_channels", g.hall_channels, 2, fw::kMaxHallChannels);
-  read_positions(o, "hall_positions_mm", g.hall_positions_mm, g.hall_channels);
-  read_positions(o, "ir_positions_mm", g.ir_positions_mm, 2);
-  o.finish();
-}
-
-void read_imu(JsonObject o, ImuParams& p) {
-  const Bounds nn = Bounds::non_negative();
-  opt(o, "height_m", p.height_m, Bounds::closed(-0.5, 0.5));
-  opt(o, "gyro_noise_dps_rthz", p.gyro_noise_dps_rthz, nn);
-  opt(o, "gyro_bias_sigma_dps", p.gyro_bias_sigma_dps, nn);
-  opt(o, "gyro_bias_walk_dps_rts", p.gyro_bias_walk_dps_rts, nn);
-  opt(o, "gyro_g_sensitivity_dps_per_g", p.gyro_g_sensitivity_dps_per_g, nn);
-  opt(o, "accel_noise_g_rthz", p.accel_noise_g_rthz, nn);
-  opt(o, "vibration_g_rms", p.vibration_g_rms, nn);
-  opt(o, "dlpf_hz", p.dlpf_hz, Bounds::closed(1, 1000));
-  opt(o, "accel_lsb_per_g", p.accel_lsb_per_g, Bounds::positive());
-  opt(o, "gyro_lsb_per_dps", p.gyro_lsb_per_dps, Bounds::positive());
-  opt(o, "read_failure_probability", p.read_failure_probability, Bounds::closed(0, 1));
-  o.finish();
-}
-
-void read_hall(JsonObject o, HallSensorParams& p) {
-  const Bounds nn = Bounds::non_negative();
-  opt(o, "supply_v", p.supply_v, Bounds::closed(2.5, 6));
-  opt(o, "sensitivity_mv_per_g_5v", p.sensitivity_mv_per_g_5v, Bounds::positive());
-  opt(o, "sensitivity_spread", p.sensitivity_spread, Bounds::closed(0, 0.5));
-  opt(o, "null_spread_v", p.null_spread_v, nn);
-  opt(o, "noise_v_rms", p.noise_v_rms, nn);
-  opt(o, "adc_full_scale_v", p.adc_full_scale_v, Bounds::positive());
-  opt(o, "adc_gain_error_sigma", p.adc_gain_error_sigma, Bounds::closed(0, 0.5));
-  opt(o, "adc_inl_v", p.adc_inl_v, nn);
-  opt(o, "adc_knee_v", p.adc_knee_v, Bounds::positive());
-  opt(o, "adc_noise_counts", p.adc_noise_counts, nn);
-  opt_int(o, "adc_bits", p.adc_bits, 8, 16);
-  o.finish();
-}
-
-void read_ir(JsonObject o, IrSensorParams& p) {
-  const Bounds nn = Bounds::non_negative();
-  opt(o, "footprint_sigma_mm", p.footprint_sigma_mm, Bounds::positive());
-  opt(o, "white_current_ma", p.white_current_ma, Bounds::positive());
-  opt(o, "floor_reflectance", p.floor_reflectance, Bounds::closed(0.01, 1));
-  opt(o, "tape_reflectance", p.tape_reflectance, Bounds::closed(0, 1));
-  opt(o, "ambient_direct_ma_per_klux", p.ambient_direct_ma_per_klux, nn);
-  opt(o, "ambient_reflected_ma_per_klux", p.ambient_reflected_ma_per_klux, nn);
-  opt(o, "pullup_kohm", p.pullup_kohm, Bounds::positive());
-  opt(o, "supply_v", p.supply_v, Bounds::closed(2.5, 6));
-  opt(o, "vce_sat_v", p.vce_sat_v, nn);
-  opt(o, "threshold_v", p.threshold_v, Bounds::positive());
-  opt(o, "threshold_spread_v", p.threshold_spread_v, nn);
-  opt(o, "hysteresis_v", p.hysteresis_v, nn);
-  opt(o, "noise_v_rms", p.noise_v_rms, nn);
-  o.finish();
-}
-
-void read_scheduler(JsonObject o, SchedulerParams& p) {
-  const Bounds nn = Bounds::non_negative();
-  p.dual_core = o.boolean_or("dual_core", p.dual_core);
-  opt(o, "balance_exec_us", p.balance_exec_us, Bounds::closed(1, 4900));
-  opt(o, "balance_exec_jitter_us", p.balance_exec_jitter_us, nn);
-  opt(o, "nav_exec_base_us", p.nav_exec_base_us, nn);
-  opt(o, "adc_conversion_us", p.adc_conversion_us, nn);
-  opt(o, "ir_read_us", p.ir_read_us, nn);
-  opt(o, "release_jitter_us", p.release_jitter_us, nn);
-  opt(o, "nav_exec_override_us", p.nav_exec_override_us, Bounds::closed(0, 19000));
-  o.finish();
-}
-
-RobotModel read_robot(const nlohmann::json& j, const std::string& source) {
-  RobotModel r;
-  JsonObject o(j, source, "/robot");
-  r.name = o.optional_string("name").value_or("robot");
-  o.optional_string("description");
-  if (auto s = o.optional_object("plant")) read_plant(*s, r.plant);
-  if (auto s = o.optional_object("stepper")) read_stepper(*s, r.stepper);
-  if (auto s = o.optional_object("geometry")) read_geometry(*s, r.geometry);
-  if (auto s = o.optional_object("imu")) read_imu(*s, r.imu);
-  if (auto s = o.optional_object("hall")) read_hall(*s, r.hall);
-  if (auto s = o.optional_object("ir")) read_ir(*s, r.ir);
-  if (auto s = o.optional_object("scheduler")) read_scheduler(*s, r.scheduler);
-  r.calibrate_hall = o.boolean_or("calibrate_hall", true);
-  if (o.has("firmware")) {
-    o.object("firmware");  // marks it read; its keys are checked by the firmware table
-    r.firmware = fw::firmware_params_from_json(j["firmware"], source, "/robot/firmware");
+nlohmann::json get_field(const Scenario& sc, const ScenarioField& f) {
+  void* at = f.at(const_cast<Scenario&>(sc));
+  switch (f.type) {
+    case FieldType::real: return *static_cast<double*>(at);
+    case FieldType::integer: return *static_cast<int*>(at);
+    case FieldType::seed: return *static_cast<uint64_t*>(at);
+    case FieldType::boolean: return *static_cast<bool*>(at);
+    case FieldType::text: return *static_cast<std::string*>(at);
+    case FieldType::real_array: {
+      nlohmann::json a = nlohmann::json::array();
+      for (int i = 0; i < f.length(sc); ++i) a.push_back(static_cast<double*>(at)[i]);
+      return a;
+    }
   }
-  o.finish();
-  if (r.firmware.hall.channels != r.geometry.hall_channels) {
-    throw InputError(source + ": /robot/firmware/hall/channels: " + std::to_string(r.firmware.hall.channels) +
-                     " channels, but the geometry has " + std::to_string(r.geometry.hall_channels));
+  return nullptr;
+}
+
+void set_path(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where);
+
+// Every key of an object under `prefix`; scalars before arrays, since an array's length
+// may follow a count set beside it (hall_channels before hall_positions_mm).
+void set_object(Scenario& sc, const std::string& prefix, const nlohmann::json& obj, const ValueSource& where) {
+  if (!obj.is_object()) fail(where, "expected an object, got " + json_type_name(obj));
+  for (bool arrays : {false, true}) {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      if (it.key().starts_with('_') || it.value().is_array() != arrays) continue;
+      set_path(sc, join(prefix, it.key()), it.value(), child(where, it.key()));
+    }
   }
-  return r;
+}
+
+void set_path(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) {
+  if (in_firmware(path)) {
+    if (path == kFirmwareGroup) {
+      // A whole firmware object: its own table checks the keys, in its own order.
+      sc.robot.firmware = fw::firmware_params_from_json(value, where.file, where.json_path, sc.robot.firmware);
+    } else {
+      fw::set_firmware_param(sc.robot.firmware, path.substr(kFirmwareGroup.size() + 1), value, where.file, where.json_path);
+    }
+    return;
+  }
+  if (path == "track") {
+    if (!value.is_string()) fail(where, "expected a track file name, got " + json_type_name(value));
+    sc.track_source = value.get<std::string>();
+    sc.declared_track = load_track_file(sc.track_source);
+    return;
+  }
+  if (const ScenarioField* f = find_field(path)) {
+    set_field(sc, *f, value, where);
+    return;
+  }
+  if (!is_group(path)) fail(where, "unknown key");
+  set_object(sc, path, value, where);
+}
+
+std::string relative_to(const std::string& file, const std::string& p) {
+  return fs::path(p).is_absolute() ? p : (fs::path(file).parent_path() / p).lexically_normal().string();
+}
+
+// A robot (a file or an inline object) or its overrides: the "robot" group, except its
+// description, which is a comment.
+void apply_robot(Scenario& sc, const nlohmann::json& robot, const ValueSource& where) {
+  if (!robot.is_object()) fail(where, "expected an object, got " + json_type_name(robot));
+  nlohmann::json rest = robot;
+  if (rest.contains("description")) {
+    if (!rest["description"].is_string()) fail(child(where, "description"), "expected a string");
+    rest.erase("description");
+  }
+  set_object(sc, "robot", rest, where);
 }
 
 }  // namespace
 
-void merge_json(nlohmann::json& base, const nlohmann::json& patch) {
-  if (!base.is_object() || !patch.is_object()) {
-    base = patch;
-    return;
-  }
-  for (auto it = patch.begin(); it != patch.end(); ++it) merge_json(base[it.key()], it.value());
-}
-
-nlohmann::json resolve_scenario_file(const std::string& path) {
+Scenario load_scenario_file(const std::string& path) {
   nlohmann::json doc = parse_json_file(path);
-  if (!doc.is_object()) throw InputError(path + ": /: expected an object");
-  const fs::path dir = fs::path(path).parent_path();
-  auto relative = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (dir / p).lexically_normal().string(); };
-  if (doc.contains("robot") && doc["robot"].is_string()) {
-    std::string robot_path = relative(doc["robot"].get<std::string>());
-    doc["robot_file"] = robot_path;
-    doc["robot"] = parse_json_file(robot_path);
-  }
-  if (doc.contains("overrides")) {
-    if (!doc["overrides"].is_object()) throw InputError(path + ": /overrides: expected an object");
-    if (!doc.contains("robot")) doc["robot"] = nlohmann::json::object();
-    merge_json(doc["robot"], doc["overrides"]);
-    doc.erase("overrides");
-  }
-  if (doc.contains("track") && doc["track"].is_string()) doc["track"] = relative(doc["track"].get<std::string>());
-  return doc;
-}
-
-Scenario scenario_from_resolved(const nlohmann::json& doc, const std::string& source) {
+  const ValueSource root{path, ""};
+  if (!doc.is_object()) fail({path, "/"}, "expected an object, got " + json_type_name(doc));
   Scenario sc;
-  sc.source = source;
-  JsonObject o(doc, source, "");
-  sc.name = o.optional_string("name").value_or("scenario");
-  o.optional_string("description");
-  o.optional_string("robot_file");
-  if (!o.has("robot")) o.fail("robot", "missing required key");
-  o.object("robot");
-  sc.robot = read_robot(doc["robot"], source);
-  sc.track_source = o.string("track");
-  sc.track = load_track_file(sc.track_source);
-  sc.seed = static_cast<uint64_t>(o.integer("seed", 0, (1LL << 53)));
-  opt(o, "physics_rate_hz", sc.physics_rate_hz, Bounds::closed(250, 20000));
-  opt(o, "initial_pitch_sigma_deg", sc.initial_pitch_sigma_deg, Bounds::closed(0, 10));
-  opt(o, "hold_time_max_s", sc.hold_time_max_s, Bounds::closed(0.1, 60));
-  opt(o, "start_s_mm", sc.start_s_mm, Bounds::non_negative());
-  double strip_width = -1.0;
-  if (auto e = o.optional_object("environment")) {
-    if (auto s = e->optional_object("strip")) {
-      opt(*s, "remanence_t", sc.environment.strip.remanence_t, Bounds::closed(0, 2));
-      opt(*s, "thickness_mm", sc.environment.strip.thickness_mm, Bounds::positive());
-      strip_width = s->number_or("width_mm", -1.0, {.gt = 0.0, .le = 200.0});
-      s->finish();
-    }
-    sc.environment.light_zones_enabled = e->boolean_or("light_zones_enabled", true);
-    opt(*e, "light_zone_lux", sc.environment.light_zone_lux, {.ge = -1.0, .le = 1e6});
-    opt(*e, "ambient_lux", sc.environment.ambient_lux, {.ge = -1.0, .le = 1e6});
-    e->finish();
+  sc.source = path;
+  for (const char* required : {"robot", "track", "seed"}) {
+    if (!doc.contains(required)) fail(child(root, required), "missing required key");
   }
-  // The strip is as wide as the track's line unless the scenario says otherwise.
-  sc.environment.strip.width_mm = strip_width > 0 ? strip_width : sc.track.line_width_mm;
-  if (sc.start_s_mm >= sc.track.length_mm) o.fail("start_s_mm", "must lie on the track (shorter than its length)");
-  if (auto e = o.optional_object("end")) {
-    opt(*e, "time_limit_s", sc.end.time_limit_s, Bounds::closed(0.1, 3600));
-    opt(*e, "lost_threshold_mm", sc.end.lost_threshold_mm, Bounds::positive());
-    opt(*e, "lost_time_s", sc.end.lost_time_s, Bounds::non_negative());
-    opt(*e, "after_loss_s", sc.end.after_loss_s, Bounds::non_negative());
-    opt(*e, "fall_deg", sc.end.fall_deg, Bounds::closed(1, 90));
-    e->finish();
+  // The robot first (its file, then the overrides), the scenario's own fields after.
+  const nlohmann::json& robot = doc["robot"];
+  if (robot.is_string()) {
+    const std::string file = relative_to(path, robot.get<std::string>());
+    apply_robot(sc, parse_json_file(file), {file, ""});
+  } else if (robot.is_object()) {
+    apply_robot(sc, robot, child(root, "robot"));
+  } else {
+    fail(child(root, "robot"), "expected a robot file name or an object, got " + json_type_name(robot));
   }
-  if (auto t = o.optional_object("trace")) {
-    opt(*t, "start_s", sc.trace.start_s, Bounds::non_negative());
-    opt(*t, "duration_s", sc.trace.duration_s, Bounds::closed(0, 60));
-    t->finish();
+  if (doc.contains("overrides")) apply_robot(sc, doc["overrides"], child(root, "overrides"));
+  if (!doc["track"].is_string()) fail(child(root, "track"), "expected a track file name, got " + json_type_name(doc["track"]));
+  set_path(sc, "track", relative_to(path, doc["track"].get<std::string>()), child(root, "track"));
+  nlohmann::json rest = doc;
+  for (const char* handled : {"robot", "overrides", "track"}) rest.erase(handled);
+  if (rest.contains("description")) {
+    if (!rest["description"].is_string()) fail(child(root, "description"), "expected a string");
+    rest.erase("description");
   }
-  o.finish();
-  // The environment edits the track's light, so every consumer sees the same world.
-  if (!sc.environment.light_zones_enabled) sc.track.light_zones.clear();
-  if (sc.environment.light_zone_lux >= 0) {
-    for (LightZone& z : sc.track.light_zones) z.lux = sc.environment.light_zone_lux;
-  }
-  if (sc.environment.ambient_lux >= 0) sc.track.ambient_lux = sc.environment.ambient_lux;
+  set_object(sc, "", rest, root);
+  finalize_scenario(sc);
   return sc;
 }
 
-Scenario load_scenario_file(const std::string& path) { return scenario_from_resolved(resolve_scenario_file(path), path); }
+void set_scenario_value(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) {
+  set_path(sc, path, value, where);
+}
+
+std::optional<nlohmann::json> scenario_value(const Scenario& sc, const std::string& path) {
+  if (path == "track") return nlohmann::json(sc.track_source);
+  if (in_firmware(path) && path != kFirmwareGroup) {
+    const nlohmann::json all = fw::firmware_params_to_json(sc.robot.firmware);
+    const auto it = all.find(path.substr(kFirmwareGroup.size() + 1));
+    if (it == all.end()) return std::nullopt;
+    return (*it)["value"];
+  }
+  if (const ScenarioField* f = find_field(path)) return get_field(sc, *f);
+  return std::nullopt;
+}
+
+void finalize_scenario(Scenario& sc) {
+  if (sc.robot.firmware.hall.channels != sc.robot.geometry.hall_channels) {
+    throw InputError(sc.source + ": /robot/firmware/hall/channels: " + std::to_string(sc.robot.firmware.hall.channels) +
+                     " channels, but the geometry has " + std::to_string(sc.robot.geometry.hall_channels));
+  }
+  if (sc.start_s_mm >= sc.declared_track.length_mm) {
+    throw InputError(sc.source + ": /start_s_mm: must lie on the track (shorter than its length)");
+  }
+  // The strip is as wide as the track's line unless the scenario says otherwise.
+  const EnvironmentParams& env = sc.environment;
+  sc.environment.strip.width_mm = env.strip_width_mm > 0 ? env.strip_width_mm : sc.declared_track.line_width_mm;
+  // The environment edits the track's light, so every consumer sees the same world.
+  sc.track = sc.declared_track;
+  if (!env.light_zones_enabled) sc.track.light_zones.clear();
+  if (env.light_zone_lux >= 0) {
+    for (LightZone& z : sc.track.light_zones) z.lux = env.light_zone_lux;
+  }
+  if (env.ambient_lux >= 0) sc.track.ambient_lux = env.ambient_lux;
+}
+
+nlohmann::json scenario_to_json(const Scenario& sc) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const ScenarioField& f : scenario_fields()) j[f.path] = get_field(sc, f);
+  const nlohmann::json firmware = fw::firmware_params_to_json(sc.robot.firmware);
+  for (const auto& [key, entry] : firmware.items()) {
+    j[std::string(kFirmwareGroup) + "." + key] = entry["value"];
+  }
+  j["track"] = sc.track_source;
+  j["track_layout"] = track_info_json(sc.declared_track);
+  return j;
+}
 
 }  // namespace magnav::sim

@@ -1,17 +1,22 @@
 // A scenario: the robot (plant, motors, sensors, timing, firmware parameters), the track,
-// the environment, the seed and when a run ends. Loaded from JSON with validation; every
-// number carries its unit in its key.
+// the environment, the seed and when a run ends. Every field is declared once, with its
+// unit and range, in the scenario's field table (scenario_fields.cpp), the way the
+// firmware declares its parameters; files are read through it and sweeps and tuning set
+// fields through it by dotted path ("robot.firmware.steering.kp_mm_s_per_mm",
+// "environment.light_zone_lux"), so a scenario is parsed once and then patched as a struct.
 //
-// Resolution: a scenario names its robot and track files (paths relative to itself);
-// "overrides" are merged into the robot. The resolved document, with the robot inlined, is
-// what sweeps address with paths such as "robot.firmware.steering.kp_mm_s_per_mm".
+// Files: a scenario names its robot (a file, relative to itself, or an inline object) and
+// its track file; "overrides" are applied to the robot after its file.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
+#include "core/run_status.hpp"
 #include "core/track.hpp"
 #include "firmware/params.hpp"
 #include "sim/hall_model.hpp"
@@ -34,7 +39,7 @@ struct SensorGeometry {
 };
 
 struct RobotModel {
-  std::string name;
+  std::string name = "robot";
   PlantParams plant;
   StepperParams stepper;
   SensorGeometry geometry;
@@ -47,18 +52,17 @@ struct RobotModel {
 };
 
 struct EnvironmentParams {
-  StripParams strip;                 // width comes from the track's line width
+  StripParams strip;                 // strip.width_mm is derived (finalize_scenario)
+  double strip_width_mm = -1.0;      // as declared; <= 0: as wide as the track's line
   bool light_zones_enabled = true;
   double light_zone_lux = -1.0;      // >= 0: override every zone's lux
   double ambient_lux = -1.0;         // >= 0: override the track's ambient
 };
 
 struct EndParams {
+  EndRule rule;                      // line lost, fall: the rule the analysis applies
   double time_limit_s = 60.0;
-  double lost_threshold_mm = 40.0;
-  double lost_time_s = 0.5;
   double after_loss_s = 1.0;         // keep simulating this long after a loss
-  double fall_deg = 45.0;
 };
 
 struct TraceParams {
@@ -67,11 +71,12 @@ struct TraceParams {
 };
 
 struct Scenario {
-  std::string name;
-  std::string source;       // file it came from
-  std::string track_source;
+  std::string name = "scenario";
+  std::string source;        // file it came from
+  std::string track_source;  // the track file
   RobotModel robot;
-  Track track;
+  Track declared_track;      // as the track file declares it
+  Track track;               // what the run sees: the environment's light applied
   EnvironmentParams environment;
   EndParams end;
   TraceParams trace;
@@ -84,13 +89,31 @@ struct Scenario {
   double start_s_mm = 30.0;
 };
 
-// Loads a scenario file and inlines its robot (with overrides merged) and track path.
-nlohmann::json resolve_scenario_file(const std::string& path);
-// Builds a Scenario from a resolved document; `source` names it in errors.
-Scenario scenario_from_resolved(const nlohmann::json& doc, const std::string& source);
+// Where a value came from, for errors: "FILE: JSON_PATH: why" ("sweep.json: /grid/x/0: ...",
+// or "--set PATH=VALUE: ..." with an empty JSON path).
+struct ValueSource {
+  std::string file;
+  std::string json_path;
+};
+
+// Reads a scenario file and everything it names; throws InputError naming the file that
+// is wrong (the scenario, its robot file or its track file) and the JSON path.
 Scenario load_scenario_file(const std::string& path);
 
-// Deep merge: objects merge key by key, anything else replaces.
-void merge_json(nlohmann::json& base, const nlohmann::json& patch);
+// Sets the field at a dotted path to a JSON value, validated as a file's would be; an
+// object sets every field under a group. "track" loads that track file. Call
+// finalize_scenario after the edits.
+void set_scenario_value(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where);
+
+// The value of the field at a dotted path, or nullopt when no field has that path.
+std::optional<nlohmann::json> scenario_value(const Scenario& sc, const std::string& path);
+
+// Derives what the run sees (the track's light, the strip's width) and checks the fields
+// that constrain each other. Throws InputError naming the scenario's file.
+void finalize_scenario(Scenario& sc);
+
+// Every field by its dotted path, the firmware's parameters, the track file and its
+// layout: two scenarios with equal JSON run identically.
+nlohmann::json scenario_to_json(const Scenario& sc);
 
 }  // namespace magnav::sim

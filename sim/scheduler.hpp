@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/rng.hpp"
+
 namespace magnav::sim {
 
 struct SchedulerParams {
@@ -42,6 +44,43 @@ struct Trace {
   std::vector<QueueEvent> queue;
   std::vector<int64_t> balance_starts_us;  // every balance start of the run, for jitter
   bool dual_core = true;
+};
+
+// What happens at a moment of the timeline. In this order when two fall on the same
+// microsecond: sensors are sampled before the tick that uses them.
+enum class TimelineAction { capture_nav, nav_tick, capture_imu, balance_tick };
+
+struct TimelineEvent {
+  int64_t t_us;
+  TimelineAction action;
+};
+
+// The two tasks' jobs on their cores: each job is released on its period (plus interrupt
+// latency), starts when its core is free, samples its sensors at the start and takes
+// effect at the end. Jobs are scheduled one at a time, each when the previous one ends.
+class TaskTimeline {
+ public:
+  // nav_exec_us: the navigation job's run time; periods in microseconds.
+  TaskTimeline(const SchedulerParams& p, double nav_exec_us, int64_t balance_period_us, int64_t nav_period_us, Rng rng);
+  void schedule_balance_job();
+  void schedule_nav_job();
+  // The earliest pending event, removed.
+  TimelineEvent pop_next();
+  void note_queue_event(int64_t t_us, bool send) { trace_.queue.push_back({t_us, send}); }
+  // The trace cut to [w0_us, w1_us] (the balance starts stay whole, for the jitter).
+  Trace take_trace(int64_t w0_us, int64_t w1_us);
+  // Largest deviation of a balance period from its nominal length, us.
+  double max_balance_period_jitter_us() const;
+
+ private:
+  SchedulerParams p_;
+  double nav_exec_us_;
+  int64_t balance_period_us_, nav_period_us_;
+  Rng rng_;
+  std::vector<TimelineEvent> pending_;
+  int64_t balance_k_ = 0, nav_k_ = 0;
+  int64_t core_free_us_[2] = {0, 0};
+  Trace trace_;
 };
 
 }  // namespace magnav::sim

@@ -1,31 +1,31 @@
 include(GoogleTest)
 
-add_executable(magnav_tests
-  test_track.cpp
-  test_track_json.cpp
-  test_nelder_mead.cpp
-  test_telemetry.cpp
-  test_cli.cpp
-  test_analysis.cpp
-  test_cli_analyze.cpp
-  test_firmware_control.cpp
-  test_firmware_estimators.cpp
-  test_firmware_tasks.cpp
-  test_sim_physics.cpp
-  test_sim_runs.cpp
-  test_render.cpp
-)
-target_link_libraries(magnav_tests PRIVATE magnav_render GTest::gtest_main)
-target_include_directories(magnav_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(magnav_tests PRIVATE
-  MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  MAGNAV_BINARY="$<TARGET_FILE:magnav>")
-add_dependencies(magnav_tests magnav)
-magnav_warnings(magnav_tests)
-gtest_discover_tests(magnav_tests DISCOVERY_TIMEOUT 60)
+# One test program per library, its sources in tests/<library>/, linking that library
+# only and labelled with its name: `ctest -L firmware` runs the firmware's tests, which
+# build and run without OpenCV, Mesa or FreeType. tests/cli runs the magnav program as a
+# user would. The whole suite is the README's test command.
+function(magnav_test_program name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(magnav_${name}_tests ${T_SOURCES})
+  target_link_libraries(magnav_${name}_tests PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_include_directories(magnav_${name}_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(magnav_${name}_tests PRIVATE MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  magnav_warnings(magnav_${name}_tests)
+  gtest_discover_tests(magnav_${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endfunction()
 
-# Own binary: it replaces the global operator new to count allocations.
-add_executable(magnav_firmware_heap_test test_firmware_heap.cpp)
+magnav_test_program(core LIBS magnav_core SOURCES
+  core/test_json_path.cpp core/test_nelder_mead.cpp core/test_run_status.cpp core/test_telemetry.cpp
+  core/test_track.cpp core/test_track_json.cpp)
+magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
+  firmware/test_firmware_control.cpp firmware/test_firmware_estimators.cpp firmware/test_firmware_tasks.cpp)
+magnav_test_program(sim LIBS magnav_sim SOURCES
+  sim/test_scenario.cpp sim/test_sim_physics.cpp sim/test_simulator.cpp)
+magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp)
+magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp)
+
+# Its own program: it replaces the global operator new to count allocations.
+add_executable(magnav_firmware_heap_test firmware/test_firmware_heap.cpp)
 target_link_libraries(magnav_firmware_heap_test PRIVATE magnav_firmware)
 target_include_directories(magnav_firmware_heap_test PRIVATE ${PROJECT_SOURCE_DIR})
 magnav_warnings(magnav_firmware_heap_test)
@@ -36,6 +36,28 @@ add_test(NAME Firmware.NoHeapAfterInit COMMAND magnav_firmware_heap_test)
 add_test(NAME Firmware.NoHostOnlyHeaders
   COMMAND sh -c "cd '${PROJECT_SOURCE_DIR}/firmware' && ! grep -nE '#include <(iostream|fstream|sstream|string|vector|map|unordered_map|memory|functional|exception|stdexcept|thread|mutex)>' $(ls *.hpp *.cpp | grep -v params_json)")
 
-# The EGL fallback (for Mesa without OSMesa): the same render tests through EGL surfaceless.
-add_test(NAME Render.ThroughEglSurfaceless COMMAND magnav_tests --gtest_filter=Render.*)
-set_tests_properties(Render.ThroughEglSurfaceless PROPERTIES ENVIRONMENT "MAGNAV_GL_PROVIDER=egl")
+# The firmware's tests link no renderer: no OpenCV, no GL, no FreeType.
+add_test(NAME Firmware.TestsLinkNoRenderLibraries
+  COMMAND sh -c "libs=$(ldd '$<TARGET_FILE:magnav_firmware_tests>') && echo \"$libs\" | grep -q libc.so && ! echo \"$libs\" | grep -iE 'opencv|libGL|OSMesa|libEGL|freetype'")
+set_tests_properties(Firmware.NoHeapAfterInit Firmware.NoHostOnlyHeaders Firmware.TestsLinkNoRenderLibraries
+  PROPERTIES LABELS firmware)
+
+# The layering the README states in one line, checked against every #include.
+add_test(NAME Layout.IncludesFollowTheReadmeLayering
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+set_tests_properties(Layout.IncludesFollowTheReadmeLayering PROPERTIES LABELS layout)
+
+if(MAGNAV_WITH_RENDER)
+  magnav_test_program(render LIBS magnav_render SOURCES render/test_render.cpp)
+  magnav_test_program(cli LIBS magnav_core SOURCES cli/test_cli.cpp cli/test_cli_analyze.cpp)
+  target_compile_definitions(magnav_cli_tests PRIVATE MAGNAV_BINARY="$<TARGET_FILE:magnav>")
+  add_dependencies(magnav_cli_tests magnav)
+
+  # The EGL fallback (for Mesa without OSMesa): the same render tests through EGL surfaceless.
+  add_test(NAME Render.ThroughEglSurfaceless COMMAND magnav_render_tests)
+  set_tests_properties(Render.ThroughEglSurfaceless PROPERTIES ENVIRONMENT "MAGNAV_GL_PROVIDER=egl" LABELS render)
+
+  # The model's own regression: the main job's outputs, byte for byte (tests/golden).
+  add_test(NAME Regression.OutputsMatchTheRecordedHashes COMMAND ${PROJECT_SOURCE_DIR}/tests/golden/check.sh $<TARGET_FILE:magnav>)
+  set_tests_properties(Regression.OutputsMatchTheRecordedHashes PROPERTIES LABELS cli)
+endif()

@@ -1,0 +1,78 @@
+#include "analysis/analyze_job.hpp"
+
+#include <cctype>
+#include <filesystem>
+#include <set>
+
+#include "analysis/limits.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/json_reader.hpp"
+#include "core/track_json.hpp"
+
+namespace magnav {
+
+std::string name_slug(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else if (!s.empty() && s.back() != '-') {
+      s += '-';
+    }
+  }
+  while (!s.empty() && s.back() == '-') s.pop_back();
+  return s.empty() ? "run" : s;
+}
+
+namespace {
+
+// "logs/run.1.csv" -> "run.1": the file name without its last extension.
+std::string file_stem(const std::string& path) {
+  const std::string base = std::filesystem::path(path).filename().string();
+  const auto dot = base.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
+}
+
+}  // namespace
+
+AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress) {
+  if (!job.names.empty() && job.names.size() != job.logs.size()) {
+    throw InputError("--name given " + std::to_string(job.names.size()) + " times for " + std::to_string(job.logs.size()) +
+                     " logs: give one name per log, or none");
+  }
+  const Track track = load_track_file(job.track);
+  AnalyzeResult r;
+  for (std::size_t i = 0; i < job.logs.size(); ++i) {
+    if (progress) progress(job.logs[i]);
+    r.runs.push_back(analyze_telemetry_file(job.logs[i], track, job.options));
+    r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);
+  }
+  r.table = build_results_table(r.runs, r.names, track);
+  if (job.out.empty()) return r;
+  std::set<std::string> used;
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    std::string dir = job.out;
+    if (r.runs.size() > 1) {
+      std::string s = name_slug(r.names[i]);
+      for (int k = 2; used.contains(s); ++k) s = name_slug(r.names[i]) + "-" + std::to_string(k);
+      used.insert(s);
+      dir += "/" + s;
+    }
+    const nlohmann::json j = metrics_to_json(r.runs[i], {r.names[i], job.logs[i], job.track});
+    write_file_atomically(dir + "/metrics.json", j.dump(2) + "\n");
+  }
+  write_file_atomically(job.out + "/table1.md", table_to_markdown(r.table));
+  write_file_atomically(job.out + "/table1.csv", table_to_csv(r.table));
+  write_file_atomically(job.out + "/table1.tex", table_to_latex(r.table));
+  return r;
+}
+
+CheckResult check_metrics_file(const std::string& metrics_path, const std::string& limits_path) {
+  const nlohmann::json metrics = parse_json_file(metrics_path);
+  if (!metrics.is_object()) throw InputError(metrics_path + ": expected a metrics object");
+  const std::vector<Limit> limits = limits_from_json(parse_json_file(limits_path), limits_path);
+  return {limits.size(), check_limits(metrics, limits, limits_path)};
+}
+
+}  // namespace magnav

@@ -1,0 +1,14 @@
+# Experiments over the simulator and the analysis: scoring, sweeps, tuning, studies.
+find_package(Threads REQUIRED)
+add_library(magnav_experiments
+  run_cache.cpp
+  scoring.cpp
+  simulate_job.cpp
+  studies.cpp
+  sweep.cpp
+  sweep_job.cpp
+  thread_pool.cpp
+  tuning.cpp
+)
+target_link_libraries(magnav_experiments PUBLIC magnav_sim magnav_analysis PRIVATE Threads::Threads)
+magnav_warnings(magnav_experiments)

@@ -1,0 +1,116 @@
+#include "experiments/scoring.hpp"
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/telemetry.hpp"
+#include "sim/trace_json.hpp"
+
+namespace magnav::experiments {
+
+AnalysisOptions analysis_options_for(const sim::Scenario& sc) {
+  AnalysisOptions opt;
+  opt.metrics.end = sc.end.rule;
+  return opt;
+}
+
+ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry, AlignedRun* aligned) {
+  ScoredRun out;
+  out.inputs = {sc.name, telemetry, sc.track_source};
+  const AnalysisOptions opt = analysis_options_for(sc);
+  try {
+    AlignedRun a = align_telemetry(run.telemetry, sc.track, opt.align, sc.name);
+    out.metrics = compute_run_metrics(a, sc.track, opt.metrics);
+    if (aligned) *aligned = std::move(a);
+  } catch (const InputError&) {
+    // Too little to align: report the simulator's verdict over an empty run.
+    AlignedRun empty;
+    empty.channel = "true";
+    out.metrics = compute_run_metrics(empty, sc.track, opt.metrics);
+    out.metrics.status = run.end_reason == sim::EndReason::fell ? RunStatus::fell : RunStatus::track_lost;
+    std::string why = sim::end_reason_name(run.end_reason);
+    if (!run.end_detail.empty()) why += ": " + run.end_detail;
+    out.metrics.status_reason = "the run ended after " + std::to_string(run.telemetry.rows()) + " samples (" + why + ")";
+    if (aligned) *aligned = AlignedRun{};
+  }
+  SimulationSummary& s = out.simulation;
+  s.scenario = sc.source;
+  s.seed = sc.seed;
+  s.end_reason = run.end_reason;
+  s.duration_s = run.duration_s;
+  s.full_steps_lost[0] = run.full_steps_lost[0];
+  s.full_steps_lost[1] = run.full_steps_lost[1];
+  s.hall_calibrated = run.hall_calibrated;
+  s.max_balance_period_jitter_us = run.max_balance_period_jitter_us;
+  return out;
+}
+
+nlohmann::json scored_run_to_json(const ScoredRun& r) {
+  nlohmann::json j = metrics_to_json(r.metrics, r.inputs);
+  const SimulationSummary& s = r.simulation;
+  j["simulation"] = {{"scenario", s.scenario},
+                     {"seed", s.seed},
+                     {"end_reason", sim::end_reason_name(s.end_reason)},
+                     {"duration_s", s.duration_s},
+                     {"full_steps_lost", {s.full_steps_lost[0], s.full_steps_lost[1]}},
+                     {"hall_calibrated", s.hall_calibrated},
+                     {"max_balance_period_jitter_us", s.max_balance_period_jitter_us}};
+  return j;
+}
+
+ScoredRun scored_run_from_json(const nlohmann::json& j, const std::string& source) {
+  ScoredRun r;
+  r.metrics = metrics_from_json(j, source, &r.inputs);
+  const auto fail = [&](const std::string& why) -> void { throw InputError(source + ": /simulation: " + why); };
+  if (!j.contains("simulation") || !j["simulation"].is_object()) fail("missing");
+  const nlohmann::json& s = j["simulation"];
+  try {
+    r.simulation.scenario = s.at("scenario").get<std::string>();
+    r.simulation.seed = s.at("seed").get<uint64_t>();
+    const auto reason = sim::end_reason_from_name(s.at("end_reason").get<std::string>());
+    if (!reason) fail("unknown end_reason " + s.at("end_reason").dump());
+    r.simulation.end_reason = *reason;
+    r.simulation.duration_s = s.at("duration_s").get<double>();
+    r.simulation.full_steps_lost[0] = s.at("full_steps_lost").at(0).get<int64_t>();
+    r.simulation.full_steps_lost[1] = s.at("full_steps_lost").at(1).get<int64_t>();
+    r.simulation.hall_calibrated = s.at("hall_calibrated").get<bool>();
+    r.simulation.max_balance_period_jitter_us = s.at("max_balance_period_jitter_us").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    fail(e.what());
+  }
+  return r;
+}
+
+ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc, AlignedRun* aligned) {
+  ScoredRun scored = score_run(run, sc, dir + "/telemetry.csv", aligned);
+  write_telemetry_csv(dir + "/telemetry.csv", run.telemetry);
+  write_file_atomically(dir + "/metrics.json", scored_run_to_json(scored).dump(2) + "\n");
+  write_file_atomically(dir + "/trace.json", sim::trace_to_json(run, sc).dump(1) + "\n");
+  return scored;
+}
+
+const char* metric_path(Metric m) {
+  switch (m) {
+    case Metric::overall_rmse_mm: return "overall.rmse_mm";
+    case Metric::overall_iae_mm_s: return "overall.iae_mm_s";
+    case Metric::turn90_max_abs_mm: return "by_kind.turn90.max_abs_mm";
+    case Metric::curve_steady_state_mm: return "by_kind.curve.steady_state_mm";
+    case Metric::pitch_std_deg: return "pitch.std_deg";
+    case Metric::balance_jitter_us: return "simulation.max_balance_period_jitter_us";
+  }
+  return "";
+}
+
+std::optional<double> metric_value(const ScoredRun& r, Metric m) {
+  const ChannelMetrics& c = r.metrics.primary;
+  switch (m) {
+    case Metric::overall_rmse_mm: return c.overall.rmse_mm;
+    case Metric::overall_iae_mm_s: return c.overall.samples ? std::optional<double>(c.overall.iae_mm_s) : std::nullopt;
+    case Metric::turn90_max_abs_mm: return c.turn90.stats.max_abs_mm;
+    case Metric::curve_steady_state_mm: return c.curve.steady_state_mm;
+    case Metric::pitch_std_deg: return r.metrics.pitch_std_deg;
+    case Metric::balance_jitter_us: return r.simulation.max_balance_period_jitter_us;
+  }
+  return std::nullopt;
+}
+
+}  // namespace magnav::experiments

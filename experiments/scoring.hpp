@@ -1,0 +1,62 @@
+// A simulated run scored by the analysis library: the one way every command scores a run
+// (simulate, sweeps, tuning, studies, the paper's figures), with the analysis options
+// the scenario implies (its end rule), so that no two commands can score it differently.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/align.hpp"
+#include "analysis/metrics.hpp"
+#include "analysis/analyze.hpp"
+#include "analysis/report.hpp"
+#include "sim/run_result.hpp"
+#include "sim/scenario.hpp"
+
+namespace magnav::experiments {
+
+// The simulator's side of a run, as metrics.json's "simulation" section holds it.
+struct SimulationSummary {
+  std::string scenario;  // the scenario file
+  uint64_t seed = 0;
+  sim::EndReason end_reason = sim::EndReason::time_limit;
+  double duration_s = 0.0;
+  int64_t full_steps_lost[2] = {0, 0};
+  bool hall_calibrated = false;
+  double max_balance_period_jitter_us = 0.0;
+};
+
+struct ScoredRun {
+  RunMetrics metrics;
+  RunInputs inputs;  // the scenario's name, the telemetry's file (or "(in memory)"), the track file
+  SimulationSummary simulation;
+};
+
+// The analysis as a scenario asks for it: its end rule, the defaults otherwise.
+AnalysisOptions analysis_options_for(const sim::Scenario& sc);
+
+// A run too short to analyse (it fell at once, or never armed) still gets metrics: the
+// simulator's verdict over an empty run, every window null. With `aligned`, the aligned
+// samples are returned too (figures draw them).
+// `telemetry` names where the telemetry is kept ("(in memory)" for sweeps).
+ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry = "(in memory)",
+                    AlignedRun* aligned = nullptr);
+
+// metrics.json: the analysis's metrics plus the "simulation" section.
+nlohmann::json scored_run_to_json(const ScoredRun& r);
+// The inverse over what metrics.json holds (a sweep's resume cache). Throws InputError.
+ScoredRun scored_run_from_json(const nlohmann::json& j, const std::string& source);
+
+// A run folder: telemetry.csv, metrics.json and trace.json, each written atomically.
+// Returns the run scored with its telemetry file named.
+ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc,
+                           AlignedRun* aligned = nullptr);
+
+// Figures studies and tuning read off a scored run, each with its metrics.json path.
+enum class Metric { overall_rmse_mm, overall_iae_mm_s, turn90_max_abs_mm, curve_steady_state_mm, pitch_std_deg, balance_jitter_us };
+const char* metric_path(Metric m);
+std::optional<double> metric_value(const ScoredRun& r, Metric m);
+
+}  // namespace magnav::experiments

@@ -1,0 +1,22 @@
+#include "experiments/simulate_job.hpp"
+
+#include "core/format.hpp"
+#include "experiments/scoring.hpp"
+#include "sim/simulator.hpp"
+
+namespace magnav::experiments {
+
+std::string run_simulate_job(const SimulateJob& job, const std::function<void(const std::string&)>& log) {
+  sim::Scenario sc = sim::load_scenario_file(job.scenario);
+  if (job.seed) sc.seed = *job.seed;
+  log(format("simulate: %s (seed %llu)", sc.name.c_str(), static_cast<unsigned long long>(sc.seed)));
+  const sim::RunResult run = sim::run_scenario(sc);
+  const ScoredRun scored = write_run_folder(job.out, run, sc);
+  const auto& rmse = scored.metrics.primary.overall.rmse_mm;
+  const nlohmann::json rmse_text = rmse ? nlohmann::json(*rmse) : nlohmann::json();
+  return format("%s: %s, %s after %.2f s, %.0f of %.0f mm, RMSE %s mm", sc.name.c_str(), run_status_name(scored.metrics.status),
+                sim::end_reason_name(run.end_reason), run.duration_s, scored.metrics.distance_mm, sc.track.length_mm,
+                rmse ? rmse_text.dump().c_str() : "-");
+}
+
+}  // namespace magnav::experiments

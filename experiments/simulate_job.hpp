@@ -1,0 +1,21 @@
+// `magnav simulate` as a library call: one run of a scenario file into a run folder.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace magnav::experiments {
+
+struct SimulateJob {
+  std::string scenario;
+  std::optional<uint64_t> seed;  // overrides the scenario's
+  std::string out = "out/run";
+};
+
+// Writes telemetry.csv, metrics.json, trace.json; `log` hears the run's name and seed.
+// Returns a one-line summary: status, end reason, duration, distance and RMSE.
+std::string run_simulate_job(const SimulateJob& job, const std::function<void(const std::string&)>& log);
+
+}  // namespace magnav::experiments

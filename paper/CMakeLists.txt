@@ -1,0 +1,17 @@
+# The paper's own outputs over the experiments and the renderer: the content of its
+# figures, Table I, the videos of its runs, the studies' figures.
+add_library(magnav_paper
+  fig5_hall_array.cpp
+  fig6_track.cpp
+  fig8_timeline.cpp
+  figures_job.cpp
+  paper_run.cpp
+  run_figure.cpp
+  study_figures.cpp
+  table_figure.cpp
+  trajectories.cpp
+  video_job.cpp
+  wording.cpp
+)
+target_link_libraries(magnav_paper PUBLIC magnav_experiments magnav_render)
+magnav_warnings(magnav_paper)

@@ -1,0 +1,103 @@
+#include <algorithm>
+#include <memory>
+
+#include "analysis/report.hpp"
+#include "core/atomic_file.hpp"
+#include "core/format.hpp"
+#include "paper/jobs.hpp"
+#include "paper/paper_figures.hpp"
+#include "render/figure_file.hpp"
+#include "render/filmstrip.hpp"
+#include "render/offscreen_gl.hpp"
+#include "render/video.hpp"
+#include "sim/simulator.hpp"
+
+namespace magnav::paper {
+
+namespace {
+
+// The columns of Table I, as the paper names them.
+const std::vector<std::string> kTableNames = {"IR Optical (Control)", "Magnetic (Proposed)"};
+// Where the filmstrips of Figs. 9 and 10 are taken (arc length of the leading sensor, mm):
+// the straight before the first corner, its overshoot, the approach to the spotlight and
+// the loss (IR); the first corner, the lit vertex, after it, the curve (magnetic). A frame
+// is taken at most 60 mm past the farthest point the run reached.
+const std::vector<double> kIrFilmstripS = {250, 430, 700, 800, 900};
+const std::vector<double> kMagneticFilmstripS = {430, 976, 1100, 1900, 2600};
+constexpr double kFilmstripPastEndMm = 60;
+constexpr double kErrorAxisMm = 30.0;  // the same Y scale for Fig. 9 and Fig. 10
+
+PaperRun simulate(const sim::Scenario& sc) {
+  PaperRun r;
+  r.scenario = sc;
+  r.run = sim::run_scenario(sc);
+  return r;
+}
+
+std::vector<double> filmstrip_s(const std::vector<double>& wanted, const RunMetrics& m) {
+  std::vector<double> s;
+  for (double x : wanted) s.push_back(std::min(x, m.max_s_mm + kFilmstripPastEndMm));
+  return s;
+}
+
+}  // namespace
+
+std::string run_figures_job(const FiguresJob& job, const Log& log) {
+  const sim::Scenario mag_sc = sim::load_scenario_file(job.scenarios + "/paper-magnetic.json");
+  const sim::Scenario ir_sc = sim::load_scenario_file(job.scenarios + "/paper-ir.json");
+  auto font = render::Font::load_default();
+  auto gl = render::OffscreenGl::create(800, 600);
+  log("figures: OpenGL " + gl->version() + " via " + gl->provider());
+  log("figures: simulating " + mag_sc.name + " and " + ir_sc.name);
+  PaperRun mag = simulate(mag_sc);
+  PaperRun ir = simulate(ir_sc);
+  sim::Scenario single_sc = mag_sc;
+  sim::set_scenario_value(single_sc, "robot.scheduler.dual_core", false, {"figures", "robot.scheduler.dual_core"});
+  sim::finalize_scenario(single_sc);
+  const sim::RunResult single = sim::run_scenario(single_sc);
+
+  // One analysis per run: the run folder's, with the scenario's end rule.
+  for (PaperRun* r : {&ir, &mag}) {
+    r->scored = experiments::write_run_folder(job.out + "/runs/" + r->scenario.name, r->run, r->scenario, &r->aligned);
+  }
+  const ResultsTable table = build_results_table({ir.scored.metrics, mag.scored.metrics}, kTableNames, mag_sc.track);
+  write_file_atomically(job.out + "/table1/table1.md", table_to_markdown(table));
+  write_file_atomically(job.out + "/table1/table1.csv", table_to_csv(table));
+  write_file_atomically(job.out + "/table1/table1.tex", table_to_latex(table));
+
+  log("figures: rendering");
+  const std::string fig = job.out + "/figures";
+  const Fig5Data fig5 = fig5_data(mag_sc);
+  render::write_figure(fig, "fig5", 1050, 1300, font, [&](render::Canvas& c) { draw_fig5_hall_array(c, fig5); });
+  render::write_figure(fig, "fig6", 1050, 900, font, [&](render::Canvas& c) { draw_fig6_track(c, mag_sc.track); });
+  const TimelineRates rates{mag_sc.robot.firmware.balance.rate_hz, mag_sc.robot.firmware.steering.rate_hz};
+  render::write_figure(fig, "fig8", 2150, 1000, font, [&](render::Canvas& c) { draw_fig8_timeline(c, mag.run.trace, single.trace, rates); });
+  const Filmstrip ir_frames = render::render_filmstrip(*gl, playback_of(ir.scenario, ir.run.telemetry, ir.aligned),
+                                                       filmstrip_s(kIrFilmstripS, ir.scored.metrics), 420);
+  render::write_figure(fig, "fig9", 2150, 1400, font, [&](render::Canvas& c) { draw_run_figure(c, ir, ir_frames, true, kErrorAxisMm); });
+  const Filmstrip mag_frames = render::render_filmstrip(*gl, playback_of(mag.scenario, mag.run.telemetry, mag.aligned),
+                                                        filmstrip_s(kMagneticFilmstripS, mag.scored.metrics), 420);
+  render::write_figure(fig, "fig10", 2150, 1400, font, [&](render::Canvas& c) { draw_run_figure(c, mag, mag_frames, false, kErrorAxisMm); });
+  render::write_figure(fig, "trajectories", 1050, 1000, font, [&](render::Canvas& c) {
+    draw_trajectories(c, mag_sc.track, {&ir, &mag}, {"IR", "magnetic"});
+  });
+  render::write_figure(fig, "table1", 2150, 860, font, [&](render::Canvas& c) { draw_table(c, table); });
+  log("figures: wrote " + fig);
+
+  if (job.videos) {
+    auto vgl = render::OffscreenGl::create(job.video_width, job.video_height);
+    for (const PaperRun* r : {&ir, &mag}) {
+      render::VideoOptions vo;
+      vo.width = job.video_width, vo.height = job.video_height, vo.fps = job.fps;
+      const std::string what = "video " + r->scenario.name;
+      const auto res = render::write_run_video(*vgl, playback_of(r->scenario, r->run.telemetry, r->aligned),
+                                               job.out + "/videos/" + r->scenario.name + ".mp4", vo, [&](int d, int t) {
+                                                 if (d == t || d % std::max(1, t / 10) == 0) log(format("%s: %d/%d frames", what.c_str(), d, t));
+                                               });
+      log(format("figures: %s, %d frames, %s", res.path.c_str(), res.frames, res.codec.c_str()));
+    }
+  }
+  return table_to_markdown(table);
+}
+
+}  // namespace magnav::paper

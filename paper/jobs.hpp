@@ -1,0 +1,50 @@
+// The paper's jobs as library calls: `magnav figures` (the main job), `magnav video` of a
+// run folder, and `magnav studies`.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace magnav::paper {
+
+using Log = std::function<void(const std::string&)>;
+
+struct FiguresJob {
+  std::string scenarios = "scenarios";  // paper-magnetic.json, paper-ir.json
+  std::string out = "out";
+  bool videos = true;
+  int video_width = 960, video_height = 540;
+  double fps = 25;
+};
+
+// Simulates the paper's two runs (and the magnetic one on a single core, for Fig. 8) and
+// writes runs/, table1/, figures/ and videos/ below `out`. Returns Table I as Markdown.
+// Everything that can fail for want of a font or OpenGL fails before a file is written.
+std::string run_figures_job(const FiguresJob& job, const Log& log);
+
+struct RunVideoJob {
+  std::string run_dir;  // a folder written by simulate or figures
+  std::string out;      // .mp4 (.avi when only Motion-JPEG is available)
+  int width = 1280, height = 720;
+  double fps = 30;
+  bool chase = true;
+  double max_seconds = 0;
+  int msaa = 4;
+};
+
+// Returns "PATH: N frames of WxH at F fps, CODEC".
+std::string run_video_job(const RunVideoJob& job, const Log& log);
+
+struct StudiesJob {
+  std::string scenarios = "scenarios";
+  std::string out = "out/studies";
+  int seeds = 30;
+  int jobs = 2;
+};
+
+// Every study's figure (PNG + SVG), summary.md and extra files below `out`; returns the
+// summaries.
+std::vector<std::string> run_studies_job(const StudiesJob& job, const Log& log);
+
+}  // namespace magnav::paper

@@ -1,0 +1,36 @@
+#include "paper/paper_run.hpp"
+
+namespace magnav::paper {
+
+render::RobotLook robot_look_of(const sim::Scenario& sc) {
+  render::RobotLook k;
+  k.wheel_radius_mm = sc.robot.plant.wheel_radius_m * 1000;
+  k.track_width_mm = sc.robot.plant.track_width_m * 1000;
+  k.lookahead_mm = sc.robot.geometry.lookahead_mm;
+  k.sensor_height_mm = sc.robot.geometry.mount_height_mm;
+  k.magnetic = sc.robot.firmware.modality == static_cast<int32_t>(fw::Modality::hall);
+  return k;
+}
+
+render::RunPlayback playback_of(const sim::Scenario& sc, const TelemetryTable& t, const AlignedRun& aligned) {
+  render::RunPlayback p;
+  p.name = sc.name;
+  p.track = sc.track;
+  p.look = robot_look_of(sc);
+  p.magnetic_strip = p.look.magnetic;
+  const double steps_per_rev = static_cast<double>(sc.robot.stepper.full_steps_per_rev * sc.robot.stepper.microsteps);
+  p.poses = render::poses_from_telemetry(t, steps_per_rev);
+  const auto* time = t.column(TelemetryColumn::t_s);
+  const auto* sx = t.column(TelemetryColumn::sx_mm);
+  const auto* sy = t.column(TelemetryColumn::sy_mm);
+  const auto* e_true = t.column(TelemetryColumn::e_true_mm);
+  if (time) p.t_s = *time;
+  if (sx && sy) {
+    for (std::size_t i = 0; i < sx->size(); ++i) p.sensor_mm.push_back({(*sx)[i], (*sy)[i]});
+  }
+  if (e_true) p.error_mm = *e_true;
+  p.s_mm = aligned.s_mm;
+  return p;
+}
+
+}  // namespace magnav::paper

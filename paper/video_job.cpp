@@ -1,0 +1,33 @@
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/json_reader.hpp"
+#include "core/telemetry.hpp"
+#include "experiments/scoring.hpp"
+#include "paper/jobs.hpp"
+#include "paper/paper_run.hpp"
+#include "render/offscreen_gl.hpp"
+#include "render/video.hpp"
+
+namespace magnav::paper {
+
+std::string run_video_job(const RunVideoJob& job, const Log& log) {
+  const nlohmann::json metrics = parse_json_file(job.run_dir + "/metrics.json");
+  if (!metrics.contains("simulation") || !metrics["simulation"].contains("scenario")) {
+    throw InputError(job.run_dir + "/metrics.json: /simulation/scenario: missing (a video needs a simulated run)");
+  }
+  const experiments::ScoredRun scored = experiments::scored_run_from_json(metrics, job.run_dir + "/metrics.json");
+  sim::Scenario sc = sim::load_scenario_file(scored.simulation.scenario);
+  sc.seed = scored.simulation.seed;
+  const TelemetryTable telemetry = read_telemetry_csv(job.run_dir + "/telemetry.csv");
+  const AlignedRun aligned = align_telemetry(telemetry, sc.track, experiments::analysis_options_for(sc).align, sc.name);
+  auto gl = render::OffscreenGl::create(job.width, job.height, job.msaa);
+  render::VideoOptions vo;
+  vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.chase = job.chase, vo.max_seconds = job.max_seconds;
+  const auto res = render::write_run_video(*gl, playback_of(sc, telemetry, aligned), job.out, vo, [&](int d, int t) {
+    if (d == t || d % std::max(1, t / 10) == 0) log(format("video: %d/%d frames", d, t));
+  });
+  return format("%s: %d frames of %dx%d at %.0f fps, %s", res.path.c_str(), res.frames, job.width, job.height, job.fps,
+                res.codec.c_str());
+}
+
+}  // namespace magnav::paper

@@ -1,0 +1,31 @@
+#include "sim/end_monitor.hpp"
+
+#include <cmath>
+
+namespace magnav::sim {
+
+namespace {
+constexpr double kRadToDeg = 57.29577951308232;
+}
+
+void EndMonitor::observe_row(double now_s, bool line_lost_flag, double e_true_mm) {
+  const bool confirmed = loss_.update(rows_++, now_s, line_lost_at(sc_.end.rule, line_lost_flag, e_true_mm));
+  if (confirmed && !lost_at_s_) lost_at_s_ = now_s;
+}
+
+std::optional<EndReason> EndMonitor::check(const RobotPhysics& physics, double release_s, double progress_mm) const {
+  if (physics.held()) {
+    if (physics.t_s() > sc_.hold_time_max_s) return EndReason::never_armed;
+    return std::nullopt;
+  }
+  const double now = physics.t_s() - release_s;
+  const PlantState& x = physics.plant();
+  const bool finite = std::isfinite(x.theta) && std::isfinite(x.x) && std::isfinite(x.y);
+  if (!finite || fallen_at(sc_.end.rule, x.theta * kRadToDeg)) return EndReason::fell;
+  if (progress_mm >= sc_.track.length_mm - 1e-6) return EndReason::completed;
+  if (lost_at_s_ && now - *lost_at_s_ >= sc_.end.after_loss_s) return EndReason::track_lost;
+  if (now >= sc_.end.time_limit_s) return EndReason::time_limit;
+  return std::nullopt;
+}
+
+}  // namespace magnav::sim

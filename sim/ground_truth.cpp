@@ -1,0 +1,27 @@
+#include "sim/ground_truth.hpp"
+
+#include <algorithm>
+
+namespace magnav::sim {
+
+namespace {
+constexpr double kRadToDeg = 57.29577951308232;
+}
+
+const Truth& GroundTruth::capture(const RobotPhysics& physics) {
+  const Vec2 sensor = physics.mounted(sc_.robot.geometry.lookahead_mm, 0.0).floor;
+  // A window around the last position: near a corner or a crossing the sensor cannot snap
+  // onto a distant piece of the line.
+  const TrackProjection pr = project_to_track_near(sc_.track, sensor, track_s_ - 2.0, track_s_ + 50.0);
+  track_s_ = std::max(track_s_, pr.s_mm);
+  truth_.axle = physics.axle_mm();
+  truth_.sensor = sensor;
+  truth_.heading = physics.plant().psi;
+  truth_.pitch_deg = physics.plant().theta * kRadToDeg;
+  truth_.e_true_mm = pr.lateral_mm;
+  truth_.s_mm = pr.s_mm;
+  truth_.lux = illuminance_lux(sc_.track, sensor);
+  return truth_;
+}
+
+}  // namespace magnav::sim

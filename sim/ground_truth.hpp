@@ -1,0 +1,32 @@
+// What really happened at one balance tick, captured with its IMU sample for the tick's
+// telemetry row: where the axle and the leading sensor are, the true pitch, and the true
+// lateral error of the sensor from the centreline, found by following the sensor along
+// the track (its arc length only moves forward).
+#pragma once
+
+#include "core/geometry.hpp"
+#include "sim/robot_physics.hpp"
+#include "sim/scenario.hpp"
+
+namespace magnav::sim {
+
+struct Truth {
+  Vec2 axle, sensor;
+  double heading = 0, pitch_deg = 0, e_true_mm = 0, s_mm = 0, lux = 0;
+};
+
+class GroundTruth {
+ public:
+  explicit GroundTruth(const Scenario& sc) : sc_(sc), track_s_(sc.start_s_mm) {}
+  const Truth& capture(const RobotPhysics& physics);
+  const Truth& last() const { return truth_; }
+  // How far along the track the leading sensor has come, mm.
+  double progress_mm() const { return track_s_; }
+
+ private:
+  const Scenario& sc_;
+  double track_s_;
+  Truth truth_;
+};
+
+}  // namespace magnav::sim

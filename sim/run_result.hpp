@@ -1,0 +1,35 @@
+// What one simulated run produces: the telemetry (one row per balance tick after release),
+// the task timeline, and how and why it ended.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "core/telemetry.hpp"
+#include "sim/scheduler.hpp"
+
+namespace magnav::sim {
+
+// Why the simulator stopped. completed, track_lost and fell are the analysis's verdicts
+// reached while running; the others are the simulator's own.
+enum class EndReason { completed, track_lost, fell, time_limit, never_armed, firmware_rejected };
+
+// "completed", "track_lost", "fell", "time_limit", "never_armed", "firmware_rejected".
+const char* end_reason_name(EndReason r);
+std::optional<EndReason> end_reason_from_name(std::string_view name);
+
+struct RunResult {
+  TelemetryTable telemetry;
+  Trace trace;
+  EndReason end_reason = EndReason::time_limit;
+  std::string end_detail;     // firmware_rejected: the firmware's reason
+  double duration_s = 0.0;    // simulated time after release
+  double release_time_s = 0.0;
+  int64_t full_steps_lost[2] = {0, 0};
+  bool hall_calibrated = false;
+  double max_balance_period_jitter_us = 0.0;
+};
+
+}  // namespace magnav::sim

@@ -1,0 +1,38 @@
+#include "sim/telemetry_recorder.hpp"
+
+#include <cmath>
+
+namespace magnav::sim {
+
+TelemetryRecorder::TelemetryRecorder() {
+  for (std::string_view name : kTelemetryColumns) table_.add_column(name);
+}
+
+void TelemetryRecorder::record(double t_s, const fw::TelemetryRecord& r, const Truth& truth, double steps_lost) {
+  using C = TelemetryColumn;
+  double row[kTelemetryColumnCount] = {};
+  const auto put = [&](C c, double v) { row[static_cast<std::size_t>(c)] = v; };
+  put(C::t_s, t_s);
+  put(C::s_odom_mm, r.s_odom_mm);
+  put(C::x_mm, truth.axle.x_mm);
+  put(C::y_mm, truth.axle.y_mm);
+  put(C::heading_rad, truth.heading);
+  put(C::sx_mm, truth.sensor.x_mm);
+  put(C::sy_mm, truth.sensor.y_mm);
+  put(C::pitch_deg, r.pitch_deg);
+  put(C::e_est_mm, r.e_est_mm);
+  put(C::line_state, static_cast<double>(r.line_state));
+  put(C::e_true_mm, truth.e_true_mm);
+  put(C::pitch_true_deg, truth.pitch_deg);
+  put(C::v_left_sps, r.step_rate_sps[0]);
+  put(C::v_right_sps, r.step_rate_sps[1]);
+  put(C::lux, truth.lux);
+  put(C::line_lost, static_cast<double>(r.line_lost));
+  put(C::steps_lost, steps_lost);
+  for (std::size_t i = 0; i < kTelemetryColumnCount; ++i) {
+    const double v = std::round(row[i] * 1e4) / 1e4;
+    table_.columns[i].push_back(v == 0.0 ? 0.0 : v);
+  }
+}
+
+}  // namespace magnav::sim

@@ -1,0 +1,329 @@
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "analysis/analyze.hpp"
+#include "analysis/limits.hpp"
+#include "analysis/report.hpp"
+#include "core/error.hpp"
+#include "core/track_json.hpp"
+#include "tests/support/synthetic_log.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace magnav {
+namespace {
+
+using test::make_log;
+using test::SyntheticLog;
+
+const Track& paper() {
+  static const Track t = load_track_file(test::source_path("scenarios/tracks/paper.json"));
+  return t;
+}
+
+RunMetrics analyze(const TelemetryTable& log, AnalysisOptions opt = {}) {
+  return analyze_telemetry(log, paper(), opt, "synthetic.csv");
+}
+
+TEST(Analysis, ConstantOffsetGivesRmseDAndIaeDT) {
+  const double d = 2.5;
+  SyntheticLog spec;
+  spec.e_true = [d](double, double) { return d; };
+  TelemetryTable log = make_log(paper(), spec);
+  RunMetrics m = analyze(log);
+  double T = log.columns[0].back() - log.columns[0].front();
+  EXPECT_EQ(m.status, RunStatus::completed);
+  EXPECT_NEAR(*m.primary.overall.rmse_mm, d, 1e-12);
+  EXPECT_NEAR(m.primary.overall.iae_mm_s, d * T, 1e-9);
+  EXPECT_NEAR(*m.primary.overall.max_abs_mm, d, 1e-12);
+  for (const SegmentMetrics& s : m.primary.segments) {
+    EXPECT_NEAR(*s.stats.max_abs_mm, d, 1e-12) << s.name;
+    EXPECT_NEAR(*s.stats.rmse_mm, d, 1e-12) << s.name;
+    EXPECT_NEAR(*s.stats.mean_abs_mm, d, 1e-12) << s.name;
+  }
+  EXPECT_NEAR(*m.primary.curve.steady_state_mm, d, 1e-12);
+  EXPECT_EQ(m.primary.channel, "true");
+  EXPECT_EQ(m.samples_used, log.rows());
+}
+
+TEST(Analysis, SinusoidOverWholePeriodsGivesAOverRoot2) {
+  const double A = 3.0, period = 0.5;
+  SyntheticLog spec;
+  spec.e_true = [&](double, double t) { return A * std::sin(2 * kPi * t / period); };
+  // 2742 mm at 140 mm/s is 19.586 s: stop on a whole number of periods.
+  spec.s_end_mm = 140.0 * std::floor(2742.0 / 140.0 / period) * period;
+  RunMetrics m = analyze(make_log(paper(), spec));
+  EXPECT_NEAR(*m.primary.overall.rmse_mm, A / std::sqrt(2.0), 1e-9);
+  // Mean |sin| = 2/pi; the trapezoid of samples 100 per period is close, not exact.
+  EXPECT_NEAR(*m.primary.overall.mean_abs_mm, 2 * A / kPi, 1e-3);
+  EXPECT_NEAR(*m.primary.overall.max_abs_mm, A, 1e-3);
+}
+
+TEST(Analysis, AStepAtAKnownSLandsInTheRightRegion) {
+  SyntheticLog spec;
+  spec.e_true = [](double s, double) { return s >= 700 && s <= 710 ? -5.0 : 0.5; };
+  RunMetrics m = analyze(make_log(paper(), spec));
+  EXPECT_NEAR(*m.primary.straight.stats.max_abs_mm, 5.0, 1e-12);
+  EXPECT_NEAR(*m.primary.turn90.stats.max_abs_mm, 0.5, 1e-12);
+  EXPECT_NEAR(*m.primary.light_zone.stats.max_abs_mm, 0.5, 1e-12);
+  for (const SegmentMetrics& s : m.primary.segments) {
+    EXPECT_NEAR(*s.stats.max_abs_mm, s.name == "straight B" ? 5.0 : 0.5, 1e-12) << s.name;
+  }
+}
+
+TEST(Analysis, IrregularTimeStepsKeepIaeExact) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.001, 0.03);
+  std::vector<double> steps(20000);
+  for (double& s : steps) s = u(rng);
+  SyntheticLog spec;
+  spec.step_s = [&](int i) { return steps[i]; };
+  const double a = 0.3;  // a ramp: the trapezoid is exact for linear pieces
+  spec.e_true = [a](double, double t) { return a * t; };
+  TelemetryTable log = make_log(paper(), spec);
+  double T = log.columns[0].back();
+  RunMetrics m = analyze(log);
+  EXPECT_NEAR(m.primary.overall.iae_mm_s, a * T * T / 2, 1e-9);
+  // And a sign change inside a step is integrated as two triangles, not averaged away.
+  spec.e_true = [](double, double t) { return std::fmod(t, 2.0) < 1.0 ? 1.0 : -1.0; };
+  spec.step_s = [](int) { return 0.25; };
+  TelemetryTable sq = make_log(paper(), spec);
+  RunMetrics ms = analyze(sq);
+  double Tsq = sq.columns[0].back();
+  // Each switch step of 0.25 s from +1 to -1 contributes two triangles of 0.0625 mm s.
+  int switches = 0;
+  for (std::size_t i = 1; i < sq.rows(); ++i) switches += sq.columns[2][i] != sq.columns[2][i - 1];
+  EXPECT_NEAR(ms.primary.overall.iae_mm_s, Tsq - switches * 0.25 + switches * 0.125, 1e-9);
+}
+
+TEST(Analysis, ARunThatStopsAt789IsTrackLostWithLaterWindowsNull) {
+  SyntheticLog spec;
+  spec.s_end_mm = 789;
+  spec.e_true = [](double, double) { return 1.0; };
+  RunMetrics m = analyze(make_log(paper(), spec));
+  EXPECT_EQ(m.status, RunStatus::track_lost);
+  EXPECT_NEAR(m.distance_mm, 789, 0.8);
+  EXPECT_TRUE(m.primary.turn90.stats.max_abs_mm.has_value());
+  EXPECT_FALSE(m.primary.curve.stats.max_abs_mm.has_value());
+  EXPECT_FALSE(m.primary.curve.steady_state_mm.has_value());
+  nlohmann::json j = metrics_to_json(m, {"ir", "a.csv", "paper.json"});
+  EXPECT_TRUE(j["by_kind"]["curve"]["steady_state_mm"].is_null());
+  EXPECT_TRUE(j["by_kind"]["curve"]["max_abs_mm"].is_null());
+  EXPECT_FALSE(j["by_kind"]["turn90"]["max_abs_mm"].is_null());
+  EXPECT_EQ(j["segments"][6]["name"], "curve");
+  EXPECT_TRUE(j["segments"][6]["rmse_mm"].is_null());
+}
+
+TEST(Analysis, LineLostLongEnoughEndsTheRunAtTheOnset) {
+  SyntheticLog spec;
+  // Drifts off the line after s = 800 mm at 50 mm/s.
+  spec.e_true = [](double s, double) { return s < 800 ? 1.0 : 1.0 + (s - 800) / 140 * 50; };
+  RunMetrics m = analyze(make_log(paper(), spec));
+  EXPECT_EQ(m.status, RunStatus::track_lost);
+  // |e| passes 40 mm at s = 800 + 39/50*140 = 909 mm.
+  EXPECT_NEAR(m.distance_mm, 909.2, 1.0);
+  EXPECT_LE(*m.primary.overall.max_abs_mm, 40.0 + 1e-9);
+  // A short excursion (shorter than lost_time_s) is not a loss.
+  spec.e_true = [](double s, double) { return s > 600 && s < 650 ? 60.0 : 1.0; };
+  EXPECT_EQ(analyze(make_log(paper(), spec)).status, RunStatus::completed);
+}
+
+TEST(Analysis, FallIsDetectedFromPitch) {
+  SyntheticLog spec;
+  spec.pitch_deg = [](double t) { return t < 5 ? 0.5 * std::sin(t) : 50.0; };
+  RunMetrics m = analyze(make_log(paper(), spec));
+  EXPECT_EQ(m.status, RunStatus::fell);
+  EXPECT_NEAR(m.distance_mm, 700, 1.0);
+  EXPECT_NEAR(*m.pitch_max_abs_deg, 50.0, 1e-12);
+}
+
+TEST(Analysis, PitchStdOverTheRun) {
+  SyntheticLog spec;
+  spec.pitch_deg = [](double t) { return 0.8 * std::sin(2 * kPi * t); };
+  spec.s_end_mm = 140.0 * 19;
+  RunMetrics m = analyze(make_log(paper(), spec));
+  EXPECT_NEAR(*m.pitch_std_deg, 0.8 / std::sqrt(2.0), 1e-3);
+}
+
+TEST(Analysis, PoseIsAlignedByProjection) {
+  SyntheticLog spec;
+  spec.pose = true;
+  spec.truth = false;
+  spec.e_true = [](double s, double) { return 3.0 * std::sin(s / 100.0); };
+  TelemetryTable log = make_log(paper(), spec);
+  RunMetrics m = analyze(log);
+  EXPECT_EQ(m.status, RunStatus::completed);
+  EXPECT_EQ(m.s_source, "pose");
+  EXPECT_EQ(m.samples_used, log.rows());
+  // Away from the vertices the projection recovers e exactly.
+  for (const SegmentMetrics& s : m.primary.segments) {
+    if (s.kind == RegionKind::straight) {
+      EXPECT_LE(*s.stats.max_abs_mm, 3.0 + 1e-9) << s.name;
+    }
+  }
+  EXPECT_NEAR(*m.primary.overall.rmse_mm, 3.0 / std::sqrt(2.0), 0.05);
+}
+
+TEST(Analysis, ARobotLogWithOnlyOdometryMatchesTheFullLog) {
+  SyntheticLog spec;
+  spec.pose = true;
+  spec.estimate = true;
+  spec.e_est = [](double s, double t) { return 2.0 * std::sin(s / 70.0) + 0.3 * std::cos(7 * t); };
+  TelemetryTable full = make_log(paper(), spec);
+  TelemetryTable reduced;
+  for (const char* c : {"t_s", "s_odom_mm", "e_est_mm"}) {
+    reduced.names.push_back(c);
+    reduced.columns.push_back(*full.column(c));
+  }
+  AnalysisOptions opt;
+  opt.align.channel = ErrorChannel::estimated;
+  RunMetrics a = analyze(full, opt), b = analyze(reduced, opt);
+  EXPECT_EQ(a.s_source, "pose");
+  EXPECT_EQ(b.s_source, "s_odom_mm");
+  EXPECT_EQ(b.primary.channel, "estimated");
+  EXPECT_NEAR(*a.primary.overall.rmse_mm, *b.primary.overall.rmse_mm, 1e-9);
+  EXPECT_NEAR(a.primary.overall.iae_mm_s, b.primary.overall.iae_mm_s, 1e-9);
+  ASSERT_EQ(a.primary.segments.size(), b.primary.segments.size());
+  for (std::size_t i = 0; i < a.primary.segments.size(); ++i) {
+    EXPECT_NEAR(*a.primary.segments[i].stats.max_abs_mm, *b.primary.segments[i].stats.max_abs_mm, 1e-9);
+    EXPECT_EQ(a.primary.segments[i].stats.samples, b.primary.segments[i].stats.samples);
+  }
+  EXPECT_EQ(a.status, b.status);
+  // The full log also reports the other channel beside it.
+  ASSERT_TRUE(a.other.has_value());
+  EXPECT_EQ(a.other->channel, "true");
+}
+
+std::string refusal(const TelemetryTable& log, const Track& track, AnalysisOptions opt = {}) {
+  try {
+    analyze_telemetry(log, track, opt, "bad.csv");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Analysis, RefusesLogsItCannotTrust) {
+  SyntheticLog spec;
+  spec.s_end_mm = 3;  // a handful of samples
+  EXPECT_NE(refusal(make_log(paper(), spec), paper()).find("bad.csv: too few samples"), std::string::npos);
+
+  SyntheticLog ms;
+  ms.dt_s = 5.0;  // milliseconds written into t_s
+  ms.speed_mm_s = 0.14;
+  EXPECT_NE(refusal(make_log(paper(), ms), paper()).find("looks like milliseconds"), std::string::npos);
+
+  SyntheticLog posed;
+  posed.pose = true;
+  Track eight = load_track_file(test::source_path("scenarios/tracks/figure-eight.json"));
+  std::string err = refusal(make_log(paper(), posed), eight);
+  EXPECT_NE(err.find("is this the right track?"), std::string::npos) << err;
+
+  SyntheticLog far;
+  far.speed_mm_s = 700;  // 5x the track length in the same time
+  far.s_end_mm = 2742 * 5;
+  EXPECT_NE(refusal(make_log(paper(), far), paper()).find("is this the right track?"), std::string::npos);
+
+  SyntheticLog no_est;
+  AnalysisOptions opt;
+  opt.align.channel = ErrorChannel::estimated;
+  EXPECT_NE(refusal(make_log(paper(), no_est), paper(), opt).find("no e_est_mm column"), std::string::npos);
+}
+
+TEST(Analysis, TableCellsAreDerivedFromTheData) {
+  SyntheticLog ok;
+  ok.e_true = [](double s, double) { return s > 400 && s < 420 ? 8.0 : 0.5; };
+  SyntheticLog ir;
+  ir.s_end_mm = 789;
+  ir.e_true = [](double s, double) { return s > 380 && s < 390 ? -16.0 : 1.8; };
+  std::vector<RunMetrics> runs = {analyze(make_log(paper(), ir)), analyze(make_log(paper(), ok))};
+  ResultsTable t = build_results_table(runs, {"IR Optical (Control)", "Magnetic (Proposed)"}, paper());
+  auto cell = [&](const std::string& metric, int run) {
+    for (std::size_t r = 0; r < t.metric_names.size(); ++r) {
+      if (t.metric_names[r] == metric) return t.cells[r][run];
+    }
+    return std::string("?");
+  };
+  EXPECT_EQ(cell("Max Error: Straightaway", 0), "±1.8 mm");
+  EXPECT_EQ(cell("Max Error: 90° Turn", 0), "16.0 mm");
+  EXPECT_EQ(cell("Max Error: Light Zone", 0), "Track lost (failed)");
+  EXPECT_EQ(cell("Steady-State Curve Error", 0), "N/A (failed prior)");
+  EXPECT_EQ(cell("Overall RMSE", 0), "N/A (incomplete run)");
+  EXPECT_EQ(cell("Completion Status", 0), "Aborted at 789 mm");
+  EXPECT_EQ(cell("Max Error: 90° Turn", 1), "8.0 mm");
+  EXPECT_EQ(cell("Steady-State Curve Error", 1), "0.5 mm");
+  EXPECT_EQ(cell("Completion Status", 1), "Completed (2742 mm)");
+  std::string tex = table_to_latex(t);
+  EXPECT_NE(tex.find("\\begin{tabular}{|l|c|c|}"), std::string::npos);
+  EXPECT_NE(tex.find("$\\pm 1.8$ mm"), std::string::npos);
+  EXPECT_NE(tex.find("90$^{\\circ}$ Turn"), std::string::npos);
+  std::string md = table_to_markdown(t);
+  EXPECT_NE(md.find("| Completion Status | Aborted at 789 mm | Completed (2742 mm) |"), std::string::npos) << md;
+  EXPECT_NE(table_to_csv(t).find("metric,IR Optical (Control),Magnetic (Proposed)"), std::string::npos);
+}
+
+// metrics.json reads back into the same metrics: writing what was read gives the same
+// document, for a completed run with both channels and for a lost one with null windows.
+TEST(MetricsJson, ReadingBackAndWritingAgainGivesTheSameDocument) {
+  SyntheticLog both;
+  both.estimate = true;
+  both.e_true = [](double s, double) { return 3 * std::sin(s / 90); };
+  both.e_est = [](double s, double) { return 2.5 * std::sin(s / 90 + 0.1); };
+  both.pitch_deg = [](double t) { return 0.4 * std::sin(t); };
+  SyntheticLog lost;
+  lost.s_end_mm = 789;
+  for (const SyntheticLog& spec : {both, lost}) {
+    const RunMetrics m = analyze(make_log(paper(), spec));
+    const nlohmann::json j = metrics_to_json(m, {"run", "run.csv", "paper.json"});
+    RunInputs inputs;
+    const RunMetrics back = metrics_from_json(j, "metrics.json", &inputs);
+    EXPECT_EQ(metrics_to_json(back, inputs).dump(), j.dump());
+    EXPECT_EQ(back.status, m.status);
+    EXPECT_EQ(back.primary.overall.rmse_mm, m.primary.overall.rmse_mm);
+    EXPECT_EQ(back.other.has_value(), m.other.has_value());
+    EXPECT_EQ(inputs.telemetry, "run.csv");
+  }
+  nlohmann::json bad = metrics_to_json(analyze(make_log(paper(), lost)), {"run", "run.csv", "paper.json"});
+  bad["status"] = "lost";
+  try {
+    metrics_from_json(bad, "m.json");
+    FAIL() << "an unknown status was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: /status: expected completed, track_lost or fell (got \"lost\")");
+  }
+  bad.erase("segments");
+  bad["status"] = "fell";
+  bad["by_kind"]["curve"]["rmse_mm"] = "x";
+  try {
+    metrics_from_json(bad, "m.json");
+    FAIL() << "a string was read as a number";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: /by_kind/curve/rmse_mm: expected a number or null");
+  }
+}
+
+TEST(Limits, ReportsEveryViolationAndNulls) {
+  nlohmann::json metrics = {{"status", "track_lost"},
+                            {"overall", {{"rmse_mm", 3.4}}},
+                            {"by_kind", {{"curve", {{"steady_state_mm", nullptr}}}}},
+                            {"segments", {{{"max_abs_mm", 1.0}}}}};
+  auto limits = limits_from_json(nlohmann::json::parse(R"({"limits": [
+      {"path": "status", "equals": "completed"},
+      {"path": "overall.rmse_mm", "max": 3},
+      {"path": "/overall/rmse_mm", "min": 1},
+      {"path": "by_kind.curve.steady_state_mm", "max": 2},
+      {"path": "segments.0.max_abs_mm", "max": 2}]})"), "l.json");
+  auto v = check_limits(metrics, limits, "l.json");
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[0], "status = \"track_lost\", expected \"completed\"");
+  EXPECT_EQ(v[1], "overall.rmse_mm = 3.4 > max 3");
+  EXPECT_EQ(v[2], "by_kind.curve.steady_state_mm = null (the run never reached it)");
+  auto typo = limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "overal.rmse_mm", "max": 3}]})"), "l.json");
+  EXPECT_THROW(check_limits(metrics, typo, "l.json"), InputError);
+  EXPECT_THROW(limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "a"}]})"), "l.json"), InputError);
+  EXPECT_THROW(limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "a", "mx": 1}]})"), "l.json"), InputError);
+}
+
+}  // namespace
+}  // namespace magnav

@@ -1,0 +1,376 @@
+#include <algorithm>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/track_json.hpp"
+#include "tests/support/synthetic_log.hpp"
+#include "tests/support/cli_support.hpp"
+
+namespace magnav {
+namespace {
+
+using test::run_magnav;
+
+class CliAnalyze : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    track_path = test::source_path("scenarios/tracks/paper.json");
+    Track track = load_track_file(track_path);
+    test::SyntheticLog ok;
+    ok.e_true = [](double s, double) { return s > 400 && s < 420 ? 8.0 : 0.5; };
+    ok.pitch_deg = [](double t) { return 0.3 * std::sin(t); };
+    write_telemetry_csv(dir.file("magnetic.csv"), make_log(track, ok));
+    test::SyntheticLog ir;
+    ir.s_end_mm = 789;
+    write_telemetry_csv(dir.file("ir.csv"), make_log(track, ir));
+    test::SyntheticLog posed;
+    posed.pose = true;
+    write_telemetry_csv(dir.file("posed.csv"), make_log(track, posed));
+  }
+  test::TempDir dir;
+  std::string track_path;
+};
+
+TEST_F(CliAnalyze, TwoRunsGiveTwoMetricsFilesAndTheTable) {
+  auto r = run_magnav("analyze '" + dir.file("ir.csv") + "' '" + dir.file("magnetic.csv") + "' --track '" + track_path +
+                      "' --name 'IR Optical (Control)' --name 'Magnetic (Proposed)' --out '" + dir.file("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Aborted at 789 mm"), std::string::npos) << r.out;
+  for (const char* f : {"ir-optical-control/metrics.json", "magnetic-proposed/metrics.json", "table1.md", "table1.csv",
+                        "table1.tex"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file("out/") + f)) << f;
+  }
+  auto m = nlohmann::json::parse(test::slurp(dir.file("out/magnetic-proposed/metrics.json")));
+  // The keys other tools rely on.
+  for (const char* ptr : {"/status", "/distance_mm", "/track_length_mm", "/error_channel", "/overall/rmse_mm",
+                          "/overall/iae_mm_s", "/overall/max_abs_mm", "/by_kind/straight/max_abs_mm",
+                          "/by_kind/turn90/max_abs_mm", "/by_kind/light_zone/max_abs_mm",
+                          "/by_kind/curve/steady_state_mm", "/pitch/std_deg", "/segments/0/name", "/segments/0/kind",
+                          "/segments/0/s_start_mm", "/segments/0/s_end_mm", "/segments/0/max_abs_mm",
+                          "/segments/0/rmse_mm", "/segments/0/mean_abs_mm", "/schema_version", "/inputs/telemetry"}) {
+    EXPECT_TRUE(m.contains(nlohmann::json::json_pointer(ptr))) << ptr;
+  }
+  EXPECT_EQ(m["status"], "completed");
+  EXPECT_NEAR(m["by_kind"]["turn90"]["max_abs_mm"].get<double>(), 8.0, 1e-9);
+}
+
+TEST_F(CliAnalyze, SingleRunWritesMetricsJsonAtTheTop) {
+  auto r = run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" + dir.file("one") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("one/metrics.json")));
+}
+
+TEST_F(CliAnalyze, BadInputExits2AndWritesNothing) {
+  std::string bad = dir.write("bad.csv", "t_s,e_true_mm\n0,1\n0.005,x\n");
+  auto r = run_magnav("analyze '" + dir.file("magnetic.csv") + "' '" + bad + "' --track '" + track_path + "' --out '" +
+                      dir.file("never") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(bad + ":3:7: non-numeric value 'x'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("never")));
+
+  std::string eight = test::source_path("scenarios/tracks/figure-eight.json");
+  auto mismatch = run_magnav("analyze '" + dir.file("posed.csv") + "' --track '" + eight + "'");
+  EXPECT_EQ(mismatch.exit_code, 2);
+  EXPECT_NE(mismatch.err.find("is this the right track?"), std::string::npos) << mismatch.err;
+
+  EXPECT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "'").exit_code, 2);  // no --track
+  EXPECT_EQ(run_magnav("analyze /nonexistent.csv --track '" + track_path + "'").exit_code, 2);
+  EXPECT_EQ(run_magnav("analyze '" + dir.file("ir.csv") + "' --track '" + track_path + "' --name a --name b").exit_code, 2);
+  EXPECT_EQ(run_magnav("analyze '" + dir.file("ir.csv") + "' --track '" + track_path + "' --channel guess").exit_code, 2);
+}
+
+TEST_F(CliAnalyze, CheckExitCodes) {
+  ASSERT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" +
+                       dir.file("m") + "'").exit_code, 0);
+  std::string metrics = dir.file("m/metrics.json");
+  std::string pass = dir.write("pass.json", R"({"limits": [{"path": "status", "equals": "completed"},
+                                                 {"path": "overall.rmse_mm", "max": 5}]})");
+  std::string fail = dir.write("fail.json", R"({"limits": [{"path": "overall.rmse_mm", "max": 0.1},
+                                                 {"path": "by_kind.turn90.max_abs_mm", "max": 1}]})");
+  std::string typo = dir.write("typo.json", R"({"limits": [{"path": "overall.rmse", "max": 5}]})");
+  auto ok = run_magnav("check '" + metrics + "' --limits '" + pass + "'");
+  EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+  auto bad = run_magnav("check '" + metrics + "' --limits '" + fail + "'");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("FAIL overall.rmse_mm"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("FAIL by_kind.turn90.max_abs_mm = 8 > max 1"), std::string::npos) << bad.out;
+  auto t = run_magnav("check '" + metrics + "' --limits '" + typo + "'");
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find(typo + ": /limits/0/path"), std::string::npos) << t.err;
+  EXPECT_EQ(run_magnav("check '" + metrics + "' --limits /nonexistent.json").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace magnav
+
+namespace magnav {
+namespace {
+
+TEST(CliSimulate, WritesTheThreeFilesDeterministically) {
+  test::TempDir dir;
+  std::string sc = test::source_path("scenarios/paper-magnetic.json");
+  auto a = test::run_magnav("simulate '" + sc + "' --seed 3 --out '" + dir.file("a") + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  auto b = test::run_magnav("simulate '" + sc + "' --seed 3 --out '" + dir.file("b") + "'");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  for (const char* f : {"telemetry.csv", "trace.json"}) {
+    EXPECT_EQ(test::slurp(dir.file("a/") + f), test::slurp(dir.file("b/") + f)) << f;
+  }
+  auto m = nlohmann::json::parse(test::slurp(dir.file("a/metrics.json")));
+  EXPECT_EQ(m["status"], "completed");
+  EXPECT_EQ(m["simulation"]["seed"], 3);
+  auto trace = nlohmann::json::parse(test::slurp(dir.file("a/trace.json")));
+  EXPECT_GT(trace["spans"].size(), 10u);
+  // The telemetry reads back through the same reader users' logs go through.
+  EXPECT_GT(read_telemetry_csv(dir.file("a/telemetry.csv")).rows(), 3000u);
+}
+
+TEST(CliSimulate, BadScenarioExits2WithThePath) {
+  test::TempDir dir;
+  std::string bad = dir.write("bad.json", R"({"robot": {"plant": {"wheel_radius_m": 0}}, "track": ")" +
+                                              test::source_path("scenarios/tracks/paper.json") + R"(", "seed": 1})");
+  auto r = test::run_magnav("simulate '" + bad + "' --out '" + dir.file("o") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(bad + ": /robot/plant/wheel_radius_m: must be >= 0.005"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o")));
+  EXPECT_EQ(test::run_magnav("simulate /nonexistent.json").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("simulate '" + test::source_path("scenarios/paper-ir.json") + "' --seed x").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace magnav
+
+namespace magnav {
+namespace {
+
+TEST(CliSweep, GridTimesSeedsSameResultsForAnyJobCountAndShards) {
+  test::TempDir dir;
+  std::string sweep = dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-ir.json") +
+                                              R"(", "seeds": {"first": 1, "count": 3},
+      "grid": {"environment.light_zone_lux": [500, 20000]}, "columns": ["status", "distance_mm"]})");
+  auto one = test::run_magnav("sweep '" + sweep + "' --jobs 1 --out '" + dir.file("j1") + "'");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  auto two = test::run_magnav("sweep '" + sweep + "' --jobs 2 --out '" + dir.file("j2") + "'");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const std::string rows = test::slurp(dir.file("j1/runs.csv"));
+  EXPECT_EQ(rows, test::slurp(dir.file("j2/runs.csv")));
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 1 + 6);
+  auto summary = nlohmann::json::parse(test::slurp(dir.file("j1/summary.json")));
+  ASSERT_EQ(summary["points"].size(), 2u);
+  // In the dark IR completes; under 20 klux it never does.
+  EXPECT_DOUBLE_EQ(summary["points"][0]["completion_rate"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(summary["points"][1]["completion_rate"].get<double>(), 0.0);
+  // Shards split the runs by index and together give the same rows.
+  ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --shard 0/2 --out '" + dir.file("s0") + "'").exit_code, 0);
+  ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --shard 1/2 --out '" + dir.file("s1") + "'").exit_code, 0);
+  const std::string s0 = test::slurp(dir.file("s0/runs.csv")), s1 = test::slurp(dir.file("s1/runs.csv"));
+  EXPECT_EQ(std::count(s0.begin(), s0.end(), '\n') + std::count(s1.begin(), s1.end(), '\n'), 2 + 6);
+  EXPECT_NE(s0.find("\n0,1,"), std::string::npos);
+  EXPECT_NE(s1.find("\n1,2,"), std::string::npos);
+}
+
+// A grid over an array field: its cells hold commas and are quoted, so every row keeps
+// the header's column count.
+TEST(CliSweep, ArrayGridValuesAreQuotedInRunsCsv) {
+  test::TempDir dir;
+  std::string sweep = dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-ir.json") +
+                                              R"(", "seeds": {"first": 1, "count": 1},
+      "grid": {"robot.geometry.ir_positions_mm": [[6, -6], [5.5, -5.5]]}, "columns": ["status"]})");
+  auto r = test::run_magnav("sweep '" + sweep + "' --out '" + dir.file("o") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string rows = test::slurp(dir.file("o/runs.csv"));
+  EXPECT_NE(rows.find(",\"[6,-6]\","), std::string::npos) << rows;
+  EXPECT_NE(rows.find(",\"[5.5,-5.5]\","), std::string::npos) << rows;
+}
+
+TEST(CliSweep, BadSweepsExit2) {
+  test::TempDir dir;
+  std::string sc = test::source_path("scenarios/paper-ir.json");
+  std::string typo = dir.write("t.json", R"({"scenario": ")" + sc + R"(", "seeds": {"first": 1, "count": 1},
+      "grid": {"robot.firmware.steering.kpp": [1]}})");
+  auto r = test::run_magnav("sweep '" + typo + "' --out '" + dir.file("o") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(typo + ": /grid/robot.firmware.steering.kpp/0:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown key"), std::string::npos) << r.err;
+  std::string ok = dir.write("ok.json", R"({"scenario": ")" + sc + R"(", "seeds": {"first": 1, "count": 1}})");
+  EXPECT_EQ(test::run_magnav("sweep '" + ok + "' --shard 2/2").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("sweep '" + ok + "' --shard x").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("sweep '" + ok + "' --jobs 0").exit_code, 2);
+  std::string noseeds = dir.write("n.json", R"({"scenario": ")" + sc + R"("})");
+  EXPECT_EQ(test::run_magnav("sweep '" + noseeds + "'").exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o")));
+}
+
+}  // namespace
+}  // namespace magnav
+
+namespace magnav {
+namespace {
+
+TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
+  test::TempDir dir;
+  auto r = test::run_magnav("figures --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("out") +
+                            "' --no-videos");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"fig5", "fig6", "fig8", "fig9", "fig10", "trajectories", "table1"}) {
+    for (const char* ext : {".png", ".svg"}) {
+      const std::string path = dir.file("out/figures/") + f + ext;
+      ASSERT_TRUE(std::filesystem::exists(path)) << path;
+      EXPECT_GT(std::filesystem::file_size(path), 2000u) << path;
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir.file("out/table1/table1.tex")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("out/runs/paper-ir/telemetry.csv")));
+  EXPECT_NE(r.out.find("Aborted at"), std::string::npos);
+  EXPECT_EQ(test::run_magnav("figures --scenarios /nonexistent --no-videos").exit_code, 2);
+  // No GL provider at all: a clear message, not a crash.
+  auto nogl = test::run_magnav("figures --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("x") +
+                               "' --no-videos", "MAGNAV_GL_PROVIDER=none");
+  EXPECT_EQ(nogl.exit_code, 2);
+  EXPECT_NE(nogl.err.find("no off-screen OpenGL"), std::string::npos) << nogl.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x"))) << "nothing is written when rendering cannot start";
+  EXPECT_EQ(test::run_magnav("video /nonexistent --out x.mp4").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("video '" + dir.file("out/runs/paper-ir") + "' --out x.mp4 --size 13x7").exit_code, 2);
+  EXPECT_EQ(test::run_magnav("video '" + dir.file("out/runs/paper-ir") + "' --out x.mp4 --msaa 3").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace magnav
+
+namespace magnav {
+namespace {
+
+// SIGTERM in the middle of a sweep keeps only complete files; a rerun resumes from them
+// and ends with the same rows as a sweep that was never interrupted.
+TEST(CliSweep, SigtermKeepsCompleteRunsAndARerunResumes) {
+  test::TempDir dir;
+  std::string sweep = dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-magnetic.json") +
+                                              R"(", "seeds": {"first": 1, "count": 40}, "columns": ["status", "overall.rmse_mm"]})");
+  ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --jobs 2 --out '" + dir.file("whole") + "'").exit_code, 0);
+
+  const pid_t pid = test::spawn_magnav({"sweep", sweep, "--jobs", "1", "--out", dir.file("cut")}, dir.file("err"));
+  // Wait until some runs are on disk, then stop it.
+  for (int i = 0; i < 400; ++i) {
+    std::error_code ec;
+    if (std::filesystem::exists(dir.file("cut/runs/run-5.json"), ec)) break;
+    ::usleep(10000);
+  }
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(test::wait_exit_code(pid), 143) << test::slurp(dir.file("err"));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("cut/runs.csv")));
+  int kept = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir.file("cut/runs"))) {
+    const std::string name = e.path().filename().string();
+    EXPECT_EQ(name.find(".tmp"), std::string::npos) << "temporary file left behind: " << name;
+    nlohmann::json j;
+    EXPECT_NO_THROW(j = nlohmann::json::parse(test::slurp(e.path().string()))) << name;
+    ++kept;
+  }
+  ASSERT_GT(kept, 0);
+  ASSERT_LT(kept, 40) << "the sweep finished before it could be stopped";
+
+  auto resumed = test::run_magnav("sweep '" + sweep + "' --jobs 2 --out '" + dir.file("cut") + "'");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resumed " + std::to_string(kept) + " runs"), std::string::npos) << resumed.err;
+  EXPECT_EQ(test::slurp(dir.file("cut/runs.csv")), test::slurp(dir.file("whole/runs.csv")));
+}
+
+}  // namespace
+}  // namespace magnav
+
+namespace magnav {
+namespace {
+
+TEST(CliStudies, LightSpeedAndSchedulingStudies) {
+  test::TempDir dir;
+  auto r = test::run_magnav("studies --scenarios '" + test::source_path("scenarios") + "' --seeds 2 --out '" + dir.file("s") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"lux/lux.png", "lux/lux.svg", "lux/summary.md"}) EXPECT_TRUE(std::filesystem::exists(dir.file("s/") + f)) << f;
+  const std::string md = test::slurp(dir.file("s/lux/summary.md"));
+  EXPECT_NE(md.find("| 100 | 100 % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 100000 | 0 % |"), std::string::npos) << md;
+  // The crossing comes from the IR model's saturation, between 4 and 12 klux.
+  const auto at = md.find("falls below 50 % at about ");
+  ASSERT_NE(at, std::string::npos) << md;
+  const double lux = std::stod(md.substr(at + 26));
+  EXPECT_GT(lux, 4000);
+  EXPECT_LT(lux, 12000);
+  EXPECT_NE(md.find("Magnetic completion stays above 50 % everywhere"), std::string::npos) << md;
+  // Speed (lights off): IR loses a corner somewhere above the paper's speed; magnetic does not.
+  const std::string speed = test::slurp(dir.file("s/speed/summary.md"));
+  const auto ir_at = speed.find("IR completion falls below 50 % at about ");
+  ASSERT_NE(ir_at, std::string::npos) << speed;
+  const double v = std::stod(speed.substr(ir_at + 40));
+  EXPECT_GT(v, 140);
+  EXPECT_LT(v, 400);
+  EXPECT_NE(speed.find("magnetic completes in at least half the runs up to 400 mm/s"), std::string::npos) << speed;
+  // Scheduling: on one core the balance jitter is the navigation time; on two it is not.
+  const std::string sched = test::slurp(dir.file("s/scheduling/summary.md"));
+  EXPECT_NE(sched.find("| 8000 | 14.00 |"), std::string::npos) << sched;
+  EXPECT_NE(sched.find("| 8014.00 |"), std::string::npos) << sched;
+  for (const char* f : {"speed/speed.png", "scheduling/scheduling.svg", "air-gap/air-gap.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file("s/") + f)) << f;
+  }
+  // Air gap: the calibrated estimator holds the paper's 5 mm and more; the printed formula,
+  // compressed ~30x by the sensors' null, never steers hard enough for the corners.
+  const std::string gap = test::slurp(dir.file("s/air-gap/summary.md"));
+  EXPECT_NE(gap.find("| 5 | 100 % |"), std::string::npos) << gap;
+  EXPECT_NE(gap.find("15 mm, raw formula: fails even at 2 mm."), std::string::npos) << gap;
+  EXPECT_EQ(test::run_magnav("studies --seeds 0").exit_code, 2);
+  // Tuning: both searches beat the paper gains on their training seeds; the figure exists.
+  const std::string tune = test::slurp(dir.file("s/tune/summary.md"));
+  EXPECT_NE(tune.find("## fixed gains"), std::string::npos) << tune;
+  EXPECT_NE(tune.find("## error-scheduled kp"), std::string::npos) << tune;
+  for (const char* variant : {"fixed", "scheduled"}) {
+    const auto j = nlohmann::json::parse(test::slurp(dir.file("s/tune/") + variant + "/tune.json"));
+    EXPECT_LT(j["checks"][0]["tuned"]["objective"].get<double>(), j["checks"][0]["start"]["objective"].get<double>()) << variant;
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir.file("s/tune/tune.svg")));
+}
+
+// A small tuning run: the search stays in its box, improves on its start on the training
+// seeds, writes a mergeable patch and gives the same bytes twice.
+TEST(CliTune, ImprovesWithinBoundsDeterministically) {
+  test::TempDir dir;
+  const std::string base = "tune '" + test::source_path("scenarios/paper-magnetic.json") +
+                           "' --param robot.firmware.steering.kp_mm_s_per_mm=8:30"
+                           " --param robot.firmware.steering.kd_mm_s_per_mm_per_s=0.5:3 --objective rmse"
+                           " --seeds 2 --held-out 1 --second-track none --evaluations 10 --out ";
+  auto r = test::run_magnav(base + "'" + dir.file("a") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(test::run_magnav(base + "'" + dir.file("b") + "'").exit_code, 0);
+  EXPECT_EQ(test::slurp(dir.file("a/tune.json")), test::slurp(dir.file("b/tune.json")));
+  const auto j = nlohmann::json::parse(test::slurp(dir.file("a/tune.json")));
+  EXPECT_LE(j["search"]["evaluations"].get<int>(), 10);
+  EXPECT_EQ(j["params"][0]["start"].get<double>(), 16.0);  // the robot file's gain
+  const double lo[] = {8, 0.5}, hi[] = {30, 3};
+  for (const auto& e : j["history"]) {
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_GE(e["x"][i].get<double>(), lo[i]);
+      EXPECT_LE(e["x"][i].get<double>(), hi[i]);
+    }
+  }
+  ASSERT_EQ(j["checks"].size(), 2u);  // training, held-out; no second track
+  EXPECT_LT(j["checks"][0]["tuned"]["objective"].get<double>(), j["checks"][0]["start"]["objective"].get<double>());
+  const auto patch = nlohmann::json::parse(test::slurp(dir.file("a/tuned-patch.json")));
+  EXPECT_EQ(patch["overrides"]["firmware"]["steering"]["kp_mm_s_per_mm"], j["params"][0]["tuned"]);
+  // Bad input: exit 2, one line, nothing written.
+  const std::string sc = " '" + test::source_path("scenarios/paper-magnetic.json") + "'";
+  for (const std::string& bad : {std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=9:3",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:x",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:9 --objective speed",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.no_such_gain=1:9",
+                                 std::string("tune") + sc + " --param robot.name=1:9",
+                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:9 --set robot.firmware.steering.schedule=sometimes"}) {
+    const auto b = test::run_magnav(bad + " --evaluations 3 --seeds 1 --held-out 0 --out '" + dir.file("bad") + "'");
+    EXPECT_EQ(b.exit_code, 2) << bad << "\n" << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad")));
+}
+
+}  // namespace
+}  // namespace magnav

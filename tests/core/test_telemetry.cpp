@@ -1,0 +1,158 @@
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "core/telemetry.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace magnav {
+namespace {
+
+std::string parse_error(const std::string& text) {
+  try {
+    parse_telemetry_csv(text, "log.csv");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Telemetry, WriteReadRoundTripIsExact) {
+  TelemetryTable t;
+  for (auto name : kTelemetryColumns) t.add_column(name);
+  t.add_column("extra_custom");
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1e3, 1e3);
+  const double specials[] = {0.0, -0.0, 1e-300, -1e300, 0.1, 1.0 / 3.0, 123456789.123456789,
+                             std::numeric_limits<double>::denorm_min()};
+  for (int r = 0; r < 500; ++r) {
+    for (std::size_t c = 0; c < t.names.size(); ++c) {
+      double v = r < 8 ? specials[r] : u(rng) * std::pow(10.0, static_cast<int>(c % 7) - 3);
+      if (t.names[c] == "t_s") v = 0.005 * r;
+      t.columns[c].push_back(v);
+    }
+  }
+  test::TempDir dir;
+  write_telemetry_csv(dir.file("t.csv"), t);
+  TelemetryTable back = read_telemetry_csv(dir.file("t.csv"));
+  ASSERT_EQ(back.names, t.names);
+  ASSERT_EQ(back.rows(), t.rows());
+  for (std::size_t c = 0; c < t.names.size(); ++c) {
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      ASSERT_EQ(std::memcmp(&back.columns[c][r], &t.columns[c][r], sizeof(double)), 0)
+          << t.names[c] << " row " << r << ": " << back.columns[c][r] << " vs " << t.columns[c][r];
+    }
+  }
+  // Same table, same bytes.
+  EXPECT_EQ(format_telemetry_csv(back), test::slurp(dir.file("t.csv")));
+}
+
+// The reader's fast path for plain decimals must give the very double from_chars gives,
+// for every spelling: short and long mantissas, exponents, signs, leading zeros, and
+// the edges of the fast path (2^53, 19 digits, 10^+-22) where it must hand over.
+TEST(Telemetry, FastNumberPathAgreesWithFromChars) {
+  std::mt19937_64 rng(7);
+  std::vector<std::string> spellings = {"0", "-0", "+0", "007", "0.1", "-.5", "5.", "9007199254740992",
+                                        "9007199254740993", "1234567890123456789", "12345678901234567890",
+                                        "1e22", "1e23", "1e-22", "1e-23", "2.5E+3", "-7e-0", "0.30000000000000004",
+                                        "123456.789e-5", "4.9e-324", "1.7976931348623157e308"};
+  for (int i = 0; i < 20000; ++i) {
+    const double v = std::ldexp(static_cast<double>(rng() >> 11), static_cast<int>(rng() % 120) - 90) *
+                     ((rng() & 1) ? -1.0 : 1.0);
+    char buf[64];
+    auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest, like the writer
+    spellings.emplace_back(buf, r.ptr);
+    std::snprintf(buf, sizeof buf, "%.*f", static_cast<int>(rng() % 8), v / 1e6);
+    spellings.emplace_back(buf);
+    std::snprintf(buf, sizeof buf, "%.*e", static_cast<int>(rng() % 18), v);
+    spellings.emplace_back(buf);
+  }
+  std::string csv = "t_s,e_true_mm\n";
+  for (const std::string& s : spellings) csv += "0," + s + "\n";
+  const TelemetryTable t = parse_telemetry_csv(csv, "numbers.csv");
+  const auto& e = *t.column("e_true_mm");
+  ASSERT_EQ(e.size(), spellings.size());
+  for (std::size_t i = 0; i < spellings.size(); ++i) {
+    std::string_view sv = spellings[i];
+    if (sv.front() == '+') sv.remove_prefix(1);
+    double want = 0;
+    std::from_chars(sv.data(), sv.data() + sv.size(), want);
+    EXPECT_EQ(std::bit_cast<uint64_t>(e[i]), std::bit_cast<uint64_t>(want)) << spellings[i];
+  }
+}
+
+TEST(Telemetry, HeaderDrivenOptionalAndExtraColumns) {
+  // A real robot's log: three columns, in its own order, with spaces and CRLF.
+  std::string text = "# robot v2 log\r\ne_est_mm, t_s , s_odom_mm, mode\r\n0.5, 0.00, 0, 3\r\n-1.25,0.02,2.8,3\r\n\r\n";
+  TelemetryTable t = parse_telemetry_csv(text, "log.csv");
+  EXPECT_EQ(t.rows(), 2u);
+  ASSERT_TRUE(t.has("mode"));
+  EXPECT_FALSE(t.has("x_mm"));
+  EXPECT_DOUBLE_EQ((*t.column("e_est_mm"))[1], -1.25);
+  EXPECT_DOUBLE_EQ((*t.column("s_odom_mm"))[1], 2.8);
+  TelemetryTable ignored = parse_telemetry_csv(text, "log.csv", {.keep_extra_columns = false});
+  EXPECT_FALSE(ignored.has("mode"));
+  EXPECT_EQ(ignored.names.size(), 3u);
+  EXPECT_DOUBLE_EQ((*ignored.column("t_s"))[1], 0.02);
+  // Without keeping them, extra columns are not even parsed.
+  EXPECT_NO_THROW(parse_telemetry_csv("t_s,e_est_mm,mode\n0,1,fast\n", "x", {.keep_extra_columns = false}));
+}
+
+TEST(Telemetry, LastLineWithoutNewlineIsAcceptedWhenComplete) {
+  TelemetryTable t = parse_telemetry_csv("t_s,e_true_mm\n0,1\n0.1,2", "log.csv");
+  EXPECT_EQ(t.rows(), 2u);
+}
+
+TEST(Telemetry, EachBadInputNamesFileLineAndColumn) {
+  struct Case { std::string text, expect; };
+  const Case cases[] = {
+      {"", "log.csv: empty file (no header line)"},
+      {"# only a comment\n\n", "log.csv: empty file"},
+      {"t_s,x_mm\n0,1\n", "log.csv:1: missing required column: need 'e_true_mm' or 'e_est_mm'"},
+      {"x_mm,e_true_mm\n0,1\n", "log.csv:1: missing required column 't_s'"},
+      {"t_s,e_true_mm,t_s\n", "log.csv:1:15: duplicate column 't_s'"},
+      {"t_s,,e_true_mm\n", "log.csv:1:5: empty column name"},
+      {"t_s,e_true_mm\n0,1\n0.1,abc\n", "log.csv:3:5: non-numeric value 'abc' in column 'e_true_mm'"},
+      {"t_s,e_true_mm\n0,1\n0.1,nan\n", "log.csv:3:5: non-finite value 'nan' in column 'e_true_mm'"},
+      {"t_s,e_true_mm\n0,inf\n", "log.csv:2:3: non-finite value 'inf'"},
+      {"t_s,e_true_mm\n0,1\n0.1,1,2\n", "log.csv:3: expected 2 fields, got 3"},
+      {"t_s,e_true_mm\n0,1\n0.1\n", "log.csv:3: expected 2 fields, got 1"},
+      {"t_s,e_true_mm,x_mm\n0,1,2\n0.1,2", "log.csv:3: truncated last line (2 of 3 fields)"},
+      {"t_s,e_true_mm\n0.2,1\n0.1,1\n", "log.csv:3:1: time goes backwards"},
+      {"t_s,e_true_mm\n0.2,\n", "log.csv:2:5: empty field in column 'e_true_mm'"},
+      {"t_s,e_true_mm\n0.2,1e999\n", "log.csv:2:5: non-numeric value '1e999'"},
+  };
+  for (const Case& c : cases) {
+    std::string err = parse_error(c.text);
+    EXPECT_NE(err.find(c.expect), std::string::npos) << "got: '" << err << "'\nwanted: " << c.expect;
+  }
+}
+
+TEST(Telemetry, MissingFileIsAnInputError) {
+  EXPECT_THROW(read_telemetry_csv("/nonexistent/log.csv"), InputError);
+}
+
+TEST(Telemetry, AtomicWriteLeavesNoTemporaryFiles) {
+  test::TempDir dir;
+  TelemetryTable t;
+  t.add_column("t_s");
+  t.add_column("e_true_mm");
+  t.columns[0] = {0, 1};
+  t.columns[1] = {2, 3};
+  write_telemetry_csv(dir.file("a/b/t.csv"), t);
+  write_telemetry_csv(dir.file("a/b/t.csv"), t);  // overwrite in place
+  int files = 0;
+  for (auto& e : std::filesystem::recursive_directory_iterator(dir.path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+  EXPECT_EQ(test::slurp(dir.file("a/b/t.csv")), "t_s,e_true_mm\n0,2\n1,3\n");
+}
+
+}  // namespace
+}  // namespace magnav

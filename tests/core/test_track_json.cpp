@@ -1,0 +1,104 @@
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "core/json_reader.hpp"
+#include "core/track_json.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace magnav {
+namespace {
+
+const char* kMinimal = R"({
+  "start": {"x_mm": 0, "y_mm": 0},
+  "pieces": [{"kind": "straight", "length_mm": 100}, PIECE],
+  "regions": [REGION]
+})";
+
+std::string make_doc(const std::string& piece, const std::string& region) {
+  std::string s = kMinimal;
+  s.replace(s.find("PIECE"), 5, piece);
+  s.replace(s.find("REGION"), 6, region);
+  return s;
+}
+
+// Loads a document and returns the error message ("" when it loads).
+std::string load_error(const std::string& text) {
+  try {
+    track_from_json(parse_json_text(text, "t.json"), "t.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::string kArc = R"({"kind": "arc", "direction": "left", "angle_deg": 90, "radius_mm": 50})";
+const std::string kRegion = R"({"name": "a", "kind": "straight", "s_start_mm": 0, "s_end_mm": 100})";
+
+TEST(TrackJson, MinimalDocumentLoads) {
+  EXPECT_EQ(load_error(make_doc(kArc, kRegion)), "");
+  Track t = track_from_json(parse_json_text(make_doc(kArc, kRegion), "t.json"), "t.json");
+  EXPECT_NEAR(t.length_mm, 100 + 50 * kPi / 2, 1e-9);
+  EXPECT_NEAR(t.pieces[1].radius_mm, 50, 1e-12);
+}
+
+TEST(TrackJson, EachBadInputNamesFileAndPath) {
+  struct Case { std::string doc, expect; };
+  const Case cases[] = {
+      {make_doc(R"({"kind": "straight", "length_mm": -5})", kRegion), "t.json: /pieces/1/length_mm: must be > 0"},
+      {make_doc(R"({"kind": "arc", "direction": "left", "angle_deg": 90, "radius_mm": 0})", kRegion),
+       "t.json: /pieces/1/radius_mm: must be > 0"},
+      {make_doc(R"({"kind": "straight", "length_mm": "10"})", kRegion),
+       "t.json: /pieces/1/length_mm: expected a number, got a string"},
+      {make_doc(R"({"kind": "straight"})", kRegion), "t.json: /pieces/1/length_mm: missing required key"},
+      {make_doc(R"({"kind": "straight", "length_mm": 5, "lenght_mm": 5})", kRegion),
+       "t.json: /pieces/1/lenght_mm: unknown key"},
+      {make_doc(R"({"kind": "spiral", "length_mm": 5})", kRegion), "t.json: /pieces/1/kind: must be one of"},
+      {make_doc(R"({"kind": "straight", "length_mm": 1e999})", kRegion),
+       "t.json: invalid JSON: number overflow"},
+      {make_doc(kArc, R"({"name": "a", "kind": "curve", "s_start_mm": 0, "s_end_mm": 900})"),
+       "t.json: /regions/0/s_end_mm: must be <= "},
+      {make_doc(kArc, R"({"name": "a", "kind": "curve", "s_start_mm": 50, "s_end_mm": 20})"),
+       "t.json: /regions/0/s_end_mm: must be > 50"},
+      {make_doc(kArc, R"({"name": "a", "kind": "bend", "s_start_mm": 0, "s_end_mm": 20})"),
+       "t.json: /regions/0/kind: must be one of straight, turn90, light_zone, curve"},
+      {make_doc(R"({"kind": "arc", "direction": "left", "angle_deg": 90})", kRegion),
+       "t.json: /pieces/1: an arc needs exactly one of radius_mm and length_mm"},
+      {make_doc(R"({"kind": "vertex", "direction": "up", "angle_deg": 90})", kRegion),
+       "t.json: /pieces/1/direction: must be one of left, right"},
+      {"[1, 2]", "t.json: /: expected an object, got an array"},
+      {"{\n  \"start\": {\"x_mm\": 0,, }\n}", "t.json:2:"},
+  };
+  for (const Case& c : cases) {
+    std::string err = load_error(c.doc);
+    EXPECT_NE(err.find(c.expect), std::string::npos) << "got: " << err << "\nwanted: " << c.expect;
+    EXPECT_EQ(err.find('\n'), std::string::npos) << "one line: " << err;
+  }
+}
+
+TEST(TrackJson, CommentKeysAreIgnored) {
+  std::string doc = make_doc(R"({"kind": "straight", "length_mm": 5, "_note": "from the paper"})", kRegion);
+  EXPECT_EQ(load_error(doc), "");
+}
+
+TEST(TrackJson, MissingFileIsAnInputError) {
+  try {
+    load_track_file("/nonexistent/track.json");
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/track.json: cannot open"), std::string::npos);
+  }
+}
+
+TEST(TrackJson, InfoListsPiecesAndRegions) {
+  Track t = load_track_file(test::source_path("scenarios/tracks/paper.json"));
+  nlohmann::json info = track_info_json(t);
+  EXPECT_NEAR(info["length_mm"].get<double>(), 2742, 0.01);
+  ASSERT_EQ(info["pieces"].size(), 7u);
+  EXPECT_EQ(info["pieces"][1]["kind"], "vertex");
+  EXPECT_DOUBLE_EQ(info["pieces"][1]["s_start_mm"].get<double>(), 404);
+  EXPECT_EQ(info["regions"].size(), t.regions.size());
+  EXPECT_EQ(info["light_zones"][0]["lux"], 12000);
+}
+
+}  // namespace
+}  // namespace magnav

@@ -1,0 +1,117 @@
+// Sweeps, the resume cache and the thread pool, in process.
+#include <atomic>
+#include <set>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "experiments/run_cache.hpp"
+#include "experiments/sweep.hpp"
+#include "experiments/thread_pool.hpp"
+#include "sim/simulator.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace magnav::experiments {
+namespace {
+
+sim::Scenario ir() { return sim::load_scenario_file(test::source_path("scenarios/paper-ir.json")); }
+
+TEST(Sweep, EachPointIsTheScenarioWithItsValuesLastAxisFastest) {
+  const SweepSpec spec = make_sweep("s", ir(), {7, 8},
+                                    {{"environment.light_zone_lux", {500, 20000}},
+                                     {"robot.firmware.steering.kp_mm_s_per_mm", {10, 20, 30}}},
+                                    "s.json");
+  ASSERT_EQ(spec.points.size(), 6u);
+  EXPECT_DOUBLE_EQ(spec.points[0].track.light_zones[0].lux, 500);
+  EXPECT_EQ(spec.points[0].robot.firmware.steering.kp_mm_s_per_mm, 10.0f);
+  EXPECT_EQ(spec.points[1].robot.firmware.steering.kp_mm_s_per_mm, 20.0f);
+  EXPECT_DOUBLE_EQ(spec.points[5].track.light_zones[0].lux, 20000);
+  EXPECT_EQ(spec.points[5].robot.firmware.steering.kp_mm_s_per_mm, 30.0f);
+  const auto runs = expand_sweep(spec);
+  ASSERT_EQ(runs.size(), 12u);
+  EXPECT_EQ(runs[3].point, 1u);
+  EXPECT_EQ(runs[3].seed, 8u);
+  EXPECT_EQ(sweep_scenario(spec, runs[3]).seed, 8u);
+  EXPECT_EQ(runs[3].grid_values[1], 20);
+  // A bad value is named by its place in the sweep.
+  try {
+    make_sweep("s", ir(), {1}, {{"robot.firmware.steering.kp_mm_s_per_mm", {10, -1}}}, "s.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("s.json: /grid/robot.firmware.steering.kp_mm_s_per_mm/1: must be >= 0", 0), 0u) << e.what();
+  }
+}
+
+TEST(Sweep, TheFingerprintFollowsWhatTheSweepComputes) {
+  const SweepSpec a = make_sweep("a", ir(), {1, 2}, {}, "");
+  SweepSpec b = make_sweep("b", ir(), {1, 2}, {}, "");
+  EXPECT_EQ(sweep_fingerprint(a), sweep_fingerprint(b)) << "the name does not change what runs";
+  b.scenario.robot.plant.body_mass_kg += 0.1;
+  EXPECT_NE(sweep_fingerprint(a), sweep_fingerprint(b));
+  const SweepSpec c = make_sweep("a", ir(), {1, 3}, {}, "");
+  EXPECT_NE(sweep_fingerprint(a), sweep_fingerprint(c));
+}
+
+TEST(RunCache, AScoredRunReadsBackAsWrittenAndOtherSweepsAreIgnored) {
+  sim::Scenario sc = ir();
+  sc.end.time_limit_s = 2.0;
+  const ScoredRun run = score_run(sim::run_scenario(sc), sc);
+  test::TempDir dir;
+  RunCache cache(dir.file("runs"), "abc");
+  EXPECT_FALSE(cache.load(4).has_value());
+  cache.store(4, run);
+  const auto back = cache.load(4);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(scored_run_to_json(*back), scored_run_to_json(run));
+  EXPECT_EQ(back->simulation.end_reason, run.simulation.end_reason);
+  EXPECT_FALSE(RunCache(dir.file("runs"), "other").load(4).has_value());
+  dir.write("runs/run-5.json", "{\"sweep_fingerprint\": \"abc\", \"metrics\": {\"status\": 1}}");
+  EXPECT_FALSE(cache.load(5).has_value()) << "a file that does not read is run again";
+}
+
+TEST(ThreadPool, EveryItemOnceAndTheFirstFailureRethrown) {
+  for (int jobs : {1, 2, 4}) {
+    std::vector<std::atomic<int>> seen(1000);
+    parallel_for(seen.size(), jobs, [&](std::size_t i) { ++seen[i]; });
+    for (const auto& s : seen) ASSERT_EQ(s.load(), 1) << jobs;
+  }
+  for (int jobs : {1, 2}) {
+    std::atomic<int> after{0};
+    EXPECT_THROW(parallel_for(1000, jobs,
+                              [&](std::size_t i) {
+                                if (i == 10) throw std::runtime_error("boom");
+                                if (i > 10) ++after;
+                              }),
+                 std::runtime_error);
+    if (jobs == 1) {
+      EXPECT_EQ(after.load(), 0) << "work stops being handed out after a failure";
+    }
+  }
+  std::atomic<bool> stop{true};
+  std::atomic<int> ran{0};
+  parallel_for(100, 2, [&](std::size_t) { ++ran; }, &stop);
+  EXPECT_EQ(ran.load(), 0);
+}
+
+// The simulator stops by the analysis's own rule (core/run_status.hpp): the rule over the
+// telemetry it wrote confirms the loss exactly after_loss_s before the run ended.
+TEST(EndRule, TheSimulatorStopsWhereTheRuleOverItsTelemetryConfirmsTheLoss) {
+  const sim::Scenario sc = ir();
+  const sim::RunResult run = sim::run_scenario(sc);
+  ASSERT_EQ(run.end_reason, sim::EndReason::track_lost);
+  EXPECT_EQ(score_run(run, sc).metrics.status, RunStatus::track_lost);
+  const auto& t = *run.telemetry.column(TelemetryColumn::t_s);
+  const auto& flag = *run.telemetry.column(TelemetryColumn::line_lost);
+  const auto& e = *run.telemetry.column(TelemetryColumn::e_true_mm);
+  LineLossDetector loss(sc.end.rule.lost_time_s);
+  double confirmed = -1;
+  for (std::size_t i = 0; i < t.size() && confirmed < 0; ++i) {
+    if (loss.update(i, t[i], line_lost_at(sc.end.rule, flag[i] != 0, e[i]))) confirmed = t[i];
+  }
+  ASSERT_GT(confirmed, 0);
+  EXPECT_NEAR(run.duration_s, confirmed + sc.end.after_loss_s, 0.006);
+}
+
+}  // namespace
+}  // namespace magnav::experiments

@@ -1,0 +1,252 @@
+#include <cmath>
+#include <filesystem>
+#include <regex>
+#include <set>
+#include <stack>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "core/track_json.hpp"
+#include "render/canvas.hpp"
+#include "render/filmstrip.hpp"
+#include "render/playback.hpp"
+#include "render/plot.hpp"
+#include "render/scene.hpp"
+#include "render/video.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace magnav::render {
+namespace {
+
+Track paper() { return load_track_file(test::source_path("scenarios/tracks/paper.json")); }
+
+OffscreenGl& gl() {
+  static auto ctx = OffscreenGl::create(640, 480);
+  return *ctx;
+}
+
+double blueness(const cv::Mat& img, cv::Point2f p) {
+  const cv::Vec3b c = img.at<cv::Vec3b>(static_cast<int>(p.y), static_cast<int>(p.x));
+  return c[0] - 0.5 * (c[1] + c[2]);
+}
+
+TEST(Render, ContextIsCoreProfile33OrNewer) {
+  EXPECT_FALSE(gl().provider().empty());
+  if (const char* only = std::getenv("MAGNAV_GL_PROVIDER")) {
+    EXPECT_EQ(gl().provider(), std::string(only) == "egl" ? "EGL surfaceless" : "OSMesa");
+  }
+  EXPECT_NE(gl().version().find("Core"), std::string::npos) << gl().version();
+}
+
+TEST(Render, TheRobotIsWhereTheCameraProjectionSaysAndFramesAreNeverBlank) {
+  Track t = paper();
+  SceneRenderer scene(gl(), t, true);
+  RobotLook look;
+  for (double heading : {0.0, 1.0, 2.5}) {
+    RobotPose pose{200, 100, heading, 0.0, 0, 0};
+    Camera cam = top_camera_at({200, 100}, 600, gl().width(), gl().height());
+    cv::Mat img = scene.render(cam, pose, look, {});
+    ASSERT_EQ(img.cols, 640);
+    ASSERT_EQ(img.rows, 480);
+    cv::Scalar mean, sd;
+    cv::meanStdDev(img, mean, sd);
+    EXPECT_GT(sd[0] + sd[1] + sd[2], 10.0) << "blank frame";
+    // The battery's top centre, projected: it must be battery blue there ...
+    const Eigen::Vector3f top_of_battery(200, 100, static_cast<float>(look.wheel_radius_mm) + 142);
+    const cv::Point2f p = cam.project(top_of_battery, img.cols, img.rows);
+    EXPECT_GT(blueness(img, p), 60) << "heading " << heading;
+    // ... and the floor well away from the robot is not.
+    EXPECT_LT(blueness(img, cam.project({200 + 250, 100 + 180, 0}, img.cols, img.rows)), 20);
+  }
+}
+
+// One sample skips the multisample buffer and its resolve: the same scene, with the
+// edges stair-stepped (fewer in-between colours) instead of blended.
+TEST(Render, SingleSampleDrawsTheSameSceneWithoutBlendedEdges) {
+  Track t = paper();
+  RobotPose pose{200, 100, 0.7, 0.05, 0, 0};
+  const Camera cam = chase_camera(pose, 320, 240);
+  // Both contexts alive at once: each render makes its own current.
+  auto one = OffscreenGl::create(320, 240, 1);
+  auto four = OffscreenGl::create(320, 240, 4);
+  SceneRenderer scene_one(*one, t, true), scene_four(*four, t, true);
+  const cv::Mat a = scene_one.render(cam, pose, {}, {}).clone();
+  const cv::Mat b = scene_four.render(cam, pose, {}, {}).clone();
+  const cv::Mat again = scene_one.render(cam, pose, {}, {});
+  EXPECT_EQ(cv::norm(a, again, cv::NORM_INF), 0.0) << "a context switch changed the picture";
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  const cv::Scalar mean_diff = cv::mean(diff);
+  EXPECT_LT(mean_diff[0] + mean_diff[1] + mean_diff[2], 6.0) << "the two pictures differ beyond their edges";
+  const auto colours = [](const cv::Mat& img) {
+    std::set<uint32_t> c;
+    for (int y = 0; y < img.rows; ++y) {
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3b v = img.at<cv::Vec3b>(y, x);
+        c.insert(static_cast<uint32_t>(v[0]) << 16 | static_cast<uint32_t>(v[1]) << 8 | v[2]);
+      }
+    }
+    return c.size();
+  };
+  EXPECT_GT(colours(b), colours(a) + 50) << "4x MSAA should blend edge pixels";
+}
+
+TEST(Render, TheTrajectoryOverlayLiesOnTheProjectedPath) {
+  Track t = paper();
+  SceneRenderer scene(gl(), t, false);
+  std::vector<Vec2> path;
+  for (double x = -50; x <= 250; x += 2) path.push_back({x, 60 + 30 * std::sin(x / 40)});
+  Camera cam = top_camera_at({100, 60}, 500, gl().width(), gl().height());
+  RobotPose pose{400, 300, 0, 0, 0, 0};  // out of the way
+  cv::Mat img = scene.render(cam, pose, RobotLook{}, path);
+  int red = 0;
+  for (std::size_t i = 0; i < path.size(); i += 10) {
+    const cv::Point2f p = cam.project({static_cast<float>(path[i].x_mm), static_cast<float>(path[i].y_mm), 2.5f}, img.cols, img.rows);
+    const cv::Vec3b c = img.at<cv::Vec3b>(static_cast<int>(p.y), static_cast<int>(p.x));
+    red += c[2] > 150 && c[1] < 90 && c[0] < 90;
+  }
+  EXPECT_GE(red, 14);  // all 16 samples but for anti-aliasing at most two
+}
+
+TEST(Plot, DataLandsOnThePixelsTheAxesPredict) {
+  auto font = Font::load_default();
+  RasterCanvas c(800, 600, font);
+  Plot p(c, {100, 50, 600, 400}, PlotStyle::for_width(800));
+  p.set_limits(0, 10, -5, 5);
+  EXPECT_DOUBLE_EQ(p.px(0), 100);
+  EXPECT_DOUBLE_EQ(p.px(10), 700);
+  EXPECT_DOUBLE_EQ(p.py(-5), 450);
+  EXPECT_DOUBLE_EQ(p.py(5), 50);
+  p.line({2, 8}, {1, 1}, palette::red);
+  const cv::Vec3b on = c.mat().at<cv::Vec3b>(static_cast<int>(p.py(1)), static_cast<int>(p.px(5)));
+  EXPECT_GT(on[2], 180);
+  EXPECT_LT(on[1], 100);
+  const cv::Vec3b off = c.mat().at<cv::Vec3b>(static_cast<int>(p.py(3)), static_cast<int>(p.px(5)));
+  EXPECT_GT(off[1], 200);  // still white
+  const auto ticks = Plot::nice_ticks(0, 2742, 5);
+  EXPECT_DOUBLE_EQ(ticks.front(), 0);
+  EXPECT_DOUBLE_EQ(ticks[1], 500);
+  EXPECT_EQ(format_tick(-2.0, 1.0), "\u22122");
+}
+
+// Minimal well-formedness: every tag closes in order, attributes are quoted.
+bool well_formed_xml(const std::string& s) {
+  std::stack<std::string> open;
+  std::regex tag(R"(<(/?)([A-Za-z][\w:-]*)((?:\s+[\w:-]+="[^"]*")*)\s*(/?)>)");
+  std::size_t pos = s.find("<svg");
+  if (pos == std::string::npos) return false;
+  for (std::sregex_iterator it(s.begin() + static_cast<long>(pos), s.end(), tag), end; it != end; ++it) {
+    const auto& m = *it;
+    if (m[4] == "/") continue;
+    if (m[1] == "/") {
+      if (open.empty() || open.top() != m[2]) return false;
+      open.pop();
+    } else {
+      open.push(m[2]);
+    }
+  }
+  return open.empty();
+}
+
+TEST(Plot, SvgIsXmlWithOnePathPerSeries) {
+  auto font = Font::load_default();
+  SvgCanvas svg(800, 600, font);
+  Plot p(svg, {100, 50, 600, 400}, PlotStyle::for_width(800));
+  p.set_limits(0, 10, -5, 5);
+  const std::size_t before = [&] { std::string s = svg.str(); std::size_t n = 0; for (std::size_t i = 0; (i = s.find("<path", i)) != std::string::npos; ++i) ++n; return n; }();
+  p.line({0, 5, 10}, {0, 1, 0}, palette::blue, "a");
+  p.line({0, 5, 10}, {1, 2, 1}, palette::red, "b");
+  p.line({0, NAN, 10}, {1, 2, 1}, palette::red);  // a gap: no segment, no path
+  const std::string s = svg.str();
+  std::size_t after = 0;
+  for (std::size_t i = 0; (i = s.find("<path", i)) != std::string::npos; ++i) ++after;
+  EXPECT_EQ(after - before, 2u);
+  p.axes("x & y", "<label>");
+  EXPECT_TRUE(well_formed_xml(svg.str()));
+  EXPECT_NE(svg.str().find("x &amp; y"), std::string::npos);
+  EXPECT_FALSE(well_formed_xml("<svg><g></svg>"));
+}
+
+// A run as plain data: the robot driving the paper track's first straight at 140 mm/s,
+// sampled every 5 ms, as a log or the simulator would give it.
+RunPlayback straight_run(double seconds) {
+  RunPlayback r;
+  r.name = "straight";
+  r.track = paper();
+  for (double t = 0; t <= seconds + 1e-9; t += 0.005) {
+    const double x = 140.0 * t;
+    r.t_s.push_back(t);
+    r.poses.push_back({x, 0.0, 0.0, 0.01, x / 42.0, x / 42.0});
+    r.sensor_mm.push_back({x + 80.0, 0.0});
+    r.s_mm.push_back(x + 80.0);
+    r.error_mm.push_back(0.0);
+  }
+  return r;
+}
+
+TEST(Video, AShortVideoHasExactlyTheFramesAndSizeAskedFor) {
+  const RunPlayback r = straight_run(1.2);
+  test::TempDir dir;
+  auto ctx = OffscreenGl::create(320, 240);
+  VideoOptions o;
+  o.width = 320, o.height = 240, o.fps = 10, o.max_seconds = 1.0;
+  VideoResult v = write_run_video(*ctx, r, dir.file("v.mp4"), o, {});
+  EXPECT_EQ(v.frames, 11);
+  ASSERT_TRUE(std::filesystem::exists(v.path)) << v.path;
+  cv::VideoCapture cap(v.path);
+  int n = 0;
+  for (cv::Mat m; cap.read(m); ++n) {
+    EXPECT_EQ(m.cols, 320);
+    EXPECT_EQ(m.rows, 240);
+  }
+  EXPECT_EQ(n, 11);
+  // No temporary file left beside it.
+  int files = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+}
+
+// A refused run leaves nothing behind: the check comes before the file is opened.
+TEST(Video, ARunWithoutPosesIsRefusedAndLeavesNoFile) {
+  RunPlayback r = straight_run(0.5);
+  r.poses.clear();
+  test::TempDir dir;
+  auto ctx = OffscreenGl::create(128, 96);
+  VideoOptions o;
+  o.width = 128, o.height = 96, o.fps = 10;
+  EXPECT_THROW(write_run_video(*ctx, r, dir.file("v.mp4"), o, {}), std::runtime_error);
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
+TEST(Filmstrip, FramesAreTakenAtTheSamplesNearestTheAskedArcLengths) {
+  const RunPlayback r = straight_run(2.0);
+  const auto frames = render_filmstrip(gl(), r, {100, 250}, 160);
+  ASSERT_EQ(frames.size(), 2u);
+  // s = 80 + 140 t: 100 mm at t = 0.143 s, 250 mm at t = 1.214 s.
+  EXPECT_EQ(frames[0].second, "t = 0.1 s, s = 100 mm");
+  EXPECT_EQ(frames[1].second, "t = 1.2 s, s = 250 mm");
+  EXPECT_EQ(frames[0].first.cols, 160);
+  EXPECT_EQ(frames[0].first.rows, 120);
+}
+
+// Wheel angles integrate the step rates at the microsteps per revolution the caller gives.
+TEST(Scene, PosesTurnTheWheelsAtTheGivenStepsPerRevolution) {
+  TelemetryTable t;
+  for (const char* c : {"t_s", "x_mm", "y_mm", "heading_rad", "v_left_sps", "v_right_sps"}) t.add_column(c);
+  for (int i = 0; i <= 100; ++i) {
+    const double row[] = {i * 0.01, 0.0, 0.0, 0.0, 1600.0, -800.0};
+    for (std::size_t c = 0; c < 6; ++c) t.columns[c].push_back(row[c]);
+  }
+  const auto poses = poses_from_telemetry(t, 1600);
+  ASSERT_EQ(poses.size(), 101u);
+  EXPECT_NEAR(poses.back().wheel_left_rad, 2 * kPi, 1e-9);  // one second at one revolution per second
+  EXPECT_NEAR(poses.back().wheel_right_rad, -kPi, 1e-9);
+  EXPECT_EQ(poses.back().pitch_rad, 0.0) << "a log without pitch renders upright";
+  t.names[1] = "not_x";
+  EXPECT_TRUE(poses_from_telemetry(t, 1600).empty()) << "no axle pose, no poses";
+}
+
+}  // namespace
+}  // namespace magnav::render

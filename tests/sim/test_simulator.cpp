@@ -1,0 +1,108 @@
+// The simulator's parts on their own: the physics state, the task timeline, the telemetry
+// recorder and the end monitor.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "sim/end_monitor.hpp"
+#include "sim/robot_physics.hpp"
+#include "sim/scenario.hpp"
+#include "sim/scheduler.hpp"
+#include "sim/telemetry_recorder.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace magnav::sim {
+namespace {
+
+const Scenario& magnetic() {
+  static const Scenario sc = load_scenario_file(test::source_path("scenarios/paper-magnetic.json"));
+  return sc;
+}
+
+TEST(RobotPhysics, HeldTheBodyStaysStillReleasedItFallsTheWayItLeans) {
+  RobotPhysics p(magnetic(), Rng(3));
+  const Vec2 start = p.axle_mm();
+  // The active sensor starts on the line start_s_mm in, the axle lookahead behind it.
+  EXPECT_NEAR(start.x_mm, magnetic().start_s_mm - magnetic().robot.geometry.lookahead_mm, 1e-9);
+  p.advance_to(0.0317);
+  EXPECT_DOUBLE_EQ(p.t_s(), 0.0317) << "steps land exactly on the target";
+  EXPECT_EQ(p.plant().theta, 0.0);
+  EXPECT_EQ(p.axle_mm().x_mm, start.x_mm);
+  p.release(0.05);
+  EXPECT_FALSE(p.held());
+  p.advance_to(0.3);  // drivers off: nothing holds it up
+  EXPECT_GT(p.plant().theta, 0.1);
+  // The sensor point tilts forward and down with the body.
+  const MountedPoint m = p.mounted(80, 0);
+  EXPECT_LT(m.height_mm, magnetic().robot.geometry.mount_height_mm);
+}
+
+TEST(TaskTimeline, OneCoreDelaysEveryFourthBalanceTickByTheNavigationJob) {
+  SchedulerParams dual;
+  SchedulerParams single = dual;
+  single.dual_core = false;
+  for (const SchedulerParams& p : {dual, single}) {
+    TaskTimeline t(p, 3000, 5000, 20000, Rng(1));
+    t.schedule_balance_job();
+    if (p.dual_core) t.schedule_nav_job();
+    int64_t last = -1;
+    for (int k = 0; k < 400; ++k) {
+      const TimelineEvent ev = t.pop_next();
+      EXPECT_GE(ev.t_us, last) << "events come in time order";
+      last = ev.t_us;
+      if (ev.action == TimelineAction::balance_tick) t.schedule_balance_job();
+      if (ev.action == TimelineAction::nav_tick && p.dual_core) t.schedule_nav_job();
+    }
+    const double jitter = t.max_balance_period_jitter_us();
+    if (p.dual_core) {
+      EXPECT_LT(jitter, p.release_jitter_us + 1) << "two cores: interrupt latency only";
+    } else {
+      EXPECT_GT(jitter, 2900) << "one core: the navigation job's 3 ms";
+      EXPECT_LT(jitter, 3100);
+    }
+  }
+}
+
+TEST(TelemetryRecorder, EveryContractColumnAtFourDecimals) {
+  TelemetryRecorder rec;
+  fw::TelemetryRecord r{};
+  r.s_odom_mm = 12.345678f;
+  r.pitch_deg = -0.00001f;
+  Truth truth;
+  truth.e_true_mm = 1.23456789;
+  rec.record(0.0050004, r, truth, 4);
+  const TelemetryTable& t = rec.table();
+  ASSERT_EQ(t.names.size(), kTelemetryColumnCount);
+  for (std::size_t i = 0; i < kTelemetryColumnCount; ++i) EXPECT_EQ(t.names[i], kTelemetryColumns[i]);
+  EXPECT_DOUBLE_EQ((*t.column(TelemetryColumn::t_s))[0], 0.005);
+  EXPECT_DOUBLE_EQ((*t.column(TelemetryColumn::s_odom_mm))[0], 12.3457);
+  EXPECT_DOUBLE_EQ((*t.column(TelemetryColumn::e_true_mm))[0], 1.2346);
+  EXPECT_FALSE(std::signbit((*t.column(TelemetryColumn::pitch_deg))[0])) << "no -0 in the file";
+  EXPECT_EQ((*t.column(TelemetryColumn::steps_lost))[0], 4);
+}
+
+// The loss rule is the analysis's; the run goes on after_loss_s past the confirmation.
+TEST(EndMonitor, TheLineLostLongEnoughEndsTheRunAfterLossTimeLater) {
+  const Scenario& sc = magnetic();
+  RobotPhysics p(sc, Rng(1));
+  p.release(0.0);
+  EndMonitor end(sc);
+  const double onset = 0.2;
+  double ended_at = -1;
+  for (int k = 0; k <= 600 && ended_at < 0; ++k) {
+    const double t = k * 0.005;
+    end.observe_row(t, false, t >= onset - 1e-9 ? 45.0 : 0.0);
+    // The body is never advanced: only the monitor's clock (t after release) matters here.
+    if (const auto reason = end.check(p, -t, 100.0)) {
+      EXPECT_EQ(*reason, EndReason::track_lost);
+      ended_at = t;
+    }
+  }
+  EXPECT_NEAR(ended_at, onset + sc.end.rule.lost_time_s + sc.end.after_loss_s, 0.0051);
+  EndMonitor at_end(sc);
+  EXPECT_EQ(at_end.check(p, 0.0, sc.track.length_mm), EndReason::completed);
+  EXPECT_FALSE(at_end.check(p, 0.0, sc.track.length_mm - 1).has_value());
+}
+
+}  // namespace
+}  // namespace magnav::sim
