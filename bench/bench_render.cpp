@@ -63,7 +63,8 @@ void BM_EncodeVideo1280x720(benchmark::State& state) {
   cv::Mat f = frame.clone();
   int k = 0;
   for (auto _ : state) {
-    f.row(k++ % f.rows).setTo(cv::Scalar(k % 255, 0, 0));
+    f.row(k % f.rows).setTo(cv::Scalar(k % 255, 0, 0));  // every frame differs from the last
+    ++k;
     writer.write(f);
   }
   writer.release();

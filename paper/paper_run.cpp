@@ -9,6 +9,9 @@ render::RobotLook robot_look_of(const sim::Scenario& sc) {
   k.lookahead_mm = sc.robot.geometry.lookahead_mm;
   k.sensor_height_mm = sc.robot.geometry.mount_height_mm;
   k.magnetic = sc.robot.firmware.modality == static_cast<int32_t>(fw::Modality::hall);
+  const sim::SensorGeometry& g = sc.robot.geometry;
+  k.hall_positions_mm.assign(g.hall_positions_mm, g.hall_positions_mm + g.hall_channels);
+  k.ir_positions_mm.assign(g.ir_positions_mm, g.ir_positions_mm + 2);
   return k;
 }
 

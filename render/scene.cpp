@@ -295,10 +295,10 @@ std::vector<float> SceneRenderer::robot_body(const RobotLook& k) const {
   box(v, {0, 0, 50}, {4, half_track - 20, 42}, Colors::deck);          // standoffs, as one plate
   const float zs = static_cast<float>(k.sensor_height_mm) - r + 2;
   if (k.magnetic) {
-    for (float y : {18.0f, 9.0f, 0.0f, -9.0f, -18.0f}) box(v, {static_cast<float>(k.lookahead_mm), y, zs}, {3, 2, 2}, Colors::sensor);
+    for (double y : k.hall_positions_mm) box(v, {static_cast<float>(k.lookahead_mm), static_cast<float>(y), zs}, {3, 2, 2}, Colors::sensor);
     box(v, {-static_cast<float>(k.lookahead_mm), 0, zs}, {5, 12, 2}, Colors::pcb);
   } else {
-    for (float y : {6.5f, -6.5f}) box(v, {static_cast<float>(k.lookahead_mm), y, zs}, {4, 3, 3}, Colors::sensor);
+    for (double y : k.ir_positions_mm) box(v, {static_cast<float>(k.lookahead_mm), static_cast<float>(y), zs}, {4, 3, 3}, Colors::sensor);
     box(v, {-static_cast<float>(k.lookahead_mm), 0, zs}, {4, 22, 2}, Colors::pcb);
   }
   return v;

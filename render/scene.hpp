@@ -23,6 +23,9 @@ struct RobotPose {
 struct RobotLook {
   double wheel_radius_mm = 42, track_width_mm = 190, lookahead_mm = 80, sensor_height_mm = 7;
   bool magnetic = true;  // which end leads: the Hall array (magnetic) or the IR modules
+  // Lateral positions of the sensors at the leading end (mm, + left).
+  std::vector<double> hall_positions_mm = {18, 9, 0, -9, -18};
+  std::vector<double> ir_positions_mm = {6.5, -6.5};
   bool operator==(const RobotLook&) const = default;
 };
 
