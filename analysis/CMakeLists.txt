@@ -2,6 +2,8 @@ add_library(magnav_analysis
   align.cpp
   analyze.cpp
   analyze_job.cpp
+  deviation.cpp
+  metrics_json.cpp
   limits.cpp
   metrics.cpp
   report.cpp

@@ -4,52 +4,96 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/stats.hpp"
 
 namespace magnav {
 
-namespace {
-
-const std::vector<double>* col(const TelemetryTable& t, std::string_view name) { return t.column(name); }
-
-[[noreturn]] void refuse(const std::string& source, const std::string& why) {
-  throw InputError(source + ": " + why);
+const char* placement_name(Placement p) {
+  switch (p) {
+    case Placement::on_track: return "on_track";
+    case Placement::before_start: return "before_start";
+    case Placement::after_end: return "after_end";
+    case Placement::off_line: return "off_line";
+    case Placement::against_heading: return "against_heading";
+    case Placement::no_position: return "no_position";
+  }
+  return "on_track";
 }
 
-double median_step(const std::vector<double>& t) {
-  if (t.size() < 2) return 0.0;
-  std::vector<double> d(t.size() - 1);
-  for (std::size_t i = 1; i < t.size(); ++i) d[i - 1] = t[i] - t[i - 1];
-  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-  return d[d.size() / 2];
+namespace {
+
+[[noreturn]] void refuse(const std::string& source, const std::string& why) { throw InputError(source + ": " + why); }
+
+// A column, or nullptr when the log has none or only missing values in it.
+const std::vector<double>* column_with_data(const TelemetryTable& t, TelemetryColumn c) {
+  const auto* v = t.column(c);
+  if (!v) return nullptr;
+  return std::any_of(v->begin(), v->end(), [](double x) { return std::isfinite(x); }) ? v : nullptr;
+}
+
+double median_step_s(const std::vector<double>& t, std::size_t first, std::size_t last) {
+  if (last - first < 2) return 0.0;
+  std::vector<double> d;
+  d.reserve(last - first - 1);
+  for (std::size_t i = first + 1; i < last; ++i) d.push_back(t[i] - t[i - 1]);
+  return median_of(std::move(d));
+}
+
+void count(OutsideCounts& o, Placement p) {
+  switch (p) {
+    case Placement::before_start: ++o.before_start; break;
+    case Placement::after_end: ++o.after_end; break;
+    case Placement::off_line: ++o.off_line; break;
+    case Placement::against_heading: ++o.against_heading; break;
+    case Placement::no_position: ++o.no_position; break;
+    case Placement::on_track: break;
+  }
+}
+
+// The columns the alignment reads, looked up once.
+struct Columns {
+  const std::vector<double> *t, *e_true, *e_est, *x, *y, *heading, *s_odom, *lost, *pitch;
+  std::string pitch_source;
+  bool has_pose() const { return x && y; }
+};
+
+Columns columns_of(const TelemetryTable& log) {
+  Columns c{};
+  c.t = log.column(TelemetryColumn::t_s);
+  c.e_true = column_with_data(log, TelemetryColumn::e_true_mm);
+  c.e_est = column_with_data(log, TelemetryColumn::e_est_mm);
+  c.x = column_with_data(log, TelemetryColumn::sx_mm);
+  c.y = column_with_data(log, TelemetryColumn::sy_mm);
+  if (!c.x || !c.y) {
+    c.x = column_with_data(log, TelemetryColumn::x_mm);
+    c.y = column_with_data(log, TelemetryColumn::y_mm);
+  }
+  if (!c.x || !c.y) c.x = c.y = nullptr;
+  c.heading = column_with_data(log, TelemetryColumn::heading_rad);
+  c.s_odom = column_with_data(log, TelemetryColumn::s_odom_mm);
+  c.lost = log.column(TelemetryColumn::line_lost);
+  c.pitch = column_with_data(log, TelemetryColumn::pitch_true_deg);
+  c.pitch_source = c.pitch ? "pitch_true_deg" : "";
+  if (!c.pitch) {
+    c.pitch = column_with_data(log, TelemetryColumn::pitch_deg);
+    c.pitch_source = c.pitch ? "pitch_deg" : "";
+  }
+  return c;
 }
 
 }  // namespace
 
-AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& opt,
-                           const std::string& source) {
-  const auto* t = col(log, "t_s");
-  const auto* e_true = col(log, "e_true_mm");
-  const auto* e_est = col(log, "e_est_mm");
-  const auto* sx = col(log, "sx_mm");
-  const auto* sy = col(log, "sy_mm");
-  if (!sx || !sy) {
-    sx = col(log, "x_mm");
-    sy = col(log, "y_mm");
-  }
-  const bool has_pose = sx && sy;
-  const auto* heading = col(log, "heading_rad");
-  const auto* s_odom = col(log, "s_odom_mm");
-  const auto* lost = col(log, "line_lost");
-  const auto* pitch = col(log, "pitch_true_deg");
-  std::string pitch_source = "pitch_true_deg";
-  if (!pitch) {
-    pitch = col(log, "pitch_deg");
-    pitch_source = pitch ? "pitch_deg" : "";
-  }
-
+AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& opt, const std::string& source) {
+  const Columns c = columns_of(log);
+  if (!c.t) refuse(source, "no time column: need t_s (or t_ms)");
   AlignedRun run;
   run.total_samples = log.rows();
-  const bool truth_available = has_pose || e_true;
+  run.closed = track.closed;
+  run.lap_length_mm = track.length_mm;
+  run.options = opt;
+  const bool has_pose = c.has_pose();
+  const bool truth_available = has_pose || c.e_true;
   bool use_truth = false;
   switch (opt.channel) {
     case ErrorChannel::automatic: use_truth = truth_available; break;
@@ -58,85 +102,162 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
       use_truth = true;
       break;
     case ErrorChannel::estimated:
-      if (!e_est) refuse(source, "no e_est_mm column: the estimated channel needs it");
+      if (!c.e_est) refuse(source, "no e_est_mm column: the estimated channel needs it");
       break;
   }
-  if (!use_truth && !e_est) refuse(source, "no error channel: need e_true_mm, e_est_mm or a pose");
+  if (!use_truth && !c.e_est) refuse(source, "no error channel: need a pose (x_mm, y_mm), e_true_mm or e_est_mm");
   run.channel = use_truth ? "true" : "estimated";
-  if (use_truth && e_est) run.other_channel = "estimated";
+  if (use_truth && c.e_est) run.other_channel = "estimated";
   if (!use_truth && truth_available) run.other_channel = "true";
-  run.pitch_source = pitch_source;
+  run.pitch_source = c.pitch_source;
   run.s_source = has_pose ? "pose" : "s_odom_mm";
-  if (!has_pose && !s_odom) refuse(source, "no position: need x_mm/y_mm (or sx_mm/sy_mm) or s_odom_mm");
+  if (!has_pose && !c.s_odom) refuse(source, "no position: need x_mm/y_mm (or sx_mm/sy_mm) or s_odom_mm");
 
-  const std::size_t n = log.rows();
+  // The rows within [t_start, t_end].
+  const std::vector<double>& t = *c.t;
+  const std::size_t n_all = log.rows();
+  const std::size_t first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), opt.t_start_s) - t.begin());
+  const std::size_t last = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), opt.t_end_s) - t.begin());
+  run.trimmed_samples = n_all - (last > first ? last - first : 0);
+  const std::size_t n = last > first ? last - first : 0;
   if (n < 10) refuse(source, "too few samples (" + std::to_string(n) + "; need at least 10)");
-  double duration = (*t)[n - 1] - (*t)[0];
-  if (!(duration > 0.0)) refuse(source, "t_s does not increase: the log spans no time");
-  // A balance-rate log steps a few milliseconds; a median step of a second or more, over
-  // thousands of samples, is a clock in milliseconds written into t_s.
-  if (median_step(*t) >= 0.5 && n > 1000) {
-    refuse(source, "t_s looks like milliseconds (median step " + std::to_string(median_step(*t)) + "), expected seconds");
+  if (!(t[last - 1] - t[first] > 0.0)) refuse(source, "t_s does not increase: the log spans no time");
+  // A line follower's log steps a few to a hundred milliseconds; half a second or more is
+  // a clock in another unit written into t_s.
+  if (const double step = median_step_s(t, first, last); step >= 0.5) {
+    refuse(source, format("t_s steps a median %g s: is the clock in milliseconds? name the column t_ms", step));
   }
 
-  double s_prev = 0.0, t_prev = (*t)[0];
-  std::size_t near_start = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    double s = 0.0, e_pose = 0.0;
+  run.t_s.reserve(n);
+  run.place.reserve(n);
+  run.s_mm.reserve(n);
+  run.lap.reserve(n);
+  run.e_mm.reserve(n);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double L = track.length_mm;
+  double s_prev = 0.0, t_prev = t[first], path_mm = 0.0;
+  bool started = false, have_last = false;
+  Vec2 last_pose;
+  for (std::size_t i = first; i < last; ++i) {
+    Placement place = Placement::on_track;
+    double s = s_prev, e_pose = nan, heading_err = nan;
     if (has_pose) {
-      double dt = std::max(0.0, (*t)[i] - t_prev);
-      double ahead = opt.window_ahead_mm + opt.max_speed_mm_s * dt;
-      TrackProjection pr = project_to_track_near(track, {(*sx)[i], (*sy)[i]}, s_prev - opt.window_back_mm,
-                                                 s_prev + ahead);
-      if (pr.distance_mm > opt.gate_distance_mm) continue;
-      if (heading) {
-        double tangent = track_pose_at(track, pr.s_mm).heading_rad;
-        if (std::abs(wrap_angle_rad((*heading)[i] - tangent)) > deg_to_rad(opt.gate_heading_deg)) continue;
+      const Vec2 q{(*c.x)[i], (*c.y)[i]};
+      if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) {
+        place = Placement::no_position;
+      } else {
+        if (have_last) path_mm += norm(q - last_pose);
+        last_pose = q, have_last = true;
+        TrackProjection pr;
+        if (!started) {
+          // The first pose: anywhere on a loop; on an open track near its start.
+          if (!track.closed) {
+            const double from_start = norm(q - track.start.position);
+            if (from_start > opt.start_distance_mm) {
+              refuse(source, format("the log starts %.0f mm from the start of track '%s' (at most %.0f: "
+                                    "--start-distance-mm): is this the right track, or its start?",
+                                    from_start, track.name.c_str(), opt.start_distance_mm));
+            }
+            pr = project_to_track_near(track, q, 0.0, 2.0 * opt.start_distance_mm);
+          } else {
+            pr = project_to_track(track, q);
+          }
+        } else {
+          const double dt = std::max(0.0, t[i] - t_prev);
+          pr = project_to_track_near(track, q, s_prev - opt.window_back_mm, s_prev + opt.window_ahead_mm + opt.max_speed_mm_s * dt);
+        }
+        if (pr.beyond_end_mm < 0.0) {
+          place = Placement::before_start;
+        } else if (pr.beyond_end_mm > 0.0) {
+          place = Placement::after_end;
+        } else if (pr.distance_mm > opt.gate_distance_mm) {
+          place = Placement::off_line;
+        } else {
+          const double tangent = track_pose_at(track, track_s_in_lap(track, pr.s_mm)).heading_rad;
+          if (c.heading) {
+            heading_err = wrap_angle_rad((*c.heading)[i] - tangent);
+            if (!std::isfinite(heading_err)) {
+              heading_err = nan;
+            } else if (std::abs(heading_err) > deg_to_rad(opt.gate_heading_deg)) {
+              place = Placement::against_heading;
+            }
+          }
+        }
+        if (place == Placement::on_track) {
+          s = pr.s_mm;
+          e_pose = pr.lateral_mm;
+          s_prev = std::max(s_prev, s);
+          t_prev = t[i];
+          started = true;
+        }
       }
-      s = pr.s_mm;
-      e_pose = pr.lateral_mm;
-      s_prev = std::max(s_prev, s);
-      if (i < 20 && s < 0.1 * track.length_mm) ++near_start;
     } else {
-      s = (*s_odom)[i] + opt.sensor_lead_mm;
+      const double odom = (*c.s_odom)[i];
+      if (!std::isfinite(odom)) {
+        place = Placement::no_position;
+      } else {
+        s = odom + opt.sensor_lead_mm;
+        if (!track.closed && s < 0.0) place = Placement::before_start;
+        if (!track.closed && s > L) place = Placement::after_end;
+      }
     }
-    t_prev = (*t)[i];
-    double truth = has_pose ? e_pose : (e_true ? (*e_true)[i] : 0.0);
-    run.t_s.push_back((*t)[i]);
+    count(run.outside, place);
+    const bool on = place == Placement::on_track;
+    const double truth = has_pose ? e_pose : (c.e_true ? (*c.e_true)[i] : nan);
+    const double est = c.e_est ? (*c.e_est)[i] : nan;
+    run.t_s.push_back(t[i]);
+    run.place.push_back(place);
     run.s_mm.push_back(s);
-    run.e_mm.push_back(use_truth ? truth : (*e_est)[i]);
-    if (!run.other_channel.empty()) run.e_other_mm.push_back(use_truth ? (*e_est)[i] : truth);
-    if (truth_available) run.e_true_mm.push_back(truth);
-    if (pitch) run.pitch_deg.push_back((*pitch)[i]);
-    if (lost) run.lost_flag.push_back((*lost)[i] != 0.0);
+    run.lap.push_back(track.closed && L > 0.0 ? static_cast<int>(std::floor(s / L)) : 0);
+    run.e_mm.push_back(on ? (use_truth ? truth : est) : nan);
+    if (!run.other_channel.empty()) run.e_other_mm.push_back(on ? (use_truth ? est : truth) : nan);
+    if (truth_available) run.e_true_mm.push_back(on ? truth : nan);
+    if (c.heading) run.heading_err_rad.push_back(on ? heading_err : nan);
+    if (c.pitch) run.pitch_deg.push_back((*c.pitch)[i]);
+    if (c.lost) run.lost_flag.push_back((*c.lost)[i] != 0.0 && std::isfinite((*c.lost)[i]));
   }
 
-  const std::size_t used = run.t_s.size();
-  if (used < 10 || used * 2 < n) {
-    refuse(source, "only " + std::to_string(used) + " of " + std::to_string(n) +
-                       " samples lie on track '" + track.name + "': is this the right track?");
+  const OutsideCounts& out = run.outside;
+  const std::size_t on_line = n - out.off_line - out.against_heading - out.no_position;
+  if (on_line < 10 || on_line * 2 < n) {
+    refuse(source, "only " + std::to_string(on_line) + " of " + std::to_string(n) + " samples lie on track '" + track.name +
+                       "': is this the right track?");
   }
+  const std::size_t scored = on_line - out.before_start - out.after_end;
+  if (scored == 0) refuse(source, "no sample lies beside the line of track '" + track.name + "'");
   if (has_pose) {
     // A robot following the line stays within centimetres of it; a typical distance of
     // many line widths means the log was recorded on another track.
-    std::vector<double> dist(run.e_true_mm.size());
-    for (std::size_t i = 0; i < dist.size(); ++i) dist[i] = std::abs(run.e_true_mm[i]);
-    std::nth_element(dist.begin(), dist.begin() + static_cast<long>(dist.size() / 2), dist.end());
-    double median = dist[dist.size() / 2];
+    std::vector<double> dist;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (run.place[k] == Placement::on_track) dist.push_back(std::abs(run.e_true_mm[k]));
+    }
+    const double median = median_of(std::move(dist));
     if (median > 4.0 * track.line_width_mm) {
-      refuse(source, "the pose lies a median " + std::to_string(static_cast<long>(median)) + " mm off track '" +
-                         track.name + "': is this the right track?");
+      refuse(source, "the pose lies a median " + std::to_string(static_cast<long>(median)) + " mm off track '" + track.name +
+                         "': is this the right track?");
+    }
+    // Metres written into x_mm: the path shrinks a thousandfold.
+    if (path_mm < 0.02 * L) {
+      refuse(source, format("the pose moves only %.1f mm on a %.0f mm track: is it in metres? name the columns x_m, y_m "
+                            "(or --rename x_m=...)",
+                            path_mm, L));
+    }
+  } else if (!track.closed) {
+    const double s_max = *std::max_element(run.s_mm.begin(), run.s_mm.end());
+    if (s_max > 1.25 * L + 100.0) {
+      refuse(source, "s_odom_mm reaches " + std::to_string(static_cast<long>(s_max)) + " mm on a " +
+                         std::to_string(static_cast<long>(L)) + " mm track '" + track.name + "': is this the right track?");
     }
   }
-  if (has_pose && near_start == 0) {
-    refuse(source, "the log does not start near the start of track '" + track.name + "': is this the right track?");
-  }
-  if (!has_pose) {
-    double s_max = *std::max_element(run.s_mm.begin(), run.s_mm.end());
-    if (s_max > 1.25 * track.length_mm + 100.0) {
-      refuse(source, "s_odom_mm reaches " + std::to_string(static_cast<long>(s_max)) + " mm on a " +
-                         std::to_string(static_cast<long>(track.length_mm)) + " mm track '" + track.name +
-                         "': is this the right track?");
+  // A logged error column that is exactly zero everywhere is a placeholder, not data.
+  const bool logged_channel = !use_truth || !has_pose;
+  if (logged_channel) {
+    const bool all_zero = std::all_of(run.e_mm.begin(), run.e_mm.end(), [](double e) { return std::isnan(e) || e == 0.0; });
+    if (all_zero) {
+      refuse(source, std::string(use_truth ? "e_true_mm" : "e_est_mm") +
+                         " is 0 in every sample on the track: a placeholder, not a measurement (a pose log needs no error "
+                         "column: drop it)");
     }
   }
   return run;

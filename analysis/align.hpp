@@ -1,12 +1,17 @@
-// Alignment: each telemetry sample gets an arc length s on the track and a lateral error.
+// Alignment: each telemetry sample gets a place on the track, an arc length s and a
+// lateral error.
 //
-// With a pose (sx_mm/sy_mm of the leading sensor, else x_mm/y_mm) the sample is projected
-// onto the track by a progress-aware projection: s only moves forward, within a window
-// sized from the time step, and a sample too far from the line or heading against it is
-// not aligned. Without a pose (a real robot's serial log) s comes from s_odom_mm.
+// With a pose (sx_mm/sy_mm of the leading sensor, else x_mm/y_mm) the first sample is
+// projected onto the whole track and the rest by a progress-aware projection: s only
+// moves forward, within a window sized from the time step, counting on over laps on a
+// closed track. A sample whose projection falls before the start or past the end of an
+// open track, lies too far from the line or heads against it, is not on the track: it is
+// kept (for the loss rule) but never scored. Without a pose (a robot's serial log) s comes
+// from s_odom_mm. A cell a log leaves empty is missing (NaN) for that channel only.
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -19,33 +24,53 @@ enum class ErrorChannel { automatic, truth, estimated };
 
 struct AlignOptions {
   ErrorChannel channel = ErrorChannel::automatic;  // automatic: true where present
-  double gate_distance_mm = 200.0;   // farther from the line than this: not aligned
-  double gate_heading_deg = 100.0;   // heading off the tangent by more: not aligned
+  double gate_distance_mm = 200.0;   // farther from the line than this: off the line
+  double gate_heading_deg = 100.0;   // heading off the tangent by more: against the line
   double window_back_mm = 2.0;       // how far s may step back (noise at rest)
   double window_ahead_mm = 50.0;     // plus max_speed * dt
   double max_speed_mm_s = 2000.0;
   double sensor_lead_mm = 0.0;       // added to s_odom_mm when there is no pose
+  double start_distance_mm = 100.0;  // open track: the log's first pose at most this far from its start
+  double t_start_s = -std::numeric_limits<double>::infinity();  // samples outside [t_start, t_end] are left out
+  double t_end_s = std::numeric_limits<double>::infinity();
 };
 
-// One aligned run: arrays indexed by aligned sample, in time order.
+// Where a sample is, relative to the line.
+enum class Placement : unsigned char { on_track, before_start, after_end, off_line, against_heading, no_position };
+const char* placement_name(Placement p);
+
+struct OutsideCounts {
+  std::size_t before_start = 0, after_end = 0, off_line = 0, against_heading = 0, no_position = 0;
+};
+
+// One aligned run: arrays indexed by sample (the log's rows within [t_start, t_end]).
 struct AlignedRun {
   std::vector<double> t_s;
-  std::vector<double> s_mm;
-  std::vector<double> e_mm;        // the chosen channel
-  std::vector<double> e_other_mm;  // the other channel, when the log has both
-  std::vector<double> e_true_mm;   // ground truth when known (for loss detection)
-  std::vector<double> pitch_deg;   // empty when the log has no pitch
+  std::vector<Placement> place;
+  std::vector<double> s_mm;           // along the track (over laps on a closed track); off it: the last s on it
+  std::vector<int> lap;               // 0, 1, ...: laps counted at the start line (0 on an open track)
+  std::vector<double> e_mm;           // the chosen channel; NaN where missing or off the track
+  std::vector<double> e_other_mm;     // the other channel, when the log has both
+  std::vector<double> e_true_mm;      // ground truth when known (for the loss rule)
+  std::vector<double> heading_err_rad;  // heading - the line's tangent; empty without a heading
+  std::vector<double> pitch_deg;      // empty when the log has no pitch
   std::vector<unsigned char> lost_flag;  // the robot's own line_lost flag, when logged
-  std::size_t total_samples = 0;
+  std::size_t total_samples = 0;      // rows in the log
+  std::size_t trimmed_samples = 0;    // rows outside [t_start, t_end]
+  OutsideCounts outside;
+  bool closed = false;
+  double lap_length_mm = 0.0;
   std::string channel;        // "true" | "estimated"
   std::string other_channel;  // "" when only one channel exists
   std::string pitch_source;   // column used for pitch, "" when none
   std::string s_source;       // "pose" | "s_odom_mm"
+  AlignOptions options;       // what it was aligned with
 };
 
-// Throws InputError naming `source` when the log cannot be aligned: no usable error
-// channel, time not in seconds, too few samples on the track, or a track that plainly
-// is not the one the log was recorded on.
+// Throws InputError naming `source` when the log cannot be aligned, with what to do: no
+// usable error channel, time not in seconds, a pose in another unit, a start far from the
+// track's, too few samples on the track, or a track that plainly is not the one the log was
+// recorded on.
 AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& options,
                            const std::string& source);
 

@@ -1,5 +1,7 @@
 #include "analysis/analyze.hpp"
 
+#include "core/error.hpp"
+
 namespace magnav {
 
 RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, const AnalysisOptions& options,
@@ -7,10 +9,23 @@ RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, cons
   return compute_run_metrics(align_telemetry(log, track, options.align, source), track, options.metrics);
 }
 
-RunMetrics analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
+AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
   // Only the contract's columns matter here: skip parsing anything else.
-  TelemetryTable log = read_telemetry_csv(path, {.keep_extra_columns = false});
-  return analyze_telemetry(log, track, options, path);
+  TelemetryReadOptions read = TelemetryReadOptions::contract_only();
+  read.renames = options.renames;
+  const TelemetryTable log = read_telemetry_csv(path, read);
+  AnalysedRun r;
+  r.aligned = align_telemetry(log, track, options.align, path);
+  r.metrics = compute_run_metrics(r.aligned, track, options.metrics);
+  return r;
+}
+
+std::pair<std::string, std::string> parse_rename(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    throw InputError("--rename " + text + ": expected NEW=OLD, e.g. x_m=odom_x");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
 }  // namespace magnav

@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <set>
 
+#include "analysis/deviation.hpp"
 #include "analysis/limits.hpp"
+#include "analysis/metrics_json.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
@@ -43,9 +45,12 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   }
   const Track track = load_track_file(job.track);
   AnalyzeResult r;
+  std::vector<AlignedRun> aligned;
   for (std::size_t i = 0; i < job.logs.size(); ++i) {
     if (progress) progress(job.logs[i]);
-    r.runs.push_back(analyze_telemetry_file(job.logs[i], track, job.options));
+    AnalysedRun a = analyze_telemetry_file(job.logs[i], track, job.options);
+    r.runs.push_back(std::move(a.metrics));
+    aligned.push_back(std::move(a.aligned));
     r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);
   }
   r.table = build_results_table(r.runs, r.names, track);
@@ -61,6 +66,9 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
     }
     const nlohmann::json j = metrics_to_json(r.runs[i], {r.names[i], job.logs[i], job.track});
     write_file_atomically(dir + "/metrics.json", j.dump(2) + "\n");
+    write_file_atomically(dir + "/regions.md", regions_to_markdown(r.runs[i]));
+    write_file_atomically(dir + "/regions.csv", regions_to_csv(r.runs[i]));
+    write_file_atomically(dir + "/deviation.csv", deviation_csv(aligned[i], track));
   }
   write_file_atomically(job.out + "/table1.md", table_to_markdown(r.table));
   write_file_atomically(job.out + "/table1.csv", table_to_csv(r.table));

@@ -1,9 +1,11 @@
-#include "core/format.hpp"
 #include "analysis/metrics.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <map>
+
+#include "core/format.hpp"
+#include "core/stats.hpp"
 
 namespace magnav {
 
@@ -22,15 +24,22 @@ const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind) { retu
 
 namespace {
 
-// Accumulates error statistics over the sample pairs (i, i+1) that both belong to a set.
+// Accumulates error statistics over the samples of one set and the intervals between
+// consecutive ones (the previous sample with a value, when it was in the set too).
 class StatsAccumulator {
  public:
   void add_sample(double e) {
     ++samples_;
-    max_abs_ = std::max(max_abs_, std::abs(e));
+    const double a = std::abs(e);
+    max_abs_ = std::max(max_abs_, a);
     sum_e_ += e;
-    sum_abs_ += std::abs(e);
+    sum_abs_ += a;
     sum_sq_ += e * e;
+    abs_.push_back(a);
+    // Welford: the spread of e without cancellation.
+    const double d = e - welford_mean_;
+    welford_mean_ += d / static_cast<double>(samples_);
+    welford_m2_ += d * (e - welford_mean_);
   }
   void add_interval(double e0, double e1, double dt) {
     time_ += dt;
@@ -44,17 +53,20 @@ class StatsAccumulator {
     s.time_s = time_;
     s.iae_mm_s = int_abs_;
     if (samples_ == 0) return s;
+    const double n = static_cast<double>(samples_);
     s.max_abs_mm = max_abs_;
     if (time_ > 0.0) {
       s.rmse_mm = std::sqrt(int_sq_ / time_);
       s.mean_abs_mm = int_abs_ / time_;
       s.mean_signed_mm = int_e_ / time_;
     } else {  // a single instant: sample averages
-      double n = static_cast<double>(samples_);
       s.rmse_mm = std::sqrt(sum_sq_ / n);
       s.mean_abs_mm = sum_abs_ / n;
       s.mean_signed_mm = sum_e_ / n;
     }
+    s.median_abs_mm = median_of(abs_);
+    s.std_mm = std::sqrt(welford_m2_ / n);
+    s.sample_mean_abs_mm = sum_abs_ / n;
     return s;
   }
 
@@ -67,6 +79,8 @@ class StatsAccumulator {
   std::size_t samples_ = 0;
   double max_abs_ = 0.0, sum_e_ = 0.0, sum_abs_ = 0.0, sum_sq_ = 0.0;
   double time_ = 0.0, int_abs_ = 0.0, int_sq_ = 0.0, int_e_ = 0.0;
+  double welford_mean_ = 0.0, welford_m2_ = 0.0;
+  std::vector<double> abs_;
 };
 
 std::optional<double> abs_mean(const ErrorStats& s) {
@@ -76,115 +90,225 @@ std::optional<double> abs_mean(const ErrorStats& s) {
 
 constexpr RegionKind kKinds[] = {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve};
 
-// All statistics of one error channel in a single pass over the samples. The sets are:
-// the whole run; each region, whole and from steady_skip_mm in; each kind, likewise.
-ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>& e, const std::string& name,
-                               std::size_t end, double max_s, const Track& track, const MetricsOptions& opt) {
+// Which sets a sample belongs to. Sets: the whole run; each lap; each (lap, region), whole
+// and from steady_skip_mm in; each kind, likewise.
+struct SetLayout {
+  std::size_t regions = 0, laps = 1;
+  int first_lap = 0;
+  std::size_t overall() const { return 0; }
+  std::size_t lap(int k) const { return 1 + static_cast<std::size_t>(k - first_lap); }
+  std::size_t region(int k, std::size_t r) const { return 1 + laps + static_cast<std::size_t>(k - first_lap) * regions + r; }
+  std::size_t region_steady(int k, std::size_t r) const { return region(k, r) + laps * regions; }
+  std::size_t kind(std::size_t k) const { return 1 + laps + 2 * laps * regions + k; }
+  std::size_t kind_steady(std::size_t k) const { return kind(k) + 4; }
+  std::size_t count() const { return kind_steady(0) + 4; }
+};
+
+ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>& e, const std::string& name, std::size_t end,
+                               double max_s, const SetLayout& layout, const Track& track, const MetricsOptions& opt) {
   const std::size_t R = track.regions.size();
-  const std::size_t kOverall = 0, kRegion = 1, kRegionSteady = 1 + R, kKind = 1 + 2 * R, kKindSteady = kKind + 4;
-  const std::size_t n_sets = kKindSteady + 4;
-  std::vector<StatsAccumulator> acc(n_sets);
-  std::vector<char> in(n_sets, 0), was(n_sets, 0);
+  const double L = track.length_mm;
+  std::vector<StatsAccumulator> acc(layout.count());
+  std::vector<char> in(layout.count(), 0), was(layout.count(), 0);
+  std::vector<double> lap_t0(layout.laps, NAN), lap_t1(layout.laps, NAN), lap_s0(layout.laps, INFINITY), lap_s1(layout.laps, -INFINITY);
+  double e_prev = 0.0, t_prev = 0.0;
   for (std::size_t i = 0; i < end; ++i) {
+    if (run.place[i] != Placement::on_track || !std::isfinite(e[i])) continue;
     const double s = run.s_mm[i];
+    const int k = run.lap[i];
+    const double s_lap = track.closed ? s - k * L : s;
     std::fill(in.begin(), in.end(), 0);
-    in[kOverall] = 1;
+    in[layout.overall()] = 1;
+    if (track.closed) {
+      const std::size_t l = layout.lap(k) - 1;
+      in[layout.lap(k)] = 1;
+      if (std::isnan(lap_t0[l])) lap_t0[l] = run.t_s[i];
+      lap_t1[l] = run.t_s[i];
+      lap_s0[l] = std::min(lap_s0[l], s_lap);
+      lap_s1[l] = std::max(lap_s1[l], s_lap);
+    }
     for (std::size_t r = 0; r < R; ++r) {
       const TrackRegion& reg = track.regions[r];
-      const std::size_t k = static_cast<std::size_t>(reg.kind);
-      if (s >= reg.s_start_mm && s <= reg.s_end_mm) in[kRegion + r] = in[kKind + k] = 1;
-      if (s >= reg.s_start_mm + opt.steady_skip_mm && s <= reg.s_end_mm) in[kRegionSteady + r] = in[kKindSteady + k] = 1;
+      const std::size_t kind = static_cast<std::size_t>(reg.kind);
+      if (region_holds(reg, s_lap, L)) in[layout.region(k, r)] = in[layout.kind(kind)] = 1;
+      if (window_holds(s_lap, reg.s_start_mm + opt.steady_skip_mm, reg.s_end_mm, L)) {
+        in[layout.region_steady(k, r)] = in[layout.kind_steady(kind)] = 1;
+      }
     }
-    for (std::size_t j = 0; j < n_sets; ++j) {
+    for (std::size_t j = 0; j < in.size(); ++j) {
       if (!in[j]) continue;
       acc[j].add_sample(e[i]);
-      if (was[j]) acc[j].add_interval(e[i - 1], e[i], run.t_s[i] - run.t_s[i - 1]);
+      if (was[j]) acc[j].add_interval(e_prev, e[i], run.t_s[i] - t_prev);
     }
     std::swap(in, was);
+    e_prev = e[i];
+    t_prev = run.t_s[i];
   }
 
   ChannelMetrics m;
   m.channel = name;
-  m.overall = acc[kOverall].result();
-  for (std::size_t r = 0; r < R; ++r) {
-    const TrackRegion& reg = track.regions[r];
-    SegmentMetrics seg;
-    seg.name = reg.name;
-    seg.kind = reg.kind;
-    seg.s_start_mm = reg.s_start_mm;
-    seg.s_end_mm = reg.s_end_mm;
-    seg.stats = acc[kRegion + r].result();
-    seg.completed = max_s >= reg.s_end_mm;
-    if (reg.kind == RegionKind::curve) seg.steady_state_mm = abs_mean(acc[kRegionSteady + r].result());
-    m.segments.push_back(seg);
+  m.overall = acc[layout.overall()].result();
+  for (std::size_t l = 0; l < (track.closed ? layout.laps : 1); ++l) {
+    const int k = layout.first_lap + static_cast<int>(l);
+    for (std::size_t r = 0; r < R; ++r) {
+      const TrackRegion& reg = track.regions[r];
+      SegmentMetrics seg;
+      seg.name = reg.name;
+      seg.kind = reg.kind;
+      seg.lap = track.closed ? k : -1;
+      seg.s_start_mm = reg.s_start_mm;
+      seg.s_end_mm = reg.s_end_mm;
+      seg.stats = acc[layout.region(k, r)].result();
+      seg.completed = max_s >= (track.closed ? k * L : 0.0) + reg.s_end_mm;
+      if (reg.kind == RegionKind::curve) seg.steady_state_mm = abs_mean(acc[layout.region_steady(k, r)].result());
+      m.segments.push_back(seg);
+    }
+    if (track.closed && !std::isnan(lap_t0[l])) {
+      LapMetrics lap;
+      lap.lap = k;
+      lap.t_start_s = lap_t0[l];
+      lap.t_end_s = lap_t1[l];
+      lap.complete = lap_s0[l] <= opt.completion_tolerance_mm && lap_s1[l] >= L - opt.completion_tolerance_mm;
+      lap.stats = acc[layout.lap(k)].result();
+      m.laps.push_back(lap);
+    }
   }
-  for (RegionKind k : kKinds) {
-    KindMetrics& km = select_kind(m, k);
-    const std::size_t ki = static_cast<std::size_t>(k);
-    km.stats = acc[kKind + ki].result();
-    if (k == RegionKind::curve) km.steady_state_mm = abs_mean(acc[kKindSteady + ki].result());
+  for (RegionKind kind : kKinds) {
+    KindMetrics& km = select_kind(m, kind);
+    const std::size_t ki = static_cast<std::size_t>(kind);
+    km.stats = acc[layout.kind(ki)].result();
+    if (kind == RegionKind::curve) km.steady_state_mm = abs_mean(acc[layout.kind_steady(ki)].result());
   }
   return m;
+}
+
+// Where the run ends: the first fall, or the line lost long enough (the robot's flag, the
+// true error beyond reach, or the sensor off the line altogether, once it has been on it).
+struct RunEnd {
+  std::size_t end = 0;  // samples [0, end) are scored
+  RunStatus status = RunStatus::completed;
+  std::string reason;
+};
+
+RunEnd find_run_end(const AlignedRun& run, const MetricsOptions& opt) {
+  const std::size_t n = run.t_s.size();
+  RunEnd r{n, RunStatus::completed, ""};
+  LineLossDetector loss(opt.end.lost_time_s);
+  bool started = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!run.pitch_deg.empty() && std::isfinite(run.pitch_deg[i]) && fallen_at(opt.end, run.pitch_deg[i])) {
+      r = {i + 1, RunStatus::fell, format("|pitch| %.1f deg beyond the %.0f deg fall limit", std::abs(run.pitch_deg[i]), opt.end.fall_deg)};
+      return r;
+    }
+    const Placement p = run.place[i];
+    started = started || p == Placement::on_track;
+    const bool off = started && (p == Placement::off_line || p == Placement::against_heading);
+    const bool flag = !run.lost_flag.empty() && run.lost_flag[i];
+    std::optional<double> e_true;
+    if (!run.e_true_mm.empty() && std::isfinite(run.e_true_mm[i])) e_true = run.e_true_mm[i];
+    if (loss.update(i, run.t_s[i], off || line_lost_at(opt.end, flag, e_true))) {
+      const std::size_t since = loss.onset_sample();
+      r.status = RunStatus::track_lost;
+      r.reason = format("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[since], run.s_mm[since]);
+      r.end = std::max<std::size_t>(since, 1);  // score up to the loss, not the wandering after it
+      return r;
+    }
+  }
+  return r;
 }
 
 }  // namespace
 
 RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const MetricsOptions& opt) {
   RunMetrics r;
-  const std::size_t n = run.t_s.size();
   r.track_length_mm = track.length_mm;
+  r.closed = track.closed;
   r.samples_total = run.total_samples;
-  r.samples_used = n;
+  r.outside = run.outside;
   r.pitch_source = run.pitch_source;
   r.s_source = run.s_source;
+  r.gates = {opt, run.options};
+  const RunEnd ended = find_run_end(run, opt);
+  const std::size_t end = ended.end;
+  r.status = ended.status;
+  r.status_reason = ended.reason;
 
-  // Find the first event that ends the run: a fall, or the line lost for long enough.
-  std::size_t end = n;
-  r.status = RunStatus::completed;
-  LineLossDetector loss(opt.end.lost_time_s);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!run.pitch_deg.empty() && fallen_at(opt.end, run.pitch_deg[i])) {
-      r.status = RunStatus::fell;
-      r.status_reason = format("|pitch| %.1f deg beyond the %.0f deg fall limit", std::abs(run.pitch_deg[i]), opt.end.fall_deg);
-      end = i + 1;
-      break;
-    }
-    const bool flag = !run.lost_flag.empty() && run.lost_flag[i];
-    const std::optional<double> e_true = run.e_true_mm.empty() ? std::nullopt : std::optional<double>(run.e_true_mm[i]);
-    if (loss.update(i, run.t_s[i], line_lost_at(opt.end, flag, e_true))) {
-      const std::size_t since = loss.onset_sample();
-      r.status = RunStatus::track_lost;
-      r.status_reason = format("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[since], run.s_mm[since]);
-      end = std::max<std::size_t>(since, 1);  // score up to the loss, not the wandering after it
-      break;
-    }
+  double max_s = 0.0, min_s = INFINITY;
+  bool any = false;
+  for (std::size_t i = 0; i < run.t_s.size(); ++i) {
+    if (run.place[i] != Placement::on_track) continue;
+    ++r.samples_used;
+    if (i >= end) continue;
+    ++r.samples_scored;
+    max_s = any ? std::max(max_s, run.s_mm[i]) : run.s_mm[i];
+    min_s = std::min(min_s, run.s_mm[i]);
+    any = true;
   }
-  r.samples_scored = end;
-  double max_s = 0.0;
-  for (std::size_t i = 0; i < end; ++i) max_s = std::max(max_s, run.s_mm[i]);
+  if (!any) max_s = 0.0, min_s = 0.0;
   r.max_s_mm = max_s;
-  r.distance_mm = end > 0 ? (r.status == RunStatus::completed ? max_s : run.s_mm[end - 1]) : 0.0;
   r.duration_s = end > 0 ? run.t_s[end - 1] - run.t_s[0] : 0.0;
-  if (r.status == RunStatus::completed && max_s < track.length_mm - opt.completion_tolerance_mm) {
+  const double L = track.length_mm;
+  if (track.closed) {
+    r.distance_mm = r.status == RunStatus::completed ? max_s - min_s : (end > 0 ? run.s_mm[end - 1] - min_s : 0.0);
+  } else {
+    r.distance_mm = end > 0 ? (r.status == RunStatus::completed ? max_s : run.s_mm[end - 1]) : 0.0;
+  }
+  if (!track.closed && r.status == RunStatus::completed && max_s < L - opt.completion_tolerance_mm) {
     r.status = RunStatus::track_lost;
-    r.status_reason = format("the log ends at s = %.0f mm, short of the %.0f mm track", max_s, track.length_mm);
+    r.status_reason = format("the log ends at s = %.0f mm, short of the %.0f mm track", max_s, L);
   } else if (r.status == RunStatus::completed) {
-    r.status_reason = format("reached s = %.0f mm of %.0f mm", max_s, track.length_mm);
+    r.status_reason = track.closed ? format("drove %.0f mm round the %.0f mm loop without losing the line", r.distance_mm, L)
+                                   : format("reached s = %.0f mm of %.0f mm", max_s, L);
   }
 
-  r.primary = channel_metrics(run, run.e_mm, run.channel, end, max_s, track, opt);
-  if (!run.other_channel.empty()) r.other = channel_metrics(run, run.e_other_mm, run.other_channel, end, max_s, track, opt);
+  // Laps present in the scored samples: a set of each, region by region.
+  SetLayout layout;
+  layout.regions = track.regions.size();
+  if (track.closed && any) {
+    int lo = 1 << 30, hi = -(1 << 30);
+    for (std::size_t i = 0; i < end; ++i) {
+      if (run.place[i] == Placement::on_track) lo = std::min(lo, run.lap[i]), hi = std::max(hi, run.lap[i]);
+    }
+    layout.first_lap = lo;
+    layout.laps = static_cast<std::size_t>(hi - lo + 1);
+  }
+  r.primary = channel_metrics(run, run.e_mm, run.channel, end, max_s, layout, track, opt);
+  if (!run.other_channel.empty()) r.other = channel_metrics(run, run.e_other_mm, run.other_channel, end, max_s, layout, track, opt);
+  for (const LapMetrics& lap : r.primary.laps) r.laps_completed += lap.complete;
 
   if (!run.pitch_deg.empty() && end > 0) {
     double sum = 0, sq = 0, mx = 0;
+    std::size_t k = 0;
     for (std::size_t i = 0; i < end; ++i) {
+      if (!std::isfinite(run.pitch_deg[i])) continue;
       sum += run.pitch_deg[i];
       mx = std::max(mx, std::abs(run.pitch_deg[i]));
+      ++k;
     }
-    double mean = sum / static_cast<double>(end);
-    for (std::size_t i = 0; i < end; ++i) sq += (run.pitch_deg[i] - mean) * (run.pitch_deg[i] - mean);
-    r.pitch_std_deg = std::sqrt(sq / static_cast<double>(end));
-    r.pitch_max_abs_deg = mx;
+    if (k > 0) {
+      const double mean = sum / static_cast<double>(k);
+      for (std::size_t i = 0; i < end; ++i) {
+        if (std::isfinite(run.pitch_deg[i])) sq += (run.pitch_deg[i] - mean) * (run.pitch_deg[i] - mean);
+      }
+      r.pitch_std_deg = std::sqrt(sq / static_cast<double>(k));
+      r.pitch_max_abs_deg = mx;
+    }
+  }
+  if (!run.heading_err_rad.empty()) {
+    HeadingStats h;
+    double sq = 0, mx = 0;
+    for (std::size_t i = 0; i < end; ++i) {
+      const double a = run.heading_err_rad[i];
+      if (run.place[i] != Placement::on_track || !std::isfinite(a)) continue;
+      ++h.samples;
+      sq += a * a;
+      mx = std::max(mx, std::abs(a));
+    }
+    if (h.samples > 0) {
+      h.rms_deg = rad_to_deg(std::sqrt(sq / static_cast<double>(h.samples)));
+      h.max_abs_deg = rad_to_deg(mx);
+    }
+    r.heading = h;
   }
   return r;
 }

@@ -1,8 +1,11 @@
-// Run metrics: deviation per track region, overall RMSE / IAE / max, completion, pitch.
+// Run metrics: deviation per track region (per lap on a loop), overall RMSE / IAE / max,
+// completion, pitch and heading.
 //
 // Integrals are trapezoidal over the real sample times, so irregular logging is exact:
-// RMSE = sqrt(∫e² dt / T), mean |e| = ∫|e| dt / T, IAE = ∫|e| dt. A window the run never
-// reached has no value (std::nullopt, null in JSON), never 0.
+// RMSE = sqrt(∫e² dt / T), mean |e| = ∫|e| dt / T, IAE = ∫|e| dt; beside them the plain
+// per-sample figures (median |e|, std of e, mean |e| over samples). Only samples on the
+// track with a value in the channel count; a window the run never reached has no value
+// (std::nullopt, null in JSON), never 0. A sample on a region's end belongs to the next.
 #pragma once
 
 #include <optional>
@@ -25,14 +28,16 @@ struct MetricsOptions {
 struct ErrorStats {
   std::size_t samples = 0;
   double time_s = 0.0;
-  std::optional<double> max_abs_mm, rmse_mm, mean_abs_mm, mean_signed_mm;
+  std::optional<double> max_abs_mm, rmse_mm, mean_abs_mm, mean_signed_mm;  // time-weighted
+  std::optional<double> median_abs_mm, std_mm, sample_mean_abs_mm;         // per sample
   double iae_mm_s = 0.0;
 };
 
 struct SegmentMetrics {
   std::string name;
   RegionKind kind = RegionKind::straight;
-  double s_start_mm = 0.0, s_end_mm = 0.0;
+  int lap = -1;                           // on a loop, the lap; -1 on an open track
+  double s_start_mm = 0.0, s_end_mm = 0.0;  // within the lap
   ErrorStats stats;
   std::optional<double> steady_state_mm;  // curve regions only
   bool completed = false;                 // the run passed the region's end
@@ -43,26 +48,52 @@ struct KindMetrics {
   std::optional<double> steady_state_mm;   // curve: over all curve regions
 };
 
+// One lap of a loop, counted at the start line.
+struct LapMetrics {
+  int lap = 0;
+  double t_start_s = 0.0, t_end_s = 0.0;
+  bool complete = false;  // the lap was driven from the start line round to it again
+  ErrorStats stats;
+};
+
 struct ChannelMetrics {
   std::string channel;
   ErrorStats overall;
-  std::vector<SegmentMetrics> segments;
+  std::vector<SegmentMetrics> segments;  // region by region (lap by lap on a loop)
+  std::vector<LapMetrics> laps;          // loops only
   KindMetrics straight, turn90, light_zone, curve;
+};
+
+// What the heading column says about the line's tangent, over the scored samples.
+struct HeadingStats {
+  std::size_t samples = 0;
+  std::optional<double> rms_deg, max_abs_deg;
+};
+
+// The gates and tolerances a run was analysed with, recorded beside its figures.
+struct AnalysisGates {
+  MetricsOptions metrics;
+  AlignOptions align;
 };
 
 struct RunMetrics {
   RunStatus status = RunStatus::completed;
   std::string status_reason;  // one sentence with the numbers behind the status
-  double distance_mm = 0.0;   // where the run ended (loss onset, fall, or end of track)
+  double distance_mm = 0.0;   // where the run ended (loss onset, fall, or end of track); on a loop, how far it drove
   double max_s_mm = 0.0;
   double track_length_mm = 0.0;
+  bool closed = false;
+  int laps_completed = 0;     // loops: laps driven start line to start line
   double duration_s = 0.0;
   std::size_t samples_total = 0, samples_used = 0, samples_scored = 0;
+  OutsideCounts outside;
   ChannelMetrics primary;
   std::optional<ChannelMetrics> other;
   std::optional<double> pitch_std_deg, pitch_max_abs_deg;
+  std::optional<HeadingStats> heading;  // when the log has a heading
   std::string pitch_source;
   std::string s_source;
+  AnalysisGates gates;
 };
 
 RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const MetricsOptions& options);

@@ -10,42 +10,6 @@ namespace magnav {
 
 namespace {
 
-nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
-
-nlohmann::json stats_json(const ErrorStats& s) {
-  return {{"max_abs_mm", opt(s.max_abs_mm)}, {"rmse_mm", opt(s.rmse_mm)},     {"mean_abs_mm", opt(s.mean_abs_mm)},
-          {"samples", s.samples},            {"time_s", s.time_s}};
-}
-
-nlohmann::json channel_json(const ChannelMetrics& c) {
-  nlohmann::json j;
-  j["error_channel"] = c.channel;
-  nlohmann::json overall = stats_json(c.overall);
-  overall["iae_mm_s"] = c.overall.samples ? nlohmann::json(c.overall.iae_mm_s) : nlohmann::json(nullptr);
-  j["overall"] = overall;
-  nlohmann::json by_kind;
-  for (RegionKind k : {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve}) {
-    const KindMetrics& km = kind_metrics(c, k);
-    nlohmann::json e = stats_json(km.stats);
-    if (k == RegionKind::curve) e["steady_state_mm"] = opt(km.steady_state_mm);
-    by_kind[region_kind_name(k)] = e;
-  }
-  j["by_kind"] = by_kind;
-  nlohmann::json segs = nlohmann::json::array();
-  for (const SegmentMetrics& s : c.segments) {
-    nlohmann::json e = stats_json(s.stats);
-    e["name"] = s.name;
-    e["kind"] = region_kind_name(s.kind);
-    e["s_start_mm"] = s.s_start_mm;
-    e["s_end_mm"] = s.s_end_mm;
-    e["completed"] = s.completed;
-    if (s.kind == RegionKind::curve) e["steady_state_mm"] = opt(s.steady_state_mm);
-    segs.push_back(e);
-  }
-  j["segments"] = segs;
-  return j;
-}
-
 // One table cell in plain text and LaTeX.
 struct Cell {
   std::string text, latex;
@@ -93,6 +57,10 @@ Cell whole_run_cell(const RunMetrics& m, const std::optional<double>& value, con
 
 Cell completion_cell(const RunMetrics& m) {
   std::string d = format("%.0f", m.distance_mm);
+  if (m.status == RunStatus::completed && m.closed) {
+    const std::string laps = format("%d laps, ", m.laps_completed);
+    return {"Completed (" + laps + d + " mm)", "Completed (" + laps + "$" + d + "$ mm)"};
+  }
   if (m.status == RunStatus::completed) {
     // Completed means the whole track (to within the completion tolerance): say its length.
     const std::string len = format("%.0f", m.track_length_mm);
@@ -119,159 +87,6 @@ std::string csv_quote(const std::string& s) {
 }
 
 }  // namespace
-
-nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
-  nlohmann::json j = channel_json(m.primary);
-  j["schema_version"] = kMetricsSchemaVersion;
-  j["name"] = in.name;
-  j["inputs"] = {{"telemetry", in.telemetry}, {"track", in.track}};
-  j["status"] = run_status_name(m.status);
-  j["status_reason"] = m.status_reason;
-  j["distance_mm"] = m.distance_mm;
-  j["max_s_mm"] = m.max_s_mm;
-  j["track_length_mm"] = m.track_length_mm;
-  j["duration_s"] = m.duration_s;
-  j["s_source"] = m.s_source;
-  j["samples"] = {{"total", m.samples_total}, {"used", m.samples_used}, {"scored", m.samples_scored}};
-  j["pitch"] = {{"std_deg", opt(m.pitch_std_deg)}, {"max_abs_deg", opt(m.pitch_max_abs_deg)}, {"source", m.pitch_source}};
-  nlohmann::json by_channel;
-  by_channel[m.primary.channel] = channel_json(m.primary);
-  if (m.other) by_channel[m.other->channel] = channel_json(*m.other);
-  for (auto& [k, v] : by_channel.items()) v.erase("segments");
-  j["by_channel"] = by_channel;
-  return j;
-}
-
-namespace {
-
-// A strict reader of the fields metrics_to_json writes; errors name the JSON path.
-class MetricsReader {
- public:
-  explicit MetricsReader(const std::string& source) : source_(source) {}
-  const nlohmann::json& at(const nlohmann::json& j, const char* key, const std::string& path) const {
-    if (!j.is_object() || !j.contains(key)) fail(path + "/" + key, "missing");
-    return j[key];
-  }
-  double number(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (!v.is_number()) fail(path + "/" + key, "expected a number");
-    return v.get<double>();
-  }
-  std::optional<double> optional_number(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (v.is_null()) return std::nullopt;
-    if (!v.is_number()) fail(path + "/" + key, "expected a number or null");
-    return v.get<double>();
-  }
-  std::size_t count(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (!v.is_number_unsigned()) fail(path + "/" + key, "expected a count");
-    return v.get<std::size_t>();
-  }
-  std::string text(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (!v.is_string()) fail(path + "/" + key, "expected a string");
-    return v.get<std::string>();
-  }
-  [[noreturn]] void fail(const std::string& path, const std::string& why) const {
-    throw InputError(source_ + ": " + path + ": " + why);
-  }
-
-  ErrorStats stats(const nlohmann::json& j, const std::string& path) const {
-    ErrorStats s;
-    s.max_abs_mm = optional_number(j, "max_abs_mm", path);
-    s.rmse_mm = optional_number(j, "rmse_mm", path);
-    s.mean_abs_mm = optional_number(j, "mean_abs_mm", path);
-    s.samples = count(j, "samples", path);
-    s.time_s = number(j, "time_s", path);
-    return s;
-  }
-
-  RegionKind kind(const nlohmann::json& j, const std::string& path) const {
-    const std::string name = text(j, "kind", path);
-    for (RegionKind k : {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve}) {
-      if (name == region_kind_name(k)) return k;
-    }
-    fail(path + "/kind", "unknown region kind \"" + name + "\"");
-  }
-
-  // One channel: its overall and per-kind figures, and the segments when present.
-  ChannelMetrics channel(const nlohmann::json& j, const std::string& path) const {
-    ChannelMetrics c;
-    c.channel = text(j, "error_channel", path);
-    c.overall = stats(at(j, "overall", path), path + "/overall");
-    if (const auto iae = optional_number(at(j, "overall", path), "iae_mm_s", path + "/overall")) c.overall.iae_mm_s = *iae;
-    const nlohmann::json& by_kind = at(j, "by_kind", path);
-    for (RegionKind k : {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve}) {
-      const std::string kp = path + "/by_kind/" + region_kind_name(k);
-      const nlohmann::json& e = at(by_kind, region_kind_name(k), path + "/by_kind");
-      KindMetrics& km = k == RegionKind::straight ? c.straight : k == RegionKind::turn90 ? c.turn90
-                        : k == RegionKind::light_zone ? c.light_zone : c.curve;
-      km.stats = stats(e, kp);
-      if (k == RegionKind::curve) km.steady_state_mm = optional_number(e, "steady_state_mm", kp);
-    }
-    if (j.contains("segments")) {
-      const nlohmann::json& segs = j["segments"];
-      if (!segs.is_array()) fail(path + "/segments", "expected an array");
-      for (std::size_t i = 0; i < segs.size(); ++i) {
-        const std::string sp = path + "/segments/" + std::to_string(i);
-        SegmentMetrics seg;
-        seg.name = text(segs[i], "name", sp);
-        seg.kind = kind(segs[i], sp);
-        seg.s_start_mm = number(segs[i], "s_start_mm", sp);
-        seg.s_end_mm = number(segs[i], "s_end_mm", sp);
-        const nlohmann::json& done = at(segs[i], "completed", sp);
-        if (!done.is_boolean()) fail(sp + "/completed", "expected a boolean");
-        seg.completed = done.get<bool>();
-        seg.stats = stats(segs[i], sp);
-        if (seg.kind == RegionKind::curve) seg.steady_state_mm = optional_number(segs[i], "steady_state_mm", sp);
-        c.segments.push_back(seg);
-      }
-    }
-    return c;
-  }
-
- private:
-  const std::string& source_;
-};
-
-}  // namespace
-
-RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source, RunInputs* inputs) {
-  const MetricsReader r(source);
-  if (!j.is_object()) r.fail("/", "expected a metrics object");
-  RunMetrics m;
-  const std::string status = r.text(j, "status", "");
-  const auto parsed = run_status_from_name(status);
-  if (!parsed) r.fail("/status", "expected completed, track_lost or fell (got \"" + status + "\")");
-  m.status = *parsed;
-  m.status_reason = r.text(j, "status_reason", "");
-  m.distance_mm = r.number(j, "distance_mm", "");
-  m.max_s_mm = r.number(j, "max_s_mm", "");
-  m.track_length_mm = r.number(j, "track_length_mm", "");
-  m.duration_s = r.number(j, "duration_s", "");
-  m.s_source = r.text(j, "s_source", "");
-  const nlohmann::json& samples = r.at(j, "samples", "");
-  m.samples_total = r.count(samples, "total", "/samples");
-  m.samples_used = r.count(samples, "used", "/samples");
-  m.samples_scored = r.count(samples, "scored", "/samples");
-  const nlohmann::json& pitch = r.at(j, "pitch", "");
-  m.pitch_std_deg = r.optional_number(pitch, "std_deg", "/pitch");
-  m.pitch_max_abs_deg = r.optional_number(pitch, "max_abs_deg", "/pitch");
-  m.pitch_source = r.text(pitch, "source", "/pitch");
-  m.primary = r.channel(j, "");
-  const nlohmann::json& by_channel = r.at(j, "by_channel", "");
-  for (auto it = by_channel.begin(); it != by_channel.end(); ++it) {
-    if (it.key() != m.primary.channel) m.other = r.channel(it.value(), "/by_channel/" + it.key());
-  }
-  if (inputs) {
-    inputs->name = r.text(j, "name", "");
-    const nlohmann::json& in = r.at(j, "inputs", "");
-    inputs->telemetry = r.text(in, "telemetry", "/inputs");
-    inputs->track = r.text(in, "track", "/inputs");
-  }
-  return m;
-}
 
 ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names,
                                  const Track& track) {
@@ -340,6 +155,55 @@ std::string table_to_csv(const ResultsTable& t) {
     s += csv_quote(t.metric_names[r]);
     for (const auto& c : t.cells[r]) s.append(",").append(csv_quote(c));
     s += "\n";
+  }
+  return s;
+}
+
+namespace {
+
+std::string number_or_dash(const std::optional<double>& v, const char* f) { return v ? format(f, *v) : std::string("—"); }
+
+struct RegionRow {
+  std::string name, kind, lap, s_range, samples, max_abs, rmse, mean_signed, median_abs, std;
+};
+
+std::vector<RegionRow> region_rows(const RunMetrics& m) {
+  std::vector<RegionRow> rows;
+  const auto row = [&](const std::string& name, const std::string& kind, const std::string& lap, const std::string& range,
+                       const ErrorStats& s) {
+    rows.push_back({name, kind, lap, range, std::to_string(s.samples), number_or_dash(s.max_abs_mm, "%.2f"),
+                    number_or_dash(s.rmse_mm, "%.2f"), number_or_dash(s.mean_signed_mm, "%+.2f"),
+                    number_or_dash(s.median_abs_mm, "%.2f"), number_or_dash(s.std_mm, "%.2f")});
+  };
+  for (const SegmentMetrics& seg : m.primary.segments) {
+    row(seg.name, region_kind_name(seg.kind), seg.lap >= 0 ? std::to_string(seg.lap) : "",
+        format("%.0f", seg.s_start_mm) + format("-%.0f", seg.s_end_mm), seg.stats);
+  }
+  for (const LapMetrics& lap : m.primary.laps) {
+    row(lap.complete ? "lap" : "lap (part)", "lap", std::to_string(lap.lap), "", lap.stats);
+  }
+  row("whole run", "", "", "", m.primary.overall);
+  return rows;
+}
+
+}  // namespace
+
+std::string regions_to_markdown(const RunMetrics& m) {
+  std::string s = "| region | kind | lap | s (mm) | samples | max \\|e\\| (mm) | RMSE (mm) | mean e (mm) | median \\|e\\| (mm) | std e (mm) |\n"
+                  "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const RegionRow& r : region_rows(m)) {
+    s += "| " + r.name + " | " + r.kind + " | " + r.lap + " | " + r.s_range + " | " + r.samples + " | " + r.max_abs + " | " +
+         r.rmse + " | " + r.mean_signed + " | " + r.median_abs + " | " + r.std + " |\n";
+  }
+  return s;
+}
+
+std::string regions_to_csv(const RunMetrics& m) {
+  std::string s = "region,kind,lap,s_mm,samples,max_abs_mm,rmse_mm,mean_signed_mm,median_abs_mm,std_mm\n";
+  const auto cell = [](const std::string& v) { return v == "—" ? std::string() : csv_quote(v); };
+  for (const RegionRow& r : region_rows(m)) {
+    s += cell(r.name) + "," + cell(r.kind) + "," + cell(r.lap) + "," + cell(r.s_range) + "," + cell(r.samples) + "," +
+         cell(r.max_abs) + "," + cell(r.rmse) + "," + cell(r.mean_signed) + "," + cell(r.median_abs) + "," + cell(r.std) + "\n";
   }
   return s;
 }

@@ -49,7 +49,7 @@ void BM_ParseTelemetry(benchmark::State& state) {
   const std::string& csv = million_row_csv();
   std::size_t rows = 0;
   for (auto _ : state) {
-    TelemetryTable t = parse_telemetry_csv(csv, "bench.csv", {.keep_extra_columns = false});
+    TelemetryTable t = parse_telemetry_csv(csv, "bench.csv", magnav::TelemetryReadOptions::contract_only());
     rows = t.rows();
     benchmark::DoNotOptimize(t.columns.data());
   }
@@ -76,7 +76,7 @@ void BM_AnalyzeFromCsvText(benchmark::State& state) {
   bench::TargetClock clock(1e6 / 5e6);
   clock.start();
   for (auto _ : state) {
-    TelemetryTable t = parse_telemetry_csv(csv, "bench.csv", {.keep_extra_columns = false});
+    TelemetryTable t = parse_telemetry_csv(csv, "bench.csv", magnav::TelemetryReadOptions::contract_only());
     RunMetrics m = analyze_telemetry(t, paper(), {}, "bench.csv");
     benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
   }

@@ -201,6 +201,8 @@ JsonObject JsonArray::object(std::size_t i) const {
   return JsonObject((*value_)[i], source_, path_ + "/" + std::to_string(i));
 }
 
+JsonArray JsonArray::array(std::size_t i) const { return JsonArray((*value_)[i], source_, path_ + "/" + std::to_string(i)); }
+
 double JsonArray::number(std::size_t i, const Bounds& bounds) const {
   const auto& v = (*value_)[i];
   std::string p = path_ + "/" + std::to_string(i);

@@ -74,6 +74,7 @@ class JsonArray {
   JsonArray(const nlohmann::json& value, std::string source, std::string path);
   std::size_t size() const { return value_->size(); }
   JsonObject object(std::size_t i) const;
+  JsonArray array(std::size_t i) const;
   double number(std::size_t i, const Bounds& bounds = {}) const;
   const std::string& path() const { return path_; }
   [[noreturn]] void fail_here(const std::string& message) const;

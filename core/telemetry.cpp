@@ -38,8 +38,37 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+constexpr double kDegPerRad = 57.29577951308232, kRadPerDeg = 0.017453292519943295;
+
+constexpr TelemetryUnitVariant kUnitVariants[] = {
+    {"t_ms", TelemetryColumn::t_s, 1e-3},          {"s_odom_m", TelemetryColumn::s_odom_mm, 1e3},
+    {"x_m", TelemetryColumn::x_mm, 1e3},           {"y_m", TelemetryColumn::y_mm, 1e3},
+    {"sx_m", TelemetryColumn::sx_mm, 1e3},         {"sy_m", TelemetryColumn::sy_mm, 1e3},
+    {"e_true_m", TelemetryColumn::e_true_mm, 1e3}, {"e_est_m", TelemetryColumn::e_est_mm, 1e3},
+    {"heading_deg", TelemetryColumn::heading_rad, kRadPerDeg},
+    {"pitch_rad", TelemetryColumn::pitch_deg, kDegPerRad},
+    {"pitch_true_rad", TelemetryColumn::pitch_true_deg, kDegPerRad},
+};
+
+const TelemetryUnitVariant* unit_variant(std::string_view name) {
+  for (const TelemetryUnitVariant& v : kUnitVariants) {
+    if (v.name == name) return &v;
+  }
+  return nullptr;
+}
+
 bool is_contract_column(std::string_view name) {
-  return std::find(kTelemetryColumns.begin(), kTelemetryColumns.end(), name) != kTelemetryColumns.end();
+  return std::find(kTelemetryColumns.begin(), kTelemetryColumns.end(), name) != kTelemetryColumns.end() ||
+         unit_variant(name) != nullptr;
+}
+
+bool is_time_column(std::string_view name) { return name == "t_s" || name == "t_ms"; }
+
+// "nan" in any case: how loggers write a value they do not have.
+bool is_missing_text(std::string_view raw) {
+  if (raw.empty()) return true;
+  if (raw.front() == '+' || raw.front() == '-') raw.remove_prefix(1);
+  return raw.size() == 3 && (raw[0] | 0x20) == 'n' && (raw[1] | 0x20) == 'a' && (raw[2] | 0x20) == 'n';
 }
 
 class CsvParser {
@@ -122,7 +151,24 @@ const char* parse_plain_number(const char* p, const char* end, double& out) {
   return p;
 }
 
+// Columns logged in other units become the contract's, converted in place.
+void convert_units(TelemetryTable& t, const std::string& source) {
+  for (const TelemetryUnitVariant& v : kUnitVariants) {
+    const int i = t.find(v.name);
+    if (i < 0) continue;
+    const std::string_view contract = telemetry_column_name(v.column);
+    if (t.has(contract)) {
+      throw InputError(source + ": columns '" + std::string(v.name) + "' and '" + std::string(contract) +
+                       "' give the same quantity: keep one");
+    }
+    t.names[static_cast<std::size_t>(i)] = std::string(contract);
+    for (double& x : t.columns[static_cast<std::size_t>(i)]) x *= v.scale;
+  }
+}
+
 }  // namespace
+
+std::span<const TelemetryUnitVariant> telemetry_unit_variants() { return kUnitVariants; }
 
 TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source,
                                    const TelemetryReadOptions& options) {
@@ -143,10 +189,18 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
 
   TelemetryTable table;
   std::vector<int> target;  // field index -> column index, or -1 to skip
+  std::vector<bool> renamed(options.renames.size(), false);
   for (std::size_t start = 0;;) {
     std::size_t comma = line.find(',', start);
     std::string_view name = trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     if (name.empty()) csv.fail(header_line, start + 1, "empty column name in header");
+    for (std::size_t r = 0; r < options.renames.size(); ++r) {
+      if (name == options.renames[r].second) {
+        name = options.renames[r].first;
+        renamed[r] = true;
+        break;
+      }
+    }
     if (table.has(name)) csv.fail(header_line, start + 1, "duplicate column '" + std::string(name) + "'");
     if (options.keep_extra_columns || is_contract_column(name)) {
       target.push_back(table.add_column(name));
@@ -159,9 +213,14 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
     start = comma + 1;
   }
   const std::size_t n_fields = target.size();
-  if (!table.has("t_s")) csv.fail(header_line, 0, "missing required column 't_s'");
-  if (!table.has("e_true_mm") && !table.has("e_est_mm")) {
-    csv.fail(header_line, 0, "missing required column: need 'e_true_mm' or 'e_est_mm'");
+  for (std::size_t r = 0; r < options.renames.size(); ++r) {
+    if (!renamed[r]) {
+      csv.fail(header_line, 0, "--rename " + options.renames[r].first + "=" + options.renames[r].second + ": no column '" +
+                                   options.renames[r].second + "' in the header");
+    }
+  }
+  if (options.require_time && !table.has("t_s") && !table.has("t_ms")) {
+    csv.fail(header_line, 0, "missing required column 't_s' (or 't_ms')");
   }
 
   // Reserve from a newline count: cheap next to parsing, and avoids regrowth on big logs.
@@ -173,7 +232,8 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   for (std::size_t i = 0; i < n_fields; ++i) {
     if (target[i] >= 0) table.columns[static_cast<std::size_t>(target[i])].reserve(expected_rows);
   }
-  const std::size_t t_field = static_cast<std::size_t>(std::find(table.names.begin(), table.names.end(), "t_s") - table.names.begin());
+  const std::size_t t_field =
+      static_cast<std::size_t>(std::find_if(table.names.begin(), table.names.end(), is_time_column) - table.names.begin());
   double last_t = -INFINITY;
 
   // Fields are parsed into a row buffer and committed only once the count is right, so
@@ -195,7 +255,9 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
         const std::string_view raw = plain ? line.substr(start, end - start) : trim(line.substr(start, end - start));
         std::optional<double> v = plain ? std::optional<double>(fast) : parse_number(raw);
         const std::string& name = table.names[field];
-        if (!v || !std::isfinite(*v)) {
+        // An optional column's empty or NaN cell: a value the robot did not log then.
+        if (!plain && field != t_field && is_missing_text(raw)) v = NAN;
+        if (!v || std::isinf(*v) || (field == t_field && std::isnan(*v))) {
           std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
           if (count != n_fields) break;  // the count error below says more
           if (!v) {
@@ -239,8 +301,9 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
         kept.columns.push_back(std::move(table.columns[i]));
       }
     }
-    return kept;
+    table = std::move(kept);
   }
+  convert_units(table, source);
   return table;
 }
 

@@ -1,8 +1,11 @@
 // Telemetry CSV: one header row naming the columns (units in the names), then one row of
 // numbers per sample. The simulator writes it every balance tick; a real robot's serial
-// log has the same format with fewer columns. Reading is header-driven: optional columns
-// may be absent, extra columns are kept (or skipped), and every problem is reported as
-// "FILE:LINE:COL: what is wrong".
+// log has the same format with fewer columns, and its own names and units: a column's
+// unit is read from its suffix and converted to the contract's (t_ms -> t_s, x_m -> x_mm,
+// heading_deg -> heading_rad, pitch_rad -> pitch_deg, ...), and other names can be mapped
+// onto the contract's. Reading is header-driven: optional columns may be absent, extra
+// columns are kept (or skipped), an empty or NaN cell of an optional column is a missing
+// value (NaN in the table), and every problem is reported as "FILE:LINE:COL: what is wrong".
 #pragma once
 
 #include <array>
@@ -10,6 +13,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace magnav {
@@ -47,8 +51,27 @@ struct TelemetryTable {
   int add_column(std::string_view name);
 };
 
+// A contract column logged in another unit, named by its suffix.
+struct TelemetryUnitVariant {
+  std::string_view name;       // as logged: "x_m"
+  TelemetryColumn column;      // what it becomes: x_mm
+  double scale;                // contract value = logged value * scale
+};
+std::span<const TelemetryUnitVariant> telemetry_unit_variants();
+
 struct TelemetryReadOptions {
   bool keep_extra_columns = true;  // columns outside the contract: keep, or skip unparsed
+  // NEW=OLD pairs: the log's column OLD is read as NEW (a contract name, with any unit
+  // suffix, e.g. {"x_m", "odom.x"}). A missing OLD is an error.
+  std::vector<std::pair<std::string, std::string>> renames;
+  bool require_time = true;  // false: a table of points (a track as a CSV of x, y)
+
+  // Only the contract's columns, parsed; the rest skipped unparsed.
+  static TelemetryReadOptions contract_only() {
+    TelemetryReadOptions o;
+    o.keep_extra_columns = false;
+    return o;
+  }
 };
 
 TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source_name,

@@ -107,9 +107,14 @@ TrackProjection project_in_window(const Track& track, Vec2 q, double s_lo, doubl
   TrackProjection best;
   best.distance_mm = std::numeric_limits<double>::infinity();
   const int n = static_cast<int>(track.pieces.size());
-  for (int i = 0; i < n; ++i) {
+  // Pieces are in order of s: start at the first that can reach the window.
+  const int first = static_cast<int>(std::lower_bound(track.pieces.begin(), track.pieces.end(), s_lo,
+                                                      [](const TrackPiece& p, double s) { return p.s_end_mm < s; }) -
+                                     track.pieces.begin());
+  for (int i = first; i < n; ++i) {
     const TrackPiece& p = track.pieces[i];
-    if (p.s_end_mm < s_lo || p.s_start_mm > s_hi) continue;
+    if (p.s_start_mm > s_hi) break;
+    if (p.s_end_mm < s_lo) continue;
     // No point of this piece can beat the best so far (ties still go through: a vertex wins them).
     if (norm(q - p.bound_centre) - p.bound_radius_mm > best.distance_mm + 1e-9) continue;
     double len = p.s_end_mm - p.s_start_mm;
@@ -184,18 +189,62 @@ Pose2 track_pose_at(const Track& track, double s_mm) {
   return piece_pose_at(p, s_mm - p.s_start_mm);
 }
 
+namespace {
+
+// On an open track, a closest point at an end with the point ahead of that end (along
+// the end's tangent) lies beyond the line, not beside it.
+void mark_beyond_end(const Track& track, Vec2 p, TrackProjection& r) {
+  if (track.closed || track.pieces.empty()) return;
+  if (r.s_mm <= 0.0) {
+    const double along = dot(p - track.start.position, track.pieces.front().start_dir);
+    if (along < 0.0) r.beyond_end_mm = along;
+  } else if (r.s_mm >= track.length_mm) {
+    const TrackPiece& last = track.pieces.back();
+    const double along = dot(p - piece_pose_at(last, last.s_end_mm - last.s_start_mm).position, last.end_dir);
+    if (along > 0.0) r.beyond_end_mm = along;
+  }
+}
+
+}  // namespace
+
 TrackProjection project_to_track(const Track& track, Vec2 p) {
   TrackProjection r = project_in_window(track, p, 0.0, track.length_mm);
   r.at_window_edge = false;
+  mark_beyond_end(track, p, r);
   return r;
 }
 
 TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm,
                                       double s_hi_mm) {
+  if (track.closed && track.length_mm > 0.0) {
+    // Lap by lap over the window, each part projected within one lap.
+    if (s_hi_mm < s_lo_mm) s_hi_mm = s_lo_mm;
+    const double L = track.length_mm;
+    TrackProjection best;
+    best.distance_mm = std::numeric_limits<double>::infinity();
+    for (double lap = std::floor(s_lo_mm / L); lap * L <= s_hi_mm; lap += 1.0) {
+      const double lo = std::max(s_lo_mm, lap * L) - lap * L, hi = std::min(s_hi_mm, (lap + 1) * L) - lap * L;
+      if (hi < lo) continue;
+      // At the start line the window goes on into the next lap: not a window edge there
+      // (project_in_window flags only windows that start or end inside a piece).
+      TrackProjection r = project_in_window(track, p, lo, hi);
+      r.s_mm += lap * L;
+      if (r.distance_mm < best.distance_mm) best = r;
+    }
+    return best;
+  }
   s_lo_mm = std::max(0.0, s_lo_mm);
   s_hi_mm = std::min(track.length_mm, s_hi_mm);
   if (s_hi_mm < s_lo_mm) s_hi_mm = s_lo_mm;
-  return project_in_window(track, p, s_lo_mm, s_hi_mm);
+  TrackProjection r = project_in_window(track, p, s_lo_mm, s_hi_mm);
+  if (!r.at_window_edge) mark_beyond_end(track, p, r);
+  return r;
+}
+
+double track_s_in_lap(const Track& track, double s_mm) {
+  if (!track.closed || track.length_mm <= 0.0) return std::clamp(s_mm, 0.0, track.length_mm);
+  const double r = std::fmod(s_mm, track.length_mm);
+  return r < 0.0 ? r + track.length_mm : r;
 }
 
 double distance_to_centreline_mm(const Track& track, Vec2 p) {

@@ -62,6 +62,9 @@ struct LightZone {
 struct Track {
   std::string name;
   Pose2 start;
+  // A loop: the layout ends where it starts, arc length runs on across the start line
+  // (lap after lap) and the track has no ends.
+  bool closed = false;
   double line_width_mm = 15.0;
   double ambient_lux = 500.0;
   double length_mm = 0.0;
@@ -70,8 +73,18 @@ struct Track {
   std::vector<LightZone> light_zones;
 };
 
-// Lays the pieces out end to end from `start`. Regions and light zones are left empty.
+// Lays the pieces out end to end from `start`. Regions and light zones are left empty; the
+// track is open (closed is set by the caller once the layout is checked to close).
 Track build_track(const std::string& name, Pose2 start, const std::vector<PieceSpec>& pieces);
+
+// Whether arc length s (within the lap) lies in a region: [start, end), so that a sample on
+// a boundary belongs to one region only; the track's end belongs to the region ending there.
+inline bool window_holds(double s_mm, double lo_mm, double hi_mm, double track_length_mm) {
+  return s_mm >= lo_mm && (s_mm < hi_mm || (hi_mm >= track_length_mm && s_mm <= hi_mm));
+}
+inline bool region_holds(const TrackRegion& r, double s_mm, double track_length_mm) {
+  return window_holds(s_mm, r.s_start_mm, r.s_end_mm, track_length_mm);
+}
 
 // Pose on the centreline at arc length s (clamped to [0, length]). At a vertex the
 // heading is the one after the turn.
@@ -83,17 +96,25 @@ struct TrackProjection {
   double distance_mm = 0.0;   // |lateral_mm|
   int piece = -1;             // index of the piece the closest point lies on
   bool at_window_edge = false;  // near-projection: the closest point was cut by the window
+  // Open track: how far the point lies along the line beyond its start (< 0) or its end
+  // (> 0), when the closest point is that end; 0 when the point is beside the line.
+  double beyond_end_mm = 0.0;
 };
 
-// Closest centreline point over the whole track. Past either end of the track the end
+// Closest centreline point over the whole track. Past either end of an open track the end
 // point is the closest point (the line, and a magnetic strip, stop there).
 TrackProjection project_to_track(const Track& track, Vec2 p);
 
 // Closest centreline point with s restricted to [s_lo_mm, s_hi_mm]: a tracker that knows
 // where it was uses this so that a point near a sharp corner or a crossing cannot snap
-// onto a distant piece of the track.
+// onto a distant piece of the track. On a closed track the window may run across the
+// start line and s counts on over laps (s_mm lies in the window, not in [0, length)).
 TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm,
                                       double s_hi_mm);
+
+// Arc length on the track for s counted over laps: s mod length on a closed track,
+// clamped to [0, length] on an open one.
+double track_s_in_lap(const Track& track, double s_mm);
 
 // Unsigned distance from p to the nearest point of the centreline (sensor models).
 double distance_to_centreline_mm(const Track& track, Vec2 p);

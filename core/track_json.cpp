@@ -1,8 +1,13 @@
 #include "core/track_json.hpp"
 
 #include <cmath>
+#include <vector>
+#include <filesystem>
 
+#include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/json_reader.hpp"
+#include "core/telemetry.hpp"
 
 namespace magnav {
 
@@ -13,9 +18,60 @@ double signed_turn_rad(JsonObject& o) {
   return o.choice("direction", {"left", "right"}) == "left" ? angle : -angle;
 }
 
-PieceSpec read_piece(JsonObject o) {
+// The layout's pose after the pieces so far.
+Pose2 end_pose(const Pose2& start, const std::vector<PieceSpec>& specs) {
+  if (specs.empty()) return start;
+  const Track t = build_track("", start, specs);
+  return track_pose_at(t, t.length_mm);
+}
+
+// A polyline through points (world frame, mm) as straights joined by vertices, from the
+// pose the layout has reached, which must be at its first point.
+void append_polyline(std::vector<PieceSpec>& specs, Pose2& start, bool start_given, const std::vector<Vec2>& given,
+                     JsonObject& o) {
+  std::vector<Vec2> pts;
+  for (const Vec2& q : given) {
+    if (pts.empty() || norm(q - pts.back()) > 1e-6) pts.push_back(q);
+  }
+  if (pts.size() < 2) o.fail("points_mm", "a polyline needs at least two distinct points");
+  if (specs.empty() && !start_given) {
+    start = {pts[0], std::atan2(pts[1].y_mm - pts[0].y_mm, pts[1].x_mm - pts[0].x_mm)};
+  }
+  const Pose2 at = end_pose(start, specs);
+  if (const double gap = norm(pts[0] - at.position); gap > 1.0) {
+    o.fail("points_mm", format("the first point is %.1f mm from where the layout has got to (%.1f, %.1f)", gap, at.position.x_mm,
+                               at.position.y_mm));
+  }
+  double heading = at.heading_rad;
+  for (std::size_t k = 1; k < pts.size(); ++k) {
+    const Vec2 d = pts[k] - pts[k - 1];
+    const double h = std::atan2(d.y_mm, d.x_mm);
+    const double turn = wrap_angle_rad(h - heading);
+    if (std::abs(turn) >= kPi - 1e-9) o.fail("points_mm", format("the line turns back on itself at point %zu", k - 1));
+    if (std::abs(turn) > 1e-9) specs.push_back({PieceKind::vertex, 0.0, turn});
+    specs.push_back({PieceKind::straight, norm(d), 0.0});
+    heading = h;
+  }
+}
+
+std::vector<Vec2> read_points(JsonArray a) {
+  std::vector<Vec2> pts;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const JsonArray point = a.array(i);
+    if (point.size() != 2) point.fail_here("expected a point [x_mm, y_mm]");
+    pts.push_back({point.number(0), point.number(1)});
+  }
+  return pts;
+}
+
+void read_piece(JsonObject o, std::vector<PieceSpec>& specs, Pose2& start, bool start_given) {
   PieceSpec spec;
-  std::string kind = o.choice("kind", {"straight", "vertex", "arc"});
+  std::string kind = o.choice("kind", {"straight", "vertex", "arc", "polyline"});
+  if (kind == "polyline") {
+    append_polyline(specs, start, start_given, read_points(o.array("points_mm")), o);
+    o.finish();
+    return;
+  }
   if (kind == "straight") {
     spec.kind = PieceKind::straight;
     spec.length_mm = o.number("length_mm", Bounds::positive());
@@ -33,7 +89,19 @@ PieceSpec read_piece(JsonObject o) {
                            : o.number("length_mm", Bounds::positive());
   }
   o.finish();
-  return spec;
+  specs.push_back(spec);
+}
+
+// A loop must end where it starts: within 1 mm, and heading within 0.1 degrees (or turn
+// onto the start heading at a final vertex).
+void check_closes(const Track& t, const std::string& source) {
+  const Pose2 end = track_pose_at(t, t.length_mm);
+  const double gap = norm(end.position - t.start.position);
+  const double turn = std::abs(rad_to_deg(wrap_angle_rad(end.heading_rad - t.start.heading_rad)));
+  if (gap > 1.0 || turn > 0.1) {
+    throw InputError(source + ": /closed: the layout ends " + format("%.1f mm", gap) + " from its start and " +
+                     format("%.2f degrees", turn) + " off its heading (a loop must close within 1 mm and 0.1 degrees)");
+  }
 }
 
 TrackRegion read_region(JsonObject o, double length_mm) {
@@ -76,24 +144,37 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source) {
   JsonObject root(doc, source, "");
   std::string name = root.optional_string("name").value_or("track");
   root.optional_string("description");
-  JsonObject st = root.object("start");
-  Pose2 start{{st.number("x_mm"), st.number("y_mm")}, deg_to_rad(st.number_or("heading_deg", 0.0))};
-  st.finish();
+  const bool closed = root.boolean_or("closed", false);
+  Pose2 start;
+  const bool start_given = root.has("start");
+  if (start_given) {
+    JsonObject st = root.object("start");
+    start = {{st.number("x_mm"), st.number("y_mm")}, deg_to_rad(st.number_or("heading_deg", 0.0))};
+    st.finish();
+  }
 
   JsonArray pieces = root.array("pieces");
   if (pieces.size() == 0) pieces.fail_here("a track needs at least one piece");
   std::vector<PieceSpec> specs;
-  for (std::size_t i = 0; i < pieces.size(); ++i) specs.push_back(read_piece(pieces.object(i)));
-  if (specs.front().kind == PieceKind::vertex || specs.back().kind == PieceKind::vertex) {
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    if (!start_given && i == 0 && (!doc["pieces"][0].is_object() || doc["pieces"][0].value("kind", "") != "polyline")) {
+      root.fail("start", "missing required key (only a track that begins with a polyline may leave it out)");
+    }
+    read_piece(pieces.object(i), specs, start, start_given);
+  }
+  // A loop may end on a vertex that turns it back onto its start heading.
+  if (specs.front().kind == PieceKind::vertex || (specs.back().kind == PieceKind::vertex && !closed)) {
     pieces.fail_here("a track cannot start or end on a vertex");
   }
   for (std::size_t i = 1; i < specs.size(); ++i) {
     if (specs[i].kind == PieceKind::vertex && specs[i - 1].kind == PieceKind::vertex) {
-      pieces.object(i).fail_here("two vertices in a row: merge them into one");
+      pieces.fail_here("two vertices in a row: merge them into one");
     }
   }
 
   Track track = build_track(name, start, specs);
+  if (closed) check_closes(track, source);
+  track.closed = closed;
   track.line_width_mm = root.number_or("line_width_mm", 15.0, Bounds::positive());
   track.ambient_lux = root.number_or("ambient_lux", 500.0, Bounds::non_negative());
   if (auto regions = root.optional_array("regions")) {
@@ -110,13 +191,55 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source) {
   return track;
 }
 
+Track track_from_points_csv(const std::string& path) {
+  TelemetryReadOptions xy = TelemetryReadOptions::contract_only();
+  xy.require_time = false;
+  const TelemetryTable t = read_telemetry_csv(path, xy);
+  const auto* x = t.column(TelemetryColumn::x_mm);
+  const auto* y = t.column(TelemetryColumn::y_mm);
+  if (!x || !y) throw InputError(path + ": a track of points needs columns x_mm and y_mm (or x_m and y_m)");
+  std::vector<Vec2> pts;
+  for (std::size_t i = 0; i < x->size(); ++i) {
+    if (!std::isfinite((*x)[i]) || !std::isfinite((*y)[i])) {
+      throw InputError(path + ": point " + std::to_string(i + 1) + " has no x or y");
+    }
+    pts.push_back({(*x)[i], (*y)[i]});
+  }
+  // Back to its first point (within 1 mm): a loop, closed by a last segment and a corner.
+  const bool closed = pts.size() > 3 && norm(pts.back() - pts.front()) <= 1.0;
+  if (closed) pts.back() = pts.front();
+  nlohmann::json points = nlohmann::json::array();
+  for (const Vec2& q : pts) points.push_back({q.x_mm, q.y_mm});
+  nlohmann::json doc = {{"name", std::filesystem::path(path).stem().string()},
+                        {"pieces", {{{"kind", "polyline"}, {"points_mm", points}}}}};
+  Track track = track_from_json(doc, path);
+  if (closed) {
+    // Turn onto the start heading at the start point, so that the loop has no kink the
+    // projection would miss.
+    const Pose2 end = track_pose_at(track, track.length_mm);
+    const double turn = wrap_angle_rad(track.start.heading_rad - end.heading_rad);
+    std::vector<PieceSpec> specs;
+    for (const TrackPiece& p : track.pieces) specs.push_back({p.kind, p.s_end_mm - p.s_start_mm, p.turn_rad});
+    if (std::abs(turn) > 1e-9) specs.push_back({PieceKind::vertex, 0.0, turn});
+    Track loop = build_track(track.name, track.start, specs);
+    loop.line_width_mm = track.line_width_mm;
+    loop.ambient_lux = track.ambient_lux;
+    check_closes(loop, path);
+    loop.closed = true;
+    return loop;
+  }
+  return track;
+}
+
 Track load_track_file(const std::string& path) {
+  if (std::filesystem::path(path).extension() == ".csv") return track_from_points_csv(path);
   return track_from_json(parse_json_file(path), path);
 }
 
 nlohmann::json track_info_json(const Track& track) {
   nlohmann::json j;
   j["name"] = track.name;
+  if (track.closed) j["closed"] = true;
   j["length_mm"] = track.length_mm;
   j["line_width_mm"] = track.line_width_mm;
   j["ambient_lux"] = track.ambient_lux;

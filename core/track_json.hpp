@@ -10,8 +10,11 @@
 
 namespace magnav {
 
-// Throws InputError naming the file and JSON path of the first problem found.
+// Throws InputError naming the file and JSON path of the first problem found. A .csv file
+// is a path of points (columns x_mm, y_mm or x_m, y_m): one polyline, a loop when its last
+// point is back at its first.
 Track load_track_file(const std::string& path);
+Track track_from_points_csv(const std::string& path);
 Track track_from_json(const nlohmann::json& doc, const std::string& source_name);
 
 // length_mm, pieces (kind, s range, geometry), regions and light zones.

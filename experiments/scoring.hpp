@@ -11,6 +11,7 @@
 #include "analysis/align.hpp"
 #include "analysis/metrics.hpp"
 #include "analysis/analyze.hpp"
+#include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
 #include "sim/run_result.hpp"
 #include "sim/scenario.hpp"

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "analysis/analyze_job.hpp"
 #include "analysis/report.hpp"
@@ -15,9 +16,11 @@ namespace {
 struct AnalyzeArgs {
   AnalyzeJob job;
   std::string channel = "auto";
+  std::vector<std::string> renames;
 };
 
 int run_analyze(AnalyzeArgs a) {
+  for (const std::string& r : a.renames) a.job.options.renames.push_back(parse_rename(r));
   a.job.options.align.channel = a.channel == "true"        ? ErrorChannel::truth
                                 : a.channel == "estimated" ? ErrorChannel::estimated
                                                            : ErrorChannel::automatic;
@@ -43,6 +46,7 @@ int run_check(const std::string& metrics_path, const std::string& limits_path) {
 void add_analyze_commands(CLI::App& app, Action& action) {
   auto a = std::make_shared<AnalyzeArgs>();
   MetricsOptions& m = a->job.options.metrics;
+  AlignOptions& al = a->job.options.align;
   CLI::App* an = app.add_subcommand("analyze", "Deviation per track segment, Table I and metrics.json from telemetry");
   an->add_option("LOGS", a->job.logs, "telemetry CSV files (one run each)")->required()->check(CLI::ExistingFile);
   an->add_option("--track", a->job.track, "track JSON file")->required();
@@ -59,7 +63,18 @@ void add_analyze_commands(CLI::App& app, Action& action) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   an->add_option("--steady-skip-mm", m.steady_skip_mm, "curve steady state starts this far into the curve")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  an->add_option("--sensor-lead-mm", a->job.options.align.sensor_lead_mm, "added to s_odom_mm for logs without a pose")
+  an->add_option("--completion-tolerance-mm", m.completion_tolerance_mm, "an open track counts as completed this close to its end")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  an->add_option("--distance-gate-mm", al.gate_distance_mm, "a sample farther than this from the line is off it (not scored)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  an->add_option("--heading-gate-deg", al.gate_heading_deg, "a heading this far off the line's is against it (not scored)")
+      ->check(CLI::Range(0.0, 180.0))->capture_default_str();
+  an->add_option("--start-distance-mm", al.start_distance_mm, "open track: the log's first pose at most this far from its start")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  an->add_option("--t-start", al.t_start_s, "leave out the samples before this time (s)");
+  an->add_option("--t-end", al.t_end_s, "leave out the samples after this time (s)");
+  an->add_option("--rename", a->renames, "NEW=OLD: read the log's column OLD as NEW (repeat), e.g. x_m=odom_x");
+  an->add_option("--sensor-lead-mm", al.sensor_lead_mm, "added to s_odom_mm for logs without a pose")
       ->capture_default_str();
   an->callback([&action, a] { action = [a] { return run_analyze(*a); }; });
 

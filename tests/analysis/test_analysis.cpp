@@ -5,6 +5,7 @@
 
 #include "analysis/analyze.hpp"
 #include "analysis/limits.hpp"
+#include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
 #include "core/error.hpp"
 #include "core/track_json.hpp"
@@ -131,6 +132,7 @@ TEST(Analysis, LineLostLongEnoughEndsTheRunAtTheOnset) {
 
 TEST(Analysis, FallIsDetectedFromPitch) {
   SyntheticLog spec;
+  spec.e_true = [](double s, double) { return std::sin(s / 50); };
   spec.pitch_deg = [](double t) { return t < 5 ? 0.5 * std::sin(t) : 50.0; };
   RunMetrics m = analyze(make_log(paper(), spec));
   EXPECT_EQ(m.status, RunStatus::fell);
@@ -140,6 +142,7 @@ TEST(Analysis, FallIsDetectedFromPitch) {
 
 TEST(Analysis, PitchStdOverTheRun) {
   SyntheticLog spec;
+  spec.e_true = [](double s, double) { return std::sin(s / 50); };
   spec.pitch_deg = [](double t) { return 0.8 * std::sin(2 * kPi * t); };
   spec.s_end_mm = 140.0 * 19;
   RunMetrics m = analyze(make_log(paper(), spec));
@@ -212,7 +215,7 @@ TEST(Analysis, RefusesLogsItCannotTrust) {
   SyntheticLog ms;
   ms.dt_s = 5.0;  // milliseconds written into t_s
   ms.speed_mm_s = 0.14;
-  EXPECT_NE(refusal(make_log(paper(), ms), paper()).find("looks like milliseconds"), std::string::npos);
+  EXPECT_NE(refusal(make_log(paper(), ms), paper()).find("is the clock in milliseconds? name the column t_ms"), std::string::npos);
 
   SyntheticLog posed;
   posed.pose = true;
@@ -273,6 +276,7 @@ TEST(MetricsJson, ReadingBackAndWritingAgainGivesTheSameDocument) {
   both.pitch_deg = [](double t) { return 0.4 * std::sin(t); };
   SyntheticLog lost;
   lost.s_end_mm = 789;
+  lost.e_true = [](double s, double) { return std::cos(s / 70); };
   for (const SyntheticLog& spec : {both, lost}) {
     const RunMetrics m = analyze(make_log(paper(), spec));
     const nlohmann::json j = metrics_to_json(m, {"run", "run.csv", "paper.json"});

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -24,6 +25,7 @@ class CliAnalyze : public ::testing::Test {
     write_telemetry_csv(dir.file("magnetic.csv"), make_log(track, ok));
     test::SyntheticLog ir;
     ir.s_end_mm = 789;
+    ir.e_true = [](double s, double) { return 2 * std::sin(s / 60); };
     write_telemetry_csv(dir.file("ir.csv"), make_log(track, ir));
     test::SyntheticLog posed;
     posed.pose = true;

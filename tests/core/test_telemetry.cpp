@@ -9,15 +9,16 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "core/geometry.hpp"
 #include "core/telemetry.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace magnav {
 namespace {
 
-std::string parse_error(const std::string& text) {
+std::string parse_error(const std::string& text, const TelemetryReadOptions& options = {}) {
   try {
-    parse_telemetry_csv(text, "log.csv");
+    parse_telemetry_csv(text, "log.csv", options);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -97,12 +98,12 @@ TEST(Telemetry, HeaderDrivenOptionalAndExtraColumns) {
   EXPECT_FALSE(t.has("x_mm"));
   EXPECT_DOUBLE_EQ((*t.column("e_est_mm"))[1], -1.25);
   EXPECT_DOUBLE_EQ((*t.column("s_odom_mm"))[1], 2.8);
-  TelemetryTable ignored = parse_telemetry_csv(text, "log.csv", {.keep_extra_columns = false});
+  TelemetryTable ignored = parse_telemetry_csv(text, "log.csv", TelemetryReadOptions::contract_only());
   EXPECT_FALSE(ignored.has("mode"));
   EXPECT_EQ(ignored.names.size(), 3u);
   EXPECT_DOUBLE_EQ((*ignored.column("t_s"))[1], 0.02);
   // Without keeping them, extra columns are not even parsed.
-  EXPECT_NO_THROW(parse_telemetry_csv("t_s,e_est_mm,mode\n0,1,fast\n", "x", {.keep_extra_columns = false}));
+  EXPECT_NO_THROW(parse_telemetry_csv("t_s,e_est_mm,mode\n0,1,fast\n", "x", TelemetryReadOptions::contract_only()));
 }
 
 TEST(Telemetry, LastLineWithoutNewlineIsAcceptedWhenComplete) {
@@ -115,24 +116,55 @@ TEST(Telemetry, EachBadInputNamesFileLineAndColumn) {
   const Case cases[] = {
       {"", "log.csv: empty file (no header line)"},
       {"# only a comment\n\n", "log.csv: empty file"},
-      {"t_s,x_mm\n0,1\n", "log.csv:1: missing required column: need 'e_true_mm' or 'e_est_mm'"},
-      {"x_mm,e_true_mm\n0,1\n", "log.csv:1: missing required column 't_s'"},
+      {"x_mm,e_true_mm\n0,1\n", "log.csv:1: missing required column 't_s' (or 't_ms')"},
       {"t_s,e_true_mm,t_s\n", "log.csv:1:15: duplicate column 't_s'"},
       {"t_s,,e_true_mm\n", "log.csv:1:5: empty column name"},
       {"t_s,e_true_mm\n0,1\n0.1,abc\n", "log.csv:3:5: non-numeric value 'abc' in column 'e_true_mm'"},
-      {"t_s,e_true_mm\n0,1\n0.1,nan\n", "log.csv:3:5: non-finite value 'nan' in column 'e_true_mm'"},
+      {"t_s,e_true_mm\n0,1\nnan,1\n", "log.csv:3:1: non-finite value 'nan' in column 't_s'"},
       {"t_s,e_true_mm\n0,inf\n", "log.csv:2:3: non-finite value 'inf'"},
       {"t_s,e_true_mm\n0,1\n0.1,1,2\n", "log.csv:3: expected 2 fields, got 3"},
       {"t_s,e_true_mm\n0,1\n0.1\n", "log.csv:3: expected 2 fields, got 1"},
       {"t_s,e_true_mm,x_mm\n0,1,2\n0.1,2", "log.csv:3: truncated last line (2 of 3 fields)"},
       {"t_s,e_true_mm\n0.2,1\n0.1,1\n", "log.csv:3:1: time goes backwards"},
-      {"t_s,e_true_mm\n0.2,\n", "log.csv:2:5: empty field in column 'e_true_mm'"},
+      {"t_s,e_true_mm\n,1\n", "log.csv:2:1: empty field in column 't_s'"},
+      {"t_s,x_m,x_mm\n0,1,2\n", "log.csv: columns 'x_m' and 'x_mm' give the same quantity: keep one"},
       {"t_s,e_true_mm\n0.2,1e999\n", "log.csv:2:5: non-numeric value '1e999'"},
   };
   for (const Case& c : cases) {
     std::string err = parse_error(c.text);
     EXPECT_NE(err.find(c.expect), std::string::npos) << "got: '" << err << "'\nwanted: " << c.expect;
   }
+}
+
+// A robot's own log: its units by suffix, its names mapped, its gaps left empty.
+TEST(Telemetry, UnitsBySuffixRenamesAndMissingCells) {
+  const std::string text = "time_ms,odom_x,y_m,heading_deg,pitch_rad,e_est_mm\n1000,0.5,-0.25,90,0.1,\n1020,0.6,,180,0.2,NaN\n";
+  TelemetryReadOptions o;
+  o.renames = {{"t_ms", "time_ms"}, {"x_m", "odom_x"}};
+  const TelemetryTable t = parse_telemetry_csv(text, "log.csv", o);
+  ASSERT_NE(t.column(TelemetryColumn::t_s), nullptr);
+  EXPECT_DOUBLE_EQ((*t.column(TelemetryColumn::t_s))[1], 1.02);
+  EXPECT_DOUBLE_EQ((*t.column(TelemetryColumn::x_mm))[0], 500.0);
+  EXPECT_DOUBLE_EQ((*t.column(TelemetryColumn::y_mm))[0], -250.0);
+  EXPECT_TRUE(std::isnan((*t.column(TelemetryColumn::y_mm))[1])) << "an empty cell is a missing value";
+  EXPECT_DOUBLE_EQ((*t.column(TelemetryColumn::heading_rad))[1], kPi);
+  EXPECT_NEAR((*t.column(TelemetryColumn::pitch_deg))[0], 5.729578, 1e-6);
+  EXPECT_TRUE(std::isnan((*t.column(TelemetryColumn::e_est_mm))[1]));
+  EXPECT_FALSE(t.has("time_ms"));
+  // A rename of a column the log does not have is refused, not ignored.
+  o.renames.push_back({"sx_mm", "sensor_x"});
+  EXPECT_NE(parse_error(text, o).find("log.csv:1: --rename sx_mm=sensor_x: no column 'sensor_x' in the header"), std::string::npos);
+  // A pose log needs no error column.
+  EXPECT_EQ(parse_telemetry_csv("t_s,x_mm,y_mm\n0,1,2\n", "log.csv").rows(), 1u);
+  // Missing values go out as nan and come back missing.
+  TelemetryTable w;
+  w.add_column("t_s");
+  w.add_column("e_est_mm");
+  w.columns[0] = {0.0, 0.1};
+  w.columns[1] = {NAN, 2.0};
+  const TelemetryTable back = parse_telemetry_csv(format_telemetry_csv(w), "w.csv");
+  EXPECT_TRUE(std::isnan(back.columns[1][0]));
+  EXPECT_EQ(back.columns[1][1], 2.0);
 }
 
 TEST(Telemetry, MissingFileIsAnInputError) {

@@ -88,21 +88,30 @@ TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
 // The physics step is small enough: the paper runs' metrics at the default 500 Hz agree
 // with 4 kHz (the stepper command is resolved inside each step, so the STEP staircase
 // does not alias with the step size). Means over seeds: the IR loop's three-level
-// comparator makes single runs sensitive to the last bit.
+// comparator makes single runs sensitive to the last bit, so a change of step gives
+// another draw from the same spread (RMSE sd ~0.2 mm a run); 12 seeds keep the means'
+// noise under the 3 % band (measured: 0.5 % apart).
 TEST(SimRuns, MetricsConvergeInThePhysicsRate) {
-  for (const auto& [sc, tol] : {std::pair{"paper-magnetic.json", 0.01}, std::pair{"paper-ir.json", 0.03}}) {
+  struct Case {
+    const char* scenario;
+    double tol;
+    int seeds;
+  };
+  for (const Case& c : {Case{"paper-magnetic.json", 0.01, 5}, Case{"paper-ir.json", 0.03, 12}}) {
     double turn[2] = {}, rmse[2] = {}, pitch[2] = {}, dist[2] = {};
-    for (int seed = 1; seed <= 5; ++seed) {
+    const double n = c.seeds;
+    for (int seed = 1; seed <= c.seeds; ++seed) {
       for (int k = 0; k < 2; ++k) {
-        const Outcome o = simulate(sc, {{"seed", seed}, {"physics_rate_hz", k == 1 ? 4000 : 500}});
-        turn[k] += *o.metrics.primary.turn90.stats.max_abs_mm / 5;
-        rmse[k] += *o.metrics.primary.overall.rmse_mm / 5;
-        pitch[k] += *o.metrics.pitch_std_deg / 5;
-        dist[k] += o.metrics.distance_mm / 5;
+        const Outcome o = simulate(c.scenario, {{"seed", seed}, {"physics_rate_hz", k == 1 ? 4000 : 500}});
+        turn[k] += *o.metrics.primary.turn90.stats.max_abs_mm / n;
+        rmse[k] += *o.metrics.primary.overall.rmse_mm / n;
+        pitch[k] += *o.metrics.pitch_std_deg / n;
+        dist[k] += o.metrics.distance_mm / n;
       }
     }
-    EXPECT_NEAR(turn[0], turn[1], tol * turn[1]) << sc << " " << turn[0] << " " << turn[1];
-    EXPECT_NEAR(rmse[0], rmse[1], tol * rmse[1]) << sc << " " << rmse[0] << " " << rmse[1];
+    const std::string sc = c.scenario;
+    EXPECT_NEAR(turn[0], turn[1], c.tol * turn[1]) << sc << " " << turn[0] << " " << turn[1];
+    EXPECT_NEAR(rmse[0], rmse[1], c.tol * rmse[1]) << sc << " " << rmse[0] << " " << rmse[1];
     EXPECT_NEAR(pitch[0], pitch[1], 0.02) << sc;
     EXPECT_NEAR(dist[0], dist[1], 5) << sc;
   }

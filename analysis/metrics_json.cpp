@@ -1,0 +1,311 @@
+#include "analysis/metrics_json.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+
+namespace magnav {
+
+namespace {
+
+constexpr RegionKind kKinds[] = {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve};
+
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+// An unbounded time window is written as null.
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json stats_json(const ErrorStats& s) {
+  return {{"max_abs_mm", opt(s.max_abs_mm)},       {"rmse_mm", opt(s.rmse_mm)},
+          {"mean_abs_mm", opt(s.mean_abs_mm)},     {"mean_signed_mm", opt(s.mean_signed_mm)},
+          {"median_abs_mm", opt(s.median_abs_mm)}, {"std_mm", opt(s.std_mm)},
+          {"sample_mean_abs_mm", opt(s.sample_mean_abs_mm)}, {"samples", s.samples}, {"time_s", s.time_s}};
+}
+
+nlohmann::json channel_json(const ChannelMetrics& c, bool closed) {
+  nlohmann::json j;
+  j["error_channel"] = c.channel;
+  nlohmann::json overall = stats_json(c.overall);
+  overall["iae_mm_s"] = c.overall.samples ? nlohmann::json(c.overall.iae_mm_s) : nlohmann::json(nullptr);
+  j["overall"] = overall;
+  nlohmann::json by_kind;
+  for (RegionKind k : kKinds) {
+    const KindMetrics& km = kind_metrics(c, k);
+    nlohmann::json e = stats_json(km.stats);
+    if (k == RegionKind::curve) e["steady_state_mm"] = opt(km.steady_state_mm);
+    by_kind[region_kind_name(k)] = e;
+  }
+  j["by_kind"] = by_kind;
+  nlohmann::json segs = nlohmann::json::array();
+  for (const SegmentMetrics& s : c.segments) {
+    nlohmann::json e = stats_json(s.stats);
+    e["name"] = s.name;
+    e["kind"] = region_kind_name(s.kind);
+    if (closed) e["lap"] = s.lap;
+    e["s_start_mm"] = s.s_start_mm;
+    e["s_end_mm"] = s.s_end_mm;
+    e["completed"] = s.completed;
+    if (s.kind == RegionKind::curve) e["steady_state_mm"] = opt(s.steady_state_mm);
+    segs.push_back(e);
+  }
+  j["segments"] = segs;
+  if (closed) {
+    nlohmann::json laps = nlohmann::json::array();
+    for (const LapMetrics& l : c.laps) {
+      laps.push_back({{"lap", l.lap},
+                      {"t_start_s", l.t_start_s},
+                      {"t_end_s", l.t_end_s},
+                      {"complete", l.complete},
+                      {"rmse_mm", opt(l.stats.rmse_mm)},
+                      {"mean_abs_mm", opt(l.stats.mean_abs_mm)},
+                      {"max_abs_mm", opt(l.stats.max_abs_mm)},
+                      {"samples", l.stats.samples}});
+    }
+    j["laps"] = laps;
+  }
+  return j;
+}
+
+// A strict reader of the fields metrics_to_json writes; errors name the JSON path.
+class MetricsReader {
+ public:
+  explicit MetricsReader(const std::string& source) : source_(source) {}
+  const nlohmann::json& at(const nlohmann::json& j, const char* key, const std::string& path) const {
+    if (!j.is_object() || !j.contains(key)) fail(path + "/" + key, "missing");
+    return j[key];
+  }
+  double number(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (!v.is_number()) fail(path + "/" + key, "expected a number");
+    return v.get<double>();
+  }
+  std::optional<double> optional_number(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (v.is_null()) return std::nullopt;
+    if (!v.is_number()) fail(path + "/" + key, "expected a number or null");
+    return v.get<double>();
+  }
+  std::size_t count(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (!v.is_number_unsigned()) fail(path + "/" + key, "expected a count");
+    return v.get<std::size_t>();
+  }
+  int integer(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (!v.is_number_integer()) fail(path + "/" + key, "expected an integer");
+    return v.get<int>();
+  }
+  bool boolean(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (!v.is_boolean()) fail(path + "/" + key, "expected a boolean");
+    return v.get<bool>();
+  }
+  std::string text(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (!v.is_string()) fail(path + "/" + key, "expected a string");
+    return v.get<std::string>();
+  }
+  [[noreturn]] void fail(const std::string& path, const std::string& why) const {
+    throw InputError(source_ + ": " + path + ": " + why);
+  }
+
+  ErrorStats stats(const nlohmann::json& j, const std::string& path) const {
+    ErrorStats s;
+    s.max_abs_mm = optional_number(j, "max_abs_mm", path);
+    s.rmse_mm = optional_number(j, "rmse_mm", path);
+    s.mean_abs_mm = optional_number(j, "mean_abs_mm", path);
+    s.mean_signed_mm = optional_number(j, "mean_signed_mm", path);
+    s.median_abs_mm = optional_number(j, "median_abs_mm", path);
+    s.std_mm = optional_number(j, "std_mm", path);
+    s.sample_mean_abs_mm = optional_number(j, "sample_mean_abs_mm", path);
+    s.samples = count(j, "samples", path);
+    s.time_s = number(j, "time_s", path);
+    return s;
+  }
+
+  RegionKind kind(const nlohmann::json& j, const std::string& path) const {
+    const std::string name = text(j, "kind", path);
+    for (RegionKind k : kKinds) {
+      if (name == region_kind_name(k)) return k;
+    }
+    fail(path + "/kind", "unknown region kind \"" + name + "\"");
+  }
+
+  // One channel: its overall and per-kind figures, and the segments and laps when present.
+  ChannelMetrics channel(const nlohmann::json& j, const std::string& path, bool closed) const {
+    ChannelMetrics c;
+    c.channel = text(j, "error_channel", path);
+    c.overall = stats(at(j, "overall", path), path + "/overall");
+    if (const auto iae = optional_number(at(j, "overall", path), "iae_mm_s", path + "/overall")) c.overall.iae_mm_s = *iae;
+    const nlohmann::json& by_kind = at(j, "by_kind", path);
+    for (RegionKind k : kKinds) {
+      const std::string kp = path + "/by_kind/" + region_kind_name(k);
+      const nlohmann::json& e = at(by_kind, region_kind_name(k), path + "/by_kind");
+      KindMetrics& km = k == RegionKind::straight ? c.straight : k == RegionKind::turn90 ? c.turn90
+                        : k == RegionKind::light_zone ? c.light_zone : c.curve;
+      km.stats = stats(e, kp);
+      if (k == RegionKind::curve) km.steady_state_mm = optional_number(e, "steady_state_mm", kp);
+    }
+    if (j.contains("segments")) {
+      const nlohmann::json& segs = j["segments"];
+      if (!segs.is_array()) fail(path + "/segments", "expected an array");
+      for (std::size_t i = 0; i < segs.size(); ++i) {
+        const std::string sp = path + "/segments/" + std::to_string(i);
+        SegmentMetrics seg;
+        seg.name = text(segs[i], "name", sp);
+        seg.kind = kind(segs[i], sp);
+        seg.lap = closed ? integer(segs[i], "lap", sp) : -1;
+        seg.s_start_mm = number(segs[i], "s_start_mm", sp);
+        seg.s_end_mm = number(segs[i], "s_end_mm", sp);
+        seg.completed = boolean(segs[i], "completed", sp);
+        seg.stats = stats(segs[i], sp);
+        if (seg.kind == RegionKind::curve) seg.steady_state_mm = optional_number(segs[i], "steady_state_mm", sp);
+        c.segments.push_back(seg);
+      }
+    }
+    if (closed && j.contains("laps")) {
+      const nlohmann::json& laps = j["laps"];
+      if (!laps.is_array()) fail(path + "/laps", "expected an array");
+      for (std::size_t i = 0; i < laps.size(); ++i) {
+        const std::string lp = path + "/laps/" + std::to_string(i);
+        LapMetrics l;
+        l.lap = integer(laps[i], "lap", lp);
+        l.t_start_s = number(laps[i], "t_start_s", lp);
+        l.t_end_s = number(laps[i], "t_end_s", lp);
+        l.complete = boolean(laps[i], "complete", lp);
+        l.stats.rmse_mm = optional_number(laps[i], "rmse_mm", lp);
+        l.stats.mean_abs_mm = optional_number(laps[i], "mean_abs_mm", lp);
+        l.stats.max_abs_mm = optional_number(laps[i], "max_abs_mm", lp);
+        l.stats.samples = count(laps[i], "samples", lp);
+        c.laps.push_back(l);
+      }
+    }
+    return c;
+  }
+
+ private:
+  const std::string& source_;
+};
+
+double finite_or_infinite(const MetricsReader& r, const nlohmann::json& j, const char* key, const std::string& path, double inf) {
+  const auto v = r.optional_number(j, key, path);
+  return v ? *v : inf;
+}
+
+}  // namespace
+
+nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
+  nlohmann::json j = channel_json(m.primary, m.closed);
+  j["schema_version"] = kMetricsSchemaVersion;
+  j["name"] = in.name;
+  j["inputs"] = {{"telemetry", in.telemetry}, {"track", in.track}};
+  j["status"] = run_status_name(m.status);
+  j["status_reason"] = m.status_reason;
+  j["distance_mm"] = m.distance_mm;
+  j["max_s_mm"] = m.max_s_mm;
+  j["track_length_mm"] = m.track_length_mm;
+  j["closed"] = m.closed;
+  if (m.closed) j["laps_completed"] = m.laps_completed;
+  j["duration_s"] = m.duration_s;
+  j["s_source"] = m.s_source;
+  j["samples"] = {{"total", m.samples_total}, {"used", m.samples_used}, {"scored", m.samples_scored}};
+  j["outside"] = {{"before_start", m.outside.before_start},
+                  {"after_end", m.outside.after_end},
+                  {"off_line", m.outside.off_line},
+                  {"against_heading", m.outside.against_heading},
+                  {"no_position", m.outside.no_position}};
+  j["pitch"] = {{"std_deg", opt(m.pitch_std_deg)}, {"max_abs_deg", opt(m.pitch_max_abs_deg)}, {"source", m.pitch_source}};
+  j["heading_error"] = m.heading ? nlohmann::json{{"samples", m.heading->samples},
+                                                  {"rms_deg", opt(m.heading->rms_deg)},
+                                                  {"max_abs_deg", opt(m.heading->max_abs_deg)}}
+                                 : nlohmann::json(nullptr);
+  const MetricsOptions& mo = m.gates.metrics;
+  const AlignOptions& ao = m.gates.align;
+  j["options"] = {{"lost_threshold_mm", mo.end.lost_threshold_mm},
+                  {"lost_time_s", mo.end.lost_time_s},
+                  {"fall_deg", mo.end.fall_deg},
+                  {"steady_skip_mm", mo.steady_skip_mm},
+                  {"completion_tolerance_mm", mo.completion_tolerance_mm},
+                  {"distance_gate_mm", ao.gate_distance_mm},
+                  {"heading_gate_deg", ao.gate_heading_deg},
+                  {"start_distance_mm", ao.start_distance_mm},
+                  {"sensor_lead_mm", ao.sensor_lead_mm},
+                  {"t_start_s", finite_or_null(ao.t_start_s)},
+                  {"t_end_s", finite_or_null(ao.t_end_s)}};
+  nlohmann::json by_channel;
+  by_channel[m.primary.channel] = channel_json(m.primary, m.closed);
+  if (m.other) by_channel[m.other->channel] = channel_json(*m.other, m.closed);
+  for (auto& [k, v] : by_channel.items()) {
+    v.erase("segments");
+    v.erase("laps");
+  }
+  j["by_channel"] = by_channel;
+  return j;
+}
+
+RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source, RunInputs* inputs) {
+  const MetricsReader r(source);
+  if (!j.is_object()) r.fail("/", "expected a metrics object");
+  RunMetrics m;
+  const std::string status = r.text(j, "status", "");
+  const auto parsed = run_status_from_name(status);
+  if (!parsed) r.fail("/status", "expected completed, track_lost or fell (got \"" + status + "\")");
+  m.status = *parsed;
+  m.status_reason = r.text(j, "status_reason", "");
+  m.distance_mm = r.number(j, "distance_mm", "");
+  m.max_s_mm = r.number(j, "max_s_mm", "");
+  m.track_length_mm = r.number(j, "track_length_mm", "");
+  m.closed = r.boolean(j, "closed", "");
+  if (m.closed) m.laps_completed = r.integer(j, "laps_completed", "");
+  m.duration_s = r.number(j, "duration_s", "");
+  m.s_source = r.text(j, "s_source", "");
+  const nlohmann::json& samples = r.at(j, "samples", "");
+  m.samples_total = r.count(samples, "total", "/samples");
+  m.samples_used = r.count(samples, "used", "/samples");
+  m.samples_scored = r.count(samples, "scored", "/samples");
+  const nlohmann::json& outside = r.at(j, "outside", "");
+  m.outside.before_start = r.count(outside, "before_start", "/outside");
+  m.outside.after_end = r.count(outside, "after_end", "/outside");
+  m.outside.off_line = r.count(outside, "off_line", "/outside");
+  m.outside.against_heading = r.count(outside, "against_heading", "/outside");
+  m.outside.no_position = r.count(outside, "no_position", "/outside");
+  const nlohmann::json& pitch = r.at(j, "pitch", "");
+  m.pitch_std_deg = r.optional_number(pitch, "std_deg", "/pitch");
+  m.pitch_max_abs_deg = r.optional_number(pitch, "max_abs_deg", "/pitch");
+  m.pitch_source = r.text(pitch, "source", "/pitch");
+  if (const nlohmann::json& h = r.at(j, "heading_error", ""); !h.is_null()) {
+    HeadingStats hs;
+    hs.samples = r.count(h, "samples", "/heading_error");
+    hs.rms_deg = r.optional_number(h, "rms_deg", "/heading_error");
+    hs.max_abs_deg = r.optional_number(h, "max_abs_deg", "/heading_error");
+    m.heading = hs;
+  }
+  const nlohmann::json& o = r.at(j, "options", "");
+  MetricsOptions& mo = m.gates.metrics;
+  AlignOptions& ao = m.gates.align;
+  mo.end.lost_threshold_mm = r.number(o, "lost_threshold_mm", "/options");
+  mo.end.lost_time_s = r.number(o, "lost_time_s", "/options");
+  mo.end.fall_deg = r.number(o, "fall_deg", "/options");
+  mo.steady_skip_mm = r.number(o, "steady_skip_mm", "/options");
+  mo.completion_tolerance_mm = r.number(o, "completion_tolerance_mm", "/options");
+  ao.gate_distance_mm = r.number(o, "distance_gate_mm", "/options");
+  ao.gate_heading_deg = r.number(o, "heading_gate_deg", "/options");
+  ao.start_distance_mm = r.number(o, "start_distance_mm", "/options");
+  ao.sensor_lead_mm = r.number(o, "sensor_lead_mm", "/options");
+  ao.t_start_s = finite_or_infinite(r, o, "t_start_s", "/options", -std::numeric_limits<double>::infinity());
+  ao.t_end_s = finite_or_infinite(r, o, "t_end_s", "/options", std::numeric_limits<double>::infinity());
+  m.primary = r.channel(j, "", m.closed);
+  const nlohmann::json& by_channel = r.at(j, "by_channel", "");
+  for (auto it = by_channel.begin(); it != by_channel.end(); ++it) {
+    if (it.key() != m.primary.channel) m.other = r.channel(it.value(), "/by_channel/" + it.key(), m.closed);
+  }
+  if (inputs) {
+    inputs->name = r.text(j, "name", "");
+    const nlohmann::json& in = r.at(j, "inputs", "");
+    inputs->telemetry = r.text(in, "telemetry", "/inputs");
+    inputs->track = r.text(in, "track", "/inputs");
+  }
+  return m;
+}
+
+}  // namespace magnav
