@@ -133,6 +133,11 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
   run.s_mm.reserve(n);
   run.lap.reserve(n);
   run.e_mm.reserve(n);
+  if (!run.other_channel.empty()) run.e_other_mm.reserve(n);
+  if (truth_available) run.e_true_mm.reserve(n);
+  if (c.heading) run.heading_err_rad.reserve(n);
+  if (c.pitch) run.pitch_deg.reserve(n);
+  if (c.lost) run.lost_flag.reserve(n);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double L = track.length_mm;
   double s_prev = 0.0, t_prev = t[first], path_mm = 0.0;
@@ -150,8 +155,9 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
         last_pose = q, have_last = true;
         TrackProjection pr;
         if (!started) {
-          // The first pose: anywhere on a loop; on an open track near its start.
-          if (!track.closed) {
+          // The first pose: anywhere on a loop, or in a log trimmed to start later; on an
+          // open track, near its start.
+          if (!track.closed && first == 0) {
             const double from_start = norm(q - track.start.position);
             if (from_start > opt.start_distance_mm) {
               refuse(source, format("the log starts %.0f mm from the start of track '%s' (at most %.0f: "

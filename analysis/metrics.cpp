@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 
 #include "core/format.hpp"
@@ -35,11 +36,6 @@ class StatsAccumulator {
     sum_e_ += e;
     sum_abs_ += a;
     sum_sq_ += e * e;
-    abs_.push_back(a);
-    // Welford: the spread of e without cancellation.
-    const double d = e - welford_mean_;
-    welford_mean_ += d / static_cast<double>(samples_);
-    welford_m2_ += d * (e - welford_mean_);
   }
   void add_interval(double e0, double e1, double dt) {
     time_ += dt;
@@ -64,11 +60,11 @@ class StatsAccumulator {
       s.mean_abs_mm = sum_abs_ / n;
       s.mean_signed_mm = sum_e_ / n;
     }
-    s.median_abs_mm = median_of(abs_);
-    s.std_mm = std::sqrt(welford_m2_ / n);
     s.sample_mean_abs_mm = sum_abs_ / n;
     return s;
   }
+  double sample_mean() const { return samples_ ? sum_e_ / static_cast<double>(samples_) : 0.0; }
+  std::size_t samples() const { return samples_; }
 
  private:
   // ∫|e| over a linear piece: where it changes sign, |e| is two triangles.
@@ -79,8 +75,6 @@ class StatsAccumulator {
   std::size_t samples_ = 0;
   double max_abs_ = 0.0, sum_e_ = 0.0, sum_abs_ = 0.0, sum_sq_ = 0.0;
   double time_ = 0.0, int_abs_ = 0.0, int_sq_ = 0.0, int_e_ = 0.0;
-  double welford_mean_ = 0.0, welford_m2_ = 0.0;
-  std::vector<double> abs_;
 };
 
 std::optional<double> abs_mean(const ErrorStats& s) {
@@ -104,50 +98,110 @@ struct SetLayout {
   std::size_t count() const { return kind_steady(0) + 4; }
 };
 
+// The sets of each scored sample, worked out once for both channels: a flat list, with
+// each sample's entries from offset[i] to offset[i + 1].
+struct Membership {
+  std::vector<uint32_t> sets;
+  std::vector<uint32_t> offset;
+  bool holds(std::size_t i, uint32_t set) const {
+    for (uint32_t m = offset[i]; m < offset[i + 1]; ++m) {
+      if (sets[m] == set) return true;
+    }
+    return false;
+  }
+};
+
+Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout& layout, const Track& track,
+                         const MetricsOptions& opt) {
+  Membership m;
+  m.offset.reserve(end + 1);
+  m.sets.reserve(end * 3);
+  const double L = track.length_mm;
+  for (std::size_t i = 0; i < end; ++i) {
+    m.offset.push_back(static_cast<uint32_t>(m.sets.size()));
+    if (run.place[i] != Placement::on_track) continue;
+    const int k = run.lap[i];
+    const double s_lap = track.closed ? run.s_mm[i] - k * L : run.s_mm[i];
+    const auto add = [&](std::size_t set) { m.sets.push_back(static_cast<uint32_t>(set)); };
+    add(layout.overall());
+    if (track.closed) add(layout.lap(k));
+    // Kinds once each, however many regions of the kind hold the sample.
+    bool kind_in[4] = {}, kind_steady[4] = {};
+    for (std::size_t r = 0; r < track.regions.size(); ++r) {
+      const TrackRegion& reg = track.regions[r];
+      const std::size_t kind = static_cast<std::size_t>(reg.kind);
+      if (region_holds(reg, s_lap, L)) add(layout.region(k, r)), kind_in[kind] = true;
+      if (window_holds(s_lap, reg.s_start_mm + opt.steady_skip_mm, reg.s_end_mm, L)) {
+        add(layout.region_steady(k, r)), kind_steady[kind] = true;
+      }
+    }
+    for (std::size_t kind = 0; kind < 4; ++kind) {
+      if (kind_in[kind]) add(layout.kind(kind));
+      if (kind_steady[kind]) add(layout.kind_steady(kind));
+    }
+  }
+  m.offset.push_back(static_cast<uint32_t>(m.sets.size()));
+  return m;
+}
+
 ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>& e, const std::string& name, std::size_t end,
-                               double max_s, const SetLayout& layout, const Track& track, const MetricsOptions& opt) {
+                               double max_s, const SetLayout& layout, const Membership& member, const Track& track,
+                               const MetricsOptions& opt, std::vector<double>& scratch) {
   const std::size_t R = track.regions.size();
   const double L = track.length_mm;
   std::vector<StatsAccumulator> acc(layout.count());
-  std::vector<char> in(layout.count(), 0), was(layout.count(), 0);
+  // Per set, the ordinal of the last sample with a value that was in it: an interval is
+  // added where that was the sample just before.
+  std::vector<std::size_t> last(layout.count(), SIZE_MAX);
+  // And the first and last sample index of each set: its members lie between them.
+  std::vector<std::size_t> first_i(layout.count(), SIZE_MAX), last_i(layout.count(), 0);
   std::vector<double> lap_t0(layout.laps, NAN), lap_t1(layout.laps, NAN), lap_s0(layout.laps, INFINITY), lap_s1(layout.laps, -INFINITY);
   double e_prev = 0.0, t_prev = 0.0;
+  std::size_t ordinal = 0;
   for (std::size_t i = 0; i < end; ++i) {
     if (run.place[i] != Placement::on_track || !std::isfinite(e[i])) continue;
-    const double s = run.s_mm[i];
-    const int k = run.lap[i];
-    const double s_lap = track.closed ? s - k * L : s;
-    std::fill(in.begin(), in.end(), 0);
-    in[layout.overall()] = 1;
     if (track.closed) {
-      const std::size_t l = layout.lap(k) - 1;
-      in[layout.lap(k)] = 1;
+      const std::size_t l = layout.lap(run.lap[i]) - 1;
+      const double s_lap = run.s_mm[i] - run.lap[i] * L;
       if (std::isnan(lap_t0[l])) lap_t0[l] = run.t_s[i];
       lap_t1[l] = run.t_s[i];
       lap_s0[l] = std::min(lap_s0[l], s_lap);
       lap_s1[l] = std::max(lap_s1[l], s_lap);
     }
-    for (std::size_t r = 0; r < R; ++r) {
-      const TrackRegion& reg = track.regions[r];
-      const std::size_t kind = static_cast<std::size_t>(reg.kind);
-      if (region_holds(reg, s_lap, L)) in[layout.region(k, r)] = in[layout.kind(kind)] = 1;
-      if (window_holds(s_lap, reg.s_start_mm + opt.steady_skip_mm, reg.s_end_mm, L)) {
-        in[layout.region_steady(k, r)] = in[layout.kind_steady(kind)] = 1;
-      }
-    }
-    for (std::size_t j = 0; j < in.size(); ++j) {
-      if (!in[j]) continue;
+    for (std::size_t m = member.offset[i]; m < member.offset[i + 1]; ++m) {
+      const uint32_t j = member.sets[m];
       acc[j].add_sample(e[i]);
-      if (was[j]) acc[j].add_interval(e_prev, e[i], run.t_s[i] - t_prev);
+      if (ordinal > 0 && last[j] == ordinal - 1) acc[j].add_interval(e_prev, e[i], run.t_s[i] - t_prev);
+      last[j] = ordinal;
+      if (first_i[j] == SIZE_MAX) first_i[j] = i;
+      last_i[j] = i;
     }
-    std::swap(in, was);
+    ++ordinal;
     e_prev = e[i];
     t_prev = run.t_s[i];
   }
 
+  // The per-sample spread of a set: its |e| gathered into the scratch buffer (one for all
+  // sets) from between its first and last member, and the spread about its mean.
+  const auto stats_of = [&](std::size_t j) {
+    ErrorStats st = acc[j].result();
+    if (st.samples == 0) return st;
+    const double mean = acc[j].sample_mean();
+    double sq = 0.0;
+    scratch.clear();
+    for (std::size_t i = first_i[j]; i <= last_i[j]; ++i) {
+      if (run.place[i] != Placement::on_track || !std::isfinite(e[i]) || !member.holds(i, static_cast<uint32_t>(j))) continue;
+      scratch.push_back(std::abs(e[i]));
+      sq += (e[i] - mean) * (e[i] - mean);
+    }
+    st.std_mm = std::sqrt(sq / static_cast<double>(st.samples));
+    st.median_abs_mm = median_in_place(scratch);
+    return st;
+  };
+
   ChannelMetrics m;
   m.channel = name;
-  m.overall = acc[layout.overall()].result();
+  m.overall = stats_of(layout.overall());
   for (std::size_t l = 0; l < (track.closed ? layout.laps : 1); ++l) {
     const int k = layout.first_lap + static_cast<int>(l);
     for (std::size_t r = 0; r < R; ++r) {
@@ -158,7 +212,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       seg.lap = track.closed ? k : -1;
       seg.s_start_mm = reg.s_start_mm;
       seg.s_end_mm = reg.s_end_mm;
-      seg.stats = acc[layout.region(k, r)].result();
+      seg.stats = stats_of(layout.region(k, r));
       seg.completed = max_s >= (track.closed ? k * L : 0.0) + reg.s_end_mm;
       if (reg.kind == RegionKind::curve) seg.steady_state_mm = abs_mean(acc[layout.region_steady(k, r)].result());
       m.segments.push_back(seg);
@@ -169,14 +223,14 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       lap.t_start_s = lap_t0[l];
       lap.t_end_s = lap_t1[l];
       lap.complete = lap_s0[l] <= opt.completion_tolerance_mm && lap_s1[l] >= L - opt.completion_tolerance_mm;
-      lap.stats = acc[layout.lap(k)].result();
+      lap.stats = stats_of(layout.lap(k));
       m.laps.push_back(lap);
     }
   }
   for (RegionKind kind : kKinds) {
     KindMetrics& km = select_kind(m, kind);
     const std::size_t ki = static_cast<std::size_t>(kind);
-    km.stats = acc[layout.kind(ki)].result();
+    km.stats = stats_of(layout.kind(ki));
     if (kind == RegionKind::curve) km.steady_state_mm = abs_mean(acc[layout.kind_steady(ki)].result());
   }
   return m;
@@ -272,8 +326,13 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
     layout.first_lap = lo;
     layout.laps = static_cast<std::size_t>(hi - lo + 1);
   }
-  r.primary = channel_metrics(run, run.e_mm, run.channel, end, max_s, layout, track, opt);
-  if (!run.other_channel.empty()) r.other = channel_metrics(run, run.e_other_mm, run.other_channel, end, max_s, layout, track, opt);
+  const Membership member = membership_of(run, end, layout, track, opt);
+  std::vector<double> scratch;
+  scratch.reserve(end);
+  r.primary = channel_metrics(run, run.e_mm, run.channel, end, max_s, layout, member, track, opt, scratch);
+  if (!run.other_channel.empty()) {
+    r.other = channel_metrics(run, run.e_other_mm, run.other_channel, end, max_s, layout, member, track, opt, scratch);
+  }
   for (const LapMetrics& lap : r.primary.laps) r.laps_completed += lap.complete;
 
   if (!run.pitch_deg.empty() && end > 0) {

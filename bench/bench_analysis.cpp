@@ -37,7 +37,8 @@ const std::string& million_row_csv() {
       Pose2 p = track_pose_at(t, s);
       Vec2 q = p.position + e * left_normal(p.heading_rad);
       double row[] = {time, s, p.position.x_mm, p.position.y_mm, p.heading_rad, q.x_mm, q.y_mm, 0.4 * std::sin(time),
-                      e + 0.1, 1, e, 0.4 * std::sin(time), 500, 500, 500, 0};
+                      e + 0.1, 1, e, 0.4 * std::sin(time), 500, 500, 500, 0, 0};
+      static_assert(sizeof row / sizeof row[0] == kTelemetryColumnCount);
       for (std::size_t c = 0; c < log.columns.size(); ++c) log.columns[c].push_back(std::round(row[c] * 1e4) / 1e4);
     }
     return format_telemetry_csv(log);

@@ -21,7 +21,7 @@ magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
   firmware/test_firmware_control.cpp firmware/test_firmware_estimators.cpp firmware/test_firmware_tasks.cpp)
 magnav_test_program(sim LIBS magnav_sim SOURCES
   sim/test_scenario.cpp sim/test_sim_physics.cpp sim/test_simulator.cpp)
-magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp)
+magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_real_logs.cpp)
 magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp)
 
 # Its own program: it replaces the global operator new to count allocations.

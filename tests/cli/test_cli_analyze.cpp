@@ -64,6 +64,45 @@ TEST_F(CliAnalyze, SingleRunWritesMetricsJsonAtTheTop) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("one/metrics.json")));
 }
 
+// A robot's own log: its names mapped by --rename, metres and milliseconds converted; the
+// run folder gets the per-region table and the per-sample deviations.
+TEST_F(CliAnalyze, ARobotsOwnNamesAndUnitsThroughRenameAndTheRunFolder) {
+  const TelemetryTable posed = read_telemetry_csv(dir.file("posed.csv"));
+  std::string csv = "time_ms,pos_x,pos_y\n";
+  for (std::size_t i = 0; i < posed.rows(); ++i) {
+    csv += std::to_string(posed.columns[0][i] * 1000) + "," + std::to_string((*posed.column("sx_mm"))[i] / 1000) + "," +
+           std::to_string((*posed.column("sy_mm"))[i] / 1000) + "\n";
+  }
+  const std::string log = dir.write("robot.csv", csv);
+  const std::string renames = " --rename t_ms=time_ms --rename sx_m=pos_x --rename sy_m=pos_y";
+  auto r = run_magnav("analyze '" + log + "' --track '" + track_path + "'" + renames + " --out '" + dir.file("own") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto m = nlohmann::json::parse(test::slurp(dir.file("own/metrics.json")));
+  EXPECT_EQ(m["status"], "completed");
+  EXPECT_EQ(m["s_source"], "pose");
+  EXPECT_LT(m["overall"]["max_abs_mm"].get<double>(), 0.01) << "the synthetic robot sits on the line";
+  EXPECT_EQ(m["outside"]["before_start"], 0);
+  EXPECT_EQ(m["options"]["start_distance_mm"], 100.0);
+  EXPECT_NE(test::slurp(dir.file("own/regions.md")).find("| straight A | straight |"), std::string::npos);
+  const std::string dev = test::slurp(dir.file("own/deviation.csv"));
+  EXPECT_EQ(dev.rfind("t_s,lap,s_mm,e_mm,heading_err_rad,region\n", 0), 0u);
+  EXPECT_NE(dev.find(",turn 1\n"), std::string::npos);
+  // Without the renames the log has no time column: refused in one line naming the file.
+  auto bare = run_magnav("analyze '" + log + "' --track '" + track_path + "'");
+  EXPECT_EQ(bare.exit_code, 2);
+  EXPECT_NE(bare.err.find(log + ":1: missing required column 't_s' (or 't_ms')"), std::string::npos) << bare.err;
+  auto typo = run_magnav("analyze '" + log + "' --track '" + track_path + "' --rename t_ms");
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("--rename t_ms: expected NEW=OLD"), std::string::npos) << typo.err;
+  // Every gate is an option, its default in the help.
+  const std::string help = run_magnav("analyze --help").out;
+  for (const char* o : {"--lost-threshold-mm", "--lost-time-s", "--completion-tolerance-mm", "--distance-gate-mm",
+                        "--heading-gate-deg", "--start-distance-mm", "--t-start", "--t-end", "--rename"}) {
+    EXPECT_NE(help.find(o), std::string::npos) << o;
+  }
+  EXPECT_NE(help.find("--start-distance-mm FLOAT:NONNEGATIVE=100"), std::string::npos) << help;
+}
+
 TEST_F(CliAnalyze, BadInputExits2AndWritesNothing) {
   std::string bad = dir.write("bad.csv", "t_s,e_true_mm\n0,1\n0.005,x\n");
   auto r = run_magnav("analyze '" + dir.file("magnetic.csv") + "' '" + bad + "' --track '" + track_path + "' --out '" +
