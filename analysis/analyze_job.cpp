@@ -49,6 +49,19 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   for (std::size_t i = 0; i < job.logs.size(); ++i) {
     if (progress) progress(job.logs[i]);
     AnalysedRun a = analyze_telemetry_file(job.logs[i], track, job.options);
+    if (progress) {
+      const OutsideCounts& o = a.metrics.outside;
+      std::string left_out;
+      const auto note = [&](std::size_t n, const char* what) {
+        if (n > 0) left_out += (left_out.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+      };
+      note(o.before_start, "behind the start");
+      note(o.after_end, "past the end");
+      note(o.off_line, "off the line");
+      note(o.against_heading, "against the line's heading");
+      note(o.no_position, "without a position");
+      if (!left_out.empty()) progress(job.logs[i] + ": samples not on the track, left out: " + left_out);
+    }
     r.runs.push_back(std::move(a.metrics));
     aligned.push_back(std::move(a.aligned));
     r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);

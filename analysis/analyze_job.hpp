@@ -27,7 +27,8 @@ struct AnalyzeResult {
 
 // Computes every run before anything is written, so a bad second log leaves no output.
 // With `out`: out/metrics.json, regions.md, regions.csv and deviation.csv (one run) or
-// the same in out/<slug of name>/ (several), and out/table1.{md,csv,tex}. `progress` hears each log's name before it is read.
+// the same in out/<slug of name>/ (several), and out/table1.{md,csv,tex}. `progress` hears each log's name before it is read, and a line
+// on the samples it left out.
 AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress);
 
 struct CheckResult {
