@@ -2,6 +2,7 @@ add_library(magnav_analysis
   align.cpp
   analyze.cpp
   analyze_job.cpp
+  check_report.cpp
   deviation.cpp
   metrics_json.cpp
   limits.cpp

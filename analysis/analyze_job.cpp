@@ -89,11 +89,28 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   return r;
 }
 
-CheckResult check_metrics_file(const std::string& metrics_path, const std::string& limits_path) {
-  const nlohmann::json metrics = parse_json_file(metrics_path);
-  if (!metrics.is_object()) throw InputError(metrics_path + ": expected a metrics object");
-  const std::vector<Limit> limits = limits_from_json(parse_json_file(limits_path), limits_path);
-  return {limits.size(), check_limits(metrics, limits, limits_path)};
+CheckReport run_check_job(const CheckJob& job) {
+  if (job.limits.empty() && job.baseline.empty()) throw InputError("check: give --limits LIMITS.json, --baseline METRICS.json or both");
+  const nlohmann::json metrics = parse_json_file(job.metrics);
+  if (!metrics.is_object()) throw InputError(job.metrics + ": expected a metrics object");
+  CheckReport r;
+  r.metrics_file = job.metrics;
+  r.limits_file = job.limits;
+  r.baseline_file = job.baseline;
+  r.max_regression_pct = job.max_regression_pct;
+  std::vector<Limit> limits;
+  if (!job.limits.empty()) {
+    limits = limits_from_json(parse_json_file(job.limits), job.limits);
+    r.limits = evaluate_limits(metrics, limits, job.limits);
+  }
+  if (!job.baseline.empty()) {
+    const nlohmann::json baseline = parse_json_file(job.baseline);
+    if (!baseline.is_object()) throw InputError(job.baseline + ": expected a metrics object");
+    r.regressions = compare_with_baseline(metrics, baseline, job.max_regression_pct, limits);
+  }
+  if (!job.junit.empty()) write_file_atomically(job.junit, check_report_junit(r));
+  if (!job.markdown.empty()) write_file_atomically(job.markdown, check_report_markdown(r));
+  return r;
 }
 
 }  // namespace magnav

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "analysis/analyze.hpp"
+#include "analysis/check_report.hpp"
 #include "analysis/report.hpp"
 
 namespace magnav {
@@ -31,13 +32,18 @@ struct AnalyzeResult {
 // on the samples it left out.
 AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress);
 
-struct CheckResult {
-  std::size_t limits = 0;
-  std::vector<std::string> violations;  // one line each, e.g. "overall.rmse_mm = 3.4 > max 3"
+struct CheckJob {
+  std::string metrics;              // metrics.json to check
+  std::string limits;               // a limits file, or ""
+  std::string baseline;             // a reference run's metrics.json, or ""
+  double max_regression_pct = 5.0;  // how much worse than the baseline a figure may be
+  std::string junit, markdown;      // report files to write, or ""
 };
 
-// Reads both files; throws InputError for a malformed file or a path the metrics lack.
-CheckResult check_metrics_file(const std::string& metrics_path, const std::string& limits_path);
+// Reads the files, evaluates, writes the reports (atomically, also when checks fail).
+// Throws InputError for a malformed file, a path the metrics lack, or neither limits nor
+// a baseline to check against.
+CheckReport run_check_job(const CheckJob& job);
 
 // "IR Optical (Control)" -> "ir-optical-control": a folder name for a run.
 std::string name_slug(const std::string& name);

@@ -1,22 +1,10 @@
 #include "analysis/limits.hpp"
 
-#include <sstream>
-
 #include "core/error.hpp"
 #include "core/json_path.hpp"
 #include "core/json_reader.hpp"
 
 namespace magnav {
-
-namespace {
-
-std::string show(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
-}  // namespace
 
 std::vector<Limit> limits_from_json(const nlohmann::json& doc, const std::string& source) {
   JsonObject root(doc, source, "");
@@ -42,37 +30,6 @@ std::vector<Limit> limits_from_json(const nlohmann::json& doc, const std::string
   }
   root.finish();
   return out;
-}
-
-std::vector<std::string> check_limits(const nlohmann::json& metrics, const std::vector<Limit>& limits,
-                                      const std::string& source) {
-  std::vector<std::string> violations;
-  for (std::size_t i = 0; i < limits.size(); ++i) {
-    const Limit& l = limits[i];
-    const nlohmann::json* found = json_at(metrics, l.path);
-    if (!found) {
-      throw InputError(source + ": /limits/" + std::to_string(i) + "/path: the metrics have no \"" + l.path + "\"");
-    }
-    const nlohmann::json& v = *found;
-    if (l.equals) {
-      if (!v.is_string() || v.get<std::string>() != *l.equals) {
-        violations.push_back(l.path + " = " + v.dump() + ", expected \"" + *l.equals + "\"");
-      }
-    }
-    if (!l.min && !l.max) continue;
-    if (v.is_null()) {
-      violations.push_back(l.path + " = null (the run never reached it)");
-      continue;
-    }
-    if (!v.is_number()) {
-      violations.push_back(l.path + " = " + v.dump() + " is not a number");
-      continue;
-    }
-    double d = v.get<double>();
-    if (l.min && d < *l.min) violations.push_back(l.path + " = " + show(d) + " < min " + show(*l.min));
-    if (l.max && d > *l.max) violations.push_back(l.path + " = " + show(d) + " > max " + show(*l.max));
-  }
-  return violations;
 }
 
 }  // namespace magnav

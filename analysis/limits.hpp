@@ -1,5 +1,4 @@
-// CI gates: a limits file lists metric paths with bounds; check_limits reports every
-// value that breaks its bound.
+// CI gates: a limits file lists metric paths with bounds (check_report.hpp evaluates them).
 //
 //   {"limits": [{"path": "status", "equals": "completed"},
 //               {"path": "overall.rmse_mm", "max": 3.0},
@@ -24,10 +23,5 @@ struct Limit {
 
 // Throws InputError (naming the file and JSON path) on a malformed limits file.
 std::vector<Limit> limits_from_json(const nlohmann::json& doc, const std::string& source);
-
-// One line per violation, e.g. "overall.rmse_mm = 3.4 > max 3". A path that the
-// metrics do not have throws InputError naming the limits file: it is a typo, not a pass.
-std::vector<std::string> check_limits(const nlohmann::json& metrics, const std::vector<Limit>& limits,
-                                      const std::string& limits_source);
 
 }  // namespace magnav

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "analysis/check_report.hpp"
 #include "analysis/limits.hpp"
 #include "core/error.hpp"
 #include "core/json_reader.hpp"

@@ -15,6 +15,7 @@ packages=(
   libosmesa6-dev libegl-dev libgl-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   libfreetype-dev fonts-dejavu-core
+  libxml2-utils
 )
 
 missing=()

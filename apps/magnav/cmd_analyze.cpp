@@ -30,14 +30,21 @@ int run_analyze(AnalyzeArgs a) {
   return 0;
 }
 
-int run_check(const std::string& metrics_path, const std::string& limits_path) {
-  const CheckResult r = check_metrics_file(metrics_path, limits_path);
-  for (const std::string& v : r.violations) std::printf("FAIL %s\n", v.c_str());
-  if (r.violations.empty()) {
-    std::printf("check: all %zu limits hold for %s\n", r.limits, metrics_path.c_str());
+int run_check(const CheckJob& job) {
+  const CheckReport r = run_check_job(job);
+  for (const LimitResult& l : r.limits) {
+    if (!l.failure.empty()) std::printf("FAIL %s\n", l.failure.c_str());
+  }
+  for (const RegressionResult& g : r.regressions) {
+    if (!g.failure.empty()) std::printf("FAIL %s\n", g.failure.c_str());
+  }
+  const std::string what = std::to_string(r.limits.size()) + " limits" +
+                           (job.baseline.empty() ? "" : " and " + std::to_string(r.regressions.size()) + " figures against the baseline");
+  if (r.failures() == 0) {
+    std::printf("check: all %s hold for %s\n", what.c_str(), job.metrics.c_str());
     return 0;
   }
-  std::printf("check: %zu of %zu limits violated for %s\n", r.violations.size(), r.limits, metrics_path.c_str());
+  std::printf("check: %zu failed of %s for %s\n", r.failures(), what.c_str(), job.metrics.c_str());
   return 1;
 }
 
@@ -78,12 +85,17 @@ void add_analyze_commands(CLI::App& app, Action& action) {
       ->capture_default_str();
   an->callback([&action, a] { action = [a] { return run_analyze(*a); }; });
 
-  auto metrics = std::make_shared<std::string>();
-  auto limits = std::make_shared<std::string>();
-  CLI::App* ck = app.add_subcommand("check", "Check metrics.json against limits; exit 1 on any violation");
-  ck->add_option("METRICS", *metrics, "metrics.json from analyze or simulate")->required();
-  ck->add_option("--limits", *limits, "limits JSON file")->required();
-  ck->callback([&action, metrics, limits] { action = [metrics, limits] { return run_check(*metrics, *limits); }; });
+  auto c = std::make_shared<CheckJob>();
+  CLI::App* ck = app.add_subcommand("check", "Check metrics.json against limits and/or a baseline; exit 1 on any failure");
+  ck->add_option("METRICS", c->metrics, "metrics.json from analyze or simulate")->required();
+  ck->add_option("--limits", c->limits, "limits JSON file");
+  ck->add_option("--baseline", c->baseline, "a reference run's metrics.json (e.g. main's): fail on figures that got worse");
+  ck->add_option("--max-regression-pct", c->max_regression_pct, "with --baseline: how much worse a figure may be, %")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  ck->add_option("--junit", c->junit, "write a JUnit XML report (one testcase per check)");
+  ck->add_option("--markdown", c->markdown, "write a Markdown table of every check (for a CI job summary)");
+  ck->callback([&action, c] { action = [c] { return run_check(*c); }; });
 }
 
 }  // namespace magnav::cli

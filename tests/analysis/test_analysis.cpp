@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/analyze.hpp"
+#include "analysis/check_report.hpp"
 #include "analysis/limits.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
@@ -327,6 +328,34 @@ TEST(Limits, ReportsEveryViolationAndNulls) {
   EXPECT_THROW(check_limits(metrics, typo, "l.json"), InputError);
   EXPECT_THROW(limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "a"}]})"), "l.json"), InputError);
   EXPECT_THROW(limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "a", "mx": 1}]})"), "l.json"), InputError);
+}
+
+TEST(CheckReport, ABaselineCatchesWorseFiguresLostWindowsAndALostCompletion) {
+  const nlohmann::json base = nlohmann::json::parse(R"({"status": "completed", "distance_mm": 2742,
+      "overall": {"rmse_mm": 2.0, "iae_mm_s": 20, "max_abs_mm": 9}, "pitch": {"std_deg": 0.4},
+      "by_kind": {"straight": {"max_abs_mm": 0.6}, "turn90": {"max_abs_mm": 9}, "light_zone": {"max_abs_mm": 8},
+                  "curve": {"steady_state_mm": 1.2}}})");
+  nlohmann::json now = base;
+  now["overall"]["rmse_mm"] = 2.09;                   // +4.5 %: within 5 %
+  now["by_kind"]["straight"]["max_abs_mm"] = 0.5;     // better
+  now["by_kind"]["curve"]["steady_state_mm"] = nullptr;  // the curve no longer reached
+  now["status"] = "track_lost";
+  now["distance_mm"] = 1300;                           // shorter is worse
+  const auto r = compare_with_baseline(now, base, 5.0, {});
+  std::vector<std::string> failed;
+  for (const auto& g : r) {
+    if (!g.failure.empty()) failed.push_back(g.path);
+  }
+  EXPECT_EQ(failed, (std::vector<std::string>{"by_kind.curve.steady_state_mm", "distance_mm", "status"}));
+  CheckReport report;
+  report.metrics_file = "now.json";
+  report.baseline_file = "main <&> \"x\".json";
+  report.max_regression_pct = 5;
+  report.regressions = r;
+  const std::string xml = check_report_junit(report);
+  EXPECT_NE(xml.find("tests=\"10\" failures=\"3\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("main &lt;&amp;&gt; &quot;x&quot;.json"), std::string::npos) << "names are escaped";
+  EXPECT_EQ(report.failures(), 3u);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 
@@ -141,6 +142,65 @@ TEST_F(CliAnalyze, CheckExitCodes) {
   EXPECT_EQ(t.exit_code, 2);
   EXPECT_NE(t.err.find(typo + ": /limits/0/path"), std::string::npos) << t.err;
   EXPECT_EQ(run_magnav("check '" + metrics + "' --limits /nonexistent.json").exit_code, 2);
+}
+
+// The count an XPath expression gives over a file, read by a real XML parser (xmllint).
+int xpath_count(const std::string& file, const std::string& xpath) {
+  test::TempDir tmp;
+  const std::string cmd = "xmllint --xpath 'count(" + xpath + ")' '" + file + "' > '" + tmp.file("n") + "' 2>&1";
+  if (std::system(cmd.c_str()) != 0) return -1;
+  return std::stoi(test::slurp(tmp.file("n")));
+}
+
+// CI reports: JUnit XML a parser reads with the right counts, a Markdown table, and a
+// baseline that catches a regression beyond the tolerance and passes one within it.
+TEST_F(CliAnalyze, CheckWritesJunitAndMarkdownAndComparesWithABaseline) {
+  // Two runs of the same robot: the later one 3 % worse at the turn, the other 40 %.
+  test::SyntheticLog base, slightly, much;
+  base.e_true = [](double s, double) { return s > 404 && s < 600 ? 8.0 * std::sin((s - 404) / 60) : 0.5; };
+  slightly.e_true = [](double s, double) { return s > 404 && s < 600 ? 8.24 * std::sin((s - 404) / 60) : 0.5; };
+  much.e_true = [](double s, double) { return s > 404 && s < 600 ? 11.2 * std::sin((s - 404) / 60) : 0.5; };
+  const Track track = load_track_file(track_path);
+  for (const auto& [name, spec] : {std::pair{"base", base}, std::pair{"slightly", slightly}, std::pair{"much", much}}) {
+    write_telemetry_csv(dir.file(std::string(name) + ".csv"), make_log(track, spec));
+    ASSERT_EQ(run_magnav("analyze '" + dir.file(std::string(name) + ".csv") + "' --track '" + track_path + "' --out '" +
+                         dir.file(name) + "'")
+                  .exit_code,
+              0);
+  }
+  const std::string limits = dir.write("l.json", R"({"limits": [{"path": "status", "equals": "completed"},
+      {"path": "by_kind.turn90.max_abs_mm", "max": 10}, {"path": "overall.rmse_mm", "max": 0.1}]})");
+  const auto check = [&](const std::string& run, const std::string& extra) {
+    return run_magnav("check '" + dir.file(run + "/metrics.json") + "' --limits '" + limits + "' --baseline '" +
+                      dir.file("base/metrics.json") + "' --max-regression-pct 5 --junit '" + dir.file(run + ".xml") +
+                      "' --markdown '" + dir.file(run + ".md") + "'" + extra);
+  };
+  // Within 5 %: the baseline passes; the RMSE limit (0.1) fails on its own.
+  const auto ok = check("slightly", "");
+  EXPECT_EQ(ok.exit_code, 1) << ok.out;
+  const std::string ok_xml = dir.file("slightly.xml");
+  EXPECT_EQ(xpath_count(ok_xml, "//testsuite"), 2);
+  EXPECT_EQ(xpath_count(ok_xml, "//testsuite[1]/testcase"), 3);
+  EXPECT_EQ(xpath_count(ok_xml, "//testcase/failure"), 1);
+  EXPECT_EQ(xpath_count(ok_xml, "//testcase[failure]/@name[contains(., 'overall.rmse_mm')]"), 1);
+  EXPECT_EQ(xpath_count(ok_xml, "/testsuites[@failures='1']"), 1);
+  const std::string ok_md = test::slurp(dir.file("slightly.md"));
+  EXPECT_NE(ok_md.find("| `by_kind.turn90.max_abs_mm` | <= 10 |"), std::string::npos) << ok_md;
+  EXPECT_NE(ok_md.find("+3.0 % | ✓ |"), std::string::npos) << ok_md;
+  EXPECT_NE(ok_md.find("**Failed**: 1 of"), std::string::npos) << ok_md;
+  // 40 % worse at the turn: the baseline catches it, and the 10 mm limit too.
+  const auto bad = check("much", "");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("FAIL by_kind.turn90.max_abs_mm = 11.2 (+40.0 %), worse than the baseline's"), std::string::npos)
+      << bad.out;
+  // The turn, the run's max, its RMSE and IAE got worse; nothing else did.
+  EXPECT_EQ(xpath_count(dir.file("much.xml"), "//testsuite[2]/testcase[failure]"), 4);
+  EXPECT_EQ(xpath_count(dir.file("much.xml"), "//testsuite[2]/testcase[@name='by_kind.straight.max_abs_mm'][failure]"), 0);
+  // The baseline alone, for the run that is within it: exit 0.
+  const auto base_only = run_magnav("check '" + dir.file("slightly/metrics.json") + "' --baseline '" + dir.file("base/metrics.json") +
+                                    "' --max-regression-pct 5");
+  EXPECT_EQ(base_only.exit_code, 0) << base_only.out;
+  EXPECT_EQ(run_magnav("check '" + dir.file("slightly/metrics.json") + "'").exit_code, 2) << "nothing to check against";
 }
 
 }  // namespace

@@ -1,0 +1,251 @@
+#include "analysis/check_report.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/json_path.hpp"
+
+namespace magnav {
+
+namespace {
+
+std::string show(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::string show(const nlohmann::json& v) {
+  if (v.is_number()) return show(v.get<double>());
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_null()) return "null";
+  return v.dump();
+}
+
+std::string bound_text(const Limit& l) {
+  std::string b;
+  if (l.equals) b = "= " + *l.equals;
+  if (l.min) b += (b.empty() ? "" : " and ") + std::string(">= ") + show(*l.min);
+  if (l.max) b += (b.empty() ? "" : " and ") + std::string("<= ") + show(*l.max);
+  return b;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string md_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+// The figures compared with a baseline by default; +1: higher is better.
+struct Figure {
+  const char* path;
+  int better;
+};
+constexpr Figure kBaselineFigures[] = {
+    {"overall.rmse_mm", -1},          {"overall.iae_mm_s", -1},           {"overall.max_abs_mm", -1},
+    {"by_kind.straight.max_abs_mm", -1}, {"by_kind.turn90.max_abs_mm", -1}, {"by_kind.light_zone.max_abs_mm", -1},
+    {"by_kind.curve.steady_state_mm", -1}, {"pitch.std_deg", -1},          {"distance_mm", +1},
+};
+
+RegressionResult compare_figure(const nlohmann::json& metrics, const nlohmann::json& baseline, const std::string& path,
+                                int better, double max_pct) {
+  RegressionResult r;
+  r.path = path;
+  const nlohmann::json* now = json_at(metrics, path);
+  const nlohmann::json* was = json_at(baseline, path);
+  r.value = now ? *now : nlohmann::json();
+  r.baseline = was ? *was : nlohmann::json();
+  if (r.value.is_number() && r.baseline.is_number()) {
+    const double a = r.baseline.get<double>(), b = r.value.get<double>();
+    const double worse = better < 0 ? b - a : a - b;
+    if (a != 0.0) r.change_pct = 100.0 * (b - a) / std::abs(a);
+    const double allowed = std::abs(a) * max_pct / 100.0 + 1e-9;
+    if (worse > allowed) {
+      r.failure = path + " = " + show(b) + (a != 0.0 ? format(" (%+.1f %%)", *r.change_pct) : std::string()) +
+                  ", worse than the baseline's " + show(a) + " by more than " + show(max_pct) + " %";
+    }
+  } else if (r.baseline.is_number() && r.value.is_null()) {
+    r.failure = path + " = null, the baseline had " + show(r.baseline) + ": the run no longer reaches it";
+  }
+  return r;
+}
+
+}  // namespace
+
+std::size_t CheckReport::failures() const {
+  std::size_t n = 0;
+  for (const LimitResult& l : limits) n += !l.failure.empty();
+  for (const RegressionResult& r : regressions) n += !r.failure.empty();
+  return n;
+}
+
+std::vector<LimitResult> evaluate_limits(const nlohmann::json& metrics, const std::vector<Limit>& limits,
+                                         const std::string& source) {
+  std::vector<LimitResult> out;
+  for (std::size_t i = 0; i < limits.size(); ++i) {
+    const Limit& l = limits[i];
+    const nlohmann::json* found = json_at(metrics, l.path);
+    if (!found) throw InputError(source + ": /limits/" + std::to_string(i) + "/path: the metrics have no \"" + l.path + "\"");
+    LimitResult r{l, *found, bound_text(l), ""};
+    const nlohmann::json& v = *found;
+    std::vector<std::string> why;
+    if (l.equals && (!v.is_string() || v.get<std::string>() != *l.equals)) {
+      why.push_back(l.path + " = " + v.dump() + ", expected \"" + *l.equals + "\"");
+    }
+    if (l.min || l.max) {
+      if (v.is_null()) {
+        why.push_back(l.path + " = null (the run never reached it)");
+      } else if (!v.is_number()) {
+        why.push_back(l.path + " = " + v.dump() + " is not a number");
+      } else {
+        const double d = v.get<double>();
+        if (l.min && d < *l.min) why.push_back(l.path + " = " + show(d) + " < min " + show(*l.min));
+        if (l.max && d > *l.max) why.push_back(l.path + " = " + show(d) + " > max " + show(*l.max));
+      }
+    }
+    for (const std::string& w : why) r.failure += (r.failure.empty() ? "" : "; ") + w;
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<std::string> check_limits(const nlohmann::json& metrics, const std::vector<Limit>& limits,
+                                      const std::string& source) {
+  std::vector<std::string> violations;
+  for (const LimitResult& r : evaluate_limits(metrics, limits, source)) {
+    if (r.failure.empty()) continue;
+    // One line per broken bound.
+    std::size_t start = 0;
+    while (true) {
+      const auto semi = r.failure.find("; ", start);
+      violations.push_back(r.failure.substr(start, semi == std::string::npos ? std::string::npos : semi - start));
+      if (semi == std::string::npos) break;
+      start = semi + 2;
+    }
+  }
+  return violations;
+}
+
+std::vector<RegressionResult> compare_with_baseline(const nlohmann::json& metrics, const nlohmann::json& baseline,
+                                                    double max_pct, const std::vector<Limit>& limits) {
+  std::vector<RegressionResult> out;
+  std::vector<std::string> seen;
+  for (const Figure& f : kBaselineFigures) {
+    out.push_back(compare_figure(metrics, baseline, f.path, f.better, max_pct));
+    seen.push_back(f.path);
+  }
+  for (const Limit& l : limits) {
+    if (l.equals || std::find(seen.begin(), seen.end(), l.path) != seen.end()) continue;
+    seen.push_back(l.path);
+    out.push_back(compare_figure(metrics, baseline, l.path, l.max ? -1 : +1, max_pct));
+  }
+  // The status may not fall from completed.
+  RegressionResult st;
+  st.path = "status";
+  st.value = metrics.value("status", nlohmann::json());
+  st.baseline = baseline.value("status", nlohmann::json());
+  if (st.baseline == "completed" && st.value != "completed") {
+    st.failure = "status = " + show(st.value) + ", the baseline completed";
+  }
+  out.push_back(st);
+  return out;
+}
+
+std::string check_report_junit(const CheckReport& r) {
+  std::size_t limit_fail = 0, base_fail = 0;
+  for (const LimitResult& l : r.limits) limit_fail += !l.failure.empty();
+  for (const RegressionResult& g : r.regressions) base_fail += !g.failure.empty();
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  x += "<testsuites name=\"magnav check\" tests=\"" + std::to_string(r.limits.size() + r.regressions.size()) + "\" failures=\"" +
+       std::to_string(limit_fail + base_fail) + "\">\n";
+  if (!r.limits_file.empty()) {
+    x += "  <testsuite name=\"" + xml_escape("limits " + r.limits_file + " on " + r.metrics_file) + "\" tests=\"" +
+         std::to_string(r.limits.size()) + "\" failures=\"" + std::to_string(limit_fail) + "\" errors=\"0\">\n";
+    for (const LimitResult& l : r.limits) {
+      x += "    <testcase classname=\"magnav.limits\" name=\"" + xml_escape(l.limit.path + " " + l.bound) + "\"";
+      if (l.failure.empty()) {
+        x += "/>\n";
+      } else {
+        x += ">\n      <failure type=\"limit\" message=\"" + xml_escape(l.failure) + "\">" +
+             xml_escape("measured " + show(l.value) + ", limit " + l.bound) + "</failure>\n    </testcase>\n";
+      }
+    }
+    x += "  </testsuite>\n";
+  }
+  if (!r.baseline_file.empty()) {
+    x += "  <testsuite name=\"" + xml_escape("baseline " + r.baseline_file + " (max " + show(r.max_regression_pct) + " % worse)") +
+         "\" tests=\"" + std::to_string(r.regressions.size()) + "\" failures=\"" + std::to_string(base_fail) + "\" errors=\"0\">\n";
+    for (const RegressionResult& g : r.regressions) {
+      x += "    <testcase classname=\"magnav.baseline\" name=\"" + xml_escape(g.path) + "\"";
+      if (g.failure.empty()) {
+        x += "/>\n";
+      } else {
+        x += ">\n      <failure type=\"regression\" message=\"" + xml_escape(g.failure) + "\">" +
+             xml_escape("measured " + show(g.value) + ", baseline " + show(g.baseline)) + "</failure>\n    </testcase>\n";
+      }
+    }
+    x += "  </testsuite>\n";
+  }
+  x += "</testsuites>\n";
+  return x;
+}
+
+std::string check_report_markdown(const CheckReport& r) {
+  const bool base = !r.baseline_file.empty();
+  std::string md = "### magnav check: " + md_escape(r.metrics_file) + "\n\n";
+  md += base ? "| figure | limit | value | baseline | change | |\n|---|---|---|---|---|---|\n" : "| figure | limit | value | |\n|---|---|---|---|\n";
+  const auto change_of = [](const RegressionResult* g) {
+    return g && g->change_pct ? format("%+.1f %%", *g->change_pct) : std::string("—");
+  };
+  std::vector<std::string> listed;
+  for (const LimitResult& l : r.limits) {
+    const RegressionResult* g = nullptr;
+    for (const RegressionResult& c : r.regressions) {
+      if (c.path == l.limit.path) g = &c;
+    }
+    const bool ok = l.failure.empty() && (!g || g->failure.empty());
+    md += "| `" + md_escape(l.limit.path) + "` | " + md_escape(l.bound) + " | " + md_escape(show(l.value)) + " | ";
+    if (base) md += (g ? md_escape(show(g->baseline)) : std::string("—")) + " | " + change_of(g) + " | ";
+    md += std::string(ok ? "✓" : "✗") + " |\n";
+    listed.push_back(l.limit.path);
+  }
+  for (const RegressionResult& g : r.regressions) {
+    if (std::find(listed.begin(), listed.end(), g.path) != listed.end()) continue;
+    md += "| `" + md_escape(g.path) + "` | — | " + md_escape(show(g.value)) + " | " + md_escape(show(g.baseline)) + " | " +
+          change_of(&g) + " | " + (g.failure.empty() ? "✓" : "✗") + " |\n";
+  }
+  const std::size_t n = r.failures();
+  md += "\n";
+  if (n == 0) {
+    md += "**Passed**: " + std::to_string(r.limits.size()) + " limits hold" +
+          (base ? ", no figure worse than the baseline by more than " + show(r.max_regression_pct) + " %" : std::string()) + ".\n";
+  } else {
+    md += "**Failed**: " + std::to_string(n) + " of " + std::to_string(r.limits.size() + r.regressions.size()) + " checks.\n\n";
+    for (const LimitResult& l : r.limits) {
+      if (!l.failure.empty()) md += "- " + md_escape(l.failure) + "\n";
+    }
+    for (const RegressionResult& g : r.regressions) {
+      if (!g.failure.empty()) md += "- " + md_escape(g.failure) + "\n";
+    }
+  }
+  return md;
+}
+
+}  // namespace magnav
