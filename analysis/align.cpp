@@ -138,6 +138,7 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
   if (c.heading) run.heading_err_rad.reserve(n);
   if (c.pitch) run.pitch_deg.reserve(n);
   if (c.lost) run.lost_flag.reserve(n);
+  if (has_pose) run.pose_mm.reserve(n);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double L = track.length_mm;
   double s_prev = 0.0, t_prev = t[first], path_mm = 0.0;
@@ -221,6 +222,7 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
     if (c.heading) run.heading_err_rad.push_back(on ? heading_err : nan);
     if (c.pitch) run.pitch_deg.push_back((*c.pitch)[i]);
     if (c.lost) run.lost_flag.push_back((*c.lost)[i] != 0.0 && std::isfinite((*c.lost)[i]));
+    if (has_pose) run.pose_mm.push_back({(*c.x)[i], (*c.y)[i]});
   }
 
   const OutsideCounts& out = run.outside;

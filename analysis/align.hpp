@@ -54,6 +54,7 @@ struct AlignedRun {
   std::vector<double> e_true_mm;      // ground truth when known (for the loss rule)
   std::vector<double> heading_err_rad;  // heading - the line's tangent; empty without a heading
   std::vector<double> pitch_deg;      // empty when the log has no pitch
+  std::vector<Vec2> pose_mm;          // the point projected (sensor, else axle); empty without a pose
   std::vector<unsigned char> lost_flag;  // the robot's own line_lost flag, when logged
   std::size_t total_samples = 0;      // rows in the log
   std::size_t trimmed_samples = 0;    // rows outside [t_start, t_end]

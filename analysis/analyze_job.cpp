@@ -38,17 +38,16 @@ std::string file_stem(const std::string& path) {
 
 }  // namespace
 
-AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress) {
+AnalyzeResult analyze_logs(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress) {
   if (!job.names.empty() && job.names.size() != job.logs.size()) {
     throw InputError("--name given " + std::to_string(job.names.size()) + " times for " + std::to_string(job.logs.size()) +
                      " logs: give one name per log, or none");
   }
-  const Track track = load_track_file(job.track);
   AnalyzeResult r;
-  std::vector<AlignedRun> aligned;
+  r.track = load_track_file(job.track);
   for (std::size_t i = 0; i < job.logs.size(); ++i) {
     if (progress) progress(job.logs[i]);
-    AnalysedRun a = analyze_telemetry_file(job.logs[i], track, job.options);
+    AnalysedRun a = analyze_telemetry_file(job.logs[i], r.track, job.options);
     if (progress) {
       const OutsideCounts& o = a.metrics.outside;
       std::string left_out;
@@ -63,12 +62,16 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
       if (!left_out.empty()) progress(job.logs[i] + ": samples not on the track, left out: " + left_out);
     }
     r.runs.push_back(std::move(a.metrics));
-    aligned.push_back(std::move(a.aligned));
+    r.aligned.push_back(std::move(a.aligned));
     r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);
   }
-  r.table = build_results_table(r.runs, r.names, track);
-  if (job.out.empty()) return r;
+  r.table = build_results_table(r.runs, r.names, r.track);
+  return r;
+}
+
+void write_analysis(const AnalyzeJob& job, AnalyzeResult& r) {
   std::set<std::string> used;
+  r.dirs.clear();
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     std::string dir = job.out;
     if (r.runs.size() > 1) {
@@ -77,15 +80,21 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
       used.insert(s);
       dir += "/" + s;
     }
+    r.dirs.push_back(dir);
     const nlohmann::json j = metrics_to_json(r.runs[i], {r.names[i], job.logs[i], job.track});
     write_file_atomically(dir + "/metrics.json", j.dump(2) + "\n");
     write_file_atomically(dir + "/regions.md", regions_to_markdown(r.runs[i]));
     write_file_atomically(dir + "/regions.csv", regions_to_csv(r.runs[i]));
-    write_file_atomically(dir + "/deviation.csv", deviation_csv(aligned[i], track));
+    write_file_atomically(dir + "/deviation.csv", deviation_csv(r.aligned[i], r.track));
   }
   write_file_atomically(job.out + "/table1.md", table_to_markdown(r.table));
   write_file_atomically(job.out + "/table1.csv", table_to_csv(r.table));
   write_file_atomically(job.out + "/table1.tex", table_to_latex(r.table));
+}
+
+AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress) {
+  AnalyzeResult r = analyze_logs(job, progress);
+  if (!job.out.empty()) write_analysis(job, r);
   return r;
 }
 

@@ -22,7 +22,10 @@ struct AnalyzeJob {
 
 struct AnalyzeResult {
   std::vector<RunMetrics> runs;
+  std::vector<AlignedRun> aligned;  // the samples behind each run's metrics
   std::vector<std::string> names;
+  std::vector<std::string> dirs;    // where each run's files went ("" without --out)
+  Track track;
   ResultsTable table;
 };
 
@@ -31,6 +34,10 @@ struct AnalyzeResult {
 // the same in out/<slug of name>/ (several), and out/table1.{md,csv,tex}. `progress` hears each log's name before it is read, and a line
 // on the samples it left out.
 AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress);
+// The two halves: every run computed (nothing written), then the files written into
+// job.out (the run folders noted in r.dirs).
+AnalyzeResult analyze_logs(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress);
+void write_analysis(const AnalyzeJob& job, AnalyzeResult& r);
 
 struct CheckJob {
   std::string metrics;              // metrics.json to check

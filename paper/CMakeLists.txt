@@ -13,5 +13,5 @@ add_library(magnav_paper
   video_job.cpp
   wording.cpp
 )
-target_link_libraries(magnav_paper PUBLIC magnav_experiments magnav_render)
+target_link_libraries(magnav_paper PUBLIC magnav_experiments magnav_views)
 magnav_warnings(magnav_paper)

@@ -5,6 +5,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Freetype REQUIRED)
 add_library(magnav_render
   canvas.cpp
+  colormap.cpp
   figure_file.cpp
   filmstrip.cpp
   gl_api.cpp

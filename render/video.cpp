@@ -75,7 +75,9 @@ VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& r, const std::st
     const double s = row < r.s_mm.size() ? r.s_mm[row] : 0.0;
     const double w = static_cast<double>(o.width), h = static_cast<double>(o.height);
     hud.rect({0, 0, w, px * 1.8}, {255, 255, 255}, 0.75);
-    hud.text({px * 0.5, px * 1.25}, r.name + format("   t = %.2f s", now) + format("   error %+.1f mm", row < r.error_mm.size() ? r.error_mm[row] : 0.0),
+    const double err = row < r.error_mm.size() ? r.error_mm[row] : 0.0;
+    hud.text({px * 0.5, px * 1.25},
+             r.name + format("   t = %.2f s", now) + (std::isfinite(err) ? format("   error %+.1f mm", err) : std::string("   off the line")),
              px, palette::black, Align::left);
     const double frac = std::clamp(s / r.track.length_mm, 0.0, 1.0);
     hud.rect({0, h - px * 0.5, w * frac, px * 0.5}, palette::blue);

@@ -8,6 +8,7 @@
 #include "analysis/analyze_job.hpp"
 #include "analysis/report.hpp"
 #include "apps/magnav/commands.hpp"
+#include "views/jobs.hpp"
 
 namespace magnav::cli {
 
@@ -17,6 +18,7 @@ struct AnalyzeArgs {
   AnalyzeJob job;
   std::string channel = "auto";
   std::vector<std::string> renames;
+  views::FigureRequest figures;
 };
 
 int run_analyze(AnalyzeArgs a) {
@@ -24,7 +26,8 @@ int run_analyze(AnalyzeArgs a) {
   a.job.options.align.channel = a.channel == "true"        ? ErrorChannel::truth
                                 : a.channel == "estimated" ? ErrorChannel::estimated
                                                            : ErrorChannel::automatic;
-  const AnalyzeResult r = run_analyze_job(a.job, [](const std::string& log) { log_to_stderr("analyze: " + log); });
+  const AnalyzeResult r =
+      views::run_analyze_with_figures(a.job, a.figures, [](const std::string& log) { log_to_stderr("analyze: " + log); });
   if (!a.job.out.empty()) log_to_stderr("analyze: wrote " + a.job.out);
   std::printf("%s", table_to_markdown(r.table).c_str());
   return 0;
@@ -81,6 +84,8 @@ void add_analyze_commands(CLI::App& app, Action& action) {
   an->add_option("--t-start", al.t_start_s, "leave out the samples before this time (s)");
   an->add_option("--t-end", al.t_end_s, "leave out the samples after this time (s)");
   an->add_option("--rename", a->renames, "NEW=OLD: read the log's column OLD as NEW (repeat), e.g. x_m=odom_x");
+  an->add_flag("--figures", a->figures.all, "with --out: every figure the logs allow (error-vs-distance, overlay, pitch), PNG + SVG");
+  an->add_option("--figure", a->figures.names, "with --out: this figure, required of every log (repeat): error-vs-distance, overlay, pitch");
   an->add_option("--sensor-lead-mm", al.sensor_lead_mm, "added to s_odom_mm for logs without a pose")
       ->capture_default_str();
   an->callback([&action, a] { action = [a] { return run_analyze(*a); }; });

@@ -2,13 +2,17 @@
 // software can make of the paper (PNG and SVG), Table I, the runs and their videos.
 // magnav video RUN_DIR --out FILE.mp4: a video of one run written by simulate or figures.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "apps/magnav/commands.hpp"
 #include "core/error.hpp"
+#include "analysis/analyze.hpp"
 #include "paper/jobs.hpp"
+#include "views/jobs.hpp"
 
 namespace magnav::cli {
 
@@ -36,7 +40,28 @@ struct VideoArgs {
   paper::RunVideoJob job;
   std::string size = "1280x720";
   std::string view = "chase";
+  std::string track;
+  std::vector<std::string> renames;
+  double steps_per_rev = 3200;
 };
+
+// A run folder of simulate/figures, or a robot's log (a CSV file) on a track.
+int run_video(const VideoArgs& v) {
+  const auto [w, h] = parse_size("--size", v.size);
+  if (std::filesystem::is_regular_file(v.job.run_dir)) {
+    views::LogVideoJob job;
+    job.log = v.job.run_dir, job.track = v.track, job.out = v.job.out;
+    for (const std::string& r : v.renames) job.renames.push_back(parse_rename(r));
+    job.width = w, job.height = h, job.fps = v.job.fps, job.chase = v.view == "chase";
+    job.max_seconds = v.job.max_seconds, job.msaa = v.job.msaa, job.steps_per_rev = v.steps_per_rev;
+    std::printf("%s\n", views::run_log_video_job(job, log_to_stderr).c_str());
+    return 0;
+  }
+  paper::RunVideoJob job = v.job;
+  job.width = w, job.height = h, job.chase = v.view == "chase";
+  std::printf("%s\n", paper::run_video_job(job, log_to_stderr).c_str());
+  return 0;
+}
 
 }  // namespace
 
@@ -58,8 +83,13 @@ void add_figures_commands(CLI::App& app, Action& action) {
   });
 
   auto v = std::make_shared<VideoArgs>();
-  CLI::App* vc = app.add_subcommand("video", "Render a simulated run (a folder from simulate) to a video");
-  vc->add_option("RUN_DIR", v->job.run_dir, "folder with telemetry.csv and metrics.json")->required();
+  CLI::App* vc = app.add_subcommand("video", "Render a run to a video: a folder from simulate, or a robot's log with --track");
+  vc->add_option("RUN", v->job.run_dir, "folder with telemetry.csv and metrics.json, or a log (CSV) with --track")->required();
+  vc->add_option("--track", v->track, "for a log: the track JSON (or CSV of points) it was driven on");
+  vc->add_option("--rename", v->renames, "for a log: NEW=OLD, read its column OLD as NEW (repeat)");
+  vc->add_option("--steps-per-rev", v->steps_per_rev, "for a log with v_left_sps/v_right_sps: microsteps per wheel revolution")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   vc->add_option("--out", v->job.out, "video file (.mp4; .avi if only MJPG is available)")->required();
   vc->add_option("--size", v->size, "WIDTHxHEIGHT")->capture_default_str();
   vc->add_option("--fps", v->job.fps, "frames per second")->check(CLI::Range(1.0, 120.0))->capture_default_str();
@@ -68,15 +98,7 @@ void add_figures_commands(CLI::App& app, Action& action) {
   vc->add_option("--msaa", v->job.msaa, "anti-aliasing samples per pixel; 1 renders ~3x faster on llvmpipe, with jagged edges")
       ->check(CLI::IsMember({1, 2, 4, 8}))
       ->capture_default_str();
-  vc->callback([&action, v] {
-    action = [v] {
-      paper::RunVideoJob job = v->job;
-      std::tie(job.width, job.height) = parse_size("--size", v->size);
-      job.chase = v->view == "chase";
-      std::printf("%s\n", paper::run_video_job(job, log_to_stderr).c_str());
-      return 0;
-    };
-  });
+  vc->callback([&action, v] { action = [v] { return run_video(*v); }; });
 }
 
 }  // namespace magnav::cli

@@ -144,6 +144,30 @@ TEST_F(CliAnalyze, CheckExitCodes) {
   EXPECT_EQ(run_magnav("check '" + metrics + "' --limits /nonexistent.json").exit_code, 2);
 }
 
+// Figures and a video of a log through the program, as a CI job would run them.
+TEST_F(CliAnalyze, FiguresAndAVideoOfALog) {
+  auto r = run_magnav("analyze '" + dir.file("posed.csv") + "' --track '" + track_path + "' --figures --out '" + dir.file("f") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"error-vs-distance.png", "error-vs-distance.svg", "overlay.png", "overlay.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file("f/") + f)) << f;
+  }
+  EXPECT_NE(r.err.find("no pitch figure"), std::string::npos) << r.err;
+  auto bad = run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --figure overlay --out '" +
+                        dir.file("g") + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("magnetic.csv: an overlay needs a pose"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("g")));
+  EXPECT_EQ(run_magnav("analyze '" + dir.file("posed.csv") + "' --track '" + track_path + "' --figures").exit_code, 2)
+      << "figures need --out";
+  auto v = run_magnav("video '" + dir.file("posed.csv") + "' --track '" + track_path + "' --out '" + dir.file("v.mp4") +
+                      "' --size 160x120 --fps 5 --max-seconds 1 --msaa 1");
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_NE(v.out.find("6 frames of 160x120"), std::string::npos) << v.out;
+  auto no_track = run_magnav("video '" + dir.file("posed.csv") + "' --out '" + dir.file("w.mp4") + "'");
+  EXPECT_EQ(no_track.exit_code, 2);
+  EXPECT_NE(no_track.err.find("a log needs --track"), std::string::npos) << no_track.err;
+}
+
 // The count an XPath expression gives over a file, read by a real XML parser (xmllint).
 int xpath_count(const std::string& file, const std::string& xpath) {
   test::TempDir tmp;

@@ -1,0 +1,298 @@
+#include "views/run_figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/format.hpp"
+#include "render/colormap.hpp"
+#include "render/plot.hpp"
+#include "render/track_plot.hpp"
+
+namespace magnav::views {
+
+using namespace render;
+
+namespace {
+
+Rgb region_color(RegionKind k) {
+  switch (k) {
+    case RegionKind::straight: return palette::grey;
+    case RegionKind::turn90: return palette::orange;
+    case RegionKind::light_zone: return {255, 214, 60};
+    case RegionKind::curve: return palette::blue;
+  }
+  return palette::grey;
+}
+
+double region_alpha(RegionKind k) { return k == RegionKind::light_zone ? 0.35 : 0.12; }
+
+// The sample after the last one the metrics scored: the run's figures stop there (after a
+// loss the robot's wandering is no lateral error).
+std::size_t scored_end(const AlignedRun& a, const RunMetrics& m) {
+  std::size_t seen = 0;
+  for (std::size_t i = 0; i < a.t_s.size(); ++i) {
+    if (a.place[i] != Placement::on_track) continue;
+    if (seen++ == m.samples_scored) return i;
+  }
+  return a.t_s.size();
+}
+
+bool scored(const AlignedRun& a, const std::vector<double>& e, std::size_t i) {
+  return a.place[i] == Placement::on_track && std::isfinite(e[i]);
+}
+
+double s_in_lap(const AlignedRun& a, const Track& t, std::size_t i) {
+  return t.closed ? a.s_mm[i] - a.lap[i] * t.length_mm : a.s_mm[i];
+}
+
+// The samples of one lap (all of them on an open track) as a line: gaps where a sample is
+// not scored, so that the line never bridges a stretch off the track.
+void lap_series(const AlignedRun& a, const std::vector<double>& e, std::size_t end, const Track& t, int lap,
+                std::vector<double>& xs, std::vector<double>& ys) {
+  xs.clear(), ys.clear();
+  bool gap = false;
+  for (std::size_t i = 0; i < end; ++i) {
+    if (t.closed && a.lap[i] != lap) continue;
+    if (!scored(a, e, i)) {
+      gap = true;
+      continue;
+    }
+    if (gap && !xs.empty()) xs.push_back(NAN), ys.push_back(NAN);
+    gap = false;
+    xs.push_back(s_in_lap(a, t, i));
+    ys.push_back(e[i]);
+  }
+}
+
+std::vector<int> laps_of(const AlignedRun& a, const Track& t) {
+  std::vector<int> laps;
+  for (std::size_t i = 0; i < a.t_s.size(); ++i) {
+    if (a.place[i] == Placement::on_track && (laps.empty() || laps.back() != a.lap[i])) {
+      if (std::find(laps.begin(), laps.end(), a.lap[i]) == laps.end()) laps.push_back(a.lap[i]);
+    }
+  }
+  if (!t.closed) laps = {0};
+  return laps;
+}
+
+double max_abs(const std::vector<double>& v, std::size_t end) {
+  double m = 0;
+  for (std::size_t i = 0; i < std::min(end, v.size()); ++i) {
+    if (std::isfinite(v[i])) m = std::max(m, std::abs(v[i]));
+  }
+  return m;
+}
+
+std::string title_of(const char* what, const std::vector<RunSeries>& runs) {
+  return runs.size() == 1 ? std::string(what) + ": " + runs[0].name : std::string(what) + ": " + std::to_string(runs.size()) + " runs";
+}
+
+}  // namespace
+
+bool has_pose(const RunSeries& r) { return !r.aligned->pose_mm.empty(); }
+
+bool has_pitch(const RunSeries& r) {
+  return std::any_of(r.aligned->pitch_deg.begin(), r.aligned->pitch_deg.end(), [](double p) { return std::isfinite(p); });
+}
+
+void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<RunSeries>& runs) {
+  const PlotStyle st = PlotStyle::for_width(c.width());
+  const double W = c.width(), H = c.height(), left = st.font_px * 4.2;
+  c.text({st.font_px * 0.5, st.font_px * 1.3}, title_of("Lateral error along the track", runs), st.font_px, palette::black,
+         Align::left, false, true);
+  Plot p(c, {left, st.font_px * 3.6, W - left - st.font_px * 1.2, H - st.font_px * 6.8}, st);
+  double ylim = 2.0;
+  for (const RunSeries& r : runs) {
+    const std::size_t end = scored_end(*r.aligned, *r.metrics);
+    ylim = std::max(ylim, max_abs(r.aligned->e_mm, end) * 1.15);
+    if (runs.size() == 1) ylim = std::max(ylim, max_abs(r.aligned->e_other_mm, end) * 1.15);
+  }
+  p.set_limits(0, track.length_mm, -ylim, ylim);
+  // Regions under everything, their names along the top in two rows.
+  for (std::size_t k = 0; k < track.regions.size(); ++k) {
+    const TrackRegion& reg = track.regions[k];
+    p.shade_x(reg.s_start_mm, reg.s_end_mm, region_color(reg.kind), region_alpha(reg.kind));
+    c.text({p.px(0.5 * (reg.s_start_mm + reg.s_end_mm)), p.frame().y - st.small_px * (0.35 + 1.15 * static_cast<double>(k % 2))},
+           reg.name, st.small_px, palette::black, Align::center);
+  }
+  p.axes(track.closed ? "distance along the lap (mm)" : "distance along the track (mm)", "lateral error (mm, + left)");
+  std::vector<double> xs, ys;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const RunSeries& r = runs[k];
+    const std::size_t end = scored_end(*r.aligned, *r.metrics);
+    const std::vector<int> laps = laps_of(*r.aligned, track);
+    for (std::size_t l = 0; l < laps.size(); ++l) {
+      lap_series(*r.aligned, r.aligned->e_mm, end, track, laps[l], xs, ys);
+      const bool by_lap = runs.size() == 1 && laps.size() > 1;
+      const std::string label = runs.size() > 1 ? (l == 0 ? r.name : std::string())
+                                : by_lap          ? format("lap %d", laps[l])
+                                                  : r.aligned->channel + " error";
+      p.line(xs, ys, palette::cycle(by_lap ? static_cast<int>(l) : static_cast<int>(k)), label);
+    }
+    if (runs.size() == 1 && !r.aligned->e_other_mm.empty() && laps.size() == 1) {
+      lap_series(*r.aligned, r.aligned->e_other_mm, end, track, laps[0], xs, ys);
+      p.line(xs, ys, palette::orange, r.aligned->other_channel + " error", 0.5);
+    }
+  }
+  if (runs.size() == 1) {
+    // The largest |error| of each region, where it happened.
+    const AlignedRun& a = *runs[0].aligned;
+    const std::size_t end = scored_end(a, *runs[0].metrics);
+    for (const TrackRegion& reg : track.regions) {
+      double best = -1, bs = 0, be = 0;
+      for (std::size_t i = 0; i < end; ++i) {
+        if (!scored(a, a.e_mm, i)) continue;
+        const double s = s_in_lap(a, track, i);
+        if (region_holds(reg, s, track.length_mm) && std::abs(a.e_mm[i]) > best) best = std::abs(a.e_mm[i]), bs = s, be = a.e_mm[i];
+      }
+      if (best >= 0) p.marker(bs, be, palette::red, format("%.1f", best));
+    }
+  }
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const RunMetrics& m = *runs[k].metrics;
+    if (m.status != RunStatus::completed && !track.closed) {
+      p.vline(m.distance_mm, runs.size() == 1 ? palette::red : palette::cycle(static_cast<int>(k)),
+              format("%s at %.0f mm", m.status == RunStatus::fell ? "fell" : "lost", m.distance_mm), false,
+              static_cast<double>(k));
+    }
+  }
+  p.legend(Corner::top_right);
+}
+
+void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& runs) {
+  const PlotStyle st = PlotStyle::for_width(c.width());
+  const double W = c.width(), H = c.height(), m = st.font_px;
+  const bool one = runs.size() == 1;
+  c.text({m * 0.5, m * 1.3}, title_of("Path over the track", runs), st.font_px, palette::black, Align::left, false, true);
+  Plot p(c, {m * 4.6, m * 2.2, W - m * (one ? 10.0 : 5.6), H - m * 5.4}, st);
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  const auto grow = [&](Vec2 q) { x0 = std::min(x0, q.x_mm), x1 = std::max(x1, q.x_mm), y0 = std::min(y0, q.y_mm), y1 = std::max(y1, q.y_mm); };
+  for (const Vec2& q : track_polyline(track, 20)) grow(q);
+  for (const RunSeries& r : runs) {
+    for (const Vec2& q : r.aligned->pose_mm) {
+      if (std::isfinite(q.x_mm) && std::isfinite(q.y_mm)) grow(q);
+    }
+  }
+  set_equal_aspect_limits(p, x0 - 80, x1 + 80, y0 - 80, y1 + 80);
+  p.axes("x (mm)", "y (mm)");
+  draw_light_zones(p, c, track);
+  const double mm = p.px(1) - p.px(0);
+  // Regions as coloured bands along the line, named beside their middle (one side, then
+  // the other, so that overlapping regions keep their names apart).
+  for (std::size_t ri = 0; ri < track.regions.size(); ++ri) {
+    const TrackRegion& reg = track.regions[ri];
+    std::vector<cv::Point2d> band;
+    for (double s = reg.s_start_mm; s <= reg.s_end_mm + 1e-9; s += std::max(2.0, (reg.s_end_mm - reg.s_start_mm) / 200)) {
+      const Vec2 q = track_pose_at(track, s).position;
+      band.emplace_back(p.px(q.x_mm), p.py(q.y_mm));
+    }
+    const Rgb col = region_color(reg.kind);
+    c.polyline(band, {static_cast<uint8_t>(255 - (255 - col.r) / 3), static_cast<uint8_t>(255 - (255 - col.g) / 3),
+                      static_cast<uint8_t>(255 - (255 - col.b) / 3)},
+               std::max(6.0, 5 * track.line_width_mm * mm));
+    const Pose2 mid = track_pose_at(track, 0.5 * (reg.s_start_mm + reg.s_end_mm));
+    const double side = ri % 2 == 0 ? 1.0 : -1.0;
+    const Vec2 at = mid.position + side * (4 * track.line_width_mm + 25) * left_normal(mid.heading_rad);
+    c.text({p.px(at.x_mm), p.py(at.y_mm)}, reg.name, st.small_px, palette::black, Align::center);
+  }
+  draw_track_line(p, c, track, {150, 150, 150}, std::max(2.0, track.line_width_mm * mm));
+  double emax = 1.0;
+  for (const RunSeries& r : runs) emax = std::max(emax, max_abs(r.aligned->e_mm, scored_end(*r.aligned, *r.metrics)));
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const AlignedRun& a = *runs[k].aligned;
+    const std::size_t end = scored_end(a, *runs[k].metrics);
+    const double width = st.line_px * 1.2;
+    // After the run's end (a loss, a fall) the path goes on faint: where it went, unscored.
+    std::vector<double> after_x, after_y;
+    for (std::size_t i = end > 0 ? end - 1 : 0; i < a.t_s.size(); ++i) {
+      const bool ok = a.place[i] != Placement::no_position;
+      after_x.push_back(ok ? a.pose_mm[i].x_mm : NAN);
+      after_y.push_back(ok ? a.pose_mm[i].y_mm : NAN);
+    }
+    if (after_x.size() > 1) p.line(after_x, after_y, {190, 190, 190}, "", 0.6, true);
+    if (one) {
+      // Runs of segments in one colour band (48 bands), each run one polyline.
+      std::vector<cv::Point2d> run_pts;
+      int band = -1;
+      const auto flush = [&]() {
+        if (run_pts.size() > 1) c.polyline(run_pts, viridis((band + 0.5) / 48.0), width);
+        run_pts.clear();
+      };
+      for (std::size_t i = 0; i < end; ++i) {
+        if (!scored(a, a.e_mm, i)) {
+          flush();
+          band = -1;
+          continue;
+        }
+        const int b = std::min(47, static_cast<int>(std::abs(a.e_mm[i]) / emax * 48));
+        const cv::Point2d q{p.px(a.pose_mm[i].x_mm), p.py(a.pose_mm[i].y_mm)};
+        if (b != band && !run_pts.empty()) {
+          const cv::Point2d last = run_pts.back();
+          flush();
+          run_pts.push_back(last);
+        }
+        band = b;
+        run_pts.push_back(q);
+      }
+      flush();
+    } else {
+      std::vector<double> xs, ys;
+      for (std::size_t i = 0; i < end; ++i) {
+        const bool ok = a.place[i] == Placement::on_track;
+        xs.push_back(ok ? a.pose_mm[i].x_mm : NAN);
+        ys.push_back(ok ? a.pose_mm[i].y_mm : NAN);
+      }
+      p.line(xs, ys, palette::cycle(static_cast<int>(k)), runs[k].name, 0.8);
+    }
+    // Start, end and where the run was lost.
+    const auto first = std::find(a.place.begin(), a.place.end(), Placement::on_track) - a.place.begin();
+    std::size_t last = a.t_s.size();
+    while (last > 0 && a.place[last - 1] != Placement::on_track) --last;
+    if (static_cast<std::size_t>(first) < a.t_s.size()) {
+      const Vec2 s0 = a.pose_mm[static_cast<std::size_t>(first)], s1 = a.pose_mm[last - 1];
+      p.marker(s0.x_mm, s0.y_mm, palette::green, one ? "start" : "");
+      p.marker(s1.x_mm, s1.y_mm, palette::black, one ? "end" : "");
+    }
+    const RunMetrics& met = *runs[k].metrics;
+    if (met.status != RunStatus::completed && met.samples_scored > 0) {
+      // The last scored sample: where the loss began or the fall happened.
+      std::size_t seen = 0, at = 0;
+      for (std::size_t i = 0; i < a.t_s.size() && seen < met.samples_scored; ++i) {
+        if (a.place[i] == Placement::on_track) ++seen, at = i;
+      }
+      p.marker(a.pose_mm[at].x_mm, a.pose_mm[at].y_mm, palette::red, met.status == RunStatus::fell ? "fell" : "lost");
+    }
+  }
+  if (one) {
+    draw_color_bar(c, {W - m * 4.6, m * 2.2 + (H - m * 5.4) * 0.15, m * 0.9, (H - m * 5.4) * 0.7}, 0, emax, "|lateral error| (mm)", st);
+  } else {
+    p.legend(Corner::top_right);
+  }
+}
+
+void draw_pitch(Canvas& c, const std::vector<RunSeries>& runs) {
+  const PlotStyle st = PlotStyle::for_width(c.width());
+  const double W = c.width(), H = c.height(), left = st.font_px * 4.2;
+  c.text({st.font_px * 0.5, st.font_px * 1.3}, title_of("Pitch over the run", runs), st.font_px, palette::black, Align::left, false,
+         true);
+  Plot p(c, {left, st.font_px * 2.4, W - left - st.font_px * 1.2, H - st.font_px * 5.6}, st);
+  double t1 = 1, lim = 0.5;
+  for (const RunSeries& r : runs) {
+    if (!has_pitch(r)) continue;
+    t1 = std::max(t1, r.aligned->t_s.back() - r.aligned->t_s.front());
+    lim = std::max(lim, max_abs(r.aligned->pitch_deg, r.aligned->pitch_deg.size()) * 1.15);
+  }
+  p.set_limits(0, t1, -lim, lim);
+  p.axes("time (s)", "pitch (deg)");
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const RunSeries& r = runs[k];
+    if (!has_pitch(r)) continue;
+    std::vector<double> ts;
+    for (double t : r.aligned->t_s) ts.push_back(t - r.aligned->t_s.front());
+    const std::string label = runs.size() > 1 ? r.name : format("pitch (std %.2f deg)", r.metrics->pitch_std_deg.value_or(NAN));
+    p.line(ts, r.aligned->pitch_deg, palette::cycle(static_cast<int>(k)), label);
+  }
+  p.legend(Corner::top_right);
+}
+
+}  // namespace magnav::views

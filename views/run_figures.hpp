@@ -1,0 +1,37 @@
+// Figures of any analysed run, simulated or logged, from the analysis's own results: the
+// signed error against distance along the track (the paper's Fig. 10(b) for any log), the
+// path over the track coloured by |error|, and pitch over time; and, for several runs, one
+// comparison figure of each kind on the same axes.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "analysis/align.hpp"
+#include "analysis/metrics.hpp"
+#include "core/track.hpp"
+#include "render/canvas.hpp"
+
+namespace magnav::views {
+
+// One run as the figures read it.
+struct RunSeries {
+  std::string name;
+  const AlignedRun* aligned = nullptr;
+  const RunMetrics* metrics = nullptr;
+};
+
+// Error against distance: regions shaded and named, the max of each region marked, the
+// loss marked, both channels for one run; laps overlaid on a loop.
+void draw_error_vs_distance(render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs);
+// The path over the track to scale: coloured by |error| with a colour bar for one run,
+// one colour a run for several; start, end and loss marked; light zones and regions drawn.
+// Every run needs a pose.
+void draw_overlay(render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs);
+// Pitch against time, of the runs that logged it.
+void draw_pitch(render::Canvas& c, const std::vector<RunSeries>& runs);
+
+bool has_pose(const RunSeries& r);
+bool has_pitch(const RunSeries& r);
+
+}  // namespace magnav::views
