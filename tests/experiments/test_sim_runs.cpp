@@ -1,7 +1,10 @@
 // End-to-end: the paper's scenarios through the simulator, the firmware inside it, and
-// the analysis. The bands are the paper's numbers where the model reaches them; see the
-// notes on issue 5 for those it does not reach yet.
+// the analysis. These tests assert physics, invariants and the model's own regression; the
+// paper's numbers are what `magnav validate` compares the model with, never asserted here.
 #include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <tuple>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -37,52 +40,95 @@ Outcome simulate(const std::string& scenario, const Edits& edits = {}) {
   return o;
 }
 
-// The median over a handful of seeds: the paper reports one run, the model's single
-// seeds scatter around it (over 100 seeds, e.g. straightaway 0.53-0.86 mm).
-double median_over_seeds(const std::string& scenario, const std::function<std::optional<double>(const RunMetrics&)>& metric,
-                         int seeds = 9) {
+// Medians and spreads over seeds: the model's own record of itself.
+struct SeedSpread {
+  double median = NAN, iqr = 0;
+  std::size_t n = 0;
+};
+
+SeedSpread over_seeds(const std::string& scenario, const std::function<std::optional<double>(const RunMetrics&)>& metric,
+                      int seeds) {
   std::vector<double> v;
   for (int seed = 1; seed <= seeds; ++seed) {
     const Outcome o = simulate(scenario, {{"seed", seed}});
     if (const auto x = metric(o.metrics)) v.push_back(*x);
   }
-  if (v.empty()) return NAN;
+  SeedSpread s;
+  s.n = v.size();
+  if (v.empty()) return s;
   std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+  s.median = v[v.size() / 2];
+  s.iqr = v[v.size() * 3 / 4] - v[v.size() / 4];
+  return s;
 }
 
 TEST(SimRuns, MagneticCompletesThePaperTrackBalanced) {
   Outcome o = simulate("paper-magnetic.json");
+  const sim::Scenario sc = sim::load_scenario_file(test::source_path("scenarios/paper-magnetic.json"));
   EXPECT_EQ(o.run.end_reason, sim::EndReason::completed);
   EXPECT_EQ(o.metrics.status, RunStatus::completed);
-  EXPECT_NEAR(o.metrics.distance_mm, 2742, 5);
+  EXPECT_NEAR(o.metrics.distance_mm, sc.track.length_mm, 5);
   EXPECT_TRUE(o.run.hall_calibrated);
-  // Paper: pitch std < 1.1 deg, about 20 s for the run.
-  EXPECT_LT(*o.metrics.pitch_std_deg, 1.1);
-  EXPECT_NEAR(o.metrics.duration_s, 20.0, 2.0);
-  // Tracking stays well inside the array's reach everywhere.
-  EXPECT_LT(*o.metrics.primary.overall.max_abs_mm, 25.0);
-  // The paper's magnetic column, medians within 25 %.
-  const std::string sc = "paper-magnetic.json";
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.curve.steady_state_mm; }), 1.5, 0.375);
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.overall.iae_mm_s; }), 30.9, 0.25 * 30.9);
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }), 0.6, 0.15);
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }), 8.0, 2.0);
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.light_zone.stats.max_abs_mm; }), 8.2, 2.05);
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }), 2.14, 0.535);
+  // The run takes about the line's length at the cruise speed (within 10 %: the robot cuts
+  // the corners, and the start ramps up).
+  const double cruise = sc.robot.firmware.balance.cruise_speed_mm_s;
+  const double expected_s = (sc.track.length_mm - sc.start_s_mm) / cruise;
+  EXPECT_NEAR(o.metrics.duration_s, expected_s, 0.1 * expected_s);
+  // It balances well inside the firmware's tilt clamp, and tracks inside the array's reach.
+  EXPECT_LT(*o.metrics.pitch_std_deg, sc.robot.firmware.balance.max_tilt_deg / 4);
+  EXPECT_LT(*o.metrics.primary.overall.max_abs_mm, sc.robot.geometry.hall_positions_mm[0]);
 }
 
 TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
   Outcome o = simulate("paper-ir.json");
   EXPECT_EQ(o.metrics.status, RunStatus::track_lost);
-  // Paper: track lost at 789 mm; the band the issue asks for is 700-880 mm.
-  EXPECT_GE(o.metrics.distance_mm, 700);
-  EXPECT_LE(o.metrics.distance_mm, 880);
-  // Paper: first 90-degree turn max 16 mm and straightaway 1.8 mm (+-25 %). The IR runs
-  // are short and scatter more (a three-level limit cycle): 25 seeds.
-  const std::string sc = "paper-ir.json";
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }, 25), 16.0, 4.0);
-  EXPECT_NEAR(median_over_seeds(sc, [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }, 25), 1.8, 0.45);
+  // Where the spotlight is: from its soft edge to the far side of the disc.
+  const Track t = sim::load_scenario_file(test::source_path("scenarios/paper-ir.json")).track;
+  ASSERT_EQ(t.light_zones.size(), 1u);
+  const LightZone& z = t.light_zones[0];
+  const double centre_s = project_to_track(t, z.centre).s_mm;
+  EXPECT_GE(o.metrics.distance_mm, centre_s - z.radius_mm - z.edge_mm);
+  EXPECT_LE(o.metrics.distance_mm, centre_s + z.radius_mm);
+  // And only there: in the dark the same robot completes (SimRuns.TheLightIsTheMechanism).
+}
+
+// The model's own regression: medians over nine seeds of the figures Table I reads, against
+// the record in tests/golden/model-medians.json, each within its own seed noise (the
+// interquartile range over sqrt(n), about the median's standard error). A change of the
+// model beyond its noise fails until it is recorded anew, on purpose:
+//   MAGNAV_RECORD_MODEL=1 build/tests/magnav_experiments_tests --gtest_filter=ModelRegression.*
+TEST(ModelRegression, MediansOverNineSeedsMatchTheRecord) {
+  using Metric = std::function<std::optional<double>(const RunMetrics&)>;
+  const std::vector<std::tuple<std::string, std::string, Metric>> figures = {
+      {"paper-magnetic.json", "straight_max_mm", [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }},
+      {"paper-magnetic.json", "turn90_max_mm", [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }},
+      {"paper-magnetic.json", "light_zone_max_mm", [](const RunMetrics& m) { return m.primary.light_zone.stats.max_abs_mm; }},
+      {"paper-magnetic.json", "curve_steady_mm", [](const RunMetrics& m) { return m.primary.curve.steady_state_mm; }},
+      {"paper-magnetic.json", "rmse_mm", [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }},
+      {"paper-magnetic.json", "iae_mm_s", [](const RunMetrics& m) { return std::optional<double>(m.primary.overall.iae_mm_s); }},
+      {"paper-magnetic.json", "pitch_std_deg", [](const RunMetrics& m) { return m.pitch_std_deg; }},
+      {"paper-ir.json", "straight_max_mm", [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }},
+      {"paper-ir.json", "turn90_max_mm", [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }},
+      {"paper-ir.json", "distance_mm", [](const RunMetrics& m) { return std::optional<double>(m.distance_mm); }},
+  };
+  const std::string file = test::source_path("tests/golden/model-medians.json");
+  const bool record = std::getenv("MAGNAV_RECORD_MODEL") != nullptr;
+  nlohmann::json stored = record ? nlohmann::json::object() : nlohmann::json::parse(test::slurp(file));
+  for (const auto& [scenario, name, metric] : figures) {
+    const SeedSpread s = over_seeds(scenario, metric, 9);
+    const double tolerance = std::max(1e-9, s.iqr / std::sqrt(static_cast<double>(s.n)));
+    if (record) {
+      stored[scenario][name] = {{"median", s.median}, {"tolerance", tolerance}, {"seeds", s.n}};
+      continue;
+    }
+    ASSERT_TRUE(stored[scenario].contains(name)) << scenario << " " << name << ": not recorded";
+    const double was = stored[scenario][name]["median"].get<double>(), tol = stored[scenario][name]["tolerance"].get<double>();
+    EXPECT_NEAR(s.median, was, tol) << scenario << " " << name << " moved beyond its seed noise";
+  }
+  if (record) {
+    std::ofstream(file) << stored.dump(2) << "\n";
+    GTEST_SKIP() << "recorded " << file;
+  }
 }
 
 // The physics step is small enough: the paper runs' metrics at the default 500 Hz agree
@@ -129,8 +175,9 @@ TEST(SimRuns, RobustnessOverAHundredSeeds) {
     return n;
   };
   EXPECT_GE(count("paper-magnetic.json", [](const RunMetrics& m) { return m.status == RunStatus::completed; }), 99);
+  // Lost in the light zone: from the spotlight's soft edge (769 mm) to the disc's far side.
   EXPECT_GE(count("paper-ir.json", [](const RunMetrics& m) {
-              return m.status == RunStatus::track_lost && m.distance_mm >= 740 && m.distance_mm <= 1163;
+              return m.status == RunStatus::track_lost && m.distance_mm >= 769 && m.distance_mm <= 1163;
             }), 95);
 }
 
