@@ -23,6 +23,14 @@ auto& select_kind(M& m, RegionKind kind) {
 
 const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind) { return select_kind(m, kind); }
 
+std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, const std::string& channel) {
+  if (m.primary.channel == channel) return m;
+  if (!m.other || m.other->channel != channel) return std::nullopt;
+  RunMetrics swapped = m;
+  std::swap(swapped.primary, *swapped.other);
+  return swapped;
+}
+
 namespace {
 
 // Accumulates error statistics over the samples of one set and the intervals between

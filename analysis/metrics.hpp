@@ -100,4 +100,8 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
 
 const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind);
 
+// The run's metrics with `channel` ("true" | "estimated") as the primary one: the other
+// channel swapped in when that is the one asked for. Null when the run has no such channel.
+std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, const std::string& channel);
+
 }  // namespace magnav

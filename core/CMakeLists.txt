@@ -4,6 +4,7 @@ add_library(magnav_core
   json_path.cpp
   json_reader.cpp
   nelder_mead.cpp
+  region_rule.cpp
   run_status.cpp
   telemetry.cpp
   track.cpp

@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/json_reader.hpp"
+#include "core/region_rule.hpp"
 #include "core/telemetry.hpp"
 
 namespace magnav {
@@ -186,6 +187,17 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source) {
     for (std::size_t i = 0; i < zones->size(); ++i) {
       track.light_zones.push_back(read_light_zone(zones->object(i), track));
     }
+  }
+  // Regions by the declared rule (once the light zones are known), before any listed ones.
+  if (auto rule = root.optional_object("region_rule")) {
+    RegionRule r;
+    r.turn_before_mm = rule->number_or("turn_before_mm", r.turn_before_mm, Bounds::non_negative());
+    r.turn_after_mm = rule->number_or("turn_after_mm", r.turn_after_mm, Bounds::non_negative());
+    r.start_transient_mm = rule->number_or("start_transient_mm", r.start_transient_mm, Bounds::non_negative());
+    rule->finish();
+    std::vector<TrackRegion> regions = regions_by_rule(track, r);
+    regions.insert(regions.end(), track.regions.begin(), track.regions.end());
+    track.regions = regions;
   }
   root.finish();
   return track;

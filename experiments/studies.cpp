@@ -242,8 +242,13 @@ StudyResult tune_study(const StudyOptions& o) {
   StudyResult s;
   s.folder = "tune";
   std::string md = "# Auto-tuned steering: the paper's gains against tuned ones\n\n";
-  md += "The paper's magnetic run; the start of each search is the paper robot's steering (kp 16, kd 2, fixed). "
-        "Training and held-out seeds are disjoint; the second track is the figure-eight (smooth loops, no corners).\n\n";
+  {
+    const sim::Scenario paper_sc = sim::load_scenario_file(sc);
+    const auto& st = paper_sc.robot.firmware.steering;
+    md += format("The paper's magnetic run; the start of each search is the paper robot's steering (kp %g, kd %g, fixed). ",
+                 st.kp_mm_s_per_mm, st.kd_mm_s_per_mm_per_s);
+  }
+  md += "Training and held-out seeds are disjoint; the second track is the figure-eight (smooth loops, no corners).\n\n";
   std::vector<TuneResult> results;
   for (const Variant& v : variants) {
     TuneSpec t = tune_spec_from(sc, v.params, v.sets);

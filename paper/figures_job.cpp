@@ -3,9 +3,11 @@
 
 #include "analysis/report.hpp"
 #include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "core/format.hpp"
 #include "paper/jobs.hpp"
 #include "paper/paper_figures.hpp"
+#include "paper/table_columns.hpp"
 #include "render/figure_file.hpp"
 #include "render/filmstrip.hpp"
 #include "render/offscreen_gl.hpp"
@@ -16,8 +18,6 @@ namespace magnav::paper {
 
 namespace {
 
-// The columns of Table I, as the paper names them.
-const std::vector<std::string> kTableNames = {"IR Optical (Control)", "Magnetic (Proposed)"};
 // Where the filmstrips of Figs. 9 and 10 are taken (arc length of the leading sensor, mm):
 // the straight before the first corner, its overshoot, the approach to the spotlight and
 // the loss (IR); the first corner, the lit vertex, after it, the curve (magnetic). A frame
@@ -43,8 +43,8 @@ std::vector<double> filmstrip_s(const std::vector<double>& wanted, const RunMetr
 }  // namespace
 
 std::string run_figures_job(const FiguresJob& job, const Log& log) {
-  const sim::Scenario mag_sc = sim::load_scenario_file(job.scenarios + "/paper-magnetic.json");
-  const sim::Scenario ir_sc = sim::load_scenario_file(job.scenarios + "/paper-ir.json");
+  const sim::Scenario ir_sc = sim::load_scenario_file(job.scenarios + "/" + kTableColumns[0].scenario);
+  const sim::Scenario mag_sc = sim::load_scenario_file(job.scenarios + "/" + kTableColumns[1].scenario);
   auto font = render::Font::load_default();
   auto gl = render::OffscreenGl::create(800, 600);
   log("figures: OpenGL " + gl->version() + " via " + gl->provider());
@@ -60,7 +60,16 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
   for (PaperRun* r : {&ir, &mag}) {
     r->scored = experiments::write_run_folder(job.out + "/runs/" + r->scenario.name, r->run, r->scenario, &r->aligned);
   }
-  const ResultsTable table = build_results_table({ir.scored.metrics, mag.scored.metrics}, kTableNames, mag_sc.track);
+  std::vector<RunMetrics> columns;
+  std::vector<std::string> names;
+  for (const PaperRun* r : {&ir, &mag}) {
+    const TableColumn& col = kTableColumns[columns.size()];
+    const auto m = metrics_on_channel(r->scored.metrics, col.channel);
+    if (!m) throw InputError(r->scenario.name + ": the run has no " + col.channel + " error channel for Table I");
+    columns.push_back(*m);
+    names.push_back(col.name);
+  }
+  const ResultsTable table = build_results_table(columns, names, mag_sc.track);
   write_file_atomically(job.out + "/table1/table1.md", table_to_markdown(table));
   write_file_atomically(job.out + "/table1/table1.csv", table_to_csv(table));
   write_file_atomically(job.out + "/table1/table1.tex", table_to_latex(table));

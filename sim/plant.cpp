@@ -35,7 +35,9 @@ double forward_speed_m_s(const PlantParams& p, const PlantState& s) {
 }
 
 double yaw_rate_rad_s(const PlantParams& p, const PlantState& s) {
-  return p.wheel_radius_m * (s.alpha_dot_r - s.alpha_dot_l) / p.track_width_m;
+  const double differential = p.wheel_radius_m * (s.alpha_dot_r - s.alpha_dot_l) / p.track_width_m;
+  if (p.wheel_radius_mismatch == 0.0) return differential;
+  return differential + p.wheel_radius_mismatch * p.wheel_radius_m * phi_dot_of(s) / p.track_width_m;
 }
 
 PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, double tau_r) {

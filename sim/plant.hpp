@@ -33,6 +33,10 @@ struct PlantParams {
   double wheel_inertia_kg_m2 = 5.8e-5;   // J per wheel, rotor included
   double track_width_m = 0.19;
   double gravity_m_s2 = 9.81;
+  // (r_right - r_left) / r: wheels ground or worn unequally. The robot curves by
+  // mismatch * v / track_width while its wheels turn alike (kinematics to first order; the
+  // dynamics' change is second order and left out).
+  double wheel_radius_mismatch = 0.0;
 };
 
 // x, y in metres, angles in radians.

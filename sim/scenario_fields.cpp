@@ -46,6 +46,7 @@ std::vector<ScenarioField> make_table() {
       REAL("robot.plant.wheel_inertia_kg_m2", "kg m^2", pos, robot.plant.wheel_inertia_kg_m2),
       REAL("robot.plant.track_width_m", "m", range(0.02, 2.0), robot.plant.track_width_m),
       REAL("robot.plant.gravity_m_s2", "m/s^2", pos, robot.plant.gravity_m_s2),
+      REAL("robot.plant.wheel_radius_mismatch", "(r_right - r_left) / r", range(-0.05, 0.05), robot.plant.wheel_radius_mismatch),
 
       INT("robot.stepper.full_steps_per_rev", 24, 400, robot.stepper.full_steps_per_rev),
       INT("robot.stepper.microsteps", 1, 256, robot.stepper.microsteps),
@@ -54,6 +55,7 @@ std::vector<ScenarioField> make_table() {
       REAL("robot.stepper.damping_nm_s", "N m s", nn, robot.stepper.damping_nm_s),
       INT("robot.stepper.rotor_teeth", 1, 200, robot.stepper.rotor_teeth),
       REAL("robot.stepper.free_drag_nm_s", "N m s", nn, robot.stepper.free_drag_nm_s),
+      REAL("robot.stepper.microstep_error_full_steps", "full steps", range(0, 0.5), robot.stepper.microstep_error_full_steps),
 
       REAL("robot.geometry.lookahead_mm", "mm", range(0, 500), robot.geometry.lookahead_mm),
       REAL("robot.geometry.mount_height_mm", "mm", pos, robot.geometry.mount_height_mm),

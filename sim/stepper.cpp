@@ -14,7 +14,7 @@ void stepper_advance(StepperState& s, double dt_s) {
 }
 
 double stepper_commanded_angle_rad(const StepperParams& p, const StepperState& s) {
-  return static_cast<double>(s.steps) * stepper_rad_per_step(p);
+  return stepper_angle_of_steps_rad(p, static_cast<double>(s.steps));
 }
 
 double stepper_electrical_lag_rad(const StepperParams& p, const StepperState& s, double alpha) {

@@ -20,6 +20,10 @@ struct StepperParams {
   double damping_nm_s = 0.085;       // viscous, relative to the commanded motion
   int rotor_teeth = 50;              // 200 full steps = 50 electrical cycles
   double free_drag_nm_s = 0.002;     // drivers disabled: bearings and detent only
+  // The A4988's microsteps are not equal: its current table and the motor's detent torque
+  // put each microstep's equilibrium off the ideal by a pattern that repeats every full
+  // step. Amplitude in full steps (0: ideal microsteps).
+  double microstep_error_full_steps = 0.0;
 };
 
 struct StepperState {
@@ -56,9 +60,18 @@ inline double stepper_rad_per_step(const StepperParams& p) {
   return 6.283185307179586 / static_cast<double>(p.full_steps_per_rev * p.microsteps);
 }
 
+// Where the rotor's equilibrium sits after `steps` microsteps: the ideal angle, off by the
+// microstep error's pattern (a sine over each full step) when the driver has one.
+inline double stepper_angle_of_steps_rad(const StepperParams& p, double steps) {
+  const double ideal = steps * stepper_rad_per_step(p);
+  if (p.microstep_error_full_steps == 0.0) return ideal;
+  const double full_step_rad = 6.283185307179586 / static_cast<double>(p.full_steps_per_rev);
+  return ideal + p.microstep_error_full_steps * full_step_rad * std::sin(6.283185307179586 * steps / p.microsteps);
+}
+
 // The commanded angle t seconds on at the current rate (the STEP pulses not yet issued).
 inline double stepper_commanded_angle_after_rad(const StepperParams& p, const StepperState& s, double t_s) {
-  return std::floor(s.phase_steps + s.rate_sps * t_s) * stepper_rad_per_step(p);
+  return stepper_angle_of_steps_rad(p, std::floor(s.phase_steps + s.rate_sps * t_s));
 }
 
 inline double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad_s) {

@@ -179,11 +179,13 @@ int xpath_count(const std::string& file, const std::string& xpath) {
 // CI reports: JUnit XML a parser reads with the right counts, a Markdown table, and a
 // baseline that catches a regression beyond the tolerance and passes one within it.
 TEST_F(CliAnalyze, CheckWritesJunitAndMarkdownAndComparesWithABaseline) {
-  // Two runs of the same robot: the later one 3 % worse at the turn, the other 40 %.
+  // Two runs of the same robot: the later one 3 % worse at the turn, the other 40 %. The
+  // overshoot stays inside turn 1's window (354-554 mm).
+  constexpr double kPi = 3.14159265358979323846;
   test::SyntheticLog base, slightly, much;
-  base.e_true = [](double s, double) { return s > 404 && s < 600 ? 8.0 * std::sin((s - 404) / 60) : 0.5; };
-  slightly.e_true = [](double s, double) { return s > 404 && s < 600 ? 8.24 * std::sin((s - 404) / 60) : 0.5; };
-  much.e_true = [](double s, double) { return s > 404 && s < 600 ? 11.2 * std::sin((s - 404) / 60) : 0.5; };
+  base.e_true = [](double s, double) { return s > 404 && s < 530 ? 8.0 * std::sin(kPi * (s - 404) / 126) : 0.5; };
+  slightly.e_true = [](double s, double) { return s > 404 && s < 530 ? 8.24 * std::sin(kPi * (s - 404) / 126) : 0.5; };
+  much.e_true = [](double s, double) { return s > 404 && s < 530 ? 11.2 * std::sin(kPi * (s - 404) / 126) : 0.5; };
   const Track track = load_track_file(track_path);
   for (const auto& [name, spec] : {std::pair{"base", base}, std::pair{"slightly", slightly}, std::pair{"much", much}}) {
     write_telemetry_csv(dir.file(std::string(name) + ".csv"), make_log(track, spec));
@@ -469,7 +471,7 @@ TEST(CliTune, ImprovesWithinBoundsDeterministically) {
   EXPECT_EQ(test::slurp(dir.file("a/tune.json")), test::slurp(dir.file("b/tune.json")));
   const auto j = nlohmann::json::parse(test::slurp(dir.file("a/tune.json")));
   EXPECT_LE(j["search"]["evaluations"].get<int>(), 10);
-  EXPECT_EQ(j["params"][0]["start"].get<double>(), 16.0);  // the robot file's gain
+  EXPECT_EQ(j["params"][0]["start"].get<double>(), test::robot_file_kp());  // the robot file's gain
   const double lo[] = {8, 0.5}, hi[] = {30, 3};
   for (const auto& e : j["history"]) {
     for (int i = 0; i < 2; ++i) {

@@ -99,13 +99,17 @@ TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
 //   MAGNAV_RECORD_MODEL=1 build/tests/magnav_experiments_tests --gtest_filter=ModelRegression.*
 TEST(ModelRegression, MediansOverNineSeedsMatchTheRecord) {
   using Metric = std::function<std::optional<double>(const RunMetrics&)>;
+  // Each column on its declared channel (paper/table_columns.hpp): the magnetic robot's own
+  // estimate, the IR robot's physical error.
+  const auto est = [](const RunMetrics& m) { return *metrics_on_channel(m, "estimated"); };
   const std::vector<std::tuple<std::string, std::string, Metric>> figures = {
-      {"paper-magnetic.json", "straight_max_mm", [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }},
-      {"paper-magnetic.json", "turn90_max_mm", [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }},
-      {"paper-magnetic.json", "light_zone_max_mm", [](const RunMetrics& m) { return m.primary.light_zone.stats.max_abs_mm; }},
-      {"paper-magnetic.json", "curve_steady_mm", [](const RunMetrics& m) { return m.primary.curve.steady_state_mm; }},
-      {"paper-magnetic.json", "rmse_mm", [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }},
-      {"paper-magnetic.json", "iae_mm_s", [](const RunMetrics& m) { return std::optional<double>(m.primary.overall.iae_mm_s); }},
+      {"paper-magnetic.json", "straight_max_mm", [&](const RunMetrics& m) { return est(m).primary.straight.stats.max_abs_mm; }},
+      {"paper-magnetic.json", "turn90_max_mm", [&](const RunMetrics& m) { return est(m).primary.turn90.stats.max_abs_mm; }},
+      {"paper-magnetic.json", "light_zone_max_mm", [&](const RunMetrics& m) { return est(m).primary.light_zone.stats.max_abs_mm; }},
+      {"paper-magnetic.json", "curve_steady_mm", [&](const RunMetrics& m) { return est(m).primary.curve.steady_state_mm; }},
+      {"paper-magnetic.json", "rmse_mm", [&](const RunMetrics& m) { return est(m).primary.overall.rmse_mm; }},
+      {"paper-magnetic.json", "iae_mm_s", [&](const RunMetrics& m) { return std::optional<double>(est(m).primary.overall.iae_mm_s); }},
+      {"paper-magnetic.json", "true_rmse_mm", [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }},
       {"paper-magnetic.json", "pitch_std_deg", [](const RunMetrics& m) { return m.pitch_std_deg; }},
       {"paper-ir.json", "straight_max_mm", [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }},
       {"paper-ir.json", "turn90_max_mm", [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }},

@@ -32,7 +32,7 @@ TEST(Scenario, ThePaperScenarioTakesItsRobotFileItsOverridesAndItsTrack) {
   EXPECT_EQ(ir.name, "paper-ir");
   EXPECT_EQ(ir.robot.firmware.modality, static_cast<int32_t>(fw::Modality::ir));  // the override
   EXPECT_DOUBLE_EQ(ir.robot.geometry.ir_positions_mm[0], 6.0);                    // the robot file
-  EXPECT_EQ(ir.robot.firmware.steering.kp_mm_s_per_mm, 16.0f);
+  EXPECT_EQ(ir.robot.firmware.steering.kp_mm_s_per_mm, static_cast<float>(test::robot_file_kp()));  // the robot file
   EXPECT_NEAR(ir.track.length_mm, 2742, 0.5);
   EXPECT_EQ(ir.seed, 1u);
   // The strip is as wide as the line unless the scenario says otherwise.

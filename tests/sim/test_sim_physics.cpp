@@ -195,3 +195,34 @@ TEST(ImuModel, ReadsTiltAndAcceleration) {
 
 }  // namespace
 }  // namespace magnav::sim
+
+namespace magnav::sim {
+namespace {
+
+// Unequal wheels: turned alike, the robot still yaws, by mismatch * v / track width.
+TEST(Plant, AWheelRadiusMismatchYawsARobotDrivenStraight) {
+  PlantParams p;
+  PlantState s;
+  s.alpha_dot_l = s.alpha_dot_r = 3.0;  // rad/s, both wheels alike
+  EXPECT_EQ(yaw_rate_rad_s(p, s), 0.0);
+  p.wheel_radius_mismatch = 0.004;
+  const double v = forward_speed_m_s(p, s);
+  EXPECT_NEAR(yaw_rate_rad_s(p, s), 0.004 * v / p.track_width_m, 1e-15);
+  EXPECT_GT(plant_derivative(p, s, 0, 0).psi, 0.0) << "the bigger right wheel turns it left";
+}
+
+// Microsteps off their ideal by a pattern over each full step; whole full steps exact.
+TEST(Stepper, MicrostepErrorIsAPatternOverEachFullStep) {
+  StepperParams p;
+  const double full = 2 * 3.14159265358979 / p.full_steps_per_rev;
+  EXPECT_DOUBLE_EQ(stepper_angle_of_steps_rad(p, 4), 4 * stepper_rad_per_step(p));
+  p.microstep_error_full_steps = 0.03;
+  EXPECT_NEAR(stepper_angle_of_steps_rad(p, p.microsteps / 4.0), full / 4 + 0.03 * full, 1e-12);
+  EXPECT_NEAR(stepper_angle_of_steps_rad(p, 5.0 * p.microsteps), 5 * full, 1e-12) << "whole full steps land exactly";
+  StepperState s;
+  s.steps = p.microsteps / 4;
+  EXPECT_NEAR(stepper_commanded_angle_rad(p, s), full / 4 + 0.03 * full, 1e-12);
+}
+
+}  // namespace
+}  // namespace magnav::sim

@@ -8,6 +8,8 @@
 
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 namespace magnav::test {
 
 inline std::string source_path(const std::string& rel) { return std::string(MAGNAV_SOURCE_DIR) + "/" + rel; }
@@ -39,6 +41,13 @@ class TempDir {
 inline std::string slurp(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// The paper robot's steering kp as its file declares it: tests that check the file reaches
+// the firmware read the value rather than copy it, so a recalibration does not break them.
+inline double robot_file_kp() {
+  const auto j = nlohmann::json::parse(slurp(source_path("scenarios/robots/paper-robot.json")));
+  return j.at("firmware").at("steering").at("kp_mm_s_per_mm").get<double>();
 }
 
 }  // namespace magnav::test
