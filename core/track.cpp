@@ -25,6 +25,13 @@ const char* region_kind_name(RegionKind k) {
   return "?";
 }
 
+std::optional<RegionKind> region_kind_from_name(std::string_view name) {
+  for (RegionKind k : {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve}) {
+    if (name == region_kind_name(k)) return k;
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 double arc_sign(const TrackPiece& p) { return p.turn_rad >= 0.0 ? 1.0 : -1.0; }

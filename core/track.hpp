@@ -7,6 +7,8 @@
 #pragma once
 
 #include <string>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -18,6 +20,8 @@ enum class RegionKind { straight, turn90, light_zone, curve };
 
 const char* piece_kind_name(PieceKind k);
 const char* region_kind_name(RegionKind k);
+// The inverse of region_kind_name; nullopt for a name that is not a kind.
+std::optional<RegionKind> region_kind_from_name(std::string_view name);
 
 // What a track file declares for one piece, before it is laid out.
 struct PieceSpec {

@@ -2,6 +2,7 @@
 find_package(Threads REQUIRED)
 add_library(magnav_experiments
   run_cache.cpp
+  sampling.cpp
   scoring.cpp
   simulate_job.cpp
   studies.cpp
@@ -9,6 +10,9 @@ add_library(magnav_experiments
   sweep_job.cpp
   thread_pool.cpp
   tuning.cpp
+  validation.cpp
+  validation_report.cpp
+  validation_spec.cpp
 )
 target_link_libraries(magnav_experiments PUBLIC magnav_sim magnav_analysis PRIVATE Threads::Threads)
 magnav_warnings(magnav_experiments)

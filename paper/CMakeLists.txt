@@ -10,6 +10,8 @@ add_library(magnav_paper
   study_figures.cpp
   table_figure.cpp
   trajectories.cpp
+  validate_job.cpp
+  validation_figures.cpp
   video_job.cpp
   wording.cpp
 )

@@ -1,7 +1,8 @@
 // The paper's jobs as library calls: `magnav figures` (the main job), `magnav video` of a
-// run folder, and `magnav studies`.
+// run folder, `magnav studies` and `magnav validate`.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -46,5 +47,18 @@ struct StudiesJob {
 // Every study's figure (PNG + SVG), summary.md and extra files below `out`; returns the
 // summaries.
 std::vector<std::string> run_studies_job(const StudiesJob& job, const Log& log);
+
+struct ValidateJob {
+  std::string spec = "scenarios/validation/paper-validation.json";
+  std::string scenarios = "scenarios";  // where Table I's columns' scenarios are
+  std::string out = "out/validation";
+  std::size_t samples = 0;       // 0: the spec's
+  std::size_t trajectories = 0;  // Morris trajectories; 0: the spec's
+  int jobs = 2;
+};
+
+// Table I as a prediction: validation.json, validation.md, samples.csv and the figures
+// validation-bands and validation-sensitivity (PNG + SVG) below `out`. Returns the Markdown.
+std::string run_validate_job(const ValidateJob& job, const Log& log);
 
 }  // namespace magnav::paper

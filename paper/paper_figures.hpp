@@ -12,6 +12,7 @@
 #include "analysis/report.hpp"
 #include "core/track.hpp"
 #include "paper/paper_run.hpp"
+#include "experiments/validation.hpp"
 #include "render/canvas.hpp"
 #include "sim/scheduler.hpp"
 
@@ -47,5 +48,10 @@ void draw_trajectories(render::Canvas& c, const Track& track, const std::vector<
 
 // Table I as a figure.
 void draw_table(render::Canvas& c, const ResultsTable& table);
+
+// The validation: each cell's band against the paper's value; which parameter moves which cell.
+void draw_validation_bands(render::Canvas& c, const experiments::ValidationResult& r);
+void draw_validation_sensitivity(render::Canvas& c, const experiments::ValidationSpec& spec,
+                                 const experiments::ValidationResult& r);
 
 }  // namespace magnav::paper

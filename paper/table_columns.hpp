@@ -11,14 +11,15 @@
 namespace magnav::paper {
 
 struct TableColumn {
+  const char* key;       // how validation cells name it
   const char* name;      // as the paper heads the column
   const char* scenario;  // file under scenarios/
   const char* channel;   // "true" | "estimated"
 };
 
 inline constexpr std::array<TableColumn, 2> kTableColumns = {{
-    {"IR Optical (Control)", "paper-ir.json", "true"},
-    {"Magnetic (Proposed)", "paper-magnetic.json", "estimated"},
+    {"ir", "IR Optical (Control)", "paper-ir.json", "true"},
+    {"magnetic", "Magnetic (Proposed)", "paper-magnetic.json", "estimated"},
 }};
 
 }  // namespace magnav::paper

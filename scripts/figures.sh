@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build, and regenerate everything into out/ (or
 # the folder given as the first argument): the paper's two runs, its figures (PNG + SVG),
-# Table I, the videos of both runs, the robustness sweeps, the studies beyond the paper
+# Table I, the videos of both runs, the robustness sweeps, the validation (Table I as a
+# prediction with uncertainty, MAGNAV_VALIDATION_SAMPLES sets), the studies beyond the paper
 # (MAGNAV_SKIP_STUDIES=1 skips them) and the tracks' geometry.
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -15,6 +16,13 @@ scenarios="$repo_root/scenarios"
 for sweep in robustness-magnetic robustness-ir; do
   "$magnav" sweep "$scenarios/sweeps/$sweep.json" --jobs "${MAGNAV_JOBS:-2}" --out "$out/sweeps/$sweep"
 done
+
+# Table I as a prediction: the two calibrations, then the cells' bands over the priors.
+for cal in calibrate-magnetic calibrate-ir; do
+  "$magnav" sweep "$scenarios/validation/$cal.json" --jobs "${MAGNAV_JOBS:-2}" --out "$out/validation/$cal"
+done
+"$magnav" validate --spec "$scenarios/validation/paper-validation.json" --scenarios "$scenarios" \
+  --samples "${MAGNAV_VALIDATION_SAMPLES:-1000}" --jobs "${MAGNAV_JOBS:-2}" --out "$out/validation" > /dev/null
 
 if [ "${MAGNAV_SKIP_STUDIES:-0}" != 1 ]; then
   "$magnav" studies --scenarios "$scenarios" --out "$out/studies" --seeds "${MAGNAV_STUDY_SEEDS:-30}" \

@@ -3,6 +3,7 @@ add_library(magnav_sim
   end_monitor.cpp
   ground_truth.cpp
   hall_model.cpp
+  floor_roughness.cpp
   imu_model.cpp
   ir_model.cpp
   line_sensors.cpp

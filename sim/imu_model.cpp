@@ -28,8 +28,12 @@ void ImuModel::update(const ImuKinematics& k, double dt) {
   const double a_up = -h * (s * k.theta_ddot + c * k.theta_dot * k.theta_dot);
   // Specific force = a - g, seen in the body frame.
   const double f_fwd = a_fwd, f_up = a_up + kG;
-  const double ax = (f_fwd * c - f_up * s) / kG;
-  const double az = (f_fwd * s + f_up * c) / kG;
+  // In the sensor's frame: the body's, tilted by the mounting error.
+  const double tilt = k.theta + p_.mount_pitch_deg / kRadToDeg;
+  const double ss = p_.mount_pitch_deg == 0.0 ? s : std::sin(tilt), cc = p_.mount_pitch_deg == 0.0 ? c : std::cos(tilt);
+  const double ax0 = (f_fwd * cc - f_up * ss) / kG;
+  const double az0 = (f_fwd * ss + f_up * cc) / kG;
+  const double ax = ax0 + p_.accel_cross_axis * az0, az = az0 + p_.accel_cross_axis * ax0;
   const double gy = k.theta_dot * kRadToDeg + p_.gyro_g_sensitivity_dps_per_g * ax;
   if (!primed_) {
     ax_g_ = ax, az_g_ = az, gy_dps_ = gy;

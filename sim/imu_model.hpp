@@ -23,6 +23,11 @@ struct ImuParams {
   double accel_lsb_per_g = 16384.0;
   double gyro_lsb_per_dps = 131.0;
   double read_failure_probability = 0.0;
+  // The board as mounted: tilted on the chassis by this much about the pitch axis (the
+  // firmware's upright is then off by it), and the accelerometer's cross-axis sensitivity
+  // (each axis reads this fraction of the other; MPU6050: +-2 %).
+  double mount_pitch_deg = 0.0;
+  double accel_cross_axis = 0.0;
 };
 
 // The body's motion at one instant, as the IMU needs it.

@@ -4,7 +4,8 @@
 
 namespace magnav::sim {
 
-RobotPhysics::RobotPhysics(const Scenario& sc, Rng imu_rng) : sc_(sc) {
+RobotPhysics::RobotPhysics(const Scenario& sc, Rng imu_rng, Rng floor_rng)
+    : sc_(sc), floor_(sc.environment.floor, floor_rng) {
   imu_.init(sc.robot.imu, imu_rng);
   const Pose2 start = track_pose_at(sc.track, sc.start_s_mm);
   const double back_mm = sc.robot.geometry.lookahead_mm;
@@ -27,7 +28,10 @@ MountedPoint RobotPhysics::mounted(double forward_mm, double lateral_mm) const {
 }
 
 void RobotPhysics::rk4_step(double dt) {
-  const PlantParams& pp = sc_.robot.plant;
+  // The floor's unevenness acts as a radius mismatch that changes over centimetres: held
+  // over the step (0.3 mm of travel at 500 Hz), the plant's own mismatch plus the floor's.
+  PlantParams pp = sc_.robot.plant;
+  pp.wheel_radius_mismatch += floor_.radius_mismatch();
   const StepperParams& sp = sc_.robot.stepper;
   // Accelerations for the IMU as mean changes over the step: an RK stage's derivative is
   // not the motion's (with the stiff stepper spring it is biased).
@@ -48,6 +52,9 @@ void RobotPhysics::rk4_step(double dt) {
   });
   theta_ddot_ = (x_.theta_dot - w0) / dt;
   axle_accel_ = (forward_speed_m_s(pp, x_) - v0) / dt;
+  // What each wheel rolled (its angle over the floor: relative to the body plus the pitch).
+  const double r_mm = pp.wheel_radius_m * 1000.0, pitched = x_.theta - x0.theta;
+  floor_.roll((x_.alpha_l - x0.alpha_l + pitched) * r_mm, (x_.alpha_r - x0.alpha_r + pitched) * r_mm);
 }
 
 void RobotPhysics::advance_to(double t_target) {

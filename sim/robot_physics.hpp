@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "core/geometry.hpp"
+#include "sim/floor_roughness.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/plant.hpp"
 #include "sim/scenario.hpp"
@@ -23,7 +24,7 @@ struct MountedPoint {
 class RobotPhysics {
  public:
   // Upright, held, its active sensor on the line start_s_mm along the track.
-  RobotPhysics(const Scenario& sc, Rng imu_rng);
+  RobotPhysics(const Scenario& sc, Rng imu_rng, Rng floor_rng);
 
   // Integrates to t_s (simulated seconds since the start) in equal steps that land on it.
   void advance_to(double t_s);
@@ -48,6 +49,7 @@ class RobotPhysics {
   PlantState x_;
   StepperState stepper_[2];
   ImuModel imu_;
+  FloorRoughness floor_;
   double t_s_ = 0.0;
   bool held_ = true;
   double axle_accel_ = 0.0;

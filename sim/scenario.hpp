@@ -25,6 +25,7 @@
 #include "sim/plant.hpp"
 #include "sim/scheduler.hpp"
 #include "sim/stepper.hpp"
+#include "sim/floor_roughness.hpp"
 #include "sim/strip_field.hpp"
 
 namespace magnav::sim {
@@ -57,6 +58,7 @@ struct EnvironmentParams {
   bool light_zones_enabled = true;
   double light_zone_lux = -1.0;      // >= 0: override every zone's lux
   double ambient_lux = -1.0;         // >= 0: override the track's ambient
+  FloorParams floor;
 };
 
 struct EndParams {

@@ -74,6 +74,8 @@ std::vector<ScenarioField> make_table() {
       REAL("robot.imu.accel_lsb_per_g", "LSB/g", pos, robot.imu.accel_lsb_per_g),
       REAL("robot.imu.gyro_lsb_per_dps", "LSB/(deg/s)", pos, robot.imu.gyro_lsb_per_dps),
       REAL("robot.imu.read_failure_probability", "", range(0, 1), robot.imu.read_failure_probability),
+      REAL("robot.imu.mount_pitch_deg", "deg", range(-10, 10), robot.imu.mount_pitch_deg),
+      REAL("robot.imu.accel_cross_axis", "", range(-0.1, 0.1), robot.imu.accel_cross_axis),
 
       REAL("robot.hall.supply_v", "V", range(2.5, 6), robot.hall.supply_v),
       REAL("robot.hall.sensitivity_mv_per_g_5v", "mV/G", pos, robot.hall.sensitivity_mv_per_g_5v),
@@ -116,6 +118,8 @@ std::vector<ScenarioField> make_table() {
       BOOL("environment.light_zones_enabled", environment.light_zones_enabled),
       REAL("environment.light_zone_lux", "lux", (B{.ge = -1.0, .le = 1e6}), environment.light_zone_lux),
       REAL("environment.ambient_lux", "lux", (B{.ge = -1.0, .le = 1e6}), environment.ambient_lux),
+      REAL("environment.floor.roughness_slip_rms", "", range(0, 0.05), environment.floor.roughness_slip_rms),
+      REAL("environment.floor.roughness_length_mm", "mm", range(1, 1000), environment.floor.roughness_length_mm),
 
       REAL("end.time_limit_s", "s", range(0.1, 3600), end.time_limit_s),
       REAL("end.lost_threshold_mm", "mm", pos, end.rule.lost_threshold_mm),

@@ -93,7 +93,7 @@ Simulation::Simulation(const Scenario& sc)
       rng_(sc.seed),
       fw_params_(sc.robot.firmware),
       modality_(static_cast<fw::Modality>(sc.robot.firmware.modality)),
-      physics_(sc, rng_.fork(1)),
+      physics_(sc, rng_.fork(1), rng_.fork(11)),
       sensors_(sc, rng_),
       truth_(sc),
       end_(sc) {}
@@ -102,8 +102,11 @@ void Simulation::hal_telemetry(const fw::TelemetryRecord& r) {
   if (physics_.held()) return;
   const Truth& truth = truth_.last();
   const double steps_lost = static_cast<double>(std::abs(physics_.full_steps_lost(0)) + std::abs(physics_.full_steps_lost(1)));
-  recorder_.record(static_cast<double>(r.t_us) * 1e-6 - release_s_, r, truth, steps_lost);
-  end_.observe_row(physics_.t_s() - release_s_, r.line_lost != 0, truth.e_true_mm);
+  // The row's own stamp for both: the monitor applies the rule on the telemetry's clock,
+  // so the analysis over the written rows confirms the loss on the same row.
+  const double row_s = static_cast<double>(r.t_us) * 1e-6 - release_s_;
+  recorder_.record(row_s, r, truth, steps_lost);
+  end_.observe_row(row_s, r.line_lost != 0, truth.e_true_mm);
 }
 
 void Simulation::release() {

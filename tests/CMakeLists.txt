@@ -22,7 +22,7 @@ magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
 magnav_test_program(sim LIBS magnav_sim SOURCES
   sim/test_scenario.cpp sim/test_sim_physics.cpp sim/test_simulator.cpp)
 magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_real_logs.cpp)
-magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp)
+magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp)
 
 # Its own program: it replaces the global operator new to count allocations.
 add_executable(magnav_firmware_heap_test firmware/test_firmware_heap.cpp)

@@ -1,5 +1,5 @@
 # The command-line program: option parsing and one library call per verb.
-add_executable(magnav main.cpp cmd_track.cpp cmd_analyze.cpp cmd_simulate.cpp cmd_sweep.cpp cmd_figures.cpp cmd_studies.cpp cmd_tune.cpp)
+add_executable(magnav main.cpp cmd_track.cpp cmd_analyze.cpp cmd_simulate.cpp cmd_sweep.cpp cmd_figures.cpp cmd_studies.cpp cmd_tune.cpp cmd_validate.cpp)
 target_link_libraries(magnav PRIVATE magnav_paper CLI11::CLI11)
 target_include_directories(magnav PRIVATE ${PROJECT_SOURCE_DIR})
 magnav_warnings(magnav)

@@ -22,6 +22,7 @@ void add_simulate_command(CLI::App& app, Action& action);
 void add_sweep_command(CLI::App& app, Action& action);
 void add_figures_commands(CLI::App& app, Action& action);
 void add_studies_command(CLI::App& app, Action& action);
+void add_validate_command(CLI::App& app, Action& action);
 void add_tune_command(CLI::App& app, Action& action);
 
 }  // namespace magnav::cli

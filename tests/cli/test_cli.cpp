@@ -1,3 +1,5 @@
+#include <filesystem>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -47,6 +49,43 @@ TEST(Cli, BinaryDoesNotLinkQt) {
   std::string libs = test::slurp(dir.file("ldd"));
   ASSERT_NE(libs.find("libc.so"), std::string::npos) << "ldd output looks wrong: " << libs;
   EXPECT_EQ(libs.find("libQt"), std::string::npos) << libs;
+}
+
+
+// magnav validate over the shipped spec, small: every Table I cell with its role, channel,
+// band and the paper's value; the figures; a bad spec refused before anything is written.
+TEST(Cli, ValidateWritesEveryCellWithItsRoleAndBand) {
+  test::TempDir dir;
+  const std::string spec = test::source_path("scenarios/validation/paper-validation.json");
+  auto r = run_magnav("validate --spec '" + spec + "' --scenarios '" + test::source_path("scenarios") +
+                      "' --samples 3 --trajectories 2 --out '" + dir.file("v") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("validate: 3 parameter sets"), std::string::npos) << r.err;
+  for (const char* f : {"validation.json", "validation.md", "samples.csv", "validation-bands.png", "validation-bands.svg",
+                        "validation-sensitivity.png", "validation-sensitivity.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("v/") + f))) << f;
+  }
+  const auto j = nlohmann::json::parse(test::slurp(dir.file("v/validation.json")));
+  const auto declared = nlohmann::json::parse(test::slurp(spec));
+  ASSERT_EQ(j["cells"].size(), declared["cells"].size());
+  std::size_t calibrated = 0;
+  for (std::size_t i = 0; i < j["cells"].size(); ++i) {
+    const auto& c = j["cells"][i];
+    EXPECT_EQ(c["name"], declared["cells"][i]["name"]);
+    EXPECT_EQ(c["role"], declared["cells"][i]["role"]);
+    EXPECT_TRUE(c.contains("median") && c.contains("p05") && c.contains("p95") && c.contains("paper") && c.contains("channel"));
+    calibrated += c["role"] == "calibrated" ? 1 : 0;
+  }
+  EXPECT_LE(calibrated, 3u);
+  EXPECT_EQ(j["samples"]["count"], 3);
+  EXPECT_EQ(j["parameters"].size(), declared["parameters"].size());
+
+  const std::string bad = dir.write("bad.json", test::slurp(spec).replace(test::slurp(spec).find("\"samples\": 1000"), 14, "\"samples\": -1"));
+  auto b = run_magnav("validate --spec '" + bad + "' --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("w") + "'");
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.err.find(bad + ": /samples"), std::string::npos) << b.err;
+  EXPECT_EQ(b.err.find('\n'), b.err.size() - 1) << b.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("w")));
 }
 
 }  // namespace

@@ -110,7 +110,12 @@ TEST(EndRule, TheSimulatorStopsWhereTheRuleOverItsTelemetryConfirmsTheLoss) {
     if (loss.update(i, t[i], line_lost_at(sc.end.rule, flag[i] != 0, e[i]))) confirmed = t[i];
   }
   ASSERT_GT(confirmed, 0);
-  EXPECT_NEAR(run.duration_s, confirmed + sc.end.after_loss_s, 0.006);
+  // The monitor sees each row when the balance task emits it, up to its execution time
+  // after the row's stamp, and checks at the next event: one balance period later at most.
+  const auto& sched = sc.robot.scheduler;
+  const double slack_s = 1.0 / sc.robot.firmware.balance.rate_hz +
+                         (sched.balance_exec_us + sched.balance_exec_jitter_us + sched.release_jitter_us) * 1e-6;
+  EXPECT_NEAR(run.duration_s, confirmed + sc.end.after_loss_s, slack_s);
 }
 
 }  // namespace

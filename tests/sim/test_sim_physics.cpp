@@ -1,7 +1,10 @@
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "sim/floor_roughness.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/ir_model.hpp"
 #include "sim/plant.hpp"
@@ -146,7 +149,9 @@ TEST(StripField, ClosedFormsAndTheirLimits) {
   EXPECT_GT(strip_bz_gauss(p, 0.0, 3.0), strip_bz_gauss(p, 0.0, 5.0));
 }
 
-TEST(IrModule, StrongLightSaturatesTheDetector) {
+// The ambient photocurrent adds to the tape's small reflection until the node crosses the
+// comparator threshold: tape reads as floor. (Only far beyond that does the transistor saturate.)
+TEST(IrModule, AmbientLightPushesTheTapeReadingAcrossTheThreshold) {
   IrSensorParams p;
   p.threshold_spread_v = 0.0;
   p.noise_v_rms = 0.0;
@@ -222,6 +227,58 @@ TEST(Stepper, MicrostepErrorIsAPatternOverEachFullStep) {
   StepperState s;
   s.steps = p.microsteps / 4;
   EXPECT_NEAR(stepper_commanded_angle_rad(p, s), full / 4 + 0.03 * full, 1e-12);
+}
+
+// The floor's slip: stationary at its rms, correlated over its length, the same process
+// however finely the distance is cut.
+TEST(FloorRoughness, AGaussMarkovProcessOverTheDistanceRolled) {
+  FloorParams p;
+  EXPECT_EQ(FloorRoughness(p, Rng(1)).radius_mismatch(), 0.0) << "off by default";
+  p.roughness_slip_rms = 0.004;
+  p.roughness_length_mm = 20;
+  const auto stats = [&](double step_mm, double lag_mm) {
+    FloorRoughness f(p, Rng(5));
+    const int n = static_cast<int>(400000 / step_mm), lag = static_cast<int>(lag_mm / step_mm);
+    std::vector<double> m(n);
+    for (int i = 0; i < n; ++i) {
+      f.roll(step_mm, -step_mm);  // either direction of rolling counts
+      m[i] = f.radius_mismatch();
+    }
+    double var = 0, cov = 0;
+    for (int i = 0; i + lag < n; ++i) var += m[i] * m[i], cov += m[i] * m[i + lag];
+    return std::pair{var / (n - lag), cov / var};
+  };
+  // The difference of two independent wheels: variance 2 sigma^2; correlation e^-1 at L.
+  for (double step : {0.25, 2.0}) {
+    const auto [var, rho] = stats(step, 20.0);
+    EXPECT_NEAR(var, 2 * 0.004 * 0.004, 0.08 * 2 * 0.004 * 0.004) << step;
+    EXPECT_NEAR(rho, std::exp(-1.0), 0.04) << step;
+  }
+}
+
+// A board mounted tilted reads the body's tilt plus its own; cross-axis sensitivity mixes
+// a fraction of each axis into the other.
+TEST(ImuModel, MountingTiltAndCrossAxisSensitivity) {
+  ImuParams p;
+  p.gyro_bias_sigma_dps = p.vibration_g_rms = p.accel_noise_g_rthz = p.gyro_noise_dps_rthz = p.gyro_bias_walk_dps_rts = 0;
+  const auto accel_at_rest = [&](double theta) {
+    ImuModel imu;
+    imu.init(p, Rng(3));
+    for (int i = 0; i < 200; ++i) imu.update({theta, 0, 0, 0, false}, 0.001);
+    fw::ImuRaw raw;
+    imu.read(raw);
+    return std::pair{raw.ax / 16384.0, raw.az / 16384.0};
+  };
+  p.mount_pitch_deg = 2.0;
+  const auto [ax, az] = accel_at_rest(0.0);
+  EXPECT_NEAR(std::atan2(-ax, az) * 57.29578, 2.0, 0.01) << "upright reads as the mounting tilt";
+  const auto [bx, bz] = accel_at_rest(-2.0 / 57.29578);
+  EXPECT_NEAR(bx, 0.0, 1e-4) << "tilted back by it, the board is level";
+  p.mount_pitch_deg = 0.0;
+  p.accel_cross_axis = 0.02;
+  const auto [cx, cz] = accel_at_rest(0.0);
+  EXPECT_NEAR(cx, 0.02, 1e-4);
+  EXPECT_NEAR(cz, 1.0, 1e-4);
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ const Scenario& magnetic() {
 }
 
 TEST(RobotPhysics, HeldTheBodyStaysStillReleasedItFallsTheWayItLeans) {
-  RobotPhysics p(magnetic(), Rng(3));
+  RobotPhysics p(magnetic(), Rng(3), Rng(4));
   const Vec2 start = p.axle_mm();
   // The active sensor starts on the line start_s_mm in, the axle lookahead behind it.
   EXPECT_NEAR(start.x_mm, magnetic().start_s_mm - magnetic().robot.geometry.lookahead_mm, 1e-9);
@@ -84,7 +84,7 @@ TEST(TelemetryRecorder, EveryContractColumnAtFourDecimals) {
 // The loss rule is the analysis's; the run goes on after_loss_s past the confirmation.
 TEST(EndMonitor, TheLineLostLongEnoughEndsTheRunAfterLossTimeLater) {
   const Scenario& sc = magnetic();
-  RobotPhysics p(sc, Rng(1));
+  RobotPhysics p(sc, Rng(1), Rng(2));
   p.release(0.0);
   EndMonitor end(sc);
   const double onset = 0.2;

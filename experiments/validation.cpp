@@ -1,0 +1,226 @@
+#include "experiments/validation.hpp"
+
+#include <cmath>
+#include <mutex>
+
+#include "core/error.hpp"
+#include "core/json_path.hpp"
+#include "core/region_rule.hpp"
+#include "core/stats.hpp"
+#include "experiments/scoring.hpp"
+#include "experiments/sweep.hpp"
+#include "experiments/thread_pool.hpp"
+#include "sim/simulator.hpp"
+
+namespace magnav::experiments {
+
+namespace {
+
+// Seeds of the three designs, apart so that no two runs share one by accident.
+constexpr uint64_t kSampleSeed0 = 1, kMorrisSeed0 = 1000001, kNoiseSeed0 = 2000001;
+
+// The column's scenario with every sampled parameter at its place in the prior.
+sim::Scenario at_unit_point(const sim::Scenario& base, const ValidationSpec& spec, const std::vector<double>& u) {
+  sim::Scenario sc = base;
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
+    const ValidationParameter& p = spec.parameters[k];
+    sim::set_scenario_value(sc, p.path, p.lo + u[k] * (p.hi - p.lo), {spec.source, "/parameters/" + std::to_string(k)});
+  }
+  sim::finalize_scenario(sc);
+  return sc;
+}
+
+std::string other_channel_of(const std::string& c) { return c == "true" ? "estimated" : "true"; }
+
+// A cell's value in one run's metrics.json; a status cell is 1 when the run ended as the
+// paper's did (and, when the cell says so, inside a region of its kind), else 0.
+std::optional<double> cell_value(const nlohmann::json& m, const ValidationCell& c, const std::string& channel,
+                                 const Track& track) {
+  if (c.completed_runs_only) {
+    const nlohmann::json* status = json_at(m, "status");
+    if (!status || *status != "completed") return std::nullopt;
+  }
+  if (!c.paper.status.empty()) {
+    const nlohmann::json* s = json_at(m, c.metric);
+    if (!s || !s->is_string()) return std::nullopt;
+    if (s->get<std::string>() != c.paper.status) return 0.0;
+    if (c.status_in_kind.empty()) return 1.0;
+    const double d = json_at(m, "distance_mm")->get<double>();
+    for (const TrackRegion& r : track.regions) {
+      if (region_kind_name(r.kind) == c.status_in_kind && region_holds(r, d, track.length_mm)) return 1.0;
+    }
+    return 0.0;
+  }
+  const nlohmann::json* v = json_at(m, c.per_channel ? "by_channel." + channel + "." + c.metric : c.metric);
+  if (!v || !v->is_number()) return std::nullopt;
+  return v->get<double>();
+}
+
+CellBand band_of(const std::vector<std::optional<double>>& values, bool share) {
+  std::vector<double> v;
+  CellBand b;
+  for (const auto& x : values) {
+    if (x) {
+      v.push_back(*x);
+    } else {
+      ++b.missing;
+    }
+  }
+  b.runs = v.size();
+  b.median = quantile_of(v, 0.5);
+  b.p05 = quantile_of(v, 0.05);
+  b.p95 = quantile_of(v, 0.95);
+  if (share && !v.empty()) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    b.share = sum / static_cast<double>(v.size());
+  }
+  return b;
+}
+
+std::string verdict_of(const ValidationCell& c, const CellBand& b) {
+  if (b.runs == 0) return "no runs gave a value";
+  if (!c.paper.status.empty()) {
+    if (*b.share >= 0.95) return "as the paper";
+    if (*b.share <= 0.05) return "unlike the paper";
+    return "as the paper in part of the sets";
+  }
+  if (c.paper.upper_bound) {
+    if (b.p95 < *c.paper.upper_bound) return "below the bound";
+    if (b.median < *c.paper.upper_bound) return "mostly below the bound";
+    return "above the bound";
+  }
+  const double p = *c.paper.value;
+  if (p < b.p05) return "model above the paper";
+  if (p > b.p95) return "model below the paper";
+  return "inside the band";
+}
+
+// The run scored again with the regions another rule gives (same telemetry).
+ScoredRun score_with_rule(const sim::RunResult& run, const sim::Scenario& sc, const RegionRule& rule) {
+  sim::Scenario alt = sc;
+  alt.track.regions = regions_by_rule(alt.track, rule);
+  return score_run(run, alt);
+}
+
+}  // namespace
+
+ValidationResult run_validation(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns,
+                                std::size_t samples, std::size_t trajectories, int jobs, const ValidationProgress& progress) {
+  const std::size_t n = samples ? samples : spec.samples;
+  const std::size_t r = trajectories ? trajectories : spec.morris_trajectories;
+  const std::size_t k = spec.parameters.size();
+  ValidationResult out;
+  out.columns = columns;
+  out.morris_trajectories = r;
+  std::vector<sim::Scenario> base;
+  for (const ValidationColumn& c : columns) base.push_back(sim::load_scenario_file(c.scenario));
+  for (const ValidationParameter& p : spec.parameters) out.nominal.push_back(sim::scenario_value(base.front(), p.path)->get<double>());
+  for (const CalibratedKnob& knob : spec.calibrated) out.calibrated_values.push_back(sim::scenario_value(base.front(), knob.path)->dump());
+
+  const std::vector<std::vector<double>> lhs = latin_hypercube(n, k, sim::Rng(spec.seed).fork(1));
+  const std::vector<MorrisTrajectory> morris = morris_trajectories(r, k, spec.morris_levels, sim::Rng(spec.seed).fork(2));
+  for (const auto& u : lhs) {
+    std::vector<double> v(k);
+    for (std::size_t f = 0; f < k; ++f) v[f] = spec.parameters[f].lo + u[f] * (spec.parameters[f].hi - spec.parameters[f].lo);
+    out.sample_values.push_back(v);
+  }
+
+  // Every run of every design for every column, through the sweep engine: point p is run p.
+  SweepSpec sweep;
+  sweep.name = spec.name;
+  sweep.source = spec.source;
+  sweep.scenario = base.front();
+  std::vector<SweepRun> runs;
+  const auto add = [&](const sim::Scenario& sc, uint64_t seed) {
+    sweep.points.push_back(sc);
+    runs.push_back({runs.size(), seed, runs.size(), {}});
+  };
+  const std::size_t per_column = n + r * (k + 2);
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    for (std::size_t i = 0; i < n; ++i) add(at_unit_point(base[c], spec, lhs[i]), kSampleSeed0 + i);
+    for (std::size_t t = 0; t < r; ++t) {
+      for (const auto& x : morris[t].points) add(at_unit_point(base[c], spec, x), kMorrisSeed0 + t);
+      add(at_unit_point(base[c], spec, morris[t].points.front()), kNoiseSeed0 + t);
+    }
+  }
+  const SweepOutcome done = run_sweep(sweep, runs, jobs, [&](std::size_t d, std::size_t total) {
+    if (progress) progress("samples", d, total);
+  });
+  out.runs = runs.size();
+
+  // Each run's metrics.json once; the cells read from it.
+  std::vector<nlohmann::json> metrics(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) metrics[i] = scored_run_to_json(*done.results[i]);
+  const auto column_index = [&](const ValidationCell& cell) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c].key == cell.column) return c;
+    }
+    throw InputError(spec.source + ": no column " + cell.column);
+  };
+
+  // The nominal parameters over the alternative seeds, scored under every window rule.
+  const std::size_t s_alt = spec.alternative_seeds, rules = spec.windows.size() + 1;
+  std::vector<nlohmann::json> alt(columns.size() * s_alt * rules);
+  std::mutex mutex;
+  std::size_t alt_done = 0;
+  parallel_for(columns.size() * s_alt, jobs, [&](std::size_t job) {
+    const std::size_t c = job / s_alt, s = job % s_alt;
+    sim::Scenario sc = base[c];
+    sc.seed = kSampleSeed0 + s;
+    const sim::RunResult run = sim::run_scenario(sc);
+    alt[job * rules] = scored_run_to_json(score_run(run, sc));
+    for (std::size_t w = 0; w < spec.windows.size(); ++w) alt[job * rules + 1 + w] = scored_run_to_json(score_with_rule(run, sc, spec.windows[w].rule));
+    std::lock_guard<std::mutex> lock(mutex);
+    if (progress) progress("alternatives", ++alt_done, columns.size() * s_alt);
+  });
+
+  out.sample_cells.assign(n, std::vector<std::optional<double>>(spec.cells.size()));
+  for (std::size_t ci = 0; ci < spec.cells.size(); ++ci) {
+    const ValidationCell& cell = spec.cells[ci];
+    const std::size_t c = column_index(cell);
+    const bool share = !cell.paper.status.empty();
+    CellResult res;
+    res.cell = cell;
+    res.channel = cell.per_channel ? columns[c].channel : "";
+    const std::size_t first = c * per_column;
+    std::vector<std::optional<double>> v, other;
+    for (std::size_t i = 0; i < n; ++i) {
+      v.push_back(cell_value(metrics[first + i], cell, columns[c].channel, base[c].track));
+      out.sample_cells[i][ci] = v.back();
+      if (cell.per_channel) other.push_back(cell_value(metrics[first + i], cell, other_channel_of(columns[c].channel), base[c].track));
+    }
+    res.band = band_of(v, share);
+    res.verdict = verdict_of(cell, res.band);
+    if (cell.per_channel) {
+      res.other_channel = other_channel_of(columns[c].channel);
+      const CellBand b = band_of(other, share);
+      if (b.runs > 0) res.other = b;
+    }
+    for (std::size_t w = 0; w < rules; ++w) {
+      std::vector<std::optional<double>> a;
+      for (std::size_t s = 0; s < s_alt; ++s) a.push_back(cell_value(alt[(c * s_alt + s) * rules + w], cell, columns[c].channel, base[c].track));
+      if (w == 0) {
+        res.nominal = band_of(a, share);
+      } else {
+        res.windows.push_back(band_of(a, share));
+      }
+    }
+    // Morris: trajectory t's points, then its seed-only step.
+    std::vector<std::vector<std::optional<double>>> y(r);
+    std::vector<double> noise;
+    for (std::size_t t = 0; t < r; ++t) {
+      const std::size_t at = first + n + t * (k + 2);
+      for (std::size_t q = 0; q <= k; ++q) y[t].push_back(cell_value(metrics[at + q], cell, columns[c].channel, base[c].track));
+      const auto a = y[t].front(), b = cell_value(metrics[at + k + 1], cell, columns[c].channel, base[c].track);
+      if (a && b) noise.push_back(*b - *a);
+    }
+    res.sensitivity = morris_indices(morris, y, k);
+    res.seed_noise.effects = noise.size();
+    for (double e : noise) res.seed_noise.mu_star += std::fabs(e) / static_cast<double>(noise.size());
+    out.cells.push_back(std::move(res));
+  }
+  return out;
+}
+
+}  // namespace magnav::experiments

@@ -1,0 +1,59 @@
+// `magnav validate`: the paper's Table I as a prediction with uncertainty. Parameter sets
+// are drawn from the priors by Latin hypercube, one seed each (the seed draws the sensor
+// noise, the unit-to-unit spreads and the floor), and run through the sweep engine for
+// every column; each cell gets the median and the 90 % interval over the sets. Morris
+// trajectories (plus one step of the seed alone, the noise floor) say which parameter
+// moves which cell. The other channel and other window rules are reported beside.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "experiments/sampling.hpp"
+#include "experiments/validation_spec.hpp"
+
+namespace magnav::experiments {
+
+// A cell's distribution over runs: median, 5th and 95th percentiles; a status cell's value
+// is 1 for a run that ended as the paper's did, else 0, and its share is their mean.
+struct CellBand {
+  std::size_t runs = 0;    // runs that gave the cell a value
+  std::size_t missing = 0; // runs that did not (fell, lost the line before the window)
+  double median = 0, p05 = 0, p95 = 0;
+  std::optional<double> share;  // status cells: the share of runs that ended as the paper's
+};
+
+struct CellResult {
+  ValidationCell cell;
+  std::string channel;            // the column's declared channel ("" for a run-wide metric)
+  CellBand band;                  // over the parameter sets
+  std::string verdict;            // where the paper's value lies against the band
+  std::string other_channel;      // "" when the cell is run-wide
+  std::optional<CellBand> other;  // the same sets scored on the other channel
+  CellBand nominal;               // the nominal parameters over the alternative seeds, declared windows
+  std::vector<CellBand> windows;  // the same runs under each WindowAlternative
+  std::vector<MorrisIndex> sensitivity;  // per parameter
+  MorrisIndex seed_noise;         // the seed changed alone: how far the noise moves the cell
+};
+
+struct ValidationResult {
+  std::vector<ValidationColumn> columns;
+  std::vector<double> nominal;  // per parameter: the scenario's own value
+  std::vector<std::string> calibrated_values;  // per knob, as JSON text
+  std::vector<std::vector<double>> sample_values;  // [sample][parameter]
+  std::vector<std::vector<std::optional<double>>> sample_cells;  // [sample][cell]
+  std::vector<CellResult> cells;
+  std::size_t runs = 0;
+  std::size_t morris_trajectories = 0;  // as run (the spec's unless overridden)
+};
+
+using ValidationProgress = std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
+
+// samples and trajectories override the spec's when non-zero.
+ValidationResult run_validation(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns,
+                                std::size_t samples, std::size_t trajectories, int jobs, const ValidationProgress& progress);
+
+}  // namespace magnav::experiments

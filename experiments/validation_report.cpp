@@ -1,0 +1,186 @@
+#include "experiments/validation_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/format.hpp"
+
+namespace magnav::experiments {
+
+namespace {
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json band_json(const CellBand& b) {
+  nlohmann::json j = {{"median", number_or_null(b.median)}, {"p05", number_or_null(b.p05)}, {"p95", number_or_null(b.p95)},
+                      {"runs", b.runs}, {"missing", b.missing}};
+  if (b.share) j["share"] = *b.share;
+  return j;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "—";
+  const double a = std::fabs(v);
+  return format(a >= 100 ? "%.0f" : a >= 10 ? "%.1f" : "%.2f", v);
+}
+
+// "2.31 (1.90–2.88)" or "share 96 %".
+std::string band_text(const CellBand& b) {
+  if (b.runs == 0) return "—";
+  if (b.share) return format("%.0f %% of runs", 100 * *b.share);
+  return num(b.median) + " (" + num(b.p05) + "–" + num(b.p95) + ")";
+}
+
+// Parameters by mu*, largest first.
+std::vector<std::size_t> by_influence(const std::vector<MorrisIndex>& s) {
+  std::vector<std::size_t> order(s.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s[a].mu_star > s[b].mu_star; });
+  return order;
+}
+
+}  // namespace
+
+std::string paper_value_text(const ValidationCell& c) {
+  const std::string unit = c.unit.empty() ? "" : " " + c.unit;
+  if (c.paper.value) return num(*c.paper.value) + unit;
+  if (c.paper.upper_bound) return "< " + num(*c.paper.upper_bound) + unit;
+  return c.paper.status;
+}
+
+nlohmann::json validation_to_json(const ValidationSpec& spec, const ValidationResult& r) {
+  nlohmann::json j;
+  j["schema"] = 1;
+  j["name"] = spec.name;
+  j["spec"] = spec.source;
+  j["samples"] = {{"count", r.sample_values.size()},
+                  {"design", "latin_hypercube"},
+                  {"seeds", format("one per set: %llu to %llu", 1ULL, static_cast<unsigned long long>(r.sample_values.size()))},
+                  {"runs", r.runs}};
+  for (const ValidationColumn& c : r.columns) {
+    j["columns"].push_back({{"key", c.key}, {"name", c.name}, {"scenario", c.scenario}, {"channel", c.channel}});
+  }
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
+    const ValidationParameter& p = spec.parameters[k];
+    j["parameters"].push_back({{"path", p.path}, {"prior", {{"uniform", {p.lo, p.hi}}}}, {"nominal", r.nominal[k]}, {"source", p.source}});
+  }
+  j["calibrated"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < spec.calibrated.size(); ++k) {
+    const CalibratedKnob& c = spec.calibrated[k];
+    j["calibrated"].push_back({{"path", c.path}, {"value", nlohmann::json::parse(r.calibrated_values[k])}, {"cell", c.cell}, {"how", c.how}});
+  }
+  nlohmann::json sens = {{"method", "morris"}, {"trajectories", r.morris_trajectories}, {"levels", spec.morris_levels},
+                         {"units", "the cell's change over each parameter's whole prior range (mean |elementary effect|)"}};
+  for (const CellResult& c : r.cells) {
+    nlohmann::json cell = {{"name", c.cell.name},
+                           {"column", c.cell.column},
+                           {"table_row", c.cell.table_row},
+                           {"metric", c.cell.metric},
+                           {"channel", c.channel.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.channel)},
+                           {"unit", c.cell.unit},
+                           {"role", cell_role_name(c.cell.role)},
+                           {"verdict", c.verdict}};
+    cell["paper"] = c.cell.paper.value ? nlohmann::json(*c.cell.paper.value) : nlohmann::json(nullptr);
+    if (c.cell.paper.upper_bound) cell["paper_below"] = *c.cell.paper.upper_bound;
+    if (!c.cell.paper.status.empty()) cell["paper_status"] = c.cell.paper.status;
+    if (!c.cell.why.empty()) cell["why"] = c.cell.why;
+    cell.update(band_json(c.band));
+    if (c.other) {
+      nlohmann::json o = band_json(*c.other);
+      o["channel"] = c.other_channel;
+      cell["other_channel"] = o;
+    }
+    cell["nominal"] = band_json(c.nominal);
+    for (std::size_t w = 0; w < c.windows.size(); ++w) {
+      nlohmann::json wj = band_json(c.windows[w]);
+      wj["name"] = spec.windows[w].name;
+      cell["windows"].push_back(wj);
+    }
+    j["cells"].push_back(cell);
+    nlohmann::json s = {{"cell", c.cell.name}, {"seed_noise_mu_star", c.seed_noise.mu_star}};
+    for (std::size_t k : by_influence(c.sensitivity)) {
+      const MorrisIndex& m = c.sensitivity[k];
+      s["parameters"].push_back({{"path", spec.parameters[k].path}, {"mu_star", m.mu_star}, {"mu", m.mu}, {"sigma", m.sigma}, {"effects", m.effects}});
+    }
+    sens["cells"].push_back(s);
+  }
+  j["sensitivity"] = sens;
+  return j;
+}
+
+std::string validation_to_markdown(const ValidationSpec& spec, const ValidationResult& r) {
+  std::string md = "# Validation: Table I as a prediction with uncertainty\n\n";
+  md += format("%zu parameter sets drawn from the priors below by Latin hypercube, one seed each (the seed draws the noise, "
+               "the unit-to-unit spreads and the floor), %zu runs in all. Columns: ",
+               r.sample_values.size(), r.runs);
+  for (std::size_t c = 0; c < r.columns.size(); ++c) {
+    md += (c ? "; " : "") + r.columns[c].name + " (" + r.columns[c].scenario.substr(r.columns[c].scenario.rfind('/') + 1) +
+          ", scored on the " + (r.columns[c].channel == "true" ? "physical error" : "robot's own estimate") + ")";
+  }
+  md += ". A *calibrated* cell had one knob fitted to it; an *input* cell agrees by construction; every other cell is a "
+        "prediction. Median and 90 % band (5th–95th percentile) over the sets.\n\n";
+  md += "| cell | channel | role | paper | model: median (90 % band) | verdict |\n|---|---|---|---|---|---|\n";
+  for (const CellResult& c : r.cells) {
+    md += "| " + c.cell.name + " | " + (c.channel.empty() ? "run" : c.channel) + " | " + cell_role_name(c.cell.role) + " | " +
+          paper_value_text(c.cell) + " | " + band_text(c.band) + " | " + c.verdict + " |\n";
+  }
+  md += "\nWhy the calibrated and input cells are what they are:\n\n";
+  for (const CellResult& c : r.cells) {
+    if (!c.cell.why.empty()) md += "- " + c.cell.name + " (" + cell_role_name(c.cell.role) + "): " + c.cell.why + "\n";
+  }
+  md += format("\n## Under the other conventions\n\nThe other channel over the same sets; the nominal parameters over %zu seeds "
+               "with the declared windows and with each other rule.\n\n",
+               spec.alternative_seeds);
+  md += "| cell | other channel (sets) | nominal, declared windows |";
+  for (const WindowAlternative& w : spec.windows) md += " nominal, " + w.name + " |";
+  md += "\n|---|---|---|";
+  for (std::size_t w = 0; w < spec.windows.size(); ++w) md += "---|";
+  md += "\n";
+  for (const CellResult& c : r.cells) {
+    md += "| " + c.cell.name + " | " + (c.other ? c.other_channel + ": " + band_text(*c.other) : std::string("—")) + " | " +
+          band_text(c.nominal) + " |";
+    for (const CellBand& b : c.windows) md += " " + band_text(b) + " |";
+    md += "\n";
+  }
+  md += format("\n## What moves each cell\n\nMorris screening, %zu trajectories of %d levels: mu* is the mean |change| of "
+               "the cell when one parameter moves, scaled to its whole prior range; the seed alone moves it by the noise "
+               "figure. The three largest:\n\n",
+               r.morris_trajectories, spec.morris_levels);
+  md += "| cell | seed noise | 1st | 2nd | 3rd |\n|---|---|---|---|---|\n";
+  for (const CellResult& c : r.cells) {
+    md += "| " + c.cell.name + " | " + num(c.seed_noise.mu_star) + " |";
+    const auto order = by_influence(c.sensitivity);
+    for (std::size_t i = 0; i < 3 && i < order.size(); ++i) {
+      md += " `" + spec.parameters[order[i]].path + "` " + num(c.sensitivity[order[i]].mu_star) + " |";
+    }
+    md += "\n";
+  }
+  md += "\n## Parameters sampled\n\n| parameter | prior (uniform) | nominal | source |\n|---|---|---|---|\n";
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
+    const ValidationParameter& p = spec.parameters[k];
+    md += "| `" + p.path + "` | " + format("%g – %g", p.lo, p.hi) + " | " + format("%g", r.nominal[k]) + " | " + p.source + " |\n";
+  }
+  md += "\n## Knobs calibrated (held at their value)\n\n| knob | value | fitted to | how |\n|---|---|---|---|\n";
+  for (std::size_t k = 0; k < spec.calibrated.size(); ++k) {
+    const CalibratedKnob& c = spec.calibrated[k];
+    md += "| `" + c.path + "` | " + r.calibrated_values[k] + " | " + c.cell + " | " + c.how + " |\n";
+  }
+  return md;
+}
+
+std::string validation_samples_csv(const ValidationSpec& spec, const ValidationResult& r) {
+  std::string s = "sample,seed";
+  for (const ValidationParameter& p : spec.parameters) s += "," + p.path;
+  for (const CellResult& c : r.cells) s += ",\"" + c.cell.name + "\"";
+  s += "\n";
+  for (std::size_t i = 0; i < r.sample_values.size(); ++i) {
+    s += format("%zu,%zu", i, i + 1);
+    for (double v : r.sample_values[i]) s += format(",%.9g", v);
+    for (const auto& v : r.sample_cells[i]) s += v ? format(",%.9g", *v) : std::string(",");
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace magnav::experiments

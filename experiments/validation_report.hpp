@@ -1,0 +1,22 @@
+// The validation as files: validation.json (cells with role, channel, paper value, median
+// and 90 % band; the samples; the parameters with their priors and sources; the
+// sensitivity), validation.md (the same as tables, with what each cell shows) and
+// samples.csv (every parameter set with its cells).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/validation.hpp"
+
+namespace magnav::experiments {
+
+nlohmann::json validation_to_json(const ValidationSpec& spec, const ValidationResult& r);
+std::string validation_to_markdown(const ValidationSpec& spec, const ValidationResult& r);
+std::string validation_samples_csv(const ValidationSpec& spec, const ValidationResult& r);
+
+// A cell's paper value as text: "8.0 mm", "< 1.1 deg", "track_lost".
+std::string paper_value_text(const ValidationCell& c);
+
+}  // namespace magnav::experiments

@@ -1,0 +1,85 @@
+// What `magnav validate` compares: the paper's Table I cells, each with its role (calibrated
+// on it, predicted, or an input by construction), the priors of the parameters nobody
+// measured, each with its source, the knobs calibrated and on which cell, and the other
+// conventions reported beside. Read from a JSON file (scenarios/validation/paper-validation.json).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/region_rule.hpp"
+
+namespace magnav::experiments {
+
+enum class CellRole { calibrated, predicted, input };
+const char* cell_role_name(CellRole r);
+
+// A Table I column as the caller declares it: the scenario it is simulated from and the
+// error channel it is scored on.
+struct ValidationColumn {
+  std::string key;       // "ir", "magnetic": how cells name it
+  std::string name;      // as the paper heads it
+  std::string scenario;  // scenario file
+  std::string channel;   // "true" | "estimated"
+};
+
+// How the paper states a cell: a number, an upper bound ("< 1.1°") or a run status.
+struct PaperValue {
+  std::optional<double> value, upper_bound;
+  std::string status;  // "track_lost", "completed"
+};
+
+struct ValidationCell {
+  std::string name;        // "magnetic 90° turn max"
+  std::string column;      // a ValidationColumn key
+  std::string table_row;   // Table I's row name
+  std::string metric;      // metrics.json path: under by_channel.<channel> when per_channel
+  bool per_channel = true;
+  PaperValue paper;
+  // A status cell counts a run only when it also ended inside a region of this kind
+  // ("light_zone": lost there, not at a corner); "" anywhere.
+  std::string status_in_kind;
+  // Whole-run figures, as Table I prints them: only over runs that completed.
+  bool completed_runs_only = false;
+  std::string unit;
+  CellRole role = CellRole::predicted;
+  std::string why;         // for calibrated and input cells: how
+};
+
+struct ValidationParameter {
+  std::string path;  // a scenario field
+  double lo = 0, hi = 0;  // uniform prior
+  std::string source;
+};
+
+struct CalibratedKnob {
+  std::string path;
+  std::string cell;  // the cell it was fitted to
+  std::string how;   // the calibration sweep and the rule
+};
+
+struct WindowAlternative {
+  std::string name;
+  RegionRule rule;
+};
+
+struct ValidationSpec {
+  std::string name, source;
+  std::size_t samples = 1000;          // Latin hypercube parameter sets, one seed each
+  std::size_t morris_trajectories = 10;
+  int morris_levels = 4;
+  uint64_t seed = 1;                   // of the designs
+  std::vector<ValidationParameter> parameters;
+  std::vector<CalibratedKnob> calibrated;
+  std::vector<ValidationCell> cells;
+  std::size_t alternative_seeds = 25;  // the nominal parameters over this many seeds
+  std::vector<WindowAlternative> windows;
+};
+
+// Reads and checks the file: every path a scenario field of every column's scenario, every
+// prior inside the field's bounds, every cell naming a known column, at most three cells
+// calibrated. Throws InputError naming the file and JSON path.
+ValidationSpec load_validation_spec(const std::string& path, const std::vector<ValidationColumn>& columns);
+
+}  // namespace magnav::experiments

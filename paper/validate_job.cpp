@@ -1,0 +1,46 @@
+#include <chrono>
+
+#include "core/atomic_file.hpp"
+#include "core/format.hpp"
+#include "experiments/validation_report.hpp"
+#include "paper/jobs.hpp"
+#include "paper/paper_figures.hpp"
+#include "paper/table_columns.hpp"
+#include "render/figure_file.hpp"
+
+namespace magnav::paper {
+
+std::string run_validate_job(const ValidateJob& job, const Log& log) {
+  std::vector<experiments::ValidationColumn> columns;
+  for (const TableColumn& c : kTableColumns) columns.push_back({c.key, c.name, job.scenarios + "/" + c.scenario, c.channel});
+  const experiments::ValidationSpec spec = experiments::load_validation_spec(job.spec, columns);
+  // Fonts first: nothing is written when a figure could not be.
+  auto font = render::Font::load_default();
+  const std::size_t samples = job.samples ? job.samples : spec.samples;
+  log(format("validate: %zu parameter sets x %zu columns, %zu Morris trajectories over %zu parameters", samples,
+             columns.size(), job.trajectories ? job.trajectories : spec.morris_trajectories, spec.parameters.size()));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string last_stage;
+  std::size_t last_tenth = 0;
+  const experiments::ValidationResult r = experiments::run_validation(
+      spec, columns, job.samples, job.trajectories, job.jobs, [&](const std::string& stage, std::size_t d, std::size_t total) {
+        const std::size_t tenth = d * 10 / total;
+        if (stage != last_stage || tenth != last_tenth || d == total) {
+          if (stage != last_stage || tenth > last_tenth) log(format("validate: %s %zu/%zu runs", stage.c_str(), d, total));
+          last_stage = stage, last_tenth = tenth;
+        }
+      });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  log(format("validate: %zu runs in %.1f s", r.runs, seconds));
+  const std::string md = experiments::validation_to_markdown(spec, r);
+  write_file_atomically(job.out + "/validation.json", experiments::validation_to_json(spec, r).dump(2) + "\n");
+  write_file_atomically(job.out + "/validation.md", md);
+  write_file_atomically(job.out + "/samples.csv", experiments::validation_samples_csv(spec, r));
+  render::write_figure(job.out, "validation-bands", 1800, 1100, font, [&](render::Canvas& c) { draw_validation_bands(c, r); });
+  render::write_figure(job.out, "validation-sensitivity", 2000, 1700, font,
+                       [&](render::Canvas& c) { draw_validation_sensitivity(c, spec, r); });
+  log("validate: wrote " + job.out);
+  return md;
+}
+
+}  // namespace magnav::paper

@@ -1,0 +1,190 @@
+// The validation's pieces: the designs (Latin hypercube strata, Morris steps and indices on
+// functions whose effects are known), the spec's checks, and a small run end to end.
+#include <cmath>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "core/stats.hpp"
+#include "experiments/sampling.hpp"
+#include "experiments/validation.hpp"
+#include "experiments/validation_report.hpp"
+#include "experiments/validation_spec.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace magnav::experiments {
+namespace {
+
+TEST(Sampling, LatinHypercubePutsOnePointInEveryStratumOfEveryFactor) {
+  const std::size_t n = 37, k = 5;
+  const auto x = latin_hypercube(n, k, sim::Rng(3));
+  ASSERT_EQ(x.size(), n);
+  for (std::size_t f = 0; f < k; ++f) {
+    std::set<std::size_t> strata;
+    for (const auto& p : x) {
+      ASSERT_GE(p[f], 0.0);
+      ASSERT_LT(p[f], 1.0);
+      strata.insert(static_cast<std::size_t>(p[f] * n));
+    }
+    EXPECT_EQ(strata.size(), n) << "factor " << f;
+  }
+  EXPECT_EQ(latin_hypercube(n, k, sim::Rng(3)), x) << "deterministic";
+  EXPECT_NE(latin_hypercube(n, k, sim::Rng(4)), x);
+}
+
+TEST(Sampling, MorrisTrajectoriesMoveEachFactorOnceByDelta) {
+  const std::size_t k = 6;
+  const int levels = 4;
+  const double delta = levels / (2.0 * (levels - 1));
+  for (const MorrisTrajectory& t : morris_trajectories(20, k, levels, sim::Rng(5))) {
+    ASSERT_EQ(t.points.size(), k + 1);
+    std::set<std::size_t> moved(t.factor.begin(), t.factor.end());
+    EXPECT_EQ(moved.size(), k);
+    for (std::size_t i = 0; i < k; ++i) {
+      EXPECT_NEAR(std::fabs(t.step[i]), delta, 1e-12);
+      for (std::size_t f = 0; f < k; ++f) {
+        const double d = t.points[i + 1][f] - t.points[i][f];
+        EXPECT_NEAR(d, f == t.factor[i] ? t.step[i] : 0.0, 1e-12);
+        EXPECT_GE(t.points[i + 1][f], -1e-12);
+        EXPECT_LE(t.points[i + 1][f], 1.0 + 1e-12);
+      }
+    }
+  }
+}
+
+// y = 3 x0 + x2^2: x0's effect is 3 everywhere, x1 has none, x2's varies with where it is.
+TEST(Sampling, MorrisIndicesRecoverKnownEffects) {
+  const std::size_t k = 3;
+  const auto design = morris_trajectories(30, k, 4, sim::Rng(9));
+  std::vector<std::vector<std::optional<double>>> y;
+  for (const MorrisTrajectory& t : design) {
+    y.emplace_back();
+    for (const auto& x : t.points) y.back().push_back(3 * x[0] + x[2] * x[2]);
+  }
+  const auto m = morris_indices(design, y, k);
+  EXPECT_NEAR(m[0].mu_star, 3.0, 1e-9);
+  EXPECT_NEAR(m[0].sigma, 0.0, 1e-9);
+  EXPECT_EQ(m[1].mu_star, 0.0);
+  EXPECT_GT(m[2].mu_star, 0.5);
+  EXPECT_GT(m[2].sigma, 0.1) << "a nonlinear effect spreads";
+  EXPECT_EQ(m[0].effects, 30u);
+  // A missing output drops the steps on either side of it, not the whole trajectory.
+  y[0][0] = std::nullopt;
+  EXPECT_EQ(morris_indices(design, y, k)[design[0].factor[0]].effects, 29u);
+}
+
+TEST(Stats, QuantileInterpolatesBetweenOrderStatistics) {
+  EXPECT_DOUBLE_EQ(quantile_of({4, 1, 3, 2}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(quantile_of({4, 1, 3, 2}, 0.05), 1.15);
+  EXPECT_DOUBLE_EQ(quantile_of({4, 1, 3, 2}, 1.0), 4.0);
+  EXPECT_TRUE(std::isnan(quantile_of({}, 0.5)));
+}
+
+std::vector<ValidationColumn> paper_columns() {
+  return {{"ir", "IR", test::source_path("scenarios/paper-ir.json"), "true"},
+          {"magnetic", "magnetic", test::source_path("scenarios/paper-magnetic.json"), "estimated"}};
+}
+
+// A spec of three parameters and four cells, small enough to run in a test.
+std::string small_spec(const std::string& cells_extra = "", const std::string& params_extra = "") {
+  return R"({"samples": 6, "morris": {"trajectories": 2, "levels": 4}, "seed": 1,
+    "cells": [
+      {"name": "IR turn", "column": "ir", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 16,
+       "role": "calibrated", "why": "lost_states"},
+      {"name": "mag turn", "column": "magnetic", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 8,
+       "role": "predicted"},
+      {"name": "mag rmse", "column": "magnetic", "table_row": "r", "error_metric": "overall.rmse_mm", "paper": 2.14,
+       "completed_runs_only": true, "role": "predicted"},
+      {"name": "mag completes", "column": "magnetic", "table_row": "c", "run_metric": "status", "paper_status": "completed",
+       "role": "input", "why": "structural"})" +
+         cells_extra + R"(],
+    "calibrated": [{"path": "robot.firmware.ir.lost_states", "cell": "IR turn", "how": "a grid"}],
+    "parameters": [
+      {"path": "robot.plant.com_height_m", "uniform": [0.04, 0.05], "source": "estimate"},
+      {"path": "robot.ir.threshold_v", "uniform": [1.85, 2.05], "source": "estimate"},
+      {"path": "robot.hall.noise_v_rms", "uniform": [0.003, 0.004], "source": "REFERENCE"})" +
+         params_extra + R"(],
+    "alternatives": {"seeds": 2, "windows": [{"name": "wide", "turn_before_mm": 50, "turn_after_mm": 250}]}})";
+}
+
+std::string load_error(const std::string& text) {
+  test::TempDir dir;
+  try {
+    load_validation_spec(dir.write("v.json", text), paper_columns());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ValidationSpec, RefusesWhatWouldMakeTheComparisonDishonest) {
+  EXPECT_EQ(load_error(small_spec()), "");
+  // More than three calibrated cells.
+  std::string four;
+  for (int i = 0; i < 3; ++i) {
+    four += R"(, {"name": "c)" + std::to_string(i) +
+            R"(", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1, "role": "calibrated", "why": "w"})";
+  }
+  EXPECT_NE(load_error(small_spec(four)).find("/cells: 4 cells calibrated: at most 3"), std::string::npos) << load_error(small_spec(four));
+  // A calibrated knob that is also sampled.
+  const std::string both = R"(, {"path": "robot.firmware.ir.lost_states", "uniform": [2, 3], "source": "x"})";
+  EXPECT_NE(load_error(small_spec("", both)).find("held at its value, not sampled"), std::string::npos);
+  // An input cell must say why; a prior outside the field's range; a field that does not exist.
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "distance_mm", "paper": 789, "role": "input"})"))
+                .find("/cells/4/why"),
+            std::string::npos);
+  EXPECT_NE(load_error(small_spec("", R"(, {"path": "robot.plant.wheel_radius_mismatch", "uniform": [0, 0.2], "source": "x"})"))
+                .find("/parameters/3/uniform"),
+            std::string::npos);
+  EXPECT_NE(load_error(small_spec("", R"(, {"path": "robot.plant.no_such", "uniform": [0, 1], "source": "x"})")).find("/parameters/3/path"),
+            std::string::npos);
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "nope", "table_row": "t", "run_metric": "status", "paper_status": "completed", "role": "predicted"})"))
+                .find("no column \"nope\""),
+            std::string::npos);
+}
+
+TEST(Validation, BandsSensitivityAndAlternativesFromASmallRun) {
+  test::TempDir dir;
+  const ValidationSpec spec = load_validation_spec(dir.write("v.json", small_spec()), paper_columns());
+  const ValidationResult r = run_validation(spec, paper_columns(), 0, 0, 2, nullptr);
+  EXPECT_EQ(r.runs, 2 * (6 + 2 * (3 + 2)));
+  ASSERT_EQ(r.cells.size(), 4u);
+  for (const CellResult& c : r.cells) {
+    EXPECT_GT(c.band.runs, 0u) << c.cell.name;
+    EXPECT_LE(c.band.p05, c.band.median) << c.cell.name;
+    EXPECT_LE(c.band.median, c.band.p95) << c.cell.name;
+    EXPECT_EQ(c.sensitivity.size(), 3u);
+    EXPECT_EQ(c.windows.size(), 1u);
+  }
+  EXPECT_EQ(r.cells[0].channel, "true");
+  EXPECT_EQ(r.cells[1].channel, "estimated");
+  EXPECT_EQ(r.cells[1].other_channel, "true");
+  EXPECT_TRUE(r.cells[1].other.has_value());
+  EXPECT_EQ(r.cells[3].channel, "") << "a run-wide cell has no channel";
+  ASSERT_TRUE(r.cells[3].band.share.has_value());
+  // The IR comparator's threshold cannot move the magnetic robot: its effect there is 0,
+  // exactly, while the COM height does move it.
+  EXPECT_EQ(r.cells[1].sensitivity[1].mu_star, 0.0);
+  EXPECT_GT(r.cells[1].sensitivity[0].mu_star, 0.0);
+  // A wider turn window holds at least the declared one's max.
+  EXPECT_GE(r.cells[1].windows[0].median, r.cells[1].nominal.median - 1e-12);
+  // Same spec, same numbers; and the JSON carries what the issue names.
+  const ValidationResult again = run_validation(spec, paper_columns(), 0, 0, 1, nullptr);
+  const nlohmann::json j = validation_to_json(spec, r);
+  EXPECT_EQ(validation_to_json(spec, again).dump(), j.dump());
+  for (const auto& c : j["cells"]) {
+    for (const char* key : {"name", "column", "paper", "median", "p05", "p95", "role", "channel"}) {
+      EXPECT_TRUE(c.contains(key)) << c["name"] << " " << key;
+    }
+  }
+  EXPECT_EQ(j["parameters"].size(), 3u);
+  EXPECT_EQ(j["parameters"][0]["source"], "estimate");
+  EXPECT_EQ(j["calibrated"][0]["value"], 2.5);
+  EXPECT_EQ(j["sensitivity"]["cells"].size(), 4u);
+  EXPECT_NE(validation_to_markdown(spec, r).find("| mag completes | run | input | completed |"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace magnav::experiments
