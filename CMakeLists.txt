@@ -18,6 +18,7 @@ option(MAGNAV_BUILD_BENCH "Build the benchmarks" ON)
 # OFF: only core, firmware, sim, analysis and experiments with their tests, without
 # OpenCV, Mesa or FreeType (e.g. for the firmware's tests on a bare machine).
 option(MAGNAV_WITH_RENDER "Build the renderer, the paper's figures and the magnav program" ON)
+option(MAGNAV_WITH_MUJOCO "Build the cross-check of the plant against MuJoCo (libmujoco-dev)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MagnavWarnings)

@@ -16,6 +16,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   libfreetype-dev fonts-dejavu-core
   libxml2-utils
+  libmujoco-dev
 )
 
 missing=()

@@ -20,7 +20,7 @@ magnav_test_program(core LIBS magnav_core SOURCES
 magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
   firmware/test_firmware_control.cpp firmware/test_firmware_estimators.cpp firmware/test_firmware_tasks.cpp)
 magnav_test_program(sim LIBS magnav_sim SOURCES
-  sim/test_scenario.cpp sim/test_sim_physics.cpp sim/test_simulator.cpp)
+  sim/test_plant_residuals.cpp sim/test_scenario.cpp sim/test_sim_physics.cpp sim/test_simulator.cpp)
 magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_real_logs.cpp)
 magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp)
 
@@ -61,4 +61,14 @@ if(MAGNAV_WITH_RENDER)
   # The model's own regression: the main job's outputs, byte for byte (tests/golden).
   add_test(NAME Regression.OutputsMatchTheRecordedHashes COMMAND ${PROJECT_SOURCE_DIR}/tests/golden/check.sh $<TARGET_FILE:magnav>)
   set_tests_properties(Regression.OutputsMatchTheRecordedHashes PROPERTIES LABELS cli)
+endif()
+
+# The independent engine: the plant against MuJoCo (Debian's libmujoco-dev, installed by
+# scripts/setup.sh; -DMAGNAV_WITH_MUJOCO=OFF leaves the cross-check out). Found by hand: the package's CMake config names a qhull include folder the -dev
+# package does not install.
+if(MAGNAV_WITH_MUJOCO)
+  find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+  magnav_test_program(sim_mujoco LIBS magnav_sim ${MUJOCO_LIBRARY} SOURCES sim/test_mujoco_crosscheck.cpp)
+  target_include_directories(magnav_sim_mujoco_tests SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 endif()
