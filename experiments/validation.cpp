@@ -80,6 +80,7 @@ CellBand band_of(const std::vector<std::optional<double>>& values, bool share) {
 
 std::string verdict_of(const ValidationCell& c, const CellBand& b) {
   if (b.runs == 0) return "no runs gave a value";
+  if (c.paper.none) return "the paper gives no value";
   if (!c.paper.status.empty()) {
     if (*b.share >= 0.95) return "as the paper";
     if (*b.share <= 0.05) return "unlike the paper";

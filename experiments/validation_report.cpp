@@ -46,6 +46,7 @@ std::string paper_value_text(const ValidationCell& c) {
   const std::string unit = c.unit.empty() ? "" : " " + c.unit;
   if (c.paper.value) return num(*c.paper.value) + unit;
   if (c.paper.upper_bound) return "< " + num(*c.paper.upper_bound) + unit;
+  if (c.paper.none) return "—";
   return c.paper.status;
 }
 
@@ -84,6 +85,7 @@ nlohmann::json validation_to_json(const ValidationSpec& spec, const ValidationRe
     cell["paper"] = c.cell.paper.value ? nlohmann::json(*c.cell.paper.value) : nlohmann::json(nullptr);
     if (c.cell.paper.upper_bound) cell["paper_below"] = *c.cell.paper.upper_bound;
     if (!c.cell.paper.status.empty()) cell["paper_status"] = c.cell.paper.status;
+    if (c.cell.paper.none) cell["paper_none"] = true;
     if (!c.cell.why.empty()) cell["why"] = c.cell.why;
     cell.update(band_json(c.band));
     if (c.other) {

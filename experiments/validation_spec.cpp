@@ -64,8 +64,9 @@ ValidationCell read_cell(JsonObject o, const std::vector<ValidationColumn>& colu
   c.paper.value = o.optional_number("paper");
   c.paper.upper_bound = o.optional_number("paper_below");
   c.paper.status = o.optional_string("paper_status").value_or("");
-  const int given = (c.paper.value ? 1 : 0) + (c.paper.upper_bound ? 1 : 0) + (c.paper.status.empty() ? 0 : 1);
-  if (given != 1) o.fail_here("a cell needs exactly one of paper, paper_below, paper_status");
+  c.paper.none = o.boolean_or("paper_none", false);
+  const int given = (c.paper.value ? 1 : 0) + (c.paper.upper_bound ? 1 : 0) + (c.paper.status.empty() ? 0 : 1) + (c.paper.none ? 1 : 0);
+  if (given != 1) o.fail_here("a cell needs exactly one of paper, paper_below, paper_status, paper_none");
   if (auto kind = o.optional_string("status_in")) {
     if (c.paper.status.empty()) o.fail("status_in", "only for a cell with paper_status");
     if (!region_kind_from_name(*kind)) o.fail("status_in", "no region kind \"" + *kind + "\"");

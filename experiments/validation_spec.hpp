@@ -24,10 +24,12 @@ struct ValidationColumn {
   std::string channel;   // "true" | "estimated"
 };
 
-// How the paper states a cell: a number, an upper bound ("< 1.1°") or a run status.
+// How the paper states a cell: a number, an upper bound ("< 1.1°"), a run status, or
+// nothing (a dash in its table: the model's figure is reported without a comparison).
 struct PaperValue {
   std::optional<double> value, upper_bound;
   std::string status;  // "track_lost", "completed"
+  bool none = false;
 };
 
 struct ValidationCell {

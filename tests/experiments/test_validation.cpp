@@ -140,6 +140,10 @@ TEST(ValidationSpec, RefusesWhatWouldMakeTheComparisonDishonest) {
             std::string::npos);
   EXPECT_NE(load_error(small_spec("", R"(, {"path": "robot.plant.no_such", "uniform": [0, 1], "source": "x"})")).find("/parameters/3/path"),
             std::string::npos);
+  // A paper value and "the paper gives none" at once.
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "pitch.std_deg", "paper": 1, "paper_none": true, "role": "predicted"})"))
+                .find("exactly one of paper, paper_below, paper_status, paper_none"),
+            std::string::npos);
   EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "nope", "table_row": "t", "run_metric": "status", "paper_status": "completed", "role": "predicted"})"))
                 .find("no column \"nope\""),
             std::string::npos);
