@@ -15,9 +15,9 @@ endif()
 option(MAGNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MAGNAV_WERROR "Treat warnings as errors" OFF)
 option(MAGNAV_BUILD_BENCH "Build the benchmarks" ON)
-# OFF: only core, firmware, sim, analysis and experiments with their tests, without
-# OpenCV, Mesa or FreeType (e.g. for the firmware's tests on a bare machine).
-option(MAGNAV_WITH_RENDER "Build the renderer, the paper's figures and the magnav program" ON)
+# OFF: only core, firmware, sim, analysis, experiments and the render-free magnav with
+# their tests, without OpenCV, Mesa or FreeType (e.g. for the firmware's tests on a bare machine).
+option(MAGNAV_WITH_RENDER "Build the renderer, the paper's figures and magnav-render (the verbs that draw)" ON)
 option(MAGNAV_WITH_MUJOCO "Build the cross-check of the plant against MuJoCo (libmujoco-dev)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -35,8 +35,8 @@ if(MAGNAV_WITH_RENDER)
   add_subdirectory(render)
   add_subdirectory(views)
   add_subdirectory(paper)
-  add_subdirectory(apps/magnav)
 endif()
+add_subdirectory(apps/magnav)
 
 if(MAGNAV_BUILD_BENCH)
   add_subdirectory(bench)

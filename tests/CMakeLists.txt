@@ -52,7 +52,7 @@ if(MAGNAV_WITH_RENDER)
   magnav_test_program(views LIBS magnav_views SOURCES views/test_views.cpp)
   magnav_test_program(cli LIBS magnav_core SOURCES cli/test_cli.cpp cli/test_cli_analyze.cpp)
   target_compile_definitions(magnav_cli_tests PRIVATE MAGNAV_BINARY="$<TARGET_FILE:magnav>")
-  add_dependencies(magnav_cli_tests magnav)
+  add_dependencies(magnav_cli_tests magnav magnav-render)
 
   # The EGL fallback (for Mesa without OSMesa): the same render tests through EGL surfaceless.
   add_test(NAME Render.ThroughEglSurfaceless COMMAND magnav_render_tests)

@@ -1,7 +1,24 @@
-# The command-line program: option parsing and one library call per verb.
-add_executable(magnav main.cpp cmd_track.cpp cmd_analyze.cpp cmd_simulate.cpp cmd_sweep.cpp cmd_figures.cpp cmd_studies.cpp cmd_tune.cpp cmd_validate.cpp)
-target_link_libraries(magnav PRIVATE magnav_paper CLI11::CLI11)
-target_include_directories(magnav PRIVATE ${PROJECT_SOURCE_DIR})
+# The command-line program: option parsing and one library call per verb. Two
+# executables behind one set of verbs: `magnav` links no renderer and starts in a few
+# milliseconds; `magnav-render` has every verb and is what magnav execs for the ones that
+# draw (render_forwarding.hpp).
+add_library(magnav_cli STATIC cli_main.cpp render_forwarding.cpp cmd_track.cpp cmd_analyze.cpp cmd_simulate.cpp cmd_sweep.cpp
+                              cmd_tune.cpp)
+target_link_libraries(magnav_cli PUBLIC magnav_experiments CLI11::CLI11)
+target_include_directories(magnav_cli PUBLIC ${PROJECT_SOURCE_DIR})
+magnav_warnings(magnav_cli)
+
+add_executable(magnav main.cpp)
+target_link_libraries(magnav PRIVATE magnav_cli)
 magnav_warnings(magnav)
 # The CLI lives at build/magnav so that scripts and tests find it in one place.
 set_target_properties(magnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(MAGNAV_WITH_RENDER)
+  add_executable(magnav-render main_render.cpp cmd_figures.cpp cmd_studies.cpp cmd_validate.cpp)
+  target_link_libraries(magnav-render PRIVATE magnav_cli magnav_paper)
+  magnav_warnings(magnav-render)
+  set_target_properties(magnav-render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  # Built with magnav, so that the verbs it forwards always find it.
+  add_dependencies(magnav magnav-render)
+endif()

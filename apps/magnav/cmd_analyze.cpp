@@ -8,7 +8,7 @@
 #include "analysis/analyze_job.hpp"
 #include "analysis/report.hpp"
 #include "apps/magnav/commands.hpp"
-#include "views/jobs.hpp"
+#include "core/error.hpp"
 
 namespace magnav::cli {
 
@@ -18,16 +18,18 @@ struct AnalyzeArgs {
   AnalyzeJob job;
   std::string channel = "auto";
   std::vector<std::string> renames;
-  views::FigureRequest figures;
+  FigureFlags figures;
 };
 
-int run_analyze(AnalyzeArgs a) {
+int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
   for (const std::string& r : a.renames) a.job.options.renames.push_back(parse_rename(r));
   a.job.options.align.channel = a.channel == "true"        ? ErrorChannel::truth
                                 : a.channel == "estimated" ? ErrorChannel::estimated
                                                            : ErrorChannel::automatic;
-  const AnalyzeResult r =
-      views::run_analyze_with_figures(a.job, a.figures, [](const std::string& log) { log_to_stderr("analyze: " + log); });
+  const auto log = [](const std::string& line) { log_to_stderr("analyze: " + line); };
+  const bool drawing = a.figures.all || !a.figures.names.empty();
+  if (drawing && !with_figures) throw InputError("--figures: this magnav was built without the renderer");
+  const AnalyzeResult r = drawing ? with_figures(a.job, a.figures, log) : run_analyze_job(a.job, log);
   if (!a.job.out.empty()) log_to_stderr("analyze: wrote " + a.job.out);
   std::printf("%s", table_to_markdown(r.table).c_str());
   return 0;
@@ -53,7 +55,7 @@ int run_check(const CheckJob& job) {
 
 }  // namespace
 
-void add_analyze_commands(CLI::App& app, Action& action) {
+void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures) {
   auto a = std::make_shared<AnalyzeArgs>();
   MetricsOptions& m = a->job.options.metrics;
   AlignOptions& al = a->job.options.align;
@@ -88,7 +90,7 @@ void add_analyze_commands(CLI::App& app, Action& action) {
   an->add_option("--figure", a->figures.names, "with --out: this figure, required of every log (repeat): error-vs-distance, overlay, pitch");
   an->add_option("--sensor-lead-mm", al.sensor_lead_mm, "added to s_odom_mm for logs without a pose")
       ->capture_default_str();
-  an->callback([&action, a] { action = [a] { return run_analyze(*a); }; });
+  an->callback([&action, a, figures] { action = [a, figures] { return run_analyze(*a, figures); }; });
 
   auto c = std::make_shared<CheckJob>();
   CLI::App* ck = app.add_subcommand("check", "Check metrics.json against limits and/or a baseline; exit 1 on any failure");

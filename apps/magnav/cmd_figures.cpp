@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "apps/magnav/commands.hpp"
+#include "apps/magnav/render_forwarding.hpp"
 #include "core/error.hpp"
 #include "analysis/analyze.hpp"
 #include "paper/jobs.hpp"
@@ -67,7 +68,7 @@ int run_video(const VideoArgs& v) {
 
 void add_figures_commands(CLI::App& app, Action& action) {
   auto f = std::make_shared<FiguresArgs>();
-  CLI::App* c = app.add_subcommand("figures", "Simulate the paper's runs; write its figures, Table I and videos");
+  CLI::App* c = app.add_subcommand("figures", render_verb_description("figures"));
   c->add_option("--scenarios", f->job.scenarios, "folder with paper-magnetic.json and paper-ir.json")->capture_default_str();
   c->add_option("--out", f->job.out, "output folder")->capture_default_str();
   c->add_flag("!--no-videos", f->job.videos, "skip the videos");
@@ -83,7 +84,7 @@ void add_figures_commands(CLI::App& app, Action& action) {
   });
 
   auto v = std::make_shared<VideoArgs>();
-  CLI::App* vc = app.add_subcommand("video", "Render a run to a video: a folder from simulate, or a robot's log with --track");
+  CLI::App* vc = app.add_subcommand("video", render_verb_description("video"));
   vc->add_option("RUN", v->job.run_dir, "folder with telemetry.csv and metrics.json, or a log (CSV) with --track")->required();
   vc->add_option("--track", v->track, "for a log: the track JSON (or CSV of points) it was driven on");
   vc->add_option("--rename", v->renames, "for a log: NEW=OLD, read its column OLD as NEW (repeat)");

@@ -4,13 +4,14 @@
 #include <memory>
 
 #include "apps/magnav/commands.hpp"
+#include "apps/magnav/render_forwarding.hpp"
 #include "paper/jobs.hpp"
 
 namespace magnav::cli {
 
 void add_validate_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<paper::ValidateJob>();
-  CLI::App* c = app.add_subcommand("validate", "Table I as a prediction: priors sampled, each cell's band against the paper");
+  CLI::App* c = app.add_subcommand("validate", render_verb_description("validate"));
   c->add_option("--spec", a->spec, "validation file: cells, roles, priors, calibrated knobs")->capture_default_str();
   c->add_option("--scenarios", a->scenarios, "folder with paper-magnetic.json and paper-ir.json")->capture_default_str();
   c->add_option("--out", a->out, "output folder")->capture_default_str();

@@ -6,8 +6,11 @@
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "analysis/analyze_job.hpp"
 
 namespace magnav::cli {
 
@@ -16,8 +19,17 @@ using Action = std::function<int()>;
 // Progress and notes go to stderr, one line each; results to stdout.
 inline void log_to_stderr(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
 
+// analyze's --figures and --figure, and what draws them (magnav-render's; null in the
+// render-free magnav, which forwards such a command before parsing it).
+struct FigureFlags {
+  bool all = false;
+  std::vector<std::string> names;
+};
+using AnalyzeWithFigures =
+    std::function<AnalyzeResult(const AnalyzeJob&, const FigureFlags&, const std::function<void(const std::string&)>&)>;
+
 void add_track_command(CLI::App& app, Action& action);
-void add_analyze_commands(CLI::App& app, Action& action);
+void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures);
 void add_simulate_command(CLI::App& app, Action& action);
 void add_sweep_command(CLI::App& app, Action& action);
 void add_figures_commands(CLI::App& app, Action& action);

@@ -41,16 +41,51 @@ TEST(Cli, UsageErrorsExit2AndHelpExits0) {
   EXPECT_EQ(run_magnav("track info --help").exit_code, 0);
 }
 
-// The pipeline must stay Qt-free: Debian's OpenCV meta package would drag Qt in.
-TEST(Cli, BinaryDoesNotLinkQt) {
+// The shared libraries a program links, by ldd.
+std::string linked_libraries(const std::string& binary) {
   test::TempDir dir;
-  std::string cmd = std::string("ldd '") + MAGNAV_BINARY + "' > '" + dir.file("ldd") + "' 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  std::string libs = test::slurp(dir.file("ldd"));
-  ASSERT_NE(libs.find("libc.so"), std::string::npos) << "ldd output looks wrong: " << libs;
-  EXPECT_EQ(libs.find("libQt"), std::string::npos) << libs;
+  const std::string cmd = "ldd '" + binary + "' > '" + dir.file("ldd") + "' 2>&1";
+  if (std::system(cmd.c_str()) != 0) return "";
+  return test::slurp(dir.file("ldd"));
 }
 
+std::string render_binary() { return (std::filesystem::path(MAGNAV_BINARY).parent_path() / "magnav-render").string(); }
+
+// The pipeline must stay Qt-free: Debian's OpenCV meta package would drag Qt in.
+TEST(Cli, BinaryDoesNotLinkQt) {
+  for (const std::string& binary : {std::string(MAGNAV_BINARY), render_binary()}) {
+    const std::string libs = linked_libraries(binary);
+    ASSERT_NE(libs.find("libc.so"), std::string::npos) << "ldd output looks wrong: " << libs;
+    EXPECT_EQ(libs.find("libQt"), std::string::npos) << binary << ": " << libs;
+  }
+}
+
+// magnav itself loads no renderer (OpenCV, GL, EGL, OSMesa, FreeType): commands that do not
+// draw start without them; the ones that do are handed to magnav-render, options and all.
+TEST(Cli, CommandsThatDoNotDrawLoadNoRenderLibrary) {
+  const std::string libs = linked_libraries(MAGNAV_BINARY);
+  ASSERT_NE(libs.find("libc.so"), std::string::npos) << libs;
+  for (const char* lib : {"opencv", "libGL", "libEGL", "OSMesa", "freetype", "avcodec"}) {
+    EXPECT_EQ(libs.find(lib), std::string::npos) << lib << " in " << libs;
+  }
+  EXPECT_NE(linked_libraries(render_binary()).find("opencv"), std::string::npos) << "the renderer is in magnav-render";
+  const auto help = run_magnav("figures --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--no-videos"), std::string::npos) << help.out;
+  const auto top = run_magnav("--help");
+  for (const char* verb : {"figures", "video", "studies", "validate", "simulate", "analyze"}) {
+    EXPECT_NE(top.out.find(verb), std::string::npos) << verb;
+  }
+  // Without magnav-render beside it, a drawing verb says what is missing; the rest still run.
+  test::TempDir dir;
+  std::filesystem::copy_file(MAGNAV_BINARY, dir.file("magnav"));
+  const auto lonely = test::run_command("'" + dir.file("magnav") + "' figures --out '" + dir.file("out") + "'");
+  EXPECT_EQ(lonely.exit_code, 2);
+  EXPECT_NE(lonely.err.find("needs " + dir.file("magnav-render")), std::string::npos) << lonely.err;
+  EXPECT_EQ(test::run_command("'" + dir.file("magnav") + "' track info '" + test::source_path("scenarios/tracks/paper.json") + "'")
+                .exit_code,
+            0);
+}
 
 // magnav validate over the shipped spec, small: every Table I cell with its role, channel,
 // band and the paper's value; the figures; a bad spec refused before anything is written.

@@ -19,17 +19,21 @@ struct CommandResult {
   std::string err;
 };
 
-// Runs `magnav ARGS` through the shell; ARGS are passed verbatim (quote them yourself).
-inline CommandResult run_magnav(const std::string& args, const std::string& env = "") {
+// Runs a command line through the shell, stdin empty, stdout and stderr kept.
+inline CommandResult run_command(const std::string& command) {
   TempDir tmp;
-  std::string cmd = env + (env.empty() ? "" : " ") + std::string("'") + MAGNAV_BINARY + "' " + args + " >'" + tmp.file("out") + "' 2>'" +
-                    tmp.file("err") + "' </dev/null";
+  const std::string cmd = command + " >'" + tmp.file("out") + "' 2>'" + tmp.file("err") + "' </dev/null";
   int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.out = slurp(tmp.file("out"));
   r.err = slurp(tmp.file("err"));
   return r;
+}
+
+// Runs `magnav ARGS` through the shell; ARGS are passed verbatim (quote them yourself).
+inline CommandResult run_magnav(const std::string& args, const std::string& env = "") {
+  return run_command(env + (env.empty() ? "" : " ") + std::string("'") + MAGNAV_BINARY + "' " + args);
 }
 
 // Starts `magnav ARGS` in the background (no shell between: signals reach it directly).

@@ -1,0 +1,32 @@
+// One `magnav`, two executables: `magnav` links no renderer (OpenCV, GL and FreeType pull
+// in some 200 shared libraries and a quarter of a second of start-up), and hands the verbs
+// that draw to `magnav-render`, built beside it, by exec with the same arguments. The
+// render-free program still lists those verbs in its --help.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace magnav::cli {
+
+struct RenderVerb {
+  const char* name;
+  const char* description;
+};
+
+// figures, video, studies, validate: what magnav-render runs.
+const RenderVerb* render_verbs(int* count);
+const char* render_verb_description(const char* name);
+
+// Whether these arguments ask for a verb that draws (one of the render verbs, or analyze
+// with --figures or --figure).
+bool needs_renderer(int argc, char** argv);
+
+// Replaces this process with magnav-render from this program's folder, the same
+// arguments. Returns only on failure, with the exit code (2) after a one-line error.
+int exec_renderer(char** argv);
+
+// The render verbs in this program's --help: each forwards before parsing, so these are
+// never run here.
+void add_render_verb_listing(CLI::App& app);
+
+}  // namespace magnav::cli
