@@ -99,13 +99,13 @@ TEST(Analysis, IrregularTimeStepsKeepIaeExact) {
   EXPECT_NEAR(ms.primary.overall.iae_mm_s, Tsq - switches * 0.25 + switches * 0.125, 1e-9);
 }
 
-TEST(Analysis, ARunThatStopsAt789IsTrackLostWithLaterWindowsNull) {
+TEST(Analysis, ARunThatStopsInTheLightZoneIsTrackLostWithLaterWindowsNull) {
   SyntheticLog spec;
-  spec.s_end_mm = 789;
+  spec.s_end_mm = 812;
   spec.e_true = [](double, double) { return 1.0; };
   RunMetrics m = analyze(make_log(paper(), spec));
   EXPECT_EQ(m.status, RunStatus::track_lost);
-  EXPECT_NEAR(m.distance_mm, 789, 0.8);
+  EXPECT_NEAR(m.distance_mm, 812, 0.8);
   EXPECT_TRUE(m.primary.turn90.stats.max_abs_mm.has_value());
   EXPECT_FALSE(m.primary.curve.stats.max_abs_mm.has_value());
   EXPECT_FALSE(m.primary.curve.steady_state_mm.has_value());
@@ -237,10 +237,10 @@ TEST(Analysis, RefusesLogsItCannotTrust) {
 
 TEST(Analysis, TableCellsAreDerivedFromTheData) {
   SyntheticLog ok;
-  ok.e_true = [](double s, double) { return s > 400 && s < 420 ? 8.0 : 0.5; };
+  ok.e_true = [](double s, double) { return s > 400 && s < 420 ? 9.0 : 0.5; };
   SyntheticLog ir;
-  ir.s_end_mm = 789;
-  ir.e_true = [](double s, double) { return s > 380 && s < 390 ? -16.0 : 1.8; };
+  ir.s_end_mm = 812;
+  ir.e_true = [](double s, double) { return s > 380 && s < 390 ? -17.0 : 1.7; };
   std::vector<RunMetrics> runs = {analyze(make_log(paper(), ir)), analyze(make_log(paper(), ok))};
   ResultsTable t = build_results_table(runs, {"IR Optical (Control)", "Magnetic (Proposed)"}, paper());
   auto cell = [&](const std::string& metric, int run) {
@@ -249,21 +249,21 @@ TEST(Analysis, TableCellsAreDerivedFromTheData) {
     }
     return std::string("?");
   };
-  EXPECT_EQ(cell("Max Error: Straightaway", 0), "±1.8 mm");
-  EXPECT_EQ(cell("Max Error: 90° Turn", 0), "16.0 mm");
+  EXPECT_EQ(cell("Max Error: Straightaway", 0), "±1.7 mm");
+  EXPECT_EQ(cell("Max Error: 90° Turn", 0), "17.0 mm");
   EXPECT_EQ(cell("Max Error: Light Zone", 0), "Track lost (failed)");
   EXPECT_EQ(cell("Steady-State Curve Error", 0), "N/A (failed prior)");
   EXPECT_EQ(cell("Overall RMSE", 0), "N/A (incomplete run)");
-  EXPECT_EQ(cell("Completion Status", 0), "Aborted at 789 mm");
-  EXPECT_EQ(cell("Max Error: 90° Turn", 1), "8.0 mm");
+  EXPECT_EQ(cell("Completion Status", 0), "Aborted at 812 mm");
+  EXPECT_EQ(cell("Max Error: 90° Turn", 1), "9.0 mm");
   EXPECT_EQ(cell("Steady-State Curve Error", 1), "0.5 mm");
   EXPECT_EQ(cell("Completion Status", 1), "Completed (2742 mm)");
   std::string tex = table_to_latex(t);
   EXPECT_NE(tex.find("\\begin{tabular}{|l|c|c|}"), std::string::npos);
-  EXPECT_NE(tex.find("$\\pm 1.8$ mm"), std::string::npos);
+  EXPECT_NE(tex.find("$\\pm 1.7$ mm"), std::string::npos);
   EXPECT_NE(tex.find("90$^{\\circ}$ Turn"), std::string::npos);
   std::string md = table_to_markdown(t);
-  EXPECT_NE(md.find("| Completion Status | Aborted at 789 mm | Completed (2742 mm) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Completion Status | Aborted at 812 mm | Completed (2742 mm) |"), std::string::npos) << md;
   EXPECT_NE(table_to_csv(t).find("metric,IR Optical (Control),Magnetic (Proposed)"), std::string::npos);
 }
 
@@ -276,7 +276,7 @@ TEST(MetricsJson, ReadingBackAndWritingAgainGivesTheSameDocument) {
   both.e_est = [](double s, double) { return 2.5 * std::sin(s / 90 + 0.1); };
   both.pitch_deg = [](double t) { return 0.4 * std::sin(t); };
   SyntheticLog lost;
-  lost.s_end_mm = 789;
+  lost.s_end_mm = 812;
   lost.e_true = [](double s, double) { return std::cos(s / 70); };
   for (const SyntheticLog& spec : {both, lost}) {
     const RunMetrics m = analyze(make_log(paper(), spec));

@@ -25,7 +25,7 @@ class CliAnalyze : public ::testing::Test {
     ok.pitch_deg = [](double t) { return 0.3 * std::sin(t); };
     write_telemetry_csv(dir.file("magnetic.csv"), make_log(track, ok));
     test::SyntheticLog ir;
-    ir.s_end_mm = 789;
+    ir.s_end_mm = 812;
     ir.e_true = [](double s, double) { return 2 * std::sin(s / 60); };
     write_telemetry_csv(dir.file("ir.csv"), make_log(track, ir));
     test::SyntheticLog posed;
@@ -40,7 +40,7 @@ TEST_F(CliAnalyze, TwoRunsGiveTwoMetricsFilesAndTheTable) {
   auto r = run_magnav("analyze '" + dir.file("ir.csv") + "' '" + dir.file("magnetic.csv") + "' --track '" + track_path +
                       "' --name 'IR Optical (Control)' --name 'Magnetic (Proposed)' --out '" + dir.file("out") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("Aborted at 789 mm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Aborted at 812 mm"), std::string::npos) << r.out;
   for (const char* f : {"ir-optical-control/metrics.json", "magnetic-proposed/metrics.json", "table1.md", "table1.csv",
                         "table1.tex"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.file("out/") + f)) << f;
