@@ -21,7 +21,7 @@ class CliAnalyze : public ::testing::Test {
     track_path = test::source_path("scenarios/tracks/paper.json");
     Track track = load_track_file(track_path);
     test::SyntheticLog ok;
-    ok.e_true = [](double s, double) { return s > 400 && s < 420 ? 8.0 : 0.5; };
+    ok.e_true = [](double s, double) { return s > 400 && s < 420 ? 9.0 : 0.5; };
     ok.pitch_deg = [](double t) { return 0.3 * std::sin(t); };
     write_telemetry_csv(dir.file("magnetic.csv"), make_log(track, ok));
     test::SyntheticLog ir;
@@ -56,7 +56,7 @@ TEST_F(CliAnalyze, TwoRunsGiveTwoMetricsFilesAndTheTable) {
     EXPECT_TRUE(m.contains(nlohmann::json::json_pointer(ptr))) << ptr;
   }
   EXPECT_EQ(m["status"], "completed");
-  EXPECT_NEAR(m["by_kind"]["turn90"]["max_abs_mm"].get<double>(), 8.0, 1e-9);
+  EXPECT_NEAR(m["by_kind"]["turn90"]["max_abs_mm"].get<double>(), 9.0, 1e-9);  // the synthetic bump
 }
 
 TEST_F(CliAnalyze, SingleRunWritesMetricsJsonAtTheTop) {
@@ -137,7 +137,7 @@ TEST_F(CliAnalyze, CheckExitCodes) {
   auto bad = run_magnav("check '" + metrics + "' --limits '" + fail + "'");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.out.find("FAIL overall.rmse_mm"), std::string::npos) << bad.out;
-  EXPECT_NE(bad.out.find("FAIL by_kind.turn90.max_abs_mm = 8 > max 1"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("FAIL by_kind.turn90.max_abs_mm = 9 > max 1"), std::string::npos) << bad.out;
   auto t = run_magnav("check '" + metrics + "' --limits '" + typo + "'");
   EXPECT_EQ(t.exit_code, 2);
   EXPECT_NE(t.err.find(typo + ": /limits/0/path"), std::string::npos) << t.err;
@@ -183,9 +183,9 @@ TEST_F(CliAnalyze, CheckWritesJunitAndMarkdownAndComparesWithABaseline) {
   // overshoot stays inside turn 1's window (354-554 mm).
   constexpr double kPi = 3.14159265358979323846;
   test::SyntheticLog base, slightly, much;
-  base.e_true = [](double s, double) { return s > 404 && s < 530 ? 8.0 * std::sin(kPi * (s - 404) / 126) : 0.5; };
-  slightly.e_true = [](double s, double) { return s > 404 && s < 530 ? 8.24 * std::sin(kPi * (s - 404) / 126) : 0.5; };
-  much.e_true = [](double s, double) { return s > 404 && s < 530 ? 11.2 * std::sin(kPi * (s - 404) / 126) : 0.5; };
+  base.e_true = [](double s, double) { return s > 404 && s < 530 ? 7.0 * std::sin(kPi * (s - 404) / 126) : 0.5; };
+  slightly.e_true = [](double s, double) { return s > 404 && s < 530 ? 7.21 * std::sin(kPi * (s - 404) / 126) : 0.5; };
+  much.e_true = [](double s, double) { return s > 404 && s < 530 ? 9.8 * std::sin(kPi * (s - 404) / 126) : 0.5; };
   const Track track = load_track_file(track_path);
   for (const auto& [name, spec] : {std::pair{"base", base}, std::pair{"slightly", slightly}, std::pair{"much", much}}) {
     write_telemetry_csv(dir.file(std::string(name) + ".csv"), make_log(track, spec));
@@ -195,7 +195,7 @@ TEST_F(CliAnalyze, CheckWritesJunitAndMarkdownAndComparesWithABaseline) {
               0);
   }
   const std::string limits = dir.write("l.json", R"({"limits": [{"path": "status", "equals": "completed"},
-      {"path": "by_kind.turn90.max_abs_mm", "max": 10}, {"path": "overall.rmse_mm", "max": 0.1}]})");
+      {"path": "by_kind.turn90.max_abs_mm", "max": 9}, {"path": "overall.rmse_mm", "max": 0.1}]})");
   const auto check = [&](const std::string& run, const std::string& extra) {
     return run_magnav("check '" + dir.file(run + "/metrics.json") + "' --limits '" + limits + "' --baseline '" +
                       dir.file("base/metrics.json") + "' --max-regression-pct 5 --junit '" + dir.file(run + ".xml") +
@@ -211,13 +211,13 @@ TEST_F(CliAnalyze, CheckWritesJunitAndMarkdownAndComparesWithABaseline) {
   EXPECT_EQ(xpath_count(ok_xml, "//testcase[failure]/@name[contains(., 'overall.rmse_mm')]"), 1);
   EXPECT_EQ(xpath_count(ok_xml, "/testsuites[@failures='1']"), 1);
   const std::string ok_md = test::slurp(dir.file("slightly.md"));
-  EXPECT_NE(ok_md.find("| `by_kind.turn90.max_abs_mm` | <= 10 |"), std::string::npos) << ok_md;
+  EXPECT_NE(ok_md.find("| `by_kind.turn90.max_abs_mm` | <= 9 |"), std::string::npos) << ok_md;
   EXPECT_NE(ok_md.find("+3.0 % | ✓ |"), std::string::npos) << ok_md;
   EXPECT_NE(ok_md.find("**Failed**: 1 of"), std::string::npos) << ok_md;
-  // 40 % worse at the turn: the baseline catches it, and the 10 mm limit too.
+  // 40 % worse at the turn: the baseline catches it, and the 9 mm limit too.
   const auto bad = check("much", "");
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.out.find("FAIL by_kind.turn90.max_abs_mm = 11.2 (+40.0 %), worse than the baseline's"), std::string::npos)
+  EXPECT_NE(bad.out.find("FAIL by_kind.turn90.max_abs_mm = 9.79997 (+40.0 %), worse than the baseline's"), std::string::npos)
       << bad.out;
   // The turn, the run's max, its RMSE and IAE got worse; nothing else did.
   EXPECT_EQ(xpath_count(dir.file("much.xml"), "//testsuite[2]/testcase[failure]"), 4);

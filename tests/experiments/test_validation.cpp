@@ -91,11 +91,11 @@ std::vector<ValidationColumn> paper_columns() {
 std::string small_spec(const std::string& cells_extra = "", const std::string& params_extra = "") {
   return R"({"samples": 6, "morris": {"trajectories": 2, "levels": 4}, "seed": 1,
     "cells": [
-      {"name": "IR turn", "column": "ir", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 16,
+      {"name": "IR turn", "column": "ir", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 17,
        "role": "calibrated", "why": "lost_states"},
-      {"name": "mag turn", "column": "magnetic", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 8,
+      {"name": "mag turn", "column": "magnetic", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 9,
        "role": "predicted"},
-      {"name": "mag rmse", "column": "magnetic", "table_row": "r", "error_metric": "overall.rmse_mm", "paper": 2.14,
+      {"name": "mag rmse", "column": "magnetic", "table_row": "r", "error_metric": "overall.rmse_mm", "paper": 2.5,
        "completed_runs_only": true, "role": "predicted"},
       {"name": "mag completes", "column": "magnetic", "table_row": "c", "run_metric": "status", "paper_status": "completed",
        "role": "input", "why": "structural"})" +
@@ -132,7 +132,7 @@ TEST(ValidationSpec, RefusesWhatWouldMakeTheComparisonDishonest) {
   const std::string both = R"(, {"path": "robot.firmware.ir.lost_states", "uniform": [2, 3], "source": "x"})";
   EXPECT_NE(load_error(small_spec("", both)).find("held at its value, not sampled"), std::string::npos);
   // An input cell must say why; a prior outside the field's range; a field that does not exist.
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "distance_mm", "paper": 789, "role": "input"})"))
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "distance_mm", "paper": 800, "role": "input"})"))
                 .find("/cells/4/why"),
             std::string::npos);
   EXPECT_NE(load_error(small_spec("", R"(, {"path": "robot.plant.wheel_radius_mismatch", "uniform": [0, 0.2], "source": "x"})"))

@@ -108,9 +108,10 @@ std::array<double, 3> kane_residuals_nm(const PlantParams& p, const PlantState& 
     const Bodies ahead = bodies_at(p, q + h * dq, unit), behind = bodies_at(p, q + -h * dq, unit), here = bodies_at(p, q, unit);
     for (int k = 0; k < 3; ++k) {
       const V3 partial_v = (0.5 / h) * (ahead.com[k] - behind.com[k]);
-      // Fourth-order central differences: the mass centre's acceleration, the angular one.
-      const V3 a = (1.0 / (12 * h * h)) * (16.0 * (bp.com[k] + bm.com[k]) - 30.0 * b0.com[k] - 1.0 * (bpp.com[k] + bmm.com[k]));
-      const V3 alpha = (1.0 / (12 * h)) * (8.0 * (bp.omega[k] - bm.omega[k]) - 1.0 * (bpp.omega[k] - bmm.omega[k]));
+      // Fourth-order central differences (weights -1, 16, -30, 16, -1 over 12 h^2 and
+      // -1, 8, 0, -8, 1 over 12 h): the mass centre's acceleration, the angular one.
+      const V3 a = (1.0 / (12 * h * h)) * (16 * (bp.com[k] + bm.com[k]) - 30 * b0.com[k] - (bpp.com[k] + bmm.com[k]));
+      const V3 alpha = (1.0 / (12 * h)) * (8 * (bp.omega[k] - bm.omega[k]) - (bpp.omega[k] - bmm.omega[k]));
       const V3 w = b0.omega[k];
       const V3 inertia_torque = inertia_times(p, k, q, alpha) + cross(w, inertia_times(p, k, q, w));
       residual[r] += dot(mass[k] * gravity - mass[k] * a, partial_v) + dot(applied_torque[k] - inertia_torque, here.omega[k]);

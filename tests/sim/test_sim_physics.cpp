@@ -121,9 +121,10 @@ TEST(Stepper, PulloutTorqueQuantisationAndLostSteps) {
   // The rotor is pulled toward the commanded angle from either side.
   EXPECT_GT(stepper_torque_nm(p, s, 0.0, 0.0), 0.0);
   EXPECT_LT(stepper_torque_nm(p, s, 2 * step, 0.0), 0.0);
-  // Half an electrical cycle behind, the pull reverses: the rotor snaps a cycle back.
+  // Past half an electrical cycle behind, the pull reverses: the rotor snaps a cycle back.
   const double cycle = 2 * 3.14159265358979 / p.rotor_teeth;
-  EXPECT_LT(stepper_torque_nm(p, s, step - 0.6 * cycle, 0.0), 0.0);
+  EXPECT_LT(stepper_torque_nm(p, s, step - 0.55 * cycle, 0.0), 0.0);
+  EXPECT_GT(stepper_torque_nm(p, s, step - 0.45 * cycle, 0.0), 0.0);
   EXPECT_EQ(stepper_full_steps_lost(p, s, step - cycle), 4);
   EXPECT_EQ(stepper_full_steps_lost(p, s, step), 0);
   s.enabled = false;
