@@ -1,7 +1,6 @@
 #include "analysis/check_report.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -11,14 +10,10 @@ namespace magnav {
 
 namespace {
 
-std::string show(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+std::string show(double v) { return number_text(v); }
 
 std::string show(const nlohmann::json& v) {
-  if (v.is_number()) return show(v.get<double>());
+  if (v.is_number()) return number_text(v.get<double>());
   if (v.is_string()) return v.get<std::string>();
   if (v.is_null()) return "null";
   return v.dump();

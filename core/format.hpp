@@ -7,4 +7,8 @@ namespace magnav {
 
 [[gnu::format(printf, 1, 2)]] std::string format(const char* fmt, ...);
 
+// A number as a stream prints it (six significant digits, no trailing zeros: "0.1",
+// "9.79997", "1e+06"), for messages that quote a value.
+std::string number_text(double v);
+
 }  // namespace magnav

@@ -1,20 +1,14 @@
 #include "core/json_reader.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace magnav {
 
 namespace {
-
-std::string format_number(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 // Line and column (1-based) of a byte offset.
 std::pair<std::size_t, std::size_t> line_col(std::string_view text, std::size_t byte) {
@@ -68,10 +62,10 @@ std::string json_type_name(const nlohmann::json& v) {
 
 std::string bounds_violation(double v, const Bounds& b) {
   if (!std::isfinite(v)) return "must be a finite number";
-  if (b.gt && !(v > *b.gt)) return "must be > " + format_number(*b.gt) + " (got " + format_number(v) + ")";
-  if (b.ge && !(v >= *b.ge)) return "must be >= " + format_number(*b.ge) + " (got " + format_number(v) + ")";
-  if (b.lt && !(v < *b.lt)) return "must be < " + format_number(*b.lt) + " (got " + format_number(v) + ")";
-  if (b.le && !(v <= *b.le)) return "must be <= " + format_number(*b.le) + " (got " + format_number(v) + ")";
+  if (b.gt && !(v > *b.gt)) return "must be > " + number_text(*b.gt) + " (got " + number_text(v) + ")";
+  if (b.ge && !(v >= *b.ge)) return "must be >= " + number_text(*b.ge) + " (got " + number_text(v) + ")";
+  if (b.lt && !(v < *b.lt)) return "must be < " + number_text(*b.lt) + " (got " + number_text(v) + ")";
+  if (b.le && !(v <= *b.le)) return "must be <= " + number_text(*b.le) + " (got " + number_text(v) + ")";
   return {};
 }
 

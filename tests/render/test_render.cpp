@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "core/track_json.hpp"
 #include "render/canvas.hpp"
@@ -16,6 +15,7 @@
 #include "render/scene.hpp"
 #include "render/video.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/video_frames.hpp"
 
 namespace magnav::render {
 namespace {
@@ -195,12 +195,7 @@ TEST(Video, AShortVideoHasExactlyTheFramesAndSizeAskedFor) {
   VideoResult v = write_run_video(*ctx, r, dir.file("v.mp4"), o, {});
   EXPECT_EQ(v.frames, 11);
   ASSERT_TRUE(std::filesystem::exists(v.path)) << v.path;
-  cv::VideoCapture cap(v.path);
-  int n = 0;
-  for (cv::Mat m; cap.read(m); ++n) {
-    EXPECT_EQ(m.cols, 320);
-    EXPECT_EQ(m.rows, 240);
-  }
+  const int n = test::count_video_frames(v.path, 320, 240);
   EXPECT_EQ(n, 11);
   // No temporary file left beside it.
   int files = 0;

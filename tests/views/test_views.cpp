@@ -7,13 +7,13 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/track_json.hpp"
 #include "tests/support/synthetic_log.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/video_frames.hpp"
 #include "views/jobs.hpp"
 
 namespace magnav::views {
@@ -150,12 +150,7 @@ TEST_F(Views, AVideoOfALogHasTheFramesAndSizeAskedFor) {
   v.out = dir.file("robot.mp4");
   v.width = 320, v.height = 240, v.fps = 10, v.max_seconds = 2.0, v.msaa = 1;
   run_log_video_job(v, nullptr);
-  cv::VideoCapture cap(v.out);
-  int n = 0;
-  for (cv::Mat m; cap.read(m); ++n) {
-    EXPECT_EQ(m.cols, 320);
-    EXPECT_EQ(m.rows, 240);
-  }
+  const int n = test::count_video_frames(v.out, 320, 240);
   EXPECT_EQ(n, 21);
   // A log with no pose cannot be replayed: said so, no file.
   const Track t = load_track_file(paper);
