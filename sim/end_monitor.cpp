@@ -13,12 +13,13 @@ void EndMonitor::observe_row(double now_s, bool line_lost_flag, double e_true_mm
   if (confirmed && !lost_at_s_) lost_at_s_ = now_s;
 }
 
-std::optional<EndReason> EndMonitor::check(const RobotPhysics& physics, double release_s, double progress_mm) const {
+std::optional<EndReason> EndMonitor::check(const RobotPhysics& physics, double now_s, double release_s,
+                                           double progress_mm) const {
   if (physics.held()) {
-    if (physics.t_s() > sc_.hold_time_max_s) return EndReason::never_armed;
+    if (now_s > sc_.hold_time_max_s) return EndReason::never_armed;
     return std::nullopt;
   }
-  const double now = physics.t_s() - release_s;
+  const double now = now_s - release_s;
   const PlantState& x = physics.plant();
   const bool finite = std::isfinite(x.theta) && std::isfinite(x.x) && std::isfinite(x.y);
   if (!finite || fallen_at(sc_.end.rule, x.theta * kRadToDeg)) return EndReason::fell;

@@ -19,8 +19,9 @@ class EndMonitor {
   // Each telemetry row, at `now_s` after release: the loss rule on the robot's own flag and
   // the true error.
   void observe_row(double now_s, bool line_lost_flag, double e_true_mm);
-  // Whether the run is over now; `progress_mm` is how far along the track the sensor is.
-  std::optional<EndReason> check(const RobotPhysics& physics, double release_s, double progress_mm) const;
+  // Whether the run is over at now_s (the simulated clock, s; the physics may lag it by less
+  // than a step); `progress_mm` is how far along the track the sensor is.
+  std::optional<EndReason> check(const RobotPhysics& physics, double now_s, double release_s, double progress_mm) const;
 
  private:
   const Scenario& sc_;

@@ -22,7 +22,7 @@ void ImuModel::init(const ImuParams& p, Rng rng) {
 }
 
 void ImuModel::update(const ImuKinematics& k, double dt) {
-  const double h = p_.height_m, s = std::sin(k.theta), c = std::cos(k.theta);
+  const double h = p_.height_m, s = k.theta_sc.s, c = k.theta_sc.c;
   // Acceleration of the sensor point in the sagittal plane (forward, up).
   const double a_fwd = k.axle_accel_m_s2 + h * (c * k.theta_ddot - s * k.theta_dot * k.theta_dot);
   const double a_up = -h * (s * k.theta_ddot + c * k.theta_dot * k.theta_dot);

@@ -8,6 +8,7 @@
 
 #include "firmware/hal.hpp"
 #include "sim/rng.hpp"
+#include "sim/sincos_step.hpp"
 
 namespace magnav::sim {
 
@@ -35,6 +36,7 @@ struct ImuKinematics {
   double theta = 0, theta_dot = 0, theta_ddot = 0;  // rad, rad/s, rad/s^2
   double axle_accel_m_s2 = 0;                        // forward
   bool motors_on = false;
+  SinCos theta_sc = {};                              // sin and cos of theta, carried by the caller
 };
 
 class ImuModel {

@@ -52,27 +52,100 @@ struct PlantAccel {
   double alpha_ddot_l = 0, alpha_ddot_r = 0;
 };
 
+// The mass-matrix terms of the equations above, fixed by the parameters: computed once per
+// step, not at every Runge-Kutta stage. I_tilt = I1 - I3 + m l^2.
+struct PlantCoefficients {
+  double A = 0, B = 0, C = 0, mgl = 0, I_tilt = 0;
+  // The ratios each stage would otherwise divide out again: d / 2r, the wheels' share of
+  // the yaw inertia J d^2 / 2 r^2, and m l.
+  double half_track_over_r = 0, wheel_yaw_inertia = 0, ml = 0;
+};
+PlantCoefficients plant_coefficients(const PlantParams& p);
+
 // Accelerations for given motor torques (N m on each wheel, the body takes the reaction).
 PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, double tau_r);
-// The same with sin/cos of s.theta supplied.
-PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, double tau_r, const SinCos& theta);
+// The same with the coefficients and sin/cos of s.theta supplied (inline: every RK stage).
+PlantAccel plant_accel(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, double tau_l,
+                       double tau_r, const SinCos& theta);
 
 // theta'' when the wheels' mean acceleration relative to the body is prescribed (the
 // torque-free form): (A + 2B cos + C) th'' = m g l sin + B sin (th'^2 + psi'^2)
 //   + (I1 - I3 + m l^2) psi'^2 sin cos - (A + B cos) alpha_bar''.
 double pitch_accel_for_wheel_accel(const PlantParams& p, const PlantState& s, double alpha_bar_ddot);
 
-double forward_speed_m_s(const PlantParams& p, const PlantState& s);
-double yaw_rate_rad_s(const PlantParams& p, const PlantState& s);
+// Mean absolute wheel rate.
+inline double plant_phi_dot(const PlantState& s) { return 0.5 * (s.alpha_dot_l + s.alpha_dot_r) + s.theta_dot; }
+inline double forward_speed_m_s(const PlantParams& p, const PlantState& s) { return p.wheel_radius_m * plant_phi_dot(s); }
+inline double yaw_rate_rad_s(const PlantParams& p, const PlantState& s) {
+  const double differential = p.wheel_radius_m * (s.alpha_dot_r - s.alpha_dot_l) / p.track_width_m;
+  if (p.wheel_radius_mismatch == 0.0) return differential;
+  return differential + p.wheel_radius_mismatch * p.wheel_radius_m * plant_phi_dot(s) / p.track_width_m;
+}
 
 // Kinetic + potential energy (J), potential zero with the COM at axle height.
 double plant_energy_j(const PlantParams& p, const PlantState& s);
 
 // Time derivative of the state for motor torques held over the step.
 PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r);
-// The same with sin/cos of s.theta and s.psi supplied.
-PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r, const SinCos& theta,
-                            const SinCos& psi);
+// The same with the coefficients and sin/cos of s.theta and s.psi supplied.
+PlantState plant_derivative(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, double tau_l,
+                            double tau_r, const SinCos& theta, const SinCos& psi);
+
+// Yaw inertia of the whole robot about the vertical through the axle centre; the wheels
+// count as point masses at +-d/2 plus their inertia about a diameter (J / 2 each).
+inline double plant_yaw_inertia(const PlantParams& p, double sin_theta, double cos_theta) {
+  const double half = p.track_width_m / 2;
+  const double body = p.yaw_inertia_kg_m2 * cos_theta * cos_theta +
+                      (p.roll_inertia_kg_m2 + p.body_mass_kg * p.com_height_m * p.com_height_m) * sin_theta * sin_theta;
+  return body + 2 * p.wheel_mass_kg * half * half + p.wheel_inertia_kg_m2;
+}
+
+inline PlantAccel plant_accel(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, double tau_l,
+                              double tau_r, const SinCos& theta) {
+  const double sn = theta.s, cs = theta.c;
+  const double psi_dot = yaw_rate_rad_s(p, s);
+  const double tau_sum = tau_l + tau_r;
+  // [A, B cos; B cos, C] [phi''; th''] = [f1; f2]
+  const double f1 = tau_sum + k.B * sn * (s.theta_dot * s.theta_dot + psi_dot * psi_dot);
+  const double f2 = k.mgl * sn + k.I_tilt * sn * cs * psi_dot * psi_dot - tau_sum;
+  const double m12 = k.B * cs;
+  const double inv_det = 1.0 / (k.A * k.C - m12 * m12);
+  const double phi_ddot = (f1 * k.C - m12 * f2) * inv_det;
+  const double theta_ddot = (k.A * f2 - m12 * f1) * inv_det;
+  // Yaw: d/dt(I_psi psi') = torque from the wheel forces; the wheels' spin inertia adds.
+  const double i_psi = plant_yaw_inertia(p, sn, cs);
+  const double di_psi = 2 * k.I_tilt * sn * cs;
+  // The COM sits l sin(th) ahead of the axle: yawing with forward speed v costs
+  // m l sin(th) v psi' (the Chaplygin-sleigh coupling; the centrifugal force in f1 is its twin).
+  const double v = p.wheel_radius_m * plant_phi_dot(s);
+  const double psi_ddot =
+      ((tau_r - tau_l) * k.half_track_over_r - di_psi * s.theta_dot * psi_dot - k.ml * sn * v * psi_dot) /
+      (i_psi + k.wheel_yaw_inertia);
+  // Absolute wheel accelerations from the mean and the yaw, then relative to the body.
+  const double half_diff = psi_ddot * k.half_track_over_r;
+  PlantAccel a;
+  a.theta_ddot = theta_ddot;
+  a.alpha_ddot_l = phi_ddot - half_diff - theta_ddot;
+  a.alpha_ddot_r = phi_ddot + half_diff - theta_ddot;
+  return a;
+}
+
+inline PlantState plant_derivative(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, double tau_l,
+                                   double tau_r, const SinCos& theta, const SinCos& psi) {
+  const PlantAccel a = plant_accel(p, k, s, tau_l, tau_r, theta);
+  const double v = forward_speed_m_s(p, s);
+  PlantState d;
+  d.x = v * psi.c;
+  d.y = v * psi.s;
+  d.psi = yaw_rate_rad_s(p, s);
+  d.theta = s.theta_dot;
+  d.theta_dot = a.theta_ddot;
+  d.alpha_l = s.alpha_dot_l;
+  d.alpha_r = s.alpha_dot_r;
+  d.alpha_dot_l = a.alpha_ddot_l;
+  d.alpha_dot_r = a.alpha_ddot_r;
+  return d;
+}
 
 // a + k b, component by component (for Runge-Kutta stages; inline, called at each).
 inline PlantState plant_add(const PlantState& a, const PlantState& b, double k) {
@@ -86,18 +159,23 @@ inline PlantState plant_add(const PlantState& a, const PlantState& b, double k) 
 
 // One classical RK4 step of dt with torques from `torques(state, t, tau_l, tau_r)` at each
 // stage, t being the stage's time into the step. The stages' pitch and heading trig is the
-// step start's, rotated (sincos_step.hpp).
+// step start's (theta0, psi0: sin/cos of s.theta and s.psi), rotated (sincos_step.hpp).
 template <class TorqueFn>
-PlantState plant_rk4_step(const PlantParams& p, const PlantState& s, double dt, TorqueFn torques) {
-  const SinCos theta0 = sincos_of(s.theta), psi0 = sincos_of(s.psi);
+PlantState plant_rk4_step(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, const SinCos& theta0,
+                          const SinCos& psi0, double dt, TorqueFn torques) {
   auto f = [&](const PlantState& x, double t) {
     double tl = 0.0, tr = 0.0;
     torques(x, t, tl, tr);
-    return plant_derivative(p, x, tl, tr, sincos_rotated(theta0, x.theta - s.theta), sincos_rotated(psi0, x.psi - s.psi));
+    return plant_derivative(p, k, x, tl, tr, sincos_rotated(theta0, x.theta - s.theta), sincos_rotated(psi0, x.psi - s.psi));
   };
   const PlantState k1 = f(s, 0.0), k2 = f(plant_add(s, k1, dt / 2), dt / 2), k3 = f(plant_add(s, k2, dt / 2), dt / 2),
                    k4 = f(plant_add(s, k3, dt), dt);
   return plant_add(s, plant_add(plant_add(plant_add(k1, k2, 2.0), k3, 2.0), k4, 1.0), dt / 6.0);
+}
+
+template <class TorqueFn>
+PlantState plant_rk4_step(const PlantParams& p, const PlantState& s, double dt, TorqueFn torques) {
+  return plant_rk4_step(p, plant_coefficients(p), s, sincos_of(s.theta), sincos_of(s.psi), dt, torques);
 }
 
 }  // namespace magnav::sim

@@ -4,8 +4,20 @@
 
 namespace magnav::sim {
 
+namespace {
+// sin and cos renormalised to the unit circle (one Newton step on s^2 + c^2 = 1): rotation's
+// rounding would otherwise let the magnitude wander.
+SinCos renormalised(const SinCos& a) {
+  const double k = 1.5 - 0.5 * (a.s * a.s + a.c * a.c);
+  return {a.s * k, a.c * k};
+}
+}  // namespace
+
 RobotPhysics::RobotPhysics(const Scenario& sc, Rng imu_rng, Rng floor_rng)
-    : sc_(sc), floor_(sc.environment.floor, floor_rng) {
+    : sc_(sc),
+      coefficients_(plant_coefficients(sc.robot.plant)),
+      angles_(sc.robot.stepper),
+      floor_(sc.environment.floor, floor_rng) {
   imu_.init(sc.robot.imu, imu_rng);
   const Pose2 start = track_pose_at(sc.track, sc.start_s_mm);
   const double back_mm = sc.robot.geometry.lookahead_mm;
@@ -13,16 +25,72 @@ RobotPhysics::RobotPhysics(const Scenario& sc, Rng imu_rng, Rng floor_rng)
   x_.x = axle.x_mm / 1000.0;
   x_.y = axle.y_mm / 1000.0;
   x_.psi = start.heading_rad;
+  refresh_trig();
+}
+
+void RobotPhysics::command_step_rate(int wheel, double sps, double at_s) {
+  if (rate_switch_s_[wheel] != INFINITY) advance_to(at_s);
+  if (at_s <= t_s_) {
+    stepper_[wheel].rate_sps = sps;
+    return;
+  }
+  next_rate_sps_[wheel] = sps;
+  rate_switch_s_[wheel] = at_s;
+}
+
+void RobotPhysics::command_drivers(bool enabled, double at_s) {
+  if (stepper_[0].enabled == enabled && stepper_[1].enabled == enabled) return;
+  advance_to(at_s);
+  stepper_[0].enabled = stepper_[1].enabled = enabled;
+}
+
+double RobotPhysics::phase_after_steps(int wheel, double t) const {
+  const StepperState& st = stepper_[wheel];
+  const double switch_t = rate_switch_s_[wheel] - t_s_;
+  if (t <= switch_t) return st.phase_steps + st.rate_sps * t;
+  return st.phase_steps + st.rate_sps * switch_t + next_rate_sps_[wheel] * (t - switch_t);
+}
+
+double RobotPhysics::rate_after_sps(int wheel, double t) const {
+  return t < rate_switch_s_[wheel] - t_s_ ? stepper_[wheel].rate_sps : next_rate_sps_[wheel];
+}
+
+void RobotPhysics::advance_steppers(double dt) {
+  for (int m = 0; m < 2; ++m) {
+    StepperState& st = stepper_[m];
+    if (rate_switch_s_[m] - t_s_ <= dt) {
+      st.phase_steps = phase_after_steps(m, dt);
+      st.rate_sps = next_rate_sps_[m];
+      rate_switch_s_[m] = INFINITY;
+    } else {
+      st.phase_steps += st.rate_sps * dt;
+    }
+    st.steps = static_cast<int64_t>(std::floor(st.phase_steps));
+  }
+}
+
+double RobotPhysics::electrical_lag_rad(int wheel) const {
+  const double alpha = wheel == 0 ? x_.alpha_l : x_.alpha_r;
+  return sc_.robot.stepper.rotor_teeth * (angles_.commanded_rad(stepper_[wheel]) - alpha);
+}
+
+void RobotPhysics::refresh_trig() {
+  theta_sc_ = sincos_of(x_.theta);
+  psi_sc_ = sincos_of(x_.psi);
+  lag_sc_[0] = sincos_of(electrical_lag_rad(0));
+  lag_sc_[1] = sincos_of(electrical_lag_rad(1));
+  steps_since_refresh_ = 0;
 }
 
 MountedPoint RobotPhysics::mounted(double forward_mm, double lateral_mm) const {
   const double r_mm = sc_.robot.plant.wheel_radius_m * 1000.0;
   const double z = sc_.robot.geometry.mount_height_mm - r_mm;  // below the axle: negative
-  const double s = std::sin(x_.theta), c = std::cos(x_.theta);
+  const double s = theta_sc_.s, c = theta_sc_.c;
   const double fwd = forward_mm * c + z * s;
   const Vec2 axle{x_.x * 1000.0, x_.y * 1000.0};
+  const Vec2 ahead{psi_sc_.c, psi_sc_.s}, left{-psi_sc_.s, psi_sc_.c};
   MountedPoint m;
-  m.floor = axle + fwd * unit_from_heading(x_.psi) + lateral_mm * left_normal(x_.psi);
+  m.floor = axle + fwd * ahead + lateral_mm * left;
   m.height_mm = r_mm - forward_mm * s + z * c;
   return m;
 }
@@ -32,29 +100,45 @@ void RobotPhysics::rk4_step(double dt) {
   // over the step (0.3 mm of travel at 500 Hz), the plant's own mismatch plus the floor's.
   PlantParams pp = sc_.robot.plant;
   pp.wheel_radius_mismatch += floor_.radius_mismatch();
-  const StepperParams& sp = sc_.robot.stepper;
+  const double teeth = sc_.robot.stepper.rotor_teeth;
   // Accelerations for the IMU as mean changes over the step: an RK stage's derivative is
   // not the motion's (with the stiff stepper spring it is biased).
   const double v0 = forward_speed_m_s(pp, x_), w0 = x_.theta_dot;
   // The STEP pulses land inside the step: each stage sees the command of its own time
   // (the staircase), its electrical lag rotated from the step start's.
   const PlantState x0 = x_;
-  const double cmd0[2] = {stepper_commanded_angle_rad(sp, stepper_[0]), stepper_commanded_angle_rad(sp, stepper_[1])};
-  const SinCos lag0[2] = {sincos_of(stepper_electrical_lag_rad(sp, stepper_[0], x0.alpha_l)),
-                          sincos_of(stepper_electrical_lag_rad(sp, stepper_[1], x0.alpha_r))};
+  // RK4's stages sit at 0, dt/2, dt/2 and dt into the step: three commands per motor.
+  const double cmd0[2] = {angles_.commanded_rad(stepper_[0]), angles_.commanded_rad(stepper_[1])};
+  const double cmd_half[2] = {commanded_after_rad(0, dt / 2), commanded_after_rad(1, dt / 2)};
+  const double cmd_end[2] = {commanded_after_rad(0, dt), commanded_after_rad(1, dt)};
+  const double rate_half[2] = {rate_after_sps(0, dt / 2), rate_after_sps(1, dt / 2)};
+  const double rate_end[2] = {rate_after_sps(0, dt), rate_after_sps(1, dt)};
   const auto torque = [&](int m, double alpha, double alpha0, double alpha_dot, double t) {
-    const double moved = stepper_commanded_angle_after_rad(sp, stepper_[m], t) - cmd0[m] - (alpha - alpha0);
-    return stepper_torque_from_sin_lag_nm(sp, stepper_[m], sincos_rotated(lag0[m], sp.rotor_teeth * moved).s, alpha_dot);
+    const bool start = t == 0.0, half = !start && t < dt;
+    const double cmd = start ? cmd0[m] : half ? cmd_half[m] : cmd_end[m];
+    const double rate = start ? stepper_[m].rate_sps : half ? rate_half[m] : rate_end[m];
+    const double moved = cmd - cmd0[m] - (alpha - alpha0);
+    return stepper_torque_from_sin_lag_nm(sc_.robot.stepper, stepper_[m].enabled, rate,
+                                          sincos_rotated(lag_sc_[m], teeth * moved).s, alpha_dot);
   };
-  x_ = plant_rk4_step(pp, x_, dt, [&](const PlantState& s, double t, double& tl, double& tr) {
+  x_ = plant_rk4_step(pp, coefficients_, x_, theta_sc_, psi_sc_, dt, [&](const PlantState& s, double t, double& tl, double& tr) {
     tl = torque(0, s.alpha_l, x0.alpha_l, s.alpha_dot_l, t);
     tr = torque(1, s.alpha_r, x0.alpha_r, s.alpha_dot_r, t);
   });
   theta_ddot_ = (x_.theta_dot - w0) / dt;
   axle_accel_ = (forward_speed_m_s(pp, x_) - v0) / dt;
+  // Carry the trig to the step's end; the lag's with the command at the step's end (the
+  // pulses stepper_advance is about to issue).
+  theta_sc_ = renormalised(sincos_rotated(theta_sc_, x_.theta - x0.theta));
+  psi_sc_ = renormalised(sincos_rotated(psi_sc_, x_.psi - x0.psi));
+  const double alpha_moved[2] = {x_.alpha_l - x0.alpha_l, x_.alpha_r - x0.alpha_r};
+  for (int m = 0; m < 2; ++m) {
+    const double moved = cmd_end[m] - cmd0[m] - alpha_moved[m];
+    lag_sc_[m] = renormalised(sincos_rotated(lag_sc_[m], teeth * moved));
+  }
   // What each wheel rolled (its angle over the floor: relative to the body plus the pitch).
   const double r_mm = pp.wheel_radius_m * 1000.0, pitched = x_.theta - x0.theta;
-  floor_.roll((x_.alpha_l - x0.alpha_l + pitched) * r_mm, (x_.alpha_r - x0.alpha_r + pitched) * r_mm);
+  floor_.roll((alpha_moved[0] + pitched) * r_mm, (alpha_moved[1] + pitched) * r_mm);
 }
 
 void RobotPhysics::advance_to(double t_target) {
@@ -66,17 +150,17 @@ void RobotPhysics::advance_to(double t_target) {
   const double dt = gap / n;
   for (int k = 0; k < n; ++k) {
     if (!held_) rk4_step(dt);
-    stepper_advance(stepper_[0], dt);
-    stepper_advance(stepper_[1], dt);
+    advance_steppers(dt);
     if (held_) {
       // Held upright by hand: the body does not move; the wheels follow their commands.
-      const StepperParams& sp = sc_.robot.stepper;
-      x_.alpha_l = stepper_commanded_angle_rad(sp, stepper_[0]);
-      x_.alpha_r = stepper_commanded_angle_rad(sp, stepper_[1]);
+      x_.alpha_l = angles_.commanded_rad(stepper_[0]);
+      x_.alpha_r = angles_.commanded_rad(stepper_[1]);
       axle_accel_ = theta_ddot_ = 0.0;
+    } else if (++steps_since_refresh_ >= kTrigRefreshSteps) {
+      refresh_trig();
     }
     t_s_ += dt;
-    imu_.update({x_.theta, x_.theta_dot, theta_ddot_, axle_accel_, stepper_[0].enabled}, dt);
+    imu_.update({x_.theta, x_.theta_dot, theta_ddot_, axle_accel_, stepper_[0].enabled, theta_sc_}, dt);
   }
   t_s_ = t_target;
 }
@@ -87,6 +171,7 @@ void RobotPhysics::release(double pitch_rad) {
   stepper_[0].phase_steps = stepper_[1].phase_steps = 0.0;
   stepper_[0].steps = stepper_[1].steps = 0;
   x_.alpha_l = x_.alpha_r = 0.0;
+  refresh_trig();
 }
 
 int64_t RobotPhysics::full_steps_lost(int wheel) const {

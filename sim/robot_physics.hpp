@@ -2,8 +2,19 @@
 // its state): the TWIP plant, the two steppers' commanded positions and the IMU's filter,
 // integrated with fixed-step RK4 in equal steps of at most 1/physics_rate_hz. While the
 // robot is held, the body stays upright and still and the wheels follow their commands.
+//
+// The firmware's motor commands arrive at its ticks, between the sensor captures the
+// integrator must land on: a STEP-rate change is resolved inside the step that contains it
+// (the commanded staircase is piecewise linear in time, known in closed form), so the
+// steps break only where a sensor reads the state.
+//
+// Speed without other physics: the sines and cosines of pitch, heading and both motors'
+// electrical lag are carried from step to step by rotation (sincos_step.hpp) instead of
+// calling libm at each, refreshed exactly every kTrigRefreshSteps; the plant's mass terms
+// and the microstep table are computed once.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "core/geometry.hpp"
@@ -11,6 +22,7 @@
 #include "sim/imu_model.hpp"
 #include "sim/plant.hpp"
 #include "sim/scenario.hpp"
+#include "sim/sincos_step.hpp"
 #include "sim/stepper.hpp"
 
 namespace magnav::sim {
@@ -38,16 +50,40 @@ class RobotPhysics {
   // A point forward_mm ahead of the axle and lateral_mm to its left, at the sensors'
   // mounting height, for the body's current pitch.
   MountedPoint mounted(double forward_mm, double lateral_mm) const;
-  StepperState& stepper(int wheel) { return stepper_[wheel]; }
+  const StepperState& stepper(int wheel) const { return stepper_[wheel]; }
+  // The firmware sets a motor's STEP rate at at_s (>= t_s()): it takes effect inside the
+  // next step. A second command before the first has taken effect integrates up to it.
+  void command_step_rate(int wheel, double sps, double at_s);
+  // Drivers on or off at at_s: the torque model changes, so the integration lands there.
+  void command_drivers(bool enabled, double at_s);
   ImuModel& imu() { return imu_; }
   int64_t full_steps_lost(int wheel) const;
 
  private:
+  // Rotation carries rounding (~1e-16 a step); an exact refresh this often bounds the drift
+  // of the carried angles far below anything physical (1e-13 rad).
+  static constexpr int kTrigRefreshSteps = 1000;
+
   void rk4_step(double dt);
+  void advance_steppers(double dt);
+  // Commanded position and rate of a motor t seconds into the step that starts now.
+  double phase_after_steps(int wheel, double t) const;
+  double rate_after_sps(int wheel, double t) const;
+  double commanded_after_rad(int wheel, double t) const {
+    return angles_.angle_rad(static_cast<int64_t>(std::floor(phase_after_steps(wheel, t))));
+  }
+  void refresh_trig();
+  double electrical_lag_rad(int wheel) const;
 
   const Scenario& sc_;
+  const PlantCoefficients coefficients_;
+  const StepperAngleTable angles_;
   PlantState x_;
+  SinCos theta_sc_, psi_sc_, lag_sc_[2];  // of x_.theta, x_.psi, each motor's electrical lag
+  int steps_since_refresh_ = 0;
   StepperState stepper_[2];
+  double next_rate_sps_[2] = {0.0, 0.0};
+  double rate_switch_s_[2] = {INFINITY, INFINITY};  // when next_rate_sps_ takes over (absolute)
   ImuModel imu_;
   FloorRoughness floor_;
   double t_s_ = 0.0;

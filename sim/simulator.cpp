@@ -56,8 +56,9 @@ class Simulation {
   RunResult run();
 
   // Called by SimHal.
-  void hal_step_rate(fw::Wheel w, float sps) { physics_.stepper(w).rate_sps = sps; }
-  void hal_enable(bool on) { physics_.stepper(0).enabled = physics_.stepper(1).enabled = on; }
+  // The firmware's commands take effect at the tick that issues them.
+  void hal_step_rate(fw::Wheel w, float sps) { physics_.command_step_rate(w, sps, tick_s_); }
+  void hal_enable(bool on) { physics_.command_drivers(on, tick_s_); }
   void hal_convert(uint16_t* counts) { sensors_.convert_hall(counts); }
   void hal_telemetry(const fw::TelemetryRecord& r);
 
@@ -77,6 +78,7 @@ class Simulation {
   TelemetryRecorder recorder_;
   EndMonitor end_;
   double release_s_ = -1.0;   // < 0: still held
+  double tick_s_ = 0.0;       // the time of the firmware tick being run
   int64_t last_send_us_ = -1;
 };
 
@@ -96,6 +98,8 @@ Simulation::Simulation(const Scenario& sc)
       physics_(sc, rng_.fork(1), rng_.fork(11)),
       sensors_(sc, rng_),
       truth_(sc),
+      // One row per balance tick up to the time limit (pages are touched only as filled).
+      recorder_(static_cast<std::size_t>(sc.end.time_limit_s * sc.robot.firmware.balance.rate_hz) + 1),
       end_(sc) {}
 
 void Simulation::hal_telemetry(const fw::TelemetryRecord& r) {
@@ -130,11 +134,17 @@ RunResult Simulation::run() {
   timeline.schedule_balance_job();
   if (sched.dual_core) timeline.schedule_nav_job();
   EndReason reason = EndReason::time_limit;
+  double end_s = 0.0;
   while (true) {
     const TimelineEvent ev = timeline.pop_next();
-    physics_.advance_to(static_cast<double>(ev.t_us) * 1e-6);
-    if (const auto over = end_.check(physics_, release_s_, truth_.progress_mm())) {
+    const double ev_s = static_cast<double>(ev.t_us) * 1e-6;
+    // The integration lands on the sensor captures; a tick's commands land inside a step.
+    const bool capture = ev.action == TimelineAction::capture_nav || ev.action == TimelineAction::capture_imu;
+    if (capture) physics_.advance_to(ev_s);
+    tick_s_ = ev_s;
+    if (const auto over = end_.check(physics_, ev_s, release_s_, truth_.progress_mm())) {
       reason = *over;
+      end_s = ev_s;
       break;
     }
     switch (ev.action) {
@@ -160,14 +170,17 @@ RunResult Simulation::run() {
           timeline.note_queue_event(ev.t_us, false);
           last_send_us_ = -1;
         }
-        if (physics_.held() && firmware_.balance().safety_state() == fw::SafetyState::armed) release();
+        if (physics_.held() && firmware_.balance().safety_state() == fw::SafetyState::armed) {
+          physics_.advance_to(ev_s);  // let go at the tick that armed
+          release();
+        }
         timeline.schedule_balance_job();
         break;
     }
   }
   result.end_reason = reason;
   result.release_time_s = release_s_;
-  result.duration_s = physics_.held() ? 0.0 : physics_.t_s() - release_s_;
+  result.duration_s = physics_.held() ? 0.0 : end_s - release_s_;
   result.full_steps_lost[0] = physics_.full_steps_lost(0);
   result.full_steps_lost[1] = physics_.full_steps_lost(1);
   result.telemetry = recorder_.take();

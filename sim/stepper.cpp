@@ -8,6 +8,15 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586;
 }  // namespace
 
+StepperAngleTable::StepperAngleTable(const StepperParams& p)
+    : rad_per_step_(stepper_rad_per_step(p)),
+      microsteps_(p.microsteps),
+      mask_((p.microsteps & (p.microsteps - 1)) == 0 ? p.microsteps - 1 : -1) {
+  for (int k = 0; k < p.microsteps && k < kMaxMicrosteps; ++k) {
+    offset_rad_[static_cast<std::size_t>(k)] = stepper_angle_of_steps_rad(p, k) - k * rad_per_step_;
+  }
+}
+
 void stepper_advance(StepperState& s, double dt_s) {
   s.phase_steps += s.rate_sps * dt_s;
   s.steps = static_cast<int64_t>(std::floor(s.phase_steps));

@@ -7,6 +7,7 @@
 // the robot's step-count odometry never learns about.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -74,6 +75,32 @@ inline double stepper_commanded_angle_after_rad(const StepperParams& p, const St
   return stepper_angle_of_steps_rad(p, std::floor(s.phase_steps + s.rate_sps * t_s));
 }
 
+// stepper_angle_of_steps_rad for whole step counts, without a sine per call: the microstep
+// error repeats every full step, so its `microsteps` offsets are tabulated once. The
+// simulator asks for this at every Runge-Kutta stage of both motors.
+class StepperAngleTable {
+ public:
+  static constexpr int kMaxMicrosteps = 256;  // the scenario's declared range
+  explicit StepperAngleTable(const StepperParams& p);
+  double angle_rad(int64_t steps) const {
+    // A4988s microstep by powers of two: a mask instead of a division, when it can.
+    int64_t k = mask_ >= 0 ? (steps & mask_) : steps % microsteps_;
+    if (k < 0) k += microsteps_;
+    return static_cast<double>(steps) * rad_per_step_ + offset_rad_[static_cast<std::size_t>(k)];
+  }
+  // The commanded angle t seconds on at the current rate.
+  double commanded_after_rad(const StepperState& s, double t_s) const {
+    return angle_rad(static_cast<int64_t>(std::floor(s.phase_steps + s.rate_sps * t_s)));
+  }
+  double commanded_rad(const StepperState& s) const { return angle_rad(s.steps); }
+
+ private:
+  double rad_per_step_;
+  int64_t microsteps_;
+  int64_t mask_;  // microsteps - 1 for a power of two, else -1
+  std::array<double, kMaxMicrosteps> offset_rad_{};
+};
+
 inline double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad_s) {
   const double w = speed_rad_s / p.corner_speed_rad_s;
   return p.holding_torque_nm / std::sqrt(1.0 + w * w);
@@ -81,11 +108,15 @@ inline double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad
 
 // stepper_torque_nm from sin of the electrical lag (see stepper_electrical_lag_rad), for
 // callers that evaluate it cheaply at Runge-Kutta stages (sincos_step.hpp).
+inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, bool enabled, double rate_sps, double sin_lag,
+                                             double alpha_dot) {
+  if (!enabled) return -p.free_drag_nm_s * alpha_dot;
+  const double cmd_rate = rate_sps * stepper_rad_per_step(p);
+  return stepper_pullout_torque_nm(p, alpha_dot) * sin_lag - p.damping_nm_s * (alpha_dot - cmd_rate);
+}
 inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, const StepperState& s, double sin_lag,
                                              double alpha_dot) {
-  if (!s.enabled) return -p.free_drag_nm_s * alpha_dot;
-  const double cmd_rate = s.rate_sps * stepper_rad_per_step(p);
-  return stepper_pullout_torque_nm(p, alpha_dot) * sin_lag - p.damping_nm_s * (alpha_dot - cmd_rate);
+  return stepper_torque_from_sin_lag_nm(p, s.enabled, s.rate_sps, sin_lag, alpha_dot);
 }
 
 }  // namespace magnav::sim

@@ -4,8 +4,9 @@
 
 namespace magnav::sim {
 
-TelemetryRecorder::TelemetryRecorder() {
+TelemetryRecorder::TelemetryRecorder(std::size_t expected_rows) {
   for (std::string_view name : kTelemetryColumns) table_.add_column(name);
+  for (auto& c : table_.columns) c.reserve(expected_rows);
 }
 
 void TelemetryRecorder::record(double t_s, const fw::TelemetryRecord& r, const Truth& truth, double steps_lost) {

@@ -15,7 +15,8 @@ namespace magnav::sim {
 
 class TelemetryRecorder {
  public:
-  TelemetryRecorder();
+  // Room for expected_rows rows up front: no regrowth (and its copies) during the run.
+  explicit TelemetryRecorder(std::size_t expected_rows = 0);
   // One row: t_s after release, the firmware's record, the truth, the full steps the two
   // motors have slipped.
   void record(double t_s, const fw::TelemetryRecord& r, const Truth& truth, double steps_lost);

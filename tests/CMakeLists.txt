@@ -20,7 +20,7 @@ magnav_test_program(core LIBS magnav_core SOURCES
 magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
   firmware/test_firmware_control.cpp firmware/test_firmware_estimators.cpp firmware/test_firmware_tasks.cpp)
 magnav_test_program(sim LIBS magnav_sim SOURCES
-  sim/test_plant_residuals.cpp sim/test_scenario.cpp sim/test_sim_physics.cpp sim/test_simulator.cpp)
+  sim/test_plant_residuals.cpp sim/test_rng.cpp sim/test_scenario.cpp sim/test_sim_physics.cpp sim/test_simulator.cpp)
 magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_real_logs.cpp)
 magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp)
 
@@ -61,6 +61,12 @@ if(MAGNAV_WITH_RENDER)
   # The model's own regression: the main job's outputs, byte for byte (tests/golden).
   add_test(NAME Regression.OutputsMatchTheRecordedHashes COMMAND ${PROJECT_SOURCE_DIR}/tests/golden/check.sh $<TARGET_FILE:magnav>)
   set_tests_properties(Regression.OutputsMatchTheRecordedHashes PROPERTIES LABELS cli)
+
+  # Sweeps on a cluster scheduler: a private single-node Slurm runs a job array and its merge
+  # (scripts/slurm-sweep.sh); skipped, saying why, where Slurm cannot start.
+  add_test(NAME Slurm.ArraySweepMergesToTheSingleProcessBytes
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/single_node_sweep.sh $<TARGET_FILE:magnav>)
+  set_tests_properties(Slurm.ArraySweepMergesToTheSingleProcessBytes PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 400)
 endif()
 
 # The independent engine: the plant against MuJoCo (Debian's libmujoco-dev, installed by

@@ -186,7 +186,7 @@ TEST(ImuModel, ReadsTiltAndAcceleration) {
   p.gyro_bias_walk_dps_rts = 0;
   ImuModel imu;
   imu.init(p, Rng(3));
-  for (int i = 0; i < 200; ++i) imu.update({0.1, 0, 0, 0, false}, 0.001);
+  for (int i = 0; i < 200; ++i) imu.update({0.1, 0, 0, 0, false, sincos_of(0.1)}, 0.001);
   fw::ImuRaw raw;
   ASSERT_TRUE(imu.read(raw));
   EXPECT_NEAR(raw.ax / 16384.0, -std::sin(0.1), 2e-4);
@@ -265,7 +265,7 @@ TEST(ImuModel, MountingTiltAndCrossAxisSensitivity) {
   const auto accel_at_rest = [&](double theta) {
     ImuModel imu;
     imu.init(p, Rng(3));
-    for (int i = 0; i < 200; ++i) imu.update({theta, 0, 0, 0, false}, 0.001);
+    for (int i = 0; i < 200; ++i) imu.update({theta, 0, 0, 0, false, sincos_of(theta)}, 0.001);
     fw::ImuRaw raw;
     imu.read(raw);
     return std::pair{raw.ax / 16384.0, raw.az / 16384.0};

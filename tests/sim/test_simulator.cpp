@@ -93,15 +93,15 @@ TEST(EndMonitor, TheLineLostLongEnoughEndsTheRunAfterLossTimeLater) {
     const double t = k * 0.005;
     end.observe_row(t, false, t >= onset - 1e-9 ? 45.0 : 0.0);
     // The body is never advanced: only the monitor's clock (t after release) matters here.
-    if (const auto reason = end.check(p, -t, 100.0)) {
+    if (const auto reason = end.check(p, t, 0.0, 100.0)) {
       EXPECT_EQ(*reason, EndReason::track_lost);
       ended_at = t;
     }
   }
   EXPECT_NEAR(ended_at, onset + sc.end.rule.lost_time_s + sc.end.after_loss_s, 0.0051);
   EndMonitor at_end(sc);
-  EXPECT_EQ(at_end.check(p, 0.0, sc.track.length_mm), EndReason::completed);
-  EXPECT_FALSE(at_end.check(p, 0.0, sc.track.length_mm - 1).has_value());
+  EXPECT_EQ(at_end.check(p, 0.0, 0.0, sc.track.length_mm), EndReason::completed);
+  EXPECT_FALSE(at_end.check(p, 0.0, 0.0, sc.track.length_mm - 1).has_value());
 }
 
 }  // namespace
