@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/huge_pages.hpp"
 #include "core/format.hpp"
 #include "core/stats.hpp"
 
@@ -128,17 +129,17 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
     refuse(source, format("t_s steps a median %g s: is the clock in milliseconds? name the column t_ms", step));
   }
 
-  run.t_s.reserve(n);
-  run.place.reserve(n);
-  run.s_mm.reserve(n);
-  run.lap.reserve(n);
-  run.e_mm.reserve(n);
-  if (!run.other_channel.empty()) run.e_other_mm.reserve(n);
-  if (truth_available) run.e_true_mm.reserve(n);
-  if (c.heading) run.heading_err_rad.reserve(n);
-  if (c.pitch) run.pitch_deg.reserve(n);
-  if (c.lost) run.lost_flag.reserve(n);
-  if (has_pose) run.pose_mm.reserve(n);
+  reserve_with_huge_pages(run.t_s, n);
+  reserve_with_huge_pages(run.place, n);
+  reserve_with_huge_pages(run.s_mm, n);
+  reserve_with_huge_pages(run.lap, n);
+  reserve_with_huge_pages(run.e_mm, n);
+  if (!run.other_channel.empty()) reserve_with_huge_pages(run.e_other_mm, n);
+  if (truth_available) reserve_with_huge_pages(run.e_true_mm, n);
+  if (c.heading) reserve_with_huge_pages(run.heading_err_rad, n);
+  if (c.pitch) reserve_with_huge_pages(run.pitch_deg, n);
+  if (c.lost) reserve_with_huge_pages(run.lost_flag, n);
+  if (has_pose) reserve_with_huge_pages(run.pose_mm, n);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double L = track.length_mm;
   double s_prev = 0.0, t_prev = t[first], path_mm = 0.0;

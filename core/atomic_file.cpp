@@ -1,5 +1,6 @@
 #include "core/atomic_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -61,15 +62,28 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 }
 
 std::string read_file_to_string(const std::filesystem::path& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) fail(path, "open", errno);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(path, "open", errno);
+  // Sized once from the file's length and read straight into place: no regrowth and its
+  // copies (a pipe has no length: it grows as it is read).
+  struct stat st {};
   std::string data;
-  char buf[1 << 16];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) data.append(buf, n);
-  bool bad = std::ferror(f) != 0;
-  std::fclose(f);
-  if (bad) fail(path, "read", EIO);
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) data.resize(static_cast<std::size_t>(st.st_size));
+  std::size_t got = 0;
+  for (;;) {
+    if (got == data.size()) data.resize(std::max<std::size_t>(got + (1 << 16), got / 2 * 3));
+    const ssize_t n = ::read(fd, data.data() + got, data.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      fail(path, "read", err);
+    }
+    got += static_cast<std::size_t>(n);
+    if (n == 0 || (S_ISREG(st.st_mode) && got == static_cast<std::size_t>(st.st_size))) break;
+  }
+  ::close(fd);
+  data.resize(got);
   return data;
 }
 

@@ -8,6 +8,8 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/file_bytes.hpp"
+#include "core/huge_pages.hpp"
 
 namespace magnav {
 
@@ -230,7 +232,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
     if (!p) break;
   }
   for (std::size_t i = 0; i < n_fields; ++i) {
-    if (target[i] >= 0) table.columns[static_cast<std::size_t>(target[i])].reserve(expected_rows);
+    if (target[i] >= 0) reserve_with_huge_pages(table.columns[static_cast<std::size_t>(target[i])], expected_rows);
   }
   const std::size_t t_field =
       static_cast<std::size_t>(std::find_if(table.names.begin(), table.names.end(), is_time_column) - table.names.begin());
@@ -308,10 +310,47 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
 }
 
 TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOptions& options) {
-  return parse_telemetry_csv(read_file_to_string(path), path, options);
+  const FileBytes bytes(path);
+  return parse_telemetry_csv(bytes.view(), path, options);
 }
 
+namespace {
+
+// Most numbers in a log have at most four decimals (the simulator records at 1e-4; loggers
+// print fixed decimals). Such a value is written as that decimal, trailing zeros dropped,
+// without the general shortest-digits search (~10x the work): the decimal m / 10^4 reads
+// back to v exactly when the correctly rounded quotient is v, and below 1e11 two such
+// decimals are farther apart than v's rounding, so no shorter one reads back to v too.
+bool append_four_decimals(std::string& out, double v) {
+  if (!(std::fabs(v) < 1e11)) return false;
+  const double m = std::nearbyint(v * 1e4);
+  if (m / 1e4 != v) return false;
+  int64_t q = static_cast<int64_t>(m);
+  char buf[24];
+  char* p = buf + sizeof buf;
+  const bool negative = q < 0 || std::signbit(v);
+  uint64_t u = static_cast<uint64_t>(q < 0 ? -q : q);
+  int frac = static_cast<int>(u % 10000);
+  u /= 10000;
+  if (frac != 0) {
+    int digits = 4;
+    while (frac % 10 == 0) frac /= 10, --digits;
+    for (int k = 0; k < digits; ++k, frac /= 10) *--p = static_cast<char>('0' + frac % 10);
+    *--p = '.';
+  }
+  do {
+    *--p = static_cast<char>('0' + u % 10);
+    u /= 10;
+  } while (u != 0);
+  if (negative) *--p = '-';
+  out.append(p, static_cast<std::size_t>(buf + sizeof buf - p));
+  return true;
+}
+
+}  // namespace
+
 void append_csv_number(std::string& out, double v) {
+  if (append_four_decimals(out, v)) return;
   char buf[32];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, ec == std::errc() ? end : buf);

@@ -89,6 +89,39 @@ TEST(Telemetry, FastNumberPathAgreesWithFromChars) {
   }
 }
 
+// The writer: every double reads back bit for bit, and a value with at most four decimals
+// is written as that decimal (no exponent), whatever its size below 1e11.
+TEST(Telemetry, WrittenNumbersReadBackExactlyAndFourDecimalsStayDecimals) {
+  std::mt19937_64 rng(11);
+  std::vector<double> values = {0.0, -0.0, 1e-4, -1e-4, 0.5, 123.4567, -98765.4321, 99999999999.9999, 1e11, 1e-5,
+                                0.1 + 0.2, 1.0 / 3.0, 4.9e-324, 1.7976931348623157e308};
+  for (int i = 0; i < 20000; ++i) {
+    const double wide = std::ldexp(static_cast<double>(rng() >> 11), static_cast<int>(rng() % 120) - 90);
+    const double four = std::round(static_cast<double>(static_cast<int64_t>(rng() % 2000000000) - 1000000000) / 7.0) / 1e4;
+    values.push_back((rng() & 1) ? -wide : wide);
+    values.push_back(four);
+  }
+  for (double v : values) {
+    std::string text;
+    append_csv_number(text, v);
+    double back = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), back);
+    ASSERT_EQ(r.ptr, text.data() + text.size()) << text;
+    EXPECT_EQ(std::bit_cast<uint64_t>(back), std::bit_cast<uint64_t>(v)) << text;
+  }
+  const auto written = [](double v) {
+    std::string t;
+    append_csv_number(t, v);
+    return t;
+  };
+  EXPECT_EQ(written(1e-4), "0.0001");
+  EXPECT_EQ(written(-2.5), "-2.5");
+  EXPECT_EQ(written(1234.05), "1234.05");
+  EXPECT_EQ(written(3e10), "30000000000");
+  EXPECT_EQ(written(-0.0), "-0");
+  EXPECT_EQ(written(0.1 + 0.2), "0.30000000000000004") << "not four decimals: the shortest exact form";
+}
+
 TEST(Telemetry, HeaderDrivenOptionalAndExtraColumns) {
   // A real robot's log: three columns, in its own order, with spaces and CRLF.
   std::string text = "# robot v2 log\r\ne_est_mm, t_s , s_odom_mm, mode\r\n0.5, 0.00, 0, 3\r\n-1.25,0.02,2.8,3\r\n\r\n";

@@ -1,0 +1,29 @@
+// A file's bytes as a read-only view, for the readers of big logs: a regular file is
+// mapped (its page-cache pages wired in at once: no copy into a buffer, no zero-filling,
+// no regrowth), anything else (a pipe, /dev/stdin) is read into memory.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace magnav {
+
+class FileBytes {
+ public:
+  // Throws InputError "PATH: cannot open: why".
+  explicit FileBytes(const std::filesystem::path& path);
+  ~FileBytes();
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+
+  std::string_view view() const { return map_ ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(copy_); }
+
+ private:
+  void* map_ = nullptr;
+  std::size_t size_ = 0;
+  std::string copy_;
+};
+
+}  // namespace magnav
