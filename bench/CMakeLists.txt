@@ -17,3 +17,14 @@ target_link_libraries(magnav_bench_render PRIVATE magnav_render benchmark::bench
 target_compile_definitions(magnav_bench_render PRIVATE MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 magnav_warnings(magnav_bench_render)
 endif()
+
+# The MuJoCo peer of `magnav simulate` (scripts/bench.sh), where MuJoCo is found.
+find_library(MAGNAV_BENCH_MUJOCO_LIBRARY mujoco)
+find_path(MAGNAV_BENCH_MUJOCO_INCLUDE mujoco/mujoco.h)
+if(MAGNAV_BENCH_MUJOCO_LIBRARY AND MAGNAV_BENCH_MUJOCO_INCLUDE)
+  add_executable(magnav_bench_mujoco_plant mujoco_twip_plant.cpp)
+  target_include_directories(magnav_bench_mujoco_plant PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(magnav_bench_mujoco_plant SYSTEM PRIVATE ${MAGNAV_BENCH_MUJOCO_INCLUDE})
+  target_link_libraries(magnav_bench_mujoco_plant PRIVATE ${MAGNAV_BENCH_MUJOCO_LIBRARY})
+  magnav_warnings(magnav_bench_mujoco_plant)
+endif()

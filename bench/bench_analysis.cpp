@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "analysis/analyze.hpp"
+#include "core/atomic_file.hpp"
 #include "core/telemetry.hpp"
 #include "core/track_json.hpp"
 
@@ -91,4 +92,17 @@ BENCHMARK(BM_AnalyzeFromCsvText)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// `magnav_bench_analysis --write-log PATH` writes the million-row log for the whole-process
+// comparison in scripts/bench.sh (magnav analyze vs pandas on the same file); otherwise
+// the Google Benchmark main.
+int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--write-log") {
+    magnav::write_file_atomically(argv[2], million_row_csv());
+    return 0;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -8,6 +8,7 @@ add_library(magnav_experiments
   studies.cpp
   sweep.cpp
   sweep_job.cpp
+  sweep_merge.cpp
   thread_pool.cpp
   tuning.cpp
   validation.cpp

@@ -7,6 +7,7 @@
 #include "core/format.hpp"
 #include "core/json_path.hpp"
 #include "core/telemetry.hpp"
+#include "experiments/sweep_merge.hpp"
 
 namespace magnav::experiments {
 
@@ -146,6 +147,8 @@ SweepJobResult run_sweep_job(const SweepJob& job, const std::atomic<bool>* stop,
   }
   write_file_atomically(job.out + "/runs.csv", sweep_runs_csv(spec, runs, metrics));
   write_file_atomically(job.out + "/summary.json", summary.dump(2) + "\n");
+  // Last: a shard.json says the folder is complete (sweep merge reads it).
+  write_file_atomically(job.out + "/shard.json", sweep_shard_manifest(spec, job.shard, runs.size()).dump(2) + "\n");
   return r;
 }
 

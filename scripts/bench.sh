@@ -1,43 +1,85 @@
 #!/usr/bin/env bash
-# Builds and runs the benchmarks (not part of the test command): the Google Benchmark
-# programs (simulation, analysis, rendering and encoding; each prints vs_target, the
-# measured rate over the target, >= 1 met), then the whole-program figures: a 1,000-run
-# sweep with --jobs 1 and --jobs 2 (runs/s and the scaling ratio) and `magnav figures`.
+# Builds and runs the benchmarks (not part of the test command), then prints one table of
+# what a user sees, every figure measured in this run on this machine:
+#   - in process (Google Benchmark): a paper run, log parsing, alignment + metrics, the
+#     renderer; each prints vs_target, the measured rate over its target (>= 1: met);
+#   - whole processes, medians of several runs: start-up of a command that does not render,
+#     `magnav simulate` of the paper run beside MuJoCo simulating only the plant
+#     (bench/mujoco_twip_plant.cpp), `magnav analyze` of a million-row log beside pandas +
+#     numpy reading it (bench/pandas_peer.py), a 1,000-run sweep on 1 and 2 jobs, the
+#     main job's figures. Ratios are MagNav's speed over the peer's (> 1: MagNav faster).
 # Extra arguments go to each Google Benchmark binary, e.g. --benchmark_filter=Parse.
-# MAGNAV_BENCH_RUNS sets the sweep's size (default 1000).
+# MAGNAV_BENCH_RUNS sets the sweep's size (default 1000); MAGNAV_BENCH_REPEAT the runs per
+# whole-process median (default 5).
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-"$repo_root/scripts/setup.sh"
+MAGNAV_SETUP_EXTRA_PACKAGES="python3-pandas python3-numpy" "$repo_root/scripts/setup.sh"
 build="${MAGNAV_BUILD_DIR:-"$repo_root/build"}"
-for b in "$build"/bench/magnav_bench_*; do
+for b in "$build"/bench/magnav_bench_{sim,analysis,render}; do
+  [ -x "$b" ] || continue
   echo "== $(basename "$b")"
   "$b" "$@"
 done
 
-runs="${MAGNAV_BENCH_RUNS:-1000}"
+runs="${MAGNAV_BENCH_RUNS:-1000}" repeat="${MAGNAV_BENCH_REPEAT:-5}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cat >"$work/sweep.json" <<EOF
-{"name": "bench", "scenario": "$repo_root/scenarios/paper-magnetic.json",
- "seeds": {"first": 1, "count": $runs}, "columns": ["status", "overall.rmse_mm"]}
-EOF
+sc="$repo_root/scenarios"
+python=/usr/bin/python3  # Debian's, where python3-pandas installs
 
-seconds() {  # seconds COMMAND...: wall time of one run, output discarded
-  local t0 t1
-  t0=$(date +%s.%N)
-  "$@" >/dev/null 2>&1
-  t1=$(date +%s.%N)
-  awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }'
+# median_ms N COMMAND...: the median wall time of N runs, in milliseconds, output discarded.
+median_ms() {
+  local n=$1 t0 t1
+  shift
+  for ((i = 0; i < n; i++)); do
+    t0=$(date +%s%N)
+    "$@" >/dev/null 2>&1 || { echo "bench: failed: $*" >&2; return 1; }
+    t1=$(date +%s%N)
+    echo $(((t1 - t0) / 1000))
+  done | sort -n | awk '{ v[NR] = $1 } END { printf "%.1f", (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2) / 1000 }'
 }
 
-echo "== whole program ($(nproc) cores)"
-t1=$(seconds "$build/magnav" sweep "$work/sweep.json" --jobs 1 --out "$work/j1")
-t2=$(seconds "$build/magnav" sweep "$work/sweep.json" --jobs 2 --out "$work/j2")
-tf=$(seconds "$build/magnav" figures --scenarios "$repo_root/scenarios" --out "$work/figures")
-awk -v n="$runs" -v t1="$t1" -v t2="$t2" -v tf="$tf" 'BEGIN {
-  printf "%-34s %10s %12s %10s\n", "figure", "value", "target", "vs_target"
-  printf "%-34s %8.1f/s %12s %10s\n", "sweep --jobs 1 (" n " runs)", n / t1, "", ""
-  printf "%-34s %8.1f/s %12s %10s\n", "sweep --jobs 2 (" n " runs)", n / t2, "", ""
-  printf "%-34s %9.2fx %11.1fx %10.2f\n", "sweep scaling, 2 jobs over 1", t1 / t2, 1.8, (t1 / t2) / 1.8
-  printf "%-34s %9.1fs %11.0fs %10.2f\n", "magnav figures (videos included)", tf, 20, 20 / tf
+echo "== whole processes ($(nproc) cores, medians of $repeat)"
+"$build/bench/magnav_bench_analysis" --write-log "$work/million.csv"
+cat "$work/million.csv" >/dev/null  # both readers start from the page cache
+t_version=$(median_ms 21 "$build/magnav" --version)
+t_info=$(median_ms 21 "$build/magnav" track info "$sc/tracks/paper.json")
+t_sim=$(median_ms "$repeat" "$build/magnav" simulate "$sc/paper-magnetic.json" --out "$work/sim")
+t_mujoco=NaN
+if [ -x "$build/bench/magnav_bench_mujoco_plant" ]; then
+  t_mujoco=$(median_ms "$repeat" "$build/bench/magnav_bench_mujoco_plant" 21.7)
+fi
+t_analyze=$(median_ms "$repeat" "$build/magnav" analyze "$work/million.csv" --track "$sc/tracks/paper.json" --out "$work/an")
+t_pandas=NaN
+if "$python" -c "import pandas, numpy" 2>/dev/null; then
+  t_pandas=$(median_ms "$repeat" "$python" "$repo_root/bench/pandas_peer.py" "$work/million.csv")
+fi
+
+cat >"$work/sweep.json" <<JSON
+{"name": "bench", "scenario": "$sc/paper-magnetic.json",
+ "seeds": {"first": 1, "count": $runs}, "columns": ["status", "overall.rmse_mm"]}
+JSON
+t_j1=$(median_ms 1 "$build/magnav" sweep "$work/sweep.json" --jobs 1 --out "$work/j1")
+t_j2=$(median_ms 1 "$build/magnav" sweep "$work/sweep.json" --jobs 2 --out "$work/j2")
+t_fig=$(median_ms 1 "$build/magnav" figures --scenarios "$sc" --out "$work/figures")
+
+awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v tm="$t_mujoco" -v ta="$t_analyze" -v tp="$t_pandas" \
+  -v n="$runs" -v t1="$t_j1" -v t2="$t_j2" -v tf="$t_fig" 'BEGIN {
+  printf "%-46s %12s %12s %10s\n", "figure", "value", "target", "vs_target"
+  printf "%-46s %10.1fms %10.0fms %10.2f\n", "start-up: magnav --version", tv, 10, 10 / tv
+  printf "%-46s %10.1fms %10.0fms %10.2f\n", "start-up: magnav track info", ti, 10, 10 / ti
+  printf "%-46s %10.1fms %12s %10s\n", "magnav simulate (paper run, whole process)", ts, "", ""
+  if (tm == tm + 0) {
+    printf "%-46s %10.1fms %12s %10s\n", "MuJoCo, plant only, same 21.7 s (process)", tm, "", ""
+    printf "%-46s %11.2fx %11.0fx %10.2f\n", "  simulate speed-up over MuJoCo", tm / ts, 10, (tm / ts) / 10
+  }
+  printf "%-46s %10.1fms %12s %10s\n", "magnav analyze (1 M rows, whole process)", ta, "", ""
+  if (tp == tp + 0) {
+    printf "%-46s %10.1fms %12s %10s\n", "pandas + numpy, same log (process)", tp, "", ""
+    printf "%-46s %11.2fx %11.0fx %10.2f\n", "  analyze speed-up over pandas", tp / ta, 5, (tp / ta) / 5
+  }
+  printf "%-46s %10.1f/s %12s %10s\n", "sweep --jobs 1 (" n " runs)", n / t1 * 1000, "", ""
+  printf "%-46s %10.1f/s %12s %10s\n", "sweep --jobs 2 (" n " runs)", n / t2 * 1000, "", ""
+  printf "%-46s %11.2fx %11.1fx %10.2f\n", "sweep scaling, 2 jobs over 1", t1 / t2, 1.8, (t1 / t2) / 1.8
+  printf "%-46s %11.1fs %11.0fs %10.2f\n", "magnav figures (videos included)", tf / 1000, 20, 20000 / tf
 }'

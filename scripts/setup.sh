@@ -17,7 +17,11 @@ packages=(
   libfreetype-dev fonts-dejavu-core
   libxml2-utils
   libmujoco-dev
+  munge slurmctld slurmd slurm-client
 )
+# Extra packages a caller needs (scripts/bench.sh: pandas and numpy for its peer).
+read -r -a extra <<<"${MAGNAV_SETUP_EXTRA_PACKAGES:-}"
+packages+=("${extra[@]}")
 
 missing=()
 for p in "${packages[@]}"; do

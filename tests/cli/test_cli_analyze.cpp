@@ -298,6 +298,45 @@ TEST(CliSweep, GridTimesSeedsSameResultsForAnyJobCountAndShards) {
   EXPECT_NE(s1.find("\n1,2,"), std::string::npos);
 }
 
+// sweep merge: the shards' folders give the one process's runs.csv, summary.json and
+// shard.json byte for byte; shards that do not make one sweep are refused, naming why.
+TEST(CliSweep, MergedShardsAreTheOneProcessSweepByteForByte) {
+  test::TempDir dir;
+  const std::string sc = test::source_path("scenarios/paper-ir.json");
+  const std::string sweep = dir.write("s.json", R"({"scenario": ")" + sc + R"(", "seeds": {"first": 4, "count": 3},
+      "grid": {"environment.light_zone_lux": [500, 20000]}, "columns": ["status", "distance_mm"]})");
+  ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --out '" + dir.file("whole") + "'").exit_code, 0);
+  for (int i = 0; i < 3; ++i) {
+    const std::string shard = std::to_string(i) + "/3";
+    ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --shard " + shard + " --out '" + dir.file("s" + std::to_string(i)) + "'").exit_code, 0);
+  }
+  const std::string s0 = dir.file("s0"), s1 = dir.file("s1"), s2 = dir.file("s2");
+  // Given in any order.
+  auto merged = test::run_magnav("sweep merge '" + s2 + "' '" + s0 + "' '" + s1 + "' --out '" + dir.file("m") + "'");
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  for (const char* f : {"runs.csv", "summary.json", "shard.json"}) {
+    EXPECT_EQ(test::slurp(dir.file(std::string("m/") + f)), test::slurp(dir.file(std::string("whole/") + f))) << f;
+  }
+  const auto refused = [&](const std::string& args, const std::string& says) {
+    auto r = test::run_magnav("sweep merge " + args + " --out '" + dir.file("bad") + "'");
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad"))) << "nothing half-written";
+  };
+  refused("'" + s0 + "' '" + s1 + "'", "missing shard 2/3");
+  refused("'" + s0 + "' '" + s1 + "' '" + s1 + "' '" + s2 + "'", "given twice");
+  refused("'" + s0 + "' '" + dir.file("whole") + "'", "of a split into 1");
+  refused("'" + dir.path().string() + "'", "no shard.json");
+  // Another sweep's shard (other seeds): refused by its fingerprint.
+  const std::string other = dir.write("o.json", R"({"scenario": ")" + sc + R"(", "seeds": {"first": 9, "count": 3},
+      "grid": {"environment.light_zone_lux": [500, 20000]}, "columns": ["status", "distance_mm"]})");
+  ASSERT_EQ(test::run_magnav("sweep '" + other + "' --shard 2/3 --out '" + dir.file("o2") + "'").exit_code, 0);
+  refused("'" + s0 + "' '" + s1 + "' '" + dir.file("o2") + "'", "a shard of another sweep");
+  // A shard that did not finish a run.
+  std::filesystem::remove(dir.file("s1/runs/run-1.json"));
+  refused("'" + s0 + "' '" + s1 + "' '" + s2 + "'", "run 1 of shard 1/3 is missing");
+}
+
 // A grid over an array field: its cells hold commas and are quoted, so every row keeps
 // the header's column count.
 TEST(CliSweep, ArrayGridValuesAreQuotedInRunsCsv) {
@@ -425,13 +464,25 @@ TEST(CliStudies, LightSpeedAndSchedulingStudies) {
   EXPECT_GT(lux, 4000);
   EXPECT_LT(lux, 12000);
   EXPECT_NE(md.find("Magnetic completion stays above 50 % everywhere"), std::string::npos) << md;
-  // Speed (lights off): IR loses a corner somewhere above the paper's speed; magnetic does not.
+  // Speed (lights off): IR loses corners above the paper's speed (at 400 mm/s about nine
+  // runs in ten: with two seeds, at most one completes); magnetic does not.
   const std::string speed = test::slurp(dir.file("s/speed/summary.md"));
-  const auto ir_at = speed.find("IR completion falls below 50 % at about ");
-  ASSERT_NE(ir_at, std::string::npos) << speed;
-  const double v = std::stod(speed.substr(ir_at + 40));
-  EXPECT_GT(v, 140);
-  EXPECT_LT(v, 400);
+  const auto row = [&](int mm_s) {
+    const auto pos = speed.find("\n| " + std::to_string(mm_s) + " | ");
+    EXPECT_NE(pos, std::string::npos) << speed;
+    std::vector<double> cells;
+    std::string line = speed.substr(pos + 1, speed.find('\n', pos + 1) - pos - 1);
+    for (std::size_t p = line.find('|'); p != std::string::npos && p + 1 < line.size(); p = line.find('|', p + 1)) {
+      cells.push_back(std::atof(line.c_str() + p + 1));
+    }
+    return cells;  // mm/s, IR completion %, IR turn max, IR pitch, magnetic completion %, turn max, pitch
+  };
+  const std::vector<double> paper_speed = row(140), fast = row(400);
+  ASSERT_GE(fast.size(), 7u);
+  ASSERT_GE(paper_speed.size(), 7u);
+  EXPECT_LE(fast[1], 50.0) << speed;
+  EXPECT_GT(fast[2], paper_speed[2]) << "IR's corner error grows with speed";
+  EXPECT_GT(fast[2], fast[5]) << "IR cuts the corners more than the magnetic array";
   EXPECT_NE(speed.find("magnetic completes in at least half the runs up to 400 mm/s"), std::string::npos) << speed;
   // Scheduling: on one core the balance jitter is the navigation time; on two it is not.
   const std::string sched = test::slurp(dir.file("s/scheduling/summary.md"));
