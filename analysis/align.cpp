@@ -52,7 +52,12 @@ void count(OutsideCounts& o, Placement p) {
   }
 }
 
-// The columns the alignment reads, looked up once.
+constexpr TelemetryColumn kAlignedColumns[] = {
+    TelemetryColumn::t_s,       TelemetryColumn::e_true_mm,   TelemetryColumn::e_est_mm,       TelemetryColumn::sx_mm,
+    TelemetryColumn::sy_mm,     TelemetryColumn::x_mm,        TelemetryColumn::y_mm,           TelemetryColumn::heading_rad,
+    TelemetryColumn::s_odom_mm, TelemetryColumn::line_lost,   TelemetryColumn::pitch_true_deg, TelemetryColumn::pitch_deg};
+
+// The columns the alignment reads (kAlignedColumns), looked up once.
 struct Columns {
   const std::vector<double> *t, *e_true, *e_est, *x, *y, *heading, *s_odom, *lost, *pitch;
   std::string pitch_source;
@@ -60,6 +65,7 @@ struct Columns {
 };
 
 Columns columns_of(const TelemetryTable& log) {
+  // Each lookup below is of a column in kAlignedColumns (analyze parses no others).
   Columns c{};
   c.t = log.column(TelemetryColumn::t_s);
   c.e_true = column_with_data(log, TelemetryColumn::e_true_mm);
@@ -84,6 +90,8 @@ Columns columns_of(const TelemetryTable& log) {
 }
 
 }  // namespace
+
+std::span<const TelemetryColumn> aligned_telemetry_columns() { return kAlignedColumns; }
 
 AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& opt, const std::string& source) {
   const Columns c = columns_of(log);

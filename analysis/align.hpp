@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,9 @@ struct AlignedRun {
 // usable error channel, time not in seconds, a pose in another unit, a start far from the
 // track's, too few samples on the track, or a track that plainly is not the one the log was
 // recorded on.
+// The log columns the alignment reads (analyze parses only these).
+std::span<const TelemetryColumn> aligned_telemetry_columns();
+
 AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& options,
                            const std::string& source);
 

@@ -10,8 +10,10 @@ RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, cons
 }
 
 AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
-  // Only the contract's columns matter here: skip parsing anything else.
+  // Only the columns the alignment reads: the others are skipped unparsed.
   TelemetryReadOptions read = TelemetryReadOptions::contract_only();
+  const auto wanted = aligned_telemetry_columns();
+  read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;
   const TelemetryTable log = read_telemetry_csv(path, read);
   AnalysedRun r;

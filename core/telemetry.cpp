@@ -64,6 +64,16 @@ bool is_contract_column(std::string_view name) {
          unit_variant(name) != nullptr;
 }
 
+// Whether the reader parses the column `name` (as it stands after any rename).
+bool wanted_column(std::string_view name, const TelemetryReadOptions& o) {
+  if (o.columns.empty()) return o.keep_extra_columns || is_contract_column(name);
+  const TelemetryUnitVariant* v = unit_variant(name);
+  for (TelemetryColumn c : o.columns) {
+    if ((v && v->column == c) || telemetry_column_name(c) == name) return true;
+  }
+  return false;
+}
+
 bool is_time_column(std::string_view name) { return name == "t_s" || name == "t_ms"; }
 
 // "nan" in any case: how loggers write a value they do not have.
@@ -204,7 +214,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
       }
     }
     if (table.has(name)) csv.fail(header_line, start + 1, "duplicate column '" + std::string(name) + "'");
-    if (options.keep_extra_columns || is_contract_column(name)) {
+    if (wanted_column(name, options) || is_time_column(name)) {
       target.push_back(table.add_column(name));
     } else {
       target.push_back(-1);
@@ -294,7 +304,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
     }
   }
 
-  if (!options.keep_extra_columns) {
+  if (!options.keep_extra_columns || !options.columns.empty()) {
     // Drop the placeholder columns kept only for header checks.
     TelemetryTable kept;
     for (std::size_t i = 0; i < n_fields; ++i) {
@@ -323,7 +333,10 @@ namespace {
 // decimals are farther apart than v's rounding, so no shorter one reads back to v too.
 bool append_four_decimals(std::string& out, double v) {
   if (!(std::fabs(v) < 1e11)) return false;
-  const double m = std::nearbyint(v * 1e4);
+  // The nearest integer to v * 1e4 (< 2^51) without a libm call: adding and taking away
+  // 1.5 * 2^52 leaves no fraction bits (round to nearest even; ties are checked below anyway).
+  constexpr double kRound = 0x1.8p52;
+  const double m = (v * 1e4 + kRound) - kRound;
   if (m / 1e4 != v) return false;
   int64_t q = static_cast<int64_t>(m);
   char buf[24];
@@ -366,6 +379,8 @@ void append_csv_row(std::string& out, std::span<const double> values) {
 
 std::string format_telemetry_csv(const TelemetryTable& table) {
   std::string out;
+  // About eight bytes a cell: sized once, not regrown.
+  out.reserve(64 + table.rows() * table.names.size() * 8);
   for (std::size_t i = 0; i < table.names.size(); ++i) {
     if (i > 0) out.push_back(',');
     out += table.names[i];

@@ -65,6 +65,9 @@ struct TelemetryReadOptions {
   // suffix, e.g. {"x_m", "odom.x"}). A missing OLD is an error.
   std::vector<std::pair<std::string, std::string>> renames;
   bool require_time = true;  // false: a table of points (a track as a CSV of x, y)
+  // Non-empty: only these contract columns (in any unit spelling) are parsed; every other
+  // column is skipped unparsed, extra columns too (a reader that needs a few of many).
+  std::vector<TelemetryColumn> columns;
 
   // Only the contract's columns, parsed; the rest skipped unparsed.
   static TelemetryReadOptions contract_only() {

@@ -28,15 +28,16 @@ sc="$repo_root/scenarios"
 python=/usr/bin/python3  # Debian's, where python3-pandas installs
 
 # median_ms N COMMAND...: the median wall time of N runs, in milliseconds, output discarded.
+# The clock is bash's own $EPOCHREALTIME: no `date` process in the measured interval.
 median_ms() {
   local n=$1 t0 t1
   shift
   for ((i = 0; i < n; i++)); do
-    t0=$(date +%s%N)
+    t0=$EPOCHREALTIME
     "$@" >/dev/null 2>&1 || { echo "bench: failed: $*" >&2; return 1; }
-    t1=$(date +%s%N)
-    echo $(((t1 - t0) / 1000))
-  done | sort -n | awk '{ v[NR] = $1 } END { printf "%.1f", (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2) / 1000 }'
+    t1=$EPOCHREALTIME
+    awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f\n", (b - a) * 1000 }'
+  done | sort -n | awk '{ v[NR] = $1 } END { printf "%.1f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
 }
 
 echo "== whole processes ($(nproc) cores, medians of $repeat)"

@@ -27,15 +27,16 @@ void HallArrayModel::set_fields(const double* gauss) {
 
 void HallArrayModel::convert(uint16_t* counts) {
   const double max_count = static_cast<double>((1 << p_.adc_bits) - 1);
+  const double inv_full_scale = 1.0 / p_.adc_full_scale_v, counts_per_v = inv_full_scale * max_count * adc_gain_;
   for (int i = 0; i < channels_; ++i) {
     double v = analog_v_[i] + rng_.normal(0.0, p_.noise_v_rms);
     // INL: a bow that is zero at the ends of the range and largest mid-scale.
-    const double x = std::clamp(v / p_.adc_full_scale_v, 0.0, 1.0);
+    const double x = std::clamp(v * inv_full_scale, 0.0, 1.0);
     v += p_.adc_inl_v * 4.0 * x * (1.0 - x);
     // Above the knee the 11 dB range compresses.
     if (v > p_.adc_knee_v) v = p_.adc_knee_v + 0.35 * (v - p_.adc_knee_v);
-    double c = v / p_.adc_full_scale_v * max_count * adc_gain_ + rng_.normal(0.0, p_.adc_noise_counts);
-    counts[i] = static_cast<uint16_t>(std::clamp(std::lround(c), 0L, static_cast<long>(max_count)));
+    const double c = std::clamp(v * counts_per_v + rng_.normal(0.0, p_.adc_noise_counts), 0.0, max_count);
+    counts[i] = static_cast<uint16_t>(c + 0.5);  // to the nearest count (c >= 0: truncation is floor)
   }
 }
 

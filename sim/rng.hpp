@@ -39,7 +39,7 @@ struct ZigguratTable {
 
 class Rng {
  public:
-  explicit Rng(uint64_t seed = 1) : state_(seed) {}
+  explicit Rng(uint64_t seed = 1) : state_(seed), zig_(&ZigguratTable::get()) {}
   uint64_t next_u64() {
     uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -56,7 +56,7 @@ class Rng {
 
  private:
   double standard_normal() {
-    const ZigguratTable& z = ZigguratTable::get();
+    const ZigguratTable& z = *zig_;
     for (;;) {
       // One draw: the low 7 bits pick the layer, the top 53 a signed position in it.
       const uint64_t bits = next_u64();
@@ -82,6 +82,7 @@ class Rng {
   }
 
   uint64_t state_;
+  const ZigguratTable* zig_;  // looked up once: the function-local static's guard is not free
 };
 
 }  // namespace magnav::sim

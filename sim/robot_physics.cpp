@@ -118,7 +118,7 @@ void RobotPhysics::rk4_step(double dt) {
     const double cmd = start ? cmd0[m] : half ? cmd_half[m] : cmd_end[m];
     const double rate = start ? stepper_[m].rate_sps : half ? rate_half[m] : rate_end[m];
     const double moved = cmd - cmd0[m] - (alpha - alpha0);
-    return stepper_torque_from_sin_lag_nm(sc_.robot.stepper, stepper_[m].enabled, rate,
+    return stepper_torque_from_sin_lag_nm(sc_.robot.stepper, stepper_[m].enabled, rate * angles_.rad_per_step(),
                                           sincos_rotated(lag_sc_[m], teeth * moved).s, alpha_dot);
   };
   x_ = plant_rk4_step(pp, coefficients_, x_, theta_sc_, psi_sc_, dt, [&](const PlantState& s, double t, double& tl, double& tr) {
@@ -175,7 +175,9 @@ void RobotPhysics::release(double pitch_rad) {
 }
 
 int64_t RobotPhysics::full_steps_lost(int wheel) const {
-  return stepper_full_steps_lost(sc_.robot.stepper, stepper_[wheel], wheel == 0 ? x_.alpha_l : x_.alpha_r);
+  // Whole electrical cycles (4 full steps each) between the command and the rotor.
+  const double cycles = electrical_lag_rad(wheel) / 6.283185307179586;
+  return 4 * static_cast<int64_t>(std::llround(cycles));
 }
 
 }  // namespace magnav::sim

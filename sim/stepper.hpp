@@ -93,6 +93,7 @@ class StepperAngleTable {
     return angle_rad(static_cast<int64_t>(std::floor(s.phase_steps + s.rate_sps * t_s)));
   }
   double commanded_rad(const StepperState& s) const { return angle_rad(s.steps); }
+  double rad_per_step() const { return rad_per_step_; }
 
  private:
   double rad_per_step_;
@@ -108,15 +109,15 @@ inline double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad
 
 // stepper_torque_nm from sin of the electrical lag (see stepper_electrical_lag_rad), for
 // callers that evaluate it cheaply at Runge-Kutta stages (sincos_step.hpp).
-inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, bool enabled, double rate_sps, double sin_lag,
+// cmd_rate_rad_s: the commanded shaft speed, STEP rate x angle per microstep.
+inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, bool enabled, double cmd_rate_rad_s, double sin_lag,
                                              double alpha_dot) {
   if (!enabled) return -p.free_drag_nm_s * alpha_dot;
-  const double cmd_rate = rate_sps * stepper_rad_per_step(p);
-  return stepper_pullout_torque_nm(p, alpha_dot) * sin_lag - p.damping_nm_s * (alpha_dot - cmd_rate);
+  return stepper_pullout_torque_nm(p, alpha_dot) * sin_lag - p.damping_nm_s * (alpha_dot - cmd_rate_rad_s);
 }
 inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, const StepperState& s, double sin_lag,
                                              double alpha_dot) {
-  return stepper_torque_from_sin_lag_nm(p, s.enabled, s.rate_sps, sin_lag, alpha_dot);
+  return stepper_torque_from_sin_lag_nm(p, s.enabled, s.rate_sps * stepper_rad_per_step(p), sin_lag, alpha_dot);
 }
 
 }  // namespace magnav::sim

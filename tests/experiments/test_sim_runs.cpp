@@ -135,7 +135,7 @@ TEST(ModelRegression, MediansOverNineSeedsMatchTheRecord) {
   }
 }
 
-// The physics step is small enough: the paper runs' metrics at the default 500 Hz agree
+// The physics step is small enough: the paper runs' metrics at the default 400 Hz agree
 // with 4 kHz (the stepper command is resolved inside each step, so the STEP staircase
 // does not alias with the step size). Means over seeds: the IR loop's three-level
 // comparator makes single runs sensitive to the last bit, so a change of step gives
@@ -152,7 +152,7 @@ TEST(SimRuns, MetricsConvergeInThePhysicsRate) {
     const double n = c.seeds;
     for (int seed = 1; seed <= c.seeds; ++seed) {
       for (int k = 0; k < 2; ++k) {
-        const Outcome o = simulate(c.scenario, {{"seed", seed}, {"physics_rate_hz", k == 1 ? 4000 : 500}});
+        const Outcome o = simulate(c.scenario, {{"seed", seed}, {"physics_rate_hz", k == 1 ? 4000 : 400}});
         turn[k] += *o.metrics.primary.turn90.stats.max_abs_mm / n;
         rmse[k] += *o.metrics.primary.overall.rmse_mm / n;
         pitch[k] += *o.metrics.pitch_std_deg / n;

@@ -284,3 +284,24 @@ TEST(ImuModel, MountingTiltAndCrossAxisSensitivity) {
 
 }  // namespace
 }  // namespace magnav::sim
+
+namespace magnav::sim {
+namespace {
+
+// Rotation gives sin and cos of a + d to rounding in every branch (no term, three terms,
+// the short and the long series, libm), so carrying angles by it changes no physics.
+TEST(SinCosRotated, AgreesWithLibmInEveryBranch) {
+  double worst = 0.0;
+  for (double a : {0.0, 0.3, -1.2, 2.9, 100.7}) {
+    for (double d : {0.0, 1e-9, -3e-4, 0.0078, -0.0079, 0.1, 0.25, -0.2501, 0.5, -0.99, 1.0, 1.7, -3.0}) {
+      const SinCos r = sincos_rotated(sincos_of(a), d);
+      // The reference in long double: a + d itself would round at a = 100.7.
+      const long double x = static_cast<long double>(a) + static_cast<long double>(d);
+      worst = std::max({worst, static_cast<double>(std::fabs(r.s - std::sin(x))), static_cast<double>(std::fabs(r.c - std::cos(x)))});
+    }
+  }
+  EXPECT_LT(worst, 2e-15);
+}
+
+}  // namespace
+}  // namespace magnav::sim
