@@ -137,7 +137,11 @@ sim::Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run) {
 }
 
 std::string sweep_fingerprint(const SweepSpec& spec) {
-  nlohmann::json what = {{"scenario", sim::scenario_to_json(spec.scenario)}, {"seeds", spec.seeds}, {"columns", spec.columns}};
+  // What runs, not where the files lie: the track's layout is in, its path is not, so the
+  // same sweep has the same fingerprint in any checkout (and on every node of a cluster).
+  nlohmann::json scenario = sim::scenario_to_json(spec.scenario);
+  scenario.erase("track");
+  nlohmann::json what = {{"scenario", scenario}, {"seeds", spec.seeds}, {"columns", spec.columns}};
   for (const GridAxis& a : spec.grid) what["grid"].push_back({a.path, a.values});
   // FNV-1a over the canonical dump: stable across runs and machines.
   uint64_t h = 1469598103934665603ull;

@@ -41,7 +41,9 @@ void ImuModel::update(const ImuKinematics& k, double dt) {
   }
   // The DLPF on the motion; noise is added at read time (see read()).
   // Exact for a first-order low-pass over a step: the result does not depend on the step.
-  const double a = -std::expm1(-dt * 2.0 * 3.14159265358979 * p_.dlpf_hz);
+  // (Steps come in a few lengths: the gain is computed again only when the length changes.)
+  if (dt != dlpf_dt_s_) dlpf_dt_s_ = dt, dlpf_gain_ = -std::expm1(-dt * 2.0 * 3.14159265358979 * p_.dlpf_hz);
+  const double a = dlpf_gain_;
   ax_g_ += a * (ax - ax_g_);
   az_g_ += a * (az - az_g_);
   gy_dps_ += a * (gy - gy_dps_);

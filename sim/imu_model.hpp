@@ -54,6 +54,7 @@ class ImuModel {
   double bias_dps_ = 0;
   double ax_g_ = 0, az_g_ = 1, gy_dps_ = 0;  // the motion after the DLPF, noise-free
   double since_read_s_ = 0.0;
+  double dlpf_dt_s_ = -1.0, dlpf_gain_ = 0.0;  // the filter's gain for the last step length
   bool motors_on_ = false;
   bool primed_ = false;
 };

@@ -15,6 +15,10 @@ PlantCoefficients plant_coefficients(const PlantParams& p) {
   k.half_track_over_r = d / (2 * r);
   k.wheel_yaw_inertia = p.wheel_inertia_kg_m2 * d * d / (2 * r * r);
   k.ml = m * l;
+  k.r_over_d = r / d;
+  k.yaw_cos2 = p.yaw_inertia_kg_m2;
+  k.yaw_sin2 = p.roll_inertia_kg_m2 + m * l * l;
+  k.yaw_const = 2 * p.wheel_mass_kg * (d / 2) * (d / 2) + p.wheel_inertia_kg_m2;
   return k;
 }
 

@@ -57,8 +57,9 @@ struct PlantAccel {
 struct PlantCoefficients {
   double A = 0, B = 0, C = 0, mgl = 0, I_tilt = 0;
   // The ratios each stage would otherwise divide out again: d / 2r, the wheels' share of
-  // the yaw inertia J d^2 / 2 r^2, and m l.
-  double half_track_over_r = 0, wheel_yaw_inertia = 0, ml = 0;
+  // the yaw inertia J d^2 / 2 r^2, m l, r / d; and the yaw inertia's terms (plant_yaw_inertia).
+  double half_track_over_r = 0, wheel_yaw_inertia = 0, ml = 0, r_over_d = 0;
+  double yaw_cos2 = 0, yaw_sin2 = 0, yaw_const = 0;
 };
 PlantCoefficients plant_coefficients(const PlantParams& p);
 
@@ -100,10 +101,17 @@ inline double plant_yaw_inertia(const PlantParams& p, double sin_theta, double c
   return body + 2 * p.wheel_mass_kg * half * half + p.wheel_inertia_kg_m2;
 }
 
+// yaw_rate_rad_s with r / d from the coefficients.
+inline double plant_yaw_rate(const PlantParams& p, const PlantCoefficients& k, const PlantState& s) {
+  const double differential = k.r_over_d * (s.alpha_dot_r - s.alpha_dot_l);
+  if (p.wheel_radius_mismatch == 0.0) return differential;
+  return differential + p.wheel_radius_mismatch * k.r_over_d * plant_phi_dot(s);
+}
+
 inline PlantAccel plant_accel(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, double tau_l,
                               double tau_r, const SinCos& theta) {
   const double sn = theta.s, cs = theta.c;
-  const double psi_dot = yaw_rate_rad_s(p, s);
+  const double psi_dot = plant_yaw_rate(p, k, s);
   const double tau_sum = tau_l + tau_r;
   // [A, B cos; B cos, C] [phi''; th''] = [f1; f2]
   const double f1 = tau_sum + k.B * sn * (s.theta_dot * s.theta_dot + psi_dot * psi_dot);
@@ -113,7 +121,7 @@ inline PlantAccel plant_accel(const PlantParams& p, const PlantCoefficients& k, 
   const double phi_ddot = (f1 * k.C - m12 * f2) * inv_det;
   const double theta_ddot = (k.A * f2 - m12 * f1) * inv_det;
   // Yaw: d/dt(I_psi psi') = torque from the wheel forces; the wheels' spin inertia adds.
-  const double i_psi = plant_yaw_inertia(p, sn, cs);
+  const double i_psi = k.yaw_cos2 * cs * cs + k.yaw_sin2 * sn * sn + k.yaw_const;  // plant_yaw_inertia
   const double di_psi = 2 * k.I_tilt * sn * cs;
   // The COM sits l sin(th) ahead of the axle: yawing with forward speed v costs
   // m l sin(th) v psi' (the Chaplygin-sleigh coupling; the centrifugal force in f1 is its twin).
@@ -137,7 +145,7 @@ inline PlantState plant_derivative(const PlantParams& p, const PlantCoefficients
   PlantState d;
   d.x = v * psi.c;
   d.y = v * psi.s;
-  d.psi = yaw_rate_rad_s(p, s);
+  d.psi = plant_yaw_rate(p, k, s);
   d.theta = s.theta_dot;
   d.theta_dot = a.theta_ddot;
   d.alpha_l = s.alpha_dot_l;

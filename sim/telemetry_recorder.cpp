@@ -4,6 +4,17 @@
 
 namespace magnav::sim {
 
+namespace {
+// The nearest multiple of 1e-4 (ties to even), without a libm call per value: adding and
+// taking away 1.5 * 2^52 leaves no fraction bits. Values past 2^51 / 1e4 (2e11) are kept.
+double round_to_four_decimals(double x) {
+  constexpr double kRound = 0x1.8p52;
+  const double scaled = x * 1e4;
+  if (!(std::fabs(scaled) < 0x1p51)) return x;
+  return ((scaled + kRound) - kRound) / 1e4;
+}
+}  // namespace
+
 TelemetryRecorder::TelemetryRecorder(std::size_t expected_rows) {
   for (std::string_view name : kTelemetryColumns) table_.add_column(name);
   for (auto& c : table_.columns) c.reserve(expected_rows);
@@ -31,7 +42,7 @@ void TelemetryRecorder::record(double t_s, const fw::TelemetryRecord& r, const T
   put(C::line_lost, static_cast<double>(r.line_lost));
   put(C::steps_lost, steps_lost);
   for (std::size_t i = 0; i < kTelemetryColumnCount; ++i) {
-    const double v = std::round(row[i] * 1e4) / 1e4;
+    const double v = round_to_four_decimals(row[i]);
     table_.columns[i].push_back(v == 0.0 ? 0.0 : v);
   }
 }

@@ -51,6 +51,14 @@ TEST(Sweep, TheFingerprintFollowsWhatTheSweepComputes) {
   EXPECT_NE(sweep_fingerprint(a), sweep_fingerprint(b));
   const SweepSpec c = make_sweep("a", ir(), {1, 3}, {}, "");
   EXPECT_NE(sweep_fingerprint(a), sweep_fingerprint(c));
+  // The same files in another checkout (another path to the same track): the same sweep.
+  SweepSpec moved = make_sweep("a", ir(), {1, 2}, {}, "");
+  moved.scenario.track_source = "/elsewhere/scenarios/tracks/paper.json";
+  EXPECT_EQ(sweep_fingerprint(a), sweep_fingerprint(moved));
+  // Another track is another sweep, whatever its path.
+  SweepSpec other = make_sweep("a", ir(), {1, 2}, {}, "");
+  other.scenario.declared_track.line_width_mm += 1.0;
+  EXPECT_NE(sweep_fingerprint(a), sweep_fingerprint(other));
 }
 
 TEST(RunCache, AScoredRunReadsBackAsWrittenAndOtherSweepsAreIgnored) {
