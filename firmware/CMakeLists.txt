@@ -11,6 +11,7 @@ add_library(magnav_firmware
   params.cpp
   pid.cpp
   safety.cpp
+  text.cpp
 )
 target_include_directories(magnav_firmware PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(magnav_firmware PRIVATE -fno-exceptions -fno-rtti)
@@ -19,3 +20,9 @@ magnav_warnings(magnav_firmware)
 add_library(magnav_firmware_params params_json.cpp)
 target_link_libraries(magnav_firmware_params PUBLIC magnav_firmware magnav_core)
 magnav_warnings(magnav_firmware_params)
+
+# The sensor-stream replay on the host, to compare with the same replay on the Cortex-M4F
+# (firmware/target, scripts/target-check.sh).
+add_executable(magnav_firmware_replay target/replay.cpp target/main_host.cpp)
+target_link_libraries(magnav_firmware_replay PRIVATE magnav_firmware)
+magnav_warnings(magnav_firmware_replay)

@@ -1,7 +1,8 @@
 #include "firmware/params.hpp"
 
 #include <cmath>
-#include <cstdio>
+
+#include "firmware/text.hpp"
 
 namespace magnav::fw {
 
@@ -116,8 +117,8 @@ bool validate_params(const FirmwareParams& params, char* why, std::size_t why_si
         const float* v = s.real(p);
         for (int32_t i = 0; i < s.length(p); ++i) {
           if (!std::isfinite(v[i]) || v[i] < s.min || v[i] > s.max) {
-            std::snprintf(why, why_size, "%s: %g outside [%g, %g] %s", s.path, static_cast<double>(v[i]),
-                          static_cast<double>(s.min), static_cast<double>(s.max), s.unit);
+            TextBuffer(why, why_size).text(s.path).text(": ").real(v[i]).text(" outside [").real(s.min).text(", ")
+                .real(s.max).text("] ").text(s.unit);
             return false;
           }
         }
@@ -126,8 +127,8 @@ bool validate_params(const FirmwareParams& params, char* why, std::size_t why_si
       case ParamType::integer: {
         int32_t v = *s.integer(p);
         if (static_cast<float>(v) < s.min || static_cast<float>(v) > s.max) {
-          std::snprintf(why, why_size, "%s: %d outside [%g, %g]", s.path, static_cast<int>(v),
-                        static_cast<double>(s.min), static_cast<double>(s.max));
+          TextBuffer(why, why_size).text(s.path).text(": ").integer(v).text(" outside [").real(s.min).text(", ")
+              .real(s.max).text("]");
           return false;
         }
         break;
@@ -135,7 +136,7 @@ bool validate_params(const FirmwareParams& params, char* why, std::size_t why_si
       case ParamType::choice: {
         int32_t v = *s.integer(p);
         if (v < 0 || v >= choice_count(s.choices)) {
-          std::snprintf(why, why_size, "%s: %d is not one of %s", s.path, static_cast<int>(v), s.choices);
+          TextBuffer(why, why_size).text(s.path).text(": ").integer(v).text(" is not one of ").text(s.choices);
           return false;
         }
         break;
@@ -143,11 +144,11 @@ bool validate_params(const FirmwareParams& params, char* why, std::size_t why_si
     }
   }
   if (params.motor.forward_sign != 1.0f && params.motor.forward_sign != -1.0f) {
-    std::snprintf(why, why_size, "motor.forward_sign: must be +1 or -1");
+    TextBuffer(why, why_size).text("motor.forward_sign: must be +1 or -1");
     return false;
   }
   if (params.imu.axis_sign != 1.0f && params.imu.axis_sign != -1.0f) {
-    std::snprintf(why, why_size, "imu.axis_sign: must be +1 or -1");
+    TextBuffer(why, why_size).text("imu.axis_sign: must be +1 or -1");
     return false;
   }
   return true;

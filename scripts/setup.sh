@@ -18,6 +18,7 @@ packages=(
   libxml2-utils
   libmujoco-dev
   munge slurmctld slurmd slurm-client
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 # Extra packages a caller needs (scripts/bench.sh: pandas and numpy for its peer).
 read -r -a extra <<<"${MAGNAV_SETUP_EXTRA_PACKAGES:-}"

@@ -69,6 +69,14 @@ if(MAGNAV_WITH_RENDER)
   set_tests_properties(Slurm.ArraySweepMergesToTheSingleProcessBytes PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 400)
 endif()
 
+# The firmware cross-built for a Cortex-M4F and run under QEMU on a replayed sensor stream,
+# against the host build (scripts/target-check.sh); skipped, saying why, without the
+# toolchain or QEMU.
+add_test(NAME Target.FirmwareUnderQemuMatchesTheHost
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/target-check.sh --from-ctest ${CMAKE_BINARY_DIR})
+set_tests_properties(Target.FirmwareUnderQemuMatchesTheHost PROPERTIES LABELS firmware SKIP_RETURN_CODE 77 TIMEOUT 600
+                     ENVIRONMENT "MAGNAV_TARGET_BUILD_DIR=${CMAKE_BINARY_DIR}/target")
+
 # The independent engine: the plant against MuJoCo (Debian's libmujoco-dev, installed by
 # scripts/setup.sh; -DMAGNAV_WITH_MUJOCO=OFF leaves the cross-check out). Found by hand: the package's CMake config names a qhull include folder the -dev
 # package does not install.

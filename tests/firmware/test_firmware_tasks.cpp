@@ -1,10 +1,12 @@
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "firmware/params_json.hpp"
 #include "firmware/tasks.hpp"
+#include "firmware/text.hpp"
 #include "tests/support/fake_hal.hpp"
 
 namespace magnav::fw {
@@ -146,7 +148,7 @@ TEST(FirmwareParams, DefaultsValidateAndBadValuesAreNamed) {
   EXPECT_TRUE(validate_params(p, why, sizeof why)) << why;
   p.balance.rate_hz = 1.0f;
   EXPECT_FALSE(validate_params(p, why, sizeof why));
-  EXPECT_NE(std::string(why).find("balance.rate_hz"), std::string::npos);
+  EXPECT_NE(std::string(why).find("balance.rate_hz: 1 outside ["), std::string::npos) << why;
   p = {};
   p.hall.positions_mm[4] = NAN;
   EXPECT_FALSE(validate_params(p, why, sizeof why));
@@ -154,6 +156,25 @@ TEST(FirmwareParams, DefaultsValidateAndBadValuesAreNamed) {
   RobotFirmware fw;
   test::FakeHal hal;
   EXPECT_FALSE(fw.init(p, hal, why, sizeof why));
+}
+
+// The firmware's messages are written without printf (which needs a heap on newlib), %g-like.
+TEST(FirmwareText, NumbersAsPrintfGWritesThemAndTruncation) {
+  const auto g = [](float v) {
+    char buf[32];
+    TextBuffer(buf, sizeof buf).real(v);
+    char want[32];
+    std::snprintf(want, sizeof want, "%g", static_cast<double>(v));
+    return std::pair<std::string, std::string>(buf, want);
+  };
+  for (float v : {0.0f, 1.0f, -1.0f, 12.5f, 0.002f, 1e6f, 999999.0f, -3.5e-5f, 123456.7f, 0.1f, 200.0f, 1e-4f, 5e-5f,
+                  3.14159265f, 1e30f, -7.25e-12f, NAN, INFINITY, -INFINITY}) {
+    const auto [got, want] = g(v);
+    EXPECT_EQ(got, want) << v;
+  }
+  char small[8];
+  TextBuffer(small, sizeof small).text("kp: ").integer(-123456).text("!");
+  EXPECT_STREQ(small, "kp: -12") << "truncated, always terminated";
 }
 
 TEST(FirmwareParams, JsonLoadsThroughTheTable) {

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# The firmware on a microcontroller: cross-builds the unchanged firmware/ sources for a
+# Cortex-M4F (cmake/toolchain-cortex-m4f.cmake: hard float, no exceptions, no RTTI,
+# newlib-nano, a link that fails if malloc or operator new is referenced), runs the
+# sensor-stream replay (firmware/target/replay.cpp) under qemu-system-arm's mps2-an386,
+# replays the same stream through the host build, and compares the commands tick by tick.
+# Writes BUILD-TARGET/report.md (flash and RAM, stack per task and painted, instructions
+# per tick against the 5 ms and 20 ms periods at the ESP32's 240 MHz); the last line is
+#   target: N ticks compared, max |Δ| ...
+#   scripts/target-check.sh                 installs what is missing, builds, checks
+#   scripts/target-check.sh --from-ctest BUILD   the test suite's call: no set-up; skips (77)
+#                                           without the toolchain or QEMU
+set -euo pipefail
+repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+if [ "${1:-}" = --from-ctest ]; then
+  build=$2
+  for p in arm-none-eabi-g++ arm-none-eabi-size qemu-system-arm; do
+    command -v "$p" >/dev/null || { echo "SKIPPED: $p not installed (Debian: gcc-arm-none-eabi, libnewlib-arm-none-eabi, libstdc++-arm-none-eabi-newlib, qemu-system-arm; scripts/setup.sh installs them)" >&2; exit 77; }
+  done
+else
+  "$repo_root/scripts/setup.sh"
+  build="${MAGNAV_BUILD_DIR:-"$repo_root/build"}"
+fi
+target_build="${MAGNAV_TARGET_BUILD_DIR:-"$build/target"}"
+seconds=${MAGNAV_REPLAY_SECONDS:-10}
+
+# build_and_run DIR [CMAKE_ARGS...]: cross-builds into DIR and runs the replay under QEMU
+# into DIR/target.log. -icount shift=6: every instruction takes 64 ns of virtual time, so
+# the SysTick (the board's 25 MHz clock, 40 ns a count) measures instructions.
+build_and_run() {
+  local dir=$1
+  shift
+  if [ ! -f "$dir/build.ninja" ]; then
+    cmake -S "$repo_root/firmware/target" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_TOOLCHAIN_FILE="$repo_root/cmake/toolchain-cortex-m4f.cmake" -DMAGNAV_REPLAY_SECONDS="$seconds" "$@" >/dev/null
+  fi
+  cmake --build "$dir" >/dev/null
+  timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -semihosting-config enable=on,target=native \
+    -icount shift=6 -kernel "$dir/magnav_firmware_target.elf" >"$dir/target.log" 2>&1 ||
+    { echo "target-check: the target run failed:" >&2; tail -5 "$dir/target.log" >&2; exit 1; }
+}
+build_and_run "$target_build"
+build_and_run "$target_build-no-fma" -DMAGNAV_TARGET_NO_FMA=ON
+elf="$target_build/magnav_firmware_target.elf"
+log="$target_build/target.log"
+replay="$build/firmware/magnav_firmware_replay"
+# As built for a robot (fused multiply-adds): within the stated tolerances. Rounding as the
+# host does: identical, tick by tick.
+exact=$("$replay" "$seconds" --compare "$target_build-no-fma/target.log" --exact) && ok=0 || ok=$?
+compare=$("$replay" "$seconds" --compare "$log") || ok=$?
+
+read -r text data bss < <(arm-none-eabi-size "$elf" | awk 'NR == 2 { print $1, $2, $3 }')
+stack_bytes=$(awk '/^# stack_bytes/ { print $3 }' "$log")
+stack_fn() { grep -h "$1" $(find "$target_build" -name '*.su') | awk '{ print $(NF-1) }' | sort -n | tail -1; }
+report="$target_build/report.md"
+{
+  echo "# The firmware on a Cortex-M4F (QEMU mps2-an386), $seconds s of the replay stream"
+  echo
+  echo "| | bytes |"
+  echo "|---|---|"
+  echo "| flash (text + data) | $((text + data)) |"
+  echo "| RAM, static (data + bss, the 16 KiB stack included) | $((data + bss)) |"
+  echo "| stack used by the run (painted) | $stack_bytes |"
+  echo "| stack frame of BalanceTask::tick (-fstack-usage) | $(stack_fn 'BalanceTask::tick') |"
+  echo "| stack frame of NavigationTask::tick (-fstack-usage) | $(stack_fn 'NavigationTask::tick') |"
+  echo
+  echo "| task | ticks | instructions per tick, mean | max | period | share of the period at 240 MHz, 1 instruction a cycle |"
+  echo "|---|---|---|---|---|---|"
+  awk '/^# cost/ {
+    period = ($3 == "balance") ? 5 : 20
+    mean = $9 * 40 / 64; max = $7 * 40 / 64
+    printf "| %s | %d | %.0f | %.0f | %d ms | %.3f %% |\n", $3, $5, mean, max, period, 100 * max / (240e6 * period / 1000)
+  }' "$log"
+  echo
+  echo "Instructions from the SysTick under -icount (one count = 40/64 instruction); the"
+  echo "computation only: a real board adds the I2C read of the MPU6050 and the ADC's"
+  echo "conversions, which the replay answers at once."
+  echo
+  echo "Built without fused multiply-adds (rounding as the host's x86-64 build does):"
+  echo '```'
+  echo "$exact" | tail -1
+  echo '```'
+  echo "As a robot would run it (GCC for Arm fuses a*b+c into one vfma):"
+  echo '```'
+  echo "$compare"
+  echo '```'
+} >"$report"
+cat "$report" | sed '$d' | sed '$d'
+echo "$compare" | tail -1
+exit "$ok"
