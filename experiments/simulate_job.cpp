@@ -2,6 +2,7 @@
 
 #include "core/format.hpp"
 #include "experiments/scoring.hpp"
+#include "sim/hal_recording.hpp"
 #include "sim/simulator.hpp"
 
 namespace magnav::experiments {
@@ -10,8 +11,10 @@ std::string run_simulate_job(const SimulateJob& job, const std::function<void(co
   sim::Scenario sc = sim::load_scenario_file(job.scenario);
   if (job.seed) sc.seed = *job.seed;
   log(format("simulate: %s (seed %llu)", sc.name.c_str(), static_cast<unsigned long long>(sc.seed)));
-  const sim::RunResult run = sim::run_scenario(sc);
+  sim::HalRecording recording;
+  const sim::RunResult run = sim::run_scenario(sc, job.record_hal ? &recording : nullptr);
   const ScoredRun scored = write_run_folder(job.out, run, sc);
+  if (job.record_hal) recording.write_file(job.out + "/hal-stream.bin");
   const auto& rmse = scored.metrics.primary.overall.rmse_mm;
   const nlohmann::json rmse_text = rmse ? nlohmann::json(*rmse) : nlohmann::json();
   return format("%s: %s, %s after %.2f s, %.0f of %.0f mm, RMSE %s mm", sc.name.c_str(), run_status_name(scored.metrics.status),

@@ -12,6 +12,9 @@ struct SimulateJob {
   std::string scenario;
   std::optional<uint64_t> seed;  // overrides the scenario's
   std::string out = "out/run";
+  // Also write hal-stream.bin: every HAL read and task tick, for a replay on a target
+  // (firmware/target/hal_stream.hpp, scripts/target-check.sh).
+  bool record_hal = false;
 };
 
 // Writes telemetry.csv, metrics.json, trace.json; `log` hears the run's name and seed.

@@ -23,6 +23,9 @@ magnav_warnings(magnav_firmware_params)
 
 # The sensor-stream replay on the host, to compare with the same replay on the Cortex-M4F
 # (firmware/target, scripts/target-check.sh).
-add_executable(magnav_firmware_replay target/replay.cpp target/main_host.cpp)
-target_link_libraries(magnav_firmware_replay PRIVATE magnav_firmware)
+add_library(magnav_firmware_stream target/replay.cpp target/hal_stream.cpp)
+target_link_libraries(magnav_firmware_stream PUBLIC magnav_firmware)
+magnav_warnings(magnav_firmware_stream)
+add_executable(magnav_firmware_replay target/main_host.cpp)
+target_link_libraries(magnav_firmware_replay PRIVATE magnav_firmware_stream)
 magnav_warnings(magnav_firmware_replay)

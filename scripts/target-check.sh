@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# The firmware on a microcontroller: cross-builds the unchanged firmware/ sources for a
-# Cortex-M4F (cmake/toolchain-cortex-m4f.cmake: hard float, no exceptions, no RTTI,
-# newlib-nano, a link that fails if malloc or operator new is referenced), runs the
-# sensor-stream replay (firmware/target/replay.cpp) under qemu-system-arm's mps2-an386,
-# replays the same stream through the host build, and compares the commands tick by tick.
+# The firmware on a microcontroller: records the HAL stream of the paper's magnetic run on
+# the host (`magnav simulate --record-hal`: every IMU read, ADC conversion, digital read
+# and tick time), cross-builds the unchanged firmware/ sources for a Cortex-M4F
+# (cmake/toolchain-cortex-m4f.cmake: hard float, no exceptions, no RTTI, newlib-nano, a
+# link that fails if malloc or operator new is referenced) with the stream in flash, runs
+# it under qemu-system-arm's mps2-an386, replays the same stream through the host build
+# (magnav_firmware_replay) and compares the commands tick by tick: built without fused
+# multiply-adds they must be identical; as a robot would run it, the differences are
+# reported (they grow: see firmware/README.md).
 # Writes BUILD-TARGET/report.md (flash and RAM, stack per task and painted, instructions
 # per tick against the 5 ms and 20 ms periods at the ESP32's 240 MHz); the last line is
 #   target: N ticks compared, max |Δ| ...
@@ -22,7 +26,11 @@ else
   build="${MAGNAV_BUILD_DIR:-"$repo_root/build"}"
 fi
 target_build="${MAGNAV_TARGET_BUILD_DIR:-"$build/target"}"
-seconds=${MAGNAV_REPLAY_SECONDS:-10}
+scenario="$repo_root/scenarios/paper-magnetic.json"
+mkdir -p "$target_build"
+"$build/magnav" simulate "$scenario" --record-hal --out "$target_build/run" >/dev/null 2>&1 ||
+  { echo "target-check: recording the paper run failed" >&2; exit 1; }
+stream="$target_build/run/hal-stream.bin"
 
 # build_and_run DIR [CMAKE_ARGS...]: cross-builds into DIR and runs the replay under QEMU
 # into DIR/target.log. -icount shift=6: every instruction takes 64 ns of virtual time, so
@@ -32,33 +40,35 @@ build_and_run() {
   shift
   if [ ! -f "$dir/build.ninja" ]; then
     cmake -S "$repo_root/firmware/target" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-      -DCMAKE_TOOLCHAIN_FILE="$repo_root/cmake/toolchain-cortex-m4f.cmake" -DMAGNAV_REPLAY_SECONDS="$seconds" "$@" >/dev/null
+      -DCMAKE_TOOLCHAIN_FILE="$repo_root/cmake/toolchain-cortex-m4f.cmake" -DMAGNAV_STREAM_FILE="$stream" "$@" >/dev/null
   fi
   cmake --build "$dir" >/dev/null
   timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -semihosting-config enable=on,target=native \
     -icount shift=6 -kernel "$dir/magnav_firmware_target.elf" >"$dir/target.log" 2>&1 ||
     { echo "target-check: the target run failed:" >&2; tail -5 "$dir/target.log" >&2; exit 1; }
 }
-build_and_run "$target_build"
-build_and_run "$target_build-no-fma" -DMAGNAV_TARGET_NO_FMA=ON
-elf="$target_build/magnav_firmware_target.elf"
-log="$target_build/target.log"
+build_and_run "$target_build/fma"
+build_and_run "$target_build/no-fma" -DMAGNAV_TARGET_NO_FMA=ON
+elf="$target_build/fma/magnav_firmware_target.elf"
+log="$target_build/fma/target.log"
 replay="$build/firmware/magnav_firmware_replay"
-# As built for a robot (fused multiply-adds): within the stated tolerances. Rounding as the
-# host does: identical, tick by tick.
-exact=$("$replay" "$seconds" --compare "$target_build-no-fma/target.log" --exact) && ok=0 || ok=$?
-compare=$("$replay" "$seconds" --compare "$log") || ok=$?
+# Rounding as the host does: identical, tick by tick (this gates). As built for a robot
+# (fused multiply-adds): reported.
+exact=$("$replay" --stream "$stream" --compare "$target_build/no-fma/target.log" --exact) && ok=0 || ok=$?
+compare=$("$replay" --stream "$stream" --compare "$log" || true)
 
 read -r text data bss < <(arm-none-eabi-size "$elf" | awk 'NR == 2 { print $1, $2, $3 }')
 stack_bytes=$(awk '/^# stack_bytes/ { print $3 }' "$log")
 stack_fn() { grep -h "$1" $(find "$target_build" -name '*.su') | awk '{ print $(NF-1) }' | sort -n | tail -1; }
 report="$target_build/report.md"
 {
-  echo "# The firmware on a Cortex-M4F (QEMU mps2-an386), $seconds s of the replay stream"
+  echo "# The firmware on a Cortex-M4F (QEMU mps2-an386), replaying the HAL stream of $(basename "$scenario" .json)"
   echo
   echo "| | bytes |"
   echo "|---|---|"
-  echo "| flash (text + data) | $((text + data)) |"
+  stream_bytes=$(stat -c %s "$stream")
+  echo "| flash, the firmware and harness (text + data, the stream left out) | $((text + data - stream_bytes)) |"
+  echo "| flash, the recorded stream | $stream_bytes |"
   echo "| RAM, static (data + bss, the 16 KiB stack included) | $((data + bss)) |"
   echo "| stack used by the run (painted) | $stack_bytes |"
   echo "| stack frame of BalanceTask::tick (-fstack-usage) | $(stack_fn 'BalanceTask::tick') |"
@@ -76,15 +86,16 @@ report="$target_build/report.md"
   echo "computation only: a real board adds the I2C read of the MPU6050 and the ADC's"
   echo "conversions, which the replay answers at once."
   echo
+  echo "As a robot would run it (GCC for Arm fuses a*b+c into one vfma; the replay is open"
+  echo "loop, so the last-bit differences grow through the firmware's speed loop):"
+  echo '```'
+  echo "$compare"
+  echo '```'
   echo "Built without fused multiply-adds (rounding as the host's x86-64 build does):"
   echo '```'
   echo "$exact" | tail -1
   echo '```'
-  echo "As a robot would run it (GCC for Arm fuses a*b+c into one vfma):"
-  echo '```'
-  echo "$compare"
-  echo '```'
 } >"$report"
-cat "$report" | sed '$d' | sed '$d'
-echo "$compare" | tail -1
+head -n -2 "$report"
+echo "$exact" | tail -1
 exit "$ok"

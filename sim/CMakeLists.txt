@@ -2,6 +2,7 @@
 add_library(magnav_sim
   end_monitor.cpp
   ground_truth.cpp
+  hal_recording.cpp
   hall_model.cpp
   floor_roughness.cpp
   imu_model.cpp

@@ -6,6 +6,7 @@
 #include "firmware/tasks.hpp"
 #include "sim/end_monitor.hpp"
 #include "sim/ground_truth.hpp"
+#include "sim/hal_recording.hpp"
 #include "sim/line_sensors.hpp"
 #include "sim/robot_physics.hpp"
 #include "sim/telemetry_recorder.hpp"
@@ -32,10 +33,15 @@ class SimHal : public fw::Hal {
   explicit SimHal(Simulation& sim) : sim_(sim) {}
   fw::HalStatus read_imu(fw::ImuRaw& out) override {
     out = imu_sample_;
-    return imu_ok_ ? fw::HalStatus::ok : fw::HalStatus::error;
+    const fw::HalStatus status = imu_ok_ ? fw::HalStatus::ok : fw::HalStatus::error;
+    if (recording_) recording_->imu(status, out);
+    return status;
   }
   fw::HalStatus read_adc(uint16_t* counts, int count) override;
-  uint32_t read_digital() override { return digital_; }
+  uint32_t read_digital() override {
+    if (recording_) recording_->digital(digital_);
+    return digital_;
+  }
   void set_step_rate(fw::Wheel w, float sps) override;
   void enable_drivers(bool enabled) override;
   uint64_t now_us() override { return static_cast<uint64_t>(now_us_); }
@@ -45,6 +51,7 @@ class SimHal : public fw::Hal {
   fw::ImuRaw imu_sample_;
   bool imu_ok_ = true;
   uint32_t digital_ = 0;
+  HalRecording* recording_ = nullptr;
 
  private:
   Simulation& sim_;
@@ -52,7 +59,7 @@ class SimHal : public fw::Hal {
 
 class Simulation {
  public:
-  explicit Simulation(const Scenario& sc);
+  Simulation(const Scenario& sc, HalRecording* recording);
   RunResult run();
 
   // Called by SimHal.
@@ -82,15 +89,16 @@ class Simulation {
   int64_t last_send_us_ = -1;
 };
 
-fw::HalStatus SimHal::read_adc(uint16_t* counts, int) {
+fw::HalStatus SimHal::read_adc(uint16_t* counts, int count) {
   sim_.hal_convert(counts);
+  if (recording_) recording_->adc(fw::HalStatus::ok, counts, count);
   return fw::HalStatus::ok;
 }
 void SimHal::set_step_rate(fw::Wheel w, float sps) { sim_.hal_step_rate(w, sps); }
 void SimHal::enable_drivers(bool enabled) { sim_.hal_enable(enabled); }
 void SimHal::emit_telemetry(const fw::TelemetryRecord& r) { sim_.hal_telemetry(r); }
 
-Simulation::Simulation(const Scenario& sc)
+Simulation::Simulation(const Scenario& sc, HalRecording* recording)
     : sc_(sc),
       rng_(sc.seed),
       fw_params_(sc.robot.firmware),
@@ -100,7 +108,9 @@ Simulation::Simulation(const Scenario& sc)
       truth_(sc),
       // One row per balance tick up to the time limit (pages are touched only as filled).
       recorder_(static_cast<std::size_t>(sc.end.time_limit_s * sc.robot.firmware.balance.rate_hz) + 1),
-      end_(sc) {}
+      end_(sc) {
+  hal_.recording_ = recording;
+}
 
 void Simulation::hal_telemetry(const fw::TelemetryRecord& r) {
   if (physics_.held()) return;
@@ -123,6 +133,7 @@ RunResult Simulation::run() {
   RunResult result;
   if (sc_.robot.calibrate_hall && modality_ == fw::Modality::hall) result.hall_calibrated = sensors_.calibrate_hall(fw_params_.hall);
   char why[200];
+  if (hal_.recording_) hal_.recording_->params(fw_params_);
   if (!firmware_.init(fw_params_, hal_, why, sizeof why)) {
     result.end_reason = EndReason::firmware_rejected;
     result.end_detail = why;
@@ -154,6 +165,7 @@ RunResult Simulation::run() {
         hal_.now_us_ = ev.t_us;
         break;
       case TimelineAction::nav_tick:
+        if (hal_.recording_) hal_.recording_->tick(true, static_cast<uint64_t>(hal_.now_us_));
         firmware_.navigation_tick();
         last_send_us_ = ev.t_us;
         timeline.note_queue_event(ev.t_us, true);
@@ -165,6 +177,7 @@ RunResult Simulation::run() {
         hal_.now_us_ = ev.t_us;
         break;
       case TimelineAction::balance_tick:
+        if (hal_.recording_) hal_.recording_->tick(false, static_cast<uint64_t>(hal_.now_us_));
         firmware_.balance_tick();
         if (last_send_us_ >= 0) {
           timeline.note_queue_event(ev.t_us, false);
@@ -194,8 +207,8 @@ RunResult Simulation::run() {
 
 }  // namespace
 
-RunResult run_scenario(const Scenario& scenario) {
-  Simulation sim(scenario);
+RunResult run_scenario(const Scenario& scenario, HalRecording* recording) {
+  Simulation sim(scenario, recording);
   return sim.run();
 }
 

@@ -14,6 +14,8 @@
 
 namespace magnav::sim {
 
-RunResult run_scenario(const Scenario& scenario);
+class HalRecording;
+// `recording`, when given, hears every HAL read and task tick (for a replay on a target).
+RunResult run_scenario(const Scenario& scenario, HalRecording* recording = nullptr);
 
 }  // namespace magnav::sim

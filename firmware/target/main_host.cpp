@@ -1,8 +1,10 @@
 // The replay on the host (the firmware as the simulator builds it), and the comparison
 // with the target's log that scripts/target-check.sh runs:
-//   magnav_firmware_replay SECONDS                 the host's log on stdout
-//   magnav_firmware_replay SECONDS --compare LOG [--exact]   tick by tick against the target's LOG
-//                                                   (--exact: every line must be identical)
+//   magnav_firmware_replay SECONDS|--stream FILE                      the host's log on stdout
+//   magnav_firmware_replay SECONDS|--stream FILE --compare LOG [--exact]
+// SECONDS replays the synthetic stream (replay.hpp), --stream a recorded one
+// (hal_stream.hpp: `magnav simulate --record-hal`); --compare goes tick by tick against the
+// target's LOG (--exact: every line must be identical).
 // The comparison prints one line per field with the largest difference, and last
 //   target: N ticks compared, max |Δ| ...
 // It exits 1 when a line differs in its time or drivers state, when the logs differ in
@@ -17,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/target/hal_stream.hpp"
 #include "firmware/target/replay.hpp"
 
 namespace {
@@ -55,23 +58,44 @@ std::vector<std::string> lines_of(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: magnav_firmware_replay SECONDS [--compare TARGET_LOG]\n");
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::fprintf(stderr, "usage: magnav_firmware_replay SECONDS|--stream FILE [--compare TARGET_LOG [--exact]]\n");
     return 2;
   }
-  const double seconds = std::atof(argv[1]);
-  if (magnav::fw::target::run_replay(seconds, append, nullptr) < 0) {
+  std::size_t next = 1;
+  int ticks = 0;
+  std::vector<uint32_t> words;
+  if (args[0] == "--stream") {
+    if (args.size() < 2) {
+      std::fprintf(stderr, "magnav_firmware_replay: --stream needs a file\n");
+      return 2;
+    }
+    std::ifstream f(args[1], std::ios::binary);
+    if (!f) {
+      std::fprintf(stderr, "magnav_firmware_replay: %s: cannot open\n", args[1].c_str());
+      return 2;
+    }
+    const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    words.resize(bytes.size() / 4);
+    std::memcpy(words.data(), bytes.data(), words.size() * 4);
+    ticks = magnav::fw::target::run_stream_replay(words.data(), words.size(), append, nullptr);
+    next = 2;
+  } else {
+    ticks = magnav::fw::target::run_replay(std::atof(args[0].c_str()), append, nullptr);
+  }
+  if (ticks < 0) {
     std::fprintf(stderr, "%s", g_log.c_str());
     return 1;
   }
-  const bool exact = argc >= 5 && std::string(argv[4]) == "--exact";
-  if (argc < 4 || std::string(argv[2]) != "--compare") {
+  const bool exact = args.size() > next + 2 && args[next + 2] == "--exact";
+  if (args.size() < next + 2 || args[next] != "--compare") {
     std::fputs(g_log.c_str(), stdout);
     return 0;
   }
-  std::ifstream in(argv[3]);
+  std::ifstream in(args[next + 1]);
   if (!in) {
-    std::fprintf(stderr, "magnav_firmware_replay: %s: cannot open\n", argv[3]);
+    std::fprintf(stderr, "magnav_firmware_replay: %s: cannot open\n", args[next + 1].c_str());
     return 2;
   }
   std::stringstream target_text;
@@ -83,7 +107,8 @@ int main(int argc, char** argv) {
   }
   constexpr std::size_t n = sizeof kFields / sizeof kFields[0];
   double worst[n] = {};
-  std::size_t identical = 0, bad = 0;
+  std::size_t identical = 0, bad = 0, first_beyond = host.size();
+  std::string first_beyond_time;
   for (std::size_t k = 0; k < host.size(); ++k) {
     std::istringstream h(host[k]), t(target[k]);
     std::string th, tt, eh, et;
@@ -97,6 +122,7 @@ int main(int argc, char** argv) {
       t >> et;
       const double d = std::fabs(static_cast<double>(float_of_hex(eh)) - static_cast<double>(float_of_hex(et)));
       worst[f] = std::fmax(worst[f], d);
+      if (d > (exact ? 0.0 : kFields[f].tolerance) && first_beyond == host.size()) first_beyond = k, first_beyond_time = th;
     }
     h >> eh;
     t >> et;
@@ -113,6 +139,9 @@ int main(int argc, char** argv) {
     summary += part;
   }
   within = within && (!exact || identical == host.size());
+  if (first_beyond < host.size()) {
+    std::printf("  first beyond tolerance: tick %zu (t = %s us)\n", first_beyond, first_beyond_time.c_str());
+  }
   std::printf("target: %zu ticks compared (%zu identical, %zu with another time or drivers state), max |Δ| %s%s\n",
               host.size(), identical, bad, summary.c_str(), within ? "" : " — OUT OF TOLERANCE");
   return within ? 0 : 1;

@@ -1,10 +1,16 @@
 // The firmware on the Cortex-M4F under QEMU: the replay's log on the semihosting console,
 // then the cost of each task's tick (SysTick counts under -icount: see target-check.sh)
 // and the stack the run used.
+#include <cstddef>
 #include <cstdint>
 
+#include "firmware/target/hal_stream.hpp"
 #include "firmware/target/replay.hpp"
 #include "firmware/target/semihosting.hpp"
+
+#ifdef MAGNAV_REPLAY_STREAM
+extern "C" const char _binary_hal_stream_bin_start[], _binary_hal_stream_bin_end[];
+#endif
 
 namespace {
 
@@ -50,7 +56,14 @@ int main() {
   kSysTick[1] = 0xFFFFFFu;  // LOAD: the longest period; a tick takes far less
   kSysTick[2] = 0;
   kSysTick[0] = 0x7u;  // processor clock, interrupt on wrap, enabled
+#ifdef MAGNAV_REPLAY_STREAM
+  // The recorded stream, linked in by objcopy (CMakeLists.txt), 4-byte aligned.
+  const auto* words = reinterpret_cast<const uint32_t*>(_binary_hal_stream_bin_start);
+  const std::size_t count = static_cast<std::size_t>(_binary_hal_stream_bin_end - _binary_hal_stream_bin_start) / 4;
+  const int ticks = magnav::fw::target::run_stream_replay(words, count, semihost_write, tick_cost);
+#else
   const int ticks = magnav::fw::target::run_replay(MAGNAV_REPLAY_SECONDS, semihost_write, tick_cost);
+#endif
   if (ticks < 0) return 1;
   const char* names[2] = {"balance", "navigation"};
   for (int t = 0; t < 2; ++t) {

@@ -79,6 +79,21 @@ HalStatus ReplayHal::read_adc(uint16_t* counts, int count) {
   return HalStatus::ok;
 }
 
+void write_log_line(uint64_t t_us, float rate_left, float rate_right, const TelemetryRecord& r, bool enabled,
+                    WriteText write) {
+  char line[128];
+  char* p = put_uint(line, t_us);
+  for (float f : {rate_left, rate_right, r.steer_mm_s, r.pitch_deg, r.e_est_mm}) {
+    *p++ = ' ';
+    p = put_hex(p, bits_of(f));
+  }
+  *p++ = ' ';
+  *p++ = enabled ? '1' : '0';
+  *p++ = '\n';
+  *p = '\0';
+  write(line);
+}
+
 int run_replay(double seconds, WriteText write, void (*tick_cost)(int task, bool start)) {
   static FirmwareParams params;  // defaults: the paper robot, Hall navigation
   static ReplayHal hal(params);
@@ -105,18 +120,7 @@ int run_replay(double seconds, WriteText write, void (*tick_cost)(int task, bool
     if (tick_cost) tick_cost(0, true);
     firmware.balance_tick();
     if (tick_cost) tick_cost(0, false);
-    const TelemetryRecord& r = hal.last_record();
-    char line[128];
-    char* p = put_uint(line, t);
-    for (float f : {hal.rate(kLeft), hal.rate(kRight), r.steer_mm_s, r.pitch_deg, r.e_est_mm}) {
-      *p++ = ' ';
-      p = put_hex(p, bits_of(f));
-    }
-    *p++ = ' ';
-    *p++ = hal.enabled() ? '1' : '0';
-    *p++ = '\n';
-    *p = '\0';
-    write(line);
+    write_log_line(t, hal.rate(kLeft), hal.rate(kRight), hal.last_record(), hal.enabled(), write);
     ++ticks;
   }
   return ticks;

@@ -1,13 +1,20 @@
 // The simulator's parts on their own: the physics state, the task timeline, the telemetry
 // recorder and the end monitor.
 #include <cmath>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "firmware/target/hal_stream.hpp"
 #include "sim/end_monitor.hpp"
+#include "sim/hal_recording.hpp"
 #include "sim/robot_physics.hpp"
 #include "sim/scenario.hpp"
 #include "sim/scheduler.hpp"
+#include "sim/simulator.hpp"
 #include "sim/telemetry_recorder.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -102,6 +109,56 @@ TEST(EndMonitor, TheLineLostLongEnoughEndsTheRunAfterLossTimeLater) {
   EndMonitor at_end(sc);
   EXPECT_EQ(at_end.check(p, 0.0, 0.0, sc.track.length_mm), EndReason::completed);
   EXPECT_FALSE(at_end.check(p, 0.0, 0.0, sc.track.length_mm - 1).has_value());
+}
+
+// The HAL stream a run records is the whole of what its firmware saw: replayed through the
+// firmware alone (as on a microcontroller), it gives the run's own step rates, tick by
+// tick; and a stream cut short or read out of order is refused, not replayed wrong.
+std::string g_replay_log;
+void append_log(const char* text) { g_replay_log += text; }
+
+TEST(HalRecording, ReplayingTheStreamGivesTheRunsOwnCommands) {
+  const Scenario& sc = magnetic();
+  HalRecording rec;
+  const RunResult run = run_scenario(sc, &rec);
+  g_replay_log.clear();
+  const int ticks = fw::target::run_stream_replay(rec.words().data(), rec.words().size(), append_log, nullptr);
+  ASSERT_GT(ticks, 0) << g_replay_log;
+  std::vector<std::pair<float, float>> rates;
+  std::istringstream in(g_replay_log);
+  for (std::string t, l, r, rest; in >> t >> l >> r && std::getline(in, rest);) {
+    const auto f = [](const std::string& h) {
+      const uint32_t u = static_cast<uint32_t>(std::stoul(h, nullptr, 16));
+      float v = 0.0f;
+      std::memcpy(&v, &u, sizeof v);
+      return v;
+    };
+    rates.emplace_back(f(l), f(r));
+  }
+  ASSERT_EQ(rates.size(), static_cast<std::size_t>(ticks));
+  // Telemetry rows are the ticks after release, at four decimals.
+  const auto& vl = *run.telemetry.column(TelemetryColumn::v_left_sps);
+  const auto& vr = *run.telemetry.column(TelemetryColumn::v_right_sps);
+  ASSERT_GT(vl.size(), 1000u);
+  ASSERT_LE(vl.size(), rates.size());
+  const std::size_t offset = rates.size() - vl.size();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < vl.size(); ++i) {
+    worst = std::max({worst, std::abs(rates[offset + i].first - vl[i]), std::abs(rates[offset + i].second - vr[i])});
+  }
+  EXPECT_LE(worst, 0.5e-4 + 1e-9) << "the replay's rates are the run's, to the telemetry's rounding";
+  EXPECT_GT(std::abs(vl.back()) + std::abs(vl[vl.size() / 2]), 10.0) << "the robot was driving";
+
+  // The stream ends with the last tick's reads: without its last word, that read is short.
+  std::vector<uint32_t> cut(rec.words().begin(), rec.words().end() - 1);
+  g_replay_log.clear();
+  EXPECT_EQ(fw::target::run_stream_replay(cut.data(), cut.size(), append_log, nullptr), -1);
+  EXPECT_NE(g_replay_log.find("stream out of step"), std::string::npos) << g_replay_log;
+  std::vector<uint32_t> other = rec.words();
+  other[1] += 1;  // another parameter layout
+  g_replay_log.clear();
+  EXPECT_EQ(fw::target::run_stream_replay(other.data(), other.size(), append_log, nullptr), -1);
+  EXPECT_NE(g_replay_log.find("not this firmware's"), std::string::npos) << g_replay_log;
 }
 
 }  // namespace
