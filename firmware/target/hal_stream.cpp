@@ -7,7 +7,7 @@ namespace magnav::fw::target {
 namespace {
 
 // The firmware's hardware, answered from the stream; the commands kept for the log.
-class StreamHal : public Hal {
+class StreamHal : public CommandKeepingHal {
  public:
   StreamHal(const uint32_t* words, std::size_t count) : w_(words), n_(count) {}
   bool ok() const { return ok_; }
@@ -19,8 +19,6 @@ class StreamHal : public Hal {
     if (ok_) error_ = why;
     ok_ = false;
   }
-  void set_time_us(uint64_t t) { now_ = t; }
-
   HalStatus read_imu(ImuRaw& out) override {
     if (take() != kImu) {
       fail("the firmware read the IMU where the stream has another read");
@@ -52,24 +50,12 @@ class StreamHal : public Hal {
     }
     return take();
   }
-  void set_step_rate(Wheel w, float sps) override { rate_[w] = sps; }
-  void enable_drivers(bool on) override { enabled_ = on; }
-  uint64_t now_us() override { return now_; }
-  void emit_telemetry(const TelemetryRecord& r) override { last_ = r; }
-
-  float rate(Wheel w) const { return rate_[w]; }
-  bool enabled() const { return enabled_; }
-  const TelemetryRecord& last_record() const { return last_; }
 
  private:
   const uint32_t* w_;
   std::size_t n_, pos_ = 0;
   bool ok_ = true;
   const char* error_ = "";
-  uint64_t now_ = 0;
-  float rate_[2] = {0.0f, 0.0f};
-  bool enabled_ = false;
-  TelemetryRecord last_;
 };
 
 }  // namespace

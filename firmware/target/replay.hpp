@@ -20,13 +20,11 @@ namespace magnav::fw::target {
 // Where the log goes: semihosting on the target, stdout on the host.
 using WriteText = void (*)(const char* text);
 
-class ReplayHal : public Hal {
+// A Hal whose outputs are kept for the log: the commands a replay compares. The inputs
+// (read_imu, read_adc, read_digital) are the replay's own.
+class CommandKeepingHal : public Hal {
  public:
-  explicit ReplayHal(const FirmwareParams& p) : p_(p) {}
   void set_time_us(uint64_t t) { now_ = t; }
-  HalStatus read_imu(ImuRaw& out) override;
-  HalStatus read_adc(uint16_t* counts, int count) override;
-  uint32_t read_digital() override { return 0; }
   void set_step_rate(Wheel w, float sps) override { rate_[w] = sps; }
   void enable_drivers(bool on) override { enabled_ = on; }
   uint64_t now_us() override { return now_; }
@@ -36,12 +34,25 @@ class ReplayHal : public Hal {
   bool enabled() const { return enabled_; }
   const TelemetryRecord& last_record() const { return last_; }
 
- private:
-  const FirmwareParams& p_;
+ protected:
   uint64_t now_ = 0;
+
+ private:
   float rate_[2] = {0.0f, 0.0f};
   bool enabled_ = false;
   TelemetryRecord last_;
+};
+
+// The synthetic stream's inputs.
+class ReplayHal : public CommandKeepingHal {
+ public:
+  explicit ReplayHal(const FirmwareParams& p) : p_(p) {}
+  HalStatus read_imu(ImuRaw& out) override;
+  HalStatus read_adc(uint16_t* counts, int count) override;
+  uint32_t read_digital() override { return 0; }
+
+ private:
+  const FirmwareParams& p_;
 };
 
 // Runs `seconds` of the stream through the firmware's two tasks at their periods (balance
