@@ -8,7 +8,7 @@
 // (the commanded staircase is piecewise linear in time, known in closed form), so the
 // steps break only where a sensor reads the state.
 //
-// Speed without other physics: the sines and cosines of pitch, heading and both motors'
+// Cheaper, with the same physics: the sines and cosines of pitch, heading and both motors'
 // electrical lag are carried from step to step by rotation (sincos_step.hpp) instead of
 // calling libm at each, refreshed exactly every kTrigRefreshSteps; the plant's mass terms
 // and the microstep table are computed once.
