@@ -36,7 +36,7 @@ const std::vector<double>* column_with_data(const TelemetryTable& t, TelemetryCo
 double median_step_s(const std::vector<double>& t, std::size_t first, std::size_t last) {
   if (last - first < 2) return 0.0;
   std::vector<double> d;
-  d.reserve(last - first - 1);
+  reserve_with_huge_pages(d, last - first - 1);
   for (std::size_t i = first + 1; i < last; ++i) d.push_back(t[i] - t[i - 1]);
   return median_of(std::move(d));
 }
@@ -246,6 +246,7 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
     // A robot following the line stays within centimetres of it; a typical distance of
     // many line widths means the log was recorded on another track.
     std::vector<double> dist;
+    reserve_with_huge_pages(dist, on_line);
     for (std::size_t k = 0; k < n; ++k) {
       if (run.place[k] == Placement::on_track) dist.push_back(std::abs(run.e_true_mm[k]));
     }

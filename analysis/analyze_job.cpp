@@ -85,7 +85,7 @@ void write_analysis(const AnalyzeJob& job, AnalyzeResult& r) {
     write_file_atomically(dir + "/metrics.json", j.dump(2) + "\n");
     write_file_atomically(dir + "/regions.md", regions_to_markdown(r.runs[i]));
     write_file_atomically(dir + "/regions.csv", regions_to_csv(r.runs[i]));
-    write_file_atomically(dir + "/deviation.csv", deviation_csv(r.aligned[i], r.track));
+    write_deviation_csv(dir + "/deviation.csv", r.aligned[i], r.track);
   }
   write_file_atomically(job.out + "/table1.md", table_to_markdown(r.table));
   write_file_atomically(job.out + "/table1.csv", table_to_csv(r.table));

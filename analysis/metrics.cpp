@@ -6,6 +6,7 @@
 #include <map>
 
 #include "core/format.hpp"
+#include "core/huge_pages.hpp"
 #include "core/stats.hpp"
 
 namespace magnav {
@@ -122,8 +123,8 @@ struct Membership {
 Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout& layout, const Track& track,
                          const MetricsOptions& opt) {
   Membership m;
-  m.offset.reserve(end + 1);
-  m.sets.reserve(end * 3);
+  reserve_with_huge_pages(m.offset, end + 1);
+  reserve_with_huge_pages(m.sets, end * 3);
   const double L = track.length_mm;
   for (std::size_t i = 0; i < end; ++i) {
     m.offset.push_back(static_cast<uint32_t>(m.sets.size()));
@@ -336,7 +337,7 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   }
   const Membership member = membership_of(run, end, layout, track, opt);
   std::vector<double> scratch;
-  scratch.reserve(end);
+  reserve_with_huge_pages(scratch, end);
   r.primary = channel_metrics(run, run.e_mm, run.channel, end, max_s, layout, member, track, opt, scratch);
   if (!run.other_channel.empty()) {
     r.other = channel_metrics(run, run.e_other_mm, run.other_channel, end, max_s, layout, member, track, opt, scratch);

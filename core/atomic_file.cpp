@@ -21,20 +21,9 @@ namespace {
   throw InputError(path.string() + ": cannot " + what + ": " + std::strerror(err));
 }
 
-}  // namespace
-
-void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
-  std::error_code ec;
-  if (path.has_parent_path()) {
-    std::filesystem::create_directories(path.parent_path(), ec);
-    if (ec) fail(path, "create its folder", ec.value());
-  }
-  // A unique name per process and call, so that parallel writers never share a temp file.
-  std::string tmp = path.string() + ".tmp.XXXXXX";
-  int fd = ::mkstemp(tmp.data());
-  if (fd < 0) fail(path, "create a temporary file", errno);
-  const char* p = contents.data();
-  std::size_t left = contents.size();
+void write_all(int fd, std::string_view bytes, const std::filesystem::path& path, const std::string& tmp) {
+  const char* p = bytes.data();
+  std::size_t left = bytes.size();
   while (left > 0) {
     ssize_t n = ::write(fd, p, left);
     if (n < 0) {
@@ -47,18 +36,57 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     p += n;
     left -= static_cast<std::size_t>(n);
   }
+}
+
+}  // namespace
+
+AtomicFileWriter::AtomicFileWriter(const std::filesystem::path& path) : path_(path) {
+  std::error_code ec;
+  if (path.has_parent_path()) {
+    std::filesystem::create_directories(path.parent_path(), ec);
+    if (ec) fail(path, "create its folder", ec.value());
+  }
+  // A unique name per process and call, so that parallel writers never share a temp file.
+  tmp_ = path.string() + ".tmp.XXXXXX";
+  fd_ = ::mkstemp(tmp_.data());
+  if (fd_ < 0) fail(path, "create a temporary file", errno);
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicFileWriter::append(std::string_view bytes) {
+  const int fd = fd_;
+  fd_ = -1;  // a failed write closes and removes the temporary itself
+  write_all(fd, bytes, path_, tmp_);
+  fd_ = fd;
+}
+
+void AtomicFileWriter::commit() {
   // mkstemp creates 0600; outputs are ordinary files.
-  ::fchmod(fd, 0644);
+  ::fchmod(fd_, 0644);
+  const int fd = fd_;
+  fd_ = -1;
   if (::close(fd) != 0) {
     int err = errno;
-    ::unlink(tmp.c_str());
-    fail(path, "write", err);
+    ::unlink(tmp_.c_str());
+    fail(path_, "write", err);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     int err = errno;
-    ::unlink(tmp.c_str());
-    fail(path, "rename into place", err);
+    ::unlink(tmp_.c_str());
+    fail(path_, "rename into place", err);
   }
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
+  AtomicFileWriter out(path);
+  out.append(contents);
+  out.commit();
 }
 
 std::string read_file_to_string(const std::filesystem::path& path) {

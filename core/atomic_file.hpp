@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace magnav {
@@ -10,6 +11,23 @@ namespace magnav {
 // Writes `contents` to `path` atomically; creates missing parent folders.
 // Throws InputError (naming the path) when the folder cannot be written.
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
+
+// The same for contents written in pieces (a big CSV without building it whole): append,
+// then commit() renames it into place; destroyed uncommitted, the temporary is removed.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(const std::filesystem::path& path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+  void append(std::string_view bytes);
+  void commit();
+
+ private:
+  std::filesystem::path path_;
+  std::string tmp_;
+  int fd_ = -1;
+};
 
 // Reads a whole file. Throws InputError naming the path when it cannot be read.
 std::string read_file_to_string(const std::filesystem::path& path);

@@ -12,11 +12,18 @@
 namespace magnav {
 
 inline void advise_huge_pages(const void* p, std::size_t bytes) {
-  constexpr std::size_t kHuge = std::size_t{1} << 21;
+  constexpr std::size_t kHuge = std::size_t{1} << 21, kPage = 4096;
   if (bytes < 2 * kHuge) return;  // too small to hold a whole huge page after alignment
-  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  const auto begin = (at + kHuge - 1) & ~(kHuge - 1), end = (at + bytes) & ~(kHuge - 1);
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#ifdef MADV_POPULATE_WRITE
+  // The whole buffer's pages in one call (Linux 5.14+), huge where they can be: not one
+  // trap per 4 KiB page for the parts outside the aligned interior. The buffer is about to
+  // be filled, so nothing is committed that would not be. Older kernels refuse: no harm.
+  const auto first = (at + kPage - 1) & ~(kPage - 1), last = (at + bytes) & ~(kPage - 1);
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_WRITE);
+#endif
 }
 
 // v.reserve(n), with the buffer advised as above.

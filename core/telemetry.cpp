@@ -116,6 +116,22 @@ class CsvParser {
   std::size_t line_no_ = 0;
 };
 
+// Rows to reserve for: the text's size over the mean length of its first lines, with a
+// margin (lines of one log have nearly one length), capped by the newline count of a small
+// text. An underestimate only costs a regrowth; it never loses a row.
+std::size_t estimate_rows(std::string_view text) {
+  constexpr std::size_t kSample = 256;
+  std::size_t lines = 0, bytes = 0;
+  for (const char *p = text.data(), *e = p + text.size(); p < e && lines < kSample; ++lines) {
+    const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
+    const char* next = nl ? nl + 1 : e;
+    bytes += static_cast<std::size_t>(next - p);
+    p = next;
+  }
+  if (lines < kSample) return lines;  // the whole text was counted
+  return text.size() / (bytes / lines) * 21 / 20 + kSample;
+}
+
 std::optional<double> parse_number(std::string_view field) {
   if (!field.empty() && field.front() == '+') field.remove_prefix(1);
   double v = 0.0;
@@ -235,12 +251,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
     csv.fail(header_line, 0, "missing required column 't_s' (or 't_ms')");
   }
 
-  // Reserve from a newline count: cheap next to parsing, and avoids regrowth on big logs.
-  std::size_t expected_rows = 0;
-  for (const char *p = text.data(), *e = p + text.size(); p < e; ++p, ++expected_rows) {
-    p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
-    if (!p) break;
-  }
+  const std::size_t expected_rows = estimate_rows(text);
   for (std::size_t i = 0; i < n_fields; ++i) {
     if (target[i] >= 0) reserve_with_huge_pages(table.columns[static_cast<std::size_t>(target[i])], expected_rows);
   }

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/geometry.hpp"
 #include "core/telemetry.hpp"
@@ -217,6 +219,36 @@ TEST(Telemetry, AtomicWriteLeavesNoTemporaryFiles) {
   for (auto& e : std::filesystem::recursive_directory_iterator(dir.path())) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
   EXPECT_EQ(test::slurp(dir.file("a/b/t.csv")), "t_s,e_true_mm\n0,2\n1,3\n");
+}
+
+}  // namespace
+}  // namespace magnav
+
+namespace magnav {
+namespace {
+
+// A file written in pieces appears whole or not at all: nothing at the path (and no
+// temporary left) until commit, the pieces in order after it; a writer dropped before
+// commit leaves the old file as it was.
+TEST(AtomicFileWriter, PiecesAppearOnlyOnCommitAndAnAbandonedWriteLeavesNothing) {
+  test::TempDir dir;
+  const std::string path = dir.file("out/d.csv");
+  {
+    AtomicFileWriter w(path);
+    w.append("a,b\n");
+    w.append("1,2\n");
+    EXPECT_FALSE(std::filesystem::exists(path));
+    w.commit();
+  }
+  EXPECT_EQ(test::slurp(path), "a,b\n1,2\n");
+  {
+    AtomicFileWriter w(path);
+    w.append("half");
+  }
+  EXPECT_EQ(test::slurp(path), "a,b\n1,2\n") << "an uncommitted write changes nothing";
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.file("out"))) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u) << "no temporary left behind";
 }
 
 }  // namespace
