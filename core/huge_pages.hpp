@@ -1,7 +1,8 @@
 // Big fresh buffers fault in one 4 KiB page at a time: a million-row log's columns are
-// 25,000 page faults, which cost more than parsing them on a virtual machine. Asking the
-// kernel for transparent huge pages (2 MiB) on such a buffer cuts that 512-fold where THP
-// is in "madvise" mode (Debian's default); where it is off, the advice is ignored.
+// 25,000 page faults, which cost more than parsing them on a virtual machine (~5-10 us
+// each here). A buffer about to be filled is populated in one call instead, and one of
+// megabytes is asked for transparent huge pages (2 MiB; honoured where THP is in
+// "madvise" mode, Debian's default; ignored where it is off).
 #pragma once
 
 #include <cstddef>
@@ -12,15 +13,17 @@
 namespace magnav {
 
 inline void advise_huge_pages(const void* p, std::size_t bytes) {
-  constexpr std::size_t kHuge = std::size_t{1} << 21, kPage = 4096;
-  if (bytes < 2 * kHuge) return;  // too small to hold a whole huge page after alignment
+  constexpr std::size_t kHuge = std::size_t{1} << 21, kPage = 4096, kPopulateFrom = std::size_t{1} << 16;
+  if (bytes < kPopulateFrom) return;  // a few pages: their faults cost less than the call
   const auto at = reinterpret_cast<std::uintptr_t>(p);
-  const auto begin = (at + kHuge - 1) & ~(kHuge - 1), end = (at + bytes) & ~(kHuge - 1);
-  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  if (bytes >= 2 * kHuge) {  // room for a whole huge page after alignment
+    const auto begin = (at + kHuge - 1) & ~(kHuge - 1), end = (at + bytes) & ~(kHuge - 1);
+    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
 #ifdef MADV_POPULATE_WRITE
   // The whole buffer's pages in one call (Linux 5.14+), huge where they can be: not one
-  // trap per 4 KiB page for the parts outside the aligned interior. The buffer is about to
-  // be filled, so nothing is committed that would not be. Older kernels refuse: no harm.
+  // trap per 4 KiB page. The buffer is about to be filled, so nothing is committed that
+  // would not be. Older kernels refuse: no harm.
   const auto first = (at + kPage - 1) & ~(kPage - 1), last = (at + bytes) & ~(kPage - 1);
   if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_WRITE);
 #endif

@@ -342,42 +342,58 @@ namespace {
 // without the general shortest-digits search (~10x the work): the decimal m / 10^4 reads
 // back to v exactly when the correctly rounded quotient is v, and below 1e11 two such
 // decimals are farther apart than v's rounding, so no shorter one reads back to v too.
-bool append_four_decimals(std::string& out, double v) {
-  if (!(std::fabs(v) < 1e11)) return false;
+// Writes v at dst (at most 24 bytes) and returns the end, or nullptr when v is not such a value.
+char* write_four_decimals(char* dst, double v) {
+  if (!(std::fabs(v) < 1e11)) return nullptr;
   // The nearest integer to v * 1e4 (< 2^51) without a libm call: adding and taking away
   // 1.5 * 2^52 leaves no fraction bits (round to nearest even; ties are checked below anyway).
   constexpr double kRound = 0x1.8p52;
   const double m = (v * 1e4 + kRound) - kRound;
-  if (m / 1e4 != v) return false;
-  int64_t q = static_cast<int64_t>(m);
-  char buf[24];
-  char* p = buf + sizeof buf;
-  const bool negative = q < 0 || std::signbit(v);
-  uint64_t u = static_cast<uint64_t>(q < 0 ? -q : q);
-  int frac = static_cast<int>(u % 10000);
-  u /= 10000;
-  if (frac != 0) {
-    int digits = 4;
-    while (frac % 10 == 0) frac /= 10, --digits;
-    for (int k = 0; k < digits; ++k, frac /= 10) *--p = static_cast<char>('0' + frac % 10);
-    *--p = '.';
+  if (m / 1e4 != v) return nullptr;
+  // Written forward, two digits at a time from a table; no call, no variable-length copy.
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  const int64_t q = static_cast<int64_t>(m);
+  if (q < 0 || std::signbit(v)) *dst++ = '-';
+  const uint64_t u = static_cast<uint64_t>(q < 0 ? -q : q);
+  uint64_t whole = u / 10000;
+  const uint32_t frac = static_cast<uint32_t>(u - whole * 10000);
+  int digits = 1;
+  for (uint64_t t = whole; t >= 10; t /= 10) ++digits;
+  char* p = dst + digits;
+  for (; whole >= 100; whole /= 100) {
+    p -= 2;
+    std::memcpy(p, kPairs + 2 * (whole % 100), 2);
   }
-  do {
-    *--p = static_cast<char>('0' + u % 10);
-    u /= 10;
-  } while (u != 0);
-  if (negative) *--p = '-';
-  out.append(p, static_cast<std::size_t>(buf + sizeof buf - p));
-  return true;
+  if (whole >= 10) {
+    std::memcpy(p - 2, kPairs + 2 * whole, 2);
+  } else {
+    p[-1] = static_cast<char>('0' + whole);
+  }
+  dst += digits;
+  if (frac == 0) return dst;
+  *dst++ = '.';
+  std::memcpy(dst, kPairs + 2 * (frac / 100), 2);
+  std::memcpy(dst + 2, kPairs + 2 * (frac % 100), 2);
+  // The trailing zeros of the four decimals are dropped.
+  return dst + (frac % 10 ? 4 : frac % 100 ? 3 : frac % 1000 ? 2 : 1);
+}
+
+// v at dst in at most 32 bytes: four decimals when it has them, else the shortest
+// round-trip form.
+char* write_csv_number(char* dst, double v) {
+  if (char* e = write_four_decimals(dst, v)) return e;
+  auto [end, ec] = std::to_chars(dst, dst + 32, v);
+  return ec == std::errc() ? end : dst;
 }
 
 }  // namespace
 
 void append_csv_number(std::string& out, double v) {
-  if (append_four_decimals(out, v)) return;
   char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, ec == std::errc() ? end : buf);
+  out.append(buf, static_cast<std::size_t>(write_csv_number(buf, v) - buf));
 }
 
 void append_csv_row(std::string& out, std::span<const double> values) {
@@ -390,17 +406,24 @@ void append_csv_row(std::string& out, std::span<const double> values) {
 
 std::string format_telemetry_csv(const TelemetryTable& table) {
   std::string out;
-  // About eight bytes a cell: sized once, not regrown.
-  out.reserve(64 + table.rows() * table.names.size() * 8);
   for (std::size_t i = 0; i < table.names.size(); ++i) {
     if (i > 0) out.push_back(',');
     out += table.names[i];
   }
   out.push_back('\n');
-  std::vector<double> row(table.names.size());
+  // About eight bytes a cell: reserved once. Each row is written into a buffer through a
+  // cursor and appended whole: one append a row, not one a number.
+  const std::size_t cols = table.names.size();
+  reserve_with_huge_pages(out, out.size() + table.rows() * cols * 8);
+  std::vector<char> row(cols * 33 + 1);
   for (std::size_t r = 0; r < table.rows(); ++r) {
-    for (std::size_t c = 0; c < row.size(); ++c) row[c] = table.columns[c][r];
-    append_csv_row(out, row);
+    char* p = row.data();
+    for (std::size_t c = 0; c < cols; ++c) {
+      if (c > 0) *p++ = ',';
+      p = write_csv_number(p, table.columns[c][r]);
+    }
+    *p++ = '\n';
+    out.append(row.data(), static_cast<std::size_t>(p - row.data()));
   }
   return out;
 }

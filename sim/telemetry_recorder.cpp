@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/huge_pages.hpp"
+
 namespace magnav::sim {
 
 namespace {
@@ -17,7 +19,7 @@ double round_to_four_decimals(double x) {
 
 TelemetryRecorder::TelemetryRecorder(std::size_t expected_rows) {
   for (std::string_view name : kTelemetryColumns) table_.add_column(name);
-  for (auto& c : table_.columns) c.reserve(expected_rows);
+  for (auto& c : table_.columns) reserve_with_huge_pages(c, expected_rows);
 }
 
 void TelemetryRecorder::record(double t_s, const fw::TelemetryRecord& r, const Truth& truth, double steps_lost) {

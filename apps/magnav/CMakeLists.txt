@@ -11,6 +11,12 @@ magnav_warnings(magnav_cli)
 add_executable(magnav main.cpp)
 target_link_libraries(magnav PRIVATE magnav_cli)
 magnav_warnings(magnav)
+# The C++ runtime linked in: at start-up the dynamic loader then resolves a few hundred
+# symbols of libc instead of thousands of libstdc++'s (6 -> 5 ms for `magnav --version`).
+# Not under the sanitizers, whose runtimes want the shared one.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  target_link_options(magnav PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 # The CLI lives at build/magnav so that scripts and tests find it in one place.
 set_target_properties(magnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
