@@ -244,13 +244,13 @@ TEST_F(RealLogs, AnEstimateLoggedAtAThirdOfThePoseRateIsScoredOnItsOwnSamples) {
   spec.t_end_s = kLap / 150;
   TelemetryTable log = make_log(spec);
   const int est = log.add_column("e_est_mm");
-  for (std::size_t i = 0; i < log.rows(); ++i) log.columns[est][i] = i % 3 == 0 ? 1.5 : NAN;
+  for (std::size_t i = 0; i < log.rows(); ++i) log.columns[est][i] = i % 3 == 0 ? 1.25 : NAN;
   AnalysisOptions opt;
   opt.align.channel = ErrorChannel::estimated;
   const RunMetrics m = analyze(log, square(false), opt);
   EXPECT_EQ(m.primary.channel, "estimated");
   EXPECT_NEAR(static_cast<double>(m.primary.overall.samples), static_cast<double>(log.rows()) / 3.0, 1.0);
-  EXPECT_NEAR(*m.primary.overall.rmse_mm, 1.5, 1e-9);
+  EXPECT_NEAR(*m.primary.overall.rmse_mm, 1.25, 1e-9) << "a constant error's RMSE is that error";
   EXPECT_NEAR(m.primary.overall.time_s, m.duration_s, 0.05) << "the intervals span the gaps";
   ASSERT_TRUE(m.other.has_value());
   EXPECT_EQ(m.other->overall.samples, log.rows()) << "the pose's channel keeps every sample";

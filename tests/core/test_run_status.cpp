@@ -31,15 +31,15 @@ TEST(LineLossDetector, ALossEndsTheRunOnlyOnceItHasLastedWithoutABreak) {
   // Lost for 0.4 s, then back on the line: no loss.
   for (double t = 0.0; t < 0.45; t += 0.1) EXPECT_FALSE(feed(t, true)) << t;
   EXPECT_FALSE(feed(0.5, false));
-  // Lost again from t = 1.0: confirmed at 1.5, not before; the onset is where it began.
+  // Lost again from t = 1.2: confirmed 0.5 s later (1.7), not before; the onset is where it began.
   const std::size_t onset = sample + 1;
   EXPECT_FALSE(feed(0.9, false));
-  EXPECT_FALSE(feed(1.0, true));
-  EXPECT_FALSE(feed(1.25, true));
-  EXPECT_FALSE(feed(1.49, true));
-  EXPECT_TRUE(feed(1.5, true));
+  EXPECT_FALSE(feed(1.2, true));
+  EXPECT_FALSE(feed(1.45, true));
+  EXPECT_FALSE(feed(1.69, true));
+  EXPECT_TRUE(feed(1.7, true));
   EXPECT_EQ(d.onset_sample(), onset);
-  EXPECT_DOUBLE_EQ(d.onset_s(), 1.0);
+  EXPECT_DOUBLE_EQ(d.onset_s(), 1.2);
 }
 
 }  // namespace

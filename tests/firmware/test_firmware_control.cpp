@@ -130,16 +130,16 @@ TEST(Mixer, PositiveSteeringTurnsClockwiseAndRatesClamp) {
 
 TEST(SteeringSchedule, GainRisesWithErrorAndSaturatesSymmetrically) {
   SteeringParams s;
-  s.kp_mm_s_per_mm = 8.0f;
-  s.kp_far_mm_s_per_mm = 24.0f;
+  s.kp_mm_s_per_mm = 6.0f;
+  s.kp_far_mm_s_per_mm = 18.0f;
   s.schedule_error_mm = 10.0f;
-  EXPECT_FLOAT_EQ(steering_kp(s, 30.0f), 8.0f);  // fixed: the schedule is off
+  EXPECT_FLOAT_EQ(steering_kp(s, 30.0f), 6.0f);  // fixed: the schedule is off
   s.schedule = static_cast<int32_t>(SteeringSchedule::error);
-  EXPECT_FLOAT_EQ(steering_kp(s, 0.0f), 8.0f);
-  EXPECT_FLOAT_EQ(steering_kp(s, 5.0f), 16.0f);
-  EXPECT_FLOAT_EQ(steering_kp(s, -5.0f), 16.0f);
-  EXPECT_FLOAT_EQ(steering_kp(s, 10.0f), 24.0f);
-  EXPECT_FLOAT_EQ(steering_kp(s, -40.0f), 24.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, 0.0f), 6.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, 5.0f), 12.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, -5.0f), 12.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, 10.0f), 18.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, -40.0f), 18.0f);
   // The command kp(e)*e stays monotonic in e while kp_far >= kp / 2.
   float prev = -1e9f;
   for (float e = -30.0f; e <= 30.0f; e += 0.25f) {
