@@ -396,14 +396,6 @@ void append_csv_number(std::string& out, double v) {
   out.append(buf, static_cast<std::size_t>(write_csv_number(buf, v) - buf));
 }
 
-void append_csv_row(std::string& out, std::span<const double> values) {
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i > 0) out.push_back(',');
-    append_csv_number(out, values[i]);
-  }
-  out.push_back('\n');
-}
-
 std::string format_telemetry_csv(const TelemetryTable& table) {
   std::string out;
   for (std::size_t i = 0; i < table.names.size(); ++i) {

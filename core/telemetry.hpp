@@ -83,7 +83,6 @@ TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOp
 
 // Shortest decimal text that reads back to the same double, so write -> read is exact.
 void append_csv_number(std::string& out, double v);
-void append_csv_row(std::string& out, std::span<const double> values);
 std::string format_telemetry_csv(const TelemetryTable& table);
 // Atomic: the file appears complete or not at all.
 void write_telemetry_csv(const std::string& path, const TelemetryTable& table);

@@ -40,9 +40,8 @@ double plant_energy_j(const PlantParams& p, const PlantState& s) {
   const double cs = std::cos(s.theta);
   const double phi_dot = plant_phi_dot(s);
   const double psi_dot = yaw_rate_rad_s(p, s);
-  const double d = p.track_width_m, r = p.wheel_radius_m;
   const double kinetic = 0.5 * k.A * phi_dot * phi_dot + k.B * cs * phi_dot * s.theta_dot + 0.5 * k.C * s.theta_dot * s.theta_dot +
-                         0.5 * (plant_yaw_inertia(p, std::sin(s.theta), cs) + p.wheel_inertia_kg_m2 * d * d / (2 * r * r)) * psi_dot * psi_dot;
+                         0.5 * (plant_yaw_inertia(k, std::sin(s.theta), cs) + k.wheel_yaw_inertia) * psi_dot * psi_dot;
   return kinetic + k.mgl * cs;
 }
 

@@ -77,10 +77,14 @@ double pitch_accel_for_wheel_accel(const PlantParams& p, const PlantState& s, do
 // Mean absolute wheel rate.
 inline double plant_phi_dot(const PlantState& s) { return 0.5 * (s.alpha_dot_l + s.alpha_dot_r) + s.theta_dot; }
 inline double forward_speed_m_s(const PlantParams& p, const PlantState& s) { return p.wheel_radius_m * plant_phi_dot(s); }
-inline double yaw_rate_rad_s(const PlantParams& p, const PlantState& s) {
-  const double differential = p.wheel_radius_m * (s.alpha_dot_r - s.alpha_dot_l) / p.track_width_m;
+// psi' = (r / d) (alpha_dot_R - alpha_dot_L), plus the radius mismatch's share of phi'.
+inline double plant_yaw_rate(const PlantParams& p, double r_over_d, const PlantState& s) {
+  const double differential = r_over_d * (s.alpha_dot_r - s.alpha_dot_l);
   if (p.wheel_radius_mismatch == 0.0) return differential;
-  return differential + p.wheel_radius_mismatch * p.wheel_radius_m * plant_phi_dot(s) / p.track_width_m;
+  return differential + p.wheel_radius_mismatch * r_over_d * plant_phi_dot(s);
+}
+inline double yaw_rate_rad_s(const PlantParams& p, const PlantState& s) {
+  return plant_yaw_rate(p, p.wheel_radius_m / p.track_width_m, s);
 }
 
 // Kinetic + potential energy (J), potential zero with the COM at axle height.
@@ -92,26 +96,17 @@ PlantState plant_derivative(const PlantParams& p, const PlantState& s, double ta
 PlantState plant_derivative(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, double tau_l,
                             double tau_r, const SinCos& theta, const SinCos& psi);
 
-// Yaw inertia of the whole robot about the vertical through the axle centre; the wheels
-// count as point masses at +-d/2 plus their inertia about a diameter (J / 2 each).
-inline double plant_yaw_inertia(const PlantParams& p, double sin_theta, double cos_theta) {
-  const double half = p.track_width_m / 2;
-  const double body = p.yaw_inertia_kg_m2 * cos_theta * cos_theta +
-                      (p.roll_inertia_kg_m2 + p.body_mass_kg * p.com_height_m * p.com_height_m) * sin_theta * sin_theta;
-  return body + 2 * p.wheel_mass_kg * half * half + p.wheel_inertia_kg_m2;
-}
-
-// yaw_rate_rad_s with r / d from the coefficients.
-inline double plant_yaw_rate(const PlantParams& p, const PlantCoefficients& k, const PlantState& s) {
-  const double differential = k.r_over_d * (s.alpha_dot_r - s.alpha_dot_l);
-  if (p.wheel_radius_mismatch == 0.0) return differential;
-  return differential + p.wheel_radius_mismatch * k.r_over_d * plant_phi_dot(s);
+// Yaw inertia of the whole robot about the vertical through the axle centre (the
+// coefficients' yaw terms): the body's I3 cos^2 + (I1 + m l^2) sin^2, the wheels as point
+// masses at +-d/2 plus their inertia about a diameter (J / 2 each).
+inline double plant_yaw_inertia(const PlantCoefficients& k, double sin_theta, double cos_theta) {
+  return k.yaw_cos2 * cos_theta * cos_theta + k.yaw_sin2 * sin_theta * sin_theta + k.yaw_const;
 }
 
 inline PlantAccel plant_accel(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, double tau_l,
                               double tau_r, const SinCos& theta) {
   const double sn = theta.s, cs = theta.c;
-  const double psi_dot = plant_yaw_rate(p, k, s);
+  const double psi_dot = plant_yaw_rate(p, k.r_over_d, s);
   const double tau_sum = tau_l + tau_r;
   // [A, B cos; B cos, C] [phi''; th''] = [f1; f2]
   const double f1 = tau_sum + k.B * sn * (s.theta_dot * s.theta_dot + psi_dot * psi_dot);
@@ -121,7 +116,7 @@ inline PlantAccel plant_accel(const PlantParams& p, const PlantCoefficients& k, 
   const double phi_ddot = (f1 * k.C - m12 * f2) * inv_det;
   const double theta_ddot = (k.A * f2 - m12 * f1) * inv_det;
   // Yaw: d/dt(I_psi psi') = torque from the wheel forces; the wheels' spin inertia adds.
-  const double i_psi = k.yaw_cos2 * cs * cs + k.yaw_sin2 * sn * sn + k.yaw_const;  // plant_yaw_inertia
+  const double i_psi = plant_yaw_inertia(k, sn, cs);
   const double di_psi = 2 * k.I_tilt * sn * cs;
   // The COM sits l sin(th) ahead of the axle: yawing with forward speed v costs
   // m l sin(th) v psi' (the Chaplygin-sleigh coupling; the centrifugal force in f1 is its twin).
@@ -145,7 +140,7 @@ inline PlantState plant_derivative(const PlantParams& p, const PlantCoefficients
   PlantState d;
   d.x = v * psi.c;
   d.y = v * psi.s;
-  d.psi = plant_yaw_rate(p, k, s);
+  d.psi = plant_yaw_rate(p, k.r_over_d, s);
   d.theta = s.theta_dot;
   d.theta_dot = a.theta_ddot;
   d.alpha_l = s.alpha_dot_l;

@@ -175,9 +175,7 @@ void RobotPhysics::release(double pitch_rad) {
 }
 
 int64_t RobotPhysics::full_steps_lost(int wheel) const {
-  // Whole electrical cycles (4 full steps each) between the command and the rotor.
-  const double cycles = electrical_lag_rad(wheel) / 6.283185307179586;
-  return 4 * static_cast<int64_t>(std::llround(cycles));
+  return stepper_full_steps_of_lag(electrical_lag_rad(wheel));
 }
 
 }  // namespace magnav::sim

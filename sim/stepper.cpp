@@ -4,10 +4,6 @@
 
 namespace magnav::sim {
 
-namespace {
-constexpr double kTwoPi = 6.283185307179586;
-}  // namespace
-
 StepperAngleTable::StepperAngleTable(const StepperParams& p)
     : rad_per_step_(stepper_rad_per_step(p)),
       microsteps_(p.microsteps),
@@ -35,8 +31,7 @@ double stepper_torque_nm(const StepperParams& p, const StepperState& s, double a
 }
 
 int64_t stepper_full_steps_lost(const StepperParams& p, const StepperState& s, double alpha) {
-  const double cycles = (stepper_commanded_angle_rad(p, s) - alpha) * p.rotor_teeth / kTwoPi;
-  return 4 * static_cast<int64_t>(std::llround(cycles));
+  return stepper_full_steps_of_lag(stepper_electrical_lag_rad(p, s, alpha));
 }
 
 }  // namespace magnav::sim

@@ -54,6 +54,10 @@ double stepper_electrical_lag_rad(const StepperParams& p, const StepperState& s,
 // Full steps lost so far: how far the rotor sits from the commanded angle, in whole
 // electrical cycles (4 full steps each).
 int64_t stepper_full_steps_lost(const StepperParams& p, const StepperState& s, double alpha);
+// The same from the electrical lag N_r (theta_cmd - alpha) itself.
+inline int64_t stepper_full_steps_of_lag(double electrical_lag_rad) {
+  return 4 * static_cast<int64_t>(std::llround(electrical_lag_rad / 6.283185307179586));
+}
 
 // Called at every Runge-Kutta stage, hence defined here, inline.
 
@@ -68,11 +72,6 @@ inline double stepper_angle_of_steps_rad(const StepperParams& p, double steps) {
   if (p.microstep_error_full_steps == 0.0) return ideal;
   const double full_step_rad = 6.283185307179586 / static_cast<double>(p.full_steps_per_rev);
   return ideal + p.microstep_error_full_steps * full_step_rad * std::sin(6.283185307179586 * steps / p.microsteps);
-}
-
-// The commanded angle t seconds on at the current rate (the STEP pulses not yet issued).
-inline double stepper_commanded_angle_after_rad(const StepperParams& p, const StepperState& s, double t_s) {
-  return stepper_angle_of_steps_rad(p, std::floor(s.phase_steps + s.rate_sps * t_s));
 }
 
 // stepper_angle_of_steps_rad for whole step counts, without a sine per call: the microstep

@@ -83,18 +83,14 @@ int run_stream_replay(const uint32_t* words, std::size_t count, WriteText write,
     const uint64_t t_lo = hal.take(), t = t_lo | static_cast<uint64_t>(hal.take()) << 32;
     hal.set_time_us(t);
     if (op == kNavigationTick) {
-      if (tick_cost) tick_cost(1, true);
-      firmware.navigation_tick();
-      if (tick_cost) tick_cost(1, false);
+      timed_tick(tick_cost, 1, [&] { firmware.navigation_tick(); });
       continue;
     }
     if (op != kBalanceTick) {
       hal.fail("a tick was expected");
       break;
     }
-    if (tick_cost) tick_cost(0, true);
-    firmware.balance_tick();
-    if (tick_cost) tick_cost(0, false);
+    timed_tick(tick_cost, 0, [&] { firmware.balance_tick(); });
     const TelemetryRecord& r = hal.last_record();
     write_log_line(t, hal.rate(kLeft), hal.rate(kRight), r, hal.enabled(), write);
     ++ticks;

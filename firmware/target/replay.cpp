@@ -112,14 +112,10 @@ int run_replay(double seconds, WriteText write, void (*tick_cost)(int task, bool
     // Navigation first when both are due: its command reaches this balance tick.
     if (t % nav_us == 0) {
       hal.set_time_us(t);
-      if (tick_cost) tick_cost(1, true);
-      firmware.navigation_tick();
-      if (tick_cost) tick_cost(1, false);
+      timed_tick(tick_cost, 1, [&] { firmware.navigation_tick(); });
     }
     hal.set_time_us(t);
-    if (tick_cost) tick_cost(0, true);
-    firmware.balance_tick();
-    if (tick_cost) tick_cost(0, false);
+    timed_tick(tick_cost, 0, [&] { firmware.balance_tick(); });
     write_log_line(t, hal.rate(kLeft), hal.rate(kRight), hal.last_record(), hal.enabled(), write);
     ++ticks;
   }

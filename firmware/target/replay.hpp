@@ -63,6 +63,14 @@ class ReplayHal : public CommandKeepingHal {
 // (navigation) and true at the start, false at the end, for a cycle counter.
 int run_replay(double seconds, WriteText write, void (*tick_cost)(int task, bool start));
 
+// One task tick between the two calls of `cost` (may be null): start, then end.
+template <class Tick>
+void timed_tick(void (*cost)(int task, bool start), int task, Tick tick) {
+  if (cost) cost(task, true);
+  tick();
+  if (cost) cost(task, false);
+}
+
 // One log line: t_us, the two step rates, the record's steering, pitch and line estimate
 // (IEEE-754 hex), drivers on (0/1).
 void write_log_line(uint64_t t_us, float rate_left, float rate_right, const TelemetryRecord& r, bool enabled,
