@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include "core/huge_pages.hpp"
-
 namespace magnav::sim {
 
 namespace {
@@ -19,7 +17,8 @@ double round_to_four_decimals(double x) {
 
 TelemetryRecorder::TelemetryRecorder(std::size_t expected_rows) {
   for (std::string_view name : kTelemetryColumns) table_.add_column(name);
-  for (auto& c : table_.columns) reserve_with_huge_pages(c, expected_rows);
+  // Reserved, not populated: the reservation is for the time limit, a run uses a part.
+  for (auto& c : table_.columns) c.reserve(expected_rows);
 }
 
 void TelemetryRecorder::record(double t_s, const fw::TelemetryRecord& r, const Truth& truth, double steps_lost) {
