@@ -1,6 +1,6 @@
 # The robot's controller, built as it would be for the ESP32: no exceptions, no RTTI.
 # It depends on nothing but the C++ standard headers; params_json is the host-side loader.
-add_library(magnav_firmware
+set(MAGNAV_FIRMWARE_SOURCES
   balance_controller.cpp
   balance_task.cpp
   gyro_calibration.cpp
@@ -13,6 +13,7 @@ add_library(magnav_firmware
   safety.cpp
   text.cpp
 )
+add_library(magnav_firmware ${MAGNAV_FIRMWARE_SOURCES})
 target_include_directories(magnav_firmware PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(magnav_firmware PRIVATE -fno-exceptions -fno-rtti)
 magnav_warnings(magnav_firmware)
@@ -29,3 +30,22 @@ magnav_warnings(magnav_firmware_stream)
 add_executable(magnav_firmware_replay target/main_host.cpp)
 target_link_libraries(magnav_firmware_replay PRIVATE magnav_firmware_stream)
 magnav_warnings(magnav_firmware_replay)
+
+# The firmware as GCC for Arm builds it for the robot: a*b+c fused into one rounding (vfma),
+# here with x86-64's FMA instructions. scripts/target-check.sh shows that its replay equals
+# the Cortex-M4F's bit for bit, and then flies the paper runs closed loop with it
+# (magnav-fused-firmware, apps/magnav) to bound what fusing changes in a run. Needs a CPU
+# with FMA to run (the check skips that part without one).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(MAGNAV_FIRMWARE_FUSED ON CACHE INTERNAL "")
+  add_library(magnav_firmware_fused STATIC ${MAGNAV_FIRMWARE_SOURCES})
+  target_include_directories(magnav_firmware_fused PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_options(magnav_firmware_fused PRIVATE -fno-exceptions -fno-rtti -mfma -ffp-contract=fast)
+  magnav_warnings(magnav_firmware_fused)
+  add_executable(magnav_firmware_replay_fused target/main_host.cpp target/replay.cpp target/hal_stream.cpp)
+  target_compile_options(magnav_firmware_replay_fused PRIVATE -mfma -ffp-contract=fast)
+  target_link_libraries(magnav_firmware_replay_fused PRIVATE magnav_firmware_fused)
+  magnav_warnings(magnav_firmware_replay_fused)
+else()
+  set(MAGNAV_FIRMWARE_FUSED OFF CACHE INTERNAL "")
+endif()

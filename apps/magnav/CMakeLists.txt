@@ -28,3 +28,12 @@ if(MAGNAV_WITH_RENDER)
   # Built with magnav, so that the verbs it forwards always find it.
   add_dependencies(magnav magnav-render)
 endif()
+
+# `magnav` with the firmware built as it is for the robot (a*b+c fused, firmware/CMakeLists):
+# scripts/target-check.sh flies the paper runs closed loop with it beside `magnav`. The fused
+# objects come first and whole, so the linker never reaches the default firmware's.
+if(MAGNAV_FIRMWARE_FUSED)
+  add_executable(magnav-fused-firmware main.cpp)
+  target_link_libraries(magnav-fused-firmware PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,magnav_firmware_fused>" magnav_cli)
+  magnav_warnings(magnav-fused-firmware)
+endif()
