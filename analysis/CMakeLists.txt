@@ -9,5 +9,6 @@ add_library(magnav_analysis
   metrics.cpp
   report.cpp
 )
-target_link_libraries(magnav_analysis PUBLIC magnav_core)
+find_package(Threads REQUIRED)
+target_link_libraries(magnav_analysis PUBLIC magnav_core PRIVATE Threads::Threads)
 magnav_warnings(magnav_analysis)

@@ -9,15 +9,19 @@ RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, cons
   return compute_run_metrics(align_telemetry(log, track, options.align, source), track, options.metrics);
 }
 
-AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
+AlignedRun align_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
   // Only the columns the alignment reads: the others are skipped unparsed.
   TelemetryReadOptions read = TelemetryReadOptions::contract_only();
   const auto wanted = aligned_telemetry_columns();
   read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;
   const TelemetryTable log = read_telemetry_csv(path, read);
+  return align_telemetry(log, track, options.align, path);
+}
+
+AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
   AnalysedRun r;
-  r.aligned = align_telemetry(log, track, options.align, path);
+  r.aligned = align_telemetry_file(path, track, options);
   r.metrics = compute_run_metrics(r.aligned, track, options.metrics);
   return r;
 }

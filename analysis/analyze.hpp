@@ -24,7 +24,10 @@ struct AnalysedRun {
 
 RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, const AnalysisOptions& options,
                              const std::string& source);
-// Reads only the contract's columns (in any unit the suffixes name, after the renames).
+// Reads only the columns the alignment reads (in any unit the suffixes name, after the
+// renames) and aligns them with the track.
+AlignedRun align_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options);
+// The same, then the metrics.
 AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options);
 
 // "NEW=OLD" -> {NEW, OLD}; throws InputError naming --rename.

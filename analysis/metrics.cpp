@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <future>
 #include <map>
+#include <span>
 
 #include "core/format.hpp"
 #include "core/huge_pages.hpp"
@@ -112,12 +115,6 @@ struct SetLayout {
 struct Membership {
   std::vector<uint32_t> sets;
   std::vector<uint32_t> offset;
-  bool holds(std::size_t i, uint32_t set) const {
-    for (uint32_t m = offset[i]; m < offset[i + 1]; ++m) {
-      if (sets[m] == set) return true;
-    }
-    return false;
-  }
 };
 
 Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout& layout, const Track& track,
@@ -190,21 +187,29 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
     t_prev = run.t_s[i];
   }
 
-  // The per-sample spread of a set: its |e| gathered into the scratch buffer (one for all
-  // sets) from between its first and last member, and the spread about its mean.
+  // Each set's values gathered, in sample order, into one buffer (a segment a set, sized by
+  // the counts just taken), for the spread about the mean and the median of |e|: one pass
+  // over the samples for all sets, not one per set.
+  std::vector<std::size_t> seg_begin(layout.count() + 1, 0);
+  for (std::size_t j = 0; j < layout.count(); ++j) seg_begin[j + 1] = seg_begin[j] + acc[j].samples();
+  scratch.resize(seg_begin.back());
+  std::vector<std::size_t> cursor(seg_begin.begin(), seg_begin.end() - 1);
+  for (std::size_t i = 0; i < end; ++i) {
+    if (run.place[i] != Placement::on_track || !std::isfinite(e[i])) continue;
+    for (std::size_t k = member.offset[i]; k < member.offset[i + 1]; ++k) scratch[cursor[member.sets[k]]++] = e[i];
+  }
   const auto stats_of = [&](std::size_t j) {
     ErrorStats st = acc[j].result();
     if (st.samples == 0) return st;
     const double mean = acc[j].sample_mean();
+    const std::span<double> values(scratch.data() + seg_begin[j], seg_begin[j + 1] - seg_begin[j]);
     double sq = 0.0;
-    scratch.clear();
-    for (std::size_t i = first_i[j]; i <= last_i[j]; ++i) {
-      if (run.place[i] != Placement::on_track || !std::isfinite(e[i]) || !member.holds(i, static_cast<uint32_t>(j))) continue;
-      scratch.push_back(std::abs(e[i]));
-      sq += (e[i] - mean) * (e[i] - mean);
+    for (double& v : values) {
+      sq += (v - mean) * (v - mean);
+      v = std::abs(v);
     }
     st.std_mm = std::sqrt(sq / static_cast<double>(st.samples));
-    st.median_abs_mm = median_in_place(scratch);
+    st.median_abs_mm = median_in_place(values);
     return st;
   };
 
@@ -336,12 +341,18 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
     layout.laps = static_cast<std::size_t>(hi - lo + 1);
   }
   const Membership member = membership_of(run, end, layout, track, opt);
-  std::vector<double> scratch;
-  reserve_with_huge_pages(scratch, end);
-  r.primary = channel_metrics(run, run.e_mm, run.channel, end, max_s, layout, member, track, opt, scratch);
-  if (!run.other_channel.empty()) {
-    r.other = channel_metrics(run, run.e_other_mm, run.other_channel, end, max_s, layout, member, track, opt, scratch);
-  }
+  // The two channels are independent reads of the same samples: the second on its own
+  // thread, each with its own scratch (every membership a value at most). The future joins
+  // in its destructor, also if the first throws.
+  const auto channel = [&](const std::vector<double>& e, const std::string& name) {
+    std::vector<double> scratch;
+    reserve_with_huge_pages(scratch, member.sets.size());
+    return channel_metrics(run, e, name, end, max_s, layout, member, track, opt, scratch);
+  };
+  std::future<ChannelMetrics> other;
+  if (!run.other_channel.empty()) other = std::async(std::launch::async, channel, std::cref(run.e_other_mm), std::cref(run.other_channel));
+  r.primary = channel(run.e_mm, run.channel);
+  if (other.valid()) r.other = other.get();
   for (const LapMetrics& lap : r.primary.laps) r.laps_completed += lap.complete;
 
   if (!run.pitch_deg.empty() && end > 0) {

@@ -12,5 +12,6 @@ add_library(magnav_core
   track_json.cpp
 )
 target_include_directories(magnav_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
 magnav_warnings(magnav_core)

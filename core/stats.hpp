@@ -3,16 +3,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <vector>
 
 namespace magnav {
 
 // The median (the upper one for an even count), NAN for no samples; reorders `v`.
-inline double median_in_place(std::vector<double>& v) {
+inline double median_in_place(std::span<double> v) {
   if (v.empty()) return NAN;
   std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
   return v[v.size() / 2];
 }
+inline double median_in_place(std::vector<double>& v) { return median_in_place(std::span<double>(v)); }
 
 // The same of a copy.
 inline double median_of(std::vector<double> v) { return median_in_place(v); }

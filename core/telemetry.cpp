@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <future>
 #include <optional>
 
 #include "core/atomic_file.hpp"
@@ -85,7 +86,9 @@ bool is_missing_text(std::string_view raw) {
 
 class CsvParser {
  public:
-  CsvParser(std::string_view text, const std::string& source) : text_(text), source_(source) {}
+  // `lines_before`: the number of the line before the text's first (for a part of a file).
+  CsvParser(std::string_view text, const std::string& source, std::size_t lines_before = 0)
+      : text_(text), source_(source), line_no_(lines_before) {}
 
   [[noreturn]] void fail(std::size_t line, std::size_t col, const std::string& what) const {
     std::string where = source_ + ":" + std::to_string(line);
@@ -108,6 +111,14 @@ class CsvParser {
   }
 
   std::size_t line_no() const { return line_no_; }
+  std::size_t position() const { return pos_; }
+  const char* at() const { return text_.data() + pos_; }
+  const char* end() const { return text_.data() + text_.size(); }
+  // Past a line read without next_line, whose successor starts at `next`.
+  void skip_line_to(const char* next) {
+    pos_ = static_cast<std::size_t>(next - text_.data());
+    ++line_no_;
+  }
 
  private:
   std::string_view text_;
@@ -140,12 +151,20 @@ std::optional<double> parse_number(std::string_view field) {
   return v;
 }
 
+// m = m * 10^k + the k decimal digits at p; returns the first non-digit. Byte by byte: a
+// log's numbers are short (a few digits each side of the point), where eight-bytes-at-a-time
+// (SWAR) parsing measured slower here.
+inline const char* accumulate_digits(const char* p, const char* end, uint64_t& m, int& count) {
+  for (; p < end && static_cast<unsigned>(*p - '0') < 10; ++p, ++count) m = m * 10 + static_cast<unsigned>(*p - '0');
+  return p;
+}
+
 // The common case without from_chars: [+-]digits[.digits][(e|E)[+-]digits] with at most
 // 19 significant digits whose value fits in 53 bits and a decimal exponent within 22.
 // Then the mantissa and the power of ten are both exact doubles and one division or
 // multiplication is correctly rounded (Clinger's fast path): the same double as
 // from_chars. Returns the end of the number, or nullptr to ask for the general parser.
-const char* parse_plain_number(const char* p, const char* end, double& out) {
+inline const char* parse_plain_number(const char* p, const char* end, double& out) {
   static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   bool negative = false;
@@ -153,11 +172,11 @@ const char* parse_plain_number(const char* p, const char* end, double& out) {
   uint64_t m = 0;
   int digits = 0, exp10 = 0;
   const char* first = p;
-  for (; p < end && static_cast<unsigned>(*p - '0') < 10; ++p, ++digits) m = m * 10 + static_cast<unsigned>(*p - '0');
+  p = accumulate_digits(p, end, m, digits);
   bool any = p > first;
   if (p < end && *p == '.') {
     const char* frac = ++p;
-    for (; p < end && static_cast<unsigned>(*p - '0') < 10; ++p, ++digits) m = m * 10 + static_cast<unsigned>(*p - '0');
+    p = accumulate_digits(p, end, m, digits);
     exp10 -= static_cast<int>(p - frac);
     any = any || p > frac;
   }
@@ -192,6 +211,145 @@ void convert_units(TelemetryTable& t, const std::string& source) {
     t.names[static_cast<std::size_t>(i)] = std::string(contract);
     for (double& x : t.columns[static_cast<std::size_t>(i)]) x *= v.scale;
   }
+}
+
+// Which fields of a row are read and into which column: worked out from the header.
+struct RowPlan {
+  std::size_t n_fields = 0;
+  std::size_t t_field = 0;                      // the time's field, n_fields when there is none
+  std::vector<int> target;                      // field -> column, or -1 when not kept
+  std::vector<char> parsed;                     // whether a field is read at all (char: no bit proxies)
+  const std::vector<std::string>* names = nullptr;  // each field's column name, for messages
+};
+
+struct RowsParsed {
+  std::size_t last_line = 0;  // the number of the body's last line
+  double last_t = -INFINITY;  // the time of its last row
+};
+
+// The row at p when it is plain numbers separated by commas, as many as the plan's fields,
+// and ends in a newline: its values in row[] (the fields read), and the next line's start.
+// nullptr for anything else, with row[] undefined.
+const char* parse_plain_row(const RowPlan& plan, const char* p, const char* end, double* row) {
+  for (std::size_t f = 0; f < plan.n_fields; ++f) {
+    if (plan.parsed[f]) {
+      p = parse_plain_number(p, end, row[f]);
+      if (!p) return nullptr;
+    } else {
+      while (p < end && *p != ',' && *p != '\n') ++p;  // a column nobody reads: only its end
+    }
+    if (p == end) return nullptr;  // the text's last line: the general path checks it
+    const bool last = f + 1 == plan.n_fields;
+    if (*p == ',' && !last) {
+      ++p;
+      continue;
+    }
+    if (!last) return nullptr;
+    if (*p == '\r') ++p;
+    return p < end && *p == '\n' ? p + 1 : nullptr;
+  }
+  return nullptr;
+}
+
+// The rows of `body` (whole lines; line `lines_before` + 1 is its first) appended to
+// `columns` by the plan. `last_t`: the time before the body's first row. Throws InputError
+// naming the file, line and column of the first bad cell.
+RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t lines_before, double last_t,
+                      std::vector<std::vector<double>>& columns, const std::string& source) {
+  CsvParser csv(body, source, lines_before);
+  std::string_view line;
+  bool terminated = false;
+  const std::size_t n_fields = plan.n_fields, t_field = plan.t_field;
+  const std::vector<char>& parsed = plan.parsed;
+  // Fields are parsed into a row buffer and committed only once the count is right, so
+  // that a short row is reported as such, not as a parse error in a later column.
+  std::vector<double> row(n_fields);
+  std::vector<std::vector<double>*> into;  // the column of each read field, in field order
+  for (std::size_t f = 0; f < n_fields; ++f) {
+    if (plan.target[f] >= 0) into.push_back(&columns[static_cast<std::size_t>(plan.target[f])]);
+  }
+  // A field that is not a plain number: trimmed, then a NaN/empty cell of an optional column,
+  // a number from_chars reads, or an error naming the line, column and field.
+  const auto parse_other_cell = [&](std::string_view row_text, std::size_t start, std::size_t field) -> const char* {
+    const void* comma = std::memchr(row_text.data() + start, ',', row_text.size() - start);
+    const std::size_t end = comma ? static_cast<std::size_t>(static_cast<const char*>(comma) - row_text.data()) : row_text.size();
+    const std::string_view raw = trim(row_text.substr(start, end - start));
+    std::optional<double> v = parse_number(raw);
+    const std::string& name = (*plan.names)[field];
+    // An optional column's empty or NaN cell: a value the robot did not log then.
+    if (field != t_field && is_missing_text(raw)) v = NAN;
+    if (!v || std::isinf(*v) || (field == t_field && std::isnan(*v))) {
+      const std::size_t count = static_cast<std::size_t>(std::count(row_text.begin(), row_text.end(), ',')) + 1;
+      if (count != n_fields) return nullptr;  // the count error says more
+      if (!v) {
+        csv.fail(csv.line_no(), start + 1,
+                 (raw.empty() ? std::string("empty field") : "non-numeric value '" + std::string(raw) + "'") +
+                     " in column '" + name + "'");
+      }
+      csv.fail(csv.line_no(), start + 1, "non-finite value '" + std::string(raw) + "' in column '" + name + "'");
+    }
+    row[field] = *v;
+    return row_text.data() + end;
+  };
+  const auto commit_row = [&] {
+    std::size_t k = 0;
+    for (std::size_t f = 0; f < n_fields; ++f) {
+      if (plan.target[f] >= 0) into[k++]->push_back(row[f]);
+    }
+  };
+  for (;;) {
+    // Nearly every row: plain numbers, the right count, time not going back, a newline at
+    // its end; read in one pass that finds the line's end as it goes. Anything else (a
+    // comment, a blank or trimmed cell, a NaN, an error) is the general path's, below.
+    if (const char* next = parse_plain_row(plan, csv.at(), csv.end(), row.data())) {
+      if (t_field >= n_fields || row[t_field] >= last_t) {
+        if (t_field < n_fields) last_t = row[t_field];
+        csv.skip_line_to(next);
+        commit_row();
+        continue;
+      }
+    }
+    if (!csv.next_line(line, terminated)) break;
+    if (line.empty() || line.front() == '#' || trim(line).empty()) continue;
+    const char* p = line.data();
+    const char* const line_end = p + line.size();
+    std::size_t field = 0;
+    for (;; ++field) {
+      if (field < n_fields && parsed[field]) {
+        // A plain number that ends at a comma or the line's end needs no search and no trim.
+        const char* after = parse_plain_number(p, line_end, row[field]);
+        if (!after || (after != line_end && *after != ',')) {
+          after = parse_other_cell(line, static_cast<std::size_t>(p - line.data()), field);
+          if (!after) break;  // a short row: reported below
+        }
+        if (field == t_field) {
+          if (row[field] < last_t) {
+            csv.fail(csv.line_no(), static_cast<std::size_t>(p - line.data()) + 1,
+                     "time goes backwards (t_s " + std::string(p, after) + " after an earlier, larger value)");
+          }
+          last_t = row[field];
+        }
+        p = after;
+      } else {
+        while (p < line_end && *p != ',') ++p;  // a column nobody reads: only its end is needed
+      }
+      if (p == line_end) {
+        ++field;
+        break;
+      }
+      ++p;  // past the comma
+    }
+    const std::size_t count = field;
+    if (count != n_fields) {
+      if (!terminated && count < n_fields) {
+        csv.fail(csv.line_no(), 0, "truncated last line (" + std::to_string(count) + " of " +
+                                       std::to_string(n_fields) + " fields)");
+      }
+      csv.fail(csv.line_no(), 0, "expected " + std::to_string(n_fields) + " fields, got " + std::to_string(count));
+    }
+    commit_row();
+  }
+  return {csv.line_no(), last_t};
 }
 
 }  // namespace
@@ -255,63 +413,48 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   for (std::size_t i = 0; i < n_fields; ++i) {
     if (target[i] >= 0) reserve_with_huge_pages(table.columns[static_cast<std::size_t>(target[i])], expected_rows);
   }
-  const std::size_t t_field =
+  RowPlan plan;
+  plan.n_fields = n_fields;
+  plan.t_field =
       static_cast<std::size_t>(std::find_if(table.names.begin(), table.names.end(), is_time_column) - table.names.begin());
-  double last_t = -INFINITY;
+  plan.target = target;
+  plan.names = &table.names;
+  for (std::size_t f = 0; f < n_fields; ++f) plan.parsed.push_back(target[f] >= 0 || f == plan.t_field);
 
-  // Fields are parsed into a row buffer and committed only once the count is right, so
-  // that a short row is reported as such, not as a parse error in a later column.
-  std::vector<double> row(n_fields);
-  while (csv.next_line(line, terminated)) {
-    if (line.empty() || line.front() == '#' || trim(line).empty()) continue;
-    std::size_t field = 0, start = 0;
-    const char* const line_end = line.data() + line.size();
-    for (;;) {
-      const char* begin = line.data() + start;
-      // A plain number that ends at a comma or the line's end needs no search and no trim.
-      double fast = 0.0;
-      const char* after = parse_plain_number(begin, line_end, fast);
-      const bool plain = after && (after == line_end || *after == ',');
-      const void* comma = plain ? (after == line_end ? nullptr : after) : std::memchr(begin, ',', line.size() - start);
-      std::size_t end = comma ? static_cast<std::size_t>(static_cast<const char*>(comma) - line.data()) : line.size();
-      if (field < n_fields && (target[field] >= 0 || field == t_field)) {
-        const std::string_view raw = plain ? line.substr(start, end - start) : trim(line.substr(start, end - start));
-        std::optional<double> v = plain ? std::optional<double>(fast) : parse_number(raw);
-        const std::string& name = table.names[field];
-        // An optional column's empty or NaN cell: a value the robot did not log then.
-        if (!plain && field != t_field && is_missing_text(raw)) v = NAN;
-        if (!v || std::isinf(*v) || (field == t_field && std::isnan(*v))) {
-          std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-          if (count != n_fields) break;  // the count error below says more
-          if (!v) {
-            csv.fail(csv.line_no(), start + 1,
-                     (raw.empty() ? std::string("empty field") : "non-numeric value '" + std::string(raw) + "'") +
-                         " in column '" + name + "'");
-          }
-          csv.fail(csv.line_no(), start + 1, "non-finite value '" + std::string(raw) + "' in column '" + name + "'");
-        }
-        if (field == t_field) {
-          if (*v < last_t) {
-            csv.fail(csv.line_no(), start + 1, "time goes backwards (t_s " + std::string(raw) + " after an earlier, larger value)");
-          }
-          last_t = *v;
-        }
-        row[field] = *v;
-      }
-      ++field;
-      if (!comma) break;
-      start = end + 1;
+  // A big log is parsed in two halves at once, split at a line's end. An error in the second
+  // half is reported only after the first has parsed cleanly (the first error in the file
+  // wins), by parsing the second half again knowing its first line's number and the time
+  // before it: errors are rare, so that costs nothing in the common case.
+  const std::string_view body = text.substr(csv.position());
+  constexpr std::size_t kSplitBytes = std::size_t{8} << 20;
+  const std::size_t split = body.size() >= kSplitBytes ? body.find('\n', body.size() / 2) : std::string_view::npos;
+  if (split == std::string_view::npos || split + 1 >= body.size()) {
+    parse_rows(plan, body, header_line, -INFINITY, table.columns, source);
+  } else {
+    const std::string_view first = body.substr(0, split + 1), second = body.substr(split + 1);
+    std::vector<std::vector<double>> tail(table.columns.size());
+    const std::size_t tail_rows = estimate_rows(second);
+    for (std::size_t i = 0; i < n_fields; ++i) {
+      if (target[i] >= 0) reserve_with_huge_pages(tail[static_cast<std::size_t>(target[i])], tail_rows);
     }
-    const std::size_t count = field;
-    if (count != n_fields) {
-      if (!terminated && count < n_fields) {
-        csv.fail(csv.line_no(), 0, "truncated last line (" + std::to_string(count) + " of " +
-                                       std::to_string(n_fields) + " fields)");
+    // The future joins in its destructor, also when the first half throws.
+    std::future<bool> tail_ok = std::async(std::launch::async, [&] {
+      try {
+        parse_rows(plan, second, 0, -INFINITY, tail, source);
+        return true;
+      } catch (const InputError&) {
+        return false;
       }
-      csv.fail(csv.line_no(), 0, "expected " + std::to_string(n_fields) + " fields, got " + std::to_string(count));
+    });
+    const RowsParsed head = parse_rows(plan, first, header_line, -INFINITY, table.columns, source);
+    const bool ok = tail_ok.get();
+    const std::vector<double>* tail_t = plan.t_field < n_fields ? &tail[static_cast<std::size_t>(target[plan.t_field])] : nullptr;
+    if (!ok || (tail_t && !tail_t->empty() && tail_t->front() < head.last_t)) {
+      for (auto& c : tail) c.clear();
+      parse_rows(plan, second, head.last_line, head.last_t, tail, source);  // throws where it should
     }
-    for (std::size_t f = 0; f < n_fields; ++f) {
-      if (target[f] >= 0) table.columns[static_cast<std::size_t>(target[f])].push_back(row[f]);
+    for (std::size_t i = 0; i < table.columns.size(); ++i) {
+      table.columns[i].insert(table.columns[i].end(), tail[i].begin(), tail[i].end());
     }
   }
 
@@ -381,15 +524,13 @@ char* write_four_decimals(char* dst, double v) {
   return dst + (frac % 10 ? 4 : frac % 100 ? 3 : frac % 1000 ? 2 : 1);
 }
 
-// v at dst in at most 32 bytes: four decimals when it has them, else the shortest
-// round-trip form.
+}  // namespace
+
 char* write_csv_number(char* dst, double v) {
   if (char* e = write_four_decimals(dst, v)) return e;
   auto [end, ec] = std::to_chars(dst, dst + 32, v);
   return ec == std::errc() ? end : dst;
 }
-
-}  // namespace
 
 void append_csv_number(std::string& out, double v) {
   char buf[32];

@@ -83,6 +83,8 @@ TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOp
 
 // Shortest decimal text that reads back to the same double, so write -> read is exact.
 void append_csv_number(std::string& out, double v);
+// The same text at dst, in at most 32 bytes; returns its end.
+char* write_csv_number(char* dst, double v);
 std::string format_telemetry_csv(const TelemetryTable& table);
 // Atomic: the file appears complete or not at all.
 void write_telemetry_csv(const std::string& path, const TelemetryTable& table);

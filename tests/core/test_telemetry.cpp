@@ -77,17 +77,23 @@ TEST(Telemetry, FastNumberPathAgreesWithFromChars) {
     std::snprintf(buf, sizeof buf, "%.*e", static_cast<int>(rng() % 18), v);
     spellings.emplace_back(buf);
   }
-  std::string csv = "t_s,e_true_mm\n";
-  for (const std::string& s : spellings) csv += "0," + s + "\n";
-  const TelemetryTable t = parse_telemetry_csv(csv, "numbers.csv");
-  const auto& e = *t.column("e_true_mm");
-  ASSERT_EQ(e.size(), spellings.size());
-  for (std::size_t i = 0; i < spellings.size(); ++i) {
-    std::string_view sv = spellings[i];
-    if (sv.front() == '+') sv.remove_prefix(1);
-    double want = 0;
-    std::from_chars(sv.data(), sv.data() + sv.size(), want);
-    EXPECT_EQ(std::bit_cast<uint64_t>(e[i]), std::bit_cast<uint64_t>(want)) << spellings[i];
+  // Last on its line and inside it, followed by another field.
+  for (const char* after : {"", ",12345678.12345678"}) {
+    std::string csv = std::string("t_s,e_true_mm") + (*after ? ",pitch_deg" : "") + "\n";
+    for (const std::string& s : spellings) csv += "0," + s + after + "\n";
+    const TelemetryTable t = parse_telemetry_csv(csv, "numbers.csv");
+    const auto& e = *t.column("e_true_mm");
+    ASSERT_EQ(e.size(), spellings.size());
+    for (std::size_t i = 0; i < spellings.size(); ++i) {
+      std::string_view sv = spellings[i];
+      if (sv.front() == '+') sv.remove_prefix(1);
+      double want = 0;
+      std::from_chars(sv.data(), sv.data() + sv.size(), want);
+      EXPECT_EQ(std::bit_cast<uint64_t>(e[i]), std::bit_cast<uint64_t>(want)) << spellings[i] << " followed by '" << after << "'";
+    }
+    if (*after) {
+      EXPECT_EQ(t.column("pitch_deg")->back(), 12345678.12345678);
+    }
   }
 }
 
@@ -172,6 +178,55 @@ TEST(Telemetry, EachBadInputNamesFileLineAndColumn) {
 }
 
 // A robot's own log: its units by suffix, its names mapped, its gaps left empty.
+// A log over the size parsed in two halves at once: the same columns as row by row, and
+// each error named at its own line wherever the split falls, the file's first error first.
+TEST(Telemetry, BigLogParsedInHalvesGivesTheRowsAndTheErrorsOfOneParse) {
+  constexpr int kRows = 400000;  // about 9 MB: over the split size
+  std::vector<std::string> lines = {"t_s,e_true_mm,skipped,x_mm"};
+  for (int i = 0; i < kRows; ++i) {
+    lines.push_back(std::to_string(i) + "." + std::to_string(i % 7) + "," + (i % 2 ? "-" : "") + std::to_string(i % 1000) + ".25,abc," +
+                    std::to_string(i % 13));
+  }
+  const auto join = [](const std::vector<std::string>& ls) {
+    std::string out;
+    for (const std::string& l : ls) out += l + "\n";
+    return out;
+  };
+  const std::string text = join(lines);
+  ASSERT_GT(text.size(), std::size_t{8} << 20);
+  const TelemetryReadOptions contract = TelemetryReadOptions::contract_only();  // "skipped" is skipped
+  const TelemetryTable t = parse_telemetry_csv(text, "log.csv", contract);
+  ASSERT_EQ(t.rows(), static_cast<std::size_t>(kRows));
+  const auto& ts = *t.column("t_s");
+  const auto& e = *t.column("e_true_mm");
+  const auto& x = *t.column("x_mm");
+  for (int i = 0; i < kRows; i += 997) {
+    EXPECT_EQ(ts[static_cast<std::size_t>(i)], i + (i % 7) / 10.0) << i;
+    EXPECT_EQ(e[static_cast<std::size_t>(i)], (i % 2 ? -1 : 1) * (i % 1000 + 0.25)) << i;
+    EXPECT_EQ(x[static_cast<std::size_t>(i)], i % 13) << i;
+  }
+  EXPECT_EQ(x.back(), (kRows - 1) % 13);
+
+  // A bad cell late in the file (the second half): its own line and column.
+  std::vector<std::string> bad = lines;
+  bad[380000] = "380000.0,oops,abc,1";
+  EXPECT_NE(parse_error(join(bad), contract).find("log.csv:380001:10: non-numeric value 'oops' in column 'e_true_mm'"), std::string::npos)
+      << parse_error(join(bad), contract);
+  // One early and one late: the early one.
+  bad[1000] = "999.9,1,abc";
+  EXPECT_NE(parse_error(join(bad), contract).find("log.csv:1001: expected 4 fields, got 3"), std::string::npos) << parse_error(join(bad), contract);
+  // Time going backwards at every line of the middle's neighbourhood: wherever the split
+  // falls, the first line that goes back is named.
+  int middle = 0;  // the line holding the text's middle byte, where a split would fall
+  for (std::size_t bytes = 0; bytes < text.size() / 2; ++middle) bytes += lines[static_cast<std::size_t>(middle)].size() + 1;
+  for (int at = middle - 3; at <= middle + 3; ++at) {
+    std::vector<std::string> back = lines;
+    back[static_cast<std::size_t>(at)] = "1.0,0,abc,0";
+    const std::string err = parse_error(join(back), contract);
+    EXPECT_NE(err.find("log.csv:" + std::to_string(at + 1) + ":1: time goes backwards"), std::string::npos) << err;
+  }
+}
+
 TEST(Telemetry, UnitsBySuffixRenamesAndMissingCells) {
   const std::string text = "time_ms,odom_x,y_m,heading_deg,pitch_rad,e_est_mm\n1000,0.5,-0.25,90,0.1,\n1020,0.6,,180,0.2,NaN\n";
   TelemetryReadOptions o;
