@@ -341,18 +341,27 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
     layout.laps = static_cast<std::size_t>(hi - lo + 1);
   }
   const Membership member = membership_of(run, end, layout, track, opt);
-  // The two channels are independent reads of the same samples: the second on its own
-  // thread, each with its own scratch (every membership a value at most). The future joins
-  // in its destructor, also if the first throws.
+  // The two channels are independent reads of the same samples: for a long log the second
+  // on its own thread (a short one is done before a thread would start), each with its own
+  // scratch (every membership a value at most). The future joins in its destructor, also if
+  // the first throws.
+  constexpr std::size_t kThreadSamples = 100000;
   const auto channel = [&](const std::vector<double>& e, const std::string& name) {
     std::vector<double> scratch;
     reserve_with_huge_pages(scratch, member.sets.size());
     return channel_metrics(run, e, name, end, max_s, layout, member, track, opt, scratch);
   };
   std::future<ChannelMetrics> other;
-  if (!run.other_channel.empty()) other = std::async(std::launch::async, channel, std::cref(run.e_other_mm), std::cref(run.other_channel));
+  const bool threaded = end >= kThreadSamples;
+  if (!run.other_channel.empty() && threaded) {
+    other = std::async(std::launch::async, channel, std::cref(run.e_other_mm), std::cref(run.other_channel));
+  }
   r.primary = channel(run.e_mm, run.channel);
-  if (other.valid()) r.other = other.get();
+  if (other.valid()) {
+    r.other = other.get();
+  } else if (!run.other_channel.empty()) {
+    r.other = channel(run.e_other_mm, run.other_channel);
+  }
   for (const LapMetrics& lap : r.primary.laps) r.laps_completed += lap.complete;
 
   if (!run.pitch_deg.empty() && end > 0) {
