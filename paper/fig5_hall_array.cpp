@@ -52,7 +52,8 @@ void draw_fig5_hall_array(Canvas& c, const Fig5Data& d) {
   Plot top(c, {left, st.font_px * 1.6, W - left - right, H * 0.40}, st);
   double vmin = 1e9, vmax = -1e9;
   for (const auto& ch : d.volts) for (double v : ch) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
-  top.set_limits(-30, 30, vmin - 0.01, vmax + 0.02);
+  // Headroom above the peaks for the legend: it lists every channel.
+  top.set_limits(-30, 30, vmin - 0.01, vmax + (vmax - vmin) * 0.75);
   const Rgb colors[] = {palette::blue, palette::orange, palette::green, palette::red, palette::purple, palette::brown,
                         palette::grey, palette::black};
   for (std::size_t i = 0; i < d.volts.size(); ++i) {
@@ -61,9 +62,9 @@ void draw_fig5_hall_array(Canvas& c, const Fig5Data& d) {
   top.axes("", "SS49E output (V)", "(a) " + capitalised_count(static_cast<int>(d.volts.size())) + " Hall voltages vs lateral offset of the strip");
   top.legend();
   Plot bottom(c, {left, H * 0.40 + st.font_px * 4.4, W - left - right, H * 0.60 - st.font_px * 7.6}, st);
-  bottom.set_limits(-30, 30, -25, 25);
+  bottom.set_limits(-30, 30, -25, 30);  // headroom for the legend
   bottom.line({-30, 30}, {-30, 30}, palette::grey, "true offset", 0.7, true);
-  bottom.line(d.offset_mm, d.estimate_calibrated_mm, palette::blue, "E_pos, calibrated (null and gain per sensor)");
+  bottom.line(d.offset_mm, d.estimate_calibrated_mm, palette::blue, "E_pos, calibrated per sensor (null, gain)");
   bottom.line(d.offset_mm, d.estimate_raw_mm, palette::red, "E_pos as printed (raw volts)");
   bottom.axes("line offset under the array (mm, + left)", "E_pos (mm)", "(b) Weighted-average position");
   bottom.legend(Corner::top_left);

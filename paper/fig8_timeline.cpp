@@ -28,7 +28,9 @@ void draw_fig8_timeline(Canvas& c, const sim::Trace& dual, const sim::Trace& sin
       if (b < 0 || a > span_ms) continue;
       const double row = rows - s.core - 1;
       const Rgb col = s.task == sim::TaskId::balance ? palette::blue : palette::orange;
-      c.rect({p.px(std::max(0.0, a)), p.py(row + 0.8), p.px(std::min(span_ms, b)) - p.px(std::max(0.0, a)), p.py(row + 0.2) - p.py(row + 0.8)}, col, 0.9);
+      const cv::Rect2d box{p.px(std::max(0.0, a)), p.py(row + 0.8), p.px(std::min(span_ms, b)) - p.px(std::max(0.0, a)),
+                           p.py(row + 0.2) - p.py(row + 0.8)};
+      p.draw_in(Layer::data, [box, col](Canvas& cv) { cv.rect(box, col, 0.9); });
     }
     for (const sim::QueueEvent& e : tr.queue) {
       const double t = static_cast<double>(e.t_us - start) / 1000.0;
@@ -36,7 +38,8 @@ void draw_fig8_timeline(Canvas& c, const sim::Trace& dual, const sim::Trace& sin
       const double row = e.send ? rows - (rows > 1 ? 2 : 1) : rows - 1;
       const double y = e.send ? p.py(row + 0.1) : p.py(row + 0.9);
       const double s = st.small_px * 0.35;
-      c.fill_polygon({{p.px(t) - s, y - s}, {p.px(t) + s, y - s}, {p.px(t), y + s}}, e.send ? palette::red : palette::green);
+      const std::vector<cv::Point2d> tri = {{p.px(t) - s, y - s}, {p.px(t) + s, y - s}, {p.px(t), y + s}};
+      p.draw_in(Layer::data, [tri, send = e.send](Canvas& cv) { cv.fill_polygon(tri, send ? palette::red : palette::green); });
     }
     p.axes("time (ms)", "", title);
   };

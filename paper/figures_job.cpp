@@ -77,20 +77,20 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
   log("figures: rendering");
   const std::string fig = job.out + "/figures";
   const Fig5Data fig5 = fig5_data(mag_sc);
-  render::write_figure(fig, "fig5", 1050, 1300, font, [&](render::Canvas& c) { draw_fig5_hall_array(c, fig5); });
-  render::write_figure(fig, "fig6", 1050, 900, font, [&](render::Canvas& c) { draw_fig6_track(c, mag_sc.track); });
+  render::write_figure(fig, "fig5", 1050, 1300, font, [&](render::Canvas& c) { draw_fig5_hall_array(c, fig5); }, log);
+  render::write_figure(fig, "fig6", 1050, 900, font, [&](render::Canvas& c) { draw_fig6_track(c, mag_sc.track); }, log);
   const TimelineRates rates{mag_sc.robot.firmware.balance.rate_hz, mag_sc.robot.firmware.steering.rate_hz};
-  render::write_figure(fig, "fig8", 2150, 1000, font, [&](render::Canvas& c) { draw_fig8_timeline(c, mag.run.trace, single.trace, rates); });
+  render::write_figure(fig, "fig8", 2150, 1000, font, [&](render::Canvas& c) { draw_fig8_timeline(c, mag.run.trace, single.trace, rates); }, log);
   const Filmstrip ir_frames = render::render_filmstrip(*gl, playback_of(ir.scenario, ir.run.telemetry, ir.aligned),
                                                        filmstrip_s(kIrFilmstripS, ir.scored.metrics), 420);
-  render::write_figure(fig, "fig9", 2150, 1400, font, [&](render::Canvas& c) { draw_run_figure(c, ir, ir_frames, true, kErrorAxisMm); });
+  render::write_figure(fig, "fig9", 2150, 1400, font, [&](render::Canvas& c) { draw_run_figure(c, ir, ir_frames, true, kErrorAxisMm); }, log);
   const Filmstrip mag_frames = render::render_filmstrip(*gl, playback_of(mag.scenario, mag.run.telemetry, mag.aligned),
                                                         filmstrip_s(kMagneticFilmstripS, mag.scored.metrics), 420);
-  render::write_figure(fig, "fig10", 2150, 1400, font, [&](render::Canvas& c) { draw_run_figure(c, mag, mag_frames, false, kErrorAxisMm); });
+  render::write_figure(fig, "fig10", 2150, 1400, font, [&](render::Canvas& c) { draw_run_figure(c, mag, mag_frames, false, kErrorAxisMm); }, log);
   render::write_figure(fig, "trajectories", 1050, 1000, font, [&](render::Canvas& c) {
     draw_trajectories(c, mag_sc.track, {&ir, &mag}, {"IR", "magnetic"});
-  });
-  render::write_figure(fig, "table1", 2150, 860, font, [&](render::Canvas& c) { draw_table(c, table); });
+  }, log);
+  render::write_figure(fig, "table1", 2150, 860, font, [&](render::Canvas& c) { draw_table(c, table); }, log);
   log("figures: wrote " + fig);
 
   if (job.videos) {

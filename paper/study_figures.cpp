@@ -77,7 +77,7 @@ std::vector<std::string> run_studies_job(const StudiesJob& job, const Log& log) 
                      experiments::scheduling_study, experiments::tune_study}) {
     const StudyResult s = study(o);
     const std::string dir = job.out + "/" + s.folder;
-    render::write_figure(dir, s.folder, 1050, 1300, font, [&](render::Canvas& c) { draw_study(c, s); });
+    render::write_figure(dir, s.folder, 1050, 1300, font, [&](render::Canvas& c) { draw_study(c, s); }, log);
     write_file_atomically(dir + "/summary.md", s.summary_md);
     for (const auto& [name, contents] : s.files) write_file_atomically(dir + "/" + name, contents);
     summaries.push_back(s.summary_md);

@@ -15,8 +15,8 @@ void draw_trajectories(Canvas& c, const Track& t, const std::vector<const PaperR
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
   for (const Vec2& q : track_polyline(t, 20)) x0 = std::min(x0, q.x_mm), x1 = std::max(x1, q.x_mm), y0 = std::min(y0, q.y_mm), y1 = std::max(y1, q.y_mm);
   set_equal_aspect_limits(p, x0 - 150, x1 + 250, y0 - 150, y1 + 250);
-  draw_light_zones(p, c, t);
-  draw_track_line(p, c, t, {170, 170, 170}, std::max(2.0, t.line_width_mm * (p.px(1) - p.px(0))));
+  draw_light_zones(p, t);
+  draw_track_line(p, t, {170, 170, 170}, std::max(2.0, t.line_width_mm * (p.px(1) - p.px(0))));
   const Rgb cols[] = {palette::orange, palette::blue, palette::green, palette::red};
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto* sx = runs[k]->run.telemetry.column(TelemetryColumn::sx_mm);

@@ -36,9 +36,9 @@ std::string run_validate_job(const ValidateJob& job, const Log& log) {
   write_file_atomically(job.out + "/validation.json", experiments::validation_to_json(spec, r).dump(2) + "\n");
   write_file_atomically(job.out + "/validation.md", md);
   write_file_atomically(job.out + "/samples.csv", experiments::validation_samples_csv(spec, r));
-  render::write_figure(job.out, "validation-bands", 1800, 1100, font, [&](render::Canvas& c) { draw_validation_bands(c, r); });
+  render::write_figure(job.out, "validation-bands", 1800, 1100, font, [&](render::Canvas& c) { draw_validation_bands(c, r); }, log);
   render::write_figure(job.out, "validation-sensitivity", 2000, 1700, font,
-                       [&](render::Canvas& c) { draw_validation_sensitivity(c, spec, r); });
+                       [&](render::Canvas& c) { draw_validation_sensitivity(c, spec, r); }, log);
   log("validate: wrote " + job.out);
   return md;
 }

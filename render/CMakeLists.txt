@@ -9,6 +9,7 @@ add_library(magnav_render
   figure_file.cpp
   filmstrip.cpp
   gl_api.cpp
+  label_layout.cpp
   offscreen_gl.cpp
   plot.cpp
   scene.cpp

@@ -49,10 +49,17 @@ class Canvas {
   double text_width(const std::string& s, double size_px, bool bold = false) const { return font_->text_width(s, size_px, bold); }
   void rect(const cv::Rect2d& r, Rgb c, double alpha = 1.0);
   void rect_outline(const cv::Rect2d& r, Rgb c, double width_px);
+  // What a drawing could not lay out cleanly (a label with no place clear of the data),
+  // one line each, for the job to report and the tests to refuse.
+  void note_layout_issue(std::string what) { layout_issues_.push_back(std::move(what)); }
+  const std::vector<std::string>& layout_issues() const { return layout_issues_; }
 
  protected:
   explicit Canvas(std::shared_ptr<Font> font) : font_(std::move(font)) {}
   std::shared_ptr<Font> font_;
+
+ private:
+  std::vector<std::string> layout_issues_;
 };
 
 class RasterCanvas : public Canvas {

@@ -10,7 +10,9 @@
 
 namespace magnav::render {
 
+// `warn` hears each layout issue of the drawing (Canvas::layout_issues) as
+// "layout: NAME: ...".
 void write_figure(const std::string& dir, const std::string& name, int w, int h, const std::shared_ptr<Font>& font,
-                  const std::function<void(Canvas&)>& draw);
+                  const std::function<void(Canvas&)>& draw, const std::function<void(const std::string&)>& warn = {});
 
 }  // namespace magnav::render

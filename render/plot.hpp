@@ -2,12 +2,20 @@
 // ticks, axis labels, lines, steps, shaded spans, reference lines, annotations, a legend.
 // Sizes are in pixels of the output; PlotStyle::for_width picks print sizes for a figure
 // of that many pixels at 300 dpi.
+// Calls record; finish() (or the destructor) draws, layer by layer whatever the order of
+// the calls: shading, grid, reference lines, data, the frame and its ticks, labels, the
+// legend. Labels are placed last, each at the first of its candidate places clear of the
+// data, the other labels and the legend (label_layout.hpp); one with no clear place is
+// noted on the canvas (Canvas::layout_issues).
 #pragma once
 
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/canvas.hpp"
+#include "render/label_layout.hpp"
 
 namespace magnav::render {
 
@@ -28,9 +36,16 @@ inline Rgb cycle(int i) {
 
 enum class Corner { top_right, top_left, bottom_right, bottom_left };
 
+enum class Layer { shading, grid, reference, data, frame, labels, legend };
+
 class Plot {
  public:
   Plot(Canvas& canvas, cv::Rect2d frame, PlotStyle style);
+  ~Plot();
+  Plot(const Plot&) = delete;
+  Plot& operator=(const Plot&) = delete;
+  // Draws what was recorded; later calls record nothing more.
+  void finish();
   void set_limits(double x0, double x1, double y0, double y1);
   double px(double x) const;
   double py(double y) const;
@@ -41,11 +56,20 @@ class Plot {
             double width_scale = 1.0, bool dashed = false);
   void step(const std::vector<double>& xs, const std::vector<double>& ys, Rgb c, const std::string& label = "");
   void shade_x(double x0, double x1, Rgb c, double alpha, const std::string& label = "");
-  // `text_row` moves the label down by whole lines, to keep neighbours apart.
+  // The label goes at the top, right of the line (else left), `text_row` lines down at
+  // first, lower where that is taken.
   void vline(double x, Rgb c, const std::string& text = "", bool dashed = true, double text_row = 0);
   void hline(double y, Rgb c, bool dashed = true);
   void marker(double x, double y, Rgb c, const std::string& text = "");
+  // A label written at a pixel anchor (on its baseline), or as near it as is clear of the
+  // data and the other labels.
+  void label_near(cv::Point2d anchor, const std::string& text, Rgb c, Align a = Align::left);
+  // In `corner`, or the first other corner (then halfway up a side) clear of the data.
   void legend(Corner corner = Corner::top_right);
+  // A drawing of the caller's, in pixels (px/py), drawn in `layer` among the plot's own.
+  void draw_in(Layer layer, std::function<void(Canvas&)> draw);
+  // A data line drawn that way (or by hand): the labels keep clear of it too.
+  void note_data_line(const std::vector<cv::Point2d>& pts) { layout_.add_line(pts); }
   void set_y_ticks(const std::vector<double>& ticks, const std::vector<std::string>& labels);
   // Explicit x ticks (e.g. decades on a log10 axis).
   void set_x_ticks(const std::vector<double>& ticks, const std::vector<std::string>& labels);
@@ -59,9 +83,31 @@ class Plot {
     Rgb color;
     bool patch;
   };
+  // A label's candidate places, in order of preference; `leader_from` draws a thin line
+  // from a marker to a label placed away from it.
+  struct PendingLabel {
+    std::string text;
+    Rgb color{};
+    std::vector<LabelBox> boxes;
+    std::vector<cv::Point2d> anchors;
+    std::vector<Align> aligns;
+    bool has_leader = false;
+    cv::Point2d leader_from;
+    std::size_t near_candidates = 1;  // candidates this close need no leader
+  };
+  void record(Layer layer, std::function<void()> draw) { ops_.emplace_back(layer, std::move(draw)); }
+  void add_label_candidate(PendingLabel& l, cv::Point2d anchor, Align a) const;
+  void draw_label(const PendingLabel& l);
+  void place_legend();
   Canvas& c_;
   cv::Rect2d frame_;
   PlotStyle s_;
+  std::vector<std::pair<Layer, std::function<void()>>> ops_;
+  std::vector<PendingLabel> labels_;
+  LabelLayout layout_;
+  bool finished_ = false;
+  bool want_legend_ = false;
+  Corner legend_corner_ = Corner::top_right;
   double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
   std::vector<Entry> legend_;
   std::vector<double> y_ticks_, x_ticks_;

@@ -58,6 +58,11 @@ if(MAGNAV_WITH_RENDER)
   add_test(NAME Render.ThroughEglSurfaceless COMMAND magnav_render_tests)
   set_tests_properties(Render.ThroughEglSurfaceless PROPERTIES ENVIRONMENT "MAGNAV_GL_PROVIDER=egl" LABELS render)
 
+  # The main job's figures (small): no label left across the data or another label.
+  add_test(NAME Render.BundledFiguresHaveNoLabelOverTheDataOrAnotherLabel
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/render/bundled_figures_layout.sh $<TARGET_FILE:magnav>)
+  set_tests_properties(Render.BundledFiguresHaveNoLabelOverTheDataOrAnotherLabel PROPERTIES LABELS render TIMEOUT 300)
+
   # The model's own regression: the main job's outputs, byte for byte (tests/golden).
   add_test(NAME Regression.OutputsMatchTheRecordedHashes COMMAND ${PROJECT_SOURCE_DIR}/tests/golden/check.sh $<TARGET_FILE:magnav>)
   set_tests_properties(Regression.OutputsMatchTheRecordedHashes PROPERTIES LABELS cli)

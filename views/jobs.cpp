@@ -72,12 +72,12 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
         if (log) log(job.logs[i] + ": no " + figure + " figure: " + why);
         continue;
       }
-      render::write_figure(written.dirs[i], figure, w, h, font, [&](render::Canvas& c) { draw(figure, c, written.track, {runs[i]}); });
+      render::write_figure(written.dirs[i], figure, w, h, font, [&](render::Canvas& c) { draw(figure, c, written.track, {runs[i]}); }, log);
       drawable.push_back(runs[i]);
     }
     if (drawable.size() > 1) {
       render::write_figure(job.out, std::string("comparison-") + figure, w, h, font,
-                           [&](render::Canvas& c) { draw(figure, c, written.track, drawable); });
+                           [&](render::Canvas& c) { draw(figure, c, written.track, drawable); }, log);
     }
   }
   return written;

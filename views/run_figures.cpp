@@ -175,7 +175,7 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
   }
   set_equal_aspect_limits(p, x0 - 80, x1 + 80, y0 - 80, y1 + 80);
   p.axes("x (mm)", "y (mm)");
-  draw_light_zones(p, c, track);
+  draw_light_zones(p, track);
   const double mm = p.px(1) - p.px(0);
   // Regions as coloured bands along the line, named beside their middle (one side, then
   // the other, so that overlapping regions keep their names apart).
@@ -187,15 +187,15 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
       band.emplace_back(p.px(q.x_mm), p.py(q.y_mm));
     }
     const Rgb col = region_color(reg.kind);
-    c.polyline(band, {static_cast<uint8_t>(255 - (255 - col.r) / 3), static_cast<uint8_t>(255 - (255 - col.g) / 3),
-                      static_cast<uint8_t>(255 - (255 - col.b) / 3)},
-               std::max(6.0, 5 * track.line_width_mm * mm));
+    const Rgb pale{static_cast<uint8_t>(255 - (255 - col.r) / 3), static_cast<uint8_t>(255 - (255 - col.g) / 3),
+                   static_cast<uint8_t>(255 - (255 - col.b) / 3)};
+    p.draw_in(Layer::shading, [band, pale, w = std::max(6.0, 5 * track.line_width_mm * mm)](Canvas& cv) { cv.polyline(band, pale, w); });
     const Pose2 mid = track_pose_at(track, 0.5 * (reg.s_start_mm + reg.s_end_mm));
     const double side = ri % 2 == 0 ? 1.0 : -1.0;
     const Vec2 at = mid.position + side * (4 * track.line_width_mm + 25) * left_normal(mid.heading_rad);
-    c.text({p.px(at.x_mm), p.py(at.y_mm)}, reg.name, st.small_px, palette::black, Align::center);
+    p.label_near({p.px(at.x_mm), p.py(at.y_mm)}, reg.name, palette::black, Align::center);
   }
-  draw_track_line(p, c, track, {150, 150, 150}, std::max(2.0, track.line_width_mm * mm));
+  draw_track_line(p, track, {150, 150, 150}, std::max(2.0, track.line_width_mm * mm));
   double emax = 1.0;
   for (const RunSeries& r : runs) emax = std::max(emax, max_abs(r.aligned->e_mm, scored_end(*r.aligned, *r.metrics)));
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -215,7 +215,10 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
       std::vector<cv::Point2d> run_pts;
       int band = -1;
       const auto flush = [&]() {
-        if (run_pts.size() > 1) c.polyline(run_pts, viridis((band + 0.5) / 48.0), width);
+        if (run_pts.size() > 1) {
+          p.note_data_line(run_pts);
+          p.draw_in(Layer::data, [pts = run_pts, col = viridis((band + 0.5) / 48.0), width](Canvas& cv) { cv.polyline(pts, col, width); });
+        }
         run_pts.clear();
       };
       for (std::size_t i = 0; i < end; ++i) {

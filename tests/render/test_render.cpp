@@ -11,6 +11,7 @@
 #include "render/canvas.hpp"
 #include "render/filmstrip.hpp"
 #include "render/playback.hpp"
+#include "render/label_layout.hpp"
 #include "render/plot.hpp"
 #include "render/scene.hpp"
 #include "render/video.hpp"
@@ -120,6 +121,7 @@ TEST(Plot, DataLandsOnThePixelsTheAxesPredict) {
   EXPECT_DOUBLE_EQ(p.py(-5), 450);
   EXPECT_DOUBLE_EQ(p.py(5), 50);
   p.line({2, 8}, {1, 1}, palette::red);
+  p.finish();
   const cv::Vec3b on = c.mat().at<cv::Vec3b>(static_cast<int>(p.py(1)), static_cast<int>(p.px(5)));
   EXPECT_GT(on[2], 180);
   EXPECT_LT(on[1], 100);
@@ -129,6 +131,74 @@ TEST(Plot, DataLandsOnThePixelsTheAxesPredict) {
   EXPECT_DOUBLE_EQ(ticks.front(), 0);
   EXPECT_DOUBLE_EQ(ticks[1], 500);
   EXPECT_EQ(format_tick(-2.0, 1.0), "\u22122");
+}
+
+// Layers, not call order: a curve lying on a grid value is drawn over the grid line, also
+// when the axes are asked for after it, and the shading is under both.
+TEST(Plot, TheGridAndShadingLieUnderTheDataWhateverTheOrderOfTheCalls) {
+  auto font = Font::load_default();
+  RasterCanvas c(800, 600, font);
+  Plot p(c, {100, 50, 600, 400}, PlotStyle::for_width(800));
+  p.set_limits(0, 10, -5, 5);
+  p.line({1, 9}, {0, 0}, palette::red);  // on the y = 0 grid line
+  p.axes("x", "y");
+  p.shade_x(4, 6, palette::blue, 0.5);
+  p.finish();
+  const cv::Vec3b on = c.mat().at<cv::Vec3b>(static_cast<int>(std::lround(p.py(0))), static_cast<int>(p.px(5)));
+  EXPECT_GT(on[2], 190);  // red, not the grid's grey nor the shading's blue
+  EXPECT_LT(on[1], 80);
+  EXPECT_LT(on[0], 80);
+  const cv::Vec3b shaded = c.mat().at<cv::Vec3b>(static_cast<int>(p.py(3)), static_cast<int>(p.px(5)));
+  EXPECT_GT(shaded[0], shaded[2] + 40);  // blue-ish where there is only shading
+}
+
+TEST(LabelLayout, ASegmentCrossesABoxOnlyWhereItPassesThroughIt) {
+  const LabelBox b{10, 10, 20, 20};
+  EXPECT_TRUE(segment_crosses_box({0, 15}, {30, 15}, b));   // straight through
+  EXPECT_TRUE(segment_crosses_box({15, 15}, {16, 16}, b));  // inside
+  EXPECT_TRUE(segment_crosses_box({5, 5}, {25, 25}, b));    // the diagonal
+  EXPECT_FALSE(segment_crosses_box({0, 0}, {30, 5}, b));    // above it
+  EXPECT_FALSE(segment_crosses_box({0, 25}, {25, 40}, b));  // past a corner
+  EXPECT_FALSE(segment_crosses_box({0, 15}, {9, 15}, b));   // stops short
+}
+
+TEST(LabelLayout, TheFirstClearCandidateIsTakenAndAClaimedPlaceIsNotGivenTwice) {
+  LabelLayout layout({0, 0, 100, 100}, 1.0);
+  layout.add_line({{0, 50}, {100, 50}});
+  bool clear = false;
+  // The first candidate sits on the line, the second is clear.
+  EXPECT_EQ(layout.place({{10, 45, 40, 55}, {10, 20, 40, 30}}, clear), 1u);
+  EXPECT_TRUE(clear);
+  // The same place again is taken now: the next clear one.
+  EXPECT_EQ(layout.place({{10, 20, 40, 30}, {60, 20, 90, 30}}, clear), 1u);
+  EXPECT_TRUE(clear);
+  // Nothing clear: the least bad (one past the frame's edge, not on the line and a taken
+  // place), reported.
+  EXPECT_EQ(layout.place({{10, 25, 40, 55}, {95, 70, 120, 80}}, clear), 1u);
+  EXPECT_FALSE(clear);
+}
+
+// A marker's label whose first place would cross a curve moves clear of it; a label with
+// nowhere clear to go is noted on the canvas.
+TEST(Plot, LabelsKeepOffTheDataOrAreReported) {
+  auto font = Font::load_default();
+  RasterCanvas c(800, 600, font);
+  {
+    Plot p(c, {100, 50, 600, 400}, PlotStyle::for_width(800));
+    p.set_limits(0, 10, -5, 5);
+    p.line({0, 10}, {0.3, 0.3}, palette::blue);  // just above the marker: where its label goes first
+    p.marker(5, 0, palette::red, "overshoot 9.3 mm");
+  }
+  EXPECT_TRUE(c.layout_issues().empty());
+  RasterCanvas crowded(800, 600, font);
+  {
+    Plot p(crowded, {100, 50, 600, 400}, PlotStyle::for_width(800));
+    p.set_limits(0, 10, -5, 5);
+    for (double y = -5; y <= 5; y += 0.25) p.line({0, 10}, {y, y}, palette::blue);
+    p.marker(5, 0, palette::red, "nowhere to go");
+  }
+  ASSERT_EQ(crowded.layout_issues().size(), 1u);
+  EXPECT_NE(crowded.layout_issues()[0].find("nowhere to go"), std::string::npos);
 }
 
 // Minimal well-formedness: every tag closes in order, attributes are quoted.
@@ -159,13 +229,20 @@ TEST(Plot, SvgIsXmlWithOnePathPerSeries) {
   p.line({0, 5, 10}, {0, 1, 0}, palette::blue, "a");
   p.line({0, 5, 10}, {1, 2, 1}, palette::red, "b");
   p.line({0, NAN, 10}, {1, 2, 1}, palette::red);  // a gap: no segment, no path
+  p.finish();
   const std::string s = svg.str();
   std::size_t after = 0;
   for (std::size_t i = 0; (i = s.find("<path", i)) != std::string::npos; ++i) ++after;
   EXPECT_EQ(after - before, 2u);
-  p.axes("x & y", "<label>");
-  EXPECT_TRUE(well_formed_xml(svg.str()));
-  EXPECT_NE(svg.str().find("x &amp; y"), std::string::npos);
+  p.axes("x & y", "<label>");  // after finish(): records nothing
+  EXPECT_EQ(svg.str(), s);
+  SvgCanvas svg2(800, 600, font);
+  Plot p2(svg2, {100, 50, 600, 400}, PlotStyle::for_width(800));
+  p2.set_limits(0, 10, -5, 5);
+  p2.axes("x & y", "<label>");
+  p2.finish();
+  EXPECT_TRUE(well_formed_xml(svg2.str()));
+  EXPECT_NE(svg2.str().find("x &amp; y"), std::string::npos);
   EXPECT_FALSE(well_formed_xml("<svg><g></svg>"));
 }
 
