@@ -105,6 +105,24 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
                                                });
       log(format("figures: %s, %d frames, %s", res.path.c_str(), res.frames, res.codec.c_str()));
     }
+    // The paper's comparison in one video: IR and magnetic side by side on one clock, each
+    // run held on its last frame once it has ended, under how it ended.
+    auto pgl = render::OffscreenGl::create(job.video_width / 2, job.video_height);
+    std::vector<render::RunPlayback> plays;
+    std::vector<render::ComparisonPanel> panels;
+    for (const PaperRun* r : {&ir, &mag}) plays.push_back(playback_of(r->scenario, r->run.telemetry, r->aligned));
+    for (std::size_t k = 0; k < plays.size(); ++k) {
+      const RunMetrics& m = (k == 0 ? ir : mag).scored.metrics;
+      const std::string banner = m.status == RunStatus::completed ? std::string()
+                                 : format("%s at %.0f mm", m.status == RunStatus::fell ? "fell" : "track lost", m.distance_mm);
+      panels.push_back({&plays[k], banner});
+    }
+    render::VideoOptions vo;
+    vo.width = job.video_width / 2 * 2, vo.height = job.video_height, vo.fps = job.fps;
+    const auto res = render::write_comparison_video(*pgl, panels, job.out + "/videos/paper-comparison.mp4", vo, [&](int d, int t) {
+      if (d == t || d % std::max(1, t / 10) == 0) log(format("video paper-comparison: %d/%d frames", d, t));
+    });
+    log(format("figures: %s, %d frames, %s", res.path.c_str(), res.frames, res.codec.c_str()));
   }
   return table_to_markdown(table);
 }

@@ -1,11 +1,14 @@
 #include "core/format.hpp"
 #include "render/video.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
+#include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "render/plot.hpp"
@@ -21,84 +24,190 @@ struct Codec {
   const char* extension;
 };
 
+// The file being written: opened with the first codec FFmpeg has, frames checked for size,
+// read back and counted before it is renamed into place; removed if abandoned.
+class VideoFile {
+ public:
+  VideoFile(const std::string& path, double fps, cv::Size size) : size_(size) {
+    const std::filesystem::path target(path);
+    if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
+    const Codec codecs[] = {{"avc1", "H.264 (avc1)", ".mp4"}, {"mp4v", "MPEG-4 (mp4v)", ".mp4"}, {"MJPG", "Motion-JPEG (MJPG)", ".avi"}};
+    for (const Codec& c : codecs) {
+      std::filesystem::path out = target;
+      out.replace_extension(c.extension);
+      tmp_ = out.string() + ".part" + c.extension;  // the container follows the extension
+      writer_.open(tmp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]), fps, size);
+      if (writer_.isOpened()) {
+        result_.path = out.string();
+        result_.codec = c.name;
+        return;
+      }
+      std::filesystem::remove(tmp_);
+    }
+    throw std::runtime_error(path + ": no video codec available (H.264, MPEG-4 or MJPG through FFmpeg)");
+  }
+  ~VideoFile() {
+    if (!done_) {
+      writer_.release();
+      std::error_code ec;
+      std::filesystem::remove(tmp_, ec);
+    }
+  }
+  VideoFile(const VideoFile&) = delete;
+  VideoFile& operator=(const VideoFile&) = delete;
+
+  void write(const cv::Mat& frame) {
+    if (frame.cols != size_.width || frame.rows != size_.height || frame.type() != CV_8UC3) {
+      throw std::runtime_error("frame of the wrong size");
+    }
+    writer_.write(frame);
+    result_.frames++;
+  }
+
+  VideoResult finish() {
+    writer_.release();
+    cv::VideoCapture check(tmp_, cv::CAP_FFMPEG);
+    int counted = 0;
+    for (cv::Mat m; check.read(m); ++counted) {
+      if (m.cols != size_.width || m.rows != size_.height) throw std::runtime_error(tmp_ + ": a frame reads back at the wrong size");
+    }
+    if (counted != result_.frames) {
+      throw std::runtime_error(tmp_ + ": wrote " + std::to_string(result_.frames) + " frames, read back " + std::to_string(counted));
+    }
+    std::filesystem::rename(tmp_, result_.path);
+    done_ = true;
+    return result_;
+  }
+
+ private:
+  cv::Size size_;
+  cv::VideoWriter writer_;
+  VideoResult result_;
+  std::string tmp_;
+  bool done_ = false;
+};
+
+// One run replayed frame by frame: its scene from the chase (or top) camera at the sample
+// in force at each time, the path so far, and the HUD over it.
+class RunPanel {
+ public:
+  RunPanel(OffscreenGl& gl, const RunPlayback& run, bool chase, std::shared_ptr<Font> font)
+      : run_(run), scene_(gl, run.track, run.magnetic_strip), w_(gl.width()), h_(gl.height()), chase_(chase),
+        top_(top_camera(run.track, w_, h_)), font_(std::move(font)) {
+    if (run.poses.empty() || run.sensor_mm.size() != run.poses.size() || run.t_s.size() != run.poses.size()) {
+      throw std::runtime_error("the run has no pose to render");
+    }
+  }
+  double end_s() const { return run_.t_s.back(); }
+
+  cv::Mat frame_at(double now) {
+    while (row_ + 1 < run_.poses.size() && run_.t_s[row_ + 1] <= now) {
+      ++row_;
+      if (row_ % 4 == 0) trail_.push_back(run_.sensor_mm[row_]);
+    }
+    const RobotPose& pose = run_.poses[row_];
+    cv::Mat frame = scene_.render(chase_ ? chase_camera(pose, w_, h_) : top_, pose, run_.look, trail_);
+    draw_hud(frame, now);
+    return frame;
+  }
+
+ private:
+  // The HUD, drawn with the same raster canvas as the figures.
+  void draw_hud(cv::Mat& frame, double now) const {
+    RasterCanvas raster(frame, font_);
+    Canvas& hud = raster;
+    const double px = static_cast<double>(h_) / 24.0 * std::min(1.0, 1.6 * w_ / h_ / (16.0 / 9.0));
+    const double s = row_ < run_.s_mm.size() ? run_.s_mm[row_] : 0.0;
+    const double w = static_cast<double>(w_), h = static_cast<double>(h_);
+    hud.rect({0, 0, w, px * 3.2}, {255, 255, 255}, 0.75);
+    const double err = row_ < run_.error_mm.size() ? run_.error_mm[row_] : 0.0;
+    hud.text({px * 0.5, px * 1.25}, run_.name, px, palette::black, Align::left, false, true);
+    hud.text({px * 0.5, px * 2.65},
+             format("t = %.2f s", now) + (std::isfinite(err) ? format("   error %+.1f mm", err) : std::string("   off the line")), px,
+             palette::black, Align::left);
+    hud.text({w - px * 0.5, px * 2.65}, format("%.0f", s) + format(" / %.0f mm", run_.track.length_mm), px, palette::black,
+             Align::right);
+    const double frac = std::clamp(s / run_.track.length_mm, 0.0, 1.0);
+    hud.rect({0, h - px * 0.5, w * frac, px * 0.5}, palette::blue);
+  }
+
+  const RunPlayback& run_;
+  SceneRenderer scene_;
+  int w_, h_;
+  bool chase_;
+  Camera top_;
+  std::shared_ptr<Font> font_;
+  std::vector<Vec2> trail_;
+  std::size_t row_ = 0;
+};
+
+int frame_count(double end_s, const VideoOptions& o) {
+  const double end_t = o.max_seconds > 0 ? std::min(end_s, o.max_seconds) : end_s;
+  return std::max(1, static_cast<int>(std::floor(end_t * o.fps)) + 1);
+}
+
+// A banner across a frozen panel: its text on a red band at mid-height.
+void draw_banner(cv::Mat& frame, const std::string& text, const std::shared_ptr<Font>& font) {
+  RasterCanvas raster(frame, font);
+  Canvas& c = raster;
+  const double w = frame.cols, h = frame.rows, px = h / 16.0;
+  c.rect({0, h / 2 - px * 1.1, w, px * 1.9}, palette::red, 0.85);
+  c.text({w / 2, h / 2 + px * 0.35}, text, px, {255, 255, 255}, Align::center, false, true);
+}
+
 }  // namespace
 
 VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& r, const std::string& path, const VideoOptions& o,
                             const std::function<void(int, int)>& progress) {
   if (gl.width() != o.width || gl.height() != o.height) throw std::runtime_error("video size differs from the GL context");
-  const auto& poses = r.poses;
-  const auto& t = r.t_s;
   // Checked before the file is opened: a refused run leaves nothing behind.
-  if (poses.empty() || r.sensor_mm.size() != poses.size() || t.size() != poses.size()) {
-    throw std::runtime_error("the run has no pose to render");
-  }
-  const std::filesystem::path target(path);
-  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-  const Codec codecs[] = {{"avc1", "H.264 (avc1)", ".mp4"}, {"mp4v", "MPEG-4 (mp4v)", ".mp4"}, {"MJPG", "Motion-JPEG (MJPG)", ".avi"}};
-  cv::VideoWriter writer;
-  VideoResult result;
-  std::string tmp;
-  for (const Codec& c : codecs) {
-    std::filesystem::path out = target;
-    out.replace_extension(c.extension);
-    tmp = out.string() + ".part" + c.extension;  // the container follows the extension
-    writer.open(tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]), o.fps,
-                {o.width, o.height});
-    if (writer.isOpened()) {
-      result.path = out.string();
-      result.codec = c.name;
-      break;
-    }
-    std::filesystem::remove(tmp);
-  }
-  if (!writer.isOpened()) throw std::runtime_error(path + ": no video codec available (H.264, MPEG-4 or MJPG through FFmpeg)");
-
-  SceneRenderer scene(gl, r.track, r.magnetic_strip);
-  const double end_t = o.max_seconds > 0 ? std::min(t.back(), o.max_seconds) : t.back();
-  const int frames = std::max(1, static_cast<int>(std::floor(end_t * o.fps)) + 1);
-  const Camera top = top_camera(r.track, o.width, o.height);
-  auto font = Font::load_default();
-  std::vector<Vec2> trail;
-  std::size_t row = 0;
+  RunPanel panel(gl, r, o.chase, Font::load_default());
+  VideoFile file(path, o.fps, {o.width, o.height});
+  const int frames = frame_count(panel.end_s(), o);
   for (int f = 0; f < frames; ++f) {
-    const double now = f / o.fps;
-    while (row + 1 < poses.size() && t[row + 1] <= now) {
-      ++row;
-      if (row % 4 == 0) trail.push_back(r.sensor_mm[row]);
-    }
-    const RobotPose& pose = poses[row];
-    cv::Mat frame = scene.render(o.chase ? chase_camera(pose, o.width, o.height) : top, pose, r.look, trail);
-    // The HUD, drawn with the same raster canvas as the figures.
-    RasterCanvas raster(frame, font);
-    Canvas& hud = raster;
-    const double px = static_cast<double>(o.height) / 24.0;
-    const double s = row < r.s_mm.size() ? r.s_mm[row] : 0.0;
-    const double w = static_cast<double>(o.width), h = static_cast<double>(o.height);
-    hud.rect({0, 0, w, px * 1.8}, {255, 255, 255}, 0.75);
-    const double err = row < r.error_mm.size() ? r.error_mm[row] : 0.0;
-    hud.text({px * 0.5, px * 1.25},
-             r.name + format("   t = %.2f s", now) + (std::isfinite(err) ? format("   error %+.1f mm", err) : std::string("   off the line")),
-             px, palette::black, Align::left);
-    const double frac = std::clamp(s / r.track.length_mm, 0.0, 1.0);
-    hud.rect({0, h - px * 0.5, w * frac, px * 0.5}, palette::blue);
-    hud.text({w - px * 0.5, px * 1.25}, format("%.0f", s) + format(" / %.0f mm", r.track.length_mm), px, palette::black, Align::right);
-    const cv::Mat& out = raster.mat();
-    if (out.cols != o.width || out.rows != o.height || out.type() != CV_8UC3) throw std::runtime_error("frame of the wrong size");
-    writer.write(out);
-    result.frames++;
+    file.write(panel.frame_at(f / o.fps));
     if (progress) progress(f + 1, frames);
   }
-  writer.release();
-  cv::VideoCapture check(tmp, cv::CAP_FFMPEG);
-  int counted = 0;
-  for (cv::Mat m; check.read(m); ++counted) {
-    if (m.cols != o.width || m.rows != o.height) throw std::runtime_error(tmp + ": a frame reads back at the wrong size");
+  return file.finish();
+}
+
+VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<ComparisonPanel>& panels, const std::string& path,
+                                   const VideoOptions& o, const std::function<void(int, int)>& progress) {
+  const int n = static_cast<int>(panels.size());
+  if (n == 0) throw std::runtime_error(path + ": no run to compare");
+  if (gl.width() * n != o.width || gl.height() != o.height) throw std::runtime_error("the GL context is not one panel's size");
+  auto font = Font::load_default();
+  std::vector<std::unique_ptr<RunPanel>> players;
+  double end_s = 0.0;
+  for (const ComparisonPanel& p : panels) {
+    if (!p.run) throw std::runtime_error(path + ": a panel without a run");
+    players.push_back(std::make_unique<RunPanel>(gl, *p.run, o.chase, font));
+    end_s = std::max(end_s, players.back()->end_s());
   }
-  if (counted != result.frames) {
-    throw std::runtime_error(tmp + ": wrote " + std::to_string(result.frames) + " frames, read back " + std::to_string(counted));
+  VideoFile file(path, o.fps, {o.width, o.height});
+  const int frames = frame_count(end_s, o);
+  std::vector<cv::Mat> frozen(panels.size());  // each ended run's last frame, bannered
+  std::vector<cv::Mat> row(panels.size());
+  for (int f = 0; f < frames; ++f) {
+    const double now = f / o.fps;
+    for (std::size_t k = 0; k < panels.size(); ++k) {
+      if (!frozen[k].empty()) {
+        row[k] = frozen[k];
+        continue;
+      }
+      row[k] = players[k]->frame_at(now);
+      if (now >= players[k]->end_s()) {
+        frozen[k] = row[k].clone();
+        if (!panels[k].end_banner.empty()) draw_banner(frozen[k], panels[k].end_banner, font);
+        row[k] = frozen[k];
+      }
+    }
+    cv::Mat frame;
+    cv::hconcat(row, frame);
+    file.write(frame);
+    if (progress) progress(f + 1, frames);
   }
-  std::filesystem::rename(tmp, result.path);
-  return result;
+  return file.finish();
 }
 
 }  // namespace magnav::render

@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "render/offscreen_gl.hpp"
 #include "render/playback.hpp"
@@ -29,5 +30,18 @@ struct VideoResult {
 // Throws std::runtime_error when no codec opens or the written file does not read back.
 VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& run, const std::string& path, const VideoOptions& options,
                             const std::function<void(int, int)>& progress);
+
+// One run of a comparison, and what is written across it once it has ended ("" for
+// nothing: it just stays on its last frame).
+struct ComparisonPanel {
+  const RunPlayback* run = nullptr;
+  std::string end_banner;
+};
+
+// Runs side by side, synchronised on time, each with its own HUD, as long as the longest;
+// a run that has ended stays on its last frame under its banner. `options` gives the whole
+// frame; `gl` must be one panel's size (width / panels x height).
+VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<ComparisonPanel>& panels, const std::string& path,
+                                   const VideoOptions& options, const std::function<void(int, int)>& progress);
 
 }  // namespace magnav::render

@@ -5,6 +5,7 @@
 #include <stack>
 
 #include <gtest/gtest.h>
+#include <opencv2/videoio.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/track_json.hpp"
@@ -281,6 +282,36 @@ TEST(Video, AShortVideoHasExactlyTheFramesAndSizeAskedFor) {
 }
 
 // A refused run leaves nothing behind: the check comes before the file is opened.
+// Two runs side by side on one clock: as long as the longer; the shorter held on its last
+// frame under its banner (red across its middle) once it has ended, while the other moves.
+TEST(Video, AComparisonRunsAsLongAsTheLongerRunAndHoldsTheShorterUnderItsBanner) {
+  const RunPlayback longer = straight_run(1.2), shorter = straight_run(0.5);
+  test::TempDir dir;
+  auto ctx = OffscreenGl::create(160, 120);
+  VideoOptions o;
+  o.width = 320, o.height = 120, o.fps = 10;
+  const VideoResult v = write_comparison_video(*ctx, {{&shorter, "track lost"}, {&longer, ""}}, dir.file("c.mp4"), o, {});
+  const int want = static_cast<int>(std::floor(longer.t_s.back() * o.fps)) + 1;  // the longer run's, at 10 frames/s
+  EXPECT_EQ(v.frames, want);
+  cv::VideoCapture cap(v.path, cv::CAP_FFMPEG);
+  std::vector<cv::Mat> frames;
+  for (cv::Mat m; cap.read(m);) frames.push_back(m.clone());
+  ASSERT_EQ(static_cast<int>(frames.size()), want);
+  const std::size_t last = frames.size() - 1;
+  ASSERT_EQ(frames[0].cols, 320);
+  const auto half = [](const cv::Mat& m, int k) { return m(cv::Rect(k * 160, 0, 160, 120)); };
+  const auto change = [&](int k, std::size_t a, std::size_t b) { return cv::norm(half(frames[a], k), half(frames[b], k), cv::NORM_L1) / (160.0 * 120 * 3); };
+  EXPECT_LT(change(0, 8, last), 2.0);  // held (up to the codec's noise)
+  EXPECT_GT(change(1, 8, last), 2.0 * change(0, 8, last) + 0.5);  // still driving
+  const cv::Vec3b banner = half(frames[last], 0).at<cv::Vec3b>(60, 10);
+  EXPECT_GT(banner[2], 150);
+  EXPECT_LT(banner[1], 110);
+  // A context of the wrong size is refused before any file is made.
+  auto wrong = OffscreenGl::create(320, 120);
+  EXPECT_THROW(write_comparison_video(*wrong, {{&shorter, ""}, {&longer, ""}}, dir.file("d.mp4"), o, {}), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("d.mp4")));
+}
+
 TEST(Video, ARunWithoutPosesIsRefusedAndLeavesNoFile) {
   RunPlayback r = straight_run(0.5);
   r.poses.clear();
