@@ -176,7 +176,9 @@ Camera chase_camera(const RobotPose& pose, int w, int h) {
   const float c = static_cast<float>(std::cos(pose.heading_rad)), s = static_cast<float>(std::sin(pose.heading_rad));
   const Vec3f robot{static_cast<float>(pose.x_mm), static_cast<float>(pose.y_mm), 60.0f};
   Camera cam;
-  cam.view = look_at(robot + Vec3f{-420 * c, -420 * s, 330}, robot + Vec3f{160 * c, 160 * s, -40}, {0, 0, 1});
+  // High behind the robot, looking down past it: the robot sits in the lower part of the
+  // frame and the track ahead (to ~500 mm) above it, not hidden by its body.
+  cam.view = look_at(robot + Vec3f{-260 * c, -260 * s, 780}, robot + Vec3f{400 * c, 400 * s, -60}, {0, 0, 1});
   const float fov = static_cast<float>(50.0 * kPi / 180.0), aspect = static_cast<float>(w) / static_cast<float>(h), n = 20.0f, f = 8000.0f;
   const float t = 1.0f / std::tan(fov / 2);
   cam.projection << t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, -(f + n) / (f - n), -2 * f * n / (f - n), 0, 0, -1, 0;

@@ -112,6 +112,29 @@ TEST(Render, TheTrajectoryOverlayLiesOnTheProjectedPath) {
   EXPECT_GE(red, 14);  // all 16 samples but for anti-aliasing at most two
 }
 
+// The chase view looks down past the robot: the floor 200-450 mm ahead is in the frame
+// and above the top of the robot's body (the battery's top front edge, 184 mm up, 70 mm
+// ahead of the axle), so the body hides none of it; the robot itself is in the frame.
+TEST(Render, TheChaseViewShowsTheTrackAheadOverTheRobot) {
+  for (double heading : {0.0, 1.0, -2.5}) {
+    RobotPose pose;
+    pose.x_mm = 300, pose.y_mm = -200, pose.heading_rad = heading;
+    const Camera cam = chase_camera(pose, 960, 540);
+    const Eigen::Vector3f ahead_dir{static_cast<float>(std::cos(heading)), static_cast<float>(std::sin(heading)), 0.0f};
+    const Eigen::Vector3f axle{300.0f, -200.0f, 0.0f};
+    const cv::Point2f body_top = cam.project(axle + 70.0f * ahead_dir + Eigen::Vector3f{0, 0, 184}, 960, 540);
+    EXPECT_GT(body_top.y, 0.0f);
+    EXPECT_LT(body_top.y, 540.0f);
+    for (float d : {200.0f, 300.0f, 400.0f, 450.0f}) {
+      const cv::Point2f q = cam.project(axle + d * ahead_dir, 960, 540);
+      EXPECT_GT(q.x, 0.0f) << d;
+      EXPECT_LT(q.x, 960.0f) << d;
+      EXPECT_GT(q.y, 0.0f) << d;
+      EXPECT_LT(q.y, body_top.y) << d << " mm ahead is hidden behind the body";
+    }
+  }
+}
+
 TEST(Plot, DataLandsOnThePixelsTheAxesPredict) {
   auto font = Font::load_default();
   RasterCanvas c(800, 600, font);
