@@ -104,6 +104,12 @@ class RunPanel {
     while (row_ + 1 < run_.poses.size() && run_.t_s[row_ + 1] <= now) {
       ++row_;
       if (row_ % 4 == 0) trail_.push_back(run_.sensor_mm[row_]);
+      // The error so far, for the inset: a gap where the sample is off the line.
+      const double e = row_ < run_.error_mm.size() ? run_.error_mm[row_] : NAN;
+      const double s = row_ < run_.s_mm.size() ? run_.s_mm[row_] : NAN;
+      inset_s_.push_back(s);
+      inset_e_.push_back(e);
+      if (std::isfinite(e)) inset_max_ = std::max(inset_max_, std::abs(e));
     }
     const RobotPose& pose = run_.poses[row_];
     cv::Mat frame = scene_.render(chase_ ? chase_camera(pose, w_, h_) : top_, pose, run_.look, trail_);
@@ -129,6 +135,30 @@ class RunPanel {
              Align::right);
     const double frac = std::clamp(s / run_.track.length_mm, 0.0, 1.0);
     hud.rect({0, h - px * 0.5, w * frac, px * 0.5}, palette::blue);
+    if (!run_.error_mm.empty()) draw_error_inset(hud, px);
+  }
+
+  // The lateral error against distance so far, under the HUD's band at the left (the robot
+  // is at the bottom of a chase view, the track ahead in the middle): the track's light
+  // zones and curves shaded as in Fig. 10, the axis growing with the largest error seen up
+  // to Fig. 10's 30 mm (a lost run's wandering is clipped at the edge).
+  void draw_error_inset(Canvas& hud, double px) const {
+    const double w = static_cast<double>(w_), h = static_cast<double>(h_);
+    const cv::Rect2d box{px * 0.4, px * 3.6, std::min(w * 0.48, px * 19), h * 0.24};
+    hud.rect(box, {255, 255, 255}, 0.78);
+    PlotStyle st;
+    st.font_px = px * 0.62, st.small_px = px * 0.55, st.line_px = std::max(1.2, px * 0.07), st.axis_px = 1.0;
+    Plot p(hud, {box.x + px * 2.1, box.y + px * 0.5, box.width - px * 2.5, box.height - px * 1.7}, st);
+    const double lim = std::clamp(std::ceil(inset_max_ * 1.2 / 5.0) * 5.0, 5.0, 30.0);
+    p.set_limits(0, run_.track.length_mm, -lim, lim);
+    for (const TrackRegion& r : run_.track.regions) {
+      if (r.kind == RegionKind::light_zone) p.shade_x(r.s_start_mm, r.s_end_mm, {255, 214, 60}, 0.4);
+      if (r.kind == RegionKind::curve) p.shade_x(r.s_start_mm, r.s_end_mm, palette::blue, 0.12);
+    }
+    p.set_y_ticks({-lim, 0.0, lim}, {format("%.0f", -lim), "0", format("%.0f", lim)});
+    p.axes("distance (mm)", "");
+    p.line(inset_s_, inset_e_, palette::red);
+    p.finish();
   }
 
   const RunPlayback& run_;
@@ -138,6 +168,8 @@ class RunPanel {
   Camera top_;
   std::shared_ptr<Font> font_;
   std::vector<Vec2> trail_;
+  std::vector<double> inset_s_, inset_e_;
+  double inset_max_ = 0.0;
   std::size_t row_ = 0;
 };
 
