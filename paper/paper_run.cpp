@@ -32,6 +32,8 @@ render::RunPlayback playback_of(const sim::Scenario& sc, const TelemetryTable& t
     for (std::size_t i = 0; i < sx->size(); ++i) p.sensor_mm.push_back({(*sx)[i], (*sy)[i]});
   }
   if (e_true) p.error_mm = *e_true;
+  if (const auto* c = t.column(TelemetryColumn::line_state)) p.line_state = *c;
+  if (const auto* c = t.column(TelemetryColumn::line_lost)) p.line_lost = *c;
   p.s_mm = aligned.s_mm;
   return p;
 }

@@ -20,6 +20,10 @@ struct RunPlayback {
   std::vector<Vec2> sensor_mm;  // the leading sensor per sample (the path drawn behind it)
   std::vector<double> s_mm;     // arc length along the track per sample (0 past its end)
   std::vector<double> error_mm; // lateral error per sample for the display (empty: none)
+  // The firmware's own view per sample (empty: not logged): line_state (Hall: 1 the strip
+  // seen, 0 not; IR: +1 / 0 / -1, the line left of, under, right of the sensors) and its
+  // line_lost flag.
+  std::vector<double> line_state, line_lost;
 };
 
 }  // namespace magnav::render

@@ -135,7 +135,34 @@ class RunPanel {
              Align::right);
     const double frac = std::clamp(s / run_.track.length_mm, 0.0, 1.0);
     hud.rect({0, h - px * 0.5, w * frac, px * 0.5}, palette::blue);
+    draw_line_state(hud, px);
     if (!run_.error_mm.empty()) draw_error_inset(hud, px);
+  }
+
+  // What the firmware believes, at the band's top right: a coloured dot and its words.
+  void draw_line_state(Canvas& hud, double px) const {
+    const auto at = [&](const std::vector<double>& v) { return row_ < v.size() ? v[row_] : NAN; };
+    const double lost = at(run_.line_lost), state = at(run_.line_state);
+    if (!std::isfinite(lost) && !std::isfinite(state)) return;
+    std::string words;
+    Rgb color = palette::green;
+    if (lost > 0.5) {
+      words = "LINE LOST", color = palette::red;
+    } else if (std::isfinite(state) && run_.magnetic_strip) {
+      words = state > 0.5 ? "strip seen" : "no strip";
+      if (state <= 0.5) color = palette::orange;
+    } else if (std::isfinite(state)) {
+      words = state > 0.5 ? "IR: line left" : state < -0.5 ? "IR: line right" : "IR: on the line";
+      if (std::abs(state) > 0.5) color = palette::orange;
+    } else {
+      words = "line followed";
+    }
+    const double x = static_cast<double>(w_) - px * 0.5, y = px * 1.25, r = px * 0.35;
+    hud.text({x, y}, words, px * 0.9, color, Align::right, false, true);
+    const double dot_x = x - hud.text_width(words, px * 0.9, true) - px * 0.6;
+    std::vector<cv::Point2d> dot;
+    for (int i = 0; i < 20; ++i) dot.emplace_back(dot_x + r * std::cos(i * 0.314), y - px * 0.3 + r * std::sin(i * 0.314));
+    hud.fill_polygon(dot, color);
   }
 
   // The lateral error against distance so far, under the HUD's band at the left (the robot

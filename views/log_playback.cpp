@@ -82,6 +82,8 @@ render::RunPlayback playback_of_log(const TelemetryTable& log, const AlignedRun&
     p.poses.push_back({axle.x_mm, axle.y_mm, last_h, held(pitch, i, last_pitch) * kPi / 180, wl, wr});
     p.sensor_mm.push_back(sensor);
   }
+  // The robot's own lost flag, where it logs one (its line_state has no meaning we know).
+  if (const auto* lost = col(log, TelemetryColumn::line_lost)) p.line_lost = *lost;
   // Progress and error for the display, per sample (within the lap on a loop).
   for (std::size_t i = 0; i < aligned.s_mm.size(); ++i) {
     p.s_mm.push_back(track.closed ? aligned.s_mm[i] - aligned.lap[i] * track.length_mm : aligned.s_mm[i]);
