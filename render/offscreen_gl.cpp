@@ -185,11 +185,11 @@ void OffscreenGl::make_framebuffers(int samples) {
   g.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width_, height_);
   g.GenRenderbuffers(1, &depth_rb_);
   g.BindRenderbuffer(GL_RENDERBUFFER, depth_rb_);
-  g.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width_, height_);
+  g.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, width_, height_);  // stencil: shadows
   g.GenFramebuffers(1, &msaa_fbo_);
   g.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
   g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
-  g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
+  g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
   if (g.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     throw std::runtime_error("multisampled framebuffer incomplete");
   }

@@ -67,6 +67,9 @@ GLuint compile(const GlApi& g, GLenum type, const char* src) {
   return s;
 }
 
+// One directional light (the room's, high and to one side) with ambient, per-pixel
+// Blinn-Phong shading; `unlit` draws a colour as it is (light pools, the path); `shadow`
+// draws translucent black (the robot's shadow, projected onto the floor).
 const char* kVertex = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
@@ -75,23 +78,50 @@ uniform mat4 mvp;
 uniform mat4 model;
 out vec3 v_normal;
 out vec3 v_color;
+out vec3 v_world;
 void main() {
   gl_Position = mvp * vec4(position, 1.0);
   v_normal = mat3(model) * normal;
   v_color = color;
+  v_world = (model * vec4(position, 1.0)).xyz;
 })";
 
 const char* kFragment = R"(#version 330 core
 in vec3 v_normal;
 in vec3 v_color;
+in vec3 v_world;
 uniform float unlit;
+uniform float shadow;
+uniform vec3 light_dir;
+uniform vec3 eye;
 out vec4 frag;
 void main() {
-  vec3 light = normalize(vec3(0.35, 0.25, 0.9));
-  float diffuse = max(dot(normalize(v_normal), light), 0.0);
-  vec3 lit = v_color * (0.45 + 0.6 * diffuse);
+  if (shadow > 0.5) {
+    frag = vec4(0.0, 0.0, 0.0, 0.32);
+    return;
+  }
+  vec3 n = normalize(v_normal);
+  vec3 l = normalize(light_dir);
+  vec3 h = normalize(l + normalize(eye - v_world));
+  float diffuse = max(dot(n, l), 0.0);
+  float specular = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), 40.0) : 0.0;
+  vec3 lit = v_color * (0.38 + 0.62 * diffuse) + vec3(0.22 * specular);
   frag = vec4(mix(lit, v_color, unlit), 1.0);
 })";
+
+// Where the light comes from (toward it, world frame): the shading's and the shadow's.
+const Vec3f kLightDir = Vec3f(0.35f, 0.25f, 0.9f).normalized();
+
+// Projects a point onto the floor plane (lifted by `z_mm`) along the light: the shadow of
+// anything above a flat floor, exact for it (a shadow map would give the same there).
+Eigen::Matrix4f floor_shadow_projection(float z_mm) {
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  m(0, 2) = -kLightDir.x() / kLightDir.z();
+  m(1, 2) = -kLightDir.y() / kLightDir.z();
+  m(2, 2) = 0.0f;
+  m(2, 3) = z_mm;
+  return m;
+}
 
 Eigen::Matrix4f look_at(const Vec3f& eye, const Vec3f& target, const Vec3f& up) {
   const Vec3f f = (target - eye).normalized(), s = f.cross(up).normalized(), u = s.cross(f);
@@ -201,6 +231,9 @@ SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic)
   u_mvp_ = g.GetUniformLocation(program_, "mvp");
   u_model_ = g.GetUniformLocation(program_, "model");
   u_unlit_ = g.GetUniformLocation(program_, "unlit");
+  u_shadow_ = g.GetUniformLocation(program_, "shadow");
+  u_light_ = g.GetUniformLocation(program_, "light_dir");
+  u_eye_ = g.GetUniformLocation(program_, "eye");
 
   // Floor, then the line as a ribbon along the centreline, a hair above it.
   std::vector<float> v;
@@ -225,12 +258,23 @@ SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic)
     const std::array<float, 3> glow{1.0f, 0.97f, 0.80f - 0.2f * k};
     const int n = 64;
     const Vec3f c{static_cast<float>(zone.centre.x_mm), static_cast<float>(zone.centre.y_mm), 0.15f};
+    // Full glow to the zone's radius less half its edge, then a ring fading to the floor's
+    // colour across the edge band (the track's own smoothstep edge, at least 40 mm).
+    const float edge = static_cast<float>(std::max(40.0, zone.edge_mm));
+    const float r_in = std::max(1.0f, static_cast<float>(zone.radius_mm) - edge / 2), r_out = r_in + edge;
     for (int i = 0; i < n; ++i) {
       const float a0 = static_cast<float>(2 * kPi * i / n), a1 = static_cast<float>(2 * kPi * (i + 1) / n);
-      const float r = static_cast<float>(zone.radius_mm);
+      const Vec3f d0{std::cos(a0), std::sin(a0), 0}, d1{std::cos(a1), std::sin(a1), 0};
       push(l, c, {0, 0, 1}, glow);
-      push(l, c + Vec3f{r * std::cos(a0), r * std::sin(a0), 0}, {0, 0, 1}, glow);
-      push(l, c + Vec3f{r * std::cos(a1), r * std::sin(a1), 0}, {0, 0, 1}, glow);
+      push(l, c + r_in * d0, {0, 0, 1}, glow);
+      push(l, c + r_in * d1, {0, 0, 1}, glow);
+      const Vec3f in0 = c + r_in * d0, in1 = c + r_in * d1, out0 = c + r_out * d0, out1 = c + r_out * d1;
+      push(l, in0, {0, 0, 1}, glow);
+      push(l, out0, {0, 0, 1}, Colors::floor);
+      push(l, out1, {0, 0, 1}, Colors::floor);
+      push(l, in0, {0, 0, 1}, glow);
+      push(l, out1, {0, 0, 1}, Colors::floor);
+      push(l, in1, {0, 0, 1}, glow);
     }
   }
   light_ = upload(l, GL_TRIANGLES);
@@ -281,6 +325,7 @@ void SceneRenderer::draw(const Mesh& m, const Eigen::Matrix4f& model, const Came
   g.UniformMatrix4fv(u_mvp_, 1, GL_FALSE, mvp.data());
   g.UniformMatrix4fv(u_model_, 1, GL_FALSE, model.data());
   g.Uniform1f(u_unlit_, unlit);
+  g.Uniform1f(u_shadow_, shadow_pass_ ? 1.0f : 0.0f);
   g.BindVertexArray(m.vao);
   g.DrawArrays(m.mode, 0, m.count);
 }
@@ -311,10 +356,14 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
   const GlApi& g = gl_.gl();
   gl_.begin_frame();
   g.ClearColor(0.93f, 0.93f, 0.95f, 1.0f);
-  g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  g.ClearStencil(0);
+  g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   g.Enable(GL_DEPTH_TEST);
   g.DepthFunc(GL_LEQUAL);
   g.UseProgram(program_);
+  g.Uniform3fv(u_light_, 1, kLightDir.data());
+  const Eigen::Vector3f eye = cam.view.inverse().block<3, 1>(0, 3);
+  g.Uniform3fv(u_eye_, 1, eye.data());
   const Eigen::Matrix4f identity = Eigen::Matrix4f::Identity();
   draw(world_, identity, cam, 0.0f);
   draw(light_, identity, cam, 1.0f);
@@ -349,14 +398,32 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
     robot_ = true;
     robot_look_ = look;
   }
-  draw(robot_body_, chassis.matrix(), cam, 0.0f);
+  Eigen::Matrix4f wheel_models[2];
   for (int side = 0; side < 2; ++side) {
     Eigen::Affine3f wt = body;
     // Wheels turn with the body's pitch plus their own angle relative to it.
     const double angle = pose.pitch_rad + (side == 0 ? pose.wheel_left_rad : pose.wheel_right_rad);
     wt.rotate(Eigen::AngleAxisf(static_cast<float>(angle), Vec3f::UnitY()));
-    draw(robot_wheels_[side], wt.matrix(), cam, 0.0f);
+    wheel_models[side] = wt.matrix();
   }
+  // The shadow first, on the floor over the line and the light pools and under the path
+  // (2.2 mm up): each pixel darkened once (the stencil counts it), nothing written to depth.
+  const Eigen::Matrix4f onto_floor = floor_shadow_projection(2.2f);
+  g.Enable(GL_STENCIL_TEST);
+  g.StencilFunc(GL_EQUAL, 0, 0xFF);
+  g.StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+  g.Enable(GL_BLEND);
+  g.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  g.DepthMask(GL_FALSE);
+  shadow_pass_ = true;
+  draw(robot_body_, onto_floor * chassis.matrix(), cam, 0.0f);
+  for (int side = 0; side < 2; ++side) draw(robot_wheels_[side], onto_floor * wheel_models[side], cam, 0.0f);
+  shadow_pass_ = false;
+  g.DepthMask(GL_TRUE);
+  g.Disable(GL_BLEND);
+  g.Disable(GL_STENCIL_TEST);
+  draw(robot_body_, chassis.matrix(), cam, 0.0f);
+  for (int side = 0; side < 2; ++side) draw(robot_wheels_[side], wheel_models[side], cam, 0.0f);
   g.DeleteBuffers(1, &path_mesh.vbo);
   g.DeleteVertexArrays(1, &path_mesh.vao);
   return gl_.read_bgr();
