@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "render/video.hpp"
+
 namespace magnav::paper {
 
 using Log = std::function<void(const std::string&)>;
@@ -29,7 +31,8 @@ struct RunVideoJob {
   std::string out;      // .mp4 (.avi when only Motion-JPEG is available)
   int width = 1280, height = 720;
   double fps = 30;
-  bool chase = true;
+  render::VideoView view = render::VideoView::chase;
+  double pitch_scale = 1.0;  // the pitch drawn this many times the logged one
   double max_seconds = 0;
   int msaa = 4;
 };

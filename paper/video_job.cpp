@@ -22,7 +22,7 @@ std::string run_video_job(const RunVideoJob& job, const Log& log) {
   const AlignedRun aligned = align_telemetry(telemetry, sc.track, experiments::analysis_options_for(sc).align, sc.name);
   auto gl = render::OffscreenGl::create(job.width, job.height, job.msaa);
   render::VideoOptions vo;
-  vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.chase = job.chase, vo.max_seconds = job.max_seconds;
+  vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.view = job.view, vo.pitch_scale = job.pitch_scale, vo.max_seconds = job.max_seconds;
   const auto res = render::write_run_video(*gl, playback_of(sc, telemetry, aligned), job.out, vo, [&](int d, int t) {
     if (d == t || d % std::max(1, t / 10) == 0) log(format("video: %d/%d frames", d, t));
   });

@@ -87,13 +87,13 @@ class VideoFile {
   bool done_ = false;
 };
 
-// One run replayed frame by frame: its scene from the chase (or top) camera at the sample
+// One run replayed frame by frame: its scene from the options' camera at the sample
 // in force at each time, the path so far, and the HUD over it.
 class RunPanel {
  public:
-  RunPanel(OffscreenGl& gl, const RunPlayback& run, bool chase, std::shared_ptr<Font> font)
-      : run_(run), scene_(gl, run.track, run.magnetic_strip), w_(gl.width()), h_(gl.height()), chase_(chase),
-        top_(top_camera(run.track, w_, h_)), font_(std::move(font)) {
+  RunPanel(OffscreenGl& gl, const RunPlayback& run, const VideoOptions& o, std::shared_ptr<Font> font)
+      : run_(run), scene_(gl, run.track, run.magnetic_strip), w_(gl.width()), h_(gl.height()), view_(o.view),
+        pitch_scale_(o.pitch_scale), top_(top_camera(run.track, w_, h_)), font_(std::move(font)) {
     if (run.poses.empty() || run.sensor_mm.size() != run.poses.size() || run.t_s.size() != run.poses.size()) {
       throw std::runtime_error("the run has no pose to render");
     }
@@ -111,8 +111,12 @@ class RunPanel {
       inset_e_.push_back(e);
       if (std::isfinite(e)) inset_max_ = std::max(inset_max_, std::abs(e));
     }
-    const RobotPose& pose = run_.poses[row_];
-    cv::Mat frame = scene_.render(chase_ ? chase_camera(pose, w_, h_) : top_, pose, run_.look, trail_);
+    RobotPose pose = run_.poses[row_];
+    pose.pitch_rad *= pitch_scale_;
+    const Camera cam = view_ == VideoView::chase    ? chase_camera(pose, w_, h_)
+                       : view_ == VideoView::follow ? top_camera_at({pose.x_mm, pose.y_mm}, 900.0, w_, h_)
+                                                    : top_;
+    cv::Mat frame = scene_.render(cam, pose, run_.look, trail_);
     draw_hud(frame, now);
     return frame;
   }
@@ -135,6 +139,9 @@ class RunPanel {
              Align::right);
     const double frac = std::clamp(s / run_.track.length_mm, 0.0, 1.0);
     hud.rect({0, h - px * 0.5, w * frac, px * 0.5}, palette::blue);
+    if (pitch_scale_ != 1.0) {
+      hud.text({w - px * 0.5, h - px * 0.9}, format("pitch drawn x%g", pitch_scale_), px * 0.9, palette::black, Align::right);
+    }
     draw_line_state(hud, px);
     if (!run_.error_mm.empty()) draw_error_inset(hud, px);
   }
@@ -191,7 +198,8 @@ class RunPanel {
   const RunPlayback& run_;
   SceneRenderer scene_;
   int w_, h_;
-  bool chase_;
+  VideoView view_;
+  double pitch_scale_;
   Camera top_;
   std::shared_ptr<Font> font_;
   std::vector<Vec2> trail_;
@@ -216,11 +224,18 @@ void draw_banner(cv::Mat& frame, const std::string& text, const std::shared_ptr<
 
 }  // namespace
 
+bool parse_video_view(const std::string& word, VideoView& view) {
+  if (word == "chase") return view = VideoView::chase, true;
+  if (word == "follow") return view = VideoView::follow, true;
+  if (word == "overview" || word == "top") return view = VideoView::overview, true;
+  return false;
+}
+
 VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& r, const std::string& path, const VideoOptions& o,
                             const std::function<void(int, int)>& progress) {
   if (gl.width() != o.width || gl.height() != o.height) throw std::runtime_error("video size differs from the GL context");
   // Checked before the file is opened: a refused run leaves nothing behind.
-  RunPanel panel(gl, r, o.chase, Font::load_default());
+  RunPanel panel(gl, r, o, Font::load_default());
   VideoFile file(path, o.fps, {o.width, o.height});
   const int frames = frame_count(panel.end_s(), o);
   for (int f = 0; f < frames; ++f) {
@@ -240,7 +255,7 @@ VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<Comparison
   double end_s = 0.0;
   for (const ComparisonPanel& p : panels) {
     if (!p.run) throw std::runtime_error(path + ": a panel without a run");
-    players.push_back(std::make_unique<RunPanel>(gl, *p.run, o.chase, font));
+    players.push_back(std::make_unique<RunPanel>(gl, *p.run, o, font));
     end_s = std::max(end_s, players.back()->end_s());
   }
   VideoFile file(path, o.fps, {o.width, o.height});

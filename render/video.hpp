@@ -1,4 +1,4 @@
-// Videos of runs: frames rendered off-screen from telemetry (chase or top view), a HUD
+// Videos of runs: frames rendered off-screen from telemetry (chase, follow or overview), a HUD
 // with the error readout and progress, encoded with OpenCV's VideoWriter through FFmpeg.
 // Codec: H.264 where the FFmpeg build has an encoder for it, else MPEG-4 part 2, else
 // Motion-JPEG in .avi; the choice is reported. Every frame's size is checked, and the file
@@ -14,12 +14,22 @@
 
 namespace magnav::render {
 
+// chase: high behind the robot; follow: straight down over the robot, 900 mm across;
+// overview: straight down over the whole track, fixed.
+enum class VideoView { chase, follow, overview };
+
 struct VideoOptions {
   int width = 1280, height = 720;
   double fps = 30.0;
-  bool chase = true;
+  VideoView view = VideoView::chase;
   double max_seconds = 0.0;  // > 0: stop after this much run time
+  // The body's pitch drawn this many times the logged one (a balancing robot's degree or
+  // two is invisible); the HUD says so when it is not 1.
+  double pitch_scale = 1.0;
 };
+
+// "chase", "follow", "overview" (or "top", its old name) -> the view; false for another word.
+bool parse_video_view(const std::string& word, VideoView& view);
 
 struct VideoResult {
   std::string path;   // may end in .avi if only MJPG was available

@@ -96,7 +96,7 @@ std::string run_log_video_job(const LogVideoJob& job, const Log& log) {
   const render::RunPlayback playback = playback_of_log(t, aligned, track, name, look, job.log);
   auto gl = render::OffscreenGl::create(job.width, job.height, job.msaa);
   render::VideoOptions vo;
-  vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.chase = job.chase, vo.max_seconds = job.max_seconds;
+  vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.view = job.view, vo.pitch_scale = job.pitch_scale, vo.max_seconds = job.max_seconds;
   const auto res = render::write_run_video(*gl, playback, job.out, vo, [&](int d, int n) {
     if (log && (d == n || d % std::max(1, n / 10) == 0)) log(format("video: %d/%d frames", d, n));
   });

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "render/video.hpp"
+
 #include "analysis/analyze_job.hpp"
 
 namespace magnav::views {
@@ -30,7 +32,8 @@ struct LogVideoJob {
   std::vector<std::pair<std::string, std::string>> renames;
   int width = 1280, height = 720;
   double fps = 30;
-  bool chase = true;
+  render::VideoView view = render::VideoView::chase;
+  double pitch_scale = 1.0;  // the pitch drawn this many times the logged one
   double max_seconds = 0;
   int msaa = 4;
   double steps_per_rev = 3200;

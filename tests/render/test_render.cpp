@@ -335,6 +335,36 @@ TEST(Video, AComparisonRunsAsLongAsTheLongerRunAndHoldsTheShorterUnderItsBanner)
   EXPECT_FALSE(std::filesystem::exists(dir.file("d.mp4")));
 }
 
+TEST(Video, ViewsByNameAndAScaledPitchReachTheFrames) {
+  VideoView view = VideoView::chase;
+  EXPECT_TRUE(parse_video_view("follow", view));
+  EXPECT_EQ(view, VideoView::follow);
+  EXPECT_TRUE(parse_video_view("top", view));
+  EXPECT_EQ(view, VideoView::overview);
+  EXPECT_FALSE(parse_video_view("side", view));
+  // The same run with its 0.01 rad of pitch drawn 1x and 25x: the body (and the HUD's
+  // statement of the scale) differ; the follow view keeps the robot under the camera.
+  const RunPlayback r = straight_run(0.3);
+  test::TempDir dir;
+  auto ctx = OffscreenGl::create(160, 120);
+  VideoOptions o;
+  o.width = 160, o.height = 120, o.fps = 10;
+  std::vector<cv::Mat> first;
+  for (double scale : {1.0, 25.0}) {
+    o.pitch_scale = scale;
+    const VideoResult v = write_run_video(*ctx, r, dir.file(scale == 1.0 ? "a.mp4" : "b.mp4"), o, {});
+    cv::VideoCapture cap(v.path, cv::CAP_FFMPEG);
+    cv::Mat m;
+    ASSERT_TRUE(cap.read(m));
+    first.push_back(m.clone());
+  }
+  EXPECT_GT(cv::norm(first[0], first[1], cv::NORM_L1) / (160.0 * 120 * 3), 1.0);
+  const Camera follow = top_camera_at({r.poses[0].x_mm, r.poses[0].y_mm}, 900.0, 160, 120);
+  const cv::Point2f at = follow.project({static_cast<float>(r.poses[0].x_mm), static_cast<float>(r.poses[0].y_mm), 0.0f}, 160, 120);
+  EXPECT_NEAR(at.x, 80.0f, 1.0f);
+  EXPECT_NEAR(at.y, 60.0f, 1.0f);
+}
+
 TEST(Video, ARunWithoutPosesIsRefusedAndLeavesNoFile) {
   RunPlayback r = straight_run(0.5);
   r.poses.clear();
