@@ -68,8 +68,10 @@ GLuint compile(const GlApi& g, GLenum type, const char* src) {
 }
 
 // One directional light (the room's, high and to one side) with ambient, per-pixel
-// Blinn-Phong shading; `unlit` draws a colour as it is (light pools, the path); `shadow`
-// draws translucent black (the robot's shadow, projected onto the floor).
+// Lambert shading, and Blinn-Phong highlights on `glossy` parts: the robot's (a lab floor
+// and tape are matte, and a highlight over a floor that fills the frame is fragment work
+// for nothing); `unlit` draws a colour as it is (light pools, the path); `shadow` draws
+// translucent black (the robot's shadow, projected onto the floor).
 const char* kVertex = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
@@ -92,6 +94,7 @@ in vec3 v_color;
 in vec3 v_world;
 uniform float unlit;
 uniform float shadow;
+uniform float glossy;
 uniform vec3 light_dir;
 uniform vec3 eye;
 out vec4 frag;
@@ -102,10 +105,12 @@ void main() {
   }
   vec3 n = normalize(v_normal);
   vec3 l = normalize(light_dir);
-  vec3 h = normalize(l + normalize(eye - v_world));
   float diffuse = max(dot(n, l), 0.0);
-  float specular = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), 40.0) : 0.0;
-  vec3 lit = v_color * (0.38 + 0.62 * diffuse) + vec3(0.22 * specular);
+  vec3 lit = v_color * (0.38 + 0.62 * diffuse);
+  if (glossy > 0.5 && diffuse > 0.0) {
+    vec3 h = normalize(l + normalize(eye - v_world));
+    lit += vec3(0.22 * pow(max(dot(n, h), 0.0), 40.0));
+  }
   frag = vec4(mix(lit, v_color, unlit), 1.0);
 })";
 
@@ -232,6 +237,7 @@ SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic)
   u_model_ = g.GetUniformLocation(program_, "model");
   u_unlit_ = g.GetUniformLocation(program_, "unlit");
   u_shadow_ = g.GetUniformLocation(program_, "shadow");
+  u_glossy_ = g.GetUniformLocation(program_, "glossy");
   u_light_ = g.GetUniformLocation(program_, "light_dir");
   u_eye_ = g.GetUniformLocation(program_, "eye");
 
@@ -326,6 +332,7 @@ void SceneRenderer::draw(const Mesh& m, const Eigen::Matrix4f& model, const Came
   g.UniformMatrix4fv(u_model_, 1, GL_FALSE, model.data());
   g.Uniform1f(u_unlit_, unlit);
   g.Uniform1f(u_shadow_, shadow_pass_ ? 1.0f : 0.0f);
+  g.Uniform1f(u_glossy_, glossy_ ? 1.0f : 0.0f);
   g.BindVertexArray(m.vao);
   g.DrawArrays(m.mode, 0, m.count);
 }
@@ -422,8 +429,10 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
   g.DepthMask(GL_TRUE);
   g.Disable(GL_BLEND);
   g.Disable(GL_STENCIL_TEST);
+  glossy_ = true;
   draw(robot_body_, chassis.matrix(), cam, 0.0f);
   for (int side = 0; side < 2; ++side) draw(robot_wheels_[side], wheel_models[side], cam, 0.0f);
+  glossy_ = false;
   g.DeleteBuffers(1, &path_mesh.vbo);
   g.DeleteVertexArrays(1, &path_mesh.vao);
   return gl_.read_bgr();

@@ -84,8 +84,8 @@ class SceneRenderer {
 
   OffscreenGl& gl_;
   unsigned program_ = 0;
-  int u_mvp_ = -1, u_model_ = -1, u_unlit_ = -1, u_shadow_ = -1, u_light_ = -1, u_eye_ = -1;
-  bool shadow_pass_ = false;
+  int u_mvp_ = -1, u_model_ = -1, u_unlit_ = -1, u_shadow_ = -1, u_glossy_ = -1, u_light_ = -1, u_eye_ = -1;
+  bool shadow_pass_ = false, glossy_ = false;
   Mesh world_, light_;
   Mesh robot_body_, robot_wheels_[2];
   RobotLook robot_look_;
