@@ -3,6 +3,7 @@
 add_library(magnav_paper
   fig5_hall_array.cpp
   fig6_track.cpp
+  fig7_mounting.cpp
   fig8_timeline.cpp
   figures_job.cpp
   paper_run.cpp

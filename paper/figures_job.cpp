@@ -79,6 +79,8 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
   const Fig5Data fig5 = fig5_data(mag_sc);
   render::write_figure(fig, "fig5", 1050, 1300, font, [&](render::Canvas& c) { draw_fig5_hall_array(c, fig5); }, log);
   render::write_figure(fig, "fig6", 1050, 900, font, [&](render::Canvas& c) { draw_fig6_track(c, mag_sc.track); }, log);
+  const Fig7Data fig7 = fig7_data(ir_sc, mag_sc);
+  render::write_figure(fig, "fig7", 2150, 640, font, [&](render::Canvas& c) { draw_fig7_mounting(c, fig7); }, log);
   const TimelineRates rates{mag_sc.robot.firmware.balance.rate_hz, mag_sc.robot.firmware.steering.rate_hz};
   render::write_figure(fig, "fig8", 2150, 1000, font, [&](render::Canvas& c) { draw_fig8_timeline(c, mag.run.trace, single.trace, rates); }, log);
   const Filmstrip ir_frames = render::render_filmstrip(*gl, playback_of(ir.scenario, ir.run.telemetry, ir.aligned),

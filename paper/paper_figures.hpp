@@ -32,6 +32,17 @@ void draw_fig5_hall_array(render::Canvas& c, const Fig5Data& d);
 // Fig. 6: the benchmark track with its pieces, lengths and light zones, to scale.
 void draw_fig6_track(render::Canvas& c, const Track& track);
 
+// Fig. 7: the sensors' mounting and clearances, to scale, from the two scenarios: (a) the IR
+// modules over flush tape, (b) the Hall array over the strip, whose thickness leaves the
+// air gap the field model uses (mount height less the strip's thickness).
+struct Fig7Data {
+  double ir_clearance_mm = 0, tape_width_mm = 0;
+  double hall_clearance_mm = 0, strip_thickness_mm = 0, strip_width_mm = 0;
+  double air_gap_mm() const { return hall_clearance_mm - strip_thickness_mm; }
+};
+Fig7Data fig7_data(const sim::Scenario& ir, const sim::Scenario& magnetic);
+void draw_fig7_mounting(render::Canvas& c, const Fig7Data& d);
+
 // Fig. 8: the task timeline on two cores and on one, from simulator traces.
 struct TimelineRates {
   double balance_hz = 200, navigation_hz = 50;

@@ -50,6 +50,7 @@ set_tests_properties(Layout.IncludesFollowTheReadmeLayering PROPERTIES LABELS la
 if(MAGNAV_WITH_RENDER)
   magnav_test_program(render LIBS magnav_render SOURCES render/test_render.cpp)
   magnav_test_program(views LIBS magnav_views SOURCES views/test_views.cpp)
+  magnav_test_program(paper LIBS magnav_paper SOURCES paper/test_paper_figures.cpp)
   magnav_test_program(cli LIBS magnav_core SOURCES cli/test_cli.cpp cli/test_cli_analyze.cpp)
   target_compile_definitions(magnav_cli_tests PRIVATE MAGNAV_BINARY="$<TARGET_FILE:magnav>")
   add_dependencies(magnav_cli_tests magnav magnav-render)
