@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/format.hpp"
 #include "paper/paper_figures.hpp"
 #include "render/canvas.hpp"
 #include "sim/scenario.hpp"
@@ -27,15 +28,18 @@ TEST(Fig7, TheDimensionsDrawnAreTheScenariosMountHeightsAndStripThickness) {
   EXPECT_EQ(d.strip_thickness_mm, mag.environment.strip.thickness_mm);
   EXPECT_EQ(d.air_gap_mm(), mag.robot.geometry.mount_height_mm - mag.environment.strip.thickness_mm);
 
-  mag.robot.geometry.mount_height_mm = 9.5;
-  mag.environment.strip.thickness_mm = 1.5;
+  // Values of the test's own (none the paper's): the labels follow them.
+  const std::string default_gap = format("%.1f mm air gap", d.air_gap_mm());
+  mag.robot.geometry.mount_height_mm = 9.7;
+  mag.environment.strip.thickness_mm = 1.3;
   ir.robot.geometry.mount_height_mm = 11.0;
-  const std::string svg = fig7_svg(fig7_data(ir, mag));
-  EXPECT_NE(svg.find("8.0 mm air gap"), std::string::npos);
-  EXPECT_NE(svg.find("1.5 mm strip"), std::string::npos);
-  EXPECT_NE(svg.find("9.5 mm"), std::string::npos);
-  EXPECT_NE(svg.find("11.0 mm"), std::string::npos);
-  EXPECT_EQ(svg.find("5.0 mm air gap"), std::string::npos);
+  const Fig7Data changed = fig7_data(ir, mag);
+  const std::string svg = fig7_svg(changed);
+  EXPECT_NE(svg.find(format("%.1f mm air gap", changed.air_gap_mm())), std::string::npos);
+  EXPECT_NE(svg.find(format("%.1f mm strip", mag.environment.strip.thickness_mm)), std::string::npos);
+  EXPECT_NE(svg.find(format("%.1f mm", mag.robot.geometry.mount_height_mm)), std::string::npos);
+  EXPECT_NE(svg.find(format("%.1f mm", ir.robot.geometry.mount_height_mm)), std::string::npos);
+  EXPECT_EQ(svg.find(default_gap), std::string::npos);
 }
 
 }  // namespace
