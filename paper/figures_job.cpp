@@ -100,11 +100,9 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
     for (const PaperRun* r : {&ir, &mag}) {
       render::VideoOptions vo;
       vo.width = job.video_width, vo.height = job.video_height, vo.fps = job.fps;
-      const std::string what = "video " + r->scenario.name;
       const auto res = render::write_run_video(*vgl, playback_of(r->scenario, r->run.telemetry, r->aligned),
-                                               job.out + "/videos/" + r->scenario.name + ".mp4", vo, [&](int d, int t) {
-                                                 if (d == t || d % std::max(1, t / 10) == 0) log(format("%s: %d/%d frames", what.c_str(), d, t));
-                                               });
+                                               job.out + "/videos/" + r->scenario.name + ".mp4", vo,
+                                               render::video_progress_every_tenth(log, "video " + r->scenario.name));
       log(format("figures: %s, %d frames, %s", res.path.c_str(), res.frames, res.codec.c_str()));
     }
     // The paper's comparison in one video: IR and magnetic side by side on one clock, each
@@ -121,9 +119,8 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
     }
     render::VideoOptions vo;
     vo.width = job.video_width / 2 * 2, vo.height = job.video_height, vo.fps = job.fps;
-    const auto res = render::write_comparison_video(*pgl, panels, job.out + "/videos/paper-comparison.mp4", vo, [&](int d, int t) {
-      if (d == t || d % std::max(1, t / 10) == 0) log(format("video paper-comparison: %d/%d frames", d, t));
-    });
+    const auto res = render::write_comparison_video(*pgl, panels, job.out + "/videos/paper-comparison.mp4", vo,
+                                                    render::video_progress_every_tenth(log, "video paper-comparison"));
     log(format("figures: %s, %d frames, %s", res.path.c_str(), res.frames, res.codec.c_str()));
   }
   return table_to_markdown(table);

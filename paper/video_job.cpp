@@ -23,9 +23,8 @@ std::string run_video_job(const RunVideoJob& job, const Log& log) {
   auto gl = render::OffscreenGl::create(job.width, job.height, job.msaa);
   render::VideoOptions vo;
   vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.view = job.view, vo.pitch_scale = job.pitch_scale, vo.max_seconds = job.max_seconds;
-  const auto res = render::write_run_video(*gl, playback_of(sc, telemetry, aligned), job.out, vo, [&](int d, int t) {
-    if (d == t || d % std::max(1, t / 10) == 0) log(format("video: %d/%d frames", d, t));
-  });
+  const auto res = render::write_run_video(*gl, playback_of(sc, telemetry, aligned), job.out, vo,
+                                           render::video_progress_every_tenth(log, "video"));
   return format("%s: %d frames of %dx%d at %.0f fps, %s", res.path.c_str(), res.frames, job.width, job.height, job.fps,
                 res.codec.c_str());
 }

@@ -224,6 +224,13 @@ void draw_banner(cv::Mat& frame, const std::string& text, const std::shared_ptr<
 
 }  // namespace
 
+std::function<void(int, int)> video_progress_every_tenth(const std::function<void(const std::string&)>& log,
+                                                         const std::string& what) {
+  return [log, what](int done, int total) {
+    if (log && (done == total || done % std::max(1, total / 10) == 0)) log(format("%s: %d/%d frames", what.c_str(), done, total));
+  };
+}
+
 bool parse_video_view(const std::string& word, VideoView& view) {
   if (word == "chase") return view = VideoView::chase, true;
   if (word == "follow") return view = VideoView::follow, true;

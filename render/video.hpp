@@ -41,6 +41,11 @@ struct VideoResult {
 VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& run, const std::string& path, const VideoOptions& options,
                             const std::function<void(int, int)>& progress);
 
+// A progress callback for the functions below that tells `log` (may be empty) about every
+// tenth of the frames and the last, as "<what>: D/N frames".
+std::function<void(int, int)> video_progress_every_tenth(const std::function<void(const std::string&)>& log,
+                                                         const std::string& what);
+
 // One run of a comparison, and what is written across it once it has ended ("" for
 // nothing: it just stays on its last frame).
 struct ComparisonPanel {

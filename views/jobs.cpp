@@ -97,9 +97,7 @@ std::string run_log_video_job(const LogVideoJob& job, const Log& log) {
   auto gl = render::OffscreenGl::create(job.width, job.height, job.msaa);
   render::VideoOptions vo;
   vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.view = job.view, vo.pitch_scale = job.pitch_scale, vo.max_seconds = job.max_seconds;
-  const auto res = render::write_run_video(*gl, playback, job.out, vo, [&](int d, int n) {
-    if (log && (d == n || d % std::max(1, n / 10) == 0)) log(format("video: %d/%d frames", d, n));
-  });
+  const auto res = render::write_run_video(*gl, playback, job.out, vo, render::video_progress_every_tenth(log, "video"));
   return format("%s: %d frames of %dx%d at %.0f fps, %s", res.path.c_str(), res.frames, job.width, job.height, job.fps,
                 res.codec.c_str());
 }

@@ -70,13 +70,7 @@ int run_stream_replay(const uint32_t* words, std::size_t count, WriteText write,
   }
   uint32_t* dst = reinterpret_cast<uint32_t*>(&params);
   for (std::size_t i = 0; i < sizeof(FirmwareParams) / 4; ++i) dst[i] = hal.take();
-  char why[160];
-  if (!firmware.init(params, hal, why, sizeof why)) {
-    write("firmware rejected the stream's parameters: ");
-    write(why);
-    write("\n");
-    return -1;
-  }
+  if (!init_or_report(firmware, params, hal, "firmware rejected the stream's parameters", write)) return -1;
   int ticks = 0;
   while (hal.ok() && !hal.at_end()) {
     const uint32_t op = hal.take();

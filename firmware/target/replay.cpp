@@ -94,17 +94,21 @@ void write_log_line(uint64_t t_us, float rate_left, float rate_right, const Tele
   write(line);
 }
 
+bool init_or_report(RobotFirmware& firmware, const FirmwareParams& params, Hal& hal, const char* what, WriteText write) {
+  char why[160];
+  if (firmware.init(params, hal, why, sizeof why)) return true;
+  write(what);
+  write(": ");
+  write(why);
+  write("\n");
+  return false;
+}
+
 int run_replay(double seconds, WriteText write, void (*tick_cost)(int task, bool start)) {
   static FirmwareParams params;  // defaults: the paper robot, Hall navigation
   static ReplayHal hal(params);
   static RobotFirmware firmware;
-  char why[160];
-  if (!firmware.init(params, hal, why, sizeof why)) {
-    write("firmware rejected its parameters: ");
-    write(why);
-    write("\n");
-    return -1;
-  }
+  if (!init_or_report(firmware, params, hal, "firmware rejected its parameters", write)) return -1;
   const uint64_t end_us = static_cast<uint64_t>(seconds * 1e6);
   const uint64_t balance_us = firmware.balance().period_us(), nav_us = firmware.navigation().period_us();
   int ticks = 0;

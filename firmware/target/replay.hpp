@@ -63,6 +63,10 @@ class ReplayHal : public CommandKeepingHal {
 // (navigation) and true at the start, false at the end, for a cycle counter.
 int run_replay(double seconds, WriteText write, void (*tick_cost)(int task, bool start));
 
+// Initialises the firmware with `params`; when it refuses them, writes
+// "<what>: <its reason>" and returns false.
+bool init_or_report(RobotFirmware& firmware, const FirmwareParams& params, Hal& hal, const char* what, WriteText write);
+
 // One task tick between the two calls of `cost` (may be null): start, then end.
 template <class Tick>
 void timed_tick(void (*cost)(int task, bool start), int task, Tick tick) {
