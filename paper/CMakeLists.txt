@@ -1,12 +1,18 @@
 # The paper's own outputs over the experiments and the renderer: the content of its
 # figures, Table I, the videos of its runs, the studies' figures.
 add_library(magnav_paper
+  dimension.cpp
+  fig1_modalities.cpp
+  fig2_platform.cpp
+  fig3_pendulum.cpp
+  fig4_architecture.cpp
   fig5_hall_array.cpp
   fig6_track.cpp
   fig7_mounting.cpp
   fig8_timeline.cpp
   figures_job.cpp
   paper_run.cpp
+  part_labels.cpp
   run_figure.cpp
   study_figures.cpp
   table_figure.cpp

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "core/format.hpp"
+#include "paper/dimension.hpp"
 #include "paper/paper_figures.hpp"
 #include "render/plot.hpp"
 
@@ -25,19 +26,6 @@ Fig7Data fig7_data(const sim::Scenario& ir, const sim::Scenario& magnetic) {
 
 namespace {
 
-// A vertical dimension between two heights (pixels, y down) at column x: a line with an
-// arrowhead at each end, its text to the right.
-void dimension(Canvas& c, double x, double y_top, double y_bottom, const std::string& text, double size, Rgb col) {
-  const double a = size * 0.35;
-  c.polyline({{x, y_top}, {x, y_bottom}}, col, std::max(1.5, size * 0.08));
-  if (y_bottom - y_top > 2.2 * a) {
-    c.fill_polygon({{x, y_top}, {x - a * 0.6, y_top + a}, {x + a * 0.6, y_top + a}}, col);
-    c.fill_polygon({{x, y_bottom}, {x - a * 0.6, y_bottom - a}, {x + a * 0.6, y_bottom - a}}, col);
-  }
-  for (double y : {y_top, y_bottom}) c.polyline({{x - a * 1.2, y}, {x + a * 1.2, y}}, col, 1.2);
-  c.text({x + a * 1.8, 0.5 * (y_top + y_bottom) + size * 0.35}, text, size, col, Align::left);
-}
-
 // One panel: the floor, the line on it (flush tape, or the strip standing `line_mm` high),
 // the sensor board at `clearance_mm`, and its dimensions; `mm` pixels a millimetre.
 void panel(Canvas& c, double x0, double width, double floor_y, double mm, const std::string& title, const std::string& sensor,
@@ -54,12 +42,12 @@ void panel(Canvas& c, double x0, double width, double floor_y, double mm, const 
   // The sensor board (1.6 mm of PCB) at the clearance, its sensors on the underside.
   c.rect({x0 + width * 0.2, board_y - 1.6 * mm, width * 0.6, 1.6 * mm}, {20, 110, 50});
   c.text({cx, board_y - 1.6 * mm - size * 0.5}, sensor, size * 0.85, palette::black, Align::center);
-  dimension(c, x0 + width * 0.1, board_y, floor_y, format("%.1f mm", clearance_mm), size, palette::black);
+  vertical_dimension(c, x0 + width * 0.1, board_y, floor_y, format("%.1f mm", clearance_mm), size, palette::black);
   c.text({x0 + width * 0.1, floor_y + size * 1.9}, "clearance", size * 0.8, palette::black, Align::center);
   if (line_mm > 0) {
     const double x = cx + line_w_mm / 2 * mm + size;
-    dimension(c, x, board_y, floor_y - lh, format("%.1f mm air gap", clearance_mm - line_mm), size, palette::blue);
-    dimension(c, x, floor_y - lh, floor_y, format("%.1f mm strip", line_mm), size * 0.85, palette::brown);
+    vertical_dimension(c, x, board_y, floor_y - lh, format("%.1f mm air gap", clearance_mm - line_mm), size, palette::blue);
+    vertical_dimension(c, x, floor_y - lh, floor_y, format("%.1f mm strip", line_mm), size * 0.85, palette::brown);
   }
   c.text({cx, floor_y + size * 1.9}, format("%.0f mm wide", line_w_mm), size * 0.8, line_col, Align::center);
 }

@@ -76,6 +76,17 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
 
   log("figures: rendering");
   const std::string fig = job.out + "/figures";
+  const Fig1Data fig1 = fig1_data(ir_sc, mag_sc);
+  render::write_figure(fig, "fig1", 2150, 1100, font, [&](render::Canvas& c) { draw_fig1_modalities(c, fig1); }, log);
+  const render::RobotLook look = robot_look_of(mag_sc);
+  {
+    auto fig2_gl = render::OffscreenGl::create(1200, 900);
+    const Fig2View fig2 = render_fig2_view(*fig2_gl, look, mag_sc.track);
+    render::write_figure(fig, "fig2", 2150, 1000, font, [&](render::Canvas& c) { draw_fig2_platform(c, look, fig2); }, log);
+  }
+  const Fig3Data fig3 = fig3_data(mag_sc);
+  render::write_figure(fig, "fig3", 2150, 1000, font, [&](render::Canvas& c) { draw_fig3_pendulum(c, fig3); }, log);
+  render::write_figure(fig, "fig4", 2150, 1150, font, [&](render::Canvas& c) { draw_fig4_architecture(c, mag_sc.robot.firmware); }, log);
   const Fig5Data fig5 = fig5_data(mag_sc);
   render::write_figure(fig, "fig5", 1050, 1300, font, [&](render::Canvas& c) { draw_fig5_hall_array(c, fig5); }, log);
   render::write_figure(fig, "fig6", 1050, 900, font, [&](render::Canvas& c) { draw_fig6_track(c, mag_sc.track); }, log);

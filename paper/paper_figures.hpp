@@ -11,12 +11,54 @@
 
 #include "analysis/report.hpp"
 #include "core/track.hpp"
+#include "paper/part_labels.hpp"
 #include "paper/paper_run.hpp"
 #include "experiments/validation.hpp"
+#include "firmware/params.hpp"
 #include "render/canvas.hpp"
+#include "render/offscreen_gl.hpp"
+#include "render/robot_model.hpp"
 #include "sim/scheduler.hpp"
 
 namespace magnav::paper {
+
+// Fig. 1: the two sensing modalities over their lines, from the scenarios: (a) the IR
+// modules over the tape, their analog node across it at room light and under the track's
+// spotlight against the comparator's threshold; (b) the Hall array over the strip, the
+// SS49E output across it (which no light changes). Lateral positions + to the robot's right.
+struct Fig1Data {
+  double tape_width_mm = 0, strip_width_mm = 0, ambient_lux = 0, spot_lux = 0;
+  std::vector<double> ir_right_mm, hall_right_mm;  // sensor positions, sorted
+  std::vector<double> lateral_mm;                  // the line's centre at 0
+  std::vector<double> ir_node_ambient_v, ir_node_spot_v, hall_v;
+  double ir_threshold_v = 0, hall_null_v = 0;
+};
+Fig1Data fig1_data(const sim::Scenario& ir, const sim::Scenario& magnetic);
+void draw_fig1_modalities(render::Canvas& c, const Fig1Data& d);
+
+// Fig. 2: the platform's arrangement: (a) a lit 3-D render of the robot built from the
+// scenario (render::robot_model) with its parts labelled, (b) its bottom view to scale.
+struct Fig2View {
+  cv::Mat image;                 // the render, BGR
+  std::vector<PartLabel> labels; // anchors in the render's pixels
+};
+Fig2View render_fig2_view(render::OffscreenGl& gl, const render::RobotLook& look, const Track& track);
+void draw_fig2_platform(render::Canvas& c, const render::RobotLook& look, const Fig2View& view);
+
+// Fig. 3: (a) the robot's side view to scale with its wheel radius, COM height, height and
+// look-ahead; (b) the free-body diagram of the wheeled inverted pendulum, r and l and the
+// masses from the plant the simulator integrates.
+struct Fig3Data {
+  render::RobotLook look;
+  double body_mass_kg = 0, wheel_mass_kg = 0;
+};
+Fig3Data fig3_data(const sim::Scenario& sc);
+void draw_fig3_pendulum(render::Canvas& c, const Fig3Data& d);
+
+// Fig. 4: the cascaded control as a block diagram (perception, control logic, actuation),
+// each block's gains and limits and each task's rate read from the firmware's declared
+// parameter table for `fw` (the scenario's firmware parameters).
+void draw_fig4_architecture(render::Canvas& c, const fw::FirmwareParams& fw);
 
 // Fig. 5: the five Hall voltages and E_pos against the strip's lateral offset, from the
 // strip-field model and the firmware's estimator, raw formula and calibrated.

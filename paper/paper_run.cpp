@@ -8,6 +8,8 @@ render::RobotLook robot_look_of(const sim::Scenario& sc) {
   k.track_width_mm = sc.robot.plant.track_width_m * 1000;
   k.lookahead_mm = sc.robot.geometry.lookahead_mm;
   k.sensor_height_mm = sc.robot.geometry.mount_height_mm;
+  k.com_height_mm = sc.robot.plant.com_height_m * 1000;
+  k.imu_height_mm = sc.robot.imu.height_m * 1000;
   k.magnetic = sc.robot.firmware.modality == static_cast<int32_t>(fw::Modality::hall);
   const sim::SensorGeometry& g = sc.robot.geometry;
   k.hall_positions_mm.assign(g.hall_positions_mm, g.hall_positions_mm + g.hall_channels);

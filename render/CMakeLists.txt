@@ -12,6 +12,8 @@ add_library(magnav_render
   label_layout.cpp
   offscreen_gl.cpp
   plot.cpp
+  robot_drawing.cpp
+  robot_model.cpp
   scene.cpp
   track_plot.cpp
   video.cpp

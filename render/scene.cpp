@@ -207,17 +207,34 @@ std::vector<RobotPose> poses_from_telemetry(const TelemetryTable& t, double step
   return out;
 }
 
-Camera chase_camera(const RobotPose& pose, int w, int h) {
-  const float c = static_cast<float>(std::cos(pose.heading_rad)), s = static_cast<float>(std::sin(pose.heading_rad));
-  const Vec3f robot{static_cast<float>(pose.x_mm), static_cast<float>(pose.y_mm), 60.0f};
+Eigen::Affine3f axle_to_world(const RobotPose& pose, const RobotLook& look) {
+  Eigen::Affine3f body = Eigen::Affine3f::Identity();
+  body.translate(Vec3f(static_cast<float>(pose.x_mm), static_cast<float>(pose.y_mm), static_cast<float>(look.wheel_radius_mm)));
+  body.rotate(Eigen::AngleAxisf(static_cast<float>(pose.heading_rad), Vec3f::UnitZ()));
+  return body;
+}
+
+Eigen::Affine3f chassis_to_world(const RobotPose& pose, const RobotLook& look) {
+  Eigen::Affine3f chassis = axle_to_world(pose, look);
+  chassis.rotate(Eigen::AngleAxisf(static_cast<float>(pose.pitch_rad), Vec3f::UnitY()));
+  return chassis;
+}
+
+Camera perspective_camera(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, double fov_deg, int w, int h) {
   Camera cam;
-  // High behind the robot, looking down past it: the robot sits in the lower part of the
-  // frame and the track ahead (to ~500 mm) above it, not hidden by its body.
-  cam.view = look_at(robot + Vec3f{-260 * c, -260 * s, 780}, robot + Vec3f{400 * c, 400 * s, -60}, {0, 0, 1});
-  const float fov = static_cast<float>(50.0 * kPi / 180.0), aspect = static_cast<float>(w) / static_cast<float>(h), n = 20.0f, f = 8000.0f;
+  cam.view = look_at(eye, target, {0, 0, 1});
+  const float fov = static_cast<float>(fov_deg * kPi / 180.0), aspect = static_cast<float>(w) / static_cast<float>(h), n = 20.0f, f = 8000.0f;
   const float t = 1.0f / std::tan(fov / 2);
   cam.projection << t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, -(f + n) / (f - n), -2 * f * n / (f - n), 0, 0, -1, 0;
   return cam;
+}
+
+Camera chase_camera(const RobotPose& pose, int w, int h) {
+  const float c = static_cast<float>(std::cos(pose.heading_rad)), s = static_cast<float>(std::sin(pose.heading_rad));
+  const Vec3f robot{static_cast<float>(pose.x_mm), static_cast<float>(pose.y_mm), 60.0f};
+  // High behind the robot, looking down past it: the robot sits in the lower part of the
+  // frame and the track ahead (to ~500 mm) above it, not hidden by its body.
+  return perspective_camera(robot + Vec3f{-300 * c, -300 * s, 800}, robot + Vec3f{330 * c, 330 * s, -60}, 50.0, w, h);
 }
 
 SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic) : gl_(gl) {
@@ -337,27 +354,6 @@ void SceneRenderer::draw(const Mesh& m, const Eigen::Matrix4f& model, const Came
   g.DrawArrays(m.mode, 0, m.count);
 }
 
-std::vector<float> SceneRenderer::robot_body(const RobotLook& k) const {
-  // Body frame: x toward the leading sensor, y left, z up, origin on the axle.
-  std::vector<float> v;
-  const float r = static_cast<float>(k.wheel_radius_mm), half_track = static_cast<float>(k.track_width_mm / 2);
-  const float len = static_cast<float>(k.lookahead_mm) + 10;
-  box(v, {0, 0, 8}, {len, half_track - 18, 3}, Colors::pcb);           // lower deck with the PCB
-  box(v, {0, 0, 95}, {len * 0.8f, half_track - 18, 3}, Colors::deck);  // upper deck
-  box(v, {0, 0, 120}, {70, 35, 22}, Colors::battery);                  // 12 V 5000 mAh pack
-  for (float y : {half_track - 45.0f, -(half_track - 45.0f)}) box(v, {0, y, 0}, {21, 20, 21}, Colors::wheel);  // NEMA 17s
-  box(v, {0, 0, 50}, {4, half_track - 20, 42}, Colors::deck);          // standoffs, as one plate
-  const float zs = static_cast<float>(k.sensor_height_mm) - r + 2;
-  if (k.magnetic) {
-    for (double y : k.hall_positions_mm) box(v, {static_cast<float>(k.lookahead_mm), static_cast<float>(y), zs}, {3, 2, 2}, Colors::sensor);
-    box(v, {-static_cast<float>(k.lookahead_mm), 0, zs}, {5, 12, 2}, Colors::pcb);
-  } else {
-    for (double y : k.ir_positions_mm) box(v, {static_cast<float>(k.lookahead_mm), static_cast<float>(y), zs}, {4, 3, 3}, Colors::sensor);
-    box(v, {-static_cast<float>(k.lookahead_mm), 0, zs}, {4, 22, 2}, Colors::pcb);
-  }
-  return v;
-}
-
 cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const RobotLook& look,
                               const std::vector<Vec2>& path) {
   const GlApi& g = gl_.gl();
@@ -387,19 +383,19 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
   Mesh path_mesh = upload(p, GL_TRIANGLES);
   draw(path_mesh, identity, cam, 1.0f);
 
-  Eigen::Affine3f body = Eigen::Affine3f::Identity();
-  body.translate(Vec3f(static_cast<float>(pose.x_mm), static_cast<float>(pose.y_mm), static_cast<float>(look.wheel_radius_mm)));
-  body.rotate(Eigen::AngleAxisf(static_cast<float>(pose.heading_rad), Vec3f::UnitZ()));
-  Eigen::Affine3f chassis = body;
-  chassis.rotate(Eigen::AngleAxisf(static_cast<float>(pose.pitch_rad), Vec3f::UnitY()));
+  const Eigen::Affine3f body = axle_to_world(pose, look);
+  const Eigen::Affine3f chassis = chassis_to_world(pose, look);
   // The robot's meshes depend only on its look: built once, reused every frame.
   if (!robot_ || !(robot_look_ == look)) {
     release_robot();
-    robot_body_ = upload(robot_body(look), GL_TRIANGLES);
+    const RobotModel model = robot_model(look);
+    std::vector<float> parts;
+    for (const RobotPart& part : model.parts) box(parts, part.centre_mm, part.half_mm, part.colour);
+    robot_body_ = upload(parts, GL_TRIANGLES);
     for (int side = 0; side < 2; ++side) {
       std::vector<float> w;
-      const float y = static_cast<float>(look.track_width_mm / 2) * (side == 0 ? 1.0f : -1.0f);
-      wheel(w, y, static_cast<float>(look.wheel_radius_mm), 12.0f);
+      wheel(w, static_cast<float>(model.wheel_y_mm[side]), static_cast<float>(model.wheel_radius_mm),
+            static_cast<float>(model.wheel_half_width_mm));
       robot_wheels_[side] = upload(w, GL_TRIANGLES);
     }
     robot_ = true;

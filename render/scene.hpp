@@ -12,21 +12,13 @@
 #include "core/telemetry.hpp"
 #include "core/track.hpp"
 #include "render/offscreen_gl.hpp"
+#include "render/robot_model.hpp"
 
 namespace magnav::render {
 
 struct RobotPose {
   double x_mm = 0, y_mm = 0, heading_rad = 0, pitch_rad = 0;
   double wheel_left_rad = 0, wheel_right_rad = 0;
-};
-
-struct RobotLook {
-  double wheel_radius_mm = 42, track_width_mm = 190, lookahead_mm = 80, sensor_height_mm = 7;
-  bool magnetic = true;  // which end leads: the Hall array (magnetic) or the IR modules
-  // Lateral positions of the sensors at the leading end (mm, + left).
-  std::vector<double> hall_positions_mm = {18, 9, 0, -9, -18};
-  std::vector<double> ir_positions_mm = {6.5, -6.5};
-  bool operator==(const RobotLook&) const = default;
 };
 
 struct Camera {
@@ -44,6 +36,12 @@ Camera top_camera_at(Vec2 centre, double span_mm, int w, int h);
 // else upright) and wheel angles integrated from the step rates at `steps_per_rev`
 // (microsteps per wheel revolution). Empty when the log has no axle pose.
 std::vector<RobotPose> poses_from_telemetry(const TelemetryTable& t, double steps_per_rev);
+// The axle's frame (turned by the heading) and the chassis's (also pitched) in the world:
+// the robot model's body coordinates map to the floor's through the chassis frame.
+Eigen::Affine3f axle_to_world(const RobotPose& pose, const RobotLook& look);
+Eigen::Affine3f chassis_to_world(const RobotPose& pose, const RobotLook& look);
+// Perspective from `eye_mm` toward `target_mm`, z up, `fov_deg` the vertical field of view.
+Camera perspective_camera(const Eigen::Vector3f& eye_mm, const Eigen::Vector3f& target_mm, double fov_deg, int w, int h);
 // Perspective, behind and above the robot, looking where it goes.
 Camera chase_camera(const RobotPose& pose, int w, int h);
 
@@ -51,9 +49,6 @@ struct Colors {
   static constexpr std::array<float, 3> floor{0.80f, 0.78f, 0.74f};
   static constexpr std::array<float, 3> tape{0.05f, 0.05f, 0.06f};
   static constexpr std::array<float, 3> strip{0.55f, 0.20f, 0.18f};
-  static constexpr std::array<float, 3> battery{0.15f, 0.35f, 0.80f};
-  static constexpr std::array<float, 3> deck{0.90f, 0.90f, 0.88f};
-  static constexpr std::array<float, 3> pcb{0.10f, 0.45f, 0.20f};
   static constexpr std::array<float, 3> wheel{0.12f, 0.12f, 0.12f};
   static constexpr std::array<float, 3> sensor{0.95f, 0.70f, 0.10f};
   static constexpr std::array<float, 3> path{0.85f, 0.10f, 0.10f};
@@ -79,7 +74,6 @@ class SceneRenderer {
   };
   Mesh upload(const std::vector<float>& vertices, unsigned mode);
   void draw(const Mesh& m, const Eigen::Matrix4f& model, const Camera& cam, float unlit);
-  std::vector<float> robot_body(const RobotLook& look) const;
   void release_robot();
 
   OffscreenGl& gl_;

@@ -380,7 +380,7 @@ TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
   auto r = test::run_magnav("figures --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("out") +
                             "' --no-videos");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"fig5", "fig6", "fig8", "fig9", "fig10", "trajectories", "table1"}) {
+  for (const char* f : {"fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "trajectories", "table1"}) {
     for (const char* ext : {".png", ".svg"}) {
       const std::string path = dir.file("out/figures/") + f + ext;
       ASSERT_TRUE(std::filesystem::exists(path)) << path;

@@ -2,8 +2,9 @@
 # The model's own regression: runs the commands of the main job (small) with BINARY and
 # prints one "sha256  file" line per output, paths and folders normalised, so that a
 # refactoring can show its outputs are byte-for-byte unchanged. Parts drawn by Mesa
-# (the filmstrip frames of fig9/fig10, the videos) depend on the CPU llvmpipe JITs for
-# and are left out: their SVG is hashed with the <image> elements removed.
+# (the filmstrip frames of fig9/fig10, the robot render of fig2, the videos) depend on
+# the CPU llvmpipe JITs for and are left out: their SVG is hashed with the <image>
+# elements removed.
 #   tests/golden/outputs.sh BINARY > tests/golden/outputs.sha256   (record)
 #   tests/golden/check.sh BINARY                                   (compare)
 set -euo pipefail
@@ -28,7 +29,7 @@ rm -rf sweeps/*/runs studies/*/runs-*
 find . -type f | LC_ALL=C sort | while read -r f; do
   f=${f#./}
   case "$f" in
-    out/figures/fig9.png | out/figures/fig10.png) continue ;;
+    out/figures/fig2.png | out/figures/fig9.png | out/figures/fig10.png) continue ;;
     *.png) sha256sum "$f" ;;
     *.svg) sed -e 's|<image [^>]*/>||g' "$f" | sha256sum | sed "s|-\$|$f|" ;;
     *) sed -e "s|$work/||g" -e "s|$src|@SRC@|g" "$f" | sha256sum | sed "s|-\$|$f|" ;;

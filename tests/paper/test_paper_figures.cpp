@@ -1,10 +1,12 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "core/format.hpp"
 #include "paper/paper_figures.hpp"
 #include "render/canvas.hpp"
+#include "render/offscreen_gl.hpp"
 #include "sim/scenario.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -40,6 +42,118 @@ TEST(Fig7, TheDimensionsDrawnAreTheScenariosMountHeightsAndStripThickness) {
   EXPECT_NE(svg.find(format("%.1f mm", mag.robot.geometry.mount_height_mm)), std::string::npos);
   EXPECT_NE(svg.find(format("%.1f mm", ir.robot.geometry.mount_height_mm)), std::string::npos);
   EXPECT_EQ(svg.find(default_gap), std::string::npos);
+}
+
+
+sim::Scenario paper_scenario(const char* name) { return sim::load_scenario_file(test::source_path(std::string("scenarios/") + name)); }
+
+template <class Draw>
+std::string svg_of(int w, int h, Draw draw) {
+  render::SvgCanvas svg(w, h, render::Font::load_default());
+  draw(svg);
+  return svg.str();
+}
+
+// A drawing that put ink on the page: its pixels are not all one colour.
+template <class Draw>
+double ink_spread(int w, int h, Draw draw) {
+  render::RasterCanvas raster(w, h, render::Font::load_default());
+  draw(raster);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(raster.mat(), mean, sd);
+  return sd[0] + sd[1] + sd[2];
+}
+
+// Fig. 3 draws the pendulum the simulator integrates: l is the plant's COM height and r its
+// wheel radius, in both panels, and they follow the scenario.
+TEST(Fig3, TheDimensionsAreThePlantsComHeightAndWheelRadius) {
+  sim::Scenario sc = paper_scenario("paper-magnetic.json");
+  const Fig3Data d = fig3_data(sc);
+  EXPECT_EQ(d.look.com_height_mm, sc.robot.plant.com_height_m * 1000);
+  EXPECT_EQ(d.body_mass_kg, sc.robot.plant.body_mass_kg);
+  const std::string default_l = format("l = %.0f mm", d.look.com_height_mm);
+  const std::string before = svg_of(2150, 1000, [&](render::Canvas& c) { draw_fig3_pendulum(c, d); });
+  EXPECT_NE(before.find(default_l), std::string::npos);
+  sc.robot.plant.com_height_m = 0.058;  // the test's own values
+  sc.robot.plant.wheel_radius_m = 0.05;
+  const std::string after = svg_of(2150, 1000, [&](render::Canvas& c) { draw_fig3_pendulum(c, fig3_data(sc)); });
+  EXPECT_NE(after.find("l = 58 mm"), std::string::npos);
+  EXPECT_NE(after.find("r = 50 mm"), std::string::npos);
+  EXPECT_EQ(after.find(default_l), std::string::npos);
+  EXPECT_GT(ink_spread(1075, 500, [&](render::Canvas& c) { draw_fig3_pendulum(c, d); }), 20);
+}
+
+// Fig. 4's blocks show the firmware's parameters through its table: a changed gain or rate
+// in the scenario is the number drawn.
+TEST(Fig4, BlocksShowTheScenariosFirmwareParameters) {
+  sim::Scenario sc = paper_scenario("paper-magnetic.json");
+  fw::FirmwareParams& p = sc.robot.firmware;
+  p.steering.kp_mm_s_per_mm = 31.5f;  // the test's own values
+  p.balance.rate_hz = 333;
+  p.balance.kd_mm_s2_per_dps = 17.25f;
+  const std::string svg = svg_of(2150, 1150, [&](render::Canvas& c) { draw_fig4_architecture(c, p); });
+  EXPECT_NE(svg.find("K_p = 31.5 (mm/s)/mm"), std::string::npos);
+  EXPECT_NE(svg.find("K_d = 17.25 mm/s^2/(deg/s)"), std::string::npos);
+  EXPECT_NE(svg.find("balance task, 333 Hz"), std::string::npos);
+  EXPECT_GT(ink_spread(1075, 575, [&](render::Canvas& c) { draw_fig4_architecture(c, p); }), 20);
+}
+
+// Fig. 1's curves are the sensor models': at room light the IR node rises above the
+// threshold over the tape only, and over a wider band for wider tape; the Hall output
+// peaks over the strip's centre and does not depend on the light.
+TEST(Fig1, TheCurvesAreTheSensorModelsAcrossTheLine) {
+  sim::Scenario ir = paper_scenario("paper-ir.json"), mag = paper_scenario("paper-magnetic.json");
+  auto band_above_threshold = [](const Fig1Data& d) {
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t i = 0; i < d.lateral_mm.size(); ++i)
+      if (d.ir_node_ambient_v[i] > d.ir_threshold_v) lo = std::min(lo, d.lateral_mm[i]), hi = std::max(hi, d.lateral_mm[i]);
+    return hi - lo;
+  };
+  const Fig1Data d = fig1_data(ir, mag);
+  ASSERT_FALSE(d.lateral_mm.empty());
+  EXPECT_GT(band_above_threshold(d), 0.5 * d.tape_width_mm);
+  EXPECT_LT(band_above_threshold(d), 1.5 * d.tape_width_mm);
+  ir.track.line_width_mm = 24;  // the test's own width
+  const Fig1Data wide = fig1_data(ir, mag);
+  EXPECT_GT(band_above_threshold(wide), band_above_threshold(d) + 5);
+  const auto peak = std::max_element(d.hall_v.begin(), d.hall_v.end()) - d.hall_v.begin();
+  EXPECT_NEAR(d.lateral_mm[static_cast<std::size_t>(peak)], 0, 0.5);
+  EXPECT_GT(d.hall_v[static_cast<std::size_t>(peak)], d.hall_null_v);
+  mag.environment.strip.width_mm = 21;
+  const std::string svg = svg_of(2150, 1100, [&](render::Canvas& c) { draw_fig1_modalities(c, fig1_data(ir, mag)); });
+  EXPECT_NE(svg.find("strip, 21 mm"), std::string::npos);
+  EXPECT_NE(svg.find("tape, 24 mm"), std::string::npos);
+  EXPECT_GT(ink_spread(1075, 550, [&](render::Canvas& c) { draw_fig1_modalities(c, d); }), 20);
+}
+
+// Fig. 2 renders the robot built from the scenario: every label's leader ends inside the
+// render, the render is not blank, and a higher COM raises the battery in the picture.
+TEST(Fig2, TheRenderIsTheScenariosRobotWithItsPartsLabelled) {
+  sim::Scenario sc = paper_scenario("paper-magnetic.json");
+  auto gl = render::OffscreenGl::create(480, 360, 1);
+  const render::RobotLook look = robot_look_of(sc);
+  const Fig2View v = render_fig2_view(*gl, look, sc.track);
+  ASSERT_EQ(v.image.cols, 480);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(v.image, mean, sd);
+  EXPECT_GT(sd[0], 10);
+  ASSERT_GE(v.labels.size(), 8u);
+  double battery_y = 0;
+  for (const PartLabel& l : v.labels) {
+    EXPECT_TRUE(l.anchor_px.x > 0 && l.anchor_px.x < 480 && l.anchor_px.y > 0 && l.anchor_px.y < 360) << l.text;
+    if (l.text == "12 V 5000 mAh battery") battery_y = l.anchor_px.y;
+  }
+  render::RobotLook taller = look;
+  taller.com_height_mm = look.com_height_mm + 25;
+  double taller_battery_y = 1e9;
+  for (const PartLabel& l : render_fig2_view(*gl, taller, sc.track).labels) {
+    if (l.text == "12 V 5000 mAh battery") taller_battery_y = l.anchor_px.y;
+  }
+  EXPECT_GT(battery_y, 0);
+  EXPECT_LT(taller_battery_y, battery_y - 10);
+  const std::string svg = svg_of(2150, 1000, [&](render::Canvas& c) { draw_fig2_platform(c, look, v); });
+  EXPECT_NE(svg.find(format("look-ahead %.0f mm", look.lookahead_mm)), std::string::npos);
+  EXPECT_NE(svg.find("MPU6050 IMU"), std::string::npos);
 }
 
 }  // namespace
