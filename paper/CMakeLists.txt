@@ -1,7 +1,6 @@
 # The paper's own outputs over the experiments and the renderer: the content of its
 # figures, Table I, the videos of its runs, the studies' figures.
 add_library(magnav_paper
-  dimension.cpp
   fig1_modalities.cpp
   fig2_platform.cpp
   fig3_pendulum.cpp
@@ -13,6 +12,7 @@ add_library(magnav_paper
   figures_job.cpp
   paper_run.cpp
   part_labels.cpp
+  schematic.cpp
   run_figure.cpp
   study_figures.cpp
   table_figure.cpp

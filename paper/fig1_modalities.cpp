@@ -5,6 +5,7 @@
 
 #include "core/format.hpp"
 #include "paper/paper_figures.hpp"
+#include "paper/schematic.hpp"
 #include "render/plot.hpp"
 #include "sim/ir_model.hpp"
 #include "sim/strip_field.hpp"
@@ -12,11 +13,6 @@
 namespace magnav::paper {
 
 namespace {
-
-using render::Align;
-using render::Canvas;
-using render::Rgb;
-namespace palette = render::palette;
 
 constexpr double kHalfSpanMm = 30;  // the lateral range drawn either side of the line
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "core/format.hpp"
-#include "paper/dimension.hpp"
+#include "paper/schematic.hpp"
 #include "paper/paper_figures.hpp"
 #include "render/plot.hpp"
 #include "render/robot_drawing.hpp"
@@ -15,9 +15,6 @@ namespace magnav::paper {
 
 namespace {
 
-using render::Align;
-using render::Canvas;
-namespace palette = render::palette;
 
 // What each view names: the 3-D view from above and ahead sees the decks and the boards;
 // the bottom view the drive, the IMU and the sensor arrays (the paper's caption).

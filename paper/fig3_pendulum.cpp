@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "core/format.hpp"
-#include "paper/dimension.hpp"
+#include "paper/schematic.hpp"
 #include "paper/paper_figures.hpp"
 #include "render/plot.hpp"
 #include "render/robot_drawing.hpp"
@@ -13,29 +13,12 @@ namespace magnav::paper {
 
 namespace {
 
-using render::Align;
-using render::Canvas;
-using render::Rgb;
-namespace palette = render::palette;
-
 constexpr double kPi = 3.14159265358979323846;
 // The free-body diagram's tilt: a picture of the state variable, not a state of a run.
 constexpr double kDrawnThetaDeg = 18;
 
 std::vector<cv::Point2d> circle(cv::Point2d c, double r, double a0 = 0, double a1 = 2 * kPi, int n = 72) {
-  std::vector<cv::Point2d> p;
-  for (int i = 0; i <= n; ++i) {
-    const double a = a0 + (a1 - a0) * i / n;
-    p.push_back({c.x + r * std::cos(a), c.y - r * std::sin(a)});  // angles counter-clockwise, y down
-  }
-  return p;
-}
-
-void arrow(Canvas& c, cv::Point2d from, cv::Point2d to, Rgb col, double size) {
-  c.polyline({from, to}, col, std::max(2.0, size * 0.1));
-  const cv::Point2d d = (to - from) / std::hypot(to.x - from.x, to.y - from.y), n{-d.y, d.x};
-  const double h = size * 0.5;
-  c.fill_polygon({to, to - d * h + n * h * 0.45, to - d * h - n * h * 0.45}, col);
+  return circle_points(c, r, a0, a1, n);
 }
 
 // The centre-of-mass symbol: a circle quartered black and white.

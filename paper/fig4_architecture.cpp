@@ -6,16 +6,13 @@
 #include "core/format.hpp"
 #include "firmware/params.hpp"
 #include "paper/paper_figures.hpp"
+#include "paper/schematic.hpp"
 #include "render/plot.hpp"
 
 namespace magnav::paper {
 
 namespace {
 
-using render::Align;
-using render::Canvas;
-using render::Rgb;
-namespace palette = render::palette;
 
 enum class Task { balance, navigation, none };
 
@@ -88,18 +85,13 @@ Rgb fill_of(Task t) {
   return {255, 255, 255};
 }
 
-void arrow_head(Canvas& c, cv::Point2d tip, cv::Point2d from, double size) {
-  const cv::Point2d d = (tip - from) / std::max(1e-9, std::hypot(tip.x - from.x, tip.y - from.y)), n{-d.y, d.x};
-  c.fill_polygon({tip, tip - d * size + n * size * 0.45, tip - d * size - n * size * 0.45}, palette::black);
-}
-
 enum class Side { above, below, right, left };
 
 // An orthogonal connector through `pts`, the arrowhead on the last point, `label` on the
 // `side` of the segment starting at point `at`.
 void connector(Canvas& c, const std::vector<cv::Point2d>& pts, const std::string& label, std::size_t at, Side side, double size) {
-  c.polyline(pts, palette::black, 2.2);
-  arrow_head(c, pts.back(), pts[pts.size() - 2], size * 0.55);
+  c.polyline(std::vector<cv::Point2d>(pts.begin(), pts.end() - 1), palette::black, 2.2);
+  arrow(c, pts[pts.size() - 2], pts.back(), palette::black, size * 1.1);
   const cv::Point2d a = pts[at], b = pts[at + 1], mid = (a + b) / 2;
   const double t = size * 0.8;
   switch (side) {

@@ -3,16 +3,12 @@
 #include <vector>
 
 #include "core/format.hpp"
-#include "paper/dimension.hpp"
+#include "paper/schematic.hpp"
 #include "paper/paper_figures.hpp"
 #include "render/plot.hpp"
 
 namespace magnav::paper {
 
-using render::Align;
-using render::Canvas;
-using render::Rgb;
-namespace palette = render::palette;
 
 Fig7Data fig7_data(const sim::Scenario& ir, const sim::Scenario& magnetic) {
   Fig7Data d;

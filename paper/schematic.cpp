@@ -1,4 +1,4 @@
-#include "paper/dimension.hpp"
+#include "paper/schematic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +22,22 @@ void dimension_line(render::Canvas& c, cv::Point2d a, cv::Point2d b, double size
 }
 
 }  // namespace
+
+void arrow(Canvas& c, cv::Point2d from, cv::Point2d to, Rgb col, double size) {
+  c.polyline({from, to}, col, std::max(2.0, size * 0.1));
+  const cv::Point2d d = (to - from) / std::max(1e-9, std::hypot(to.x - from.x, to.y - from.y)), n{-d.y, d.x};
+  const double h = size * 0.5;
+  c.fill_polygon({to, to - d * h + n * h * 0.45, to - d * h - n * h * 0.45}, col);
+}
+
+std::vector<cv::Point2d> circle_points(cv::Point2d centre, double r, double a0, double a1, int n) {
+  std::vector<cv::Point2d> p;
+  for (int i = 0; i <= n; ++i) {
+    const double a = a0 + (a1 - a0) * i / n;
+    p.push_back({centre.x + r * std::cos(a), centre.y - r * std::sin(a)});
+  }
+  return p;
+}
 
 void vertical_dimension(render::Canvas& c, double x, double y_top, double y_bottom, const std::string& text, double size,
                         render::Rgb col, bool text_left) {
