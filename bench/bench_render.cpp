@@ -78,7 +78,9 @@ void BM_EncodeVideo1280x720(benchmark::State& state) {
 void BM_RenderChase1280x720(benchmark::State& s) { render_frames(s, true, 4); }
 void BM_RenderTop1280x720(benchmark::State& s) { render_frames(s, false, 4); }
 void BM_RenderChase1280x720NoMsaa(benchmark::State& s) { render_frames(s, true, 1); }
+void BM_RenderChase1280x720Msaa2(benchmark::State& s) { render_frames(s, true, 2); }
 BENCHMARK(BM_RenderChase1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderChase1280x720Msaa2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderTop1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderChase1280x720NoMsaa)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EncodeVideo1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -107,32 +107,29 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
   log("figures: wrote " + fig);
 
   if (job.videos) {
-    auto vgl = render::OffscreenGl::create(job.video_width, job.video_height);
-    for (const PaperRun* r : {&ir, &mag}) {
-      render::VideoOptions vo;
-      vo.width = job.video_width, vo.height = job.video_height, vo.fps = job.fps;
-      const auto res = render::write_run_video(*vgl, playback_of(r->scenario, r->run.telemetry, r->aligned),
-                                               job.out + "/videos/" + r->scenario.name + ".mp4", vo,
-                                               render::video_progress_every_tenth(log, "video " + r->scenario.name));
-      log(format("figures: %s, %d frames, %s", res.path.c_str(), res.frames, res.codec.c_str()));
-    }
-    // The paper's comparison in one video: IR and magnetic side by side on one clock, each
-    // run held on its last frame once it has ended, under how it ended.
-    auto pgl = render::OffscreenGl::create(job.video_width / 2, job.video_height);
+    // Each run's video and the paper's comparison in one (IR and magnetic side by side on
+    // one clock, each run held on its last frame once it has ended, under how it ended):
+    // every scene is rendered once, its centre the comparison's panel.
+    render::VideoOptions vo;
+    vo.width = job.video_width / 2 * 2, vo.height = job.video_height, vo.fps = job.fps;  // two equal panels
+    auto vgl = render::OffscreenGl::create(vo.width, vo.height);
     std::vector<render::RunPlayback> plays;
     std::vector<render::ComparisonPanel> panels;
-    for (const PaperRun* r : {&ir, &mag}) plays.push_back(playback_of(r->scenario, r->run.telemetry, r->aligned));
+    std::vector<std::string> paths;
+    for (const PaperRun* r : {&ir, &mag}) {
+      plays.push_back(playback_of(r->scenario, r->run.telemetry, r->aligned));
+      paths.push_back(job.out + "/videos/" + r->scenario.name + ".mp4");
+    }
     for (std::size_t k = 0; k < plays.size(); ++k) {
       const RunMetrics& m = (k == 0 ? ir : mag).scored.metrics;
       const std::string banner = m.status == RunStatus::completed ? std::string()
                                  : format("%s at %.0f mm", m.status == RunStatus::fell ? "fell" : "track lost", m.distance_mm);
       panels.push_back({&plays[k], banner});
     }
-    render::VideoOptions vo;
-    vo.width = job.video_width / 2 * 2, vo.height = job.video_height, vo.fps = job.fps;
-    const auto res = render::write_comparison_video(*pgl, panels, job.out + "/videos/paper-comparison.mp4", vo,
-                                                    render::video_progress_every_tenth(log, "video paper-comparison"));
-    log(format("figures: %s, %d frames, %s", res.path.c_str(), res.frames, res.codec.c_str()));
+    const auto res = render::write_run_videos_and_comparison(*vgl, panels, paths, job.out + "/videos/paper-comparison.mp4", vo,
+                                                             render::video_progress_every_tenth(log, "videos"));
+    for (const render::VideoResult& v : res.runs) log(format("figures: %s, %d frames, %s", v.path.c_str(), v.frames, v.codec.c_str()));
+    log(format("figures: %s, %d frames, %s", res.comparison.path.c_str(), res.comparison.frames, res.comparison.codec.c_str()));
   }
   return table_to_markdown(table);
 }

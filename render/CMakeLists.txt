@@ -14,6 +14,7 @@ add_library(magnav_render
   plot.cpp
   robot_drawing.cpp
   robot_model.cpp
+  run_frames.cpp
   scene.cpp
   track_plot.cpp
   video.cpp

@@ -1,9 +1,14 @@
 #include "render/canvas.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
+#include <tuple>
 
 #include <ft2build.h>
 #include FT_FREETYPE_H
@@ -12,9 +17,43 @@
 
 namespace magnav::render {
 
+// A glyph as FreeType hinted and rendered it at one pixel size.
+struct Glyph {
+  long advance_26_6 = 0;  // 1/64 px
+  int left = 0, top = 0;
+  cv::Mat coverage;       // 8-bit
+};
+
+// The faces, and each glyph rendered once: a video's HUD writes the same few strings every
+// frame, and FreeType's hinting interpreter would run for each of their glyphs each time.
 struct Font::Impl {
   FT_Library lib = nullptr;
   FT_Face regular = nullptr, bold = nullptr;
+  std::mutex mutex;  // FreeType faces and the cache are not for two threads at once
+  std::map<std::tuple<char32_t, unsigned, bool>, std::optional<Glyph>> glyphs;
+
+  FT_Face face_at(unsigned px, bool is_bold) {
+    FT_Face f = is_bold ? bold : regular;
+    FT_Set_Pixel_Sizes(f, 0, px);
+    return f;
+  }
+  // Empty where the face has no such glyph.
+  const std::optional<Glyph>& glyph(char32_t cp, unsigned px, bool is_bold) {
+    auto [it, added] = glyphs.try_emplace({cp, px, is_bold});
+    if (!added) return it->second;
+    FT_Face f = face_at(px, is_bold);
+    if (FT_Load_Char(f, cp, FT_LOAD_RENDER) != 0) return it->second;
+    const FT_GlyphSlot g = f->glyph;
+    Glyph out;
+    out.advance_26_6 = g->advance.x;
+    out.left = g->bitmap_left, out.top = g->bitmap_top;
+    out.coverage = cv::Mat(static_cast<int>(g->bitmap.rows), static_cast<int>(g->bitmap.width), CV_8UC1);
+    for (unsigned row = 0; row < g->bitmap.rows; ++row)
+      for (unsigned col = 0; col < g->bitmap.width; ++col)
+        out.coverage.at<uint8_t>(static_cast<int>(row), static_cast<int>(col)) = g->bitmap.buffer[row * static_cast<unsigned>(g->bitmap.pitch) + col];
+    it->second = std::move(out);
+    return it->second;
+  }
 };
 
 namespace {
@@ -92,35 +131,36 @@ Font::~Font() {
 }
 
 double Font::text_width(const std::string& s, double size_px, bool bold) const {
-  FT_Face face = bold ? impl_->bold : impl_->regular;
-  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(std::lround(size_px)));
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  const auto px = static_cast<unsigned>(std::lround(size_px));
   double w = 0;
   for (char32_t cp : decode_utf8(s)) {
-    if (FT_Load_Char(face, cp, FT_LOAD_DEFAULT) == 0) w += static_cast<double>(face->glyph->advance.x) / 64.0;
+    if (const auto& g = impl_->glyph(cp, px, bold)) w += static_cast<double>(g->advance_26_6) / 64.0;
   }
   return w;
 }
 
 cv::Mat Font::render(const std::string& s, double size_px, bool bold, int& ascent) const {
-  FT_Face face = bold ? impl_->bold : impl_->regular;
-  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(std::lround(size_px)));
+  const int w = static_cast<int>(std::ceil(text_width(s, size_px, bold))) + 2;
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  const auto px = static_cast<unsigned>(std::lround(size_px));
+  const FT_Face face = impl_->face_at(px, bold);
   ascent = static_cast<int>(face->size->metrics.ascender / 64);
   const int descent = static_cast<int>(-face->size->metrics.descender / 64);
-  const int w = static_cast<int>(std::ceil(text_width(s, size_px, bold))) + 2;
   cv::Mat out = cv::Mat::zeros(ascent + descent + 1, std::max(w, 1), CV_8UC1);
   int pen = 0;
   for (char32_t cp : decode_utf8(s)) {
-    if (FT_Load_Char(face, cp, FT_LOAD_RENDER) != 0) continue;
-    const FT_GlyphSlot g = face->glyph;
-    for (unsigned row = 0; row < g->bitmap.rows; ++row) {
-      for (unsigned col = 0; col < g->bitmap.width; ++col) {
-        const int x = pen + g->bitmap_left + static_cast<int>(col), y = ascent - g->bitmap_top + static_cast<int>(row);
+    const auto& g = impl_->glyph(cp, px, bold);
+    if (!g) continue;
+    for (int row = 0; row < g->coverage.rows; ++row) {
+      for (int col = 0; col < g->coverage.cols; ++col) {
+        const int x = pen + g->left + col, y = ascent - g->top + row;
         if (x < 0 || y < 0 || x >= out.cols || y >= out.rows) continue;
-        uint8_t& px = out.at<uint8_t>(y, x);
-        px = std::max(px, g->bitmap.buffer[row * static_cast<unsigned>(g->bitmap.pitch) + col]);
+        uint8_t& p = out.at<uint8_t>(y, x);
+        p = std::max(p, g->coverage.at<uint8_t>(row, col));
       }
     }
-    pen += static_cast<int>(g->advance.x / 64);
+    pen += static_cast<int>(g->advance_26_6 / 64);
   }
   return out;
 }
@@ -162,9 +202,20 @@ void RasterCanvas::fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, doub
     cv::fillPoly(img_, std::vector<std::vector<cv::Point>>{p}, col, cv::LINE_AA, kShift);
     return;
   }
-  cv::Mat layer = img_.clone();
+  // Blend only the polygon's bounds (a pixel more for the anti-aliased edge): outside them
+  // the layer equals the image and blending would give it back unchanged.
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const auto& q : pts) x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
+  const cv::Rect bounds = cv::Rect(cv::Point(static_cast<int>(std::floor(x0)) - 2, static_cast<int>(std::floor(y0)) - 2),
+                                   cv::Point(static_cast<int>(std::ceil(x1)) + 3, static_cast<int>(std::ceil(y1)) + 3)) &
+                          cv::Rect(0, 0, img_.cols, img_.rows);
+  if (bounds.empty()) return;
+  cv::Mat roi = img_(bounds);
+  cv::Mat layer = roi.clone();
+  const cv::Point offset(-bounds.x * 16, -bounds.y * 16);
+  for (cv::Point& q : p) q += offset;
   cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{p}, col, cv::LINE_AA, kShift);
-  cv::addWeighted(layer, alpha, img_, 1.0 - alpha, 0.0, img_);
+  cv::addWeighted(layer, alpha, roi, 1.0 - alpha, 0.0, roi);
 }
 
 void RasterCanvas::text(cv::Point2d anchor, const std::string& s, double size, Rgb c, Align a, bool vertical, bool bold) {

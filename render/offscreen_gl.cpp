@@ -216,7 +216,7 @@ void OffscreenGl::begin_frame() {
   gl_.Viewport(0, 0, width_, height_);
 }
 
-cv::Mat OffscreenGl::read_bgr() {
+cv::Mat OffscreenGl::read_bgr(bool drawn_upside_down) {
   const GlApi& g = gl_;
   if (multisampled_) {
     g.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
@@ -224,12 +224,14 @@ cv::Mat OffscreenGl::read_bgr() {
     g.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   g.BindFramebuffer(GL_READ_FRAMEBUFFER, multisampled_ ? resolve_fbo_ : msaa_fbo_);
-  cv::Mat rgba(height_, width_, CV_8UC4);
+  // BGRA is llvmpipe's own layout for an RGBA8 buffer: read as it is stored, then one
+  // pass drops the alpha (and, unless drawn upside down, flips the rows).
+  cv::Mat bgra(height_, width_, CV_8UC4);
   g.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  g.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
+  g.ReadPixels(0, 0, width_, height_, GL_BGRA, GL_UNSIGNED_BYTE, bgra.data);
   cv::Mat bgr;
-  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-  cv::flip(bgr, bgr, 0);  // GL's first row is the bottom one
+  cv::cvtColor(bgra, bgr, cv::COLOR_BGRA2BGR);
+  if (!drawn_upside_down) cv::flip(bgr, bgr, 0);  // GL's first row is the bottom one
   return bgr;
 }
 

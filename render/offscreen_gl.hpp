@@ -35,7 +35,9 @@ class OffscreenGl {
   // Makes the context current and binds its framebuffer as the render target.
   void begin_frame();
   // Resolves the samples and reads the image back as BGR, top row first (GL is y-up).
-  cv::Mat read_bgr();
+  // `drawn_upside_down`: the frame was drawn with y flipped (its first GL row is the image's
+  // top), so the rows need no flip on the way out: one pass less over the image.
+  cv::Mat read_bgr(bool drawn_upside_down = false);
 
   // OSMesa or EGL behind one face (defined in offscreen_gl.cpp).
   struct Provider;

@@ -1,5 +1,6 @@
 #include "render/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -258,10 +259,10 @@ SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic)
   u_light_ = g.GetUniformLocation(program_, "light_dir");
   u_eye_ = g.GetUniformLocation(program_, "eye");
 
-  // Floor, then the line as a ribbon along the centreline, a hair above it.
+  // The line as a ribbon along the centreline, a hair above the floor. The floor itself is
+  // not drawn: it is flat, matte and lit by a directional light, so every pixel of it has
+  // one colour, which the frame is cleared to (no fragment work over the whole image).
   std::vector<float> v;
-  const float big = 6000.0f;
-  quad(v, {-big, -big, 0}, {big, -big, 0}, {big, big, 0}, {-big, big, 0}, Colors::floor);
   const auto pts = track_polyline(track, 5.0);
   const float hw = static_cast<float>(track.line_width_mm / 2), z = magnetic ? 2.0f : 0.3f;
   const auto col = magnetic ? Colors::strip : Colors::tape;
@@ -344,7 +345,9 @@ SceneRenderer::Mesh SceneRenderer::upload(const std::vector<float>& v, unsigned 
 void SceneRenderer::draw(const Mesh& m, const Eigen::Matrix4f& model, const Camera& cam, float unlit) {
   if (m.count == 0) return;
   const GlApi& g = gl_.gl();
-  const Eigen::Matrix4f mvp = cam.projection * cam.view * model;
+  // Drawn upside down (clip y negated): GL's first row is then the image's top, and the
+  // read-back needs no flip. Nothing is culled, so the reversed winding changes nothing.
+  const Eigen::Matrix4f mvp = Eigen::Vector4f(1, -1, 1, 1).asDiagonal() * cam.projection * cam.view * model;
   g.UniformMatrix4fv(u_mvp_, 1, GL_FALSE, mvp.data());
   g.UniformMatrix4fv(u_model_, 1, GL_FALSE, model.data());
   g.Uniform1f(u_unlit_, unlit);
@@ -358,7 +361,8 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
                               const std::vector<Vec2>& path) {
   const GlApi& g = gl_.gl();
   gl_.begin_frame();
-  g.ClearColor(0.93f, 0.93f, 0.95f, 1.0f);
+  const float floor_light = 0.38f + 0.62f * std::max(kLightDir.z(), 0.0f);  // the shader's Lambert term on z up
+  g.ClearColor(Colors::floor[0] * floor_light, Colors::floor[1] * floor_light, Colors::floor[2] * floor_light, 1.0f);
   g.ClearStencil(0);
   g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   g.Enable(GL_DEPTH_TEST);
@@ -431,7 +435,7 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
   glossy_ = false;
   g.DeleteBuffers(1, &path_mesh.vbo);
   g.DeleteVertexArrays(1, &path_mesh.vao);
-  return gl_.read_bgr();
+  return gl_.read_bgr(/*drawn_upside_down=*/true);
 }
 
 }  // namespace magnav::render

@@ -2,6 +2,8 @@
 #include "render/video.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "render/plot.hpp"
+#include "render/run_frames.hpp"
 #include "render/scene.hpp"
 
 namespace magnav::render {
@@ -87,127 +90,6 @@ class VideoFile {
   bool done_ = false;
 };
 
-// One run replayed frame by frame: its scene from the options' camera at the sample
-// in force at each time, the path so far, and the HUD over it.
-class RunPanel {
- public:
-  RunPanel(OffscreenGl& gl, const RunPlayback& run, const VideoOptions& o, std::shared_ptr<Font> font)
-      : run_(run), scene_(gl, run.track, run.magnetic_strip), w_(gl.width()), h_(gl.height()), view_(o.view),
-        pitch_scale_(o.pitch_scale), top_(top_camera(run.track, w_, h_)), font_(std::move(font)) {
-    if (run.poses.empty() || run.sensor_mm.size() != run.poses.size() || run.t_s.size() != run.poses.size()) {
-      throw std::runtime_error("the run has no pose to render");
-    }
-  }
-  double end_s() const { return run_.t_s.back(); }
-
-  cv::Mat frame_at(double now) {
-    while (row_ + 1 < run_.poses.size() && run_.t_s[row_ + 1] <= now) {
-      ++row_;
-      if (row_ % 4 == 0) trail_.push_back(run_.sensor_mm[row_]);
-      // The error so far, for the inset: a gap where the sample is off the line.
-      const double e = row_ < run_.error_mm.size() ? run_.error_mm[row_] : NAN;
-      const double s = row_ < run_.s_mm.size() ? run_.s_mm[row_] : NAN;
-      inset_s_.push_back(s);
-      inset_e_.push_back(e);
-      if (std::isfinite(e)) inset_max_ = std::max(inset_max_, std::abs(e));
-    }
-    RobotPose pose = run_.poses[row_];
-    pose.pitch_rad *= pitch_scale_;
-    const Camera cam = view_ == VideoView::chase    ? chase_camera(pose, w_, h_)
-                       : view_ == VideoView::follow ? top_camera_at({pose.x_mm, pose.y_mm}, 900.0, w_, h_)
-                                                    : top_;
-    cv::Mat frame = scene_.render(cam, pose, run_.look, trail_);
-    draw_hud(frame, now);
-    return frame;
-  }
-
- private:
-  // The HUD, drawn with the same raster canvas as the figures.
-  void draw_hud(cv::Mat& frame, double now) const {
-    RasterCanvas raster(frame, font_);
-    Canvas& hud = raster;
-    const double px = static_cast<double>(h_) / 24.0 * std::min(1.0, 1.6 * w_ / h_ / (16.0 / 9.0));
-    const double s = row_ < run_.s_mm.size() ? run_.s_mm[row_] : 0.0;
-    const double w = static_cast<double>(w_), h = static_cast<double>(h_);
-    hud.rect({0, 0, w, px * 3.2}, {255, 255, 255}, 0.75);
-    const double err = row_ < run_.error_mm.size() ? run_.error_mm[row_] : 0.0;
-    hud.text({px * 0.5, px * 1.25}, run_.name, px, palette::black, Align::left, false, true);
-    hud.text({px * 0.5, px * 2.65},
-             format("t = %.2f s", now) + (std::isfinite(err) ? format("   error %+.1f mm", err) : std::string("   off the line")), px,
-             palette::black, Align::left);
-    hud.text({w - px * 0.5, px * 2.65}, format("%.0f", s) + format(" / %.0f mm", run_.track.length_mm), px, palette::black,
-             Align::right);
-    const double frac = std::clamp(s / run_.track.length_mm, 0.0, 1.0);
-    hud.rect({0, h - px * 0.5, w * frac, px * 0.5}, palette::blue);
-    if (pitch_scale_ != 1.0) {
-      hud.text({w - px * 0.5, h - px * 0.9}, format("pitch drawn x%g", pitch_scale_), px * 0.9, palette::black, Align::right);
-    }
-    draw_line_state(hud, px);
-    if (!run_.error_mm.empty()) draw_error_inset(hud, px);
-  }
-
-  // What the firmware believes, at the band's top right: a coloured dot and its words.
-  void draw_line_state(Canvas& hud, double px) const {
-    const auto at = [&](const std::vector<double>& v) { return row_ < v.size() ? v[row_] : NAN; };
-    const double lost = at(run_.line_lost), state = at(run_.line_state);
-    if (!std::isfinite(lost) && !std::isfinite(state)) return;
-    std::string words;
-    Rgb color = palette::green;
-    if (lost > 0.5) {
-      words = "LINE LOST", color = palette::red;
-    } else if (std::isfinite(state) && run_.magnetic_strip) {
-      words = state > 0.5 ? "strip seen" : "no strip";
-      if (state <= 0.5) color = palette::orange;
-    } else if (std::isfinite(state)) {
-      words = state > 0.5 ? "IR: line left" : state < -0.5 ? "IR: line right" : "IR: on the line";
-      if (std::abs(state) > 0.5) color = palette::orange;
-    } else {
-      words = "line followed";
-    }
-    const double x = static_cast<double>(w_) - px * 0.5, y = px * 1.25, r = px * 0.35;
-    hud.text({x, y}, words, px * 0.9, color, Align::right, false, true);
-    const double dot_x = x - hud.text_width(words, px * 0.9, true) - px * 0.6;
-    std::vector<cv::Point2d> dot;
-    for (int i = 0; i < 20; ++i) dot.emplace_back(dot_x + r * std::cos(i * 0.314), y - px * 0.3 + r * std::sin(i * 0.314));
-    hud.fill_polygon(dot, color);
-  }
-
-  // The lateral error against distance so far, under the HUD's band at the left (the robot
-  // is at the bottom of a chase view, the track ahead in the middle): the track's light
-  // zones and curves shaded as in Fig. 10, the axis growing with the largest error seen up
-  // to Fig. 10's 30 mm (a lost run's wandering is clipped at the edge).
-  void draw_error_inset(Canvas& hud, double px) const {
-    const double w = static_cast<double>(w_), h = static_cast<double>(h_);
-    const cv::Rect2d box{px * 0.4, px * 3.6, std::min(w * 0.48, px * 19), h * 0.24};
-    hud.rect(box, {255, 255, 255}, 0.78);
-    PlotStyle st;
-    st.font_px = px * 0.62, st.small_px = px * 0.55, st.line_px = std::max(1.2, px * 0.07), st.axis_px = 1.0;
-    Plot p(hud, {box.x + px * 2.1, box.y + px * 0.5, box.width - px * 2.5, box.height - px * 1.7}, st);
-    const double lim = std::clamp(std::ceil(inset_max_ * 1.2 / 5.0) * 5.0, 5.0, 30.0);
-    p.set_limits(0, run_.track.length_mm, -lim, lim);
-    for (const TrackRegion& r : run_.track.regions) {
-      if (r.kind == RegionKind::light_zone) p.shade_x(r.s_start_mm, r.s_end_mm, {255, 214, 60}, 0.4);
-      if (r.kind == RegionKind::curve) p.shade_x(r.s_start_mm, r.s_end_mm, palette::blue, 0.12);
-    }
-    p.set_y_ticks({-lim, 0.0, lim}, {format("%.0f", -lim), "0", format("%.0f", lim)});
-    p.axes("distance (mm)", "");
-    p.line(inset_s_, inset_e_, palette::red);
-    p.finish();
-  }
-
-  const RunPlayback& run_;
-  SceneRenderer scene_;
-  int w_, h_;
-  VideoView view_;
-  double pitch_scale_;
-  Camera top_;
-  std::shared_ptr<Font> font_;
-  std::vector<Vec2> trail_;
-  std::vector<double> inset_s_, inset_e_;
-  double inset_max_ = 0.0;
-  std::size_t row_ = 0;
-};
-
 int frame_count(double end_s, const VideoOptions& o) {
   const double end_t = o.max_seconds > 0 ? std::min(end_s, o.max_seconds) : end_s;
   return std::max(1, static_cast<int>(std::floor(end_t * o.fps)) + 1);
@@ -242,31 +124,30 @@ VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& r, const std::st
                             const std::function<void(int, int)>& progress) {
   if (gl.width() != o.width || gl.height() != o.height) throw std::runtime_error("video size differs from the GL context");
   // Checked before the file is opened: a refused run leaves nothing behind.
-  RunPanel panel(gl, r, o, Font::load_default());
+  RunScene scene(gl, r, o);
+  RunHud hud(r, o.width, o.height, o.pitch_scale, Font::load_default());
   VideoFile file(path, o.fps, {o.width, o.height});
-  const int frames = frame_count(panel.end_s(), o);
+  const int frames = frame_count(scene.end_s(), o);
   for (int f = 0; f < frames; ++f) {
-    file.write(panel.frame_at(f / o.fps));
+    const double now = f / o.fps;
+    hud.catch_up(scene.advance_to(now));
+    cv::Mat frame = scene.render();
+    hud.draw(frame, now);
+    file.write(frame);
     if (progress) progress(f + 1, frames);
   }
   return file.finish();
 }
 
-VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<ComparisonPanel>& panels, const std::string& path,
-                                   const VideoOptions& o, const std::function<void(int, int)>& progress) {
-  const int n = static_cast<int>(panels.size());
-  if (n == 0) throw std::runtime_error(path + ": no run to compare");
-  if (gl.width() * n != o.width || gl.height() != o.height) throw std::runtime_error("the GL context is not one panel's size");
-  auto font = Font::load_default();
-  std::vector<std::unique_ptr<RunPanel>> players;
-  double end_s = 0.0;
-  for (const ComparisonPanel& p : panels) {
-    if (!p.run) throw std::runtime_error(path + ": a panel without a run");
-    players.push_back(std::make_unique<RunPanel>(gl, *p.run, o, font));
-    end_s = std::max(end_s, players.back()->end_s());
-  }
-  VideoFile file(path, o.fps, {o.width, o.height});
-  const int frames = frame_count(end_s, o);
+namespace {
+
+// The frames of a comparison: each panel's picture at each time, held (under its banner)
+// once its run has ended; `picture(k, now)` gives panel k's frame, HUD drawn.
+template <class Picture>
+VideoResult write_panels(VideoFile& file, const std::vector<ComparisonPanel>& panels, const std::vector<double>& end_s,
+                         const VideoOptions& o, const std::shared_ptr<Font>& font, Picture picture,
+                         const std::function<void(int, int)>& progress) {
+  const int frames = frame_count(*std::max_element(end_s.begin(), end_s.end()), o);
   std::vector<cv::Mat> frozen(panels.size());  // each ended run's last frame, bannered
   std::vector<cv::Mat> row(panels.size());
   for (int f = 0; f < frames; ++f) {
@@ -276,8 +157,8 @@ VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<Comparison
         row[k] = frozen[k];
         continue;
       }
-      row[k] = players[k]->frame_at(now);
-      if (now >= players[k]->end_s()) {
+      row[k] = picture(k, f, now);
+      if (now >= end_s[k]) {
         frozen[k] = row[k].clone();
         if (!panels[k].end_banner.empty()) draw_banner(frozen[k], panels[k].end_banner, font);
         row[k] = frozen[k];
@@ -289,6 +170,84 @@ VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<Comparison
     if (progress) progress(f + 1, frames);
   }
   return file.finish();
+}
+
+void check_panels(const std::vector<ComparisonPanel>& panels, const std::string& path) {
+  if (panels.empty()) throw std::runtime_error(path + ": no run to compare");
+  for (const ComparisonPanel& p : panels)
+    if (!p.run) throw std::runtime_error(path + ": a panel without a run");
+}
+
+}  // namespace
+
+VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<ComparisonPanel>& panels, const std::string& path,
+                                   const VideoOptions& o, const std::function<void(int, int)>& progress) {
+  check_panels(panels, path);
+  const int n = static_cast<int>(panels.size());
+  if (gl.width() * n != o.width || gl.height() != o.height) throw std::runtime_error("the GL context is not one panel's size");
+  auto font = Font::load_default();
+  std::vector<std::unique_ptr<RunScene>> scenes;
+  std::vector<std::unique_ptr<RunHud>> huds;
+  std::vector<double> end_s;
+  for (const ComparisonPanel& p : panels) {
+    scenes.push_back(std::make_unique<RunScene>(gl, *p.run, o));
+    huds.push_back(std::make_unique<RunHud>(*p.run, gl.width(), gl.height(), o.pitch_scale, font));
+    end_s.push_back(scenes.back()->end_s());
+  }
+  VideoFile file(path, o.fps, {o.width, o.height});
+  return write_panels(file, panels, end_s, o, font, [&](std::size_t k, int, double now) {
+    huds[k]->catch_up(scenes[k]->advance_to(now));
+    cv::Mat panel = scenes[k]->render();
+    huds[k]->draw(panel, now);
+    return panel;
+  }, progress);
+}
+
+VideoSetResult write_run_videos_and_comparison(OffscreenGl& gl, const std::vector<ComparisonPanel>& panels,
+                                               const std::vector<std::string>& run_paths, const std::string& comparison_path,
+                                               const VideoOptions& o, const std::function<void(int, int)>& progress) {
+  check_panels(panels, comparison_path);
+  const int n = static_cast<int>(panels.size());
+  if (gl.width() != o.width || gl.height() != o.height) throw std::runtime_error("video size differs from the GL context");
+  if (run_paths.size() != panels.size()) throw std::runtime_error(comparison_path + ": one run video path per panel");
+  if (o.view != VideoView::chase) throw std::runtime_error(comparison_path + ": panels cut from the run frames need the chase view");
+  if (o.width % n != 0) throw std::runtime_error(comparison_path + ": the width does not split into equal panels");
+  const int panel_w = o.width / n;
+  auto font = Font::load_default();
+  std::vector<std::unique_ptr<RunScene>> scenes;
+  std::vector<std::unique_ptr<RunHud>> run_huds, panel_huds;
+  std::vector<std::unique_ptr<VideoFile>> run_files;
+  std::vector<double> end_s;
+  std::vector<int> run_frames;
+  for (const ComparisonPanel& p : panels) {
+    scenes.push_back(std::make_unique<RunScene>(gl, *p.run, o));
+    run_huds.push_back(std::make_unique<RunHud>(*p.run, o.width, o.height, o.pitch_scale, font));
+    panel_huds.push_back(std::make_unique<RunHud>(*p.run, panel_w, o.height, o.pitch_scale, font));
+    end_s.push_back(scenes.back()->end_s());
+    run_frames.push_back(frame_count(end_s.back(), o));
+  }
+  for (const std::string& path : run_paths) run_files.push_back(std::make_unique<VideoFile>(path, o.fps, cv::Size(o.width, o.height)));
+  VideoFile file(comparison_path, o.fps, {o.width, o.height});
+  // A chase camera's picture for a panel is the centre of the run's: the same vertical
+  // field of view, half the width.
+  const cv::Rect centre((o.width - panel_w) / 2, 0, panel_w, o.height);
+  VideoSetResult out;
+  out.comparison = write_panels(file, panels, end_s, o, font, [&](std::size_t k, int f, double now) {
+    const std::size_t row = scenes[k]->advance_to(now);
+    run_huds[k]->catch_up(row);
+    panel_huds[k]->catch_up(row);
+    const cv::Mat picture = scenes[k]->render();
+    if (f < run_frames[k]) {
+      cv::Mat frame = picture.clone();
+      run_huds[k]->draw(frame, now);
+      run_files[k]->write(frame);
+    }
+    cv::Mat panel = picture(centre).clone();
+    panel_huds[k]->draw(panel, now);
+    return panel;
+  }, progress);
+  for (auto& f : run_files) out.runs.push_back(f->finish());
+  return out;
 }
 
 }  // namespace magnav::render

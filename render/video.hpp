@@ -59,4 +59,16 @@ struct ComparisonPanel {
 VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<ComparisonPanel>& panels, const std::string& path,
                                    const VideoOptions& options, const std::function<void(int, int)>& progress);
 
+// Each run's own video (as write_run_video writes it) and their comparison, in one pass
+// that renders each run's scene once: a panel is the centre of its run's frame, which for
+// the chase camera is the picture a panel-sized render gives. `gl` and `options` are a run
+// video's size, the comparison is as wide (the panels split it); chase view only.
+struct VideoSetResult {
+  std::vector<VideoResult> runs;
+  VideoResult comparison;
+};
+VideoSetResult write_run_videos_and_comparison(OffscreenGl& gl, const std::vector<ComparisonPanel>& panels,
+                                               const std::vector<std::string>& run_paths, const std::string& comparison_path,
+                                               const VideoOptions& options, const std::function<void(int, int)>& progress);
+
 }  // namespace magnav::render

@@ -335,6 +335,39 @@ TEST(Video, AComparisonRunsAsLongAsTheLongerRunAndHoldsTheShorterUnderItsBanner)
   EXPECT_FALSE(std::filesystem::exists(dir.file("d.mp4")));
 }
 
+// The runs' own videos and their comparison from one pass: each run's video has the frames
+// write_run_video gives it, the comparison as many as the longer run, and a panel is the
+// centre of its run's frame (below the HUDs, up to the codec's noise).
+TEST(Video, RunVideosAndTheirComparisonShareOneRenderPerFrame) {
+  const RunPlayback longer = straight_run(1.2), shorter = straight_run(0.5);
+  test::TempDir dir;
+  auto ctx = OffscreenGl::create(320, 240);
+  VideoOptions o;
+  o.width = 320, o.height = 240, o.fps = 10;
+  const VideoSetResult set = write_run_videos_and_comparison(*ctx, {{&shorter, "track lost"}, {&longer, ""}},
+                                                             {dir.file("s.mp4"), dir.file("l.mp4")}, dir.file("c.mp4"), o, {});
+  ASSERT_EQ(set.runs.size(), 2u);
+  const VideoResult alone = write_run_video(*ctx, shorter, dir.file("alone.mp4"), o, {});
+  EXPECT_EQ(set.runs[0].frames, alone.frames);
+  EXPECT_EQ(test::count_video_frames(set.runs[0].path, 320, 240), alone.frames);
+  EXPECT_EQ(set.comparison.frames, set.runs[1].frames);
+  EXPECT_GT(set.runs[1].frames, set.runs[0].frames);
+  cv::VideoCapture run(set.runs[1].path, cv::CAP_FFMPEG), cmp(set.comparison.path, cv::CAP_FFMPEG);
+  cv::Mat a, b;
+  for (int f = 0; f < 6; ++f) ASSERT_TRUE(run.read(a) && cmp.read(b));
+  const cv::Rect below_huds(0, 170, 160, 60);
+  const double diff = cv::norm(a(cv::Rect(80, 0, 160, 240))(below_huds), b(cv::Rect(160, 0, 160, 240))(below_huds), cv::NORM_L1) /
+                      (160.0 * 60 * 3);
+  EXPECT_LT(diff, 4.0);
+  // Panels cut from run frames need a perspective that crops: other views are refused, no file made.
+  o.view = VideoView::overview;
+  EXPECT_THROW(write_run_videos_and_comparison(*ctx, {{&shorter, ""}, {&longer, ""}}, {dir.file("x1.mp4"), dir.file("x2.mp4")},
+                                               dir.file("x.mp4"), o, {}),
+               std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.mp4")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x1.mp4")));
+}
+
 TEST(Video, ViewsByNameAndAScaledPitchReachTheFrames) {
   VideoView view = VideoView::chase;
   EXPECT_TRUE(parse_video_view("follow", view));
