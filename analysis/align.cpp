@@ -202,7 +202,7 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
         if (place == Placement::on_track) {
           s = pr.s_mm;
           e_pose = pr.lateral_mm;
-          s_prev = std::max(s_prev, s);
+          s_prev = s;  // the window follows the robot both ways: one that backs up is measured where it is
           t_prev = t[i];
           started = true;
         }

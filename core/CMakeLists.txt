@@ -10,6 +10,7 @@ add_library(magnav_core
   telemetry.cpp
   track.cpp
   track_json.cpp
+  track_route.cpp
 )
 target_include_directories(magnav_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)

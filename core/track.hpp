@@ -63,6 +63,17 @@ struct LightZone {
   double edge_mm = 0.0;
 };
 
+struct TrackBranch;
+
+// An RFID tag on the floor: an id, where it lies along the main line or a branch, and
+// its floor position.
+struct TrackTag {
+  int id = 0;
+  std::string branch;  // empty: on the main line
+  double at_s_mm = 0.0;
+  Vec2 position;
+};
+
 struct Track {
   std::string name;
   Pose2 start;
@@ -75,6 +86,21 @@ struct Track {
   std::vector<TrackPiece> pieces;
   std::vector<TrackRegion> regions;
   std::vector<LightZone> light_zones;
+  // Junctions (track_route.hpp): strips that fork off this line and end, or merge back
+  // into it; the tags that mark places along them.
+  std::vector<TrackBranch> branches;
+  std::vector<TrackTag> tags;
+};
+
+// A strip that forks off the main line at from_s_mm (leaving along the main line's heading
+// there) and either ends or merges back into the main line at to_s_mm. Its own layout, in
+// its own arc length, is `path`.
+struct TrackBranch {
+  std::string name;
+  double from_s_mm = 0.0;
+  double to_s_mm = -1.0;  // < 0: the branch ends (a spur)
+  Track path;
+  bool merges() const { return to_s_mm >= 0.0; }
 };
 
 // Lays the pieces out end to end from `start`. Regions and light zones are left empty; the

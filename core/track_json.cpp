@@ -139,6 +139,52 @@ LightZone read_light_zone(JsonObject o, const Track& track) {
   return z;
 }
 
+// A branch: its pieces laid out from the main line's pose at the fork; where it merges,
+// its end must meet the main line there (within 1 mm and 1 degree).
+TrackBranch read_branch(JsonObject o, const Track& main) {
+  TrackBranch b;
+  b.name = o.string("name");
+  const double limit = main.closed ? main.length_mm : main.length_mm - 1e-9;
+  b.from_s_mm = o.number("from_s_mm", {.gt = 0.0, .lt = limit});
+  if (auto to = o.optional_number("to_s_mm", {.gt = b.from_s_mm, .le = main.length_mm})) b.to_s_mm = *to;
+  Pose2 start = track_pose_at(main, b.from_s_mm);
+  JsonArray pieces = o.array("pieces");
+  if (pieces.size() == 0) pieces.fail_here("a branch needs at least one piece");
+  std::vector<PieceSpec> specs;
+  for (std::size_t i = 0; i < pieces.size(); ++i) read_piece(pieces.object(i), specs, start, true);
+  b.path = build_track(b.name, start, specs);
+  b.path.line_width_mm = main.line_width_mm;
+  if (b.merges()) {
+    const Pose2 end = track_pose_at(b.path, b.path.length_mm), there = track_pose_at(main, b.to_s_mm);
+    const double gap = norm(end.position - there.position);
+    const double turn = std::abs(rad_to_deg(wrap_angle_rad(end.heading_rad - there.heading_rad)));
+    if (gap > 1.0 || turn > 1.0) {
+      o.fail("to_s_mm", format("the branch ends %.1f mm from the main line at %.1f mm and %.1f degrees off its heading (a merge "
+                               "must meet it within 1 mm and 1 degree)",
+                               gap, b.to_s_mm, turn));
+    }
+  }
+  o.finish();
+  return b;
+}
+
+TrackTag read_tag(JsonObject o, const Track& main) {
+  TrackTag t;
+  t.id = static_cast<int>(o.integer("id", 1, 1 << 30));
+  const Track* along = &main;
+  if (auto name = o.optional_string("branch")) {
+    t.branch = *name;
+    along = nullptr;
+    for (const TrackBranch& b : main.branches)
+      if (b.name == *name) along = &b.path;
+    if (!along) o.fail("branch", "no branch of that name");
+  }
+  t.at_s_mm = o.number("at_s_mm", Bounds::closed(0.0, along->length_mm));
+  t.position = track_pose_at(*along, t.at_s_mm).position;
+  o.finish();
+  return t;
+}
+
 }  // namespace
 
 Track track_from_json(const nlohmann::json& doc, const std::string& source) {
@@ -186,6 +232,22 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source) {
   if (auto zones = root.optional_array("light_zones")) {
     for (std::size_t i = 0; i < zones->size(); ++i) {
       track.light_zones.push_back(read_light_zone(zones->object(i), track));
+    }
+  }
+  if (auto branches = root.optional_array("branches")) {
+    for (std::size_t i = 0; i < branches->size(); ++i) {
+      TrackBranch b = read_branch(branches->object(i), track);
+      for (const TrackBranch& other : track.branches)
+        if (other.name == b.name) branches->object(i).fail("name", "two branches with this name");
+      track.branches.push_back(std::move(b));
+    }
+  }
+  if (auto tags = root.optional_array("tags")) {
+    for (std::size_t i = 0; i < tags->size(); ++i) {
+      TrackTag t = read_tag(tags->object(i), track);
+      for (const TrackTag& other : track.tags)
+        if (other.id == t.id) tags->object(i).fail("id", "two tags with this id");
+      track.tags.push_back(t);
     }
   }
   // Regions by the declared rule (once the light zones are known), before any listed ones.
@@ -289,6 +351,24 @@ nlohmann::json track_info_json(const Track& track) {
                      {"edge_mm", z.edge_mm}});
   }
   j["light_zones"] = zones;
+  if (!track.branches.empty()) {
+    nlohmann::json branches = nlohmann::json::array();
+    for (const TrackBranch& b : track.branches) {
+      nlohmann::json e = {{"name", b.name}, {"from_s_mm", b.from_s_mm}, {"length_mm", b.path.length_mm}};
+      if (b.merges()) e["to_s_mm"] = b.to_s_mm;
+      branches.push_back(e);
+    }
+    j["branches"] = branches;
+  }
+  if (!track.tags.empty()) {
+    nlohmann::json tags = nlohmann::json::array();
+    for (const TrackTag& t : track.tags) {
+      nlohmann::json e = {{"id", t.id}, {"at_s_mm", t.at_s_mm}, {"x_mm", t.position.x_mm}, {"y_mm", t.position.y_mm}};
+      if (!t.branch.empty()) e["branch"] = t.branch;
+      tags.push_back(e);
+    }
+    j["tags"] = tags;
+  }
   return j;
 }
 

@@ -10,6 +10,7 @@ set(MAGNAV_FIRMWARE_SOURCES
   navigation_task.cpp
   params.cpp
   pid.cpp
+  route.cpp
   safety.cpp
   text.cpp
 )

@@ -43,7 +43,10 @@ void BalanceTask::tick() {
   // Messages from the navigation task: keep only the newest.
   SteeringCommand cmd;
   bool got = false;
-  while (queue_->receive(cmd)) got = true;
+  while (queue_->receive(cmd)) {
+    got = true;
+    if (cmd.set_odometry) odometry_.set_distance_mm(cmd.odometry_mm);  // a route tag read: absolute
+  }
   if (got) {
     latest_ = cmd;
     last_cmd_us_ = now;
@@ -67,12 +70,15 @@ void BalanceTask::tick() {
 
   // Steering: the newest command, decaying to zero when the navigation task goes quiet.
   const bool stale = static_cast<float>(now - last_cmd_us_) * 1e-6f > p.safety.steer_timeout_s;
+  // Parked at the route's end (stopped, the speed ramped to zero): no steering either,
+  // which standing still would only turn in place.
+  const bool parked = latest_.stop != 0 && v_cmd_mm_s_ == 0.0f;
   if (got) {
-    steer_mm_s_ = latest_.line_lost ? 0.0f : latest_.steer_mm_s;
+    steer_mm_s_ = latest_.line_lost || parked ? 0.0f : latest_.steer_mm_s;
   } else if (stale) {
     steer_mm_s_ *= std::exp(-dt / p.safety.steer_decay_tau_s);
   }
-  const bool brake = latest_.line_lost != 0;
+  const bool brake = latest_.line_lost != 0 || latest_.stop != 0;
 
   StepRates rates;
   const bool armed = safety_.armed();
@@ -100,6 +106,7 @@ void BalanceTask::tick() {
   hal_->set_step_rate(kLeft, rates.left_sps);
   hal_->set_step_rate(kRight, rates.right_sps);
   odometry_.update(rates, dt);
+  if (distance_out_) distance_out_->store(odometry_.distance_mm(), std::memory_order_relaxed);
 
   TelemetryRecord rec;
   rec.t_us = now;
@@ -121,6 +128,8 @@ bool RobotFirmware::init(const FirmwareParams& p, Hal& hal, char* why, unsigned 
   params_ = p;
   balance_.init(params_, hal, queue_);
   navigation_.init(params_, hal, queue_);
+  balance_.publish_distance_to(&distance_mm_);
+  navigation_.read_distance_from(&distance_mm_);
   return true;
 }
 

@@ -47,6 +47,9 @@ class Hal {
   virtual void enable_drivers(bool enabled) = 0;
   // Monotonic microseconds since boot.
   virtual uint64_t now_us() = 0;
+  // The RFID reader (firmware/route.hpp): the id of a tag read since the last call, 0 for
+  // none. A robot without a reader keeps this default.
+  virtual uint32_t read_tag() { return 0; }
   // Non-blocking: a port drops the record when its buffer is full.
   virtual void emit_telemetry(const TelemetryRecord& record) = 0;
 };

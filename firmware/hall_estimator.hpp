@@ -18,17 +18,27 @@ struct LineEstimate {
   float line_mm = 0.0f;   // line position in the robot frame, +left
   bool present = false;   // the line is under the array
   float strength = 0.0f;  // strongest calibrated reading (raw: sum of volts)
+  // Calibrated mode: how many strips the array sees apart (readings that peak with a dip
+  // between them); two at a fork or a merge.
+  uint8_t peaks = 0;
 };
+
+// Which strip to follow where the array sees more than one: all of them averaged (the
+// paper's formula), or the leftmost or rightmost peak alone (a fork's branch).
+enum class Branch : int8_t { centre = 0, left = 1, right = -1 };
 
 class HallEstimator {
  public:
   void configure(const HallParams& p) { p_ = p; }
-  // volts[i] for channel i (p.channels of them).
+  void follow(Branch b) { branch_ = b; }
+  Branch following() const { return branch_; }
+  // volts[i] for channel i (p.channels of them, in order across the array).
   LineEstimate update(const float* volts);
   int8_t last_side() const { return last_side_; }
 
  private:
   HallParams p_;
+  Branch branch_ = Branch::centre;
   int8_t last_side_ = 0;  // +1 line last seen left of centre, -1 right
 };
 

@@ -26,7 +26,13 @@ void StepOdometry::update(const StepRates& rates, float dt_s) {
 }
 
 float StepOdometry::distance_mm() const {
-  return static_cast<float>(0.5 * (steps_left_ + steps_right_)) * mm_per_step_;
+  const float travel = static_cast<float>(0.5 * (steps_left_ + steps_right_)) * mm_per_step_;
+  return offset_mm_ == 0.0f ? travel : travel + offset_mm_;
+}
+
+void StepOdometry::set_distance_mm(float d) {
+  offset_mm_ = 0.0f;
+  offset_mm_ = d - distance_mm();
 }
 
 float StepOdometry::heading_rad() const {

@@ -22,9 +22,11 @@ class StepOdometry {
  public:
   void configure(const FirmwareParams& p);
   void update(const StepRates& rates, float dt_s);
-  void reset() { steps_left_ = steps_right_ = 0.0; }
-  // Mean wheel travel relative to the body, mm.
+  void reset() { steps_left_ = steps_right_ = 0.0, offset_mm_ = 0.0f; }
+  // Mean wheel travel relative to the body, mm (from where set_distance_mm last put it).
   float distance_mm() const;
+  // The distance driven is now d (a known place: a route tag); travel counts on from it.
+  void set_distance_mm(float d);
   // Heading change from the step difference, rad (+ counter-clockwise).
   float heading_rad() const;
 
@@ -32,6 +34,7 @@ class StepOdometry {
   double steps_left_ = 0.0, steps_right_ = 0.0;
   float mm_per_step_ = 0.0f;
   float track_width_mm_ = 1.0f;
+  float offset_mm_ = 0.0f;
 };
 
 }  // namespace magnav::fw

@@ -8,6 +8,7 @@ void NavigationTask::init(const FirmwareParams& p, Hal& hal, SteeringQueue& queu
   queue_ = &queue;
   hall_.configure(p.hall);
   ir_.configure(p.ir);
+  route_.configure(p.route);
   PidGains g;
   g.kp = p.steering.kp_mm_s_per_mm;
   g.ki = p.steering.ki_mm_s_per_mm_s;
@@ -27,6 +28,7 @@ void NavigationTask::tick() {
   last_us_ = now;
 
   LineEstimate est;
+  RouteStep route;
   int8_t line_state = 0;
   if (p_->modality == static_cast<int32_t>(Modality::hall)) {
     // Oversampling: average several conversions per channel (the slow part of the loop).
@@ -41,6 +43,11 @@ void NavigationTask::tick() {
     const float v_per_count =
         p_->hall.adc_full_scale_v / static_cast<float>((1 << p_->hall.adc_bits) - 1) / static_cast<float>(p_->hall.oversample);
     for (int32_t i = 0; i < n; ++i) volts[i] *= v_per_count;
+    if (route_.active()) {
+      const float driven = distance_mm_ ? distance_mm_->load(std::memory_order_relaxed) : 0.0f;
+      route = route_.update(hal_->read_tag(), driven);
+      hall_.follow(route.branch);
+    }
     est = hall_.update(volts);
     if (!ok) est.present = false;
     line_state = est.present ? 1 : 0;
@@ -55,6 +62,9 @@ void NavigationTask::tick() {
   cmd.e_est_mm = -est.line_mm;  // the line to the left means the robot is right of it
   cmd.line_state = line_state;
   cmd.line_lost = lost_s_ >= p_->safety.line_lost_timeout_s ? 1 : 0;
+  cmd.stop = route.stop ? 1 : 0;
+  cmd.set_odometry = route.set_odometry ? 1 : 0;
+  cmd.odometry_mm = route.odometry_mm;
   if (p_->steering.schedule != static_cast<int32_t>(SteeringSchedule::fixed)) {
     PidGains g = steering_.gains();
     g.kp = steering_kp(p_->steering, cmd.e_est_mm);

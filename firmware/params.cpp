@@ -13,6 +13,7 @@ using P = FirmwareParams;
 constexpr int32_t one(const P&) { return 1; }
 constexpr int32_t hall_len(const P& p) { return p.hall.channels; }
 constexpr int32_t ir_len(const P&) { return kIrChannels; }
+constexpr int32_t route_len(const P& p) { return p.route.entries; }
 
 #define REAL(path, unit, lo, hi, field) \
   ParamSpec{path, unit, ParamType::real, lo, hi, nullptr, [](P& p) { return &p.field; }, nullptr, one}
@@ -87,6 +88,11 @@ const ParamSpec kTable[] = {
     CHOICE("steering.schedule", "fixed|error", steering.schedule),
     REAL("steering.kp_far_mm_s_per_mm", "(mm/s)/mm", 0, 1000, steering.kp_far_mm_s_per_mm),
     REAL("steering.schedule_error_mm", "mm", 0.1f, 200, steering.schedule_error_mm),
+    INT("route.entries", "", 0, kMaxRouteEntries, route.entries),
+    ARRAY("route.tag_id", "id", 1, 16777216, route.tag_id, route_len),
+    ARRAY("route.action", "0 centre|1 left|2 right|3 stop", 0, 3, route.action, route_len),
+    ARRAY("route.tag_s_mm", "mm", 0, 1e6f, route.tag_s_mm, route_len),
+    REAL("route.miss_margin_mm", "mm", 1, 1000, route.miss_margin_mm),
 };
 
 #undef REAL

@@ -11,6 +11,7 @@ namespace magnav::fw {
 
 inline constexpr int kMaxHallChannels = 8;
 inline constexpr int kIrChannels = 2;
+inline constexpr int kMaxRouteEntries = 8;
 
 enum class Modality : int32_t { hall = 0, ir = 1 };
 enum class HallMode : int32_t { raw = 0, calibrated = 1 };
@@ -113,6 +114,22 @@ struct SteeringParams {
   float schedule_error_mm = 10.0f;
 };
 
+// What to do after each RFID tag of a route, in the order the route meets them.
+enum class RouteAction : int32_t { centre = 0, left = 1, right = 2, stop = 3 };
+
+struct RouteParams {
+  int32_t entries = 0;  // 0: no route, the line followed as it comes (the paper's robot)
+  // Tag ids, actions (RouteAction) and each tag's arc length along the route (odometry is
+  // set to it when the tag is read: absolute localisation), as floats for the table's
+  // arrays (ids below 2^24 are exact).
+  float tag_id[kMaxRouteEntries] = {};
+  float action[kMaxRouteEntries] = {};
+  float tag_s_mm[kMaxRouteEntries] = {};
+  // Odometry this far past the next tag's place without a read: the read was missed, and
+  // its action is taken on dead reckoning.
+  float miss_margin_mm = 60.0f;
+};
+
 struct FirmwareParams {
   int32_t modality = static_cast<int32_t>(Modality::hall);
   GeometryParams geometry;
@@ -124,6 +141,7 @@ struct FirmwareParams {
   HallParams hall;
   IrParams ir;
   SteeringParams steering;
+  RouteParams route;
 };
 
 enum class ParamType : uint8_t { real, integer, choice, real_array };

@@ -6,6 +6,7 @@
 // Nothing here allocates; both run unchanged in the simulator.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 
 #include "firmware/balance_controller.hpp"
@@ -17,6 +18,7 @@
 #include "firmware/mixer.hpp"
 #include "firmware/params.hpp"
 #include "firmware/pid.hpp"
+#include "firmware/route.hpp"
 #include "firmware/safety.hpp"
 #include "firmware/spsc_queue.hpp"
 
@@ -28,6 +30,9 @@ struct SteeringCommand {
   float e_est_mm = 0.0f;   // robot's lateral offset from the line, +left
   int8_t line_state = 0;
   uint8_t line_lost = 0;   // lost for longer than the timeout: brake to a standstill
+  uint8_t stop = 0;        // the route is done: brake to a standstill
+  uint8_t set_odometry = 0;  // a route tag was read: the distance driven is odometry_mm
+  float odometry_mm = 0.0f;
 };
 
 using SteeringQueue = SpscQueue<SteeringCommand, 4>;
@@ -35,8 +40,12 @@ using SteeringQueue = SpscQueue<SteeringCommand, 4>;
 class NavigationTask {
  public:
   void init(const FirmwareParams& p, Hal& hal, SteeringQueue& queue);
+  // The distance driven, as the balance task's odometry has it (for the route's missed
+  // tags); without it a route acts on tags read only.
+  void read_distance_from(const std::atomic<float>* distance_mm) { distance_mm_ = distance_mm; }
   void tick();
   const SteeringCommand& last_command() const { return last_; }
+  const RouteFollower& route() const { return route_; }
   uint32_t period_us() const { return period_us_; }
 
  private:
@@ -45,6 +54,8 @@ class NavigationTask {
   SteeringQueue* queue_ = nullptr;
   HallEstimator hall_;
   IrEstimator ir_;
+  RouteFollower route_;
+  const std::atomic<float>* distance_mm_ = nullptr;
   Pid steering_;
   SteeringCommand last_;
   uint64_t last_us_ = 0;
@@ -57,6 +68,9 @@ class NavigationTask {
 class BalanceTask {
  public:
   void init(const FirmwareParams& p, Hal& hal, SteeringQueue& queue);
+  // Where each tick's distance driven is published for the navigation task (the two run on
+  // separate cores: a lock-free 32-bit atomic).
+  void publish_distance_to(std::atomic<float>* distance_mm) { distance_out_ = distance_mm; }
   void tick();
   SafetyState safety_state() const { return safety_.state(); }
   float pitch_deg() const { return filter_.pitch_deg(); }
@@ -77,6 +91,7 @@ class BalanceTask {
   BalanceController balance_;
   SafetyMonitor safety_;
   StepOdometry odometry_;
+  std::atomic<float>* distance_out_ = nullptr;
   SteeringCommand latest_;
   uint64_t last_us_ = 0;
   uint64_t last_cmd_us_ = 0;
@@ -103,6 +118,7 @@ class RobotFirmware {
  private:
   FirmwareParams params_;
   SteeringQueue queue_;
+  std::atomic<float> distance_mm_{0.0f};
   BalanceTask balance_;
   NavigationTask navigation_;
 };

@@ -8,6 +8,7 @@ add_library(magnav_sim
   imu_model.cpp
   ir_model.cpp
   line_sensors.cpp
+  tag_reader.cpp
   plant.cpp
   robot_physics.cpp
   run_result.cpp

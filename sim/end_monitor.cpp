@@ -23,7 +23,12 @@ std::optional<EndReason> EndMonitor::check(const RobotPhysics& physics, double n
   const PlantState& x = physics.plant();
   const bool finite = std::isfinite(x.theta) && std::isfinite(x.x) && std::isfinite(x.y);
   if (!finite || fallen_at(sc_.end.rule, x.theta * kRadToDeg)) return EndReason::fell;
-  if (progress_mm >= sc_.track.length_mm - 1e-6) return EndReason::completed;
+  if (progress_mm >= sc_.track.length_mm - 1e-6) {
+    // At the end (a route's stop tag, say): on for after_end_s, the robot's halt in the run.
+    if (!ended_at_s_) ended_at_s_ = now;
+    if (now - *ended_at_s_ >= sc_.end.after_end_s) return EndReason::completed;
+    return std::nullopt;  // past the end nothing is followed, so nothing can be lost
+  }
   if (lost_at_s_ && now - *lost_at_s_ >= sc_.end.after_loss_s) return EndReason::track_lost;
   if (now >= sc_.end.time_limit_s) return EndReason::time_limit;
   return std::nullopt;

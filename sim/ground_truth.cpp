@@ -1,6 +1,7 @@
 #include "sim/ground_truth.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace magnav::sim {
 
@@ -11,14 +12,17 @@ constexpr double kRadToDeg = 57.29577951308232;
 const Truth& GroundTruth::capture(const RobotPhysics& physics) {
   const Vec2 sensor = physics.mounted(sc_.robot.geometry.lookahead_mm, 0.0).floor;
   // A window around the last position: near a corner or a crossing the sensor cannot snap
-  // onto a distant piece of the line.
+  // onto a distant piece of the line. It follows the sensor both ways (a robot that backs
+  // up, parked at a route's end or at a balancing start, is measured where it is).
   const TrackProjection pr = project_to_track_near(sc_.track, sensor, track_s_ - 2.0, track_s_ + 50.0);
-  track_s_ = std::max(track_s_, pr.s_mm);
+  track_s_ = pr.s_mm;
+  progress_s_ = std::max(progress_s_, pr.s_mm);
   truth_.axle = physics.axle_mm();
   truth_.sensor = sensor;
   truth_.heading = physics.plant().psi;
   truth_.pitch_deg = physics.plant().theta * kRadToDeg;
-  truth_.e_true_mm = pr.lateral_mm;
+  // Past the end of an open line the sensor is off it, not beside it: no lateral error.
+  truth_.e_true_mm = pr.beyond_end_mm > 0.0 ? NAN : pr.lateral_mm;
   truth_.s_mm = pr.s_mm;
   truth_.lux = illuminance_lux(sc_.track, sensor);
   return truth_;

@@ -17,15 +17,17 @@ struct Truth {
 
 class GroundTruth {
  public:
-  explicit GroundTruth(const Scenario& sc) : sc_(sc), track_s_(sc.start_s_mm) {}
+  explicit GroundTruth(const Scenario& sc) : sc_(sc), track_s_(sc.start_s_mm), progress_s_(sc.start_s_mm) {}
   const Truth& capture(const RobotPhysics& physics);
   const Truth& last() const { return truth_; }
   // How far along the track the leading sensor has come, mm.
-  double progress_mm() const { return track_s_; }
+  // The farthest the sensor has got along the track (a robot backing up keeps it).
+  double progress_mm() const { return progress_s_; }
 
  private:
   const Scenario& sc_;
-  double track_s_;
+  double track_s_;     // where the sensor is along the track now
+  double progress_s_;  // the farthest it has been
   Truth truth_;
 };
 

@@ -30,6 +30,10 @@ struct RunResult {
   int64_t full_steps_lost[2] = {0, 0};
   bool hall_calibrated = false;
   double max_balance_period_jitter_us = 0.0;
+  // A route through junctions: how many of the firmware's route entries it acted on, and
+  // the tag reader's passes over tags and the reads it missed.
+  int route_entries_done = 0;
+  int tag_passes = 0, tag_reads_missed = 0;
 };
 
 }  // namespace magnav::sim

@@ -1,10 +1,14 @@
 #include "sim/scenario.hpp"
 
+#include "core/track_route.hpp"
+
+#include <algorithm>
 #include <filesystem>
 
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
 #include "core/track_json.hpp"
+#include "core/track_route.hpp"
 #include "firmware/params_json.hpp"
 #include "sim/scenario_fields.hpp"
 
@@ -186,8 +190,16 @@ Scenario load_scenario_file(const std::string& path) {
   if (doc.contains("overrides")) apply_robot(sc, doc["overrides"], child(root, "overrides"));
   if (!doc["track"].is_string()) fail(child(root, "track"), "expected a track file name, got " + json_type_name(doc["track"]));
   set_path(sc, "track", relative_to(path, doc["track"].get<std::string>()), child(root, "track"));
+  if (doc.contains("route")) {
+    const nlohmann::json& r = doc["route"];
+    if (!r.is_array()) fail(child(root, "route"), "expected a list of branch names, got " + json_type_name(r));
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (!r[i].is_string()) fail(child(child(root, "route"), std::to_string(i)), "expected a branch name");
+      sc.route.push_back(r[i].get<std::string>());
+    }
+  }
   nlohmann::json rest = doc;
-  for (const char* handled : {"robot", "overrides", "track"}) rest.erase(handled);
+  for (const char* handled : {"robot", "overrides", "track", "route"}) rest.erase(handled);
   if (rest.contains("description")) {
     if (!rest["description"].is_string()) fail(child(root, "description"), "expected a string");
     rest.erase("description");
@@ -225,12 +237,25 @@ void finalize_scenario(Scenario& sc) {
   const EnvironmentParams& env = sc.environment;
   sc.environment.strip.width_mm = env.strip_width_mm > 0 ? env.strip_width_mm : sc.declared_track.line_width_mm;
   // The environment edits the track's light, so every consumer sees the same world.
-  sc.track = sc.declared_track;
-  if (!env.light_zones_enabled) sc.track.light_zones.clear();
+  sc.layout = sc.declared_track;
+  if (!env.light_zones_enabled) sc.layout.light_zones.clear();
   if (env.light_zone_lux >= 0) {
-    for (LightZone& z : sc.track.light_zones) z.lux = env.light_zone_lux;
+    for (LightZone& z : sc.layout.light_zones) z.lux = env.light_zone_lux;
   }
-  if (env.ambient_lux >= 0) sc.track.ambient_lux = env.ambient_lux;
+  if (env.ambient_lux >= 0) sc.layout.ambient_lux = env.ambient_lux;
+  for (std::size_t i = 0; i < sc.route.size(); ++i) {
+    if (!find_branch(sc.layout, sc.route[i])) {
+      throw InputError(sc.source + ": /route/" + std::to_string(i) + ": the track has no branch '" + sc.route[i] + "'");
+    }
+  }
+  sc.track = sc.layout.branches.empty() ? sc.layout : route_track(sc.layout, sc.route);
+  if (sc.route_end_tag != 0) {
+    const auto tag = std::find_if(sc.track.tags.begin(), sc.track.tags.end(), [&](const TrackTag& t) { return t.id == sc.route_end_tag; });
+    if (tag == sc.track.tags.end()) {
+      throw InputError(sc.source + ": /route_end_tag: tag " + std::to_string(sc.route_end_tag) + " is not on the route");
+    }
+    sc.track = track_up_to(sc.track, tag->at_s_mm);
+  }
 }
 
 nlohmann::json scenario_to_json(const Scenario& sc) {
@@ -241,6 +266,7 @@ nlohmann::json scenario_to_json(const Scenario& sc) {
     j[std::string(kFirmwareGroup) + "." + key] = entry["value"];
   }
   j["track"] = sc.track_source;
+  if (!sc.route.empty()) j["route"] = sc.route;
   j["track_layout"] = track_info_json(sc.declared_track);
   return j;
 }

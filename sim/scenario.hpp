@@ -21,6 +21,7 @@
 #include "firmware/params.hpp"
 #include "sim/hall_model.hpp"
 #include "sim/imu_model.hpp"
+#include "sim/tag_reader.hpp"
 #include "sim/ir_model.hpp"
 #include "sim/plant.hpp"
 #include "sim/scheduler.hpp"
@@ -48,6 +49,7 @@ struct RobotModel {
   HallSensorParams hall;
   IrSensorParams ir;
   SchedulerParams scheduler;
+  TagReaderParams tag_reader;  // reads the track's tags (when it has any)
   fw::FirmwareParams firmware;
   bool calibrate_hall = true;  // run the calibration pass before the run
 };
@@ -65,6 +67,7 @@ struct EndParams {
   EndRule rule;                      // line lost, fall: the rule the analysis applies
   double time_limit_s = 60.0;
   double after_loss_s = 1.0;         // keep simulating this long after a loss
+  double after_end_s = 0.0;          // ... and this long after the sensor reaches the end
 };
 
 struct TraceParams {
@@ -78,7 +81,16 @@ struct Scenario {
   std::string track_source;  // the track file
   RobotModel robot;
   Track declared_track;      // as the track file declares it
-  Track track;               // what the run sees: the environment's light applied
+  // The floor: every strip and tag of the track, the environment's light applied. The
+  // sensor models see this.
+  Track layout;
+  // On a track with junctions, the branches the run is to take (track_route.hpp), and the
+  // tag where the route ends (0: at the line's end); past it nothing is scored.
+  std::vector<std::string> route;
+  int route_end_tag = 0;
+  // What the run follows and is scored along: the layout, or on a track with junctions
+  // the route through them.
+  Track track;
   EnvironmentParams environment;
   EndParams end;
   TraceParams trace;

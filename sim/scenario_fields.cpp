@@ -32,6 +32,7 @@ std::vector<ScenarioField> make_table() {
       REAL("initial_pitch_sigma_deg", "deg", range(0, 10), initial_pitch_sigma_deg),
       REAL("hold_time_max_s", "s", range(0.1, 60), hold_time_max_s),
       REAL("start_s_mm", "mm", nn, start_s_mm),
+      INT("route_end_tag", 0, 1 << 30, route_end_tag),
       ScenarioField{"seed", "", FieldType::seed, range(0, 9007199254740992.0), [](S& s) -> void* { return &s.seed; }, nullptr},
 
       TEXT("robot.name", robot.name),
@@ -89,6 +90,9 @@ std::vector<ScenarioField> make_table() {
       REAL("robot.hall.adc_noise_counts", "counts", nn, robot.hall.adc_noise_counts),
       INT("robot.hall.adc_bits", 8, 16, robot.hall.adc_bits),
 
+      REAL("robot.tag_reader.range_mm", "mm", range(1, 200), robot.tag_reader.range_mm),
+      REAL("robot.tag_reader.miss_probability", "", range(0, 1), robot.tag_reader.miss_probability),
+      REAL("robot.tag_reader.forward_mm", "mm", range(-300, 300), robot.tag_reader.forward_mm),
       REAL("robot.ir.footprint_sigma_mm", "mm", pos, robot.ir.footprint_sigma_mm),
       REAL("robot.ir.white_current_ma", "mA", pos, robot.ir.white_current_ma),
       REAL("robot.ir.floor_reflectance", "", range(0.01, 1), robot.ir.floor_reflectance),
@@ -125,6 +129,7 @@ std::vector<ScenarioField> make_table() {
       REAL("end.lost_threshold_mm", "mm", pos, end.rule.lost_threshold_mm),
       REAL("end.lost_time_s", "s", nn, end.rule.lost_time_s),
       REAL("end.after_loss_s", "s", nn, end.after_loss_s),
+      REAL("end.after_end_s", "s", nn, end.after_end_s),
       REAL("end.fall_deg", "deg", range(1, 90), end.rule.fall_deg),
 
       REAL("trace.start_s", "s", nn, trace.start_s),

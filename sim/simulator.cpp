@@ -46,11 +46,17 @@ class SimHal : public fw::Hal {
   void enable_drivers(bool enabled) override;
   uint64_t now_us() override { return static_cast<uint64_t>(now_us_); }
   void emit_telemetry(const fw::TelemetryRecord& r) override;
+  uint32_t read_tag() override {
+    const uint32_t t = tag_;
+    tag_ = 0;
+    return t;
+  }
 
   int64_t now_us_ = 0;
   fw::ImuRaw imu_sample_;
   bool imu_ok_ = true;
   uint32_t digital_ = 0;
+  uint32_t tag_ = 0;  // read at the last capture, not yet taken by the firmware
   HalRecording* recording_ = nullptr;
 
  private:
@@ -81,6 +87,7 @@ class Simulation {
   SimHal hal_{*this};
   RobotPhysics physics_;
   LineSensors sensors_;
+  TagReader tags_;
   GroundTruth truth_;
   TelemetryRecorder recorder_;
   EndMonitor end_;
@@ -110,6 +117,7 @@ Simulation::Simulation(const Scenario& sc, HalRecording* recording)
       recorder_(static_cast<std::size_t>(sc.end.time_limit_s * sc.robot.firmware.balance.rate_hz) + 1),
       end_(sc) {
   hal_.recording_ = recording;
+  tags_.init(sc.robot.tag_reader, sc.layout, rng_.fork(13));
 }
 
 void Simulation::hal_telemetry(const fw::TelemetryRecord& r) {
@@ -162,6 +170,9 @@ RunResult Simulation::run() {
       case TimelineAction::capture_nav:
         sensors_.sample(physics_, modality_);
         hal_.digital_ = sensors_.ir_bits();
+        if (!sc_.layout.tags.empty()) {
+          if (const uint32_t id = tags_.poll(physics_.mounted(sc_.robot.tag_reader.forward_mm, 0.0).floor)) hal_.tag_ = id;
+        }
         hal_.now_us_ = ev.t_us;
         break;
       case TimelineAction::nav_tick:
@@ -192,6 +203,9 @@ RunResult Simulation::run() {
     }
   }
   result.end_reason = reason;
+  result.route_entries_done = firmware_.navigation().route().next_entry();
+  result.tag_passes = tags_.passes();
+  result.tag_reads_missed = tags_.missed();
   result.release_time_s = release_s_;
   result.duration_s = physics_.held() ? 0.0 : end_s - release_s_;
   result.full_steps_lost[0] = physics_.full_steps_lost(0);

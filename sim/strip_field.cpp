@@ -41,7 +41,10 @@ double semi_infinite_strip_bz_gauss(const StripParams& p, double along, double l
   return p.remanence_t / (4.0 * kPi) * (top - bottom) * 1e4;
 }
 
-double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, double h) {
+namespace {
+
+// One line's strip (the main line or a branch's path).
+double line_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, double h) {
   // Beyond a few widths and gaps a leg's field is negligible: corners matter only nearby.
   const double reach = 3.0 * (p.width_mm + h + p.thickness_mm);
   const int n = static_cast<int>(track.pieces.size());
@@ -63,6 +66,18 @@ double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, do
     return b_in + b_out;
   }
   return strip_bz_gauss(p, distance_to_centreline_mm(track, q), h);
+}
+
+}  // namespace
+
+double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, double h) {
+  double bz = line_strip_bz_gauss(p, track, q, h);
+  // Strips superpose: at a fork the branch's strip leaves from under the main line's.
+  // A strip farther than a few widths adds nothing measurable (and is skipped).
+  const double reach = 3.0 * (p.width_mm + h + p.thickness_mm);
+  for (const TrackBranch& b : track.branches)
+    if (distance_to_centreline_mm(b.path, q) < reach) bz += line_strip_bz_gauss(p, b.path, q, h);
+  return bz;
 }
 
 }  // namespace magnav::sim

@@ -27,7 +27,7 @@ double strip_bz_gauss(const StripParams& p, double lateral_mm, double height_abo
 double semi_infinite_strip_bz_gauss(const StripParams& p, double along_mm, double lateral_mm, double height_above_top_mm);
 
 // The field at floor point p, h above the strip's top face, for the strip laid along the
-// track's centreline.
+// track's centreline and the strips of its branches (superposed).
 double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 point, double height_above_top_mm);
 
 }  // namespace magnav::sim

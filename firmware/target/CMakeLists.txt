@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 get_filename_component(MAGNAV_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 
 # Every firmware source but the host-side JSON loader.
-file(GLOB MAGNAV_FIRMWARE_SOURCES ${MAGNAV_ROOT}/firmware/*.cpp)
+file(GLOB MAGNAV_FIRMWARE_SOURCES CONFIGURE_DEPENDS ${MAGNAV_ROOT}/firmware/*.cpp)
 list(FILTER MAGNAV_FIRMWARE_SOURCES EXCLUDE REGEX "params_json\\.cpp$")
 
 set(MAGNAV_REPLAY_SECONDS 10 CACHE STRING "seconds of the sensor stream replayed")

@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "core/telemetry.hpp"
+#include "core/track_route.hpp"
 #include "experiments/scoring.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
@@ -246,6 +247,31 @@ TEST(SimRuns, ADivergentControllerEndsAsFellNeverNaN) {
   for (const auto& col : o.run.telemetry.columns) {
     for (double v : col) ASSERT_TRUE(std::isfinite(v));
   }
+}
+
+}  // namespace
+}  // namespace magnav
+
+namespace magnav {
+namespace {
+
+// A robot that takes the wrong branch is caught by the analysis along the planned route:
+// its table keeps it on the main line at the first fork while the scenario plans the
+// bypass, so its error along the route leaves the line there and the run is lost, not
+// scored as a small lateral error.
+TEST(JunctionRuns, AWrongBranchIsDetectedAlongThePlannedRoute) {
+  sim::Scenario sc = sim::load_scenario_file(test::source_path("scenarios/junction-route.json"));
+  const experiments::ScoredRun planned = experiments::score_run(sim::run_scenario(sc), sc);
+  const TrackBranch* spur = find_branch(sc.layout, "spur");
+  ASSERT_NE(spur, nullptr);
+  EXPECT_GT(planned.metrics.distance_mm, sc.track.length_mm - spur->path.length_mm + 200.0);  // well onto the spur
+  sc.robot.firmware.route.action[0] = 0;  // at tag 1: straight on, not onto the bypass
+  const experiments::ScoredRun wrong = experiments::score_run(sim::run_scenario(sc), sc);
+  EXPECT_EQ(wrong.metrics.status, RunStatus::track_lost);
+  const TrackBranch* bypass = find_branch(sc.layout, "bypass");
+  ASSERT_NE(bypass, nullptr);
+  EXPECT_LT(wrong.metrics.distance_mm, bypass->from_s_mm + 300.0);
+  EXPECT_GT(wrong.metrics.distance_mm, bypass->from_s_mm - 100.0);
 }
 
 }  // namespace

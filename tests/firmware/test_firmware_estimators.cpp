@@ -61,6 +61,62 @@ TEST(HallEstimator, CalibratedIsMonotonicAndWithin1mmOverTheCentralSpan) {
   EXPECT_LT(worst, 1.0);
 }
 
+// Two strips under the array (a fork or a merge): each sensor reads the sum of their fields.
+void two_strip_volts(const Array& a, double left_mm, double right_mm, float* out) {
+  for (int i = 0; i < 5; ++i) {
+    const double gauss = strip_gauss(a.positions[i] - left_mm) + strip_gauss(a.positions[i] - right_mm);
+    out[i] = a.null_v[i] + static_cast<float>(gauss) * a.mv_per_gauss[i] * 1e-3f;
+  }
+}
+
+// One strip is one peak; two strips far enough apart are two, and the branch followed is
+// the chosen side's strip alone, while the paper's average sits between them.
+TEST(HallEstimator, AForkReadsAsTwoPeaksAndABranchFollowsOneOfThem) {
+  Array a;
+  HallEstimator est;
+  est.configure(calibrated(a));
+  float v[5];
+  for (double u : {-9.0, -4.0, 0.0, 3.0, 9.0}) {
+    a.volts(u, v);
+    est.follow(Branch::centre);
+    EXPECT_EQ(est.update(v).peaks, 1) << u;
+    est.follow(Branch::left);
+    const LineEstimate e = est.update(v);
+    EXPECT_TRUE(e.present);
+    EXPECT_NEAR(e.line_mm, u, 1.5) << "one strip, left branch, at " << u;
+  }
+  two_strip_volts(a, 12, -12, v);
+  est.follow(Branch::centre);
+  const LineEstimate both = est.update(v);
+  EXPECT_EQ(both.peaks, 2);
+  EXPECT_NEAR(both.line_mm, 0, 2.0);
+  est.follow(Branch::left);
+  EXPECT_NEAR(est.update(v).line_mm, 12, 3.0);
+  est.follow(Branch::right);
+  EXPECT_NEAR(est.update(v).line_mm, -12, 3.0);
+}
+
+// As a fork opens under the array, the left branch's estimate moves left with its strip
+// and never to the right of the average: the robot is steered onto the branch, not across.
+TEST(HallEstimator, AsAForkOpensTheBranchEstimateMovesWithItsStrip) {
+  Array a;
+  HallEstimator est;
+  est.configure(calibrated(a));
+  float v[5];
+  double prev = -1e9;
+  for (double d = 0; d <= 30; d += 1.0) {
+    two_strip_volts(a, d / 2, -d / 2, v);
+    est.follow(Branch::centre);
+    const double centre = est.update(v).line_mm;
+    est.follow(Branch::left);
+    const double left = est.update(v).line_mm;
+    EXPECT_GE(left, centre - 1e-3) << d;
+    EXPECT_GE(left, prev - 0.3) << "the left estimate went back right at a separation of " << d;
+    prev = left;
+  }
+  EXPECT_GT(prev, 10.0);
+}
+
 // The printed formula on raw voltages: every weight carries the ~1.65 V null, so the
 // estimate is compressed toward zero. Measured here: about 1/30 of the true offset.
 TEST(HallEstimator, RawFormulaIsCompressedByTheNull) {

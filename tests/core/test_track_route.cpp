@@ -1,0 +1,119 @@
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/track_json.hpp"
+#include "core/track_route.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace magnav {
+namespace {
+
+Track junctions() { return load_track_file(test::source_path("scenarios/tracks/junctions.json")); }
+
+double heading_gap_deg(double a, double b) { return std::abs(rad_to_deg(wrap_angle_rad(a - b))); }
+
+// Cutting a layout anywhere and laying the cut pieces out from the pose there lands where
+// the whole layout is at the cut's end: the route builder's splice is exact.
+TEST(TrackRoute, PiecesBetweenTwoArcLengthsLayOutTheSameLine) {
+  const Track t = load_track_file(test::source_path("scenarios/tracks/paper.json"));
+  for (double s0 : {0.0, 120.0, 404.0, 1700.3}) {
+    for (double s1 : {600.0, 976.0, 2000.0, t.length_mm}) {
+      if (s1 <= s0) continue;
+      const Track part = build_track("part", track_pose_at(t, s0), piece_specs_between(t, s0, s1));
+      EXPECT_NEAR(part.length_mm, s1 - s0, 1e-9);
+      const Pose2 want = track_pose_at(t, s1), got = track_pose_at(part, part.length_mm);
+      EXPECT_LT(norm(want.position - got.position), 1e-6) << s0 << " .. " << s1;
+      EXPECT_LT(heading_gap_deg(want.heading_rad, got.heading_rad), 1e-6) << s0 << " .. " << s1;
+    }
+  }
+}
+
+// The bundled junction track: two forks (one merging back), tags on the main line and the
+// branches at the arc lengths declared, the merge meeting the main line.
+TEST(TrackRoute, TheJunctionTrackLoadsItsBranchesAndTags) {
+  const Track t = junctions();
+  ASSERT_EQ(t.branches.size(), 2u);
+  const TrackBranch* bypass = find_branch(t, "bypass");
+  ASSERT_NE(bypass, nullptr);
+  EXPECT_TRUE(bypass->merges());
+  EXPECT_FALSE(find_branch(t, "spur")->merges());
+  EXPECT_LT(norm(track_pose_at(bypass->path, bypass->path.length_mm).position - track_pose_at(t, bypass->to_s_mm).position), 1.0);
+  ASSERT_EQ(t.tags.size(), 5u);
+  for (const TrackTag& tag : t.tags) {
+    const Track& along = tag.branch.empty() ? t : find_branch(t, tag.branch)->path;
+    EXPECT_LT(norm(tag.position - track_pose_at(along, tag.at_s_mm).position), 1e-9) << tag.id;
+  }
+}
+
+// A route is an ordinary track: along the main line, the bypass's length instead of the
+// stretch it bypasses, or ending at the spur's end; the tags it passes at its own arc length.
+TEST(TrackRoute, ARouteFollowsTheBranchesTakenAndCarriesItsTags) {
+  const Track t = junctions();
+  const TrackBranch& bypass = *find_branch(t, "bypass");
+  const TrackBranch& spur = *find_branch(t, "spur");
+
+  const Track main_only = route_track(t, {});
+  EXPECT_NEAR(main_only.length_mm, t.length_mm, 1e-9);
+  EXPECT_EQ(main_only.tags.size(), 3u);  // 1, 3 and 4
+
+  const Track via_bypass = route_track(t, {"bypass"});
+  EXPECT_NEAR(via_bypass.length_mm, bypass.from_s_mm + bypass.path.length_mm + (t.length_mm - bypass.to_s_mm), 1e-6);
+  EXPECT_LT(norm(track_pose_at(via_bypass, via_bypass.length_mm).position - track_pose_at(t, t.length_mm).position), 1.0);
+  // Halfway along the bypass the route is beside the main line, not on it.
+  const double mid = bypass.from_s_mm + bypass.path.length_mm / 2;
+  EXPECT_GT(distance_to_centreline_mm(t, track_pose_at(via_bypass, mid).position), 80.0);
+  bool has_tag_2 = false;
+  for (const TrackTag& tag : via_bypass.tags) {
+    if (tag.id == 2) {
+      has_tag_2 = true;
+      EXPECT_NEAR(tag.at_s_mm, bypass.from_s_mm + 580.0, 1e-9);
+      EXPECT_LT(norm(track_pose_at(via_bypass, tag.at_s_mm).position - tag.position), 1e-6);
+    }
+  }
+  EXPECT_TRUE(has_tag_2);
+
+  const Track via_spur = route_track(t, {"spur"});
+  EXPECT_NEAR(via_spur.length_mm, spur.from_s_mm + spur.path.length_mm, 1e-6);
+  EXPECT_LT(norm(track_pose_at(via_spur, via_spur.length_mm).position - track_pose_at(spur.path, spur.path.length_mm).position), 1e-6);
+  int ids = 0;
+  for (const TrackTag& tag : via_spur.tags) ids += tag.id == 5 ? 1 : tag.id == 4 ? 100 : 0;
+  EXPECT_EQ(ids, 1);  // the spur's end tag, not the main line's
+
+  EXPECT_THROW(route_track(t, {"tunnel"}), InputError);
+}
+
+// A merge that does not meet the main line, a tag on a branch that is not there, two tags
+// with one id: refused, naming the JSON path.
+TEST(TrackRoute, BadJunctionsAreRefusedWithTheirPath) {
+  auto load = [](const nlohmann::json& doc) { return track_from_json(doc, "j.json"); };
+  nlohmann::json base = {{"name", "j"},
+                         {"start", {{"x_mm", 0}, {"y_mm", 0}}},
+                         {"pieces", {{{"kind", "straight"}, {"length_mm", 1000}}}}};
+  nlohmann::json miss = base;
+  miss["branches"] = {{{"name", "b"}, {"from_s_mm", 100}, {"to_s_mm", 600},
+                       {"pieces", {{{"kind", "arc"}, {"direction", "left"}, {"angle_deg", 20}, {"radius_mm", 300}}}}}};
+  try {
+    load(miss);
+    ADD_FAILURE() << "a merge off the line loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/branches/0/to_s_mm"), std::string::npos) << e.what();
+  }
+  nlohmann::json tag = base;
+  tag["tags"] = {{{"id", 1}, {"branch", "nowhere"}, {"at_s_mm", 10}}};
+  EXPECT_THROW(load(tag), InputError);
+  nlohmann::json twice = base;
+  twice["tags"] = {{{"id", 7}, {"at_s_mm", 10}}, {{"id", 7}, {"at_s_mm", 20}}};
+  try {
+    load(twice);
+    ADD_FAILURE() << "two tags with one id loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/tags/1/id"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace magnav
