@@ -4,6 +4,7 @@ add_library(magnav_analysis
   analyze_job.cpp
   check_report.cpp
   deviation.cpp
+  route_taken.cpp
   metrics_json.cpp
   limits.cpp
   metrics.cpp

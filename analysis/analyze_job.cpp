@@ -45,6 +45,14 @@ AnalyzeResult analyze_logs(const AnalyzeJob& job, const std::function<void(const
   }
   AnalyzeResult r;
   r.track = load_track_file(job.track);
+  // A log on a track with junctions is scored along the route it drove, which this command
+  // does not yet find: refused rather than scored against the main line (a run on a
+  // branch would read as a lateral error of the branch's offset).
+  if (!r.track.branches.empty()) {
+    throw InputError(job.track + ": the track has junctions (" + std::to_string(r.track.branches.size()) +
+                     " branches): magnav analyze scores a log along one line; score a junction run with magnav simulate "
+                     "(along its scenario's route), or give the route's own track file");
+  }
   for (std::size_t i = 0; i < job.logs.size(); ++i) {
     if (progress) progress(job.logs[i]);
     AnalysedRun a = analyze_telemetry_file(job.logs[i], r.track, job.options);

@@ -94,6 +94,11 @@ struct RunMetrics {
   std::string pitch_source;
   std::string s_source;
   AnalysisGates gates;
+  // A run on a track with junctions: the branches its plan takes and those it drove.
+  struct Route {
+    std::vector<std::string> planned, taken;
+  };
+  std::optional<Route> route;
 };
 
 RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const MetricsOptions& options);

@@ -240,6 +240,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
     v.erase("laps");
   }
   j["by_channel"] = by_channel;
+  if (m.route) j["route"] = {{"planned", m.route->planned}, {"taken", m.route->taken}, {"as_planned", m.route->planned == m.route->taken}};
   return j;
 }
 
@@ -279,6 +280,18 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
     hs.rms_deg = r.optional_number(h, "rms_deg", "/heading_error");
     hs.max_abs_deg = r.optional_number(h, "max_abs_deg", "/heading_error");
     m.heading = hs;
+  }
+  if (j.contains("route")) {
+    const nlohmann::json& route = j["route"];
+    RunMetrics::Route rt;
+    for (const char* key : {"planned", "taken"}) {
+      if (!route.contains(key) || !route[key].is_array()) r.fail(std::string("/route/") + key, "expected a list of branch names");
+      for (const nlohmann::json& name : route[key]) {
+        if (!name.is_string()) r.fail(std::string("/route/") + key, "expected a list of branch names");
+        (std::string(key) == "planned" ? rt.planned : rt.taken).push_back(name.get<std::string>());
+      }
+    }
+    m.route = rt;
   }
   const nlohmann::json& o = r.at(j, "options", "");
   MetricsOptions& mo = m.gates.metrics;

@@ -1,5 +1,6 @@
 #include "experiments/scoring.hpp"
 
+#include "analysis/route_taken.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/telemetry.hpp"
@@ -32,6 +33,9 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
     out.metrics.status_reason = "the run ended after " + std::to_string(run.telemetry.rows()) + " samples (" + why + ")";
     if (aligned) *aligned = AlignedRun{};
   }
+  // On a track with junctions: the route planned and the branches driven (a wrong turn
+  // shows here as well as in the error along the planned route).
+  if (!sc.layout.branches.empty()) out.metrics.route = RunMetrics::Route{sc.route, branches_driven(run.telemetry, sc.layout)};
   SimulationSummary& s = out.simulation;
   s.scenario = sc.source;
   s.seed = sc.seed;

@@ -254,6 +254,24 @@ TEST(CliSimulate, WritesTheThreeFilesDeterministically) {
   EXPECT_GT(read_telemetry_csv(dir.file("a/telemetry.csv")).rows(), 3000u);
 }
 
+// A junction run simulated: its metrics.json says which branches were planned and driven.
+// A log on a junction track given to analyze is refused (it would be scored along the main
+// line), naming the track, with nothing written.
+TEST(CliSimulate, AJunctionRunReportsItsRouteAndAnalyzeRefusesAJunctionTrack) {
+  test::TempDir dir;
+  auto r = test::run_magnav("simulate '" + test::source_path("scenarios/junction-route.json") + "' --out '" + dir.file("j") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto m = nlohmann::json::parse(test::slurp(dir.file("j/metrics.json")));
+  EXPECT_EQ(m["route"]["planned"], nlohmann::json({"bypass", "spur"}));
+  EXPECT_EQ(m["route"]["taken"], nlohmann::json({"bypass", "spur"}));
+  EXPECT_EQ(m["route"]["as_planned"], true);
+  const std::string track = test::source_path("scenarios/tracks/junctions.json");
+  auto a = test::run_magnav("analyze '" + dir.file("j/telemetry.csv") + "' --track '" + track + "' --out '" + dir.file("a") + "'");
+  EXPECT_EQ(a.exit_code, 2);
+  EXPECT_NE(a.err.find(track + ": the track has junctions"), std::string::npos) << a.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("a")));
+}
+
 TEST(CliSimulate, BadScenarioExits2WithThePath) {
   test::TempDir dir;
   std::string bad = dir.write("bad.json", R"({"robot": {"plant": {"wheel_radius_m": 0}}, "track": ")" +

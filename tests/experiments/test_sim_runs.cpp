@@ -265,9 +265,16 @@ TEST(JunctionRuns, AWrongBranchIsDetectedAlongThePlannedRoute) {
   const TrackBranch* spur = find_branch(sc.layout, "spur");
   ASSERT_NE(spur, nullptr);
   EXPECT_GT(planned.metrics.distance_mm, sc.track.length_mm - spur->path.length_mm + 200.0);  // well onto the spur
+  ASSERT_TRUE(planned.metrics.route.has_value());
+  EXPECT_EQ(planned.metrics.route->planned, sc.route);
+  EXPECT_EQ(planned.metrics.route->taken, sc.route);
   sc.robot.firmware.route.action[0] = 0;  // at tag 1: straight on, not onto the bypass
   const experiments::ScoredRun wrong = experiments::score_run(sim::run_scenario(sc), sc);
   EXPECT_EQ(wrong.metrics.status, RunStatus::track_lost);
+  ASSERT_TRUE(wrong.metrics.route.has_value());
+  EXPECT_TRUE(wrong.metrics.route->taken.empty());  // straight on at the fork, and lost along the plan there
+  const nlohmann::json j = experiments::scored_run_to_json(wrong);
+  EXPECT_EQ(j["route"]["as_planned"], false) << j["route"].dump();
   const TrackBranch* bypass = find_branch(sc.layout, "bypass");
   ASSERT_NE(bypass, nullptr);
   EXPECT_LT(wrong.metrics.distance_mm, bypass->from_s_mm + 300.0);
