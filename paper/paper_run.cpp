@@ -21,6 +21,7 @@ render::RunPlayback playback_of(const sim::Scenario& sc, const TelemetryTable& t
   render::RunPlayback p;
   p.name = sc.name;
   p.track = sc.track;
+  if (!sc.layout.branches.empty()) p.floor = sc.layout;  // the route's strip and the others
   p.look = robot_look_of(sc);
   p.magnetic_strip = p.look.magnetic;
   const double steps_per_rev = static_cast<double>(sc.robot.stepper.full_steps_per_rev * sc.robot.stepper.microsteps);

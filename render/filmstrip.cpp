@@ -13,7 +13,7 @@ namespace magnav::render {
 std::vector<std::pair<cv::Mat, std::string>> render_filmstrip(OffscreenGl& gl, const RunPlayback& r, const std::vector<double>& s_mm,
                                                               int frame_px) {
   std::vector<std::pair<cv::Mat, std::string>> out;
-  SceneRenderer scene(gl, r.track, r.magnetic_strip);
+  SceneRenderer scene(gl, r.floor.pieces.empty() ? r.track : r.floor, r.magnetic_strip);
   for (double target : s_mm) {
     std::size_t best = 0;
     double err = 1e18;

@@ -12,7 +12,8 @@ namespace magnav::render {
 
 struct RunPlayback {
   std::string name;             // shown in a video's heads-up display
-  Track track;
+  Track track;                  // what the run follows (on a track with junctions, its route)
+  Track floor;                  // what the floor shows, every strip; empty: the track
   bool magnetic_strip = true;   // the line on the floor: the strip, or black tape
   RobotLook look;
   std::vector<double> t_s;      // per sample

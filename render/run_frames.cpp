@@ -11,8 +11,8 @@
 namespace magnav::render {
 
 RunScene::RunScene(OffscreenGl& gl, const RunPlayback& run, const VideoOptions& o)
-    : run_(run), scene_(gl, run.track, run.magnetic_strip), w_(gl.width()), h_(gl.height()), view_(o.view),
-      pitch_scale_(o.pitch_scale), top_(top_camera(run.track, w_, h_)) {
+    : run_(run), scene_(gl, run.floor.pieces.empty() ? run.track : run.floor, run.magnetic_strip), w_(gl.width()), h_(gl.height()), view_(o.view),
+      pitch_scale_(o.pitch_scale), top_(top_camera(run.floor.pieces.empty() ? run.track : run.floor, w_, h_)) {
   if (run.poses.empty() || run.sensor_mm.size() != run.poses.size() || run.t_s.size() != run.poses.size()) {
     throw std::runtime_error("the run has no pose to render");
   }

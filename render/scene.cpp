@@ -177,6 +177,8 @@ Camera top_camera(const Track& track, int w, int h, double margin) {
     x0 = std::min(x0, x - r), x1 = std::max(x1, x + r), y0 = std::min(y0, y - r), y1 = std::max(y1, y + r);
   };
   for (const Vec2& p : track_polyline(track, 20.0)) grow(p.x_mm, p.y_mm, margin);
+  for (const TrackBranch& b : track.branches)
+    for (const Vec2& p : track_polyline(b.path, 20.0)) grow(p.x_mm, p.y_mm, margin);
   for (const LightZone& z : track.light_zones) grow(z.centre.x_mm, z.centre.y_mm, z.radius_mm + 20);
   return ortho_down(x0, x1, y0, y1, w, h);
 }
@@ -263,16 +265,21 @@ SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic)
   // not drawn: it is flat, matte and lit by a directional light, so every pixel of it has
   // one colour, which the frame is cleared to (no fragment work over the whole image).
   std::vector<float> v;
-  const auto pts = track_polyline(track, 5.0);
   const float hw = static_cast<float>(track.line_width_mm / 2), z = magnetic ? 2.0f : 0.3f;
   const auto col = magnetic ? Colors::strip : Colors::tape;
-  for (std::size_t i = 1; i < pts.size(); ++i) {
-    const Vec3f a{static_cast<float>(pts[i - 1].x_mm), static_cast<float>(pts[i - 1].y_mm), z};
-    const Vec3f b{static_cast<float>(pts[i].x_mm), static_cast<float>(pts[i].y_mm), z};
-    const Vec3f d = (b - a).normalized(), n{-d.y(), d.x(), 0};
-    // Extend each piece by half a width so that sharp corners are filled.
-    const Vec3f a2 = a - d * hw, b2 = b + d * hw;
-    quad(v, a2 - n * hw, b2 - n * hw, b2 + n * hw, a2 + n * hw, col);
+  // The main line and every branch's strip (a track with junctions).
+  std::vector<const Track*> lines = {&track};
+  for (const TrackBranch& b : track.branches) lines.push_back(&b.path);
+  for (const Track* line : lines) {
+    const auto pts = track_polyline(*line, 5.0);
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      const Vec3f a{static_cast<float>(pts[i - 1].x_mm), static_cast<float>(pts[i - 1].y_mm), z};
+      const Vec3f b{static_cast<float>(pts[i].x_mm), static_cast<float>(pts[i].y_mm), z};
+      const Vec3f d = (b - a).normalized(), n{-d.y(), d.x(), 0};
+      // Extend each piece by half a width so that sharp corners are filled.
+      const Vec3f a2 = a - d * hw, b2 = b + d * hw;
+      quad(v, a2 - n * hw, b2 - n * hw, b2 + n * hw, a2 + n * hw, col);
+    }
   }
   world_ = upload(v, GL_TRIANGLES);
   // Light pools: unlit bright discs over the floor, brightness growing with lux.

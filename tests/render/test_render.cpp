@@ -135,6 +135,28 @@ TEST(Render, TheChaseViewShowsTheTrackAheadOverTheRobot) {
   }
 }
 
+// A track with junctions: the floor shows every branch's strip, and the overview frames it.
+TEST(Render, TheFloorShowsEveryBranchOfATrackWithJunctions) {
+  Track t = build_track("j", {{0, 0}, 0}, {{PieceKind::straight, 1000, 0}});
+  TrackBranch b;
+  b.name = "spur";
+  b.from_s_mm = 200;
+  b.path = build_track("spur", {{200, 0}, 0}, {{PieceKind::arc, 400 * 0.5236, -0.5236}, {PieceKind::straight, 300, 0}});
+  t.branches.push_back(b);
+  auto ctx = OffscreenGl::create(400, 300, 1);
+  SceneRenderer scene(*ctx, t, true);
+  const Camera cam = top_camera(t, 400, 300, 40);
+  const Vec2 end = track_pose_at(b.path, b.path.length_mm - 20).position;
+  const cv::Point2f px = cam.project({static_cast<float>(end.x_mm), static_cast<float>(end.y_mm), 0.0f}, 400, 300);
+  ASSERT_TRUE(px.x > 0 && px.x < 400 && px.y > 0 && px.y < 300) << "the branch is outside the overview";
+  RobotPose far_away;
+  far_away.x_mm = 900;
+  const cv::Mat img = scene.render(cam, far_away, RobotLook{}, {});
+  const cv::Vec3b c = img.at<cv::Vec3b>(static_cast<int>(px.y), static_cast<int>(px.x));
+  // The strip's colour (reddish brown), not the floor's beige.
+  EXPECT_GT(c[2], c[1] + 40) << int(c[0]) << " " << int(c[1]) << " " << int(c[2]);
+}
+
 TEST(Plot, DataLandsOnThePixelsTheAxesPredict) {
   auto font = Font::load_default();
   RasterCanvas c(800, 600, font);
