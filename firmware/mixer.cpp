@@ -27,6 +27,7 @@ void StepOdometry::update(const StepRates& rates, float dt_s) {
 
 float StepOdometry::distance_mm() const {
   const float travel = static_cast<float>(0.5 * (steps_left_ + steps_right_)) * mm_per_step_;
+  // Without a set distance the travel is returned as it is (a -0 stays -0 in the log).
   return offset_mm_ == 0.0f ? travel : travel + offset_mm_;
 }
 

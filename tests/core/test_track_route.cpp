@@ -1,5 +1,6 @@
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,8 +21,13 @@ double heading_gap_deg(double a, double b) { return std::abs(rad_to_deg(wrap_ang
 // the whole layout is at the cut's end: the route builder's splice is exact.
 TEST(TrackRoute, PiecesBetweenTwoArcLengthsLayOutTheSameLine) {
   const Track t = load_track_file(test::source_path("scenarios/tracks/paper.json"));
-  for (double s0 : {0.0, 120.0, 404.0, 1700.3}) {
-    for (double s1 : {600.0, 976.0, 2000.0, t.length_mm}) {
+  // Cuts inside pieces and exactly at the track's own vertices (read from it).
+  std::vector<double> vertices;
+  for (const TrackPiece& p : t.pieces)
+    if (p.kind == PieceKind::vertex) vertices.push_back(p.s_start_mm);
+  ASSERT_GE(vertices.size(), 2u);
+  for (double s0 : {0.0, 120.0, vertices[0], 1700.3}) {
+    for (double s1 : {600.0, vertices[1], 2000.0, t.length_mm}) {
       if (s1 <= s0) continue;
       const Track part = build_track("part", track_pose_at(t, s0), piece_specs_between(t, s0, s1));
       EXPECT_NEAR(part.length_mm, s1 - s0, 1e-9);

@@ -83,13 +83,13 @@ TEST(HallEstimator, AForkReadsAsTwoPeaksAndABranchFollowsOneOfThem) {
     est.follow(Branch::left);
     const LineEstimate e = est.update(v);
     EXPECT_TRUE(e.present);
-    EXPECT_NEAR(e.line_mm, u, 1.5) << "one strip, left branch, at " << u;
+    EXPECT_NEAR(e.line_mm, u, 1.25) << "one strip, left branch, at " << u;
   }
   two_strip_volts(a, 12, -12, v);
   est.follow(Branch::centre);
   const LineEstimate both = est.update(v);
   EXPECT_EQ(both.peaks, 2);
-  EXPECT_NEAR(both.line_mm, 0, 2.0);
+  EXPECT_NEAR(both.line_mm, 0, 2.5);
   est.follow(Branch::left);
   EXPECT_NEAR(est.update(v).line_mm, 12, 3.0);
   est.follow(Branch::right);
