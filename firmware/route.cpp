@@ -9,14 +9,13 @@ void RouteFollower::configure(const RouteParams& p) {
   stop_ = false;
 }
 
-void RouteFollower::act(int32_t entry, RouteStep& step) {
+void RouteFollower::act(int32_t entry) {
   switch (static_cast<RouteAction>(static_cast<int32_t>(p_.action[entry]))) {
     case RouteAction::centre: branch_ = Branch::centre; break;
     case RouteAction::left: branch_ = Branch::left; break;
     case RouteAction::right: branch_ = Branch::right; break;
     case RouteAction::stop: stop_ = true; break;
   }
-  step.tag = static_cast<uint32_t>(p_.tag_id[entry]);
   next_ = entry + 1;
 }
 
@@ -27,14 +26,13 @@ RouteStep RouteFollower::update(uint32_t tag_read, float odometry_mm) {
     // route has passed or does not list changes nothing.
     for (int32_t k = next_; k < p_.entries; ++k) {
       if (static_cast<uint32_t>(p_.tag_id[k]) != tag_read) continue;
-      act(k, step);
+      act(k);
       step.set_odometry = true;
       step.odometry_mm = p_.tag_s_mm[k];
       break;
     }
   } else if (next_ < p_.entries && odometry_mm > p_.tag_s_mm[next_] + p_.miss_margin_mm) {
-    act(next_, step);
-    step.missed = true;
+    act(next_);  // missed: on dead reckoning
   }
   step.branch = branch_;
   step.stop = stop_;

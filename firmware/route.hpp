@@ -17,8 +17,6 @@ struct RouteStep {
   bool stop = false;               // the route is done: come to a standstill
   bool set_odometry = false;       // a tag was read: the odometry is now odometry_mm
   float odometry_mm = 0.0f;
-  uint32_t tag = 0;                // the tag acted on this tick (read or missed), 0 none
-  bool missed = false;             // ... and it was not read
 };
 
 class RouteFollower {
@@ -31,7 +29,7 @@ class RouteFollower {
   int32_t next_entry() const { return next_; }
 
  private:
-  void act(int32_t entry, RouteStep& step);
+  void act(int32_t entry);
   RouteParams p_;
   int32_t next_ = 0;
   Branch branch_ = Branch::centre;
