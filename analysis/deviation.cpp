@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <future>
 #include <string>
 #include <vector>
 
@@ -66,15 +67,19 @@ class RegionCell {
   std::string cell_;
 };
 
-// The CSV in pieces: `flush(piece)` hears each ~1 MB piece and the last, in order.
+constexpr const char* kHeader = "t_s,lap,s_mm,e_mm,heading_err_rad,region\n";
+
+// Rows [begin, end) of the CSV (no header) in pieces: `flush(piece)` hears each ~1 MB piece
+// and the last, in order. Times are the log's own, written so they read back exactly;
+// s and e to 0.1 um and the heading error to 1 urad (deviation.hpp).
 template <class Flush>
-void deviation_rows(const AlignedRun& run, const Track& track, std::string& out, Flush flush) {
+void deviation_rows(const AlignedRun& run, const Track& track, std::size_t begin, std::size_t end, std::string& out,
+                    Flush flush) {
   constexpr std::size_t kPiece = std::size_t{1} << 20;
-  out += "t_s,lap,s_mm,e_mm,heading_err_rad,region\n";
   const double L = track.length_mm;
   RegionCell region(track);
   const bool has_heading = !run.heading_err_rad.empty();
-  for (std::size_t i = 0; i < run.t_s.size(); ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     if (run.place[i] != Placement::on_track || !std::isfinite(run.e_mm[i])) continue;
     const double s_lap = track.closed ? run.s_mm[i] - run.lap[i] * L : run.s_mm[i];
     // The numbers through a cursor into one buffer (five numbers of at most 32 bytes).
@@ -83,11 +88,13 @@ void deviation_rows(const AlignedRun& run, const Track& track, std::string& out,
     *p++ = ',';
     p = write_csv_number(p, static_cast<double>(run.lap[i]));
     *p++ = ',';
-    p = write_csv_number(p, s_lap);
+    p = write_csv_number_rounded(p, s_lap, RoundedDecimals::four);
     *p++ = ',';
-    p = write_csv_number(p, run.e_mm[i]);
+    p = write_csv_number_rounded(p, run.e_mm[i], RoundedDecimals::four);
     *p++ = ',';
-    if (has_heading && std::isfinite(run.heading_err_rad[i])) p = write_csv_number(p, run.heading_err_rad[i]);
+    if (has_heading && std::isfinite(run.heading_err_rad[i])) {
+      p = write_csv_number_rounded(p, run.heading_err_rad[i], RoundedDecimals::six);
+    }
     *p++ = ',';
     out.append(buf, static_cast<std::size_t>(p - buf));
     out += region.at(s_lap);
@@ -97,24 +104,43 @@ void deviation_rows(const AlignedRun& run, const Track& track, std::string& out,
   flush(out);
 }
 
+// About 70 bytes a row.
+constexpr std::size_t kRowBytes = 72;
+
 }  // namespace
 
 std::string deviation_csv(const AlignedRun& run, const Track& track) {
-  std::string out;
-  // About 70 bytes a row: sized once, not regrown.
-  out.reserve(64 + run.t_s.size() * 72);
-  deviation_rows(run, track, out, [](std::string&) {});
+  std::string out = kHeader;
+  out.reserve(64 + run.t_s.size() * kRowBytes);  // sized once, not regrown
+  deviation_rows(run, track, 0, run.t_s.size(), out, [](std::string&) {});
   return out;
 }
 
 void write_deviation_csv(const std::string& path, const AlignedRun& run, const Track& track) {
   AtomicFileWriter file(path);
+  file.append(kHeader);
+  const std::size_t n = run.t_s.size();
+  // A long log's second half is formatted on a thread of its own while the first is written
+  // (rows are independent); a short one is done before a thread would start. The future
+  // joins in its destructor, also if the first half throws.
+  constexpr std::size_t kThreadRows = 100000;
+  const std::size_t mid = n >= kThreadRows ? n / 2 : n;
+  std::future<std::string> second;
+  if (mid < n) {
+    second = std::async(std::launch::async, [&] {
+      std::string tail;
+      tail.reserve((n - mid) * kRowBytes);
+      deviation_rows(run, track, mid, n, tail, [](std::string&) {});
+      return tail;
+    });
+  }
   std::string piece;
   piece.reserve((std::size_t{1} << 20) + 4096);
-  deviation_rows(run, track, piece, [&](std::string& p) {
+  deviation_rows(run, track, 0, mid, piece, [&](std::string& p) {
     file.append(p);
     p.clear();
   });
+  if (second.valid()) file.append(second.get());
   file.commit();
 }
 

@@ -485,24 +485,31 @@ namespace {
 // without the general shortest-digits search (~10x the work): the decimal m / 10^4 reads
 // back to v exactly when the correctly rounded quotient is v, and below 1e11 two such
 // decimals are farther apart than v's rounding, so no shorter one reads back to v too.
-// Writes v at dst (at most 24 bytes) and returns the end, or nullptr when v is not such a value.
-char* write_four_decimals(char* dst, double v) {
-  if (!(std::fabs(v) < 1e11)) return nullptr;
-  // The nearest integer to v * 1e4 (< 2^51) without a libm call: adding and taking away
-  // 1.5 * 2^52 leaves no fraction bits (round to nearest even; ties are checked below anyway).
+// write_decimals<D>(dst, v, exact): v as its nearest decimal of D places (D even), at most
+// 24 bytes at dst; returns the end, or nullptr when `exact` and v is not such a decimal, or
+// when v is too large for the integer path (|v| 10^D must stay below 2^51).
+template <int D>
+char* write_decimals(char* dst, double v, bool exact) {
+  static_assert(D % 2 == 0 && D >= 2 && D <= 6);
+  constexpr double kScale = D == 2 ? 1e2 : D == 4 ? 1e4 : 1e6;
+  constexpr uint64_t kScaleInt = D == 2 ? 100 : D == 4 ? 10000 : 1000000;
+  if (!(std::fabs(v) < 2e15 / kScale)) return nullptr;
+  // The nearest integer to v * 10^D without a libm call: adding and taking away 1.5 * 2^52
+  // leaves no fraction bits (round to nearest even; ties are checked below anyway).
   constexpr double kRound = 0x1.8p52;
-  const double m = (v * 1e4 + kRound) - kRound;
-  if (m / 1e4 != v) return nullptr;
+  const double m = (v * kScale + kRound) - kRound;
+  if (exact && m / kScale != v) return nullptr;
   // Written forward, two digits at a time from a table; no call, no variable-length copy.
   static constexpr char kPairs[] =
       "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
       "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
       "8081828384858687888990919293949596979899";
   const int64_t q = static_cast<int64_t>(m);
-  if (q < 0 || std::signbit(v)) *dst++ = '-';
+  // An exact -0 keeps its sign (it reads back as -0); a value rounded to 0 is written "0".
+  if (q < 0 || (exact && std::signbit(v))) *dst++ = '-';
   const uint64_t u = static_cast<uint64_t>(q < 0 ? -q : q);
-  uint64_t whole = u / 10000;
-  const uint32_t frac = static_cast<uint32_t>(u - whole * 10000);
+  uint64_t whole = u / kScaleInt;
+  uint32_t frac = static_cast<uint32_t>(u - whole * kScaleInt);
   int digits = 1;
   for (uint64_t t = whole; t >= 10; t /= 10) ++digits;
   char* p = dst + digits;
@@ -518,18 +525,24 @@ char* write_four_decimals(char* dst, double v) {
   dst += digits;
   if (frac == 0) return dst;
   *dst++ = '.';
-  std::memcpy(dst, kPairs + 2 * (frac / 100), 2);
-  std::memcpy(dst + 2, kPairs + 2 * (frac % 100), 2);
-  // The trailing zeros of the four decimals are dropped.
-  return dst + (frac % 10 ? 4 : frac % 100 ? 3 : frac % 1000 ? 2 : 1);
+  // The D decimals, last pair first, then the trailing zeros dropped.
+  for (int k = D - 2; k >= 0; k -= 2, frac /= 100) std::memcpy(dst + k, kPairs + 2 * (frac % 100), 2);
+  char* last = dst + D;
+  while (last[-1] == '0') --last;
+  return last;
 }
 
 }  // namespace
 
 char* write_csv_number(char* dst, double v) {
-  if (char* e = write_four_decimals(dst, v)) return e;
+  if (char* e = write_decimals<4>(dst, v, true)) return e;
   auto [end, ec] = std::to_chars(dst, dst + 32, v);
   return ec == std::errc() ? end : dst;
+}
+
+char* write_csv_number_rounded(char* dst, double v, RoundedDecimals decimals) {
+  char* e = decimals == RoundedDecimals::six ? write_decimals<6>(dst, v, false) : write_decimals<4>(dst, v, false);
+  return e ? e : write_csv_number(dst, v);
 }
 
 void append_csv_number(std::string& out, double v) {

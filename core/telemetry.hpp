@@ -85,6 +85,12 @@ TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOp
 void append_csv_number(std::string& out, double v);
 // The same text at dst, in at most 32 bytes; returns its end.
 char* write_csv_number(char* dst, double v);
+// v rounded to its nearest decimal of four or six places, trailing zeros dropped (a value
+// rounded to zero is "0"), for derived quantities whose full 17 digits say nothing (an
+// error of 1.234567890123 mm is not known to a femtometre); beyond 1e11 (four places) or
+// 1e9 (six), or not finite, the shortest round-trip text. At most 32 bytes at dst.
+enum class RoundedDecimals { four, six };
+char* write_csv_number_rounded(char* dst, double v, RoundedDecimals decimals);
 std::string format_telemetry_csv(const TelemetryTable& table);
 // Atomic: the file appears complete or not at all.
 void write_telemetry_csv(const std::string& path, const TelemetryTable& table);

@@ -130,6 +130,28 @@ TEST(Telemetry, WrittenNumbersReadBackExactlyAndFourDecimalsStayDecimals) {
   EXPECT_EQ(written(0.1 + 0.2), "0.30000000000000004") << "not four decimals: the shortest exact form";
 }
 
+TEST(Telemetry, RoundedNumbersKeepTheirPlacesAndDropTrailingZeros) {
+  const auto rounded = [](double v, RoundedDecimals d) {
+    char buf[40];
+    return std::string(buf, write_csv_number_rounded(buf, v, d));
+  };
+  EXPECT_EQ(rounded(1.23456789, RoundedDecimals::four), "1.2346");
+  EXPECT_EQ(rounded(1.23456789, RoundedDecimals::six), "1.234568");
+  EXPECT_EQ(rounded(-12.5, RoundedDecimals::four), "-12.5");
+  EXPECT_EQ(rounded(0.1 + 0.2, RoundedDecimals::four), "0.3") << "rounded, not the shortest exact form";
+  EXPECT_EQ(rounded(-0.00004, RoundedDecimals::four), "0") << "rounded to zero: no sign";
+  EXPECT_EQ(rounded(-0.00006, RoundedDecimals::four), "-0.0001");
+  EXPECT_EQ(rounded(2468.0, RoundedDecimals::six), "2468");
+  EXPECT_EQ(rounded(0.0000004, RoundedDecimals::six), "0");
+  EXPECT_EQ(rounded(3.5e12, RoundedDecimals::four), "3.5e+12") << "beyond the integer path: shortest text";
+  EXPECT_EQ(rounded(1.25e9 + 0.1, RoundedDecimals::six), "1250000000.1");
+  // Every rounded value reads back within half a unit of its last place.
+  for (double v = -3.0; v < 3.0; v += 0.0123456789) {
+    const std::string t = rounded(v, RoundedDecimals::four);
+    EXPECT_LE(std::abs(std::stod(t) - v), 0.5e-4 + 1e-12) << t;
+  }
+}
+
 TEST(Telemetry, HeaderDrivenOptionalAndExtraColumns) {
   // A real robot's log: three columns, in its own order, with spaces and CRLF.
   std::string text = "# robot v2 log\r\ne_est_mm, t_s , s_odom_mm, mode\r\n0.5, 0.00, 0, 3\r\n-1.25,0.02,2.8,3\r\n\r\n";
