@@ -410,9 +410,11 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   }
 
   const std::size_t expected_rows = estimate_rows(text);
+  std::vector<std::vector<double>*> kept_columns;
   for (std::size_t i = 0; i < n_fields; ++i) {
-    if (target[i] >= 0) reserve_with_huge_pages(table.columns[static_cast<std::size_t>(target[i])], expected_rows);
+    if (target[i] >= 0) kept_columns.push_back(&table.columns[static_cast<std::size_t>(target[i])]);
   }
+  for (std::vector<double>* c : kept_columns) c->reserve(expected_rows);
   RowPlan plan;
   plan.n_fields = n_fields;
   plan.t_field =
@@ -428,17 +430,25 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   const std::string_view body = text.substr(csv.position());
   constexpr std::size_t kSplitBytes = std::size_t{8} << 20;
   const std::size_t split = body.size() >= kSplitBytes ? body.find('\n', body.size() / 2) : std::string_view::npos;
+  // The columns' fresh pages are populated before they are filled (huge_pages.hpp); with
+  // two halves, each thread populates the part its rows will land in.
+  const auto populate = [](const std::vector<double>& c, std::size_t from_row, std::size_t to_row) {
+    if (to_row > from_row) advise_huge_pages(c.data() + from_row, (to_row - from_row) * sizeof(double));
+  };
   if (split == std::string_view::npos || split + 1 >= body.size()) {
+    for (std::vector<double>* c : kept_columns) populate(*c, 0, c->capacity());
     parse_rows(plan, body, header_line, -INFINITY, table.columns, source);
   } else {
     const std::string_view first = body.substr(0, split + 1), second = body.substr(split + 1);
     std::vector<std::vector<double>> tail(table.columns.size());
-    const std::size_t tail_rows = estimate_rows(second);
-    for (std::size_t i = 0; i < n_fields; ++i) {
-      if (target[i] >= 0) reserve_with_huge_pages(tail[static_cast<std::size_t>(target[i])], tail_rows);
-    }
+    const std::size_t first_rows = std::min(expected_rows, estimate_rows(first));
     // The future joins in its destructor, also when the first half throws.
     std::future<bool> tail_ok = std::async(std::launch::async, [&] {
+      // The tail's own columns, and the part of the whole columns it will be copied into.
+      for (std::size_t i = 0; i < n_fields; ++i) {
+        if (target[i] >= 0) reserve_with_huge_pages(tail[static_cast<std::size_t>(target[i])], expected_rows - first_rows);
+      }
+      for (const std::vector<double>* c : kept_columns) populate(*c, first_rows, c->capacity());
       try {
         parse_rows(plan, second, 0, -INFINITY, tail, source);
         return true;
@@ -446,6 +456,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
         return false;
       }
     });
+    for (const std::vector<double>* c : kept_columns) populate(*c, 0, first_rows);
     const RowsParsed head = parse_rows(plan, first, header_line, -INFINITY, table.columns, source);
     const bool ok = tail_ok.get();
     const std::vector<double>* tail_t = plan.t_field < n_fields ? &tail[static_cast<std::size_t>(target[plan.t_field])] : nullptr;
