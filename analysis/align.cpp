@@ -189,7 +189,7 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
         } else if (pr.distance_mm > opt.gate_distance_mm) {
           place = Placement::off_line;
         } else {
-          const double tangent = track_pose_at(track, track_s_in_lap(track, pr.s_mm)).heading_rad;
+          const double tangent = pr.heading_rad;
           if (c.heading) {
             heading_err = wrap_angle_rad((*c.heading)[i] - tangent);
             if (!std::isfinite(heading_err)) {

@@ -143,6 +143,7 @@ TrackProjection project_in_window(const Track& track, Vec2 q, double s_lo, doubl
       best.lateral_mm = side >= 0.0 ? dist : -dist;
       best.distance_mm = dist;
       best.piece = i;
+      best.heading_rad = p.kind == PieceKind::vertex ? p.start.heading_rad + p.turn_rad : c.pose.heading_rad;
       // d_lo > 0 (d_hi < len): the window, not the piece, ends there.
       best.at_window_edge = (c.clamped_lo && d_lo > 0.0) || (c.clamped_hi && d_hi < len);
     }

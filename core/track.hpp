@@ -125,6 +125,8 @@ struct TrackProjection {
   double lateral_mm = 0.0;    // signed offset of the point, left positive
   double distance_mm = 0.0;   // |lateral_mm|
   int piece = -1;             // index of the piece the closest point lies on
+  // The line's heading there (at a corner vertex, the outgoing leg's, as track_pose_at).
+  double heading_rad = 0.0;
   bool at_window_edge = false;  // near-projection: the closest point was cut by the window
   // Open track: how far the point lies along the line beyond its start (< 0) or its end
   // (> 0), when the closest point is that end; 0 when the point is beside the line.

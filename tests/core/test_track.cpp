@@ -85,6 +85,32 @@ TEST(Track, ProjectionInvertsPoseAndNormal) {
   }
 }
 
+// The projection's heading is the line's heading where it lands, as track_pose_at gives it
+// (outside a corner, where the vertex is closest: the outgoing leg's), anywhere near the line.
+TEST(Track, ProjectionHeadingIsTheLinesHeadingAtTheClosestPoint) {
+  for (const Track& t : {paper_track(), figure_eight()}) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> ds(0.0, t.length_mm), dl(-40, 40);
+    int vertices = 0;
+    std::vector<double> corners;
+    for (const TrackPiece& piece : t.pieces) {
+      if (piece.kind == PieceKind::vertex) corners.push_back(piece.s_start_mm);
+    }
+    for (int k = 0; k < 4000; ++k) {
+      // Every other point scattered round a corner (if the track has one), the rest beside the line.
+      const bool round_corner = !corners.empty() && k % 2 == 0;
+      const double s = round_corner ? corners[static_cast<std::size_t>(k / 2) % corners.size()] : ds(rng);
+      const Pose2 p = track_pose_at(t, s);
+      const Vec2 q = round_corner ? p.position + Vec2{dl(rng), dl(rng)} : p.position + dl(rng) * left_normal(p.heading_rad);
+      const TrackProjection pr = project_to_track_near(t, q, s - 60, s + 60);
+      const double expected = track_pose_at(t, track_s_in_lap(t, pr.s_mm)).heading_rad;
+      EXPECT_NEAR(wrap_angle_rad(pr.heading_rad - expected), 0.0, 1e-9) << t.name << " s " << pr.s_mm;
+      vertices += t.pieces[pr.piece].kind == PieceKind::vertex;
+    }
+    if (t.name == paper_track().name) EXPECT_GT(vertices, 0) << "some points lie outside a corner";
+  }
+}
+
 // Anywhere in the plane, near or far, the projection's distance is the least distance to
 // a dense polyline of the centreline (pieces that cannot be nearest are skipped early;
 // that must never skip the nearest).
