@@ -9,20 +9,37 @@ RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, cons
   return compute_run_metrics(align_telemetry(log, track, options.align, source), track, options.metrics);
 }
 
-AlignedRun align_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
-  // Only the columns the alignment reads: the others are skipped unparsed.
+namespace {
+
+// Only the columns the alignment reads: the others are skipped unparsed.
+TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptions& options) {
   TelemetryReadOptions read = TelemetryReadOptions::contract_only();
   const auto wanted = aligned_telemetry_columns();
   read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;
-  const TelemetryTable log = read_telemetry_csv(path, read);
-  return align_telemetry(log, track, options.align, path);
+  return read_telemetry_csv(path, read);
+}
+
+}  // namespace
+
+AlignedRun align_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
+  return align_telemetry(read_aligned_columns(path, options), track, options.align, path);
 }
 
 AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
   AnalysedRun r;
-  r.aligned = align_telemetry_file(path, track, options);
-  r.metrics = compute_run_metrics(r.aligned, track, options.metrics);
+  if (track.branches.empty()) {
+    r.aligned = align_telemetry_file(path, track, options);
+    r.metrics = compute_run_metrics(r.aligned, track, options.metrics);
+    r.scored_along = track;
+    return r;
+  }
+  const TelemetryTable log = read_aligned_columns(path, options);
+  ScoringRoute route = scoring_route(log, track, options.route, path);
+  r.aligned = align_telemetry(log, route.track, options.align, path);
+  r.metrics = compute_run_metrics(r.aligned, route.track, options.metrics);
+  r.metrics.route = std::move(route.route);
+  r.scored_along = std::move(route.track);
   return r;
 }
 

@@ -7,6 +7,7 @@
 
 #include "analysis/align.hpp"
 #include "analysis/metrics.hpp"
+#include "analysis/route_taken.hpp"
 
 namespace magnav {
 
@@ -15,11 +16,14 @@ struct AnalysisOptions {
   MetricsOptions metrics;
   // NEW=OLD: the log's column OLD read as NEW (see TelemetryReadOptions::renames).
   std::vector<std::pair<std::string, std::string>> renames;
+  // A track with junctions: the plan and where the route ends (scoring_route).
+  RouteRequest route;
 };
 
 struct AnalysedRun {
   AlignedRun aligned;
   RunMetrics metrics;
+  Track scored_along;  // the track, or on one with junctions the route (scoring_route)
 };
 
 RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, const AnalysisOptions& options,
@@ -27,7 +31,8 @@ RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, cons
 // Reads only the columns the alignment reads (in any unit the suffixes name, after the
 // renames) and aligns them with the track.
 AlignedRun align_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options);
-// The same, then the metrics.
+// The same, then the metrics. On a track with junctions the log is scored along the route
+// it drove (scoring_route), which metrics.route reports.
 AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options);
 
 // "NEW=OLD" -> {NEW, OLD}; throws InputError naming --rename.

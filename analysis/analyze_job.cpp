@@ -45,13 +45,8 @@ AnalyzeResult analyze_logs(const AnalyzeJob& job, const std::function<void(const
   }
   AnalyzeResult r;
   r.track = load_track_file(job.track);
-  // A log on a track with junctions is scored along the route it drove, which this command
-  // does not yet find: refused rather than scored against the main line (a run on a
-  // branch would read as a lateral error of the branch's offset).
-  if (!r.track.branches.empty()) {
-    throw InputError(job.track + ": the track has junctions (" + std::to_string(r.track.branches.size()) +
-                     " branches): magnav analyze scores a log along one line; score a junction run with magnav simulate "
-                     "(along its scenario's route), or give the route's own track file");
+  if (r.track.branches.empty() && (job.options.route.planned || job.options.route.end_tag > 0)) {
+    throw InputError(job.track + ": --route and --route-end-tag are for tracks with junctions; this one has none");
   }
   for (std::size_t i = 0; i < job.logs.size(); ++i) {
     if (progress) progress(job.logs[i]);
@@ -71,6 +66,7 @@ AnalyzeResult analyze_logs(const AnalyzeJob& job, const std::function<void(const
     }
     r.runs.push_back(std::move(a.metrics));
     r.aligned.push_back(std::move(a.aligned));
+    r.scored_along.push_back(std::move(a.scored_along));
     r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);
   }
   r.table = build_results_table(r.runs, r.names, r.track);
@@ -93,7 +89,7 @@ void write_analysis(const AnalyzeJob& job, AnalyzeResult& r) {
     write_file_atomically(dir + "/metrics.json", j.dump(2) + "\n");
     write_file_atomically(dir + "/regions.md", regions_to_markdown(r.runs[i]));
     write_file_atomically(dir + "/regions.csv", regions_to_csv(r.runs[i]));
-    write_deviation_csv(dir + "/deviation.csv", r.aligned[i], r.track);
+    write_deviation_csv(dir + "/deviation.csv", r.aligned[i], r.scored_along[i]);
   }
   write_file_atomically(job.out + "/table1.md", table_to_markdown(r.table));
   write_file_atomically(job.out + "/table1.csv", table_to_csv(r.table));

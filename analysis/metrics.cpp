@@ -21,11 +21,14 @@ auto& select_kind(M& m, RegionKind kind) {
     case RegionKind::turn90: return m.turn90;
     case RegionKind::light_zone: return m.light_zone;
     case RegionKind::curve: return m.curve;
+    case RegionKind::junction: return m.junction;
+    case RegionKind::branch: return m.branch;
   }
   return m.straight;
 }
 
 const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind) { return select_kind(m, kind); }
+KindMetrics& kind_metrics(ChannelMetrics& m, RegionKind kind) { return select_kind(m, kind); }
 
 std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, const std::string& channel) {
   if (m.primary.channel == channel) return m;
@@ -94,7 +97,6 @@ std::optional<double> abs_mean(const ErrorStats& s) {
   return std::abs(*s.mean_signed_mm);
 }
 
-constexpr RegionKind kKinds[] = {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve};
 
 // Which sets a sample belongs to. Sets: the whole run; each lap; each (lap, region), whole
 // and from steady_skip_mm in; each kind, likewise.
@@ -106,8 +108,8 @@ struct SetLayout {
   std::size_t region(int k, std::size_t r) const { return 1 + laps + static_cast<std::size_t>(k - first_lap) * regions + r; }
   std::size_t region_steady(int k, std::size_t r) const { return region(k, r) + laps * regions; }
   std::size_t kind(std::size_t k) const { return 1 + laps + 2 * laps * regions + k; }
-  std::size_t kind_steady(std::size_t k) const { return kind(k) + 4; }
-  std::size_t count() const { return kind_steady(0) + 4; }
+  std::size_t kind_steady(std::size_t k) const { return kind(k) + kRegionKindCount; }
+  std::size_t count() const { return kind_steady(0) + kRegionKindCount; }
 };
 
 // The sets of each scored sample, worked out once for both channels: a flat list, with
@@ -132,7 +134,7 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
     add(layout.overall());
     if (track.closed) add(layout.lap(k));
     // Kinds once each, however many regions of the kind hold the sample.
-    bool kind_in[4] = {}, kind_steady[4] = {};
+    bool kind_in[kRegionKindCount] = {}, kind_steady[kRegionKindCount] = {};
     for (std::size_t r = 0; r < track.regions.size(); ++r) {
       const TrackRegion& reg = track.regions[r];
       const std::size_t kind = static_cast<std::size_t>(reg.kind);
@@ -141,7 +143,7 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
         add(layout.region_steady(k, r)), kind_steady[kind] = true;
       }
     }
-    for (std::size_t kind = 0; kind < 4; ++kind) {
+    for (std::size_t kind = 0; kind < kRegionKindCount; ++kind) {
       if (kind_in[kind]) add(layout.kind(kind));
       if (kind_steady[kind]) add(layout.kind_steady(kind));
     }
@@ -241,7 +243,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       m.laps.push_back(lap);
     }
   }
-  for (RegionKind kind : kKinds) {
+  for (RegionKind kind : kRegionKinds) {
     KindMetrics& km = select_kind(m, kind);
     const std::size_t ki = static_cast<std::size_t>(kind);
     km.stats = stats_of(layout.kind(ki));

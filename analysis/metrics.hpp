@@ -62,6 +62,7 @@ struct ChannelMetrics {
   std::vector<SegmentMetrics> segments;  // region by region (lap by lap on a loop)
   std::vector<LapMetrics> laps;          // loops only
   KindMetrics straight, turn90, light_zone, curve;
+  KindMetrics junction, branch;  // tracks with junctions only
 };
 
 // What the heading column says about the line's tangent, over the scored samples.
@@ -95,8 +96,10 @@ struct RunMetrics {
   std::string s_source;
   AnalysisGates gates;
   // A run on a track with junctions: the branches its plan takes and those it drove.
+  // On a track with junctions, the branches (in order): planned, when a plan is known (a
+  // scenario's route, analyze's --route); taken, when the log shows it (a pose).
   struct Route {
-    std::vector<std::string> planned, taken;
+    std::optional<std::vector<std::string>> planned, taken;
   };
   std::optional<Route> route;
 };
@@ -104,6 +107,7 @@ struct RunMetrics {
 RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const MetricsOptions& options);
 
 const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind);
+KindMetrics& kind_metrics(ChannelMetrics& m, RegionKind kind);
 
 // The run's metrics with `channel` ("true" | "estimated") as the primary one: the other
 // channel swapped in when that is the one asked for. Null when the run has no such channel.

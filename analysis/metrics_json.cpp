@@ -1,5 +1,6 @@
 #include "analysis/metrics_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,7 +10,9 @@ namespace magnav {
 
 namespace {
 
-constexpr RegionKind kKinds[] = {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve};
+// Kinds written only for a run whose track has regions of them (tracks with junctions),
+// and read when present: metrics.json of other tracks is as before.
+bool kind_is_optional(RegionKind k) { return k == RegionKind::junction || k == RegionKind::branch; }
 
 nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 // An unbounded time window is written as null.
@@ -29,7 +32,10 @@ nlohmann::json channel_json(const ChannelMetrics& c, bool closed) {
   overall["iae_mm_s"] = c.overall.samples ? nlohmann::json(c.overall.iae_mm_s) : nlohmann::json(nullptr);
   j["overall"] = overall;
   nlohmann::json by_kind;
-  for (RegionKind k : kKinds) {
+  for (RegionKind k : kRegionKinds) {
+    const bool has_regions =
+        std::any_of(c.segments.begin(), c.segments.end(), [k](const SegmentMetrics& s) { return s.kind == k; });
+    if (kind_is_optional(k) && !has_regions) continue;
     const KindMetrics& km = kind_metrics(c, k);
     nlohmann::json e = stats_json(km.stats);
     if (k == RegionKind::curve) e["steady_state_mm"] = opt(km.steady_state_mm);
@@ -125,9 +131,7 @@ class MetricsReader {
 
   RegionKind kind(const nlohmann::json& j, const std::string& path) const {
     const std::string name = text(j, "kind", path);
-    for (RegionKind k : kKinds) {
-      if (name == region_kind_name(k)) return k;
-    }
+    if (const auto k = region_kind_from_name(name)) return *k;
     fail(path + "/kind", "unknown region kind \"" + name + "\"");
   }
 
@@ -138,11 +142,11 @@ class MetricsReader {
     c.overall = stats(at(j, "overall", path), path + "/overall");
     if (const auto iae = optional_number(at(j, "overall", path), "iae_mm_s", path + "/overall")) c.overall.iae_mm_s = *iae;
     const nlohmann::json& by_kind = at(j, "by_kind", path);
-    for (RegionKind k : kKinds) {
+    for (RegionKind k : kRegionKinds) {
       const std::string kp = path + "/by_kind/" + region_kind_name(k);
+      if (kind_is_optional(k) && !(by_kind.is_object() && by_kind.contains(region_kind_name(k)))) continue;
       const nlohmann::json& e = at(by_kind, region_kind_name(k), path + "/by_kind");
-      KindMetrics& km = k == RegionKind::straight ? c.straight : k == RegionKind::turn90 ? c.turn90
-                        : k == RegionKind::light_zone ? c.light_zone : c.curve;
+      KindMetrics& km = kind_metrics(c, k);
       km.stats = stats(e, kp);
       if (k == RegionKind::curve) km.steady_state_mm = optional_number(e, "steady_state_mm", kp);
     }
@@ -240,7 +244,13 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
     v.erase("laps");
   }
   j["by_channel"] = by_channel;
-  if (m.route) j["route"] = {{"planned", m.route->planned}, {"taken", m.route->taken}, {"as_planned", m.route->planned == m.route->taken}};
+  if (m.route) {
+    const auto names = [](const std::optional<std::vector<std::string>>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+    const RunMetrics::Route& rt = *m.route;
+    j["route"] = {{"planned", names(rt.planned)},
+                  {"taken", names(rt.taken)},
+                  {"as_planned", rt.planned && rt.taken ? nlohmann::json(*rt.planned == *rt.taken) : nlohmann::json(nullptr)}};
+  }
   return j;
 }
 
@@ -285,10 +295,14 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
     const nlohmann::json& route = j["route"];
     RunMetrics::Route rt;
     for (const char* key : {"planned", "taken"}) {
-      if (!route.contains(key) || !route[key].is_array()) r.fail(std::string("/route/") + key, "expected a list of branch names");
+      if (!route.contains(key)) r.fail(std::string("/route/") + key, "missing (null when unknown)");
+      if (route[key].is_null()) continue;
+      if (!route[key].is_array()) r.fail(std::string("/route/") + key, "expected a list of branch names or null");
+      auto& list = std::string(key) == "planned" ? rt.planned : rt.taken;
+      list.emplace();
       for (const nlohmann::json& name : route[key]) {
         if (!name.is_string()) r.fail(std::string("/route/") + key, "expected a list of branch names");
-        (std::string(key) == "planned" ? rt.planned : rt.taken).push_back(name.get<std::string>());
+        list->push_back(name.get<std::string>());
       }
     }
     m.route = rt;

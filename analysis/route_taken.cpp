@@ -1,5 +1,8 @@
 #include "analysis/route_taken.hpp"
 
+#include "core/error.hpp"
+#include "core/track_route.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,18 +12,10 @@ namespace magnav {
 
 namespace {
 
-// A point of a branch that only a robot on it passes over: the first that lies three line
-// widths from the main line (soon after a fork, before a spur's end where a robot may stop
-// short), else the farthest.
+// A point of a branch that only a robot on it passes over: the first that lies apart from
+// the main line (soon after a fork, before a spur's end where a robot may stop short).
 Vec2 telltale_point(const TrackBranch& b, const Track& main) {
-  Vec2 best = track_pose_at(b.path, b.path.length_mm / 2).position;
-  double far = -1.0;
-  for (const Vec2& p : track_polyline(b.path, 5.0)) {
-    const double d = distance_to_centreline_mm(main, p);
-    if (d >= 3.0 * main.line_width_mm) return p;
-    if (d > far) far = d, best = p;
-  }
-  return best;
+  return track_pose_at(b.path, branch_apart(b, main).after_fork_mm).position;
 }
 
 }  // namespace
@@ -43,6 +38,37 @@ std::vector<std::string> branches_driven(const TelemetryTable& log, const Track&
   std::sort(passed.begin(), passed.end());
   std::vector<std::string> out;
   for (auto& [row, name] : passed) out.push_back(name);
+  return out;
+}
+
+ScoringRoute scoring_route(const TelemetryTable& log, const Track& layout, const RouteRequest& request,
+                           const std::string& source) {
+  const bool has_pose = (log.column(TelemetryColumn::sx_mm) && log.column(TelemetryColumn::sy_mm)) ||
+                        (log.column(TelemetryColumn::x_mm) && log.column(TelemetryColumn::y_mm));
+  ScoringRoute out;
+  out.route.planned = request.planned;
+  if (has_pose) {
+    out.route.taken = branches_driven(log, layout);
+  } else if (!request.planned) {
+    throw InputError(source + ": track '" + layout.name +
+                     "' has junctions and the log has no pose (x_mm, y_mm), so which branches it drove is unknown: "
+                     "give --route BRANCH,... (the branches taken, in order; --route none for the main line)");
+  }
+  try {
+    out.track = route_track(layout, out.route.taken ? *out.route.taken : *out.route.planned);
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + e.what());
+  }
+  if (request.end_tag > 0) {
+    const auto tag = std::find_if(out.track.tags.begin(), out.track.tags.end(), [&](const TrackTag& t) { return t.id == request.end_tag; });
+    if (tag == out.track.tags.end()) {
+      throw InputError(source + ": --route-end-tag " + std::to_string(request.end_tag) + ": the route (" + out.track.name +
+                       ") passes no tag of that id");
+    }
+    const std::string name = out.track.name;
+    out.track = track_up_to(out.track, tag->at_s_mm);
+    out.track.name = name + " to tag " + std::to_string(request.end_tag);
+  }
   return out;
 }
 

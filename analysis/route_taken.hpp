@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/metrics.hpp"
 #include "core/telemetry.hpp"
 #include "core/track.hpp"
 
@@ -13,5 +14,21 @@ namespace magnav {
 
 // The sensor's path (sx_mm, sy_mm), else the axle's (x_mm, y_mm); empty without either.
 std::vector<std::string> branches_driven(const TelemetryTable& log, const Track& layout);
+
+// What a log on a track with junctions is scored along.
+struct RouteRequest {
+  std::optional<std::vector<std::string>> planned;  // the branches the run was meant to take
+  int end_tag = 0;                                   // > 0: the route ends at this tag (a stop)
+};
+struct ScoringRoute {
+  Track track;              // the route as a track (route_track), cut at the end tag
+  RunMetrics::Route route;  // planned as requested; taken from the pose
+};
+// A log with a pose is scored along the branches it drove (a wrong turn is then no lateral
+// error, and shows as taken != planned); one without, along the planned route, which it
+// must then be given. Throws InputError naming `source`: no pose and no plan, a plan or end
+// tag the layout does not have.
+ScoringRoute scoring_route(const TelemetryTable& log, const Track& layout, const RouteRequest& request,
+                           const std::string& source);
 
 }  // namespace magnav

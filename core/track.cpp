@@ -21,12 +21,14 @@ const char* region_kind_name(RegionKind k) {
     case RegionKind::turn90: return "turn90";
     case RegionKind::light_zone: return "light_zone";
     case RegionKind::curve: return "curve";
+    case RegionKind::junction: return "junction";
+    case RegionKind::branch: return "branch";
   }
   return "?";
 }
 
 std::optional<RegionKind> region_kind_from_name(std::string_view name) {
-  for (RegionKind k : {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone, RegionKind::curve}) {
+  for (RegionKind k : kRegionKinds) {
     if (name == region_kind_name(k)) return k;
   }
   return std::nullopt;

@@ -6,6 +6,8 @@
 // signed, positive to the LEFT of the direction of travel.
 #pragma once
 
+#include <cstddef>
+#include <iterator>
 #include <string>
 #include <optional>
 #include <string_view>
@@ -16,7 +18,12 @@
 namespace magnav {
 
 enum class PieceKind { straight, vertex, arc };
-enum class RegionKind { straight, turn90, light_zone, curve };
+// junction: where a fork or a merge puts a second strip under the sensors; branch: the
+// stretch of a route along a branch (tracks with junctions; route_track lays both out).
+enum class RegionKind { straight, turn90, light_zone, curve, junction, branch };
+inline constexpr RegionKind kRegionKinds[] = {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone,
+                                             RegionKind::curve,    RegionKind::junction, RegionKind::branch};
+inline constexpr std::size_t kRegionKindCount = std::size(kRegionKinds);
 
 const char* piece_kind_name(PieceKind k);
 const char* region_kind_name(RegionKind k);

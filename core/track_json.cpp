@@ -108,11 +108,8 @@ void check_closes(const Track& t, const std::string& source) {
 TrackRegion read_region(JsonObject o, double length_mm) {
   TrackRegion r;
   r.name = o.string("name");
-  std::string kind = o.choice("kind", {"straight", "turn90", "light_zone", "curve"});
-  r.kind = kind == "straight" ? RegionKind::straight
-           : kind == "turn90" ? RegionKind::turn90
-           : kind == "light_zone" ? RegionKind::light_zone
-                                  : RegionKind::curve;
+  const std::string kind = o.choice("kind", {"straight", "turn90", "light_zone", "curve", "junction", "branch"});
+  r.kind = *region_kind_from_name(kind);
   // A little slack so that hand-written ends such as 2742 on a 2741.9999 track load.
   const double slack = 1e-6 * std::max(1.0, length_mm);
   r.s_start_mm = o.number("s_start_mm", {.ge = 0.0 - slack, .le = length_mm + slack});

@@ -28,6 +28,25 @@ const TrackBranch* find_branch(const Track& track, const std::string& name) {
   return nullptr;
 }
 
+BranchApart branch_apart(const TrackBranch& b, const Track& main) {
+  const double gap = kApartLineWidths * main.line_width_mm, L = b.path.length_mm;
+  constexpr double kStep = 2.0;
+  BranchApart a{L / 2, L / 2};
+  for (double s = 0.0; s <= L; s += kStep) {
+    if (distance_to_centreline_mm(main, track_pose_at(b.path, s).position) >= gap) {
+      a.after_fork_mm = s;
+      break;
+    }
+  }
+  for (double s = L; s >= 0.0; s -= kStep) {
+    if (distance_to_centreline_mm(main, track_pose_at(b.path, s).position) >= gap) {
+      a.before_merge_mm = s;
+      break;
+    }
+  }
+  return a;
+}
+
 std::vector<const TrackBranch*> branches_in_order(const Track& track) {
   std::vector<const TrackBranch*> out;
   for (const TrackBranch& b : track.branches) out.push_back(&b);
@@ -65,6 +84,8 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
   std::vector<PieceSpec> specs;
   Track route;
   double route_s = 0.0;
+  const double w = track.line_width_mm;
+  std::vector<TrackRegion> junctions;
   for (const Stretch& st : stretches) {
     if (st.s1 - st.s0 <= 1e-9) continue;
     const std::vector<PieceSpec> part = piece_specs_between(*st.along, st.s0, st.s1);
@@ -73,6 +94,25 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
     if (!st.branch) {
       for (const TrackRegion& r : track.regions)
         if (r.s_start_mm >= st.s0 && r.s_end_mm <= st.s1) route.regions.push_back({r.name, r.kind, r.s_start_mm + offset, r.s_end_mm + offset});
+      // Forks and merges of branches not taken, passed on the main line.
+      for (const TrackBranch& b : track.branches) {
+        const BranchApart a = branch_apart(b, track);
+        if (b.from_s_mm >= st.s0 && b.from_s_mm < st.s1) {
+          junctions.push_back({"fork " + b.name, RegionKind::junction, b.from_s_mm - w + offset, b.from_s_mm + a.after_fork_mm + offset});
+        }
+        if (b.merges() && b.to_s_mm > st.s0 && b.to_s_mm <= st.s1) {
+          junctions.push_back({"merge " + b.name, RegionKind::junction, b.to_s_mm - (b.path.length_mm - a.before_merge_mm) + offset,
+                               b.to_s_mm + w + offset});
+        }
+      }
+    } else {
+      const TrackBranch& b = *find_branch(track, *st.branch);
+      const BranchApart a = branch_apart(b, track);
+      route.regions.push_back({"branch " + b.name, RegionKind::branch, route_s, route_s + b.path.length_mm});
+      junctions.push_back({"fork " + b.name, RegionKind::junction, route_s - w, route_s + a.after_fork_mm});
+      if (b.merges()) {
+        junctions.push_back({"merge " + b.name, RegionKind::junction, route_s + a.before_merge_mm, route_s + b.path.length_mm + w});
+      }
     }
     for (const TrackTag& t : track.tags) {
       const bool here = st.branch ? t.branch == *st.branch : t.branch.empty();
@@ -80,6 +120,13 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
     }
     route_s += st.s1 - st.s0;
   }
+  // Junction regions cut to the route (a fork at its start, a merge at its end).
+  for (TrackRegion& r : junctions) {
+    r.s_start_mm = std::max(0.0, r.s_start_mm), r.s_end_mm = std::min(route_s, r.s_end_mm);
+    if (r.s_end_mm > r.s_start_mm) route.regions.push_back(r);
+  }
+  std::stable_sort(route.regions.begin(), route.regions.end(),
+                   [](const TrackRegion& a, const TrackRegion& b) { return a.s_start_mm < b.s_start_mm; });
   const std::vector<TrackRegion> regions = route.regions;
   const std::vector<TrackTag> tags = route.tags;
   route = build_track(track.name + " via " + (taken.empty() ? std::string("the main line") : taken.front()), track.start, specs);
@@ -94,8 +141,13 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
 
 Track track_up_to(const Track& track, double s_mm) {
   Track out = build_track(track.name, track.start, piece_specs_between(track, 0.0, s_mm));
-  for (const TrackRegion& r : track.regions)
-    if (r.s_end_mm <= s_mm) out.regions.push_back(r);
+  for (const TrackRegion& r : track.regions) {
+    if (r.s_end_mm <= s_mm) {
+      out.regions.push_back(r);
+    } else if (r.s_start_mm < s_mm && (r.kind == RegionKind::branch || r.kind == RegionKind::junction)) {
+      out.regions.push_back({r.name, r.kind, r.s_start_mm, s_mm});  // a branch driven up to the stop
+    }
+  }
   for (const TrackTag& t : track.tags)
     if (t.at_s_mm <= s_mm) out.tags.push_back(t);
   out.line_width_mm = track.line_width_mm;

@@ -29,9 +29,18 @@ std::string cannot_draw(const std::string& figure, const RunSeries& r) {
   return "";
 }
 
-void draw(const std::string& figure, render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs) {
+// `layout`: the track file's, whose lines the overlay shows under a junction run's route.
+void draw(const std::string& figure, render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs,
+          const Track& layout) {
   if (figure == "error-vs-distance") draw_error_vs_distance(c, track, runs);
-  if (figure == "overlay") draw_overlay(c, track, runs);
+  if (figure == "overlay") {
+    std::vector<const Track*> floor;
+    if (!layout.branches.empty()) {
+      floor.push_back(&layout);
+      for (const TrackBranch& b : layout.branches) floor.push_back(&b.path);
+    }
+    draw_overlay(c, track, runs, floor);
+  }
   if (figure == "pitch") draw_pitch(c, runs);
 }
 
@@ -72,12 +81,18 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
         if (log) log(job.logs[i] + ": no " + figure + " figure: " + why);
         continue;
       }
-      render::write_figure(written.dirs[i], figure, w, h, font, [&](render::Canvas& c) { draw(figure, c, written.track, {runs[i]}); }, log);
+      render::write_figure(written.dirs[i], figure, w, h, font,
+                           [&](render::Canvas& c) { draw(figure, c, written.scored_along[i], {runs[i]}, written.track); }, log);
       drawable.push_back(runs[i]);
     }
-    if (drawable.size() > 1) {
+    // Runs on a track with junctions are compared where they drove one route.
+    const bool one_route = std::all_of(written.scored_along.begin(), written.scored_along.end(),
+                                       [&](const Track& t) { return t.name == written.scored_along.front().name; });
+    if (drawable.size() > 1 && !one_route) {
+      if (log) log(std::string("no comparison-") + figure + " figure: the runs drove different routes");
+    } else if (drawable.size() > 1) {
       render::write_figure(job.out, std::string("comparison-") + figure, w, h, font,
-                           [&](render::Canvas& c) { draw(figure, c, written.track, drawable); }, log);
+                           [&](render::Canvas& c) { draw(figure, c, written.scored_along.front(), drawable, written.track); }, log);
     }
   }
   return written;

@@ -20,6 +20,8 @@ Rgb region_color(RegionKind k) {
     case RegionKind::turn90: return palette::orange;
     case RegionKind::light_zone: return {255, 214, 60};
     case RegionKind::curve: return palette::blue;
+    case RegionKind::junction: return palette::red;
+    case RegionKind::branch: return palette::green;
   }
   return palette::grey;
 }
@@ -159,7 +161,7 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
   p.legend(Corner::top_right);
 }
 
-void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& runs) {
+void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
   const PlotStyle st = PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), m = st.font_px;
   const bool one = runs.size() == 1;
@@ -168,6 +170,9 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   const auto grow = [&](Vec2 q) { x0 = std::min(x0, q.x_mm), x1 = std::max(x1, q.x_mm), y0 = std::min(y0, q.y_mm), y1 = std::max(y1, q.y_mm); };
   for (const Vec2& q : track_polyline(track, 20)) grow(q);
+  for (const Track* t : floor) {
+    for (const Vec2& q : track_polyline(*t, 20)) grow(q);
+  }
   for (const RunSeries& r : runs) {
     for (const Vec2& q : r.aligned->pose_mm) {
       if (std::isfinite(q.x_mm) && std::isfinite(q.y_mm)) grow(q);
@@ -195,6 +200,7 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
     const Vec2 at = mid.position + side * (4 * track.line_width_mm + 25) * left_normal(mid.heading_rad);
     p.label_near({p.px(at.x_mm), p.py(at.y_mm)}, reg.name, palette::black, Align::center);
   }
+  for (const Track* t : floor) draw_track_line(p, *t, {215, 215, 215}, std::max(2.0, t->line_width_mm * mm));
   draw_track_line(p, track, {150, 150, 150}, std::max(2.0, track.line_width_mm * mm));
   double emax = 1.0;
   for (const RunSeries& r : runs) emax = std::max(emax, max_abs(r.aligned->e_mm, scored_end(*r.aligned, *r.metrics)));

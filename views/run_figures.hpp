@@ -27,7 +27,10 @@ void draw_error_vs_distance(render::Canvas& c, const Track& track, const std::ve
 // The path over the track to scale: coloured by |error| with a colour bar for one run,
 // one colour a run for several; start, end and loss marked; light zones and regions drawn.
 // Every run needs a pose.
-void draw_overlay(render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs);
+// `floor`: the other lines on the floor (a junction track's main line and branches the
+// route left), drawn pale under the route.
+void draw_overlay(render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs,
+                  const std::vector<const Track*>& floor = {});
 // Pitch against time, of the runs that logged it.
 void draw_pitch(render::Canvas& c, const std::vector<RunSeries>& runs);
 

@@ -18,11 +18,27 @@ struct AnalyzeArgs {
   AnalyzeJob job;
   std::string channel = "auto";
   std::vector<std::string> renames;
+  std::string route;  // "a,b" or "none"; "" : no plan given
   FigureFlags figures;
 };
 
+// --route bypass,spur -> {bypass, spur}; --route none -> {} (the main line).
+std::vector<std::string> route_names(const std::string& text) {
+  std::vector<std::string> out;
+  if (text == "none") return out;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = text.find(',', start);
+    const std::string name = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (name.empty()) throw InputError("--route " + text + ": expected branch names separated by commas, or none");
+    out.push_back(name);
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
 int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
   for (const std::string& r : a.renames) a.job.options.renames.push_back(parse_rename(r));
+  if (!a.route.empty()) a.job.options.route.planned = route_names(a.route);
   a.job.options.align.channel = a.channel == "true"        ? ErrorChannel::truth
                                 : a.channel == "estimated" ? ErrorChannel::estimated
                                                            : ErrorChannel::automatic;
@@ -30,6 +46,9 @@ int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
   const bool drawing = a.figures.all || !a.figures.names.empty();
   if (drawing && !with_figures) throw InputError("--figures: this magnav was built without the renderer");
   const AnalyzeResult r = drawing ? with_figures(a.job, a.figures, log) : run_analyze_job(a.job, log);
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    if (r.runs[i].route) log_to_stderr("analyze: " + a.job.logs[i] + ": scored along " + r.scored_along[i].name);
+  }
   if (!a.job.out.empty()) log_to_stderr("analyze: wrote " + a.job.out);
   std::printf("%s", table_to_markdown(r.table).c_str());
   return 0;
@@ -88,6 +107,11 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   an->add_option("--rename", a->renames, "NEW=OLD: read the log's column OLD as NEW (repeat), e.g. x_m=odom_x");
   an->add_flag("--figures", a->figures.all, "with --out: every figure the logs allow (error-vs-distance, overlay, pitch), PNG + SVG");
   an->add_option("--figure", a->figures.names, "with --out: this figure, required of every log (repeat): error-vs-distance, overlay, pitch");
+  an->add_option("--route", a->route,
+                 "track with junctions: the branches the run was to take, in order (a,b; none: the main line); "
+                 "a log without a pose is scored along it, one with a pose along the branches it drove");
+  an->add_option("--route-end-tag", a->job.options.route.end_tag, "track with junctions: the route ends at this tag (a stop)")
+      ->check(CLI::PositiveNumber);
   an->add_option("--sensor-lead-mm", al.sensor_lead_mm, "added to s_odom_mm for logs without a pose")
       ->capture_default_str();
   an->callback([&action, a, figures] { action = [a, figures] { return run_analyze(*a, figures); }; });

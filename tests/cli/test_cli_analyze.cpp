@@ -257,19 +257,90 @@ TEST(CliSimulate, WritesTheThreeFilesDeterministically) {
 // A junction run simulated: its metrics.json says which branches were planned and driven.
 // A log on a junction track given to analyze is refused (it would be scored along the main
 // line), naming the track, with nothing written.
-TEST(CliSimulate, AJunctionRunReportsItsRouteAndAnalyzeRefusesAJunctionTrack) {
+// A junction run's log analysed as a user's: scored along the branches it drove (found from
+// its pose), the plan compared with them, per-junction and per-branch figures; a log
+// without a pose needs the plan; --route on a track without junctions is refused.
+TEST(CliJunctions, ALogIsScoredAlongTheRouteItDrove) {
   test::TempDir dir;
   auto r = test::run_magnav("simulate '" + test::source_path("scenarios/junction-route.json") + "' --out '" + dir.file("j") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  auto m = nlohmann::json::parse(test::slurp(dir.file("j/metrics.json")));
-  EXPECT_EQ(m["route"]["planned"], nlohmann::json({"bypass", "spur"}));
-  EXPECT_EQ(m["route"]["taken"], nlohmann::json({"bypass", "spur"}));
-  EXPECT_EQ(m["route"]["as_planned"], true);
+  const auto sim = nlohmann::json::parse(test::slurp(dir.file("j/metrics.json")));
+  EXPECT_EQ(sim["route"]["planned"], nlohmann::json({"bypass", "spur"}));
+  EXPECT_EQ(sim["route"]["taken"], nlohmann::json({"bypass", "spur"}));
+  EXPECT_EQ(sim["route"]["as_planned"], true);
   const std::string track = test::source_path("scenarios/tracks/junctions.json");
-  auto a = test::run_magnav("analyze '" + dir.file("j/telemetry.csv") + "' --track '" + track + "' --out '" + dir.file("a") + "'");
-  EXPECT_EQ(a.exit_code, 2);
-  EXPECT_NE(a.err.find(track + ": the track has junctions"), std::string::npos) << a.err;
-  EXPECT_FALSE(std::filesystem::exists(dir.file("a")));
+  const std::string log = dir.file("j/telemetry.csv");
+  const std::string analyze = "analyze '" + log + "' --track '" + track + "' --route-end-tag 5 ";
+
+  auto a = test::run_magnav(analyze + "--route bypass,spur --figure overlay --out '" + dir.file("a") + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.err.find("scored along junctions via bypass, spur to tag 5"), std::string::npos) << a.err;
+  const auto m = nlohmann::json::parse(test::slurp(dir.file("a/metrics.json")));
+  EXPECT_EQ(m["route"], sim["route"]);
+  EXPECT_EQ(m["status"], "completed");
+  // The same samples along the same route: the simulator's figures, to the log's rounding.
+  EXPECT_NEAR(m["overall"]["rmse_mm"].get<double>(), sim["overall"]["rmse_mm"].get<double>(),
+              0.01 * sim["overall"]["rmse_mm"].get<double>());
+  double junction_max = 0.0;
+  int junctions = 0, branches = 0;
+  for (const auto& seg : m["segments"]) {
+    if (seg["kind"] == "junction") junction_max = std::max(junction_max, seg["max_abs_mm"].get<double>()), ++junctions;
+    branches += seg["kind"] == "branch";
+  }
+  EXPECT_EQ(junctions, 3);  // the bypass's fork and merge, the spur's fork
+  EXPECT_EQ(branches, 2);
+  EXPECT_DOUBLE_EQ(m["by_kind"]["junction"]["max_abs_mm"].get<double>(), junction_max);
+  EXPECT_NE(test::slurp(dir.file("a/deviation.csv")).find(",branch bypass\n"), std::string::npos);
+  // The overlay draws the route over the whole floor: the main line and both branches pale
+  // beneath it, the junctions named.
+  const std::string overlay = test::slurp(dir.file("a/overlay.svg"));
+  std::size_t pale = 0;
+  for (std::size_t at = overlay.find("stroke=\"#d7d7d7\""); at != std::string::npos; at = overlay.find("stroke=\"#d7d7d7\"", at + 1)) ++pale;
+  EXPECT_EQ(pale, 3u);
+  EXPECT_NE(overlay.find(">fork bypass<"), std::string::npos);
+
+  // No plan: the route is still what the pose shows; nothing to compare it with.
+  auto unplanned = test::run_magnav(analyze + "--out '" + dir.file("u") + "'");
+  ASSERT_EQ(unplanned.exit_code, 0) << unplanned.err;
+  const auto mu = nlohmann::json::parse(test::slurp(dir.file("u/metrics.json")));
+  EXPECT_TRUE(mu["route"]["planned"].is_null());
+  EXPECT_TRUE(mu["route"]["as_planned"].is_null());
+  EXPECT_EQ(mu["route"]["taken"], nlohmann::json({"bypass", "spur"}));
+
+  // A plan the run did not keep: reported, and the run still scored along what it drove.
+  auto wrong = test::run_magnav(analyze + "--route spur --out '" + dir.file("w") + "'");
+  ASSERT_EQ(wrong.exit_code, 0) << wrong.err;
+  const auto mw = nlohmann::json::parse(test::slurp(dir.file("w/metrics.json")));
+  EXPECT_EQ(mw["route"]["as_planned"], false);
+  EXPECT_DOUBLE_EQ(mw["overall"]["rmse_mm"].get<double>(), m["overall"]["rmse_mm"].get<double>());
+
+  // Odometry only: which branches it drove is unknown until the plan is given.
+  TelemetryTable full = read_telemetry_csv(log);
+  TelemetryTable odom;
+  for (const char* c : {"t_s", "s_odom_mm", "e_est_mm"}) {
+    odom.names.push_back(c);
+    odom.columns.push_back(*full.column(c));
+  }
+  write_telemetry_csv(dir.file("odom.csv"), odom);
+  const std::string odom_cmd = "analyze '" + dir.file("odom.csv") + "' --track '" + track + "' --route-end-tag 5 ";
+  auto blind = test::run_magnav(odom_cmd + "--out '" + dir.file("b") + "'");
+  EXPECT_EQ(blind.exit_code, 2);
+  EXPECT_NE(blind.err.find(dir.file("odom.csv") + ": track 'junctions' has junctions and the log has no pose"), std::string::npos)
+      << blind.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("b")));
+  auto told = test::run_magnav(odom_cmd + "--route bypass,spur --out '" + dir.file("t") + "'");
+  ASSERT_EQ(told.exit_code, 0) << told.err;
+  const auto mt = nlohmann::json::parse(test::slurp(dir.file("t/metrics.json")));
+  EXPECT_TRUE(mt["route"]["taken"].is_null());
+  EXPECT_EQ(mt["route"]["planned"], nlohmann::json({"bypass", "spur"}));
+
+  auto unknown = test::run_magnav(odom_cmd + "--route tunnel");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("branch 'tunnel', which the track does not have"), std::string::npos) << unknown.err;
+  auto plain = test::run_magnav("analyze '" + log + "' --track '" + test::source_path("scenarios/tracks/paper.json") +
+                                "' --route bypass");
+  EXPECT_EQ(plain.exit_code, 2);
+  EXPECT_NE(plain.err.find("--route and --route-end-tag are for tracks with junctions"), std::string::npos) << plain.err;
 }
 
 TEST(CliSimulate, BadScenarioExits2WithThePath) {

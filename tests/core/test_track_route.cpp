@@ -92,6 +92,51 @@ TEST(TrackRoute, ARouteFollowsTheBranchesTakenAndCarriesItsTags) {
   EXPECT_THROW(route_track(t, {"tunnel"}), InputError);
 }
 
+// The route's junction and branch regions: each taken branch is a region of its own
+// length; each fork and merge the route passes (taken or not) is a junction region that
+// starts a line width before the fork and ends where the branch lies apart, where a second
+// strip no longer sits under the array.
+TEST(TrackRoute, ARouteMarksItsForksMergesAndBranchesAsRegions) {
+  const Track t = junctions();
+  const TrackBranch& bypass = *find_branch(t, "bypass");
+  const auto region = [](const Track& route, const std::string& name) -> const TrackRegion* {
+    for (const TrackRegion& r : route.regions)
+      if (r.name == name) return &r;
+    return nullptr;
+  };
+  const Track via_bypass = route_track(t, {"bypass"});
+  const TrackRegion* branch = region(via_bypass, "branch bypass");
+  ASSERT_NE(branch, nullptr);
+  EXPECT_EQ(branch->kind, RegionKind::branch);
+  EXPECT_NEAR(branch->s_start_mm, bypass.from_s_mm, 1e-9);
+  EXPECT_NEAR(branch->s_end_mm - branch->s_start_mm, bypass.path.length_mm, 1e-9);
+  const TrackRegion* fork = region(via_bypass, "fork bypass");
+  const TrackRegion* merge = region(via_bypass, "merge bypass");
+  ASSERT_NE(fork, nullptr);
+  ASSERT_NE(merge, nullptr);
+  EXPECT_EQ(fork->kind, RegionKind::junction);
+  EXPECT_NEAR(fork->s_start_mm, bypass.from_s_mm - t.line_width_mm, 1e-9);
+  // Where the fork region ends the route is apart from the main line; a little before, not.
+  const double apart = kApartLineWidths * t.line_width_mm;
+  EXPECT_GE(distance_to_centreline_mm(t, track_pose_at(via_bypass, fork->s_end_mm).position), apart - 1e-6);
+  EXPECT_LT(distance_to_centreline_mm(t, track_pose_at(via_bypass, fork->s_end_mm - 4.0).position), apart);
+  EXPECT_GE(distance_to_centreline_mm(t, track_pose_at(via_bypass, merge->s_start_mm).position), apart - 1e-6);
+  EXPECT_NEAR(merge->s_end_mm, branch->s_end_mm + t.line_width_mm, 1e-9);
+  // The spur's fork is passed on the main line after the merge: a junction there too.
+  EXPECT_NE(region(via_bypass, "fork spur"), nullptr);
+  EXPECT_EQ(region(via_bypass, "branch spur"), nullptr);
+  // On the main line only, both forks and the bypass's merge are passed; no branch regions.
+  const Track main_only = route_track(t, {});
+  for (const char* name : {"fork bypass", "merge bypass", "fork spur"}) EXPECT_NE(region(main_only, name), nullptr) << name;
+  for (const TrackRegion& r : main_only.regions) EXPECT_NE(r.kind, RegionKind::branch) << r.name;
+  // Cut at a stop on the spur, the spur's branch region ends at the stop.
+  const Track via_spur = route_track(t, {"spur"});
+  const Track stopped = track_up_to(via_spur, via_spur.length_mm - 100.0);
+  const TrackRegion* spur = region(stopped, "branch spur");
+  ASSERT_NE(spur, nullptr);
+  EXPECT_NEAR(spur->s_end_mm, via_spur.length_mm - 100.0, 1e-9);
+}
+
 // A merge that does not meet the main line, a tag on a branch that is not there, two tags
 // with one id: refused, naming the JSON path.
 TEST(TrackRoute, BadJunctionsAreRefusedWithTheirPath) {

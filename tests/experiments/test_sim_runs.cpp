@@ -272,7 +272,8 @@ TEST(JunctionRuns, AWrongBranchIsDetectedAlongThePlannedRoute) {
   const experiments::ScoredRun wrong = experiments::score_run(sim::run_scenario(sc), sc);
   EXPECT_EQ(wrong.metrics.status, RunStatus::track_lost);
   ASSERT_TRUE(wrong.metrics.route.has_value());
-  EXPECT_TRUE(wrong.metrics.route->taken.empty());  // straight on at the fork, and lost along the plan there
+  ASSERT_TRUE(wrong.metrics.route->taken.has_value());
+  EXPECT_TRUE(wrong.metrics.route->taken->empty());  // straight on at the fork, and lost along the plan there
   const nlohmann::json j = experiments::scored_run_to_json(wrong);
   EXPECT_EQ(j["route"]["as_planned"], false) << j["route"].dump();
   const TrackBranch* bypass = find_branch(sc.layout, "bypass");
