@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "analysis/route_taken.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/track_json.hpp"
@@ -100,15 +101,18 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
 
 std::string run_log_video_job(const LogVideoJob& job, const Log& log) {
   if (job.track.empty()) throw InputError("video " + job.log + ": a log needs --track TRACK.json");
-  const Track track = load_track_file(job.track);
+  const Track layout = load_track_file(job.track);
   TelemetryReadOptions read;
   read.renames = job.renames;
   const TelemetryTable t = read_telemetry_csv(job.log, read);
+  // On a track with junctions the run is measured along the route its pose drove.
+  const Track track = layout.branches.empty() ? layout : scoring_route(t, layout, {}, job.log).track;
   const AlignedRun aligned = align_telemetry(t, track, {}, job.log);
   LogLook look;
   look.steps_per_rev = job.steps_per_rev;
   const std::string name = std::filesystem::path(job.log).stem().string();
-  const render::RunPlayback playback = playback_of_log(t, aligned, track, name, look, job.log);
+  render::RunPlayback playback = playback_of_log(t, aligned, track, name, look, job.log);
+  if (!layout.branches.empty()) playback.floor = layout;  // every strip on the floor
   auto gl = render::OffscreenGl::create(job.width, job.height, job.msaa);
   render::VideoOptions vo;
   vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.view = job.view, vo.pitch_scale = job.pitch_scale, vo.max_seconds = job.max_seconds;

@@ -299,6 +299,12 @@ TEST(CliJunctions, ALogIsScoredAlongTheRouteItDrove) {
   EXPECT_EQ(pale, 3u);
   EXPECT_NE(overlay.find(">fork bypass<"), std::string::npos);
 
+  // A video of the junction log is made (its HUD measures along the route driven).
+  auto video = test::run_magnav("video '" + log + "' --track '" + track + "' --size 320x180 --max-seconds 0.2 --out '" +
+                                dir.file("j.mp4") + "'");
+  EXPECT_EQ(video.exit_code, 0) << video.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("j.mp4")));
+
   // No plan: the route is still what the pose shows; nothing to compare it with.
   auto unplanned = test::run_magnav(analyze + "--out '" + dir.file("u") + "'");
   ASSERT_EQ(unplanned.exit_code, 0) << unplanned.err;
