@@ -6,6 +6,7 @@ add_library(magnav_experiments
   scoring.cpp
   simulate_job.cpp
   studies.cpp
+  adaptive_study.cpp
   sweep.cpp
   sweep_job.cpp
   sweep_merge.cpp

@@ -51,6 +51,11 @@ StudyResult air_gap_study(const StudyOptions& o);
 StudyResult speed_study(const StudyOptions& o);
 StudyResult scheduling_study(const StudyOptions& o);
 StudyResult tune_study(const StudyOptions& o);
+// Adaptive steering (adaptive_study.cpp): fixed, offline-tuned and speed-scheduled gains on
+// held-out cases.
+StudyResult adaptive_steering_study(const StudyOptions& o);
+// The firmware's kp, the speed and the error over one speed-step run, fixed and scheduled.
+StudyResult adaptive_gains_study(const StudyOptions& o);
 
 // First x at which completion falls through 50 %, interpolated (in log10 x if asked);
 // < 0: never.

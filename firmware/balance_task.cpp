@@ -88,7 +88,9 @@ void BalanceTask::tick() {
       v_cmd_mm_s_ = 0.0f;
       speed_est_mm_s_ = 0.0f;
     }
-    const float target = brake ? 0.0f : p.balance.cruise_speed_mm_s;
+    const bool stepped = p.balance.cruise_step_at_mm > 0.0f && odometry_.distance_mm() >= p.balance.cruise_step_at_mm;
+    const float cruise = stepped ? p.balance.cruise_step_speed_mm_s : p.balance.cruise_speed_mm_s;
+    const float target = brake ? 0.0f : cruise;
     const float step = p.balance.cruise_accel_mm_s2 * dt;
     const float change = target - v_cmd_mm_s_;
     v_cmd_mm_s_ += change > step ? step : (change < -step ? -step : change);
@@ -107,6 +109,7 @@ void BalanceTask::tick() {
   hal_->set_step_rate(kRight, rates.right_sps);
   odometry_.update(rates, dt);
   if (distance_out_) distance_out_->store(odometry_.distance_mm(), std::memory_order_relaxed);
+  if (speed_out_) speed_out_->store(speed_est_mm_s_, std::memory_order_relaxed);
 
   TelemetryRecord rec;
   rec.t_us = now;
@@ -130,6 +133,8 @@ bool RobotFirmware::init(const FirmwareParams& p, Hal& hal, char* why, unsigned 
   navigation_.init(params_, hal, queue_);
   balance_.publish_distance_to(&distance_mm_);
   navigation_.read_distance_from(&distance_mm_);
+  balance_.publish_speed_to(&speed_mm_s_);
+  navigation_.read_speed_from(&speed_mm_s_);
   return true;
 }
 

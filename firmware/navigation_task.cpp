@@ -67,7 +67,8 @@ void NavigationTask::tick() {
   cmd.odometry_mm = route.odometry_mm;
   if (p_->steering.schedule != static_cast<int32_t>(SteeringSchedule::fixed)) {
     PidGains g = steering_.gains();
-    g.kp = steering_kp(p_->steering, cmd.e_est_mm);
+    const float speed = speed_mm_s_ ? speed_mm_s_->load(std::memory_order_relaxed) : p_->steering.schedule_speed_mm_s;
+    g.kp = steering_kp(p_->steering, cmd.e_est_mm, speed);
     steering_.set_gains(g);
   }
   // Steer right (positive) when the robot is left of the line: error = e_est.

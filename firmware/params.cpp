@@ -57,6 +57,8 @@ const ParamSpec kTable[] = {
     REAL("balance.max_tilt_deg", "deg", 0, 45, balance.max_tilt_deg),
     REAL("balance.cruise_speed_mm_s", "mm/s", 0, 2000, balance.cruise_speed_mm_s),
     REAL("balance.cruise_accel_mm_s2", "mm/s^2", 1, 1e5f, balance.cruise_accel_mm_s2),
+    REAL("balance.cruise_step_at_mm", "mm", 0, 1e6f, balance.cruise_step_at_mm),
+    REAL("balance.cruise_step_speed_mm_s", "mm/s", 0, 2000, balance.cruise_step_speed_mm_s),
     REAL("balance.pitch_offset_deg", "deg", -20, 20, balance.pitch_offset_deg),
     REAL("safety.fall_deg", "deg", 5, 90, safety.fall_deg),
     REAL("safety.rearm_deg", "deg", 0.1f, 45, safety.rearm_deg),
@@ -85,9 +87,12 @@ const ParamSpec kTable[] = {
     REAL("steering.kd_mm_s_per_mm_per_s", "(mm/s)/(mm/s)", 0, 100, steering.kd_mm_s_per_mm_per_s),
     REAL("steering.d_filter_tau_s", "s", 0, 10, steering.d_filter_tau_s),
     REAL("steering.max_mm_s", "mm/s", 0, 5000, steering.max_mm_s),
-    CHOICE("steering.schedule", "fixed|error", steering.schedule),
+    CHOICE("steering.schedule", "fixed|error|speed", steering.schedule),
     REAL("steering.kp_far_mm_s_per_mm", "(mm/s)/mm", 0, 1000, steering.kp_far_mm_s_per_mm),
     REAL("steering.schedule_error_mm", "mm", 0.1f, 200, steering.schedule_error_mm),
+    REAL("steering.schedule_speed_mm_s", "mm/s", 1, 2000, steering.schedule_speed_mm_s),
+    REAL("steering.speed_scale_min", "", 0.05f, 1, steering.speed_scale_min),
+    REAL("steering.speed_scale_max", "", 1, 10, steering.speed_scale_max),
     INT("route.entries", "", 0, kMaxRouteEntries, route.entries),
     ARRAY("route.tag_id", "id", 1, 16777216, route.tag_id, route_len),
     ARRAY("route.action", "0 centre|1 left|2 right|3 stop", 0, 3, route.action, route_len),
@@ -160,7 +165,11 @@ bool validate_params(const FirmwareParams& params, char* why, std::size_t why_si
   return true;
 }
 
-float steering_kp(const SteeringParams& s, float error_mm) {
+float steering_kp(const SteeringParams& s, float error_mm, float speed_mm_s) {
+  if (s.schedule == static_cast<int32_t>(SteeringSchedule::speed)) {
+    const float scale = std::fabs(speed_mm_s) / s.schedule_speed_mm_s;
+    return s.kp_mm_s_per_mm * std::fmin(std::fmax(scale, s.speed_scale_min), s.speed_scale_max);
+  }
   if (s.schedule != static_cast<int32_t>(SteeringSchedule::error)) return s.kp_mm_s_per_mm;
   const float share = std::fmin(std::fabs(error_mm) / s.schedule_error_mm, 1.0f);
   return s.kp_mm_s_per_mm + (s.kp_far_mm_s_per_mm - s.kp_mm_s_per_mm) * share;

@@ -15,7 +15,7 @@ inline constexpr int kMaxRouteEntries = 8;
 
 enum class Modality : int32_t { hall = 0, ir = 1 };
 enum class HallMode : int32_t { raw = 0, calibrated = 1 };
-enum class SteeringSchedule : int32_t { fixed = 0, error = 1 };
+enum class SteeringSchedule : int32_t { fixed = 0, error = 1, speed = 2 };
 
 struct GeometryParams {
   float wheel_radius_mm = 42.0f;
@@ -62,6 +62,10 @@ struct BalanceParams {
   float max_tilt_deg = 8.0f;
   float cruise_speed_mm_s = 140.0f;
   float cruise_accel_mm_s2 = 150.0f;  // ramp of the commanded speed
+  // A change of cruise speed once the odometry reaches cruise_step_at_mm (0: none), to
+  // cruise_step_speed_mm_s: a run that speeds up or slows down part way.
+  float cruise_step_at_mm = 0.0f;
+  float cruise_step_speed_mm_s = 0.0f;
   float pitch_offset_deg = 0.0f;       // balance point of the chassis
 };
 
@@ -112,6 +116,16 @@ struct SteeringParams {
   int32_t schedule = static_cast<int32_t>(SteeringSchedule::fixed);
   float kp_far_mm_s_per_mm = 6.0f;
   float schedule_error_mm = 10.0f;
+  // Gain scheduling on the measured speed (the balance task's ground-speed estimate):
+  // kp = kp_mm_s_per_mm * v / schedule_speed_mm_s, kd as set. The lateral error obeys
+  // de/ds = heading error and d(heading)/ds = steer / (v d) along the path s, so a steer
+  // command of kp e + kd de/dt gives a path whose shape is the same at every speed only
+  // when kp grows with v and kd stays put; with fixed gains the curve's steady error grows
+  // as v / kp. The scale is held within [speed_scale_min, speed_scale_max]: a bound on
+  // the gain whatever the speed estimate says (standing still, a wheel slipping).
+  float schedule_speed_mm_s = 130.0f;
+  float speed_scale_min = 0.5f;
+  float speed_scale_max = 2.5f;
 };
 
 // What to do after each RFID tag of a route, in the order the route meets them.
@@ -166,8 +180,9 @@ const ParamSpec* param_table(std::size_t* count);
 // (truncated to `why_size`) and returns false. No heap, no exceptions.
 bool validate_params(const FirmwareParams& p, char* why, std::size_t why_size);
 
-// The proportional steering gain for an estimated error of error_mm, per the schedule.
-float steering_kp(const SteeringParams& s, float error_mm);
+// The proportional steering gain for an estimated error of error_mm at a measured forward
+// speed of speed_mm_s, per the schedule.
+float steering_kp(const SteeringParams& s, float error_mm, float speed_mm_s);
 
 // Microsteps per millimetre of wheel travel.
 float steps_per_mm(const FirmwareParams& p);

@@ -43,6 +43,11 @@ class NavigationTask {
   // The distance driven, as the balance task's odometry has it (for the route's missed
   // tags); without it a route acts on tags read only.
   void read_distance_from(const std::atomic<float>* distance_mm) { distance_mm_ = distance_mm; }
+  // The forward speed measured (for steering.schedule = speed); without it, the schedule's
+  // reference speed.
+  void read_speed_from(const std::atomic<float>* speed_mm_s) { speed_mm_s_ = speed_mm_s; }
+  // The proportional gain the last tick steered with.
+  float steering_kp_now() const { return steering_.gains().kp; }
   void tick();
   const SteeringCommand& last_command() const { return last_; }
   const RouteFollower& route() const { return route_; }
@@ -56,6 +61,7 @@ class NavigationTask {
   IrEstimator ir_;
   RouteFollower route_;
   const std::atomic<float>* distance_mm_ = nullptr;
+  const std::atomic<float>* speed_mm_s_ = nullptr;
   Pid steering_;
   SteeringCommand last_;
   uint64_t last_us_ = 0;
@@ -71,6 +77,8 @@ class BalanceTask {
   // Where each tick's distance driven is published for the navigation task (the two run on
   // separate cores: a lock-free 32-bit atomic).
   void publish_distance_to(std::atomic<float>* distance_mm) { distance_out_ = distance_mm; }
+  // And its ground-speed estimate, for the navigation task's speed-scheduled steering.
+  void publish_speed_to(std::atomic<float>* speed_mm_s) { speed_out_ = speed_mm_s; }
   void tick();
   SafetyState safety_state() const { return safety_.state(); }
   float pitch_deg() const { return filter_.pitch_deg(); }
@@ -92,6 +100,7 @@ class BalanceTask {
   SafetyMonitor safety_;
   StepOdometry odometry_;
   std::atomic<float>* distance_out_ = nullptr;
+  std::atomic<float>* speed_out_ = nullptr;
   SteeringCommand latest_;
   uint64_t last_us_ = 0;
   uint64_t last_cmd_us_ = 0;
@@ -119,6 +128,7 @@ class RobotFirmware {
   FirmwareParams params_;
   SteeringQueue queue_;
   std::atomic<float> distance_mm_{0.0f};
+  std::atomic<float> speed_mm_s_{0.0f};
   BalanceTask balance_;
   NavigationTask navigation_;
 };

@@ -74,7 +74,8 @@ std::vector<std::string> run_studies_job(const StudiesJob& job, const Log& log) 
   o.log = log;
   std::vector<std::string> summaries;
   for (auto study : {experiments::light_study, experiments::air_gap_study, experiments::speed_study,
-                     experiments::scheduling_study, experiments::tune_study}) {
+                     experiments::scheduling_study, experiments::tune_study, experiments::adaptive_steering_study,
+                     experiments::adaptive_gains_study}) {
     const StudyResult s = study(o);
     const std::string dir = job.out + "/" + s.folder;
     render::write_figure(dir, s.folder, 1050, 1300, font, [&](render::Canvas& c) { draw_study(c, s); }, log);

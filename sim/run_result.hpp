@@ -22,6 +22,9 @@ std::optional<EndReason> end_reason_from_name(std::string_view name);
 
 struct RunResult {
   TelemetryTable telemetry;
+  // The firmware's steering kp ((mm/s)/mm) at each telemetry row: what a gain schedule did
+  // (not a telemetry column: the logged contract is the robot's).
+  std::vector<float> steering_kp;
   Trace trace;
   EndReason end_reason = EndReason::time_limit;
   std::string end_detail;     // firmware_rejected: the firmware's reason

@@ -94,6 +94,7 @@ class Simulation {
   double release_s_ = -1.0;   // < 0: still held
   double tick_s_ = 0.0;       // the time of the firmware tick being run
   int64_t last_send_us_ = -1;
+  std::vector<float> steering_kp_;  // one a telemetry row
 };
 
 fw::HalStatus SimHal::read_adc(uint16_t* counts, int count) {
@@ -117,6 +118,7 @@ Simulation::Simulation(const Scenario& sc, HalRecording* recording)
       recorder_(static_cast<std::size_t>(sc.end.time_limit_s * sc.robot.firmware.balance.rate_hz) + 1),
       end_(sc) {
   hal_.recording_ = recording;
+  steering_kp_.reserve(static_cast<std::size_t>(sc.end.time_limit_s * sc.robot.firmware.balance.rate_hz) + 1);
   tags_.init(sc.robot.tag_reader, sc.layout, rng_.fork(13));
 }
 
@@ -128,6 +130,7 @@ void Simulation::hal_telemetry(const fw::TelemetryRecord& r) {
   // so the analysis over the written rows confirms the loss on the same row.
   const double row_s = static_cast<double>(r.t_us) * 1e-6 - release_s_;
   recorder_.record(row_s, r, truth, steps_lost);
+  steering_kp_.push_back(firmware_.navigation().steering_kp_now());
   end_.observe_row(row_s, r.line_lost != 0, truth.e_true_mm);
 }
 
@@ -211,6 +214,7 @@ RunResult Simulation::run() {
   result.full_steps_lost[0] = physics_.full_steps_lost(0);
   result.full_steps_lost[1] = physics_.full_steps_lost(1);
   result.telemetry = recorder_.take();
+  result.steering_kp = std::move(steering_kp_);
   // Keep the trace window only (the balance starts stay whole, for jitter figures).
   result.max_balance_period_jitter_us = timeline.max_balance_period_jitter_us();
   const int64_t w0 = static_cast<int64_t>((release_s_ + sc_.trace.start_s) * 1e6);

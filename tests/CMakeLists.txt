@@ -20,7 +20,7 @@ magnav_test_program(core LIBS magnav_core SOURCES
 magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
   firmware/test_firmware_control.cpp firmware/test_firmware_estimators.cpp firmware/test_firmware_tasks.cpp)
 magnav_test_program(sim LIBS magnav_sim magnav_firmware_stream SOURCES
-  sim/test_junctions.cpp sim/test_plant_residuals.cpp sim/test_rng.cpp sim/test_scenario.cpp sim/test_sim_physics.cpp
+  sim/test_adaptive_steering.cpp sim/test_junctions.cpp sim/test_plant_residuals.cpp sim/test_rng.cpp sim/test_scenario.cpp sim/test_sim_physics.cpp
   sim/test_simulator.cpp)
 magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_real_logs.cpp)
 magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp)

@@ -601,6 +601,30 @@ TEST(CliStudies, LightSpeedAndSchedulingStudies) {
     EXPECT_LT(j["checks"][0]["tuned"]["objective"].get<double>(), j["checks"][0]["start"]["objective"].get<double>()) << variant;
   }
   EXPECT_TRUE(std::filesystem::exists(dir.file("s/tune/tune.svg")));
+  // Adaptive steering, on held-out cases: the speed schedule lowers the error where the speed
+  // steps up (the curve's steady error goes as v / kp) and changes little at a constant speed.
+  const std::string adaptive = test::slurp(dir.file("s/adaptive/summary.md"));
+  const auto cells = [&](const std::string& head) {
+    const auto pos = adaptive.find("\n| " + head + " |");
+    EXPECT_NE(pos, std::string::npos) << adaptive;
+    std::vector<double> out;
+    if (pos == std::string::npos) return out;
+    const std::string line = adaptive.substr(pos + 1, adaptive.find('\n', pos + 1) - pos - 1);
+    for (std::size_t p = line.find('|', 1); p != std::string::npos && p + 1 < line.size(); p = line.find('|', p + 1)) {
+      out.push_back(std::atof(line.c_str() + p + 1));
+    }
+    return out;  // paper RMSE, completion, tuned RMSE, completion, scheduled RMSE, completion, tuned+scheduled, completion
+  };
+  const std::vector<double> step = cells("1. speed step to 250 mm/s"), heavy = cells("2. heavier robot");
+  ASSERT_GE(step.size(), 8u);
+  ASSERT_GE(heavy.size(), 8u);
+  EXPECT_LT(step[4], step[0]) << adaptive;
+  EXPECT_NEAR(heavy[4] / heavy[0], 1.0, 0.1) << adaptive;
+  for (const char* c : {"3. figure-eight", "4. junction route"}) EXPECT_GE(cells(c).size(), 8u) << c;
+  for (const char* f : {"adaptive/adaptive.png", "adaptive-gains/adaptive-gains.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file("s/") + f)) << f;
+  }
+  EXPECT_NE(test::slurp(dir.file("s/adaptive-gains/summary.md")).find("- speed-scheduled kp: kp "), std::string::npos);
 }
 
 // A small tuning run: the search stays in its box, improves on its start on the training

@@ -133,20 +133,38 @@ TEST(SteeringSchedule, GainRisesWithErrorAndSaturatesSymmetrically) {
   s.kp_mm_s_per_mm = 6.0f;
   s.kp_far_mm_s_per_mm = 18.0f;
   s.schedule_error_mm = 10.0f;
-  EXPECT_FLOAT_EQ(steering_kp(s, 30.0f), 6.0f);  // fixed: the schedule is off
+  EXPECT_FLOAT_EQ(steering_kp(s, 30.0f, 400.0f), 6.0f);  // fixed: the schedule is off
   s.schedule = static_cast<int32_t>(SteeringSchedule::error);
-  EXPECT_FLOAT_EQ(steering_kp(s, 0.0f), 6.0f);
-  EXPECT_FLOAT_EQ(steering_kp(s, 5.0f), 12.0f);
-  EXPECT_FLOAT_EQ(steering_kp(s, -5.0f), 12.0f);
-  EXPECT_FLOAT_EQ(steering_kp(s, 10.0f), 18.0f);
-  EXPECT_FLOAT_EQ(steering_kp(s, -40.0f), 18.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, 0.0f, 400.0f), 6.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, 5.0f, 400.0f), 12.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, -5.0f, 400.0f), 12.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, 10.0f, 400.0f), 18.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, -40.0f, 400.0f), 18.0f);
   // The command kp(e)*e stays monotonic in e while kp_far >= kp / 2.
   float prev = -1e9f;
   for (float e = -30.0f; e <= 30.0f; e += 0.25f) {
-    const float u = steering_kp(s, e) * e;
+    const float u = steering_kp(s, e, 400.0f) * e;
     EXPECT_GT(u, prev);
     prev = u;
   }
+}
+
+// On speed, kp follows the measured speed from the reference speed, kd is left alone, and
+// the scale stays within its bounds whatever the estimate (standing, reversing, racing).
+TEST(SteeringSchedule, SpeedScheduledGainFollowsTheMeasuredSpeedWithinItsBounds) {
+  SteeringParams s;
+  s.kp_mm_s_per_mm = 20.0f;
+  s.schedule_speed_mm_s = 100.0f;
+  s.speed_scale_min = 0.5f;
+  s.speed_scale_max = 2.0f;
+  EXPECT_FLOAT_EQ(steering_kp(s, 3.0f, 150.0f), 20.0f);  // fixed: the schedule is off
+  s.schedule = static_cast<int32_t>(SteeringSchedule::speed);
+  EXPECT_FLOAT_EQ(steering_kp(s, 3.0f, 100.0f), 20.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, 3.0f, 150.0f), 30.0f);
+  EXPECT_FLOAT_EQ(steering_kp(s, -30.0f, 150.0f), 30.0f) << "the error does not enter";
+  EXPECT_FLOAT_EQ(steering_kp(s, 3.0f, -150.0f), 30.0f) << "backing up: the speed's size";
+  EXPECT_FLOAT_EQ(steering_kp(s, 3.0f, 0.0f), 10.0f) << "the lower bound";
+  EXPECT_FLOAT_EQ(steering_kp(s, 3.0f, 900.0f), 40.0f) << "the upper bound";
 }
 
 }  // namespace

@@ -99,7 +99,7 @@ TEST(Scenario, EditsByPathAreCheckedLikeTheFileAndNameWhereTheValueCameFrom) {
   EXPECT_EQ(error_of([&] { set_scenario_value(sc, "robot.plant.wheel_radius_m", 42, at); }),
             "sweep.json: /grid/x/0: must be <= 0.5 (got 42)");
   EXPECT_EQ(error_of([&] { set_scenario_value(sc, "robot.firmware.steering.schedule", "sometimes", {"--set x", ""}); }),
-            "--set x: must be one of fixed|error (got \"sometimes\")");
+            "--set x: must be one of fixed|error|speed (got \"sometimes\")");
   EXPECT_EQ(error_of([&] { set_scenario_value(sc, "robot.geometry.ir_positions_mm", nlohmann::json::array({1, "a"}), at); }),
             "sweep.json: /grid/x/0/1: expected a number, got a string");
   // Reading back by path: fields, firmware parameters, the track.
