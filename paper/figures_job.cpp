@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 
 #include "analysis/report.hpp"
@@ -13,6 +14,7 @@
 #include "render/offscreen_gl.hpp"
 #include "render/video.hpp"
 #include "sim/simulator.hpp"
+#include "views/run_figures.hpp"
 
 namespace magnav::paper {
 
@@ -104,6 +106,19 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
     draw_trajectories(c, mag_sc.track, {&ir, &mag}, {"IR", "magnetic"});
   }, log);
   render::write_figure(fig, "table1", 2150, 860, font, [&](render::Canvas& c) { draw_table(c, table); }, log);
+  // Beyond the paper: a robot routed through the junction track by its tags, the route it
+  // took drawn over every strip of the floor, its forks, merges and branches named.
+  if (const std::string file = job.scenarios + "/junction-route.json"; std::filesystem::exists(file)) {
+    const sim::Scenario jsc = sim::load_scenario_file(file);
+    log("figures: simulating " + jsc.name);
+    PaperRun j = simulate(jsc);
+    j.scored = experiments::write_run_folder(job.out + "/runs/" + jsc.name, j.run, jsc, &j.aligned);
+    std::vector<const Track*> floor = {&jsc.layout};
+    for (const TrackBranch& b : jsc.layout.branches) floor.push_back(&b.path);
+    render::write_figure(fig, "junction-route", 1050, 1000, font, [&](render::Canvas& c) {
+      views::draw_overlay(c, jsc.track, {{jsc.name, &j.aligned, &j.scored.metrics}}, floor);
+    }, log);
+  }
   log("figures: wrote " + fig);
 
   if (job.videos) {

@@ -475,7 +475,8 @@ TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
   auto r = test::run_magnav("figures --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("out") +
                             "' --no-videos");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "trajectories", "table1"}) {
+  for (const char* f : {"fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "trajectories", "table1",
+                        "junction-route"}) {
     for (const char* ext : {".png", ".svg"}) {
       const std::string path = dir.file("out/figures/") + f + ext;
       ASSERT_TRUE(std::filesystem::exists(path)) << path;
@@ -484,6 +485,10 @@ TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
   }
   EXPECT_TRUE(std::filesystem::exists(dir.file("out/table1/table1.tex")));
   EXPECT_TRUE(std::filesystem::exists(dir.file("out/runs/paper-ir/telemetry.csv")));
+  // The junction run: routed as planned, the figure naming its junctions.
+  const auto jm = nlohmann::json::parse(test::slurp(dir.file("out/runs/junction-route/metrics.json")));
+  EXPECT_EQ(jm["route"]["as_planned"], true);
+  EXPECT_NE(test::slurp(dir.file("out/figures/junction-route.svg")).find(">merge bypass<"), std::string::npos);
   EXPECT_NE(r.out.find("Aborted at"), std::string::npos);
   EXPECT_EQ(test::run_magnav("figures --scenarios /nonexistent --no-videos").exit_code, 2);
   // No GL provider at all: a clear message, not a crash.
