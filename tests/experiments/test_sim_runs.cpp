@@ -255,6 +255,56 @@ TEST(SimRuns, ADivergentControllerEndsAsFellNeverNaN) {
 namespace magnav {
 namespace {
 
+// Every route of the bundled junction track (the main line, the bypass, the spur, both),
+// each with the table a user would write from the layout: at a tag before a fork the
+// branch's side when it is taken, the other side when not; on the bypass its own (right)
+// strip into the merge; stop at the route's last tag. Each is driven as planned.
+TEST(JunctionRuns, EveryRouteOfTheBundledTrackIsTakenAsPlanned) {
+  const sim::Scenario base = sim::load_scenario_file(test::source_path("scenarios/junction-route.json"));
+  const double axle_start = base.start_s_mm - base.robot.geometry.lookahead_mm;
+  const auto side_of = [&](const TrackBranch& b) {
+    // Left of the main line where it forks: its point 100 mm in lies at positive lateral offset.
+    const Pose2 at = track_pose_at(base.layout, b.from_s_mm);
+    const Vec2 p = track_pose_at(b.path, 100.0).position - at.position;
+    return cross(unit_from_heading(at.heading_rad), p) > 0.0 ? fw::RouteAction::left : fw::RouteAction::right;
+  };
+  const auto other = [](fw::RouteAction a) { return a == fw::RouteAction::left ? fw::RouteAction::right : fw::RouteAction::left; };
+  for (const std::vector<std::string>& route : std::vector<std::vector<std::string>>{{}, {"bypass"}, {"spur"}, {"bypass", "spur"}}) {
+    sim::Scenario sc = base;
+    sc.route = route;
+    const Track laid = route_track(base.layout, route);
+    fw::RouteParams& table = sc.robot.firmware.route;
+    table = {};
+    for (const TrackTag& tag : laid.tags) {
+      fw::RouteAction action = fw::RouteAction::centre;
+      // The next fork ahead of the tag on the route, if one comes before the next tag.
+      for (const TrackBranch* b : branches_in_order(base.layout)) {
+        const bool on_branch = std::find(route.begin(), route.end(), b->name) != route.end();
+        const TrackTag& source = *std::find_if(base.layout.tags.begin(), base.layout.tags.end(), [&](const TrackTag& t) { return t.id == tag.id; });
+        if (source.branch == b->name) action = side_of(*b);  // on a branch: its own strip to its merge or end
+        if (source.branch.empty() && b->from_s_mm > source.at_s_mm && b->from_s_mm - source.at_s_mm < 400.0) {
+          action = on_branch ? side_of(*b) : other(side_of(*b));
+        }
+      }
+      table.tag_id[table.entries] = static_cast<float>(tag.id);
+      table.action[table.entries] = static_cast<float>(action);
+      table.tag_s_mm[table.entries] = static_cast<float>(tag.at_s_mm - axle_start);
+      ++table.entries;
+    }
+    table.action[table.entries - 1] = static_cast<float>(fw::RouteAction::stop);
+    sc.route_end_tag = static_cast<int>(table.tag_id[table.entries - 1]);
+    sim::finalize_scenario(sc);
+    const sim::RunResult run = sim::run_scenario(sc);
+    const experiments::ScoredRun scored = experiments::score_run(run, sc);
+    std::string name;
+    for (const std::string& b : route) name += b + " ";
+    EXPECT_EQ(run.route_entries_done, table.entries) << name;
+    ASSERT_TRUE(scored.metrics.route && scored.metrics.route->taken) << name;
+    EXPECT_EQ(*scored.metrics.route->taken, route) << name;
+    EXPECT_EQ(scored.metrics.status, RunStatus::completed) << name << scored.metrics.status_reason;
+  }
+}
+
 // A robot that takes the wrong branch is caught by the analysis along the planned route:
 // its table keeps it on the main line at the first fork while the scenario plans the
 // bypass, so its error along the route leaves the line there and the run is lost, not
