@@ -299,6 +299,13 @@ TEST(CliJunctions, ALogIsScoredAlongTheRouteItDrove) {
   EXPECT_EQ(pale, 3u);
   EXPECT_NE(overlay.find(">fork bypass<"), std::string::npos);
 
+  // A HAL stream of a run with tags is refused (its tag reads are not in the stream).
+  auto hal = test::run_magnav("simulate '" + test::source_path("scenarios/junction-route.json") + "' --record-hal --out '" +
+                              dir.file("h") + "'");
+  EXPECT_EQ(hal.exit_code, 2);
+  EXPECT_NE(hal.err.find("--record-hal: the scenario's track has RFID tags"), std::string::npos) << hal.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("h")));
+
   // A video of the junction log is made (its HUD measures along the route driven).
   auto video = test::run_magnav("video '" + log + "' --track '" + track + "' --size 320x180 --max-seconds 0.2 --out '" +
                                 dir.file("j.mp4") + "'");
