@@ -86,6 +86,12 @@ cv::Rect2d RunHud::inset_plot_frame() const {
   return {box.x + px * 2.1, box.y + px * 0.5, box.width - px * 2.5, box.height - px * 1.7};
 }
 
+std::string hud_error_text(double error_mm, double s_mm, const Track& track) {
+  if (std::isfinite(error_mm)) return format("error %+.1f mm", error_mm);
+  if (!track.closed && s_mm >= track.length_mm - track.line_width_mm) return "past the end";
+  return "off the line";
+}
+
 // The HUD, drawn with the same raster canvas as the figures.
 void RunHud::draw(cv::Mat& frame, double now) const {
   if (frame.cols != w_ || frame.rows != h_) throw std::runtime_error("HUD drawn over a frame of another size");
@@ -98,7 +104,7 @@ void RunHud::draw(cv::Mat& frame, double now) const {
   const double err = row_ < run_.error_mm.size() ? run_.error_mm[row_] : 0.0;
   hud.text({px * 0.5, px * 1.25}, run_.name, px, palette::black, Align::left, false, true);
   hud.text({px * 0.5, px * 2.65},
-           format("t = %.2f s", now) + (std::isfinite(err) ? format("   error %+.1f mm", err) : std::string("   off the line")), px,
+           format("t = %.2f s   ", now) + hud_error_text(err, s, run_.track), px,
            palette::black, Align::left);
   hud.text({w - px * 0.5, px * 2.65}, format("%.0f", s) + format(" / %.0f mm", run_.track.length_mm), px, palette::black,
            Align::right);

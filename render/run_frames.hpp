@@ -40,6 +40,11 @@ class RunScene {
   std::size_t row_ = 0;
 };
 
+// The HUD's word on a sample's error: "error +1.2 mm"; without one, "past the end" where
+// the sample lies at the end of an open line (a robot stopped beyond its route's end),
+// else "off the line".
+std::string hud_error_text(double error_mm, double s_mm, const Track& track);
+
 class RunHud {
  public:
   // For frames of w x h pixels.

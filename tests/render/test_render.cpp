@@ -12,6 +12,7 @@
 #include "render/canvas.hpp"
 #include "render/filmstrip.hpp"
 #include "render/playback.hpp"
+#include "render/run_frames.hpp"
 #include "render/label_layout.hpp"
 #include "render/plot.hpp"
 #include "render/scene.hpp"
@@ -457,6 +458,26 @@ TEST(Scene, PosesTurnTheWheelsAtTheGivenStepsPerRevolution) {
   EXPECT_EQ(poses.back().pitch_rad, 0.0) << "a log without pitch renders upright";
   t.names[1] = "not_x";
   EXPECT_TRUE(poses_from_telemetry(t, 1600).empty()) << "no axle pose, no poses";
+}
+
+}  // namespace
+}  // namespace magnav::render
+
+namespace magnav::render {
+namespace {
+
+// The HUD says where a sample without an error is: past the end of an open line (a robot
+// that stopped beyond its route's end) or off it; a loop has no end to be past.
+TEST(RunHud, ASampleWithoutAnErrorIsPastTheEndOrOffTheLine) {
+  Track open = build_track("open", {}, {{PieceKind::straight, 1000.0, 0.0}});
+  open.line_width_mm = 15.0;
+  EXPECT_EQ(hud_error_text(1.25, 500.0, open), "error +1.2 mm");
+  EXPECT_EQ(hud_error_text(NAN, 500.0, open), "off the line");
+  EXPECT_EQ(hud_error_text(NAN, 995.0, open), "past the end");
+  EXPECT_EQ(hud_error_text(NAN, 980.0, open), "off the line") << "more than a line width short of the end";
+  Track loop = open;
+  loop.closed = true;
+  EXPECT_EQ(hud_error_text(NAN, 995.0, loop), "off the line");
 }
 
 }  // namespace
