@@ -33,9 +33,8 @@ nlohmann::json channel_json(const ChannelMetrics& c, bool closed) {
   j["overall"] = overall;
   nlohmann::json by_kind;
   for (RegionKind k : kRegionKinds) {
-    const bool has_regions =
-        std::any_of(c.segments.begin(), c.segments.end(), [k](const SegmentMetrics& s) { return s.kind == k; });
-    if (kind_is_optional(k) && !has_regions) continue;
+    const auto of_kind = [k](const SegmentMetrics& s) { return s.kind == k; };
+    if (kind_is_optional(k) && std::none_of(c.segments.begin(), c.segments.end(), of_kind)) continue;
     const KindMetrics& km = kind_metrics(c, k);
     nlohmann::json e = stats_json(km.stats);
     if (k == RegionKind::curve) e["steady_state_mm"] = opt(km.steady_state_mm);

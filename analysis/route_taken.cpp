@@ -20,11 +20,25 @@ Vec2 telltale_point(const TrackBranch& b, const Track& main) {
 
 }  // namespace
 
-std::vector<std::string> branches_driven(const TelemetryTable& log, const Track& layout) {
+namespace {
+
+// The sensor's path (sx_mm, sy_mm), else the axle's (x_mm, y_mm); null without either.
+struct LoggedPath {
+  const std::vector<double>*x = nullptr, *y = nullptr;
+};
+LoggedPath logged_path(const TelemetryTable& log) {
   const bool sensor = log.column(TelemetryColumn::sx_mm) && log.column(TelemetryColumn::sy_mm);
-  const auto* x = sensor ? log.column(TelemetryColumn::sx_mm) : log.column(TelemetryColumn::x_mm);
-  const auto* y = sensor ? log.column(TelemetryColumn::sy_mm) : log.column(TelemetryColumn::y_mm);
-  if (!x || !y) return {};
+  LoggedPath p{sensor ? log.column(TelemetryColumn::sx_mm) : log.column(TelemetryColumn::x_mm),
+               sensor ? log.column(TelemetryColumn::sy_mm) : log.column(TelemetryColumn::y_mm)};
+  if (!p.x || !p.y) p = {};
+  return p;
+}
+
+}  // namespace
+
+std::vector<std::string> branches_driven(const TelemetryTable& log, const Track& layout) {
+  const auto [x, y] = logged_path(log);
+  if (!x) return {};
   std::vector<std::pair<std::size_t, std::string>> passed;  // (row, branch)
   for (const TrackBranch& b : layout.branches) {
     const Vec2 p = telltale_point(b, layout);
@@ -43,8 +57,7 @@ std::vector<std::string> branches_driven(const TelemetryTable& log, const Track&
 
 ScoringRoute scoring_route(const TelemetryTable& log, const Track& layout, const RouteRequest& request,
                            const std::string& source) {
-  const bool has_pose = (log.column(TelemetryColumn::sx_mm) && log.column(TelemetryColumn::sy_mm)) ||
-                        (log.column(TelemetryColumn::x_mm) && log.column(TelemetryColumn::y_mm));
+  const bool has_pose = logged_path(log).x != nullptr;
   ScoringRoute out;
   out.route.planned = request.planned;
   if (has_pose) {

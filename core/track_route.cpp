@@ -31,15 +31,16 @@ const TrackBranch* find_branch(const Track& track, const std::string& name) {
 BranchApart branch_apart(const TrackBranch& b, const Track& main) {
   const double gap = kApartLineWidths * main.line_width_mm, L = b.path.length_mm;
   constexpr double kStep = 2.0;
+  const auto apart = [&](double s) { return distance_to_centreline_mm(main, track_pose_at(b.path, s).position) >= gap; };
   BranchApart a{L / 2, L / 2};
   for (double s = 0.0; s <= L; s += kStep) {
-    if (distance_to_centreline_mm(main, track_pose_at(b.path, s).position) >= gap) {
+    if (apart(s)) {
       a.after_fork_mm = s;
       break;
     }
   }
   for (double s = L; s >= 0.0; s -= kStep) {
-    if (distance_to_centreline_mm(main, track_pose_at(b.path, s).position) >= gap) {
+    if (apart(s)) {
       a.before_merge_mm = s;
       break;
     }
@@ -86,6 +87,8 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
   double route_s = 0.0;
   const double w = track.line_width_mm;
   std::vector<TrackRegion> junctions;
+  std::vector<BranchApart> apart;  // of each branch, in track.branches' order
+  for (const TrackBranch& b : track.branches) apart.push_back(branch_apart(b, track));
   for (const Stretch& st : stretches) {
     if (st.s1 - st.s0 <= 1e-9) continue;
     const std::vector<PieceSpec> part = piece_specs_between(*st.along, st.s0, st.s1);
@@ -95,8 +98,9 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
       for (const TrackRegion& r : track.regions)
         if (r.s_start_mm >= st.s0 && r.s_end_mm <= st.s1) route.regions.push_back({r.name, r.kind, r.s_start_mm + offset, r.s_end_mm + offset});
       // Forks and merges of branches not taken, passed on the main line.
-      for (const TrackBranch& b : track.branches) {
-        const BranchApart a = branch_apart(b, track);
+      for (std::size_t k = 0; k < track.branches.size(); ++k) {
+        const TrackBranch& b = track.branches[k];
+        const BranchApart& a = apart[k];
         if (b.from_s_mm >= st.s0 && b.from_s_mm < st.s1) {
           junctions.push_back({"fork " + b.name, RegionKind::junction, b.from_s_mm - w + offset, b.from_s_mm + a.after_fork_mm + offset});
         }
@@ -107,7 +111,7 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
       }
     } else {
       const TrackBranch& b = *find_branch(track, *st.branch);
-      const BranchApart a = branch_apart(b, track);
+      const BranchApart& a = apart[static_cast<std::size_t>(&b - track.branches.data())];
       route.regions.push_back({"branch " + b.name, RegionKind::branch, route_s, route_s + b.path.length_mm});
       junctions.push_back({"fork " + b.name, RegionKind::junction, route_s - w, route_s + a.after_fork_mm});
       if (b.merges()) {

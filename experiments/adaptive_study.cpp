@@ -34,12 +34,20 @@ struct Variant {
 };
 
 struct Outcome {
-  double completion = 0.0, rmse_mm = NAN, turn_max_mm = NAN;
+  double completion = 0.0, rmse_mm = NAN;  // rmse: the median over completed runs
 };
 
-// The scenario file with the case's and the variant's fields set, over `seeds`.
-sim::Scenario case_scenario(const Case& c, const Variant& v);
+// The scenario file with the case's and the variant's fields set.
+sim::Scenario case_scenario(const Case& c, const Variant& v) {
+  sim::Scenario sc = sim::load_scenario_file(c.scenario);
+  for (const Fields* f : {&c.fields, &v.fields}) {
+    for (const auto& [path, value] : *f) sim::set_scenario_value(sc, path, value, {"studies", path});
+  }
+  sim::finalize_scenario(sc);
+  return sc;
+}
 
+// The case with the variant over `seeds`.
 Outcome run_case(const Case& c, const Variant& v, const std::vector<uint64_t>& seeds, const StudyOptions& o,
                  const std::string& cache) {
   const SweepSpec spec = make_sweep(c.name + ", " + v.name, case_scenario(c, v), seeds, {}, "studies");
@@ -48,27 +56,16 @@ Outcome run_case(const Case& c, const Variant& v, const std::vector<uint64_t>& s
   control.cache_dir = cache;
   const SweepOutcome out = run_sweep(spec, runs, o.jobs, nullptr, control);
   Outcome r;
-  std::vector<double> rmse, turn;
+  std::vector<double> rmse;
   for (const auto& run : out.results) {
     const ScoredRun& s = *run;
     r.completion += s.metrics.status == RunStatus::completed;
     if (s.metrics.status != RunStatus::completed) continue;
     if (const auto x = metric_value(s, Metric::overall_rmse_mm)) rmse.push_back(*x);
-    if (const auto x = metric_value(s, Metric::turn90_max_abs_mm)) turn.push_back(*x);
   }
   r.completion /= static_cast<double>(runs.size());
   if (!rmse.empty()) r.rmse_mm = median_of(rmse);
-  if (!turn.empty()) r.turn_max_mm = median_of(turn);
   return r;
-}
-
-sim::Scenario case_scenario(const Case& c, const Variant& v) {
-  sim::Scenario sc = sim::load_scenario_file(c.scenario);
-  for (const Fields* f : {&c.fields, &v.fields}) {
-    for (const auto& [path, value] : *f) sim::set_scenario_value(sc, path, value, {"studies", path});
-  }
-  sim::finalize_scenario(sc);
-  return sc;
 }
 
 // The speed step (the first case), on the paper run: fields of it and of the schedule.

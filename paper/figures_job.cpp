@@ -113,10 +113,8 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
     log("figures: simulating " + jsc.name);
     PaperRun j = simulate(jsc);
     j.scored = experiments::write_run_folder(job.out + "/runs/" + jsc.name, j.run, jsc, &j.aligned);
-    std::vector<const Track*> floor = {&jsc.layout};
-    for (const TrackBranch& b : jsc.layout.branches) floor.push_back(&b.path);
     render::write_figure(fig, "junction-route", 1050, 1000, font, [&](render::Canvas& c) {
-      views::draw_overlay(c, jsc.track, {{jsc.name, &j.aligned, &j.scored.metrics}}, floor);
+      views::draw_overlay(c, jsc.track, {{jsc.name, &j.aligned, &j.scored.metrics}}, views::floor_lines(jsc.layout));
     }, log);
   }
   log("figures: wrote " + fig);

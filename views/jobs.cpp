@@ -34,14 +34,7 @@ std::string cannot_draw(const std::string& figure, const RunSeries& r) {
 void draw(const std::string& figure, render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs,
           const Track& layout) {
   if (figure == "error-vs-distance") draw_error_vs_distance(c, track, runs);
-  if (figure == "overlay") {
-    std::vector<const Track*> floor;
-    if (!layout.branches.empty()) {
-      floor.push_back(&layout);
-      for (const TrackBranch& b : layout.branches) floor.push_back(&b.path);
-    }
-    draw_overlay(c, track, runs, floor);
-  }
+  if (figure == "overlay") draw_overlay(c, track, runs, floor_lines(layout));
   if (figure == "pitch") draw_pitch(c, runs);
 }
 

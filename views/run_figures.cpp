@@ -161,6 +161,13 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
   p.legend(Corner::top_right);
 }
 
+std::vector<const Track*> floor_lines(const Track& layout) {
+  if (layout.branches.empty()) return {};
+  std::vector<const Track*> lines = {&layout};
+  for (const TrackBranch& b : layout.branches) lines.push_back(&b.path);
+  return lines;
+}
+
 void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
   const PlotStyle st = PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), m = st.font_px;

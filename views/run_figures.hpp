@@ -31,6 +31,9 @@ void draw_error_vs_distance(render::Canvas& c, const Track& track, const std::ve
 // route left), drawn pale under the route.
 void draw_overlay(render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs,
                   const std::vector<const Track*>& floor = {});
+// A layout's lines for draw_overlay's floor: its main line and every branch (none when it
+// has no junctions: the track is then the whole floor).
+std::vector<const Track*> floor_lines(const Track& layout);
 // Pitch against time, of the runs that logged it.
 void draw_pitch(render::Canvas& c, const std::vector<RunSeries>& runs);
 
