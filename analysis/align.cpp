@@ -41,6 +41,16 @@ double median_step_s(const std::vector<double>& t, std::size_t first, std::size_
   return median_of(std::move(d));
 }
 
+// Whether the median (the upper one, median_in_place's) of the values reaches `at_least`,
+// without a copy to select in: the sorted values' element k = n / 2 does exactly when at
+// most k values lie below. A million-row log's check then costs one pass, not 8 MB.
+template <class Value>
+bool median_at_least(std::size_t n, double at_least, Value value) {
+  std::size_t below = 0;
+  for (std::size_t i = 0; i < n; ++i) below += value(i) < at_least;
+  return below <= n / 2;
+}
+
 void count(OutsideCounts& o, Placement p) {
   switch (p) {
     case Placement::before_start: ++o.before_start; break;
@@ -93,7 +103,12 @@ Columns columns_of(const TelemetryTable& log) {
 
 std::span<const TelemetryColumn> aligned_telemetry_columns() { return kAlignedColumns; }
 
-AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& opt, const std::string& source) {
+namespace {
+
+// `donor`: the same table as `log`, when the caller is done with it: its time and pitch
+// columns are moved into the run instead of copied (when no rows are trimmed).
+AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const Track& track, const AlignOptions& opt,
+                         const std::string& source) {
   const Columns c = columns_of(log);
   if (!c.t) refuse(source, "no time column: need t_s (or t_ms)");
   AlignedRun run;
@@ -133,24 +148,32 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
   if (!(t[last - 1] - t[first] > 0.0)) refuse(source, "t_s does not increase: the log spans no time");
   // A line follower's log steps a few to a hundred milliseconds; half a second or more is
   // a clock in another unit written into t_s.
-  if (const double step = median_step_s(t, first, last); step >= 0.5) {
-    refuse(source, format("t_s steps a median %g s: is the clock in milliseconds? name the column t_ms", step));
+  if (median_at_least(last - first - 1, 0.5, [&](std::size_t k) { return t[first + k + 1] - t[first + k]; })) {
+    refuse(source, format("t_s steps a median %g s: is the clock in milliseconds? name the column t_ms",
+                          median_step_s(t, first, last)));
   }
 
-  reserve_with_huge_pages(run.t_s, n);
+  // A whole log given away: its time and pitch columns are the run's as they are.
+  const auto take = [&](const std::vector<double>* column, std::vector<double>& into) {
+    if (!donor || !column || n != n_all) return false;
+    into = std::move(const_cast<std::vector<double>&>(*column));  // a column of *donor, which is log
+    return true;
+  };
+  const bool took_t = take(c.t, run.t_s), took_pitch = take(c.pitch, run.pitch_deg);
+  const std::vector<double>& t_in = took_t ? run.t_s : t;
+  if (!took_t) reserve_with_huge_pages(run.t_s, n);
   reserve_with_huge_pages(run.place, n);
   reserve_with_huge_pages(run.s_mm, n);
   reserve_with_huge_pages(run.lap, n);
   reserve_with_huge_pages(run.e_mm, n);
   if (!run.other_channel.empty()) reserve_with_huge_pages(run.e_other_mm, n);
-  if (truth_available) reserve_with_huge_pages(run.e_true_mm, n);
   if (c.heading) reserve_with_huge_pages(run.heading_err_rad, n);
-  if (c.pitch) reserve_with_huge_pages(run.pitch_deg, n);
+  if (c.pitch && !took_pitch) reserve_with_huge_pages(run.pitch_deg, n);
   if (c.lost) reserve_with_huge_pages(run.lost_flag, n);
   if (has_pose) reserve_with_huge_pages(run.pose_mm, n);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double L = track.length_mm;
-  double s_prev = 0.0, t_prev = t[first], path_mm = 0.0;
+  double s_prev = 0.0, t_prev = t_in[first], path_mm = 0.0;
   bool started = false, have_last = false;
   Vec2 last_pose;
   for (std::size_t i = first; i < last; ++i) {
@@ -179,7 +202,7 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
             pr = project_to_track(track, q);
           }
         } else {
-          const double dt = std::max(0.0, t[i] - t_prev);
+          const double dt = std::max(0.0, t_in[i] - t_prev);
           pr = project_to_track_near(track, q, s_prev - opt.window_back_mm, s_prev + opt.window_ahead_mm + opt.max_speed_mm_s * dt);
         }
         if (pr.beyond_end_mm < 0.0) {
@@ -203,7 +226,7 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
           s = pr.s_mm;
           e_pose = pr.lateral_mm;
           s_prev = s;  // the window follows the robot both ways: one that backs up is measured where it is
-          t_prev = t[i];
+          t_prev = t_in[i];
           started = true;
         }
       }
@@ -221,15 +244,14 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
     const bool on = place == Placement::on_track;
     const double truth = has_pose ? e_pose : (c.e_true ? (*c.e_true)[i] : nan);
     const double est = c.e_est ? (*c.e_est)[i] : nan;
-    run.t_s.push_back(t[i]);
+    if (!took_t) run.t_s.push_back(t[i]);
     run.place.push_back(place);
     run.s_mm.push_back(s);
     run.lap.push_back(track.closed && L > 0.0 ? static_cast<int>(std::floor(s / L)) : 0);
     run.e_mm.push_back(on ? (use_truth ? truth : est) : nan);
     if (!run.other_channel.empty()) run.e_other_mm.push_back(on ? (use_truth ? est : truth) : nan);
-    if (truth_available) run.e_true_mm.push_back(on ? truth : nan);
     if (c.heading) run.heading_err_rad.push_back(on ? heading_err : nan);
-    if (c.pitch) run.pitch_deg.push_back((*c.pitch)[i]);
+    if (c.pitch && !took_pitch) run.pitch_deg.push_back((*c.pitch)[i]);
     if (c.lost) run.lost_flag.push_back((*c.lost)[i] != 0.0 && std::isfinite((*c.lost)[i]));
     if (has_pose) run.pose_mm.push_back({(*c.x)[i], (*c.y)[i]});
   }
@@ -245,13 +267,22 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
   if (has_pose) {
     // A robot following the line stays within centimetres of it; a typical distance of
     // many line widths means the log was recorded on another track.
-    std::vector<double> dist;
-    reserve_with_huge_pages(dist, on_line);
-    for (std::size_t k = 0; k < n; ++k) {
-      if (run.place[k] == Placement::on_track) dist.push_back(std::abs(run.e_true_mm[k]));
-    }
-    const double median = median_of(std::move(dist));
-    if (median > 4.0 * track.line_width_mm) {
+    // The median (the upper one) is over 4 widths exactly when at most half the distances
+    // (n / 2, rounded down) are within: counted in one pass, the values gathered only to
+    // report the median of a log that is refused.
+    const std::vector<double>& e_pose = *run.e_true();
+    const auto distance_on = [&](auto&& each) {
+      for (std::size_t k = 0; k < n; ++k) {
+        if (run.place[k] == Placement::on_track) each(std::abs(e_pose[k]));
+      }
+    };
+    std::size_t within = 0, samples = 0;
+    const double far_mm = 4.0 * track.line_width_mm;
+    distance_on([&](double d) { within += d <= far_mm, ++samples; });
+    if (within <= samples / 2) {
+      std::vector<double> dist;
+      distance_on([&](double d) { dist.push_back(d); });
+      const double median = median_of(std::move(dist));
       refuse(source, "the pose lies a median " + std::to_string(static_cast<long>(median)) + " mm off track '" + track.name +
                          "': is this the right track?");
     }
@@ -279,6 +310,16 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
     }
   }
   return run;
+}
+
+}  // namespace
+
+AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& opt, const std::string& source) {
+  return align_columns(log, nullptr, track, opt, source);
+}
+
+AlignedRun align_telemetry(TelemetryTable&& log, const Track& track, const AlignOptions& opt, const std::string& source) {
+  return align_columns(log, &log, track, opt, source);
 }
 
 }  // namespace magnav

@@ -52,7 +52,6 @@ struct AlignedRun {
   std::vector<int> lap;               // 0, 1, ...: laps counted at the start line (0 on an open track)
   std::vector<double> e_mm;           // the chosen channel; NaN where missing or off the track
   std::vector<double> e_other_mm;     // the other channel, when the log has both
-  std::vector<double> e_true_mm;      // ground truth when known (for the loss rule)
   std::vector<double> heading_err_rad;  // heading - the line's tangent; empty without a heading
   std::vector<double> pitch_deg;      // empty when the log has no pitch
   std::vector<Vec2> pose_mm;          // the point projected (sensor, else axle); empty without a pose
@@ -67,6 +66,12 @@ struct AlignedRun {
   std::string pitch_source;   // column used for pitch, "" when none
   std::string s_source;       // "pose" | "s_odom_mm"
   AlignOptions options;       // what it was aligned with
+
+  // The ground truth's channel (e_mm or e_other_mm, for the loss rule), nullptr without one.
+  const std::vector<double>* e_true() const {
+    if (channel == "true") return &e_mm;
+    return other_channel == "true" ? &e_other_mm : nullptr;
+  }
 };
 
 // Throws InputError naming `source` when the log cannot be aligned, with what to do: no
@@ -77,6 +82,10 @@ struct AlignedRun {
 std::span<const TelemetryColumn> aligned_telemetry_columns();
 
 AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& options,
+                           const std::string& source);
+// The same for a log the caller is done with: its time and pitch columns become the run's
+// without a copy (when no rows are trimmed off); the table is left without them.
+AlignedRun align_telemetry(TelemetryTable&& log, const Track& track, const AlignOptions& options,
                            const std::string& source);
 
 }  // namespace magnav

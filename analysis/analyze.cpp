@@ -1,5 +1,8 @@
 #include "analysis/analyze.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.hpp"
 
 namespace magnav {
@@ -11,13 +14,35 @@ RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, cons
 
 namespace {
 
-// Only the columns the alignment reads: the others are skipped unparsed.
+bool has_data(const TelemetryTable& t, TelemetryColumn c) {
+  const std::vector<double>* v = t.column(c);
+  return v && std::any_of(v->begin(), v->end(), [](double x) { return std::isfinite(x); });
+}
+
+// Only the columns the alignment reads: the others are skipped unparsed. Of those, the ones
+// it falls back on are skipped too where the header has what it prefers (the sensor's pose
+// over the axle's, the true pitch over the estimate, a pose over odometry): a third less
+// to parse and hold for a simulator's log. Should a preferred column hold no value at all,
+// the log is read again whole, so the alignment chooses exactly as it would have.
 TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptions& options) {
+  using C = TelemetryColumn;
   TelemetryReadOptions read = TelemetryReadOptions::contract_only();
   const auto wanted = aligned_telemetry_columns();
   read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;
-  return read_telemetry_csv(path, read);
+  read.skip_when_present = {{C::x_mm, {C::sx_mm, C::sy_mm}},
+                            {C::y_mm, {C::sx_mm, C::sy_mm}},
+                            {C::pitch_deg, {C::pitch_true_deg}},
+                            {C::s_odom_mm, {C::sx_mm, C::sy_mm}},
+                            {C::s_odom_mm, {C::x_mm, C::y_mm}}};
+  TelemetryTable log = read_telemetry_csv(path, read);
+  const auto preferred_empty = [&](C c) { return log.column(c) && !has_data(log, c); };
+  if (preferred_empty(C::sx_mm) || preferred_empty(C::sy_mm) || preferred_empty(C::pitch_true_deg) ||
+      preferred_empty(C::x_mm) || preferred_empty(C::y_mm)) {
+    read.skip_when_present.clear();
+    log = read_telemetry_csv(path, read);
+  }
+  return log;
 }
 
 }  // namespace
@@ -34,9 +59,9 @@ AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, 
     r.scored_along = track;
     return r;
   }
-  const TelemetryTable log = read_aligned_columns(path, options);
+  TelemetryTable log = read_aligned_columns(path, options);
   ScoringRoute route = scoring_route(log, track, options.route, path);
-  r.aligned = align_telemetry(log, route.track, options.align, path);
+  r.aligned = align_telemetry(std::move(log), route.track, options.align, path);
   r.metrics = compute_run_metrics(r.aligned, route.track, options.metrics);
   r.metrics.route = std::move(route.route);
   r.scored_along = std::move(route.track);

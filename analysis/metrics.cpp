@@ -112,25 +112,40 @@ struct SetLayout {
   std::size_t count() const { return kind_steady(0) + kRegionKindCount; }
 };
 
-// The sets of each scored sample, worked out once for both channels: a flat list, with
-// each sample's entries from offset[i] to offset[i + 1].
+// The sets of each scored sample, worked out once for both channels. Neighbouring samples
+// share their sets until one crosses a region's edge or the start line, so a log has a few
+// hundred distinct lists however long it is: each sample holds the number of its list
+// (4 bytes, not 4 per set), and `sets(i)` reads it.
 struct Membership {
-  std::vector<uint32_t> sets;
-  std::vector<uint32_t> offset;
+  static constexpr uint32_t kNone = UINT32_MAX;  // a sample in no set (not on the track)
+  std::vector<uint32_t> list_of;                 // per sample i < end
+  std::vector<uint32_t> list_begin;              // list k: entries [list_begin[k], list_begin[k + 1])
+  std::vector<uint32_t> entries;
+  std::span<const uint32_t> sets(std::size_t i) const {
+    const uint32_t k = list_of[i];
+    if (k == kNone) return {};
+    return {entries.data() + list_begin[k], entries.data() + list_begin[k + 1]};
+  }
 };
 
 Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout& layout, const Track& track,
                          const MetricsOptions& opt) {
   Membership m;
-  reserve_with_huge_pages(m.offset, end + 1);
-  reserve_with_huge_pages(m.sets, end * 3);
+  reserve_with_huge_pages(m.list_of, end);
+  m.list_begin.push_back(0);
+  std::map<std::vector<uint32_t>, uint32_t> known;
+  std::vector<uint32_t> list, previous;
+  uint32_t previous_k = Membership::kNone;
   const double L = track.length_mm;
   for (std::size_t i = 0; i < end; ++i) {
-    m.offset.push_back(static_cast<uint32_t>(m.sets.size()));
-    if (run.place[i] != Placement::on_track) continue;
+    if (run.place[i] != Placement::on_track) {
+      m.list_of.push_back(Membership::kNone);
+      continue;
+    }
     const int k = run.lap[i];
     const double s_lap = track.closed ? run.s_mm[i] - k * L : run.s_mm[i];
-    const auto add = [&](std::size_t set) { m.sets.push_back(static_cast<uint32_t>(set)); };
+    list.clear();
+    const auto add = [&](std::size_t set) { list.push_back(static_cast<uint32_t>(set)); };
     add(layout.overall());
     if (track.closed) add(layout.lap(k));
     // Kinds once each, however many regions of the kind hold the sample.
@@ -147,14 +162,23 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
       if (kind_in[kind]) add(layout.kind(kind));
       if (kind_steady[kind]) add(layout.kind_steady(kind));
     }
+    if (previous_k == Membership::kNone || list != previous) {
+      const auto [at, fresh] = known.try_emplace(list, static_cast<uint32_t>(known.size()));
+      if (fresh) {
+        m.entries.insert(m.entries.end(), list.begin(), list.end());
+        m.list_begin.push_back(static_cast<uint32_t>(m.entries.size()));
+      }
+      previous_k = at->second;
+      previous = list;
+    }
+    m.list_of.push_back(previous_k);
   }
-  m.offset.push_back(static_cast<uint32_t>(m.sets.size()));
   return m;
 }
 
 ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>& e, const std::string& name, std::size_t end,
                                double max_s, const SetLayout& layout, const Membership& member, const Track& track,
-                               const MetricsOptions& opt, std::vector<double>& scratch) {
+                               const MetricsOptions& opt) {
   const std::size_t R = track.regions.size();
   const double L = track.length_mm;
   std::vector<StatsAccumulator> acc(layout.count());
@@ -176,8 +200,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       lap_s0[l] = std::min(lap_s0[l], s_lap);
       lap_s1[l] = std::max(lap_s1[l], s_lap);
     }
-    for (std::size_t m = member.offset[i]; m < member.offset[i + 1]; ++m) {
-      const uint32_t j = member.sets[m];
+    for (const uint32_t j : member.sets(i)) {
       acc[j].add_sample(e[i]);
       if (ordinal > 0 && last[j] == ordinal - 1) acc[j].add_interval(e_prev, e[i], run.t_s[i] - t_prev);
       last[j] = ordinal;
@@ -194,11 +217,13 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   // over the samples for all sets, not one per set.
   std::vector<std::size_t> seg_begin(layout.count() + 1, 0);
   for (std::size_t j = 0; j < layout.count(); ++j) seg_begin[j + 1] = seg_begin[j] + acc[j].samples();
+  std::vector<double> scratch;
+  reserve_with_huge_pages(scratch, seg_begin.back());
   scratch.resize(seg_begin.back());
   std::vector<std::size_t> cursor(seg_begin.begin(), seg_begin.end() - 1);
   for (std::size_t i = 0; i < end; ++i) {
     if (run.place[i] != Placement::on_track || !std::isfinite(e[i])) continue;
-    for (std::size_t k = member.offset[i]; k < member.offset[i + 1]; ++k) scratch[cursor[member.sets[k]]++] = e[i];
+    for (const uint32_t j : member.sets(i)) scratch[cursor[j]++] = e[i];
   }
   const auto stats_of = [&](std::size_t j) {
     ErrorStats st = acc[j].result();
@@ -264,6 +289,7 @@ RunEnd find_run_end(const AlignedRun& run, const MetricsOptions& opt) {
   const std::size_t n = run.t_s.size();
   RunEnd r{n, RunStatus::completed, ""};
   LineLossDetector loss(opt.end.lost_time_s);
+  const std::vector<double>* e_true_col = run.e_true();
   bool started = false;
   for (std::size_t i = 0; i < n; ++i) {
     if (!run.pitch_deg.empty() && std::isfinite(run.pitch_deg[i]) && fallen_at(opt.end, run.pitch_deg[i])) {
@@ -275,7 +301,7 @@ RunEnd find_run_end(const AlignedRun& run, const MetricsOptions& opt) {
     const bool off = started && (p == Placement::off_line || p == Placement::against_heading);
     const bool flag = !run.lost_flag.empty() && run.lost_flag[i];
     std::optional<double> e_true;
-    if (!run.e_true_mm.empty() && std::isfinite(run.e_true_mm[i])) e_true = run.e_true_mm[i];
+    if (e_true_col && std::isfinite((*e_true_col)[i])) e_true = (*e_true_col)[i];
     if (loss.update(i, run.t_s[i], off || line_lost_at(opt.end, flag, e_true))) {
       const std::size_t since = loss.onset_sample();
       r.status = RunStatus::track_lost;
@@ -345,13 +371,10 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   const Membership member = membership_of(run, end, layout, track, opt);
   // The two channels are independent reads of the same samples: for a long log the second
   // on its own thread (a short one is done before a thread would start), each with its own
-  // scratch (every membership a value at most). The future joins in its destructor, also if
-  // the first throws.
+  // scratch. The future joins in its destructor, also if the first throws.
   constexpr std::size_t kThreadSamples = 100000;
   const auto channel = [&](const std::vector<double>& e, const std::string& name) {
-    std::vector<double> scratch;
-    reserve_with_huge_pages(scratch, member.sets.size());
-    return channel_metrics(run, e, name, end, max_s, layout, member, track, opt, scratch);
+    return channel_metrics(run, e, name, end, max_s, layout, member, track, opt);
   };
   std::future<ChannelMetrics> other;
   const bool threaded = end >= kThreadSamples;

@@ -65,17 +65,38 @@ bool is_contract_column(std::string_view name) {
          unit_variant(name) != nullptr;
 }
 
+// Whether a header name is contract column c, in any unit spelling.
+bool names_column(std::string_view name, TelemetryColumn c) {
+  const TelemetryUnitVariant* v = unit_variant(name);
+  return (v && v->column == c) || telemetry_column_name(c) == name;
+}
+
 // Whether the reader parses the column `name` (as it stands after any rename).
 bool wanted_column(std::string_view name, const TelemetryReadOptions& o) {
   if (o.columns.empty()) return o.keep_extra_columns || is_contract_column(name);
-  const TelemetryUnitVariant* v = unit_variant(name);
   for (TelemetryColumn c : o.columns) {
-    if ((v && v->column == c) || telemetry_column_name(c) == name) return true;
+    if (names_column(name, c)) return true;
   }
   return false;
 }
 
 bool is_time_column(std::string_view name) { return name == "t_s" || name == "t_ms"; }
+
+// The fields skipped by options.skip_when_present: the header has what stands in for them.
+void skip_preferred_against(const TelemetryTable& table, const TelemetryReadOptions& options, std::vector<int>& target) {
+  const auto in_header = [&](TelemetryColumn c) {
+    for (std::size_t f = 0; f < target.size(); ++f) {
+      if (target[f] >= 0 && names_column(table.names[f], c)) return true;
+    }
+    return false;
+  };
+  for (const TelemetryReadOptions::Preference& p : options.skip_when_present) {
+    if (p.instead.empty() || !std::all_of(p.instead.begin(), p.instead.end(), in_header)) continue;
+    for (std::size_t f = 0; f < target.size(); ++f) {
+      if (target[f] >= 0 && !is_time_column(table.names[f]) && names_column(table.names[f], p.column)) target[f] = -1;
+    }
+  }
+}
 
 // "nan" in any case: how loggers write a value they do not have.
 bool is_missing_text(std::string_view raw) {
@@ -409,6 +430,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
     csv.fail(header_line, 0, "missing required column 't_s' (or 't_ms')");
   }
 
+  skip_preferred_against(table, options, target);
   const std::size_t expected_rows = estimate_rows(text);
   std::vector<std::vector<double>*> kept_columns;
   for (std::size_t i = 0; i < n_fields; ++i) {
@@ -469,7 +491,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
     }
   }
 
-  if (!options.keep_extra_columns || !options.columns.empty()) {
+  if (!options.keep_extra_columns || !options.columns.empty() || !options.skip_when_present.empty()) {
     // Drop the placeholder columns kept only for header checks.
     TelemetryTable kept;
     for (std::size_t i = 0; i < n_fields; ++i) {

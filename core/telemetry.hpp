@@ -68,6 +68,14 @@ struct TelemetryReadOptions {
   // Non-empty: only these contract columns (in any unit spelling) are parsed; every other
   // column is skipped unparsed, extra columns too (a reader that needs a few of many).
   std::vector<TelemetryColumn> columns;
+  // Of those, columns left unparsed when the header has others that stand in for them:
+  // `column` is skipped when every one of `instead` is in the header (after renames, in
+  // any unit spelling). A reader that prefers the sensor's pose to the axle's parses one.
+  struct Preference {
+    TelemetryColumn column;
+    std::vector<TelemetryColumn> instead;
+  };
+  std::vector<Preference> skip_when_present;
 
   // Only the contract's columns, parsed; the rest skipped unparsed.
   static TelemetryReadOptions contract_only() {

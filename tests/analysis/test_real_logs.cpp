@@ -201,6 +201,37 @@ TEST_F(RealLogs, ALoopStartedMidwayAndDrivenTwoAndAHalfLapsScoresEachLap) {
   EXPECT_EQ(segment(m, "side 1", 0).stats.samples, 0u) << "lap 0 started past side 1";
 }
 
+// analyze parses only the columns the alignment will use: the axle's pose is skipped where
+// the sensor's is in the header. A sensor column with no value at all must still fall back
+// to the axle, exactly as the alignment of the whole table does.
+TEST_F(RealLogs, AFileWithEmptySensorColumnsIsScoredOnTheAxlesPoseAsTheWholeTableIs) {
+  LogSpec spec;
+  spec.s_of_t = [](double t) { return 150 * t; };
+  spec.t_end_s = kLap / 150;
+  const TelemetryTable mm = make_log(spec);
+  const Track track = square(false);
+  const auto write = [&](const char* name, bool sensor_values) {
+    std::string csv = "t_s,x_mm,y_mm,sx_mm,sy_mm,pitch_true_deg,pitch_deg\n";
+    for (std::size_t i = 0; i < mm.rows(); ++i) {
+      const double x = mm.columns[1][i], y = mm.columns[2][i];
+      csv += sensor_values ? format("%.17g,0,0,%.17g,%.17g,0.25,0.5\n", mm.columns[0][i], x, y)
+                           : format("%.17g,%.17g,%.17g,,,,0.5\n", mm.columns[0][i], x, y);
+    }
+    return dir.write(name, csv);
+  };
+  for (const bool sensor_values : {true, false}) {
+    const std::string file = write(sensor_values ? "sensor.csv" : "axle.csv", sensor_values);
+    const AnalysedRun b = analyze_telemetry_file(file, track, {});
+    const RunMetrics whole = analyze_telemetry(read_telemetry_csv(file), track, {}, file);
+    EXPECT_EQ(b.metrics.samples_scored, whole.samples_scored) << file;
+    EXPECT_GT(b.metrics.samples_scored, mm.rows() / 2) << file << ": scored on the pose that has values";
+    EXPECT_DOUBLE_EQ(*b.metrics.primary.overall.rmse_mm, *whole.primary.overall.rmse_mm) << file;
+    // With values the true pitch is preferred; an empty one falls back on the estimate.
+    EXPECT_EQ(b.metrics.pitch_source, sensor_values ? "pitch_true_deg" : "pitch_deg") << file;
+    EXPECT_EQ(b.metrics.pitch_source, whole.pitch_source) << file;
+  }
+}
+
 TEST_F(RealLogs, MetresDegreesAndMillisecondsGiveTheSameNumbersAsTheContractsUnits) {
   LogSpec spec;
   spec.s_of_t = [](double t) { return 150 * t; };

@@ -169,6 +169,23 @@ TEST(Telemetry, HeaderDrivenOptionalAndExtraColumns) {
   EXPECT_NO_THROW(parse_telemetry_csv("t_s,e_est_mm,mode\n0,1,fast\n", "x", TelemetryReadOptions::contract_only()));
 }
 
+TEST(Telemetry, AColumnIsSkippedOnlyWhenEveryStandInIsInTheHeader) {
+  using C = TelemetryColumn;
+  TelemetryReadOptions o = TelemetryReadOptions::contract_only();
+  o.columns = {C::t_s, C::x_mm, C::y_mm, C::sx_mm, C::sy_mm, C::pitch_deg};
+  o.skip_when_present = {{C::x_mm, {C::sx_mm, C::sy_mm}}, {C::pitch_deg, {C::pitch_true_deg}}};
+  // Both stand-ins there (one in metres): x_mm is not parsed, not even its bad cell.
+  const TelemetryTable both = parse_telemetry_csv("t_s,x_mm,y_mm,sx_m,sy_mm,pitch_deg\n0,oops,2,0.003,4,5\n", "log.csv", o);
+  EXPECT_FALSE(both.has("x_mm"));
+  EXPECT_TRUE(both.has("y_mm")) << "y_mm has no rule";
+  EXPECT_DOUBLE_EQ((*both.column(C::sx_mm))[0], 3.0);
+  EXPECT_DOUBLE_EQ((*both.column(C::pitch_deg))[0], 5.0) << "pitch_true_deg is not in the header";
+  // One stand-in missing: the column is read.
+  const TelemetryTable one = parse_telemetry_csv("t_s,x_mm,sx_mm\n0,1,3\n", "log.csv", o);
+  ASSERT_TRUE(one.has("x_mm"));
+  EXPECT_DOUBLE_EQ((*one.column(C::x_mm))[0], 1.0);
+}
+
 TEST(Telemetry, LastLineWithoutNewlineIsAcceptedWhenComplete) {
   TelemetryTable t = parse_telemetry_csv("t_s,e_true_mm\n0,1\n0.1,2", "log.csv");
   EXPECT_EQ(t.rows(), 2u);
