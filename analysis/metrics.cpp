@@ -137,6 +137,16 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
   std::vector<uint32_t> list, previous;
   uint32_t previous_k = Membership::kNone;
   const double L = track.length_mm;
+  // Every test below is of s_lap against a region's start, its steady start or its end, so
+  // between two neighbouring such points (and within one lap) the list stays the same: a
+  // sample strictly inside the previous one's cell takes its list without the tests.
+  std::vector<double> edges;
+  for (const TrackRegion& reg : track.regions) {
+    edges.insert(edges.end(), {reg.s_start_mm, reg.s_start_mm + opt.steady_skip_mm, reg.s_end_mm});
+  }
+  std::sort(edges.begin(), edges.end());
+  double cell_lo = 0.0, cell_hi = 0.0;  // empty: no cell yet
+  int cell_lap = 0;
   for (std::size_t i = 0; i < end; ++i) {
     if (run.place[i] != Placement::on_track) {
       m.list_of.push_back(Membership::kNone);
@@ -144,6 +154,15 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
     }
     const int k = run.lap[i];
     const double s_lap = track.closed ? run.s_mm[i] - k * L : run.s_mm[i];
+    if (previous_k != Membership::kNone && k == cell_lap && s_lap > cell_lo && s_lap < cell_hi) {
+      m.list_of.push_back(previous_k);
+      continue;
+    }
+    const auto at_or_above = std::lower_bound(edges.begin(), edges.end(), s_lap);
+    const bool on_edge = at_or_above != edges.end() && *at_or_above == s_lap;
+    cell_lo = on_edge ? s_lap : at_or_above == edges.begin() ? -INFINITY : *(at_or_above - 1);
+    cell_hi = on_edge ? s_lap : at_or_above == edges.end() ? INFINITY : *at_or_above;
+    cell_lap = k;
     list.clear();
     const auto add = [&](std::size_t set) { list.push_back(static_cast<uint32_t>(set)); };
     add(layout.overall());

@@ -165,6 +165,42 @@ TEST_F(RealLogs, RunningOnPastTheEndIsLeftOut) {
   EXPECT_NEAR(*m.primary.overall.max_abs_mm, all.max_abs, 1e-6);
 }
 
+// Each segment's samples are exactly those whose place along their lap its region holds,
+// however the robot wanders back and forth over the regions' edges, lap after lap (the
+// metrics look a sample's sets up once per stretch between edges).
+TEST_F(RealLogs, EverySegmentHoldsExactlyTheSamplesItsRegionHolds) {
+  LogSpec spec;
+  spec.closed = true;
+  spec.dt_s = 0.005;
+  spec.s_of_t = [](double t) { return 850 + 180 * t + 70 * std::sin(3 * t); };
+  spec.t_end_s = 2.3 * kLap / 180;
+  const Track track = square(true);
+  const AlignedRun run = align_telemetry(make_log(spec), track, {}, "robot.csv");
+  const RunMetrics m = compute_run_metrics(run, track, {});
+  ASSERT_EQ(m.status, RunStatus::completed) << m.status_reason;
+  const double L = track.length_mm;
+  const auto held = [&](std::size_t i, const TrackRegion& r) {
+    return run.place[i] == Placement::on_track && std::isfinite(run.e_mm[i]) &&
+           region_holds(r, run.s_mm[i] - run.lap[i] * L, L);
+  };
+  std::size_t checked = 0;
+  for (const SegmentMetrics& seg : m.primary.segments) {
+    const TrackRegion& r = *std::find_if(track.regions.begin(), track.regions.end(),
+                                         [&](const TrackRegion& x) { return x.name == seg.name; });
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < run.t_s.size(); ++i) n += run.lap[i] == seg.lap && held(i, r);
+    EXPECT_EQ(seg.stats.samples, n) << seg.name << " lap " << seg.lap;
+    checked += n;
+  }
+  EXPECT_GT(checked, run.t_s.size() / 4) << "a third of each lap lies in a region";
+  std::size_t straight = 0;
+  for (std::size_t i = 0; i < run.t_s.size(); ++i) {
+    straight += std::any_of(track.regions.begin(), track.regions.end(),
+                            [&](const TrackRegion& r) { return r.kind == RegionKind::straight && held(i, r); });
+  }
+  EXPECT_EQ(m.primary.straight.stats.samples, straight);
+}
+
 TEST_F(RealLogs, ALoopStartedMidwayAndDrivenTwoAndAHalfLapsScoresEachLap) {
   LogSpec spec;
   spec.closed = true;
