@@ -201,17 +201,11 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   const std::size_t R = track.regions.size();
   const double L = track.length_mm;
   std::vector<StatsAccumulator> acc(layout.count());
-  // Per set, the ordinal of the last sample with a value that was in it: an interval is
-  // added where that was the sample just before.
-  std::vector<std::size_t> last(layout.count(), SIZE_MAX);
-  // And the first and last sample index of each set: its members lie between them.
-  std::vector<std::size_t> first_i(layout.count(), SIZE_MAX), last_i(layout.count(), 0);
   std::vector<double> lap_t0(layout.laps, NAN), lap_t1(layout.laps, NAN), lap_s0(layout.laps, INFINITY), lap_s1(layout.laps, -INFINITY);
-  double e_prev = 0.0, t_prev = 0.0;
-  std::size_t ordinal = 0;
-  for (std::size_t i = 0; i < end; ++i) {
-    if (run.place[i] != Placement::on_track || !std::isfinite(e[i])) continue;
-    if (track.closed) {
+  const auto valid = [&](std::size_t i) { return run.place[i] == Placement::on_track && std::isfinite(e[i]); };
+  if (track.closed) {
+    for (std::size_t i = 0; i < end; ++i) {
+      if (!valid(i)) continue;
       const std::size_t l = layout.lap(run.lap[i]) - 1;
       const double s_lap = run.s_mm[i] - run.lap[i] * L;
       if (std::isnan(lap_t0[l])) lap_t0[l] = run.t_s[i];
@@ -219,17 +213,49 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       lap_s0[l] = std::min(lap_s0[l], s_lap);
       lap_s1[l] = std::max(lap_s1[l], s_lap);
     }
-    for (const uint32_t j : member.sets(i)) {
-      acc[j].add_sample(e[i]);
-      if (ordinal > 0 && last[j] == ordinal - 1) acc[j].add_interval(e_prev, e[i], run.t_s[i] - t_prev);
-      last[j] = ordinal;
-      if (first_i[j] == SIZE_MAX) first_i[j] = i;
-      last_i[j] = i;
-    }
-    ++ordinal;
-    e_prev = e[i];
-    t_prev = run.t_s[i];
   }
+  // The samples come in stretches that share one set list (membership_of): each stretch is
+  // added set by set, each set's samples in their order as one sample at a time would (the
+  // sums come out the same to the bit), in a tight loop over neighbouring values. An
+  // interval joins a sample to the one before it with a value when both are in the set:
+  // within a stretch always, at its start when the previous stretch's list had the set.
+  // `last`: per set, the ordinal (among samples with a value) of its last sample so far.
+  std::vector<std::size_t> last(layout.count(), SIZE_MAX);
+  double e_prev = 0.0, t_prev = 0.0;
+  std::size_t ordinal = 0;
+  const auto for_each_stretch = [&](auto&& each) {
+    for (std::size_t i = 0; i < end;) {
+      if (!valid(i)) {
+        ++i;
+        continue;
+      }
+      std::size_t stop = i + 1;
+      while (stop < end && member.list_of[stop] == member.list_of[i]) ++stop;
+      each(i, stop);  // [i, stop): all on the track, some maybe without a value
+      i = stop;
+    }
+  };
+  for_each_stretch([&](std::size_t begin, std::size_t stop) {
+    std::size_t values = 0, last_k = begin;  // begin has a value: values >= 1
+    for (std::size_t k = begin; k < stop; ++k) {
+      if (std::isfinite(e[k])) ++values, last_k = k;
+    }
+    for (const uint32_t j : member.sets(begin)) {
+      StatsAccumulator& a = acc[j];
+      bool joined = ordinal > 0 && last[j] == ordinal - 1;
+      double ep = e_prev, tp = t_prev;
+      for (std::size_t k = begin; k < stop; ++k) {
+        if (!std::isfinite(e[k])) continue;
+        a.add_sample(e[k]);
+        if (joined) a.add_interval(ep, e[k], run.t_s[k] - tp);
+        joined = true, ep = e[k], tp = run.t_s[k];
+      }
+      last[j] = ordinal + values - 1;
+    }
+    ordinal += values;
+    e_prev = e[last_k];
+    t_prev = run.t_s[last_k];
+  });
 
   // Each set's values gathered, in sample order, into one buffer (a segment a set, sized by
   // the counts just taken), for the spread about the mean and the median of |e|: one pass
@@ -239,11 +265,16 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   std::vector<double> scratch;
   reserve_with_huge_pages(scratch, seg_begin.back());
   scratch.resize(seg_begin.back());
-  std::vector<std::size_t> cursor(seg_begin.begin(), seg_begin.end() - 1);
-  for (std::size_t i = 0; i < end; ++i) {
-    if (run.place[i] != Placement::on_track || !std::isfinite(e[i])) continue;
-    for (const uint32_t j : member.sets(i)) scratch[cursor[j]++] = e[i];
-  }
+  std::vector<std::size_t> acc_gathered(layout.count(), 0);
+  for_each_stretch([&](std::size_t begin, std::size_t stop) {
+    for (const uint32_t j : member.sets(begin)) {
+      double* to = scratch.data() + seg_begin[j] + acc_gathered[j];
+      for (std::size_t k = begin; k < stop; ++k) {
+        if (std::isfinite(e[k])) *to++ = e[k];
+      }
+      acc_gathered[j] = static_cast<std::size_t>(to - (scratch.data() + seg_begin[j]));
+    }
+  });
   const auto stats_of = [&](std::size_t j) {
     ErrorStats st = acc[j].result();
     if (st.samples == 0) return st;
