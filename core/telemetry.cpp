@@ -1,6 +1,7 @@
 #include "core/telemetry.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -248,6 +249,26 @@ struct RowsParsed {
   double last_t = -INFINITY;  // the time of its last row
 };
 
+// The end of a field nobody reads: the first ',' or '\n' at or after p, or end. Eight bytes
+// at a time while eight remain (a log's fields are short: one word usually holds the end);
+// in each, a byte equal to the one sought is a zero byte of the word XOR it, and the
+// lowest flag of the classic zero-byte test (x - 0x01..) & ~x & 0x80.. marks the first one
+// exactly (a borrow can only flag bytes above it). Bytes are little-endian in the word.
+inline const char* skip_field(const char* p, const char* end) {
+  constexpr uint64_t kOnes = 0x0101010101010101ull, kHighs = 0x8080808080808080ull;
+  static_assert(std::endian::native == std::endian::little);
+  while (end - p >= 8) {
+    uint64_t w;
+    std::memcpy(&w, p, 8);
+    const uint64_t comma = w ^ (kOnes * ','), newline = w ^ (kOnes * '\n');
+    const uint64_t hits = (((comma - kOnes) & ~comma) | ((newline - kOnes) & ~newline)) & kHighs;
+    if (hits) return p + (std::countr_zero(hits) >> 3);
+    p += 8;
+  }
+  while (p < end && *p != ',' && *p != '\n') ++p;
+  return p;
+}
+
 // The row at p when it is plain numbers separated by commas, as many as the plan's fields,
 // and ends in a newline: its values in row[] (the fields read), and the next line's start.
 // nullptr for anything else, with row[] undefined.
@@ -257,7 +278,7 @@ const char* parse_plain_row(const RowPlan& plan, const char* p, const char* end,
       p = parse_plain_number(p, end, row[f]);
       if (!p) return nullptr;
     } else {
-      while (p < end && *p != ',' && *p != '\n') ++p;  // a column nobody reads: only its end
+      p = skip_field(p, end);  // a column nobody reads: only its end
     }
     if (p == end) return nullptr;  // the text's last line: the general path checks it
     const bool last = f + 1 == plan.n_fields;

@@ -186,6 +186,25 @@ TEST(Telemetry, AColumnIsSkippedOnlyWhenEveryStandInIsInTheHeader) {
   EXPECT_DOUBLE_EQ((*one.column(C::x_mm))[0], 1.0);
 }
 
+// Columns nobody reads are skipped eight bytes at a time: their ends must be found exactly
+// whatever the field's length and where it sits against the end of the text.
+TEST(Telemetry, SkippedFieldsOfEveryLengthEndWhereTheyEnd) {
+  for (int len = 0; len <= 19; ++len) {
+    for (const bool last : {false, true}) {
+      const std::string junk(static_cast<std::size_t>(len), 'x');
+      std::string text = last ? "t_s,e_est_mm,junk\n" : "t_s,junk,e_est_mm\n";
+      for (int row = 0; row < 3; ++row) {
+        const std::string e = std::to_string(row + len) + ".5";
+        text += std::to_string(row) + "," + (last ? e + "," + junk : junk + "," + e) + "\n";
+      }
+      const TelemetryTable t = parse_telemetry_csv(text, "log.csv", TelemetryReadOptions::contract_only());
+      ASSERT_EQ(t.rows(), 3u) << len;
+      EXPECT_DOUBLE_EQ((*t.column("e_est_mm"))[2], 2 + len + 0.5) << len << (last ? " last" : " middle");
+      EXPECT_DOUBLE_EQ((*t.column("t_s"))[2], 2.0) << len;
+    }
+  }
+}
+
 TEST(Telemetry, LastLineWithoutNewlineIsAcceptedWhenComplete) {
   TelemetryTable t = parse_telemetry_csv("t_s,e_true_mm\n0,1\n0.1,2", "log.csv");
   EXPECT_EQ(t.rows(), 2u);
