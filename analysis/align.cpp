@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 
 #include "core/error.hpp"
 #include "core/huge_pages.hpp"
@@ -61,6 +62,22 @@ void count(OutsideCounts& o, Placement p) {
     case Placement::on_track: break;
   }
 }
+
+// Where the projection window is: it follows the last sample on the line (s_prev, at
+// t_prev) once there has been one.
+struct WindowState {
+  bool started = false;
+  double s_prev = 0.0, t_prev = 0.0;
+};
+
+// One sample's alignment (the run's columns hold what follows from it).
+struct SampleAlignment {
+  Placement place;
+  double s, e_pose, heading_err;
+};
+
+// A log this long is aligned in two halves at once (below, a thread costs more than it saves).
+constexpr std::size_t kParallelSamples = 200000;
 
 constexpr TelemetryColumn kAlignedColumns[] = {
     TelemetryColumn::t_s,       TelemetryColumn::e_true_mm,   TelemetryColumn::e_est_mm,       TelemetryColumn::sx_mm,
@@ -161,99 +178,170 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   };
   const bool took_t = take(c.t, run.t_s), took_pitch = take(c.pitch, run.pitch_deg);
   const std::vector<double>& t_in = took_t ? run.t_s : t;
-  if (!took_t) reserve_with_huge_pages(run.t_s, n);
-  reserve_with_huge_pages(run.place, n);
-  reserve_with_huge_pages(run.s_mm, n);
-  reserve_with_huge_pages(run.lap, n);
-  reserve_with_huge_pages(run.e_mm, n);
-  if (!run.other_channel.empty()) reserve_with_huge_pages(run.e_other_mm, n);
-  if (c.heading) reserve_with_huge_pages(run.heading_err_rad, n);
-  if (c.pitch && !took_pitch) reserve_with_huge_pages(run.pitch_deg, n);
-  if (c.lost) reserve_with_huge_pages(run.lost_flag, n);
-  if (has_pose) reserve_with_huge_pages(run.pose_mm, n);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double L = track.length_mm;
-  double s_prev = 0.0, t_prev = t_in[first], path_mm = 0.0;
-  bool started = false, have_last = false;
-  Vec2 last_pose;
-  for (std::size_t i = first; i < last; ++i) {
-    Placement place = Placement::on_track;
-    double s = s_prev, e_pose = nan, heading_err = nan;
-    if (has_pose) {
-      const Vec2 q{(*c.x)[i], (*c.y)[i]};
-      if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) {
-        place = Placement::no_position;
-      } else {
-        if (have_last) path_mm += norm(q - last_pose);
-        last_pose = q, have_last = true;
-        TrackProjection pr;
-        if (!started) {
-          // The first pose: anywhere on a loop, or in a log trimmed to start later; on an
-          // open track, near its start.
-          if (!track.closed && first == 0) {
-            const double from_start = norm(q - track.start.position);
-            if (from_start > opt.start_distance_mm) {
-              refuse(source, format("the log starts %.0f mm from the start of track '%s' (at most %.0f: "
-                                    "--start-distance-mm): is this the right track, or its start?",
-                                    from_start, track.name.c_str(), opt.start_distance_mm));
-            }
-            pr = project_to_track_near(track, q, 0.0, 2.0 * opt.start_distance_mm);
-          } else {
-            pr = project_to_track(track, q);
-          }
-        } else {
-          const double dt = std::max(0.0, t_in[i] - t_prev);
-          pr = project_to_track_near(track, q, s_prev - opt.window_back_mm, s_prev + opt.window_ahead_mm + opt.max_speed_mm_s * dt);
-        }
-        if (pr.beyond_end_mm < 0.0) {
-          place = Placement::before_start;
-        } else if (pr.beyond_end_mm > 0.0) {
-          place = Placement::after_end;
-        } else if (pr.distance_mm > opt.gate_distance_mm) {
-          place = Placement::off_line;
-        } else {
-          const double tangent = pr.heading_rad;
-          if (c.heading) {
-            heading_err = wrap_angle_rad((*c.heading)[i] - tangent);
-            if (!std::isfinite(heading_err)) {
-              heading_err = nan;
-            } else if (std::abs(heading_err) > deg_to_rad(opt.gate_heading_deg)) {
-              place = Placement::against_heading;
-            }
-          }
-        }
-        if (place == Placement::on_track) {
-          s = pr.s_mm;
-          e_pose = pr.lateral_mm;
-          s_prev = s;  // the window follows the robot both ways: one that backs up is measured where it is
-          t_prev = t_in[i];
-          started = true;
-        }
-      }
-    } else {
+
+  // One sample from the window the samples before it left (WindowState).
+  const auto align_one = [&](std::size_t i, WindowState& w) {
+    SampleAlignment a{Placement::on_track, w.s_prev, nan, nan};
+    if (!has_pose) {
       const double odom = (*c.s_odom)[i];
       if (!std::isfinite(odom)) {
-        place = Placement::no_position;
+        a.place = Placement::no_position;
       } else {
-        s = odom + opt.sensor_lead_mm;
-        if (!track.closed && s < 0.0) place = Placement::before_start;
-        if (!track.closed && s > L) place = Placement::after_end;
+        a.s = odom + opt.sensor_lead_mm;
+        if (!track.closed && a.s < 0.0) a.place = Placement::before_start;
+        if (!track.closed && a.s > L) a.place = Placement::after_end;
+      }
+      return a;
+    }
+    const Vec2 q{(*c.x)[i], (*c.y)[i]};
+    if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) {
+      a.place = Placement::no_position;
+      return a;
+    }
+    TrackProjection pr;
+    if (!w.started) {
+      // The first pose: anywhere on a loop, or in a log trimmed to start later; on an
+      // open track, near its start.
+      if (!track.closed && first == 0) {
+        const double from_start = norm(q - track.start.position);
+        if (from_start > opt.start_distance_mm) {
+          refuse(source, format("the log starts %.0f mm from the start of track '%s' (at most %.0f: "
+                                "--start-distance-mm): is this the right track, or its start?",
+                                from_start, track.name.c_str(), opt.start_distance_mm));
+        }
+        pr = project_to_track_near(track, q, 0.0, 2.0 * opt.start_distance_mm);
+      } else {
+        pr = project_to_track(track, q);
+      }
+    } else {
+      const double dt = std::max(0.0, t_in[i] - w.t_prev);
+      pr = project_to_track_near(track, q, w.s_prev - opt.window_back_mm, w.s_prev + opt.window_ahead_mm + opt.max_speed_mm_s * dt);
+    }
+    if (pr.beyond_end_mm < 0.0) {
+      a.place = Placement::before_start;
+    } else if (pr.beyond_end_mm > 0.0) {
+      a.place = Placement::after_end;
+    } else if (pr.distance_mm > opt.gate_distance_mm) {
+      a.place = Placement::off_line;
+    } else if (c.heading) {
+      a.heading_err = wrap_angle_rad((*c.heading)[i] - pr.heading_rad);
+      if (!std::isfinite(a.heading_err)) {
+        a.heading_err = nan;
+      } else if (std::abs(a.heading_err) > deg_to_rad(opt.gate_heading_deg)) {
+        a.place = Placement::against_heading;
       }
     }
-    count(run.outside, place);
-    const bool on = place == Placement::on_track;
-    const double truth = has_pose ? e_pose : (c.e_true ? (*c.e_true)[i] : nan);
+    if (a.place == Placement::on_track) {
+      a.s = pr.s_mm;
+      a.e_pose = pr.lateral_mm;
+      // The window follows the robot both ways: one that backs up is measured where it is.
+      w = {true, a.s, t_in[i]};
+    }
+    return a;
+  };
+
+  // The run's columns, sized once and written by index (two threads write halves of them).
+  const std::size_t split = opt.two_halves && has_pose && n >= kParallelSamples ? n / 2 : n;
+  const auto sized = [&](auto& v, bool wanted) {
+    if (!wanted) return;
+    if (split == n) reserve_with_huge_pages(v, n);
+    else v.reserve(n);  // populated below, a half on each core
+  };
+  sized(run.t_s, !took_t);
+  sized(run.place, true);
+  sized(run.s_mm, true);
+  sized(run.lap, true);
+  sized(run.e_mm, true);
+  sized(run.e_other_mm, !run.other_channel.empty());
+  sized(run.heading_err_rad, c.heading != nullptr);
+  sized(run.pitch_deg, c.pitch && !took_pitch);
+  sized(run.lost_flag, c.lost != nullptr);
+  sized(run.pose_mm, has_pose);
+  const auto for_each_column = [&](auto&& f) {
+    f(run.t_s), f(run.place), f(run.s_mm), f(run.lap), f(run.e_mm), f(run.e_other_mm), f(run.heading_err_rad),
+        f(run.pitch_deg), f(run.lost_flag), f(run.pose_mm);
+  };
+  if (split < n) {
+    // The fresh pages populated by both cores at once, each the half it will write.
+    const auto populate = [&](std::size_t from, std::size_t to) {
+      for_each_column([&](auto& v) {
+        if (v.capacity() >= n) advise_huge_pages(v.data() + from, (to - from) * sizeof(*v.data()));
+      });
+    };
+    std::future<void> upper = std::async(std::launch::async, populate, split, n);
+    populate(0, split);
+    upper.get();
+  }
+  for_each_column([&](auto& v) {
+    if (v.capacity() >= n) v.resize(n);
+  });
+  const auto write = [&](std::size_t i, const SampleAlignment& a) {
+    const std::size_t k = i - first;
+    const bool on = a.place == Placement::on_track;
+    const double truth = has_pose ? a.e_pose : (c.e_true ? (*c.e_true)[i] : nan);
     const double est = c.e_est ? (*c.e_est)[i] : nan;
-    if (!took_t) run.t_s.push_back(t[i]);
-    run.place.push_back(place);
-    run.s_mm.push_back(s);
-    run.lap.push_back(track.closed && L > 0.0 ? static_cast<int>(std::floor(s / L)) : 0);
-    run.e_mm.push_back(on ? (use_truth ? truth : est) : nan);
-    if (!run.other_channel.empty()) run.e_other_mm.push_back(on ? (use_truth ? est : truth) : nan);
-    if (c.heading) run.heading_err_rad.push_back(on ? heading_err : nan);
-    if (c.pitch && !took_pitch) run.pitch_deg.push_back((*c.pitch)[i]);
-    if (c.lost) run.lost_flag.push_back((*c.lost)[i] != 0.0 && std::isfinite((*c.lost)[i]));
-    if (has_pose) run.pose_mm.push_back({(*c.x)[i], (*c.y)[i]});
+    if (!took_t) run.t_s[k] = t[i];
+    run.place[k] = a.place;
+    run.s_mm[k] = a.s;
+    run.lap[k] = track.closed && L > 0.0 ? static_cast<int>(std::floor(a.s / L)) : 0;
+    run.e_mm[k] = on ? (use_truth ? truth : est) : nan;
+    if (!run.other_channel.empty()) run.e_other_mm[k] = on ? (use_truth ? est : truth) : nan;
+    if (c.heading) run.heading_err_rad[k] = on ? a.heading_err : nan;
+    if (c.pitch && !took_pitch) run.pitch_deg[k] = (*c.pitch)[i];
+    if (c.lost) run.lost_flag[k] = (*c.lost)[i] != 0.0 && std::isfinite((*c.lost)[i]);
+    if (has_pose) run.pose_mm[k] = {(*c.x)[i], (*c.y)[i]};
+  };
+  const auto align_span = [&](std::size_t from, std::size_t to, WindowState w) {
+    for (std::size_t i = from; i < to; ++i) write(i, align_one(i, w));
+    return w;
+  };
+  const WindowState at_start{false, 0.0, t_in[first]};
+  if (split == n) {
+    align_span(first, last, at_start);
+  } else {
+    // Two halves at once. The second starts from a guess: its first pose's place on the
+    // whole track, as if the robot had just been there. Once the first half is done, its
+    // true window is carried on into the second until both put a sample on the line at the
+    // very same s: from there on both see the same window, so the guess's samples after it
+    // are exactly what one pass would give. (A guess that never meets, e.g. on the wrong leg
+    // at a crossing or a lap off on a loop, is redone to the end: one pass, no faster.)
+    const std::size_t mid = first + split;
+    WindowState guess{true, 0.0, t_in[mid]};
+    for (std::size_t i = mid; i < last; ++i) {
+      const Vec2 q{(*c.x)[i], (*c.y)[i]};
+      if (std::isfinite(q.x_mm) && std::isfinite(q.y_mm)) {
+        guess = {true, project_to_track(track, q).s_mm, t_in[i]};
+        break;
+      }
+    }
+    std::future<WindowState> second = std::async(std::launch::async, align_span, mid, last, guess);
+    WindowState w = align_span(first, mid, at_start);
+    second.get();
+    for (std::size_t i = mid; i < last; ++i) {
+      const std::size_t k = i - first;
+      const bool guessed_on = run.place[k] == Placement::on_track;
+      const double guessed_s = run.s_mm[k];
+      const SampleAlignment a = align_one(i, w);
+      write(i, a);
+      if (guessed_on && a.place == Placement::on_track && a.s == guessed_s) break;
+    }
+  }
+  for (const Placement p : run.place) count(run.outside, p);
+  // How far the pose moves (for the metres check below): the sum only grows, so it can
+  // stop once it is long enough.
+  double path_mm = 0.0;
+  if (has_pose) {
+    const double enough_mm = 0.02 * L;
+    bool have_last = false;
+    Vec2 last_pose;
+    for (const Vec2& q : run.pose_mm) {
+      if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) continue;
+      if (have_last) path_mm += norm(q - last_pose);
+      last_pose = q, have_last = true;
+      if (path_mm >= enough_mm) break;
+    }
   }
 
   const OutsideCounts& out = run.outside;

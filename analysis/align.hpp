@@ -34,6 +34,10 @@ struct AlignOptions {
   double start_distance_mm = 100.0;  // open track: the log's first pose at most this far from its start
   double t_start_s = -std::numeric_limits<double>::infinity();  // samples outside [t_start, t_end] are left out
   double t_end_s = std::numeric_limits<double>::infinity();
+  // A long pose log is aligned in two halves on two threads, with the same result to the bit
+  // as one pass (align.cpp); false: one pass (the tests compare the two). Not a gate: not
+  // written into metrics.json.
+  bool two_halves = true;
 };
 
 // Where a sample is, relative to the line.

@@ -4,6 +4,7 @@
 // analytically), and every figure is checked against what the test knows it put in, not
 // against the library's projection.
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -199,6 +200,52 @@ TEST_F(RealLogs, EverySegmentHoldsExactlyTheSamplesItsRegionHolds) {
                             [&](const TrackRegion& r) { return r.kind == RegionKind::straight && held(i, r); });
   }
   EXPECT_EQ(m.primary.straight.stats.samples, straight);
+}
+
+// A long pose log is aligned in two halves at once, the second from a guess carried until
+// it meets the first's window: the result must be that of one pass to the bit, also where
+// the guess lands in a gap, off the line, on a robot backing up, or a lap off on a loop.
+TEST_F(RealLogs, TwoHalvesAlignALongLogExactlyAsOnePass) {
+  const auto same = [](const auto& a, const auto& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
+  };
+  struct Case {
+    const char* name;
+    bool closed;
+    double laps;
+  };
+  for (const Case& k : {Case{"open", false, 1.0}, Case{"loop", true, 3.2}}) {
+    LogSpec spec;
+    spec.closed = k.closed;
+    spec.dt_s = 0.0001;  // a quarter of a million samples and more
+    const double v = 150;
+    spec.t_end_s = k.laps * kLap / v;
+    spec.s_of_t = [v](double t) { return v * t - 25 * std::sin(2 * t) * std::sin(2 * t); };  // backs up now and then
+    TelemetryTable log = make_log(spec);
+    const std::size_t n = log.rows(), mid = n / 2;
+    ASSERT_GT(n, 200000u);
+    // Around the middle: a gap, then a stretch far off the line.
+    for (std::size_t i = mid - 40; i < mid + 40; ++i) log.columns[1][i] = log.columns[2][i] = NAN;
+    for (std::size_t i = mid + 40; i < mid + 900; ++i) log.columns[1][i] += 400;
+    AlignOptions one = {};
+    one.two_halves = false;
+    const Track track = square(k.closed);
+    const AlignedRun a = align_telemetry(log, track, {}, "robot.csv");
+    const AlignedRun b = align_telemetry(log, track, one, "robot.csv");
+    EXPECT_TRUE(same(a.place, b.place)) << k.name;
+    EXPECT_TRUE(same(a.s_mm, b.s_mm)) << k.name;
+    EXPECT_TRUE(same(a.lap, b.lap)) << k.name;
+    EXPECT_TRUE(same(a.e_mm, b.e_mm)) << k.name;
+    EXPECT_TRUE(same(a.heading_err_rad, b.heading_err_rad)) << k.name;
+    EXPECT_TRUE(same(a.pose_mm, b.pose_mm)) << k.name;
+    EXPECT_TRUE(same(a.t_s, b.t_s)) << k.name;
+    EXPECT_EQ(a.outside.off_line, b.outside.off_line) << k.name;
+    EXPECT_EQ(a.outside.no_position, b.outside.no_position) << k.name;
+    EXPECT_GT(b.outside.off_line, 500u) << k.name << ": the excursion is off the line";
+    if (k.closed) {
+      EXPECT_EQ(b.lap.back(), 3) << "four laps started";
+    }
+  }
 }
 
 TEST_F(RealLogs, ALoopStartedMidwayAndDrivenTwoAndAHalfLapsScoresEachLap) {
