@@ -297,6 +297,24 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     for (std::size_t i = from; i < to; ++i) write(i, align_one(i, w));
     return w;
   };
+  // On a loop the guess must be in the right lap too: the laps driven up to sample g (one
+  // with a pose), counted from every kLapStride-th pose projected on the whole loop and
+  // unwrapped, from the first pose's lap 0 (the robot moves much less than half a lap
+  // between two of them; where it does not, the guess is a lap off and is redone).
+  const auto laps_at = [&](std::size_t g) {
+    constexpr std::size_t kLapStride = 256;
+    double unwrapped = NAN, last_s = 0.0;
+    const auto visit = [&](std::size_t i) {
+      const Vec2 q{(*c.x)[i], (*c.y)[i]};
+      if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) return;
+      const double s_lap = project_to_track(track, q).s_mm;
+      unwrapped = std::isnan(unwrapped) ? s_lap : unwrapped + std::remainder(s_lap - last_s, L);
+      last_s = s_lap;
+    };
+    for (std::size_t i = first; i < g; i += kLapStride) visit(i);
+    visit(g);
+    return std::round((unwrapped - last_s) / L);
+  };
   const WindowState at_start{false, 0.0, t_in[first]};
   if (split == n) {
     align_span(first, last, at_start);
@@ -306,13 +324,13 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     // true window is carried on into the second until both put a sample on the line at the
     // very same s: from there on both see the same window, so the guess's samples after it
     // are exactly what one pass would give. (A guess that never meets, e.g. on the wrong leg
-    // at a crossing or a lap off on a loop, is redone to the end: one pass, no faster.)
+    // at a crossing or a lap off, is redone to the end: one pass, no faster.)
     const std::size_t mid = first + split;
     WindowState guess{true, 0.0, t_in[mid]};
     for (std::size_t i = mid; i < last; ++i) {
       const Vec2 q{(*c.x)[i], (*c.y)[i]};
       if (std::isfinite(q.x_mm) && std::isfinite(q.y_mm)) {
-        guess = {true, project_to_track(track, q).s_mm, t_in[i]};
+        guess = {true, project_to_track(track, q).s_mm + (track.closed ? L * laps_at(i) : 0.0), t_in[i]};
         break;
       }
     }
@@ -325,6 +343,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
       const double guessed_s = run.s_mm[k];
       const SampleAlignment a = align_one(i, w);
       write(i, a);
+      ++run.redone_samples;
       if (guessed_on && a.place == Placement::on_track && a.s == guessed_s) break;
     }
   }

@@ -62,6 +62,9 @@ struct AlignedRun {
   std::vector<unsigned char> lost_flag;  // the robot's own line_lost flag, when logged
   std::size_t total_samples = 0;      // rows in the log
   std::size_t trimmed_samples = 0;    // rows outside [t_start, t_end]
+  // Aligned in two halves: the second half's samples the first redid before the two met
+  // (align.cpp; the whole half where the guess never met). Diagnostics, in no output.
+  std::size_t redone_samples = 0;
   OutsideCounts outside;
   bool closed = false;
   double lap_length_mm = 0.0;

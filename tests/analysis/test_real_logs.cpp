@@ -242,6 +242,11 @@ TEST_F(RealLogs, TwoHalvesAlignALongLogExactlyAsOnePass) {
     EXPECT_EQ(a.outside.off_line, b.outside.off_line) << k.name;
     EXPECT_EQ(a.outside.no_position, b.outside.no_position) << k.name;
     EXPECT_GT(b.outside.off_line, 500u) << k.name << ": the excursion is off the line";
+    // And it was worth it: the guess (in the right lap on the loop) met the first half's
+    // window just past the excursion, not at the end.
+    EXPECT_EQ(b.redone_samples, 0u);
+    EXPECT_GT(a.redone_samples, 0u) << k.name;
+    EXPECT_LT(a.redone_samples, 5000u) << k.name;
     if (k.closed) {
       EXPECT_EQ(b.lap.back(), 3) << "four laps started";
     }
