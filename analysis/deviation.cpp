@@ -1,8 +1,12 @@
 #include "analysis/deviation.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <future>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -120,27 +124,88 @@ void write_deviation_csv(const std::string& path, const AlignedRun& run, const T
   AtomicFileWriter file(path);
   file.append(kHeader);
   const std::size_t n = run.t_s.size();
-  // A long log's second half is formatted on a thread of its own while the first is written
-  // (rows are independent); a short one is done before a thread would start. The future
-  // joins in its destructor, also if the first half throws.
   constexpr std::size_t kThreadRows = 100000;
-  const std::size_t mid = n >= kThreadRows ? n / 2 : n;
-  std::future<std::string> second;
-  if (mid < n) {
-    second = std::async(std::launch::async, [&] {
-      std::string tail;
-      tail.reserve((n - mid) * kRowBytes);
-      deviation_rows(run, track, mid, n, tail, [](std::string&) {});
-      return tail;
+  if (n < kThreadRows) {  // a short log is done before a thread would start
+    std::string piece;
+    deviation_rows(run, track, 0, n, piece, [&](std::string& p) {
+      file.append(p);
+      p.clear();
     });
+    file.commit();
+    return;
   }
-  std::string piece;
-  piece.reserve((std::size_t{1} << 20) + 4096);
-  deviation_rows(run, track, 0, mid, piece, [&](std::string& p) {
-    file.append(p);
-    p.clear();
+  // A long log in chunks that both cores format, each taking the next, into a few slots
+  // that this thread writes in order and hands back: the cores stay busy to the end (two
+  // fixed halves left one waiting for the other), and the text in memory is a few chunks,
+  // reused, not half the file in fresh pages. A chunk is claimed only while its slot is
+  // free (its chunk kSlots before is written), so the writer never waits on itself.
+  constexpr std::size_t kChunkRows = 16384, kSlots = 4;  // ~1.2 MB of text a chunk
+  const std::size_t chunks = (n + kChunkRows - 1) / kChunkRows;
+  struct Slot {
+    std::string text;
+    bool ready = false;
+  };
+  std::array<Slot, kSlots> slots;
+  std::mutex mu;
+  std::condition_variable changed;
+  std::size_t next = 0, written = 0;  // guarded by mu
+  const auto format_chunk = [&](std::size_t k) {
+    Slot& slot = slots[k % kSlots];
+    slot.text.clear();
+    deviation_rows(run, track, k * kChunkRows, std::min(n, (k + 1) * kChunkRows), slot.text, [](std::string&) {});
+    {
+      const std::lock_guard<std::mutex> lock(mu);
+      slot.ready = true;
+    }
+    changed.notify_all();
+  };
+  const auto claimable = [&] { return next < chunks && next < written + kSlots; };
+  // The helper formats chunks until none is left; the future joins in its destructor, also
+  // if this thread throws (a chunk it is formatting then has nobody waiting on it).
+  std::future<void> helper = std::async(std::launch::async, [&] {
+    for (;;) {
+      std::unique_lock<std::mutex> lock(mu);
+      changed.wait(lock, [&] { return claimable() || next >= chunks; });
+      if (next >= chunks) return;
+      const std::size_t k = next++;
+      lock.unlock();
+      format_chunk(k);
+    }
   });
-  if (second.valid()) file.append(second.get());
+  // Should this thread throw (a full disk, say), the helper is told nothing is left before
+  // the future's destructor waits for it (declared after it: it runs first).
+  struct StopHelper {
+    std::mutex& mu;
+    std::condition_variable& changed;
+    std::size_t& next;
+    std::size_t chunks;
+    ~StopHelper() {
+      {
+        const std::lock_guard<std::mutex> lock(mu);
+        next = chunks;
+      }
+      changed.notify_all();
+    }
+  } stop{mu, changed, next, chunks};
+  while (written < chunks) {
+    std::unique_lock<std::mutex> lock(mu);
+    Slot& due = slots[written % kSlots];
+    if (!due.ready && claimable()) {  // nothing to write yet: format one too
+      const std::size_t k = next++;
+      lock.unlock();
+      format_chunk(k);
+      continue;
+    }
+    changed.wait(lock, [&] { return due.ready; });
+    lock.unlock();
+    file.append(due.text);
+    lock.lock();
+    due.ready = false;
+    ++written;
+    lock.unlock();
+    changed.notify_all();
+  }
+  helper.get();
   file.commit();
 }
 

@@ -488,5 +488,28 @@ TEST_F(RealLogs, DeviationCsvHasOneRowPerScoredSampleWithItsLapAndRegion) {
   EXPECT_NE(csv.find(",corner 1\n"), std::string::npos);
 }
 
+// A long run's deviation.csv is formatted in chunks by both cores and written in order:
+// the file must be the one pass's text byte for byte, whatever the chunks' boundaries
+// (here the last chunk is a part one) and with samples off the line between them.
+TEST_F(RealLogs, ALongDeviationCsvWrittenInChunksIsTheOnePassText) {
+  LogSpec spec;
+  spec.closed = true;
+  spec.dt_s = 0.0002;
+  spec.s_of_t = [](double t) { return 200 * t; };
+  spec.t_end_s = 1.3 * kLap / 200;  // ~24,000 rows a lap: chunks of 16,384 end mid-lap
+  TelemetryTable log = make_log(spec);
+  for (std::size_t i = 30000; i < 30500; ++i) log.columns[1][i] += 400;  // off the line, left out
+  const Track loop = square(true);
+  const AlignedRun a = align_telemetry(log, loop, {}, "robot.csv");
+  ASSERT_GT(a.t_s.size(), 100000u) << "long enough for the chunked writer";
+  const std::string file = dir.file("deviation.csv");
+  write_deviation_csv(file, a, loop);
+  const std::string written = test::slurp(file);
+  const std::string one_pass = deviation_csv(a, loop);
+  EXPECT_EQ(written.size(), one_pass.size());
+  EXPECT_TRUE(written == one_pass);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(written.begin(), written.end(), '\n')), a.t_s.size() + 1 - a.outside.off_line);
+}
+
 }  // namespace
 }  // namespace magnav
