@@ -432,13 +432,7 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
     other = std::async(std::launch::async, channel, std::cref(run.e_other_mm), std::cref(run.other_channel));
   }
   r.primary = channel(run.e_mm, run.channel);
-  if (other.valid()) {
-    r.other = other.get();
-  } else if (!run.other_channel.empty()) {
-    r.other = channel(run.e_other_mm, run.other_channel);
-  }
-  for (const LapMetrics& lap : r.primary.laps) r.laps_completed += lap.complete;
-
+  // The pitch and heading figures meanwhile, on this thread (the other may still be busy).
   if (!run.pitch_deg.empty() && end > 0) {
     double sum = 0, sq = 0, mx = 0;
     std::size_t k = 0;
@@ -473,6 +467,12 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
     }
     r.heading = h;
   }
+  if (other.valid()) {
+    r.other = other.get();
+  } else if (!run.other_channel.empty()) {
+    r.other = channel(run.e_other_mm, run.other_channel);
+  }
+  for (const LapMetrics& lap : r.primary.laps) r.laps_completed += lap.complete;
   return r;
 }
 
