@@ -257,36 +257,34 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
     t_prev = run.t_s[last_k];
   });
 
-  // Each set's values gathered, in sample order, into one buffer (a segment a set, sized by
-  // the counts just taken), for the spread about the mean and the median of |e|: one pass
-  // over the samples for all sets, not one per set.
-  std::vector<std::size_t> seg_begin(layout.count() + 1, 0);
-  for (std::size_t j = 0; j < layout.count(); ++j) seg_begin[j + 1] = seg_begin[j] + acc[j].samples();
+  // For the spread about the mean and the median of |e|, each set's values are gathered, in
+  // sample order, from the stretches whose list has the set (a few hundred stretches: the
+  // lookup is nothing beside the values), into one buffer reused set after set: the size
+  // of the largest set (the whole run), not of all the sets' values together (4-5 times as
+  // many, each page of them fresh).
+  std::vector<std::pair<std::size_t, std::size_t>> stretches;
+  for_each_stretch([&](std::size_t begin, std::size_t stop) { stretches.emplace_back(begin, stop); });
   std::vector<double> scratch;
-  reserve_with_huge_pages(scratch, seg_begin.back());
-  scratch.resize(seg_begin.back());
-  std::vector<std::size_t> acc_gathered(layout.count(), 0);
-  for_each_stretch([&](std::size_t begin, std::size_t stop) {
-    for (const uint32_t j : member.sets(begin)) {
-      double* to = scratch.data() + seg_begin[j] + acc_gathered[j];
-      for (std::size_t k = begin; k < stop; ++k) {
-        if (std::isfinite(e[k])) *to++ = e[k];
-      }
-      acc_gathered[j] = static_cast<std::size_t>(to - (scratch.data() + seg_begin[j]));
-    }
-  });
+  reserve_with_huge_pages(scratch, acc[layout.overall()].samples());
   const auto stats_of = [&](std::size_t j) {
     ErrorStats st = acc[j].result();
     if (st.samples == 0) return st;
+    scratch.clear();
+    for (const auto& [begin, stop] : stretches) {
+      const std::span<const uint32_t> sets = member.sets(begin);
+      if (std::find(sets.begin(), sets.end(), static_cast<uint32_t>(j)) == sets.end()) continue;
+      for (std::size_t k = begin; k < stop; ++k) {
+        if (std::isfinite(e[k])) scratch.push_back(e[k]);
+      }
+    }
     const double mean = acc[j].sample_mean();
-    const std::span<double> values(scratch.data() + seg_begin[j], seg_begin[j + 1] - seg_begin[j]);
     double sq = 0.0;
-    for (double& v : values) {
+    for (double& v : scratch) {
       sq += (v - mean) * (v - mean);
       v = std::abs(v);
     }
     st.std_mm = std::sqrt(sq / static_cast<double>(st.samples));
-    st.median_abs_mm = median_in_place(values);
+    st.median_abs_mm = median_in_place(scratch);
     return st;
   };
 
