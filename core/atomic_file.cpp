@@ -76,6 +76,20 @@ void AtomicFileWriter::commit() {
     ::unlink(tmp_.c_str());
     fail(path_, "write", err);
   }
+  // A file already there is exchanged with the new one, then removed under the temporary
+  // name: for a reader the same atomic swap as rename(2), but ext4 takes a rename over an
+  // existing file as its cue to flush the new file's data at once (auto_da_alloc), which
+  // cost a re-run into the same folder 40-80 ms for a 44 MB deviation.csv here; after an
+  // exchange the data is written back on the kernel's usual schedule, as for a new file.
+  // (Like every output here, unsynced: atomic for readers and for a process that dies, not
+  // promised through a power cut; ext4's flush only narrowed that window for replacements.)
+  // Anything else (no file there, a folder, a filesystem without exchange): rename(2).
+  struct stat there {};
+  if (::lstat(path_.c_str(), &there) == 0 && S_ISREG(there.st_mode) &&
+      ::renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, path_.c_str(), RENAME_EXCHANGE) == 0) {
+    ::unlink(tmp_.c_str());  // the old file, now under the temporary name
+    return;
+  }
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     int err = errno;
     ::unlink(tmp_.c_str());

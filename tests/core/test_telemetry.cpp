@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/geometry.hpp"
@@ -365,6 +367,43 @@ TEST(AtomicFileWriter, PiecesAppearOnlyOnCommitAndAnAbandonedWriteLeavesNothing)
   std::size_t files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir.file("out"))) files += e.is_regular_file();
   EXPECT_EQ(files, 1u) << "no temporary left behind";
+}
+
+// Replacing a file (exchanged with it, then the old one removed) leaves the new contents
+// and nothing else; a folder in the way is refused, untouched, with the path named.
+TEST(AtomicFileWriter, ReplacingAFileLeavesOnlyTheNewOneAndAFolderInTheWayIsRefused) {
+  test::TempDir dir;
+  const std::string path = dir.file("out/d.csv");
+  write_file_atomically(path, "old\n");
+  const auto inode = [&] {
+    struct stat st {};
+    ::stat(path.c_str(), &st);
+    return st.st_ino;
+  };
+  const auto before = inode();
+  {
+    AtomicFileWriter w(path);
+    w.append("new,");
+    w.append("contents\n");
+    EXPECT_EQ(test::slurp(path), "old\n") << "until the commit";
+    w.commit();
+  }
+  EXPECT_EQ(test::slurp(path), "new,contents\n");
+  EXPECT_NE(inode(), before) << "a new file, not the old one rewritten";
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.file("out"))) files += e.exists() ? 1 : 0;
+  EXPECT_EQ(files, 1u) << "the old file is gone, no temporary left";
+  std::filesystem::create_directories(dir.file("out/table"));
+  try {
+    write_file_atomically(dir.file("out/table"), "x");
+    FAIL() << "a folder was replaced";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("out/table: cannot rename into place"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::is_directory(dir.file("out/table")));
+  files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.file("out"))) files += e.exists() ? 1 : 0;
+  EXPECT_EQ(files, 2u) << "d.csv and the folder: no temporary left";
 }
 
 }  // namespace
