@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <atomic>
 #include <future>
 
 #include "core/error.hpp"
@@ -76,7 +77,7 @@ struct SampleAlignment {
   double s, e_pose, heading_err;
 };
 
-// A log this long is aligned in two halves at once (below, a thread costs more than it saves).
+// A log this long is aligned on two threads (below, a thread costs more than it saves).
 constexpr std::size_t kParallelSamples = 200000;
 
 constexpr TelemetryColumn kAlignedColumns[] = {
@@ -243,7 +244,8 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   };
 
   // The run's columns, sized once and written by index (two threads write halves of them).
-  const std::size_t split = opt.two_halves && has_pose && n >= kParallelSamples ? n / 2 : n;
+  const bool chunked = opt.chunk_samples > 0 && has_pose && n >= kParallelSamples && n >= 2 * opt.chunk_samples;
+  const std::size_t split = chunked ? n / 2 : n;  // where the two cores' halves of the sizing meet
   const auto sized = [&](auto& v, bool wanted) {
     if (!wanted) return;
     if (split == n) reserve_with_huge_pages(v, n);
@@ -297,54 +299,84 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     for (std::size_t i = from; i < to; ++i) write(i, align_one(i, w));
     return w;
   };
-  // On a loop the guess must be in the right lap too: the laps driven up to sample g (one
-  // with a pose), counted from every kLapStride-th pose projected on the whole loop and
-  // unwrapped, from the first pose's lap 0 (the robot moves much less than half a lap
-  // between two of them; where it does not, the guess is a lap off and is redone).
-  const auto laps_at = [&](std::size_t g) {
-    constexpr std::size_t kLapStride = 256;
-    double unwrapped = NAN, last_s = 0.0;
-    const auto visit = [&](std::size_t i) {
-      const Vec2 q{(*c.x)[i], (*c.y)[i]};
-      if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) return;
-      const double s_lap = project_to_track(track, q).s_mm;
-      unwrapped = std::isnan(unwrapped) ? s_lap : unwrapped + std::remainder(s_lap - last_s, L);
-      last_s = s_lap;
-    };
-    for (std::size_t i = first; i < g; i += kLapStride) visit(i);
-    visit(g);
-    return std::round((unwrapped - last_s) / L);
-  };
   const WindowState at_start{false, 0.0, t_in[first]};
   if (split == n) {
     align_span(first, last, at_start);
   } else {
-    // Two halves at once. The second starts from a guess: its first pose's place on the
-    // whole track, as if the robot had just been there. Once the first half is done, its
-    // true window is carried on into the second until both put a sample on the line at the
-    // very same s: from there on both see the same window, so the guess's samples after it
-    // are exactly what one pass would give. (A guess that never meets, e.g. on the wrong leg
-    // at a crossing or a lap off, is redone to the end: one pass, no faster.)
-    const std::size_t mid = first + split;
-    WindowState guess{true, 0.0, t_in[mid]};
-    for (std::size_t i = mid; i < last; ++i) {
-      const Vec2 q{(*c.x)[i], (*c.y)[i]};
-      if (std::isfinite(q.x_mm) && std::isfinite(q.y_mm)) {
-        guess = {true, project_to_track(track, q).s_mm + (track.closed ? L * laps_at(i) : 0.0), t_in[i]};
-        break;
+    // In chunks on both cores, each taking the next (neither waits long on the other).
+    // The first chunk starts from the log's start; every other from a guess: its first
+    // pose's place on the whole track (on a loop, in the lap reached), as if the robot had
+    // just been there. Then, chunk after chunk, the true window at a chunk's end is carried
+    // on into the next until both put a sample on the line at the very same s: from there
+    // on both see the same window, so the guess's samples after it, and the window it ends
+    // with, are exactly what one pass gives. (A guess that never meets, e.g. on the wrong
+    // leg at a crossing or a lap off, is redone to its end: no faster there.)
+    const std::size_t chunks = n / opt.chunk_samples;  // >= 2
+    const auto chunk_begin = [&](std::size_t k) { return first + k * n / chunks; };
+    // Each chunk's guess from a coarse pass over every kStride-th pose, each projected
+    // within a window around the last one's place (as wide as the robot's top speed over
+    // the stride, both ways), started as the alignment itself starts: the guesses then lie
+    // along the track where the robot has got to, laps included, not wherever the nearest
+    // leg is (a track that comes back near its start). A guess is the chunk's first pose
+    // near enough the line; a chunk without one is left to the carried window.
+    std::vector<WindowState> guess(chunks, WindowState{});
+    {
+      constexpr std::size_t kStride = 256;
+      bool tracking = false;
+      double s_c = 0.0, t_c = 0.0;
+      const auto follow = [&](std::size_t j) {
+        const Vec2 q{(*c.x)[j], (*c.y)[j]};
+        if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) return false;
+        TrackProjection pr;
+        if (tracking) {
+          // (On a loop less than half a lap each way: the same point a lap on is no nearer.)
+          double reach = opt.window_ahead_mm + opt.max_speed_mm_s * (t_in[j] - t_c);
+          if (track.closed) reach = std::min(reach, 0.45 * L);
+          pr = project_to_track_near(track, q, s_c - reach, s_c + reach);
+        } else {
+          pr = !track.closed && first == 0 ? project_to_track_near(track, q, 0.0, 2.0 * opt.start_distance_mm)
+                                           : project_to_track(track, q);
+        }
+        if (pr.distance_mm > opt.gate_distance_mm || pr.beyond_end_mm != 0.0) return false;
+        tracking = true, s_c = pr.s_mm, t_c = t_in[j];
+        return true;
+      };
+      std::size_t i = first;
+      for (std::size_t k = 1; k < chunks; ++k) {
+        const std::size_t begin = chunk_begin(k), end = chunk_begin(k + 1);
+        for (; i < begin; i += kStride) follow(i);
+        guess[k] = {true, 0.0, t_in[begin]};
+        for (std::size_t g = begin; g < end; ++g) {
+          if (follow(g)) {
+            guess[k] = {true, s_c, t_c};
+            i = g + kStride;  // on through the chunk from there
+            break;
+          }
+        }
       }
     }
-    std::future<WindowState> second = std::async(std::launch::async, align_span, mid, last, guess);
-    WindowState w = align_span(first, mid, at_start);
-    second.get();
-    for (std::size_t i = mid; i < last; ++i) {
-      const std::size_t k = i - first;
-      const bool guessed_on = run.place[k] == Placement::on_track;
-      const double guessed_s = run.s_mm[k];
-      const SampleAlignment a = align_one(i, w);
-      write(i, a);
-      ++run.redone_samples;
-      if (guessed_on && a.place == Placement::on_track && a.s == guessed_s) break;
+    std::vector<WindowState> ended(chunks);  // each chunk's window at its end, from its start
+    std::atomic<std::size_t> next{1};
+    const auto take_chunks = [&] {
+      for (std::size_t k; (k = next.fetch_add(1)) < chunks;) ended[k] = align_span(chunk_begin(k), chunk_begin(k + 1), guess[k]);
+    };
+    std::future<void> helper = std::async(std::launch::async, take_chunks);
+    ended[0] = align_span(first, chunk_begin(1), at_start);
+    take_chunks();
+    helper.get();
+    WindowState w = ended[0];
+    for (std::size_t k = 1; k < chunks; ++k) {
+      bool met = false;
+      for (std::size_t i = chunk_begin(k); i < chunk_begin(k + 1) && !met; ++i) {
+        const std::size_t at = i - first;
+        const bool guessed_on = run.place[at] == Placement::on_track;
+        const double guessed_s = run.s_mm[at];
+        const SampleAlignment a = align_one(i, w);
+        write(i, a);
+        ++run.redone_samples;
+        met = guessed_on && a.place == Placement::on_track && a.s == guessed_s;
+      }
+      if (met) w = ended[k];  // else w is already the window at the chunk's end
     }
   }
   for (const Placement p : run.place) count(run.outside, p);

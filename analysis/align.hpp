@@ -34,10 +34,10 @@ struct AlignOptions {
   double start_distance_mm = 100.0;  // open track: the log's first pose at most this far from its start
   double t_start_s = -std::numeric_limits<double>::infinity();  // samples outside [t_start, t_end] are left out
   double t_end_s = std::numeric_limits<double>::infinity();
-  // A long pose log is aligned in two halves on two threads, with the same result to the bit
-  // as one pass (align.cpp); false: one pass (the tests compare the two). Not a gate: not
-  // written into metrics.json.
-  bool two_halves = true;
+  // A long pose log (200,000 samples or more) is aligned on two threads in chunks of about
+  // this many samples, with the same result to the bit as one pass (align.cpp); 0: one
+  // pass (the tests compare the two). Not a gate: not written into metrics.json.
+  std::size_t chunk_samples = 65536;
 };
 
 // Where a sample is, relative to the line.
@@ -62,8 +62,9 @@ struct AlignedRun {
   std::vector<unsigned char> lost_flag;  // the robot's own line_lost flag, when logged
   std::size_t total_samples = 0;      // rows in the log
   std::size_t trimmed_samples = 0;    // rows outside [t_start, t_end]
-  // Aligned in two halves: the second half's samples the first redid before the two met
-  // (align.cpp; the whole half where the guess never met). Diagnostics, in no output.
+  // Aligned in chunks: the samples redone from the window carried in from the chunk before,
+  // until it met the chunk's own (align.cpp; a whole chunk where they never met).
+  // Diagnostics, in no output.
   std::size_t redone_samples = 0;
   OutsideCounts outside;
   bool closed = false;

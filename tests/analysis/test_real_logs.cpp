@@ -202,10 +202,11 @@ TEST_F(RealLogs, EverySegmentHoldsExactlyTheSamplesItsRegionHolds) {
   EXPECT_EQ(m.primary.straight.stats.samples, straight);
 }
 
-// A long pose log is aligned in two halves at once, the second from a guess carried until
-// it meets the first's window: the result must be that of one pass to the bit, also where
-// the guess lands in a gap, off the line, on a robot backing up, or a lap off on a loop.
-TEST_F(RealLogs, TwoHalvesAlignALongLogExactlyAsOnePass) {
+// A long pose log is aligned in chunks on two threads, each chunk after the first from a
+// guess that the window carried in from the chunk before must meet: the result must be one
+// pass's to the bit, also where a chunk starts in a gap, off the line, on a robot backing
+// up, a lap on on a loop, or holds no pose at all.
+TEST_F(RealLogs, ChunksAlignALongLogExactlyAsOnePass) {
   const auto same = [](const auto& a, const auto& b) {
     return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
   };
@@ -222,15 +223,23 @@ TEST_F(RealLogs, TwoHalvesAlignALongLogExactlyAsOnePass) {
     spec.t_end_s = k.laps * kLap / v;
     spec.s_of_t = [v](double t) { return v * t - 25 * std::sin(2 * t) * std::sin(2 * t); };  // backs up now and then
     TelemetryTable log = make_log(spec);
-    const std::size_t n = log.rows(), mid = n / 2;
+    const std::size_t n = log.rows();
     ASSERT_GT(n, 200000u);
-    // Around the middle: a gap, then a stretch far off the line.
-    for (std::size_t i = mid - 40; i < mid + 40; ++i) log.columns[1][i] = log.columns[2][i] = NAN;
-    for (std::size_t i = mid + 40; i < mid + 900; ++i) log.columns[1][i] += 400;
-    AlignOptions one = {};
-    one.two_halves = false;
+    AlignOptions chunked = {}, one = {};
+    chunked.chunk_samples = 20000;
+    one.chunk_samples = 0;
+    // Where the chunks begin (align.cpp: chunk j of n / chunk_samples starts at j n / chunks):
+    // at each, a gap, then a stretch far off the line; one chunk without any pose at all.
+    const std::size_t chunks = n / chunked.chunk_samples;
+    for (std::size_t c = 1; c < chunks; ++c) {
+      const std::size_t at = c * n / chunks;
+      for (std::size_t i = at; i < at + 40; ++i) log.columns[1][i] = log.columns[2][i] = NAN;
+      for (std::size_t i = at + 40; i < at + 900; ++i) log.columns[1][i] += 400;
+    }
+    const std::size_t blank = 5 * n / chunks;
+    for (std::size_t i = blank - 100; i < 6 * n / chunks + 100; ++i) log.columns[1][i] = log.columns[2][i] = NAN;
     const Track track = square(k.closed);
-    const AlignedRun a = align_telemetry(log, track, {}, "robot.csv");
+    const AlignedRun a = align_telemetry(log, track, chunked, "robot.csv");
     const AlignedRun b = align_telemetry(log, track, one, "robot.csv");
     EXPECT_TRUE(same(a.place, b.place)) << k.name;
     EXPECT_TRUE(same(a.s_mm, b.s_mm)) << k.name;
@@ -241,12 +250,12 @@ TEST_F(RealLogs, TwoHalvesAlignALongLogExactlyAsOnePass) {
     EXPECT_TRUE(same(a.t_s, b.t_s)) << k.name;
     EXPECT_EQ(a.outside.off_line, b.outside.off_line) << k.name;
     EXPECT_EQ(a.outside.no_position, b.outside.no_position) << k.name;
-    EXPECT_GT(b.outside.off_line, 500u) << k.name << ": the excursion is off the line";
-    // And it was worth it: the guess (in the right lap on the loop) met the first half's
-    // window just past the excursion, not at the end.
+    EXPECT_GT(b.outside.off_line, 500 * (chunks - 1)) << k.name << ": the excursions are off the line";
+    // And it was worth it: each guess (in the right lap on the loop) met the carried window
+    // just past its excursion; only the chunk without a pose was redone whole.
     EXPECT_EQ(b.redone_samples, 0u);
-    EXPECT_GT(a.redone_samples, 0u) << k.name;
-    EXPECT_LT(a.redone_samples, 5000u) << k.name;
+    EXPECT_GT(a.redone_samples, n / chunks) << k.name << ": the blank chunk";
+    EXPECT_LT(a.redone_samples, n / chunks + 1500 * chunks) << k.name;
     if (k.closed) {
       EXPECT_EQ(b.lap.back(), 3) << "four laps started";
     }
