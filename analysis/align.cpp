@@ -1,8 +1,8 @@
 #include "analysis/align.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <future>
 
 #include "core/error.hpp"
@@ -30,9 +30,7 @@ namespace {
 
 // A column, or nullptr when the log has none or only missing values in it.
 const std::vector<double>* column_with_data(const TelemetryTable& t, TelemetryColumn c) {
-  const auto* v = t.column(c);
-  if (!v) return nullptr;
-  return std::any_of(v->begin(), v->end(), [](double x) { return std::isfinite(x); }) ? v : nullptr;
+  return column_has_values(t, c) ? t.column(c) : nullptr;
 }
 
 double median_step_s(const std::vector<double>& t, std::size_t first, std::size_t last) {
@@ -121,6 +119,11 @@ Columns columns_of(const TelemetryTable& log) {
 
 std::span<const TelemetryColumn> aligned_telemetry_columns() { return kAlignedColumns; }
 
+bool column_has_values(const TelemetryTable& log, TelemetryColumn c) {
+  const std::vector<double>* v = log.column(c);
+  return v && std::any_of(v->begin(), v->end(), [](double x) { return std::isfinite(x); });
+}
+
 namespace {
 
 // `donor`: the same table as `log`, when the caller is done with it: its time and pitch
@@ -182,6 +185,12 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double L = track.length_mm;
 
+  // The first pose: anywhere on a loop, or in a log trimmed to start later; on an open
+  // track, near its start.
+  const auto project_first = [&](Vec2 q) {
+    return !track.closed && first == 0 ? project_to_track_near(track, q, 0.0, 2.0 * opt.start_distance_mm)
+                                       : project_to_track(track, q);
+  };
   // One sample from the window the samples before it left (WindowState).
   const auto align_one = [&](std::size_t i, WindowState& w) {
     SampleAlignment a{Placement::on_track, w.s_prev, nan, nan};
@@ -203,8 +212,6 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     }
     TrackProjection pr;
     if (!w.started) {
-      // The first pose: anywhere on a loop, or in a log trimmed to start later; on an
-      // open track, near its start.
       if (!track.closed && first == 0) {
         const double from_start = norm(q - track.start.position);
         if (from_start > opt.start_distance_mm) {
@@ -212,10 +219,8 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
                                 "--start-distance-mm): is this the right track, or its start?",
                                 from_start, track.name.c_str(), opt.start_distance_mm));
         }
-        pr = project_to_track_near(track, q, 0.0, 2.0 * opt.start_distance_mm);
-      } else {
-        pr = project_to_track(track, q);
       }
+      pr = project_first(q);
     } else {
       const double dt = std::max(0.0, t_in[i] - w.t_prev);
       pr = project_to_track_near(track, q, w.s_prev - opt.window_back_mm, w.s_prev + opt.window_ahead_mm + opt.max_speed_mm_s * dt);
@@ -304,9 +309,8 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     align_span(first, last, at_start);
   } else {
     // In chunks on both cores, each taking the next (neither waits long on the other).
-    // The first chunk starts from the log's start; every other from a guess: its first
-    // pose's place on the whole track (on a loop, in the lap reached), as if the robot had
-    // just been there. Then, chunk after chunk, the true window at a chunk's end is carried
+    // The first chunk starts from the log's start; every other from a guess (below), as if
+    // the robot had just been there. Then, chunk after chunk, the true window at a chunk's end is carried
     // on into the next until both put a sample on the line at the very same s: from there
     // on both see the same window, so the guess's samples after it, and the window it ends
     // with, are exactly what one pass gives. (A guess that never meets, e.g. on the wrong
@@ -334,8 +338,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
           if (track.closed) reach = std::min(reach, 0.45 * L);
           pr = project_to_track_near(track, q, s_c - reach, s_c + reach);
         } else {
-          pr = !track.closed && first == 0 ? project_to_track_near(track, q, 0.0, 2.0 * opt.start_distance_mm)
-                                           : project_to_track(track, q);
+          pr = project_first(q);
         }
         if (pr.distance_mm > opt.gate_distance_mm || pr.beyond_end_mm != 0.0) return false;
         tracking = true, s_c = pr.s_mm, t_c = t_in[j];

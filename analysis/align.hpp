@@ -88,6 +88,9 @@ struct AlignedRun {
 // recorded on.
 // The log columns the alignment reads (analyze parses only these).
 std::span<const TelemetryColumn> aligned_telemetry_columns();
+// Whether the log has column c with at least one value in it (the alignment ignores a
+// column of missing values and falls back as if it were absent).
+bool column_has_values(const TelemetryTable& log, TelemetryColumn c);
 
 AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& options,
                            const std::string& source);

@@ -1,8 +1,5 @@
 #include "analysis/analyze.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "core/error.hpp"
 
 namespace magnav {
@@ -13,11 +10,6 @@ RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, cons
 }
 
 namespace {
-
-bool has_data(const TelemetryTable& t, TelemetryColumn c) {
-  const std::vector<double>* v = t.column(c);
-  return v && std::any_of(v->begin(), v->end(), [](double x) { return std::isfinite(x); });
-}
 
 // Only the columns the alignment reads: the others are skipped unparsed. Of those, the ones
 // it falls back on are skipped too where the header has what it prefers (the sensor's pose
@@ -36,7 +28,7 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
                             {C::s_odom_mm, {C::sx_mm, C::sy_mm}},
                             {C::s_odom_mm, {C::x_mm, C::y_mm}}};
   TelemetryTable log = read_telemetry_csv(path, read);
-  const auto preferred_empty = [&](C c) { return log.column(c) && !has_data(log, c); };
+  const auto preferred_empty = [&](C c) { return log.column(c) && !column_has_values(log, c); };
   if (preferred_empty(C::sx_mm) || preferred_empty(C::sy_mm) || preferred_empty(C::pitch_true_deg) ||
       preferred_empty(C::x_mm) || preferred_empty(C::y_mm)) {
     read.skip_when_present.clear();

@@ -223,19 +223,18 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   std::vector<std::size_t> last(layout.count(), SIZE_MAX);
   double e_prev = 0.0, t_prev = 0.0;
   std::size_t ordinal = 0;
-  const auto for_each_stretch = [&](auto&& each) {
-    for (std::size_t i = 0; i < end;) {
-      if (!valid(i)) {
-        ++i;
-        continue;
-      }
-      std::size_t stop = i + 1;
-      while (stop < end && member.list_of[stop] == member.list_of[i]) ++stop;
-      each(i, stop);  // [i, stop): all on the track, some maybe without a value
-      i = stop;
+  std::vector<std::pair<std::size_t, std::size_t>> stretches;  // [begin, stop): on the track, begin with a value
+  for (std::size_t i = 0; i < end;) {
+    if (!valid(i)) {
+      ++i;
+      continue;
     }
-  };
-  for_each_stretch([&](std::size_t begin, std::size_t stop) {
+    std::size_t stop = i + 1;
+    while (stop < end && member.list_of[stop] == member.list_of[i]) ++stop;
+    stretches.emplace_back(i, stop);
+    i = stop;
+  }
+  for (const auto& [begin, stop] : stretches) {
     std::size_t values = 0, last_k = begin;  // begin has a value: values >= 1
     for (std::size_t k = begin; k < stop; ++k) {
       if (std::isfinite(e[k])) ++values, last_k = k;
@@ -255,15 +254,13 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
     ordinal += values;
     e_prev = e[last_k];
     t_prev = run.t_s[last_k];
-  });
+  }
 
   // For the spread about the mean and the median of |e|, each set's values are gathered, in
   // sample order, from the stretches whose list has the set (a few hundred stretches: the
   // lookup is nothing beside the values), into one buffer reused set after set: the size
   // of the largest set (the whole run), not of all the sets' values together (4-5 times as
   // many, each page of them fresh).
-  std::vector<std::pair<std::size_t, std::size_t>> stretches;
-  for_each_stretch([&](std::size_t begin, std::size_t stop) { stretches.emplace_back(begin, stop); });
   std::vector<double> scratch;
   reserve_with_huge_pages(scratch, acc[layout.overall()].samples());
   const auto stats_of = [&](std::size_t j) {
