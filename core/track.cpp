@@ -261,6 +261,29 @@ double distance_to_centreline_mm(const Track& track, Vec2 p) {
   return project_to_track(track, p).distance_mm;
 }
 
+double distance_to_centreline_mm(const Track& track, Vec2 p, int& hint) {
+  const int n = static_cast<int>(track.pieces.size());
+  if (n == 0) return distance_to_centreline_mm(track, p);
+  const auto piece_distance = [&](int i) {
+    const TrackPiece& piece = track.pieces[static_cast<std::size_t>(i)];
+    return norm(p - closest_on_piece(piece, p, 0.0, piece.s_end_mm - piece.s_start_mm).pose.position);
+  };
+  if (hint < 0 || hint >= n) hint = 0;
+  double best = piece_distance(hint);
+  int nearest = hint;
+  for (int i = 0; i < n; ++i) {
+    const TrackPiece& piece = track.pieces[static_cast<std::size_t>(i)];
+    // No point of the piece is nearer than its bound allows (squared: no root per piece).
+    const Vec2 to_bound = p - piece.bound_centre;
+    const double reach = best + piece.bound_radius_mm;
+    if (i == hint || dot(to_bound, to_bound) > reach * reach) continue;
+    const double d = piece_distance(i);
+    if (d < best) best = d, nearest = i;
+  }
+  hint = nearest;
+  return best;
+}
+
 std::vector<Vec2> track_polyline(const Track& track, double max_step_mm) {
   std::vector<Vec2> pts;
   pts.push_back(track.start.position);

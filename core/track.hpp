@@ -157,6 +157,11 @@ double track_s_in_lap(const Track& track, double s_mm);
 
 // Unsigned distance from p to the nearest point of the centreline (sensor models).
 double distance_to_centreline_mm(const Track& track, Vec2 p);
+// The same distance (the nearest of every piece's nearest point), starting from the piece
+// *hint that was nearest last time: found first, its distance lets most pieces be skipped
+// by their bounds. *hint is set to this point's nearest piece. For callers that ask again
+// and again a little farther on (a sensor at each capture).
+double distance_to_centreline_mm(const Track& track, Vec2 p, int& hint);
 
 // Centreline points at most max_step_mm apart, for drawing.
 std::vector<Vec2> track_polyline(const Track& track, double max_step_mm);

@@ -32,7 +32,8 @@ class HallArrayModel {
   void init(const HallSensorParams& p, int channels, Rng rng);
   // Analog outputs for the field (gauss) at each sensor.
   void set_fields(const double* gauss);
-  // One conversion of every channel, with fresh noise.
+  // One conversion of every channel, with fresh noise: the noise-free count plus both
+  // noises referred to it (one normal a channel, see set_fields), rounded and clamped.
   void convert(uint16_t* counts);
   double output_v(int i) const { return analog_v_[i]; }
   int channels() const { return channels_; }
@@ -44,6 +45,8 @@ class HallArrayModel {
   double null_v_[fw::kMaxHallChannels] = {};
   double sens_v_per_g_[fw::kMaxHallChannels] = {};
   double analog_v_[fw::kMaxHallChannels] = {};
+  double count_[fw::kMaxHallChannels] = {};        // noise-free conversion, counts
+  double count_sigma_[fw::kMaxHallChannels] = {};  // both noises at the count, rms
   double adc_gain_ = 1.0;
 };
 

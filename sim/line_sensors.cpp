@@ -17,14 +17,15 @@ void LineSensors::sample(const RobotPhysics& physics, fw::Modality modality) {
     double gauss[fw::kMaxHallChannels] = {};
     for (int i = 0; i < g.hall_channels; ++i) {
       const MountedPoint m = physics.mounted(g.lookahead_mm, g.hall_positions_mm[i]);
-      gauss[i] = track_strip_bz_gauss(sc_.environment.strip, sc_.layout, m.floor, m.height_mm - sc_.environment.strip.thickness_mm);
+      gauss[i] = track_strip_bz_gauss(sc_.environment.strip, sc_.layout, m.floor, m.height_mm - sc_.environment.strip.thickness_mm,
+                                      &hall_piece_[i]);
     }
     hall_.set_fields(gauss);
   } else {
     uint32_t bits = 0;
     for (int i = 0; i < 2; ++i) {
       const MountedPoint m = physics.mounted(g.lookahead_mm, g.ir_positions_mm[i]);
-      const double u = distance_to_centreline_mm(sc_.layout, m.floor);
+      const double u = distance_to_centreline_mm(sc_.layout, m.floor, ir_piece_[i]);
       if (ir_[i].update(u, sc_.layout.line_width_mm, illuminance_lux(sc_.layout, m.floor))) bits |= 1u << i;
     }
     ir_bits_ = bits;

@@ -35,6 +35,9 @@ class LineSensors {
   HallArrayModel hall_;
   IrModuleModel ir_[2];
   uint32_t ir_bits_ = 0;
+  // Each sensor's nearest track piece at its last sample (distance_to_centreline_mm).
+  int hall_piece_[fw::kMaxHallChannels] = {};
+  int ir_piece_[2] = {};
 };
 
 }  // namespace magnav::sim

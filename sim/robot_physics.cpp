@@ -74,6 +74,33 @@ double RobotPhysics::electrical_lag_rad(int wheel) const {
   return sc_.robot.stepper.rotor_teeth * (angles_.commanded_rad(stepper_[wheel]) - alpha);
 }
 
+void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const {
+  const StepperState& st = stepper_[wheel];
+  const double d = angles_.rad_per_step();
+  const double t_stage[3] = {0.0, dt / 2, dt}, cell[4] = {0.0, dt / 6, 5 * dt / 6, dt};
+  // The phase is linear up to the rate's change (or the step's end) and after it.
+  const double switch_t = std::fmin(rate_switch_s_[wheel] - t_s_, dt), rate_after = next_rate_sps_[wheel];
+  const double p_switch = st.phase_steps + st.rate_sps * switch_t;
+  const auto phase = [&](double t) { return t <= switch_t ? st.phase_steps + st.rate_sps * t : p_switch + rate_after * (t - switch_t); };
+  double p[4];
+  for (int k = 0; k < 4; ++k) p[k] = phase(cell[k]);
+  for (int k = 0; k < 3; ++k) {
+    // Integrals over the cell of the staircase and of the phase, a piece each side of a
+    // rate change inside it.
+    const double ta = cell[k], tb = cell[k + 1];
+    double stair = 0.0, ramp = 0.0;
+    if (switch_t > ta && switch_t < tb) {
+      stair = (switch_t - ta) * angles_.mean_angle_rad(p[k], p_switch) + (tb - switch_t) * angles_.mean_angle_rad(p_switch, p[k + 1]);
+      ramp = 0.5 * ((switch_t - ta) * (p[k] + p_switch) + (tb - switch_t) * (p_switch + p[k + 1]));
+    } else {
+      stair = (tb - ta) * angles_.mean_angle_rad(p[k], p[k + 1]);
+      ramp = 0.5 * (tb - ta) * (p[k] + p[k + 1]);
+    }
+    // The ramp at the stage's time plus the ripple's mean over the cell.
+    out[k] = d * phase(t_stage[k]) + (stair - d * ramp) / (tb - ta);
+  }
+}
+
 void RobotPhysics::refresh_trig() {
   theta_sc_ = sincos_of(x_.theta);
   psi_sc_ = sincos_of(x_.psi);
@@ -104,18 +131,24 @@ void RobotPhysics::rk4_step(double dt) {
   // Accelerations for the IMU as mean changes over the step: an RK stage's derivative is
   // not the motion's (with the stiff stepper spring it is biased).
   const double v0 = forward_speed_m_s(pp, x_), w0 = x_.theta_dot;
-  // The STEP pulses land inside the step: each stage sees the command of its own time
-  // (the staircase), its electrical lag rotated from the step start's.
+  // The STEP pulses land inside the step, many to a step at speed. RK4 weighs its stages at
+  // 0, dt/2 (twice) and dt by 1/6, 4/6 and 1/6, as Simpson's rule weighs the cells [0, dt/6],
+  // [dt/6, 5dt/6] and [5dt/6, dt]: each stage sees the phase's ramp at its own time plus the
+  // staircase's ripple averaged over its cell (the analytic sub-step), so that the step
+  // integrates the staircase's mean exactly instead of sampling it at three instants, which
+  // aliases the microstep ripple with the step. The electrical lag is rotated from the
+  // step start's, whose command is the staircase's there.
   const PlantState x0 = x_;
-  // RK4's stages sit at 0, dt/2, dt/2 and dt into the step: three commands per motor.
   const double cmd0[2] = {angles_.commanded_rad(stepper_[0]), angles_.commanded_rad(stepper_[1])};
-  const double cmd_half[2] = {commanded_after_rad(0, dt / 2), commanded_after_rad(1, dt / 2)};
+  double cmd_stage[2][3];
+  stage_commands_rad(0, dt, cmd_stage[0]);
+  stage_commands_rad(1, dt, cmd_stage[1]);
   const double cmd_end[2] = {commanded_after_rad(0, dt), commanded_after_rad(1, dt)};
   const double rate_half[2] = {rate_after_sps(0, dt / 2), rate_after_sps(1, dt / 2)};
   const double rate_end[2] = {rate_after_sps(0, dt), rate_after_sps(1, dt)};
   const auto torque = [&](int m, double alpha, double alpha0, double alpha_dot, double t) {
     const bool start = t == 0.0, half = !start && t < dt;
-    const double cmd = start ? cmd0[m] : half ? cmd_half[m] : cmd_end[m];
+    const double cmd = cmd_stage[m][start ? 0 : half ? 1 : 2];
     const double rate = start ? stepper_[m].rate_sps : half ? rate_half[m] : rate_end[m];
     const double moved = cmd - cmd0[m] - (alpha - alpha0);
     return stepper_torque_from_sin_lag_nm(sc_.robot.stepper, stepper_[m].enabled, rate * angles_.rad_per_step(),

@@ -72,6 +72,10 @@ class RobotPhysics {
   double commanded_after_rad(int wheel, double t) const {
     return angles_.angle_rad(static_cast<int64_t>(std::floor(phase_after_steps(wheel, t))));
   }
+  // The commands the RK stages at 0, dt/2 and dt of the step about to be taken see (see
+  // rk4_step): the phase's ramp at the stage's time plus the staircase's ripple averaged
+  // over the stage's share of the step.
+  void stage_commands_rad(int wheel, double dt, double out[3]) const;
   void refresh_trig();
   double electrical_lag_rad(int wheel) const;
 

@@ -95,10 +95,10 @@ struct Scenario {
   EndParams end;
   TraceParams trace;
   uint64_t seed = 1;
-  // The largest step: 2.5 ms, two equal steps per 5 ms balance period. Converged: the paper
-  // runs' metrics agree with 4 kHz (tests/experiments/test_sim_runs), and 250-4000 Hz agree
-  // within seed noise (24 seeds each).
-  double physics_rate_hz = 400.0;
+  // The largest step: 5 ms, one step per balance period (the navigation captures split
+  // some). Converged: with the STEP staircase integrated at its mean (robot_physics), the
+  // paper runs' metrics agree with 4 kHz (tests/experiments/test_sim_runs).
+  double physics_rate_hz = 200.0;
   double initial_pitch_sigma_deg = 0.3;
   double hold_time_max_s = 5.0;
   // Where the active sensor starts along the track: a little way onto the line, so that

@@ -28,7 +28,7 @@ int two(const S&) { return 2; }
 std::vector<ScenarioField> make_table() {
   return {
       TEXT("name", name),
-      REAL("physics_rate_hz", "Hz", range(250, 20000), physics_rate_hz),
+      REAL("physics_rate_hz", "Hz", range(100, 20000), physics_rate_hz),
       REAL("initial_pitch_sigma_deg", "deg", range(0, 10), initial_pitch_sigma_deg),
       REAL("hold_time_max_s", "s", range(0.1, 60), hold_time_max_s),
       REAL("start_s_mm", "mm", nn, start_s_mm),

@@ -83,9 +83,7 @@ class StepperAngleTable {
   explicit StepperAngleTable(const StepperParams& p);
   double angle_rad(int64_t steps) const {
     // A4988s microstep by powers of two: a mask instead of a division, when it can.
-    int64_t k = mask_ >= 0 ? (steps & mask_) : steps % microsteps_;
-    if (k < 0) k += microsteps_;
-    return static_cast<double>(steps) * rad_per_step_ + offset_rad_[static_cast<std::size_t>(k)];
+    return static_cast<double>(steps) * rad_per_step_ + offset_rad_[static_cast<std::size_t>(residue(steps))];
   }
   // The commanded angle t seconds on at the current rate.
   double commanded_after_rad(const StepperState& s, double t_s) const {
@@ -93,12 +91,54 @@ class StepperAngleTable {
   }
   double commanded_rad(const StepperState& s) const { return angle_rad(s.steps); }
   double rad_per_step() const { return rad_per_step_; }
+  // The staircase angle_rad(floor(p)) averaged over p running evenly from p_a to p_b (either
+  // order), in closed form: what a stretch of constant STEP rate commands on average.
+  // Inline: six to eight calls a physics step.
+  double mean_angle_rad(double p_a, double p_b) const {
+    const double lo = p_a < p_b ? p_a : p_b, hi = p_a < p_b ? p_b : p_a;
+    // Measured from the first level's step n0, so that the sums stay small and exact.
+    const int64_t n0 = floor_to_int(lo);
+    const double n0_d = static_cast<double>(n0), b = hi - n0_d;
+    if (b < 1.0) return angle_rad(n0);  // no pulse in the stretch
+    const double a = lo - n0_d;         // in [0, 1], 1 only by rounding
+    // A stretch too short to weigh its two levels: either is the command somewhere in it.
+    if (b - a < 1e-12) return angle_rad(floor_to_int(hi));
+    const int64_t m = floor_to_int(b);  // levels passed after n0's
+    const double md = static_cast<double>(m);
+    // The ideal part: the integral of floor(v) from a to b (zero below 1), m b - m (m + 1) / 2.
+    const double ideal = md * b - 0.5 * md * (md + 1.0);
+    if (!has_offsets_) return n0_d * rad_per_step_ + rad_per_step_ * ideal / (b - a);
+    // The offsets' part: the whole levels n0 .. n0 + m - 1 (a run of the repeating pattern:
+    // whole cycles, then a difference of prefix sums), then the level reached at b for its
+    // fraction, less the part of n0's before a.
+    const int64_t r0 = residue(n0);
+    const int64_t cycles = mask_ >= 0 ? m >> shift_ : m / microsteps_, rest = m - cycles * microsteps_;
+    const double whole = static_cast<double>(cycles) * prefix(microsteps_) + prefix(r0 + rest) - prefix(r0);
+    const double offsets = whole + (b - md) * offset(residue(n0 + m)) - a * offset(r0);
+    return n0_d * rad_per_step_ + (rad_per_step_ * ideal + offsets) / (b - a);
+  }
+  static int64_t floor_to_int(double x) {
+    const int64_t i = static_cast<int64_t>(x);
+    return i - (static_cast<double>(i) > x ? 1 : 0);
+  }
 
  private:
+  int64_t residue(int64_t steps) const {
+    int64_t k = mask_ >= 0 ? (steps & mask_) : steps % microsteps_;
+    return k < 0 ? k + microsteps_ : k;
+  }
+  double offset(int64_t k) const { return offset_rad_[static_cast<std::size_t>(k)]; }
+  double prefix(int64_t j) const { return offset_prefix_[static_cast<std::size_t>(j)]; }
+
   double rad_per_step_;
   int64_t microsteps_;
   int64_t mask_;  // microsteps - 1 for a power of two, else -1
+  int shift_ = 0;  // log2(microsteps) for a power of two
+  bool has_offsets_ = false;
   std::array<double, kMaxMicrosteps> offset_rad_{};
+  // offset_prefix_[j]: the offsets of microsteps 0 .. j-1 summed, over two full steps, so
+  // that any run of fewer than `microsteps` consecutive offsets is one difference.
+  std::array<double, 2 * kMaxMicrosteps + 1> offset_prefix_{};
 };
 
 inline double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad_s) {

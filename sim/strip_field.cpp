@@ -44,13 +44,15 @@ double semi_infinite_strip_bz_gauss(const StripParams& p, double along, double l
 namespace {
 
 // One line's strip (the main line or a branch's path).
-double line_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, double h) {
+double line_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, double h, int* hint) {
   // Beyond a few widths and gaps a leg's field is negligible: corners matter only nearby.
   const double reach = 3.0 * (p.width_mm + h + p.thickness_mm);
   const int n = static_cast<int>(track.pieces.size());
   for (int i = 1; i + 1 < n; ++i) {
     const TrackPiece& v = track.pieces[i];
-    if (v.kind != PieceKind::vertex || norm(q - v.start.position) > reach) continue;
+    if (v.kind != PieceKind::vertex) continue;
+    const Vec2 to_vertex = q - v.start.position;
+    if (dot(to_vertex, to_vertex) > reach * reach) continue;
     const TrackPiece& in = track.pieces[i - 1];
     const TrackPiece& out = track.pieces[i + 1];
     if (in.kind != PieceKind::straight || out.kind != PieceKind::straight) break;
@@ -65,18 +67,18 @@ double line_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, dou
                                                       cross(t_out, d), h);
     return b_in + b_out;
   }
-  return strip_bz_gauss(p, distance_to_centreline_mm(track, q), h);
+  return strip_bz_gauss(p, hint ? distance_to_centreline_mm(track, q, *hint) : distance_to_centreline_mm(track, q), h);
 }
 
 }  // namespace
 
-double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, double h) {
-  double bz = line_strip_bz_gauss(p, track, q, h);
+double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, double h, int* main_hint) {
+  double bz = line_strip_bz_gauss(p, track, q, h, main_hint);
   // Strips superpose: at a fork the branch's strip leaves from under the main line's.
   // A strip farther than a few widths adds nothing measurable (and is skipped).
   const double reach = 3.0 * (p.width_mm + h + p.thickness_mm);
   for (const TrackBranch& b : track.branches)
-    if (distance_to_centreline_mm(b.path, q) < reach) bz += line_strip_bz_gauss(p, b.path, q, h);
+    if (distance_to_centreline_mm(b.path, q) < reach) bz += line_strip_bz_gauss(p, b.path, q, h, nullptr);
   return bz;
 }
 

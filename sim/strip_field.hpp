@@ -28,6 +28,9 @@ double semi_infinite_strip_bz_gauss(const StripParams& p, double along_mm, doubl
 
 // The field at floor point p, h above the strip's top face, for the strip laid along the
 // track's centreline and the strips of its branches (superposed).
-double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 point, double height_above_top_mm);
+// main_hint, if given: the main line's nearest piece at the last call from this sensor
+// (see distance_to_centreline_mm), kept up to date.
+double track_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 point, double height_above_top_mm,
+                            int* main_hint = nullptr);
 
 }  // namespace magnav::sim

@@ -136,35 +136,42 @@ TEST(ModelRegression, MediansOverNineSeedsMatchTheRecord) {
   }
 }
 
-// The physics step is small enough: the paper runs' metrics at the default 400 Hz agree
-// with 4 kHz (the stepper command is resolved inside each step, so the STEP staircase
-// does not alias with the step size). Means over seeds: the IR loop's three-level
-// comparator makes single runs sensitive to the last bit, so a change of step gives
-// another draw from the same spread (RMSE sd ~0.2 mm a run); 12 seeds keep the means'
-// noise under the 3 % band (measured: 0.5 % apart).
+// The physics step is small enough: the paper runs' metrics at the default rate (200 Hz:
+// one step a balance period) agree with 4 kHz (the STEP staircase is integrated at its mean
+// inside each step, so it does not alias with the step size). Medians over seeds: the IR
+// loop's three-level comparator makes single runs sensitive to the last bit, so a change of
+// step gives another draw from the same spread (RMSE sd ~0.2 mm a run), and that spread has
+// a second mode, a loss at the first turn in about one IR run in fifty at any step size
+// (100 seeds: 0-3 at 200, 400 and 4000 Hz), which a mean of a dozen runs cannot absorb.
 TEST(SimRuns, MetricsConvergeInThePhysicsRate) {
   struct Case {
     const char* scenario;
     double tol;
     int seeds;
   };
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return 0.5 * (v[(v.size() - 1) / 2] + v[v.size() / 2]);
+  };
   for (const Case& c : {Case{"paper-magnetic.json", 0.01, 5}, Case{"paper-ir.json", 0.03, 12}}) {
-    double turn[2] = {}, rmse[2] = {}, pitch[2] = {}, dist[2] = {};
-    const double n = c.seeds;
+    std::vector<double> turn[2], rmse[2], pitch[2], dist[2];
     for (int seed = 1; seed <= c.seeds; ++seed) {
       for (int k = 0; k < 2; ++k) {
-        const Outcome o = simulate(c.scenario, {{"seed", seed}, {"physics_rate_hz", k == 1 ? 4000 : 400}});
-        turn[k] += *o.metrics.primary.turn90.stats.max_abs_mm / n;
-        rmse[k] += *o.metrics.primary.overall.rmse_mm / n;
-        pitch[k] += *o.metrics.pitch_std_deg / n;
-        dist[k] += o.metrics.distance_mm / n;
+        Edits edits = {{"seed", seed}};
+        if (k == 1) edits.push_back({"physics_rate_hz", 4000});
+        const Outcome o = simulate(c.scenario, edits);
+        turn[k].push_back(*o.metrics.primary.turn90.stats.max_abs_mm);
+        rmse[k].push_back(*o.metrics.primary.overall.rmse_mm);
+        pitch[k].push_back(*o.metrics.pitch_std_deg);
+        dist[k].push_back(o.metrics.distance_mm);
       }
     }
     const std::string sc = c.scenario;
-    EXPECT_NEAR(turn[0], turn[1], c.tol * turn[1]) << sc << " " << turn[0] << " " << turn[1];
-    EXPECT_NEAR(rmse[0], rmse[1], c.tol * rmse[1]) << sc << " " << rmse[0] << " " << rmse[1];
-    EXPECT_NEAR(pitch[0], pitch[1], 0.02) << sc;
-    EXPECT_NEAR(dist[0], dist[1], 5) << sc;
+    const double turn_ref = median(turn[1]), rmse_ref = median(rmse[1]);
+    EXPECT_NEAR(median(turn[0]), turn_ref, c.tol * turn_ref) << sc << " " << median(turn[0]) << " " << turn_ref;
+    EXPECT_NEAR(median(rmse[0]), rmse_ref, c.tol * rmse_ref) << sc << " " << median(rmse[0]) << " " << rmse_ref;
+    EXPECT_NEAR(median(pitch[0]), median(pitch[1]), 0.02) << sc;
+    EXPECT_NEAR(median(dist[0]), median(dist[1]), 5) << sc;
   }
 }
 

@@ -8,6 +8,7 @@
 #include "sim/imu_model.hpp"
 #include "sim/ir_model.hpp"
 #include "sim/plant.hpp"
+#include "sim/rng.hpp"
 #include "sim/stepper.hpp"
 #include "sim/strip_field.hpp"
 
@@ -228,6 +229,35 @@ TEST(Stepper, MicrostepErrorIsAPatternOverEachFullStep) {
   StepperState s;
   s.steps = p.microsteps / 4;
   EXPECT_NEAR(stepper_commanded_angle_rad(p, s), full / 4 + 0.03 * full, 1e-12);
+}
+
+// The staircase's mean over a stretch of phase, in closed form, against the staircase
+// summed finely: stretches within a level, across a few and across many full steps,
+// negative phases, either order; ideal microsteps and 10 (not a power of two) too.
+TEST(Stepper, TheStaircasesMeanOverAStretchIsItsAverage) {
+  for (const auto& [microsteps, error] : {std::pair{16, 0.03}, std::pair{16, 0.0}, std::pair{10, 0.05}}) {
+    StepperParams p;
+    p.microsteps = microsteps;
+    p.microstep_error_full_steps = error;
+    const StepperAngleTable table(p);
+    Rng rng(5);
+    for (int i = 0; i < 90; ++i) {
+      const double a = rng.uniform(-300.0, 300.0), b = a + rng.uniform(-1.0, 1.0) * (i % 3 == 0 ? 0.5 : i % 3 == 1 ? 5 : 60);
+      constexpr int kSamples = 20000;
+      double sum = 0.0;
+      for (int k = 0; k < kSamples; ++k) {
+        const double phase = a + (b - a) * (k + 0.5) / kSamples;
+        sum += stepper_angle_of_steps_rad(p, std::floor(phase));
+      }
+      // The midpoint sum is off by at most a level's share of 1 / kSamples per pulse crossed.
+      const double crossed = std::floor(std::max(a, b)) - std::floor(std::min(a, b)) + 1;
+      EXPECT_NEAR(table.mean_angle_rad(a, b), sum / kSamples, 2 * crossed * table.rad_per_step() / kSamples + 1e-12)
+          << microsteps << " " << a << " " << b;
+      EXPECT_EQ(table.mean_angle_rad(a, b), table.mean_angle_rad(b, a));
+    }
+    EXPECT_EQ(table.mean_angle_rad(7.25, 7.25), table.angle_rad(7));
+    EXPECT_EQ(table.mean_angle_rad(-0.75, -0.25), table.angle_rad(-1));
+  }
 }
 
 // The floor's slip: stationary at its rms, correlated over its length, the same process

@@ -44,6 +44,38 @@ TEST(RobotPhysics, HeldTheBodyStaysStillReleasedItFallsTheWayItLeans) {
   EXPECT_LT(m.height_mm, magnetic().robot.geometry.mount_height_mm);
 }
 
+// The analytic sub-step: a 5 ms step, which the STEP pulses cross up to a dozen times at
+// speed, follows the staircase as a 0.05 ms step does. Open loop from upright, the drivers
+// on, the rate changed inside every 5 ms tick as the balance task does, at a crawl, at
+// balancing speeds and at cruise: pitch and both wheels within 0.2 % of their motion.
+// (Sampling the staircase at the stages' instants instead: pitch off by 0.4-0.6 %.)
+TEST(RobotPhysics, AFiveMillisecondStepFollowsTheStepStaircaseAsAFineOneDoes) {
+  for (const double base_sps : {40.0, 300.0, 3000.0}) {
+    PlantState end[2];
+    for (int fine = 0; fine < 2; ++fine) {
+      Scenario sc = magnetic();
+      sc.environment.floor.roughness_slip_rms = 0.0;  // no random draws: the same motion twice
+      sc.physics_rate_hz = fine ? 20000.0 : 200.0;
+      RobotPhysics p(sc, Rng(3), Rng(4));
+      p.command_drivers(true, 0.0);
+      p.release(0.0);
+      double t = 0.0;
+      for (int k = 0; k < 40; ++k) {
+        const double sps = base_sps * (1.0 + 0.5 * std::sin(k * 0.7));
+        p.command_step_rate(0, sps, t + 0.0003);
+        p.command_step_rate(1, -0.5 * sps, t + 0.0003);  // and turning
+        t += 0.005;
+        p.advance_to(t);
+      }
+      end[fine] = p.plant();
+    }
+    const PlantState &coarse = end[0], &ref = end[1];
+    EXPECT_NEAR(coarse.theta, ref.theta, 2e-3 * std::abs(ref.theta)) << base_sps << " sps";
+    EXPECT_NEAR(coarse.alpha_l, ref.alpha_l, 2e-3 * std::abs(ref.alpha_l)) << base_sps << " sps";
+    EXPECT_NEAR(coarse.alpha_r, ref.alpha_r, 2e-3 * std::abs(ref.alpha_r)) << base_sps << " sps";
+  }
+}
+
 TEST(TaskTimeline, OneCoreDelaysEveryFourthBalanceTickByTheNavigationJob) {
   SchedulerParams dual;
   SchedulerParams single = dual;
