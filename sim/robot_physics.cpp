@@ -124,7 +124,8 @@ MountedPoint RobotPhysics::mounted(double forward_mm, double lateral_mm) const {
 
 void RobotPhysics::rk4_step(double dt) {
   // The floor's unevenness acts as a radius mismatch that changes over centimetres: held
-  // over the step (0.3 mm of travel at 500 Hz), the plant's own mismatch plus the floor's.
+  // over the step (0.7 mm of travel in 5 ms at the paper's 130 mm/s, against its 20 mm correlation
+  // length), the plant's own mismatch plus the floor's.
   PlantParams pp = sc_.robot.plant;
   pp.wheel_radius_mismatch += floor_.radius_mismatch();
   const double teeth = sc_.robot.stepper.rotor_teeth;

@@ -5,8 +5,11 @@
 //
 // The firmware's motor commands arrive at its ticks, between the sensor captures the
 // integrator must land on: a STEP-rate change is resolved inside the step that contains it
-// (the commanded staircase is piecewise linear in time, known in closed form), so the
-// steps break only where a sensor reads the state.
+// (the commanded phase is piecewise linear in time, known in closed form), so the steps
+// break only where a sensor reads the state. The pulses inside a step reach the stages as
+// the staircase's mean over each stage's share of the step (the analytic sub-step, see
+// rk4_step), so that a step as long as a balance period (5 ms, a dozen pulses at cruise)
+// integrates the staircase as a fine one does.
 //
 // Cheaper, with the same physics: the sines and cosines of pitch, heading and both motors'
 // electrical lag are carried from step to step by rotation (sincos_step.hpp) instead of
