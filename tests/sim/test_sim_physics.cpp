@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/floor_roughness.hpp"
+#include "sim/hall_model.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/ir_model.hpp"
 #include "sim/plant.hpp"
@@ -257,6 +258,36 @@ TEST(Stepper, TheStaircasesMeanOverAStretchIsItsAverage) {
     }
     EXPECT_EQ(table.mean_angle_rad(7.25, 7.25), table.angle_rad(7));
     EXPECT_EQ(table.mean_angle_rad(-0.75, -0.25), table.angle_rad(-1));
+  }
+}
+
+// The Hall channel as the ADC converts it: the counts average the transfer of the sensor's
+// output (INL bow, the knee's compression above 2.45 V) and spread by the sensor's noise
+// through that transfer's slope plus the converter's own, mid-range and above the knee.
+TEST(HallArrayModel, ConversionsAverageTheTransferAndSpreadByBothNoises) {
+  HallSensorParams p;
+  p.adc_gain_error_sigma = 0.0;  // counts per volt exactly nominal
+  HallArrayModel hall;
+  hall.init(p, 2, Rng(9));
+  const double fields[2] = {0.0, 1000.0};  // null; ~0.9 V above it, past the knee
+  hall.set_fields(fields);
+  const double counts_per_v = 4095.0 / p.adc_full_scale_v;
+  for (int i = 0; i < 2; ++i) {
+    const double v_in = hall.output_v(i), x = v_in / p.adc_full_scale_v;
+    double v = v_in + p.adc_inl_v * 4.0 * x * (1.0 - x), slope = 1.0 + p.adc_inl_v * 4.0 * (1.0 - 2.0 * x) / p.adc_full_scale_v;
+    if (v > p.adc_knee_v) v = p.adc_knee_v + 0.35 * (v - p.adc_knee_v), slope *= 0.35;
+    const double sigma = std::hypot(p.noise_v_rms * slope * counts_per_v, p.adc_noise_counts);
+    EXPECT_EQ(i == 1, v_in > p.adc_knee_v) << "channel " << i << " at " << v_in << " V";
+    constexpr int kN = 40000;
+    double sum = 0.0, sum_sq = 0.0;
+    for (int k = 0; k < kN; ++k) {
+      uint16_t c[2];
+      hall.convert(c);
+      sum += c[i], sum_sq += static_cast<double>(c[i]) * c[i];
+    }
+    const double mean = sum / kN, sd = std::sqrt(sum_sq / kN - mean * mean);
+    EXPECT_NEAR(mean, v * counts_per_v, 4 * sigma / std::sqrt(kN)) << "channel " << i;
+    EXPECT_NEAR(sd, std::sqrt(sigma * sigma + 1.0 / 12), 0.03 * sigma) << "channel " << i;  // rounding adds 1/12
   }
 }
 
