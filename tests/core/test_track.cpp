@@ -134,6 +134,28 @@ TEST(Track, ProjectionDistanceIsTheLeastDistanceToTheCentreline) {
   }
 }
 
+// The distance from the last nearest piece is the distance: a sensor walking along and
+// across the line (the hint carried, as the simulator carries it), and points anywhere
+// with a hint from anywhere.
+TEST(Track, TheDistanceFromALastNearestPieceIsTheDistance) {
+  std::mt19937 rng(8);
+  for (const Track& t : {paper_track(), figure_eight()}) {
+    std::uniform_real_distribution<double> lateral(-60.0, 60.0), jump(-2000.0, 2000.0);
+    std::uniform_int_distribution<int> piece(-1, static_cast<int>(t.pieces.size()));
+    int hint = 0;
+    for (double s = 0.0; s <= t.length_mm; s += 3.7) {
+      const Pose2 at = track_pose_at(t, s);
+      const Vec2 q = at.position + lateral(rng) * left_normal(at.heading_rad);
+      EXPECT_NEAR(distance_to_centreline_mm(t, q, hint), distance_to_centreline_mm(t, q), 1e-9) << t.name << " s " << s;
+      ASSERT_GE(hint, 0);
+      ASSERT_LT(hint, static_cast<int>(t.pieces.size()));
+      int any = piece(rng);  // out of range too: taken as piece 0
+      const Vec2 far = q + Vec2{jump(rng), jump(rng)};
+      EXPECT_NEAR(distance_to_centreline_mm(t, far, any), distance_to_centreline_mm(t, far), 1e-9) << t.name;
+    }
+  }
+}
+
 TEST(Track, OutsideAVertexTheCornerIsClosestAndTheSideIsRight) {
   Track t = paper_track();
   // Outside the first (left) corner is the robot's right: negative lateral.
