@@ -29,8 +29,12 @@ double sheet_semi_infinite(double x, double y, double x1, double a, double d) {
 double strip_bz_gauss(const StripParams& p, double u, double h) {
   const double a = p.width_mm / 2.0;
   h = min_height(h);
-  auto F = [&](double z) { return std::atan((u + a) / z) - std::atan((u - a) / z); };
-  return p.remanence_t / (2.0 * kPi) * (F(h) - F(h + p.thickness_mm)) * 1e4;
+  // F(z) = atan((u+a)/z) - atan((u-a)/z) is the angle between the vectors (z, u+a) and
+  // (z, u-a), which is the angle of w(z) = (z^2 + u^2 - a^2, 2 a z), in (0, pi) for z > 0;
+  // F(h) - F(h + t) is then the angle from w(h + t) to w(h): one atan2 instead of four.
+  const auto w = [&](double z) { return Vec2{z * z + u * u - a * a, 2.0 * a * z}; };
+  const Vec2 top = w(h), bottom = w(h + p.thickness_mm);
+  return p.remanence_t / (2.0 * kPi) * std::atan2(cross(bottom, top), dot(bottom, top)) * 1e4;
 }
 
 double semi_infinite_strip_bz_gauss(const StripParams& p, double along, double lateral, double h) {

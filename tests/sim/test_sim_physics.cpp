@@ -150,6 +150,13 @@ TEST(StripField, ClosedFormsAndTheirLimits) {
   EXPECT_LT(semi_infinite_strip_bz_gauss(p, -30.0, 0.0, h), 0.05 * centre);
   // Closer is stronger (the pitch changes the gap).
   EXPECT_GT(strip_bz_gauss(p, 0.0, 3.0), strip_bz_gauss(p, 0.0, 5.0));
+  // The closed form's four arctangents, over the sensors' whole range of offsets and gaps.
+  for (double u = -60.0; u <= 60.0; u += 0.7) {
+    for (double z : {0.05, 1.0, 5.0, 12.0, 40.0}) {
+      const auto F = [&](double zz) { return std::atan((u + a) / zz) - std::atan((u - a) / zz); };
+      EXPECT_NEAR(strip_bz_gauss(p, u, z), p.remanence_t / (2 * 3.14159265358979) * (F(z) - F(z + t)) * 1e4, 1e-9) << u << " " << z;
+    }
+  }
 }
 
 // The ambient photocurrent adds to the tape's small reflection until the node crosses the
