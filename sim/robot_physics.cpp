@@ -75,15 +75,12 @@ double RobotPhysics::electrical_lag_rad(int wheel) const {
 }
 
 void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const {
-  const StepperState& st = stepper_[wheel];
   const double d = angles_.rad_per_step();
   const double t_stage[3] = {0.0, dt / 2, dt}, cell[4] = {0.0, dt / 6, 5 * dt / 6, dt};
   // The phase is linear up to the rate's change (or the step's end) and after it.
-  const double switch_t = std::fmin(rate_switch_s_[wheel] - t_s_, dt), rate_after = next_rate_sps_[wheel];
-  const double p_switch = st.phase_steps + st.rate_sps * switch_t;
-  const auto phase = [&](double t) { return t <= switch_t ? st.phase_steps + st.rate_sps * t : p_switch + rate_after * (t - switch_t); };
+  const double switch_t = std::fmin(rate_switch_s_[wheel] - t_s_, dt), p_switch = phase_after_steps(wheel, switch_t);
   double p[4];
-  for (int k = 0; k < 4; ++k) p[k] = phase(cell[k]);
+  for (int k = 0; k < 4; ++k) p[k] = phase_after_steps(wheel, cell[k]);
   for (int k = 0; k < 3; ++k) {
     // Integrals over the cell of the staircase and of the phase, a piece each side of a
     // rate change inside it.
@@ -97,7 +94,7 @@ void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const
       ramp = 0.5 * (tb - ta) * (p[k] + p[k + 1]);
     }
     // The ramp at the stage's time plus the ripple's mean over the cell.
-    out[k] = d * phase(t_stage[k]) + (stair - d * ramp) / (tb - ta);
+    out[k] = d * phase_after_steps(wheel, t_stage[k]) + (stair - d * ramp) / (tb - ta);
   }
 }
 
