@@ -44,19 +44,30 @@ namespace {
 // consecutive ones (the previous sample with a value, when it was in the set too).
 class StatsAccumulator {
  public:
-  void add_sample(double e) {
-    ++samples_;
-    const double a = std::abs(e);
-    max_abs_ = std::max(max_abs_, a);
-    sum_e_ += e;
-    sum_abs_ += a;
-    sum_sq_ += e * e;
+  // What a sample, or an interval between two, adds to every set that holds it: worked out
+  // once however many sets that is.
+  struct SampleTerms {
+    double e, abs_e, sq;
+  };
+  struct IntervalTerms {
+    double dt, abs_area, sq_area, e_area;
+  };
+  static SampleTerms sample_terms(double e) { return {e, std::abs(e), e * e}; }
+  static IntervalTerms interval_terms(double e0, double e1, double dt) {
+    return {dt, 0.5 * (abs_integrand(e0, e1)) * dt, 0.5 * (e0 * e0 + e1 * e1) * dt, 0.5 * (e0 + e1) * dt};
   }
-  void add_interval(double e0, double e1, double dt) {
-    time_ += dt;
-    int_abs_ += 0.5 * (abs_integrand(e0, e1)) * dt;
-    int_sq_ += 0.5 * (e0 * e0 + e1 * e1) * dt;
-    int_e_ += 0.5 * (e0 + e1) * dt;
+  void add(const SampleTerms& s) {
+    ++samples_;
+    max_abs_ = std::max(max_abs_, s.abs_e);
+    sum_e_ += s.e;
+    sum_abs_ += s.abs_e;
+    sum_sq_ += s.sq;
+  }
+  void add(const IntervalTerms& i) {
+    time_ += i.dt;
+    int_abs_ += i.abs_area;
+    int_sq_ += i.sq_area;
+    int_e_ += i.e_area;
   }
   ErrorStats result() const {
     ErrorStats s;
@@ -214,12 +225,13 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       lap_s1[l] = std::max(lap_s1[l], s_lap);
     }
   }
-  // The samples come in stretches that share one set list (membership_of): each stretch is
-  // added set by set, each set's samples in their order as one sample at a time would (the
-  // sums come out the same to the bit), in a tight loop over neighbouring values. An
-  // interval joins a sample to the one before it with a value when both are in the set:
-  // within a stretch always, at its start when the previous stretch's list had the set.
-  // `last`: per set, the ordinal (among samples with a value) of its last sample so far.
+  // The samples come in stretches that share one set list (membership_of): a sample's terms
+  // (and its interval's, to the sample before it with a value) are worked out once and
+  // added to each set of its stretch, the sets' sums independent of one another (so they
+  // overlap in the processor) and each in sample order. An interval joins a sample to the
+  // one before it when both are in the set: within a stretch always, at its start when the
+  // previous stretch's list had the set. `last`: per set, the ordinal (among samples with
+  // a value) of its last sample so far.
   std::vector<std::size_t> last(layout.count(), SIZE_MAX);
   double e_prev = 0.0, t_prev = 0.0;
   std::size_t ordinal = 0;
@@ -235,25 +247,26 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
     i = stop;
   }
   for (const auto& [begin, stop] : stretches) {
-    std::size_t values = 0, last_k = begin;  // begin has a value: values >= 1
+    const std::span<const uint32_t> sets = member.sets(begin);
+    // A set joins the stretch's first value to the one before it only where it held that
+    // one too; past the first value every set of the stretch does.
+    const std::size_t first_values = ordinal;
     for (std::size_t k = begin; k < stop; ++k) {
-      if (std::isfinite(e[k])) ++values, last_k = k;
-    }
-    for (const uint32_t j : member.sets(begin)) {
-      StatsAccumulator& a = acc[j];
-      bool joined = ordinal > 0 && last[j] == ordinal - 1;
-      double ep = e_prev, tp = t_prev;
-      for (std::size_t k = begin; k < stop; ++k) {
-        if (!std::isfinite(e[k])) continue;
-        a.add_sample(e[k]);
-        if (joined) a.add_interval(ep, e[k], run.t_s[k] - tp);
-        joined = true, ep = e[k], tp = run.t_s[k];
+      if (!std::isfinite(e[k])) continue;
+      const auto sample = StatsAccumulator::sample_terms(e[k]);
+      const bool first = ordinal == first_values;
+      if (ordinal > 0) {
+        const auto interval = StatsAccumulator::interval_terms(e_prev, e[k], run.t_s[k] - t_prev);
+        for (const uint32_t j : sets) {
+          if (!first || last[j] == ordinal - 1) acc[j].add(interval);
+        }
       }
-      last[j] = ordinal + values - 1;
+      for (const uint32_t j : sets) acc[j].add(sample);
+      ++ordinal;
+      e_prev = e[k];
+      t_prev = run.t_s[k];
     }
-    ordinal += values;
-    e_prev = e[last_k];
-    t_prev = run.t_s[last_k];
+    for (const uint32_t j : sets) last[j] = ordinal - 1;
   }
 
   // For the spread about the mean and the median of |e|, each set's values are gathered, in
@@ -263,9 +276,17 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   // many, each page of them fresh).
   std::vector<double> scratch;
   reserve_with_huge_pages(scratch, acc[layout.overall()].samples());
+  // Every set is a subset of the whole run's: one with as many samples is the whole run (a
+  // one-lap log's lap, a track's only kind), whose spread and median are known by then.
+  std::optional<ErrorStats> whole_run;
   const auto stats_of = [&](std::size_t j) {
     ErrorStats st = acc[j].result();
     if (st.samples == 0) return st;
+    if (whole_run && st.samples == whole_run->samples) {
+      st.std_mm = whole_run->std_mm;
+      st.median_abs_mm = whole_run->median_abs_mm;
+      return st;
+    }
     scratch.clear();
     for (const auto& [begin, stop] : stretches) {
       const std::span<const uint32_t> sets = member.sets(begin);
@@ -288,6 +309,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   ChannelMetrics m;
   m.channel = name;
   m.overall = stats_of(layout.overall());
+  whole_run = m.overall;
   for (std::size_t l = 0; l < (track.closed ? layout.laps : 1); ++l) {
     const int k = layout.first_lap + static_cast<int>(l);
     for (std::size_t r = 0; r < R; ++r) {

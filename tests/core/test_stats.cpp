@@ -1,0 +1,53 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "core/stats.hpp"
+
+namespace magnav {
+namespace {
+
+// The k-th smallest by the bins (n >= 4096) is the sorted values' element k, whatever the
+// values' spread: both signs and both zeros, one crowded bin, ties, every rank class.
+TEST(Stats, TheKthSmallestByBinsIsTheSortedValuesElementK) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 3.0);
+  const auto check = [](const std::vector<double>& values, const char* what) {
+    std::vector<double> sorted = values;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t k : {std::size_t{0}, values.size() / 3, values.size() / 2, values.size() - 1}) {
+      std::vector<double> v = values;
+      const double got = kth_smallest_in_place(v, k);
+      EXPECT_EQ(got, sorted[k]) << what << ", k = " << k;
+      std::vector<double> back = v;
+      std::sort(back.begin(), back.end());
+      EXPECT_EQ(back, sorted) << what << ": reordered, not changed";
+    }
+  };
+  std::vector<double> spread(20001), rounded(50000), crowded(10000), zeros(8192);
+  for (double& x : spread) x = normal(rng);
+  for (double& x : rounded) x = std::round(std::abs(normal(rng)) * 1e4) / 1e4;  // |e| at 0.1 um: many ties
+  for (double& x : crowded) x = 1.0 + 1e-9 * normal(rng);                      // all in one bin
+  for (std::size_t i = 0; i < zeros.size(); ++i) zeros[i] = i % 3 == 0 ? -0.0 : i % 3 == 1 ? 0.0 : -1.0;
+  check(spread, "normal values");
+  check(rounded, "rounded magnitudes");
+  check(crowded, "one crowded bin");
+  check(zeros, "zeros of both signs and -1");
+  // The median is the upper one of an even count, as before.
+  std::vector<double> even(5000);
+  for (std::size_t i = 0; i < even.size(); ++i) even[i] = static_cast<double>((i * 7919) % 5000);
+  EXPECT_EQ(median_in_place(even), 2500.0);
+}
+
+TEST(Stats, OrderKeysSortAsTheirValues) {
+  const double ordered[] = {-INFINITY, -1e300, -2.5, -1e-300, -0.0, 0.0, 1e-300, 2.5, 1e300, INFINITY};
+  for (std::size_t i = 1; i < std::size(ordered); ++i) {
+    EXPECT_LT(order_key(ordered[i - 1]), order_key(ordered[i])) << ordered[i - 1] << " before " << ordered[i];
+  }
+}
+
+}  // namespace
+}  // namespace magnav
