@@ -265,7 +265,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   sized(run.heading_err_rad, c.heading != nullptr);
   sized(run.pitch_deg, c.pitch && !took_pitch);
   sized(run.lost_flag, c.lost != nullptr);
-  sized(run.pose_mm, has_pose);
+  sized(run.pose_mm, has_pose && opt.keep_pose);
   const auto for_each_column = [&](auto&& f) {
     f(run.t_s), f(run.place), f(run.s_mm), f(run.lap), f(run.e_mm), f(run.e_other_mm), f(run.heading_err_rad),
         f(run.pitch_deg), f(run.lost_flag), f(run.pose_mm);
@@ -298,7 +298,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     if (c.heading) run.heading_err_rad[k] = on ? a.heading_err : nan;
     if (c.pitch && !took_pitch) run.pitch_deg[k] = (*c.pitch)[i];
     if (c.lost) run.lost_flag[k] = (*c.lost)[i] != 0.0 && std::isfinite((*c.lost)[i]);
-    if (has_pose) run.pose_mm[k] = {(*c.x)[i], (*c.y)[i]};
+    if (has_pose && opt.keep_pose) run.pose_mm[k] = {(*c.x)[i], (*c.y)[i]};
   };
   const auto align_span = [&](std::size_t from, std::size_t to, WindowState w) {
     for (std::size_t i = from; i < to; ++i) write(i, align_one(i, w));
@@ -390,7 +390,8 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     const double enough_mm = 0.02 * L;
     bool have_last = false;
     Vec2 last_pose;
-    for (const Vec2& q : run.pose_mm) {
+    for (std::size_t i = first; i < last; ++i) {
+      const Vec2 q{(*c.x)[i], (*c.y)[i]};
       if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) continue;
       if (have_last) path_mm += norm(q - last_pose);
       last_pose = q, have_last = true;

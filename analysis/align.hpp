@@ -38,6 +38,10 @@ struct AlignOptions {
   // this many samples, with the same result to the bit as one pass (align.cpp); 0: one
   // pass (the tests compare the two). Not a gate: not written into metrics.json.
   std::size_t chunk_samples = 65536;
+  // The projected points (AlignedRun::pose_mm) are for the figures drawn from a run; an
+  // analysis that draws none leaves them out (16 bytes a sample of fresh memory, not
+  // needed). Not a gate: not written into metrics.json.
+  bool keep_pose = true;
 };
 
 // Where a sample is, relative to the line.

@@ -45,6 +45,7 @@ int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
   const auto log = [](const std::string& line) { log_to_stderr("analyze: " + line); };
   const bool drawing = a.figures.all || !a.figures.names.empty();
   if (drawing && !with_figures) throw InputError("--figures: this magnav was built without the renderer");
+  a.job.options.align.keep_pose = drawing;  // the projected points are only drawn
   const AnalyzeResult r = drawing ? with_figures(a.job, a.figures, log) : run_analyze_job(a.job, log);
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     if (r.runs[i].route) log_to_stderr("analyze: " + a.job.logs[i] + ": scored along " + r.scored_along[i].name);

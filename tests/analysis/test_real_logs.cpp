@@ -248,6 +248,13 @@ TEST_F(RealLogs, ChunksAlignALongLogExactlyAsOnePass) {
     EXPECT_TRUE(same(a.heading_err_rad, b.heading_err_rad)) << k.name;
     EXPECT_TRUE(same(a.pose_mm, b.pose_mm)) << k.name;
     EXPECT_TRUE(same(a.t_s, b.t_s)) << k.name;
+    // Without the projected points (analyze drawing no figure): the same alignment.
+    AlignOptions no_points = chunked;
+    no_points.keep_pose = false;
+    const AlignedRun c = align_telemetry(log, track, no_points, "robot.csv");
+    EXPECT_TRUE(c.pose_mm.empty()) << k.name;
+    EXPECT_EQ(a.pose_mm.size(), n) << k.name;
+    EXPECT_TRUE(same(a.s_mm, c.s_mm) && same(a.e_mm, c.e_mm) && same(a.place, c.place)) << k.name;
     EXPECT_EQ(a.outside.off_line, b.outside.off_line) << k.name;
     EXPECT_EQ(a.outside.no_position, b.outside.no_position) << k.name;
     EXPECT_GT(b.outside.off_line, 500 * (chunks - 1)) << k.name << ": the excursions are off the line";
