@@ -9,6 +9,9 @@
 #include <cstdint>
 
 #include <sys/mman.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 namespace magnav {
 
@@ -34,6 +37,19 @@ template <class Vector>
 void reserve_with_huge_pages(Vector& v, std::size_t n) {
   v.reserve(n);
   advise_huge_pages(v.data(), v.capacity() * sizeof(*v.data()));
+}
+
+// For a command that works through a few big buffers one after another (analyze of a long
+// log): blocks up to 32 MB from malloc's heap rather than each its own mapping, kept there
+// after free and one heap for all threads, so that a buffer freed (the parsed second half,
+// a log's spent columns) is reused by the next one allocated instead of going back to the
+// kernel and a fresh one being zeroed (~1 ms a megabyte on the virtual machines measured).
+inline void reuse_freed_memory_for_big_buffers() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_ARENA_MAX, 1);
+#endif
 }
 
 }  // namespace magnav
