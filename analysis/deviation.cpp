@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
@@ -90,7 +91,7 @@ void deviation_rows(const AlignedRun& run, const Track& track, std::size_t begin
     char buf[5 * 33];
     char* p = write_csv_number(buf, run.t_s[i]);
     *p++ = ',';
-    p = write_csv_number(p, static_cast<double>(run.lap[i]));
+    p = std::to_chars(p, p + 12, run.lap[i]).ptr;  // an int: the digits a double of it would give
     *p++ = ',';
     p = write_csv_number_rounded(p, s_lap, RoundedDecimals::four);
     *p++ = ',';
