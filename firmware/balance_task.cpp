@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "firmware/atan2.hpp"
+
 namespace magnav::fw {
 
 namespace {
@@ -38,7 +40,7 @@ void BalanceTask::tick() {
   const float gy_dps = p.imu.axis_sign * static_cast<float>(raw.gy) / p.imu.gyro_lsb_per_dps;
   // The axle's own acceleration is known (we command it): take it out of the tilt reading.
   const float ax_tilt_g = ax_g - p.estimation.accel_compensation * balance_.accel_mm_s2() / 9810.0f;
-  const float accel_pitch_deg = std::atan2(-ax_tilt_g, az_g) * kRadToDeg;
+  const float accel_pitch_deg = atan2_rad(-ax_tilt_g, az_g) * kRadToDeg;
 
   // Messages from the navigation task: keep only the newest.
   SteeringCommand cmd;

@@ -163,9 +163,10 @@ inline PlantState plant_add(const PlantState& a, const PlantState& b, double k) 
 // One classical RK4 step of dt with torques from `torques(state, t, tau_l, tau_r)` at each
 // stage, t being the stage's time into the step. The stages' pitch and heading trig is the
 // step start's (theta0, psi0: sin/cos of s.theta and s.psi), rotated (sincos_step.hpp).
+// `stages`, when given, receives the four stage derivatives (for plant_rk4_dense).
 template <class TorqueFn>
 PlantState plant_rk4_step(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, const SinCos& theta0,
-                          const SinCos& psi0, double dt, TorqueFn torques) {
+                          const SinCos& psi0, double dt, TorqueFn torques, PlantState* stages = nullptr) {
   auto f = [&](const PlantState& x, double t) {
     double tl = 0.0, tr = 0.0;
     torques(x, t, tl, tr);
@@ -173,7 +174,21 @@ PlantState plant_rk4_step(const PlantParams& p, const PlantCoefficients& k, cons
   };
   const PlantState k1 = f(s, 0.0), k2 = f(plant_add(s, k1, dt / 2), dt / 2), k3 = f(plant_add(s, k2, dt / 2), dt / 2),
                    k4 = f(plant_add(s, k3, dt), dt);
+  if (stages) stages[0] = k1, stages[1] = k2, stages[2] = k3, stages[3] = k4;
   return plant_add(s, plant_add(plant_add(plant_add(k1, k2, 2.0), k3, 2.0), k4, 1.0), dt / 6.0);
+}
+
+// The state a fraction u (0..1) into an RK4 step from s, from its four stage derivatives:
+// the method's continuous extension of order 3 (weights b1 = u - 3u^2/2 + 2u^3/3,
+// b2 = b3 = u^2 - 2u^3/3, b4 = 2u^3/3 - u^2/2; at u = 1 the step's own result). No
+// further evaluation of the plant: a sensor's capture inside a step reads the state here.
+inline PlantState plant_rk4_dense(const PlantState& s, const PlantState stages[4], double dt, double u) {
+  const double u2 = u * u, u3 = u2 * u;
+  const double b1 = u - 1.5 * u2 + u3 * (2.0 / 3.0), b23 = u2 - u3 * (2.0 / 3.0), b4 = u3 * (2.0 / 3.0) - 0.5 * u2;
+  PlantState r = plant_add(s, stages[0], dt * b1);
+  r = plant_add(r, stages[1], dt * b23);
+  r = plant_add(r, stages[2], dt * b23);
+  return plant_add(r, stages[3], dt * b4);
 }
 
 template <class TorqueFn>

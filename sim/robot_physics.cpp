@@ -1,6 +1,8 @@
 #include "sim/robot_physics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace magnav::sim {
 
@@ -29,6 +31,7 @@ RobotPhysics::RobotPhysics(const Scenario& sc, Rng imu_rng, Rng floor_rng)
 }
 
 void RobotPhysics::command_step_rate(int wheel, double sps, double at_s) {
+  if (showing_) throw std::logic_error("a motor command inside a stretch integrated past it");
   if (rate_switch_s_[wheel] != INFINITY) advance_to(at_s);
   if (at_s <= t_s_) {
     stepper_[wheel].rate_sps = sps;
@@ -40,6 +43,7 @@ void RobotPhysics::command_step_rate(int wheel, double sps, double at_s) {
 
 void RobotPhysics::command_drivers(bool enabled, double at_s) {
   if (stepper_[0].enabled == enabled && stepper_[1].enabled == enabled) return;
+  if (showing_) throw std::logic_error("a driver command inside a stretch integrated past it");
   advance_to(at_s);
   stepper_[0].enabled = stepper_[1].enabled = enabled;
 }
@@ -109,17 +113,19 @@ void RobotPhysics::refresh_trig() {
 MountedPoint RobotPhysics::mounted(double forward_mm, double lateral_mm) const {
   const double r_mm = sc_.robot.plant.wheel_radius_m * 1000.0;
   const double z = sc_.robot.geometry.mount_height_mm - r_mm;  // below the axle: negative
-  const double s = theta_sc_.s, c = theta_sc_.c;
+  const SinCos& theta_sc = showing_ ? view_.theta_sc : theta_sc_;
+  const SinCos& psi_sc = showing_ ? view_.psi_sc : psi_sc_;
+  const double s = theta_sc.s, c = theta_sc.c;
   const double fwd = forward_mm * c + z * s;
-  const Vec2 axle{x_.x * 1000.0, x_.y * 1000.0};
-  const Vec2 ahead{psi_sc_.c, psi_sc_.s}, left{-psi_sc_.s, psi_sc_.c};
+  const Vec2 axle = axle_mm();
+  const Vec2 ahead{psi_sc.c, psi_sc.s}, left{-psi_sc.s, psi_sc.c};
   MountedPoint m;
   m.floor = axle + fwd * ahead + lateral_mm * left;
   m.height_mm = r_mm - forward_mm * s + z * c;
   return m;
 }
 
-void RobotPhysics::rk4_step(double dt) {
+void RobotPhysics::rk4_step(double dt, double view_after_s) {
   // The floor's unevenness acts as a radius mismatch that changes over centimetres: held
   // over the step (0.7 mm of travel in 5 ms at the paper's 130 mm/s, against its 20 mm correlation
   // length), the plant's own mismatch plus the floor's.
@@ -152,10 +158,23 @@ void RobotPhysics::rk4_step(double dt) {
     return stepper_torque_from_sin_lag_nm(sc_.robot.stepper, stepper_[m].enabled, rate * angles_.rad_per_step(),
                                           sincos_rotated(lag_sc_[m], teeth * moved).s, alpha_dot);
   };
-  x_ = plant_rk4_step(pp, coefficients_, x_, theta_sc_, psi_sc_, dt, [&](const PlantState& s, double t, double& tl, double& tr) {
-    tl = torque(0, s.alpha_l, x0.alpha_l, s.alpha_dot_l, t);
-    tr = torque(1, s.alpha_r, x0.alpha_r, s.alpha_dot_r, t);
-  });
+  const bool view = view_after_s >= 0.0 && view_after_s <= dt;
+  PlantState stages[4];
+  x_ = plant_rk4_step(
+      pp, coefficients_, x_, theta_sc_, psi_sc_, dt,
+      [&](const PlantState& s, double t, double& tl, double& tr) {
+        tl = torque(0, s.alpha_l, x0.alpha_l, s.alpha_dot_l, t);
+        tr = torque(1, s.alpha_r, x0.alpha_r, s.alpha_dot_r, t);
+      },
+      view ? stages : nullptr);
+  if (view) {
+    view_.t_s = t_s_ + view_after_s;
+    view_.x = plant_rk4_dense(x0, stages, dt, view_after_s / dt);
+    view_.theta_sc = sincos_of(view_.x.theta);
+    view_.psi_sc = sincos_of(view_.x.psi);
+    view_.lag_rad[0] = teeth * (commanded_after_rad(0, view_after_s) - view_.x.alpha_l);
+    view_.lag_rad[1] = teeth * (commanded_after_rad(1, view_after_s) - view_.x.alpha_r);
+  }
   theta_ddot_ = (x_.theta_dot - w0) / dt;
   axle_accel_ = (forward_speed_m_s(pp, x_) - v0) / dt;
   // Carry the trig to the step's end; the lag's with the command at the step's end (the
@@ -172,15 +191,33 @@ void RobotPhysics::rk4_step(double dt) {
   floor_.roll((alpha_moved[0] + pitched) * r_mm, (alpha_moved[1] + pitched) * r_mm);
 }
 
+void RobotPhysics::advance_showing(double t_view_s, double t_end_s) {
+  if (held_ || t_end_s <= t_view_s || t_view_s <= t_s_) {
+    advance_to(t_view_s);  // held still, or nothing to gain
+    return;
+  }
+  view_at_s_ = t_view_s;
+  advance_to(t_end_s);
+  view_at_s_ = -1.0;
+  showing_ = true;
+}
+
 void RobotPhysics::advance_to(double t_target) {
+  if (showing_) {
+    if (t_target < t_s_ - 1e-12) throw std::logic_error("a capture inside a stretch already integrated past it");
+    showing_ = false;
+  }
   const double h = 1.0 / sc_.physics_rate_hz;
-  // Equal steps of at most h that land on the target: no sliver steps before events.
+  // Equal steps that land on the target (no sliver steps before events), of at most h or
+  // up to 1 % over it: the balance job's start jitters by microseconds, and a period a
+  // little longer than h is one step, not two of half its length.
   const double gap = t_target - t_s_;
   if (gap <= 1e-12) return;
-  const int n = static_cast<int>(std::ceil(gap / h - 1e-9));
+  constexpr double kStretch = 1.01;
+  const int n = std::max(1, static_cast<int>(std::ceil(gap / (h * kStretch) - 1e-9)));
   const double dt = gap / n;
   for (int k = 0; k < n; ++k) {
-    if (!held_) rk4_step(dt);
+    if (!held_) rk4_step(dt, view_at_s_ >= 0.0 ? view_at_s_ - t_s_ : -1.0);
     advance_steppers(dt);
     if (held_) {
       // Held upright by hand: the body does not move; the wheels follow their commands.
@@ -206,7 +243,7 @@ void RobotPhysics::release(double pitch_rad) {
 }
 
 int64_t RobotPhysics::full_steps_lost(int wheel) const {
-  return stepper_full_steps_of_lag(electrical_lag_rad(wheel));
+  return stepper_full_steps_of_lag(showing_ ? view_.lag_rad[wheel] : electrical_lag_rad(wheel));
 }
 
 }  // namespace magnav::sim

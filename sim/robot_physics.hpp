@@ -43,13 +43,19 @@ class RobotPhysics {
 
   // Integrates to t_s (simulated seconds since the start) in equal steps that land on it.
   void advance_to(double t_s);
+  // A capture at t_view_s inside the stretch to t_end_s whose motor commands are all in (no
+  // firmware tick before t_end_s): integrates to t_end_s without a break at the capture and
+  // shows, until advance_to(t_end_s), the state at t_view_s from the step's continuous
+  // extension (plant_rk4_dense). A break there would cost a whole RK4 step.
+  void advance_showing(double t_view_s, double t_end_s);
   // The hand lets go, the body tilted by pitch_rad; step counts and wheel angles restart.
   void release(double pitch_rad);
 
-  double t_s() const { return t_s_; }
+  // The shown state: at the last capture (advance_showing), else where the integration is.
+  double t_s() const { return showing_ ? view_.t_s : t_s_; }
   bool held() const { return held_; }
-  const PlantState& plant() const { return x_; }
-  Vec2 axle_mm() const { return {x_.x * 1000.0, x_.y * 1000.0}; }
+  const PlantState& plant() const { return showing_ ? view_.x : x_; }
+  Vec2 axle_mm() const { return {plant().x * 1000.0, plant().y * 1000.0}; }
   // A point forward_mm ahead of the axle and lateral_mm to its left, at the sensors'
   // mounting height, for the body's current pitch.
   MountedPoint mounted(double forward_mm, double lateral_mm) const;
@@ -67,7 +73,8 @@ class RobotPhysics {
   // of the carried angles far below anything physical (1e-13 rad).
   static constexpr int kTrigRefreshSteps = 1000;
 
-  void rk4_step(double dt);
+  // One step; where view_after_s lies in [0, dt], the state that far in becomes the view.
+  void rk4_step(double dt, double view_after_s = -1.0);
   void advance_steppers(double dt);
   // Commanded position and rate of a motor t seconds into the step that starts now.
   double phase_after_steps(int wheel, double t) const;
@@ -95,6 +102,16 @@ class RobotPhysics {
   FloorRoughness floor_;
   double t_s_ = 0.0;
   bool held_ = true;
+  // What advance_showing shows: the state at a capture inside the last stretch integrated.
+  struct View {
+    double t_s = 0.0;
+    PlantState x;
+    SinCos theta_sc, psi_sc;
+    double lag_rad[2] = {0.0, 0.0};  // each motor's electrical lag then
+  };
+  View view_;
+  bool showing_ = false;
+  double view_at_s_ = -1.0;  // while advance_showing integrates: the time to show (absolute)
   double axle_accel_ = 0.0;
   double theta_ddot_ = 0.0;
 };

@@ -53,6 +53,16 @@ TimelineEvent TaskTimeline::pop_next() {
   return ev;
 }
 
+std::optional<int64_t> TaskTimeline::next_imu_capture_before_any_tick_us() const {
+  std::optional<int64_t> capture, tick;
+  for (const TimelineEvent& e : pending_) {
+    if (e.action == TimelineAction::capture_imu && (!capture || e.t_us < *capture)) capture = e.t_us;
+    if (e.action == TimelineAction::balance_tick && (!tick || e.t_us < *tick)) tick = e.t_us;
+  }
+  if (!capture || (tick && *tick <= *capture)) return std::nullopt;
+  return capture;
+}
+
 Trace TaskTimeline::take_trace(int64_t w0, int64_t w1) {
   auto outside_span = [&](const TaskSpan& s) { return s.end_us < w0 || s.start_us > w1; };
   auto outside_event = [&](const QueueEvent& e) { return e.t_us < w0 || e.t_us > w1; };

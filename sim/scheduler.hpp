@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "sim/rng.hpp"
@@ -66,6 +67,9 @@ class TaskTimeline {
   void schedule_nav_job();
   // The earliest pending event, removed.
   TimelineEvent pop_next();
+  // The next IMU capture's time when no balance tick is due before it (so no motor command
+  // can come before then: the navigation task only reads), else nothing.
+  std::optional<int64_t> next_imu_capture_before_any_tick_us() const;
   void note_queue_event(int64_t t_us, bool send) { trace_.queue.push_back({t_us, send}); }
   // The trace cut to [w0_us, w1_us] (the balance starts stay whole, for the jitter).
   Trace take_trace(int64_t w0_us, int64_t w1_us);

@@ -160,9 +160,17 @@ RunResult Simulation::run() {
   while (true) {
     const TimelineEvent ev = timeline.pop_next();
     const double ev_s = static_cast<double>(ev.t_us) * 1e-6;
-    // The integration lands on the sensor captures; a tick's commands land inside a step.
-    const bool capture = ev.action == TimelineAction::capture_nav || ev.action == TimelineAction::capture_imu;
-    if (capture) physics_.advance_to(ev_s);
+    // The integration lands on the IMU captures; a tick's commands land inside a step. A
+    // navigation capture inside a step whose commands are all in (its balance tick done)
+    // reads the state inside it (RobotPhysics::advance_showing); one before the tick, at a
+    // break in the integration.
+    if (ev.action == TimelineAction::capture_nav) {
+      const std::optional<int64_t> step_end_us = timeline.next_imu_capture_before_any_tick_us();
+      if (step_end_us) physics_.advance_showing(ev_s, static_cast<double>(*step_end_us) * 1e-6);
+      else physics_.advance_to(ev_s);
+    } else if (ev.action == TimelineAction::capture_imu) {
+      physics_.advance_to(ev_s);
+    }
     tick_s_ = ev_s;
     if (const auto over = end_.check(physics_, ev_s, release_s_, truth_.progress_mm())) {
       reason = *over;

@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
+#include "firmware/atan2.hpp"
 #include "firmware/hall_estimator.hpp"
 #include "firmware/ir_estimator.hpp"
 
@@ -42,6 +44,27 @@ HallParams calibrated(const Array& a) {
   }
   EXPECT_TRUE(cal.finish(p));
   return p;
+}
+
+// The firmware's own arctangent: within four float ulps of the true angle (double atan2)
+// everywhere round the circle, both reductions and all four quadrants, and atan2's axes.
+TEST(Atan2, WithinFourUlpsOfTheTrueAngleInEveryQuadrant) {
+  double worst_ulps = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const double angle = -3.14159 + 6.28318 * (i + 0.5) / 20000.0;
+    for (const double r : {1e-3, 0.7, 1.0, 2048.0}) {
+      const float y = static_cast<float>(r * std::sin(angle)), x = static_cast<float>(r * std::cos(angle));
+      const double truth = std::atan2(static_cast<double>(y), static_cast<double>(x));
+      const double ulp = std::nextafter(static_cast<float>(std::abs(truth)), 4.0f) - static_cast<float>(std::abs(truth));
+      worst_ulps = std::max(worst_ulps, std::abs(atan2_rad(y, x) - truth) / ulp);
+    }
+  }
+  EXPECT_LT(worst_ulps, 4.0);
+  EXPECT_EQ(atan2_rad(0.0f, 1.0f), 0.0f);
+  EXPECT_FLOAT_EQ(atan2_rad(1.0f, 0.0f), 1.5707963f);
+  EXPECT_FLOAT_EQ(atan2_rad(0.0f, -1.0f), 3.1415927f);
+  EXPECT_FLOAT_EQ(atan2_rad(-1.0f, -1.0f), -2.3561945f);
+  EXPECT_EQ(atan2_rad(0.0f, 0.0f), 0.0f);
 }
 
 TEST(HallEstimator, CalibratedIsMonotonicAndWithin1mmOverTheCentralSpan) {

@@ -76,6 +76,85 @@ TEST(RobotPhysics, AFiveMillisecondStepFollowsTheStepStaircaseAsAFineOneDoes) {
   }
 }
 
+// A capture inside a step (advance_showing) reads the state a fine integration with a
+// break there reaches, and leaves the integration itself as it was without the capture.
+TEST(RobotPhysics, ACaptureInsideAStepReadsTheStateAFineIntegrationReaches) {
+  Scenario sc = magnetic();
+  sc.environment.floor.roughness_slip_rms = 0.0;  // no random draws: the same motion each time
+  Scenario fine_sc = sc;
+  fine_sc.physics_rate_hz = 20000.0;
+  RobotPhysics shown(sc, Rng(3), Rng(4)), plain(sc, Rng(3), Rng(4)), fine(fine_sc, Rng(3), Rng(4)), split(sc, Rng(3), Rng(4));
+  RobotPhysics* all[] = {&shown, &plain, &fine, &split};
+  double worst_split = 0.0, worst_end = 0.0;
+  for (RobotPhysics* p : all) p->command_drivers(true, 0.0), p->release(0.02);
+  double t = 0.0, worst_theta = 0.0, worst_mm = 0.0, moved_mm = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const double sps = 400.0 * (1.0 + 0.5 * std::sin(k * 0.7));
+    for (RobotPhysics* p : all) p->command_step_rate(0, sps, t + 0.0003), p->command_step_rate(1, 0.6 * sps, t + 0.0003);
+    const double t_view = t + 0.0031, t_end = t + 0.005;
+    shown.advance_showing(t_view, t_end);
+    fine.advance_to(t_view);
+    split.advance_to(t_view);
+    worst_split = std::max(worst_split, norm(split.mounted(100.0, 20.0).floor - fine.mounted(100.0, 20.0).floor));
+    EXPECT_EQ(shown.t_s(), t_view);
+    const Vec2 before = shown.mounted(100.0, 20.0).floor;
+    worst_theta = std::max(worst_theta, std::abs(shown.plant().theta - fine.plant().theta));
+    worst_mm = std::max(worst_mm, norm(before - fine.mounted(100.0, 20.0).floor));
+    EXPECT_THROW(shown.command_step_rate(0, sps, t_view), std::logic_error) << "a command after the stretch's start";
+    shown.advance_to(t_end);
+    plain.advance_to(t_end);
+    fine.advance_to(t_end);
+    split.advance_to(t_end);
+    worst_end = std::max(worst_end, norm(plain.mounted(100.0, 20.0).floor - fine.mounted(100.0, 20.0).floor));
+    moved_mm = std::max(moved_mm, norm(shown.mounted(100.0, 20.0).floor - before));
+    // The stretch is integrated as one step whether a capture was shown inside it or not.
+    EXPECT_EQ(shown.plant().theta, plain.plant().theta);
+    EXPECT_EQ(shown.plant().alpha_l, plain.plant().alpha_l);
+    EXPECT_EQ(shown.plant().x, plain.plant().x);
+    t = t_end;
+  }
+  // The sensor point moves a few tenths of a millimetre in the 1.9 ms after the capture;
+  // the continuous extension places it within a hundredth of that.
+  // The sensor point moves a tenth of a millimetre or so in the 1.9 ms after the capture;
+  // the continuous extension places it about as well as the 5 ms steps place their ends
+  // (the integration's own error, open loop here as the body falls), far inside the motion.
+  EXPECT_GT(moved_mm, 0.05);
+  EXPECT_LT(worst_mm, 1.25 * worst_end) << worst_mm << " mm off the fine integration; the step ends " << worst_end;
+  EXPECT_LT(worst_mm, 0.15 * moved_mm);
+  EXPECT_LT(worst_theta, 2e-4) << worst_theta << " rad off the fine integration";
+  // A break at the capture (what advance_showing saves) is nearer still, at a step's cost.
+  EXPECT_LT(worst_split, worst_mm);
+}
+
+TEST(TaskTimeline, TheNextImuCaptureIsKnownOnceTheBalanceTickBeforeItIsDone) {
+  TaskTimeline t(SchedulerParams{}, 300, 5000, 20000, Rng(1));
+  t.schedule_balance_job();
+  t.schedule_nav_job();
+  int checked = 0;
+  for (int k = 0; k < 200; ++k) {
+    const TimelineEvent ev = t.pop_next();
+    if (ev.action == TimelineAction::capture_nav) {
+      const std::optional<int64_t> next = t.next_imu_capture_before_any_tick_us();
+      if (next) {
+        EXPECT_GT(*next, ev.t_us);
+        EXPECT_LE(*next, ev.t_us + 5100) << "the end of the balance period the capture falls in";
+        ++checked;
+      }
+    }
+    if (ev.action == TimelineAction::balance_tick) {
+      // The next job is not scheduled yet: nothing is known before its tick.
+      EXPECT_FALSE(t.next_imu_capture_before_any_tick_us().has_value());
+      t.schedule_balance_job();
+      EXPECT_TRUE(t.next_imu_capture_before_any_tick_us().has_value());
+    }
+    if (ev.action == TimelineAction::capture_imu) {
+      EXPECT_FALSE(t.next_imu_capture_before_any_tick_us().has_value()) << "its tick is due first";
+    }
+    if (ev.action == TimelineAction::nav_tick) t.schedule_nav_job();
+  }
+  EXPECT_GT(checked, 5);
+}
+
 TEST(TaskTimeline, OneCoreDelaysEveryFourthBalanceTickByTheNavigationJob) {
   SchedulerParams dual;
   SchedulerParams single = dual;
