@@ -13,8 +13,8 @@ namespace {
 
 // Only the columns the alignment reads: the others are skipped unparsed. Of those, the ones
 // it falls back on are skipped too where the header has what it prefers (the sensor's pose
-// over the axle's, the true pitch over the estimate, a pose over odometry): a third less
-// to parse and hold for a simulator's log. Should a preferred column hold no value at all,
+// over the axle's, the true pitch over the estimate, a pose over odometry and over a logged
+// true error): over a third less to parse and hold for a simulator's log. Should a preferred column hold no value at all,
 // the log is read again whole, so the alignment chooses exactly as it would have.
 TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptions& options) {
   using C = TelemetryColumn;
@@ -26,7 +26,9 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
                             {C::y_mm, {C::sx_mm, C::sy_mm}},
                             {C::pitch_deg, {C::pitch_true_deg}},
                             {C::s_odom_mm, {C::sx_mm, C::sy_mm}},
-                            {C::s_odom_mm, {C::x_mm, C::y_mm}}};
+                            {C::s_odom_mm, {C::x_mm, C::y_mm}},
+                            {C::e_true_mm, {C::sx_mm, C::sy_mm}},
+                            {C::e_true_mm, {C::x_mm, C::y_mm}}};
   TelemetryTable log = read_telemetry_csv(path, read);
   const auto preferred_empty = [&](C c) { return log.column(c) && !column_has_values(log, c); };
   if (preferred_empty(C::sx_mm) || preferred_empty(C::sy_mm) || preferred_empty(C::pitch_true_deg) ||

@@ -3,10 +3,11 @@
 // integrated with fixed-step RK4 in equal steps of at most 1/physics_rate_hz. While the
 // robot is held, the body stays upright and still and the wheels follow their commands.
 //
-// The firmware's motor commands arrive at its ticks, between the sensor captures the
-// integrator must land on: a STEP-rate change is resolved inside the step that contains it
-// (the commanded phase is piecewise linear in time, known in closed form), so the steps
-// break only where a sensor reads the state. The pulses inside a step reach the stages as
+// The firmware's motor commands arrive at its ticks, between the IMU captures the
+// integrator lands on: a STEP-rate change is resolved inside the step that contains it
+// (the commanded phase is piecewise linear in time, known in closed form), and a
+// navigation capture once the step's commands are all in reads the state inside the step
+// from RK4's continuous extension (advance_showing), so a step is a whole balance period. The pulses inside a step reach the stages as
 // the staircase's mean over each stage's share of the step (the analytic sub-step, see
 // rk4_step), so that a step as long as a balance period (5 ms, a dozen pulses at cruise)
 // integrates the staircase as a fine one does.

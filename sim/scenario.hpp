@@ -95,9 +95,10 @@ struct Scenario {
   EndParams end;
   TraceParams trace;
   uint64_t seed = 1;
-  // The largest step: 5 ms, one step per balance period (the navigation captures split
-  // some). Converged: with the STEP staircase integrated at its mean (robot_physics), the
-  // paper runs' metrics agree with 4 kHz (tests/experiments/test_sim_runs).
+  // The largest step: 5 ms (1 % more allowed for the scheduler's jitter), one step per
+  // balance period; a navigation capture inside one reads the step's continuous extension
+  // (robot_physics). Converged: with the STEP staircase integrated at its mean, the paper
+  // runs' metrics agree with 4 kHz (tests/experiments/test_sim_runs).
   double physics_rate_hz = 200.0;
   double initial_pitch_sigma_deg = 0.3;
   double hold_time_max_s = 5.0;
