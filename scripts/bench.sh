@@ -3,7 +3,8 @@
 # what a user sees, every figure measured in this run on this machine:
 #   - in process (Google Benchmark): a paper run, log parsing, alignment + metrics, the
 #     renderer; each prints vs_target, the measured rate over its target (>= 1: met);
-#   - whole processes, medians of several runs: start-up of a command that does not render,
+#   - whole processes, medians of several runs (a peer's run by turns with MagNav's, the
+#     speed-up the median of the pairs' ratios): start-up of a command that does not render,
 #     `magnav simulate` of the paper run beside MuJoCo simulating only the plant
 #     (bench/mujoco_twip_plant.cpp), `magnav analyze` of a million-row log beside pandas +
 #     numpy reading it (bench/pandas_peer.py), a 1,000-run sweep on 1 and 2 jobs, the
@@ -40,20 +41,49 @@ median_ms() {
   done | sort -n | awk '{ v[NR] = $1 } END { printf "%.1f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
 }
 
-echo "== whole processes ($(nproc) cores, medians of $repeat)"
+# paired_ms N: runs the commands in the arrays A and B by turns, N times each (A, B, A, B,
+# ...: each pair sees the machine as it is then; a shared virtual machine's speed drifts by
+# up to 2x within minutes, which a block of A's runs and then a block of B's would read as
+# a difference between them) and prints the median of A's wall times and of B's, in
+# milliseconds, and the median of the N ratios B / A (> 1: A faster).
+paired_ms() {
+  local n=$1 t0 t1 t2
+  for ((i = 0; i < n; i++)); do
+    t0=$EPOCHREALTIME
+    "${A[@]}" >/dev/null 2>&1 || { echo "bench: failed: ${A[*]}" >&2; return 1; }
+    t1=$EPOCHREALTIME
+    "${B[@]}" >/dev/null 2>&1 || { echo "bench: failed: ${B[*]}" >&2; return 1; }
+    t2=$EPOCHREALTIME
+    echo "$t0 $t1 $t2"
+  done | awk '
+    function median(v, n,   i, j, t) {
+      for (i = 2; i <= n; i++) for (j = i; j > 1 && v[j - 1] > v[j]; j--) { t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
+      return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
+    }
+    { a[NR] = ($2 - $1) * 1000; b[NR] = ($3 - $2) * 1000; r[NR] = b[NR] / a[NR] }
+    END { printf "%.1f %.1f %.3f", median(a, NR), median(b, NR), median(r, NR) }'
+}
+
+echo "== whole processes ($(nproc) cores, medians of $repeat; against a peer, $repeat runs of each by turns)"
 "$build/bench/magnav_bench_analysis" --write-log "$work/million.csv"
 cat "$work/million.csv" >/dev/null  # both readers start from the page cache
 t_version=$(median_ms 21 "$build/magnav" --version)
 t_info=$(median_ms 21 "$build/magnav" track info "$sc/tracks/paper.json")
-t_sim=$(median_ms "$repeat" "$build/magnav" simulate "$sc/paper-magnetic.json" --out "$work/sim")
-t_mujoco=NaN
+A=("$build/magnav" simulate "$sc/paper-magnetic.json" --out "$work/sim")
+t_mujoco=NaN r_mujoco=NaN
 if [ -x "$build/bench/magnav_bench_mujoco_plant" ]; then
-  t_mujoco=$(median_ms "$repeat" "$build/bench/magnav_bench_mujoco_plant" 21.7)
+  B=("$build/bench/magnav_bench_mujoco_plant" 21.7)
+  read -r t_sim t_mujoco r_mujoco <<<"$(paired_ms "$repeat")"
+else
+  t_sim=$(median_ms "$repeat" "${A[@]}")
 fi
-t_analyze=$(median_ms "$repeat" "$build/magnav" analyze "$work/million.csv" --track "$sc/tracks/paper.json" --out "$work/an")
-t_pandas=NaN
+A=("$build/magnav" analyze "$work/million.csv" --track "$sc/tracks/paper.json" --out "$work/an")
+t_pandas=NaN r_pandas=NaN
 if "$python" -c "import pandas, numpy" 2>/dev/null; then
-  t_pandas=$(median_ms "$repeat" "$python" "$repo_root/bench/pandas_peer.py" "$work/million.csv")
+  B=("$python" "$repo_root/bench/pandas_peer.py" "$work/million.csv")
+  read -r t_analyze t_pandas r_pandas <<<"$(paired_ms "$repeat")"
+else
+  t_analyze=$(median_ms "$repeat" "${A[@]}")
 fi
 
 cat >"$work/sweep.json" <<JSON
@@ -64,7 +94,8 @@ t_j1=$(median_ms 1 "$build/magnav" sweep "$work/sweep.json" --jobs 1 --out "$wor
 t_j2=$(median_ms 1 "$build/magnav" sweep "$work/sweep.json" --jobs 2 --out "$work/j2")
 t_fig=$(median_ms 1 "$build/magnav" figures --scenarios "$sc" --out "$work/figures")
 
-awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v tm="$t_mujoco" -v ta="$t_analyze" -v tp="$t_pandas" \
+awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v tm="$t_mujoco" -v rm="$r_mujoco" -v ta="$t_analyze" \
+  -v tp="$t_pandas" -v rp="$r_pandas" \
   -v n="$runs" -v t1="$t_j1" -v t2="$t_j2" -v tf="$t_fig" 'BEGIN {
   printf "%-46s %12s %12s %10s\n", "figure", "value", "target", "vs_target"
   printf "%-46s %10.1fms %10.0fms %10.2f\n", "start-up: magnav --version", tv, 10, 10 / tv
@@ -72,12 +103,12 @@ awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v tm="$t_mujoco" -v ta="$
   printf "%-46s %10.1fms %12s %10s\n", "magnav simulate (paper run, whole process)", ts, "", ""
   if (tm == tm + 0) {
     printf "%-46s %10.1fms %12s %10s\n", "MuJoCo, plant only, same 21.7 s (process)", tm, "", ""
-    printf "%-46s %11.2fx %11.0fx %10.2f\n", "  simulate speed-up over MuJoCo", tm / ts, 10, (tm / ts) / 10
+    printf "%-46s %11.2fx %11.0fx %10.2f\n", "  simulate speed-up over MuJoCo (paired)", rm, 10, rm / 10
   }
   printf "%-46s %10.1fms %12s %10s\n", "magnav analyze (1 M rows, whole process)", ta, "", ""
   if (tp == tp + 0) {
     printf "%-46s %10.1fms %12s %10s\n", "pandas + numpy, same log (process)", tp, "", ""
-    printf "%-46s %11.2fx %11.0fx %10.2f\n", "  analyze speed-up over pandas", tp / ta, 5, (tp / ta) / 5
+    printf "%-46s %11.2fx %11.0fx %10.2f\n", "  analyze speed-up over pandas (paired)", rp, 5, rp / 5
   }
   printf "%-46s %10.1f/s %12s %10s\n", "sweep --jobs 1 (" n " runs)", n / t1 * 1000, "", ""
   printf "%-46s %10.1f/s %12s %10s\n", "sweep --jobs 2 (" n " runs)", n / t2 * 1000, "", ""
