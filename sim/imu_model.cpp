@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/round.hpp"
+
 namespace magnav::sim {
 
 namespace {
@@ -10,7 +12,7 @@ constexpr double kG = 9.81;
 constexpr double kRadToDeg = 57.29577951308232;
 
 int16_t quantise(double v, double lsb_per_unit) {
-  return static_cast<int16_t>(std::clamp(std::lround(v * lsb_per_unit), -32768L, 32767L));
+  return static_cast<int16_t>(std::clamp(round_half_away(v * lsb_per_unit), int64_t{-32768}, int64_t{32767}));
 }
 }  // namespace
 

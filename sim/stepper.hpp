@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/round.hpp"
+
 namespace magnav::sim {
 
 struct StepperParams {
@@ -56,7 +58,7 @@ double stepper_electrical_lag_rad(const StepperParams& p, const StepperState& s,
 int64_t stepper_full_steps_lost(const StepperParams& p, const StepperState& s, double alpha);
 // The same from the electrical lag N_r (theta_cmd - alpha) itself.
 inline int64_t stepper_full_steps_of_lag(double electrical_lag_rad) {
-  return 4 * static_cast<int64_t>(std::llround(electrical_lag_rad / 6.283185307179586));
+  return 4 * round_half_away(electrical_lag_rad / 6.283185307179586);
 }
 
 // Called at every Runge-Kutta stage, hence defined here, inline.

@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "core/round.hpp"
 #include "core/stats.hpp"
 
 namespace magnav {
@@ -47,6 +48,18 @@ TEST(Stats, OrderKeysSortAsTheirValues) {
   for (std::size_t i = 1; i < std::size(ordered); ++i) {
     EXPECT_LT(order_key(ordered[i - 1]), order_key(ordered[i])) << ordered[i - 1] << " before " << ordered[i];
   }
+}
+
+// The inline rounding is std::lround wherever lround's result fits: halves away from zero,
+// the largest double below one half, both signs, integers and large values.
+TEST(Round, HalfAwayFromZeroAsLroundIs) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> wide(-70000.0, 70000.0);
+  std::vector<double> xs = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
+                            4503599627370495.5, -4503599627370495.5, 9007199254740993.0, 1e18, -1e18, 32767.5, -32768.5};
+  for (int i = 0; i < 100000; ++i) xs.push_back(wide(rng));
+  for (int i = 0; i < 1000; ++i) xs.push_back(std::nextafter(static_cast<double>(i) + 0.5, (i % 2) ? 0.0 : 1e9));
+  for (const double x : xs) EXPECT_EQ(round_half_away(x), std::lround(x)) << x;
 }
 
 }  // namespace
