@@ -11,6 +11,15 @@ TaskTimeline::TaskTimeline(const SchedulerParams& p, double nav_exec_us, int64_t
   trace_.dual_core = p.dual_core;
 }
 
+void TaskTimeline::reserve_for_s(double run_s) {
+  const auto jobs = [&](int64_t period_us) { return static_cast<std::size_t>(run_s * 1e6 / static_cast<double>(period_us)) + 2; };
+  const std::size_t balance = jobs(balance_period_us_), nav = jobs(nav_period_us_);
+  trace_.spans.reserve(balance + nav);
+  trace_.queue.reserve(balance + nav);
+  trace_.balance_starts_us.reserve(balance);
+  pending_.reserve(8);
+}
+
 void TaskTimeline::schedule_balance_job() {
   const int64_t release = balance_k_ * balance_period_us_ + static_cast<int64_t>(rng_.uniform(0, p_.release_jitter_us));
   int64_t start = std::max(release, core_free_us_[0]);

@@ -63,6 +63,8 @@ class TaskTimeline {
  public:
   // nav_exec_us: the navigation job's run time; periods in microseconds.
   TaskTimeline(const SchedulerParams& p, double nav_exec_us, int64_t balance_period_us, int64_t nav_period_us, Rng rng);
+  // Room for a run of this long in the trace's records: no regrowth (and its copies) on the way.
+  void reserve_for_s(double run_s);
   void schedule_balance_job();
   void schedule_nav_job();
   // The earliest pending event, removed.

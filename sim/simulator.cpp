@@ -153,6 +153,7 @@ RunResult Simulation::run() {
   const SchedulerParams& sched = sc_.robot.scheduler;
   TaskTimeline timeline(sched, nav_exec_us(sched, fw_params_), firmware_.balance().period_us(),
                         firmware_.navigation().period_us(), Rng(sc_.seed).fork(7));
+  timeline.reserve_for_s(sc_.hold_time_max_s + sc_.end.time_limit_s);
   timeline.schedule_balance_job();
   if (sched.dual_core) timeline.schedule_nav_job();
   EndReason reason = EndReason::time_limit;
