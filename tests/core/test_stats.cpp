@@ -55,7 +55,7 @@ TEST(Stats, OrderKeysSortAsTheirValues) {
 TEST(Round, HalfAwayFromZeroAsLroundIs) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> wide(-70000.0, 70000.0);
-  std::vector<double> xs = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
+  std::vector<double> xs = {0.0, -0.0, 0.5, -0.5, 3.5, -3.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
                             4503599627370495.5, -4503599627370495.5, 9007199254740993.0, 1e18, -1e18, 32767.5, -32768.5};
   for (int i = 0; i < 100000; ++i) xs.push_back(wide(rng));
   for (int i = 0; i < 1000; ++i) xs.push_back(std::nextafter(static_cast<double>(i) + 0.5, (i % 2) ? 0.0 : 1e9));

@@ -90,7 +90,7 @@ TEST(RobotPhysics, ACaptureInsideAStepReadsTheStateAFineIntegrationReaches) {
   double t = 0.0, worst_theta = 0.0, worst_mm = 0.0, moved_mm = 0.0;
   for (int k = 0; k < 60; ++k) {
     const double sps = 400.0 * (1.0 + 0.5 * std::sin(k * 0.7));
-    for (RobotPhysics* p : all) p->command_step_rate(0, sps, t + 0.0003), p->command_step_rate(1, 0.6 * sps, t + 0.0003);
+    for (RobotPhysics* p : all) p->command_step_rate(0, sps, t + 0.0003), p->command_step_rate(1, 0.55 * sps, t + 0.0003);
     const double t_view = t + 0.0031, t_end = t + 0.005;
     shown.advance_showing(t_view, t_end);
     fine.advance_to(t_view);
