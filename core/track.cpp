@@ -178,6 +178,7 @@ Track build_track(const std::string& name, Pose2 start, const std::vector<PieceS
     p.bound_centre = piece_pose_at(p, len / 2.0).position;
     p.bound_radius_mm = spec.kind == PieceKind::arc ? 2.0 * p.radius_mm * std::sin(std::abs(p.turn_rad) / 4.0) : len / 2.0;
     pose = piece_pose_at(p, len);
+    p.end_position = pose.position;
     s = p.s_end_mm;
     t.pieces.push_back(p);
   }
@@ -261,13 +262,30 @@ double distance_to_centreline_mm(const Track& track, Vec2 p) {
   return project_to_track(track, p).distance_mm;
 }
 
+namespace {
+
+// How far q lies from a piece (mm): closest_on_piece's distance without finding where along
+// the piece, so that an arc needs no angle (no atan2, no sin/cos): q's direction from the
+// centre is inside the arc's wedge by the signs of two cross products.
+double distance_to_piece_mm(const TrackPiece& p, Vec2 q) {
+  if (p.kind != PieceKind::arc) return norm(q - closest_on_piece(p, q, 0.0, p.s_end_mm - p.s_start_mm).pose.position);
+  const Vec2 v = q - p.centre;
+  const double sg = arc_sign(p);
+  // The radial directions at the arc's ends (from the centre), in the order it turns.
+  const Vec2 r0 = p.start.position - p.centre, r1 = p.end_position - p.centre;
+  const bool past_start = sg * cross(r0, v) >= 0.0, before_end = sg * cross(v, r1) >= 0.0;
+  const bool inside = std::abs(p.turn_rad) <= kPi ? past_start && before_end : past_start || before_end;
+  if (inside) return std::abs(norm(v) - p.radius_mm);
+  // In the gap of the circle the arc does not cover: the nearer end.
+  return std::min(norm(q - p.start.position), norm(q - p.end_position));
+}
+
+}  // namespace
+
 double distance_to_centreline_mm(const Track& track, Vec2 p, int& hint) {
   const int n = static_cast<int>(track.pieces.size());
   if (n == 0) return distance_to_centreline_mm(track, p);
-  const auto piece_distance = [&](int i) {
-    const TrackPiece& piece = track.pieces[static_cast<std::size_t>(i)];
-    return norm(p - closest_on_piece(piece, p, 0.0, piece.s_end_mm - piece.s_start_mm).pose.position);
-  };
+  const auto piece_distance = [&](int i) { return distance_to_piece_mm(track.pieces[static_cast<std::size_t>(i)], p); };
   if (hint < 0 || hint >= n) hint = 0;
   double best = piece_distance(hint);
   int nearest = hint;

@@ -49,6 +49,7 @@ struct TrackPiece {
   Vec2 start_dir;         // unit tangent entering the piece
   Vec2 end_dir;           // unit tangent leaving it
   Vec2 centre;            // arc only: the circle's centre
+  Vec2 end_position;      // where the piece ends
   Vec2 bound_centre;      // every point of the piece lies within bound_radius_mm of it
   double bound_radius_mm = 0.0;
 };

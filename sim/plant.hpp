@@ -160,20 +160,20 @@ inline PlantState plant_add(const PlantState& a, const PlantState& b, double k) 
   return r;
 }
 
-// One classical RK4 step of dt with torques from `torques(state, t, tau_l, tau_r)` at each
-// stage, t being the stage's time into the step. The stages' pitch and heading trig is the
+// One classical RK4 step of dt with torques from `torques(state, stage, tau_l, tau_r)` at each
+// stage, stage 0..3 being at 0, dt/2, dt/2 and dt into the step. The stages' pitch and heading trig is the
 // step start's (theta0, psi0: sin/cos of s.theta and s.psi), rotated (sincos_step.hpp).
 // `stages`, when given, receives the four stage derivatives (for plant_rk4_dense).
 template <class TorqueFn>
 PlantState plant_rk4_step(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, const SinCos& theta0,
                           const SinCos& psi0, double dt, TorqueFn torques, PlantState* stages = nullptr) {
-  auto f = [&](const PlantState& x, double t) {
+  auto f = [&](const PlantState& x, int stage) {
     double tl = 0.0, tr = 0.0;
-    torques(x, t, tl, tr);
+    torques(x, stage, tl, tr);
     return plant_derivative(p, k, x, tl, tr, sincos_rotated(theta0, x.theta - s.theta), sincos_rotated(psi0, x.psi - s.psi));
   };
-  const PlantState k1 = f(s, 0.0), k2 = f(plant_add(s, k1, dt / 2), dt / 2), k3 = f(plant_add(s, k2, dt / 2), dt / 2),
-                   k4 = f(plant_add(s, k3, dt), dt);
+  const PlantState k1 = f(s, 0), k2 = f(plant_add(s, k1, dt / 2), 1), k3 = f(plant_add(s, k2, dt / 2), 2),
+                   k4 = f(plant_add(s, k3, dt), 3);
   if (stages) stages[0] = k1, stages[1] = k2, stages[2] = k3, stages[3] = k4;
   return plant_add(s, plant_add(plant_add(plant_add(k1, k2, 2.0), k3, 2.0), k4, 1.0), dt / 6.0);
 }

@@ -56,19 +56,30 @@ class Rng {
 
  private:
   double standard_normal() {
+    // One draw: the low 7 bits pick the layer, the top 53 a signed position in it; inside
+    // the layer's sure part (~98.8 %) that is the normal.
+    const ZigguratTable& z = *zig_;
+    const uint64_t bits = next_u64();
+    const int i = static_cast<int>(bits & (ZigguratTable::kLayers - 1));
+    const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;  // [-1, 1)
+    if (std::abs(u) < z.inner[i]) return u * z.x[i];
+    return standard_normal_outside(i, u);
+  }
+  // The rest, out of line so that the common case stays small where it is inlined: the
+  // wedge between the layer's sure part and the curve, accepted under the density, or the
+  // tail beyond r, else a fresh draw.
+  [[gnu::noinline]] double standard_normal_outside(int i, double u) {
     const ZigguratTable& z = *zig_;
     for (;;) {
-      // One draw: the low 7 bits pick the layer, the top 53 a signed position in it.
-      const uint64_t bits = next_u64();
-      const int i = static_cast<int>(bits & (ZigguratTable::kLayers - 1));
-      const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;  // [-1, 1)
-      if (std::abs(u) < z.inner[i]) return u * z.x[i];
       if (i == 0) return tail(u < 0.0);
-      // The wedge between the layer's sure part and the curve: accept under the density.
       const double x = u * z.x[i];
       const double f_outer = std::exp(-0.5 * (z.x[i] * z.x[i] - x * x));
       const double f_inner = std::exp(-0.5 * (z.x[i + 1] * z.x[i + 1] - x * x));
       if (f_inner + uniform() * (f_outer - f_inner) < 1.0) return x;
+      const uint64_t bits = next_u64();
+      i = static_cast<int>(bits & (ZigguratTable::kLayers - 1));
+      u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;
+      if (std::abs(u) < z.inner[i]) return u * z.x[i];
     }
   }
   // Beyond r: Marsaglia's exponential rejection for the normal tail.

@@ -82,7 +82,7 @@ void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const
   const double d = angles_.rad_per_step();
   const double t_stage[3] = {0.0, dt / 2, dt}, cell[4] = {0.0, dt / 6, 5 * dt / 6, dt};
   // The phase is linear up to the rate's change (or the step's end) and after it.
-  const double switch_t = std::fmin(rate_switch_s_[wheel] - t_s_, dt), p_switch = phase_after_steps(wheel, switch_t);
+  const double switch_t = std::min(rate_switch_s_[wheel] - t_s_, dt), p_switch = phase_after_steps(wheel, switch_t);
   double p[4];
   for (int k = 0; k < 4; ++k) p[k] = phase_after_steps(wheel, cell[k]);
   for (int k = 0; k < 3; ++k) {
@@ -148,23 +148,29 @@ void RobotPhysics::rk4_step(double dt, double view_after_s) {
   stage_commands_rad(0, dt, cmd_stage[0]);
   stage_commands_rad(1, dt, cmd_stage[1]);
   const double cmd_end[2] = {commanded_after_rad(0, dt), commanded_after_rad(1, dt)};
-  const double rate_half[2] = {rate_after_sps(0, dt / 2), rate_after_sps(1, dt / 2)};
-  const double rate_end[2] = {rate_after_sps(0, dt), rate_after_sps(1, dt)};
-  const auto torque = [&](int m, double alpha, double alpha0, double alpha_dot, double t) {
-    const bool start = t == 0.0, half = !start && t < dt;
-    const double cmd = cmd_stage[m][start ? 0 : half ? 1 : 2];
-    const double rate = start ? stepper_[m].rate_sps : half ? rate_half[m] : rate_end[m];
-    const double moved = cmd - cmd0[m] - (alpha - alpha0);
-    return stepper_torque_from_sin_lag_nm(sc_.robot.stepper, stepper_[m].enabled, rate * angles_.rad_per_step(),
-                                          sincos_rotated(lag_sc_[m], teeth * moved).s, alpha_dot);
+  // Each stage's command and commanded speed (stages 1 and 2 share the middle's).
+  const double d = angles_.rad_per_step();
+  double cmd_rate_rad_s[2][3];
+  for (int m = 0; m < 2; ++m) {
+    cmd_rate_rad_s[m][0] = stepper_[m].rate_sps * d;
+    cmd_rate_rad_s[m][1] = rate_after_sps(m, dt / 2) * d;
+    cmd_rate_rad_s[m][2] = rate_after_sps(m, dt) * d;
+  }
+  constexpr int kCell[4] = {0, 1, 1, 2};
+  const StepperParams& sp = sc_.robot.stepper;
+  const auto torque = [&](int m, double alpha, double alpha0, double alpha_dot, int stage) {
+    const int c = kCell[stage];
+    const double moved = cmd_stage[m][c] - cmd0[m] - (alpha - alpha0);
+    return stepper_torque_from_sin_lag_nm(sp, stepper_[m].enabled, cmd_rate_rad_s[m][c], sincos_rotated(lag_sc_[m], teeth * moved).s,
+                                          alpha_dot);
   };
   const bool view = view_after_s >= 0.0 && view_after_s <= dt;
   PlantState stages[4];
   x_ = plant_rk4_step(
       pp, coefficients_, x_, theta_sc_, psi_sc_, dt,
-      [&](const PlantState& s, double t, double& tl, double& tr) {
-        tl = torque(0, s.alpha_l, x0.alpha_l, s.alpha_dot_l, t);
-        tr = torque(1, s.alpha_r, x0.alpha_r, s.alpha_dot_r, t);
+      [&](const PlantState& s, int stage, double& tl, double& tr) {
+        tl = torque(0, s.alpha_l, x0.alpha_l, s.alpha_dot_l, stage);
+        tr = torque(1, s.alpha_r, x0.alpha_r, s.alpha_dot_r, stage);
       },
       view ? stages : nullptr);
   if (view) {

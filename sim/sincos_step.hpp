@@ -16,6 +16,24 @@ struct SinCos {
 
 inline SinCos sincos_of(double a) { return {std::sin(a), std::cos(a)}; }
 
+// sin and cos of d for the larger increments (a motor's electrical angle over a step at
+// speed), out of line: the common small cases below stay small where they are inlined.
+[[gnu::noinline]] inline SinCos sincos_of_large_increment(double d) {
+  const double d2 = d * d;
+  if (std::abs(d) <= 1.0) {
+    // The series to d^19 (omitted < 1e-17).
+    constexpr double s3 = -1.0 / 6, s5 = 1.0 / 120, s7 = -1.0 / 5040, s9 = 1.0 / 362880, s11 = -1.0 / 39916800,
+                     s13 = 1.0 / 6227020800.0, s15 = -1.0 / 1307674368000.0, s17 = 1.0 / 355687428096000.0,
+                     s19 = -1.0 / 121645100408832000.0;
+    constexpr double c2 = -1.0 / 2, c4 = 1.0 / 24, c6 = -1.0 / 720, c8 = 1.0 / 40320, c10 = -1.0 / 3628800,
+                     c12 = 1.0 / 479001600, c14 = -1.0 / 87178291200.0, c16 = 1.0 / 20922789888000.0,
+                     c18 = -1.0 / 6402373705728000.0, c20 = 1.0 / 2432902008176640000.0;
+    return {d * (1.0 + d2 * (s3 + d2 * (s5 + d2 * (s7 + d2 * (s9 + d2 * (s11 + d2 * (s13 + d2 * (s15 + d2 * (s17 + d2 * s19))))))))),
+            1.0 + d2 * (c2 + d2 * (c4 + d2 * (c6 + d2 * (c8 + d2 * (c10 + d2 * (c12 + d2 * (c14 + d2 * (c16 + d2 * (c18 + d2 * c20)))))))))};
+  }
+  return {std::sin(d), std::cos(d)};
+}
+
 // sin and cos of (the angle of b) + d.
 inline SinCos sincos_rotated(const SinCos& b, double d) {
   double sd, cd;
@@ -34,19 +52,9 @@ inline SinCos sincos_rotated(const SinCos& b, double d) {
                      c12 = 1.0 / 479001600;
     sd = d * (1.0 + d2 * (s3 + d2 * (s5 + d2 * (s7 + d2 * (s9 + d2 * s11)))));
     cd = 1.0 + d2 * (c2 + d2 * (c4 + d2 * (c6 + d2 * (c8 + d2 * (c10 + d2 * c12)))));
-  } else if (ad <= 1.0) {
-    // A motor's electrical angle over a step at speed: the series to d^19 (omitted < 1e-17).
-    constexpr double s3 = -1.0 / 6, s5 = 1.0 / 120, s7 = -1.0 / 5040, s9 = 1.0 / 362880, s11 = -1.0 / 39916800,
-                     s13 = 1.0 / 6227020800.0, s15 = -1.0 / 1307674368000.0, s17 = 1.0 / 355687428096000.0,
-                     s19 = -1.0 / 121645100408832000.0;
-    constexpr double c2 = -1.0 / 2, c4 = 1.0 / 24, c6 = -1.0 / 720, c8 = 1.0 / 40320, c10 = -1.0 / 3628800,
-                     c12 = 1.0 / 479001600, c14 = -1.0 / 87178291200.0, c16 = 1.0 / 20922789888000.0,
-                     c18 = -1.0 / 6402373705728000.0, c20 = 1.0 / 2432902008176640000.0;
-    sd = d * (1.0 + d2 * (s3 + d2 * (s5 + d2 * (s7 + d2 * (s9 + d2 * (s11 + d2 * (s13 + d2 * (s15 + d2 * (s17 + d2 * s19)))))))));
-    cd = 1.0 + d2 * (c2 + d2 * (c4 + d2 * (c6 + d2 * (c8 + d2 * (c10 + d2 * (c12 + d2 * (c14 + d2 * (c16 + d2 * (c18 + d2 * c20)))))))));
   } else {
-    sd = std::sin(d);
-    cd = std::cos(d);
+    const SinCos r = sincos_of_large_increment(d);
+    sd = r.s, cd = r.c;
   }
   return {b.s * cd + b.c * sd, b.c * cd - b.s * sd};
 }

@@ -23,8 +23,10 @@ TelemetryRecorder::TelemetryRecorder(std::size_t expected_rows) {
 
 void TelemetryRecorder::record(double t_s, const fw::TelemetryRecord& r, const Truth& truth, double steps_lost) {
   using C = TelemetryColumn;
-  double row[kTelemetryColumnCount] = {};
-  const auto put = [&](C c, double v) { row[static_cast<std::size_t>(c)] = v; };
+  const auto put = [&](C c, double v) {
+    const double rounded = round_to_four_decimals(v);
+    table_.columns[static_cast<std::size_t>(c)].push_back(rounded == 0.0 ? 0.0 : rounded);  // no -0
+  };
   put(C::t_s, t_s);
   put(C::s_odom_mm, r.s_odom_mm);
   put(C::x_mm, truth.axle.x_mm);
@@ -42,10 +44,6 @@ void TelemetryRecorder::record(double t_s, const fw::TelemetryRecord& r, const T
   put(C::lux, truth.lux);
   put(C::line_lost, static_cast<double>(r.line_lost));
   put(C::steps_lost, steps_lost);
-  for (std::size_t i = 0; i < kTelemetryColumnCount; ++i) {
-    const double v = round_to_four_decimals(row[i]);
-    table_.columns[i].push_back(v == 0.0 ? 0.0 : v);
-  }
 }
 
 }  // namespace magnav::sim

@@ -202,7 +202,7 @@ class ContactTwip {
 
 // The plant's RK4 with the torques held over the step, as MuJoCo holds its controls.
 PlantState plant_step(const PlantParams& p, const PlantState& s, double dt, double tl, double tr) {
-  return plant_rk4_step(p, s, dt, [&](const PlantState&, double, double& l, double& r) { l = tl, r = tr; });
+  return plant_rk4_step(p, s, dt, [&](const PlantState&, int, double& l, double& r) { l = tl, r = tr; });
 }
 
 // The upright's unstable rate with the wheels free: sqrt(d theta'' / d theta) at rest.

@@ -17,7 +17,7 @@ namespace magnav::sim {
 namespace {
 
 PlantState rk4(const PlantParams& p, const PlantState& s, double dt) {
-  return plant_rk4_step(p, s, dt, [](const PlantState&, double, double& tl, double& tr) { tl = tr = 0.0; });
+  return plant_rk4_step(p, s, dt, [](const PlantState&, int, double& tl, double& tr) { tl = tr = 0.0; });
 }
 
 // Free wheels, no damping: the robot falls while rolling and yawing; nothing dissipates.
