@@ -80,11 +80,13 @@ double RobotPhysics::electrical_lag_rad(int wheel) const {
 
 void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const {
   const double d = angles_.rad_per_step();
-  const double t_stage[3] = {0.0, dt / 2, dt}, cell[4] = {0.0, dt / 6, 5 * dt / 6, dt};
+  const double cell[4] = {0.0, dt / 6, 5 * dt / 6, dt};
   // The phase is linear up to the rate's change (or the step's end) and after it.
   const double switch_t = std::min(rate_switch_s_[wheel] - t_s_, dt), p_switch = phase_after_steps(wheel, switch_t);
   double p[4];
   for (int k = 0; k < 4; ++k) p[k] = phase_after_steps(wheel, cell[k]);
+  // The stages sit at the first cell's start, mid-step and the last cell's end.
+  const double p_stage[3] = {p[0], phase_after_steps(wheel, dt / 2), p[3]};
   for (int k = 0; k < 3; ++k) {
     // Integrals over the cell of the staircase and of the phase, a piece each side of a
     // rate change inside it.
@@ -98,7 +100,7 @@ void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const
       ramp = 0.5 * (tb - ta) * (p[k] + p[k + 1]);
     }
     // The ramp at the stage's time plus the ripple's mean over the cell.
-    out[k] = d * phase_after_steps(wheel, t_stage[k]) + (stair - d * ramp) / (tb - ta);
+    out[k] = d * p_stage[k] + (stair - d * ramp) / (tb - ta);
   }
 }
 
