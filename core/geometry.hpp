@@ -35,8 +35,16 @@ inline Vec2 left_normal(double heading_rad) {
   return {-std::sin(heading_rad), std::cos(heading_rad)};
 }
 
-// Wraps an angle into (-pi, pi].
+// Wraps an angle into (-pi, pi]. Nearly every angle handed in is a difference of two
+// wrapped ones, within a turn of the range: there it is one exact subtraction (a and 2 pi
+// are within a factor of two, so a - 2 pi is exact, as std::remainder's result is) instead
+// of a libm call; the same double as the general path, which takes the rest.
 inline double wrap_angle_rad(double a) {
+  if (a > -kPi && a <= kPi) return a;
+  if (a > -9.0 && a < 9.0) {  // 9 < 3 pi: one turn off
+    const double r = a > 0.0 ? a - 2.0 * kPi : a + 2.0 * kPi;
+    return r == 0.0 ? std::copysign(0.0, a) : r;  // a zero remainder keeps a's sign
+  }
   a = std::remainder(a, 2.0 * kPi);
   return a <= -kPi ? a + 2.0 * kPi : a;
 }

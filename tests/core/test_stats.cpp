@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include "core/geometry.hpp"
 #include "core/round.hpp"
 #include "core/stats.hpp"
 
@@ -60,6 +63,29 @@ TEST(Round, HalfAwayFromZeroAsLroundIs) {
   for (int i = 0; i < 100000; ++i) xs.push_back(wide(rng));
   for (int i = 0; i < 1000; ++i) xs.push_back(std::nextafter(static_cast<double>(i) + 0.5, (i % 2) ? 0.0 : 1e9));
   for (const double x : xs) EXPECT_EQ(round_half_away(x), std::lround(x)) << x;
+}
+
+// The wrap's shortcut for angles within a turn of the range gives std::remainder's double:
+// at and beside the range's ends, a turn off, near the shortcut's edge (9 rad), far out.
+TEST(Geometry, AWrappedAngleIsTheRemaindersDouble) {
+  const auto by_remainder = [](double a) {
+    a = std::remainder(a, 2.0 * kPi);
+    return a <= -kPi ? a + 2.0 * kPi : a;
+  };
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> near(-10.0, 10.0), far(-1e4, 1e4);
+  std::vector<double> as = {0.0, -0.0, kPi, -kPi, 2 * kPi, -2 * kPi, 3 * kPi, -3 * kPi, 9.0, -9.0, 1e300, -1e300};
+  for (const double a : std::vector<double>(as)) {
+    as.push_back(std::nextafter(a, INFINITY));
+    as.push_back(std::nextafter(a, -INFINITY));
+  }
+  for (int i = 0; i < 100000; ++i) as.push_back(near(rng)), as.push_back(far(rng));
+  for (const double a : as) {
+    const double w = wrap_angle_rad(a);
+    EXPECT_EQ(std::bit_cast<uint64_t>(w), std::bit_cast<uint64_t>(by_remainder(a))) << a;
+    EXPECT_TRUE(w > -kPi && w <= kPi) << a;
+  }
+  EXPECT_TRUE(std::isnan(wrap_angle_rad(NAN)));
 }
 
 }  // namespace
