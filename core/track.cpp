@@ -57,7 +57,8 @@ Pose2 piece_pose_at(const TrackPiece& p, double d) {
 // Closest point on one piece with the in-piece distance limited to [d_lo, d_hi].
 struct Candidate {
   double d = 0.0;        // distance into the piece
-  Pose2 pose;            // closest point and tangent
+  Pose2 pose;            // closest point and heading
+  Vec2 tangent;          // unit tangent there (a vertex: the incoming leg's)
   bool clamped_lo = false;
   bool clamped_hi = false;
 };
@@ -68,6 +69,7 @@ Candidate clamp_candidate(const TrackPiece& p, double d, double d_lo, double d_h
   c.clamped_hi = d > d_hi;
   c.d = std::clamp(d, d_lo, d_hi);
   c.pose = piece_pose_at(p, c.d);
+  c.tangent = p.kind == PieceKind::arc ? unit_from_heading(c.pose.heading_rad) : p.start_dir;
   return c;
 }
 
@@ -77,6 +79,7 @@ Candidate closest_on_piece(const TrackPiece& p, Vec2 q, double d_lo, double d_hi
       Candidate c;
       // The incoming tangent: on the outside wedge it gives the same side as the outgoing.
       c.pose = {p.start.position, p.start.heading_rad};
+      c.tangent = p.start_dir;
       return c;
     }
     case PieceKind::straight:
@@ -91,7 +94,8 @@ Candidate closest_on_piece(const TrackPiece& p, Vec2 q, double d_lo, double d_hi
       if (delta < 0.0) delta += 2.0 * kPi;
       double d = delta * p.radius_mm;
       double len = p.s_end_mm - p.s_start_mm;
-      if (d > len) {
+      const bool in_gap = d > len;
+      if (in_gap) {
         // In the gap of the circle the arc does not cover: the nearer end is closest.
         double to_start = norm(q - piece_pose_at(p, 0.0).position);
         double to_end = norm(q - piece_pose_at(p, len).position);
@@ -106,7 +110,16 @@ Candidate closest_on_piece(const TrackPiece& p, Vec2 q, double d_lo, double d_hi
         c.clamped_hi = !c.clamped_lo;
         return c;
       }
-      return clamp_candidate(p, d, d_lo, d_hi);
+      const double r = norm(v);
+      if (in_gap || !(r > 0.0)) return clamp_candidate(p, d, d_lo, d_hi);  // an end, or the centre
+      // On the arc the closest point is where v points, at the radius: its position and
+      // tangent from v's direction, without the sine and cosine of the heading.
+      const Vec2 u = (1.0 / r) * v;
+      Candidate c;
+      c.d = d;
+      c.pose = {p.centre + p.radius_mm * u, p.start.heading_rad + sg * d / p.radius_mm};
+      c.tangent = sg * Vec2{-u.y_mm, u.x_mm};
+      return c;
     }
   }
   return {};
@@ -131,8 +144,7 @@ TrackProjection project_in_window(const Track& track, Vec2 q, double s_lo, doubl
     double d_hi = std::min(len, s_hi - p.s_start_mm);
     Candidate c = closest_on_piece(p, q, d_lo, d_hi);
     Vec2 offset = q - c.pose.position;
-    const Vec2 tangent = p.kind == PieceKind::arc ? unit_from_heading(c.pose.heading_rad) : p.start_dir;
-    double side = cross(tangent, offset);
+    double side = cross(c.tangent, offset);
     // At a vertex neither leg's tangent alone decides the side of a point straight ahead
     // of the incoming leg; their sum (the bisector's normal) does.
     if (p.kind == PieceKind::vertex) side += cross(p.end_dir, offset);
