@@ -175,9 +175,11 @@ std::optional<double> parse_number(std::string_view field) {
 
 // m = m * 10^k + the k decimal digits at p; returns the first non-digit. Byte by byte: a
 // log's numbers are short (a few digits each side of the point), where eight-bytes-at-a-time
-// (SWAR) parsing measured slower here.
-inline const char* accumulate_digits(const char* p, const char* end, uint64_t& m, int& count) {
-  for (; p < end && static_cast<unsigned>(*p - '0') < 10; ++p, ++count) m = m * 10 + static_cast<unsigned>(*p - '0');
+// (SWAR) parsing measured slower here. kToNewline: the caller knows a '\n' lies at or before
+// `end` (which is readable), so the run of digits stops by itself, with no bound check.
+template <bool kToNewline>
+inline const char* accumulate_digits(const char* p, const char* end, uint64_t& m) {
+  for (; (kToNewline || p < end) && static_cast<unsigned>(*p - '0') < 10; ++p) m = m * 10 + static_cast<unsigned>(*p - '0');
   return p;
 }
 
@@ -186,30 +188,35 @@ inline const char* accumulate_digits(const char* p, const char* end, uint64_t& m
 // Then the mantissa and the power of ten are both exact doubles and one division or
 // multiplication is correctly rounded (Clinger's fast path): the same double as
 // from_chars. Returns the end of the number, or nullptr to ask for the general parser.
+// kToNewline as for accumulate_digits: every byte up to `end` may be read.
+template <bool kToNewline = false>
 inline const char* parse_plain_number(const char* p, const char* end, double& out) {
   static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const auto more = [&] { return kToNewline || p < end; };
   bool negative = false;
-  if (p < end && (*p == '-' || *p == '+')) negative = *p++ == '-';
+  if (more() && (*p == '-' || *p == '+')) negative = *p++ == '-';
   uint64_t m = 0;
-  int digits = 0, exp10 = 0;
+  int exp10 = 0;
   const char* first = p;
-  p = accumulate_digits(p, end, m, digits);
+  p = accumulate_digits<kToNewline>(p, end, m);
+  int digits = static_cast<int>(p - first);
   bool any = p > first;
-  if (p < end && *p == '.') {
+  if (more() && *p == '.') {
     const char* frac = ++p;
-    p = accumulate_digits(p, end, m, digits);
+    p = accumulate_digits<kToNewline>(p, end, m);
+    digits += static_cast<int>(p - frac);
     exp10 -= static_cast<int>(p - frac);
     any = any || p > frac;
   }
   if (!any || digits > 19) return nullptr;
-  if (p < end && (*p == 'e' || *p == 'E')) {
+  if (more() && (*p == 'e' || *p == 'E')) {
     ++p;
     bool eneg = false;
-    if (p < end && (*p == '-' || *p == '+')) eneg = *p++ == '-';
+    if (more() && (*p == '-' || *p == '+')) eneg = *p++ == '-';
     const char* e0 = p;
     int e = 0;
-    for (; p < end && static_cast<unsigned>(*p - '0') < 10 && e < 1000; ++p) e = e * 10 + (*p - '0');
+    for (; more() && static_cast<unsigned>(*p - '0') < 10 && e < 1000; ++p) e = e * 10 + (*p - '0');
     if (p == e0 || e >= 1000) return nullptr;
     exp10 += eneg ? -e : e;
   }
@@ -271,11 +278,12 @@ inline const char* skip_field(const char* p, const char* end) {
 
 // The row at p when it is plain numbers separated by commas, as many as the plan's fields,
 // and ends in a newline: its values in row[] (the fields read), and the next line's start.
-// nullptr for anything else, with row[] undefined.
+// nullptr for anything else, with row[] undefined. `end` is the text's last newline (so
+// the numbers need no bound checks): a row ending there is left to the general path.
 const char* parse_plain_row(const RowPlan& plan, const char* p, const char* end, double* row) {
   for (std::size_t f = 0; f < plan.n_fields; ++f) {
     if (plan.parsed[f]) {
-      p = parse_plain_number(p, end, row[f]);
+      p = parse_plain_number<true>(p, end, row[f]);
       if (!p) return nullptr;
     } else {
       p = skip_field(p, end);  // a column nobody reads: only its end
@@ -299,6 +307,9 @@ const char* parse_plain_row(const RowPlan& plan, const char* p, const char* end,
 RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t lines_before, double last_t,
                       std::vector<std::vector<double>>& columns, const std::string& source) {
   CsvParser csv(body, source, lines_before);
+  // The fast path reads up to the last newline without bound checks (see parse_plain_row).
+  const void* nl = body.empty() ? nullptr : memrchr(body.data(), '\n', body.size());
+  const char* const last_newline = nl ? static_cast<const char*>(nl) : body.data();
   std::string_view line;
   bool terminated = false;
   const std::size_t n_fields = plan.n_fields, t_field = plan.t_field;
@@ -343,7 +354,7 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
     // Nearly every row: plain numbers, the right count, time not going back, a newline at
     // its end; read in one pass that finds the line's end as it goes. Anything else (a
     // comment, a blank or trimmed cell, a NaN, an error) is the general path's, below.
-    if (const char* next = parse_plain_row(plan, csv.at(), csv.end(), row.data())) {
+    if (const char* next = csv.at() < last_newline ? parse_plain_row(plan, csv.at(), last_newline, row.data()) : nullptr) {
       if (t_field >= n_fields || row[t_field] >= last_t) {
         if (t_field < n_fields) last_t = row[t_field];
         csv.skip_line_to(next);
