@@ -317,9 +317,13 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
   // Fields are parsed into a row buffer and committed only once the count is right, so
   // that a short row is reported as such, not as a parse error in a later column.
   std::vector<double> row(n_fields);
-  std::vector<std::vector<double>*> into;  // the column of each read field, in field order
+  struct Kept {
+    std::size_t field;
+    std::vector<double>* column;
+  };
+  std::vector<Kept> kept;  // each kept field and its column, in field order
   for (std::size_t f = 0; f < n_fields; ++f) {
-    if (plan.target[f] >= 0) into.push_back(&columns[static_cast<std::size_t>(plan.target[f])]);
+    if (plan.target[f] >= 0) kept.push_back({f, &columns[static_cast<std::size_t>(plan.target[f])]});
   }
   // A field that is not a plain number: trimmed, then a NaN/empty cell of an optional column,
   // a number from_chars reads, or an error naming the line, column and field.
@@ -345,10 +349,7 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
     return row_text.data() + end;
   };
   const auto commit_row = [&] {
-    std::size_t k = 0;
-    for (std::size_t f = 0; f < n_fields; ++f) {
-      if (plan.target[f] >= 0) into[k++]->push_back(row[f]);
-    }
+    for (const Kept& k : kept) k.column->push_back(row[k.field]);
   };
   for (;;) {
     // Nearly every row: plain numbers, the right count, time not going back, a newline at
