@@ -3,6 +3,8 @@
 // vs_target is rows/s over the 5 M rows/s (>= 1: met).
 #include <benchmark/benchmark.h>
 
+#include "core/huge_pages.hpp"
+
 #include "bench/bench_target.hpp"
 
 #include <cmath>
@@ -100,6 +102,7 @@ int main(int argc, char** argv) {
     magnav::write_file_atomically(argv[2], million_row_csv());
     return 0;
   }
+  magnav::reuse_freed_memory_for_big_buffers();  // as magnav analyze sets it
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "core/huge_pages.hpp"
 #include "core/telemetry.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
@@ -52,4 +53,15 @@ BENCHMARK(BM_PaperIrRun)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Runs one after another in one process, as magnav's commands run them: with the same
+// allocator setting (cli_main.cpp), so that a run reuses the memory the last one freed
+// instead of faulting in fresh pages (which would time glibc's heap trimming, not the
+// simulation).
+int main(int argc, char** argv) {
+  magnav::keep_freed_memory_for_reuse();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

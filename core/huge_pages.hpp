@@ -39,15 +39,26 @@ void reserve_with_huge_pages(Vector& v, std::size_t n) {
   advise_huge_pages(v.data(), v.capacity() * sizeof(*v.data()));
 }
 
-// For a command that works through a few big buffers one after another (analyze of a long
-// log): blocks up to 32 MB from malloc's heap rather than each its own mapping, kept there
-// after free and one heap for all threads, so that a buffer freed (the parsed second half,
-// a log's spent columns) is reused by the next one allocated instead of going back to the
-// kernel and a fresh one being zeroed (~1 ms a megabyte on the virtual machines measured).
-inline void reuse_freed_memory_for_big_buffers() {
+// Memory a process frees stays in it for what it allocates next, instead of going back to
+// the kernel (malloc trims its heap's top above 128 KiB by default, and maps blocks above
+// a threshold of its own each on their own): a process that simulates run after run (a
+// sweep, a study, the benchmark's loop) would otherwise fault in and zero its telemetry and
+// trace buffers afresh for every run, ~250 pages and ~10 % of a paper run's time on the
+// virtual machines measured. Blocks up to 32 MB come from the heap and are reused there.
+inline void keep_freed_memory_for_reuse() {
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
+// For a command that works through a few big buffers one after another (analyze of a long
+// log): as above, and one heap for all threads, so that a buffer one thread frees (the
+// parsed second half, a log's spent columns) is reused by the next one another allocates
+// instead of a fresh one being zeroed (~1 ms a megabyte on the virtual machines measured).
+inline void reuse_freed_memory_for_big_buffers() {
+  keep_freed_memory_for_reuse();
+#ifdef __GLIBC__
   mallopt(M_ARENA_MAX, 1);
 #endif
 }

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "core/error.hpp"
+#include "core/huge_pages.hpp"
 
 namespace magnav::cli {
 
@@ -22,6 +23,9 @@ int run_app(CLI::App& app, const Action& action, int argc, char** argv) {
     std::fprintf(stderr, "magnav: %s (see --help)\n", e.what());
     return 2;
   }
+  // Sweeps, studies, tuning and the figures simulate run after run: what one run frees is
+  // kept for the next rather than handed back and faulted in afresh (huge_pages.hpp).
+  keep_freed_memory_for_reuse();
   try {
     return action ? action() : 2;
   } catch (const magnav::InputError& e) {
