@@ -110,8 +110,9 @@ Candidate closest_on_piece(const TrackPiece& p, Vec2 q, double d_lo, double d_hi
         c.clamped_hi = !c.clamped_lo;
         return c;
       }
+      if (in_gap) return clamp_candidate(p, d, d_lo, d_hi);  // the nearer end
       const double r = norm(v);
-      if (in_gap || !(r > 0.0)) return clamp_candidate(p, d, d_lo, d_hi);  // an end, or the centre
+      if (!(r > 0.0)) return clamp_candidate(p, d, d_lo, d_hi);  // at the centre: any point is as near
       // On the arc the closest point is where v points, at the radius: its position and
       // tangent from v's direction, without the sine and cosine of the heading.
       const Vec2 u = (1.0 / r) * v;

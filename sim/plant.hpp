@@ -160,9 +160,10 @@ inline PlantState plant_add(const PlantState& a, const PlantState& b, double k) 
   return r;
 }
 
-// One classical RK4 step of dt with torques from `torques(state, stage, tau_l, tau_r)` at each
-// stage, stage 0..3 being at 0, dt/2, dt/2 and dt into the step. The stages' pitch and heading trig is the
-// step start's (theta0, psi0: sin/cos of s.theta and s.psi), rotated (sincos_step.hpp).
+// One classical RK4 step of dt with torques from `torques(state, stage, tau_l, tau_r)` at
+// each stage, stage 0..3 being at 0, dt/2, dt/2 and dt into the step. The stages' pitch and
+// heading trig is the step start's (theta0, psi0: sin/cos of s.theta and s.psi), rotated
+// (sincos_step.hpp).
 // `stages`, when given, receives the four stage derivatives (for plant_rk4_dense).
 template <class TorqueFn>
 PlantState plant_rk4_step(const PlantParams& p, const PlantCoefficients& k, const PlantState& s, const SinCos& theta0,

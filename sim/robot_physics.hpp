@@ -7,10 +7,10 @@
 // integrator lands on: a STEP-rate change is resolved inside the step that contains it
 // (the commanded phase is piecewise linear in time, known in closed form), and a
 // navigation capture once the step's commands are all in reads the state inside the step
-// from RK4's continuous extension (advance_showing), so a step is a whole balance period. The pulses inside a step reach the stages as
-// the staircase's mean over each stage's share of the step (the analytic sub-step, see
-// rk4_step), so that a step as long as a balance period (5 ms, a dozen pulses at cruise)
-// integrates the staircase as a fine one does.
+// from RK4's continuous extension (advance_showing), so a step is a whole balance period.
+// The pulses inside a step reach the stages as the staircase's mean over each stage's share
+// of the step (the analytic sub-step, see rk4_step), so that a step as long as a balance
+// period (5 ms, a dozen pulses at cruise) integrates the staircase as a fine one does.
 //
 // Cheaper, with the same physics: the sines and cosines of pitch, heading and both motors'
 // electrical lag are carried from step to step by rotation (sincos_step.hpp) instead of
