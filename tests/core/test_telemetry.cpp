@@ -270,6 +270,20 @@ TEST(Telemetry, BigLogParsedInHalvesGivesTheRowsAndTheErrorsOfOneParse) {
   }
   EXPECT_EQ(x.back(), (kRows - 1) % 13);
 
+  // Comment and blank lines in both halves (the rows after the first half's gap close up
+  // behind its rows) and a last line without its newline: the same columns, whole.
+  std::string sparse = lines[0] + "\n";
+  for (int i = 1; i <= kRows; ++i) {
+    if (i % 1000 == 0) sparse += "# a note\n\n";
+    sparse += lines[static_cast<std::size_t>(i)] + "\n";
+  }
+  sparse.pop_back();
+  const TelemetryTable s = parse_telemetry_csv(sparse, "log.csv", contract);
+  ASSERT_EQ(s.rows(), static_cast<std::size_t>(kRows));
+  EXPECT_EQ(*s.column("t_s"), ts);
+  EXPECT_EQ(*s.column("e_true_mm"), e);
+  EXPECT_EQ(*s.column("x_mm"), x);
+
   // A bad cell late in the file (the second half): its own line and column.
   std::vector<std::string> bad = lines;
   bad[380000] = "380000.0,oops,abc,1";
