@@ -13,10 +13,12 @@ FileBytes::FileBytes(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   struct stat st {};
   if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-    // The page cache's own pages, mapped in one call (MAP_POPULATE: no trap per 4 KiB
-    // page), not copied into a buffer that would first have to be zeroed.
+    // The page cache's own pages, not copied into a buffer that would first have to be
+    // zeroed. Not populated here: the readers touch every page at once on two threads
+    // (the telemetry reader's newline count), which maps them faster than one call here
+    // (without MAP_POPULATE: 0.98x the wall for analyze of the million-row log, 21 pairs).
     const std::size_t size = static_cast<std::size_t>(st.st_size);
-    void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
     if (p != MAP_FAILED) {
       map_ = p;
       size_ = size;

@@ -1,6 +1,6 @@
 // A file's bytes as a read-only view, for the readers of big logs: a regular file is mapped
-// with its pages wired in at once (no copy, no zero-filling, no regrowth, no trap per
-// page), anything else (a pipe, /dev/stdin) is read into memory as it comes.
+// (no copy, no zero-filling, no regrowth), anything else (a pipe, /dev/stdin) is read into
+// memory as it comes.
 #pragma once
 
 #include <cstddef>
