@@ -167,7 +167,7 @@ void RobotPhysics::rk4_step(double dt, double view_after_s) {
                                           alpha_dot);
   };
   const bool view = view_after_s >= 0.0 && view_after_s <= dt;
-  PlantState stages[4];
+  PlantState* const stages = view_stages_;
   x_ = plant_rk4_step(
       pp, coefficients_, x_, theta_sc_, psi_sc_, dt,
       [&](const PlantState& s, int stage, double& tl, double& tr) {

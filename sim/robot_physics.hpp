@@ -111,6 +111,7 @@ class RobotPhysics {
     double lag_rad[2] = {0.0, 0.0};  // each motor's electrical lag then
   };
   View view_;
+  PlantState view_stages_[4];  // a step's stage derivatives, when a view falls inside it (rk4_step's scratch)
   bool showing_ = false;
   double view_at_s_ = -1.0;  // while advance_showing integrates: the time to show (absolute)
   double axle_accel_ = 0.0;
