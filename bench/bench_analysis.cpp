@@ -7,7 +7,10 @@
 
 #include "bench/bench_target.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <exception>
 
 #include "analysis/analyze.hpp"
 #include "core/atomic_file.hpp"
@@ -97,12 +100,32 @@ BENCHMARK(BM_AnalyzeFromCsvText)->Unit(benchmark::kMillisecond);
 // `magnav_bench_analysis --write-log PATH` writes the million-row log for the whole-process
 // comparison in scripts/bench.sh (magnav analyze vs pandas on the same file); otherwise
 // the Google Benchmark main.
+// `--analyze-ms PATH` prints the milliseconds one analysis of the log at PATH takes in this
+// process (read, parse, align, metrics, as `magnav analyze` does them before writing), for
+// scripts/bench.sh's in-process pairing with pandas (bench/pandas_peer.py times its own
+// read and numbers the same way): one analysis, the first, from fresh memory, as a
+// user's process does it.
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--write-log") {
     magnav::write_file_atomically(argv[2], million_row_csv());
     return 0;
   }
   magnav::reuse_freed_memory_for_big_buffers();  // as magnav analyze sets it
+  if (argc == 3 && std::string(argv[1]) == "--analyze-ms") {
+    try {
+      magnav::AnalysisOptions options;
+      options.align.keep_pose = false;  // as analyze without figures
+      const auto t0 = std::chrono::steady_clock::now();
+      const magnav::AnalysedRun run = magnav::analyze_telemetry_file(argv[2], paper(), options);
+      const auto t1 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(run.metrics.primary.overall.rmse_mm);
+      std::printf("%.3f\n", std::chrono::duration<double, std::milli>(t1 - t0).count());
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "magnav_bench_analysis: %s\n", e.what());
+      return 2;
+    }
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

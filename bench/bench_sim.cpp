@@ -5,7 +5,12 @@
 
 #include "bench/bench_target.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 #include "core/huge_pages.hpp"
 #include "core/telemetry.hpp"
@@ -57,8 +62,30 @@ BENCHMARK(BM_PaperIrRun)->Unit(benchmark::kMillisecond);
 // allocator setting (cli_main.cpp), so that a run reuses the memory the last one freed
 // instead of faulting in fresh pages (which would time glibc's heap trimming, not the
 // simulation).
+// `--paper-run-ms N` prints the median milliseconds of N magnetic paper runs in this
+// process (after one not counted), for scripts/bench.sh's in-process pairing with MuJoCo's
+// stepping (bench/mujoco_twip_plant.cpp times its own loop the same way).
 int main(int argc, char** argv) {
   magnav::keep_freed_memory_for_reuse();
+  if (argc == 3 && std::string(argv[1]) == "--paper-run-ms") {
+    const int n = std::atoi(argv[2]);
+    if (n < 1) {
+      std::fprintf(stderr, "magnav_bench_sim: --paper-run-ms wants a count of runs >= 1, got '%s'\n", argv[2]);
+      return 2;
+    }
+    const magnav::sim::Scenario& sc = scenario("magnetic");
+    benchmark::DoNotOptimize(magnav::sim::run_scenario(sc).telemetry.rows());
+    std::vector<double> ms;
+    for (int k = 0; k < n; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const magnav::sim::RunResult r = magnav::sim::run_scenario(sc);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      benchmark::DoNotOptimize(r.telemetry.rows());
+    }
+    std::sort(ms.begin(), ms.end());
+    std::printf("%.3f\n", n % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]));
+    return 0;
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

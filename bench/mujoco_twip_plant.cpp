@@ -4,6 +4,7 @@
 // and the same RK4, balanced by a plain PD on pitch. No sensors, firmware, stepper model,
 // telemetry or analysis: a lower bound on what a simulation in MuJoCo costs as a process.
 //   magnav_bench_mujoco_plant [SECONDS]   (default 21.7)
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
   d->qpos[3] = std::cos(tilt / 2), d->qpos[5] = std::sin(tilt / 2);
   const long steps = std::lround(seconds / dt);
   double worst_pitch = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
     // Pitch from the freejoint's quaternion (w x y z at qpos 3..6, about y), and its rate:
     // a PD holds the body up.
@@ -69,7 +71,11 @@ int main(int argc, char** argv) {
     mj_step(m, d);
     worst_pitch = std::fmax(worst_pitch, std::fabs(pitch));
   }
-  std::printf("mujoco plant: %ld steps of %g s, worst |pitch| %.3f rad\n", steps, dt, worst_pitch);
+  // The stepping alone, in this process (the in-process figure scripts/bench.sh pairs with
+  // a paper run's): the last field of the line.
+  const double stepping_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("mujoco plant: %ld steps of %g s, worst |pitch| %.3f rad, stepping %.3f ms\n", steps, dt, worst_pitch,
+              stepping_ms);
   mj_deleteData(d);
   mj_deleteModel(m);
   mj_deleteVFS(vfs);

@@ -8,7 +8,10 @@
 #     `magnav simulate` of the paper run beside MuJoCo simulating only the plant
 #     (bench/mujoco_twip_plant.cpp), `magnav analyze` of a million-row log beside pandas +
 #     numpy reading it (bench/pandas_peer.py), a 1,000-run sweep on 1 and 2 jobs, the
-#     main job's figures. Ratios are MagNav's speed over the peer's (> 1: MagNav faster).
+#     main job's figures. Ratios are MagNav's speed over the peer's (> 1: MagNav faster);
+#   - in process, by turns with the same peers, each timing its own work (no start-up, no
+#     imports): a paper run beside MuJoCo's stepping, an analysis of the log (all but the
+#     writing) beside pandas' read and numbers.
 # Extra arguments go to each Google Benchmark binary, e.g. --benchmark_filter=Parse.
 # MAGNAV_BENCH_RUNS sets the sweep's size (default 1000); MAGNAV_BENCH_REPEAT the runs per
 # whole-process median (default 5).
@@ -64,6 +67,24 @@ paired_ms() {
     END { printf "%.1f %.1f %.3f", median(a, NR), median(b, NR), median(r, NR) }'
 }
 
+# paired_inproc N: as paired_ms, but each command reports its own in-process time, the
+# work alone (no start-up, no imports): A prints a number of milliseconds, B a line whose
+# last two fields are "NUMBER ms". Prints A's median, B's median and the median of B / A.
+paired_inproc() {
+  local n=$1 a b
+  for ((i = 0; i < n; i++)); do
+    a=$("${A[@]}" 2>/dev/null | tail -n 1) || { echo "bench: failed: ${A[*]}" >&2; return 1; }
+    b=$("${B[@]}" 2>/dev/null | tail -n 1 | awk '{ print $(NF - 1) }') || { echo "bench: failed: ${B[*]}" >&2; return 1; }
+    echo "$a $b"
+  done | awk '
+    function median(v, n,   i, j, t) {
+      for (i = 2; i <= n; i++) for (j = i; j > 1 && v[j - 1] > v[j]; j--) { t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
+      return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
+    }
+    { a[NR] = $1; b[NR] = $2; r[NR] = $2 / $1 }
+    END { printf "%.2f %.1f %.3f", median(a, NR), median(b, NR), median(r, NR) }'
+}
+
 echo "== whole processes ($(nproc) cores, medians of $repeat; against a peer, $repeat runs of each by turns)"
 "$build/bench/magnav_bench_analysis" --write-log "$work/million.csv"
 cat "$work/million.csv" >/dev/null  # both readers start from the page cache
@@ -86,6 +107,21 @@ else
   t_analyze=$(median_ms "$repeat" "${A[@]}")
 fi
 
+# In process, by turns with the peer: a paper run (the median of 20 in one process) beside
+# MuJoCo's stepping of its plant; one analysis of the log (read, align, metrics: all but
+# the writing) beside pandas' read and three numbers (its imports not counted).
+t_run_in=NaN t_mujoco_in=NaN r_mujoco_in=NaN t_an_in=NaN t_pandas_in=NaN r_pandas_in=NaN
+if [ -x "$build/bench/magnav_bench_sim" ] && [ -x "$build/bench/magnav_bench_mujoco_plant" ]; then
+  A=("$build/bench/magnav_bench_sim" --paper-run-ms 20)
+  B=("$build/bench/magnav_bench_mujoco_plant" 21.7)
+  read -r t_run_in t_mujoco_in r_mujoco_in <<<"$(paired_inproc "$repeat")"
+fi
+if "$python" -c "import pandas, numpy" 2>/dev/null; then
+  A=("$build/bench/magnav_bench_analysis" --analyze-ms "$work/million.csv")
+  B=("$python" "$repo_root/bench/pandas_peer.py" "$work/million.csv")
+  read -r t_an_in t_pandas_in r_pandas_in <<<"$(paired_inproc "$repeat")"
+fi
+
 cat >"$work/sweep.json" <<JSON
 {"name": "bench", "scenario": "$sc/paper-magnetic.json",
  "seeds": {"first": 1, "count": $runs}, "columns": ["status", "overall.rmse_mm"]}
@@ -95,7 +131,8 @@ t_j2=$(median_ms 1 "$build/magnav" sweep "$work/sweep.json" --jobs 2 --out "$wor
 t_fig=$(median_ms 1 "$build/magnav" figures --scenarios "$sc" --out "$work/figures")
 
 awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v tm="$t_mujoco" -v rm="$r_mujoco" -v ta="$t_analyze" \
-  -v tp="$t_pandas" -v rp="$r_pandas" \
+  -v tp="$t_pandas" -v rp="$r_pandas" -v tri="$t_run_in" -v tmi="$t_mujoco_in" -v rmi="$r_mujoco_in" \
+  -v tai="$t_an_in" -v tpi="$t_pandas_in" -v rpi="$r_pandas_in" \
   -v n="$runs" -v t1="$t_j1" -v t2="$t_j2" -v tf="$t_fig" 'BEGIN {
   printf "%-46s %12s %12s %10s\n", "figure", "value", "target", "vs_target"
   printf "%-46s %10.1fms %10.0fms %10.2f\n", "start-up: magnav --version", tv, 10, 10 / tv
@@ -109,6 +146,16 @@ awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v tm="$t_mujoco" -v rm="$
   if (tp == tp + 0) {
     printf "%-46s %10.1fms %12s %10s\n", "pandas + numpy, same log (process)", tp, "", ""
     printf "%-46s %11.2fx %11.0fx %10.2f\n", "  analyze speed-up over pandas (paired)", rp, 5, rp / 5
+  }
+  if (tri == tri + 0) {
+    printf "%-46s %10.2fms %10.0fms %10.2f\n", "in process: paper run (median of 20, paired)", tri, 5, 5 / tri
+    printf "%-46s %10.1fms %12s %10s\n", "in process: MuJoCo stepping its plant, 21.7 s", tmi, "", ""
+    printf "%-46s %11.2fx %12s %10s\n", "  paper run speed-up over that (paired)", rmi, "", ""
+  }
+  if (tai == tai + 0) {
+    printf "%-46s %10.1fms %12s %10s\n", "in process: analysis (read, align, metrics)", tai, "", ""
+    printf "%-46s %10.1fms %12s %10s\n", "in process: pandas read + three numbers", tpi, "", ""
+    printf "%-46s %11.2fx %12s %10s\n", "  analysis speed-up over that (paired)", rpi, "", ""
   }
   printf "%-46s %10.1f/s %12s %10s\n", "sweep --jobs 1 (" n " runs)", n / t1 * 1000, "", ""
   printf "%-46s %10.1f/s %12s %10s\n", "sweep --jobs 2 (" n " runs)", n / t2 * 1000, "", ""
