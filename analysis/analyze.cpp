@@ -45,20 +45,30 @@ AlignedRun align_telemetry_file(const std::string& path, const Track& track, con
   return align_telemetry(read_aligned_columns(path, options), track, options.align, path);
 }
 
-AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
+AnalysedRun align_for_scoring(const std::string& path, const Track& track, const AnalysisOptions& options) {
   AnalysedRun r;
   if (track.branches.empty()) {
     r.aligned = align_telemetry_file(path, track, options);
-    r.metrics = compute_run_metrics(r.aligned, track, options.metrics);
     r.scored_along = track;
     return r;
   }
   TelemetryTable log = read_aligned_columns(path, options);
   ScoringRoute route = scoring_route(log, track, options.route, path);
   r.aligned = align_telemetry(std::move(log), route.track, options.align, path);
-  r.metrics = compute_run_metrics(r.aligned, route.track, options.metrics);
   r.metrics.route = std::move(route.route);
   r.scored_along = std::move(route.track);
+  return r;
+}
+
+void score_aligned_run(AnalysedRun& r, const MetricsOptions& options) {
+  std::optional<RunMetrics::Route> route = std::move(r.metrics.route);
+  r.metrics = compute_run_metrics(r.aligned, r.scored_along, options);
+  r.metrics.route = std::move(route);
+}
+
+AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
+  AnalysedRun r = align_for_scoring(path, track, options);
+  score_aligned_run(r, options.metrics);
   return r;
 }
 

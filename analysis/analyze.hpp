@@ -34,6 +34,13 @@ AlignedRun align_telemetry_file(const std::string& path, const Track& track, con
 // The same, then the metrics. On a track with junctions the log is scored along the route
 // it drove (scoring_route), which metrics.route reports.
 AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options);
+// Its two halves, for a caller with work to do in between (analyze writes deviation.csv
+// while the metrics are computed: both only read the aligned run). The first reads and
+// aligns the log, along the route it drove on a track with junctions (metrics.route set,
+// the rest of metrics empty); the second computes the metrics along r.scored_along,
+// keeping the route. Only the first refuses a log (InputError).
+AnalysedRun align_for_scoring(const std::string& path, const Track& track, const AnalysisOptions& options);
+void score_aligned_run(AnalysedRun& r, const MetricsOptions& options);
 
 // "NEW=OLD" -> {NEW, OLD}; throws InputError naming --rename.
 std::pair<std::string, std::string> parse_rename(const std::string& text);
