@@ -30,8 +30,9 @@ struct AnalyzeResult {
   ResultsTable table;
 };
 
-// Computes every run before anything is written, so a bad second log leaves no output.
-// With `out`: out/metrics.json, regions.md, regions.csv and deviation.csv (one run) or
+// Reads and aligns every log before anything is written, so a log it refuses (a bad second
+// log) leaves no output; each run's deviation.csv is then written while its metrics are
+// computed. With `out`: out/metrics.json, regions.md, regions.csv and deviation.csv (one run) or
 // the same in out/<slug of name>/ (several), and out/table1.{md,csv,tex}. `progress` hears each log's name before it is read, and a line
 // on the samples it left out.
 AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress);
