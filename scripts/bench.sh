@@ -44,6 +44,18 @@ median_ms() {
   done | sort -n | awk '{ v[NR] = $1 } END { printf "%.1f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
 }
 
+# pair_medians FORMAT: from lines "A_MS B_MS" (one a pair), prints with FORMAT the median
+# of A's, the median of B's and the median of the pairs' ratios B / A.
+pair_medians() {
+  awk -v format="$1" '
+    function median(v, n,   i, j, t) {
+      for (i = 2; i <= n; i++) for (j = i; j > 1 && v[j - 1] > v[j]; j--) { t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
+      return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
+    }
+    { a[NR] = $1; b[NR] = $2; r[NR] = $2 / $1 }
+    END { printf format, median(a, NR), median(b, NR), median(r, NR) }'
+}
+
 # paired_ms N: runs the commands in the arrays A and B by turns, N times each (A, B, A, B,
 # ...: each pair sees the machine as it is then; a shared virtual machine's speed drifts by
 # up to 2x within minutes, which a block of A's runs and then a block of B's would read as
@@ -57,14 +69,8 @@ paired_ms() {
     t1=$EPOCHREALTIME
     "${B[@]}" >/dev/null 2>&1 || { echo "bench: failed: ${B[*]}" >&2; return 1; }
     t2=$EPOCHREALTIME
-    echo "$t0 $t1 $t2"
-  done | awk '
-    function median(v, n,   i, j, t) {
-      for (i = 2; i <= n; i++) for (j = i; j > 1 && v[j - 1] > v[j]; j--) { t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
-      return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
-    }
-    { a[NR] = ($2 - $1) * 1000; b[NR] = ($3 - $2) * 1000; r[NR] = b[NR] / a[NR] }
-    END { printf "%.1f %.1f %.3f", median(a, NR), median(b, NR), median(r, NR) }'
+    awk -v t0="$t0" -v t1="$t1" -v t2="$t2" 'BEGIN { printf "%.3f %.3f\n", (t1 - t0) * 1000, (t2 - t1) * 1000 }'
+  done | pair_medians "%.1f %.1f %.3f"
 }
 
 # paired_inproc N: as paired_ms, but each command reports its own in-process time, the
@@ -76,13 +82,7 @@ paired_inproc() {
     a=$("${A[@]}" 2>/dev/null | tail -n 1) || { echo "bench: failed: ${A[*]}" >&2; return 1; }
     b=$("${B[@]}" 2>/dev/null | tail -n 1 | awk '{ print $(NF - 1) }') || { echo "bench: failed: ${B[*]}" >&2; return 1; }
     echo "$a $b"
-  done | awk '
-    function median(v, n,   i, j, t) {
-      for (i = 2; i <= n; i++) for (j = i; j > 1 && v[j - 1] > v[j]; j--) { t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
-      return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
-    }
-    { a[NR] = $1; b[NR] = $2; r[NR] = $2 / $1 }
-    END { printf "%.2f %.1f %.3f", median(a, NR), median(b, NR), median(r, NR) }'
+  done | pair_medians "%.2f %.1f %.3f"
 }
 
 echo "== whole processes ($(nproc) cores, medians of $repeat; against a peer, $repeat runs of each by turns)"
