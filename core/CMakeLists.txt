@@ -8,6 +8,8 @@ add_library(magnav_core
   region_rule.cpp
   run_status.cpp
   telemetry.cpp
+  telemetry_read.cpp
+  telemetry_write.cpp
   track.cpp
   track_json.cpp
   track_route.cpp
