@@ -1,6 +1,7 @@
 // Analysis throughput on a one-million-row log (the size of a long real-robot session):
-// parsing alone, alignment + metrics alone, and the whole path from CSV text.
-// vs_target is rows/s over the 5 M rows/s (>= 1: met).
+// parsing alone, alignment alone, metrics alone (of a run aligned once, outside the loop),
+// alignment + metrics, and the whole path from CSV text. vs_target is rows/s over the
+// issue's 5 M rows/s (>= 1: met), for the last two.
 #include <benchmark/benchmark.h>
 
 #include "core/huge_pages.hpp"
@@ -12,7 +13,9 @@
 #include <cstdio>
 #include <exception>
 
+#include "analysis/align.hpp"
 #include "analysis/analyze.hpp"
+#include "analysis/metrics.hpp"
 #include "core/atomic_file.hpp"
 #include "core/telemetry.hpp"
 #include "core/track_json.hpp"
@@ -66,8 +69,32 @@ void BM_ParseTelemetry(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<int64_t>(csv.size()) * state.iterations());
 }
 
+// The parsed log, once for the benchmarks that start from it.
+const TelemetryTable& million_row_log() {
+  static const TelemetryTable t = parse_telemetry_csv(million_row_csv(), "bench.csv");
+  return t;
+}
+
+void BM_Align(benchmark::State& state) {
+  const TelemetryTable& t = million_row_log();
+  for (auto _ : state) {
+    AlignedRun run = align_telemetry(t, paper(), AlignOptions{}, "bench.csv");
+    benchmark::DoNotOptimize(run.s_mm.data());
+  }
+  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(t.rows()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_Metrics(benchmark::State& state) {
+  const AlignedRun run = align_telemetry(million_row_log(), paper(), AlignOptions{}, "bench.csv");
+  for (auto _ : state) {
+    RunMetrics m = compute_run_metrics(run, paper(), MetricsOptions{});
+    benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
+  }
+  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(run.s_mm.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_AlignAndMetrics(benchmark::State& state) {
-  TelemetryTable t = parse_telemetry_csv(million_row_csv(), "bench.csv");
+  const TelemetryTable& t = million_row_log();
   bench::TargetClock clock(static_cast<double>(t.rows()) / 5e6);
   clock.start();
   for (auto _ : state) {
@@ -92,6 +119,8 @@ void BM_AnalyzeFromCsvText(benchmark::State& state) {
 }
 
 BENCHMARK(BM_ParseTelemetry)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Align)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Metrics)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AlignAndMetrics)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeFromCsvText)->Unit(benchmark::kMillisecond);
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs the benchmarks (not part of the test command), then prints one table of
 # what a user sees, every figure measured in this run on this machine:
-#   - in process (Google Benchmark): a paper run, log parsing, alignment + metrics, the
+#   - in process (Google Benchmark): a paper run, log parsing, alignment and metrics (apart and together), the
 #     renderer; each prints vs_target, the measured rate over its target (>= 1: met);
 #   - whole processes, medians of several runs (a peer's run by turns with MagNav's, the
 #     speed-up the median of the pairs' ratios): start-up of a command that does not render,
