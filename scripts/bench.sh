@@ -45,7 +45,8 @@ median_ms() {
 }
 
 # pair_medians FORMAT: from lines "A_MS B_MS" (one a pair), prints with FORMAT the median
-# of A's, the median of B's and the median of the pairs' ratios B / A.
+# of A's, the median of B's, the median of the pairs' ratios B / A, and A's fastest and
+# slowest (FORMAT may use the first three only).
 pair_medians() {
   awk -v format="$1" '
     function median(v, n,   i, j, t) {
@@ -53,7 +54,7 @@ pair_medians() {
       return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
     }
     { a[NR] = $1; b[NR] = $2; r[NR] = $2 / $1 }
-    END { printf format, median(a, NR), median(b, NR), median(r, NR) }'
+    END { ma = median(a, NR); printf format, ma, median(b, NR), median(r, NR), a[1], a[NR] }'
 }
 
 # paired_ms N: runs the commands in the arrays A and B by turns, N times each (A, B, A, B,
@@ -75,14 +76,15 @@ paired_ms() {
 
 # paired_inproc N: as paired_ms, but each command reports its own in-process time, the
 # work alone (no start-up, no imports): A prints a number of milliseconds, B a line whose
-# last two fields are "NUMBER ms". Prints A's median, B's median and the median of B / A.
+# last two fields are "NUMBER ms". Prints A's median, B's median, the median of B / A, and
+# A's fastest and slowest.
 paired_inproc() {
   local n=$1 a b
   for ((i = 0; i < n; i++)); do
     a=$("${A[@]}" 2>/dev/null | tail -n 1) || { echo "bench: failed: ${A[*]}" >&2; return 1; }
     b=$("${B[@]}" 2>/dev/null | tail -n 1 | awk '{ print $(NF - 1) }') || { echo "bench: failed: ${B[*]}" >&2; return 1; }
     echo "$a $b"
-  done | pair_medians "%.2f %.1f %.3f"
+  done | pair_medians "%.2f %.1f %.3f %.2f %.2f"
 }
 
 echo "== whole processes ($(nproc) cores, medians of $repeat; against a peer, $repeat runs of each by turns)"
@@ -110,16 +112,16 @@ fi
 # In process, by turns with the peer: a paper run (the median of 20 in one process) beside
 # MuJoCo's stepping of its plant; one analysis of the log (read, align, metrics: all but
 # the writing) beside pandas' read and three numbers (its imports not counted).
-t_run_in=NaN t_mujoco_in=NaN r_mujoco_in=NaN t_an_in=NaN t_pandas_in=NaN r_pandas_in=NaN
+t_run_in=NaN t_run_lo=NaN t_run_hi=NaN t_mujoco_in=NaN r_mujoco_in=NaN t_an_in=NaN t_pandas_in=NaN r_pandas_in=NaN
 if [ -x "$build/bench/magnav_bench_sim" ] && [ -x "$build/bench/magnav_bench_mujoco_plant" ]; then
   A=("$build/bench/magnav_bench_sim" --paper-run-ms 20)
   B=("$build/bench/magnav_bench_mujoco_plant" 21.7)
-  read -r t_run_in t_mujoco_in r_mujoco_in <<<"$(paired_inproc "$repeat")"
+  read -r t_run_in t_mujoco_in r_mujoco_in t_run_lo t_run_hi <<<"$(paired_inproc "$repeat")"
 fi
 if "$python" -c "import pandas, numpy" 2>/dev/null; then
   A=("$build/bench/magnav_bench_analysis" --analyze-ms "$work/million.csv")
   B=("$python" "$repo_root/bench/pandas_peer.py" "$work/million.csv")
-  read -r t_an_in t_pandas_in r_pandas_in <<<"$(paired_inproc "$repeat")"
+  read -r t_an_in t_pandas_in r_pandas_in _ _ <<<"$(paired_inproc "$repeat")"
 fi
 
 cat >"$work/sweep.json" <<JSON
@@ -131,7 +133,7 @@ t_j2=$(median_ms 1 "$build/magnav" sweep "$work/sweep.json" --jobs 2 --out "$wor
 t_fig=$(median_ms 1 "$build/magnav" figures --scenarios "$sc" --out "$work/figures")
 
 awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v tm="$t_mujoco" -v rm="$r_mujoco" -v ta="$t_analyze" \
-  -v tp="$t_pandas" -v rp="$r_pandas" -v tri="$t_run_in" -v tmi="$t_mujoco_in" -v rmi="$r_mujoco_in" \
+  -v tp="$t_pandas" -v rp="$r_pandas" -v tri="$t_run_in" -v trl="$t_run_lo" -v trh="$t_run_hi" -v tmi="$t_mujoco_in" -v rmi="$r_mujoco_in" \
   -v tai="$t_an_in" -v tpi="$t_pandas_in" -v rpi="$r_pandas_in" \
   -v n="$runs" -v t1="$t_j1" -v t2="$t_j2" -v tf="$t_fig" 'BEGIN {
   printf "%-46s %12s %12s %10s\n", "figure", "value", "target", "vs_target"
@@ -149,6 +151,7 @@ awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v tm="$t_mujoco" -v rm="$
   }
   if (tri == tri + 0) {
     printf "%-46s %10.2fms %10.0fms %10.2f\n", "in process: paper run (median of 20, paired)", tri, 5, 5 / tri
+    printf "%-46s %12s %12s %10s\n", "  its pairs, fastest and slowest", sprintf("%.2f-%.2fms", trl, trh), "", ""
     printf "%-46s %10.1fms %12s %10s\n", "in process: MuJoCo stepping its plant, 21.7 s", tmi, "", ""
     printf "%-46s %11.2fx %12s %10s\n", "  paper run speed-up over that (paired)", rmi, "", ""
   }
