@@ -29,12 +29,8 @@ std::string run_figures_job(const FiguresJob& job, const Log& log);
 struct RunVideoJob {
   std::string run_dir;  // a folder written by simulate or figures
   std::string out;      // .mp4 (.avi when only Motion-JPEG is available)
-  int width = 1280, height = 720;
-  double fps = 30;
-  render::VideoView view = render::VideoView::chase;
-  double pitch_scale = 1.0;  // the pitch drawn this many times the logged one
-  double max_seconds = 0;
-  int msaa = 4;
+  render::VideoOptions video;
+  int msaa = 4;  // samples per pixel of the context it is drawn in
 };
 
 // Returns "PATH: N frames of WxH at F fps, CODEC".

@@ -1,5 +1,4 @@
 #include "core/error.hpp"
-#include "core/format.hpp"
 #include "core/json_reader.hpp"
 #include "core/telemetry.hpp"
 #include "experiments/scoring.hpp"
@@ -20,13 +19,10 @@ std::string run_video_job(const RunVideoJob& job, const Log& log) {
   sc.seed = scored.simulation.seed;
   const TelemetryTable telemetry = read_telemetry_csv(job.run_dir + "/telemetry.csv");
   const AlignedRun aligned = align_telemetry(telemetry, sc.track, experiments::analysis_options_for(sc).align, sc.name);
-  auto gl = render::OffscreenGl::create(job.width, job.height, job.msaa);
-  render::VideoOptions vo;
-  vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.view = job.view, vo.pitch_scale = job.pitch_scale, vo.max_seconds = job.max_seconds;
-  const auto res = render::write_run_video(*gl, playback_of(sc, telemetry, aligned), job.out, vo,
+  auto gl = render::OffscreenGl::create(job.video.width, job.video.height, job.msaa);
+  const auto res = render::write_run_video(*gl, playback_of(sc, telemetry, aligned), job.out, job.video,
                                            render::video_progress_every_tenth(log, "video"));
-  return format("%s: %d frames of %dx%d at %.0f fps, %s", res.path.c_str(), res.frames, job.width, job.height, job.fps,
-                res.codec.c_str());
+  return render::video_summary(res, job.video);
 }
 
 }  // namespace magnav::paper

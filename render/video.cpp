@@ -113,6 +113,11 @@ std::function<void(int, int)> video_progress_every_tenth(const std::function<voi
   };
 }
 
+std::string video_summary(const VideoResult& written, const VideoOptions& options) {
+  return format("%s: %d frames of %dx%d at %.0f fps, %s", written.path.c_str(), written.frames, options.width, options.height,
+                options.fps, written.codec.c_str());
+}
+
 bool parse_video_view(const std::string& word, VideoView& view) {
   if (word == "chase") return view = VideoView::chase, true;
   if (word == "follow") return view = VideoView::follow, true;

@@ -36,6 +36,8 @@ struct VideoResult {
   std::string codec;  // "H.264 (avc1)", "MPEG-4 (mp4v)" or "Motion-JPEG (MJPG)"
   int frames = 0;
 };
+// "PATH: N frames of WxH at F fps, CODEC": what the video commands print.
+std::string video_summary(const VideoResult& written, const VideoOptions& options);
 
 // Throws std::runtime_error when no codec opens or the written file does not read back.
 VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& run, const std::string& path, const VideoOptions& options,

@@ -5,7 +5,6 @@
 
 #include "analysis/route_taken.hpp"
 #include "core/error.hpp"
-#include "core/format.hpp"
 #include "core/track_json.hpp"
 #include "render/figure_file.hpp"
 #include "render/offscreen_gl.hpp"
@@ -106,12 +105,9 @@ std::string run_log_video_job(const LogVideoJob& job, const Log& log) {
   const std::string name = std::filesystem::path(job.log).stem().string();
   render::RunPlayback playback = playback_of_log(t, aligned, track, name, look, job.log);
   if (!layout.branches.empty()) playback.floor = layout;  // every strip on the floor
-  auto gl = render::OffscreenGl::create(job.width, job.height, job.msaa);
-  render::VideoOptions vo;
-  vo.width = job.width, vo.height = job.height, vo.fps = job.fps, vo.view = job.view, vo.pitch_scale = job.pitch_scale, vo.max_seconds = job.max_seconds;
-  const auto res = render::write_run_video(*gl, playback, job.out, vo, render::video_progress_every_tenth(log, "video"));
-  return format("%s: %d frames of %dx%d at %.0f fps, %s", res.path.c_str(), res.frames, job.width, job.height, job.fps,
-                res.codec.c_str());
+  auto gl = render::OffscreenGl::create(job.video.width, job.video.height, job.msaa);
+  const auto res = render::write_run_video(*gl, playback, job.out, job.video, render::video_progress_every_tenth(log, "video"));
+  return render::video_summary(res, job.video);
 }
 
 }  // namespace magnav::views

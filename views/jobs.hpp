@@ -30,12 +30,8 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
 struct LogVideoJob {
   std::string log, track, out;
   std::vector<std::pair<std::string, std::string>> renames;
-  int width = 1280, height = 720;
-  double fps = 30;
-  render::VideoView view = render::VideoView::chase;
-  double pitch_scale = 1.0;  // the pitch drawn this many times the logged one
-  double max_seconds = 0;
-  int msaa = 4;
+  render::VideoOptions video;
+  int msaa = 4;  // samples per pixel of the context it is drawn in
   double steps_per_rev = 3200;
 };
 

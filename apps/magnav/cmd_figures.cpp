@@ -59,13 +59,13 @@ int run_video(const VideoArgs& v) {
     views::LogVideoJob job;
     job.log = v.job.run_dir, job.track = v.track, job.out = v.job.out;
     for (const std::string& r : v.renames) job.renames.push_back(parse_rename(r));
-    job.width = w, job.height = h, job.fps = v.job.fps, job.view = view_of(v.view), job.pitch_scale = v.job.pitch_scale;
-    job.max_seconds = v.job.max_seconds, job.msaa = v.job.msaa, job.steps_per_rev = v.steps_per_rev;
+    job.video = v.job.video, job.msaa = v.job.msaa, job.steps_per_rev = v.steps_per_rev;
+    job.video.width = w, job.video.height = h, job.video.view = view_of(v.view);
     std::printf("%s\n", views::run_log_video_job(job, log_to_stderr).c_str());
     return 0;
   }
   paper::RunVideoJob job = v.job;
-  job.width = w, job.height = h, job.view = view_of(v.view);
+  job.video.width = w, job.video.height = h, job.video.view = view_of(v.view);
   std::printf("%s\n", paper::run_video_job(job, log_to_stderr).c_str());
   return 0;
 }
@@ -99,14 +99,14 @@ void add_figures_commands(CLI::App& app, Action& action) {
       ->capture_default_str();
   vc->add_option("--out", v->job.out, "video file (.mp4; .avi if only MJPG is available)")->required();
   vc->add_option("--size", v->size, "WIDTHxHEIGHT")->capture_default_str();
-  vc->add_option("--fps", v->job.fps, "frames per second")->check(CLI::Range(1.0, 120.0))->capture_default_str();
+  vc->add_option("--fps", v->job.video.fps, "frames per second")->check(CLI::Range(1.0, 120.0))->capture_default_str();
   vc->add_option("--view", v->view, "chase (high behind the robot), follow (straight down over it) or overview (the whole track; also 'top')")
       ->check(CLI::IsMember({"chase", "follow", "overview", "top"}))
       ->capture_default_str();
-  vc->add_option("--pitch-scale", v->job.pitch_scale, "draw the body's pitch this many times the logged one (stated on screen)")
+  vc->add_option("--pitch-scale", v->job.video.pitch_scale, "draw the body's pitch this many times the logged one (stated on screen)")
       ->check(CLI::Range(1.0, 30.0))
       ->capture_default_str();
-  vc->add_option("--max-seconds", v->job.max_seconds, "stop after this much run time (0: whole run)")->check(CLI::NonNegativeNumber);
+  vc->add_option("--max-seconds", v->job.video.max_seconds, "stop after this much run time (0: whole run)")->check(CLI::NonNegativeNumber);
   vc->add_option("--msaa", v->job.msaa, "anti-aliasing samples per pixel; 1 renders ~3x faster on llvmpipe, with jagged edges")
       ->check(CLI::IsMember({1, 2, 4, 8}))
       ->capture_default_str();

@@ -148,7 +148,7 @@ TEST_F(Views, AVideoOfALogHasTheFramesAndSizeAskedFor) {
   v.log = posed_log("robot", 2);
   v.track = paper;
   v.out = dir.file("robot.mp4");
-  v.width = 320, v.height = 240, v.fps = 10, v.max_seconds = 2.0, v.msaa = 1;
+  v.video.width = 320, v.video.height = 240, v.video.fps = 10, v.video.max_seconds = 2.0, v.msaa = 1;
   run_log_video_job(v, nullptr);
   const int n = test::count_video_frames(v.out, 320, 240);
   EXPECT_EQ(n, 21);
