@@ -155,9 +155,5 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return magnav::bench::run_registered_benchmarks(argc, argv);
 }

@@ -86,9 +86,5 @@ int main(int argc, char** argv) {
     std::printf("%.3f\n", n % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]));
     return 0;
   }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return magnav::bench::run_registered_benchmarks(argc, argv);
 }

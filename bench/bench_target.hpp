@@ -23,4 +23,13 @@ class TargetClock {
   std::chrono::steady_clock::time_point t0_;
 };
 
+// Google Benchmark's own main, for a program whose main first handles options of its own.
+inline int run_registered_benchmarks(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
+
 }  // namespace magnav::bench

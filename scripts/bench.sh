@@ -53,8 +53,8 @@ pair_medians() {
       for (i = 2; i <= n; i++) for (j = i; j > 1 && v[j - 1] > v[j]; j--) { t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
       return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
     }
-    { a[NR] = $1; b[NR] = $2; r[NR] = $2 / $1 }
-    END { ma = median(a, NR); printf format, ma, median(b, NR), median(r, NR), a[1], a[NR] }'
+    { a[NR] = $1; b[NR] = $2; r[NR] = $2 / $1; lo = NR == 1 || $1 < lo ? $1 : lo; hi = NR == 1 || $1 > hi ? $1 : hi }
+    END { printf format, median(a, NR), median(b, NR), median(r, NR), lo, hi }'
 }
 
 # paired_ms N: runs the commands in the arrays A and B by turns, N times each (A, B, A, B,
