@@ -20,6 +20,7 @@ const char* placement_name(Placement p) {
     case Placement::off_line: return "off_line";
     case Placement::against_heading: return "against_heading";
     case Placement::no_position: return "no_position";
+    case Placement::too_fast: return "too_fast";
   }
   return "on_track";
 }
@@ -58,6 +59,7 @@ void count(OutsideCounts& o, Placement p) {
     case Placement::off_line: ++o.off_line; break;
     case Placement::against_heading: ++o.against_heading; break;
     case Placement::no_position: ++o.no_position; break;
+    case Placement::too_fast: ++o.too_fast; break;
     case Placement::on_track: break;
   }
 }
@@ -67,13 +69,17 @@ void count(OutsideCounts& o, Placement p) {
 struct WindowState {
   bool started = false;
   double s_prev = 0.0, t_prev = 0.0;
+  Vec2 q_prev;
 };
 
-// One sample's alignment (the run's columns hold what follows from it).
+// One sample's alignment (the run's columns hold what follows from it). `check`: what the
+// projection of a pose on the track says of itself (kWidened, kOffPerpendicular).
 struct SampleAlignment {
   Placement place;
   double s, e_pose, heading_err;
+  unsigned char check = 0;
 };
+constexpr unsigned char kWidened = 1, kOffPerpendicular = 2;
 
 // A log this long is aligned on two threads (below, a thread costs more than it saves).
 constexpr std::size_t kParallelSamples = 200000;
@@ -188,7 +194,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   // The first pose: anywhere on a loop, or in a log trimmed to start later; on an open
   // track, near its start.
   const auto project_first = [&](Vec2 q) {
-    return !track.closed && first == 0 ? project_to_track_near(track, q, 0.0, 2.0 * opt.start_distance_mm)
+    return !track.closed && first == 0 ? project_following(track, q, 0.0, 2.0 * opt.start_distance_mm)
                                        : project_to_track(track, q);
   };
   // One sample from the window the samples before it left (WindowState).
@@ -211,6 +217,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
       return a;
     }
     TrackProjection pr;
+    double reach_mm = std::numeric_limits<double>::infinity();  // how far along the line it may have moved
     if (!w.started) {
       if (!track.closed && first == 0) {
         const double from_start = norm(q - track.start.position);
@@ -223,7 +230,9 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
       pr = project_first(q);
     } else {
       const double dt = std::max(0.0, t_in[i] - w.t_prev);
-      pr = project_to_track_near(track, q, w.s_prev - opt.window_back_mm, w.s_prev + opt.window_ahead_mm + opt.max_speed_mm_s * dt);
+      const double moved_mm = std::max(opt.max_speed_mm_s * dt, norm(q - w.q_prev));
+      pr = project_following(track, q, w.s_prev, opt.window_margin_mm + moved_mm);
+      reach_mm = opt.window_margin_mm + opt.max_speed_mm_s * dt;
     }
     if (pr.beyond_end_mm < 0.0) {
       a.place = Placement::before_start;
@@ -231,6 +240,8 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
       a.place = Placement::after_end;
     } else if (pr.distance_mm > opt.gate_distance_mm) {
       a.place = Placement::off_line;
+    } else if (std::abs(pr.s_mm - w.s_prev) > reach_mm) {
+      a.place = Placement::too_fast;
     } else if (c.heading) {
       a.heading_err = wrap_angle_rad((*c.heading)[i] - pr.heading_rad);
       if (!std::isfinite(a.heading_err)) {
@@ -242,8 +253,12 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     if (a.place == Placement::on_track) {
       a.s = pr.s_mm;
       a.e_pose = pr.lateral_mm;
+      // Scored as lateral error only because the offset is square to the line (kOffPerpendicular
+      // counts the samples where it is not: none, unless the projection is wrong).
+      if (std::abs(pr.along_mm) > kPerpendicularToleranceMm) a.check |= kOffPerpendicular;
+      if (pr.widenings > 0) a.check |= kWidened;
       // The window follows the robot both ways: one that backs up is measured where it is.
-      w = {true, a.s, t_in[i]};
+      w = {true, a.s, t_in[i], q};
     }
     return a;
   };
@@ -284,8 +299,12 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   for_each_column([&](auto& v) {
     if (v.capacity() >= n) v.resize(n);
   });
+  // Each pose's SampleAlignment::check, written by index like the columns (a chunk redone
+  // overwrites its guess's), counted once all are in.
+  std::vector<unsigned char> checks(has_pose ? n : 0);
   const auto write = [&](std::size_t i, const SampleAlignment& a) {
     const std::size_t k = i - first;
+    if (has_pose) checks[k] = a.check;
     const bool on = a.place == Placement::on_track;
     const double truth = has_pose ? a.e_pose : (c.e_true ? (*c.e_true)[i] : nan);
     const double est = c.e_est ? (*c.e_est)[i] : nan;
@@ -304,7 +323,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     for (std::size_t i = from; i < to; ++i) write(i, align_one(i, w));
     return w;
   };
-  const WindowState at_start{false, 0.0, t_in[first]};
+  const WindowState at_start{false, 0.0, t_in[first], {}};
   if (split == n) {
     align_span(first, last, at_start);
   } else {
@@ -328,30 +347,31 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
       constexpr std::size_t kStride = 256;
       bool tracking = false;
       double s_c = 0.0, t_c = 0.0;
+      Vec2 q_c;
       const auto follow = [&](std::size_t j) {
         const Vec2 q{(*c.x)[j], (*c.y)[j]};
         if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) return false;
         TrackProjection pr;
         if (tracking) {
           // (On a loop less than half a lap each way: the same point a lap on is no nearer.)
-          double reach = opt.window_ahead_mm + opt.max_speed_mm_s * (t_in[j] - t_c);
+          double reach = opt.window_margin_mm + opt.max_speed_mm_s * (t_in[j] - t_c);
           if (track.closed) reach = std::min(reach, 0.45 * L);
           pr = project_to_track_near(track, q, s_c - reach, s_c + reach);
         } else {
           pr = project_first(q);
         }
         if (pr.distance_mm > opt.gate_distance_mm || pr.beyond_end_mm != 0.0) return false;
-        tracking = true, s_c = pr.s_mm, t_c = t_in[j];
+        tracking = true, s_c = pr.s_mm, t_c = t_in[j], q_c = q;
         return true;
       };
       std::size_t i = first;
       for (std::size_t k = 1; k < chunks; ++k) {
         const std::size_t begin = chunk_begin(k), end = chunk_begin(k + 1);
         for (; i < begin; i += kStride) follow(i);
-        guess[k] = {true, 0.0, t_in[begin]};
+        guess[k] = {true, 0.0, t_in[begin], {}};
         for (std::size_t g = begin; g < end; ++g) {
           if (follow(g)) {
-            guess[k] = {true, s_c, t_c};
+            guess[k] = {true, s_c, t_c, q_c};
             i = g + kStride;  // on through the chunk from there
             break;
           }
@@ -383,6 +403,12 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     }
   }
   for (const Placement p : run.place) count(run.outside, p);
+  for (std::size_t k = 0; k < checks.size(); ++k) {
+    if (run.place[k] != Placement::on_track) continue;
+    ++run.projection.samples;
+    run.projection.off_perpendicular += (checks[k] & kOffPerpendicular) != 0;
+    run.projection.widened += (checks[k] & kWidened) != 0;
+  }
   // How far the pose moves (for the metres check below): the sum only grows, so it can
   // stop once it is long enough.
   double path_mm = 0.0;
@@ -400,7 +426,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   }
 
   const OutsideCounts& out = run.outside;
-  const std::size_t on_line = n - out.off_line - out.against_heading - out.no_position;
+  const std::size_t on_line = n - out.off_line - out.against_heading - out.no_position - out.too_fast;
   if (on_line < 10 || on_line * 2 < n) {
     refuse(source, "only " + std::to_string(on_line) + " of " + std::to_string(n) + " samples lie on track '" + track.name +
                        "': is this the right track?");

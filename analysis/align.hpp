@@ -27,8 +27,11 @@ struct AlignOptions {
   ErrorChannel channel = ErrorChannel::automatic;  // automatic: true where present
   double gate_distance_mm = 200.0;   // farther from the line than this: off the line
   double gate_heading_deg = 100.0;   // heading off the tangent by more: against the line
-  double window_back_mm = 2.0;       // how far s may step back (noise at rest)
-  double window_ahead_mm = 50.0;     // plus max_speed * dt
+  // Each sample is searched for within this far along the line either way of the last one
+  // on it, plus as far as the clock allows (max_speed * dt) or the pose itself moved,
+  // whichever is more; the window is doubled until the closest point lies inside it
+  // (project_following), so these size the first try only, never the answer.
+  double window_margin_mm = 50.0;
   double max_speed_mm_s = 2000.0;
   double sensor_lead_mm = 0.0;       // added to s_odom_mm when there is no pose
   double start_distance_mm = 100.0;  // open track: the log's first pose at most this far from its start
@@ -45,11 +48,28 @@ struct AlignOptions {
 };
 
 // Where a sample is, relative to the line.
-enum class Placement : unsigned char { on_track, before_start, after_end, off_line, against_heading, no_position };
+// too_fast: its closest point lies farther along the line from the last sample on it than
+// the robot can move in the time between (window_margin_mm + max_speed_mm_s * dt): a
+// glitch in the pose, or a point cutting far across a corner. Logs without a clock have no
+// such gate.
+enum class Placement : unsigned char { on_track, before_start, after_end, off_line, against_heading, no_position, too_fast };
 const char* placement_name(Placement p);
 
 struct OutsideCounts {
-  std::size_t before_start = 0, after_end = 0, off_line = 0, against_heading = 0, no_position = 0;
+  std::size_t before_start = 0, after_end = 0, off_line = 0, against_heading = 0, no_position = 0, too_fast = 0;
+};
+
+// A sample is scored as lateral error only where the offset from its closest point on the
+// line to the pose is square to the line's tangent there (to this tolerance), i.e. where
+// the closest point is a true foot of the perpendicular, not a search window's edge.
+// Vertices and piece ends, where the normal is a fan, are not checked.
+inline constexpr double kPerpendicularToleranceMm = 1e-4;
+
+// What the projection of each pose said of itself, over the samples on the track.
+struct ProjectionCheck {
+  std::size_t samples = 0;             // on the track, placed by a pose
+  std::size_t off_perpendicular = 0;   // offset not square to the line: should be 0 (a projection bug)
+  std::size_t widened = 0;             // found only once the search window was widened (fast or backward motion, a gap)
 };
 
 // One aligned run: arrays indexed by sample (the log's rows within [t_start, t_end]).
@@ -71,6 +91,7 @@ struct AlignedRun {
   // Diagnostics, in no output.
   std::size_t redone_samples = 0;
   OutsideCounts outside;
+  ProjectionCheck projection;
   bool closed = false;
   double lap_length_mm = 0.0;
   std::string channel;        // "true" | "estimated"

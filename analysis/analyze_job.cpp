@@ -65,6 +65,7 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
       note(o.off_line, "off the line");
       note(o.against_heading, "against the line's heading");
       note(o.no_position, "without a position");
+      note(o.too_fast, "farther along the line than --max-speed-mm-s allows");
       if (!left_out.empty()) progress(job.logs[i] + ": samples not on the track, left out: " + left_out);
     }
     r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);

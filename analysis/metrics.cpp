@@ -365,7 +365,7 @@ RunEnd find_run_end(const AlignedRun& run, const MetricsOptions& opt) {
     }
     const Placement p = run.place[i];
     started = started || p == Placement::on_track;
-    const bool off = started && (p == Placement::off_line || p == Placement::against_heading);
+    const bool off = started && (p == Placement::off_line || p == Placement::against_heading || p == Placement::too_fast);
     const bool flag = !run.lost_flag.empty() && run.lost_flag[i];
     std::optional<double> e_true;
     if (e_true_col && std::isfinite((*e_true_col)[i])) e_true = (*e_true_col)[i];

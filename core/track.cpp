@@ -161,6 +161,8 @@ TrackProjection project_in_window(const Track& track, Vec2 q, double s_lo, doubl
       best.heading_rad = p.kind == PieceKind::vertex ? p.start.heading_rad + p.turn_rad : c.pose.heading_rad;
       // d_lo > 0 (d_hi < len): the window, not the piece, ends there.
       best.at_window_edge = (c.clamped_lo && d_lo > 0.0) || (c.clamped_hi && d_hi < len);
+      const bool fan = p.kind == PieceKind::vertex || c.d <= 0.0 || c.d >= len;
+      best.along_mm = fan ? std::numeric_limits<double>::quiet_NaN() : dot(c.tangent, offset);
     }
   }
   return best;
@@ -263,6 +265,27 @@ TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm
   TrackProjection r = project_in_window(track, p, s_lo_mm, s_hi_mm);
   if (!r.at_window_edge) mark_beyond_end(track, p, r);
   return r;
+}
+
+TrackProjection project_following(const Track& track, Vec2 p, double s_mm, double reach_mm) {
+  const double L = track.length_mm;
+  if (!std::isfinite(s_mm) || !(reach_mm > 0.0)) return project_to_track(track, p);
+  for (int widenings = 0;; ++widenings, reach_mm *= 2.0) {
+    TrackProjection r;
+    if (track.closed && 2.0 * reach_mm >= L) {
+      // A whole lap: its two ends are one point of the loop, so nothing lies beyond them.
+      r = project_to_track_near(track, p, s_mm - L / 2.0, s_mm + L / 2.0);
+      r.at_window_edge = false;
+    } else if (!track.closed && s_mm - reach_mm <= 0.0 && s_mm + reach_mm >= L) {
+      r = project_to_track(track, p);
+    } else {
+      r = project_to_track_near(track, p, s_mm - reach_mm, s_mm + reach_mm);
+    }
+    if (!r.at_window_edge) {
+      r.widenings = widenings;
+      return r;
+    }
+  }
 }
 
 double track_s_in_lap(const Track& track, double s_mm) {

@@ -136,9 +136,17 @@ struct TrackProjection {
   // The line's heading there (at a corner vertex, the outgoing leg's, as track_pose_at).
   double heading_rad = 0.0;
   bool at_window_edge = false;  // near-projection: the closest point was cut by the window
+  // The offset from the closest point to p along the line's tangent there: 0 (to rounding)
+  // wherever the closest point is a true foot of the perpendicular, which it is inside a
+  // piece unless a window cut it short. NaN where the normal is a fan: at a vertex and at a
+  // piece's own end (where the next piece may leave at an angle).
+  double along_mm = 0.0;
   // Open track: how far the point lies along the line beyond its start (< 0) or its end
   // (> 0), when the closest point is that end; 0 when the point is beside the line.
   double beyond_end_mm = 0.0;
+  // project_following: how many times the window was doubled before the closest point lay
+  // inside it (0: the first window held it).
+  int widenings = 0;
 };
 
 // Closest centreline point over the whole track. Past either end of an open track the end
@@ -151,6 +159,13 @@ TrackProjection project_to_track(const Track& track, Vec2 p);
 // start line and s counts on over laps (s_mm lies in the window, not in [0, length)).
 TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm,
                                       double s_hi_mm);
+
+// The closest centreline point within reach_mm of arc length s_mm either way, for a tracker
+// that knows where it was: the window is doubled until the closest point is not cut by
+// it, so a point that moved farther along the line than the caller guessed (a robot backing
+// up fast, a gap in a log) is found where it is, never at the window's edge. On an open
+// track the widest window is the whole track; on a loop, one lap centred on s_mm.
+TrackProjection project_following(const Track& track, Vec2 p, double s_mm, double reach_mm);
 
 // Arc length on the track for s counted over laps: s mod length on a closed track,
 // clamped to [0, length] on an open one.

@@ -12,9 +12,10 @@ constexpr double kRadToDeg = 57.29577951308232;
 const Truth& GroundTruth::capture(const RobotPhysics& physics) {
   const Vec2 sensor = physics.mounted(sc_.robot.geometry.lookahead_mm, 0.0).floor;
   // A window around the last position: near a corner or a crossing the sensor cannot snap
-  // onto a distant piece of the line. It follows the sensor both ways (a robot that backs
-  // up, parked at a route's end or at a balancing start, is measured where it is).
-  const TrackProjection pr = project_to_track_near(sc_.track, sensor, track_s_ - 2.0, track_s_ + 50.0);
+  // onto a distant piece of the line. It follows the sensor both ways, widened where the
+  // closest point lies beyond it (a robot that backs up, parked at a route's end or at a
+  // balancing start, is measured where it is, never at the window's edge).
+  const TrackProjection pr = project_following(sc_.track, sensor, track_s_, 50.0);
   track_s_ = pr.s_mm;
   progress_s_ = std::max(progress_s_, pr.s_mm);
   truth_.axle = physics.axle_mm();

@@ -257,7 +257,9 @@ TEST_F(RealLogs, ChunksAlignALongLogExactlyAsOnePass) {
     EXPECT_TRUE(same(a.s_mm, c.s_mm) && same(a.e_mm, c.e_mm) && same(a.place, c.place)) << k.name;
     EXPECT_EQ(a.outside.off_line, b.outside.off_line) << k.name;
     EXPECT_EQ(a.outside.no_position, b.outside.no_position) << k.name;
-    EXPECT_GT(b.outside.off_line, 500 * (chunks - 1)) << k.name << ": the excursions are off the line";
+    EXPECT_EQ(a.outside.too_fast, b.outside.too_fast) << k.name;
+    // Along the line (sides 1 and 3) an excursion is a jump no robot makes in 0.1 ms; across it, off the line.
+    EXPECT_GT(b.outside.off_line + b.outside.too_fast, 500 * (chunks - 1)) << k.name << ": the excursions are left out " << b.outside.off_line << " " << b.outside.too_fast;
     // And it was worth it: each guess (in the right lap on the loop) met the carried window
     // just past its excursion; only the chunk without a pose was redone whole.
     EXPECT_EQ(b.redone_samples, 0u);
