@@ -23,6 +23,7 @@ auto& select_kind(M& m, RegionKind kind) {
     case RegionKind::curve: return m.curve;
     case RegionKind::junction: return m.junction;
     case RegionKind::branch: return m.branch;
+    case RegionKind::corner: return m.corner;
   }
   return m.straight;
 }

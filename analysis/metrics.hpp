@@ -63,6 +63,7 @@ struct ChannelMetrics {
   std::vector<LapMetrics> laps;          // loops only
   KindMetrics straight, turn90, light_zone, curve;
   KindMetrics junction, branch;  // tracks with junctions only
+  KindMetrics corner;            // tracks segmented from their curvature
 };
 
 // What the heading column says about the line's tangent, over the scored samples.

@@ -10,9 +10,12 @@ namespace magnav {
 
 namespace {
 
-// Kinds written only for a run whose track has regions of them (tracks with junctions),
-// and read when present: metrics.json of other tracks is as before.
-bool kind_is_optional(RegionKind k) { return k == RegionKind::junction || k == RegionKind::branch; }
+// Kinds written only for a run whose track has regions of them (junctions and branches on
+// tracks with junctions, corners on tracks segmented from their curvature), and read when
+// present: metrics.json of other tracks is as before.
+bool kind_is_optional(RegionKind k) {
+  return k == RegionKind::junction || k == RegionKind::branch || k == RegionKind::corner;
+}
 
 nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 // An unbounded time window is written as null.

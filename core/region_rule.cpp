@@ -30,41 +30,45 @@ std::vector<Span> subtract(Span s, const std::vector<Span>& windows) {
   return out;
 }
 
-// The stretch of centreline inside a light zone's disc (1 mm resolution): first to last.
-std::optional<Span> lit_span(const Track& t, const LightZone& z) {
-  std::optional<Span> s;
+std::string numbered(const char* base, int k, int count) { return count > 1 ? std::string(base) + " " + std::to_string(k) : base; }
+
+}  // namespace
+
+std::optional<std::pair<double, double>> lit_span_mm(const Track& t, const LightZone& z) {
+  std::optional<std::pair<double, double>> s;
   for (double x = 0; x <= t.length_mm; x += 1.0) {
     if (norm(track_pose_at(t, x).position - z.centre) <= z.radius_mm) {
-      if (!s) s = Span{x, x};
-      s->hi = x;
+      if (!s) s = std::pair{x, x};
+      s->second = x;
     }
   }
   return s;
 }
 
-std::string numbered(const char* base, int k, int count) { return count > 1 ? std::string(base) + " " + std::to_string(k) : base; }
-
-}  // namespace
-
 std::vector<TrackRegion> regions_by_rule(const Track& t, const RegionRule& rule) {
   std::vector<TrackRegion> out;
   std::vector<Span> windows;
-  const auto add = [&](const std::string& name, RegionKind kind, double lo, double hi) {
+  const auto add = [&](const std::string& name, RegionKind kind, double lo, double hi, RegionShape shape) {
     lo = std::max(0.0, lo), hi = std::min(t.length_mm, hi);
     if (hi - lo < 1.0) return;
-    out.push_back({name, kind, lo, hi});
+    out.push_back({name, kind, lo, hi, shape});
     windows.push_back({lo, hi});
   };
   int vertices = 0, arcs = 0;
   for (const TrackPiece& p : t.pieces) vertices += p.kind == PieceKind::vertex, arcs += p.kind == PieceKind::arc;
   int v = 0, a = 0;
   for (const TrackPiece& p : t.pieces) {
-    if (p.kind == PieceKind::vertex) add("turn " + std::to_string(++v), RegionKind::turn90, p.s_start_mm - rule.turn_before_mm, p.s_start_mm + rule.turn_after_mm);
-    if (p.kind == PieceKind::arc) add(numbered("curve", ++a, arcs), RegionKind::curve, p.s_start_mm, p.s_end_mm);
+    const double turn_deg = rad_to_deg(p.turn_rad);
+    if (p.kind == PieceKind::vertex) {
+      add("turn " + std::to_string(++v), RegionKind::turn90, p.s_start_mm - rule.turn_before_mm, p.s_start_mm + rule.turn_after_mm,
+          {turn_deg, std::nullopt});
+    }
+    if (p.kind == PieceKind::arc) add(numbered("curve", ++a, arcs), RegionKind::curve, p.s_start_mm, p.s_end_mm, {turn_deg, p.radius_mm});
   }
   for (std::size_t k = 0; k < t.light_zones.size(); ++k) {
-    if (const auto s = lit_span(t, t.light_zones[k])) {
-      add(numbered("light zone", static_cast<int>(k) + 1, static_cast<int>(t.light_zones.size())), RegionKind::light_zone, s->lo, s->hi);
+    if (const auto s = lit_span_mm(t, t.light_zones[k])) {
+      add(numbered("light zone", static_cast<int>(k) + 1, static_cast<int>(t.light_zones.size())), RegionKind::light_zone, s->first,
+          s->second, {});
     }
   }
   char letter = 'A';
@@ -72,7 +76,7 @@ std::vector<TrackRegion> regions_by_rule(const Track& t, const RegionRule& rule)
     if (p.kind != PieceKind::straight) continue;
     for (const Span& s : subtract({std::max(p.s_start_mm, rule.start_transient_mm), p.s_end_mm}, windows)) {
       if (s.hi - s.lo < 1.0) continue;
-      out.push_back({std::string("straight ") + letter, RegionKind::straight, s.lo, s.hi});
+      out.push_back({std::string("straight ") + letter, RegionKind::straight, s.lo, s.hi, {}});
       letter = letter == 'Z' ? 'Z' : static_cast<char>(letter + 1);
     }
   }

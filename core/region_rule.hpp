@@ -5,6 +5,8 @@
 // transient.
 #pragma once
 
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/track.hpp"
@@ -16,6 +18,10 @@ struct RegionRule {
   double turn_after_mm = 150.0;       // ... and closes this far after it
   double start_transient_mm = 100.0;  // the release and the ramp to cruise speed: not a straight
 };
+
+// The stretch of centreline inside a light zone's disc, first to last point (at 1 mm
+// resolution), or nullopt when the line does not pass through it.
+std::optional<std::pair<double, double>> lit_span_mm(const Track& track, const LightZone& zone);
 
 // Regions named "straight A", "turn 1", "light zone", "curve" (numbered when there are
 // several of a kind), in order of s.

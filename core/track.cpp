@@ -23,6 +23,16 @@ const char* region_kind_name(RegionKind k) {
     case RegionKind::curve: return "curve";
     case RegionKind::junction: return "junction";
     case RegionKind::branch: return "branch";
+    case RegionKind::corner: return "corner";
+  }
+  return "?";
+}
+
+const char* region_source_name(RegionSource s) {
+  switch (s) {
+    case RegionSource::declared: return "declared";
+    case RegionSource::rule: return "rule";
+    case RegionSource::curvature: return "curvature";
   }
   return "?";
 }

@@ -19,10 +19,13 @@ namespace magnav {
 
 enum class PieceKind { straight, vertex, arc };
 // junction: where a fork or a merge puts a second strip under the sensors; branch: the
-// stretch of a route along a branch (tracks with junctions; route_track lays both out).
-enum class RegionKind { straight, turn90, light_zone, curve, junction, branch };
-inline constexpr RegionKind kRegionKinds[] = {RegionKind::straight, RegionKind::turn90, RegionKind::light_zone,
-                                             RegionKind::curve,    RegionKind::junction, RegionKind::branch};
+// stretch of a route along a branch (tracks with junctions; route_track lays both out);
+// corner: a large heading change in a short length, found from a track's curvature
+// (track_segments.hpp) on a track that declares no regions.
+enum class RegionKind { straight, turn90, light_zone, curve, junction, branch, corner };
+inline constexpr RegionKind kRegionKinds[] = {RegionKind::straight, RegionKind::turn90,   RegionKind::light_zone,
+                                             RegionKind::curve,    RegionKind::junction, RegionKind::branch,
+                                             RegionKind::corner};
 inline constexpr std::size_t kRegionKindCount = std::size(kRegionKinds);
 
 const char* piece_kind_name(PieceKind k);
@@ -54,12 +57,24 @@ struct TrackPiece {
   double bound_radius_mm = 0.0;
 };
 
+// The line's shape over a region, where it is known: how far it turns in all (signed,
+// left positive) and, for a curve, its mean radius (length / |turn|).
+struct RegionShape {
+  std::optional<double> turn_deg, radius_mm;
+};
+
 struct TrackRegion {
   std::string name;
   RegionKind kind = RegionKind::straight;
   double s_start_mm = 0.0;
   double s_end_mm = 0.0;
+  RegionShape shape;
 };
+
+// Where a track's regions came from: listed in its file, laid out by its region_rule, or
+// found from its curvature (no regions declared: track_segments.hpp).
+enum class RegionSource { declared, rule, curvature };
+const char* region_source_name(RegionSource s);
 
 // A disc of light on the floor: full `lux` inside, ambient outside, blended over a soft
 // edge of width edge_mm centred on the radius.
@@ -93,6 +108,7 @@ struct Track {
   double length_mm = 0.0;
   std::vector<TrackPiece> pieces;
   std::vector<TrackRegion> regions;
+  RegionSource regions_from = RegionSource::declared;
   std::vector<LightZone> light_zones;
   // Junctions (track_route.hpp): strips that fork off this line and end, or merge back
   // into it; the tags that mark places along them.

@@ -9,6 +9,7 @@
 #include "core/json_reader.hpp"
 #include "core/region_rule.hpp"
 #include "core/telemetry.hpp"
+#include "core/track_segments.hpp"
 
 namespace magnav {
 
@@ -184,7 +185,12 @@ TrackTag read_tag(JsonObject o, const Track& main) {
 
 }  // namespace
 
-Track track_from_json(const nlohmann::json& doc, const std::string& source) {
+void segment_by_curvature(Track& track, const SegmentRule& rule) {
+  track.regions = segments_from_curvature(track, rule);
+  track.regions_from = RegionSource::curvature;
+}
+
+Track track_from_json(const nlohmann::json& doc, const std::string& source, const SegmentRule& segments) {
   JsonObject root(doc, source, "");
   std::string name = root.optional_string("name").value_or("track");
   root.optional_string("description");
@@ -248,7 +254,9 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source) {
     }
   }
   // Regions by the declared rule (once the light zones are known), before any listed ones.
+  const bool declares_regions = root.has("regions") || root.has("region_rule");
   if (auto rule = root.optional_object("region_rule")) {
+    track.regions_from = RegionSource::rule;
     RegionRule r;
     r.turn_before_mm = rule->number_or("turn_before_mm", r.turn_before_mm, Bounds::non_negative());
     r.turn_after_mm = rule->number_or("turn_after_mm", r.turn_after_mm, Bounds::non_negative());
@@ -258,11 +266,14 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source) {
     regions.insert(regions.end(), track.regions.begin(), track.regions.end());
     track.regions = regions;
   }
+  // A course that declares none is segmented from its curvature (a track with junctions
+  // is scored along the route it drove, whose regions route_track lays out).
+  if (!declares_regions && track.branches.empty()) segment_by_curvature(track, segments);
   root.finish();
   return track;
 }
 
-Track track_from_points_csv(const std::string& path) {
+Track track_from_points_csv(const std::string& path, const SegmentRule& segments) {
   TelemetryReadOptions xy = TelemetryReadOptions::contract_only();
   xy.require_time = false;
   const TelemetryTable t = read_telemetry_csv(path, xy);
@@ -283,7 +294,7 @@ Track track_from_points_csv(const std::string& path) {
   for (const Vec2& q : pts) points.push_back({q.x_mm, q.y_mm});
   nlohmann::json doc = {{"name", std::filesystem::path(path).stem().string()},
                         {"pieces", {{{"kind", "polyline"}, {"points_mm", points}}}}};
-  Track track = track_from_json(doc, path);
+  Track track = track_from_json(doc, path, segments);
   if (closed) {
     // Turn onto the start heading at the start point, so that the loop has no kink the
     // projection would miss.
@@ -297,14 +308,25 @@ Track track_from_points_csv(const std::string& path) {
     loop.ambient_lux = track.ambient_lux;
     check_closes(loop, path);
     loop.closed = true;
+    segment_by_curvature(loop, segments);
     return loop;
   }
   return track;
 }
 
-Track load_track_file(const std::string& path) {
-  if (std::filesystem::path(path).extension() == ".csv") return track_from_points_csv(path);
-  return track_from_json(parse_json_file(path), path);
+Track load_track_file(const std::string& path, const SegmentRule& segments) {
+  if (std::filesystem::path(path).extension() == ".csv") return track_from_points_csv(path, segments);
+  return track_from_json(parse_json_file(path), path, segments);
+}
+
+nlohmann::json region_json(const TrackRegion& r) {
+  nlohmann::json e = {{"name", r.name}, {"kind", region_kind_name(r.kind)}, {"s_start_mm", r.s_start_mm}, {"s_end_mm", r.s_end_mm}};
+  if (r.shape.turn_deg) {
+    e["turn_deg"] = *r.shape.turn_deg;
+    e["direction"] = *r.shape.turn_deg >= 0.0 ? "left" : "right";
+  }
+  if (r.shape.radius_mm) e["radius_mm"] = *r.shape.radius_mm;
+  return e;
 }
 
 nlohmann::json track_info_json(const Track& track) {
@@ -331,13 +353,9 @@ nlohmann::json track_info_json(const Track& track) {
   }
   j["pieces"] = pieces;
   nlohmann::json regions = nlohmann::json::array();
-  for (const TrackRegion& r : track.regions) {
-    regions.push_back({{"name", r.name},
-                       {"kind", region_kind_name(r.kind)},
-                       {"s_start_mm", r.s_start_mm},
-                       {"s_end_mm", r.s_end_mm}});
-  }
+  for (const TrackRegion& r : track.regions) regions.push_back(region_json(r));
   j["regions"] = regions;
+  j["regions_from"] = region_source_name(track.regions_from);
   nlohmann::json zones = nlohmann::json::array();
   for (const LightZone& z : track.light_zones) {
     zones.push_back({{"name", z.name},

@@ -7,17 +7,24 @@
 #include <nlohmann/json.hpp>
 
 #include "core/track.hpp"
+#include "core/track_segments.hpp"
 
 namespace magnav {
 
 // Throws InputError naming the file and JSON path of the first problem found. A .csv file
 // is a path of points (columns x_mm, y_mm or x_m, y_m): one polyline, a loop when its last
-// point is back at its first.
-Track load_track_file(const std::string& path);
-Track track_from_points_csv(const std::string& path);
-Track track_from_json(const nlohmann::json& doc, const std::string& source_name);
+// point is back at its first. A track that declares no regions (neither `regions` nor
+// `region_rule`) and has no junctions is segmented from its curvature by `segments`.
+Track load_track_file(const std::string& path, const SegmentRule& segments = {});
+Track track_from_points_csv(const std::string& path, const SegmentRule& segments = {});
+Track track_from_json(const nlohmann::json& doc, const std::string& source_name, const SegmentRule& segments = {});
+// The track's regions anew from its curvature (regions_from = curvature).
+void segment_by_curvature(Track& track, const SegmentRule& rule);
 
-// length_mm, pieces (kind, s range, geometry), regions and light zones.
+// length_mm, pieces (kind, s range, geometry), regions (with where they came from and
+// their shapes) and light zones.
 nlohmann::json track_info_json(const Track& track);
+// One region: name, kind, s range, and turn_deg, direction, radius_mm where known.
+nlohmann::json region_json(const TrackRegion& region);
 
 }  // namespace magnav

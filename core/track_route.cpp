@@ -96,26 +96,26 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
     const double offset = route_s - st.s0;
     if (!st.branch) {
       for (const TrackRegion& r : track.regions)
-        if (r.s_start_mm >= st.s0 && r.s_end_mm <= st.s1) route.regions.push_back({r.name, r.kind, r.s_start_mm + offset, r.s_end_mm + offset});
+        if (r.s_start_mm >= st.s0 && r.s_end_mm <= st.s1) route.regions.push_back({r.name, r.kind, r.s_start_mm + offset, r.s_end_mm + offset, r.shape});
       // Forks and merges of branches not taken, passed on the main line.
       for (std::size_t k = 0; k < track.branches.size(); ++k) {
         const TrackBranch& b = track.branches[k];
         const BranchApart& a = apart[k];
         if (b.from_s_mm >= st.s0 && b.from_s_mm < st.s1) {
-          junctions.push_back({"fork " + b.name, RegionKind::junction, b.from_s_mm - w + offset, b.from_s_mm + a.after_fork_mm + offset});
+          junctions.push_back({"fork " + b.name, RegionKind::junction, b.from_s_mm - w + offset, b.from_s_mm + a.after_fork_mm + offset, {}});
         }
         if (b.merges() && b.to_s_mm > st.s0 && b.to_s_mm <= st.s1) {
           junctions.push_back({"merge " + b.name, RegionKind::junction, b.to_s_mm - (b.path.length_mm - a.before_merge_mm) + offset,
-                               b.to_s_mm + w + offset});
+                               b.to_s_mm + w + offset, {}});
         }
       }
     } else {
       const TrackBranch& b = *find_branch(track, *st.branch);
       const BranchApart& a = apart[static_cast<std::size_t>(&b - track.branches.data())];
-      route.regions.push_back({"branch " + b.name, RegionKind::branch, route_s, route_s + b.path.length_mm});
-      junctions.push_back({"fork " + b.name, RegionKind::junction, route_s - w, route_s + a.after_fork_mm});
+      route.regions.push_back({"branch " + b.name, RegionKind::branch, route_s, route_s + b.path.length_mm, {}});
+      junctions.push_back({"fork " + b.name, RegionKind::junction, route_s - w, route_s + a.after_fork_mm, {}});
       if (b.merges()) {
-        junctions.push_back({"merge " + b.name, RegionKind::junction, route_s + a.before_merge_mm, route_s + b.path.length_mm + w});
+        junctions.push_back({"merge " + b.name, RegionKind::junction, route_s + a.before_merge_mm, route_s + b.path.length_mm + w, {}});
       }
     }
     for (const TrackTag& t : track.tags) {
@@ -149,7 +149,7 @@ Track track_up_to(const Track& track, double s_mm) {
     if (r.s_end_mm <= s_mm) {
       out.regions.push_back(r);
     } else if (r.s_start_mm < s_mm && (r.kind == RegionKind::branch || r.kind == RegionKind::junction)) {
-      out.regions.push_back({r.name, r.kind, r.s_start_mm, s_mm});  // a branch driven up to the stop
+      out.regions.push_back({r.name, r.kind, r.s_start_mm, s_mm, r.shape});  // a branch driven up to the stop
     }
   }
   for (const TrackTag& t : track.tags)

@@ -22,6 +22,7 @@ Rgb region_color(RegionKind k) {
     case RegionKind::curve: return palette::blue;
     case RegionKind::junction: return palette::red;
     case RegionKind::branch: return palette::green;
+    case RegionKind::corner: return palette::orange;  // a corner is what a turn90 window holds
   }
   return palette::grey;
 }

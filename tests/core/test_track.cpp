@@ -107,7 +107,9 @@ TEST(Track, ProjectionHeadingIsTheLinesHeadingAtTheClosestPoint) {
       EXPECT_NEAR(wrap_angle_rad(pr.heading_rad - expected), 0.0, 1e-9) << t.name << " s " << pr.s_mm;
       vertices += t.pieces[pr.piece].kind == PieceKind::vertex;
     }
-    if (t.name == paper_track().name) EXPECT_GT(vertices, 0) << "some points lie outside a corner";
+    if (t.name == paper_track().name) {
+      EXPECT_GT(vertices, 0) << "some points lie outside a corner";
+    }
   }
 }
 

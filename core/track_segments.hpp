@@ -1,0 +1,55 @@
+// Segments of a track that declares no regions (a user's own course, often a CSV of points),
+// found from the line's curvature so that every course gets deviation per segment:
+//
+//   corner   the heading turns by at least corner_turn_deg within corner_length_mm (a sharp
+//            vertex, a tight fillet, a chamfer of two vertices; a curve tighter than
+//            corner_length_mm / corner_turn_deg, 51 mm by default, is a corner too); its
+//            region runs from corner_before_mm before the turn to corner_after_mm after it,
+//            where a line follower's overshoot is;
+//   curve    the line bends more tightly than straight_radius_mm and turns by at least
+//            curve_turn_deg in all; split where it changes direction (an S-bend is two);
+//            its shape: the turn and the mean radius (length / |turn|);
+//   straight the rest, outside the light zones (which are regions of their own, as in
+//            region_rule.hpp).
+//
+// The curvature is the heading's change over window_mm, so a course sampled every few
+// millimetres or every few centimetres, or with noise in its points, reads as the same
+// curve, and a curve's ends are found where that average falls to half the curve's. Every
+// default is declared from the robot's geometry and the paper's windows (docs/analysis.md),
+// not fitted to any result. The segments tile the track in order of s; the light zones lie
+// over them.
+#pragma once
+
+#include <vector>
+
+#include "core/track.hpp"
+
+namespace magnav {
+
+struct SegmentRule {
+  // A turn this large within this length is a corner: 45 degrees is half the paper's
+  // 90-degree corners; 40 mm is about the Hall array's width (five sensors 9 mm apart), so
+  // the whole turn passes under the sensors at once.
+  double corner_turn_deg = 45.0;
+  double corner_length_mm = 40.0;
+  // The corner's region: the paper track's turn window (50 mm before the vertex, 150 after).
+  double corner_before_mm = 50.0;
+  double corner_after_mm = 150.0;
+  // Bending less than this radius is straight: at 2 m the line leaves its tangent by
+  // 2.5 mm over 100 mm (a sensor's look-ahead), a sixth of a 15 mm line.
+  double straight_radius_mm = 2000.0;
+  // A bend that turns less than this in all stays part of the straight around it (a kink
+  // in a course's points, a slight drift of a taped line).
+  double curve_turn_deg = 15.0;
+  // The curvature is averaged over this length: a course's points up to this far apart
+  // read as one continuous curve, and their noise averages out (0.3 mm of noise in points
+  // 15 mm apart bends the average by 1/2500 mm, under the straight's 1/2000).
+  double window_mm = 100.0;
+};
+
+// The segments of `track` by `rule` (named "corner 1", "curve 1", "straight 1", ...,
+// numbered by kind in order of s, and "light zone" per light zone), with their shapes.
+// On a loop, a segment that runs across the start line is cut there.
+std::vector<TrackRegion> segments_from_curvature(const Track& track, const SegmentRule& rule);
+
+}  // namespace magnav
