@@ -25,6 +25,8 @@ const char* placement_name(Placement p) {
   return "on_track";
 }
 
+const char* weighting_name(Weighting w) { return w == Weighting::time ? "time" : "distance"; }
+
 namespace {
 
 [[noreturn]] void refuse(const std::string& source, const std::string& why) { throw InputError(source + ": " + why); }
@@ -137,8 +139,13 @@ namespace {
 AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const Track& track, const AlignOptions& opt,
                          const std::string& source) {
   const Columns c = columns_of(log);
-  if (!c.t) refuse(source, "no time column: need t_s (or t_ms)");
+  // A log without a clock (sampled by distance) is weighted by the distance travelled.
+  const bool timed = c.t != nullptr;
+  if (!timed && (std::isfinite(opt.t_start_s) || std::isfinite(opt.t_end_s))) {
+    refuse(source, "--t-start/--t-end need a clock, and this log has none (no t_s or t_ms): leave them out");
+  }
   AlignedRun run;
+  run.weighting = timed ? Weighting::time : Weighting::distance;
   run.total_samples = log.rows();
   run.closed = track.closed;
   run.lap_length_mm = track.length_mm;
@@ -164,18 +171,22 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   run.s_source = has_pose ? "pose" : "s_odom_mm";
   if (!has_pose && !c.s_odom) refuse(source, "no position: need x_mm/y_mm (or sx_mm/sy_mm) or s_odom_mm");
 
-  // The rows within [t_start, t_end].
-  const std::vector<double>& t = *c.t;
+  // The rows within [t_start, t_end] (without a clock, all of them, at no time: NaN).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::size_t n_all = log.rows();
-  const std::size_t first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), opt.t_start_s) - t.begin());
-  const std::size_t last = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), opt.t_end_s) - t.begin());
+  std::vector<double> no_clock;
+  if (!timed) no_clock.assign(n_all, nan);
+  const std::vector<double>& t = timed ? *c.t : no_clock;
+  const std::size_t first =
+      timed ? static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), opt.t_start_s) - t.begin()) : 0;
+  const std::size_t last = timed ? static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), opt.t_end_s) - t.begin()) : n_all;
   run.trimmed_samples = n_all - (last > first ? last - first : 0);
   const std::size_t n = last > first ? last - first : 0;
   if (n < 10) refuse(source, "too few samples (" + std::to_string(n) + "; need at least 10)");
-  if (!(t[last - 1] - t[first] > 0.0)) refuse(source, "t_s does not increase: the log spans no time");
+  if (timed && !(t[last - 1] - t[first] > 0.0)) refuse(source, "t_s does not increase: the log spans no time");
   // A line follower's log steps a few to a hundred milliseconds; half a second or more is
   // a clock in another unit written into t_s.
-  if (median_at_least(last - first - 1, 0.5, [&](std::size_t k) { return t[first + k + 1] - t[first + k]; })) {
+  if (timed && median_at_least(last - first - 1, 0.5, [&](std::size_t k) { return t[first + k + 1] - t[first + k]; })) {
     refuse(source, format("t_s steps a median %g s: is the clock in milliseconds? name the column t_ms",
                           median_step_s(t, first, last)));
   }
@@ -188,7 +199,6 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   };
   const bool took_t = take(c.t, run.t_s), took_pitch = take(c.pitch, run.pitch_deg);
   const std::vector<double>& t_in = took_t ? run.t_s : t;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   const double L = track.length_mm;
 
   // The first pose: anywhere on a loop, or in a log trimmed to start later; on an open
@@ -229,10 +239,11 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
       }
       pr = project_first(q);
     } else {
-      const double dt = std::max(0.0, t_in[i] - w.t_prev);
+      // Without a clock the pose's own step sizes the window, and no speed gates it.
+      const double dt = timed ? std::max(0.0, t_in[i] - w.t_prev) : 0.0;
       const double moved_mm = std::max(opt.max_speed_mm_s * dt, norm(q - w.q_prev));
       pr = project_following(track, q, w.s_prev, opt.window_margin_mm + moved_mm);
-      reach_mm = opt.window_margin_mm + opt.max_speed_mm_s * dt;
+      if (timed) reach_mm = opt.window_margin_mm + opt.max_speed_mm_s * dt;
     }
     if (pr.beyond_end_mm < 0.0) {
       a.place = Placement::before_start;
@@ -354,7 +365,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
         TrackProjection pr;
         if (tracking) {
           // (On a loop less than half a lap each way: the same point a lap on is no nearer.)
-          double reach = opt.window_margin_mm + opt.max_speed_mm_s * (t_in[j] - t_c);
+          double reach = opt.window_margin_mm + (timed ? opt.max_speed_mm_s * (t_in[j] - t_c) : norm(q - q_c));
           if (track.closed) reach = std::min(reach, 0.45 * L);
           pr = project_to_track_near(track, q, s_c - reach, s_c + reach);
         } else {
@@ -403,6 +414,18 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     }
   }
   for (const Placement p : run.place) count(run.outside, p);
+  if (!timed) {
+    // The distance travelled along the line, sample by sample (held where it is off it).
+    run.travel_mm.resize(n);
+    double travel = 0.0, s_last = nan;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (run.place[k] == Placement::on_track) {
+        if (std::isfinite(s_last)) travel += std::abs(run.s_mm[k] - s_last);
+        s_last = run.s_mm[k];
+      }
+      run.travel_mm[k] = travel;
+    }
+  }
   for (std::size_t k = 0; k < checks.size(); ++k) {
     if (run.place[k] != Placement::on_track) continue;
     ++run.projection.samples;

@@ -2,12 +2,18 @@
 // lateral error.
 //
 // With a pose (sx_mm/sy_mm of the leading sensor, else x_mm/y_mm) the first sample is
-// projected onto the whole track and the rest by a progress-aware projection: s only
-// moves forward, within a window sized from the time step, counting on over laps on a
-// closed track. A sample whose projection falls before the start or past the end of an
-// open track, lies too far from the line or heads against it, is not on the track: it is
-// kept (for the loss rule) but never scored. Without a pose (a robot's serial log) s comes
-// from s_odom_mm. A cell a log leaves empty is missing (NaN) for that channel only.
+// projected onto the whole track (near its start on an open one) and the rest by a
+// progress-aware projection: each within a window either way of the last sample on the
+// line, sized from the time step (or the pose's own step), widened until the closest point
+// lies inside it, so s follows the robot forward, backward or standing, and counts on over
+// laps on a closed track. A sample scored as lateral error is one whose offset is square
+// to the line there (ProjectionCheck counts any that are not). A sample whose projection
+// falls before the start or past the end of an open track, lies too far from the line,
+// farther along it than the robot could have moved, or heads against it, is not on the
+// track: it is kept (for the loss rule) but never scored. Without a pose (a robot's serial log) s comes
+// from s_odom_mm. A cell a log leaves empty is missing (NaN) for that channel only. A log
+// without a clock (sampled by distance) is aligned the same way, its window sized by the
+// pose's own steps, and weighted by the distance travelled along the line.
 #pragma once
 
 #include <cstddef>
@@ -72,9 +78,16 @@ struct ProjectionCheck {
   std::size_t widened = 0;             // found only once the search window was widened (fast or backward motion, a gap)
 };
 
+// What a run's statistics are weighted by: the time between samples (a log with a clock),
+// or, for a log sampled by distance without one, the distance travelled along the line.
+enum class Weighting { time, distance };
+const char* weighting_name(Weighting w);
+
 // One aligned run: arrays indexed by sample (the log's rows within [t_start, t_end]).
 struct AlignedRun {
-  std::vector<double> t_s;
+  Weighting weighting = Weighting::time;
+  std::vector<double> t_s;            // NaN throughout without a clock
+  std::vector<double> travel_mm;      // without a clock: the distance travelled along the line up to each sample
   std::vector<Placement> place;
   std::vector<double> s_mm;           // along the track (over laps on a closed track); off it: the last s on it
   std::vector<int> lap;               // 0, 1, ...: laps counted at the start line (0 on an open track)
@@ -99,6 +112,9 @@ struct AlignedRun {
   std::string pitch_source;   // column used for pitch, "" when none
   std::string s_source;       // "pose" | "s_odom_mm"
   AlignOptions options;       // what it was aligned with
+
+  // What the statistics integrate over, sample by sample: t_s, or travel_mm without a clock.
+  const std::vector<double>& weight_axis() const { return weighting == Weighting::time ? t_s : travel_mm; }
 
   // The ground truth's channel (e_mm or e_other_mm, for the loss rule), nullptr without one.
   const std::vector<double>* e_true() const {

@@ -19,6 +19,7 @@ namespace {
 TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptions& options) {
   using C = TelemetryColumn;
   TelemetryReadOptions read = TelemetryReadOptions::contract_only();
+  read.require_time = false;  // a log sampled by distance has no clock (weighted by distance)
   const auto wanted = aligned_telemetry_columns();
   read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;

@@ -10,7 +10,9 @@
 #include "analysis/metrics_json.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/json_reader.hpp"
+#include "core/track_crossings.hpp"
 #include "core/track_json.hpp"
 
 namespace magnav {
@@ -46,7 +48,17 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
     throw InputError("--name given " + std::to_string(job.names.size()) + " times for " + std::to_string(job.logs.size()) +
                      " logs: give one name per log, or none");
   }
-  r.track = load_track_file(job.track);
+  r.track = load_track_file(job.track, job.segments);
+  if (progress) {
+    for (const std::string& note : r.track.load_notes) progress("warning: " + note);
+    // Where the line crosses itself the nearest point is ambiguous: the alignment goes by
+    // the robot's progress along the line there.
+    for (const TrackCrossing& c : find_track_crossings(r.track)) {
+      progress(job.track + format(": note: the line crosses itself at (%.0f, %.0f) mm, s = %.0f and %.0f mm: samples there "
+                                  "are placed by the robot's progress along the line",
+                                  c.at.x_mm, c.at.y_mm, c.s_first_mm, c.s_second_mm));
+    }
+  }
   if (r.track.branches.empty() && (job.options.route.planned || job.options.route.end_tag > 0)) {
     throw InputError(job.track + ": --route and --route-end-tag are for tracks with junctions; this one has none");
   }
@@ -67,6 +79,12 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
       note(o.no_position, "without a position");
       note(o.too_fast, "farther along the line than --max-speed-mm-s allows");
       if (!left_out.empty()) progress(job.logs[i] + ": samples not on the track, left out: " + left_out);
+      const AlignedRun& a = runs.back().aligned;
+      if (a.weighting == Weighting::distance) progress(job.logs[i] + ": no clock (t_s): weighted by the distance travelled");
+      if (a.projection.off_perpendicular > 0) {
+        progress(job.logs[i] + ": warning: " + std::to_string(a.projection.off_perpendicular) +
+                 " samples' offsets are not square to the line (a projection fault: please report it with the log)");
+      }
     }
     r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);
   }

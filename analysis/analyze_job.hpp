@@ -15,9 +15,10 @@ namespace magnav {
 struct AnalyzeJob {
   std::vector<std::string> logs;   // telemetry CSV files, one run each
   std::vector<std::string> names;  // Table I column names: one per log, or none (file names)
-  std::string track;               // track JSON file
+  std::string track;               // track JSON file, or a CSV of points
   std::string out;                 // "" : write nothing, only return the results
   AnalysisOptions options;
+  SegmentRule segments;            // a track that declares no regions: its segments
 };
 
 struct AnalyzeResult {

@@ -89,7 +89,8 @@ void deviation_rows(const AlignedRun& run, const Track& track, std::size_t begin
     const double s_lap = track.closed ? run.s_mm[i] - run.lap[i] * L : run.s_mm[i];
     // The numbers through a cursor into one buffer (five numbers of at most 32 bytes).
     char buf[5 * 33];
-    char* p = write_csv_number(buf, run.t_s[i]);
+    char* p = buf;
+    if (std::isfinite(run.t_s[i])) p = write_csv_number(p, run.t_s[i]);  // empty without a clock
     *p++ = ',';
     p = std::to_chars(p, p + 12, run.lap[i]).ptr;  // an int: the digits a double of it would give
     *p++ = ',';

@@ -73,8 +73,8 @@ class StatsAccumulator {
   ErrorStats result() const {
     ErrorStats s;
     s.samples = samples_;
-    s.time_s = time_;
-    s.iae_mm_s = int_abs_;
+    s.span = time_;
+    s.abs_integral = int_abs_;
     if (samples_ == 0) return s;
     const double n = static_cast<double>(samples_);
     s.max_abs_mm = max_abs_;
@@ -215,6 +215,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   std::vector<StatsAccumulator> acc(layout.count());
   std::vector<double> lap_t0(layout.laps, NAN), lap_t1(layout.laps, NAN), lap_s0(layout.laps, INFINITY), lap_s1(layout.laps, -INFINITY);
   const auto valid = [&](std::size_t i) { return run.place[i] == Placement::on_track && std::isfinite(e[i]); };
+  const std::vector<double>& axis = run.weight_axis();
   if (track.closed) {
     for (std::size_t i = 0; i < end; ++i) {
       if (!valid(i)) continue;
@@ -257,7 +258,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       const auto sample = StatsAccumulator::sample_terms(e[k]);
       const bool first = ordinal == first_values;
       if (ordinal > 0) {
-        const auto interval = StatsAccumulator::interval_terms(e_prev, e[k], run.t_s[k] - t_prev);
+        const auto interval = StatsAccumulator::interval_terms(e_prev, e[k], axis[k] - t_prev);
         for (const uint32_t j : sets) {
           if (!first || last[j] == ordinal - 1) acc[j].add(interval);
         }
@@ -265,7 +266,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       for (const uint32_t j : sets) acc[j].add(sample);
       ++ordinal;
       e_prev = e[k];
-      t_prev = run.t_s[k];
+      t_prev = axis[k];
     }
     for (const uint32_t j : sets) last[j] = ordinal - 1;
   }
@@ -318,6 +319,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       SegmentMetrics seg;
       seg.name = reg.name;
       seg.kind = reg.kind;
+      seg.shape = reg.shape;
       seg.lap = track.closed ? k : -1;
       seg.s_start_mm = reg.s_start_mm;
       seg.s_end_mm = reg.s_end_mm;
@@ -356,7 +358,10 @@ struct RunEnd {
 RunEnd find_run_end(const AlignedRun& run, const MetricsOptions& opt) {
   const std::size_t n = run.t_s.size();
   RunEnd r{n, RunStatus::completed, ""};
-  LineLossDetector loss(opt.end.lost_time_s);
+  // Lost for a time, or without a clock over a distance travelled.
+  const bool timed = run.weighting == Weighting::time;
+  const std::vector<double>& axis = run.weight_axis();
+  LineLossDetector loss(timed ? opt.end.lost_time_s : opt.lost_distance_mm);
   const std::vector<double>* e_true_col = run.e_true();
   bool started = false;
   for (std::size_t i = 0; i < n; ++i) {
@@ -370,10 +375,11 @@ RunEnd find_run_end(const AlignedRun& run, const MetricsOptions& opt) {
     const bool flag = !run.lost_flag.empty() && run.lost_flag[i];
     std::optional<double> e_true;
     if (e_true_col && std::isfinite((*e_true_col)[i])) e_true = (*e_true_col)[i];
-    if (loss.update(i, run.t_s[i], off || line_lost_at(opt.end, flag, e_true))) {
+    if (loss.update(i, axis[i], off || line_lost_at(opt.end, flag, e_true))) {
       const std::size_t since = loss.onset_sample();
       r.status = RunStatus::track_lost;
-      r.reason = format("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[since], run.s_mm[since]);
+      r.reason = timed ? format("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[since], run.s_mm[since])
+                       : format("line lost over %.0f mm travelled from s = %.0f mm", axis[i] - axis[since], run.s_mm[since]);
       r.end = std::max<std::size_t>(since, 1);  // score up to the loss, not the wandering after it
       return r;
     }
@@ -389,6 +395,10 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   r.closed = track.closed;
   r.samples_total = run.total_samples;
   r.outside = run.outside;
+  r.projection = run.projection;
+  r.weighting = run.weighting;
+  r.regions_from = track.regions_from;
+  r.segment_rule = track.segment_rule;
   r.pitch_source = run.pitch_source;
   r.s_source = run.s_source;
   r.gates = {opt, run.options};
@@ -410,7 +420,7 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   }
   if (!any) max_s = 0.0, min_s = 0.0;
   r.max_s_mm = max_s;
-  r.duration_s = end > 0 ? run.t_s[end - 1] - run.t_s[0] : 0.0;
+  if (run.weighting == Weighting::time) r.duration_s = end > 0 ? run.t_s[end - 1] - run.t_s[0] : 0.0;
   const double L = track.length_mm;
   if (track.closed) {
     r.distance_mm = r.status == RunStatus::completed ? max_s - min_s : (end > 0 ? run.s_mm[end - 1] - min_s : 0.0);

@@ -3,9 +3,12 @@
 //
 // Integrals are trapezoidal over the real sample times, so irregular logging is exact:
 // RMSE = sqrt(∫e² dt / T), mean |e| = ∫|e| dt / T, IAE = ∫|e| dt; beside them the plain
-// per-sample figures (median |e|, std of e, mean |e| over samples). Only samples on the
-// track with a value in the channel count; a window the run never reached has no value
-// (std::nullopt, null in JSON), never 0. A sample on a region's end belongs to the next.
+// per-sample figures (median |e|, std of e, mean |e| over samples). A log without a clock
+// is weighted the same way by the distance travelled along the line instead (ds for dt;
+// ∫|e| ds is then the area between path and line, mm², and there is no IAE). Only samples
+// on the track with a value in the channel count; a window the run never reached has no
+// value (std::nullopt, null in JSON), never 0. A sample on a region's end belongs to the
+// next.
 #pragma once
 
 #include <optional>
@@ -20,22 +23,27 @@ namespace magnav {
 
 struct MetricsOptions {
   EndRule end;                       // when the line is lost and the robot has fallen
+  // A log without a clock: the line lost over this distance travelled ends the run (the
+  // 0.5 s of EndRule::lost_time_s at the paper robot's 130 mm/s cruise).
+  double lost_distance_mm = 65.0;
   double steady_skip_mm = 150.0;     // curve steady state starts this far into the curve
   double completion_tolerance_mm = 15.0;  // reaching length - this counts as the end
 };
 
-// Statistics of the error over a set of samples.
+// Statistics of the error over a set of samples, weighted along the run's weighting axis
+// (AlignedRun::weight_axis: time in s, or distance travelled in mm without a clock).
 struct ErrorStats {
   std::size_t samples = 0;
-  double time_s = 0.0;
-  std::optional<double> max_abs_mm, rmse_mm, mean_abs_mm, mean_signed_mm;  // time-weighted
+  double span = 0.0;  // what the set's intervals cover: s, or mm travelled
+  std::optional<double> max_abs_mm, rmse_mm, mean_abs_mm, mean_signed_mm;  // weighted
   std::optional<double> median_abs_mm, std_mm, sample_mean_abs_mm;         // per sample
-  double iae_mm_s = 0.0;
+  double abs_integral = 0.0;  // ∫|e| over the span: the IAE in mm·s, or mm² (the area between path and line)
 };
 
 struct SegmentMetrics {
   std::string name;
   RegionKind kind = RegionKind::straight;
+  RegionShape shape;                      // the line's turn (and a curve's radius), where known
   int lap = -1;                           // on a loop, the lap; -1 on an open track
   double s_start_mm = 0.0, s_end_mm = 0.0;  // within the lap
   ErrorStats stats;
@@ -51,7 +59,7 @@ struct KindMetrics {
 // One lap of a loop, counted at the start line.
 struct LapMetrics {
   int lap = 0;
-  double t_start_s = 0.0, t_end_s = 0.0;
+  double t_start_s = 0.0, t_end_s = 0.0;  // NaN without a clock
   bool complete = false;  // the lap was driven from the start line round to it again
   ErrorStats stats;
 };
@@ -86,9 +94,14 @@ struct RunMetrics {
   double track_length_mm = 0.0;
   bool closed = false;
   int laps_completed = 0;     // loops: laps driven start line to start line
-  double duration_s = 0.0;
+  Weighting weighting = Weighting::time;
+  std::optional<double> duration_s;  // first to last scored sample; none without a clock
   std::size_t samples_total = 0, samples_used = 0, samples_scored = 0;
   OutsideCounts outside;
+  ProjectionCheck projection;
+  // Where the track's regions came from, and the rule when from its curvature.
+  RegionSource regions_from = RegionSource::declared;
+  std::optional<SegmentRule> segment_rule;
   ChannelMetrics primary;
   std::optional<ChannelMetrics> other;
   std::optional<double> pitch_std_deg, pitch_max_abs_deg;

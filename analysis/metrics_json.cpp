@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/track_json.hpp"
 
 namespace magnav {
 
@@ -21,34 +22,46 @@ nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*
 // An unbounded time window is written as null.
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json stats_json(const ErrorStats& s) {
-  return {{"max_abs_mm", opt(s.max_abs_mm)},       {"rmse_mm", opt(s.rmse_mm)},
-          {"mean_abs_mm", opt(s.mean_abs_mm)},     {"mean_signed_mm", opt(s.mean_signed_mm)},
-          {"median_abs_mm", opt(s.median_abs_mm)}, {"std_mm", opt(s.std_mm)},
-          {"sample_mean_abs_mm", opt(s.sample_mean_abs_mm)}, {"samples", s.samples}, {"time_s", s.time_s}};
+// Time-weighted: the span as time_s; distance-weighted: time_s null, the span as travel_mm.
+nlohmann::json stats_json(const ErrorStats& s, Weighting w) {
+  nlohmann::json j = {{"max_abs_mm", opt(s.max_abs_mm)},       {"rmse_mm", opt(s.rmse_mm)},
+                      {"mean_abs_mm", opt(s.mean_abs_mm)},     {"mean_signed_mm", opt(s.mean_signed_mm)},
+                      {"median_abs_mm", opt(s.median_abs_mm)}, {"std_mm", opt(s.std_mm)},
+                      {"sample_mean_abs_mm", opt(s.sample_mean_abs_mm)}, {"samples", s.samples}};
+  if (w == Weighting::time) {
+    j["time_s"] = s.span;
+  } else {
+    j["time_s"] = nullptr;
+    j["travel_mm"] = s.span;
+  }
+  return j;
 }
 
-nlohmann::json channel_json(const ChannelMetrics& c, bool closed) {
+nlohmann::json channel_json(const ChannelMetrics& c, bool closed, Weighting w) {
   nlohmann::json j;
   j["error_channel"] = c.channel;
-  nlohmann::json overall = stats_json(c.overall);
-  overall["iae_mm_s"] = c.overall.samples ? nlohmann::json(c.overall.iae_mm_s) : nlohmann::json(nullptr);
+  nlohmann::json overall = stats_json(c.overall, w);
+  const nlohmann::json integral = c.overall.samples ? nlohmann::json(c.overall.abs_integral) : nlohmann::json(nullptr);
+  // The IAE is a time integral: without a clock it is null, and ∫|e| ds is the area.
+  overall["iae_mm_s"] = w == Weighting::time ? integral : nlohmann::json(nullptr);
+  if (w == Weighting::distance) overall["abs_area_mm2"] = integral;
   j["overall"] = overall;
   nlohmann::json by_kind;
   for (RegionKind k : kRegionKinds) {
     const auto of_kind = [k](const SegmentMetrics& s) { return s.kind == k; };
     if (kind_is_optional(k) && std::none_of(c.segments.begin(), c.segments.end(), of_kind)) continue;
     const KindMetrics& km = kind_metrics(c, k);
-    nlohmann::json e = stats_json(km.stats);
+    nlohmann::json e = stats_json(km.stats, w);
     if (k == RegionKind::curve) e["steady_state_mm"] = opt(km.steady_state_mm);
     by_kind[region_kind_name(k)] = e;
   }
   j["by_kind"] = by_kind;
   nlohmann::json segs = nlohmann::json::array();
   for (const SegmentMetrics& s : c.segments) {
-    nlohmann::json e = stats_json(s.stats);
+    nlohmann::json e = stats_json(s.stats, w);
     e["name"] = s.name;
     e["kind"] = region_kind_name(s.kind);
+    add_region_shape(e, s.shape);
     if (closed) e["lap"] = s.lap;
     e["s_start_mm"] = s.s_start_mm;
     e["s_end_mm"] = s.s_end_mm;
@@ -61,8 +74,8 @@ nlohmann::json channel_json(const ChannelMetrics& c, bool closed) {
     nlohmann::json laps = nlohmann::json::array();
     for (const LapMetrics& l : c.laps) {
       laps.push_back({{"lap", l.lap},
-                      {"t_start_s", l.t_start_s},
-                      {"t_end_s", l.t_end_s},
+                      {"t_start_s", finite_or_null(l.t_start_s)},
+                      {"t_end_s", finite_or_null(l.t_end_s)},
                       {"complete", l.complete},
                       {"rmse_mm", opt(l.stats.rmse_mm)},
                       {"mean_abs_mm", opt(l.stats.mean_abs_mm)},
@@ -117,7 +130,7 @@ class MetricsReader {
     throw InputError(source_ + ": " + path + ": " + why);
   }
 
-  ErrorStats stats(const nlohmann::json& j, const std::string& path) const {
+  ErrorStats stats(const nlohmann::json& j, const std::string& path, Weighting w) const {
     ErrorStats s;
     s.max_abs_mm = optional_number(j, "max_abs_mm", path);
     s.rmse_mm = optional_number(j, "rmse_mm", path);
@@ -127,7 +140,7 @@ class MetricsReader {
     s.std_mm = optional_number(j, "std_mm", path);
     s.sample_mean_abs_mm = optional_number(j, "sample_mean_abs_mm", path);
     s.samples = count(j, "samples", path);
-    s.time_s = number(j, "time_s", path);
+    s.span = w == Weighting::time ? number(j, "time_s", path) : number(j, "travel_mm", path);
     return s;
   }
 
@@ -138,18 +151,19 @@ class MetricsReader {
   }
 
   // One channel: its overall and per-kind figures, and the segments and laps when present.
-  ChannelMetrics channel(const nlohmann::json& j, const std::string& path, bool closed) const {
+  ChannelMetrics channel(const nlohmann::json& j, const std::string& path, bool closed, Weighting w) const {
     ChannelMetrics c;
     c.channel = text(j, "error_channel", path);
-    c.overall = stats(at(j, "overall", path), path + "/overall");
-    if (const auto iae = optional_number(at(j, "overall", path), "iae_mm_s", path + "/overall")) c.overall.iae_mm_s = *iae;
+    c.overall = stats(at(j, "overall", path), path + "/overall", w);
+    const char* integral = w == Weighting::time ? "iae_mm_s" : "abs_area_mm2";
+    if (const auto v = optional_number(at(j, "overall", path), integral, path + "/overall")) c.overall.abs_integral = *v;
     const nlohmann::json& by_kind = at(j, "by_kind", path);
     for (RegionKind k : kRegionKinds) {
       const std::string kp = path + "/by_kind/" + region_kind_name(k);
       if (kind_is_optional(k) && !(by_kind.is_object() && by_kind.contains(region_kind_name(k)))) continue;
       const nlohmann::json& e = at(by_kind, region_kind_name(k), path + "/by_kind");
       KindMetrics& km = kind_metrics(c, k);
-      km.stats = stats(e, kp);
+      km.stats = stats(e, kp, w);
       if (k == RegionKind::curve) km.steady_state_mm = optional_number(e, "steady_state_mm", kp);
     }
     if (j.contains("segments")) {
@@ -164,7 +178,9 @@ class MetricsReader {
         seg.s_start_mm = number(segs[i], "s_start_mm", sp);
         seg.s_end_mm = number(segs[i], "s_end_mm", sp);
         seg.completed = boolean(segs[i], "completed", sp);
-        seg.stats = stats(segs[i], sp);
+        seg.stats = stats(segs[i], sp, w);
+        if (segs[i].contains("turn_deg")) seg.shape.turn_deg = number(segs[i], "turn_deg", sp);
+        if (segs[i].contains("radius_mm")) seg.shape.radius_mm = number(segs[i], "radius_mm", sp);
         if (seg.kind == RegionKind::curve) seg.steady_state_mm = optional_number(segs[i], "steady_state_mm", sp);
         c.segments.push_back(seg);
       }
@@ -176,8 +192,8 @@ class MetricsReader {
         const std::string lp = path + "/laps/" + std::to_string(i);
         LapMetrics l;
         l.lap = integer(laps[i], "lap", lp);
-        l.t_start_s = number(laps[i], "t_start_s", lp);
-        l.t_end_s = number(laps[i], "t_end_s", lp);
+        l.t_start_s = optional_number(laps[i], "t_start_s", lp).value_or(NAN);
+        l.t_end_s = optional_number(laps[i], "t_end_s", lp).value_or(NAN);
         l.complete = boolean(laps[i], "complete", lp);
         l.stats.rmse_mm = optional_number(laps[i], "rmse_mm", lp);
         l.stats.mean_abs_mm = optional_number(laps[i], "mean_abs_mm", lp);
@@ -201,7 +217,7 @@ double finite_or_infinite(const MetricsReader& r, const nlohmann::json& j, const
 }  // namespace
 
 nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
-  nlohmann::json j = channel_json(m.primary, m.closed);
+  nlohmann::json j = channel_json(m.primary, m.closed, m.weighting);
   j["schema_version"] = kMetricsSchemaVersion;
   j["name"] = in.name;
   j["inputs"] = {{"telemetry", in.telemetry}, {"track", in.track}};
@@ -212,14 +228,28 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
   j["track_length_mm"] = m.track_length_mm;
   j["closed"] = m.closed;
   if (m.closed) j["laps_completed"] = m.laps_completed;
-  j["duration_s"] = m.duration_s;
+  j["weighting"] = weighting_name(m.weighting);
+  j["duration_s"] = opt(m.duration_s);
   j["s_source"] = m.s_source;
+  j["regions_from"] = region_source_name(m.regions_from);
+  if (m.segment_rule) {
+    const SegmentRule& g = *m.segment_rule;
+    j["segment_rule"] = {{"corner_turn_deg", g.corner_turn_deg},       {"corner_length_mm", g.corner_length_mm},
+                         {"corner_before_mm", g.corner_before_mm},     {"corner_after_mm", g.corner_after_mm},
+                         {"straight_radius_mm", g.straight_radius_mm}, {"curve_turn_deg", g.curve_turn_deg},
+                         {"window_mm", g.window_mm}};
+  }
   j["samples"] = {{"total", m.samples_total}, {"used", m.samples_used}, {"scored", m.samples_scored}};
   j["outside"] = {{"before_start", m.outside.before_start},
                   {"after_end", m.outside.after_end},
                   {"off_line", m.outside.off_line},
                   {"against_heading", m.outside.against_heading},
-                  {"no_position", m.outside.no_position}};
+                  {"no_position", m.outside.no_position},
+                  {"too_fast", m.outside.too_fast}};
+  j["projection"] = {{"samples", m.projection.samples},
+                     {"off_perpendicular", m.projection.off_perpendicular},
+                     {"widened", m.projection.widened},
+                     {"tolerance_mm", kPerpendicularToleranceMm}};
   j["pitch"] = {{"std_deg", opt(m.pitch_std_deg)}, {"max_abs_deg", opt(m.pitch_max_abs_deg)}, {"source", m.pitch_source}};
   j["heading_error"] = m.heading ? nlohmann::json{{"samples", m.heading->samples},
                                                   {"rms_deg", opt(m.heading->rms_deg)},
@@ -229,6 +259,9 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
   const AlignOptions& ao = m.gates.align;
   j["options"] = {{"lost_threshold_mm", mo.end.lost_threshold_mm},
                   {"lost_time_s", mo.end.lost_time_s},
+                  {"lost_distance_mm", mo.lost_distance_mm},
+                  {"max_speed_mm_s", ao.max_speed_mm_s},
+                  {"window_margin_mm", ao.window_margin_mm},
                   {"fall_deg", mo.end.fall_deg},
                   {"steady_skip_mm", mo.steady_skip_mm},
                   {"completion_tolerance_mm", mo.completion_tolerance_mm},
@@ -239,8 +272,8 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
                   {"t_start_s", finite_or_null(ao.t_start_s)},
                   {"t_end_s", finite_or_null(ao.t_end_s)}};
   nlohmann::json by_channel;
-  by_channel[m.primary.channel] = channel_json(m.primary, m.closed);
-  if (m.other) by_channel[m.other->channel] = channel_json(*m.other, m.closed);
+  by_channel[m.primary.channel] = channel_json(m.primary, m.closed, m.weighting);
+  if (m.other) by_channel[m.other->channel] = channel_json(*m.other, m.closed, m.weighting);
   for (auto& [k, v] : by_channel.items()) {
     v.erase("segments");
     v.erase("laps");
@@ -270,8 +303,30 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   m.track_length_mm = r.number(j, "track_length_mm", "");
   m.closed = r.boolean(j, "closed", "");
   if (m.closed) m.laps_completed = r.integer(j, "laps_completed", "");
-  m.duration_s = r.number(j, "duration_s", "");
+  const std::string weighting = r.text(j, "weighting", "");
+  if (weighting != "time" && weighting != "distance") r.fail("/weighting", "expected time or distance (got \"" + weighting + "\")");
+  m.weighting = weighting == "time" ? Weighting::time : Weighting::distance;
+  m.duration_s = r.optional_number(j, "duration_s", "");
   m.s_source = r.text(j, "s_source", "");
+  const std::string from = r.text(j, "regions_from", "");
+  const auto source_of = [&]() -> RegionSource {
+    for (RegionSource k : {RegionSource::declared, RegionSource::rule, RegionSource::curvature})
+      if (from == region_source_name(k)) return k;
+    r.fail("/regions_from", "expected declared, rule or curvature (got \"" + from + "\")");
+  };
+  m.regions_from = source_of();
+  if (j.contains("segment_rule")) {
+    const nlohmann::json& g = j["segment_rule"];
+    SegmentRule rule;
+    rule.corner_turn_deg = r.number(g, "corner_turn_deg", "/segment_rule");
+    rule.corner_length_mm = r.number(g, "corner_length_mm", "/segment_rule");
+    rule.corner_before_mm = r.number(g, "corner_before_mm", "/segment_rule");
+    rule.corner_after_mm = r.number(g, "corner_after_mm", "/segment_rule");
+    rule.straight_radius_mm = r.number(g, "straight_radius_mm", "/segment_rule");
+    rule.curve_turn_deg = r.number(g, "curve_turn_deg", "/segment_rule");
+    rule.window_mm = r.number(g, "window_mm", "/segment_rule");
+    m.segment_rule = rule;
+  }
   const nlohmann::json& samples = r.at(j, "samples", "");
   m.samples_total = r.count(samples, "total", "/samples");
   m.samples_used = r.count(samples, "used", "/samples");
@@ -282,6 +337,11 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   m.outside.off_line = r.count(outside, "off_line", "/outside");
   m.outside.against_heading = r.count(outside, "against_heading", "/outside");
   m.outside.no_position = r.count(outside, "no_position", "/outside");
+  m.outside.too_fast = r.count(outside, "too_fast", "/outside");
+  const nlohmann::json& projection = r.at(j, "projection", "");
+  m.projection.samples = r.count(projection, "samples", "/projection");
+  m.projection.off_perpendicular = r.count(projection, "off_perpendicular", "/projection");
+  m.projection.widened = r.count(projection, "widened", "/projection");
   const nlohmann::json& pitch = r.at(j, "pitch", "");
   m.pitch_std_deg = r.optional_number(pitch, "std_deg", "/pitch");
   m.pitch_max_abs_deg = r.optional_number(pitch, "max_abs_deg", "/pitch");
@@ -314,6 +374,9 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   AlignOptions& ao = m.gates.align;
   mo.end.lost_threshold_mm = r.number(o, "lost_threshold_mm", "/options");
   mo.end.lost_time_s = r.number(o, "lost_time_s", "/options");
+  mo.lost_distance_mm = r.number(o, "lost_distance_mm", "/options");
+  ao.max_speed_mm_s = r.number(o, "max_speed_mm_s", "/options");
+  ao.window_margin_mm = r.number(o, "window_margin_mm", "/options");
   mo.end.fall_deg = r.number(o, "fall_deg", "/options");
   mo.steady_skip_mm = r.number(o, "steady_skip_mm", "/options");
   mo.completion_tolerance_mm = r.number(o, "completion_tolerance_mm", "/options");
@@ -323,10 +386,10 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   ao.sensor_lead_mm = r.number(o, "sensor_lead_mm", "/options");
   ao.t_start_s = finite_or_infinite(r, o, "t_start_s", "/options", -std::numeric_limits<double>::infinity());
   ao.t_end_s = finite_or_infinite(r, o, "t_end_s", "/options", std::numeric_limits<double>::infinity());
-  m.primary = r.channel(j, "", m.closed);
+  m.primary = r.channel(j, "", m.closed, m.weighting);
   const nlohmann::json& by_channel = r.at(j, "by_channel", "");
   for (auto it = by_channel.begin(); it != by_channel.end(); ++it) {
-    if (it.key() != m.primary.channel) m.other = r.channel(it.value(), "/by_channel/" + it.key(), m.closed);
+    if (it.key() != m.primary.channel) m.other = r.channel(it.value(), "/by_channel/" + it.key(), m.closed, m.weighting);
   }
   if (inputs) {
     inputs->name = r.text(j, "name", "");

@@ -10,7 +10,9 @@
 
 namespace magnav {
 
-inline constexpr int kMetricsSchemaVersion = 2;
+// 3: weighting (time | distance), outside.too_fast, projection, regions_from and
+// segment_rule, segments' shapes, the alignment's speed gate and the distance loss rule.
+inline constexpr int kMetricsSchemaVersion = 3;
 
 nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& inputs);
 

@@ -1,6 +1,7 @@
 #include "core/format.hpp"
 #include "analysis/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -107,9 +108,15 @@ ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std:
   row("Max Error: Straightaway", "Max Error: Straightaway", [&](const RunMetrics& m) {
     return window_cell(m, track, RegionKind::straight, m.primary.straight.stats.max_abs_mm, "%.1f", "mm", "mm", true);
   });
-  row("Max Error: 90° Turn", "Max Error: 90$^{\\circ}$ Turn", [&](const RunMetrics& m) {
-    return window_cell(m, track, RegionKind::turn90, m.primary.turn90.stats.max_abs_mm, "%.1f", "mm", "mm", false);
-  });
+  // The turn row: the track's 90-degree turn windows, or on a track segmented from its
+  // curvature (which has corners, not turn90 windows) its corners.
+  const bool corners = std::none_of(track.regions.begin(), track.regions.end(), [](const TrackRegion& r) { return r.kind == RegionKind::turn90; }) &&
+                       std::any_of(track.regions.begin(), track.regions.end(), [](const TrackRegion& r) { return r.kind == RegionKind::corner; });
+  const RegionKind turn_kind = corners ? RegionKind::corner : RegionKind::turn90;
+  row(corners ? "Max Error: Corner" : "Max Error: 90° Turn", corners ? "Max Error: Corner" : "Max Error: 90$^{\\circ}$ Turn",
+      [&](const RunMetrics& m) {
+        return window_cell(m, track, turn_kind, kind_metrics(m.primary, turn_kind).stats.max_abs_mm, "%.1f", "mm", "mm", false);
+      });
   row("Max Error: Light Zone", "Max Error: Light Zone", [&](const RunMetrics& m) {
     return window_cell(m, track, RegionKind::light_zone, m.primary.light_zone.stats.max_abs_mm, "%.1f", "mm", "mm", false);
   });
@@ -120,8 +127,10 @@ ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std:
     return whole_run_cell(m, m.primary.overall.rmse_mm, "%.2f", "mm", "mm");
   });
   row("Overall IAE", "Overall IAE", [&](const RunMetrics& m) {
+    // A time integral: a log without a clock has none.
+    if (m.weighting == Weighting::distance) return Cell{"N/A (no clock)", "N/A (no clock)"};
     std::optional<double> iae;
-    if (m.primary.overall.samples) iae = m.primary.overall.iae_mm_s;
+    if (m.primary.overall.samples) iae = m.primary.overall.abs_integral;
     return whole_run_cell(m, iae, "%.1f", "mm·s", "mm$\\cdot$s");
   });
   row("Pitch Std. Dev.", "Pitch Std.\\ Dev.", [&](const RunMetrics& m) {
@@ -134,6 +143,11 @@ ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std:
   row("Error Channel", "Error Channel", [](const RunMetrics& m) {
     const std::string c = m.primary.channel == "estimated" ? "robot's estimate" : "physical (true)";
     return Cell{c, latex_escape(c)};
+  });
+  // What RMSE and the means are weighted by: time, or without a clock the distance travelled.
+  row("Weighting", "Weighting", [](const RunMetrics& m) {
+    const std::string w = m.weighting == Weighting::time ? "time" : "distance travelled";
+    return Cell{w, w};
   });
   return t;
 }
@@ -169,46 +183,64 @@ namespace {
 std::string number_or_dash(const std::optional<double>& v, const char* f) { return v ? format(f, *v) : std::string("—"); }
 
 struct RegionRow {
-  std::string name, kind, lap, s_range, samples, max_abs, rmse, mean_signed, median_abs, std;
+  std::string name, kind, shape, lap, s_range, samples, max_abs, rmse, mean_signed, median_abs, std;
+  std::string turn_deg, radius_mm;  // the shape's numbers, for the CSV
 };
+
+// "90° left", "R 250 mm, 60° right": the line's shape over a region, where known.
+std::string shape_text(const RegionShape& shape) {
+  if (!shape.turn_deg) return "";
+  const std::string turn = format("%.0f° ", std::abs(*shape.turn_deg)) + (*shape.turn_deg >= 0.0 ? "left" : "right");
+  return shape.radius_mm ? format("R %.0f mm, ", *shape.radius_mm) + turn : turn;
+}
 
 std::vector<RegionRow> region_rows(const RunMetrics& m) {
   std::vector<RegionRow> rows;
-  const auto row = [&](const std::string& name, const std::string& kind, const std::string& lap, const std::string& range,
-                       const ErrorStats& s) {
-    rows.push_back({name, kind, lap, range, std::to_string(s.samples), number_or_dash(s.max_abs_mm, "%.2f"),
+  const auto row = [&](const std::string& name, const std::string& kind, const RegionShape& shape, const std::string& lap,
+                       const std::string& range, const ErrorStats& s) {
+    rows.push_back({name, kind, shape_text(shape), lap, range, std::to_string(s.samples), number_or_dash(s.max_abs_mm, "%.2f"),
                     number_or_dash(s.rmse_mm, "%.2f"), number_or_dash(s.mean_signed_mm, "%+.2f"),
-                    number_or_dash(s.median_abs_mm, "%.2f"), number_or_dash(s.std_mm, "%.2f")});
+                    number_or_dash(s.median_abs_mm, "%.2f"), number_or_dash(s.std_mm, "%.2f"),
+                    number_or_dash(shape.turn_deg, "%.1f"), number_or_dash(shape.radius_mm, "%.1f")});
   };
   for (const SegmentMetrics& seg : m.primary.segments) {
-    row(seg.name, region_kind_name(seg.kind), seg.lap >= 0 ? std::to_string(seg.lap) : "",
+    row(seg.name, region_kind_name(seg.kind), seg.shape, seg.lap >= 0 ? std::to_string(seg.lap) : "",
         format("%.0f", seg.s_start_mm) + format("-%.0f", seg.s_end_mm), seg.stats);
   }
   for (const LapMetrics& lap : m.primary.laps) {
-    row(lap.complete ? "lap" : "lap (part)", "lap", std::to_string(lap.lap), "", lap.stats);
+    row(lap.complete ? "lap" : "lap (part)", "lap", {}, std::to_string(lap.lap), "", lap.stats);
   }
-  row("whole run", "", "", "", m.primary.overall);
+  row("whole run", "", {}, "", "", m.primary.overall);
   return rows;
 }
 
 }  // namespace
 
 std::string regions_to_markdown(const RunMetrics& m) {
-  std::string s = "| region | kind | lap | s (mm) | samples | max \\|e\\| (mm) | RMSE (mm) | mean e (mm) | median \\|e\\| (mm) | std e (mm) |\n"
-                  "|---|---|---|---|---|---|---|---|---|---|\n";
+  // Where the regions came from and what RMSE and mean e are weighted by, above the table.
+  std::string s = std::string("Regions: ") +
+                  (m.regions_from == RegionSource::curvature ? "found from the track's curvature"
+                   : m.regions_from == RegionSource::rule    ? "by the track file's region rule"
+                                                             : "as the track file lists them") +
+                  ". RMSE and mean e weighted by " +
+                  (m.weighting == Weighting::time ? "time (the log's clock)." : "distance travelled along the line (the log has no clock).") +
+                  "\n\n";
+  s += "| region | kind | shape | lap | s (mm) | samples | max \\|e\\| (mm) | RMSE (mm) | mean e (mm) | median \\|e\\| (mm) | std e (mm) |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RegionRow& r : region_rows(m)) {
-    s += "| " + r.name + " | " + r.kind + " | " + r.lap + " | " + r.s_range + " | " + r.samples + " | " + r.max_abs + " | " +
-         r.rmse + " | " + r.mean_signed + " | " + r.median_abs + " | " + r.std + " |\n";
+    s += "| " + r.name + " | " + r.kind + " | " + r.shape + " | " + r.lap + " | " + r.s_range + " | " + r.samples + " | " + r.max_abs +
+         " | " + r.rmse + " | " + r.mean_signed + " | " + r.median_abs + " | " + r.std + " |\n";
   }
   return s;
 }
 
 std::string regions_to_csv(const RunMetrics& m) {
-  std::string s = "region,kind,lap,s_mm,samples,max_abs_mm,rmse_mm,mean_signed_mm,median_abs_mm,std_mm\n";
+  std::string s = "region,kind,lap,s_mm,samples,max_abs_mm,rmse_mm,mean_signed_mm,median_abs_mm,std_mm,turn_deg,radius_mm\n";
   const auto cell = [](const std::string& v) { return v == "—" ? std::string() : csv_quote(v); };
   for (const RegionRow& r : region_rows(m)) {
     s += cell(r.name) + "," + cell(r.kind) + "," + cell(r.lap) + "," + cell(r.s_range) + "," + cell(r.samples) + "," +
-         cell(r.max_abs) + "," + cell(r.rmse) + "," + cell(r.mean_signed) + "," + cell(r.median_abs) + "," + cell(r.std) + "\n";
+         cell(r.max_abs) + "," + cell(r.rmse) + "," + cell(r.mean_signed) + "," + cell(r.median_abs) + "," + cell(r.std) + "," +
+         cell(r.turn_deg) + "," + cell(r.radius_mm) + "\n";
   }
   return s;
 }

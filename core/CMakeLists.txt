@@ -6,6 +6,7 @@ add_library(magnav_core
   json_reader.cpp
   nelder_mead.cpp
   region_rule.cpp
+  track_crossings.cpp
   track_segments.cpp
   run_status.cpp
   telemetry.cpp

@@ -33,29 +33,32 @@ inline bool fallen_at(const EndRule& rule, double pitch_deg) {
 }
 
 // Follows line_lost_at sample by sample: the loss ends the run once it has lasted
-// lost_time_s without a break.
+// `lost_for` without a break. It lasts along whatever the samples are placed on: time
+// (t_s, lost_for in seconds: EndRule::lost_time_s), or for a log without a clock the
+// distance travelled (mm, lost_for in mm).
 class LineLossDetector {
  public:
-  explicit LineLossDetector(double lost_time_s) : lost_time_s_(lost_time_s) {}
-  // Feeds sample number `sample` at time t_s; true when the line has been lost from the
-  // onset up to this sample for at least lost_time_s.
-  bool update(std::size_t sample, double t_s, bool lost_now) {
+  explicit LineLossDetector(double lost_for) : lost_for_(lost_for) {}
+  // Feeds sample number `sample` at `at` (s or mm); true when the line has been lost from
+  // the onset up to this sample for at least lost_for.
+  bool update(std::size_t sample, double at, bool lost_now) {
     if (!lost_now) {
       lost_ = false;
       return false;
     }
-    if (!lost_) lost_ = true, onset_sample_ = sample, onset_s_ = t_s;
-    return t_s - onset_s_ >= lost_time_s_;
+    if (!lost_) lost_ = true, onset_sample_ = sample, onset_at_ = at;
+    return at - onset_at_ >= lost_for_;
   }
-  // Where the current loss began (valid while the line is lost).
+  // Where the current loss began (valid while the line is lost): its sample and when
+  // (or how far along).
   std::size_t onset_sample() const { return onset_sample_; }
-  double onset_s() const { return onset_s_; }
+  double onset_at() const { return onset_at_; }
 
  private:
-  double lost_time_s_;
+  double lost_for_;
   bool lost_ = false;
   std::size_t onset_sample_ = 0;
-  double onset_s_ = 0.0;
+  double onset_at_ = 0.0;
 };
 
 }  // namespace magnav

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/geometry.hpp"
+#include "core/segment_rule.hpp"
 
 namespace magnav {
 
@@ -109,11 +110,16 @@ struct Track {
   std::vector<TrackPiece> pieces;
   std::vector<TrackRegion> regions;
   RegionSource regions_from = RegionSource::declared;
+  // regions_from == curvature: the rule they were found by (track_segments.hpp).
+  std::optional<SegmentRule> segment_rule;
   std::vector<LightZone> light_zones;
   // Junctions (track_route.hpp): strips that fork off this line and end, or merge back
   // into it; the tags that mark places along them.
   std::vector<TrackBranch> branches;
   std::vector<TrackTag> tags;
+  // What loading the file fixed and the user should hear ("FILE: point 5 repeats the one
+  // before it (dropped)"), one line each.
+  std::vector<std::string> load_notes;
 };
 
 // A strip that forks off the main line at from_s_mm (leaving along the main line's heading

@@ -15,6 +15,20 @@ namespace magnav {
 
 namespace {
 
+// Points of a course closer than this are one point repeated (a micrometre: below what any
+// course is drawn or measured to, and a segment that short has no heading to speak of).
+constexpr double kRepeatedPointMm = 1e-3;
+
+// "point 5 repeats the one before it (dropped)", or "3 points repeat the one before them
+// (dropped): 5, 9, 12"; numbered from 1 after `offset`.
+std::string repeated_points_note(const std::vector<std::size_t>& repeated, std::size_t offset) {
+  if (repeated.size() == 1) return format("point %zu repeats the one before it (dropped)", repeated[0] + 1 + offset);
+  std::string list;
+  for (std::size_t k = 0; k < repeated.size() && k < 10; ++k) list += (k ? ", " : "") + std::to_string(repeated[k] + 1 + offset);
+  if (repeated.size() > 10) list += ", ...";
+  return format("%zu points repeat the one before them (dropped): ", repeated.size()) + list;
+}
+
 double signed_turn_rad(JsonObject& o) {
   double angle = deg_to_rad(o.number("angle_deg", {.gt = 0.0, .le = 360.0}));
   return o.choice("direction", {"left", "right"}) == "left" ? angle : -angle;
@@ -28,14 +42,23 @@ Pose2 end_pose(const Pose2& start, const std::vector<PieceSpec>& specs) {
 }
 
 // A polyline through points (world frame, mm) as straights joined by vertices, from the
-// pose the layout has reached, which must be at its first point.
+// pose the layout has reached, which must be at its first point. A point repeating the one
+// before it is dropped, and `notes` hears which.
 void append_polyline(std::vector<PieceSpec>& specs, Pose2& start, bool start_given, const std::vector<Vec2>& given,
-                     JsonObject& o) {
+                     JsonObject& o, std::vector<std::string>& notes) {
   std::vector<Vec2> pts;
-  for (const Vec2& q : given) {
-    if (pts.empty() || norm(q - pts.back()) > 1e-6) pts.push_back(q);
+  std::vector<std::size_t> repeated;
+  for (std::size_t k = 0; k < given.size(); ++k) {
+    if (pts.empty() || norm(given[k] - pts.back()) > kRepeatedPointMm) {
+      pts.push_back(given[k]);
+    } else {
+      repeated.push_back(k);
+    }
   }
-  if (pts.size() < 2) o.fail("points_mm", "a polyline needs at least two distinct points");
+  if (pts.size() < 2) {
+    o.fail("points_mm", format("a polyline needs at least two distinct points (got %zu of %zu)", pts.size(), given.size()));
+  }
+  if (!repeated.empty()) notes.push_back(o.path() + "/points_mm: " + repeated_points_note(repeated, 0));
   if (specs.empty() && !start_given) {
     start = {pts[0], std::atan2(pts[1].y_mm - pts[0].y_mm, pts[1].x_mm - pts[0].x_mm)};
   }
@@ -66,11 +89,11 @@ std::vector<Vec2> read_points(JsonArray a) {
   return pts;
 }
 
-void read_piece(JsonObject o, std::vector<PieceSpec>& specs, Pose2& start, bool start_given) {
+void read_piece(JsonObject o, std::vector<PieceSpec>& specs, Pose2& start, bool start_given, std::vector<std::string>& notes) {
   PieceSpec spec;
   std::string kind = o.choice("kind", {"straight", "vertex", "arc", "polyline"});
   if (kind == "polyline") {
-    append_polyline(specs, start, start_given, read_points(o.array("points_mm")), o);
+    append_polyline(specs, start, start_given, read_points(o.array("points_mm")), o, notes);
     o.finish();
     return;
   }
@@ -139,7 +162,7 @@ LightZone read_light_zone(JsonObject o, const Track& track) {
 
 // A branch: its pieces laid out from the main line's pose at the fork; where it merges,
 // its end must meet the main line there (within 1 mm and 1 degree).
-TrackBranch read_branch(JsonObject o, const Track& main) {
+TrackBranch read_branch(JsonObject o, Track& main) {
   TrackBranch b;
   b.name = o.string("name");
   const double limit = main.closed ? main.length_mm : main.length_mm - 1e-9;
@@ -149,7 +172,7 @@ TrackBranch read_branch(JsonObject o, const Track& main) {
   JsonArray pieces = o.array("pieces");
   if (pieces.size() == 0) pieces.fail_here("a branch needs at least one piece");
   std::vector<PieceSpec> specs;
-  for (std::size_t i = 0; i < pieces.size(); ++i) read_piece(pieces.object(i), specs, start, true);
+  for (std::size_t i = 0; i < pieces.size(); ++i) read_piece(pieces.object(i), specs, start, true, main.load_notes);
   b.path = build_track(b.name, start, specs);
   b.path.line_width_mm = main.line_width_mm;
   if (b.merges()) {
@@ -188,6 +211,7 @@ TrackTag read_tag(JsonObject o, const Track& main) {
 void segment_by_curvature(Track& track, const SegmentRule& rule) {
   track.regions = segments_from_curvature(track, rule);
   track.regions_from = RegionSource::curvature;
+  track.segment_rule = rule;
 }
 
 Track track_from_json(const nlohmann::json& doc, const std::string& source, const SegmentRule& segments) {
@@ -206,11 +230,12 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source, cons
   JsonArray pieces = root.array("pieces");
   if (pieces.size() == 0) pieces.fail_here("a track needs at least one piece");
   std::vector<PieceSpec> specs;
+  std::vector<std::string> notes;
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     if (!start_given && i == 0 && (!doc["pieces"][0].is_object() || doc["pieces"][0].value("kind", "") != "polyline")) {
       root.fail("start", "missing required key (only a track that begins with a polyline may leave it out)");
     }
-    read_piece(pieces.object(i), specs, start, start_given);
+    read_piece(pieces.object(i), specs, start, start_given, notes);
   }
   // A loop may end on a vertex that turns it back onto its start heading.
   if (specs.front().kind == PieceKind::vertex || (specs.back().kind == PieceKind::vertex && !closed)) {
@@ -225,6 +250,7 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source, cons
   Track track = build_track(name, start, specs);
   if (closed) check_closes(track, source);
   track.closed = closed;
+  for (const std::string& n : notes) track.load_notes.push_back(source + ": " + n);
   track.line_width_mm = root.number_or("line_width_mm", 15.0, Bounds::positive());
   track.ambient_lux = root.number_or("ambient_lux", 500.0, Bounds::non_negative());
   if (auto regions = root.optional_array("regions")) {
@@ -281,11 +307,20 @@ Track track_from_points_csv(const std::string& path, const SegmentRule& segments
   const auto* y = t.column(TelemetryColumn::y_mm);
   if (!x || !y) throw InputError(path + ": a track of points needs columns x_mm and y_mm (or x_m and y_m)");
   std::vector<Vec2> pts;
+  std::vector<std::size_t> repeated;
   for (std::size_t i = 0; i < x->size(); ++i) {
     if (!std::isfinite((*x)[i]) || !std::isfinite((*y)[i])) {
       throw InputError(path + ": point " + std::to_string(i + 1) + " has no x or y");
     }
-    pts.push_back({(*x)[i], (*y)[i]});
+    const Vec2 q{(*x)[i], (*y)[i]};
+    if (!pts.empty() && norm(q - pts.back()) <= kRepeatedPointMm) {
+      repeated.push_back(i);
+      continue;
+    }
+    pts.push_back(q);
+  }
+  if (pts.size() < 2) {
+    throw InputError(path + format(": a track of points needs at least two distinct points (got %zu of %zu)", pts.size(), x->size()));
   }
   // Back to its first point (within 1 mm): a loop, closed by a last segment and a corner.
   const bool closed = pts.size() > 3 && norm(pts.back() - pts.front()) <= 1.0;
@@ -295,6 +330,7 @@ Track track_from_points_csv(const std::string& path, const SegmentRule& segments
   nlohmann::json doc = {{"name", std::filesystem::path(path).stem().string()},
                         {"pieces", {{{"kind", "polyline"}, {"points_mm", points}}}}};
   Track track = track_from_json(doc, path, segments);
+  if (!repeated.empty()) track.load_notes.push_back(path + ": " + repeated_points_note(repeated, 0));
   if (closed) {
     // Turn onto the start heading at the start point, so that the loop has no kink the
     // projection would miss.
@@ -306,6 +342,7 @@ Track track_from_points_csv(const std::string& path, const SegmentRule& segments
     Track loop = build_track(track.name, track.start, specs);
     loop.line_width_mm = track.line_width_mm;
     loop.ambient_lux = track.ambient_lux;
+    loop.load_notes = track.load_notes;
     check_closes(loop, path);
     loop.closed = true;
     segment_by_curvature(loop, segments);
@@ -319,13 +356,17 @@ Track load_track_file(const std::string& path, const SegmentRule& segments) {
   return track_from_json(parse_json_file(path), path, segments);
 }
 
+void add_region_shape(nlohmann::json& e, const RegionShape& shape) {
+  if (shape.turn_deg) {
+    e["turn_deg"] = *shape.turn_deg;
+    e["direction"] = *shape.turn_deg >= 0.0 ? "left" : "right";
+  }
+  if (shape.radius_mm) e["radius_mm"] = *shape.radius_mm;
+}
+
 nlohmann::json region_json(const TrackRegion& r) {
   nlohmann::json e = {{"name", r.name}, {"kind", region_kind_name(r.kind)}, {"s_start_mm", r.s_start_mm}, {"s_end_mm", r.s_end_mm}};
-  if (r.shape.turn_deg) {
-    e["turn_deg"] = *r.shape.turn_deg;
-    e["direction"] = *r.shape.turn_deg >= 0.0 ? "left" : "right";
-  }
-  if (r.shape.radius_mm) e["radius_mm"] = *r.shape.radius_mm;
+  add_region_shape(e, r.shape);
   return e;
 }
 

@@ -26,5 +26,7 @@ void segment_by_curvature(Track& track, const SegmentRule& rule);
 nlohmann::json track_info_json(const Track& track);
 // One region: name, kind, s range, and turn_deg, direction, radius_mm where known.
 nlohmann::json region_json(const TrackRegion& region);
+// turn_deg, direction (left | right) and radius_mm into e, those that are known.
+void add_region_shape(nlohmann::json& e, const RegionShape& shape);
 
 }  // namespace magnav

@@ -22,30 +22,10 @@
 
 #include <vector>
 
+#include "core/segment_rule.hpp"
 #include "core/track.hpp"
 
 namespace magnav {
-
-struct SegmentRule {
-  // A turn this large within this length is a corner: 45 degrees is half the paper's
-  // 90-degree corners; 40 mm is about the Hall array's width (five sensors 9 mm apart), so
-  // the whole turn passes under the sensors at once.
-  double corner_turn_deg = 45.0;
-  double corner_length_mm = 40.0;
-  // The corner's region: the paper track's turn window (50 mm before the vertex, 150 after).
-  double corner_before_mm = 50.0;
-  double corner_after_mm = 150.0;
-  // Bending less than this radius is straight: at 2 m the line leaves its tangent by
-  // 2.5 mm over 100 mm (a sensor's look-ahead), a sixth of a 15 mm line.
-  double straight_radius_mm = 2000.0;
-  // A bend that turns less than this in all stays part of the straight around it (a kink
-  // in a course's points, a slight drift of a taped line).
-  double curve_turn_deg = 15.0;
-  // The curvature is averaged over this length: a course's points up to this far apart
-  // read as one continuous curve, and their noise averages out (0.3 mm of noise in points
-  // 15 mm apart bends the average by 1/2500 mm, under the straight's 1/2000).
-  double window_mm = 100.0;
-};
 
 // The segments of `track` by `rule` (named "corner 1", "curve 1", "straight 1", ...,
 // numbered by kind in order of s, and "light zone" per light zone), with their shapes.

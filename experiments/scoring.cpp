@@ -108,7 +108,7 @@ std::optional<double> metric_value(const ScoredRun& r, Metric m) {
   const ChannelMetrics& c = r.metrics.primary;
   switch (m) {
     case Metric::overall_rmse_mm: return c.overall.rmse_mm;
-    case Metric::overall_iae_mm_s: return c.overall.samples ? std::optional<double>(c.overall.iae_mm_s) : std::nullopt;
+    case Metric::overall_iae_mm_s: return c.overall.samples ? std::optional<double>(c.overall.abs_integral) : std::nullopt;
     case Metric::turn90_max_abs_mm: return c.turn90.stats.max_abs_mm;
     case Metric::curve_steady_state_mm: return c.curve.steady_state_mm;
     case Metric::pitch_std_deg: return r.metrics.pitch_std_deg;

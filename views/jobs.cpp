@@ -26,6 +26,7 @@ bool wanted(const FigureRequest& f, const std::string& name) {
 std::string cannot_draw(const std::string& figure, const RunSeries& r) {
   if (figure == "overlay" && !has_pose(r)) return "an overlay needs a pose (x_mm, y_mm or sx_mm, sy_mm)";
   if (figure == "pitch" && !has_pitch(r)) return "a pitch figure needs pitch_deg or pitch_true_deg";
+  if (figure == "pitch" && r.aligned->weighting != Weighting::time) return "a pitch figure is over time, and this log has no clock (t_s)";
   return "";
 }
 

@@ -31,7 +31,8 @@ render::RunPlayback playback_of_log(const TelemetryTable& log, const AlignedRun&
   const auto *vl = col(log, TelemetryColumn::v_left_sps), *vr = col(log, TelemetryColumn::v_right_sps);
   const auto* pitch = col(log, TelemetryColumn::pitch_true_deg) ? col(log, TelemetryColumn::pitch_true_deg) : col(log, TelemetryColumn::pitch_deg);
   const bool axle_pose = x && y, sensor_pose = sx && sy;
-  if (!t || (!axle_pose && !sensor_pose)) {
+  if (!t) throw InputError(source + ": a video plays a log in time, and this one has no clock (t_s or t_ms)");
+  if (!axle_pose && !sensor_pose) {
     throw InputError(source + ": a video needs a pose (x_mm, y_mm of the axle or sx_mm, sy_mm of the sensor)");
   }
   const std::size_t n = log.rows();

@@ -83,7 +83,7 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   AlignOptions& al = a->job.options.align;
   CLI::App* an = app.add_subcommand("analyze", "Deviation per track segment, Table I and metrics.json from telemetry");
   an->add_option("LOGS", a->job.logs, "telemetry CSV files (one run each)")->required()->check(CLI::ExistingFile);
-  an->add_option("--track", a->job.track, "track JSON file")->required();
+  an->add_option("--track", a->job.track, "track JSON file, or a CSV of points (x_mm,y_mm)")->required();
   an->add_option("--name", a->job.names, "column name in Table I, once per log (default: file name)");
   an->add_option("--out", a->job.out, "folder for metrics.json and table1.{md,csv,tex}");
   an->add_option("--channel", a->channel, "error channel: true (ground truth), estimated (robot's), auto")
@@ -92,6 +92,8 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   an->add_option("--lost-threshold-mm", m.end.lost_threshold_mm, "|e_true| beyond which the line is lost")
       ->check(CLI::PositiveNumber)->capture_default_str();
   an->add_option("--lost-time-s", m.end.lost_time_s, "how long the line must be lost to end the run")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  an->add_option("--lost-distance-mm", m.lost_distance_mm, "a log without a clock: over how much travel the line must be lost to end the run")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   an->add_option("--fall-deg", m.end.fall_deg, "|pitch| beyond which the robot fell")
       ->check(CLI::PositiveNumber)->capture_default_str();
@@ -117,6 +119,11 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
       ->check(CLI::PositiveNumber);
   an->add_option("--sensor-lead-mm", al.sensor_lead_mm, "added to s_odom_mm for logs without a pose")
       ->capture_default_str();
+  an->add_option("--max-speed-mm-s", al.max_speed_mm_s,
+                 "a pose whose closest point lies farther along the line than this speed (plus 50 mm) allows since the last "
+                 "one is too_fast (not scored)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  add_segment_options(*an, a->job.segments);
   an->callback([&action, a, figures] { action = [a, figures] { return run_analyze(*a, figures); }; });
 
   auto c = std::make_shared<CheckJob>();

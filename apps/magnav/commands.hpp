@@ -28,6 +28,10 @@ struct FigureFlags {
 using AnalyzeWithFigures =
     std::function<AnalyzeResult(const AnalyzeJob&, const FigureFlags&, const std::function<void(const std::string&)>&)>;
 
+// The --segment-* options of a command that loads a track: how a track that declares no
+// regions is segmented from its curvature (core/track_segments.hpp).
+void add_segment_options(CLI::App& cmd, SegmentRule& rule);
+
 void add_track_command(CLI::App& app, Action& action);
 void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures);
 void add_simulate_command(CLI::App& app, Action& action);

@@ -37,7 +37,7 @@ TEST(Analysis, ConstantOffsetGivesRmseDAndIaeDT) {
   double T = log.columns[0].back() - log.columns[0].front();
   EXPECT_EQ(m.status, RunStatus::completed);
   EXPECT_NEAR(*m.primary.overall.rmse_mm, d, 1e-12);
-  EXPECT_NEAR(m.primary.overall.iae_mm_s, d * T, 1e-9);
+  EXPECT_NEAR(m.primary.overall.abs_integral, d * T, 1e-9);
   EXPECT_NEAR(*m.primary.overall.max_abs_mm, d, 1e-12);
   for (const SegmentMetrics& s : m.primary.segments) {
     EXPECT_NEAR(*s.stats.max_abs_mm, d, 1e-12) << s.name;
@@ -86,7 +86,7 @@ TEST(Analysis, IrregularTimeStepsKeepIaeExact) {
   TelemetryTable log = make_log(paper(), spec);
   double T = log.columns[0].back();
   RunMetrics m = analyze(log);
-  EXPECT_NEAR(m.primary.overall.iae_mm_s, a * T * T / 2, 1e-9);
+  EXPECT_NEAR(m.primary.overall.abs_integral, a * T * T / 2, 1e-9);
   // And a sign change inside a step is integrated as two triangles, not averaged away.
   spec.e_true = [](double, double t) { return std::fmod(t, 2.0) < 1.0 ? 1.0 : -1.0; };
   spec.step_s = [](int) { return 0.25; };
@@ -96,7 +96,7 @@ TEST(Analysis, IrregularTimeStepsKeepIaeExact) {
   // Each switch step of 0.25 s from +1 to -1 contributes two triangles of 0.0625 mm s.
   int switches = 0;
   for (std::size_t i = 1; i < sq.rows(); ++i) switches += sq.columns[2][i] != sq.columns[2][i - 1];
-  EXPECT_NEAR(ms.primary.overall.iae_mm_s, Tsq - switches * 0.25 + switches * 0.125, 1e-9);
+  EXPECT_NEAR(ms.primary.overall.abs_integral, Tsq - switches * 0.25 + switches * 0.125, 1e-9);
 }
 
 TEST(Analysis, ARunThatStopsInTheLightZoneIsTrackLostWithLaterWindowsNull) {
@@ -187,7 +187,7 @@ TEST(Analysis, ARobotLogWithOnlyOdometryMatchesTheFullLog) {
   EXPECT_EQ(b.s_source, "s_odom_mm");
   EXPECT_EQ(b.primary.channel, "estimated");
   EXPECT_NEAR(*a.primary.overall.rmse_mm, *b.primary.overall.rmse_mm, 1e-9);
-  EXPECT_NEAR(a.primary.overall.iae_mm_s, b.primary.overall.iae_mm_s, 1e-9);
+  EXPECT_NEAR(a.primary.overall.abs_integral, b.primary.overall.abs_integral, 1e-9);
   ASSERT_EQ(a.primary.segments.size(), b.primary.segments.size());
   for (std::size_t i = 0; i < a.primary.segments.size(); ++i) {
     EXPECT_NEAR(*a.primary.segments[i].stats.max_abs_mm, *b.primary.segments[i].stats.max_abs_mm, 1e-9);

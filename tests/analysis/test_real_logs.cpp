@@ -357,7 +357,7 @@ TEST_F(RealLogs, MetresDegreesAndMillisecondsGiveTheSameNumbersAsTheContractsUni
   const RunMetrics b = analyze_telemetry_file(file, track, opt).metrics;
   EXPECT_NEAR(*b.primary.overall.rmse_mm, *a.primary.overall.rmse_mm, 1e-9);
   EXPECT_NEAR(*b.primary.overall.max_abs_mm, *a.primary.overall.max_abs_mm, 1e-9);
-  EXPECT_NEAR(b.duration_s, a.duration_s, 1e-9);
+  EXPECT_NEAR(b.duration_s.value(), a.duration_s.value(), 1e-9);
   ASSERT_TRUE(b.heading.has_value());
   EXPECT_NEAR(*b.heading->rms_deg, 2.0, 1e-6) << "the heading's 2 degree offset";
   // Metres left in x_mm: refused, with the reason and what to do.
@@ -388,7 +388,7 @@ TEST_F(RealLogs, AnEstimateLoggedAtAThirdOfThePoseRateIsScoredOnItsOwnSamples) {
   EXPECT_EQ(m.primary.channel, "estimated");
   EXPECT_NEAR(static_cast<double>(m.primary.overall.samples), static_cast<double>(log.rows()) / 3.0, 1.0);
   EXPECT_NEAR(*m.primary.overall.rmse_mm, 1.25, 1e-9) << "a constant error's RMSE is that error";
-  EXPECT_NEAR(m.primary.overall.time_s, m.duration_s, 0.05) << "the intervals span the gaps";
+  EXPECT_NEAR(m.primary.overall.span, m.duration_s.value(), 0.05) << "the intervals span the gaps";
   ASSERT_TRUE(m.other.has_value());
   EXPECT_EQ(m.other->overall.samples, log.rows()) << "the pose's channel keeps every sample";
 }

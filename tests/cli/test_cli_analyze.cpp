@@ -88,17 +88,19 @@ TEST_F(CliAnalyze, ARobotsOwnNamesAndUnitsThroughRenameAndTheRunFolder) {
   const std::string dev = test::slurp(dir.file("own/deviation.csv"));
   EXPECT_EQ(dev.rfind("t_s,lap,s_mm,e_mm,heading_err_rad,region\n", 0), 0u);
   EXPECT_NE(dev.find(",turn 1\n"), std::string::npos);
-  // Without the renames the log has no time column: refused in one line naming the file.
+  // Without the renames the log has no column analyze knows: refused in one line naming the file.
   auto bare = run_magnav("analyze '" + log + "' --track '" + track_path + "'");
   EXPECT_EQ(bare.exit_code, 2);
-  EXPECT_NE(bare.err.find(log + ":1: missing required column 't_s' (or 't_ms')"), std::string::npos) << bare.err;
+  EXPECT_NE(bare.err.find(log + ": no error channel: need a pose (x_mm, y_mm), e_true_mm or e_est_mm"), std::string::npos) << bare.err;
   auto typo = run_magnav("analyze '" + log + "' --track '" + track_path + "' --rename t_ms");
   EXPECT_EQ(typo.exit_code, 2);
   EXPECT_NE(typo.err.find("--rename t_ms: expected NEW=OLD"), std::string::npos) << typo.err;
   // Every gate is an option, its default in the help.
   const std::string help = run_magnav("analyze --help").out;
   for (const char* o : {"--lost-threshold-mm", "--lost-time-s", "--completion-tolerance-mm", "--distance-gate-mm",
-                        "--heading-gate-deg", "--start-distance-mm", "--t-start", "--t-end", "--rename"}) {
+                        "--heading-gate-deg", "--start-distance-mm", "--t-start", "--t-end", "--rename", "--lost-distance-mm",
+                        "--max-speed-mm-s", "--segment-corner-turn-deg", "--segment-corner-length-mm", "--segment-corner-before-mm",
+                        "--segment-corner-after-mm", "--segment-straight-radius-mm", "--segment-curve-turn-deg", "--segment-window-mm"}) {
     EXPECT_NE(help.find(o), std::string::npos) << o;
   }
   EXPECT_NE(help.find("--start-distance-mm FLOAT:NONNEGATIVE=100"), std::string::npos) << help;

@@ -39,7 +39,7 @@ TEST(LineLossDetector, ALossEndsTheRunOnlyOnceItHasLastedWithoutABreak) {
   EXPECT_FALSE(feed(1.69, true));
   EXPECT_TRUE(feed(1.7, true));
   EXPECT_EQ(d.onset_sample(), onset);
-  EXPECT_DOUBLE_EQ(d.onset_s(), 1.2);
+  EXPECT_DOUBLE_EQ(d.onset_at(), 1.2);
 }
 
 }  // namespace

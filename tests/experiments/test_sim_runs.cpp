@@ -74,7 +74,7 @@ TEST(SimRuns, MagneticCompletesThePaperTrackBalanced) {
   // the corners, and the start ramps up).
   const double cruise = sc.robot.firmware.balance.cruise_speed_mm_s;
   const double expected_s = (sc.track.length_mm - sc.start_s_mm) / cruise;
-  EXPECT_NEAR(o.metrics.duration_s, expected_s, 0.1 * expected_s);
+  EXPECT_NEAR(o.metrics.duration_s.value(), expected_s, 0.1 * expected_s);
   // It balances well inside the firmware's tilt clamp, and tracks inside the array's reach.
   EXPECT_LT(*o.metrics.pitch_std_deg, sc.robot.firmware.balance.max_tilt_deg / 4);
   EXPECT_LT(*o.metrics.primary.overall.max_abs_mm, sc.robot.geometry.hall_positions_mm[0]);
@@ -109,7 +109,7 @@ TEST(ModelRegression, MediansOverNineSeedsMatchTheRecord) {
       {"paper-magnetic.json", "light_zone_max_mm", [&](const RunMetrics& m) { return est(m).primary.light_zone.stats.max_abs_mm; }},
       {"paper-magnetic.json", "curve_steady_mm", [&](const RunMetrics& m) { return est(m).primary.curve.steady_state_mm; }},
       {"paper-magnetic.json", "rmse_mm", [&](const RunMetrics& m) { return est(m).primary.overall.rmse_mm; }},
-      {"paper-magnetic.json", "iae_mm_s", [&](const RunMetrics& m) { return std::optional<double>(est(m).primary.overall.iae_mm_s); }},
+      {"paper-magnetic.json", "iae_mm_s", [&](const RunMetrics& m) { return std::optional<double>(est(m).primary.overall.abs_integral); }},
       {"paper-magnetic.json", "true_rmse_mm", [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }},
       {"paper-magnetic.json", "pitch_std_deg", [](const RunMetrics& m) { return m.pitch_std_deg; }},
       {"paper-ir.json", "straight_max_mm", [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }},
