@@ -228,16 +228,19 @@ Pose2 track_pose_at(const Track& track, double s_mm) {
 namespace {
 
 // On an open track, a closest point at an end with the point ahead of that end (along
-// the end's tangent) lies beyond the line, not beside it.
+// the end's tangent) lies beyond the line, not beside it. A point on the end's normal (to
+// a rounding: 1 nm) is beside it: the line's ends belong to the line, and a log moved
+// rigidly with its track does not change which of its samples are.
 void mark_beyond_end(const Track& track, Vec2 p, TrackProjection& r) {
   if (track.closed || track.pieces.empty()) return;
+  constexpr double kOnTheNormalMm = 1e-6;
   if (r.s_mm <= 0.0) {
     const double along = dot(p - track.start.position, track.pieces.front().start_dir);
-    if (along < 0.0) r.beyond_end_mm = along;
+    if (along < -kOnTheNormalMm) r.beyond_end_mm = along;
   } else if (r.s_mm >= track.length_mm) {
     const TrackPiece& last = track.pieces.back();
     const double along = dot(p - piece_pose_at(last, last.s_end_mm - last.s_start_mm).position, last.end_dir);
-    if (along > 0.0) r.beyond_end_mm = along;
+    if (along > kOnTheNormalMm) r.beyond_end_mm = along;
   }
 }
 

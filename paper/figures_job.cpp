@@ -105,7 +105,7 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
   render::write_figure(fig, "trajectories", 1050, 1000, font, [&](render::Canvas& c) {
     draw_trajectories(c, mag_sc.track, {&ir, &mag}, {"IR", "magnetic"});
   }, log);
-  render::write_figure(fig, "table1", 2150, 860, font, [&](render::Canvas& c) { draw_table(c, table); }, log);
+  render::write_figure(fig, "table1", 2150, table_height_px(2150, table), font, [&](render::Canvas& c) { draw_table(c, table); }, log);
   // Beyond the paper: a robot routed through the junction track by its tags, the route it
   // took drawn over every strip of the floor, its forks, merges and branches named.
   if (const std::string file = job.scenarios + "/junction-route.json"; std::filesystem::exists(file)) {

@@ -101,6 +101,8 @@ void draw_trajectories(render::Canvas& c, const Track& track, const std::vector<
 
 // Table I as a figure.
 void draw_table(render::Canvas& c, const ResultsTable& table);
+// The height draw_table needs at a width, every row and the rules round them included.
+int table_height_px(int width, const ResultsTable& table);
 
 // The validation: each cell's band against the paper's value; which parameter moves which cell.
 void draw_validation_bands(render::Canvas& c, const experiments::ValidationResult& r);

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 
 #include "paper/paper_figures.hpp"
 #include "render/plot.hpp"
@@ -7,9 +8,30 @@ namespace magnav::paper {
 
 using namespace render;
 
+namespace {
+
+// The table's layout at a width: its margin and row height, from the font size.
+struct TableLayout {
+  double font_px, margin, row;
+  explicit TableLayout(int width) {
+    const PlotStyle st = PlotStyle::for_width(width);
+    font_px = st.font_px, margin = st.font_px * 0.6, row = st.font_px * 1.55;
+  }
+};
+
+}  // namespace
+
+int table_height_px(int width, const ResultsTable& t) {
+  const TableLayout l(width);
+  // Title, its gap, the header row, the rows, and a margin under the last rule.
+  const double bottom = l.margin + l.font_px * 1.3 + l.row * 0.6 + l.row * (1.0 + static_cast<double>(t.metric_names.size())) + l.margin;
+  return static_cast<int>(std::ceil(bottom));
+}
+
 void draw_table(Canvas& c, const ResultsTable& t) {
   const PlotStyle st = PlotStyle::for_width(c.width());
-  const double W = c.width(), m = st.font_px * 0.6, row = st.font_px * 1.55;
+  const TableLayout l(c.width());
+  const double W = c.width(), m = l.margin, row = l.row;
   double first = c.text_width("Performance Metric", st.font_px, true);
   for (const auto& name : t.metric_names) first = std::max(first, c.text_width(name, st.font_px));
   first += 2 * m;

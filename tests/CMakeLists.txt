@@ -22,7 +22,8 @@ magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
 magnav_test_program(sim LIBS magnav_sim magnav_firmware_stream SOURCES
   sim/test_adaptive_steering.cpp sim/test_junctions.cpp sim/test_plant_residuals.cpp sim/test_rng.cpp sim/test_scenario.cpp sim/test_sim_physics.cpp
   sim/test_simulator.cpp)
-magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_real_logs.cpp)
+magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_analysis_invariants.cpp
+  analysis/test_real_logs.cpp analysis/test_user_courses.cpp)
 magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp)
 
 # Its own program: it replaces the global operator new to count allocations.
@@ -52,7 +53,7 @@ if(MAGNAV_WITH_RENDER)
   magnav_test_program(render LIBS magnav_render SOURCES render/test_render.cpp render/test_robot_model.cpp)
   magnav_test_program(views LIBS magnav_views SOURCES views/test_views.cpp)
   magnav_test_program(paper LIBS magnav_paper SOURCES paper/test_paper_figures.cpp)
-  magnav_test_program(cli LIBS magnav_core SOURCES cli/test_cli.cpp cli/test_cli_analyze.cpp)
+  magnav_test_program(cli LIBS magnav_core SOURCES cli/test_cli.cpp cli/test_cli_analyze.cpp cli/test_cli_courses.cpp)
   target_compile_definitions(magnav_cli_tests PRIVATE MAGNAV_BINARY="$<TARGET_FILE:magnav>")
   add_dependencies(magnav_cli_tests magnav magnav-render)
 
