@@ -239,9 +239,10 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
       }
       pr = project_first(q);
     } else {
-      // Without a clock the pose's own step sizes the window, and no speed gates it.
+      // Without a clock the pose's own step sizes the window, and no speed gates it (with
+      // one, a pose that moved farther than the speed allows is found by the widening).
       const double dt = timed ? std::max(0.0, t_in[i] - w.t_prev) : 0.0;
-      const double moved_mm = std::max(opt.max_speed_mm_s * dt, norm(q - w.q_prev));
+      const double moved_mm = timed ? opt.max_speed_mm_s * dt : norm(q - w.q_prev);
       pr = project_following(track, q, w.s_prev, opt.window_margin_mm + moved_mm);
       if (timed) reach_mm = opt.window_margin_mm + opt.max_speed_mm_s * dt;
     }

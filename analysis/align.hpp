@@ -34,9 +34,10 @@ struct AlignOptions {
   double gate_distance_mm = 200.0;   // farther from the line than this: off the line
   double gate_heading_deg = 100.0;   // heading off the tangent by more: against the line
   // Each sample is searched for within this far along the line either way of the last one
-  // on it, plus as far as the clock allows (max_speed * dt) or the pose itself moved,
-  // whichever is more; the window is doubled until the closest point lies inside it
-  // (project_following), so these size the first try only, never the answer.
+  // on it, plus as far as the clock allows (max_speed * dt; without a clock, as far as the
+  // pose itself moved); the window is doubled until the closest point lies inside it
+  // (project_following), so the window sizes the first try only, never the answer. With a
+  // clock, a closest point farther along than margin + max_speed * dt is too_fast.
   double window_margin_mm = 50.0;
   double max_speed_mm_s = 2000.0;
   double sensor_lead_mm = 0.0;       // added to s_odom_mm when there is no pose

@@ -280,11 +280,13 @@ TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm
   return r;
 }
 
-TrackProjection project_following(const Track& track, Vec2 p, double s_mm, double reach_mm) {
-  const double L = track.length_mm;
+TrackProjection project_widening(const Track& track, Vec2 p, double s_mm, double reach_mm) {
   if (!std::isfinite(s_mm) || !(reach_mm > 0.0)) return project_to_track(track, p);
-  for (int widenings = 0;; ++widenings, reach_mm *= 2.0) {
-    TrackProjection r;
+  const double L = track.length_mm;
+  TrackProjection r;
+  r.at_window_edge = true;
+  for (int widenings = 1; r.at_window_edge; ++widenings) {
+    reach_mm *= 2.0;
     if (track.closed && 2.0 * reach_mm >= L) {
       // A whole lap: its two ends are one point of the loop, so nothing lies beyond them.
       r = project_to_track_near(track, p, s_mm - L / 2.0, s_mm + L / 2.0);
@@ -294,11 +296,9 @@ TrackProjection project_following(const Track& track, Vec2 p, double s_mm, doubl
     } else {
       r = project_to_track_near(track, p, s_mm - reach_mm, s_mm + reach_mm);
     }
-    if (!r.at_window_edge) {
-      r.widenings = widenings;
-      return r;
-    }
+    r.widenings = widenings;
   }
+  return r;
 }
 
 double track_s_in_lap(const Track& track, double s_mm) {
