@@ -283,21 +283,27 @@ TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm
 TrackProjection project_widening(const Track& track, Vec2 p, double s_mm, double reach_mm) {
   if (!std::isfinite(s_mm) || !(reach_mm > 0.0)) return project_to_track(track, p);
   const double L = track.length_mm;
+  const auto whole_lap = [&] { return track.closed && 2.0 * reach_mm >= L; };
+  // The first window was tried and cut, unless on a loop it would have been a lap or more.
+  int widenings = whole_lap() ? 0 : 1;
+  if (widenings == 1) reach_mm *= 2.0;
   TrackProjection r;
-  r.at_window_edge = true;
-  for (int widenings = 1; r.at_window_edge; ++widenings) {
-    reach_mm *= 2.0;
-    if (track.closed && 2.0 * reach_mm >= L) {
-      // A whole lap: its two ends are one point of the loop, so nothing lies beyond them.
+  for (;; ++widenings, reach_mm *= 2.0) {
+    if (whole_lap()) {
+      // One lap centred on s: its two ends are one point of the loop, so nothing lies
+      // beyond them (and a wider window would hold each point once a lap).
       r = project_to_track_near(track, p, s_mm - L / 2.0, s_mm + L / 2.0);
       r.at_window_edge = false;
-    } else if (!track.closed && s_mm - reach_mm <= 0.0 && s_mm + reach_mm >= L) {
-      r = project_to_track(track, p);
-    } else {
-      r = project_to_track_near(track, p, s_mm - reach_mm, s_mm + reach_mm);
+      break;
     }
-    r.widenings = widenings;
+    if (!track.closed && s_mm - reach_mm <= 0.0 && s_mm + reach_mm >= L) {
+      r = project_to_track(track, p);
+      break;
+    }
+    r = project_to_track_near(track, p, s_mm - reach_mm, s_mm + reach_mm);
+    if (!r.at_window_edge) break;
   }
+  r.widenings = widenings;
   return r;
 }
 

@@ -187,12 +187,13 @@ TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm
 // it, so a point that moved farther along the line than the caller guessed (a robot backing
 // up fast, a gap in a log) is found where it is, never at the window's edge. On an open
 // track the widest window is the whole track; on a loop, one lap centred on s_mm.
-// project_widening is its second part: the window of reach_mm has cut the closest point
-// (or s_mm or reach_mm is unusable: the whole track). Inline: the first window nearly
-// always holds the closest point, and every sample of a pose log comes this way.
+// project_widening is its second part: the window of reach_mm has cut the closest point,
+// or on a loop would be a lap or more wide (or s_mm or reach_mm is unusable: the whole
+// track). Inline: the first window nearly always holds the closest point, and every
+// sample of a pose log comes this way.
 TrackProjection project_widening(const Track& track, Vec2 p, double s_mm, double reach_mm);
 inline TrackProjection project_following(const Track& track, Vec2 p, double s_mm, double reach_mm) {
-  if (std::isfinite(s_mm) && reach_mm > 0.0) {
+  if (std::isfinite(s_mm) && reach_mm > 0.0 && !(track.closed && 2.0 * reach_mm >= track.length_mm)) {
     const TrackProjection r = project_to_track_near(track, p, s_mm - reach_mm, s_mm + reach_mm);
     if (!r.at_window_edge) return r;
   }

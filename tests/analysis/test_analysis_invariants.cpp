@@ -173,6 +173,32 @@ TEST(AnalysisInvariants, EverySampleIsScoredAtItsTrueOffsetHoweverTheRobotMoves)
   }
 }
 
+// A robot that stops and turns on the spot swings its sensor, 80 mm ahead of the axle,
+// round a circle: behind the axle, beside it, ahead again. The sensor's place along the
+// line follows it round (back 160 mm and forward again), its offset is where it is.
+TEST(AnalysisInvariants, ASensorSwungRoundByARobotTurningOnTheSpotIsFollowed) {
+  const Track track = track_from_json(nlohmann::json::parse(
+      R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
+  TelemetryTable log;
+  for (const char* c : {"t_s", "sx_mm", "sy_mm"}) log.add_column(c);
+  std::vector<double> x_true, y_true;
+  const auto add = [&](double t, double x, double y) {
+    log.columns[0].push_back(t), log.columns[1].push_back(x), log.columns[2].push_back(y);
+    x_true.push_back(x), y_true.push_back(y);
+  };
+  double t = 0;
+  for (; t < 2; t += 0.01) add(t, 80 + 300 * t, 2);                      // drives to x = 680
+  for (double a = 0; a < 2 * kPi; a += 0.05, t += 0.01) add(t, 600 + 80 * std::cos(a), 80 * std::sin(a));  // spins once in 1.3 s
+  for (double x = 680; x < 2000; x += 3, t += 0.01) add(t, x, -1);       // and drives on
+  const AlignedRun run = align_telemetry(log, track, {}, "spin.csv");
+  for (std::size_t i = 0; i < x_true.size(); ++i) {
+    ASSERT_EQ(run.place[i], Placement::on_track) << i;
+    EXPECT_NEAR(run.s_mm[i], x_true[i], 1e-9) << i;
+    EXPECT_NEAR(run.e_mm[i], y_true[i], 1e-9) << i;
+  }
+  EXPECT_EQ(run.projection.off_perpendicular, 0u);
+}
+
 // Rotating and translating log and track together changes no figure at all (the track a
 // CSV of points here, so that its segments are found from the points again).
 TEST(AnalysisInvariants, MovingLogAndTrackTogetherChangesNoMetric) {
