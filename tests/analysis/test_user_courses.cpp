@@ -209,6 +209,24 @@ TEST(UserCourses, AtAConstantSpeedDistanceWeightingIsTimeWeighting) {
   EXPECT_NE(regions_to_markdown(a).find("weighted by distance travelled along the line"), std::string::npos);
 }
 
+// A log without a pose or a clock: the distance travelled (s_mm, a plain name for
+// s_odom_mm) and the robot's own error estimate at each, weighted by that distance.
+TEST(UserCourses, ALogOfDistanceAndTheRobotsOwnErrorIsWeightedByDistance) {
+  test::TempDir dir;
+  std::string csv = "s_mm,e_est_mm\n";
+  for (int k = 0; k <= 200; ++k) csv += format("%d,%g\n", 10 * k, k < 100 ? 1.0 : 3.0);  // 1 mm, then 3 mm from 1000 on
+  const Track track = track_from_json(nlohmann::json::parse(
+      R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
+  const RunMetrics m = analyze_telemetry_file(dir.write("odo.csv", csv), track, {}).metrics;
+  EXPECT_EQ(m.weighting, Weighting::distance);
+  EXPECT_EQ(m.s_source, "s_odom_mm");
+  EXPECT_EQ(m.primary.channel, "estimated");
+  // 990 mm at 1 mm, the 10 mm from 990 to 1000 rising to 3, then 1000 mm at 3.
+  const double sq = 990 * 1.0 + 10 * (1 + 9) / 2.0 + 1000 * 9.0;
+  EXPECT_NEAR(*m.primary.overall.rmse_mm, std::sqrt(sq / 2000), 1e-9);
+  EXPECT_NEAR(m.primary.overall.span, 2000, 1e-9);
+}
+
 // Without a clock the line counts as lost over a distance travelled (--lost-distance-mm),
 // not a time: a robot off the line for 100 mm of travel has lost it, one off for 45 mm not.
 TEST(UserCourses, WithoutAClockTheLineIsLostOverADistance) {

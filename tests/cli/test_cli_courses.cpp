@@ -43,6 +43,14 @@ TEST(CliCourses, TrackInfoShowsTheSegmentsFoundFromTheCurvatureAndTheOptionsMove
 
 TEST(CliCourses, APoseLogWithoutAClockIsAnalysedByDistance) {
   test::TempDir dir;
+  // The README's example: the fixture run on the fixture course.
+  const auto fixture = run_magnav("analyze " + quoted(test::source_path("tests/fixtures/competition-run.csv")) + " --track " +
+                                  quoted(kCourse) + " --out " + quoted(dir.file("fixture")));
+  ASSERT_EQ(fixture.exit_code, 0) << fixture.err;
+  const auto f = nlohmann::json::parse(test::slurp(dir.file("fixture/metrics.json")));
+  EXPECT_EQ(f["status"], "completed");
+  EXPECT_EQ(f["weighting"], "distance");
+  EXPECT_EQ(f["segments"].size(), 12u);
   // Every 15 mm along the course's first straight and into its first corner, 2 mm left.
   std::string csv = "x_mm,y_mm\n";
   for (int x = 0; x <= 400; x += 15) csv += std::to_string(x) + ",2\n";
