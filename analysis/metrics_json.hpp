@@ -1,4 +1,4 @@
-// metrics.json, both ways. The fields are listed in README.md ("metrics.json").
+// metrics.json, both ways. The fields are listed in docs/analysis.md ("metrics.json").
 #pragma once
 
 #include <string>
