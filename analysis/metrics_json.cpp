@@ -18,6 +18,13 @@ bool kind_is_optional(RegionKind k) {
   return k == RegionKind::junction || k == RegionKind::branch || k == RegionKind::corner;
 }
 
+// segment_rule's fields by name, both ways.
+constexpr std::pair<const char*, double SegmentRule::*> kSegmentRuleFields[] = {
+    {"corner_turn_deg", &SegmentRule::corner_turn_deg},       {"corner_length_mm", &SegmentRule::corner_length_mm},
+    {"corner_before_mm", &SegmentRule::corner_before_mm},     {"corner_after_mm", &SegmentRule::corner_after_mm},
+    {"straight_radius_mm", &SegmentRule::straight_radius_mm}, {"curve_turn_deg", &SegmentRule::curve_turn_deg},
+    {"window_mm", &SegmentRule::window_mm}};
+
 nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 // An unbounded time window is written as null.
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -233,11 +240,8 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
   j["s_source"] = m.s_source;
   j["regions_from"] = region_source_name(m.regions_from);
   if (m.segment_rule) {
-    const SegmentRule& g = *m.segment_rule;
-    j["segment_rule"] = {{"corner_turn_deg", g.corner_turn_deg},       {"corner_length_mm", g.corner_length_mm},
-                         {"corner_before_mm", g.corner_before_mm},     {"corner_after_mm", g.corner_after_mm},
-                         {"straight_radius_mm", g.straight_radius_mm}, {"curve_turn_deg", g.curve_turn_deg},
-                         {"window_mm", g.window_mm}};
+    nlohmann::json& rule = j["segment_rule"] = nlohmann::json::object();
+    for (const auto& [name, field] : kSegmentRuleFields) rule[name] = (*m.segment_rule).*field;
   }
   j["samples"] = {{"total", m.samples_total}, {"used", m.samples_used}, {"scored", m.samples_scored}};
   j["outside"] = {{"before_start", m.outside.before_start},
@@ -316,15 +320,8 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   };
   m.regions_from = source_of();
   if (j.contains("segment_rule")) {
-    const nlohmann::json& g = j["segment_rule"];
     SegmentRule rule;
-    rule.corner_turn_deg = r.number(g, "corner_turn_deg", "/segment_rule");
-    rule.corner_length_mm = r.number(g, "corner_length_mm", "/segment_rule");
-    rule.corner_before_mm = r.number(g, "corner_before_mm", "/segment_rule");
-    rule.corner_after_mm = r.number(g, "corner_after_mm", "/segment_rule");
-    rule.straight_radius_mm = r.number(g, "straight_radius_mm", "/segment_rule");
-    rule.curve_turn_deg = r.number(g, "curve_turn_deg", "/segment_rule");
-    rule.window_mm = r.number(g, "window_mm", "/segment_rule");
+    for (const auto& [name, field] : kSegmentRuleFields) rule.*field = r.number(j["segment_rule"], name, "/segment_rule");
     m.segment_rule = rule;
   }
   const nlohmann::json& samples = r.at(j, "samples", "");

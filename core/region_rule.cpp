@@ -8,38 +8,16 @@ namespace magnav {
 
 namespace {
 
-struct Span {
-  double lo, hi;
-};
-
-// [lo, hi] without the parts the windows cover.
-std::vector<Span> subtract(Span s, const std::vector<Span>& windows) {
-  std::vector<Span> out = {s};
-  for (const Span& w : windows) {
-    std::vector<Span> next;
-    for (const Span& a : out) {
-      if (w.hi <= a.lo || w.lo >= a.hi) {
-        next.push_back(a);
-        continue;
-      }
-      if (w.lo > a.lo) next.push_back({a.lo, w.lo});
-      if (w.hi < a.hi) next.push_back({w.hi, a.hi});
-    }
-    out = next;
-  }
-  return out;
-}
-
 std::string numbered(const char* base, int k, int count) { return count > 1 ? std::string(base) + " " + std::to_string(k) : base; }
 
 }  // namespace
 
-std::optional<std::pair<double, double>> lit_span_mm(const Track& t, const LightZone& z) {
-  std::optional<std::pair<double, double>> s;
+std::optional<Span> lit_span_mm(const Track& t, const LightZone& z) {
+  std::optional<Span> s;
   for (double x = 0; x <= t.length_mm; x += 1.0) {
     if (norm(track_pose_at(t, x).position - z.centre) <= z.radius_mm) {
-      if (!s) s = std::pair{x, x};
-      s->second = x;
+      if (!s) s = Span{x, x};
+      s->hi = x;
     }
   }
   return s;
@@ -67,14 +45,14 @@ std::vector<TrackRegion> regions_by_rule(const Track& t, const RegionRule& rule)
   }
   for (std::size_t k = 0; k < t.light_zones.size(); ++k) {
     if (const auto s = lit_span_mm(t, t.light_zones[k])) {
-      add(numbered("light zone", static_cast<int>(k) + 1, static_cast<int>(t.light_zones.size())), RegionKind::light_zone, s->first,
-          s->second, {});
+      add(numbered("light zone", static_cast<int>(k) + 1, static_cast<int>(t.light_zones.size())), RegionKind::light_zone, s->lo, s->hi,
+          {});
     }
   }
   char letter = 'A';
   for (const TrackPiece& p : t.pieces) {
     if (p.kind != PieceKind::straight) continue;
-    for (const Span& s : subtract({std::max(p.s_start_mm, rule.start_transient_mm), p.s_end_mm}, windows)) {
+    for (const Span& s : subtract_spans({std::max(p.s_start_mm, rule.start_transient_mm), p.s_end_mm}, windows)) {
       if (s.hi - s.lo < 1.0) continue;
       out.push_back({std::string("straight ") + letter, RegionKind::straight, s.lo, s.hi, {}});
       letter = letter == 'Z' ? 'Z' : static_cast<char>(letter + 1);

@@ -6,9 +6,9 @@
 #pragma once
 
 #include <optional>
-#include <utility>
 #include <vector>
 
+#include "core/span.hpp"
 #include "core/track.hpp"
 
 namespace magnav {
@@ -21,7 +21,7 @@ struct RegionRule {
 
 // The stretch of centreline inside a light zone's disc, first to last point (at 1 mm
 // resolution), or nullopt when the line does not pass through it.
-std::optional<std::pair<double, double>> lit_span_mm(const Track& track, const LightZone& zone);
+std::optional<Span> lit_span_mm(const Track& track, const LightZone& zone);
 
 // Regions named "straight A", "turn 1", "light zone", "curve" (numbered when there are
 // several of a kind), in order of s.

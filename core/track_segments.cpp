@@ -56,10 +56,6 @@ class HeadingProfile {
   std::vector<double> before_;  // before_[k]: the turns of the first k
 };
 
-struct Span {
-  double lo, hi;
-};
-
 // A corner: the span of its turns (a point for one vertex) and how far it turns.
 struct Corner {
   Span core;
@@ -257,24 +253,6 @@ std::vector<Curve> find_curves(const Track& t, const std::vector<Turn>& bends, c
   return out;
 }
 
-// [s.lo, s.hi] without the parts the spans cover.
-std::vector<Span> subtract(Span s, const std::vector<Span>& cut) {
-  std::vector<Span> out = {s};
-  for (const Span& w : cut) {
-    std::vector<Span> next;
-    for (const Span& a : out) {
-      if (w.hi <= a.lo || w.lo >= a.hi) {
-        next.push_back(a);
-        continue;
-      }
-      if (w.lo > a.lo) next.push_back({a.lo, w.lo});
-      if (w.hi < a.hi) next.push_back({w.hi, a.hi});
-    }
-    out = next;
-  }
-  return out;
-}
-
 }  // namespace
 
 std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRule& rule) {
@@ -308,7 +286,7 @@ std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRu
   // Each curve less the corners' windows; each part its own turn and mean radius.
   const std::vector<Span> corner_windows = taken;
   for (const Curve& c : curves) {
-    for (const Span& part : subtract({std::max(0.0, c.span.lo), std::min(L, c.span.hi)}, corner_windows)) {
+    for (const Span& part : subtract_spans({std::max(0.0, c.span.lo), std::min(L, c.span.hi)}, corner_windows)) {
       if (part.hi - part.lo < 1.0) continue;
       const double share = (part.hi - part.lo) / (c.span.hi - c.span.lo);
       const double turn = c.turn_rad * share;
@@ -316,7 +294,7 @@ std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRu
       taken.push_back(part);
     }
   }
-  for (const Span& part : subtract({0.0, L}, taken)) {
+  for (const Span& part : subtract_spans({0.0, L}, taken)) {
     if (part.hi - part.lo > 0.0) out.push_back({"", RegionKind::straight, part.lo, part.hi, {}});
   }
   const auto by_s = [](const TrackRegion& x, const TrackRegion& y) { return x.s_start_mm < y.s_start_mm; };
@@ -339,8 +317,8 @@ std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRu
   for (std::size_t k = 0; k < t.light_zones.size(); ++k) {
     if (const auto span = lit_span_mm(t, t.light_zones[k])) {
       out.push_back({t.light_zones.size() > 1 ? "light zone " + std::to_string(k + 1) : "light zone", RegionKind::light_zone,
-                     span->first, span->second, {}});
-      lit.push_back({span->first, span->second});
+                     span->lo, span->hi, {}});
+      lit.push_back(*span);
     }
   }
   std::vector<TrackRegion> cut;
@@ -349,7 +327,7 @@ std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRu
       cut.push_back(r);
       continue;
     }
-    for (const Span& part : subtract({r.s_start_mm, r.s_end_mm}, lit)) {
+    for (const Span& part : subtract_spans({r.s_start_mm, r.s_end_mm}, lit)) {
       if (part.hi - part.lo >= 1.0) cut.push_back({"", RegionKind::straight, part.lo, part.hi, {}});
     }
   }
