@@ -14,7 +14,8 @@ std::string numbered(const char* base, int k, int count) { return count > 1 ? st
 
 std::optional<Span> lit_span_mm(const Track& t, const LightZone& z) {
   std::optional<Span> s;
-  for (double x = 0; x <= t.length_mm; x += 1.0) {
+  const double step = std::max(1.0, t.length_mm / 2e6);  // 1 mm, coarser on a track kilometres long
+  for (double x = 0; x <= t.length_mm; x += step) {
     if (norm(track_pose_at(t, x).position - z.centre) <= z.radius_mm) {
       if (!s) s = Span{x, x};
       s->hi = x;

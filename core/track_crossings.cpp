@@ -10,18 +10,22 @@ namespace magnav {
 std::vector<TrackCrossing> find_track_crossings(const Track& t) {
   std::vector<TrackCrossing> out;
   if (!(t.length_mm > 0.0)) return out;
-  const std::size_t n = static_cast<std::size_t>(std::ceil(t.length_mm / 5.0));
+  // Steps of 5 mm (at most half a million of them: a track kilometres long, coarser).
+  const std::size_t n = static_cast<std::size_t>(std::ceil(std::min(t.length_mm / 5.0, 5e5)));
+  const double step = t.length_mm / static_cast<double>(n);
   std::vector<Vec2> p(n + 1);
   std::vector<double> s(n + 1);
   for (std::size_t k = 0; k <= n; ++k) {
     s[k] = t.length_mm * static_cast<double>(k) / static_cast<double>(n);
     p[k] = track_pose_at(t, s[k]).position;
+    // (Beyond a million kilometres from the origin no grid of millimetre cells is counted.)
+    if (!(std::abs(p[k].x_mm) < 1e15 && std::abs(p[k].y_mm) < 1e15)) return out;
   }
-  // Segments into a grid of 20 mm cells (each at most 5 mm long: it touches at most four),
-  // so that only segments sharing a cell are compared.
-  constexpr double kCell = 20.0;
+  // Segments into a grid of cells four steps wide (a segment touches at most four), so
+  // that only segments sharing a cell are compared.
+  const double cell = 4.0 * step;
   std::map<std::pair<long, long>, std::vector<std::size_t>> cells;
-  const auto cell_of = [](double v) { return static_cast<long>(std::floor(v / kCell)); };
+  const auto cell_of = [cell](double v) { return static_cast<long>(std::floor(v / cell)); };
   for (std::size_t k = 0; k < n; ++k) {
     const long x0 = cell_of(std::min(p[k].x_mm, p[k + 1].x_mm)), x1 = cell_of(std::max(p[k].x_mm, p[k + 1].x_mm));
     const long y0 = cell_of(std::min(p[k].y_mm, p[k + 1].y_mm)), y1 = cell_of(std::max(p[k].y_mm, p[k + 1].y_mm));

@@ -70,7 +70,8 @@ int sign_of(double x) { return x > 0.0 ? 1 : (x < 0.0 ? -1 : 0); }
 // points beside a sharp vertex stay the curve's.
 std::vector<Corner> find_corners(const Track& t, const std::vector<Turn>& turns, const SegmentRule& rule) {
   const double Lc = rule.corner_length_mm, need = deg_to_rad(rule.corner_turn_deg) - 1e-9;
-  const double h = std::min(1.0, Lc / 40.0);
+  // (At most two million steps: a track kilometres long is scanned more coarsely.)
+  const double h = std::max(std::min(1.0, Lc / 40.0), (t.length_mm + Lc) / 2e6);
   const HeadingProfile heading(turns);
   std::vector<Corner> out;
   const auto close_group = [&](double a, double b, int sign) {
@@ -127,11 +128,16 @@ std::vector<Corner> find_corners(const Track& t, const std::vector<Turn>& turns,
 
 // The turns outside the corners: a corner's vertices left out, an arc less its parts in a
 // corner (one tight enough to be a corner).
-std::vector<Turn> bends_of(const std::vector<Turn>& turns, const std::vector<Corner>& corners) {
+std::vector<Turn> bends_of(const std::vector<Turn>& turns, std::vector<Corner> corners) {
+  std::sort(corners.begin(), corners.end(), [](const Corner& x, const Corner& y) { return x.core.lo < y.core.lo; });
   std::vector<Turn> out;
   for (const Turn& u : turns) {
     std::vector<Span> left = {{u.lo, u.hi}};
-    for (const Corner& c : corners) {
+    // Only the corners that can reach the turn (their cores do not overlap: in order of
+    // start, they are in order of end too).
+    const auto from = std::partition_point(corners.begin(), corners.end(), [&](const Corner& c) { return c.core.hi < u.lo; });
+    for (auto it = from; it != corners.end() && it->core.lo <= u.hi; ++it) {
+      const Corner& c = *it;
       std::vector<Span> next;
       for (const Span& a : left) {
         const bool apart = u.vertex ? (a.lo < c.core.lo || a.lo > c.core.hi) : (c.core.hi <= a.lo || c.core.lo >= a.hi);
@@ -169,7 +175,7 @@ struct Curve {
 std::vector<Curve> find_curves(const Track& t, const std::vector<Turn>& bends, const SegmentRule& rule) {
   const HeadingProfile heading(bends);
   const double L = t.length_mm, w = rule.window_mm, bend = 1.0 / rule.straight_radius_mm;
-  const double h = std::min(1.0, L / 1000.0);
+  const double h = std::max(std::min(1.0, L / 1000.0), L / 2e6);  // at most two million points
   const std::size_t n = static_cast<std::size_t>(std::ceil(L / h)) + 1;
   const auto at = [&](std::size_t k) { return std::min(L, static_cast<double>(k) * h); };
   std::vector<double> curvature(n);
@@ -206,9 +212,10 @@ std::vector<Curve> find_curves(const Track& t, const std::vector<Turn>& bends, c
   const auto where_turned = [&](double lo, double hi, double total, double part) {
     const double target = part * total;
     double sum = 0.0;
-    for (std::size_t k = 0; k < bends.size(); ++k) {
+    const auto first = std::partition_point(bends.begin(), bends.end(), [&](const Turn& u) { return u.hi <= lo; });
+    for (auto k = static_cast<std::size_t>(first - bends.begin()); k < bends.size() && bends[k].lo <= hi; ++k) {
       const Turn& u = bends[k];
-      if (u.hi <= lo || u.lo > hi) continue;
+      if (u.hi <= lo) continue;
       const double part_lo = std::max(lo, u.lo), part_hi = std::min(hi, u.hi);
       const double turn = u.vertex ? u.turn_rad : u.turn_rad * (part_hi - part_lo) / (u.hi - u.lo);
       if (std::abs(sum + turn) >= std::abs(target) && sign_of(turn) == sign_of(total)) {

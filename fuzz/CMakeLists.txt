@@ -7,9 +7,11 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(nlohmann_json 3.10 REQUIRED)
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_library(fuzz_sut STATIC
-  ${root}/core/atomic_file.cpp ${root}/core/json_path.cpp ${root}/core/json_reader.cpp ${root}/core/telemetry.cpp
-  ${root}/core/track.cpp ${root}/core/track_json.cpp ${root}/analysis/limits.cpp ${root}/analysis/check_report.cpp ${root}/core/format.cpp
-  ${root}/firmware/params.cpp ${root}/firmware/params_json.cpp)
+  ${root}/core/atomic_file.cpp ${root}/core/file_bytes.cpp ${root}/core/json_path.cpp ${root}/core/json_reader.cpp
+  ${root}/core/telemetry.cpp ${root}/core/telemetry_read.cpp ${root}/core/telemetry_write.cpp
+  ${root}/core/track.cpp ${root}/core/track_json.cpp ${root}/core/region_rule.cpp ${root}/core/track_segments.cpp ${root}/core/track_crossings.cpp
+  ${root}/analysis/limits.cpp ${root}/analysis/check_report.cpp ${root}/core/format.cpp
+  ${root}/firmware/params.cpp ${root}/firmware/params_json.cpp ${root}/firmware/text.cpp)
 target_include_directories(fuzz_sut PUBLIC ${root})
 target_link_libraries(fuzz_sut PUBLIC nlohmann_json::nlohmann_json)
 target_compile_options(fuzz_sut PUBLIC -fsanitize=fuzzer-no-link,address,undefined -g -O1)
