@@ -106,7 +106,13 @@ std::vector<LimitResult> evaluate_limits(const nlohmann::json& metrics, const st
     }
     if (l.min || l.max) {
       if (v.is_null()) {
-        why.push_back(l.path + " = null (the run never reached it)");
+        // A figure in seconds (units are in the names: the IAE's mm_s, a duration's or a
+        // span's _s) is null for a log without a clock, weighted by distance; any other
+        // null is a window the run never reached.
+        const bool in_seconds = l.path.size() >= 2 && l.path.compare(l.path.size() - 2, 2, "_s") == 0;
+        const bool no_clock = in_seconds && metrics.is_object() && metrics.value("weighting", "") == "distance";
+        why.push_back(l.path + (no_clock ? " = null (a figure of time, and the log has no clock: it is weighted by distance)"
+                                         : " = null (the run never reached it)"));
       } else if (!v.is_number()) {
         why.push_back(l.path + " = " + v.dump() + " is not a number");
       } else {

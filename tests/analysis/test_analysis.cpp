@@ -324,6 +324,15 @@ TEST(Limits, ReportsEveryViolationAndNulls) {
   EXPECT_EQ(v[0], "status = \"track_lost\", expected \"completed\"");
   EXPECT_EQ(v[1], "overall.rmse_mm = 3.4 > max 3");
   EXPECT_EQ(v[2], "by_kind.curve.steady_state_mm = null (the run never reached it)");
+  // A log without a clock: its time figures are null for that reason, its windows not.
+  const nlohmann::json untimed = {{"weighting", "distance"},
+                                  {"overall", {{"iae_mm_s", nullptr}}},
+                                  {"by_kind", {{"curve", {{"steady_state_mm", nullptr}}}}}};
+  const auto nulls = check_limits(untimed, limits_from_json(nlohmann::json::parse(R"({"limits": [
+      {"path": "overall.iae_mm_s", "max": 40}, {"path": "by_kind.curve.steady_state_mm", "max": 2}]})"), "l.json"), "l.json");
+  ASSERT_EQ(nulls.size(), 2u);
+  EXPECT_EQ(nulls[0], "overall.iae_mm_s = null (a figure of time, and the log has no clock: it is weighted by distance)");
+  EXPECT_EQ(nulls[1], "by_kind.curve.steady_state_mm = null (the run never reached it)");
   auto typo = limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "overal.rmse_mm", "max": 3}]})"), "l.json");
   EXPECT_THROW(check_limits(metrics, typo, "l.json"), InputError);
   EXPECT_THROW(limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "a"}]})"), "l.json"), InputError);
