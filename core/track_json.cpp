@@ -132,7 +132,7 @@ void check_closes(const Track& t, const std::string& source) {
 TrackRegion read_region(JsonObject o, double length_mm) {
   TrackRegion r;
   r.name = o.string("name");
-  const std::string kind = o.choice("kind", {"straight", "turn90", "light_zone", "curve", "junction", "branch"});
+  const std::string kind = o.choice("kind", {"straight", "turn90", "light_zone", "curve", "junction", "branch", "corner"});
   r.kind = *region_kind_from_name(kind);
   // A little slack so that hand-written ends such as 2742 on a 2741.9999 track load.
   const double slack = 1e-6 * std::max(1.0, length_mm);
