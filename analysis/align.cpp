@@ -241,10 +241,10 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     } else {
       // Without a clock the pose's own step sizes the window, and no speed gates it (with
       // one, a pose that moved farther than the speed allows is found by the widening).
-      const double dt = timed ? std::max(0.0, t_in[i] - w.t_prev) : 0.0;
-      const double moved_mm = timed ? opt.max_speed_mm_s * dt : norm(q - w.q_prev);
-      pr = project_following(track, q, w.s_prev, opt.window_margin_mm + moved_mm);
-      if (timed) reach_mm = opt.window_margin_mm + opt.max_speed_mm_s * dt;
+      const double moved_mm = timed ? opt.max_speed_mm_s * std::max(0.0, t_in[i] - w.t_prev) : norm(q - w.q_prev);
+      const double window_mm = opt.window_margin_mm + moved_mm;
+      pr = project_following(track, q, w.s_prev, window_mm);
+      if (timed) reach_mm = window_mm;
     }
     if (pr.beyond_end_mm < 0.0) {
       a.place = Placement::before_start;
