@@ -235,7 +235,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   // previous stretch's list had the set. `last`: per set, the ordinal (among samples with
   // a value) of its last sample so far.
   std::vector<std::size_t> last(layout.count(), SIZE_MAX);
-  double e_prev = 0.0, t_prev = 0.0;
+  double e_prev = 0.0, at_prev = 0.0;  // the last value and where it was on the weighting axis
   std::size_t ordinal = 0;
   std::vector<std::pair<std::size_t, std::size_t>> stretches;  // [begin, stop): on the track, begin with a value
   for (std::size_t i = 0; i < end;) {
@@ -258,7 +258,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       const auto sample = StatsAccumulator::sample_terms(e[k]);
       const bool first = ordinal == first_values;
       if (ordinal > 0) {
-        const auto interval = StatsAccumulator::interval_terms(e_prev, e[k], axis[k] - t_prev);
+        const auto interval = StatsAccumulator::interval_terms(e_prev, e[k], axis[k] - at_prev);
         for (const uint32_t j : sets) {
           if (!first || last[j] == ordinal - 1) acc[j].add(interval);
         }
@@ -266,7 +266,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       for (const uint32_t j : sets) acc[j].add(sample);
       ++ordinal;
       e_prev = e[k];
-      t_prev = axis[k];
+      at_prev = axis[k];
     }
     for (const uint32_t j : sets) last[j] = ordinal - 1;
   }
