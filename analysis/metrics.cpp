@@ -65,7 +65,7 @@ class StatsAccumulator {
     sum_sq_ += s.sq;
   }
   void add(const IntervalTerms& i) {
-    time_ += i.dt;
+    span_ += i.dt;
     int_abs_ += i.abs_area;
     int_sq_ += i.sq_area;
     int_e_ += i.e_area;
@@ -73,15 +73,15 @@ class StatsAccumulator {
   ErrorStats result() const {
     ErrorStats s;
     s.samples = samples_;
-    s.span = time_;
+    s.span = span_;
     s.abs_integral = int_abs_;
     if (samples_ == 0) return s;
     const double n = static_cast<double>(samples_);
     s.max_abs_mm = max_abs_;
-    if (time_ > 0.0) {
-      s.rmse_mm = std::sqrt(int_sq_ / time_);
-      s.mean_abs_mm = int_abs_ / time_;
-      s.mean_signed_mm = int_e_ / time_;
+    if (span_ > 0.0) {
+      s.rmse_mm = std::sqrt(int_sq_ / span_);
+      s.mean_abs_mm = int_abs_ / span_;
+      s.mean_signed_mm = int_e_ / span_;
     } else {  // a single instant: sample averages
       s.rmse_mm = std::sqrt(sum_sq_ / n);
       s.mean_abs_mm = sum_abs_ / n;
@@ -101,7 +101,7 @@ class StatsAccumulator {
   }
   std::size_t samples_ = 0;
   double max_abs_ = 0.0, sum_e_ = 0.0, sum_abs_ = 0.0, sum_sq_ = 0.0;
-  double time_ = 0.0, int_abs_ = 0.0, int_sq_ = 0.0, int_e_ = 0.0;
+  double span_ = 0.0, int_abs_ = 0.0, int_sq_ = 0.0, int_e_ = 0.0;
 };
 
 std::optional<double> abs_mean(const ErrorStats& s) {
