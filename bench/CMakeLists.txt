@@ -18,7 +18,12 @@ target_compile_definitions(magnav_bench_render PRIVATE MAGNAV_SOURCE_DIR="${PROJ
 magnav_warnings(magnav_bench_render)
 endif()
 
-# The MuJoCo peer of `magnav simulate` (scripts/bench.sh), where MuJoCo is found.
+# magnav's plant in the equal-accuracy comparison with MuJoCo's (bench/twip_manoeuvre.hpp).
+add_executable(magnav_bench_plant magnav_twip_plant.cpp)
+target_link_libraries(magnav_bench_plant PRIVATE magnav_sim)
+magnav_warnings(magnav_bench_plant)
+
+# MuJoCo's plant, the peer of magnav_bench_plant (scripts/bench.sh), where MuJoCo is found.
 find_library(MAGNAV_BENCH_MUJOCO_LIBRARY mujoco)
 find_path(MAGNAV_BENCH_MUJOCO_INCLUDE mujoco/mujoco.h)
 if(MAGNAV_BENCH_MUJOCO_LIBRARY AND MAGNAV_BENCH_MUJOCO_INCLUDE)

@@ -8,10 +8,12 @@
 
 #include "bench/bench_target.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <vector>
 
 #include "analysis/align.hpp"
 #include "analysis/analyze.hpp"
@@ -134,7 +136,30 @@ BENCHMARK(BM_AnalyzeFromCsvText)->Unit(benchmark::kMillisecond);
 // scripts/bench.sh's in-process pairing with its same-work peer (bench/pandas_peer.py times
 // its own read, projection and numbers the same way, its writing left out as here): one
 // analysis, the first, from fresh memory, as a user's process does it.
+// `--read-ms PATH` prints "BYTES MS": the file's size and the median milliseconds of 5 reads
+// of the whole file at PATH into memory (after one not counted: from the page cache), the
+// floor under any reader of it.
 int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--read-ms") {
+    std::vector<double> ms;
+    std::size_t bytes = 0;
+    for (int k = 0; k < 6; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      std::FILE* f = std::fopen(argv[2], "rb");
+      if (!f) {
+        std::fprintf(stderr, "magnav_bench_analysis: cannot open %s\n", argv[2]);
+        return 2;
+      }
+      static std::vector<char> buf(std::size_t{1} << 20);
+      bytes = 0;
+      for (std::size_t got; (got = std::fread(buf.data(), 1, buf.size(), f)) > 0;) bytes += got;
+      std::fclose(f);
+      if (k > 0) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(ms.begin(), ms.end());
+    std::printf("%zu %.3f\n", bytes, ms[ms.size() / 2]);
+    return 0;
+  }
   if (argc == 3 && std::string(argv[1]) == "--write-log") {
     magnav::write_file_atomically(argv[2], million_row_csv());
     return 0;

@@ -1,31 +1,29 @@
-// The peer of `magnav simulate` in scripts/bench.sh: MuJoCo (Debian's libmujoco) simulating
-// only a two-wheeled inverted pendulum, the paper robot's plant (sim/plant.hpp's defaults)
-// rolling on a floor by contact, for as long as a paper run lasts, by RK4 at MuJoCo's
-// default 2 ms step, balanced by a plain PD on pitch. No sensors, firmware, stepper model,
-// telemetry or analysis: a lower bound on what a simulation in MuJoCo costs as a process.
-// Not the same work as magnav's run: magnav steps its plant at 200 Hz (5 ms, one RK4 step a
-// balance period, about 4,300 for a paper run), this peer about 10,850 steps of 2 ms, and
-// neither step is chosen for an equal accuracy (issue 35: the comparison at equal accuracy is
-// still to be built).
-//   magnav_bench_mujoco_plant [SECONDS]   (default 21.7)
-#include <chrono>
+// MuJoCo's side of the equal-accuracy comparison (bench/twip_manoeuvre.hpp), the peer of
+// bench/magnav_twip_plant.cpp: Debian's libmujoco simulating the same plant (sim/plant.hpp's
+// defaults) as a free body on two hinged wheels rolling on a floor by contact, at the step
+// and by the integrator asked for, MuJoCo's defaults otherwise. Only the plant, as on
+// magnav's side.
+//   magnav_bench_mujoco_plant [--integrator euler|rk4|implicit] sweep | run STEP_MS RUNS
+// euler (MuJoCo's default, semi-implicit) is the fastest of the three at equal accuracy on
+// this manoeuvre: rk4 costs about 4 times as much a step and needs half as many; implicit is
+// as accurate as euler and dearer.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 
 #include <mujoco/mujoco.h>
 
+#include "bench/twip_manoeuvre.hpp"
 #include "sim/plant.hpp"
 
 namespace {
 
-std::string twip_mjcf(const magnav::sim::PlantParams& p, double dt) {
+std::string twip_mjcf(const magnav::sim::PlantParams& p) {
   char buf[4096];
   const double J = p.wheel_inertia_kg_m2, half = p.track_width_m / 2;
   std::snprintf(buf, sizeof buf,
-                "<mujoco>\n<option timestep=\"%.17g\" integrator=\"RK4\" gravity=\"0 0 %.17g\" cone=\"elliptic\"/>\n"
+                "<mujoco>\n<option timestep=\"0.002\" gravity=\"0 0 %.17g\"/>\n"
                 "<worldbody>\n<geom type=\"plane\" size=\"50 50 1\" friction=\"1.5 0 0\"/>\n"
                 "<body pos=\"0 0 %.17g\"><freejoint/>\n"
                 "<inertial pos=\"0 0 %.17g\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n"
@@ -34,19 +32,67 @@ std::string twip_mjcf(const magnav::sim::PlantParams& p, double dt) {
                 "<body pos=\"0 %.17g 0\"><joint name=\"r\" type=\"hinge\" axis=\"0 1 0\"/>"
                 "<geom type=\"sphere\" size=\"%.17g\" mass=\"%.17g\"/><inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/></body>\n"
                 "</body>\n</worldbody>\n<actuator><motor joint=\"l\"/><motor joint=\"r\"/></actuator>\n</mujoco>\n",
-                dt, -p.gravity_m_s2, p.wheel_radius_m, p.com_height_m, p.body_mass_kg, p.roll_inertia_kg_m2,
+                -p.gravity_m_s2, p.wheel_radius_m, p.com_height_m, p.body_mass_kg, p.roll_inertia_kg_m2,
                 p.pitch_inertia_kg_m2, p.yaw_inertia_kg_m2, half, p.wheel_radius_m, p.wheel_mass_kg, p.wheel_mass_kg, J / 2, J,
                 J / 2, -half, p.wheel_radius_m, p.wheel_mass_kg, p.wheel_mass_kg, J / 2, J, J / 2);
   return buf;
 }
 
+// qpos: the free joint's position (0..2) and quaternion w x y z (3..6), then the wheels'
+// hinges (7, 8: left at +y, right at -y). qvel: linear velocity (0..2, world frame), angular
+// velocity (3..5, the body's frame), the hinges' rates relative to the body (6, 7).
+class MujocoPlantEngine {
+ public:
+  MujocoPlantEngine(mjModel* m, const magnav::sim::PlantParams& p) : m_(m), d_(mj_makeData(m)), r_(p.wheel_radius_m) {}
+  ~MujocoPlantEngine() { mj_deleteData(d_); }
+  MujocoPlantEngine(const MujocoPlantEngine&) = delete;
+  MujocoPlantEngine& operator=(const MujocoPlantEngine&) = delete;
+  void reset() {
+    mj_resetData(m_, d_);
+    d_->qpos[3] = std::cos(magnav::bench::kInitialTiltRad / 2), d_->qpos[5] = std::sin(magnav::bench::kInitialTiltRad / 2);
+    mj_forward(m_, d_);
+  }
+  magnav::bench::TwipObservation observe() const {
+    const double* q = d_->qpos + 3;  // w x y z; yaw-pitch-roll angles of the body
+    const double sin_pitch = std::fmax(-1.0, std::fmin(1.0, 2.0 * (q[0] * q[2] - q[3] * q[1])));
+    magnav::bench::TwipObservation o;
+    o.x_m = d_->qpos[0], o.y_m = d_->qpos[1];
+    o.pitch_rad = std::asin(sin_pitch);
+    o.heading_rad = std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+    // With little roll, the body-frame rates are pitch' about y and heading' cos(pitch) about z.
+    o.pitch_rate_rad_s = d_->qvel[4];
+    o.yaw_rate_rad_s = d_->qvel[5] / std::cos(o.pitch_rad);
+    o.wheel_rate_rad_s = 0.5 * (d_->qvel[6] + d_->qvel[7]) + o.pitch_rate_rad_s;
+    return o;
+  }
+  void step(double dt, magnav::bench::WheelTorques tau) {
+    m_->opt.timestep = dt;
+    d_->ctrl[0] = tau.left_n_m, d_->ctrl[1] = tau.right_n_m;
+    mj_step(m_, d_);
+  }
+
+ private:
+  mjModel* m_;
+  mjData* d_;
+  double r_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 21.7, dt = 0.002;
+  int integrator = mjINT_EULER;
+  if (argc > 2 && std::string(argv[1]) == "--integrator") {
+    const std::string name = argv[2];
+    integrator = name == "euler" ? mjINT_EULER : name == "rk4" ? mjINT_RK4 : name == "implicit" ? mjINT_IMPLICIT : -1;
+    if (integrator < 0) {
+      std::fprintf(stderr, "magnav_bench_mujoco_plant: --integrator wants euler, rk4 or implicit, got '%s'\n", argv[2]);
+      return 2;
+    }
+    argv[2] = argv[0], argc -= 2, argv += 2;
+  }
   const magnav::sim::PlantParams p;
+  const std::string xml = twip_mjcf(p);
   char err[1000] = "";
-  const std::string xml = twip_mjcf(p, dt);
   // The model from memory (MuJoCo 2.2's virtual file system): no file to write or clean up.
   auto* vfs = new mjVFS;
   mj_defaultVFS(vfs);
@@ -57,32 +103,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "magnav_bench_mujoco_plant: %s\n", err);
     return 1;
   }
-  mjData* d = mj_makeData(m);
-  // Let go tilted by 3 degrees, as a paper run starts with a little tilt.
-  const double tilt = 3.0 * 3.14159265358979 / 180.0;
-  d->qpos[3] = std::cos(tilt / 2), d->qpos[5] = std::sin(tilt / 2);
-  const long steps = std::lround(seconds / dt);
-  double worst_pitch = 0.0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < steps; ++k) {
-    // Pitch from the freejoint's quaternion (w x y z at qpos 3..6, about y), and its rate:
-    // a PD holds the body up.
-    const double* q = d->qpos + 3;
-    const double pitch = std::asin(std::fmax(-1.0, std::fmin(1.0, 2.0 * (q[0] * q[2] - q[3] * q[1]))));
-    const double rate = d->qvel[4];
-    const double tau = 2.0 * pitch + 0.1 * rate;
-    d->ctrl[0] = d->ctrl[1] = tau;
-    mj_step(m, d);
-    worst_pitch = std::fmax(worst_pitch, std::fabs(pitch));
+  m->opt.integrator = integrator;
+  int rc = 0;
+  {
+    MujocoPlantEngine engine(m, p);
+    rc = magnav::bench::manoeuvre_main("magnav_bench_mujoco_plant", argc, argv, engine, p.wheel_radius_m);
   }
-  // The stepping alone, in this process (the in-process figure scripts/bench.sh pairs with
-  // a paper run's): the last field of the line.
-  const double stepping_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("mujoco plant: %ld steps of %g s, worst |pitch| %.3f rad, stepping %.3f ms\n", steps, dt, worst_pitch,
-              stepping_ms);
-  mj_deleteData(d);
   mj_deleteModel(m);
   mj_deleteVFS(vfs);
   delete vfs;
-  return 0;
+  return rc;
 }

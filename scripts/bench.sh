@@ -1,22 +1,29 @@
 #!/usr/bin/env bash
 # Builds and runs the benchmarks (not part of the test command), then prints one table of
 # what a user sees, every figure measured in this run on this machine:
-#   - in process (Google Benchmark): a paper run, log parsing, alignment and metrics (apart and together), the
-#     renderer; each prints vs_target, the measured rate over its target (>= 1: met);
+#   - in process (Google Benchmark): a paper run, log parsing, alignment and metrics (apart
+#     and together), the renderer; each prints vs_target, the measured rate over its target
+#     (>= 1: met);
+#   - simulation at equal accuracy: magnav's plant and MuJoCo's (bench/twip_manoeuvre.hpp: the
+#     same manoeuvre and controller on both) each swept over steps against its own 0.1 ms
+#     run, then timed at the largest step within the declared tolerance, MuJoCo by each of
+#     its integrators euler and rk4, also at its default 2 ms and magnav's 5 ms; in process
+#     (the median of the same number of warm runs on both sides) and as whole processes;
+#     the two engines' paths compared;
 #   - whole processes, medians of several runs (a peer's run by turns with MagNav's, the
 #     speed-up the median of the pairs' ratios): start-up of a command that does not render,
-#     `magnav simulate` of the paper run beside MuJoCo simulating only the plant
-#     (bench/mujoco_twip_plant.cpp), `magnav analyze` of a million-row log beside pandas +
+#     `magnav simulate` of the paper run, `magnav analyze` of a million-row log beside pandas +
 #     scipy doing the same work (bench/pandas_peer.py: the track's projection, the regions'
 #     max, RMSE and IAE, the deviation CSV; its agreement with magnav's numbers is printed),
-#     a 1,000-run sweep on 1 and 2 jobs, the
-#     main job's figures. Ratios are MagNav's speed over the peer's (> 1: MagNav faster);
-#   - in process, by turns with the same peers, each timing its own work (no start-up, no
-#     imports): a paper run beside MuJoCo's stepping, an analysis of the log (all but the
-#     writing) beside the peer's read, projection and numbers (its writing not counted).
+#     a 1,000-run sweep on 1 and 2 jobs, the main job's figures. Ratios are MagNav's speed
+#     over the peer's (> 1: MagNav faster);
+#   - the limits under them: a process that does nothing (/bin/true), the ceiling of any
+#     whole-process ratio; the log's bytes read from the page cache, the floor under any
+#     reader of it.
 # Extra arguments go to each Google Benchmark binary, e.g. --benchmark_filter=Parse.
 # MAGNAV_BENCH_RUNS sets the sweep's size (default 1000); MAGNAV_BENCH_REPEAT the runs per
-# whole-process median (default 5).
+# whole-process median (default 5); MAGNAV_BENCH_WARM the warm runs per in-process median
+# (default 21).
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 MAGNAV_SETUP_EXTRA_PACKAGES="python3-pandas python3-numpy python3-scipy" "$repo_root/scripts/setup.sh"
@@ -27,7 +34,7 @@ for b in "$build"/bench/magnav_bench_{sim,analysis,render}; do
   "$b" "$@"
 done
 
-runs="${MAGNAV_BENCH_RUNS:-1000}" repeat="${MAGNAV_BENCH_REPEAT:-5}"
+runs="${MAGNAV_BENCH_RUNS:-1000}" repeat="${MAGNAV_BENCH_REPEAT:-5}" warm="${MAGNAV_BENCH_WARM:-21}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 sc="$repo_root/scenarios"
@@ -77,31 +84,72 @@ paired_ms() {
 }
 
 # paired_inproc N: as paired_ms, but each command reports its own in-process time, the
-# work alone (no start-up, no imports): A prints a number of milliseconds, B a line whose
-# last two fields are "NUMBER ms". Prints A's median, B's median, the median of B / A, and
-# A's fastest and slowest.
+# work alone (no start-up, no imports): the last number on its last line, in milliseconds.
+# Prints A's median, B's median, the median of B / A, and A's fastest and slowest.
+last_number() { tail -n 1 | awk '{ for (i = NF; i > 0; i--) if ($i + 0 == $i) { print $i; exit } }'; }
 paired_inproc() {
   local n=$1 a b
   for ((i = 0; i < n; i++)); do
-    a=$("${A[@]}" 2>/dev/null | tail -n 1) || { echo "bench: failed: ${A[*]}" >&2; return 1; }
-    b=$("${B[@]}" 2>/dev/null | tail -n 1 | awk '{ print $(NF - 1) }') || { echo "bench: failed: ${B[*]}" >&2; return 1; }
+    a=$("${A[@]}" 2>/dev/null | last_number) || { echo "bench: failed: ${A[*]}" >&2; return 1; }
+    b=$("${B[@]}" 2>/dev/null | last_number) || { echo "bench: failed: ${B[*]}" >&2; return 1; }
     echo "$a $b"
-  done | pair_medians "%.2f %.1f %.3f %.2f %.2f"
+  done | pair_medians "%.3f %.3f %.3f %.3f %.3f"
 }
+
+# Simulation at equal accuracy (bench/twip_manoeuvre.hpp). Each engine's sweep prints its
+# steps, errors and equal-accuracy step; then each is timed there.
+t_true=$(median_ms 21 /bin/true)
+plant="$build/bench/magnav_bench_plant" mujoco="$build/bench/magnav_bench_mujoco_plant"
+equal_step() { awk '/^equal-accuracy step:/ { print $3 }' "$1"; }
+if [ -x "$mujoco" ]; then
+  echo "== simulation at equal accuracy: one manoeuvre, each engine against its own 0.1 ms run"
+  "$plant" sweep | tee "$work/sweep-magnav.txt"
+  for integrator in euler rk4; do
+    echo "MuJoCo, integrator $integrator:"
+    "$mujoco" --integrator "$integrator" sweep | tee "$work/sweep-$integrator.txt"
+  done
+  h_magnav=$(equal_step "$work/sweep-magnav.txt")
+  # The engines' paths at their references, sample by sample (the same physics, modelled
+  # two ways: magnav's rolling constraint, MuJoCo's soft contact).
+  "$plant" trace 0.1 >"$work/trace-magnav.txt"
+  "$mujoco" trace 0.1 >"$work/trace-mujoco.txt"
+  paste "$work/trace-magnav.txt" "$work/trace-mujoco.txt" | awk '
+    NR > 1 { len += sqrt(($2 - x) ^ 2 + ($3 - y) ^ 2) }
+    { x = $2; y = $3; d = 1000 * sqrt(($2 - $6) ^ 2 + ($3 - $7) ^ 2); p = $4 - $8; p = p < 0 ? -p : p
+      if (d > dmax) dmax = d; if (p > pmax) pmax = p }
+    END { printf "engines agree: pitch within %.3f deg; positions within %.1f mm, %.2f %% of the %.0f mm path (MuJoCo'"'"'s wheels sink into its soft floor and roll less far a turn)\n", pmax, dmax, 100 * dmax / (1000 * len), 1000 * len }'
+  sim_rows=()
+  for integrator in euler rk4; do
+    h=$(equal_step "$work/sweep-$integrator.txt")
+    A=("$plant" run "$h_magnav" "$warm") B=("$mujoco" --integrator "$integrator" run "$h" "$warm")
+    read -r a b r _ _ <<<"$(paired_inproc "$repeat")"
+    A=("$plant" run "$h_magnav" 0) B=("$mujoco" --integrator "$integrator" run "$h" 0)
+    read -r pa pb pr <<<"$(paired_ms "$repeat")"
+    sim_rows+=("$integrator at $h ms;$a;$b;$r;$pa;$pb;$pr")
+  done
+  # MuJoCo at its default step and at magnav's, whatever their accuracy (printed above).
+  for h in 2 5; do
+    A=("$plant" run "$h_magnav" "$warm") B=("$mujoco" run "$h" "$warm")
+    read -r a b r _ _ <<<"$(paired_inproc "$repeat")"
+    sim_rows+=("euler at $h ms ($([ "$h" = 2 ] && echo "its default" || echo "magnav's step"));$a;$b;$r;NaN;NaN;NaN")
+  done
+  printf '%-58s %12s %12s %10s\n' "simulation, magnav at ${h_magnav} ms, beside MuJoCo" "magnav" "MuJoCo" "speed-up"
+  for row in "${sim_rows[@]}"; do
+    IFS=';' read -r name a b r pa pb pr <<<"$row"
+    printf '%-58s %10.3fms %10.1fms %9.1fx\n' "  $name, in process (median of $warm)" "$a" "$b" "$r"
+    [ "$pa" = NaN ] || printf '%-58s %10.1fms %10.1fms %9.1fx   goal 20x: %s\n' "  $name, whole process" "$pa" "$pb" "$pr" \
+      "$(awk -v r="$pr" 'BEGIN { print (r >= 20 ? "met" : sprintf("missed by %.1fx", 20 / r)) }')"
+  done
+  printf '%-58s %10.1fms   (the ceiling of a whole-process ratio: MuJoCo'"'"'s process over this)\n' "  a process that does nothing (/bin/true)" "$t_true"
+fi
 
 echo "== whole processes ($(nproc) cores, medians of $repeat; against a peer, $repeat runs of each by turns)"
 "$build/bench/magnav_bench_analysis" --write-log "$work/million.csv"
 cat "$work/million.csv" >/dev/null  # both readers start from the page cache
 t_version=$(median_ms 21 "$build/magnav" --version)
 t_info=$(median_ms 21 "$build/magnav" track info "$sc/tracks/paper.json")
-A=("$build/magnav" simulate "$sc/paper-magnetic.json" --out "$work/sim")
-t_mujoco=NaN r_mujoco=NaN
-if [ -x "$build/bench/magnav_bench_mujoco_plant" ]; then
-  B=("$build/bench/magnav_bench_mujoco_plant" 21.7)
-  read -r t_sim t_mujoco r_mujoco <<<"$(paired_ms "$repeat")"
-else
-  t_sim=$(median_ms "$repeat" "${A[@]}")
-fi
+t_sim=$(median_ms "$repeat" "$build/magnav" simulate "$sc/paper-magnetic.json" --out "$work/sim")
+read -r log_bytes t_read <<<"$("$build/bench/magnav_bench_analysis" --read-ms "$work/million.csv")"
 A=("$build/magnav" analyze "$work/million.csv" --track "$sc/tracks/paper.json" --out "$work/an")
 t_pandas=NaN r_pandas=NaN
 "$build/magnav" track info "$sc/tracks/paper.json" > "$work/track-info.json"
@@ -116,15 +164,11 @@ else
   t_analyze=$(median_ms "$repeat" "${A[@]}")
 fi
 
-# In process, by turns with the peer: a paper run (the median of 20 in one process) beside
-# MuJoCo's stepping of its plant; one analysis of the log (read, align, metrics: all but
-# the writing) beside the peer's read, projection and numbers (its imports and writing not counted).
-t_run_in=NaN t_run_lo=NaN t_run_hi=NaN t_mujoco_in=NaN r_mujoco_in=NaN t_an_in=NaN t_pandas_in=NaN r_pandas_in=NaN
-if [ -x "$build/bench/magnav_bench_sim" ] && [ -x "$build/bench/magnav_bench_mujoco_plant" ]; then
-  A=("$build/bench/magnav_bench_sim" --paper-run-ms 20)
-  B=("$build/bench/magnav_bench_mujoco_plant" 21.7)
-  read -r t_run_in t_mujoco_in r_mujoco_in t_run_lo t_run_hi <<<"$(paired_inproc "$repeat")"
-fi
+# In process: a paper run (the median of 20 in one process); one analysis of the log (read,
+# align, metrics: all but the writing) by turns with the peer's read, projection and numbers
+# (its imports and writing not counted).
+t_run_in=NaN t_an_in=NaN t_pandas_in=NaN r_pandas_in=NaN
+[ -x "$build/bench/magnav_bench_sim" ] && t_run_in=$("$build/bench/magnav_bench_sim" --paper-run-ms 20)
 if "$python" -c "import pandas, numpy, scipy" 2>/dev/null; then
   A=("$build/bench/magnav_bench_analysis" --analyze-ms "$work/million.csv")
   B=("${peer[@]}")
@@ -139,34 +183,27 @@ t_j1=$(median_ms 1 "$build/magnav" sweep "$work/sweep.json" --jobs 1 --out "$wor
 t_j2=$(median_ms 1 "$build/magnav" sweep "$work/sweep.json" --jobs 2 --out "$work/j2")
 t_fig=$(median_ms 1 "$build/magnav" figures --scenarios "$sc" --out "$work/figures")
 
-awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v tm="$t_mujoco" -v rm="$r_mujoco" -v ta="$t_analyze" \
-  -v tp="$t_pandas" -v rp="$r_pandas" -v tri="$t_run_in" -v trl="$t_run_lo" -v trh="$t_run_hi" -v tmi="$t_mujoco_in" -v rmi="$r_mujoco_in" \
+awk -v tv="$t_version" -v ti="$t_info" -v ts="$t_sim" -v ta="$t_analyze" \
+  -v tp="$t_pandas" -v rp="$r_pandas" -v tri="$t_run_in" -v bytes="$log_bytes" -v trd="$t_read" -v tt="$t_true" \
   -v tai="$t_an_in" -v tpi="$t_pandas_in" -v rpi="$r_pandas_in" \
   -v n="$runs" -v t1="$t_j1" -v t2="$t_j2" -v tf="$t_fig" 'BEGIN {
   printf "%-46s %12s %12s %10s\n", "figure", "value", "target", "vs_target"
   printf "%-46s %10.1fms %10.0fms %10.2f\n", "start-up: magnav --version", tv, 10, 10 / tv
   printf "%-46s %10.1fms %10.0fms %10.2f\n", "start-up: magnav track info", ti, 10, 10 / ti
   printf "%-46s %10.1fms %12s %10s\n", "magnav simulate (paper run, whole process)", ts, "", ""
-  if (tm == tm + 0) {
-    printf "%-46s %10.1fms %12s %10s\n", "MuJoCo, plant only, same 21.7 s (process)", tm, "", ""
-    printf "%-46s %11.2fx %11.0fx %10.2f\n", "  simulate speed-up over MuJoCo (paired)", rm, 10, rm / 10
-  }
   printf "%-46s %10.1fms %12s %10s\n", "magnav analyze (1 M rows, whole process)", ta, "", ""
   if (tp == tp + 0) {
     printf "%-46s %10.1fms %12s %10s\n", "pandas + scipy, the same work (process)", tp, "", ""
     printf "%-46s %11.2fx %11.0fx %10.2f\n", "  analyze speed-up over it (paired)", rp, 8, rp / 8
   }
-  if (tri == tri + 0) {
-    printf "%-46s %10.2fms %10.0fms %10.2f\n", "in process: paper run (median of 20, paired)", tri, 5, 5 / tri
-    printf "%-46s %12s %12s %10s\n", "  its pairs, fastest and slowest", sprintf("%.2f-%.2fms", trl, trh), "", ""
-    printf "%-46s %10.1fms %12s %10s\n", "in process: MuJoCo stepping its plant, 21.7 s", tmi, "", ""
-    printf "%-46s %11.2fx %12s %10s\n", "  paper run speed-up over that (paired)", rmi, "", ""
-  }
+  if (tri == tri + 0) printf "%-46s %10.2fms %10.0fms %10.2f\n", "in process: paper run (median of 20)", tri, 5, 5 / tri
   if (tai == tai + 0) {
     printf "%-46s %10.1fms %12s %10s\n", "in process: analysis (read, align, metrics)", tai, "", ""
     printf "%-46s %10.1fms %12s %10s\n", "in process: peer read, projection, numbers", tpi, "", ""
     printf "%-46s %11.2fx %12s %10s\n", "  analysis speed-up over that (paired)", rpi, "", ""
   }
+  printf "%-46s %10.1fms %12s %10s\n", sprintf("  floor: reading the %.0f MB log from page cache", bytes / 1e6), trd, "", ""
+  printf "%-46s %10.1fms %12s %10s\n", "  floor: a process that does nothing", tt, "", ""
   printf "%-46s %10.1f/s %12s %10s\n", "sweep --jobs 1 (" n " runs)", n / t1 * 1000, "", ""
   printf "%-46s %10.1f/s %12s %10s\n", "sweep --jobs 2 (" n " runs)", n / t2 * 1000, "", ""
   printf "%-46s %11.2fx %11.1fx %10.2f\n", "sweep scaling, 2 jobs over 1", t1 / t2, 1.8, (t1 / t2) / 1.8

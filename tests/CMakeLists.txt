@@ -94,3 +94,17 @@ if(MAGNAV_WITH_MUJOCO)
   magnav_test_program(sim_mujoco LIBS magnav_sim ${MUJOCO_LIBRARY} SOURCES sim/test_mujoco_crosscheck.cpp)
   target_include_directories(magnav_sim_mujoco_tests SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 endif()
+
+# The benchmark's peers cannot rot unseen: magnav's plant keeps the declared tolerance at
+# its simulator's 5 ms step on the bench's manoeuvre (a regression of the integration, not a
+# timing), and the MuJoCo peer builds and runs it.
+if(TARGET magnav_bench_plant)
+  add_test(NAME Bench.PlantKeepsTheToleranceAtTheSimulatorsStep COMMAND magnav_bench_plant sweep)
+  set_tests_properties(Bench.PlantKeepsTheToleranceAtTheSimulatorsStep PROPERTIES
+    PASS_REGULAR_EXPRESSION "equal-accuracy step: 5 ms" LABELS bench)
+endif()
+if(TARGET magnav_bench_mujoco_plant)
+  add_test(NAME Bench.MujocoPeerRunsTheManoeuvre COMMAND magnav_bench_mujoco_plant run 2 0)
+  set_tests_properties(Bench.MujocoPeerRunsTheManoeuvre PROPERTIES
+    PASS_REGULAR_EXPRESSION "5000 steps of 2 ms" LABELS bench)
+endif()
