@@ -32,13 +32,8 @@ RobotPhysics::RobotPhysics(const Scenario& sc, Rng imu_rng, Rng floor_rng)
 
 void RobotPhysics::command_step_rate(int wheel, double sps, double at_s) {
   if (showing_) throw std::logic_error("a motor command inside a stretch integrated past it");
-  if (rate_switch_s_[wheel] != INFINITY) advance_to(at_s);
-  if (at_s <= t_s_) {
-    stepper_[wheel].rate_sps = sps;
-    return;
-  }
-  next_rate_sps_[wheel] = sps;
-  rate_switch_s_[wheel] = at_s;
+  if (stepper_rate_change_pending(stepper_[wheel])) advance_to(at_s);
+  stepper_command_rate(stepper_[wheel], sps, at_s, t_s_);
 }
 
 void RobotPhysics::command_drivers(bool enabled, double at_s) {
@@ -48,41 +43,15 @@ void RobotPhysics::command_drivers(bool enabled, double at_s) {
   stepper_[0].enabled = stepper_[1].enabled = enabled;
 }
 
-double RobotPhysics::phase_after_steps(int wheel, double t) const {
-  const StepperState& st = stepper_[wheel];
-  const double switch_t = rate_switch_s_[wheel] - t_s_;
-  if (t <= switch_t) return st.phase_steps + st.rate_sps * t;
-  return st.phase_steps + st.rate_sps * switch_t + next_rate_sps_[wheel] * (t - switch_t);
-}
-
-double RobotPhysics::rate_after_sps(int wheel, double t) const {
-  return t < rate_switch_s_[wheel] - t_s_ ? stepper_[wheel].rate_sps : next_rate_sps_[wheel];
-}
-
-void RobotPhysics::advance_steppers(double dt) {
-  for (int m = 0; m < 2; ++m) {
-    StepperState& st = stepper_[m];
-    if (rate_switch_s_[m] - t_s_ <= dt) {
-      st.phase_steps = phase_after_steps(m, dt);
-      st.rate_sps = next_rate_sps_[m];
-      rate_switch_s_[m] = INFINITY;
-    } else {
-      st.phase_steps += st.rate_sps * dt;
-    }
-    st.steps = static_cast<int64_t>(std::floor(st.phase_steps));
-  }
-}
-
 double RobotPhysics::electrical_lag_rad(int wheel) const {
-  const double alpha = wheel == 0 ? x_.alpha_l : x_.alpha_r;
-  return sc_.robot.stepper.rotor_teeth * (angles_.commanded_rad(stepper_[wheel]) - alpha);
+  return stepper_electrical_lag_rad(sc_.robot.stepper, angles_, stepper_[wheel], wheel == 0 ? x_.alpha_l : x_.alpha_r);
 }
 
 void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const {
   const double d = angles_.rad_per_step();
   const double cell[4] = {0.0, dt / 6, 5 * dt / 6, dt};
   // The phase is linear up to the rate's change (or the step's end) and after it.
-  const double switch_t = std::min(rate_switch_s_[wheel] - t_s_, dt), p_switch = phase_after_steps(wheel, switch_t);
+  const double switch_t = std::min(stepper_[wheel].rate_switch_s - t_s_, dt), p_switch = phase_after_steps(wheel, switch_t);
   double p[4];
   for (int k = 0; k < 4; ++k) p[k] = phase_after_steps(wheel, cell[k]);
   // The stages sit at the first cell's start, mid-step and the last cell's end.
@@ -226,7 +195,8 @@ void RobotPhysics::advance_to(double t_target) {
   const double dt = gap / n;
   for (int k = 0; k < n; ++k) {
     if (!held_) rk4_step(dt, view_at_s_ >= 0.0 ? view_at_s_ - t_s_ : -1.0);
-    advance_steppers(dt);
+    stepper_advance(stepper_[0], t_s_, dt);
+    stepper_advance(stepper_[1], t_s_, dt);
     if (held_) {
       // Held upright by hand: the body does not move; the wheels follow their commands.
       x_.alpha_l = angles_.commanded_rad(stepper_[0]);

@@ -76,10 +76,9 @@ class RobotPhysics {
 
   // One step; where view_after_s lies in [0, dt], the state that far in becomes the view.
   void rk4_step(double dt, double view_after_s = -1.0);
-  void advance_steppers(double dt);
   // Commanded position and rate of a motor t seconds into the step that starts now.
-  double phase_after_steps(int wheel, double t) const;
-  double rate_after_sps(int wheel, double t) const;
+  double phase_after_steps(int wheel, double t) const { return stepper_phase_after_steps(stepper_[wheel], t_s_, t); }
+  double rate_after_sps(int wheel, double t) const { return stepper_rate_after_sps(stepper_[wheel], t_s_, t); }
   double commanded_after_rad(int wheel, double t) const {
     return angles_.angle_rad(static_cast<int64_t>(std::floor(phase_after_steps(wheel, t))));
   }
@@ -97,8 +96,6 @@ class RobotPhysics {
   SinCos theta_sc_, psi_sc_, lag_sc_[2];  // of x_.theta, x_.psi, each motor's electrical lag
   int steps_since_refresh_ = 0;
   StepperState stepper_[2];
-  double next_rate_sps_[2] = {0.0, 0.0};
-  double rate_switch_s_[2] = {INFINITY, INFINITY};  // when next_rate_sps_ takes over (absolute)
   ImuModel imu_;
   FloorRoughness floor_;
   double t_s_ = 0.0;

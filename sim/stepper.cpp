@@ -18,25 +18,24 @@ StepperAngleTable::StepperAngleTable(const StepperParams& p)
   }
 }
 
-void stepper_advance(StepperState& s, double dt_s) {
-  s.phase_steps += s.rate_sps * dt_s;
+void stepper_command_rate(StepperState& s, double sps, double at_s, double now_s) {
+  if (at_s <= now_s) {
+    s.rate_sps = sps;
+    return;
+  }
+  s.next_rate_sps = sps;
+  s.rate_switch_s = at_s;
+}
+
+void stepper_advance(StepperState& s, double now_s, double dt) {
+  if (s.rate_switch_s - now_s <= dt) {
+    s.phase_steps = stepper_phase_after_steps(s, now_s, dt);
+    s.rate_sps = s.next_rate_sps;
+    s.rate_switch_s = INFINITY;
+  } else {
+    s.phase_steps += s.rate_sps * dt;
+  }
   s.steps = static_cast<int64_t>(std::floor(s.phase_steps));
-}
-
-double stepper_commanded_angle_rad(const StepperParams& p, const StepperState& s) {
-  return stepper_angle_of_steps_rad(p, static_cast<double>(s.steps));
-}
-
-double stepper_electrical_lag_rad(const StepperParams& p, const StepperState& s, double alpha) {
-  return p.rotor_teeth * (stepper_commanded_angle_rad(p, s) - alpha);
-}
-
-double stepper_torque_nm(const StepperParams& p, const StepperState& s, double alpha, double alpha_dot) {
-  return stepper_torque_from_sin_lag_nm(p, s, std::sin(stepper_electrical_lag_rad(p, s, alpha)), alpha_dot);
-}
-
-int64_t stepper_full_steps_lost(const StepperParams& p, const StepperState& s, double alpha) {
-  return stepper_full_steps_of_lag(stepper_electrical_lag_rad(p, s, alpha));
 }
 
 }  // namespace magnav::sim

@@ -29,34 +29,37 @@ struct StepperParams {
   double microstep_error_full_steps = 0.0;
 };
 
+// The driver's state: the STEP rate, the pulses issued, and a rate change the firmware has
+// commanded for a moment inside the coming step (times are absolute, simulated seconds).
 struct StepperState {
   double rate_sps = 0.0;     // commanded microsteps per second (signed)
   double phase_steps = 0.0;  // commanded position, fractional microsteps
   int64_t steps = 0;         // STEP pulses issued (signed): floor(phase)
   bool enabled = false;
+  double next_rate_sps = 0.0;
+  double rate_switch_s = INFINITY;  // when next_rate_sps takes over
 };
 
-// Emits the STEP pulses due over dt at the commanded rate.
-void stepper_advance(StepperState& s, double dt_s);
+// The firmware sets the STEP rate at at_s: at once if that is not after now_s, else it is
+// kept for the step that contains at_s.
+void stepper_command_rate(StepperState& s, double sps, double at_s, double now_s);
+inline bool stepper_rate_change_pending(const StepperState& s) { return s.rate_switch_s != INFINITY; }
+// The commanded phase (fractional microsteps) and rate t seconds after now_s: piecewise
+// linear in time, the pending change taken at its moment.
+inline double stepper_phase_after_steps(const StepperState& s, double now_s, double t) {
+  const double switch_t = s.rate_switch_s - now_s;
+  if (t <= switch_t) return s.phase_steps + s.rate_sps * t;
+  return s.phase_steps + s.rate_sps * switch_t + s.next_rate_sps * (t - switch_t);
+}
+inline double stepper_rate_after_sps(const StepperState& s, double now_s, double t) {
+  return t < s.rate_switch_s - now_s ? s.rate_sps : s.next_rate_sps;
+}
+// Emits the STEP pulses due over the dt after now_s, taking the pending rate change if it
+// falls inside.
+void stepper_advance(StepperState& s, double now_s, double dt);
 
-double stepper_commanded_angle_rad(const StepperParams& p, const StepperState& s);
-
-
-// Torque on the wheel (N m) for shaft angle alpha and rate alpha_dot, both relative to
-// the body.
-double stepper_torque_nm(const StepperParams& p, const StepperState& s, double alpha, double alpha_dot);
-
-
-
-// N_r (theta_cmd - alpha): how far the rotor trails the command, in electrical radians.
-double stepper_electrical_lag_rad(const StepperParams& p, const StepperState& s, double alpha);
-
-
-
-// Full steps lost so far: how far the rotor sits from the commanded angle, in whole
-// electrical cycles (4 full steps each).
-int64_t stepper_full_steps_lost(const StepperParams& p, const StepperState& s, double alpha);
-// The same from the electrical lag N_r (theta_cmd - alpha) itself.
+// Full steps lost, from the electrical lag N_r (theta_cmd - alpha): how far the rotor sits
+// from the commanded angle, in whole electrical cycles (4 full steps each).
 inline int64_t stepper_full_steps_of_lag(double electrical_lag_rad) {
   return 4 * round_half_away(electrical_lag_rad / 6.283185307179586);
 }
@@ -143,6 +146,12 @@ class StepperAngleTable {
   std::array<double, 2 * kMaxMicrosteps + 1> offset_prefix_{};
 };
 
+// N_r (theta_cmd - alpha): how far the rotor trails the command, in electrical radians.
+inline double stepper_electrical_lag_rad(const StepperParams& p, const StepperAngleTable& angles, const StepperState& s,
+                                         double alpha) {
+  return p.rotor_teeth * (angles.commanded_rad(s) - alpha);
+}
+
 inline double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad_s) {
   const double w = speed_rad_s / p.corner_speed_rad_s;
   return p.holding_torque_nm / std::sqrt(1.0 + w * w);
@@ -156,9 +165,12 @@ inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, bool enable
   if (!enabled) return -p.free_drag_nm_s * alpha_dot;
   return stepper_pullout_torque_nm(p, alpha_dot) * sin_lag - p.damping_nm_s * (alpha_dot - cmd_rate_rad_s);
 }
-inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, const StepperState& s, double sin_lag,
-                                             double alpha_dot) {
-  return stepper_torque_from_sin_lag_nm(p, s.enabled, s.rate_sps * stepper_rad_per_step(p), sin_lag, alpha_dot);
+// Torque on the wheel (N m) for shaft angle alpha and rate alpha_dot, both relative to
+// the body, with the lag's sine from libm (the simulator rotates it instead).
+inline double stepper_torque_nm(const StepperParams& p, const StepperAngleTable& angles, const StepperState& s,
+                                double alpha, double alpha_dot) {
+  return stepper_torque_from_sin_lag_nm(p, s.enabled, s.rate_sps * angles.rad_per_step(),
+                                        std::sin(stepper_electrical_lag_rad(p, angles, s, alpha)), alpha_dot);
 }
 
 }  // namespace magnav::sim

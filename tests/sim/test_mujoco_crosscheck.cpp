@@ -269,6 +269,7 @@ std::vector<PlantState> balance_with_firmware(Engine& engine, double seconds) {
   while (firmware.balance().safety_state() != fw::SafetyState::armed && tick < 2000) run_tick();
   if (firmware.balance().safety_state() != fw::SafetyState::armed) throw std::runtime_error("never armed");
   const StepperParams sp;
+  const StepperAngleTable angles(sp);
   StepperState st[2];
   st[0].enabled = st[1].enabled = true;
   PlantState x;
@@ -283,11 +284,12 @@ std::vector<PlantState> balance_with_firmware(Engine& engine, double seconds) {
     st[0].rate_sps = hal.step_rate[fw::kLeft], st[1].rate_sps = hal.step_rate[fw::kRight];
     for (int j = 0; j < 50; ++j) {
       const PlantState now = engine.state();
-      const double tl = stepper_torque_nm(sp, st[0], now.alpha_l, now.alpha_dot_l);
-      const double tr = stepper_torque_nm(sp, st[1], now.alpha_r, now.alpha_dot_r);
+      const double tl = stepper_torque_nm(sp, angles, st[0], now.alpha_l, now.alpha_dot_l);
+      const double tr = stepper_torque_nm(sp, angles, st[1], now.alpha_r, now.alpha_dot_r);
       engine.step(tl, tr);
-      stepper_advance(st[0], dt);
-      stepper_advance(st[1], dt);
+      const double t = (k * 50 + j) * dt;
+      stepper_advance(st[0], t, dt);
+      stepper_advance(st[1], t, dt);
     }
     trace.push_back(engine.state());
   }

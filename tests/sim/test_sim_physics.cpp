@@ -112,25 +112,50 @@ TEST(Stepper, PulloutTorqueQuantisationAndLostSteps) {
   StepperParams p;
   EXPECT_NEAR(stepper_pullout_torque_nm(p, 0.0), p.holding_torque_nm, 1e-12);
   EXPECT_NEAR(stepper_pullout_torque_nm(p, std::sqrt(3.0) * p.corner_speed_rad_s), p.holding_torque_nm / 2, 1e-12);
+  const StepperAngleTable angles(p);
   StepperState s;
   s.enabled = true;
   s.rate_sps = 1500.0;
-  stepper_advance(s, 0.001);  // 1.5 microsteps due: one pulse issued
+  stepper_advance(s, 0.0, 0.001);  // 1.5 microsteps due: one pulse issued
   EXPECT_EQ(s.steps, 1);
   const double step = 2 * 3.14159265358979 / 3200;
-  EXPECT_NEAR(stepper_commanded_angle_rad(p, s), step, 1e-12);
+  EXPECT_NEAR(angles.commanded_rad(s), step, 1e-12);
   s.rate_sps = 0.0;
   // The rotor is pulled toward the commanded angle from either side.
-  EXPECT_GT(stepper_torque_nm(p, s, 0.0, 0.0), 0.0);
-  EXPECT_LT(stepper_torque_nm(p, s, 2 * step, 0.0), 0.0);
+  EXPECT_GT(stepper_torque_nm(p, angles, s, 0.0, 0.0), 0.0);
+  EXPECT_LT(stepper_torque_nm(p, angles, s, 2 * step, 0.0), 0.0);
   // Past half an electrical cycle behind, the pull reverses: the rotor snaps a cycle back.
   const double cycle = 2 * 3.14159265358979 / p.rotor_teeth;
-  EXPECT_LT(stepper_torque_nm(p, s, step - 0.55 * cycle, 0.0), 0.0);
-  EXPECT_GT(stepper_torque_nm(p, s, step - 0.45 * cycle, 0.0), 0.0);
-  EXPECT_EQ(stepper_full_steps_lost(p, s, step - cycle), 4);
-  EXPECT_EQ(stepper_full_steps_lost(p, s, step), 0);
+  EXPECT_LT(stepper_torque_nm(p, angles, s, step - 0.55 * cycle, 0.0), 0.0);
+  EXPECT_GT(stepper_torque_nm(p, angles, s, step - 0.45 * cycle, 0.0), 0.0);
+  const auto lost = [&](double alpha) { return stepper_full_steps_of_lag(stepper_electrical_lag_rad(p, angles, s, alpha)); };
+  EXPECT_EQ(lost(step - cycle), 4);
+  EXPECT_EQ(lost(step), 0);
   s.enabled = false;
-  EXPECT_NEAR(stepper_torque_nm(p, s, 1.0, 0.0), 0.0, 1e-12);
+  EXPECT_NEAR(stepper_torque_nm(p, angles, s, 1.0, 0.0), 0.0, 1e-12);
+}
+
+// A rate the firmware commands for a moment inside a step takes over there: the phase is
+// piecewise linear in time, the pulses over the step those of both pieces.
+TEST(Stepper, ARateChangeInsideAStepTakesOverAtItsMoment) {
+  StepperState s;
+  s.rate_sps = 1000.0;
+  stepper_command_rate(s, -3000.0, 10.0004, 10.0);
+  EXPECT_TRUE(stepper_rate_change_pending(s));
+  EXPECT_EQ(s.rate_sps, 1000.0) << "not yet";
+  EXPECT_NEAR(stepper_phase_after_steps(s, 10.0, 0.0002), 0.2, 1e-9);
+  EXPECT_NEAR(stepper_phase_after_steps(s, 10.0, 0.001), 0.4 - 1.8, 1e-9);
+  EXPECT_EQ(stepper_rate_after_sps(s, 10.0, 0.0003), 1000.0);
+  EXPECT_EQ(stepper_rate_after_sps(s, 10.0, 0.0005), -3000.0);
+  stepper_advance(s, 10.0, 0.001);
+  EXPECT_FALSE(stepper_rate_change_pending(s));
+  EXPECT_EQ(s.rate_sps, -3000.0);
+  EXPECT_NEAR(s.phase_steps, -1.4, 1e-9);
+  EXPECT_EQ(s.steps, -2) << "floor of the phase";
+  // A command for a moment already past takes effect at once.
+  stepper_command_rate(s, 500.0, 10.0, 10.001);
+  EXPECT_EQ(s.rate_sps, 500.0);
+  EXPECT_FALSE(stepper_rate_change_pending(s));
 }
 
 TEST(StripField, ClosedFormsAndTheirLimits) {
@@ -264,7 +289,7 @@ TEST(Stepper, MicrostepErrorIsAPatternOverEachFullStep) {
   EXPECT_NEAR(stepper_angle_of_steps_rad(p, 5.0 * p.microsteps), 5 * full, 1e-12) << "whole full steps land exactly";
   StepperState s;
   s.steps = p.microsteps / 4;
-  EXPECT_NEAR(stepper_commanded_angle_rad(p, s), full / 4 + 0.03 * full, 1e-12);
+  EXPECT_NEAR(StepperAngleTable(p).commanded_rad(s), full / 4 + 0.03 * full, 1e-12) << "the simulator's table agrees";
 }
 
 // The staircase's mean over a stretch of phase, in closed form, against the staircase
