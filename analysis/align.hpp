@@ -114,6 +114,9 @@ struct AlignedRun {
   std::string s_source;       // "pose" | "s_odom_mm"
   AlignOptions options;       // what it was aligned with
 
+  // Sample i's arc length within its lap (s_mm itself on an open track).
+  double s_in_lap_mm(std::size_t i) const { return closed ? s_mm[i] - lap[i] * lap_length_mm : s_mm[i]; }
+
   // What the statistics integrate over, sample by sample: t_s, or travel_mm without a clock.
   const std::vector<double>& weight_axis() const { return weighting == Weighting::time ? t_s : travel_mm; }
 

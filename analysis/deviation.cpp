@@ -81,12 +81,11 @@ template <class Flush>
 void deviation_rows(const AlignedRun& run, const Track& track, std::size_t begin, std::size_t end, std::string& out,
                     Flush flush) {
   constexpr std::size_t kPiece = std::size_t{1} << 20;
-  const double L = track.length_mm;
   RegionCell region(track);
   const bool has_heading = !run.heading_err_rad.empty();
   for (std::size_t i = begin; i < end; ++i) {
     if (run.place[i] != Placement::on_track || !std::isfinite(run.e_mm[i])) continue;
-    const double s_lap = track.closed ? run.s_mm[i] - run.lap[i] * L : run.s_mm[i];
+    const double s_lap = run.s_in_lap_mm(i);
     // The numbers through a cursor into one buffer (five numbers of at most 32 bytes).
     char buf[5 * 33];
     char* p = buf;

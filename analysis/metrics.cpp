@@ -201,7 +201,7 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
       continue;
     }
     const int k = run.lap[i];
-    const double s_lap = track.closed ? run.s_mm[i] - k * L : run.s_mm[i];
+    const double s_lap = run.s_in_lap_mm(i);
     if (previous_k != Membership::kNone && k == cell_lap && s_lap > cell_lo && s_lap < cell_hi) {
       m.list_of.push_back(previous_k);
       continue;
@@ -256,7 +256,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
     for (std::size_t i = 0; i < end; ++i) {
       if (!valid(i)) continue;
       const std::size_t l = layout.lap(run.lap[i]) - 1;
-      const double s_lap = run.s_mm[i] - run.lap[i] * L;
+      const double s_lap = run.s_in_lap_mm(i);
       if (std::isnan(lap_t0[l])) lap_t0[l] = run.t_s[i];
       lap_t1[l] = run.t_s[i];
       lap_s0[l] = std::min(lap_s0[l], s_lap);
@@ -339,7 +339,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       for (std::size_t k = begin; k < stop; ++k) {
         if (!std::isfinite(e[k])) continue;
         scratch.push_back(e[k]);
-        peak.add(e[k], track.closed ? run.s_mm[k] - run.lap[k] * L : run.s_mm[k]);
+        peak.add(e[k], run.s_in_lap_mm(k));
       }
     }
     peak.write(st);

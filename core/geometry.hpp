@@ -8,6 +8,7 @@
 namespace magnav {
 
 inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kRadToDeg = 180.0 / kPi;  // 57.29577951308232, to the last bit
 
 constexpr double deg_to_rad(double deg) { return deg * (kPi / 180.0); }
 constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }

@@ -10,6 +10,10 @@
 
 namespace magnav::fw {
 
+// Degrees per radian and back, in float.
+inline constexpr float kRadToDegF = 57.29577951308232f;
+inline constexpr float kDegToRadF = 1.0f / kRadToDegF;
+
 // atan(t) for t in [0, 1].
 inline float atan_unit_rad(float t) {
   constexpr float kTanPiOver8 = 0.4142135623730950f, kQuarterPi = 0.7853981633974483f;

@@ -11,6 +11,7 @@
 
 #include "firmware/balance_controller.hpp"
 #include "firmware/complementary_filter.hpp"
+#include "firmware/filters.hpp"
 #include "firmware/gyro_calibration.hpp"
 #include "firmware/hal.hpp"
 #include "firmware/hall_estimator.hpp"
@@ -85,13 +86,26 @@ class BalanceTask {
   SafetyState safety_state() const { return safety_.state(); }
   float pitch_deg() const { return filter_.pitch_deg(); }
   float gyro_bias_dps() const { return bias_.bias_dps(); }
-  float steering_mm_s() const { return steer_mm_s_; }
-  float speed_command_mm_s() const { return v_cmd_mm_s_; }
+  float steering_mm_s() const { return steer_.value(); }
+  float speed_command_mm_s() const { return v_cmd_.value(); }
   const StepOdometry& odometry() const { return odometry_; }
   const GyroCalibrator& calibrator() const { return calibrator_; }
   uint32_t period_us() const { return period_us_; }
 
  private:
+  // One IMU read, scaled, and the tilt its accelerometer gives (the axle's commanded
+  // acceleration taken out).
+  struct ImuSample {
+    bool ok = false;
+    float ax_g = 0, az_g = 0, gy_dps = 0, tilt_deg = 0;
+  };
+  ImuSample read_imu() const;
+  bool receive_steering(uint64_t now);  // true when a command came
+  void estimate_pitch(const ImuSample& imu, float dt);
+  void update_steering(bool got, uint64_t now, float dt);
+  StepRates balance_and_drive(float dt);
+  void emit_telemetry(uint64_t now, const StepRates& rates, bool armed);
+
   const FirmwareParams* p_ = nullptr;
   Hal* hal_ = nullptr;
   SteeringQueue* queue_ = nullptr;
@@ -109,9 +123,9 @@ class BalanceTask {
   uint64_t last_cmd_us_ = 0;
   bool first_ = true;
   bool was_armed_ = false;
-  float steer_mm_s_ = 0.0f;
-  float v_cmd_mm_s_ = 0.0f;
-  float speed_est_mm_s_ = 0.0f;
+  DecayingHold steer_;        // mm/s of differential wheel speed
+  SlewRateLimiter v_cmd_;     // the speed command, mm/s
+  LowPassFilter speed_est_;   // the ground speed, mm/s
   float rate_dps_ = 0.0f;
   uint32_t period_us_ = 5000;
 };

@@ -13,7 +13,6 @@ namespace magnav::paper {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // The free-body diagram's tilt: a picture of the state variable, not a state of a run.
 constexpr double kDrawnThetaDeg = 18;
 

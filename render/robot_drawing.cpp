@@ -4,11 +4,11 @@
 #include <cmath>
 #include <vector>
 
+#include "core/geometry.hpp"
+
 namespace magnav::render {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Rgb darker(Rgb c) {
   return {static_cast<uint8_t>(c.r * 0.55), static_cast<uint8_t>(c.g * 0.55), static_cast<uint8_t>(c.b * 0.55)};

@@ -10,7 +10,6 @@ namespace magnav::render {
 namespace {
 
 using Vec3f = Eigen::Vector3f;
-constexpr double kPi = 3.14159265358979323846;
 
 // Interleaved vertex: position (3), normal (3), colour (3).
 void push(std::vector<float>& v, const Vec3f& p, const Vec3f& n, const std::array<float, 3>& c) {

@@ -4,10 +4,6 @@
 
 namespace magnav::sim {
 
-namespace {
-constexpr double kRadToDeg = 57.29577951308232;
-}
-
 void EndMonitor::observe_row(double now_s, bool line_lost_flag, double e_true_mm) {
   const bool confirmed = loss_.update(rows_++, now_s, line_lost_at(sc_.end.rule, line_lost_flag, e_true_mm));
   if (confirmed && !lost_at_s_) lost_at_s_ = now_s;

@@ -5,10 +5,6 @@
 
 namespace magnav::sim {
 
-namespace {
-constexpr double kRadToDeg = 57.29577951308232;
-}
-
 const Truth& GroundTruth::capture(const RobotPhysics& physics) {
   const Vec2 sensor = physics.mounted(sc_.robot.geometry.lookahead_mm, 0.0).floor;
   // A window around the last position: near a corner or a crossing the sensor cannot snap

@@ -3,21 +3,25 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/geometry.hpp"
 #include "core/round.hpp"
 
 namespace magnav::sim {
 
 namespace {
-constexpr double kG = 9.81;
-constexpr double kRadToDeg = 57.29577951308232;
+// The accelerometer's unit: it reports specific force in g (16384 LSB/g at +-2 g), taken as
+// 9.81 m/s^2 as the plant's default gravity is, so that a level board on the default plant
+// reads 1 g. The force it feels is the plant's own gravity (a scenario may change it).
+constexpr double kOneG_m_s2 = 9.81;
 
 int16_t quantise(double v, double lsb_per_unit) {
   return static_cast<int16_t>(std::clamp(round_half_away(v * lsb_per_unit), int64_t{-32768}, int64_t{32767}));
 }
 }  // namespace
 
-void ImuModel::init(const ImuParams& p, Rng rng) {
+void ImuModel::init(const ImuParams& p, double gravity_m_s2, Rng rng) {
   p_ = p;
+  gravity_m_s2_ = gravity_m_s2;
   rng_ = rng;
   bias_dps_ = rng_.normal(0.0, p.gyro_bias_sigma_dps);
   primed_ = false;
@@ -29,12 +33,12 @@ void ImuModel::update(const ImuKinematics& k, double dt) {
   const double a_fwd = k.axle_accel_m_s2 + h * (c * k.theta_ddot - s * k.theta_dot * k.theta_dot);
   const double a_up = -h * (s * k.theta_ddot + c * k.theta_dot * k.theta_dot);
   // Specific force = a - g, seen in the body frame.
-  const double f_fwd = a_fwd, f_up = a_up + kG;
+  const double f_fwd = a_fwd, f_up = a_up + gravity_m_s2_;
   // In the sensor's frame: the body's, tilted by the mounting error.
   const double tilt = k.theta + p_.mount_pitch_deg / kRadToDeg;
   const double ss = p_.mount_pitch_deg == 0.0 ? s : std::sin(tilt), cc = p_.mount_pitch_deg == 0.0 ? c : std::cos(tilt);
-  const double ax0 = (f_fwd * cc - f_up * ss) / kG;
-  const double az0 = (f_fwd * ss + f_up * cc) / kG;
+  const double ax0 = (f_fwd * cc - f_up * ss) / kOneG_m_s2;
+  const double az0 = (f_fwd * ss + f_up * cc) / kOneG_m_s2;
   const double ax = ax0 + p_.accel_cross_axis * az0, az = az0 + p_.accel_cross_axis * ax0;
   const double gy = k.theta_dot * kRadToDeg + p_.gyro_g_sensitivity_dps_per_g * ax;
   if (!primed_) {

@@ -41,7 +41,8 @@ struct ImuKinematics {
 
 class ImuModel {
  public:
-  void init(const ImuParams& p, Rng rng);
+  // gravity_m_s2: the plant's, the force a board at rest feels.
+  void init(const ImuParams& p, double gravity_m_s2, Rng rng);
   // Advances the DLPF by dt with the truth at the end of the step.
   void update(const ImuKinematics& k, double dt_s);
   // What a register read returns now; false for a failed I2C transaction.
@@ -50,6 +51,7 @@ class ImuModel {
 
  private:
   ImuParams p_;
+  double gravity_m_s2_ = 9.81;
   Rng rng_;
   double bias_dps_ = 0;
   double ax_g_ = 0, az_g_ = 1, gy_dps_ = 0;  // the motion after the DLPF, noise-free

@@ -20,7 +20,7 @@ RobotPhysics::RobotPhysics(const Scenario& sc, Rng imu_rng, Rng floor_rng)
       coefficients_(plant_coefficients(sc.robot.plant)),
       angles_(sc.robot.stepper),
       floor_(sc.environment.floor, floor_rng) {
-  imu_.init(sc.robot.imu, imu_rng);
+  imu_.init(sc.robot.imu, sc.robot.plant.gravity_m_s2, imu_rng);
   const Pose2 start = track_pose_at(sc.track, sc.start_s_mm);
   const double back_mm = sc.robot.geometry.lookahead_mm;
   const Vec2 axle = start.position - back_mm * unit_from_heading(start.heading_rad);

@@ -15,8 +15,6 @@ namespace magnav::sim {
 
 namespace {
 
-constexpr double kRadToDeg = 57.29577951308232;
-
 // How long the navigation job runs: the estimator and PID plus the sensor reads, of which
 // the ADC polling (channels x oversample conversions) dominates.
 double nav_exec_us(const SchedulerParams& s, const fw::FirmwareParams& fw) {

@@ -7,8 +7,6 @@ namespace magnav::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 double min_height(double h) { return std::max(h, 0.05); }  // touching: the limit, not a singularity
 
 // Sum of corner terms of one charged sheet x in [x1, inf), y in [-a, a], at height d.

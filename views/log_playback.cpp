@@ -87,7 +87,7 @@ render::RunPlayback playback_of_log(const TelemetryTable& log, const AlignedRun&
   if (const auto* lost = col(log, TelemetryColumn::line_lost)) p.line_lost = *lost;
   // Progress and error for the display, per sample (within the lap on a loop).
   for (std::size_t i = 0; i < aligned.s_mm.size(); ++i) {
-    p.s_mm.push_back(track.closed ? aligned.s_mm[i] - aligned.lap[i] * track.length_mm : aligned.s_mm[i]);
+    p.s_mm.push_back(aligned.s_in_lap_mm(i));
     p.error_mm.push_back(aligned.e_mm[i]);
   }
   return p;

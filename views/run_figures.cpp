@@ -44,10 +44,6 @@ bool scored(const AlignedRun& a, const std::vector<double>& e, std::size_t i) {
   return a.place[i] == Placement::on_track && std::isfinite(e[i]);
 }
 
-double s_in_lap(const AlignedRun& a, const Track& t, std::size_t i) {
-  return t.closed ? a.s_mm[i] - a.lap[i] * t.length_mm : a.s_mm[i];
-}
-
 // The samples of one lap (all of them on an open track) as a line: gaps where a sample is
 // not scored, so that the line never bridges a stretch off the track.
 void lap_series(const AlignedRun& a, const std::vector<double>& e, std::size_t end, const Track& t, int lap,
@@ -62,7 +58,7 @@ void lap_series(const AlignedRun& a, const std::vector<double>& e, std::size_t e
     }
     if (gap && !xs.empty()) xs.push_back(NAN), ys.push_back(NAN);
     gap = false;
-    xs.push_back(s_in_lap(a, t, i));
+    xs.push_back(a.s_in_lap_mm(i));
     ys.push_back(e[i]);
   }
 }
@@ -145,7 +141,7 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
       double best = -1, bs = 0, be = 0;
       for (std::size_t i = 0; i < end; ++i) {
         if (!scored(a, a.e_mm, i)) continue;
-        const double s = s_in_lap(a, track, i);
+        const double s = a.s_in_lap_mm(i);
         if (region_holds(reg, s, track.length_mm) && std::abs(a.e_mm[i]) > best) best = std::abs(a.e_mm[i]), bs = s, be = a.e_mm[i];
       }
       if (best >= 0) p.marker(bs, be, palette::red, format("%.1f", best));

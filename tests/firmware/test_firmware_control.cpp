@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "firmware/complementary_filter.hpp"
+#include "firmware/filters.hpp"
 #include "firmware/gyro_calibration.hpp"
 #include "firmware/mixer.hpp"
 #include "firmware/params.hpp"
@@ -185,3 +186,39 @@ TEST(GyroCalibration, TheTiltReadWhileHeldIsTheBoardsMountingTilt) {
 
 }  // namespace
 }  // namespace magnav::fw
+
+// The balance task's signal blocks (firmware/filters.hpp), for random rates, targets and
+// tick lengths: the limiter never moves more than rate x dt a tick and lands on its target;
+// the low-pass follows a step as 1 - exp(-t / tau) does (to the first order in dt / tau) and
+// passes its input through at tau 0; the hold halves in tau ln 2.
+TEST(FirmwareFilters, SlewLowPassAndDecayKeepTheirDefinitions) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int trial = 0; trial < 50; ++trial) {
+    const float rate = 50.0f + 950.0f * u(rng), target = -400.0f + 800.0f * u(rng), dt = 0.001f + 0.009f * u(rng);
+    magnav::fw::SlewRateLimiter slew;
+    float last = 0.0f;
+    const int ticks = static_cast<int>(std::fabs(target) / (rate * dt)) + 3;  // enough to arrive
+    for (int k = 0; k < ticks; ++k) {
+      const float v = slew.update(target, rate, dt);
+      EXPECT_LE(std::fabs(v - last), rate * dt + 1e-4f) << trial;  // + the rounding of values near 400
+      last = v;
+    }
+    EXPECT_EQ(slew.value(), target) << "reached and held";
+
+    const float tau = 0.05f + 0.5f * u(rng);
+    magnav::fw::LowPassFilter lp;
+    const int n = static_cast<int>(tau / 0.0005f);
+    for (int k = 0; k < n; ++k) lp.update(1.0f, tau, 0.0005f);
+    EXPECT_NEAR(lp.value(), 1.0f - std::exp(-1.0f), 0.01f) << "one time constant in";
+    magnav::fw::LowPassFilter through;
+    EXPECT_EQ(through.update(target, 0.0f, dt), target);
+
+    magnav::fw::DecayingHold hold;
+    hold.set(target);
+    const int halves = 200;
+    const float step = tau * std::log(2.0f) / halves;
+    for (int k = 0; k < halves; ++k) hold.decay(tau, step);
+    EXPECT_NEAR(hold.value(), target / 2, std::fabs(target) * 1e-4f);
+  }
+}

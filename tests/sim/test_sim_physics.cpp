@@ -247,18 +247,24 @@ TEST(ImuModel, ReadsTiltAndAcceleration) {
   p.gyro_noise_dps_rthz = 0;
   p.gyro_bias_walk_dps_rts = 0;
   ImuModel imu;
-  imu.init(p, Rng(3));
+  imu.init(p, 9.81, Rng(3));
   for (int i = 0; i < 200; ++i) imu.update({0.1, 0, 0, 0, false, sincos_of(0.1)}, 0.001);
   fw::ImuRaw raw;
   ASSERT_TRUE(imu.read(raw));
   EXPECT_NEAR(raw.ax / 16384.0, -std::sin(0.1), 2e-4);
   EXPECT_NEAR(raw.az / 16384.0, std::cos(0.1), 2e-4);
   ImuModel acc;
-  acc.init(p, Rng(3));
+  acc.init(p, 9.81, Rng(3));
   for (int i = 0; i < 200; ++i) acc.update({0, 0.5, 0, 0.981, false}, 0.001);
   ASSERT_TRUE(acc.read(raw));
   EXPECT_NEAR(raw.ax / 16384.0, 0.1, 2e-4);        // 0.1 g forward
   EXPECT_NEAR(raw.gy / 131.0, 0.5 * 57.2958, 0.1);  // 0.5 rad/s of pitch rate
+  // The force a board at rest feels is the plant's gravity, read in units of 9.81 m/s^2.
+  ImuModel moon;
+  moon.init(p, 1.62, Rng(3));
+  for (int i = 0; i < 200; ++i) moon.update({0, 0, 0, 0, false}, 0.001);
+  ASSERT_TRUE(moon.read(raw));
+  EXPECT_NEAR(raw.az / 16384.0, 1.62 / 9.81, 2e-4);
 }
 
 }  // namespace
@@ -385,7 +391,7 @@ TEST(ImuModel, MountingTiltAndCrossAxisSensitivity) {
   p.gyro_bias_sigma_dps = p.vibration_g_rms = p.accel_noise_g_rthz = p.gyro_noise_dps_rthz = p.gyro_bias_walk_dps_rts = 0;
   const auto accel_at_rest = [&](double theta) {
     ImuModel imu;
-    imu.init(p, Rng(3));
+    imu.init(p, 9.81, Rng(3));
     for (int i = 0; i < 200; ++i) imu.update({theta, 0, 0, 0, false, sincos_of(theta)}, 0.001);
     fw::ImuRaw raw;
     imu.read(raw);
