@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -88,7 +89,12 @@ void main() {
   v_world = (model * vec4(position, 1.0)).xyz;
 })";
 
-const char* kFragment = R"(#version 330 core
+// The share of a surface's colour lit whatever its angle to the light; the rest follows
+// Lambert's cosine. The fragment shader and the floor's clear colour both use it.
+constexpr float kAmbient = 0.38f;
+
+// The fragment shader's body; fragment_shader_source() puts AMBIENT before it.
+const char* kFragmentBody = R"(
 in vec3 v_normal;
 in vec3 v_color;
 in vec3 v_world;
@@ -106,13 +112,19 @@ void main() {
   vec3 n = normalize(v_normal);
   vec3 l = normalize(light_dir);
   float diffuse = max(dot(n, l), 0.0);
-  vec3 lit = v_color * (0.38 + 0.62 * diffuse);
+  vec3 lit = v_color * (AMBIENT + (1.0 - AMBIENT) * diffuse);
   if (glossy > 0.5 && diffuse > 0.0) {
     vec3 h = normalize(l + normalize(eye - v_world));
     lit += vec3(0.22 * pow(max(dot(n, h), 0.0), 40.0));
   }
   frag = vec4(mix(lit, v_color, unlit), 1.0);
 })";
+
+std::string fragment_shader_source() {
+  char define[64];
+  std::snprintf(define, sizeof define, "#version 330 core\n#define AMBIENT %.9g", static_cast<double>(kAmbient));
+  return define + std::string(kFragmentBody);
+}
 
 // Where the light comes from (toward it, world frame): the shading's and the shadow's.
 const Vec3f kLightDir = Vec3f(0.35f, 0.25f, 0.9f).normalized();
@@ -201,8 +213,8 @@ std::vector<RobotPose> poses_from_telemetry(const TelemetryTable& t, double step
   for (std::size_t i = 0; i < t.rows(); ++i) {
     if (i > 0 && vl && vr) {
       const double dt = (*time)[i] - (*time)[i - 1];
-      wl += (*vl)[i - 1] * dt * 2 * kPi / steps_per_rev;
-      wr += (*vr)[i - 1] * dt * 2 * kPi / steps_per_rev;
+      wl += wheel_turn_rad((*vl)[i - 1], dt, steps_per_rev);
+      wr += wheel_turn_rad((*vr)[i - 1], dt, steps_per_rev);
     }
     out.push_back({(*x)[i], (*y)[i], (*h)[i], pitch ? (*pitch)[i] * kPi / 180 : 0.0, wl, wr});
   }
@@ -242,7 +254,7 @@ Camera chase_camera(const RobotPose& pose, int w, int h) {
 SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic) : gl_(gl) {
   gl.make_current();
   const GlApi& g = gl.gl();
-  GLuint vs = compile(g, GL_VERTEX_SHADER, kVertex), fs = compile(g, GL_FRAGMENT_SHADER, kFragment);
+  GLuint vs = compile(g, GL_VERTEX_SHADER, kVertex), fs = compile(g, GL_FRAGMENT_SHADER, fragment_shader_source().c_str());
   program_ = g.CreateProgram();
   g.AttachShader(program_, vs);
   g.AttachShader(program_, fs);
@@ -367,7 +379,7 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
                               const std::vector<Vec2>& path) {
   const GlApi& g = gl_.gl();
   gl_.begin_frame();
-  const float floor_light = 0.38f + 0.62f * std::max(kLightDir.z(), 0.0f);  // the shader's Lambert term on z up
+  const float floor_light = kAmbient + (1.0f - kAmbient) * std::max(kLightDir.z(), 0.0f);  // the shader's Lambert term on z up
   g.ClearColor(Colors::floor[0] * floor_light, Colors::floor[1] * floor_light, Colors::floor[2] * floor_light, 1.0f);
   g.ClearStencil(0);
   g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);

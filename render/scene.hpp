@@ -36,6 +36,11 @@ Camera top_camera_at(Vec2 centre, double span_mm, int w, int h);
 // else upright) and wheel angles integrated from the step rates at `steps_per_rev`
 // (microsteps per wheel revolution). Empty when the log has no axle pose.
 std::vector<RobotPose> poses_from_telemetry(const TelemetryTable& t, double steps_per_rev);
+// How far a wheel turns (rad) at a STEP rate held for dt, steps_per_rev microsteps a turn:
+// the wheels' angles in every view that draws them from a log's step rates.
+inline double wheel_turn_rad(double step_rate_sps, double dt_s, double steps_per_rev) {
+  return step_rate_sps * dt_s * 2 * kPi / steps_per_rev;
+}
 // The axle's frame (turned by the heading) and the chassis's (also pitched) in the world:
 // the robot model's body coordinates map to the floor's through the chassis frame.
 Eigen::Affine3f axle_to_world(const RobotPose& pose, const RobotLook& look);

@@ -71,8 +71,8 @@ render::RunPlayback playback_of_log(const TelemetryTable& log, const AlignedRun&
     if (vl && vr && i > 0) {
       const double dt = (*t)[i] - (*t)[i - 1];
       const double a = std::isfinite((*vl)[i - 1]) ? (*vl)[i - 1] : 0.0, b = std::isfinite((*vr)[i - 1]) ? (*vr)[i - 1] : 0.0;
-      wl += a * dt * 2 * kPi / look.steps_per_rev;
-      wr += b * dt * 2 * kPi / look.steps_per_rev;
+      wl += render::wheel_turn_rad(a, dt, look.steps_per_rev);
+      wr += render::wheel_turn_rad(b, dt, look.steps_per_rev);
     } else if (s_odom && !(vl && vr)) {
       wl = wr = held(s_odom, i, last_odom) / r;
     } else if (!(vl && vr) && i > 0) {
