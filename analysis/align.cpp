@@ -164,9 +164,9 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
       break;
   }
   if (!use_truth && !c.e_est) refuse(source, "no error channel: need a pose (x_mm, y_mm), e_true_mm or e_est_mm");
-  run.channel = use_truth ? "true" : "estimated";
-  if (use_truth && c.e_est) run.other_channel = "estimated";
-  if (!use_truth && truth_available) run.other_channel = "true";
+  run.channel = use_truth ? Channel::truth : Channel::estimated;
+  if (use_truth && c.e_est) run.other_channel = Channel::estimated;
+  if (!use_truth && truth_available) run.other_channel = Channel::truth;
   run.pitch_source = c.pitch_source;
   run.s_source = has_pose ? "pose" : "s_odom_mm";
   if (!has_pose && !c.s_odom) refuse(source, "no position: need x_mm/y_mm (or sx_mm/sy_mm) or s_odom_mm");
@@ -288,7 +288,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   sized(run.s_mm, true);
   sized(run.lap, true);
   sized(run.e_mm, true);
-  sized(run.e_other_mm, !run.other_channel.empty());
+  sized(run.e_other_mm, run.other_channel.has_value());
   sized(run.heading_err_rad, c.heading != nullptr);
   sized(run.pitch_deg, c.pitch && !took_pitch);
   sized(run.lost_flag, c.lost != nullptr);
@@ -325,7 +325,7 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
     run.s_mm[k] = a.s;
     run.lap[k] = track.closed && L > 0.0 ? static_cast<int>(std::floor(a.s / L)) : 0;
     run.e_mm[k] = on ? (use_truth ? truth : est) : nan;
-    if (!run.other_channel.empty()) run.e_other_mm[k] = on ? (use_truth ? est : truth) : nan;
+    if (run.other_channel) run.e_other_mm[k] = on ? (use_truth ? est : truth) : nan;
     if (c.heading) run.heading_err_rad[k] = on ? a.heading_err : nan;
     if (c.pitch && !took_pitch) run.pitch_deg[k] = (*c.pitch)[i];
     if (c.lost) run.lost_flag[k] = (*c.lost)[i] != 0.0 && std::isfinite((*c.lost)[i]);

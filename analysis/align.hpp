@@ -20,13 +20,17 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <string_view>
+#include <optional>
 #include <vector>
 
+#include "analysis/channel.hpp"
 #include "core/telemetry.hpp"
 #include "core/track.hpp"
 
 namespace magnav {
 
+// Which channel a run is scored on: automatic takes the true one where the log has it.
 enum class ErrorChannel { automatic, truth, estimated };
 
 struct AlignOptions {
@@ -108,8 +112,8 @@ struct AlignedRun {
   ProjectionCheck projection;
   bool closed = false;
   double lap_length_mm = 0.0;
-  std::string channel;        // "true" | "estimated"
-  std::string other_channel;  // "" when only one channel exists
+  Channel channel = Channel::truth;
+  std::optional<Channel> other_channel;  // none when only one channel exists
   std::string pitch_source;   // column used for pitch, "" when none
   std::string s_source;       // "pose" | "s_odom_mm"
   AlignOptions options;       // what it was aligned with
@@ -122,8 +126,8 @@ struct AlignedRun {
 
   // The ground truth's channel (e_mm or e_other_mm, for the loss rule), nullptr without one.
   const std::vector<double>* e_true() const {
-    if (channel == "true") return &e_mm;
-    return other_channel == "true" ? &e_other_mm : nullptr;
+    if (channel == Channel::truth) return &e_mm;
+    return other_channel == Channel::truth ? &e_other_mm : nullptr;
   }
 };
 

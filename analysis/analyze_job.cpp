@@ -152,10 +152,9 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   AnalyzeResult r;
   std::vector<AnalysedRun> runs = align_logs(job, r, progress);
   // Every log is aligned, so none will be refused: each run's deviation.csv is written on
-  // its own threads while its metrics are computed (both only read the aligned run: the
-  // two fill each other's idle time, 0.93x the wall of one after the other for the
-  // million-row log, farm-bench, 21 pairs). The future joins in its destructor, also if
-  // the scoring throws.
+  // its own threads while its metrics are computed: both only read the aligned run, and
+  // the two fill each other's idle time (measured in bench/README.md's history). The
+  // future joins in its destructor, also if the scoring throws.
   r.dirs = run_dirs(job, r.names);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const AnalysedRun& a = runs[i];

@@ -31,7 +31,7 @@ auto& select_kind(M& m, RegionKind kind) {
 const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind) { return select_kind(m, kind); }
 KindMetrics& kind_metrics(ChannelMetrics& m, RegionKind kind) { return select_kind(m, kind); }
 
-std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, const std::string& channel) {
+std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, Channel channel) {
   if (m.primary.channel == channel) return m;
   if (!m.other || m.other->channel != channel) return std::nullopt;
   RunMetrics swapped = m;
@@ -243,7 +243,7 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
   return m;
 }
 
-ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>& e, const std::string& name, std::size_t end,
+ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>& e, Channel name, std::size_t end,
                                double max_s, const SetLayout& layout, const Membership& member, const Track& track,
                                const MetricsOptions& opt) {
   const std::size_t R = track.regions.size();
@@ -497,13 +497,13 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   // on its own thread (a short one is done before a thread would start), each with its own
   // scratch. The future joins in its destructor, also if the first throws.
   constexpr std::size_t kThreadSamples = 100000;
-  const auto channel = [&](const std::vector<double>& e, const std::string& name) {
+  const auto channel = [&](const std::vector<double>& e, Channel name) {
     return channel_metrics(run, e, name, end, max_s, layout, member, track, opt);
   };
   std::future<ChannelMetrics> other;
   const bool threaded = end >= kThreadSamples;
-  if (!run.other_channel.empty() && threaded) {
-    other = std::async(std::launch::async, channel, std::cref(run.e_other_mm), std::cref(run.other_channel));
+  if (run.other_channel && threaded) {
+    other = std::async(std::launch::async, channel, std::cref(run.e_other_mm), *run.other_channel);
   }
   r.primary = channel(run.e_mm, run.channel);
   // The pitch and heading figures meanwhile, on this thread (the other may still be busy).
@@ -543,8 +543,8 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   }
   if (other.valid()) {
     r.other = other.get();
-  } else if (!run.other_channel.empty()) {
-    r.other = channel(run.e_other_mm, run.other_channel);
+  } else if (run.other_channel) {
+    r.other = channel(run.e_other_mm, *run.other_channel);
   }
   for (const LapMetrics& lap : r.primary.laps) r.laps_completed += lap.complete;
   return r;

@@ -70,7 +70,7 @@ struct LapMetrics {
 };
 
 struct ChannelMetrics {
-  std::string channel;
+  Channel channel = Channel::truth;
   ErrorStats overall;
   std::vector<SegmentMetrics> segments;  // region by region (lap by lap on a loop)
   std::vector<LapMetrics> laps;          // loops only
@@ -128,8 +128,8 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
 const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind);
 KindMetrics& kind_metrics(ChannelMetrics& m, RegionKind kind);
 
-// The run's metrics with `channel` ("true" | "estimated") as the primary one: the other
-// channel swapped in when that is the one asked for. Null when the run has no such channel.
-std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, const std::string& channel);
+// The run's metrics with `channel` as the primary one: the other channel swapped in when
+// that is the one asked for. Null when the run has no such channel.
+std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, Channel channel);
 
 }  // namespace magnav

@@ -48,7 +48,7 @@ nlohmann::json stats_json(const ErrorStats& s, Weighting w) {
 
 nlohmann::json channel_json(const ChannelMetrics& c, bool closed, Weighting w) {
   nlohmann::json j;
-  j["error_channel"] = c.channel;
+  j["error_channel"] = channel_name(c.channel);
   nlohmann::json overall = stats_json(c.overall, w);
   const nlohmann::json integral = c.overall.samples ? nlohmann::json(c.overall.abs_integral) : nlohmann::json(nullptr);
   // The IAE is a time integral: without a clock it is null, and ∫|e| ds is the area.
@@ -165,7 +165,10 @@ class MetricsReader {
   // One channel: its overall and per-kind figures, and the segments and laps when present.
   ChannelMetrics channel(const nlohmann::json& j, const std::string& path, bool closed, Weighting w) const {
     ChannelMetrics c;
-    c.channel = text(j, "error_channel", path);
+    const std::string name = text(j, "error_channel", path);
+    const std::optional<Channel> ch = channel_from_name(name);
+    if (!ch) fail(path + "/error_channel", "\"" + name + "\" is not a channel (true or estimated)");
+    c.channel = *ch;
     c.overall = stats(at(j, "overall", path), path + "/overall", w);
     const char* integral = w == Weighting::time ? "iae_mm_s" : "abs_area_mm2";
     if (const auto v = optional_number(at(j, "overall", path), integral, path + "/overall")) c.overall.abs_integral = *v;
@@ -281,8 +284,8 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
                   {"t_start_s", finite_or_null(ao.t_start_s)},
                   {"t_end_s", finite_or_null(ao.t_end_s)}};
   nlohmann::json by_channel;
-  by_channel[m.primary.channel] = channel_json(m.primary, m.closed, m.weighting);
-  if (m.other) by_channel[m.other->channel] = channel_json(*m.other, m.closed, m.weighting);
+  by_channel[channel_name(m.primary.channel)] = channel_json(m.primary, m.closed, m.weighting);
+  if (m.other) by_channel[channel_name(m.other->channel)] = channel_json(*m.other, m.closed, m.weighting);
   for (auto& [k, v] : by_channel.items()) {
     v.erase("segments");
     v.erase("laps");
@@ -391,7 +394,7 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   m.primary = r.channel(j, "", m.closed, m.weighting);
   const nlohmann::json& by_channel = r.at(j, "by_channel", "");
   for (auto it = by_channel.begin(); it != by_channel.end(); ++it) {
-    if (it.key() != m.primary.channel) m.other = r.channel(it.value(), "/by_channel/" + it.key(), m.closed, m.weighting);
+    if (it.key() != channel_name(m.primary.channel)) m.other = r.channel(it.value(), "/by_channel/" + it.key(), m.closed, m.weighting);
   }
   if (inputs) {
     inputs->name = r.text(j, "name", "");

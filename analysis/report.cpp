@@ -141,7 +141,7 @@ ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std:
   row("Completion Status", "Completion Status", [](const RunMetrics& m) { return completion_cell(m); });
   // Which error the cells above are: a physical measurement or the robot's own estimate.
   row("Error Channel", "Error Channel", [](const RunMetrics& m) {
-    const std::string c = m.primary.channel == "estimated" ? "robot's estimate" : "physical (true)";
+    const std::string c = m.primary.channel == Channel::estimated ? "robot's estimate" : "physical (true)";
     return Cell{c, latex_escape(c)};
   });
   // What RMSE and the means are weighted by: time, or without a clock the distance travelled.

@@ -16,7 +16,7 @@ FileBytes::FileBytes(const std::filesystem::path& path) {
     // The page cache's own pages, not copied into a buffer that would first have to be
     // zeroed. Not populated here: the readers touch every page at once on two threads
     // (the telemetry reader's newline count), which maps them faster than one call here
-    // (without MAP_POPULATE: 0.98x the wall for analyze of the million-row log, 21 pairs).
+    // with MAP_POPULATE (measured in bench/README.md's history).
     const std::size_t size = static_cast<std::size_t>(st.st_size);
     void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
     if (p != MAP_FAILED) {

@@ -25,7 +25,7 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
   } catch (const InputError&) {
     // Too little to align: report the simulator's verdict over an empty run.
     AlignedRun empty;
-    empty.channel = "true";
+    empty.channel = Channel::truth;
     out.metrics = compute_run_metrics(empty, sc.track, opt.metrics);
     out.metrics.status = run.end_reason == sim::EndReason::fell ? RunStatus::fell : RunStatus::track_lost;
     std::string why = sim::end_reason_name(run.end_reason);

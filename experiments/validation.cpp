@@ -30,11 +30,9 @@ sim::Scenario at_unit_point(const sim::Scenario& base, const ValidationSpec& spe
   return sc;
 }
 
-std::string other_channel_of(const std::string& c) { return c == "true" ? "estimated" : "true"; }
-
 // A cell's value in one run's metrics.json; a status cell is 1 when the run ended as the
 // paper's did (and, when the cell says so, inside a region of its kind), else 0.
-std::optional<double> cell_value(const nlohmann::json& m, const ValidationCell& c, const std::string& channel,
+std::optional<double> cell_value(const nlohmann::json& m, const ValidationCell& c, Channel channel,
                                  const Track& track) {
   if (c.completed_runs_only) {
     const nlohmann::json* status = json_at(m, "status");
@@ -51,7 +49,7 @@ std::optional<double> cell_value(const nlohmann::json& m, const ValidationCell& 
     }
     return 0.0;
   }
-  const std::string prefix = c.per_channel ? "by_channel." + channel + "." : "";
+  const std::string prefix = c.per_channel ? std::string("by_channel.") + channel_name(channel) + "." : "";
   const nlohmann::json* v = json_at(m, prefix + c.metric);
   if (!v || !v->is_number()) return std::nullopt;
   double x = v->get<double>();
@@ -297,7 +295,7 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     const bool share = !cell.paper.status.empty();
     CellResult res;
     res.cell = cell;
-    res.channel = cell.per_channel ? columns[c].channel : "";
+    if (cell.per_channel) res.channel = columns[c].channel;
     const std::size_t first = c * per_column;
     std::vector<std::optional<double>> v, other;
     for (std::size_t i = 0; i < n; ++i) {

@@ -29,10 +29,10 @@ struct CellBand {
 
 struct CellResult {
   ValidationCell cell;
-  std::string channel;            // the column's declared channel ("" for a run-wide metric)
+  std::optional<Channel> channel;  // the column's declared channel (none for a run-wide metric)
   CellBand band;                  // over the parameter sets
   std::string verdict;            // where the paper's value lies against the band
-  std::string other_channel;      // "" when the cell is run-wide
+  std::optional<Channel> other_channel;  // none when the cell is run-wide
   std::optional<CellBand> other;  // the same sets scored on the other channel
   CellBand nominal;               // the nominal parameters over the alternative seeds, declared windows
   std::vector<CellBand> windows;  // the same runs under each WindowAlternative

@@ -114,7 +114,7 @@ nlohmann::json validation_to_json(const ValidationSpec& spec, const ValidationRe
                   {"seeds", format("one per set: %llu to %llu", 1ULL, static_cast<unsigned long long>(r.sample_values.size()))},
                   {"runs", r.runs}};
   for (const ValidationColumn& c : r.columns) {
-    j["columns"].push_back({{"key", c.key}, {"name", c.name}, {"scenario", c.scenario}, {"channel", c.channel}});
+    j["columns"].push_back({{"key", c.key}, {"name", c.name}, {"scenario", c.scenario}, {"channel", channel_name(c.channel)}});
   }
   j["provenance"] = spec.provenance.source;
   j["parameters"] = nlohmann::json::array();
@@ -140,7 +140,7 @@ nlohmann::json validation_to_json(const ValidationSpec& spec, const ValidationRe
                            {"column", c.cell.column},
                            {"table_row", c.cell.table_row},
                            {"metric", c.cell.metric},
-                           {"channel", c.channel.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.channel)},
+                           {"channel", c.channel ? nlohmann::json(channel_name(*c.channel)) : nlohmann::json(nullptr)},
                            {"unit", c.cell.unit},
                            {"role", cell_role_name(c.cell.role)},
                            {"verdict", c.verdict}};
@@ -153,7 +153,7 @@ nlohmann::json validation_to_json(const ValidationSpec& spec, const ValidationRe
     cell.update(band_json(c.band));
     if (c.other) {
       nlohmann::json o = band_json(*c.other);
-      o["channel"] = c.other_channel;
+      o["channel"] = c.other_channel ? nlohmann::json(channel_name(*c.other_channel)) : nlohmann::json(nullptr);
       cell["other_channel"] = o;
     }
     cell["nominal"] = band_json(c.nominal);
@@ -191,13 +191,13 @@ std::string validation_to_markdown(const ValidationSpec& spec, const ValidationR
                r.sample_values.size(), r.runs);
   for (std::size_t c = 0; c < r.columns.size(); ++c) {
     md += (c ? "; " : "") + r.columns[c].name + " (" + r.columns[c].scenario.substr(r.columns[c].scenario.rfind('/') + 1) +
-          ", scored on the " + (r.columns[c].channel == "true" ? "physical error" : "robot's own estimate") + ")";
+          ", scored on the " + (r.columns[c].channel == Channel::truth ? "physical error" : "robot's own estimate") + ")";
   }
   md += ". A *calibrated* cell had one knob fitted to it; an *input* cell agrees by construction; every other cell is a "
         "prediction. Median and 90 % band (5th–95th percentile) over the sets.\n\n";
   md += "| cell | channel | role | paper | model: median (90 % band) | verdict |\n|---|---|---|---|---|---|\n";
   for (const CellResult& c : r.cells) {
-    md += "| " + c.cell.name + " | " + (c.channel.empty() ? "run" : c.channel) + " | " + cell_role_name(c.cell.role) + " | " +
+    md += "| " + c.cell.name + " | " + (c.channel ? channel_name(*c.channel) : "run") + " | " + cell_role_name(c.cell.role) + " | " +
           paper_value_text(c.cell) + " | " + band_text(c.band) + " | " + c.verdict + " |\n";
   }
   md += "\nWhy the calibrated and input cells are what they are:\n\n";
@@ -213,7 +213,7 @@ std::string validation_to_markdown(const ValidationSpec& spec, const ValidationR
   for (std::size_t w = 0; w < spec.windows.size(); ++w) md += "---|";
   md += "\n";
   for (const CellResult& c : r.cells) {
-    md += "| " + c.cell.name + " | " + (c.other ? c.other_channel + ": " + band_text(*c.other) : std::string("—")) + " | " +
+    md += "| " + c.cell.name + " | " + (c.other && c.other_channel ? channel_name(*c.other_channel) + (": " + band_text(*c.other)) : std::string("—")) + " | " +
           band_text(c.nominal) + " |";
     for (const CellBand& b : c.windows) md += " " + band_text(b) + " |";
     md += "\n";

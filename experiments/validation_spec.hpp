@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/channel.hpp"
 #include "core/region_rule.hpp"
 #include "experiments/provenance.hpp"
 
@@ -28,7 +29,7 @@ struct ValidationColumn {
   std::string key;       // "ir", "magnetic": how cells name it
   std::string name;      // as the paper heads it
   std::string scenario;  // scenario file
-  std::string channel;   // "true" | "estimated"
+  Channel channel = Channel::truth;
 };
 
 // How the paper states a cell: a number, an upper bound ("< 1.1°"), a run status, or

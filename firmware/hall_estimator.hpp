@@ -2,7 +2,7 @@
 // (the paper's E_pos = sum(V_i x_i) / sum(V_i)), in two forms:
 //  - raw: exactly as printed, with the sensor voltages as weights. SS49E outputs sit on
 //    a Vcc/2 null, so every weight carries ~1.65 V and the estimate is compressed toward
-//    the array's centre (by ~30x for this strip; see tests/test_firmware_estimators.cpp).
+//    the array's centre (by ~30x for this strip; see tests/firmware/test_firmware_estimators.cpp).
 //  - calibrated: per sensor, w_i = max(0, (V_i - null_i) * gain_i - floor), with null and
 //    gain from a calibration pass. This is what a working robot needs.
 // Positions are in the robot frame, +left; the result is where the line is.

@@ -79,7 +79,7 @@ std::string run_figures_job(const FiguresJob& job, const Log& log) {
   for (const PaperRun* r : {&ir, &mag}) {
     const TableColumn& col = kTableColumns[columns.size()];
     const auto m = metrics_on_channel(r->scored.metrics, col.channel);
-    if (!m) throw InputError(r->scenario.name + ": the run has no " + col.channel + " error channel for Table I");
+    if (!m) throw InputError(r->scenario.name + ": the run has no " + channel_name(col.channel) + " error channel for Table I");
     columns.push_back(*m);
     names.push_back(col.name);
   }

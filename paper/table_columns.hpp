@@ -8,18 +8,20 @@
 
 #include <array>
 
+#include "analysis/channel.hpp"
+
 namespace magnav::paper {
 
 struct TableColumn {
   const char* key;       // how validation cells name it
   const char* name;      // as the paper heads the column
   const char* scenario;  // file under scenarios/
-  const char* channel;   // "true" | "estimated"
+  Channel channel;       // the error it is scored on
 };
 
 inline constexpr std::array<TableColumn, 2> kTableColumns = {{
-    {"ir", "IR Optical (Control)", "paper-ir.json", "true"},
-    {"magnetic", "Magnetic (Proposed)", "paper-magnetic.json", "estimated"},
+    {"ir", "IR Optical (Control)", "paper-ir.json", Channel::truth},
+    {"magnetic", "Magnetic (Proposed)", "paper-magnetic.json", Channel::estimated},
 }};
 
 }  // namespace magnav::paper

@@ -125,12 +125,12 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
       const bool by_lap = runs.size() == 1 && laps.size() > 1;
       const std::string label = runs.size() > 1 ? (l == 0 ? r.name : std::string())
                                 : by_lap          ? format("lap %d", laps[l])
-                                                  : r.aligned->channel + " error";
+                                                  : std::string(channel_name(r.aligned->channel)) + " error";
       p.line(xs, ys, palette::cycle(by_lap ? static_cast<int>(l) : static_cast<int>(k)), label);
     }
     if (runs.size() == 1 && !r.aligned->e_other_mm.empty() && laps.size() == 1) {
       lap_series(*r.aligned, r.aligned->e_other_mm, end, track, laps[0], xs, ys);
-      p.line(xs, ys, palette::orange, r.aligned->other_channel + " error", 0.5);
+      p.line(xs, ys, palette::orange, std::string(channel_name(*r.aligned->other_channel)) + " error", 0.5);
     }
   }
   if (runs.size() == 1) {

@@ -45,7 +45,7 @@ TEST(Analysis, ConstantOffsetGivesRmseDAndIaeDT) {
     EXPECT_NEAR(*s.stats.mean_abs_mm, d, 1e-12) << s.name;
   }
   EXPECT_NEAR(*m.primary.curve.steady_state_mm, d, 1e-12);
-  EXPECT_EQ(m.primary.channel, "true");
+  EXPECT_EQ(m.primary.channel, Channel::truth);
   EXPECT_EQ(m.samples_used, log.rows());
 }
 
@@ -185,7 +185,7 @@ TEST(Analysis, ARobotLogWithOnlyOdometryMatchesTheFullLog) {
   RunMetrics a = analyze(full, opt), b = analyze(reduced, opt);
   EXPECT_EQ(a.s_source, "pose");
   EXPECT_EQ(b.s_source, "s_odom_mm");
-  EXPECT_EQ(b.primary.channel, "estimated");
+  EXPECT_EQ(b.primary.channel, Channel::estimated);
   EXPECT_NEAR(*a.primary.overall.rmse_mm, *b.primary.overall.rmse_mm, 1e-9);
   EXPECT_NEAR(a.primary.overall.abs_integral, b.primary.overall.abs_integral, 1e-9);
   ASSERT_EQ(a.primary.segments.size(), b.primary.segments.size());
@@ -196,7 +196,7 @@ TEST(Analysis, ARobotLogWithOnlyOdometryMatchesTheFullLog) {
   EXPECT_EQ(a.status, b.status);
   // The full log also reports the other channel beside it.
   ASSERT_TRUE(a.other.has_value());
-  EXPECT_EQ(a.other->channel, "true");
+  EXPECT_EQ(a.other->channel, Channel::truth);
 }
 
 std::string refusal(const TelemetryTable& log, const Track& track, AnalysisOptions opt = {}) {
@@ -305,6 +305,14 @@ TEST(MetricsJson, ReadingBackAndWritingAgainGivesTheSameDocument) {
     FAIL() << "a string was read as a number";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "m.json: /by_kind/curve/rmse_mm: expected a number or null");
+  }
+  bad["by_kind"]["curve"]["rmse_mm"] = nullptr;
+  bad["error_channel"] = "estimate";
+  try {
+    metrics_from_json(bad, "m.json");
+    FAIL() << "an unknown channel was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: /error_channel: \"estimate\" is not a channel (true or estimated)");
   }
 }
 

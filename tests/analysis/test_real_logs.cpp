@@ -385,7 +385,7 @@ TEST_F(RealLogs, AnEstimateLoggedAtAThirdOfThePoseRateIsScoredOnItsOwnSamples) {
   AnalysisOptions opt;
   opt.align.channel = ErrorChannel::estimated;
   const RunMetrics m = analyze(log, square(false), opt);
-  EXPECT_EQ(m.primary.channel, "estimated");
+  EXPECT_EQ(m.primary.channel, Channel::estimated);
   EXPECT_NEAR(static_cast<double>(m.primary.overall.samples), static_cast<double>(log.rows()) / 3.0, 1.0);
   EXPECT_NEAR(*m.primary.overall.rmse_mm, 1.25, 1e-9) << "a constant error's RMSE is that error";
   EXPECT_NEAR(m.primary.overall.span, m.duration_s.value(), 0.05) << "the intervals span the gaps";

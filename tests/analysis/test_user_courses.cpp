@@ -220,7 +220,7 @@ TEST(UserCourses, ALogOfDistanceAndTheRobotsOwnErrorIsWeightedByDistance) {
   const RunMetrics m = analyze_telemetry_file(dir.write("odo.csv", csv), track, {}).metrics;
   EXPECT_EQ(m.weighting, Weighting::distance);
   EXPECT_EQ(m.s_source, "s_odom_mm");
-  EXPECT_EQ(m.primary.channel, "estimated");
+  EXPECT_EQ(m.primary.channel, Channel::estimated);
   // 990 mm at 1 mm, the 10 mm from 990 to 1000 rising to 3, then 1000 mm at 3.
   const double sq = 990 * 1.0 + 10 * (1 + 9) / 2.0 + 1000 * 9.0;
   EXPECT_NEAR(*m.primary.overall.rmse_mm, std::sqrt(sq / 2000), 1e-9);

@@ -105,7 +105,7 @@ TEST(Hypotheses, LoggingThePrintedFormulaShrinksTheLoggedErrorNotThePhysicalOne)
                     "patch": {"robot.firmware.hall.logged": "raw"}}],
     "parameters": [{"path": "robot.plant.com_height_m", "uniform": [0.04, 0.05], "source": "s"}],
     "alternatives": {"seeds": 1}})";
-  const std::vector<ValidationColumn> columns = {{"magnetic", "magnetic", test::source_path("scenarios/paper-magnetic.json"), "estimated"}};
+  const std::vector<ValidationColumn> columns = {{"magnetic", "magnetic", test::source_path("scenarios/paper-magnetic.json"), Channel::estimated}};
   const ValidationSpec spec = load_validation_spec(dir.write("v.json", spec_text), columns);
   const ValidationResult base = run_validation(spec, columns, 0, 0, 2, nullptr);
   const HypothesesResult h = run_hypotheses(spec, columns, base, 0, 2, nullptr);

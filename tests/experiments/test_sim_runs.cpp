@@ -102,7 +102,7 @@ TEST(ModelRegression, MediansOverNineSeedsMatchTheRecord) {
   using Metric = std::function<std::optional<double>(const RunMetrics&)>;
   // Each column on its declared channel (paper/table_columns.hpp): the magnetic robot's own
   // estimate, the IR robot's physical error.
-  const auto est = [](const RunMetrics& m) { return *metrics_on_channel(m, "estimated"); };
+  const auto est = [](const RunMetrics& m) { return *metrics_on_channel(m, Channel::estimated); };
   const std::vector<std::tuple<std::string, std::string, Metric>> figures = {
       {"paper-magnetic.json", "straight_max_mm", [&](const RunMetrics& m) { return est(m).primary.straight.stats.max_abs_mm; }},
       {"paper-magnetic.json", "turn90_max_mm", [&](const RunMetrics& m) { return est(m).primary.turn90.stats.max_abs_mm; }},

@@ -83,8 +83,8 @@ TEST(Stats, QuantileInterpolatesBetweenOrderStatistics) {
 }
 
 std::vector<ValidationColumn> paper_columns() {
-  return {{"ir", "IR", test::source_path("scenarios/paper-ir.json"), "true"},
-          {"magnetic", "magnetic", test::source_path("scenarios/paper-magnetic.json"), "estimated"}};
+  return {{"ir", "IR", test::source_path("scenarios/paper-ir.json"), Channel::truth},
+          {"magnetic", "magnetic", test::source_path("scenarios/paper-magnetic.json"), Channel::estimated}};
 }
 
 // A spec of three parameters and four cells, small enough to run in a test.
@@ -218,11 +218,11 @@ TEST(Validation, BandsSensitivityAndAlternativesFromASmallRun) {
     EXPECT_EQ(c.sensitivity.size(), 3u);
     EXPECT_EQ(c.windows.size(), 1u);
   }
-  EXPECT_EQ(r.cells[0].channel, "true");
-  EXPECT_EQ(r.cells[1].channel, "estimated");
-  EXPECT_EQ(r.cells[1].other_channel, "true");
+  EXPECT_EQ(r.cells[0].channel, Channel::truth);
+  EXPECT_EQ(r.cells[1].channel, Channel::estimated);
+  EXPECT_EQ(r.cells[1].other_channel, Channel::truth);
   EXPECT_TRUE(r.cells[1].other.has_value());
-  EXPECT_EQ(r.cells[3].channel, "") << "a run-wide cell has no channel";
+  EXPECT_FALSE(r.cells[3].channel) << "a run-wide cell has no channel";
   ASSERT_TRUE(r.cells[3].band.share.has_value());
   // The IR comparator's threshold cannot move the magnetic robot: its effect there is 0,
   // exactly, while the COM height does move it.
