@@ -43,7 +43,7 @@ TEST(CliCourses, TrackInfoShowsTheSegmentsFoundFromTheCurvatureAndTheOptionsMove
 
 TEST(CliCourses, APoseLogWithoutAClockIsAnalysedByDistance) {
   test::TempDir dir;
-  // The README's example: the fixture run on the fixture course.
+  // docs/cli.md's example: the fixture run on the fixture course.
   const auto fixture = run_magnav("analyze " + quoted(test::source_path("tests/fixtures/competition-run.csv")) + " --track " +
                                   quoted(kCourse) + " --out " + quoted(dir.file("fixture")));
   ASSERT_EQ(fixture.exit_code, 0) << fixture.err;
