@@ -1,5 +1,6 @@
 add_library(magnav_analysis
   align.cpp
+  align_pass.cpp
   analyze.cpp
   analyze_job.cpp
   check_report.cpp
