@@ -243,39 +243,37 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
   return m;
 }
 
-ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>& e, Channel name, std::size_t end,
-                               double max_s, const SetLayout& layout, const Membership& member, const Track& track,
-                               const MetricsOptions& opt) {
-  const std::size_t R = track.regions.size();
-  const double L = track.length_mm;
-  std::vector<StatsAccumulator> acc(layout.count());
-  std::vector<double> lap_t0(layout.laps, NAN), lap_t1(layout.laps, NAN), lap_s0(layout.laps, INFINITY), lap_s1(layout.laps, -INFINITY);
-  const auto valid = [&](std::size_t i) { return run.place[i] == Placement::on_track && std::isfinite(e[i]); };
-  const std::vector<double>& axis = run.weight_axis();
-  if (track.closed) {
-    for (std::size_t i = 0; i < end; ++i) {
-      if (!valid(i)) continue;
-      const std::size_t l = layout.lap(run.lap[i]) - 1;
-      const double s_lap = run.s_in_lap_mm(i);
-      if (std::isnan(lap_t0[l])) lap_t0[l] = run.t_s[i];
-      lap_t1[l] = run.t_s[i];
-      lap_s0[l] = std::min(lap_s0[l], s_lap);
-      lap_s1[l] = std::max(lap_s1[l], s_lap);
-    }
+// Sample i is scored on channel e: on the track, with a value.
+bool scored_on(const AlignedRun& run, const std::vector<double>& e, std::size_t i) {
+  return run.place[i] == Placement::on_track && std::isfinite(e[i]);
+}
+
+// Each lap's first and last scored sample's time and its least and greatest s in the lap.
+struct LapSpan {
+  double t0 = NAN, t1 = NAN, s0 = INFINITY, s1 = -INFINITY;
+};
+std::vector<LapSpan> lap_spans(const AlignedRun& run, const std::vector<double>& e, std::size_t end, const SetLayout& layout) {
+  std::vector<LapSpan> laps(layout.laps);
+  for (std::size_t i = 0; i < end; ++i) {
+    if (!scored_on(run, e, i)) continue;
+    LapSpan& lap = laps[layout.lap(run.lap[i]) - 1];
+    const double s_lap = run.s_in_lap_mm(i);
+    if (std::isnan(lap.t0)) lap.t0 = run.t_s[i];
+    lap.t1 = run.t_s[i];
+    lap.s0 = std::min(lap.s0, s_lap);
+    lap.s1 = std::max(lap.s1, s_lap);
   }
-  // The samples come in stretches that share one set list (membership_of): a sample's terms
-  // (and its interval's, to the sample before it with a value) are worked out once and
-  // added to each set of its stretch, the sets' sums independent of one another (so they
-  // overlap in the processor) and each in sample order. An interval joins a sample to the
-  // one before it when both are in the set: within a stretch always, at its start when the
-  // previous stretch's list had the set. `last`: per set, the ordinal (among samples with
-  // a value) of its last sample so far.
-  std::vector<std::size_t> last(layout.count(), SIZE_MAX);
-  double e_prev = 0.0, at_prev = 0.0;  // the last value and where it was on the weighting axis
-  std::size_t ordinal = 0;
-  std::vector<std::pair<std::size_t, std::size_t>> stretches;  // [begin, stop): on the track, begin with a value
+  return laps;
+}
+
+// The stretches of samples that share one set list (membership_of), [begin, stop): each
+// begins with a scored sample.
+using Stretch = std::pair<std::size_t, std::size_t>;
+std::vector<Stretch> value_stretches(const AlignedRun& run, const std::vector<double>& e, std::size_t end,
+                                     const Membership& member) {
+  std::vector<Stretch> stretches;
   for (std::size_t i = 0; i < end;) {
-    if (!valid(i)) {
+    if (!scored_on(run, e, i)) {
       ++i;
       continue;
     }
@@ -284,6 +282,22 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
     stretches.emplace_back(i, stop);
     i = stop;
   }
+  return stretches;
+}
+
+// Every set's sums. A sample's terms (and its interval's, to the sample before it with a
+// value) are worked out once and added to each set of its stretch, the sets' sums
+// independent of one another (so they overlap in the processor) and each in sample order.
+// An interval joins a sample to the one before it when both are in the set: within a
+// stretch always, at its start when the previous stretch's list had the set. `last`: per
+// set, the ordinal (among samples with a value) of its last sample so far.
+std::vector<StatsAccumulator> accumulate_sets(const std::vector<double>& e, const std::vector<double>& axis,
+                                              const std::vector<Stretch>& stretches, const Membership& member,
+                                              std::size_t set_count) {
+  std::vector<StatsAccumulator> acc(set_count);
+  std::vector<std::size_t> last(set_count, SIZE_MAX);
+  double e_prev = 0.0, at_prev = 0.0;  // the last value and where it was on the weighting axis
+  std::size_t ordinal = 0;
   for (const auto& [begin, stop] : stretches) {
     const std::span<const uint32_t> sets = member.sets(begin);
     // A set joins the stretch's first value to the one before it only where it held that
@@ -306,61 +320,90 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
     }
     for (const uint32_t j : sets) last[j] = ordinal - 1;
   }
+  return acc;
+}
 
-  // For the spread about the mean and the median of |e|, each set's values are gathered, in
-  // sample order, from the stretches whose list has the set (a few hundred stretches: the
-  // lookup is nothing beside the values), into one buffer reused set after set: the size
-  // of the largest set (the whole run), not of all the sets' values together (4-5 times as
-  // many, each page of them fresh).
-  std::vector<double> scratch;
-  reserve_with_huge_pages(scratch, acc[layout.overall()].samples());
-  // Every set is a subset of the whole run's: one with as many samples is the whole run (a
-  // one-lap log's lap, a track's only kind), whose spread and median are known by then.
-  std::optional<ErrorStats> whole_run;
-  const auto stats_of = [&](std::size_t j) {
-    ErrorStats st = acc[j].result();
+// A set's statistics from its sums, with the spread about the mean, the median of |e| and
+// the largest excursion's shape, for which its values are gathered, in sample order, from
+// the stretches whose list has the set (a few hundred stretches: the lookup is nothing
+// beside the values), into one buffer reused set after set: the size of the largest set
+// (the whole run), not of all the sets' values together (4-5 times as many, each page of
+// them fresh). Every set is a subset of the whole run's: one with as many samples is the
+// whole run (a one-lap log's lap, a track's only kind), whose figures are known by then.
+class SetStatistics {
+ public:
+  SetStatistics(const AlignedRun& run, const std::vector<double>& e, const std::vector<Stretch>& stretches,
+                const Membership& member, const std::vector<StatsAccumulator>& acc, std::size_t whole_run_set)
+      : run_(run), e_(e), stretches_(stretches), member_(member), acc_(acc) {
+    reserve_with_huge_pages(scratch_, acc_[whole_run_set].samples());
+    whole_run_ = of(whole_run_set);
+  }
+  const ErrorStats& whole_run() const { return *whole_run_; }
+
+  ErrorStats of(std::size_t j) {
+    ErrorStats st = acc_[j].result();
     if (st.samples == 0) return st;
-    if (whole_run && st.samples == whole_run->samples) {
-      st.std_mm = whole_run->std_mm;
-      st.median_abs_mm = whole_run->median_abs_mm;
-      st.peak_at_mm = whole_run->peak_at_mm;
-      st.rebound_mm = whole_run->rebound_mm;
-      st.settle_mm = whole_run->settle_mm;
+    if (whole_run_ && st.samples == whole_run_->samples) {
+      st.std_mm = whole_run_->std_mm;
+      st.median_abs_mm = whole_run_->median_abs_mm;
+      st.peak_at_mm = whole_run_->peak_at_mm;
+      st.rebound_mm = whole_run_->rebound_mm;
+      st.settle_mm = whole_run_->settle_mm;
       return st;
     }
-    scratch.clear();
+    scratch_.clear();
     PeakTracker peak;
     std::size_t previous_stop = SIZE_MAX;
-    for (const auto& [begin, stop] : stretches) {
-      const std::span<const uint32_t> sets = member.sets(begin);
+    for (const auto& [begin, stop] : stretches_) {
+      const std::span<const uint32_t> sets = member_.sets(begin);
       if (std::find(sets.begin(), sets.end(), static_cast<uint32_t>(j)) == sets.end()) continue;
       if (previous_stop != SIZE_MAX && begin != previous_stop) peak.break_here();
       previous_stop = stop;
       for (std::size_t k = begin; k < stop; ++k) {
-        if (!std::isfinite(e[k])) continue;
-        scratch.push_back(e[k]);
-        peak.add(e[k], run.s_in_lap_mm(k));
+        if (!std::isfinite(e_[k])) continue;
+        scratch_.push_back(e_[k]);
+        peak.add(e_[k], run_.s_in_lap_mm(k));
       }
     }
     peak.write(st);
-    const double mean = acc[j].sample_mean();
+    const double mean = acc_[j].sample_mean();
     double sq = 0.0;
-    for (double& v : scratch) {
+    for (double& v : scratch_) {
       sq += (v - mean) * (v - mean);
       v = std::abs(v);
     }
     st.std_mm = std::sqrt(sq / static_cast<double>(st.samples));
-    st.median_abs_mm = median_in_place(scratch);
+    st.median_abs_mm = median_in_place(scratch_);
     return st;
-  };
+  }
+
+ private:
+  const AlignedRun& run_;
+  const std::vector<double>& e_;
+  const std::vector<Stretch>& stretches_;
+  const Membership& member_;
+  const std::vector<StatsAccumulator>& acc_;
+  std::vector<double> scratch_;
+  std::optional<ErrorStats> whole_run_;
+};
+
+// One channel's metrics: every set's sums in one pass over the stretches, then the
+// figures of the whole run, of each region in each lap, of each lap and of each kind.
+ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>& e, Channel name, std::size_t end,
+                               double max_s, const SetLayout& layout, const Membership& member, const Track& track,
+                               const MetricsOptions& opt) {
+  const double L = track.length_mm;
+  const std::vector<LapSpan> spans = track.closed ? lap_spans(run, e, end, layout) : std::vector<LapSpan>(layout.laps);
+  const std::vector<Stretch> stretches = value_stretches(run, e, end, member);
+  const std::vector<StatsAccumulator> acc = accumulate_sets(e, run.weight_axis(), stretches, member, layout.count());
+  SetStatistics stats(run, e, stretches, member, acc, layout.overall());
 
   ChannelMetrics m;
   m.channel = name;
-  m.overall = stats_of(layout.overall());
-  whole_run = m.overall;
+  m.overall = stats.whole_run();
   for (std::size_t l = 0; l < (track.closed ? layout.laps : 1); ++l) {
     const int k = layout.first_lap + static_cast<int>(l);
-    for (std::size_t r = 0; r < R; ++r) {
+    for (std::size_t r = 0; r < track.regions.size(); ++r) {
       const TrackRegion& reg = track.regions[r];
       SegmentMetrics seg;
       seg.name = reg.name;
@@ -369,25 +412,25 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
       seg.lap = track.closed ? k : -1;
       seg.s_start_mm = reg.s_start_mm;
       seg.s_end_mm = reg.s_end_mm;
-      seg.stats = stats_of(layout.region(k, r));
+      seg.stats = stats.of(layout.region(k, r));
       seg.completed = max_s >= (track.closed ? k * L : 0.0) + reg.s_end_mm;
       if (reg.kind == RegionKind::curve) seg.steady_state_mm = abs_mean(acc[layout.region_steady(k, r)].result());
       m.segments.push_back(seg);
     }
-    if (track.closed && !std::isnan(lap_t0[l])) {
+    if (track.closed && !std::isnan(spans[l].t0)) {
       LapMetrics lap;
       lap.lap = k;
-      lap.t_start_s = lap_t0[l];
-      lap.t_end_s = lap_t1[l];
-      lap.complete = lap_s0[l] <= opt.completion_tolerance_mm && lap_s1[l] >= L - opt.completion_tolerance_mm;
-      lap.stats = stats_of(layout.lap(k));
+      lap.t_start_s = spans[l].t0;
+      lap.t_end_s = spans[l].t1;
+      lap.complete = spans[l].s0 <= opt.completion_tolerance_mm && spans[l].s1 >= L - opt.completion_tolerance_mm;
+      lap.stats = stats.of(layout.lap(k));
       m.laps.push_back(lap);
     }
   }
   for (RegionKind kind : kRegionKinds) {
     KindMetrics& km = select_kind(m, kind);
     const std::size_t ki = static_cast<std::size_t>(kind);
-    km.stats = stats_of(layout.kind(ki));
+    km.stats = stats.of(layout.kind(ki));
     if (kind == RegionKind::curve) km.steady_state_mm = abs_mean(acc[layout.kind_steady(ki)].result());
   }
   return m;
@@ -433,8 +476,104 @@ RunEnd find_run_end(const AlignedRun& run, const MetricsOptions& opt) {
   return r;
 }
 
+// Where the scored samples reach (s over laps): the counts of samples used and scored,
+// the greatest and least s, the run's duration and distance, and the status corrected for
+// an open track the log ends short of.
+struct ScoredReach {
+  double max_s = 0.0, min_s = 0.0;
+  bool any = false;
+};
+ScoredReach score_reach(RunMetrics& r, const AlignedRun& run, const Track& track, std::size_t end,
+                        const MetricsOptions& opt) {
+  ScoredReach reach;
+  double max_s = 0.0, min_s = INFINITY;
+  for (std::size_t i = 0; i < run.t_s.size(); ++i) {
+    if (run.place[i] != Placement::on_track) continue;
+    ++r.samples_used;
+    if (i >= end) continue;
+    ++r.samples_scored;
+    max_s = reach.any ? std::max(max_s, run.s_mm[i]) : run.s_mm[i];
+    min_s = std::min(min_s, run.s_mm[i]);
+    reach.any = true;
+  }
+  if (!reach.any) max_s = 0.0, min_s = 0.0;
+  reach.max_s = max_s, reach.min_s = min_s;
+  r.max_s_mm = max_s;
+  if (run.weighting == Weighting::time) r.duration_s = end > 0 ? run.t_s[end - 1] - run.t_s[0] : 0.0;
+  const double L = track.length_mm;
+  if (track.closed) {
+    r.distance_mm = r.status == RunStatus::completed ? max_s - min_s : (end > 0 ? run.s_mm[end - 1] - min_s : 0.0);
+  } else {
+    r.distance_mm = end > 0 ? (r.status == RunStatus::completed ? max_s : run.s_mm[end - 1]) : 0.0;
+  }
+  if (!track.closed && r.status == RunStatus::completed && max_s < L - opt.completion_tolerance_mm) {
+    r.status = RunStatus::track_lost;
+    r.status_reason = format("the log ends at s = %.0f mm, short of the %.0f mm track", max_s, L);
+  } else if (r.status == RunStatus::completed) {
+    r.status_reason = track.closed ? format("drove %.0f mm round the %.0f mm loop without losing the line", r.distance_mm, L)
+                                   : format("reached s = %.0f mm of %.0f mm", max_s, L);
+  }
+  return reach;
+}
+
+// The sets' layout: the laps present in the scored samples, a set of each, region by region.
+SetLayout set_layout(const AlignedRun& run, const Track& track, std::size_t end, bool any) {
+  SetLayout layout;
+  layout.regions = track.regions.size();
+  if (track.closed && any) {
+    int lo = 1 << 30, hi = -(1 << 30);
+    for (std::size_t i = 0; i < end; ++i) {
+      if (run.place[i] == Placement::on_track) lo = std::min(lo, run.lap[i]), hi = std::max(hi, run.lap[i]);
+    }
+    layout.first_lap = lo;
+    layout.laps = static_cast<std::size_t>(hi - lo + 1);
+  }
+  return layout;
+}
+
+// The pitch's spread and largest magnitude over the scored span.
+void pitch_figures(RunMetrics& r, const AlignedRun& run, std::size_t end) {
+  if (run.pitch_deg.empty() || end == 0) return;
+  double sum = 0, sq = 0, mx = 0;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < end; ++i) {
+    if (!std::isfinite(run.pitch_deg[i])) continue;
+    sum += run.pitch_deg[i];
+    mx = std::max(mx, std::abs(run.pitch_deg[i]));
+    ++k;
+  }
+  if (k == 0) return;
+  const double mean = sum / static_cast<double>(k);
+  for (std::size_t i = 0; i < end; ++i) {
+    if (std::isfinite(run.pitch_deg[i])) sq += (run.pitch_deg[i] - mean) * (run.pitch_deg[i] - mean);
+  }
+  r.pitch_std_deg = std::sqrt(sq / static_cast<double>(k));
+  r.pitch_max_abs_deg = mx;
+}
+
+// The heading error's RMS and largest magnitude over the scored samples on the track.
+void heading_figures(RunMetrics& r, const AlignedRun& run, std::size_t end) {
+  if (run.heading_err_rad.empty()) return;
+  HeadingStats h;
+  double sq = 0, mx = 0;
+  for (std::size_t i = 0; i < end; ++i) {
+    const double a = run.heading_err_rad[i];
+    if (run.place[i] != Placement::on_track || !std::isfinite(a)) continue;
+    ++h.samples;
+    sq += a * a;
+    mx = std::max(mx, std::abs(a));
+  }
+  if (h.samples > 0) {
+    h.rms_deg = rad_to_deg(std::sqrt(sq / static_cast<double>(h.samples)));
+    h.max_abs_deg = rad_to_deg(mx);
+  }
+  r.heading = h;
+}
+
 }  // namespace
 
+// The run's end (find_run_end), where its scored samples reach, the sets each sample
+// belongs to, then each channel's metrics and the pitch and heading figures.
 RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const MetricsOptions& opt) {
   RunMetrics r;
   r.track_length_mm = track.length_mm;
@@ -452,53 +591,15 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   const std::size_t end = ended.end;
   r.status = ended.status;
   r.status_reason = ended.reason;
-
-  double max_s = 0.0, min_s = INFINITY;
-  bool any = false;
-  for (std::size_t i = 0; i < run.t_s.size(); ++i) {
-    if (run.place[i] != Placement::on_track) continue;
-    ++r.samples_used;
-    if (i >= end) continue;
-    ++r.samples_scored;
-    max_s = any ? std::max(max_s, run.s_mm[i]) : run.s_mm[i];
-    min_s = std::min(min_s, run.s_mm[i]);
-    any = true;
-  }
-  if (!any) max_s = 0.0, min_s = 0.0;
-  r.max_s_mm = max_s;
-  if (run.weighting == Weighting::time) r.duration_s = end > 0 ? run.t_s[end - 1] - run.t_s[0] : 0.0;
-  const double L = track.length_mm;
-  if (track.closed) {
-    r.distance_mm = r.status == RunStatus::completed ? max_s - min_s : (end > 0 ? run.s_mm[end - 1] - min_s : 0.0);
-  } else {
-    r.distance_mm = end > 0 ? (r.status == RunStatus::completed ? max_s : run.s_mm[end - 1]) : 0.0;
-  }
-  if (!track.closed && r.status == RunStatus::completed && max_s < L - opt.completion_tolerance_mm) {
-    r.status = RunStatus::track_lost;
-    r.status_reason = format("the log ends at s = %.0f mm, short of the %.0f mm track", max_s, L);
-  } else if (r.status == RunStatus::completed) {
-    r.status_reason = track.closed ? format("drove %.0f mm round the %.0f mm loop without losing the line", r.distance_mm, L)
-                                   : format("reached s = %.0f mm of %.0f mm", max_s, L);
-  }
-
-  // Laps present in the scored samples: a set of each, region by region.
-  SetLayout layout;
-  layout.regions = track.regions.size();
-  if (track.closed && any) {
-    int lo = 1 << 30, hi = -(1 << 30);
-    for (std::size_t i = 0; i < end; ++i) {
-      if (run.place[i] == Placement::on_track) lo = std::min(lo, run.lap[i]), hi = std::max(hi, run.lap[i]);
-    }
-    layout.first_lap = lo;
-    layout.laps = static_cast<std::size_t>(hi - lo + 1);
-  }
+  const ScoredReach reach = score_reach(r, run, track, end, opt);
+  const SetLayout layout = set_layout(run, track, end, reach.any);
   const Membership member = membership_of(run, end, layout, track, opt);
   // The two channels are independent reads of the same samples: for a long log the second
   // on its own thread (a short one is done before a thread would start), each with its own
   // scratch. The future joins in its destructor, also if the first throws.
   constexpr std::size_t kThreadSamples = 100000;
   const auto channel = [&](const std::vector<double>& e, Channel name) {
-    return channel_metrics(run, e, name, end, max_s, layout, member, track, opt);
+    return channel_metrics(run, e, name, end, reach.max_s, layout, member, track, opt);
   };
   std::future<ChannelMetrics> other;
   const bool threaded = end >= kThreadSamples;
@@ -507,40 +608,8 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   }
   r.primary = channel(run.e_mm, run.channel);
   // The pitch and heading figures meanwhile, on this thread (the other may still be busy).
-  if (!run.pitch_deg.empty() && end > 0) {
-    double sum = 0, sq = 0, mx = 0;
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < end; ++i) {
-      if (!std::isfinite(run.pitch_deg[i])) continue;
-      sum += run.pitch_deg[i];
-      mx = std::max(mx, std::abs(run.pitch_deg[i]));
-      ++k;
-    }
-    if (k > 0) {
-      const double mean = sum / static_cast<double>(k);
-      for (std::size_t i = 0; i < end; ++i) {
-        if (std::isfinite(run.pitch_deg[i])) sq += (run.pitch_deg[i] - mean) * (run.pitch_deg[i] - mean);
-      }
-      r.pitch_std_deg = std::sqrt(sq / static_cast<double>(k));
-      r.pitch_max_abs_deg = mx;
-    }
-  }
-  if (!run.heading_err_rad.empty()) {
-    HeadingStats h;
-    double sq = 0, mx = 0;
-    for (std::size_t i = 0; i < end; ++i) {
-      const double a = run.heading_err_rad[i];
-      if (run.place[i] != Placement::on_track || !std::isfinite(a)) continue;
-      ++h.samples;
-      sq += a * a;
-      mx = std::max(mx, std::abs(a));
-    }
-    if (h.samples > 0) {
-      h.rms_deg = rad_to_deg(std::sqrt(sq / static_cast<double>(h.samples)));
-      h.max_abs_deg = rad_to_deg(mx);
-    }
-    r.heading = h;
-  }
+  pitch_figures(r, run, end);
+  heading_figures(r, run, end);
   if (other.valid()) {
     r.other = other.get();
   } else if (run.other_channel) {
