@@ -198,17 +198,13 @@ std::vector<sim::Scenario> variant_scenarios(const ValidationSpec& spec, const s
   return base;
 }
 
-ValidationResult run_validation(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns,
-                                std::size_t samples, std::size_t trajectories, int jobs, const ValidationProgress& progress,
-                                const Hypothesis* variant, bool bands_only) {
-  const std::size_t n = samples ? samples : spec.samples;
-  const std::size_t r = bands_only ? 0 : trajectories ? trajectories : spec.morris_trajectories;
-  const std::size_t k = spec.parameters.size();
-  ValidationResult out;
-  out.columns = columns;
-  out.morris_trajectories = r;
-  const std::vector<sim::Scenario> base = variant_scenarios(spec, columns, variant);
-  for (const ValidationParameter& p : spec.parameters) out.nominal.push_back(sim::scenario_value(base.front(), p.path)->get<double>());
+namespace {
+
+// Each provenance parameter's value in the model run: one value, or one per column where
+// the columns hold it differently.
+std::vector<std::string> provenance_values(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns,
+                                           const std::vector<sim::Scenario>& base) {
+  std::vector<std::string> out;
   for (const ParameterSource& p : spec.provenance.parameters) {
     nlohmann::json by_column = nlohmann::json::object();
     bool same = true;
@@ -216,19 +212,24 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
       by_column[columns[c].key] = *sim::scenario_value(base[c], p.path);
       same = same && by_column[columns[c].key] == by_column[columns.front().key];
     }
-    out.provenance_values.push_back((same ? by_column[columns.front().key] : by_column).dump());
+    out.push_back((same ? by_column[columns.front().key] : by_column).dump());
   }
+  return out;
+}
 
-  const std::vector<std::vector<double>> lhs = latin_hypercube(n, k, sim::Rng(spec.seed).fork(1));
-  const std::vector<MorrisTrajectory> morris =
-      r ? morris_trajectories(r, k, spec.morris_levels, sim::Rng(spec.seed).fork(2)) : std::vector<MorrisTrajectory>{};
-  for (const auto& u : lhs) {
-    std::vector<double> v(k);
-    for (std::size_t f = 0; f < k; ++f) v[f] = spec.parameters[f].lo + u[f] * (spec.parameters[f].hi - spec.parameters[f].lo);
-    out.sample_values.push_back(v);
-  }
+// The designs run for each column: n Latin-hypercube sets, then r Morris trajectories of
+// k + 1 points and a seed-only step each (per_column runs a column, in that order).
+struct Designs {
+  std::size_t n = 0, r = 0, k = 0;
+  std::vector<std::vector<double>> lhs;  // unit cube
+  std::vector<MorrisTrajectory> morris;
+  std::size_t per_column() const { return n + r * (k + 2); }
+};
 
-  // Every run of every design for every column, through the sweep engine: point p is run p.
+// Every run of every design for every column, through the sweep engine (point p is run
+// p), each scored and turned into its metrics.json once: the cells read from it.
+std::vector<nlohmann::json> run_designs(const ValidationSpec& spec, const std::vector<sim::Scenario>& base,
+                                        const Designs& d, int jobs, const ValidationProgress& progress) {
   SweepSpec sweep;
   sweep.name = spec.name;
   sweep.source = spec.source;
@@ -238,81 +239,126 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     sweep.points.push_back(sc);
     runs.push_back({runs.size(), seed, runs.size(), {}});
   };
-  const std::size_t per_column = n + r * (k + 2);
-  for (std::size_t c = 0; c < columns.size(); ++c) {
-    for (std::size_t i = 0; i < n; ++i) add(at_unit_point(base[c], spec, lhs[i]), kSampleSeed0 + i);
-    for (std::size_t t = 0; t < r; ++t) {
-      for (const auto& x : morris[t].points) add(at_unit_point(base[c], spec, x), kMorrisSeed0 + t);
-      add(at_unit_point(base[c], spec, morris[t].points.front()), kNoiseSeed0 + t);
+  for (const sim::Scenario& column : base) {
+    for (std::size_t i = 0; i < d.n; ++i) add(at_unit_point(column, spec, d.lhs[i]), kSampleSeed0 + i);
+    for (std::size_t t = 0; t < d.r; ++t) {
+      for (const auto& x : d.morris[t].points) add(at_unit_point(column, spec, x), kMorrisSeed0 + t);
+      add(at_unit_point(column, spec, d.morris[t].points.front()), kNoiseSeed0 + t);
     }
   }
-  const SweepOutcome done = run_sweep(sweep, runs, jobs, [&](std::size_t d, std::size_t total) {
-    if (progress) progress("samples", d, total);
+  const SweepOutcome done = run_sweep(sweep, runs, jobs, [&](std::size_t i, std::size_t total) {
+    if (progress) progress("samples", i, total);
   });
-  out.runs = runs.size();
-
-  // Each run's metrics.json once; the cells read from it.
   std::vector<nlohmann::json> metrics(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) metrics[i] = scored_run_to_json(*done.results[i]);
-  const auto column_index = [&](const ValidationCell& cell) {
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      if (columns[c].key == cell.column) return c;
-    }
-    throw InputError(spec.source + ": no column " + cell.column);
-  };
+  return metrics;
+}
 
-  // The nominal parameters over the alternative seeds, scored under every window rule.
-  const std::size_t s_alt = bands_only ? 0 : spec.alternative_seeds, rules = spec.windows.size() + 1;
-  std::vector<nlohmann::json> alt(columns.size() * s_alt * rules);
+// The nominal parameters over the alternative seeds, each run scored under the declared
+// windows and every alternative rule: (column, seed, rule) at (c * seeds + s) * rules + w.
+std::vector<nlohmann::json> run_alternatives(const ValidationSpec& spec, const std::vector<sim::Scenario>& base,
+                                             std::size_t seeds, int jobs, const ValidationProgress& progress) {
+  const std::size_t rules = spec.windows.size() + 1;
+  std::vector<nlohmann::json> alt(base.size() * seeds * rules);
   std::mutex mutex;
   std::size_t alt_done = 0;
-  parallel_for(columns.size() * s_alt, jobs, [&](std::size_t job) {
-    const std::size_t c = job / s_alt, s = job % s_alt;
+  parallel_for(base.size() * seeds, jobs, [&](std::size_t job) {
+    const std::size_t c = job / seeds, s = job % seeds;
     sim::Scenario sc = base[c];
     sc.seed = kSampleSeed0 + s;
     const sim::RunResult run = sim::run_scenario(sc);
     alt[job * rules] = scored_run_to_json(score_run(run, sc));
     for (std::size_t w = 0; w < spec.windows.size(); ++w) alt[job * rules + 1 + w] = scored_run_to_json(score_with_rule(run, sc, spec.windows[w].rule));
     std::lock_guard<std::mutex> lock(mutex);
-    if (progress) progress("alternatives", ++alt_done, columns.size() * s_alt);
+    if (progress) progress("alternatives", ++alt_done, base.size() * seeds);
   });
+  return alt;
+}
 
-  // Per column, which sets' runs ended as the paper's did: its first status cell says how.
-  std::vector<std::optional<std::vector<bool>>> ended_as_paper(columns.size());
+// Per column, which sets' runs ended as the paper's did: its first status cell says how.
+std::vector<std::optional<std::vector<bool>>> ended_as_paper(const ValidationSpec& spec,
+                                                             const std::vector<ValidationColumn>& columns,
+                                                             const std::vector<sim::Scenario>& base, const Designs& d,
+                                                             const std::vector<nlohmann::json>& metrics) {
+  std::vector<std::optional<std::vector<bool>>> out(columns.size());
   for (std::size_t c = 0; c < columns.size(); ++c) {
     for (const ValidationCell& cell : spec.cells) {
       if (cell.column != columns[c].key || cell.paper.status.empty()) continue;
-      std::vector<bool> keep(n);
-      for (std::size_t i = 0; i < n; ++i) keep[i] = cell_value(metrics[c * per_column + i], cell, columns[c].channel, base[c].track) == 1.0;
-      ended_as_paper[c] = keep;
+      std::vector<bool> keep(d.n);
+      for (std::size_t i = 0; i < d.n; ++i) keep[i] = cell_value(metrics[c * d.per_column() + i], cell, columns[c].channel, base[c].track) == 1.0;
+      out[c] = keep;
       break;
     }
   }
+  return out;
+}
+
+std::size_t column_index(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns, const ValidationCell& cell) {
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (columns[c].key == cell.column) return c;
+  }
+  throw InputError(spec.source + ": no column " + cell.column);
+}
+
+}  // namespace
+
+ValidationResult run_validation(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns,
+                                std::size_t samples, std::size_t trajectories, int jobs, const ValidationProgress& progress,
+                                const Hypothesis* variant, bool bands_only) {
+  Designs d;
+  d.n = samples ? samples : spec.samples;
+  d.r = bands_only ? 0 : trajectories ? trajectories : spec.morris_trajectories;
+  d.k = spec.parameters.size();
+  const std::size_t n = d.n, r = d.r, k = d.k, per_column = d.per_column();
+  ValidationResult out;
+  out.columns = columns;
+  out.morris_trajectories = r;
+  const std::vector<sim::Scenario> base = variant_scenarios(spec, columns, variant);
+  for (const ValidationParameter& p : spec.parameters) out.nominal.push_back(sim::scenario_value(base.front(), p.path)->get<double>());
+  out.provenance_values = provenance_values(spec, columns, base);
+
+  d.lhs = latin_hypercube(n, k, sim::Rng(spec.seed).fork(1));
+  if (r) d.morris = morris_trajectories(r, k, spec.morris_levels, sim::Rng(spec.seed).fork(2));
+  for (const auto& u : d.lhs) {
+    std::vector<double> v(k);
+    for (std::size_t f = 0; f < k; ++f) v[f] = spec.parameters[f].lo + u[f] * (spec.parameters[f].hi - spec.parameters[f].lo);
+    out.sample_values.push_back(v);
+  }
+  const std::vector<nlohmann::json> metrics = run_designs(spec, base, d, jobs, progress);
+  out.runs = metrics.size();
+  const std::size_t s_alt = bands_only ? 0 : spec.alternative_seeds, rules = spec.windows.size() + 1;
+  const std::vector<nlohmann::json> alt = run_alternatives(spec, base, s_alt, jobs, progress);
+  const auto as_paper = ended_as_paper(spec, columns, base, d, metrics);
+
+  // Each cell: its band over the sets (and on the other channel), the nominal parameters
+  // under each window rule, its Morris sensitivity and seed noise, and why a wide band is.
   out.sample_cells.assign(n, std::vector<std::optional<double>>(spec.cells.size()));
   for (std::size_t ci = 0; ci < spec.cells.size(); ++ci) {
     const ValidationCell& cell = spec.cells[ci];
-    const std::size_t c = column_index(cell);
+    const std::size_t c = column_index(spec, columns, cell);
+    const Channel channel = columns[c].channel;
+    const auto value = [&](const nlohmann::json& m, Channel on) { return cell_value(m, cell, on, base[c].track); };
     const bool share = !cell.paper.status.empty();
     CellResult res;
     res.cell = cell;
-    if (cell.per_channel) res.channel = columns[c].channel;
+    if (cell.per_channel) res.channel = channel;
     const std::size_t first = c * per_column;
     std::vector<std::optional<double>> v, other;
     for (std::size_t i = 0; i < n; ++i) {
-      v.push_back(cell_value(metrics[first + i], cell, columns[c].channel, base[c].track));
+      v.push_back(value(metrics[first + i], channel));
       out.sample_cells[i][ci] = v.back();
-      if (cell.per_channel) other.push_back(cell_value(metrics[first + i], cell, other_channel_of(columns[c].channel), base[c].track));
+      if (cell.per_channel) other.push_back(value(metrics[first + i], other_channel_of(channel)));
     }
     res.band = band_of(v, share);
     res.verdict = verdict_of(cell, res.band);
     if (cell.per_channel) {
-      res.other_channel = other_channel_of(columns[c].channel);
+      res.other_channel = other_channel_of(channel);
       const CellBand b = band_of(other, share);
       if (b.runs > 0) res.other = b;
     }
     for (std::size_t w = 0; w < rules; ++w) {
       std::vector<std::optional<double>> a;
-      for (std::size_t s = 0; s < s_alt; ++s) a.push_back(cell_value(alt[(c * s_alt + s) * rules + w], cell, columns[c].channel, base[c].track));
+      for (std::size_t s = 0; s < s_alt; ++s) a.push_back(value(alt[(c * s_alt + s) * rules + w], channel));
       if (w == 0) {
         res.nominal = band_of(a, share);
       } else {
@@ -324,14 +370,14 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     std::vector<double> noise;
     for (std::size_t t = 0; t < r; ++t) {
       const std::size_t at = first + n + t * (k + 2);
-      for (std::size_t q = 0; q <= k; ++q) y[t].push_back(cell_value(metrics[at + q], cell, columns[c].channel, base[c].track));
-      const auto a = y[t].front(), b = cell_value(metrics[at + k + 1], cell, columns[c].channel, base[c].track);
+      for (std::size_t q = 0; q <= k; ++q) y[t].push_back(value(metrics[at + q], channel));
+      const auto a = y[t].front(), b = value(metrics[at + k + 1], channel);
       if (a && b) noise.push_back(*b - *a);
     }
-    if (r > 0) res.sensitivity = morris_indices(morris, y, k);
+    if (r > 0) res.sensitivity = morris_indices(d.morris, y, k);
     res.seed_noise.effects = noise.size();
     for (double e : noise) res.seed_noise.mu_star += std::fabs(e) / static_cast<double>(noise.size());
-    explain_if_wide(res, v, share, ended_as_paper[c], spec, out.sample_values);
+    explain_if_wide(res, v, share, as_paper[c], spec, out.sample_values);
     out.cells.push_back(std::move(res));
   }
   return out;
