@@ -592,6 +592,8 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   r.status = ended.status;
   r.status_reason = ended.reason;
   const ScoredReach reach = score_reach(r, run, track, end, opt);
+  r.scored_end = end;
+  while (r.scored_end < run.place.size() && run.place[r.scored_end] != Placement::on_track) ++r.scored_end;
   const SetLayout layout = set_layout(run, track, end, reach.any);
   const Membership member = membership_of(run, end, layout, track, opt);
   // The two channels are independent reads of the same samples: for a long log the second

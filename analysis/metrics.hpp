@@ -102,6 +102,10 @@ struct RunMetrics {
   Weighting weighting = Weighting::time;
   std::optional<double> duration_s;  // first to last scored sample; none without a clock
   std::size_t samples_total = 0, samples_used = 0, samples_scored = 0;
+  // The aligned run's index after its last scored sample (its figures stop there: after a
+  // loss the robot's wandering is no lateral error): the first sample on the track past the
+  // run's end, else the run's size. In memory only: metrics.json holds no samples.
+  std::size_t scored_end = 0;
   OutsideCounts outside;
   ProjectionCheck projection;
   // Where the track's regions came from, and the rule when from its curvature.

@@ -29,17 +29,6 @@ Rgb region_color(RegionKind k) {
 
 double region_alpha(RegionKind k) { return k == RegionKind::light_zone ? 0.35 : 0.12; }
 
-// The sample after the last one the metrics scored: the run's figures stop there (after a
-// loss the robot's wandering is no lateral error).
-std::size_t scored_end(const AlignedRun& a, const RunMetrics& m) {
-  std::size_t seen = 0;
-  for (std::size_t i = 0; i < a.t_s.size(); ++i) {
-    if (a.place[i] != Placement::on_track) continue;
-    if (seen++ == m.samples_scored) return i;
-  }
-  return a.t_s.size();
-}
-
 bool scored(const AlignedRun& a, const std::vector<double>& e, std::size_t i) {
   return a.place[i] == Placement::on_track && std::isfinite(e[i]);
 }
@@ -102,7 +91,7 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
   Plot p(c, {left, st.font_px * 3.6, W - left - st.font_px * 1.2, H - st.font_px * 6.8}, st);
   double ylim = 2.0;
   for (const RunSeries& r : runs) {
-    const std::size_t end = scored_end(*r.aligned, *r.metrics);
+    const std::size_t end = r.metrics->scored_end;
     ylim = std::max(ylim, max_abs(r.aligned->e_mm, end) * 1.15);
     if (runs.size() == 1) ylim = std::max(ylim, max_abs(r.aligned->e_other_mm, end) * 1.15);
   }
@@ -118,7 +107,7 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
   std::vector<double> xs, ys;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const RunSeries& r = runs[k];
-    const std::size_t end = scored_end(*r.aligned, *r.metrics);
+    const std::size_t end = r.metrics->scored_end;
     const std::vector<int> laps = laps_of(*r.aligned, track);
     for (std::size_t l = 0; l < laps.size(); ++l) {
       lap_series(*r.aligned, r.aligned->e_mm, end, track, laps[l], xs, ys);
@@ -136,7 +125,7 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
   if (runs.size() == 1) {
     // The largest |error| of each region, where it happened.
     const AlignedRun& a = *runs[0].aligned;
-    const std::size_t end = scored_end(a, *runs[0].metrics);
+    const std::size_t end = runs[0].metrics->scored_end;
     for (const TrackRegion& reg : track.regions) {
       double best = -1, bs = 0, be = 0;
       for (std::size_t i = 0; i < end; ++i) {
@@ -165,12 +154,10 @@ std::vector<const Track*> floor_lines(const Track& layout) {
   return lines;
 }
 
-void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
-  const PlotStyle st = PlotStyle::for_width(c.width());
-  const double W = c.width(), H = c.height(), m = st.font_px;
-  const bool one = runs.size() == 1;
-  c.text({m * 0.5, m * 1.3}, title_of("Path over the track", runs), st.font_px, palette::black, Align::left, false, true);
-  Plot p(c, {m * 4.6, m * 2.2, W - m * (one ? 10.0 : 5.6), H - m * 5.4}, st);
+namespace {
+
+// The plot's limits: the track, the floor's other lines and every run's path, with a margin.
+void fit_overlay_limits(Plot& p, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   const auto grow = [&](Vec2 q) { x0 = std::min(x0, q.x_mm), x1 = std::max(x1, q.x_mm), y0 = std::min(y0, q.y_mm), y1 = std::max(y1, q.y_mm); };
   for (const Vec2& q : track_polyline(track, 20)) grow(q);
@@ -183,11 +170,12 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
     }
   }
   set_equal_aspect_limits(p, x0 - 80, x1 + 80, y0 - 80, y1 + 80);
-  p.axes("x (mm)", "y (mm)");
-  draw_light_zones(p, track);
+}
+
+// Regions as coloured bands along the line, named beside their middle (one side, then the
+// other, so that overlapping regions keep their names apart).
+void draw_region_bands(Plot& p, const Track& track) {
   const double mm = p.px(1) - p.px(0);
-  // Regions as coloured bands along the line, named beside their middle (one side, then
-  // the other, so that overlapping regions keep their names apart).
   for (std::size_t ri = 0; ri < track.regions.size(); ++ri) {
     const TrackRegion& reg = track.regions[ri];
     std::vector<cv::Point2d> band;
@@ -204,14 +192,78 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
     const Vec2 at = mid.position + side * (4 * track.line_width_mm + 25) * left_normal(mid.heading_rad);
     p.label_near({p.px(at.x_mm), p.py(at.y_mm)}, reg.name, palette::black, Align::center);
   }
+}
+
+// One run's scored path coloured by |error| (48 bands of the colour map, a polyline each
+// stretch of one band), gaps where a sample is not scored.
+void draw_path_by_error(Plot& p, const AlignedRun& a, std::size_t end, double emax, double width) {
+  std::vector<cv::Point2d> run_pts;
+  int band = -1;
+  const auto flush = [&]() {
+    if (run_pts.size() > 1) {
+      p.note_data_line(run_pts);
+      p.draw_in(Layer::data, [pts = run_pts, col = viridis((band + 0.5) / 48.0), width](Canvas& cv) { cv.polyline(pts, col, width); });
+    }
+    run_pts.clear();
+  };
+  for (std::size_t i = 0; i < end; ++i) {
+    if (!scored(a, a.e_mm, i)) {
+      flush();
+      band = -1;
+      continue;
+    }
+    const int b = std::min(47, static_cast<int>(std::abs(a.e_mm[i]) / emax * 48));
+    const cv::Point2d q{p.px(a.pose_mm[i].x_mm), p.py(a.pose_mm[i].y_mm)};
+    if (b != band && !run_pts.empty()) {
+      const cv::Point2d last = run_pts.back();
+      flush();
+      run_pts.push_back(last);
+    }
+    band = b;
+    run_pts.push_back(q);
+  }
+  flush();
+}
+
+// Start, end and, for a run that did not complete, its last scored sample: where the loss
+// began or the fall happened.
+void mark_run_ends(Plot& p, const AlignedRun& a, const RunMetrics& met, bool labelled) {
+  const auto first = std::find(a.place.begin(), a.place.end(), Placement::on_track) - a.place.begin();
+  std::size_t last = a.t_s.size();
+  while (last > 0 && a.place[last - 1] != Placement::on_track) --last;
+  if (static_cast<std::size_t>(first) < a.t_s.size()) {
+    const Vec2 s0 = a.pose_mm[static_cast<std::size_t>(first)], s1 = a.pose_mm[last - 1];
+    p.marker(s0.x_mm, s0.y_mm, palette::green, labelled ? "start" : "");
+    p.marker(s1.x_mm, s1.y_mm, palette::black, labelled ? "end" : "");
+  }
+  if (met.status != RunStatus::completed && met.samples_scored > 0) {
+    std::size_t at = met.scored_end;
+    while (at > 0 && a.place[at - 1] != Placement::on_track) --at;
+    --at;
+    p.marker(a.pose_mm[at].x_mm, a.pose_mm[at].y_mm, palette::red, met.status == RunStatus::fell ? "fell" : "lost");
+  }
+}
+
+}  // namespace
+
+void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
+  const PlotStyle st = PlotStyle::for_width(c.width());
+  const double W = c.width(), H = c.height(), m = st.font_px;
+  const bool one = runs.size() == 1;
+  c.text({m * 0.5, m * 1.3}, title_of("Path over the track", runs), st.font_px, palette::black, Align::left, false, true);
+  Plot p(c, {m * 4.6, m * 2.2, W - m * (one ? 10.0 : 5.6), H - m * 5.4}, st);
+  fit_overlay_limits(p, track, runs, floor);
+  p.axes("x (mm)", "y (mm)");
+  draw_light_zones(p, track);
+  const double mm = p.px(1) - p.px(0);
+  draw_region_bands(p, track);
   for (const Track* t : floor) draw_track_line(p, *t, {215, 215, 215}, std::max(2.0, t->line_width_mm * mm));
   draw_track_line(p, track, {150, 150, 150}, std::max(2.0, track.line_width_mm * mm));
   double emax = 1.0;
-  for (const RunSeries& r : runs) emax = std::max(emax, max_abs(r.aligned->e_mm, scored_end(*r.aligned, *r.metrics)));
+  for (const RunSeries& r : runs) emax = std::max(emax, max_abs(r.aligned->e_mm, r.metrics->scored_end));
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const AlignedRun& a = *runs[k].aligned;
-    const std::size_t end = scored_end(a, *runs[k].metrics);
-    const double width = st.line_px * 1.2;
+    const std::size_t end = runs[k].metrics->scored_end;
     // After the run's end (a loss, a fall) the path goes on faint: where it went, unscored.
     std::vector<double> after_x, after_y;
     for (std::size_t i = end > 0 ? end - 1 : 0; i < a.t_s.size(); ++i) {
@@ -221,33 +273,7 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
     }
     if (after_x.size() > 1) p.line(after_x, after_y, {190, 190, 190}, "", 0.6, true);
     if (one) {
-      // Runs of segments in one colour band (48 bands), each run one polyline.
-      std::vector<cv::Point2d> run_pts;
-      int band = -1;
-      const auto flush = [&]() {
-        if (run_pts.size() > 1) {
-          p.note_data_line(run_pts);
-          p.draw_in(Layer::data, [pts = run_pts, col = viridis((band + 0.5) / 48.0), width](Canvas& cv) { cv.polyline(pts, col, width); });
-        }
-        run_pts.clear();
-      };
-      for (std::size_t i = 0; i < end; ++i) {
-        if (!scored(a, a.e_mm, i)) {
-          flush();
-          band = -1;
-          continue;
-        }
-        const int b = std::min(47, static_cast<int>(std::abs(a.e_mm[i]) / emax * 48));
-        const cv::Point2d q{p.px(a.pose_mm[i].x_mm), p.py(a.pose_mm[i].y_mm)};
-        if (b != band && !run_pts.empty()) {
-          const cv::Point2d last = run_pts.back();
-          flush();
-          run_pts.push_back(last);
-        }
-        band = b;
-        run_pts.push_back(q);
-      }
-      flush();
+      draw_path_by_error(p, a, end, emax, st.line_px * 1.2);
     } else {
       std::vector<double> xs, ys;
       for (std::size_t i = 0; i < end; ++i) {
@@ -257,24 +283,7 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
       }
       p.line(xs, ys, palette::cycle(static_cast<int>(k)), runs[k].name, 0.8);
     }
-    // Start, end and where the run was lost.
-    const auto first = std::find(a.place.begin(), a.place.end(), Placement::on_track) - a.place.begin();
-    std::size_t last = a.t_s.size();
-    while (last > 0 && a.place[last - 1] != Placement::on_track) --last;
-    if (static_cast<std::size_t>(first) < a.t_s.size()) {
-      const Vec2 s0 = a.pose_mm[static_cast<std::size_t>(first)], s1 = a.pose_mm[last - 1];
-      p.marker(s0.x_mm, s0.y_mm, palette::green, one ? "start" : "");
-      p.marker(s1.x_mm, s1.y_mm, palette::black, one ? "end" : "");
-    }
-    const RunMetrics& met = *runs[k].metrics;
-    if (met.status != RunStatus::completed && met.samples_scored > 0) {
-      // The last scored sample: where the loss began or the fall happened.
-      std::size_t seen = 0, at = 0;
-      for (std::size_t i = 0; i < a.t_s.size() && seen < met.samples_scored; ++i) {
-        if (a.place[i] == Placement::on_track) ++seen, at = i;
-      }
-      p.marker(a.pose_mm[at].x_mm, a.pose_mm[at].y_mm, palette::red, met.status == RunStatus::fell ? "fell" : "lost");
-    }
+    mark_run_ends(p, a, *runs[k].metrics, one);
   }
   if (one) {
     draw_color_bar(c, {W - m * 4.6, m * 2.2 + (H - m * 5.4) * 0.15, m * 0.9, (H - m * 5.4) * 0.7}, 0, emax, "|lateral error| (mm)", st);

@@ -131,6 +131,25 @@ TEST(Analysis, LineLostLongEnoughEndsTheRunAtTheOnset) {
   EXPECT_EQ(analyze(make_log(paper(), spec)).status, RunStatus::completed);
 }
 
+// scored_end, where the figures stop: the scored samples are exactly the samples on the
+// track before it, and it is the first on the track after them (or the run's end).
+TEST(Analysis, ScoredEndBoundsExactlyTheScoredSamples) {
+  SyntheticLog lost, completed;
+  lost.e_true = [](double s, double) { return s < 800 ? 1.0 : 1.0 + (s - 800) / 140 * 50; };
+  completed.e_true = [](double s, double) { return std::sin(s / 50); };
+  for (const SyntheticLog& spec : {lost, completed}) {
+    const TelemetryTable log = make_log(paper(), spec);
+    const AlignedRun run = align_telemetry(log, paper(), AlignOptions{}, "synthetic.csv");
+    const RunMetrics m = compute_run_metrics(run, paper(), MetricsOptions{});
+    std::size_t on_before = 0;
+    for (std::size_t i = 0; i < m.scored_end; ++i) on_before += run.place[i] == Placement::on_track;
+    EXPECT_EQ(on_before, m.samples_scored);
+    EXPECT_TRUE(m.scored_end == run.place.size() || run.place[m.scored_end] == Placement::on_track);
+    if (m.status == RunStatus::completed) EXPECT_EQ(m.samples_scored, m.samples_used);
+    else EXPECT_LT(m.scored_end, run.place.size()) << "a loss stops the scoring before the log ends";
+  }
+}
+
 TEST(Analysis, FallIsDetectedFromPitch) {
   SyntheticLog spec;
   spec.e_true = [](double s, double) { return std::sin(s / 50); };
