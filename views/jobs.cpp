@@ -16,41 +16,51 @@ namespace magnav::views {
 
 namespace {
 
-constexpr const char* kFigureNames[] = {"error-vs-distance", "overlay", "pitch"};
+// The figures of an analysed run: each one's name, size, what a log needs for it ("" when
+// it has that) and what draws it. `layout`: the track file's, whose lines the overlay shows
+// under a junction run's route.
+struct FigureKind {
+  const char* name;
+  int width, height;
+  std::string (*cannot_draw)(const RunSeries& r);
+  void (*draw)(render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const Track& layout);
+};
+
+const FigureKind kFigures[] = {
+    {"error-vs-distance", 2150, 900, [](const RunSeries&) { return std::string(); },
+     [](render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const Track&) {
+       draw_error_vs_distance(c, track, runs);
+     }},
+    {"overlay", 1050, 1000,
+     [](const RunSeries& r) { return has_pose(r) ? std::string() : std::string("an overlay needs a pose (x_mm, y_mm or sx_mm, sy_mm)"); },
+     [](render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const Track& layout) {
+       draw_overlay(c, track, runs, floor_lines(layout));
+     }},
+    {"pitch", 1050, 620,
+     [](const RunSeries& r) {
+       if (!has_pitch(r)) return std::string("a pitch figure needs pitch_deg or pitch_true_deg");
+       if (r.aligned->weighting != Weighting::time) return std::string("a pitch figure is over time, and this log has no clock (t_s)");
+       return std::string();
+     },
+     [](render::Canvas& c, const Track&, const std::vector<RunSeries>& runs, const Track&) { draw_pitch(c, runs); }},
+};
+
+const FigureKind* figure_named(const std::string& name) {
+  for (const FigureKind& f : kFigures) {
+    if (name == f.name) return &f;
+  }
+  return nullptr;
+}
 
 bool wanted(const FigureRequest& f, const std::string& name) {
   return f.all || std::find(f.names.begin(), f.names.end(), name) != f.names.end();
-}
-
-// Whether a run can have a figure; why not when it cannot.
-std::string cannot_draw(const std::string& figure, const RunSeries& r) {
-  if (figure == "overlay" && !has_pose(r)) return "an overlay needs a pose (x_mm, y_mm or sx_mm, sy_mm)";
-  if (figure == "pitch" && !has_pitch(r)) return "a pitch figure needs pitch_deg or pitch_true_deg";
-  if (figure == "pitch" && r.aligned->weighting != Weighting::time) return "a pitch figure is over time, and this log has no clock (t_s)";
-  return "";
-}
-
-// `layout`: the track file's, whose lines the overlay shows under a junction run's route.
-void draw(const std::string& figure, render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs,
-          const Track& layout) {
-  if (figure == "error-vs-distance") draw_error_vs_distance(c, track, runs);
-  if (figure == "overlay") draw_overlay(c, track, runs, floor_lines(layout));
-  if (figure == "pitch") draw_pitch(c, runs);
-}
-
-std::pair<int, int> size_of(const std::string& figure) {
-  if (figure == "error-vs-distance") return {2150, 900};
-  if (figure == "overlay") return {1050, 1000};
-  return {1050, 620};
 }
 
 }  // namespace
 
 AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureRequest& figures, const Log& log) {
   for (const std::string& n : figures.names) {
-    if (std::find(std::begin(kFigureNames), std::end(kFigureNames), n) == std::end(kFigureNames)) {
-      throw InputError("--figure " + n + ": expected error-vs-distance, overlay or pitch");
-    }
+    if (!figure_named(n)) throw InputError("--figure " + n + ": expected error-vs-distance, overlay or pitch");
   }
   if (figures.any() && job.out.empty()) throw InputError("--figures: give --out DIR for the figure files");
   std::shared_ptr<render::Font> font;
@@ -61,22 +71,23 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
   for (std::size_t i = 0; i < written.runs.size(); ++i) runs.push_back({written.names[i], &written.aligned[i], &written.runs[i]});
   for (const std::string& n : figures.names) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (const std::string why = cannot_draw(n, runs[i]); !why.empty()) throw InputError(job.logs[i] + ": " + why);
+      if (const std::string why = figure_named(n)->cannot_draw(runs[i]); !why.empty()) throw InputError(job.logs[i] + ": " + why);
     }
   }
   if (job.out.empty()) return written;
   write_analysis(job, written);
-  for (const char* figure : kFigureNames) {
+  for (const FigureKind& kind : kFigures) {
+    const std::string figure = kind.name;
     if (!wanted(figures, figure)) continue;
-    const auto [w, h] = size_of(figure);
+    const int w = kind.width, h = kind.height;
     std::vector<RunSeries> drawable;
     for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (const std::string why = cannot_draw(figure, runs[i]); !why.empty()) {
+      if (const std::string why = kind.cannot_draw(runs[i]); !why.empty()) {
         if (log) log(job.logs[i] + ": no " + figure + " figure: " + why);
         continue;
       }
       render::write_figure(written.dirs[i], figure, w, h, font,
-                           [&](render::Canvas& c) { draw(figure, c, written.scored_along[i], {runs[i]}, written.track); }, log);
+                           [&](render::Canvas& c) { kind.draw(c, written.scored_along[i], {runs[i]}, written.track); }, log);
       drawable.push_back(runs[i]);
     }
     // Runs on a track with junctions are compared where they drove one route.
@@ -86,7 +97,7 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
       if (log) log(std::string("no comparison-") + figure + " figure: the runs drove different routes");
     } else if (drawable.size() > 1) {
       render::write_figure(job.out, std::string("comparison-") + figure, w, h, font,
-                           [&](render::Canvas& c) { draw(figure, c, written.scored_along.front(), drawable, written.track); }, log);
+                           [&](render::Canvas& c) { kind.draw(c, written.scored_along.front(), drawable, written.track); }, log);
     }
   }
   return written;

@@ -7,20 +7,13 @@
 #include <vector>
 
 #include "render/video.hpp"
+#include "views/figure_request.hpp"
 
 #include "analysis/analyze_job.hpp"
 
 namespace magnav::views {
 
 using Log = std::function<void(const std::string&)>;
-
-// Which figures: every one the logs allow (a figure a log cannot have is skipped and said
-// so), or the ones named ("error-vs-distance", "overlay", "pitch"), each required.
-struct FigureRequest {
-  bool all = false;
-  std::vector<std::string> names;
-  bool any() const { return all || !names.empty(); }
-};
 
 // The analyze job, then (with --out) each run's figures beside its metrics.json and, for
 // several runs, comparison-*.png/svg in the output folder. Checks that the figures can be

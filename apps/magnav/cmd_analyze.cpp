@@ -20,7 +20,7 @@ struct AnalyzeArgs {
   std::string channel = "auto";
   std::vector<std::string> renames;
   std::string route;  // "a,b" or "none"; "" : no plan given
-  FigureFlags figures;
+  views::FigureRequest figures;
 };
 
 // --route bypass,spur -> {bypass, spur}; --route none -> {} (the main line).
@@ -45,7 +45,7 @@ int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
                                 : a.channel == "estimated" ? ErrorChannel::estimated
                                                            : ErrorChannel::automatic;
   const auto log = [](const std::string& line) { log_to_stderr("analyze: " + line); };
-  const bool drawing = a.figures.all || !a.figures.names.empty();
+  const bool drawing = a.figures.any();
   if (drawing && !with_figures) throw InputError("--figures: this magnav was built without the renderer");
   a.job.options.align.keep_pose = drawing;  // the projected points are only drawn
   const AnalyzeResult r = drawing ? with_figures(a.job, a.figures, log) : run_analyze_job(a.job, log);

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "analysis/analyze_job.hpp"
+#include "views/figure_request.hpp"
 
 namespace magnav::cli {
 
@@ -19,14 +20,10 @@ using Action = std::function<int()>;
 // Progress and notes go to stderr, one line each; results to stdout.
 inline void log_to_stderr(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
 
-// analyze's --figures and --figure, and what draws them (magnav-render's; null in the
-// render-free magnav, which forwards such a command before parsing it).
-struct FigureFlags {
-  bool all = false;
-  std::vector<std::string> names;
-};
-using AnalyzeWithFigures =
-    std::function<AnalyzeResult(const AnalyzeJob&, const FigureFlags&, const std::function<void(const std::string&)>&)>;
+// What draws analyze's --figures and --figure (magnav-render's; null in the render-free
+// magnav, which forwards such a command before parsing it).
+using AnalyzeWithFigures = std::function<AnalyzeResult(const AnalyzeJob&, const views::FigureRequest&,
+                                                       const std::function<void(const std::string&)>&)>;
 
 // The --segment-* options of a command that loads a track: how a track that declares no
 // regions is segmented from its curvature (core/track_segments.hpp).

@@ -11,10 +11,7 @@ int main(int argc, char** argv) {
   magnav::cli::init_app(app);
   magnav::cli::Action action;
   magnav::cli::add_track_command(app, action);
-  magnav::cli::add_analyze_commands(app, action, [](const magnav::AnalyzeJob& job, const magnav::cli::FigureFlags& f,
-                                                    const std::function<void(const std::string&)>& log) {
-    return magnav::views::run_analyze_with_figures(job, {f.all, f.names}, log);
-  });
+  magnav::cli::add_analyze_commands(app, action, &magnav::views::run_analyze_with_figures);
   magnav::cli::add_simulate_command(app, action);
   magnav::cli::add_sweep_command(app, action);
   magnav::cli::add_tune_command(app, action);
