@@ -32,7 +32,7 @@ Eigen::Vector3f anchor_toward(const render::RobotPart& p, const Eigen::Vector3f&
 }
 
 // Of the parts with `label`, the one nearest the viewer.
-const render::RobotPart* nearest(const render::RobotModel& m, const std::string& label, const Eigen::Vector3f& viewer_body) {
+const render::RobotPart* nearest(const render::RobotShape& m, const std::string& label, const Eigen::Vector3f& viewer_body) {
   const render::RobotPart* best = nullptr;
   for (const render::RobotPart& p : m.parts) {
     if (p.label != label) continue;
@@ -57,7 +57,7 @@ Fig2View render_fig2_view(render::OffscreenGl& gl, const render::RobotLook& look
   render::SceneRenderer scene(gl, track, look.magnetic);
   Fig2View v;
   v.image = scene.render(cam, pose, look, {});
-  const render::RobotModel model = render::robot_model(look);
+  const render::RobotShape model = render::robot_shape(look);
   const Eigen::Affine3f chassis = render::chassis_to_world(pose, look);
   for (const std::string& label : kLabelledFromAbove) {
     const render::RobotPart* p = nearest(model, label, eye_body);
@@ -90,7 +90,7 @@ void draw_fig2_platform(Canvas& c, const render::RobotLook& look, const Fig2View
   draw_part_labels(c, a_labels, {column, column, -1e9, img.y + label * 1.6, img.y + img.height - label * 0.6, label});
 
   // (b) the bottom view to scale, the leading end to the right, its labels on the right.
-  const render::RobotModel model = render::robot_model(look);
+  const render::RobotShape model = render::robot_shape(look);
   const double b_x0 = a_w + m * 0.8, b_w = W - b_x0 - m * 0.3;
   c.text({b_x0, top}, "(b) bottom view (to scale)", small, palette::black, Align::left, false, true);
   const double half_len = look.lookahead_mm + 12, half_wid = look.track_width_mm / 2 + model.wheel_half_width_mm;

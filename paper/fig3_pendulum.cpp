@@ -40,7 +40,7 @@ void floor_band(Canvas& c, double x0, double x1, double y, double size) {
 // (a) the side view to scale, its dimensions chained up the left (r, then l), the height
 // on the right and the look-ahead below.
 void side_view(Canvas& c, const Fig3Data& d, const cv::Rect2d& area, double size) {
-  const render::RobotModel m = render::robot_model(d.look);
+  const render::RobotShape m = render::robot_shape(d.look);
   const double r = d.look.wheel_radius_mm, half_len = d.look.lookahead_mm + 12;
   const double left_text = c.text_width(format("l = %.0f mm", m.com_height_mm), size) + 3 * size;
   const double right_text = c.text_width(format("%.0f mm", r + m.top_mm), size) + 3 * size;

@@ -17,7 +17,7 @@
 #include "firmware/params.hpp"
 #include "render/canvas.hpp"
 #include "render/offscreen_gl.hpp"
-#include "render/robot_model.hpp"
+#include "render/robot_shape.hpp"
 #include "sim/scheduler.hpp"
 
 namespace magnav::paper {
@@ -37,7 +37,7 @@ Fig1Data fig1_data(const sim::Scenario& ir, const sim::Scenario& magnetic);
 void draw_fig1_modalities(render::Canvas& c, const Fig1Data& d);
 
 // Fig. 2: the platform's arrangement: (a) a lit 3-D render of the robot built from the
-// scenario (render::robot_model) with its parts labelled, (b) its bottom view to scale.
+// scenario (render::robot_shape) with its parts labelled, (b) its bottom view to scale.
 struct Fig2View {
   cv::Mat image;                 // the render, BGR
   std::vector<PartLabel> labels; // anchors in the render's pixels

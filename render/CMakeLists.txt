@@ -13,7 +13,7 @@ add_library(magnav_render
   offscreen_gl.cpp
   plot.cpp
   robot_drawing.cpp
-  robot_model.cpp
+  robot_shape.cpp
   run_frames.cpp
   scene.cpp
   track_plot.cpp

@@ -36,7 +36,7 @@ Rgb to_rgb(const std::array<float, 3>& c) {
   return {u8(c[0]), u8(c[1]), u8(c[2])};
 }
 
-void draw_robot_elevation(Canvas& c, const RobotModel& m, const ElevationFrame& f, double wheel_alpha) {
+void draw_robot_elevation(Canvas& c, const RobotShape& m, const ElevationFrame& f, double wheel_alpha) {
   const Rgb tyre{40, 40, 42};
   const float r = static_cast<float>(m.wheel_radius_mm), hw = static_cast<float>(m.wheel_half_width_mm);
   auto wheel = [&](int side, double alpha) {

@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "render/canvas.hpp"
-#include "render/robot_model.hpp"
+#include "render/robot_shape.hpp"
 
 namespace magnav::render {
 
@@ -22,7 +22,7 @@ struct ElevationFrame {
 };
 
 // `wheel_alpha` < 1 lets the parts behind the near wheel show through it.
-void draw_robot_elevation(Canvas& c, const RobotModel& m, const ElevationFrame& f, double wheel_alpha = 1.0);
+void draw_robot_elevation(Canvas& c, const RobotShape& m, const ElevationFrame& f, double wheel_alpha = 1.0);
 
 Rgb to_rgb(const std::array<float, 3>& colour);
 

@@ -410,7 +410,7 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
   // The robot's meshes depend only on its look: built once, reused every frame.
   if (!robot_ || !(robot_look_ == look)) {
     release_robot();
-    const RobotModel model = robot_model(look);
+    const RobotShape model = robot_shape(look);
     std::vector<float> parts;
     for (const RobotPart& part : model.parts) box(parts, part.centre_mm, part.half_mm, part.colour);
     robot_body_ = upload(parts, GL_TRIANGLES);

@@ -12,7 +12,7 @@
 #include "core/telemetry.hpp"
 #include "core/track.hpp"
 #include "render/offscreen_gl.hpp"
-#include "render/robot_model.hpp"
+#include "render/robot_shape.hpp"
 
 namespace magnav::render {
 

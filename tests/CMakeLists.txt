@@ -50,7 +50,7 @@ add_test(NAME Layout.IncludesFollowTheReadmeLayering
 set_tests_properties(Layout.IncludesFollowTheReadmeLayering PROPERTIES LABELS layout)
 
 if(MAGNAV_WITH_RENDER)
-  magnav_test_program(render LIBS magnav_render SOURCES render/test_render.cpp render/test_robot_model.cpp)
+  magnav_test_program(render LIBS magnav_render SOURCES render/test_render.cpp render/test_robot_shape.cpp)
   magnav_test_program(views LIBS magnav_views SOURCES views/test_views.cpp)
   magnav_test_program(paper LIBS magnav_paper SOURCES paper/test_paper_figures.cpp)
   magnav_test_program(cli LIBS magnav_core SOURCES cli/test_cli.cpp cli/test_cli_analyze.cpp cli/test_cli_courses.cpp)

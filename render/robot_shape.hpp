@@ -37,7 +37,7 @@ struct RobotPart {
   double mass_g = 0;  // approximate, only a weight for the centre of mass
 };
 
-struct RobotModel {
+struct RobotShape {
   std::vector<RobotPart> parts;  // the body; the wheels are apart (they turn)
   double wheel_radius_mm = 0, wheel_half_width_mm = 0;
   std::array<double, 2> wheel_y_mm{};  // left, right
@@ -49,6 +49,6 @@ struct RobotModel {
   const RobotPart* find(const std::string& label) const;
 };
 
-RobotModel robot_model(const RobotLook& look);
+RobotShape robot_shape(const RobotLook& look);
 
 }  // namespace magnav::render

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "render/robot_model.hpp"
+#include "render/robot_shape.hpp"
 
 namespace magnav::render {
 namespace {
@@ -15,7 +15,7 @@ bool interiors_meet(const RobotPart& a, const RobotPart& b) {
   return true;
 }
 
-void expect_no_part_inside_another(const RobotModel& m) {
+void expect_no_part_inside_another(const RobotShape& m) {
   for (std::size_t i = 0; i < m.parts.size(); ++i)
     for (std::size_t j = i + 1; j < m.parts.size(); ++j)
       EXPECT_FALSE(interiors_meet(m.parts[i], m.parts[j])) << "'" << m.parts[i].label << "' #" << i << " and '" << m.parts[j].label << "' #" << j;
@@ -23,15 +23,15 @@ void expect_no_part_inside_another(const RobotModel& m) {
 
 // The robot drawn is the pendulum simulated: its parts' centre of mass stands the look's
 // COM height above the axle, for the default look and for a taller one.
-TEST(RobotModel, TheCentreOfMassIsTheLooksComHeight) {
+TEST(RobotShape, TheCentreOfMassIsTheLooksComHeight) {
   RobotLook look;
-  RobotModel m = robot_model(look);
+  RobotShape m = robot_shape(look);
   EXPECT_TRUE(m.com_reached);
   EXPECT_NEAR(m.com_height_mm, look.com_height_mm, 0.01);
   const double battery_z = m.find("12 V 5000 mAh battery")->centre_mm.z();
 
   look.com_height_mm = 63;  // the test's own value
-  m = robot_model(look);
+  m = robot_shape(look);
   EXPECT_TRUE(m.com_reached);
   EXPECT_NEAR(m.com_height_mm, 63, 0.01);
   EXPECT_GT(m.find("12 V 5000 mAh battery")->centre_mm.z(), battery_z + 10);
@@ -40,10 +40,10 @@ TEST(RobotModel, TheCentreOfMassIsTheLooksComHeight) {
 
 // A COM lower than the parts allow is not faked: the model says it was not reached and
 // where its centre of mass is.
-TEST(RobotModel, AComBelowWhatThePartsAllowIsReportedNotReached) {
+TEST(RobotShape, AComBelowWhatThePartsAllowIsReportedNotReached) {
   RobotLook look;
   look.com_height_mm = 4;
-  const RobotModel m = robot_model(look);
+  const RobotShape m = robot_shape(look);
   EXPECT_FALSE(m.com_reached);
   EXPECT_GT(m.com_height_mm, 4 + 5);
 }
@@ -51,14 +51,14 @@ TEST(RobotModel, AComBelowWhatThePartsAllowIsReportedNotReached) {
 // The sensors' faces sit at the mount height above the floor (the axle is a wheel radius
 // up), the array in use at the leading (+x) end, the other at the far end, the wheels at
 // half the track width.
-TEST(RobotModel, SensorsSitAtTheirMountHeightWithTheActiveArrayLeading) {
+TEST(RobotShape, SensorsSitAtTheirMountHeightWithTheActiveArrayLeading) {
   for (bool magnetic : {true, false}) {
     RobotLook look;
     look.magnetic = magnetic;
     look.sensor_height_mm = 9.5;
     look.wheel_radius_mm = 50;
     look.lookahead_mm = 95;
-    const RobotModel m = robot_model(look);
+    const RobotShape m = robot_shape(look);
     int hall = 0, ir = 0;
     for (const RobotPart& p : m.parts) {
       const bool is_hall = p.label == "SS49E Hall array", is_ir = p.label == "TCRT5000 IR modules";
@@ -77,14 +77,14 @@ TEST(RobotModel, SensorsSitAtTheirMountHeightWithTheActiveArrayLeading) {
 }
 
 // Parts are laid out, not piled: no two share volume, for the paper's robot and a smaller one.
-TEST(RobotModel, NoPartIsInsideAnother) {
+TEST(RobotShape, NoPartIsInsideAnother) {
   RobotLook look;
-  expect_no_part_inside_another(robot_model(look));
+  expect_no_part_inside_another(robot_shape(look));
   look.track_width_mm = 160;
   look.lookahead_mm = 62;
   look.com_height_mm = 70;
   look.magnetic = false;
-  expect_no_part_inside_another(robot_model(look));
+  expect_no_part_inside_another(robot_shape(look));
 }
 
 }  // namespace

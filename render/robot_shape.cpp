@@ -1,4 +1,4 @@
-#include "render/robot_model.hpp"
+#include "render/robot_shape.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -106,13 +106,13 @@ double com_height_mm(const std::vector<RobotPart>& parts) {
 
 }  // namespace
 
-const RobotPart* RobotModel::find(const std::string& label) const {
+const RobotPart* RobotShape::find(const std::string& label) const {
   for (const RobotPart& p : parts)
     if (p.label == label) return &p;
   return nullptr;
 }
 
-RobotModel robot_model(const RobotLook& k) {
+RobotShape robot_shape(const RobotLook& k) {
   Layout L;
   L.lead = k.magnetic ? 1.0f : -1.0f;
   L.deck_half_x = static_cast<float>(k.lookahead_mm) - 14;
@@ -133,7 +133,7 @@ RobotModel robot_model(const RobotLook& k) {
   };
   const double c0 = com_height_mm(layout_at(lowest)), c1 = com_height_mm(layout_at(lowest + 100));
   const double wanted = lowest + 100 * (k.com_height_mm - c0) / (c1 - c0);
-  RobotModel m;
+  RobotShape m;
   m.parts = layout_at(static_cast<float>(std::max<double>(lowest, wanted)));
   m.com_height_mm = com_height_mm(m.parts);
   m.com_reached = wanted >= lowest;
