@@ -152,11 +152,11 @@ struct SetLayout {
   std::size_t regions = 0, laps = 1;
   int first_lap = 0;
   std::size_t overall() const { return 0; }
-  std::size_t lap(int k) const { return 1 + static_cast<std::size_t>(k - first_lap); }
-  std::size_t region(int k, std::size_t r) const { return 1 + laps + static_cast<std::size_t>(k - first_lap) * regions + r; }
-  std::size_t region_steady(int k, std::size_t r) const { return region(k, r) + laps * regions; }
-  std::size_t kind(std::size_t k) const { return 1 + laps + 2 * laps * regions + k; }
-  std::size_t kind_steady(std::size_t k) const { return kind(k) + kRegionKindCount; }
+  std::size_t lap(int lap_number) const { return 1 + static_cast<std::size_t>(lap_number - first_lap); }
+  std::size_t region(int lap_number, std::size_t r) const { return 1 + laps + static_cast<std::size_t>(lap_number - first_lap) * regions + r; }
+  std::size_t region_steady(int lap_number, std::size_t r) const { return region(lap_number, r) + laps * regions; }
+  std::size_t kind(std::size_t kind_index) const { return 1 + laps + 2 * laps * regions + kind_index; }
+  std::size_t kind_steady(std::size_t kind_index) const { return kind(kind_index) + kRegionKindCount; }
   std::size_t count() const { return kind_steady(0) + kRegionKindCount; }
 };
 
@@ -170,9 +170,9 @@ struct Membership {
   std::vector<uint32_t> list_begin;              // list k: entries [list_begin[k], list_begin[k + 1])
   std::vector<uint32_t> entries;
   std::span<const uint32_t> sets(std::size_t i) const {
-    const uint32_t k = list_of[i];
-    if (k == kNone) return {};
-    return {entries.data() + list_begin[k], entries.data() + list_begin[k + 1]};
+    const uint32_t list = list_of[i];
+    if (list == kNone) return {};
+    return {entries.data() + list_begin[list], entries.data() + list_begin[list + 1]};
   }
 };
 
@@ -200,9 +200,9 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
       m.list_of.push_back(Membership::kNone);
       continue;
     }
-    const int k = run.lap[i];
+    const int lap = run.lap[i];
     const double s_lap = run.s_in_lap_mm(i);
-    if (previous_k != Membership::kNone && k == cell_lap && s_lap > cell_lo && s_lap < cell_hi) {
+    if (previous_k != Membership::kNone && lap == cell_lap && s_lap > cell_lo && s_lap < cell_hi) {
       m.list_of.push_back(previous_k);
       continue;
     }
@@ -210,19 +210,19 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
     const bool on_edge = at_or_above != edges.end() && *at_or_above == s_lap;
     cell_lo = on_edge ? s_lap : at_or_above == edges.begin() ? -INFINITY : *(at_or_above - 1);
     cell_hi = on_edge ? s_lap : at_or_above == edges.end() ? INFINITY : *at_or_above;
-    cell_lap = k;
+    cell_lap = lap;
     list.clear();
     const auto add = [&](std::size_t set) { list.push_back(static_cast<uint32_t>(set)); };
     add(layout.overall());
-    if (track.closed) add(layout.lap(k));
+    if (track.closed) add(layout.lap(lap));
     // Kinds once each, however many regions of the kind hold the sample.
     bool kind_in[kRegionKindCount] = {}, kind_steady[kRegionKindCount] = {};
     for (std::size_t r = 0; r < track.regions.size(); ++r) {
       const TrackRegion& reg = track.regions[r];
       const std::size_t kind = static_cast<std::size_t>(reg.kind);
-      if (region_holds(reg, s_lap, L)) add(layout.region(k, r)), kind_in[kind] = true;
+      if (region_holds(reg, s_lap, L)) add(layout.region(lap, r)), kind_in[kind] = true;
       if (window_holds(s_lap, reg.s_start_mm + opt.steady_skip_mm, reg.s_end_mm, L)) {
-        add(layout.region_steady(k, r)), kind_steady[kind] = true;
+        add(layout.region_steady(lap, r)), kind_steady[kind] = true;
       }
     }
     for (std::size_t kind = 0; kind < kRegionKindCount; ++kind) {
@@ -303,20 +303,20 @@ std::vector<StatsAccumulator> accumulate_sets(const std::vector<double>& e, cons
     // A set joins the stretch's first value to the one before it only where it held that
     // one too; past the first value every set of the stretch does.
     const std::size_t first_values = ordinal;
-    for (std::size_t k = begin; k < stop; ++k) {
-      if (!std::isfinite(e[k])) continue;
-      const auto sample = StatsAccumulator::sample_terms(e[k]);
+    for (std::size_t i = begin; i < stop; ++i) {
+      if (!std::isfinite(e[i])) continue;
+      const auto sample = StatsAccumulator::sample_terms(e[i]);
       const bool first = ordinal == first_values;
       if (ordinal > 0) {
-        const auto interval = StatsAccumulator::interval_terms(e_prev, e[k], axis[k] - at_prev);
+        const auto interval = StatsAccumulator::interval_terms(e_prev, e[i], axis[i] - at_prev);
         for (const uint32_t j : sets) {
           if (!first || last[j] == ordinal - 1) acc[j].add(interval);
         }
       }
       for (const uint32_t j : sets) acc[j].add(sample);
       ++ordinal;
-      e_prev = e[k];
-      at_prev = axis[k];
+      e_prev = e[i];
+      at_prev = axis[i];
     }
     for (const uint32_t j : sets) last[j] = ordinal - 1;
   }
@@ -359,10 +359,10 @@ class SetStatistics {
       if (std::find(sets.begin(), sets.end(), static_cast<uint32_t>(j)) == sets.end()) continue;
       if (previous_stop != SIZE_MAX && begin != previous_stop) peak.break_here();
       previous_stop = stop;
-      for (std::size_t k = begin; k < stop; ++k) {
-        if (!std::isfinite(e_[k])) continue;
-        scratch_.push_back(e_[k]);
-        peak.add(e_[k], run_.s_in_lap_mm(k));
+      for (std::size_t i = begin; i < stop; ++i) {
+        if (!std::isfinite(e_[i])) continue;
+        scratch_.push_back(e_[i]);
+        peak.add(e_[i], run_.s_in_lap_mm(i));
       }
     }
     peak.write(st);
@@ -402,28 +402,28 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const std::vector<double>&
   m.channel = name;
   m.overall = stats.whole_run();
   for (std::size_t l = 0; l < (track.closed ? layout.laps : 1); ++l) {
-    const int k = layout.first_lap + static_cast<int>(l);
+    const int lap_number = layout.first_lap + static_cast<int>(l);
     for (std::size_t r = 0; r < track.regions.size(); ++r) {
       const TrackRegion& reg = track.regions[r];
       SegmentMetrics seg;
       seg.name = reg.name;
       seg.kind = reg.kind;
       seg.shape = reg.shape;
-      seg.lap = track.closed ? k : -1;
+      seg.lap = track.closed ? lap_number : -1;
       seg.s_start_mm = reg.s_start_mm;
       seg.s_end_mm = reg.s_end_mm;
-      seg.stats = stats.of(layout.region(k, r));
-      seg.completed = max_s >= (track.closed ? k * L : 0.0) + reg.s_end_mm;
-      if (reg.kind == RegionKind::curve) seg.steady_state_mm = abs_mean(acc[layout.region_steady(k, r)].result());
+      seg.stats = stats.of(layout.region(lap_number, r));
+      seg.completed = max_s >= (track.closed ? lap_number * L : 0.0) + reg.s_end_mm;
+      if (reg.kind == RegionKind::curve) seg.steady_state_mm = abs_mean(acc[layout.region_steady(lap_number, r)].result());
       m.segments.push_back(seg);
     }
     if (track.closed && !std::isnan(spans[l].t0)) {
       LapMetrics lap;
-      lap.lap = k;
+      lap.lap = lap_number;
       lap.t_start_s = spans[l].t0;
       lap.t_end_s = spans[l].t1;
       lap.complete = spans[l].s0 <= opt.completion_tolerance_mm && spans[l].s1 >= L - opt.completion_tolerance_mm;
-      lap.stats = stats.of(layout.lap(k));
+      lap.stats = stats.of(layout.lap(lap_number));
       m.laps.push_back(lap);
     }
   }
@@ -535,19 +535,19 @@ SetLayout set_layout(const AlignedRun& run, const Track& track, std::size_t end,
 void pitch_figures(RunMetrics& r, const AlignedRun& run, std::size_t end) {
   if (run.pitch_deg.empty() || end == 0) return;
   double sum = 0, sq = 0, mx = 0;
-  std::size_t k = 0;
+  std::size_t count = 0;
   for (std::size_t i = 0; i < end; ++i) {
     if (!std::isfinite(run.pitch_deg[i])) continue;
     sum += run.pitch_deg[i];
     mx = std::max(mx, std::abs(run.pitch_deg[i]));
-    ++k;
+    ++count;
   }
-  if (k == 0) return;
-  const double mean = sum / static_cast<double>(k);
+  if (count == 0) return;
+  const double mean = sum / static_cast<double>(count);
   for (std::size_t i = 0; i < end; ++i) {
     if (std::isfinite(run.pitch_deg[i])) sq += (run.pitch_deg[i] - mean) * (run.pitch_deg[i] - mean);
   }
-  r.pitch_std_deg = std::sqrt(sq / static_cast<double>(k));
+  r.pitch_std_deg = std::sqrt(sq / static_cast<double>(count));
   r.pitch_max_abs_deg = mx;
 }
 
