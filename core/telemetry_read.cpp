@@ -303,27 +303,23 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
   return {n, csv.line_no(), last_t};
 }
 
-}  // namespace
-
-TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source,
-                                   const TelemetryReadOptions& options) {
-  CsvParser csv(text, source);
+// The header: the first line that is neither blank nor a '#' comment.
+std::string_view header_line_of(CsvParser& csv, const std::string& source) {
   std::string_view line;
   bool terminated = false;
-  // The header is the first line that is neither blank nor a '#' comment.
-  bool have_header = false;
   while (csv.next_line(line, terminated)) {
     std::string_view t = trim(line);
-    if (!t.empty() && t.front() != '#') {
-      have_header = true;
-      break;
-    }
+    if (!t.empty() && t.front() != '#') return line;
   }
-  if (!have_header) throw InputError(source + ": empty file (no header line)");
-  const std::size_t header_line = csv.line_no();
+  throw InputError(source + ": empty file (no header line)");
+}
 
-  TelemetryTable table;
-  std::vector<int> target;  // field index -> column index, or -1 to skip
+// The header's names, renamed as asked, into the table's columns: a column for each field
+// read, a placeholder (kept for the duplicate check, dropped at the end) for each not.
+// Returns field index -> column index, or -1 for a field skipped.
+std::vector<int> columns_from_header(std::string_view line, std::size_t header_line, const CsvParser& csv,
+                                     const TelemetryReadOptions& options, TelemetryTable& table) {
+  std::vector<int> target;
   std::vector<bool> renamed(options.renames.size(), false);
   for (std::size_t start = 0;;) {
     std::size_t comma = line.find(',', start);
@@ -347,7 +343,6 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
-  const std::size_t n_fields = target.size();
   for (std::size_t r = 0; r < options.renames.size(); ++r) {
     if (!renamed[r]) {
       csv.fail(header_line, 0, "--rename " + options.renames[r].first + "=" + options.renames[r].second + ": no column '" +
@@ -357,7 +352,87 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   if (options.require_time && !table.has("t_s") && !table.has("t_ms")) {
     csv.fail(header_line, 0, "missing required column 't_s' (or 't_ms')");
   }
+  return target;
+}
 
+// The rows of `body` parsed into the kept columns. Each kept column is sized once, to a
+// bound on the rows (the newlines), and the rows are written in place: no regrowth, no
+// second buffer, no copy. Fresh pages are the costly part on a virtual machine (the kernel
+// zeroes each), so none is taken that a row will not fill, and the columns' pages are
+// faulted in whole (huge_pages.hpp).
+//
+// A big log is parsed in two halves at once, split at a line's end. An error in the second
+// half is reported only after the first has parsed cleanly (the first error in the file
+// wins), by parsing the second half again knowing its first line's number and the time
+// before it: errors are rare, so that costs nothing in the common case.
+void parse_body(std::string_view body, std::size_t header_line, const RowPlan& plan, TelemetryTable& table,
+                const std::vector<std::vector<double>*>& kept_columns, const std::string& source) {
+  const auto size_columns = [&](std::size_t from, std::size_t to, std::size_t rows) {
+    for (std::size_t k = from; k < to; ++k) {
+      reserve_with_huge_pages(*kept_columns[k], rows);
+      kept_columns[k]->resize(rows);
+    }
+  };
+  const auto cut_columns = [&](std::size_t rows) {
+    for (std::vector<double>* c : kept_columns) c->resize(rows);
+  };
+  constexpr std::size_t kSplitBytes = std::size_t{8} << 20;
+  const std::size_t split = body.size() >= kSplitBytes ? body.find('\n', body.size() / 2) : std::string_view::npos;
+  if (split == std::string_view::npos || split + 1 >= body.size()) {
+    const std::size_t bound = count_newlines(body) + 1;
+    size_columns(0, kept_columns.size(), bound);
+    cut_columns(parse_rows(plan, body, header_line, -INFINITY, table.columns, {0, bound}, source).rows);
+    return;
+  }
+  // Rows [0, head_bound) are the first half's (it ends in a newline), the rest the second's.
+  // The two threads count, then size half the columns each, then parse a half each. (The
+  // futures join in their destructors, also when this thread throws.)
+  const std::string_view first = body.substr(0, split + 1), second = body.substr(split + 1);
+  std::future<std::size_t> tail_counted = std::async(std::launch::async, [&] { return count_newlines(second) + 1; });
+  const std::size_t head_bound = count_newlines(first);
+  const std::size_t bound = head_bound + tail_counted.get();
+  const std::size_t half = kept_columns.size() / 2;
+  std::future<void> sized = std::async(std::launch::async, [&] { size_columns(half, kept_columns.size(), bound); });
+  size_columns(0, half, bound);
+  sized.get();
+  std::future<std::optional<RowsParsed>> tail_parsed = std::async(std::launch::async, [&]() -> std::optional<RowsParsed> {
+    try {
+      return parse_rows(plan, second, 0, -INFINITY, table.columns, {head_bound, bound}, source);
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+  });
+  const RowsParsed head = parse_rows(plan, first, header_line, -INFINITY, table.columns, {0, head_bound}, source);
+  const std::optional<RowsParsed> tail = tail_parsed.get();
+  const std::vector<double>* t =
+      plan.t_field < plan.n_fields ? &table.columns[static_cast<std::size_t>(plan.target[plan.t_field])] : nullptr;
+  if (!tail || (t && tail->rows > 0 && (*t)[head_bound] < head.last_t)) {
+    // Throws where it should, with the right line number or the time going back at the split.
+    parse_rows(plan, second, head.last_line, head.last_t, table.columns, {head_bound, bound}, source);
+  }
+  // Close the gap the first half's comment and blank lines left (none in most logs).
+  if (head.rows < head_bound) {
+    for (std::vector<double>* c : kept_columns) {
+      std::copy(c->begin() + static_cast<std::ptrdiff_t>(head_bound),
+                c->begin() + static_cast<std::ptrdiff_t>(head_bound + tail->rows),
+                c->begin() + static_cast<std::ptrdiff_t>(head.rows));
+    }
+  }
+  cut_columns(head.rows + tail->rows);
+}
+
+}  // namespace
+
+// The header read into columns, the rows planned (which fields are parsed, where each
+// goes), the body parsed in place, the placeholders dropped, the units converted.
+TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source,
+                                   const TelemetryReadOptions& options) {
+  CsvParser csv(text, source);
+  const std::string_view line = header_line_of(csv, source);
+  const std::size_t header_line = csv.line_no();
+  TelemetryTable table;
+  std::vector<int> target = columns_from_header(line, header_line, csv, options, table);
+  const std::size_t n_fields = target.size();
   skip_preferred_against(table, options, target);
   std::vector<std::vector<double>*> kept_columns;
   for (std::size_t i = 0; i < n_fields; ++i) {
@@ -370,70 +445,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   plan.target = target;
   plan.names = &table.names;
   for (std::size_t f = 0; f < n_fields; ++f) plan.parsed.push_back(target[f] >= 0 || f == plan.t_field);
-
-  // Each kept column is sized once, to a bound on the rows (the newlines), and the rows are
-  // written in place: no regrowth, no second buffer, no copy. Fresh pages are the costly
-  // part on a virtual machine (the kernel zeroes each, ~1 ms a megabyte measured here), so
-  // none is taken that a row will not fill, and the columns' pages are faulted in whole
-  // (huge_pages.hpp). kept_columns[from, to) sized to `rows`:
-  const auto size_columns = [&](std::size_t from, std::size_t to, std::size_t rows) {
-    for (std::size_t k = from; k < to; ++k) {
-      reserve_with_huge_pages(*kept_columns[k], rows);
-      kept_columns[k]->resize(rows);
-    }
-  };
-  const auto cut_columns = [&](std::size_t rows) {
-    for (std::vector<double>* c : kept_columns) c->resize(rows);
-  };
-
-  // A big log is parsed in two halves at once, split at a line's end. An error in the second
-  // half is reported only after the first has parsed cleanly (the first error in the file
-  // wins), by parsing the second half again knowing its first line's number and the time
-  // before it: errors are rare, so that costs nothing in the common case.
-  const std::string_view body = text.substr(csv.position());
-  constexpr std::size_t kSplitBytes = std::size_t{8} << 20;
-  const std::size_t split = body.size() >= kSplitBytes ? body.find('\n', body.size() / 2) : std::string_view::npos;
-  if (split == std::string_view::npos || split + 1 >= body.size()) {
-    const std::size_t bound = count_newlines(body) + 1;
-    size_columns(0, kept_columns.size(), bound);
-    cut_columns(parse_rows(plan, body, header_line, -INFINITY, table.columns, {0, bound}, source).rows);
-  } else {
-    // Rows [0, head_bound) are the first half's (it ends in a newline), the rest the second's.
-    // The two threads count, then size half the columns each, then parse a half each. (The
-    // futures join in their destructors, also when this thread throws.)
-    const std::string_view first = body.substr(0, split + 1), second = body.substr(split + 1);
-    std::future<std::size_t> tail_counted = std::async(std::launch::async, [&] { return count_newlines(second) + 1; });
-    const std::size_t head_bound = count_newlines(first);
-    const std::size_t bound = head_bound + tail_counted.get();
-    const std::size_t half = kept_columns.size() / 2;
-    std::future<void> sized = std::async(std::launch::async, [&] { size_columns(half, kept_columns.size(), bound); });
-    size_columns(0, half, bound);
-    sized.get();
-    std::future<std::optional<RowsParsed>> tail_parsed =
-        std::async(std::launch::async, [&]() -> std::optional<RowsParsed> {
-          try {
-            return parse_rows(plan, second, 0, -INFINITY, table.columns, {head_bound, bound}, source);
-          } catch (const InputError&) {
-            return std::nullopt;
-          }
-        });
-    const RowsParsed head = parse_rows(plan, first, header_line, -INFINITY, table.columns, {0, head_bound}, source);
-    const std::optional<RowsParsed> tail = tail_parsed.get();
-    const std::vector<double>* t = plan.t_field < n_fields ? &table.columns[static_cast<std::size_t>(target[plan.t_field])] : nullptr;
-    if (!tail || (t && tail->rows > 0 && (*t)[head_bound] < head.last_t)) {
-      // Throws where it should, with the right line number or the time going back at the split.
-      parse_rows(plan, second, head.last_line, head.last_t, table.columns, {head_bound, bound}, source);
-    }
-    // Close the gap the first half's comment and blank lines left (none in most logs).
-    if (head.rows < head_bound) {
-      for (std::vector<double>* c : kept_columns) {
-        std::copy(c->begin() + static_cast<std::ptrdiff_t>(head_bound),
-                  c->begin() + static_cast<std::ptrdiff_t>(head_bound + tail->rows),
-                  c->begin() + static_cast<std::ptrdiff_t>(head.rows));
-      }
-    }
-    cut_columns(head.rows + tail->rows);
-  }
+  parse_body(text.substr(csv.position()), header_line, plan, table, kept_columns, source);
 
   if (!options.keep_extra_columns || !options.columns.empty() || !options.skip_when_present.empty()) {
     // Drop the placeholder columns kept only for header checks.
