@@ -1,5 +1,7 @@
 #include "analysis/check_report.hpp"
 
+#include "analysis/metric_registry.hpp"
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -48,19 +50,8 @@ std::string md_escape(const std::string& s) {
   return out;
 }
 
-// The figures compared with a baseline by default; +1: higher is better.
-struct Figure {
-  const char* path;
-  int better;
-};
-constexpr Figure kBaselineFigures[] = {
-    {"overall.rmse_mm", -1},          {"overall.iae_mm_s", -1},           {"overall.max_abs_mm", -1},
-    {"by_kind.straight.max_abs_mm", -1}, {"by_kind.turn90.max_abs_mm", -1}, {"by_kind.light_zone.max_abs_mm", -1},
-    {"by_kind.curve.steady_state_mm", -1}, {"pitch.std_deg", -1},          {"distance_mm", +1},
-};
-
 RegressionResult compare_figure(const nlohmann::json& metrics, const nlohmann::json& baseline, const std::string& path,
-                                int better, double max_pct) {
+                                Better better, double max_pct) {
   RegressionResult r;
   r.path = path;
   const nlohmann::json* now = json_at(metrics, path);
@@ -69,7 +60,7 @@ RegressionResult compare_figure(const nlohmann::json& metrics, const nlohmann::j
   r.baseline = was ? *was : nlohmann::json();
   if (r.value.is_number() && r.baseline.is_number()) {
     const double a = r.baseline.get<double>(), b = r.value.get<double>();
-    const double worse = better < 0 ? b - a : a - b;
+    const double worse = better == Better::lower ? b - a : a - b;
     if (a != 0.0) r.change_pct = 100.0 * (b - a) / std::abs(a);
     const double allowed = std::abs(a) * max_pct / 100.0 + 1e-9;
     if (worse > allowed) {
@@ -148,14 +139,15 @@ std::vector<RegressionResult> compare_with_baseline(const nlohmann::json& metric
                                                     double max_pct, const std::vector<Limit>& limits) {
   std::vector<RegressionResult> out;
   std::vector<std::string> seen;
-  for (const Figure& f : kBaselineFigures) {
-    out.push_back(compare_figure(metrics, baseline, f.path, f.better, max_pct));
-    seen.push_back(f.path);
+  // The headline figures (metric_registry.hpp), then any other figure a limit names.
+  for (const MetricInfo& f : headline_metrics()) {
+    out.push_back(compare_figure(metrics, baseline, std::string(f.path), f.better, max_pct));
+    seen.emplace_back(f.path);
   }
   for (const Limit& l : limits) {
     if (l.equals || std::find(seen.begin(), seen.end(), l.path) != seen.end()) continue;
     seen.push_back(l.path);
-    out.push_back(compare_figure(metrics, baseline, l.path, l.max ? -1 : +1, max_pct));
+    out.push_back(compare_figure(metrics, baseline, l.path, l.max ? Better::lower : Better::higher, max_pct));
   }
   // The status may not fall from completed.
   RegressionResult st;

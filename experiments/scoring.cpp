@@ -1,5 +1,6 @@
 #include "experiments/scoring.hpp"
 
+#include "analysis/metric_registry.hpp"
 #include "analysis/route_taken.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -104,17 +105,11 @@ const char* metric_path(Metric m) {
   return "";
 }
 
+// The run's figures through the registry (analysis/metric_registry.hpp); the simulation's
+// own, which a log has not, from the scored run.
 std::optional<double> metric_value(const ScoredRun& r, Metric m) {
-  const ChannelMetrics& c = r.metrics.primary;
-  switch (m) {
-    case Metric::overall_rmse_mm: return c.overall.rmse_mm;
-    case Metric::overall_iae_mm_s: return c.overall.samples ? std::optional<double>(c.overall.abs_integral) : std::nullopt;
-    case Metric::turn90_max_abs_mm: return c.turn90.stats.max_abs_mm;
-    case Metric::curve_steady_state_mm: return c.curve.steady_state_mm;
-    case Metric::pitch_std_deg: return r.metrics.pitch_std_deg;
-    case Metric::balance_jitter_us: return r.simulation.max_balance_period_jitter_us;
-  }
-  return std::nullopt;
+  if (m == Metric::balance_jitter_us) return r.simulation.max_balance_period_jitter_us;
+  return find_metric(metric_path(m))->read(r.metrics);
 }
 
 }  // namespace magnav::experiments

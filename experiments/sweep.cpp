@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "analysis/metric_registry.hpp"
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
 #include "experiments/run_cache.hpp"
@@ -12,12 +13,15 @@
 
 namespace magnav::experiments {
 
+// The run's status, the headline figures (analysis/metric_registry.hpp), the simulation's
+// worst balance-period jitter.
 const std::vector<std::string>& default_sweep_columns() {
-  static const std::vector<std::string> columns = {
-      "status",           "distance_mm",     "overall.rmse_mm",  "overall.iae_mm_s",
-      "overall.max_abs_mm", "by_kind.straight.max_abs_mm", "by_kind.turn90.max_abs_mm",
-      "by_kind.light_zone.max_abs_mm", "by_kind.curve.steady_state_mm", "pitch.std_deg",
-      "simulation.max_balance_period_jitter_us"};
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = {"status"};
+    for (const MetricInfo& m : headline_metrics()) c.emplace_back(m.path);
+    c.emplace_back(metric_path(Metric::balance_jitter_us));
+    return c;
+  }();
   return columns;
 }
 

@@ -6,9 +6,11 @@
 #include "analysis/analyze.hpp"
 #include "analysis/check_report.hpp"
 #include "analysis/limits.hpp"
+#include "analysis/metric_registry.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
 #include "core/error.hpp"
+#include "core/json_path.hpp"
 #include "core/track_json.hpp"
 #include "tests/support/synthetic_log.hpp"
 #include "tests/support/test_support.hpp"
@@ -129,6 +131,44 @@ TEST(Analysis, LineLostLongEnoughEndsTheRunAtTheOnset) {
   // A short excursion (shorter than lost_time_s) is not a loss.
   spec.e_true = [](double s, double) { return s > 600 && s < 650 ? 60.0 : 1.0; };
   EXPECT_EQ(analyze(make_log(paper(), spec)).status, RunStatus::completed);
+}
+
+// The registry's readings are metrics.json's: for runs that complete, get lost or have no
+// clock, every headline entry reads from RunMetrics what the file holds at its path (null
+// where it has none), and a lower-is-better figure is an error, a higher-is-better one a reach.
+TEST(MetricRegistry, EveryEntryReadsWhatMetricsJsonWritesAtItsPath) {
+  SyntheticLog completed, lost, clockless;
+  completed.e_true = [](double s, double) { return 2 * std::sin(s / 60); };
+  completed.pitch_deg = [](double t) { return 0.3 * std::sin(t); };
+  lost.e_true = [](double s, double) { return s < 800 ? 1.0 : 1.0 + (s - 800) / 140 * 50; };
+  clockless.e_true = [](double s, double) { return std::cos(s / 80); };
+  std::size_t checked = 0;
+  for (const SyntheticLog* spec : {&completed, &lost, &clockless}) {
+    TelemetryTable log = make_log(paper(), *spec);
+    if (spec == &clockless) {
+      const std::size_t t = static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), "t_s") - log.names.begin());
+      log.names.erase(log.names.begin() + static_cast<std::ptrdiff_t>(t));
+      log.columns.erase(log.columns.begin() + static_cast<std::ptrdiff_t>(t));
+    }
+    const RunMetrics m = analyze(log);
+    const nlohmann::json j = metrics_to_json(m, {"run", "run.csv", "paper.json"});
+    for (const MetricInfo& info : headline_metrics()) {
+      const nlohmann::json* at = json_at(j, std::string(info.path));
+      ASSERT_NE(at, nullptr) << info.path;
+      const std::optional<double> v = info.read(m);
+      if (at->is_null()) {
+        EXPECT_FALSE(v.has_value()) << info.path;
+      } else {
+        ASSERT_TRUE(v.has_value()) << info.path;
+        EXPECT_EQ(*v, at->get<double>()) << info.path;
+        ++checked;
+      }
+      EXPECT_EQ(find_metric(info.path), &info);
+      EXPECT_EQ(info.better == Better::higher, info.path == "distance_mm") << info.path;
+    }
+  }
+  EXPECT_GT(checked, 2 * headline_metrics().size()) << "most entries hold a number in some run";
+  EXPECT_EQ(find_metric("overall.nonsense"), nullptr);
 }
 
 // scored_end, where the figures stop: the scored samples are exactly the samples on the
@@ -382,7 +422,7 @@ TEST(CheckReport, ABaselineCatchesWorseFiguresLostWindowsAndALostCompletion) {
   for (const auto& g : r) {
     if (!g.failure.empty()) failed.push_back(g.path);
   }
-  EXPECT_EQ(failed, (std::vector<std::string>{"by_kind.curve.steady_state_mm", "distance_mm", "status"}));
+  EXPECT_EQ(failed, (std::vector<std::string>{"distance_mm", "by_kind.curve.steady_state_mm", "status"}));
   CheckReport report;
   report.metrics_file = "now.json";
   report.baseline_file = "main <&> \"x\".json";
