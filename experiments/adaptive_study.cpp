@@ -39,12 +39,11 @@ struct Outcome {
 
 // The scenario file with the case's and the variant's fields set.
 sim::Scenario case_scenario(const Case& c, const Variant& v) {
-  sim::Scenario sc = sim::load_scenario_file(c.scenario);
+  sim::ScenarioSpec sc = sim::load_scenario_spec_file(c.scenario);
   for (const Fields* f : {&c.fields, &v.fields}) {
     for (const auto& [path, value] : *f) sim::set_scenario_value(sc, path, value, {"studies", path});
   }
-  sim::finalize_scenario(sc);
-  return sc;
+  return sim::compile_scenario(sc);
 }
 
 // The case with the variant over `seeds`.

@@ -17,11 +17,11 @@ namespace {
 constexpr const char* kCompletion = "completion";
 enum Color { C0_blue, C1_orange, C2_green, C3_red, C4_purple };
 
-using Edit = std::function<void(sim::Scenario&)>;
+using Edit = std::function<void(sim::ScenarioSpec&)>;
 
 // Sets fields of the base scenario before the sweep ("environment.light_zones_enabled").
 Edit set(std::vector<std::pair<std::string, nlohmann::json>> fields) {
-  return [fields](sim::Scenario& sc) {
+  return [fields](sim::ScenarioSpec& sc) {
     for (const auto& [path, value] : fields) sim::set_scenario_value(sc, path, value, {"studies", path});
   };
 }
@@ -31,9 +31,9 @@ Edit set(std::vector<std::pair<std::string, nlohmann::json>> fields) {
 StudyCurve study_curve(const std::string& name, int color, const std::string& scenario, const std::string& path,
                        const std::vector<double>& xs, const Edit& base, const std::vector<Metric>& metrics,
                        const StudyOptions& o, const std::string& cache) {
-  sim::Scenario sc = sim::load_scenario_file(scenario);
+  sim::ScenarioSpec sc = sim::load_scenario_spec_file(scenario);
   if (base) base(sc);
-  sim::finalize_scenario(sc);
+  sim::compile_scenario(sc);  // the base's edits must hold together
   std::vector<uint64_t> seeds;
   for (int s = 1; s <= o.seeds; ++s) seeds.push_back(static_cast<uint64_t>(s));
   GridAxis axis{path, {}};

@@ -32,11 +32,13 @@ sim::ValueSource grid_value_source(const std::string& source, const GridAxis& ax
   return {source, "/grid/" + axis.path + "/" + std::to_string(v)};
 }
 
-// A scenario edit whose consequences (finalize_scenario) are reported at the value's place.
-void set_checked(sim::Scenario& sc, const std::string& path, const nlohmann::json& value, const sim::ValueSource& where) {
+// A scenario edit, its consequences (compile_scenario) reported at the value's place.
+void set_checked(sim::ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const sim::ValueSource& where) {
   sim::set_scenario_value(sc, path, value, where);
+}
+sim::Scenario compiled_at(const sim::ScenarioSpec& sc, const sim::ValueSource& where) {
   try {
-    sim::finalize_scenario(sc);
+    return sim::compile_scenario(sc);
   } catch (const InputError& e) {
     throw InputError(where.file + ": " + where.json_path + ": " + e.what());
   }
@@ -44,7 +46,7 @@ void set_checked(sim::Scenario& sc, const std::string& path, const nlohmann::jso
 
 }  // namespace
 
-SweepSpec make_sweep(std::string name, sim::Scenario scenario, std::vector<uint64_t> seeds, std::vector<GridAxis> grid,
+SweepSpec make_sweep(std::string name, sim::ScenarioSpec scenario, std::vector<uint64_t> seeds, std::vector<GridAxis> grid,
                      const std::string& source) {
   SweepSpec spec;
   spec.name = std::move(name);
@@ -55,15 +57,17 @@ SweepSpec make_sweep(std::string name, sim::Scenario scenario, std::vector<uint6
   // Every value on its own first, so that an error names the value, then every point.
   for (const GridAxis& axis : spec.grid) {
     for (std::size_t v = 0; v < axis.values.size(); ++v) {
-      sim::Scenario trial = spec.scenario;
+      sim::ScenarioSpec trial = spec.scenario;
       set_checked(trial, axis.path, axis.values[v], grid_value_source(source, axis, v));
+      compiled_at(trial, grid_value_source(source, axis, v));
     }
   }
   std::size_t points = 1;
   for (const GridAxis& a : spec.grid) points *= a.values.size();
   spec.points.reserve(points);
   for (std::size_t p = 0; p < points; ++p) {
-    sim::Scenario sc = spec.scenario;
+    sim::ScenarioSpec sc = spec.scenario;
+    sim::ValueSource last{source, ""};
     std::size_t rest = p;
     std::vector<std::size_t> index(spec.grid.size());
     for (std::size_t a = spec.grid.size(); a-- > 0;) {
@@ -72,9 +76,10 @@ SweepSpec make_sweep(std::string name, sim::Scenario scenario, std::vector<uint6
     }
     for (std::size_t a = 0; a < spec.grid.size(); ++a) {
       const GridAxis& axis = spec.grid[a];
-      set_checked(sc, axis.path, axis.values[index[a]], grid_value_source(source, axis, index[a]));
+      last = grid_value_source(source, axis, index[a]);
+      set_checked(sc, axis.path, axis.values[index[a]], last);
     }
-    spec.points.push_back(std::move(sc));
+    spec.points.push_back(compiled_at(sc, last));
   }
   return spec;
 }

@@ -28,7 +28,7 @@ struct GridAxis {
 struct SweepSpec {
   std::string name;
   std::string source;                 // the sweep file ("" when built in code)
-  sim::Scenario scenario;             // the base scenario, read once
+  sim::ScenarioSpec scenario;         // the base scenario, read once
   std::vector<uint64_t> seeds;
   std::vector<GridAxis> grid;
   std::vector<std::string> columns;   // metrics.json paths written per run
@@ -48,7 +48,7 @@ const std::vector<std::string>& default_sweep_columns();
 // Validates the file, the scenario and every grid value and point.
 SweepSpec load_sweep_file(const std::string& path);
 // A sweep built in code (studies, tuning); grid errors name `source`.
-SweepSpec make_sweep(std::string name, sim::Scenario scenario, std::vector<uint64_t> seeds, std::vector<GridAxis> grid,
+SweepSpec make_sweep(std::string name, sim::ScenarioSpec scenario, std::vector<uint64_t> seeds, std::vector<GridAxis> grid,
                      const std::string& source);
 std::vector<SweepRun> expand_sweep(const SweepSpec& spec);
 // The scenario of one run: its grid point with the run's seed.

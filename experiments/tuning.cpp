@@ -33,17 +33,16 @@ struct Scores {
 };
 
 // The scenario with the parameters at x.
-sim::Scenario at_point(const sim::Scenario& base, const std::vector<TuneParam>& params, const std::vector<double>& x) {
-  sim::Scenario sc = base;
+sim::ScenarioSpec at_point(const sim::ScenarioSpec& base, const std::vector<TuneParam>& params, const std::vector<double>& x) {
+  sim::ScenarioSpec sc = base;
   for (std::size_t i = 0; i < params.size(); ++i) sim::set_scenario_value(sc, params[i].path, x[i], {"tune", params[i].path});
-  sim::finalize_scenario(sc);
   return sc;
 }
 
-Scores score_point(const sim::Scenario& base, const std::vector<TuneParam>& params, const std::vector<double>& x,
+Scores score_point(const sim::ScenarioSpec& base, const std::vector<TuneParam>& params, const std::vector<double>& x,
                    const std::vector<uint64_t>& seeds, Objective objective, int jobs) {
   const SweepSpec spec = make_sweep("tune", at_point(base, params, x), seeds, {}, "tune");
-  const double worst = penalty(objective, spec.scenario);
+  const double worst = penalty(objective, spec.points.front());
   const SweepOutcome outcome = run_sweep(spec, expand_sweep(spec), jobs, nullptr);
   Scores out;
   std::vector<double> rmse, pitch;
@@ -65,7 +64,7 @@ Scores score_point(const sim::Scenario& base, const std::vector<TuneParam>& para
   return out;
 }
 
-TuneCheck compare(const std::string& name, const sim::Scenario& base, const TuneSpec& s, const TuneResult& r,
+TuneCheck compare(const std::string& name, const sim::ScenarioSpec& base, const TuneSpec& s, const TuneResult& r,
                   const std::vector<uint64_t>& seeds) {
   const Scores a = score_point(base, s.params, r.start, seeds, s.objective, s.jobs);
   const Scores b = score_point(base, s.params, r.tuned, seeds, s.objective, s.jobs);
@@ -74,7 +73,7 @@ TuneCheck compare(const std::string& name, const sim::Scenario& base, const Tune
 }
 
 // "PATH=VALUE": the value as JSON (numbers, true/false), else as a string ("error").
-void apply_set(sim::Scenario& sc, const std::string& text) {
+void apply_set(sim::ScenarioSpec& sc, const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) throw InputError("--set " + text + ": expected PATH=VALUE");
   const std::string value = text.substr(eq + 1);
@@ -83,7 +82,7 @@ void apply_set(sim::Scenario& sc, const std::string& text) {
 }
 
 // The value the run would use (the scenario's, or the default); NAN when it is not a number.
-double effective_value(const sim::Scenario& sc, const std::string& path) {
+double effective_value(const sim::ScenarioSpec& sc, const std::string& path) {
   const std::optional<nlohmann::json> v = sim::scenario_value(sc, path);
   return v && v->is_number() ? v->get<double>() : NAN;
 }
@@ -136,16 +135,16 @@ TuneParam parse_tune_param(const std::string& text) {
 TuneSpec tune_spec_from(const std::string& scenario, const std::vector<std::string>& params,
                         const std::vector<std::string>& sets) {
   TuneSpec s;
-  s.scenario = sim::load_scenario_file(scenario);
+  s.scenario = sim::load_scenario_spec_file(scenario);
   for (const std::string& t : sets) apply_set(s.scenario, t);
-  sim::finalize_scenario(s.scenario);  // the fixed edits must hold together
+  sim::compile_scenario(s.scenario);  // the fixed edits must hold together
   for (const std::string& text : params) {
     const TuneParam p = parse_tune_param(text);
     const std::optional<nlohmann::json> v = sim::scenario_value(s.scenario, p.path);
     if (v && !v->is_number()) throw InputError(scenario + ": " + p.path + ": not a number, cannot be tuned");
-    sim::Scenario trial = s.scenario;  // the path must name a field the scenario accepts
+    sim::ScenarioSpec trial = s.scenario;  // the path must name a field the scenario accepts
     sim::set_scenario_value(trial, p.path, 0.5 * (p.lo + p.hi), {"--param " + text, ""});
-    sim::finalize_scenario(trial);
+    sim::compile_scenario(trial);
     s.params.push_back(p);
   }
   return s;
@@ -186,9 +185,9 @@ TuneResult run_tune(const TuneSpec& s, const TuneProgress& progress) {
   if (!s.held_out_seeds.empty()) {
     r.checks.push_back(compare("held-out seeds", s.scenario, s, r, s.held_out_seeds));
     if (!s.second_track.empty()) {
-      sim::Scenario other = s.scenario;
+      sim::ScenarioSpec other = s.scenario;
       sim::set_scenario_value(other, "track", s.second_track, {"--second-track", ""});
-      sim::finalize_scenario(other);
+      sim::compile_scenario(other);  // the second track must take the scenario
       r.checks.push_back(compare("held-out seeds, " + std::filesystem::path(s.second_track).stem().string(), other, s, r, s.held_out_seeds));
     }
   }

@@ -27,7 +27,7 @@ struct TuneParam {
 enum class Objective { iae, rmse, curve_steady };
 
 struct TuneSpec {
-  sim::Scenario scenario;  // read once, fixed edits (--set) applied
+  sim::ScenarioSpec scenario;  // read once, fixed edits (--set) applied
   std::vector<TuneParam> params;
   Objective objective = Objective::iae;
   std::vector<uint64_t> train_seeds, held_out_seeds;

@@ -20,14 +20,13 @@ namespace {
 constexpr uint64_t kSampleSeed0 = 1, kMorrisSeed0 = 1000001, kNoiseSeed0 = 2000001;
 
 // The column's scenario with every sampled parameter at its place in the prior.
-sim::Scenario at_unit_point(const sim::Scenario& base, const ValidationSpec& spec, const std::vector<double>& u) {
-  sim::Scenario sc = base;
+sim::Scenario at_unit_point(const sim::ScenarioSpec& base, const ValidationSpec& spec, const std::vector<double>& u) {
+  sim::ScenarioSpec sc = base;
   for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
     const ValidationParameter& p = spec.parameters[k];
     sim::set_scenario_value(sc, p.path, p.lo + u[k] * (p.hi - p.lo), {spec.source, "/parameters/" + std::to_string(k)});
   }
-  sim::finalize_scenario(sc);
-  return sc;
+  return sim::compile_scenario(sc);
 }
 
 // A cell's value in one run's metrics.json; a status cell is 1 when the run ended as the
@@ -190,10 +189,11 @@ std::vector<sim::Scenario> variant_scenarios(const ValidationSpec& spec, const s
                                              const Hypothesis* variant) {
   std::vector<sim::Scenario> base;
   for (const ValidationColumn& c : columns) {
-    base.push_back(sim::load_scenario_file(c.scenario));
-    if (!variant || !variant->applies_to(c.key)) continue;
-    for (const auto& [path, value] : variant->patch) sim::set_scenario_value(base.back(), path, value, {spec.source, "/hypotheses/" + variant->name + "/patch/" + path});
-    sim::finalize_scenario(base.back());
+    sim::ScenarioSpec sc = sim::load_scenario_spec_file(c.scenario);
+    if (variant && variant->applies_to(c.key)) {
+      for (const auto& [path, value] : variant->patch) sim::set_scenario_value(sc, path, value, {spec.source, "/hypotheses/" + variant->name + "/patch/" + path});
+    }
+    base.push_back(sim::compile_scenario(sc));
   }
   return base;
 }

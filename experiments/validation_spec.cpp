@@ -18,14 +18,14 @@ CellRole parse_role(JsonObject& o) {
   return r == "calibrated" ? CellRole::calibrated : r == "input" ? CellRole::input : CellRole::predicted;
 }
 
-// A scenario with one value set, finalized: the value must be one the scenario accepts.
-void check_settable(const sim::Scenario& base, const std::string& path, const nlohmann::json& v, const JsonObject& o,
+// A scenario with one value set, compiled: the value must be one the scenario accepts.
+void check_settable(const sim::ScenarioSpec& base, const std::string& path, const nlohmann::json& v, const JsonObject& o,
                     const std::string& at) {
   if (!sim::scenario_value(base, path)) o.fail(at, "no scenario field \"" + path + "\"");
-  sim::Scenario sc = base;
+  sim::ScenarioSpec sc = base;
   sim::set_scenario_value(sc, path, v, {o.source(), o.path() + "/" + at});
   try {
-    sim::finalize_scenario(sc);
+    sim::compile_scenario(sc);
   } catch (const InputError& e) {
     throw InputError(o.source() + ": " + o.path() + "/" + at + ": " + e.what());
   }

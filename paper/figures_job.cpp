@@ -72,10 +72,9 @@ PaperRuns simulate_paper_runs(const FiguresJob& job, const Log& log) {
   log("figures: simulating " + p.mag_sc.name + " and " + p.ir_sc.name);
   p.mag = simulate(p.mag_sc);
   p.ir = simulate(p.ir_sc);
-  sim::Scenario single_sc = p.mag_sc;
+  sim::ScenarioSpec single_sc = p.mag_sc;
   sim::set_scenario_value(single_sc, "robot.scheduler.dual_core", false, {"figures", "robot.scheduler.dual_core"});
-  sim::finalize_scenario(single_sc);
-  p.single_core = sim::run_scenario(single_sc);
+  p.single_core = sim::run_scenario(sim::compile_scenario(single_sc));
   for (PaperRun* r : {&p.ir, &p.mag}) {
     r->scored = experiments::write_run_folder(job.out + "/runs/" + r->scenario.name, r->run, r->scenario, &r->aligned);
   }

@@ -46,7 +46,7 @@ bool in_firmware(const std::string& path) {
 
 std::string join(const std::string& prefix, const std::string& key) { return prefix.empty() ? key : prefix + "." + key; }
 
-void set_field(Scenario& sc, const ScenarioField& f, const nlohmann::json& v, const ValueSource& where) {
+void set_field(ScenarioSpec& sc, const ScenarioField& f, const nlohmann::json& v, const ValueSource& where) {
   void* at = f.at(sc);
   switch (f.type) {
     case FieldType::real: {
@@ -95,8 +95,8 @@ void set_field(Scenario& sc, const ScenarioField& f, const nlohmann::json& v, co
   }
 }
 
-nlohmann::json get_field(const Scenario& sc, const ScenarioField& f) {
-  void* at = f.at(const_cast<Scenario&>(sc));
+nlohmann::json get_field(const ScenarioSpec& sc, const ScenarioField& f) {
+  void* at = f.at(const_cast<ScenarioSpec&>(sc));
   switch (f.type) {
     case FieldType::real: return *static_cast<double*>(at);
     case FieldType::integer: return *static_cast<int*>(at);
@@ -112,11 +112,11 @@ nlohmann::json get_field(const Scenario& sc, const ScenarioField& f) {
   return nullptr;
 }
 
-void set_path(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where);
+void set_path(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where);
 
 // Every key of an object under `prefix`; scalars before arrays, since an array's length
 // may follow a count set beside it (hall_channels before hall_positions_mm).
-void set_object(Scenario& sc, const std::string& prefix, const nlohmann::json& obj, const ValueSource& where) {
+void set_object(ScenarioSpec& sc, const std::string& prefix, const nlohmann::json& obj, const ValueSource& where) {
   if (!obj.is_object()) fail(where, "expected an object, got " + json_type_name(obj));
   for (bool arrays : {false, true}) {
     for (auto it = obj.begin(); it != obj.end(); ++it) {
@@ -126,7 +126,7 @@ void set_object(Scenario& sc, const std::string& prefix, const nlohmann::json& o
   }
 }
 
-void set_path(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) {
+void set_path(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) {
   if (in_firmware(path)) {
     if (path == kFirmwareGroup) {
       // A whole firmware object: its own table checks the keys, in its own order.
@@ -156,7 +156,7 @@ std::string relative_to(const std::string& file, const std::string& p) {
 
 // A robot (a file or an inline object) or its overrides: the "robot" group, except its
 // description, which is a comment.
-void apply_robot(Scenario& sc, const nlohmann::json& robot, const ValueSource& where) {
+void apply_robot(ScenarioSpec& sc, const nlohmann::json& robot, const ValueSource& where) {
   if (!robot.is_object()) fail(where, "expected an object, got " + json_type_name(robot));
   nlohmann::json rest = robot;
   if (rest.contains("description")) {
@@ -168,11 +168,11 @@ void apply_robot(Scenario& sc, const nlohmann::json& robot, const ValueSource& w
 
 }  // namespace
 
-Scenario load_scenario_file(const std::string& path) {
+ScenarioSpec load_scenario_spec_file(const std::string& path) {
   nlohmann::json doc = parse_json_file(path);
   const ValueSource root{path, ""};
   if (!doc.is_object()) fail({path, "/"}, "expected an object, got " + json_type_name(doc));
-  Scenario sc;
+  ScenarioSpec sc;
   sc.source = path;
   for (const char* required : {"robot", "track", "seed"}) {
     if (!doc.contains(required)) fail(child(root, required), "missing required key");
@@ -205,15 +205,16 @@ Scenario load_scenario_file(const std::string& path) {
     rest.erase("description");
   }
   set_object(sc, "", rest, root);
-  finalize_scenario(sc);
   return sc;
 }
 
-void set_scenario_value(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) {
+Scenario load_scenario_file(const std::string& path) { return compile_scenario(load_scenario_spec_file(path)); }
+
+void set_scenario_value(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) {
   set_path(sc, path, value, where);
 }
 
-std::optional<nlohmann::json> scenario_value(const Scenario& sc, const std::string& path) {
+std::optional<nlohmann::json> scenario_value(const ScenarioSpec& sc, const std::string& path) {
   if (path == "track") return nlohmann::json(sc.track_source);
   if (in_firmware(path) && path != kFirmwareGroup) {
     const nlohmann::json all = fw::firmware_params_to_json(sc.robot.firmware);
@@ -225,7 +226,9 @@ std::optional<nlohmann::json> scenario_value(const Scenario& sc, const std::stri
   return std::nullopt;
 }
 
-void finalize_scenario(Scenario& sc) {
+Scenario compile_scenario(const ScenarioSpec& spec) {
+  Scenario sc;
+  static_cast<ScenarioSpec&>(sc) = spec;
   if (sc.robot.firmware.hall.channels != sc.robot.geometry.hall_channels) {
     throw InputError(sc.source + ": /robot/firmware/hall/channels: " + std::to_string(sc.robot.firmware.hall.channels) +
                      " channels, but the geometry has " + std::to_string(sc.robot.geometry.hall_channels));
@@ -256,9 +259,10 @@ void finalize_scenario(Scenario& sc) {
     }
     sc.track = track_up_to(sc.track, tag->at_s_mm);
   }
+  return sc;
 }
 
-nlohmann::json scenario_to_json(const Scenario& sc) {
+nlohmann::json scenario_to_json(const ScenarioSpec& sc) {
   nlohmann::json j = nlohmann::json::object();
   for (const ScenarioField& f : scenario_fields()) j[f.path] = get_field(sc, f);
   const nlohmann::json firmware = fw::firmware_params_to_json(sc.robot.firmware);

@@ -55,7 +55,7 @@ struct RobotModel {
 };
 
 struct EnvironmentParams {
-  StripParams strip;                 // strip.width_mm is derived (finalize_scenario)
+  StripParams strip;                 // strip.width_mm: derived by compile_scenario (unused in a spec)
   double strip_width_mm = -1.0;      // as declared; <= 0: as wide as the track's line
   bool light_zones_enabled = true;
   double light_zone_lux = -1.0;      // >= 0: override every zone's lux
@@ -75,22 +75,19 @@ struct TraceParams {
   double duration_s = 0.2;
 };
 
-struct Scenario {
+// A scenario as declared: its file's fields, the robot, the track as its file has it, the
+// route. What is edited (set_scenario_value, sweeps, tuning, variants); compile_scenario
+// turns it into the Scenario a run takes.
+struct ScenarioSpec {
   std::string name = "scenario";
   std::string source;        // file it came from
   std::string track_source;  // the track file
   RobotModel robot;
   Track declared_track;      // as the track file declares it
-  // The floor: every strip and tag of the track, the environment's light applied. The
-  // sensor models see this.
-  Track layout;
   // On a track with junctions, the branches the run is to take (track_route.hpp), and the
   // tag where the route ends (0: at the line's end); past it nothing is scored.
   std::vector<std::string> route;
   int route_end_tag = 0;
-  // What the run follows and is scored along: the layout, or on a track with junctions
-  // the route through them.
-  Track track;
   EnvironmentParams environment;
   EndParams end;
   TraceParams trace;
@@ -107,6 +104,19 @@ struct Scenario {
   double start_s_mm = 30.0;
 };
 
+// A compiled scenario: its spec with what follows from it, checked (the fields that
+// constrain each other), as MuJoCo compiles its spec into a model. What a run takes; to
+// change it, edit a ScenarioSpec and compile that.
+struct Scenario : ScenarioSpec {
+  // The floor: every strip and tag of the track, the environment's light applied. The
+  // sensor models see this.
+  Track layout;
+  // What the run follows and is scored along: the layout, or on a track with junctions
+  // the route through them.
+  Track track;
+};
+
+
 // Where a value came from, for errors: "FILE: JSON_PATH: why" ("sweep.json: /grid/x/0: ...",
 // or "--set PATH=VALUE: ..." with an empty JSON path).
 struct ValueSource {
@@ -116,22 +126,25 @@ struct ValueSource {
 
 // Reads a scenario file and everything it names; throws InputError naming the file that
 // is wrong (the scenario, its robot file or its track file) and the JSON path.
+ScenarioSpec load_scenario_spec_file(const std::string& path);
+// The same, compiled.
 Scenario load_scenario_file(const std::string& path);
 
+// Derives what the run sees (the track's light, the route, the strip's width) and checks
+// the fields that constrain each other. Throws InputError naming the scenario's file.
+Scenario compile_scenario(const ScenarioSpec& spec);
+
 // Sets the field at a dotted path to a JSON value, validated as a file's would be; an
-// object sets every field under a group. "track" loads that track file. Call
-// finalize_scenario after the edits.
-void set_scenario_value(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where);
+// object sets every field under a group. "track" loads that track file. Compile the spec
+// after the edits: a compiled Scenario is not edited (the overload is deleted).
+void set_scenario_value(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where);
+void set_scenario_value(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) = delete;
 
 // The value of the field at a dotted path, or nullopt when no field has that path.
-std::optional<nlohmann::json> scenario_value(const Scenario& sc, const std::string& path);
-
-// Derives what the run sees (the track's light, the strip's width) and checks the fields
-// that constrain each other. Throws InputError naming the scenario's file.
-void finalize_scenario(Scenario& sc);
+std::optional<nlohmann::json> scenario_value(const ScenarioSpec& sc, const std::string& path);
 
 // Every field by its dotted path, the firmware's parameters, the track file and its
 // layout: two scenarios with equal JSON run identically.
-nlohmann::json scenario_to_json(const Scenario& sc);
+nlohmann::json scenario_to_json(const ScenarioSpec& sc);
 
 }  // namespace magnav::sim

@@ -6,7 +6,7 @@ namespace magnav::sim {
 
 namespace {
 
-using S = Scenario;
+using S = ScenarioSpec;
 using B = Bounds;
 
 const B pos = B::positive(), nn = B::non_negative();

@@ -1,5 +1,5 @@
 // The declared table of a scenario's fields: dotted path from the scenario's root, unit,
-// type and valid range, and where the value lives in the Scenario struct. Like the
+// type and valid range, and where the value lives in the ScenarioSpec struct. Like the
 // firmware's parameter table (firmware/params.cpp), which the "robot.firmware" group
 // delegates to.
 #pragma once
@@ -19,8 +19,8 @@ struct ScenarioField {
   const char* unit;
   FieldType type;
   Bounds bounds;                        // real, integer (both ends given), real_array elements
-  void* (*at)(Scenario&);               // the field; its C++ type follows `type`
-  int (*length)(const Scenario&);       // real_array: how many values it takes
+  void* (*at)(ScenarioSpec&);               // the field; its C++ type follows `type`
+  int (*length)(const ScenarioSpec&);       // real_array: how many values it takes
 };
 
 std::span<const ScenarioField> scenario_fields();

@@ -32,9 +32,9 @@ struct Outcome {
 using Edits = std::vector<std::pair<std::string, nlohmann::json>>;
 
 Outcome simulate(const std::string& scenario, const Edits& edits = {}) {
-  sim::Scenario sc = sim::load_scenario_file(test::source_path("scenarios/" + scenario));
-  for (const auto& [path, value] : edits) sim::set_scenario_value(sc, path, value, {"test", path});
-  sim::finalize_scenario(sc);
+  sim::ScenarioSpec spec = sim::load_scenario_spec_file(test::source_path("scenarios/" + scenario));
+  for (const auto& [path, value] : edits) sim::set_scenario_value(spec, path, value, {"test", path});
+  const sim::Scenario sc = sim::compile_scenario(spec);
   Outcome o;
   o.run = sim::run_scenario(sc);
   o.metrics = experiments::score_run(o.run, sc).metrics;
@@ -301,10 +301,10 @@ TEST(JunctionRuns, EveryRouteOfTheBundledTrackIsTakenAsPlanned) {
   };
   const auto other = [](fw::RouteAction a) { return a == fw::RouteAction::left ? fw::RouteAction::right : fw::RouteAction::left; };
   for (const std::vector<std::string>& route : std::vector<std::vector<std::string>>{{}, {"bypass"}, {"spur"}, {"bypass", "spur"}}) {
-    sim::Scenario sc = base;
-    sc.route = route;
+    sim::ScenarioSpec spec = base;
+    spec.route = route;
     const Track laid = route_track(base.layout, route);
-    fw::RouteParams& table = sc.robot.firmware.route;
+    fw::RouteParams& table = spec.robot.firmware.route;
     table = {};
     for (const TrackTag& tag : laid.tags) {
       fw::RouteAction action = fw::RouteAction::centre;
@@ -323,8 +323,8 @@ TEST(JunctionRuns, EveryRouteOfTheBundledTrackIsTakenAsPlanned) {
       ++table.entries;
     }
     table.action[table.entries - 1] = static_cast<float>(fw::RouteAction::stop);
-    sc.route_end_tag = static_cast<int>(table.tag_id[table.entries - 1]);
-    sim::finalize_scenario(sc);
+    spec.route_end_tag = static_cast<int>(table.tag_id[table.entries - 1]);
+    const sim::Scenario sc = sim::compile_scenario(spec);
     const sim::RunResult run = sim::run_scenario(sc);
     const experiments::ScoredRun scored = experiments::score_run(run, sc);
     std::string name;

@@ -17,14 +17,13 @@ namespace {
 // The paper's magnetic run, its cruise speed changed to `to_mm_s` once the odometry reads
 // `at_mm` (the test's own 900 mm and 220 mm/s), its steering schedule as given.
 RunResult stepped_run(const std::string& schedule, double at_mm = 900.0, double to_mm_s = 220.0) {
-  Scenario sc = load_scenario_file(test::source_path("scenarios/paper-magnetic.json"));
+  ScenarioSpec sc = load_scenario_spec_file(test::source_path("scenarios/paper-magnetic.json"));
   const auto set = [&](const std::string& path, const nlohmann::json& v) { set_scenario_value(sc, path, v, {"test", path}); };
   set("robot.firmware.balance.cruise_step_at_mm", at_mm);
   set("robot.firmware.balance.cruise_step_speed_mm_s", to_mm_s);
   set("robot.firmware.steering.schedule", schedule);
   set("robot.firmware.steering.schedule_speed_mm_s", sc.robot.firmware.balance.cruise_speed_mm_s);
-  finalize_scenario(sc);
-  return run_scenario(sc);
+  return run_scenario(compile_scenario(sc));
 }
 
 // The mean speed (mm/s) over the rows whose odometry lies in [from_mm, to_mm), and the

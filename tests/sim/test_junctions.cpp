@@ -13,10 +13,13 @@ namespace magnav::sim {
 namespace {
 
 Scenario junction_route() { return load_scenario_file(test::source_path("scenarios/junction-route.json")); }
+ScenarioSpec junction_route_spec() { return load_scenario_spec_file(test::source_path("scenarios/junction-route.json")); }
 
-void set(Scenario& sc, const std::string& path, const nlohmann::json& v) {
+// The junction route with one value set, compiled.
+Scenario junction_route_with(const std::string& path, const nlohmann::json& v) {
+  ScenarioSpec sc = junction_route_spec();
   set_scenario_value(sc, path, v, {"test", path});
-  finalize_scenario(sc);
+  return compile_scenario(sc);
 }
 
 // Where the axle went: its largest offsets to the right (the bypass) and to the left (the
@@ -74,8 +77,7 @@ TEST(Junctions, ARobotFollowsItsPlannedRouteByTags) {
 // Every tag read missed: the firmware notices each when its odometry has gone past the
 // tag's place by the margin and acts on dead reckoning, and the route is still followed.
 TEST(Junctions, MissedTagReadsAreActedOnByDeadReckoning) {
-  Scenario sc = junction_route();
-  set(sc, "robot.tag_reader.miss_probability", 1.0);
+  const Scenario sc = junction_route_with("robot.tag_reader.miss_probability", 1.0);
   const RunResult r = run_scenario(sc);
   EXPECT_EQ(r.tag_reads_missed, r.tag_passes);
   EXPECT_EQ(r.route_entries_done, sc.robot.firmware.route.entries);
@@ -88,15 +90,15 @@ TEST(Junctions, MissedTagReadsAreActedOnByDeadReckoning) {
 // A route table that keeps to the main line at every fork (its strip is the left one where
 // the bypass forks right, the right one where the spur forks left): it never leaves it.
 TEST(Junctions, ATableThatKeepsToTheMainLineAtEachForkNeverLeavesIt) {
-  Scenario sc = junction_route();
-  sc.route.clear();
-  sc.route_end_tag = 4;  // the main line's end
-  fw::RouteParams& r = sc.robot.firmware.route;
+  ScenarioSpec spec = junction_route_spec();
+  spec.route.clear();
+  spec.route_end_tag = 4;  // the main line's end
+  fw::RouteParams& r = spec.robot.firmware.route;
   r.entries = 3;
   r.tag_id[0] = 1, r.action[0] = 1, r.tag_s_mm[0] = 300;
   r.tag_id[1] = 3, r.action[1] = 2, r.tag_s_mm[1] = 1800;
   r.tag_id[2] = 4, r.action[2] = 3, r.tag_s_mm[2] = 2400;
-  finalize_scenario(sc);
+  const Scenario sc = compile_scenario(spec);
   const RunResult r2 = run_scenario(sc);
   const Excursion x = excursion(r2, 1e9);
   EXPECT_LT(x.right_mm, 15.0);

@@ -86,7 +86,7 @@ TEST_F(ScenarioFiles, AnErrorInTheScenarioNamesTheScenarioAndItsPath) {
 }
 
 TEST(Scenario, EditsByPathAreCheckedLikeTheFileAndNameWhereTheValueCameFrom) {
-  Scenario sc = load_scenario_file(paper("paper-magnetic.json"));
+  ScenarioSpec sc = load_scenario_spec_file(paper("paper-magnetic.json"));
   const ValueSource at{"sweep.json", "/grid/x/0"};
   set_scenario_value(sc, "robot.firmware.steering.kp_mm_s_per_mm", 30, at);
   EXPECT_EQ(sc.robot.firmware.steering.kp_mm_s_per_mm, 30.0f);
@@ -110,7 +110,7 @@ TEST(Scenario, EditsByPathAreCheckedLikeTheFileAndNameWhereTheValueCameFrom) {
 }
 
 TEST(Scenario, EveryDeclaredFieldReadsBackWhatWasSet) {
-  Scenario sc = load_scenario_file(paper("paper-magnetic.json"));
+  ScenarioSpec sc = load_scenario_spec_file(paper("paper-magnetic.json"));
   int checked = 0;
   for (const ScenarioField& f : scenario_fields()) {
     nlohmann::json v;
@@ -127,7 +127,7 @@ TEST(Scenario, EveryDeclaredFieldReadsBackWhatWasSet) {
     } else {
       continue;  // arrays: above
     }
-    Scenario edited = sc;
+    ScenarioSpec edited = sc;
     set_scenario_value(edited, f.path, v, {"test", f.path});
     EXPECT_EQ(*scenario_value(edited, f.path), v) << f.path;
     EXPECT_NE(scenario_to_json(edited), scenario_to_json(sc)) << f.path << " is not part of the scenario's identity";
@@ -137,22 +137,25 @@ TEST(Scenario, EveryDeclaredFieldReadsBackWhatWasSet) {
 }
 
 TEST(Scenario, TheEnvironmentSetsTheLightTheRunSees) {
-  Scenario sc = load_scenario_file(paper("paper-magnetic.json"));
-  ASSERT_EQ(sc.track.light_zones.size(), 1u);
-  set_scenario_value(sc, "environment.light_zone_lux", 30000, {"test", ""});
-  set_scenario_value(sc, "environment.ambient_lux", 50, {"test", ""});
-  set_scenario_value(sc, "environment.strip.width_mm", 25, {"test", ""});
-  finalize_scenario(sc);
+  ScenarioSpec spec = load_scenario_spec_file(paper("paper-magnetic.json"));
+  ASSERT_EQ(compile_scenario(spec).track.light_zones.size(), 1u);
+  set_scenario_value(spec, "environment.light_zone_lux", 30000, {"test", ""});
+  set_scenario_value(spec, "environment.ambient_lux", 50, {"test", ""});
+  set_scenario_value(spec, "environment.strip.width_mm", 25, {"test", ""});
+  const Scenario sc = compile_scenario(spec);
   EXPECT_DOUBLE_EQ(sc.track.light_zones[0].lux, 30000);
   EXPECT_DOUBLE_EQ(sc.track.ambient_lux, 50);
   EXPECT_DOUBLE_EQ(sc.environment.strip.width_mm, 25);
   EXPECT_DOUBLE_EQ(sc.declared_track.light_zones[0].lux, 12000) << "the track file's own value is kept";
-  set_scenario_value(sc, "environment.light_zones_enabled", false, {"test", ""});
-  finalize_scenario(sc);
-  EXPECT_TRUE(sc.track.light_zones.empty());
-  set_scenario_value(sc, "environment.light_zones_enabled", true, {"test", ""});
-  finalize_scenario(sc);
-  EXPECT_EQ(sc.track.light_zones.size(), 1u) << "switching the light back on restores the zone";
+  set_scenario_value(spec, "environment.light_zones_enabled", false, {"test", ""});
+  EXPECT_TRUE(compile_scenario(spec).track.light_zones.empty());
+  set_scenario_value(spec, "environment.light_zones_enabled", true, {"test", ""});
+  EXPECT_EQ(compile_scenario(spec).track.light_zones.size(), 1u) << "switching the light back on restores the zone";
+  // The strip is as wide as the track's line unless the scenario says so; a compiled
+  // scenario is its spec (the same identity).
+  const ScenarioSpec plain = load_scenario_spec_file(paper("paper-magnetic.json"));
+  EXPECT_DOUBLE_EQ(compile_scenario(plain).environment.strip.width_mm, plain.declared_track.line_width_mm);
+  EXPECT_EQ(scenario_to_json(compile_scenario(spec)), scenario_to_json(spec));
 }
 
 }  // namespace
