@@ -1,6 +1,7 @@
 #include "analysis/check_report.hpp"
 
 #include "analysis/metric_registry.hpp"
+#include "core/run_status.hpp"
 
 #include <cmath>
 
@@ -154,7 +155,10 @@ std::vector<RegressionResult> compare_with_baseline(const nlohmann::json& metric
   st.path = "status";
   st.value = metrics.value("status", nlohmann::json());
   st.baseline = baseline.value("status", nlohmann::json());
-  if (st.baseline == "completed" && st.value != "completed") {
+  const auto status_of = [](const nlohmann::json& v) {
+    return v.is_string() ? run_status_from_name(v.get<std::string>()) : std::nullopt;
+  };
+  if (status_of(st.baseline) == RunStatus::completed && status_of(st.value) != RunStatus::completed) {
     st.failure = "status = " + show(st.value) + ", the baseline completed";
   }
   out.push_back(st);
