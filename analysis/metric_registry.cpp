@@ -6,8 +6,7 @@ namespace magnav {
 
 namespace {
 
-const KindMetrics& kind_of(const RunMetrics& m, RegionKind k) { return kind_metrics(m.primary, k); }
-
+// Plain member reads (no call into metrics.cpp: the fuzzed check links this alone).
 constexpr MetricInfo kHeadline[] = {
     {"distance_mm", "mm", Better::higher, [](const RunMetrics& m) -> std::optional<double> { return m.distance_mm; }},
     {"overall.rmse_mm", "mm", Better::lower, [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }},
@@ -19,13 +18,13 @@ constexpr MetricInfo kHeadline[] = {
      }},
     {"overall.max_abs_mm", "mm", Better::lower, [](const RunMetrics& m) { return m.primary.overall.max_abs_mm; }},
     {"by_kind.straight.max_abs_mm", "mm", Better::lower,
-     [](const RunMetrics& m) { return kind_of(m, RegionKind::straight).stats.max_abs_mm; }},
+     [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }},
     {"by_kind.turn90.max_abs_mm", "mm", Better::lower,
-     [](const RunMetrics& m) { return kind_of(m, RegionKind::turn90).stats.max_abs_mm; }},
+     [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }},
     {"by_kind.light_zone.max_abs_mm", "mm", Better::lower,
-     [](const RunMetrics& m) { return kind_of(m, RegionKind::light_zone).stats.max_abs_mm; }},
+     [](const RunMetrics& m) { return m.primary.light_zone.stats.max_abs_mm; }},
     {"by_kind.curve.steady_state_mm", "mm", Better::lower,
-     [](const RunMetrics& m) { return kind_of(m, RegionKind::curve).steady_state_mm; }},
+     [](const RunMetrics& m) { return m.primary.curve.steady_state_mm; }},
     {"pitch.std_deg", "deg", Better::lower, [](const RunMetrics& m) { return m.pitch_std_deg; }},
 };
 

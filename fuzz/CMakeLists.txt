@@ -10,7 +10,8 @@ add_library(fuzz_sut STATIC
   ${root}/core/atomic_file.cpp ${root}/core/file_bytes.cpp ${root}/core/json_path.cpp ${root}/core/json_reader.cpp
   ${root}/core/telemetry.cpp ${root}/core/telemetry_read.cpp ${root}/core/telemetry_write.cpp
   ${root}/core/track.cpp ${root}/core/track_json.cpp ${root}/core/region_rule.cpp ${root}/core/track_segments.cpp ${root}/core/track_crossings.cpp
-  ${root}/analysis/limits.cpp ${root}/analysis/check_report.cpp ${root}/core/format.cpp
+  ${root}/analysis/limits.cpp ${root}/analysis/check_report.cpp ${root}/analysis/metric_registry.cpp ${root}/core/format.cpp
+  ${root}/core/run_status.cpp
   ${root}/firmware/params.cpp ${root}/firmware/params_json.cpp ${root}/firmware/text.cpp)
 target_include_directories(fuzz_sut PUBLIC ${root})
 target_link_libraries(fuzz_sut PUBLIC nlohmann_json::nlohmann_json)
