@@ -1,5 +1,7 @@
 #include "analysis/metrics_json.hpp"
 
+#include "core/json_fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -96,48 +98,11 @@ nlohmann::json channel_json(const ChannelMetrics& c, bool closed, Weighting w) {
   return j;
 }
 
-// A strict reader of the fields metrics_to_json writes; errors name the JSON path.
-class MetricsReader {
+// A strict reader of the fields metrics_to_json writes (core/json_fields.hpp); errors name
+// the JSON path.
+class MetricsReader : public JsonFields {
  public:
-  explicit MetricsReader(const std::string& source) : source_(source) {}
-  const nlohmann::json& at(const nlohmann::json& j, const char* key, const std::string& path) const {
-    if (!j.is_object() || !j.contains(key)) fail(path + "/" + key, "missing");
-    return j[key];
-  }
-  double number(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (!v.is_number()) fail(path + "/" + key, "expected a number");
-    return v.get<double>();
-  }
-  std::optional<double> optional_number(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (v.is_null()) return std::nullopt;
-    if (!v.is_number()) fail(path + "/" + key, "expected a number or null");
-    return v.get<double>();
-  }
-  std::size_t count(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (!v.is_number_unsigned()) fail(path + "/" + key, "expected a count");
-    return v.get<std::size_t>();
-  }
-  int integer(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (!v.is_number_integer()) fail(path + "/" + key, "expected an integer");
-    return v.get<int>();
-  }
-  bool boolean(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (!v.is_boolean()) fail(path + "/" + key, "expected a boolean");
-    return v.get<bool>();
-  }
-  std::string text(const nlohmann::json& j, const char* key, const std::string& path) const {
-    const nlohmann::json& v = at(j, key, path);
-    if (!v.is_string()) fail(path + "/" + key, "expected a string");
-    return v.get<std::string>();
-  }
-  [[noreturn]] void fail(const std::string& path, const std::string& why) const {
-    throw InputError(source_ + ": " + path + ": " + why);
-  }
+  using JsonFields::JsonFields;
 
   ErrorStats stats(const nlohmann::json& j, const std::string& path, Weighting w) const {
     ErrorStats s;
@@ -219,9 +184,6 @@ class MetricsReader {
     }
     return c;
   }
-
- private:
-  const std::string& source_;
 };
 
 double finite_or_infinite(const MetricsReader& r, const nlohmann::json& j, const char* key, const std::string& path, double inf) {

@@ -4,6 +4,7 @@
 #include "analysis/route_taken.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/json_fields.hpp"
 #include "core/telemetry.hpp"
 #include "sim/trace_json.hpp"
 
@@ -65,23 +66,23 @@ nlohmann::json scored_run_to_json(const ScoredRun& r) {
 ScoredRun scored_run_from_json(const nlohmann::json& j, const std::string& source) {
   ScoredRun r;
   r.metrics = metrics_from_json(j, source, &r.inputs);
-  const auto fail = [&](const std::string& why) -> void { throw InputError(source + ": /simulation: " + why); };
-  if (!j.contains("simulation") || !j["simulation"].is_object()) fail("missing");
-  const nlohmann::json& s = j["simulation"];
-  try {
-    r.simulation.scenario = s.at("scenario").get<std::string>();
-    r.simulation.seed = s.at("seed").get<uint64_t>();
-    const auto reason = sim::end_reason_from_name(s.at("end_reason").get<std::string>());
-    if (!reason) fail("unknown end_reason " + s.at("end_reason").dump());
-    r.simulation.end_reason = *reason;
-    r.simulation.duration_s = s.at("duration_s").get<double>();
-    r.simulation.full_steps_lost[0] = s.at("full_steps_lost").at(0).get<int64_t>();
-    r.simulation.full_steps_lost[1] = s.at("full_steps_lost").at(1).get<int64_t>();
-    r.simulation.hall_calibrated = s.at("hall_calibrated").get<bool>();
-    r.simulation.max_balance_period_jitter_us = s.at("max_balance_period_jitter_us").get<double>();
-  } catch (const nlohmann::json::exception& e) {
-    fail(e.what());
-  }
+  const JsonFields f(source);
+  const nlohmann::json& s = f.at(j, "simulation", "");
+  if (!s.is_object()) f.fail("/simulation", "expected an object");
+  const std::string at = "/simulation";
+  r.simulation.scenario = f.text(s, "scenario", at);
+  r.simulation.seed = f.unsigned64(s, "seed", at);
+  const std::string reason = f.text(s, "end_reason", at);
+  const auto parsed = sim::end_reason_from_name(reason);
+  if (!parsed) f.fail(at + "/end_reason", "unknown end reason \"" + reason + "\"");
+  r.simulation.end_reason = *parsed;
+  r.simulation.duration_s = f.number(s, "duration_s", at);
+  const nlohmann::json& lost = f.at(s, "full_steps_lost", at);
+  if (!lost.is_array() || lost.size() != 2) f.fail(at + "/full_steps_lost", "expected two counts, left and right");
+  r.simulation.full_steps_lost[0] = f.integer64(lost[0], at + "/full_steps_lost/0");
+  r.simulation.full_steps_lost[1] = f.integer64(lost[1], at + "/full_steps_lost/1");
+  r.simulation.hall_calibrated = f.boolean(s, "hall_calibrated", at);
+  r.simulation.max_balance_period_jitter_us = f.number(s, "max_balance_period_jitter_us", at);
   return r;
 }
 

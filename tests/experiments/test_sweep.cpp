@@ -78,6 +78,32 @@ TEST(RunCache, AScoredRunReadsBackAsWrittenAndOtherSweepsAreIgnored) {
   EXPECT_FALSE(cache.load(5).has_value()) << "a file that does not read is run again";
 }
 
+// A scored run's simulation block is read as strictly as its metrics: each bad field is
+// named by its JSON path.
+TEST(ScoredRunJson, ABadSimulationFieldIsNamedByItsPath) {
+  sim::Scenario sc = ir();
+  sc.end.time_limit_s = 2.0;
+  const nlohmann::json good = scored_run_to_json(score_run(sim::run_scenario(sc), sc));
+  EXPECT_EQ(scored_run_to_json(scored_run_from_json(good, "run.json")), good);
+  const auto error_of = [&](const char* key, const nlohmann::json& v) {
+    nlohmann::json bad = good;
+    bad["simulation"][key] = v;
+    try {
+      scored_run_from_json(bad, "run.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("read");
+  };
+  EXPECT_EQ(error_of("seed", -3), "run.json: /simulation/seed: expected an unsigned integer");
+  EXPECT_EQ(error_of("end_reason", "bored"), "run.json: /simulation/end_reason: unknown end reason \"bored\"");
+  EXPECT_EQ(error_of("full_steps_lost", nlohmann::json::array({0, "x"})), "run.json: /simulation/full_steps_lost/1: expected an integer");
+  EXPECT_EQ(error_of("hall_calibrated", 1), "run.json: /simulation/hall_calibrated: expected a boolean");
+  nlohmann::json none = good;
+  none.erase("simulation");
+  EXPECT_THROW(scored_run_from_json(none, "run.json"), InputError);
+}
+
 TEST(ThreadPool, EveryItemOnceAndTheFirstFailureRethrown) {
   for (int jobs : {1, 2, 4}) {
     std::vector<std::atomic<int>> seen(1000);
