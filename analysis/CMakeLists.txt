@@ -8,6 +8,7 @@ add_library(magnav_analysis
   route_taken.cpp
   metrics_json.cpp
   limits.cpp
+  metric_paths.cpp
   metric_registry.cpp
   metrics.cpp
   report.cpp

@@ -29,33 +29,26 @@ sim::Scenario at_unit_point(const sim::ScenarioSpec& base, const ValidationSpec&
   return sim::compile_scenario(sc);
 }
 
-// A cell's value in one run's metrics.json; a status cell is 1 when the run ended as the
-// paper's did (and, when the cell says so, inside a region of its kind), else 0.
-std::optional<double> cell_value(const nlohmann::json& m, const ValidationCell& c, Channel channel,
-                                 const Track& track) {
-  if (c.completed_runs_only) {
-    const nlohmann::json* status = json_at(m, "status");
-    if (!status || *status != "completed") return std::nullopt;
-  }
+// A cell's value in one run's metrics (its figure read by the reading resolved from its
+// path); a status cell is 1 when the run ended as the paper's did (and, when the cell says
+// so, inside a region of its kind), else 0.
+std::optional<double> cell_value(const RunMetrics& m, const ValidationCell& c, Channel channel, const Track& track) {
+  if (c.completed_runs_only && m.status != RunStatus::completed) return std::nullopt;
   if (!c.paper.status.empty()) {
-    const nlohmann::json* s = json_at(m, c.metric);
-    if (!s || !s->is_string()) return std::nullopt;
-    if (s->get<std::string>() != c.paper.status) return 0.0;
+    if (run_status_name(m.status) != c.paper.status) return 0.0;
     if (c.status_in_kind.empty()) return 1.0;
-    const double d = json_at(m, "distance_mm")->get<double>();
     for (const TrackRegion& r : track.regions) {
-      if (region_kind_name(r.kind) == c.status_in_kind && region_holds(r, d, track.length_mm)) return 1.0;
+      if (region_kind_name(r.kind) == c.status_in_kind && region_holds(r, m.distance_mm, track.length_mm)) return 1.0;
     }
     return 0.0;
   }
-  const std::string prefix = c.per_channel ? std::string("by_channel.") + channel_name(channel) + "." : "";
-  const nlohmann::json* v = json_at(m, prefix + c.metric);
-  if (!v || !v->is_number()) return std::nullopt;
-  double x = v->get<double>();
-  if (!c.divide_by.empty()) {
-    const nlohmann::json* d = json_at(m, prefix + c.divide_by);
-    if (!d || !d->is_number() || d->get<double>() == 0.0) return std::nullopt;
-    x /= d->get<double>();
+  const std::optional<double> v = (*c.figure_on(channel))(m);
+  if (!v) return std::nullopt;
+  double x = *v;
+  if (const auto& divisor = c.divisor_on(channel)) {
+    const std::optional<double> d = (*divisor)(m);
+    if (!d || *d == 0.0) return std::nullopt;
+    x /= *d;
   }
   return c.absolute ? std::fabs(x) : x;
 }
@@ -227,8 +220,8 @@ struct Designs {
 };
 
 // Every run of every design for every column, through the sweep engine (point p is run
-// p), each scored and turned into its metrics.json once: the cells read from it.
-std::vector<nlohmann::json> run_designs(const ValidationSpec& spec, const std::vector<sim::Scenario>& base,
+// p), each scored: the cells read its metrics.
+std::vector<RunMetrics> run_designs(const ValidationSpec& spec, const std::vector<sim::Scenario>& base,
                                         const Designs& d, int jobs, const ValidationProgress& progress) {
   SweepSpec sweep;
   sweep.name = spec.name;
@@ -249,17 +242,17 @@ std::vector<nlohmann::json> run_designs(const ValidationSpec& spec, const std::v
   const SweepOutcome done = run_sweep(sweep, runs, jobs, [&](std::size_t i, std::size_t total) {
     if (progress) progress("samples", i, total);
   });
-  std::vector<nlohmann::json> metrics(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) metrics[i] = scored_run_to_json(*done.results[i]);
+  std::vector<RunMetrics> metrics(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) metrics[i] = std::move(done.results[i]->metrics);
   return metrics;
 }
 
 // The nominal parameters over the alternative seeds, each run scored under the declared
 // windows and every alternative rule: (column, seed, rule) at (c * seeds + s) * rules + w.
-std::vector<nlohmann::json> run_alternatives(const ValidationSpec& spec, const std::vector<sim::Scenario>& base,
+std::vector<RunMetrics> run_alternatives(const ValidationSpec& spec, const std::vector<sim::Scenario>& base,
                                              std::size_t seeds, int jobs, const ValidationProgress& progress) {
   const std::size_t rules = spec.windows.size() + 1;
-  std::vector<nlohmann::json> alt(base.size() * seeds * rules);
+  std::vector<RunMetrics> alt(base.size() * seeds * rules);
   std::mutex mutex;
   std::size_t alt_done = 0;
   parallel_for(base.size() * seeds, jobs, [&](std::size_t job) {
@@ -267,8 +260,8 @@ std::vector<nlohmann::json> run_alternatives(const ValidationSpec& spec, const s
     sim::Scenario sc = base[c];
     sc.seed = kSampleSeed0 + s;
     const sim::RunResult run = sim::run_scenario(sc);
-    alt[job * rules] = scored_run_to_json(score_run(run, sc));
-    for (std::size_t w = 0; w < spec.windows.size(); ++w) alt[job * rules + 1 + w] = scored_run_to_json(score_with_rule(run, sc, spec.windows[w].rule));
+    alt[job * rules] = score_run(run, sc).metrics;
+    for (std::size_t w = 0; w < spec.windows.size(); ++w) alt[job * rules + 1 + w] = score_with_rule(run, sc, spec.windows[w].rule).metrics;
     std::lock_guard<std::mutex> lock(mutex);
     if (progress) progress("alternatives", ++alt_done, base.size() * seeds);
   });
@@ -279,7 +272,7 @@ std::vector<nlohmann::json> run_alternatives(const ValidationSpec& spec, const s
 std::vector<std::optional<std::vector<bool>>> ended_as_paper(const ValidationSpec& spec,
                                                              const std::vector<ValidationColumn>& columns,
                                                              const std::vector<sim::Scenario>& base, const Designs& d,
-                                                             const std::vector<nlohmann::json>& metrics) {
+                                                             const std::vector<RunMetrics>& metrics) {
   std::vector<std::optional<std::vector<bool>>> out(columns.size());
   for (std::size_t c = 0; c < columns.size(); ++c) {
     for (const ValidationCell& cell : spec.cells) {
@@ -324,10 +317,10 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     for (std::size_t f = 0; f < k; ++f) v[f] = spec.parameters[f].lo + u[f] * (spec.parameters[f].hi - spec.parameters[f].lo);
     out.sample_values.push_back(v);
   }
-  const std::vector<nlohmann::json> metrics = run_designs(spec, base, d, jobs, progress);
+  const std::vector<RunMetrics> metrics = run_designs(spec, base, d, jobs, progress);
   out.runs = metrics.size();
   const std::size_t s_alt = bands_only ? 0 : spec.alternative_seeds, rules = spec.windows.size() + 1;
-  const std::vector<nlohmann::json> alt = run_alternatives(spec, base, s_alt, jobs, progress);
+  const std::vector<RunMetrics> alt = run_alternatives(spec, base, s_alt, jobs, progress);
   const auto as_paper = ended_as_paper(spec, columns, base, d, metrics);
 
   // Each cell: its band over the sets (and on the other channel), the nominal parameters
@@ -337,7 +330,7 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     const ValidationCell& cell = spec.cells[ci];
     const std::size_t c = column_index(spec, columns, cell);
     const Channel channel = columns[c].channel;
-    const auto value = [&](const nlohmann::json& m, Channel on) { return cell_value(m, cell, on, base[c].track); };
+    const auto value = [&](const RunMetrics& m, Channel on) { return cell_value(m, cell, on, base[c].track); };
     const bool share = !cell.paper.status.empty();
     CellResult res;
     res.cell = cell;

@@ -68,10 +68,25 @@ ValidationCell read_cell(JsonObject o, const std::vector<ValidationColumn>& colu
   }
   c.divide_by = o.optional_string("divide_by").value_or("");
   c.absolute = o.boolean_or("absolute", false);
+  c.paper.status = o.optional_string("paper_status").value_or("");
+  if (!c.paper.status.empty()) {
+    if (c.per_channel || c.metric != "status") o.fail(c.per_channel ? "error_metric" : "run_metric", "a paper_status cell reads the run's status: run_metric \"status\"");
+  } else {
+    // Each path resolved now, so that a path metrics.json has no figure at is refused here.
+    for (const Channel ch : {Channel::truth, Channel::estimated}) {
+      const std::string prefix = c.per_channel ? std::string("by_channel.") + channel_name(ch) + "." : "";
+      const std::size_t at = ch == Channel::truth ? 0 : 1;
+      c.figure[at] = run_figure_at(prefix + c.metric);
+      if (!c.figure[at]) o.fail(c.per_channel ? "error_metric" : "run_metric", "metrics.json has no figure at \"" + c.metric + "\"");
+      if (!c.divide_by.empty()) {
+        c.divisor[at] = run_figure_at(prefix + c.divide_by);
+        if (!c.divisor[at]) o.fail("divide_by", "metrics.json has no figure at \"" + c.divide_by + "\"");
+      }
+    }
+  }
   c.paper.value = o.optional_number("paper");
   c.paper.upper_bound = o.optional_number("paper_below");
   c.paper.lower_bound = o.optional_number("paper_above");
-  c.paper.status = o.optional_string("paper_status").value_or("");
   c.paper.none = o.boolean_or("paper_none", false);
   const int given = (c.paper.value ? 1 : 0) + (c.paper.upper_bound ? 1 : 0) + (c.paper.lower_bound ? 1 : 0) +
                     (c.paper.status.empty() ? 0 : 1) + (c.paper.none ? 1 : 0);

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/channel.hpp"
+#include "analysis/metric_paths.hpp"
 #include "core/region_rule.hpp"
 #include "experiments/provenance.hpp"
 
@@ -57,6 +58,12 @@ struct ValidationCell {
   std::string unit;
   CellRole role = CellRole::predicted;
   std::string why;         // for calibrated and input cells: how
+  // The metric (and divide_by) resolved to typed readings of a run's metrics when the spec
+  // is read (analysis/metric_paths.hpp): per channel, [truth, estimated]; a run-wide cell
+  // has the same reading at both. None for a status cell.
+  std::optional<RunFigure> figure[2], divisor[2];
+  const std::optional<RunFigure>& figure_on(Channel c) const { return figure[c == Channel::truth ? 0 : 1]; }
+  const std::optional<RunFigure>& divisor_on(Channel c) const { return divisor[c == Channel::truth ? 0 : 1]; }
 };
 
 struct ValidationParameter {

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -6,6 +7,7 @@
 #include "analysis/analyze.hpp"
 #include "analysis/check_report.hpp"
 #include "analysis/limits.hpp"
+#include "analysis/metric_paths.hpp"
 #include "analysis/metric_registry.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
@@ -133,23 +135,29 @@ TEST(Analysis, LineLostLongEnoughEndsTheRunAtTheOnset) {
   EXPECT_EQ(analyze(make_log(paper(), spec)).status, RunStatus::completed);
 }
 
+// Logs of the kinds the readers must agree on: both channels with pitch, a run that loses
+// the line, and a log without a clock (sampled by distance).
+std::vector<TelemetryTable> logs_of_every_kind() {
+  SyntheticLog both, lost, clockless;
+  both.e_true = [](double s, double) { return 3 * std::sin(s / 90); };
+  both.e_est = [](double s, double) { return 2.5 * std::sin(s / 90 + 0.1); };
+  both.pitch_deg = [](double t) { return 0.4 * std::sin(t); };
+  lost.e_true = [](double s, double) { return s < 800 ? 1.0 : 1.0 + (s - 800) / 140 * 50; };
+  clockless.e_true = [](double s, double) { return std::cos(s / 80); };
+  std::vector<TelemetryTable> logs = {make_log(paper(), both), make_log(paper(), lost), make_log(paper(), clockless)};
+  TelemetryTable& untimed = logs.back();
+  const auto t = std::find(untimed.names.begin(), untimed.names.end(), "t_s") - untimed.names.begin();
+  untimed.names.erase(untimed.names.begin() + t);
+  untimed.columns.erase(untimed.columns.begin() + t);
+  return logs;
+}
+
 // The registry's readings are metrics.json's: for runs that complete, get lost or have no
 // clock, every headline entry reads from RunMetrics what the file holds at its path (null
 // where it has none), and a lower-is-better figure is an error, a higher-is-better one a reach.
 TEST(MetricRegistry, EveryEntryReadsWhatMetricsJsonWritesAtItsPath) {
-  SyntheticLog completed, lost, clockless;
-  completed.e_true = [](double s, double) { return 2 * std::sin(s / 60); };
-  completed.pitch_deg = [](double t) { return 0.3 * std::sin(t); };
-  lost.e_true = [](double s, double) { return s < 800 ? 1.0 : 1.0 + (s - 800) / 140 * 50; };
-  clockless.e_true = [](double s, double) { return std::cos(s / 80); };
   std::size_t checked = 0;
-  for (const SyntheticLog* spec : {&completed, &lost, &clockless}) {
-    TelemetryTable log = make_log(paper(), *spec);
-    if (spec == &clockless) {
-      const std::size_t t = static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), "t_s") - log.names.begin());
-      log.names.erase(log.names.begin() + static_cast<std::ptrdiff_t>(t));
-      log.columns.erase(log.columns.begin() + static_cast<std::ptrdiff_t>(t));
-    }
+  for (const TelemetryTable& log : logs_of_every_kind()) {
     const RunMetrics m = analyze(log);
     const nlohmann::json j = metrics_to_json(m, {"run", "run.csv", "paper.json"});
     for (const MetricInfo& info : headline_metrics()) {
@@ -169,6 +177,43 @@ TEST(MetricRegistry, EveryEntryReadsWhatMetricsJsonWritesAtItsPath) {
   }
   EXPECT_GT(checked, 2 * headline_metrics().size()) << "most entries hold a number in some run";
   EXPECT_EQ(find_metric("overall.nonsense"), nullptr);
+}
+
+// Every numeric figure of metrics.json outside its lists, by path, reads from RunMetrics
+// what the document holds (null as none), for runs with both channels, lost, clockless and
+// on a loop; a path the document has not, or a string, resolves to nothing.
+TEST(MetricPaths, EveryFigureOfTheDocumentReadsTheSameFromTheMetrics) {
+  std::size_t checked = 0;
+  for (const TelemetryTable& log : logs_of_every_kind()) {
+    const RunMetrics m = analyze(log);
+    const nlohmann::json j = metrics_to_json(m, {"run", "run.csv", "paper.json"});
+    const std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& v, const std::string& path) {
+      if (v.is_object()) {
+        for (const auto& [key, child] : v.items()) walk(child, path.empty() ? key : path + "." + key);
+        return;
+      }
+      if (!v.is_number() && !v.is_null()) return;
+      if (v.is_null() && path == "heading_error") return;  // no heading logged: the whole object is null
+      const auto figure = run_figure_at(path);
+      ASSERT_TRUE(figure.has_value()) << path;
+      const std::optional<double> x = (*figure)(m);
+      if (v.is_null()) {
+        EXPECT_FALSE(x.has_value()) << path;
+      } else {
+        ASSERT_TRUE(x.has_value()) << path;
+        EXPECT_EQ(*x, v.get<double>()) << path;
+        ++checked;
+      }
+    };
+    for (const char* key : {"distance_mm", "max_s_mm", "duration_s", "pitch", "heading_error", "overall", "by_kind", "by_channel"}) {
+      if (j.contains(key)) walk(j[key], key);
+    }
+  }
+  EXPECT_GT(checked, 200u);
+  for (const char* nowhere : {"overall.nonsense", "by_kind.straight.steady_state_mm", "by_kind.bend.max_abs_mm",
+                              "by_channel.guess.overall.rmse_mm", "pitch.source", "segments.0.rmse_mm"}) {
+    EXPECT_FALSE(run_figure_at(nowhere).has_value()) << nowhere;
+  }
 }
 
 // scored_end, where the figures stop: the scored samples are exactly the samples on the

@@ -194,6 +194,16 @@ TEST(ValidationSpec, RefusesWhatWouldMakeTheComparisonDishonest) {
             std::string::npos);
   EXPECT_NE(load_error(small_spec("", R"(, {"path": "robot.plant.no_such", "uniform": [0, 1], "source": "x"})")).find("/parameters/3/path"),
             std::string::npos);
+  // A metric, divisor or status cell metrics.json has no figure for is refused at its path.
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "error_metric": "by_kind.turn90.max_mm", "paper": 1})"))
+                .find("/cells/4/error_metric: metrics.json has no figure at \"by_kind.turn90.max_mm\""),
+            std::string::npos);
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "divide_by": "overall.mean", "paper": 1})"))
+                .find("/cells/4/divide_by"),
+            std::string::npos);
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "status_reason", "paper_status": "completed"})"))
+                .find("/cells/4/run_metric: a paper_status cell reads the run's status"),
+            std::string::npos);
   // A paper value and "the paper gives none" at once.
   EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "pitch.std_deg", "paper": 1, "paper_none": true, "role": "predicted"})"))
                 .find("exactly one of paper, paper_below, paper_above, paper_status, paper_none"),
