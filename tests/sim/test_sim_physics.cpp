@@ -144,7 +144,7 @@ TEST(Stepper, ARateChangeInsideAStepTakesOverAtItsMoment) {
   EXPECT_TRUE(stepper_rate_change_pending(s));
   EXPECT_EQ(s.rate_sps, 1000.0) << "not yet";
   EXPECT_NEAR(stepper_phase_after_steps(s, 10.0, 0.0002), 0.2, 1e-9);
-  EXPECT_NEAR(stepper_phase_after_steps(s, 10.0, 0.001), 0.4 - 1.8, 1e-9);
+  EXPECT_NEAR(stepper_phase_after_steps(s, 10.0, 0.001), 1000.0 * 0.0004 - 3000.0 * 0.0006, 1e-9);  // each rate over its part
   EXPECT_EQ(stepper_rate_after_sps(s, 10.0, 0.0003), 1000.0);
   EXPECT_EQ(stepper_rate_after_sps(s, 10.0, 0.0005), -3000.0);
   stepper_advance(s, 10.0, 0.001);
