@@ -26,7 +26,8 @@ void draw_study(render::Canvas& c, const StudyResult& s) {
   const double gap = st.font_px * 3.6, top0 = st.font_px * 2.6;
   const double np = static_cast<double>(s.panels.size());
   const double ph = (H - top0 - st.font_px * 3.4 - gap * (np - 1)) / np;
-  c.text({st.font_px * 0.5, st.font_px * 1.3}, s.title, st.font_px, palette::black, Align::left, false, true);
+  c.text({st.font_px * 0.5, st.font_px * 1.3}, s.title, c.size_to_fit(s.title, st.font_px, c.width() - st.font_px, true),
+         palette::black, Align::left, false, true);
   const auto tx = [&](double x) { return s.log_x ? std::log10(x) : x; };
   for (std::size_t i = 0; i < s.panels.size(); ++i) {
     const std::string& key = s.panels[i].series;

@@ -218,7 +218,56 @@ void RasterCanvas::fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, doub
   cv::addWeighted(layer, alpha, roi, 1.0 - alpha, 0.0, roi);
 }
 
-void RasterCanvas::text(cv::Point2d anchor, const std::string& s, double size, Rgb c, Align a, bool vertical, bool bold) {
+namespace {
+struct TextBox {
+  double x0, x1, y0, y1;
+};
+}  // namespace
+
+// The text's box from its anchor, width and the font's ascent and descent (DejaVu Sans:
+// 0.93 and 0.24 of the size, the cap height 0.73: the box is taken from the glyphs'
+// visible part, 0.76 up and 0.24 down), rotated for vertical text.
+static TextBox text_box(const Canvas& c, cv::Point2d anchor, const std::string& s, double size_px, Align a, bool vertical,
+                        bool bold) {
+  const double w = s.empty() ? 0.0 : c.text_width(s, size_px, bold), up = 0.76 * size_px, down = 0.24 * size_px;
+  const double along0 = a == Align::left ? 0.0 : a == Align::center ? -w / 2 : -w;
+  if (!vertical) return {anchor.x + along0, anchor.x + along0 + w, anchor.y - up, anchor.y + down};
+  // Reading upward: along the text is -y, the glyphs' "up" is -x.
+  return {anchor.x - up, anchor.x + down, anchor.y - along0 - w, anchor.y - along0};
+}
+
+void Canvas::text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) {
+  const TextBox b = text_box(*this, anchor, s, size_px, a, vertical, bold);
+  constexpr double kSlackPx = 0.5;
+  if (!s.empty() && (b.x0 < -kSlackPx || b.y0 < -kSlackPx || b.x1 > width() + kSlackPx || b.y1 > height() + kSlackPx)) {
+    note_layout_issue("text \"" + s + "\" leaves the canvas (" + std::to_string(static_cast<int>(b.x0)) + ".." +
+                      std::to_string(static_cast<int>(b.x1)) + " x " + std::to_string(static_cast<int>(b.y0)) + ".." +
+                      std::to_string(static_cast<int>(b.y1)) + " on " + std::to_string(width()) + " x " +
+                      std::to_string(height()) + ")");
+  }
+  draw_text(anchor, s, size_px, c, a, vertical, bold);
+}
+
+cv::Point2d Canvas::anchor_inside(cv::Point2d anchor, const std::string& s, double size_px, Align a, bool vertical,
+                                  bool bold) const {
+  const TextBox b = text_box(*this, anchor, s, size_px, a, vertical, bold);
+  const auto shift = [](double lo, double hi, double limit) { return lo < 0.0 ? -lo : hi > limit ? std::max(limit - hi, -lo) : 0.0; };
+  return {anchor.x + shift(b.x0, b.x1, width()), anchor.y + shift(b.y0, b.y1, height())};
+}
+
+double Canvas::size_to_fit(const std::string& s, double size_px, double max_width_px, bool bold) const {
+  // Glyph widths are hinted to whole pixels, so the width is only nearly proportional to
+  // the size: scaled down until it fits.
+  double size = size_px;
+  for (int i = 0; i < 8; ++i) {
+    const double w = text_width(s, size, bold);
+    if (w <= max_width_px || w <= 0.0) break;
+    size *= 0.99 * max_width_px / w;
+  }
+  return size;
+}
+
+void RasterCanvas::draw_text(cv::Point2d anchor, const std::string& s, double size, Rgb c, Align a, bool vertical, bool bold) {
   int ascent = 0;
   cv::Mat mask = font_->render(s, size, bold, ascent);
   const double w = font_->text_width(s, size, bold);
@@ -275,7 +324,7 @@ void SvgCanvas::fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double 
   body_ += "<path d=\"" + d + " Z\" fill=\"" + hex(c) + "\"" + (alpha < 1 ? " fill-opacity=\"" + num(alpha) + "\"" : std::string()) + "/>\n";
 }
 
-void SvgCanvas::text(cv::Point2d p, const std::string& s, double size, Rgb c, Align a, bool vertical, bool bold) {
+void SvgCanvas::draw_text(cv::Point2d p, const std::string& s, double size, Rgb c, Align a, bool vertical, bool bold) {
   const char* anchor = a == Align::left ? "start" : a == Align::center ? "middle" : "end";
   body_ += "<text x=\"" + num(p.x) + "\" y=\"" + num(p.y) + "\" font-family=\"DejaVu Sans\" font-size=\"" + num(size) +
            "\" fill=\"" + hex(c) + "\" text-anchor=\"" + anchor + "\"" + (bold ? " font-weight=\"bold\"" : "") +

@@ -42,11 +42,18 @@ class Canvas {
   virtual int height() const = 0;
   virtual void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed = false) = 0;
   virtual void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha = 1.0) = 0;
-  // `anchor` is on the baseline; vertical text reads bottom to top (y-axis labels).
-  virtual void text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical = false,
-                    bool bold = false) = 0;
+  // `anchor` is on the baseline; vertical text reads bottom to top (y-axis labels). Text
+  // that would leave the canvas is drawn (cut) and noted as a layout issue.
+  void text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical = false,
+            bool bold = false);
   virtual void image(const cv::Rect2d& where, const cv::Mat& bgr) = 0;
   double text_width(const std::string& s, double size_px, bool bold = false) const { return font_->text_width(s, size_px, bold); }
+  // The anchor moved just enough that the text lies inside the canvas (where it fits): a
+  // label near an edge stays whole.
+  cv::Point2d anchor_inside(cv::Point2d anchor, const std::string& s, double size_px, Align a, bool vertical = false,
+                            bool bold = false) const;
+  // The size at which `s` is at most `max_width_px` wide (size_px when it already is).
+  double size_to_fit(const std::string& s, double size_px, double max_width_px, bool bold = false) const;
   void rect(const cv::Rect2d& r, Rgb c, double alpha = 1.0);
   void rect_outline(const cv::Rect2d& r, Rgb c, double width_px);
   // What a drawing could not lay out cleanly (a label with no place clear of the data),
@@ -56,6 +63,8 @@ class Canvas {
 
  protected:
   explicit Canvas(std::shared_ptr<Font> font) : font_(std::move(font)) {}
+  virtual void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical,
+                         bool bold) = 0;
   std::shared_ptr<Font> font_;
 
  private:
@@ -71,7 +80,7 @@ class RasterCanvas : public Canvas {
   int height() const override { return img_.rows; }
   void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
   void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
-  void text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
+  void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
   void image(const cv::Rect2d& where, const cv::Mat& bgr) override;
   const cv::Mat& mat() const { return img_; }
 
@@ -86,7 +95,7 @@ class SvgCanvas : public Canvas {
   int height() const override { return h_; }
   void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
   void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
-  void text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
+  void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
   void image(const cv::Rect2d& where, const cv::Mat& bgr) override;
   std::string str() const;
 

@@ -93,12 +93,14 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, const std:
   record(Layer::frame, [=, this] {
     c_.rect_outline(f, palette::black, s_.axis_px);
     if (!xlabel.empty()) {
-      c_.text({f.x + f.width / 2, f.y + f.height + tick + s_.small_px * 1.1 + s_.font_px * 1.25}, xlabel, s_.font_px,
-              palette::black, Align::center);
+      // Under the frame's middle, made smaller where the canvas is narrower than the label.
+      const double size = c_.size_to_fit(xlabel, s_.font_px, c_.width() - s_.font_px);
+      const cv::Point2d at{f.x + f.width / 2, f.y + f.height + tick + s_.small_px * 1.1 + s_.font_px * 1.25};
+      c_.text(c_.anchor_inside(at, xlabel, size, Align::center), xlabel, size, palette::black, Align::center);
     }
     if (!ylabel.empty()) {
-      c_.text({f.x - tick * 2 - widest - s_.font_px * 0.45, f.y + f.height / 2}, ylabel, s_.font_px, palette::black,
-              Align::center, true);
+      const cv::Point2d at{f.x - tick * 2 - widest - s_.font_px * 0.45, f.y + f.height / 2};
+      c_.text(c_.anchor_inside(at, ylabel, s_.font_px, Align::center, true), ylabel, s_.font_px, palette::black, Align::center, true);
     }
     if (!title.empty()) c_.text({f.x, f.y - s_.font_px * 0.5}, title, s_.font_px, palette::black, Align::left, false, true);
   });

@@ -100,8 +100,8 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
   for (std::size_t k = 0; k < track.regions.size(); ++k) {
     const TrackRegion& reg = track.regions[k];
     p.shade_x(reg.s_start_mm, reg.s_end_mm, region_color(reg.kind), region_alpha(reg.kind));
-    c.text({p.px(0.5 * (reg.s_start_mm + reg.s_end_mm)), p.frame().y - st.small_px * (0.35 + 1.15 * static_cast<double>(k % 2))},
-           reg.name, st.small_px, palette::black, Align::center);
+    const cv::Point2d at{p.px(0.5 * (reg.s_start_mm + reg.s_end_mm)), p.frame().y - st.small_px * (0.35 + 1.15 * static_cast<double>(k % 2))};
+    c.text(c.anchor_inside(at, reg.name, st.small_px, Align::center), reg.name, st.small_px, palette::black, Align::center);
   }
   p.axes(track.closed ? "distance along the lap (mm)" : "distance along the track (mm)", "lateral error (mm, + left)");
   std::vector<double> xs, ys;

@@ -225,6 +225,41 @@ TEST(LabelLayout, TheFirstClearCandidateIsTakenAndAClaimedPlaceIsNotGivenTwice) 
   EXPECT_FALSE(clear);
 }
 
+// Text that would leave the canvas is noted, on either back-end, whichever edge and
+// however it is aligned or turned; moved inside by anchor_inside it is whole, and one too
+// wide for the canvas fits at the size size_to_fit gives.
+TEST(Canvas, TextLeavingTheCanvasIsNotedAndCanBeKeptInside) {
+  auto font = Font::load_default();
+  const std::string label = "lateral error (mm)";
+  struct Case {
+    cv::Point2d at;
+    Align align;
+    bool vertical;
+  };
+  const Case off[] = {{{2, 300}, Align::center, false}, {{795, 300}, Align::left, false}, {{400, 5}, Align::left, false},
+                      {{400, 599}, Align::right, false}, {{3, 300}, Align::center, true}, {{400, 20}, Align::left, true}};
+  for (const Case& k : off) {
+    RasterCanvas raster(800, 600, font);
+    SvgCanvas svg(800, 600, font);
+    for (Canvas* c : std::initializer_list<Canvas*>{&raster, &svg}) {
+      c->text(k.at, label, 30, palette::black, k.align, k.vertical);
+      ASSERT_EQ(c->layout_issues().size(), 1u) << k.at.x << "," << k.at.y;
+      EXPECT_NE(c->layout_issues()[0].find("leaves the canvas"), std::string::npos);
+    }
+    RasterCanvas kept(800, 600, font);
+    kept.text(kept.anchor_inside(k.at, label, 30, k.align, k.vertical), label, 30, palette::black, k.align, k.vertical);
+    EXPECT_TRUE(kept.layout_issues().empty()) << k.at.x << "," << k.at.y;
+  }
+  RasterCanvas inside(800, 600, font);
+  inside.text({400, 300}, label, 30, palette::black, Align::center);
+  EXPECT_TRUE(inside.layout_issues().empty());
+  const std::string wide(80, 'W');
+  const double size = inside.size_to_fit(wide, 30, 780);
+  EXPECT_LT(size, 30.0);
+  EXPECT_LE(inside.text_width(wide, size), 780.0);
+  EXPECT_EQ(inside.size_to_fit(label, 30, 780), 30.0) << "a label that fits keeps its size";
+}
+
 // A marker's label whose first place would cross a curve moves clear of it; a label with
 // nowhere clear to go is noted on the canvas.
 TEST(Plot, LabelsKeepOffTheDataOrAreReported) {
