@@ -54,19 +54,13 @@ std::optional<ChannelReading> channel_figure_at(const std::vector<std::string_vi
   if (parts.size() == 3 && parts[0] == "by_kind") {
     const std::optional<RegionKind> kind = region_kind_from_name(std::string(parts[1]));
     if (!kind) return std::nullopt;
-    // A kind the track may not have (junction, branch, corner) is in the file only when a
-    // segment of it is.
-    const bool optional_kind = *kind == RegionKind::junction || *kind == RegionKind::branch || *kind == RegionKind::corner;
-    const auto present = [k = *kind, optional_kind](const ChannelMetrics& c) {
-      return !optional_kind || std::any_of(c.segments.begin(), c.segments.end(), [k](const SegmentMetrics& s) { return s.kind == k; });
-    };
     if (parts[2] == "steady_state_mm") {
       if (*kind != RegionKind::curve) return std::nullopt;
       return ChannelReading([](const ChannelMetrics& c, Weighting) { return c.curve.steady_state_mm; });
     }
     if (const auto stat = stat_at(parts[2])) {
-      return ChannelReading([k = *kind, stat = *stat, present](const ChannelMetrics& c, Weighting w) -> std::optional<double> {
-        if (!present(c)) return std::nullopt;
+      return ChannelReading([k = *kind, stat = *stat](const ChannelMetrics& c, Weighting w) -> std::optional<double> {
+        if (!kind_reported(c, k)) return std::nullopt;  // a kind the file has not for this run
         return stat(kind_metrics(c, k).stats, w);
       });
     }

@@ -29,6 +29,14 @@ auto& select_kind(M& m, RegionKind kind) {
 }
 
 const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind) { return select_kind(m, kind); }
+
+bool kind_is_optional(RegionKind k) {
+  return k == RegionKind::junction || k == RegionKind::branch || k == RegionKind::corner;
+}
+
+bool kind_reported(const ChannelMetrics& m, RegionKind k) {
+  return !kind_is_optional(k) || std::any_of(m.segments.begin(), m.segments.end(), [k](const SegmentMetrics& s) { return s.kind == k; });
+}
 KindMetrics& kind_metrics(ChannelMetrics& m, RegionKind kind) { return select_kind(m, kind); }
 
 std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, Channel channel) {
@@ -480,7 +488,7 @@ RunEnd find_run_end(const AlignedRun& run, const MetricsOptions& opt) {
 // the greatest and least s, the run's duration and distance, and the status corrected for
 // an open track the log ends short of.
 struct ScoredReach {
-  double max_s = 0.0, min_s = 0.0;
+  double max_s = 0.0;
   bool any = false;
 };
 ScoredReach score_reach(RunMetrics& r, const AlignedRun& run, const Track& track, std::size_t end,
@@ -497,7 +505,7 @@ ScoredReach score_reach(RunMetrics& r, const AlignedRun& run, const Track& track
     reach.any = true;
   }
   if (!reach.any) max_s = 0.0, min_s = 0.0;
-  reach.max_s = max_s, reach.min_s = min_s;
+  reach.max_s = max_s;
   r.max_s_mm = max_s;
   if (run.weighting == Weighting::time) r.duration_s = end > 0 ? run.t_s[end - 1] - run.t_s[0] : 0.0;
   const double L = track.length_mm;

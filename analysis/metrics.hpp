@@ -130,6 +130,11 @@ struct RunMetrics {
 RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const MetricsOptions& options);
 
 const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind);
+// Kinds reported only for a run whose track has regions of them (junctions and branches on
+// tracks with junctions, corners on tracks segmented from their curvature): metrics.json of
+// other tracks is as before. kind_reported: whether metrics.json holds the kind for `m`.
+bool kind_is_optional(RegionKind kind);
+bool kind_reported(const ChannelMetrics& m, RegionKind kind);
 KindMetrics& kind_metrics(ChannelMetrics& m, RegionKind kind);
 
 // The run's metrics with `channel` as the primary one: the other channel swapped in when

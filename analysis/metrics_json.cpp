@@ -13,13 +13,6 @@ namespace magnav {
 
 namespace {
 
-// Kinds written only for a run whose track has regions of them (junctions and branches on
-// tracks with junctions, corners on tracks segmented from their curvature), and read when
-// present: metrics.json of other tracks is as before.
-bool kind_is_optional(RegionKind k) {
-  return k == RegionKind::junction || k == RegionKind::branch || k == RegionKind::corner;
-}
-
 // segment_rule's fields by name, both ways.
 constexpr std::pair<const char*, double SegmentRule::*> kSegmentRuleFields[] = {
     {"corner_turn_deg", &SegmentRule::corner_turn_deg},       {"corner_length_mm", &SegmentRule::corner_length_mm},
@@ -59,8 +52,7 @@ nlohmann::json channel_json(const ChannelMetrics& c, bool closed, Weighting w) {
   j["overall"] = overall;
   nlohmann::json by_kind;
   for (RegionKind k : kRegionKinds) {
-    const auto of_kind = [k](const SegmentMetrics& s) { return s.kind == k; };
-    if (kind_is_optional(k) && std::none_of(c.segments.begin(), c.segments.end(), of_kind)) continue;
+    if (!kind_reported(c, k)) continue;
     const KindMetrics& km = kind_metrics(c, k);
     nlohmann::json e = stats_json(km.stats, w);
     if (k == RegionKind::curve) e["steady_state_mm"] = opt(km.steady_state_mm);
