@@ -12,6 +12,8 @@ add_library(magnav_analysis
   metric_registry.cpp
   metrics.cpp
   report.cpp
+  html_report.cpp
+  report_job.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(magnav_analysis PUBLIC magnav_core PRIVATE Threads::Threads)

@@ -48,6 +48,10 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
     throw InputError("--name given " + std::to_string(job.names.size()) + " times for " + std::to_string(job.logs.size()) +
                      " logs: give one name per log, or none");
   }
+  if (!job.channels.empty() && job.channels.size() != job.logs.size()) {
+    throw InputError("--channel given " + std::to_string(job.channels.size()) + " times for " + std::to_string(job.logs.size()) +
+                     " logs: give one for all logs, or one per log");
+  }
   r.track = load_track_file(job.track, job.segments);
   if (progress) {
     for (const std::string& note : r.track.load_notes) progress("warning: " + note);
@@ -65,7 +69,9 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
   std::vector<AnalysedRun> runs;
   for (std::size_t i = 0; i < job.logs.size(); ++i) {
     if (progress) progress(job.logs[i]);
-    runs.push_back(align_for_scoring(job.logs[i], r.track, job.options));
+    AnalysisOptions options = job.options;
+    if (!job.channels.empty()) options.align.channel = job.channels[i];
+    runs.push_back(align_for_scoring(job.logs[i], r.track, options));
     if (progress) {
       const OutsideCounts& o = runs.back().aligned.outside;
       std::string left_out;
@@ -169,7 +175,7 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   return r;
 }
 
-CheckReport run_check_job(const CheckJob& job) {
+CheckReport evaluate_check_job(const CheckJob& job) {
   if (job.limits.empty() && job.baseline.empty()) throw InputError("check: give --limits LIMITS.json, --baseline METRICS.json or both");
   const nlohmann::json metrics = parse_json_file(job.metrics);
   if (!metrics.is_object()) throw InputError(job.metrics + ": expected a metrics object");
@@ -188,6 +194,11 @@ CheckReport run_check_job(const CheckJob& job) {
     if (!baseline.is_object()) throw InputError(job.baseline + ": expected a metrics object");
     r.regressions = compare_with_baseline(metrics, baseline, job.max_regression_pct, limits);
   }
+  return r;
+}
+
+CheckReport run_check_job(const CheckJob& job) {
+  const CheckReport r = evaluate_check_job(job);
   if (!job.junit.empty()) write_file_atomically(job.junit, check_report_junit(r));
   if (!job.markdown.empty()) write_file_atomically(job.markdown, check_report_markdown(r));
   return r;

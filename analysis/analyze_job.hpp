@@ -18,6 +18,7 @@ struct AnalyzeJob {
   std::string track;               // track JSON file, or a CSV of points
   std::string out;                 // "" : write nothing, only return the results
   AnalysisOptions options;
+  std::vector<ErrorChannel> channels;  // one per log, or none (options.align.channel for all)
   SegmentRule segments;            // a track that declares no regions: its segments
 };
 
@@ -54,6 +55,8 @@ struct CheckJob {
 // Throws InputError for a malformed file, a path the metrics lack, or neither limits nor
 // a baseline to check against.
 CheckReport run_check_job(const CheckJob& job);
+// The same checks with nothing written (a report shows them).
+CheckReport evaluate_check_job(const CheckJob& job);
 
 // "IR Optical (Control)" -> "ir-optical-control": a folder name for a run.
 std::string name_slug(const std::string& name);

@@ -204,10 +204,8 @@ std::string check_report_junit(const CheckReport& r) {
   return x;
 }
 
-std::string check_report_markdown(const CheckReport& r) {
-  const bool base = !r.baseline_file.empty();
-  std::string md = "### magnav check: " + md_escape(r.metrics_file) + "\n\n";
-  md += base ? "| figure | limit | value | baseline | change | |\n|---|---|---|---|---|---|\n" : "| figure | limit | value | |\n|---|---|---|---|\n";
+std::vector<CheckRow> check_rows(const CheckReport& r) {
+  std::vector<CheckRow> rows;
   const auto change_of = [](const RegressionResult* g) {
     return g && g->change_pct ? format("%+.1f %%", *g->change_pct) : std::string("—");
   };
@@ -217,24 +215,41 @@ std::string check_report_markdown(const CheckReport& r) {
     for (const RegressionResult& c : r.regressions) {
       if (c.path == l.limit.path) g = &c;
     }
-    const bool ok = l.failure.empty() && (!g || g->failure.empty());
-    md += "| `" + md_escape(l.limit.path) + "` | " + md_escape(l.bound) + " | " + md_escape(show(l.value)) + " | ";
-    if (base) md += (g ? md_escape(show(g->baseline)) : std::string("—")) + " | " + change_of(g) + " | ";
-    md += std::string(ok ? "✓" : "✗") + " |\n";
+    std::string failure = l.failure;
+    if (g && !g->failure.empty()) failure += (failure.empty() ? "" : "; ") + g->failure;
+    rows.push_back({l.limit.path, l.bound, show(l.value), g ? show(g->baseline) : std::string("—"), change_of(g), failure.empty(), failure});
     listed.push_back(l.limit.path);
   }
   for (const RegressionResult& g : r.regressions) {
     if (std::find(listed.begin(), listed.end(), g.path) != listed.end()) continue;
-    md += "| `" + md_escape(g.path) + "` | — | " + md_escape(show(g.value)) + " | " + md_escape(show(g.baseline)) + " | " +
-          change_of(&g) + " | " + (g.failure.empty() ? "✓" : "✗") + " |\n";
+    rows.push_back({g.path, "—", show(g.value), show(g.baseline), change_of(&g), g.failure.empty(), g.failure});
   }
+  return rows;
+}
+
+std::string check_summary(const CheckReport& r) {
   const std::size_t n = r.failures();
-  md += "\n";
   if (n == 0) {
-    md += "**Passed**: " + std::to_string(r.limits.size()) + " limits hold" +
-          (base ? ", no figure worse than the baseline by more than " + show(r.max_regression_pct) + " %" : std::string()) + ".\n";
+    return std::to_string(r.limits.size()) + " limits hold" +
+           (r.baseline_file.empty() ? std::string() : ", no figure worse than the baseline by more than " + show(r.max_regression_pct) + " %") + ".";
+  }
+  return std::to_string(n) + " of " + std::to_string(r.limits.size() + r.regressions.size()) + " checks.";
+}
+
+std::string check_report_markdown(const CheckReport& r) {
+  const bool base = !r.baseline_file.empty();
+  std::string md = "### magnav check: " + md_escape(r.metrics_file) + "\n\n";
+  md += base ? "| figure | limit | value | baseline | change | |\n|---|---|---|---|---|---|\n" : "| figure | limit | value | |\n|---|---|---|---|\n";
+  for (const CheckRow& row : check_rows(r)) {
+    md += "| `" + md_escape(row.path) + "` | " + md_escape(row.limit) + " | " + md_escape(row.value) + " | ";
+    if (base) md += md_escape(row.baseline) + " | " + row.change + " | ";
+    md += std::string(row.ok ? "✓" : "✗") + " |\n";
+  }
+  md += "\n";
+  if (r.failures() == 0) {
+    md += "**Passed**: " + check_summary(r) + "\n";
   } else {
-    md += "**Failed**: " + std::to_string(n) + " of " + std::to_string(r.limits.size() + r.regressions.size()) + " checks.\n\n";
+    md += "**Failed**: " + check_summary(r) + "\n\n";
     for (const LimitResult& l : r.limits) {
       if (!l.failure.empty()) md += "- " + md_escape(l.failure) + "\n";
     }

@@ -53,6 +53,17 @@ std::vector<std::string> check_limits(const nlohmann::json& metrics, const std::
 std::vector<RegressionResult> compare_with_baseline(const nlohmann::json& metrics, const nlohmann::json& baseline,
                                                     double max_regression_pct, const std::vector<Limit>& limits);
 
+// One row per check, as the reports show it: a limit (with the baseline's figure at its
+// path, when compared) or a figure compared with the baseline alone.
+struct CheckRow {
+  std::string path, limit, value, baseline, change;  // "—" where there is none
+  bool ok = true;
+  std::string failure;  // "" when it holds
+};
+std::vector<CheckRow> check_rows(const CheckReport& r);
+// "12 limits hold, no figure worse than the baseline by more than 5 %." or "2 of 14 checks."
+std::string check_summary(const CheckReport& r);
+
 std::string check_report_junit(const CheckReport& r);
 std::string check_report_markdown(const CheckReport& r);
 

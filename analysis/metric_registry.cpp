@@ -8,24 +8,24 @@ namespace {
 
 // Plain member reads (no call into metrics.cpp: the fuzzed check links this alone).
 constexpr MetricInfo kHeadline[] = {
-    {"distance_mm", "mm", Better::higher, [](const RunMetrics& m) -> std::optional<double> { return m.distance_mm; }},
-    {"overall.rmse_mm", "mm", Better::lower, [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }},
+    {"distance_mm", "distance", "mm", Better::higher, [](const RunMetrics& m) -> std::optional<double> { return m.distance_mm; }},
+    {"overall.rmse_mm", "RMSE", "mm", Better::lower, [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }},
     // The IAE is a time integral: a log without a clock has none (metrics.json: null).
-    {"overall.iae_mm_s", "mm s", Better::lower,
+    {"overall.iae_mm_s", "IAE", "mm s", Better::lower,
      [](const RunMetrics& m) -> std::optional<double> {
        if (m.primary.overall.samples == 0 || m.weighting != Weighting::time) return std::nullopt;
        return m.primary.overall.abs_integral;
      }},
-    {"overall.max_abs_mm", "mm", Better::lower, [](const RunMetrics& m) { return m.primary.overall.max_abs_mm; }},
-    {"by_kind.straight.max_abs_mm", "mm", Better::lower,
+    {"overall.max_abs_mm", "max |e|", "mm", Better::lower, [](const RunMetrics& m) { return m.primary.overall.max_abs_mm; }},
+    {"by_kind.straight.max_abs_mm", "max |e|, straights", "mm", Better::lower,
      [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }},
-    {"by_kind.turn90.max_abs_mm", "mm", Better::lower,
+    {"by_kind.turn90.max_abs_mm", "max |e|, 90° turns", "mm", Better::lower,
      [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }},
-    {"by_kind.light_zone.max_abs_mm", "mm", Better::lower,
+    {"by_kind.light_zone.max_abs_mm", "max |e|, light zones", "mm", Better::lower,
      [](const RunMetrics& m) { return m.primary.light_zone.stats.max_abs_mm; }},
-    {"by_kind.curve.steady_state_mm", "mm", Better::lower,
+    {"by_kind.curve.steady_state_mm", "curve steady state", "mm", Better::lower,
      [](const RunMetrics& m) { return m.primary.curve.steady_state_mm; }},
-    {"pitch.std_deg", "deg", Better::lower, [](const RunMetrics& m) { return m.pitch_std_deg; }},
+    {"pitch.std_deg", "pitch std", "deg", Better::lower, [](const RunMetrics& m) { return m.pitch_std_deg; }},
 };
 
 }  // namespace

@@ -16,7 +16,8 @@ namespace magnav {
 enum class Better { lower, higher };
 
 struct MetricInfo {
-  std::string_view path;  // in metrics.json (dots between keys)
+  std::string_view path;   // in metrics.json (dots between keys)
+  std::string_view label;  // as a report's row names it
   std::string_view unit;
   Better better;
   std::optional<double> (*read)(const RunMetrics& m);  // none where metrics.json has null

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "core/error.hpp"
 
@@ -30,10 +31,10 @@ const char* ended_label(const RunMetrics& m) { return m.status == RunStatus::fel
 // A window cell: the number (over what was run) once the run has passed at least one
 // window of this kind; the failure where it ended in, or just before, such a window
 // without passing any; N/A where it never got there.
-Cell window_cell(const RunMetrics& m, const Track& track, RegionKind kind, const std::optional<double>& value,
+Cell window_cell(const RunMetrics& m, const std::vector<TrackRegion>& regions, RegionKind kind, const std::optional<double>& value,
                  const char* f, const char* unit_text, const char* unit_latex, bool plus_minus) {
   bool any = false, one_done = false, ended_inside = false;
-  for (const TrackRegion& r : track.regions) {
+  for (const TrackRegion& r : regions) {
     if (r.kind != kind) continue;
     any = true;
     one_done = one_done || m.max_s_mm >= r.s_end_mm - 1e-9;
@@ -87,69 +88,93 @@ std::string csv_quote(const std::string& s) {
   return out + "\"";
 }
 
-}  // namespace
-
-ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names,
-                                 const Track& track) {
+// The table over each column's windows (`regions_of(i)`: the track's, or the run's own).
+ResultsTable results_table(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names,
+                           const std::function<const std::vector<TrackRegion>&(std::size_t)>& regions_of) {
   ResultsTable t;
   t.run_names = names;
-  auto row = [&](const std::string& name, const std::string& latex, auto make) {
+  auto row = [&](const std::string& name, const std::string& latex, const std::string& path, auto make) {
     t.metric_names.push_back(name);
     t.metric_names_latex.push_back(latex);
+    t.metric_paths.push_back(path);
     std::vector<std::string> text, tex;
-    for (const RunMetrics& m : runs) {
-      Cell c = make(m);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      Cell c = make(runs[i], regions_of(i));
       text.push_back(c.text);
       tex.push_back(c.latex);
     }
     t.cells.push_back(text);
     t.cells_latex.push_back(tex);
   };
-  row("Max Error: Straightaway", "Max Error: Straightaway", [&](const RunMetrics& m) {
-    return window_cell(m, track, RegionKind::straight, m.primary.straight.stats.max_abs_mm, "%.1f", "mm", "mm", true);
+  using Regions = std::vector<TrackRegion>;
+  row("Max Error: Straightaway", "Max Error: Straightaway", "by_kind.straight.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
+    return window_cell(m, rs, RegionKind::straight, m.primary.straight.stats.max_abs_mm, "%.1f", "mm", "mm", true);
   });
   // The turn row: the track's 90-degree turn windows, or on a track segmented from its
   // curvature (which has corners, not turn90 windows) its corners.
-  const bool corners = std::none_of(track.regions.begin(), track.regions.end(), [](const TrackRegion& r) { return r.kind == RegionKind::turn90; }) &&
-                       std::any_of(track.regions.begin(), track.regions.end(), [](const TrackRegion& r) { return r.kind == RegionKind::corner; });
+  const auto any_of_kind = [&](RegionKind kind) {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const Regions& rs = regions_of(i);
+      if (std::any_of(rs.begin(), rs.end(), [&](const TrackRegion& r) { return r.kind == kind; })) return true;
+    }
+    return false;
+  };
+  const bool corners = !any_of_kind(RegionKind::turn90) && any_of_kind(RegionKind::corner);
   const RegionKind turn_kind = corners ? RegionKind::corner : RegionKind::turn90;
   row(corners ? "Max Error: Corner" : "Max Error: 90° Turn", corners ? "Max Error: Corner" : "Max Error: 90$^{\\circ}$ Turn",
-      [&](const RunMetrics& m) {
-        return window_cell(m, track, turn_kind, kind_metrics(m.primary, turn_kind).stats.max_abs_mm, "%.1f", "mm", "mm", false);
+      corners ? "by_kind.corner.max_abs_mm" : "by_kind.turn90.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
+        return window_cell(m, rs, turn_kind, kind_metrics(m.primary, turn_kind).stats.max_abs_mm, "%.1f", "mm", "mm", false);
       });
-  row("Max Error: Light Zone", "Max Error: Light Zone", [&](const RunMetrics& m) {
-    return window_cell(m, track, RegionKind::light_zone, m.primary.light_zone.stats.max_abs_mm, "%.1f", "mm", "mm", false);
+  row("Max Error: Light Zone", "Max Error: Light Zone", "by_kind.light_zone.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
+    return window_cell(m, rs, RegionKind::light_zone, m.primary.light_zone.stats.max_abs_mm, "%.1f", "mm", "mm", false);
   });
-  row("Steady-State Curve Error", "Steady-State Curve Error", [&](const RunMetrics& m) {
-    return window_cell(m, track, RegionKind::curve, m.primary.curve.steady_state_mm, "%.1f", "mm", "mm", false);
+  row("Steady-State Curve Error", "Steady-State Curve Error", "by_kind.curve.steady_state_mm", [&](const RunMetrics& m, const Regions& rs) {
+    return window_cell(m, rs, RegionKind::curve, m.primary.curve.steady_state_mm, "%.1f", "mm", "mm", false);
   });
-  row("Overall RMSE", "Overall RMSE", [&](const RunMetrics& m) {
+  row("Overall RMSE", "Overall RMSE", "overall.rmse_mm", [&](const RunMetrics& m, const Regions&) {
     return whole_run_cell(m, m.primary.overall.rmse_mm, "%.2f", "mm", "mm");
   });
-  row("Overall IAE", "Overall IAE", [&](const RunMetrics& m) {
+  row("Overall IAE", "Overall IAE", "overall.iae_mm_s", [&](const RunMetrics& m, const Regions&) {
     // A time integral: a log without a clock has none.
     if (m.weighting == Weighting::distance) return Cell{"N/A (no clock)", "N/A (no clock)"};
     std::optional<double> iae;
     if (m.primary.overall.samples) iae = m.primary.overall.abs_integral;
     return whole_run_cell(m, iae, "%.1f", "mm·s", "mm$\\cdot$s");
   });
-  row("Pitch Std. Dev.", "Pitch Std.\\ Dev.", [&](const RunMetrics& m) {
+  row("Pitch Std. Dev.", "Pitch Std.\\ Dev.", "pitch.std_deg", [&](const RunMetrics& m, const Regions&) {
     if (!m.pitch_std_deg) return Cell{"N/A", "N/A"};
     std::string v = format("%.2f", *m.pitch_std_deg);
     return Cell{v + "°", "$" + v + "^{\\circ}$"};
   });
-  row("Completion Status", "Completion Status", [](const RunMetrics& m) { return completion_cell(m); });
+  row("Completion Status", "Completion Status", "", [](const RunMetrics& m, const Regions&) { return completion_cell(m); });
   // Which error the cells above are: a physical measurement or the robot's own estimate.
-  row("Error Channel", "Error Channel", [](const RunMetrics& m) {
+  row("Error Channel", "Error Channel", "", [](const RunMetrics& m, const Regions&) {
     const std::string c = m.primary.channel == Channel::estimated ? "robot's estimate" : "physical (true)";
     return Cell{c, latex_escape(c)};
   });
   // What RMSE and the means are weighted by: time, or without a clock the distance travelled.
-  row("Weighting", "Weighting", [](const RunMetrics& m) {
+  row("Weighting", "Weighting", "", [](const RunMetrics& m, const Regions&) {
     const std::string w = m.weighting == Weighting::time ? "time" : "distance travelled";
     return Cell{w, w};
   });
   return t;
+}
+
+}  // namespace
+
+ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names,
+                                 const Track& track) {
+  return results_table(runs, names, [&](std::size_t) -> const std::vector<TrackRegion>& { return track.regions; });
+}
+
+ResultsTable build_results_table_from_segments(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names) {
+  std::vector<std::vector<TrackRegion>> regions(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    for (const SegmentMetrics& seg : runs[i].primary.segments) {
+      if (seg.lap <= 1) regions[i].push_back({seg.name, seg.kind, seg.s_start_mm, seg.s_end_mm, seg.shape});
+    }
+  }
+  return results_table(runs, names, [&](std::size_t i) -> const std::vector<TrackRegion>& { return regions[i]; });
 }
 
 std::string table_to_markdown(const ResultsTable& t) {
@@ -182,11 +207,6 @@ namespace {
 
 std::string number_or_dash(const std::optional<double>& v, const char* f) { return v ? format(f, *v) : std::string("—"); }
 
-struct RegionRow {
-  std::string name, kind, shape, lap, s_range, samples, max_abs, rmse, mean_signed, median_abs, std;
-  std::string turn_deg, radius_mm;  // the shape's numbers, for the CSV
-};
-
 // "90° left", "R 250 mm, 60° right": the line's shape over a region, where known.
 std::string shape_text(const RegionShape& shape) {
   if (!shape.turn_deg) return "";
@@ -194,37 +214,42 @@ std::string shape_text(const RegionShape& shape) {
   return shape.radius_mm ? format("R %.0f mm, ", *shape.radius_mm) + turn : turn;
 }
 
+}  // namespace
+
 std::vector<RegionRow> region_rows(const RunMetrics& m) {
   std::vector<RegionRow> rows;
   const auto row = [&](const std::string& name, const std::string& kind, const RegionShape& shape, const std::string& lap,
-                       const std::string& range, const ErrorStats& s) {
+                       const std::string& range, const ErrorStats& s, std::string path) {
     rows.push_back({name, kind, shape_text(shape), lap, range, std::to_string(s.samples), number_or_dash(s.max_abs_mm, "%.2f"),
                     number_or_dash(s.rmse_mm, "%.2f"), number_or_dash(s.mean_signed_mm, "%+.2f"),
                     number_or_dash(s.median_abs_mm, "%.2f"), number_or_dash(s.std_mm, "%.2f"),
-                    number_or_dash(shape.turn_deg, "%.1f"), number_or_dash(shape.radius_mm, "%.1f")});
+                    number_or_dash(shape.turn_deg, "%.1f"), number_or_dash(shape.radius_mm, "%.1f"), std::move(path)});
   };
-  for (const SegmentMetrics& seg : m.primary.segments) {
+  for (std::size_t i = 0; i < m.primary.segments.size(); ++i) {
+    const SegmentMetrics& seg = m.primary.segments[i];
     row(seg.name, region_kind_name(seg.kind), seg.shape, seg.lap >= 0 ? std::to_string(seg.lap) : "",
-        format("%.0f", seg.s_start_mm) + format("-%.0f", seg.s_end_mm), seg.stats);
+        format("%.0f", seg.s_start_mm) + format("-%.0f", seg.s_end_mm), seg.stats, "segments." + std::to_string(i));
   }
-  for (const LapMetrics& lap : m.primary.laps) {
-    row(lap.complete ? "lap" : "lap (part)", "lap", {}, std::to_string(lap.lap), "", lap.stats);
+  for (std::size_t i = 0; i < m.primary.laps.size(); ++i) {
+    const LapMetrics& lap = m.primary.laps[i];
+    row(lap.complete ? "lap" : "lap (part)", "lap", {}, std::to_string(lap.lap), "", lap.stats, "laps." + std::to_string(i));
   }
-  row("whole run", "", {}, "", "", m.primary.overall);
+  row("whole run", "", {}, "", "", m.primary.overall, "overall");
   return rows;
 }
 
-}  // namespace
+std::string regions_caption(const RunMetrics& m) {
+  return std::string("Regions: ") +
+         (m.regions_from == RegionSource::curvature ? "found from the track's curvature"
+          : m.regions_from == RegionSource::rule    ? "by the track file's region rule"
+                                                    : "as the track file lists them") +
+         ". RMSE and mean e weighted by " +
+         (m.weighting == Weighting::time ? "time (the log's clock)." : "distance travelled along the line (the log has no clock).");
+}
 
 std::string regions_to_markdown(const RunMetrics& m) {
   // Where the regions came from and what RMSE and mean e are weighted by, above the table.
-  std::string s = std::string("Regions: ") +
-                  (m.regions_from == RegionSource::curvature ? "found from the track's curvature"
-                   : m.regions_from == RegionSource::rule    ? "by the track file's region rule"
-                                                             : "as the track file lists them") +
-                  ". RMSE and mean e weighted by " +
-                  (m.weighting == Weighting::time ? "time (the log's clock)." : "distance travelled along the line (the log has no clock).") +
-                  "\n\n";
+  std::string s = regions_caption(m) + "\n\n";
   s += "| region | kind | shape | lap | s (mm) | samples | max \\|e\\| (mm) | RMSE (mm) | mean e (mm) | median \\|e\\| (mm) | std e (mm) |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RegionRow& r : region_rows(m)) {

@@ -22,12 +22,19 @@ struct ResultsTable {
   std::vector<std::string> run_names;
   std::vector<std::string> metric_names;        // plain text
   std::vector<std::string> metric_names_latex;
+  // Each row's figure in the columns' metrics.json (primary channel), or "" for a row of
+  // words (status, channel, weighting): how a report ties a cell to the file.
+  std::vector<std::string> metric_paths;
   std::vector<std::vector<std::string>> cells;        // [metric][run], plain text
   std::vector<std::vector<std::string>> cells_latex;  // [metric][run]
 };
 
 ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names,
                                  const Track& track);
+// The same table for runs read back from metrics.json, without their tracks: each column's
+// windows are the regions its own metrics list (its first lap's on a loop), so runs on
+// different tracks may share a table.
+ResultsTable build_results_table_from_segments(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names);
 std::string table_to_markdown(const ResultsTable& t);
 std::string table_to_csv(const ResultsTable& t);
 std::string table_to_latex(const ResultsTable& t);
@@ -36,5 +43,16 @@ std::string table_to_latex(const ResultsTable& t);
 // RMSE, mean signed error, median |e|, std of e. For any track.
 std::string regions_to_markdown(const RunMetrics& m);
 std::string regions_to_csv(const RunMetrics& m);
+
+// The rows of that table as text, for any back-end; `path` is the row's figures in
+// metrics.json ("segments.3", "laps.0", "overall").
+struct RegionRow {
+  std::string name, kind, shape, lap, s_range, samples, max_abs, rmse, mean_signed, median_abs, std;
+  std::string turn_deg, radius_mm;  // the shape's numbers, for the CSV
+  std::string path;
+};
+std::vector<RegionRow> region_rows(const RunMetrics& m);
+// "Regions: by the track file's region rule. RMSE and mean e weighted by time (the log's clock)."
+std::string regions_caption(const RunMetrics& m);
 
 }  // namespace magnav

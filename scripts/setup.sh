@@ -20,7 +20,8 @@ packages=(
   munge slurmctld slurmd slurm-client
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
-# Extra packages a caller needs (scripts/bench.sh: pandas and numpy for its peer).
+# Extra packages a caller needs (scripts/bench.sh: pandas and numpy for its peer;
+# scripts/test.sh: chromium and chromium-driver for the report's browser tests).
 read -r -a extra <<<"${MAGNAV_SETUP_EXTRA_PACKAGES:-}"
 packages+=("${extra[@]}")
 

@@ -23,7 +23,7 @@ magnav_test_program(sim LIBS magnav_sim magnav_firmware_stream SOURCES
   sim/test_adaptive_steering.cpp sim/test_junctions.cpp sim/test_plant_residuals.cpp sim/test_rng.cpp sim/test_scenario.cpp sim/test_sim_physics.cpp
   sim/test_simulator.cpp)
 magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_analysis_invariants.cpp
-  analysis/test_real_logs.cpp analysis/test_user_courses.cpp)
+  analysis/test_real_logs.cpp analysis/test_user_courses.cpp analysis/test_html_report.cpp)
 magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp experiments/test_hypotheses.cpp)
 
 # Its own program: it replaces the global operator new to count allocations.
@@ -65,6 +65,15 @@ if(MAGNAV_WITH_RENDER)
   add_test(NAME Render.BundledFiguresHaveNoLabelOverTheDataOrAnotherLabel
            COMMAND ${PROJECT_SOURCE_DIR}/tests/render/bundled_figures_layout.sh $<TARGET_FILE:magnav>)
   set_tests_properties(Render.BundledFiguresHaveNoLabelOverTheDataOrAnotherLabel PROPERTIES LABELS render TIMEOUT 300)
+
+  # magnav report's pages in headless Chromium, no network: every figure drawn, every number
+  # equal to metrics.json, checks shown as they fall, no sideways overflow on a phone or in
+  # print; and the same check failing on pages with a fault put in (tests/report).
+  add_test(NAME Report.PagesHoldToTheirRunsInABrowser COMMAND ${PROJECT_SOURCE_DIR}/tests/report/report_in_browser.sh $<TARGET_FILE:magnav>)
+  add_test(NAME Report.BrowserCheckFailsOnABrokenPage
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/report/browser_check_catches_faults.sh $<TARGET_FILE:magnav>)
+  set_tests_properties(Report.PagesHoldToTheirRunsInABrowser Report.BrowserCheckFailsOnABrokenPage
+                       PROPERTIES LABELS "cli;browser" TIMEOUT 300 SKIP_RETURN_CODE 77)
 
   # The model's own regression: the main job's outputs, byte for byte (tests/golden).
   add_test(NAME Regression.OutputsMatchTheRecordedHashes COMMAND ${PROJECT_SOURCE_DIR}/tests/golden/check.sh $<TARGET_FILE:magnav>)

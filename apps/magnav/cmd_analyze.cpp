@@ -1,11 +1,14 @@
 // magnav analyze: telemetry + track -> metrics.json per run and Table I.
 // magnav check: metrics.json vs a limits file -> exit 0 (all hold) or 1 (violations).
+// magnav report: run folders -> one self-contained HTML page.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "analysis/analyze_job.hpp"
+#include "analysis/report_job.hpp"
 #include "analysis/report.hpp"
 #include "apps/magnav/commands.hpp"
 #include "core/error.hpp"
@@ -17,7 +20,8 @@ namespace {
 
 struct AnalyzeArgs {
   AnalyzeJob job;
-  std::string channel = "auto";
+  std::vector<std::string> channels;  // once for all logs, or once per log
+  bool report = false;
   std::vector<std::string> renames;
   std::string route;  // "a,b" or "none"; "" : no plan given
   views::FigureRequest figures;
@@ -41,10 +45,16 @@ int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
   reuse_freed_memory_for_big_buffers();
   for (const std::string& r : a.renames) a.job.options.renames.push_back(parse_rename(r));
   if (!a.route.empty()) a.job.options.route.planned = route_names(a.route);
-  a.job.options.align.channel = a.channel == "true"        ? ErrorChannel::truth
-                                : a.channel == "estimated" ? ErrorChannel::estimated
-                                                           : ErrorChannel::automatic;
+  const auto channel_of = [](const std::string& c) {
+    return c == "true" ? ErrorChannel::truth : c == "estimated" ? ErrorChannel::estimated : ErrorChannel::automatic;
+  };
+  if (a.channels.size() == 1) a.job.options.align.channel = channel_of(a.channels.front());
+  if (a.channels.size() > 1) {
+    for (const std::string& c : a.channels) a.job.channels.push_back(channel_of(c));
+  }
   const auto log = [](const std::string& line) { log_to_stderr("analyze: " + line); };
+  if (a.report && a.job.out.empty()) throw InputError("--report: give --out DIR (the page is written to DIR/report.html)");
+  if (a.report) a.figures.all = true;  // a report shows every figure the logs allow
   const bool drawing = a.figures.any();
   if (drawing && !with_figures) throw InputError("--figures: this magnav was built without the renderer");
   a.job.options.align.keep_pose = drawing;  // the projected points are only drawn
@@ -53,12 +63,28 @@ int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
     if (r.runs[i].route) log_to_stderr("analyze: " + a.job.logs[i] + ": scored along " + r.scored_along[i].name);
   }
   if (!a.job.out.empty()) log_to_stderr("analyze: wrote " + a.job.out);
+  if (a.report) {
+    ReportJob page;
+    page.dirs = {a.job.out};
+    page.out = a.job.out + "/report.html";
+    run_report_job(page, log);
+  }
   std::printf("%s", table_to_markdown(r.table).c_str());
   return 0;
 }
 
-int run_check(const CheckJob& job) {
+int run_check(const CheckJob& job, const std::string& html) {
   const CheckReport r = run_check_job(job);
+  if (!html.empty()) {
+    ReportJob page;
+    page.dirs = {std::filesystem::path(job.metrics).parent_path().string()};
+    if (page.dirs.front().empty()) page.dirs.front() = ".";
+    page.out = html;
+    page.limits = job.limits;
+    page.baseline = job.baseline;
+    page.max_regression_pct = job.max_regression_pct;
+    run_report_job(page, [](const std::string& line) { log_to_stderr("check: " + line); });
+  }
   for (const LimitResult& l : r.limits) {
     if (!l.failure.empty()) std::printf("FAIL %s\n", l.failure.c_str());
   }
@@ -86,9 +112,9 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   an->add_option("--track", a->job.track, "track JSON file, or a CSV of points (x_mm,y_mm)")->required();
   an->add_option("--name", a->job.names, "column name in Table I, once per log (default: file name)");
   an->add_option("--out", a->job.out, "folder for metrics.json and table1.{md,csv,tex}");
-  an->add_option("--channel", a->channel, "error channel: true (ground truth), estimated (robot's), auto")
-      ->check(CLI::IsMember({"auto", "true", "estimated"}))
-      ->capture_default_str();
+  an->add_option("--channel", a->channels,
+                 "error channel: true (ground truth), estimated (robot's), auto (default); once for all logs or once per log")
+      ->check(CLI::IsMember({"auto", "true", "estimated"}));
   an->add_option("--lost-threshold-mm", m.end.lost_threshold_mm, "|e_true| beyond which the line is lost")
       ->check(CLI::PositiveNumber)->capture_default_str();
   an->add_option("--lost-time-s", m.end.lost_time_s, "how long the line must be lost to end the run")
@@ -111,6 +137,7 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   an->add_option("--t-end", al.t_end_s, "leave out the samples after this time (s)");
   an->add_option("--rename", a->renames, "NEW=OLD: read the log's column OLD as NEW (repeat), e.g. x_m=odom_x");
   an->add_flag("--figures", a->figures.all, "with --out: every figure the logs allow (error-vs-distance, overlay, pitch), PNG + SVG");
+  an->add_flag("--report", a->report, "with --out: also OUT/report.html, one self-contained page of the runs (implies --figures)");
   an->add_option("--figure", a->figures.names, "with --out: this figure, required of every log (repeat): error-vs-distance, overlay, pitch");
   an->add_option("--route", a->route,
                  "track with junctions: the branches the run was to take, in order (a,b; none: the main line); "
@@ -127,6 +154,7 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   an->callback([&action, a, figures] { action = [a, figures] { return run_analyze(*a, figures); }; });
 
   auto c = std::make_shared<CheckJob>();
+  auto html = std::make_shared<std::string>();
   CLI::App* ck = app.add_subcommand("check", "Check metrics.json against limits and/or a baseline; exit 1 on any failure");
   ck->add_option("METRICS", c->metrics, "metrics.json from analyze or simulate")->required();
   ck->add_option("--limits", c->limits, "limits JSON file");
@@ -136,7 +164,31 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
       ->capture_default_str();
   ck->add_option("--junit", c->junit, "write a JUnit XML report (one testcase per check)");
   ck->add_option("--markdown", c->markdown, "write a Markdown table of every check (for a CI job summary)");
-  ck->callback([&action, c] { action = [c] { return run_check(*c); }; });
+  ck->add_option("--html", *html, "write the run's HTML report (its folder's figures and tables) with every check shown");
+  ck->callback([&action, c, html] { action = [c, html] { return run_check(*c, *html); }; });
+}
+
+void add_report_command(CLI::App& app, Action& action) {
+  auto job = std::make_shared<ReportJob>();
+  CLI::App* rp = app.add_subcommand("report", "One self-contained HTML page of one run or a comparison of several, from their folders");
+  rp->add_option("RUN_DIRS", job->dirs,
+                 "folders magnav analyze --out or simulate --out wrote: one run's (with metrics.json), or several logs' analysed together")
+      ->required();
+  rp->add_option("--out", job->out, "the page to write, e.g. report.html")->required();
+  rp->add_option("--name", job->names, "a run's name on the page, once per run (default: its metrics.json's name)");
+  rp->add_option("--title", job->title, "the page's title")->capture_default_str();
+  rp->add_option("--limits", job->limits, "a limits file: each run's checks shown with ✓/✗ (as magnav check)");
+  rp->add_option("--baseline", job->baseline, "a reference run's metrics.json: each run's figures compared with it");
+  rp->add_option("--max-regression-pct", job->max_regression_pct, "with --baseline: how much worse a figure may be, %")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  rp->add_option("--video", job->videos, "a video to show (repeat), linked by its path from the page's folder");
+  rp->add_flag("--embed-videos", job->embed_videos, "embed the videos in the page instead (a bigger, fully self-contained file)");
+  rp->callback([&action, job] {
+    action = [job] {
+      run_report_job(*job, [](const std::string& line) { log_to_stderr("report: " + line); });
+      return 0;
+    };
+  });
 }
 
 }  // namespace magnav::cli

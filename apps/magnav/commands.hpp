@@ -31,6 +31,7 @@ void add_segment_options(CLI::App& cmd, SegmentRule& rule);
 
 void add_track_command(CLI::App& app, Action& action);
 void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures);
+void add_report_command(CLI::App& app, Action& action);
 void add_simulate_command(CLI::App& app, Action& action);
 void add_sweep_command(CLI::App& app, Action& action);
 void add_figures_commands(CLI::App& app, Action& action);

@@ -43,7 +43,7 @@ bool needs_renderer(int argc, char** argv) {
   if (verb != "analyze") return false;
   for (int i = 2; i < argc; ++i) {
     const std::string_view a = argv[i];
-    if (a == "--figures" || a == "--figure" || a.rfind("--figure=", 0) == 0) return true;
+    if (a == "--figures" || a == "--figure" || a == "--report" || a.rfind("--figure=", 0) == 0) return true;
   }
   return false;
 }

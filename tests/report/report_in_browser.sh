@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# magnav report's pages, opened in headless Chromium with no network and held to their runs'
+# files (check_report_in_browser.py): one simulated run, the same with a limit it breaks,
+# the paper's two runs compared, a simulate folder as it is, a logged run without a clock,
+# a log without a pose, and runs from two folders. Each page must also say why a figure it
+# cannot have is missing.
+#   tests/report/report_in_browser.sh MAGNAV   (MAGNAV_KEEP_REPORTS=DIR keeps pages and screenshots)
+set -euo pipefail
+bin=$(realpath "$1")
+src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+check="$src/tests/report/check_report_in_browser.py"
+if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
+  echo "report_in_browser: chromium and chromedriver are not installed (scripts/test.sh installs them)"
+  [ "${MAGNAV_REQUIRE_BROWSER:-0}" = 1 ] && exit 1
+  exit 77
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+source "$src/tests/report/make_reports.sh"
+make_reports >log.txt 2>&1 || { tail -5 log.txt >&2; echo "report_in_browser: making the reports failed" >&2; exit 1; }
+
+failed=0
+page() {  # PAGE SHOTS ARGS...: the checker on one page
+  local p=$1 shots=$2
+  shift 2
+  python3 "$check" "$p" --screenshots "$work/$shots" "$@" || failed=1
+}
+says() {  # PAGE TEXT: the page says it
+  grep -qF "$2" "$1" || { echo "$1: does not say \"$2\"" >&2; failed=1; }
+}
+page one/report.html one --run one
+page one.html one-checked --run one --limits limits.json
+says one.html "✗ Failed: 1 of 4 checks."
+page two/report.html two --run two/ir --run two/magnetic
+says two/report.html 'id="comparison-overlay"'
+page sim.html sim --run sim-mag --limits limits.json
+says sim.html "No overlay figure in sim-mag: analyse the log with --figures"
+page course/report.html course --run course
+says course/report.html "No pitch figure: the log has no pitch"
+page nopose/report.html nopose --run nopose
+says nopose/report.html "No overlay: the log has no pose"
+page mixed.html mixed --run one --run course
+says mixed.html "No comparison figures: these runs come from different folders."
+if [ -n "${MAGNAV_KEEP_REPORTS:-}" ]; then
+  mkdir -p "$MAGNAV_KEEP_REPORTS" && cp -r "$work"/. "$MAGNAV_KEEP_REPORTS"/
+fi
+[ "$failed" = 0 ] || { echo "report_in_browser: a page failed (above)" >&2; exit 1; }
+echo "report_in_browser: 7 pages, every figure drawn and every number equal to its metrics.json, at desktop, phone and print width"
