@@ -284,7 +284,7 @@ std::string videos_html(const std::vector<ReportVideo>& videos) {
   std::string s = "<section id=\"videos\"><h2>Videos</h2>\n";
   for (const ReportVideo& v : videos) {
     const bool embedded = v.src.rfind("data:", 0) == 0;
-    s += "<figure><video controls preload=\"metadata\" src=\"" + html_escape(v.src) + "\"></video><figcaption>" + html_escape(v.title) +
+    s += "<figure><video controls preload=\"none\" src=\"" + html_escape(v.src) + "\"></video><figcaption>" + html_escape(v.title) +
          (embedded ? "" : " (<a href=\"" + html_escape(v.src) + "\">" + html_escape(v.src) + "</a>, beside this page)") + "</figcaption></figure>\n";
   }
   return s + "</section>\n";

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build, and regenerate everything into out/ (or
 # the folder given as the first argument): the paper's two runs, its figures (PNG + SVG),
-# Table I, the videos of both runs, the robustness sweeps, the validation (Table I as a
-# prediction with uncertainty, MAGNAV_VALIDATION_SAMPLES sets), the studies beyond the paper
-# (MAGNAV_SKIP_STUDIES=1 skips them) and the tracks' geometry.
+# Table I, the videos of both runs, the two runs' report page (report.html), the robustness
+# sweeps, the validation (Table I as a prediction with uncertainty, MAGNAV_VALIDATION_SAMPLES
+# sets), the studies beyond the paper (MAGNAV_SKIP_STUDIES=1 skips them) and the tracks'
+# geometry.
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$repo_root/scripts/setup.sh"
@@ -12,6 +13,18 @@ magnav="${MAGNAV_BUILD_DIR:-"$repo_root/build"}/magnav"
 scenarios="$repo_root/scenarios"
 
 "$magnav" figures --scenarios "$scenarios" --out "$out"
+
+# The paper's comparison as one page, out/report.html: its two runs analysed as Table I
+# scores them (the IR column on the physical error, the magnetic on the robot's own
+# estimate: paper/table_columns.hpp), their figures, tables and videos.
+"$magnav" analyze "$out/runs/paper-ir/telemetry.csv" "$out/runs/paper-magnetic/telemetry.csv" \
+  --name "IR Optical (Control)" --name "Magnetic (Proposed)" --channel true --channel estimated \
+  --track "$scenarios/tracks/paper.json" --figures --out "$out/report-runs" > /dev/null
+videos=()
+for v in paper-comparison paper-ir paper-magnetic; do
+  if [ -f "$out/videos/$v.mp4" ]; then videos+=(--video "$out/videos/$v.mp4"); fi
+done
+"$magnav" report "$out/report-runs" --title "MagNav: the paper's two runs, IR vs magnetic" "${videos[@]}" --out "$out/report.html"
 
 for sweep in robustness-magnetic robustness-ir; do
   "$magnav" sweep "$scenarios/sweeps/$sweep.json" --jobs "${MAGNAV_JOBS:-2}" --out "$out/sweeps/$sweep"

@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """Open a `magnav report` page in headless Chromium, with no network, and hold it to its runs' files.
 
-  check_report_in_browser.py PAGE.html --run DIR [--run DIR ...] [--limits LIMITS.json]
-                             [--screenshots PREFIX]
+  check_report_in_browser.py PAGE.html --run DIR [--run DIR ...] [--comparison DIR]
+                             [--limits LIMITS.json] [--screenshots PREFIX]
 
 Each --run is a run's folder (metrics.json, and the SVG figures it has), in the page's
-order. Through chromedriver (WebDriver over HTTP, standard library only) it checks:
+order; --comparison the folder of several logs analysed together (its comparison-*.svg). Through chromedriver (WebDriver over HTTP, standard library only) it checks:
   - nothing was fetched but the page itself: no request in Chromium's network log, and no
     script, stylesheet, font or image named from outside the file;
   - every figure file of every run folder is on the page, drawn at a non-zero size and at its
@@ -199,7 +199,7 @@ def check_layout(probe, where, problems, tables_fit):
             problems.append(f"{where}: figure {f['id']} is drawn at aspect {f['w'] / f['h']:.3f}, its own is {f['vw'] / f['vh']:.3f}")
 
 
-def check_page(page, run_dirs, limits, shots):
+def check_page(page, run_dirs, limits, shots, comparison=None):
     problems = []
     with open(page, encoding="utf-8") as f:
         html = f.read()
@@ -225,6 +225,10 @@ def check_page(page, run_dirs, limits, shots):
             for fig in run_figures(d):
                 if f"{sections[i]}-{fig}" not in present:
                     problems.append(f"{d}/{fig}.svg is not drawn on the page (no figure #{sections[i]}-{fig})")
+        if comparison:
+            for f in sorted(os.listdir(comparison)):
+                if f.startswith("comparison-") and f.endswith(".svg") and f[:-4] not in present:
+                    problems.append(f"{comparison}/{f} is not drawn on the page (no figure #{f[:-4]})")
         # Every number shown with its path equals its run's metrics.json.
         checked = 0
         for c in probe["cells"]:
@@ -289,13 +293,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("page")
     ap.add_argument("--run", action="append", required=True, help="a run's folder, in the page's order")
+    ap.add_argument("--comparison", help="the folder of several logs analysed together")
     ap.add_argument("--limits")
     ap.add_argument("--screenshots", help="write PREFIX-desktop.png and PREFIX-phone.png")
     a = ap.parse_args()
     if not CHROMIUM or not DRIVER:
         print("check_report_in_browser: needs chromium and chromedriver (Debian: chromium chromium-driver; scripts/test.sh installs them)")
         return 77
-    problems, numbers, figures = check_page(a.page, a.run, a.limits, a.screenshots)
+    problems, numbers, figures = check_page(a.page, a.run, a.limits, a.screenshots, a.comparison)
     for p in problems:
         print(f"{a.page}: {p}")
     if problems:

@@ -7,6 +7,7 @@
 #   course/       a logged run without a clock or pitch on a course of points (course/report.html)
 #   nopose/       a log with a distance along the line but no pose (nopose/report.html)
 #   mixed.html    runs from two folders: no comparison figures, said so
+#   linked.html, embedded.html   two's and one's pages with a video linked, and embedded
 sc="$src/scenarios"
 make_reports() {
   "$bin" simulate "$sc/paper-magnetic.json" --out sim-mag
@@ -40,4 +41,7 @@ with open("sim-mag/telemetry.csv", newline="") as f, open("nopose.csv", "w", new
 PY
   "$bin" analyze nopose.csv --track "$sc/tracks/paper.json" --report --out nopose
   "$bin" report one course --out mixed.html
+  printf 'a stand-in for a video: the page must not load it until played' >clip.mp4
+  "$bin" report two --video clip.mp4 --out linked.html
+  "$bin" report one --video clip.mp4 --embed-videos --out embedded.html
 }
