@@ -145,9 +145,10 @@ void write_junction_figure(const FiguresJob& job, const std::string& fig, const 
   log("figures: simulating " + jsc.name);
   PaperRun j = simulate(jsc);
   j.scored = experiments::write_run_folder(job.out + "/runs/" + jsc.name, j.run, jsc, &j.aligned);
-  render::write_figure(fig, "junction-route", 1050, 1000, font, [&](render::Canvas& c) {
-    views::draw_overlay(c, jsc.track, {{jsc.name, &j.aligned, &j.scored.metrics}}, views::floor_lines(jsc.layout));
-  }, log);
+  const std::vector<views::RunSeries> route = {{jsc.name, &j.aligned, &j.scored.metrics}};
+  const std::vector<const Track*> floor = views::floor_lines(jsc.layout);
+  render::write_figure(fig, "junction-route", 1050, views::overlay_height_px(jsc.track, route, floor, 1050), font,
+                       [&](render::Canvas& c) { views::draw_overlay(c, jsc.track, route, floor); }, log);
 }
 
 // Each run's video and the paper's comparison in one (IR and magnetic side by side on one

@@ -176,7 +176,7 @@ void Canvas::rect_outline(const cv::Rect2d& r, Rgb c, double w) {
 RasterCanvas::RasterCanvas(int w, int h, std::shared_ptr<Font> font, Rgb bg)
     : Canvas(std::move(font)), img_(h, w, CV_8UC3, cv::Scalar(bg.b, bg.g, bg.r)) {}
 
-void RasterCanvas::polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width, bool dashed) {
+void RasterCanvas::draw_polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width, bool dashed) {
   const cv::Scalar col(c.b, c.g, c.r);
   const int t = std::max(1, static_cast<int>(std::lround(width)));
   const double dash = 6.0 * width, gap = 4.0 * width;
@@ -194,7 +194,7 @@ void RasterCanvas::polyline(const std::vector<cv::Point2d>& pts, Rgb c, double w
   }
 }
 
-void RasterCanvas::fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) {
+void RasterCanvas::draw_fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) {
   std::vector<cv::Point> p;
   for (const auto& q : pts) p.push_back(fixed(q));
   const cv::Scalar col(c.b, c.g, c.r);
@@ -246,6 +246,34 @@ void Canvas::text(cv::Point2d anchor, const std::string& s, double size_px, Rgb 
                       std::to_string(height()) + ")");
   }
   draw_text(anchor, s, size_px, c, a, vertical, bold);
+}
+
+namespace {
+
+// "a line 3..1204 x 40..90": where the points of a mark lie, for a layout issue.
+bool points_leave(const std::vector<cv::Point2d>& pts, int w, int h, std::string& where) {
+  constexpr double kSlackPx = 1.0;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const cv::Point2d& q : pts) {
+    if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;
+    x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+  }
+  if (x0 > x1 || (x0 >= -kSlackPx && y0 >= -kSlackPx && x1 <= w + kSlackPx && y1 <= h + kSlackPx)) return false;
+  where = std::to_string(static_cast<int>(x0)) + ".." + std::to_string(static_cast<int>(x1)) + " x " + std::to_string(static_cast<int>(y0)) +
+          ".." + std::to_string(static_cast<int>(y1)) + " on " + std::to_string(w) + " x " + std::to_string(h);
+  return true;
+}
+
+}  // namespace
+
+void Canvas::polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) {
+  if (std::string where; points_leave(pts, width(), height(), where)) note_layout_issue("a line leaves the canvas (" + where + ")");
+  draw_polyline(pts, c, width_px, dashed);
+}
+
+void Canvas::fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) {
+  if (std::string where; points_leave(pts, width(), height(), where)) note_layout_issue("a shape leaves the canvas (" + where + ")");
+  draw_fill_polygon(pts, c, alpha);
 }
 
 cv::Point2d Canvas::anchor_inside(cv::Point2d anchor, const std::string& s, double size_px, Align a, bool vertical,
@@ -308,7 +336,7 @@ SvgCanvas::SvgCanvas(int w, int h, std::shared_ptr<Font> font, Rgb bg) : Canvas(
   body_ += "<rect x=\"0\" y=\"0\" width=\"" + std::to_string(w) + "\" height=\"" + std::to_string(h) + "\" fill=\"" + hex(bg) + "\"/>\n";
 }
 
-void SvgCanvas::polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width, bool dashed) {
+void SvgCanvas::draw_polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width, bool dashed) {
   if (pts.size() < 2) return;
   std::string d;
   for (std::size_t i = 0; i < pts.size(); ++i) d += (i ? " L" : "M") + num(pts[i].x) + " " + num(pts[i].y);
@@ -317,7 +345,7 @@ void SvgCanvas::polyline(const std::vector<cv::Point2d>& pts, Rgb c, double widt
            (dashed ? " stroke-dasharray=\"" + num(6 * width) + " " + num(4 * width) + "\"" : std::string()) + "/>\n";
 }
 
-void SvgCanvas::fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) {
+void SvgCanvas::draw_fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) {
   if (pts.size() < 3) return;
   std::string d;
   for (std::size_t i = 0; i < pts.size(); ++i) d += (i ? " L" : "M") + num(pts[i].x) + " " + num(pts[i].y);

@@ -40,8 +40,10 @@ class Canvas {
   virtual ~Canvas() = default;
   virtual int width() const = 0;
   virtual int height() const = 0;
-  virtual void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed = false) = 0;
-  virtual void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha = 1.0) = 0;
+  // A mark (a line or a shape) that would leave the canvas is drawn (cut) and noted as a
+  // layout issue, as text is.
+  void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed = false);
+  void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha = 1.0);
   // `anchor` is on the baseline; vertical text reads bottom to top (y-axis labels). Text
   // that would leave the canvas is drawn (cut) and noted as a layout issue.
   void text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical = false,
@@ -65,6 +67,8 @@ class Canvas {
   explicit Canvas(std::shared_ptr<Font> font) : font_(std::move(font)) {}
   virtual void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical,
                          bool bold) = 0;
+  virtual void draw_polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) = 0;
+  virtual void draw_fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) = 0;
   std::shared_ptr<Font> font_;
 
  private:
@@ -78,8 +82,8 @@ class RasterCanvas : public Canvas {
   RasterCanvas(cv::Mat image, std::shared_ptr<Font> font) : Canvas(std::move(font)), img_(std::move(image)) {}
   int width() const override { return img_.cols; }
   int height() const override { return img_.rows; }
-  void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
-  void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
+  void draw_polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
+  void draw_fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
   void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
   void image(const cv::Rect2d& where, const cv::Mat& bgr) override;
   const cv::Mat& mat() const { return img_; }
@@ -93,8 +97,8 @@ class SvgCanvas : public Canvas {
   SvgCanvas(int w, int h, std::shared_ptr<Font> font, Rgb background = {255, 255, 255});
   int width() const override { return w_; }
   int height() const override { return h_; }
-  void polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
-  void fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
+  void draw_polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
+  void draw_fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
   void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
   void image(const cv::Rect2d& where, const cv::Mat& bgr) override;
   std::string str() const;

@@ -21,7 +21,7 @@ namespace {
 // under a junction run's route.
 struct FigureKind {
   const char* name;
-  int width, height;
+  int width, height;  // height 0: the overlay's, from the path's aspect
   std::string (*cannot_draw)(const RunSeries& r);
   void (*draw)(render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const Track& layout);
 };
@@ -31,7 +31,7 @@ const FigureKind kFigures[] = {
      [](render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const Track&) {
        draw_error_vs_distance(c, track, runs);
      }},
-    {"overlay", 1050, 1000,
+    {"overlay", 1050, 0,
      [](const RunSeries& r) { return has_pose(r) ? std::string() : std::string("an overlay needs a pose (x_mm, y_mm or sx_mm, sy_mm)"); },
      [](render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const Track& layout) {
        draw_overlay(c, track, runs, floor_lines(layout));
@@ -79,14 +79,17 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
   for (const FigureKind& kind : kFigures) {
     const std::string figure = kind.name;
     if (!wanted(figures, figure)) continue;
-    const int w = kind.width, h = kind.height;
+    const int w = kind.width;
+    const auto height = [&](const Track& along, const std::vector<RunSeries>& drawn) {
+      return kind.height > 0 ? kind.height : overlay_height_px(along, drawn, floor_lines(written.track), w);
+    };
     std::vector<RunSeries> drawable;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (const std::string why = kind.cannot_draw(runs[i]); !why.empty()) {
         if (log) log(job.logs[i] + ": no " + figure + " figure: " + why);
         continue;
       }
-      render::write_figure(written.dirs[i], figure, w, h, font,
+      render::write_figure(written.dirs[i], figure, w, height(written.scored_along[i], {runs[i]}), font,
                            [&](render::Canvas& c) { kind.draw(c, written.scored_along[i], {runs[i]}, written.track); }, log);
       drawable.push_back(runs[i]);
     }
@@ -96,7 +99,7 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
     if (drawable.size() > 1 && !one_route) {
       if (log) log(std::string("no comparison-") + figure + " figure: the runs drove different routes");
     } else if (drawable.size() > 1) {
-      render::write_figure(job.out, std::string("comparison-") + figure, w, h, font,
+      render::write_figure(job.out, std::string("comparison-") + figure, w, height(written.scored_along.front(), drawable), font,
                            [&](render::Canvas& c) { kind.draw(c, written.scored_along.front(), drawable, written.track); }, log);
     }
   }

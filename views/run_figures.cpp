@@ -157,10 +157,19 @@ std::vector<const Track*> floor_lines(const Track& layout) {
 namespace {
 
 // The plot's limits: the track, the floor's other lines and every run's path, with a margin.
-void fit_overlay_limits(Plot& p, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
+// The overlay's extent (mm): the track, its light zones, the floor's other lines and the
+// runs' poses, with a margin for the line's bands and the region names.
+struct Extent {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  const auto grow = [&](Vec2 q) { x0 = std::min(x0, q.x_mm), x1 = std::max(x1, q.x_mm), y0 = std::min(y0, q.y_mm), y1 = std::max(y1, q.y_mm); };
+};
+Extent overlay_extent(const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
+  Extent e;
+  const auto grow = [&](Vec2 q) { e.x0 = std::min(e.x0, q.x_mm), e.x1 = std::max(e.x1, q.x_mm), e.y0 = std::min(e.y0, q.y_mm), e.y1 = std::max(e.y1, q.y_mm); };
   for (const Vec2& q : track_polyline(track, 20)) grow(q);
+  for (const LightZone& z : track.light_zones) {
+    grow({z.centre.x_mm - z.radius_mm, z.centre.y_mm - z.radius_mm});
+    grow({z.centre.x_mm + z.radius_mm, z.centre.y_mm + z.radius_mm});
+  }
   for (const Track* t : floor) {
     for (const Vec2& q : track_polyline(*t, 20)) grow(q);
   }
@@ -169,7 +178,19 @@ void fit_overlay_limits(Plot& p, const Track& track, const std::vector<RunSeries
       if (std::isfinite(q.x_mm) && std::isfinite(q.y_mm)) grow(q);
     }
   }
-  set_equal_aspect_limits(p, x0 - 80, x1 + 80, y0 - 80, y1 + 80);
+  constexpr double kMarginMm = 80;
+  return {e.x0 - kMarginMm, e.x1 + kMarginMm, e.y0 - kMarginMm, e.y1 + kMarginMm};
+}
+
+// Where the overlay's plot goes on a W x H canvas (the colour bar of one run, or the
+// legend of several, to its right).
+cv::Rect2d overlay_plot_box(double W, double H, double m, bool one) {
+  return {m * 4.6, m * 2.2, W - m * (one ? 10.0 : 5.6), H - m * 5.4};
+}
+
+void fit_overlay_limits(Plot& p, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
+  const Extent e = overlay_extent(track, runs, floor);
+  set_equal_aspect_limits(p, e.x0, e.x1, e.y0, e.y1);
 }
 
 // Regions as coloured bands along the line, named beside their middle (one side, then the
@@ -246,12 +267,20 @@ void mark_run_ends(Plot& p, const AlignedRun& a, const RunMetrics& met, bool lab
 
 }  // namespace
 
+int overlay_height_px(const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor, int width_px) {
+  const double m = PlotStyle::for_width(width_px).font_px;
+  const Extent e = overlay_extent(track, runs, floor);
+  const cv::Rect2d box = overlay_plot_box(width_px, 0, m, runs.size() == 1);
+  const double h = box.width * (e.y1 - e.y0) / (e.x1 - e.x0) + m * 5.4;
+  return static_cast<int>(std::lround(std::clamp(h, 0.5 * width_px, 1.25 * width_px)));
+}
+
 void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
   const PlotStyle st = PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), m = st.font_px;
   const bool one = runs.size() == 1;
   c.text({m * 0.5, m * 1.3}, title_of("Path over the track", runs), st.font_px, palette::black, Align::left, false, true);
-  Plot p(c, {m * 4.6, m * 2.2, W - m * (one ? 10.0 : 5.6), H - m * 5.4}, st);
+  Plot p(c, overlay_plot_box(W, H, m, one), st);
   fit_overlay_limits(p, track, runs, floor);
   p.axes("x (mm)", "y (mm)");
   draw_light_zones(p, track);

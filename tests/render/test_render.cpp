@@ -4,6 +4,8 @@
 #include <set>
 #include <stack>
 
+#include <random>
+
 #include <gtest/gtest.h>
 #include <opencv2/videoio.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -228,6 +230,37 @@ TEST(LabelLayout, TheFirstClearCandidateIsTakenAndAClaimedPlaceIsNotGivenTwice) 
 // Text that would leave the canvas is noted, on either back-end, whichever edge and
 // however it is aligned or turned; moved inside by anchor_inside it is whole, and one too
 // wide for the canvas fits at the size size_to_fit gives.
+TEST(Canvas, AMarkLeavingTheCanvasIsNoted) {
+  auto font = Font::load_default();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    // A triangle and a line somewhere on an 800 x 600 canvas, then the same pushed past a
+    // random edge by 5-100 px.
+    std::vector<cv::Point2d> pts;
+    for (int k = 0; k < 3; ++k) pts.emplace_back(50 + 700 * u(rng), 50 + 500 * u(rng));
+    RasterCanvas ok(800, 600, font);
+    SvgCanvas ok_svg(800, 600, font);
+    for (Canvas* c : std::initializer_list<Canvas*>{&ok, &ok_svg}) {
+      c->fill_polygon(pts, palette::black);
+      c->polyline(pts, palette::black, 2);
+      EXPECT_TRUE(c->layout_issues().empty());
+    }
+    const int edge = trial % 4;
+    const double push = 5 + 95 * u(rng);
+    std::vector<cv::Point2d> out = pts;
+    cv::Point2d& q = out[static_cast<std::size_t>(trial) % 3];
+    q = edge == 0 ? cv::Point2d(-push, q.y) : edge == 1 ? cv::Point2d(800 + push, q.y) : edge == 2 ? cv::Point2d(q.x, -push) : cv::Point2d(q.x, 600 + push);
+    RasterCanvas shape(800, 600, font), line(800, 600, font);
+    shape.fill_polygon(out, palette::black);
+    line.polyline(out, palette::black, 2);
+    ASSERT_EQ(shape.layout_issues().size(), 1u);
+    EXPECT_NE(shape.layout_issues()[0].find("a shape leaves the canvas"), std::string::npos);
+    ASSERT_EQ(line.layout_issues().size(), 1u);
+    EXPECT_NE(line.layout_issues()[0].find("a line leaves the canvas"), std::string::npos);
+  }
+}
+
 TEST(Canvas, TextLeavingTheCanvasIsNotedAndCanBeKeptInside) {
   auto font = Font::load_default();
   const std::string label = "lateral error (mm)";
