@@ -30,21 +30,6 @@ std::string bound_text(const Limit& l) {
   return b;
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string md_escape(const std::string& s) {
   std::string out;
   for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
@@ -173,29 +158,29 @@ std::string check_report_junit(const CheckReport& r) {
   x += "<testsuites name=\"magnav check\" tests=\"" + std::to_string(r.limits.size() + r.regressions.size()) + "\" failures=\"" +
        std::to_string(limit_fail + base_fail) + "\">\n";
   if (!r.limits_file.empty()) {
-    x += "  <testsuite name=\"" + xml_escape("limits " + r.limits_file + " on " + r.metrics_file) + "\" tests=\"" +
+    x += "  <testsuite name=\"" + markup_escape("limits " + r.limits_file + " on " + r.metrics_file) + "\" tests=\"" +
          std::to_string(r.limits.size()) + "\" failures=\"" + std::to_string(limit_fail) + "\" errors=\"0\">\n";
     for (const LimitResult& l : r.limits) {
-      x += "    <testcase classname=\"magnav.limits\" name=\"" + xml_escape(l.limit.path + " " + l.bound) + "\"";
+      x += "    <testcase classname=\"magnav.limits\" name=\"" + markup_escape(l.limit.path + " " + l.bound) + "\"";
       if (l.failure.empty()) {
         x += "/>\n";
       } else {
-        x += ">\n      <failure type=\"limit\" message=\"" + xml_escape(l.failure) + "\">" +
-             xml_escape("measured " + show(l.value) + ", limit " + l.bound) + "</failure>\n    </testcase>\n";
+        x += ">\n      <failure type=\"limit\" message=\"" + markup_escape(l.failure) + "\">" +
+             markup_escape("measured " + show(l.value) + ", limit " + l.bound) + "</failure>\n    </testcase>\n";
       }
     }
     x += "  </testsuite>\n";
   }
   if (!r.baseline_file.empty()) {
-    x += "  <testsuite name=\"" + xml_escape("baseline " + r.baseline_file + " (max " + show(r.max_regression_pct) + " % worse)") +
+    x += "  <testsuite name=\"" + markup_escape("baseline " + r.baseline_file + " (max " + show(r.max_regression_pct) + " % worse)") +
          "\" tests=\"" + std::to_string(r.regressions.size()) + "\" failures=\"" + std::to_string(base_fail) + "\" errors=\"0\">\n";
     for (const RegressionResult& g : r.regressions) {
-      x += "    <testcase classname=\"magnav.baseline\" name=\"" + xml_escape(g.path) + "\"";
+      x += "    <testcase classname=\"magnav.baseline\" name=\"" + markup_escape(g.path) + "\"";
       if (g.failure.empty()) {
         x += "/>\n";
       } else {
-        x += ">\n      <failure type=\"regression\" message=\"" + xml_escape(g.failure) + "\">" +
-             xml_escape("measured " + show(g.value) + ", baseline " + show(g.baseline)) + "</failure>\n    </testcase>\n";
+        x += ">\n      <failure type=\"regression\" message=\"" + markup_escape(g.failure) + "\">" +
+             markup_escape("measured " + show(g.value) + ", baseline " + show(g.baseline)) + "</failure>\n    </testcase>\n";
       }
     }
     x += "  </testsuite>\n";

@@ -73,12 +73,12 @@ std::string number_or_dash(const std::optional<double>& v, const char* f) { retu
 
 // A table cell with a figure of metrics.json: the text shown and where it came from.
 std::string number_cell(const std::string& text, const std::string& path, const std::string& extra_class = "") {
-  return "<td class=\"num" + (extra_class.empty() ? "" : " " + extra_class) + "\" data-path=\"" + html_escape(path) + "\">" +
-         html_escape(text) + "</td>";
+  return "<td class=\"num" + (extra_class.empty() ? "" : " " + extra_class) + "\" data-path=\"" + markup_escape(path) + "\">" +
+         markup_escape(text) + "</td>";
 }
 
 std::string text_cell(const std::string& text, const std::string& extra = "") {
-  return "<td" + extra + ">" + html_escape(text) + "</td>";
+  return "<td" + extra + ">" + markup_escape(text) + "</td>";
 }
 
 std::string scroll_table(const std::string& head, const std::string& rows, const std::string& cls) {
@@ -89,7 +89,7 @@ std::string scroll_table(const std::string& head, const std::string& rows, const
 std::string inline_svg(const std::string& svg, const std::string& title) {
   const std::size_t at = svg.find("<svg");
   if (at == std::string::npos) return "";
-  return "<svg role=\"img\" aria-label=\"" + html_escape(title) + "\"" + svg.substr(at + 4);
+  return "<svg role=\"img\" aria-label=\"" + markup_escape(title) + "\"" + svg.substr(at + 4);
 }
 
 // The figure's drawn width (its root's width="..."), 0 when it has none.
@@ -107,14 +107,14 @@ std::string figures_html(const std::vector<ReportFigure>& figures, const std::st
   for (const ReportFigure& f : figures) {
     const double w = svg_width_px(f.svg);
     s += "<figure id=\"" + anchor + "-" + f.id + "\"" + (w > 0 ? format(" style=\"max-width: %.0fpx\"", w / 2) : std::string()) + ">" +
-         inline_svg(f.svg, f.title) + "<figcaption>" + html_escape(f.title) + "</figcaption></figure>\n";
+         inline_svg(f.svg, f.title) + "<figcaption>" + markup_escape(f.title) + "</figcaption></figure>\n";
   }
   return s;
 }
 
 std::string notes_html(const std::vector<std::string>& notes) {
   std::string s;
-  for (const std::string& n : notes) s += "<p class=\"note\">" + html_escape(n) + "</p>\n";
+  for (const std::string& n : notes) s += "<p class=\"note\">" + markup_escape(n) + "</p>\n";
   return s;
 }
 
@@ -133,7 +133,7 @@ std::string status_badge(const RunMetrics& m) {
 std::string summary_html(const ReportRun& r) {
   const RunMetrics& m = r.metrics;
   const auto item = [](const std::string& term, const std::string& value, const std::string& path = "") {
-    return "<dt>" + term + "</dt><dd" + (path.empty() ? "" : " data-path=\"" + path + "\"") + ">" + html_escape(value) + "</dd>\n";
+    return "<dt>" + term + "</dt><dd" + (path.empty() ? "" : " data-path=\"" + path + "\"") + ">" + markup_escape(value) + "</dd>\n";
   };
   std::string s = "<dl class=\"summary\">\n";
   s += item("status", status_words(m) + ": " + m.status_reason);
@@ -160,8 +160,8 @@ std::string checks_html(const CheckReport& c, const std::string& anchor) {
   head += "<th>check</th></tr>";
   std::string rows;
   for (const CheckRow& row : check_rows(c)) {
-    rows += "<tr class=\"check " + std::string(row.ok ? "pass" : "fail") + "\" data-path=\"" + html_escape(row.path) + "\" data-ok=\"" +
-            (row.ok ? "true" : "false") + "\"" + (row.failure.empty() ? "" : " title=\"" + html_escape(row.failure) + "\"") + ">";
+    rows += "<tr class=\"check " + std::string(row.ok ? "pass" : "fail") + "\" data-path=\"" + markup_escape(row.path) + "\" data-ok=\"" +
+            (row.ok ? "true" : "false") + "\"" + (row.failure.empty() ? "" : " title=\"" + markup_escape(row.failure) + "\"") + ">";
     rows += text_cell(row.path) + text_cell(row.limit) + text_cell(row.value, " class=\"num\"");
     if (base) rows += text_cell(row.baseline, " class=\"num\"") + text_cell(row.change, " class=\"num\"");
     rows += std::string("<td>") + (row.ok ? "✓ pass" : "✗ fail") + "</td></tr>\n";
@@ -169,13 +169,13 @@ std::string checks_html(const CheckReport& c, const std::string& anchor) {
   std::string s = "<section id=\"" + anchor + "-checks\"><h3>Checks</h3>\n";
   std::string against = c.limits_file.empty() ? "" : "limits " + c.limits_file;
   if (base) against += (against.empty() ? "" : " and ") + ("baseline " + c.baseline_file + format(" (at most %s %% worse)", number_text(c.max_regression_pct).c_str()));
-  s += "<p>Against " + html_escape(against) + ".</p>\n";
+  s += "<p>Against " + markup_escape(against) + ".</p>\n";
   s += scroll_table(head, rows, "checks");
   const bool ok = c.failures() == 0;
   s += "<p class=\"" + std::string(ok ? "pass" : "fail") + "\" data-checks=\"" + (ok ? "passed" : "failed") + "\">" +
-       (ok ? "✓ Passed: " : "✗ Failed: ") + html_escape(check_summary(c)) + "</p>\n";
+       (ok ? "✓ Passed: " : "✗ Failed: ") + markup_escape(check_summary(c)) + "</p>\n";
   for (const CheckRow& row : check_rows(c)) {
-    if (!row.failure.empty()) s += "<p class=\"fail\">✗ " + html_escape(row.failure) + "</p>\n";
+    if (!row.failure.empty()) s += "<p class=\"fail\">✗ " + markup_escape(row.failure) + "</p>\n";
   }
   return s + "</section>\n";
 }
@@ -194,21 +194,21 @@ std::string regions_html(const RunMetrics& m, const std::string& anchor) {
             number_cell(r.std, r.path + ".std_mm") + "</tr>\n";
   }
   return "<section id=\"" + anchor + "-regions\"><h3>Regions" + (m.closed ? ", lap by lap" : "") + "</h3>\n<p>" +
-         html_escape(regions_caption(m)) + "</p>\n" + scroll_table(head, rows, "regions") + "</section>\n";
+         markup_escape(regions_caption(m)) + "</p>\n" + scroll_table(head, rows, "regions") + "</section>\n";
 }
 
 // Table I; a cell that is a number carries its row's path (a column per run: data-run).
 std::string table1_html(const ResultsTable& t, const std::string& id) {
   std::string head = "<tr><th>Performance Metric</th>";
-  for (const std::string& n : t.run_names) head += "<th>" + html_escape(n) + "</th>";
+  for (const std::string& n : t.run_names) head += "<th>" + markup_escape(n) + "</th>";
   head += "</tr>";
   std::string rows;
   for (std::size_t r = 0; r < t.metric_names.size(); ++r) {
-    rows += "<tr><th>" + html_escape(t.metric_names[r]) + "</th>";
+    rows += "<tr><th>" + markup_escape(t.metric_names[r]) + "</th>";
     for (std::size_t c = 0; c < t.cells[r].size(); ++c) {
       const std::string& v = t.cells[r][c];
       const bool number = !t.metric_paths[r].empty() && !v.empty() && v.rfind("N/A", 0) != 0 && v != "Track lost (failed)" && v != "Fell";
-      rows += number ? "<td class=\"num\" data-run=\"" + std::to_string(c) + "\" data-path=\"" + t.metric_paths[r] + "\">" + html_escape(v) + "</td>"
+      rows += number ? "<td class=\"num\" data-run=\"" + std::to_string(c) + "\" data-path=\"" + t.metric_paths[r] + "\">" + markup_escape(v) + "</td>"
                      : text_cell(v);
     }
     rows += "</tr>\n";
@@ -238,7 +238,7 @@ std::string left_out_html(const ReportRun& r, const std::string& anchor) {
 // that completed (an aborted run's errors cover only the part it drove), the distance among all.
 std::string comparison_html(const std::vector<ReportRun>& runs) {
   std::string head = "<tr><th>figure</th>";
-  for (const ReportRun& r : runs) head += "<th>" + html_escape(r.name) + "</th>";
+  for (const ReportRun& r : runs) head += "<th>" + markup_escape(r.name) + "</th>";
   head += "</tr>";
   std::string rows = "<tr><th>status</th>";
   for (const ReportRun& r : runs) rows += "<td>" + status_badge(r.metrics) + "</td>";
@@ -255,13 +255,13 @@ std::string comparison_html(const std::vector<ReportRun>& runs) {
       ++candidates;
       if (!best || (info.better == Better::lower ? *v[i] < *best : *v[i] > *best)) best = v[i];
     }
-    rows += "<tr><th>" + html_escape(std::string(info.label)) + " (" + std::string(info.unit) + ")</th>";
+    rows += "<tr><th>" + markup_escape(std::string(info.label)) + " (" + std::string(info.unit) + ")</th>";
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const bool is_best = candidates > 1 && v[i] && best && *v[i] == *best &&
                            (info.better == Better::higher || runs[i].metrics.status == RunStatus::completed);
       const std::string text = number_or_dash(v[i], info.path == "distance_mm" ? "%.0f" : "%.2f") + (is_best ? " ★" : "");
       rows += "<td class=\"num" + std::string(is_best ? " best" : "") + "\" data-run=\"" + std::to_string(i) + "\" data-path=\"" +
-              std::string(info.path) + "\">" + html_escape(text) + "</td>";
+              std::string(info.path) + "\">" + markup_escape(text) + "</td>";
     }
     rows += "</tr>\n";
   }
@@ -271,7 +271,7 @@ std::string comparison_html(const std::vector<ReportRun>& runs) {
 }
 
 std::string run_html(const ReportRun& r, const std::string& anchor, bool with_table1) {
-  std::string s = "<section class=\"run\" id=\"" + anchor + "\" data-name=\"" + html_escape(r.name) + "\">\n<h2>" + html_escape(r.name) + " " +
+  std::string s = "<section class=\"run\" id=\"" + anchor + "\" data-name=\"" + markup_escape(r.name) + "\">\n<h2>" + markup_escape(r.name) + " " +
                   status_badge(r.metrics) + "</h2>\n" + summary_html(r);
   if (r.checks) s += checks_html(*r.checks, anchor);
   s += "<section id=\"" + anchor + "-figures\"><h3>Figures</h3>\n" + figures_html(r.figures, anchor) + notes_html(r.notes) + "</section>\n";
@@ -284,29 +284,14 @@ std::string videos_html(const std::vector<ReportVideo>& videos) {
   std::string s = "<section id=\"videos\"><h2>Videos</h2>\n";
   for (const ReportVideo& v : videos) {
     const bool embedded = v.src.rfind("data:", 0) == 0;
-    s += "<figure><video controls preload=\"none\" src=\"" + html_escape(v.src) + "\"></video><figcaption>" + html_escape(v.title) +
-         (embedded ? "" : " (<a href=\"" + html_escape(v.src) + "\">" + html_escape(v.src) + "</a>, beside this page)") + "</figcaption></figure>\n";
+    s += "<figure><video controls preload=\"none\" src=\"" + markup_escape(v.src) + "\"></video><figcaption>" + markup_escape(v.title) +
+         (embedded ? "" : " (<a href=\"" + markup_escape(v.src) + "\">" + markup_escape(v.src) + "</a>, beside this page)") + "</figcaption></figure>\n";
   }
   return s + "</section>\n";
 }
 
 }  // namespace
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string report_to_html(const Report& report) {
   std::vector<std::string> anchors;
@@ -321,15 +306,15 @@ std::string report_to_html(const Report& report) {
   std::string nav = "<nav><ol>\n";
   if (several) nav += "<li><a href=\"#comparison\">Comparison</a></li>\n";
   for (std::size_t i = 0; i < report.runs.size(); ++i) {
-    nav += "<li><a href=\"#" + anchors[i] + "\">" + html_escape(report.runs[i].name) + "</a> " + status_badge(report.runs[i].metrics) + "</li>\n";
+    nav += "<li><a href=\"#" + anchors[i] + "\">" + markup_escape(report.runs[i].name) + "</a> " + status_badge(report.runs[i].metrics) + "</li>\n";
   }
   if (!report.videos.empty()) nav += "<li><a href=\"#videos\">Videos</a></li>\n";
   nav += "</ol></nav>\n";
 
   std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
                   "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
-                  html_escape(report.title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<header>\n<h1>" +
-                  html_escape(report.title) + "</h1>\n<p class=\"note\">Made by magnav report from " + std::to_string(report.runs.size()) +
+                  markup_escape(report.title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<header>\n<h1>" +
+                  markup_escape(report.title) + "</h1>\n<p class=\"note\">Made by magnav report from " + std::to_string(report.runs.size()) +
                   (several ? " runs" : " run") + "; every figure and number below is read from each run's folder.</p>\n" + nav +
                   "</header>\n<main>\n";
   if (several) {

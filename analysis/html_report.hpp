@@ -51,7 +51,4 @@ struct Report {
 // The page. Same report, same bytes: nothing on it depends on the clock or the machine.
 std::string report_to_html(const Report& report);
 
-// "&" -> "&amp;" and the other four, for text and attribute values.
-std::string html_escape(const std::string& s);
-
 }  // namespace magnav

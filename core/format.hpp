@@ -11,4 +11,8 @@ namespace magnav {
 // "9.79997", "1e+06"), for messages that quote a value.
 std::string number_text(double v);
 
+// Text made safe inside XML, SVG or HTML, as content or a double-quoted attribute value:
+// & < > " as entities (an apostrophe needs none there).
+std::string markup_escape(const std::string& s);
+
 }  // namespace magnav

@@ -1,5 +1,7 @@
 #include "render/canvas.hpp"
 
+#include "core/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -86,19 +88,6 @@ std::string hex(Rgb c) {
   return buf;
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
 
 std::string num(double v) {
   char buf[32];
@@ -356,7 +345,7 @@ void SvgCanvas::draw_text(cv::Point2d p, const std::string& s, double size, Rgb 
   const char* anchor = a == Align::left ? "start" : a == Align::center ? "middle" : "end";
   body_ += "<text x=\"" + num(p.x) + "\" y=\"" + num(p.y) + "\" font-family=\"DejaVu Sans\" font-size=\"" + num(size) +
            "\" fill=\"" + hex(c) + "\" text-anchor=\"" + anchor + "\"" + (bold ? " font-weight=\"bold\"" : "") +
-           (vertical ? " transform=\"rotate(-90 " + num(p.x) + " " + num(p.y) + ")\"" : std::string()) + ">" + xml_escape(s) + "</text>\n";
+           (vertical ? " transform=\"rotate(-90 " + num(p.x) + " " + num(p.y) + ")\"" : std::string()) + ">" + markup_escape(s) + "</text>\n";
 }
 
 void SvgCanvas::image(const cv::Rect2d& r, const cv::Mat& bgr) {

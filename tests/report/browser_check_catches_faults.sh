@@ -5,19 +5,8 @@
 # name it, and must pass the page as it was.
 #   tests/report/browser_check_catches_faults.sh MAGNAV
 set -euo pipefail
-bin=$(realpath "$1")
-src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-check="$src/tests/report/check_report_in_browser.py"
-if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
-  echo "browser_check_catches_faults: chromium and chromedriver are not installed (scripts/test.sh installs them)"
-  [ "${MAGNAV_REQUIRE_BROWSER:-0}" = 1 ] && exit 1
-  exit 77
-fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-source "$src/tests/report/make_reports.sh"
-make_reports >log.txt 2>&1 || { tail -5 log.txt >&2; echo "browser_check_catches_faults: making the reports failed" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/make_reports.sh"
+in_report_folder browser_check_catches_faults "$1"
 
 # FAULT: a Python expression over the page's text `h` that makes the fault.
 python3 - <<'PY'

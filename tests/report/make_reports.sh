@@ -1,5 +1,6 @@
-# Sourced by the report tests: the runs and their pages, made by magnav in the current
-# folder from the bundled scenarios and fixtures. Needs $bin (magnav) and $src (the repo).
+# Sourced by the report tests: `in_report_folder NAME MAGNAV` checks for the browser
+# (exit 77 without it, 1 when MAGNAV_REQUIRE_BROWSER=1), moves into a fresh folder removed
+# on exit, and makes there, with magnav, from the bundled scenarios and fixtures:
 #   one/          a simulated run analysed: one run's folder and one/report.html
 #   one.html      the same run with a limits file that it breaks once (magnav check --html)
 #   two/          the paper's comparison: IR and magnetic analysed together (two/report.html)
@@ -8,7 +9,23 @@
 #   nopose/       a log with a distance along the line but no pose (nopose/report.html)
 #   mixed.html    runs from two folders: no comparison figures, said so
 #   linked.html, embedded.html   two's and one's pages with a video linked, and embedded
-sc="$src/scenarios"
+in_report_folder() {
+  name=$1
+  bin=$(realpath "$2")
+  src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+  sc="$src/scenarios"
+  check="$src/tests/report/check_report_in_browser.py"
+  if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
+    echo "$name: chromium and chromedriver are not installed (scripts/test.sh installs them)"
+    [ "${MAGNAV_REQUIRE_BROWSER:-0}" = 1 ] && exit 1
+    exit 77
+  fi
+  work=$(mktemp -d)
+  trap 'rm -rf "$work"' EXIT
+  cd "$work"
+  make_reports >log.txt 2>&1 || { tail -5 log.txt >&2; echo "$name: making the reports failed" >&2; exit 1; }
+}
+
 make_reports() {
   "$bin" simulate "$sc/paper-magnetic.json" --out sim-mag
   "$bin" simulate "$sc/paper-ir.json" --out sim-ir

@@ -2,23 +2,12 @@
 # magnav report's pages, opened in headless Chromium with no network and held to their runs'
 # files (check_report_in_browser.py): one simulated run, the same with a limit it breaks,
 # the paper's two runs compared, a simulate folder as it is, a logged run without a clock,
-# a log without a pose, runs from two folders, and pages with a video linked and embedded. Each page must also say why a figure it
-# cannot have is missing.
+# a log without a pose, runs from two folders, and pages with a video linked and embedded.
+# Each page must also say why a figure it cannot have is missing.
 #   tests/report/report_in_browser.sh MAGNAV   (MAGNAV_KEEP_REPORTS=DIR keeps pages and screenshots)
 set -euo pipefail
-bin=$(realpath "$1")
-src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-check="$src/tests/report/check_report_in_browser.py"
-if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
-  echo "report_in_browser: chromium and chromedriver are not installed (scripts/test.sh installs them)"
-  [ "${MAGNAV_REQUIRE_BROWSER:-0}" = 1 ] && exit 1
-  exit 77
-fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-source "$src/tests/report/make_reports.sh"
-make_reports >log.txt 2>&1 || { tail -5 log.txt >&2; echo "report_in_browser: making the reports failed" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/make_reports.sh"
+in_report_folder report_in_browser "$1"
 
 failed=0
 page() {  # PAGE SHOTS ARGS...: the checker on one page
