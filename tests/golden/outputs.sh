@@ -19,7 +19,7 @@ sc="$src/scenarios"
 "$bin" sweep "$here/sweep-ir-lux.json" --jobs 2 --out sweeps/ir >/dev/null 2>&1
 "$bin" sweep "$here/sweep-magnetic-kp.json" --jobs 2 --out sweeps/magnetic >/dev/null 2>&1
 "$bin" analyze out/runs/paper-ir/telemetry.csv out/runs/paper-magnetic/telemetry.csv --track "$sc/tracks/paper.json" \
-  --name IR --name magnetic --out analyze >/dev/null 2>&1
+  --name IR --name magnetic --report --out analyze >/dev/null 2>&1
 "$bin" simulate "$sc/paper-magnetic.json" --seed 2 --out simulate >/dev/null 2>&1
 "$bin" tune "$sc/paper-magnetic.json" --param robot.firmware.steering.kp_mm_s_per_mm=8:30 --objective rmse \
   --seeds 2 --held-out 2 --evaluations 6 --out tune >/dev/null 2>&1
