@@ -19,6 +19,18 @@ option(MAGNAV_BUILD_BENCH "Build the benchmarks" ON)
 # their tests, without OpenCV, Mesa or FreeType (e.g. for the firmware's tests on a bare machine).
 option(MAGNAV_WITH_RENDER "Build the renderer, the paper's figures and magnav-render (the verbs that draw)" ON)
 option(MAGNAV_WITH_MUJOCO "Build the cross-check of the plant against MuJoCo (libmujoco-dev)" ON)
+option(MAGNAV_WITH_PYTHON "Build the Python package magnav (pybind11-dev, python3-dev, python3-numpy)" ON)
+if(MAGNAV_WITH_PYTHON)
+  # The libraries are linked into the Python module, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # Debian's Python, whose numpy and pandas the package is tested with, before any other on PATH.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MagnavWarnings)
@@ -37,6 +49,9 @@ if(MAGNAV_WITH_RENDER)
   add_subdirectory(paper)
 endif()
 add_subdirectory(apps/magnav)
+if(MAGNAV_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(MAGNAV_BUILD_BENCH)
   add_subdirectory(bench)

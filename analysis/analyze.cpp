@@ -61,6 +61,22 @@ AnalysedRun align_for_scoring(const std::string& path, const Track& track, const
   return r;
 }
 
+AnalysedRun analyze_telemetry_table(TelemetryTable log, const Track& track, const AnalysisOptions& options, const std::string& source) {
+  normalise_telemetry_table(log, options.renames, source);
+  AnalysedRun r;
+  if (track.branches.empty()) {
+    r.aligned = align_telemetry(std::move(log), track, options.align, source);
+    r.scored_along = track;
+  } else {
+    ScoringRoute route = scoring_route(log, track, options.route, source);
+    r.aligned = align_telemetry(std::move(log), route.track, options.align, source);
+    r.metrics.route = std::move(route.route);
+    r.scored_along = std::move(route.track);
+  }
+  score_aligned_run(r, options.metrics);
+  return r;
+}
+
 void score_aligned_run(AnalysedRun& r, const MetricsOptions& options) {
   std::optional<RunMetrics::Route> route = std::move(r.metrics.route);
   r.metrics = compute_run_metrics(r.aligned, r.scored_along, options);

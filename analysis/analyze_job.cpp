@@ -63,9 +63,7 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
                                   c.at.x_mm, c.at.y_mm, c.s_first_mm, c.s_second_mm));
     }
   }
-  if (r.track.branches.empty() && (job.options.route.planned || job.options.route.end_tag > 0)) {
-    throw InputError(job.track + ": --route and --route-end-tag are for tracks with junctions; this one has none");
-  }
+  refuse_route_without_junctions(r.track, job.options.route, job.track);
   std::vector<AnalysedRun> runs;
   for (std::size_t i = 0; i < job.logs.size(); ++i) {
     if (progress) progress(job.logs[i]);

@@ -36,6 +36,20 @@ void append_quoted(std::string& out, const std::string& s) {
 
 namespace {
 
+// The samples deviation.csv has a row for: on the track, with an error.
+bool deviation_row_at(const AlignedRun& run, std::size_t i) { return run.place[i] == Placement::on_track && std::isfinite(run.e_mm[i]); }
+
+// The regions holding s_lap, "; "-separated (the region cell before quoting).
+std::string region_names_at(const Track& track, double s_lap) {
+  std::string names;
+  for (const TrackRegion& r : track.regions) {
+    if (!region_holds(r, s_lap, track.length_mm)) continue;
+    if (!names.empty()) names += "; ";
+    names += r.name;
+  }
+  return names;
+}
+
 // The region cell of a row: the names of the regions holding s_lap, "; "-separated, quoted
 // as RFC 4180 asks. It changes only where s crosses a region's end, so the text is kept for
 // the last set of regions (a bit mask while there are at most 64).
@@ -51,14 +65,8 @@ class RegionCell {
       }
       if (valid_ && mask == mask_) return cell_;
     }
-    std::string names;
-    for (const TrackRegion& r : track_.regions) {
-      if (!region_holds(r, s_lap, track_.length_mm)) continue;
-      if (!names.empty()) names += "; ";
-      names += r.name;
-    }
     cell_.clear();
-    append_quoted(cell_, names);
+    append_quoted(cell_, region_names_at(track_, s_lap));
     mask_ = mask;
     valid_ = cacheable_;
     return cell_;
@@ -84,7 +92,7 @@ void deviation_rows(const AlignedRun& run, const Track& track, std::size_t begin
   RegionCell region(track);
   const bool has_heading = !run.heading_err_rad.empty();
   for (std::size_t i = begin; i < end; ++i) {
-    if (run.place[i] != Placement::on_track || !std::isfinite(run.e_mm[i])) continue;
+    if (!deviation_row_at(run, i)) continue;
     const double s_lap = run.s_in_lap_mm(i);
     // The numbers through a cursor into one buffer (five numbers of at most 32 bytes).
     char buf[5 * 33];
@@ -113,6 +121,32 @@ void deviation_rows(const AlignedRun& run, const Track& track, std::size_t begin
 constexpr std::size_t kRowBytes = 72;
 
 }  // namespace
+
+DeviationColumns deviation_columns(const AlignedRun& run, const Track& track) {
+  DeviationColumns d;
+  d.regions.push_back("");
+  std::string last;
+  int code = 0;
+  const bool has_heading = !run.heading_err_rad.empty();
+  for (std::size_t i = 0; i < run.t_s.size(); ++i) {
+    if (!deviation_row_at(run, i)) continue;
+    const double s_lap = run.s_in_lap_mm(i);
+    d.t_s.push_back(run.t_s[i]);
+    d.lap.push_back(run.lap[i]);
+    d.s_mm.push_back(s_lap);
+    d.e_mm.push_back(run.e_mm[i]);
+    d.heading_err_rad.push_back(has_heading ? run.heading_err_rad[i] : NAN);
+    std::string names = region_names_at(track, s_lap);
+    if (names != last || d.region.empty()) {
+      const auto it = std::find(d.regions.begin(), d.regions.end(), names);
+      code = static_cast<int>(it - d.regions.begin());
+      if (it == d.regions.end()) d.regions.push_back(names);
+      last = std::move(names);
+    }
+    d.region.push_back(code);
+  }
+  return d;
+}
 
 std::string deviation_csv(const AlignedRun& run, const Track& track) {
   std::string out = kHeader;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "analysis/align.hpp"
 #include "core/track.hpp"
@@ -19,5 +20,14 @@ std::string deviation_csv(const AlignedRun& run, const Track& track);
 // The same written to `path` atomically: a long log's first half in pieces of about a
 // megabyte while its second half is formatted on another thread.
 void write_deviation_csv(const std::string& path, const AlignedRun& run, const Track& track);
+
+// The same rows as columns (a Python caller's arrays): region as a code into `regions`,
+// the distinct cells of the CSV's region column ("" first: in no region).
+struct DeviationColumns {
+  std::vector<double> t_s, s_mm, e_mm, heading_err_rad;  // heading_err_rad: NaN without a heading
+  std::vector<int> lap, region;
+  std::vector<std::string> regions;
+};
+DeviationColumns deviation_columns(const AlignedRun& run, const Track& track);
 
 }  // namespace magnav

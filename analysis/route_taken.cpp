@@ -85,4 +85,10 @@ ScoringRoute scoring_route(const TelemetryTable& log, const Track& layout, const
   return out;
 }
 
+void refuse_route_without_junctions(const Track& track, const RouteRequest& request, const std::string& track_source) {
+  if (track.branches.empty() && (request.planned || request.end_tag > 0)) {
+    throw InputError(track_source + ": --route and --route-end-tag are for tracks with junctions; this one has none");
+  }
+}
+
 }  // namespace magnav

@@ -20,6 +20,10 @@ struct RouteRequest {
   std::optional<std::vector<std::string>> planned;  // the branches the run was meant to take
   int end_tag = 0;                                   // > 0: the route ends at this tag (a stop)
 };
+// A plan or an end tag asked of a track without junctions is refused (InputError naming
+// `track_source`), not ignored.
+void refuse_route_without_junctions(const Track& track, const RouteRequest& request, const std::string& track_source);
+
 struct ScoringRoute {
   Track track;              // the route as a track (route_track), cut at the end tag
   RunMetrics::Route route;  // planned as requested; taken from the pose

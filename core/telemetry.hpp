@@ -90,6 +90,11 @@ struct TelemetryReadOptions {
 TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source_name,
                                    const TelemetryReadOptions& options = {});
 TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOptions& options = {});
+// A table made in memory (a Python caller's columns) made what the CSV reader makes of the
+// same header: NEW=OLD renames applied (a missing OLD is an error), every column the same
+// length, columns logged in other units converted to the contract's (x_m -> x_mm).
+void normalise_telemetry_table(TelemetryTable& t, const std::vector<std::pair<std::string, std::string>>& renames,
+                               const std::string& source);
 
 // Shortest decimal text that reads back to the same double, so write -> read is exact.
 void append_csv_number(std::string& out, double v);

@@ -466,4 +466,22 @@ TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOp
   const FileBytes bytes(path);
   return parse_telemetry_csv(bytes.view(), path, options);
 }
+void normalise_telemetry_table(TelemetryTable& t, const std::vector<std::pair<std::string, std::string>>& renames,
+                               const std::string& source) {
+  for (const auto& [to, from] : renames) {
+    const int i = t.find(from);
+    if (i < 0) throw InputError(source + ": rename " + to + "=" + from + ": no column '" + from + "'");
+    if (t.has(to)) throw InputError(source + ": rename " + to + "=" + from + ": there is a column '" + to + "' already");
+    t.names[static_cast<std::size_t>(i)] = to;
+  }
+  const std::size_t n = t.rows();
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    if (t.columns[c].size() != n) {
+      throw InputError(source + ": column '" + t.names[c] + "' has " + std::to_string(t.columns[c].size()) + " values, '" + t.names[0] +
+                       "' " + std::to_string(n));
+    }
+  }
+  convert_units(t, source);
+}
+
 }  // namespace magnav

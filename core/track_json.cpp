@@ -307,12 +307,19 @@ Track track_from_points_csv(const std::string& path, const SegmentRule& segments
   const auto* y = t.column(TelemetryColumn::y_mm);
   if (!x || !y) throw InputError(path + ": a track of points needs columns x_mm and y_mm (or x_m and y_m)");
   std::vector<Vec2> pts;
+  for (std::size_t i = 0; i < x->size(); ++i) pts.push_back({(*x)[i], (*y)[i]});
+  return track_from_points(pts, std::filesystem::path(path).stem().string(), path, segments);
+}
+
+Track track_from_points(const std::vector<Vec2>& points, const std::string& name, const std::string& source,
+                        const SegmentRule& segments) {
+  std::vector<Vec2> pts;
   std::vector<std::size_t> repeated;
-  for (std::size_t i = 0; i < x->size(); ++i) {
-    if (!std::isfinite((*x)[i]) || !std::isfinite((*y)[i])) {
-      throw InputError(path + ": point " + std::to_string(i + 1) + " has no x or y");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!std::isfinite(points[i].x_mm) || !std::isfinite(points[i].y_mm)) {
+      throw InputError(source + ": point " + std::to_string(i + 1) + " has no x or y");
     }
-    const Vec2 q{(*x)[i], (*y)[i]};
+    const Vec2 q = points[i];
     if (!pts.empty() && norm(q - pts.back()) <= kRepeatedPointMm) {
       repeated.push_back(i);
       continue;
@@ -320,15 +327,15 @@ Track track_from_points_csv(const std::string& path, const SegmentRule& segments
     pts.push_back(q);
   }
   if (pts.size() < 2) {
-    throw InputError(path + format(": a track of points needs at least two distinct points (got %zu of %zu)", pts.size(), x->size()));
+    throw InputError(source + format(": a track of points needs at least two distinct points (got %zu of %zu)", pts.size(), points.size()));
   }
   // Back to its first point (within 1 mm): a loop, closed by a last segment and a corner.
   const bool closed = pts.size() > 3 && norm(pts.back() - pts.front()) <= 1.0;
   if (closed) pts.back() = pts.front();
-  nlohmann::json points = nlohmann::json::array();
-  for (const Vec2& q : pts) points.push_back({q.x_mm, q.y_mm});
-  nlohmann::json doc = {{"name", std::filesystem::path(path).stem().string()},
-                        {"pieces", {{{"kind", "polyline"}, {"points_mm", points}}}}};
+  nlohmann::json doc_points = nlohmann::json::array();
+  for (const Vec2& q : pts) doc_points.push_back({q.x_mm, q.y_mm});
+  nlohmann::json doc = {{"name", name}, {"pieces", {{{"kind", "polyline"}, {"points_mm", doc_points}}}}};
+  const std::string& path = source;
   Track track = track_from_json(doc, path, segments);
   if (!repeated.empty()) track.load_notes.push_back(path + ": " + repeated_points_note(repeated, 0));
   if (closed) {

@@ -17,6 +17,11 @@ namespace magnav {
 // `region_rule`) and has no junctions is segmented from its curvature by `segments`.
 Track load_track_file(const std::string& path, const SegmentRule& segments = {});
 Track track_from_points_csv(const std::string& path, const SegmentRule& segments = {});
+// A course of points (x, y in mm, in driving order): a polyline, a loop when its last point
+// is back at its first (within 1 mm), its regions found from its curvature. `source` names
+// it in messages.
+Track track_from_points(const std::vector<Vec2>& points, const std::string& name, const std::string& source,
+                        const SegmentRule& segments = {});
 Track track_from_json(const nlohmann::json& doc, const std::string& source_name, const SegmentRule& segments = {});
 // The track's regions anew from its curvature (regions_from = curvature).
 void segment_by_curvature(Track& track, const SegmentRule& rule);

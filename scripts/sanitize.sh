@@ -9,7 +9,8 @@ set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$repo_root/scripts/setup.sh" >/dev/null
 flags=(-DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DMAGNAV_BUILD_BENCH=OFF)
+       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DMAGNAV_BUILD_BENCH=OFF
+       -DMAGNAV_WITH_PYTHON=OFF)  # an ASan module cannot load into a Python built without it
 # Mesa's llvmpipe keeps its JIT and thread pools until exit: those are not our leaks.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$repo_root/scripts/lsan.supp}

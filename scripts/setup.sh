@@ -17,6 +17,7 @@ packages=(
   libfreetype-dev fonts-dejavu-core
   libxml2-utils
   libmujoco-dev
+  pybind11-dev python3-dev python3-numpy
   munge slurmctld slurmd slurm-client
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )

@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
-# Install what is missing (with Chromium for the report's browser tests), build, and run the
+# Install what is missing (with Chromium and pytest for the tests), build, and run the
 # whole test suite through CTest; then the harnesses, so that they cannot rot unseen: every
 # fuzz target built and run a few seconds on its corpus (scripts/fuzz.sh; FUZZ_SECONDS=60
 # there is the long run), and the test programs of the libraries that read outside input
 # under ASan + UBSan (scripts/sanitize.sh --inputs).
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-# The report's browser tests (tests/report) open its pages in Debian's Chromium: installed
-# here, and required (a missing browser fails those tests instead of skipping them).
-MAGNAV_SETUP_EXTRA_PACKAGES="chromium chromium-driver ${MAGNAV_SETUP_EXTRA_PACKAGES:-}" "$repo_root/scripts/setup.sh"
+# The report's browser tests (tests/report) open its pages in Debian's Chromium, and the
+# Python package's tests (tests/python) run under pytest with pandas: installed here; a
+# missing browser then fails those tests instead of skipping them.
+MAGNAV_SETUP_EXTRA_PACKAGES="chromium chromium-driver python3-pytest python3-pandas ${MAGNAV_SETUP_EXTRA_PACKAGES:-}" \
+  "$repo_root/scripts/setup.sh"
 export MAGNAV_REQUIRE_BROWSER=1
 (cd "${MAGNAV_BUILD_DIR:-"$repo_root/build"}" && ctest --output-on-failure --parallel "${MAGNAV_JOBS:-2}")
 FUZZ_SECONDS=${MAGNAV_FUZZ_SMOKE_SECONDS:-3} "$repo_root/scripts/fuzz.sh"

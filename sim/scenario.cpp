@@ -168,8 +168,9 @@ void apply_robot(ScenarioSpec& sc, const nlohmann::json& robot, const ValueSourc
 
 }  // namespace
 
-ScenarioSpec load_scenario_spec_file(const std::string& path) {
-  nlohmann::json doc = parse_json_file(path);
+ScenarioSpec load_scenario_spec_file(const std::string& path) { return scenario_spec_from_json(parse_json_file(path), path); }
+
+ScenarioSpec scenario_spec_from_json(const nlohmann::json& doc, const std::string& path) {
   const ValueSource root{path, ""};
   if (!doc.is_object()) fail({path, "/"}, "expected an object, got " + json_type_name(doc));
   ScenarioSpec sc;

@@ -127,6 +127,9 @@ struct ValueSource {
 // Reads a scenario file and everything it names; throws InputError naming the file that
 // is wrong (the scenario, its robot file or its track file) and the JSON path.
 ScenarioSpec load_scenario_spec_file(const std::string& path);
+// The same from a document already read (a Python caller's dict): `path` names it in
+// messages, and the files it names are found beside it.
+ScenarioSpec scenario_spec_from_json(const nlohmann::json& doc, const std::string& path);
 // The same, compiled.
 Scenario load_scenario_file(const std::string& path);
 

@@ -75,6 +75,13 @@ if(MAGNAV_WITH_RENDER)
   set_tests_properties(Report.PagesHoldToTheirRunsInABrowser Report.BrowserCheckFailsOnABrokenPage
                        PROPERTIES LABELS "cli;browser" TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+  if(MAGNAV_WITH_PYTHON)
+    # The Python package (python/) against the CLI and independent geometry, under pytest.
+    add_test(NAME Python.Package COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+    set_tests_properties(Python.Package PROPERTIES LABELS python TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MAGNAV_BINARY=$<TARGET_FILE:magnav>;MAGNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};MAGNAV_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  endif()
+
   # The model's own regression: the main job's outputs, byte for byte (tests/golden).
   add_test(NAME Regression.OutputsMatchTheRecordedHashes COMMAND ${PROJECT_SOURCE_DIR}/tests/golden/check.sh $<TARGET_FILE:magnav>)
   set_tests_properties(Regression.OutputsMatchTheRecordedHashes PROPERTIES LABELS cli)

@@ -1,0 +1,178 @@
+"""The Python package against the CLI it wraps and against geometry written here.
+
+Run by CTest (Python.Package) with PYTHONPATH=build/python, MAGNAV_BINARY (build/magnav),
+MAGNAV_SOURCE_DIR and MAGNAV_BUILD_DIR in the environment.
+"""
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import magnav
+
+SRC = os.environ["MAGNAV_SOURCE_DIR"]
+BIN = os.environ["MAGNAV_BINARY"]
+PAPER = os.path.join(SRC, "scenarios", "tracks", "paper.json")
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    """A simulated paper run's folder, written by the CLI."""
+    d = tmp_path_factory.mktemp("sim") / "magnetic"
+    subprocess.run([BIN, "simulate", os.path.join(SRC, "scenarios", "paper-magnetic.json"), "--out", str(d)], check=True,
+                   capture_output=True)
+    return d
+
+
+def test_a_track_projects_points_onto_its_own_geometry():
+    # An L of two straights, 1000 mm along x then 500 mm along y: the closest point of a
+    # point beside either leg is its foot, offset left positive.
+    track = magnav.Track.from_points([[0, 0], [1000, 0], [1000, 500]])
+    assert track.length_mm == pytest.approx(1500, abs=1e-6)
+    assert not track.closed
+    rng = np.random.default_rng(5)
+    along = rng.uniform(50, 950, 200)
+    side = rng.uniform(-40, 40, 200)
+    first = np.column_stack([along, side])                     # beside the first leg
+    second = np.column_stack([1000 - side, along / 2 + 10])     # beside the second (heading +y: left is -x)
+    s, e, h = track.project(np.vstack([first, second]))
+    np.testing.assert_allclose(s[:200], along, atol=1e-6)
+    np.testing.assert_allclose(e[:200], side, atol=1e-6)
+    np.testing.assert_allclose(h[:200], 0, atol=1e-9)
+    np.testing.assert_allclose(s[200:], 1000 + along / 2 + 10, atol=1e-6)
+    np.testing.assert_allclose(e[200:], side, atol=1e-6)
+    np.testing.assert_allclose(h[200:], math.pi / 2, atol=1e-9)
+
+
+def test_a_loaded_track_has_its_segments_and_regions():
+    track = magnav.Track.load(PAPER)
+    assert track.length_mm == pytest.approx(2742, abs=0.5)
+    assert [r["name"] for r in track.regions][:2] == ["straight A", "turn 1"]
+    assert sum(p["s_end_mm"] - p["s_start_mm"] for p in track.segments) == pytest.approx(track.length_mm)
+    square = magnav.Track.from_points([[0, 0], [800, 0], [800, 800], [0, 800]], closed=True)
+    assert square.closed
+    assert any(r["kind"] == "corner" for r in square.regions)  # segmented from its curvature, as the CLI does
+
+
+def test_the_module_writes_the_clis_metrics_json_byte_for_byte(run_dir, tmp_path):
+    log = str(run_dir / "telemetry.csv")
+    out = tmp_path / "cli"
+    subprocess.run([BIN, "analyze", log, "--track", PAPER, "--lost-threshold-mm", "30", "--out", str(out)], check=True,
+                   capture_output=True)
+    result = magnav.analyze(log, PAPER, lost_threshold_mm=30)
+    assert result.metrics_json == (out / "metrics.json").read_text()
+    assert result.table1("csv") == (out / "table1.csv").read_text()
+    cli_rows = pd.read_csv(out / "deviation.csv", keep_default_na=False)
+    mine = result.to_pandas()
+    assert len(mine) == len(cli_rows)
+    np.testing.assert_allclose(mine["e_mm"], cli_rows["e_mm"], atol=0.6e-4)  # the CSV's rounding to 0.1 um
+    assert list(mine["region"].astype(str)) == list(cli_rows["region"].astype(str))
+
+
+def test_a_dataframe_a_dict_and_the_csv_give_the_same_metrics(run_dir):
+    log = run_dir / "telemetry.csv"
+    frame = pd.read_csv(log)
+    from_file = magnav.analyze(str(log), PAPER).metrics
+    for source in (frame, {c: frame[c].to_numpy() for c in frame.columns}):
+        m = magnav.analyze(source, PAPER, name="telemetry").metrics
+        assert m["inputs"]["telemetry"] == "(in memory)"
+        m["inputs"] = from_file["inputs"]
+        assert m == from_file
+
+
+def test_columns_in_other_names_and_units_are_read_as_the_cli_reads_them(run_dir):
+    frame = pd.read_csv(run_dir / "telemetry.csv")
+    plain = magnav.analyze(frame, PAPER).metrics
+    other = frame.rename(columns={"sx_mm": "odom_x", "sy_mm": "odom_y", "t_s": "t_ms"})
+    other["t_ms"] = other["t_ms"] * 1000
+    other["odom_x"] = other["odom_x"] / 1000
+    other["odom_y"] = other["odom_y"] / 1000
+    renamed = magnav.analyze(other, PAPER, rename={"sx_m": "odom_x", "sy_m": "odom_y"}).metrics
+    assert renamed["overall"]["rmse_mm"] == pytest.approx(plain["overall"]["rmse_mm"], rel=1e-9)
+    assert renamed["distance_mm"] == pytest.approx(plain["distance_mm"], rel=1e-9)
+
+
+def test_bad_input_raises_with_the_clis_message(run_dir):
+    frame = pd.read_csv(run_dir / "telemetry.csv")
+    with pytest.raises(ValueError, match=r"/lost_threshold_mm: must be > 0"):
+        magnav.analyze(frame, PAPER, lost_threshold_mm=-1)
+    with pytest.raises(ValueError, match=r"lost_treshold_mm"):
+        magnav.analyze(frame, PAPER, lost_treshold_mm=30)  # a typo is refused, not ignored
+    with pytest.raises(ValueError, match=r"no position: need x_mm/y_mm"):
+        magnav.analyze(frame[["t_s", "e_est_mm"]], PAPER)
+    with pytest.raises(ValueError, match=r"rename x_m=odom: no column 'odom'"):
+        magnav.analyze(frame, PAPER, rename={"x_m": "odom"})
+    with pytest.raises(FileNotFoundError):
+        magnav.analyze(str(run_dir / "missing.csv"), PAPER)
+    with pytest.raises(FileNotFoundError):
+        magnav.Track.load(str(run_dir / "missing.json"))
+    with pytest.raises(ValueError, match=r"bad-track.json"):
+        bad = run_dir / "bad-track.json"
+        bad.write_text('{"name": "x", "pieces": [{"kind": "straight", "length_mm": -3}]}')
+        magnav.Track.load(str(bad))
+
+
+def test_every_analyze_option_of_the_cli_has_its_python_name():
+    help_text = subprocess.run([BIN, "analyze", "--help"], check=True, capture_output=True, text=True).stdout
+    options = set(re.findall(r"^\s+--([a-z][a-z-]*)", help_text, re.M))
+    not_options = {"help", "track", "name", "out", "figures", "figure", "report"}  # the call's own arguments and files
+    defaults = {"channel": "auto", "rename": {}, "route": "none", "route_end_tag": 1, "t_start": 0.0, "t_end": 1e9}
+    track = magnav.Track.load(PAPER)
+    rng = np.random.default_rng(2)
+    log = {"t_s": np.arange(40) * 0.01, "s_odom_mm": np.arange(40) * 1.4 + 100, "e_est_mm": rng.normal(0, 1, 40)}
+    for opt in sorted(options - not_options):
+        py = opt.replace("-", "_")
+        if py.startswith("segment_"):  # they shape the track as it is loaded
+            magnav.analyze(log, PAPER, **{py: 45 if "deg" in py else 100})
+        elif py in ("route", "route_end_tag"):  # understood, and refused on a track without junctions
+            with pytest.raises(ValueError, match="junctions"):
+                magnav.analyze(log, track, **{py: defaults[py]})
+        else:
+            magnav.analyze(log, track, **{py: defaults.get(py, 10.0)})
+
+
+def test_simulate_returns_the_run_and_writes_only_when_asked(tmp_path):
+    scenario = os.path.join(SRC, "scenarios", "paper-ir.json")
+    before = set(os.listdir(tmp_path))
+    run = magnav.simulate(scenario, seed=4)
+    assert set(os.listdir(tmp_path)) == before
+    assert run.metrics["simulation"]["seed"] == 4
+    assert len(run.telemetry["t_s"]) == len(run.telemetry["e_true_mm"]) > 100
+    out = tmp_path / "py"
+    written = magnav.simulate(scenario, seed=4, out=out)
+    assert written.metrics_json == (out / "metrics.json").read_text()
+    cli = subprocess.run([BIN, "simulate", scenario, "--seed", "4", "--out", str(out)], check=True, capture_output=True)
+    assert cli.returncode == 0 and written.metrics_json == (out / "metrics.json").read_text()
+    # An edit as --set makes: a different kp, a different run.
+    faster = magnav.simulate(scenario, seed=4, set={"robot.firmware.steering.kp_mm_s_per_mm": 5})
+    assert faster.metrics["overall"] != run.metrics["overall"]
+    with pytest.raises(ValueError, match=r"robot.firmware.steering.no_such_gain"):
+        magnav.simulate(scenario, set={"robot.firmware.steering.no_such_gain": 1})
+
+
+def test_check_returns_each_check_as_a_record(run_dir):
+    result = magnav.analyze(str(run_dir / "telemetry.csv"), PAPER)
+    rmse = result.metrics["overall"]["rmse_mm"]
+    rows = magnav.check(result, limits={"limits": [{"path": "overall.rmse_mm", "max": rmse / 2},
+                                                   {"path": "status", "equals": "completed"}]})
+    assert [(r["path"], r["ok"]) for r in rows] == [("overall.rmse_mm", False), ("status", True)]
+    assert "> max" in rows[0]["failure"]
+    same = magnav.check(str(run_dir / "metrics.json"), baseline=str(run_dir / "metrics.json"))
+    assert same and all(r["ok"] for r in same)
+
+
+def test_the_package_installs_into_a_prefix_and_imports_from_there(tmp_path):
+    build = os.environ["MAGNAV_BUILD_DIR"]
+    subprocess.run(["cmake", "--install", build, "--component", "python", "--prefix", str(tmp_path)], check=True, capture_output=True)
+    site = next(tmp_path.glob("lib/python3*/site-packages"))
+    probe = "import magnav, sys; print(magnav.__file__); print(magnav.Track.load(sys.argv[1]).length_mm)"
+    out = subprocess.run([sys.executable, "-c", probe, PAPER], check=True, capture_output=True, text=True,
+                         env={**os.environ, "PYTHONPATH": str(site)}).stdout.split()
+    assert out[0].startswith(str(site))
+    assert float(out[1]) == pytest.approx(2742, abs=0.5)
