@@ -37,12 +37,15 @@ using align_detail::RowSpan;
 
 [[noreturn]] void refuse(const std::string& source, const std::string& why) { throw InputError(source + ": " + why); }
 
-// A column, or nullptr when the log has none or only missing values in it.
-const std::vector<double>* column_with_data(const TelemetryTable& t, TelemetryColumn c) {
-  return column_has_values(t, c) ? t.column(c) : nullptr;
+bool view_has_values(const TelemetryView& log, TelemetryColumn c) {
+  const double* v = log.column(c);
+  return v && std::any_of(v, v + log.rows(), [](double x) { return std::isfinite(x); });
 }
 
-double median_step_s(const std::vector<double>& t, std::size_t first, std::size_t last) {
+// A column, or nullptr when the log has none or only missing values in it.
+const double* column_with_data(const TelemetryView& t, TelemetryColumn c) { return view_has_values(t, c) ? t.column(c) : nullptr; }
+
+double median_step_s(const double* t, std::size_t first, std::size_t last) {
   if (last - first < 2) return 0.0;
   std::vector<double> d;
   reserve_with_huge_pages(d, last - first - 1);
@@ -65,7 +68,7 @@ constexpr TelemetryColumn kAlignedColumns[] = {
     TelemetryColumn::sy_mm,     TelemetryColumn::x_mm,        TelemetryColumn::y_mm,           TelemetryColumn::heading_rad,
     TelemetryColumn::s_odom_mm, TelemetryColumn::line_lost,   TelemetryColumn::pitch_true_deg, TelemetryColumn::pitch_deg};
 
-Columns columns_of(const TelemetryTable& log) {
+Columns columns_of(const TelemetryView& log) {
   // Each lookup below is of a column in kAlignedColumns (analyze parses no others).
   Columns c{};
   c.t = log.column(TelemetryColumn::t_s);
@@ -128,12 +131,12 @@ void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, cons
 
 // The rows within [t_start, t_end] (without a clock, all of them); refused when too few,
 // spanning no time, or stepping like a clock in milliseconds.
-RowSpan rows_to_align(const std::vector<double>& t, bool timed, std::size_t n_all, const AlignOptions& opt,
+RowSpan rows_to_align(const double* t, bool timed, std::size_t n_all, const AlignOptions& opt,
                       const std::string& source) {
   RowSpan rows;
   rows.n_all = n_all;
-  rows.first = timed ? static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), opt.t_start_s) - t.begin()) : 0;
-  rows.last = timed ? static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), opt.t_end_s) - t.begin()) : n_all;
+  rows.first = timed ? static_cast<std::size_t>(std::lower_bound(t, t + n_all, opt.t_start_s) - t) : 0;
+  rows.last = timed ? static_cast<std::size_t>(std::upper_bound(t, t + n_all, opt.t_end_s) - t) : n_all;
   const std::size_t n = rows.size(), first = rows.first, last = rows.last;
   if (n < 10) refuse(source, "too few samples (" + std::to_string(n) + "; need at least 10)");
   if (timed && !(t[last - 1] - t[first] > 0.0)) refuse(source, "t_s does not increase: the log spans no time");
@@ -153,7 +156,7 @@ double pose_path_mm(const Columns& c, RowSpan rows, double enough_mm) {
   bool have_last = false;
   Vec2 last_pose;
   for (std::size_t i = rows.first; i < rows.last; ++i) {
-    const Vec2 q{(*c.x)[i], (*c.y)[i]};
+    const Vec2 q{c.x[i], c.y[i]};
     if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) continue;
     if (have_last) path_mm += norm(q - last_pose);
     last_pose = q, have_last = true;
@@ -230,7 +233,7 @@ void refuse_implausible_run(const AlignedRun& run, const Columns& c, const Track
 // placed and projected (align_pass.hpp), the result checked for plausibility.
 // `donor`: the same table as `log`, when the caller is done with it: its time and pitch
 // columns are moved into the run instead of copied (when no rows are trimmed).
-AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const Track& track, const AlignOptions& opt,
+AlignedRun align_columns(const TelemetryView& log, TelemetryTable* donor, const Track& track, const AlignOptions& opt,
                          const std::string& source) {
   const Columns c = columns_of(log);
   // A log without a clock (sampled by distance) is weighted by the distance travelled.
@@ -249,18 +252,23 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
   // Without a clock, every row at no time (NaN).
   std::vector<double> no_clock;
   if (!timed) no_clock.assign(log.rows(), std::numeric_limits<double>::quiet_NaN());
-  const std::vector<double>& t = timed ? *c.t : no_clock;
+  const double* t = timed ? c.t : no_clock.data();
   const RowSpan rows = rows_to_align(t, timed, log.rows(), opt, source);
   run.trimmed_samples = rows.n_all - rows.size();
 
   // A whole log given away: its time and pitch columns are the run's as they are.
-  const auto take = [&](const std::vector<double>* column, std::vector<double>& into) {
+  const auto take = [&](const double* column, std::vector<double>& into) {
     if (!donor || !column || rows.size() != rows.n_all) return false;
-    into = std::move(const_cast<std::vector<double>&>(*column));  // a column of *donor, which is log
-    return true;
+    for (std::vector<double>& v : donor->columns) {  // the donor's column the view points into
+      if (v.data() == column) {
+        into = std::move(v);
+        return true;
+      }
+    }
+    return false;
   };
   const bool took_t = take(c.t, run.t_s), took_pitch = take(c.pitch, run.pitch_deg);
-  AlignmentPass(c, track, opt, source, rows, took_t ? run.t_s : t, took_t, took_pitch, run).align_and_tally();
+  AlignmentPass(c, track, opt, source, rows, took_t ? run.t_s.data() : t, took_t, took_pitch, run).align_and_tally();
   refuse_implausible_run(run, c, track, rows, source);
   return run;
 }
@@ -268,11 +276,15 @@ AlignedRun align_columns(const TelemetryTable& log, TelemetryTable* donor, const
 }  // namespace
 
 AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& opt, const std::string& source) {
-  return align_columns(log, nullptr, track, opt, source);
+  return align_columns(TelemetryView::of(log), nullptr, track, opt, source);
 }
 
 AlignedRun align_telemetry(TelemetryTable&& log, const Track& track, const AlignOptions& opt, const std::string& source) {
-  return align_columns(log, &log, track, opt, source);
+  return align_columns(TelemetryView::of(log), &log, track, opt, source);
+}
+
+AlignedRun align_telemetry(const TelemetryView& log, const Track& track, const AlignOptions& opt, const std::string& source) {
+  return align_columns(log, nullptr, track, opt, source);
 }
 
 }  // namespace magnav

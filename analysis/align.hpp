@@ -145,6 +145,8 @@ AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const 
                            const std::string& source);
 // The same for a log the caller is done with: its time and pitch columns become the run's
 // without a copy (when no rows are trimmed off); the table is left without them.
+// A log where it lies (TelemetryView): nothing of it copied but what the run keeps.
+AlignedRun align_telemetry(const TelemetryView& log, const Track& track, const AlignOptions& options, const std::string& source);
 AlignedRun align_telemetry(TelemetryTable&& log, const Track& track, const AlignOptions& options,
                            const std::string& source);
 

@@ -34,7 +34,7 @@ void count(OutsideCounts& o, Placement p) {
 }  // namespace
 
 AlignmentPass::AlignmentPass(const Columns& c, const Track& track, const AlignOptions& opt, const std::string& source,
-                             RowSpan rows, const std::vector<double>& clock, bool took_t, bool took_pitch, AlignedRun& run)
+                             RowSpan rows, const double* clock, bool took_t, bool took_pitch, AlignedRun& run)
     : c_(c),
       track_(track),
       opt_(opt),
@@ -70,7 +70,7 @@ SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
   const double L = track_.length_mm;
   SampleAlignment a{Placement::on_track, w.s_prev, kNan, kNan};
   if (!has_pose_) {
-    const double odom = (*c_.s_odom)[i];
+    const double odom = c_.s_odom[i];
     if (!std::isfinite(odom)) {
       a.place = Placement::no_position;
     } else {
@@ -80,7 +80,7 @@ SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
     }
     return a;
   }
-  const Vec2 q{(*c_.x)[i], (*c_.y)[i]};
+  const Vec2 q{c_.x[i], c_.y[i]};
   if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) {
     a.place = Placement::no_position;
     return a;
@@ -115,7 +115,7 @@ SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
   } else if (std::abs(pr.s_mm - w.s_prev) > reach_mm) {
     a.place = Placement::too_fast;
   } else if (c_.heading) {
-    a.heading_err = wrap_angle_rad((*c_.heading)[i] - pr.heading_rad);
+    a.heading_err = wrap_angle_rad(c_.heading[i] - pr.heading_rad);
     if (!std::isfinite(a.heading_err)) {
       a.heading_err = kNan;
     } else if (std::abs(a.heading_err) > deg_to_rad(opt_.gate_heading_deg)) {
@@ -187,8 +187,8 @@ void AlignmentPass::write(std::size_t i, const SampleAlignment& a) {
   const std::size_t k = i - rows_.first;
   if (has_pose_) checks_[k] = a.check;
   const bool on = a.place == Placement::on_track;
-  const double truth = has_pose_ ? a.e_pose : (c_.e_true ? (*c_.e_true)[i] : kNan);
-  const double est = c_.e_est ? (*c_.e_est)[i] : kNan;
+  const double truth = has_pose_ ? a.e_pose : (c_.e_true ? c_.e_true[i] : kNan);
+  const double est = c_.e_est ? c_.e_est[i] : kNan;
   AlignedRun& r = run_;
   if (!took_t_) r.t_s[k] = clock_[i];
   r.place[k] = a.place;
@@ -197,9 +197,9 @@ void AlignmentPass::write(std::size_t i, const SampleAlignment& a) {
   r.e_mm[k] = on ? (use_truth_ ? truth : est) : kNan;
   if (r.other_channel) r.e_other_mm[k] = on ? (use_truth_ ? est : truth) : kNan;
   if (c_.heading) r.heading_err_rad[k] = on ? a.heading_err : kNan;
-  if (c_.pitch && !took_pitch_) r.pitch_deg[k] = (*c_.pitch)[i];
-  if (c_.lost) r.lost_flag[k] = (*c_.lost)[i] != 0.0 && std::isfinite((*c_.lost)[i]);
-  if (has_pose_ && opt_.keep_pose) r.pose_mm[k] = {(*c_.x)[i], (*c_.y)[i]};
+  if (c_.pitch && !took_pitch_) r.pitch_deg[k] = c_.pitch[i];
+  if (c_.lost) r.lost_flag[k] = c_.lost[i] != 0.0 && std::isfinite(c_.lost[i]);
+  if (has_pose_ && opt_.keep_pose) r.pose_mm[k] = {c_.x[i], c_.y[i]};
 }
 
 WindowState AlignmentPass::align_span(std::size_t from, std::size_t to, WindowState w) {
@@ -257,7 +257,7 @@ std::vector<WindowState> AlignmentPass::chunk_guesses(std::size_t chunks) const 
   double s_c = 0.0, t_c = 0.0;
   Vec2 q_c;
   const auto follow = [&](std::size_t j) {
-    const Vec2 q{(*c_.x)[j], (*c_.y)[j]};
+    const Vec2 q{c_.x[j], c_.y[j]};
     if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) return false;
     TrackProjection pr;
     if (tracking) {

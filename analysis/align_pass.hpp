@@ -15,8 +15,9 @@
 namespace magnav::align_detail {
 
 // The columns the alignment reads, looked up once (nullptr: absent or without values).
+// The columns the alignment reads, each a log's values (nullptr when it has none).
 struct Columns {
-  const std::vector<double> *t, *e_true, *e_est, *x, *y, *heading, *s_odom, *lost, *pitch;
+  const double *t, *e_true, *e_est, *x, *y, *heading, *s_odom, *lost, *pitch;
   std::string pitch_source;
   bool has_pose() const { return x && y; }
 };
@@ -49,7 +50,7 @@ class AlignmentPass {
   // `run` has its channel chosen; `clock` is the log's time over all its rows (NaN
   // throughout without a clock); took_t / took_pitch: the run already holds those columns.
   AlignmentPass(const Columns& c, const Track& track, const AlignOptions& opt, const std::string& source, RowSpan rows,
-                const std::vector<double>& clock, bool took_t, bool took_pitch, AlignedRun& run);
+                const double* clock, bool took_t, bool took_pitch, AlignedRun& run);
   // Aligns every sample and writes the run's columns, then its counts (outside, travel,
   // the projection's self-checks).
   void align_and_tally();
@@ -71,7 +72,7 @@ class AlignmentPass {
   const AlignOptions& opt_;
   const std::string& source_;
   const RowSpan rows_;
-  const std::vector<double>& clock_;
+  const double* clock_;
   const bool took_t_, took_pitch_, timed_, has_pose_, use_truth_;
   AlignedRun& run_;
   std::vector<unsigned char> checks_;  // each pose's SampleAlignment::check, by index

@@ -61,15 +61,20 @@ AnalysedRun align_for_scoring(const std::string& path, const Track& track, const
   return r;
 }
 
-AnalysedRun analyze_telemetry_table(TelemetryTable log, const Track& track, const AnalysisOptions& options, const std::string& source) {
-  normalise_telemetry_table(log, options.renames, source);
+AnalysedRun analyze_telemetry_view(TelemetryView log, const Track& track, const AnalysisOptions& options, const std::string& source) {
+  std::vector<std::vector<double>> converted;  // the columns in other units, in the contract's
+  normalise_telemetry_view(log, options.renames, source, converted);
   AnalysedRun r;
   if (track.branches.empty()) {
-    r.aligned = align_telemetry(std::move(log), track, options.align, source);
+    r.aligned = align_telemetry(log, track, options.align, source);
     r.scored_along = track;
   } else {
-    ScoringRoute route = scoring_route(log, track, options.route, source);
-    r.aligned = align_telemetry(std::move(log), route.track, options.align, source);
+    // The branches driven are read from a table: a junction track's log is copied into one.
+    TelemetryTable table;
+    table.names = log.names;
+    for (const std::span<const double> c : log.columns) table.columns.emplace_back(c.begin(), c.end());
+    ScoringRoute route = scoring_route(table, track, options.route, source);
+    r.aligned = align_telemetry(std::move(table), route.track, options.align, source);
     r.metrics.route = std::move(route.route);
     r.scored_along = std::move(route.track);
   }

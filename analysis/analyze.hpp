@@ -34,10 +34,10 @@ AlignedRun align_telemetry_file(const std::string& path, const Track& track, con
 // The same, then the metrics. On a track with junctions the log is scored along the route
 // it drove (scoring_route), which metrics.route reports.
 AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options);
-// A log already in memory, by the names and unit suffixes of the CSV (renames and units as
-// the reader applies them), aligned and scored as the file would be. `source` names it in
-// messages.
-AnalysedRun analyze_telemetry_table(TelemetryTable log, const Track& track, const AnalysisOptions& options, const std::string& source);
+// A log already in memory, where it lies, by the names and unit suffixes of the CSV
+// (renames and units as the reader applies them: only a column in another unit is copied,
+// converted), aligned and scored as the file would be. `source` names it in messages.
+AnalysedRun analyze_telemetry_view(TelemetryView log, const Track& track, const AnalysisOptions& options, const std::string& source);
 // Its two halves, for a caller with work to do in between (analyze writes deviation.csv
 // while the metrics are computed: both only read the aligned run). The first reads and
 // aligns the log, along the route it drove on a track with junctions (metrics.route set,

@@ -14,6 +14,25 @@ const std::vector<double>* TelemetryTable::column(std::string_view name) const {
   return i < 0 ? nullptr : &columns[static_cast<std::size_t>(i)];
 }
 
+int TelemetryView::find(std::string_view name) const {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+const double* TelemetryView::column(TelemetryColumn c) const {
+  const int i = find(telemetry_column_name(c));
+  return i < 0 ? nullptr : columns[static_cast<std::size_t>(i)].data();
+}
+
+TelemetryView TelemetryView::of(const TelemetryTable& t) {
+  TelemetryView v;
+  v.names = t.names;
+  for (const std::vector<double>& c : t.columns) v.columns.emplace_back(c);
+  return v;
+}
+
 int TelemetryTable::add_column(std::string_view name) {
   if (int i = find(name); i >= 0) return i;
   names.emplace_back(name);

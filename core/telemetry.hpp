@@ -53,6 +53,18 @@ struct TelemetryTable {
   int add_column(std::string_view name);
 };
 
+// Columns by name over memory held elsewhere (a TelemetryTable's, or a Python caller's
+// arrays): what the alignment reads, so that a log in memory is analysed where it lies.
+struct TelemetryView {
+  std::vector<std::string> names;
+  std::vector<std::span<const double>> columns;
+  std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+  int find(std::string_view name) const;
+  // The column's values, or nullptr when the log does not have it.
+  const double* column(TelemetryColumn c) const;
+  static TelemetryView of(const TelemetryTable& t);
+};
+
 // A contract column logged in another unit, named by its suffix.
 struct TelemetryUnitVariant {
   std::string_view name;       // as logged: "x_m"
@@ -90,11 +102,12 @@ struct TelemetryReadOptions {
 TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source_name,
                                    const TelemetryReadOptions& options = {});
 TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOptions& options = {});
-// A table made in memory (a Python caller's columns) made what the CSV reader makes of the
-// same header: NEW=OLD renames applied (a missing OLD is an error), every column the same
-// length, columns logged in other units converted to the contract's (x_m -> x_mm).
-void normalise_telemetry_table(TelemetryTable& t, const std::vector<std::pair<std::string, std::string>>& renames,
-                               const std::string& source);
+// Columns in memory (a Python caller's) made what the CSV reader makes of the same header:
+// NEW=OLD renames applied (a missing OLD is an error), every column the same length, a
+// column logged in another unit converted to the contract's (x_m -> x_mm) into `converted`,
+// which the view then points into; every other column is left where it lies.
+void normalise_telemetry_view(TelemetryView& v, const std::vector<std::pair<std::string, std::string>>& renames,
+                              const std::string& source, std::vector<std::vector<double>>& converted);
 
 // Shortest decimal text that reads back to the same double, so write -> read is exact.
 void append_csv_number(std::string& out, double v);

@@ -466,22 +466,44 @@ TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOp
   const FileBytes bytes(path);
   return parse_telemetry_csv(bytes.view(), path, options);
 }
-void normalise_telemetry_table(TelemetryTable& t, const std::vector<std::pair<std::string, std::string>>& renames,
-                               const std::string& source) {
+namespace {
+
+// Renames applied to a view's names, and every column checked to be as long as the first.
+void rename_and_check_lengths(std::vector<std::string>& names, const std::vector<std::span<const double>>& columns,
+                              const std::vector<std::pair<std::string, std::string>>& renames, const std::string& source) {
+  const auto find = [&](const std::string& n) { return std::find(names.begin(), names.end(), n); };
   for (const auto& [to, from] : renames) {
-    const int i = t.find(from);
-    if (i < 0) throw InputError(source + ": rename " + to + "=" + from + ": no column '" + from + "'");
-    if (t.has(to)) throw InputError(source + ": rename " + to + "=" + from + ": there is a column '" + to + "' already");
-    t.names[static_cast<std::size_t>(i)] = to;
+    const auto it = find(from);
+    if (it == names.end()) throw InputError(source + ": rename " + to + "=" + from + ": no column '" + from + "'");
+    if (find(to) != names.end()) throw InputError(source + ": rename " + to + "=" + from + ": there is a column '" + to + "' already");
+    *it = to;
   }
-  const std::size_t n = t.rows();
-  for (std::size_t c = 0; c < t.columns.size(); ++c) {
-    if (t.columns[c].size() != n) {
-      throw InputError(source + ": column '" + t.names[c] + "' has " + std::to_string(t.columns[c].size()) + " values, '" + t.names[0] +
-                       "' " + std::to_string(n));
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (columns[c].size() != columns[0].size()) {
+      throw InputError(source + ": column '" + names[c] + "' has " + std::to_string(columns[c].size()) + " values, '" + names[0] +
+                       "' " + std::to_string(columns[0].size()));
     }
   }
-  convert_units(t, source);
+}
+
+}  // namespace
+
+void normalise_telemetry_view(TelemetryView& v, const std::vector<std::pair<std::string, std::string>>& renames,
+                              const std::string& source, std::vector<std::vector<double>>& converted) {
+  rename_and_check_lengths(v.names, v.columns, renames, source);
+  for (const TelemetryUnitVariant& u : telemetry_unit_variants()) {
+    const int i = v.find(u.name);
+    if (i < 0) continue;
+    const std::string_view contract = telemetry_column_name(u.column);
+    if (v.find(contract) >= 0) {
+      throw InputError(source + ": columns '" + std::string(u.name) + "' and '" + std::string(contract) + "' give the same quantity: keep one");
+    }
+    const std::span<const double> from = v.columns[static_cast<std::size_t>(i)];
+    std::vector<double>& to = converted.emplace_back(from.begin(), from.end());
+    for (double& x : to) x *= u.scale;
+    v.names[static_cast<std::size_t>(i)] = std::string(contract);
+    v.columns[static_cast<std::size_t>(i)] = to;
+  }
 }
 
 }  // namespace magnav

@@ -93,8 +93,23 @@ PyAnalysis finish_analysis(AnalysedRun&& r, const PyTrack& t, const std::string&
   return a;
 }
 
+// The options, with what Python never draws left out: the projected points (16 bytes a sample).
+AnalyzeOptions options_of(const std::string& options_json) {
+  AnalyzeOptions o = analyze_options_from_json(parse_json_text(options_json, "magnav.analyze"));
+  o.analysis.align.keep_pose = false;
+  return o;
+}
+
+// What the aligned samples of a run hold, in bytes: all the memory an analysis keeps that
+// grows with the log (the test of analysis in place compares the peak with it).
+std::size_t aligned_bytes(const AlignedRun& a) {
+  const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(a.t_s) + bytes(a.travel_mm) + bytes(a.place) + bytes(a.s_mm) + bytes(a.lap) + bytes(a.e_mm) + bytes(a.e_other_mm) +
+         bytes(a.heading_err_rad) + bytes(a.pitch_deg) + bytes(a.pose_mm) + bytes(a.lost_flag);
+}
+
 PyAnalysis analyze_file(const std::string& path, const PyTrack& t, const std::string& options_json, const std::string& name) {
-  const AnalyzeOptions o = analyze_options_from_json(parse_json_text(options_json, "magnav.analyze"));
+  const AnalyzeOptions o = options_of(options_json);
   refuse_route_without_junctions(t.track, o.analysis.route, t.source);
   AnalysedRun r;
   {
@@ -105,23 +120,25 @@ PyAnalysis analyze_file(const std::string& path, const PyTrack& t, const std::st
   return finish_analysis(std::move(r), t, name, path);
 }
 
-// Columns by name (the CSV's names and unit suffixes); any float array, converted to
-// float64 where it is not already.
+// Columns by name (the CSV's names and unit suffixes); a float64 array as it is, any other
+// converted to float64 (by pybind11, a copy).
 PyAnalysis analyze_columns(const std::vector<std::string>& names,
                            const std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>>& arrays,
                            const PyTrack& t, const std::string& options_json, const std::string& name, const std::string& source) {
-  const AnalyzeOptions o = analyze_options_from_json(parse_json_text(options_json, "magnav.analyze"));
+  const AnalyzeOptions o = options_of(options_json);
   refuse_route_without_junctions(t.track, o.analysis.route, t.source);
-  TelemetryTable table;
+  // The arrays read where they lie (a float64 column of a DataFrame is not copied); they
+  // stay referenced by `arrays` while the GIL is released.
+  TelemetryView view;
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (arrays[i].ndim() != 1) throw InputError(source + ": column '" + names[i] + "' is not one-dimensional");
-    table.names.push_back(names[i]);
-    table.columns.emplace_back(arrays[i].data(), arrays[i].data() + arrays[i].size());
+    view.names.push_back(names[i]);
+    view.columns.emplace_back(arrays[i].data(), static_cast<std::size_t>(arrays[i].size()));
   }
   AnalysedRun r;
   {
     py::gil_scoped_release free;
-    r = analyze_telemetry_table(std::move(table), t.track, o.analysis, source);
+    r = analyze_telemetry_view(std::move(view), t.track, o.analysis, source);
   }
   return finish_analysis(std::move(r), t, name, source);
 }
@@ -216,6 +233,7 @@ PYBIND11_MODULE(_magnav, m) {
   py::class_<PyAnalysis>(m, "Analysis")
       .def_readonly("name", &PyAnalysis::name)
       .def_readonly("metrics_json", &PyAnalysis::metrics_json)
+      .def_property_readonly("aligned_bytes", [](const PyAnalysis& a) { return aligned_bytes(a.run.aligned); })
       .def("deviation", &deviation_of)
       .def("table1_markdown", [](const PyAnalysis& a) { return table_to_markdown(a.table); })
       .def("table1_csv", [](const PyAnalysis& a) { return table_to_csv(a.table); })

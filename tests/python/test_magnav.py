@@ -176,3 +176,36 @@ def test_the_package_installs_into_a_prefix_and_imports_from_there(tmp_path):
                          env={**os.environ, "PYTHONPATH": str(site)}).stdout.split()
     assert out[0].startswith(str(site))
     assert float(out[1]) == pytest.approx(2742, abs=0.5)
+
+
+def test_a_million_row_dataframe_is_analysed_where_it_lies():
+    # Run in a fresh process, its peak resident memory reset (Linux: clear_refs 5) once the
+    # frame is built: the peak may rise by what the aligned run holds (and a little), not by
+    # another copy of the columns.
+    probe = r"""
+import json, numpy as np, pandas as pd, magnav
+
+def kib(field):
+    with open("/proc/self/status") as f:
+        return next(int(line.split()[1]) for line in f if line.startswith(field + ":"))
+
+n = 1_000_000
+rng = np.random.default_rng(1)
+i = np.arange(n, dtype=np.float64)
+frame = pd.DataFrame({"t_s": i * 0.005, "sx_mm": i * 0.7, "sy_mm": rng.normal(0, 2, n), "heading_rad": rng.normal(0, 0.01, n),
+                      "e_est_mm": rng.normal(0, 2, n), "pitch_deg": rng.normal(0, 1, n), "pitch_true_deg": rng.normal(0, 1, n),
+                      "s_odom_mm": i * 0.7, "line_lost": np.zeros(n), "e_true_mm": rng.normal(0, 2, n)})
+track = magnav.Track.from_points([[0, 0], [(n - 1) * 0.7, 0]])
+before = kib("VmRSS") * 1024
+with open("/proc/self/clear_refs", "w") as f:
+    f.write("5")
+r = magnav.analyze(frame, track)
+rise = kib("VmHWM") * 1024 - before
+print(json.dumps({"rise": rise, "held": r._a.aligned_bytes, "columns": int(frame.memory_usage(index=False).sum()),
+                  "status": r.metrics["status"], "samples": r.metrics["samples"]["scored"]}))
+"""
+    out = json.loads(subprocess.run([sys.executable, "-c", probe], check=True, capture_output=True, text=True).stdout)
+    assert out["status"] == "completed" and out["samples"] == 1_000_000
+    beyond = out["rise"] - out["held"]
+    assert beyond < 0.5 * out["columns"], f"the peak rose {out['rise'] / 1e6:.0f} MB, {beyond / 1e6:.0f} MB beyond the run's own " \
+                                          f"{out['held'] / 1e6:.0f} MB: a copy of the {out['columns'] / 1e6:.0f} MB of columns?"
