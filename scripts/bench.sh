@@ -175,6 +175,13 @@ if "$python" -c "import pandas, numpy, scipy" 2>/dev/null; then
   read -r t_an_in t_pandas_in r_pandas_in _ _ <<<"$(paired_inproc "$repeat")"
 fi
 
+# From Python: magnav.analyze on the log as a DataFrame beside the peer's same work on the
+# same DataFrame, both in one process (bench/python_analyze.py; goal >= 8x).
+if "$python" -c "import pandas, numpy, scipy" 2>/dev/null && [ -f "$build/python/magnav/__init__.py" ]; then
+  echo "== from Python ($(PYTHONPATH="$build/python" "$python" "$repo_root/bench/python_analyze.py" "$work/million.csv" \
+    "$sc/tracks/paper.json" "$work/track-info.json" "$repeat"); goal 8x)"
+fi
+
 cat >"$work/sweep.json" <<JSON
 {"name": "bench", "scenario": "$sc/paper-magnetic.json",
  "seeds": {"first": 1, "count": $runs}, "columns": ["status", "overall.rmse_mm"]}

@@ -1,0 +1,44 @@
+"""magnav.analyze on a DataFrame beside the pandas + scipy peer (bench/pandas_peer.py) doing
+the same work on the same DataFrame: the projection of every sensor position onto the track
+and each region's max |e|, RMSE and IAE. Both start from the log already in memory (read
+once, by pandas, before either is timed) and write nothing; they run by turns in one
+process, and the medians and the median of the ratios are printed.
+
+usage: PYTHONPATH=build/python python3 bench/python_analyze.py LOG.csv TRACK.json TRACK_INFO.json [RUNS]"""
+import json
+import os
+import statistics
+import sys
+import time
+
+import pandas as pd
+
+import magnav
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pandas_peer import project_and_score  # noqa: E402  (the peer's own code)
+
+
+def main():
+    log_path, track_path, info_path = sys.argv[1:4]
+    runs = int(sys.argv[4]) if len(sys.argv) > 4 else 7
+    frame = pd.read_csv(log_path, usecols=["t_s", "sx_mm", "sy_mm"])
+    info = json.load(open(info_path))
+    track = magnav.Track.load(track_path)
+    mine, peer, ratio = [], [], []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        result = magnav.analyze(frame, track)
+        t1 = time.perf_counter()
+        _, _, _, stats = project_and_score(frame, info)
+        t2 = time.perf_counter()
+        mine.append((t1 - t0) * 1000), peer.append((t2 - t1) * 1000), ratio.append((t2 - t1) / (t1 - t0))
+    segments = {g["name"]: g for g in result.metrics["segments"]}
+    worst = max(abs(stats[n][k] - segments[n][k]) / max(abs(segments[n][k]), 1e-9) for n in stats for k in ("max_abs_mm", "rmse_mm"))
+    print(f"magnav.analyze on a {len(frame)}-row DataFrame {statistics.median(mine):.1f} ms, the peer's same work on it "
+          f"{statistics.median(peer):.1f} ms (per region within {100 * worst:.3f} % of magnav's): "
+          f"{statistics.median(ratio):.2f}x (median of {runs} by turns)")
+
+
+if __name__ == "__main__":
+    main()
