@@ -26,7 +26,9 @@ def main():
     info = json.load(open(info_path))
     track = magnav.Track.load(track_path)
     mine, peer, ratio = [], [], []
+    result = None
     for _ in range(runs):
+        result = None  # the last run's memory freed before the clock starts, not inside it
         t0 = time.perf_counter()
         result = magnav.analyze(frame, track)
         t1 = time.perf_counter()
