@@ -125,6 +125,35 @@ TEST_F(CliAnalyze, BadInputExits2AndWritesNothing) {
   EXPECT_EQ(run_magnav("analyze '" + dir.file("ir.csv") + "' --track '" + track_path + "' --channel guess").exit_code, 2);
 }
 
+TEST_F(CliAnalyze, ReportRefusesWhatItCannotShowAndWritesNothing) {
+  // A good run folder, then each refusal: exit 2, one line naming the folder or file, no page.
+  ASSERT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" + dir.file("run") + "'").exit_code, 0);
+  const std::string page = dir.file("page.html");
+  std::filesystem::create_directory(dir.file("empty"));
+  std::filesystem::create_directory(dir.file("broken"));
+  dir.write("broken/metrics.json", "{");
+  const struct {
+    std::string args, says;
+  } refused[] = {
+      {"'" + dir.file("nowhere") + "'", dir.file("nowhere") + ": not a folder"},
+      {"'" + dir.file("empty") + "'", dir.file("empty") + ": no metrics.json here or in its folders"},
+      {"'" + dir.file("broken") + "'", dir.file("broken") + "/metrics.json:1:2: invalid JSON"},
+      {"'" + dir.file("run") + "' --name a --name b", "report: 2 --name for 1 runs"},
+      {"'" + dir.file("run") + "' --video '" + dir.file("none.mp4") + "'", dir.file("none.mp4") + ": --video: no such file"},
+      {"'" + dir.file("run") + "' --limits '" + dir.file("none.json") + "'", dir.file("none.json")},
+  };
+  for (const auto& k : refused) {
+    auto r = run_magnav("report " + k.args + " --out '" + page + "'");
+    EXPECT_EQ(r.exit_code, 2) << k.args;
+    EXPECT_NE(r.err.find(k.says), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(page)) << k.args;
+  }
+  auto ok = run_magnav("report '" + dir.file("run") + "' --out '" + page + "'");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_TRUE(std::filesystem::exists(page));
+}
+
 TEST_F(CliAnalyze, CheckExitCodes) {
   ASSERT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" +
                        dir.file("m") + "'").exit_code, 0);
