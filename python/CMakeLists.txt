@@ -6,9 +6,8 @@ target_link_libraries(_magnav PRIVATE magnav_experiments)
 target_include_directories(_magnav PRIVATE ${PROJECT_SOURCE_DIR})
 magnav_warnings(_magnav)
 set_target_properties(_magnav PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/magnav)
-add_custom_command(TARGET _magnav POST_BUILD
-                   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/magnav/__init__.py
-                           ${PROJECT_BINARY_DIR}/python/magnav/__init__.py)
+# Copied at configure time; an edit to it re-runs the configure step on the next build.
+configure_file(magnav/__init__.py ${PROJECT_BINARY_DIR}/python/magnav/__init__.py COPYONLY)
 set(MAGNAV_PYTHON_SITE "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages" CACHE STRING
     "where the package goes under the install prefix (a venv's site-packages by default)")
 install(TARGETS _magnav LIBRARY DESTINATION ${MAGNAV_PYTHON_SITE}/magnav COMPONENT python)

@@ -138,13 +138,20 @@ class Analysis:
 
 
 def _columns_of(log):
-    """A DataFrame or a dict of arrays: (names, float64 arrays)."""
+    """A DataFrame or a dict of arrays: (names, float64 arrays; a float64 column as it lies)."""
     if hasattr(log, "columns") and hasattr(log, "__getitem__") and not isinstance(log, dict):  # a pandas DataFrame
-        names = [str(c) for c in log.columns]
-        return names, [np.asarray(log[c].to_numpy(), dtype=np.float64) for c in log.columns]
-    if isinstance(log, dict):
-        return [str(k) for k in log], [np.asarray(v, dtype=np.float64) for v in log.values()]
-    raise TypeError(f"log: expected a path, a pandas DataFrame or a dict of arrays, got {type(log).__name__}")
+        items = [(str(c), log[c].to_numpy()) for c in log.columns]
+    elif isinstance(log, dict):
+        items = [(str(k), v) for k, v in log.items()]
+    else:
+        raise TypeError(f"log: expected a path, a pandas DataFrame or a dict of arrays, got {type(log).__name__}")
+    arrays = []
+    for name, values in items:
+        try:
+            arrays.append(np.asarray(values, dtype=np.float64))
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"(in memory): column '{name}' is not numeric ({e})") from None
+    return [n for n, _ in items], arrays
 
 
 def analyze(log, track, name=None, **options):

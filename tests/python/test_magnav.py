@@ -106,6 +106,10 @@ def test_bad_input_raises_with_the_clis_message(run_dir):
         magnav.analyze(frame, PAPER, lost_treshold_mm=30)  # a typo is refused, not ignored
     with pytest.raises(ValueError, match=r"no position: need x_mm/y_mm"):
         magnav.analyze(frame[["t_s", "e_est_mm"]], PAPER)
+    with pytest.raises(ValueError, match=r"column 'label' is not numeric"):
+        magnav.analyze(frame.assign(label="lap"), PAPER)
+    with pytest.raises(ValueError, match=r"column 's_odom_mm' has 2 values, 't_s' 3"):
+        magnav.analyze({"t_s": [0, 1, 2], "s_odom_mm": [0, 1]}, PAPER)
     with pytest.raises(ValueError, match=r"rename x_m=odom: no column 'odom'"):
         magnav.analyze(frame, PAPER, rename={"x_m": "odom"})
     with pytest.raises(FileNotFoundError):
