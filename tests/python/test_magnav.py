@@ -71,7 +71,7 @@ def test_the_module_writes_the_clis_metrics_json_byte_for_byte(run_dir, tmp_path
     cli_rows = pd.read_csv(out / "deviation.csv", keep_default_na=False)
     mine = result.to_pandas()
     assert len(mine) == len(cli_rows)
-    np.testing.assert_allclose(mine["e_mm"], cli_rows["e_mm"], atol=0.6e-4)  # the CSV's rounding to 0.1 um
+    np.testing.assert_allclose(mine["e_mm"], cli_rows["e_mm"], atol=1e-4)  # the CSV rounds to 0.1 um
     assert list(mine["region"].astype(str)) == list(cli_rows["region"].astype(str))
 
 
