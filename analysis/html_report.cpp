@@ -207,7 +207,7 @@ std::string table1_html(const ResultsTable& t, const std::string& id) {
     rows += "<tr><th>" + markup_escape(t.metric_names[r]) + "</th>";
     for (std::size_t c = 0; c < t.cells[r].size(); ++c) {
       const std::string& v = t.cells[r][c];
-      const bool number = !t.metric_paths[r].empty() && !v.empty() && v.rfind("N/A", 0) != 0 && v != "Track lost (failed)" && v != "Fell";
+      const bool number = !t.metric_paths[r].empty() && t.cell_is_number[r][c];
       rows += number ? "<td class=\"num\" data-run=\"" + std::to_string(c) + "\" data-path=\"" + t.metric_paths[r] + "\">" + markup_escape(v) + "</td>"
                      : text_cell(v);
     }

@@ -15,6 +15,7 @@ namespace {
 // One table cell in plain text and LaTeX.
 struct Cell {
   std::string text, latex;
+  bool number = false;  // a figure (with its unit), not words
 };
 
 // "±1.8 mm" and "$\\pm 1.8$ mm". Built by append: GCC 12 misreads chained operator+ here
@@ -23,6 +24,7 @@ Cell with_unit(const std::string& v, const char* unit_text, const char* unit_lat
   Cell c;
   c.text.append(plus_minus ? "±" : "").append(v).append(" ").append(unit_text);
   c.latex.append("$").append(plus_minus ? "\\pm " : "").append(v).append("$ ").append(unit_latex);
+  c.number = true;
   return c;
 }
 
@@ -98,13 +100,16 @@ ResultsTable results_table(const std::vector<RunMetrics>& runs, const std::vecto
     t.metric_names_latex.push_back(latex);
     t.metric_paths.push_back(path);
     std::vector<std::string> text, tex;
+    std::vector<bool> number;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       Cell c = make(runs[i], regions_of(i));
       text.push_back(c.text);
       tex.push_back(c.latex);
+      number.push_back(c.number);
     }
     t.cells.push_back(text);
     t.cells_latex.push_back(tex);
+    t.cell_is_number.push_back(number);
   };
   using Regions = std::vector<TrackRegion>;
   row("Max Error: Straightaway", "Max Error: Straightaway", "by_kind.straight.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
@@ -144,7 +149,7 @@ ResultsTable results_table(const std::vector<RunMetrics>& runs, const std::vecto
   row("Pitch Std. Dev.", "Pitch Std.\\ Dev.", "pitch.std_deg", [&](const RunMetrics& m, const Regions&) {
     if (!m.pitch_std_deg) return Cell{"N/A", "N/A"};
     std::string v = format("%.2f", *m.pitch_std_deg);
-    return Cell{v + "°", "$" + v + "^{\\circ}$"};
+    return Cell{v + "°", "$" + v + "^{\\circ}$", true};
   });
   row("Completion Status", "Completion Status", "", [](const RunMetrics& m, const Regions&) { return completion_cell(m); });
   // Which error the cells above are: a physical measurement or the robot's own estimate.

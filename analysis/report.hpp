@@ -27,6 +27,7 @@ struct ResultsTable {
   std::vector<std::string> metric_paths;
   std::vector<std::vector<std::string>> cells;        // [metric][run], plain text
   std::vector<std::vector<std::string>> cells_latex;  // [metric][run]
+  std::vector<std::vector<bool>> cell_is_number;      // [metric][run]: a figure, not words ("N/A ...", a status)
 };
 
 ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names,

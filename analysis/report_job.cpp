@@ -8,6 +8,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
+#include "core/format.hpp"
 #include "core/json_reader.hpp"
 
 namespace magnav {
@@ -104,25 +105,12 @@ std::vector<fs::path> run_folders_in(const fs::path& dir) {
   return ordered;
 }
 
-std::string base64(std::string_view bytes) {
-  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    unsigned v = 0;
-    for (std::size_t k = 0; k < 3; ++k) v = v << 8 | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
-    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[(v >> (18 - 6 * k)) & 63] : '=';
-  }
-  return out;
-}
-
 ReportVideo load_video(const fs::path& video, const ReportJob& job) {
   if (!fs::is_regular_file(video)) throw InputError(video.string() + ": --video: no such file");
   ReportVideo v;
   v.title = video.filename().string();
   if (job.embed_videos) {
-    v.src = "data:video/" + (video.extension() == ".webm" ? std::string("webm") : std::string("mp4")) + ";base64," + base64(FileBytes(video).view());
+    v.src = "data:video/" + (video.extension() == ".webm" ? std::string("webm") : std::string("mp4")) + ";base64," + base64_encode(FileBytes(video).view());
   } else {
     const fs::path page_dir = fs::absolute(job.out).parent_path();
     v.src = fs::relative(fs::absolute(video), page_dir).generic_string();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace magnav {
 
@@ -14,5 +15,8 @@ std::string number_text(double v);
 // Text made safe inside XML, SVG or HTML, as content or a double-quoted attribute value:
 // & < > " as entities (an apostrophe needs none there).
 std::string markup_escape(const std::string& s);
+
+// Bytes as base64 (RFC 4648, padded), for data: URIs (an SVG's image, a page's video).
+std::string base64_encode(std::string_view bytes);
 
 }  // namespace magnav

@@ -351,16 +351,7 @@ void SvgCanvas::draw_text(cv::Point2d p, const std::string& s, double size, Rgb 
 void SvgCanvas::image(const cv::Rect2d& r, const cv::Mat& bgr) {
   std::vector<uchar> png;
   cv::imencode(".png", bgr, png);
-  static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string enc;
-  for (std::size_t i = 0; i < png.size(); i += 3) {
-    const uint32_t n = (static_cast<uint32_t>(png[i]) << 16) | (i + 1 < png.size() ? png[i + 1] << 8 : 0) |
-                       (i + 2 < png.size() ? png[i + 2] : 0);
-    enc += b64[(n >> 18) & 63];
-    enc += b64[(n >> 12) & 63];
-    enc += i + 1 < png.size() ? b64[(n >> 6) & 63] : '=';
-    enc += i + 2 < png.size() ? b64[n & 63] : '=';
-  }
+  const std::string enc = base64_encode({reinterpret_cast<const char*>(png.data()), png.size()});
   body_ += "<image x=\"" + num(r.x) + "\" y=\"" + num(r.y) + "\" width=\"" + num(r.width) + "\" height=\"" + num(r.height) +
            "\" href=\"data:image/png;base64," + enc + "\"/>\n";
 }

@@ -5,8 +5,11 @@
 #include <cstdint>
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "core/format.hpp"
 #include "core/geometry.hpp"
 #include "core/round.hpp"
 #include "core/stats.hpp"
@@ -86,6 +89,22 @@ TEST(Geometry, AWrappedAngleIsTheRemaindersDouble) {
     EXPECT_TRUE(w > -kPi && w <= kPi) << a;
   }
   EXPECT_TRUE(std::isnan(wrap_angle_rad(NAN)));
+}
+
+}  // namespace
+}  // namespace magnav
+
+namespace magnav {
+namespace {
+
+// RFC 4648's own test vectors (section 10), and the escaper's five characters.
+TEST(Format, Base64IsRfc4648AndMarkupEscapesItsFour) {
+  const std::pair<const char*, const char*> vectors[] = {{"", ""},         {"f", "Zg=="},         {"fo", "Zm8="},
+                                                          {"foo", "Zm9v"}, {"foob", "Zm9vYg=="}, {"fooba", "Zm9vYmE="},
+                                                          {"foobar", "Zm9vYmFy"}};
+  for (const auto& [in, out] : vectors) EXPECT_EQ(base64_encode(in), out) << in;
+  EXPECT_EQ(base64_encode(std::string("\xff\x00\x80", 3)), "/wCA");
+  EXPECT_EQ(markup_escape("a<b & \"c\">'d'"), "a&lt;b &amp; &quot;c&quot;&gt;'d'");
 }
 
 }  // namespace
