@@ -11,6 +11,7 @@ add_library(magnav_analysis
   metric_paths.cpp
   metric_registry.cpp
   metrics.cpp
+  metric_sets.cpp
   report.cpp
   html_report.cpp
   report_job.cpp

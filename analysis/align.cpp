@@ -98,7 +98,7 @@ Columns columns_of(const TelemetryView& log) {
 std::span<const TelemetryColumn> aligned_telemetry_columns() { return kAlignedColumns; }
 
 bool column_has_values(const TelemetryTable& log, TelemetryColumn c) {
-  const std::vector<double>* v = log.column(c);
+  const Column<double>* v = log.column(c);
   return v && std::any_of(v->begin(), v->end(), [](double x) { return std::isfinite(x); });
 }
 
@@ -187,7 +187,7 @@ void refuse_implausible_run(const AlignedRun& run, const Columns& c, const Track
     // The median (the upper one) is over 4 widths exactly when at most half the distances
     // (n / 2, rounded down) are within: counted in one pass, the values gathered only to
     // report the median of a log that is refused.
-    const std::vector<double>& e_pose = *run.e_true();
+    const Column<double>& e_pose = *run.e_true();
     const auto distance_on = [&](auto&& each) {
       for (std::size_t k = 0; k < n; ++k) {
         if (run.place[k] == Placement::on_track) each(std::abs(e_pose[k]));
@@ -257,9 +257,9 @@ AlignedRun align_columns(const TelemetryView& log, TelemetryTable* donor, const 
   run.trimmed_samples = rows.n_all - rows.size();
 
   // A whole log given away: its time and pitch columns are the run's as they are.
-  const auto take = [&](const double* column, std::vector<double>& into) {
+  const auto take = [&](const double* column, Column<double>& into) {
     if (!donor || !column || rows.size() != rows.n_all) return false;
-    for (std::vector<double>& v : donor->columns) {  // the donor's column the view points into
+    for (Column<double>& v : donor->columns) {  // the donor's column the view points into
       if (v.data() == column) {
         into = std::move(v);
         return true;

@@ -16,6 +16,8 @@
 // pose's own steps, and weighted by the distance travelled along the line.
 #pragma once
 
+#include "core/huge_pages.hpp"
+
 #include <cstddef>
 #include <limits>
 #include <span>
@@ -91,17 +93,17 @@ const char* weighting_name(Weighting w);
 // One aligned run: arrays indexed by sample (the log's rows within [t_start, t_end]).
 struct AlignedRun {
   Weighting weighting = Weighting::time;
-  std::vector<double> t_s;            // NaN throughout without a clock
-  std::vector<double> travel_mm;      // without a clock: the distance travelled along the line up to each sample
-  std::vector<Placement> place;
-  std::vector<double> s_mm;           // along the track (over laps on a closed track); off it: the last s on it
-  std::vector<int> lap;               // 0, 1, ...: laps counted at the start line (0 on an open track)
-  std::vector<double> e_mm;           // the chosen channel; NaN where missing or off the track
-  std::vector<double> e_other_mm;     // the other channel, when the log has both
-  std::vector<double> heading_err_rad;  // heading - the line's tangent; empty without a heading
-  std::vector<double> pitch_deg;      // empty when the log has no pitch
-  std::vector<Vec2> pose_mm;          // the point projected (sensor, else axle); empty without a pose
-  std::vector<unsigned char> lost_flag;  // the robot's own line_lost flag, when logged
+  Column<double> t_s;            // NaN throughout without a clock
+  Column<double> travel_mm;      // without a clock: the distance travelled along the line up to each sample
+  Column<Placement> place;
+  Column<double> s_mm;           // along the track (over laps on a closed track); off it: the last s on it
+  Column<int> lap;               // 0, 1, ...: laps counted at the start line (0 on an open track)
+  Column<double> e_mm;           // the chosen channel; NaN where missing or off the track
+  Column<double> e_other_mm;     // the other channel, when the log has both
+  Column<double> heading_err_rad;  // heading - the line's tangent; empty without a heading
+  Column<double> pitch_deg;      // empty when the log has no pitch
+  Column<Vec2> pose_mm;          // the point projected (sensor, else axle); empty without a pose
+  Column<unsigned char> lost_flag;  // the robot's own line_lost flag, when logged
   std::size_t total_samples = 0;      // rows in the log
   std::size_t trimmed_samples = 0;    // rows outside [t_start, t_end]
   // Aligned in chunks: the samples redone from the window carried in from the chunk before,
@@ -122,10 +124,10 @@ struct AlignedRun {
   double s_in_lap_mm(std::size_t i) const { return closed ? s_mm[i] - lap[i] * lap_length_mm : s_mm[i]; }
 
   // What the statistics integrate over, sample by sample: t_s, or travel_mm without a clock.
-  const std::vector<double>& weight_axis() const { return weighting == Weighting::time ? t_s : travel_mm; }
+  const Column<double>& weight_axis() const { return weighting == Weighting::time ? t_s : travel_mm; }
 
   // The ground truth's channel (e_mm or e_other_mm, for the loss rule), nullptr without one.
-  const std::vector<double>* e_true() const {
+  const Column<double>* e_true() const {
     if (channel == Channel::truth) return &e_mm;
     return other_channel == Channel::truth ? &e_other_mm : nullptr;
   }

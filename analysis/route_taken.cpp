@@ -24,7 +24,7 @@ namespace {
 
 // The sensor's path (sx_mm, sy_mm), else the axle's (x_mm, y_mm); null without either.
 struct LoggedPath {
-  const std::vector<double>*x = nullptr, *y = nullptr;
+  const Column<double>*x = nullptr, *y = nullptr;
 };
 LoggedPath logged_path(const TelemetryTable& log) {
   const bool sensor = log.column(TelemetryColumn::sx_mm) && log.column(TelemetryColumn::sy_mm);

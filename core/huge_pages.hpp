@@ -7,6 +7,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <vector>
 
 #include <sys/mman.h>
 #ifdef __GLIBC__
@@ -62,5 +65,36 @@ inline void reuse_freed_memory_for_big_buffers() {
   mallopt(M_ARENA_MAX, 1);
 #endif
 }
+
+// An allocator for a log's columns, whose first touch costs as much as their parsing: a
+// buffer of a megabyte or more is placed on 2 MiB boundaries and rounded up to whole 2 MiB
+// pages, all of it asked for transparent huge pages. (A buffer malloc maps starts 16 bytes
+// into a 4 KiB page: only the huge pages wholly inside it can be huge, and its ragged ends,
+// a huge page's worth on average, fault in 4 KiB at a time: ~1 ms a megabyte on the
+// virtual machines measured, against ~0.1 in huge pages.)
+template <class T>
+struct ColumnAllocator {
+  using value_type = T;
+  static constexpr std::size_t kHuge = std::size_t{1} << 21, kAlignFrom = std::size_t{1} << 20;
+  ColumnAllocator() = default;
+  template <class U>
+  ColumnAllocator(const ColumnAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kAlignFrom) {
+      if (void* p = std::malloc(bytes)) return static_cast<T*>(p);
+      throw std::bad_alloc();
+    }
+    const std::size_t whole = (bytes + kHuge - 1) & ~(kHuge - 1);
+    void* p = std::aligned_alloc(kHuge, whole);
+    if (!p) throw std::bad_alloc();
+    ::madvise(p, whole, MADV_HUGEPAGE);  // refused where THP is off: no harm
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  friend bool operator==(const ColumnAllocator&, const ColumnAllocator&) { return true; }
+};
+template <class T>
+using Column = std::vector<T, ColumnAllocator<T>>;
 
 }  // namespace magnav

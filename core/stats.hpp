@@ -40,6 +40,74 @@ inline double kth_smallest_in_place(std::span<double> v, std::size_t k) {
   return within[k];
 }
 
+// The k-th smallest of a set of non-negative values that can be read again (a set of a
+// log's samples, read where they lie rather than copied out), exactly the sorted values'
+// element k. Each value is counted once by its top 16 bits as it is first read (exponent
+// and 4 mantissa bits: 16 bins an octave); then the bin that holds rank k is counted again
+// by its next 16 bits while it holds more than a few thousand values, and gathered and
+// selected in once it does not. Memory: 256 KB of counts and one bin's values, however
+// many values (a million errors' median then costs no 8 MB copy; a bin near the median
+// of a spread of errors holds ~2 % of them). A small set is gathered outright.
+class MagnitudeSelector {
+ public:
+  // A set of n values: count() each once, then kth_smallest().
+  void start(std::size_t n) {
+    direct_ = n <= kGatherAtMost;
+    gathered_.clear();
+    if (!direct_) counts_.assign(kBins, 0);
+  }
+  void count(double a) {
+    if (direct_) gathered_.push_back(a);
+    else ++counts_[key(a) >> 48];
+  }
+  // for_each(visit) calls visit(a) for each value of the set again (in any order); it is
+  // called only for a large set, up to 4 times.
+  template <class ForEach>
+  double kth_smallest(std::size_t k, ForEach&& for_each) {
+    if (!direct_) {
+      uint64_t prefix = 0;  // the bits of rank k's value found so far, above `shift`
+      for (int shift = 48;; shift -= 16) {
+        std::size_t bin = 0;
+        while (counts_[bin] <= k) k -= counts_[bin++];
+        prefix |= static_cast<uint64_t>(bin) << shift;
+        if (shift == 0) return value_of(prefix);  // every bit known: all the bin's values are it
+        const uint64_t known = ~uint64_t{0} << shift;
+        if (counts_[bin] <= kGatherAtMost) {
+          gathered_.clear();
+          for_each([&](double a) {
+            if ((key(a) & known) == prefix) gathered_.push_back(a);
+          });
+          break;
+        }
+        counts_.assign(kBins, 0);
+        const int next = shift - 16;
+        for_each([&](double a) {
+          if ((key(a) & known) == prefix) ++counts_[(key(a) >> next) & (kBins - 1)];
+        });
+      }
+    }
+    std::nth_element(gathered_.begin(), gathered_.begin() + static_cast<long>(k), gathered_.end());
+    return gathered_[k];
+  }
+
+ private:
+  static constexpr std::size_t kBins = std::size_t{1} << 16, kGatherAtMost = 8192;
+  // A non-negative double's bits order it (-0 taken as +0).
+  static uint64_t key(double a) {
+    uint64_t b;
+    std::memcpy(&b, &a, sizeof b);
+    return b & ~(uint64_t{1} << 63);
+  }
+  static double value_of(uint64_t bits) {
+    double a;
+    std::memcpy(&a, &bits, sizeof a);
+    return a;
+  }
+  bool direct_ = true;
+  std::vector<uint32_t> counts_;
+  std::vector<double> gathered_;
+};
+
 // The median (the upper one for an even count), NAN for no samples; reorders `v`.
 inline double median_in_place(std::span<double> v) {
   if (v.empty()) return NAN;

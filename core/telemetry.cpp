@@ -9,7 +9,7 @@ int TelemetryTable::find(std::string_view name) const {
   return -1;
 }
 
-const std::vector<double>* TelemetryTable::column(std::string_view name) const {
+const Column<double>* TelemetryTable::column(std::string_view name) const {
   int i = find(name);
   return i < 0 ? nullptr : &columns[static_cast<std::size_t>(i)];
 }
@@ -29,7 +29,7 @@ const double* TelemetryView::column(TelemetryColumn c) const {
 TelemetryView TelemetryView::of(const TelemetryTable& t) {
   TelemetryView v;
   v.names = t.names;
-  for (const std::vector<double>& c : t.columns) v.columns.emplace_back(c);
+  for (const Column<double>& c : t.columns) v.columns.emplace_back(c);
   return v;
 }
 

@@ -8,6 +8,8 @@
 // value (NaN in the table), and every problem is reported as "FILE:LINE:COL: what is wrong".
 #pragma once
 
+#include "core/huge_pages.hpp"
+
 #include <array>
 #include <cstddef>
 #include <span>
@@ -41,13 +43,13 @@ constexpr std::string_view telemetry_column_name(TelemetryColumn c) {
 // Column-major samples: columns[c][row].
 struct TelemetryTable {
   std::vector<std::string> names;
-  std::vector<std::vector<double>> columns;
+  std::vector<Column<double>> columns;
 
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
   // Index of a column, or -1 when the log does not have it.
   int find(std::string_view name) const;
-  const std::vector<double>* column(std::string_view name) const;
-  const std::vector<double>* column(TelemetryColumn c) const { return column(telemetry_column_name(c)); }
+  const Column<double>* column(std::string_view name) const;
+  const Column<double>* column(TelemetryColumn c) const { return column(telemetry_column_name(c)); }
   bool has(std::string_view name) const { return find(name) >= 0; }
   // Adds an empty column (or returns the existing one) and returns its index.
   int add_column(std::string_view name);

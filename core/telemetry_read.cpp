@@ -197,7 +197,7 @@ const char* parse_plain_row(const RowPlan& plan, const char* p, const char* end,
 // `columns` by the plan, from row range.first on. `last_t`: the time before the body's
 // first row. Throws InputError naming the file, line and column of the first bad cell.
 RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t lines_before, double last_t,
-                      std::vector<std::vector<double>>& columns, RowRange range, const std::string& source) {
+                      std::vector<Column<double>>& columns, RowRange range, const std::string& source) {
   CsvParser csv(body, source, lines_before);
   // The fast path reads up to the last newline without bound checks (see parse_plain_row).
   const void* nl = body.empty() ? nullptr : memrchr(body.data(), '\n', body.size());
@@ -366,7 +366,7 @@ std::vector<int> columns_from_header(std::string_view line, std::size_t header_l
 // wins), by parsing the second half again knowing its first line's number and the time
 // before it: errors are rare, so that costs nothing in the common case.
 void parse_body(std::string_view body, std::size_t header_line, const RowPlan& plan, TelemetryTable& table,
-                const std::vector<std::vector<double>*>& kept_columns, const std::string& source) {
+                const std::vector<Column<double>*>& kept_columns, const std::string& source) {
   const auto size_columns = [&](std::size_t from, std::size_t to, std::size_t rows) {
     for (std::size_t k = from; k < to; ++k) {
       reserve_with_huge_pages(*kept_columns[k], rows);
@@ -374,7 +374,7 @@ void parse_body(std::string_view body, std::size_t header_line, const RowPlan& p
     }
   };
   const auto cut_columns = [&](std::size_t rows) {
-    for (std::vector<double>* c : kept_columns) c->resize(rows);
+    for (Column<double>* c : kept_columns) c->resize(rows);
   };
   constexpr std::size_t kSplitBytes = std::size_t{8} << 20;
   const std::size_t split = body.size() >= kSplitBytes ? body.find('\n', body.size() / 2) : std::string_view::npos;
@@ -404,7 +404,7 @@ void parse_body(std::string_view body, std::size_t header_line, const RowPlan& p
   });
   const RowsParsed head = parse_rows(plan, first, header_line, -INFINITY, table.columns, {0, head_bound}, source);
   const std::optional<RowsParsed> tail = tail_parsed.get();
-  const std::vector<double>* t =
+  const Column<double>* t =
       plan.t_field < plan.n_fields ? &table.columns[static_cast<std::size_t>(plan.target[plan.t_field])] : nullptr;
   if (!tail || (t && tail->rows > 0 && (*t)[head_bound] < head.last_t)) {
     // Throws where it should, with the right line number or the time going back at the split.
@@ -412,7 +412,7 @@ void parse_body(std::string_view body, std::size_t header_line, const RowPlan& p
   }
   // Close the gap the first half's comment and blank lines left (none in most logs).
   if (head.rows < head_bound) {
-    for (std::vector<double>* c : kept_columns) {
+    for (Column<double>* c : kept_columns) {
       std::copy(c->begin() + static_cast<std::ptrdiff_t>(head_bound),
                 c->begin() + static_cast<std::ptrdiff_t>(head_bound + tail->rows),
                 c->begin() + static_cast<std::ptrdiff_t>(head.rows));
@@ -434,7 +434,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   std::vector<int> target = columns_from_header(line, header_line, csv, options, table);
   const std::size_t n_fields = target.size();
   skip_preferred_against(table, options, target);
-  std::vector<std::vector<double>*> kept_columns;
+  std::vector<Column<double>*> kept_columns;
   for (std::size_t i = 0; i < n_fields; ++i) {
     if (target[i] >= 0) kept_columns.push_back(&table.columns[static_cast<std::size_t>(target[i])]);
   }

@@ -93,9 +93,9 @@ StudyResult adaptive_gains_study(const StudyOptions& o) {
     sc.seed = 2001;
     const sim::RunResult run = sim::run_scenario(sc);
     const TelemetryTable& t = run.telemetry;
-    const std::vector<double>& time = *t.column(TelemetryColumn::t_s);
-    const std::vector<double>& odom = *t.column(TelemetryColumn::s_odom_mm);
-    const std::vector<double>& e = *t.column(TelemetryColumn::e_true_mm);
+    const Column<double>& time = *t.column(TelemetryColumn::t_s);
+    const Column<double>& odom = *t.column(TelemetryColumn::s_odom_mm);
+    const Column<double>& e = *t.column(TelemetryColumn::e_true_mm);
     StudyCurve c{v.name, v.color, {}, {}};
     // Every fifth row (25 ms): the speed as the odometry's change over that interval.
     constexpr std::size_t kEvery = 5;

@@ -30,14 +30,14 @@ render::RunPlayback playback_of(const sim::Scenario& sc, const TelemetryTable& t
   const auto* sx = t.column(TelemetryColumn::sx_mm);
   const auto* sy = t.column(TelemetryColumn::sy_mm);
   const auto* e_true = t.column(TelemetryColumn::e_true_mm);
-  if (time) p.t_s = *time;
+  if (time) p.t_s.assign(time->begin(), time->end());
   if (sx && sy) {
     for (std::size_t i = 0; i < sx->size(); ++i) p.sensor_mm.push_back({(*sx)[i], (*sy)[i]});
   }
-  if (e_true) p.error_mm = *e_true;
-  if (const auto* c = t.column(TelemetryColumn::line_state)) p.line_state = *c;
-  if (const auto* c = t.column(TelemetryColumn::line_lost)) p.line_lost = *c;
-  p.s_mm = aligned.s_mm;
+  if (e_true) p.error_mm.assign(e_true->begin(), e_true->end());
+  if (const auto* c = t.column(TelemetryColumn::line_state)) p.line_state.assign(c->begin(), c->end());
+  if (const auto* c = t.column(TelemetryColumn::line_lost)) p.line_lost.assign(c->begin(), c->end());
+  p.s_mm.assign(aligned.s_mm.begin(), aligned.s_mm.end());
   return p;
 }
 

@@ -84,7 +84,7 @@ void draw_run_figure(Canvas& c, const PaperRun& r, const Filmstrip& frames, bool
   std::vector<double> s, e_true, e_est;
   const auto* est = r.run.telemetry.column(TelemetryColumn::e_est_mm);
   const std::size_t used = std::min(r.aligned.s_mm.size(), est ? est->size() : 0);
-  const std::vector<double>& truth = r.aligned.e_true() ? *r.aligned.e_true() : r.aligned.e_mm;
+  const Column<double>& truth = r.aligned.e_true() ? *r.aligned.e_true() : r.aligned.e_mm;
   for (std::size_t i = 0; i < used; ++i) {
     s.push_back(r.aligned.s_mm[i]);
     e_true.push_back(truth[i]);

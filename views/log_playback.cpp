@@ -10,13 +10,13 @@ namespace magnav::views {
 
 namespace {
 
-const std::vector<double>* col(const TelemetryTable& t, TelemetryColumn c) {
+const Column<double>* col(const TelemetryTable& t, TelemetryColumn c) {
   const auto* v = t.column(c);
   return v && std::any_of(v->begin(), v->end(), [](double x) { return std::isfinite(x); }) ? v : nullptr;
 }
 
 // A value that may be missing: the last one seen.
-double held(const std::vector<double>* v, std::size_t i, double& last) {
+double held(const Column<double>* v, std::size_t i, double& last) {
   if (v && std::isfinite((*v)[i])) last = (*v)[i];
   return last;
 }
@@ -84,7 +84,7 @@ render::RunPlayback playback_of_log(const TelemetryTable& log, const AlignedRun&
     p.sensor_mm.push_back(sensor);
   }
   // The robot's own lost flag, where it logs one (its line_state has no meaning we know).
-  if (const auto* lost = col(log, TelemetryColumn::line_lost)) p.line_lost = *lost;
+  if (const auto* lost = col(log, TelemetryColumn::line_lost)) p.line_lost.assign(lost->begin(), lost->end());
   // Progress and error for the display, per sample (within the lap on a loop).
   for (std::size_t i = 0; i < aligned.s_mm.size(); ++i) {
     p.s_mm.push_back(aligned.s_in_lap_mm(i));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "core/format.hpp"
 #include "render/colormap.hpp"
@@ -29,13 +30,13 @@ Rgb region_color(RegionKind k) {
 
 double region_alpha(RegionKind k) { return k == RegionKind::light_zone ? 0.35 : 0.12; }
 
-bool scored(const AlignedRun& a, const std::vector<double>& e, std::size_t i) {
+bool scored(const AlignedRun& a, std::span<const double> e, std::size_t i) {
   return a.place[i] == Placement::on_track && std::isfinite(e[i]);
 }
 
 // The samples of one lap (all of them on an open track) as a line: gaps where a sample is
 // not scored, so that the line never bridges a stretch off the track.
-void lap_series(const AlignedRun& a, const std::vector<double>& e, std::size_t end, const Track& t, int lap,
+void lap_series(const AlignedRun& a, std::span<const double> e, std::size_t end, const Track& t, int lap,
                 std::vector<double>& xs, std::vector<double>& ys) {
   xs.clear(), ys.clear();
   bool gap = false;
@@ -63,7 +64,7 @@ std::vector<int> laps_of(const AlignedRun& a, const Track& t) {
   return laps;
 }
 
-double max_abs(const std::vector<double>& v, std::size_t end) {
+double max_abs(std::span<const double> v, std::size_t end) {
   double m = 0;
   for (std::size_t i = 0; i < std::min(end, v.size()); ++i) {
     if (std::isfinite(v[i])) m = std::max(m, std::abs(v[i]));
@@ -341,7 +342,8 @@ void draw_pitch(Canvas& c, const std::vector<RunSeries>& runs) {
     std::vector<double> ts;
     for (double t : r.aligned->t_s) ts.push_back(t - r.aligned->t_s.front());
     const std::string label = runs.size() > 1 ? r.name : format("pitch (std %.2f deg)", r.metrics->pitch_std_deg.value_or(NAN));
-    p.line(ts, r.aligned->pitch_deg, palette::cycle(static_cast<int>(k)), label);
+    const std::vector<double> pitch(r.aligned->pitch_deg.begin(), r.aligned->pitch_deg.end());
+    p.line(ts, pitch, palette::cycle(static_cast<int>(k)), label);
   }
   p.legend(Corner::top_right);
 }

@@ -49,6 +49,49 @@ TEST(Stats, TheKthSmallestByBinsIsTheSortedValuesElementK) {
   EXPECT_EQ(median_in_place(even), 2500.0);
 }
 
+// The selector's k-th smallest of magnitudes is the sorted values' element k for sets small
+// enough to gather outright and large ones counted bin by bin: spread values, many ties, one
+// crowded bin (refined to its next bits), one value repeated (every bit refined), zeros,
+// subnormals, infinities and magnitudes over 600 octaves; and however the values are read
+// again (here backwards).
+TEST(Stats, TheMagnitudeSelectorsKthSmallestIsTheSortedValuesElementK) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 3.0);
+  std::uniform_real_distribution<double> octave(-300.0, 300.0);
+  MagnitudeSelector selector;  // one, reused set after set
+  const auto check = [&](const std::vector<double>& values, const std::string& what) {
+    std::vector<double> sorted = values;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t n = values.size();
+    for (std::size_t k : {std::size_t{0}, n / 3, n / 2, n - 1, std::size_t(rng() % n)}) {
+      selector.start(n);
+      for (const double a : values) selector.count(a);
+      int rereads = 0;
+      const double got = selector.kth_smallest(k, [&](auto&& visit) {
+        ++rereads;
+        for (std::size_t i = n; i-- > 0;) visit(values[i]);
+      });
+      EXPECT_EQ(got, sorted[k]) << what << " (" << n << " values), k = " << k;
+      EXPECT_LE(rereads, 4) << what;
+    }
+  };
+  for (const std::size_t n : {std::size_t{1}, std::size_t{7}, std::size_t{8192}, std::size_t{8193}, std::size_t{120001}}) {
+    std::vector<double> spread(n), rounded(n), crowded(n), repeated(n, 2.5), zeros(n), wide(n);
+    for (double& x : spread) x = std::abs(normal(rng));
+    for (double& x : rounded) x = std::round(std::abs(normal(rng)) * 1e3) / 1e3;  // at 1 um: many ties
+    for (double& x : crowded) x = 1.0 + 1e-12 * std::abs(normal(rng));           // one bin, then the next bits
+    for (std::size_t i = 0; i < n; ++i) zeros[i] = i % 4 == 0 ? 0.0 : i % 4 == 1 ? 5e-324 : i % 4 == 2 ? INFINITY : 1e-310;
+    for (double& x : wide) x = std::pow(2.0, octave(rng));
+    const std::string size = std::to_string(n);
+    check(spread, "spread magnitudes");
+    check(rounded, "rounded magnitudes");
+    check(crowded, "one crowded bin");
+    check(repeated, "one value repeated");
+    check(zeros, "zeros, subnormals and infinities");
+    check(wide, "magnitudes over 600 octaves");
+  }
+}
+
 TEST(Stats, OrderKeysSortAsTheirValues) {
   const double ordered[] = {-INFINITY, -1e300, -2.5, -1e-300, -0.0, 0.0, 1e-300, 2.5, 1e300, INFINITY};
   for (std::size_t i = 1; i < std::size(ordered); ++i) {
