@@ -258,6 +258,23 @@ void add_order_statistics(ErrorStats& st, const AlignedRun& run, const Column<do
 
 }  // namespace
 
+SetLayout layout_of_sets(const AlignedRun& run, const Track& track, std::size_t end) {
+  SetLayout layout;
+  layout.regions = track.regions.size();
+  if (!track.closed) return layout;
+  int lo = 1 << 30, hi = -(1 << 30);
+  for (std::size_t i = 0; i < end; ++i) {
+    if (run.place[i] == Placement::on_track) lo = std::min(lo, run.lap[i]), hi = std::max(hi, run.lap[i]);
+  }
+  if (lo <= hi) layout.first_lap = lo, layout.laps = static_cast<std::size_t>(hi - lo + 1);
+  return layout;
+}
+
+void Membership::cut_at(std::size_t end) {
+  while (!runs.empty() && runs.back().begin >= end) runs.pop_back();
+  if (!runs.empty()) runs.back().stop = std::min(runs.back().stop, end);
+}
+
 Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout& layout, const Track& track,
                          double steady_skip_mm) {
   Membership m;

@@ -37,7 +37,11 @@ struct SetLayout {
     const std::size_t region0 = region(first_lap, 0);
     return (set >= region0 + laps * regions && set < kind(0)) || set >= kind_steady(0);
   }
+  bool operator==(const SetLayout&) const = default;
 };
+
+// The layout of the samples [0, end) on the track: on a loop, the laps they are in.
+SetLayout layout_of_sets(const AlignedRun& run, const Track& track, std::size_t end);
 
 // The sets of each sample on the track, as runs of neighbouring samples with one list: a
 // few hundred runs for a log of any length, not a number a sample.
@@ -52,6 +56,9 @@ struct Membership {
   std::span<const uint32_t> sets(uint32_t list) const {
     return {entries.data() + list_begin[list], entries.data() + list_begin[list + 1]};
   }
+  // The samples from `end` on left out: what membership_of(..., end, ...) gives with the
+  // same layout (its lists numbered alike; any list only later samples had goes unused).
+  void cut_at(std::size_t end);
 };
 
 // The sets of the samples [0, end) (the scored ones), worked out once for both channels.

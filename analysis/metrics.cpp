@@ -204,21 +204,6 @@ ScoredReach score_reach(RunMetrics& r, const AlignedRun& run, const Track& track
   return reach;
 }
 
-// The sets' layout: the laps present in the scored samples, a set of each, region by region.
-SetLayout set_layout(const AlignedRun& run, const Track& track, std::size_t end, bool any) {
-  SetLayout layout;
-  layout.regions = track.regions.size();
-  if (track.closed && any) {
-    int lo = 1 << 30, hi = -(1 << 30);
-    for (std::size_t i = 0; i < end; ++i) {
-      if (run.place[i] == Placement::on_track) lo = std::min(lo, run.lap[i]), hi = std::max(hi, run.lap[i]);
-    }
-    layout.first_lap = lo;
-    layout.laps = static_cast<std::size_t>(hi - lo + 1);
-  }
-  return layout;
-}
-
 // The pitch's spread and largest magnitude over the scored span.
 void pitch_figures(RunMetrics& r, const AlignedRun& run, std::size_t end) {
   if (run.pitch_deg.empty() || end == 0) return;
@@ -275,6 +260,18 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   r.pitch_source = run.pitch_source;
   r.s_source = run.s_source;
   r.gates = {opt, run.options};
+  // The sets of each sample, meanwhile on another thread for a long log: of all its samples,
+  // with all their laps, cut at the run's end below (unless it ended before a lap, when
+  // they are worked out again for the samples before the end).
+  constexpr std::size_t kThreadSamples = 100000;
+  const std::size_t n = run.t_s.size();
+  std::future<std::pair<SetLayout, Membership>> all_samples;
+  if (n >= kThreadSamples) {
+    all_samples = std::async(std::launch::async, [&] {
+      const SetLayout layout = metric_sets::layout_of_sets(run, track, n);
+      return std::make_pair(layout, metric_sets::membership_of(run, n, layout, track, opt.steady_skip_mm));
+    });
+  }
   const RunEnd ended = find_run_end(run, opt);
   const std::size_t end = ended.end;
   r.status = ended.status;
@@ -282,13 +279,21 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   const ScoredReach reach = score_reach(r, run, track, end, opt);
   r.scored_end = end;
   while (r.scored_end < run.place.size() && run.place[r.scored_end] != Placement::on_track) ++r.scored_end;
-  const SetLayout layout = set_layout(run, track, end, reach.any);
-  const Membership member = metric_sets::membership_of(run, end, layout, track, opt.steady_skip_mm);
+  const SetLayout layout = metric_sets::layout_of_sets(run, track, end);
+  const Membership member = [&] {
+    if (all_samples.valid()) {
+      auto [layout_of_all, of_all] = all_samples.get();
+      if (layout_of_all == layout) {
+        of_all.cut_at(end);
+        return std::move(of_all);
+      }
+    }
+    return metric_sets::membership_of(run, end, layout, track, opt.steady_skip_mm);
+  }();
   // The two channels are independent reads of the same samples: for a long log the second
   // on its own thread (a short one is done before a thread would start), or, with one
-  // channel, its sets' order statistics shared out over two. The future joins in its
-  // destructor, also if the first throws.
-  constexpr std::size_t kThreadSamples = 100000;
+  // channel, its sets' order statistics shared out over two. The futures join in their
+  // destructors, also if this thread throws.
   const bool threaded = end >= kThreadSamples;
   const auto channel = [&](const Column<double>& e, Channel name, int threads) {
     return channel_metrics(run, e, name, end, reach.max_s, layout, member, track, opt, threads);
