@@ -4,22 +4,44 @@ and each region's max |e|, RMSE and IAE. Both start from the log already in memo
 once, by pandas, before either is timed) and write nothing; they run by turns in one
 process, and the medians and the median of the ratios are printed.
 
-usage: PYTHONPATH=build/python python3 bench/python_analyze.py LOG.csv TRACK.json TRACK_INFO.json [RUNS]"""
+With --once magnav|peer, one whole process as a user runs it: the log's three columns read by
+pandas, then one analysis by that side; it prints its peak resident memory (bench.sh times
+such processes by turns).
+
+usage: PYTHONPATH=build/python python3 bench/python_analyze.py LOG.csv TRACK.json TRACK_INFO.json [RUNS]
+       PYTHONPATH=build/python python3 bench/python_analyze.py --once magnav|peer LOG.csv TRACK.json TRACK_INFO.json"""
 import json
 import os
+import resource
 import statistics
 import sys
 import time
 
 import pandas as pd
 
-import magnav
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # for the peer's own code, pandas_peer
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pandas_peer import project_and_score  # noqa: E402  (the peer's own code)
+
+def once(side, log_path, track_path, info_path):
+    """Each side imports only what it uses (magnav; the peer's scipy), as its user's script would."""
+    frame = pd.read_csv(log_path, usecols=["t_s", "sx_mm", "sy_mm"])
+    if side == "magnav":
+        import magnav
+
+        magnav.analyze(frame, magnav.Track.load(track_path))
+    else:
+        from pandas_peer import project_and_score
+
+        project_and_score(frame, json.load(open(info_path)))
+    print(f"{side}: peak {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB")
 
 
 def main():
+    if sys.argv[1] == "--once":
+        return once(*sys.argv[2:6])
+    import magnav
+    from pandas_peer import project_and_score
+
     log_path, track_path, info_path = sys.argv[1:4]
     runs = int(sys.argv[4]) if len(sys.argv) > 4 else 7
     frame = pd.read_csv(log_path, usecols=["t_s", "sx_mm", "sy_mm"])

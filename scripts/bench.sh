@@ -177,9 +177,17 @@ fi
 
 # From Python: magnav.analyze on the log as a DataFrame beside the peer's same work on the
 # same DataFrame, both in one process (bench/python_analyze.py; goal >= 8x).
+# Then as whole processes, as their users run them: a script that reads the log's three
+# columns with pandas and analyses them, by turns with the peer's; each one's peak memory.
 if "$python" -c "import pandas, numpy, scipy" 2>/dev/null && [ -f "$build/python/magnav/__init__.py" ]; then
-  echo "== from Python ($(PYTHONPATH="$build/python" "$python" "$repo_root/bench/python_analyze.py" "$work/million.csv" \
-    "$sc/tracks/paper.json" "$work/track-info.json" "$repeat"); goal 8x)"
+  py=(env PYTHONPATH="$build/python" "$python" "$repo_root/bench/python_analyze.py")
+  files=("$work/million.csv" "$sc/tracks/paper.json" "$work/track-info.json")
+  echo "== from Python ($("${py[@]}" "${files[@]}" "$repeat"); goal 8x)"
+  A=("${py[@]}" --once magnav "${files[@]}")
+  B=("${py[@]}" --once peer "${files[@]}")
+  read -r t_py t_py_peer r_py <<<"$(paired_ms "$repeat")"
+  printf '%-58s %10.1fms %10.1fms %9.2fx   (%s, %s)\n' "  the same as whole processes (pandas' read of the CSV in both)" \
+    "$t_py" "$t_py_peer" "$r_py" "$("${A[@]}")" "$("${B[@]}")"
 fi
 
 cat >"$work/sweep.json" <<JSON
