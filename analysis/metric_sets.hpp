@@ -3,8 +3,8 @@
 // lap; each (lap, region), whole and from steady_skip_mm in; each kind, likewise.
 //
 // Neighbouring samples share their sets until one crosses a region's edge or the start
-// line, so a log is a few hundred runs of samples with one list of sets each, however long
-// it is. One pass adds each sample's terms to the sums of its run's sets; then each set's
+// line (or leaves the line), so a log that keeps to the line is a few hundred runs of
+// samples with one list of sets each, however long it is. One pass adds each sample's terms to the sums of its run's sets; then each set's
 // order statistics (median |e|, spread, the largest excursion) are read from the samples
 // where they lie, the sets shared out over the threads asked for. Sets that hold the very
 // same samples (a kind with one region, a one-lap log's lap) are worked out once. Every
@@ -43,8 +43,8 @@ struct SetLayout {
 // The layout of the samples [0, end) on the track: on a loop, the laps they are in.
 SetLayout layout_of_sets(const AlignedRun& run, const Track& track, std::size_t end);
 
-// The sets of each sample on the track, as runs of neighbouring samples with one list: a
-// few hundred runs for a log of any length, not a number a sample.
+// The sets of each sample on the track, as runs of neighbouring samples with one list (a
+// run ends where the list changes or a sample is off the track), not a number a sample.
 struct Membership {
   struct Run {
     std::size_t begin, stop;  // samples [begin, stop), all on the track

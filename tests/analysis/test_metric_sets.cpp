@@ -181,5 +181,66 @@ TEST(MetricSets, TheSetsOfAllSamplesCutAtTheEndAreThoseOfTheSamplesBeforeIt) {
   }
 }
 
+// Every figure of two ErrorStats, to the bit.
+void expect_same_stats(const ErrorStats& a, const ErrorStats& b, const std::string& where) {
+  EXPECT_EQ(a.samples, b.samples) << where;
+  EXPECT_EQ(a.span, b.span) << where;
+  EXPECT_EQ(a.abs_integral, b.abs_integral) << where;
+  for (const auto f : {&ErrorStats::max_abs_mm, &ErrorStats::rmse_mm, &ErrorStats::mean_abs_mm, &ErrorStats::mean_signed_mm,
+                       &ErrorStats::median_abs_mm, &ErrorStats::std_mm, &ErrorStats::sample_mean_abs_mm,
+                       &ErrorStats::peak_at_mm, &ErrorStats::rebound_mm, &ErrorStats::settle_mm}) {
+    EXPECT_EQ(a.*f, b.*f) << where;
+  }
+}
+
+// A log long enough for its metrics to use both cores (its sets found for all its rows
+// while its end is sought, its sets' figures shared out) gives the figures, to the bit,
+// of its first rows alone, too few for a second core: on a loop driven for dozens of laps
+// whose line is lost part-way: for good; found again laps later (the sets worked out again
+// for the rows before the end); or lost by an error beyond reach, the robot on the line in
+// the same lap after the end (the sets of all rows cut at the end).
+TEST(MetricSets, ALongLogGivesTheFiguresOfItsFirstRowsOnOneCore) {
+  std::mt19937 rng(21);
+  enum class Loss { for_good, found_again, beyond_reach };
+  for (const Loss loss : {Loss::for_good, Loss::found_again, Loss::beyond_reach}) {
+    const Track track = random_regions_track(rng, true);
+    const bool late = loss == Loss::beyond_reach;
+    // The loss lasts ~1 s (0.5 ends the run) of the first rows kept, fewer than 100,000.
+    const std::size_t n = late ? 100100 : 150000, lost_from = late ? 99850 : 80000, kept = late ? 99990 : 95000;
+    AlignedRun whole = random_run(rng, track, n);
+    for (std::size_t i = lost_from; i < n; ++i) {
+      if (loss == Loss::found_again && i >= 140000) break;
+      if (late) whole.place[i] = Placement::on_track, whole.e_mm[i] = 50.0;  // past the 40 mm reach
+      else whole.place[i] = Placement::off_line, whole.e_mm[i] = NAN;
+    }
+    const bool same_laps = metric_sets::layout_of_sets(whole, track, n) == metric_sets::layout_of_sets(whole, track, lost_from);
+    ASSERT_EQ(same_laps, loss != Loss::found_again) << "the case this is meant to be";
+    AlignedRun first = whole;
+    for (auto* c : {&first.t_s, &first.s_mm, &first.e_mm}) c->resize(kept);
+    first.place.resize(kept), first.lap.resize(kept);
+    const RunMetrics a = compute_run_metrics(whole, track, {}), b = compute_run_metrics(first, track, {});
+    const std::string what = loss == Loss::for_good ? "lost for good" : loss == Loss::found_again ? "found again" : "beyond reach";
+    ASSERT_EQ(a.status, RunStatus::track_lost) << what << ": " << a.status_reason;
+    EXPECT_EQ(a.status_reason, b.status_reason) << what;
+    EXPECT_EQ(a.samples_scored, b.samples_scored) << what;
+    EXPECT_LT(a.samples_scored, lost_from) << what << ": scored to the loss, not past it";
+    expect_same_stats(a.primary.overall, b.primary.overall, what + ", overall");
+    ASSERT_EQ(a.primary.segments.size(), b.primary.segments.size()) << what;
+    ASSERT_GT(a.primary.laps.size(), 20u) << what;
+    for (std::size_t k = 0; k < a.primary.segments.size(); ++k) {
+      const SegmentMetrics &x = a.primary.segments[k], &y = b.primary.segments[k];
+      expect_same_stats(x.stats, y.stats, what + ", " + x.name + " lap " + std::to_string(x.lap));
+      EXPECT_EQ(x.steady_state_mm, y.steady_state_mm) << what << ", " << x.name;
+    }
+    ASSERT_EQ(a.primary.laps.size(), b.primary.laps.size()) << what;
+    for (std::size_t l = 0; l < a.primary.laps.size(); ++l) {
+      expect_same_stats(a.primary.laps[l].stats, b.primary.laps[l].stats, what + ", lap " + std::to_string(l));
+    }
+    for (const RegionKind kind : kRegionKinds) {
+      expect_same_stats(kind_metrics(a.primary, kind).stats, kind_metrics(b.primary, kind).stats, what + ", a kind");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace magnav
