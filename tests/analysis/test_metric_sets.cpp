@@ -138,7 +138,9 @@ TEST(MetricSets, EverySetsFiguresAreThoseOfItsSamplesGatheredOneByOne) {
       if (abs_e.empty()) continue;
       EXPECT_EQ(*got.max_abs_mm, *std::max_element(abs_e.begin(), abs_e.end())) << where;
       EXPECT_NEAR(got.span, span, 1e-9 * span) << where;
-      if (span > 0.0) EXPECT_NEAR(*got.rmse_mm, std::sqrt(sq_area / span), 1e-9) << where;
+      if (span > 0.0) {
+        EXPECT_NEAR(*got.rmse_mm, std::sqrt(sq_area / span), 1e-9) << where;
+      }
       if (layout.is_steady(j)) continue;  // sums only: nothing reports a steady set's order statistics
       const double mean = sum / static_cast<double>(abs_e.size());
       double sq = 0.0;

@@ -134,8 +134,12 @@ TEST(Cli, ValidateWritesEveryCellWithItsRoleAndBand) {
   EXPECT_GT(fitted, 0u);
   // A value the columns' scenarios hold differently is given per column, not as the first's.
   for (const auto& p : j["parameters"]) {
-    if (p["path"] == "robot.firmware.modality") EXPECT_EQ(p["value"], nlohmann::json({{"ir", "ir"}, {"magnetic", "hall"}}));
-    if (p["path"] == "robot.geometry.lookahead_mm") EXPECT_TRUE(p["value"].is_number()) << "one value where they agree";
+    if (p["path"] == "robot.firmware.modality") {
+      EXPECT_EQ(p["value"], nlohmann::json({{"ir", "ir"}, {"magnetic", "hall"}}));
+    }
+    if (p["path"] == "robot.geometry.lookahead_mm") {
+      EXPECT_TRUE(p["value"].is_number()) << "one value where they agree";
+    }
   }
   EXPECT_EQ(j["unsourced"].size(), 0u) << j["unsourced"].dump() << ": every model parameter needs an entry in provenance.json";
   EXPECT_EQ(j["calibrated"]["verdict"], j["calibrated"]["count"].get<std::size_t>() > 3 ? "over-calibrated" : "within the budget");
