@@ -61,6 +61,39 @@ AnalysedRun align_for_scoring(const std::string& path, const Track& track, const
   return r;
 }
 
+std::span<const AnalysisNumberOption> analysis_number_options() {
+  using O = AnalysisOptions;
+  static constexpr AnalysisNumberOption kOptions[] = {
+      {"lost_threshold_mm", "|e_true| beyond which the line is lost", Bounds::positive(), true,
+       [](O& o) -> double& { return o.metrics.end.lost_threshold_mm; }},
+      {"lost_time_s", "how long the line must be lost to end the run", Bounds::non_negative(), true,
+       [](O& o) -> double& { return o.metrics.end.lost_time_s; }},
+      {"lost_distance_mm", "a log without a clock: over how much travel the line must be lost to end the run",
+       Bounds::non_negative(), true, [](O& o) -> double& { return o.metrics.lost_distance_mm; }},
+      {"fall_deg", "|pitch| beyond which the robot fell", Bounds::positive(), true,
+       [](O& o) -> double& { return o.metrics.end.fall_deg; }},
+      {"steady_skip_mm", "curve steady state starts this far into the curve", Bounds::non_negative(), true,
+       [](O& o) -> double& { return o.metrics.steady_skip_mm; }},
+      {"completion_tolerance_mm", "an open track counts as completed this close to its end", Bounds::non_negative(), true,
+       [](O& o) -> double& { return o.metrics.completion_tolerance_mm; }},
+      {"distance_gate_mm", "a sample farther than this from the line is off it (not scored)", Bounds::positive(), true,
+       [](O& o) -> double& { return o.align.gate_distance_mm; }},
+      {"heading_gate_deg", "a heading this far off the line's is against it (not scored)", Bounds::closed(0.0, 180.0), true,
+       [](O& o) -> double& { return o.align.gate_heading_deg; }},
+      {"start_distance_mm", "open track: the log's first pose at most this far from its start", Bounds::non_negative(), true,
+       [](O& o) -> double& { return o.align.start_distance_mm; }},
+      {"t_start", "leave out the samples before this time (s)", {}, false, [](O& o) -> double& { return o.align.t_start_s; }},
+      {"t_end", "leave out the samples after this time (s)", {}, false, [](O& o) -> double& { return o.align.t_end_s; }},
+      {"sensor_lead_mm", "added to s_odom_mm for logs without a pose", {}, true,
+       [](O& o) -> double& { return o.align.sensor_lead_mm; }},
+      {"max_speed_mm_s",
+       "a pose whose closest point lies farther along the line than this speed (plus 50 mm) allows since the last one is "
+       "too_fast (not scored)",
+       Bounds::positive(), true, [](O& o) -> double& { return o.align.max_speed_mm_s; }},
+  };
+  return kOptions;
+}
+
 AnalysedRun analyze_telemetry_view(TelemetryView log, const Track& track, const AnalysisOptions& options, const std::string& source) {
   std::vector<std::vector<double>> converted;  // the columns in other units, in the contract's
   normalise_telemetry_view(log, options.renames, source, converted);

@@ -1,6 +1,7 @@
 // The whole analysis of one run: telemetry (file or table) + track -> RunMetrics.
 #pragma once
 
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -8,6 +9,7 @@
 #include "analysis/align.hpp"
 #include "analysis/metrics.hpp"
 #include "analysis/route_taken.hpp"
+#include "core/bounds.hpp"
 
 namespace magnav {
 
@@ -19,6 +21,18 @@ struct AnalysisOptions {
   // A track with junctions: the plan and where the route ends (scoring_route).
   RouteRequest route;
 };
+
+// analyze's numeric options, declared once for the CLI (`--lost-threshold-mm`) and Python
+// (`lost_threshold_mm=`): the name (the flag is it with '-' for '_'), what it means, its
+// bounds, whether --help shows its default, and the field it sets.
+struct AnalysisNumberOption {
+  const char* name;
+  const char* help;
+  Bounds bounds;
+  bool show_default;
+  double& (*field)(AnalysisOptions&);
+};
+std::span<const AnalysisNumberOption> analysis_number_options();
 
 struct AnalysedRun {
   AlignedRun aligned;

@@ -16,19 +16,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/bounds.hpp"
+
 namespace magnav {
 
 // Parses a JSON document; syntax errors are reported as "FILE:LINE:COL: ...".
 nlohmann::json parse_json_file(const std::string& path);
 nlohmann::json parse_json_text(std::string_view text, const std::string& source_name);
 
-// Bounds on a number: each present bound must hold.
-struct Bounds {
-  std::optional<double> gt = std::nullopt, ge = std::nullopt, lt = std::nullopt, le = std::nullopt;
-  static Bounds positive() { return {.gt = 0.0}; }
-  static Bounds non_negative() { return {.ge = 0.0}; }
-  static Bounds closed(double lo, double hi) { return {.ge = lo, .le = hi}; }
-};
 
 class JsonArray;
 

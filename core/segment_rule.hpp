@@ -3,6 +3,8 @@
 // rule its segments were found by.
 #pragma once
 
+#include "core/bounds.hpp"
+
 namespace magnav {
 
 struct SegmentRule {
@@ -24,6 +26,31 @@ struct SegmentRule {
   // read as one continuous curve, and their noise averages out (0.3 mm of noise in points
   // 15 mm apart bends the average by 1/2500 mm, under the straight's 1/2000).
   double window_mm = 100.0;
+};
+
+// The rule's thresholds by name, declared once for the CLI (`--segment-corner-turn-deg` of
+// track info and analyze) and Python (`segment_corner_turn_deg=`): the name (the flag is it
+// with '-' for '_'), what it means and its bounds.
+struct SegmentRuleOption {
+  const char* name;
+  const char* help;
+  Bounds bounds;
+  double SegmentRule::*field;
+};
+inline constexpr SegmentRuleOption kSegmentRuleOptions[] = {
+    {"segment_corner_turn_deg", "a corner turns at least this much ... (a track that declares no regions, segmented from its curvature)",
+     Bounds::closed(1.0, 180.0), &SegmentRule::corner_turn_deg},
+    {"segment_corner_length_mm", "... within this length", Bounds::positive(), &SegmentRule::corner_length_mm},
+    {"segment_corner_before_mm", "a corner's segment starts this far before its turn", Bounds::non_negative(),
+     &SegmentRule::corner_before_mm},
+    {"segment_corner_after_mm", "... and ends this far after it (where the overshoot is)", Bounds::non_negative(),
+     &SegmentRule::corner_after_mm},
+    {"segment_straight_radius_mm", "bending less tightly than this radius is straight", Bounds::positive(),
+     &SegmentRule::straight_radius_mm},
+    {"segment_curve_turn_deg", "a curve turns at least this much in all, else it is part of the straight",
+     Bounds::non_negative(), &SegmentRule::curve_turn_deg},
+    {"segment_window_mm", "the curvature is averaged over this length (a course's point spacing and noise)",
+     Bounds::positive(), &SegmentRule::window_mm},
 };
 
 }  // namespace magnav

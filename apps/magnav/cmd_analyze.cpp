@@ -105,8 +105,6 @@ int run_check(const CheckJob& job, const std::string& html) {
 
 void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures) {
   auto a = std::make_shared<AnalyzeArgs>();
-  MetricsOptions& m = a->job.options.metrics;
-  AlignOptions& al = a->job.options.align;
   CLI::App* an = app.add_subcommand("analyze", "Deviation per track segment, Table I and metrics.json from telemetry");
   an->add_option("LOGS", a->job.logs, "telemetry CSV files (one run each)")->required()->check(CLI::ExistingFile);
   an->add_option("--track", a->job.track, "track JSON file, or a CSV of points (x_mm,y_mm)")->required();
@@ -115,26 +113,7 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   an->add_option("--channel", a->channels,
                  "error channel: true (ground truth), estimated (robot's), auto (default); once for all logs or once per log")
       ->check(CLI::IsMember({"auto", "true", "estimated"}));
-  an->add_option("--lost-threshold-mm", m.end.lost_threshold_mm, "|e_true| beyond which the line is lost")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  an->add_option("--lost-time-s", m.end.lost_time_s, "how long the line must be lost to end the run")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  an->add_option("--lost-distance-mm", m.lost_distance_mm, "a log without a clock: over how much travel the line must be lost to end the run")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  an->add_option("--fall-deg", m.end.fall_deg, "|pitch| beyond which the robot fell")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  an->add_option("--steady-skip-mm", m.steady_skip_mm, "curve steady state starts this far into the curve")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  an->add_option("--completion-tolerance-mm", m.completion_tolerance_mm, "an open track counts as completed this close to its end")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  an->add_option("--distance-gate-mm", al.gate_distance_mm, "a sample farther than this from the line is off it (not scored)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  an->add_option("--heading-gate-deg", al.gate_heading_deg, "a heading this far off the line's is against it (not scored)")
-      ->check(CLI::Range(0.0, 180.0))->capture_default_str();
-  an->add_option("--start-distance-mm", al.start_distance_mm, "open track: the log's first pose at most this far from its start")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  an->add_option("--t-start", al.t_start_s, "leave out the samples before this time (s)");
-  an->add_option("--t-end", al.t_end_s, "leave out the samples after this time (s)");
+  add_analysis_number_options(*an, a->job.options);
   an->add_option("--rename", a->renames, "NEW=OLD: read the log's column OLD as NEW (repeat), e.g. x_m=odom_x");
   an->add_flag("--figures", a->figures.all, "with --out: every figure the logs allow (error-vs-distance, overlay, pitch), PNG + SVG");
   an->add_flag("--report", a->report, "with --out: also OUT/report.html, one self-contained page of the runs (implies --figures)");
@@ -144,12 +123,6 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
                  "a log without a pose is scored along it, one with a pose along the branches it drove");
   an->add_option("--route-end-tag", a->job.options.route.end_tag, "track with junctions: the route ends at this tag (a stop)")
       ->check(CLI::PositiveNumber);
-  an->add_option("--sensor-lead-mm", al.sensor_lead_mm, "added to s_odom_mm for logs without a pose")
-      ->capture_default_str();
-  an->add_option("--max-speed-mm-s", al.max_speed_mm_s,
-                 "a pose whose closest point lies farther along the line than this speed (plus 50 mm) allows since the last "
-                 "one is too_fast (not scored)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
   add_segment_options(*an, a->job.segments);
   an->callback([&action, a, figures] { action = [a, figures] { return run_analyze(*a, figures); }; });
 

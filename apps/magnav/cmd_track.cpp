@@ -1,4 +1,5 @@
 // magnav track info TRACK.json: the laid-out geometry as JSON on stdout.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -9,22 +10,31 @@
 
 namespace magnav::cli {
 
+CLI::Option* add_number_option(CLI::App& cmd, const std::string& name, double& into, const std::string& help,
+                               const Bounds& bounds, bool show_default) {
+  std::string flag = "--" + name;
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  CLI::Option* o = cmd.add_option(flag, into, help);
+  // The tables declare bounds as Bounds' constructors make them: (0, inf), [0, inf), [lo, hi].
+  if (bounds.ge && bounds.le) {
+    o->check(CLI::Range(*bounds.ge, *bounds.le));
+  } else if (bounds.gt) {
+    o->check(CLI::PositiveNumber);
+  } else if (bounds.ge) {
+    o->check(CLI::NonNegativeNumber);
+  }
+  if (show_default) o->capture_default_str();
+  return o;
+}
+
+void add_analysis_number_options(CLI::App& cmd, AnalysisOptions& options) {
+  for (const AnalysisNumberOption& o : analysis_number_options()) {
+    add_number_option(cmd, o.name, o.field(options), o.help, o.bounds, o.show_default);
+  }
+}
+
 void add_segment_options(CLI::App& cmd, SegmentRule& r) {
-  const std::string on = " (a track that declares no regions, segmented from its curvature)";
-  cmd.add_option("--segment-corner-turn-deg", r.corner_turn_deg, "a corner turns at least this much ..." + on)
-      ->check(CLI::Range(1.0, 180.0))->capture_default_str();
-  cmd.add_option("--segment-corner-length-mm", r.corner_length_mm, "... within this length")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  cmd.add_option("--segment-corner-before-mm", r.corner_before_mm, "a corner's segment starts this far before its turn")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd.add_option("--segment-corner-after-mm", r.corner_after_mm, "... and ends this far after it (where the overshoot is)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd.add_option("--segment-straight-radius-mm", r.straight_radius_mm, "bending less tightly than this radius is straight")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  cmd.add_option("--segment-curve-turn-deg", r.curve_turn_deg, "a curve turns at least this much in all, else it is part of the straight")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd.add_option("--segment-window-mm", r.window_mm, "the curvature is averaged over this length (a course's point spacing and noise)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  for (const SegmentRuleOption& o : kSegmentRuleOptions) add_number_option(cmd, o.name, r.*o.field, o.help, o.bounds, true);
 }
 
 void add_track_command(CLI::App& app, Action& action) {

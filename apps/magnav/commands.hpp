@@ -25,6 +25,14 @@ inline void log_to_stderr(const std::string& line) { std::fprintf(stderr, "%s\n"
 using AnalyzeWithFigures = std::function<AnalyzeResult(const AnalyzeJob&, const views::FigureRequest&,
                                                        const std::function<void(const std::string&)>&)>;
 
+// A declared numeric option (kSegmentRuleOptions, analysis_number_options) on the CLI:
+// --NAME with '-' for '_', checked against its bounds as CLI11 states them.
+CLI::Option* add_number_option(CLI::App& cmd, const std::string& name, double& into, const std::string& help,
+                               const Bounds& bounds, bool show_default);
+
+// The analyze options of analysis_number_options(), into `options`.
+void add_analysis_number_options(CLI::App& cmd, AnalysisOptions& options);
+
 // The --segment-* options of a command that loads a track: how a track that declares no
 // regions is segmented from its curvature (core/track_segments.hpp).
 void add_segment_options(CLI::App& cmd, SegmentRule& rule);

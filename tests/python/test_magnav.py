@@ -138,7 +138,10 @@ def test_every_analyze_option_of_the_cli_has_its_python_name():
             with pytest.raises(ValueError, match="junctions"):
                 magnav.analyze(log, track, **{py: defaults[py]})
         else:
-            magnav.analyze(log, track, **{py: defaults.get(py, 10.0)})
+            value = defaults.get(py, 10.0)
+            recorded = magnav.analyze(log, track, **{py: value}).metrics["options"]
+            if py not in ("channel", "rename"):  # a number reaches its own field: recorded under its name (t_start as t_start_s)
+                assert recorded[py + "_s" if py in ("t_start", "t_end") else py] == value, py
 
 
 def test_simulate_returns_the_run_and_writes_only_when_asked(tmp_path):
