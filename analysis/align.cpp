@@ -37,13 +37,15 @@ using align_detail::RowSpan;
 
 [[noreturn]] void refuse(const std::string& source, const std::string& why) { throw InputError(source + ": " + why); }
 
-bool view_has_values(const TelemetryView& log, TelemetryColumn c) {
-  const double* v = log.column(c);
-  return v && std::any_of(v, v + log.rows(), [](double x) { return std::isfinite(x); });
+// Whether n values from v (none: nullptr) hold one that is not missing.
+bool has_a_value(const double* v, std::size_t n) {
+  return v && std::any_of(v, v + n, [](double x) { return std::isfinite(x); });
 }
 
 // A column, or nullptr when the log has none or only missing values in it.
-const double* column_with_data(const TelemetryView& t, TelemetryColumn c) { return view_has_values(t, c) ? t.column(c) : nullptr; }
+const double* column_with_data(const TelemetryView& t, TelemetryColumn c) {
+  return has_a_value(t.column(c), t.rows()) ? t.column(c) : nullptr;
+}
 
 double median_step_s(const double* t, std::size_t first, std::size_t last) {
   if (last - first < 2) return 0.0;
@@ -99,7 +101,7 @@ std::span<const TelemetryColumn> aligned_telemetry_columns() { return kAlignedCo
 
 bool column_has_values(const TelemetryTable& log, TelemetryColumn c) {
   const Column<double>* v = log.column(c);
-  return v && std::any_of(v->begin(), v->end(), [](double x) { return std::isfinite(x); });
+  return v && has_a_value(v->data(), v->size());
 }
 
 namespace {

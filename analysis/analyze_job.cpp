@@ -3,6 +3,7 @@
 #include <cctype>
 #include <filesystem>
 #include <future>
+#include <optional>
 #include <set>
 
 #include "analysis/deviation.hpp"
@@ -173,26 +174,35 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   return r;
 }
 
+CheckReport check_metrics(const nlohmann::json& metrics, const std::string& metrics_name, const nlohmann::json* limits_doc,
+                          const std::string& limits_name, const nlohmann::json* baseline, const std::string& baseline_name,
+                          double max_regression_pct) {
+  if (!metrics.is_object()) throw InputError(metrics_name + ": expected a metrics object");
+  CheckReport r;
+  r.metrics_file = metrics_name;
+  r.max_regression_pct = max_regression_pct;
+  std::vector<Limit> limits;
+  if (limits_doc) {
+    r.limits_file = limits_name;
+    limits = limits_from_json(*limits_doc, limits_name);
+    r.limits = evaluate_limits(metrics, limits, limits_name);
+  }
+  if (baseline) {
+    if (!baseline->is_object()) throw InputError(baseline_name + ": expected a metrics object");
+    r.baseline_file = baseline_name;
+    r.regressions = compare_with_baseline(metrics, *baseline, max_regression_pct, limits);
+  }
+  return r;
+}
+
 CheckReport evaluate_check_job(const CheckJob& job) {
   if (job.limits.empty() && job.baseline.empty()) throw InputError("check: give --limits LIMITS.json, --baseline METRICS.json or both");
   const nlohmann::json metrics = parse_json_file(job.metrics);
-  if (!metrics.is_object()) throw InputError(job.metrics + ": expected a metrics object");
-  CheckReport r;
-  r.metrics_file = job.metrics;
-  r.limits_file = job.limits;
-  r.baseline_file = job.baseline;
-  r.max_regression_pct = job.max_regression_pct;
-  std::vector<Limit> limits;
-  if (!job.limits.empty()) {
-    limits = limits_from_json(parse_json_file(job.limits), job.limits);
-    r.limits = evaluate_limits(metrics, limits, job.limits);
-  }
-  if (!job.baseline.empty()) {
-    const nlohmann::json baseline = parse_json_file(job.baseline);
-    if (!baseline.is_object()) throw InputError(job.baseline + ": expected a metrics object");
-    r.regressions = compare_with_baseline(metrics, baseline, job.max_regression_pct, limits);
-  }
-  return r;
+  const std::optional<nlohmann::json> limits = job.limits.empty() ? std::nullopt : std::optional(parse_json_file(job.limits));
+  const std::optional<nlohmann::json> baseline =
+      job.baseline.empty() ? std::nullopt : std::optional(parse_json_file(job.baseline));
+  return check_metrics(metrics, job.metrics, limits ? &*limits : nullptr, job.limits, baseline ? &*baseline : nullptr,
+                       job.baseline, job.max_regression_pct);
 }
 
 CheckReport run_check_job(const CheckJob& job) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "analysis/analyze.hpp"
 #include "analysis/check_report.hpp"
 #include "analysis/report.hpp"
@@ -57,6 +59,11 @@ struct CheckJob {
 CheckReport run_check_job(const CheckJob& job);
 // The same checks with nothing written (a report shows them).
 CheckReport evaluate_check_job(const CheckJob& job);
+// The checks of a metrics document against a limits document and a baseline run's metrics
+// (each may be null), each named as its file is in the messages and the reports.
+CheckReport check_metrics(const nlohmann::json& metrics, const std::string& metrics_name, const nlohmann::json* limits,
+                          const std::string& limits_name, const nlohmann::json* baseline, const std::string& baseline_name,
+                          double max_regression_pct);
 
 // "IR Optical (Control)" -> "ir-optical-control": a folder name for a run.
 std::string name_slug(const std::string& name);

@@ -39,23 +39,12 @@ namespace {
 // The samples deviation.csv has a row for: on the track, with an error.
 bool deviation_row_at(const AlignedRun& run, std::size_t i) { return run.place[i] == Placement::on_track && std::isfinite(run.e_mm[i]); }
 
-// The regions holding s_lap, "; "-separated (the region cell before quoting).
-std::string region_names_at(const Track& track, double s_lap) {
-  std::string names;
-  for (const TrackRegion& r : track.regions) {
-    if (!region_holds(r, s_lap, track.length_mm)) continue;
-    if (!names.empty()) names += "; ";
-    names += r.name;
-  }
-  return names;
-}
-
-// The region cell of a row: the names of the regions holding s_lap, "; "-separated, quoted
-// as RFC 4180 asks. It changes only where s crosses a region's end, so the text is kept for
-// the last set of regions (a bit mask while there are at most 64).
-class RegionCell {
+// The names of the regions holding s_lap, "; "-separated. They change only where s crosses
+// a region's end, so the text is kept for the last set of regions (a bit mask while there
+// are at most 64), and fresh() says whether the last at() changed it.
+class RegionNames {
  public:
-  explicit RegionCell(const Track& track) : track_(track), cacheable_(track.regions.size() <= 64) {}
+  explicit RegionNames(const Track& track) : track_(track), cacheable_(track.regions.size() <= 64) {}
 
   const std::string& at(double s_lap) {
     uint64_t mask = 0;
@@ -63,21 +52,28 @@ class RegionCell {
       for (std::size_t k = 0; k < track_.regions.size(); ++k) {
         if (region_holds(track_.regions[k], s_lap, track_.length_mm)) mask |= uint64_t{1} << k;
       }
-      if (valid_ && mask == mask_) return cell_;
+      fresh_ = !valid_ || mask != mask_;
+      if (!fresh_) return names_;
     }
-    cell_.clear();
-    append_quoted(cell_, region_names_at(track_, s_lap));
+    names_.clear();
+    for (const TrackRegion& r : track_.regions) {
+      if (!region_holds(r, s_lap, track_.length_mm)) continue;
+      if (!names_.empty()) names_ += "; ";
+      names_ += r.name;
+    }
     mask_ = mask;
     valid_ = cacheable_;
-    return cell_;
+    fresh_ = true;
+    return names_;
   }
+  bool fresh() const { return fresh_; }
 
  private:
   const Track& track_;
   bool cacheable_;
-  bool valid_ = false;
+  bool valid_ = false, fresh_ = true;
   uint64_t mask_ = 0;
-  std::string cell_;
+  std::string names_;
 };
 
 constexpr const char* kHeader = "t_s,lap,s_mm,e_mm,heading_err_rad,region\n";
@@ -89,7 +85,8 @@ template <class Flush>
 void deviation_rows(const AlignedRun& run, const Track& track, std::size_t begin, std::size_t end, std::string& out,
                     Flush flush) {
   constexpr std::size_t kPiece = std::size_t{1} << 20;
-  RegionCell region(track);
+  RegionNames regions(track);
+  std::string cell;  // the region cell: the names quoted as RFC 4180 asks, redone when they change
   const bool has_heading = !run.heading_err_rad.empty();
   for (std::size_t i = begin; i < end; ++i) {
     if (!deviation_row_at(run, i)) continue;
@@ -110,7 +107,9 @@ void deviation_rows(const AlignedRun& run, const Track& track, std::size_t begin
     }
     *p++ = ',';
     out.append(buf, static_cast<std::size_t>(p - buf));
-    out += region.at(s_lap);
+    const std::string& names = regions.at(s_lap);
+    if (regions.fresh()) cell.clear(), append_quoted(cell, names);
+    out += cell;
     out += '\n';
     if (out.size() >= kPiece) flush(out);
   }
@@ -125,7 +124,7 @@ constexpr std::size_t kRowBytes = 72;
 DeviationColumns deviation_columns(const AlignedRun& run, const Track& track) {
   DeviationColumns d;
   d.regions.push_back("");
-  std::string last;
+  RegionNames regions(track);
   int code = 0;
   const bool has_heading = !run.heading_err_rad.empty();
   for (std::size_t i = 0; i < run.t_s.size(); ++i) {
@@ -136,12 +135,11 @@ DeviationColumns deviation_columns(const AlignedRun& run, const Track& track) {
     d.s_mm.push_back(s_lap);
     d.e_mm.push_back(run.e_mm[i]);
     d.heading_err_rad.push_back(has_heading ? run.heading_err_rad[i] : NAN);
-    std::string names = region_names_at(track, s_lap);
-    if (names != last || d.region.empty()) {
+    const std::string& names = regions.at(s_lap);
+    if (regions.fresh()) {
       const auto it = std::find(d.regions.begin(), d.regions.end(), names);
       code = static_cast<int>(it - d.regions.begin());
       if (it == d.regions.end()) d.regions.push_back(names);
-      last = std::move(names);
     }
     d.region.push_back(code);
   }

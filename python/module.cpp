@@ -8,13 +8,14 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/analyze.hpp"
+#include "analysis/analyze_job.hpp"
 #include "analysis/check_report.hpp"
 #include "analysis/deviation.hpp"
-#include "analysis/limits.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
 #include "core/error.hpp"
@@ -163,8 +164,7 @@ py::tuple simulate(const std::string& scenario_json, const std::string& source, 
   for (const auto& [path, value] : sets) {
     sim::set_scenario_value(spec, path, parse_json_text(value, "set " + path), {"set " + path, ""});
   }
-  const sim::Scenario sc = sim::compile_scenario(spec);
-  sim::Scenario run_sc = sc;
+  sim::Scenario run_sc = sim::compile_scenario(spec);
   if (seed) run_sc.seed = *seed;
   sim::RunResult run;
   experiments::ScoredRun scored;
@@ -181,21 +181,12 @@ py::tuple simulate(const std::string& scenario_json, const std::string& source, 
 // The checks of a metrics document against limits and a baseline, as check's reports list them.
 py::list check(const std::string& metrics_json, const std::string& limits_json, const std::string& baseline_json, double max_pct) {
   const nlohmann::json metrics = parse_json_text(metrics_json, "metrics");
-  if (!metrics.is_object()) throw InputError("metrics: expected a metrics object");
-  CheckReport r;
-  std::vector<Limit> limits;
-  if (!limits_json.empty()) {
-    limits = limits_from_json(parse_json_text(limits_json, "limits"), "limits");
-    r.limits = evaluate_limits(metrics, limits, "limits");
-    r.limits_file = "limits";
-  }
-  if (!baseline_json.empty()) {
-    const nlohmann::json baseline = parse_json_text(baseline_json, "baseline");
-    if (!baseline.is_object()) throw InputError("baseline: expected a metrics object");
-    r.baseline_file = "baseline";
-    r.max_regression_pct = max_pct;
-    r.regressions = compare_with_baseline(metrics, baseline, max_pct, limits);
-  }
+  const std::optional<nlohmann::json> limits =
+      limits_json.empty() ? std::nullopt : std::optional(parse_json_text(limits_json, "limits"));
+  const std::optional<nlohmann::json> baseline =
+      baseline_json.empty() ? std::nullopt : std::optional(parse_json_text(baseline_json, "baseline"));
+  const CheckReport r = check_metrics(metrics, "metrics", limits ? &*limits : nullptr, "limits", baseline ? &*baseline : nullptr,
+                                      "baseline", max_pct);
   py::list rows;
   for (const CheckRow& c : check_rows(r)) {
     py::dict d;

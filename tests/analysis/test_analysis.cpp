@@ -21,22 +21,18 @@ namespace magnav {
 namespace {
 
 using test::make_log;
+using test::paper_track;
 using test::SyntheticLog;
 
-const Track& paper() {
-  static const Track t = load_track_file(test::source_path("scenarios/tracks/paper.json"));
-  return t;
-}
-
 RunMetrics analyze(const TelemetryTable& log, AnalysisOptions opt = {}) {
-  return analyze_telemetry(log, paper(), opt, "synthetic.csv");
+  return analyze_telemetry(log, paper_track(), opt, "synthetic.csv");
 }
 
 TEST(Analysis, ConstantOffsetGivesRmseDAndIaeDT) {
   const double d = 2.5;
   SyntheticLog spec;
   spec.e_true = [d](double, double) { return d; };
-  TelemetryTable log = make_log(paper(), spec);
+  TelemetryTable log = make_log(paper_track(), spec);
   RunMetrics m = analyze(log);
   double T = log.columns[0].back() - log.columns[0].front();
   EXPECT_EQ(m.status, RunStatus::completed);
@@ -59,7 +55,7 @@ TEST(Analysis, SinusoidOverWholePeriodsGivesAOverRoot2) {
   spec.e_true = [&](double, double t) { return A * std::sin(2 * kPi * t / period); };
   // 2742 mm at 140 mm/s is 19.586 s: stop on a whole number of periods.
   spec.s_end_mm = 140.0 * std::floor(2742.0 / 140.0 / period) * period;
-  RunMetrics m = analyze(make_log(paper(), spec));
+  RunMetrics m = analyze(make_log(paper_track(), spec));
   EXPECT_NEAR(*m.primary.overall.rmse_mm, A / std::sqrt(2.0), 1e-9);
   // Mean |sin| = 2/pi; the trapezoid of samples 100 per period is close, not exact.
   EXPECT_NEAR(*m.primary.overall.mean_abs_mm, 2 * A / kPi, 1e-3);
@@ -69,7 +65,7 @@ TEST(Analysis, SinusoidOverWholePeriodsGivesAOverRoot2) {
 TEST(Analysis, AStepAtAKnownSLandsInTheRightRegion) {
   SyntheticLog spec;
   spec.e_true = [](double s, double) { return s >= 700 && s <= 710 ? -5.0 : 0.5; };
-  RunMetrics m = analyze(make_log(paper(), spec));
+  RunMetrics m = analyze(make_log(paper_track(), spec));
   EXPECT_NEAR(*m.primary.straight.stats.max_abs_mm, 5.0, 1e-12);
   EXPECT_NEAR(*m.primary.turn90.stats.max_abs_mm, 0.5, 1e-12);
   EXPECT_NEAR(*m.primary.light_zone.stats.max_abs_mm, 0.5, 1e-12);
@@ -87,14 +83,14 @@ TEST(Analysis, IrregularTimeStepsKeepIaeExact) {
   spec.step_s = [&](int i) { return steps[i]; };
   const double a = 0.3;  // a ramp: the trapezoid is exact for linear pieces
   spec.e_true = [a](double, double t) { return a * t; };
-  TelemetryTable log = make_log(paper(), spec);
+  TelemetryTable log = make_log(paper_track(), spec);
   double T = log.columns[0].back();
   RunMetrics m = analyze(log);
   EXPECT_NEAR(m.primary.overall.abs_integral, a * T * T / 2, 1e-9);
   // And a sign change inside a step is integrated as two triangles, not averaged away.
   spec.e_true = [](double, double t) { return std::fmod(t, 2.0) < 1.0 ? 1.0 : -1.0; };
   spec.step_s = [](int) { return 0.25; };
-  TelemetryTable sq = make_log(paper(), spec);
+  TelemetryTable sq = make_log(paper_track(), spec);
   RunMetrics ms = analyze(sq);
   double Tsq = sq.columns[0].back();
   // Each switch step of 0.25 s from +1 to -1 contributes two triangles of 0.0625 mm s.
@@ -107,7 +103,7 @@ TEST(Analysis, ARunThatStopsInTheLightZoneIsTrackLostWithLaterWindowsNull) {
   SyntheticLog spec;
   spec.s_end_mm = 812;
   spec.e_true = [](double, double) { return 1.0; };
-  RunMetrics m = analyze(make_log(paper(), spec));
+  RunMetrics m = analyze(make_log(paper_track(), spec));
   EXPECT_EQ(m.status, RunStatus::track_lost);
   EXPECT_NEAR(m.distance_mm, 812, 0.8);
   EXPECT_TRUE(m.primary.turn90.stats.max_abs_mm.has_value());
@@ -125,14 +121,14 @@ TEST(Analysis, LineLostLongEnoughEndsTheRunAtTheOnset) {
   SyntheticLog spec;
   // Drifts off the line after s = 800 mm at 50 mm/s.
   spec.e_true = [](double s, double) { return s < 800 ? 1.0 : 1.0 + (s - 800) / 140 * 50; };
-  RunMetrics m = analyze(make_log(paper(), spec));
+  RunMetrics m = analyze(make_log(paper_track(), spec));
   EXPECT_EQ(m.status, RunStatus::track_lost);
   // |e| passes 40 mm at s = 800 + 39/50*140 = 909 mm.
   EXPECT_NEAR(m.distance_mm, 909.2, 1.0);
   EXPECT_LE(*m.primary.overall.max_abs_mm, 40.0 + 1e-9);
   // A short excursion (shorter than lost_time_s) is not a loss.
   spec.e_true = [](double s, double) { return s > 600 && s < 650 ? 60.0 : 1.0; };
-  EXPECT_EQ(analyze(make_log(paper(), spec)).status, RunStatus::completed);
+  EXPECT_EQ(analyze(make_log(paper_track(), spec)).status, RunStatus::completed);
 }
 
 // Logs of the kinds the readers must agree on: both channels with pitch, a run that loses
@@ -144,7 +140,7 @@ std::vector<TelemetryTable> logs_of_every_kind() {
   both.pitch_deg = [](double t) { return 0.4 * std::sin(t); };
   lost.e_true = [](double s, double) { return s < 800 ? 1.0 : 1.0 + (s - 800) / 140 * 50; };
   clockless.e_true = [](double s, double) { return std::cos(s / 80); };
-  std::vector<TelemetryTable> logs = {make_log(paper(), both), make_log(paper(), lost), make_log(paper(), clockless)};
+  std::vector<TelemetryTable> logs = {make_log(paper_track(), both), make_log(paper_track(), lost), make_log(paper_track(), clockless)};
   TelemetryTable& untimed = logs.back();
   const auto t = std::find(untimed.names.begin(), untimed.names.end(), "t_s") - untimed.names.begin();
   untimed.names.erase(untimed.names.begin() + t);
@@ -223,9 +219,9 @@ TEST(Analysis, ScoredEndBoundsExactlyTheScoredSamples) {
   lost.e_true = [](double s, double) { return s < 800 ? 1.0 : 1.0 + (s - 800) / 140 * 50; };
   completed.e_true = [](double s, double) { return std::sin(s / 50); };
   for (const SyntheticLog& spec : {lost, completed}) {
-    const TelemetryTable log = make_log(paper(), spec);
-    const AlignedRun run = align_telemetry(log, paper(), AlignOptions{}, "synthetic.csv");
-    const RunMetrics m = compute_run_metrics(run, paper(), MetricsOptions{});
+    const TelemetryTable log = make_log(paper_track(), spec);
+    const AlignedRun run = align_telemetry(log, paper_track(), AlignOptions{}, "synthetic.csv");
+    const RunMetrics m = compute_run_metrics(run, paper_track(), MetricsOptions{});
     std::size_t on_before = 0;
     for (std::size_t i = 0; i < m.scored_end; ++i) on_before += run.place[i] == Placement::on_track;
     EXPECT_EQ(on_before, m.samples_scored);
@@ -239,7 +235,7 @@ TEST(Analysis, FallIsDetectedFromPitch) {
   SyntheticLog spec;
   spec.e_true = [](double s, double) { return std::sin(s / 50); };
   spec.pitch_deg = [](double t) { return t < 5 ? 0.5 * std::sin(t) : 50.0; };
-  RunMetrics m = analyze(make_log(paper(), spec));
+  RunMetrics m = analyze(make_log(paper_track(), spec));
   EXPECT_EQ(m.status, RunStatus::fell);
   EXPECT_NEAR(m.distance_mm, 700, 1.0);
   EXPECT_NEAR(*m.pitch_max_abs_deg, 50.0, 1e-12);
@@ -250,7 +246,7 @@ TEST(Analysis, PitchStdOverTheRun) {
   spec.e_true = [](double s, double) { return std::sin(s / 50); };
   spec.pitch_deg = [](double t) { return 0.8 * std::sin(2 * kPi * t); };
   spec.s_end_mm = 140.0 * 19;
-  RunMetrics m = analyze(make_log(paper(), spec));
+  RunMetrics m = analyze(make_log(paper_track(), spec));
   EXPECT_NEAR(*m.pitch_std_deg, 0.8 / std::sqrt(2.0), 1e-3);
 }
 
@@ -259,7 +255,7 @@ TEST(Analysis, PoseIsAlignedByProjection) {
   spec.pose = true;
   spec.truth = false;
   spec.e_true = [](double s, double) { return 3.0 * std::sin(s / 100.0); };
-  TelemetryTable log = make_log(paper(), spec);
+  TelemetryTable log = make_log(paper_track(), spec);
   RunMetrics m = analyze(log);
   EXPECT_EQ(m.status, RunStatus::completed);
   EXPECT_EQ(m.s_source, "pose");
@@ -278,7 +274,7 @@ TEST(Analysis, ARobotLogWithOnlyOdometryMatchesTheFullLog) {
   spec.pose = true;
   spec.estimate = true;
   spec.e_est = [](double s, double t) { return 2.0 * std::sin(s / 70.0) + 0.3 * std::cos(7 * t); };
-  TelemetryTable full = make_log(paper(), spec);
+  TelemetryTable full = make_log(paper_track(), spec);
   TelemetryTable reduced;
   for (const char* c : {"t_s", "s_odom_mm", "e_est_mm"}) {
     reduced.names.push_back(c);
@@ -315,28 +311,28 @@ std::string refusal(const TelemetryTable& log, const Track& track, AnalysisOptio
 TEST(Analysis, RefusesLogsItCannotTrust) {
   SyntheticLog spec;
   spec.s_end_mm = 3;  // a handful of samples
-  EXPECT_NE(refusal(make_log(paper(), spec), paper()).find("bad.csv: too few samples"), std::string::npos);
+  EXPECT_NE(refusal(make_log(paper_track(), spec), paper_track()).find("bad.csv: too few samples"), std::string::npos);
 
   SyntheticLog ms;
   ms.dt_s = 5.0;  // milliseconds written into t_s
   ms.speed_mm_s = 0.14;
-  EXPECT_NE(refusal(make_log(paper(), ms), paper()).find("is the clock in milliseconds? name the column t_ms"), std::string::npos);
+  EXPECT_NE(refusal(make_log(paper_track(), ms), paper_track()).find("is the clock in milliseconds? name the column t_ms"), std::string::npos);
 
   SyntheticLog posed;
   posed.pose = true;
   Track eight = load_track_file(test::source_path("scenarios/tracks/figure-eight.json"));
-  std::string err = refusal(make_log(paper(), posed), eight);
+  std::string err = refusal(make_log(paper_track(), posed), eight);
   EXPECT_NE(err.find("is this the right track?"), std::string::npos) << err;
 
   SyntheticLog far;
   far.speed_mm_s = 700;  // 5x the track length in the same time
   far.s_end_mm = 2742 * 5;
-  EXPECT_NE(refusal(make_log(paper(), far), paper()).find("is this the right track?"), std::string::npos);
+  EXPECT_NE(refusal(make_log(paper_track(), far), paper_track()).find("is this the right track?"), std::string::npos);
 
   SyntheticLog no_est;
   AnalysisOptions opt;
   opt.align.channel = ErrorChannel::estimated;
-  EXPECT_NE(refusal(make_log(paper(), no_est), paper(), opt).find("no e_est_mm column"), std::string::npos);
+  EXPECT_NE(refusal(make_log(paper_track(), no_est), paper_track(), opt).find("no e_est_mm column"), std::string::npos);
 }
 
 TEST(Analysis, TableCellsAreDerivedFromTheData) {
@@ -345,8 +341,8 @@ TEST(Analysis, TableCellsAreDerivedFromTheData) {
   SyntheticLog ir;
   ir.s_end_mm = 812;
   ir.e_true = [](double s, double) { return s > 380 && s < 390 ? -17.0 : 1.7; };
-  std::vector<RunMetrics> runs = {analyze(make_log(paper(), ir)), analyze(make_log(paper(), ok))};
-  ResultsTable t = build_results_table(runs, {"IR Optical (Control)", "Magnetic (Proposed)"}, paper());
+  std::vector<RunMetrics> runs = {analyze(make_log(paper_track(), ir)), analyze(make_log(paper_track(), ok))};
+  ResultsTable t = build_results_table(runs, {"IR Optical (Control)", "Magnetic (Proposed)"}, paper_track());
   auto cell = [&](const std::string& metric, int run) {
     for (std::size_t r = 0; r < t.metric_names.size(); ++r) {
       if (t.metric_names[r] == metric) return t.cells[r][run];
@@ -383,7 +379,7 @@ TEST(MetricsJson, ReadingBackAndWritingAgainGivesTheSameDocument) {
   lost.s_end_mm = 812;
   lost.e_true = [](double s, double) { return std::cos(s / 70); };
   for (const SyntheticLog& spec : {both, lost}) {
-    const RunMetrics m = analyze(make_log(paper(), spec));
+    const RunMetrics m = analyze(make_log(paper_track(), spec));
     const nlohmann::json j = metrics_to_json(m, {"run", "run.csv", "paper.json"});
     RunInputs inputs;
     const RunMetrics back = metrics_from_json(j, "metrics.json", &inputs);
@@ -393,7 +389,7 @@ TEST(MetricsJson, ReadingBackAndWritingAgainGivesTheSameDocument) {
     EXPECT_EQ(back.other.has_value(), m.other.has_value());
     EXPECT_EQ(inputs.telemetry, "run.csv");
   }
-  nlohmann::json bad = metrics_to_json(analyze(make_log(paper(), lost)), {"run", "run.csv", "paper.json"});
+  nlohmann::json bad = metrics_to_json(analyze(make_log(paper_track(), lost)), {"run", "run.csv", "paper.json"});
   bad["status"] = "lost";
   try {
     metrics_from_json(bad, "m.json");

@@ -21,12 +21,8 @@ namespace magnav {
 namespace {
 
 using test::make_log;
+using test::paper_track;
 using test::SyntheticLog;
-
-const Track& paper() {
-  static const Track t = load_track_file(test::source_path("scenarios/tracks/paper.json"));
-  return t;
-}
 
 // A loop of two straights and two half circles, its regions declared.
 const Track& loop() {
@@ -47,7 +43,7 @@ TEST(HtmlReport, TableIFromTheRunsOwnSegmentsIsTheTrackTable) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int trial = 0; trial < 40; ++trial) {
     const bool on_loop = trial % 2 == 1;
-    const Track& track = on_loop ? loop() : paper();
+    const Track& track = on_loop ? loop() : paper_track();
     std::vector<RunMetrics> runs, read;
     for (int k = 0; k < 2; ++k) {
       SyntheticLog spec;
@@ -75,7 +71,7 @@ TEST(HtmlReport, TheBestOfARowIsMarkedAmongTheRunsThatCompleted) {
   for (const auto& [name, spec] : {std::pair{"aborted", aborted}, std::pair{"good", good}, std::pair{"worse", worse}}) {
     ReportRun r;
     r.name = name;
-    r.metrics = read_back(analyze_telemetry(make_log(paper(), spec), paper(), {}, "synthetic.csv"));
+    r.metrics = read_back(analyze_telemetry(make_log(paper_track(), spec), paper_track(), {}, "synthetic.csv"));
     rep.runs.push_back(r);
   }
   ASSERT_EQ(rep.runs[0].metrics.status, RunStatus::track_lost);
@@ -99,7 +95,7 @@ TEST(HtmlReport, ChecksShowAsTheyFallAndNamesAreEscaped) {
   spec.e_true = [](double, double) { return 1.0; };
   ReportRun r;
   r.name = "<script>alert(1)</script> & co";
-  r.metrics = read_back(analyze_telemetry(make_log(paper(), spec), paper(), {}, "synthetic.csv"));
+  r.metrics = read_back(analyze_telemetry(make_log(paper_track(), spec), paper_track(), {}, "synthetic.csv"));
   r.doc = metrics_to_json(r.metrics, {r.name, "run.csv", "track.json"});
   const auto limits = limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "overall.rmse_mm", "max": 0.5},
                                                                              {"path": "status", "equals": "completed"}]})"),

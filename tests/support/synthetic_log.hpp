@@ -5,8 +5,16 @@
 
 #include "core/telemetry.hpp"
 #include "core/track.hpp"
+#include "core/track_json.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace magnav::test {
+
+// The paper's track (scenarios/tracks/paper.json), loaded once: what most synthetic logs run along.
+inline const Track& paper_track() {
+  static const Track t = load_track_file(source_path("scenarios/tracks/paper.json"));
+  return t;
+}
 
 struct SyntheticLog {
   double speed_mm_s = 140.0;
