@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/atomic_file.hpp"
+#include "core/huge_pages.hpp"
 #include "core/telemetry.hpp"
 
 namespace magnav {
@@ -123,6 +124,12 @@ constexpr std::size_t kRowBytes = 72;
 
 DeviationColumns deviation_columns(const AlignedRun& run, const Track& track) {
   DeviationColumns d;
+  // Sized once for its rows (a million rows' columns grown by doubling would copy and
+  // fault in half as much again).
+  std::size_t rows = 0;
+  for (std::size_t i = 0; i < run.t_s.size(); ++i) rows += deviation_row_at(run, i);
+  for (auto* c : {&d.t_s, &d.s_mm, &d.e_mm, &d.heading_err_rad}) reserve_with_huge_pages(*c, rows);
+  for (auto* c : {&d.lap, &d.region}) reserve_with_huge_pages(*c, rows);
   d.regions.push_back("");
   RegionNames regions(track);
   int code = 0;

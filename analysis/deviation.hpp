@@ -24,8 +24,8 @@ void write_deviation_csv(const std::string& path, const AlignedRun& run, const T
 // The same rows as columns (a Python caller's arrays): region as a code into `regions`,
 // the distinct cells of the CSV's region column ("" first: in no region).
 struct DeviationColumns {
-  std::vector<double> t_s, s_mm, e_mm, heading_err_rad;  // heading_err_rad: NaN without a heading
-  std::vector<int> lap, region;
+  Column<double> t_s, s_mm, e_mm, heading_err_rad;  // heading_err_rad: NaN without a heading
+  Column<int> lap, region;
   std::vector<std::string> regions;
 };
 DeviationColumns deviation_columns(const AlignedRun& run, const Track& track);
