@@ -28,6 +28,7 @@ const char* placement_name(Placement p) {
 }
 
 const char* weighting_name(Weighting w) { return w == Weighting::time ? "time" : "distance"; }
+const char* heading_point_name(HeadingPoint p) { return p == HeadingPoint::axle ? "axle" : "sensor"; }
 
 namespace {
 
@@ -78,9 +79,14 @@ Columns columns_of(const TelemetryView& log) {
   c.e_est = column_with_data(log, TelemetryColumn::e_est_mm);
   c.x = column_with_data(log, TelemetryColumn::sx_mm);
   c.y = column_with_data(log, TelemetryColumn::sy_mm);
+  const double* axle_x = column_with_data(log, TelemetryColumn::x_mm);
+  const double* axle_y = column_with_data(log, TelemetryColumn::y_mm);
+  if (!axle_x || !axle_y) axle_x = axle_y = nullptr;
   if (!c.x || !c.y) {
-    c.x = column_with_data(log, TelemetryColumn::x_mm);
-    c.y = column_with_data(log, TelemetryColumn::y_mm);
+    c.x = axle_x, c.y = axle_y;
+    c.pose_is_axle = c.x != nullptr;
+  } else {
+    c.axle_x = axle_x, c.axle_y = axle_y;
   }
   if (!c.x || !c.y) c.x = c.y = nullptr;
   c.heading = column_with_data(log, TelemetryColumn::heading_rad);
@@ -108,7 +114,7 @@ namespace {
 
 // Which channel the run is scored on (the option, the columns there are) and where its
 // pitch and position come from; a log that has none of what is asked is refused.
-void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, const std::string& source) {
+void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, double lead_mm, const std::string& source) {
   const bool has_pose = c.has_pose();
   const bool truth_available = has_pose || c.e_true;
   bool use_truth = false;
@@ -128,6 +134,10 @@ void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, cons
   if (!use_truth && truth_available) run.other_channel = Channel::truth;
   run.pitch_source = c.pitch_source;
   run.s_source = has_pose ? "pose" : "s_odom_mm";
+  if (c.pose_is_axle && lead_mm > 0.0 && !c.heading) {
+    refuse(source, "the sensor lead (sensor_lead_mm) places the sensor ahead of the axle's pose along heading_rad, "
+                   "which the log lacks: give the sensor's pose (sx_mm, sy_mm) or the heading");
+  }
   if (!has_pose && !c.s_odom) refuse(source, "no position: need x_mm/y_mm (or sx_mm/sy_mm) or s_odom_mm");
 }
 
@@ -249,7 +259,10 @@ AlignedRun align_columns(const TelemetryView& log, TelemetryTable* donor, const 
   run.closed = track.closed;
   run.lap_length_mm = track.length_mm;
   run.options = opt;
-  choose_channel(run, c, opt.channel, source);
+  // A header with columns the alignment reads but no row under it (a log whose columns
+  // are none of those is refused below for what it lacks).
+  if (log.rows() == 0 && !log.columns.empty()) refuse(source, "no rows after the header: the log is empty");
+  choose_channel(run, c, opt.channel, opt.sensor_lead_mm, source);
 
   // Without a clock, every row at no time (NaN).
   std::vector<double> no_clock;

@@ -46,7 +46,11 @@ struct AlignOptions {
   // clock, a closest point farther along than margin + max_speed * dt is too_fast.
   double window_margin_mm = 50.0;
   double max_speed_mm_s = 2000.0;
-  double sensor_lead_mm = 0.0;       // added to s_odom_mm when there is no pose
+  // How far the line sensor leads the axle, mm: added to s_odom_mm for a log without a
+  // pose; for a log of the axle's pose alone (x_mm, y_mm), the sensor placed this far ahead
+  // of it along heading_rad and scored there; for the sensor's pose alone, the axle placed
+  // this far behind it for the heading error. A log of both points ignores it.
+  double sensor_lead_mm = 0.0;
   double start_distance_mm = 100.0;  // open track: the log's first pose at most this far from its start
   double t_start_s = -std::numeric_limits<double>::infinity();  // samples outside [t_start, t_end] are left out
   double t_end_s = std::numeric_limits<double>::infinity();
@@ -85,6 +89,12 @@ struct ProjectionCheck {
   std::size_t widened = 0;             // found only once the search window was widened (fast or backward motion, a gap)
 };
 
+// Where the heading error is taken: against the line's tangent at the axle's closest
+// point, or, for a log that places only its sensor (no axle pose, no sensor lead), at the
+// sensor's.
+enum class HeadingPoint { axle, sensor };
+const char* heading_point_name(HeadingPoint p);
+
 // What a run's statistics are weighted by: the time between samples (a log with a clock),
 // or, for a log sampled by distance without one, the distance travelled along the line.
 enum class Weighting { time, distance };
@@ -100,7 +110,8 @@ struct AlignedRun {
   Column<int> lap;               // 0, 1, ...: laps counted at the start line (0 on an open track)
   Column<double> e_mm;           // the chosen channel; NaN where missing or off the track
   Column<double> e_other_mm;     // the other channel, when the log has both
-  Column<double> heading_err_rad;  // heading - the line's tangent; empty without a heading
+  Column<double> heading_err_rad;  // heading - the line's tangent (at heading_at); empty without a heading
+  HeadingPoint heading_at = HeadingPoint::axle;
   Column<double> pitch_deg;      // empty when the log has no pitch
   Column<Vec2> pose_mm;          // the point projected (sensor, else axle); empty without a pose
   Column<unsigned char> lost_flag;  // the robot's own line_lost flag, when logged

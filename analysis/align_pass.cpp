@@ -46,7 +46,11 @@ AlignmentPass::AlignmentPass(const Columns& c, const Track& track, const AlignOp
       timed_(c.t != nullptr),
       has_pose_(c.has_pose()),
       use_truth_(run.channel == Channel::truth),
-      run_(run) {}
+      sensor_ahead_(c.pose_is_axle && opt.sensor_lead_mm > 0.0),
+      axle_behind_(!c.pose_is_axle && !c.axle_x && c.heading && opt.sensor_lead_mm > 0.0),
+      run_(run) {
+  run.heading_at = c.pose_is_axle || c.axle_x || axle_behind_ ? HeadingPoint::axle : HeadingPoint::sensor;
+}
 
 void AlignmentPass::align_and_tally() {
   size_columns();
@@ -65,10 +69,45 @@ TrackProjection AlignmentPass::project_first(Vec2 q) const {
                                             : project_to_track(track_, q);
 }
 
+// Sample i's sensor and axle; false where the log does not place the sensor (an empty cell,
+// or no heading to lead the axle's pose along).
+bool AlignmentPass::points_of(std::size_t i, SamplePoints& p) const {
+  const Vec2 q{c_.x[i], c_.y[i]};
+  if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) return false;
+  const double lead = opt_.sensor_lead_mm;
+  p.sensor = q;
+  p.has_axle = c_.pose_is_axle;
+  if (c_.pose_is_axle) p.axle = q;
+  if (sensor_ahead_ || axle_behind_) {
+    const double h = c_.heading[i];
+    if (!std::isfinite(h)) return !sensor_ahead_;  // a sensor's own pose is placed without its axle
+    const Vec2 ahead{lead * std::cos(h), lead * std::sin(h)};
+    if (sensor_ahead_) p.sensor = q + ahead;
+    else p.axle = q - ahead, p.has_axle = true;
+  } else if (c_.axle_x) {
+    p.axle = {c_.axle_x[i], c_.axle_y[i]};
+    p.has_axle = std::isfinite(p.axle.x_mm) && std::isfinite(p.axle.y_mm);
+  }
+  return true;
+}
+
+// The heading against the line's tangent where the axle is (where the robot's heading is
+// its motion's: a robot driving along a curve, whose sensor leads it onto the line, reads
+// 0 there, not the tangent's turn between axle and sensor); at the sensor for a log that
+// places no axle.
+double AlignmentPass::heading_error_rad(std::size_t i, const SamplePoints& p, const TrackProjection& at_sensor) const {
+  double tangent = at_sensor.heading_rad;
+  if (p.has_axle && (!c_.pose_is_axle || sensor_ahead_)) {  // the point projected is not the axle
+    const double lead = norm(p.sensor - p.axle);
+    tangent = project_following(track_, p.axle, at_sensor.s_mm - lead, opt_.window_margin_mm + lead).heading_rad;
+  }
+  return wrap_angle_rad(c_.heading[i] - tangent);
+}
+
 // One sample from the window the samples before it left (WindowState).
 SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
   const double L = track_.length_mm;
-  SampleAlignment a{Placement::on_track, w.s_prev, kNan, kNan};
+  SampleAlignment a{Placement::on_track, w.s_prev, kNan, kNan, 0, {kNan, kNan}};
   if (!has_pose_) {
     const double odom = c_.s_odom[i];
     if (!std::isfinite(odom)) {
@@ -80,11 +119,13 @@ SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
     }
     return a;
   }
-  const Vec2 q{c_.x[i], c_.y[i]};
-  if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) {
+  SamplePoints points;
+  if (!points_of(i, points)) {
     a.place = Placement::no_position;
     return a;
   }
+  const Vec2 q = points.sensor;
+  a.sensor = q;
   TrackProjection pr;
   double reach_mm = std::numeric_limits<double>::infinity();  // how far along the line it may have moved
   if (!w.started) {
@@ -115,7 +156,7 @@ SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
   } else if (std::abs(pr.s_mm - w.s_prev) > reach_mm) {
     a.place = Placement::too_fast;
   } else if (c_.heading) {
-    a.heading_err = wrap_angle_rad(c_.heading[i] - pr.heading_rad);
+    a.heading_err = heading_error_rad(i, points, pr);
     if (!std::isfinite(a.heading_err)) {
       a.heading_err = kNan;
     } else if (std::abs(a.heading_err) > deg_to_rad(opt_.gate_heading_deg)) {
@@ -199,7 +240,7 @@ void AlignmentPass::write(std::size_t i, const SampleAlignment& a) {
   if (c_.heading) r.heading_err_rad[k] = on ? a.heading_err : kNan;
   if (c_.pitch && !took_pitch_) r.pitch_deg[k] = c_.pitch[i];
   if (c_.lost) r.lost_flag[k] = c_.lost[i] != 0.0 && std::isfinite(c_.lost[i]);
-  if (has_pose_ && opt_.keep_pose) r.pose_mm[k] = {c_.x[i], c_.y[i]};
+  if (has_pose_ && opt_.keep_pose) r.pose_mm[k] = a.sensor;
 }
 
 WindowState AlignmentPass::align_span(std::size_t from, std::size_t to, WindowState w) {
@@ -257,8 +298,9 @@ std::vector<WindowState> AlignmentPass::chunk_guesses(std::size_t chunks) const 
   double s_c = 0.0, t_c = 0.0;
   Vec2 q_c;
   const auto follow = [&](std::size_t j) {
-    const Vec2 q{c_.x[j], c_.y[j]};
-    if (!std::isfinite(q.x_mm) || !std::isfinite(q.y_mm)) return false;
+    SamplePoints points;
+    if (!points_of(j, points)) return false;
+    const Vec2 q = points.sensor;
     TrackProjection pr;
     if (tracking) {
       // (On a loop less than half a lap each way: the same point a lap on is no nearer.)

@@ -14,12 +14,23 @@
 
 namespace magnav::align_detail {
 
-// The columns the alignment reads, looked up once (nullptr: absent or without values).
-// The columns the alignment reads, each a log's values (nullptr when it has none).
+// The columns the alignment reads, each a log's values (nullptr when it has none). x, y:
+// the pose projected, the leading sensor's (sx_mm, sy_mm) where the log has it, else the
+// axle's; axle_x, axle_y: the axle's beside a sensor's.
 struct Columns {
   const double *t, *e_true, *e_est, *x, *y, *heading, *s_odom, *lost, *pitch;
+  const double *axle_x = nullptr, *axle_y = nullptr;
+  bool pose_is_axle = false;  // x, y are the axle's (the log has no sensor point)
   std::string pitch_source;
   bool has_pose() const { return x && y; }
+};
+
+// Where a sample's sensor (the point scored) and axle (the point whose heading is the
+// robot's) are, from the log's pose and, where it lacks one of them, the sensor lead
+// along the heading.
+struct SamplePoints {
+  Vec2 sensor, axle;
+  bool has_axle = false;
 };
 
 // Where the projection window is: it follows the last sample on the line (s_prev, at
@@ -36,6 +47,7 @@ struct SampleAlignment {
   Placement place;
   double s, e_pose, heading_err;
   unsigned char check = 0;
+  Vec2 sensor;  // the point projected (NaN without one)
 };
 inline constexpr unsigned char kWidened = 1, kOffPerpendicular = 2;
 
@@ -57,6 +69,8 @@ class AlignmentPass {
 
  private:
   TrackProjection project_first(Vec2 q) const;
+  bool points_of(std::size_t i, SamplePoints& p) const;
+  double heading_error_rad(std::size_t i, const SamplePoints& p, const TrackProjection& at_sensor) const;
   SampleAlignment align_one(std::size_t i, WindowState& w) const;
   void write(std::size_t i, const SampleAlignment& a);
   WindowState align_span(std::size_t from, std::size_t to, WindowState w);
@@ -74,6 +88,9 @@ class AlignmentPass {
   const RowSpan rows_;
   const double* clock_;
   const bool took_t_, took_pitch_, timed_, has_pose_, use_truth_;
+  // The lead places the sensor ahead of an axle's pose (sensor_ahead_), or the axle behind
+  // a sensor's (axle_behind_), along the heading.
+  const bool sensor_ahead_, axle_behind_;
   AlignedRun& run_;
   std::vector<unsigned char> checks_;  // each pose's SampleAlignment::check, by index
 };

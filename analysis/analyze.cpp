@@ -13,8 +13,8 @@ namespace {
 
 // Only the columns the alignment reads: the others are skipped unparsed. Of those, the ones
 // it falls back on are skipped too where the header has what it prefers (the sensor's pose
-// over the axle's, the true pitch over the estimate, a pose over odometry and over a logged
-// true error): over a third less to parse and hold for a simulator's log. Should a preferred column hold no value at all,
+// over the axle's, unless a heading is taken at the axle; the true pitch over the estimate,
+// a pose over odometry and over a logged true error): over a third less to parse and hold for a simulator's log. Should a preferred column hold no value at all,
 // the log is read again whole, so the alignment chooses exactly as it would have.
 TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptions& options) {
   using C = TelemetryColumn;
@@ -23,8 +23,8 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
   const auto wanted = aligned_telemetry_columns();
   read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;
-  read.skip_when_present = {{C::x_mm, {C::sx_mm, C::sy_mm}},
-                            {C::y_mm, {C::sx_mm, C::sy_mm}},
+  read.skip_when_present = {{C::x_mm, {C::sx_mm, C::sy_mm}, {C::heading_rad}},
+                            {C::y_mm, {C::sx_mm, C::sy_mm}, {C::heading_rad}},
                             {C::pitch_deg, {C::pitch_true_deg}},
                             {C::s_odom_mm, {C::sx_mm, C::sy_mm}},
                             {C::s_odom_mm, {C::x_mm, C::y_mm}},
@@ -84,7 +84,8 @@ std::span<const AnalysisNumberOption> analysis_number_options() {
        [](O& o) -> double& { return o.align.start_distance_mm; }},
       {"t_start", "leave out the samples before this time (s)", {}, false, [](O& o) -> double& { return o.align.t_start_s; }},
       {"t_end", "leave out the samples after this time (s)", {}, false, [](O& o) -> double& { return o.align.t_end_s; }},
-      {"sensor_lead_mm", "added to s_odom_mm for logs without a pose", {}, true,
+      {"sensor_lead_mm", "how far the sensor leads the axle: added to s_odom_mm for a log without a pose; a log of the axle's "
+       "pose alone is scored this far ahead of it along heading_rad", {}, true,
        [](O& o) -> double& { return o.align.sensor_lead_mm; }},
       {"max_speed_mm_s",
        "a pose whose closest point lies farther along the line than this speed (plus 50 mm) allows since the last one is "

@@ -318,18 +318,15 @@ Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout
     add(layout.overall());
     if (track.closed) add(layout.lap(lap));
     // Kinds once each, however many regions of the kind hold the sample.
-    bool kind_in[kRegionKindCount] = {}, kind_steady[kRegionKindCount] = {};
+    bool kind_in[kRegionKindCount] = {};
     for (std::size_t r = 0; r < track.regions.size(); ++r) {
       const TrackRegion& reg = track.regions[r];
       const std::size_t kind = static_cast<std::size_t>(reg.kind);
       if (region_holds(reg, s_lap, L)) add(layout.region(lap, r)), kind_in[kind] = true;
-      if (window_holds(s_lap, reg.s_start_mm + steady_skip_mm, reg.s_end_mm, L)) {
-        add(layout.region_steady(lap, r)), kind_steady[kind] = true;
-      }
+      if (window_holds(s_lap, reg.s_start_mm + steady_skip_mm, reg.s_end_mm, L)) add(layout.region_steady(lap, r));
     }
     for (std::size_t kind = 0; kind < kRegionKindCount; ++kind) {
       if (kind_in[kind]) add(layout.kind(kind));
-      if (kind_steady[kind]) add(layout.kind_steady(kind));
     }
     if (previous_k == UINT32_MAX || list != previous) {
       const auto [at, fresh] = known.try_emplace(list, static_cast<uint32_t>(known.size()));

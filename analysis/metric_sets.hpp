@@ -1,6 +1,6 @@
 // The sets of samples a run's error statistics are taken over, and each set's figures on
 // one channel (metrics.cpp builds the run's metrics from them). Sets: the whole run; each
-// lap; each (lap, region), whole and from steady_skip_mm in; each kind, likewise.
+// lap; each (lap, region), and a curve's from steady_skip_mm in; each kind.
 //
 // Neighbouring samples share their sets until one crosses a region's edge or the start
 // line (or leaves the line), so a log that keeps to the line is a few hundred runs of
@@ -30,12 +30,11 @@ struct SetLayout {
   std::size_t region(int lap_number, std::size_t r) const { return 1 + laps + static_cast<std::size_t>(lap_number - first_lap) * regions + r; }
   std::size_t region_steady(int lap_number, std::size_t r) const { return region(lap_number, r) + laps * regions; }
   std::size_t kind(std::size_t kind_index) const { return 1 + laps + 2 * laps * regions + kind_index; }
-  std::size_t kind_steady(std::size_t kind_index) const { return kind(kind_index) + kRegionKindCount; }
-  std::size_t count() const { return kind_steady(0) + kRegionKindCount; }
+  std::size_t count() const { return kind(0) + kRegionKindCount; }
   // A steady set's figures are its sums' only (no order statistics: nothing reports them).
   bool is_steady(std::size_t set) const {
     const std::size_t region0 = region(first_lap, 0);
-    return (set >= region0 + laps * regions && set < kind(0)) || set >= kind_steady(0);
+    return set >= region0 + laps * regions && set < kind(0);
   }
   bool operator==(const SetLayout&) const = default;
 };

@@ -53,6 +53,28 @@ std::optional<double> abs_mean(const ErrorStats& s) {
   return std::abs(*s.mean_signed_mm);
 }
 
+// The kind's steady state over several curves (and laps): each curve's own |mean signed
+// error|, then their mean weighted by the span each was measured over. A pooled mean would
+// let a left-hand curve's offset to the outside cancel a right-hand one's (a figure-eight
+// reads 0); where every curve's offset has one sign this equals the pooled mean, so a track
+// of one curve, or of curves all one way, reads as before.
+std::optional<double> steady_state_over_curves(const std::vector<SegmentMetrics>& segments,
+                                               const std::vector<double>& steady_spans) {
+  double weighted = 0.0, span = 0.0, plain = 0.0;
+  std::size_t n = 0;
+  std::optional<double> only;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    if (segments[i].kind != RegionKind::curve || !segments[i].steady_state_mm) continue;
+    weighted += *segments[i].steady_state_mm * steady_spans[i];
+    span += steady_spans[i];
+    plain += *segments[i].steady_state_mm;
+    only = segments[i].steady_state_mm;
+    ++n;
+  }
+  if (n <= 1) return only;  // one curve's own figure, not its weighted mean of one (the same to rounding)
+  return span > 0.0 ? weighted / span : plain / static_cast<double>(n);  // spans of one sample each: unweighted
+}
+
 
 // Sample i is scored on channel e: on the track, with a value.
 bool scored_on(const AlignedRun& run, const Column<double>& e, std::size_t i) {
@@ -89,6 +111,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const Column<double>& e, C
   ChannelMetrics m;
   m.channel = name;
   m.overall = stats[layout.overall()];
+  std::vector<double> steady_spans;  // by segment
   for (std::size_t l = 0; l < (track.closed ? layout.laps : 1); ++l) {
     const int lap_number = layout.first_lap + static_cast<int>(l);
     for (std::size_t r = 0; r < track.regions.size(); ++r) {
@@ -104,6 +127,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const Column<double>& e, C
       seg.completed = max_s >= (track.closed ? lap_number * L : 0.0) + reg.s_end_mm;
       if (reg.kind == RegionKind::curve) seg.steady_state_mm = abs_mean(stats[layout.region_steady(lap_number, r)]);
       m.segments.push_back(seg);
+      steady_spans.push_back(stats[layout.region_steady(lap_number, r)].span);
     }
     if (track.closed && !std::isnan(spans[l].t0)) {
       LapMetrics lap;
@@ -119,7 +143,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const Column<double>& e, C
     KindMetrics& km = select_kind(m, kind);
     const std::size_t ki = static_cast<std::size_t>(kind);
     km.stats = stats[layout.kind(ki)];
-    if (kind == RegionKind::curve) km.steady_state_mm = abs_mean(stats[layout.kind_steady(ki)]);
+    if (kind == RegionKind::curve) km.steady_state_mm = steady_state_over_curves(m.segments, steady_spans);
   }
   return m;
 }
@@ -228,6 +252,7 @@ void pitch_figures(RunMetrics& r, const AlignedRun& run, std::size_t end) {
 void heading_figures(RunMetrics& r, const AlignedRun& run, std::size_t end) {
   if (run.heading_err_rad.empty()) return;
   HeadingStats h;
+  h.at = run.heading_at;
   double sq = 0, mx = 0;
   for (std::size_t i = 0; i < end; ++i) {
     const double a = run.heading_err_rad[i];

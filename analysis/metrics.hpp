@@ -58,7 +58,8 @@ struct SegmentMetrics {
 
 struct KindMetrics {
   ErrorStats stats;                        // all samples in regions of this kind
-  std::optional<double> steady_state_mm;   // curve: over all curve regions
+  // curve: each curve's (and lap's) steady state, their mean weighted by the span each covers
+  std::optional<double> steady_state_mm;
 };
 
 // One lap of a loop, counted at the start line.
@@ -79,8 +80,10 @@ struct ChannelMetrics {
   KindMetrics corner;            // tracks segmented from their curvature
 };
 
-// What the heading column says about the line's tangent, over the scored samples.
+// What the heading column says about the line's tangent, over the scored samples, at the
+// axle (or the sensor, for a log that places no axle: AlignedRun::heading_at).
 struct HeadingStats {
+  HeadingPoint at = HeadingPoint::axle;
   std::size_t samples = 0;
   std::optional<double> rms_deg, max_abs_deg;
 };

@@ -217,7 +217,8 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
                      {"widened", m.projection.widened},
                      {"tolerance_mm", kPerpendicularToleranceMm}};
   j["pitch"] = {{"std_deg", opt(m.pitch_std_deg)}, {"max_abs_deg", opt(m.pitch_max_abs_deg)}, {"source", m.pitch_source}};
-  j["heading_error"] = m.heading ? nlohmann::json{{"samples", m.heading->samples},
+  j["heading_error"] = m.heading ? nlohmann::json{{"at", heading_point_name(m.heading->at)},
+                                                  {"samples", m.heading->samples},
                                                   {"rms_deg", opt(m.heading->rms_deg)},
                                                   {"max_abs_deg", opt(m.heading->max_abs_deg)}}
                                  : nlohmann::json(nullptr);
@@ -307,6 +308,9 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   m.pitch_source = r.text(pitch, "source", "/pitch");
   if (const nlohmann::json& h = r.at(j, "heading_error", ""); !h.is_null()) {
     HeadingStats hs;
+    const std::string at = r.text(h, "at", "/heading_error");
+    if (at != "axle" && at != "sensor") r.fail("/heading_error/at", "expected axle or sensor (got \"" + at + "\")");
+    hs.at = at == "axle" ? HeadingPoint::axle : HeadingPoint::sensor;
     hs.samples = r.count(h, "samples", "/heading_error");
     hs.rms_deg = r.optional_number(h, "rms_deg", "/heading_error");
     hs.max_abs_deg = r.optional_number(h, "max_abs_deg", "/heading_error");

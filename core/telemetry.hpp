@@ -86,10 +86,12 @@ struct TelemetryReadOptions {
   std::vector<TelemetryColumn> columns;
   // Of those, columns left unparsed when the header has others that stand in for them:
   // `column` is skipped when every one of `instead` is in the header (after renames, in
-  // any unit spelling). A reader that prefers the sensor's pose to the axle's parses one.
+  // any unit spelling) and none of `unless` is. A reader that prefers the sensor's pose to
+  // the axle's parses one (unless a heading makes the axle's pose the point it is taken at).
   struct Preference {
     TelemetryColumn column;
     std::vector<TelemetryColumn> instead;
+    std::vector<TelemetryColumn> unless = {};
   };
   std::vector<Preference> skip_when_present;
 

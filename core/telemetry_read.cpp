@@ -68,6 +68,7 @@ void skip_preferred_against(const TelemetryTable& table, const TelemetryReadOpti
   };
   for (const TelemetryReadOptions::Preference& p : options.skip_when_present) {
     if (p.instead.empty() || !std::all_of(p.instead.begin(), p.instead.end(), in_header)) continue;
+    if (std::any_of(p.unless.begin(), p.unless.end(), in_header)) continue;
     for (std::size_t f = 0; f < target.size(); ++f) {
       if (target[f] >= 0 && !is_time_column(table.names[f]) && names_column(table.names[f], p.column)) target[f] = -1;
     }

@@ -49,6 +49,45 @@ TEST(Analysis, ConstantOffsetGivesRmseDAndIaeDT) {
   EXPECT_EQ(m.samples_used, log.rows());
 }
 
+// The figure-eight's two loops turn opposite ways; a robot that sits a steady offset
+// outside each sits +d in one loop and -d in the other. Each curve's steady state is its
+// own offset, and the kind's is their span-weighted mean: it must not cancel to 0.
+TEST(Analysis, CurvesTurningOppositeWaysDoNotCancelInTheSteadyState) {
+  const Track track = load_track_file(test::source_path("scenarios/tracks/figure-eight.json"));
+  const auto loop_of = [&](double s) -> int {
+    for (const TrackRegion& r : track.regions) {
+      if (r.kind == RegionKind::curve && s >= r.s_start_mm && s < r.s_end_mm) return r.name == "right loop" ? 1 : 2;
+    }
+    return 0;
+  };
+  for (const auto& [right, left] : {std::pair{1.0, -1.0}, std::pair{2.0, -0.5}, std::pair{-0.7, 0.3}}) {
+    SyntheticLog spec;
+    spec.pose = true;
+    spec.e_true = [&, right = right, left = left](double s, double) {
+      const int loop = loop_of(s);
+      return loop == 1 ? right : loop == 2 ? left : 0.0;
+    };
+    const RunMetrics m = analyze_telemetry(make_log(track, spec), track, {}, "figure-eight.csv");
+    double weighted = 0.0, span = 0.0;
+    int curves = 0;
+    for (const SegmentMetrics& seg : m.primary.segments) {
+      if (seg.kind != RegionKind::curve) continue;
+      ++curves;
+      const double offset = seg.name == "right loop" ? right : left;
+      ASSERT_TRUE(seg.steady_state_mm) << seg.name;
+      EXPECT_NEAR(*seg.steady_state_mm, std::abs(offset), 1e-6) << seg.name;
+      // The steady part of a loop at 140 mm/s: (its length - the skip) / speed.
+      const double t = (seg.s_end_mm - seg.s_start_mm - 150.0) / 140.0;
+      weighted += std::abs(offset) * t, span += t;
+    }
+    ASSERT_EQ(curves, 2);
+    ASSERT_TRUE(m.primary.curve.steady_state_mm);
+    // Spans from the samples, 0.7 mm apart, against the loops' lengths: to a sample's share.
+    EXPECT_NEAR(*m.primary.curve.steady_state_mm, weighted / span, 1e-3) << right << " / " << left;
+    EXPECT_GE(*m.primary.curve.steady_state_mm, std::min(std::abs(right), std::abs(left)) - 1e-9);
+  }
+}
+
 TEST(Analysis, SinusoidOverWholePeriodsGivesAOverRoot2) {
   const double A = 3.0, period = 0.5;
   SyntheticLog spec;
@@ -306,6 +345,93 @@ std::string refusal(const TelemetryTable& log, const Track& track, AnalysisOptio
     return e.what();
   }
   return "";
+}
+
+// A robot's log of its axle (x, y, heading) and its sensor `lead_mm` ahead along the
+// heading, every 5 ms at 140 mm/s from s = 0 until the sensor reaches the line's end: the
+// axle at `axle_at(s)` with the heading `heading_at(s)`.
+TelemetryTable axle_and_sensor_log(const Track& track, double lead_mm, const std::function<Vec2(double)>& axle_at,
+                                   const std::function<double(double)>& heading_at, bool with_sensor, bool with_axle) {
+  TelemetryTable t;
+  const int ct = t.add_column("t_s"), ch = t.add_column("heading_rad");
+  const int cx = with_axle ? t.add_column("x_mm") : -1, cy = with_axle ? t.add_column("y_mm") : -1;
+  const int csx = with_sensor ? t.add_column("sx_mm") : -1, csy = with_sensor ? t.add_column("sy_mm") : -1;
+  for (double time = 0.0, s = 0.0; s <= track.length_mm - lead_mm; time += 0.005, s = 140.0 * time) {
+    const Vec2 a = axle_at(s);
+    const double h = heading_at(s);
+    const Vec2 q = a + lead_mm * Vec2{std::cos(h), std::sin(h)};
+    t.columns[ct].push_back(time);
+    t.columns[ch].push_back(h);
+    if (with_axle) t.columns[cx].push_back(a.x_mm), t.columns[cy].push_back(a.y_mm);
+    if (with_sensor) t.columns[csx].push_back(q.x_mm), t.columns[csy].push_back(q.y_mm);
+  }
+  return t;
+}
+
+// The heading is the robot's, so it is taken against the line where the axle is: a robot
+// whose axle drives exactly on the line reads 0, on straights, round curves and past sharp
+// corners, though its sensor ahead sees the line turn away (the tangent at the sensor's
+// point is atan(lead / R) off on a curve of radius R).
+TEST(Analysis, ARobotDrivingOnTheLineHasNoHeadingError) {
+  const Track eight = load_track_file(test::source_path("scenarios/tracks/figure-eight.json"));
+  for (const Track* track : {&paper_track(), &eight}) {
+    const auto on_line = [&](double s) { return track_pose_at(*track, s).position; };
+    const auto tangent = [&](double s) { return track_pose_at(*track, s).heading_rad; };
+    for (bool with_axle : {true, false}) {
+      AnalysisOptions opt;
+      opt.align.sensor_lead_mm = with_axle ? 0.0 : 80.0;  // a sensor's log alone: the axle this far behind
+      const RunMetrics m = analyze_telemetry(axle_and_sensor_log(*track, 80.0, on_line, tangent, true, with_axle), *track,
+                                             opt, "on-line.csv");
+      ASSERT_TRUE(m.heading && m.heading->max_abs_deg) << track->name;
+      EXPECT_EQ(m.heading->at, HeadingPoint::axle);
+      EXPECT_LT(*m.heading->max_abs_deg, 1e-6) << track->name << (with_axle ? " (axle logged)" : " (axle from the lead)");
+    }
+  }
+  // On a circle with the sensor on the line, the axle runs round the concentric circle
+  // it cuts inside (radius sqrt(R^2 - lead^2)), heading along its own motion: 0 again.
+  const double R = 400.0, lead = 80.0, r = std::sqrt(R * R - lead * lead), phi = std::asin(lead / R);
+  Track circle = build_track("circle", Pose2{{0.0, 0.0}, 0.0}, {PieceSpec{PieceKind::arc, 2.0 * kPi * R, 2.0 * kPi}});
+  circle.closed = true;
+  const auto inner = [&](double s) {
+    const double a = s / R - phi;  // the axle's angle round the centre (0, R), behind the sensor's
+    return Vec2{r * std::sin(a), R - r * std::cos(a)};
+  };
+  const RunMetrics m = analyze_telemetry(
+      axle_and_sensor_log(circle, lead, inner, [&](double s) { return s / R - phi; }, true, true), circle, {}, "circle.csv");
+  ASSERT_TRUE(m.heading && m.heading->max_abs_deg);
+  EXPECT_LT(*m.heading->max_abs_deg, 1e-6);
+  EXPECT_LT(*m.primary.overall.max_abs_mm, 1e-6);  // and the sensor on the line
+}
+
+// A log of the axle's pose alone, with the sensor's lead given, is scored where the sensor
+// is: the same figures as the log of both points; without the lead it is scored at the
+// axle, which trails the sensor by the lead and so ends short of the line's end.
+TEST(Analysis, AnAxlePoseWithASensorLeadIsScoredAtTheSensor) {
+  const Track& track = paper_track();
+  const auto weave = [&](double s) {
+    const Pose2 p = track_pose_at(track, s);
+    return p.position + 2.0 * std::sin(s / 90.0) * left_normal(p.heading_rad);
+  };
+  const auto heading = [&](double s) { return track_pose_at(track, s).heading_rad + 0.02 * std::cos(s / 90.0); };
+  const RunMetrics both = analyze_telemetry(axle_and_sensor_log(track, 80.0, weave, heading, true, true), track, {}, "both.csv");
+  AnalysisOptions lead;
+  lead.align.sensor_lead_mm = 80.0;
+  const TelemetryTable axle_only = axle_and_sensor_log(track, 80.0, weave, heading, false, true);
+  const RunMetrics led = analyze_telemetry(axle_only, track, lead, "axle.csv");
+  EXPECT_EQ(both.status, RunStatus::completed);
+  EXPECT_EQ(led.status, both.status);
+  EXPECT_EQ(led.outside.before_start, both.outside.before_start);
+  EXPECT_NEAR(*led.primary.overall.rmse_mm, *both.primary.overall.rmse_mm, 1e-9);
+  EXPECT_NEAR(*led.primary.overall.max_abs_mm, *both.primary.overall.max_abs_mm, 1e-9);
+  EXPECT_NEAR(*led.heading->rms_deg, *both.heading->rms_deg, 1e-9);
+  const RunMetrics at_axle = analyze_telemetry(axle_only, track, {}, "axle.csv");
+  EXPECT_EQ(at_axle.status, RunStatus::track_lost);
+  EXPECT_NEAR(at_axle.max_s_mm, track.length_mm - 80.0, 1.0);
+  // Without a heading there is nothing to lead along: refused, saying what would do.
+  TelemetryTable no_heading = axle_only;
+  no_heading.names.erase(no_heading.names.begin() + 1);
+  no_heading.columns.erase(no_heading.columns.begin() + 1);
+  EXPECT_NE(refusal(no_heading, track, lead).find("heading_rad"), std::string::npos);
 }
 
 TEST(Analysis, RefusesLogsItCannotTrust) {

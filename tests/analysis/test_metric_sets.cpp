@@ -72,14 +72,13 @@ SetLayout layout_of(const AlignedRun& run, const Track& track) {
 bool in_set(const AlignedRun& run, const Track& track, const SetLayout& layout, double skip, std::size_t i, std::size_t j) {
   const double s = run.s_in_lap_mm(i), L = track.length_mm;
   if (j == layout.overall()) return true;
-  const auto kind_holds = [&](std::size_t k, double from) {
+  const auto kind_holds = [&](std::size_t k) {
     return std::any_of(track.regions.begin(), track.regions.end(), [&](const TrackRegion& r) {
-      return static_cast<std::size_t>(r.kind) == k && window_holds(s, r.s_start_mm + from, r.s_end_mm, L);
+      return static_cast<std::size_t>(r.kind) == k && window_holds(s, r.s_start_mm, r.s_end_mm, L);
     });
   };
   for (std::size_t k = 0; k < kRegionKindCount; ++k) {
-    if (j == layout.kind(k)) return kind_holds(k, 0.0);
-    if (j == layout.kind_steady(k)) return kind_holds(k, skip);
+    if (j == layout.kind(k)) return kind_holds(k);
   }
   for (std::size_t l = 0; l < layout.laps; ++l) {
     const int lap = layout.first_lap + static_cast<int>(l);

@@ -92,6 +92,11 @@ TEST_F(CliAnalyze, ARobotsOwnNamesAndUnitsThroughRenameAndTheRunFolder) {
   auto bare = run_magnav("analyze '" + log + "' --track '" + track_path + "'");
   EXPECT_EQ(bare.exit_code, 2);
   EXPECT_NE(bare.err.find(log + ": no error channel: need a pose (x_mm, y_mm), e_true_mm or e_est_mm"), std::string::npos) << bare.err;
+  // A header with every column it needs and no row under it: told so, not that a channel is missing.
+  dir.write("header-only.csv", "t_s,sx_mm,sy_mm,e_est_mm\n");
+  auto empty = run_magnav("analyze '" + dir.file("header-only.csv") + "' --track '" + track_path + "'");
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.err.find("header-only.csv: no rows after the header: the log is empty"), std::string::npos) << empty.err;
   auto typo = run_magnav("analyze '" + log + "' --track '" + track_path + "' --rename t_ms");
   EXPECT_EQ(typo.exit_code, 2);
   EXPECT_NE(typo.err.find("--rename t_ms: expected NEW=OLD"), std::string::npos) << typo.err;
@@ -103,7 +108,7 @@ TEST_F(CliAnalyze, ARobotsOwnNamesAndUnitsThroughRenameAndTheRunFolder) {
                         "--segment-corner-after-mm", "--segment-straight-radius-mm", "--segment-curve-turn-deg", "--segment-window-mm"}) {
     EXPECT_NE(help.find(o), std::string::npos) << o;
   }
-  EXPECT_NE(help.find("--start-distance-mm FLOAT:NONNEGATIVE=100"), std::string::npos) << help;
+  EXPECT_NE(help.find("--start-distance-mm FLOAT:>= 0=100"), std::string::npos) << help;
 }
 
 TEST_F(CliAnalyze, BadInputExits2AndWritesNothing) {
