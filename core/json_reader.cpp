@@ -69,6 +69,14 @@ std::string bounds_violation(double v, const Bounds& b) {
   return {};
 }
 
+std::string bounds_text(const Bounds& b) {
+  const auto lower = b.gt ? "> " + number_text(*b.gt) : b.ge ? ">= " + number_text(*b.ge) : std::string();
+  const auto upper = b.lt ? "< " + number_text(*b.lt) : b.le ? "<= " + number_text(*b.le) : std::string();
+  if (b.ge && b.le) return number_text(*b.ge) + " to " + number_text(*b.le);
+  if (lower.empty() || upper.empty()) return lower + upper;
+  return lower + " and " + upper;
+}
+
 JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path)
     : value_(&value), source_(std::move(source)), path_(std::move(path)) {
   if (!value.is_object()) fail_here("expected an object, got " + json_type_name(value));

@@ -1,10 +1,12 @@
 // magnav track info TRACK.json: the laid-out geometry as JSON on stdout.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
 #include "apps/magnav/commands.hpp"
+#include "core/json_reader.hpp"
 #include "core/track_crossings.hpp"
 #include "core/track_json.hpp"
 
@@ -15,13 +17,18 @@ CLI::Option* add_number_option(CLI::App& cmd, const std::string& name, double& i
   std::string flag = "--" + name;
   std::replace(flag.begin(), flag.end(), '_', '-');
   CLI::Option* o = cmd.add_option(flag, into, help);
-  // The tables declare bounds as Bounds' constructors make them: (0, inf), [0, inf), [lo, hi].
-  if (bounds.ge && bounds.le) {
-    o->check(CLI::Range(*bounds.ge, *bounds.le));
-  } else if (bounds.gt) {
-    o->check(CLI::PositiveNumber);
-  } else if (bounds.ge) {
-    o->check(CLI::NonNegativeNumber);
+  // The bounds' own words, as a JSON field and Python's keyword are told ("must be > 0 (got
+  // -1)"); text that is no number is left to CLI11's conversion, which says so.
+  if (bounds.gt || bounds.ge || bounds.lt || bounds.le) {
+    const std::string range = bounds_text(bounds);
+    o->check(CLI::Validator(
+        [bounds](std::string& text) -> std::string {
+          char* end = nullptr;
+          const double v = std::strtod(text.c_str(), &end);
+          if (end == text.c_str() || *end != '\0') return {};
+          return bounds_violation(v, bounds);
+        },
+        range));
   }
   if (show_default) o->capture_default_str();
   return o;

@@ -32,7 +32,16 @@ TEST(Cli, BadTrackFileExits2NamingTheFile) {
 
 TEST(Cli, UsageErrorsExit2AndHelpExits0) {
   EXPECT_EQ(run_magnav("").exit_code, 2);
-  EXPECT_EQ(run_magnav("frobnicate").exit_code, 2);
+  const auto unknown = run_magnav("frobnicate");
+  EXPECT_EQ(unknown.exit_code, 2);
+  // The word that is no command is named, with the commands there are.
+  EXPECT_NE(unknown.err.find("unknown command \"frobnicate\" (one of: track, analyze,"), std::string::npos) << unknown.err;
+  EXPECT_NE(run_magnav("track frob").err.find("magnav track: unknown command \"frob\" (one of: info)"), std::string::npos);
+  // A number out of its bounds is told in the bounds' words, as a JSON field is.
+  const auto negative = run_magnav("track info /nonexistent.json --segment-window-mm -3");
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_NE(negative.err.find("--segment-window-mm: must be > 0 (got -3)"), std::string::npos) << negative.err;
+  EXPECT_EQ(negative.err.find("1797693"), std::string::npos) << negative.err;
   EXPECT_EQ(run_magnav("track info").exit_code, 2);
   EXPECT_EQ(run_magnav("track info /nonexistent.json").exit_code, 2);
   auto help = run_magnav("--help");
