@@ -83,7 +83,9 @@ void draw_run_figure(Canvas& c, const PaperRun& r, const Filmstrip& frames, bool
   }
   std::vector<double> s, e_true, e_est;
   const auto* est = r.run.telemetry.column(TelemetryColumn::e_est_mm);
-  const std::size_t used = std::min(r.aligned.s_mm.size(), est ? est->size() : 0);
+  // Up to the run's end only: after a loss the robot wanders, s runs back, and joined
+  // samples there would draw lines along stretches it never drove (the analysis scores none).
+  const std::size_t used = std::min({r.aligned.s_mm.size(), est ? est->size() : 0, metrics.scored_end});
   const Column<double>& truth = r.aligned.e_true() ? *r.aligned.e_true() : r.aligned.e_mm;
   for (std::size_t i = 0; i < used; ++i) {
     s.push_back(r.aligned.s_mm[i]);

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -7,7 +8,9 @@
 #include "paper/paper_figures.hpp"
 #include "render/canvas.hpp"
 #include "render/offscreen_gl.hpp"
+#include "experiments/scoring.hpp"
 #include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace magnav::paper {
@@ -155,6 +158,64 @@ TEST(Fig2, TheRenderIsTheScenariosRobotWithItsPartsLabelled) {
   const std::string svg = svg_of(2150, 1000, [&](render::Canvas& c) { draw_fig2_platform(c, look, v); });
   EXPECT_NE(svg.find(format("look-ahead %.0f mm", look.lookahead_mm)), std::string::npos);
   EXPECT_NE(svg.find("MPU6050 IMU"), std::string::npos);
+}
+
+// A canvas that keeps every polyline drawn on it, with its colour.
+class PolylineRecorder : public render::Canvas {
+ public:
+  PolylineRecorder(int w, int h) : Canvas(render::Font::load_default()), w_(w), h_(h) {}
+  int width() const override { return w_; }
+  int height() const override { return h_; }
+  void image(const cv::Rect2d&, const cv::Mat&) override {}
+  struct Line {
+    std::vector<cv::Point2d> pts;
+    render::Rgb colour;
+  };
+  std::vector<Line> lines;
+
+ protected:
+  void draw_text(cv::Point2d, const std::string&, double, render::Rgb, render::Align, bool, bool) override {}
+  void draw_polyline(const std::vector<cv::Point2d>& pts, render::Rgb c, double, bool) override { lines.push_back({pts, c}); }
+  void draw_fill_polygon(const std::vector<cv::Point2d>&, render::Rgb, double) override {}
+
+ private:
+  int w_, h_;
+};
+
+// Fig. 9(b) draws the IR run up to where it lost the line and no further: after the loss
+// the robot wanders and its s runs back, and a line joining those samples would be drawn
+// left of the loss along a stretch it never drove. The true error's line ends at the loss.
+TEST(Fig9, TheTelemetryEndsWhereTheLineWasLost) {
+  PaperRun r;
+  r.scenario = paper_scenario("paper-ir.json");
+  r.run = sim::run_scenario(r.scenario);
+  r.scored = experiments::score_run(r.run, r.scenario, "(in memory)", &r.aligned);
+  const RunMetrics& m = r.scored.metrics;
+  ASSERT_NE(m.status, RunStatus::completed);
+  // The test's own check that the log has what the figure must leave out: samples after
+  // the run's end whose s runs back from the loss.
+  double least_after = INFINITY;
+  for (std::size_t i = m.scored_end; i < r.aligned.s_mm.size(); ++i) least_after = std::min(least_after, r.aligned.s_mm[i]);
+  ASSERT_LT(least_after, m.distance_mm - 20.0);
+
+  PolylineRecorder c(2150, 1400);
+  const Filmstrip frames{{cv::Mat(120, 160, CV_8UC3, cv::Scalar(200, 200, 200)), "t = 0 s, s = 0 mm"}};
+  draw_run_figure(c, r, frames, true, 30.0);
+  // The loss: the one vertical red line; the true error: the longest black line.
+  double loss_x = NAN;
+  const PolylineRecorder::Line* truth = nullptr;
+  for (const auto& l : c.lines) {
+    const bool red = l.colour.r > 150 && l.colour.g < 80 && l.colour.b < 80;
+    if (red && l.pts.size() == 2 && std::abs(l.pts[0].x - l.pts[1].x) < 1e-9) loss_x = l.pts[0].x;
+    const bool black = l.colour.r < 40 && l.colour.g < 40 && l.colour.b < 40;
+    if (black && (!truth || l.pts.size() > truth->pts.size())) truth = &l;
+  }
+  ASSERT_TRUE(std::isfinite(loss_x));
+  ASSERT_NE(truth, nullptr);
+  double right_most = -INFINITY;
+  for (const cv::Point2d& p : truth->pts) right_most = std::max(right_most, p.x);
+  EXPECT_LE(right_most, loss_x + 1.0);
+  EXPECT_NEAR(truth->pts.back().x, loss_x, 3.0) << "the line goes on after the loss, back along the track";
 }
 
 }  // namespace
