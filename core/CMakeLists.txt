@@ -4,6 +4,7 @@ add_library(magnav_core
   format.cpp
   json_path.cpp
   json_reader.cpp
+  paths.cpp
   nelder_mead.cpp
   region_rule.cpp
   track_crossings.cpp

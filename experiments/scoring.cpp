@@ -1,10 +1,13 @@
 #include "experiments/scoring.hpp"
 
+#include <filesystem>
+
 #include "analysis/metric_registry.hpp"
 #include "analysis/route_taken.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/json_fields.hpp"
+#include "core/paths.hpp"
 #include "core/telemetry.hpp"
 #include "sim/trace_json.hpp"
 
@@ -60,6 +63,7 @@ nlohmann::json scored_run_to_json(const ScoredRun& r) {
                      {"full_steps_lost", {s.full_steps_lost[0], s.full_steps_lost[1]}},
                      {"hall_calibrated", s.hall_calibrated},
                      {"max_balance_period_jitter_us", s.max_balance_period_jitter_us}};
+  if (!s.sets.empty()) j["simulation"]["set"] = s.sets;
   return j;
 }
 
@@ -71,6 +75,14 @@ ScoredRun scored_run_from_json(const nlohmann::json& j, const std::string& sourc
   if (!s.is_object()) f.fail("/simulation", "expected an object");
   const std::string at = "/simulation";
   r.simulation.scenario = f.text(s, "scenario", at);
+  if (s.contains("set")) {
+    const nlohmann::json& sets = s["set"];
+    if (!sets.is_array()) f.fail(at + "/set", "expected a list of PATH=VALUE edits");
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      if (!sets[i].is_string()) f.fail(at + "/set/" + std::to_string(i), "expected a PATH=VALUE edit");
+      r.simulation.sets.push_back(sets[i].get<std::string>());
+    }
+  }
   r.simulation.seed = f.unsigned64(s, "seed", at);
   const std::string reason = f.text(s, "end_reason", at);
   const auto parsed = sim::end_reason_from_name(reason);
@@ -86,12 +98,27 @@ ScoredRun scored_run_from_json(const nlohmann::json& j, const std::string& sourc
   return r;
 }
 
-ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc, AlignedRun* aligned) {
+ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc, AlignedRun* aligned,
+                           const std::vector<std::string>& sets) {
   ScoredRun scored = score_run(run, sc, dir + "/telemetry.csv", aligned);
+  scored.simulation.scenario = path_from_folder(dir, sc.source);
+  scored.simulation.sets = sets;
   write_telemetry_csv(dir + "/telemetry.csv", run.telemetry);
   write_file_atomically(dir + "/metrics.json", scored_run_to_json(scored).dump(2) + "\n");
   write_file_atomically(dir + "/trace.json", sim::trace_to_json(run, sc).dump(1) + "\n");
   return scored;
+}
+
+sim::Scenario scenario_of_run(const SimulationSummary& s, const std::string& run_dir) {
+  const std::string file = path_in_folder(run_dir, s.scenario);
+  if (!std::filesystem::is_regular_file(file)) {
+    throw InputError(run_dir + "/metrics.json: /simulation/scenario: " + s.scenario + " (from the run folder: " + file +
+                     "): no such file; the run's scenario has moved since it was simulated: simulate it again");
+  }
+  sim::ScenarioSpec spec = sim::load_scenario_spec_file(file);
+  for (const std::string& e : s.sets) sim::apply_scenario_assignment(spec, e, run_dir + "/metrics.json: /simulation/set:");
+  spec.seed = s.seed;
+  return sim::compile_scenario(spec);
 }
 
 const char* metric_path(Metric m) {

@@ -20,7 +20,9 @@ namespace magnav::experiments {
 
 // The simulator's side of a run, as metrics.json's "simulation" section holds it.
 struct SimulationSummary {
-  std::string scenario;  // the scenario file
+  // The scenario file; in a run folder's metrics.json relative to the folder (core/paths.hpp).
+  std::string scenario;
+  std::vector<std::string> sets;  // the edits made to it before the run, "PATH=VALUE" each
   uint64_t seed = 0;
   sim::EndReason end_reason = sim::EndReason::time_limit;
   double duration_s = 0.0;
@@ -45,15 +47,21 @@ AnalysisOptions analysis_options_for(const sim::Scenario& sc);
 ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry = "(in memory)",
                     AlignedRun* aligned = nullptr);
 
+// The scenario a run folder's metrics.json names, as it ran: its file (relative to the
+// folder), the edits recorded, the seed. Throws InputError naming the folder's metrics.json
+// when the file is not where it says.
+sim::Scenario scenario_of_run(const SimulationSummary& s, const std::string& run_dir);
+
 // metrics.json: the analysis's metrics plus the "simulation" section.
 nlohmann::json scored_run_to_json(const ScoredRun& r);
 // The inverse over what metrics.json holds (a sweep's resume cache). Throws InputError.
 ScoredRun scored_run_from_json(const nlohmann::json& j, const std::string& source);
 
 // A run folder: telemetry.csv, metrics.json and trace.json, each written atomically.
-// Returns the run scored with its telemetry file named.
+// Returns the run scored with its telemetry file named. `sets`: the PATH=VALUE edits the
+// scenario file was run with, recorded so that the folder's scenario can be rebuilt.
 ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc,
-                           AlignedRun* aligned = nullptr);
+                           AlignedRun* aligned = nullptr, const std::vector<std::string>& sets = {});
 
 // Figures studies and tuning read off a scored run, each with its metrics.json path.
 enum class Metric { overall_rmse_mm, overall_iae_mm_s, turn90_max_abs_mm, curve_steady_state_mm, pitch_std_deg, balance_jitter_us };

@@ -9,8 +9,10 @@
 namespace magnav::experiments {
 
 std::string run_simulate_job(const SimulateJob& job, const std::function<void(const std::string&)>& log) {
-  sim::Scenario sc = sim::load_scenario_file(job.scenario);
-  if (job.seed) sc.seed = *job.seed;
+  sim::ScenarioSpec spec = sim::load_scenario_spec_file(job.scenario);
+  for (const std::string& e : job.sets) sim::apply_scenario_assignment(spec, e, "--set");
+  if (job.seed) spec.seed = *job.seed;
+  const sim::Scenario sc = sim::compile_scenario(spec);
   // The recorded stream has no tag reads yet: a replay of a run with tags would drive
   // without them and diverge, so such a run is not recorded rather than recorded wrong.
   if (job.record_hal && !sc.layout.tags.empty()) {
@@ -20,13 +22,14 @@ std::string run_simulate_job(const SimulateJob& job, const std::function<void(co
   log(format("simulate: %s (seed %llu)", sc.name.c_str(), static_cast<unsigned long long>(sc.seed)));
   sim::HalRecording recording;
   const sim::RunResult run = sim::run_scenario(sc, job.record_hal ? &recording : nullptr);
-  const ScoredRun scored = write_run_folder(job.out, run, sc);
+  const ScoredRun scored = write_run_folder(job.out, run, sc, nullptr, job.sets);
   if (job.record_hal) recording.write_file(job.out + "/hal-stream.bin");
+  // "paper-ir: track_lost after 6.58 s (the simulator stopped it: track_lost), 809 of 2742 mm, RMSE 3.41 mm"
+  const std::string status = run_status_name(scored.metrics.status), ended = sim::end_reason_name(run.end_reason);
   const auto& rmse = scored.metrics.primary.overall.rmse_mm;
-  const nlohmann::json rmse_text = rmse ? nlohmann::json(*rmse) : nlohmann::json();
-  return format("%s: %s, %s after %.2f s, %.0f of %.0f mm, RMSE %s mm", sc.name.c_str(), run_status_name(scored.metrics.status),
-                sim::end_reason_name(run.end_reason), run.duration_s, scored.metrics.distance_mm, sc.track.length_mm,
-                rmse ? rmse_text.dump().c_str() : "-");
+  return format("%s: %s after %.2f s%s, %.0f of %.0f mm, RMSE %s mm", sc.name.c_str(), status.c_str(), run.duration_s,
+                ended == status ? "" : (" (the simulator's end: " + ended + ")").c_str(), scored.metrics.distance_mm,
+                sc.track.length_mm, rmse ? format("%.2f", *rmse).c_str() : "-");
 }
 
 }  // namespace magnav::experiments

@@ -5,12 +5,16 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace magnav::experiments {
 
 struct SimulateJob {
   std::string scenario;
   std::optional<uint64_t> seed;  // overrides the scenario's
+  // PATH=VALUE edits of the scenario's fields before the run (as sweep's grid and tune's
+  // --set make them), recorded in metrics.json
+  std::vector<std::string> sets;
   std::string out = "out/run";
   // Also write hal-stream.bin: every HAL read and task tick, for a replay on a target
   // (firmware/target/hal_stream.hpp, scripts/target-check.sh).

@@ -17,6 +17,7 @@ struct Shard {
   std::string dir;
   std::string fingerprint, file;
   std::size_t index = 0, count = 1;
+  std::string scenario;  // the sweep's scenario as the shard's summary.json names it ("" if it does not)
 };
 
 Shard read_shard(const std::string& dir) {
@@ -35,6 +36,12 @@ Shard read_shard(const std::string& dir) {
     throw InputError(path + ": not a shard manifest (" + e.what() + ")");
   } catch (const InputError& e) {
     throw InputError(path + ": /shard: " + e.what());
+  }
+  // The shard's process named the scenario as its sweep file did (not as the absolute path
+  // the merge loads the sweep by): the merged summary names it the same way.
+  if (const std::string summary = dir + "/summary.json"; std::filesystem::exists(summary)) {
+    const nlohmann::json doc = parse_json_file(summary);
+    if (doc.is_object() && doc.contains("scenario") && doc["scenario"].is_string()) s.scenario = doc["scenario"].get<std::string>();
   }
   return s;
 }
@@ -75,11 +82,12 @@ SweepMergeResult run_sweep_merge_job(const SweepMergeJob& job) {
 
   const std::string file = job.sweep_file.empty() ? first.file : job.sweep_file;
   if (file.empty()) throw InputError(first.dir + "/shard.json: names no sweep file: give it with --sweep");
-  const SweepSpec spec = load_sweep_file(file);
+  SweepSpec spec = load_sweep_file(file);
   if (sweep_fingerprint(spec) != first.fingerprint) {
     throw InputError(file + ": not the sweep the shards ran (it or its scenario changed since): fingerprint " +
                      sweep_fingerprint(spec) + ", shards " + first.fingerprint);
   }
+  if (!first.scenario.empty()) spec.scenario.source = first.scenario;
   const std::vector<SweepRun> runs = expand_sweep(spec);
   std::vector<nlohmann::json> metrics;
   metrics.reserve(runs.size());

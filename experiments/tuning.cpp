@@ -72,15 +72,6 @@ TuneCheck compare(const std::string& name, const sim::ScenarioSpec& base, const 
           b.completion,  a.rmse_median, b.rmse_median,       a.pitch_std_median, b.pitch_std_median};
 }
 
-// "PATH=VALUE": the value as JSON (numbers, true/false), else as a string ("error").
-void apply_set(sim::ScenarioSpec& sc, const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--set " + text + ": expected PATH=VALUE");
-  const std::string value = text.substr(eq + 1);
-  nlohmann::json v = nlohmann::json::parse(value, nullptr, false);
-  sim::set_scenario_value(sc, text.substr(0, eq), v.is_discarded() ? nlohmann::json(value) : v, {"--set " + text, ""});
-}
-
 // The value the run would use (the scenario's, or the default); NAN when it is not a number.
 double effective_value(const sim::ScenarioSpec& sc, const std::string& path) {
   const std::optional<nlohmann::json> v = sim::scenario_value(sc, path);
@@ -136,7 +127,7 @@ TuneSpec tune_spec_from(const std::string& scenario, const std::vector<std::stri
                         const std::vector<std::string>& sets) {
   TuneSpec s;
   s.scenario = sim::load_scenario_spec_file(scenario);
-  for (const std::string& t : sets) apply_set(s.scenario, t);
+  for (const std::string& t : sets) sim::apply_scenario_assignment(s.scenario, t, "--set");
   sim::compile_scenario(s.scenario);  // the fixed edits must hold together
   for (const std::string& text : params) {
     const TuneParam p = parse_tune_param(text);

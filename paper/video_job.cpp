@@ -15,8 +15,7 @@ std::string run_video_job(const RunVideoJob& job, const Log& log) {
     throw InputError(job.run_dir + "/metrics.json: /simulation/scenario: missing (a video needs a simulated run)");
   }
   const experiments::ScoredRun scored = experiments::scored_run_from_json(metrics, job.run_dir + "/metrics.json");
-  sim::Scenario sc = sim::load_scenario_file(scored.simulation.scenario);
-  sc.seed = scored.simulation.seed;
+  const sim::Scenario sc = experiments::scenario_of_run(scored.simulation, job.run_dir);
   const TelemetryTable telemetry = read_telemetry_csv(job.run_dir + "/telemetry.csv");
   const AlignedRun aligned = align_telemetry(telemetry, sc.track, experiments::analysis_options_for(sc).align, sc.name);
   auto gl = render::OffscreenGl::create(job.video.width, job.video.height, job.msaa);

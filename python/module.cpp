@@ -159,11 +159,9 @@ py::dict deviation_of(const PyAnalysis& a) {
 
 // One simulated run, scored, nothing written unless `out` is given.
 py::tuple simulate(const std::string& scenario_json, const std::string& source, std::optional<uint64_t> seed,
-                   const std::vector<std::pair<std::string, std::string>>& sets, const std::string& out) {
+                   const std::vector<std::string>& sets, const std::string& out) {
   sim::ScenarioSpec spec = sim::scenario_spec_from_json(parse_json_text(scenario_json, source), source);
-  for (const auto& [path, value] : sets) {
-    sim::set_scenario_value(spec, path, parse_json_text(value, "set " + path), {"set " + path, ""});
-  }
+  for (const std::string& e : sets) sim::apply_scenario_assignment(spec, e, "set=");
   sim::Scenario run_sc = sim::compile_scenario(spec);
   if (seed) run_sc.seed = *seed;
   sim::RunResult run;
@@ -171,7 +169,7 @@ py::tuple simulate(const std::string& scenario_json, const std::string& source, 
   {
     py::gil_scoped_release free;
     run = sim::run_scenario(run_sc);
-    scored = out.empty() ? experiments::score_run(run, run_sc) : experiments::write_run_folder(out, run, run_sc);
+    scored = out.empty() ? experiments::score_run(run, run_sc) : experiments::write_run_folder(out, run, run_sc, nullptr, sets);
   }
   py::dict telemetry;
   for (std::size_t c = 0; c < run.telemetry.names.size(); ++c) telemetry[py::str(run.telemetry.names[c])] = to_numpy(std::move(run.telemetry.columns[c]));

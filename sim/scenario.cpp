@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
+#include "core/paths.hpp"
 #include "core/track_json.hpp"
 #include "core/track_route.hpp"
 #include "firmware/params_json.hpp"
@@ -150,9 +151,7 @@ void set_path(ScenarioSpec& sc, const std::string& path, const nlohmann::json& v
   set_object(sc, path, value, where);
 }
 
-std::string relative_to(const std::string& file, const std::string& p) {
-  return fs::path(p).is_absolute() ? p : (fs::path(file).parent_path() / p).lexically_normal().string();
-}
+std::string relative_to(const std::string& file, const std::string& p) { return path_in_folder(fs::path(file).parent_path().string(), p); }
 
 // A robot (a file or an inline object) or its overrides: the "robot" group, except its
 // description, which is a comment.
@@ -213,6 +212,15 @@ Scenario load_scenario_file(const std::string& path) { return compile_scenario(l
 
 void set_scenario_value(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) {
   set_path(sc, path, value, where);
+}
+
+void apply_scenario_assignment(ScenarioSpec& sc, const std::string& text, const std::string& label) {
+  const auto eq = text.find('=');
+  const std::string where = label + " " + text;
+  if (eq == std::string::npos || eq == 0) throw InputError(where + ": expected PATH=VALUE");
+  const std::string value = text.substr(eq + 1);
+  nlohmann::json v = nlohmann::json::parse(value, nullptr, false);
+  set_scenario_value(sc, text.substr(0, eq), v.is_discarded() ? nlohmann::json(value) : v, {where, ""});
 }
 
 std::optional<nlohmann::json> scenario_value(const ScenarioSpec& sc, const std::string& path) {

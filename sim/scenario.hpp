@@ -143,6 +143,11 @@ Scenario compile_scenario(const ScenarioSpec& spec);
 void set_scenario_value(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where);
 void set_scenario_value(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) = delete;
 
+// "PATH=VALUE" (a command line's or a Python list's edit): VALUE as JSON where it parses
+// (numbers, true/false, quoted text, arrays), else as the text itself ("error"). `label`
+// names where it was given in messages: "LABEL PATH=VALUE: why".
+void apply_scenario_assignment(ScenarioSpec& sc, const std::string& assignment, const std::string& label);
+
 // The value of the field at a dotted path, or nullopt when no field has that path.
 std::optional<nlohmann::json> scenario_value(const ScenarioSpec& sc, const std::string& path);
 

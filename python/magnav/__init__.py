@@ -203,7 +203,8 @@ class Simulation:
 def simulate(scenario, seed=None, set=None, out=None):
     """One run of a scenario (a path, or a dict whose files are found from the current folder).
 
-    set: {PATH: VALUE} edits, as the CLI's --set PATH=VALUE (e.g. {"robot.firmware.steering.kp_mm_s_per_mm": 20}).
+    set: edits of the scenario's fields, as `magnav simulate --set PATH=VALUE`: a dict {PATH: VALUE}
+      (e.g. {"robot.firmware.steering.kp_mm_s_per_mm": 20}) or a list of "PATH=VALUE" texts.
     out: a folder to write telemetry.csv, metrics.json and trace.json into, as `magnav simulate --out`; nothing is written without it.
     """
     if isinstance(scenario, dict):
@@ -211,7 +212,14 @@ def simulate(scenario, seed=None, set=None, out=None):
     else:
         source = _existing(scenario, "scenario file")
         text = _json_of(source, "scenario file")
-    sets = [(k, json.dumps(v)) for k, v in (set or {}).items()]
+    if set is None:
+        sets = []
+    elif isinstance(set, dict):
+        sets = [f"{k}={json.dumps(v)}" for k, v in set.items()]
+    elif isinstance(set, (list, tuple)) and all(isinstance(e, str) for e in set):
+        sets = list(set)
+    else:
+        raise ValueError("simulate: set= takes a dict {PATH: VALUE} or a list of \"PATH=VALUE\" texts")
     telemetry, metrics = _magnav.simulate(text, source, seed, sets, os.fspath(out) if out else "")
     return Simulation(telemetry, metrics)
 

@@ -477,6 +477,50 @@ TEST(CliSweep, MergedShardsAreTheOneProcessSweepByteForByte) {
 
 // A grid over an array field: its cells hold commas and are quoted, so every row keeps
 // the header's column count.
+// `magnav ARGS` run from the folder `cwd`, with paths as a user types them there.
+test::CommandResult run_magnav_in(const std::string& cwd, const std::string& args) {
+  return test::run_command("cd '" + cwd + "' && '" + std::string(MAGNAV_BINARY) + "' " + args);
+}
+
+// A user's own copy of the scenarios, named by relative paths: a run folder written from
+// one folder reads the same from any other (its metrics.json names the scenario relative
+// to itself), and a sweep merged from elsewhere is the one process's, byte for byte.
+TEST(CliRunFolders, VideoAndSweepMergeReadTheSameFromAnyFolder) {
+  test::TempDir dir;
+  std::filesystem::copy(test::source_path("scenarios"), dir.file("scen"), std::filesystem::copy_options::recursive);
+  std::filesystem::create_directories(dir.file("elsewhere/deeper"));
+  const std::string root = dir.path().string(), elsewhere = dir.file("elsewhere/deeper");
+  ASSERT_EQ(run_magnav_in(root, "simulate scen/paper-ir.json --seed 3 --out runs/ir").exit_code, 0);
+  const auto m = nlohmann::json::parse(test::slurp(dir.file("runs/ir/metrics.json")));
+  EXPECT_EQ(m["simulation"]["scenario"], "../../scen/paper-ir.json");
+  const std::string video = "--size 160x96 --fps 10 --max-seconds 1 --msaa 1";
+  const auto here = run_magnav_in(root, "video runs/ir --out here.mp4 " + video);
+  ASSERT_EQ(here.exit_code, 0) << here.err;
+  const auto there = run_magnav_in(elsewhere, "video ../../runs/ir --out there.mp4 " + video);
+  ASSERT_EQ(there.exit_code, 0) << there.err;
+  EXPECT_EQ(test::slurp(dir.file("here.mp4")), test::slurp(dir.file("elsewhere/deeper/there.mp4")));
+  // A folder whose scenario has moved is refused, naming the folder's record and where it points.
+  std::filesystem::rename(dir.file("scen/paper-ir.json"), dir.file("scen/moved.json"));
+  const auto moved = run_magnav_in(elsewhere, "video ../../runs/ir --out gone.mp4 " + video);
+  EXPECT_EQ(moved.exit_code, 2);
+  EXPECT_NE(moved.err.find("runs/ir/metrics.json: /simulation/scenario: ../../scen/paper-ir.json"), std::string::npos) << moved.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("elsewhere/deeper/gone.mp4")));
+  std::filesystem::rename(dir.file("scen/moved.json"), dir.file("scen/paper-ir.json"));
+
+  dir.write("scen/s.json", R"({"scenario": "paper-ir.json", "seeds": {"first": 4, "count": 2},
+      "grid": {"environment.light_zone_lux": [500, 20000]}, "columns": ["status", "distance_mm"]})");
+  ASSERT_EQ(run_magnav_in(root, "sweep scen/s.json --out whole").exit_code, 0);
+  for (int i = 0; i < 2; ++i) {
+    const std::string k = std::to_string(i);
+    ASSERT_EQ(run_magnav_in(root, "sweep scen/s.json --shard " + k + "/2 --out s" + k).exit_code, 0);
+  }
+  const auto merged = run_magnav_in(elsewhere, "sweep merge ../../s1 ../../s0 --out ../../m");
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  for (const char* f : {"runs.csv", "summary.json", "shard.json"}) {
+    EXPECT_EQ(test::slurp(dir.file(std::string("m/") + f)), test::slurp(dir.file(std::string("whole/") + f))) << f;
+  }
+}
+
 TEST(CliSweep, ArrayGridValuesAreQuotedInRunsCsv) {
   test::TempDir dir;
   std::string sweep = dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-ir.json") +

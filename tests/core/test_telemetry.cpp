@@ -191,6 +191,13 @@ TEST(Telemetry, AColumnIsSkippedOnlyWhenEveryStandInIsInTheHeader) {
   const TelemetryTable one = parse_telemetry_csv("t_s,x_mm,sx_mm\n0,1,3\n", "log.csv", o);
   ASSERT_TRUE(one.has("x_mm"));
   EXPECT_DOUBLE_EQ((*one.column(C::x_mm))[0], 1.0);
+  // Every stand-in there, but a column that needs it too (a heading, taken at the axle): read.
+  o.columns.push_back(C::heading_rad);
+  o.skip_when_present[0].unless = {C::heading_rad};
+  const TelemetryTable needed = parse_telemetry_csv("t_s,x_mm,sx_mm,sy_mm,heading_deg\n0,1,3,4,90\n", "log.csv", o);
+  ASSERT_TRUE(needed.has("x_mm"));
+  EXPECT_DOUBLE_EQ((*needed.column(C::x_mm))[0], 1.0);
+  EXPECT_FALSE(parse_telemetry_csv("t_s,x_mm,sx_mm,sy_mm\n0,1,3,4\n", "log.csv", o).has("x_mm"));
 }
 
 // Columns nobody reads are skipped eight bytes at a time: their ends must be found exactly

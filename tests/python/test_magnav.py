@@ -161,6 +161,16 @@ def test_simulate_returns_the_run_and_writes_only_when_asked(tmp_path):
     assert faster.metrics["overall"] != run.metrics["overall"]
     with pytest.raises(ValueError, match=r"robot.firmware.steering.no_such_gain"):
         magnav.simulate(scenario, set={"robot.firmware.steering.no_such_gain": 1})
+    # The same edit as a list of PATH=VALUE texts, and as the CLI's --set: the same run, the
+    # same metrics.json, which records the edit.
+    listed = magnav.simulate(scenario, seed=4, set=["robot.firmware.steering.kp_mm_s_per_mm=5"], out=tmp_path / "listed")
+    assert listed.metrics["overall"] == faster.metrics["overall"]
+    assert listed.metrics["simulation"]["set"] == ["robot.firmware.steering.kp_mm_s_per_mm=5"]
+    subprocess.run([BIN, "simulate", scenario, "--seed", "4", "--set", "robot.firmware.steering.kp_mm_s_per_mm=5",
+                    "--out", str(tmp_path / "cli-set")], check=True, capture_output=True)
+    assert (tmp_path / "cli-set" / "metrics.json").read_text() == listed.metrics_json.replace(str(tmp_path / "listed"), str(tmp_path / "cli-set"))
+    with pytest.raises(ValueError, match=r"set= takes a dict"):
+        magnav.simulate(scenario, set=[("robot.firmware.steering.kp_mm_s_per_mm", 5)])
 
 
 def test_check_returns_each_check_as_a_record(run_dir):
