@@ -93,15 +93,21 @@ class PeakTracker {
       peak_s_ = last_above_s_ = s_mm;
       peak_piece_ = piece_;
       rebound_ = 0.0;
+      ends_above_ = true;
       return;
     }
     if (piece_ != peak_piece_) return;
     rebound_ = std::max(rebound_, -peak_sign_ * e);
-    if (a > kSettledShare * peak_abs_) last_above_s_ = s_mm;
+    ends_above_ = a > kSettledShare * peak_abs_;
+    if (ends_above_) last_above_s_ = s_mm;
   }
+  // An excursion still above a quarter of its peak at its piece's last sample runs past the
+  // set: how far it took to die away, and how far it swung back after, are not in the set
+  // (null), never the set's own length or a swing of 0.
   void write(ErrorStats& st) const {
     if (!seen_) return;
     st.peak_at_mm = peak_s_;
+    if (ends_above_) return;
     st.rebound_mm = rebound_;
     st.settle_mm = last_above_s_ - peak_s_;
   }
@@ -110,6 +116,7 @@ class PeakTracker {
   bool seen_ = false;
   std::size_t piece_ = 0, peak_piece_ = 0;
   double peak_abs_ = 0.0, peak_sign_ = 1.0, peak_s_ = 0.0, last_above_s_ = 0.0, rebound_ = 0.0;
+  bool ends_above_ = false;  // the peak's piece's latest sample is above the settled share
 };
 
 // The runs of samples with values on channel e, [begin, stop): a membership run from its

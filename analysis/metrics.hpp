@@ -41,7 +41,8 @@ struct ErrorStats {
   // The shape of the set's largest excursion, in sample order along the line (s within the
   // lap): where |e| peaked, the largest swing to the other side after it (the overshoot
   // back), and the distance along the line from the peak to the last sample above a quarter
-  // of it (how far the excursion took to die away; up to the set's end when it never did).
+  // of it (how far the excursion took to die away). Both null when the set ends before the
+  // excursion died away: they lie past it.
   std::optional<double> peak_at_mm, rebound_mm, settle_mm;
 };
 

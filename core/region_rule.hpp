@@ -17,6 +17,7 @@ struct RegionRule {
   double turn_before_mm = 50.0;       // a turn90 window opens this far before the vertex ...
   double turn_after_mm = 150.0;       // ... and closes this far after it
   double start_transient_mm = 100.0;  // the release and the ramp to cruise speed: not a straight
+  bool operator==(const RegionRule&) const = default;
 };
 
 // The stretch of centreline inside a light zone's disc, first to last point (at 1 mm

@@ -20,9 +20,10 @@ VariantResult scored_variant(std::string name, std::string rationale, const Hypo
     if (c.cell.role == CellRole::predicted && !c.cell.paper.none) {
       ++v.predicted;
       v.predicted_inside += inside ? 1 : 0;
-    } else if (c.cell.role == CellRole::landmark) {
+    } else if (c.cell.role == CellRole::landmark && !c.cell.paper.none) {
       ++v.landmarks;
       v.landmarks_inside += inside ? 1 : 0;
+      v.landmarks_unmeasurable += c.band.measurable() ? 0 : 1;
     }
   }
   return v;
@@ -109,6 +110,7 @@ nlohmann::json hypotheses_to_json(const ValidationSpec& spec, const HypothesesRe
     nlohmann::json h = {{"name", v.name}, {"rationale", v.rationale},
                         {"predicted_inside", v.predicted_inside}, {"predicted", v.predicted},
                         {"landmarks_inside", v.landmarks_inside}, {"landmarks_count", v.landmarks},
+                        {"landmarks_not_measurable", v.landmarks_unmeasurable},
                         {"applied", v.applied}, {"calibrated_knobs", v.knobs},
                         {"calibration", v.knobs > kMaxCalibratedKnobs ? "over-calibrated" : "within the budget"}};
     h["patch"] = nlohmann::json::object();
@@ -146,14 +148,21 @@ std::string variant_title(const HypothesesResult& r, const VariantResult& v) {
   return held.empty() ? v.name : v.name + " (the scenarios hold " + held + ")";
 }
 
+// "2 of 3 landmarks (1 not measurable)"
+std::string landmarks_text(const VariantResult& v) {
+  std::string t = format("%zu of %zu landmarks", v.landmarks_inside, v.landmarks);
+  if (v.landmarks_unmeasurable > 0) t += format(" (%zu not measurable)", v.landmarks_unmeasurable);
+  return t;
+}
+
 }  // namespace
 
 std::string hypotheses_summary_markdown(const HypothesesResult& r) {
   std::string md = "## The model variants (hypotheses.md)\n\n";
   for (const VariantResult& v : r.variants) {
-    md += format("- %s%s: %zu of %zu predicted cells inside their bands, %zu of %zu landmarks, %zu knobs fitted to Table I%s\n",
+    md += format("- %s%s: %zu of %zu predicted cells inside their bands, %s, %zu knobs fitted to Table I%s\n",
                  variant_title(r, v).c_str(), &v == &r.variants[r.chosen] ? " (**default**)" : "", v.predicted_inside, v.predicted,
-                 v.landmarks_inside, v.landmarks, v.knobs, v.knobs > kMaxCalibratedKnobs ? " (over-calibrated)" : "");
+                 landmarks_text(v).c_str(), v.knobs, v.knobs > kMaxCalibratedKnobs ? " (over-calibrated)" : "");
   }
   return md;
 }
@@ -166,8 +175,8 @@ std::string hypotheses_to_markdown(const ValidationSpec& spec, const HypothesesR
         "and 90 % band over the parameter sets; ✓ where the paper's value agrees with the band.\n\n";
   md += "Rule for the default model, declared before the runs: " + spec.default_rule + "\n\n";
   const VariantResult& chosen = r.variants[r.chosen];
-  md += "**Default: " + variant_title(r, chosen) + "** (" + format("%zu of %zu predicted cells, %zu of %zu landmarks", chosen.predicted_inside,
-                                                      chosen.predicted, chosen.landmarks_inside, chosen.landmarks) + ")";
+  md += "**Default: " + variant_title(r, chosen) + "** (" + format("%zu of %zu predicted cells, %s", chosen.predicted_inside,
+                                                      chosen.predicted, landmarks_text(chosen).c_str()) + ")";
   md += chosen.applied ? ": the scenarios hold it.\n\n"
                        : ". **The scenarios do not hold it yet: apply its patch to the scenario files.**\n\n";
   md += "## Variants\n\n";
@@ -186,8 +195,8 @@ std::string hypotheses_to_markdown(const ValidationSpec& spec, const HypothesesR
     if (v.hypothesis) {
       for (const ValidationParameter& q : v.hypothesis->priors) md += format(" Prior of `%s`: %g – %g.", q.path.c_str(), q.lo, q.hi);
     }
-    md += format(" Predicted cells inside: %zu of %zu; landmarks: %zu of %zu; knobs fitted to Table I: %zu%s.\n", v.predicted_inside,
-                 v.predicted, v.landmarks_inside, v.landmarks, v.knobs, v.knobs > kMaxCalibratedKnobs ? " (over-calibrated)" : "");
+    md += format(" Predicted cells inside: %zu of %zu; landmarks: %s; knobs fitted to Table I: %zu%s.\n", v.predicted_inside,
+                 v.predicted, landmarks_text(v).c_str(), v.knobs, v.knobs > kMaxCalibratedKnobs ? " (over-calibrated)" : "");
   }
   for (const bool landmarks : {false, true}) {
     md += landmarks ? "\n## Landmarks of the figures (held out from every calibration)\n\n" : "\n## Table I cells\n\n";

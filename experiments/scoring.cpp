@@ -109,6 +109,12 @@ ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, co
   return scored;
 }
 
+ScoredRun score_run_with_rule(const sim::RunResult& run, const sim::Scenario& sc, const RegionRule& rule) {
+  sim::Scenario alt = sc;
+  alt.track.regions = regions_by_rule(alt.track, rule);
+  return score_run(run, alt);
+}
+
 sim::Scenario scenario_of_run(const SimulationSummary& s, const std::string& run_dir) {
   const std::string file = path_in_folder(run_dir, s.scenario);
   if (!std::filesystem::is_regular_file(file)) {

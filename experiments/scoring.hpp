@@ -13,6 +13,7 @@
 #include "analysis/analyze.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
+#include "core/region_rule.hpp"
 #include "sim/run_result.hpp"
 #include "sim/scenario.hpp"
 
@@ -51,6 +52,10 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
 // folder), the edits recorded, the seed. Throws InputError naming the folder's metrics.json
 // when the file is not where it says.
 sim::Scenario scenario_of_run(const SimulationSummary& s, const std::string& run_dir);
+
+// The run scored along the regions another rule lays out on its track (the same telemetry):
+// a convention reported beside the declared one, or a window long enough for its event.
+ScoredRun score_run_with_rule(const sim::RunResult& run, const sim::Scenario& sc, const RegionRule& rule);
 
 // metrics.json: the analysis's metrics plus the "simulation" section.
 nlohmann::json scored_run_to_json(const ScoredRun& r);

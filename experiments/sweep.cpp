@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <stdexcept>
 
 #include "analysis/metric_registry.hpp"
 #include "core/error.hpp"
@@ -164,6 +165,10 @@ SweepOutcome run_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs,
                        const SweepControl& control) {
   SweepOutcome out;
   out.results.resize(runs.size());
+  if (!control.also_scored_with.empty() && !control.cache_dir.empty()) {
+    throw std::logic_error("run_sweep: runs read back from a cache cannot be scored again (also_scored_with)");
+  }
+  out.also_scored.resize(control.also_scored_with.empty() ? 0 : runs.size());
   const RunCache cache(control.cache_dir, sweep_fingerprint(spec));
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -180,8 +185,12 @@ SweepOutcome run_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs,
       [&](std::size_t t) {
         const std::size_t k = todo[t];
         const sim::Scenario sc = sweep_scenario(spec, runs[k]);
-        ScoredRun scored = score_run(sim::run_scenario(sc), sc);
+        const sim::RunResult run = sim::run_scenario(sc);
+        ScoredRun scored = score_run(run, sc);
         cache.store(runs[k].index, scored);
+        for (const RegionRule& rule : control.also_scored_with) {
+          out.also_scored[k].push_back(score_run_with_rule(run, sc, rule).metrics);  // its own slot: no lock
+        }
         std::lock_guard<std::mutex> lock(mutex);
         out.results[k] = std::move(scored);
         if (progress) progress(++done, runs.size());

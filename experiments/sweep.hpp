@@ -63,10 +63,14 @@ using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 struct SweepControl {
   std::string cache_dir;                 // "" : no resume cache (run_cache.hpp)
   const std::atomic<bool>* stop = nullptr;  // set (a signal handler): stop handing out runs
+  // Each run also scored along the regions each of these rules lays out (the validation's
+  // landmark windows); with no cache only: a run read back has no telemetry to score again.
+  std::vector<RegionRule> also_scored_with;
 };
 
 struct SweepOutcome {
   std::vector<std::optional<ScoredRun>> results;  // empty for runs not done (stopped)
+  std::vector<std::vector<RunMetrics>> also_scored;  // [run][rule]: SweepControl::also_scored_with
   std::size_t resumed = 0;                        // read back from the cache
   bool complete = true;
 };

@@ -1,5 +1,6 @@
 #include "experiments/validation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 
@@ -77,6 +78,10 @@ CellBand band_of(const std::vector<std::optional<double>>& values, bool share) {
 
 std::string verdict_of(const ValidationCell& c, const CellBand& b) {
   if (b.runs == 0) return "no runs gave a value";
+  if (!b.measurable()) {
+    return "not measurable: " + std::to_string(b.missing) + " of " + std::to_string(b.runs + b.missing) +
+           " sets give no value (the event runs past its window, or the run ended before it)";
+  }
   if (c.paper.none) return "the paper gives no value";
   if (!c.paper.status.empty()) {
     if (*b.share >= 0.95) return "as the paper";
@@ -97,13 +102,6 @@ std::string verdict_of(const ValidationCell& c, const CellBand& b) {
   if (p < b.p05) return "model above the paper";
   if (p > b.p95) return "model below the paper";
   return "inside the band";
-}
-
-// The run scored again with the regions another rule gives (same telemetry).
-ScoredRun score_with_rule(const sim::RunResult& run, const sim::Scenario& sc, const RegionRule& rule) {
-  sim::Scenario alt = sc;
-  alt.track.regions = regions_by_rule(alt.track, rule);
-  return score_run(run, alt);
 }
 
 // The sets' values where keep[i] holds.
@@ -165,7 +163,7 @@ void explain_if_wide(CellResult& res, const std::vector<std::optional<double>>& 
 }  // namespace
 
 bool paper_inside(const ValidationCell& c, const CellBand& b) {
-  if (b.runs == 0 || c.paper.none) return false;
+  if (b.runs == 0 || !b.measurable() || c.paper.none) return false;
   if (!c.paper.status.empty()) return b.share && *b.share >= 0.95;
   if (c.paper.upper_bound) return b.median < *c.paper.upper_bound;
   if (c.paper.lower_bound) return b.median > *c.paper.lower_bound;
@@ -220,9 +218,14 @@ struct Designs {
 };
 
 // Every run of every design for every column, through the sweep engine (point p is run
-// p), each scored: the cells read its metrics.
-std::vector<RunMetrics> run_designs(const ValidationSpec& spec, const std::vector<sim::Scenario>& base,
-                                        const Designs& d, int jobs, const ValidationProgress& progress) {
+// p), each scored: the cells read its metrics; and each scored again along every rule of
+// `cell_rules` (the landmarks' own windows), [run][rule].
+struct DesignRuns {
+  std::vector<RunMetrics> metrics;
+  std::vector<std::vector<RunMetrics>> along_rules;
+};
+DesignRuns run_designs(const ValidationSpec& spec, const std::vector<sim::Scenario>& base, const Designs& d, int jobs,
+                       const std::vector<RegionRule>& cell_rules, const ValidationProgress& progress) {
   SweepSpec sweep;
   sweep.name = spec.name;
   sweep.source = spec.source;
@@ -239,19 +242,25 @@ std::vector<RunMetrics> run_designs(const ValidationSpec& spec, const std::vecto
       add(at_unit_point(column, spec, d.morris[t].points.front()), kNoiseSeed0 + t);
     }
   }
-  const SweepOutcome done = run_sweep(sweep, runs, jobs, [&](std::size_t i, std::size_t total) {
+  SweepControl control;
+  control.also_scored_with = cell_rules;
+  SweepOutcome done = run_sweep(sweep, runs, jobs, [&](std::size_t i, std::size_t total) {
     if (progress) progress("samples", i, total);
-  });
-  std::vector<RunMetrics> metrics(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) metrics[i] = std::move(done.results[i]->metrics);
-  return metrics;
+  }, control);
+  DesignRuns out;
+  out.metrics.resize(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) out.metrics[i] = std::move(done.results[i]->metrics);
+  out.along_rules = std::move(done.also_scored);
+  return out;
 }
 
 // The nominal parameters over the alternative seeds, each run scored under the declared
-// windows and every alternative rule: (column, seed, rule) at (c * seeds + s) * rules + w.
+// windows, every alternative rule, then every landmark's own: (column, seed, rule) at
+// (c * seeds + s) * rules + w.
 std::vector<RunMetrics> run_alternatives(const ValidationSpec& spec, const std::vector<sim::Scenario>& base,
-                                             std::size_t seeds, int jobs, const ValidationProgress& progress) {
-  const std::size_t rules = spec.windows.size() + 1;
+                                         std::size_t seeds, int jobs, const std::vector<RegionRule>& cell_rules,
+                                         const ValidationProgress& progress) {
+  const std::size_t rules = spec.windows.size() + 1 + cell_rules.size();
   std::vector<RunMetrics> alt(base.size() * seeds * rules);
   std::mutex mutex;
   std::size_t alt_done = 0;
@@ -261,7 +270,10 @@ std::vector<RunMetrics> run_alternatives(const ValidationSpec& spec, const std::
     sc.seed = kSampleSeed0 + s;
     const sim::RunResult run = sim::run_scenario(sc);
     alt[job * rules] = score_run(run, sc).metrics;
-    for (std::size_t w = 0; w < spec.windows.size(); ++w) alt[job * rules + 1 + w] = score_with_rule(run, sc, spec.windows[w].rule).metrics;
+    for (std::size_t w = 0; w < spec.windows.size(); ++w) alt[job * rules + 1 + w] = score_run_with_rule(run, sc, spec.windows[w].rule).metrics;
+    for (std::size_t w = 0; w < cell_rules.size(); ++w) {
+      alt[job * rules + 1 + spec.windows.size() + w] = score_run_with_rule(run, sc, cell_rules[w]).metrics;
+    }
     std::lock_guard<std::mutex> lock(mutex);
     if (progress) progress("alternatives", ++alt_done, base.size() * seeds);
   });
@@ -317,10 +329,20 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     for (std::size_t f = 0; f < k; ++f) v[f] = spec.parameters[f].lo + u[f] * (spec.parameters[f].hi - spec.parameters[f].lo);
     out.sample_values.push_back(v);
   }
-  const std::vector<RunMetrics> metrics = run_designs(spec, base, d, jobs, progress);
+  // The landmarks' own windows, each once: cell ci reads rule_of[ci] (-1: the declared ones).
+  std::vector<RegionRule> cell_rules;
+  std::vector<int> rule_of(spec.cells.size(), -1);
+  for (std::size_t ci = 0; ci < spec.cells.size(); ++ci) {
+    if (!spec.cells[ci].window) continue;
+    const auto at = std::find(cell_rules.begin(), cell_rules.end(), *spec.cells[ci].window);
+    rule_of[ci] = static_cast<int>(at - cell_rules.begin());
+    if (at == cell_rules.end()) cell_rules.push_back(*spec.cells[ci].window);
+  }
+  const DesignRuns design = run_designs(spec, base, d, jobs, cell_rules, progress);
+  const std::vector<RunMetrics>& metrics = design.metrics;
   out.runs = metrics.size();
-  const std::size_t s_alt = bands_only ? 0 : spec.alternative_seeds, rules = spec.windows.size() + 1;
-  const std::vector<RunMetrics> alt = run_alternatives(spec, base, s_alt, jobs, progress);
+  const std::size_t s_alt = bands_only ? 0 : spec.alternative_seeds, rules = spec.windows.size() + 1 + cell_rules.size();
+  const std::vector<RunMetrics> alt = run_alternatives(spec, base, s_alt, jobs, cell_rules, progress);
   const auto as_paper = ended_as_paper(spec, columns, base, d, metrics);
 
   // Each cell: its band over the sets (and on the other channel), the nominal parameters
@@ -331,6 +353,10 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     const std::size_t c = column_index(spec, columns, cell);
     const Channel channel = columns[c].channel;
     const auto value = [&](const RunMetrics& m, Channel on) { return cell_value(m, cell, on, base[c].track); };
+    // Run i's metrics as this cell reads them: along its own window where it has one.
+    const auto run_metrics = [&](std::size_t i) -> const RunMetrics& {
+      return rule_of[ci] < 0 ? metrics[i] : design.along_rules[i][static_cast<std::size_t>(rule_of[ci])];
+    };
     const bool share = !cell.paper.status.empty();
     CellResult res;
     res.cell = cell;
@@ -338,9 +364,9 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     const std::size_t first = c * per_column;
     std::vector<std::optional<double>> v, other;
     for (std::size_t i = 0; i < n; ++i) {
-      v.push_back(value(metrics[first + i], channel));
+      v.push_back(value(run_metrics(first + i), channel));
       out.sample_cells[i][ci] = v.back();
-      if (cell.per_channel) other.push_back(value(metrics[first + i], other_channel_of(channel)));
+      if (cell.per_channel) other.push_back(value(run_metrics(first + i), other_channel_of(channel)));
     }
     res.band = band_of(v, share);
     res.verdict = verdict_of(cell, res.band);
@@ -349,9 +375,12 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
       const CellBand b = band_of(other, share);
       if (b.runs > 0) res.other = b;
     }
-    for (std::size_t w = 0; w < rules; ++w) {
+    // The nominal band along the cell's own windows (the declared, or its own), then under
+    // each alternative rule.
+    const std::size_t own = rule_of[ci] < 0 ? 0 : 1 + spec.windows.size() + static_cast<std::size_t>(rule_of[ci]);
+    for (std::size_t w = 0; w < 1 + spec.windows.size(); ++w) {
       std::vector<std::optional<double>> a;
-      for (std::size_t s = 0; s < s_alt; ++s) a.push_back(value(alt[(c * s_alt + s) * rules + w], channel));
+      for (std::size_t s = 0; s < s_alt; ++s) a.push_back(value(alt[(c * s_alt + s) * rules + (w == 0 ? own : w)], channel));
       if (w == 0) {
         res.nominal = band_of(a, share);
       } else {
@@ -363,8 +392,8 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     std::vector<double> noise;
     for (std::size_t t = 0; t < r; ++t) {
       const std::size_t at = first + n + t * (k + 2);
-      for (std::size_t q = 0; q <= k; ++q) y[t].push_back(value(metrics[at + q], channel));
-      const auto a = y[t].front(), b = value(metrics[at + k + 1], channel);
+      for (std::size_t q = 0; q <= k; ++q) y[t].push_back(value(run_metrics(at + q), channel));
+      const auto a = y[t].front(), b = value(run_metrics(at + k + 1), channel);
       if (a && b) noise.push_back(*b - *a);
     }
     if (r > 0) res.sensitivity = morris_indices(d.morris, y, k);

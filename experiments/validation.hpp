@@ -22,9 +22,14 @@ namespace magnav::experiments {
 // is 1 for a run that ended as the paper's did, else 0, and its share is their mean.
 struct CellBand {
   std::size_t runs = 0;    // runs that gave the cell a value
-  std::size_t missing = 0; // runs that did not (fell, lost the line before the window)
+  // runs that did not: they fell or lost the line before the window, or the event ran past
+  // the window's end (a corner's decay, its swing back: analysis's ErrorStats)
+  std::size_t missing = 0;
   double median = 0, p05 = 0, p95 = 0;
   std::optional<double> share;  // status cells: the share of runs that ended as the paper's
+  // A band over fewer than half the sets is no band of the model: what those few share
+  // (a faster decay, a run that got that far) chose them. Such a cell is not measurable.
+  bool measurable() const { return runs > missing; }
 };
 
 struct CellResult {

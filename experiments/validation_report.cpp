@@ -92,7 +92,8 @@ std::string provenance_markdown(const ValidationSpec& spec, const ValidationResu
 std::string band_text(const CellBand& b) {
   if (b.runs == 0) return "—";
   if (b.share) return format("%.0f %% of runs", 100 * *b.share);
-  return num(b.median) + " (" + num(b.p05) + "–" + num(b.p95) + ")";
+  const std::string band = num(b.median) + " (" + num(b.p05) + "–" + num(b.p95) + ")";
+  return b.measurable() ? band : band + format(", %zu of %zu sets", b.runs, b.runs + b.missing);
 }
 
 std::string paper_value_text(const ValidationCell& c) {

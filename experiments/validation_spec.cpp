@@ -1,5 +1,6 @@
 #include "experiments/validation_spec.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -11,11 +12,16 @@ namespace magnav::experiments {
 
 namespace {
 
-constexpr std::size_t kMaxCalibratedCells = 3;  // the budget: every other cell is a prediction
-
+// A cell's declared role: "input" (it agrees by how the scene was built), or none; whether
+// it is calibrated or predicted follows from the provenance (derive_roles).
 CellRole parse_role(JsonObject& o) {
-  const std::string r = o.choice("role", {"calibrated", "predicted", "input"});
-  return r == "calibrated" ? CellRole::calibrated : r == "input" ? CellRole::input : CellRole::predicted;
+  if (!o.has("role")) return CellRole::predicted;
+  const std::string r = o.string("role");
+  if (r != "input") {
+    o.fail("role", "only \"input\" is declared: whether a cell is calibrated or predicted follows from provenance.json "
+                   "(a fitted parameter's fitted_to), got \"" + r + "\"");
+  }
+  return CellRole::input;
 }
 
 // A scenario with one value set, compiled: the value must be one the scenario accepts.
@@ -99,8 +105,19 @@ ValidationCell read_cell(JsonObject o, const std::vector<ValidationColumn>& colu
   c.completed_runs_only = o.boolean_or("completed_runs_only", false);
   c.unit = o.optional_string("unit").value_or("");
   c.role = landmark ? CellRole::landmark : parse_role(o);
+  if (auto w = o.optional_object("window")) {
+    if (!landmark) o.fail("window", "only a landmark is read along windows of its own: Table I's cells keep the declared ones");
+    RegionRule rule;
+    rule.turn_before_mm = w->number("turn_before_mm", Bounds::non_negative());
+    rule.turn_after_mm = w->number("turn_after_mm", Bounds::non_negative());
+    rule.start_transient_mm = w->number_or("start_transient_mm", rule.start_transient_mm, Bounds::non_negative());
+    if (w->string("why").empty()) w->fail("why", "say how the window follows from the track's geometry");
+    w->finish();
+    c.window = rule;
+  }
   c.why = o.optional_string("why").value_or("");
-  if (c.role != CellRole::predicted && c.why.empty()) o.fail("why", landmark ? "a landmark says what the paper shows" : "a calibrated or input cell says why");
+  if (c.role != CellRole::predicted && c.why.empty()) o.fail("why", landmark ? "a landmark says what the paper shows" : "an input cell says why");
+  if (c.role == CellRole::predicted && !c.why.empty()) o.fail("why", "only for an input cell or a landmark (a calibrated cell's why is its fits)");
   o.finish();
   return c;
 }
@@ -125,13 +142,32 @@ void read_provenance(ValidationSpec& s, JsonObject& o, const std::string& path, 
   for (const ValidationParameter& q : s.parameters) {
     if (!s.provenance.find(q.path)) throw InputError(path + ": parameter " + q.path + " has no entry in " + s.provenance.source);
   }
-  for (const ValidationCell& c : s.cells) {
-    if (c.role != CellRole::calibrated) continue;
-    bool named = false;
+}
+
+// Each Table I cell's role from the record: calibrated where a fitted parameter was fitted
+// to it, by name or to "Table I" as a whole (a grid scored on every cell has used every
+// cell), its why the fits; an input cell stays one (it agrees by how the scene was built,
+// whatever was fitted); every other cell is predicted. Landmarks are no Table I cell.
+void derive_roles(ValidationSpec& s) {
+  for (ValidationCell& c : s.cells) {
+    if (c.role == CellRole::landmark || c.role == CellRole::input) continue;
+    std::vector<std::string> named, whole;
     for (const ParameterSource& p : s.provenance.parameters) {
-      for (const std::string& f : p.fitted_to) named = named || (p.kind == ParameterKind::fitted && f == c.name);
+      if (p.kind != ParameterKind::fitted) continue;
+      for (const std::string& f : p.fitted_to) {
+        std::vector<std::string>& into = f == "Table I" ? whole : named;
+        if ((f == "Table I" || f == c.name) && std::find(into.begin(), into.end(), p.knob) == into.end()) into.push_back(p.knob);
+      }
     }
-    if (!named) throw InputError(path + ": calibrated cell \"" + c.name + "\" has no fitted parameter in " + s.provenance.source);
+    if (named.empty() && whole.empty()) continue;
+    c.role = CellRole::calibrated;
+    const auto list = [](const std::vector<std::string>& knobs) {
+      std::string t;
+      for (const std::string& k : knobs) t += (t.empty() ? "" : ", ") + k;
+      return t;
+    };
+    c.why = "fitted: " + (named.empty() ? "" : list(named) + " to this cell") + (named.empty() || whole.empty() ? "" : "; ") +
+            (whole.empty() ? "" : list(whole) + " to Table I as a whole") + " (" + s.provenance.source + ")";
   }
 }
 
@@ -254,12 +290,8 @@ ValidationSpec load_validation_spec(const std::string& path, const std::vector<V
       if (s.cells[i].name == s.cells[j].name) throw InputError(path + ": cell \"" + s.cells[i].name + "\" listed twice");
     }
   }
-  std::size_t calibrated = 0;
-  for (const ValidationCell& c : s.cells) calibrated += c.role == CellRole::calibrated ? 1 : 0;
-  if (calibrated > kMaxCalibratedCells) {
-    cells.fail_here(std::to_string(calibrated) + " cells calibrated: at most " + std::to_string(kMaxCalibratedCells));
-  }
   read_provenance(s, o, path, scenarios);
+  derive_roles(s);
   if (auto hyps = o.optional_array("hypotheses")) {
     for (std::size_t i = 0; i < hyps->size(); ++i) s.hypotheses.push_back(read_hypothesis(hyps->object(i), s, columns, scenarios));
   }

@@ -58,6 +58,9 @@ struct ValidationCell {
   std::string unit;
   CellRole role = CellRole::predicted;
   std::string why;         // for calibrated and input cells: how
+  // A landmark whose event outlasts the declared windows (a corner's decay) is read along
+  // the regions this rule lays out, longer ones declared from the track's geometry.
+  std::optional<RegionRule> window;
   // The metric (and divide_by) resolved to typed readings of a run's metrics when the spec
   // is read (analysis/metric_paths.hpp): per channel, [truth, estimated]; a run-wide cell
   // has the same reading at both. None for a status cell.

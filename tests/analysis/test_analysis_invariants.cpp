@@ -173,6 +173,19 @@ TEST(AnalysisInvariants, TheLargestExcursionIsPlacedAndItsSwingBackAndDecayMeasu
   const nlohmann::json j = metrics_to_json(m, RunInputs{});
   EXPECT_NEAR(j["overall"]["peak_at_mm"].get<double>(), 800, 1e-9);
   EXPECT_NEAR(j["overall"]["rebound_mm"].get<double>(), 2.0, 1e-9);
+  // The log stopped at x = 860, the bump still at 9 sin(0.8 pi) = 5.3 mm, above a quarter of
+  // its peak: the decay and any swing back lie past the log, so neither is measured, not
+  // read as the log's length or as a swing of 0.
+  TelemetryTable cut = log;
+  for (auto& c : cut.columns) c.resize(861);
+  const Track to_860 = track_from_json(nlohmann::json::parse(
+      R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 860}]})"), "line.json");
+  const ErrorStats short_run = analyze_telemetry(cut, to_860, {}, "robot.csv").primary.overall;
+  ASSERT_TRUE(short_run.peak_at_mm.has_value());
+  EXPECT_NEAR(*short_run.peak_at_mm, 800, 1e-9);
+  EXPECT_FALSE(short_run.settle_mm.has_value());
+  EXPECT_FALSE(short_run.rebound_mm.has_value());
+  EXPECT_TRUE(metrics_to_json(analyze_telemetry(cut, to_860, {}, "robot.csv"), RunInputs{})["overall"]["settle_mm"].is_null());
 }
 
 // On random courses with vertices and arcs, random motions backing up at up to 1 m/s in

@@ -98,8 +98,8 @@ TEST(Hypotheses, LoggingThePrintedFormulaShrinksTheLoggedErrorNotThePhysicalOne)
   dir.write("p.json", R"({"parameters": [{"path": "robot.plant.com_height_m", "kind": "estimate", "source": "s"}]})");
   const std::string spec_text = R"({"samples": 3, "morris": {"trajectories": 2, "levels": 4}, "seed": 1,
     "cells": [
-      {"name": "est turn", "column": "magnetic", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 5, "role": "predicted"},
-      {"name": "true turn", "column": "magnetic", "table_row": "t", "run_metric": "by_channel.true.by_kind.turn90.max_abs_mm", "paper": 5, "role": "predicted"}],
+      {"name": "est turn", "column": "magnetic", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 5},
+      {"name": "true turn", "column": "magnetic", "table_row": "t", "run_metric": "by_channel.true.by_kind.turn90.max_abs_mm", "paper": 5}],
     "landmarks": [], "provenance": "p.json", "default_rule": "r",
     "hypotheses": [{"name": "logged", "rationale": "the printed formula in the log", "columns": ["magnetic"],
                     "patch": {"robot.firmware.hall.logged": "raw"}}],

@@ -1,6 +1,7 @@
 // The validation's pieces: the designs (Latin hypercube strata, Morris steps and indices on
 // functions whose effects are known), the spec's checks, and a small run end to end.
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 
@@ -92,12 +93,10 @@ std::string small_spec(const std::string& cells_extra = "", const std::string& p
                        const std::string& hypotheses = "[]") {
   return R"({"samples": 6, "morris": {"trajectories": 2, "levels": 4}, "seed": 1,
     "cells": [
-      {"name": "IR turn", "column": "ir", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 17,
-       "role": "calibrated", "why": "lost_states"},
-      {"name": "mag turn", "column": "magnetic", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 9,
-       "role": "predicted"},
+      {"name": "IR turn", "column": "ir", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 17},
+      {"name": "mag turn", "column": "magnetic", "table_row": "t", "error_metric": "by_kind.turn90.max_abs_mm", "paper": 9},
       {"name": "mag rmse", "column": "magnetic", "table_row": "r", "error_metric": "overall.rmse_mm", "paper": 2.5,
-       "completed_runs_only": true, "role": "predicted"},
+       "completed_runs_only": true},
       {"name": "mag completes", "column": "magnetic", "table_row": "c", "run_metric": "status", "paper_status": "completed",
        "role": "input", "why": "structural"})" +
          cells_extra + R"(],
@@ -137,21 +136,17 @@ std::string load_error(const std::string& text, const std::string& provenance = 
 
 TEST(ValidationSpec, RefusesWhatWouldMakeTheComparisonDishonest) {
   EXPECT_EQ(load_error(small_spec()), "");
-  // More than three calibrated cells.
-  std::string four;
-  for (int i = 0; i < 3; ++i) {
-    four += R"(, {"name": "c)" + std::to_string(i) +
-            R"(", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1, "role": "calibrated", "why": "w"})";
-  }
-  EXPECT_NE(load_error(small_spec(four)).find("/cells: 4 cells calibrated: at most 3"), std::string::npos) << load_error(small_spec(four));
-  // A sampled parameter with no provenance; a calibrated cell no fitted parameter names; a
-  // fitted parameter that does not say what it was fitted to, or names no cell.
+  // A role is not declared but read off the record: only "input" is, with its why.
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "c", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1, "role": "calibrated", "why": "w"})"))
+                .find("/cells/4/role: only \"input\" is declared"),
+            std::string::npos);
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "c", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1, "why": "w"})"))
+                .find("/cells/4/why: only for an input cell"),
+            std::string::npos);
+  // A sampled parameter with no provenance; a fitted parameter that does not say what it
+  // was fitted to, or names no cell.
   const std::string unsourced = R"(, {"path": "robot.plant.body_mass_kg", "uniform": [1.1, 1.4], "source": "x"})";
   EXPECT_NE(load_error(small_spec("", unsourced)).find("robot.plant.body_mass_kg has no entry in"), std::string::npos);
-  EXPECT_NE(load_error(small_spec(), R"({"parameters": [
-      {"path": "robot.plant.com_height_m", "kind": "estimate", "source": "s"}, {"path": "robot.ir.threshold_v", "kind": "estimate", "source": "s"},
-      {"path": "robot.hall.noise_v_rms", "kind": "estimate", "source": "s"}]})").find("calibrated cell \"IR turn\" has no fitted parameter"),
-            std::string::npos);
   EXPECT_NE(load_error(small_spec(), R"({"parameters": [{"path": "robot.ir.threshold_v", "kind": "fitted", "source": "s", "commit": "c"}]})")
                 .find("/parameters/0/fitted_to: missing required key"),
             std::string::npos);
@@ -205,12 +200,39 @@ TEST(ValidationSpec, RefusesWhatWouldMakeTheComparisonDishonest) {
                 .find("/cells/4/run_metric: a paper_status cell reads the run's status"),
             std::string::npos);
   // A paper value and "the paper gives none" at once.
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "pitch.std_deg", "paper": 1, "paper_none": true, "role": "predicted"})"))
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "pitch.std_deg", "paper": 1, "paper_none": true})"))
                 .find("exactly one of paper, paper_below, paper_above, paper_status, paper_none"),
             std::string::npos);
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "nope", "table_row": "t", "run_metric": "status", "paper_status": "completed", "role": "predicted"})"))
+  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "nope", "table_row": "t", "run_metric": "status", "paper_status": "completed"})"))
                 .find("no column \"nope\""),
             std::string::npos);
+}
+
+// Each cell's role follows from the provenance: calibrated where a fitted parameter names
+// it, or names Table I as a whole (every Table I cell, never a landmark or an input);
+// predicted otherwise, its why the fits that make it calibrated.
+TEST(ValidationSpec, EachCellsRoleIsWhatTheProvenanceRecords) {
+  test::TempDir dir;
+  const auto roles_with = [&](const std::string& provenance) {
+    dir.write("p.json", provenance);
+    const ValidationSpec spec = load_validation_spec(dir.write("v.json", small_spec()), paper_columns());
+    std::map<std::string, CellRole> roles;
+    for (const ValidationCell& c : spec.cells) roles[c.name] = c.role;
+    return std::pair{roles, spec};
+  };
+  const auto [named, named_spec] = roles_with(small_provenance());
+  EXPECT_EQ(named.at("IR turn"), CellRole::calibrated);
+  EXPECT_EQ(named.at("mag turn"), CellRole::predicted);
+  EXPECT_EQ(named.at("mag rmse"), CellRole::predicted);
+  EXPECT_EQ(named.at("mag completes"), CellRole::input);
+  EXPECT_EQ(named.at("mag turn peak at"), CellRole::landmark);
+  EXPECT_NE(named_spec.cells[0].why.find("robot.firmware.ir.lost_states to this cell"), std::string::npos) << named_spec.cells[0].why;
+  const auto [whole, whole_spec] = roles_with(small_provenance(
+      R"(, {"path": "robot.firmware.steering.kd_mm_s_per_mm_per_s", "kind": "fitted", "knob": "kd", "fitted_to": ["Table I"], "commit": "c", "source": "a grid"})"));
+  for (const char* c : {"IR turn", "mag turn", "mag rmse"}) EXPECT_EQ(whole.at(c), CellRole::calibrated) << c;
+  EXPECT_EQ(whole.at("mag completes"), CellRole::input);
+  EXPECT_EQ(whole.at("mag turn peak at"), CellRole::landmark);
+  EXPECT_NE(whole_spec.cells[1].why.find("kd to Table I as a whole"), std::string::npos) << whole_spec.cells[1].why;
 }
 
 TEST(Validation, BandsSensitivityAndAlternativesFromASmallRun) {
@@ -260,6 +282,43 @@ TEST(Validation, BandsSensitivityAndAlternativesFromASmallRun) {
   EXPECT_EQ(j["calibrated"]["verdict"], "within the budget");
   EXPECT_EQ(j["sensitivity"]["cells"].size(), 5u);
   EXPECT_NE(validation_to_markdown(spec, r).find("| mag completes | run | input | completed |"), std::string::npos);
+}
+
+// A landmark read along windows of its own: each set's corner windows to +520 mm hold more
+// samples than the declared +150 mm ones, and at least their largest error, set by set; the
+// nominal band is read along the same windows. Only a landmark may have one, and it says why.
+TEST(Validation, ALandmarksOwnWindowIsWhereItsValuesAreRead) {
+  test::TempDir dir;
+  dir.write("p.json", small_provenance());
+  const std::string landmark = R"({"name": "mag turn peak at", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.peak_at_mm",
+                   "paper": 400, "unit": "mm", "why": "where the corner error peaks"})";
+  std::string longer;
+  for (const char* m : {"max_abs_mm", "samples"}) {
+    longer += R"(, {"name": "mag turn )" + std::string(m) + R"(, longer", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.)" + m +
+              R"(", "paper": 9, "why": "w", "window": {"turn_before_mm": 50, "turn_after_mm": 520, "why": "to the next window"}},
+      {"name": "mag turn )" + m + R"(, declared", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.)" + m + R"(", "paper": 9, "why": "w"})";
+  }
+  std::string text = small_spec();
+  text.replace(text.find(landmark), landmark.size(), landmark + longer);
+  const ValidationSpec spec = load_validation_spec(dir.write("v.json", text), paper_columns());
+  const ValidationResult r = run_validation(spec, paper_columns(), 0, 0, 2, nullptr);
+  ASSERT_EQ(r.cells.size(), 9u);
+  EXPECT_EQ(r.cells[5].cell.name, "mag turn max_abs_mm, longer");
+  for (const auto& set : r.sample_cells) {
+    ASSERT_TRUE(set[5] && set[6] && set[7] && set[8]);
+    EXPECT_GE(*set[5], *set[6]);
+    EXPECT_GT(*set[7], *set[8] + 100) << "370 mm more of each of two corners, at 5 ms a sample";
+  }
+  EXPECT_GE(r.cells[5].nominal.median, r.cells[6].nominal.median);
+  EXPECT_GT(r.cells[7].nominal.median, r.cells[8].nominal.median + 100);
+  std::string on_a_cell = small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1,
+      "window": {"turn_before_mm": 50, "turn_after_mm": 520, "why": "w"}})");
+  EXPECT_NE(load_error(on_a_cell).find("/cells/4/window: only a landmark"), std::string::npos) << load_error(on_a_cell);
+  std::string no_why = small_spec();
+  no_why.replace(no_why.find(landmark), landmark.size(),
+                 landmark + R"(, {"name": "y", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.max_abs_mm",
+                   "paper": 9, "why": "w", "window": {"turn_before_mm": 50, "turn_after_mm": 520, "why": ""}})");
+  EXPECT_NE(load_error(no_why).find("/landmarks/1/window/why"), std::string::npos) << load_error(no_why);
 }
 
 }  // namespace
