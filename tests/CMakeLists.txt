@@ -82,6 +82,13 @@ if(MAGNAV_WITH_RENDER)
       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MAGNAV_BINARY=$<TARGET_FILE:magnav>;MAGNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};MAGNAV_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endif()
 
+  if(MAGNAV_WITH_PYTHON)
+    # Every example of README.md and docs/ run as written, from a scratch folder (tests/docs).
+    add_test(NAME Docs.ExamplesRunAsWritten
+             COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/docs/run_examples.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${Python_EXECUTABLE})
+    set_tests_properties(Docs.ExamplesRunAsWritten PROPERTIES LABELS "cli;docs" TIMEOUT 600)
+  endif()
+
   # The model's own regression: the main job's outputs, byte for byte (tests/golden).
   add_test(NAME Regression.OutputsMatchTheRecordedHashes COMMAND ${PROJECT_SOURCE_DIR}/tests/golden/check.sh $<TARGET_FILE:magnav>)
   set_tests_properties(Regression.OutputsMatchTheRecordedHashes PROPERTIES LABELS cli)
