@@ -112,7 +112,7 @@ StudyResult adaptive_gains_study(const StudyOptions& o) {
     s.curves.push_back(std::move(c));
   }
   s.summary_md = md;
-  s.panels = {{"kp", "steering kp ((mm/s)/mm)"}, {"speed", "ground speed (mm/s)"}, {"e", "true lateral error (mm)"}};
+  s.panels = {{"kp", "kp ((mm/s)/mm)"}, {"speed", "ground speed (mm/s)"}, {"e", "true lateral error (mm)"}};
   s.title = "Steering gain over a run with a speed step";
   s.x_label = "time since release (s)";
   return s;

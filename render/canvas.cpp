@@ -234,7 +234,21 @@ void Canvas::text(cv::Point2d anchor, const std::string& s, double size_px, Rgb 
                       std::to_string(static_cast<int>(b.y1)) + " on " + std::to_string(width()) + " x " +
                       std::to_string(height()) + ")");
   }
+  if (!s.empty()) drawn_texts_.push_back({b.x0, b.x1, b.y0, b.y1, s});
   draw_text(anchor, s, size_px, c, a, vertical, bold);
+}
+
+std::vector<std::string> Canvas::overlapping_texts() const {
+  constexpr double kOverlapPx = 1.0;
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < drawn_texts_.size(); ++i) {
+    for (std::size_t j = i + 1; j < drawn_texts_.size(); ++j) {
+      const DrawnText &a = drawn_texts_[i], &b = drawn_texts_[j];
+      const double dx = std::min(a.x1, b.x1) - std::max(a.x0, b.x0), dy = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
+      if (dx > kOverlapPx && dy > kOverlapPx) out.push_back("text \"" + a.text + "\" overlaps \"" + b.text + "\"");
+    }
+  }
+  return out;
 }
 
 namespace {

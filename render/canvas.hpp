@@ -62,6 +62,9 @@ class Canvas {
   // one line each, for the job to report and the tests to refuse.
   void note_layout_issue(std::string what) { layout_issues_.push_back(std::move(what)); }
   const std::vector<std::string>& layout_issues() const { return layout_issues_; }
+  // Every pair of texts drawn so far whose boxes (width by the font's ascent and descent)
+  // overlap by more than a pixel, one line each: a label over another, whoever placed them.
+  std::vector<std::string> overlapping_texts() const;
 
  protected:
   explicit Canvas(std::shared_ptr<Font> font) : font_(std::move(font)) {}
@@ -73,6 +76,11 @@ class Canvas {
 
  private:
   std::vector<std::string> layout_issues_;
+  struct DrawnText {
+    double x0, x1, y0, y1;
+    std::string text;
+  };
+  std::vector<DrawnText> drawn_texts_;
 };
 
 class RasterCanvas : public Canvas {

@@ -27,14 +27,16 @@ void draw_color_bar(Canvas& c, const cv::Rect2d& frame, double lo, double hi, co
   if (!(hi > lo)) hi = lo + 1;
   const auto ticks = Plot::nice_ticks(lo, hi, 4);
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1;
+  double widest = 0;  // the label goes beyond the widest tick label, whatever the values' size
+  for (double v : ticks) widest = std::max(widest, c.text_width(format_tick(v, step), st.small_px));
   for (double v : ticks) {
     const double y = frame.y + frame.height * (1.0 - (v - lo) / (hi - lo));
     c.polyline({{frame.x + frame.width, y}, {frame.x + frame.width + st.font_px * 0.3, y}}, palette::black, st.axis_px);
     c.text({frame.x + frame.width + st.font_px * 0.45, y + st.small_px * 0.35}, format_tick(v, step), st.small_px, palette::black,
            Align::left);
   }
-  c.text({frame.x + frame.width + st.font_px * 2.6, frame.y + frame.height / 2}, label, st.small_px, palette::black, Align::center,
-         true);
+  const cv::Point2d at{frame.x + frame.width + st.font_px * 0.45 + widest + st.small_px * 0.95, frame.y + frame.height / 2};
+  c.text(c.anchor_inside(at, label, st.small_px, Align::center, true), label, st.small_px, palette::black, Align::center, true);
 }
 
 }  // namespace magnav::render

@@ -14,6 +14,7 @@ void write_figure(const std::string& dir, const std::string& name, int w, int h,
   draw(raster);
   if (warn) {
     for (const std::string& issue : raster.layout_issues()) warn("layout: " + name + ": " + issue);
+    for (const std::string& issue : raster.overlapping_texts()) warn("layout: " + name + ": " + issue);
   }
   std::vector<uchar> png;
   cv::imencode(".png", raster.mat(), png);

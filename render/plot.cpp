@@ -64,15 +64,21 @@ void Plot::set_x_ticks(const std::vector<double>& ticks, const std::vector<std::
 
 void Plot::axes(const std::string& xlabel, const std::string& ylabel, const std::string& title) {
   const Rgb grid{225, 225, 225};
-  const auto xt = x_ticks_.empty() ? nice_ticks(x0_, x1_, std::max(3, static_cast<int>(frame_.width / (5 * s_.font_px))))
-                                   : x_ticks_;
-  const auto yt = y_ticks_.empty() ? nice_ticks(y0_, y1_, 5) : y_ticks_;
-  const double xs = xt.size() > 1 ? xt[1] - xt[0] : 1, ys = yt.size() > 1 ? yt[1] - yt[0] : 1;
+  // Ticks nice in the labels' unit, placed in the data's.
+  const auto in_units = [](std::vector<double> t, double unit) {
+    for (double& v : t) v *= unit;
+    return t;
+  };
+  const auto xt = x_ticks_.empty()
+                      ? in_units(nice_ticks(x0_ / x_unit_, x1_ / x_unit_, std::max(3, static_cast<int>(frame_.width / (5 * s_.font_px)))), x_unit_)
+                      : x_ticks_;
+  const auto yt = y_ticks_.empty() ? in_units(nice_ticks(y0_ / y_unit_, y1_ / y_unit_, 5), y_unit_) : y_ticks_;
+  const double xs = xt.size() > 1 ? (xt[1] - xt[0]) / x_unit_ : 1, ys = yt.size() > 1 ? (yt[1] - yt[0]) / y_unit_ : 1;
   const double tick = s_.font_px * 0.3;
   const cv::Rect2d f = frame_;
   for (std::size_t i = 0; i < xt.size(); ++i) {
     const double x = px(xt[i]);
-    const std::string label = x_labels_.empty() ? format_tick(xt[i], xs) : x_labels_[i];
+    const std::string label = x_labels_.empty() ? format_tick(xt[i] / x_unit_, xs) : x_labels_[i];
     record(Layer::grid, [=, this] { c_.polyline({{x, f.y}, {x, f.y + f.height}}, grid, s_.axis_px * 0.6); });
     record(Layer::frame, [=, this] {
       c_.polyline({{x, f.y + f.height}, {x, f.y + f.height + tick}}, palette::black, s_.axis_px);
@@ -82,7 +88,7 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, const std:
   double widest = 0;
   for (std::size_t i = 0; i < yt.size(); ++i) {
     const double y = py(yt[i]);
-    const std::string label = y_labels_.empty() ? format_tick(yt[i], ys) : y_labels_[i];
+    const std::string label = y_labels_.empty() ? format_tick(yt[i] / y_unit_, ys) : y_labels_[i];
     widest = std::max(widest, c_.text_width(label, s_.small_px));
     record(Layer::grid, [=, this] { c_.polyline({{f.x, y}, {f.x + f.width, y}}, grid, s_.axis_px * 0.6); });
     record(Layer::frame, [=, this] {

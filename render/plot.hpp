@@ -70,6 +70,9 @@ class Plot {
   void draw_in(Layer layer, std::function<void(Canvas&)> draw);
   // A data line drawn that way (or by hand): the labels keep clear of it too.
   void note_data_line(const std::vector<cv::Point2d>& pts) { layout_.add_line(pts); }
+  // The axes' tick labels in another unit than the data: a tick's label is its value divided
+  // by the unit (1000 for data in mm labelled in m), the ticks nice in that unit.
+  void set_tick_units(double x_unit, double y_unit) { x_unit_ = x_unit, y_unit_ = y_unit; }
   void set_y_ticks(const std::vector<double>& ticks, const std::vector<std::string>& labels);
   // Explicit x ticks (e.g. decades on a log10 axis).
   void set_x_ticks(const std::vector<double>& ticks, const std::vector<std::string>& labels);
@@ -109,6 +112,7 @@ class Plot {
   bool want_legend_ = false;
   Corner legend_corner_ = Corner::top_right;
   double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
+  double x_unit_ = 1, y_unit_ = 1;
   std::vector<Entry> legend_;
   std::vector<double> y_ticks_, x_ticks_;
   std::vector<std::string> y_labels_, x_labels_;

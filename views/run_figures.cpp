@@ -53,15 +53,27 @@ void lap_series(const AlignedRun& a, std::span<const double> e, std::size_t end,
   }
 }
 
+// The laps a run drove on the track, each with two samples or more on it (a sample just
+// before the start line is no lap of its own to draw or name in the legend).
 std::vector<int> laps_of(const AlignedRun& a, const Track& t) {
+  if (!t.closed) return {0};
   std::vector<int> laps;
+  std::vector<std::size_t> samples;
   for (std::size_t i = 0; i < a.t_s.size(); ++i) {
-    if (a.place[i] == Placement::on_track && (laps.empty() || laps.back() != a.lap[i])) {
-      if (std::find(laps.begin(), laps.end(), a.lap[i]) == laps.end()) laps.push_back(a.lap[i]);
+    if (a.place[i] != Placement::on_track) continue;
+    const auto at = std::find(laps.begin(), laps.end(), a.lap[i]);
+    if (at == laps.end()) {
+      laps.push_back(a.lap[i]);
+      samples.push_back(1);
+    } else {
+      ++samples[static_cast<std::size_t>(at - laps.begin())];
     }
   }
-  if (!t.closed) laps = {0};
-  return laps;
+  std::vector<int> drawn;
+  for (std::size_t k = 0; k < laps.size(); ++k) {
+    if (samples[k] >= 2) drawn.push_back(laps[k]);
+  }
+  return drawn.empty() ? laps : drawn;
 }
 
 double max_abs(std::span<const double> v, std::size_t end) {
@@ -70,6 +82,34 @@ double max_abs(std::span<const double> v, std::size_t end) {
     if (std::isfinite(v[i])) m = std::max(m, std::abs(v[i]));
   }
   return m;
+}
+
+// Lengths in mm up to 20 m, in m beyond: a circuit of kilometres reads 1500 m, not 1500000.
+struct LengthUnit {
+  const char* name;
+  double mm;  // millimetres in one unit
+};
+LengthUnit length_unit_for(double extent_mm) { return extent_mm >= 20000.0 ? LengthUnit{"m", 1000.0} : LengthUnit{"mm", 1.0}; }
+std::string length_text(double mm, LengthUnit u) { return u.mm == 1.0 ? format("%.0f mm", mm) : format("%.1f %s", mm / u.mm, u.name); }
+
+// The region names along the top of a plot, each over its region's middle, in the first of
+// up to kMaxRows rows where it clears the names already there: as many rows as the names
+// need (one where they fit, staggered where they crowd). Returns each name's row.
+constexpr int kMaxNameRows = 4;
+std::vector<int> region_name_rows(const Canvas& c, const std::vector<std::string>& names, const std::vector<double>& x_px,
+                                  double size_px) {
+  std::vector<int> rows(names.size(), 0);
+  std::vector<double> right_edge(kMaxNameRows, -1e300);
+  const double pad = size_px * 0.6;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const double half = 0.5 * c.text_width(names[k], size_px);
+    const double x = c.anchor_inside({x_px[k], size_px}, names[k], size_px, Align::center).x;
+    int row = 0;
+    while (row < kMaxNameRows - 1 && right_edge[static_cast<std::size_t>(row)] + pad > x - half) ++row;
+    rows[k] = row;
+    right_edge[static_cast<std::size_t>(row)] = std::max(right_edge[static_cast<std::size_t>(row)], x + half);
+  }
+  return rows;
 }
 
 std::string title_of(const char* what, const std::vector<RunSeries>& runs) {
@@ -89,7 +129,19 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
   const double W = c.width(), H = c.height(), left = st.font_px * 4.2;
   c.text({st.font_px * 0.5, st.font_px * 1.3}, title_of("Lateral error along the track", runs), st.font_px, palette::black,
          Align::left, false, true);
-  Plot p(c, {left, st.font_px * 3.6, W - left - st.font_px * 1.2, H - st.font_px * 6.8}, st);
+  const LengthUnit unit = length_unit_for(track.length_mm);
+  // The region names in as many rows as they need, the plot below them.
+  const double plot_w = W - left - st.font_px * 1.2;
+  std::vector<std::string> names;
+  std::vector<double> name_x;
+  for (const TrackRegion& reg : track.regions) {
+    names.push_back(reg.name);
+    name_x.push_back(left + plot_w * 0.5 * (reg.s_start_mm + reg.s_end_mm) / track.length_mm);
+  }
+  const std::vector<int> name_rows = region_name_rows(c, names, name_x, st.small_px);
+  const int rows = names.empty() ? 0 : 1 + *std::max_element(name_rows.begin(), name_rows.end());
+  const double top = st.font_px * 3.6 + st.small_px * 1.15 * (std::max(rows, 2) - 2);
+  Plot p(c, {left, top, plot_w, H - top - st.font_px * 3.2}, st);
   double ylim = 2.0;
   for (const RunSeries& r : runs) {
     const std::size_t end = r.metrics->scored_end;
@@ -97,14 +149,16 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
     if (runs.size() == 1) ylim = std::max(ylim, max_abs(r.aligned->e_other_mm, end) * 1.15);
   }
   p.set_limits(0, track.length_mm, -ylim, ylim);
-  // Regions under everything, their names along the top in two rows.
+  p.set_tick_units(unit.mm, 1.0);
+  // Regions under everything, their names along the top.
   for (std::size_t k = 0; k < track.regions.size(); ++k) {
     const TrackRegion& reg = track.regions[k];
     p.shade_x(reg.s_start_mm, reg.s_end_mm, region_color(reg.kind), region_alpha(reg.kind));
-    const cv::Point2d at{p.px(0.5 * (reg.s_start_mm + reg.s_end_mm)), p.frame().y - st.small_px * (0.35 + 1.15 * static_cast<double>(k % 2))};
+    const cv::Point2d at{name_x[k], p.frame().y - st.small_px * (0.35 + 1.15 * static_cast<double>(name_rows[k]))};
     c.text(c.anchor_inside(at, reg.name, st.small_px, Align::center), reg.name, st.small_px, palette::black, Align::center);
   }
-  p.axes(track.closed ? "distance along the lap (mm)" : "distance along the track (mm)", "lateral error (mm, + left)");
+  p.axes(std::string(track.closed ? "distance along the lap (" : "distance along the track (") + unit.name + ")",
+         "lateral error (mm, + left)");
   std::vector<double> xs, ys;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const RunSeries& r = runs[k];
@@ -141,7 +195,7 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
     const RunMetrics& m = *runs[k].metrics;
     if (m.status != RunStatus::completed && !track.closed) {
       p.vline(m.distance_mm, runs.size() == 1 ? palette::red : palette::cycle(static_cast<int>(k)),
-              format("%s at %.0f mm", m.status == RunStatus::fell ? "fell" : "lost", m.distance_mm), false,
+              std::string(m.status == RunStatus::fell ? "fell" : "lost") + " at " + length_text(m.distance_mm, unit), false,
               static_cast<double>(k));
     }
   }
@@ -255,8 +309,10 @@ void mark_run_ends(Plot& p, const AlignedRun& a, const RunMetrics& met, bool lab
   while (last > 0 && a.place[last - 1] != Placement::on_track) --last;
   if (static_cast<std::size_t>(first) < a.t_s.size()) {
     const Vec2 s0 = a.pose_mm[static_cast<std::size_t>(first)], s1 = a.pose_mm[last - 1];
-    p.marker(s0.x_mm, s0.y_mm, palette::green, labelled ? "start" : "");
-    p.marker(s1.x_mm, s1.y_mm, palette::black, labelled ? "end" : "");
+    // A loop driven whole ends where it started: one mark for both, named so.
+    const bool together = std::hypot(p.px(s1.x_mm) - p.px(s0.x_mm), p.py(s1.y_mm) - p.py(s0.y_mm)) < 12.0;
+    p.marker(s0.x_mm, s0.y_mm, palette::green, labelled ? (together ? "start, end" : "start") : "");
+    if (!together) p.marker(s1.x_mm, s1.y_mm, palette::black, labelled ? "end" : "");
   }
   if (met.status != RunStatus::completed && met.samples_scored > 0) {
     std::size_t at = met.scored_end;
@@ -283,7 +339,10 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
   c.text({m * 0.5, m * 1.3}, title_of("Path over the track", runs), st.font_px, palette::black, Align::left, false, true);
   Plot p(c, overlay_plot_box(W, H, m, one), st);
   fit_overlay_limits(p, track, runs, floor);
-  p.axes("x (mm)", "y (mm)");
+  const Extent e = overlay_extent(track, runs, floor);
+  const LengthUnit unit = length_unit_for(std::max(e.x1 - e.x0, e.y1 - e.y0));
+  p.set_tick_units(unit.mm, unit.mm);
+  p.axes(std::string("x (") + unit.name + ")", std::string("y (") + unit.name + ")");
   draw_light_zones(p, track);
   const double mm = p.px(1) - p.px(0);
   draw_region_bands(p, track);

@@ -261,6 +261,45 @@ TEST(Canvas, AMarkLeavingTheCanvasIsNoted) {
   }
 }
 
+// Texts whose boxes cross are counted, whoever drew them: at random places, a pair is
+// counted exactly when the test's own boxes (width by 0.76 of the size up, 0.24 down)
+// overlap by more than a pixel either way.
+TEST(Canvas, OverlappingTextsAreCountedPairByPair) {
+  auto font = Font::load_default();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 40; ++trial) {
+    RasterCanvas c(800, 600, font);
+    struct Box {
+      double x0, x1, y0, y1;
+    };
+    std::vector<Box> boxes;
+    const std::string words[] = {"curve 5", "straight 10", "3406.3", "corner 5", "lap 0"};
+    for (int k = 0; k < 4; ++k) {
+      const std::string& w = words[static_cast<std::size_t>(k + trial) % 5];
+      const cv::Point2d at{50 + 550 * u(rng), 40 + 120 * u(rng)};
+      c.text(at, w, 26, palette::black, Align::left);
+      boxes.push_back({at.x, at.x + c.text_width(w, 26), at.y - 0.76 * 26, at.y + 0.24 * 26});
+    }
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      for (std::size_t j = i + 1; j < boxes.size(); ++j) {
+        const double dx = std::min(boxes[i].x1, boxes[j].x1) - std::max(boxes[i].x0, boxes[j].x0);
+        const double dy = std::min(boxes[i].y1, boxes[j].y1) - std::max(boxes[i].y0, boxes[j].y0);
+        expected += dx > 1.0 && dy > 1.0 ? 1 : 0;
+      }
+    }
+    EXPECT_EQ(c.overlapping_texts().size(), expected) << "trial " << trial;
+  }
+  RasterCanvas apart(800, 600, font);
+  apart.text({100, 100}, "curve 5", 26, palette::black, Align::center);
+  apart.text({100, 100 + 26 * 1.15}, "straight 6", 26, palette::black, Align::center);  // the next row
+  EXPECT_TRUE(apart.overlapping_texts().empty());
+  apart.text({110, 100}, "3617.5", 26, palette::black, Align::left);
+  ASSERT_EQ(apart.overlapping_texts().size(), 1u);
+  EXPECT_EQ(apart.overlapping_texts()[0], "text \"curve 5\" overlaps \"3617.5\"");
+}
+
 TEST(Canvas, TextLeavingTheCanvasIsNotedAndCanBeKeptInside) {
   auto font = Font::load_default();
   const std::string label = "lateral error (mm)";
