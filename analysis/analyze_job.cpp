@@ -46,12 +46,12 @@ std::string file_stem(const std::string& path) {
 std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
                                     const std::function<void(const std::string&)>& progress) {
   if (!job.names.empty() && job.names.size() != job.logs.size()) {
-    throw InputError("--name given " + std::to_string(job.names.size()) + " times for " + std::to_string(job.logs.size()) +
-                     " logs: give one name per log, or none");
+    throw InputError("--name given " + counted(static_cast<long long>(job.names.size()), "time") + " for " +
+                     counted(static_cast<long long>(job.logs.size()), "log") + ": give one name per log, or none");
   }
   if (!job.channels.empty() && job.channels.size() != job.logs.size()) {
-    throw InputError("--channel given " + std::to_string(job.channels.size()) + " times for " + std::to_string(job.logs.size()) +
-                     " logs: give one for all logs, or one per log");
+    throw InputError("--channel given " + counted(static_cast<long long>(job.channels.size()), "time") + " for " +
+                     counted(static_cast<long long>(job.logs.size()), "log") + ": give one for all logs, or one per log");
   }
   r.track = load_track_file(job.track, job.segments);
   if (progress) {

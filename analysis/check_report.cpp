@@ -189,25 +189,36 @@ std::string check_report_junit(const CheckReport& r) {
   return x;
 }
 
-std::vector<CheckRow> check_rows(const CheckReport& r) {
-  std::vector<CheckRow> rows;
-  const auto change_of = [](const RegressionResult* g) {
-    return g && g->change_pct ? format("%+.1f %%", *g->change_pct) : std::string("—");
+std::vector<CheckRecord> check_records(const CheckReport& r) {
+  std::vector<CheckRecord> rows;
+  const auto compared = [&](const std::string& path) -> const RegressionResult* {
+    const RegressionResult* g = nullptr;
+    for (const RegressionResult& c : r.regressions) {
+      if (c.path == path) g = &c;
+    }
+    return g;
   };
   std::vector<std::string> listed;
   for (const LimitResult& l : r.limits) {
-    const RegressionResult* g = nullptr;
-    for (const RegressionResult& c : r.regressions) {
-      if (c.path == l.limit.path) g = &c;
-    }
+    const RegressionResult* g = compared(l.limit.path);
     std::string failure = l.failure;
     if (g && !g->failure.empty()) failure += (failure.empty() ? "" : "; ") + g->failure;
-    rows.push_back({l.limit.path, l.bound, show(l.value), g ? show(g->baseline) : std::string("—"), change_of(g), failure.empty(), failure});
+    rows.push_back({l.limit.path, l.bound, l.value, g ? g->baseline : nlohmann::json(), g != nullptr,
+                    g ? g->change_pct : std::nullopt, failure.empty(), failure});
     listed.push_back(l.limit.path);
   }
   for (const RegressionResult& g : r.regressions) {
     if (std::find(listed.begin(), listed.end(), g.path) != listed.end()) continue;
-    rows.push_back({g.path, "—", show(g.value), show(g.baseline), change_of(&g), g.failure.empty(), g.failure});
+    rows.push_back({g.path, std::nullopt, g.value, g.baseline, true, g.change_pct, g.failure.empty(), g.failure});
+  }
+  return rows;
+}
+
+std::vector<CheckRow> check_rows(const CheckReport& r) {
+  std::vector<CheckRow> rows;
+  for (const CheckRecord& c : check_records(r)) {
+    rows.push_back({c.path, c.limit.value_or("—"), show(c.value), c.compared ? show(c.baseline) : std::string("—"),
+                    c.change_pct ? format("%+.1f %%", *c.change_pct) : std::string("—"), c.ok, c.failure});
   }
   return rows;
 }

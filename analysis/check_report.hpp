@@ -55,10 +55,21 @@ std::vector<RegressionResult> compare_with_baseline(const nlohmann::json& metric
 
 // One row per check, as the reports show it: a limit (with the baseline's figure at its
 // path, when compared) or a figure compared with the baseline alone.
-struct CheckRow {
-  std::string path, limit, value, baseline, change;  // "—" where there is none
+struct CheckRecord {
+  std::string path;
+  std::optional<std::string> limit;          // the bound ("<= 3"), for a limit
+  nlohmann::json value, baseline;            // as measured, and the baseline's (null where there is none)
+  bool compared = false;                     // the figure was compared with a baseline
+  std::optional<double> change_pct;          // against the baseline, where both are numbers
   bool ok = true;
   std::string failure;  // "" when it holds
+};
+std::vector<CheckRecord> check_records(const CheckReport& r);
+// The same as the reports print them: "—" where there is none.
+struct CheckRow {
+  std::string path, limit, value, baseline, change;
+  bool ok = true;
+  std::string failure;
 };
 std::vector<CheckRow> check_rows(const CheckReport& r);
 // "12 limits hold, no figure worse than the baseline by more than 5 %." or "2 of 14 checks."

@@ -1,7 +1,9 @@
 #include "analysis/html_report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 
 #include "analysis/analyze_job.hpp"
@@ -234,9 +236,27 @@ std::string left_out_html(const ReportRun& r, const std::string& anchor) {
          listing("simulation", "Simulation") + "</section>\n";
 }
 
+// Whether the runs were scored along one track: the same length and track file name (runs
+// on different courses have no best distance or error between them).
+bool on_one_track(const std::vector<ReportRun>& runs) {
+  const auto track_name = [](const ReportRun& r) {
+    const nlohmann::json* t = r.doc.is_object() && r.doc.contains("inputs") ? &r.doc["inputs"] : nullptr;
+    return t && t->contains("track") && (*t)["track"].is_string() ? std::filesystem::path((*t)["track"].get<std::string>()).filename().string()
+                                                                 : std::string();
+  };
+  for (const ReportRun& r : runs) {
+    if (std::abs(r.metrics.track_length_mm - runs.front().metrics.track_length_mm) > 1e-6 || track_name(r) != track_name(runs.front())) {
+      return false;
+    }
+  }
+  return true;
+}
+
 // A column per run over the headline figures; the best of each row marked among the runs
-// that completed (an aborted run's errors cover only the part it drove), the distance among all.
+// that completed (an aborted run's errors cover only the part it drove), the distance among
+// all; no row marked when the runs were scored along different tracks.
 std::string comparison_html(const std::vector<ReportRun>& runs) {
+  const bool comparable = on_one_track(runs);
   std::string head = "<tr><th>figure</th>";
   for (const ReportRun& r : runs) head += "<th>" + markup_escape(r.name) + "</th>";
   head += "</tr>";
@@ -257,7 +277,7 @@ std::string comparison_html(const std::vector<ReportRun>& runs) {
     }
     rows += "<tr><th>" + markup_escape(std::string(info.label)) + " (" + std::string(info.unit) + ")</th>";
     for (std::size_t i = 0; i < runs.size(); ++i) {
-      const bool is_best = candidates > 1 && v[i] && best && *v[i] == *best &&
+      const bool is_best = comparable && candidates > 1 && v[i] && best && *v[i] == *best &&
                            (info.better == Better::higher || runs[i].metrics.status == RunStatus::completed);
       const std::string text = number_or_dash(v[i], info.path == "distance_mm" ? "%.0f" : "%.2f") + (is_best ? " ★" : "");
       rows += "<td class=\"num" + std::string(is_best ? " best" : "") + "\" data-run=\"" + std::to_string(i) + "\" data-path=\"" +
@@ -266,8 +286,9 @@ std::string comparison_html(const std::vector<ReportRun>& runs) {
     rows += "</tr>\n";
   }
   return scroll_table(head, rows, "comparison") +
-         "<p class=\"note\">★ the best of the row: among the runs that completed (an aborted run's errors cover only the part "
-         "it drove); the distance among all.</p>\n";
+         (comparable ? "<p class=\"note\">★ the best of the row: among the runs that completed (an aborted run's errors cover "
+                       "only the part it drove); the distance among all.</p>\n"
+                     : "<p class=\"note\">The runs were scored along different tracks: no row marks a best.</p>\n");
 }
 
 std::string run_html(const ReportRun& r, const std::string& anchor, bool with_table1) {

@@ -216,7 +216,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
                      {"off_perpendicular", m.projection.off_perpendicular},
                      {"widened", m.projection.widened},
                      {"tolerance_mm", kPerpendicularToleranceMm}};
-  j["pitch"] = {{"std_deg", opt(m.pitch_std_deg)}, {"max_abs_deg", opt(m.pitch_max_abs_deg)}, {"source", m.pitch_source}};
+  j["pitch"] = {{"std_deg", opt(m.pitch_std_deg)}, {"max_abs_deg", opt(m.pitch_max_abs_deg)}, {"source", m.pitch_source.empty() ? nlohmann::json() : nlohmann::json(m.pitch_source)}};
   j["heading_error"] = m.heading ? nlohmann::json{{"at", heading_point_name(m.heading->at)},
                                                   {"samples", m.heading->samples},
                                                   {"rms_deg", opt(m.heading->rms_deg)},
@@ -305,7 +305,7 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   const nlohmann::json& pitch = r.at(j, "pitch", "");
   m.pitch_std_deg = r.optional_number(pitch, "std_deg", "/pitch");
   m.pitch_max_abs_deg = r.optional_number(pitch, "max_abs_deg", "/pitch");
-  m.pitch_source = r.text(pitch, "source", "/pitch");
+  m.pitch_source = r.text_or_null(pitch, "source", "/pitch");
   if (const nlohmann::json& h = r.at(j, "heading_error", ""); !h.is_null()) {
     HeadingStats hs;
     const std::string at = r.text(h, "at", "/heading_error");

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "core/error.hpp"
+#include "core/span.hpp"
 
 namespace magnav {
 
@@ -224,22 +225,24 @@ std::string shape_text(const RegionShape& shape) {
 std::vector<RegionRow> region_rows(const RunMetrics& m) {
   std::vector<RegionRow> rows;
   const auto row = [&](const std::string& name, const std::string& kind, const RegionShape& shape, const std::string& lap,
-                       const std::string& range, const ErrorStats& s, std::string path) {
-    rows.push_back({name, kind, shape_text(shape), lap, range, std::to_string(s.samples), number_or_dash(s.max_abs_mm, "%.2f"),
-                    number_or_dash(s.rmse_mm, "%.2f"), number_or_dash(s.mean_signed_mm, "%+.2f"),
-                    number_or_dash(s.median_abs_mm, "%.2f"), number_or_dash(s.std_mm, "%.2f"),
+                       std::optional<Span> range, const ErrorStats& s, std::string path) {
+    const auto end_text = [](double v) { return format("%.0f", v); };
+    rows.push_back({name, kind, shape_text(shape), lap, range ? end_text(range->lo) + "-" + end_text(range->hi) : "",
+                    std::to_string(s.samples), number_or_dash(s.max_abs_mm, "%.2f"), number_or_dash(s.rmse_mm, "%.2f"),
+                    number_or_dash(s.mean_signed_mm, "%+.2f"), number_or_dash(s.median_abs_mm, "%.2f"),
+                    number_or_dash(s.std_mm, "%.2f"), range ? end_text(range->lo) : "", range ? end_text(range->hi) : "",
                     number_or_dash(shape.turn_deg, "%.1f"), number_or_dash(shape.radius_mm, "%.1f"), std::move(path)});
   };
   for (std::size_t i = 0; i < m.primary.segments.size(); ++i) {
     const SegmentMetrics& seg = m.primary.segments[i];
     row(seg.name, region_kind_name(seg.kind), seg.shape, seg.lap >= 0 ? std::to_string(seg.lap) : "",
-        format("%.0f", seg.s_start_mm) + format("-%.0f", seg.s_end_mm), seg.stats, "segments." + std::to_string(i));
+        Span{seg.s_start_mm, seg.s_end_mm}, seg.stats, "segments." + std::to_string(i));
   }
   for (std::size_t i = 0; i < m.primary.laps.size(); ++i) {
     const LapMetrics& lap = m.primary.laps[i];
-    row(lap.complete ? "lap" : "lap (part)", "lap", {}, std::to_string(lap.lap), "", lap.stats, "laps." + std::to_string(i));
+    row(lap.complete ? "lap" : "lap (part)", "lap", {}, std::to_string(lap.lap), std::nullopt, lap.stats, "laps." + std::to_string(i));
   }
-  row("whole run", "", {}, "", "", m.primary.overall, "overall");
+  row("whole run", "", {}, "", std::nullopt, m.primary.overall, "overall");
   return rows;
 }
 
@@ -265,10 +268,10 @@ std::string regions_to_markdown(const RunMetrics& m) {
 }
 
 std::string regions_to_csv(const RunMetrics& m) {
-  std::string s = "region,kind,lap,s_mm,samples,max_abs_mm,rmse_mm,mean_signed_mm,median_abs_mm,std_mm,turn_deg,radius_mm\n";
+  std::string s = "region,kind,lap,s_start_mm,s_end_mm,samples,max_abs_mm,rmse_mm,mean_signed_mm,median_abs_mm,std_mm,turn_deg,radius_mm\n";
   const auto cell = [](const std::string& v) { return v == "—" ? std::string() : csv_quote(v); };
   for (const RegionRow& r : region_rows(m)) {
-    s += cell(r.name) + "," + cell(r.kind) + "," + cell(r.lap) + "," + cell(r.s_range) + "," + cell(r.samples) + "," +
+    s += cell(r.name) + "," + cell(r.kind) + "," + cell(r.lap) + "," + cell(r.s_start_mm) + "," + cell(r.s_end_mm) + "," + cell(r.samples) + "," +
          cell(r.max_abs) + "," + cell(r.rmse) + "," + cell(r.mean_signed) + "," + cell(r.median_abs) + "," + cell(r.std) + "," +
          cell(r.turn_deg) + "," + cell(r.radius_mm) + "\n";
   }

@@ -49,7 +49,8 @@ std::string regions_to_csv(const RunMetrics& m);
 // metrics.json ("segments.3", "laps.0", "overall").
 struct RegionRow {
   std::string name, kind, shape, lap, s_range, samples, max_abs, rmse, mean_signed, median_abs, std;
-  std::string turn_deg, radius_mm;  // the shape's numbers, for the CSV
+  std::string s_start_mm, s_end_mm;  // the range's ends, for the CSV ("" for a lap or the run)
+  std::string turn_deg, radius_mm;   // the shape's numbers, for the CSV
   std::string path;
 };
 std::vector<RegionRow> region_rows(const RunMetrics& m);

@@ -25,6 +25,8 @@ std::string number_text(double v) {
   return os.str();
 }
 
+std::string counted(long long n, const std::string& noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+
 std::string markup_escape(const std::string& s) {
   std::string out;
   out.reserve(s.size());

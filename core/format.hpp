@@ -12,6 +12,9 @@ namespace magnav {
 // "9.79997", "1e+06"), for messages that quote a value.
 std::string number_text(double v);
 
+// "1 seed", "3 seeds": a count and its noun, singular for one (the noun's plural adds "s").
+std::string counted(long long n, const std::string& noun);
+
 // Text made safe inside XML, SVG or HTML, as content or a double-quoted attribute value:
 // & < > " as entities (an apostrophe needs none there).
 std::string markup_escape(const std::string& s);

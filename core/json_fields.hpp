@@ -63,6 +63,13 @@ class JsonFields {
     if (!v.is_string()) fail(path + "/" + key, "expected a string");
     return v.get<std::string>();
   }
+  // A string, or "" for null (a value the document says it has not).
+  std::string text_or_null(const nlohmann::json& j, const char* key, const std::string& path) const {
+    const nlohmann::json& v = at(j, key, path);
+    if (v.is_null()) return "";
+    if (!v.is_string()) fail(path + "/" + key, "expected a string or null");
+    return v.get<std::string>();
+  }
   [[noreturn]] void fail(const std::string& path, const std::string& why) const {
     throw InputError(source_ + ": " + path + ": " + why);
   }

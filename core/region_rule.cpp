@@ -27,11 +27,18 @@ std::optional<Span> lit_span_mm(const Track& t, const LightZone& z) {
 std::vector<TrackRegion> regions_by_rule(const Track& t, const RegionRule& rule) {
   std::vector<TrackRegion> out;
   std::vector<Span> windows;
-  const auto add = [&](const std::string& name, RegionKind kind, double lo, double hi, RegionShape shape) {
-    lo = std::max(0.0, lo), hi = std::min(t.length_mm, hi);
+  const double L = t.length_mm;
+  const auto add_piece = [&](const std::string& name, RegionKind kind, double lo, double hi, const RegionShape& shape) {
     if (hi - lo < 1.0) return;
     out.push_back({name, kind, lo, hi, shape});
     windows.push_back({lo, hi});
+  };
+  // A window past either end: cut there on an open track; on a loop it goes on across the
+  // start line, the part over it a region of the same name at the lap's other end.
+  const auto add = [&](const std::string& name, RegionKind kind, double lo, double hi, RegionShape shape) {
+    if (t.closed && lo < 0.0) add_piece(name, kind, L + lo, L, shape);
+    if (t.closed && hi > L) add_piece(name, kind, 0.0, hi - L, shape);
+    add_piece(name, kind, std::max(0.0, lo), std::min(L, hi), shape);
   };
   int vertices = 0, arcs = 0;
   for (const TrackPiece& p : t.pieces) vertices += p.kind == PieceKind::vertex, arcs += p.kind == PieceKind::arc;

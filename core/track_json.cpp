@@ -8,6 +8,7 @@
 #include "core/format.hpp"
 #include "core/json_reader.hpp"
 #include "core/region_rule.hpp"
+#include "core/track_crossings.hpp"
 #include "core/telemetry.hpp"
 #include "core/track_segments.hpp"
 
@@ -377,7 +378,7 @@ nlohmann::json region_json(const TrackRegion& r) {
   return e;
 }
 
-nlohmann::json track_info_json(const Track& track) {
+nlohmann::json track_layout_json(const Track& track) {
   nlohmann::json j;
   j["name"] = track.name;
   if (track.closed) j["closed"] = true;
@@ -432,6 +433,16 @@ nlohmann::json track_info_json(const Track& track) {
     }
     j["tags"] = tags;
   }
+  return j;
+}
+
+nlohmann::json track_info_json(const Track& track) {
+  nlohmann::json j = track_layout_json(track);
+  nlohmann::json crossings = nlohmann::json::array();
+  for (const TrackCrossing& c : find_track_crossings(track)) {
+    crossings.push_back({{"x_mm", c.at.x_mm}, {"y_mm", c.at.y_mm}, {"s_first_mm", c.s_first_mm}, {"s_second_mm", c.s_second_mm}});
+  }
+  j["crossings"] = crossings;
   return j;
 }
 

@@ -27,7 +27,10 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source_name,
 void segment_by_curvature(Track& track, const SegmentRule& rule);
 
 // length_mm, pieces (kind, s range, geometry), regions (with where they came from and
-// their shapes) and light zones.
+// their shapes) and light zones: the laid-out track (a scenario's identity holds it).
+nlohmann::json track_layout_json(const Track& track);
+// What `magnav track info` prints and Python's Track.info() returns: the layout and where
+// the line crosses itself (crossings: x_mm, y_mm, s_first_mm, s_second_mm).
 nlohmann::json track_info_json(const Track& track);
 // One region: name, kind, s range, and turn_deg, direction, radius_mm where known.
 nlohmann::json region_json(const TrackRegion& region);

@@ -279,16 +279,33 @@ std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRu
   std::vector<Span> taken;  // what the corners, curves and light zones cover
   // Each corner's window, cut where it would run into the next corner's (half way between
   // their turns), and at least 1 mm long.
+  // On a loop the corners before the first and after the last are the last and the first a
+  // lap away, and a window across the start line goes on over it: the part beyond is a
+  // region of the same corner at the lap's other end. Corners are named here, in order of
+  // their turn; curves and straights once every region is laid out.
   for (std::size_t k = 0; k < corners.size(); ++k) {
     const Corner& c = corners[k];
+    const std::size_t n = corners.size();
     double lo = c.core.lo - rule.corner_before_mm, hi = c.core.hi + rule.corner_after_mm;
-    if (k > 0) lo = std::max(lo, std::min(c.core.lo, (corners[k - 1].core.hi + c.core.lo) / 2.0));
-    if (k + 1 < corners.size()) hi = std::min(hi, std::max(c.core.hi, (c.core.hi + corners[k + 1].core.lo) / 2.0));
+    if (k > 0 || (t.closed && n > 1)) {
+      const double prev_hi = k > 0 ? corners[k - 1].core.hi : corners[n - 1].core.hi - L;
+      lo = std::max(lo, std::min(c.core.lo, (prev_hi + c.core.lo) / 2.0));
+    }
+    if (k + 1 < n || (t.closed && n > 1)) {
+      const double next_lo = k + 1 < n ? corners[k + 1].core.lo : corners[0].core.lo + L;
+      hi = std::min(hi, std::max(c.core.hi, (c.core.hi + next_lo) / 2.0));
+    }
     if (hi - lo < 1.0) lo = (lo + hi) / 2.0 - 0.5, hi = lo + 1.0;
-    lo = std::max(0.0, lo), hi = std::min(L, hi);
-    if (hi <= lo) continue;
-    out.push_back({"", RegionKind::corner, lo, hi, {rad_to_deg(c.turn_rad), std::nullopt}});
-    taken.push_back({lo, hi});
+    const std::string name = "corner " + std::to_string(k + 1);
+    const RegionShape shape{rad_to_deg(c.turn_rad), std::nullopt};
+    const auto piece = [&](double a, double b) {
+      if (b <= a) return;
+      out.push_back({name, RegionKind::corner, a, b, shape});
+      taken.push_back({a, b});
+    };
+    if (t.closed && lo < 0.0) piece(L + lo, L);
+    if (t.closed && hi > L) piece(0.0, hi - L);
+    piece(std::max(0.0, lo), std::min(L, hi));
   }
   // Each curve less the corners' windows; each part its own turn and mean radius.
   const std::vector<Span> corner_windows = taken;
@@ -340,9 +357,8 @@ std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRu
   }
   out = std::move(cut);
   std::stable_sort(out.begin(), out.end(), by_s);
-  int corner = 0, curve = 0, straight = 0;
+  int curve = 0, straight = 0;
   for (TrackRegion& r : out) {
-    if (r.kind == RegionKind::corner) r.name = "corner " + std::to_string(++corner);
     if (r.kind == RegionKind::curve) r.name = "curve " + std::to_string(++curve);
     if (r.kind == RegionKind::straight) r.name = "straight " + std::to_string(++straight);
   }

@@ -171,12 +171,12 @@ StudyResult adaptive_steering_study(const StudyOptions& o) {
   }
 
   std::string md = "# Adaptive steering: the paper's gains, offline-tuned gains and speed-scheduled kp\n\n";
-  md += format("Tuned offline: kp %.3g, kd %.3g (from the paper's %g, %g), Nelder–Mead on IAE over %d training seeds of the "
+  md += format("Tuned offline: kp %.3g, kd %.3g (from the paper's %g, %g), Nelder–Mead on IAE over %s of the "
                "paper run. The schedule: kp = kp_paper v / %g mm/s (the paper run's cruise speed), held within "
-               "[%g, %g] of it, kd unchanged. Each case on %d held-out seeds (2001–%d); medians over completed runs.\n\n",
-               tuned.tuned[0], tuned.tuned[1], tuned.start[0], tuned.start[1], train, cruise,
-               base.robot.firmware.steering.speed_scale_min, base.robot.firmware.steering.speed_scale_max, o.seeds,
-               2000 + o.seeds);
+               "[%g, %g] of it, kd unchanged. Each case on %s (2001–%d); medians over completed runs.\n\n",
+               tuned.tuned[0], tuned.tuned[1], tuned.start[0], tuned.start[1], counted(train, "training seed").c_str(), cruise,
+               base.robot.firmware.steering.speed_scale_min, base.robot.firmware.steering.speed_scale_max,
+               counted(o.seeds, "held-out seed").c_str(), 2000 + o.seeds);
   md += "| case | " ;
   for (const Variant& v : variants) md += v.name + " RMSE (mm) | completion | ";
   md += "\n|---|";
@@ -208,7 +208,7 @@ StudyResult adaptive_steering_study(const StudyOptions& o) {
         "set value, so a heavier robot or another layout is not what it adapts to.\n";
   s.summary_md = md;
   s.panels = {{"completion", "completion"}, {metric_path(Metric::overall_rmse_mm), "RMSE, completed runs (mm)"}};
-  s.title = format("Adaptive steering on cases it was not tuned on: %d held-out seeds each", o.seeds);
+  s.title = "Adaptive steering on cases it was not tuned on: " + counted(o.seeds, "held-out seed") + " each";
   s.x_label = "case: 1 speed step, 2 heavier robot, 3 figure-eight, 4 junction route";
   return s;
 }

@@ -208,9 +208,9 @@ nlohmann::json tune_to_json(const TuneSpec& s, const TuneResult& r) {
 
 std::string tune_summary_md(const TuneSpec& s, const TuneResult& r) {
   std::string md = format("Objective: %s (`%s`, mean over seeds; a run that does not complete scores the lost "
-                          "error held throughout). Nelder–Mead, %d evaluations of %zu training seeds, stopped by %s.\n\n",
+                          "error held throughout). Nelder–Mead, %d evaluations of %s, stopped by %s.\n\n",
                           objective_name(s.objective), metric_path(objective_metric(s.objective)), r.search.evaluations,
-                          s.train_seeds.size(), r.search.stop_reason.c_str());
+                          counted(static_cast<long long>(s.train_seeds.size()), "training seed").c_str(), r.search.stop_reason.c_str());
   md += "| parameter | range | start | tuned |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < s.params.size(); ++i) {
     md += format("| `%s` | %g … %g | %.3g | %.3g |\n", s.params[i].path.c_str(), s.params[i].lo, s.params[i].hi, r.start[i],
@@ -262,8 +262,8 @@ TuneJobResult run_tune_job(const TuneJob& job, const std::function<void(const st
   s.second_track = second_track_file(job);
   s.evaluations = job.evaluations;
   s.jobs = job.jobs;
-  log(format("tune: %zu parameters, objective %s, %d training seeds, up to %d evaluations", s.params.size(),
-             objective_name(s.objective), job.seeds, job.evaluations));
+  log(format("tune: %s, objective %s, %s, up to %d evaluations", counted(static_cast<long long>(s.params.size()), "parameter").c_str(),
+             objective_name(s.objective), counted(job.seeds, "training seed").c_str(), job.evaluations));
   const TuneResult r = run_tune(s, [&](int k, double f, double best) {
     log(format("tune: evaluation %d/%d: objective %.4g (best %.4g)", k, job.evaluations, f, best));
   });

@@ -185,10 +185,21 @@ py::list check(const std::string& metrics_json, const std::string& limits_json, 
       baseline_json.empty() ? std::nullopt : std::optional(parse_json_text(baseline_json, "baseline"));
   const CheckReport r = check_metrics(metrics, "metrics", limits ? &*limits : nullptr, "limits", baseline ? &*baseline : nullptr,
                                       "baseline", max_pct);
+  // Each value as metrics.json has it (a number, a status, None), not as the reports print it.
+  const auto as_python = [](const nlohmann::json& v) -> py::object {
+    if (v.is_number()) return py::float_(v.get<double>());
+    if (v.is_string()) return py::str(v.get<std::string>());
+    if (v.is_boolean()) return py::bool_(v.get<bool>());
+    return py::none();
+  };
   py::list rows;
-  for (const CheckRow& c : check_rows(r)) {
+  for (const CheckRecord& c : check_records(r)) {
     py::dict d;
-    d["path"] = c.path, d["limit"] = c.limit, d["value"] = c.value, d["baseline"] = c.baseline, d["change"] = c.change;
+    d["path"] = c.path;
+    d["limit"] = c.limit ? py::object(py::str(*c.limit)) : py::none();
+    d["value"] = as_python(c.value);
+    d["baseline"] = c.compared ? as_python(c.baseline) : py::none();
+    d["change_pct"] = c.change_pct ? py::object(py::float_(*c.change_pct)) : py::none();
     d["ok"] = c.ok, d["failure"] = c.failure;
     rows.append(d);
   }

@@ -280,7 +280,7 @@ nlohmann::json scenario_to_json(const ScenarioSpec& sc) {
   }
   j["track"] = sc.track_source;
   if (!sc.route.empty()) j["route"] = sc.route;
-  j["track_layout"] = track_info_json(sc.declared_track);
+  j["track_layout"] = track_layout_json(sc.declared_track);
   return j;
 }
 

@@ -35,6 +35,7 @@ std::pair<int, int> parse_size(const std::string& option, const std::string& s) 
 struct FiguresArgs {
   paper::FiguresJob job;
   std::string size = "960x540";
+  bool no_videos = false;
 };
 
 struct VideoArgs {
@@ -77,12 +78,13 @@ void add_figures_commands(CLI::App& app, Action& action) {
   CLI::App* c = app.add_subcommand("figures", render_verb_description("figures"));
   c->add_option("--scenarios", f->job.scenarios, "folder with paper-magnetic.json and paper-ir.json")->capture_default_str();
   c->add_option("--out", f->job.out, "output folder")->capture_default_str();
-  c->add_flag("!--no-videos", f->job.videos, "skip the videos");
+  c->add_flag("--no-videos", f->no_videos, "skip the videos");
   c->add_option("--video-size", f->size, "video frame size, WIDTHxHEIGHT")->capture_default_str();
   c->add_option("--fps", f->job.fps, "video frame rate")->check(CLI::Range(1.0, 120.0))->capture_default_str();
   c->callback([&action, f] {
     action = [f] {
       paper::FiguresJob job = f->job;
+      job.videos = !f->no_videos;
       std::tie(job.video_width, job.video_height) = parse_size("--video-size", f->size);
       std::printf("%s", paper::run_figures_job(job, log_to_stderr).c_str());
       return 0;

@@ -7,7 +7,6 @@
 
 #include "apps/magnav/commands.hpp"
 #include "core/json_reader.hpp"
-#include "core/track_crossings.hpp"
 #include "core/track_json.hpp"
 
 namespace magnav::cli {
@@ -56,13 +55,7 @@ void add_track_command(CLI::App& app, Action& action) {
     action = [path, rule] {
       Track t = load_track_file(*path, *rule);
       for (const std::string& note : t.load_notes) log_to_stderr("track: warning: " + note);
-      nlohmann::json summary = track_info_json(t);
-      nlohmann::json crossings = nlohmann::json::array();
-      for (const TrackCrossing& c : find_track_crossings(t)) {
-        crossings.push_back({{"x_mm", c.at.x_mm}, {"y_mm", c.at.y_mm}, {"s_first_mm", c.s_first_mm}, {"s_second_mm", c.s_second_mm}});
-      }
-      summary["crossings"] = crossings;
-      std::string text = summary.dump(2);
+      const std::string text = track_info_json(t).dump(2);
       std::printf("%s\n", text.c_str());
       return 0;
     };

@@ -16,7 +16,7 @@ namespace {
 const RenderVerb kVerbs[] = {
     {"figures", "Simulate the paper's runs; write its figures, Table I and videos"},
     {"video", "Render a run to a video: a folder from simulate, or a robot's log with --track"},
-    {"studies", "Studies beyond the paper: light, air gap, speed, scheduling, auto-tuned steering"},
+    {"studies", "Studies beyond the paper: light, air gap, speed, scheduling, auto-tuned and adaptive steering"},
     {"validate", "Table I as a prediction: priors sampled, each cell's band against the paper"},
 };
 

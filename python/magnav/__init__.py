@@ -130,7 +130,10 @@ class Analysis:
 
     def table1(self, fmt="markdown"):
         """The paper's Table I for this run: markdown, csv or latex."""
-        return {"markdown": self._a.table1_markdown, "csv": self._a.table1_csv, "latex": self._a.table1_latex}[fmt]()
+        writers = {"markdown": self._a.table1_markdown, "csv": self._a.table1_csv, "latex": self._a.table1_latex}
+        if fmt not in writers:
+            raise ValueError(f"table1: fmt is one of {', '.join(writers)} (got {fmt!r})")
+        return writers[fmt]()
 
     def __repr__(self):
         m = self.metrics
@@ -225,7 +228,8 @@ def simulate(scenario, seed=None, set=None, out=None):
 
 
 def check(metrics, limits=None, baseline=None, max_regression_pct=5.0):
-    """The checks of `magnav check`: a list of {path, limit, value, baseline, change, ok, failure}.
+    """The checks of `magnav check`: a list of {path, limit, value, baseline, change_pct, ok, failure}; value and
+    baseline as metrics.json has them (a number, a status, None), limit the bound as text ("<= 3") or None.
 
     metrics and baseline: a metrics.json path, its dict, or an Analysis or Simulation; limits: a limits file's path or dict.
     """

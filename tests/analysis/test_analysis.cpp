@@ -47,6 +47,10 @@ TEST(Analysis, ConstantOffsetGivesRmseDAndIaeDT) {
   EXPECT_NEAR(*m.primary.curve.steady_state_mm, d, 1e-12);
   EXPECT_EQ(m.primary.channel, Channel::truth);
   EXPECT_EQ(m.samples_used, log.rows());
+  // No pitch column: its source is null, not "", and reads back as none.
+  const nlohmann::json j = metrics_to_json(m, RunInputs{});
+  EXPECT_TRUE(j["pitch"]["source"].is_null());
+  EXPECT_EQ(metrics_from_json(j, "m.json", nullptr).pitch_source, "");
 }
 
 // The figure-eight's two loops turn opposite ways; a robot that sits a steady offset
@@ -229,6 +233,7 @@ TEST(MetricPaths, EveryFigureOfTheDocumentReadsTheSameFromTheMetrics) {
       }
       if (!v.is_number() && !v.is_null()) return;
       if (v.is_null() && path == "heading_error") return;  // no heading logged: the whole object is null
+      if (v.is_null() && path == "pitch.source") return;   // a column's name, null without one: no figure
       const auto figure = run_figure_at(path);
       ASSERT_TRUE(figure.has_value()) << path;
       const std::optional<double> x = (*figure)(m);

@@ -88,6 +88,17 @@ TEST(HtmlReport, TheBestOfARowIsMarkedAmongTheRunsThatCompleted) {
   for (const char* id : {"id=\"comparison\"", "id=\"run-aborted\"", "id=\"run-good\"", "id=\"run-worse\"", "id=\"comparison-table1\""}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
+  // A run on another track (the figure-eight's 4027 mm): nothing is the best of anything,
+  // and the page says why.
+  Report mixed = rep;
+  const Track eight = load_track_file(test::source_path("scenarios/tracks/figure-eight.json"));
+  ReportRun other;
+  other.name = "eight";
+  other.metrics = read_back(analyze_telemetry(make_log(eight, good), eight, {}, "synthetic.csv"));
+  mixed.runs.push_back(other);
+  const std::string across = report_to_html(mixed);
+  EXPECT_EQ(across.find("class=\"num best\""), std::string::npos);
+  EXPECT_NE(across.find("scored along different tracks"), std::string::npos);
 }
 
 TEST(HtmlReport, ChecksShowAsTheyFallAndNamesAreEscaped) {

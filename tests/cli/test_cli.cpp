@@ -48,6 +48,12 @@ TEST(Cli, UsageErrorsExit2AndHelpExits0) {
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("track"), std::string::npos);
   EXPECT_EQ(run_magnav("track info --help").exit_code, 0);
+  // The scripts' --help is their header, no line of their code.
+  const auto slurm = test::run_command("'" + test::source_path("scripts/slurm-sweep.sh") + "' --help");
+  EXPECT_EQ(slurm.exit_code, 0);
+  EXPECT_NE(slurm.out.find("scripts/slurm-sweep.sh SWEEP.json N"), std::string::npos) << slurm.out;
+  EXPECT_EQ(slurm.out.find("set -euo"), std::string::npos) << slurm.out;
+  EXPECT_EQ(slurm.out.find("repo_root"), std::string::npos) << slurm.out;
 }
 
 // The shared libraries a program links, by ldd.

@@ -2,6 +2,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -63,6 +64,22 @@ TEST_F(CliAnalyze, SingleRunWritesMetricsJsonAtTheTop) {
   auto r = run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" + dir.file("one") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir.file("one/metrics.json")));
+  // regions.csv: each segment's range as two numbers, those of metrics.json's segments.
+  const auto m = nlohmann::json::parse(test::slurp(dir.file("one/metrics.json")));
+  std::istringstream csv(test::slurp(dir.file("one/regions.csv")));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("region,kind,lap,s_start_mm,s_end_mm,samples,", 0), 0u) << line;
+  for (const auto& seg : m["segments"]) {
+    ASSERT_TRUE(std::getline(csv, line));
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    ASSERT_GE(cells.size(), 5u) << line;
+    EXPECT_EQ(cells[0], seg["name"].get<std::string>());
+    EXPECT_NEAR(std::stod(cells[3]), seg["s_start_mm"].get<double>(), 0.5) << line;
+    EXPECT_NEAR(std::stod(cells[4]), seg["s_end_mm"].get<double>(), 0.5) << line;
+  }
 }
 
 // A robot's own log: its names mapped by --rename, metres and milliseconds converted; the

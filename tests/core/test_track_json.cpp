@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
@@ -98,6 +100,39 @@ TEST(TrackJson, InfoListsPiecesAndRegions) {
   EXPECT_DOUBLE_EQ(info["pieces"][1]["s_start_mm"].get<double>(), 404);
   EXPECT_EQ(info["regions"].size(), t.regions.size());
   EXPECT_EQ(info["light_zones"][0]["lux"], 12000);
+}
+
+// A loop whose start is a vertex: that corner's window runs on across the start line, its
+// lead-in a region of the same name at the lap's end, and the last straight ends where the
+// lead-in begins. By the region rule (a track file) and from the curvature (a course of
+// points) alike, wherever the loop's other corners are.
+TEST(TrackJson, AWindowAcrossTheStartOfALoopGoesOnOverIt) {
+  const Track rule = track_from_json(parse_json_text(R"({"name": "square", "start": {"x_mm": 0, "y_mm": 0}, "closed": true,
+      "pieces": [{"kind": "straight", "length_mm": 800}, {"kind": "vertex", "direction": "left", "angle_deg": 90},
+                 {"kind": "straight", "length_mm": 800}, {"kind": "vertex", "direction": "left", "angle_deg": 90},
+                 {"kind": "straight", "length_mm": 800}, {"kind": "vertex", "direction": "left", "angle_deg": 90},
+                 {"kind": "straight", "length_mm": 800}, {"kind": "vertex", "direction": "left", "angle_deg": 90}],
+      "region_rule": {"turn_before_mm": 50, "turn_after_mm": 150, "start_transient_mm": 0}})", "square.json"), "square.json");
+  const Track points = track_from_points({{0, 0}, {800, 0}, {800, 800}, {0, 800}, {0, 0}}, "square", "square.csv");
+  for (const Track* t : {&rule, &points}) {
+    const double L = t->length_mm;
+    ASSERT_NEAR(L, 3200, 1e-6);
+    // The vertex at s = 0 (= L): its region holds 3150 .. 3200 and 0 .. 150, one name.
+    std::string at_start, at_end, last_straight_to;
+    for (const TrackRegion& r : t->regions) {
+      if (region_holds(r, 100, L)) at_start = r.name;
+      if (region_holds(r, L - 20, L)) at_end = r.name;
+      if (region_holds(r, L - 80, L)) last_straight_to = r.name;
+    }
+    EXPECT_FALSE(at_start.empty()) << t->name;
+    EXPECT_EQ(at_start, at_end) << "the corner at the start line on both sides of it";
+    EXPECT_NE(at_end, last_straight_to) << "the last straight ends 50 mm before the vertex";
+    for (const TrackRegion& r : t->regions) {
+      if (r.name != at_start) continue;
+      EXPECT_TRUE(r.kind == RegionKind::turn90 || r.kind == RegionKind::corner) << r.name;
+      EXPECT_TRUE(std::abs(r.s_start_mm - (L - 50)) < 1e-6 || std::abs(r.s_start_mm) < 1e-6) << r.s_start_mm;
+    }
+  }
 }
 
 }  // namespace

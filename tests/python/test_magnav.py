@@ -58,6 +58,11 @@ def test_a_loaded_track_has_its_segments_and_regions():
     square = magnav.Track.from_points([[0, 0], [800, 0], [800, 800], [0, 800]], closed=True)
     assert square.closed
     assert any(r["kind"] == "corner" for r in square.regions)  # segmented from its curvature, as the CLI does
+    # info() is what `magnav track info` prints, the figure-eight's crossings included.
+    eight = os.path.join(SRC, "scenarios", "tracks", "figure-eight.json")
+    cli = json.loads(subprocess.run([BIN, "track", "info", eight], check=True, capture_output=True, text=True).stdout)
+    assert magnav.Track.load(eight).info() == cli
+    assert len(cli["crossings"]) == 2
 
 
 def test_the_module_writes_the_clis_metrics_json_byte_for_byte(run_dir, tmp_path):
@@ -68,6 +73,8 @@ def test_the_module_writes_the_clis_metrics_json_byte_for_byte(run_dir, tmp_path
     result = magnav.analyze(log, PAPER, lost_threshold_mm=30)
     assert result.metrics_json == (out / "metrics.json").read_text()
     assert result.table1("csv") == (out / "table1.csv").read_text()
+    with pytest.raises(ValueError, match=r"table1: fmt is one of markdown, csv, latex \(got 'html'\)"):
+        result.table1("html")
     cli_rows = pd.read_csv(out / "deviation.csv", keep_default_na=False)
     mine = result.to_pandas()
     assert len(mine) == len(cli_rows)
@@ -180,7 +187,12 @@ def test_check_returns_each_check_as_a_record(run_dir):
                                                    {"path": "status", "equals": "completed"}]})
     assert [(r["path"], r["ok"]) for r in rows] == [("overall.rmse_mm", False), ("status", True)]
     assert "> max" in rows[0]["failure"]
+    # The values as metrics.json has them, not as text.
+    assert rows[0]["value"] == rmse and rows[0]["limit"] == f"<= {rmse / 2:g}" and rows[1]["value"] == "completed"
+    assert rows[0]["baseline"] is None and rows[0]["change_pct"] is None
     same = magnav.check(str(run_dir / "metrics.json"), baseline=str(run_dir / "metrics.json"))
+    assert all(r["change_pct"] in (0.0, None) for r in same)
+    assert any(r["baseline"] == r["value"] and isinstance(r["value"], float) for r in same)
     assert same and all(r["ok"] for r in same)
 
 
