@@ -115,6 +115,16 @@ ScoredRun score_run_with_rule(const sim::RunResult& run, const sim::Scenario& sc
   return score_run(run, alt);
 }
 
+RunMetrics metrics_along_rule(const AlignedRun& aligned, const sim::RunResult& run, const sim::Scenario& sc,
+                              const RegionRule& rule) {
+  if (aligned.t_s.empty()) return score_run_with_rule(run, sc, rule).metrics;  // too little to align: its own verdict
+  Track along = sc.track;
+  along.regions = regions_by_rule(along, rule);
+  RunMetrics m = compute_run_metrics(aligned, along, analysis_options_for(sc).metrics);
+  if (!sc.layout.branches.empty()) m.route = RunMetrics::Route{sc.route, branches_driven(run.telemetry, sc.layout)};
+  return m;
+}
+
 sim::Scenario scenario_of_run(const SimulationSummary& s, const std::string& run_dir) {
   const std::string file = path_in_folder(run_dir, s.scenario);
   if (!std::filesystem::is_regular_file(file)) {

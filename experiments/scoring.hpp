@@ -56,6 +56,10 @@ sim::Scenario scenario_of_run(const SimulationSummary& s, const std::string& run
 // The run scored along the regions another rule lays out on its track (the same telemetry):
 // a convention reported beside the declared one, or a window long enough for its event.
 ScoredRun score_run_with_rule(const sim::RunResult& run, const sim::Scenario& sc, const RegionRule& rule);
+// The same metrics from the run's alignment, which no region changes (score_run's `aligned`):
+// only the metrics are worked out again.
+RunMetrics metrics_along_rule(const AlignedRun& aligned, const sim::RunResult& run, const sim::Scenario& sc,
+                              const RegionRule& rule);
 
 // metrics.json: the analysis's metrics plus the "simulation" section.
 nlohmann::json scored_run_to_json(const ScoredRun& r);

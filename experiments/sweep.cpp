@@ -186,10 +186,11 @@ SweepOutcome run_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs,
         const std::size_t k = todo[t];
         const sim::Scenario sc = sweep_scenario(spec, runs[k]);
         const sim::RunResult run = sim::run_scenario(sc);
-        ScoredRun scored = score_run(run, sc);
+        AlignedRun aligned;
+        ScoredRun scored = score_run(run, sc, "(in memory)", control.also_scored_with.empty() ? nullptr : &aligned);
         cache.store(runs[k].index, scored);
         for (const RegionRule& rule : control.also_scored_with) {
-          out.also_scored[k].push_back(score_run_with_rule(run, sc, rule).metrics);  // its own slot: no lock
+          out.also_scored[k].push_back(metrics_along_rule(aligned, run, sc, rule));  // its own slot: no lock
         }
         std::lock_guard<std::mutex> lock(mutex);
         out.results[k] = std::move(scored);

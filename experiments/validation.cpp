@@ -269,10 +269,11 @@ std::vector<RunMetrics> run_alternatives(const ValidationSpec& spec, const std::
     sim::Scenario sc = base[c];
     sc.seed = kSampleSeed0 + s;
     const sim::RunResult run = sim::run_scenario(sc);
-    alt[job * rules] = score_run(run, sc).metrics;
-    for (std::size_t w = 0; w < spec.windows.size(); ++w) alt[job * rules + 1 + w] = score_run_with_rule(run, sc, spec.windows[w].rule).metrics;
+    AlignedRun aligned;
+    alt[job * rules] = score_run(run, sc, "(in memory)", &aligned).metrics;
+    for (std::size_t w = 0; w < spec.windows.size(); ++w) alt[job * rules + 1 + w] = metrics_along_rule(aligned, run, sc, spec.windows[w].rule);
     for (std::size_t w = 0; w < cell_rules.size(); ++w) {
-      alt[job * rules + 1 + spec.windows.size() + w] = score_run_with_rule(run, sc, cell_rules[w]).metrics;
+      alt[job * rules + 1 + spec.windows.size() + w] = metrics_along_rule(aligned, run, sc, cell_rules[w]);
     }
     std::lock_guard<std::mutex> lock(mutex);
     if (progress) progress("alternatives", ++alt_done, base.size() * seeds);

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "experiments/run_cache.hpp"
+#include "experiments/scoring.hpp"
 #include "experiments/sweep.hpp"
 #include "experiments/thread_pool.hpp"
 #include "sim/simulator.hpp"
@@ -102,6 +103,32 @@ TEST(ScoredRunJson, ABadSimulationFieldIsNamedByItsPath) {
   nlohmann::json none = good;
   none.erase("simulation");
   EXPECT_THROW(scored_run_from_json(none, "run.json"), InputError);
+}
+
+// A run scored again along another rule's regions from its alignment gives what scoring it
+// afresh along them gives, to the byte of metrics.json: for the paper's runs (one lost, one
+// completed), a run on a track with junctions, and a run too short to align.
+TEST(Scoring, MetricsAlongAnotherRuleFromTheAlignmentAreThoseOfScoringAfresh) {
+  std::vector<sim::Scenario> cases;
+  for (const char* name : {"paper-ir.json", "paper-magnetic.json", "junction-route.json"}) {
+    cases.push_back(sim::load_scenario_file(test::source_path(std::string("scenarios/") + name)));
+  }
+  sim::ScenarioSpec short_run = cases[0];
+  sim::set_scenario_value(short_run, "end.time_limit_s", 0.1, {"test", ""});  // 20 samples: too few to align
+  cases.push_back(sim::compile_scenario(short_run));
+  std::size_t unaligned = 0;
+  RegionRule wide;
+  wide.turn_after_mm = 520;
+  for (const sim::Scenario& sc : cases) {
+    const sim::RunResult run = sim::run_scenario(sc);
+    AlignedRun aligned;
+    score_run(run, sc, "(in memory)", &aligned);
+    unaligned += aligned.t_s.empty() ? 1 : 0;
+    const RunMetrics again = metrics_along_rule(aligned, run, sc, wide);
+    const RunMetrics fresh = score_run_with_rule(run, sc, wide).metrics;
+    EXPECT_EQ(metrics_to_json(again, RunInputs{}).dump(), metrics_to_json(fresh, RunInputs{}).dump()) << sc.name;
+  }
+  EXPECT_EQ(unaligned, 1u) << "the short run is the case that has no alignment";
 }
 
 TEST(ThreadPool, EveryItemOnceAndTheFirstFailureRethrown) {
