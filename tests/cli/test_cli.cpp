@@ -48,6 +48,9 @@ TEST(Cli, UsageErrorsExit2AndHelpExits0) {
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("track"), std::string::npos);
   EXPECT_EQ(run_magnav("track info --help").exit_code, 0);
+  // Each command's help as a reader takes it: no CLI11 flag syntax, every study named.
+  EXPECT_EQ(run_magnav("figures --help").out.find("{false}"), std::string::npos);
+  EXPECT_NE(run_magnav("studies --help").out.find("adaptive steering"), std::string::npos);
   // The scripts' --help is their header, no line of their code.
   const auto slurm = test::run_command("'" + test::source_path("scripts/slurm-sweep.sh") + "' --help");
   EXPECT_EQ(slurm.exit_code, 0);

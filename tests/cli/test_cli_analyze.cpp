@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/format.hpp"
 #include "core/track_json.hpp"
 #include "tests/support/synthetic_log.hpp"
 #include "tests/support/cli_support.hpp"
@@ -109,6 +110,10 @@ TEST_F(CliAnalyze, ARobotsOwnNamesAndUnitsThroughRenameAndTheRunFolder) {
   auto bare = run_magnav("analyze '" + log + "' --track '" + track_path + "'");
   EXPECT_EQ(bare.exit_code, 2);
   EXPECT_NE(bare.err.find(log + ": no error channel: need a pose (x_mm, y_mm), e_true_mm or e_est_mm"), std::string::npos) << bare.err;
+  // A --name count that does not match the logs, in words.
+  auto names = run_magnav("analyze '" + log + "' '" + log + "' --track '" + track_path + "' --name one");
+  EXPECT_EQ(names.exit_code, 2);
+  EXPECT_NE(names.err.find("--name given 1 time for 2 logs"), std::string::npos) << names.err;
   // A header with every column it needs and no row under it: told so, not that a channel is missing.
   dir.write("header-only.csv", "t_s,sx_mm,sy_mm,e_est_mm\n");
   auto empty = run_magnav("analyze '" + dir.file("header-only.csv") + "' --track '" + track_path + "'");
@@ -301,6 +306,11 @@ TEST(CliSimulate, WritesTheThreeFilesDeterministically) {
   auto m = nlohmann::json::parse(test::slurp(dir.file("a/metrics.json")));
   EXPECT_EQ(m["status"], "completed");
   EXPECT_EQ(m["simulation"]["seed"], 3);
+  // One line: the status once, the RMSE as metrics.json's to 0.01 mm.
+  const std::string rmse = format("RMSE %.2f mm", m["overall"]["rmse_mm"].get<double>());
+  EXPECT_NE(a.out.find("paper-magnetic: completed after "), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find(rmse + "\n"), std::string::npos) << a.out;
+  EXPECT_EQ(a.out.find("completed, completed"), std::string::npos) << a.out;
   auto trace = nlohmann::json::parse(test::slurp(dir.file("a/trace.json")));
   EXPECT_GT(trace["spans"].size(), 10u);
   // The telemetry reads back through the same reader users' logs go through.
