@@ -4,11 +4,6 @@
 
 namespace magnav {
 
-RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, const AnalysisOptions& options,
-                             const std::string& source) {
-  return compute_run_metrics(align_telemetry(log, track, options.align, source), track, options.metrics);
-}
-
 namespace {
 
 // Only the columns the alignment reads: the others are skipped unparsed. Of those, the ones
@@ -42,22 +37,36 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
 
 }  // namespace
 
-AlignedRun align_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
-  return align_telemetry(read_aligned_columns(path, options), track, options.align, path);
-}
-
-AnalysedRun align_for_scoring(const std::string& path, const Track& track, const AnalysisOptions& options) {
+AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& options, AnalysisStage through) {
+  TelemetryTable read;  // a file's columns
+  TelemetryView log;
+  std::vector<std::vector<double>> converted;  // a table's or view's columns in other units, in the contract's
+  switch (input.kind) {
+    case AnalysisInput::Kind::file:
+      read = read_aligned_columns(input.source, options);
+      log = TelemetryView::of(read);
+      break;
+    case AnalysisInput::Kind::table:
+      log = TelemetryView::of(*input.table);
+      normalise_telemetry_view(log, options.renames, input.source, converted);
+      break;
+    case AnalysisInput::Kind::view:
+      log = input.view;
+      normalise_telemetry_view(log, options.renames, input.source, converted);
+      break;
+  }
   AnalysedRun r;
   if (track.branches.empty()) {
-    r.aligned = align_telemetry_file(path, track, options);
     r.scored_along = track;
-    return r;
+  } else {
+    ScoringRoute route = scoring_route(log, track, options.route, input.source);
+    r.metrics.route = std::move(route.route);
+    r.scored_along = std::move(route.track);
   }
-  TelemetryTable log = read_aligned_columns(path, options);
-  ScoringRoute route = scoring_route(log, track, options.route, path);
-  r.aligned = align_telemetry(std::move(log), route.track, options.align, path);
-  r.metrics.route = std::move(route.route);
-  r.scored_along = std::move(route.track);
+  // A file read here is given away: its time and pitch columns become the run's.
+  r.aligned = input.kind == AnalysisInput::Kind::file ? align_telemetry(std::move(read), r.scored_along, options.align, input.source)
+                                                      : align_telemetry(log, r.scored_along, options.align, input.source);
+  if (through == AnalysisStage::scored) score_aligned_run(r, options.metrics);
   return r;
 }
 
@@ -95,37 +104,10 @@ std::span<const AnalysisNumberOption> analysis_number_options() {
   return kOptions;
 }
 
-AnalysedRun analyze_telemetry_view(TelemetryView log, const Track& track, const AnalysisOptions& options, const std::string& source) {
-  std::vector<std::vector<double>> converted;  // the columns in other units, in the contract's
-  normalise_telemetry_view(log, options.renames, source, converted);
-  AnalysedRun r;
-  if (track.branches.empty()) {
-    r.aligned = align_telemetry(log, track, options.align, source);
-    r.scored_along = track;
-  } else {
-    // The branches driven are read from a table: a junction track's log is copied into one.
-    TelemetryTable table;
-    table.names = log.names;
-    for (const std::span<const double> c : log.columns) table.columns.emplace_back(c.begin(), c.end());
-    ScoringRoute route = scoring_route(table, track, options.route, source);
-    r.aligned = align_telemetry(std::move(table), route.track, options.align, source);
-    r.metrics.route = std::move(route.route);
-    r.scored_along = std::move(route.track);
-  }
-  score_aligned_run(r, options.metrics);
-  return r;
-}
-
 void score_aligned_run(AnalysedRun& r, const MetricsOptions& options) {
   std::optional<RunMetrics::Route> route = std::move(r.metrics.route);
   r.metrics = compute_run_metrics(r.aligned, r.scored_along, options);
   r.metrics.route = std::move(route);
-}
-
-AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options) {
-  AnalysedRun r = align_for_scoring(path, track, options);
-  score_aligned_run(r, options.metrics);
-  return r;
 }
 
 std::pair<std::string, std::string> parse_rename(const std::string& text) {

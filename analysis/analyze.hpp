@@ -40,24 +40,33 @@ struct AnalysedRun {
   Track scored_along;  // the track, or on one with junctions the route (scoring_route)
 };
 
-RunMetrics analyze_telemetry(const TelemetryTable& log, const Track& track, const AnalysisOptions& options,
-                             const std::string& source);
-// Reads only the columns the alignment reads (in any unit the suffixes name, after the
-// renames) and aligns them with the track.
-AlignedRun align_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options);
-// The same, then the metrics. On a track with junctions the log is scored along the route
-// it drove (scoring_route), which metrics.route reports.
-AnalysedRun analyze_telemetry_file(const std::string& path, const Track& track, const AnalysisOptions& options);
-// A log already in memory, where it lies, by the names and unit suffixes of the CSV
-// (renames and units as the reader applies them: only a column in another unit is copied,
-// converted), aligned and scored as the file would be. `source` names it in messages.
-AnalysedRun analyze_telemetry_view(TelemetryView log, const Track& track, const AnalysisOptions& options, const std::string& source);
-// Its two halves, for a caller with work to do in between (analyze writes deviation.csv
-// while the metrics are computed: both only read the aligned run). The first reads and
-// aligns the log, along the route it drove on a track with junctions (metrics.route set,
-// the rest of metrics empty); the second computes the metrics along r.scored_along,
-// keeping the route. Only the first refuses a log (InputError).
-AnalysedRun align_for_scoring(const std::string& path, const Track& track, const AnalysisOptions& options);
+// A run's log, wherever it is: a file (a telemetry CSV), a table, or columns where they lie
+// (a Python caller's arrays). A table's and a view's columns carry the CSV's names and unit
+// suffixes, renamed and converted as a file's are; a file is read for the columns the
+// alignment reads only.
+struct AnalysisInput {
+  enum class Kind { file, table, view };
+  Kind kind = Kind::file;
+  std::string source;                    // the file, or the name messages give the log
+  const TelemetryTable* table = nullptr;  // Kind::table: borrowed for the call
+  TelemetryView view;                     // Kind::view
+  static AnalysisInput file(std::string path) { return {Kind::file, std::move(path), nullptr, {}}; }
+  static AnalysisInput of_table(const TelemetryTable& t, std::string source) { return {Kind::table, std::move(source), &t, {}}; }
+  static AnalysisInput of_view(TelemetryView v, std::string source) { return {Kind::view, std::move(source), nullptr, std::move(v)}; }
+};
+
+// How far analyze_run goes: the log aligned (its metrics left to score_aligned_run, for a
+// caller with work to do in between: analyze writes deviation.csv while the metrics are
+// computed), or scored too.
+enum class AnalysisStage { aligned, scored };
+
+// The one way into the analysis of a run: the log read, on a track with junctions the route
+// it drove found (scoring_route; metrics.route says it), aligned along what it is scored
+// along, then scored. Throws InputError naming the input's source for a log it cannot
+// score; only the alignment refuses, so a log aligned is scored.
+AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& options,
+                        AnalysisStage through = AnalysisStage::scored);
+// The metrics of a run analyze_run aligned, along r.scored_along, keeping its route.
 void score_aligned_run(AnalysedRun& r, const MetricsOptions& options);
 
 // "NEW=OLD" -> {NEW, OLD}; throws InputError naming --rename.

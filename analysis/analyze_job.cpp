@@ -70,7 +70,7 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
     if (progress) progress(job.logs[i]);
     AnalysisOptions options = job.options;
     if (!job.channels.empty()) options.align.channel = job.channels[i];
-    runs.push_back(align_for_scoring(job.logs[i], r.track, options));
+    runs.push_back(analyze_run(AnalysisInput::file(job.logs[i]), r.track, options, AnalysisStage::aligned));
     if (progress) {
       const OutsideCounts& o = runs.back().aligned.outside;
       std::string left_out;

@@ -24,9 +24,9 @@ namespace {
 
 // The sensor's path (sx_mm, sy_mm), else the axle's (x_mm, y_mm); null without either.
 struct LoggedPath {
-  const Column<double>*x = nullptr, *y = nullptr;
+  const double *x = nullptr, *y = nullptr;
 };
-LoggedPath logged_path(const TelemetryTable& log) {
+LoggedPath logged_path(const TelemetryView& log) {
   const bool sensor = log.column(TelemetryColumn::sx_mm) && log.column(TelemetryColumn::sy_mm);
   LoggedPath p{sensor ? log.column(TelemetryColumn::sx_mm) : log.column(TelemetryColumn::x_mm),
                sensor ? log.column(TelemetryColumn::sy_mm) : log.column(TelemetryColumn::y_mm)};
@@ -36,14 +36,14 @@ LoggedPath logged_path(const TelemetryTable& log) {
 
 }  // namespace
 
-std::vector<std::string> branches_driven(const TelemetryTable& log, const Track& layout) {
+std::vector<std::string> branches_driven(const TelemetryView& log, const Track& layout) {
   const auto [x, y] = logged_path(log);
   if (!x) return {};
   std::vector<std::pair<std::size_t, std::string>> passed;  // (row, branch)
   for (const TrackBranch& b : layout.branches) {
     const Vec2 p = telltale_point(b, layout);
-    for (std::size_t i = 0; i < x->size(); ++i) {
-      if (std::hypot((*x)[i] - p.x_mm, (*y)[i] - p.y_mm) <= layout.line_width_mm) {
+    for (std::size_t i = 0; i < log.rows(); ++i) {
+      if (std::hypot(x[i] - p.x_mm, y[i] - p.y_mm) <= layout.line_width_mm) {
         passed.emplace_back(i, b.name);
         break;
       }
@@ -55,7 +55,7 @@ std::vector<std::string> branches_driven(const TelemetryTable& log, const Track&
   return out;
 }
 
-ScoringRoute scoring_route(const TelemetryTable& log, const Track& layout, const RouteRequest& request,
+ScoringRoute scoring_route(const TelemetryView& log, const Track& layout, const RouteRequest& request,
                            const std::string& source) {
   const bool has_pose = logged_path(log).x != nullptr;
   ScoringRoute out;

@@ -13,7 +13,7 @@
 namespace magnav {
 
 // The sensor's path (sx_mm, sy_mm), else the axle's (x_mm, y_mm); empty without either.
-std::vector<std::string> branches_driven(const TelemetryTable& log, const Track& layout);
+std::vector<std::string> branches_driven(const TelemetryView& log, const Track& layout);
 
 // What a log on a track with junctions is scored along.
 struct RouteRequest {
@@ -32,7 +32,7 @@ struct ScoringRoute {
 // error, and shows as taken != planned); one without, along the planned route, which it
 // must then be given. Throws InputError naming `source`: no pose and no plan, a plan or end
 // tag the layout does not have.
-ScoringRoute scoring_route(const TelemetryTable& log, const Track& layout, const RouteRequest& request,
+ScoringRoute scoring_route(const TelemetryView& log, const Track& layout, const RouteRequest& request,
                            const std::string& source);
 
 }  // namespace magnav

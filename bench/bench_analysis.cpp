@@ -100,7 +100,7 @@ void BM_AlignAndMetrics(benchmark::State& state) {
   bench::TargetClock clock(static_cast<double>(t.rows()) / 5e6);
   clock.start();
   for (auto _ : state) {
-    RunMetrics m = analyze_telemetry(t, paper(), {}, "bench.csv");
+    RunMetrics m = analyze_run(AnalysisInput::of_table(t, "bench.csv"), paper(), {}).metrics;
     benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
   }
   state.counters["rows/s"] = benchmark::Counter(static_cast<double>(t.rows()), benchmark::Counter::kIsIterationInvariantRate);
@@ -113,7 +113,7 @@ void BM_AnalyzeFromCsvText(benchmark::State& state) {
   clock.start();
   for (auto _ : state) {
     TelemetryTable t = parse_telemetry_csv(csv, "bench.csv", magnav::TelemetryReadOptions::contract_only());
-    RunMetrics m = analyze_telemetry(t, paper(), {}, "bench.csv");
+    RunMetrics m = analyze_run(AnalysisInput::of_table(t, "bench.csv"), paper(), {}).metrics;
     benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
   }
   state.counters["rows/s"] = benchmark::Counter(1e6, benchmark::Counter::kIsIterationInvariantRate);
@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
       magnav::AnalysisOptions options;
       options.align.keep_pose = false;  // as analyze without figures
       const auto t0 = std::chrono::steady_clock::now();
-      const magnav::AnalysedRun run = magnav::analyze_telemetry_file(argv[2], paper(), options);
+      const magnav::AnalysedRun run = magnav::analyze_run(magnav::AnalysisInput::file(argv[2]), paper(), options);
       const auto t1 = std::chrono::steady_clock::now();
       benchmark::DoNotOptimize(run.metrics.primary.overall.rmse_mm);
       std::printf("%.3f\n", std::chrono::duration<double, std::milli>(t1 - t0).count());

@@ -24,9 +24,9 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
   out.inputs = {sc.name, telemetry, sc.track_source};
   const AnalysisOptions opt = analysis_options_for(sc);
   try {
-    AlignedRun a = align_telemetry(run.telemetry, sc.track, opt.align, sc.name);
-    out.metrics = compute_run_metrics(a, sc.track, opt.metrics);
-    if (aligned) *aligned = std::move(a);
+    AnalysedRun a = analyze_run(AnalysisInput::of_table(run.telemetry, sc.name), sc.track, opt);
+    out.metrics = std::move(a.metrics);
+    if (aligned) *aligned = std::move(a.aligned);
   } catch (const InputError&) {
     // Too little to align: report the simulator's verdict over an empty run.
     AlignedRun empty;
@@ -40,7 +40,7 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
   }
   // On a track with junctions: the route planned and the branches driven (a wrong turn
   // shows here as well as in the error along the planned route).
-  if (!sc.layout.branches.empty()) out.metrics.route = RunMetrics::Route{sc.route, branches_driven(run.telemetry, sc.layout)};
+  if (!sc.layout.branches.empty()) out.metrics.route = RunMetrics::Route{sc.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
   SimulationSummary& s = out.simulation;
   s.scenario = sc.source;
   s.seed = sc.seed;
@@ -121,7 +121,7 @@ RunMetrics metrics_along_rule(const AlignedRun& aligned, const sim::RunResult& r
   Track along = sc.track;
   along.regions = regions_by_rule(along, rule);
   RunMetrics m = compute_run_metrics(aligned, along, analysis_options_for(sc).metrics);
-  if (!sc.layout.branches.empty()) m.route = RunMetrics::Route{sc.route, branches_driven(run.telemetry, sc.layout)};
+  if (!sc.layout.branches.empty()) m.route = RunMetrics::Route{sc.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
   return m;
 }
 

@@ -115,8 +115,7 @@ PyAnalysis analyze_file(const std::string& path, const PyTrack& t, const std::st
   AnalysedRun r;
   {
     py::gil_scoped_release free;
-    r = align_for_scoring(path, t.track, o.analysis);
-    score_aligned_run(r, o.analysis.metrics);
+    r = analyze_run(AnalysisInput::file(path), t.track, o.analysis);
   }
   return finish_analysis(std::move(r), t, name, path);
 }
@@ -139,7 +138,7 @@ PyAnalysis analyze_columns(const std::vector<std::string>& names,
   AnalysedRun r;
   {
     py::gil_scoped_release free;
-    r = analyze_telemetry_view(std::move(view), t.track, o.analysis, source);
+    r = analyze_run(AnalysisInput::of_view(std::move(view), source), t.track, o.analysis);
   }
   return finish_analysis(std::move(r), t, name, source);
 }

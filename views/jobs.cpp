@@ -111,10 +111,12 @@ std::string run_log_video_job(const LogVideoJob& job, const Log& log) {
   const Track layout = load_track_file(job.track);
   TelemetryReadOptions read;
   read.renames = job.renames;
-  const TelemetryTable t = read_telemetry_csv(job.log, read);
-  // On a track with junctions the run is measured along the route its pose drove.
-  const Track track = layout.branches.empty() ? layout : scoring_route(t, layout, {}, job.log).track;
-  const AlignedRun aligned = align_telemetry(t, track, {}, job.log);
+  const TelemetryTable t = read_telemetry_csv(job.log, read);  // every column: the playback draws wheels and light
+  // Aligned as analyze aligns it (on a track with junctions along the route its pose drove);
+  // its columns are renamed already.
+  const AnalysedRun run = analyze_run(AnalysisInput::of_table(t, job.log), layout, {}, AnalysisStage::aligned);
+  const AlignedRun& aligned = run.aligned;
+  const Track& track = run.scored_along;
   LogLook look;
   look.steps_per_rev = job.steps_per_rev;
   const std::string name = std::filesystem::path(job.log).stem().string();

@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/json_path.hpp"
 #include "core/track_json.hpp"
+#include "tests/support/analysis_calls.hpp"
 #include "tests/support/synthetic_log.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -25,7 +26,7 @@ using test::paper_track;
 using test::SyntheticLog;
 
 RunMetrics analyze(const TelemetryTable& log, AnalysisOptions opt = {}) {
-  return analyze_telemetry(log, paper_track(), opt, "synthetic.csv");
+  return test::analyze_table(log, paper_track(), opt, "synthetic.csv");
 }
 
 TEST(Analysis, ConstantOffsetGivesRmseDAndIaeDT) {
@@ -71,7 +72,7 @@ TEST(Analysis, CurvesTurningOppositeWaysDoNotCancelInTheSteadyState) {
       const int loop = loop_of(s);
       return loop == 1 ? right : loop == 2 ? left : 0.0;
     };
-    const RunMetrics m = analyze_telemetry(make_log(track, spec), track, {}, "figure-eight.csv");
+    const RunMetrics m = test::analyze_table(make_log(track, spec), track, {}, "figure-eight.csv");
     double weighted = 0.0, span = 0.0;
     int curves = 0;
     for (const SegmentMetrics& seg : m.primary.segments) {
@@ -345,7 +346,7 @@ TEST(Analysis, ARobotLogWithOnlyOdometryMatchesTheFullLog) {
 
 std::string refusal(const TelemetryTable& log, const Track& track, AnalysisOptions opt = {}) {
   try {
-    analyze_telemetry(log, track, opt, "bad.csv");
+    test::analyze_table(log, track, opt, "bad.csv");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -385,7 +386,7 @@ TEST(Analysis, ARobotDrivingOnTheLineHasNoHeadingError) {
     for (bool with_axle : {true, false}) {
       AnalysisOptions opt;
       opt.align.sensor_lead_mm = with_axle ? 0.0 : 80.0;  // a sensor's log alone: the axle this far behind
-      const RunMetrics m = analyze_telemetry(axle_and_sensor_log(*track, 80.0, on_line, tangent, true, with_axle), *track,
+      const RunMetrics m = test::analyze_table(axle_and_sensor_log(*track, 80.0, on_line, tangent, true, with_axle), *track,
                                              opt, "on-line.csv");
       ASSERT_TRUE(m.heading && m.heading->max_abs_deg) << track->name;
       EXPECT_EQ(m.heading->at, HeadingPoint::axle);
@@ -401,7 +402,7 @@ TEST(Analysis, ARobotDrivingOnTheLineHasNoHeadingError) {
     const double a = s / R - phi;  // the axle's angle round the centre (0, R), behind the sensor's
     return Vec2{r * std::sin(a), R - r * std::cos(a)};
   };
-  const RunMetrics m = analyze_telemetry(
+  const RunMetrics m = test::analyze_table(
       axle_and_sensor_log(circle, lead, inner, [&](double s) { return s / R - phi; }, true, true), circle, {}, "circle.csv");
   ASSERT_TRUE(m.heading && m.heading->max_abs_deg);
   EXPECT_LT(*m.heading->max_abs_deg, 1e-6);
@@ -418,18 +419,18 @@ TEST(Analysis, AnAxlePoseWithASensorLeadIsScoredAtTheSensor) {
     return p.position + 2.0 * std::sin(s / 90.0) * left_normal(p.heading_rad);
   };
   const auto heading = [&](double s) { return track_pose_at(track, s).heading_rad + 0.02 * std::cos(s / 90.0); };
-  const RunMetrics both = analyze_telemetry(axle_and_sensor_log(track, 80.0, weave, heading, true, true), track, {}, "both.csv");
+  const RunMetrics both = test::analyze_table(axle_and_sensor_log(track, 80.0, weave, heading, true, true), track, {}, "both.csv");
   AnalysisOptions lead;
   lead.align.sensor_lead_mm = 80.0;
   const TelemetryTable axle_only = axle_and_sensor_log(track, 80.0, weave, heading, false, true);
-  const RunMetrics led = analyze_telemetry(axle_only, track, lead, "axle.csv");
+  const RunMetrics led = test::analyze_table(axle_only, track, lead, "axle.csv");
   EXPECT_EQ(both.status, RunStatus::completed);
   EXPECT_EQ(led.status, both.status);
   EXPECT_EQ(led.outside.before_start, both.outside.before_start);
   EXPECT_NEAR(*led.primary.overall.rmse_mm, *both.primary.overall.rmse_mm, 1e-9);
   EXPECT_NEAR(*led.primary.overall.max_abs_mm, *both.primary.overall.max_abs_mm, 1e-9);
   EXPECT_NEAR(*led.heading->rms_deg, *both.heading->rms_deg, 1e-9);
-  const RunMetrics at_axle = analyze_telemetry(axle_only, track, {}, "axle.csv");
+  const RunMetrics at_axle = test::analyze_table(axle_only, track, {}, "axle.csv");
   EXPECT_EQ(at_axle.status, RunStatus::track_lost);
   EXPECT_NEAR(at_axle.max_s_mm, track.length_mm - 80.0, 1.0);
   // Without a heading there is nothing to lead along: refused, saying what would do.

@@ -16,6 +16,7 @@
 #include "analysis/metrics_json.hpp"
 #include "core/format.hpp"
 #include "core/track_json.hpp"
+#include "tests/support/analysis_calls.hpp"
 #include "tests/support/course_geometry.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -130,7 +131,7 @@ TEST(AnalysisInvariants, TheRobotThatRollsBackBeforeItDrivesOffIsScoredAtItsTrue
   for (double x : log.columns[1]) behind += x < 0;
   const Track track = track_from_json(nlohmann::json::parse(
       R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
-  const RunMetrics m = analyze_telemetry(log, track, {}, "robot.csv");
+  const RunMetrics m = test::analyze_table(log, track, {}, "robot.csv");
   ASSERT_TRUE(m.primary.overall.max_abs_mm.has_value());
   EXPECT_NEAR(*m.primary.overall.max_abs_mm, 1.0, 1e-9) << "never more than 1 mm from the line";
   EXPECT_NEAR(*m.primary.overall.rmse_mm, 1.0, 1e-9);
@@ -160,7 +161,7 @@ TEST(AnalysisInvariants, TheLargestExcursionIsPlacedAndItsSwingBackAndDecayMeasu
   }
   const Track track = track_from_json(nlohmann::json::parse(
       R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
-  const RunMetrics m = analyze_telemetry(log, track, {}, "robot.csv");
+  const RunMetrics m = test::analyze_table(log, track, {}, "robot.csv");
   const ErrorStats& all = m.primary.overall;
   ASSERT_TRUE(all.peak_at_mm.has_value());
   EXPECT_NEAR(*all.peak_at_mm, 800, 1e-9);
@@ -180,12 +181,12 @@ TEST(AnalysisInvariants, TheLargestExcursionIsPlacedAndItsSwingBackAndDecayMeasu
   for (auto& c : cut.columns) c.resize(861);
   const Track to_860 = track_from_json(nlohmann::json::parse(
       R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 860}]})"), "line.json");
-  const ErrorStats short_run = analyze_telemetry(cut, to_860, {}, "robot.csv").primary.overall;
+  const ErrorStats short_run = test::analyze_table(cut, to_860, {}, "robot.csv").primary.overall;
   ASSERT_TRUE(short_run.peak_at_mm.has_value());
   EXPECT_NEAR(*short_run.peak_at_mm, 800, 1e-9);
   EXPECT_FALSE(short_run.settle_mm.has_value());
   EXPECT_FALSE(short_run.rebound_mm.has_value());
-  EXPECT_TRUE(metrics_to_json(analyze_telemetry(cut, to_860, {}, "robot.csv"), RunInputs{})["overall"]["settle_mm"].is_null());
+  EXPECT_TRUE(metrics_to_json(test::analyze_table(cut, to_860, {}, "robot.csv"), RunInputs{})["overall"]["settle_mm"].is_null());
 }
 
 // On random courses with vertices and arcs, random motions backing up at up to 1 m/s in
@@ -257,8 +258,8 @@ TEST(AnalysisInvariants, MovingLogAndTrackTogetherChangesNoMetric) {
     const Motion m = random_motion(rng, course.length(), 0.02);
     const double rad = 0.3 + trial, dx = 5000.0 * trial - 2000, dy = -3000.0 + 1500 * trial;
     const Course moved = course.moved(rad, dx, dy);
-    const RunMetrics a = analyze_telemetry(pose_log(course, m), load(dir, course, "a"), {}, "a.csv");
-    const RunMetrics b = analyze_telemetry(pose_log(moved, m), load(dir, moved, "b"), {}, "b.csv");
+    const RunMetrics a = test::analyze_table(pose_log(course, m), load(dir, course, "a"), {}, "a.csv");
+    const RunMetrics b = test::analyze_table(pose_log(moved, m), load(dir, moved, "b"), {}, "b.csv");
     EXPECT_FALSE(a.primary.segments.empty());
     expect_same_numbers(a, b, 1e-7, "trial " + std::to_string(trial));
   }
@@ -277,8 +278,8 @@ TEST(AnalysisInvariants, TheSameLogInMetresGivesTheSameMillimetreFigures) {
     millimetres += format("%.17g,%.17g,%.17g\n", mm.columns[0][i], mm.columns[1][i], mm.columns[2][i]);
   }
   const Track track = load(dir, course, "course");
-  const RunMetrics a = analyze_telemetry_file(dir.write("mm.csv", millimetres), track, {}).metrics;
-  const RunMetrics b = analyze_telemetry_file(dir.write("m.csv", metres), track, {}).metrics;
+  const RunMetrics a = test::analyze_file(dir.write("mm.csv", millimetres), track, {}).metrics;
+  const RunMetrics b = test::analyze_file(dir.write("m.csv", metres), track, {}).metrics;
   expect_same_numbers(a, b, 1e-9, "metres");
 }
 
@@ -291,8 +292,8 @@ TEST(AnalysisInvariants, ShiftingTheClockChangesOnlyTheTimes) {
   TelemetryTable shifted = pose_log(course, m);
   for (double& t : shifted.columns[0]) t += 86400.0;  // a day on
   const Track track = load(dir, course, "course");
-  const RunMetrics a = analyze_telemetry(pose_log(course, m), track, {}, "a.csv");
-  const RunMetrics b = analyze_telemetry(shifted, track, {}, "b.csv");
+  const RunMetrics a = test::analyze_table(pose_log(course, m), track, {}, "a.csv");
+  const RunMetrics b = test::analyze_table(shifted, track, {}, "b.csv");
   // Intervals of the shifted clock differ by its rounding (86400 s holds 1e-11 s).
   expect_same_numbers(a, b, 1e-6, "shifted");
 }
@@ -310,7 +311,7 @@ TEST(AnalysisInvariants, ResamplingMovesTimeWeightedFiguresByLessThanTheTrapezoi
   const auto run_at = [&](double dt) {
     Motion m;
     for (double t = 0; v * t <= course.length(); t += dt) m.t.push_back(t), m.s.push_back(v * t), m.e.push_back(A * std::sin(w * t));
-    return analyze_telemetry(pose_log(course, m), track, {}, "r.csv");
+    return test::analyze_table(pose_log(course, m), track, {}, "r.csv");
   };
   const double dt = 0.01;
   const RunMetrics base = run_at(dt);
@@ -348,8 +349,8 @@ TEST(AnalysisInvariants, TheRunDrivenInReverseGivesTheSameAbsoluteErrorFigures) 
     for (std::size_t i = m.t.size(); i-- > 0;) back.t.push_back(m.t.back() - m.t[i]), back.s.push_back(m.s[i]), back.e.push_back(m.e[i]);
     const Course reversed = course.reversed();
     const Track forward_track = load(dir, course, "forward", symmetric), reverse_track = load(dir, reversed, "reverse", symmetric);
-    const RunMetrics a = analyze_telemetry(pose_log(course, m), forward_track, {}, "a.csv");
-    const RunMetrics b = analyze_telemetry(pose_log(course, back), reverse_track, {}, "b.csv");
+    const RunMetrics a = test::analyze_table(pose_log(course, m), forward_track, {}, "a.csv");
+    const RunMetrics b = test::analyze_table(pose_log(course, back), reverse_track, {}, "b.csv");
     const std::string what = "trial " + std::to_string(trial);
     ASSERT_EQ(a.status, RunStatus::completed) << what << ": " << a.status_reason;
     ASSERT_EQ(b.status, RunStatus::completed) << what << ": " << b.status_reason;

@@ -14,6 +14,7 @@
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
 #include "core/track_json.hpp"
+#include "tests/support/analysis_calls.hpp"
 #include "tests/support/synthetic_log.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -51,7 +52,7 @@ TEST(HtmlReport, TableIFromTheRunsOwnSegmentsIsTheTrackTable) {
       const double a = 1 + 30 * u(rng), at = track.length_mm * u(rng);
       spec.e_true = [=](double s, double) { return std::abs(s - at) < 30 ? a : 0.3 * std::sin(s / 90.0); };
       spec.pitch_deg = [](double t) { return std::sin(t); };
-      runs.push_back(analyze_telemetry(make_log(track, spec), track, {}, "synthetic.csv"));
+      runs.push_back(test::analyze_table(make_log(track, spec), track, {}, "synthetic.csv"));
       read.push_back(read_back(runs.back()));
     }
     const ResultsTable from_track = build_results_table(runs, {"a", "b"}, track);
@@ -71,7 +72,7 @@ TEST(HtmlReport, TheBestOfARowIsMarkedAmongTheRunsThatCompleted) {
   for (const auto& [name, spec] : {std::pair{"aborted", aborted}, std::pair{"good", good}, std::pair{"worse", worse}}) {
     ReportRun r;
     r.name = name;
-    r.metrics = read_back(analyze_telemetry(make_log(paper_track(), spec), paper_track(), {}, "synthetic.csv"));
+    r.metrics = read_back(test::analyze_table(make_log(paper_track(), spec), paper_track(), {}, "synthetic.csv"));
     rep.runs.push_back(r);
   }
   ASSERT_EQ(rep.runs[0].metrics.status, RunStatus::track_lost);
@@ -94,7 +95,7 @@ TEST(HtmlReport, TheBestOfARowIsMarkedAmongTheRunsThatCompleted) {
   const Track eight = load_track_file(test::source_path("scenarios/tracks/figure-eight.json"));
   ReportRun other;
   other.name = "eight";
-  other.metrics = read_back(analyze_telemetry(make_log(eight, good), eight, {}, "synthetic.csv"));
+  other.metrics = read_back(test::analyze_table(make_log(eight, good), eight, {}, "synthetic.csv"));
   mixed.runs.push_back(other);
   const std::string across = report_to_html(mixed);
   EXPECT_EQ(across.find("class=\"num best\""), std::string::npos);
@@ -106,7 +107,7 @@ TEST(HtmlReport, ChecksShowAsTheyFallAndNamesAreEscaped) {
   spec.e_true = [](double, double) { return 1.0; };
   ReportRun r;
   r.name = "<script>alert(1)</script> & co";
-  r.metrics = read_back(analyze_telemetry(make_log(paper_track(), spec), paper_track(), {}, "synthetic.csv"));
+  r.metrics = read_back(test::analyze_table(make_log(paper_track(), spec), paper_track(), {}, "synthetic.csv"));
   r.doc = metrics_to_json(r.metrics, {r.name, "run.csv", "track.json"});
   const auto limits = limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "overall.rmse_mm", "max": 0.5},
                                                                              {"path": "status", "equals": "completed"}]})"),

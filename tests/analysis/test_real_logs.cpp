@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/track_json.hpp"
+#include "tests/support/analysis_calls.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace magnav {
@@ -125,7 +126,7 @@ class RealLogs : public ::testing::Test {
   test::TempDir dir;
   Track square(bool closed) { return load_track_file(dir.write(closed ? "loop.json" : "square.json", square_json(closed))); }
   RunMetrics analyze(const TelemetryTable& log, const Track& track, AnalysisOptions opt = {}) {
-    return analyze_telemetry(log, track, opt, "robot.csv");
+    return test::analyze_table(log, track, opt, "robot.csv");
   }
   const SegmentMetrics& segment(const RunMetrics& m, const std::string& name, int lap = -1) {
     for (const SegmentMetrics& s : m.primary.segments) {
@@ -327,8 +328,8 @@ TEST_F(RealLogs, AFileWithEmptySensorColumnsIsScoredOnTheAxlesPoseAsTheWholeTabl
   };
   for (const bool sensor_values : {true, false}) {
     const std::string file = write(sensor_values ? "sensor.csv" : "axle.csv", sensor_values);
-    const AnalysedRun b = analyze_telemetry_file(file, track, {});
-    const RunMetrics whole = analyze_telemetry(read_telemetry_csv(file), track, {}, file);
+    const AnalysedRun b = test::analyze_file(file, track, {});
+    const RunMetrics whole = test::analyze_table(read_telemetry_csv(file), track, {}, file);
     EXPECT_EQ(b.metrics.samples_scored, whole.samples_scored) << file;
     EXPECT_GT(b.metrics.samples_scored, mm.rows() / 2) << file << ": scored on the pose that has values";
     EXPECT_DOUBLE_EQ(*b.metrics.primary.overall.rmse_mm, *whole.primary.overall.rmse_mm) << file;
@@ -354,7 +355,7 @@ TEST_F(RealLogs, MetresDegreesAndMillisecondsGiveTheSameNumbersAsTheContractsUni
   opt.renames = {{"t_ms", "time_ms"}, {"sx_m", "x_m"}, {"sy_m", "y_m"}};
   const Track track = square(false);
   const RunMetrics a = analyze(mm, track);
-  const RunMetrics b = analyze_telemetry_file(file, track, opt).metrics;
+  const RunMetrics b = test::analyze_file(file, track, opt).metrics;
   EXPECT_NEAR(*b.primary.overall.rmse_mm, *a.primary.overall.rmse_mm, 1e-9);
   EXPECT_NEAR(*b.primary.overall.max_abs_mm, *a.primary.overall.max_abs_mm, 1e-9);
   EXPECT_NEAR(b.duration_s.value(), a.duration_s.value(), 1e-9);

@@ -19,6 +19,7 @@
 #include "core/format.hpp"
 #include "core/track_crossings.hpp"
 #include "core/track_json.hpp"
+#include "tests/support/analysis_calls.hpp"
 #include "tests/support/course_geometry.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -135,7 +136,7 @@ TEST(UserCourses, EachSegmentsFiguresAgreeWithAnIndependentProjection) {
   const Track track = load_track_file(csv);
   const std::vector<Point> pts = fixture_points();
   const TelemetryTable log = distance_log(competition_course());
-  const RunMetrics m = analyze_telemetry(log, track, {}, "course-run.csv");
+  const RunMetrics m = test::analyze_table(log, track, {}, "course-run.csv");
   EXPECT_EQ(m.weighting, Weighting::distance);
   EXPECT_EQ(m.status, RunStatus::completed) << m.status_reason;
   EXPECT_FALSE(m.duration_s.has_value());
@@ -176,8 +177,8 @@ TEST(UserCourses, AtAConstantSpeedDistanceWeightingIsTimeWeighting) {
   TelemetryTable timed = untimed;
   const int t = timed.add_column("t_s");
   for (std::size_t i = 0; i < timed.rows(); ++i) timed.columns[static_cast<std::size_t>(t)][i] = 7.5 * static_cast<double>(i) / 150.0;
-  const RunMetrics a = analyze_telemetry(untimed, track, {}, "untimed.csv");
-  const RunMetrics b = analyze_telemetry(timed, track, {}, "timed.csv");
+  const RunMetrics a = test::analyze_table(untimed, track, {}, "untimed.csv");
+  const RunMetrics b = test::analyze_table(timed, track, {}, "timed.csv");
   EXPECT_EQ(a.weighting, Weighting::distance);
   EXPECT_EQ(b.weighting, Weighting::time);
   // (Along the line the robot's projection moves a little unevenly where it cuts inside a
@@ -217,7 +218,7 @@ TEST(UserCourses, ALogOfDistanceAndTheRobotsOwnErrorIsWeightedByDistance) {
   for (int k = 0; k <= 200; ++k) csv += format("%d,%g\n", 10 * k, k < 100 ? 1.0 : 3.0);  // 1 mm, then 3 mm from 1000 on
   const Track track = track_from_json(nlohmann::json::parse(
       R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
-  const RunMetrics m = analyze_telemetry_file(dir.write("odo.csv", csv), track, {}).metrics;
+  const RunMetrics m = test::analyze_file(dir.write("odo.csv", csv), track, {}).metrics;
   EXPECT_EQ(m.weighting, Weighting::distance);
   EXPECT_EQ(m.s_source, "s_odom_mm");
   EXPECT_EQ(m.primary.channel, Channel::estimated);
@@ -236,7 +237,7 @@ TEST(UserCourses, WithoutAClockTheLineIsLostOverADistance) {
     TelemetryTable log;
     log.add_column("x_mm"), log.add_column("y_mm");
     for (double x = 0; x <= 2000; x += 5) log.columns[0].push_back(x), log.columns[1].push_back(x >= 1000 && x < 1000 + off_mm ? 60 : 1);
-    return analyze_telemetry(log, track, {}, "off.csv");
+    return test::analyze_table(log, track, {}, "off.csv");
   };
   const RunMetrics lost = run_off_for(100), kept = run_off_for(45);
   EXPECT_EQ(lost.status, RunStatus::track_lost);
@@ -249,12 +250,12 @@ TEST(UserCourses, WithoutAClockTheLineIsLostOverADistance) {
   TelemetryTable log;
   log.add_column("x_mm"), log.add_column("y_mm");
   for (double x = 0; x <= 2000; x += 5) log.columns[0].push_back(x), log.columns[1].push_back(x >= 1000 && x < 1100 ? 60 : 1);
-  EXPECT_EQ(analyze_telemetry(log, track, opt, "off.csv").status, RunStatus::completed) << "100 mm is within 150";
+  EXPECT_EQ(test::analyze_table(log, track, opt, "off.csv").status, RunStatus::completed) << "100 mm is within 150";
   // A window of time means nothing without a clock: refused, saying so.
   AnalysisOptions trimmed;
   trimmed.align.t_start_s = 2;
   try {
-    analyze_telemetry(log, track, trimmed, "off.csv");
+    test::analyze_table(log, track, trimmed, "off.csv");
     FAIL() << "--t-start accepted for a log without a clock";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("off.csv: --t-start/--t-end need a clock"), std::string::npos) << e.what();
