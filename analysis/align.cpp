@@ -105,6 +105,18 @@ Columns columns_of(const TelemetryView& log) {
 
 std::span<const TelemetryColumn> aligned_telemetry_columns() { return kAlignedColumns; }
 
+std::vector<TelemetryReadOptions::Preference> aligned_telemetry_preferences() {
+  // The choices columns_of makes, in the reader's terms.
+  using C = TelemetryColumn;
+  return {{C::x_mm, {C::sx_mm, C::sy_mm}, {C::heading_rad}},
+          {C::y_mm, {C::sx_mm, C::sy_mm}, {C::heading_rad}},
+          {C::pitch_deg, {C::pitch_true_deg}},
+          {C::s_odom_mm, {C::sx_mm, C::sy_mm}},
+          {C::s_odom_mm, {C::x_mm, C::y_mm}},
+          {C::e_true_mm, {C::sx_mm, C::sy_mm}},
+          {C::e_true_mm, {C::x_mm, C::y_mm}}};
+}
+
 bool column_has_values(const TelemetryTable& log, TelemetryColumn c) {
   const Column<double>* v = log.column(c);
   return v && has_a_value(v->data(), v->size());

@@ -150,6 +150,12 @@ struct AlignedRun {
 // recorded on.
 // The log columns the alignment reads (analyze parses only these).
 std::span<const TelemetryColumn> aligned_telemetry_columns();
+// Of those, the ones the alignment falls back on, skipped where the header has what it
+// prefers (as it chooses among them: the sensor's pose over the axle's unless a heading is
+// taken at the axle, the true pitch over the estimate, a pose over odometry and over a
+// logged true error). A reader that skips them must read again whole should a preferred
+// column hold no value at all.
+std::vector<TelemetryReadOptions::Preference> aligned_telemetry_preferences();
 // Whether the log has column c with at least one value in it (the alignment ignores a
 // column of missing values and falls back as if it were absent).
 bool column_has_values(const TelemetryTable& log, TelemetryColumn c);

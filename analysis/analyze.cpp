@@ -7,10 +7,10 @@ namespace magnav {
 namespace {
 
 // Only the columns the alignment reads: the others are skipped unparsed. Of those, the ones
-// it falls back on are skipped too where the header has what it prefers (the sensor's pose
-// over the axle's, unless a heading is taken at the axle; the true pitch over the estimate,
-// a pose over odometry and over a logged true error): over a third less to parse and hold for a simulator's log. Should a preferred column hold no value at all,
-// the log is read again whole, so the alignment chooses exactly as it would have.
+// it falls back on are skipped too where the header has what it prefers
+// (aligned_telemetry_preferences): over a third less to parse and hold for a simulator's
+// log. Should a preferred column hold no value at all, the log is read again whole, so the
+// alignment chooses exactly as it would have.
 TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptions& options) {
   using C = TelemetryColumn;
   TelemetryReadOptions read = TelemetryReadOptions::contract_only();
@@ -18,13 +18,7 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
   const auto wanted = aligned_telemetry_columns();
   read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;
-  read.skip_when_present = {{C::x_mm, {C::sx_mm, C::sy_mm}, {C::heading_rad}},
-                            {C::y_mm, {C::sx_mm, C::sy_mm}, {C::heading_rad}},
-                            {C::pitch_deg, {C::pitch_true_deg}},
-                            {C::s_odom_mm, {C::sx_mm, C::sy_mm}},
-                            {C::s_odom_mm, {C::x_mm, C::y_mm}},
-                            {C::e_true_mm, {C::sx_mm, C::sy_mm}},
-                            {C::e_true_mm, {C::x_mm, C::y_mm}}};
+  read.skip_when_present = aligned_telemetry_preferences();
   TelemetryTable log = read_telemetry_csv(path, read);
   const auto preferred_empty = [&](C c) { return log.column(c) && !column_has_values(log, c); };
   if (preferred_empty(C::sx_mm) || preferred_empty(C::sy_mm) || preferred_empty(C::pitch_true_deg) ||
@@ -60,7 +54,7 @@ AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const An
     r.scored_along = track;
   } else {
     ScoringRoute route = scoring_route(log, track, options.route, input.source);
-    r.metrics.route = std::move(route.route);
+    r.route = std::move(route.route);
     r.scored_along = std::move(route.track);
   }
   // A file read here is given away: its time and pitch columns become the run's.
@@ -105,9 +99,8 @@ std::span<const AnalysisNumberOption> analysis_number_options() {
 }
 
 void score_aligned_run(AnalysedRun& r, const MetricsOptions& options) {
-  std::optional<RunMetrics::Route> route = std::move(r.metrics.route);
   r.metrics = compute_run_metrics(r.aligned, r.scored_along, options);
-  r.metrics.route = std::move(route);
+  r.metrics.route = r.route;
 }
 
 std::pair<std::string, std::string> parse_rename(const std::string& text) {

@@ -36,8 +36,9 @@ std::span<const AnalysisNumberOption> analysis_number_options();
 
 struct AnalysedRun {
   AlignedRun aligned;
-  RunMetrics metrics;
+  RunMetrics metrics;  // once scored (metrics.route is `route`)
   Track scored_along;  // the track, or on one with junctions the route (scoring_route)
+  std::optional<RunMetrics::Route> route;  // on a track with junctions: planned and driven
 };
 
 // A run's log, wherever it is: a file (a telemetry CSV), a table, or columns where they lie
@@ -66,7 +67,7 @@ enum class AnalysisStage { aligned, scored };
 // score; only the alignment refuses, so a log aligned is scored.
 AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& options,
                         AnalysisStage through = AnalysisStage::scored);
-// The metrics of a run analyze_run aligned, along r.scored_along, keeping its route.
+// The metrics of a run analyze_run aligned, along r.scored_along, with its route.
 void score_aligned_run(AnalysedRun& r, const MetricsOptions& options);
 
 // "NEW=OLD" -> {NEW, OLD}; throws InputError naming --rename.
