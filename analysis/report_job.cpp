@@ -10,6 +10,7 @@
 #include "core/file_bytes.hpp"
 #include "core/format.hpp"
 #include "core/json_reader.hpp"
+#include "core/paths.hpp"
 
 namespace magnav {
 
@@ -36,6 +37,17 @@ std::string missing_figure_note(const RunMetrics& m, const std::string& id, cons
   return "No " + id + " figure in " + dir + ": analyse the log with --figures (or magnav analyze --report) to draw it.";
 }
 
+// A path inputs names, found: beside the folder first (a run folder names its files so),
+// then as written.
+std::string input_path(const ReportRun& run, const char* key) {
+  if (!run.doc.is_object() || !run.doc.contains("inputs") || !run.doc["inputs"].contains(key)) return "";
+  const nlohmann::json& v = run.doc["inputs"][key];
+  if (!v.is_string() || v.get<std::string>().empty()) return "";
+  const std::string written = v.get<std::string>();
+  if (const std::string beside = path_in_folder(run.dir, written); fs::is_regular_file(beside)) return beside;
+  return fs::is_regular_file(written) ? written : "";
+}
+
 ReportRun load_run(const fs::path& dir, const ReportJob& job) {
   ReportRun r;
   r.dir = dir.string();
@@ -44,13 +56,21 @@ ReportRun load_run(const fs::path& dir, const ReportJob& job) {
   RunInputs inputs;
   r.metrics = metrics_from_json(r.doc, metrics.string(), &inputs);
   r.name = inputs.name.empty() ? dir.filename().string() : inputs.name;
+  bool missing = false;
   for (const RunFigureFile& f : run_figure_files()) {
     const fs::path svg = dir / (std::string(f.id) + ".svg");
     if (fs::exists(svg)) {
       r.figures.push_back({f.id, f.title, file_text(svg)});
     } else {
-      r.notes.push_back(missing_figure_note(r.metrics, f.id, r.dir));
+      missing = true;
     }
+  }
+  if (missing && r.figures.empty() && job.draw_figures && !run_log_path(r).empty() && !run_track_path(r).empty()) {
+    r.figures = job.draw_figures(r);
+  }
+  for (const RunFigureFile& f : run_figure_files()) {
+    const bool shown = std::any_of(r.figures.begin(), r.figures.end(), [&](const ReportFigure& g) { return g.id == f.id; });
+    if (!shown) r.notes.push_back(missing_figure_note(r.metrics, f.id, r.dir));
   }
   if (!job.limits.empty() || !job.baseline.empty()) {
     CheckJob check;
@@ -119,6 +139,9 @@ ReportVideo load_video(const fs::path& video, const ReportJob& job) {
 }
 
 }  // namespace
+
+std::string run_log_path(const ReportRun& run) { return input_path(run, "telemetry"); }
+std::string run_track_path(const ReportRun& run) { return input_path(run, "track"); }
 
 Report load_report(const ReportJob& job) {
   if (job.dirs.empty()) throw InputError("report: give at least one folder that magnav analyze or simulate wrote");

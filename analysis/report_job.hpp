@@ -1,6 +1,8 @@
 // `magnav report`: the folders analyze (or simulate) wrote -> one self-contained HTML page.
-// Reads only files: metrics.json, the SVG figures beside it and, for several logs analysed
-// together, the comparison figures; it draws nothing itself, so it needs no renderer.
+// Reads metrics.json, the SVG figures beside it and, for several logs analysed together,
+// the comparison figures; it draws nothing itself, so it needs no renderer. A run whose
+// folder lacks its figures has them drawn by the caller's `draw_figures` where it gives one
+// (magnav-render does: views/report_figures.hpp), from the run's log analysed anew.
 #pragma once
 
 #include <functional>
@@ -22,7 +24,17 @@ struct ReportJob {
   double max_regression_pct = 5.0;
   std::vector<std::string> videos;  // linked relative to the page, or embedded
   bool embed_videos = false;
+  // A run's figures its folder lacks, drawn (in the order of run_figure_files, those it can
+  // draw; the rest keep their note), or none given: the notes say how to draw them.
+  std::function<std::vector<ReportFigure>(const ReportRun& run)> draw_figures;
 };
+
+// Where a run folder's log is: its metrics.json's inputs.telemetry, relative to the folder
+// where it lies there, else as written (relative to the working folder); "" when it is in
+// neither place.
+std::string run_log_path(const ReportRun& run);
+// The same for its track file (inputs.track).
+std::string run_track_path(const ReportRun& run);
 
 // Every file read and checked before anything is written. Throws InputError naming the
 // folder or file it cannot use.

@@ -100,7 +100,10 @@ ScoredRun scored_run_from_json(const nlohmann::json& j, const std::string& sourc
 
 ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc, AlignedRun* aligned,
                            const std::vector<std::string>& sets) {
-  ScoredRun scored = score_run(run, sc, dir + "/telemetry.csv", aligned);
+  // The folder names its files relative to itself, as its scenario (a report finds them
+  // from any working folder).
+  ScoredRun scored = score_run(run, sc, "telemetry.csv", aligned);
+  scored.inputs.track = path_from_folder(dir, sc.track_source);
   scored.simulation.scenario = path_from_folder(dir, sc.source);
   scored.simulation.sets = sets;
   write_telemetry_csv(dir + "/telemetry.csv", run.telemetry);

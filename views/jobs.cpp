@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "analysis/report_job.hpp"
 #include "analysis/route_taken.hpp"
 #include "core/error.hpp"
 #include "core/track_json.hpp"
+#include "render/canvas.hpp"
 #include "render/figure_file.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/video.hpp"
@@ -104,6 +106,30 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
     }
   }
   return written;
+}
+
+std::vector<ReportFigure> draw_report_figures(const ReportRun& run) {
+  const RunMetrics& m = run.metrics;
+  const Track layout = m.regions_from == RegionSource::curvature && m.segment_rule ? load_track_file(run_track_path(run), *m.segment_rule)
+                                                                                   : load_track_file(run_track_path(run));
+  AnalysisOptions options;
+  options.align = m.gates.align;
+  options.metrics = m.gates.metrics;
+  options.align.channel = m.primary.channel == Channel::truth ? ErrorChannel::truth : ErrorChannel::estimated;
+  if (m.route) options.route.planned = m.route->planned;
+  const AnalysedRun a = analyze_run(AnalysisInput::file(run_log_path(run)), layout, options);
+  const std::vector<RunSeries> series = {{run.name, &a.aligned, &a.metrics}};
+  const auto font = render::Font::load_default();
+  std::vector<ReportFigure> figures;
+  for (const RunFigureFile& f : run_figure_files()) {
+    const FigureKind* kind = figure_named(f.id);
+    if (!kind || !kind->cannot_draw(series.front()).empty()) continue;
+    const int h = kind->height > 0 ? kind->height : overlay_height_px(a.scored_along, series, floor_lines(layout), kind->width);
+    render::SvgCanvas svg(kind->width, h, font);
+    kind->draw(svg, a.scored_along, series, layout);
+    figures.push_back({f.id, f.title, svg.str()});
+  }
+  return figures;
 }
 
 std::string run_log_video_job(const LogVideoJob& job, const Log& log) {

@@ -10,6 +10,7 @@
 #include "views/figure_request.hpp"
 
 #include "analysis/analyze_job.hpp"
+#include "analysis/html_report.hpp"
 
 namespace magnav::views {
 
@@ -30,5 +31,11 @@ struct LogVideoJob {
 
 // Returns "PATH: N frames of WxH at F fps, CODEC".
 std::string run_log_video_job(const LogVideoJob& job, const Log& log);
+
+// The figures of a run its folder lacks (magnav report of a folder simulate wrote, or of
+// an analysis without --figures): its log analysed anew along its track, through
+// analyze_run, with the options and channel its metrics.json records, each figure it can
+// have drawn as an SVG document (ReportJob::draw_figures).
+std::vector<ReportFigure> draw_report_figures(const ReportRun& run);
 
 }  // namespace magnav::views

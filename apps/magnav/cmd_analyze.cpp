@@ -141,8 +141,9 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   ck->callback([&action, c, html] { action = [c, html] { return run_check(*c, *html); }; });
 }
 
-void add_report_command(CLI::App& app, Action& action) {
+void add_report_command(CLI::App& app, Action& action, ReportFigureDrawer draw_figures) {
   auto job = std::make_shared<ReportJob>();
+  job->draw_figures = std::move(draw_figures);
   CLI::App* rp = app.add_subcommand("report", "One self-contained HTML page of one run or a comparison of several, from their folders");
   rp->add_option("RUN_DIRS", job->dirs,
                  "folders magnav analyze --out or simulate --out wrote: one run's (with metrics.json), or several logs' analysed together")

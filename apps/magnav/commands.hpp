@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "analysis/analyze_job.hpp"
+#include "analysis/report_job.hpp"
 #include "views/figure_request.hpp"
 
 namespace magnav::cli {
@@ -24,6 +25,9 @@ inline void log_to_stderr(const std::string& line) { std::fprintf(stderr, "%s\n"
 // magnav, which forwards such a command before parsing it).
 using AnalyzeWithFigures = std::function<AnalyzeResult(const AnalyzeJob&, const views::FigureRequest&,
                                                        const std::function<void(const std::string&)>&)>;
+
+// What draws the figures a report's run folder lacks (magnav-render's; null in magnav).
+using ReportFigureDrawer = std::function<std::vector<ReportFigure>(const ReportRun&)>;
 
 // A declared numeric option (kSegmentRuleOptions, analysis_number_options) on the CLI:
 // --NAME with '-' for '_', checked against its bounds as CLI11 states them.
@@ -39,7 +43,9 @@ void add_segment_options(CLI::App& cmd, SegmentRule& rule);
 
 void add_track_command(CLI::App& app, Action& action);
 void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures);
-void add_report_command(CLI::App& app, Action& action);
+// `draw_figures`: how a run whose folder lacks its figures gets them (magnav-render's;
+// none in the render-free magnav, which hands such a report to magnav-render).
+void add_report_command(CLI::App& app, Action& action, ReportFigureDrawer draw_figures);
 void add_simulate_command(CLI::App& app, Action& action);
 void add_sweep_command(CLI::App& app, Action& action);
 void add_figures_commands(CLI::App& app, Action& action);

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   magnav::cli::Action action;
   magnav::cli::add_track_command(app, action);
   magnav::cli::add_analyze_commands(app, action, &magnav::views::run_analyze_with_figures);
-  magnav::cli::add_report_command(app, action);
+  magnav::cli::add_report_command(app, action, &magnav::views::draw_report_figures);
   magnav::cli::add_simulate_command(app, action);
   magnav::cli::add_sweep_command(app, action);
   magnav::cli::add_tune_command(app, action);

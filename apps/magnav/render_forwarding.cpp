@@ -34,11 +34,43 @@ const char* render_verb_description(const char* name) {
   return "";
 }
 
+namespace {
+
+std::filesystem::path renderer_path() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path() : self.parent_path() / "magnav-render";
+}
+
+// A report argument that is a run's folder without its figures, or a folder of such runs.
+bool lacks_figures(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return false;
+  if (fs::exists(dir / "metrics.json", ec)) return !fs::exists(dir / "error-vs-distance.svg", ec);
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory(ec) && fs::exists(e.path() / "metrics.json", ec) && !fs::exists(e.path() / "error-vs-distance.svg", ec)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 bool needs_renderer(int argc, char** argv) {
   if (argc < 2) return false;
   const std::string_view verb = argv[1];
   for (const RenderVerb& v : kVerbs) {
     if (verb == v.name) return true;
+  }
+  if (verb == "report") {
+    std::error_code ec;
+    if (!std::filesystem::exists(renderer_path(), ec)) return false;
+    for (int i = 2; i < argc; ++i) {
+      if (argv[i][0] != '-' && lacks_figures(argv[i])) return true;
+    }
+    return false;
   }
   if (verb != "analyze") return false;
   for (int i = 2; i < argc; ++i) {
@@ -49,12 +81,11 @@ bool needs_renderer(int argc, char** argv) {
 }
 
 int exec_renderer(char** argv) {
-  std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::string renderer = (self.parent_path() / "magnav-render").string();
-  if (!ec) ::execv(renderer.c_str(), argv);
+  const std::filesystem::path path = renderer_path();
+  const std::string renderer = path.empty() ? std::string("magnav-render") : path.string();
+  if (!path.empty()) ::execv(renderer.c_str(), argv);
   std::fprintf(stderr, "magnav: %s draws, and needs %s (built with MAGNAV_WITH_RENDER=ON): %s\n", argv[1], renderer.c_str(),
-               ec ? ec.message().c_str() : std::strerror(errno));
+               path.empty() ? "cannot find this program's folder" : std::strerror(errno));
   return 2;
 }
 

@@ -17,8 +17,9 @@ struct RenderVerb {
 const RenderVerb* render_verbs(int* count);
 const char* render_verb_description(const char* name);
 
-// Whether these arguments ask for a verb that draws (one of the render verbs, or analyze
-// with --figures or --figure).
+// Whether these arguments ask for a verb that draws (one of the render verbs, analyze with
+// --figures or --figure, or a report of a run folder that lacks its figures, which are
+// drawn from its log) and the renderer is there to draw (a report without it shows notes).
 bool needs_renderer(int argc, char** argv);
 
 // Replaces this process with magnav-render from this program's folder, the same

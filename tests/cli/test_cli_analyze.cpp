@@ -548,6 +548,28 @@ TEST(CliRunFolders, VideoAndSweepMergeReadTheSameFromAnyFolder) {
   }
 }
 
+// magnav report of a folder simulate wrote draws the run's figures from its log, through
+// the same analysis as analyze --figures: each one the very drawing analyze makes of that
+// log, from any working folder.
+TEST(CliRunFolders, AReportOfASimulatedRunDrawsItsFigures) {
+  test::TempDir dir;
+  std::filesystem::copy(test::source_path("scenarios"), dir.file("scen"), std::filesystem::copy_options::recursive);
+  std::filesystem::create_directories(dir.file("elsewhere"));
+  const std::string root = dir.path().string();
+  ASSERT_EQ(run_magnav_in(root, "simulate scen/paper-ir.json --out run").exit_code, 0);
+  const auto page = run_magnav_in(dir.file("elsewhere"), "report ../run --out page.html");
+  ASSERT_EQ(page.exit_code, 0) << page.err;
+  ASSERT_EQ(run_magnav_in(root, "analyze run/telemetry.csv --track scen/tracks/paper.json --name paper-ir --figures --out an").exit_code, 0);
+  const std::string html = test::slurp(dir.file("elsewhere/page.html"));
+  for (const char* figure : {"error-vs-distance", "overlay", "pitch"}) {
+    const std::string svg = test::slurp(dir.file(std::string("an/") + figure + ".svg"));
+    const std::size_t open = svg.find('>', svg.find("<svg")) + 1;
+    const std::string drawing = svg.substr(open, svg.rfind("</svg>") - open);
+    EXPECT_NE(html.find(drawing), std::string::npos) << figure << " is not analyze's drawing of the run";
+  }
+  EXPECT_EQ(html.find("analyse the log with --figures"), std::string::npos);
+}
+
 TEST(CliSweep, ArrayGridValuesAreQuotedInRunsCsv) {
   test::TempDir dir;
   std::string sweep = dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-ir.json") +

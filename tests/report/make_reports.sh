@@ -4,7 +4,7 @@
 #   one/          a simulated run analysed: one run's folder and one/report.html
 #   one.html      the same run with a limits file that it breaks once (magnav check --html)
 #   two/          the paper's comparison: IR and magnetic analysed together (two/report.html)
-#   sim-mag/      a simulate folder as it is, no figures (sim.html)
+#   sim-mag/      a simulate folder as it is, no figures in it: the report draws them (sim.html)
 #   course/       a logged run without a clock or pitch on a course of points (course/report.html)
 #   nopose/       a log with a distance along the line but no pose (nopose/report.html)
 #   mixed.html    runs from two folders: no comparison figures, said so

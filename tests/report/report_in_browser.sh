@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # magnav report's pages, opened in headless Chromium with no network and held to their runs'
 # files (check_report_in_browser.py): one simulated run, the same with a limit it breaks,
-# the paper's two runs compared, a simulate folder as it is, a logged run without a clock,
+# the paper's two runs compared, a simulate folder as it is (its figures drawn from its log), a logged run without a clock,
 # a log without a pose, runs from two folders, and pages with a video linked and embedded.
 # Each page must also say why a figure it cannot have is missing.
 #   tests/report/report_in_browser.sh MAGNAV   (MAGNAV_KEEP_REPORTS=DIR keeps pages and screenshots)
@@ -18,13 +18,17 @@ page() {  # PAGE SHOTS ARGS...: the checker on one page
 says() {  # PAGE TEXT: the page says it
   grep -qF "$2" "$1" || { echo "$1: does not say \"$2\"" >&2; failed=1; }
 }
+says_not() {  # PAGE TEXT: the page does not say it
+  if grep -qF "$2" "$1"; then echo "$1: says \"$2\"" >&2; failed=1; fi
+}
 page one/report.html one --run one
 page one.html one-checked --run one --limits limits.json
 says one.html "✗ Failed: 1 of 4 checks."
 page two/report.html two --run two/ir --run two/magnetic --comparison two
 says two/report.html 'id="comparison-overlay"'
 page sim.html sim --run sim-mag --limits limits.json
-says sim.html "No overlay figure in sim-mag: analyse the log with --figures"
+says sim.html 'id="run-paper-magnetic-overlay"'
+says_not sim.html "analyse the log with --figures"
 page course/report.html course --run course
 says course/report.html "No pitch figure: the log has no pitch"
 page nopose/report.html nopose --run nopose
