@@ -144,10 +144,6 @@ struct AlignedRun {
   }
 };
 
-// Throws InputError naming `source` when the log cannot be aligned, with what to do: no
-// usable error channel, time not in seconds, a pose in another unit, a start far from the
-// track's, too few samples on the track, or a track that plainly is not the one the log was
-// recorded on.
 // The log columns the alignment reads (analyze parses only these).
 std::span<const TelemetryColumn> aligned_telemetry_columns();
 // Of those, the ones the alignment falls back on, skipped where the header has what it
@@ -160,12 +156,17 @@ std::vector<TelemetryReadOptions::Preference> aligned_telemetry_preferences();
 // column of missing values and falls back as if it were absent).
 bool column_has_values(const TelemetryTable& log, TelemetryColumn c);
 
+// The log aligned onto the track: every sample placed (on the track, or left out and
+// counted) and projected. Throws InputError naming `source` when the log cannot be aligned,
+// with what to do: no usable error channel, time not in seconds, a pose in another unit, a
+// start far from the track's, too few samples on the track, or a track that plainly is not
+// the one the log was recorded on.
 AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& options,
                            const std::string& source);
-// The same for a log the caller is done with: its time and pitch columns become the run's
-// without a copy (when no rows are trimmed off); the table is left without them.
 // A log where it lies (TelemetryView): nothing of it copied but what the run keeps.
 AlignedRun align_telemetry(const TelemetryView& log, const Track& track, const AlignOptions& options, const std::string& source);
+// A log the caller is done with: its time and pitch columns become the run's without a
+// copy (when no rows are trimmed off); the table is left without them.
 AlignedRun align_telemetry(TelemetryTable&& log, const Track& track, const AlignOptions& options,
                            const std::string& source);
 

@@ -122,9 +122,8 @@ struct RunMetrics {
   std::string pitch_source;
   std::string s_source;
   AnalysisGates gates;
-  // A run on a track with junctions: the branches its plan takes and those it drove.
   // On a track with junctions, the branches (in order): planned, when a plan is known (a
-  // scenario's route, analyze's --route); taken, when the log shows it (a pose).
+  // scenario's route, analyze's route option); taken, when the log shows it (a pose).
   struct Route {
     std::optional<std::vector<std::string>> planned, taken;
   };

@@ -1,6 +1,6 @@
 // One paper run: simulate (plant, sensors, firmware, scheduler) and, separately, what
 // writing its telemetry costs. Reports the real-time factor (simulated s per wall s) and
-// vs_target, the 5 ms per run over the measured time (>= 1: met).
+// vs_target, the goal of 5 ms per run (bench/README.md) over the measured time (>= 1: met).
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_target.hpp"

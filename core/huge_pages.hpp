@@ -1,6 +1,6 @@
 // Big fresh buffers fault in one 4 KiB page at a time: a million-row log's columns are
-// 25,000 page faults, which cost more than parsing them on a virtual machine (~5-10 us
-// each here). A buffer about to be filled is populated in one call instead, and one of
+// 25,000 page faults, which on a virtual machine cost more than parsing them
+// (bench/README.md). A buffer about to be filled is populated in one call instead, and one of
 // megabytes is asked for transparent huge pages (2 MiB; honoured where THP is in
 // "madvise" mode, Debian's default; ignored where it is off).
 #pragma once
@@ -43,11 +43,8 @@ void reserve_with_huge_pages(Vector& v, std::size_t n) {
 }
 
 // Memory a process frees stays in it for what it allocates next, instead of going back to
-// the kernel (malloc trims its heap's top above 128 KiB by default, and maps blocks above
-// a threshold of its own each on their own): a process that simulates run after run (a
-// sweep, a study, the benchmark's loop) would otherwise fault in and zero its telemetry and
-// trace buffers afresh for every run, ~250 pages and ~10 % of a paper run's time on the
-// virtual machines measured. Blocks up to 32 MB come from the heap and are reused there.
+// the kernel: blocks up to 32 MB come from the heap and are reused there, so a process that
+// simulates run after run does not fault in its buffers afresh for every run.
 inline void keep_freed_memory_for_reuse() {
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 32 << 20);

@@ -20,7 +20,7 @@
 
 namespace magnav {
 
-// The columns of the contract (README "Telemetry CSV"), the one list every reader and
+// The columns of the contract (docs/formats.md, "Telemetry CSV"), the one list every reader and
 // writer uses. Required: a position (a pose or s_odom_mm) and an error channel (a pose,
 // e_true_mm or e_est_mm); t_s unless the log is sampled by distance (the analysis then
 // weights by distance; TelemetryReadOptions::require_time). line_lost (0/1, the robot's own

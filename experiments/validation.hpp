@@ -61,7 +61,7 @@ struct CellResult {
 // the paper's side of the median, a status in at least 95 % of the sets. A cell with no
 // paper value never agrees.
 bool paper_inside(const ValidationCell& c, const CellBand& b);
-// Wider than ±30 % of the median (the "informative band" rule).
+// Wider than ±30 % of the median: a band that says little of the cell.
 bool band_is_wide(const CellBand& b);
 
 struct ValidationResult {

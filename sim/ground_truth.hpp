@@ -20,8 +20,7 @@ class GroundTruth {
   explicit GroundTruth(const Scenario& sc) : sc_(sc), track_s_(sc.start_s_mm), progress_s_(sc.start_s_mm) {}
   const Truth& capture(const RobotPhysics& physics);
   const Truth& last() const { return truth_; }
-  // How far along the track the leading sensor has come, mm.
-  // The farthest the sensor has got along the track (a robot backing up keeps it).
+  // The farthest the leading sensor has got along the track, mm (a robot backing up keeps it).
   double progress_mm() const { return progress_s_; }
 
  private:
