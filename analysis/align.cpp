@@ -231,7 +231,7 @@ void refuse_implausible_run(const AlignedRun& run, const Columns& c, const Track
     const double path_mm = pose_path_mm(c, rows, 0.02 * L);
     if (path_mm < 0.02 * L) {
       refuse(source, format("the pose moves only %.1f mm on a %.0f mm track: is it in metres? name the columns x_m, y_m "
-                            "(or --rename x_m=...)",
+                            "(or `rename` x_m=...)",
                             path_mm, L));
     }
   } else if (!track.closed) {
@@ -263,7 +263,7 @@ AlignedRun align_columns(const TelemetryView& log, TelemetryTable* donor, const 
   // A log without a clock (sampled by distance) is weighted by the distance travelled.
   const bool timed = c.t != nullptr;
   if (!timed && (std::isfinite(opt.t_start_s) || std::isfinite(opt.t_end_s))) {
-    refuse(source, "--t-start/--t-end need a clock, and this log has none (no t_s or t_ms): leave them out");
+    refuse(source, "`t_start`/`t_end` need a clock, and this log has none (no t_s or t_ms): leave them out");
   }
   AlignedRun run;
   run.weighting = timed ? Weighting::time : Weighting::distance;

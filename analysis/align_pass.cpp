@@ -134,7 +134,7 @@ SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
       if (from_start > opt_.start_distance_mm) {
         throw InputError(source_ + ": " +
                          format("the log starts %.0f mm from the start of track '%s' (at most %.0f: "
-                                "--start-distance-mm): is this the right track, or its start?",
+                                "`start_distance_mm`): is this the right track, or its start?",
                                 from_start, track_.name.c_str(), opt_.start_distance_mm));
       }
     }

@@ -106,7 +106,7 @@ void score_aligned_run(AnalysedRun& r, const MetricsOptions& options) {
 std::pair<std::string, std::string> parse_rename(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
-    throw InputError("--rename " + text + ": expected NEW=OLD, e.g. x_m=odom_x");
+    throw InputError("`rename` " + text + ": expected NEW=OLD, e.g. x_m=odom_x");
   }
   return {text.substr(0, eq), text.substr(eq + 1)};
 }

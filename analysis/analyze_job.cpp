@@ -46,11 +46,11 @@ std::string file_stem(const std::string& path) {
 std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
                                     const std::function<void(const std::string&)>& progress) {
   if (!job.names.empty() && job.names.size() != job.logs.size()) {
-    throw InputError("--name given " + counted(static_cast<long long>(job.names.size()), "time") + " for " +
+    throw InputError("`name` given " + counted(static_cast<long long>(job.names.size()), "time") + " for " +
                      counted(static_cast<long long>(job.logs.size()), "log") + ": give one name per log, or none");
   }
   if (!job.channels.empty() && job.channels.size() != job.logs.size()) {
-    throw InputError("--channel given " + counted(static_cast<long long>(job.channels.size()), "time") + " for " +
+    throw InputError("`channel` given " + counted(static_cast<long long>(job.channels.size()), "time") + " for " +
                      counted(static_cast<long long>(job.logs.size()), "log") + ": give one for all logs, or one per log");
   }
   r.track = load_track_file(job.track, job.segments);
@@ -82,7 +82,7 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
       note(o.off_line, "off the line");
       note(o.against_heading, "against the line's heading");
       note(o.no_position, "without a position");
-      note(o.too_fast, "farther along the line than --max-speed-mm-s allows");
+      note(o.too_fast, "farther along the line than `max_speed_mm_s` allows");
       if (!left_out.empty()) progress(job.logs[i] + ": samples not on the track, left out: " + left_out);
       const AlignedRun& a = runs.back().aligned;
       if (a.weighting == Weighting::distance) progress(job.logs[i] + ": no clock (t_s): weighted by the distance travelled");
@@ -196,7 +196,7 @@ CheckReport check_metrics(const nlohmann::json& metrics, const std::string& metr
 }
 
 CheckReport evaluate_check_job(const CheckJob& job) {
-  if (job.limits.empty() && job.baseline.empty()) throw InputError("check: give --limits LIMITS.json, --baseline METRICS.json or both");
+  if (job.limits.empty() && job.baseline.empty()) throw InputError("check: give `limits` LIMITS.json, `baseline` METRICS.json or both");
   const nlohmann::json metrics = parse_json_file(job.metrics);
   const std::optional<nlohmann::json> limits = job.limits.empty() ? std::nullopt : std::optional(parse_json_file(job.limits));
   const std::optional<nlohmann::json> baseline =

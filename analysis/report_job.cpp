@@ -10,6 +10,7 @@
 #include "core/file_bytes.hpp"
 #include "core/format.hpp"
 #include "core/json_reader.hpp"
+#include "core/option_names.hpp"
 #include "core/paths.hpp"
 
 namespace magnav {
@@ -34,7 +35,9 @@ std::string missing_figure_note(const RunMetrics& m, const std::string& id, cons
   if (id == "overlay" && m.s_source != "pose") return "No overlay: the log has no pose (x_mm, y_mm or sx_mm, sy_mm), only a distance along the line.";
   if (id == "pitch" && m.pitch_source.empty()) return "No pitch figure: the log has no pitch (pitch_deg or pitch_true_deg).";
   if (id == "pitch" && m.weighting != Weighting::time) return "No pitch figure: it is over time, and the log has no clock (t_s).";
-  return "No " + id + " figure in " + dir + ": analyse the log with --figures (or magnav analyze --report) to draw it.";
+  // The page tells its reader the command line to run: spelled for it.
+  return spell_options("No " + id + " figure in " + dir + ": analyse the log with `figures` (or magnav analyze `report`) to draw it.",
+                       OptionSpelling::cli);
 }
 
 // A path inputs names, found: beside the folder first (a run folder names its files so),
@@ -126,7 +129,7 @@ std::vector<fs::path> run_folders_in(const fs::path& dir) {
 }
 
 ReportVideo load_video(const fs::path& video, const ReportJob& job) {
-  if (!fs::is_regular_file(video)) throw InputError(video.string() + ": --video: no such file");
+  if (!fs::is_regular_file(video)) throw InputError(video.string() + ": `video`: no such file");
   ReportVideo v;
   v.title = video.filename().string();
   if (job.embed_videos) {
@@ -151,7 +154,7 @@ Report load_report(const ReportJob& job) {
   std::size_t groups = 0;
   for (const std::string& d : job.dirs) {
     const fs::path dir(d);
-    if (!fs::is_directory(dir)) throw InputError(d + ": not a folder (give the folder magnav analyze --out or simulate --out wrote)");
+    if (!fs::is_directory(dir)) throw InputError(d + ": not a folder (give the folder magnav analyze `out` or simulate `out` wrote)");
     if (fs::exists(dir / "metrics.json")) {
       runs.push_back(dir);
       continue;
@@ -168,24 +171,27 @@ Report load_report(const ReportJob& job) {
     }
   }
   if (!job.names.empty() && job.names.size() != runs.size()) {
-    throw InputError("report: " + std::to_string(job.names.size()) + " --name for " + std::to_string(runs.size()) + " runs: give one per run or none");
+    throw InputError("report: `name` given " + counted(static_cast<long long>(job.names.size()), "time") + " for " +
+                     counted(static_cast<long long>(runs.size()), "run") + ": give one per run or none");
   }
   for (std::size_t i = 0; i < runs.size(); ++i) {
     rep.runs.push_back(load_run(runs[i], job));
     if (!job.names.empty()) rep.runs.back().name = job.names[i];
   }
   if (rep.runs.size() > 1 && rep.comparison.empty()) {
-    rep.comparison_notes.push_back(groups == 1 && job.dirs.size() == 1
-                                       ? "No comparison figures in " + job.dirs.front() + ": analyse the logs together with --figures to draw them."
-                                       : std::string("No comparison figures: these runs come from different folders. Analyse the logs together "
-                                                     "(magnav analyze A.csv B.csv --figures --out DIR) and report DIR to have them."));
+    rep.comparison_notes.push_back(spell_options(
+        groups == 1 && job.dirs.size() == 1
+            ? "No comparison figures in " + job.dirs.front() + ": analyse the logs together with `figures` to draw them."
+            : std::string("No comparison figures: these runs come from different folders. Analyse the logs together "
+                          "(magnav analyze A.csv B.csv `figures` `out` DIR) and report DIR to have them."),
+        OptionSpelling::cli));
   }
   for (const std::string& v : job.videos) rep.videos.push_back(load_video(v, job));
   return rep;
 }
 
 Report run_report_job(const ReportJob& job, const std::function<void(const std::string&)>& log) {
-  if (job.out.empty()) throw InputError("report: give --out PAGE.html");
+  if (job.out.empty()) throw InputError("report: give `out` PAGE.html");
   Report rep = load_report(job);
   write_file_atomically(job.out, report_to_html(rep));
   if (log) log("wrote " + job.out + " (" + std::to_string(rep.runs.size()) + (rep.runs.size() == 1 ? " run)" : " runs)"));

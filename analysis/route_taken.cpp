@@ -65,7 +65,7 @@ ScoringRoute scoring_route(const TelemetryView& log, const Track& layout, const 
   } else if (!request.planned) {
     throw InputError(source + ": track '" + layout.name +
                      "' has junctions and the log has no pose (x_mm, y_mm), so which branches it drove is unknown: "
-                     "give --route BRANCH,... (the branches taken, in order; --route none for the main line)");
+                     "give `route` BRANCH,... (the branches taken, in order; `route` none for the main line)");
   }
   try {
     out.track = route_track(layout, out.route.taken ? *out.route.taken : *out.route.planned);
@@ -75,7 +75,7 @@ ScoringRoute scoring_route(const TelemetryView& log, const Track& layout, const 
   if (request.end_tag > 0) {
     const auto tag = std::find_if(out.track.tags.begin(), out.track.tags.end(), [&](const TrackTag& t) { return t.id == request.end_tag; });
     if (tag == out.track.tags.end()) {
-      throw InputError(source + ": --route-end-tag " + std::to_string(request.end_tag) + ": the route (" + out.track.name +
+      throw InputError(source + ": `route_end_tag` " + std::to_string(request.end_tag) + ": the route (" + out.track.name +
                        ") passes no tag of that id");
     }
     const std::string name = out.track.name;
@@ -87,7 +87,7 @@ ScoringRoute scoring_route(const TelemetryView& log, const Track& layout, const 
 
 void refuse_route_without_junctions(const Track& track, const RouteRequest& request, const std::string& track_source) {
   if (track.branches.empty() && (request.planned || request.end_tag > 0)) {
-    throw InputError(track_source + ": --route and --route-end-tag are for tracks with junctions; this one has none");
+    throw InputError(track_source + ": `route` and `route_end_tag` are for tracks with junctions; this one has none");
   }
 }
 

@@ -6,6 +6,7 @@ add_library(magnav_core
   json_reader.cpp
   paths.cpp
   nelder_mead.cpp
+  option_names.cpp
   region_rule.cpp
   track_crossings.cpp
   track_segments.cpp

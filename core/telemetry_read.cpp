@@ -346,7 +346,7 @@ std::vector<int> columns_from_header(std::string_view line, std::size_t header_l
   }
   for (std::size_t r = 0; r < options.renames.size(); ++r) {
     if (!renamed[r]) {
-      csv.fail(header_line, 0, "--rename " + options.renames[r].first + "=" + options.renames[r].second + ": no column '" +
+      csv.fail(header_line, 0, "`rename` " + options.renames[r].first + "=" + options.renames[r].second + ": no column '" +
                                    options.renames[r].second + "' in the header");
     }
   }
@@ -475,8 +475,8 @@ void rename_and_check_lengths(std::vector<std::string>& names, const std::vector
   const auto find = [&](const std::string& n) { return std::find(names.begin(), names.end(), n); };
   for (const auto& [to, from] : renames) {
     const auto it = find(from);
-    if (it == names.end()) throw InputError(source + ": rename " + to + "=" + from + ": no column '" + from + "'");
-    if (find(to) != names.end()) throw InputError(source + ": rename " + to + "=" + from + ": there is a column '" + to + "' already");
+    if (it == names.end()) throw InputError(source + ": `rename` " + to + "=" + from + ": no column '" + from + "'");
+    if (find(to) != names.end()) throw InputError(source + ": `rename` " + to + "=" + from + ": there is a column '" + to + "' already");
     *it = to;
   }
   for (std::size_t c = 0; c < columns.size(); ++c) {

@@ -43,9 +43,9 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& s) {
     i = std::stoul(s.substr(0, slash));
     n = std::stoul(s.substr(slash + 1));
   } catch (const std::exception&) {
-    throw InputError("--shard: expected i/n such as 0/4, got \"" + s + "\"");
+    throw InputError("`shard`: expected i/n such as 0/4, got \"" + s + "\"");
   }
-  if (n == 0 || i >= n) throw InputError("--shard: need 0 <= i < n, got \"" + s + "\"");
+  if (n == 0 || i >= n) throw InputError("`shard`: need 0 <= i < n, got \"" + s + "\"");
   return {i, n};
 }
 

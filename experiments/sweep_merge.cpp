@@ -23,7 +23,7 @@ struct Shard {
 Shard read_shard(const std::string& dir) {
   const std::string path = dir + "/shard.json";
   if (!std::filesystem::exists(path)) {
-    throw InputError(dir + ": no shard.json: not the output folder of `magnav sweep` (give the --out of each shard)");
+    throw InputError(dir + ": no shard.json: not the output folder of `magnav sweep` (give the `out` of each shard)");
   }
   const nlohmann::json m = parse_json_file(path);
   Shard s;
@@ -81,7 +81,7 @@ SweepMergeResult run_sweep_merge_job(const SweepMergeJob& job) {
   if (!missing.empty()) throw InputError("sweep merge: missing shard " + missing + " (give every shard's folder)");
 
   const std::string file = job.sweep_file.empty() ? first.file : job.sweep_file;
-  if (file.empty()) throw InputError(first.dir + "/shard.json: names no sweep file: give it with --sweep");
+  if (file.empty()) throw InputError(first.dir + "/shard.json: names no sweep file: give it with `sweep`");
   SweepSpec spec = load_sweep_file(file);
   if (sweep_fingerprint(spec) != first.fingerprint) {
     throw InputError(file + ": not the sweep the shards ran (it or its scenario changed since): fingerprint " +

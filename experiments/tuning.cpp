@@ -8,6 +8,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/option_names.hpp"
 #include "core/json_path.hpp"
 #include "core/stats.hpp"
 #include "experiments/sweep.hpp"
@@ -86,7 +87,7 @@ Objective parse_objective(const std::string& name) {
   for (Objective o : {Objective::iae, Objective::rmse, Objective::curve_steady}) {
     if (name == objective_name(o)) return o;
   }
-  throw InputError("--objective: expected iae, rmse or curve_steady, got \"" + name + "\"");
+  throw InputError("`objective`: expected iae, rmse or curve_steady, got \"" + name + "\"");
 }
 
 const char* objective_name(Objective o) {
@@ -109,7 +110,7 @@ Metric objective_metric(Objective o) {
 
 TuneParam parse_tune_param(const std::string& text) {
   const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
-  const auto fail = [&](const std::string& why) { throw InputError("--param " + text + ": " + why); };
+  const auto fail = [&](const std::string& why) { throw InputError("`param` " + text + ": " + why); };
   if (eq == std::string::npos || eq == 0 || colon == std::string::npos) fail("expected PATH=LO:HI");
   TuneParam p;
   p.path = text.substr(0, eq);
@@ -127,14 +128,14 @@ TuneSpec tune_spec_from(const std::string& scenario, const std::vector<std::stri
                         const std::vector<std::string>& sets) {
   TuneSpec s;
   s.scenario = sim::load_scenario_spec_file(scenario);
-  for (const std::string& t : sets) sim::apply_scenario_assignment(s.scenario, t, "--set");
+  for (const std::string& t : sets) sim::apply_scenario_assignment(s.scenario, t, "`set`");
   sim::compile_scenario(s.scenario);  // the fixed edits must hold together
   for (const std::string& text : params) {
     const TuneParam p = parse_tune_param(text);
     const std::optional<nlohmann::json> v = sim::scenario_value(s.scenario, p.path);
     if (v && !v->is_number()) throw InputError(scenario + ": " + p.path + ": not a number, cannot be tuned");
     sim::ScenarioSpec trial = s.scenario;  // the path must name a field the scenario accepts
-    sim::set_scenario_value(trial, p.path, 0.5 * (p.lo + p.hi), {"--param " + text, ""});
+    sim::set_scenario_value(trial, p.path, 0.5 * (p.lo + p.hi), {"`param` " + text, ""});
     sim::compile_scenario(trial);
     s.params.push_back(p);
   }
@@ -142,7 +143,7 @@ TuneSpec tune_spec_from(const std::string& scenario, const std::vector<std::stri
 }
 
 TuneResult run_tune(const TuneSpec& s, const TuneProgress& progress) {
-  if (s.params.empty()) throw InputError("tune: give at least one --param PATH=LO:HI");
+  if (s.params.empty()) throw InputError("tune: give at least one `param` PATH=LO:HI");
   TuneResult r;
   std::vector<double> lo, hi;
   for (const TuneParam& p : s.params) {
@@ -177,7 +178,7 @@ TuneResult run_tune(const TuneSpec& s, const TuneProgress& progress) {
     r.checks.push_back(compare("held-out seeds", s.scenario, s, r, s.held_out_seeds));
     if (!s.second_track.empty()) {
       sim::ScenarioSpec other = s.scenario;
-      sim::set_scenario_value(other, "track", s.second_track, {"--second-track", ""});
+      sim::set_scenario_value(other, "track", s.second_track, {"`second_track`", ""});
       sim::compile_scenario(other);  // the second track must take the scenario
       r.checks.push_back(compare("held-out seeds, " + std::filesystem::path(s.second_track).stem().string(), other, s, r, s.held_out_seeds));
     }
@@ -227,9 +228,10 @@ std::string tune_summary_md(const TuneSpec& s, const TuneResult& r) {
           " |\n";
   }
   if (!r.checks.empty() && r.checks.front().completion_start == 0 && r.checks.front().completion_tuned == 0) {
-    md += "\nNo training run completed, at the start or after tuning: every candidate scored the penalty, so the "
-          "objective was flat and the search could not move. Tune where the runs can complete (e.g. --set "
-          "environment.light_zones_enabled=false for IR).\n";
+    md += spell_options("\nNo training run completed, at the start or after tuning: every candidate scored the penalty, so "
+                        "the objective was flat and the search could not move. Tune where the runs can complete (e.g. `set` "
+                        "environment.light_zones_enabled=false for IR).\n",
+                        OptionSpelling::cli);  // the summary tells its reader the command line
   }
   return md;
 }

@@ -18,6 +18,7 @@
 #include "analysis/deviation.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
+#include "core/option_names.hpp"
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
 #include "core/track_json.hpp"
@@ -160,7 +161,7 @@ py::dict deviation_of(const PyAnalysis& a) {
 py::tuple simulate(const std::string& scenario_json, const std::string& source, std::optional<uint64_t> seed,
                    const std::vector<std::string>& sets, const std::string& out) {
   sim::ScenarioSpec spec = sim::scenario_spec_from_json(parse_json_text(scenario_json, source), source);
-  for (const std::string& e : sets) sim::apply_scenario_assignment(spec, e, "set=");
+  for (const std::string& e : sets) sim::apply_scenario_assignment(spec, e, "`set`");
   sim::Scenario run_sc = sim::compile_scenario(spec);
   if (seed) run_sc.seed = *seed;
   sim::RunResult run;
@@ -217,7 +218,7 @@ PYBIND11_MODULE(_magnav, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(PyExc_ValueError, spell_options(e.what(), OptionSpelling::python).c_str());
     }
   });
   py::class_<PyTrack>(m, "Track")

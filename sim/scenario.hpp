@@ -118,7 +118,7 @@ struct Scenario : ScenarioSpec {
 
 
 // Where a value came from, for errors: "FILE: JSON_PATH: why" ("sweep.json: /grid/x/0: ...",
-// or "--set PATH=VALUE: ..." with an empty JSON path).
+// or "`set` PATH=VALUE: ..." with an empty JSON path).
 struct ValueSource {
   std::string file;
   std::string json_path;

@@ -62,9 +62,9 @@ bool wanted(const FigureRequest& f, const std::string& name) {
 
 AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureRequest& figures, const Log& log) {
   for (const std::string& n : figures.names) {
-    if (!figure_named(n)) throw InputError("--figure " + n + ": expected error-vs-distance, overlay or pitch");
+    if (!figure_named(n)) throw InputError("`figure` " + n + ": expected error-vs-distance, overlay or pitch");
   }
-  if (figures.any() && job.out.empty()) throw InputError("--figures: give --out DIR for the figure files");
+  if (figures.any() && job.out.empty()) throw InputError("`figures`: give `out` DIR for the figure files");
   std::shared_ptr<render::Font> font;
   if (figures.any()) font = render::Font::load_default();
   // Analysed, and the named figures checked against the logs, before any file is written.
@@ -133,7 +133,7 @@ std::vector<ReportFigure> draw_report_figures(const ReportRun& run) {
 }
 
 std::string run_log_video_job(const LogVideoJob& job, const Log& log) {
-  if (job.track.empty()) throw InputError("video " + job.log + ": a log needs --track TRACK.json");
+  if (job.track.empty()) throw InputError("video " + job.log + ": a log needs `track` TRACK.json");
   const Track layout = load_track_file(job.track);
   TelemetryReadOptions read;
   read.renames = job.renames;

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/huge_pages.hpp"
+#include "core/option_names.hpp"
 
 namespace magnav::cli {
 
@@ -62,10 +63,10 @@ int run_app(CLI::App& app, const Action& action, int argc, char** argv) {
   try {
     return action ? action() : 2;
   } catch (const magnav::InputError& e) {
-    std::fprintf(stderr, "magnav: %s\n", e.what());
+    std::fprintf(stderr, "magnav: %s\n", spell_options(e.what(), OptionSpelling::cli).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "magnav: error: %s\n", e.what());
+    std::fprintf(stderr, "magnav: error: %s\n", spell_options(e.what(), OptionSpelling::cli).c_str());
     return 2;
   }
 }

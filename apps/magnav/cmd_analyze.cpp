@@ -11,6 +11,7 @@
 #include "analysis/report_job.hpp"
 #include "analysis/report.hpp"
 #include "apps/magnav/commands.hpp"
+#include "apps/magnav/render_forwarding.hpp"
 #include "core/error.hpp"
 #include "core/huge_pages.hpp"
 
@@ -115,9 +116,10 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
       ->check(CLI::IsMember({"auto", "true", "estimated"}));
   add_analysis_number_options(*an, a->job.options);
   an->add_option("--rename", a->renames, "NEW=OLD: read the log's column OLD as NEW (repeat), e.g. x_m=odom_x");
-  an->add_flag("--figures", a->figures.all, "with --out: every figure the logs allow (error-vs-distance, overlay, pitch), PNG + SVG");
-  an->add_flag("--report", a->report, "with --out: also OUT/report.html, one self-contained page of the runs (implies --figures)");
-  an->add_option("--figure", a->figures.names, "with --out: this figure, required of every log (repeat): error-vs-distance, overlay, pitch");
+  const DrawingFlag(&draw)[3] = kAnalyzeDrawingFlags;  // --figures, --report, --figure: what magnav-render runs
+  an->add_flag(draw[0].flag, a->figures.all, draw[0].help);
+  an->add_flag(draw[1].flag, a->report, draw[1].help);
+  an->add_option(draw[2].flag, a->figures.names, draw[2].help);
   an->add_option("--route", a->route,
                  "track with junctions: the branches the run was to take, in order (a,b; none: the main line); "
                  "a log without a pose is scored along it, one with a pose along the branches it drove");

@@ -12,14 +12,18 @@
 
 #include "analysis/analyze_job.hpp"
 #include "analysis/report_job.hpp"
+#include "core/option_names.hpp"
 #include "views/figure_request.hpp"
 
 namespace magnav::cli {
 
 using Action = std::function<int()>;
 
-// Progress and notes go to stderr, one line each; results to stdout.
-inline void log_to_stderr(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
+// Progress and notes go to stderr, one line each, the options they name spelled as flags;
+// results to stdout.
+inline void log_to_stderr(const std::string& line) {
+  std::fprintf(stderr, "%s\n", spell_options(line, OptionSpelling::cli).c_str());
+}
 
 // What draws analyze's --figures and --figure (magnav-render's; null in the render-free
 // magnav, which forwards such a command before parsing it).

@@ -22,6 +22,12 @@ const RenderVerb kVerbs[] = {
 
 }  // namespace
 
+const DrawingFlag kAnalyzeDrawingFlags[3] = {
+    {"--figures", "with --out: every figure the logs allow (error-vs-distance, overlay, pitch), PNG + SVG", false},
+    {"--report", "with --out: also OUT/report.html, one self-contained page of the runs (implies --figures)", false},
+    {"--figure", "with --out: this figure, required of every log (repeat): error-vs-distance, overlay, pitch", true},
+};
+
 const RenderVerb* render_verbs(int* count) {
   *count = static_cast<int>(sizeof kVerbs / sizeof kVerbs[0]);
   return kVerbs;
@@ -75,7 +81,9 @@ bool needs_renderer(int argc, char** argv) {
   if (verb != "analyze") return false;
   for (int i = 2; i < argc; ++i) {
     const std::string_view a = argv[i];
-    if (a == "--figures" || a == "--figure" || a == "--report" || a.rfind("--figure=", 0) == 0) return true;
+    for (const DrawingFlag& f : kAnalyzeDrawingFlags) {
+      if (a == f.flag || (f.takes_value && a.rfind(std::string(f.flag) + "=", 0) == 0)) return true;
+    }
   }
   return false;
 }

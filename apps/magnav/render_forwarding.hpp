@@ -17,6 +17,15 @@ struct RenderVerb {
 const RenderVerb* render_verbs(int* count);
 const char* render_verb_description(const char* name);
 
+// analyze's options that make it draw, declared once: cmd_analyze registers them, and
+// needs_renderer hands an analyze that gives one to magnav-render.
+struct DrawingFlag {
+  const char* flag;
+  const char* help;
+  bool takes_value;  // --figure NAME (also --figure=NAME)
+};
+extern const DrawingFlag kAnalyzeDrawingFlags[3];
+
 // Whether these arguments ask for a verb that draws (one of the render verbs, analyze with
 // --figures or --figure, or a report of a run folder that lacks its figures, which are
 // drawn from its log) and the renderer is there to draw (a report without it shows notes).

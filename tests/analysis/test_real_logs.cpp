@@ -440,7 +440,7 @@ TEST_F(RealLogs, EachRefusalSaysWhyAndWhatToDo) {
   TelemetryTable shifted = make_log(spec);
   for (double& y : shifted.columns[2]) y += 180;
   EXPECT_NE(refusal(shifted).find("robot.csv: the log starts 180 mm from the start of track 'square' (at most 100: "
-                                  "--start-distance-mm)"),
+                                  "`start_distance_mm`)"),
             std::string::npos)
       << refusal(shifted);
   // Started a little off (30 mm to the side, 20 behind): accepted.

@@ -258,7 +258,7 @@ TEST(UserCourses, WithoutAClockTheLineIsLostOverADistance) {
     test::analyze_table(log, track, trimmed, "off.csv");
     FAIL() << "--t-start accepted for a log without a clock";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("off.csv: --t-start/--t-end need a clock"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("off.csv: `t_start`/`t_end` need a clock"), std::string::npos) << e.what();
   }
 }
 

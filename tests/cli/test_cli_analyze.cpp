@@ -165,7 +165,7 @@ TEST_F(CliAnalyze, ReportRefusesWhatItCannotShowAndWritesNothing) {
       {"'" + dir.file("nowhere") + "'", dir.file("nowhere") + ": not a folder"},
       {"'" + dir.file("empty") + "'", dir.file("empty") + ": no metrics.json here or in its folders"},
       {"'" + dir.file("broken") + "'", dir.file("broken") + "/metrics.json:1:2: invalid JSON"},
-      {"'" + dir.file("run") + "' --name a --name b", "report: 2 --name for 1 runs"},
+      {"'" + dir.file("run") + "' --name a --name b", "report: --name given 2 times for 1 run"},
       {"'" + dir.file("run") + "' --video '" + dir.file("none.mp4") + "'", dir.file("none.mp4") + ": --video: no such file"},
       {"'" + dir.file("run") + "' --limits '" + dir.file("none.json") + "'", dir.file("none.json")},
   };

@@ -329,7 +329,7 @@ TEST(Telemetry, UnitsBySuffixRenamesAndMissingCells) {
   EXPECT_FALSE(t.has("time_ms"));
   // A rename of a column the log does not have is refused, not ignored.
   o.renames.push_back({"sx_mm", "sensor_x"});
-  EXPECT_NE(parse_error(text, o).find("log.csv:1: --rename sx_mm=sensor_x: no column 'sensor_x' in the header"), std::string::npos);
+  EXPECT_NE(parse_error(text, o).find("log.csv:1: `rename` sx_mm=sensor_x: no column 'sensor_x' in the header"), std::string::npos);
   // A pose log needs no error column.
   EXPECT_EQ(parse_telemetry_csv("t_s,x_mm,y_mm\n0,1,2\n", "log.csv").rows(), 1u);
   // Missing values go out as nan and come back missing.

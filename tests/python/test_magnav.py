@@ -117,8 +117,13 @@ def test_bad_input_raises_with_the_clis_message(run_dir):
         magnav.analyze(frame.assign(label="lap"), PAPER)
     with pytest.raises(ValueError, match=r"column 's_odom_mm' has 2 values, 't_s' 3"):
         magnav.analyze({"t_s": [0, 1, 2], "s_odom_mm": [0, 1]}, PAPER)
-    with pytest.raises(ValueError, match=r"rename x_m=odom: no column 'odom'"):
+    with pytest.raises(ValueError, match=r"rename= x_m=odom: no column 'odom'"):
         magnav.analyze(frame, PAPER, rename={"x_m": "odom"})
+    # Options named as Python passes them, never as the CLI's flags.
+    clockless = frame.drop(columns=["t_s"])
+    with pytest.raises(ValueError, match=r"t_start=/t_end= need a clock") as refused:
+        magnav.analyze(clockless, PAPER, t_start=1.0)
+    assert "--" not in str(refused.value)
     with pytest.raises(FileNotFoundError):
         magnav.analyze(str(run_dir / "missing.csv"), PAPER)
     with pytest.raises(FileNotFoundError):
