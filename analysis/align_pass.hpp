@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "analysis/align.hpp"
+#include "analysis/aligned_run.hpp"
+#include "core/track.hpp"
 
 namespace magnav::align_detail {
 

@@ -56,12 +56,12 @@ std::optional<ChannelReading> channel_figure_at(const std::vector<std::string_vi
     if (!kind) return std::nullopt;
     if (parts[2] == "steady_state_mm") {
       if (*kind != RegionKind::curve) return std::nullopt;
-      return ChannelReading([](const ChannelMetrics& c, Weighting) { return c.curve.steady_state_mm; });
+      return ChannelReading([](const ChannelMetrics& c, Weighting) { return c.kind(RegionKind::curve).steady_state_mm; });
     }
     if (const auto stat = stat_at(parts[2])) {
       return ChannelReading([k = *kind, stat = *stat](const ChannelMetrics& c, Weighting w) -> std::optional<double> {
         if (!kind_reported(c, k)) return std::nullopt;  // a kind the file has not for this run
-        return stat(kind_metrics(c, k).stats, w);
+        return stat(c.kind(k).stats, w);
       });
     }
   }

@@ -18,13 +18,13 @@ constexpr MetricInfo kHeadline[] = {
      }},
     {"overall.max_abs_mm", "max |e|", "mm", Better::lower, [](const RunMetrics& m) { return m.primary.overall.max_abs_mm; }},
     {"by_kind.straight.max_abs_mm", "max |e|, straights", "mm", Better::lower,
-     [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }},
+     [](const RunMetrics& m) { return m.primary.kind(RegionKind::straight).stats.max_abs_mm; }},
     {"by_kind.turn90.max_abs_mm", "max |e|, 90° turns", "mm", Better::lower,
-     [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }},
+     [](const RunMetrics& m) { return m.primary.kind(RegionKind::turn90).stats.max_abs_mm; }},
     {"by_kind.light_zone.max_abs_mm", "max |e|, light zones", "mm", Better::lower,
-     [](const RunMetrics& m) { return m.primary.light_zone.stats.max_abs_mm; }},
+     [](const RunMetrics& m) { return m.primary.kind(RegionKind::light_zone).stats.max_abs_mm; }},
     {"by_kind.curve.steady_state_mm", "curve steady state", "mm", Better::lower,
-     [](const RunMetrics& m) { return m.primary.curve.steady_state_mm; }},
+     [](const RunMetrics& m) { return m.primary.kind(RegionKind::curve).steady_state_mm; }},
     {"pitch.std_deg", "pitch std", "deg", Better::lower, [](const RunMetrics& m) { return m.pitch_std_deg; }},
 };
 

@@ -16,8 +16,9 @@
 #include <span>
 #include <vector>
 
-#include "analysis/align.hpp"
-#include "analysis/metrics.hpp"
+#include "analysis/aligned_run.hpp"
+#include "analysis/error_stats.hpp"
+#include "core/track.hpp"
 
 namespace magnav::metric_sets {
 

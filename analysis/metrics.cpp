@@ -10,22 +10,6 @@
 
 namespace magnav {
 
-template <class M>
-auto& select_kind(M& m, RegionKind kind) {
-  switch (kind) {
-    case RegionKind::straight: return m.straight;
-    case RegionKind::turn90: return m.turn90;
-    case RegionKind::light_zone: return m.light_zone;
-    case RegionKind::curve: return m.curve;
-    case RegionKind::junction: return m.junction;
-    case RegionKind::branch: return m.branch;
-    case RegionKind::corner: return m.corner;
-  }
-  return m.straight;
-}
-
-const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind) { return select_kind(m, kind); }
-
 bool kind_is_optional(RegionKind k) {
   return k == RegionKind::junction || k == RegionKind::branch || k == RegionKind::corner;
 }
@@ -33,7 +17,6 @@ bool kind_is_optional(RegionKind k) {
 bool kind_reported(const ChannelMetrics& m, RegionKind k) {
   return !kind_is_optional(k) || std::any_of(m.segments.begin(), m.segments.end(), [k](const SegmentMetrics& s) { return s.kind == k; });
 }
-KindMetrics& kind_metrics(ChannelMetrics& m, RegionKind kind) { return select_kind(m, kind); }
 
 std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, Channel channel) {
   if (m.primary.channel == channel) return m;
@@ -140,7 +123,7 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const Column<double>& e, C
     }
   }
   for (RegionKind kind : kRegionKinds) {
-    KindMetrics& km = select_kind(m, kind);
+    KindMetrics& km = m.kind(kind);
     const std::size_t ki = static_cast<std::size_t>(kind);
     km.stats = stats[layout.kind(ki)];
     if (kind == RegionKind::curve) km.steady_state_mm = steady_state_over_curves(m.segments, steady_spans);

@@ -11,11 +11,13 @@
 // next.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/align.hpp"
+#include "analysis/error_stats.hpp"
 #include "core/run_status.hpp"
 #include "core/track.hpp"
 
@@ -28,22 +30,6 @@ struct MetricsOptions {
   double lost_distance_mm = 65.0;
   double steady_skip_mm = 150.0;     // curve steady state starts this far into the curve
   double completion_tolerance_mm = 15.0;  // reaching length - this counts as the end
-};
-
-// Statistics of the error over a set of samples, weighted along the run's weighting axis
-// (AlignedRun::weight_axis: time in s, or distance travelled in mm without a clock).
-struct ErrorStats {
-  std::size_t samples = 0;
-  double span = 0.0;  // what the set's intervals cover: s, or mm travelled
-  std::optional<double> max_abs_mm, rmse_mm, mean_abs_mm, mean_signed_mm;  // weighted
-  std::optional<double> median_abs_mm, std_mm, sample_mean_abs_mm;         // per sample
-  double abs_integral = 0.0;  // ∫|e| over the span: the IAE in mm·s, or mm² (the area between path and line)
-  // The shape of the set's largest excursion, in sample order along the line (s within the
-  // lap): where |e| peaked, the largest swing to the other side after it (the overshoot
-  // back), and the distance along the line from the peak to the last sample above a quarter
-  // of it (how far the excursion took to die away). Both null when the set ends before the
-  // excursion died away: they lie past it.
-  std::optional<double> peak_at_mm, rebound_mm, settle_mm;
 };
 
 struct SegmentMetrics {
@@ -76,9 +62,11 @@ struct ChannelMetrics {
   ErrorStats overall;
   std::vector<SegmentMetrics> segments;  // region by region (lap by lap on a loop)
   std::vector<LapMetrics> laps;          // loops only
-  KindMetrics straight, turn90, light_zone, curve;
-  KindMetrics junction, branch;  // tracks with junctions only
-  KindMetrics corner;            // tracks segmented from their curvature
+  // Each kind's figures, indexed by RegionKind (junction and branch reported only on tracks
+  // with junctions, corner on tracks segmented from their curvature: kind_reported).
+  std::array<KindMetrics, kRegionKindCount> kinds;
+  const KindMetrics& kind(RegionKind k) const { return kinds[static_cast<std::size_t>(k)]; }
+  KindMetrics& kind(RegionKind k) { return kinds[static_cast<std::size_t>(k)]; }
 };
 
 // What the heading column says about the line's tangent, over the scored samples, at the
@@ -132,13 +120,11 @@ struct RunMetrics {
 
 RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const MetricsOptions& options);
 
-const KindMetrics& kind_metrics(const ChannelMetrics& m, RegionKind kind);
 // Kinds reported only for a run whose track has regions of them (junctions and branches on
 // tracks with junctions, corners on tracks segmented from their curvature): metrics.json of
 // other tracks is as before. kind_reported: whether metrics.json holds the kind for `m`.
 bool kind_is_optional(RegionKind kind);
 bool kind_reported(const ChannelMetrics& m, RegionKind kind);
-KindMetrics& kind_metrics(ChannelMetrics& m, RegionKind kind);
 
 // The run's metrics with `channel` as the primary one: the other channel swapped in when
 // that is the one asked for. Null when the run has no such channel.

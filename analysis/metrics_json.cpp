@@ -53,7 +53,7 @@ nlohmann::json channel_json(const ChannelMetrics& c, bool closed, Weighting w) {
   nlohmann::json by_kind;
   for (RegionKind k : kRegionKinds) {
     if (!kind_reported(c, k)) continue;
-    const KindMetrics& km = kind_metrics(c, k);
+    const KindMetrics& km = c.kind(k);
     nlohmann::json e = stats_json(km.stats, w);
     if (k == RegionKind::curve) e["steady_state_mm"] = opt(km.steady_state_mm);
     by_kind[region_kind_name(k)] = e;
@@ -134,7 +134,7 @@ class MetricsReader : public JsonFields {
       const std::string kp = path + "/by_kind/" + region_kind_name(k);
       if (kind_is_optional(k) && !(by_kind.is_object() && by_kind.contains(region_kind_name(k)))) continue;
       const nlohmann::json& e = at(by_kind, region_kind_name(k), path + "/by_kind");
-      KindMetrics& km = kind_metrics(c, k);
+      KindMetrics& km = c.kind(k);
       km.stats = stats(e, kp, w);
       if (k == RegionKind::curve) km.steady_state_mm = optional_number(e, "steady_state_mm", kp);
     }

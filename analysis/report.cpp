@@ -114,7 +114,7 @@ ResultsTable results_table(const std::vector<RunMetrics>& runs, const std::vecto
   };
   using Regions = std::vector<TrackRegion>;
   row("Max Error: Straightaway", "Max Error: Straightaway", "by_kind.straight.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
-    return window_cell(m, rs, RegionKind::straight, m.primary.straight.stats.max_abs_mm, "%.1f", "mm", "mm", true);
+    return window_cell(m, rs, RegionKind::straight, m.primary.kind(RegionKind::straight).stats.max_abs_mm, "%.1f", "mm", "mm", true);
   });
   // The turn row: the track's 90-degree turn windows, or on a track segmented from its
   // curvature (which has corners, not turn90 windows) its corners.
@@ -129,13 +129,13 @@ ResultsTable results_table(const std::vector<RunMetrics>& runs, const std::vecto
   const RegionKind turn_kind = corners ? RegionKind::corner : RegionKind::turn90;
   row(corners ? "Max Error: Corner" : "Max Error: 90° Turn", corners ? "Max Error: Corner" : "Max Error: 90$^{\\circ}$ Turn",
       corners ? "by_kind.corner.max_abs_mm" : "by_kind.turn90.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
-        return window_cell(m, rs, turn_kind, kind_metrics(m.primary, turn_kind).stats.max_abs_mm, "%.1f", "mm", "mm", false);
+        return window_cell(m, rs, turn_kind, m.primary.kind(turn_kind).stats.max_abs_mm, "%.1f", "mm", "mm", false);
       });
   row("Max Error: Light Zone", "Max Error: Light Zone", "by_kind.light_zone.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
-    return window_cell(m, rs, RegionKind::light_zone, m.primary.light_zone.stats.max_abs_mm, "%.1f", "mm", "mm", false);
+    return window_cell(m, rs, RegionKind::light_zone, m.primary.kind(RegionKind::light_zone).stats.max_abs_mm, "%.1f", "mm", "mm", false);
   });
   row("Steady-State Curve Error", "Steady-State Curve Error", "by_kind.curve.steady_state_mm", [&](const RunMetrics& m, const Regions& rs) {
-    return window_cell(m, rs, RegionKind::curve, m.primary.curve.steady_state_mm, "%.1f", "mm", "mm", false);
+    return window_cell(m, rs, RegionKind::curve, m.primary.kind(RegionKind::curve).steady_state_mm, "%.1f", "mm", "mm", false);
   });
   row("Overall RMSE", "Overall RMSE", "overall.rmse_mm", [&](const RunMetrics& m, const Regions&) {
     return whole_run_cell(m, m.primary.overall.rmse_mm, "%.2f", "mm", "mm");

@@ -45,7 +45,7 @@ TEST(Analysis, ConstantOffsetGivesRmseDAndIaeDT) {
     EXPECT_NEAR(*s.stats.rmse_mm, d, 1e-12) << s.name;
     EXPECT_NEAR(*s.stats.mean_abs_mm, d, 1e-12) << s.name;
   }
-  EXPECT_NEAR(*m.primary.curve.steady_state_mm, d, 1e-12);
+  EXPECT_NEAR(*m.primary.kind(RegionKind::curve).steady_state_mm, d, 1e-12);
   EXPECT_EQ(m.primary.channel, Channel::truth);
   EXPECT_EQ(m.samples_used, log.rows());
   // No pitch column: its source is null, not "", and reads back as none.
@@ -86,10 +86,10 @@ TEST(Analysis, CurvesTurningOppositeWaysDoNotCancelInTheSteadyState) {
       weighted += std::abs(offset) * t, span += t;
     }
     ASSERT_EQ(curves, 2);
-    ASSERT_TRUE(m.primary.curve.steady_state_mm);
+    ASSERT_TRUE(m.primary.kind(RegionKind::curve).steady_state_mm);
     // Spans from the samples, 0.7 mm apart, against the loops' lengths: to a sample's share.
-    EXPECT_NEAR(*m.primary.curve.steady_state_mm, weighted / span, 1e-3) << right << " / " << left;
-    EXPECT_GE(*m.primary.curve.steady_state_mm, std::min(std::abs(right), std::abs(left)) - 1e-9);
+    EXPECT_NEAR(*m.primary.kind(RegionKind::curve).steady_state_mm, weighted / span, 1e-3) << right << " / " << left;
+    EXPECT_GE(*m.primary.kind(RegionKind::curve).steady_state_mm, std::min(std::abs(right), std::abs(left)) - 1e-9);
   }
 }
 
@@ -110,9 +110,9 @@ TEST(Analysis, AStepAtAKnownSLandsInTheRightRegion) {
   SyntheticLog spec;
   spec.e_true = [](double s, double) { return s >= 700 && s <= 710 ? -5.0 : 0.5; };
   RunMetrics m = analyze(make_log(paper_track(), spec));
-  EXPECT_NEAR(*m.primary.straight.stats.max_abs_mm, 5.0, 1e-12);
-  EXPECT_NEAR(*m.primary.turn90.stats.max_abs_mm, 0.5, 1e-12);
-  EXPECT_NEAR(*m.primary.light_zone.stats.max_abs_mm, 0.5, 1e-12);
+  EXPECT_NEAR(*m.primary.kind(RegionKind::straight).stats.max_abs_mm, 5.0, 1e-12);
+  EXPECT_NEAR(*m.primary.kind(RegionKind::turn90).stats.max_abs_mm, 0.5, 1e-12);
+  EXPECT_NEAR(*m.primary.kind(RegionKind::light_zone).stats.max_abs_mm, 0.5, 1e-12);
   for (const SegmentMetrics& s : m.primary.segments) {
     EXPECT_NEAR(*s.stats.max_abs_mm, s.name == "straight B" ? 5.0 : 0.5, 1e-12) << s.name;
   }
@@ -150,9 +150,9 @@ TEST(Analysis, ARunThatStopsInTheLightZoneIsTrackLostWithLaterWindowsNull) {
   RunMetrics m = analyze(make_log(paper_track(), spec));
   EXPECT_EQ(m.status, RunStatus::track_lost);
   EXPECT_NEAR(m.distance_mm, 812, 0.8);
-  EXPECT_TRUE(m.primary.turn90.stats.max_abs_mm.has_value());
-  EXPECT_FALSE(m.primary.curve.stats.max_abs_mm.has_value());
-  EXPECT_FALSE(m.primary.curve.steady_state_mm.has_value());
+  EXPECT_TRUE(m.primary.kind(RegionKind::turn90).stats.max_abs_mm.has_value());
+  EXPECT_FALSE(m.primary.kind(RegionKind::curve).stats.max_abs_mm.has_value());
+  EXPECT_FALSE(m.primary.kind(RegionKind::curve).steady_state_mm.has_value());
   nlohmann::json j = metrics_to_json(m, {"ir", "a.csv", "paper.json"});
   EXPECT_TRUE(j["by_kind"]["curve"]["steady_state_mm"].is_null());
   EXPECT_TRUE(j["by_kind"]["curve"]["max_abs_mm"].is_null());

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/metric_sets.hpp"
+#include "analysis/metrics.hpp"
 
 namespace magnav {
 namespace {
@@ -238,7 +239,7 @@ TEST(MetricSets, ALongLogGivesTheFiguresOfItsFirstRowsOnOneCore) {
       expect_same_stats(a.primary.laps[l].stats, b.primary.laps[l].stats, what + ", lap " + std::to_string(l));
     }
     for (const RegionKind kind : kRegionKinds) {
-      expect_same_stats(kind_metrics(a.primary, kind).stats, kind_metrics(b.primary, kind).stats, what + ", a kind");
+      expect_same_stats(a.primary.kind(kind).stats, b.primary.kind(kind).stats, what + ", a kind");
     }
   }
 }

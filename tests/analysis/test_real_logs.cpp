@@ -200,7 +200,7 @@ TEST_F(RealLogs, EverySegmentHoldsExactlyTheSamplesItsRegionHolds) {
     straight += std::any_of(track.regions.begin(), track.regions.end(),
                             [&](const TrackRegion& r) { return r.kind == RegionKind::straight && held(i, r); });
   }
-  EXPECT_EQ(m.primary.straight.stats.samples, straight);
+  EXPECT_EQ(m.primary.kind(RegionKind::straight).stats.samples, straight);
 }
 
 // A long pose log is aligned in chunks on two threads, each chunk after the first from a

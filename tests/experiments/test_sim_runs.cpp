@@ -104,16 +104,16 @@ TEST(ModelRegression, MediansOverNineSeedsMatchTheRecord) {
   // estimate, the IR robot's physical error.
   const auto est = [](const RunMetrics& m) { return *metrics_on_channel(m, Channel::estimated); };
   const std::vector<std::tuple<std::string, std::string, Metric>> figures = {
-      {"paper-magnetic.json", "straight_max_mm", [&](const RunMetrics& m) { return est(m).primary.straight.stats.max_abs_mm; }},
-      {"paper-magnetic.json", "turn90_max_mm", [&](const RunMetrics& m) { return est(m).primary.turn90.stats.max_abs_mm; }},
-      {"paper-magnetic.json", "light_zone_max_mm", [&](const RunMetrics& m) { return est(m).primary.light_zone.stats.max_abs_mm; }},
-      {"paper-magnetic.json", "curve_steady_mm", [&](const RunMetrics& m) { return est(m).primary.curve.steady_state_mm; }},
+      {"paper-magnetic.json", "straight_max_mm", [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::straight).stats.max_abs_mm; }},
+      {"paper-magnetic.json", "turn90_max_mm", [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::turn90).stats.max_abs_mm; }},
+      {"paper-magnetic.json", "light_zone_max_mm", [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::light_zone).stats.max_abs_mm; }},
+      {"paper-magnetic.json", "curve_steady_mm", [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::curve).steady_state_mm; }},
       {"paper-magnetic.json", "rmse_mm", [&](const RunMetrics& m) { return est(m).primary.overall.rmse_mm; }},
       {"paper-magnetic.json", "iae_mm_s", [&](const RunMetrics& m) { return std::optional<double>(est(m).primary.overall.abs_integral); }},
       {"paper-magnetic.json", "true_rmse_mm", [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }},
       {"paper-magnetic.json", "pitch_std_deg", [](const RunMetrics& m) { return m.pitch_std_deg; }},
-      {"paper-ir.json", "straight_max_mm", [](const RunMetrics& m) { return m.primary.straight.stats.max_abs_mm; }},
-      {"paper-ir.json", "turn90_max_mm", [](const RunMetrics& m) { return m.primary.turn90.stats.max_abs_mm; }},
+      {"paper-ir.json", "straight_max_mm", [](const RunMetrics& m) { return m.primary.kind(RegionKind::straight).stats.max_abs_mm; }},
+      {"paper-ir.json", "turn90_max_mm", [](const RunMetrics& m) { return m.primary.kind(RegionKind::turn90).stats.max_abs_mm; }},
       {"paper-ir.json", "distance_mm", [](const RunMetrics& m) { return std::optional<double>(m.distance_mm); }},
   };
   const std::string file = test::source_path("tests/golden/model-medians.json");
@@ -160,7 +160,7 @@ TEST(SimRuns, MetricsConvergeInThePhysicsRate) {
         Edits edits = {{"seed", seed}};
         if (k == 1) edits.push_back({"physics_rate_hz", 4000});
         const Outcome o = simulate(c.scenario, edits);
-        turn[k].push_back(*o.metrics.primary.turn90.stats.max_abs_mm);
+        turn[k].push_back(*o.metrics.primary.kind(RegionKind::turn90).stats.max_abs_mm);
         rmse[k].push_back(*o.metrics.primary.overall.rmse_mm);
         pitch[k].push_back(*o.metrics.pitch_std_deg);
         dist[k].push_back(o.metrics.distance_mm);
@@ -239,7 +239,7 @@ TEST(SimRuns, TheLightIsTheMechanism) {
   Outcome bright = simulate("paper-magnetic.json", {{"environment.light_zone_lux", 100000}});
   EXPECT_EQ(bright.metrics.status, RunStatus::completed);
   EXPECT_DOUBLE_EQ(*bright.metrics.primary.overall.rmse_mm, *base.metrics.primary.overall.rmse_mm);
-  EXPECT_DOUBLE_EQ(*bright.metrics.primary.light_zone.stats.max_abs_mm, *base.metrics.primary.light_zone.stats.max_abs_mm);
+  EXPECT_DOUBLE_EQ(*bright.metrics.primary.kind(RegionKind::light_zone).stats.max_abs_mm, *base.metrics.primary.kind(RegionKind::light_zone).stats.max_abs_mm);
 }
 
 TEST(SimRuns, SameSeedSameBytesOtherSeedOtherRun) {
