@@ -8,21 +8,28 @@
 #include <future>
 
 #include "core/error.hpp"
-#include "core/huge_pages.hpp"
 #include "core/format.hpp"
+#include "core/huge_pages.hpp"
 #include "core/stats.hpp"
 
 namespace magnav {
 
 const char* placement_name(Placement p) {
   switch (p) {
-    case Placement::on_track: return "on_track";
-    case Placement::before_start: return "before_start";
-    case Placement::after_end: return "after_end";
-    case Placement::off_line: return "off_line";
-    case Placement::against_heading: return "against_heading";
-    case Placement::no_position: return "no_position";
-    case Placement::too_fast: return "too_fast";
+    case Placement::on_track:
+      return "on_track";
+    case Placement::before_start:
+      return "before_start";
+    case Placement::after_end:
+      return "after_end";
+    case Placement::off_line:
+      return "off_line";
+    case Placement::against_heading:
+      return "against_heading";
+    case Placement::no_position:
+      return "no_position";
+    case Placement::too_fast:
+      return "too_fast";
   }
   return "on_track";
 }
@@ -67,9 +74,10 @@ bool median_at_least(std::size_t n, double at_least, Value value) {
 }
 
 constexpr TelemetryColumn kAlignedColumns[] = {
-    TelemetryColumn::t_s,       TelemetryColumn::e_true_mm,   TelemetryColumn::e_est_mm,       TelemetryColumn::sx_mm,
-    TelemetryColumn::sy_mm,     TelemetryColumn::x_mm,        TelemetryColumn::y_mm,           TelemetryColumn::heading_rad,
-    TelemetryColumn::s_odom_mm, TelemetryColumn::line_lost,   TelemetryColumn::pitch_true_deg, TelemetryColumn::pitch_deg};
+    TelemetryColumn::t_s,       TelemetryColumn::e_true_mm,      TelemetryColumn::e_est_mm,
+    TelemetryColumn::sx_mm,     TelemetryColumn::sy_mm,          TelemetryColumn::x_mm,
+    TelemetryColumn::y_mm,      TelemetryColumn::heading_rad,    TelemetryColumn::s_odom_mm,
+    TelemetryColumn::line_lost, TelemetryColumn::pitch_true_deg, TelemetryColumn::pitch_deg};
 
 Columns columns_of(const TelemetryView& log) {
   // Each lookup below is of a column in kAlignedColumns (analyze parses no others).
@@ -131,7 +139,9 @@ void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, doub
   const bool truth_available = has_pose || c.e_true;
   bool use_truth = false;
   switch (option) {
-    case ErrorChannel::automatic: use_truth = truth_available; break;
+    case ErrorChannel::automatic:
+      use_truth = truth_available;
+      break;
     case ErrorChannel::truth:
       if (!truth_available) refuse(source, "no ground truth: the true channel needs a pose (x_mm, y_mm) or e_true_mm");
       use_truth = true;
@@ -147,8 +157,9 @@ void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, doub
   run.pitch_source = c.pitch_source;
   run.s_source = has_pose ? "pose" : "s_odom_mm";
   if (c.pose_is_axle && lead_mm > 0.0 && !c.heading) {
-    refuse(source, "the sensor lead (sensor_lead_mm) places the sensor ahead of the axle's pose along heading_rad, "
-                   "which the log lacks: give the sensor's pose (sx_mm, sy_mm) or the heading");
+    refuse(source,
+           "the sensor lead (sensor_lead_mm) places the sensor ahead of the axle's pose along heading_rad, "
+           "which the log lacks: give the sensor's pose (sx_mm, sy_mm) or the heading");
   }
   if (!has_pose && !c.s_odom) refuse(source, "no position: need x_mm/y_mm (or sx_mm/sy_mm) or s_odom_mm");
 }
@@ -199,8 +210,8 @@ void refuse_implausible_run(const AlignedRun& run, const Columns& c, const Track
   const OutsideCounts& out = run.outside;
   const std::size_t on_line = n - out.off_line - out.against_heading - out.no_position - out.too_fast;
   if (on_line < 10 || on_line * 2 < n) {
-    refuse(source, "only " + std::to_string(on_line) + " of " + std::to_string(n) + " samples lie on track '" + track.name +
-                       "': is this the right track?");
+    refuse(source, "only " + std::to_string(on_line) + " of " + std::to_string(n) + " samples lie on track '" +
+                       track.name + "': is this the right track?");
   }
   const std::size_t scored = on_line - out.before_start - out.after_end;
   if (scored == 0) refuse(source, "no sample lies beside the line of track '" + track.name + "'");
@@ -224,31 +235,35 @@ void refuse_implausible_run(const AlignedRun& run, const Columns& c, const Track
       std::vector<double> dist;
       distance_on([&](double d) { dist.push_back(d); });
       const double median = median_of(std::move(dist));
-      refuse(source, "the pose lies a median " + std::to_string(static_cast<long>(median)) + " mm off track '" + track.name +
-                         "': is this the right track?");
+      refuse(source, "the pose lies a median " + std::to_string(static_cast<long>(median)) + " mm off track '" +
+                         track.name + "': is this the right track?");
     }
     // Metres written into x_mm: the path shrinks a thousandfold.
     const double path_mm = pose_path_mm(c, rows, 0.02 * L);
     if (path_mm < 0.02 * L) {
-      refuse(source, format("the pose moves only %.1f mm on a %.0f mm track: is it in metres? name the columns x_m, y_m "
-                            "(or `rename` x_m=...)",
-                            path_mm, L));
+      refuse(source,
+             format("the pose moves only %.1f mm on a %.0f mm track: is it in metres? name the columns x_m, y_m "
+                    "(or `rename` x_m=...)",
+                    path_mm, L));
     }
   } else if (!track.closed) {
     const double s_max = *std::max_element(run.s_mm.begin(), run.s_mm.end());
     if (s_max > 1.25 * L + 100.0) {
       refuse(source, "s_odom_mm reaches " + std::to_string(static_cast<long>(s_max)) + " mm on a " +
-                         std::to_string(static_cast<long>(L)) + " mm track '" + track.name + "': is this the right track?");
+                         std::to_string(static_cast<long>(L)) + " mm track '" + track.name +
+                         "': is this the right track?");
     }
   }
   // A logged error column that is exactly zero everywhere is a placeholder, not data.
   const bool logged_channel = !use_truth || !has_pose;
   if (logged_channel) {
-    const bool all_zero = std::all_of(run.e_mm.begin(), run.e_mm.end(), [](double e) { return std::isnan(e) || e == 0.0; });
+    const bool all_zero =
+        std::all_of(run.e_mm.begin(), run.e_mm.end(), [](double e) { return std::isnan(e) || e == 0.0; });
     if (all_zero) {
-      refuse(source, std::string(use_truth ? "e_true_mm" : "e_est_mm") +
-                         " is 0 in every sample on the track: a placeholder, not a measurement (a pose log needs no error "
-                         "column: drop it)");
+      refuse(source,
+             std::string(use_truth ? "e_true_mm" : "e_est_mm") +
+                 " is 0 in every sample on the track: a placeholder, not a measurement (a pose log needs no error "
+                 "column: drop it)");
     }
   }
 }
@@ -302,15 +317,18 @@ AlignedRun align_columns(const TelemetryView& log, TelemetryTable* donor, const 
 
 }  // namespace
 
-AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& opt, const std::string& source) {
+AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& opt,
+                           const std::string& source) {
   return align_columns(TelemetryView::of(log), nullptr, track, opt, source);
 }
 
-AlignedRun align_telemetry(TelemetryTable&& log, const Track& track, const AlignOptions& opt, const std::string& source) {
+AlignedRun align_telemetry(TelemetryTable&& log, const Track& track, const AlignOptions& opt,
+                           const std::string& source) {
   return align_columns(TelemetryView::of(log), &log, track, opt, source);
 }
 
-AlignedRun align_telemetry(const TelemetryView& log, const Track& track, const AlignOptions& opt, const std::string& source) {
+AlignedRun align_telemetry(const TelemetryView& log, const Track& track, const AlignOptions& opt,
+                           const std::string& source) {
   return align_columns(log, nullptr, track, opt, source);
 }
 

@@ -46,7 +46,8 @@ bool column_has_values(const TelemetryTable& log, TelemetryColumn c);
 AlignedRun align_telemetry(const TelemetryTable& log, const Track& track, const AlignOptions& options,
                            const std::string& source);
 // A log where it lies (TelemetryView): nothing of it copied but what the run keeps.
-AlignedRun align_telemetry(const TelemetryView& log, const Track& track, const AlignOptions& options, const std::string& source);
+AlignedRun align_telemetry(const TelemetryView& log, const Track& track, const AlignOptions& options,
+                           const std::string& source);
 // A log the caller is done with: its time and pitch columns become the run's without a
 // copy (when no rows are trimmed off); the table is left without them.
 AlignedRun align_telemetry(TelemetryTable&& log, const Track& track, const AlignOptions& options,

@@ -21,13 +21,26 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 void count(OutsideCounts& o, Placement p) {
   switch (p) {
-    case Placement::before_start: ++o.before_start; break;
-    case Placement::after_end: ++o.after_end; break;
-    case Placement::off_line: ++o.off_line; break;
-    case Placement::against_heading: ++o.against_heading; break;
-    case Placement::no_position: ++o.no_position; break;
-    case Placement::too_fast: ++o.too_fast; break;
-    case Placement::on_track: break;
+    case Placement::before_start:
+      ++o.before_start;
+      break;
+    case Placement::after_end:
+      ++o.after_end;
+      break;
+    case Placement::off_line:
+      ++o.off_line;
+      break;
+    case Placement::against_heading:
+      ++o.against_heading;
+      break;
+    case Placement::no_position:
+      ++o.no_position;
+      break;
+    case Placement::too_fast:
+      ++o.too_fast;
+      break;
+    case Placement::on_track:
+      break;
   }
 }
 
@@ -82,8 +95,10 @@ bool AlignmentPass::points_of(std::size_t i, SamplePoints& p) const {
     const double h = c_.heading[i];
     if (!std::isfinite(h)) return !sensor_ahead_;  // a sensor's own pose is placed without its axle
     const Vec2 ahead{lead * std::cos(h), lead * std::sin(h)};
-    if (sensor_ahead_) p.sensor = q + ahead;
-    else p.axle = q - ahead, p.has_axle = true;
+    if (sensor_ahead_)
+      p.sensor = q + ahead;
+    else
+      p.axle = q - ahead, p.has_axle = true;
   } else if (c_.axle_x) {
     p.axle = {c_.axle_x[i], c_.axle_y[i]};
     p.has_axle = std::isfinite(p.axle.x_mm) && std::isfinite(p.axle.y_mm);
@@ -188,8 +203,10 @@ void AlignmentPass::size_columns() {
   const std::size_t split = chunked() ? n / 2 : n;
   const auto sized = [&](auto& v, bool wanted) {
     if (!wanted) return;
-    if (split == n) reserve_with_huge_pages(v, n);
-    else v.reserve(n);  // populated below, a half on each core
+    if (split == n)
+      reserve_with_huge_pages(v, n);
+    else
+      v.reserve(n);  // populated below, a half on each core
   };
   AlignedRun& r = run_;
   sized(r.t_s, !took_t_);

@@ -20,8 +20,8 @@ enum class ErrorChannel { automatic, truth, estimated };
 
 struct AlignOptions {
   ErrorChannel channel = ErrorChannel::automatic;  // automatic: true where present
-  double gate_distance_mm = 200.0;   // farther from the line than this: off the line
-  double gate_heading_deg = 100.0;   // heading off the tangent by more: against the line
+  double gate_distance_mm = 200.0;                 // farther from the line than this: off the line
+  double gate_heading_deg = 100.0;                 // heading off the tangent by more: against the line
   // Each sample is searched for within this far along the line either way of the last one
   // on it, plus as far as the clock allows (max_speed * dt; without a clock, as far as the
   // pose itself moved); the window is doubled until the closest point lies inside it
@@ -52,7 +52,15 @@ struct AlignOptions {
 // the robot can move in the time between (window_margin_mm + max_speed_mm_s * dt): a
 // glitch in the pose, or a point cutting far across a corner. Logs without a clock have no
 // such gate.
-enum class Placement : unsigned char { on_track, before_start, after_end, off_line, against_heading, no_position, too_fast };
+enum class Placement : unsigned char {
+  on_track,
+  before_start,
+  after_end,
+  off_line,
+  against_heading,
+  no_position,
+  too_fast
+};
 const char* placement_name(Placement p);
 
 struct OutsideCounts {
@@ -67,9 +75,9 @@ inline constexpr double kPerpendicularToleranceMm = 1e-4;
 
 // What the projection of each pose said of itself, over the samples on the track.
 struct ProjectionCheck {
-  std::size_t samples = 0;             // on the track, placed by a pose
-  std::size_t off_perpendicular = 0;   // offset not square to the line: should be 0 (a projection bug)
-  std::size_t widened = 0;             // found only once the search window was widened (fast or backward motion, a gap)
+  std::size_t samples = 0;            // on the track, placed by a pose
+  std::size_t off_perpendicular = 0;  // offset not square to the line: should be 0 (a projection bug)
+  std::size_t widened = 0;            // found only once the search window was widened (fast or backward motion, a gap)
 };
 
 // Where the heading error is taken: against the line's tangent at the axle's closest
@@ -86,20 +94,20 @@ const char* weighting_name(Weighting w);
 // One aligned run: arrays indexed by sample (the log's rows within [t_start, t_end]).
 struct AlignedRun {
   Weighting weighting = Weighting::time;
-  Column<double> t_s;            // NaN throughout without a clock
-  Column<double> travel_mm;      // without a clock: the distance travelled along the line up to each sample
+  Column<double> t_s;        // NaN throughout without a clock
+  Column<double> travel_mm;  // without a clock: the distance travelled along the line up to each sample
   Column<Placement> place;
-  Column<double> s_mm;           // along the track (over laps on a closed track); off it: the last s on it
-  Column<int> lap;               // 0, 1, ...: laps counted at the start line (0 on an open track)
-  Column<double> e_mm;           // the chosen channel; NaN where missing or off the track
-  Column<double> e_other_mm;     // the other channel, when the log has both
+  Column<double> s_mm;             // along the track (over laps on a closed track); off it: the last s on it
+  Column<int> lap;                 // 0, 1, ...: laps counted at the start line (0 on an open track)
+  Column<double> e_mm;             // the chosen channel; NaN where missing or off the track
+  Column<double> e_other_mm;       // the other channel, when the log has both
   Column<double> heading_err_rad;  // heading - the line's tangent (at heading_at); empty without a heading
   HeadingPoint heading_at = HeadingPoint::axle;
-  Column<double> pitch_deg;      // empty when the log has no pitch
-  Column<Vec2> pose_mm;          // the point projected (sensor, else axle); empty without a pose
+  Column<double> pitch_deg;         // empty when the log has no pitch
+  Column<Vec2> pose_mm;             // the point projected (sensor, else axle); empty without a pose
   Column<unsigned char> lost_flag;  // the robot's own line_lost flag, when logged
-  std::size_t total_samples = 0;      // rows in the log
-  std::size_t trimmed_samples = 0;    // rows outside [t_start, t_end]
+  std::size_t total_samples = 0;    // rows in the log
+  std::size_t trimmed_samples = 0;  // rows outside [t_start, t_end]
   // Aligned in chunks: the samples redone from the window carried in from the chunk before,
   // until it met the chunk's own (align.cpp; a whole chunk where they never met).
   // Diagnostics, in no output.
@@ -110,9 +118,9 @@ struct AlignedRun {
   double lap_length_mm = 0.0;
   Channel channel = Channel::truth;
   std::optional<Channel> other_channel;  // none when only one channel exists
-  std::string pitch_source;   // column used for pitch, "" when none
-  std::string s_source;       // "pose" | "s_odom_mm"
-  AlignOptions options;       // what it was aligned with
+  std::string pitch_source;              // column used for pitch, "" when none
+  std::string s_source;                  // "pose" | "s_odom_mm"
+  AlignOptions options;                  // what it was aligned with
 
   // Sample i's arc length within its lap (s_mm itself on an open track).
   double s_in_lap_mm(std::size_t i) const { return closed ? s_mm[i] - lap[i] * lap_length_mm : s_mm[i]; }

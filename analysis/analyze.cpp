@@ -31,7 +31,8 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
 
 }  // namespace
 
-AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& options, AnalysisStage through) {
+AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& options,
+                        AnalysisStage through) {
   TelemetryTable read;  // a file's columns
   TelemetryView log;
   std::vector<std::vector<double>> converted;  // a table's or view's columns in other units, in the contract's
@@ -58,8 +59,9 @@ AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const An
     r.scored_along = std::move(route.track);
   }
   // A file read here is given away: its time and pitch columns become the run's.
-  r.aligned = input.kind == AnalysisInput::Kind::file ? align_telemetry(std::move(read), r.scored_along, options.align, input.source)
-                                                      : align_telemetry(log, r.scored_along, options.align, input.source);
+  r.aligned = input.kind == AnalysisInput::Kind::file
+                  ? align_telemetry(std::move(read), r.scored_along, options.align, input.source)
+                  : align_telemetry(log, r.scored_along, options.align, input.source);
   if (through == AnalysisStage::scored) score_aligned_run(r, options.metrics);
   return r;
 }
@@ -77,21 +79,33 @@ std::span<const AnalysisNumberOption> analysis_number_options() {
        [](O& o) -> double& { return o.metrics.end.fall_deg; }},
       {"steady_skip_mm", "curve steady state starts this far into the curve", Bounds::non_negative(), true,
        [](O& o) -> double& { return o.metrics.steady_skip_mm; }},
-      {"completion_tolerance_mm", "an open track counts as completed this close to its end", Bounds::non_negative(), true,
-       [](O& o) -> double& { return o.metrics.completion_tolerance_mm; }},
+      {"completion_tolerance_mm", "an open track counts as completed this close to its end", Bounds::non_negative(),
+       true, [](O& o) -> double& { return o.metrics.completion_tolerance_mm; }},
       {"distance_gate_mm", "a sample farther than this from the line is off it (not scored)", Bounds::positive(), true,
        [](O& o) -> double& { return o.align.gate_distance_mm; }},
-      {"heading_gate_deg", "a heading this far off the line's is against it (not scored)", Bounds::closed(0.0, 180.0), true,
-       [](O& o) -> double& { return o.align.gate_heading_deg; }},
-      {"start_distance_mm", "open track: the log's first pose at most this far from its start", Bounds::non_negative(), true,
-       [](O& o) -> double& { return o.align.start_distance_mm; }},
-      {"t_start", "leave out the samples before this time (s)", {}, false, [](O& o) -> double& { return o.align.t_start_s; }},
-      {"t_end", "leave out the samples after this time (s)", {}, false, [](O& o) -> double& { return o.align.t_end_s; }},
-      {"sensor_lead_mm", "how far the sensor leads the axle: added to s_odom_mm for a log without a pose; a log of the axle's "
-       "pose alone is scored this far ahead of it along heading_rad", {}, true,
+      {"heading_gate_deg", "a heading this far off the line's is against it (not scored)", Bounds::closed(0.0, 180.0),
+       true, [](O& o) -> double& { return o.align.gate_heading_deg; }},
+      {"start_distance_mm", "open track: the log's first pose at most this far from its start", Bounds::non_negative(),
+       true, [](O& o) -> double& { return o.align.start_distance_mm; }},
+      {"t_start",
+       "leave out the samples before this time (s)",
+       {},
+       false,
+       [](O& o) -> double& { return o.align.t_start_s; }},
+      {"t_end",
+       "leave out the samples after this time (s)",
+       {},
+       false,
+       [](O& o) -> double& { return o.align.t_end_s; }},
+      {"sensor_lead_mm",
+       "how far the sensor leads the axle: added to s_odom_mm for a log without a pose; a log of the axle's "
+       "pose alone is scored this far ahead of it along heading_rad",
+       {},
+       true,
        [](O& o) -> double& { return o.align.sensor_lead_mm; }},
       {"max_speed_mm_s",
-       "a pose whose closest point lies farther along the line than this speed (plus 50 mm) allows since the last one is "
+       "a pose whose closest point lies farther along the line than this speed (plus 50 mm) allows since the last one "
+       "is "
        "too_fast (not scored)",
        Bounds::positive(), true, [](O& o) -> double& { return o.align.max_speed_mm_s; }},
   };

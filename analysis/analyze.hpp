@@ -36,8 +36,8 @@ std::span<const AnalysisNumberOption> analysis_number_options();
 
 struct AnalysedRun {
   AlignedRun aligned;
-  RunMetrics metrics;  // once scored (metrics.route is `route`)
-  Track scored_along;  // the track, or on one with junctions the route (scoring_route)
+  RunMetrics metrics;                      // once scored (metrics.route is `route`)
+  Track scored_along;                      // the track, or on one with junctions the route (scoring_route)
   std::optional<RunMetrics::Route> route;  // on a track with junctions: planned and driven
 };
 
@@ -48,12 +48,16 @@ struct AnalysedRun {
 struct AnalysisInput {
   enum class Kind { file, table, view };
   Kind kind = Kind::file;
-  std::string source;                    // the file, or the name messages give the log
+  std::string source;                     // the file, or the name messages give the log
   const TelemetryTable* table = nullptr;  // Kind::table: borrowed for the call
   TelemetryView view;                     // Kind::view
   static AnalysisInput file(std::string path) { return {Kind::file, std::move(path), nullptr, {}}; }
-  static AnalysisInput of_table(const TelemetryTable& t, std::string source) { return {Kind::table, std::move(source), &t, {}}; }
-  static AnalysisInput of_view(TelemetryView v, std::string source) { return {Kind::view, std::move(source), nullptr, std::move(v)}; }
+  static AnalysisInput of_table(const TelemetryTable& t, std::string source) {
+    return {Kind::table, std::move(source), &t, {}};
+  }
+  static AnalysisInput of_view(TelemetryView v, std::string source) {
+    return {Kind::view, std::move(source), nullptr, std::move(v)};
+  }
 };
 
 // How far analyze_run goes: the log aligned (its metrics left to score_aligned_run, for a

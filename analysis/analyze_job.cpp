@@ -51,7 +51,8 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
   }
   if (!job.channels.empty() && job.channels.size() != job.logs.size()) {
     throw InputError("`channel` given " + counted(static_cast<long long>(job.channels.size()), "time") + " for " +
-                     counted(static_cast<long long>(job.logs.size()), "log") + ": give one for all logs, or one per log");
+                     counted(static_cast<long long>(job.logs.size()), "log") +
+                     ": give one for all logs, or one per log");
   }
   r.track = load_track_file(job.track, job.segments);
   if (progress) {
@@ -59,9 +60,10 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
     // Where the line crosses itself the nearest point is ambiguous: the alignment goes by
     // the robot's progress along the line there.
     for (const TrackCrossing& c : find_track_crossings(r.track)) {
-      progress(job.track + format(": note: the line crosses itself at (%.0f, %.0f) mm, s = %.0f and %.0f mm: samples there "
-                                  "are placed by the robot's progress along the line",
-                                  c.at.x_mm, c.at.y_mm, c.s_first_mm, c.s_second_mm));
+      progress(job.track +
+               format(": note: the line crosses itself at (%.0f, %.0f) mm, s = %.0f and %.0f mm: samples there "
+                      "are placed by the robot's progress along the line",
+                      c.at.x_mm, c.at.y_mm, c.s_first_mm, c.s_second_mm));
     }
   }
   refuse_route_without_junctions(r.track, job.options.route, job.track);
@@ -85,7 +87,8 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
       note(o.too_fast, "farther along the line than `max_speed_mm_s` allows");
       if (!left_out.empty()) progress(job.logs[i] + ": samples not on the track, left out: " + left_out);
       const AlignedRun& a = runs.back().aligned;
-      if (a.weighting == Weighting::distance) progress(job.logs[i] + ": no clock (t_s): weighted by the distance travelled");
+      if (a.weighting == Weighting::distance)
+        progress(job.logs[i] + ": no clock (t_s): weighted by the distance travelled");
       if (a.projection.off_perpendicular > 0) {
         progress(job.logs[i] + ": warning: " + std::to_string(a.projection.off_perpendicular) +
                  " samples' offsets are not square to the line (a projection fault: please report it with the log)");
@@ -148,7 +151,8 @@ AnalyzeResult analyze_logs(const AnalyzeJob& job, const std::function<void(const
 
 void write_analysis(const AnalyzeJob& job, AnalyzeResult& r) {
   r.dirs = run_dirs(job, r.names);
-  for (std::size_t i = 0; i < r.runs.size(); ++i) write_deviation_csv(r.dirs[i] + "/deviation.csv", r.aligned[i], r.scored_along[i]);
+  for (std::size_t i = 0; i < r.runs.size(); ++i)
+    write_deviation_csv(r.dirs[i] + "/deviation.csv", r.aligned[i], r.scored_along[i]);
   write_run_files(job, r);
 }
 
@@ -163,9 +167,8 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   r.dirs = run_dirs(job, r.names);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const AnalysedRun& a = runs[i];
-    std::future<void> deviation = std::async(std::launch::async, [&] {
-      write_deviation_csv(r.dirs[i] + "/deviation.csv", a.aligned, a.scored_along);
-    });
+    std::future<void> deviation = std::async(
+        std::launch::async, [&] { write_deviation_csv(r.dirs[i] + "/deviation.csv", a.aligned, a.scored_along); });
     score_aligned_run(runs[i], job.options.metrics);
     deviation.get();
   }
@@ -174,9 +177,9 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   return r;
 }
 
-CheckReport check_metrics(const nlohmann::json& metrics, const std::string& metrics_name, const nlohmann::json* limits_doc,
-                          const std::string& limits_name, const nlohmann::json* baseline, const std::string& baseline_name,
-                          double max_regression_pct) {
+CheckReport check_metrics(const nlohmann::json& metrics, const std::string& metrics_name,
+                          const nlohmann::json* limits_doc, const std::string& limits_name,
+                          const nlohmann::json* baseline, const std::string& baseline_name, double max_regression_pct) {
   if (!metrics.is_object()) throw InputError(metrics_name + ": expected a metrics object");
   CheckReport r;
   r.metrics_file = metrics_name;
@@ -196,9 +199,11 @@ CheckReport check_metrics(const nlohmann::json& metrics, const std::string& metr
 }
 
 CheckReport evaluate_check_job(const CheckJob& job) {
-  if (job.limits.empty() && job.baseline.empty()) throw InputError("check: give `limits` LIMITS.json, `baseline` METRICS.json or both");
+  if (job.limits.empty() && job.baseline.empty())
+    throw InputError("check: give `limits` LIMITS.json, `baseline` METRICS.json or both");
   const nlohmann::json metrics = parse_json_file(job.metrics);
-  const std::optional<nlohmann::json> limits = job.limits.empty() ? std::nullopt : std::optional(parse_json_file(job.limits));
+  const std::optional<nlohmann::json> limits =
+      job.limits.empty() ? std::nullopt : std::optional(parse_json_file(job.limits));
   const std::optional<nlohmann::json> baseline =
       job.baseline.empty() ? std::nullopt : std::optional(parse_json_file(job.baseline));
   return check_metrics(metrics, job.metrics, limits ? &*limits : nullptr, job.limits, baseline ? &*baseline : nullptr,

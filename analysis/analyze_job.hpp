@@ -21,7 +21,7 @@ struct AnalyzeJob {
   std::string out;                 // "" : write nothing, only return the results
   AnalysisOptions options;
   std::vector<ErrorChannel> channels;  // one per log, or none (options.align.channel for all)
-  SegmentRule segments;            // a track that declares no regions: its segments
+  SegmentRule segments;                // a track that declares no regions: its segments
 };
 
 struct AnalyzeResult {
@@ -37,8 +37,8 @@ struct AnalyzeResult {
 // Reads and aligns every log before anything is written, so a log it refuses (a bad second
 // log) leaves no output; each run's deviation.csv is then written while its metrics are
 // computed. With `out`: out/metrics.json, regions.md, regions.csv and deviation.csv (one run) or
-// the same in out/<slug of name>/ (several), and out/table1.{md,csv,tex}. `progress` hears each log's name before it is read, and a line
-// on the samples it left out.
+// the same in out/<slug of name>/ (several), and out/table1.{md,csv,tex}. `progress` hears each log's name before it is
+// read, and a line on the samples it left out.
 AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress);
 // The two halves: every run computed (nothing written), then the files written into
 // job.out (the run folders noted in r.dirs).
@@ -62,8 +62,8 @@ CheckReport evaluate_check_job(const CheckJob& job);
 // The checks of a metrics document against a limits document and a baseline run's metrics
 // (each may be null), each named as its file is in the messages and the reports.
 CheckReport check_metrics(const nlohmann::json& metrics, const std::string& metrics_name, const nlohmann::json* limits,
-                          const std::string& limits_name, const nlohmann::json* baseline, const std::string& baseline_name,
-                          double max_regression_pct);
+                          const std::string& limits_name, const nlohmann::json* baseline,
+                          const std::string& baseline_name, double max_regression_pct);
 
 // "IR Optical (Control)" -> "ir-optical-control": a folder name for a run.
 std::string name_slug(const std::string& name);

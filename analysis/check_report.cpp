@@ -74,7 +74,8 @@ std::vector<LimitResult> evaluate_limits(const nlohmann::json& metrics, const st
   for (std::size_t i = 0; i < limits.size(); ++i) {
     const Limit& l = limits[i];
     const nlohmann::json* found = json_at(metrics, l.path);
-    if (!found) throw InputError(source + ": /limits/" + std::to_string(i) + "/path: the metrics have no \"" + l.path + "\"");
+    if (!found)
+      throw InputError(source + ": /limits/" + std::to_string(i) + "/path: the metrics have no \"" + l.path + "\"");
     LimitResult r{l, *found, bound_text(l), ""};
     const nlohmann::json& v = *found;
     std::vector<std::string> why;
@@ -88,8 +89,9 @@ std::vector<LimitResult> evaluate_limits(const nlohmann::json& metrics, const st
         // null is a window the run never reached.
         const bool in_seconds = l.path.size() >= 2 && l.path.compare(l.path.size() - 2, 2, "_s") == 0;
         const bool no_clock = in_seconds && metrics.is_object() && metrics.value("weighting", "") == "distance";
-        why.push_back(l.path + (no_clock ? " = null (a figure of time, and the log has no clock: it is weighted by distance)"
-                                         : " = null (the run never reached it)"));
+        why.push_back(l.path + (no_clock
+                                    ? " = null (a figure of time, and the log has no clock: it is weighted by distance)"
+                                    : " = null (the run never reached it)"));
       } else if (!v.is_number()) {
         why.push_back(l.path + " = " + v.dump() + " is not a number");
       } else {
@@ -155,8 +157,8 @@ std::string check_report_junit(const CheckReport& r) {
   for (const LimitResult& l : r.limits) limit_fail += !l.failure.empty();
   for (const RegressionResult& g : r.regressions) base_fail += !g.failure.empty();
   std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x += "<testsuites name=\"magnav check\" tests=\"" + std::to_string(r.limits.size() + r.regressions.size()) + "\" failures=\"" +
-       std::to_string(limit_fail + base_fail) + "\">\n";
+  x += "<testsuites name=\"magnav check\" tests=\"" + std::to_string(r.limits.size() + r.regressions.size()) +
+       "\" failures=\"" + std::to_string(limit_fail + base_fail) + "\">\n";
   if (!r.limits_file.empty()) {
     x += "  <testsuite name=\"" + markup_escape("limits " + r.limits_file + " on " + r.metrics_file) + "\" tests=\"" +
          std::to_string(r.limits.size()) + "\" failures=\"" + std::to_string(limit_fail) + "\" errors=\"0\">\n";
@@ -172,15 +174,18 @@ std::string check_report_junit(const CheckReport& r) {
     x += "  </testsuite>\n";
   }
   if (!r.baseline_file.empty()) {
-    x += "  <testsuite name=\"" + markup_escape("baseline " + r.baseline_file + " (max " + show(r.max_regression_pct) + " % worse)") +
-         "\" tests=\"" + std::to_string(r.regressions.size()) + "\" failures=\"" + std::to_string(base_fail) + "\" errors=\"0\">\n";
+    x += "  <testsuite name=\"" +
+         markup_escape("baseline " + r.baseline_file + " (max " + show(r.max_regression_pct) + " % worse)") +
+         "\" tests=\"" + std::to_string(r.regressions.size()) + "\" failures=\"" + std::to_string(base_fail) +
+         "\" errors=\"0\">\n";
     for (const RegressionResult& g : r.regressions) {
       x += "    <testcase classname=\"magnav.baseline\" name=\"" + markup_escape(g.path) + "\"";
       if (g.failure.empty()) {
         x += "/>\n";
       } else {
         x += ">\n      <failure type=\"regression\" message=\"" + markup_escape(g.failure) + "\">" +
-             markup_escape("measured " + show(g.value) + ", baseline " + show(g.baseline)) + "</failure>\n    </testcase>\n";
+             markup_escape("measured " + show(g.value) + ", baseline " + show(g.baseline)) +
+             "</failure>\n    </testcase>\n";
       }
     }
     x += "  </testsuite>\n";
@@ -227,7 +232,10 @@ std::string check_summary(const CheckReport& r) {
   const std::size_t n = r.failures();
   if (n == 0) {
     return std::to_string(r.limits.size()) + " limits hold" +
-           (r.baseline_file.empty() ? std::string() : ", no figure worse than the baseline by more than " + show(r.max_regression_pct) + " %") + ".";
+           (r.baseline_file.empty()
+                ? std::string()
+                : ", no figure worse than the baseline by more than " + show(r.max_regression_pct) + " %") +
+           ".";
   }
   return std::to_string(n) + " of " + std::to_string(r.limits.size() + r.regressions.size()) + " checks.";
 }
@@ -235,7 +243,8 @@ std::string check_summary(const CheckReport& r) {
 std::string check_report_markdown(const CheckReport& r) {
   const bool base = !r.baseline_file.empty();
   std::string md = "### magnav check: " + md_escape(r.metrics_file) + "\n\n";
-  md += base ? "| figure | limit | value | baseline | change | |\n|---|---|---|---|---|---|\n" : "| figure | limit | value | |\n|---|---|---|---|\n";
+  md += base ? "| figure | limit | value | baseline | change | |\n|---|---|---|---|---|---|\n"
+             : "| figure | limit | value | |\n|---|---|---|---|\n";
   for (const CheckRow& row : check_rows(r)) {
     md += "| `" + md_escape(row.path) + "` | " + md_escape(row.limit) + " | " + md_escape(row.value) + " | ";
     if (base) md += md_escape(row.baseline) + " | " + row.change + " | ";

@@ -16,9 +16,9 @@ namespace magnav {
 
 struct LimitResult {
   Limit limit;
-  nlohmann::json value;   // as measured
-  std::string bound;      // "<= 3", ">= 0 and <= 10", "= completed"
-  std::string failure;    // "" when it holds, else the violation
+  nlohmann::json value;  // as measured
+  std::string bound;     // "<= 3", ">= 0 and <= 10", "= completed"
+  std::string failure;   // "" when it holds, else the violation
 };
 
 // One figure against the baseline's. Lower is better for errors and the pitch spread,
@@ -57,10 +57,10 @@ std::vector<RegressionResult> compare_with_baseline(const nlohmann::json& metric
 // path, when compared) or a figure compared with the baseline alone.
 struct CheckRecord {
   std::string path;
-  std::optional<std::string> limit;          // the bound ("<= 3"), for a limit
-  nlohmann::json value, baseline;            // as measured, and the baseline's (null where there is none)
-  bool compared = false;                     // the figure was compared with a baseline
-  std::optional<double> change_pct;          // against the baseline, where both are numbers
+  std::optional<std::string> limit;  // the bound ("<= 3"), for a limit
+  nlohmann::json value, baseline;    // as measured, and the baseline's (null where there is none)
+  bool compared = false;             // the figure was compared with a baseline
+  std::optional<double> change_pct;  // against the baseline, where both are numbers
   bool ok = true;
   std::string failure;  // "" when it holds
 };

@@ -38,7 +38,9 @@ void append_quoted(std::string& out, const std::string& s) {
 namespace {
 
 // The samples deviation.csv has a row for: on the track, with an error.
-bool deviation_row_at(const AlignedRun& run, std::size_t i) { return run.place[i] == Placement::on_track && std::isfinite(run.e_mm[i]); }
+bool deviation_row_at(const AlignedRun& run, std::size_t i) {
+  return run.place[i] == Placement::on_track && std::isfinite(run.e_mm[i]);
+}
 
 // The names of the regions holding s_lap, "; "-separated. They change only where s crosses
 // a region's end, so the text is kept for the last set of regions (a bit mask while there

@@ -13,9 +13,9 @@ namespace magnav {
 
 // Columns: t_s, lap, s_mm, e_mm, heading_err_rad (empty without a heading), region (the
 // names of the regions holding the sample, "; "-separated; empty in none). t_s is the log's
-// own time, read back exactly (empty for a log without a clock); s_mm and e_mm are rounded to 0.1 um and heading_err_rad to
-// 1 urad: far below any line sensor's resolution, and the rounding spares the shortest
-// round-trip search for every computed value (15 % of a big log's analysis before).
+// own time, read back exactly (empty for a log without a clock); s_mm and e_mm are rounded to 0.1 um and
+// heading_err_rad to 1 urad: far below any line sensor's resolution, and the rounding spares the shortest round-trip
+// search for every computed value (15 % of a big log's analysis before).
 std::string deviation_csv(const AlignedRun& run, const Track& track);
 // The same written to `path` atomically: a long log's first half in pieces of about a
 // megabyte while its second half is formatted on another thread.

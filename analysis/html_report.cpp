@@ -71,12 +71,14 @@ document.querySelectorAll('th[data-sort]').forEach(function (th) {
 });
 )";
 
-std::string number_or_dash(const std::optional<double>& v, const char* f) { return v ? format(f, *v) : std::string("—"); }
+std::string number_or_dash(const std::optional<double>& v, const char* f) {
+  return v ? format(f, *v) : std::string("—");
+}
 
 // A table cell with a figure of metrics.json: the text shown and where it came from.
 std::string number_cell(const std::string& text, const std::string& path, const std::string& extra_class = "") {
-  return "<td class=\"num" + (extra_class.empty() ? "" : " " + extra_class) + "\" data-path=\"" + markup_escape(path) + "\">" +
-         markup_escape(text) + "</td>";
+  return "<td class=\"num" + (extra_class.empty() ? "" : " " + extra_class) + "\" data-path=\"" + markup_escape(path) +
+         "\">" + markup_escape(text) + "</td>";
 }
 
 std::string text_cell(const std::string& text, const std::string& extra = "") {
@@ -84,7 +86,8 @@ std::string text_cell(const std::string& text, const std::string& extra = "") {
 }
 
 std::string scroll_table(const std::string& head, const std::string& rows, const std::string& cls) {
-  return "<div class=\"scroll\"><table class=\"" + cls + "\"><thead>" + head + "</thead><tbody>\n" + rows + "</tbody></table></div>\n";
+  return "<div class=\"scroll\"><table class=\"" + cls + "\"><thead>" + head + "</thead><tbody>\n" + rows +
+         "</tbody></table></div>\n";
 }
 
 // An SVG file as an element of the page: the XML prolog dropped, named for a screen reader.
@@ -108,8 +111,9 @@ std::string figures_html(const std::vector<ReportFigure>& figures, const std::st
   std::string s;
   for (const ReportFigure& f : figures) {
     const double w = svg_width_px(f.svg);
-    s += "<figure id=\"" + anchor + "-" + f.id + "\"" + (w > 0 ? format(" style=\"max-width: %.0fpx\"", w / 2) : std::string()) + ">" +
-         inline_svg(f.svg, f.title) + "<figcaption>" + markup_escape(f.title) + "</figcaption></figure>\n";
+    s += "<figure id=\"" + anchor + "-" + f.id + "\"" +
+         (w > 0 ? format(" style=\"max-width: %.0fpx\"", w / 2) : std::string()) + ">" + inline_svg(f.svg, f.title) +
+         "<figcaption>" + markup_escape(f.title) + "</figcaption></figure>\n";
   }
   return s;
 }
@@ -135,16 +139,20 @@ std::string status_badge(const RunMetrics& m) {
 std::string summary_html(const ReportRun& r) {
   const RunMetrics& m = r.metrics;
   const auto item = [](const std::string& term, const std::string& value, const std::string& path = "") {
-    return "<dt>" + term + "</dt><dd" + (path.empty() ? "" : " data-path=\"" + path + "\"") + ">" + markup_escape(value) + "</dd>\n";
+    return "<dt>" + term + "</dt><dd" + (path.empty() ? "" : " data-path=\"" + path + "\"") + ">" +
+           markup_escape(value) + "</dd>\n";
   };
   std::string s = "<dl class=\"summary\">\n";
   s += item("status", status_words(m) + ": " + m.status_reason);
-  s += item("distance", format("%.0f mm", m.distance_mm) + format(" of a %.0f mm ", m.track_length_mm) + (m.closed ? "loop" : "track"),
-            "distance_mm");
+  s += item(
+      "distance",
+      format("%.0f mm", m.distance_mm) + format(" of a %.0f mm ", m.track_length_mm) + (m.closed ? "loop" : "track"),
+      "distance_mm");
   if (m.closed) s += item("laps", std::to_string(m.laps_completed) + " driven start line to start line");
   if (m.duration_s) s += item("duration", format("%.2f s", *m.duration_s), "duration_s");
   s += item("error channel", m.primary.channel == Channel::estimated ? "the robot's own estimate" : "physical (true)");
-  s += item("weighting", m.weighting == Weighting::time ? "time (the log's clock)" : "distance travelled (the log has no clock)");
+  s += item("weighting",
+            m.weighting == Weighting::time ? "time (the log's clock)" : "distance travelled (the log has no clock)");
   s += item("samples", format("%zu scored of %zu", m.samples_scored, m.samples_total));
   if (r.doc.contains("inputs")) {
     const nlohmann::json& in = r.doc["inputs"];
@@ -162,15 +170,19 @@ std::string checks_html(const CheckReport& c, const std::string& anchor) {
   head += "<th>check</th></tr>";
   std::string rows;
   for (const CheckRow& row : check_rows(c)) {
-    rows += "<tr class=\"check " + std::string(row.ok ? "pass" : "fail") + "\" data-path=\"" + markup_escape(row.path) + "\" data-ok=\"" +
-            (row.ok ? "true" : "false") + "\"" + (row.failure.empty() ? "" : " title=\"" + markup_escape(row.failure) + "\"") + ">";
+    rows += "<tr class=\"check " + std::string(row.ok ? "pass" : "fail") + "\" data-path=\"" + markup_escape(row.path) +
+            "\" data-ok=\"" + (row.ok ? "true" : "false") + "\"" +
+            (row.failure.empty() ? "" : " title=\"" + markup_escape(row.failure) + "\"") + ">";
     rows += text_cell(row.path) + text_cell(row.limit) + text_cell(row.value, " class=\"num\"");
     if (base) rows += text_cell(row.baseline, " class=\"num\"") + text_cell(row.change, " class=\"num\"");
     rows += std::string("<td>") + (row.ok ? "✓ pass" : "✗ fail") + "</td></tr>\n";
   }
   std::string s = "<section id=\"" + anchor + "-checks\"><h3>Checks</h3>\n";
   std::string against = c.limits_file.empty() ? "" : "limits " + c.limits_file;
-  if (base) against += (against.empty() ? "" : " and ") + ("baseline " + c.baseline_file + format(" (at most %s %% worse)", number_text(c.max_regression_pct).c_str()));
+  if (base)
+    against +=
+        (against.empty() ? "" : " and ") +
+        ("baseline " + c.baseline_file + format(" (at most %s %% worse)", number_text(c.max_regression_pct).c_str()));
   s += "<p>Against " + markup_escape(against) + ".</p>\n";
   s += scroll_table(head, rows, "checks");
   const bool ok = c.failures() == 0;
@@ -185,15 +197,16 @@ std::string checks_html(const CheckReport& c, const std::string& anchor) {
 std::string regions_html(const RunMetrics& m, const std::string& anchor) {
   const std::string head =
       "<tr><th>region</th><th>kind</th><th>shape</th><th data-sort>lap</th><th>s (mm)</th><th data-sort>samples</th>"
-      "<th data-sort>max |e| (mm)</th><th data-sort>RMSE (mm)</th><th data-sort>mean e (mm)</th><th data-sort>median |e| (mm)</th>"
+      "<th data-sort>max |e| (mm)</th><th data-sort>RMSE (mm)</th><th data-sort>mean e (mm)</th><th data-sort>median "
+      "|e| (mm)</th>"
       "<th data-sort>std e (mm)</th></tr>";
   std::string rows;
   for (const RegionRow& r : region_rows(m)) {
     rows += "<tr>" + text_cell(r.name) + text_cell(r.kind) + text_cell(r.shape) + text_cell(r.lap, " class=\"num\"") +
             text_cell(r.s_range, " class=\"num\"") + number_cell(r.samples, r.path + ".samples") +
             number_cell(r.max_abs, r.path + ".max_abs_mm") + number_cell(r.rmse, r.path + ".rmse_mm") +
-            number_cell(r.mean_signed, r.path + ".mean_signed_mm") + number_cell(r.median_abs, r.path + ".median_abs_mm") +
-            number_cell(r.std, r.path + ".std_mm") + "</tr>\n";
+            number_cell(r.mean_signed, r.path + ".mean_signed_mm") +
+            number_cell(r.median_abs, r.path + ".median_abs_mm") + number_cell(r.std, r.path + ".std_mm") + "</tr>\n";
   }
   return "<section id=\"" + anchor + "-regions\"><h3>Regions" + (m.closed ? ", lap by lap" : "") + "</h3>\n<p>" +
          markup_escape(regions_caption(m)) + "</p>\n" + scroll_table(head, rows, "regions") + "</section>\n";
@@ -210,7 +223,8 @@ std::string table1_html(const ResultsTable& t, const std::string& id) {
     for (std::size_t c = 0; c < t.cells[r].size(); ++c) {
       const std::string& v = t.cells[r][c];
       const bool number = !t.metric_paths[r].empty() && t.cell_is_number[r][c];
-      rows += number ? "<td class=\"num\" data-run=\"" + std::to_string(c) + "\" data-path=\"" + t.metric_paths[r] + "\">" + markup_escape(v) + "</td>"
+      rows += number ? "<td class=\"num\" data-run=\"" + std::to_string(c) + "\" data-path=\"" + t.metric_paths[r] +
+                           "\">" + markup_escape(v) + "</td>"
                      : text_cell(v);
     }
     rows += "</tr>\n";
@@ -226,10 +240,13 @@ std::string left_out_html(const ReportRun& r, const std::string& anchor) {
     std::string rows;
     for (const auto& [k, v] : r.doc[key].items()) {
       const std::string path = std::string(key) + "." + k;
-      rows += "<tr>" + text_cell(k) + (v.is_number() ? number_cell(number_text(v.get<double>()), path) : text_cell(v.is_string() ? v.get<std::string>() : v.dump())) +
+      rows += "<tr>" + text_cell(k) +
+              (v.is_number() ? number_cell(number_text(v.get<double>()), path)
+                             : text_cell(v.is_string() ? v.get<std::string>() : v.dump())) +
               "</tr>\n";
     }
-    return "<h3>" + title + "</h3>\n" + scroll_table("<tr><th>" + std::string(key) + "</th><th>value</th></tr>", rows, "listing");
+    return "<h3>" + title + "</h3>\n" +
+           scroll_table("<tr><th>" + std::string(key) + "</th><th>value</th></tr>", rows, "listing");
   };
   return "<section id=\"" + anchor + "-options\">\n" + listing("outside", "Samples left out (not scored), by reason") +
          listing("projection", "The projection's self-check") + listing("options", "Options used") +
@@ -241,11 +258,13 @@ std::string left_out_html(const ReportRun& r, const std::string& anchor) {
 bool on_one_track(const std::vector<ReportRun>& runs) {
   const auto track_name = [](const ReportRun& r) {
     const nlohmann::json* t = r.doc.is_object() && r.doc.contains("inputs") ? &r.doc["inputs"] : nullptr;
-    return t && t->contains("track") && (*t)["track"].is_string() ? std::filesystem::path((*t)["track"].get<std::string>()).filename().string()
-                                                                 : std::string();
+    return t && t->contains("track") && (*t)["track"].is_string()
+               ? std::filesystem::path((*t)["track"].get<std::string>()).filename().string()
+               : std::string();
   };
   for (const ReportRun& r : runs) {
-    if (std::abs(r.metrics.track_length_mm - runs.front().metrics.track_length_mm) > 1e-6 || track_name(r) != track_name(runs.front())) {
+    if (std::abs(r.metrics.track_length_mm - runs.front().metrics.track_length_mm) > 1e-6 ||
+        track_name(r) != track_name(runs.front())) {
       return false;
     }
   }
@@ -279,23 +298,26 @@ std::string comparison_html(const std::vector<ReportRun>& runs) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const bool is_best = comparable && candidates > 1 && v[i] && best && *v[i] == *best &&
                            (info.better == Better::higher || runs[i].metrics.status == RunStatus::completed);
-      const std::string text = number_or_dash(v[i], info.path == "distance_mm" ? "%.0f" : "%.2f") + (is_best ? " ★" : "");
-      rows += "<td class=\"num" + std::string(is_best ? " best" : "") + "\" data-run=\"" + std::to_string(i) + "\" data-path=\"" +
-              std::string(info.path) + "\">" + markup_escape(text) + "</td>";
+      const std::string text =
+          number_or_dash(v[i], info.path == "distance_mm" ? "%.0f" : "%.2f") + (is_best ? " ★" : "");
+      rows += "<td class=\"num" + std::string(is_best ? " best" : "") + "\" data-run=\"" + std::to_string(i) +
+              "\" data-path=\"" + std::string(info.path) + "\">" + markup_escape(text) + "</td>";
     }
     rows += "</tr>\n";
   }
   return scroll_table(head, rows, "comparison") +
-         (comparable ? "<p class=\"note\">★ the best of the row: among the runs that completed (an aborted run's errors cover "
-                       "only the part it drove); the distance among all.</p>\n"
-                     : "<p class=\"note\">The runs were scored along different tracks: no row marks a best.</p>\n");
+         (comparable
+              ? "<p class=\"note\">★ the best of the row: among the runs that completed (an aborted run's errors cover "
+                "only the part it drove); the distance among all.</p>\n"
+              : "<p class=\"note\">The runs were scored along different tracks: no row marks a best.</p>\n");
 }
 
 std::string run_html(const ReportRun& r, const std::string& anchor, bool with_table1) {
-  std::string s = "<section class=\"run\" id=\"" + anchor + "\" data-name=\"" + markup_escape(r.name) + "\">\n<h2>" + markup_escape(r.name) + " " +
-                  status_badge(r.metrics) + "</h2>\n" + summary_html(r);
+  std::string s = "<section class=\"run\" id=\"" + anchor + "\" data-name=\"" + markup_escape(r.name) + "\">\n<h2>" +
+                  markup_escape(r.name) + " " + status_badge(r.metrics) + "</h2>\n" + summary_html(r);
   if (r.checks) s += checks_html(*r.checks, anchor);
-  s += "<section id=\"" + anchor + "-figures\"><h3>Figures</h3>\n" + figures_html(r.figures, anchor) + notes_html(r.notes) + "</section>\n";
+  s += "<section id=\"" + anchor + "-figures\"><h3>Figures</h3>\n" + figures_html(r.figures, anchor) +
+       notes_html(r.notes) + "</section>\n";
   s += regions_html(r.metrics, anchor);
   if (with_table1) s += table1_html(build_results_table_from_segments({r.metrics}, {r.name}), anchor + "-table1");
   return s + left_out_html(r, anchor) + "</section>\n";
@@ -305,14 +327,16 @@ std::string videos_html(const std::vector<ReportVideo>& videos) {
   std::string s = "<section id=\"videos\"><h2>Videos</h2>\n";
   for (const ReportVideo& v : videos) {
     const bool embedded = v.src.rfind("data:", 0) == 0;
-    s += "<figure><video controls preload=\"none\" src=\"" + markup_escape(v.src) + "\"></video><figcaption>" + markup_escape(v.title) +
-         (embedded ? "" : " (<a href=\"" + markup_escape(v.src) + "\">" + markup_escape(v.src) + "</a>, beside this page)") + "</figcaption></figure>\n";
+    s += "<figure><video controls preload=\"none\" src=\"" + markup_escape(v.src) + "\"></video><figcaption>" +
+         markup_escape(v.title) +
+         (embedded ? ""
+                   : " (<a href=\"" + markup_escape(v.src) + "\">" + markup_escape(v.src) + "</a>, beside this page)") +
+         "</figcaption></figure>\n";
   }
   return s + "</section>\n";
 }
 
 }  // namespace
-
 
 std::string report_to_html(const Report& report) {
   std::vector<std::string> anchors;
@@ -327,17 +351,19 @@ std::string report_to_html(const Report& report) {
   std::string nav = "<nav><ol>\n";
   if (several) nav += "<li><a href=\"#comparison\">Comparison</a></li>\n";
   for (std::size_t i = 0; i < report.runs.size(); ++i) {
-    nav += "<li><a href=\"#" + anchors[i] + "\">" + markup_escape(report.runs[i].name) + "</a> " + status_badge(report.runs[i].metrics) + "</li>\n";
+    nav += "<li><a href=\"#" + anchors[i] + "\">" + markup_escape(report.runs[i].name) + "</a> " +
+           status_badge(report.runs[i].metrics) + "</li>\n";
   }
   if (!report.videos.empty()) nav += "<li><a href=\"#videos\">Videos</a></li>\n";
   nav += "</ol></nav>\n";
 
-  std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-                  "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
-                  markup_escape(report.title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<header>\n<h1>" +
-                  markup_escape(report.title) + "</h1>\n<p class=\"note\">Made by magnav report from " + std::to_string(report.runs.size()) +
-                  (several ? " runs" : " run") + "; every figure and number below is read from each run's folder.</p>\n" + nav +
-                  "</header>\n<main>\n";
+  std::string s =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
+      markup_escape(report.title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<header>\n<h1>" +
+      markup_escape(report.title) + "</h1>\n<p class=\"note\">Made by magnav report from " +
+      std::to_string(report.runs.size()) + (several ? " runs" : " run") +
+      "; every figure and number below is read from each run's folder.</p>\n" + nav + "</header>\n<main>\n";
   if (several) {
     std::vector<RunMetrics> metrics;
     std::vector<std::string> names;

@@ -32,7 +32,7 @@ struct ReportVideo {
 
 struct ReportRun {
   std::string name;
-  std::string dir;   // the folder it was read from, as given
+  std::string dir;  // the folder it was read from, as given
   RunMetrics metrics;
   nlohmann::json doc;  // its metrics.json: the options, the left-out counts, a simulation's block
   std::vector<ReportFigure> figures;
@@ -43,8 +43,8 @@ struct ReportRun {
 struct Report {
   std::string title;
   std::vector<ReportRun> runs;
-  std::vector<ReportFigure> comparison;          // several runs: drawn on the same axes
-  std::vector<std::string> comparison_notes;     // why there are none, when there are none
+  std::vector<ReportFigure> comparison;       // several runs: drawn on the same axes
+  std::vector<std::string> comparison_notes;  // why there are none, when there are none
   std::vector<ReportVideo> videos;
 };
 

@@ -13,22 +13,31 @@ using StatReading = std::function<std::optional<double>(const ErrorStats& s, Wei
 
 std::optional<StatReading> stat_at(std::string_view name) {
   using O = std::optional<double> ErrorStats::*;
-  static const std::pair<std::string_view, O> kOptional[] = {
-      {"max_abs_mm", &ErrorStats::max_abs_mm},       {"rmse_mm", &ErrorStats::rmse_mm},
-      {"mean_abs_mm", &ErrorStats::mean_abs_mm},     {"mean_signed_mm", &ErrorStats::mean_signed_mm},
-      {"median_abs_mm", &ErrorStats::median_abs_mm}, {"std_mm", &ErrorStats::std_mm},
-      {"sample_mean_abs_mm", &ErrorStats::sample_mean_abs_mm}, {"peak_at_mm", &ErrorStats::peak_at_mm},
-      {"rebound_mm", &ErrorStats::rebound_mm},       {"settle_mm", &ErrorStats::settle_mm}};
+  static const std::pair<std::string_view, O> kOptional[] = {{"max_abs_mm", &ErrorStats::max_abs_mm},
+                                                             {"rmse_mm", &ErrorStats::rmse_mm},
+                                                             {"mean_abs_mm", &ErrorStats::mean_abs_mm},
+                                                             {"mean_signed_mm", &ErrorStats::mean_signed_mm},
+                                                             {"median_abs_mm", &ErrorStats::median_abs_mm},
+                                                             {"std_mm", &ErrorStats::std_mm},
+                                                             {"sample_mean_abs_mm", &ErrorStats::sample_mean_abs_mm},
+                                                             {"peak_at_mm", &ErrorStats::peak_at_mm},
+                                                             {"rebound_mm", &ErrorStats::rebound_mm},
+                                                             {"settle_mm", &ErrorStats::settle_mm}};
   for (const auto& [n, field] : kOptional) {
     if (n == name) return StatReading([field](const ErrorStats& s, Weighting) { return s.*field; });
   }
-  if (name == "samples") return StatReading([](const ErrorStats& s, Weighting) { return static_cast<double>(s.samples); });
+  if (name == "samples")
+    return StatReading([](const ErrorStats& s, Weighting) { return static_cast<double>(s.samples); });
   // The span: time_s when time-weighted (null otherwise), travel_mm when distance-weighted.
   if (name == "time_s") {
-    return StatReading([](const ErrorStats& s, Weighting w) { return w == Weighting::time ? std::optional<double>(s.span) : std::nullopt; });
+    return StatReading([](const ErrorStats& s, Weighting w) {
+      return w == Weighting::time ? std::optional<double>(s.span) : std::nullopt;
+    });
   }
   if (name == "travel_mm") {
-    return StatReading([](const ErrorStats& s, Weighting w) { return w == Weighting::distance ? std::optional<double>(s.span) : std::nullopt; });
+    return StatReading([](const ErrorStats& s, Weighting w) {
+      return w == Weighting::distance ? std::optional<double>(s.span) : std::nullopt;
+    });
   }
   return std::nullopt;
 }
@@ -56,7 +65,8 @@ std::optional<ChannelReading> channel_figure_at(const std::vector<std::string_vi
     if (!kind) return std::nullopt;
     if (parts[2] == "steady_state_mm") {
       if (*kind != RegionKind::curve) return std::nullopt;
-      return ChannelReading([](const ChannelMetrics& c, Weighting) { return c.kind(RegionKind::curve).steady_state_mm; });
+      return ChannelReading(
+          [](const ChannelMetrics& c, Weighting) { return c.kind(RegionKind::curve).steady_state_mm; });
     }
     if (const auto stat = stat_at(parts[2])) {
       return ChannelReading([k = *kind, stat = *stat](const ChannelMetrics& c, Weighting w) -> std::optional<double> {
@@ -82,7 +92,8 @@ std::vector<std::string_view> split_dots(std::string_view path) {
 
 std::optional<RunFigure> run_figure_at(std::string_view path) {
   using O = std::optional<double> RunMetrics::*;
-  if (path == "distance_mm") return RunFigure([](const RunMetrics& m) -> std::optional<double> { return m.distance_mm; });
+  if (path == "distance_mm")
+    return RunFigure([](const RunMetrics& m) -> std::optional<double> { return m.distance_mm; });
   if (path == "max_s_mm") return RunFigure([](const RunMetrics& m) -> std::optional<double> { return m.max_s_mm; });
   for (const auto& [name, field] : {std::pair<std::string_view, O>{"duration_s", &RunMetrics::duration_s},
                                     {"pitch.std_deg", &RunMetrics::pitch_std_deg},
@@ -90,7 +101,9 @@ std::optional<RunFigure> run_figure_at(std::string_view path) {
     if (path == name) return RunFigure([field](const RunMetrics& m) { return m.*field; });
   }
   if (path == "heading_error.rms_deg" || path == "heading_error.max_abs_deg" || path == "heading_error.samples") {
-    const int field = path == "heading_error.samples" ? 0 : path == "heading_error.rms_deg" ? 1 : 2;  // not a view of `path`
+    const int field = path == "heading_error.samples"   ? 0
+                      : path == "heading_error.rms_deg" ? 1
+                                                        : 2;  // not a view of `path`
     return RunFigure([field](const RunMetrics& m) -> std::optional<double> {
       if (!m.heading) return std::nullopt;
       if (field == 0) return static_cast<double>(m.heading->samples);

@@ -367,7 +367,8 @@ std::vector<ErrorStats> set_figures(const AlignedRun& run, const Column<double>&
   for (std::size_t j = 0; j < set_count; ++j) {
     if (wanted[j]) order.push_back(j);
   }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return figures[a].samples > figures[b].samples; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return figures[a].samples > figures[b].samples; });
   std::atomic<std::size_t> next{0};
   const auto take_sets = [&] {
     MagnitudeSelector selector;

@@ -4,11 +4,11 @@
 //
 // Neighbouring samples share their sets until one crosses a region's edge or the start
 // line (or leaves the line), so a log that keeps to the line is a few hundred runs of
-// samples with one list of sets each, however long it is. One pass adds each sample's terms to the sums of its run's sets; then each set's
-// order statistics (median |e|, spread, the largest excursion) are read from the samples
-// where they lie, the sets shared out over the threads asked for. Sets that hold the very
-// same samples (a kind with one region, a one-lap log's lap) are worked out once. Every
-// figure is the same to the bit however many threads. Internal to analysis/.
+// samples with one list of sets each, however long it is. One pass adds each sample's terms to the sums of its run's
+// sets; then each set's order statistics (median |e|, spread, the largest excursion) are read from the samples where
+// they lie, the sets shared out over the threads asked for. Sets that hold the very same samples (a kind with one
+// region, a one-lap log's lap) are worked out once. Every figure is the same to the bit however many threads. Internal
+// to analysis/.
 #pragma once
 
 #include <cstddef>
@@ -28,7 +28,9 @@ struct SetLayout {
   int first_lap = 0;
   std::size_t overall() const { return 0; }
   std::size_t lap(int lap_number) const { return 1 + static_cast<std::size_t>(lap_number - first_lap); }
-  std::size_t region(int lap_number, std::size_t r) const { return 1 + laps + static_cast<std::size_t>(lap_number - first_lap) * regions + r; }
+  std::size_t region(int lap_number, std::size_t r) const {
+    return 1 + laps + static_cast<std::size_t>(lap_number - first_lap) * regions + r;
+  }
   std::size_t region_steady(int lap_number, std::size_t r) const { return region(lap_number, r) + laps * regions; }
   std::size_t kind(std::size_t kind_index) const { return 1 + laps + 2 * laps * regions + kind_index; }
   std::size_t count() const { return kind(0) + kRegionKindCount; }
@@ -50,7 +52,7 @@ struct Membership {
     std::size_t begin, stop;  // samples [begin, stop), all on the track
     uint32_t list;
   };
-  std::vector<Run> runs;          // in sample order; samples off the track are in none
+  std::vector<Run> runs;             // in sample order; samples off the track are in none
   std::vector<uint32_t> list_begin;  // list k: entries [list_begin[k], list_begin[k + 1])
   std::vector<uint32_t> entries;
   std::span<const uint32_t> sets(uint32_t list) const {

@@ -15,7 +15,8 @@ bool kind_is_optional(RegionKind k) {
 }
 
 bool kind_reported(const ChannelMetrics& m, RegionKind k) {
-  return !kind_is_optional(k) || std::any_of(m.segments.begin(), m.segments.end(), [k](const SegmentMetrics& s) { return s.kind == k; });
+  return !kind_is_optional(k) ||
+         std::any_of(m.segments.begin(), m.segments.end(), [k](const SegmentMetrics& s) { return s.kind == k; });
 }
 
 std::optional<RunMetrics> metrics_on_channel(const RunMetrics& m, Channel channel) {
@@ -58,7 +59,6 @@ std::optional<double> steady_state_over_curves(const std::vector<SegmentMetrics>
   return span > 0.0 ? weighted / span : plain / static_cast<double>(n);  // spans of one sample each: unweighted
 }
 
-
 // Sample i is scored on channel e: on the track, with a value.
 bool scored_on(const AlignedRun& run, const Column<double>& e, std::size_t i) {
   return run.place[i] == Placement::on_track && std::isfinite(e[i]);
@@ -68,7 +68,8 @@ bool scored_on(const AlignedRun& run, const Column<double>& e, std::size_t i) {
 struct LapSpan {
   double t0 = NAN, t1 = NAN, s0 = INFINITY, s1 = -INFINITY;
 };
-std::vector<LapSpan> lap_spans(const AlignedRun& run, const Column<double>& e, std::size_t end, const SetLayout& layout) {
+std::vector<LapSpan> lap_spans(const AlignedRun& run, const Column<double>& e, std::size_t end,
+                               const SetLayout& layout) {
   std::vector<LapSpan> laps(layout.laps);
   for (std::size_t i = 0; i < end; ++i) {
     if (!scored_on(run, e, i)) continue;
@@ -150,20 +151,23 @@ RunEnd find_run_end(const AlignedRun& run, const MetricsOptions& opt) {
   bool started = false;
   for (std::size_t i = 0; i < n; ++i) {
     if (!run.pitch_deg.empty() && std::isfinite(run.pitch_deg[i]) && fallen_at(opt.end, run.pitch_deg[i])) {
-      r = {i + 1, RunStatus::fell, format("|pitch| %.1f deg beyond the %.0f deg fall limit", std::abs(run.pitch_deg[i]), opt.end.fall_deg)};
+      r = {i + 1, RunStatus::fell,
+           format("|pitch| %.1f deg beyond the %.0f deg fall limit", std::abs(run.pitch_deg[i]), opt.end.fall_deg)};
       return r;
     }
     const Placement p = run.place[i];
     started = started || p == Placement::on_track;
-    const bool off = started && (p == Placement::off_line || p == Placement::against_heading || p == Placement::too_fast);
+    const bool off =
+        started && (p == Placement::off_line || p == Placement::against_heading || p == Placement::too_fast);
     const bool flag = !run.lost_flag.empty() && run.lost_flag[i];
     std::optional<double> e_true;
     if (e_true_col && std::isfinite((*e_true_col)[i])) e_true = (*e_true_col)[i];
     if (loss.update(i, axis[i], off || line_lost_at(opt.end, flag, e_true))) {
       const std::size_t since = loss.onset_sample();
       r.status = RunStatus::track_lost;
-      r.reason = timed ? format("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[since], run.s_mm[since])
-                       : format("line lost over %.0f mm travelled from s = %.0f mm", axis[i] - axis[since], run.s_mm[since]);
+      r.reason =
+          timed ? format("line lost for %.2f s from s = %.0f mm", run.t_s[i] - run.t_s[since], run.s_mm[since])
+                : format("line lost over %.0f mm travelled from s = %.0f mm", axis[i] - axis[since], run.s_mm[since]);
       r.end = std::max<std::size_t>(since, 1);  // score up to the loss, not the wandering after it
       return r;
     }
@@ -205,8 +209,9 @@ ScoredReach score_reach(RunMetrics& r, const AlignedRun& run, const Track& track
     r.status = RunStatus::track_lost;
     r.status_reason = format("the log ends at s = %.0f mm, short of the %.0f mm track", max_s, L);
   } else if (r.status == RunStatus::completed) {
-    r.status_reason = track.closed ? format("drove %.0f mm round the %.0f mm loop without losing the line", r.distance_mm, L)
-                                   : format("reached s = %.0f mm of %.0f mm", max_s, L);
+    r.status_reason = track.closed
+                          ? format("drove %.0f mm round the %.0f mm loop without losing the line", r.distance_mm, L)
+                          : format("reached s = %.0f mm of %.0f mm", max_s, L);
   }
   return reach;
 }

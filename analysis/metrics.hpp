@@ -24,19 +24,19 @@
 namespace magnav {
 
 struct MetricsOptions {
-  EndRule end;                       // when the line is lost and the robot has fallen
+  EndRule end;  // when the line is lost and the robot has fallen
   // A log without a clock: the line lost over this distance travelled ends the run (the
   // 0.5 s of EndRule::lost_time_s at the paper robot's 130 mm/s cruise).
   double lost_distance_mm = 65.0;
-  double steady_skip_mm = 150.0;     // curve steady state starts this far into the curve
+  double steady_skip_mm = 150.0;          // curve steady state starts this far into the curve
   double completion_tolerance_mm = 15.0;  // reaching length - this counts as the end
 };
 
 struct SegmentMetrics {
   std::string name;
   RegionKind kind = RegionKind::straight;
-  RegionShape shape;                      // the line's turn (and a curve's radius), where known
-  int lap = -1;                           // on a loop, the lap; -1 on an open track
+  RegionShape shape;                        // the line's turn (and a curve's radius), where known
+  int lap = -1;                             // on a loop, the lap; -1 on an open track
   double s_start_mm = 0.0, s_end_mm = 0.0;  // within the lap
   ErrorStats stats;
   std::optional<double> steady_state_mm;  // curve regions only
@@ -44,7 +44,7 @@ struct SegmentMetrics {
 };
 
 struct KindMetrics {
-  ErrorStats stats;                        // all samples in regions of this kind
+  ErrorStats stats;  // all samples in regions of this kind
   // curve: each curve's (and lap's) steady state, their mean weighted by the span each covers
   std::optional<double> steady_state_mm;
 };
@@ -53,7 +53,7 @@ struct KindMetrics {
 struct LapMetrics {
   int lap = 0;
   double t_start_s = 0.0, t_end_s = 0.0;  // NaN without a clock
-  bool complete = false;  // the lap was driven from the start line round to it again
+  bool complete = false;                  // the lap was driven from the start line round to it again
   ErrorStats stats;
 };
 
@@ -90,7 +90,7 @@ struct RunMetrics {
   double max_s_mm = 0.0;
   double track_length_mm = 0.0;
   bool closed = false;
-  int laps_completed = 0;     // loops: laps driven start line to start line
+  int laps_completed = 0;  // loops: laps driven start line to start line
   Weighting weighting = Weighting::time;
   std::optional<double> duration_s;  // first to last scored sample; none without a clock
   std::size_t samples_total = 0, samples_used = 0, samples_scored = 0;

@@ -15,9 +15,12 @@ namespace {
 
 // segment_rule's fields by name, both ways.
 constexpr std::pair<const char*, double SegmentRule::*> kSegmentRuleFields[] = {
-    {"corner_turn_deg", &SegmentRule::corner_turn_deg},       {"corner_length_mm", &SegmentRule::corner_length_mm},
-    {"corner_before_mm", &SegmentRule::corner_before_mm},     {"corner_after_mm", &SegmentRule::corner_after_mm},
-    {"straight_radius_mm", &SegmentRule::straight_radius_mm}, {"curve_turn_deg", &SegmentRule::curve_turn_deg},
+    {"corner_turn_deg", &SegmentRule::corner_turn_deg},
+    {"corner_length_mm", &SegmentRule::corner_length_mm},
+    {"corner_before_mm", &SegmentRule::corner_before_mm},
+    {"corner_after_mm", &SegmentRule::corner_after_mm},
+    {"straight_radius_mm", &SegmentRule::straight_radius_mm},
+    {"curve_turn_deg", &SegmentRule::curve_turn_deg},
     {"window_mm", &SegmentRule::window_mm}};
 
 nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
@@ -26,11 +29,16 @@ nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 
 // Time-weighted: the span as time_s; distance-weighted: time_s null, the span as travel_mm.
 nlohmann::json stats_json(const ErrorStats& s, Weighting w) {
-  nlohmann::json j = {{"max_abs_mm", opt(s.max_abs_mm)},       {"rmse_mm", opt(s.rmse_mm)},
-                      {"mean_abs_mm", opt(s.mean_abs_mm)},     {"mean_signed_mm", opt(s.mean_signed_mm)},
-                      {"median_abs_mm", opt(s.median_abs_mm)}, {"std_mm", opt(s.std_mm)},
-                      {"sample_mean_abs_mm", opt(s.sample_mean_abs_mm)}, {"samples", s.samples},
-                      {"peak_at_mm", opt(s.peak_at_mm)},       {"rebound_mm", opt(s.rebound_mm)},
+  nlohmann::json j = {{"max_abs_mm", opt(s.max_abs_mm)},
+                      {"rmse_mm", opt(s.rmse_mm)},
+                      {"mean_abs_mm", opt(s.mean_abs_mm)},
+                      {"mean_signed_mm", opt(s.mean_signed_mm)},
+                      {"median_abs_mm", opt(s.median_abs_mm)},
+                      {"std_mm", opt(s.std_mm)},
+                      {"sample_mean_abs_mm", opt(s.sample_mean_abs_mm)},
+                      {"samples", s.samples},
+                      {"peak_at_mm", opt(s.peak_at_mm)},
+                      {"rebound_mm", opt(s.rebound_mm)},
                       {"settle_mm", opt(s.settle_mm)}};
   if (w == Weighting::time) {
     j["time_s"] = s.span;
@@ -128,7 +136,8 @@ class MetricsReader : public JsonFields {
     c.channel = *ch;
     c.overall = stats(at(j, "overall", path), path + "/overall", w);
     const char* integral = w == Weighting::time ? "iae_mm_s" : "abs_area_mm2";
-    if (const auto v = optional_number(at(j, "overall", path), integral, path + "/overall")) c.overall.abs_integral = *v;
+    if (const auto v = optional_number(at(j, "overall", path), integral, path + "/overall"))
+      c.overall.abs_integral = *v;
     const nlohmann::json& by_kind = at(j, "by_kind", path);
     for (RegionKind k : kRegionKinds) {
       const std::string kp = path + "/by_kind/" + region_kind_name(k);
@@ -178,7 +187,8 @@ class MetricsReader : public JsonFields {
   }
 };
 
-double finite_or_infinite(const MetricsReader& r, const nlohmann::json& j, const char* key, const std::string& path, double inf) {
+double finite_or_infinite(const MetricsReader& r, const nlohmann::json& j, const char* key, const std::string& path,
+                          double inf) {
   const auto v = r.optional_number(j, key, path);
   return v ? *v : inf;
 }
@@ -206,17 +216,16 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
     for (const auto& [name, field] : kSegmentRuleFields) rule[name] = (*m.segment_rule).*field;
   }
   j["samples"] = {{"total", m.samples_total}, {"used", m.samples_used}, {"scored", m.samples_scored}};
-  j["outside"] = {{"before_start", m.outside.before_start},
-                  {"after_end", m.outside.after_end},
-                  {"off_line", m.outside.off_line},
-                  {"against_heading", m.outside.against_heading},
-                  {"no_position", m.outside.no_position},
-                  {"too_fast", m.outside.too_fast}};
+  j["outside"] = {{"before_start", m.outside.before_start}, {"after_end", m.outside.after_end},
+                  {"off_line", m.outside.off_line},         {"against_heading", m.outside.against_heading},
+                  {"no_position", m.outside.no_position},   {"too_fast", m.outside.too_fast}};
   j["projection"] = {{"samples", m.projection.samples},
                      {"off_perpendicular", m.projection.off_perpendicular},
                      {"widened", m.projection.widened},
                      {"tolerance_mm", kPerpendicularToleranceMm}};
-  j["pitch"] = {{"std_deg", opt(m.pitch_std_deg)}, {"max_abs_deg", opt(m.pitch_max_abs_deg)}, {"source", m.pitch_source.empty() ? nlohmann::json() : nlohmann::json(m.pitch_source)}};
+  j["pitch"] = {{"std_deg", opt(m.pitch_std_deg)},
+                {"max_abs_deg", opt(m.pitch_max_abs_deg)},
+                {"source", m.pitch_source.empty() ? nlohmann::json() : nlohmann::json(m.pitch_source)}};
   j["heading_error"] = m.heading ? nlohmann::json{{"at", heading_point_name(m.heading->at)},
                                                   {"samples", m.heading->samples},
                                                   {"rms_deg", opt(m.heading->rms_deg)},
@@ -224,20 +233,14 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
                                  : nlohmann::json(nullptr);
   const MetricsOptions& mo = m.gates.metrics;
   const AlignOptions& ao = m.gates.align;
-  j["options"] = {{"lost_threshold_mm", mo.end.lost_threshold_mm},
-                  {"lost_time_s", mo.end.lost_time_s},
-                  {"lost_distance_mm", mo.lost_distance_mm},
-                  {"max_speed_mm_s", ao.max_speed_mm_s},
-                  {"window_margin_mm", ao.window_margin_mm},
-                  {"fall_deg", mo.end.fall_deg},
-                  {"steady_skip_mm", mo.steady_skip_mm},
-                  {"completion_tolerance_mm", mo.completion_tolerance_mm},
-                  {"distance_gate_mm", ao.gate_distance_mm},
-                  {"heading_gate_deg", ao.gate_heading_deg},
-                  {"start_distance_mm", ao.start_distance_mm},
-                  {"sensor_lead_mm", ao.sensor_lead_mm},
-                  {"t_start_s", finite_or_null(ao.t_start_s)},
-                  {"t_end_s", finite_or_null(ao.t_end_s)}};
+  j["options"] = {
+      {"lost_threshold_mm", mo.end.lost_threshold_mm}, {"lost_time_s", mo.end.lost_time_s},
+      {"lost_distance_mm", mo.lost_distance_mm},       {"max_speed_mm_s", ao.max_speed_mm_s},
+      {"window_margin_mm", ao.window_margin_mm},       {"fall_deg", mo.end.fall_deg},
+      {"steady_skip_mm", mo.steady_skip_mm},           {"completion_tolerance_mm", mo.completion_tolerance_mm},
+      {"distance_gate_mm", ao.gate_distance_mm},       {"heading_gate_deg", ao.gate_heading_deg},
+      {"start_distance_mm", ao.start_distance_mm},     {"sensor_lead_mm", ao.sensor_lead_mm},
+      {"t_start_s", finite_or_null(ao.t_start_s)},     {"t_end_s", finite_or_null(ao.t_end_s)}};
   nlohmann::json by_channel;
   by_channel[channel_name(m.primary.channel)] = channel_json(m.primary, m.closed, m.weighting);
   if (m.other) by_channel[channel_name(m.other->channel)] = channel_json(*m.other, m.closed, m.weighting);
@@ -247,11 +250,14 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
   }
   j["by_channel"] = by_channel;
   if (m.route) {
-    const auto names = [](const std::optional<std::vector<std::string>>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+    const auto names = [](const std::optional<std::vector<std::string>>& v) {
+      return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+    };
     const RunMetrics::Route& rt = *m.route;
-    j["route"] = {{"planned", names(rt.planned)},
-                  {"taken", names(rt.taken)},
-                  {"as_planned", rt.planned && rt.taken ? nlohmann::json(*rt.planned == *rt.taken) : nlohmann::json(nullptr)}};
+    j["route"] = {
+        {"planned", names(rt.planned)},
+        {"taken", names(rt.taken)},
+        {"as_planned", rt.planned && rt.taken ? nlohmann::json(*rt.planned == *rt.taken) : nlohmann::json(nullptr)}};
   }
   return j;
 }
@@ -271,7 +277,8 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   m.closed = r.boolean(j, "closed", "");
   if (m.closed) m.laps_completed = r.integer(j, "laps_completed", "");
   const std::string weighting = r.text(j, "weighting", "");
-  if (weighting != "time" && weighting != "distance") r.fail("/weighting", "expected time or distance (got \"" + weighting + "\")");
+  if (weighting != "time" && weighting != "distance")
+    r.fail("/weighting", "expected time or distance (got \"" + weighting + "\")");
   m.weighting = weighting == "time" ? Weighting::time : Weighting::distance;
   m.duration_s = r.optional_number(j, "duration_s", "");
   m.s_source = r.text(j, "s_source", "");
@@ -284,7 +291,8 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   m.regions_from = source_of();
   if (j.contains("segment_rule")) {
     SegmentRule rule;
-    for (const auto& [name, field] : kSegmentRuleFields) rule.*field = r.number(j["segment_rule"], name, "/segment_rule");
+    for (const auto& [name, field] : kSegmentRuleFields)
+      rule.*field = r.number(j["segment_rule"], name, "/segment_rule");
     m.segment_rule = rule;
   }
   const nlohmann::json& samples = r.at(j, "samples", "");
@@ -352,7 +360,8 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
   m.primary = r.channel(j, "", m.closed, m.weighting);
   const nlohmann::json& by_channel = r.at(j, "by_channel", "");
   for (auto it = by_channel.begin(); it != by_channel.end(); ++it) {
-    if (it.key() != channel_name(m.primary.channel)) m.other = r.channel(it.value(), "/by_channel/" + it.key(), m.closed, m.weighting);
+    if (it.key() != channel_name(m.primary.channel))
+      m.other = r.channel(it.value(), "/by_channel/" + it.key(), m.closed, m.weighting);
   }
   if (inputs) {
     inputs->name = r.text(j, "name", "");

@@ -1,5 +1,5 @@
-#include "core/format.hpp"
 #include "analysis/report.hpp"
+#include "core/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,8 +34,9 @@ const char* ended_label(const RunMetrics& m) { return m.status == RunStatus::fel
 // A window cell: the number (over what was run) once the run has passed at least one
 // window of this kind; the failure where it ended in, or just before, such a window
 // without passing any; N/A where it never got there.
-Cell window_cell(const RunMetrics& m, const std::vector<TrackRegion>& regions, RegionKind kind, const std::optional<double>& value,
-                 const char* f, const char* unit_text, const char* unit_latex, bool plus_minus) {
+Cell window_cell(const RunMetrics& m, const std::vector<TrackRegion>& regions, RegionKind kind,
+                 const std::optional<double>& value, const char* f, const char* unit_text, const char* unit_latex,
+                 bool plus_minus) {
   bool any = false, one_done = false, ended_inside = false;
   for (const TrackRegion& r : regions) {
     if (r.kind != kind) continue;
@@ -113,9 +114,11 @@ ResultsTable results_table(const std::vector<RunMetrics>& runs, const std::vecto
     t.cell_is_number.push_back(number);
   };
   using Regions = std::vector<TrackRegion>;
-  row("Max Error: Straightaway", "Max Error: Straightaway", "by_kind.straight.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
-    return window_cell(m, rs, RegionKind::straight, m.primary.kind(RegionKind::straight).stats.max_abs_mm, "%.1f", "mm", "mm", true);
-  });
+  row("Max Error: Straightaway", "Max Error: Straightaway", "by_kind.straight.max_abs_mm",
+      [&](const RunMetrics& m, const Regions& rs) {
+        return window_cell(m, rs, RegionKind::straight, m.primary.kind(RegionKind::straight).stats.max_abs_mm, "%.1f",
+                           "mm", "mm", true);
+      });
   // The turn row: the track's 90-degree turn windows, or on a track segmented from its
   // curvature (which has corners, not turn90 windows) its corners.
   const auto any_of_kind = [&](RegionKind kind) {
@@ -127,16 +130,21 @@ ResultsTable results_table(const std::vector<RunMetrics>& runs, const std::vecto
   };
   const bool corners = !any_of_kind(RegionKind::turn90) && any_of_kind(RegionKind::corner);
   const RegionKind turn_kind = corners ? RegionKind::corner : RegionKind::turn90;
-  row(corners ? "Max Error: Corner" : "Max Error: 90° Turn", corners ? "Max Error: Corner" : "Max Error: 90$^{\\circ}$ Turn",
+  row(corners ? "Max Error: Corner" : "Max Error: 90° Turn",
+      corners ? "Max Error: Corner" : "Max Error: 90$^{\\circ}$ Turn",
       corners ? "by_kind.corner.max_abs_mm" : "by_kind.turn90.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
         return window_cell(m, rs, turn_kind, m.primary.kind(turn_kind).stats.max_abs_mm, "%.1f", "mm", "mm", false);
       });
-  row("Max Error: Light Zone", "Max Error: Light Zone", "by_kind.light_zone.max_abs_mm", [&](const RunMetrics& m, const Regions& rs) {
-    return window_cell(m, rs, RegionKind::light_zone, m.primary.kind(RegionKind::light_zone).stats.max_abs_mm, "%.1f", "mm", "mm", false);
-  });
-  row("Steady-State Curve Error", "Steady-State Curve Error", "by_kind.curve.steady_state_mm", [&](const RunMetrics& m, const Regions& rs) {
-    return window_cell(m, rs, RegionKind::curve, m.primary.kind(RegionKind::curve).steady_state_mm, "%.1f", "mm", "mm", false);
-  });
+  row("Max Error: Light Zone", "Max Error: Light Zone", "by_kind.light_zone.max_abs_mm",
+      [&](const RunMetrics& m, const Regions& rs) {
+        return window_cell(m, rs, RegionKind::light_zone, m.primary.kind(RegionKind::light_zone).stats.max_abs_mm,
+                           "%.1f", "mm", "mm", false);
+      });
+  row("Steady-State Curve Error", "Steady-State Curve Error", "by_kind.curve.steady_state_mm",
+      [&](const RunMetrics& m, const Regions& rs) {
+        return window_cell(m, rs, RegionKind::curve, m.primary.kind(RegionKind::curve).steady_state_mm, "%.1f", "mm",
+                           "mm", false);
+      });
   row("Overall RMSE", "Overall RMSE", "overall.rmse_mm", [&](const RunMetrics& m, const Regions&) {
     return whole_run_cell(m, m.primary.overall.rmse_mm, "%.2f", "mm", "mm");
   });
@@ -152,7 +160,8 @@ ResultsTable results_table(const std::vector<RunMetrics>& runs, const std::vecto
     std::string v = format("%.2f", *m.pitch_std_deg);
     return Cell{v + "°", "$" + v + "^{\\circ}$", true};
   });
-  row("Completion Status", "Completion Status", "", [](const RunMetrics& m, const Regions&) { return completion_cell(m); });
+  row("Completion Status", "Completion Status", "",
+      [](const RunMetrics& m, const Regions&) { return completion_cell(m); });
   // Which error the cells above are: a physical measurement or the robot's own estimate.
   row("Error Channel", "Error Channel", "", [](const RunMetrics& m, const Regions&) {
     const std::string c = m.primary.channel == Channel::estimated ? "robot's estimate" : "physical (true)";
@@ -173,7 +182,8 @@ ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std:
   return results_table(runs, names, [&](std::size_t) -> const std::vector<TrackRegion>& { return track.regions; });
 }
 
-ResultsTable build_results_table_from_segments(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names) {
+ResultsTable build_results_table_from_segments(const std::vector<RunMetrics>& runs,
+                                               const std::vector<std::string>& names) {
   std::vector<std::vector<TrackRegion>> regions(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) {
     for (const SegmentMetrics& seg : runs[i].primary.segments) {
@@ -211,7 +221,9 @@ std::string table_to_csv(const ResultsTable& t) {
 
 namespace {
 
-std::string number_or_dash(const std::optional<double>& v, const char* f) { return v ? format(f, *v) : std::string("—"); }
+std::string number_or_dash(const std::optional<double>& v, const char* f) {
+  return v ? format(f, *v) : std::string("—");
+}
 
 // "90° left", "R 250 mm, 60° right": the line's shape over a region, where known.
 std::string shape_text(const RegionShape& shape) {
@@ -224,14 +236,15 @@ std::string shape_text(const RegionShape& shape) {
 
 std::vector<RegionRow> region_rows(const RunMetrics& m) {
   std::vector<RegionRow> rows;
-  const auto row = [&](const std::string& name, const std::string& kind, const RegionShape& shape, const std::string& lap,
-                       std::optional<Span> range, const ErrorStats& s, std::string path) {
+  const auto row = [&](const std::string& name, const std::string& kind, const RegionShape& shape,
+                       const std::string& lap, std::optional<Span> range, const ErrorStats& s, std::string path) {
     const auto end_text = [](double v) { return format("%.0f", v); };
     rows.push_back({name, kind, shape_text(shape), lap, range ? end_text(range->lo) + "-" + end_text(range->hi) : "",
                     std::to_string(s.samples), number_or_dash(s.max_abs_mm, "%.2f"), number_or_dash(s.rmse_mm, "%.2f"),
                     number_or_dash(s.mean_signed_mm, "%+.2f"), number_or_dash(s.median_abs_mm, "%.2f"),
-                    number_or_dash(s.std_mm, "%.2f"), range ? end_text(range->lo) : "", range ? end_text(range->hi) : "",
-                    number_or_dash(shape.turn_deg, "%.1f"), number_or_dash(shape.radius_mm, "%.1f"), std::move(path)});
+                    number_or_dash(s.std_mm, "%.2f"), range ? end_text(range->lo) : "",
+                    range ? end_text(range->hi) : "", number_or_dash(shape.turn_deg, "%.1f"),
+                    number_or_dash(shape.radius_mm, "%.1f"), std::move(path)});
   };
   for (std::size_t i = 0; i < m.primary.segments.size(); ++i) {
     const SegmentMetrics& seg = m.primary.segments[i];
@@ -240,7 +253,8 @@ std::vector<RegionRow> region_rows(const RunMetrics& m) {
   }
   for (std::size_t i = 0; i < m.primary.laps.size(); ++i) {
     const LapMetrics& lap = m.primary.laps[i];
-    row(lap.complete ? "lap" : "lap (part)", "lap", {}, std::to_string(lap.lap), std::nullopt, lap.stats, "laps." + std::to_string(i));
+    row(lap.complete ? "lap" : "lap (part)", "lap", {}, std::to_string(lap.lap), std::nullopt, lap.stats,
+        "laps." + std::to_string(i));
   }
   row("whole run", "", {}, "", std::nullopt, m.primary.overall, "overall");
   return rows;
@@ -252,28 +266,32 @@ std::string regions_caption(const RunMetrics& m) {
           : m.regions_from == RegionSource::rule    ? "by the track file's region rule"
                                                     : "as the track file lists them") +
          ". RMSE and mean e weighted by " +
-         (m.weighting == Weighting::time ? "time (the log's clock)." : "distance travelled along the line (the log has no clock).");
+         (m.weighting == Weighting::time ? "time (the log's clock)."
+                                         : "distance travelled along the line (the log has no clock).");
 }
 
 std::string regions_to_markdown(const RunMetrics& m) {
   // Where the regions came from and what RMSE and mean e are weighted by, above the table.
   std::string s = regions_caption(m) + "\n\n";
-  s += "| region | kind | shape | lap | s (mm) | samples | max \\|e\\| (mm) | RMSE (mm) | mean e (mm) | median \\|e\\| (mm) | std e (mm) |\n"
+  s += "| region | kind | shape | lap | s (mm) | samples | max \\|e\\| (mm) | RMSE (mm) | mean e (mm) | median \\|e\\| "
+       "(mm) | std e (mm) |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RegionRow& r : region_rows(m)) {
-    s += "| " + r.name + " | " + r.kind + " | " + r.shape + " | " + r.lap + " | " + r.s_range + " | " + r.samples + " | " + r.max_abs +
-         " | " + r.rmse + " | " + r.mean_signed + " | " + r.median_abs + " | " + r.std + " |\n";
+    s += "| " + r.name + " | " + r.kind + " | " + r.shape + " | " + r.lap + " | " + r.s_range + " | " + r.samples +
+         " | " + r.max_abs + " | " + r.rmse + " | " + r.mean_signed + " | " + r.median_abs + " | " + r.std + " |\n";
   }
   return s;
 }
 
 std::string regions_to_csv(const RunMetrics& m) {
-  std::string s = "region,kind,lap,s_start_mm,s_end_mm,samples,max_abs_mm,rmse_mm,mean_signed_mm,median_abs_mm,std_mm,turn_deg,radius_mm\n";
+  std::string s =
+      "region,kind,lap,s_start_mm,s_end_mm,samples,max_abs_mm,rmse_mm,mean_signed_mm,median_abs_mm,std_mm,turn_deg,"
+      "radius_mm\n";
   const auto cell = [](const std::string& v) { return v == "—" ? std::string() : csv_quote(v); };
   for (const RegionRow& r : region_rows(m)) {
-    s += cell(r.name) + "," + cell(r.kind) + "," + cell(r.lap) + "," + cell(r.s_start_mm) + "," + cell(r.s_end_mm) + "," + cell(r.samples) + "," +
-         cell(r.max_abs) + "," + cell(r.rmse) + "," + cell(r.mean_signed) + "," + cell(r.median_abs) + "," + cell(r.std) + "," +
-         cell(r.turn_deg) + "," + cell(r.radius_mm) + "\n";
+    s += cell(r.name) + "," + cell(r.kind) + "," + cell(r.lap) + "," + cell(r.s_start_mm) + "," + cell(r.s_end_mm) +
+         "," + cell(r.samples) + "," + cell(r.max_abs) + "," + cell(r.rmse) + "," + cell(r.mean_signed) + "," +
+         cell(r.median_abs) + "," + cell(r.std) + "," + cell(r.turn_deg) + "," + cell(r.radius_mm) + "\n";
   }
   return s;
 }

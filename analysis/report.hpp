@@ -20,7 +20,7 @@ struct RunInputs {
 // there, "N/A (incomplete run)" for whole-run figures of an incomplete run.
 struct ResultsTable {
   std::vector<std::string> run_names;
-  std::vector<std::string> metric_names;        // plain text
+  std::vector<std::string> metric_names;  // plain text
   std::vector<std::string> metric_names_latex;
   // Each row's figure in the columns' metrics.json (primary channel), or "" for a row of
   // words (status, channel, weighting): how a report ties a cell to the file.
@@ -35,7 +35,8 @@ ResultsTable build_results_table(const std::vector<RunMetrics>& runs, const std:
 // The same table for runs read back from metrics.json, without their tracks: each column's
 // windows are the regions its own metrics list (its first lap's on a loop), so runs on
 // different tracks may share a table.
-ResultsTable build_results_table_from_segments(const std::vector<RunMetrics>& runs, const std::vector<std::string>& names);
+ResultsTable build_results_table_from_segments(const std::vector<RunMetrics>& runs,
+                                               const std::vector<std::string>& names);
 std::string table_to_markdown(const ResultsTable& t);
 std::string table_to_csv(const ResultsTable& t);
 std::string table_to_latex(const ResultsTable& t);

@@ -32,12 +32,16 @@ std::string file_text(const fs::path& p) { return std::string(FileBytes(p).view(
 
 // Why a run's folder has no such figure: what its log lacks, else how to draw it.
 std::string missing_figure_note(const RunMetrics& m, const std::string& id, const std::string& dir) {
-  if (id == "overlay" && m.s_source != "pose") return "No overlay: the log has no pose (x_mm, y_mm or sx_mm, sy_mm), only a distance along the line.";
-  if (id == "pitch" && m.pitch_source.empty()) return "No pitch figure: the log has no pitch (pitch_deg or pitch_true_deg).";
-  if (id == "pitch" && m.weighting != Weighting::time) return "No pitch figure: it is over time, and the log has no clock (t_s).";
+  if (id == "overlay" && m.s_source != "pose")
+    return "No overlay: the log has no pose (x_mm, y_mm or sx_mm, sy_mm), only a distance along the line.";
+  if (id == "pitch" && m.pitch_source.empty())
+    return "No pitch figure: the log has no pitch (pitch_deg or pitch_true_deg).";
+  if (id == "pitch" && m.weighting != Weighting::time)
+    return "No pitch figure: it is over time, and the log has no clock (t_s).";
   // The page tells its reader the command line to run: spelled for it.
-  return spell_options("No " + id + " figure in " + dir + ": analyse the log with `figures` (or magnav analyze `report`) to draw it.",
-                       OptionSpelling::cli);
+  return spell_options(
+      "No " + id + " figure in " + dir + ": analyse the log with `figures` (or magnav analyze `report`) to draw it.",
+      OptionSpelling::cli);
 }
 
 // A path inputs names, found: beside the folder first (a run folder names its files so),
@@ -72,7 +76,8 @@ ReportRun load_run(const fs::path& dir, const ReportJob& job) {
     r.figures = job.draw_figures(r);
   }
   for (const RunFigureFile& f : run_figure_files()) {
-    const bool shown = std::any_of(r.figures.begin(), r.figures.end(), [&](const ReportFigure& g) { return g.id == f.id; });
+    const bool shown =
+        std::any_of(r.figures.begin(), r.figures.end(), [&](const ReportFigure& g) { return g.id == f.id; });
     if (!shown) r.notes.push_back(missing_figure_note(r.metrics, f.id, r.dir));
   }
   if (!job.limits.empty() || !job.baseline.empty()) {
@@ -99,8 +104,10 @@ std::vector<std::string> table_column_names(const fs::path& dir) {
   for (std::size_t i = 0; i <= header.size(); ++i) {
     const char c = i < header.size() ? header[i] : ',';
     if (c == '"') {
-      if (quoted && i + 1 < header.size() && header[i + 1] == '"') cell += '"', ++i;
-      else quoted = !quoted;
+      if (quoted && i + 1 < header.size() && header[i + 1] == '"')
+        cell += '"', ++i;
+      else
+        quoted = !quoted;
     } else if (c == ',' && !quoted) {
       names.push_back(cell);
       cell.clear();
@@ -121,7 +128,8 @@ std::vector<fs::path> run_folders_in(const fs::path& dir) {
   std::sort(found.begin(), found.end());
   std::vector<fs::path> ordered;
   for (const std::string& name : table_column_names(dir)) {
-    const auto it = std::find_if(found.begin(), found.end(), [&](const fs::path& p) { return p.filename() == name_slug(name); });
+    const auto it =
+        std::find_if(found.begin(), found.end(), [&](const fs::path& p) { return p.filename() == name_slug(name); });
     if (it != found.end()) ordered.push_back(*it), found.erase(it);
   }
   ordered.insert(ordered.end(), found.begin(), found.end());
@@ -133,7 +141,8 @@ ReportVideo load_video(const fs::path& video, const ReportJob& job) {
   ReportVideo v;
   v.title = video.filename().string();
   if (job.embed_videos) {
-    v.src = "data:video/" + (video.extension() == ".webm" ? std::string("webm") : std::string("mp4")) + ";base64," + base64_encode(FileBytes(video).view());
+    v.src = "data:video/" + (video.extension() == ".webm" ? std::string("webm") : std::string("mp4")) + ";base64," +
+            base64_encode(FileBytes(video).view());
   } else {
     const fs::path page_dir = fs::absolute(job.out).parent_path();
     v.src = fs::relative(fs::absolute(video), page_dir).generic_string();
@@ -154,13 +163,15 @@ Report load_report(const ReportJob& job) {
   std::size_t groups = 0;
   for (const std::string& d : job.dirs) {
     const fs::path dir(d);
-    if (!fs::is_directory(dir)) throw InputError(d + ": not a folder (give the folder magnav analyze `out` or simulate `out` wrote)");
+    if (!fs::is_directory(dir))
+      throw InputError(d + ": not a folder (give the folder magnav analyze `out` or simulate `out` wrote)");
     if (fs::exists(dir / "metrics.json")) {
       runs.push_back(dir);
       continue;
     }
     const std::vector<fs::path> inside = run_folders_in(dir);
-    if (inside.empty()) throw InputError(d + ": no metrics.json here or in its folders: give a folder magnav analyze or simulate wrote");
+    if (inside.empty())
+      throw InputError(d + ": no metrics.json here or in its folders: give a folder magnav analyze or simulate wrote");
     runs.insert(runs.end(), inside.begin(), inside.end());
     ++groups;
     if (job.dirs.size() == 1) {
@@ -181,7 +192,8 @@ Report load_report(const ReportJob& job) {
   if (rep.runs.size() > 1 && rep.comparison.empty()) {
     rep.comparison_notes.push_back(spell_options(
         groups == 1 && job.dirs.size() == 1
-            ? "No comparison figures in " + job.dirs.front() + ": analyse the logs together with `figures` to draw them."
+            ? "No comparison figures in " + job.dirs.front() +
+                  ": analyse the logs together with `figures` to draw them."
             : std::string("No comparison figures: these runs come from different folders. Analyse the logs together "
                           "(magnav analyze A.csv B.csv `figures` `out` DIR) and report DIR to have them."),
         OptionSpelling::cli));
@@ -194,7 +206,8 @@ Report run_report_job(const ReportJob& job, const std::function<void(const std::
   if (job.out.empty()) throw InputError("report: give `out` PAGE.html");
   Report rep = load_report(job);
   write_file_atomically(job.out, report_to_html(rep));
-  if (log) log("wrote " + job.out + " (" + std::to_string(rep.runs.size()) + (rep.runs.size() == 1 ? " run)" : " runs)"));
+  if (log)
+    log("wrote " + job.out + " (" + std::to_string(rep.runs.size()) + (rep.runs.size() == 1 ? " run)" : " runs)"));
   return rep;
 }
 

@@ -20,7 +20,7 @@ struct ReportJob {
   std::vector<std::string> names;  // one per run, or none (each metrics.json's name)
   std::string out;                 // the page
   std::string title = "MagNav run report";
-  std::string limits, baseline;    // checks shown for every run ("" : none)
+  std::string limits, baseline;  // checks shown for every run ("" : none)
   double max_regression_pct = 5.0;
   std::vector<std::string> videos;  // linked relative to the page, or embedded
   bool embed_videos = false;
@@ -44,7 +44,7 @@ Report run_report_job(const ReportJob& job, const std::function<void(const std::
 
 // The figures a folder of one run may hold, in the order a report shows them.
 struct RunFigureFile {
-  const char* id;     // file stem: error-vs-distance.svg
+  const char* id;  // file stem: error-vs-distance.svg
   const char* title;
 };
 const std::vector<RunFigureFile>& run_figure_files();

@@ -73,10 +73,11 @@ ScoringRoute scoring_route(const TelemetryView& log, const Track& layout, const 
     throw InputError(source + ": " + e.what());
   }
   if (request.end_tag > 0) {
-    const auto tag = std::find_if(out.track.tags.begin(), out.track.tags.end(), [&](const TrackTag& t) { return t.id == request.end_tag; });
+    const auto tag = std::find_if(out.track.tags.begin(), out.track.tags.end(),
+                                  [&](const TrackTag& t) { return t.id == request.end_tag; });
     if (tag == out.track.tags.end()) {
-      throw InputError(source + ": `route_end_tag` " + std::to_string(request.end_tag) + ": the route (" + out.track.name +
-                       ") passes no tag of that id");
+      throw InputError(source + ": `route_end_tag` " + std::to_string(request.end_tag) + ": the route (" +
+                       out.track.name + ") passes no tag of that id");
     }
     const std::string name = out.track.name;
     out.track = track_up_to(out.track, tag->at_s_mm);

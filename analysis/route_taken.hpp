@@ -18,7 +18,7 @@ std::vector<std::string> branches_driven(const TelemetryView& log, const Track& 
 // What a log on a track with junctions is scored along.
 struct RouteRequest {
   std::optional<std::vector<std::string>> planned;  // the branches the run was meant to take
-  int end_tag = 0;                                   // > 0: the route ends at this tag (a stop)
+  int end_tag = 0;                                  // > 0: the route ends at this tag (a stop)
 };
 // A plan or an end tag asked of a track without junctions is refused (InputError naming
 // `track_source`), not ignored.

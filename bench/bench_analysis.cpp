@@ -47,8 +47,23 @@ const std::string& million_row_csv() {
       double e = 2.0 * std::sin(time * 3.0);
       Pose2 p = track_pose_at(t, s);
       Vec2 q = p.position + e * left_normal(p.heading_rad);
-      double row[] = {time, s, p.position.x_mm, p.position.y_mm, p.heading_rad, q.x_mm, q.y_mm, 0.4 * std::sin(time),
-                      e + 0.1, 1, e, 0.4 * std::sin(time), 500, 500, 500, 0, 0};
+      double row[] = {time,
+                      s,
+                      p.position.x_mm,
+                      p.position.y_mm,
+                      p.heading_rad,
+                      q.x_mm,
+                      q.y_mm,
+                      0.4 * std::sin(time),
+                      e + 0.1,
+                      1,
+                      e,
+                      0.4 * std::sin(time),
+                      500,
+                      500,
+                      500,
+                      0,
+                      0};
       static_assert(sizeof row / sizeof row[0] == kTelemetryColumnCount);
       for (std::size_t c = 0; c < log.columns.size(); ++c) log.columns[c].push_back(std::round(row[c] * 1e4) / 1e4);
     }
@@ -65,7 +80,8 @@ void BM_ParseTelemetry(benchmark::State& state) {
     rows = t.rows();
     benchmark::DoNotOptimize(t.columns.data());
   }
-  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rows/s"] =
+      benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["fields/s"] = benchmark::Counter(static_cast<double>(rows * kTelemetryColumns.size()),
                                                   benchmark::Counter::kIsIterationInvariantRate);
   state.SetBytesProcessed(static_cast<int64_t>(csv.size()) * state.iterations());
@@ -83,7 +99,8 @@ void BM_Align(benchmark::State& state) {
     AlignedRun run = align_telemetry(t, paper(), AlignOptions{}, "bench.csv");
     benchmark::DoNotOptimize(run.s_mm.data());
   }
-  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(t.rows()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rows/s"] =
+      benchmark::Counter(static_cast<double>(t.rows()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_Metrics(benchmark::State& state) {
@@ -92,7 +109,8 @@ void BM_Metrics(benchmark::State& state) {
     RunMetrics m = compute_run_metrics(run, paper(), MetricsOptions{});
     benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
   }
-  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(run.s_mm.size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rows/s"] =
+      benchmark::Counter(static_cast<double>(run.s_mm.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_AlignAndMetrics(benchmark::State& state) {
@@ -103,7 +121,8 @@ void BM_AlignAndMetrics(benchmark::State& state) {
     RunMetrics m = analyze_run(AnalysisInput::of_table(t, "bench.csv"), paper(), {}).metrics;
     benchmark::DoNotOptimize(m.primary.overall.rmse_mm);
   }
-  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(t.rows()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rows/s"] =
+      benchmark::Counter(static_cast<double>(t.rows()), benchmark::Counter::kIsIterationInvariantRate);
   clock.stop_and_report(state);
 }
 

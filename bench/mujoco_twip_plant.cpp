@@ -28,13 +28,15 @@ std::string twip_mjcf(const magnav::sim::PlantParams& p) {
                 "<body pos=\"0 0 %.17g\"><freejoint/>\n"
                 "<inertial pos=\"0 0 %.17g\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n"
                 "<body pos=\"0 %.17g 0\"><joint name=\"l\" type=\"hinge\" axis=\"0 1 0\"/>"
-                "<geom type=\"sphere\" size=\"%.17g\" mass=\"%.17g\"/><inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/></body>\n"
+                "<geom type=\"sphere\" size=\"%.17g\" mass=\"%.17g\"/><inertial pos=\"0 0 0\" mass=\"%.17g\" "
+                "diaginertia=\"%.17g %.17g %.17g\"/></body>\n"
                 "<body pos=\"0 %.17g 0\"><joint name=\"r\" type=\"hinge\" axis=\"0 1 0\"/>"
-                "<geom type=\"sphere\" size=\"%.17g\" mass=\"%.17g\"/><inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/></body>\n"
+                "<geom type=\"sphere\" size=\"%.17g\" mass=\"%.17g\"/><inertial pos=\"0 0 0\" mass=\"%.17g\" "
+                "diaginertia=\"%.17g %.17g %.17g\"/></body>\n"
                 "</body>\n</worldbody>\n<actuator><motor joint=\"l\"/><motor joint=\"r\"/></actuator>\n</mujoco>\n",
                 -p.gravity_m_s2, p.wheel_radius_m, p.com_height_m, p.body_mass_kg, p.roll_inertia_kg_m2,
-                p.pitch_inertia_kg_m2, p.yaw_inertia_kg_m2, half, p.wheel_radius_m, p.wheel_mass_kg, p.wheel_mass_kg, J / 2, J,
-                J / 2, -half, p.wheel_radius_m, p.wheel_mass_kg, p.wheel_mass_kg, J / 2, J, J / 2);
+                p.pitch_inertia_kg_m2, p.yaw_inertia_kg_m2, half, p.wheel_radius_m, p.wheel_mass_kg, p.wheel_mass_kg,
+                J / 2, J, J / 2, -half, p.wheel_radius_m, p.wheel_mass_kg, p.wheel_mass_kg, J / 2, J, J / 2);
   return buf;
 }
 
@@ -49,7 +51,8 @@ class MujocoPlantEngine {
   MujocoPlantEngine& operator=(const MujocoPlantEngine&) = delete;
   void reset() {
     mj_resetData(m_, d_);
-    d_->qpos[3] = std::cos(magnav::bench::kInitialTiltRad / 2), d_->qpos[5] = std::sin(magnav::bench::kInitialTiltRad / 2);
+    d_->qpos[3] = std::cos(magnav::bench::kInitialTiltRad / 2),
+    d_->qpos[5] = std::sin(magnav::bench::kInitialTiltRad / 2);
     mj_forward(m_, d_);
   }
   magnav::bench::TwipObservation observe() const {

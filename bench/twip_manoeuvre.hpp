@@ -110,7 +110,8 @@ std::vector<ManoeuvreSample> run_manoeuvre(Engine& engine, double step_s, double
     if (k == steps) break;
     // The tick this step starts in (a hair of slack for the rounding of k * step_s).
     const long now = static_cast<long>(std::floor((static_cast<double>(k) * step_s + 1e-9 * step_s) / kControlSeconds));
-    if (now != tick) tick = now, held = manoeuvre_torques(o, static_cast<double>(tick) * kControlSeconds, wheel_radius_m);
+    if (now != tick)
+      tick = now, held = manoeuvre_torques(o, static_cast<double>(tick) * kControlSeconds, wheel_radius_m);
     engine.step(step_s, held);
   }
   return samples;
@@ -121,12 +122,14 @@ struct ManoeuvreError {
   bool within_tolerance() const { return position_mm <= kPositionToleranceMm && pitch_deg <= kPitchToleranceDeg; }
 };
 
-inline ManoeuvreError manoeuvre_error(const std::vector<ManoeuvreSample>& run, const std::vector<ManoeuvreSample>& ref) {
+inline ManoeuvreError manoeuvre_error(const std::vector<ManoeuvreSample>& run,
+                                      const std::vector<ManoeuvreSample>& ref) {
   ManoeuvreError e;
   const std::size_t n = std::min(run.size(), ref.size());
   for (std::size_t i = 0; i < n; ++i) {
     e.position_mm = std::fmax(e.position_mm, 1000.0 * std::hypot(run[i].x_m - ref[i].x_m, run[i].y_m - ref[i].y_m));
-    e.pitch_deg = std::fmax(e.pitch_deg, std::fabs(run[i].pitch_rad - ref[i].pitch_rad) * 180.0 / 3.14159265358979323846);
+    e.pitch_deg =
+        std::fmax(e.pitch_deg, std::fabs(run[i].pitch_rad - ref[i].pitch_rad) * 180.0 / 3.14159265358979323846);
   }
   // A run that diverged (NaN) is as far off as can be.
   if (!(e.position_mm == e.position_mm) || !(e.pitch_deg == e.pitch_deg)) e.position_mm = e.pitch_deg = INFINITY;

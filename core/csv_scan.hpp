@@ -46,7 +46,8 @@ inline std::size_t count_newlines(std::string_view s) {
 // `end` (which is readable), so the run of digits stops by itself, with no bound check.
 template <bool kToNewline>
 inline const char* accumulate_digits(const char* p, const char* end, uint64_t& m) {
-  for (; (kToNewline || p < end) && static_cast<unsigned>(*p - '0') < 10; ++p) m = m * 10 + static_cast<unsigned>(*p - '0');
+  for (; (kToNewline || p < end) && static_cast<unsigned>(*p - '0') < 10; ++p)
+    m = m * 10 + static_cast<unsigned>(*p - '0');
   return p;
 }
 

@@ -28,13 +28,9 @@ constexpr double cross(Vec2 a, Vec2 b) { return a.x_mm * b.y_mm - a.y_mm * b.x_m
 // care costs several times as much on the projection hot path.
 inline double norm(Vec2 a) { return std::sqrt(a.x_mm * a.x_mm + a.y_mm * a.y_mm); }
 
-inline Vec2 unit_from_heading(double heading_rad) {
-  return {std::cos(heading_rad), std::sin(heading_rad)};
-}
+inline Vec2 unit_from_heading(double heading_rad) { return {std::cos(heading_rad), std::sin(heading_rad)}; }
 // Left-hand normal of a heading (the direction of positive lateral offset).
-inline Vec2 left_normal(double heading_rad) {
-  return {-std::sin(heading_rad), std::cos(heading_rad)};
-}
+inline Vec2 left_normal(double heading_rad) { return {-std::sin(heading_rad), std::cos(heading_rad)}; }
 
 // Wraps an angle into (-pi, pi]. Nearly every angle handed in is a difference of two
 // wrapped ones, within a turn of the range: there it is one exact subtraction (a and 2 pi

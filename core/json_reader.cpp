@@ -42,14 +42,12 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source_
     // Number overflow (1e999) and the like carry no position.
     std::string what = e.what();
     auto bracket = what.find("] ");
-    throw InputError(source_name + ": invalid JSON: " +
-                     (bracket == std::string::npos ? what : what.substr(bracket + 2)));
+    throw InputError(source_name +
+                     ": invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
 }
 
-nlohmann::json parse_json_file(const std::string& path) {
-  return parse_json_text(read_file_to_string(path), path);
-}
+nlohmann::json parse_json_file(const std::string& path) { return parse_json_text(read_file_to_string(path), path); }
 
 std::string json_type_name(const nlohmann::json& v) {
   if (v.is_number()) return "a number";
@@ -90,9 +88,7 @@ void JsonObject::fail(std::string_view key, const std::string& message) const {
   throw InputError(source_ + ": " + key_path(key) + ": " + message);
 }
 
-std::string JsonObject::key_path(std::string_view key) const {
-  return path_ + "/" + std::string(key);
-}
+std::string JsonObject::key_path(std::string_view key) const { return path_ + "/" + std::string(key); }
 
 bool JsonObject::has(std::string_view key) const { return value_->contains(key); }
 
@@ -126,8 +122,7 @@ long long JsonObject::integer(std::string_view key, long long min, long long max
   if (!v.is_number_integer()) fail(key, "expected an integer, got " + json_type_name(v));
   long long i = v.get<long long>();
   if (i < min || i > max) {
-    fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "] (got " +
-                  std::to_string(i) + ")");
+    fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "] (got " + std::to_string(i) + ")");
   }
   return i;
 }
@@ -154,8 +149,7 @@ std::optional<std::string> JsonObject::optional_string(std::string_view key) {
   return string(key);
 }
 
-std::string JsonObject::choice(std::string_view key,
-                               std::initializer_list<std::string_view> allowed) {
+std::string JsonObject::choice(std::string_view key, std::initializer_list<std::string_view> allowed) {
   std::string s = string(key);
   std::string list;
   for (auto a : allowed) {
@@ -213,7 +207,9 @@ JsonObject JsonArray::object(std::size_t i) const {
   return JsonObject((*value_)[i], source_, path_ + "/" + std::to_string(i));
 }
 
-JsonArray JsonArray::array(std::size_t i) const { return JsonArray((*value_)[i], source_, path_ + "/" + std::to_string(i)); }
+JsonArray JsonArray::array(std::size_t i) const {
+  return JsonArray((*value_)[i], source_, path_ + "/" + std::to_string(i));
+}
 
 double JsonArray::number(std::size_t i, const Bounds& bounds) const {
   const auto& v = (*value_)[i];
@@ -226,7 +222,9 @@ double JsonArray::number(std::size_t i, const Bounds& bounds) const {
 
 std::string JsonArray::string(std::size_t i) const {
   const auto& v = (*value_)[i];
-  if (!v.is_string()) throw InputError(source_ + ": " + path_ + "/" + std::to_string(i) + ": expected a string, got " + json_type_name(v));
+  if (!v.is_string())
+    throw InputError(source_ + ": " + path_ + "/" + std::to_string(i) + ": expected a string, got " +
+                     json_type_name(v));
   return v.get<std::string>();
 }
 

@@ -24,7 +24,6 @@ namespace magnav {
 nlohmann::json parse_json_file(const std::string& path);
 nlohmann::json parse_json_text(std::string_view text, const std::string& source_name);
 
-
 class JsonArray;
 
 // A view of one JSON object with its path in the document. Call finish() once all keys

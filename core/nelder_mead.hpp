@@ -24,11 +24,11 @@ struct NelderMeadEvaluation {
 };
 
 struct NelderMeadResult {
-  std::vector<double> x;   // best point found
+  std::vector<double> x;  // best point found
   double f = 0;
-  int evaluations = 0;     // distinct points evaluated (repeats are served from a cache)
+  int evaluations = 0;                        // distinct points evaluated (repeats are served from a cache)
   std::vector<NelderMeadEvaluation> history;  // in evaluation order
-  std::string stop_reason; // "f_tolerance", "x_tolerance" or "max_evaluations"
+  std::string stop_reason;                    // "f_tolerance", "x_tolerance" or "max_evaluations"
 };
 
 using Objective = std::function<double(const std::vector<double>&)>;

@@ -8,7 +8,9 @@ namespace magnav {
 
 namespace {
 
-std::string numbered(const char* base, int k, int count) { return count > 1 ? std::string(base) + " " + std::to_string(k) : base; }
+std::string numbered(const char* base, int k, int count) {
+  return count > 1 ? std::string(base) + " " + std::to_string(k) : base;
+}
 
 }  // namespace
 
@@ -46,15 +48,16 @@ std::vector<TrackRegion> regions_by_rule(const Track& t, const RegionRule& rule)
   for (const TrackPiece& p : t.pieces) {
     const double turn_deg = rad_to_deg(p.turn_rad);
     if (p.kind == PieceKind::vertex) {
-      add("turn " + std::to_string(++v), RegionKind::turn90, p.s_start_mm - rule.turn_before_mm, p.s_start_mm + rule.turn_after_mm,
-          {turn_deg, std::nullopt});
+      add("turn " + std::to_string(++v), RegionKind::turn90, p.s_start_mm - rule.turn_before_mm,
+          p.s_start_mm + rule.turn_after_mm, {turn_deg, std::nullopt});
     }
-    if (p.kind == PieceKind::arc) add(numbered("curve", ++a, arcs), RegionKind::curve, p.s_start_mm, p.s_end_mm, {turn_deg, p.radius_mm});
+    if (p.kind == PieceKind::arc)
+      add(numbered("curve", ++a, arcs), RegionKind::curve, p.s_start_mm, p.s_end_mm, {turn_deg, p.radius_mm});
   }
   for (std::size_t k = 0; k < t.light_zones.size(); ++k) {
     if (const auto s = lit_span_mm(t, t.light_zones[k])) {
-      add(numbered("light zone", static_cast<int>(k) + 1, static_cast<int>(t.light_zones.size())), RegionKind::light_zone, s->lo, s->hi,
-          {});
+      add(numbered("light zone", static_cast<int>(k) + 1, static_cast<int>(t.light_zones.size())),
+          RegionKind::light_zone, s->lo, s->hi, {});
     }
   }
   char letter = 'A';
@@ -66,7 +69,8 @@ std::vector<TrackRegion> regions_by_rule(const Track& t, const RegionRule& rule)
       letter = letter == 'Z' ? 'Z' : static_cast<char>(letter + 1);
     }
   }
-  std::sort(out.begin(), out.end(), [](const TrackRegion& x, const TrackRegion& y) { return x.s_start_mm < y.s_start_mm; });
+  std::sort(out.begin(), out.end(),
+            [](const TrackRegion& x, const TrackRegion& y) { return x.s_start_mm < y.s_start_mm; });
   return out;
 }
 

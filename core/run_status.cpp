@@ -4,9 +4,12 @@ namespace magnav {
 
 const char* run_status_name(RunStatus s) {
   switch (s) {
-    case RunStatus::completed: return "completed";
-    case RunStatus::track_lost: return "track_lost";
-    case RunStatus::fell: return "fell";
+    case RunStatus::completed:
+      return "completed";
+    case RunStatus::track_lost:
+      return "track_lost";
+    case RunStatus::fell:
+      return "fell";
   }
   return "completed";
 }

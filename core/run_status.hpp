@@ -28,9 +28,7 @@ inline bool line_lost_at(const EndRule& rule, bool lost_flag, std::optional<doub
   return lost_flag || (e_true_mm && std::abs(*e_true_mm) > rule.lost_threshold_mm);
 }
 
-inline bool fallen_at(const EndRule& rule, double pitch_deg) {
-  return std::abs(pitch_deg) > rule.fall_deg;
-}
+inline bool fallen_at(const EndRule& rule, double pitch_deg) { return std::abs(pitch_deg) > rule.fall_deg; }
 
 // Follows line_lost_at sample by sample: the loss ends the run once it has lasted
 // `lost_for` without a break. It lasts along whatever the samples are placed on: time

@@ -38,7 +38,8 @@ struct SegmentRuleOption {
   double SegmentRule::*field;
 };
 inline constexpr SegmentRuleOption kSegmentRuleOptions[] = {
-    {"segment_corner_turn_deg", "a corner turns at least this much ... (a track that declares no regions, segmented from its curvature)",
+    {"segment_corner_turn_deg",
+     "a corner turns at least this much ... (a track that declares no regions, segmented from its curvature)",
      Bounds::closed(1.0, 180.0), &SegmentRule::corner_turn_deg},
     {"segment_corner_length_mm", "... within this length", Bounds::positive(), &SegmentRule::corner_length_mm},
     {"segment_corner_before_mm", "a corner's segment starts this far before its turn", Bounds::non_negative(),

@@ -57,8 +57,10 @@ class MagnitudeSelector {
     if (!direct_) counts_.assign(kBins, 0);
   }
   void count(double a) {
-    if (direct_) gathered_.push_back(a);
-    else ++counts_[key(a) >> 48];
+    if (direct_)
+      gathered_.push_back(a);
+    else
+      ++counts_[key(a) >> 48];
   }
   // for_each(visit) calls visit(a) for each value of the set again (in any order); it is
   // called only for a large set, up to 4 times.

@@ -45,12 +45,17 @@ namespace {
 constexpr double kDegPerRad = 57.29577951308232, kRadPerDeg = 0.017453292519943295;
 
 constexpr TelemetryUnitVariant kUnitVariants[] = {
-    {"t_ms", TelemetryColumn::t_s, 1e-3},          {"s_odom_m", TelemetryColumn::s_odom_mm, 1e3},
+    {"t_ms", TelemetryColumn::t_s, 1e-3},
+    {"s_odom_m", TelemetryColumn::s_odom_mm, 1e3},
     // A log sampled by distance often names its distance travelled plainly.
-    {"s_mm", TelemetryColumn::s_odom_mm, 1.0},     {"s_m", TelemetryColumn::s_odom_mm, 1e3},
-    {"x_m", TelemetryColumn::x_mm, 1e3},           {"y_m", TelemetryColumn::y_mm, 1e3},
-    {"sx_m", TelemetryColumn::sx_mm, 1e3},         {"sy_m", TelemetryColumn::sy_mm, 1e3},
-    {"e_true_m", TelemetryColumn::e_true_mm, 1e3}, {"e_est_m", TelemetryColumn::e_est_mm, 1e3},
+    {"s_mm", TelemetryColumn::s_odom_mm, 1.0},
+    {"s_m", TelemetryColumn::s_odom_mm, 1e3},
+    {"x_m", TelemetryColumn::x_mm, 1e3},
+    {"y_m", TelemetryColumn::y_mm, 1e3},
+    {"sx_m", TelemetryColumn::sx_mm, 1e3},
+    {"sy_m", TelemetryColumn::sy_mm, 1e3},
+    {"e_true_m", TelemetryColumn::e_true_mm, 1e3},
+    {"e_est_m", TelemetryColumn::e_est_mm, 1e3},
     {"heading_deg", TelemetryColumn::heading_rad, kRadPerDeg},
     {"pitch_rad", TelemetryColumn::pitch_deg, kDegPerRad},
     {"pitch_true_rad", TelemetryColumn::pitch_true_deg, kDegPerRad},

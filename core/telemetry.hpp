@@ -27,14 +27,29 @@ namespace magnav {
 // lost flag) and steps_lost (full steps the motors slipped, simulation only) are
 // MagNav's additions.
 enum class TelemetryColumn : int {
-  t_s, s_odom_mm, x_mm, y_mm, heading_rad, sx_mm, sy_mm, pitch_deg, e_est_mm, line_state,
-  e_true_mm, pitch_true_deg, v_left_sps, v_right_sps, lux, line_lost, steps_lost,
+  t_s,
+  s_odom_mm,
+  x_mm,
+  y_mm,
+  heading_rad,
+  sx_mm,
+  sy_mm,
+  pitch_deg,
+  e_est_mm,
+  line_state,
+  e_true_mm,
+  pitch_true_deg,
+  v_left_sps,
+  v_right_sps,
+  lux,
+  line_lost,
+  steps_lost,
 };
 inline constexpr std::size_t kTelemetryColumnCount = 17;
 inline constexpr std::array<std::string_view, kTelemetryColumnCount> kTelemetryColumns = {
-    "t_s",        "s_odom_mm",      "x_mm",       "y_mm",        "heading_rad", "sx_mm",
-    "sy_mm",      "pitch_deg",      "e_est_mm",   "line_state",  "e_true_mm",   "pitch_true_deg",
-    "v_left_sps", "v_right_sps",    "lux",        "line_lost",   "steps_lost"};
+    "t_s",        "s_odom_mm",   "x_mm",     "y_mm",       "heading_rad", "sx_mm",
+    "sy_mm",      "pitch_deg",   "e_est_mm", "line_state", "e_true_mm",   "pitch_true_deg",
+    "v_left_sps", "v_right_sps", "lux",      "line_lost",  "steps_lost"};
 
 constexpr std::string_view telemetry_column_name(TelemetryColumn c) {
   return kTelemetryColumns[static_cast<std::size_t>(c)];
@@ -69,9 +84,9 @@ struct TelemetryView {
 
 // A contract column logged in another unit, named by its suffix.
 struct TelemetryUnitVariant {
-  std::string_view name;       // as logged: "x_m"
-  TelemetryColumn column;      // what it becomes: x_mm
-  double scale;                // contract value = logged value * scale
+  std::string_view name;   // as logged: "x_m"
+  TelemetryColumn column;  // what it becomes: x_mm
+  double scale;            // contract value = logged value * scale
 };
 std::span<const TelemetryUnitVariant> telemetry_unit_variants();
 

@@ -59,7 +59,8 @@ bool wanted_column(std::string_view name, const TelemetryReadOptions& o) {
 bool is_time_column(std::string_view name) { return name == "t_s" || name == "t_ms"; }
 
 // The fields skipped by options.skip_when_present: the header has what stands in for them.
-void skip_preferred_against(const TelemetryTable& table, const TelemetryReadOptions& options, std::vector<int>& target) {
+void skip_preferred_against(const TelemetryTable& table, const TelemetryReadOptions& options,
+                            std::vector<int>& target) {
   const auto in_header = [&](TelemetryColumn c) {
     for (std::size_t f = 0; f < target.size(); ++f) {
       if (target[f] >= 0 && names_column(table.names[f], c)) return true;
@@ -151,9 +152,9 @@ void convert_units(TelemetryTable& t, const std::string& source) {
 // Which fields of a row are read and into which column: worked out from the header.
 struct RowPlan {
   std::size_t n_fields = 0;
-  std::size_t t_field = 0;                      // the time's field, n_fields when there is none
-  std::vector<int> target;                      // field -> column, or -1 when not kept
-  std::vector<char> parsed;                     // whether a field is read at all (char: no bit proxies)
+  std::size_t t_field = 0;                          // the time's field, n_fields when there is none
+  std::vector<int> target;                          // field -> column, or -1 when not kept
+  std::vector<char> parsed;                         // whether a field is read at all (char: no bit proxies)
   const std::vector<std::string>* names = nullptr;  // each field's column name, for messages
 };
 
@@ -216,7 +217,8 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
   };
   std::vector<Kept> kept;  // each kept field and its column, in field order
   for (std::size_t f = 0; f < n_fields; ++f) {
-    if (plan.target[f] >= 0) kept.push_back({f, columns[static_cast<std::size_t>(plan.target[f])].data() + range.first});
+    if (plan.target[f] >= 0)
+      kept.push_back({f, columns[static_cast<std::size_t>(plan.target[f])].data() + range.first});
   }
   const std::size_t room = range.end - range.first;
   std::size_t n = 0;
@@ -224,7 +226,8 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
   // a number from_chars reads, or an error naming the line, column and field.
   const auto parse_other_cell = [&](std::string_view row_text, std::size_t start, std::size_t field) -> const char* {
     const void* comma = std::memchr(row_text.data() + start, ',', row_text.size() - start);
-    const std::size_t end = comma ? static_cast<std::size_t>(static_cast<const char*>(comma) - row_text.data()) : row_text.size();
+    const std::size_t end =
+        comma ? static_cast<std::size_t>(static_cast<const char*>(comma) - row_text.data()) : row_text.size();
     const std::string_view raw = trim(row_text.substr(start, end - start));
     std::optional<double> v = parse_number(raw);
     const std::string& name = (*plan.names)[field];
@@ -253,7 +256,8 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
     // Nearly every row: plain numbers, the right count, time not going back, a newline at
     // its end; read in one pass that finds the line's end as it goes. Anything else (a
     // comment, a blank or trimmed cell, a NaN, an error) is the general path's, below.
-    if (const char* next = csv.at() < last_newline ? parse_plain_row(plan, csv.at(), last_newline, row.data()) : nullptr) {
+    if (const char* next =
+            csv.at() < last_newline ? parse_plain_row(plan, csv.at(), last_newline, row.data()) : nullptr) {
       if (t_field >= n_fields || row[t_field] >= last_t) {
         if (t_field < n_fields) last_t = row[t_field];
         csv.skip_line_to(next);
@@ -294,8 +298,8 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
     const std::size_t count = field;
     if (count != n_fields) {
       if (!terminated && count < n_fields) {
-        csv.fail(csv.line_no(), 0, "truncated last line (" + std::to_string(count) + " of " +
-                                       std::to_string(n_fields) + " fields)");
+        csv.fail(csv.line_no(), 0,
+                 "truncated last line (" + std::to_string(count) + " of " + std::to_string(n_fields) + " fields)");
       }
       csv.fail(csv.line_no(), 0, "expected " + std::to_string(n_fields) + " fields, got " + std::to_string(count));
     }
@@ -324,7 +328,8 @@ std::vector<int> columns_from_header(std::string_view line, std::size_t header_l
   std::vector<bool> renamed(options.renames.size(), false);
   for (std::size_t start = 0;;) {
     std::size_t comma = line.find(',', start);
-    std::string_view name = trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    std::string_view name =
+        trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     if (name.empty()) csv.fail(header_line, start + 1, "empty column name in header");
     for (std::size_t r = 0; r < options.renames.size(); ++r) {
       if (name == options.renames[r].second) {
@@ -346,8 +351,9 @@ std::vector<int> columns_from_header(std::string_view line, std::size_t header_l
   }
   for (std::size_t r = 0; r < options.renames.size(); ++r) {
     if (!renamed[r]) {
-      csv.fail(header_line, 0, "`rename` " + options.renames[r].first + "=" + options.renames[r].second + ": no column '" +
-                                   options.renames[r].second + "' in the header");
+      csv.fail(header_line, 0,
+               "`rename` " + options.renames[r].first + "=" + options.renames[r].second + ": no column '" +
+                   options.renames[r].second + "' in the header");
     }
   }
   if (options.require_time && !table.has("t_s") && !table.has("t_ms")) {
@@ -396,13 +402,14 @@ void parse_body(std::string_view body, std::size_t header_line, const RowPlan& p
   std::future<void> sized = std::async(std::launch::async, [&] { size_columns(half, kept_columns.size(), bound); });
   size_columns(0, half, bound);
   sized.get();
-  std::future<std::optional<RowsParsed>> tail_parsed = std::async(std::launch::async, [&]() -> std::optional<RowsParsed> {
-    try {
-      return parse_rows(plan, second, 0, -INFINITY, table.columns, {head_bound, bound}, source);
-    } catch (const InputError&) {
-      return std::nullopt;
-    }
-  });
+  std::future<std::optional<RowsParsed>> tail_parsed =
+      std::async(std::launch::async, [&]() -> std::optional<RowsParsed> {
+        try {
+          return parse_rows(plan, second, 0, -INFINITY, table.columns, {head_bound, bound}, source);
+        } catch (const InputError&) {
+          return std::nullopt;
+        }
+      });
   const RowsParsed head = parse_rows(plan, first, header_line, -INFINITY, table.columns, {0, head_bound}, source);
   const std::optional<RowsParsed> tail = tail_parsed.get();
   const Column<double>* t =
@@ -441,8 +448,8 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   }
   RowPlan plan;
   plan.n_fields = n_fields;
-  plan.t_field =
-      static_cast<std::size_t>(std::find_if(table.names.begin(), table.names.end(), is_time_column) - table.names.begin());
+  plan.t_field = static_cast<std::size_t>(std::find_if(table.names.begin(), table.names.end(), is_time_column) -
+                                          table.names.begin());
   plan.target = target;
   plan.names = &table.names;
   for (std::size_t f = 0; f < n_fields; ++f) plan.parsed.push_back(target[f] >= 0 || f == plan.t_field);
@@ -471,18 +478,20 @@ namespace {
 
 // Renames applied to a view's names, and every column checked to be as long as the first.
 void rename_and_check_lengths(std::vector<std::string>& names, const std::vector<std::span<const double>>& columns,
-                              const std::vector<std::pair<std::string, std::string>>& renames, const std::string& source) {
+                              const std::vector<std::pair<std::string, std::string>>& renames,
+                              const std::string& source) {
   const auto find = [&](const std::string& n) { return std::find(names.begin(), names.end(), n); };
   for (const auto& [to, from] : renames) {
     const auto it = find(from);
     if (it == names.end()) throw InputError(source + ": `rename` " + to + "=" + from + ": no column '" + from + "'");
-    if (find(to) != names.end()) throw InputError(source + ": `rename` " + to + "=" + from + ": there is a column '" + to + "' already");
+    if (find(to) != names.end())
+      throw InputError(source + ": `rename` " + to + "=" + from + ": there is a column '" + to + "' already");
     *it = to;
   }
   for (std::size_t c = 0; c < columns.size(); ++c) {
     if (columns[c].size() != columns[0].size()) {
-      throw InputError(source + ": column '" + names[c] + "' has " + std::to_string(columns[c].size()) + " values, '" + names[0] +
-                       "' " + std::to_string(columns[0].size()));
+      throw InputError(source + ": column '" + names[c] + "' has " + std::to_string(columns[c].size()) + " values, '" +
+                       names[0] + "' " + std::to_string(columns[0].size()));
     }
   }
 }
@@ -497,7 +506,8 @@ void normalise_telemetry_view(TelemetryView& v, const std::vector<std::pair<std:
     if (i < 0) continue;
     const std::string_view contract = telemetry_column_name(u.column);
     if (v.find(contract) >= 0) {
-      throw InputError(source + ": columns '" + std::string(u.name) + "' and '" + std::string(contract) + "' give the same quantity: keep one");
+      throw InputError(source + ": columns '" + std::string(u.name) + "' and '" + std::string(contract) +
+                       "' give the same quantity: keep one");
     }
     const std::span<const double> from = v.columns[static_cast<std::size_t>(i)];
     std::vector<double>& to = converted.emplace_back(from.begin(), from.end());

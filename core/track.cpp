@@ -8,31 +8,44 @@ namespace magnav {
 
 const char* piece_kind_name(PieceKind k) {
   switch (k) {
-    case PieceKind::straight: return "straight";
-    case PieceKind::vertex: return "vertex";
-    case PieceKind::arc: return "arc";
+    case PieceKind::straight:
+      return "straight";
+    case PieceKind::vertex:
+      return "vertex";
+    case PieceKind::arc:
+      return "arc";
   }
   return "?";
 }
 
 const char* region_kind_name(RegionKind k) {
   switch (k) {
-    case RegionKind::straight: return "straight";
-    case RegionKind::turn90: return "turn90";
-    case RegionKind::light_zone: return "light_zone";
-    case RegionKind::curve: return "curve";
-    case RegionKind::junction: return "junction";
-    case RegionKind::branch: return "branch";
-    case RegionKind::corner: return "corner";
+    case RegionKind::straight:
+      return "straight";
+    case RegionKind::turn90:
+      return "turn90";
+    case RegionKind::light_zone:
+      return "light_zone";
+    case RegionKind::curve:
+      return "curve";
+    case RegionKind::junction:
+      return "junction";
+    case RegionKind::branch:
+      return "branch";
+    case RegionKind::corner:
+      return "corner";
   }
   return "?";
 }
 
 const char* region_source_name(RegionSource s) {
   switch (s) {
-    case RegionSource::declared: return "declared";
-    case RegionSource::rule: return "rule";
-    case RegionSource::curvature: return "curvature";
+    case RegionSource::declared:
+      return "declared";
+    case RegionSource::rule:
+      return "rule";
+    case RegionSource::curvature:
+      return "curvature";
   }
   return "?";
 }
@@ -66,9 +79,9 @@ Pose2 piece_pose_at(const TrackPiece& p, double d) {
 
 // Closest point on one piece with the in-piece distance limited to [d_lo, d_hi].
 struct Candidate {
-  double d = 0.0;        // distance into the piece
-  Pose2 pose;            // closest point and heading
-  Vec2 tangent;          // unit tangent there (a vertex: the incoming leg's)
+  double d = 0.0;  // distance into the piece
+  Pose2 pose;      // closest point and heading
+  Vec2 tangent;    // unit tangent there (a vertex: the incoming leg's)
   bool clamped_lo = false;
   bool clamped_hi = false;
 };
@@ -161,8 +174,8 @@ TrackProjection project_in_window(const Track& track, Vec2 q, double s_lo, doubl
     if (p.kind == PieceKind::vertex) side += cross(p.end_dir, offset);
     double dist = norm(offset);
     // A leg clamped at its end ties with the vertex there; the vertex knows the side.
-    const bool wins = dist < best.distance_mm - 1e-12 ||
-                      (p.kind == PieceKind::vertex && dist <= best.distance_mm + 1e-12);
+    const bool wins =
+        dist < best.distance_mm - 1e-12 || (p.kind == PieceKind::vertex && dist <= best.distance_mm + 1e-12);
     if (wins) {
       best.s_mm = p.s_start_mm + c.d;
       best.lateral_mm = side >= 0.0 ? dist : -dist;
@@ -201,7 +214,8 @@ Track build_track(const std::string& name, Pose2 start, const std::vector<PieceS
     // Around the piece's middle: the farthest points are its ends (an arc's distance from
     // its midpoint grows along it up to half a turn, and no arc spans more than a turn).
     p.bound_centre = piece_pose_at(p, len / 2.0).position;
-    p.bound_radius_mm = spec.kind == PieceKind::arc ? 2.0 * p.radius_mm * std::sin(std::abs(p.turn_rad) / 4.0) : len / 2.0;
+    p.bound_radius_mm =
+        spec.kind == PieceKind::arc ? 2.0 * p.radius_mm * std::sin(std::abs(p.turn_rad) / 4.0) : len / 2.0;
     pose = piece_pose_at(p, len);
     p.end_position = pose.position;
     s = p.s_end_mm;
@@ -253,8 +267,7 @@ TrackProjection project_to_track(const Track& track, Vec2 p) {
   return r;
 }
 
-TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm,
-                                      double s_hi_mm) {
+TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm, double s_hi_mm) {
   if (track.closed && track.length_mm > 0.0) {
     // Lap by lap over the window, each part projected within one lap.
     if (s_hi_mm < s_lo_mm) s_hi_mm = s_lo_mm;
@@ -313,9 +326,7 @@ double track_s_in_lap(const Track& track, double s_mm) {
   return r < 0.0 ? r + track.length_mm : r;
 }
 
-double distance_to_centreline_mm(const Track& track, Vec2 p) {
-  return project_to_track(track, p).distance_mm;
-}
+double distance_to_centreline_mm(const Track& track, Vec2 p) { return project_to_track(track, p).distance_mm; }
 
 namespace {
 

@@ -8,8 +8,8 @@
 
 #include <cstddef>
 #include <iterator>
-#include <string>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -25,8 +25,8 @@ enum class PieceKind { straight, vertex, arc };
 // (track_segments.hpp) on a track that declares no regions.
 enum class RegionKind { straight, turn90, light_zone, curve, junction, branch, corner };
 inline constexpr RegionKind kRegionKinds[] = {RegionKind::straight, RegionKind::turn90,   RegionKind::light_zone,
-                                             RegionKind::curve,    RegionKind::junction, RegionKind::branch,
-                                             RegionKind::corner};
+                                              RegionKind::curve,    RegionKind::junction, RegionKind::branch,
+                                              RegionKind::corner};
 inline constexpr std::size_t kRegionKindCount = std::size(kRegionKinds);
 
 const char* piece_kind_name(PieceKind k);
@@ -46,15 +46,15 @@ struct TrackPiece {
   PieceKind kind = PieceKind::straight;
   double s_start_mm = 0.0;
   double s_end_mm = 0.0;
-  Pose2 start;            // pose entering the piece
-  double turn_rad = 0.0;  // signed heading change over the piece
-  double radius_mm = 0.0; // arc only
+  Pose2 start;             // pose entering the piece
+  double turn_rad = 0.0;   // signed heading change over the piece
+  double radius_mm = 0.0;  // arc only
   // Derived by build_track, so that queries need no trigonometry on straights:
-  Vec2 start_dir;         // unit tangent entering the piece
-  Vec2 end_dir;           // unit tangent leaving it
-  Vec2 centre;            // arc only: the circle's centre
-  Vec2 end_position;      // where the piece ends
-  Vec2 bound_centre;      // every point of the piece lies within bound_radius_mm of it
+  Vec2 start_dir;     // unit tangent entering the piece
+  Vec2 end_dir;       // unit tangent leaving it
+  Vec2 centre;        // arc only: the circle's centre
+  Vec2 end_position;  // where the piece ends
+  Vec2 bound_centre;  // every point of the piece lies within bound_radius_mm of it
   double bound_radius_mm = 0.0;
 };
 
@@ -151,10 +151,10 @@ inline bool region_holds(const TrackRegion& r, double s_mm, double track_length_
 Pose2 track_pose_at(const Track& track, double s_mm);
 
 struct TrackProjection {
-  double s_mm = 0.0;          // arc length of the closest centreline point
-  double lateral_mm = 0.0;    // signed offset of the point, left positive
-  double distance_mm = 0.0;   // |lateral_mm|
-  int piece = -1;             // index of the piece the closest point lies on
+  double s_mm = 0.0;         // arc length of the closest centreline point
+  double lateral_mm = 0.0;   // signed offset of the point, left positive
+  double distance_mm = 0.0;  // |lateral_mm|
+  int piece = -1;            // index of the piece the closest point lies on
   // The line's heading there (at a corner vertex, the outgoing leg's, as track_pose_at).
   double heading_rad = 0.0;
   bool at_window_edge = false;  // near-projection: the closest point was cut by the window
@@ -179,8 +179,7 @@ TrackProjection project_to_track(const Track& track, Vec2 p);
 // where it was uses this so that a point near a sharp corner or a crossing cannot snap
 // onto a distant piece of the track. On a closed track the window may run across the
 // start line and s counts on over laps (s_mm lies in the window, not in [0, length)).
-TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm,
-                                      double s_hi_mm);
+TrackProjection project_to_track_near(const Track& track, Vec2 p, double s_lo_mm, double s_hi_mm);
 
 // The closest centreline point within reach_mm of arc length s_mm either way, for a tracker
 // that knows where it was: the window is doubled until the closest point is not cut by

@@ -61,7 +61,8 @@ std::vector<TrackCrossing> find_track_crossings(const Track& t) {
       }
     }
   }
-  std::sort(out.begin(), out.end(), [](const TrackCrossing& x, const TrackCrossing& y) { return x.s_first_mm < y.s_first_mm; });
+  std::sort(out.begin(), out.end(),
+            [](const TrackCrossing& x, const TrackCrossing& y) { return x.s_first_mm < y.s_first_mm; });
   return out;
 }
 

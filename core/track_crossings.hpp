@@ -10,9 +10,9 @@
 namespace magnav {
 
 struct TrackCrossing {
-  Vec2 at;               // where the line crosses
-  double s_first_mm;     // its arc length on the first leg through the point ...
-  double s_second_mm;    // ... and on the second
+  Vec2 at;             // where the line crosses
+  double s_first_mm;   // its arc length on the first leg through the point ...
+  double s_second_mm;  // ... and on the second
 };
 
 // The main line's crossings, in order of s_first_mm (its branches are not searched: a

@@ -1,15 +1,15 @@
 #include "core/track_json.hpp"
 
 #include <cmath>
-#include <vector>
 #include <filesystem>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/json_reader.hpp"
 #include "core/region_rule.hpp"
-#include "core/track_crossings.hpp"
 #include "core/telemetry.hpp"
+#include "core/track_crossings.hpp"
 #include "core/track_segments.hpp"
 
 namespace magnav {
@@ -25,7 +25,8 @@ constexpr double kRepeatedPointMm = 1e-3;
 std::string repeated_points_note(const std::vector<std::size_t>& repeated, std::size_t offset) {
   if (repeated.size() == 1) return format("point %zu repeats the one before it (dropped)", repeated[0] + 1 + offset);
   std::string list;
-  for (std::size_t k = 0; k < repeated.size() && k < 10; ++k) list += (k ? ", " : "") + std::to_string(repeated[k] + 1 + offset);
+  for (std::size_t k = 0; k < repeated.size() && k < 10; ++k)
+    list += (k ? ", " : "") + std::to_string(repeated[k] + 1 + offset);
   if (repeated.size() > 10) list += ", ...";
   return format("%zu points repeat the one before them (dropped): ", repeated.size()) + list;
 }
@@ -57,7 +58,8 @@ void append_polyline(std::vector<PieceSpec>& specs, Pose2& start, bool start_giv
     }
   }
   if (pts.size() < 2) {
-    o.fail("points_mm", format("a polyline needs at least two distinct points (got %zu of %zu)", pts.size(), given.size()));
+    o.fail("points_mm",
+           format("a polyline needs at least two distinct points (got %zu of %zu)", pts.size(), given.size()));
   }
   if (!repeated.empty()) notes.push_back(o.path() + "/points_mm: " + repeated_points_note(repeated, 0));
   if (specs.empty() && !start_given) {
@@ -65,8 +67,8 @@ void append_polyline(std::vector<PieceSpec>& specs, Pose2& start, bool start_giv
   }
   const Pose2 at = end_pose(start, specs);
   if (const double gap = norm(pts[0] - at.position); gap > 1.0) {
-    o.fail("points_mm", format("the first point is %.1f mm from where the layout has got to (%.1f, %.1f)", gap, at.position.x_mm,
-                               at.position.y_mm));
+    o.fail("points_mm", format("the first point is %.1f mm from where the layout has got to (%.1f, %.1f)", gap,
+                               at.position.x_mm, at.position.y_mm));
   }
   double heading = at.heading_rad;
   for (std::size_t k = 1; k < pts.size(); ++k) {
@@ -90,7 +92,8 @@ std::vector<Vec2> read_points(JsonArray a) {
   return pts;
 }
 
-void read_piece(JsonObject o, std::vector<PieceSpec>& specs, Pose2& start, bool start_given, std::vector<std::string>& notes) {
+void read_piece(JsonObject o, std::vector<PieceSpec>& specs, Pose2& start, bool start_given,
+                std::vector<std::string>& notes) {
   PieceSpec spec;
   std::string kind = o.choice("kind", {"straight", "vertex", "arc", "polyline"});
   if (kind == "polyline") {
@@ -133,7 +136,8 @@ void check_closes(const Track& t, const std::string& source) {
 TrackRegion read_region(JsonObject o, double length_mm) {
   TrackRegion r;
   r.name = o.string("name");
-  const std::string kind = o.choice("kind", {"straight", "turn90", "light_zone", "curve", "junction", "branch", "corner"});
+  const std::string kind =
+      o.choice("kind", {"straight", "turn90", "light_zone", "curve", "junction", "branch", "corner"});
   r.kind = *region_kind_from_name(kind);
   // A little slack so that hand-written ends such as 2742 on a 2741.9999 track load.
   const double slack = 1e-6 * std::max(1.0, length_mm);
@@ -181,9 +185,10 @@ TrackBranch read_branch(JsonObject o, Track& main) {
     const double gap = norm(end.position - there.position);
     const double turn = std::abs(rad_to_deg(wrap_angle_rad(end.heading_rad - there.heading_rad)));
     if (gap > 1.0 || turn > 1.0) {
-      o.fail("to_s_mm", format("the branch ends %.1f mm from the main line at %.1f mm and %.1f degrees off its heading (a merge "
-                               "must meet it within 1 mm and 1 degree)",
-                               gap, b.to_s_mm, turn));
+      o.fail("to_s_mm",
+             format("the branch ends %.1f mm from the main line at %.1f mm and %.1f degrees off its heading (a merge "
+                    "must meet it within 1 mm and 1 degree)",
+                    gap, b.to_s_mm, turn));
     }
   }
   o.finish();
@@ -328,7 +333,8 @@ Track track_from_points(const std::vector<Vec2>& points, const std::string& name
     pts.push_back(q);
   }
   if (pts.size() < 2) {
-    throw InputError(source + format(": a track of points needs at least two distinct points (got %zu of %zu)", pts.size(), points.size()));
+    throw InputError(source + format(": a track of points needs at least two distinct points (got %zu of %zu)",
+                                     pts.size(), points.size()));
   }
   // Back to its first point (within 1 mm): a loop, closed by a last segment and a corner.
   const bool closed = pts.size() > 3 && norm(pts.back() - pts.front()) <= 1.0;
@@ -373,7 +379,8 @@ void add_region_shape(nlohmann::json& e, const RegionShape& shape) {
 }
 
 nlohmann::json region_json(const TrackRegion& r) {
-  nlohmann::json e = {{"name", r.name}, {"kind", region_kind_name(r.kind)}, {"s_start_mm", r.s_start_mm}, {"s_end_mm", r.s_end_mm}};
+  nlohmann::json e = {
+      {"name", r.name}, {"kind", region_kind_name(r.kind)}, {"s_start_mm", r.s_start_mm}, {"s_end_mm", r.s_end_mm}};
   add_region_shape(e, r.shape);
   return e;
 }
@@ -390,12 +397,9 @@ nlohmann::json track_layout_json(const Track& track) {
                 {"heading_deg", rad_to_deg(track.start.heading_rad)}};
   nlohmann::json pieces = nlohmann::json::array();
   for (const TrackPiece& p : track.pieces) {
-    nlohmann::json e = {{"kind", piece_kind_name(p.kind)},
-                        {"s_start_mm", p.s_start_mm},
-                        {"s_end_mm", p.s_end_mm},
-                        {"x_mm", p.start.position.x_mm},
-                        {"y_mm", p.start.position.y_mm},
-                        {"heading_deg", rad_to_deg(p.start.heading_rad)}};
+    nlohmann::json e = {{"kind", piece_kind_name(p.kind)}, {"s_start_mm", p.s_start_mm},
+                        {"s_end_mm", p.s_end_mm},          {"x_mm", p.start.position.x_mm},
+                        {"y_mm", p.start.position.y_mm},   {"heading_deg", rad_to_deg(p.start.heading_rad)}};
     if (p.kind != PieceKind::straight) e["turn_deg"] = rad_to_deg(p.turn_rad);
     if (p.kind == PieceKind::arc) e["radius_mm"] = p.radius_mm;
     pieces.push_back(e);
@@ -440,7 +444,8 @@ nlohmann::json track_info_json(const Track& track) {
   nlohmann::json j = track_layout_json(track);
   nlohmann::json crossings = nlohmann::json::array();
   for (const TrackCrossing& c : find_track_crossings(track)) {
-    crossings.push_back({{"x_mm", c.at.x_mm}, {"y_mm", c.at.y_mm}, {"s_first_mm", c.s_first_mm}, {"s_second_mm", c.s_second_mm}});
+    crossings.push_back(
+        {{"x_mm", c.at.x_mm}, {"y_mm", c.at.y_mm}, {"s_first_mm", c.s_first_mm}, {"s_second_mm", c.s_second_mm}});
   }
   j["crossings"] = crossings;
   return j;

@@ -31,7 +31,9 @@ const TrackBranch* find_branch(const Track& track, const std::string& name) {
 BranchApart branch_apart(const TrackBranch& b, const Track& main) {
   const double gap = kApartLineWidths * main.line_width_mm, L = b.path.length_mm;
   constexpr double kStep = 2.0;
-  const auto apart = [&](double s) { return distance_to_centreline_mm(main, track_pose_at(b.path, s).position) >= gap; };
+  const auto apart = [&](double s) {
+    return distance_to_centreline_mm(main, track_pose_at(b.path, s).position) >= gap;
+  };
   BranchApart a{L / 2, L / 2};
   for (double s = 0.0; s <= L; s += kStep) {
     if (apart(s)) {
@@ -51,14 +53,18 @@ BranchApart branch_apart(const TrackBranch& b, const Track& main) {
 std::vector<const TrackBranch*> branches_in_order(const Track& track) {
   std::vector<const TrackBranch*> out;
   for (const TrackBranch& b : track.branches) out.push_back(&b);
-  std::stable_sort(out.begin(), out.end(), [](const TrackBranch* a, const TrackBranch* b) { return a->from_s_mm < b->from_s_mm; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const TrackBranch* a, const TrackBranch* b) { return a->from_s_mm < b->from_s_mm; });
   return out;
 }
 
 Track route_track(const Track& track, const std::vector<std::string>& taken) {
   for (const std::string& name : taken)
-    if (!find_branch(track, name)) throw InputError(track.name + ": the route takes branch '" + name + "', which the track does not have");
-  const auto is_taken = [&](const TrackBranch& b) { return std::find(taken.begin(), taken.end(), b.name) != taken.end(); };
+    if (!find_branch(track, name))
+      throw InputError(track.name + ": the route takes branch '" + name + "', which the track does not have");
+  const auto is_taken = [&](const TrackBranch& b) {
+    return std::find(taken.begin(), taken.end(), b.name) != taken.end();
+  };
 
   // Along the main line from s, fork by fork; each stretch kept as (source, s0, s1) so that
   // the main line's regions and tags can be carried to the route's arc length.
@@ -96,17 +102,25 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
     const double offset = route_s - st.s0;
     if (!st.branch) {
       for (const TrackRegion& r : track.regions)
-        if (r.s_start_mm >= st.s0 && r.s_end_mm <= st.s1) route.regions.push_back({r.name, r.kind, r.s_start_mm + offset, r.s_end_mm + offset, r.shape});
+        if (r.s_start_mm >= st.s0 && r.s_end_mm <= st.s1)
+          route.regions.push_back({r.name, r.kind, r.s_start_mm + offset, r.s_end_mm + offset, r.shape});
       // Forks and merges of branches not taken, passed on the main line.
       for (std::size_t k = 0; k < track.branches.size(); ++k) {
         const TrackBranch& b = track.branches[k];
         const BranchApart& a = apart[k];
         if (b.from_s_mm >= st.s0 && b.from_s_mm < st.s1) {
-          junctions.push_back({"fork " + b.name, RegionKind::junction, b.from_s_mm - w + offset, b.from_s_mm + a.after_fork_mm + offset, {}});
+          junctions.push_back({"fork " + b.name,
+                               RegionKind::junction,
+                               b.from_s_mm - w + offset,
+                               b.from_s_mm + a.after_fork_mm + offset,
+                               {}});
         }
         if (b.merges() && b.to_s_mm > st.s0 && b.to_s_mm <= st.s1) {
-          junctions.push_back({"merge " + b.name, RegionKind::junction, b.to_s_mm - (b.path.length_mm - a.before_merge_mm) + offset,
-                               b.to_s_mm + w + offset, {}});
+          junctions.push_back({"merge " + b.name,
+                               RegionKind::junction,
+                               b.to_s_mm - (b.path.length_mm - a.before_merge_mm) + offset,
+                               b.to_s_mm + w + offset,
+                               {}});
         }
       }
     } else {
@@ -115,12 +129,14 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
       route.regions.push_back({"branch " + b.name, RegionKind::branch, route_s, route_s + b.path.length_mm, {}});
       junctions.push_back({"fork " + b.name, RegionKind::junction, route_s - w, route_s + a.after_fork_mm, {}});
       if (b.merges()) {
-        junctions.push_back({"merge " + b.name, RegionKind::junction, route_s + a.before_merge_mm, route_s + b.path.length_mm + w, {}});
+        junctions.push_back(
+            {"merge " + b.name, RegionKind::junction, route_s + a.before_merge_mm, route_s + b.path.length_mm + w, {}});
       }
     }
     for (const TrackTag& t : track.tags) {
       const bool here = st.branch ? t.branch == *st.branch : t.branch.empty();
-      if (here && t.at_s_mm >= st.s0 && t.at_s_mm <= st.s1) route.tags.push_back({t.id, "", t.at_s_mm + offset, t.position});
+      if (here && t.at_s_mm >= st.s0 && t.at_s_mm <= st.s1)
+        route.tags.push_back({t.id, "", t.at_s_mm + offset, t.position});
     }
     route_s += st.s1 - st.s0;
   }
@@ -133,7 +149,8 @@ Track route_track(const Track& track, const std::vector<std::string>& taken) {
                    [](const TrackRegion& a, const TrackRegion& b) { return a.s_start_mm < b.s_start_mm; });
   const std::vector<TrackRegion> regions = route.regions;
   const std::vector<TrackTag> tags = route.tags;
-  route = build_track(track.name + " via " + (taken.empty() ? std::string("the main line") : taken.front()), track.start, specs);
+  route = build_track(track.name + " via " + (taken.empty() ? std::string("the main line") : taken.front()),
+                      track.start, specs);
   for (std::size_t i = 1; i < taken.size(); ++i) route.name += ", " + taken[i];
   route.regions = regions;
   route.tags = tags;

@@ -43,7 +43,8 @@ class HeadingProfile {
   double at(double s) const {
     // The turns do not overlap: only the last one starting at or before s can be partial.
     const auto k = static_cast<std::size_t>(
-        std::upper_bound(turns_.begin(), turns_.end(), s, [](double x, const Turn& u) { return x < u.lo; }) - turns_.begin());
+        std::upper_bound(turns_.begin(), turns_.end(), s, [](double x, const Turn& u) { return x < u.lo; }) -
+        turns_.begin());
     if (k == 0) return 0.0;
     const Turn& u = turns_[k - 1];
     if (u.vertex || s >= u.hi) return before_[k];
@@ -135,7 +136,8 @@ std::vector<Turn> bends_of(const std::vector<Turn>& turns, std::vector<Corner> c
     std::vector<Span> left = {{u.lo, u.hi}};
     // Only the corners that can reach the turn (their cores do not overlap: in order of
     // start, they are in order of end too).
-    const auto from = std::partition_point(corners.begin(), corners.end(), [&](const Corner& c) { return c.core.hi < u.lo; });
+    const auto from =
+        std::partition_point(corners.begin(), corners.end(), [&](const Corner& c) { return c.core.hi < u.lo; });
     for (auto it = from; it != corners.end() && it->core.lo <= u.hi; ++it) {
       const Corner& c = *it;
       std::vector<Span> next;
@@ -221,7 +223,8 @@ std::vector<Curve> find_curves(const Track& t, const std::vector<Turn>& bends, c
       if (std::abs(sum + turn) >= std::abs(target) && sign_of(turn) == sign_of(total)) {
         const double f = (target - sum) / turn;
         if (!u.vertex) return part_lo + f * (part_hi - part_lo);
-        const double before = k > 0 ? u.lo - bends[k - 1].hi : w, after = k + 1 < bends.size() ? bends[k + 1].lo - u.lo : w;
+        const double before = k > 0 ? u.lo - bends[k - 1].hi : w,
+                     after = k + 1 < bends.size() ? bends[k + 1].lo - u.lo : w;
         const double half = std::min({before, after, w}) / 2.0;
         return std::clamp(u.lo - half + f * 2.0 * half, lo, hi);
       }
@@ -246,7 +249,8 @@ std::vector<Curve> find_curves(const Track& t, const std::vector<Turn>& bends, c
       return (at(from) + at(to)) / 2.0;
     };
     const bool meets_before = r > 0 && runs[r - 1].sign != run.sign && at(run.first) - at(runs[r - 1].last) < w;
-    const bool meets_after = r + 1 < runs.size() && runs[r + 1].sign != run.sign && at(runs[r + 1].first) - at(run.last) < w;
+    const bool meets_after =
+        r + 1 < runs.size() && runs[r + 1].sign != run.sign && at(runs[r + 1].first) - at(run.last) < w;
     const double from = meets_before ? crossing(runs[r - 1].last, run.first) : std::max(0.0, at(run.first) - w / 2.0);
     const double to = meets_after ? crossing(run.last, runs[r + 1].first) : std::min(L, at(run.last) + w / 2.0);
     const double total = heading.turn_between(from, to);
@@ -314,7 +318,8 @@ std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRu
       if (part.hi - part.lo < 1.0) continue;
       const double share = (part.hi - part.lo) / (c.span.hi - c.span.lo);
       const double turn = c.turn_rad * share;
-      out.push_back({"", RegionKind::curve, part.lo, part.hi, {rad_to_deg(turn), (part.hi - part.lo) / std::abs(turn)}});
+      out.push_back(
+          {"", RegionKind::curve, part.lo, part.hi, {rad_to_deg(turn), (part.hi - part.lo) / std::abs(turn)}});
       taken.push_back(part);
     }
   }
@@ -340,8 +345,11 @@ std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRu
   std::vector<Span> lit;
   for (std::size_t k = 0; k < t.light_zones.size(); ++k) {
     if (const auto span = lit_span_mm(t, t.light_zones[k])) {
-      out.push_back({t.light_zones.size() > 1 ? "light zone " + std::to_string(k + 1) : "light zone", RegionKind::light_zone,
-                     span->lo, span->hi, {}});
+      out.push_back({t.light_zones.size() > 1 ? "light zone " + std::to_string(k + 1) : "light zone",
+                     RegionKind::light_zone,
+                     span->lo,
+                     span->hi,
+                     {}});
       lit.push_back(*span);
     }
   }

@@ -69,11 +69,15 @@ Outcome run_case(const Case& c, const Variant& v, const std::vector<uint64_t>& s
 
 // The speed step (the first case), on the paper run: fields of it and of the schedule.
 Case speed_step_case(const std::string& paper, double half_track) {
-  return {"speed step to 250 mm/s", paper,
-          {{"robot.firmware.balance.cruise_step_at_mm", half_track}, {"robot.firmware.balance.cruise_step_speed_mm_s", 250.0}}};
+  return {"speed step to 250 mm/s",
+          paper,
+          {{"robot.firmware.balance.cruise_step_at_mm", half_track},
+           {"robot.firmware.balance.cruise_step_speed_mm_s", 250.0}}};
 }
 Variant speed_schedule(double cruise) {
-  return {"speed-scheduled kp", 2, {{"robot.firmware.steering.schedule", "speed"}, {"robot.firmware.steering.schedule_speed_mm_s", cruise}}};
+  return {"speed-scheduled kp",
+          2,
+          {{"robot.firmware.steering.schedule", "speed"}, {"robot.firmware.steering.schedule_speed_mm_s", cruise}}};
 }
 
 }  // namespace
@@ -85,10 +89,12 @@ StudyResult adaptive_gains_study(const StudyOptions& o) {
   StudyResult s;
   s.folder = "adaptive-gains";
   std::string md = "# The speed-scheduled steering gain over one run\n\n";
-  md += "The paper run with its cruise speed stepped from " + format("%g", base.robot.firmware.balance.cruise_speed_mm_s) +
+  md += "The paper run with its cruise speed stepped from " +
+        format("%g", base.robot.firmware.balance.cruise_speed_mm_s) +
         " to 250 mm/s half way round (seed 2001): the firmware's kp at every telemetry row, the ground speed, and the "
         "true lateral error, for the paper's fixed gains and for the speed schedule.\n\n";
-  for (const Variant& v : {Variant{"paper gains (fixed)", 0, {}}, speed_schedule(base.robot.firmware.balance.cruise_speed_mm_s)}) {
+  for (const Variant& v :
+       {Variant{"paper gains (fixed)", 0, {}}, speed_schedule(base.robot.firmware.balance.cruise_speed_mm_s)}) {
     sim::Scenario sc = case_scenario(step, v);
     sc.seed = 2001;
     const sim::RunResult run = sim::run_scenario(sc);
@@ -127,15 +133,17 @@ StudyResult adaptive_steering_study(const StudyOptions& o) {
   // The cases, none of them the tuning's: the second half of the paper track at 250 mm/s;
   // a robot with 40 % more body mass carried a third higher; the figure-eight's loops and
   // crossing; the junction route (forks, a merge, a spur) with its tags.
-  const std::vector<Case> cases = {
-      speed_step_case(paper, half_track),
-      {"heavier robot", paper,
-       {{"robot.plant.body_mass_kg", 1.4 * plant.body_mass_kg}, {"robot.plant.com_height_m", 4.0 / 3.0 * plant.com_height_m}}},
-      {"figure-eight", paper, {{"track", o.scenarios + "/tracks/figure-eight.json"}}},
-      {"junction route", o.scenarios + "/junction-route.json", {}}};
+  const std::vector<Case> cases = {speed_step_case(paper, half_track),
+                                   {"heavier robot",
+                                    paper,
+                                    {{"robot.plant.body_mass_kg", 1.4 * plant.body_mass_kg},
+                                     {"robot.plant.com_height_m", 4.0 / 3.0 * plant.com_height_m}}},
+                                   {"figure-eight", paper, {{"track", o.scenarios + "/tracks/figure-eight.json"}}},
+                                   {"junction route", o.scenarios + "/junction-route.json", {}}};
 
   // The offline tuning: fixed kp and kd, on the paper run's training seeds (as the tune study).
-  TuneSpec t = tune_spec_from(paper, {"robot.firmware.steering.kp_mm_s_per_mm=4:150", "robot.firmware.steering.kd_mm_s_per_mm_per_s=0:6"}, {});
+  TuneSpec t = tune_spec_from(
+      paper, {"robot.firmware.steering.kp_mm_s_per_mm=4:150", "robot.firmware.steering.kd_mm_s_per_mm_per_s=0:6"}, {});
   t.objective = Objective::iae;
   const int train = std::min(4, std::max(2, o.seeds / 6));
   for (int k = 1; k <= train; ++k) t.train_seeds.push_back(static_cast<uint64_t>(k));
@@ -149,8 +157,10 @@ StudyResult adaptive_steering_study(const StudyOptions& o) {
   tuned_scheduled.name = "tuned, speed-scheduled";
   tuned_scheduled.color = 3;
   tuned_scheduled.fields.insert(tuned_scheduled.fields.end(), tuned_gains.begin(), tuned_gains.end());
-  const std::vector<Variant> variants = {
-      {"paper gains (fixed)", 0, {}}, {"tuned offline (fixed)", 1, tuned_gains}, speed_schedule(cruise), tuned_scheduled};
+  const std::vector<Variant> variants = {{"paper gains (fixed)", 0, {}},
+                                         {"tuned offline (fixed)", 1, tuned_gains},
+                                         speed_schedule(cruise),
+                                         tuned_scheduled};
 
   std::vector<uint64_t> seeds;
   for (int k = 0; k < o.seeds; ++k) seeds.push_back(static_cast<uint64_t>(2001 + k));
@@ -171,13 +181,14 @@ StudyResult adaptive_steering_study(const StudyOptions& o) {
   }
 
   std::string md = "# Adaptive steering: the paper's gains, offline-tuned gains and speed-scheduled kp\n\n";
-  md += format("Tuned offline: kp %.3g, kd %.3g (from the paper's %g, %g), Nelder–Mead on IAE over %s of the "
-               "paper run. The schedule: kp = kp_paper v / %g mm/s (the paper run's cruise speed), held within "
-               "[%g, %g] of it, kd unchanged. Each case on %s (2001–%d); medians over completed runs.\n\n",
-               tuned.tuned[0], tuned.tuned[1], tuned.start[0], tuned.start[1], counted(train, "training seed").c_str(), cruise,
-               base.robot.firmware.steering.speed_scale_min, base.robot.firmware.steering.speed_scale_max,
-               counted(o.seeds, "held-out seed").c_str(), 2000 + o.seeds);
-  md += "| case | " ;
+  md += format(
+      "Tuned offline: kp %.3g, kd %.3g (from the paper's %g, %g), Nelder–Mead on IAE over %s of the "
+      "paper run. The schedule: kp = kp_paper v / %g mm/s (the paper run's cruise speed), held within "
+      "[%g, %g] of it, kd unchanged. Each case on %s (2001–%d); medians over completed runs.\n\n",
+      tuned.tuned[0], tuned.tuned[1], tuned.start[0], tuned.start[1], counted(train, "training seed").c_str(), cruise,
+      base.robot.firmware.steering.speed_scale_min, base.robot.firmware.steering.speed_scale_max,
+      counted(o.seeds, "held-out seed").c_str(), 2000 + o.seeds);
+  md += "| case | ";
   for (const Variant& v : variants) md += v.name + " RMSE (mm) | completion | ";
   md += "\n|---|";
   for (std::size_t k = 0; k < variants.size(); ++k) md += "---|---|";
@@ -204,8 +215,9 @@ StudyResult adaptive_steering_study(const StudyOptions& o) {
                  verdict(table[1][ci].rmse_mm, table[3][ci].rmse_mm).c_str(),
                  100.0 * (table[1][ci].rmse_mm / table[0][ci].rmse_mm - 1.0));
   }
-  md += "\nThe schedule answers the measured speed only: at a constant cruise speed (cases 2–4) it leaves kp near its "
-        "set value, so a heavier robot or another layout is not what it adapts to.\n";
+  md +=
+      "\nThe schedule answers the measured speed only: at a constant cruise speed (cases 2–4) it leaves kp near its "
+      "set value, so a heavier robot or another layout is not what it adapts to.\n";
   s.summary_md = md;
   s.panels = {{"completion", "completion"}, {metric_path(Metric::overall_rmse_mm), "RMSE, completed runs (mm)"}};
   s.title = "Adaptive steering on cases it was not tuned on: " + counted(o.seeds, "held-out seed") + " each";

@@ -9,7 +9,8 @@ namespace magnav::experiments {
 
 namespace {
 
-VariantResult scored_variant(std::string name, std::string rationale, const Hypothesis* h, std::vector<CellResult> cells) {
+VariantResult scored_variant(std::string name, std::string rationale, const Hypothesis* h,
+                             std::vector<CellResult> cells) {
   VariantResult v;
   v.name = std::move(name);
   v.rationale = std::move(rationale);
@@ -90,9 +91,12 @@ HypothesesResult run_hypotheses(const ValidationSpec& spec, const std::vector<Va
   out.variants.back().applied = true;
   out.variants.back().knobs = knobs_kept(spec.provenance, nullptr);
   for (const Hypothesis& h : spec.hypotheses) {
-    const ValidationResult r = run_validation(spec_for(spec, h), columns, samples, 0, jobs, [&](const std::string&, std::size_t d, std::size_t total) {
-      if (progress) progress("variant " + h.name, d, total);
-    }, &h, true);
+    const ValidationResult r = run_validation(
+        spec_for(spec, h), columns, samples, 0, jobs,
+        [&](const std::string&, std::size_t d, std::size_t total) {
+          if (progress) progress("variant " + h.name, d, total);
+        },
+        &h, true);
     out.variants.push_back(scored_variant(h.name, h.rationale, &h, r.cells));
     out.variants.back().applied = patch_applied(h, columns);
     out.variants.back().knobs = knobs_kept(spec.provenance, &h);
@@ -107,11 +111,15 @@ nlohmann::json hypotheses_to_json(const ValidationSpec& spec, const HypothesesRe
                       {"default_applied", r.variants[r.chosen].applied}};
   j["hypotheses"] = nlohmann::json::array();
   for (const VariantResult& v : r.variants) {
-    nlohmann::json h = {{"name", v.name}, {"rationale", v.rationale},
-                        {"predicted_inside", v.predicted_inside}, {"predicted", v.predicted},
-                        {"landmarks_inside", v.landmarks_inside}, {"landmarks_count", v.landmarks},
+    nlohmann::json h = {{"name", v.name},
+                        {"rationale", v.rationale},
+                        {"predicted_inside", v.predicted_inside},
+                        {"predicted", v.predicted},
+                        {"landmarks_inside", v.landmarks_inside},
+                        {"landmarks_count", v.landmarks},
                         {"landmarks_not_measurable", v.landmarks_unmeasurable},
-                        {"applied", v.applied}, {"calibrated_knobs", v.knobs},
+                        {"applied", v.applied},
+                        {"calibrated_knobs", v.knobs},
                         {"calibration", v.knobs > kMaxCalibratedKnobs ? "over-calibrated" : "within the budget"}};
     h["patch"] = nlohmann::json::object();
     if (v.hypothesis) {
@@ -124,9 +132,14 @@ nlohmann::json hypotheses_to_json(const ValidationSpec& spec, const HypothesesRe
     h["landmarks"] = nlohmann::json::array();
     for (const CellResult& c : v.cells) {
       const auto value = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-      nlohmann::json cj = {{"name", c.cell.name}, {"column", c.cell.column}, {"role", cell_role_name(c.cell.role)},
-                           {"paper", paper_value_text(c.cell)}, {"median", value(c.band.median)},
-                           {"p05", value(c.band.p05)}, {"p95", value(c.band.p95)}, {"runs", c.band.runs},
+      nlohmann::json cj = {{"name", c.cell.name},
+                           {"column", c.cell.column},
+                           {"role", cell_role_name(c.cell.role)},
+                           {"paper", paper_value_text(c.cell)},
+                           {"median", value(c.band.median)},
+                           {"p05", value(c.band.p05)},
+                           {"p95", value(c.band.p95)},
+                           {"runs", c.band.runs},
                            {"inside", paper_inside(c.cell, c.band)}};
       if (c.band.share) cj["share"] = *c.band.share;
       h[c.cell.role == CellRole::landmark ? "landmarks" : "cells"].push_back(cj);
@@ -161,22 +174,27 @@ std::string hypotheses_summary_markdown(const HypothesesResult& r) {
   std::string md = "## The model variants (hypotheses.md)\n\n";
   for (const VariantResult& v : r.variants) {
     md += format("- %s%s: %zu of %zu predicted cells inside their bands, %s, %zu knobs fitted to Table I%s\n",
-                 variant_title(r, v).c_str(), &v == &r.variants[r.chosen] ? " (**default**)" : "", v.predicted_inside, v.predicted,
-                 landmarks_text(v).c_str(), v.knobs, v.knobs > kMaxCalibratedKnobs ? " (over-calibrated)" : "");
+                 variant_title(r, v).c_str(), &v == &r.variants[r.chosen] ? " (**default**)" : "", v.predicted_inside,
+                 v.predicted, landmarks_text(v).c_str(), v.knobs,
+                 v.knobs > kMaxCalibratedKnobs ? " (over-calibrated)" : "");
   }
   return md;
 }
 
 std::string hypotheses_to_markdown(const ValidationSpec& spec, const HypothesesResult& r) {
   std::string md = "# Why the model misses: the explanations as model variants\n\n";
-  md += "Each variant is the model with the values of its patch set, each written with its physical rationale before it "
-        "was run. Every variant goes through the same validation as the model: the same priors, parameter sets and seeds, "
-        "the same windows and channels, nothing re-fitted (a patch may not touch a fitted parameter). Each cell: median "
-        "and 90 % band over the parameter sets; ✓ where the paper's value agrees with the band.\n\n";
+  md +=
+      "Each variant is the model with the values of its patch set, each written with its physical rationale before it "
+      "was run. Every variant goes through the same validation as the model: the same priors, parameter sets and "
+      "seeds, "
+      "the same windows and channels, nothing re-fitted (a patch may not touch a fitted parameter). Each cell: median "
+      "and 90 % band over the parameter sets; ✓ where the paper's value agrees with the band.\n\n";
   md += "Rule for the default model, declared before the runs: " + spec.default_rule + "\n\n";
   const VariantResult& chosen = r.variants[r.chosen];
-  md += "**Default: " + variant_title(r, chosen) + "** (" + format("%zu of %zu predicted cells, %s", chosen.predicted_inside,
-                                                      chosen.predicted, landmarks_text(chosen).c_str()) + ")";
+  md += "**Default: " + variant_title(r, chosen) + "** (" +
+        format("%zu of %zu predicted cells, %s", chosen.predicted_inside, chosen.predicted,
+               landmarks_text(chosen).c_str()) +
+        ")";
   md += chosen.applied ? ": the scenarios hold it.\n\n"
                        : ". **The scenarios do not hold it yet: apply its patch to the scenario files.**\n\n";
   md += "## Variants\n\n";
@@ -193,10 +211,12 @@ std::string hypotheses_to_markdown(const ValidationSpec& spec, const HypothesesR
       md += ".";
     }
     if (v.hypothesis) {
-      for (const ValidationParameter& q : v.hypothesis->priors) md += format(" Prior of `%s`: %g – %g.", q.path.c_str(), q.lo, q.hi);
+      for (const ValidationParameter& q : v.hypothesis->priors)
+        md += format(" Prior of `%s`: %g – %g.", q.path.c_str(), q.lo, q.hi);
     }
-    md += format(" Predicted cells inside: %zu of %zu; landmarks: %s; knobs fitted to Table I: %zu%s.\n", v.predicted_inside,
-                 v.predicted, landmarks_text(v).c_str(), v.knobs, v.knobs > kMaxCalibratedKnobs ? " (over-calibrated)" : "");
+    md += format(" Predicted cells inside: %zu of %zu; landmarks: %s; knobs fitted to Table I: %zu%s.\n",
+                 v.predicted_inside, v.predicted, landmarks_text(v).c_str(), v.knobs,
+                 v.knobs > kMaxCalibratedKnobs ? " (over-calibrated)" : "");
   }
   for (const bool landmarks : {false, true}) {
     md += landmarks ? "\n## Landmarks of the figures (held out from every calibration)\n\n" : "\n## Table I cells\n\n";

@@ -16,14 +16,14 @@
 namespace magnav::experiments {
 
 struct VariantResult {
-  std::string name, rationale;          // "baseline": the scenarios as they are
-  const Hypothesis* hypothesis = nullptr;  // null for the baseline
-  std::vector<CellResult> cells;        // as ValidationResult::cells (bands only)
+  std::string name, rationale;                      // "baseline": the scenarios as they are
+  const Hypothesis* hypothesis = nullptr;           // null for the baseline
+  std::vector<CellResult> cells;                    // as ValidationResult::cells (bands only)
   std::size_t predicted = 0, predicted_inside = 0;  // Table I cells with role predicted
   // Landmarks with a paper value to hold the band to, those it agrees with, and those whose
   // event most sets cannot measure (CellBand::measurable).
   std::size_t landmarks = 0, landmarks_inside = 0, landmarks_unmeasurable = 0;
-  bool applied = false;  // the scenarios already hold every value of its patch
+  bool applied = false;   // the scenarios already hold every value of its patch
   std::size_t knobs = 0;  // the knobs fitted to Table I the variant still has
 };
 

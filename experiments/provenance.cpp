@@ -8,10 +8,14 @@ namespace magnav::experiments {
 
 const char* parameter_kind_name(ParameterKind k) {
   switch (k) {
-    case ParameterKind::datasheet: return "datasheet";
-    case ParameterKind::paper: return "paper";
-    case ParameterKind::estimate: return "estimate";
-    case ParameterKind::fitted: return "fitted";
+    case ParameterKind::datasheet:
+      return "datasheet";
+    case ParameterKind::paper:
+      return "paper";
+    case ParameterKind::estimate:
+      return "estimate";
+    case ParameterKind::fitted:
+      return "fitted";
   }
   return "";
 }
@@ -68,8 +72,10 @@ Provenance load_provenance(const std::string& path) {
     p.path = e.string("path");
     if (out.find(p.path)) e.fail("path", "listed twice");
     const std::string kind = e.choice("kind", {"datasheet", "paper", "estimate", "fitted"});
-    p.kind = kind == "datasheet" ? ParameterKind::datasheet : kind == "paper" ? ParameterKind::paper
-           : kind == "fitted" ? ParameterKind::fitted : ParameterKind::estimate;
+    p.kind = kind == "datasheet" ? ParameterKind::datasheet
+             : kind == "paper"   ? ParameterKind::paper
+             : kind == "fitted"  ? ParameterKind::fitted
+                                 : ParameterKind::estimate;
     p.source = e.string("source");
     if (p.source.empty()) e.fail("source", "say where the value comes from");
     p.history = e.optional_string("history").value_or("");

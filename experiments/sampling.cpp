@@ -24,7 +24,8 @@ std::vector<std::vector<double>> latin_hypercube(std::size_t n, std::size_t k, s
   for (std::size_t f = 0; f < k; ++f) {
     std::iota(strata.begin(), strata.end(), 0);
     shuffle(strata, rng);
-    for (std::size_t i = 0; i < n; ++i) x[i][f] = (static_cast<double>(strata[i]) + rng.uniform()) / static_cast<double>(n);
+    for (std::size_t i = 0; i < n; ++i)
+      x[i][f] = (static_cast<double>(strata[i]) + rng.uniform()) / static_cast<double>(n);
   }
   return x;
 }

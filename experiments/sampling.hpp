@@ -1,6 +1,7 @@
 // Designs over the unit cube [0, 1)^k and what is read off them: Latin hypercube samples
 // (each factor's range cut into n equal strata, one sample in each, the strata paired at
-// random) and Morris's one-at-a-time trajectories with their elementary effects. A prior maps a unit coordinate to a parameter's value.
+// random) and Morris's one-at-a-time trajectories with their elementary effects. A prior maps a unit coordinate to a
+// parameter's value.
 #pragma once
 
 #include <cstddef>

@@ -19,7 +19,8 @@ AnalysisOptions analysis_options_for(const sim::Scenario& sc) {
   return opt;
 }
 
-ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry, AlignedRun* aligned) {
+ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry,
+                    AlignedRun* aligned) {
   ScoredRun out;
   out.inputs = {sc.name, telemetry, sc.track_source};
   const AnalysisOptions opt = analysis_options_for(sc);
@@ -35,12 +36,14 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
     out.metrics.status = run.end_reason == sim::EndReason::fell ? RunStatus::fell : RunStatus::track_lost;
     std::string why = sim::end_reason_name(run.end_reason);
     if (!run.end_detail.empty()) why += ": " + run.end_detail;
-    out.metrics.status_reason = "the run ended after " + std::to_string(run.telemetry.rows()) + " samples (" + why + ")";
+    out.metrics.status_reason =
+        "the run ended after " + std::to_string(run.telemetry.rows()) + " samples (" + why + ")";
     if (aligned) *aligned = AlignedRun{};
   }
   // On a track with junctions: the route planned and the branches driven (a wrong turn
   // shows here as well as in the error along the planned route).
-  if (!sc.layout.branches.empty()) out.metrics.route = RunMetrics::Route{sc.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
+  if (!sc.layout.branches.empty())
+    out.metrics.route = RunMetrics::Route{sc.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
   SimulationSummary& s = out.simulation;
   s.scenario = sc.source;
   s.seed = sc.seed;
@@ -98,8 +101,8 @@ ScoredRun scored_run_from_json(const nlohmann::json& j, const std::string& sourc
   return r;
 }
 
-ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc, AlignedRun* aligned,
-                           const std::vector<std::string>& sets) {
+ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, const sim::Scenario& sc,
+                           AlignedRun* aligned, const std::vector<std::string>& sets) {
   // The folder names its files relative to itself, as its scenario (a report finds them
   // from any working folder).
   ScoredRun scored = score_run(run, sc, "telemetry.csv", aligned);
@@ -124,7 +127,8 @@ RunMetrics metrics_along_rule(const AlignedRun& aligned, const sim::RunResult& r
   Track along = sc.track;
   along.regions = regions_by_rule(along, rule);
   RunMetrics m = compute_run_metrics(aligned, along, analysis_options_for(sc).metrics);
-  if (!sc.layout.branches.empty()) m.route = RunMetrics::Route{sc.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
+  if (!sc.layout.branches.empty())
+    m.route = RunMetrics::Route{sc.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
   return m;
 }
 
@@ -135,19 +139,26 @@ sim::Scenario scenario_of_run(const SimulationSummary& s, const std::string& run
                      "): no such file; the run's scenario has moved since it was simulated: simulate it again");
   }
   sim::ScenarioSpec spec = sim::load_scenario_spec_file(file);
-  for (const std::string& e : s.sets) sim::apply_scenario_assignment(spec, e, run_dir + "/metrics.json: /simulation/set:");
+  for (const std::string& e : s.sets)
+    sim::apply_scenario_assignment(spec, e, run_dir + "/metrics.json: /simulation/set:");
   spec.seed = s.seed;
   return sim::compile_scenario(spec);
 }
 
 const char* metric_path(Metric m) {
   switch (m) {
-    case Metric::overall_rmse_mm: return "overall.rmse_mm";
-    case Metric::overall_iae_mm_s: return "overall.iae_mm_s";
-    case Metric::turn90_max_abs_mm: return "by_kind.turn90.max_abs_mm";
-    case Metric::curve_steady_state_mm: return "by_kind.curve.steady_state_mm";
-    case Metric::pitch_std_deg: return "pitch.std_deg";
-    case Metric::balance_jitter_us: return "simulation.max_balance_period_jitter_us";
+    case Metric::overall_rmse_mm:
+      return "overall.rmse_mm";
+    case Metric::overall_iae_mm_s:
+      return "overall.iae_mm_s";
+    case Metric::turn90_max_abs_mm:
+      return "by_kind.turn90.max_abs_mm";
+    case Metric::curve_steady_state_mm:
+      return "by_kind.curve.steady_state_mm";
+    case Metric::pitch_std_deg:
+      return "pitch.std_deg";
+    case Metric::balance_jitter_us:
+      return "simulation.max_balance_period_jitter_us";
   }
   return "";
 }

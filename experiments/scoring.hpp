@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/align.hpp"
-#include "analysis/metrics.hpp"
 #include "analysis/analyze.hpp"
+#include "analysis/metrics.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
 #include "core/region_rule.hpp"
@@ -73,7 +73,14 @@ ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, co
                            AlignedRun* aligned = nullptr, const std::vector<std::string>& sets = {});
 
 // Figures studies and tuning read off a scored run, each with its metrics.json path.
-enum class Metric { overall_rmse_mm, overall_iae_mm_s, turn90_max_abs_mm, curve_steady_state_mm, pitch_std_deg, balance_jitter_us };
+enum class Metric {
+  overall_rmse_mm,
+  overall_iae_mm_s,
+  turn90_max_abs_mm,
+  curve_steady_state_mm,
+  pitch_std_deg,
+  balance_jitter_us
+};
 const char* metric_path(Metric m);
 std::optional<double> metric_value(const ScoredRun& r, Metric m);
 

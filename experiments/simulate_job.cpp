@@ -16,7 +16,8 @@ std::string run_simulate_job(const SimulateJob& job, const std::function<void(co
   // The recorded stream has no tag reads yet: a replay of a run with tags would drive
   // without them and diverge, so such a run is not recorded rather than recorded wrong.
   if (job.record_hal && !sc.layout.tags.empty()) {
-    throw InputError(job.scenario + ": `record_hal`: the scenario's track has RFID tags, whose reads the HAL stream does not "
+    throw InputError(job.scenario +
+                     ": `record_hal`: the scenario's track has RFID tags, whose reads the HAL stream does not "
                      "record yet; record a run on a track without tags");
   }
   log(format("simulate: %s (seed %llu)", sc.name.c_str(), static_cast<unsigned long long>(sc.seed)));

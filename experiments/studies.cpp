@@ -45,7 +45,8 @@ StudyCurve study_curve(const std::string& name, int color, const std::string& sc
   const SweepOutcome outcome = run_sweep(
       spec, runs, o.jobs,
       [&](std::size_t d, std::size_t t) {
-        if (o.log && (d == t || d % std::max<std::size_t>(1, t / 4) == 0)) o.log(format("studies: %s: %zu/%zu runs", name.c_str(), d, t));
+        if (o.log && (d == t || d % std::max<std::size_t>(1, t / 4) == 0))
+          o.log(format("studies: %s: %zu/%zu runs", name.c_str(), d, t));
       },
       control);
   StudyCurve c{name, color, xs, {}};
@@ -66,7 +67,8 @@ StudyCurve study_curve(const std::string& name, int color, const std::string& sc
   return c;
 }
 
-std::string study_table(const std::string& xname, const std::vector<StudyCurve>& curves, const std::vector<StudyPanel>& panels) {
+std::string study_table(const std::string& xname, const std::vector<StudyCurve>& curves,
+                        const std::vector<StudyPanel>& panels) {
   std::string md = "| " + xname + " |";
   std::string rule = "|---|";
   for (const StudyCurve& c : curves) {
@@ -124,7 +126,8 @@ StudyResult light_study(const StudyOptions& o) {
   md += mag_half > 0 ? format("Magnetic completion falls below 50 %% at about %.0f lux.\n", mag_half)
                      : format("Magnetic completion stays above 50 %% everywhere; its median RMSE spans %.2f",
                               *std::min_element(mr.begin(), mr.end())) +
-                           format("-%.2f mm: the light has no path into the Hall sensors.\n", *std::max_element(mr.begin(), mr.end()));
+                           format("-%.2f mm: the light has no path into the Hall sensors.\n",
+                                  *std::max_element(mr.begin(), mr.end()));
   s.summary_md = md;
   s.title = format("Light study: %d seeds a point", o.seeds);
   s.x_label = "spotlight illuminance (lux)";
@@ -140,9 +143,10 @@ StudyResult speed_study(const StudyOptions& o) {
   const std::vector<Metric> metrics = {Metric::turn90_max_abs_mm, Metric::overall_rmse_mm, Metric::pitch_std_deg};
   StudyResult s;
   s.folder = "speed";
-  s.curves = {study_curve("IR", C1_orange, o.scenarios + "/paper-ir.json", path, speeds, dark, metrics, o, dir + "/runs-ir"),
-              study_curve("magnetic", C0_blue, o.scenarios + "/paper-magnetic.json", path, speeds, dark, metrics, o,
-                          dir + "/runs-magnetic")};
+  s.curves = {
+      study_curve("IR", C1_orange, o.scenarios + "/paper-ir.json", path, speeds, dark, metrics, o, dir + "/runs-ir"),
+      study_curve("magnetic", C0_blue, o.scenarios + "/paper-magnetic.json", path, speeds, dark, metrics, o,
+                  dir + "/runs-magnetic")};
   s.panels = {{kCompletion, "completion"},
               {metric_path(Metric::turn90_max_abs_mm), "90° turn max (mm)"},
               {metric_path(Metric::pitch_std_deg), "pitch std (deg)"}};
@@ -174,10 +178,13 @@ StudyResult scheduling_study(const StudyOptions& o) {
               {metric_path(Metric::pitch_std_deg), "pitch std (deg)"},
               {metric_path(Metric::overall_rmse_mm), "RMSE (mm)"}};
   std::string md = "# Scheduling study: what does the dual-core split buy?\n\n";
-  md += format("The paper's magnetic run with the navigation task taking 0.5 to 15 ms (ADC oversampling), %d seeds a point.\n\n",
-               o.seeds);
+  md += format(
+      "The paper's magnetic run with the navigation task taking 0.5 to 15 ms (ADC oversampling), %d seeds a point.\n\n",
+      o.seeds);
   md += study_table("nav µs", s.curves, s.panels) + "\n";
-  md += "The balance period's worst jitter follows the navigation time on one core and stays at interrupt latency on two.\n";
+  md +=
+      "The balance period's worst jitter follows the navigation time on one core and stays at interrupt latency on "
+      "two.\n";
   s.summary_md = md;
   s.title = format("Scheduling study: %d seeds a point", o.seeds);
   s.x_label = "navigation task time (µs)";
@@ -199,24 +206,27 @@ StudyResult air_gap_study(const StudyOptions& o) {
   const std::vector<Metric> metrics = {Metric::overall_rmse_mm, Metric::turn90_max_abs_mm};
   StudyResult s;
   s.folder = "air-gap";
-  s.curves = {study_curve("10 mm strip", C2_green, sc, path, heights, strip(10, false), metrics, o, dir + "/runs-w10"),
-              study_curve("15 mm strip", C0_blue, sc, path, heights, strip(15, false), metrics, o, dir + "/runs-w15"),
-              study_curve("25 mm strip", C4_purple, sc, path, heights, strip(25, false), metrics, o, dir + "/runs-w25"),
-              study_curve("15 mm, raw formula", C3_red, sc, path, heights, strip(15, true), metrics, o, dir + "/runs-raw")};
+  s.curves = {
+      study_curve("10 mm strip", C2_green, sc, path, heights, strip(10, false), metrics, o, dir + "/runs-w10"),
+      study_curve("15 mm strip", C0_blue, sc, path, heights, strip(15, false), metrics, o, dir + "/runs-w15"),
+      study_curve("25 mm strip", C4_purple, sc, path, heights, strip(25, false), metrics, o, dir + "/runs-w25"),
+      study_curve("15 mm, raw formula", C3_red, sc, path, heights, strip(15, true), metrics, o, dir + "/runs-raw")};
   for (StudyCurve& c : s.curves) c.x = gaps;  // report against the gap, not the mounting height
   s.panels = {{kCompletion, "completion"},
               {metric_path(Metric::overall_rmse_mm), "median RMSE (mm)"},
               {metric_path(Metric::turn90_max_abs_mm), "90° turn max (mm)"}};
   std::string md = "# Air-gap study: how far can the Hall array sit from the strip?\n\n";
-  md += format("The paper's magnetic run with the air gap 2 to 20 mm (the paper: 5 mm), strips 10, 15 and 25 mm wide, "
-               "the calibrated estimator and the formula as printed; %d seeds a point.\n\n",
-               o.seeds);
+  md += format(
+      "The paper's magnetic run with the air gap 2 to 20 mm (the paper: 5 mm), strips 10, 15 and 25 mm wide, "
+      "the calibrated estimator and the formula as printed; %d seeds a point.\n\n",
+      o.seeds);
   md += study_table("gap mm", s.curves, s.panels) + "\n";
   for (const StudyCurve& c : s.curves) {
     const double g = half_completion_x(c, false);
     md += g > 0 ? c.name + format(": completion falls below 50 %% at a gap of about %.1f mm.\n", g)
-                : c.name + (c.series.at(kCompletion).front() < 0.5 ? ": fails even at 2 mm.\n"
-                                                                     : ": completes in at least half the runs up to 20 mm.\n");
+                : c.name + (c.series.at(kCompletion).front() < 0.5
+                                ? ": fails even at 2 mm.\n"
+                                : ": completes in at least half the runs up to 20 mm.\n");
   }
   s.summary_md = md;
   s.title = format("Air-gap study: %d seeds a point", o.seeds);
@@ -228,27 +238,33 @@ StudyResult air_gap_study(const StudyOptions& o) {
 // tuned error-scheduled kp, trained on a few seeds, judged on held-out seeds and a second track.
 StudyResult tune_study(const StudyOptions& o) {
   const std::string sc = o.scenarios + "/paper-magnetic.json";
-  const std::string kp = "robot.firmware.steering.kp_mm_s_per_mm=4:150", kd = "robot.firmware.steering.kd_mm_s_per_mm_per_s=0:6";
+  const std::string kp = "robot.firmware.steering.kp_mm_s_per_mm=4:150",
+                    kd = "robot.firmware.steering.kd_mm_s_per_mm_per_s=0:6";
   struct Variant {
     std::string name, folder;
     std::vector<std::string> params, sets;
     int evaluations;
     int color;
   };
-  const std::vector<Variant> variants = {
-      {"fixed gains", "fixed", {kp, kd}, {}, 40, C0_blue},
-      {"error-scheduled kp", "scheduled", {kp, "robot.firmware.steering.kp_far_mm_s_per_mm=4:150", kd},
-       {"robot.firmware.steering.schedule=error"}, 50, C4_purple}};
+  const std::vector<Variant> variants = {{"fixed gains", "fixed", {kp, kd}, {}, 40, C0_blue},
+                                         {"error-scheduled kp",
+                                          "scheduled",
+                                          {kp, "robot.firmware.steering.kp_far_mm_s_per_mm=4:150", kd},
+                                          {"robot.firmware.steering.schedule=error"},
+                                          50,
+                                          C4_purple}};
   StudyResult s;
   s.folder = "tune";
   std::string md = "# Auto-tuned steering: the paper's gains against tuned ones\n\n";
   {
     const sim::Scenario paper_sc = sim::load_scenario_file(sc);
     const auto& st = paper_sc.robot.firmware.steering;
-    md += format("The paper's magnetic run; the start of each search is the paper robot's steering (kp %g, kd %g, fixed). ",
-                 st.kp_mm_s_per_mm, st.kd_mm_s_per_mm_per_s);
+    md += format(
+        "The paper's magnetic run; the start of each search is the paper robot's steering (kp %g, kd %g, fixed). ",
+        st.kp_mm_s_per_mm, st.kd_mm_s_per_mm_per_s);
   }
-  md += "Training and held-out seeds are disjoint; the second track is the figure-eight (smooth loops, no corners).\n\n";
+  md +=
+      "Training and held-out seeds are disjoint; the second track is the figure-eight (smooth loops, no corners).\n\n";
   std::vector<TuneResult> results;
   for (const Variant& v : variants) {
     TuneSpec t = tune_spec_from(sc, v.params, v.sets);
@@ -260,7 +276,8 @@ StudyResult tune_study(const StudyOptions& o) {
     t.evaluations = v.evaluations;
     t.jobs = o.jobs;
     const TuneResult r = run_tune(t, [&](int k, double, double best) {
-      if (o.log && k % 10 == 0) o.log(format("studies: tune %s: evaluation %d, best IAE %.3g", v.name.c_str(), k, best));
+      if (o.log && k % 10 == 0)
+        o.log(format("studies: tune %s: evaluation %d, best IAE %.3g", v.name.c_str(), k, best));
     });
     s.files[v.folder + "/tune.json"] = tune_to_json(t, r).dump(2) + "\n";
     s.files[v.folder + "/tuned-patch.json"] = tuned_patch(t, r).dump(2) + "\n";
@@ -281,18 +298,22 @@ StudyResult tune_study(const StudyOptions& o) {
   const auto change = [&](std::size_t check) {
     return 100.0 * (results[1].checks[check].objective_tuned / results[0].checks[check].objective_tuned - 1.0);
   };
-  md += format("Scheduled against tuned fixed gains, held-out IAE: %+.1f %% on the paper track, %+.1f %% on the figure-eight.\n",
-               change(1), change(2));
+  md += format(
+      "Scheduled against tuned fixed gains, held-out IAE: %+.1f %% on the paper track, %+.1f %% on the figure-eight.\n",
+      change(1), change(2));
   bool generalises = true;
   for (const TuneResult& r : results) {
-    for (std::size_t k = 1; k < r.checks.size(); ++k) generalises = generalises && r.checks[k].objective_tuned < r.checks[k].objective_start;
+    for (std::size_t k = 1; k < r.checks.size(); ++k)
+      generalises = generalises && r.checks[k].objective_tuned < r.checks[k].objective_start;
   }
-  md += generalises ? "Both tunings beat the paper gains on the held-out seeds and on the second track: what they found is "
-                      "not an artefact of the training runs.\n"
-                    : "At least one tuning does not beat the paper gains on held-out runs (see the tables): it overfits.\n";
+  md += generalises
+            ? "Both tunings beat the paper gains on the held-out seeds and on the second track: what they found is "
+              "not an artefact of the training runs.\n"
+            : "At least one tuning does not beat the paper gains on held-out runs (see the tables): it overfits.\n";
   if (change(1) < 0 && change(2) > change(1)) {
-    md += "The schedule's extra stiffness at large error pays where the error grows large, at the paper track's sharp "
-          "corners, and less or not at all on the figure-eight's smooth loops.\n";
+    md +=
+        "The schedule's extra stiffness at large error pays where the error grows large, at the paper track's sharp "
+        "corners, and less or not at all on the figure-eight's smooth loops.\n";
   }
   s.panels = {{"best", "best IAE so far (mm·s)"}, {"f", "candidate IAE (mm·s)"}};
   s.summary_md = md;

@@ -34,7 +34,8 @@ sim::ValueSource grid_value_source(const std::string& source, const GridAxis& ax
 }
 
 // A scenario edit, its consequences (compile_scenario) reported at the value's place.
-void set_checked(sim::ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const sim::ValueSource& where) {
+void set_checked(sim::ScenarioSpec& sc, const std::string& path, const nlohmann::json& value,
+                 const sim::ValueSource& where) {
   sim::set_scenario_value(sc, path, value, where);
 }
 sim::Scenario compiled_at(const sim::ScenarioSpec& sc, const sim::ValueSource& where) {
@@ -47,8 +48,8 @@ sim::Scenario compiled_at(const sim::ScenarioSpec& sc, const sim::ValueSource& w
 
 }  // namespace
 
-SweepSpec make_sweep(std::string name, sim::ScenarioSpec scenario, std::vector<uint64_t> seeds, std::vector<GridAxis> grid,
-                     const std::string& source) {
+SweepSpec make_sweep(std::string name, sim::ScenarioSpec scenario, std::vector<uint64_t> seeds,
+                     std::vector<GridAxis> grid, const std::string& source) {
   SweepSpec spec;
   spec.name = std::move(name);
   spec.source = source;
@@ -92,7 +93,8 @@ SweepSpec load_sweep_file(const std::string& path) {
   o.optional_string("description");
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   const std::string sc = o.string("scenario");
-  const std::string scenario_file = std::filesystem::path(sc).is_absolute() ? sc : (dir / sc).lexically_normal().string();
+  const std::string scenario_file =
+      std::filesystem::path(sc).is_absolute() ? sc : (dir / sc).lexically_normal().string();
   JsonObject seeds_obj = o.object("seeds");
   const auto first = seeds_obj.integer("first", 0, 1LL << 50);
   const auto count = seeds_obj.integer("count", 1, 1000000);

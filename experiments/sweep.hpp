@@ -27,8 +27,8 @@ struct GridAxis {
 
 struct SweepSpec {
   std::string name;
-  std::string source;                 // the sweep file ("" when built in code)
-  sim::ScenarioSpec scenario;         // the base scenario, read once
+  std::string source;          // the sweep file ("" when built in code)
+  sim::ScenarioSpec scenario;  // the base scenario, read once
   std::vector<uint64_t> seeds;
   std::vector<GridAxis> grid;
   std::vector<std::string> columns;   // metrics.json paths written per run
@@ -48,8 +48,8 @@ const std::vector<std::string>& default_sweep_columns();
 // Validates the file, the scenario and every grid value and point.
 SweepSpec load_sweep_file(const std::string& path);
 // A sweep built in code (studies, tuning); grid errors name `source`.
-SweepSpec make_sweep(std::string name, sim::ScenarioSpec scenario, std::vector<uint64_t> seeds, std::vector<GridAxis> grid,
-                     const std::string& source);
+SweepSpec make_sweep(std::string name, sim::ScenarioSpec scenario, std::vector<uint64_t> seeds,
+                     std::vector<GridAxis> grid, const std::string& source);
 std::vector<SweepRun> expand_sweep(const SweepSpec& spec);
 // The scenario of one run: its grid point with the run's seed.
 sim::Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run);
@@ -61,7 +61,7 @@ std::string sweep_fingerprint(const SweepSpec& spec);
 using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 
 struct SweepControl {
-  std::string cache_dir;                 // "" : no resume cache (run_cache.hpp)
+  std::string cache_dir;                    // "" : no resume cache (run_cache.hpp)
   const std::atomic<bool>* stop = nullptr;  // set (a signal handler): stop handing out runs
   // Each run also scored along the regions each of these rules lays out (the validation's
   // landmark windows); with no cache only: a run read back has no telemetry to score again.
@@ -69,9 +69,9 @@ struct SweepControl {
 };
 
 struct SweepOutcome {
-  std::vector<std::optional<ScoredRun>> results;  // empty for runs not done (stopped)
+  std::vector<std::optional<ScoredRun>> results;     // empty for runs not done (stopped)
   std::vector<std::vector<RunMetrics>> also_scored;  // [run][rule]: SweepControl::also_scored_with
-  std::size_t resumed = 0;                        // read back from the cache
+  std::size_t resumed = 0;                           // read back from the cache
   bool complete = true;
 };
 

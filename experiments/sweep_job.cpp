@@ -49,7 +49,8 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& s) {
   return {i, n};
 }
 
-std::string sweep_runs_csv(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::vector<nlohmann::json>& metrics) {
+std::string sweep_runs_csv(const SweepSpec& spec, const std::vector<SweepRun>& runs,
+                           const std::vector<nlohmann::json>& metrics) {
   std::string csv = "run,seed";
   for (const auto& ax : spec.grid) csv += "," + ax.path;
   for (const auto& c : spec.columns) csv += "," + c;
@@ -92,8 +93,11 @@ nlohmann::json sweep_summary(const SweepSpec& spec, const std::string& shard, co
       }
     }
   }
-  nlohmann::json summary = {{"sweep", spec.name}, {"scenario", spec.scenario.source}, {"shard", shard},
-                            {"runs", runs.size()}, {"points", nlohmann::json::array()}};
+  nlohmann::json summary = {{"sweep", spec.name},
+                            {"scenario", spec.scenario.source},
+                            {"shard", shard},
+                            {"runs", runs.size()},
+                            {"points", nlohmann::json::array()}};
   for (const std::string& key : order) {
     const Point& p = points[key];
     nlohmann::json out = {{"grid", p.grid}, {"runs", p.runs}, {"status", p.status}};
@@ -115,8 +119,8 @@ SweepJobResult run_sweep_job(const SweepJob& job, const std::atomic<bool>* stop,
   for (const auto& r : all) {
     if (r.index % shards == shard) runs.push_back(r);
   }
-  log(format("sweep %s: %zu runs (shard %zu/%zu of %zu), %d jobs", spec.name.c_str(), runs.size(), shard, shards, all.size(),
-             job.jobs));
+  log(format("sweep %s: %zu runs (shard %zu/%zu of %zu), %d jobs", spec.name.c_str(), runs.size(), shard, shards,
+             all.size(), job.jobs));
   std::size_t last_pct = 101;
   SweepControl control;
   control.cache_dir = job.out + "/runs";
@@ -142,8 +146,9 @@ SweepJobResult run_sweep_job(const SweepJob& job, const std::atomic<bool>* stop,
   for (const auto& res : outcome.results) metrics.push_back(scored_run_to_json(*res));
   const nlohmann::json summary = sweep_summary(spec, job.shard, runs, metrics);
   for (const auto& p : summary["points"]) {
-    r.point_lines.push_back(format("%s: %d runs, completion %.0f %%", spec.grid.empty() ? "all runs" : p["grid"].dump().c_str(),
-                                   p["runs"].get<int>(), 100.0 * p["completion_rate"].get<double>()));
+    r.point_lines.push_back(format("%s: %d runs, completion %.0f %%",
+                                   spec.grid.empty() ? "all runs" : p["grid"].dump().c_str(), p["runs"].get<int>(),
+                                   100.0 * p["completion_rate"].get<double>()));
   }
   write_file_atomically(job.out + "/runs.csv", sweep_runs_csv(spec, runs, metrics));
   write_file_atomically(job.out + "/summary.json", summary.dump(2) + "\n");

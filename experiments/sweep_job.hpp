@@ -21,7 +21,7 @@ struct SweepJob {
 };
 
 struct SweepJobResult {
-  bool complete = true;              // false: stopped; the finished runs are kept for a resume
+  bool complete = true;  // false: stopped; the finished runs are kept for a resume
   std::size_t runs = 0, kept = 0, resumed = 0;
   std::string cache_dir;
   std::vector<std::string> point_lines;  // "{grid}: N runs, completion P %", one per point
@@ -35,7 +35,8 @@ SweepJobResult run_sweep_job(const SweepJob& job, const std::atomic<bool>* stop,
                              const std::function<void(const std::string&)>& log);
 
 // runs.csv and summary.json of finished runs, in memory.
-std::string sweep_runs_csv(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::vector<nlohmann::json>& metrics);
+std::string sweep_runs_csv(const SweepSpec& spec, const std::vector<SweepRun>& runs,
+                           const std::vector<nlohmann::json>& metrics);
 nlohmann::json sweep_summary(const SweepSpec& spec, const std::string& shard, const std::vector<SweepRun>& runs,
                              const std::vector<nlohmann::json>& metrics);
 

@@ -41,7 +41,8 @@ Shard read_shard(const std::string& dir) {
   // the merge loads the sweep by): the merged summary names it the same way.
   if (const std::string summary = dir + "/summary.json"; std::filesystem::exists(summary)) {
     const nlohmann::json doc = parse_json_file(summary);
-    if (doc.is_object() && doc.contains("scenario") && doc["scenario"].is_string()) s.scenario = doc["scenario"].get<std::string>();
+    if (doc.is_object() && doc.contains("scenario") && doc["scenario"].is_string())
+      s.scenario = doc["scenario"].get<std::string>();
   }
   return s;
 }
@@ -51,8 +52,10 @@ std::string shard_name(std::size_t i, std::size_t n) { return std::to_string(i) 
 }  // namespace
 
 nlohmann::json sweep_shard_manifest(const SweepSpec& spec, const std::string& shard, std::size_t runs) {
-  const std::string file = spec.source.empty() ? "" : std::filesystem::absolute(spec.source).lexically_normal().string();
-  return {{"sweep", spec.name}, {"file", file}, {"fingerprint", sweep_fingerprint(spec)}, {"shard", shard}, {"runs", runs}};
+  const std::string file =
+      spec.source.empty() ? "" : std::filesystem::absolute(spec.source).lexically_normal().string();
+  return {
+      {"sweep", spec.name}, {"file", file}, {"fingerprint", sweep_fingerprint(spec)}, {"shard", shard}, {"runs", runs}};
 }
 
 SweepMergeResult run_sweep_merge_job(const SweepMergeJob& job) {
@@ -67,11 +70,13 @@ SweepMergeResult run_sweep_merge_job(const SweepMergeJob& job) {
                        first.fingerprint + ")");
     }
     if (s.count != first.count) {
-      throw InputError(s.dir + ": shard " + shard_name(s.index, s.count) + " of a split into " + std::to_string(s.count) +
-                       ", " + first.dir + " is of a split into " + std::to_string(first.count));
+      throw InputError(s.dir + ": shard " + shard_name(s.index, s.count) + " of a split into " +
+                       std::to_string(s.count) + ", " + first.dir + " is of a split into " +
+                       std::to_string(first.count));
     }
     if (const auto [it, fresh] = by_index.emplace(s.index, &s); !fresh) {
-      throw InputError(s.dir + ": shard " + shard_name(s.index, s.count) + " given twice (also " + it->second->dir + ")");
+      throw InputError(s.dir + ": shard " + shard_name(s.index, s.count) + " given twice (also " + it->second->dir +
+                       ")");
     }
   }
   std::string missing;

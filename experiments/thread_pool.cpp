@@ -7,7 +7,8 @@
 
 namespace magnav::experiments {
 
-void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& body, const std::atomic<bool>* stop) {
+void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& body,
+                  const std::atomic<bool>* stop) {
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
   std::exception_ptr failure;

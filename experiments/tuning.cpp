@@ -8,8 +8,8 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "core/option_names.hpp"
 #include "core/json_path.hpp"
+#include "core/option_names.hpp"
 #include "core/stats.hpp"
 #include "experiments/sweep.hpp"
 
@@ -34,9 +34,11 @@ struct Scores {
 };
 
 // The scenario with the parameters at x.
-sim::ScenarioSpec at_point(const sim::ScenarioSpec& base, const std::vector<TuneParam>& params, const std::vector<double>& x) {
+sim::ScenarioSpec at_point(const sim::ScenarioSpec& base, const std::vector<TuneParam>& params,
+                           const std::vector<double>& x) {
   sim::ScenarioSpec sc = base;
-  for (std::size_t i = 0; i < params.size(); ++i) sim::set_scenario_value(sc, params[i].path, x[i], {"tune", params[i].path});
+  for (std::size_t i = 0; i < params.size(); ++i)
+    sim::set_scenario_value(sc, params[i].path, x[i], {"tune", params[i].path});
   return sc;
 }
 
@@ -69,8 +71,8 @@ TuneCheck compare(const std::string& name, const sim::ScenarioSpec& base, const 
                   const std::vector<uint64_t>& seeds) {
   const Scores a = score_point(base, s.params, r.start, seeds, s.objective, s.jobs);
   const Scores b = score_point(base, s.params, r.tuned, seeds, s.objective, s.jobs);
-  return {name,          seeds.size(),  a.objective,         b.objective,        a.completion,
-          b.completion,  a.rmse_median, b.rmse_median,       a.pitch_std_median, b.pitch_std_median};
+  return {name,         seeds.size(),  a.objective,   b.objective,        a.completion,
+          b.completion, a.rmse_median, b.rmse_median, a.pitch_std_median, b.pitch_std_median};
 }
 
 // The value the run would use (the scenario's, or the default); NAN when it is not a number.
@@ -92,18 +94,24 @@ Objective parse_objective(const std::string& name) {
 
 const char* objective_name(Objective o) {
   switch (o) {
-    case Objective::iae: return "iae";
-    case Objective::rmse: return "rmse";
-    case Objective::curve_steady: return "curve_steady";
+    case Objective::iae:
+      return "iae";
+    case Objective::rmse:
+      return "rmse";
+    case Objective::curve_steady:
+      return "curve_steady";
   }
   return "iae";
 }
 
 Metric objective_metric(Objective o) {
   switch (o) {
-    case Objective::iae: return Metric::overall_iae_mm_s;
-    case Objective::rmse: return Metric::overall_rmse_mm;
-    case Objective::curve_steady: return Metric::curve_steady_state_mm;
+    case Objective::iae:
+      return Metric::overall_iae_mm_s;
+    case Objective::rmse:
+      return Metric::overall_rmse_mm;
+    case Objective::curve_steady:
+      return Metric::curve_steady_state_mm;
   }
   return Metric::overall_iae_mm_s;
 }
@@ -180,7 +188,8 @@ TuneResult run_tune(const TuneSpec& s, const TuneProgress& progress) {
       sim::ScenarioSpec other = s.scenario;
       sim::set_scenario_value(other, "track", s.second_track, {"`second_track`", ""});
       sim::compile_scenario(other);  // the second track must take the scenario
-      r.checks.push_back(compare("held-out seeds, " + std::filesystem::path(s.second_track).stem().string(), other, s, r, s.held_out_seeds));
+      r.checks.push_back(compare("held-out seeds, " + std::filesystem::path(s.second_track).stem().string(), other, s,
+                                 r, s.held_out_seeds));
     }
   }
   return r;
@@ -193,45 +202,64 @@ nlohmann::json tune_to_json(const TuneSpec& s, const TuneResult& r) {
   j["train_seeds"] = s.train_seeds;
   j["held_out_seeds"] = s.held_out_seeds;
   for (std::size_t i = 0; i < s.params.size(); ++i) {
-    j["params"].push_back({{"path", s.params[i].path}, {"lo", s.params[i].lo}, {"hi", s.params[i].hi},
-                           {"start", r.start[i]}, {"tuned", r.tuned[i]}});
+    j["params"].push_back({{"path", s.params[i].path},
+                           {"lo", s.params[i].lo},
+                           {"hi", s.params[i].hi},
+                           {"start", r.start[i]},
+                           {"tuned", r.tuned[i]}});
   }
-  j["search"] = {{"method", "nelder-mead (box-projected)"}, {"evaluations", r.search.evaluations},
-                 {"stop_reason", r.search.stop_reason}, {"best_objective", r.search.f}};
-  for (const NelderMeadEvaluation& e : r.search.history) j["history"].push_back({{"x", e.x}, {"objective", number_or_null(e.f)}});
+  j["search"] = {{"method", "nelder-mead (box-projected)"},
+                 {"evaluations", r.search.evaluations},
+                 {"stop_reason", r.search.stop_reason},
+                 {"best_objective", r.search.f}};
+  for (const NelderMeadEvaluation& e : r.search.history)
+    j["history"].push_back({{"x", e.x}, {"objective", number_or_null(e.f)}});
   for (const TuneCheck& c : r.checks) {
-    j["checks"].push_back({{"name", c.name}, {"runs", c.runs},
-                           {"start", {{"objective", c.objective_start}, {"completion", c.completion_start}, {"rmse_median_mm", number_or_null(c.rmse_start)}, {"pitch_std_median_deg", number_or_null(c.pitch_std_start)}}},
-                           {"tuned", {{"objective", c.objective_tuned}, {"completion", c.completion_tuned}, {"rmse_median_mm", number_or_null(c.rmse_tuned)}, {"pitch_std_median_deg", number_or_null(c.pitch_std_tuned)}}}});
+    j["checks"].push_back({{"name", c.name},
+                           {"runs", c.runs},
+                           {"start",
+                            {{"objective", c.objective_start},
+                             {"completion", c.completion_start},
+                             {"rmse_median_mm", number_or_null(c.rmse_start)},
+                             {"pitch_std_median_deg", number_or_null(c.pitch_std_start)}}},
+                           {"tuned",
+                            {{"objective", c.objective_tuned},
+                             {"completion", c.completion_tuned},
+                             {"rmse_median_mm", number_or_null(c.rmse_tuned)},
+                             {"pitch_std_median_deg", number_or_null(c.pitch_std_tuned)}}}});
   }
   return j;
 }
 
 std::string tune_summary_md(const TuneSpec& s, const TuneResult& r) {
-  std::string md = format("Objective: %s (`%s`, mean over seeds; a run that does not complete scores the lost "
-                          "error held throughout). Nelder–Mead, %d evaluations of %s, stopped by %s.\n\n",
-                          objective_name(s.objective), metric_path(objective_metric(s.objective)), r.search.evaluations,
-                          counted(static_cast<long long>(s.train_seeds.size()), "training seed").c_str(), r.search.stop_reason.c_str());
+  std::string md = format(
+      "Objective: %s (`%s`, mean over seeds; a run that does not complete scores the lost "
+      "error held throughout). Nelder–Mead, %d evaluations of %s, stopped by %s.\n\n",
+      objective_name(s.objective), metric_path(objective_metric(s.objective)), r.search.evaluations,
+      counted(static_cast<long long>(s.train_seeds.size()), "training seed").c_str(), r.search.stop_reason.c_str());
   md += "| parameter | range | start | tuned |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < s.params.size(); ++i) {
-    md += format("| `%s` | %g … %g | %.3g | %.3g |\n", s.params[i].path.c_str(), s.params[i].lo, s.params[i].hi, r.start[i],
-                 r.tuned[i]);
+    md += format("| `%s` | %g … %g | %.3g | %.3g |\n", s.params[i].path.c_str(), s.params[i].lo, s.params[i].hi,
+                 r.start[i], r.tuned[i]);
   }
-  md += "\n| runs | seeds | objective start | objective tuned | change | completion | median RMSE (mm) | median pitch std (deg) |\n";
+  md +=
+      "\n| runs | seeds | objective start | objective tuned | change | completion | median RMSE (mm) | median pitch "
+      "std (deg) |\n";
   md += "|---|---|---|---|---|---|---|---|\n";
   for (const TuneCheck& c : r.checks) {
     const auto two = [](double v) { return std::isfinite(v) ? format("%.2f", v) : std::string("—"); };
-    md += format("| %s | %zu | %.3g | %.3g | %+.1f %% | %.0f %% → %.0f %% | ", c.name.c_str(), c.runs, c.objective_start,
-                 c.objective_tuned, 100.0 * (c.objective_tuned / c.objective_start - 1.0), 100 * c.completion_start,
-                 100 * c.completion_tuned) +
-          two(c.rmse_start) + " → " + two(c.rmse_tuned) + " | " + two(c.pitch_std_start) + " → " + two(c.pitch_std_tuned) +
-          " |\n";
+    md += format("| %s | %zu | %.3g | %.3g | %+.1f %% | %.0f %% → %.0f %% | ", c.name.c_str(), c.runs,
+                 c.objective_start, c.objective_tuned, 100.0 * (c.objective_tuned / c.objective_start - 1.0),
+                 100 * c.completion_start, 100 * c.completion_tuned) +
+          two(c.rmse_start) + " → " + two(c.rmse_tuned) + " | " + two(c.pitch_std_start) + " → " +
+          two(c.pitch_std_tuned) + " |\n";
   }
   if (!r.checks.empty() && r.checks.front().completion_start == 0 && r.checks.front().completion_tuned == 0) {
-    md += spell_options("\nNo training run completed, at the start or after tuning: every candidate scored the penalty, so "
-                        "the objective was flat and the search could not move. Tune where the runs can complete (e.g. `set` "
-                        "environment.light_zones_enabled=false for IR).\n",
-                        OptionSpelling::cli);  // the summary tells its reader the command line
+    md += spell_options(
+        "\nNo training run completed, at the start or after tuning: every candidate scored the penalty, so "
+        "the objective was flat and the search could not move. Tune where the runs can complete (e.g. `set` "
+        "environment.light_zones_enabled=false for IR).\n",
+        OptionSpelling::cli);  // the summary tells its reader the command line
   }
   return md;
 }
@@ -264,8 +292,9 @@ TuneJobResult run_tune_job(const TuneJob& job, const std::function<void(const st
   s.second_track = second_track_file(job);
   s.evaluations = job.evaluations;
   s.jobs = job.jobs;
-  log(format("tune: %s, objective %s, %s, up to %d evaluations", counted(static_cast<long long>(s.params.size()), "parameter").c_str(),
-             objective_name(s.objective), counted(job.seeds, "training seed").c_str(), job.evaluations));
+  log(format("tune: %s, objective %s, %s, up to %d evaluations",
+             counted(static_cast<long long>(s.params.size()), "parameter").c_str(), objective_name(s.objective),
+             counted(job.seeds, "training seed").c_str(), job.evaluations));
   const TuneResult r = run_tune(s, [&](int k, double f, double best) {
     log(format("tune: evaluation %d/%d: objective %.4g (best %.4g)", k, job.evaluations, f, best));
   });

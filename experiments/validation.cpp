@@ -182,7 +182,8 @@ std::vector<sim::Scenario> variant_scenarios(const ValidationSpec& spec, const s
   for (const ValidationColumn& c : columns) {
     sim::ScenarioSpec sc = sim::load_scenario_spec_file(c.scenario);
     if (variant && variant->applies_to(c.key)) {
-      for (const auto& [path, value] : variant->patch) sim::set_scenario_value(sc, path, value, {spec.source, "/hypotheses/" + variant->name + "/patch/" + path});
+      for (const auto& [path, value] : variant->patch)
+        sim::set_scenario_value(sc, path, value, {spec.source, "/hypotheses/" + variant->name + "/patch/" + path});
     }
     base.push_back(sim::compile_scenario(sc));
   }
@@ -244,9 +245,12 @@ DesignRuns run_designs(const ValidationSpec& spec, const std::vector<sim::Scenar
   }
   SweepControl control;
   control.also_scored_with = cell_rules;
-  SweepOutcome done = run_sweep(sweep, runs, jobs, [&](std::size_t i, std::size_t total) {
-    if (progress) progress("samples", i, total);
-  }, control);
+  SweepOutcome done = run_sweep(
+      sweep, runs, jobs,
+      [&](std::size_t i, std::size_t total) {
+        if (progress) progress("samples", i, total);
+      },
+      control);
   DesignRuns out;
   out.metrics.resize(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) out.metrics[i] = std::move(done.results[i]->metrics);
@@ -271,7 +275,8 @@ std::vector<RunMetrics> run_alternatives(const ValidationSpec& spec, const std::
     const sim::RunResult run = sim::run_scenario(sc);
     AlignedRun aligned;
     alt[job * rules] = score_run(run, sc, "(in memory)", &aligned).metrics;
-    for (std::size_t w = 0; w < spec.windows.size(); ++w) alt[job * rules + 1 + w] = metrics_along_rule(aligned, run, sc, spec.windows[w].rule);
+    for (std::size_t w = 0; w < spec.windows.size(); ++w)
+      alt[job * rules + 1 + w] = metrics_along_rule(aligned, run, sc, spec.windows[w].rule);
     for (std::size_t w = 0; w < cell_rules.size(); ++w) {
       alt[job * rules + 1 + spec.windows.size() + w] = metrics_along_rule(aligned, run, sc, cell_rules[w]);
     }
@@ -291,7 +296,8 @@ std::vector<std::optional<std::vector<bool>>> ended_as_paper(const ValidationSpe
     for (const ValidationCell& cell : spec.cells) {
       if (cell.column != columns[c].key || cell.paper.status.empty()) continue;
       std::vector<bool> keep(d.n);
-      for (std::size_t i = 0; i < d.n; ++i) keep[i] = cell_value(metrics[c * d.per_column() + i], cell, columns[c].channel, base[c].track) == 1.0;
+      for (std::size_t i = 0; i < d.n; ++i)
+        keep[i] = cell_value(metrics[c * d.per_column() + i], cell, columns[c].channel, base[c].track) == 1.0;
       out[c] = keep;
       break;
     }
@@ -299,7 +305,8 @@ std::vector<std::optional<std::vector<bool>>> ended_as_paper(const ValidationSpe
   return out;
 }
 
-std::size_t column_index(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns, const ValidationCell& cell) {
+std::size_t column_index(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns,
+                         const ValidationCell& cell) {
   for (std::size_t c = 0; c < columns.size(); ++c) {
     if (columns[c].key == cell.column) return c;
   }
@@ -309,8 +316,8 @@ std::size_t column_index(const ValidationSpec& spec, const std::vector<Validatio
 }  // namespace
 
 ValidationResult run_validation(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns,
-                                std::size_t samples, std::size_t trajectories, int jobs, const ValidationProgress& progress,
-                                const Hypothesis* variant, bool bands_only) {
+                                std::size_t samples, std::size_t trajectories, int jobs,
+                                const ValidationProgress& progress, const Hypothesis* variant, bool bands_only) {
   Designs d;
   d.n = samples ? samples : spec.samples;
   d.r = bands_only ? 0 : trajectories ? trajectories : spec.morris_trajectories;
@@ -320,14 +327,16 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
   out.columns = columns;
   out.morris_trajectories = r;
   const std::vector<sim::Scenario> base = variant_scenarios(spec, columns, variant);
-  for (const ValidationParameter& p : spec.parameters) out.nominal.push_back(sim::scenario_value(base.front(), p.path)->get<double>());
+  for (const ValidationParameter& p : spec.parameters)
+    out.nominal.push_back(sim::scenario_value(base.front(), p.path)->get<double>());
   out.provenance_values = provenance_values(spec, columns, base);
 
   d.lhs = latin_hypercube(n, k, sim::Rng(spec.seed).fork(1));
   if (r) d.morris = morris_trajectories(r, k, spec.morris_levels, sim::Rng(spec.seed).fork(2));
   for (const auto& u : d.lhs) {
     std::vector<double> v(k);
-    for (std::size_t f = 0; f < k; ++f) v[f] = spec.parameters[f].lo + u[f] * (spec.parameters[f].hi - spec.parameters[f].lo);
+    for (std::size_t f = 0; f < k; ++f)
+      v[f] = spec.parameters[f].lo + u[f] * (spec.parameters[f].hi - spec.parameters[f].lo);
     out.sample_values.push_back(v);
   }
   // The landmarks' own windows, each once: cell ci reads rule_of[ci] (-1: the declared ones).
@@ -342,7 +351,8 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
   const DesignRuns design = run_designs(spec, base, d, jobs, cell_rules, progress);
   const std::vector<RunMetrics>& metrics = design.metrics;
   out.runs = metrics.size();
-  const std::size_t s_alt = bands_only ? 0 : spec.alternative_seeds, rules = spec.windows.size() + 1 + cell_rules.size();
+  const std::size_t s_alt = bands_only ? 0 : spec.alternative_seeds,
+                    rules = spec.windows.size() + 1 + cell_rules.size();
   const std::vector<RunMetrics> alt = run_alternatives(spec, base, s_alt, jobs, cell_rules, progress);
   const auto as_paper = ended_as_paper(spec, columns, base, d, metrics);
 
@@ -381,7 +391,8 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
     const std::size_t own = rule_of[ci] < 0 ? 0 : 1 + spec.windows.size() + static_cast<std::size_t>(rule_of[ci]);
     for (std::size_t w = 0; w < 1 + spec.windows.size(); ++w) {
       std::vector<std::optional<double>> a;
-      for (std::size_t s = 0; s < s_alt; ++s) a.push_back(value(alt[(c * s_alt + s) * rules + (w == 0 ? own : w)], channel));
+      for (std::size_t s = 0; s < s_alt; ++s)
+        a.push_back(value(alt[(c * s_alt + s) * rules + (w == 0 ? own : w)], channel));
       if (w == 0) {
         res.nominal = band_of(a, share);
       } else {

@@ -21,7 +21,7 @@ namespace magnav::experiments {
 // A cell's distribution over runs: median, 5th and 95th percentiles; a status cell's value
 // is 1 for a run that ended as the paper's did, else 0, and its share is their mean.
 struct CellBand {
-  std::size_t runs = 0;    // runs that gave the cell a value
+  std::size_t runs = 0;  // runs that gave the cell a value
   // runs that did not: they fell or lost the line before the window, or the event ran past
   // the window's end (a corner's decay, its swing back: analysis's ErrorStats)
   std::size_t missing = 0;
@@ -34,15 +34,15 @@ struct CellBand {
 
 struct CellResult {
   ValidationCell cell;
-  std::optional<Channel> channel;  // the column's declared channel (none for a run-wide metric)
-  CellBand band;                  // over the parameter sets
-  std::string verdict;            // where the paper's value lies against the band
+  std::optional<Channel> channel;        // the column's declared channel (none for a run-wide metric)
+  CellBand band;                         // over the parameter sets
+  std::string verdict;                   // where the paper's value lies against the band
   std::optional<Channel> other_channel;  // none when the cell is run-wide
-  std::optional<CellBand> other;  // the same sets scored on the other channel
-  CellBand nominal;               // the nominal parameters over the alternative seeds, declared windows
-  std::vector<CellBand> windows;  // the same runs under each WindowAlternative
+  std::optional<CellBand> other;         // the same sets scored on the other channel
+  CellBand nominal;                      // the nominal parameters over the alternative seeds, declared windows
+  std::vector<CellBand> windows;         // the same runs under each WindowAlternative
   std::vector<MorrisIndex> sensitivity;  // per parameter
-  MorrisIndex seed_noise;         // the seed changed alone: how far the noise moves the cell
+  MorrisIndex seed_noise;                // the seed changed alone: how far the noise moves the cell
   // A band wider than ±30 % of its median, and what makes it so: the cell over the sets whose
   // run ended as the paper's did (a lost run mixed with completed ones), and over the sets
   // with the parameter that moves it most in the middle third of its prior.
@@ -70,7 +70,7 @@ struct ValidationResult {
   // Per provenance entry, its value as JSON text: the one value every column's scenario holds,
   // or an object of each column's where they differ ({"ir": 0, "magnetic": 50}).
   std::vector<std::string> provenance_values;
-  std::vector<std::vector<double>> sample_values;  // [sample][parameter]
+  std::vector<std::vector<double>> sample_values;                // [sample][parameter]
   std::vector<std::vector<std::optional<double>>> sample_cells;  // [sample][cell]
   std::vector<CellResult> cells;
   std::size_t runs = 0;
@@ -87,7 +87,8 @@ std::vector<sim::Scenario> variant_scenarios(const ValidationSpec& spec, const s
 // samples and trajectories override the spec's when non-zero. bands_only: the bands over the
 // parameter sets alone (no Morris screening, no alternatives), for a variant.
 ValidationResult run_validation(const ValidationSpec& spec, const std::vector<ValidationColumn>& columns,
-                                std::size_t samples, std::size_t trajectories, int jobs, const ValidationProgress& progress,
-                                const Hypothesis* variant = nullptr, bool bands_only = false);
+                                std::size_t samples, std::size_t trajectories, int jobs,
+                                const ValidationProgress& progress, const Hypothesis* variant = nullptr,
+                                bool bands_only = false);
 
 }  // namespace magnav::experiments

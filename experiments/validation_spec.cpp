@@ -18,15 +18,17 @@ CellRole parse_role(JsonObject& o) {
   if (!o.has("role")) return CellRole::predicted;
   const std::string r = o.string("role");
   if (r != "input") {
-    o.fail("role", "only \"input\" is declared: whether a cell is calibrated or predicted follows from provenance.json "
-                   "(a fitted parameter's fitted_to), got \"" + r + "\"");
+    o.fail("role",
+           "only \"input\" is declared: whether a cell is calibrated or predicted follows from provenance.json "
+           "(a fitted parameter's fitted_to), got \"" +
+               r + "\"");
   }
   return CellRole::input;
 }
 
 // A scenario with one value set, compiled: the value must be one the scenario accepts.
-void check_settable(const sim::ScenarioSpec& base, const std::string& path, const nlohmann::json& v, const JsonObject& o,
-                    const std::string& at) {
+void check_settable(const sim::ScenarioSpec& base, const std::string& path, const nlohmann::json& v,
+                    const JsonObject& o, const std::string& at) {
   if (!sim::scenario_value(base, path)) o.fail(at, "no scenario field \"" + path + "\"");
   sim::ScenarioSpec sc = base;
   sim::set_scenario_value(sc, path, v, {o.source(), o.path() + "/" + at});
@@ -76,14 +78,17 @@ ValidationCell read_cell(JsonObject o, const std::vector<ValidationColumn>& colu
   c.absolute = o.boolean_or("absolute", false);
   c.paper.status = o.optional_string("paper_status").value_or("");
   if (!c.paper.status.empty()) {
-    if (c.per_channel || c.metric != "status") o.fail(c.per_channel ? "error_metric" : "run_metric", "a paper_status cell reads the run's status: run_metric \"status\"");
+    if (c.per_channel || c.metric != "status")
+      o.fail(c.per_channel ? "error_metric" : "run_metric",
+             "a paper_status cell reads the run's status: run_metric \"status\"");
   } else {
     // Each path resolved now, so that a path metrics.json has no figure at is refused here.
     for (const Channel ch : {Channel::truth, Channel::estimated}) {
       const std::string prefix = c.per_channel ? std::string("by_channel.") + channel_name(ch) + "." : "";
       const std::size_t at = ch == Channel::truth ? 0 : 1;
       c.figure[at] = run_figure_at(prefix + c.metric);
-      if (!c.figure[at]) o.fail(c.per_channel ? "error_metric" : "run_metric", "metrics.json has no figure at \"" + c.metric + "\"");
+      if (!c.figure[at])
+        o.fail(c.per_channel ? "error_metric" : "run_metric", "metrics.json has no figure at \"" + c.metric + "\"");
       if (!c.divide_by.empty()) {
         c.divisor[at] = run_figure_at(prefix + c.divide_by);
         if (!c.divisor[at]) o.fail("divide_by", "metrics.json has no figure at \"" + c.divide_by + "\"");
@@ -106,7 +111,8 @@ ValidationCell read_cell(JsonObject o, const std::vector<ValidationColumn>& colu
   c.unit = o.optional_string("unit").value_or("");
   c.role = landmark ? CellRole::landmark : parse_role(o);
   if (auto w = o.optional_object("window")) {
-    if (!landmark) o.fail("window", "only a landmark is read along windows of its own: Table I's cells keep the declared ones");
+    if (!landmark)
+      o.fail("window", "only a landmark is read along windows of its own: Table I's cells keep the declared ones");
     RegionRule rule;
     rule.turn_before_mm = w->number("turn_before_mm", Bounds::non_negative());
     rule.turn_after_mm = w->number("turn_after_mm", Bounds::non_negative());
@@ -116,8 +122,10 @@ ValidationCell read_cell(JsonObject o, const std::vector<ValidationColumn>& colu
     c.window = rule;
   }
   c.why = o.optional_string("why").value_or("");
-  if (c.role != CellRole::predicted && c.why.empty()) o.fail("why", landmark ? "a landmark says what the paper shows" : "an input cell says why");
-  if (c.role == CellRole::predicted && !c.why.empty()) o.fail("why", "only for an input cell or a landmark (a calibrated cell's why is its fits)");
+  if (c.role != CellRole::predicted && c.why.empty())
+    o.fail("why", landmark ? "a landmark says what the paper shows" : "an input cell says why");
+  if (c.role == CellRole::predicted && !c.why.empty())
+    o.fail("why", "only for an input cell or a landmark (a calibrated cell's why is its fits)");
   o.finish();
   return c;
 }
@@ -125,7 +133,8 @@ ValidationCell read_cell(JsonObject o, const std::vector<ValidationColumn>& colu
 // The provenance file the spec names (relative to the spec), checked against the spec: every
 // path a scenario field, every sampled parameter listed, every fitted one fitted to cells
 // of the spec, every calibrated cell named by a fitted one.
-void read_provenance(ValidationSpec& s, JsonObject& o, const std::string& path, const std::vector<sim::Scenario>& scenarios) {
+void read_provenance(ValidationSpec& s, JsonObject& o, const std::string& path,
+                     const std::vector<sim::Scenario>& scenarios) {
   const std::string file = o.string("provenance");
   const std::filesystem::path at = std::filesystem::path(path).parent_path() / file;
   s.provenance = load_provenance(at.string());
@@ -136,11 +145,13 @@ void read_provenance(ValidationSpec& s, JsonObject& o, const std::string& path, 
     for (const std::string& cell : p.fitted_to) {
       bool known = cell == "Table I";
       for (const ValidationCell& c : s.cells) known = known || (c.name == cell && c.role != CellRole::landmark);
-      if (!known) throw InputError(s.provenance.source + ": " + p.path + ": fitted_to: no Table I cell \"" + cell + "\"");
+      if (!known)
+        throw InputError(s.provenance.source + ": " + p.path + ": fitted_to: no Table I cell \"" + cell + "\"");
     }
   }
   for (const ValidationParameter& q : s.parameters) {
-    if (!s.provenance.find(q.path)) throw InputError(path + ": parameter " + q.path + " has no entry in " + s.provenance.source);
+    if (!s.provenance.find(q.path))
+      throw InputError(path + ": parameter " + q.path + " has no entry in " + s.provenance.source);
   }
 }
 
@@ -156,7 +167,8 @@ void derive_roles(ValidationSpec& s) {
       if (p.kind != ParameterKind::fitted) continue;
       for (const std::string& f : p.fitted_to) {
         std::vector<std::string>& into = f == "Table I" ? whole : named;
-        if ((f == "Table I" || f == c.name) && std::find(into.begin(), into.end(), p.knob) == into.end()) into.push_back(p.knob);
+        if ((f == "Table I" || f == c.name) && std::find(into.begin(), into.end(), p.knob) == into.end())
+          into.push_back(p.knob);
       }
     }
     if (named.empty() && whole.empty()) continue;
@@ -166,7 +178,8 @@ void derive_roles(ValidationSpec& s) {
       for (const std::string& k : knobs) t += (t.empty() ? "" : ", ") + k;
       return t;
     };
-    c.why = "fitted: " + (named.empty() ? "" : list(named) + " to this cell") + (named.empty() || whole.empty() ? "" : "; ") +
+    c.why = "fitted: " + (named.empty() ? "" : list(named) + " to this cell") +
+            (named.empty() || whole.empty() ? "" : "; ") +
             (whole.empty() ? "" : list(whole) + " to Table I as a whole") + " (" + s.provenance.source + ")";
   }
 }
@@ -192,7 +205,8 @@ Hypothesis read_hypothesis(JsonObject h, const ValidationSpec& s, const std::vec
     for (std::size_t i = 0; i < list->size(); ++i) {
       out.rederived.push_back(list->string(i));
       const ParameterSource* src = s.provenance.find(out.rederived.back());
-      if (!src || src->kind != ParameterKind::fitted) list->fail_here("\"" + out.rederived.back() + "\" is no fitted parameter");
+      if (!src || src->kind != ParameterKind::fitted)
+        list->fail_here("\"" + out.rederived.back() + "\" is no fitted parameter");
     }
   }
   if (auto priors = h.optional_object("priors")) {
@@ -202,7 +216,8 @@ Hypothesis read_hypothesis(JsonObject h, const ValidationSpec& s, const std::vec
         if (p.path == key) q = p;
       }
       if (q.path.empty()) priors->fail(key, "not a sampled parameter");
-      if (!value->is_array() || value->size() != 2 || !(*value)[0].is_number() || !(*value)[1].is_number()) priors->fail(key, "expected [lo, hi]");
+      if (!value->is_array() || value->size() != 2 || !(*value)[0].is_number() || !(*value)[1].is_number())
+        priors->fail(key, "expected [lo, hi]");
       q.lo = (*value)[0].get<double>();
       q.hi = (*value)[1].get<double>();
       if (!(q.lo < q.hi)) priors->fail(key, "lo must be below hi");
@@ -220,7 +235,8 @@ Hypothesis read_hypothesis(JsonObject h, const ValidationSpec& s, const std::vec
     bool rederived = false;
     for (const std::string& r : out.rederived) rederived = rederived || r == key;
     if (src && src->kind == ParameterKind::fitted && !rederived) {
-      patch.fail(key, "a fitted parameter: a variant may not re-fit it (list it under rederived when a blind rule sets it)");
+      patch.fail(key,
+                 "a fitted parameter: a variant may not re-fit it (list it under rederived when a blind rule sets it)");
     }
     for (std::size_t c = 0; c < columns.size(); ++c) {
       if (out.applies_to(columns[c].key)) check_settable(scenarios[c], key, *value, patch, key);
@@ -249,10 +265,14 @@ bool Hypothesis::applies_to(const std::string& column) const {
 
 const char* cell_role_name(CellRole r) {
   switch (r) {
-    case CellRole::calibrated: return "calibrated";
-    case CellRole::predicted: return "predicted";
-    case CellRole::input: return "input";
-    case CellRole::landmark: return "landmark";
+    case CellRole::calibrated:
+      return "calibrated";
+    case CellRole::predicted:
+      return "predicted";
+    case CellRole::input:
+      return "input";
+    case CellRole::landmark:
+      return "landmark";
   }
   return "";
 }
@@ -287,13 +307,15 @@ ValidationSpec load_validation_spec(const std::string& path, const std::vector<V
   for (std::size_t i = 0; i < landmarks.size(); ++i) s.cells.push_back(read_cell(landmarks.object(i), columns, true));
   for (std::size_t i = 0; i < s.cells.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
-      if (s.cells[i].name == s.cells[j].name) throw InputError(path + ": cell \"" + s.cells[i].name + "\" listed twice");
+      if (s.cells[i].name == s.cells[j].name)
+        throw InputError(path + ": cell \"" + s.cells[i].name + "\" listed twice");
     }
   }
   read_provenance(s, o, path, scenarios);
   derive_roles(s);
   if (auto hyps = o.optional_array("hypotheses")) {
-    for (std::size_t i = 0; i < hyps->size(); ++i) s.hypotheses.push_back(read_hypothesis(hyps->object(i), s, columns, scenarios));
+    for (std::size_t i = 0; i < hyps->size(); ++i)
+      s.hypotheses.push_back(read_hypothesis(hyps->object(i), s, columns, scenarios));
   }
   s.default_rule = o.string("default_rule");
   JsonObject alt = o.object("alternatives");

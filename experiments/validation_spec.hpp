@@ -42,13 +42,13 @@ struct PaperValue {
 };
 
 struct ValidationCell {
-  std::string name;        // "magnetic 90° turn max"
-  std::string column;      // a ValidationColumn key
-  std::string table_row;   // Table I's row name
-  std::string metric;      // metrics.json path: under by_channel.<channel> when per_channel
+  std::string name;       // "magnetic 90° turn max"
+  std::string column;     // a ValidationColumn key
+  std::string table_row;  // Table I's row name
+  std::string metric;     // metrics.json path: under by_channel.<channel> when per_channel
   bool per_channel = true;
-  std::string divide_by;   // "" or a second path (same prefix): the cell is metric / divide_by
-  bool absolute = false;   // the cell is |value|
+  std::string divide_by;  // "" or a second path (same prefix): the cell is metric / divide_by
+  bool absolute = false;  // the cell is |value|
   PaperValue paper;
   // A status cell counts a run only when it also ended inside a region of this kind
   // ("light_zone": lost there, not at a corner); "" anywhere.
@@ -57,7 +57,7 @@ struct ValidationCell {
   bool completed_runs_only = false;
   std::string unit;
   CellRole role = CellRole::predicted;
-  std::string why;         // for calibrated and input cells: how
+  std::string why;  // for calibrated and input cells: how
   // A landmark whose event outlasts the declared windows (a corner's decay) is read along
   // the regions this rule lays out, longer ones declared from the track's geometry.
   std::optional<RegionRule> window;
@@ -70,7 +70,7 @@ struct ValidationCell {
 };
 
 struct ValidationParameter {
-  std::string path;  // a scenario field
+  std::string path;       // a scenario field
   double lo = 0, hi = 0;  // uniform prior
   std::string source;
 };
@@ -80,7 +80,7 @@ struct ValidationParameter {
 struct Hypothesis {
   std::string name, rationale;
   std::vector<std::pair<std::string, nlohmann::json>> patch;  // scenario path, value
-  std::vector<std::string> columns;  // the columns it patches (every column when empty)
+  std::vector<std::string> columns;                           // the columns it patches (every column when empty)
   // Fitted parameters the variant sets by a rule blind to Table I (its rationale states the
   // rule): each leaves the count of calibrated knobs. No other fitted parameter may be patched.
   std::vector<std::string> rederived;
@@ -96,15 +96,15 @@ struct WindowAlternative {
 
 struct ValidationSpec {
   std::string name, source;
-  std::size_t samples = 1000;          // Latin hypercube parameter sets, one seed each
+  std::size_t samples = 1000;  // Latin hypercube parameter sets, one seed each
   std::size_t morris_trajectories = 10;
   int morris_levels = 4;
-  uint64_t seed = 1;                   // of the designs
+  uint64_t seed = 1;  // of the designs
   std::vector<ValidationParameter> parameters;
   Provenance provenance;              // every parameter's kind and source; the knobs fitted
   std::vector<ValidationCell> cells;  // Table I's cells, then the landmarks
   std::vector<Hypothesis> hypotheses;
-  std::string default_rule;           // how the default variant is picked, as the spec words it
+  std::string default_rule;            // how the default variant is picked, as the spec words it
   std::size_t alternative_seeds = 25;  // the nominal parameters over this many seeds
   std::vector<WindowAlternative> windows;
 };

@@ -23,7 +23,8 @@ inline float atan_unit_rad(float t) {
     u = (t - 1.0f) / (t + 1.0f);
   }
   const float z = u * u;
-  return base + ((((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z * u + u);
+  return base +
+         ((((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z * u + u);
 }
 
 // In [-pi, pi], each quadrant as atan2 gives it; 0 for (0, 0).

@@ -16,8 +16,8 @@ void BalanceController::configure(const BalanceParams& p) {
   speed_pid_.set_gains(g);
 }
 
-float BalanceController::update(float pitch_deg, float pitch_rate_dps, float speed_cmd_mm_s,
-                                float speed_measured_mm_s, float dt_s) {
+float BalanceController::update(float pitch_deg, float pitch_rate_dps, float speed_cmd_mm_s, float speed_measured_mm_s,
+                                float dt_s) {
   // Too slow -> lean forward: the target pitch rises with the speed error.
   target_pitch_deg_ = p_.pitch_offset_deg + speed_pid_.update(speed_cmd_mm_s, speed_measured_mm_s, dt_s);
   float accel = p_.kp_mm_s2_per_deg * (pitch_deg - target_pitch_deg_) + p_.kd_mm_s2_per_dps * pitch_rate_dps;

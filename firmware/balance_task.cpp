@@ -18,7 +18,8 @@ void BalanceTask::init(const FirmwareParams& p, Hal& hal, SteeringQueue& queue) 
   hal_ = &hal;
   queue_ = &queue;
   period_us_ = static_cast<uint32_t>(1e6f / p.balance.rate_hz);
-  calibrator_.configure({p.estimation.calib_samples, p.estimation.calib_still_gyro_dps, p.estimation.calib_still_accel_g});
+  calibrator_.configure(
+      {p.estimation.calib_samples, p.estimation.calib_still_gyro_dps, p.estimation.calib_still_accel_g});
   level_trim_deg_ = 0.0f;
   bias_.configure(p.estimation.bias_track_tau_s);
   balance_.configure(p.balance);

@@ -36,7 +36,8 @@ bool GyroCalibrator::add(float gyro_dps, float ax_g, float az_g) {
   ++count_;
   if (count_ >= cfg_.samples) {
     bias_dps_ = static_cast<float>(sum_ / count_);
-    held_tilt_deg_ = atan2_rad(static_cast<float>(-sum_ax_ / count_), static_cast<float>(sum_az_ / count_)) * kRadToDegF;
+    held_tilt_deg_ =
+        atan2_rad(static_cast<float>(-sum_ax_ / count_), static_cast<float>(sum_az_ / count_)) * kRadToDegF;
     done_ = true;
   }
   return done_;

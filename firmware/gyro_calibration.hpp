@@ -9,13 +9,16 @@ namespace magnav::fw {
 
 struct GyroCalibrationConfig {
   int32_t samples = 200;
-  float still_gyro_dps = 2.0f;   // max |rate - first rate| while still
-  float still_accel_g = 0.05f;   // max |accel - first accel| while still
+  float still_gyro_dps = 2.0f;  // max |rate - first rate| while still
+  float still_accel_g = 0.05f;  // max |accel - first accel| while still
 };
 
 class GyroCalibrator {
  public:
-  void configure(const GyroCalibrationConfig& c) { cfg_ = c; restart(); }
+  void configure(const GyroCalibrationConfig& c) {
+    cfg_ = c;
+    restart();
+  }
   void restart();
   // Feeds one raw sample (deg/s, g). Returns true once calibrated.
   bool add(float gyro_dps, float accel_x_g, float accel_z_g);

@@ -25,7 +25,7 @@ struct TelemetryRecord {
   float pitch_deg = 0.0f;
   float pitch_rate_dps = 0.0f;
   float e_est_mm = 0.0f;
-  int8_t line_state = 0;   // IR: -1 / 0 / +1; Hall: 1 line seen, 0 not
+  int8_t line_state = 0;  // IR: -1 / 0 / +1; Hall: 1 line seen, 0 not
   uint8_t line_lost = 0;
   uint8_t armed = 0;
   float step_rate_sps[2] = {0.0f, 0.0f};

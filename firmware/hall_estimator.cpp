@@ -101,7 +101,8 @@ LineEstimate HallEstimator::update(const float* volts) {
   } else {
     // Lost: report the line just beyond the outermost sensor on the side it left by.
     float outer = 0.0f;
-    for (int32_t i = 0; i < p_.channels; ++i) outer = absf(p_.positions_mm[i]) > outer ? absf(p_.positions_mm[i]) : outer;
+    for (int32_t i = 0; i < p_.channels; ++i)
+      outer = absf(p_.positions_mm[i]) > outer ? absf(p_.positions_mm[i]) : outer;
     est.line_mm = static_cast<float>(last_side_) * (outer + 5.0f);
   }
   return est;

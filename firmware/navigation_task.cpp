@@ -45,8 +45,8 @@ void NavigationTask::tick() {
       ok = hal_->read_adc(counts, n) == HalStatus::ok && ok;
       for (int32_t i = 0; i < n; ++i) volts[i] += static_cast<float>(counts[i]);
     }
-    const float v_per_count =
-        p_->hall.adc_full_scale_v / static_cast<float>((1 << p_->hall.adc_bits) - 1) / static_cast<float>(p_->hall.oversample);
+    const float v_per_count = p_->hall.adc_full_scale_v / static_cast<float>((1 << p_->hall.adc_bits) - 1) /
+                              static_cast<float>(p_->hall.oversample);
     for (int32_t i = 0; i < n; ++i) volts[i] *= v_per_count;
     if (route_.active()) {
       const float driven = distance_mm_ ? distance_mm_->load(std::memory_order_relaxed) : 0.0f;

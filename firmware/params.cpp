@@ -15,14 +15,22 @@ constexpr int32_t hall_len(const P& p) { return p.hall.channels; }
 constexpr int32_t ir_len(const P&) { return kIrChannels; }
 constexpr int32_t route_len(const P& p) { return p.route.entries; }
 
-#define REAL(path, unit, lo, hi, field) \
-  ParamSpec{path, unit, ParamType::real, lo, hi, nullptr, [](P& p) { return &p.field; }, nullptr, one}
-#define INT(path, unit, lo, hi, field) \
-  ParamSpec{path, unit, ParamType::integer, lo, hi, nullptr, nullptr, [](P& p) { return &p.field; }, one}
-#define CHOICE(path, names, field) \
-  ParamSpec{path, "", ParamType::choice, 0, 0, names, nullptr, [](P& p) { return &p.field; }, one}
-#define ARRAY(path, unit, lo, hi, field, len) \
-  ParamSpec{path, unit, ParamType::real_array, lo, hi, nullptr, [](P& p) { return &p.field[0]; }, nullptr, len}
+#define REAL(path, unit, lo, hi, field)                                                       \
+  ParamSpec {                                                                                 \
+    path, unit, ParamType::real, lo, hi, nullptr, [](P& p) { return &p.field; }, nullptr, one \
+  }
+#define INT(path, unit, lo, hi, field)                                                           \
+  ParamSpec {                                                                                    \
+    path, unit, ParamType::integer, lo, hi, nullptr, nullptr, [](P& p) { return &p.field; }, one \
+  }
+#define CHOICE(path, names, field)                                                        \
+  ParamSpec {                                                                             \
+    path, "", ParamType::choice, 0, 0, names, nullptr, [](P& p) { return &p.field; }, one \
+  }
+#define ARRAY(path, unit, lo, hi, field, len)                                                          \
+  ParamSpec {                                                                                          \
+    path, unit, ParamType::real_array, lo, hi, nullptr, [](P& p) { return &p.field[0]; }, nullptr, len \
+  }
 
 // The declared table: JSON path, unit, valid range. Ranges are physical plausibility for
 // a hobby-scale robot, wide enough for studies, narrow enough to catch unit mistakes.
@@ -130,8 +138,16 @@ bool validate_params(const FirmwareParams& params, char* why, std::size_t why_si
         const float* v = s.real(p);
         for (int32_t i = 0; i < s.length(p); ++i) {
           if (!std::isfinite(v[i]) || v[i] < s.min || v[i] > s.max) {
-            TextBuffer(why, why_size).text(s.path).text(": ").real(v[i]).text(" outside [").real(s.min).text(", ")
-                .real(s.max).text("] ").text(s.unit);
+            TextBuffer(why, why_size)
+                .text(s.path)
+                .text(": ")
+                .real(v[i])
+                .text(" outside [")
+                .real(s.min)
+                .text(", ")
+                .real(s.max)
+                .text("] ")
+                .text(s.unit);
             return false;
           }
         }
@@ -140,8 +156,15 @@ bool validate_params(const FirmwareParams& params, char* why, std::size_t why_si
       case ParamType::integer: {
         int32_t v = *s.integer(p);
         if (static_cast<float>(v) < s.min || static_cast<float>(v) > s.max) {
-          TextBuffer(why, why_size).text(s.path).text(": ").integer(v).text(" outside [").real(s.min).text(", ")
-              .real(s.max).text("]");
+          TextBuffer(why, why_size)
+              .text(s.path)
+              .text(": ")
+              .integer(v)
+              .text(" outside [")
+              .real(s.min)
+              .text(", ")
+              .real(s.max)
+              .text("]");
           return false;
         }
         break;

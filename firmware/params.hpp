@@ -27,9 +27,9 @@ struct GeometryParams {
 
 struct MotorParams {
   int32_t full_steps_per_rev = 200;
-  int32_t microsteps = 16;          // A4988 MS1..MS3 all high
+  int32_t microsteps = 16;  // A4988 MS1..MS3 all high
   float max_step_rate_sps = 12000.0f;
-  float forward_sign = 1.0f;        // -1 when the motors are wired the other way round
+  float forward_sign = 1.0f;  // -1 when the motors are wired the other way round
 };
 
 struct ImuParams {
@@ -58,8 +58,8 @@ struct EstimationParams {
 
 struct BalanceParams {
   float rate_hz = 200.0f;
-  float kp_mm_s2_per_deg = 220.0f;   // wheel acceleration per degree of pitch error
-  float kd_mm_s2_per_dps = 22.0f;    // ... per deg/s of pitch rate
+  float kp_mm_s2_per_deg = 220.0f;  // wheel acceleration per degree of pitch error
+  float kd_mm_s2_per_dps = 22.0f;   // ... per deg/s of pitch rate
   float max_accel_mm_s2 = 4000.0f;
   float max_speed_mm_s = 700.0f;
   float speed_kp_deg_per_mm_s = 0.02f;
@@ -72,7 +72,7 @@ struct BalanceParams {
   // cruise_step_speed_mm_s: a run that speeds up or slows down part way.
   float cruise_step_at_mm = 0.0f;
   float cruise_step_speed_mm_s = 0.0f;
-  float pitch_offset_deg = 0.0f;       // balance point of the chassis
+  float pitch_offset_deg = 0.0f;  // balance point of the chassis
 };
 
 struct SafetyParams {
@@ -80,8 +80,8 @@ struct SafetyParams {
   float rearm_deg = 5.0f;
   float rearm_time_s = 0.5f;
   float line_lost_timeout_s = 0.5f;
-  float steer_timeout_s = 0.1f;       // no steering command for this long ...
-  float steer_decay_tau_s = 0.1f;     // ... and steering decays with this time constant
+  float steer_timeout_s = 0.1f;    // no steering command for this long ...
+  float steer_decay_tau_s = 0.1f;  // ... and steering decays with this time constant
 };
 
 struct HallParams {
@@ -93,18 +93,18 @@ struct HallParams {
   int32_t logged = static_cast<int32_t>(HallLogged::steering);
   float adc_full_scale_v = 3.3f;
   int32_t adc_bits = 12;
-  int32_t oversample = 8;            // conversions averaged per channel per tick
+  int32_t oversample = 8;  // conversions averaged per channel per tick
   float null_v[kMaxHallChannels] = {1.65f, 1.65f, 1.65f, 1.65f, 1.65f};
   float gain_per_v[kMaxHallChannels] = {4.0f, 4.0f, 4.0f, 4.0f, 4.0f};  // 1 / (peak - null)
-  float noise_floor = 0.05f;         // normalised readings below this count as zero
-  float present_threshold = 0.3f;    // strongest normalised reading for "line seen"
+  float noise_floor = 0.05f;                                            // normalised readings below this count as zero
+  float present_threshold = 0.3f;                                       // strongest normalised reading for "line seen"
 };
 
 struct IrParams {
   float positions_mm[kIrChannels] = {6.5f, -6.5f};  // left module, right module
-  int32_t line_level = 1;            // input level that means "on the black line"
-  float error_step_mm = 4.0f;        // lateral error one state stands for
-  float lost_states = 2.0f;          // |state| held toward the last side while lost
+  int32_t line_level = 1;                           // input level that means "on the black line"
+  float error_step_mm = 4.0f;                       // lateral error one state stands for
+  float lost_states = 2.0f;                         // |state| held toward the last side while lost
   // The derivative of a three-level signal is a train of impulses, each a steering kick
   // that feeds the limit cycle; by default the IR loop steers on P (and I) only.
   int32_t use_derivative = 0;

@@ -72,7 +72,8 @@ std::optional<ParamError> apply_param(FirmwareParams& p, const ParamSpec& s, con
       for (int32_t k = 0; k < len; ++k) {
         const auto& e = v[static_cast<std::size_t>(k)];
         if (!e.is_number()) return ParamError{"/" + std::to_string(k), "expected a number"};
-        if (auto why = bounds_violation(e.get<double>(), bounds); !why.empty()) return ParamError{"/" + std::to_string(k), why};
+        if (auto why = bounds_violation(e.get<double>(), bounds); !why.empty())
+          return ParamError{"/" + std::to_string(k), why};
         s.real(p)[k] = e.get<float>();
       }
       return std::nullopt;
@@ -123,7 +124,8 @@ FirmwareParams firmware_params_from_json(const nlohmann::json& j, const std::str
     if (it.key().starts_with('_')) continue;
     if (it.value().is_object()) {
       for (auto jt = it.value().begin(); jt != it.value().end(); ++jt) {
-        if (!jt.key().starts_with('_') && !find_spec(it.key() + "." + jt.key())) fail(it.key() + "/" + jt.key(), "unknown key");
+        if (!jt.key().starts_with('_') && !find_spec(it.key() + "." + jt.key()))
+          fail(it.key() + "/" + jt.key(), "unknown key");
       }
     } else if (!find_spec(it.key())) {
       fail(it.key(), "unknown key");
@@ -144,8 +146,8 @@ FirmwareParams firmware_params_from_json(const nlohmann::json& j, const std::str
   return p;
 }
 
-void set_firmware_param(FirmwareParams& p, const std::string& path, const nlohmann::json& value, const std::string& source,
-                        const std::string& json_path) {
+void set_firmware_param(FirmwareParams& p, const std::string& path, const nlohmann::json& value,
+                        const std::string& source, const std::string& json_path) {
   FirmwareParams next = p;
   set_leaves(next, path, value, source, json_path);
   char why[160];
@@ -164,9 +166,15 @@ nlohmann::json firmware_params_to_json(const FirmwareParams& params) {
     const ParamSpec& s = table[i];
     nlohmann::json v;
     switch (s.type) {
-      case ParamType::real: v = *s.real(p); break;
-      case ParamType::integer: v = *s.integer(p); break;
-      case ParamType::choice: v = split_choices(s.choices)[static_cast<std::size_t>(*s.integer(p))]; break;
+      case ParamType::real:
+        v = *s.real(p);
+        break;
+      case ParamType::integer:
+        v = *s.integer(p);
+        break;
+      case ParamType::choice:
+        v = split_choices(s.choices)[static_cast<std::size_t>(*s.integer(p))];
+        break;
       case ParamType::real_array:
         v = nlohmann::json::array();
         for (int32_t k = 0; k < s.length(p); ++k) v.push_back(s.real(p)[k]);

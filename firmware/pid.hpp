@@ -7,8 +7,8 @@ namespace magnav::fw {
 
 struct PidGains {
   float kp = 0.0f;
-  float ki = 0.0f;          // per second
-  float kd = 0.0f;          // seconds
+  float ki = 0.0f;              // per second
+  float kd = 0.0f;              // seconds
   float d_filter_tau_s = 0.0f;  // 0: unfiltered derivative
   float out_min = -1e9f;
   float out_max = 1e9f;

@@ -11,10 +11,18 @@ void RouteFollower::configure(const RouteParams& p) {
 
 void RouteFollower::act(int32_t entry) {
   switch (static_cast<RouteAction>(static_cast<int32_t>(p_.action[entry]))) {
-    case RouteAction::centre: branch_ = Branch::centre; break;
-    case RouteAction::left: branch_ = Branch::left; break;
-    case RouteAction::right: branch_ = Branch::right; break;
-    case RouteAction::stop: stop_ = true; break;
+    case RouteAction::centre:
+      branch_ = Branch::centre;
+      break;
+    case RouteAction::left:
+      branch_ = Branch::left;
+      break;
+    case RouteAction::right:
+      branch_ = Branch::right;
+      break;
+    case RouteAction::stop:
+      stop_ = true;
+      break;
   }
   next_ = entry + 1;
 }

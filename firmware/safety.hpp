@@ -15,7 +15,10 @@ class SafetyMonitor {
  public:
   void configure(const SafetyParams& s, int32_t imu_fail_ticks);
   // Call once calibration is done; the robot arms once it is upright.
-  void calibration_done() { state_ = SafetyState::fallen; upright_s_ = 0.0f; }
+  void calibration_done() {
+    state_ = SafetyState::fallen;
+    upright_s_ = 0.0f;
+  }
   // Returns the state after this tick.
   SafetyState update(bool imu_ok, float pitch_deg, float dt_s);
   SafetyState state() const { return state_; }

@@ -28,11 +28,11 @@ namespace magnav::fw {
 struct SteeringCommand {
   uint64_t t_us = 0;
   float steer_mm_s = 0.0f;
-  float e_est_mm = 0.0f;   // robot's lateral offset from the line, +left
+  float e_est_mm = 0.0f;     // robot's lateral offset from the line, +left
   float e_logged_mm = 0.0f;  // what the telemetry logs as e_est_mm (HallParams::logged)
   int8_t line_state = 0;
-  uint8_t line_lost = 0;   // lost for longer than the timeout: brake to a standstill
-  uint8_t stop = 0;        // the route is done: brake to a standstill
+  uint8_t line_lost = 0;     // lost for longer than the timeout: brake to a standstill
+  uint8_t stop = 0;          // the route is done: brake to a standstill
   uint8_t set_odometry = 0;  // a route tag was read: the distance driven is odometry_mm
   float odometry_mm = 0.0f;
 };
@@ -123,9 +123,9 @@ class BalanceTask {
   uint64_t last_cmd_us_ = 0;
   bool first_ = true;
   bool was_armed_ = false;
-  DecayingHold steer_;        // mm/s of differential wheel speed
-  SlewRateLimiter v_cmd_;     // the speed command, mm/s
-  LowPassFilter speed_est_;   // the ground speed, mm/s
+  DecayingHold steer_;       // mm/s of differential wheel speed
+  SlewRateLimiter v_cmd_;    // the speed command, mm/s
+  LowPassFilter speed_est_;  // the ground speed, mm/s
   float rate_dps_ = 0.0f;
   uint32_t period_us_ = 5000;
 };

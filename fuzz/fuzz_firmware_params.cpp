@@ -11,7 +11,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
-    auto p = magnav::fw::firmware_params_from_json(magnav::parse_json_text(text, "robot.json"), "robot.json", "/firmware");
+    auto p =
+        magnav::fw::firmware_params_from_json(magnav::parse_json_text(text, "robot.json"), "robot.json", "/firmware");
     char why[160];
     if (!magnav::fw::validate_params(p, why, sizeof why)) __builtin_trap();
   } catch (const magnav::InputError&) {

@@ -25,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       double s = 0.0;
       for (const magnav::TrackRegion& r : t.regions) {
         if (r.kind == magnav::RegionKind::light_zone) continue;
-        if (!(std::abs(r.s_start_mm - s) <= 1e-6 * std::max(1.0, t.length_mm)) || !(r.s_end_mm > r.s_start_mm)) __builtin_trap();
+        if (!(std::abs(r.s_start_mm - s) <= 1e-6 * std::max(1.0, t.length_mm)) || !(r.s_end_mm > r.s_start_mm))
+          __builtin_trap();
         s = r.s_end_mm;
       }
     }

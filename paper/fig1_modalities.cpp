@@ -25,8 +25,8 @@ double brightest_lux(const Track& t) {
 
 // The top view of the sensing end over its line: the line running up the page (the
 // robot's travel), the sensors on their bar at their lateral positions (to scale).
-void top_view(Canvas& c, const render::Plot& p, double y0, double y1, double line_w_mm, Rgb line_col, const std::vector<double>& right_mm,
-              bool hall, double size) {
+void top_view(Canvas& c, const render::Plot& p, double y0, double y1, double line_w_mm, Rgb line_col,
+              const std::vector<double>& right_mm, bool hall, double size) {
   const cv::Rect2d& f = p.frame();
   c.rect({f.x, y0, f.width, y1 - y0}, {226, 223, 216});
   c.rect({p.px(-line_w_mm / 2), y0, p.px(line_w_mm / 2) - p.px(-line_w_mm / 2), y1 - y0}, line_col);
@@ -41,7 +41,8 @@ void top_view(Canvas& c, const render::Plot& p, double y0, double y1, double lin
   // Travel, up the page.
   const double ax = f.x + f.width - size * 1.2;
   c.polyline({{ax, y1 - size * 0.6}, {ax, y0 + size * 1.2}}, palette::black, 2.0);
-  c.fill_polygon({{ax, y0 + size * 0.5}, {ax - size * 0.35, y0 + size * 1.2}, {ax + size * 0.35, y0 + size * 1.2}}, palette::black);
+  c.fill_polygon({{ax, y0 + size * 0.5}, {ax - size * 0.35, y0 + size * 1.2}, {ax + size * 0.35, y0 + size * 1.2}},
+                 palette::black);
   c.text({ax - size * 0.5, y0 + size * 1.3}, "travel", size * 0.8, palette::black, Align::right);
 }
 
@@ -89,7 +90,8 @@ void draw_fig1_modalities(Canvas& c, const Fig1Data& d) {
   c.text({m * 0.5, m * 1.3}, "Two ways to follow a line: reflected infrared and the strip's magnetic field", st.font_px,
          palette::black, Align::left, false, true);
   const double left = m * 3.6, gap = m * 4.2, pw = (W - left - gap - m * 0.6) / 2;
-  const double view_top = m * 3.0, view_bottom = H * 0.35, plot_top = view_bottom + m * 1.2, plot_h = H - plot_top - m * 2.9;
+  const double view_top = m * 3.0, view_bottom = H * 0.35, plot_top = view_bottom + m * 1.2,
+               plot_h = H - plot_top - m * 2.9;
   const Rgb tape{15, 15, 18}, strip{150, 50, 45};
 
   for (int panel = 0; panel < 2; ++panel) {
@@ -98,19 +100,24 @@ void draw_fig1_modalities(Canvas& c, const Fig1Data& d) {
     render::Plot p(c, {x0, plot_top, pw, plot_h}, st);
     double lo = 1e9, hi = -1e9;
     for (const std::vector<double>* v : {&d.ir_node_ambient_v, &d.ir_node_spot_v, &d.hall_v})
-      if ((v == &d.hall_v) == hall) for (double x : *v) lo = std::min(lo, x), hi = std::max(hi, x);
+      if ((v == &d.hall_v) == hall)
+        for (double x : *v) lo = std::min(lo, x), hi = std::max(hi, x);
     if (!hall) lo = std::min(lo, d.ir_threshold_v), hi = std::max(hi, d.ir_threshold_v);
     // Headroom above the curves for the legend.
     p.set_limits(-kHalfSpanMm, kHalfSpanMm, lo - (hi - lo) * 0.08, hi + (hi - lo) * (hall ? 0.95 : 1.0));
     const double line_w = hall ? d.strip_width_mm : d.tape_width_mm;
-    c.text({x0, view_top - m * 0.4}, hall ? "(b) five SS49E over the magnetic strip"
-                                          : "(a) two TCRT5000 IR modules over black tape",
+    c.text({x0, view_top - m * 0.4},
+           hall ? "(b) five SS49E over the magnetic strip" : "(a) two TCRT5000 IR modules over black tape",
            small * 0.95, palette::black, Align::left, false, true);
-    top_view(c, p, view_top, view_bottom, line_w, hall ? strip : tape, hall ? d.hall_right_mm : d.ir_right_mm, hall, small);
-    p.shade_x(-line_w / 2, line_w / 2, hall ? strip : tape, 0.10, format(hall ? "strip, %.0f mm" : "tape, %.0f mm", line_w));
+    top_view(c, p, view_top, view_bottom, line_w, hall ? strip : tape, hall ? d.hall_right_mm : d.ir_right_mm, hall,
+             small);
+    p.shade_x(-line_w / 2, line_w / 2, hall ? strip : tape, 0.10,
+              format(hall ? "strip, %.0f mm" : "tape, %.0f mm", line_w));
     if (hall) {
-      p.line({-kHalfSpanMm, kHalfSpanMm}, {d.hall_null_v, d.hall_null_v}, palette::grey, format("no field, %.2f V", d.hall_null_v), 0.7, true);
-      p.line(d.lateral_mm, d.hall_v, palette::blue, format("output at any light (%.0f or %.0f lux)", d.ambient_lux, d.spot_lux));
+      p.line({-kHalfSpanMm, kHalfSpanMm}, {d.hall_null_v, d.hall_null_v}, palette::grey,
+             format("no field, %.2f V", d.hall_null_v), 0.7, true);
+      p.line(d.lateral_mm, d.hall_v, palette::blue,
+             format("output at any light (%.0f or %.0f lux)", d.ambient_lux, d.spot_lux));
       for (double y : d.hall_right_mm) {
         const auto it = std::lower_bound(d.lateral_mm.begin(), d.lateral_mm.end(), y - 1e-9);
         p.marker(y, d.hall_v[static_cast<std::size_t>(it - d.lateral_mm.begin())], palette::blue);

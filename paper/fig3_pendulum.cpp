@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "core/format.hpp"
-#include "paper/schematic.hpp"
 #include "paper/paper_figures.hpp"
+#include "paper/schematic.hpp"
 #include "render/plot.hpp"
 #include "render/robot_drawing.hpp"
 
@@ -34,7 +34,8 @@ void com_marker(Canvas& c, cv::Point2d p, double r) {
 void floor_band(Canvas& c, double x0, double x1, double y, double size) {
   c.rect({x0, y, x1 - x0, size * 0.5}, {215, 212, 205});
   c.polyline({{x0, y}, {x1, y}}, palette::black, 2.0);
-  for (double x = x0 + size * 0.5; x < x1; x += size * 0.8) c.polyline({{x, y + size * 0.5}, {x + size * 0.45, y}}, palette::grey, 1.0);
+  for (double x = x0 + size * 0.5; x < x1; x += size * 0.8)
+    c.polyline({{x, y + size * 0.5}, {x + size * 0.45, y}}, palette::grey, 1.0);
 }
 
 // (a) the side view to scale, its dimensions chained up the left (r, then l), the height
@@ -44,7 +45,8 @@ void side_view(Canvas& c, const Fig3Data& d, const cv::Rect2d& area, double size
   const double r = d.look.wheel_radius_mm, half_len = d.look.lookahead_mm + 12;
   const double left_text = c.text_width(format("l = %.0f mm", m.com_height_mm), size) + 3 * size;
   const double right_text = c.text_width(format("%.0f mm", r + m.top_mm), size) + 3 * size;
-  const double s = std::min((area.width - left_text - right_text) / (2 * half_len), (area.height - 3.5 * size) / (r + m.top_mm));
+  const double s =
+      std::min((area.width - left_text - right_text) / (2 * half_len), (area.height - 3.5 * size) / (r + m.top_mm));
   const double floor_y = area.y + area.height - 2.5 * size;
   const render::ElevationFrame f{render::Elevation::side, {area.x + left_text + half_len * s, floor_y - r * s}, s};
   floor_band(c, f.axle_px.x - half_len * s - 2 * size, f.axle_px.x + half_len * s + 2 * size, floor_y, size);
@@ -53,7 +55,8 @@ void side_view(Canvas& c, const Fig3Data& d, const cv::Rect2d& area, double size
   com_marker(c, com, size * 0.45);
 
   const double x_left = f.axle_px.x - half_len * s - 1.5 * size;
-  for (double y : {f.axle_px.y, com.y}) c.polyline({{x_left - size * 0.4, y}, {f.axle_px.x, y}}, palette::grey, 1.0, true);
+  for (double y : {f.axle_px.y, com.y})
+    c.polyline({{x_left - size * 0.4, y}, {f.axle_px.x, y}}, palette::grey, 1.0, true);
   vertical_dimension(c, x_left, f.axle_px.y, floor_y, format("r = %.0f mm", r), size, palette::black, true);
   vertical_dimension(c, x_left, com.y, f.axle_px.y, format("l = %.0f mm", m.com_height_mm), size, palette::blue, true);
   const double top_y = f.to_px({0, 0, static_cast<float>(m.top_mm)}).y;
@@ -64,8 +67,8 @@ void side_view(Canvas& c, const Fig3Data& d, const cv::Rect2d& area, double size
   horizontal_dimension(c, floor_y + 1.1 * size, std::min(f.axle_px.x, lead.x), std::max(f.axle_px.x, lead.x),
                        format("look-ahead %.0f mm", d.look.lookahead_mm), size * 0.9, palette::black);
   if (!m.com_reached)
-    c.text({area.x, area.y + size}, format("the parts cannot put the COM as low as %.0f mm", d.look.com_height_mm), size * 0.85,
-           palette::red, Align::left);
+    c.text({area.x, area.y + size}, format("the parts cannot put the COM as low as %.0f mm", d.look.com_height_mm),
+           size * 0.85, palette::red, Align::left);
 }
 
 // (b) the free-body diagram at the same proportions: wheel of radius r, the body's mass at
@@ -90,9 +93,10 @@ void free_body(Canvas& c, const Fig3Data& d, const cv::Rect2d& area, double size
   // theta from the vertical.
   c.polyline({axle, {axle.x, com.y - size * 2.2}}, palette::grey, 1.2, true);
   c.polyline(circle(axle, l * s * 0.55, kPi / 2 - th, kPi / 2, 16), palette::blue, 2.0);
-  c.text({axle.x + l * s * 0.62 * std::sin(th / 2) + size * 0.2, axle.y - l * s * 0.62 * std::cos(th / 2)}, "θ", size, palette::blue,
-         Align::left);
-  c.text({axle.x + 0.35 * (com.x - axle.x) - size * 0.5, axle.y + 0.35 * (com.y - axle.y)}, format("l = %.0f mm", l), size * 0.9, palette::blue, Align::right);
+  c.text({axle.x + l * s * 0.62 * std::sin(th / 2) + size * 0.2, axle.y - l * s * 0.62 * std::cos(th / 2)}, "θ", size,
+         palette::blue, Align::left);
+  c.text({axle.x + 0.35 * (com.x - axle.x) - size * 0.5, axle.y + 0.35 * (com.y - axle.y)}, format("l = %.0f mm", l),
+         size * 0.9, palette::blue, Align::right);
   // r, as a radius down and back.
   const cv::Point2d rim{axle.x - r * s * std::cos(0.6), axle.y + r * s * std::sin(0.6)};
   c.polyline({axle, rim}, palette::black, 1.5);
@@ -110,8 +114,9 @@ void free_body(Canvas& c, const Fig3Data& d, const cv::Rect2d& area, double size
   const std::vector<cv::Point2d> turn = circle(axle, tr, kPi * 0.04, kPi * 0.3, 24);
   c.polyline(turn, palette::green, 2.5);
   arrow(c, turn[turn.size() - 2], turn.back(), palette::green, size * 0.8);
-  c.text({axle.x + (tr + size * 0.6) * std::cos(kPi * 0.12), axle.y - (tr + size * 0.6) * std::sin(kPi * 0.12) + size * 0.3}, "τ", size,
-         palette::green, Align::left);
+  c.text({axle.x + (tr + size * 0.6) * std::cos(kPi * 0.12),
+          axle.y - (tr + size * 0.6) * std::sin(kPi * 0.12) + size * 0.3},
+         "τ", size, palette::green, Align::left);
   const cv::Point2d contact{axle.x, floor_y};
   arrow(c, {contact.x, contact.y + 2.6 * size}, contact, palette::purple, size);
   c.text({contact.x + size * 0.4, contact.y + 2.4 * size}, "N", size * 0.9, palette::purple, Align::left);
@@ -126,7 +131,8 @@ void free_body(Canvas& c, const Fig3Data& d, const cv::Rect2d& area, double size
   // The values, from the plant the simulator integrates.
   const double vx = area.x + area.width, vy = area.y + size;
   c.text({vx, vy}, format("r = %.0f mm, l = %.0f mm", r, l), size * 0.85, palette::black, Align::right);
-  c.text({vx, vy + 1.3 * size}, format("m_b = %.2f kg (body), m_w = %.3f kg (each wheel)", d.body_mass_kg, d.wheel_mass_kg), size * 0.85,
+  c.text({vx, vy + 1.3 * size},
+         format("m_b = %.2f kg (body), m_w = %.3f kg (each wheel)", d.body_mass_kg, d.wheel_mass_kg), size * 0.85,
          palette::black, Align::right);
   c.text({vx, vy + 2.6 * size}, format("θ drawn at %.0f°", kDrawnThetaDeg), size * 0.8, palette::grey, Align::right);
 }
@@ -144,8 +150,8 @@ Fig3Data fig3_data(const sim::Scenario& sc) {
 void draw_fig3_pendulum(Canvas& c, const Fig3Data& d) {
   const render::PlotStyle st = render::PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), m = st.font_px, small = st.small_px;
-  c.text({m * 0.5, m * 1.3}, "The platform as a wheeled inverted pendulum, from the scenario's plant", st.font_px, palette::black,
-         Align::left, false, true);
+  c.text({m * 0.5, m * 1.3}, "The platform as a wheeled inverted pendulum, from the scenario's plant", st.font_px,
+         palette::black, Align::left, false, true);
   const double top = m * 2.8;
   c.text({m * 0.5, top}, "(a) side view (to scale)", small * 1.05, palette::black, Align::left, false, true);
   c.text({W * 0.55, top}, "(b) free-body diagram", small * 1.05, palette::black, Align::left, false, true);

@@ -13,7 +13,6 @@ namespace magnav::paper {
 
 namespace {
 
-
 enum class Task { balance, navigation, none };
 
 // One line of a block: a symbol and the firmware parameter it shows (with the table's
@@ -36,22 +35,54 @@ struct Block {
 
 // The cascade as firmware/balance_task.cpp and navigation_task.cpp run it.
 const std::vector<Block> kBlocks = {
-    {{"MPU6050 +", "complementary filter"}, 0, 1, Task::balance,
+    {{"MPU6050 +", "complementary filter"},
+     0,
+     1,
+     Task::balance,
      {{"τ", "estimation.filter_tau_s"}, {"accel. compensation", "estimation.accel_compensation", false}}},
-    {{"Hall array:", "weighted average"}, 0, 2, Task::navigation,
-     {{"channels", "hall.channels", false}, {"oversampling", "hall.oversample", false}, {"noise floor", "hall.noise_floor", false}}},
-    {{"Speed PI"}, 1, 0, Task::balance,
-     {{"cruise", "balance.cruise_speed_mm_s"}, {"K_p", "balance.speed_kp_deg_per_mm_s"}, {"K_i", "balance.speed_ki_deg_per_mm"},
+    {{"Hall array:", "weighted average"},
+     0,
+     2,
+     Task::navigation,
+     {{"channels", "hall.channels", false},
+      {"oversampling", "hall.oversample", false},
+      {"noise floor", "hall.noise_floor", false}}},
+    {{"Speed PI"},
+     1,
+     0,
+     Task::balance,
+     {{"cruise", "balance.cruise_speed_mm_s"},
+      {"K_p", "balance.speed_kp_deg_per_mm_s"},
+      {"K_i", "balance.speed_ki_deg_per_mm"},
       {"tilt limit", "balance.max_tilt_deg"}}},
-    {{"Pitch PD"}, 1, 1, Task::balance,
-     {{"K_p", "balance.kp_mm_s2_per_deg"}, {"K_d", "balance.kd_mm_s2_per_dps"}, {"accel. limit", "balance.max_accel_mm_s2"}}},
-    {{"Steering PD"}, 1, 2, Task::navigation,
-     {{"K_p", "steering.kp_mm_s_per_mm"}, {"K_d", "steering.kd_mm_s_per_mm_per_s"}, {"D filter τ", "steering.d_filter_tau_s"},
+    {{"Pitch PD"},
+     1,
+     1,
+     Task::balance,
+     {{"K_p", "balance.kp_mm_s2_per_deg"},
+      {"K_d", "balance.kd_mm_s2_per_dps"},
+      {"accel. limit", "balance.max_accel_mm_s2"}}},
+    {{"Steering PD"},
+     1,
+     2,
+     Task::navigation,
+     {{"K_p", "steering.kp_mm_s_per_mm"},
+      {"K_d", "steering.kd_mm_s_per_mm_per_s"},
+      {"D filter τ", "steering.d_filter_tau_s"},
       {"limit", "steering.max_mm_s"}}},
-    {{"PID signal mixer"}, 2, 1, Task::balance, {{"speed limit", "balance.max_speed_mm_s"}, {"track", "geometry.track_width_mm"}}},
-    {{"Step generation", "(A4988)"}, 2, 2, Task::balance,
-     {{"microsteps", "motor.microsteps", false}, {"full steps/rev", "motor.full_steps_per_rev", false},
-      {"wheel r", "geometry.wheel_radius_mm"}, {"max rate", "motor.max_step_rate_sps"}}},
+    {{"PID signal mixer"},
+     2,
+     1,
+     Task::balance,
+     {{"speed limit", "balance.max_speed_mm_s"}, {"track", "geometry.track_width_mm"}}},
+    {{"Step generation", "(A4988)"},
+     2,
+     2,
+     Task::balance,
+     {{"microsteps", "motor.microsteps", false},
+      {"full steps/rev", "motor.full_steps_per_rev", false},
+      {"wheel r", "geometry.wheel_radius_mm"},
+      {"max rate", "motor.max_step_rate_sps"}}},
     {{"TWIP", "NEMA 17s, wheels, body"}, 3, 1.5, Task::none, {}},
 };
 
@@ -68,9 +99,12 @@ std::string param_line(const fw::FirmwareParams& params, const ParamRef& ref) {
     if (std::string(s.path) != ref.path) continue;
     const std::string unit = ref.unit && s.unit[0] ? std::string(" ") + s.unit : std::string();
     switch (s.type) {
-      case fw::ParamType::real: return format("%s = %g", ref.symbol, static_cast<double>(*s.real(p))) + unit;
-      case fw::ParamType::integer: return format("%s = %d", ref.symbol, *s.integer(p)) + unit;
-      default: break;
+      case fw::ParamType::real:
+        return format("%s = %g", ref.symbol, static_cast<double>(*s.real(p))) + unit;
+      case fw::ParamType::integer:
+        return format("%s = %d", ref.symbol, *s.integer(p)) + unit;
+      default:
+        break;
     }
   }
   throw std::logic_error(std::string("Fig. 4 names ") + ref.path + ", not a scalar of the firmware's parameter table");
@@ -78,9 +112,12 @@ std::string param_line(const fw::FirmwareParams& params, const ParamRef& ref) {
 
 Rgb fill_of(Task t) {
   switch (t) {
-    case Task::balance: return {253, 231, 205};
-    case Task::navigation: return {214, 232, 248};
-    case Task::none: return {232, 232, 232};
+    case Task::balance:
+      return {253, 231, 205};
+    case Task::navigation:
+      return {214, 232, 248};
+    case Task::none:
+      return {232, 232, 232};
   }
   return {255, 255, 255};
 }
@@ -89,16 +126,25 @@ enum class Side { above, below, right, left };
 
 // An orthogonal connector through `pts`, the arrowhead on the last point, `label` on the
 // `side` of the segment starting at point `at`.
-void connector(Canvas& c, const std::vector<cv::Point2d>& pts, const std::string& label, std::size_t at, Side side, double size) {
+void connector(Canvas& c, const std::vector<cv::Point2d>& pts, const std::string& label, std::size_t at, Side side,
+               double size) {
   c.polyline(std::vector<cv::Point2d>(pts.begin(), pts.end() - 1), palette::black, 2.2);
   arrow(c, pts[pts.size() - 2], pts.back(), palette::black, size * 1.1);
   const cv::Point2d a = pts[at], b = pts[at + 1], mid = (a + b) / 2;
   const double t = size * 0.8;
   switch (side) {
-    case Side::above: c.text({mid.x, std::min(a.y, b.y) - size * 0.3}, label, t, palette::black, Align::center); break;
-    case Side::below: c.text({mid.x, std::max(a.y, b.y) + size * 0.95}, label, t, palette::black, Align::center); break;
-    case Side::right: c.text({mid.x + size * 0.3, mid.y + size * 0.3}, label, t, palette::black, Align::left); break;
-    case Side::left: c.text({mid.x - size * 0.3, mid.y + size * 0.3}, label, t, palette::black, Align::right); break;
+    case Side::above:
+      c.text({mid.x, std::min(a.y, b.y) - size * 0.3}, label, t, palette::black, Align::center);
+      break;
+    case Side::below:
+      c.text({mid.x, std::max(a.y, b.y) + size * 0.95}, label, t, palette::black, Align::center);
+      break;
+    case Side::right:
+      c.text({mid.x + size * 0.3, mid.y + size * 0.3}, label, t, palette::black, Align::left);
+      break;
+    case Side::left:
+      c.text({mid.x - size * 0.3, mid.y + size * 0.3}, label, t, palette::black, Align::right);
+      break;
   }
 }
 
@@ -134,7 +180,8 @@ void draw_fig4_architecture(Canvas& c, const fw::FirmwareParams& fw) {
     c.rect(r, fill_of(b.task));
     c.rect_outline(r, palette::black, 2.0);
     double y = r.y + line * 0.35 + size;
-    for (const std::string& t : b.title) c.text({cx, y}, t, size, palette::black, Align::center, false, true), y += line;
+    for (const std::string& t : b.title)
+      c.text({cx, y}, t, size, palette::black, Align::center, false, true), y += line;
     for (const std::string& t : lines) c.text({cx, y}, t, size * 0.85, palette::black, Align::center), y += line;
   }
   auto left = [&](int i) { return cv::Point2d{box[i].x, box[i].y + box[i].height / 2}; };
@@ -150,18 +197,20 @@ void draw_fig4_architecture(Canvas& c, const fw::FirmwareParams& fw) {
   connector(c, {right(pitch), left(mixer)}, "v = ∫a dt", 0, Side::above, size);
   const double gap2 = (right(steer).x + box[mixer].x) / 2;
   const cv::Point2d into_mixer{box[mixer].x, left(mixer).y + line};
-  connector(c, {right(steer), {gap2, right(steer).y}, {gap2, into_mixer.y}, into_mixer},
-            "Δv", 1, Side::right, size);
+  connector(c, {right(steer), {gap2, right(steer).y}, {gap2, into_mixer.y}, into_mixer}, "Δv", 1, Side::right, size);
   connector(c, {under(mixer), above(steps)}, "v_L, v_R", 0, Side::right, size);
   const double gap3 = (right(steps).x + box[robot].x) / 2;
-  connector(c, {right(steps), {gap3, right(steps).y}, {gap3, left(robot).y}, left(robot)}, "STEP/DIR", 1, Side::right, size);
+  connector(c, {right(steps), {gap3, right(steps).y}, {gap3, left(robot).y}, left(robot)}, "STEP/DIR", 1, Side::right,
+            size);
   // The speed measured from the step rates back to the speed loop.
-  connector(c, {above(mixer), {above(mixer).x, right(speed).y}, right(speed)}, "v (from the step rates)", 1, Side::above, size);
+  connector(c, {above(mixer), {above(mixer).x, right(speed).y}, right(speed)}, "v (from the step rates)", 1,
+            Side::above, size);
   // The robot's outputs back to the sensors: the strip's field to the array, pitch and rate to the IMU.
   const cv::Point2d out = under(robot);
-  const double lane_field = bottom + m * 1.3, lane_imu = bottom + m * 2.7, x_field = m * 0.5 + size * 2.6, x_imu = m * 0.5 + size;
-  connector(c, {out, {out.x, lane_field}, {x_field, lane_field}, {x_field, left(hall).y}, left(hall)}, "strip field → ADC", 1,
-            Side::above, size);
+  const double lane_field = bottom + m * 1.3, lane_imu = bottom + m * 2.7, x_field = m * 0.5 + size * 2.6,
+               x_imu = m * 0.5 + size;
+  connector(c, {out, {out.x, lane_field}, {x_field, lane_field}, {x_field, left(hall).y}, left(hall)},
+            "strip field → ADC", 1, Side::above, size);
   connector(c, {{out.x + size, out.y}, {out.x + size, lane_imu}, {x_imu, lane_imu}, {x_imu, left(imu).y}, left(imu)},
             "pitch rate and acceleration → I²C", 1, Side::above, size);
 
@@ -171,8 +220,10 @@ void draw_fig4_architecture(Canvas& c, const fw::FirmwareParams& fw) {
   for (Task t : {Task::balance, Task::navigation}) {
     c.rect({lx, ly - size * 0.9, size * 1.6, size}, fill_of(t));
     c.rect_outline({lx, ly - size * 0.9, size * 1.6, size}, palette::black, 1.2);
-    const std::string what = t == Task::balance ? format("core 0: balance task, %g Hz", static_cast<double>(fw.balance.rate_hz))
-                                                : format("core 1: navigation task, %g Hz (Δv to core 0 through a queue)", static_cast<double>(fw.steering.rate_hz));
+    const std::string what = t == Task::balance
+                                 ? format("core 0: balance task, %g Hz", static_cast<double>(fw.balance.rate_hz))
+                                 : format("core 1: navigation task, %g Hz (Δv to core 0 through a queue)",
+                                          static_cast<double>(fw.steering.rate_hz));
     c.text({lx + size * 2.0, ly}, what, size, palette::black, Align::left);
     lx += size * 2.6 + c.text_width(what, size) + m;
   }

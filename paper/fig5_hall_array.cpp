@@ -35,7 +35,8 @@ Fig5Data fig5_data(const sim::Scenario& sc) {
   for (double x = -30; x <= 30.001; x += 0.25) {
     float v[fw::kMaxHallChannels];
     for (int i = 0; i < g.hall_channels; ++i) {
-      v[i] = static_cast<float>(null + sens * sim::strip_bz_gauss(sc.environment.strip, g.hall_positions_mm[i] - x, gap));
+      v[i] =
+          static_cast<float>(null + sens * sim::strip_bz_gauss(sc.environment.strip, g.hall_positions_mm[i] - x, gap));
       d.volts[static_cast<std::size_t>(i)].push_back(v[i]);
     }
     d.offset_mm.push_back(x);
@@ -51,15 +52,19 @@ void draw_fig5_hall_array(Canvas& c, const Fig5Data& d) {
   const double W = c.width(), H = c.height(), left = st.font_px * 4.2, right = st.font_px * 0.8;
   Plot top(c, {left, st.font_px * 1.6, W - left - right, H * 0.40}, st);
   double vmin = 1e9, vmax = -1e9;
-  for (const auto& ch : d.volts) for (double v : ch) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+  for (const auto& ch : d.volts)
+    for (double v : ch) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
   // Headroom above the peaks for the legend: it lists every channel.
   top.set_limits(-30, 30, vmin - 0.01, vmax + (vmax - vmin) * 0.75);
-  const Rgb colors[] = {palette::blue, palette::orange, palette::green, palette::red, palette::purple, palette::brown,
-                        palette::grey, palette::black};
+  const Rgb colors[] = {palette::blue,   palette::orange, palette::green, palette::red,
+                        palette::purple, palette::brown,  palette::grey,  palette::black};
   for (std::size_t i = 0; i < d.volts.size(); ++i) {
-    top.line(d.offset_mm, d.volts[i], colors[i % 8], "V" + std::to_string(i + 1) + " at x = " + format("%.0f mm", d.channel_positions_mm[i]));
+    top.line(d.offset_mm, d.volts[i], colors[i % 8],
+             "V" + std::to_string(i + 1) + " at x = " + format("%.0f mm", d.channel_positions_mm[i]));
   }
-  top.axes("", "SS49E output (V)", "(a) " + capitalised_count(static_cast<int>(d.volts.size())) + " Hall voltages vs lateral offset of the strip");
+  top.axes(
+      "", "SS49E output (V)",
+      "(a) " + capitalised_count(static_cast<int>(d.volts.size())) + " Hall voltages vs lateral offset of the strip");
   top.legend();
   Plot bottom(c, {left, H * 0.40 + st.font_px * 4.4, W - left - right, H * 0.60 - st.font_px * 7.6}, st);
   bottom.set_limits(-30, 30, -25, 30);  // headroom for the legend

@@ -3,12 +3,11 @@
 #include <vector>
 
 #include "core/format.hpp"
-#include "paper/schematic.hpp"
 #include "paper/paper_figures.hpp"
+#include "paper/schematic.hpp"
 #include "render/plot.hpp"
 
 namespace magnav::paper {
-
 
 Fig7Data fig7_data(const sim::Scenario& ir, const sim::Scenario& magnetic) {
   Fig7Data d;
@@ -24,8 +23,9 @@ namespace {
 
 // One panel: the floor, the line on it (flush tape, or the strip standing `line_mm` high),
 // the sensor board at `clearance_mm`, and its dimensions; `mm` pixels a millimetre.
-void panel(Canvas& c, double x0, double width, double floor_y, double mm, const std::string& title, const std::string& sensor,
-           double clearance_mm, double line_w_mm, double line_mm, Rgb line_col, double size) {
+void panel(Canvas& c, double x0, double width, double floor_y, double mm, const std::string& title,
+           const std::string& sensor, double clearance_mm, double line_w_mm, double line_mm, Rgb line_col,
+           double size) {
   const double cx = x0 + width * 0.45;
   const double board_y = floor_y - clearance_mm * mm;
   c.text({x0, board_y - 1.6 * mm - size * 2.6}, title, size * 1.1, palette::black, Align::left, false, true);
@@ -42,7 +42,8 @@ void panel(Canvas& c, double x0, double width, double floor_y, double mm, const 
   c.text({x0 + width * 0.1, floor_y + size * 1.9}, "clearance", size * 0.8, palette::black, Align::center);
   if (line_mm > 0) {
     const double x = cx + line_w_mm / 2 * mm + size;
-    vertical_dimension(c, x, board_y, floor_y - lh, format("%.1f mm air gap", clearance_mm - line_mm), size, palette::blue);
+    vertical_dimension(c, x, board_y, floor_y - lh, format("%.1f mm air gap", clearance_mm - line_mm), size,
+                       palette::blue);
     vertical_dimension(c, x, floor_y - lh, floor_y, format("%.1f mm strip", line_mm), size * 0.85, palette::brown);
   }
   c.text({cx, floor_y + size * 1.9}, format("%.0f mm wide", line_w_mm), size * 0.8, line_col, Align::center);
@@ -53,17 +54,17 @@ void panel(Canvas& c, double x0, double width, double floor_y, double mm, const 
 void draw_fig7_mounting(Canvas& c, const Fig7Data& d) {
   const render::PlotStyle st = render::PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), m = st.font_px;
-  c.text({m * 0.5, m * 1.3}, "Sensor mounting and clearances (heights and the line's width to scale)", st.font_px, palette::black,
-         Align::left, false, true);
+  c.text({m * 0.5, m * 1.3}, "Sensor mounting and clearances (heights and the line's width to scale)", st.font_px,
+         palette::black, Align::left, false, true);
   // One scale for both panels: the taller clearance and the wider line fit.
   const double tallest = std::max(d.ir_clearance_mm, d.hall_clearance_mm);
   const double widest = std::max(d.tape_width_mm, d.strip_width_mm);
   const double pw = W / 2 - m * 1.5, floor_y = H - m * 2.6;
   const double mm = std::min((floor_y - m * 6.5) / (tallest + 1.6), pw * 0.36 / widest);
-  panel(c, m * 0.5, pw, floor_y, mm, "(a) IR modules over black tape", "IR modules (TCRT5000)", d.ir_clearance_mm, d.tape_width_mm,
-        0.0, {15, 15, 18}, st.small_px);
-  panel(c, W / 2 + m, pw, floor_y, mm, "(b) Hall array over the magnetic strip", "SS49E Hall array", d.hall_clearance_mm,
-        d.strip_width_mm, d.strip_thickness_mm, {150, 50, 45}, st.small_px);
+  panel(c, m * 0.5, pw, floor_y, mm, "(a) IR modules over black tape", "IR modules (TCRT5000)", d.ir_clearance_mm,
+        d.tape_width_mm, 0.0, {15, 15, 18}, st.small_px);
+  panel(c, W / 2 + m, pw, floor_y, mm, "(b) Hall array over the magnetic strip", "SS49E Hall array",
+        d.hall_clearance_mm, d.strip_width_mm, d.strip_thickness_mm, {150, 50, 45}, st.small_px);
 }
 
 }  // namespace magnav::paper

@@ -24,7 +24,8 @@ void draw_fig8_timeline(Canvas& c, const sim::Trace& dual, const sim::Trace& sin
     p.set_y_ticks(ticks, labels);
     const int64_t start = tr.spans.empty() ? 0 : tr.spans.front().start_us;
     for (const sim::TaskSpan& s : tr.spans) {
-      const double a = static_cast<double>(s.start_us - start) / 1000.0, b = static_cast<double>(s.end_us - start) / 1000.0;
+      const double a = static_cast<double>(s.start_us - start) / 1000.0,
+                   b = static_cast<double>(s.end_us - start) / 1000.0;
       if (b < 0 || a > span_ms) continue;
       const double row = rows - s.core - 1;
       const Rgb col = s.task == sim::TaskId::balance ? palette::blue : palette::orange;
@@ -39,19 +40,23 @@ void draw_fig8_timeline(Canvas& c, const sim::Trace& dual, const sim::Trace& sin
       const double y = e.send ? p.py(row + 0.1) : p.py(row + 0.9);
       const double s = st.small_px * 0.35;
       const std::vector<cv::Point2d> tri = {{p.px(t) - s, y - s}, {p.px(t) + s, y - s}, {p.px(t), y + s}};
-      p.draw_in(Layer::data, [tri, send = e.send](Canvas& cv) { cv.fill_polygon(tri, send ? palette::red : palette::green); });
+      p.draw_in(Layer::data,
+                [tri, send = e.send](Canvas& cv) { cv.fill_polygon(tri, send ? palette::red : palette::green); });
     }
     p.axes("time (ms)", "", title);
   };
   const double ph = (H - st.font_px * 9.5) / 2;
   panel(dual, st.font_px * 1.8, ph,
-        format("(a) Dual core: balance %.0f Hz on core 0, navigation %.0f Hz on core 1", rates.balance_hz, rates.navigation_hz), 2);
+        format("(a) Dual core: balance %.0f Hz on core 0, navigation %.0f Hz on core 1", rates.balance_hz,
+               rates.navigation_hz),
+        2);
   panel(single, st.font_px * 6.2 + ph, ph * 0.6, "(b) Single core: navigation inside the balance loop", 1);
   // Key.
   const double ky = H - st.font_px * 0.9;
   double kx = left;
-  for (auto [col, label] : {std::pair{palette::blue, "balance task"}, std::pair{palette::orange, "navigation task (ADC polling)"},
-                            std::pair{palette::red, "xQueueSend"}, std::pair{palette::green, "xQueueReceive"}}) {
+  for (auto [col, label] :
+       {std::pair{palette::blue, "balance task"}, std::pair{palette::orange, "navigation task (ADC polling)"},
+        std::pair{palette::red, "xQueueSend"}, std::pair{palette::green, "xQueueReceive"}}) {
     c.rect({kx, ky - st.small_px * 0.8, st.small_px, st.small_px * 0.8}, col, 0.9);
     c.text({kx + st.small_px * 1.4, ky}, label, st.small_px, palette::black, Align::left);
     kx += st.small_px * 2.2 + c.text_width(label, st.small_px);

@@ -24,11 +24,12 @@ namespace {
 // variant magnav validate's declared rule picks; out/validation/hypotheses.md).
 std::string model_note(const sim::Scenario& magnetic) {
   const sim::StripParams& strip = magnetic.environment.strip;
-  std::string how = strip.corner_radius_mm > 0
-                        ? format("bent edgewise round each vertex on a %.0f mm radius", strip.corner_radius_mm)
-                        : strip.joint_gap_mm > 0 ? format("cut and butted at each vertex with a %.1f mm gap", strip.joint_gap_mm)
-                                                 : std::string("cut and butted at each vertex");
-  return "\nModel: the magnetic strip " + how + " (the default of the model variants in out/validation/hypotheses.md); " +
+  std::string how =
+      strip.corner_radius_mm > 0 ? format("bent edgewise round each vertex on a %.0f mm radius", strip.corner_radius_mm)
+      : strip.joint_gap_mm > 0   ? format("cut and butted at each vertex with a %.1f mm gap", strip.joint_gap_mm)
+                                 : std::string("cut and butted at each vertex");
+  return "\nModel: the magnetic strip " + how +
+         " (the default of the model variants in out/validation/hypotheses.md); " +
          "the magnetic column is the robot's own estimate, the IR column the physical error.\n";
 }
 
@@ -89,7 +90,9 @@ ResultsTable write_table1(const FiguresJob& job, const PaperRuns& p) {
   for (const PaperRun* r : {&p.ir, &p.mag}) {
     const TableColumn& col = kTableColumns[columns.size()];
     const auto m = metrics_on_channel(r->scored.metrics, col.channel);
-    if (!m) throw InputError(r->scenario.name + ": the run has no " + channel_name(col.channel) + " error channel for Table I");
+    if (!m)
+      throw InputError(r->scenario.name + ": the run has no " + channel_name(col.channel) +
+                       " error channel for Table I");
     columns.push_back(*m);
     names.push_back(col.name);
   }
@@ -106,33 +109,50 @@ void write_paper_figures(const std::string& fig, const std::shared_ptr<render::F
   const sim::Scenario &ir_sc = p.ir_sc, &mag_sc = p.mag_sc;
   const PaperRun &ir = p.ir, &mag = p.mag;
   const Fig1Data fig1 = fig1_data(ir_sc, mag_sc);
-  render::write_figure(fig, "fig1", 2150, 1100, font, [&](render::Canvas& c) { draw_fig1_modalities(c, fig1); }, log);
+  render::write_figure(
+      fig, "fig1", 2150, 1100, font, [&](render::Canvas& c) { draw_fig1_modalities(c, fig1); }, log);
   const render::RobotLook look = robot_look_of(mag_sc);
   {
     auto fig2_gl = render::OffscreenGl::create(1200, 900);
     const Fig2View fig2 = render_fig2_view(*fig2_gl, look, mag_sc.track);
-    render::write_figure(fig, "fig2", 2150, 1000, font, [&](render::Canvas& c) { draw_fig2_platform(c, look, fig2); }, log);
+    render::write_figure(
+        fig, "fig2", 2150, 1000, font, [&](render::Canvas& c) { draw_fig2_platform(c, look, fig2); }, log);
   }
   const Fig3Data fig3 = fig3_data(mag_sc);
-  render::write_figure(fig, "fig3", 2150, 1000, font, [&](render::Canvas& c) { draw_fig3_pendulum(c, fig3); }, log);
-  render::write_figure(fig, "fig4", 2150, 1150, font, [&](render::Canvas& c) { draw_fig4_architecture(c, mag_sc.robot.firmware); }, log);
+  render::write_figure(
+      fig, "fig3", 2150, 1000, font, [&](render::Canvas& c) { draw_fig3_pendulum(c, fig3); }, log);
+  render::write_figure(
+      fig, "fig4", 2150, 1150, font, [&](render::Canvas& c) { draw_fig4_architecture(c, mag_sc.robot.firmware); }, log);
   const Fig5Data fig5 = fig5_data(mag_sc);
-  render::write_figure(fig, "fig5", 1050, 1300, font, [&](render::Canvas& c) { draw_fig5_hall_array(c, fig5); }, log);
-  render::write_figure(fig, "fig6", 1050, 900, font, [&](render::Canvas& c) { draw_fig6_track(c, mag_sc.track); }, log);
+  render::write_figure(
+      fig, "fig5", 1050, 1300, font, [&](render::Canvas& c) { draw_fig5_hall_array(c, fig5); }, log);
+  render::write_figure(
+      fig, "fig6", 1050, 900, font, [&](render::Canvas& c) { draw_fig6_track(c, mag_sc.track); }, log);
   const Fig7Data fig7 = fig7_data(ir_sc, mag_sc);
-  render::write_figure(fig, "fig7", 2150, 640, font, [&](render::Canvas& c) { draw_fig7_mounting(c, fig7); }, log);
+  render::write_figure(
+      fig, "fig7", 2150, 640, font, [&](render::Canvas& c) { draw_fig7_mounting(c, fig7); }, log);
   const TimelineRates rates{mag_sc.robot.firmware.balance.rate_hz, mag_sc.robot.firmware.steering.rate_hz};
-  render::write_figure(fig, "fig8", 2150, 1000, font, [&](render::Canvas& c) { draw_fig8_timeline(c, mag.run.trace, p.single_core.trace, rates); }, log);
+  render::write_figure(
+      fig, "fig8", 2150, 1000, font,
+      [&](render::Canvas& c) { draw_fig8_timeline(c, mag.run.trace, p.single_core.trace, rates); }, log);
   const Filmstrip ir_frames = render::render_filmstrip(gl, playback_of(ir.scenario, ir.run.telemetry, ir.aligned),
                                                        filmstrip_s(kIrFilmstripS, ir.scored.metrics), 420);
-  render::write_figure(fig, "fig9", 2150, 1400, font, [&](render::Canvas& c) { draw_run_figure(c, ir, ir_frames, true, kErrorAxisMm); }, log);
+  render::write_figure(
+      fig, "fig9", 2150, 1400, font, [&](render::Canvas& c) { draw_run_figure(c, ir, ir_frames, true, kErrorAxisMm); },
+      log);
   const Filmstrip mag_frames = render::render_filmstrip(gl, playback_of(mag.scenario, mag.run.telemetry, mag.aligned),
                                                         filmstrip_s(kMagneticFilmstripS, mag.scored.metrics), 420);
-  render::write_figure(fig, "fig10", 2150, 1400, font, [&](render::Canvas& c) { draw_run_figure(c, mag, mag_frames, false, kErrorAxisMm); }, log);
-  render::write_figure(fig, "trajectories", 1050, 1000, font, [&](render::Canvas& c) {
-    draw_trajectories(c, mag_sc.track, {&ir, &mag}, {"IR", "magnetic"});
-  }, log);
-  render::write_figure(fig, "table1", 2150, table_height_px(2150, table), font, [&](render::Canvas& c) { draw_table(c, table); }, log);
+  render::write_figure(
+      fig, "fig10", 2150, 1400, font,
+      [&](render::Canvas& c) { draw_run_figure(c, mag, mag_frames, false, kErrorAxisMm); }, log);
+  render::write_figure(
+      fig, "trajectories", 1050, 1000, font,
+      [&](render::Canvas& c) {
+        draw_trajectories(c, mag_sc.track, {&ir, &mag}, {"IR", "magnetic"});
+      },
+      log);
+  render::write_figure(
+      fig, "table1", 2150, table_height_px(2150, table), font, [&](render::Canvas& c) { draw_table(c, table); }, log);
 }
 
 // Beyond the paper: a robot routed through the junction track by its tags, the route it
@@ -147,8 +167,9 @@ void write_junction_figure(const FiguresJob& job, const std::string& fig, const 
   j.scored = experiments::write_run_folder(job.out + "/runs/" + jsc.name, j.run, jsc, &j.aligned);
   const std::vector<views::RunSeries> route = {{jsc.name, &j.aligned, &j.scored.metrics}};
   const std::vector<const Track*> floor = views::floor_lines(jsc.layout);
-  render::write_figure(fig, "junction-route", 1050, views::overlay_height_px(jsc.track, route, floor, 1050), font,
-                       [&](render::Canvas& c) { views::draw_overlay(c, jsc.track, route, floor); }, log);
+  render::write_figure(
+      fig, "junction-route", 1050, views::overlay_height_px(jsc.track, route, floor, 1050), font,
+      [&](render::Canvas& c) { views::draw_overlay(c, jsc.track, route, floor); }, log);
 }
 
 // Each run's video and the paper's comparison in one (IR and magnetic side by side on one
@@ -167,14 +188,19 @@ void write_paper_videos(const FiguresJob& job, const PaperRuns& p, const Log& lo
   }
   for (std::size_t i = 0; i < plays.size(); ++i) {
     const RunMetrics& m = (i == 0 ? p.ir : p.mag).scored.metrics;
-    const std::string banner = m.status == RunStatus::completed ? std::string()
-                               : format("%s at %.0f mm", m.status == RunStatus::fell ? "fell" : "track lost", m.distance_mm);
+    const std::string banner =
+        m.status == RunStatus::completed
+            ? std::string()
+            : format("%s at %.0f mm", m.status == RunStatus::fell ? "fell" : "track lost", m.distance_mm);
     panels.push_back({&plays[i], banner});
   }
-  const auto res = render::write_run_videos_and_comparison(*vgl, panels, paths, job.out + "/videos/paper-comparison.mp4", vo,
-                                                           render::video_progress_every_tenth(log, "videos"));
-  for (const render::VideoResult& v : res.runs) log(format("figures: %s, %d frames, %s", v.path.c_str(), v.frames, v.codec.c_str()));
-  log(format("figures: %s, %d frames, %s", res.comparison.path.c_str(), res.comparison.frames, res.comparison.codec.c_str()));
+  const auto res =
+      render::write_run_videos_and_comparison(*vgl, panels, paths, job.out + "/videos/paper-comparison.mp4", vo,
+                                              render::video_progress_every_tenth(log, "videos"));
+  for (const render::VideoResult& v : res.runs)
+    log(format("figures: %s, %d frames, %s", v.path.c_str(), v.frames, v.codec.c_str()));
+  log(format("figures: %s, %d frames, %s", res.comparison.path.c_str(), res.comparison.frames,
+             res.comparison.codec.c_str()));
 }
 
 }  // namespace

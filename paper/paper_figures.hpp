@@ -11,10 +11,10 @@
 
 #include "analysis/report.hpp"
 #include "core/track.hpp"
-#include "paper/part_labels.hpp"
-#include "paper/paper_run.hpp"
 #include "experiments/validation.hpp"
 #include "firmware/params.hpp"
+#include "paper/paper_run.hpp"
+#include "paper/part_labels.hpp"
 #include "render/canvas.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/robot_shape.hpp"
@@ -39,8 +39,8 @@ void draw_fig1_modalities(render::Canvas& c, const Fig1Data& d);
 // Fig. 2: the platform's arrangement: (a) a lit 3-D render of the robot built from the
 // scenario (render::robot_shape) with its parts labelled, (b) its bottom view to scale.
 struct Fig2View {
-  cv::Mat image;                 // the render, BGR
-  std::vector<PartLabel> labels; // anchors in the render's pixels
+  cv::Mat image;                  // the render, BGR
+  std::vector<PartLabel> labels;  // anchors in the render's pixels
 };
 Fig2View render_fig2_view(render::OffscreenGl& gl, const render::RobotLook& look, const Track& track);
 void draw_fig2_platform(render::Canvas& c, const render::RobotLook& look, const Fig2View& view);
@@ -64,7 +64,7 @@ void draw_fig4_architecture(render::Canvas& c, const fw::FirmwareParams& fw);
 // strip-field model and the firmware's estimator, raw formula and calibrated.
 struct Fig5Data {
   std::vector<double> offset_mm;
-  std::vector<std::vector<double>> volts;        // per channel, per offset
+  std::vector<std::vector<double>> volts;  // per channel, per offset
   std::vector<double> channel_positions_mm;
   std::vector<double> estimate_raw_mm, estimate_calibrated_mm;  // NAN where the line is not seen
 };
@@ -89,7 +89,8 @@ void draw_fig7_mounting(render::Canvas& c, const Fig7Data& d);
 struct TimelineRates {
   double balance_hz = 200, navigation_hz = 50;
 };
-void draw_fig8_timeline(render::Canvas& c, const sim::Trace& dual, const sim::Trace& single, const TimelineRates& rates);
+void draw_fig8_timeline(render::Canvas& c, const sim::Trace& dual, const sim::Trace& single,
+                        const TimelineRates& rates);
 
 // Figs. 9 and 10: a filmstrip of the run above its error against distance.
 using Filmstrip = std::vector<std::pair<cv::Mat, std::string>>;

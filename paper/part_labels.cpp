@@ -31,7 +31,8 @@ void draw_part_labels(render::Canvas& c, const std::vector<PartLabel>& labels, c
     std::vector<const PartLabel*> column;
     for (const PartLabel& l : labels)
       if ((l.anchor_px.x < k.split_x) == left) column.push_back(&l);
-    std::sort(column.begin(), column.end(), [](const PartLabel* a, const PartLabel* b) { return a->anchor_px.y < b->anchor_px.y; });
+    std::sort(column.begin(), column.end(),
+              [](const PartLabel* a, const PartLabel* b) { return a->anchor_px.y < b->anchor_px.y; });
     std::vector<double> wanted;
     for (const PartLabel* l : column) wanted.push_back(l->anchor_px.y + 0.35 * k.size_px);
     const std::vector<double> y = spaced(wanted, 1.45 * k.size_px, k.top, k.bottom);

@@ -54,14 +54,17 @@ void draw_run_figure(Canvas& c, const PaperRun& r, const Filmstrip& frames, bool
     // Captions are "t = ..., s = ...": one part a line, so neighbours never collide.
     const std::string& cap = frames[i].second;
     const auto comma = cap.find(", ");
-    c.text({x + fw / 2, st.font_px * 1.8 + fh + st.small_px * 1.15}, cap.substr(0, comma), st.small_px, palette::black, Align::center);
+    c.text({x + fw / 2, st.font_px * 1.8 + fh + st.small_px * 1.15}, cap.substr(0, comma), st.small_px, palette::black,
+           Align::center);
     if (comma != std::string::npos) {
-      c.text({x + fw / 2, st.font_px * 1.8 + fh + st.small_px * 2.35}, cap.substr(comma + 2), st.small_px, palette::black, Align::center);
+      c.text({x + fw / 2, st.font_px * 1.8 + fh + st.small_px * 2.35}, cap.substr(comma + 2), st.small_px,
+             palette::black, Align::center);
     }
   }
   const std::string lit = light_zone_phrase(track);
-  c.text({m, st.font_px * 1.25}, ir ? "(a) Physical sequence: IR robot" + (lit.empty() ? "" : ", " + lit)
-                                    : "(a) Physical sequence: magnetic robot through the light zone and the curve",
+  c.text({m, st.font_px * 1.25},
+         ir ? "(a) Physical sequence: IR robot" + (lit.empty() ? "" : ", " + lit)
+            : "(a) Physical sequence: magnetic robot through the light zone and the curve",
          st.font_px, palette::black, Align::left, false, true);
   const double top = st.font_px * 1.8 + fh + st.small_px * 3.8 + st.font_px * 1.4;
   const double left = st.font_px * 4.2;
@@ -74,11 +77,13 @@ void draw_run_figure(Canvas& c, const PaperRun& r, const Filmstrip& frames, bool
       p.shade_x(reg.s_start_mm, std::min(xmax, reg.s_end_mm), {255, 214, 60}, 0.35,
                 z ? "light zone (" + with_thousands(z->lux) + " lux)" : std::string("light zone"));
     }
-    if (reg.kind == RegionKind::curve && reg.s_start_mm < xmax) p.shade_x(reg.s_start_mm, std::min(xmax, reg.s_end_mm), palette::blue, 0.10, "continuous curve");
+    if (reg.kind == RegionKind::curve && reg.s_start_mm < xmax)
+      p.shade_x(reg.s_start_mm, std::min(xmax, reg.s_end_mm), palette::blue, 0.10, "continuous curve");
   }
   for (const TrackPiece& piece : track.pieces) {
     if (piece.kind == PieceKind::vertex && piece.s_start_mm < xmax) {
-      p.vline(piece.s_start_mm, palette::grey, format("%.0f° at %.0f", std::abs(rad_to_deg(piece.turn_rad)), piece.s_start_mm));
+      p.vline(piece.s_start_mm, palette::grey,
+              format("%.0f° at %.0f", std::abs(rad_to_deg(piece.turn_rad)), piece.s_start_mm));
     }
   }
   std::vector<double> s, e_true, e_est;
@@ -108,7 +113,9 @@ void draw_run_figure(Canvas& c, const PaperRun& r, const Filmstrip& frames, bool
     if (s[i] < first_turn->s_start_mm || s[i] > first_turn->s_end_mm) continue;
     if (std::abs(e_true[i]) > best) best = std::abs(e_true[i]), best_s = s[i], best_e = e_true[i];
   }
-  if (best > 0) p.marker(best_s, std::clamp(best_e, -ylim, ylim), palette::red, format("overshoot %.1f mm", best) + format(" at %.0f mm", best_s));
+  if (best > 0)
+    p.marker(best_s, std::clamp(best_e, -ylim, ylim), palette::red,
+             format("overshoot %.1f mm", best) + format(" at %.0f mm", best_s));
   if (metrics.status != RunStatus::completed) {
     p.vline(metrics.distance_mm, palette::red, format("track lost at %.0f mm", metrics.distance_mm), false, 1.0);
   }

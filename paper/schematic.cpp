@@ -39,16 +39,16 @@ std::vector<cv::Point2d> circle_points(cv::Point2d centre, double r, double a0, 
   return p;
 }
 
-void vertical_dimension(render::Canvas& c, double x, double y_top, double y_bottom, const std::string& text, double size,
-                        render::Rgb col, bool text_left) {
+void vertical_dimension(render::Canvas& c, double x, double y_top, double y_bottom, const std::string& text,
+                        double size, render::Rgb col, bool text_left) {
   dimension_line(c, {x, y_top}, {x, y_bottom}, size, col);
   const double a = size * 0.35;
   c.text({text_left ? x - a * 1.8 : x + a * 1.8, 0.5 * (y_top + y_bottom) + size * 0.35}, text, size, col,
          text_left ? render::Align::right : render::Align::left);
 }
 
-void horizontal_dimension(render::Canvas& c, double y, double x_left, double x_right, const std::string& text, double size,
-                          render::Rgb col) {
+void horizontal_dimension(render::Canvas& c, double y, double x_left, double x_right, const std::string& text,
+                          double size, render::Rgb col) {
   dimension_line(c, {x_left, y}, {x_right, y}, size, col);
   c.text({0.5 * (x_left + x_right), y + size * 1.25}, text, size, col, render::Align::center);
 }

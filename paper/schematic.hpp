@@ -26,10 +26,10 @@ std::vector<cv::Point2d> circle_points(cv::Point2d centre, double r, double a0_r
 
 // Vertical, at column x between two heights (pixels, y down); the text to the right of the
 // line, or to its left when `text_left`.
-void vertical_dimension(render::Canvas& c, double x, double y_top, double y_bottom, const std::string& text, double size,
-                        render::Rgb col, bool text_left = false);
+void vertical_dimension(render::Canvas& c, double x, double y_top, double y_bottom, const std::string& text,
+                        double size, render::Rgb col, bool text_left = false);
 // Horizontal, at row y between two columns; the text centred below the line.
-void horizontal_dimension(render::Canvas& c, double y, double x_left, double x_right, const std::string& text, double size,
-                          render::Rgb col);
+void horizontal_dimension(render::Canvas& c, double y, double x_left, double x_right, const std::string& text,
+                          double size, render::Rgb col);
 
 }  // namespace magnav::paper

@@ -26,8 +26,8 @@ void draw_study(render::Canvas& c, const StudyResult& s) {
   const double gap = st.font_px * 3.6, top0 = st.font_px * 2.6;
   const double np = static_cast<double>(s.panels.size());
   const double ph = (H - top0 - st.font_px * 3.4 - gap * (np - 1)) / np;
-  c.text({st.font_px * 0.5, st.font_px * 1.3}, s.title, c.size_to_fit(s.title, st.font_px, c.width() - st.font_px, true),
-         palette::black, Align::left, false, true);
+  c.text({st.font_px * 0.5, st.font_px * 1.3}, s.title,
+         c.size_to_fit(s.title, st.font_px, c.width() - st.font_px, true), palette::black, Align::left, false, true);
   const auto tx = [&](double x) { return s.log_x ? std::log10(x) : x; };
   for (std::size_t i = 0; i < s.panels.size(); ++i) {
     const std::string& key = s.panels[i].series;
@@ -74,12 +74,13 @@ std::vector<std::string> run_studies_job(const StudiesJob& job, const Log& log) 
   o.jobs = job.jobs;
   o.log = log;
   std::vector<std::string> summaries;
-  for (auto study : {experiments::light_study, experiments::air_gap_study, experiments::speed_study,
-                     experiments::scheduling_study, experiments::tune_study, experiments::adaptive_steering_study,
-                     experiments::adaptive_gains_study}) {
+  for (auto study :
+       {experiments::light_study, experiments::air_gap_study, experiments::speed_study, experiments::scheduling_study,
+        experiments::tune_study, experiments::adaptive_steering_study, experiments::adaptive_gains_study}) {
     const StudyResult s = study(o);
     const std::string dir = job.out + "/" + s.folder;
-    render::write_figure(dir, s.folder, 1050, 1300, font, [&](render::Canvas& c) { draw_study(c, s); }, log);
+    render::write_figure(
+        dir, s.folder, 1050, 1300, font, [&](render::Canvas& c) { draw_study(c, s); }, log);
     write_file_atomically(dir + "/summary.md", s.summary_md);
     for (const auto& [name, contents] : s.files) write_file_atomically(dir + "/" + name, contents);
     summaries.push_back(s.summary_md);

@@ -8,12 +8,14 @@ namespace magnav::paper {
 
 using namespace render;
 
-void draw_trajectories(Canvas& c, const Track& t, const std::vector<const PaperRun*>& runs, const std::vector<std::string>& names) {
+void draw_trajectories(Canvas& c, const Track& t, const std::vector<const PaperRun*>& runs,
+                       const std::vector<std::string>& names) {
   const PlotStyle st = PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), m = st.font_px;
   Plot p(c, {m * 4.6, m * 1.8, W - m * 5.6, H - m * 5}, st);
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
-  for (const Vec2& q : track_polyline(t, 20)) x0 = std::min(x0, q.x_mm), x1 = std::max(x1, q.x_mm), y0 = std::min(y0, q.y_mm), y1 = std::max(y1, q.y_mm);
+  for (const Vec2& q : track_polyline(t, 20))
+    x0 = std::min(x0, q.x_mm), x1 = std::max(x1, q.x_mm), y0 = std::min(y0, q.y_mm), y1 = std::max(y1, q.y_mm);
   set_equal_aspect_limits(p, x0 - 150, x1 + 250, y0 - 150, y1 + 250);
   draw_light_zones(p, t);
   draw_track_line(p, t, {170, 170, 170}, std::max(2.0, t.line_width_mm * (p.px(1) - p.px(0))));

@@ -26,10 +26,14 @@ std::optional<double> reference_of(const CellResult& c) {
 
 render::Rgb role_color(CellRole r) {
   switch (r) {
-    case CellRole::calibrated: return render::palette::grey;
-    case CellRole::input: return render::palette::green;
-    case CellRole::predicted: return render::palette::blue;
-    case CellRole::landmark: return render::palette::orange;
+    case CellRole::calibrated:
+      return render::palette::grey;
+    case CellRole::input:
+      return render::palette::green;
+    case CellRole::predicted:
+      return render::palette::blue;
+    case CellRole::landmark:
+      return render::palette::orange;
   }
   return render::palette::black;
 }
@@ -49,8 +53,8 @@ void draw_validation_bands(render::Canvas& c, const experiments::ValidationResul
   const double left = label_w + st.font_px * 1.2, top = st.font_px * 2.6, right = st.font_px * 1.2;
   const double bottom = st.font_px * 5.2;
   c.text({st.font_px * 0.5, st.font_px * 1.3},
-         format("Table I: the model's 90 %% band over %zu parameter sets against the paper", r.sample_values.size()), st.font_px,
-         palette::black, Align::left, false, true);
+         format("Table I: the model's 90 %% band over %zu parameter sets against the paper", r.sample_values.size()),
+         st.font_px, palette::black, Align::left, false, true);
   Plot p(c, {left, top, c.width() - left - right, c.height() - top - bottom}, st);
   const double n = static_cast<double>(rows.size());
   // Row i at y = n - 1 - i: the first cell on top.
@@ -58,7 +62,8 @@ void draw_validation_bands(render::Canvas& c, const experiments::ValidationResul
   std::vector<double> xt, yt;
   std::vector<std::string> xl, yl;
   for (double v : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0}) xt.push_back(std::log10(v)), xl.push_back(format("%g", v));
-  for (std::size_t i = 0; i < rows.size(); ++i) yt.push_back(n - 1 - static_cast<double>(i)), yl.push_back(rows[i]->cell.name);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    yt.push_back(n - 1 - static_cast<double>(i)), yl.push_back(rows[i]->cell.name);
   p.set_x_ticks(xt, xl);
   p.set_y_ticks(yt, yl);
   p.axes("model / paper, log scale (the pitch: / its bound)", "");
@@ -100,12 +105,14 @@ void draw_validation_sensitivity(render::Canvas& c, const experiments::Validatio
   const double right = st.font_px * 5.5;  // the colour bar and its label
   const double cell_w = (c.width() - left - right) / static_cast<double>(std::max<std::size_t>(1, cols.size()));
   const double cell_h = (c.height() - top - st.font_px * 1.0) / static_cast<double>(k + 1);
-  c.text({st.font_px * 0.5, st.font_px * 1.3}, "What moves each cell: Morris mu* over the prior's range, / the cell's median",
-         st.font_px, palette::black, Align::left, false, true);
+  c.text({st.font_px * 0.5, st.font_px * 1.3},
+         "What moves each cell: Morris mu* over the prior's range, / the cell's median", st.font_px, palette::black,
+         Align::left, false, true);
   constexpr double kTop = 0.5;  // the colour scale's top: half the cell's median or more
   for (std::size_t j = 0; j < cols.size(); ++j) {
     const double x = left + cell_w * static_cast<double>(j);
-    c.text({x + cell_w / 2, top - st.small_px * 0.6}, cols[j]->cell.name, st.small_px, palette::black, Align::left, true, false);
+    c.text({x + cell_w / 2, top - st.small_px * 0.6}, cols[j]->cell.name, st.small_px, palette::black, Align::left,
+           true, false);
     const double median = std::fabs(cols[j]->band.median);
     for (std::size_t i = 0; i <= k; ++i) {
       const double mu = i < k ? cols[j]->sensitivity[i].mu_star : cols[j]->seed_noise.mu_star;

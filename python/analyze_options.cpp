@@ -10,7 +10,9 @@ AnalyzeOptions analyze_options_from_json(const nlohmann::json& options) {
   JsonObject o(options, "magnav.analyze", "");
   if (o.has("channel")) {
     const std::string c = o.choice("channel", {"auto", "true", "estimated"});
-    al.channel = c == "true" ? ErrorChannel::truth : c == "estimated" ? ErrorChannel::estimated : ErrorChannel::automatic;
+    al.channel = c == "true"        ? ErrorChannel::truth
+                 : c == "estimated" ? ErrorChannel::estimated
+                                    : ErrorChannel::automatic;
   }
   for (const AnalysisNumberOption& n : analysis_number_options()) {
     double& field = n.field(r.analysis);

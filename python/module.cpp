@@ -18,9 +18,9 @@
 #include "analysis/deviation.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
-#include "core/option_names.hpp"
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
+#include "core/option_names.hpp"
 #include "core/track_json.hpp"
 #include "experiments/scoring.hpp"
 #include "python/analyze_options.hpp"
@@ -51,9 +51,10 @@ PyTrack load_track(const std::string& path, const std::string& options_json) {
   return {load_track_file(path, o.segments), path};
 }
 
-PyTrack track_from_xy(py::array_t<double, py::array::c_style | py::array::forcecast> xy, const std::string& name, bool closed,
-                      const std::string& options_json) {
-  if (xy.ndim() != 2 || xy.shape(1) != 2) throw InputError("magnav.Track.from_points: expected an (N, 2) array of x, y in mm");
+PyTrack track_from_xy(py::array_t<double, py::array::c_style | py::array::forcecast> xy, const std::string& name,
+                      bool closed, const std::string& options_json) {
+  if (xy.ndim() != 2 || xy.shape(1) != 2)
+    throw InputError("magnav.Track.from_points: expected an (N, 2) array of x, y in mm");
   const AnalyzeOptions o = analyze_options_from_json(parse_json_text(options_json, "magnav.Track.from_points"));
   std::vector<Vec2> pts;
   const auto a = xy.unchecked<2>();
@@ -65,13 +66,15 @@ PyTrack track_from_xy(py::array_t<double, py::array::c_style | py::array::forcec
 // Closest points for many points at once: s along the line, the signed offset (left
 // positive) and the line's heading there.
 py::tuple project(const PyTrack& t, py::array_t<double, py::array::c_style | py::array::forcecast> xy) {
-  if (xy.ndim() != 2 || xy.shape(1) != 2) throw InputError("magnav.Track.project: expected an (N, 2) array of x, y in mm");
+  if (xy.ndim() != 2 || xy.shape(1) != 2)
+    throw InputError("magnav.Track.project: expected an (N, 2) array of x, y in mm");
   const auto a = xy.unchecked<2>();
   std::vector<double> s(static_cast<std::size_t>(a.shape(0))), e(s.size()), h(s.size());
   {
     py::gil_scoped_release free;
     for (std::size_t i = 0; i < s.size(); ++i) {
-      const TrackProjection p = project_to_track(t.track, {a(static_cast<py::ssize_t>(i), 0), a(static_cast<py::ssize_t>(i), 1)});
+      const TrackProjection p =
+          project_to_track(t.track, {a(static_cast<py::ssize_t>(i), 0), a(static_cast<py::ssize_t>(i), 1)});
       s[i] = p.s_mm, e[i] = p.lateral_mm, h[i] = p.heading_rad;
     }
   }
@@ -106,11 +109,12 @@ AnalyzeOptions options_of(const std::string& options_json) {
 // grows with the log (the test of analysis in place compares the peak with it).
 std::size_t aligned_bytes(const AlignedRun& a) {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(a.t_s) + bytes(a.travel_mm) + bytes(a.place) + bytes(a.s_mm) + bytes(a.lap) + bytes(a.e_mm) + bytes(a.e_other_mm) +
-         bytes(a.heading_err_rad) + bytes(a.pitch_deg) + bytes(a.pose_mm) + bytes(a.lost_flag);
+  return bytes(a.t_s) + bytes(a.travel_mm) + bytes(a.place) + bytes(a.s_mm) + bytes(a.lap) + bytes(a.e_mm) +
+         bytes(a.e_other_mm) + bytes(a.heading_err_rad) + bytes(a.pitch_deg) + bytes(a.pose_mm) + bytes(a.lost_flag);
 }
 
-PyAnalysis analyze_file(const std::string& path, const PyTrack& t, const std::string& options_json, const std::string& name) {
+PyAnalysis analyze_file(const std::string& path, const PyTrack& t, const std::string& options_json,
+                        const std::string& name) {
   const AnalyzeOptions o = options_of(options_json);
   refuse_route_without_junctions(t.track, o.analysis.route, t.source);
   AnalysedRun r;
@@ -125,7 +129,8 @@ PyAnalysis analyze_file(const std::string& path, const PyTrack& t, const std::st
 // converted to float64 (by pybind11, a copy).
 PyAnalysis analyze_columns(const std::vector<std::string>& names,
                            const std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>>& arrays,
-                           const PyTrack& t, const std::string& options_json, const std::string& name, const std::string& source) {
+                           const PyTrack& t, const std::string& options_json, const std::string& name,
+                           const std::string& source) {
   const AnalyzeOptions o = options_of(options_json);
   refuse_route_without_junctions(t.track, o.analysis.route, t.source);
   // The arrays read where they lie (a float64 column of a DataFrame is not copied); they
@@ -169,22 +174,25 @@ py::tuple simulate(const std::string& scenario_json, const std::string& source, 
   {
     py::gil_scoped_release free;
     run = sim::run_scenario(run_sc);
-    scored = out.empty() ? experiments::score_run(run, run_sc) : experiments::write_run_folder(out, run, run_sc, nullptr, sets);
+    scored = out.empty() ? experiments::score_run(run, run_sc)
+                         : experiments::write_run_folder(out, run, run_sc, nullptr, sets);
   }
   py::dict telemetry;
-  for (std::size_t c = 0; c < run.telemetry.names.size(); ++c) telemetry[py::str(run.telemetry.names[c])] = to_numpy(std::move(run.telemetry.columns[c]));
+  for (std::size_t c = 0; c < run.telemetry.names.size(); ++c)
+    telemetry[py::str(run.telemetry.names[c])] = to_numpy(std::move(run.telemetry.columns[c]));
   return py::make_tuple(telemetry, experiments::scored_run_to_json(scored).dump(2) + "\n");
 }
 
 // The checks of a metrics document against limits and a baseline, as check's reports list them.
-py::list check(const std::string& metrics_json, const std::string& limits_json, const std::string& baseline_json, double max_pct) {
+py::list check(const std::string& metrics_json, const std::string& limits_json, const std::string& baseline_json,
+               double max_pct) {
   const nlohmann::json metrics = parse_json_text(metrics_json, "metrics");
   const std::optional<nlohmann::json> limits =
       limits_json.empty() ? std::nullopt : std::optional(parse_json_text(limits_json, "limits"));
   const std::optional<nlohmann::json> baseline =
       baseline_json.empty() ? std::nullopt : std::optional(parse_json_text(baseline_json, "baseline"));
-  const CheckReport r = check_metrics(metrics, "metrics", limits ? &*limits : nullptr, "limits", baseline ? &*baseline : nullptr,
-                                      "baseline", max_pct);
+  const CheckReport r = check_metrics(metrics, "metrics", limits ? &*limits : nullptr, "limits",
+                                      baseline ? &*baseline : nullptr, "baseline", max_pct);
   // Each value as metrics.json has it (a number, a status, None), not as the reports print it.
   const auto as_python = [](const nlohmann::json& v) -> py::object {
     if (v.is_number()) return py::float_(v.get<double>());
@@ -223,7 +231,8 @@ PYBIND11_MODULE(_magnav, m) {
   });
   py::class_<PyTrack>(m, "Track")
       .def_static("load", &load_track, py::arg("path"), py::arg("options_json") = "{}")
-      .def_static("from_xy", &track_from_xy, py::arg("xy"), py::arg("name"), py::arg("closed"), py::arg("options_json") = "{}")
+      .def_static("from_xy", &track_from_xy, py::arg("xy"), py::arg("name"), py::arg("closed"),
+                  py::arg("options_json") = "{}")
       .def_property_readonly("name", [](const PyTrack& t) { return t.track.name; })
       .def_property_readonly("length_mm", [](const PyTrack& t) { return t.track.length_mm; })
       .def_property_readonly("closed", [](const PyTrack& t) { return t.track.closed; })
@@ -239,8 +248,10 @@ PYBIND11_MODULE(_magnav, m) {
       .def("table1_csv", [](const PyAnalysis& a) { return table_to_csv(a.table); })
       .def("table1_latex", [](const PyAnalysis& a) { return table_to_latex(a.table); });
   m.def("analyze_file", &analyze_file, py::arg("path"), py::arg("track"), py::arg("options_json"), py::arg("name"));
-  m.def("analyze_columns", &analyze_columns, py::arg("names"), py::arg("arrays"), py::arg("track"), py::arg("options_json"),
-        py::arg("name"), py::arg("source"));
-  m.def("simulate", &simulate, py::arg("scenario_json"), py::arg("source"), py::arg("seed"), py::arg("sets"), py::arg("out"));
-  m.def("check", &check, py::arg("metrics_json"), py::arg("limits_json"), py::arg("baseline_json"), py::arg("max_regression_pct"));
+  m.def("analyze_columns", &analyze_columns, py::arg("names"), py::arg("arrays"), py::arg("track"),
+        py::arg("options_json"), py::arg("name"), py::arg("source"));
+  m.def("simulate", &simulate, py::arg("scenario_json"), py::arg("source"), py::arg("seed"), py::arg("sets"),
+        py::arg("out"));
+  m.def("check", &check, py::arg("metrics_json"), py::arg("limits_json"), py::arg("baseline_json"),
+        py::arg("max_regression_pct"));
 }

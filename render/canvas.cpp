@@ -23,7 +23,7 @@ namespace magnav::render {
 struct Glyph {
   long advance_26_6 = 0;  // 1/64 px
   int left = 0, top = 0;
-  cv::Mat coverage;       // 8-bit
+  cv::Mat coverage;  // 8-bit
 };
 
 // The faces, and each glyph rendered once: a video's HUD writes the same few strings every
@@ -52,7 +52,8 @@ struct Font::Impl {
     out.coverage = cv::Mat(static_cast<int>(g->bitmap.rows), static_cast<int>(g->bitmap.width), CV_8UC1);
     for (unsigned row = 0; row < g->bitmap.rows; ++row)
       for (unsigned col = 0; col < g->bitmap.width; ++col)
-        out.coverage.at<uint8_t>(static_cast<int>(row), static_cast<int>(col)) = g->bitmap.buffer[row * static_cast<unsigned>(g->bitmap.pitch) + col];
+        out.coverage.at<uint8_t>(static_cast<int>(row), static_cast<int>(col)) =
+            g->bitmap.buffer[row * static_cast<unsigned>(g->bitmap.pitch) + col];
     it->second = std::move(out);
     return it->second;
   }
@@ -67,7 +68,8 @@ std::vector<char32_t> decode_utf8(const std::string& s) {
     const unsigned char c = static_cast<unsigned char>(s[i]);
     int n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : 4;
     char32_t cp = n == 1 ? c : n == 2 ? (c & 0x1F) : n == 3 ? (c & 0x0F) : (c & 0x07);
-    for (int k = 1; k < n && i + static_cast<std::size_t>(k) < s.size(); ++k) cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+    for (int k = 1; k < n && i + static_cast<std::size_t>(k) < s.size(); ++k)
+      cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
     out.push_back(cp);
     i += static_cast<std::size_t>(n);
   }
@@ -88,7 +90,6 @@ std::string hex(Rgb c) {
   return buf;
 }
 
-
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", v);
@@ -97,7 +98,9 @@ std::string num(double v) {
 
 // Sub-pixel coordinates for OpenCV's anti-aliased drawing (4 fractional bits).
 constexpr int kShift = 4;
-cv::Point fixed(const cv::Point2d& p) { return {static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16))}; }
+cv::Point fixed(const cv::Point2d& p) {
+  return {static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16))};
+}
 
 }  // namespace
 
@@ -159,7 +162,8 @@ void Canvas::rect(const cv::Rect2d& r, Rgb c, double alpha) {
 }
 
 void Canvas::rect_outline(const cv::Rect2d& r, Rgb c, double w) {
-  polyline({{r.x, r.y}, {r.x + r.width, r.y}, {r.x + r.width, r.y + r.height}, {r.x, r.y + r.height}, {r.x, r.y}}, c, w);
+  polyline({{r.x, r.y}, {r.x + r.width, r.y}, {r.x + r.width, r.y + r.height}, {r.x, r.y + r.height}, {r.x, r.y}}, c,
+           w);
 }
 
 RasterCanvas::RasterCanvas(int w, int h, std::shared_ptr<Font> font, Rgb bg)
@@ -194,10 +198,12 @@ void RasterCanvas::draw_fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c,
   // Blend only the polygon's bounds (a pixel more for the anti-aliased edge): outside them
   // the layer equals the image and blending would give it back unchanged.
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  for (const auto& q : pts) x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
-  const cv::Rect bounds = cv::Rect(cv::Point(static_cast<int>(std::floor(x0)) - 2, static_cast<int>(std::floor(y0)) - 2),
-                                   cv::Point(static_cast<int>(std::ceil(x1)) + 3, static_cast<int>(std::ceil(y1)) + 3)) &
-                          cv::Rect(0, 0, img_.cols, img_.rows);
+  for (const auto& q : pts)
+    x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
+  const cv::Rect bounds =
+      cv::Rect(cv::Point(static_cast<int>(std::floor(x0)) - 2, static_cast<int>(std::floor(y0)) - 2),
+               cv::Point(static_cast<int>(std::ceil(x1)) + 3, static_cast<int>(std::ceil(y1)) + 3)) &
+      cv::Rect(0, 0, img_.cols, img_.rows);
   if (bounds.empty()) return;
   cv::Mat roi = img_(bounds);
   cv::Mat layer = roi.clone();
@@ -216,8 +222,8 @@ struct TextBox {
 // The text's box from its anchor, width and the font's ascent and descent (DejaVu Sans:
 // 0.93 and 0.24 of the size, the cap height 0.73: the box is taken from the glyphs'
 // visible part, 0.76 up and 0.24 down), rotated for vertical text.
-static TextBox text_box(const Canvas& c, cv::Point2d anchor, const std::string& s, double size_px, Align a, bool vertical,
-                        bool bold) {
+static TextBox text_box(const Canvas& c, cv::Point2d anchor, const std::string& s, double size_px, Align a,
+                        bool vertical, bool bold) {
   const double w = s.empty() ? 0.0 : c.text_width(s, size_px, bold), up = 0.76 * size_px, down = 0.24 * size_px;
   const double along0 = a == Align::left ? 0.0 : a == Align::center ? -w / 2 : -w;
   if (!vertical) return {anchor.x + along0, anchor.x + along0 + w, anchor.y - up, anchor.y + down};
@@ -262,27 +268,32 @@ bool points_leave(const std::vector<cv::Point2d>& pts, int w, int h, std::string
     x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
   }
   if (x0 > x1 || (x0 >= -kSlackPx && y0 >= -kSlackPx && x1 <= w + kSlackPx && y1 <= h + kSlackPx)) return false;
-  where = std::to_string(static_cast<int>(x0)) + ".." + std::to_string(static_cast<int>(x1)) + " x " + std::to_string(static_cast<int>(y0)) +
-          ".." + std::to_string(static_cast<int>(y1)) + " on " + std::to_string(w) + " x " + std::to_string(h);
+  where = std::to_string(static_cast<int>(x0)) + ".." + std::to_string(static_cast<int>(x1)) + " x " +
+          std::to_string(static_cast<int>(y0)) + ".." + std::to_string(static_cast<int>(y1)) + " on " +
+          std::to_string(w) + " x " + std::to_string(h);
   return true;
 }
 
 }  // namespace
 
 void Canvas::polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) {
-  if (std::string where; points_leave(pts, width(), height(), where)) note_layout_issue("a line leaves the canvas (" + where + ")");
+  if (std::string where; points_leave(pts, width(), height(), where))
+    note_layout_issue("a line leaves the canvas (" + where + ")");
   draw_polyline(pts, c, width_px, dashed);
 }
 
 void Canvas::fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) {
-  if (std::string where; points_leave(pts, width(), height(), where)) note_layout_issue("a shape leaves the canvas (" + where + ")");
+  if (std::string where; points_leave(pts, width(), height(), where))
+    note_layout_issue("a shape leaves the canvas (" + where + ")");
   draw_fill_polygon(pts, c, alpha);
 }
 
 cv::Point2d Canvas::anchor_inside(cv::Point2d anchor, const std::string& s, double size_px, Align a, bool vertical,
                                   bool bold) const {
   const TextBox b = text_box(*this, anchor, s, size_px, a, vertical, bold);
-  const auto shift = [](double lo, double hi, double limit) { return lo < 0.0 ? -lo : hi > limit ? std::max(limit - hi, -lo) : 0.0; };
+  const auto shift = [](double lo, double hi, double limit) {
+    return lo < 0.0 ? -lo : hi > limit ? std::max(limit - hi, -lo) : 0.0;
+  };
   return {anchor.x + shift(b.x0, b.x1, width()), anchor.y + shift(b.y0, b.y1, height())};
 }
 
@@ -298,7 +309,8 @@ double Canvas::size_to_fit(const std::string& s, double size_px, double max_widt
   return size;
 }
 
-void RasterCanvas::draw_text(cv::Point2d anchor, const std::string& s, double size, Rgb c, Align a, bool vertical, bool bold) {
+void RasterCanvas::draw_text(cv::Point2d anchor, const std::string& s, double size, Rgb c, Align a, bool vertical,
+                             bool bold) {
   int ascent = 0;
   cv::Mat mask = font_->render(s, size, bold, ascent);
   const double w = font_->text_width(s, size, bold);
@@ -336,7 +348,8 @@ void RasterCanvas::image(const cv::Rect2d& r, const cv::Mat& bgr) {
 }
 
 SvgCanvas::SvgCanvas(int w, int h, std::shared_ptr<Font> font, Rgb bg) : Canvas(std::move(font)), w_(w), h_(h) {
-  body_ += "<rect x=\"0\" y=\"0\" width=\"" + std::to_string(w) + "\" height=\"" + std::to_string(h) + "\" fill=\"" + hex(bg) + "\"/>\n";
+  body_ += "<rect x=\"0\" y=\"0\" width=\"" + std::to_string(w) + "\" height=\"" + std::to_string(h) + "\" fill=\"" +
+           hex(bg) + "\"/>\n";
 }
 
 void SvgCanvas::draw_polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width, bool dashed) {
@@ -352,28 +365,30 @@ void SvgCanvas::draw_fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, do
   if (pts.size() < 3) return;
   std::string d;
   for (std::size_t i = 0; i < pts.size(); ++i) d += (i ? " L" : "M") + num(pts[i].x) + " " + num(pts[i].y);
-  body_ += "<path d=\"" + d + " Z\" fill=\"" + hex(c) + "\"" + (alpha < 1 ? " fill-opacity=\"" + num(alpha) + "\"" : std::string()) + "/>\n";
+  body_ += "<path d=\"" + d + " Z\" fill=\"" + hex(c) + "\"" +
+           (alpha < 1 ? " fill-opacity=\"" + num(alpha) + "\"" : std::string()) + "/>\n";
 }
 
 void SvgCanvas::draw_text(cv::Point2d p, const std::string& s, double size, Rgb c, Align a, bool vertical, bool bold) {
   const char* anchor = a == Align::left ? "start" : a == Align::center ? "middle" : "end";
   body_ += "<text x=\"" + num(p.x) + "\" y=\"" + num(p.y) + "\" font-family=\"DejaVu Sans\" font-size=\"" + num(size) +
            "\" fill=\"" + hex(c) + "\" text-anchor=\"" + anchor + "\"" + (bold ? " font-weight=\"bold\"" : "") +
-           (vertical ? " transform=\"rotate(-90 " + num(p.x) + " " + num(p.y) + ")\"" : std::string()) + ">" + markup_escape(s) + "</text>\n";
+           (vertical ? " transform=\"rotate(-90 " + num(p.x) + " " + num(p.y) + ")\"" : std::string()) + ">" +
+           markup_escape(s) + "</text>\n";
 }
 
 void SvgCanvas::image(const cv::Rect2d& r, const cv::Mat& bgr) {
   std::vector<uchar> png;
   cv::imencode(".png", bgr, png);
   const std::string enc = base64_encode({reinterpret_cast<const char*>(png.data()), png.size()});
-  body_ += "<image x=\"" + num(r.x) + "\" y=\"" + num(r.y) + "\" width=\"" + num(r.width) + "\" height=\"" + num(r.height) +
-           "\" href=\"data:image/png;base64," + enc + "\"/>\n";
+  body_ += "<image x=\"" + num(r.x) + "\" y=\"" + num(r.y) + "\" width=\"" + num(r.width) + "\" height=\"" +
+           num(r.height) + "\" href=\"data:image/png;base64," + enc + "\"/>\n";
 }
 
 std::string SvgCanvas::str() const {
-  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(w_) +
-         "\" height=\"" + std::to_string(h_) + "\" viewBox=\"0 0 " + std::to_string(w_) + " " + std::to_string(h_) + "\">\n" +
-         body_ + "</svg>\n";
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
+         std::to_string(w_) + "\" height=\"" + std::to_string(h_) + "\" viewBox=\"0 0 " + std::to_string(w_) + " " +
+         std::to_string(h_) + "\">\n" + body_ + "</svg>\n";
 }
 
 }  // namespace magnav::render

@@ -49,7 +49,9 @@ class Canvas {
   void text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical = false,
             bool bold = false);
   virtual void image(const cv::Rect2d& where, const cv::Mat& bgr) = 0;
-  double text_width(const std::string& s, double size_px, bool bold = false) const { return font_->text_width(s, size_px, bold); }
+  double text_width(const std::string& s, double size_px, bool bold = false) const {
+    return font_->text_width(s, size_px, bold);
+  }
   // The anchor moved just enough that the text lies inside the canvas (where it fits): a
   // label near an edge stays whole.
   cv::Point2d anchor_inside(cv::Point2d anchor, const std::string& s, double size_px, Align a, bool vertical = false,
@@ -92,7 +94,8 @@ class RasterCanvas : public Canvas {
   int height() const override { return img_.rows; }
   void draw_polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
   void draw_fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
-  void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
+  void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical,
+                 bool bold) override;
   void image(const cv::Rect2d& where, const cv::Mat& bgr) override;
   const cv::Mat& mat() const { return img_; }
 
@@ -107,7 +110,8 @@ class SvgCanvas : public Canvas {
   int height() const override { return h_; }
   void draw_polyline(const std::vector<cv::Point2d>& pts, Rgb c, double width_px, bool dashed) override;
   void draw_fill_polygon(const std::vector<cv::Point2d>& pts, Rgb c, double alpha) override;
-  void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical, bool bold) override;
+  void draw_text(cv::Point2d anchor, const std::string& s, double size_px, Rgb c, Align a, bool vertical,
+                 bool bold) override;
   void image(const cv::Rect2d& where, const cv::Mat& bgr) override;
   std::string str() const;
 

@@ -13,6 +13,7 @@ namespace magnav::render {
 Rgb viridis(double f);
 
 // A vertical colour bar in `frame` for values lo..hi, ticked, with `label` beside it.
-void draw_color_bar(Canvas& c, const cv::Rect2d& frame, double lo, double hi, const std::string& label, const PlotStyle& st);
+void draw_color_bar(Canvas& c, const cv::Rect2d& frame, double lo, double hi, const std::string& label,
+                    const PlotStyle& st);
 
 }  // namespace magnav::render

@@ -10,8 +10,8 @@
 
 namespace magnav::render {
 
-std::vector<std::pair<cv::Mat, std::string>> render_filmstrip(OffscreenGl& gl, const RunPlayback& r, const std::vector<double>& s_mm,
-                                                              int frame_px) {
+std::vector<std::pair<cv::Mat, std::string>> render_filmstrip(OffscreenGl& gl, const RunPlayback& r,
+                                                              const std::vector<double>& s_mm, int frame_px) {
   std::vector<std::pair<cv::Mat, std::string>> out;
   SceneRenderer scene(gl, r.floor.pieces.empty() ? r.track : r.floor, r.magnetic_strip);
   for (double target : s_mm) {
@@ -28,7 +28,8 @@ std::vector<std::pair<cv::Mat, std::string>> render_filmstrip(OffscreenGl& gl, c
     cv::Mat img = scene.render(top_camera_at({pose.x_mm, pose.y_mm}, 700, gl.width(), gl.height()), pose, r.look, path);
     cv::Mat small;
     cv::resize(img, small, {frame_px, frame_px * gl.height() / gl.width()}, 0, 0, cv::INTER_AREA);
-    out.emplace_back(small, format("t = %.1f s", r.t_s[best]) + format(", s = %.0f mm", r.s_mm[std::min(best, r.s_mm.size() - 1)]));
+    out.emplace_back(
+        small, format("t = %.1f s", r.t_s[best]) + format(", s = %.0f mm", r.s_mm[std::min(best, r.s_mm.size() - 1)]));
   }
   return out;
 }

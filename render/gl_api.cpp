@@ -3,8 +3,8 @@
 namespace magnav::render {
 
 const char* GlApi::load(void* (*get_proc)(const char*)) {
-#define MAGNAV_GL_LOAD(type, name)                                         \
-  name = reinterpret_cast<type>(get_proc("gl" #name));                    \
+#define MAGNAV_GL_LOAD(type, name)                     \
+  name = reinterpret_cast<type>(get_proc("gl" #name)); \
   if (name == nullptr) return "gl" #name;
   MAGNAV_GL_FUNCTIONS(MAGNAV_GL_LOAD)
 #undef MAGNAV_GL_LOAD

@@ -8,6 +8,8 @@
 namespace magnav::render {
 
 struct GlApi {
+  // The table reads as a table:
+  // clang-format off
 #define MAGNAV_GL_FUNCTIONS(X)                                                                              \
   X(PFNGLGETSTRINGPROC, GetString) X(PFNGLGETINTEGERVPROC, GetIntegerv) X(PFNGLGETERRORPROC, GetError)      \
   X(PFNGLVIEWPORTPROC, Viewport) X(PFNGLCLEARCOLORPROC, ClearColor) X(PFNGLCLEARPROC, Clear)                \
@@ -34,6 +36,7 @@ struct GlApi {
   X(PFNGLDELETEBUFFERSPROC, DeleteBuffers) X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)             \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray) X(PFNGLDRAWARRAYSPROC, DrawArrays)           \
   X(PFNGLSTENCILFUNCPROC, StencilFunc) X(PFNGLSTENCILOPPROC, StencilOp) X(PFNGLCLEARSTENCILPROC, ClearStencil)
+  // clang-format on
 
 #define MAGNAV_GL_MEMBER(type, name) type name = nullptr;
   MAGNAV_GL_FUNCTIONS(MAGNAV_GL_MEMBER)

@@ -13,7 +13,9 @@ namespace magnav::render {
 struct LabelBox {
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels, y down
   bool overlaps(const LabelBox& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
-  bool inside(const cv::Rect2d& r) const { return x0 >= r.x && y0 >= r.y && x1 <= r.x + r.width && y1 <= r.y + r.height; }
+  bool inside(const cv::Rect2d& r) const {
+    return x0 >= r.x && y0 >= r.y && x1 <= r.x + r.width && y1 <= r.y + r.height;
+  }
   LabelBox grown(double by) const { return {x0 - by, y0 - by, x1 + by, y1 + by}; }
 };
 

@@ -51,8 +51,17 @@ struct OsmesaProvider : OffscreenGl::Provider {
     destroy = reinterpret_cast<DestroyFn>(dlsym(lib, "OSMesaDestroyContext"));
     get = reinterpret_cast<ProcFn>(dlsym(lib, "OSMesaGetProcAddress"));
     if (!create || !make_current || !destroy || !get) return why = "libOSMesa lacks OSMesaCreateContextAttribs", false;
-    const int attribs[] = {kOsmesaFormat, kOsmesaRgba, kOsmesaDepthBits, 24, kOsmesaProfile, kOsmesaCoreProfile,
-                           kOsmesaMajor, 3, kOsmesaMinor, 3, 0};
+    const int attribs[] = {kOsmesaFormat,
+                           kOsmesaRgba,
+                           kOsmesaDepthBits,
+                           24,
+                           kOsmesaProfile,
+                           kOsmesaCoreProfile,
+                           kOsmesaMajor,
+                           3,
+                           kOsmesaMinor,
+                           3,
+                           0};
     ctx = create(attribs, nullptr);
     if (!ctx) return why = "OSMesa could not create a 3.3 core context", false;
     make_current_fn = make_current;
@@ -69,9 +78,9 @@ struct OsmesaProvider : OffscreenGl::Provider {
 };
 
 // EGL on Mesa's surfaceless platform: no window system, no pbuffer.
-constexpr int kEglPlatformSurfaceless = 0x31DD, kEglNone = 0x3038, kEglRenderableType = 0x3040,
-              kEglOpenglBit = 0x0008, kEglSurfaceType = 0x3033, kEglOpenglApi = 0x30A2,
-              kEglContextMajor = 0x3098, kEglContextMinor = 0x30FB, kEglProfileMask = 0x30FD, kEglCoreBit = 0x1;
+constexpr int kEglPlatformSurfaceless = 0x31DD, kEglNone = 0x3038, kEglRenderableType = 0x3040, kEglOpenglBit = 0x0008,
+              kEglSurfaceType = 0x3033, kEglOpenglApi = 0x30A2, kEglContextMajor = 0x3098, kEglContextMinor = 0x30FB,
+              kEglProfileMask = 0x30FD, kEglCoreBit = 0x1;
 
 struct EglProvider : OffscreenGl::Provider {
   using GetPlatformDisplayFn = void* (*)(unsigned, void*, const int*);

@@ -45,9 +45,7 @@ Plot::Plot(Canvas& canvas, cv::Rect2d frame, PlotStyle style)
 
 Plot::~Plot() { finish(); }
 
-void Plot::set_limits(double x0, double x1, double y0, double y1) {
-  x0_ = x0, x1_ = x1, y0_ = y0, y1_ = y1;
-}
+void Plot::set_limits(double x0, double x1, double y0, double y1) { x0_ = x0, x1_ = x1, y0_ = y0, y1_ = y1; }
 
 double Plot::px(double x) const { return frame_.x + (x - x0_) / (x1_ - x0_) * frame_.width; }
 double Plot::py(double y) const { return frame_.y + frame_.height - (y - y0_) / (y1_ - y0_) * frame_.height; }
@@ -70,7 +68,9 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, const std:
     return t;
   };
   const auto xt = x_ticks_.empty()
-                      ? in_units(nice_ticks(x0_ / x_unit_, x1_ / x_unit_, std::max(3, static_cast<int>(frame_.width / (5 * s_.font_px)))), x_unit_)
+                      ? in_units(nice_ticks(x0_ / x_unit_, x1_ / x_unit_,
+                                            std::max(3, static_cast<int>(frame_.width / (5 * s_.font_px)))),
+                                 x_unit_)
                       : x_ticks_;
   const auto yt = y_ticks_.empty() ? in_units(nice_ticks(y0_ / y_unit_, y1_ / y_unit_, 5), y_unit_) : y_ticks_;
   const double xs = xt.size() > 1 ? (xt[1] - xt[0]) / x_unit_ : 1, ys = yt.size() > 1 ? (yt[1] - yt[0]) / y_unit_ : 1;
@@ -106,9 +106,11 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, const std:
     }
     if (!ylabel.empty()) {
       const cv::Point2d at{f.x - tick * 2 - widest - s_.font_px * 0.45, f.y + f.height / 2};
-      c_.text(c_.anchor_inside(at, ylabel, s_.font_px, Align::center, true), ylabel, s_.font_px, palette::black, Align::center, true);
+      c_.text(c_.anchor_inside(at, ylabel, s_.font_px, Align::center, true), ylabel, s_.font_px, palette::black,
+              Align::center, true);
     }
-    if (!title.empty()) c_.text({f.x, f.y - s_.font_px * 0.5}, title, s_.font_px, palette::black, Align::left, false, true);
+    if (!title.empty())
+      c_.text({f.x, f.y - s_.font_px * 0.5}, title, s_.font_px, palette::black, Align::left, false, true);
   });
 }
 
@@ -230,7 +232,8 @@ void Plot::label_near(cv::Point2d anchor, const std::string& text, Rgb c, Align 
   for (int k = 1; k <= 6; ++k) {
     for (double dy : {-k * row, k * row}) add_label_candidate(l, {anchor.x, anchor.y + dy}, a);
     for (double dx : {side, -side}) {
-      for (double dy : {0.0, -k * row, k * row}) add_label_candidate(l, {anchor.x + dx * (k <= 3 ? 1.0 : 1.5), anchor.y + dy}, a);
+      for (double dy : {0.0, -k * row, k * row})
+        add_label_candidate(l, {anchor.x + dx * (k <= 3 ? 1.0 : 1.5), anchor.y + dy}, a);
     }
   }
   labels_.push_back(std::move(l));
@@ -276,7 +279,8 @@ void Plot::place_legend() {
   }
   // And halfway up either side, where curves along the top and bottom leave room.
   const double mid_y = frame_.y + (frame_.height - bh) / 2;
-  for (double x : {frame_.x + frame_.width - bw - pad, frame_.x + pad}) corners.push_back({x, mid_y, x + bw, mid_y + bh});
+  for (double x : {frame_.x + frame_.width - bw - pad, frame_.x + pad})
+    corners.push_back({x, mid_y, x + bw, mid_y + bh});
   bool clear = false;
   const LabelBox box = corners[layout_.place(corners, clear)];
   if (!clear) c_.note_layout_issue("the legend covers the data wherever it goes");
@@ -292,7 +296,8 @@ void Plot::place_legend() {
       } else {
         c_.polyline({{x + pad, cy}, {x + pad + swatch, cy}}, entries[i].color, s_.line_px);
       }
-      c_.text({x + 2 * pad + swatch, cy + s_.small_px * 0.35}, entries[i].label, s_.small_px, palette::black, Align::left);
+      c_.text({x + 2 * pad + swatch, cy + s_.small_px * 0.35}, entries[i].label, s_.small_px, palette::black,
+              Align::left);
     }
   });
 }

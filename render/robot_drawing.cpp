@@ -17,7 +17,8 @@ Rgb darker(Rgb c) {
 // How near a point is to the viewer: the side view looks from -y, the bottom view from -z.
 float nearness(Elevation v, const Eigen::Vector3f& p) { return v == Elevation::side ? -p.y() : -p.z(); }
 
-void draw_box(Canvas& c, const ElevationFrame& f, const Eigen::Vector3f& centre, const Eigen::Vector3f& half, Rgb col, double alpha) {
+void draw_box(Canvas& c, const ElevationFrame& f, const Eigen::Vector3f& centre, const Eigen::Vector3f& half, Rgb col,
+              double alpha) {
   const cv::Point2d a = f.to_px(centre - half), b = f.to_px(centre + half);
   const cv::Rect2d r(std::min(a.x, b.x), std::min(a.y, b.y), std::abs(b.x - a.x), std::abs(b.y - a.y));
   c.rect(r, col, alpha);
@@ -64,8 +65,10 @@ void draw_robot_elevation(Canvas& c, const RobotShape& m, const ElevationFrame& 
   });
   if (f.view == Elevation::side) wheel(0, wheel_alpha);
   for (const RobotPart* p : order) draw_box(c, f, p->centre_mm, p->half_mm, to_rgb(p->colour), 1.0);
-  if (f.view == Elevation::side) wheel(1, wheel_alpha);
-  else for (int side = 0; side < 2; ++side) wheel(side, wheel_alpha);
+  if (f.view == Elevation::side)
+    wheel(1, wheel_alpha);
+  else
+    for (int side = 0; side < 2; ++side) wheel(side, wheel_alpha);
   // The axle's centre.
   const cv::Point2d a = f.to_px({0, 0, 0});
   c.polyline({{a.x - 6, a.y}, {a.x + 6, a.y}}, {240, 240, 240}, 1.5);

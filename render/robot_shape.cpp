@@ -11,8 +11,8 @@ using Vec3f = Eigen::Vector3f;
 
 // Colours of the parts (linear RGB, 0-1).
 constexpr std::array<float, 3> kDeck{0.90f, 0.90f, 0.88f}, kPcb{0.10f, 0.45f, 0.20f}, kMotor{0.22f, 0.22f, 0.25f},
-    kBattery{0.15f, 0.35f, 0.80f}, kEsp32{0.12f, 0.12f, 0.14f}, kBuck{0.20f, 0.32f, 0.72f}, kDriver{0.75f, 0.15f, 0.20f},
-    kImu{0.10f, 0.40f, 0.65f}, kSensor{0.95f, 0.70f, 0.10f}, kPost{0.70f, 0.70f, 0.72f};
+    kBattery{0.15f, 0.35f, 0.80f}, kEsp32{0.12f, 0.12f, 0.14f}, kBuck{0.20f, 0.32f, 0.72f},
+    kDriver{0.75f, 0.15f, 0.20f}, kImu{0.10f, 0.40f, 0.65f}, kSensor{0.95f, 0.70f, 0.10f}, kPost{0.70f, 0.70f, 0.72f};
 
 // Sizes of the parts (mm) from their datasheets or common modules; masses (g) typical of
 // them, which together make the scenario's 1.25 kg body (its body_mass note).
@@ -24,13 +24,14 @@ constexpr float kTallestOnPcb = 14;                 // the LM2596 module with it
 constexpr float kClearance = 2;                     // between parts that must not touch
 
 struct Layout {
-  float lead = 1;            // +1: the Hall array at +x (it leads); -1: the IR modules lead
+  float lead = 1;  // +1: the Hall array at +x (it leads); -1: the IR modules lead
   float deck_half_x = 0, deck_half_y = 0;
-  float lower_deck_z = 0;    // centre of the lower deck plate
+  float lower_deck_z = 0;  // centre of the lower deck plate
   float pcb_top_z = 0;
 };
 
-void add(std::vector<RobotPart>& parts, std::string label, Vec3f centre, Vec3f half, std::array<float, 3> colour, double mass_g) {
+void add(std::vector<RobotPart>& parts, std::string label, Vec3f centre, Vec3f half, std::array<float, 3> colour,
+         double mass_g) {
   parts.push_back({std::move(label), centre, half, colour, mass_g});
 }
 
@@ -49,15 +50,16 @@ void add_chassis(std::vector<RobotPart>& parts, const RobotLook& k, const Layout
   // The boards on the PCB: the ESP32 just behind the centre, the buck converter and the
   // two drivers ahead of it, side by side, 3 mm apart.
   add(parts, "ESP32", {-17 * L.lead, 0, on_pcb + 5}, {14, 25.5f, 5}, kEsp32, 10);
-  add(parts, "LM2596 buck converter", {13.5f * L.lead, 0.26f * hy, on_pcb + kTallestOnPcb / 2}, {10.5f, 0.24f * hy, kTallestOnPcb / 2},
-      kBuck, 15);
+  add(parts, "LM2596 buck converter", {13.5f * L.lead, 0.26f * hy, on_pcb + kTallestOnPcb / 2},
+      {10.5f, 0.24f * hy, kTallestOnPcb / 2}, kBuck, 15);
   for (float x : {10.5f, 28.5f})
     add(parts, "A4988 drivers", {x * L.lead, -0.3f * hy, on_pcb + 6}, {7.5f, 10, 6}, kDriver, 5);
   // The MPU6050 breakout at the chassis centre, on a spacer under the lower deck.
   const float zi = static_cast<float>(k.imu_height_mm), deck_bottom = zd - kDeckHalfThick;
   add(parts, "MPU6050 IMU", {0, 0, zi}, {8, 10.5f, kPcbHalfThick}, kImu, 3);
   if (deck_bottom - (zi + kPcbHalfThick) > 0.5f)
-    add(parts, "", {0, 0, 0.5f * (deck_bottom + zi + kPcbHalfThick)}, {3, 3, 0.5f * (deck_bottom - zi - kPcbHalfThick)}, kPost, 1);
+    add(parts, "", {0, 0, 0.5f * (deck_bottom + zi + kPcbHalfThick)}, {3, 3, 0.5f * (deck_bottom - zi - kPcbHalfThick)},
+        kPost, 1);
 
   // The sensor arrays at the chassis ends, their faces at the mount height above the floor,
   // each on a board hung from the lower deck by a bracket.
@@ -71,16 +73,17 @@ void add_chassis(std::vector<RobotPart>& parts, const RobotLook& k, const Layout
     const Vec3f chip_half = hall ? Vec3f{1.5f, 2, chip_half_z} : Vec3f{2.9f, 5.1f, chip_half_z};
     float span = 0;
     for (double y : ys) {
-      add(parts, hall ? "SS49E Hall array" : "TCRT5000 IR modules", {sign * end_x, static_cast<float>(y), face_z + chip_half_z},
-          chip_half, kSensor, hall ? 1 : 3);
+      add(parts, hall ? "SS49E Hall array" : "TCRT5000 IR modules",
+          {sign * end_x, static_cast<float>(y), face_z + chip_half_z}, chip_half, kSensor, hall ? 1 : 3);
       span = std::max(span, static_cast<float>(std::abs(y)) + chip_half.y());
     }
     const float board_z = face_z + 2 * chip_half_z + kPcbHalfThick;
     const float inner_x = hx - 3, outer_x = end_x + 5;
-    add(parts, "", {sign * 0.5f * (inner_x + outer_x), 0, board_z}, {0.5f * (outer_x - inner_x), span + 4, kPcbHalfThick}, kPcb, 8);
+    add(parts, "", {sign * 0.5f * (inner_x + outer_x), 0, board_z},
+        {0.5f * (outer_x - inner_x), span + 4, kPcbHalfThick}, kPcb, 8);
     const float bracket_bottom = board_z + kPcbHalfThick;
-    add(parts, "", {sign * (hx - 1.5f), 0, 0.5f * (bracket_bottom + deck_bottom)}, {1.5f, 10, 0.5f * (deck_bottom - bracket_bottom)},
-        kPost, 5);
+    add(parts, "", {sign * (hx - 1.5f), 0, 0.5f * (bracket_bottom + deck_bottom)},
+        {1.5f, 10, 0.5f * (deck_bottom - bracket_bottom)}, kPost, 5);
   }
 }
 
@@ -140,7 +143,8 @@ RobotShape robot_shape(const RobotLook& k) {
   m.wheel_radius_mm = k.wheel_radius_mm;
   m.wheel_half_width_mm = kWheelHalfWidth;
   m.wheel_y_mm = {k.track_width_mm / 2, -k.track_width_mm / 2};
-  for (const RobotPart& p : m.parts) m.top_mm = std::max(m.top_mm, static_cast<double>(p.centre_mm.z() + p.half_mm.z()));
+  for (const RobotPart& p : m.parts)
+    m.top_mm = std::max(m.top_mm, static_cast<double>(p.centre_mm.z() + p.half_mm.z()));
   return m;
 }
 

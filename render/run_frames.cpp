@@ -11,8 +11,13 @@
 namespace magnav::render {
 
 RunScene::RunScene(OffscreenGl& gl, const RunPlayback& run, const VideoOptions& o)
-    : run_(run), scene_(gl, run.floor.pieces.empty() ? run.track : run.floor, run.magnetic_strip), w_(gl.width()), h_(gl.height()), view_(o.view),
-      pitch_scale_(o.pitch_scale), top_(top_camera(run.floor.pieces.empty() ? run.track : run.floor, w_, h_)) {
+    : run_(run),
+      scene_(gl, run.floor.pieces.empty() ? run.track : run.floor, run.magnetic_strip),
+      w_(gl.width()),
+      h_(gl.height()),
+      view_(o.view),
+      pitch_scale_(o.pitch_scale),
+      top_(top_camera(run.floor.pieces.empty() ? run.track : run.floor, w_, h_)) {
   if (run.poses.empty() || run.sensor_mm.size() != run.poses.size() || run.t_s.size() != run.poses.size()) {
     throw std::runtime_error("the run has no pose to render");
   }
@@ -68,7 +73,8 @@ void RunHud::add_inset_sample(double s, double e) {
 void RunHud::close_inset_column() {
   if (column_ == kNoColumn) return;
   const bool low_first = lo_[0] <= hi_[0];
-  for (const auto& p : {low_first ? lo_ : hi_, low_first ? hi_ : lo_}) inset_s_.push_back(p[0]), inset_e_.push_back(p[1]);
+  for (const auto& p : {low_first ? lo_ : hi_, low_first ? hi_ : lo_})
+    inset_s_.push_back(p[0]), inset_e_.push_back(p[1]);
   column_ = kNoColumn;
 }
 
@@ -103,15 +109,15 @@ void RunHud::draw(cv::Mat& frame, double now) const {
   hud.rect({0, 0, w, px * 3.2}, {255, 255, 255}, 0.75);
   const double err = row_ < run_.error_mm.size() ? run_.error_mm[row_] : 0.0;
   hud.text({px * 0.5, px * 1.25}, run_.name, px, palette::black, Align::left, false, true);
-  hud.text({px * 0.5, px * 2.65},
-           format("t = %.2f s   ", now) + hud_error_text(err, s, run_.track), px,
-           palette::black, Align::left);
-  hud.text({w - px * 0.5, px * 2.65}, format("%.0f", s) + format(" / %.0f mm", run_.track.length_mm), px, palette::black,
-           Align::right);
+  hud.text({px * 0.5, px * 2.65}, format("t = %.2f s   ", now) + hud_error_text(err, s, run_.track), px, palette::black,
+           Align::left);
+  hud.text({w - px * 0.5, px * 2.65}, format("%.0f", s) + format(" / %.0f mm", run_.track.length_mm), px,
+           palette::black, Align::right);
   const double frac = std::clamp(s / run_.track.length_mm, 0.0, 1.0);
   hud.rect({0, h - px * 0.5, w * frac, px * 0.5}, palette::blue);
   if (pitch_scale_ != 1.0) {
-    hud.text({w - px * 0.5, h - px * 0.9}, format("pitch drawn x%g", pitch_scale_), px * 0.9, palette::black, Align::right);
+    hud.text({w - px * 0.5, h - px * 0.9}, format("pitch drawn x%g", pitch_scale_), px * 0.9, palette::black,
+             Align::right);
   }
   draw_line_state(hud, px);
   if (!run_.error_mm.empty()) draw_error_inset(hud, px);
@@ -139,7 +145,8 @@ void RunHud::draw_line_state(Canvas& hud, double px) const {
   hud.text({x, y}, words, px * 0.9, color, Align::right, false, true);
   const double dot_x = x - hud.text_width(words, px * 0.9, true) - px * 0.6;
   std::vector<cv::Point2d> dot;
-  for (int i = 0; i < 20; ++i) dot.emplace_back(dot_x + r * std::cos(i * 0.314), y - px * 0.3 + r * std::sin(i * 0.314));
+  for (int i = 0; i < 20; ++i)
+    dot.emplace_back(dot_x + r * std::cos(i * 0.314), y - px * 0.3 + r * std::sin(i * 0.314));
   hud.fill_polygon(dot, color);
 }
 
@@ -163,7 +170,8 @@ void RunHud::draw_error_inset(Canvas& hud, double px) const {
   p.axes("distance (mm)", "");
   std::vector<double> s = inset_s_, e = inset_e_;
   if (column_ != kNoColumn) {  // the column the robot is in
-    for (const auto& q : {lo_[0] <= hi_[0] ? lo_ : hi_, lo_[0] <= hi_[0] ? hi_ : lo_}) s.push_back(q[0]), e.push_back(q[1]);
+    for (const auto& q : {lo_[0] <= hi_[0] ? lo_ : hi_, lo_[0] <= hi_[0] ? hi_ : lo_})
+      s.push_back(q[0]), e.push_back(q[1]);
   }
   p.line(s, e, palette::red);
   p.finish();

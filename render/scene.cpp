@@ -223,7 +223,8 @@ std::vector<RobotPose> poses_from_telemetry(const TelemetryTable& t, double step
 
 Eigen::Affine3f axle_to_world(const RobotPose& pose, const RobotLook& look) {
   Eigen::Affine3f body = Eigen::Affine3f::Identity();
-  body.translate(Vec3f(static_cast<float>(pose.x_mm), static_cast<float>(pose.y_mm), static_cast<float>(look.wheel_radius_mm)));
+  body.translate(
+      Vec3f(static_cast<float>(pose.x_mm), static_cast<float>(pose.y_mm), static_cast<float>(look.wheel_radius_mm)));
   body.rotate(Eigen::AngleAxisf(static_cast<float>(pose.heading_rad), Vec3f::UnitZ()));
   return body;
 }
@@ -237,7 +238,8 @@ Eigen::Affine3f chassis_to_world(const RobotPose& pose, const RobotLook& look) {
 Camera perspective_camera(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, double fov_deg, int w, int h) {
   Camera cam;
   cam.view = look_at(eye, target, {0, 0, 1});
-  const float fov = static_cast<float>(fov_deg * kPi / 180.0), aspect = static_cast<float>(w) / static_cast<float>(h), n = 20.0f, f = 8000.0f;
+  const float fov = static_cast<float>(fov_deg * kPi / 180.0), aspect = static_cast<float>(w) / static_cast<float>(h),
+              n = 20.0f, f = 8000.0f;
   const float t = 1.0f / std::tan(fov / 2);
   cam.projection << t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, -(f + n) / (f - n), -2 * f * n / (f - n), 0, 0, -1, 0;
   return cam;
@@ -254,7 +256,8 @@ Camera chase_camera(const RobotPose& pose, int w, int h) {
 SceneRenderer::SceneRenderer(OffscreenGl& gl, const Track& track, bool magnetic) : gl_(gl) {
   gl.make_current();
   const GlApi& g = gl.gl();
-  GLuint vs = compile(g, GL_VERTEX_SHADER, kVertex), fs = compile(g, GL_FRAGMENT_SHADER, fragment_shader_source().c_str());
+  GLuint vs = compile(g, GL_VERTEX_SHADER, kVertex),
+         fs = compile(g, GL_FRAGMENT_SHADER, fragment_shader_source().c_str());
   program_ = g.CreateProgram();
   g.AttachShader(program_, vs);
   g.AttachShader(program_, fs);
@@ -379,7 +382,8 @@ cv::Mat SceneRenderer::render(const Camera& cam, const RobotPose& pose, const Ro
                               const std::vector<Vec2>& path) {
   const GlApi& g = gl_.gl();
   gl_.begin_frame();
-  const float floor_light = kAmbient + (1.0f - kAmbient) * std::max(kLightDir.z(), 0.0f);  // the shader's Lambert term on z up
+  const float floor_light =
+      kAmbient + (1.0f - kAmbient) * std::max(kLightDir.z(), 0.0f);  // the shader's Lambert term on z up
   g.ClearColor(Colors::floor[0] * floor_light, Colors::floor[1] * floor_light, Colors::floor[2] * floor_light, 1.0f);
   g.ClearStencil(0);
   g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);

@@ -46,7 +46,8 @@ inline double wheel_turn_rad(double step_rate_sps, double dt_s, double steps_per
 Eigen::Affine3f axle_to_world(const RobotPose& pose, const RobotLook& look);
 Eigen::Affine3f chassis_to_world(const RobotPose& pose, const RobotLook& look);
 // Perspective from `eye_mm` toward `target_mm`, z up, `fov_deg` the vertical field of view.
-Camera perspective_camera(const Eigen::Vector3f& eye_mm, const Eigen::Vector3f& target_mm, double fov_deg, int w, int h);
+Camera perspective_camera(const Eigen::Vector3f& eye_mm, const Eigen::Vector3f& target_mm, double fov_deg, int w,
+                          int h);
 // Perspective, behind and above the robot, looking where it goes.
 Camera chase_camera(const RobotPose& pose, int w, int h);
 
@@ -68,8 +69,7 @@ class SceneRenderer {
   SceneRenderer& operator=(const SceneRenderer&) = delete;
 
   // One frame: the scene, the robot at `pose`, `path` (floor points) as an overlay.
-  cv::Mat render(const Camera& camera, const RobotPose& pose, const RobotLook& look,
-                 const std::vector<Vec2>& path);
+  cv::Mat render(const Camera& camera, const RobotPose& pose, const RobotLook& look, const std::vector<Vec2>& path);
 
  private:
   struct Mesh {

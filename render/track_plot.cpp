@@ -25,7 +25,8 @@ void draw_light_zones(Plot& p, const Track& t) {
     std::vector<cv::Point2d> disc;
     for (int i = 0; i < 72; ++i) {
       const double a = i * 2 * kPi / 72;
-      disc.emplace_back(p.px(z.centre.x_mm + z.radius_mm * std::cos(a)), p.py(z.centre.y_mm + z.radius_mm * std::sin(a)));
+      disc.emplace_back(p.px(z.centre.x_mm + z.radius_mm * std::cos(a)),
+                        p.py(z.centre.y_mm + z.radius_mm * std::sin(a)));
     }
     p.draw_in(Layer::shading, [disc](Canvas& c) { c.fill_polygon(disc, {255, 214, 60}, 0.35); });
   }

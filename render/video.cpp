@@ -1,12 +1,12 @@
-#include "core/format.hpp"
 #include "render/video.hpp"
+#include "core/format.hpp"
 
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -34,12 +34,14 @@ class VideoFile {
   VideoFile(const std::string& path, double fps, cv::Size size) : size_(size) {
     const std::filesystem::path target(path);
     if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-    const Codec codecs[] = {{"avc1", "H.264 (avc1)", ".mp4"}, {"mp4v", "MPEG-4 (mp4v)", ".mp4"}, {"MJPG", "Motion-JPEG (MJPG)", ".avi"}};
+    const Codec codecs[] = {
+        {"avc1", "H.264 (avc1)", ".mp4"}, {"mp4v", "MPEG-4 (mp4v)", ".mp4"}, {"MJPG", "Motion-JPEG (MJPG)", ".avi"}};
     for (const Codec& c : codecs) {
       std::filesystem::path out = target;
       out.replace_extension(c.extension);
       tmp_ = out.string() + ".part" + c.extension;  // the container follows the extension
-      writer_.open(tmp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]), fps, size);
+      writer_.open(tmp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]),
+                   fps, size);
       if (writer_.isOpened()) {
         result_.path = out.string();
         result_.codec = c.name;
@@ -72,10 +74,12 @@ class VideoFile {
     cv::VideoCapture check(tmp_, cv::CAP_FFMPEG);
     int counted = 0;
     for (cv::Mat m; check.read(m); ++counted) {
-      if (m.cols != size_.width || m.rows != size_.height) throw std::runtime_error(tmp_ + ": a frame reads back at the wrong size");
+      if (m.cols != size_.width || m.rows != size_.height)
+        throw std::runtime_error(tmp_ + ": a frame reads back at the wrong size");
     }
     if (counted != result_.frames) {
-      throw std::runtime_error(tmp_ + ": wrote " + std::to_string(result_.frames) + " frames, read back " + std::to_string(counted));
+      throw std::runtime_error(tmp_ + ": wrote " + std::to_string(result_.frames) + " frames, read back " +
+                               std::to_string(counted));
     }
     std::filesystem::rename(tmp_, result_.path);
     done_ = true;
@@ -109,13 +113,14 @@ void draw_banner(cv::Mat& frame, const std::string& text, const std::shared_ptr<
 std::function<void(int, int)> video_progress_every_tenth(const std::function<void(const std::string&)>& log,
                                                          const std::string& what) {
   return [log, what](int done, int total) {
-    if (log && (done == total || done % std::max(1, total / 10) == 0)) log(format("%s: %d/%d frames", what.c_str(), done, total));
+    if (log && (done == total || done % std::max(1, total / 10) == 0))
+      log(format("%s: %d/%d frames", what.c_str(), done, total));
   };
 }
 
 std::string video_summary(const VideoResult& written, const VideoOptions& options) {
-  return format("%s: %d frames of %dx%d at %.0f fps, %s", written.path.c_str(), written.frames, options.width, options.height,
-                options.fps, written.codec.c_str());
+  return format("%s: %d frames of %dx%d at %.0f fps, %s", written.path.c_str(), written.frames, options.width,
+                options.height, options.fps, written.codec.c_str());
 }
 
 bool parse_video_view(const std::string& word, VideoView& view) {
@@ -127,7 +132,8 @@ bool parse_video_view(const std::string& word, VideoView& view) {
 
 VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& r, const std::string& path, const VideoOptions& o,
                             const std::function<void(int, int)>& progress) {
-  if (gl.width() != o.width || gl.height() != o.height) throw std::runtime_error("video size differs from the GL context");
+  if (gl.width() != o.width || gl.height() != o.height)
+    throw std::runtime_error("video size differs from the GL context");
   // Checked before the file is opened: a refused run leaves nothing behind.
   RunScene scene(gl, r, o);
   RunHud hud(r, o.width, o.height, o.pitch_scale, Font::load_default());
@@ -189,7 +195,8 @@ VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<Comparison
                                    const VideoOptions& o, const std::function<void(int, int)>& progress) {
   check_panels(panels, path);
   const int n = static_cast<int>(panels.size());
-  if (gl.width() * n != o.width || gl.height() != o.height) throw std::runtime_error("the GL context is not one panel's size");
+  if (gl.width() * n != o.width || gl.height() != o.height)
+    throw std::runtime_error("the GL context is not one panel's size");
   auto font = Font::load_default();
   std::vector<std::unique_ptr<RunScene>> scenes;
   std::vector<std::unique_ptr<RunHud>> huds;
@@ -200,22 +207,28 @@ VideoResult write_comparison_video(OffscreenGl& gl, const std::vector<Comparison
     end_s.push_back(scenes.back()->end_s());
   }
   VideoFile file(path, o.fps, {o.width, o.height});
-  return write_panels(file, panels, end_s, o, font, [&](std::size_t k, int, double now) {
-    huds[k]->catch_up(scenes[k]->advance_to(now));
-    cv::Mat panel = scenes[k]->render();
-    huds[k]->draw(panel, now);
-    return panel;
-  }, progress);
+  return write_panels(
+      file, panels, end_s, o, font,
+      [&](std::size_t k, int, double now) {
+        huds[k]->catch_up(scenes[k]->advance_to(now));
+        cv::Mat panel = scenes[k]->render();
+        huds[k]->draw(panel, now);
+        return panel;
+      },
+      progress);
 }
 
 VideoSetResult write_run_videos_and_comparison(OffscreenGl& gl, const std::vector<ComparisonPanel>& panels,
-                                               const std::vector<std::string>& run_paths, const std::string& comparison_path,
-                                               const VideoOptions& o, const std::function<void(int, int)>& progress) {
+                                               const std::vector<std::string>& run_paths,
+                                               const std::string& comparison_path, const VideoOptions& o,
+                                               const std::function<void(int, int)>& progress) {
   check_panels(panels, comparison_path);
   const int n = static_cast<int>(panels.size());
-  if (gl.width() != o.width || gl.height() != o.height) throw std::runtime_error("video size differs from the GL context");
+  if (gl.width() != o.width || gl.height() != o.height)
+    throw std::runtime_error("video size differs from the GL context");
   if (run_paths.size() != panels.size()) throw std::runtime_error(comparison_path + ": one run video path per panel");
-  if (o.view != VideoView::chase) throw std::runtime_error(comparison_path + ": panels cut from the run frames need the chase view");
+  if (o.view != VideoView::chase)
+    throw std::runtime_error(comparison_path + ": panels cut from the run frames need the chase view");
   if (o.width % n != 0) throw std::runtime_error(comparison_path + ": the width does not split into equal panels");
   const int panel_w = o.width / n;
   auto font = Font::load_default();
@@ -231,26 +244,30 @@ VideoSetResult write_run_videos_and_comparison(OffscreenGl& gl, const std::vecto
     end_s.push_back(scenes.back()->end_s());
     run_frames.push_back(frame_count(end_s.back(), o));
   }
-  for (const std::string& path : run_paths) run_files.push_back(std::make_unique<VideoFile>(path, o.fps, cv::Size(o.width, o.height)));
+  for (const std::string& path : run_paths)
+    run_files.push_back(std::make_unique<VideoFile>(path, o.fps, cv::Size(o.width, o.height)));
   VideoFile file(comparison_path, o.fps, {o.width, o.height});
   // A chase camera's picture for a panel is the centre of the run's: the same vertical
   // field of view, half the width.
   const cv::Rect centre((o.width - panel_w) / 2, 0, panel_w, o.height);
   VideoSetResult out;
-  out.comparison = write_panels(file, panels, end_s, o, font, [&](std::size_t k, int f, double now) {
-    const std::size_t row = scenes[k]->advance_to(now);
-    run_huds[k]->catch_up(row);
-    panel_huds[k]->catch_up(row);
-    const cv::Mat picture = scenes[k]->render();
-    if (f < run_frames[k]) {
-      cv::Mat frame = picture.clone();
-      run_huds[k]->draw(frame, now);
-      run_files[k]->write(frame);
-    }
-    cv::Mat panel = picture(centre).clone();
-    panel_huds[k]->draw(panel, now);
-    return panel;
-  }, progress);
+  out.comparison = write_panels(
+      file, panels, end_s, o, font,
+      [&](std::size_t k, int f, double now) {
+        const std::size_t row = scenes[k]->advance_to(now);
+        run_huds[k]->catch_up(row);
+        panel_huds[k]->catch_up(row);
+        const cv::Mat picture = scenes[k]->render();
+        if (f < run_frames[k]) {
+          cv::Mat frame = picture.clone();
+          run_huds[k]->draw(frame, now);
+          run_files[k]->write(frame);
+        }
+        cv::Mat panel = picture(centre).clone();
+        panel_huds[k]->draw(panel, now);
+        return panel;
+      },
+      progress);
   for (auto& f : run_files) out.runs.push_back(f->finish());
   return out;
 }

@@ -40,8 +40,8 @@ struct VideoResult {
 std::string video_summary(const VideoResult& written, const VideoOptions& options);
 
 // Throws std::runtime_error when no codec opens or the written file does not read back.
-VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& run, const std::string& path, const VideoOptions& options,
-                            const std::function<void(int, int)>& progress);
+VideoResult write_run_video(OffscreenGl& gl, const RunPlayback& run, const std::string& path,
+                            const VideoOptions& options, const std::function<void(int, int)>& progress);
 
 // A progress callback for the functions below that tells `log` (may be empty) about every
 // tenth of the frames and the last, as "<what>: D/N frames".
@@ -70,7 +70,8 @@ struct VideoSetResult {
   VideoResult comparison;
 };
 VideoSetResult write_run_videos_and_comparison(OffscreenGl& gl, const std::vector<ComparisonPanel>& panels,
-                                               const std::vector<std::string>& run_paths, const std::string& comparison_path,
-                                               const VideoOptions& options, const std::function<void(int, int)>& progress);
+                                               const std::vector<std::string>& run_paths,
+                                               const std::string& comparison_path, const VideoOptions& options,
+                                               const std::function<void(int, int)>& progress);
 
 }  // namespace magnav::render

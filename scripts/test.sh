@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Install what is missing (with Chromium, pytest, matplotlib and venv for the tests), build, and run the
+# Install what is missing (with Chromium, pytest, matplotlib and venv for the tests), check
+# that every C++ file is formatted as .clang-format says (scripts/format-check.sh), build, and run the
 # whole test suite through CTest; then the harnesses, so that they cannot rot unseen: every
 # fuzz target built and run a few seconds on its corpus (scripts/fuzz.sh; FUZZ_SECONDS=60
 # there is the long run), and the test programs of the libraries that read outside input
@@ -10,8 +11,9 @@ repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # Python package's tests (tests/python) run under pytest with pandas: installed here; a
 # missing browser then fails those tests instead of skipping them. The docs' examples
 # (tests/docs) plot with matplotlib and make a venv, as a reader would.
-MAGNAV_SETUP_EXTRA_PACKAGES="chromium chromium-driver python3-pytest python3-pandas python3-matplotlib python3-venv ${MAGNAV_SETUP_EXTRA_PACKAGES:-}" \
+MAGNAV_SETUP_EXTRA_PACKAGES="clang-format chromium chromium-driver python3-pytest python3-pandas python3-matplotlib python3-venv ${MAGNAV_SETUP_EXTRA_PACKAGES:-}" \
   "$repo_root/scripts/setup.sh"
+"$repo_root/scripts/format-check.sh"
 export MAGNAV_REQUIRE_BROWSER=1
 (cd "${MAGNAV_BUILD_DIR:-"$repo_root/build"}" && ctest --output-on-failure --parallel "${MAGNAV_JOBS:-2}")
 FUZZ_SECONDS=${MAGNAV_FUZZ_SMOKE_SECONDS:-3} "$repo_root/scripts/fuzz.sh"

@@ -27,7 +27,7 @@ class EndMonitor {
   const Scenario& sc_;
   LineLossDetector loss_;
   std::size_t rows_ = 0;
-  std::optional<double> lost_at_s_;  // when the loss had lasted lost_time_s
+  std::optional<double> lost_at_s_;           // when the loss had lasted lost_time_s
   mutable std::optional<double> ended_at_s_;  // when the sensor reached the track's end
 };
 

@@ -11,8 +11,8 @@
 namespace magnav::sim {
 
 struct FloorParams {
-  double roughness_slip_rms = 0.0;       // fraction of the rolled distance lost, rms
-  double roughness_length_mm = 20.0;     // over which a wheel's fraction stays alike
+  double roughness_slip_rms = 0.0;    // fraction of the rolled distance lost, rms
+  double roughness_length_mm = 20.0;  // over which a wheel's fraction stays alike
 };
 
 class FloorRoughness {

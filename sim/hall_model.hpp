@@ -16,10 +16,10 @@ namespace magnav::sim {
 struct HallSensorParams {
   double supply_v = 3.3;
   double sensitivity_mv_per_g_5v = 1.4;
-  double sensitivity_spread = 0.10;   // sigma, relative
-  double null_spread_v = 0.04;        // sigma
-  double noise_v_rms = 0.008;         // per conversion, wiring included
-  double adc_full_scale_v = 3.3;      // nominal counts-to-volts of the firmware
+  double sensitivity_spread = 0.10;  // sigma, relative
+  double null_spread_v = 0.04;       // sigma
+  double noise_v_rms = 0.008;        // per conversion, wiring included
+  double adc_full_scale_v = 3.3;     // nominal counts-to-volts of the firmware
   double adc_gain_error_sigma = 0.05;
   double adc_inl_v = 0.006;
   double adc_knee_v = 2.45;

@@ -71,7 +71,8 @@ bool ImuModel::read(fw::ImuRaw& out) {
   out.ay = 0;
   out.az = quantise(az_g_ + rng_.normal(0.0, sa), p_.accel_lsb_per_g);
   out.gx = 0;
-  out.gy = quantise(gy_dps_ + bias_dps_ + rng_.normal(0.0, p_.gyro_noise_dps_rthz * std::sqrt(enbw)), p_.gyro_lsb_per_dps);
+  out.gy =
+      quantise(gy_dps_ + bias_dps_ + rng_.normal(0.0, p_.gyro_noise_dps_rthz * std::sqrt(enbw)), p_.gyro_lsb_per_dps);
   out.gz = 0;
   return true;
 }

@@ -15,11 +15,11 @@ namespace magnav::sim {
 struct ImuParams {
   double height_m = 0.02;
   double gyro_noise_dps_rthz = 0.005;
-  double gyro_bias_sigma_dps = 2.0;      // unit-to-unit zero-rate offset
+  double gyro_bias_sigma_dps = 2.0;  // unit-to-unit zero-rate offset
   double gyro_bias_walk_dps_rts = 0.002;
   double gyro_g_sensitivity_dps_per_g = 0.1;
   double accel_noise_g_rthz = 400e-6;
-  double vibration_g_rms = 0.02;         // stepper vibration in the readings (after the DLPF)
+  double vibration_g_rms = 0.02;  // stepper vibration in the readings (after the DLPF)
   double dlpf_hz = 44.0;
   double accel_lsb_per_g = 16384.0;
   double gyro_lsb_per_dps = 131.0;
@@ -34,9 +34,9 @@ struct ImuParams {
 // The body's motion at one instant, as the IMU needs it.
 struct ImuKinematics {
   double theta = 0, theta_dot = 0, theta_ddot = 0;  // rad, rad/s, rad/s^2
-  double axle_accel_m_s2 = 0;                        // forward
+  double axle_accel_m_s2 = 0;                       // forward
   bool motors_on = false;
-  SinCos theta_sc = {};                              // sin and cos of theta, carried by the caller
+  SinCos theta_sc = {};  // sin and cos of theta, carried by the caller
 };
 
 class ImuModel {

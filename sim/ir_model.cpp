@@ -21,8 +21,8 @@ bool IrModuleModel::update(double lateral_mm, double tape_width_mm, double lux) 
   const double reflectance = c * p_.tape_reflectance + (1.0 - c) * p_.floor_reflectance;
   const double led = p_.white_current_ma * reflectance / p_.floor_reflectance;
   const double klux = lux / 1000.0;
-  const double ambient = klux * (p_.ambient_direct_ma_per_klux +
-                                 p_.ambient_reflected_ma_per_klux * reflectance / p_.floor_reflectance);
+  const double ambient =
+      klux * (p_.ambient_direct_ma_per_klux + p_.ambient_reflected_ma_per_klux * reflectance / p_.floor_reflectance);
   const double v = p_.supply_v - (led + ambient) * p_.pullup_kohm + rng_.normal(0.0, p_.noise_v_rms);
   node_v_ = std::clamp(v, p_.vce_sat_v, p_.supply_v);
   // Hysteresis: once on the line, the node must fall a little further to leave it.

@@ -12,9 +12,9 @@
 namespace magnav::sim {
 
 struct IrSensorParams {
-  double footprint_sigma_mm = 2.0;     // Gaussian spot seen at the mounting height
-  double white_current_ma = 0.25;      // LED light back from the light floor
-  double floor_reflectance = 0.60;     // at 950 nm
+  double footprint_sigma_mm = 2.0;  // Gaussian spot seen at the mounting height
+  double white_current_ma = 0.25;   // LED light back from the light floor
+  double floor_reflectance = 0.60;  // at 950 nm
   double tape_reflectance = 0.05;
   double ambient_direct_ma_per_klux = 0.0115;
   double ambient_reflected_ma_per_klux = 0.004;  // off the light floor; scales with reflectance
@@ -22,7 +22,7 @@ struct IrSensorParams {
   double supply_v = 3.3;
   double vce_sat_v = 0.2;
   double threshold_v = 1.95;
-  double threshold_spread_v = 0.08;    // potentiometer setting, module to module
+  double threshold_spread_v = 0.08;  // potentiometer setting, module to module
   double hysteresis_v = 0.02;
   double noise_v_rms = 0.01;
 };

@@ -17,8 +17,8 @@ void LineSensors::sample(const RobotPhysics& physics, fw::Modality modality) {
     double gauss[fw::kMaxHallChannels] = {};
     for (int i = 0; i < g.hall_channels; ++i) {
       const MountedPoint m = physics.mounted(g.lookahead_mm, g.hall_positions_mm[i]);
-      gauss[i] = track_strip_bz_gauss(sc_.environment.strip, sc_.layout, m.floor, m.height_mm - sc_.environment.strip.thickness_mm,
-                                      &hall_piece_[i]);
+      gauss[i] = track_strip_bz_gauss(sc_.environment.strip, sc_.layout, m.floor,
+                                      m.height_mm - sc_.environment.strip.thickness_mm, &hall_piece_[i]);
     }
     hall_.set_fields(gauss);
   } else {
@@ -50,7 +50,8 @@ bool LineSensors::calibrate_hall(fw::HallParams& hall) {
   const double h = sc_.robot.geometry.mount_height_mm - sc_.environment.strip.thickness_mm;
   for (double u = -45.0; u <= 45.0; u += 0.5) {
     double gauss[fw::kMaxHallChannels];
-    for (int i = 0; i < n; ++i) gauss[i] = strip_bz_gauss(sc_.environment.strip, sc_.robot.geometry.hall_positions_mm[i] - u, h);
+    for (int i = 0; i < n; ++i)
+      gauss[i] = strip_bz_gauss(sc_.environment.strip, sc_.robot.geometry.hall_positions_mm[i] - u, h);
     hall_.set_fields(gauss);
     for (int k = 0; k < 4; ++k) sample([&](const float* v) { cal.add_sweep_sample(v); });
   }

@@ -40,7 +40,8 @@ double plant_energy_j(const PlantParams& p, const PlantState& s) {
   const double cs = std::cos(s.theta);
   const double phi_dot = plant_phi_dot(s);
   const double psi_dot = yaw_rate_rad_s(p, s);
-  const double kinetic = 0.5 * k.A * phi_dot * phi_dot + k.B * cs * phi_dot * s.theta_dot + 0.5 * k.C * s.theta_dot * s.theta_dot +
+  const double kinetic = 0.5 * k.A * phi_dot * phi_dot + k.B * cs * phi_dot * s.theta_dot +
+                         0.5 * k.C * s.theta_dot * s.theta_dot +
                          0.5 * (plant_yaw_inertia(k, std::sin(s.theta), cs) + k.wheel_yaw_inertia) * psi_dot * psi_dot;
   return kinetic + k.mgl * cs;
 }

@@ -24,13 +24,13 @@ namespace magnav::sim {
 
 struct PlantParams {
   double body_mass_kg = 1.25;
-  double com_height_m = 0.045;      // COM above the axle
+  double com_height_m = 0.045;           // COM above the axle
   double pitch_inertia_kg_m2 = 0.00366;  // I2, about the COM
   double roll_inertia_kg_m2 = 0.0040;    // I1
   double yaw_inertia_kg_m2 = 0.0036;     // I3
   double wheel_mass_kg = 0.06;
   double wheel_radius_m = 0.042;
-  double wheel_inertia_kg_m2 = 5.8e-5;   // J per wheel, rotor included
+  double wheel_inertia_kg_m2 = 5.8e-5;  // J per wheel, rotor included
   double track_width_m = 0.19;
   double gravity_m_s2 = 9.81;
   // (r_right - r_left) / r: wheels ground or worn unequally. The robot curves by
@@ -76,7 +76,9 @@ double pitch_accel_for_wheel_accel(const PlantParams& p, const PlantState& s, do
 
 // Mean absolute wheel rate.
 inline double plant_phi_dot(const PlantState& s) { return 0.5 * (s.alpha_dot_l + s.alpha_dot_r) + s.theta_dot; }
-inline double forward_speed_m_s(const PlantParams& p, const PlantState& s) { return p.wheel_radius_m * plant_phi_dot(s); }
+inline double forward_speed_m_s(const PlantParams& p, const PlantState& s) {
+  return p.wheel_radius_m * plant_phi_dot(s);
+}
 // psi' = (r / d) (alpha_dot_R - alpha_dot_L), plus the radius mismatch's share of phi'.
 inline double plant_yaw_rate(const PlantParams& p, double r_over_d, const PlantState& s) {
   const double differential = r_over_d * (s.alpha_dot_r - s.alpha_dot_l);
@@ -171,7 +173,8 @@ PlantState plant_rk4_step(const PlantParams& p, const PlantCoefficients& k, cons
   auto f = [&](const PlantState& x, int stage) {
     double tl = 0.0, tr = 0.0;
     torques(x, stage, tl, tr);
-    return plant_derivative(p, k, x, tl, tr, sincos_rotated(theta0, x.theta - s.theta), sincos_rotated(psi0, x.psi - s.psi));
+    return plant_derivative(p, k, x, tl, tr, sincos_rotated(theta0, x.theta - s.theta),
+                            sincos_rotated(psi0, x.psi - s.psi));
   };
   const PlantState k1 = f(s, 0), k2 = f(plant_add(s, k1, dt / 2), 1), k3 = f(plant_add(s, k2, dt / 2), 2),
                    k4 = f(plant_add(s, k3, dt), 3);

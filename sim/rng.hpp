@@ -15,10 +15,10 @@ namespace magnav::sim {
 // equal area v, the base strip carrying the tail beyond r. Computed once, read-only.
 struct ZigguratTable {
   static constexpr int kLayers = 128;
-  static constexpr double kR = 3.442619855899;          // start of the tail
-  static constexpr double kV = 9.91256303526217e-3;     // area of each layer
-  std::array<double, kLayers + 1> x{};                  // layer edges, x[0] = v / f(r) (virtual)
-  std::array<double, kLayers> inner{};                  // x[i+1] / x[i]: the layer's sure part
+  static constexpr double kR = 3.442619855899;       // start of the tail
+  static constexpr double kV = 9.91256303526217e-3;  // area of each layer
+  std::array<double, kLayers + 1> x{};               // layer edges, x[0] = v / f(r) (virtual)
+  std::array<double, kLayers> inner{};               // x[i+1] / x[i]: the layer's sure part
 
   ZigguratTable() {
     double f = std::exp(-0.5 * kR * kR);

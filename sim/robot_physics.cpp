@@ -51,7 +51,8 @@ void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const
   const double d = angles_.rad_per_step();
   const double cell[4] = {0.0, dt / 6, 5 * dt / 6, dt};
   // The phase is linear up to the rate's change (or the step's end) and after it.
-  const double switch_t = std::min(stepper_[wheel].rate_switch_s - t_s_, dt), p_switch = phase_after_steps(wheel, switch_t);
+  const double switch_t = std::min(stepper_[wheel].rate_switch_s - t_s_, dt),
+               p_switch = phase_after_steps(wheel, switch_t);
   double p[4];
   for (int k = 0; k < 4; ++k) p[k] = phase_after_steps(wheel, cell[k]);
   // The stages sit at the first cell's start, mid-step and the last cell's end.
@@ -62,7 +63,8 @@ void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const
     const double ta = cell[k], tb = cell[k + 1];
     double stair = 0.0, ramp = 0.0;
     if (switch_t > ta && switch_t < tb) {
-      stair = (switch_t - ta) * angles_.mean_angle_rad(p[k], p_switch) + (tb - switch_t) * angles_.mean_angle_rad(p_switch, p[k + 1]);
+      stair = (switch_t - ta) * angles_.mean_angle_rad(p[k], p_switch) +
+              (tb - switch_t) * angles_.mean_angle_rad(p_switch, p[k + 1]);
       ramp = 0.5 * ((switch_t - ta) * (p[k] + p_switch) + (tb - switch_t) * (p_switch + p[k + 1]));
     } else {
       stair = (tb - ta) * angles_.mean_angle_rad(p[k], p[k + 1]);
@@ -132,8 +134,8 @@ void RobotPhysics::rk4_step(double dt, double view_after_s) {
   const auto torque = [&](int m, double alpha, double alpha0, double alpha_dot, int stage) {
     const int c = kCell[stage];
     const double moved = cmd_stage[m][c] - cmd0[m] - (alpha - alpha0);
-    return stepper_torque_from_sin_lag_nm(sp, stepper_[m].enabled, cmd_rate_rad_s[m][c], sincos_rotated(lag_sc_[m], teeth * moved).s,
-                                          alpha_dot);
+    return stepper_torque_from_sin_lag_nm(sp, stepper_[m].enabled, cmd_rate_rad_s[m][c],
+                                          sincos_rotated(lag_sc_[m], teeth * moved).s, alpha_dot);
   };
   const bool view = view_after_s >= 0.0 && view_after_s <= dt;
   PlantState* const stages = view_stages_;

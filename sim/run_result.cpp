@@ -4,12 +4,18 @@ namespace magnav::sim {
 
 const char* end_reason_name(EndReason r) {
   switch (r) {
-    case EndReason::completed: return "completed";
-    case EndReason::track_lost: return "track_lost";
-    case EndReason::fell: return "fell";
-    case EndReason::time_limit: return "time_limit";
-    case EndReason::never_armed: return "never_armed";
-    case EndReason::firmware_rejected: return "firmware_rejected";
+    case EndReason::completed:
+      return "completed";
+    case EndReason::track_lost:
+      return "track_lost";
+    case EndReason::fell:
+      return "fell";
+    case EndReason::time_limit:
+      return "time_limit";
+    case EndReason::never_armed:
+      return "never_armed";
+    case EndReason::firmware_rejected:
+      return "firmware_rejected";
   }
   return "time_limit";
 }

@@ -27,8 +27,8 @@ struct RunResult {
   std::vector<float> steering_kp;
   Trace trace;
   EndReason end_reason = EndReason::time_limit;
-  std::string end_detail;     // firmware_rejected: the firmware's reason
-  double duration_s = 0.0;    // simulated time after release
+  std::string end_detail;   // firmware_rejected: the firmware's reason
+  double duration_s = 0.0;  // simulated time after release
   double release_time_s = 0.0;
   int64_t full_steps_lost[2] = {0, 0};
   bool hall_calibrated = false;

@@ -23,7 +23,9 @@ namespace fs = std::filesystem;
   throw InputError(where.file + ": " + (where.json_path.empty() ? std::string() : where.json_path + ": ") + why);
 }
 
-ValueSource child(const ValueSource& where, const std::string& key) { return {where.file, where.json_path + "/" + key}; }
+ValueSource child(const ValueSource& where, const std::string& key) {
+  return {where.file, where.json_path + "/" + key};
+}
 
 const ScenarioField* find_field(const std::string& path) {
   for (const ScenarioField& f : scenario_fields()) {
@@ -45,7 +47,9 @@ bool in_firmware(const std::string& path) {
   return path == kFirmwareGroup || path.starts_with(std::string(kFirmwareGroup) + ".");
 }
 
-std::string join(const std::string& prefix, const std::string& key) { return prefix.empty() ? key : prefix + "." + key; }
+std::string join(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
 
 void set_field(ScenarioSpec& sc, const ScenarioField& f, const nlohmann::json& v, const ValueSource& where) {
   void* at = f.at(sc);
@@ -60,9 +64,11 @@ void set_field(ScenarioSpec& sc, const ScenarioField& f, const nlohmann::json& v
     case FieldType::integer:
     case FieldType::seed: {
       if (!v.is_number_integer()) fail(where, "expected an integer, got " + json_type_name(v));
-      const long long i = v.get<long long>(), lo = static_cast<long long>(*f.bounds.ge), hi = static_cast<long long>(*f.bounds.le);
+      const long long i = v.get<long long>(), lo = static_cast<long long>(*f.bounds.ge),
+                      hi = static_cast<long long>(*f.bounds.le);
       if (i < lo || i > hi) {
-        fail(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + std::to_string(i) + ")");
+        fail(where,
+             "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + std::to_string(i) + ")");
       }
       if (f.type == FieldType::seed) {
         *static_cast<uint64_t*>(at) = static_cast<uint64_t>(i);
@@ -99,11 +105,16 @@ void set_field(ScenarioSpec& sc, const ScenarioField& f, const nlohmann::json& v
 nlohmann::json get_field(const ScenarioSpec& sc, const ScenarioField& f) {
   void* at = f.at(const_cast<ScenarioSpec&>(sc));
   switch (f.type) {
-    case FieldType::real: return *static_cast<double*>(at);
-    case FieldType::integer: return *static_cast<int*>(at);
-    case FieldType::seed: return *static_cast<uint64_t*>(at);
-    case FieldType::boolean: return *static_cast<bool*>(at);
-    case FieldType::text: return *static_cast<std::string*>(at);
+    case FieldType::real:
+      return *static_cast<double*>(at);
+    case FieldType::integer:
+      return *static_cast<int*>(at);
+    case FieldType::seed:
+      return *static_cast<uint64_t*>(at);
+    case FieldType::boolean:
+      return *static_cast<bool*>(at);
+    case FieldType::text:
+      return *static_cast<std::string*>(at);
     case FieldType::real_array: {
       nlohmann::json a = nlohmann::json::array();
       for (int i = 0; i < f.length(sc); ++i) a.push_back(static_cast<double*>(at)[i]);
@@ -133,7 +144,8 @@ void set_path(ScenarioSpec& sc, const std::string& path, const nlohmann::json& v
       // A whole firmware object: its own table checks the keys, in its own order.
       sc.robot.firmware = fw::firmware_params_from_json(value, where.file, where.json_path, sc.robot.firmware);
     } else {
-      fw::set_firmware_param(sc.robot.firmware, path.substr(kFirmwareGroup.size() + 1), value, where.file, where.json_path);
+      fw::set_firmware_param(sc.robot.firmware, path.substr(kFirmwareGroup.size() + 1), value, where.file,
+                             where.json_path);
     }
     return;
   }
@@ -151,7 +163,9 @@ void set_path(ScenarioSpec& sc, const std::string& path, const nlohmann::json& v
   set_object(sc, path, value, where);
 }
 
-std::string relative_to(const std::string& file, const std::string& p) { return path_in_folder(fs::path(file).parent_path().string(), p); }
+std::string relative_to(const std::string& file, const std::string& p) {
+  return path_in_folder(fs::path(file).parent_path().string(), p);
+}
 
 // A robot (a file or an inline object) or its overrides: the "robot" group, except its
 // description, which is a comment.
@@ -167,7 +181,9 @@ void apply_robot(ScenarioSpec& sc, const nlohmann::json& robot, const ValueSourc
 
 }  // namespace
 
-ScenarioSpec load_scenario_spec_file(const std::string& path) { return scenario_spec_from_json(parse_json_file(path), path); }
+ScenarioSpec load_scenario_spec_file(const std::string& path) {
+  return scenario_spec_from_json(parse_json_file(path), path);
+}
 
 ScenarioSpec scenario_spec_from_json(const nlohmann::json& doc, const std::string& path) {
   const ValueSource root{path, ""};
@@ -188,7 +204,8 @@ ScenarioSpec scenario_spec_from_json(const nlohmann::json& doc, const std::strin
     fail(child(root, "robot"), "expected a robot file name or an object, got " + json_type_name(robot));
   }
   if (doc.contains("overrides")) apply_robot(sc, doc["overrides"], child(root, "overrides"));
-  if (!doc["track"].is_string()) fail(child(root, "track"), "expected a track file name, got " + json_type_name(doc["track"]));
+  if (!doc["track"].is_string())
+    fail(child(root, "track"), "expected a track file name, got " + json_type_name(doc["track"]));
   set_path(sc, "track", relative_to(path, doc["track"].get<std::string>()), child(root, "track"));
   if (doc.contains("route")) {
     const nlohmann::json& r = doc["route"];
@@ -210,7 +227,8 @@ ScenarioSpec scenario_spec_from_json(const nlohmann::json& doc, const std::strin
 
 Scenario load_scenario_file(const std::string& path) { return compile_scenario(load_scenario_spec_file(path)); }
 
-void set_scenario_value(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) {
+void set_scenario_value(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value,
+                        const ValueSource& where) {
   set_path(sc, path, value, where);
 }
 
@@ -262,9 +280,11 @@ Scenario compile_scenario(const ScenarioSpec& spec) {
   }
   sc.track = sc.layout.branches.empty() ? sc.layout : route_track(sc.layout, sc.route);
   if (sc.route_end_tag != 0) {
-    const auto tag = std::find_if(sc.track.tags.begin(), sc.track.tags.end(), [&](const TrackTag& t) { return t.id == sc.route_end_tag; });
+    const auto tag = std::find_if(sc.track.tags.begin(), sc.track.tags.end(),
+                                  [&](const TrackTag& t) { return t.id == sc.route_end_tag; });
     if (tag == sc.track.tags.end()) {
-      throw InputError(sc.source + ": /route_end_tag: tag " + std::to_string(sc.route_end_tag) + " is not on the route");
+      throw InputError(sc.source + ": /route_end_tag: tag " + std::to_string(sc.route_end_tag) +
+                       " is not on the route");
     }
     sc.track = track_up_to(sc.track, tag->at_s_mm);
   }

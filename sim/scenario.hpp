@@ -19,22 +19,22 @@
 #include "core/run_status.hpp"
 #include "core/track.hpp"
 #include "firmware/params.hpp"
+#include "sim/floor_roughness.hpp"
 #include "sim/hall_model.hpp"
 #include "sim/imu_model.hpp"
-#include "sim/tag_reader.hpp"
 #include "sim/ir_model.hpp"
 #include "sim/plant.hpp"
 #include "sim/scheduler.hpp"
 #include "sim/stepper.hpp"
-#include "sim/floor_roughness.hpp"
 #include "sim/strip_field.hpp"
+#include "sim/tag_reader.hpp"
 
 namespace magnav::sim {
 
 // Where the sensors sit on the chassis (physical truth; the firmware has its own belief).
 struct SensorGeometry {
-  double lookahead_mm = 80.0;      // active sensor array ahead of the axle
-  double mount_height_mm = 7.0;    // above the floor, upright
+  double lookahead_mm = 80.0;    // active sensor array ahead of the axle
+  double mount_height_mm = 7.0;  // above the floor, upright
   int hall_channels = 5;
   double hall_positions_mm[fw::kMaxHallChannels] = {18, 9, 0, -9, -18};
   double ir_positions_mm[2] = {6.5, -6.5};
@@ -55,23 +55,23 @@ struct RobotModel {
 };
 
 struct EnvironmentParams {
-  StripParams strip;                 // strip.width_mm: derived by compile_scenario (unused in a spec)
-  double strip_width_mm = -1.0;      // as declared; <= 0: as wide as the track's line
+  StripParams strip;             // strip.width_mm: derived by compile_scenario (unused in a spec)
+  double strip_width_mm = -1.0;  // as declared; <= 0: as wide as the track's line
   bool light_zones_enabled = true;
-  double light_zone_lux = -1.0;      // >= 0: override every zone's lux
-  double ambient_lux = -1.0;         // >= 0: override the track's ambient
+  double light_zone_lux = -1.0;  // >= 0: override every zone's lux
+  double ambient_lux = -1.0;     // >= 0: override the track's ambient
   FloorParams floor;
 };
 
 struct EndParams {
-  EndRule rule;                      // line lost, fall: the rule the analysis applies
+  EndRule rule;  // line lost, fall: the rule the analysis applies
   double time_limit_s = 60.0;
-  double after_loss_s = 1.0;         // keep simulating this long after a loss
-  double after_end_s = 0.0;          // ... and this long after the sensor reaches the end
+  double after_loss_s = 1.0;  // keep simulating this long after a loss
+  double after_end_s = 0.0;   // ... and this long after the sensor reaches the end
 };
 
 struct TraceParams {
-  double start_s = 5.0;     // after release
+  double start_s = 5.0;  // after release
   double duration_s = 0.2;
 };
 
@@ -83,7 +83,7 @@ struct ScenarioSpec {
   std::string source;        // file it came from
   std::string track_source;  // the track file
   RobotModel robot;
-  Track declared_track;      // as the track file declares it
+  Track declared_track;  // as the track file declares it
   // On a track with junctions, the branches the run is to take (track_route.hpp), and the
   // tag where the route ends (0: at the line's end); past it nothing is scored.
   std::vector<std::string> route;
@@ -116,7 +116,6 @@ struct Scenario : ScenarioSpec {
   Track track;
 };
 
-
 // Where a value came from, for errors: "FILE: JSON_PATH: why" ("sweep.json: /grid/x/0: ...",
 // or "`set` PATH=VALUE: ..." with an empty JSON path).
 struct ValueSource {
@@ -140,8 +139,10 @@ Scenario compile_scenario(const ScenarioSpec& spec);
 // Sets the field at a dotted path to a JSON value, validated as a file's would be; an
 // object sets every field under a group. "track" loads that track file. Compile the spec
 // after the edits: a compiled Scenario is not edited (the overload is deleted).
-void set_scenario_value(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where);
-void set_scenario_value(Scenario& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where) = delete;
+void set_scenario_value(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value,
+                        const ValueSource& where);
+void set_scenario_value(Scenario& sc, const std::string& path, const nlohmann::json& value,
+                        const ValueSource& where) = delete;
 
 // "PATH=VALUE" (a command line's or a Python list's edit): VALUE as JSON where it parses
 // (numbers, true/false, quoted text, arrays), else as the text itself ("error"). `label`

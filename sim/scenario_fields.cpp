@@ -15,13 +15,26 @@ B range(double lo, double hi) { return B::closed(lo, hi); }
 int hall_channels(const S& s) { return s.robot.geometry.hall_channels; }
 int two(const S&) { return 2; }
 
-#define REAL(path, unit, bounds, field) ScenarioField{path, unit, FieldType::real, bounds, [](S& s) -> void* { return &s.field; }, nullptr}
-#define INT(path, lo, hi, field) \
-  ScenarioField{path, "", FieldType::integer, range(lo, hi), [](S& s) -> void* { return &s.field; }, nullptr}
-#define BOOL(path, field) ScenarioField{path, "", FieldType::boolean, {}, [](S& s) -> void* { return &s.field; }, nullptr}
-#define TEXT(path, field) ScenarioField{path, "", FieldType::text, {}, [](S& s) -> void* { return &s.field; }, nullptr}
-#define ARRAY(path, unit, bounds, field, len) \
-  ScenarioField{path, unit, FieldType::real_array, bounds, [](S& s) -> void* { return &s.field[0]; }, len}
+#define REAL(path, unit, bounds, field)                                                  \
+  ScenarioField {                                                                        \
+    path, unit, FieldType::real, bounds, [](S& s) -> void* { return &s.field; }, nullptr \
+  }
+#define INT(path, lo, hi, field)                                                                 \
+  ScenarioField {                                                                                \
+    path, "", FieldType::integer, range(lo, hi), [](S& s) -> void* { return &s.field; }, nullptr \
+  }
+#define BOOL(path, field)                                                             \
+  ScenarioField {                                                                     \
+    path, "", FieldType::boolean, {}, [](S& s) -> void* { return &s.field; }, nullptr \
+  }
+#define TEXT(path, field)                                                          \
+  ScenarioField {                                                                  \
+    path, "", FieldType::text, {}, [](S& s) -> void* { return &s.field; }, nullptr \
+  }
+#define ARRAY(path, unit, bounds, field, len)                                                 \
+  ScenarioField {                                                                             \
+    path, unit, FieldType::real_array, bounds, [](S& s) -> void* { return &s.field[0]; }, len \
+  }
 
 // Ranges are physical plausibility, wide enough for studies, narrow enough to catch a unit
 // mistake (metres for millimetres).
@@ -33,7 +46,8 @@ std::vector<ScenarioField> make_table() {
       REAL("hold_time_max_s", "s", range(0.1, 60), hold_time_max_s),
       REAL("start_s_mm", "mm", nn, start_s_mm),
       INT("route_end_tag", 0, 1 << 30, route_end_tag),
-      ScenarioField{"seed", "", FieldType::seed, range(0, 9007199254740992.0), [](S& s) -> void* { return &s.seed; }, nullptr},
+      ScenarioField{"seed", "", FieldType::seed, range(0, 9007199254740992.0), [](S& s) -> void* { return &s.seed; },
+                    nullptr},
 
       TEXT("robot.name", robot.name),
       BOOL("robot.calibrate_hall", robot.calibrate_hall),
@@ -47,7 +61,8 @@ std::vector<ScenarioField> make_table() {
       REAL("robot.plant.wheel_inertia_kg_m2", "kg m^2", pos, robot.plant.wheel_inertia_kg_m2),
       REAL("robot.plant.track_width_m", "m", range(0.02, 2.0), robot.plant.track_width_m),
       REAL("robot.plant.gravity_m_s2", "m/s^2", pos, robot.plant.gravity_m_s2),
-      REAL("robot.plant.wheel_radius_mismatch", "(r_right - r_left) / r", range(-0.05, 0.05), robot.plant.wheel_radius_mismatch),
+      REAL("robot.plant.wheel_radius_mismatch", "(r_right - r_left) / r", range(-0.05, 0.05),
+           robot.plant.wheel_radius_mismatch),
 
       INT("robot.stepper.full_steps_per_rev", 24, 400, robot.stepper.full_steps_per_rev),
       INT("robot.stepper.microsteps", 1, 256, robot.stepper.microsteps),
@@ -56,12 +71,14 @@ std::vector<ScenarioField> make_table() {
       REAL("robot.stepper.damping_nm_s", "N m s", nn, robot.stepper.damping_nm_s),
       INT("robot.stepper.rotor_teeth", 1, 200, robot.stepper.rotor_teeth),
       REAL("robot.stepper.free_drag_nm_s", "N m s", nn, robot.stepper.free_drag_nm_s),
-      REAL("robot.stepper.microstep_error_full_steps", "full steps", range(0, 0.5), robot.stepper.microstep_error_full_steps),
+      REAL("robot.stepper.microstep_error_full_steps", "full steps", range(0, 0.5),
+           robot.stepper.microstep_error_full_steps),
 
       REAL("robot.geometry.lookahead_mm", "mm", range(0, 500), robot.geometry.lookahead_mm),
       REAL("robot.geometry.mount_height_mm", "mm", pos, robot.geometry.mount_height_mm),
       INT("robot.geometry.hall_channels", 2, fw::kMaxHallChannels, robot.geometry.hall_channels),
-      ARRAY("robot.geometry.hall_positions_mm", "mm, +left", range(-300, 300), robot.geometry.hall_positions_mm, hall_channels),
+      ARRAY("robot.geometry.hall_positions_mm", "mm, +left", range(-300, 300), robot.geometry.hall_positions_mm,
+            hall_channels),
       ARRAY("robot.geometry.ir_positions_mm", "mm, +left", range(-300, 300), robot.geometry.ir_positions_mm, two),
 
       REAL("robot.imu.height_m", "m", range(-0.5, 0.5), robot.imu.height_m),

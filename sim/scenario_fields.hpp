@@ -18,9 +18,9 @@ struct ScenarioField {
   const char* path;
   const char* unit;
   FieldType type;
-  Bounds bounds;                        // real, integer (both ends given), real_array elements
-  void* (*at)(ScenarioSpec&);               // the field; its C++ type follows `type`
-  int (*length)(const ScenarioSpec&);       // real_array: how many values it takes
+  Bounds bounds;                       // real, integer (both ends given), real_array elements
+  void* (*at)(ScenarioSpec&);          // the field; its C++ type follows `type`
+  int (*length)(const ScenarioSpec&);  // real_array: how many values it takes
 };
 
 std::span<const ScenarioField> scenario_fields();

@@ -5,14 +5,20 @@
 
 namespace magnav::sim {
 
-TaskTimeline::TaskTimeline(const SchedulerParams& p, double nav_exec_us, int64_t balance_period_us, int64_t nav_period_us,
-                           Rng rng)
-    : p_(p), nav_exec_us_(nav_exec_us), balance_period_us_(balance_period_us), nav_period_us_(nav_period_us), rng_(rng) {
+TaskTimeline::TaskTimeline(const SchedulerParams& p, double nav_exec_us, int64_t balance_period_us,
+                           int64_t nav_period_us, Rng rng)
+    : p_(p),
+      nav_exec_us_(nav_exec_us),
+      balance_period_us_(balance_period_us),
+      nav_period_us_(nav_period_us),
+      rng_(rng) {
   trace_.dual_core = p.dual_core;
 }
 
 void TaskTimeline::reserve_for_s(double run_s) {
-  const auto jobs = [&](int64_t period_us) { return static_cast<std::size_t>(run_s * 1e6 / static_cast<double>(period_us)) + 2; };
+  const auto jobs = [&](int64_t period_us) {
+    return static_cast<std::size_t>(run_s * 1e6 / static_cast<double>(period_us)) + 2;
+  };
   const std::size_t balance = jobs(balance_period_us_), nav = jobs(nav_period_us_);
   trace_.spans.reserve(balance + nav);
   trace_.queue.reserve(balance + nav);

@@ -17,13 +17,13 @@ namespace magnav::sim {
 
 struct SchedulerParams {
   bool dual_core = true;
-  double balance_exec_us = 700.0;        // I2C burst read + filter + control
-  double balance_exec_jitter_us = 100.0; // uniform +-
-  double nav_exec_base_us = 150.0;       // estimator + PID + queue
-  double adc_conversion_us = 45.0;       // one adc_oneshot_read
+  double balance_exec_us = 700.0;         // I2C burst read + filter + control
+  double balance_exec_jitter_us = 100.0;  // uniform +-
+  double nav_exec_base_us = 150.0;        // estimator + PID + queue
+  double adc_conversion_us = 45.0;        // one adc_oneshot_read
   double ir_read_us = 20.0;
-  double release_jitter_us = 15.0;       // interrupt latency, uniform 0..this
-  double nav_exec_override_us = 0.0;     // > 0: use this navigation time (studies)
+  double release_jitter_us = 15.0;    // interrupt latency, uniform 0..this
+  double nav_exec_override_us = 0.0;  // > 0: use this navigation time (studies)
 };
 
 enum class TaskId : uint8_t { balance, navigation };

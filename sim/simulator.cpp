@@ -89,8 +89,8 @@ class Simulation {
   GroundTruth truth_;
   TelemetryRecorder recorder_;
   EndMonitor end_;
-  double release_s_ = -1.0;   // < 0: still held
-  double tick_s_ = 0.0;       // the time of the firmware tick being run
+  double release_s_ = -1.0;  // < 0: still held
+  double tick_s_ = 0.0;      // the time of the firmware tick being run
   int64_t last_send_us_ = -1;
   std::vector<float> steering_kp_;  // one a telemetry row
 };
@@ -123,7 +123,8 @@ Simulation::Simulation(const Scenario& sc, HalRecording* recording)
 void Simulation::hal_telemetry(const fw::TelemetryRecord& r) {
   if (physics_.held()) return;
   const Truth& truth = truth_.last();
-  const double steps_lost = static_cast<double>(std::abs(physics_.full_steps_lost(0)) + std::abs(physics_.full_steps_lost(1)));
+  const double steps_lost =
+      static_cast<double>(std::abs(physics_.full_steps_lost(0)) + std::abs(physics_.full_steps_lost(1)));
   // The row's own stamp for both: the monitor applies the rule on the telemetry's clock,
   // so the analysis over the written rows confirms the loss on the same row.
   const double row_s = static_cast<double>(r.t_us) * 1e-6 - release_s_;
@@ -140,7 +141,8 @@ void Simulation::release() {
 
 RunResult Simulation::run() {
   RunResult result;
-  if (sc_.robot.calibrate_hall && modality_ == fw::Modality::hall) result.hall_calibrated = sensors_.calibrate_hall(fw_params_.hall);
+  if (sc_.robot.calibrate_hall && modality_ == fw::Modality::hall)
+    result.hall_calibrated = sensors_.calibrate_hall(fw_params_.hall);
   char why[200];
   if (hal_.recording_) hal_.recording_->params(fw_params_);
   if (!firmware_.init(fw_params_, hal_, why, sizeof why)) {
@@ -165,8 +167,10 @@ RunResult Simulation::run() {
     // break in the integration.
     if (ev.action == TimelineAction::capture_nav) {
       const std::optional<int64_t> step_end_us = timeline.next_imu_capture_before_any_tick_us();
-      if (step_end_us) physics_.advance_showing(ev_s, static_cast<double>(*step_end_us) * 1e-6);
-      else physics_.advance_to(ev_s);
+      if (step_end_us)
+        physics_.advance_showing(ev_s, static_cast<double>(*step_end_us) * 1e-6);
+      else
+        physics_.advance_to(ev_s);
     } else if (ev.action == TimelineAction::capture_imu) {
       physics_.advance_to(ev_s);
     }
@@ -181,7 +185,8 @@ RunResult Simulation::run() {
         sensors_.sample(physics_, modality_);
         hal_.digital_ = sensors_.ir_bits();
         if (!sc_.layout.tags.empty()) {
-          if (const uint32_t id = tags_.poll(physics_.mounted(sc_.robot.tag_reader.forward_mm, 0.0).floor)) hal_.tag_ = id;
+          if (const uint32_t id = tags_.poll(physics_.mounted(sc_.robot.tag_reader.forward_mm, 0.0).floor))
+            hal_.tag_ = id;
         }
         hal_.now_us_ = ev.t_us;
         break;

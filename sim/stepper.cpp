@@ -12,9 +12,11 @@ StepperAngleTable::StepperAngleTable(const StepperParams& p)
     offset_rad_[static_cast<std::size_t>(k)] = stepper_angle_of_steps_rad(p, k) - k * rad_per_step_;
   }
   while ((int64_t{1} << shift_) < microsteps_) ++shift_;
-  for (int k = 0; k < kMaxMicrosteps; ++k) has_offsets_ = has_offsets_ || offset_rad_[static_cast<std::size_t>(k)] != 0.0;
+  for (int k = 0; k < kMaxMicrosteps; ++k)
+    has_offsets_ = has_offsets_ || offset_rad_[static_cast<std::size_t>(k)] != 0.0;
   for (int64_t j = 0; j < 2 * microsteps_ && j < 2 * kMaxMicrosteps; ++j) {
-    offset_prefix_[static_cast<std::size_t>(j + 1)] = offset_prefix_[static_cast<std::size_t>(j)] + offset_rad_[static_cast<std::size_t>(j % microsteps_)];
+    offset_prefix_[static_cast<std::size_t>(j + 1)] =
+        offset_prefix_[static_cast<std::size_t>(j)] + offset_rad_[static_cast<std::size_t>(j % microsteps_)];
   }
 }
 

@@ -137,7 +137,7 @@ class StepperAngleTable {
 
   double rad_per_step_;
   int64_t microsteps_;
-  int64_t mask_;  // microsteps - 1 for a power of two, else -1
+  int64_t mask_;   // microsteps - 1 for a power of two, else -1
   int shift_ = 0;  // log2(microsteps) for a power of two
   bool has_offsets_ = false;
   std::array<double, kMaxMicrosteps> offset_rad_{};
@@ -160,8 +160,8 @@ inline double stepper_pullout_torque_nm(const StepperParams& p, double speed_rad
 // stepper_torque_nm from sin of the electrical lag (see stepper_electrical_lag_rad), for
 // callers that evaluate it cheaply at Runge-Kutta stages (sincos_step.hpp).
 // cmd_rate_rad_s: the commanded shaft speed, STEP rate x angle per microstep.
-inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, bool enabled, double cmd_rate_rad_s, double sin_lag,
-                                             double alpha_dot) {
+inline double stepper_torque_from_sin_lag_nm(const StepperParams& p, bool enabled, double cmd_rate_rad_s,
+                                             double sin_lag, double alpha_dot) {
   if (!enabled) return -p.free_drag_nm_s * alpha_dot;
   return stepper_pullout_torque_nm(p, alpha_dot) * sin_lag - p.damping_nm_s * (alpha_dot - cmd_rate_rad_s);
 }

@@ -74,18 +74,18 @@ double line_strip_bz_gauss(const StripParams& p, const Track& track, Vec2 q, dou
     const TrackPiece& out = track.pieces[i + 1];
     if (in.kind != PieceKind::straight || out.kind != PieceKind::straight) break;
     if (p.corner_radius_mm > 0.0) {
-      const double u = distance_to_rounded_corner_mm(q, v.start.position, in.start_dir, out.start_dir, p.corner_radius_mm);
+      const double u =
+          distance_to_rounded_corner_mm(q, v.start.position, in.start_dir, out.start_dir, p.corner_radius_mm);
       return strip_bz_gauss(p, u, h);
     }
     const Vec2 d = q - v.start.position;
     // Incoming leg, seen from the vertex looking back along it; it reaches w/2 past V.
     const Vec2 t_in = -1.0 * in.start_dir;
-    const double b_in = semi_infinite_strip_bz_gauss(p, dot(d, t_in) + p.width_mm / 2.0,
-                                                     cross(t_in, d), h);
+    const double b_in = semi_infinite_strip_bz_gauss(p, dot(d, t_in) + p.width_mm / 2.0, cross(t_in, d), h);
     // Outgoing leg, starting w/2 after V.
     const Vec2 t_out = out.start_dir;
-    const double b_out = semi_infinite_strip_bz_gauss(p, dot(d, t_out) - p.width_mm / 2.0 - p.joint_gap_mm,
-                                                      cross(t_out, d), h);
+    const double b_out =
+        semi_infinite_strip_bz_gauss(p, dot(d, t_out) - p.width_mm / 2.0 - p.joint_gap_mm, cross(t_out, d), h);
     return b_in + b_out;
   }
   return strip_bz_gauss(p, hint ? distance_to_centreline_mm(track, q, *hint) : distance_to_centreline_mm(track, q), h);

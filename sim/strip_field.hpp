@@ -36,7 +36,8 @@ double strip_bz_gauss(const StripParams& p, double lateral_mm, double height_abo
 
 // A strip starting at along = 0 and running to +infinity; `along` is the point's
 // coordinate along it, `lateral` across it.
-double semi_infinite_strip_bz_gauss(const StripParams& p, double along_mm, double lateral_mm, double height_above_top_mm);
+double semi_infinite_strip_bz_gauss(const StripParams& p, double along_mm, double lateral_mm,
+                                    double height_above_top_mm);
 
 // The field at floor point p, h above the strip's top face, for the strip laid along the
 // track's centreline and the strips of its branches (superposed).

@@ -13,9 +13,9 @@
 namespace magnav::sim {
 
 struct TagReaderParams {
-  double range_mm = 30.0;           // read range over the floor
-  double miss_probability = 0.0;    // per pass
-  double forward_mm = 0.0;          // the reader's place ahead of the axle
+  double range_mm = 30.0;         // read range over the floor
+  double miss_probability = 0.0;  // per pass
+  double forward_mm = 0.0;        // the reader's place ahead of the axle
 };
 
 class TagReader {

@@ -11,7 +11,8 @@ nlohmann::json trace_to_json(const RunResult& run, const Scenario& sc) {
                      {"end_us", s.end_us}});
   }
   nlohmann::json queue = nlohmann::json::array();
-  for (const QueueEvent& e : run.trace.queue) queue.push_back({{"t_us", e.t_us}, {"event", e.send ? "send" : "receive"}});
+  for (const QueueEvent& e : run.trace.queue)
+    queue.push_back({{"t_us", e.t_us}, {"event", e.send ? "send" : "receive"}});
   return {{"scenario", sc.name},
           {"dual_core", run.trace.dual_core},
           {"balance_period_us", static_cast<int>(1e6 / sc.robot.firmware.balance.rate_hz)},

@@ -34,14 +34,17 @@ const FigureKind kFigures[] = {
        draw_error_vs_distance(c, track, runs);
      }},
     {"overlay", 1050, 0,
-     [](const RunSeries& r) { return has_pose(r) ? std::string() : std::string("an overlay needs a pose (x_mm, y_mm or sx_mm, sy_mm)"); },
+     [](const RunSeries& r) {
+       return has_pose(r) ? std::string() : std::string("an overlay needs a pose (x_mm, y_mm or sx_mm, sy_mm)");
+     },
      [](render::Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const Track& layout) {
        draw_overlay(c, track, runs, floor_lines(layout));
      }},
     {"pitch", 1050, 620,
      [](const RunSeries& r) {
        if (!has_pitch(r)) return std::string("a pitch figure needs pitch_deg or pitch_true_deg");
-       if (r.aligned->weighting != Weighting::time) return std::string("a pitch figure is over time, and this log has no clock (t_s)");
+       if (r.aligned->weighting != Weighting::time)
+         return std::string("a pitch figure is over time, and this log has no clock (t_s)");
        return std::string();
      },
      [](render::Canvas& c, const Track&, const std::vector<RunSeries>& runs, const Track&) { draw_pitch(c, runs); }},
@@ -70,10 +73,12 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
   // Analysed, and the named figures checked against the logs, before any file is written.
   AnalyzeResult written = analyze_logs(job, log);
   std::vector<RunSeries> runs;
-  for (std::size_t i = 0; i < written.runs.size(); ++i) runs.push_back({written.names[i], &written.aligned[i], &written.runs[i]});
+  for (std::size_t i = 0; i < written.runs.size(); ++i)
+    runs.push_back({written.names[i], &written.aligned[i], &written.runs[i]});
   for (const std::string& n : figures.names) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (const std::string why = figure_named(n)->cannot_draw(runs[i]); !why.empty()) throw InputError(job.logs[i] + ": " + why);
+      if (const std::string why = figure_named(n)->cannot_draw(runs[i]); !why.empty())
+        throw InputError(job.logs[i] + ": " + why);
     }
   }
   if (job.out.empty()) return written;
@@ -91,8 +96,9 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
         if (log) log(job.logs[i] + ": no " + figure + " figure: " + why);
         continue;
       }
-      render::write_figure(written.dirs[i], figure, w, height(written.scored_along[i], {runs[i]}), font,
-                           [&](render::Canvas& c) { kind.draw(c, written.scored_along[i], {runs[i]}, written.track); }, log);
+      render::write_figure(
+          written.dirs[i], figure, w, height(written.scored_along[i], {runs[i]}), font,
+          [&](render::Canvas& c) { kind.draw(c, written.scored_along[i], {runs[i]}, written.track); }, log);
       drawable.push_back(runs[i]);
     }
     // Runs on a track with junctions are compared where they drove one route.
@@ -101,8 +107,9 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
     if (drawable.size() > 1 && !one_route) {
       if (log) log(std::string("no comparison-") + figure + " figure: the runs drove different routes");
     } else if (drawable.size() > 1) {
-      render::write_figure(job.out, std::string("comparison-") + figure, w, height(written.scored_along.front(), drawable), font,
-                           [&](render::Canvas& c) { kind.draw(c, written.scored_along.front(), drawable, written.track); }, log);
+      render::write_figure(
+          job.out, std::string("comparison-") + figure, w, height(written.scored_along.front(), drawable), font,
+          [&](render::Canvas& c) { kind.draw(c, written.scored_along.front(), drawable, written.track); }, log);
     }
   }
   return written;
@@ -110,8 +117,9 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
 
 std::vector<ReportFigure> draw_report_figures(const ReportRun& run) {
   const RunMetrics& m = run.metrics;
-  const Track layout = m.regions_from == RegionSource::curvature && m.segment_rule ? load_track_file(run_track_path(run), *m.segment_rule)
-                                                                                   : load_track_file(run_track_path(run));
+  const Track layout = m.regions_from == RegionSource::curvature && m.segment_rule
+                           ? load_track_file(run_track_path(run), *m.segment_rule)
+                           : load_track_file(run_track_path(run));
   AnalysisOptions options;
   options.align = m.gates.align;
   options.metrics = m.gates.metrics;
@@ -124,7 +132,8 @@ std::vector<ReportFigure> draw_report_figures(const ReportRun& run) {
   for (const RunFigureFile& f : run_figure_files()) {
     const FigureKind* kind = figure_named(f.id);
     if (!kind || !kind->cannot_draw(series.front()).empty()) continue;
-    const int h = kind->height > 0 ? kind->height : overlay_height_px(a.scored_along, series, floor_lines(layout), kind->width);
+    const int h =
+        kind->height > 0 ? kind->height : overlay_height_px(a.scored_along, series, floor_lines(layout), kind->width);
     render::SvgCanvas svg(kind->width, h, font);
     kind->draw(svg, a.scored_along, series, layout);
     figures.push_back({f.id, f.title, svg.str()});
@@ -149,7 +158,8 @@ std::string run_log_video_job(const LogVideoJob& job, const Log& log) {
   render::RunPlayback playback = playback_of_log(t, aligned, track, name, look, job.log);
   if (!layout.branches.empty()) playback.floor = layout;  // every strip on the floor
   auto gl = render::OffscreenGl::create(job.video.width, job.video.height, job.msaa);
-  const auto res = render::write_run_video(*gl, playback, job.out, job.video, render::video_progress_every_tenth(log, "video"));
+  const auto res =
+      render::write_run_video(*gl, playback, job.out, job.video, render::video_progress_every_tenth(log, "video"));
   return render::video_summary(res, job.video);
 }
 

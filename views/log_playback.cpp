@@ -25,11 +25,13 @@ double held(const Column<double>* v, std::size_t i, double& last) {
 
 render::RunPlayback playback_of_log(const TelemetryTable& log, const AlignedRun& aligned, const Track& track,
                                     const std::string& name, LogLook look, const std::string& source) {
-  const auto *t = col(log, TelemetryColumn::t_s), *x = col(log, TelemetryColumn::x_mm), *y = col(log, TelemetryColumn::y_mm);
+  const auto *t = col(log, TelemetryColumn::t_s), *x = col(log, TelemetryColumn::x_mm),
+             *y = col(log, TelemetryColumn::y_mm);
   const auto *sx = col(log, TelemetryColumn::sx_mm), *sy = col(log, TelemetryColumn::sy_mm);
   const auto *heading = col(log, TelemetryColumn::heading_rad), *s_odom = col(log, TelemetryColumn::s_odom_mm);
   const auto *vl = col(log, TelemetryColumn::v_left_sps), *vr = col(log, TelemetryColumn::v_right_sps);
-  const auto* pitch = col(log, TelemetryColumn::pitch_true_deg) ? col(log, TelemetryColumn::pitch_true_deg) : col(log, TelemetryColumn::pitch_deg);
+  const auto* pitch = col(log, TelemetryColumn::pitch_true_deg) ? col(log, TelemetryColumn::pitch_true_deg)
+                                                                : col(log, TelemetryColumn::pitch_deg);
   const bool axle_pose = x && y, sensor_pose = sx && sy;
   if (!t) throw InputError(source + ": a video plays a log in time, and this one has no clock (t_s or t_ms)");
   if (!axle_pose && !sensor_pose) {
@@ -65,12 +67,14 @@ render::RunPlayback playback_of_log(const TelemetryTable& log, const AlignedRun&
     }
     const Vec2 axle = axle_pose ? q : q - look.look.lookahead_mm * unit_from_heading(last_h);
     double sxh = q.x_mm, syh = q.y_mm;
-    const Vec2 sensor = sensor_pose ? Vec2{held(sx, i, sxh), held(sy, i, syh)} : axle + look.look.lookahead_mm * unit_from_heading(last_h);
+    const Vec2 sensor = sensor_pose ? Vec2{held(sx, i, sxh), held(sy, i, syh)}
+                                    : axle + look.look.lookahead_mm * unit_from_heading(last_h);
     // The wheels: step rates, else odometry, else the distance the axle has moved.
     const double r = look.look.wheel_radius_mm;
     if (vl && vr && i > 0) {
       const double dt = (*t)[i] - (*t)[i - 1];
-      const double a = std::isfinite((*vl)[i - 1]) ? (*vl)[i - 1] : 0.0, b = std::isfinite((*vr)[i - 1]) ? (*vr)[i - 1] : 0.0;
+      const double a = std::isfinite((*vl)[i - 1]) ? (*vl)[i - 1] : 0.0,
+                   b = std::isfinite((*vr)[i - 1]) ? (*vr)[i - 1] : 0.0;
       wl += render::wheel_turn_rad(a, dt, look.steps_per_rev);
       wr += render::wheel_turn_rad(b, dt, look.steps_per_rev);
     } else if (s_odom && !(vl && vr)) {

@@ -17,13 +17,20 @@ namespace {
 
 Rgb region_color(RegionKind k) {
   switch (k) {
-    case RegionKind::straight: return palette::grey;
-    case RegionKind::turn90: return palette::orange;
-    case RegionKind::light_zone: return {255, 214, 60};
-    case RegionKind::curve: return palette::blue;
-    case RegionKind::junction: return palette::red;
-    case RegionKind::branch: return palette::green;
-    case RegionKind::corner: return palette::orange;  // a corner is what a turn90 window holds
+    case RegionKind::straight:
+      return palette::grey;
+    case RegionKind::turn90:
+      return palette::orange;
+    case RegionKind::light_zone:
+      return {255, 214, 60};
+    case RegionKind::curve:
+      return palette::blue;
+    case RegionKind::junction:
+      return palette::red;
+    case RegionKind::branch:
+      return palette::green;
+    case RegionKind::corner:
+      return palette::orange;  // a corner is what a turn90 window holds
   }
   return palette::grey;
 }
@@ -89,15 +96,19 @@ struct LengthUnit {
   const char* name;
   double mm;  // millimetres in one unit
 };
-LengthUnit length_unit_for(double extent_mm) { return extent_mm >= 20000.0 ? LengthUnit{"m", 1000.0} : LengthUnit{"mm", 1.0}; }
-std::string length_text(double mm, LengthUnit u) { return u.mm == 1.0 ? format("%.0f mm", mm) : format("%.1f %s", mm / u.mm, u.name); }
+LengthUnit length_unit_for(double extent_mm) {
+  return extent_mm >= 20000.0 ? LengthUnit{"m", 1000.0} : LengthUnit{"mm", 1.0};
+}
+std::string length_text(double mm, LengthUnit u) {
+  return u.mm == 1.0 ? format("%.0f mm", mm) : format("%.1f %s", mm / u.mm, u.name);
+}
 
 // The region names along the top of a plot, each over its region's middle, in the first of
 // up to kMaxRows rows where it clears the names already there: as many rows as the names
 // need (one where they fit, staggered where they crowd). Returns each name's row.
 constexpr int kMaxNameRows = 4;
-std::vector<int> region_name_rows(const Canvas& c, const std::vector<std::string>& names, const std::vector<double>& x_px,
-                                  double size_px) {
+std::vector<int> region_name_rows(const Canvas& c, const std::vector<std::string>& names,
+                                  const std::vector<double>& x_px, double size_px) {
   std::vector<int> rows(names.size(), 0);
   std::vector<double> right_edge(kMaxNameRows, -1e300);
   const double pad = size_px * 0.6;
@@ -113,7 +124,8 @@ std::vector<int> region_name_rows(const Canvas& c, const std::vector<std::string
 }
 
 std::string title_of(const char* what, const std::vector<RunSeries>& runs) {
-  return runs.size() == 1 ? std::string(what) + ": " + runs[0].name : std::string(what) + ": " + std::to_string(runs.size()) + " runs";
+  return runs.size() == 1 ? std::string(what) + ": " + runs[0].name
+                          : std::string(what) + ": " + std::to_string(runs.size()) + " runs";
 }
 
 }  // namespace
@@ -121,14 +133,15 @@ std::string title_of(const char* what, const std::vector<RunSeries>& runs) {
 bool has_pose(const RunSeries& r) { return !r.aligned->pose_mm.empty(); }
 
 bool has_pitch(const RunSeries& r) {
-  return std::any_of(r.aligned->pitch_deg.begin(), r.aligned->pitch_deg.end(), [](double p) { return std::isfinite(p); });
+  return std::any_of(r.aligned->pitch_deg.begin(), r.aligned->pitch_deg.end(),
+                     [](double p) { return std::isfinite(p); });
 }
 
 void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<RunSeries>& runs) {
   const PlotStyle st = PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), left = st.font_px * 4.2;
-  c.text({st.font_px * 0.5, st.font_px * 1.3}, title_of("Lateral error along the track", runs), st.font_px, palette::black,
-         Align::left, false, true);
+  c.text({st.font_px * 0.5, st.font_px * 1.3}, title_of("Lateral error along the track", runs), st.font_px,
+         palette::black, Align::left, false, true);
   const LengthUnit unit = length_unit_for(track.length_mm);
   // The region names in as many rows as they need, the plot below them.
   const double plot_w = W - left - st.font_px * 1.2;
@@ -155,7 +168,8 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
     const TrackRegion& reg = track.regions[k];
     p.shade_x(reg.s_start_mm, reg.s_end_mm, region_color(reg.kind), region_alpha(reg.kind));
     const cv::Point2d at{name_x[k], p.frame().y - st.small_px * (0.35 + 1.15 * static_cast<double>(name_rows[k]))};
-    c.text(c.anchor_inside(at, reg.name, st.small_px, Align::center), reg.name, st.small_px, palette::black, Align::center);
+    c.text(c.anchor_inside(at, reg.name, st.small_px, Align::center), reg.name, st.small_px, palette::black,
+           Align::center);
   }
   p.axes(std::string(track.closed ? "distance along the lap (" : "distance along the track (") + unit.name + ")",
          "lateral error (mm, + left)");
@@ -168,8 +182,8 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
       lap_series(*r.aligned, r.aligned->e_mm, end, track, laps[l], xs, ys);
       const bool by_lap = runs.size() == 1 && laps.size() > 1;
       const std::string label = runs.size() > 1 ? (l == 0 ? r.name : std::string())
-                                : by_lap          ? format("lap %d", laps[l])
-                                                  : std::string(channel_name(r.aligned->channel)) + " error";
+                                : by_lap        ? format("lap %d", laps[l])
+                                                : std::string(channel_name(r.aligned->channel)) + " error";
       p.line(xs, ys, palette::cycle(by_lap ? static_cast<int>(l) : static_cast<int>(k)), label);
     }
     if (runs.size() == 1 && !r.aligned->e_other_mm.empty() && laps.size() == 1) {
@@ -186,7 +200,8 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
       for (std::size_t i = 0; i < end; ++i) {
         if (!scored(a, a.e_mm, i)) continue;
         const double s = a.s_in_lap_mm(i);
-        if (region_holds(reg, s, track.length_mm) && std::abs(a.e_mm[i]) > best) best = std::abs(a.e_mm[i]), bs = s, be = a.e_mm[i];
+        if (region_holds(reg, s, track.length_mm) && std::abs(a.e_mm[i]) > best)
+          best = std::abs(a.e_mm[i]), bs = s, be = a.e_mm[i];
       }
       if (best >= 0) p.marker(bs, be, palette::red, format("%.1f", best));
     }
@@ -195,8 +210,8 @@ void draw_error_vs_distance(Canvas& c, const Track& track, const std::vector<Run
     const RunMetrics& m = *runs[k].metrics;
     if (m.status != RunStatus::completed && !track.closed) {
       p.vline(m.distance_mm, runs.size() == 1 ? palette::red : palette::cycle(static_cast<int>(k)),
-              std::string(m.status == RunStatus::fell ? "fell" : "lost") + " at " + length_text(m.distance_mm, unit), false,
-              static_cast<double>(k));
+              std::string(m.status == RunStatus::fell ? "fell" : "lost") + " at " + length_text(m.distance_mm, unit),
+              false, static_cast<double>(k));
     }
   }
   p.legend(Corner::top_right);
@@ -219,7 +234,10 @@ struct Extent {
 };
 Extent overlay_extent(const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
   Extent e;
-  const auto grow = [&](Vec2 q) { e.x0 = std::min(e.x0, q.x_mm), e.x1 = std::max(e.x1, q.x_mm), e.y0 = std::min(e.y0, q.y_mm), e.y1 = std::max(e.y1, q.y_mm); };
+  const auto grow = [&](Vec2 q) {
+    e.x0 = std::min(e.x0, q.x_mm), e.x1 = std::max(e.x1, q.x_mm), e.y0 = std::min(e.y0, q.y_mm),
+    e.y1 = std::max(e.y1, q.y_mm);
+  };
   for (const Vec2& q : track_polyline(track, 20)) grow(q);
   for (const LightZone& z : track.light_zones) {
     grow({z.centre.x_mm - z.radius_mm, z.centre.y_mm - z.radius_mm});
@@ -243,7 +261,8 @@ cv::Rect2d overlay_plot_box(double W, double H, double m, bool one) {
   return {m * 4.6, m * 2.2, W - m * (one ? 10.0 : 5.6), H - m * 5.4};
 }
 
-void fit_overlay_limits(Plot& p, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
+void fit_overlay_limits(Plot& p, const Track& track, const std::vector<RunSeries>& runs,
+                        const std::vector<const Track*>& floor) {
   const Extent e = overlay_extent(track, runs, floor);
   set_equal_aspect_limits(p, e.x0, e.x1, e.y0, e.y1);
 }
@@ -255,14 +274,17 @@ void draw_region_bands(Plot& p, const Track& track) {
   for (std::size_t ri = 0; ri < track.regions.size(); ++ri) {
     const TrackRegion& reg = track.regions[ri];
     std::vector<cv::Point2d> band;
-    for (double s = reg.s_start_mm; s <= reg.s_end_mm + 1e-9; s += std::max(2.0, (reg.s_end_mm - reg.s_start_mm) / 200)) {
+    for (double s = reg.s_start_mm; s <= reg.s_end_mm + 1e-9;
+         s += std::max(2.0, (reg.s_end_mm - reg.s_start_mm) / 200)) {
       const Vec2 q = track_pose_at(track, s).position;
       band.emplace_back(p.px(q.x_mm), p.py(q.y_mm));
     }
     const Rgb col = region_color(reg.kind);
     const Rgb pale{static_cast<uint8_t>(255 - (255 - col.r) / 3), static_cast<uint8_t>(255 - (255 - col.g) / 3),
                    static_cast<uint8_t>(255 - (255 - col.b) / 3)};
-    p.draw_in(Layer::shading, [band, pale, w = std::max(6.0, 5 * track.line_width_mm * mm)](Canvas& cv) { cv.polyline(band, pale, w); });
+    p.draw_in(Layer::shading, [band, pale, w = std::max(6.0, 5 * track.line_width_mm * mm)](Canvas& cv) {
+      cv.polyline(band, pale, w);
+    });
     const Pose2 mid = track_pose_at(track, 0.5 * (reg.s_start_mm + reg.s_end_mm));
     const double side = ri % 2 == 0 ? 1.0 : -1.0;
     const Vec2 at = mid.position + side * (4 * track.line_width_mm + 25) * left_normal(mid.heading_rad);
@@ -278,7 +300,9 @@ void draw_path_by_error(Plot& p, const AlignedRun& a, std::size_t end, double em
   const auto flush = [&]() {
     if (run_pts.size() > 1) {
       p.note_data_line(run_pts);
-      p.draw_in(Layer::data, [pts = run_pts, col = viridis((band + 0.5) / 48.0), width](Canvas& cv) { cv.polyline(pts, col, width); });
+      p.draw_in(Layer::data, [pts = run_pts, col = viridis((band + 0.5) / 48.0), width](Canvas& cv) {
+        cv.polyline(pts, col, width);
+      });
     }
     run_pts.clear();
   };
@@ -324,7 +348,8 @@ void mark_run_ends(Plot& p, const AlignedRun& a, const RunMetrics& met, bool lab
 
 }  // namespace
 
-int overlay_height_px(const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor, int width_px) {
+int overlay_height_px(const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor,
+                      int width_px) {
   const double m = PlotStyle::for_width(width_px).font_px;
   const Extent e = overlay_extent(track, runs, floor);
   const cv::Rect2d box = overlay_plot_box(width_px, 0, m, runs.size() == 1);
@@ -332,11 +357,13 @@ int overlay_height_px(const Track& track, const std::vector<RunSeries>& runs, co
   return static_cast<int>(std::lround(std::clamp(h, 0.5 * width_px, 1.25 * width_px)));
 }
 
-void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor) {
+void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& runs,
+                  const std::vector<const Track*>& floor) {
   const PlotStyle st = PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), m = st.font_px;
   const bool one = runs.size() == 1;
-  c.text({m * 0.5, m * 1.3}, title_of("Path over the track", runs), st.font_px, palette::black, Align::left, false, true);
+  c.text({m * 0.5, m * 1.3}, title_of("Path over the track", runs), st.font_px, palette::black, Align::left, false,
+         true);
   Plot p(c, overlay_plot_box(W, H, m, one), st);
   fit_overlay_limits(p, track, runs, floor);
   const Extent e = overlay_extent(track, runs, floor);
@@ -375,7 +402,8 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
     mark_run_ends(p, a, *runs[k].metrics, one);
   }
   if (one) {
-    draw_color_bar(c, {W - m * 4.6, m * 2.2 + (H - m * 5.4) * 0.15, m * 0.9, (H - m * 5.4) * 0.7}, 0, emax, "|lateral error| (mm)", st);
+    draw_color_bar(c, {W - m * 4.6, m * 2.2 + (H - m * 5.4) * 0.15, m * 0.9, (H - m * 5.4) * 0.7}, 0, emax,
+                   "|lateral error| (mm)", st);
   } else {
     p.legend(Corner::top_right);
   }
@@ -384,8 +412,8 @@ void draw_overlay(Canvas& c, const Track& track, const std::vector<RunSeries>& r
 void draw_pitch(Canvas& c, const std::vector<RunSeries>& runs) {
   const PlotStyle st = PlotStyle::for_width(c.width());
   const double W = c.width(), H = c.height(), left = st.font_px * 4.2;
-  c.text({st.font_px * 0.5, st.font_px * 1.3}, title_of("Pitch over the run", runs), st.font_px, palette::black, Align::left, false,
-         true);
+  c.text({st.font_px * 0.5, st.font_px * 1.3}, title_of("Pitch over the run", runs), st.font_px, palette::black,
+         Align::left, false, true);
   Plot p(c, {left, st.font_px * 2.4, W - left - st.font_px * 1.2, H - st.font_px * 5.6}, st);
   double t1 = 1, lim = 0.5;
   for (const RunSeries& r : runs) {
@@ -400,7 +428,8 @@ void draw_pitch(Canvas& c, const std::vector<RunSeries>& runs) {
     if (!has_pitch(r)) continue;
     std::vector<double> ts;
     for (double t : r.aligned->t_s) ts.push_back(t - r.aligned->t_s.front());
-    const std::string label = runs.size() > 1 ? r.name : format("pitch (std %.2f deg)", r.metrics->pitch_std_deg.value_or(NAN));
+    const std::string label =
+        runs.size() > 1 ? r.name : format("pitch (std %.2f deg)", r.metrics->pitch_std_deg.value_or(NAN));
     const std::vector<double> pitch(r.aligned->pitch_deg.begin(), r.aligned->pitch_deg.end());
     p.line(ts, pitch, palette::cycle(static_cast<int>(k)), label);
   }

@@ -34,7 +34,8 @@ void draw_overlay(render::Canvas& c, const Track& track, const std::vector<RunSe
 // The overlay's height on a canvas `width_px` wide: its plot at the path's own aspect, so
 // that a wide, flat track is not drawn in a square of white (between half and 1.25 times
 // the width; beyond, the plot pads the short side).
-int overlay_height_px(const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor, int width_px);
+int overlay_height_px(const Track& track, const std::vector<RunSeries>& runs, const std::vector<const Track*>& floor,
+                      int width_px);
 // A layout's lines for draw_overlay's floor: its main line and every branch (none when it
 // has no junctions: the track is then the whole floor).
 std::vector<const Track*> floor_lines(const Track& layout);

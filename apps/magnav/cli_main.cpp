@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <string>
 #include <exception>
+#include <string>
 
 #include "core/error.hpp"
 #include "core/huge_pages.hpp"

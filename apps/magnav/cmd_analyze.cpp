@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "analysis/analyze_job.hpp"
-#include "analysis/report_job.hpp"
 #include "analysis/report.hpp"
+#include "analysis/report_job.hpp"
 #include "apps/magnav/commands.hpp"
 #include "apps/magnav/render_forwarding.hpp"
 #include "core/error.hpp"
@@ -54,7 +54,8 @@ int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
     for (const std::string& c : a.channels) a.job.channels.push_back(channel_of(c));
   }
   const auto log = [](const std::string& line) { log_to_stderr("analyze: " + line); };
-  if (a.report && a.job.out.empty()) throw InputError("--report: give --out DIR (the page is written to DIR/report.html)");
+  if (a.report && a.job.out.empty())
+    throw InputError("--report: give --out DIR (the page is written to DIR/report.html)");
   if (a.report) a.figures.all = true;  // a report shows every figure the logs allow
   const bool drawing = a.figures.any();
   if (drawing && !with_figures) throw InputError("--figures: this magnav was built without the renderer");
@@ -92,8 +93,9 @@ int run_check(const CheckJob& job, const std::string& html) {
   for (const RegressionResult& g : r.regressions) {
     if (!g.failure.empty()) std::printf("FAIL %s\n", g.failure.c_str());
   }
-  const std::string what = std::to_string(r.limits.size()) + " limits" +
-                           (job.baseline.empty() ? "" : " and " + std::to_string(r.regressions.size()) + " figures against the baseline");
+  const std::string what =
+      std::to_string(r.limits.size()) + " limits" +
+      (job.baseline.empty() ? "" : " and " + std::to_string(r.regressions.size()) + " figures against the baseline");
   if (r.failures() == 0) {
     std::printf("check: all %s hold for %s\n", what.c_str(), job.metrics.c_str());
     return 0;
@@ -111,8 +113,9 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   an->add_option("--track", a->job.track, "track JSON file, or a CSV of points (x_mm,y_mm)")->required();
   an->add_option("--name", a->job.names, "column name in Table I, once per log (default: file name)");
   an->add_option("--out", a->job.out, "folder for metrics.json and table1.{md,csv,tex}");
-  an->add_option("--channel", a->channels,
-                 "error channel: true (ground truth), estimated (robot's), auto (default); once for all logs or once per log")
+  an->add_option(
+        "--channel", a->channels,
+        "error channel: true (ground truth), estimated (robot's), auto (default); once for all logs or once per log")
       ->check(CLI::IsMember({"auto", "true", "estimated"}));
   add_analysis_number_options(*an, a->job.options);
   an->add_option("--rename", a->renames, "NEW=OLD: read the log's column OLD as NEW (repeat), e.g. x_m=odom_x");
@@ -123,32 +126,38 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   an->add_option("--route", a->route,
                  "track with junctions: the branches the run was to take, in order (a,b; none: the main line); "
                  "a log without a pose is scored along it, one with a pose along the branches it drove");
-  an->add_option("--route-end-tag", a->job.options.route.end_tag, "track with junctions: the route ends at this tag (a stop)")
+  an->add_option("--route-end-tag", a->job.options.route.end_tag,
+                 "track with junctions: the route ends at this tag (a stop)")
       ->check(CLI::PositiveNumber);
   add_segment_options(*an, a->job.segments);
   an->callback([&action, a, figures] { action = [a, figures] { return run_analyze(*a, figures); }; });
 
   auto c = std::make_shared<CheckJob>();
   auto html = std::make_shared<std::string>();
-  CLI::App* ck = app.add_subcommand("check", "Check metrics.json against limits and/or a baseline; exit 1 on any failure");
+  CLI::App* ck =
+      app.add_subcommand("check", "Check metrics.json against limits and/or a baseline; exit 1 on any failure");
   ck->add_option("METRICS", c->metrics, "metrics.json from analyze or simulate")->required();
   ck->add_option("--limits", c->limits, "limits JSON file");
-  ck->add_option("--baseline", c->baseline, "a reference run's metrics.json (e.g. main's): fail on figures that got worse");
+  ck->add_option("--baseline", c->baseline,
+                 "a reference run's metrics.json (e.g. main's): fail on figures that got worse");
   ck->add_option("--max-regression-pct", c->max_regression_pct, "with --baseline: how much worse a figure may be, %")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   ck->add_option("--junit", c->junit, "write a JUnit XML report (one testcase per check)");
   ck->add_option("--markdown", c->markdown, "write a Markdown table of every check (for a CI job summary)");
-  ck->add_option("--html", *html, "write the run's HTML report (its folder's figures and tables) with every check shown");
+  ck->add_option("--html", *html,
+                 "write the run's HTML report (its folder's figures and tables) with every check shown");
   ck->callback([&action, c, html] { action = [c, html] { return run_check(*c, *html); }; });
 }
 
 void add_report_command(CLI::App& app, Action& action, ReportFigureDrawer draw_figures) {
   auto job = std::make_shared<ReportJob>();
   job->draw_figures = std::move(draw_figures);
-  CLI::App* rp = app.add_subcommand("report", "One self-contained HTML page of one run or a comparison of several, from their folders");
+  CLI::App* rp = app.add_subcommand(
+      "report", "One self-contained HTML page of one run or a comparison of several, from their folders");
   rp->add_option("RUN_DIRS", job->dirs,
-                 "folders magnav analyze --out or simulate --out wrote: one run's (with metrics.json), or several logs' analysed together")
+                 "folders magnav analyze --out or simulate --out wrote: one run's (with metrics.json), or several "
+                 "logs' analysed together")
       ->required();
   rp->add_option("--out", job->out, "the page to write, e.g. report.html")->required();
   rp->add_option("--name", job->names, "a run's name on the page, once per run (default: its metrics.json's name)");
@@ -156,9 +165,11 @@ void add_report_command(CLI::App& app, Action& action, ReportFigureDrawer draw_f
   rp->add_option("--limits", job->limits, "a limits file: each run's checks shown with ✓/✗ (as magnav check)");
   rp->add_option("--baseline", job->baseline, "a reference run's metrics.json: each run's figures compared with it");
   rp->add_option("--max-regression-pct", job->max_regression_pct, "with --baseline: how much worse a figure may be, %")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   rp->add_option("--video", job->videos, "a video to show (repeat), linked by its path from the page's folder");
-  rp->add_flag("--embed-videos", job->embed_videos, "embed the videos in the page instead (a bigger, fully self-contained file)");
+  rp->add_flag("--embed-videos", job->embed_videos,
+               "embed the videos in the page instead (a bigger, fully self-contained file)");
   rp->callback([&action, job] {
     action = [job] {
       run_report_job(*job, [](const std::string& line) { log_to_stderr("report: " + line); });

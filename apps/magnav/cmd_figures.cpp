@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "analysis/analyze.hpp"
 #include "apps/magnav/commands.hpp"
 #include "apps/magnav/render_forwarding.hpp"
 #include "core/error.hpp"
-#include "analysis/analyze.hpp"
 #include "paper/jobs.hpp"
 #include "views/jobs.hpp"
 
@@ -76,7 +76,8 @@ int run_video(const VideoArgs& v) {
 void add_figures_commands(CLI::App& app, Action& action) {
   auto f = std::make_shared<FiguresArgs>();
   CLI::App* c = app.add_subcommand("figures", render_verb_description("figures"));
-  c->add_option("--scenarios", f->job.scenarios, "folder with paper-magnetic.json and paper-ir.json")->capture_default_str();
+  c->add_option("--scenarios", f->job.scenarios, "folder with paper-magnetic.json and paper-ir.json")
+      ->capture_default_str();
   c->add_option("--out", f->job.out, "output folder")->capture_default_str();
   c->add_flag("--no-videos", f->no_videos, "skip the videos");
   c->add_option("--video-size", f->size, "video frame size, WIDTHxHEIGHT")->capture_default_str();
@@ -93,23 +94,30 @@ void add_figures_commands(CLI::App& app, Action& action) {
 
   auto v = std::make_shared<VideoArgs>();
   CLI::App* vc = app.add_subcommand("video", render_verb_description("video"));
-  vc->add_option("RUN", v->job.run_dir, "folder with telemetry.csv and metrics.json, or a log (CSV) with --track")->required();
+  vc->add_option("RUN", v->job.run_dir, "folder with telemetry.csv and metrics.json, or a log (CSV) with --track")
+      ->required();
   vc->add_option("--track", v->track, "for a log: the track JSON (or CSV of points) it was driven on");
   vc->add_option("--rename", v->renames, "for a log: NEW=OLD, read its column OLD as NEW (repeat)");
-  vc->add_option("--steps-per-rev", v->steps_per_rev, "for a log with v_left_sps/v_right_sps: microsteps per wheel revolution")
+  vc->add_option("--steps-per-rev", v->steps_per_rev,
+                 "for a log with v_left_sps/v_right_sps: microsteps per wheel revolution")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   vc->add_option("--out", v->job.out, "video file (.mp4; .avi if only MJPG is available)")->required();
   vc->add_option("--size", v->size, "WIDTHxHEIGHT")->capture_default_str();
   vc->add_option("--fps", v->job.video.fps, "frames per second")->check(CLI::Range(1.0, 120.0))->capture_default_str();
-  vc->add_option("--view", v->view, "chase (high behind the robot), follow (straight down over it) or overview (the whole track; also 'top')")
+  vc->add_option(
+        "--view", v->view,
+        "chase (high behind the robot), follow (straight down over it) or overview (the whole track; also 'top')")
       ->check(CLI::IsMember({"chase", "follow", "overview", "top"}))
       ->capture_default_str();
-  vc->add_option("--pitch-scale", v->job.video.pitch_scale, "draw the body's pitch this many times the logged one (stated on screen)")
+  vc->add_option("--pitch-scale", v->job.video.pitch_scale,
+                 "draw the body's pitch this many times the logged one (stated on screen)")
       ->check(CLI::Range(1.0, 30.0))
       ->capture_default_str();
-  vc->add_option("--max-seconds", v->job.video.max_seconds, "stop after this much run time (0: whole run)")->check(CLI::NonNegativeNumber);
-  vc->add_option("--msaa", v->job.msaa, "anti-aliasing samples per pixel; 1 renders ~3x faster on llvmpipe, with jagged edges")
+  vc->add_option("--max-seconds", v->job.video.max_seconds, "stop after this much run time (0: whole run)")
+      ->check(CLI::NonNegativeNumber);
+  vc->add_option("--msaa", v->job.msaa,
+                 "anti-aliasing samples per pixel; 1 renders ~3x faster on llvmpipe, with jagged edges")
       ->check(CLI::IsMember({1, 2, 4, 8}))
       ->capture_default_str();
   vc->callback([&action, v] { action = [v] { return run_video(*v); }; });

@@ -13,9 +13,12 @@ void add_simulate_command(CLI::App& app, Action& action) {
   CLI::App* c = app.add_subcommand("simulate", "Run one scenario: telemetry.csv, metrics.json, trace.json");
   c->add_option("SCENARIO", a->scenario, "scenario JSON file")->required();
   c->add_option("--seed", a->seed, "override the scenario's seed");
-  c->add_option("--set", a->sets, "PATH=VALUE: set a scenario field before the run (repeat), e.g. robot.firmware.steering.kp_mm_s_per_mm=20");
+  c->add_option(
+      "--set", a->sets,
+      "PATH=VALUE: set a scenario field before the run (repeat), e.g. robot.firmware.steering.kp_mm_s_per_mm=20");
   c->add_option("--out", a->out, "output folder")->capture_default_str();
-  c->add_flag("--record-hal", a->record_hal, "also write hal-stream.bin: the firmware's HAL reads and ticks, to replay on a target");
+  c->add_flag("--record-hal", a->record_hal,
+              "also write hal-stream.bin: the firmware's HAL reads and ticks, to replay on a target");
   c->callback([&action, a] {
     action = [a] {
       std::printf("%s\n", experiments::run_simulate_job(*a, log_to_stderr).c_str());

@@ -12,7 +12,8 @@ namespace magnav::cli {
 void add_studies_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<paper::StudiesJob>();
   CLI::App* c = app.add_subcommand("studies", render_verb_description("studies"));
-  c->add_option("--scenarios", a->scenarios, "folder with paper-magnetic.json and paper-ir.json")->capture_default_str();
+  c->add_option("--scenarios", a->scenarios, "folder with paper-magnetic.json and paper-ir.json")
+      ->capture_default_str();
   c->add_option("--out", a->out, "output folder")->capture_default_str();
   c->add_option("--seeds", a->seeds, "seeds per point")->check(CLI::Range(1, 10000))->capture_default_str();
   c->add_option("--jobs,-j", a->jobs, "worker threads")->check(CLI::Range(1, 256))->capture_default_str();

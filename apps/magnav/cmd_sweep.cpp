@@ -49,7 +49,8 @@ void add_sweep_command(CLI::App& app, Action& action) {
   c->add_flag("--dry-run", *dry_run, "check the sweep file and count its runs; run nothing");
 
   auto m = std::make_shared<experiments::SweepMergeJob>();
-  CLI::App* merge = c->add_subcommand("merge", "Combine the output folders of sweep --shard i/n into one sweep's files");
+  CLI::App* merge =
+      c->add_subcommand("merge", "Combine the output folders of sweep --shard i/n into one sweep's files");
   merge->add_option("DIR", m->shard_dirs, "each shard's output folder")->required();
   merge->add_option("--sweep", m->sweep_file, "the sweep file (default: the one the shards name)");
   merge->add_option("--out", m->out, "output folder")->capture_default_str();

@@ -40,13 +40,15 @@ void add_analysis_number_options(CLI::App& cmd, AnalysisOptions& options) {
 }
 
 void add_segment_options(CLI::App& cmd, SegmentRule& r) {
-  for (const SegmentRuleOption& o : kSegmentRuleOptions) add_number_option(cmd, o.name, r.*o.field, o.help, o.bounds, true);
+  for (const SegmentRuleOption& o : kSegmentRuleOptions)
+    add_number_option(cmd, o.name, r.*o.field, o.help, o.bounds, true);
 }
 
 void add_track_command(CLI::App& app, Action& action) {
   CLI::App* track = app.add_subcommand("track", "Inspect track files");
   track->require_subcommand(1);
-  CLI::App* info = track->add_subcommand("info", "Print a track's length, pieces and regions (or the segments found from its curvature) as JSON");
+  CLI::App* info = track->add_subcommand(
+      "info", "Print a track's length, pieces and regions (or the segments found from its curvature) as JSON");
   auto path = std::make_shared<std::string>();
   auto rule = std::make_shared<SegmentRule>();
   info->add_option("TRACK", *path, "track JSON file, or a CSV of points (x_mm,y_mm)")->required();

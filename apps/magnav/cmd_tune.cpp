@@ -12,17 +12,23 @@ namespace magnav::cli {
 
 void add_tune_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<experiments::TuneJob>();
-  CLI::App* c = app.add_subcommand("tune", "Auto-tune scenario fields (steering gains) by Nelder-Mead on several seeds");
+  CLI::App* c =
+      app.add_subcommand("tune", "Auto-tune scenario fields (steering gains) by Nelder-Mead on several seeds");
   c->add_option("SCENARIO", a->scenario, "scenario JSON file")->required();
   c->add_option("--param", a->params, "PATH=LO:HI, a field of the scenario to tune (repeat)")->required();
-  c->add_option("--set", a->sets, "PATH=VALUE, a fixed edit before tuning (repeat), e.g. robot.firmware.steering.schedule=error");
+  c->add_option("--set", a->sets,
+                "PATH=VALUE, a fixed edit before tuning (repeat), e.g. robot.firmware.steering.schedule=error");
   c->add_option("--objective", a->objective, "iae, rmse or curve_steady")->capture_default_str();
   c->add_option("--seeds", a->seeds, "training seeds per candidate")->check(CLI::Range(1, 1000))->capture_default_str();
   c->add_option("--seed", a->seed, "first training seed; held-out seeds follow the training ones")
       ->check(CLI::Range(0, 1 << 30))
       ->capture_default_str();
-  c->add_option("--held-out", a->held_out, "held-out seeds for the check (0: none)")->check(CLI::Range(0, 10000))->capture_default_str();
-  c->add_option("--evaluations", a->evaluations, "budget of candidate evaluations")->check(CLI::Range(2, 100000))->capture_default_str();
+  c->add_option("--held-out", a->held_out, "held-out seeds for the check (0: none)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  c->add_option("--evaluations", a->evaluations, "budget of candidate evaluations")
+      ->check(CLI::Range(2, 100000))
+      ->capture_default_str();
   c->add_option("--second-track", a->second_track,
                 "track file for the held-out check; auto: tracks/figure-eight.json beside the scenario; none")
       ->capture_default_str();

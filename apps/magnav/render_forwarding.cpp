@@ -55,7 +55,8 @@ bool lacks_figures(const std::filesystem::path& dir) {
   if (!fs::is_directory(dir, ec)) return false;
   if (fs::exists(dir / "metrics.json", ec)) return !fs::exists(dir / "error-vs-distance.svg", ec);
   for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    if (e.is_directory(ec) && fs::exists(e.path() / "metrics.json", ec) && !fs::exists(e.path() / "error-vs-distance.svg", ec)) {
+    if (e.is_directory(ec) && fs::exists(e.path() / "metrics.json", ec) &&
+        !fs::exists(e.path() / "error-vs-distance.svg", ec)) {
       return true;
     }
   }
@@ -92,8 +93,8 @@ int exec_renderer(char** argv) {
   const std::filesystem::path path = renderer_path();
   const std::string renderer = path.empty() ? std::string("magnav-render") : path.string();
   if (!path.empty()) ::execv(renderer.c_str(), argv);
-  std::fprintf(stderr, "magnav: %s draws, and needs %s (built with MAGNAV_WITH_RENDER=ON): %s\n", argv[1], renderer.c_str(),
-               path.empty() ? "cannot find this program's folder" : std::strerror(errno));
+  std::fprintf(stderr, "magnav: %s draws, and needs %s (built with MAGNAV_WITH_RENDER=ON): %s\n", argv[1],
+               renderer.c_str(), path.empty() ? "cannot find this program's folder" : std::strerror(errno));
   return 2;
 }
 

@@ -60,7 +60,8 @@ class StreamHal : public CommandKeepingHal {
 
 }  // namespace
 
-int run_stream_replay(const uint32_t* words, std::size_t count, WriteText write, void (*tick_cost)(int task, bool start)) {
+int run_stream_replay(const uint32_t* words, std::size_t count, WriteText write,
+                      void (*tick_cost)(int task, bool start)) {
   StreamHal hal(words, count);
   FirmwareParams params;
   RobotFirmware firmware;

@@ -19,12 +19,20 @@
 
 namespace magnav::fw::target {
 
-enum StreamOp : uint32_t { kParams = 0x50415241, kBalanceTick = 1, kNavigationTick = 2, kImu = 3, kAdc = 4, kDigital = 5 };
+enum StreamOp : uint32_t {
+  kParams = 0x50415241,
+  kBalanceTick = 1,
+  kNavigationTick = 2,
+  kImu = 3,
+  kAdc = 4,
+  kDigital = 5
+};
 
 // Runs the firmware's ticks as the stream orders them, answering its reads from the stream,
 // and writes one log line per balance tick (run_replay's format). Returns the number of
 // balance ticks, or -1 with a message written when the stream does not fit this firmware
 // (other parameter layout, a read the stream does not have next).
-int run_stream_replay(const uint32_t* words, std::size_t count, WriteText write, void (*tick_cost)(int task, bool start));
+int run_stream_replay(const uint32_t* words, std::size_t count, WriteText write,
+                      void (*tick_cost)(int task, bool start));
 
 }  // namespace magnav::fw::target

@@ -43,8 +43,8 @@ struct Field {
   const char* name;
   double tolerance;
 };
-constexpr Field kFields[] = {{"rate_left_sps", 1.0}, {"rate_right_sps", 1.0}, {"steer_mm_s", 0.01},
-                             {"pitch_deg", 1e-4}, {"e_est_mm", 1e-4}};
+constexpr Field kFields[] = {
+    {"rate_left_sps", 1.0}, {"rate_right_sps", 1.0}, {"steer_mm_s", 0.01}, {"pitch_deg", 1e-4}, {"e_est_mm", 1e-4}};
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
@@ -122,7 +122,8 @@ int main(int argc, char** argv) {
       t >> et;
       const double d = std::fabs(static_cast<double>(float_of_hex(eh)) - static_cast<double>(float_of_hex(et)));
       worst[f] = std::fmax(worst[f], d);
-      if (d > (exact ? 0.0 : kFields[f].tolerance) && first_beyond == host.size()) first_beyond = k, first_beyond_time = th;
+      if (d > (exact ? 0.0 : kFields[f].tolerance) && first_beyond == host.size())
+        first_beyond = k, first_beyond_time = th;
     }
     h >> eh;
     t >> et;

@@ -58,7 +58,9 @@ HalStatus ReplayHal::read_imu(ImuRaw& out) {
   out.ax = static_cast<int16_t>(ax * static_cast<int64_t>(p_.imu.axis_sign));
   out.ay = 0;
   out.az = 16384;
-  const int32_t rising = now_ < kHoldUs ? 0 : (((now_ - kHoldUs) % 2000000) < 500000 || ((now_ - kHoldUs) % 2000000) >= 1500000) ? 1 : -1;
+  const int32_t rising = now_ < kHoldUs                                                                       ? 0
+                         : (((now_ - kHoldUs) % 2000000) < 500000 || ((now_ - kHoldUs) % 2000000) >= 1500000) ? 1
+                                                                                                              : -1;
   out.gx = 0;
   out.gy = static_cast<int16_t>(rising * 393);  // 3 dps
   out.gz = 0;
@@ -94,7 +96,8 @@ void write_log_line(uint64_t t_us, float rate_left, float rate_right, const Tele
   write(line);
 }
 
-bool init_or_report(RobotFirmware& firmware, const FirmwareParams& params, Hal& hal, const char* what, WriteText write) {
+bool init_or_report(RobotFirmware& firmware, const FirmwareParams& params, Hal& hal, const char* what,
+                    WriteText write) {
   char why[160];
   if (firmware.init(params, hal, why, sizeof why)) return true;
   write(what);

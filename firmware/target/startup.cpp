@@ -50,7 +50,10 @@ __attribute__((section(".vectors"), used)) void (*const g_vectors[16])() = {
     fault_handler,  // MemManage
     fault_handler,  // BusFault
     fault_handler,  // UsageFault
-    nullptr, nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     fault_handler,  // SVCall
     fault_handler,  // DebugMonitor
     nullptr,

@@ -184,7 +184,8 @@ std::vector<TelemetryTable> logs_of_every_kind() {
   both.pitch_deg = [](double t) { return 0.4 * std::sin(t); };
   lost.e_true = [](double s, double) { return s < 800 ? 1.0 : 1.0 + (s - 800) / 140 * 50; };
   clockless.e_true = [](double s, double) { return std::cos(s / 80); };
-  std::vector<TelemetryTable> logs = {make_log(paper_track(), both), make_log(paper_track(), lost), make_log(paper_track(), clockless)};
+  std::vector<TelemetryTable> logs = {make_log(paper_track(), both), make_log(paper_track(), lost),
+                                      make_log(paper_track(), clockless)};
   TelemetryTable& untimed = logs.back();
   const auto t = std::find(untimed.names.begin(), untimed.names.end(), "t_s") - untimed.names.begin();
   untimed.names.erase(untimed.names.begin() + t);
@@ -227,7 +228,8 @@ TEST(MetricPaths, EveryFigureOfTheDocumentReadsTheSameFromTheMetrics) {
   for (const TelemetryTable& log : logs_of_every_kind()) {
     const RunMetrics m = analyze(log);
     const nlohmann::json j = metrics_to_json(m, {"run", "run.csv", "paper.json"});
-    const std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& v, const std::string& path) {
+    const std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& v,
+                                                                                    const std::string& path) {
       if (v.is_object()) {
         for (const auto& [key, child] : v.items()) walk(child, path.empty() ? key : path + "." + key);
         return;
@@ -246,7 +248,8 @@ TEST(MetricPaths, EveryFigureOfTheDocumentReadsTheSameFromTheMetrics) {
         ++checked;
       }
     };
-    for (const char* key : {"distance_mm", "max_s_mm", "duration_s", "pitch", "heading_error", "overall", "by_kind", "by_channel"}) {
+    for (const char* key :
+         {"distance_mm", "max_s_mm", "duration_s", "pitch", "heading_error", "overall", "by_kind", "by_channel"}) {
       if (j.contains(key)) walk(j[key], key);
     }
   }
@@ -271,8 +274,10 @@ TEST(Analysis, ScoredEndBoundsExactlyTheScoredSamples) {
     for (std::size_t i = 0; i < m.scored_end; ++i) on_before += run.place[i] == Placement::on_track;
     EXPECT_EQ(on_before, m.samples_scored);
     EXPECT_TRUE(m.scored_end == run.place.size() || run.place[m.scored_end] == Placement::on_track);
-    if (m.status == RunStatus::completed) EXPECT_EQ(m.samples_scored, m.samples_used);
-    else EXPECT_LT(m.scored_end, run.place.size()) << "a loss stops the scoring before the log ends";
+    if (m.status == RunStatus::completed)
+      EXPECT_EQ(m.samples_scored, m.samples_used);
+    else
+      EXPECT_LT(m.scored_end, run.place.size()) << "a loss stops the scoring before the log ends";
   }
 }
 
@@ -386,11 +391,12 @@ TEST(Analysis, ARobotDrivingOnTheLineHasNoHeadingError) {
     for (bool with_axle : {true, false}) {
       AnalysisOptions opt;
       opt.align.sensor_lead_mm = with_axle ? 0.0 : 80.0;  // a sensor's log alone: the axle this far behind
-      const RunMetrics m = test::analyze_table(axle_and_sensor_log(*track, 80.0, on_line, tangent, true, with_axle), *track,
-                                             opt, "on-line.csv");
+      const RunMetrics m = test::analyze_table(axle_and_sensor_log(*track, 80.0, on_line, tangent, true, with_axle),
+                                               *track, opt, "on-line.csv");
       ASSERT_TRUE(m.heading && m.heading->max_abs_deg) << track->name;
       EXPECT_EQ(m.heading->at, HeadingPoint::axle);
-      EXPECT_LT(*m.heading->max_abs_deg, 1e-6) << track->name << (with_axle ? " (axle logged)" : " (axle from the lead)");
+      EXPECT_LT(*m.heading->max_abs_deg, 1e-6)
+          << track->name << (with_axle ? " (axle logged)" : " (axle from the lead)");
     }
   }
   // On a circle with the sensor on the line, the axle runs round the concentric circle
@@ -402,8 +408,9 @@ TEST(Analysis, ARobotDrivingOnTheLineHasNoHeadingError) {
     const double a = s / R - phi;  // the axle's angle round the centre (0, R), behind the sensor's
     return Vec2{r * std::sin(a), R - r * std::cos(a)};
   };
-  const RunMetrics m = test::analyze_table(
-      axle_and_sensor_log(circle, lead, inner, [&](double s) { return s / R - phi; }, true, true), circle, {}, "circle.csv");
+  const RunMetrics m = test::analyze_table(axle_and_sensor_log(
+                                               circle, lead, inner, [&](double s) { return s / R - phi; }, true, true),
+                                           circle, {}, "circle.csv");
   ASSERT_TRUE(m.heading && m.heading->max_abs_deg);
   EXPECT_LT(*m.heading->max_abs_deg, 1e-6);
   EXPECT_LT(*m.primary.overall.max_abs_mm, 1e-6);  // and the sensor on the line
@@ -419,7 +426,8 @@ TEST(Analysis, AnAxlePoseWithASensorLeadIsScoredAtTheSensor) {
     return p.position + 2.0 * std::sin(s / 90.0) * left_normal(p.heading_rad);
   };
   const auto heading = [&](double s) { return track_pose_at(track, s).heading_rad + 0.02 * std::cos(s / 90.0); };
-  const RunMetrics both = test::analyze_table(axle_and_sensor_log(track, 80.0, weave, heading, true, true), track, {}, "both.csv");
+  const RunMetrics both =
+      test::analyze_table(axle_and_sensor_log(track, 80.0, weave, heading, true, true), track, {}, "both.csv");
   AnalysisOptions lead;
   lead.align.sensor_lead_mm = 80.0;
   const TelemetryTable axle_only = axle_and_sensor_log(track, 80.0, weave, heading, false, true);
@@ -448,7 +456,9 @@ TEST(Analysis, RefusesLogsItCannotTrust) {
   SyntheticLog ms;
   ms.dt_s = 5.0;  // milliseconds written into t_s
   ms.speed_mm_s = 0.14;
-  EXPECT_NE(refusal(make_log(paper_track(), ms), paper_track()).find("is the clock in milliseconds? name the column t_ms"), std::string::npos);
+  EXPECT_NE(
+      refusal(make_log(paper_track(), ms), paper_track()).find("is the clock in milliseconds? name the column t_ms"),
+      std::string::npos);
 
   SyntheticLog posed;
   posed.pose = true;
@@ -558,7 +568,8 @@ TEST(Limits, ReportsEveryViolationAndNulls) {
       {"path": "overall.rmse_mm", "max": 3},
       {"path": "/overall/rmse_mm", "min": 1},
       {"path": "by_kind.curve.steady_state_mm", "max": 2},
-      {"path": "segments.0.max_abs_mm", "max": 2}]})"), "l.json");
+      {"path": "segments.0.max_abs_mm", "max": 2}]})"),
+                                 "l.json");
   auto v = check_limits(metrics, limits, "l.json");
   ASSERT_EQ(v.size(), 3u);
   EXPECT_EQ(v[0], "status = \"track_lost\", expected \"completed\"");
@@ -568,15 +579,21 @@ TEST(Limits, ReportsEveryViolationAndNulls) {
   const nlohmann::json untimed = {{"weighting", "distance"},
                                   {"overall", {{"iae_mm_s", nullptr}}},
                                   {"by_kind", {{"curve", {{"steady_state_mm", nullptr}}}}}};
-  const auto nulls = check_limits(untimed, limits_from_json(nlohmann::json::parse(R"({"limits": [
-      {"path": "overall.iae_mm_s", "max": 40}, {"path": "by_kind.curve.steady_state_mm", "max": 2}]})"), "l.json"), "l.json");
+  const auto nulls = check_limits(untimed,
+                                  limits_from_json(nlohmann::json::parse(R"({"limits": [
+      {"path": "overall.iae_mm_s", "max": 40}, {"path": "by_kind.curve.steady_state_mm", "max": 2}]})"),
+                                                   "l.json"),
+                                  "l.json");
   ASSERT_EQ(nulls.size(), 2u);
-  EXPECT_EQ(nulls[0], "overall.iae_mm_s = null (a figure of time, and the log has no clock: it is weighted by distance)");
+  EXPECT_EQ(nulls[0],
+            "overall.iae_mm_s = null (a figure of time, and the log has no clock: it is weighted by distance)");
   EXPECT_EQ(nulls[1], "by_kind.curve.steady_state_mm = null (the run never reached it)");
-  auto typo = limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "overal.rmse_mm", "max": 3}]})"), "l.json");
+  auto typo =
+      limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "overal.rmse_mm", "max": 3}]})"), "l.json");
   EXPECT_THROW(check_limits(metrics, typo, "l.json"), InputError);
   EXPECT_THROW(limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "a"}]})"), "l.json"), InputError);
-  EXPECT_THROW(limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "a", "mx": 1}]})"), "l.json"), InputError);
+  EXPECT_THROW(limits_from_json(nlohmann::json::parse(R"({"limits": [{"path": "a", "mx": 1}]})"), "l.json"),
+               InputError);
 }
 
 TEST(CheckReport, ABaselineCatchesWorseFiguresLostWindowsAndALostCompletion) {
@@ -585,11 +602,11 @@ TEST(CheckReport, ABaselineCatchesWorseFiguresLostWindowsAndALostCompletion) {
       "by_kind": {"straight": {"max_abs_mm": 0.6}, "turn90": {"max_abs_mm": 9}, "light_zone": {"max_abs_mm": 8},
                   "curve": {"steady_state_mm": 1.2}}})");
   nlohmann::json now = base;
-  now["overall"]["rmse_mm"] = 2.09;                   // +4.5 %: within 5 %
-  now["by_kind"]["straight"]["max_abs_mm"] = 0.5;     // better
+  now["overall"]["rmse_mm"] = 2.09;                      // +4.5 %: within 5 %
+  now["by_kind"]["straight"]["max_abs_mm"] = 0.5;        // better
   now["by_kind"]["curve"]["steady_state_mm"] = nullptr;  // the curve no longer reached
   now["status"] = "track_lost";
-  now["distance_mm"] = 1300;                           // shorter is worse
+  now["distance_mm"] = 1300;  // shorter is worse
   const auto r = compare_with_baseline(now, base, 5.0, {});
   std::vector<std::string> failed;
   for (const auto& g : r) {

@@ -93,8 +93,9 @@ std::map<std::string, double> numbers_of(const RunMetrics& m) {
 
 // Every number of a's metrics.json equals b's, to `tol` (relative to 1 mm or the value),
 // except paths `skip` says to leave out; the same paths in both.
-void expect_same_numbers(const RunMetrics& a, const RunMetrics& b, double tol, const std::string& what,
-                         const std::function<bool(const std::string&)>& skip = [](const std::string&) { return false; }) {
+void expect_same_numbers(
+    const RunMetrics& a, const RunMetrics& b, double tol, const std::string& what,
+    const std::function<bool(const std::string&)>& skip = [](const std::string&) { return false; }) {
   const auto na = numbers_of(a), nb = numbers_of(b);
   ASSERT_EQ(na.size(), nb.size()) << what;
   std::size_t compared = 0;
@@ -129,8 +130,10 @@ TEST(AnalysisInvariants, TheRobotThatRollsBackBeforeItDrivesOffIsScoredAtItsTrue
   for (double x = -110; x < 1900;) add(x = std::min(1900.0, x + 800 * 0.015));
   std::size_t behind = 0;
   for (double x : log.columns[1]) behind += x < 0;
-  const Track track = track_from_json(nlohmann::json::parse(
-      R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
+  const Track track = track_from_json(
+      nlohmann::json::parse(
+          R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"),
+      "line.json");
   const RunMetrics m = test::analyze_table(log, track, {}, "robot.csv");
   ASSERT_TRUE(m.primary.overall.max_abs_mm.has_value());
   EXPECT_NEAR(*m.primary.overall.max_abs_mm, 1.0, 1e-9) << "never more than 1 mm from the line";
@@ -147,7 +150,7 @@ TEST(AnalysisInvariants, TheRobotThatRollsBackBeforeItDrivesOffIsScoredAtItsTrue
 // excursion has died below a quarter of the peak (2.25 mm) where the profile says.
 TEST(AnalysisInvariants, TheLargestExcursionIsPlacedAndItsSwingBackAndDecayMeasured) {
   const auto e_at = [](double x) {
-    if (x >= 700 && x <= 900) return 9.0 * std::sin(kPi * (x - 700) / 200);  // top at 800, down at 900
+    if (x >= 700 && x <= 900) return 9.0 * std::sin(kPi * (x - 700) / 200);   // top at 800, down at 900
     if (x > 900 && x <= 1000) return -2.0 * std::sin(kPi * (x - 900) / 100);  // back to -2 at 950
     if (x >= 1400 && x <= 1500) return 5.0 * std::sin(kPi * (x - 1400) / 100);
     return 0.0;
@@ -159,8 +162,10 @@ TEST(AnalysisInvariants, TheLargestExcursionIsPlacedAndItsSwingBackAndDecayMeasu
     log.columns[1].push_back(i);
     log.columns[2].push_back(e_at(i));
   }
-  const Track track = track_from_json(nlohmann::json::parse(
-      R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
+  const Track track = track_from_json(
+      nlohmann::json::parse(
+          R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"),
+      "line.json");
   const RunMetrics m = test::analyze_table(log, track, {}, "robot.csv");
   const ErrorStats& all = m.primary.overall;
   ASSERT_TRUE(all.peak_at_mm.has_value());
@@ -179,14 +184,17 @@ TEST(AnalysisInvariants, TheLargestExcursionIsPlacedAndItsSwingBackAndDecayMeasu
   // read as the log's length or as a swing of 0.
   TelemetryTable cut = log;
   for (auto& c : cut.columns) c.resize(861);
-  const Track to_860 = track_from_json(nlohmann::json::parse(
-      R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 860}]})"), "line.json");
+  const Track to_860 = track_from_json(
+      nlohmann::json::parse(
+          R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 860}]})"),
+      "line.json");
   const ErrorStats short_run = test::analyze_table(cut, to_860, {}, "robot.csv").primary.overall;
   ASSERT_TRUE(short_run.peak_at_mm.has_value());
   EXPECT_NEAR(*short_run.peak_at_mm, 800, 1e-9);
   EXPECT_FALSE(short_run.settle_mm.has_value());
   EXPECT_FALSE(short_run.rebound_mm.has_value());
-  EXPECT_TRUE(metrics_to_json(test::analyze_table(cut, to_860, {}, "robot.csv"), RunInputs{})["overall"]["settle_mm"].is_null());
+  EXPECT_TRUE(metrics_to_json(test::analyze_table(cut, to_860, {}, "robot.csv"), RunInputs{})["overall"]["settle_mm"]
+                  .is_null());
 }
 
 // On random courses with vertices and arcs, random motions backing up at up to 1 m/s in
@@ -206,7 +214,8 @@ TEST(AnalysisInvariants, EverySampleIsScoredAtItsTrueOffsetHoweverTheRobotMoves)
     const std::vector<double> vertices = course.vertices();
     std::size_t checked = 0, backward = 0;
     for (std::size_t i = 0; i < m.t.size(); ++i) {
-      const bool near_vertex = std::any_of(vertices.begin(), vertices.end(), [&](double v) { return std::abs(m.s[i] - v) < 10; });
+      const bool near_vertex =
+          std::any_of(vertices.begin(), vertices.end(), [&](double v) { return std::abs(m.s[i] - v) < 10; });
       if (near_vertex || m.s[i] < 1 || m.s[i] > course.length() - 1) continue;
       ASSERT_EQ(run.place[i], Placement::on_track) << "trial " << trial << " sample " << i << " s " << m.s[i];
       EXPECT_NEAR(run.s_mm[i], m.s[i], 1e-6) << "trial " << trial << " sample " << i;
@@ -226,8 +235,10 @@ TEST(AnalysisInvariants, EverySampleIsScoredAtItsTrueOffsetHoweverTheRobotMoves)
 // round a circle: behind the axle, beside it, ahead again. The sensor's place along the
 // line follows it round (back 160 mm and forward again), its offset is where it is.
 TEST(AnalysisInvariants, ASensorSwungRoundByARobotTurningOnTheSpotIsFollowed) {
-  const Track track = track_from_json(nlohmann::json::parse(
-      R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
+  const Track track = track_from_json(
+      nlohmann::json::parse(
+          R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"),
+      "line.json");
   TelemetryTable log;
   for (const char* c : {"t_s", "sx_mm", "sy_mm"}) log.add_column(c);
   std::vector<double> x_true, y_true;
@@ -236,9 +247,10 @@ TEST(AnalysisInvariants, ASensorSwungRoundByARobotTurningOnTheSpotIsFollowed) {
     x_true.push_back(x), y_true.push_back(y);
   };
   double t = 0;
-  for (; t < 2; t += 0.01) add(t, 80 + 300 * t, 2);                      // drives to x = 680
-  for (double a = 0; a < 2 * kPi; a += 0.05, t += 0.01) add(t, 600 + 80 * std::cos(a), 80 * std::sin(a));  // spins once in 1.3 s
-  for (double x = 680; x < 2000; x += 3, t += 0.01) add(t, x, -1);       // and drives on
+  for (; t < 2; t += 0.01) add(t, 80 + 300 * t, 2);  // drives to x = 680
+  for (double a = 0; a < 2 * kPi; a += 0.05, t += 0.01)
+    add(t, 600 + 80 * std::cos(a), 80 * std::sin(a));               // spins once in 1.3 s
+  for (double x = 680; x < 2000; x += 3, t += 0.01) add(t, x, -1);  // and drives on
   const AlignedRun run = align_telemetry(log, track, {}, "spin.csv");
   for (std::size_t i = 0; i < x_true.size(); ++i) {
     ASSERT_EQ(run.place[i], Placement::on_track) << i;
@@ -310,7 +322,8 @@ TEST(AnalysisInvariants, ResamplingMovesTimeWeightedFiguresByLessThanTheTrapezoi
   const double A = 3.0, w = 1.7, v = 180.0;
   const auto run_at = [&](double dt) {
     Motion m;
-    for (double t = 0; v * t <= course.length(); t += dt) m.t.push_back(t), m.s.push_back(v * t), m.e.push_back(A * std::sin(w * t));
+    for (double t = 0; v * t <= course.length(); t += dt)
+      m.t.push_back(t), m.s.push_back(v * t), m.e.push_back(A * std::sin(w * t));
     return test::analyze_table(pose_log(course, m), track, {}, "r.csv");
   };
   const double dt = 0.01;
@@ -328,7 +341,8 @@ TEST(AnalysisInvariants, ResamplingMovesTimeWeightedFiguresByLessThanTheTrapezoi
     check(base.primary.overall, r.primary.overall, "overall x" + format("%g", factor));
     ASSERT_EQ(base.primary.segments.size(), r.primary.segments.size());
     for (std::size_t k = 0; k < r.primary.segments.size(); ++k) {
-      check(base.primary.segments[k].stats, r.primary.segments[k].stats, r.primary.segments[k].name + format(" x%g", factor));
+      check(base.primary.segments[k].stats, r.primary.segments[k].stats,
+            r.primary.segments[k].name + format(" x%g", factor));
     }
   }
 }
@@ -346,9 +360,11 @@ TEST(AnalysisInvariants, TheRunDrivenInReverseGivesTheSameAbsoluteErrorFigures) 
     Motion m = random_motion(rng, course.length(), 0.015);
     m.t.push_back(m.t.back() + 0.015), m.s.push_back(course.length()), m.e.push_back(m.e.back());  // ends on the end
     Motion back;
-    for (std::size_t i = m.t.size(); i-- > 0;) back.t.push_back(m.t.back() - m.t[i]), back.s.push_back(m.s[i]), back.e.push_back(m.e[i]);
+    for (std::size_t i = m.t.size(); i-- > 0;)
+      back.t.push_back(m.t.back() - m.t[i]), back.s.push_back(m.s[i]), back.e.push_back(m.e[i]);
     const Course reversed = course.reversed();
-    const Track forward_track = load(dir, course, "forward", symmetric), reverse_track = load(dir, reversed, "reverse", symmetric);
+    const Track forward_track = load(dir, course, "forward", symmetric),
+                reverse_track = load(dir, reversed, "reverse", symmetric);
     const RunMetrics a = test::analyze_table(pose_log(course, m), forward_track, {}, "a.csv");
     const RunMetrics b = test::analyze_table(pose_log(course, back), reverse_track, {}, "b.csv");
     const std::string what = "trial " + std::to_string(trial);

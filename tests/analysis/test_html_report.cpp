@@ -32,12 +32,15 @@ const Track& loop() {
       "pieces": [{"kind": "straight", "length_mm": 600}, {"kind": "arc", "direction": "left", "angle_deg": 180, "radius_mm": 200},
                  {"kind": "straight", "length_mm": 600}, {"kind": "arc", "direction": "left", "angle_deg": 180, "radius_mm": 200}],
       "regions": [{"name": "back", "kind": "straight", "s_start_mm": 50, "s_end_mm": 550},
-                  {"name": "bend", "kind": "curve", "s_start_mm": 600, "s_end_mm": 1228.3}]})"), "loop");
+                  {"name": "bend", "kind": "curve", "s_start_mm": 600, "s_end_mm": 1228.3}]})"),
+                                         "loop");
   return t;
 }
 
 // A run read back as a report reads it: through metrics.json.
-RunMetrics read_back(const RunMetrics& m) { return metrics_from_json(metrics_to_json(m, {"run", "run.csv", "track.json"}), "metrics.json"); }
+RunMetrics read_back(const RunMetrics& m) {
+  return metrics_from_json(metrics_to_json(m, {"run", "run.csv", "track.json"}), "metrics.json");
+}
 
 TEST(HtmlReport, TableIFromTheRunsOwnSegmentsIsTheTrackTable) {
   std::mt19937 rng(7);
@@ -65,7 +68,9 @@ TEST(HtmlReport, TableIFromTheRunsOwnSegmentsIsTheTrackTable) {
 TEST(HtmlReport, TheBestOfARowIsMarkedAmongTheRunsThatCompleted) {
   SyntheticLog aborted, good, worse;
   aborted.s_end_mm = 700;
-  aborted.e_true = [](double s, double) { return s > 650 ? 41.0 : 0.1; };  // lost at 650 mm: small RMSE over what it drove
+  aborted.e_true = [](double s, double) {
+    return s > 650 ? 41.0 : 0.1;
+  };  // lost at 650 mm: small RMSE over what it drove
   good.e_true = [](double, double) { return 15.0; };
   worse.e_true = [](double, double) { return 20.0; };
   Report rep;
@@ -79,14 +84,16 @@ TEST(HtmlReport, TheBestOfARowIsMarkedAmongTheRunsThatCompleted) {
   ASSERT_LT(*rep.runs[0].metrics.primary.overall.rmse_mm, *rep.runs[1].metrics.primary.overall.rmse_mm);
   const std::string html = report_to_html(rep);
   const auto best = [&](int run, const std::string& path) {
-    return html.find("class=\"num best\" data-run=\"" + std::to_string(run) + "\" data-path=\"" + path + "\"") != std::string::npos;
+    return html.find("class=\"num best\" data-run=\"" + std::to_string(run) + "\" data-path=\"" + path + "\"") !=
+           std::string::npos;
   };
   EXPECT_TRUE(best(1, "overall.rmse_mm"));
   EXPECT_FALSE(best(0, "overall.rmse_mm"));  // lower, but over 700 mm of 2742
   EXPECT_FALSE(best(2, "overall.rmse_mm"));
   EXPECT_TRUE(best(1, "distance_mm") && best(2, "distance_mm"));  // a tie: both drove the whole track
   EXPECT_FALSE(best(0, "distance_mm"));
-  for (const char* id : {"id=\"comparison\"", "id=\"run-aborted\"", "id=\"run-good\"", "id=\"run-worse\"", "id=\"comparison-table1\""}) {
+  for (const char* id :
+       {"id=\"comparison\"", "id=\"run-aborted\"", "id=\"run-good\"", "id=\"run-worse\"", "id=\"comparison-table1\""}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   // A run on another track (the figure-eight's 4027 mm): nothing is the best of anything,
@@ -135,12 +142,16 @@ TEST(HtmlReport, AnSvgFigureIsInlinedWithoutItsXmlProlog) {
   Report rep;
   ReportRun r;
   r.name = "run";
-  r.figures.push_back({"pitch", "Pitch", "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1050\" height=\"620\" "
-                                         "viewBox=\"0 0 1050 620\"><rect/></svg>\n"});
+  r.figures.push_back(
+      {"pitch", "Pitch",
+       "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1050\" height=\"620\" "
+       "viewBox=\"0 0 1050 620\"><rect/></svg>\n"});
   rep.runs.push_back(r);
   const std::string html = report_to_html(rep);
   EXPECT_EQ(html.find("<?xml"), std::string::npos);
-  EXPECT_NE(html.find(R"(<figure id="run-run-pitch" style="max-width: 525px"><svg role="img" aria-label="Pitch" xmlns=)"), std::string::npos);
+  EXPECT_NE(
+      html.find(R"(<figure id="run-run-pitch" style="max-width: 525px"><svg role="img" aria-label="Pitch" xmlns=)"),
+      std::string::npos);
 }
 
 }  // namespace

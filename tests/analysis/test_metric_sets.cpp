@@ -70,7 +70,8 @@ SetLayout layout_of(const AlignedRun& run, const Track& track) {
 }
 
 // Whether sample i is in set j, by the sets' definitions.
-bool in_set(const AlignedRun& run, const Track& track, const SetLayout& layout, double skip, std::size_t i, std::size_t j) {
+bool in_set(const AlignedRun& run, const Track& track, const SetLayout& layout, double skip, std::size_t i,
+            std::size_t j) {
   const double s = run.s_in_lap_mm(i), L = track.length_mm;
   if (j == layout.overall()) return true;
   const auto kind_holds = [&](std::size_t k) {
@@ -87,7 +88,8 @@ bool in_set(const AlignedRun& run, const Track& track, const SetLayout& layout, 
     for (std::size_t r = 0; r < track.regions.size(); ++r) {
       const TrackRegion& reg = track.regions[r];
       if (j == layout.region(lap, r)) return run.lap[i] == lap && region_holds(reg, s, L);
-      if (j == layout.region_steady(lap, r)) return run.lap[i] == lap && window_holds(s, reg.s_start_mm + skip, reg.s_end_mm, L);
+      if (j == layout.region_steady(lap, r))
+        return run.lap[i] == lap && window_holds(s, reg.s_start_mm + skip, reg.s_end_mm, L);
     }
   }
   ADD_FAILURE() << "set " << j << " is in no part of the layout";
@@ -145,7 +147,8 @@ TEST(MetricSets, EverySetsFiguresAreThoseOfItsSamplesGatheredOneByOne) {
       const double mean = sum / static_cast<double>(abs_e.size());
       double sq = 0.0;
       for (std::size_t i = 0; i < run.t_s.size(); ++i) {
-        if (run.place[i] == Placement::on_track && std::isfinite(run.e_mm[i]) && in_set(run, track, layout, skip, i, j)) {
+        if (run.place[i] == Placement::on_track && std::isfinite(run.e_mm[i]) &&
+            in_set(run, track, layout, skip, i, j)) {
           sq += (run.e_mm[i] - mean) * (run.e_mm[i] - mean);
         }
       }
@@ -188,9 +191,10 @@ void expect_same_stats(const ErrorStats& a, const ErrorStats& b, const std::stri
   EXPECT_EQ(a.samples, b.samples) << where;
   EXPECT_EQ(a.span, b.span) << where;
   EXPECT_EQ(a.abs_integral, b.abs_integral) << where;
-  for (const auto f : {&ErrorStats::max_abs_mm, &ErrorStats::rmse_mm, &ErrorStats::mean_abs_mm, &ErrorStats::mean_signed_mm,
-                       &ErrorStats::median_abs_mm, &ErrorStats::std_mm, &ErrorStats::sample_mean_abs_mm,
-                       &ErrorStats::peak_at_mm, &ErrorStats::rebound_mm, &ErrorStats::settle_mm}) {
+  for (const auto f :
+       {&ErrorStats::max_abs_mm, &ErrorStats::rmse_mm, &ErrorStats::mean_abs_mm, &ErrorStats::mean_signed_mm,
+        &ErrorStats::median_abs_mm, &ErrorStats::std_mm, &ErrorStats::sample_mean_abs_mm, &ErrorStats::peak_at_mm,
+        &ErrorStats::rebound_mm, &ErrorStats::settle_mm}) {
     EXPECT_EQ(a.*f, b.*f) << where;
   }
 }
@@ -212,16 +216,21 @@ TEST(MetricSets, ALongLogGivesTheFiguresOfItsFirstRowsOnOneCore) {
     AlignedRun whole = random_run(rng, track, n);
     for (std::size_t i = lost_from; i < n; ++i) {
       if (loss == Loss::found_again && i >= 140000) break;
-      if (late) whole.place[i] = Placement::on_track, whole.e_mm[i] = 50.0;  // past the 40 mm reach
-      else whole.place[i] = Placement::off_line, whole.e_mm[i] = NAN;
+      if (late)
+        whole.place[i] = Placement::on_track, whole.e_mm[i] = 50.0;  // past the 40 mm reach
+      else
+        whole.place[i] = Placement::off_line, whole.e_mm[i] = NAN;
     }
-    const bool same_laps = metric_sets::layout_of_sets(whole, track, n) == metric_sets::layout_of_sets(whole, track, lost_from);
+    const bool same_laps =
+        metric_sets::layout_of_sets(whole, track, n) == metric_sets::layout_of_sets(whole, track, lost_from);
     ASSERT_EQ(same_laps, loss != Loss::found_again) << "the case this is meant to be";
     AlignedRun first = whole;
     for (auto* c : {&first.t_s, &first.s_mm, &first.e_mm}) c->resize(kept);
     first.place.resize(kept), first.lap.resize(kept);
     const RunMetrics a = compute_run_metrics(whole, track, {}), b = compute_run_metrics(first, track, {});
-    const std::string what = loss == Loss::for_good ? "lost for good" : loss == Loss::found_again ? "found again" : "beyond reach";
+    const std::string what = loss == Loss::for_good      ? "lost for good"
+                             : loss == Loss::found_again ? "found again"
+                                                         : "beyond reach";
     ASSERT_EQ(a.status, RunStatus::track_lost) << what << ": " << a.status_reason;
     EXPECT_EQ(a.status_reason, b.status_reason) << what;
     EXPECT_EQ(a.samples_scored, b.samples_scored) << what;

@@ -58,8 +58,9 @@ Pose centre_at(double s, bool closed) {
 std::string square_json(bool closed) {
   std::string pieces;
   for (int k = 0; k < 4; ++k) {
-    pieces += format(R"({"kind": "straight", "length_mm": %g}, {"kind": "arc", "direction": "left", "angle_deg": 90, "radius_mm": %g})",
-                     kSide, kRadius);
+    pieces += format(
+        R"({"kind": "straight", "length_mm": %g}, {"kind": "arc", "direction": "left", "angle_deg": 90, "radius_mm": %g})",
+        kSide, kRadius);
     if (k < 3) pieces += ", ";
   }
   return std::string(R"({"name": "square", "start": {"x_mm": 0, "y_mm": 0, "heading_deg": 0},)") +
@@ -124,7 +125,9 @@ Expected expected(const LogSpec& spec, double lo, double hi) {
 class RealLogs : public ::testing::Test {
  protected:
   test::TempDir dir;
-  Track square(bool closed) { return load_track_file(dir.write(closed ? "loop.json" : "square.json", square_json(closed))); }
+  Track square(bool closed) {
+    return load_track_file(dir.write(closed ? "loop.json" : "square.json", square_json(closed)));
+  }
   RunMetrics analyze(const TelemetryTable& log, const Track& track, AnalysisOptions opt = {}) {
     return test::analyze_table(log, track, opt, "robot.csv");
   }
@@ -260,7 +263,8 @@ TEST_F(RealLogs, ChunksAlignALongLogExactlyAsOnePass) {
     EXPECT_EQ(a.outside.no_position, b.outside.no_position) << k.name;
     EXPECT_EQ(a.outside.too_fast, b.outside.too_fast) << k.name;
     // Along the line (sides 1 and 3) an excursion is a jump no robot makes in 0.1 ms; across it, off the line.
-    EXPECT_GT(b.outside.off_line + b.outside.too_fast, 500 * (chunks - 1)) << k.name << ": the excursions are left out " << b.outside.off_line << " " << b.outside.too_fast;
+    EXPECT_GT(b.outside.off_line + b.outside.too_fast, 500 * (chunks - 1))
+        << k.name << ": the excursions are left out " << b.outside.off_line << " " << b.outside.too_fast;
     // And it was worth it: each guess (in the right lap on the loop) met the carried window
     // just past its excursion; only the chunk without a pose was redone whole.
     EXPECT_EQ(b.redone_samples, 0u);
@@ -291,7 +295,8 @@ TEST_F(RealLogs, ALoopStartedMidwayAndDrivenTwoAndAHalfLapsScoresEachLap) {
   EXPECT_FALSE(m.primary.laps[0].complete);
   EXPECT_TRUE(m.primary.laps[1].complete);
   EXPECT_FALSE(m.primary.laps[2].complete);
-  EXPECT_NEAR(m.primary.laps[1].t_end_s - m.primary.laps[1].t_start_s, kLap / 200, 0.021);  // first to last sample: up to a step short at each end
+  EXPECT_NEAR(m.primary.laps[1].t_end_s - m.primary.laps[1].t_start_s, kLap / 200,
+              0.021);  // first to last sample: up to a step short at each end
   // Lap 2's own figures, by the test's arithmetic over its samples.
   const auto in_lap2 = [](double s) { return s >= 2 * kLap && s < 3 * kLap; };
   double mx = 0;
@@ -347,8 +352,8 @@ TEST_F(RealLogs, MetresDegreesAndMillisecondsGiveTheSameNumbersAsTheContractsUni
   const TelemetryTable mm = make_log(spec);
   std::string csv = "time_ms,x_m,y_m,heading_deg\n";
   for (std::size_t i = 0; i < mm.rows(); ++i) {
-    csv += format("%.17g,%.17g,%.17g,%.17g\n", mm.columns[0][i] * 1000, mm.columns[1][i] / 1000, mm.columns[2][i] / 1000,
-                  rad_to_deg(mm.columns[3][i]));
+    csv += format("%.17g,%.17g,%.17g,%.17g\n", mm.columns[0][i] * 1000, mm.columns[1][i] / 1000,
+                  mm.columns[2][i] / 1000, rad_to_deg(mm.columns[3][i]));
   }
   const std::string file = dir.write("robot.csv", csv);
   AnalysisOptions opt;
@@ -410,7 +415,8 @@ TEST_F(RealLogs, APolylineReferenceAndATrackFromACsvOfPoints) {
     for (const char* c : {"t_s", "x_mm", "y_mm"}) log.add_column(c);
     double t = 0;
     for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-      const double dx = pts[k + 1].first - pts[k].first, dy = pts[k + 1].second - pts[k].second, len = std::hypot(dx, dy);
+      const double dx = pts[k + 1].first - pts[k].first, dy = pts[k + 1].second - pts[k].second,
+                   len = std::hypot(dx, dy);
       for (double f : {0.25, 0.5, 0.75}) {
         log.columns[0].push_back(t += 0.1);
         log.columns[1].push_back(pts[k].first + f * dx - 2 * dy / len);
@@ -455,20 +461,23 @@ TEST_F(RealLogs, EachRefusalSaysWhyAndWhatToDo) {
   // Odometry with a placeholder error column: no data, no score.
   TelemetryTable odo;
   for (const char* c : {"t_s", "s_odom_mm", "e_true_mm"}) odo.add_column(c);
-  for (int i = 0; i < 100; ++i) odo.columns[0].push_back(i * 0.01), odo.columns[1].push_back(i * 1.5), odo.columns[2].push_back(0);
+  for (int i = 0; i < 100; ++i)
+    odo.columns[0].push_back(i * 0.01), odo.columns[1].push_back(i * 1.5), odo.columns[2].push_back(0);
   EXPECT_NE(refusal(odo).find("e_true_mm is 0 in every sample on the track: a placeholder"), std::string::npos);
   // A loop that does not close.
-  EXPECT_NE([&] {
-    try {
-      track_from_json(nlohmann::json::parse(R"({"start": {"x_mm": 0, "y_mm": 0}, "closed": true,
+  EXPECT_NE(
+      [&] {
+        try {
+          track_from_json(nlohmann::json::parse(R"({"start": {"x_mm": 0, "y_mm": 0}, "closed": true,
           "pieces": [{"kind": "straight", "length_mm": 500}]})"),
-                      "open.json");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  }().find("open.json: /closed: the layout ends 500.0 mm from its start and 0.00 degrees off its heading"),
-            std::string::npos);
+                          "open.json");
+        } catch (const InputError& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      }()
+          .find("open.json: /closed: the layout ends 500.0 mm from its start and 0.00 degrees off its heading"),
+      std::string::npos);
 }
 
 TEST_F(RealLogs, ASampleOnABoundaryBelongsToOneRegionAndTheLogCanBeTrimmed) {
@@ -527,7 +536,8 @@ TEST_F(RealLogs, ALongDeviationCsvWrittenInChunksIsTheOnePassText) {
   const std::string one_pass = deviation_csv(a, loop);
   EXPECT_EQ(written.size(), one_pass.size());
   EXPECT_TRUE(written == one_pass);
-  EXPECT_EQ(static_cast<std::size_t>(std::count(written.begin(), written.end(), '\n')), a.t_s.size() + 1 - a.outside.off_line);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(written.begin(), written.end(), '\n')),
+            a.t_s.size() + 1 - a.outside.off_line);
 }
 
 }  // namespace

@@ -35,10 +35,12 @@ constexpr double kDeg = kPi / 180;
 Course competition_course() {
   Course c;
   const auto straight = [&](double l) { c.pieces.push_back({CoursePiece::straight, l, 0}); };
-  const auto arc = [&](double deg, double r) { c.pieces.push_back({CoursePiece::arc, std::abs(deg) * kDeg * r, deg * kDeg}); };
+  const auto arc = [&](double deg, double r) {
+    c.pieces.push_back({CoursePiece::arc, std::abs(deg) * kDeg * r, deg * kDeg});
+  };
   const auto corner = [&](double deg) { c.pieces.push_back({CoursePiece::vertex, 0, deg * kDeg}); };
-  straight(400), corner(90), straight(300), arc(-60, 250), arc(60, 250), straight(300), arc(180, 150), straight(400), corner(-90),
-      straight(300), arc(90, 500), straight(300);
+  straight(400), corner(90), straight(300), arc(-60, 250), arc(60, 250), straight(300), arc(180, 150), straight(400),
+      corner(-90), straight(300), arc(90, 500), straight(300);
   return c;
 }
 
@@ -101,9 +103,10 @@ TEST(UserCourses, ACompetitionCourseOfPointsIsSegmentedIntoTheKindsItWasLaidOutW
     double turn_deg, radius_mm;  // radius 0: none
   };
   const std::vector<Expect> want = {
-      {RegionKind::straight, 0, 0}, {RegionKind::corner, 90, 0},  {RegionKind::straight, 0, 0}, {RegionKind::curve, -60, 250},
-      {RegionKind::curve, 60, 250}, {RegionKind::straight, 0, 0}, {RegionKind::curve, 180, 150}, {RegionKind::straight, 0, 0},
-      {RegionKind::corner, -90, 0}, {RegionKind::straight, 0, 0}, {RegionKind::curve, 90, 500},  {RegionKind::straight, 0, 0}};
+      {RegionKind::straight, 0, 0},  {RegionKind::corner, 90, 0},  {RegionKind::straight, 0, 0},
+      {RegionKind::curve, -60, 250}, {RegionKind::curve, 60, 250}, {RegionKind::straight, 0, 0},
+      {RegionKind::curve, 180, 150}, {RegionKind::straight, 0, 0}, {RegionKind::corner, -90, 0},
+      {RegionKind::straight, 0, 0},  {RegionKind::curve, 90, 500}, {RegionKind::straight, 0, 0}};
   ASSERT_EQ(track.regions.size(), want.size()) << track_info_json(track).dump(1);
   double s = 0;
   for (std::size_t k = 0; k < want.size(); ++k) {
@@ -151,7 +154,8 @@ TEST(UserCourses, EachSegmentsFiguresAgreeWithAnIndependentProjection) {
     std::size_t n = 0;
     bool prev_in = false;
     for (std::size_t i = 0; i < feet.size(); ++i) {
-      const bool in = feet[i].s >= seg.s_start_mm && (feet[i].s < seg.s_end_mm || (seg.s_end_mm >= track.length_mm && feet[i].s <= seg.s_end_mm));
+      const bool in = feet[i].s >= seg.s_start_mm &&
+                      (feet[i].s < seg.s_end_mm || (seg.s_end_mm >= track.length_mm && feet[i].s <= seg.s_end_mm));
       if (in) {
         ++n, max_abs = std::max(max_abs, std::abs(feet[i].e));
         if (prev_in) {
@@ -176,7 +180,8 @@ TEST(UserCourses, AtAConstantSpeedDistanceWeightingIsTimeWeighting) {
   TelemetryTable untimed = distance_log(competition_course(), 7.5);
   TelemetryTable timed = untimed;
   const int t = timed.add_column("t_s");
-  for (std::size_t i = 0; i < timed.rows(); ++i) timed.columns[static_cast<std::size_t>(t)][i] = 7.5 * static_cast<double>(i) / 150.0;
+  for (std::size_t i = 0; i < timed.rows(); ++i)
+    timed.columns[static_cast<std::size_t>(t)][i] = 7.5 * static_cast<double>(i) / 150.0;
   const RunMetrics a = test::analyze_table(untimed, track, {}, "untimed.csv");
   const RunMetrics b = test::analyze_table(timed, track, {}, "timed.csv");
   EXPECT_EQ(a.weighting, Weighting::distance);
@@ -185,7 +190,8 @@ TEST(UserCourses, AtAConstantSpeedDistanceWeightingIsTimeWeighting) {
   // corner: the comparison is to 1 %.)
   EXPECT_NEAR(*a.primary.overall.rmse_mm, *b.primary.overall.rmse_mm, 0.01 * *b.primary.overall.rmse_mm);
   EXPECT_NEAR(*a.primary.overall.mean_abs_mm, *b.primary.overall.mean_abs_mm, 0.01 * *b.primary.overall.mean_abs_mm);
-  EXPECT_NEAR(a.primary.overall.span, b.primary.overall.span * 150.0, 0.01 * a.primary.overall.span) << "mm travelled at 150 mm/s";
+  EXPECT_NEAR(a.primary.overall.span, b.primary.overall.span * 150.0, 0.01 * a.primary.overall.span)
+      << "mm travelled at 150 mm/s";
   EXPECT_EQ(*a.primary.overall.max_abs_mm, *b.primary.overall.max_abs_mm);
   // What has no meaning without a clock is null, and Table I and metrics.json say so.
   const nlohmann::json j = metrics_to_json(a, {"run", "untimed.csv", "course.csv"});
@@ -195,10 +201,12 @@ TEST(UserCourses, AtAConstantSpeedDistanceWeightingIsTimeWeighting) {
   EXPECT_TRUE(j["overall"]["time_s"].is_null());
   EXPECT_NEAR(j["overall"]["travel_mm"].get<double>(), a.primary.overall.span, 1e-9);
   EXPECT_NEAR(j["overall"]["abs_area_mm2"].get<double>(), a.primary.overall.abs_integral, 1e-9);
-  EXPECT_EQ(metrics_to_json(metrics_from_json(j, "m.json"), {"run", "untimed.csv", "course.csv"}), j) << "read back as written";
+  EXPECT_EQ(metrics_to_json(metrics_from_json(j, "m.json"), {"run", "untimed.csv", "course.csv"}), j)
+      << "read back as written";
   const ResultsTable table = build_results_table({a, b}, {"untimed", "timed"}, track);
   const auto row = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(table.metric_names.begin(), table.metric_names.end(), name) - table.metric_names.begin());
+    return static_cast<std::size_t>(std::find(table.metric_names.begin(), table.metric_names.end(), name) -
+                                    table.metric_names.begin());
   };
   ASSERT_LT(row("Overall IAE"), table.cells.size());
   EXPECT_EQ(table.cells[row("Overall IAE")][0], "N/A (no clock)");
@@ -216,8 +224,10 @@ TEST(UserCourses, ALogOfDistanceAndTheRobotsOwnErrorIsWeightedByDistance) {
   test::TempDir dir;
   std::string csv = "s_mm,e_est_mm\n";
   for (int k = 0; k <= 200; ++k) csv += format("%d,%g\n", 10 * k, k < 100 ? 1.0 : 3.0);  // 1 mm, then 3 mm from 1000 on
-  const Track track = track_from_json(nlohmann::json::parse(
-      R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
+  const Track track = track_from_json(
+      nlohmann::json::parse(
+          R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"),
+      "line.json");
   const RunMetrics m = test::analyze_file(dir.write("odo.csv", csv), track, {}).metrics;
   EXPECT_EQ(m.weighting, Weighting::distance);
   EXPECT_EQ(m.s_source, "s_odom_mm");
@@ -231,17 +241,21 @@ TEST(UserCourses, ALogOfDistanceAndTheRobotsOwnErrorIsWeightedByDistance) {
 // Without a clock the line counts as lost over a distance travelled (--lost-distance-mm),
 // not a time: a robot off the line for 100 mm of travel has lost it, one off for 45 mm not.
 TEST(UserCourses, WithoutAClockTheLineIsLostOverADistance) {
-  const Track track = track_from_json(nlohmann::json::parse(
-      R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"), "line.json");
+  const Track track = track_from_json(
+      nlohmann::json::parse(
+          R"({"name": "line", "start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": 2000}]})"),
+      "line.json");
   const auto run_off_for = [&](double off_mm) {
     TelemetryTable log;
     log.add_column("x_mm"), log.add_column("y_mm");
-    for (double x = 0; x <= 2000; x += 5) log.columns[0].push_back(x), log.columns[1].push_back(x >= 1000 && x < 1000 + off_mm ? 60 : 1);
+    for (double x = 0; x <= 2000; x += 5)
+      log.columns[0].push_back(x), log.columns[1].push_back(x >= 1000 && x < 1000 + off_mm ? 60 : 1);
     return test::analyze_table(log, track, {}, "off.csv");
   };
   const RunMetrics lost = run_off_for(100), kept = run_off_for(45);
   EXPECT_EQ(lost.status, RunStatus::track_lost);
-  EXPECT_NE(lost.status_reason.find("line lost over 65 mm travelled from s = 1000 mm"), std::string::npos) << lost.status_reason;
+  EXPECT_NE(lost.status_reason.find("line lost over 65 mm travelled from s = 1000 mm"), std::string::npos)
+      << lost.status_reason;
   EXPECT_EQ(kept.status, RunStatus::completed) << kept.status_reason;
   MetricsOptions longer;
   longer.lost_distance_mm = 150;
@@ -249,7 +263,8 @@ TEST(UserCourses, WithoutAClockTheLineIsLostOverADistance) {
   opt.metrics = longer;
   TelemetryTable log;
   log.add_column("x_mm"), log.add_column("y_mm");
-  for (double x = 0; x <= 2000; x += 5) log.columns[0].push_back(x), log.columns[1].push_back(x >= 1000 && x < 1100 ? 60 : 1);
+  for (double x = 0; x <= 2000; x += 5)
+    log.columns[0].push_back(x), log.columns[1].push_back(x >= 1000 && x < 1100 ? 60 : 1);
   EXPECT_EQ(test::analyze_table(log, track, opt, "off.csv").status, RunStatus::completed) << "100 mm is within 150";
   // A window of time means nothing without a clock: refused, saying so.
   AnalysisOptions trimmed;
@@ -275,18 +290,21 @@ TEST(UserCourses, BadCoursesAreRefusedOrMendedAndSaySo) {
     return std::string("(accepted)");
   };
   const std::string one = dir.write("one.csv", "x_mm,y_mm\n5,5\n5,5\n5,5\n");
-  EXPECT_EQ(refusal([&] { load_track_file(one); }), one + ": a track of points needs at least two distinct points (got 1 of 3)");
-  const std::string json_one = dir.write("one.json", R"({"pieces": [{"kind": "polyline", "points_mm": [[0, 0], [0, 0]]}]})");
+  EXPECT_EQ(refusal([&] { load_track_file(one); }),
+            one + ": a track of points needs at least two distinct points (got 1 of 3)");
+  const std::string json_one =
+      dir.write("one.json", R"({"pieces": [{"kind": "polyline", "points_mm": [[0, 0], [0, 0]]}]})");
   EXPECT_EQ(refusal([&] { load_track_file(json_one); }),
             json_one + ": /pieces/0/points_mm: a polyline needs at least two distinct points (got 1 of 2)");
   const Track mended = load_track_file(dir.write("rep.csv", "x_mm,y_mm\n0,0\n0,0\n100,0\n100,0.0004\n200,0\n"));
   ASSERT_EQ(mended.load_notes.size(), 1u);
   EXPECT_EQ(mended.load_notes[0], dir.file("rep.csv") + ": 2 points repeat the one before them (dropped): 2, 4");
   EXPECT_NEAR(mended.length_mm, 200, 1e-9);
-  const Track json_mended =
-      load_track_file(dir.write("rep.json", R"({"pieces": [{"kind": "polyline", "points_mm": [[0, 0], [50, 0], [50, 0], [90, 0]]}]})"));
+  const Track json_mended = load_track_file(
+      dir.write("rep.json", R"({"pieces": [{"kind": "polyline", "points_mm": [[0, 0], [50, 0], [50, 0], [90, 0]]}]})"));
   ASSERT_EQ(json_mended.load_notes.size(), 1u);
-  EXPECT_EQ(json_mended.load_notes[0], dir.file("rep.json") + ": /pieces/0/points_mm: point 3 repeats the one before it (dropped)");
+  EXPECT_EQ(json_mended.load_notes[0],
+            dir.file("rep.json") + ": /pieces/0/points_mm: point 3 repeats the one before it (dropped)");
 
   // A bow tie: the first and third legs cross at (200, 200).
   const std::string bow = dir.write("bow.csv", "x_mm,y_mm\n0,0\n400,400\n400,0\n0,400\n");
@@ -302,8 +320,10 @@ TEST(UserCourses, BadCoursesAreRefusedOrMendedAndSaySo) {
   // on its own leg, so s only grows and every offset is the 2 mm.
   Course c;
   c.start = {0, 0, kPi / 4};
-  c.pieces = {{CoursePiece::straight, 400 * std::sqrt(2.0), 0}, {CoursePiece::vertex, 0, -135 * kDeg},
-              {CoursePiece::straight, 400, 0},                 {CoursePiece::vertex, 0, -135 * kDeg},
+  c.pieces = {{CoursePiece::straight, 400 * std::sqrt(2.0), 0},
+              {CoursePiece::vertex, 0, -135 * kDeg},
+              {CoursePiece::straight, 400, 0},
+              {CoursePiece::vertex, 0, -135 * kDeg},
               {CoursePiece::straight, 400 * std::sqrt(2.0), 0}};
   TelemetryTable log;
   for (const char* col : {"t_s", "x_mm", "y_mm"}) log.add_column(col);

@@ -21,7 +21,8 @@ TEST(Cli, TrackInfoPrintsJson) {
 
 TEST(Cli, BadTrackFileExits2NamingTheFile) {
   test::TempDir dir;
-  std::string path = dir.write("bad.json", R"({"start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": -1}]})");
+  std::string path =
+      dir.write("bad.json", R"({"start": {"x_mm": 0, "y_mm": 0}, "pieces": [{"kind": "straight", "length_mm": -1}]})");
   auto r = run_magnav("track info '" + path + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(path + ": /pieces/0/length_mm: must be > 0"), std::string::npos) << r.err;
@@ -35,8 +36,10 @@ TEST(Cli, UsageErrorsExit2AndHelpExits0) {
   const auto unknown = run_magnav("frobnicate");
   EXPECT_EQ(unknown.exit_code, 2);
   // The word that is no command is named, with the commands there are.
-  EXPECT_NE(unknown.err.find("unknown command \"frobnicate\" (one of: track, analyze,"), std::string::npos) << unknown.err;
-  EXPECT_NE(run_magnav("track frob").err.find("magnav track: unknown command \"frob\" (one of: info)"), std::string::npos);
+  EXPECT_NE(unknown.err.find("unknown command \"frobnicate\" (one of: track, analyze,"), std::string::npos)
+      << unknown.err;
+  EXPECT_NE(run_magnav("track frob").err.find("magnav track: unknown command \"frob\" (one of: info)"),
+            std::string::npos);
   // A number out of its bounds is told in the bounds' words, as a JSON field is.
   const auto negative = run_magnav("track info /nonexistent.json --segment-window-mm -3");
   EXPECT_EQ(negative.exit_code, 2);
@@ -100,7 +103,8 @@ TEST(Cli, CommandsThatDoNotDrawLoadNoRenderLibrary) {
   const auto lonely = test::run_command("'" + dir.file("magnav") + "' figures --out '" + dir.file("out") + "'");
   EXPECT_EQ(lonely.exit_code, 2);
   EXPECT_NE(lonely.err.find("needs " + dir.file("magnav-render")), std::string::npos) << lonely.err;
-  EXPECT_EQ(test::run_command("'" + dir.file("magnav") + "' track info '" + test::source_path("scenarios/tracks/paper.json") + "'")
+  EXPECT_EQ(test::run_command("'" + dir.file("magnav") + "' track info '" +
+                              test::source_path("scenarios/tracks/paper.json") + "'")
                 .exit_code,
             0);
 }
@@ -114,8 +118,8 @@ TEST(Cli, ValidateWritesEveryCellWithItsRoleAndBand) {
                       "' --samples 3 --trajectories 2 --out '" + dir.file("v") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("validate: 3 parameter sets"), std::string::npos) << r.err;
-  for (const char* f : {"validation.json", "validation.md", "samples.csv", "validation-bands.png", "validation-bands.svg",
-                        "validation-sensitivity.png", "validation-sensitivity.svg"}) {
+  for (const char* f : {"validation.json", "validation.md", "samples.csv", "validation-bands.png",
+                        "validation-bands.svg", "validation-sensitivity.png", "validation-sensitivity.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("v/") + f))) << f;
   }
   const auto j = nlohmann::json::parse(test::slurp(dir.file("v/validation.json")));
@@ -136,7 +140,8 @@ TEST(Cli, ValidateWritesEveryCellWithItsRoleAndBand) {
       for (const auto& f : p["fitted_to"]) role = f == "Table I" || f == d["name"] ? "calibrated" : role;
     }
     EXPECT_EQ(c["role"], role.empty() ? "predicted" : role) << c["name"];
-    EXPECT_TRUE(c.contains("median") && c.contains("p05") && c.contains("p95") && c.contains("paper") && c.contains("channel"));
+    EXPECT_TRUE(c.contains("median") && c.contains("p05") && c.contains("p95") && c.contains("paper") &&
+                c.contains("channel"));
   }
   EXPECT_EQ(j["samples"]["count"], 3);
   // Every parameter with its kind and source; every sampled one among them; the knobs fitted
@@ -165,8 +170,10 @@ TEST(Cli, ValidateWritesEveryCellWithItsRoleAndBand) {
       EXPECT_TRUE(p["value"].is_number()) << "one value where they agree";
     }
   }
-  EXPECT_EQ(j["unsourced"].size(), 0u) << j["unsourced"].dump() << ": every model parameter needs an entry in provenance.json";
-  EXPECT_EQ(j["calibrated"]["verdict"], j["calibrated"]["count"].get<std::size_t>() > 3 ? "over-calibrated" : "within the budget");
+  EXPECT_EQ(j["unsourced"].size(), 0u) << j["unsourced"].dump()
+                                       << ": every model parameter needs an entry in provenance.json";
+  EXPECT_EQ(j["calibrated"]["verdict"],
+            j["calibrated"]["count"].get<std::size_t>() > 3 ? "over-calibrated" : "within the budget");
   // Each declared variant beside the baseline, each cell with its band and verdict.
   const auto h = nlohmann::json::parse(test::slurp(dir.file("v/hypotheses.json")));
   ASSERT_EQ(h["hypotheses"].size(), declared["hypotheses"].size() + 1);
@@ -179,8 +186,10 @@ TEST(Cli, ValidateWritesEveryCellWithItsRoleAndBand) {
   EXPECT_TRUE(j.contains("default") && j.contains("hypotheses")) << "validation.json carries them too";
   EXPECT_TRUE(std::filesystem::exists(dir.file("v/hypotheses.md")));
 
-  const std::string bad = dir.write("bad.json", test::slurp(spec).replace(test::slurp(spec).find("\"samples\": 1000"), 14, "\"samples\": -1"));
-  auto b = run_magnav("validate --spec '" + bad + "' --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("w") + "'");
+  const std::string bad = dir.write(
+      "bad.json", test::slurp(spec).replace(test::slurp(spec).find("\"samples\": 1000"), 14, "\"samples\": -1"));
+  auto b = run_magnav("validate --spec '" + bad + "' --scenarios '" + test::source_path("scenarios") + "' --out '" +
+                      dir.file("w") + "'");
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_NE(b.err.find(bad + ": /samples"), std::string::npos) << b.err;
   EXPECT_EQ(b.err.find('\n'), b.err.size() - 1) << b.err;

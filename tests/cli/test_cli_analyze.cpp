@@ -1,6 +1,6 @@
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -9,8 +9,8 @@
 
 #include "core/format.hpp"
 #include "core/track_json.hpp"
-#include "tests/support/synthetic_log.hpp"
 #include "tests/support/cli_support.hpp"
+#include "tests/support/synthetic_log.hpp"
 
 namespace magnav {
 namespace {
@@ -43,18 +43,33 @@ TEST_F(CliAnalyze, TwoRunsGiveTwoMetricsFilesAndTheTable) {
                       "' --name 'IR Optical (Control)' --name 'Magnetic (Proposed)' --out '" + dir.file("out") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Aborted at 812 mm"), std::string::npos) << r.out;
-  for (const char* f : {"ir-optical-control/metrics.json", "magnetic-proposed/metrics.json", "table1.md", "table1.csv",
-                        "table1.tex"}) {
+  for (const char* f :
+       {"ir-optical-control/metrics.json", "magnetic-proposed/metrics.json", "table1.md", "table1.csv", "table1.tex"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.file("out/") + f)) << f;
   }
   auto m = nlohmann::json::parse(test::slurp(dir.file("out/magnetic-proposed/metrics.json")));
   // The keys other tools rely on.
-  for (const char* ptr : {"/status", "/distance_mm", "/track_length_mm", "/error_channel", "/overall/rmse_mm",
-                          "/overall/iae_mm_s", "/overall/max_abs_mm", "/by_kind/straight/max_abs_mm",
-                          "/by_kind/turn90/max_abs_mm", "/by_kind/light_zone/max_abs_mm",
-                          "/by_kind/curve/steady_state_mm", "/pitch/std_deg", "/segments/0/name", "/segments/0/kind",
-                          "/segments/0/s_start_mm", "/segments/0/s_end_mm", "/segments/0/max_abs_mm",
-                          "/segments/0/rmse_mm", "/segments/0/mean_abs_mm", "/schema_version", "/inputs/telemetry"}) {
+  for (const char* ptr : {"/status",
+                          "/distance_mm",
+                          "/track_length_mm",
+                          "/error_channel",
+                          "/overall/rmse_mm",
+                          "/overall/iae_mm_s",
+                          "/overall/max_abs_mm",
+                          "/by_kind/straight/max_abs_mm",
+                          "/by_kind/turn90/max_abs_mm",
+                          "/by_kind/light_zone/max_abs_mm",
+                          "/by_kind/curve/steady_state_mm",
+                          "/pitch/std_deg",
+                          "/segments/0/name",
+                          "/segments/0/kind",
+                          "/segments/0/s_start_mm",
+                          "/segments/0/s_end_mm",
+                          "/segments/0/max_abs_mm",
+                          "/segments/0/rmse_mm",
+                          "/segments/0/mean_abs_mm",
+                          "/schema_version",
+                          "/inputs/telemetry"}) {
     EXPECT_TRUE(m.contains(nlohmann::json::json_pointer(ptr))) << ptr;
   }
   EXPECT_EQ(m["status"], "completed");
@@ -62,7 +77,8 @@ TEST_F(CliAnalyze, TwoRunsGiveTwoMetricsFilesAndTheTable) {
 }
 
 TEST_F(CliAnalyze, SingleRunWritesMetricsJsonAtTheTop) {
-  auto r = run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" + dir.file("one") + "'");
+  auto r = run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" +
+                      dir.file("one") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir.file("one/metrics.json")));
   // regions.csv: each segment's range as two numbers, those of metrics.json's segments.
@@ -94,7 +110,8 @@ TEST_F(CliAnalyze, ARobotsOwnNamesAndUnitsThroughRenameAndTheRunFolder) {
   }
   const std::string log = dir.write("robot.csv", csv);
   const std::string renames = " --rename t_ms=time_ms --rename sx_m=pos_x --rename sy_m=pos_y";
-  auto r = run_magnav("analyze '" + log + "' --track '" + track_path + "'" + renames + " --out '" + dir.file("own") + "'");
+  auto r =
+      run_magnav("analyze '" + log + "' --track '" + track_path + "'" + renames + " --out '" + dir.file("own") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto m = nlohmann::json::parse(test::slurp(dir.file("own/metrics.json")));
   EXPECT_EQ(m["status"], "completed");
@@ -109,7 +126,9 @@ TEST_F(CliAnalyze, ARobotsOwnNamesAndUnitsThroughRenameAndTheRunFolder) {
   // Without the renames the log has no column analyze knows: refused in one line naming the file.
   auto bare = run_magnav("analyze '" + log + "' --track '" + track_path + "'");
   EXPECT_EQ(bare.exit_code, 2);
-  EXPECT_NE(bare.err.find(log + ": no error channel: need a pose (x_mm, y_mm), e_true_mm or e_est_mm"), std::string::npos) << bare.err;
+  EXPECT_NE(bare.err.find(log + ": no error channel: need a pose (x_mm, y_mm), e_true_mm or e_est_mm"),
+            std::string::npos)
+      << bare.err;
   // A --name count that does not match the logs, in words.
   auto names = run_magnav("analyze '" + log + "' '" + log + "' --track '" + track_path + "' --name one");
   EXPECT_EQ(names.exit_code, 2);
@@ -118,16 +137,18 @@ TEST_F(CliAnalyze, ARobotsOwnNamesAndUnitsThroughRenameAndTheRunFolder) {
   dir.write("header-only.csv", "t_s,sx_mm,sy_mm,e_est_mm\n");
   auto empty = run_magnav("analyze '" + dir.file("header-only.csv") + "' --track '" + track_path + "'");
   EXPECT_EQ(empty.exit_code, 2);
-  EXPECT_NE(empty.err.find("header-only.csv: no rows after the header: the log is empty"), std::string::npos) << empty.err;
+  EXPECT_NE(empty.err.find("header-only.csv: no rows after the header: the log is empty"), std::string::npos)
+      << empty.err;
   auto typo = run_magnav("analyze '" + log + "' --track '" + track_path + "' --rename t_ms");
   EXPECT_EQ(typo.exit_code, 2);
   EXPECT_NE(typo.err.find("--rename t_ms: expected NEW=OLD"), std::string::npos) << typo.err;
   // Every gate is an option, its default in the help.
   const std::string help = run_magnav("analyze --help").out;
   for (const char* o : {"--lost-threshold-mm", "--lost-time-s", "--completion-tolerance-mm", "--distance-gate-mm",
-                        "--heading-gate-deg", "--start-distance-mm", "--t-start", "--t-end", "--rename", "--lost-distance-mm",
-                        "--max-speed-mm-s", "--segment-corner-turn-deg", "--segment-corner-length-mm", "--segment-corner-before-mm",
-                        "--segment-corner-after-mm", "--segment-straight-radius-mm", "--segment-curve-turn-deg", "--segment-window-mm"}) {
+                        "--heading-gate-deg", "--start-distance-mm", "--t-start", "--t-end", "--rename",
+                        "--lost-distance-mm", "--max-speed-mm-s", "--segment-corner-turn-deg",
+                        "--segment-corner-length-mm", "--segment-corner-before-mm", "--segment-corner-after-mm",
+                        "--segment-straight-radius-mm", "--segment-curve-turn-deg", "--segment-window-mm"}) {
     EXPECT_NE(help.find(o), std::string::npos) << o;
   }
   EXPECT_NE(help.find("--start-distance-mm FLOAT:>= 0=100"), std::string::npos) << help;
@@ -148,13 +169,18 @@ TEST_F(CliAnalyze, BadInputExits2AndWritesNothing) {
 
   EXPECT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "'").exit_code, 2);  // no --track
   EXPECT_EQ(run_magnav("analyze /nonexistent.csv --track '" + track_path + "'").exit_code, 2);
-  EXPECT_EQ(run_magnav("analyze '" + dir.file("ir.csv") + "' --track '" + track_path + "' --name a --name b").exit_code, 2);
-  EXPECT_EQ(run_magnav("analyze '" + dir.file("ir.csv") + "' --track '" + track_path + "' --channel guess").exit_code, 2);
+  EXPECT_EQ(run_magnav("analyze '" + dir.file("ir.csv") + "' --track '" + track_path + "' --name a --name b").exit_code,
+            2);
+  EXPECT_EQ(run_magnav("analyze '" + dir.file("ir.csv") + "' --track '" + track_path + "' --channel guess").exit_code,
+            2);
 }
 
 TEST_F(CliAnalyze, ReportRefusesWhatItCannotShowAndWritesNothing) {
   // A good run folder, then each refusal: exit 2, one line naming the folder or file, no page.
-  ASSERT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" + dir.file("run") + "'").exit_code, 0);
+  ASSERT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" +
+                       dir.file("run") + "'")
+                .exit_code,
+            0);
   const std::string page = dir.file("page.html");
   std::filesystem::create_directory(dir.file("empty"));
   std::filesystem::create_directory(dir.file("broken"));
@@ -166,7 +192,8 @@ TEST_F(CliAnalyze, ReportRefusesWhatItCannotShowAndWritesNothing) {
       {"'" + dir.file("empty") + "'", dir.file("empty") + ": no metrics.json here or in its folders"},
       {"'" + dir.file("broken") + "'", dir.file("broken") + "/metrics.json:1:2: invalid JSON"},
       {"'" + dir.file("run") + "' --name a --name b", "report: --name given 2 times for 1 run"},
-      {"'" + dir.file("run") + "' --video '" + dir.file("none.mp4") + "'", dir.file("none.mp4") + ": --video: no such file"},
+      {"'" + dir.file("run") + "' --video '" + dir.file("none.mp4") + "'",
+       dir.file("none.mp4") + ": --video: no such file"},
       {"'" + dir.file("run") + "' --limits '" + dir.file("none.json") + "'", dir.file("none.json")},
   };
   for (const auto& k : refused) {
@@ -183,7 +210,9 @@ TEST_F(CliAnalyze, ReportRefusesWhatItCannotShowAndWritesNothing) {
 
 TEST_F(CliAnalyze, CheckExitCodes) {
   ASSERT_EQ(run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --out '" +
-                       dir.file("m") + "'").exit_code, 0);
+                       dir.file("m") + "'")
+                .exit_code,
+            0);
   std::string metrics = dir.file("m/metrics.json");
   std::string pass = dir.write("pass.json", R"({"limits": [{"path": "status", "equals": "completed"},
                                                  {"path": "overall.rmse_mm", "max": 5}]})");
@@ -204,14 +233,15 @@ TEST_F(CliAnalyze, CheckExitCodes) {
 
 // Figures and a video of a log through the program, as a CI job would run them.
 TEST_F(CliAnalyze, FiguresAndAVideoOfALog) {
-  auto r = run_magnav("analyze '" + dir.file("posed.csv") + "' --track '" + track_path + "' --figures --out '" + dir.file("f") + "'");
+  auto r = run_magnav("analyze '" + dir.file("posed.csv") + "' --track '" + track_path + "' --figures --out '" +
+                      dir.file("f") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"error-vs-distance.png", "error-vs-distance.svg", "overlay.png", "overlay.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.file("f/") + f)) << f;
   }
   EXPECT_NE(r.err.find("no pitch figure"), std::string::npos) << r.err;
-  auto bad = run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path + "' --figure overlay --out '" +
-                        dir.file("g") + "'");
+  auto bad = run_magnav("analyze '" + dir.file("magnetic.csv") + "' --track '" + track_path +
+                        "' --figure overlay --out '" + dir.file("g") + "'");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("magnetic.csv: an overlay needs a pose"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("g")));
@@ -275,14 +305,16 @@ TEST_F(CliAnalyze, CheckWritesJunitAndMarkdownAndComparesWithABaseline) {
   // 40 % worse at the turn: the baseline catches it, and the 9 mm limit too.
   const auto bad = check("much", "");
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.out.find("FAIL by_kind.turn90.max_abs_mm = 9.79997 (+40.0 %), worse than the baseline's"), std::string::npos)
+  EXPECT_NE(bad.out.find("FAIL by_kind.turn90.max_abs_mm = 9.79997 (+40.0 %), worse than the baseline's"),
+            std::string::npos)
       << bad.out;
   // The turn, the run's max, its RMSE and IAE got worse; nothing else did.
   EXPECT_EQ(xpath_count(dir.file("much.xml"), "//testsuite[2]/testcase[failure]"), 4);
-  EXPECT_EQ(xpath_count(dir.file("much.xml"), "//testsuite[2]/testcase[@name='by_kind.straight.max_abs_mm'][failure]"), 0);
+  EXPECT_EQ(xpath_count(dir.file("much.xml"), "//testsuite[2]/testcase[@name='by_kind.straight.max_abs_mm'][failure]"),
+            0);
   // The baseline alone, for the run that is within it: exit 0.
-  const auto base_only = run_magnav("check '" + dir.file("slightly/metrics.json") + "' --baseline '" + dir.file("base/metrics.json") +
-                                    "' --max-regression-pct 5");
+  const auto base_only = run_magnav("check '" + dir.file("slightly/metrics.json") + "' --baseline '" +
+                                    dir.file("base/metrics.json") + "' --max-regression-pct 5");
   EXPECT_EQ(base_only.exit_code, 0) << base_only.out;
   EXPECT_EQ(run_magnav("check '" + dir.file("slightly/metrics.json") + "'").exit_code, 2) << "nothing to check against";
 }
@@ -325,7 +357,8 @@ TEST(CliSimulate, WritesTheThreeFilesDeterministically) {
 // without a pose needs the plan; --route on a track without junctions is refused.
 TEST(CliJunctions, ALogIsScoredAlongTheRouteItDrove) {
   test::TempDir dir;
-  auto r = test::run_magnav("simulate '" + test::source_path("scenarios/junction-route.json") + "' --out '" + dir.file("j") + "'");
+  auto r = test::run_magnav("simulate '" + test::source_path("scenarios/junction-route.json") + "' --out '" +
+                            dir.file("j") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto sim = nlohmann::json::parse(test::slurp(dir.file("j/metrics.json")));
   EXPECT_EQ(sim["route"]["planned"], nlohmann::json({"bypass", "spur"}));
@@ -358,13 +391,15 @@ TEST(CliJunctions, ALogIsScoredAlongTheRouteItDrove) {
   // beneath it, the junctions named.
   const std::string overlay = test::slurp(dir.file("a/overlay.svg"));
   std::size_t pale = 0;
-  for (std::size_t at = overlay.find("stroke=\"#d7d7d7\""); at != std::string::npos; at = overlay.find("stroke=\"#d7d7d7\"", at + 1)) ++pale;
+  for (std::size_t at = overlay.find("stroke=\"#d7d7d7\""); at != std::string::npos;
+       at = overlay.find("stroke=\"#d7d7d7\"", at + 1))
+    ++pale;
   EXPECT_EQ(pale, 3u);
   EXPECT_NE(overlay.find(">fork bypass<"), std::string::npos);
 
   // A HAL stream of a run with tags is refused (its tag reads are not in the stream).
-  auto hal = test::run_magnav("simulate '" + test::source_path("scenarios/junction-route.json") + "' --record-hal --out '" +
-                              dir.file("h") + "'");
+  auto hal = test::run_magnav("simulate '" + test::source_path("scenarios/junction-route.json") +
+                              "' --record-hal --out '" + dir.file("h") + "'");
   EXPECT_EQ(hal.exit_code, 2);
   EXPECT_NE(hal.err.find("--record-hal: the scenario's track has RFID tags"), std::string::npos) << hal.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("h")));
@@ -401,7 +436,8 @@ TEST(CliJunctions, ALogIsScoredAlongTheRouteItDrove) {
   const std::string odom_cmd = "analyze '" + dir.file("odom.csv") + "' --track '" + track + "' --route-end-tag 5 ";
   auto blind = test::run_magnav(odom_cmd + "--out '" + dir.file("b") + "'");
   EXPECT_EQ(blind.exit_code, 2);
-  EXPECT_NE(blind.err.find(dir.file("odom.csv") + ": track 'junctions' has junctions and the log has no pose"), std::string::npos)
+  EXPECT_NE(blind.err.find(dir.file("odom.csv") + ": track 'junctions' has junctions and the log has no pose"),
+            std::string::npos)
       << blind.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("b")));
   auto told = test::run_magnav(odom_cmd + "--route bypass,spur --out '" + dir.file("t") + "'");
@@ -416,7 +452,8 @@ TEST(CliJunctions, ALogIsScoredAlongTheRouteItDrove) {
   auto plain = test::run_magnav("analyze '" + log + "' --track '" + test::source_path("scenarios/tracks/paper.json") +
                                 "' --route bypass");
   EXPECT_EQ(plain.exit_code, 2);
-  EXPECT_NE(plain.err.find("--route and --route-end-tag are for tracks with junctions"), std::string::npos) << plain.err;
+  EXPECT_NE(plain.err.find("--route and --route-end-tag are for tracks with junctions"), std::string::npos)
+      << plain.err;
 }
 
 TEST(CliSimulate, BadScenarioExits2WithThePath) {
@@ -473,7 +510,10 @@ TEST(CliSweep, MergedShardsAreTheOneProcessSweepByteForByte) {
   ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --out '" + dir.file("whole") + "'").exit_code, 0);
   for (int i = 0; i < 3; ++i) {
     const std::string shard = std::to_string(i) + "/3";
-    ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --shard " + shard + " --out '" + dir.file("s" + std::to_string(i)) + "'").exit_code, 0);
+    ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --shard " + shard + " --out '" +
+                               dir.file("s" + std::to_string(i)) + "'")
+                  .exit_code,
+              0);
   }
   const std::string s0 = dir.file("s0"), s1 = dir.file("s1"), s2 = dir.file("s2");
   // Given in any order.
@@ -530,7 +570,8 @@ TEST(CliRunFolders, VideoAndSweepMergeReadTheSameFromAnyFolder) {
   std::filesystem::rename(dir.file("scen/paper-ir.json"), dir.file("scen/moved.json"));
   const auto moved = run_magnav_in(elsewhere, "video ../../runs/ir --out gone.mp4 " + video);
   EXPECT_EQ(moved.exit_code, 2);
-  EXPECT_NE(moved.err.find("runs/ir/metrics.json: /simulation/scenario: ../../scen/paper-ir.json"), std::string::npos) << moved.err;
+  EXPECT_NE(moved.err.find("runs/ir/metrics.json: /simulation/scenario: ../../scen/paper-ir.json"), std::string::npos)
+      << moved.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("elsewhere/deeper/gone.mp4")));
   std::filesystem::rename(dir.file("scen/moved.json"), dir.file("scen/paper-ir.json"));
 
@@ -559,7 +600,10 @@ TEST(CliRunFolders, AReportOfASimulatedRunDrawsItsFigures) {
   ASSERT_EQ(run_magnav_in(root, "simulate scen/paper-ir.json --out run").exit_code, 0);
   const auto page = run_magnav_in(dir.file("elsewhere"), "report ../run --out page.html");
   ASSERT_EQ(page.exit_code, 0) << page.err;
-  ASSERT_EQ(run_magnav_in(root, "analyze run/telemetry.csv --track scen/tracks/paper.json --name paper-ir --figures --out an").exit_code, 0);
+  ASSERT_EQ(
+      run_magnav_in(root, "analyze run/telemetry.csv --track scen/tracks/paper.json --name paper-ir --figures --out an")
+          .exit_code,
+      0);
   const std::string html = test::slurp(dir.file("elsewhere/page.html"));
   for (const char* figure : {"error-vs-distance", "overlay", "pitch"}) {
     const std::string svg = test::slurp(dir.file(std::string("an/") + figure + ".svg"));
@@ -611,8 +655,8 @@ TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
   auto r = test::run_magnav("figures --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("out") +
                             "' --no-videos");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "trajectories", "table1",
-                        "junction-route"}) {
+  for (const char* f : {"fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "trajectories",
+                        "table1", "junction-route"}) {
     for (const char* ext : {".png", ".svg"}) {
       const std::string path = dir.file("out/figures/") + f + ext;
       ASSERT_TRUE(std::filesystem::exists(path)) << path;
@@ -628,8 +672,9 @@ TEST(CliFigures, WritesEveryFigureAsPngAndSvg) {
   EXPECT_NE(r.out.find("Aborted at"), std::string::npos);
   EXPECT_EQ(test::run_magnav("figures --scenarios /nonexistent --no-videos").exit_code, 2);
   // No GL provider at all: a clear message, not a crash.
-  auto nogl = test::run_magnav("figures --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("x") +
-                               "' --no-videos", "MAGNAV_GL_PROVIDER=none");
+  auto nogl = test::run_magnav(
+      "figures --scenarios '" + test::source_path("scenarios") + "' --out '" + dir.file("x") + "' --no-videos",
+      "MAGNAV_GL_PROVIDER=none");
   EXPECT_EQ(nogl.exit_code, 2);
   EXPECT_NE(nogl.err.find("no off-screen OpenGL"), std::string::npos) << nogl.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x"))) << "nothing is written when rendering cannot start";
@@ -648,8 +693,9 @@ namespace {
 // and ends with the same rows as a sweep that was never interrupted.
 TEST(CliSweep, SigtermKeepsCompleteRunsAndARerunResumes) {
   test::TempDir dir;
-  std::string sweep = dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-magnetic.json") +
-                                              R"(", "seeds": {"first": 1, "count": 40}, "columns": ["status", "overall.rmse_mm"]})");
+  std::string sweep =
+      dir.write("s.json", R"({"scenario": ")" + test::source_path("scenarios/paper-magnetic.json") +
+                              R"(", "seeds": {"first": 1, "count": 40}, "columns": ["status", "overall.rmse_mm"]})");
   ASSERT_EQ(test::run_magnav("sweep '" + sweep + "' --jobs 2 --out '" + dir.file("whole") + "'").exit_code, 0);
 
   const pid_t pid = test::spawn_magnav({"sweep", sweep, "--jobs", "1", "--out", dir.file("cut")}, dir.file("err"));
@@ -687,9 +733,11 @@ namespace {
 
 TEST(CliStudies, LightSpeedAndSchedulingStudies) {
   test::TempDir dir;
-  auto r = test::run_magnav("studies --scenarios '" + test::source_path("scenarios") + "' --seeds 2 --out '" + dir.file("s") + "'");
+  auto r = test::run_magnav("studies --scenarios '" + test::source_path("scenarios") + "' --seeds 2 --out '" +
+                            dir.file("s") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"lux/lux.png", "lux/lux.svg", "lux/summary.md"}) EXPECT_TRUE(std::filesystem::exists(dir.file("s/") + f)) << f;
+  for (const char* f : {"lux/lux.png", "lux/lux.svg", "lux/summary.md"})
+    EXPECT_TRUE(std::filesystem::exists(dir.file("s/") + f)) << f;
   const std::string md = test::slurp(dir.file("s/lux/summary.md"));
   EXPECT_NE(md.find("| 100 | 100 % |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 100000 | 0 % |"), std::string::npos) << md;
@@ -739,7 +787,8 @@ TEST(CliStudies, LightSpeedAndSchedulingStudies) {
   EXPECT_NE(tune.find("## error-scheduled kp"), std::string::npos) << tune;
   for (const char* variant : {"fixed", "scheduled"}) {
     const auto j = nlohmann::json::parse(test::slurp(dir.file("s/tune/") + variant + "/tune.json"));
-    EXPECT_LT(j["checks"][0]["tuned"]["objective"].get<double>(), j["checks"][0]["start"]["objective"].get<double>()) << variant;
+    EXPECT_LT(j["checks"][0]["tuned"]["objective"].get<double>(), j["checks"][0]["start"]["objective"].get<double>())
+        << variant;
   }
   EXPECT_TRUE(std::filesystem::exists(dir.file("s/tune/tune.svg")));
   // Adaptive steering, on held-out cases: the speed schedule lowers the error where the speed
@@ -754,7 +803,8 @@ TEST(CliStudies, LightSpeedAndSchedulingStudies) {
     for (std::size_t p = line.find('|', 1); p != std::string::npos && p + 1 < line.size(); p = line.find('|', p + 1)) {
       out.push_back(std::atof(line.c_str() + p + 1));
     }
-    return out;  // paper RMSE, completion, tuned RMSE, completion, scheduled RMSE, completion, tuned+scheduled, completion
+    return out;  // paper RMSE, completion, tuned RMSE, completion, scheduled RMSE, completion, tuned+scheduled,
+                 // completion
   };
   const std::vector<double> step = cells("1. speed step to 250 mm/s"), heavy = cells("2. heavier robot");
   ASSERT_GE(step.size(), 8u);
@@ -796,13 +846,15 @@ TEST(CliTune, ImprovesWithinBoundsDeterministically) {
   EXPECT_EQ(patch["overrides"]["firmware"]["steering"]["kp_mm_s_per_mm"], j["params"][0]["tuned"]);
   // Bad input: exit 2, one line, nothing written.
   const std::string sc = " '" + test::source_path("scenarios/paper-magnetic.json") + "'";
-  for (const std::string& bad : {std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm",
-                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=9:3",
-                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:x",
-                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:9 --objective speed",
-                                 std::string("tune") + sc + " --param robot.firmware.steering.no_such_gain=1:9",
-                                 std::string("tune") + sc + " --param robot.name=1:9",
-                                 std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:9 --set robot.firmware.steering.schedule=sometimes"}) {
+  for (const std::string& bad :
+       {std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm",
+        std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=9:3",
+        std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:x",
+        std::string("tune") + sc + " --param robot.firmware.steering.kp_mm_s_per_mm=1:9 --objective speed",
+        std::string("tune") + sc + " --param robot.firmware.steering.no_such_gain=1:9",
+        std::string("tune") + sc + " --param robot.name=1:9",
+        std::string("tune") + sc +
+            " --param robot.firmware.steering.kp_mm_s_per_mm=1:9 --set robot.firmware.steering.schedule=sometimes"}) {
     const auto b = test::run_magnav(bad + " --evaluations 3 --seeds 1 --held-out 0 --out '" + dir.file("bad") + "'");
     EXPECT_EQ(b.exit_code, 2) << bad << "\n" << b.err;
     EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;

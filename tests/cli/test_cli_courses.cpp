@@ -44,8 +44,8 @@ TEST(CliCourses, TrackInfoShowsTheSegmentsFoundFromTheCurvatureAndTheOptionsMove
 TEST(CliCourses, APoseLogWithoutAClockIsAnalysedByDistance) {
   test::TempDir dir;
   // docs/cli.md's example: the fixture run on the fixture course.
-  const auto fixture = run_magnav("analyze " + quoted(test::source_path("tests/fixtures/competition-run.csv")) + " --track " +
-                                  quoted(kCourse) + " --out " + quoted(dir.file("fixture")));
+  const auto fixture = run_magnav("analyze " + quoted(test::source_path("tests/fixtures/competition-run.csv")) +
+                                  " --track " + quoted(kCourse) + " --out " + quoted(dir.file("fixture")));
   ASSERT_EQ(fixture.exit_code, 0) << fixture.err;
   const auto f = nlohmann::json::parse(test::slurp(dir.file("fixture/metrics.json")));
   EXPECT_EQ(f["status"], "completed");
@@ -56,8 +56,8 @@ TEST(CliCourses, APoseLogWithoutAClockIsAnalysedByDistance) {
   for (int x = 0; x <= 400; x += 15) csv += std::to_string(x) + ",2\n";
   for (int y = 15; y <= 300; y += 15) csv += "398," + std::to_string(y) + "\n";
   const std::string log = dir.write("robot.csv", csv);
-  const auto r = run_magnav("analyze " + quoted(log) + " --track " + quoted(kCourse) + " --out " + quoted(dir.file("out")) +
-                            " --completion-tolerance-mm 4000");
+  const auto r = run_magnav("analyze " + quoted(log) + " --track " + quoted(kCourse) + " --out " +
+                            quoted(dir.file("out")) + " --completion-tolerance-mm 4000");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("robot.csv: no clock (t_s): weighted by the distance travelled"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("| Weighting | distance travelled |"), std::string::npos) << r.out;
@@ -108,22 +108,28 @@ TEST(CliCourses, ARobotBackingUpIsScoredAtItsTrueOffsetAndItsSamplesBehindTheSta
 
 TEST(CliCourses, ABadCourseIsRefusedOrMendedInOneLine) {
   test::TempDir dir;
-  const std::string log = dir.write("log.csv", "x_mm,y_mm\n0,1\n10,1\n20,1\n30,1\n40,1\n50,1\n60,1\n70,1\n80,1\n90,1\n100,1\n");
+  const std::string log =
+      dir.write("log.csv", "x_mm,y_mm\n0,1\n10,1\n20,1\n30,1\n40,1\n50,1\n60,1\n70,1\n80,1\n90,1\n100,1\n");
   const std::string one = dir.write("one.csv", "x_mm,y_mm\n0,0\n0,0\n");
-  const auto refused = run_magnav("analyze " + quoted(log) + " --track " + quoted(one) + " --out " + quoted(dir.file("no")));
+  const auto refused =
+      run_magnav("analyze " + quoted(log) + " --track " + quoted(one) + " --out " + quoted(dir.file("no")));
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_EQ(refused.err, "magnav: " + one + ": a track of points needs at least two distinct points (got 1 of 2)\n");
   EXPECT_FALSE(std::filesystem::exists(dir.file("no"))) << "nothing written";
   const std::string repeated = dir.write("rep.csv", "x_mm,y_mm\n0,0\n50,0\n50,0\n100,0\n");
   const auto mended = run_magnav("analyze " + quoted(log) + " --track " + quoted(repeated));
   ASSERT_EQ(mended.exit_code, 0) << mended.err;
-  EXPECT_NE(mended.err.find("warning: " + repeated + ": point 3 repeats the one before it (dropped)"), std::string::npos) << mended.err;
+  EXPECT_NE(mended.err.find("warning: " + repeated + ": point 3 repeats the one before it (dropped)"),
+            std::string::npos)
+      << mended.err;
   const std::string bow = dir.write("bow.csv", "x_mm,y_mm\n0,0\n400,400\n400,0\n0,400\n");
   const auto crossing = run_magnav("track info " + quoted(bow));
   ASSERT_EQ(crossing.exit_code, 0) << crossing.err;
   EXPECT_EQ(nlohmann::json::parse(crossing.out)["crossings"].size(), 1u);
-  const std::string bow_log = dir.write("bow-log.csv", "x_mm,y_mm\n0,1\n10,11\n20,21\n30,31\n40,41\n50,51\n60,61\n70,71\n80,81\n90,91\n");
-  const auto noted = run_magnav("analyze " + quoted(bow_log) + " --track " + quoted(bow) + " --completion-tolerance-mm 3000");
+  const std::string bow_log =
+      dir.write("bow-log.csv", "x_mm,y_mm\n0,1\n10,11\n20,21\n30,31\n40,41\n50,51\n60,61\n70,71\n80,81\n90,91\n");
+  const auto noted =
+      run_magnav("analyze " + quoted(bow_log) + " --track " + quoted(bow) + " --completion-tolerance-mm 3000");
   ASSERT_EQ(noted.exit_code, 0) << noted.err;
   EXPECT_NE(noted.err.find(bow + ": note: the line crosses itself at (200, 200) mm"), std::string::npos) << noted.err;
 }

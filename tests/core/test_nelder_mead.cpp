@@ -27,7 +27,9 @@ TEST(NelderMead, FindsTheRosenbrockValley) {
 // The unconstrained minimum (3, -5) lies outside the box: the answer is the nearest corner,
 // and no evaluation ever leaves the box.
 TEST(NelderMead, RespectsBoundsAndEndsOnTheActiveOnes) {
-  const auto f = [](const std::vector<double>& x) { return std::pow(x[0] - 3, 2) + std::pow(x[1] + 5, 2) + x[2] * x[2]; };
+  const auto f = [](const std::vector<double>& x) {
+    return std::pow(x[0] - 3, 2) + std::pow(x[1] + 5, 2) + x[2] * x[2];
+  };
   const std::vector<double> lo = {0, -1, -1}, hi = {1, 1, 1};
   NelderMeadOptions o;
   o.max_evaluations = 300;

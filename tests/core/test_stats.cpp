@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <string>
 #include <utility>
@@ -37,7 +37,7 @@ TEST(Stats, TheKthSmallestByBinsIsTheSortedValuesElementK) {
   std::vector<double> spread(20001), rounded(50000), crowded(10000), zeros(8192);
   for (double& x : spread) x = normal(rng);
   for (double& x : rounded) x = std::round(std::abs(normal(rng)) * 1e4) / 1e4;  // |e| at 0.1 um: many ties
-  for (double& x : crowded) x = 1.0 + 1e-9 * normal(rng);                      // all in one bin
+  for (double& x : crowded) x = 1.0 + 1e-9 * normal(rng);                       // all in one bin
   for (std::size_t i = 0; i < zeros.size(); ++i) zeros[i] = i % 3 == 0 ? -0.0 : i % 3 == 1 ? 0.0 : -1.0;
   check(spread, "normal values");
   check(rounded, "rounded magnitudes");
@@ -75,12 +75,14 @@ TEST(Stats, TheMagnitudeSelectorsKthSmallestIsTheSortedValuesElementK) {
       EXPECT_LE(rereads, 4) << what;
     }
   };
-  for (const std::size_t n : {std::size_t{1}, std::size_t{7}, std::size_t{8192}, std::size_t{8193}, std::size_t{120001}}) {
+  for (const std::size_t n :
+       {std::size_t{1}, std::size_t{7}, std::size_t{8192}, std::size_t{8193}, std::size_t{120001}}) {
     std::vector<double> spread(n), rounded(n), crowded(n), repeated(n, 2.5), zeros(n), wide(n);
     for (double& x : spread) x = std::abs(normal(rng));
     for (double& x : rounded) x = std::round(std::abs(normal(rng)) * 1e3) / 1e3;  // at 1 um: many ties
-    for (double& x : crowded) x = 1.0 + 1e-12 * std::abs(normal(rng));           // one bin, then the next bits
-    for (std::size_t i = 0; i < n; ++i) zeros[i] = i % 4 == 0 ? 0.0 : i % 4 == 1 ? 5e-324 : i % 4 == 2 ? INFINITY : 1e-310;
+    for (double& x : crowded) x = 1.0 + 1e-12 * std::abs(normal(rng));            // one bin, then the next bits
+    for (std::size_t i = 0; i < n; ++i)
+      zeros[i] = i % 4 == 0 ? 0.0 : i % 4 == 1 ? 5e-324 : i % 4 == 2 ? INFINITY : 1e-310;
     for (double& x : wide) x = std::pow(2.0, octave(rng));
     const std::string size = std::to_string(n);
     check(spread, "spread magnitudes");
@@ -104,8 +106,23 @@ TEST(Stats, OrderKeysSortAsTheirValues) {
 TEST(Round, HalfAwayFromZeroAsLroundIs) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> wide(-70000.0, 70000.0);
-  std::vector<double> xs = {0.0, -0.0, 0.5, -0.5, 3.5, -3.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
-                            4503599627370495.5, -4503599627370495.5, 9007199254740993.0, 1e18, -1e18, 32767.5, -32768.5};
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            0.5,
+                            -0.5,
+                            3.5,
+                            -3.5,
+                            2.5,
+                            -2.5,
+                            0.49999999999999994,
+                            -0.49999999999999994,
+                            4503599627370495.5,
+                            -4503599627370495.5,
+                            9007199254740993.0,
+                            1e18,
+                            -1e18,
+                            32767.5,
+                            -32768.5};
   for (int i = 0; i < 100000; ++i) xs.push_back(wide(rng));
   for (int i = 0; i < 1000; ++i) xs.push_back(std::nextafter(static_cast<double>(i) + 0.5, (i % 2) ? 0.0 : 1e9));
   for (const double x : xs) EXPECT_EQ(round_half_away(x), std::lround(x)) << x;
@@ -142,9 +159,13 @@ namespace {
 
 // RFC 4648's own test vectors (section 10), and the escaper's five characters.
 TEST(Format, Base64IsRfc4648AndMarkupEscapesItsFour) {
-  const std::pair<const char*, const char*> vectors[] = {{"", ""},         {"f", "Zg=="},         {"fo", "Zm8="},
-                                                          {"foo", "Zm9v"}, {"foob", "Zm9vYg=="}, {"fooba", "Zm9vYmE="},
-                                                          {"foobar", "Zm9vYmFy"}};
+  const std::pair<const char*, const char*> vectors[] = {{"", ""},
+                                                         {"f", "Zg=="},
+                                                         {"fo", "Zm8="},
+                                                         {"foo", "Zm9v"},
+                                                         {"foob", "Zm9vYg=="},
+                                                         {"fooba", "Zm9vYmE="},
+                                                         {"foobar", "Zm9vYmFy"}};
   for (const auto& [in, out] : vectors) EXPECT_EQ(base64_encode(in), out) << in;
   EXPECT_EQ(base64_encode(std::string("\xff\x00\x80", 3)), "/wCA");
   EXPECT_EQ(markup_escape("a<b & \"c\">'d'"), "a&lt;b &amp; &quot;c&quot;&gt;'d'");

@@ -37,8 +37,8 @@ TEST(Telemetry, WriteReadRoundTripIsExact) {
   t.add_column("extra_custom");
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1e3, 1e3);
-  const double specials[] = {0.0, -0.0, 1e-300, -1e300, 0.1, 1.0 / 3.0, 123456789.123456789,
-                             std::numeric_limits<double>::denorm_min()};
+  const double specials[] = {
+      0.0, -0.0, 1e-300, -1e300, 0.1, 1.0 / 3.0, 123456789.123456789, std::numeric_limits<double>::denorm_min()};
   for (int r = 0; r < 500; ++r) {
     for (std::size_t c = 0; c < t.names.size(); ++c) {
       double v = r < 8 ? specials[r] : u(rng) * std::pow(10.0, static_cast<int>(c % 7) - 3);
@@ -67,15 +67,15 @@ TEST(Telemetry, WriteReadRoundTripIsExact) {
 TEST(Telemetry, FastNumberPathAgreesWithFromChars) {
   std::mt19937_64 rng(7);
   std::vector<std::string> spellings = {"0", "-0", "+0", "007", "0.1", "-.5", "5.", "9007199254740992",
-                                        "9007199254740993", "1234567890123456789", "12345678901234567890",
-                                        "1e22", "1e23", "1e-22", "1e-23", "2.5E+3", "-7e-0", "0.30000000000000004",
+                                        "9007199254740993", "1234567890123456789", "12345678901234567890", "1e22",
+                                        "1e23", "1e-22", "1e-23", "2.5E+3", "-7e-0", "0.30000000000000004",
                                         "123456.789e-5", "4.9e-324", "1.7976931348623157e308",
                                         // digit runs read eight at a time: runs of 7, 8, 9, 16 and 17
                                         "1234567", "12345678", "123456789", "87654321.12345678", "1234567812345678",
                                         "12345678123456789", "0.00000001", "99999999.9"};
   for (int i = 0; i < 20000; ++i) {
-    const double v = std::ldexp(static_cast<double>(rng() >> 11), static_cast<int>(rng() % 120) - 90) *
-                     ((rng() & 1) ? -1.0 : 1.0);
+    const double v =
+        std::ldexp(static_cast<double>(rng() >> 11), static_cast<int>(rng() % 120) - 90) * ((rng() & 1) ? -1.0 : 1.0);
     char buf[64];
     auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest, like the writer
     spellings.emplace_back(buf, r.ptr);
@@ -96,7 +96,8 @@ TEST(Telemetry, FastNumberPathAgreesWithFromChars) {
       if (sv.front() == '+') sv.remove_prefix(1);
       double want = 0;
       std::from_chars(sv.data(), sv.data() + sv.size(), want);
-      EXPECT_EQ(std::bit_cast<uint64_t>(e[i]), std::bit_cast<uint64_t>(want)) << spellings[i] << " followed by '" << after << "'";
+      EXPECT_EQ(std::bit_cast<uint64_t>(e[i]), std::bit_cast<uint64_t>(want))
+          << spellings[i] << " followed by '" << after << "'";
     }
     if (*after) {
       EXPECT_EQ(t.column("pitch_deg")->back(), 12345678.12345678);
@@ -108,11 +109,17 @@ TEST(Telemetry, FastNumberPathAgreesWithFromChars) {
 // is written as that decimal (no exponent), whatever its size below 1e11.
 TEST(Telemetry, WrittenNumbersReadBackExactlyAndFourDecimalsStayDecimals) {
   std::mt19937_64 rng(11);
-  std::vector<double> values = {0.0, -0.0, 1e-4, -1e-4, 0.5, 123.4567, -98765.4321, 99999999999.9999, 1e11, 1e-5,
-                                0.1 + 0.2, 1.0 / 3.0, 4.9e-324, 1.7976931348623157e308};
+  std::vector<double> values = {0.0,         -0.0,
+                                1e-4,        -1e-4,
+                                0.5,         123.4567,
+                                -98765.4321, 99999999999.9999,
+                                1e11,        1e-5,
+                                0.1 + 0.2,   1.0 / 3.0,
+                                4.9e-324,    1.7976931348623157e308};
   for (int i = 0; i < 20000; ++i) {
     const double wide = std::ldexp(static_cast<double>(rng() >> 11), static_cast<int>(rng() % 120) - 90);
-    const double four = std::round(static_cast<double>(static_cast<int64_t>(rng() % 2000000000) - 1000000000) / 7.0) / 1e4;
+    const double four =
+        std::round(static_cast<double>(static_cast<int64_t>(rng() % 2000000000) - 1000000000) / 7.0) / 1e4;
     values.push_back((rng() & 1) ? -wide : wide);
     values.push_back(four);
   }
@@ -182,7 +189,8 @@ TEST(Telemetry, AColumnIsSkippedOnlyWhenEveryStandInIsInTheHeader) {
   o.columns = {C::t_s, C::x_mm, C::y_mm, C::sx_mm, C::sy_mm, C::pitch_deg};
   o.skip_when_present = {{C::x_mm, {C::sx_mm, C::sy_mm}}, {C::pitch_deg, {C::pitch_true_deg}}};
   // Both stand-ins there (one in metres): x_mm is not parsed, not even its bad cell.
-  const TelemetryTable both = parse_telemetry_csv("t_s,x_mm,y_mm,sx_m,sy_mm,pitch_deg\n0,oops,2,0.003,4,5\n", "log.csv", o);
+  const TelemetryTable both =
+      parse_telemetry_csv("t_s,x_mm,y_mm,sx_m,sy_mm,pitch_deg\n0,oops,2,0.003,4,5\n", "log.csv", o);
   EXPECT_FALSE(both.has("x_mm"));
   EXPECT_TRUE(both.has("y_mm")) << "y_mm has no rule";
   EXPECT_DOUBLE_EQ((*both.column(C::sx_mm))[0], 3.0);
@@ -225,7 +233,9 @@ TEST(Telemetry, LastLineWithoutNewlineIsAcceptedWhenComplete) {
 }
 
 TEST(Telemetry, EachBadInputNamesFileLineAndColumn) {
-  struct Case { std::string text, expect; };
+  struct Case {
+    std::string text, expect;
+  };
   const Case cases[] = {
       {"", "log.csv: empty file (no header line)"},
       {"# only a comment\n\n", "log.csv: empty file"},
@@ -256,8 +266,8 @@ TEST(Telemetry, BigLogParsedInHalvesGivesTheRowsAndTheErrorsOfOneParse) {
   constexpr int kRows = 400000;  // about 9 MB: over the split size
   std::vector<std::string> lines = {"t_s,e_true_mm,skipped,x_mm"};
   for (int i = 0; i < kRows; ++i) {
-    lines.push_back(std::to_string(i) + "." + std::to_string(i % 7) + "," + (i % 2 ? "-" : "") + std::to_string(i % 1000) + ".25,abc," +
-                    std::to_string(i % 13));
+    lines.push_back(std::to_string(i) + "." + std::to_string(i % 7) + "," + (i % 2 ? "-" : "") +
+                    std::to_string(i % 1000) + ".25,abc," + std::to_string(i % 13));
   }
   const auto join = [](const std::vector<std::string>& ls) {
     std::string out;
@@ -296,15 +306,18 @@ TEST(Telemetry, BigLogParsedInHalvesGivesTheRowsAndTheErrorsOfOneParse) {
   // A bad cell late in the file (the second half): its own line and column.
   std::vector<std::string> bad = lines;
   bad[380000] = "380000.0,oops,abc,1";
-  EXPECT_NE(parse_error(join(bad), contract).find("log.csv:380001:10: non-numeric value 'oops' in column 'e_true_mm'"), std::string::npos)
+  EXPECT_NE(parse_error(join(bad), contract).find("log.csv:380001:10: non-numeric value 'oops' in column 'e_true_mm'"),
+            std::string::npos)
       << parse_error(join(bad), contract);
   // One early and one late: the early one.
   bad[1000] = "999.9,1,abc";
-  EXPECT_NE(parse_error(join(bad), contract).find("log.csv:1001: expected 4 fields, got 3"), std::string::npos) << parse_error(join(bad), contract);
+  EXPECT_NE(parse_error(join(bad), contract).find("log.csv:1001: expected 4 fields, got 3"), std::string::npos)
+      << parse_error(join(bad), contract);
   // Time going backwards at every line of the middle's neighbourhood: wherever the split
   // falls, the first line that goes back is named.
   int middle = 0;  // the line holding the text's middle byte, where a split would fall
-  for (std::size_t bytes = 0; bytes < text.size() / 2; ++middle) bytes += lines[static_cast<std::size_t>(middle)].size() + 1;
+  for (std::size_t bytes = 0; bytes < text.size() / 2; ++middle)
+    bytes += lines[static_cast<std::size_t>(middle)].size() + 1;
   for (int at = middle - 3; at <= middle + 3; ++at) {
     std::vector<std::string> back = lines;
     back[static_cast<std::size_t>(at)] = "1.0,0,abc,0";
@@ -314,7 +327,8 @@ TEST(Telemetry, BigLogParsedInHalvesGivesTheRowsAndTheErrorsOfOneParse) {
 }
 
 TEST(Telemetry, UnitsBySuffixRenamesAndMissingCells) {
-  const std::string text = "time_ms,odom_x,y_m,heading_deg,pitch_rad,e_est_mm\n1000,0.5,-0.25,90,0.1,\n1020,0.6,,180,0.2,NaN\n";
+  const std::string text =
+      "time_ms,odom_x,y_m,heading_deg,pitch_rad,e_est_mm\n1000,0.5,-0.25,90,0.1,\n1020,0.6,,180,0.2,NaN\n";
   TelemetryReadOptions o;
   o.renames = {{"t_ms", "time_ms"}, {"x_m", "odom_x"}};
   const TelemetryTable t = parse_telemetry_csv(text, "log.csv", o);
@@ -329,7 +343,8 @@ TEST(Telemetry, UnitsBySuffixRenamesAndMissingCells) {
   EXPECT_FALSE(t.has("time_ms"));
   // A rename of a column the log does not have is refused, not ignored.
   o.renames.push_back({"sx_mm", "sensor_x"});
-  EXPECT_NE(parse_error(text, o).find("log.csv:1: `rename` sx_mm=sensor_x: no column 'sensor_x' in the header"), std::string::npos);
+  EXPECT_NE(parse_error(text, o).find("log.csv:1: `rename` sx_mm=sensor_x: no column 'sensor_x' in the header"),
+            std::string::npos);
   // A pose log needs no error column.
   EXPECT_EQ(parse_telemetry_csv("t_s,x_mm,y_mm\n0,1,2\n", "log.csv").rows(), 1u);
   // Missing values go out as nan and come back missing.
@@ -343,9 +358,7 @@ TEST(Telemetry, UnitsBySuffixRenamesAndMissingCells) {
   EXPECT_EQ(back.columns[1][1], 2.0);
 }
 
-TEST(Telemetry, MissingFileIsAnInputError) {
-  EXPECT_THROW(read_telemetry_csv("/nonexistent/log.csv"), InputError);
-}
+TEST(Telemetry, MissingFileIsAnInputError) { EXPECT_THROW(read_telemetry_csv("/nonexistent/log.csv"), InputError); }
 
 TEST(Telemetry, AtomicWriteLeavesNoTemporaryFiles) {
   test::TempDir dir;

@@ -16,13 +16,13 @@ Track figure_eight() { return load_track_file(test::source_path("scenarios/track
 
 constexpr double kR = 1136.0 / kPi;  // the paper's semicircle radius
 
-TEST(Track, PaperLengthIs2742) {
-  EXPECT_NEAR(paper_track().length_mm, 2742.0, 0.01);
-}
+TEST(Track, PaperLengthIs2742) { EXPECT_NEAR(paper_track().length_mm, 2742.0, 0.01); }
 
 TEST(Track, PoseAtEachPieceBoundary) {
   Track t = paper_track();
-  struct Expect { double s, x, y, heading_deg; };
+  struct Expect {
+    double s, x, y, heading_deg;
+  };
   // Corners turn left: +x, then +y, then -x; the semicircle brings it back to +x.
   const Expect cases[] = {
       {0, 0, 0, 0},
@@ -101,7 +101,8 @@ TEST(Track, ProjectionHeadingIsTheLinesHeadingAtTheClosestPoint) {
       const bool round_corner = !corners.empty() && k % 2 == 0;
       const double s = round_corner ? corners[static_cast<std::size_t>(k / 2) % corners.size()] : ds(rng);
       const Pose2 p = track_pose_at(t, s);
-      const Vec2 q = round_corner ? p.position + Vec2{dl(rng), dl(rng)} : p.position + dl(rng) * left_normal(p.heading_rad);
+      const Vec2 q =
+          round_corner ? p.position + Vec2{dl(rng), dl(rng)} : p.position + dl(rng) * left_normal(p.heading_rad);
       const TrackProjection pr = project_to_track_near(t, q, s - 60, s + 60);
       const double expected = track_pose_at(t, track_s_in_lap(t, pr.s_mm)).heading_rad;
       EXPECT_NEAR(wrap_angle_rad(pr.heading_rad - expected), 0.0, 1e-9) << t.name << " s " << pr.s_mm;
@@ -121,7 +122,8 @@ TEST(Track, ProjectionDistanceIsTheLeastDistanceToTheCentreline) {
   for (const Track& t : {paper_track(), figure_eight()}) {
     const std::vector<Vec2> line = track_polyline(t, 0.5);
     double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
-    for (Vec2 p : line) x0 = std::min(x0, p.x_mm), x1 = std::max(x1, p.x_mm), y0 = std::min(y0, p.y_mm), y1 = std::max(y1, p.y_mm);
+    for (Vec2 p : line)
+      x0 = std::min(x0, p.x_mm), x1 = std::max(x1, p.x_mm), y0 = std::min(y0, p.y_mm), y1 = std::max(y1, p.y_mm);
     std::uniform_real_distribution<double> ux(x0 - 300, x1 + 300), uy(y0 - 300, y1 + 300);
     for (int i = 0; i < 400; ++i) {
       const Vec2 q{ux(rng), uy(rng)};

@@ -44,7 +44,9 @@ TEST(TrackJson, MinimalDocumentLoads) {
 }
 
 TEST(TrackJson, EachBadInputNamesFileAndPath) {
-  struct Case { std::string doc, expect; };
+  struct Case {
+    std::string doc, expect;
+  };
   const Case cases[] = {
       {make_doc(R"({"kind": "straight", "length_mm": -5})", kRegion), "t.json: /pieces/1/length_mm: must be > 0"},
       {make_doc(R"({"kind": "arc", "direction": "left", "angle_deg": 90, "radius_mm": 0})", kRegion),
@@ -55,8 +57,7 @@ TEST(TrackJson, EachBadInputNamesFileAndPath) {
       {make_doc(R"({"kind": "straight", "length_mm": 5, "lenght_mm": 5})", kRegion),
        "t.json: /pieces/1/lenght_mm: unknown key"},
       {make_doc(R"({"kind": "spiral", "length_mm": 5})", kRegion), "t.json: /pieces/1/kind: must be one of"},
-      {make_doc(R"({"kind": "straight", "length_mm": 1e999})", kRegion),
-       "t.json: invalid JSON: number overflow"},
+      {make_doc(R"({"kind": "straight", "length_mm": 1e999})", kRegion), "t.json: invalid JSON: number overflow"},
       {make_doc(kArc, R"({"name": "a", "kind": "curve", "s_start_mm": 0, "s_end_mm": 900})"),
        "t.json: /regions/0/s_end_mm: must be <= "},
       {make_doc(kArc, R"({"name": "a", "kind": "curve", "s_start_mm": 50, "s_end_mm": 20})"),
@@ -107,12 +108,15 @@ TEST(TrackJson, InfoListsPiecesAndRegions) {
 // lead-in begins. By the region rule (a track file) and from the curvature (a course of
 // points) alike, wherever the loop's other corners are.
 TEST(TrackJson, AWindowAcrossTheStartOfALoopGoesOnOverIt) {
-  const Track rule = track_from_json(parse_json_text(R"({"name": "square", "start": {"x_mm": 0, "y_mm": 0}, "closed": true,
+  const Track rule =
+      track_from_json(parse_json_text(R"({"name": "square", "start": {"x_mm": 0, "y_mm": 0}, "closed": true,
       "pieces": [{"kind": "straight", "length_mm": 800}, {"kind": "vertex", "direction": "left", "angle_deg": 90},
                  {"kind": "straight", "length_mm": 800}, {"kind": "vertex", "direction": "left", "angle_deg": 90},
                  {"kind": "straight", "length_mm": 800}, {"kind": "vertex", "direction": "left", "angle_deg": 90},
                  {"kind": "straight", "length_mm": 800}, {"kind": "vertex", "direction": "left", "angle_deg": 90}],
-      "region_rule": {"turn_before_mm": 50, "turn_after_mm": 150, "start_transient_mm": 0}})", "square.json"), "square.json");
+      "region_rule": {"turn_before_mm": 50, "turn_after_mm": 150, "start_transient_mm": 0}})",
+                                      "square.json"),
+                      "square.json");
   const Track points = track_from_points({{0, 0}, {800, 0}, {800, 800}, {0, 800}, {0, 0}}, "square", "square.csv");
   for (const Track* t : {&rule, &points}) {
     const double L = t->length_mm;

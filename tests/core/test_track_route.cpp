@@ -47,7 +47,9 @@ TEST(TrackRoute, TheJunctionTrackLoadsItsBranchesAndTags) {
   ASSERT_NE(bypass, nullptr);
   EXPECT_TRUE(bypass->merges());
   EXPECT_FALSE(find_branch(t, "spur")->merges());
-  EXPECT_LT(norm(track_pose_at(bypass->path, bypass->path.length_mm).position - track_pose_at(t, bypass->to_s_mm).position), 1.0);
+  EXPECT_LT(
+      norm(track_pose_at(bypass->path, bypass->path.length_mm).position - track_pose_at(t, bypass->to_s_mm).position),
+      1.0);
   ASSERT_EQ(t.tags.size(), 5u);
   for (const TrackTag& tag : t.tags) {
     const Track& along = tag.branch.empty() ? t : find_branch(t, tag.branch)->path;
@@ -68,7 +70,8 @@ TEST(TrackRoute, ARouteFollowsTheBranchesTakenAndCarriesItsTags) {
 
   const Track via_bypass = route_track(t, {"bypass"});
   EXPECT_NEAR(via_bypass.length_mm, bypass.from_s_mm + bypass.path.length_mm + (t.length_mm - bypass.to_s_mm), 1e-6);
-  EXPECT_LT(norm(track_pose_at(via_bypass, via_bypass.length_mm).position - track_pose_at(t, t.length_mm).position), 1.0);
+  EXPECT_LT(norm(track_pose_at(via_bypass, via_bypass.length_mm).position - track_pose_at(t, t.length_mm).position),
+            1.0);
   // Halfway along the bypass the route is beside the main line, not on it.
   const double mid = bypass.from_s_mm + bypass.path.length_mm / 2;
   EXPECT_GT(distance_to_centreline_mm(t, track_pose_at(via_bypass, mid).position), 80.0);
@@ -84,7 +87,9 @@ TEST(TrackRoute, ARouteFollowsTheBranchesTakenAndCarriesItsTags) {
 
   const Track via_spur = route_track(t, {"spur"});
   EXPECT_NEAR(via_spur.length_mm, spur.from_s_mm + spur.path.length_mm, 1e-6);
-  EXPECT_LT(norm(track_pose_at(via_spur, via_spur.length_mm).position - track_pose_at(spur.path, spur.path.length_mm).position), 1e-6);
+  EXPECT_LT(norm(track_pose_at(via_spur, via_spur.length_mm).position -
+                 track_pose_at(spur.path, spur.path.length_mm).position),
+            1e-6);
   int ids = 0;
   for (const TrackTag& tag : via_spur.tags) ids += tag.id == 5 ? 1 : tag.id == 4 ? 100 : 0;
   EXPECT_EQ(ids, 1);  // the spur's end tag, not the main line's
@@ -127,7 +132,8 @@ TEST(TrackRoute, ARouteMarksItsForksMergesAndBranchesAsRegions) {
   EXPECT_EQ(region(via_bypass, "branch spur"), nullptr);
   // On the main line only, both forks and the bypass's merge are passed; no branch regions.
   const Track main_only = route_track(t, {});
-  for (const char* name : {"fork bypass", "merge bypass", "fork spur"}) EXPECT_NE(region(main_only, name), nullptr) << name;
+  for (const char* name : {"fork bypass", "merge bypass", "fork spur"})
+    EXPECT_NE(region(main_only, name), nullptr) << name;
   for (const TrackRegion& r : main_only.regions) EXPECT_NE(r.kind, RegionKind::branch) << r.name;
   // Cut at a stop on the spur, the spur's branch region ends at the stop.
   const Track via_spur = route_track(t, {"spur"});
@@ -141,11 +147,12 @@ TEST(TrackRoute, ARouteMarksItsForksMergesAndBranchesAsRegions) {
 // with one id: refused, naming the JSON path.
 TEST(TrackRoute, BadJunctionsAreRefusedWithTheirPath) {
   auto load = [](const nlohmann::json& doc) { return track_from_json(doc, "j.json"); };
-  nlohmann::json base = {{"name", "j"},
-                         {"start", {{"x_mm", 0}, {"y_mm", 0}}},
-                         {"pieces", {{{"kind", "straight"}, {"length_mm", 1000}}}}};
+  nlohmann::json base = {
+      {"name", "j"}, {"start", {{"x_mm", 0}, {"y_mm", 0}}}, {"pieces", {{{"kind", "straight"}, {"length_mm", 1000}}}}};
   nlohmann::json miss = base;
-  miss["branches"] = {{{"name", "b"}, {"from_s_mm", 100}, {"to_s_mm", 600},
+  miss["branches"] = {{{"name", "b"},
+                       {"from_s_mm", 100},
+                       {"to_s_mm", 600},
                        {"pieces", {{{"kind", "arc"}, {"direction", "left"}, {"angle_deg", 20}, {"radius_mm", 300}}}}}};
   try {
     load(miss);

@@ -105,7 +105,8 @@ TEST(Hypotheses, LoggingThePrintedFormulaShrinksTheLoggedErrorNotThePhysicalOne)
                     "patch": {"robot.firmware.hall.logged": "raw"}}],
     "parameters": [{"path": "robot.plant.com_height_m", "uniform": [0.04, 0.05], "source": "s"}],
     "alternatives": {"seeds": 1}})";
-  const std::vector<ValidationColumn> columns = {{"magnetic", "magnetic", test::source_path("scenarios/paper-magnetic.json"), Channel::estimated}};
+  const std::vector<ValidationColumn> columns = {
+      {"magnetic", "magnetic", test::source_path("scenarios/paper-magnetic.json"), Channel::estimated}};
   const ValidationSpec spec = load_validation_spec(dir.write("v.json", spec_text), columns);
   const ValidationResult base = run_validation(spec, columns, 0, 0, 2, nullptr);
   const HypothesesResult h = run_hypotheses(spec, columns, base, 0, 2, nullptr);
@@ -118,7 +119,8 @@ TEST(Hypotheses, LoggingThePrintedFormulaShrinksTheLoggedErrorNotThePhysicalOne)
   EXPECT_DOUBLE_EQ(true1.median, true0.median) << "the robot steers as before";
   const nlohmann::json j = hypotheses_to_json(spec, h);
   EXPECT_EQ(j["hypotheses"][1]["patch"]["robot.firmware.hall.logged"], "raw");
-  for (const char* key : {"name", "column", "median", "p05", "p95", "inside"}) EXPECT_TRUE(j["hypotheses"][1]["cells"][0].contains(key)) << key;
+  for (const char* key : {"name", "column", "median", "p05", "p95", "inside"})
+    EXPECT_TRUE(j["hypotheses"][1]["cells"][0].contains(key)) << key;
 }
 
 }  // namespace

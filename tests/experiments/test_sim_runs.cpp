@@ -2,11 +2,11 @@
 // the analysis. These tests assert physics, invariants and the model's own regression; the
 // paper's numbers are what `magnav validate` compares the model with, never asserted here.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <tuple>
-#include <cmath>
 #include <optional>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -47,8 +47,8 @@ struct SeedSpread {
   std::size_t n = 0;
 };
 
-SeedSpread over_seeds(const std::string& scenario, const std::function<std::optional<double>(const RunMetrics&)>& metric,
-                      int seeds) {
+SeedSpread over_seeds(const std::string& scenario,
+                      const std::function<std::optional<double>(const RunMetrics&)>& metric, int seeds) {
   std::vector<double> v;
   for (int seed = 1; seed <= seeds; ++seed) {
     const Outcome o = simulate(scenario, {{"seed", seed}});
@@ -104,16 +104,23 @@ TEST(ModelRegression, MediansOverNineSeedsMatchTheRecord) {
   // estimate, the IR robot's physical error.
   const auto est = [](const RunMetrics& m) { return *metrics_on_channel(m, Channel::estimated); };
   const std::vector<std::tuple<std::string, std::string, Metric>> figures = {
-      {"paper-magnetic.json", "straight_max_mm", [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::straight).stats.max_abs_mm; }},
-      {"paper-magnetic.json", "turn90_max_mm", [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::turn90).stats.max_abs_mm; }},
-      {"paper-magnetic.json", "light_zone_max_mm", [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::light_zone).stats.max_abs_mm; }},
-      {"paper-magnetic.json", "curve_steady_mm", [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::curve).steady_state_mm; }},
+      {"paper-magnetic.json", "straight_max_mm",
+       [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::straight).stats.max_abs_mm; }},
+      {"paper-magnetic.json", "turn90_max_mm",
+       [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::turn90).stats.max_abs_mm; }},
+      {"paper-magnetic.json", "light_zone_max_mm",
+       [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::light_zone).stats.max_abs_mm; }},
+      {"paper-magnetic.json", "curve_steady_mm",
+       [&](const RunMetrics& m) { return est(m).primary.kind(RegionKind::curve).steady_state_mm; }},
       {"paper-magnetic.json", "rmse_mm", [&](const RunMetrics& m) { return est(m).primary.overall.rmse_mm; }},
-      {"paper-magnetic.json", "iae_mm_s", [&](const RunMetrics& m) { return std::optional<double>(est(m).primary.overall.abs_integral); }},
+      {"paper-magnetic.json", "iae_mm_s",
+       [&](const RunMetrics& m) { return std::optional<double>(est(m).primary.overall.abs_integral); }},
       {"paper-magnetic.json", "true_rmse_mm", [](const RunMetrics& m) { return m.primary.overall.rmse_mm; }},
       {"paper-magnetic.json", "pitch_std_deg", [](const RunMetrics& m) { return m.pitch_std_deg; }},
-      {"paper-ir.json", "straight_max_mm", [](const RunMetrics& m) { return m.primary.kind(RegionKind::straight).stats.max_abs_mm; }},
-      {"paper-ir.json", "turn90_max_mm", [](const RunMetrics& m) { return m.primary.kind(RegionKind::turn90).stats.max_abs_mm; }},
+      {"paper-ir.json", "straight_max_mm",
+       [](const RunMetrics& m) { return m.primary.kind(RegionKind::straight).stats.max_abs_mm; }},
+      {"paper-ir.json", "turn90_max_mm",
+       [](const RunMetrics& m) { return m.primary.kind(RegionKind::turn90).stats.max_abs_mm; }},
       {"paper-ir.json", "distance_mm", [](const RunMetrics& m) { return std::optional<double>(m.distance_mm); }},
   };
   const std::string file = test::source_path("tests/golden/model-medians.json");
@@ -127,7 +134,8 @@ TEST(ModelRegression, MediansOverNineSeedsMatchTheRecord) {
       continue;
     }
     ASSERT_TRUE(stored[scenario].contains(name)) << scenario << " " << name << ": not recorded";
-    const double was = stored[scenario][name]["median"].get<double>(), tol = stored[scenario][name]["tolerance"].get<double>();
+    const double was = stored[scenario][name]["median"].get<double>(),
+                 tol = stored[scenario][name]["tolerance"].get<double>();
     EXPECT_NEAR(s.median, was, tol) << scenario << " " << name << " moved beyond its seed noise";
   }
   if (record) {
@@ -188,9 +196,11 @@ TEST(SimRuns, RobustnessOverAHundredSeeds) {
   };
   EXPECT_GE(count("paper-magnetic.json", [](const RunMetrics& m) { return m.status == RunStatus::completed; }), 99);
   // Lost in the light zone: from the spotlight's soft edge (769 mm) to the disc's far side.
-  EXPECT_GE(count("paper-ir.json", [](const RunMetrics& m) {
-              return m.status == RunStatus::track_lost && m.distance_mm >= 769 && m.distance_mm <= 1163;
-            }), 95);
+  EXPECT_GE(count("paper-ir.json",
+                  [](const RunMetrics& m) {
+                    return m.status == RunStatus::track_lost && m.distance_mm >= 769 && m.distance_mm <= 1163;
+                  }),
+            95);
 }
 
 // Steps are lost only when a motion asks more torque than the motor has: never with the
@@ -239,7 +249,8 @@ TEST(SimRuns, TheLightIsTheMechanism) {
   Outcome bright = simulate("paper-magnetic.json", {{"environment.light_zone_lux", 100000}});
   EXPECT_EQ(bright.metrics.status, RunStatus::completed);
   EXPECT_DOUBLE_EQ(*bright.metrics.primary.overall.rmse_mm, *base.metrics.primary.overall.rmse_mm);
-  EXPECT_DOUBLE_EQ(*bright.metrics.primary.kind(RegionKind::light_zone).stats.max_abs_mm, *base.metrics.primary.kind(RegionKind::light_zone).stats.max_abs_mm);
+  EXPECT_DOUBLE_EQ(*bright.metrics.primary.kind(RegionKind::light_zone).stats.max_abs_mm,
+                   *base.metrics.primary.kind(RegionKind::light_zone).stats.max_abs_mm);
 }
 
 TEST(SimRuns, SameSeedSameBytesOtherSeedOtherRun) {
@@ -254,7 +265,8 @@ TEST(SimRuns, SameSeedSameBytesOtherSeedOtherRun) {
 
 TEST(SimRuns, SingleCoreSchedulingCostsBalanceJitter) {
   auto with = [](bool dual, double nav_us) {
-    return simulate("paper-magnetic.json", {{"robot.scheduler.dual_core", dual}, {"robot.scheduler.nav_exec_override_us", nav_us}});
+    return simulate("paper-magnetic.json",
+                    {{"robot.scheduler.dual_core", dual}, {"robot.scheduler.nav_exec_override_us", nav_us}});
   };
   Outcome dual = with(true, 8000), single = with(false, 8000), single_fast = with(false, 1000);
   // Dual core: the balance period sees only interrupt latency, whatever navigation costs.
@@ -299,8 +311,11 @@ TEST(JunctionRuns, EveryRouteOfTheBundledTrackIsTakenAsPlanned) {
     const Vec2 p = track_pose_at(b.path, 100.0).position - at.position;
     return cross(unit_from_heading(at.heading_rad), p) > 0.0 ? fw::RouteAction::left : fw::RouteAction::right;
   };
-  const auto other = [](fw::RouteAction a) { return a == fw::RouteAction::left ? fw::RouteAction::right : fw::RouteAction::left; };
-  for (const std::vector<std::string>& route : std::vector<std::vector<std::string>>{{}, {"bypass"}, {"spur"}, {"bypass", "spur"}}) {
+  const auto other = [](fw::RouteAction a) {
+    return a == fw::RouteAction::left ? fw::RouteAction::right : fw::RouteAction::left;
+  };
+  for (const std::vector<std::string>& route :
+       std::vector<std::vector<std::string>>{{}, {"bypass"}, {"spur"}, {"bypass", "spur"}}) {
     sim::ScenarioSpec spec = base;
     spec.route = route;
     const Track laid = route_track(base.layout, route);
@@ -311,7 +326,8 @@ TEST(JunctionRuns, EveryRouteOfTheBundledTrackIsTakenAsPlanned) {
       // The next fork ahead of the tag on the route, if one comes before the next tag.
       for (const TrackBranch* b : branches_in_order(base.layout)) {
         const bool on_branch = std::find(route.begin(), route.end(), b->name) != route.end();
-        const TrackTag& source = *std::find_if(base.layout.tags.begin(), base.layout.tags.end(), [&](const TrackTag& t) { return t.id == tag.id; });
+        const TrackTag& source = *std::find_if(base.layout.tags.begin(), base.layout.tags.end(),
+                                               [&](const TrackTag& t) { return t.id == tag.id; });
         if (source.branch == b->name) action = side_of(*b);  // on a branch: its own strip to its merge or end
         if (source.branch.empty() && b->from_s_mm > source.at_s_mm && b->from_s_mm - source.at_s_mm < 400.0) {
           action = on_branch ? side_of(*b) : other(side_of(*b));

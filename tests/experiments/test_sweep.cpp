@@ -19,10 +19,10 @@ namespace {
 sim::Scenario ir() { return sim::load_scenario_file(test::source_path("scenarios/paper-ir.json")); }
 
 TEST(Sweep, EachPointIsTheScenarioWithItsValuesLastAxisFastest) {
-  const SweepSpec spec = make_sweep("s", ir(), {7, 8},
-                                    {{"environment.light_zone_lux", {500, 20000}},
-                                     {"robot.firmware.steering.kp_mm_s_per_mm", {10, 20, 30}}},
-                                    "s.json");
+  const SweepSpec spec = make_sweep(
+      "s", ir(), {7, 8},
+      {{"environment.light_zone_lux", {500, 20000}}, {"robot.firmware.steering.kp_mm_s_per_mm", {10, 20, 30}}},
+      "s.json");
   ASSERT_EQ(spec.points.size(), 6u);
   EXPECT_DOUBLE_EQ(spec.points[0].track.light_zones[0].lux, 500);
   EXPECT_EQ(spec.points[0].robot.firmware.steering.kp_mm_s_per_mm, 10.0f);
@@ -40,7 +40,9 @@ TEST(Sweep, EachPointIsTheScenarioWithItsValuesLastAxisFastest) {
     make_sweep("s", ir(), {1}, {{"robot.firmware.steering.kp_mm_s_per_mm", {10, -1}}}, "s.json");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("s.json: /grid/robot.firmware.steering.kp_mm_s_per_mm/1: must be >= 0", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("s.json: /grid/robot.firmware.steering.kp_mm_s_per_mm/1: must be >= 0", 0),
+              0u)
+        << e.what();
   }
 }
 
@@ -98,7 +100,8 @@ TEST(ScoredRunJson, ABadSimulationFieldIsNamedByItsPath) {
   };
   EXPECT_EQ(error_of("seed", -3), "run.json: /simulation/seed: expected an unsigned integer");
   EXPECT_EQ(error_of("end_reason", "bored"), "run.json: /simulation/end_reason: unknown end reason \"bored\"");
-  EXPECT_EQ(error_of("full_steps_lost", nlohmann::json::array({0, "x"})), "run.json: /simulation/full_steps_lost/1: expected an integer");
+  EXPECT_EQ(error_of("full_steps_lost", nlohmann::json::array({0, "x"})),
+            "run.json: /simulation/full_steps_lost/1: expected an integer");
   EXPECT_EQ(error_of("hall_calibrated", 1), "run.json: /simulation/hall_calibrated: expected a boolean");
   nlohmann::json none = good;
   none.erase("simulation");
@@ -151,7 +154,8 @@ TEST(ThreadPool, EveryItemOnceAndTheFirstFailureRethrown) {
   }
   std::atomic<bool> stop{true};
   std::atomic<int> ran{0};
-  parallel_for(100, 2, [&](std::size_t) { ++ran; }, &stop);
+  parallel_for(
+      100, 2, [&](std::size_t) { ++ran; }, &stop);
   EXPECT_EQ(ran.load(), 0);
 }
 

@@ -104,7 +104,8 @@ std::string small_spec(const std::string& cells_extra = "", const std::string& p
                    "paper": 400, "unit": "mm", "why": "where the corner error peaks"}],
     "provenance": "p.json",
     "default_rule": "most predicted cells inside",
-    "hypotheses": )" + hypotheses + R"(,
+    "hypotheses": )" +
+         hypotheses + R"(,
     "parameters": [
       {"path": "robot.plant.com_height_m", "uniform": [0.04, 0.05], "source": "estimate"},
       {"path": "robot.ir.threshold_v", "uniform": [1.85, 2.05], "source": "estimate"},
@@ -137,75 +138,134 @@ std::string load_error(const std::string& text, const std::string& provenance = 
 TEST(ValidationSpec, RefusesWhatWouldMakeTheComparisonDishonest) {
   EXPECT_EQ(load_error(small_spec()), "");
   // A role is not declared but read off the record: only "input" is, with its why.
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "c", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1, "role": "calibrated", "why": "w"})"))
-                .find("/cells/4/role: only \"input\" is declared"),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "c", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1, "why": "w"})"))
-                .find("/cells/4/why: only for an input cell"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              R"(, {"name": "c", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1, "role": "calibrated", "why": "w"})"))
+          .find("/cells/4/role: only \"input\" is declared"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              R"(, {"name": "c", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1, "why": "w"})"))
+          .find("/cells/4/why: only for an input cell"),
+      std::string::npos);
   // A sampled parameter with no provenance; a fitted parameter that does not say what it
   // was fitted to, or names no cell.
   const std::string unsourced = R"(, {"path": "robot.plant.body_mass_kg", "uniform": [1.1, 1.4], "source": "x"})";
   EXPECT_NE(load_error(small_spec("", unsourced)).find("robot.plant.body_mass_kg has no entry in"), std::string::npos);
-  EXPECT_NE(load_error(small_spec(), R"({"parameters": [{"path": "robot.ir.threshold_v", "kind": "fitted", "source": "s", "commit": "c"}]})")
+  EXPECT_NE(load_error(
+                small_spec(),
+                R"({"parameters": [{"path": "robot.ir.threshold_v", "kind": "fitted", "source": "s", "commit": "c"}]})")
                 .find("/parameters/0/fitted_to: missing required key"),
             std::string::npos);
-  EXPECT_NE(load_error(small_spec(), small_provenance(R"(, {"path": "robot.plant.body_mass_kg", "kind": "fitted", "source": "s", "commit": "c", "fitted_to": ["nope"]})"))
-                .find("fitted_to: no Table I cell \"nope\""),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec(), small_provenance(R"(, {"path": "robot.plant.body_mass_kg", "kind": "guess", "source": "s"})")).find("/kind"),
+  EXPECT_NE(
+      load_error(
+          small_spec(),
+          small_provenance(
+              R"(, {"path": "robot.plant.body_mass_kg", "kind": "fitted", "source": "s", "commit": "c", "fitted_to": ["nope"]})"))
+          .find("fitted_to: no Table I cell \"nope\""),
+      std::string::npos);
+  EXPECT_NE(load_error(small_spec(),
+                       small_provenance(R"(, {"path": "robot.plant.body_mass_kg", "kind": "guess", "source": "s"})"))
+                .find("/kind"),
             std::string::npos);
   // A variant may not re-fit a fitted knob, must say why before it runs, and sets values the
   // scenario accepts.
-  EXPECT_NE(load_error(small_spec("", "", R"([{"name": "h", "rationale": "r", "patch": {"robot.firmware.ir.lost_states": 3}}])"))
-                .find("a variant may not re-fit it"),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec("", "", R"([{"name": "h", "rationale": "", "patch": {"robot.firmware.hall.logged": "raw"}}])")).find("/rationale"),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec("", "", R"([{"name": "h", "rationale": "r", "patch": {"robot.firmware.hall.logged": "cooked"}}])"))
-                .find("/patch/robot.firmware.hall.logged"),
-            std::string::npos);
-  EXPECT_EQ(load_error(small_spec("", "", R"([{"name": "h", "rationale": "r", "columns": ["magnetic"], "patch": {"robot.firmware.hall.logged": "raw"}}])")), "");
+  EXPECT_NE(
+      load_error(
+          small_spec("", "", R"([{"name": "h", "rationale": "r", "patch": {"robot.firmware.ir.lost_states": 3}}])"))
+          .find("a variant may not re-fit it"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec("", "", R"([{"name": "h", "rationale": "", "patch": {"robot.firmware.hall.logged": "raw"}}])"))
+          .find("/rationale"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec("", "", R"([{"name": "h", "rationale": "r", "patch": {"robot.firmware.hall.logged": "cooked"}}])"))
+          .find("/patch/robot.firmware.hall.logged"),
+      std::string::npos);
+  EXPECT_EQ(
+      load_error(small_spec(
+          "", "",
+          R"([{"name": "h", "rationale": "r", "columns": ["magnetic"], "patch": {"robot.firmware.hall.logged": "raw"}}])")),
+      "");
   // A fitted parameter may be set only to re-derive it by a blind rule, listed as such; a
   // variant's prior replaces a sampled parameter's only.
-  EXPECT_EQ(load_error(small_spec("", "", R"([{"name": "h", "rationale": "r", "rederived": ["robot.firmware.ir.lost_states"],
+  EXPECT_EQ(
+      load_error(small_spec("", "", R"([{"name": "h", "rationale": "r", "rederived": ["robot.firmware.ir.lost_states"],
                                                "patch": {"robot.firmware.ir.lost_states": 3}, "priors": {"robot.ir.threshold_v": [1.9, 2.0]}}])")),
-            "");
-  EXPECT_NE(load_error(small_spec("", "", R"([{"name": "h", "rationale": "r", "rederived": ["robot.firmware.ir.lost_states"], "patch": {}}])"))
-                .find("the patch does not set it"),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec("", "", R"([{"name": "h", "rationale": "r", "rederived": ["robot.ir.threshold_v"], "patch": {"robot.ir.threshold_v": 2}}])"))
-                .find("is no fitted parameter"),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec("", "", R"([{"name": "h", "rationale": "r", "patch": {}, "priors": {"robot.plant.body_mass_kg": [1, 2]}}])"))
-                .find("not a sampled parameter"),
-            std::string::npos);
+      "");
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              "", "",
+              R"([{"name": "h", "rationale": "r", "rederived": ["robot.firmware.ir.lost_states"], "patch": {}}])"))
+          .find("the patch does not set it"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              "", "",
+              R"([{"name": "h", "rationale": "r", "rederived": ["robot.ir.threshold_v"], "patch": {"robot.ir.threshold_v": 2}}])"))
+          .find("is no fitted parameter"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              "", "",
+              R"([{"name": "h", "rationale": "r", "patch": {}, "priors": {"robot.plant.body_mass_kg": [1, 2]}}])"))
+          .find("not a sampled parameter"),
+      std::string::npos);
   // An input cell must say why; a prior outside the field's range; a field that does not exist.
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "distance_mm", "paper": 800, "role": "input"})"))
-                .find("/cells/4/why"),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec("", R"(, {"path": "robot.plant.wheel_radius_mismatch", "uniform": [0, 0.2], "source": "x"})"))
-                .find("/parameters/3/uniform"),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec("", R"(, {"path": "robot.plant.no_such", "uniform": [0, 1], "source": "x"})")).find("/parameters/3/path"),
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "distance_mm", "paper": 800, "role": "input"})"))
+          .find("/cells/4/why"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec("", R"(, {"path": "robot.plant.wheel_radius_mismatch", "uniform": [0, 0.2], "source": "x"})"))
+          .find("/parameters/3/uniform"),
+      std::string::npos);
+  EXPECT_NE(load_error(small_spec("", R"(, {"path": "robot.plant.no_such", "uniform": [0, 1], "source": "x"})"))
+                .find("/parameters/3/path"),
             std::string::npos);
   // A metric, divisor or status cell metrics.json has no figure for is refused at its path.
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "error_metric": "by_kind.turn90.max_mm", "paper": 1})"))
-                .find("/cells/4/error_metric: metrics.json has no figure at \"by_kind.turn90.max_mm\""),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "divide_by": "overall.mean", "paper": 1})"))
-                .find("/cells/4/divide_by"),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "status_reason", "paper_status": "completed"})"))
-                .find("/cells/4/run_metric: a paper_status cell reads the run's status"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              R"(, {"name": "x", "column": "ir", "table_row": "t", "error_metric": "by_kind.turn90.max_mm", "paper": 1})"))
+          .find("/cells/4/error_metric: metrics.json has no figure at \"by_kind.turn90.max_mm\""),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              R"(, {"name": "x", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "divide_by": "overall.mean", "paper": 1})"))
+          .find("/cells/4/divide_by"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "status_reason", "paper_status": "completed"})"))
+          .find("/cells/4/run_metric: a paper_status cell reads the run's status"),
+      std::string::npos);
   // A paper value and "the paper gives none" at once.
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "pitch.std_deg", "paper": 1, "paper_none": true})"))
-                .find("exactly one of paper, paper_below, paper_above, paper_status, paper_none"),
-            std::string::npos);
-  EXPECT_NE(load_error(small_spec(R"(, {"name": "x", "column": "nope", "table_row": "t", "run_metric": "status", "paper_status": "completed"})"))
-                .find("no column \"nope\""),
-            std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              R"(, {"name": "x", "column": "ir", "table_row": "t", "run_metric": "pitch.std_deg", "paper": 1, "paper_none": true})"))
+          .find("exactly one of paper, paper_below, paper_above, paper_status, paper_none"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(
+          small_spec(
+              R"(, {"name": "x", "column": "nope", "table_row": "t", "run_metric": "status", "paper_status": "completed"})"))
+          .find("no column \"nope\""),
+      std::string::npos);
 }
 
 // Each cell's role follows from the provenance: calibrated where a fitted parameter names
@@ -226,7 +286,8 @@ TEST(ValidationSpec, EachCellsRoleIsWhatTheProvenanceRecords) {
   EXPECT_EQ(named.at("mag rmse"), CellRole::predicted);
   EXPECT_EQ(named.at("mag completes"), CellRole::input);
   EXPECT_EQ(named.at("mag turn peak at"), CellRole::landmark);
-  EXPECT_NE(named_spec.cells[0].why.find("robot.firmware.ir.lost_states to this cell"), std::string::npos) << named_spec.cells[0].why;
+  EXPECT_NE(named_spec.cells[0].why.find("robot.firmware.ir.lost_states to this cell"), std::string::npos)
+      << named_spec.cells[0].why;
   const auto [whole, whole_spec] = roles_with(small_provenance(
       R"(, {"path": "robot.firmware.steering.kd_mm_s_per_mm_per_s", "kind": "fitted", "knob": "kd", "fitted_to": ["Table I"], "commit": "c", "source": "a grid"})"));
   for (const char* c : {"IR turn", "mag turn", "mag rmse"}) EXPECT_EQ(whole.at(c), CellRole::calibrated) << c;
@@ -290,13 +351,18 @@ TEST(Validation, BandsSensitivityAndAlternativesFromASmallRun) {
 TEST(Validation, ALandmarksOwnWindowIsWhereItsValuesAreRead) {
   test::TempDir dir;
   dir.write("p.json", small_provenance());
-  const std::string landmark = R"({"name": "mag turn peak at", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.peak_at_mm",
+  const std::string landmark =
+      R"({"name": "mag turn peak at", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.peak_at_mm",
                    "paper": 400, "unit": "mm", "why": "where the corner error peaks"})";
   std::string longer;
   for (const char* m : {"max_abs_mm", "samples"}) {
-    longer += R"(, {"name": "mag turn )" + std::string(m) + R"(, longer", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.)" + m +
-              R"(", "paper": 9, "why": "w", "window": {"turn_before_mm": 50, "turn_after_mm": 520, "why": "to the next window"}},
-      {"name": "mag turn )" + m + R"(, declared", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.)" + m + R"(", "paper": 9, "why": "w"})";
+    longer +=
+        R"(, {"name": "mag turn )" + std::string(m) +
+        R"(, longer", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.)" + m +
+        R"(", "paper": 9, "why": "w", "window": {"turn_before_mm": 50, "turn_after_mm": 520, "why": "to the next window"}},
+      {"name": "mag turn )" +
+        m + R"(, declared", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.)" + m +
+        R"(", "paper": 9, "why": "w"})";
   }
   std::string text = small_spec();
   text.replace(text.find(landmark), landmark.size(), landmark + longer);
@@ -311,12 +377,15 @@ TEST(Validation, ALandmarksOwnWindowIsWhereItsValuesAreRead) {
   }
   EXPECT_GE(r.cells[5].nominal.median, r.cells[6].nominal.median);
   EXPECT_GT(r.cells[7].nominal.median, r.cells[8].nominal.median + 100);
-  std::string on_a_cell = small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1,
+  std::string on_a_cell =
+      small_spec(R"(, {"name": "x", "column": "ir", "table_row": "t", "error_metric": "overall.rmse_mm", "paper": 1,
       "window": {"turn_before_mm": 50, "turn_after_mm": 520, "why": "w"}})");
   EXPECT_NE(load_error(on_a_cell).find("/cells/4/window: only a landmark"), std::string::npos) << load_error(on_a_cell);
   std::string no_why = small_spec();
-  no_why.replace(no_why.find(landmark), landmark.size(),
-                 landmark + R"(, {"name": "y", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.max_abs_mm",
+  no_why.replace(
+      no_why.find(landmark), landmark.size(),
+      landmark +
+          R"(, {"name": "y", "column": "magnetic", "table_row": "Fig.", "error_metric": "by_kind.turn90.max_abs_mm",
                    "paper": 9, "why": "w", "window": {"turn_before_mm": 50, "turn_after_mm": 520, "why": ""}})");
   EXPECT_NE(load_error(no_why).find("/landmarks/1/window/why"), std::string::npos) << load_error(no_why);
 }

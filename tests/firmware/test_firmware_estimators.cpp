@@ -24,7 +24,8 @@ struct Array {
   float mv_per_gauss[5] = {0.80f, 1.02f, 0.93f, 0.88f, 1.05f};
   void volts(double line_mm, float* out, bool field = true) const {
     for (int i = 0; i < 5; ++i) {
-      out[i] = null_v[i] + (field ? static_cast<float>(strip_gauss(positions[i] - line_mm)) * mv_per_gauss[i] * 1e-3f : 0.0f);
+      out[i] = null_v[i] +
+               (field ? static_cast<float>(strip_gauss(positions[i] - line_mm)) * mv_per_gauss[i] * 1e-3f : 0.0f);
     }
   }
 };
@@ -55,7 +56,8 @@ TEST(Atan2, WithinFourUlpsOfTheTrueAngleInEveryQuadrant) {
     for (const double r : {1e-3, 0.7, 1.0, 2048.0}) {
       const float y = static_cast<float>(r * std::sin(angle)), x = static_cast<float>(r * std::cos(angle));
       const double truth = std::atan2(static_cast<double>(y), static_cast<double>(x));
-      const double ulp = std::nextafter(static_cast<float>(std::abs(truth)), 4.0f) - static_cast<float>(std::abs(truth));
+      const double ulp =
+          std::nextafter(static_cast<float>(std::abs(truth)), 4.0f) - static_cast<float>(std::abs(truth));
       worst_ulps = std::max(worst_ulps, std::abs(atan2_rad(y, x) - truth) / ulp);
     }
   }

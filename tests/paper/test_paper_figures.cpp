@@ -5,10 +5,10 @@
 #include <opencv2/core.hpp>
 
 #include "core/format.hpp"
+#include "experiments/scoring.hpp"
 #include "paper/paper_figures.hpp"
 #include "render/canvas.hpp"
 #include "render/offscreen_gl.hpp"
-#include "experiments/scoring.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "tests/support/test_support.hpp"
@@ -47,8 +47,9 @@ TEST(Fig7, TheDimensionsDrawnAreTheScenariosMountHeightsAndStripThickness) {
   EXPECT_EQ(svg.find(default_gap), std::string::npos);
 }
 
-
-sim::Scenario paper_scenario(const char* name) { return sim::load_scenario_file(test::source_path(std::string("scenarios/") + name)); }
+sim::Scenario paper_scenario(const char* name) {
+  return sim::load_scenario_file(test::source_path(std::string("scenarios/") + name));
+}
 
 template <class Draw>
 std::string svg_of(int w, int h, Draw draw) {
@@ -109,7 +110,8 @@ TEST(Fig1, TheCurvesAreTheSensorModelsAcrossTheLine) {
   auto band_above_threshold = [](const Fig1Data& d) {
     double lo = 1e9, hi = -1e9;
     for (std::size_t i = 0; i < d.lateral_mm.size(); ++i)
-      if (d.ir_node_ambient_v[i] > d.ir_threshold_v) lo = std::min(lo, d.lateral_mm[i]), hi = std::max(hi, d.lateral_mm[i]);
+      if (d.ir_node_ambient_v[i] > d.ir_threshold_v)
+        lo = std::min(lo, d.lateral_mm[i]), hi = std::max(hi, d.lateral_mm[i]);
     return hi - lo;
   };
   const Fig1Data d = fig1_data(ir, mag);
@@ -175,7 +177,9 @@ class PolylineRecorder : public render::Canvas {
 
  protected:
   void draw_text(cv::Point2d, const std::string&, double, render::Rgb, render::Align, bool, bool) override {}
-  void draw_polyline(const std::vector<cv::Point2d>& pts, render::Rgb c, double, bool) override { lines.push_back({pts, c}); }
+  void draw_polyline(const std::vector<cv::Point2d>& pts, render::Rgb c, double, bool) override {
+    lines.push_back({pts, c});
+  }
   void draw_fill_polygon(const std::vector<cv::Point2d>&, render::Rgb, double) override {}
 
  private:
@@ -195,7 +199,8 @@ TEST(Fig9, TheTelemetryEndsWhereTheLineWasLost) {
   // The test's own check that the log has what the figure must leave out: samples after
   // the run's end whose s runs back from the loss.
   double least_after = INFINITY;
-  for (std::size_t i = m.scored_end; i < r.aligned.s_mm.size(); ++i) least_after = std::min(least_after, r.aligned.s_mm[i]);
+  for (std::size_t i = m.scored_end; i < r.aligned.s_mm.size(); ++i)
+    least_after = std::min(least_after, r.aligned.s_mm[i]);
   ASSERT_LT(least_after, m.distance_mm - 20.0);
 
   PolylineRecorder c(2150, 1400);

@@ -7,16 +7,16 @@
 #include <random>
 
 #include <gtest/gtest.h>
-#include <opencv2/videoio.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "core/track_json.hpp"
 #include "render/canvas.hpp"
 #include "render/filmstrip.hpp"
-#include "render/playback.hpp"
-#include "render/run_frames.hpp"
 #include "render/label_layout.hpp"
+#include "render/playback.hpp"
 #include "render/plot.hpp"
+#include "render/run_frames.hpp"
 #include "render/scene.hpp"
 #include "render/video.hpp"
 #include "tests/support/test_support.hpp"
@@ -108,7 +108,8 @@ TEST(Render, TheTrajectoryOverlayLiesOnTheProjectedPath) {
   cv::Mat img = scene.render(cam, pose, RobotLook{}, path);
   int red = 0;
   for (std::size_t i = 0; i < path.size(); i += 10) {
-    const cv::Point2f p = cam.project({static_cast<float>(path[i].x_mm), static_cast<float>(path[i].y_mm), 2.5f}, img.cols, img.rows);
+    const cv::Point2f p =
+        cam.project({static_cast<float>(path[i].x_mm), static_cast<float>(path[i].y_mm), 2.5f}, img.cols, img.rows);
     const cv::Vec3b c = img.at<cv::Vec3b>(static_cast<int>(p.y), static_cast<int>(p.x));
     red += c[2] > 150 && c[1] < 90 && c[0] < 90;
   }
@@ -250,7 +251,10 @@ TEST(Canvas, AMarkLeavingTheCanvasIsNoted) {
     const double push = 5 + 95 * u(rng);
     std::vector<cv::Point2d> out = pts;
     cv::Point2d& q = out[static_cast<std::size_t>(trial) % 3];
-    q = edge == 0 ? cv::Point2d(-push, q.y) : edge == 1 ? cv::Point2d(800 + push, q.y) : edge == 2 ? cv::Point2d(q.x, -push) : cv::Point2d(q.x, 600 + push);
+    q = edge == 0   ? cv::Point2d(-push, q.y)
+        : edge == 1 ? cv::Point2d(800 + push, q.y)
+        : edge == 2 ? cv::Point2d(q.x, -push)
+                    : cv::Point2d(q.x, 600 + push);
     RasterCanvas shape(800, 600, font), line(800, 600, font);
     shape.fill_polygon(out, palette::black);
     line.polyline(out, palette::black, 2);
@@ -308,8 +312,9 @@ TEST(Canvas, TextLeavingTheCanvasIsNotedAndCanBeKeptInside) {
     Align align;
     bool vertical;
   };
-  const Case off[] = {{{2, 300}, Align::center, false}, {{795, 300}, Align::left, false}, {{400, 5}, Align::left, false},
-                      {{400, 599}, Align::right, false}, {{3, 300}, Align::center, true}, {{400, 20}, Align::left, true}};
+  const Case off[] = {{{2, 300}, Align::center, false}, {{795, 300}, Align::left, false},
+                      {{400, 5}, Align::left, false},   {{400, 599}, Align::right, false},
+                      {{3, 300}, Align::center, true},  {{400, 20}, Align::left, true}};
   for (const Case& k : off) {
     RasterCanvas raster(800, 600, font);
     SvgCanvas svg(800, 600, font);
@@ -379,7 +384,12 @@ TEST(Plot, SvgIsXmlWithOnePathPerSeries) {
   SvgCanvas svg(800, 600, font);
   Plot p(svg, {100, 50, 600, 400}, PlotStyle::for_width(800));
   p.set_limits(0, 10, -5, 5);
-  const std::size_t before = [&] { std::string s = svg.str(); std::size_t n = 0; for (std::size_t i = 0; (i = s.find("<path", i)) != std::string::npos; ++i) ++n; return n; }();
+  const std::size_t before = [&] {
+    std::string s = svg.str();
+    std::size_t n = 0;
+    for (std::size_t i = 0; (i = s.find("<path", i)) != std::string::npos; ++i) ++n;
+    return n;
+  }();
   p.line({0, 5, 10}, {0, 1, 0}, palette::blue, "a");
   p.line({0, 5, 10}, {1, 2, 1}, palette::red, "b");
   p.line({0, NAN, 10}, {1, 2, 1}, palette::red);  // a gap: no segment, no path
@@ -443,7 +453,8 @@ TEST(Video, AComparisonRunsAsLongAsTheLongerRunAndHoldsTheShorterUnderItsBanner)
   auto ctx = OffscreenGl::create(160, 120);
   VideoOptions o;
   o.width = 320, o.height = 120, o.fps = 10;
-  const VideoResult v = write_comparison_video(*ctx, {{&shorter, "track lost"}, {&longer, ""}}, dir.file("c.mp4"), o, {});
+  const VideoResult v =
+      write_comparison_video(*ctx, {{&shorter, "track lost"}, {&longer, ""}}, dir.file("c.mp4"), o, {});
   const int want = static_cast<int>(std::floor(longer.t_s.back() * o.fps)) + 1;  // the longer run's, at 10 frames/s
   EXPECT_EQ(v.frames, want);
   cv::VideoCapture cap(v.path, cv::CAP_FFMPEG);
@@ -453,15 +464,18 @@ TEST(Video, AComparisonRunsAsLongAsTheLongerRunAndHoldsTheShorterUnderItsBanner)
   const std::size_t last = frames.size() - 1;
   ASSERT_EQ(frames[0].cols, 320);
   const auto half = [](const cv::Mat& m, int k) { return m(cv::Rect(k * 160, 0, 160, 120)); };
-  const auto change = [&](int k, std::size_t a, std::size_t b) { return cv::norm(half(frames[a], k), half(frames[b], k), cv::NORM_L1) / (160.0 * 120 * 3); };
-  EXPECT_LT(change(0, 8, last), 2.0);  // held (up to the codec's noise)
+  const auto change = [&](int k, std::size_t a, std::size_t b) {
+    return cv::norm(half(frames[a], k), half(frames[b], k), cv::NORM_L1) / (160.0 * 120 * 3);
+  };
+  EXPECT_LT(change(0, 8, last), 2.0);                             // held (up to the codec's noise)
   EXPECT_GT(change(1, 8, last), 2.0 * change(0, 8, last) + 0.5);  // still driving
   const cv::Vec3b banner = half(frames[last], 0).at<cv::Vec3b>(60, 10);
   EXPECT_GT(banner[2], 150);
   EXPECT_LT(banner[1], 110);
   // A context of the wrong size is refused before any file is made.
   auto wrong = OffscreenGl::create(320, 120);
-  EXPECT_THROW(write_comparison_video(*wrong, {{&shorter, ""}, {&longer, ""}}, dir.file("d.mp4"), o, {}), std::runtime_error);
+  EXPECT_THROW(write_comparison_video(*wrong, {{&shorter, ""}, {&longer, ""}}, dir.file("d.mp4"), o, {}),
+               std::runtime_error);
   EXPECT_FALSE(std::filesystem::exists(dir.file("d.mp4")));
 }
 
@@ -474,8 +488,9 @@ TEST(Video, RunVideosAndTheirComparisonShareOneRenderPerFrame) {
   auto ctx = OffscreenGl::create(320, 240);
   VideoOptions o;
   o.width = 320, o.height = 240, o.fps = 10;
-  const VideoSetResult set = write_run_videos_and_comparison(*ctx, {{&shorter, "track lost"}, {&longer, ""}},
-                                                             {dir.file("s.mp4"), dir.file("l.mp4")}, dir.file("c.mp4"), o, {});
+  const VideoSetResult set =
+      write_run_videos_and_comparison(*ctx, {{&shorter, "track lost"}, {&longer, ""}},
+                                      {dir.file("s.mp4"), dir.file("l.mp4")}, dir.file("c.mp4"), o, {});
   ASSERT_EQ(set.runs.size(), 2u);
   const VideoResult alone = write_run_video(*ctx, shorter, dir.file("alone.mp4"), o, {});
   EXPECT_EQ(set.runs[0].frames, alone.frames);
@@ -486,13 +501,14 @@ TEST(Video, RunVideosAndTheirComparisonShareOneRenderPerFrame) {
   cv::Mat a, b;
   for (int f = 0; f < 6; ++f) ASSERT_TRUE(run.read(a) && cmp.read(b));
   const cv::Rect below_huds(0, 170, 160, 60);
-  const double diff = cv::norm(a(cv::Rect(80, 0, 160, 240))(below_huds), b(cv::Rect(160, 0, 160, 240))(below_huds), cv::NORM_L1) /
-                      (160.0 * 60 * 3);
+  const double diff =
+      cv::norm(a(cv::Rect(80, 0, 160, 240))(below_huds), b(cv::Rect(160, 0, 160, 240))(below_huds), cv::NORM_L1) /
+      (160.0 * 60 * 3);
   EXPECT_LT(diff, 4.0);
   // Panels cut from run frames need a perspective that crops: other views are refused, no file made.
   o.view = VideoView::overview;
-  EXPECT_THROW(write_run_videos_and_comparison(*ctx, {{&shorter, ""}, {&longer, ""}}, {dir.file("x1.mp4"), dir.file("x2.mp4")},
-                                               dir.file("x.mp4"), o, {}),
+  EXPECT_THROW(write_run_videos_and_comparison(*ctx, {{&shorter, ""}, {&longer, ""}},
+                                               {dir.file("x1.mp4"), dir.file("x2.mp4")}, dir.file("x.mp4"), o, {}),
                std::runtime_error);
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.mp4")));
   EXPECT_FALSE(std::filesystem::exists(dir.file("x1.mp4")));
@@ -523,7 +539,8 @@ TEST(Video, ViewsByNameAndAScaledPitchReachTheFrames) {
   }
   EXPECT_GT(cv::norm(first[0], first[1], cv::NORM_L1) / (160.0 * 120 * 3), 1.0);
   const Camera follow = top_camera_at({r.poses[0].x_mm, r.poses[0].y_mm}, 900.0, 160, 120);
-  const cv::Point2f at = follow.project({static_cast<float>(r.poses[0].x_mm), static_cast<float>(r.poses[0].y_mm), 0.0f}, 160, 120);
+  const cv::Point2f at =
+      follow.project({static_cast<float>(r.poses[0].x_mm), static_cast<float>(r.poses[0].y_mm), 0.0f}, 160, 120);
   EXPECT_NEAR(at.x, 80.0f, 1.0f);
   EXPECT_NEAR(at.y, 60.0f, 1.0f);
 }

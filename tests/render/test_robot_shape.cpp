@@ -18,7 +18,8 @@ bool interiors_meet(const RobotPart& a, const RobotPart& b) {
 void expect_no_part_inside_another(const RobotShape& m) {
   for (std::size_t i = 0; i < m.parts.size(); ++i)
     for (std::size_t j = i + 1; j < m.parts.size(); ++j)
-      EXPECT_FALSE(interiors_meet(m.parts[i], m.parts[j])) << "'" << m.parts[i].label << "' #" << i << " and '" << m.parts[j].label << "' #" << j;
+      EXPECT_FALSE(interiors_meet(m.parts[i], m.parts[j]))
+          << "'" << m.parts[i].label << "' #" << i << " and '" << m.parts[j].label << "' #" << j;
 }
 
 // The robot drawn is the pendulum simulated: its parts' centre of mass stands the look's

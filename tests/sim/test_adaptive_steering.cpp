@@ -18,7 +18,9 @@ namespace {
 // `at_mm` (the test's own 900 mm and 220 mm/s), its steering schedule as given.
 RunResult stepped_run(const std::string& schedule, double at_mm = 900.0, double to_mm_s = 220.0) {
   ScenarioSpec sc = load_scenario_spec_file(test::source_path("scenarios/paper-magnetic.json"));
-  const auto set = [&](const std::string& path, const nlohmann::json& v) { set_scenario_value(sc, path, v, {"test", path}); };
+  const auto set = [&](const std::string& path, const nlohmann::json& v) {
+    set_scenario_value(sc, path, v, {"test", path});
+  };
   set("robot.firmware.balance.cruise_step_at_mm", at_mm);
   set("robot.firmware.balance.cruise_step_speed_mm_s", to_mm_s);
   set("robot.firmware.steering.schedule", schedule);
@@ -50,7 +52,8 @@ TEST(AdaptiveSteering, TheCruiseSpeedStepsWhereTheOdometrySaysAndTheScheduledGai
   const RunResult fixed = stepped_run("fixed"), scheduled = stepped_run("speed");
   const auto& fw = load_scenario_file(test::source_path("scenarios/paper-magnetic.json")).robot.firmware;
   const double cruise = fw.balance.cruise_speed_mm_s;
-  const float kp_set = fw.steering.kp_mm_s_per_mm, lo_bound = fw.steering.speed_scale_min, hi_bound = fw.steering.speed_scale_max;
+  const float kp_set = fw.steering.kp_mm_s_per_mm, lo_bound = fw.steering.speed_scale_min,
+              hi_bound = fw.steering.speed_scale_max;
   for (const RunResult* r : {&fixed, &scheduled}) {
     ASSERT_EQ(r->steering_kp.size(), r->telemetry.rows()) << "one kp a telemetry row";
     // Before the step near the paper's cruise speed, well after it near the new one (the

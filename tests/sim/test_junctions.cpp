@@ -13,7 +13,9 @@ namespace magnav::sim {
 namespace {
 
 Scenario junction_route() { return load_scenario_file(test::source_path("scenarios/junction-route.json")); }
-ScenarioSpec junction_route_spec() { return load_scenario_spec_file(test::source_path("scenarios/junction-route.json")); }
+ScenarioSpec junction_route_spec() {
+  return load_scenario_spec_file(test::source_path("scenarios/junction-route.json"));
+}
 
 // The junction route with one value set, compiled.
 Scenario junction_route_with(const std::string& path, const nlohmann::json& v) {
@@ -47,7 +49,8 @@ TEST(Junctions, TheRouteTablesTagPlacesAreTheRoutes) {
   const fw::RouteParams& r = sc.robot.firmware.route;
   const double axle_start = sc.start_s_mm - sc.robot.geometry.lookahead_mm;
   for (int k = 0; k < r.entries; ++k) {
-    const auto tag = std::find_if(sc.track.tags.begin(), sc.track.tags.end(), [&](const TrackTag& t) { return t.id == static_cast<int>(r.tag_id[k]); });
+    const auto tag = std::find_if(sc.track.tags.begin(), sc.track.tags.end(),
+                                  [&](const TrackTag& t) { return t.id == static_cast<int>(r.tag_id[k]); });
     ASSERT_NE(tag, sc.track.tags.end()) << "tag " << r.tag_id[k] << " is not on the route";
     EXPECT_NEAR(r.tag_s_mm[k], tag->at_s_mm - axle_start, 0.01) << "tag " << r.tag_id[k];
   }

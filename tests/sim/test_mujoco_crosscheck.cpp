@@ -68,12 +68,15 @@ struct MjModelData {
 
 std::string body_and_wheels_mjcf(const PlantParams& p, bool sphere_wheels) {
   const double J = p.wheel_inertia_kg_m2;
-  std::string x = format("<joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/>\n"
-                         "<inertial pos=\"0 0 %.17g\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n",
-                         p.com_height_m, p.body_mass_kg, p.roll_inertia_kg_m2, p.pitch_inertia_kg_m2, p.yaw_inertia_kg_m2);
+  std::string x = format(
+      "<joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/>\n"
+      "<inertial pos=\"0 0 %.17g\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n",
+      p.com_height_m, p.body_mass_kg, p.roll_inertia_kg_m2, p.pitch_inertia_kg_m2, p.yaw_inertia_kg_m2);
   for (const auto& [name, y] : {std::pair{"l", p.track_width_m / 2}, std::pair{"r", -p.track_width_m / 2}}) {
-    x += format("<body name=\"wheel_%s\" pos=\"0 %.17g 0\"><joint name=\"alpha_%s\" type=\"hinge\" axis=\"0 1 0\"/>\n", name, y, name);
-    x += format("<inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n", p.wheel_mass_kg, J / 2, J, J / 2);
+    x += format("<body name=\"wheel_%s\" pos=\"0 %.17g 0\"><joint name=\"alpha_%s\" type=\"hinge\" axis=\"0 1 0\"/>\n",
+                name, y, name);
+    x += format("<inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n", p.wheel_mass_kg, J / 2,
+                J, J / 2);
     if (sphere_wheels) x += format("<geom type=\"sphere\" size=\"%.17g\" mass=\"0\"/>\n", p.wheel_radius_m);
     x += "</body>\n";
   }
@@ -90,26 +93,30 @@ std::string instant_circle_mjcf(const PlantParams& p, const PlantState& s, doubl
   const double cx = s.x - R * std::sin(s.psi), cy = s.y + R * std::cos(s.psi);
   const std::string soft = format("solimp=\"%.6f %.6f 0.001\" solref=\"-1 -1000\"", d, d);
   std::string x = "<mujoco>\n";
-  x += format("<option timestep=\"1e-4\" gravity=\"0 0 %.17g\" iterations=\"200\" tolerance=\"1e-15\"/>\n<worldbody>\n", -p.gravity_m_s2);
+  x += format("<option timestep=\"1e-4\" gravity=\"0 0 %.17g\" iterations=\"200\" tolerance=\"1e-15\"/>\n<worldbody>\n",
+              -p.gravity_m_s2);
   x += format("<body name=\"hub\" pos=\"%.17g %.17g %.17g\" euler=\"0 0 %.17g\">\n", cx, cy, r, s.psi * kRadToDeg);
   x += std::string("<joint name=\"orbit\" type=\"hinge\" axis=\"0 0 1\"/>\n") + kMassless;
   x += format("<body name=\"slider\" pos=\"0 %.17g 0\">\n", -R);
   x += std::string("<joint name=\"radial\" type=\"slide\" axis=\"0 1 0\"/>\n") + kMassless;
   x += std::string("<body name=\"axle\"><joint name=\"heading\" type=\"hinge\" axis=\"0 0 1\"/>\n") + kMassless;
   x += "<body name=\"base\">\n" + body_and_wheels_mjcf(p, false) + "</body></body></body></body>\n</worldbody>\n";
-  x += format("<tendon>\n<fixed name=\"forward\"><joint joint=\"orbit\" coef=\"%.17g\"/><joint joint=\"pitch\" coef=\"%.17g\"/>"
-              "<joint joint=\"alpha_l\" coef=\"%.17g\"/><joint joint=\"alpha_r\" coef=\"%.17g\"/></fixed>\n",
-              R, -r, -r / 2, -r / 2);
-  x += format("<fixed name=\"yaw\"><joint joint=\"orbit\" coef=\"1\"/><joint joint=\"heading\" coef=\"1\"/>"
-              "<joint joint=\"alpha_l\" coef=\"%.17g\"/><joint joint=\"alpha_r\" coef=\"%.17g\"/></fixed>\n</tendon>\n",
-              r / p.track_width_m, -r / p.track_width_m);
+  x += format(
+      "<tendon>\n<fixed name=\"forward\"><joint joint=\"orbit\" coef=\"%.17g\"/><joint joint=\"pitch\" coef=\"%.17g\"/>"
+      "<joint joint=\"alpha_l\" coef=\"%.17g\"/><joint joint=\"alpha_r\" coef=\"%.17g\"/></fixed>\n",
+      R, -r, -r / 2, -r / 2);
+  x += format(
+      "<fixed name=\"yaw\"><joint joint=\"orbit\" coef=\"1\"/><joint joint=\"heading\" coef=\"1\"/>"
+      "<joint joint=\"alpha_l\" coef=\"%.17g\"/><joint joint=\"alpha_r\" coef=\"%.17g\"/></fixed>\n</tendon>\n",
+      r / p.track_width_m, -r / p.track_width_m);
   x += "<equality>\n" + format("<joint joint1=\"radial\" polycoef=\"0 0 0 0 0\" %s/>\n", soft.c_str());
   x += format("<tendon tendon1=\"forward\" polycoef=\"%.17g 0 0 0 0\" %s/>\n", -r * s.theta, soft.c_str());
   x += format("<tendon tendon1=\"yaw\" polycoef=\"0 0 0 0 0\" %s/>\n</equality>\n", soft.c_str());
   return x + kActuators + "</mujoco>\n";
 }
 
-PlantAccel mujoco_accel_at(const PlantParams& p, const PlantState& s, double tl, double tr, double d, const test::TempDir& dir) {
+PlantAccel mujoco_accel_at(const PlantParams& p, const PlantState& s, double tl, double tr, double d,
+                           const test::TempDir& dir) {
   MjModelData mj(instant_circle_mjcf(p, s, d), dir);
   mj.d->qpos[3] = s.theta;
   mj.d->qvel[0] = yaw_rate_rad_s(p, s);
@@ -136,7 +143,8 @@ TEST(MujocoCrossCheck, AccelerationsAgreeAtRandomStatesAndTorques) {
     const double tl = rng.uniform(-0.3, 0.3), tr = rng.uniform(-0.3, 0.3);
     const PlantAccel a1 = mujoco_accel_at(p, s, tl, tr, 0.9999, dir), a2 = mujoco_accel_at(p, s, tl, tr, 0.9998, dir);
     const PlantAccel want = plant_accel(p, s, tl, tr);
-    const double got[3] = {2 * a1.theta_ddot - a2.theta_ddot, 2 * a1.alpha_ddot_l - a2.alpha_ddot_l, 2 * a1.alpha_ddot_r - a2.alpha_ddot_r};
+    const double got[3] = {2 * a1.theta_ddot - a2.theta_ddot, 2 * a1.alpha_ddot_l - a2.alpha_ddot_l,
+                           2 * a1.alpha_ddot_r - a2.alpha_ddot_r};
     const double ref[3] = {want.theta_ddot, want.alpha_ddot_l, want.alpha_ddot_r};
     for (int k = 0; k < 3; ++k) {
       const double err = std::fabs(got[k] - ref[k]) / (1.0 + std::fabs(ref[k]));
@@ -153,12 +161,14 @@ constexpr double kPenetration_m = 1e-9;  // a contact counts below zero distance
 
 std::string contact_mjcf(const PlantParams& p, double dt) {
   std::string x = "<mujoco>\n";
-  x += format("<option timestep=\"%.17g\" integrator=\"RK4\" gravity=\"0 0 %.17g\" cone=\"elliptic\" iterations=\"100\" "
-              "tolerance=\"1e-14\"/>\n",
-              dt, -p.gravity_m_s2);
+  x += format(
+      "<option timestep=\"%.17g\" integrator=\"RK4\" gravity=\"0 0 %.17g\" cone=\"elliptic\" iterations=\"100\" "
+      "tolerance=\"1e-14\"/>\n",
+      dt, -p.gravity_m_s2);
   // Direct solref (-stiffness, -damping): no spring to speak of at the touching depth, a
   // stiff damper that removes any slip velocity within a millisecond.
-  x += "<default><geom solimp=\"0.9999 0.9999 0.001\" solref=\"-1 -1000\" friction=\"20 0 0\" condim=\"3\"/></default>\n";
+  x += "<default><geom solimp=\"0.9999 0.9999 0.001\" solref=\"-1 -1000\" friction=\"20 0 0\" "
+       "condim=\"3\"/></default>\n";
   x += "<worldbody>\n<geom name=\"floor\" type=\"plane\" size=\"50 50 1\"/>\n";
   x += format("<body name=\"base\" pos=\"0 0 %.17g\">\n", p.wheel_radius_m);
   x += "<joint name=\"x\" type=\"slide\" axis=\"1 0 0\"/><joint name=\"y\" type=\"slide\" axis=\"0 1 0\"/>\n";
@@ -238,7 +248,8 @@ TEST(MujocoCrossCheck, ShortOpenLoopTrajectoriesAgree) {
     // Positions to the contacts' softness times the growth: 1e-4 x e^3 ~ 2e-3 of the way
     // driven (5e-3 allowed).
     const double driven = std::hypot(x.x - s.x, x.y - s.y);
-    EXPECT_LT(std::hypot(m.x - x.x, m.y - x.y), 5e-3 * driven + 1e-6) << "trial " << trial << ", drove " << driven << " m";
+    EXPECT_LT(std::hypot(m.x - x.x, m.y - x.y), 5e-3 * driven + 1e-6)
+        << "trial " << trial << ", drove " << driven << " m";
     EXPECT_NEAR(m.alpha_dot_l, x.alpha_dot_l, 1e-2 * (1 + std::fabs(x.alpha_dot_l))) << "trial " << trial;
   }
   std::printf("open loop: horizon %.3f s (3 / lambda, lambda = %.1f /s)\n", horizon_s, lambda);
@@ -327,7 +338,8 @@ TEST(MujocoCrossCheck, TheFirmwareBalancesBothEnginesAlike) {
   EXPECT_LT(worst_pitch_deg, 0.05);
   EXPECT_NEAR(a.back().x, b.back().x, 1e-3);
   EXPECT_NEAR(a.back().y, b.back().y, 1e-3);
-  std::printf("closed loop: worst pitch difference %.3g deg, distance %.4f vs %.4f m\n", worst_pitch_deg, a.back().x, b.back().x);
+  std::printf("closed loop: worst pitch difference %.3g deg, distance %.4f vs %.4f m\n", worst_pitch_deg, a.back().x,
+              b.back().x);
 }
 
 }  // namespace

@@ -26,7 +26,9 @@ V3 operator+(const V3& a, const V3& b) { return {a[0] + b[0], a[1] + b[1], a[2] 
 V3 operator-(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 V3 operator*(double k, const V3& a) { return {k * a[0], k * a[1], k * a[2]}; }
 double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 cross(const V3& a, const V3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+V3 cross(const V3& a, const V3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
 
 struct Config {
   double x, y, psi, theta, phi_l, phi_r;
@@ -38,7 +40,9 @@ struct Speeds {
 Config operator+(const Config& a, const Config& b) {
   return {a.x + b.x, a.y + b.y, a.psi + b.psi, a.theta + b.theta, a.phi_l + b.phi_l, a.phi_r + b.phi_r};
 }
-Config operator*(double k, const Config& a) { return {k * a.x, k * a.y, k * a.psi, k * a.theta, k * a.phi_l, k * a.phi_r}; }
+Config operator*(double k, const Config& a) {
+  return {k * a.x, k * a.y, k * a.psi, k * a.theta, k * a.phi_l, k * a.phi_r};
+}
 Speeds operator+(const Speeds& a, const Speeds& b) { return {a.theta + b.theta, a.phi_l + b.phi_l, a.phi_r + b.phi_r}; }
 Speeds operator*(double k, const Speeds& a) { return {k * a.theta, k * a.phi_l, k * a.phi_r}; }
 
@@ -71,7 +75,8 @@ V3 inertia_times(const PlantParams& p, int body, const Config& q, const V3& w) {
     return (J * along) * n + (J / 2) * (w - along * n);
   }
   const V3 h = forward_of(q.psi);
-  const V3 roll_axis = std::cos(q.theta) * h - std::sin(q.theta) * kUp, yaw_axis = std::sin(q.theta) * h + std::cos(q.theta) * kUp;
+  const V3 roll_axis = std::cos(q.theta) * h - std::sin(q.theta) * kUp,
+           yaw_axis = std::sin(q.theta) * h + std::cos(q.theta) * kUp;
   return (p.roll_inertia_kg_m2 * dot(w, roll_axis)) * roll_axis + (p.pitch_inertia_kg_m2 * dot(w, n)) * n +
          (p.yaw_inertia_kg_m2 * dot(w, yaw_axis)) * yaw_axis;
 }
@@ -79,13 +84,15 @@ V3 inertia_times(const PlantParams& p, int body, const Config& q, const V3& w) {
 // q' from the speeds: the rolling constraints.
 Config config_rate(const PlantParams& p, const Config& q, const Speeds& u) {
   const double r = p.wheel_radius_m, v = r * (u.phi_l + u.phi_r) / 2;
-  return {v * std::cos(q.psi), v * std::sin(q.psi), r * (u.phi_r - u.phi_l) / p.track_width_m, u.theta, u.phi_l, u.phi_r};
+  return {
+      v * std::cos(q.psi), v * std::sin(q.psi), r * (u.phi_r - u.phi_l) / p.track_width_m, u.theta, u.phi_l, u.phi_r};
 }
 
 // Kane's equation for each speed, F_r + F*_r (N m), at the state with the accelerations
 // `du` of the speeds and the motor torques (on each wheel about the axle, the reaction on
 // the body). Rolling contact forces act where the wheel does not move: they drop out.
-std::array<double, 3> kane_residuals_nm(const PlantParams& p, const PlantState& s, const Speeds& du, double tau_l, double tau_r) {
+std::array<double, 3> kane_residuals_nm(const PlantParams& p, const PlantState& s, const Speeds& du, double tau_l,
+                                        double tau_r) {
   const Config q{s.x, s.y, s.psi, s.theta, s.alpha_l + s.theta, s.alpha_r + s.theta};
   const Speeds u{s.theta_dot, s.alpha_dot_l + s.theta_dot, s.alpha_dot_r + s.theta_dot};
   // Steps: h for the stencils over positions (fourth order: truncation ~h^4, round-off
@@ -94,9 +101,11 @@ std::array<double, 3> kane_residuals_nm(const PlantParams& p, const PlantState& 
   // The motion to second order in t: q(t) = q + q' t + q'' t^2 / 2, q'' by a central
   // difference of the constraints' q' along it; u(t) = u + u' t.
   const Config rate = config_rate(p, q, u);
-  const Config accel = (0.5 / hq) * (config_rate(p, q + hq * rate, u + hq * du) + -1.0 * config_rate(p, q + -hq * rate, u + -hq * du));
+  const Config accel =
+      (0.5 / hq) * (config_rate(p, q + hq * rate, u + hq * du) + -1.0 * config_rate(p, q + -hq * rate, u + -hq * du));
   const auto bodies_at_t = [&](double t) { return bodies_at(p, q + t * rate + (t * t / 2) * accel, u + t * du); };
-  const Bodies b0 = bodies_at_t(0), bp = bodies_at_t(h), bm = bodies_at_t(-h), bpp = bodies_at_t(2 * h), bmm = bodies_at_t(-2 * h);
+  const Bodies b0 = bodies_at_t(0), bp = bodies_at_t(h), bm = bodies_at_t(-h), bpp = bodies_at_t(2 * h),
+               bmm = bodies_at_t(-2 * h);
   const double mass[3] = {p.body_mass_kg, p.wheel_mass_kg, p.wheel_mass_kg};
   const V3 n = left_of(q.psi), gravity{0, 0, -p.gravity_m_s2};
   const V3 applied_torque[3] = {(-(tau_l + tau_r)) * n, tau_l * n, tau_r * n};
@@ -105,7 +114,8 @@ std::array<double, 3> kane_residuals_nm(const PlantParams& p, const PlantState& 
     // Partial velocities: what a unit of speed r gives each body (velocities are linear in u).
     const Speeds unit{r == 0 ? 1.0 : 0.0, r == 1 ? 1.0 : 0.0, r == 2 ? 1.0 : 0.0};
     const Config dq = config_rate(p, q, unit);
-    const Bodies ahead = bodies_at(p, q + h * dq, unit), behind = bodies_at(p, q + -h * dq, unit), here = bodies_at(p, q, unit);
+    const Bodies ahead = bodies_at(p, q + h * dq, unit), behind = bodies_at(p, q + -h * dq, unit),
+                 here = bodies_at(p, q, unit);
     for (int k = 0; k < 3; ++k) {
       const V3 partial_v = (0.5 / h) * (ahead.com[k] - behind.com[k]);
       // Fourth-order central differences (weights -1, 16, -30, 16, -1 over 12 h^2 and
@@ -114,7 +124,8 @@ std::array<double, 3> kane_residuals_nm(const PlantParams& p, const PlantState& 
       const V3 alpha = (1.0 / (12 * h)) * (8 * (bp.omega[k] - bm.omega[k]) - (bpp.omega[k] - bmm.omega[k]));
       const V3 w = b0.omega[k];
       const V3 inertia_torque = inertia_times(p, k, q, alpha) + cross(w, inertia_times(p, k, q, w));
-      residual[r] += dot(mass[k] * gravity - mass[k] * a, partial_v) + dot(applied_torque[k] - inertia_torque, here.omega[k]);
+      residual[r] +=
+          dot(mass[k] * gravity - mass[k] * a, partial_v) + dot(applied_torque[k] - inertia_torque, here.omega[k]);
     }
   }
   return residual;

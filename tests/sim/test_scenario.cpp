@@ -30,8 +30,8 @@ std::string error_of(Fn&& fn) {
 TEST(Scenario, ThePaperScenarioTakesItsRobotFileItsOverridesAndItsTrack) {
   const Scenario ir = load_scenario_file(paper("paper-ir.json"));
   EXPECT_EQ(ir.name, "paper-ir");
-  EXPECT_EQ(ir.robot.firmware.modality, static_cast<int32_t>(fw::Modality::ir));  // the override
-  EXPECT_DOUBLE_EQ(ir.robot.geometry.ir_positions_mm[0], 6.0);                    // the robot file
+  EXPECT_EQ(ir.robot.firmware.modality, static_cast<int32_t>(fw::Modality::ir));                    // the override
+  EXPECT_DOUBLE_EQ(ir.robot.geometry.ir_positions_mm[0], 6.0);                                      // the robot file
   EXPECT_EQ(ir.robot.firmware.steering.kp_mm_s_per_mm, static_cast<float>(test::robot_file_kp()));  // the robot file
   EXPECT_NEAR(ir.track.length_mm, 2742, 0.5);
   EXPECT_EQ(ir.seed, 1u);
@@ -50,9 +50,11 @@ class ScenarioFiles : public ::testing::Test {
 
 TEST_F(ScenarioFiles, AnErrorInTheRobotFileNamesTheRobotFileAndItsOwnPath) {
   const std::string robot = dir.write("r.json", R"({"plant": {"body_mass_kg": -1}})");
-  EXPECT_EQ(error_of([&] { load_scenario_file(scenario("\"r.json\"")); }), robot + ": /plant/body_mass_kg: must be > 0 (got -1)");
+  EXPECT_EQ(error_of([&] { load_scenario_file(scenario("\"r.json\"")); }),
+            robot + ": /plant/body_mass_kg: must be > 0 (got -1)");
   dir.write("r.json", R"({"firmware": {"steering": {"kp": 1}}})");
-  EXPECT_EQ(error_of([&] { load_scenario_file(scenario("\"r.json\"")); }), robot + ": /firmware/steering/kp: unknown key");
+  EXPECT_EQ(error_of([&] { load_scenario_file(scenario("\"r.json\"")); }),
+            robot + ": /firmware/steering/kp: unknown key");
   dir.write("r.json", R"({"geometry": {"hall_positions_mm": [1, 2]}})");
   EXPECT_EQ(error_of([&] { load_scenario_file(scenario("\"r.json\"")); }),
             robot + ": /geometry/hall_positions_mm: expected 5 values (mm, +left)");
@@ -61,25 +63,33 @@ TEST_F(ScenarioFiles, AnErrorInTheRobotFileNamesTheRobotFileAndItsOwnPath) {
 TEST_F(ScenarioFiles, AnErrorInTheScenarioNamesTheScenarioAndItsPath) {
   dir.write("r.json", "{}");
   const std::string s = dir.file("s.json");
-  EXPECT_EQ(error_of([&] { load_scenario_file(scenario("\"r.json\"", R"(, "overrides": {"plant": {"bodymass": 1}})")); }),
-            s + ": /overrides/plant/bodymass: unknown key");
+  EXPECT_EQ(
+      error_of([&] { load_scenario_file(scenario("\"r.json\"", R"(, "overrides": {"plant": {"bodymass": 1}})")); }),
+      s + ": /overrides/plant/bodymass: unknown key");
   EXPECT_EQ(error_of([&] { load_scenario_file(scenario(R"({"imu": {"dlpf_hz": "fast"}})")); }),
             s + ": /robot/imu/dlpf_hz: expected a number, got a string");
   EXPECT_EQ(error_of([&] { load_scenario_file(scenario("{}", R"(, "environment": {"strip": {"width_mm": 0}})")); }),
             s + ": /environment/strip/width_mm: must be > 0 (got 0)");
   EXPECT_EQ(error_of([&] { load_scenario_file(scenario("{}", R"(, "end": {"lost_time_s": -1})")); }),
             s + ": /end/lost_time_s: must be >= 0 (got -1)");
-  EXPECT_EQ(error_of([&] { load_scenario_file(scenario("{}", R"(, "trace": 3)")); }), s + ": /trace: expected an object, got a number");
+  EXPECT_EQ(error_of([&] { load_scenario_file(scenario("{}", R"(, "trace": 3)")); }),
+            s + ": /trace: expected an object, got a number");
   EXPECT_EQ(error_of([&] { load_scenario_file(scenario("{}", R"(, "sed": 1)")); }), s + ": /sed: unknown key");
-  EXPECT_EQ(error_of([&] { load_scenario_file(scenario("3")); }), s + ": /robot: expected a robot file name or an object, got a number");
+  EXPECT_EQ(error_of([&] { load_scenario_file(scenario("3")); }),
+            s + ": /robot: expected a robot file name or an object, got a number");
   EXPECT_EQ(error_of([&] { load_scenario_file(dir.write("t.json", R"({"robot": {}, "seed": 1})")); }),
             dir.file("t.json") + ": /track: missing required key");
-  EXPECT_EQ(error_of([&] { load_scenario_file(dir.write("t.json", R"({"robot": {}, "track": ")" + track + R"(", "seed": "one"})")); }),
+  EXPECT_EQ(error_of([&] {
+              load_scenario_file(dir.write("t.json", R"({"robot": {}, "track": ")" + track + R"(", "seed": "one"})"));
+            }),
             dir.file("t.json") + ": /seed: expected an integer, got a string");
   // A missing robot file: its own name in the message.
-  EXPECT_NE(error_of([&] { load_scenario_file(scenario("\"nowhere.json\"")); }).find("nowhere.json"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_scenario_file(scenario("\"nowhere.json\"")); }).find("nowhere.json"),
+            std::string::npos);
   // Fields that constrain each other.
-  EXPECT_EQ(error_of([&] { load_scenario_file(scenario(R"({"geometry": {"hall_channels": 3, "hall_positions_mm": [9, 0, -9]}})")); }),
+  EXPECT_EQ(error_of([&] {
+              load_scenario_file(scenario(R"({"geometry": {"hall_channels": 3, "hall_positions_mm": [9, 0, -9]}})"));
+            }),
             s + ": /robot/firmware/hall/channels: 5 channels, but the geometry has 3");
   EXPECT_EQ(error_of([&] { load_scenario_file(scenario("{}", R"(, "start_s_mm": 5000)")); }),
             s + ": /start_s_mm: must lie on the track (shorter than its length)");
@@ -94,13 +104,18 @@ TEST(Scenario, EditsByPathAreCheckedLikeTheFileAndNameWhereTheValueCameFrom) {
   EXPECT_DOUBLE_EQ(sc.robot.geometry.ir_positions_mm[1], -5.5);
   set_scenario_value(sc, "robot.plant", nlohmann::json::parse(R"({"body_mass_kg": 2, "_note": "a comment"})"), at);
   EXPECT_DOUBLE_EQ(sc.robot.plant.body_mass_kg, 2.0);
-  EXPECT_EQ(error_of([&] { set_scenario_value(sc, "robot.firmware.steering.kpp", 1, at); }), "sweep.json: /grid/x/0: unknown key");
+  EXPECT_EQ(error_of([&] { set_scenario_value(sc, "robot.firmware.steering.kpp", 1, at); }),
+            "sweep.json: /grid/x/0: unknown key");
   EXPECT_EQ(error_of([&] { set_scenario_value(sc, "robot.plant.mass", 1, at); }), "sweep.json: /grid/x/0: unknown key");
   EXPECT_EQ(error_of([&] { set_scenario_value(sc, "robot.plant.wheel_radius_m", 42, at); }),
             "sweep.json: /grid/x/0: must be <= 0.5 (got 42)");
-  EXPECT_EQ(error_of([&] { set_scenario_value(sc, "robot.firmware.steering.schedule", "sometimes", {"--set x", ""}); }),
+  EXPECT_EQ(error_of([&] {
+              set_scenario_value(sc, "robot.firmware.steering.schedule", "sometimes", {"--set x", ""});
+            }),
             "--set x: must be one of fixed|error|speed (got \"sometimes\")");
-  EXPECT_EQ(error_of([&] { set_scenario_value(sc, "robot.geometry.ir_positions_mm", nlohmann::json::array({1, "a"}), at); }),
+  EXPECT_EQ(error_of([&] {
+              set_scenario_value(sc, "robot.geometry.ir_positions_mm", nlohmann::json::array({1, "a"}), at);
+            }),
             "sweep.json: /grid/x/0/1: expected a number, got a string");
   // Reading back by path: fields, firmware parameters, the track.
   EXPECT_EQ(*scenario_value(sc, "robot.firmware.steering.kp_mm_s_per_mm"), 30.0);

@@ -25,7 +25,7 @@ TEST(Plant, EnergyIsConservedWithoutTorque) {
   PlantParams p;
   PlantState s;
   s.theta = 0.1;
-  s.alpha_dot_l = 2.0;   // rolling and yawing at once: every coupling term is exercised
+  s.alpha_dot_l = 2.0;  // rolling and yawing at once: every coupling term is exercised
   s.alpha_dot_r = 5.0;
   const double e0 = plant_energy_j(p, s);
   for (int i = 0; i < 2000 && std::abs(s.theta) < 1.2; ++i) s = rk4(p, s, 2e-4);
@@ -40,7 +40,9 @@ TEST(Plant, EnergyIsConservedWithTheWheelsLocked) {
   const double m = p.body_mass_kg, l = p.com_height_m, r = p.wheel_radius_m;
   const double A = (m + 2 * p.wheel_mass_kg) * r * r + 2 * p.wheel_inertia_kg_m2, B = m * l * r,
                C = p.pitch_inertia_kg_m2 + m * l * l;
-  auto energy = [&](double th, double w) { return 0.5 * (A + 2 * B * std::cos(th) + C) * w * w + m * 9.81 * l * std::cos(th); };
+  auto energy = [&](double th, double w) {
+    return 0.5 * (A + 2 * B * std::cos(th) + C) * w * w + m * 9.81 * l * std::cos(th);
+  };
   double th = 0.05, w = 0.0;
   const double e0 = energy(th, w), dt = 1e-4;
   for (int i = 0; i < 5000; ++i) {
@@ -128,7 +130,9 @@ TEST(Stepper, PulloutTorqueQuantisationAndLostSteps) {
   const double cycle = 2 * 3.14159265358979 / p.rotor_teeth;
   EXPECT_LT(stepper_torque_nm(p, angles, s, step - 0.55 * cycle, 0.0), 0.0);
   EXPECT_GT(stepper_torque_nm(p, angles, s, step - 0.45 * cycle, 0.0), 0.0);
-  const auto lost = [&](double alpha) { return stepper_full_steps_of_lag(stepper_electrical_lag_rad(p, angles, s, alpha)); };
+  const auto lost = [&](double alpha) {
+    return stepper_full_steps_of_lag(stepper_electrical_lag_rad(p, angles, s, alpha));
+  };
   EXPECT_EQ(lost(step - cycle), 4);
   EXPECT_EQ(lost(step), 0);
   s.enabled = false;
@@ -144,7 +148,8 @@ TEST(Stepper, ARateChangeInsideAStepTakesOverAtItsMoment) {
   EXPECT_TRUE(stepper_rate_change_pending(s));
   EXPECT_EQ(s.rate_sps, 1000.0) << "not yet";
   EXPECT_NEAR(stepper_phase_after_steps(s, 10.0, 0.0002), 0.2, 1e-9);
-  EXPECT_NEAR(stepper_phase_after_steps(s, 10.0, 0.001), 1000.0 * 0.0004 - 3000.0 * 0.0006, 1e-9);  // each rate over its part
+  EXPECT_NEAR(stepper_phase_after_steps(s, 10.0, 0.001), 1000.0 * 0.0004 - 3000.0 * 0.0006,
+              1e-9);  // each rate over its part
   EXPECT_EQ(stepper_rate_after_sps(s, 10.0, 0.0003), 1000.0);
   EXPECT_EQ(stepper_rate_after_sps(s, 10.0, 0.0005), -3000.0);
   stepper_advance(s, 10.0, 0.001);
@@ -161,7 +166,8 @@ TEST(Stepper, ARateChangeInsideAStepTakesOverAtItsMoment) {
 TEST(StripField, ClosedFormsAndTheirLimits) {
   StripParams p;
   const double a = 7.5, h = 5.0, t = 2.0;
-  const double centre = p.remanence_t / (2 * 3.14159265358979) * (2 * std::atan(a / h) - 2 * std::atan(a / (h + t))) * 1e4;
+  const double centre =
+      p.remanence_t / (2 * 3.14159265358979) * (2 * std::atan(a / h) - 2 * std::atan(a / (h + t))) * 1e4;
   EXPECT_NEAR(strip_bz_gauss(p, 0.0, h), centre, 1e-9);
   EXPECT_NEAR(centre, 114.1, 0.5);  // about 114 G above a 0.22 T, 15 x 2 mm strip at 5 mm
   EXPECT_NEAR(strip_bz_gauss(p, 4.0, h), strip_bz_gauss(p, -4.0, h), 1e-12);
@@ -179,7 +185,8 @@ TEST(StripField, ClosedFormsAndTheirLimits) {
   for (double u = -60.0; u <= 60.0; u += 0.7) {
     for (double z : {0.05, 1.0, 5.0, 12.0, 40.0}) {
       const auto F = [&](double zz) { return std::atan((u + a) / zz) - std::atan((u - a) / zz); };
-      EXPECT_NEAR(strip_bz_gauss(p, u, z), p.remanence_t / (2 * 3.14159265358979) * (F(z) - F(z + t)) * 1e4, 1e-9) << u << " " << z;
+      EXPECT_NEAR(strip_bz_gauss(p, u, z), p.remanence_t / (2 * 3.14159265358979) * (F(z) - F(z + t)) * 1e4, 1e-9)
+          << u << " " << z;
     }
   }
 }
@@ -199,7 +206,8 @@ TEST(StripField, ABentCornerIsAnArcTangentToBothLegs) {
       const double a = heading + (turn > 0 ? -1.0 : 1.0) * 3.14159265358979 / 2 + f * turn;
       const Vec2 radial{std::cos(a), std::sin(a)};
       for (double d : {0.0, 4.0, -6.0}) {
-        EXPECT_NEAR(sim::distance_to_rounded_corner_mm(centre + (r + d) * radial, v, t_in, t_out, r), std::fabs(d), 1e-9)
+        EXPECT_NEAR(sim::distance_to_rounded_corner_mm(centre + (r + d) * radial, v, t_in, t_out, r), std::fabs(d),
+                    1e-9)
             << turn_deg << " " << f << " " << d;
       }
     }
@@ -208,7 +216,8 @@ TEST(StripField, ABentCornerIsAnArcTangentToBothLegs) {
     // Far up either leg, the lateral offset from that leg.
     EXPECT_NEAR(sim::distance_to_rounded_corner_mm(v + (-300.0) * t_in + 3.0 * left, v, t_in, t_out, r), 3.0, 1e-9);
     const Vec2 left_out{-t_out.y_mm, t_out.x_mm};
-    EXPECT_NEAR(sim::distance_to_rounded_corner_mm(v + 300.0 * t_out + (-5.0) * left_out, v, t_in, t_out, r), 5.0, 1e-9);
+    EXPECT_NEAR(sim::distance_to_rounded_corner_mm(v + 300.0 * t_out + (-5.0) * left_out, v, t_in, t_out, r), 5.0,
+                1e-9);
   }
 }
 
@@ -257,7 +266,7 @@ TEST(ImuModel, ReadsTiltAndAcceleration) {
   acc.init(p, 9.81, Rng(3));
   for (int i = 0; i < 200; ++i) acc.update({0, 0.5, 0, 0.981, false}, 0.001);
   ASSERT_TRUE(acc.read(raw));
-  EXPECT_NEAR(raw.ax / 16384.0, 0.1, 2e-4);        // 0.1 g forward
+  EXPECT_NEAR(raw.ax / 16384.0, 0.1, 2e-4);         // 0.1 g forward
   EXPECT_NEAR(raw.gy / 131.0, 0.5 * 57.2958, 0.1);  // 0.5 rad/s of pitch rate
   // The force a board at rest feels is the plant's gravity, read in units of 9.81 m/s^2.
   ImuModel moon;
@@ -309,7 +318,9 @@ TEST(Stepper, TheStaircasesMeanOverAStretchIsItsAverage) {
     const StepperAngleTable table(p);
     Rng rng(5);
     for (int i = 0; i < 90; ++i) {
-      const double a = rng.uniform(-300.0, 300.0), b = a + rng.uniform(-1.0, 1.0) * (i % 3 == 0 ? 0.5 : i % 3 == 1 ? 5 : 60);
+      const double a = rng.uniform(-300.0, 300.0), b = a + rng.uniform(-1.0, 1.0) * (i % 3 == 0   ? 0.5
+                                                                                     : i % 3 == 1 ? 5
+                                                                                                  : 60);
       constexpr int kSamples = 20000;
       double sum = 0.0;
       for (int k = 0; k < kSamples; ++k) {
@@ -340,7 +351,8 @@ TEST(HallArrayModel, ConversionsAverageTheTransferAndSpreadByBothNoises) {
   const double counts_per_v = 4095.0 / p.adc_full_scale_v;
   for (int i = 0; i < 2; ++i) {
     const double v_in = hall.output_v(i), x = v_in / p.adc_full_scale_v;
-    double v = v_in + p.adc_inl_v * 4.0 * x * (1.0 - x), slope = 1.0 + p.adc_inl_v * 4.0 * (1.0 - 2.0 * x) / p.adc_full_scale_v;
+    double v = v_in + p.adc_inl_v * 4.0 * x * (1.0 - x),
+           slope = 1.0 + p.adc_inl_v * 4.0 * (1.0 - 2.0 * x) / p.adc_full_scale_v;
     if (v > p.adc_knee_v) v = p.adc_knee_v + 0.35 * (v - p.adc_knee_v), slope *= 0.35;
     const double sigma = std::hypot(p.noise_v_rms * slope * counts_per_v, p.adc_noise_counts);
     EXPECT_EQ(i == 1, v_in > p.adc_knee_v) << "channel " << i << " at " << v_in << " V";
@@ -388,7 +400,8 @@ TEST(FloorRoughness, AGaussMarkovProcessOverTheDistanceRolled) {
 // a fraction of each axis into the other.
 TEST(ImuModel, MountingTiltAndCrossAxisSensitivity) {
   ImuParams p;
-  p.gyro_bias_sigma_dps = p.vibration_g_rms = p.accel_noise_g_rthz = p.gyro_noise_dps_rthz = p.gyro_bias_walk_dps_rts = 0;
+  p.gyro_bias_sigma_dps = p.vibration_g_rms = p.accel_noise_g_rthz = p.gyro_noise_dps_rthz = p.gyro_bias_walk_dps_rts =
+      0;
   const auto accel_at_rest = [&](double theta) {
     ImuModel imu;
     imu.init(p, 9.81, Rng(3));
@@ -424,7 +437,8 @@ TEST(SinCosRotated, AgreesWithLibmInEveryBranch) {
       const SinCos r = sincos_rotated(sincos_of(a), d);
       // The reference in long double: a + d itself would round at a = 100.7.
       const long double x = static_cast<long double>(a) + static_cast<long double>(d);
-      worst = std::max({worst, static_cast<double>(std::fabs(r.s - std::sin(x))), static_cast<double>(std::fabs(r.c - std::cos(x)))});
+      worst = std::max({worst, static_cast<double>(std::fabs(r.s - std::sin(x))),
+                        static_cast<double>(std::fabs(r.c - std::cos(x)))});
     }
   }
   EXPECT_LT(worst, 2e-15);

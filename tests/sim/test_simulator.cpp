@@ -83,14 +83,16 @@ TEST(RobotPhysics, ACaptureInsideAStepReadsTheStateAFineIntegrationReaches) {
   sc.environment.floor.roughness_slip_rms = 0.0;  // no random draws: the same motion each time
   Scenario fine_sc = sc;
   fine_sc.physics_rate_hz = 20000.0;
-  RobotPhysics shown(sc, Rng(3), Rng(4)), plain(sc, Rng(3), Rng(4)), fine(fine_sc, Rng(3), Rng(4)), split(sc, Rng(3), Rng(4));
+  RobotPhysics shown(sc, Rng(3), Rng(4)), plain(sc, Rng(3), Rng(4)), fine(fine_sc, Rng(3), Rng(4)),
+      split(sc, Rng(3), Rng(4));
   RobotPhysics* all[] = {&shown, &plain, &fine, &split};
   double worst_split = 0.0, worst_end = 0.0;
   for (RobotPhysics* p : all) p->command_drivers(true, 0.0), p->release(0.02);
   double t = 0.0, worst_theta = 0.0, worst_mm = 0.0, moved_mm = 0.0;
   for (int k = 0; k < 60; ++k) {
     const double sps = 400.0 * (1.0 + 0.5 * std::sin(k * 0.7));
-    for (RobotPhysics* p : all) p->command_step_rate(0, sps, t + 0.0003), p->command_step_rate(1, 0.55 * sps, t + 0.0003);
+    for (RobotPhysics* p : all)
+      p->command_step_rate(0, sps, t + 0.0003), p->command_step_rate(1, 0.55 * sps, t + 0.0003);
     const double t_view = t + 0.0031, t_end = t + 0.005;
     shown.advance_showing(t_view, t_end);
     fine.advance_to(t_view);

@@ -82,26 +82,30 @@ struct Course {
   // The course rotated by `rad` about the origin, then shifted by (dx, dy).
   Course moved(double rad, double dx, double dy) const {
     Course m = *this;
-    m.start = {std::cos(rad) * start.x - std::sin(rad) * start.y + dx, std::sin(rad) * start.x + std::cos(rad) * start.y + dy,
-               start.heading + rad};
+    m.start = {std::cos(rad) * start.x - std::sin(rad) * start.y + dx,
+               std::sin(rad) * start.x + std::cos(rad) * start.y + dy, start.heading + rad};
     return m;
   }
 
   // Its track file (no regions declared: the library segments it from its curvature).
   std::string json(const std::string& name) const {
     char buf[256];
-    std::snprintf(buf, sizeof buf, R"({"name": "%s", "start": {"x_mm": %.17g, "y_mm": %.17g, "heading_deg": %.17g}, "pieces": [)",
+    std::snprintf(buf, sizeof buf,
+                  R"({"name": "%s", "start": {"x_mm": %.17g, "y_mm": %.17g, "heading_deg": %.17g}, "pieces": [)",
                   name.c_str(), start.x, start.y, start.heading * 180.0 / std::numbers::pi);
     std::string s = buf;
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       const CoursePiece& p = pieces[k];
       const char* dir = p.turn >= 0.0 ? "left" : "right";
       const double deg = std::abs(p.turn) * 180.0 / std::numbers::pi;
-      if (p.kind == CoursePiece::straight) std::snprintf(buf, sizeof buf, R"({"kind": "straight", "length_mm": %.17g})", p.length);
+      if (p.kind == CoursePiece::straight)
+        std::snprintf(buf, sizeof buf, R"({"kind": "straight", "length_mm": %.17g})", p.length);
       if (p.kind == CoursePiece::arc) {
-        std::snprintf(buf, sizeof buf, R"({"kind": "arc", "direction": "%s", "angle_deg": %.17g, "length_mm": %.17g})", dir, deg, p.length);
+        std::snprintf(buf, sizeof buf, R"({"kind": "arc", "direction": "%s", "angle_deg": %.17g, "length_mm": %.17g})",
+                      dir, deg, p.length);
       }
-      if (p.kind == CoursePiece::vertex) std::snprintf(buf, sizeof buf, R"({"kind": "vertex", "direction": "%s", "angle_deg": %.17g})", dir, deg);
+      if (p.kind == CoursePiece::vertex)
+        std::snprintf(buf, sizeof buf, R"({"kind": "vertex", "direction": "%s", "angle_deg": %.17g})", dir, deg);
       s += (k ? ", " : "") + std::string(buf);
     }
     return s + "]}";
@@ -112,8 +116,10 @@ struct Course {
     std::vector<double> v;
     double s = 0.0;
     for (const CoursePiece& p : pieces) {
-      if (p.kind == CoursePiece::vertex) v.push_back(s);
-      else s += p.length;
+      if (p.kind == CoursePiece::vertex)
+        v.push_back(s);
+      else
+        s += p.length;
     }
     return v;
   }
@@ -122,7 +128,8 @@ struct Course {
 // A random course: straights of 200-600 mm between turns that are sharp vertices (30-120
 // degrees) or arcs (radius 150-600 mm, 30-150 degrees), either way; `vertices` false: arcs only.
 inline Course random_course(std::mt19937& rng, bool vertices = true) {
-  std::uniform_real_distribution<double> straight(200, 600), radius(150, 600), deg(30, 120), arc_deg(30, 150), coin(0, 1);
+  std::uniform_real_distribution<double> straight(200, 600), radius(150, 600), deg(30, 120), arc_deg(30, 150),
+      coin(0, 1);
   Course c;
   c.start = {0.0, 0.0, coin(rng) * 2 * std::numbers::pi};
   const int turns = 3 + static_cast<int>(coin(rng) * 4);

@@ -53,7 +53,8 @@ TEST_F(Views, EveryFigureOfALogOnThePaperTrack) {
   all.all = true;
   run_analyze_with_figures(job({posed_log("robot", 3)}, paper, "one"), all, nullptr);
   for (const char* f : {"error-vs-distance", "overlay", "pitch"}) {
-    const std::string png = dir.file(std::string("one/") + f + ".png"), svg = dir.file(std::string("one/") + f + ".svg");
+    const std::string png = dir.file(std::string("one/") + f + ".png"),
+                      svg = dir.file(std::string("one/") + f + ".svg");
     const cv::Mat img = cv::imread(png);
     ASSERT_FALSE(img.empty()) << png;
     EXPECT_GE(img.cols, 1050) << "print size";
@@ -61,7 +62,8 @@ TEST_F(Views, EveryFigureOfALogOnThePaperTrack) {
   }
   EXPECT_EQ(cv::imread(dir.file("one/error-vs-distance.png")).cols, 2150) << "a double column";
   // Every region of the track is named, in the error plot and on the overlay.
-  const std::string evd = test::slurp(dir.file("one/error-vs-distance.svg")), ov = test::slurp(dir.file("one/overlay.svg"));
+  const std::string evd = test::slurp(dir.file("one/error-vs-distance.svg")),
+                    ov = test::slurp(dir.file("one/overlay.svg"));
   for (const TrackRegion& r : load_track_file(paper).regions) {
     EXPECT_NE(evd.find(">" + r.name + "<"), std::string::npos) << r.name;
     EXPECT_NE(ov.find(">" + r.name + "<"), std::string::npos) << r.name;
@@ -134,7 +136,8 @@ TEST_F(Views, AFigureALogCannotHaveIsRefusedBeforeAnythingIsWritten) {
   FigureRequest all;
   all.all = true;
   std::string notes;
-  run_analyze_with_figures(job({dir.file("odo.csv")}, paper, "some"), all, [&](const std::string& l) { notes += l + "\n"; });
+  run_analyze_with_figures(job({dir.file("odo.csv")}, paper, "some"), all,
+                           [&](const std::string& l) { notes += l + "\n"; });
   EXPECT_TRUE(std::filesystem::exists(dir.file("some/error-vs-distance.svg")));
   EXPECT_FALSE(std::filesystem::exists(dir.file("some/overlay.svg")));
   EXPECT_NE(notes.find("no overlay figure: an overlay needs a pose"), std::string::npos) << notes;
