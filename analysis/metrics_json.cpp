@@ -262,6 +262,80 @@ nlohmann::json metrics_to_json(const RunMetrics& m, const RunInputs& in) {
   return j;
 }
 
+namespace {
+
+// The samples used and left out, and the projection's self-check.
+void read_counts(const MetricsReader& r, const nlohmann::json& j, RunMetrics& m) {
+  const nlohmann::json& samples = r.at(j, "samples", "");
+  m.samples_total = r.count(samples, "total", "/samples");
+  m.samples_used = r.count(samples, "used", "/samples");
+  m.samples_scored = r.count(samples, "scored", "/samples");
+  const nlohmann::json& outside = r.at(j, "outside", "");
+  m.outside.before_start = r.count(outside, "before_start", "/outside");
+  m.outside.after_end = r.count(outside, "after_end", "/outside");
+  m.outside.off_line = r.count(outside, "off_line", "/outside");
+  m.outside.against_heading = r.count(outside, "against_heading", "/outside");
+  m.outside.no_position = r.count(outside, "no_position", "/outside");
+  m.outside.too_fast = r.count(outside, "too_fast", "/outside");
+  const nlohmann::json& projection = r.at(j, "projection", "");
+  m.projection.samples = r.count(projection, "samples", "/projection");
+  m.projection.off_perpendicular = r.count(projection, "off_perpendicular", "/projection");
+  m.projection.widened = r.count(projection, "widened", "/projection");
+}
+
+void read_heading(const MetricsReader& r, const nlohmann::json& j, RunMetrics& m) {
+  const nlohmann::json& h = r.at(j, "heading_error", "");
+  if (h.is_null()) return;  // no heading logged
+  HeadingStats hs;
+  const std::string at = r.text(h, "at", "/heading_error");
+  if (at != "axle" && at != "sensor") r.fail("/heading_error/at", "expected axle or sensor (got \"" + at + "\")");
+  hs.at = at == "axle" ? HeadingPoint::axle : HeadingPoint::sensor;
+  hs.samples = r.count(h, "samples", "/heading_error");
+  hs.rms_deg = r.optional_number(h, "rms_deg", "/heading_error");
+  hs.max_abs_deg = r.optional_number(h, "max_abs_deg", "/heading_error");
+  m.heading = hs;
+}
+
+void read_route(const MetricsReader& r, const nlohmann::json& j, RunMetrics& m) {
+  if (!j.contains("route")) return;  // a track without junctions
+  const nlohmann::json& route = j["route"];
+  RunMetrics::Route rt;
+  for (const char* key : {"planned", "taken"}) {
+    if (!route.contains(key)) r.fail(std::string("/route/") + key, "missing (null when unknown)");
+    if (route[key].is_null()) continue;
+    if (!route[key].is_array()) r.fail(std::string("/route/") + key, "expected a list of branch names or null");
+    auto& list = std::string(key) == "planned" ? rt.planned : rt.taken;
+    list.emplace();
+    for (const nlohmann::json& name : route[key]) {
+      if (!name.is_string()) r.fail(std::string("/route/") + key, "expected a list of branch names");
+      list->push_back(name.get<std::string>());
+    }
+  }
+  m.route = rt;
+}
+
+// The gates and tolerances the run was analysed with (options).
+void read_gates(const MetricsReader& r, const nlohmann::json& o, AnalysisGates& gates) {
+  MetricsOptions& mo = gates.metrics;
+  AlignOptions& ao = gates.align;
+  mo.end.lost_threshold_mm = r.number(o, "lost_threshold_mm", "/options");
+  mo.end.lost_time_s = r.number(o, "lost_time_s", "/options");
+  mo.lost_distance_mm = r.number(o, "lost_distance_mm", "/options");
+  ao.max_speed_mm_s = r.number(o, "max_speed_mm_s", "/options");
+  ao.window_margin_mm = r.number(o, "window_margin_mm", "/options");
+  mo.end.fall_deg = r.number(o, "fall_deg", "/options");
+  mo.steady_skip_mm = r.number(o, "steady_skip_mm", "/options");
+  mo.completion_tolerance_mm = r.number(o, "completion_tolerance_mm", "/options");
+  ao.gate_distance_mm = r.number(o, "distance_gate_mm", "/options");
+  ao.gate_heading_deg = r.number(o, "heading_gate_deg", "/options");
+  ao.start_distance_mm = r.number(o, "start_distance_mm", "/options");
+  ao.sensor_lead_mm = r.number(o, "sensor_lead_mm", "/options");
+  ao.t_start_s = finite_or_infinite(r, o, "t_start_s", "/options", -std::numeric_limits<double>::infinity());
+  ao.t_end_s = finite_or_infinite(r, o, "t_end_s", "/options", std::numeric_limits<double>::infinity());
+}
+
+}  // namespace
+
 RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source, RunInputs* inputs) {
   const MetricsReader r(source);
   if (!j.is_object()) r.fail("/", "expected a metrics object");
@@ -295,68 +369,14 @@ RunMetrics metrics_from_json(const nlohmann::json& j, const std::string& source,
       rule.*field = r.number(j["segment_rule"], name, "/segment_rule");
     m.segment_rule = rule;
   }
-  const nlohmann::json& samples = r.at(j, "samples", "");
-  m.samples_total = r.count(samples, "total", "/samples");
-  m.samples_used = r.count(samples, "used", "/samples");
-  m.samples_scored = r.count(samples, "scored", "/samples");
-  const nlohmann::json& outside = r.at(j, "outside", "");
-  m.outside.before_start = r.count(outside, "before_start", "/outside");
-  m.outside.after_end = r.count(outside, "after_end", "/outside");
-  m.outside.off_line = r.count(outside, "off_line", "/outside");
-  m.outside.against_heading = r.count(outside, "against_heading", "/outside");
-  m.outside.no_position = r.count(outside, "no_position", "/outside");
-  m.outside.too_fast = r.count(outside, "too_fast", "/outside");
-  const nlohmann::json& projection = r.at(j, "projection", "");
-  m.projection.samples = r.count(projection, "samples", "/projection");
-  m.projection.off_perpendicular = r.count(projection, "off_perpendicular", "/projection");
-  m.projection.widened = r.count(projection, "widened", "/projection");
+  read_counts(r, j, m);
   const nlohmann::json& pitch = r.at(j, "pitch", "");
   m.pitch_std_deg = r.optional_number(pitch, "std_deg", "/pitch");
   m.pitch_max_abs_deg = r.optional_number(pitch, "max_abs_deg", "/pitch");
   m.pitch_source = r.text_or_null(pitch, "source", "/pitch");
-  if (const nlohmann::json& h = r.at(j, "heading_error", ""); !h.is_null()) {
-    HeadingStats hs;
-    const std::string at = r.text(h, "at", "/heading_error");
-    if (at != "axle" && at != "sensor") r.fail("/heading_error/at", "expected axle or sensor (got \"" + at + "\")");
-    hs.at = at == "axle" ? HeadingPoint::axle : HeadingPoint::sensor;
-    hs.samples = r.count(h, "samples", "/heading_error");
-    hs.rms_deg = r.optional_number(h, "rms_deg", "/heading_error");
-    hs.max_abs_deg = r.optional_number(h, "max_abs_deg", "/heading_error");
-    m.heading = hs;
-  }
-  if (j.contains("route")) {
-    const nlohmann::json& route = j["route"];
-    RunMetrics::Route rt;
-    for (const char* key : {"planned", "taken"}) {
-      if (!route.contains(key)) r.fail(std::string("/route/") + key, "missing (null when unknown)");
-      if (route[key].is_null()) continue;
-      if (!route[key].is_array()) r.fail(std::string("/route/") + key, "expected a list of branch names or null");
-      auto& list = std::string(key) == "planned" ? rt.planned : rt.taken;
-      list.emplace();
-      for (const nlohmann::json& name : route[key]) {
-        if (!name.is_string()) r.fail(std::string("/route/") + key, "expected a list of branch names");
-        list->push_back(name.get<std::string>());
-      }
-    }
-    m.route = rt;
-  }
-  const nlohmann::json& o = r.at(j, "options", "");
-  MetricsOptions& mo = m.gates.metrics;
-  AlignOptions& ao = m.gates.align;
-  mo.end.lost_threshold_mm = r.number(o, "lost_threshold_mm", "/options");
-  mo.end.lost_time_s = r.number(o, "lost_time_s", "/options");
-  mo.lost_distance_mm = r.number(o, "lost_distance_mm", "/options");
-  ao.max_speed_mm_s = r.number(o, "max_speed_mm_s", "/options");
-  ao.window_margin_mm = r.number(o, "window_margin_mm", "/options");
-  mo.end.fall_deg = r.number(o, "fall_deg", "/options");
-  mo.steady_skip_mm = r.number(o, "steady_skip_mm", "/options");
-  mo.completion_tolerance_mm = r.number(o, "completion_tolerance_mm", "/options");
-  ao.gate_distance_mm = r.number(o, "distance_gate_mm", "/options");
-  ao.gate_heading_deg = r.number(o, "heading_gate_deg", "/options");
-  ao.start_distance_mm = r.number(o, "start_distance_mm", "/options");
-  ao.sensor_lead_mm = r.number(o, "sensor_lead_mm", "/options");
-  ao.t_start_s = finite_or_infinite(r, o, "t_start_s", "/options", -std::numeric_limits<double>::infinity());
-  ao.t_end_s = finite_or_infinite(r, o, "t_end_s", "/options", std::numeric_limits<double>::infinity());
+  read_heading(r, j, m);
+  read_route(r, j, m);
+  read_gates(r, r.at(j, "options", ""), m.gates);
   m.primary = r.channel(j, "", m.closed, m.weighting);
   const nlohmann::json& by_channel = r.at(j, "by_channel", "");
   for (auto it = by_channel.begin(); it != by_channel.end(); ++it) {

@@ -195,95 +195,73 @@ const char* parse_plain_row(const RowPlan& plan, const char* p, const char* end,
   return nullptr;
 }
 
-// The rows of `body` (whole lines; line `lines_before` + 1 is its first) written into
-// `columns` by the plan, from row range.first on. `last_t`: the time before the body's
-// first row. Throws InputError naming the file, line and column of the first bad cell.
-RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t lines_before, double last_t,
-                      std::vector<Column<double>>& columns, RowRange range, const std::string& source) {
-  CsvParser csv(body, source, lines_before);
-  // The fast path reads up to the last newline without bound checks (see parse_plain_row).
-  const void* nl = body.empty() ? nullptr : memrchr(body.data(), '\n', body.size());
-  const char* const last_newline = nl ? static_cast<const char*>(nl) : body.data();
-  std::string_view line;
-  bool terminated = false;
-  const std::size_t n_fields = plan.n_fields, t_field = plan.t_field;
-  const std::vector<char>& parsed = plan.parsed;
-  // Fields are parsed into a row buffer and committed only once the count is right, so
-  // that a short row is reported as such, not as a parse error in a later column.
-  std::vector<double> row(n_fields);
-  struct Kept {
-    std::size_t field;
-    double* rows;  // the column's row range.first
-  };
-  std::vector<Kept> kept;  // each kept field and its column, in field order
-  for (std::size_t f = 0; f < n_fields; ++f) {
-    if (plan.target[f] >= 0)
-      kept.push_back({f, columns[static_cast<std::size_t>(plan.target[f])].data() + range.first});
+// The rows of one body of text written into the columns by the plan: the fast path for a
+// plain row, the general one (comments, blanks, trimmed or missing cells, errors) for the
+// rest. Fields are parsed into a row buffer and committed only once the count is right, so
+// that a short row is reported as such, not as a parse error in a later column.
+class RowsParser {
+ public:
+  RowsParser(const RowPlan& plan, std::string_view body, std::size_t lines_before, double last_t,
+             std::vector<Column<double>>& columns, RowRange range, const std::string& source)
+      : plan_(plan),
+        csv_(body, source, lines_before),
+        last_t_(last_t),
+        row_(plan.n_fields),
+        room_(range.end - range.first) {
+    for (std::size_t f = 0; f < plan.n_fields; ++f) {
+      if (plan.target[f] >= 0)
+        kept_.push_back({f, columns[static_cast<std::size_t>(plan.target[f])].data() + range.first});
+    }
+    // The fast path reads up to the last newline without bound checks (see parse_plain_row).
+    const void* nl = body.empty() ? nullptr : memrchr(body.data(), '\n', body.size());
+    last_newline_ = nl ? static_cast<const char*>(nl) : body.data();
   }
-  const std::size_t room = range.end - range.first;
-  std::size_t n = 0;
-  // A field that is not a plain number: trimmed, then a NaN/empty cell of an optional column,
-  // a number from_chars reads, or an error naming the line, column and field.
-  const auto parse_other_cell = [&](std::string_view row_text, std::size_t start, std::size_t field) -> const char* {
-    const void* comma = std::memchr(row_text.data() + start, ',', row_text.size() - start);
-    const std::size_t end =
-        comma ? static_cast<std::size_t>(static_cast<const char*>(comma) - row_text.data()) : row_text.size();
-    const std::string_view raw = trim(row_text.substr(start, end - start));
-    std::optional<double> v = parse_number(raw);
-    const std::string& name = (*plan.names)[field];
-    // An optional column's empty or NaN cell: a value the robot did not log then.
-    if (field != t_field && is_missing_text(raw)) v = NAN;
-    if (!v || std::isinf(*v) || (field == t_field && std::isnan(*v))) {
-      const std::size_t count = static_cast<std::size_t>(std::count(row_text.begin(), row_text.end(), ',')) + 1;
-      if (count != n_fields) return nullptr;  // the count error says more
-      if (!v) {
-        csv.fail(csv.line_no(), start + 1,
-                 (raw.empty() ? std::string("empty field") : "non-numeric value '" + std::string(raw) + "'") +
-                     " in column '" + name + "'");
+
+  RowsParsed run() {
+    const std::size_t t_field = plan_.t_field;
+    std::string_view line;
+    bool terminated = false;
+    for (;;) {
+      // Nearly every row: plain numbers, the right count, time not going back, a newline at
+      // its end; read in one pass that finds the line's end as it goes.
+      if (const char* next =
+              csv_.at() < last_newline_ ? parse_plain_row(plan_, csv_.at(), last_newline_, row_.data()) : nullptr) {
+        if (t_field >= plan_.n_fields || row_[t_field] >= last_t_) {
+          if (t_field < plan_.n_fields) last_t_ = row_[t_field];
+          csv_.skip_line_to(next);
+          commit_row();
+          continue;
+        }
       }
-      csv.fail(csv.line_no(), start + 1, "non-finite value '" + std::string(raw) + "' in column '" + name + "'");
+      if (!csv_.next_line(line, terminated)) break;
+      if (line.empty() || line.front() == '#' || trim(line).empty()) continue;
+      parse_general_row(line, terminated);
+      commit_row();
     }
-    row[field] = *v;
-    return row_text.data() + end;
-  };
-  const auto commit_row = [&] {
-    // The range is the body's newline count (+ 1): only a miscounted one could overflow it.
-    if (n == room) throw std::logic_error("telemetry parse: more rows than the newlines counted");
-    for (const Kept& k : kept) k.rows[n] = row[k.field];
-    ++n;
-  };
-  for (;;) {
-    // Nearly every row: plain numbers, the right count, time not going back, a newline at
-    // its end; read in one pass that finds the line's end as it goes. Anything else (a
-    // comment, a blank or trimmed cell, a NaN, an error) is the general path's, below.
-    if (const char* next =
-            csv.at() < last_newline ? parse_plain_row(plan, csv.at(), last_newline, row.data()) : nullptr) {
-      if (t_field >= n_fields || row[t_field] >= last_t) {
-        if (t_field < n_fields) last_t = row[t_field];
-        csv.skip_line_to(next);
-        commit_row();
-        continue;
-      }
-    }
-    if (!csv.next_line(line, terminated)) break;
-    if (line.empty() || line.front() == '#' || trim(line).empty()) continue;
+    return {n_, csv_.line_no(), last_t_};
+  }
+
+ private:
+  // A row the fast path would not take, into row_, or an error naming its line and column.
+  void parse_general_row(std::string_view line, bool terminated) {
+    const std::size_t n_fields = plan_.n_fields;
     const char* p = line.data();
     const char* const line_end = p + line.size();
     std::size_t field = 0;
     for (;; ++field) {
-      if (field < n_fields && parsed[field]) {
+      if (field < n_fields && plan_.parsed[field]) {
         // A plain number that ends at a comma or the line's end needs no search and no trim.
-        const char* after = parse_plain_number(p, line_end, row[field]);
+        const char* after = parse_plain_number(p, line_end, row_[field]);
         if (!after || (after != line_end && *after != ',')) {
           after = parse_other_cell(line, static_cast<std::size_t>(p - line.data()), field);
           if (!after) break;  // a short row: reported below
         }
-        if (field == t_field) {
-          if (row[field] < last_t) {
-            csv.fail(csv.line_no(), static_cast<std::size_t>(p - line.data()) + 1,
-                     "time goes backwards (t_s " + std::string(p, after) + " after an earlier, larger value)");
+        if (field == plan_.t_field) {
+          if (row_[field] < last_t_) {
+            csv_.fail(csv_.line_no(), static_cast<std::size_t>(p - line.data()) + 1,
+                      "time goes backwards (t_s " + std::string(p, after) + " after an earlier, larger value)");
           }
-          last_t = row[field];
+          last_t_ = row_[field];
         }
         p = after;
       } else {
@@ -295,17 +273,68 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
       }
       ++p;  // past the comma
     }
-    const std::size_t count = field;
-    if (count != n_fields) {
-      if (!terminated && count < n_fields) {
-        csv.fail(csv.line_no(), 0,
-                 "truncated last line (" + std::to_string(count) + " of " + std::to_string(n_fields) + " fields)");
+    if (field != n_fields) {
+      if (!terminated && field < n_fields) {
+        csv_.fail(csv_.line_no(), 0,
+                  "truncated last line (" + std::to_string(field) + " of " + std::to_string(n_fields) + " fields)");
       }
-      csv.fail(csv.line_no(), 0, "expected " + std::to_string(n_fields) + " fields, got " + std::to_string(count));
+      csv_.fail(csv_.line_no(), 0, "expected " + std::to_string(n_fields) + " fields, got " + std::to_string(field));
     }
-    commit_row();
   }
-  return {n, csv.line_no(), last_t};
+
+  // A field that is not a plain number: trimmed, then a NaN/empty cell of an optional
+  // column, a number from_chars reads, or an error naming the line, column and field.
+  // nullptr for a row with too few fields (the count error says more).
+  const char* parse_other_cell(std::string_view row_text, std::size_t start, std::size_t field) {
+    const void* comma = std::memchr(row_text.data() + start, ',', row_text.size() - start);
+    const std::size_t end =
+        comma ? static_cast<std::size_t>(static_cast<const char*>(comma) - row_text.data()) : row_text.size();
+    const std::string_view raw = trim(row_text.substr(start, end - start));
+    std::optional<double> v = parse_number(raw);
+    const std::string& name = (*plan_.names)[field];
+    // An optional column's empty or NaN cell: a value the robot did not log then.
+    if (field != plan_.t_field && is_missing_text(raw)) v = NAN;
+    if (!v || std::isinf(*v) || (field == plan_.t_field && std::isnan(*v))) {
+      const std::size_t count = static_cast<std::size_t>(std::count(row_text.begin(), row_text.end(), ',')) + 1;
+      if (count != plan_.n_fields) return nullptr;
+      if (!v) {
+        csv_.fail(csv_.line_no(), start + 1,
+                  (raw.empty() ? std::string("empty field") : "non-numeric value '" + std::string(raw) + "'") +
+                      " in column '" + name + "'");
+      }
+      csv_.fail(csv_.line_no(), start + 1, "non-finite value '" + std::string(raw) + "' in column '" + name + "'");
+    }
+    row_[field] = *v;
+    return row_text.data() + end;
+  }
+
+  void commit_row() {
+    // The range is the body's newline count (+ 1): only a miscounted one could overflow it.
+    if (n_ == room_) throw std::logic_error("telemetry parse: more rows than the newlines counted");
+    for (const Kept& k : kept_) k.rows[n_] = row_[k.field];
+    ++n_;
+  }
+
+  struct Kept {
+    std::size_t field;
+    double* rows;  // the column's row range.first
+  };
+  const RowPlan& plan_;
+  CsvParser csv_;
+  const char* last_newline_ = nullptr;
+  double last_t_;
+  std::vector<double> row_;
+  std::vector<Kept> kept_;  // each kept field and its column, in field order
+  const std::size_t room_;
+  std::size_t n_ = 0;
+};
+
+// The rows of `body` (whole lines; line `lines_before` + 1 is its first) written into
+// `columns` by the plan, from row range.first on. `last_t`: the time before the body's
+// first row. Throws InputError naming the file, line and column of the first bad cell.
+RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t lines_before, double last_t,
+                      std::vector<Column<double>>& columns, RowRange range, const std::string& source) {
+  return RowsParser(plan, body, lines_before, last_t, columns, range, source).run();
 }
 
 // The header: the first line that is neither blank nor a '#' comment.
