@@ -193,7 +193,8 @@ SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
 
 bool AlignmentPass::chunked() const {
   const std::size_t n = rows_.size();
-  return opt_.chunk_samples > 0 && has_pose_ && n >= kParallelSamples && n >= 2 * opt_.chunk_samples;
+  return opt_.parallelism.parallel() && opt_.chunk_samples > 0 && has_pose_ && n >= kParallelSamples &&
+         n >= 2 * opt_.chunk_samples;
 }
 
 // The run's columns, sized once and written by index (in chunks, by both cores: each
@@ -229,7 +230,7 @@ void AlignmentPass::size_columns() {
         if (v.capacity() >= n) advise_huge_pages(v.data() + from, (to - from) * sizeof(*v.data()));
       });
     };
-    std::future<void> upper = std::async(std::launch::async, populate, split, n);
+    std::future<void> upper = start_beside(opt_.parallelism, [&] { populate(split, n); });
     populate(0, split);
     upper.get();
   }
@@ -281,7 +282,7 @@ void AlignmentPass::align_in_chunks() {
     for (std::size_t k; (k = next.fetch_add(1)) < chunks;)
       ended[k] = align_span(chunk_begin(k, chunks), chunk_begin(k + 1, chunks), guess[k]);
   };
-  std::future<void> helper = std::async(std::launch::async, take_chunks);
+  std::future<void> helper = start_beside(opt_.parallelism, take_chunks);
   ended[0] = align_span(rows_.first, chunk_begin(1, chunks), WindowState{false, 0.0, clock_[rows_.first], {}});
   take_chunks();
   helper.get();

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "analysis/channel.hpp"
+#include "core/concurrency.hpp"
 #include "core/geometry.hpp"
 #include "core/huge_pages.hpp"
 
@@ -45,6 +46,9 @@ struct AlignOptions {
   // analysis that draws none leaves them out (16 bytes a sample of fresh memory, not
   // needed). Not a gate: not written into metrics.json.
   bool keep_pose = true;
+  // Whether a long log is aligned on a second core (analyze_run sets it from
+  // AnalysisOptions::parallelism). Not a gate.
+  Parallelism parallelism;
 };
 
 // Where a sample is, relative to the line.

@@ -18,6 +18,7 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
   const auto wanted = aligned_telemetry_columns();
   read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;
+  read.parallelism = options.parallelism;
   read.skip_when_present = aligned_telemetry_preferences();
   TelemetryTable log = read_telemetry_csv(path, read);
   const auto preferred_empty = [&](C c) { return log.column(c) && !column_has_values(log, c); };
@@ -31,8 +32,10 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
 
 }  // namespace
 
-AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& options,
+AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& given,
                         AnalysisStage through) {
+  AnalysisOptions options = given;  // each stage as parallel as the analysis may be
+  options.align.parallelism = options.metrics.parallelism = given.parallelism;
   TelemetryTable read;  // a file's columns
   TelemetryView log;
   std::vector<std::vector<double>> converted;  // a table's or view's columns in other units, in the contract's

@@ -20,6 +20,9 @@ struct AnalysisOptions {
   std::vector<std::pair<std::string, std::string>> renames;
   // A track with junctions: the plan and where the route ends (scoring_route).
   RouteRequest route;
+  // The cores the analysis may use: the reading, the alignment and the metrics of a long
+  // log share their work out over two where this allows (analyze_run sets each stage's).
+  Parallelism parallelism;
 };
 
 // analyze's numeric options, declared once for the CLI (`--lost-threshold-mm`) and Python

@@ -167,8 +167,9 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   r.dirs = run_dirs(job, r.names);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const AnalysedRun& a = runs[i];
-    std::future<void> deviation = std::async(
-        std::launch::async, [&] { write_deviation_csv(r.dirs[i] + "/deviation.csv", a.aligned, a.scored_along); });
+    std::future<void> deviation = start_beside(job.options.parallelism, [&] {
+      write_deviation_csv(r.dirs[i] + "/deviation.csv", a.aligned, a.scored_along, job.options.parallelism);
+    });
     score_aligned_run(runs[i], job.options.metrics);
     deviation.get();
   }

@@ -162,12 +162,13 @@ std::string deviation_csv(const AlignedRun& run, const Track& track) {
   return out;
 }
 
-void write_deviation_csv(const std::string& path, const AlignedRun& run, const Track& track) {
+void write_deviation_csv(const std::string& path, const AlignedRun& run, const Track& track,
+                         const Parallelism& parallelism) {
   AtomicFileWriter file(path);
   file.append(kHeader);
   const std::size_t n = run.t_s.size();
   constexpr std::size_t kThreadRows = 100000;
-  if (n < kThreadRows) {  // a short log is done before a thread would start
+  if (n < kThreadRows || !parallelism.parallel()) {  // a short log is done before a thread would start
     std::string piece;
     deviation_rows(run, track, 0, n, piece, [&](std::string& p) {
       file.append(p);
@@ -204,7 +205,7 @@ void write_deviation_csv(const std::string& path, const AlignedRun& run, const T
   const auto claimable = [&] { return next < chunks && next < written + kSlots; };
   // The helper formats chunks until none is left; the future joins in its destructor, also
   // if this thread throws (a chunk it is formatting then has nobody waiting on it).
-  std::future<void> helper = std::async(std::launch::async, [&] {
+  std::future<void> helper = start_beside(parallelism, [&] {
     for (;;) {
       std::unique_lock<std::mutex> lock(mu);
       changed.wait(lock, [&] { return claimable() || next >= chunks; });

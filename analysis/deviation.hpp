@@ -19,7 +19,9 @@ namespace magnav {
 std::string deviation_csv(const AlignedRun& run, const Track& track);
 // The same written to `path` atomically: a long log's first half in pieces of about a
 // megabyte while its second half is formatted on another thread.
-void write_deviation_csv(const std::string& path, const AlignedRun& run, const Track& track);
+// A long log's rows formatted on a second core where `parallelism` allows.
+void write_deviation_csv(const std::string& path, const AlignedRun& run, const Track& track,
+                         const Parallelism& parallelism = {});
 
 // The same rows as columns (a Python caller's arrays): region as a code into `regions`,
 // the distinct cells of the CSV's region column ("" first: in no region).

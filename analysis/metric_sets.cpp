@@ -221,7 +221,7 @@ std::vector<StatsAccumulator> sums_of_sets(const Column<double>& e, const Column
   }
   const auto sums = [&](int share) { return accumulate_sets(e, axis, stretches, member, same, share_of, share); };
   if (threads < 2) return sums(0);
-  std::future<std::vector<StatsAccumulator>> other = std::async(std::launch::async, sums, 1);
+  std::future<std::vector<StatsAccumulator>> other = start_beside(Parallelism{threads}, [&] { return sums(1); });
   std::vector<StatsAccumulator> acc = sums(0);
   const std::vector<StatsAccumulator> acc_other = other.get();
   for (std::size_t j = 0; j < set_count; ++j) {
@@ -378,7 +378,7 @@ std::vector<ErrorStats> set_figures(const AlignedRun& run, const Column<double>&
     }
   };
   std::future<void> helper;
-  if (threads > 1 && order.size() > 1) helper = std::async(std::launch::async, take_sets);
+  if (threads > 1 && order.size() > 1) helper = start_beside(Parallelism{threads}, take_sets);
   take_sets();
   if (helper.valid()) helper.get();
   for (std::size_t j = 0; j < set_count; ++j) {

@@ -279,8 +279,9 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   constexpr std::size_t kThreadSamples = 100000;
   const std::size_t n = run.t_s.size();
   std::future<std::pair<SetLayout, Membership>> all_samples;
-  if (n >= kThreadSamples) {
-    all_samples = std::async(std::launch::async, [&] {
+  const bool parallel = opt.parallelism.parallel();
+  if (n >= kThreadSamples && parallel) {
+    all_samples = start_beside(opt.parallelism, [&] {
       const SetLayout layout = metric_sets::layout_of_sets(run, track, n);
       return std::make_pair(layout, metric_sets::membership_of(run, n, layout, track, opt.steady_skip_mm));
     });
@@ -307,13 +308,13 @@ RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const 
   // on its own thread (a short one is done before a thread would start), or, with one
   // channel, its sets' order statistics shared out over two. The futures join in their
   // destructors, also if this thread throws.
-  const bool threaded = end >= kThreadSamples;
+  const bool threaded = parallel && end >= kThreadSamples;
   const auto channel = [&](const Column<double>& e, Channel name, int threads) {
     return channel_metrics(run, e, name, end, reach.max_s, layout, member, track, opt, threads);
   };
   std::future<ChannelMetrics> other;
   if (run.other_channel && threaded) {
-    other = std::async(std::launch::async, channel, std::cref(run.e_other_mm), *run.other_channel, 1);
+    other = start_beside(opt.parallelism, [&] { return channel(run.e_other_mm, *run.other_channel, 1); });
   }
   r.primary = channel(run.e_mm, run.channel, threaded && !run.other_channel ? 2 : 1);
   // The pitch and heading figures meanwhile, on this thread (the other may still be busy).

@@ -30,6 +30,8 @@ struct MetricsOptions {
   double lost_distance_mm = 65.0;
   double steady_skip_mm = 150.0;          // curve steady state starts this far into the curve
   double completion_tolerance_mm = 15.0;  // reaching length - this counts as the end
+  // Whether a long log's metrics use a second core (analyze_run sets it). Not a gate.
+  Parallelism parallelism;
 };
 
 struct SegmentMetrics {

@@ -4,7 +4,7 @@
 // issue's 5 M rows/s (>= 1: met), for the last two.
 #include <benchmark/benchmark.h>
 
-#include "core/huge_pages.hpp"
+#include "core/memory_policy.hpp"
 
 #include "bench/bench_target.hpp"
 

@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/huge_pages.hpp"
+#include "core/memory_policy.hpp"
 #include "core/telemetry.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"

@@ -1,5 +1,6 @@
 add_library(magnav_core
   atomic_file.cpp
+  concurrency.cpp
   file_bytes.cpp
   format.cpp
   json_path.cpp

@@ -8,6 +8,8 @@
 // value (NaN in the table), and every problem is reported as "FILE:LINE:COL: what is wrong".
 #pragma once
 
+#include "core/concurrency.hpp"
+
 #include "core/huge_pages.hpp"
 
 #include <array>
@@ -92,6 +94,7 @@ std::span<const TelemetryUnitVariant> telemetry_unit_variants();
 
 struct TelemetryReadOptions {
   bool keep_extra_columns = true;  // columns outside the contract: keep, or skip unparsed
+  Parallelism parallelism;         // whether a big log's two halves are parsed on two cores
   // NEW=OLD pairs: the log's column OLD is read as NEW (a contract name, with any unit
   // suffix, e.g. {"x_m", "odom.x"}). A missing OLD is an error.
   std::vector<std::pair<std::string, std::string>> renames;

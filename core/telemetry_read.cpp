@@ -402,7 +402,8 @@ std::vector<int> columns_from_header(std::string_view line, std::size_t header_l
 // wins), by parsing the second half again knowing its first line's number and the time
 // before it: errors are rare, so that costs nothing in the common case.
 void parse_body(std::string_view body, std::size_t header_line, const RowPlan& plan, TelemetryTable& table,
-                const std::vector<Column<double>*>& kept_columns, const std::string& source) {
+                const std::vector<Column<double>*>& kept_columns, const std::string& source,
+                const Parallelism& parallelism) {
   const auto size_columns = [&](std::size_t from, std::size_t to, std::size_t rows) {
     for (std::size_t k = from; k < to; ++k) {
       reserve_with_huge_pages(*kept_columns[k], rows);
@@ -414,7 +415,7 @@ void parse_body(std::string_view body, std::size_t header_line, const RowPlan& p
   };
   constexpr std::size_t kSplitBytes = std::size_t{8} << 20;
   const std::size_t split = body.size() >= kSplitBytes ? body.find('\n', body.size() / 2) : std::string_view::npos;
-  if (split == std::string_view::npos || split + 1 >= body.size()) {
+  if (split == std::string_view::npos || split + 1 >= body.size() || !parallelism.parallel()) {
     const std::size_t bound = count_newlines(body) + 1;
     size_columns(0, kept_columns.size(), bound);
     cut_columns(parse_rows(plan, body, header_line, -INFINITY, table.columns, {0, bound}, source).rows);
@@ -424,21 +425,20 @@ void parse_body(std::string_view body, std::size_t header_line, const RowPlan& p
   // The two threads count, then size half the columns each, then parse a half each. (The
   // futures join in their destructors, also when this thread throws.)
   const std::string_view first = body.substr(0, split + 1), second = body.substr(split + 1);
-  std::future<std::size_t> tail_counted = std::async(std::launch::async, [&] { return count_newlines(second) + 1; });
+  std::future<std::size_t> tail_counted = start_beside(parallelism, [&] { return count_newlines(second) + 1; });
   const std::size_t head_bound = count_newlines(first);
   const std::size_t bound = head_bound + tail_counted.get();
   const std::size_t half = kept_columns.size() / 2;
-  std::future<void> sized = std::async(std::launch::async, [&] { size_columns(half, kept_columns.size(), bound); });
+  std::future<void> sized = start_beside(parallelism, [&] { size_columns(half, kept_columns.size(), bound); });
   size_columns(0, half, bound);
   sized.get();
-  std::future<std::optional<RowsParsed>> tail_parsed =
-      std::async(std::launch::async, [&]() -> std::optional<RowsParsed> {
-        try {
-          return parse_rows(plan, second, 0, -INFINITY, table.columns, {head_bound, bound}, source);
-        } catch (const InputError&) {
-          return std::nullopt;
-        }
-      });
+  std::future<std::optional<RowsParsed>> tail_parsed = start_beside(parallelism, [&]() -> std::optional<RowsParsed> {
+    try {
+      return parse_rows(plan, second, 0, -INFINITY, table.columns, {head_bound, bound}, source);
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+  });
   const RowsParsed head = parse_rows(plan, first, header_line, -INFINITY, table.columns, {0, head_bound}, source);
   const std::optional<RowsParsed> tail = tail_parsed.get();
   const Column<double>* t =
@@ -482,7 +482,7 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   plan.target = target;
   plan.names = &table.names;
   for (std::size_t f = 0; f < n_fields; ++f) plan.parsed.push_back(target[f] >= 0 || f == plan.t_field);
-  parse_body(text.substr(csv.position()), header_line, plan, table, kept_columns, source);
+  parse_body(text.substr(csv.position()), header_line, plan, table, kept_columns, source, options.parallelism);
 
   if (!options.keep_extra_columns || !options.columns.empty() || !options.skip_when_present.empty()) {
     // Drop the placeholder columns kept only for header checks.

@@ -10,7 +10,6 @@ add_library(magnav_experiments
   sweep.cpp
   sweep_job.cpp
   sweep_merge.cpp
-  thread_pool.cpp
   tuning.cpp
   validation.cpp
   validation_report.cpp

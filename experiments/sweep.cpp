@@ -6,10 +6,10 @@
 #include <stdexcept>
 
 #include "analysis/metric_registry.hpp"
+#include "core/concurrency.hpp"
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
 #include "experiments/run_cache.hpp"
-#include "experiments/thread_pool.hpp"
 #include "sim/simulator.hpp"
 
 namespace magnav::experiments {

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <mutex>
 
+#include "core/concurrency.hpp"
 #include "core/error.hpp"
 #include "core/json_path.hpp"
 #include "core/region_rule.hpp"
 #include "core/stats.hpp"
 #include "experiments/scoring.hpp"
 #include "experiments/sweep.hpp"
-#include "experiments/thread_pool.hpp"
 #include "sim/simulator.hpp"
 
 namespace magnav::experiments {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/huge_pages.hpp"
+#include "core/memory_policy.hpp"
 #include "core/option_names.hpp"
 
 namespace magnav::cli {
@@ -45,6 +45,14 @@ std::string unknown_command(const CLI::App& app, int argc, char** argv) {
 
 }  // namespace
 
+void set_memory_policy(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "analyze") {
+    reuse_freed_memory_for_big_buffers();
+  } else {
+    keep_freed_memory_for_reuse();
+  }
+}
+
 int run_app(CLI::App& app, const Action& action, int argc, char** argv) {
   try {
     app.parse(argc, argv);
@@ -57,9 +65,6 @@ int run_app(CLI::App& app, const Action& action, int argc, char** argv) {
     std::fprintf(stderr, "magnav: %s (see --help)\n", e.what());
     return 2;
   }
-  // Sweeps, studies, tuning and the figures simulate run after run: what one run frees is
-  // kept for the next rather than handed back and faulted in afresh (huge_pages.hpp).
-  keep_freed_memory_for_reuse();
   try {
     return action ? action() : 2;
   } catch (const magnav::InputError& e) {

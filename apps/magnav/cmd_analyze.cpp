@@ -13,7 +13,6 @@
 #include "apps/magnav/commands.hpp"
 #include "apps/magnav/render_forwarding.hpp"
 #include "core/error.hpp"
-#include "core/huge_pages.hpp"
 
 namespace magnav::cli {
 
@@ -43,7 +42,6 @@ std::vector<std::string> route_names(const std::string& text) {
 }
 
 int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
-  reuse_freed_memory_for_big_buffers();
   for (const std::string& r : a.renames) a.job.options.renames.push_back(parse_rename(r));
   if (!a.route.empty()) a.job.options.route.planned = route_names(a.route);
   const auto channel_of = [](const std::string& c) {

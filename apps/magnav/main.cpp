@@ -9,6 +9,7 @@
 #include "apps/magnav/render_forwarding.hpp"
 
 int main(int argc, char** argv) {
+  magnav::cli::set_memory_policy(argc, argv);
   if (magnav::cli::needs_renderer(argc, argv)) return magnav::cli::exec_renderer(argv);
   CLI::App app;
   magnav::cli::init_app(app);

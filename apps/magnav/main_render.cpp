@@ -7,6 +7,7 @@
 #include "views/jobs.hpp"
 
 int main(int argc, char** argv) {
+  magnav::cli::set_memory_policy(argc, argv);
   CLI::App app;
   magnav::cli::init_app(app);
   magnav::cli::Action action;

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/analyze.hpp"
+#include "analysis/deviation.hpp"
 #include "analysis/metrics_json.hpp"
 #include "core/format.hpp"
 #include "core/track_json.hpp"
@@ -392,6 +393,46 @@ TEST(AnalysisInvariants, TheRunDrivenInReverseGivesTheSameAbsoluteErrorFigures) 
       if (x.stats.samples > 0) same_abs(x.stats, y.stats, where);
     }
   }
+}
+
+// The analysis on one core or two: a log long enough for every stage to share its work out
+// (a 13 MB CSV read in two halves, 230,000 poses aligned in chunks, the metrics and the
+// deviation rows on two threads) gives the very same bytes with Parallelism{1}, which
+// starts no thread.
+TEST(AnalysisInvariants, OneCoreOrTwoGiveTheSameBytes) {
+  const double R = 400.0;
+  Track circle = build_track("circle", Pose2{{0.0, 0.0}, 0.0}, {PieceSpec{PieceKind::arc, 2.0 * kPi * R, 2.0 * kPi}});
+  circle.closed = true;
+  circle.regions = {{"first half", RegionKind::curve, 0.0, kPi * R, {}},
+                    {"second half", RegionKind::curve, kPi * R, 2.0 * kPi * R, {}}};
+  TelemetryTable log;
+  for (const char* c : {"t_s", "sx_mm", "sy_mm", "heading_rad", "e_est_mm", "pitch_deg"}) log.add_column(c);
+  for (int i = 0; i < 230000; ++i) {
+    const double t = 0.005 * i, s = 140.0 * t, e = 3.0 * std::sin(s / 150.0) + 0.4 * std::sin(7.0 * t);
+    const Pose2 p = track_pose_at(circle, std::fmod(s, circle.length_mm));
+    const Vec2 q = p.position + e * left_normal(p.heading_rad);
+    const double row[] = {t, q.x_mm, q.y_mm, p.heading_rad, e + 0.1, 0.5 * std::sin(t)};
+    for (std::size_t c = 0; c < 6; ++c) log.columns[c].push_back(std::round(row[c] * 1e4) / 1e4);
+  }
+  test::TempDir dir;
+  write_telemetry_csv(dir.file("long.csv"), log);
+  AnalysisOptions one, two;
+  one.parallelism.threads = 1;
+  const AnalysedRun a = test::analyze_file(dir.file("long.csv"), circle, one);
+  const AnalysedRun b = test::analyze_file(dir.file("long.csv"), circle, two);
+  EXPECT_EQ(a.aligned.redone_samples, 0u) << "one core aligns in one pass";
+  EXPECT_GT(b.aligned.redone_samples, 0u) << "two cores align in chunks";
+  EXPECT_EQ(metrics_to_json(a.metrics, {}).dump(), metrics_to_json(b.metrics, {}).dump());
+  ASSERT_EQ(a.aligned.s_mm.size(), b.aligned.s_mm.size());
+  for (std::size_t i = 0; i < a.aligned.s_mm.size(); ++i) {
+    ASSERT_EQ(a.aligned.s_mm[i], b.aligned.s_mm[i]) << i;
+    ASSERT_TRUE(a.aligned.e_mm[i] == b.aligned.e_mm[i] ||
+                (std::isnan(a.aligned.e_mm[i]) && std::isnan(b.aligned.e_mm[i])))
+        << i;
+  }
+  write_deviation_csv(dir.file("one.csv"), a.aligned, a.scored_along, one.parallelism);
+  write_deviation_csv(dir.file("two.csv"), b.aligned, b.scored_along, two.parallelism);
+  EXPECT_EQ(test::slurp(dir.file("one.csv")), test::slurp(dir.file("two.csv")));
 }
 
 }  // namespace

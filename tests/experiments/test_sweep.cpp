@@ -5,11 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include "core/concurrency.hpp"
 #include "core/error.hpp"
 #include "experiments/run_cache.hpp"
 #include "experiments/scoring.hpp"
 #include "experiments/sweep.hpp"
-#include "experiments/thread_pool.hpp"
 #include "sim/simulator.hpp"
 #include "tests/support/test_support.hpp"
 

@@ -1,11 +1,11 @@
-#include "experiments/thread_pool.hpp"
+#include "core/concurrency.hpp"
 
 #include <exception>
 #include <mutex>
 #include <thread>
 #include <vector>
 
-namespace magnav::experiments {
+namespace magnav {
 
 void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& body,
                   const std::atomic<bool>* stop) {
@@ -32,4 +32,4 @@ void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)
   if (failure) std::rethrow_exception(failure);
 }
 
-}  // namespace magnav::experiments
+}  // namespace magnav
