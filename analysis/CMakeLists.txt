@@ -2,7 +2,6 @@ add_library(magnav_analysis
   align.cpp
   align_pass.cpp
   analyze.cpp
-  analyze_job.cpp
   check_report.cpp
   deviation.cpp
   route_taken.cpp
@@ -13,8 +12,6 @@ add_library(magnav_analysis
   metrics.cpp
   metric_sets.cpp
   report.cpp
-  html_report.cpp
-  report_job.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(magnav_analysis PUBLIC magnav_core PRIVATE Threads::Threads)

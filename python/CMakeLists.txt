@@ -2,7 +2,7 @@
 # laid out in build/python/magnav/ so that PYTHONPATH=build/python imports it, and installed
 # with `cmake --install build --component python --prefix VENV` into VENV's site-packages.
 pybind11_add_module(_magnav MODULE module.cpp analyze_options.cpp)
-target_link_libraries(_magnav PRIVATE magnav_experiments)
+target_link_libraries(_magnav PRIVATE magnav_experiments magnav_reporting)
 target_include_directories(_magnav PRIVATE ${PROJECT_SOURCE_DIR})
 magnav_warnings(_magnav)
 set_target_properties(_magnav PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/magnav)

@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "analysis/analyze.hpp"
-#include "analysis/analyze_job.hpp"
 #include "analysis/check_report.hpp"
 #include "analysis/deviation.hpp"
 #include "analysis/metrics_json.hpp"
@@ -24,6 +23,7 @@
 #include "core/track_json.hpp"
 #include "experiments/scoring.hpp"
 #include "python/analyze_options.hpp"
+#include "reporting/analyze_job.hpp"
 #include "sim/simulator.hpp"
 
 namespace py = pybind11;

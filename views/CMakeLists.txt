@@ -5,5 +5,5 @@ add_library(magnav_views
   log_playback.cpp
   run_figures.cpp
 )
-target_link_libraries(magnav_views PUBLIC magnav_analysis magnav_render)
+target_link_libraries(magnav_views PUBLIC magnav_reporting magnav_render)
 magnav_warnings(magnav_views)

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "analysis/report_job.hpp"
 #include "analysis/route_taken.hpp"
 #include "core/error.hpp"
 #include "core/track_json.hpp"
@@ -11,6 +10,7 @@
 #include "render/figure_file.hpp"
 #include "render/offscreen_gl.hpp"
 #include "render/video.hpp"
+#include "reporting/report_job.hpp"
 #include "views/log_playback.hpp"
 #include "views/run_figures.hpp"
 

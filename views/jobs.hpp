@@ -9,8 +9,8 @@
 #include "render/video.hpp"
 #include "views/figure_request.hpp"
 
-#include "analysis/analyze_job.hpp"
-#include "analysis/html_report.hpp"
+#include "reporting/analyze_job.hpp"
+#include "reporting/html_report.hpp"
 
 namespace magnav::views {
 

@@ -4,7 +4,7 @@
 # draw (render_forwarding.hpp).
 add_library(magnav_cli STATIC cli_main.cpp render_forwarding.cpp cmd_track.cpp cmd_analyze.cpp cmd_simulate.cpp cmd_sweep.cpp
                               cmd_tune.cpp)
-target_link_libraries(magnav_cli PUBLIC magnav_experiments CLI11::CLI11)
+target_link_libraries(magnav_cli PUBLIC magnav_experiments magnav_reporting CLI11::CLI11)
 target_include_directories(magnav_cli PUBLIC ${PROJECT_SOURCE_DIR})
 magnav_warnings(magnav_cli)
 

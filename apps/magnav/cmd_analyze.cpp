@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "analysis/analyze_job.hpp"
 #include "analysis/report.hpp"
-#include "analysis/report_job.hpp"
 #include "apps/magnav/commands.hpp"
 #include "apps/magnav/render_forwarding.hpp"
 #include "core/error.hpp"
+#include "reporting/analyze_job.hpp"
+#include "reporting/report_job.hpp"
 
 namespace magnav::cli {
 

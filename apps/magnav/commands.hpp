@@ -10,9 +10,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "analysis/analyze_job.hpp"
-#include "analysis/report_job.hpp"
 #include "core/option_names.hpp"
+#include "reporting/analyze_job.hpp"
+#include "reporting/report_job.hpp"
 #include "views/figure_request.hpp"
 
 namespace magnav::cli {

@@ -1,4 +1,4 @@
-#include "analysis/html_report.hpp"
+#include "reporting/html_report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <set>
 
-#include "analysis/analyze_job.hpp"
 #include "analysis/metric_registry.hpp"
 #include "analysis/report.hpp"
 #include "core/format.hpp"
 #include "core/run_status.hpp"
+#include "reporting/analyze_job.hpp"
 
 namespace magnav {
 

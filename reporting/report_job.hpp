@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/html_report.hpp"
+#include "reporting/html_report.hpp"
 
 namespace magnav {
 

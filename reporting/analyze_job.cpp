@@ -1,4 +1,4 @@
-#include "analysis/analyze_job.hpp"
+#include "reporting/analyze_job.hpp"
 
 #include <cctype>
 #include <filesystem>

@@ -9,11 +9,11 @@
 
 #include "analysis/analyze.hpp"
 #include "analysis/check_report.hpp"
-#include "analysis/html_report.hpp"
 #include "analysis/limits.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
 #include "core/track_json.hpp"
+#include "reporting/html_report.hpp"
 #include "tests/support/analysis_calls.hpp"
 #include "tests/support/synthetic_log.hpp"
 #include "tests/support/test_support.hpp"

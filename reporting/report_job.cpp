@@ -1,9 +1,8 @@
-#include "analysis/report_job.hpp"
+#include "reporting/report_job.hpp"
 
 #include <algorithm>
 #include <filesystem>
 
-#include "analysis/analyze_job.hpp"
 #include "analysis/metrics_json.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -12,6 +11,7 @@
 #include "core/json_reader.hpp"
 #include "core/option_names.hpp"
 #include "core/paths.hpp"
+#include "reporting/analyze_job.hpp"
 
 namespace magnav {
 
