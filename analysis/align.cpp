@@ -134,7 +134,9 @@ namespace {
 
 // Which channel the run is scored on (the option, the columns there are) and where its
 // pitch and position come from; a log that has none of what is asked is refused.
-void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, double lead_mm, const std::string& source) {
+void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, double lead_mm, const std::string& source,
+                    const std::string& found) {
+  const auto lack = [&](const std::string& why) { refuse(source, why + " (" + found + ")"); };
   const bool has_pose = c.has_pose();
   const bool truth_available = has_pose || c.e_true;
   bool use_truth = false;
@@ -143,14 +145,14 @@ void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, doub
       use_truth = truth_available;
       break;
     case ErrorChannel::truth:
-      if (!truth_available) refuse(source, "no ground truth: the true channel needs a pose (x_mm, y_mm) or e_true_mm");
+      if (!truth_available) lack("no ground truth: the true channel needs a pose (x_mm, y_mm) or e_true_mm");
       use_truth = true;
       break;
     case ErrorChannel::estimated:
-      if (!c.e_est) refuse(source, "no e_est_mm column: the estimated channel needs it");
+      if (!c.e_est) lack("no e_est_mm column: the estimated channel needs it");
       break;
   }
-  if (!use_truth && !c.e_est) refuse(source, "no error channel: need a pose (x_mm, y_mm), e_true_mm or e_est_mm");
+  if (!use_truth && !c.e_est) lack("no error channel: need a pose (x_mm, y_mm), e_true_mm or e_est_mm");
   run.channel = use_truth ? Channel::truth : Channel::estimated;
   if (use_truth && c.e_est) run.other_channel = Channel::estimated;
   if (!use_truth && truth_available) run.other_channel = Channel::truth;
@@ -161,7 +163,7 @@ void choose_channel(AlignedRun& run, const Columns& c, ErrorChannel option, doub
            "the sensor lead (sensor_lead_mm) places the sensor ahead of the axle's pose along heading_rad, "
            "which the log lacks: give the sensor's pose (sx_mm, sy_mm) or the heading");
   }
-  if (!has_pose && !c.s_odom) refuse(source, "no position: need x_mm/y_mm (or sx_mm/sy_mm) or s_odom_mm");
+  if (!has_pose && !c.s_odom) lack("no position: need x_mm/y_mm (or sx_mm/sy_mm) or s_odom_mm");
 }
 
 // The rows within [t_start, t_end] (without a clock, all of them); refused when too few,
@@ -289,7 +291,7 @@ AlignedRun align_columns(const TelemetryView& log, TelemetryTable* donor, const 
   // A header with columns the alignment reads but no row under it (a log whose columns
   // are none of those is refused below for what it lacks).
   if (log.rows() == 0 && !log.columns.empty()) refuse(source, "no rows after the header: the log is empty");
-  choose_channel(run, c, opt.channel, opt.sensor_lead_mm, source);
+  choose_channel(run, c, opt.channel, opt.sensor_lead_mm, source, found_columns_text(log.source_columns, log.names));
 
   // Without a clock, every row at no time (NaN).
   std::vector<double> no_clock;

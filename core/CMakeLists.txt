@@ -14,6 +14,7 @@ add_library(magnav_core
   run_status.cpp
   telemetry.cpp
   telemetry_read.cpp
+  csv_dialect.cpp
   telemetry_write.cpp
   track.cpp
   track_json.cpp

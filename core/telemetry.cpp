@@ -29,8 +29,17 @@ const double* TelemetryView::column(TelemetryColumn c) const {
 TelemetryView TelemetryView::of(const TelemetryTable& t) {
   TelemetryView v;
   v.names = t.names;
+  v.source_columns = t.source_columns;
   for (const Column<double>& c : t.columns) v.columns.emplace_back(c);
   return v;
+}
+
+std::string found_columns_text(const std::vector<std::string>& source_columns, const std::vector<std::string>& names) {
+  const std::vector<std::string>& found = source_columns.empty() ? names : source_columns;
+  if (found.empty()) return "found no columns";
+  std::string out = "found ";
+  for (std::size_t i = 0; i < found.size(); ++i) out += (i ? ", " : "") + found[i];
+  return out;
 }
 
 int TelemetryTable::add_column(std::string_view name) {

@@ -61,6 +61,9 @@ constexpr std::string_view telemetry_column_name(TelemetryColumn c) {
 struct TelemetryTable {
   std::vector<std::string> names;
   std::vector<Column<double>> columns;
+  // Every column the source had, as it named them (kept or not): for a message that says
+  // what was found when a column is missing.
+  std::vector<std::string> source_columns;
 
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
   // Index of a column, or -1 when the log does not have it.
@@ -77,6 +80,7 @@ struct TelemetryTable {
 struct TelemetryView {
   std::vector<std::string> names;
   std::vector<std::span<const double>> columns;
+  std::vector<std::string> source_columns;  // as TelemetryTable's (empty: the names)
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
   int find(std::string_view name) const;
   // The column's values, or nullptr when the log does not have it.
@@ -130,6 +134,9 @@ TelemetryTable read_telemetry_csv(const std::string& path, const TelemetryReadOp
 // which the view then points into; every other column is left where it lies.
 void normalise_telemetry_view(TelemetryView& v, const std::vector<std::pair<std::string, std::string>>& renames,
                               const std::string& source, std::vector<std::vector<double>>& converted);
+
+// "found t_s, x, y": the columns a source had, for a refusal that names one it lacks.
+std::string found_columns_text(const std::vector<std::string>& source_columns, const std::vector<std::string>& names);
 
 // Shortest decimal text that reads back to the same double, so write -> read is exact.
 void append_csv_number(std::string& out, double v);

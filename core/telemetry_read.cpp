@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "core/csv_dialect.hpp"
 #include "core/csv_scan.hpp"
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
@@ -337,17 +338,6 @@ RowsParsed parse_rows(const RowPlan& plan, std::string_view body, std::size_t li
   return RowsParser(plan, body, lines_before, last_t, columns, range, source).run();
 }
 
-// The header: the first line that is neither blank nor a '#' comment.
-std::string_view header_line_of(CsvParser& csv, const std::string& source) {
-  std::string_view line;
-  bool terminated = false;
-  while (csv.next_line(line, terminated)) {
-    std::string_view t = trim(line);
-    if (!t.empty() && t.front() != '#') return line;
-  }
-  throw InputError(source + ": empty file (no header line)");
-}
-
 // The header's names, renamed as asked, into the table's columns: a column for each field
 // read, a placeholder (kept for the duplicate check, dropped at the end) for each not.
 // Returns field index -> column index, or -1 for a field skipped.
@@ -464,11 +454,19 @@ void parse_body(std::string_view body, std::size_t header_line, const RowPlan& p
 // goes), the body parsed in place, the placeholders dropped, the units converted.
 TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& source,
                                    const TelemetryReadOptions& options) {
-  CsvParser csv(text, source);
-  const std::string_view line = header_line_of(csv, source);
-  const std::size_t header_line = csv.line_no();
+  const CsvLayout layout = sniff_csv_layout(text, source);
+  if (!layout.plain()) {
+    // Another delimiter: the text rewritten as plain CSV, line for line, and read as such.
+    const std::string plain = to_plain_csv(text, layout);
+    return parse_telemetry_csv(plain, source, options);
+  }
+  const std::string_view line = csv_header_text(text, layout);
+  const std::size_t header_line = layout.header_line;
+  const std::string_view body = text.substr(layout.body_begin);
+  CsvParser csv(body, source, header_line);
   TelemetryTable table;
   std::vector<int> target = columns_from_header(line, header_line, csv, options, table);
+  table.source_columns = table.names;
   const std::size_t n_fields = target.size();
   skip_preferred_against(table, options, target);
   std::vector<Column<double>*> kept_columns;
@@ -482,11 +480,12 @@ TelemetryTable parse_telemetry_csv(std::string_view text, const std::string& sou
   plan.target = target;
   plan.names = &table.names;
   for (std::size_t f = 0; f < n_fields; ++f) plan.parsed.push_back(target[f] >= 0 || f == plan.t_field);
-  parse_body(text.substr(csv.position()), header_line, plan, table, kept_columns, source, options.parallelism);
+  parse_body(body, header_line, plan, table, kept_columns, source, options.parallelism);
 
   if (!options.keep_extra_columns || !options.columns.empty() || !options.skip_when_present.empty()) {
     // Drop the placeholder columns kept only for header checks.
     TelemetryTable kept;
+    kept.source_columns = std::move(table.source_columns);
     for (std::size_t i = 0; i < n_fields; ++i) {
       if (target[i] >= 0) {
         kept.names.push_back(std::move(table.names[i]));

@@ -311,7 +311,10 @@ Track track_from_points_csv(const std::string& path, const SegmentRule& segments
   const TelemetryTable t = read_telemetry_csv(path, xy);
   const auto* x = t.column(TelemetryColumn::x_mm);
   const auto* y = t.column(TelemetryColumn::y_mm);
-  if (!x || !y) throw InputError(path + ": a track of points needs columns x_mm and y_mm (or x_m and y_m)");
+  if (!x || !y) {
+    throw InputError(path + ": a track of points needs columns x_mm and y_mm (or x_m and y_m); " +
+                     found_columns_text(t.source_columns, t.names));
+  }
   std::vector<Vec2> pts;
   for (std::size_t i = 0; i < x->size(); ++i) pts.push_back({(*x)[i], (*y)[i]});
   return track_from_points(pts, std::filesystem::path(path).stem().string(), path, segments);
