@@ -64,22 +64,45 @@ bool scored_on(const AlignedRun& run, const Column<double>& e, std::size_t i) {
   return run.place[i] == Placement::on_track && std::isfinite(e[i]);
 }
 
-// Each lap's first and last scored sample's time and its least and greatest s in the lap.
+// Each lap's ends: where the run crossed its start line going in and out (the time there
+// interpolated between the scored samples on either side of the line; without a crossing,
+// the first or last scored sample's), and whether it was driven from one crossing to the
+// next. A run that starts (or ends) within the completion tolerance of the line counts as
+// crossing it there: whatever the spacing of the samples, a lap is judged by the line, not
+// by a sample that happens to lie near it.
 struct LapSpan {
-  double t0 = NAN, t1 = NAN, s0 = INFINITY, s1 = -INFINITY;
+  double t0 = NAN, t1 = NAN;
+  bool scored = false, entered = false, left = false;
 };
-std::vector<LapSpan> lap_spans(const AlignedRun& run, const Column<double>& e, std::size_t end,
-                               const SetLayout& layout) {
+std::vector<LapSpan> lap_spans(const AlignedRun& run, const Column<double>& e, std::size_t end, const SetLayout& layout,
+                               double lap_length_mm, double tolerance_mm) {
   std::vector<LapSpan> laps(layout.laps);
+  const auto span_of = [&](int lap) -> LapSpan& { return laps[layout.lap(lap) - 1]; };
+  std::size_t prev = end;  // the last scored sample so far
   for (std::size_t i = 0; i < end; ++i) {
     if (!scored_on(run, e, i)) continue;
-    LapSpan& lap = laps[layout.lap(run.lap[i]) - 1];
-    const double s_lap = run.s_in_lap_mm(i);
-    if (std::isnan(lap.t0)) lap.t0 = run.t_s[i];
-    lap.t1 = run.t_s[i];
-    lap.s0 = std::min(lap.s0, s_lap);
-    lap.s1 = std::max(lap.s1, s_lap);
+    LapSpan& lap = span_of(run.lap[i]);
+    if (prev == end) {
+      lap.entered = run.s_in_lap_mm(i) <= tolerance_mm;
+    } else if (run.lap[i] == run.lap[prev] + 1) {
+      // Over the start line, forward: the time at s = the line, between the two samples.
+      const double line = run.lap[i] * lap_length_mm, ds = run.s_mm[i] - run.s_mm[prev];
+      const double f = ds > 0.0 ? (line - run.s_mm[prev]) / ds : 0.0;
+      const double t_line = run.t_s[prev] + f * (run.t_s[i] - run.t_s[prev]);
+      LapSpan& before = span_of(run.lap[prev]);
+      before.t1 = t_line;
+      before.left = true;
+      lap.t0 = t_line;
+      lap.entered = true;
+    }
+    if (!lap.scored) {
+      if (std::isnan(lap.t0)) lap.t0 = run.t_s[i];
+      lap.scored = true;
+    }
+    if (!lap.left) lap.t1 = run.t_s[i];
+    prev = i;
   }
+  if (prev != end && run.s_in_lap_mm(prev) >= lap_length_mm - tolerance_mm) span_of(run.lap[prev]).left = true;
   return laps;
 }
 
@@ -89,7 +112,8 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const Column<double>& e, C
                                double max_s, const SetLayout& layout, const Membership& member, const Track& track,
                                const MetricsOptions& opt, int threads) {
   const double L = track.length_mm;
-  const std::vector<LapSpan> spans = track.closed ? lap_spans(run, e, end, layout) : std::vector<LapSpan>(layout.laps);
+  const std::vector<LapSpan> spans =
+      track.closed ? lap_spans(run, e, end, layout, L, opt.completion_tolerance_mm) : std::vector<LapSpan>(layout.laps);
   const std::vector<ErrorStats> stats = metric_sets::set_figures(run, e, member, layout, threads);
 
   ChannelMetrics m;
@@ -113,12 +137,12 @@ ChannelMetrics channel_metrics(const AlignedRun& run, const Column<double>& e, C
       m.segments.push_back(seg);
       steady_spans.push_back(stats[layout.region_steady(lap_number, r)].span);
     }
-    if (track.closed && !std::isnan(spans[l].t0)) {
+    if (track.closed && spans[l].scored) {
       LapMetrics lap;
       lap.lap = lap_number;
       lap.t_start_s = spans[l].t0;
       lap.t_end_s = spans[l].t1;
-      lap.complete = spans[l].s0 <= opt.completion_tolerance_mm && spans[l].s1 >= L - opt.completion_tolerance_mm;
+      lap.complete = spans[l].entered && spans[l].left;
       lap.stats = stats[layout.lap(lap_number)];
       m.laps.push_back(lap);
     }
