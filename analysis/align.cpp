@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/huge_pages.hpp"
+#include "core/option_names.hpp"
 #include "core/stats.hpp"
 
 namespace magnav {
@@ -202,6 +203,39 @@ double pose_path_mm(const Columns& c, RowSpan rows, double enough_mm) {
   return path_mm;
 }
 
+// The options a course sets where its user did not: the distance gate, 200 mm (13 widths
+// of the paper's 15 mm strip), or the line's own width where that is wider (a road's: a
+// car anywhere on it is on it).
+AlignOptions with_course_defaults(const AlignOptions& given, const Track& track) {
+  AlignOptions o = given;
+  if (o.gate_distance_mm <= 0.0) o.gate_distance_mm = std::max(kDistanceGateMm, track.line_width_mm);
+  return o;
+}
+
+// What the samples that are not on the line were, and the option that would take each:
+// for a refusal to say what to change if the track is the right one.
+std::string what_would_change(const AlignedRun& run, const OutsideCounts& out) {
+  struct Cause {
+    std::size_t count;
+    const char* what;
+    const char* option;
+    double value;
+  };
+  const AlignOptions& o = run.options;
+  const Cause causes[] = {
+      {out.off_line, "lie farther from the line than", "distance_gate_mm", o.gate_distance_mm},
+      {out.too_fast, "moved along it faster than", "max_speed_mm_s", o.max_speed_mm_s},
+      {out.against_heading, "head against it by more than", "heading_gate_deg", o.gate_heading_deg},
+  };
+  std::string text;
+  for (const Cause& c : causes) {
+    if (c.count == 0) continue;
+    text += (text.empty() ? "" : "; ") + std::to_string(c.count) + " " + c.what + " " + option_ref(c.option) +
+            format(" (%g)", c.value);
+  }
+  return text.empty() ? text : "If it is: " + text;
+}
+
 // The aligned run refused when it cannot be this track's: too few samples on it, a pose a
 // median of many line widths off it, a pose in metres, odometry far past its end, or a
 // logged error column that is a placeholder.
@@ -213,7 +247,7 @@ void refuse_implausible_run(const AlignedRun& run, const Columns& c, const Track
   const std::size_t on_line = n - out.off_line - out.against_heading - out.no_position - out.too_fast;
   if (on_line < 10 || on_line * 2 < n) {
     refuse(source, "only " + std::to_string(on_line) + " of " + std::to_string(n) + " samples lie on track '" +
-                       track.name + "': is this the right track?");
+                       track.name + "': is this the right track? " + what_would_change(run, out));
   }
   const std::size_t scored = on_line - out.before_start - out.after_end;
   if (scored == 0) refuse(source, "no sample lies beside the line of track '" + track.name + "'");
@@ -238,7 +272,9 @@ void refuse_implausible_run(const AlignedRun& run, const Columns& c, const Track
       distance_on([&](double d) { dist.push_back(d); });
       const double median = median_of(std::move(dist));
       refuse(source, "the pose lies a median " + std::to_string(static_cast<long>(median)) + " mm off track '" +
-                         track.name + "': is this the right track?");
+                         track.name + "', more than 4 line widths (" + format("%g", far_mm) +
+                         " mm): is this the right track? If it is, give the line's width (`line_width_mm`, now " +
+                         format("%g", track.line_width_mm) + ")");
     }
     // Metres written into x_mm: the path shrinks a thousandfold.
     const double path_mm = pose_path_mm(c, rows, 0.02 * L);
@@ -274,8 +310,9 @@ void refuse_implausible_run(const AlignedRun& run, const Columns& c, const Track
 // placed and projected (align_pass.hpp), the result checked for plausibility.
 // `donor`: the same table as `log`, when the caller is done with it: its time and pitch
 // columns are moved into the run instead of copied (when no rows are trimmed).
-AlignedRun align_columns(const TelemetryView& log, TelemetryTable* donor, const Track& track, const AlignOptions& opt,
+AlignedRun align_columns(const TelemetryView& log, TelemetryTable* donor, const Track& track, const AlignOptions& given,
                          const std::string& source) {
+  const AlignOptions opt = with_course_defaults(given, track);
   const Columns c = columns_of(log);
   // A log without a clock (sampled by distance) is weighted by the distance travelled.
   const bool timed = c.t != nullptr;

@@ -19,10 +19,12 @@ namespace magnav {
 // Which channel a run is scored on: automatic takes the true one where the log has it.
 enum class ErrorChannel { automatic, truth, estimated };
 
+inline constexpr double kDistanceGateMm = 200.0;
+
 struct AlignOptions {
   ErrorChannel channel = ErrorChannel::automatic;  // automatic: true where present
-  double gate_distance_mm = 200.0;                 // farther from the line than this: off the line
-  double gate_heading_deg = 100.0;                 // heading off the tangent by more: against the line
+  double gate_distance_mm = 0.0;    // farther from the line than this: off it (0: kDistanceGateMm, or the line's width)
+  double gate_heading_deg = 100.0;  // heading off the tangent by more: against the line
   // Each sample is searched for within this far along the line either way of the last one
   // on it, plus as far as the clock allows (max_speed * dt; without a clock, as far as the
   // pose itself moved); the window is doubled until the closest point lies inside it

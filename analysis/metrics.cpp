@@ -284,7 +284,11 @@ void heading_figures(RunMetrics& r, const AlignedRun& run, std::size_t end) {
 
 // The run's end (find_run_end), where its scored samples reach, the sets each sample
 // belongs to, then each channel's metrics and the pitch and heading figures.
-RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const MetricsOptions& opt) {
+RunMetrics compute_run_metrics(const AlignedRun& run, const Track& track, const MetricsOptions& given) {
+  // The line is not lost while the robot is over it: on a line wider than twice the
+  // threshold (a road's), lost is off its edge, half its width from the middle.
+  MetricsOptions opt = given;
+  opt.end.lost_threshold_mm = std::max(opt.end.lost_threshold_mm, track.line_width_mm / 2.0);
   RunMetrics r;
   r.track_length_mm = track.length_mm;
   r.closed = track.closed;

@@ -24,9 +24,20 @@ struct SegmentRule {
   double curve_turn_deg = 15.0;
   // The curvature is averaged over this length: a course's points up to this far apart
   // read as one continuous curve, and their noise averages out (0.3 mm of noise in points
-  // 15 mm apart bends the average by 1/2500 mm, under the straight's 1/2000).
-  double window_mm = 100.0;
+  // 15 mm apart bends the average by 1/2500 mm, under the straight's 1/2000). 0: from the
+  // course (window_for_course_mm), as recorded in the track's segment_rule.
+  double window_mm = 0.0;
 };
+
+// The window a course is segmented by when none is given: 100 mm, or three of its points'
+// median spacing where that is more, so that each window averages the turns of at least
+// three points (one kink is then a third of a bend, not a corner cut at a vertex). A
+// stated estimate, declared from the geometry; a course of pieces, with no spacing of
+// points, has the 100 mm.
+inline constexpr double kSegmentWindowMm = 100.0;
+inline double window_for_course_mm(double median_point_spacing_mm) {
+  return median_point_spacing_mm * 3.0 > kSegmentWindowMm ? median_point_spacing_mm * 3.0 : kSegmentWindowMm;
+}
 
 // The rule's thresholds by name, declared once for the CLI (`--segment-corner-turn-deg` of
 // track info and analyze) and Python (`segment_corner_turn_deg=`): the name (the flag is it
@@ -50,8 +61,9 @@ inline constexpr SegmentRuleOption kSegmentRuleOptions[] = {
      &SegmentRule::straight_radius_mm},
     {"segment_curve_turn_deg", "a curve turns at least this much in all, else it is part of the straight",
      Bounds::non_negative(), &SegmentRule::curve_turn_deg},
-    {"segment_window_mm", "the curvature is averaged over this length (a course's point spacing and noise)",
-     Bounds::positive(), &SegmentRule::window_mm},
+    {"segment_window_mm",
+     "the curvature is averaged over this length (0: 100 mm, or 3 point spacings of a course of points where more)",
+     Bounds::non_negative(), &SegmentRule::window_mm},
 };
 
 }  // namespace magnav

@@ -1,5 +1,6 @@
 #include "core/track_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <vector>
@@ -215,9 +216,11 @@ TrackTag read_tag(JsonObject o, const Track& main) {
 }  // namespace
 
 void segment_by_curvature(Track& track, const SegmentRule& rule) {
-  track.regions = segments_from_curvature(track, rule);
+  SegmentRule used = rule;
+  if (used.window_mm <= 0.0) used.window_mm = kSegmentWindowMm;
+  track.regions = segments_from_curvature(track, used);
   track.regions_from = RegionSource::curvature;
-  track.segment_rule = rule;
+  track.segment_rule = used;
 }
 
 Track track_from_json(const nlohmann::json& doc, const std::string& source, const SegmentRule& segments) {
@@ -305,7 +308,7 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source, cons
   return track;
 }
 
-Track track_from_points_csv(const std::string& path, const SegmentRule& segments) {
+Track track_from_points_csv(const std::string& path, const SegmentRule& segments, const CourseOptions& course) {
   TelemetryReadOptions xy = TelemetryReadOptions::contract_only();
   xy.require_time = false;
   const TelemetryTable t = read_telemetry_csv(path, xy);
@@ -317,11 +320,11 @@ Track track_from_points_csv(const std::string& path, const SegmentRule& segments
   }
   std::vector<Vec2> pts;
   for (std::size_t i = 0; i < x->size(); ++i) pts.push_back({(*x)[i], (*y)[i]});
-  return track_from_points(pts, std::filesystem::path(path).stem().string(), path, segments);
+  return track_from_points(pts, std::filesystem::path(path).stem().string(), path, segments, course);
 }
 
 Track track_from_points(const std::vector<Vec2>& points, const std::string& name, const std::string& source,
-                        const SegmentRule& segments) {
+                        const SegmentRule& given_segments, const CourseOptions& course) {
   std::vector<Vec2> pts;
   std::vector<std::size_t> repeated;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -339,12 +342,26 @@ Track track_from_points(const std::vector<Vec2>& points, const std::string& name
     throw InputError(source + format(": a track of points needs at least two distinct points (got %zu of %zu)",
                                      pts.size(), points.size()));
   }
+  // Declared a loop: back to its first point by one more segment.
+  if (course.closed && pts.size() >= 3 && norm(pts.back() - pts.front()) > 1.0) pts.push_back(pts.front());
   // Back to its first point (within 1 mm): a loop, closed by a last segment and a corner.
   const bool closed = pts.size() > 3 && norm(pts.back() - pts.front()) <= 1.0;
+  if (course.closed && !closed) {
+    throw InputError(source + ": `closed`: a loop needs at least three distinct points (got " +
+                     std::to_string(pts.size()) + ")");
+  }
+  SegmentRule segments = given_segments;
+  if (segments.window_mm <= 0.0) {
+    std::vector<double> spacing;
+    for (std::size_t i = 1; i < pts.size(); ++i) spacing.push_back(norm(pts[i] - pts[i - 1]));
+    std::nth_element(spacing.begin(), spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2), spacing.end());
+    segments.window_mm = window_for_course_mm(spacing[spacing.size() / 2]);
+  }
   if (closed) pts.back() = pts.front();
   nlohmann::json doc_points = nlohmann::json::array();
   for (const Vec2& q : pts) doc_points.push_back({q.x_mm, q.y_mm});
   nlohmann::json doc = {{"name", name}, {"pieces", {{{"kind", "polyline"}, {"points_mm", doc_points}}}}};
+  if (course.line_width_mm) doc["line_width_mm"] = *course.line_width_mm;
   const std::string& path = source;
   Track track = track_from_json(doc, path, segments);
   if (!repeated.empty()) track.load_notes.push_back(path + ": " + repeated_points_note(repeated, 0));
@@ -368,9 +385,14 @@ Track track_from_points(const std::vector<Vec2>& points, const std::string& name
   return track;
 }
 
-Track load_track_file(const std::string& path, const SegmentRule& segments) {
-  if (std::filesystem::path(path).extension() == ".csv") return track_from_points_csv(path, segments);
-  return track_from_json(parse_json_file(path), path, segments);
+Track load_track_file(const std::string& path, const SegmentRule& segments, const CourseOptions& course) {
+  if (std::filesystem::path(path).extension() == ".csv") return track_from_points_csv(path, segments, course);
+  if (course.closed) {
+    throw InputError(path + ": `closed` is for a course of points (a CSV): a JSON track says \"closed\": true itself");
+  }
+  nlohmann::json doc = parse_json_file(path);
+  if (course.line_width_mm && doc.is_object()) doc["line_width_mm"] = *course.line_width_mm;
+  return track_from_json(doc, path, segments);
 }
 
 void add_region_shape(nlohmann::json& e, const RegionShape& shape) {

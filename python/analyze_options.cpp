@@ -32,6 +32,8 @@ AnalyzeOptions analyze_options_from_json(const nlohmann::json& options) {
     r.analysis.route.planned = branches;
   }
   if (o.has("route_end_tag")) r.analysis.route.end_tag = static_cast<int>(o.integer("route_end_tag", 1, 1 << 30));
+  if (o.has("closed")) r.course.closed = o.boolean_or("closed", false);
+  if (o.has("line_width_mm")) r.course.line_width_mm = o.number("line_width_mm", Bounds::positive());
   for (const SegmentRuleOption& n : kSegmentRuleOptions) {
     r.segments.*n.field = o.number_or(n.name, r.segments.*n.field, n.bounds);
   }

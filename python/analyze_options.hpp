@@ -7,12 +7,14 @@
 
 #include "analysis/analyze.hpp"
 #include "core/segment_rule.hpp"
+#include "core/track_json.hpp"
 
 namespace magnav::python {
 
 struct AnalyzeOptions {
   AnalysisOptions analysis;
   SegmentRule segments;
+  CourseOptions course;  // closed=, line_width_mm=
 };
 
 // Throws InputError "magnav.analyze: /KEY: what is wrong".

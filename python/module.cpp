@@ -48,7 +48,7 @@ struct PyTrack {
 
 PyTrack load_track(const std::string& path, const std::string& options_json) {
   const AnalyzeOptions o = analyze_options_from_json(parse_json_text(options_json, "magnav.Track.load"));
-  return {load_track_file(path, o.segments), path};
+  return {load_track_file(path, o.segments, o.course), path};
 }
 
 PyTrack track_from_xy(py::array_t<double, py::array::c_style | py::array::forcecast> xy, const std::string& name,
@@ -59,8 +59,9 @@ PyTrack track_from_xy(py::array_t<double, py::array::c_style | py::array::forcec
   std::vector<Vec2> pts;
   const auto a = xy.unchecked<2>();
   for (py::ssize_t i = 0; i < a.shape(0); ++i) pts.push_back({a(i, 0), a(i, 1)});
-  if (closed && !pts.empty()) pts.push_back(pts.front());
-  return {track_from_points(pts, name, "magnav.Track.from_points", o.segments), "(points)"};
+  CourseOptions course = o.course;
+  course.closed = course.closed || closed;
+  return {track_from_points(pts, name, "magnav.Track.from_points", o.segments, course), "(points)"};
 }
 
 // Closest points for many points at once: s along the line, the signed offset (left

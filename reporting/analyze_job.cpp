@@ -54,7 +54,7 @@ std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
                      counted(static_cast<long long>(job.logs.size()), "log") +
                      ": give one for all logs, or one per log");
   }
-  r.track = load_track_file(job.track, job.segments);
+  r.track = load_track_file(job.track, job.segments, job.course);
   if (progress) {
     for (const std::string& note : r.track.load_notes) progress("warning: " + note);
     // Where the line crosses itself the nearest point is ambiguous: the alignment goes by

@@ -11,6 +11,7 @@
 #include "analysis/analyze.hpp"
 #include "analysis/check_report.hpp"
 #include "analysis/report.hpp"
+#include "core/track_json.hpp"
 
 namespace magnav {
 
@@ -22,6 +23,7 @@ struct AnalyzeJob {
   AnalysisOptions options;
   std::vector<ErrorChannel> channels;  // one per log, or none (options.align.channel for all)
   SegmentRule segments;                // a track that declares no regions: its segments
+  CourseOptions course;                // what a course does not say itself: closed, its line's width
 };
 
 struct AnalyzeResult {

@@ -23,7 +23,7 @@ magnav_test_program(sim LIBS magnav_sim magnav_firmware_stream SOURCES
   sim/test_adaptive_steering.cpp sim/test_junctions.cpp sim/test_plant_residuals.cpp sim/test_rng.cpp sim/test_scenario.cpp sim/test_sim_physics.cpp
   sim/test_simulator.cpp)
 magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_analysis_invariants.cpp
-  analysis/test_laps.cpp analysis/test_real_logs.cpp analysis/test_user_courses.cpp analysis/test_metric_sets.cpp)
+  analysis/test_course_scale.cpp analysis/test_laps.cpp analysis/test_real_logs.cpp analysis/test_user_courses.cpp analysis/test_metric_sets.cpp)
 magnav_test_program(reporting LIBS magnav_reporting SOURCES reporting/test_html_report.cpp)
 magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp experiments/test_hypotheses.cpp)
 

@@ -128,6 +128,7 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
                  "track with junctions: the route ends at this tag (a stop)")
       ->check(CLI::PositiveNumber);
   add_segment_options(*an, a->job.segments);
+  add_course_options(*an, a->job.course);
   an->callback([&action, a, figures] { action = [a, figures] { return run_analyze(*a, figures); }; });
 
   auto c = std::make_shared<CheckJob>();

@@ -44,6 +44,14 @@ void add_segment_options(CLI::App& cmd, SegmentRule& r) {
     add_number_option(cmd, o.name, r.*o.field, o.help, o.bounds, true);
 }
 
+void add_course_options(CLI::App& cmd, CourseOptions& c) {
+  cmd.add_flag("--closed", c.closed, "a CSV course is a loop, though its last point is not its first");
+  cmd.add_option_function<double>(
+         "--line-width-mm", [&c](double w) { c.line_width_mm = w; },
+         "the line's width (a JSON track's own line_width_mm otherwise, 15 for a CSV course)")
+      ->check(CLI::PositiveNumber);
+}
+
 void add_track_command(CLI::App& app, Action& action) {
   CLI::App* track = app.add_subcommand("track", "Inspect track files");
   track->require_subcommand(1);
@@ -51,11 +59,13 @@ void add_track_command(CLI::App& app, Action& action) {
       "info", "Print a track's length, pieces and regions (or the segments found from its curvature) as JSON");
   auto path = std::make_shared<std::string>();
   auto rule = std::make_shared<SegmentRule>();
+  auto course = std::make_shared<CourseOptions>();
   info->add_option("TRACK", *path, "track JSON file, or a CSV of points (x_mm,y_mm)")->required();
   add_segment_options(*info, *rule);
-  info->callback([&action, path, rule] {
-    action = [path, rule] {
-      Track t = load_track_file(*path, *rule);
+  add_course_options(*info, *course);
+  info->callback([&action, path, rule, course] {
+    action = [path, rule, course] {
+      Track t = load_track_file(*path, *rule, *course);
       for (const std::string& note : t.load_notes) log_to_stderr("track: warning: " + note);
       const std::string text = track_info_json(t).dump(2);
       std::printf("%s\n", text.c_str());

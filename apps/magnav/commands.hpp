@@ -44,6 +44,8 @@ void add_analysis_number_options(CLI::App& cmd, AnalysisOptions& options);
 // The --segment-* options of a command that loads a track: how a track that declares no
 // regions is segmented from its curvature (core/track_segments.hpp).
 void add_segment_options(CLI::App& cmd, SegmentRule& rule);
+// --closed and --line-width-mm: what a course does not say itself.
+void add_course_options(CLI::App& cmd, CourseOptions& course);
 
 void add_track_command(CLI::App& app, Action& action);
 void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures);

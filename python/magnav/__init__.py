@@ -49,14 +49,20 @@ class Track:
         self._info = None
 
     @classmethod
-    def load(cls, path, **segment_options):
-        """A track JSON file or a CSV of points (x_mm, y_mm); segment_* as `magnav analyze`'s --segment-*."""
-        return cls(_magnav.Track.load(_existing(path, "track file"), json.dumps(_only_segments(segment_options))))
+    def load(cls, path, closed=False, line_width_mm=None, **segment_options):
+        """A track JSON file or a CSV of points (x_mm, y_mm); segment_* as `magnav analyze`'s --segment-*.
+
+        closed: a CSV course is a loop, though its last point is not its first (as --closed);
+        line_width_mm: the line's width, as a JSON track's line_width_mm (as --line-width-mm).
+        """
+        options = _course(closed, line_width_mm, _only_segments(segment_options))
+        return cls(_magnav.Track.load(_existing(path, "track file"), json.dumps(options)))
 
     @classmethod
-    def from_points(cls, xy, closed=False, name="points", **segment_options):
+    def from_points(cls, xy, closed=False, name="points", line_width_mm=None, **segment_options):
         """A course through points in driving order, an (N, 2) array of x, y in mm; closed: a loop back to the first."""
-        return cls(_magnav.Track.from_xy(np.asarray(xy, dtype=np.float64), name, closed, json.dumps(_only_segments(segment_options))))
+        options = _course(False, line_width_mm, _only_segments(segment_options))
+        return cls(_magnav.Track.from_xy(np.asarray(xy, dtype=np.float64), name, closed, json.dumps(options)))
 
     @property
     def name(self):
@@ -92,6 +98,14 @@ class Track:
 
     def __repr__(self):
         return f"Track({self.name!r}, {self.length_mm:.1f} mm{', closed' if self.closed else ''})"
+
+
+def _course(closed, line_width_mm, options):
+    if closed:
+        options["closed"] = True
+    if line_width_mm is not None:
+        options["line_width_mm"] = line_width_mm
+    return options
 
 
 def _only_segments(options):
@@ -166,13 +180,15 @@ def analyze(log, track, name=None, **options):
     channel, lost_threshold_mm, lost_time_s, lost_distance_mm, fall_deg, steady_skip_mm,
     completion_tolerance_mm, distance_gate_mm, heading_gate_deg, start_distance_mm, t_start,
     t_end, rename ({NEW: OLD}), route ([branches]), route_end_tag, sensor_lead_mm,
-    max_speed_mm_s and the segment_* options (with a track given as a path).
+    max_speed_mm_s, and with a track given as a path the segment_* options, closed and
+    line_width_mm (as Track.load).
     """
-    segment = {k: options.pop(k) for k in list(options) if k in _SEGMENT_OPTIONS}
+    segment = {k: options.pop(k) for k in list(options) if k in _SEGMENT_OPTIONS + ("closed", "line_width_mm")}
     if not isinstance(track, Track):
         track = Track.load(track, **segment)
     elif segment:
-        raise TypeError("segment_* options shape a track as it is loaded: give them to Track.load, or give analyze the track's path")
+        raise TypeError("segment_*, closed and line_width_mm shape a track as it is loaded: give them to Track.load, "
+                        "or give analyze the track's path")
     if "route" in options and isinstance(options["route"], str):
         options["route"] = [] if options["route"] == "none" else options["route"].split(",")
     opts = json.dumps(options)

@@ -43,7 +43,7 @@ TEST(Cli, UsageErrorsExit2AndHelpExits0) {
   // A number out of its bounds is told in the bounds' words, as a JSON field is.
   const auto negative = run_magnav("track info /nonexistent.json --segment-window-mm -3");
   EXPECT_EQ(negative.exit_code, 2);
-  EXPECT_NE(negative.err.find("--segment-window-mm: must be > 0 (got -3)"), std::string::npos) << negative.err;
+  EXPECT_NE(negative.err.find("--segment-window-mm: must be >= 0 (got -3)"), std::string::npos) << negative.err;
   EXPECT_EQ(negative.err.find("1797693"), std::string::npos) << negative.err;
   EXPECT_EQ(run_magnav("track info").exit_code, 2);
   EXPECT_EQ(run_magnav("track info /nonexistent.json").exit_code, 2);

@@ -144,8 +144,13 @@ def test_every_analyze_option_of_the_cli_has_its_python_name():
     log = {"t_s": np.arange(40) * 0.01, "s_odom_mm": np.arange(40) * 1.4 + 100, "e_est_mm": rng.normal(0, 1, 40)}
     for opt in sorted(options - not_options):
         py = opt.replace("-", "_")
-        if py.startswith("segment_"):  # they shape the track as it is loaded
-            magnav.analyze(log, PAPER, **{py: 45 if "deg" in py else 100})
+        if py.startswith("segment_") or py in ("closed", "line_width_mm"):  # they shape the track as it is loaded
+            value = True if py == "closed" else 45 if "deg" in py else 100
+            if py == "closed":  # for a course of points: a JSON track says so itself
+                with pytest.raises(ValueError, match="closed"):
+                    magnav.analyze(log, PAPER, closed=True)
+            else:
+                magnav.analyze(log, PAPER, **{py: value})
         elif py in ("route", "route_end_tag"):  # understood, and refused on a track without junctions
             with pytest.raises(ValueError, match="junctions"):
                 magnav.analyze(log, track, **{py: defaults[py]})
