@@ -1,6 +1,7 @@
 #include "analysis/analyze.hpp"
 
 #include "core/error.hpp"
+#include "core/log_read.hpp"
 
 namespace magnav {
 
@@ -20,12 +21,12 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
   read.renames = options.renames;
   read.parallelism = options.parallelism;
   read.skip_when_present = aligned_telemetry_preferences();
-  TelemetryTable log = read_telemetry_csv(path, read);
+  TelemetryTable log = read_log(path, read);
   const auto preferred_empty = [&](C c) { return log.column(c) && !column_has_values(log, c); };
   if (preferred_empty(C::sx_mm) || preferred_empty(C::sy_mm) || preferred_empty(C::pitch_true_deg) ||
       preferred_empty(C::x_mm) || preferred_empty(C::y_mm)) {
     read.skip_when_present.clear();
-    log = read_telemetry_csv(path, read);
+    log = read_log(path, read);
   }
   return log;
 }

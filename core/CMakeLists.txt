@@ -15,6 +15,7 @@ add_library(magnav_core
   telemetry.cpp
   telemetry_read.cpp
   csv_dialect.cpp
+  log_read.cpp
   telemetry_write.cpp
   track.cpp
   track_json.cpp

@@ -15,7 +15,7 @@ function(magnav_test_program name)
 endfunction()
 
 magnav_test_program(core LIBS magnav_core SOURCES
-  core/test_csv_dialects.cpp core/test_json_path.cpp core/test_nelder_mead.cpp core/test_run_status.cpp core/test_telemetry.cpp
+  core/test_csv_dialects.cpp core/test_json_path.cpp core/test_log_read.cpp core/test_nelder_mead.cpp core/test_run_status.cpp core/test_telemetry.cpp
   core/test_option_names.cpp core/test_stats.cpp core/test_track.cpp core/test_track_json.cpp core/test_track_route.cpp)
 magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
   firmware/test_firmware_control.cpp firmware/test_firmware_estimators.cpp firmware/test_firmware_tasks.cpp)

@@ -5,6 +5,7 @@
 
 #include "analysis/route_taken.hpp"
 #include "core/error.hpp"
+#include "core/log_read.hpp"
 #include "core/track_json.hpp"
 #include "render/canvas.hpp"
 #include "render/figure_file.hpp"
@@ -146,7 +147,7 @@ std::string run_log_video_job(const LogVideoJob& job, const Log& log) {
   const Track layout = load_track_file(job.track);
   TelemetryReadOptions read;
   read.renames = job.renames;
-  const TelemetryTable t = read_telemetry_csv(job.log, read);  // every column: the playback draws wheels and light
+  const TelemetryTable t = read_log(job.log, read);  // every column: the playback draws wheels and light
   // Aligned as analyze aligns it (on a track with junctions along the route its pose drove);
   // its columns are renamed already.
   const AnalysedRun run = analyze_run(AnalysisInput::of_table(t, job.log), layout, {}, AnalysisStage::aligned);
