@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/log_read.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace magnav {
 namespace {
@@ -53,6 +54,22 @@ TEST(LogRead, ATumTrajectoryReadsAsTheSameRunsCsv) {
   }
   EXPECT_EQ(detect_log_format("run.txt", tum), LogFormat::tum);
   EXPECT_EQ(detect_log_format("run.txt", csv), LogFormat::csv);
+}
+
+TEST(LogRead, ATumFileAsSlamWroteItIsRead) {
+  // RGB-D SLAM's own output, as evo keeps it for its tests (tests/fixtures/tum/README.md).
+  const std::string path = test::source_path("tests/fixtures/tum/freiburg1_xyz-rgbdslam-head.txt");
+  const TelemetryTable t = read_log(path);
+  ASSERT_EQ(t.rows(), 12u);
+  EXPECT_EQ((*t.column(TelemetryColumn::t_s))[0], 1305031102.160407);
+  EXPECT_NEAR((*t.column(TelemetryColumn::x_mm))[11], 1238.252, 1e-9);
+  EXPECT_NEAR((*t.column(TelemetryColumn::y_mm))[11], 632.818, 1e-9);
+  // The yaw from the rotation matrix of the normalised quaternion: atan2(R10, R00).
+  const double qx = 0.664967, qy = 0.632747, qz = -0.277169, qw = -0.283951;
+  const double n = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
+  const double x = qx / n, y = qy / n, z = qz / n, w = qw / n;
+  const double r10 = 2 * (x * y + w * z), r00 = 1 - 2 * (y * y + z * z);
+  EXPECT_NEAR((*t.column(TelemetryColumn::heading_rad))[11], std::atan2(r10, r00), 1e-12);
 }
 
 TEST(LogRead, ATiltedRobotsYawIsItsHeading) {
