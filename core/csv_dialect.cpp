@@ -7,23 +7,17 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/text_lines.hpp"
 
 namespace magnav {
 
 namespace {
 
-struct Line {
-  std::size_t begin = 0, end = 0, number = 0;  // end: before '\r\n' or '\n'
-  std::string_view text;
-};
-
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-  return s;
-}
+using text::is_blank_or_comment;
+using text::is_space;
+using text::Line;
+using text::LineScanner;
+using text::trim;
 
 bool is_comment(std::string_view line) {
   const std::string_view t = trim(line);
@@ -39,16 +33,7 @@ std::string_view comment_body(std::string_view line) {
 
 std::vector<std::string_view> split(std::string_view line, CsvDelimiter d) {
   std::vector<std::string_view> fields;
-  if (d == CsvDelimiter::whitespace) {
-    for (std::size_t i = 0; i < line.size();) {
-      while (i < line.size() && is_space(line[i])) ++i;
-      if (i == line.size()) break;
-      const std::size_t from = i;
-      while (i < line.size() && !is_space(line[i])) ++i;
-      fields.push_back(line.substr(from, i - from));
-    }
-    return fields;
-  }
+  if (d == CsvDelimiter::whitespace) return text::whitespace_fields(line);
   const char sep = d == CsvDelimiter::comma ? ',' : d == CsvDelimiter::semicolon ? ';' : '\t';
   for (std::size_t from = 0;;) {
     const std::size_t at = line.find(sep, from);
@@ -100,29 +85,6 @@ std::optional<CsvDelimiter> numeric_delimiter_of(std::string_view row) {
   }
   return std::nullopt;
 }
-
-class LineScanner {
- public:
-  LineScanner(std::string_view text, std::size_t from) : text_(text), pos_(from) {}
-  std::optional<Line> next() {
-    if (pos_ >= text_.size()) return std::nullopt;
-    Line l;
-    l.begin = pos_;
-    const std::size_t nl = text_.find('\n', pos_);
-    l.end = nl == std::string_view::npos ? text_.size() : nl;
-    pos_ = nl == std::string_view::npos ? text_.size() : nl + 1;
-    l.text = text_.substr(l.begin, l.end - l.begin);
-    if (!l.text.empty() && l.text.back() == '\r') l.text.remove_suffix(1), --l.end;
-    l.number = ++number_;
-    return l;
-  }
-  std::size_t position() const { return pos_; }
-
- private:
-  std::string_view text_;
-  std::size_t pos_;
-  std::size_t number_ = 0;
-};
 
 bool has_comma_in_cells(const std::vector<std::string_view>& fields) {
   for (std::string_view f : fields) {
@@ -214,7 +176,7 @@ std::string to_plain_csv(std::string_view text, const CsvLayout& layout) {
     std::string_view line = l->text;
     const bool header = l->begin == layout.header_begin;
     if (header && layout.header_is_comment) line = comment_body(line);
-    if (!header && (is_comment(line) || trim(line).empty())) {
+    if (!header && is_blank_or_comment(line)) {
       out.append(line);
     } else {
       const std::vector<std::string_view> fields = split(line, layout.delimiter);

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
+#include "core/text_lines.hpp"
 
 namespace magnav {
 
@@ -14,36 +15,24 @@ namespace {
 
 bool starts_with(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
 // The whitespace-separated numbers of a line, or false for a field that is none.
 bool numbers_of(std::string_view line, std::vector<double>& out) {
   out.clear();
-  for (std::size_t i = 0; i < line.size();) {
-    while (i < line.size() && is_space(line[i])) ++i;
-    if (i == line.size()) break;
-    std::size_t j = i;
-    while (j < line.size() && !is_space(line[j])) ++j;
+  for (const std::string_view f : text::whitespace_fields(line)) {
     double v = 0.0;
-    const char* b = line.data() + i + (line[i] == '+' ? 1 : 0);
-    const auto r = std::from_chars(b, line.data() + j, v);
-    if (r.ec != std::errc() || r.ptr != line.data() + j) return false;
+    const char* b = f.data() + (f.front() == '+' ? 1 : 0);
+    const auto r = std::from_chars(b, f.data() + f.size(), v);
+    if (r.ec != std::errc() || r.ptr != f.data() + f.size()) return false;
     out.push_back(v);
-    i = j;
   }
   return true;
 }
 
 // The first line that is neither blank nor a '#' comment.
 std::string_view first_data_line(std::string_view text) {
-  for (std::size_t at = 0; at < text.size();) {
-    const std::size_t nl = text.find('\n', at);
-    const std::string_view line = text.substr(at, nl == std::string_view::npos ? std::string_view::npos : nl - at);
-    std::size_t k = 0;
-    while (k < line.size() && is_space(line[k])) ++k;
-    if (k < line.size() && line[k] != '#') return line;
-    if (nl == std::string_view::npos) break;
-    at = nl + 1;
+  text::LineScanner lines(text);
+  while (const auto l = lines.next()) {
+    if (!text::is_blank_or_comment(l->text)) return l->text;
   }
   return {};
 }
@@ -97,24 +86,20 @@ TelemetryTable parse_tum_trajectory(std::string_view text, const std::string& so
             h = t.add_column("heading_rad");
   t.source_columns = {"timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
   std::vector<double> v;
-  std::size_t line_no = 0;
   double last_t = -INFINITY;
-  for (std::size_t at = 0; at < text.size();) {
-    const std::size_t nl = text.find('\n', at);
-    const std::string_view line = text.substr(at, nl == std::string_view::npos ? std::string_view::npos : nl - at);
-    at = nl == std::string_view::npos ? text.size() : nl + 1;
-    ++line_no;
-    std::size_t k = 0;
-    while (k < line.size() && is_space(line[k])) ++k;
-    if (k == line.size() || line[k] == '#') continue;
-    const std::string where = source + ":" + std::to_string(line_no) + ": ";
-    if (!numbers_of(line, v)) throw InputError(where + "a TUM line is eight numbers: timestamp tx ty tz qx qy qz qw");
-    if (v.size() != 8)
-      throw InputError(where + "expected 8 fields (timestamp tx ty tz qx qy qz qw), got " + std::to_string(v.size()));
+  text::LineScanner lines(text);
+  while (const auto l = lines.next()) {
+    const std::string_view line = l->text;
+    if (text::is_blank_or_comment(line)) continue;
+    const auto fail = [&](const std::string& what) {
+      throw InputError(source + ":" + std::to_string(l->number) + ": " + what);
+    };
+    if (!numbers_of(line, v)) fail("a TUM line is eight numbers: timestamp tx ty tz qx qy qz qw");
+    if (v.size() != 8) fail("expected 8 fields (timestamp tx ty tz qx qy qz qw), got " + std::to_string(v.size()));
     for (double f : v) {
-      if (!std::isfinite(f)) throw InputError(where + "a value that is not finite");
+      if (!std::isfinite(f)) fail("a value that is not finite");
     }
-    if (v[0] < last_t) throw InputError(where + "time goes backwards (timestamp after an earlier, larger one)");
+    if (v[0] < last_t) fail("time goes backwards (timestamp after an earlier, larger one)");
     last_t = v[0];
     const double qx = v[4], qy = v[5], qz = v[6], qw = v[7];
     // The yaw of the rotation, in a form that holds for a quaternion of any norm.

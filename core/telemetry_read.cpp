@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
 #include "core/huge_pages.hpp"
+#include "core/text_lines.hpp"
 
 namespace magnav {
 
@@ -24,11 +25,7 @@ using csv_scan::count_newlines;
 using csv_scan::parse_plain_number;
 using csv_scan::skip_field;
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
+using text::trim;
 
 const TelemetryUnitVariant* unit_variant(std::string_view name) {
   for (const TelemetryUnitVariant& v : telemetry_unit_variants()) {
