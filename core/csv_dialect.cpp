@@ -179,13 +179,22 @@ std::string to_plain_csv(std::string_view text, const CsvLayout& layout) {
     if (!header && is_blank_or_comment(line)) {
       out.append(line);
     } else {
-      const std::vector<std::string_view> fields = split(line, layout.delimiter);
-      for (std::size_t f = 0; f < fields.size(); ++f) {
-        if (f > 0) out.push_back(',');
-        const std::size_t at = out.size();
-        out.append(fields[f]);
-        if (layout.decimal_comma && !header) {
-          for (std::size_t k = at; k < out.size(); ++k) out[k] = out[k] == ',' ? '.' : out[k];
+      // Byte by byte (no fields gathered): the delimiter becomes a comma, a decimal comma a
+      // point, and a run of whitespace between fields one comma.
+      const bool decimal = layout.decimal_comma && !header;
+      const char sep = layout.delimiter == CsvDelimiter::semicolon ? ';' : '\t';
+      bool gap = false, any = false;
+      for (const char c : line) {
+        if (layout.delimiter == CsvDelimiter::whitespace) {
+          if (is_space(c)) {
+            gap = any;
+            continue;
+          }
+          if (gap) out.push_back(',');
+          gap = false, any = true;
+          out.push_back(decimal && c == ',' ? '.' : c);
+        } else {
+          out.push_back(c == sep ? ',' : decimal && c == ',' ? '.' : c);
         }
       }
     }

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/csv_scan.hpp"
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
+#include "core/huge_pages.hpp"
 #include "core/text_lines.hpp"
 
 namespace magnav {
@@ -15,17 +17,28 @@ namespace {
 
 bool starts_with(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
 
-// The whitespace-separated numbers of a line, or false for a field that is none.
-bool numbers_of(std::string_view line, std::vector<double>& out) {
-  out.clear();
-  for (const std::string_view f : text::whitespace_fields(line)) {
+// The whitespace-separated numbers of a line into out[], at most kMaxFields of them:
+// their count, or -1 for a field that is no number. Read in place, nothing allocated (a
+// trajectory is a million lines).
+constexpr int kMaxFields = 16;
+int numbers_of(std::string_view line, double* out) {
+  int n = 0;
+  for (std::size_t i = 0; i < line.size();) {
+    while (i < line.size() && text::is_space(line[i])) ++i;
+    if (i == line.size()) break;
+    std::size_t j = i;
+    while (j < line.size() && !text::is_space(line[j])) ++j;
     double v = 0.0;
-    const char* b = f.data() + (f.front() == '+' ? 1 : 0);
-    const auto r = std::from_chars(b, f.data() + f.size(), v);
-    if (r.ec != std::errc() || r.ptr != f.data() + f.size()) return false;
-    out.push_back(v);
+    // Clinger's fast path for a plain decimal (the same double), from_chars for the rest.
+    if (csv_scan::parse_plain_number(line.data() + i, line.data() + j, v) != line.data() + j) {
+      const auto r = std::from_chars(line.data() + i + (line[i] == '+' ? 1 : 0), line.data() + j, v);
+      if (r.ec != std::errc() || r.ptr != line.data() + j) return -1;
+    }
+    if (n < kMaxFields) out[n] = v;
+    ++n;
+    i = j;
   }
-  return true;
+  return n;
 }
 
 // The first line that is neither blank nor a '#' comment.
@@ -41,8 +54,8 @@ std::string_view first_data_line(std::string_view text) {
 bool looks_like_tum(std::string_view head) {
   const std::string_view line = first_data_line(head);
   if (line.find_first_of(",;") != std::string_view::npos) return false;
-  std::vector<double> v;
-  return numbers_of(line, v) && v.size() == 8;
+  double v[kMaxFields];
+  return numbers_of(line, v) == 8;
 }
 
 [[noreturn]] void refuse_bag(const std::string& path, LogFormat f) {
@@ -85,7 +98,9 @@ TelemetryTable parse_tum_trajectory(std::string_view text, const std::string& so
   const int ts = t.add_column("t_s"), x = t.add_column("x_mm"), y = t.add_column("y_mm"),
             h = t.add_column("heading_rad");
   t.source_columns = {"timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
-  std::vector<double> v;
+  const std::size_t bound = csv_scan::count_newlines(text) + 1;  // the lines: a bound on the poses
+  for (Column<double>& c : t.columns) reserve_with_huge_pages(c, bound);
+  double v[kMaxFields];
   double last_t = -INFINITY;
   text::LineScanner lines(text);
   while (const auto l = lines.next()) {
@@ -94,10 +109,11 @@ TelemetryTable parse_tum_trajectory(std::string_view text, const std::string& so
     const auto fail = [&](const std::string& what) {
       throw InputError(source + ":" + std::to_string(l->number) + ": " + what);
     };
-    if (!numbers_of(line, v)) fail("a TUM line is eight numbers: timestamp tx ty tz qx qy qz qw");
-    if (v.size() != 8) fail("expected 8 fields (timestamp tx ty tz qx qy qz qw), got " + std::to_string(v.size()));
-    for (double f : v) {
-      if (!std::isfinite(f)) fail("a value that is not finite");
+    const int fields = numbers_of(line, v);
+    if (fields < 0) fail("a TUM line is eight numbers: timestamp tx ty tz qx qy qz qw");
+    if (fields != 8) fail("expected 8 fields (timestamp tx ty tz qx qy qz qw), got " + std::to_string(fields));
+    for (int k = 0; k < 8; ++k) {
+      if (!std::isfinite(v[k])) fail("a value that is not finite");
     }
     if (v[0] < last_t) fail("time goes backwards (timestamp after an earlier, larger one)");
     last_t = v[0];
