@@ -14,6 +14,7 @@
 #include "core/csv_scan.hpp"
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
+#include "core/format.hpp"
 #include "core/huge_pages.hpp"
 #include "core/text_lines.hpp"
 
@@ -347,6 +348,15 @@ std::vector<int> columns_from_header(std::string_view line, std::size_t header_l
     std::string_view name =
         trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     if (name.empty()) csv.fail(header_line, start + 1, "empty column name in header");
+    // A name no writer could give back as it is: a control byte, or a byte-order mark (one
+    // that starts a file is skipped before the header is looked for).
+    const auto odd =
+        std::find_if(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+    if (odd != name.end() || name.starts_with("\xEF\xBB\xBF")) {
+      csv.fail(header_line, start + 1,
+               odd != name.end() ? format("a control byte (0x%02x) in a column name", static_cast<unsigned char>(*odd))
+                                 : std::string("a byte-order mark inside the file, at a column name"));
+    }
     for (std::size_t r = 0; r < options.renames.size(); ++r) {
       if (name == options.renames[r].second) {
         name = options.renames[r].first;

@@ -25,6 +25,7 @@ run() {
   (cd "$build" && "./$target" -max_total_time="$seconds" -max_len=65536 "$work" "$repo_root/fuzz/corpus/$corpus" 2>&1 | tail -3)
 }
 run fuzz_telemetry_csv csv
+run fuzz_log_text logs
 run fuzz_track_json json
 run fuzz_limits limits
 run fuzz_firmware_params json

@@ -110,6 +110,14 @@ TEST(CsvDialects, NumbersWithoutNamesAreRefusedByLine) {
       << e;
 }
 
+TEST(CsvDialects, ANameNoWriterCouldGiveBackIsRefused) {
+  // Found by fuzz_log_text: a name holding NULs, and one after a second byte-order mark,
+  // were read, and written back as text that reads otherwise.
+  EXPECT_EQ(refusal(std::string("t_s,x\0y\n0,1\n", 12)), "log.csv:1:5: a control byte (0x00) in a column name");
+  EXPECT_EQ(refusal("# a comment\n\xEF\xBB\xBFt_s,x_mm\n0,1\n"),
+            "log.csv:2:1: a byte-order mark inside the file, at a column name");
+}
+
 TEST(CsvDialects, AMissingColumnIsRefusedWithTheColumnsFound) {
   TelemetryReadOptions o;
   o.require_time = false;
