@@ -19,6 +19,7 @@
 #include "analysis/report.hpp"
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
+#include "core/log_read.hpp"
 #include "core/option_names.hpp"
 #include "core/track_json.hpp"
 #include "experiments/scoring.hpp"
@@ -184,6 +185,19 @@ py::tuple simulate(const std::string& scenario_json, const std::string& source, 
   return py::make_tuple(telemetry, experiments::scored_run_to_json(scored).dump(2) + "\n");
 }
 
+// A log file's columns as the reader makes them (any format it tells apart, units converted
+// to the contract's), by name.
+py::dict read_log_columns(const std::string& path) {
+  TelemetryTable t;
+  {
+    py::gil_scoped_release free;
+    t = read_log(path);
+  }
+  py::dict columns;
+  for (std::size_t c = 0; c < t.names.size(); ++c) columns[py::str(t.names[c])] = to_numpy(std::move(t.columns[c]));
+  return columns;
+}
+
 // The checks of a metrics document against limits and a baseline, as check's reports list them.
 py::list check(const std::string& metrics_json, const std::string& limits_json, const std::string& baseline_json,
                double max_pct) {
@@ -251,6 +265,7 @@ PYBIND11_MODULE(_magnav, m) {
   m.def("analyze_file", &analyze_file, py::arg("path"), py::arg("track"), py::arg("options_json"), py::arg("name"));
   m.def("analyze_columns", &analyze_columns, py::arg("names"), py::arg("arrays"), py::arg("track"),
         py::arg("options_json"), py::arg("name"), py::arg("source"));
+  m.def("read_log", &read_log_columns, py::arg("path"));
   m.def("simulate", &simulate, py::arg("scenario_json"), py::arg("source"), py::arg("seed"), py::arg("sets"),
         py::arg("out"));
   m.def("check", &check, py::arg("metrics_json"), py::arg("limits_json"), py::arg("baseline_json"),

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import _magnav
 
-__all__ = ["Track", "Analysis", "Simulation", "analyze", "simulate", "check"]
+__all__ = ["Track", "Analysis", "Simulation", "analyze", "read_log", "simulate", "check"]
 
 _SEGMENT_OPTIONS = ("segment_corner_turn_deg", "segment_corner_length_mm", "segment_corner_before_mm",
                     "segment_corner_after_mm", "segment_straight_radius_mm", "segment_curve_turn_deg", "segment_window_mm")
@@ -169,6 +169,22 @@ def _columns_of(log):
         except (TypeError, ValueError) as e:
             raise ValueError(f"(in memory): column '{name}' is not numeric ({e})") from None
     return [n for n, _ in items], arrays
+
+
+def read_log(path, topic=None, frame=None):
+    """A log file's columns as `magnav analyze` reads them, as a pandas DataFrame.
+
+    Any format the reader tells apart by content: a telemetry CSV in any dialect (a '#'
+    header, ';', tab or whitespace, a BOM) or a TUM trajectory (t_s, x_mm, y_mm, heading_rad
+    from its quaternion's yaw); units converted to the CSV contract's (x_m -> x_mm). topic=
+    and frame= pick a bag's pose source: bags are recognised and refused for now.
+    """
+    import pandas as pd
+
+    path = _existing(path, "log")
+    if topic is not None or frame is not None:
+        raise ValueError(f"{path}: topic= and frame= pick a bag's pose source; this version reads no bags yet")
+    return pd.DataFrame(_magnav.read_log(path))
 
 
 def analyze(log, track, name=None, **options):

@@ -93,6 +93,36 @@ def test_a_dataframe_a_dict_and_the_csv_give_the_same_metrics(run_dir):
         assert m == from_file
 
 
+def test_read_log_gives_what_analyze_reads_in_any_dialect_and_as_tum(run_dir, tmp_path):
+    frame = pd.read_csv(run_dir / "telemetry.csv")
+    pose = frame[["t_s", "x_mm", "y_mm", "heading_rad"]]
+    # The same run as numpy.savetxt writes it (a '#' header, spaces) and as a ';' CSV in metres.
+    savetxt = tmp_path / "run-savetxt.txt"
+    np.savetxt(savetxt, pose.to_numpy(), fmt="%.17g", header="t_s x_mm y_mm heading_rad")
+    semicolon = tmp_path / "run-semicolon.csv"
+    pose.assign(x_mm=pose.x_mm / 1000, y_mm=pose.y_mm / 1000).rename(columns={"x_mm": "x_m", "y_mm": "y_m"}).to_csv(
+        semicolon, sep=";", index=False, float_format="%.17g")
+    read = magnav.read_log(savetxt)
+    assert list(read.columns) == ["t_s", "x_mm", "y_mm", "heading_rad"]
+    assert np.array_equal(read.to_numpy(), pose.to_numpy())
+    metres = magnav.read_log(semicolon)
+    assert list(metres.columns) == ["t_s", "x_mm", "y_mm", "heading_rad"]
+    assert np.allclose(metres.to_numpy(), pose.to_numpy(), rtol=1e-12, atol=1e-9)
+    # A TUM file: analysed from its path as from the frame read_log gives.
+    tum = tmp_path / "run.tum"
+    yaw = pose.heading_rad.to_numpy()
+    xyz = np.c_[pose.t_s, pose.x_mm / 1000, pose.y_mm / 1000, np.zeros(len(pose)), np.zeros(len(pose)),
+                np.zeros(len(pose)), np.sin(yaw / 2), np.cos(yaw / 2)]
+    np.savetxt(tum, xyz, fmt="%.17g", header="timestamp tx ty tz qx qy qz qw")
+    from_path = magnav.analyze(str(tum), PAPER).metrics
+    from_frame = magnav.analyze(magnav.read_log(tum), PAPER, name="run").metrics
+    from_frame["inputs"] = from_path["inputs"]
+    assert from_frame == from_path
+    assert from_path["distance_mm"] > 1000  # scored along the track, not refused
+    with pytest.raises(ValueError, match="bag"):
+        magnav.read_log(tum, topic="/odom")
+
+
 def test_columns_in_other_names_and_units_are_read_as_the_cli_reads_them(run_dir):
     frame = pd.read_csv(run_dir / "telemetry.csv")
     plain = magnav.analyze(frame, PAPER).metrics
