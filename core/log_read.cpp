@@ -1,6 +1,7 @@
 // Telling a log's format and reading it (log_read.hpp).
 #include "core/log_read.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -129,7 +130,7 @@ TelemetryTable parse_tum_trajectory(std::string_view text, const std::string& so
   return t;
 }
 
-TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& options) {
+TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& options, LogFormat* format) {
   if (std::filesystem::is_directory(path)) {
     if (std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml"))
       refuse_bag(path, LogFormat::rosbag2_folder);
@@ -138,6 +139,7 @@ TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& opt
   const FileBytes bytes(path);
   const std::string_view text = bytes.view();
   const LogFormat f = detect_log_format(path, text.substr(0, 4096));
+  if (format) *format = f;
   switch (f) {
     case LogFormat::csv:
       return parse_telemetry_csv(text, path, options);
@@ -146,6 +148,37 @@ TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& opt
     default:
       refuse_bag(path, f);
   }
+}
+
+nlohmann::json log_info_json(const std::string& path) {
+  LogFormat f = LogFormat::csv;
+  TelemetryReadOptions every_column;
+  every_column.require_time = false;  // a log sampled by distance, or a course of points
+  const TelemetryTable t = read_log(path, every_column, &f);
+  nlohmann::json j;
+  j["file"] = path;
+  j["format"] = log_format_name(f);
+  j["rows"] = t.rows();
+  const Column<double>* time = t.column(TelemetryColumn::t_s);
+  if (time && !time->empty()) {
+    j["t_start_s"] = time->front();
+    j["t_end_s"] = time->back();
+  } else {
+    j["t_start_s"] = nullptr;
+    j["t_end_s"] = nullptr;
+  }
+  // Each column as the source named it, what the reader made of it, and whether analyze reads it.
+  nlohmann::json columns = nlohmann::json::array();
+  const bool as_found = t.source_columns.size() == t.names.size();  // a CSV's: one name per column
+  for (std::size_t i = 0; i < t.names.size(); ++i) {
+    const std::string& name = t.names[i];
+    const bool contract =
+        std::find(kTelemetryColumns.begin(), kTelemetryColumns.end(), name) != kTelemetryColumns.end();
+    columns.push_back(
+        {{"name", as_found ? t.source_columns[i] : name}, {"read_as", name}, {"read_by_analyze", contract}});
+  }
+  j["columns"] = columns;
+  return j;
 }
 
 }  // namespace magnav

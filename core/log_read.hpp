@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 #include "core/telemetry.hpp"
 
 namespace magnav {
@@ -22,8 +24,12 @@ LogFormat detect_log_format(const std::string& path, std::string_view head);
 // Throws InputError "SOURCE:LINE: what is wrong".
 TelemetryTable parse_tum_trajectory(std::string_view text, const std::string& source);
 
-// The log at `path` read as its format says, into the columns `options` asks for. Throws
-// InputError naming the file for one it cannot read.
-TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& options = {});
+// What `magnav log info` prints: the format, the rows, the time span, each column found and
+// whether the analysis reads it (a contract column, in any unit spelling) or leaves it.
+nlohmann::json log_info_json(const std::string& path);
+
+// The log at `path` read as its format says, into the columns `options` asks for (and the
+// format into `format`, where given). Throws InputError naming the file for one it cannot read.
+TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& options = {}, LogFormat* format = nullptr);
 
 }  // namespace magnav

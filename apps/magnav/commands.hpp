@@ -48,6 +48,7 @@ void add_segment_options(CLI::App& cmd, SegmentRule& rule);
 void add_course_options(CLI::App& cmd, CourseOptions& course);
 
 void add_track_command(CLI::App& app, Action& action);
+void add_log_command(CLI::App& app, Action& action);
 void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures);
 // `draw_figures`: how a run whose folder lacks its figures gets them (magnav-render's;
 // none in the render-free magnav, which hands such a report to magnav-render).

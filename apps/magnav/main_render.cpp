@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   magnav::cli::init_app(app);
   magnav::cli::Action action;
   magnav::cli::add_track_command(app, action);
+  magnav::cli::add_log_command(app, action);
   magnav::cli::add_analyze_commands(app, action, &magnav::views::run_analyze_with_figures);
   magnav::cli::add_report_command(app, action, &magnav::views::draw_report_figures);
   magnav::cli::add_simulate_command(app, action);

@@ -36,7 +36,7 @@ TEST(Cli, UsageErrorsExit2AndHelpExits0) {
   const auto unknown = run_magnav("frobnicate");
   EXPECT_EQ(unknown.exit_code, 2);
   // The word that is no command is named, with the commands there are.
-  EXPECT_NE(unknown.err.find("unknown command \"frobnicate\" (one of: track, analyze,"), std::string::npos)
+  EXPECT_NE(unknown.err.find("unknown command \"frobnicate\" (one of: track, log, analyze,"), std::string::npos)
       << unknown.err;
   EXPECT_NE(run_magnav("track frob").err.find("magnav track: unknown command \"frob\" (one of: info)"),
             std::string::npos);

@@ -134,5 +134,22 @@ TEST(CliCourses, ABadCourseIsRefusedOrMendedInOneLine) {
   EXPECT_NE(noted.err.find(bow + ": note: the line crosses itself at (200, 200) mm"), std::string::npos) << noted.err;
 }
 
+TEST(CliLogs, LogInfoSaysWhatALogHoldsAndWhatAnalyzeReads) {
+  test::TempDir dir;
+  const std::string log = dir.write("robot.csv", "# from a spreadsheet\nt_s;x_m;y_m;speed\n0,0;1,5;0;3\n0,5;1,6;0;3\n");
+  const auto r = run_magnav("log info " + quoted(log));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format"], "telemetry CSV");
+  EXPECT_EQ(j["rows"], 2);
+  EXPECT_EQ(j["t_end_s"], 0.5);
+  ASSERT_EQ(j["columns"].size(), 4u);
+  EXPECT_EQ(j["columns"][1], nlohmann::json({{"name", "x_m"}, {"read_as", "x_mm"}, {"read_by_analyze", true}}));
+  EXPECT_EQ(j["columns"][3], nlohmann::json({{"name", "speed"}, {"read_as", "speed"}, {"read_by_analyze", false}}));
+  const auto bag = run_magnav("log info " + quoted(dir.write("run.mcap", std::string("\x89MCAP0\r\n", 8))));
+  EXPECT_EQ(bag.exit_code, 2);
+  EXPECT_NE(bag.err.find("a MCAP bag"), std::string::npos) << bag.err;
+}
+
 }  // namespace
 }  // namespace magnav

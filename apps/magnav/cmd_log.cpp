@@ -1,0 +1,27 @@
+// magnav log info LOG: what a log file holds, as JSON on stdout.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "apps/magnav/commands.hpp"
+#include "core/log_read.hpp"
+
+namespace magnav::cli {
+
+void add_log_command(CLI::App& app, Action& action) {
+  CLI::App* log = app.add_subcommand("log", "Inspect log files");
+  log->require_subcommand(1);
+  CLI::App* info = log->add_subcommand(
+      "info", "Print a log's format, rows, time span and columns (and which of them analyze reads) as JSON");
+  auto path = std::make_shared<std::string>();
+  info->add_option("LOG", *path, "a telemetry CSV (any dialect) or a TUM trajectory")->required();
+  info->callback([&action, path] {
+    action = [path] {
+      const std::string text = log_info_json(*path).dump(2);
+      std::printf("%s\n", text.c_str());
+      return 0;
+    };
+  });
+}
+
+}  // namespace magnav::cli
