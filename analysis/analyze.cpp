@@ -70,51 +70,47 @@ AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const An
   return r;
 }
 
-std::span<const AnalysisNumberOption> analysis_number_options() {
+std::span<const DeclaredField<AnalysisOptions>> analysis_option_fields() {
   using O = AnalysisOptions;
-  static constexpr AnalysisNumberOption kOptions[] = {
-      {"lost_threshold_mm", "|e_true| beyond which the line is lost", Bounds::positive(), true,
-       [](O& o) -> double& { return o.metrics.end.lost_threshold_mm; }},
-      {"lost_time_s", "how long the line must be lost to end the run", Bounds::non_negative(), true,
-       [](O& o) -> double& { return o.metrics.end.lost_time_s; }},
-      {"lost_distance_mm", "a log without a clock: over how much travel the line must be lost to end the run",
-       Bounds::non_negative(), true, [](O& o) -> double& { return o.metrics.lost_distance_mm; }},
-      {"fall_deg", "|pitch| beyond which the robot fell", Bounds::positive(), true,
-       [](O& o) -> double& { return o.metrics.end.fall_deg; }},
-      {"steady_skip_mm", "curve steady state starts this far into the curve", Bounds::non_negative(), true,
-       [](O& o) -> double& { return o.metrics.steady_skip_mm; }},
-      {"completion_tolerance_mm", "an open track counts as completed this close to its end", Bounds::non_negative(),
-       true, [](O& o) -> double& { return o.metrics.completion_tolerance_mm; }},
-      {"distance_gate_mm",
+  using B = Bounds;
+  static const DeclaredField<O> kFields[] = {
+      {"lost_threshold_mm", "mm", B::positive(), "|e_true| beyond which the line is lost",
+       field_of<O>(MAGNAV_MEMBER(metrics.end.lost_threshold_mm))},
+      {"lost_time_s", "s", B::non_negative(), "how long the line must be lost to end the run",
+       field_of<O>(MAGNAV_MEMBER(metrics.end.lost_time_s))},
+      {"lost_distance_mm", "mm", B::non_negative(),
+       "a log without a clock: over how much travel the line must be lost to end the run",
+       field_of<O>(MAGNAV_MEMBER(metrics.lost_distance_mm))},
+      {"fall_deg", "deg", B::positive(), "|pitch| beyond which the robot fell",
+       field_of<O>(MAGNAV_MEMBER(metrics.end.fall_deg))},
+      {"steady_skip_mm", "mm", B::non_negative(), "curve steady state starts this far into the curve",
+       field_of<O>(MAGNAV_MEMBER(metrics.steady_skip_mm))},
+      {"completion_tolerance_mm", "mm", B::non_negative(), "an open track counts as completed this close to its end",
+       field_of<O>(MAGNAV_MEMBER(metrics.completion_tolerance_mm))},
+      {"distance_gate_mm", "mm", B::non_negative(),
        "a sample farther than this from the line is off it (not scored; 0: 200, or the line's width where wider)",
-       Bounds::non_negative(), true, [](O& o) -> double& { return o.align.gate_distance_mm; }},
-      {"heading_gate_deg", "a heading this far off the line's is against it (not scored)", Bounds::closed(0.0, 180.0),
-       true, [](O& o) -> double& { return o.align.gate_heading_deg; }},
-      {"start_distance_mm", "open track: the log's first pose at most this far from its start", Bounds::non_negative(),
-       true, [](O& o) -> double& { return o.align.start_distance_mm; }},
-      {"t_start",
-       "leave out the samples before this time (s)",
-       {},
-       false,
-       [](O& o) -> double& { return o.align.t_start_s; }},
-      {"t_end",
-       "leave out the samples after this time (s)",
-       {},
-       false,
-       [](O& o) -> double& { return o.align.t_end_s; }},
+       field_of<O>(MAGNAV_MEMBER(align.gate_distance_mm))},
+      {"heading_gate_deg", "deg", B::closed(0.0, 180.0), "a heading this far off the line's is against it (not scored)",
+       field_of<O>(MAGNAV_MEMBER(align.gate_heading_deg))},
+      {"start_distance_mm", "mm", B::non_negative(), "open track: the log's first pose at most this far from its start",
+       field_of<O>(MAGNAV_MEMBER(align.start_distance_mm))},
+      {"t_start", "s", {}, "leave out the samples before this time", field_of<O>(MAGNAV_MEMBER(align.t_start_s))},
+      {"t_end", "s", {}, "leave out the samples after this time", field_of<O>(MAGNAV_MEMBER(align.t_end_s))},
       {"sensor_lead_mm",
+       "mm",
+       {},
        "how far the sensor leads the axle: added to s_odom_mm for a log without a pose; a log of the axle's "
        "pose alone is scored this far ahead of it along heading_rad",
-       {},
-       true,
-       [](O& o) -> double& { return o.align.sensor_lead_mm; }},
-      {"max_speed_mm_s",
+       field_of<O>(MAGNAV_MEMBER(align.sensor_lead_mm))},
+      {"max_speed_mm_s", "mm/s", B::positive(),
        "a pose whose closest point lies farther along the line than this speed (plus 50 mm) allows since the last one "
-       "is "
-       "too_fast (not scored)",
-       Bounds::positive(), true, [](O& o) -> double& { return o.align.max_speed_mm_s; }},
+       "is too_fast (not scored)",
+       field_of<O>(MAGNAV_MEMBER(align.max_speed_mm_s))},
+      {"route_end_tag", "", B::closed(0.0, 1 << 30),
+       "track with junctions: the route ends at this tag, a stop (0: at the route's end)",
+       field_of<O>(MAGNAV_MEMBER(route.end_tag))},
   };
-  return kOptions;
+  return kFields;
 }
 
 void score_aligned_run(AnalysedRun& r, const MetricsOptions& options) {

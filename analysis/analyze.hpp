@@ -9,7 +9,7 @@
 #include "analysis/align.hpp"
 #include "analysis/metrics.hpp"
 #include "analysis/route_taken.hpp"
-#include "core/bounds.hpp"
+#include "core/declared_field.hpp"
 
 namespace magnav {
 
@@ -25,17 +25,9 @@ struct AnalysisOptions {
   Parallelism parallelism;
 };
 
-// analyze's numeric options, declared once for the CLI (`--lost-threshold-mm`) and Python
-// (`lost_threshold_mm=`): the name (the flag is it with '-' for '_'), what it means, its
-// bounds, whether --help shows its default, and the field it sets.
-struct AnalysisNumberOption {
-  const char* name;
-  const char* help;
-  Bounds bounds;
-  bool show_default;
-  double& (*field)(AnalysisOptions&);
-};
-std::span<const AnalysisNumberOption> analysis_number_options();
+// analyze's options that are one value each, declared once (core/declared_field.hpp) for
+// the CLI (`--lost-threshold-mm`), Python (`lost_threshold_mm=`) and docs/options.md.
+std::span<const DeclaredField<AnalysisOptions>> analysis_option_fields();
 
 struct AnalysedRun {
   AlignedRun aligned;

@@ -4,11 +4,13 @@ add_library(magnav_core
   file_bytes.cpp
   format.cpp
   json_path.cpp
+  declared_field_json.cpp
   json_reader.cpp
   paths.cpp
   nelder_mead.cpp
   option_names.cpp
   region_rule.cpp
+  segment_rule.cpp
   track_crossings.cpp
   track_segments.cpp
   run_status.cpp

@@ -67,10 +67,12 @@ std::string bounds_violation(double v, const Bounds& b) {
   return {};
 }
 
-std::string bounds_text(const Bounds& b) {
-  const auto lower = b.gt ? "> " + number_text(*b.gt) : b.ge ? ">= " + number_text(*b.ge) : std::string();
-  const auto upper = b.lt ? "< " + number_text(*b.lt) : b.le ? "<= " + number_text(*b.le) : std::string();
-  if (b.ge && b.le) return number_text(*b.ge) + " to " + number_text(*b.le);
+std::string bounds_text(const Bounds& b) { return bounds_text(b, number_text); }
+
+std::string bounds_text(const Bounds& b, std::string (*number)(double)) {
+  const auto lower = b.gt ? "> " + number(*b.gt) : b.ge ? ">= " + number(*b.ge) : std::string();
+  const auto upper = b.lt ? "< " + number(*b.lt) : b.le ? "<= " + number(*b.le) : std::string();
+  if (b.ge && b.le) return number(*b.ge) + " to " + number(*b.le);
   if (lower.empty() || upper.empty()) return lower + upper;
   return lower + " and " + upper;
 }
@@ -96,6 +98,11 @@ const nlohmann::json& JsonObject::get(std::string_view key) const {
   auto it = value_->find(key);
   if (it == value_->end()) fail(key, "missing required key");
   return *it;
+}
+
+const nlohmann::json& JsonObject::value(std::string_view key) {
+  read_.emplace(key);
+  return get(key);
 }
 
 double JsonObject::number(std::string_view key, const Bounds& bounds) {

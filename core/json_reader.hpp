@@ -36,6 +36,8 @@ class JsonObject {
   bool has(std::string_view key) const;
   // Every key of the object, in order, each marked read (an object of free-form entries).
   std::vector<std::pair<std::string, const nlohmann::json*>> entries();
+  // The value at `key`, marked read, for a reader that checks it itself (a declared field).
+  const nlohmann::json& value(std::string_view key);
   double number(std::string_view key, const Bounds& bounds = {});
   std::optional<double> optional_number(std::string_view key, const Bounds& bounds = {});
   double number_or(std::string_view key, double fallback, const Bounds& bounds = {});
@@ -91,5 +93,7 @@ std::string json_type_name(const nlohmann::json& v);
 std::string bounds_violation(double v, const Bounds& bounds);
 // The bounds as a reader of --help takes them: "> 0", ">= 0", "0 to 180".
 std::string bounds_text(const Bounds& bounds);
+// The same with the numbers written by `number` (every digit, for a table of fields).
+std::string bounds_text(const Bounds& bounds, std::string (*number)(double));
 
 }  // namespace magnav

@@ -3,7 +3,9 @@
 // rule its segments were found by.
 #pragma once
 
-#include "core/bounds.hpp"
+#include <span>
+
+#include "core/declared_field.hpp"
 
 namespace magnav {
 
@@ -39,31 +41,9 @@ inline double window_for_course_mm(double median_point_spacing_mm) {
   return median_point_spacing_mm * 3.0 > kSegmentWindowMm ? median_point_spacing_mm * 3.0 : kSegmentWindowMm;
 }
 
-// The rule's thresholds by name, declared once for the CLI (`--segment-corner-turn-deg` of
-// track info and analyze) and Python (`segment_corner_turn_deg=`): the name (the flag is it
-// with '-' for '_'), what it means and its bounds.
-struct SegmentRuleOption {
-  const char* name;
-  const char* help;
-  Bounds bounds;
-  double SegmentRule::*field;
-};
-inline constexpr SegmentRuleOption kSegmentRuleOptions[] = {
-    {"segment_corner_turn_deg",
-     "a corner turns at least this much ... (a track that declares no regions, segmented from its curvature)",
-     Bounds::closed(1.0, 180.0), &SegmentRule::corner_turn_deg},
-    {"segment_corner_length_mm", "... within this length", Bounds::positive(), &SegmentRule::corner_length_mm},
-    {"segment_corner_before_mm", "a corner's segment starts this far before its turn", Bounds::non_negative(),
-     &SegmentRule::corner_before_mm},
-    {"segment_corner_after_mm", "... and ends this far after it (where the overshoot is)", Bounds::non_negative(),
-     &SegmentRule::corner_after_mm},
-    {"segment_straight_radius_mm", "bending less tightly than this radius is straight", Bounds::positive(),
-     &SegmentRule::straight_radius_mm},
-    {"segment_curve_turn_deg", "a curve turns at least this much in all, else it is part of the straight",
-     Bounds::non_negative(), &SegmentRule::curve_turn_deg},
-    {"segment_window_mm",
-     "the curvature is averaged over this length (0: 100 mm, or 3 point spacings of a course of points where more)",
-     Bounds::non_negative(), &SegmentRule::window_mm},
-};
+// The rule's thresholds by name, declared once (declared_field.hpp) for the CLI
+// (`--segment-corner-turn-deg` of track info and analyze), Python (`segment_corner_turn_deg=`)
+// and docs/options.md.
+std::span<const DeclaredField<SegmentRule>> segment_rule_fields();
 
 }  // namespace magnav

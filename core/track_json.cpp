@@ -385,6 +385,21 @@ Track track_from_points(const std::vector<Vec2>& points, const std::string& name
   return track;
 }
 
+std::span<const DeclaredField<CourseOptions>> course_option_fields() {
+  using C = CourseOptions;
+  static const DeclaredField<C> kFields[] = {
+      {"closed",
+       "",
+       {},
+       "a CSV course is a loop, though its last point is not its first",
+       field_of<C>(MAGNAV_MEMBER(closed))},
+      {"line_width_mm", "mm", Bounds::positive(),
+       "the line's width (a JSON track's own line_width_mm otherwise, 15 for a CSV course)",
+       field_of<C>(MAGNAV_MEMBER(line_width_mm))},
+  };
+  return kFields;
+}
+
 Track load_track_file(const std::string& path, const SegmentRule& segments, const CourseOptions& course) {
   if (std::filesystem::path(path).extension() == ".csv") return track_from_points_csv(path, segments, course);
   if (course.closed) {

@@ -1,13 +1,15 @@
 // Track files (JSON): loading with validation, and the summary `magnav track info` prints.
-// The format is described in README.md ("Track files").
+// The format is described in docs/formats.md ("Track files").
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "core/declared_field.hpp"
 #include "core/track.hpp"
 #include "core/track_segments.hpp"
 
@@ -18,6 +20,8 @@ struct CourseOptions {
   bool closed = false;                  // a course of points: a loop, though its last point is not its first
   std::optional<double> line_width_mm;  // the line's width (else a JSON track's own, 15 mm for points)
 };
+// CourseOptions by name (declared_field.hpp): `--closed`, `--line-width-mm`; `closed=`, ...
+std::span<const DeclaredField<CourseOptions>> course_option_fields();
 
 // Throws InputError naming the file and JSON path of the first problem found. A .csv file
 // is a path of points (columns x_mm, y_mm or x_m, y_m): one polyline, a loop when its last

@@ -41,9 +41,9 @@ std::vector<std::string> Provenance::fitted_knobs() const {
 std::vector<std::string> model_parameter_paths() {
   std::vector<std::string> paths;
   for (const sim::ScenarioField& f : sim::scenario_fields()) {
-    const std::string p = f.path;
+    const std::string p = f.name;
     const bool model = p.rfind("robot.", 0) == 0 || p.rfind("environment.", 0) == 0;
-    if (model && f.type != sim::FieldType::text) paths.push_back(p);
+    if (model && field_kind(f) != FieldKind::text) paths.push_back(p);
   }
   std::size_t n = 0;
   const fw::ParamSpec* table = fw::param_table(&n);

@@ -1,8 +1,23 @@
 #include "python/analyze_options.hpp"
 
+#include "core/declared_field_json.hpp"
 #include "core/json_reader.hpp"
 
 namespace magnav::python {
+
+namespace {
+
+// Every field of the table the options give, validated as a file's would be.
+template <class Root>
+void read_fields(JsonObject& o, std::span<const DeclaredField<Root>> table, Root& into) {
+  for (const DeclaredField<Root>& f : table) {
+    if (!o.has(f.name)) continue;
+    const std::optional<FieldError> e = set_field_json(into, f, o.value(f.name));
+    if (e) o.fail(f.name, e->why);
+  }
+}
+
+}  // namespace
 
 AnalyzeOptions analyze_options_from_json(const nlohmann::json& options) {
   AnalyzeOptions r;
@@ -13,10 +28,6 @@ AnalyzeOptions analyze_options_from_json(const nlohmann::json& options) {
     al.channel = c == "true"        ? ErrorChannel::truth
                  : c == "estimated" ? ErrorChannel::estimated
                                     : ErrorChannel::automatic;
-  }
-  for (const AnalysisNumberOption& n : analysis_number_options()) {
-    double& field = n.field(r.analysis);
-    field = o.number_or(n.name, field, n.bounds);
   }
   if (o.has("rename")) {
     JsonObject renames = o.object("rename");
@@ -31,12 +42,9 @@ AnalyzeOptions analyze_options_from_json(const nlohmann::json& options) {
     for (std::size_t i = 0; i < a.size(); ++i) branches.push_back(a.string(i));
     r.analysis.route.planned = branches;
   }
-  if (o.has("route_end_tag")) r.analysis.route.end_tag = static_cast<int>(o.integer("route_end_tag", 1, 1 << 30));
-  if (o.has("closed")) r.course.closed = o.boolean_or("closed", false);
-  if (o.has("line_width_mm")) r.course.line_width_mm = o.number("line_width_mm", Bounds::positive());
-  for (const SegmentRuleOption& n : kSegmentRuleOptions) {
-    r.segments.*n.field = o.number_or(n.name, r.segments.*n.field, n.bounds);
-  }
+  read_fields(o, analysis_option_fields(), r.analysis);
+  read_fields(o, segment_rule_fields(), r.segments);
+  read_fields(o, course_option_fields(), r.course);
   o.finish();
   return r;
 }

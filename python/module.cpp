@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -266,6 +267,17 @@ PYBIND11_MODULE(_magnav, m) {
   m.def("analyze_columns", &analyze_columns, py::arg("names"), py::arg("arrays"), py::arg("track"),
         py::arg("options_json"), py::arg("name"), py::arg("source"));
   m.def("read_log", &read_log_columns, py::arg("path"));
+  // The declared keywords by group: what analyze and Track.load take (analyze_options.hpp).
+  m.def("option_names", [] {
+    const auto names = [](auto table) {
+      std::vector<std::string> out;
+      for (const auto& f : table) out.emplace_back(f.name);
+      return out;
+    };
+    return std::map<std::string, std::vector<std::string>>{{"analyze", names(analysis_option_fields())},
+                                                           {"segment", names(segment_rule_fields())},
+                                                           {"course", names(course_option_fields())}};
+  });
   m.def("simulate", &simulate, py::arg("scenario_json"), py::arg("source"), py::arg("seed"), py::arg("sets"),
         py::arg("out"));
   m.def("check", &check, py::arg("metrics_json"), py::arg("limits_json"), py::arg("baseline_json"),

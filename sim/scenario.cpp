@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/declared_field_json.hpp"
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
 #include "core/paths.hpp"
@@ -27,18 +28,16 @@ ValueSource child(const ValueSource& where, const std::string& key) {
   return {where.file, where.json_path + "/" + key};
 }
 
-const ScenarioField* find_field(const std::string& path) {
-  for (const ScenarioField& f : scenario_fields()) {
-    if (path == f.path) return &f;
-  }
-  return nullptr;
-}
+// `at` is "" or "/3" (a field's array element).
+ValueSource child_path(const ValueSource& where, const std::string& at) { return {where.file, where.json_path + at}; }
+
+const ScenarioField* find_field(const std::string& path) { return find_declared_field(scenario_fields(), path); }
 
 // A path that fields lie under ("robot.plant"), not a field itself.
 bool is_group(const std::string& path) {
   if (path.empty()) return true;
   for (const ScenarioField& f : scenario_fields()) {
-    if (std::string_view(f.path).starts_with(path + ".")) return true;
+    if (std::string_view(f.name).starts_with(path + ".")) return true;
   }
   return path == kFirmwareGroup;
 }
@@ -52,76 +51,7 @@ std::string join(const std::string& prefix, const std::string& key) {
 }
 
 void set_field(ScenarioSpec& sc, const ScenarioField& f, const nlohmann::json& v, const ValueSource& where) {
-  void* at = f.at(sc);
-  switch (f.type) {
-    case FieldType::real: {
-      if (!v.is_number()) fail(where, "expected a number, got " + json_type_name(v));
-      const double d = v.get<double>();
-      if (auto why = bounds_violation(d, f.bounds); !why.empty()) fail(where, why);
-      *static_cast<double*>(at) = d;
-      return;
-    }
-    case FieldType::integer:
-    case FieldType::seed: {
-      if (!v.is_number_integer()) fail(where, "expected an integer, got " + json_type_name(v));
-      const long long i = v.get<long long>(), lo = static_cast<long long>(*f.bounds.ge),
-                      hi = static_cast<long long>(*f.bounds.le);
-      if (i < lo || i > hi) {
-        fail(where,
-             "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + std::to_string(i) + ")");
-      }
-      if (f.type == FieldType::seed) {
-        *static_cast<uint64_t*>(at) = static_cast<uint64_t>(i);
-      } else {
-        *static_cast<int*>(at) = static_cast<int>(i);
-      }
-      return;
-    }
-    case FieldType::boolean:
-      if (!v.is_boolean()) fail(where, "expected a boolean, got " + json_type_name(v));
-      *static_cast<bool*>(at) = v.get<bool>();
-      return;
-    case FieldType::text:
-      if (!v.is_string()) fail(where, "expected a string, got " + json_type_name(v));
-      *static_cast<std::string*>(at) = v.get<std::string>();
-      return;
-    case FieldType::real_array: {
-      const int n = f.length(sc);
-      if (!v.is_array()) fail(where, "expected an array, got " + json_type_name(v));
-      if (static_cast<int>(v.size()) != n) fail(where, "expected " + std::to_string(n) + " values (" + f.unit + ")");
-      double* out = static_cast<double*>(at);
-      for (int i = 0; i < n; ++i) {
-        const nlohmann::json& e = v[static_cast<std::size_t>(i)];
-        const ValueSource here = child(where, std::to_string(i));
-        if (!e.is_number()) fail(here, "expected a number, got " + json_type_name(e));
-        if (auto why = bounds_violation(e.get<double>(), f.bounds); !why.empty()) fail(here, why);
-        out[i] = e.get<double>();
-      }
-      return;
-    }
-  }
-}
-
-nlohmann::json get_field(const ScenarioSpec& sc, const ScenarioField& f) {
-  void* at = f.at(const_cast<ScenarioSpec&>(sc));
-  switch (f.type) {
-    case FieldType::real:
-      return *static_cast<double*>(at);
-    case FieldType::integer:
-      return *static_cast<int*>(at);
-    case FieldType::seed:
-      return *static_cast<uint64_t*>(at);
-    case FieldType::boolean:
-      return *static_cast<bool*>(at);
-    case FieldType::text:
-      return *static_cast<std::string*>(at);
-    case FieldType::real_array: {
-      nlohmann::json a = nlohmann::json::array();
-      for (int i = 0; i < f.length(sc); ++i) a.push_back(static_cast<double*>(at)[i]);
-      return a;
-    }
-  }
-  return nullptr;
+  if (const std::optional<FieldError> e = set_field_json(sc, f, v)) fail(child_path(where, e->at), e->why);
 }
 
 void set_path(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value, const ValueSource& where);
@@ -249,7 +179,7 @@ std::optional<nlohmann::json> scenario_value(const ScenarioSpec& sc, const std::
     if (it == all.end()) return std::nullopt;
     return (*it)["value"];
   }
-  if (const ScenarioField* f = find_field(path)) return get_field(sc, *f);
+  if (const ScenarioField* f = find_field(path)) return field_json(sc, *f);
   return std::nullopt;
 }
 
@@ -293,7 +223,7 @@ Scenario compile_scenario(const ScenarioSpec& spec) {
 
 nlohmann::json scenario_to_json(const ScenarioSpec& sc) {
   nlohmann::json j = nlohmann::json::object();
-  for (const ScenarioField& f : scenario_fields()) j[f.path] = get_field(sc, f);
+  for (const ScenarioField& f : scenario_fields()) j[f.name] = field_json(sc, f);
   const nlohmann::json firmware = fw::firmware_params_to_json(sc.robot.firmware);
   for (const auto& [key, entry] : firmware.items()) {
     j[std::string(kFirmwareGroup) + "." + key] = entry["value"];

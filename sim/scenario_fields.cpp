@@ -12,28 +12,17 @@ using B = Bounds;
 const B pos = B::positive(), nn = B::non_negative();
 B range(double lo, double hi) { return B::closed(lo, hi); }
 
-int hall_channels(const S& s) { return s.robot.geometry.hall_channels; }
-int two(const S&) { return 2; }
-
-#define REAL(path, unit, bounds, field)                                                  \
-  ScenarioField {                                                                        \
-    path, unit, FieldType::real, bounds, [](S& s) -> void* { return &s.field; }, nullptr \
-  }
-#define INT(path, lo, hi, field)                                                                 \
-  ScenarioField {                                                                                \
-    path, "", FieldType::integer, range(lo, hi), [](S& s) -> void* { return &s.field; }, nullptr \
-  }
-#define BOOL(path, field)                                                             \
-  ScenarioField {                                                                     \
-    path, "", FieldType::boolean, {}, [](S& s) -> void* { return &s.field; }, nullptr \
-  }
-#define TEXT(path, field)                                                          \
-  ScenarioField {                                                                  \
-    path, "", FieldType::text, {}, [](S& s) -> void* { return &s.field; }, nullptr \
-  }
-#define ARRAY(path, unit, bounds, field, len)                                                 \
-  ScenarioField {                                                                             \
-    path, unit, FieldType::real_array, bounds, [](S& s) -> void* { return &s.field[0]; }, len \
+// Each row: path, unit, bounds, the member. Help is "" here: docs/formats.md says what the
+// groups are, and a field's path and unit name it.
+#define FIELD(path, unit, bounds, member) \
+  ScenarioField { path, unit, bounds, "", field_of<S>(MAGNAV_MEMBER(member)) }
+#define REAL(path, unit, bounds, member) FIELD(path, unit, bounds, member)
+#define INT(path, lo, hi, member) FIELD(path, "", range(lo, hi), member)
+#define BOOL(path, member) FIELD(path, "", {}, member)
+#define TEXT(path, member) FIELD(path, "", {}, member)
+#define ARRAY(path, unit, bounds, member, count)                                                  \
+  ScenarioField {                                                                                 \
+    path, unit, bounds, "", array_of<S>([](auto& s) { return std::span(s.member).first(count); }) \
   }
 
 // Ranges are physical plausibility, wide enough for studies, narrow enough to catch a unit
@@ -46,8 +35,7 @@ std::vector<ScenarioField> make_table() {
       REAL("hold_time_max_s", "s", range(0.1, 60), hold_time_max_s),
       REAL("start_s_mm", "mm", nn, start_s_mm),
       INT("route_end_tag", 0, 1 << 30, route_end_tag),
-      ScenarioField{"seed", "", FieldType::seed, range(0, 9007199254740992.0), [](S& s) -> void* { return &s.seed; },
-                    nullptr},
+      INT("seed", 0, 9007199254740992.0, seed),
 
       TEXT("robot.name", robot.name),
       BOOL("robot.calibrate_hall", robot.calibrate_hall),
@@ -78,8 +66,8 @@ std::vector<ScenarioField> make_table() {
       REAL("robot.geometry.mount_height_mm", "mm", pos, robot.geometry.mount_height_mm),
       INT("robot.geometry.hall_channels", 2, fw::kMaxHallChannels, robot.geometry.hall_channels),
       ARRAY("robot.geometry.hall_positions_mm", "mm, +left", range(-300, 300), robot.geometry.hall_positions_mm,
-            hall_channels),
-      ARRAY("robot.geometry.ir_positions_mm", "mm, +left", range(-300, 300), robot.geometry.ir_positions_mm, two),
+            static_cast<std::size_t>(s.robot.geometry.hall_channels)),
+      ARRAY("robot.geometry.ir_positions_mm", "mm, +left", range(-300, 300), robot.geometry.ir_positions_mm, 2),
 
       REAL("robot.imu.height_m", "m", range(-0.5, 0.5), robot.imu.height_m),
       REAL("robot.imu.gyro_noise_dps_rthz", "deg/s/sqrt(Hz)", nn, robot.imu.gyro_noise_dps_rthz),
@@ -156,6 +144,7 @@ std::vector<ScenarioField> make_table() {
   };
 }
 
+#undef FIELD
 #undef REAL
 #undef INT
 #undef BOOL

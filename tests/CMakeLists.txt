@@ -16,7 +16,7 @@ endfunction()
 
 magnav_test_program(core LIBS magnav_core SOURCES
   core/test_csv_dialects.cpp core/test_json_path.cpp core/test_log_read.cpp core/test_nelder_mead.cpp core/test_run_status.cpp core/test_telemetry.cpp
-  core/test_option_names.cpp core/test_stats.cpp core/test_track.cpp core/test_track_json.cpp core/test_track_route.cpp)
+  core/test_declared_field.cpp core/test_option_names.cpp core/test_stats.cpp core/test_track.cpp core/test_track_json.cpp core/test_track_route.cpp)
 magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
   firmware/test_firmware_control.cpp firmware/test_firmware_estimators.cpp firmware/test_firmware_tasks.cpp)
 magnav_test_program(sim LIBS magnav_sim magnav_firmware_stream SOURCES
@@ -25,7 +25,7 @@ magnav_test_program(sim LIBS magnav_sim magnav_firmware_stream SOURCES
 magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_analysis_invariants.cpp
   analysis/test_course_scale.cpp analysis/test_laps.cpp analysis/test_real_logs.cpp analysis/test_user_courses.cpp analysis/test_metric_sets.cpp)
 magnav_test_program(reporting LIBS magnav_reporting SOURCES reporting/test_html_report.cpp)
-magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp experiments/test_hypotheses.cpp)
+magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp experiments/test_hypotheses.cpp experiments/test_options_reference.cpp)
 
 # Its own program: it replaces the global operator new to count allocations.
 add_executable(magnav_firmware_heap_test firmware/test_firmware_heap.cpp)

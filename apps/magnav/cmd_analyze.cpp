@@ -9,6 +9,7 @@
 
 #include "analysis/report.hpp"
 #include "apps/magnav/commands.hpp"
+#include "apps/magnav/field_options.hpp"
 #include "apps/magnav/render_forwarding.hpp"
 #include "core/error.hpp"
 #include "reporting/analyze_job.hpp"
@@ -115,7 +116,7 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
         "--channel", a->channels,
         "error channel: true (ground truth), estimated (robot's), auto (default); once for all logs or once per log")
       ->check(CLI::IsMember({"auto", "true", "estimated"}));
-  add_analysis_number_options(*an, a->job.options);
+  add_field_options(*an, analysis_option_fields(), a->job.options);
   an->add_option("--rename", a->renames, "NEW=OLD: read the log's column OLD as NEW (repeat), e.g. x_m=odom_x");
   const DrawingFlag(&draw)[3] = kAnalyzeDrawingFlags;  // --figures, --report, --figure: what magnav-render runs
   an->add_flag(draw[0].flag, a->figures.all, draw[0].help);
@@ -124,11 +125,8 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   an->add_option("--route", a->route,
                  "track with junctions: the branches the run was to take, in order (a,b; none: the main line); "
                  "a log without a pose is scored along it, one with a pose along the branches it drove");
-  an->add_option("--route-end-tag", a->job.options.route.end_tag,
-                 "track with junctions: the route ends at this tag (a stop)")
-      ->check(CLI::PositiveNumber);
-  add_segment_options(*an, a->job.segments);
-  add_course_options(*an, a->job.course);
+  add_field_options(*an, segment_rule_fields(), a->job.segments);
+  add_field_options(*an, course_option_fields(), a->job.course);
   an->callback([&action, a, figures] { action = [a, figures] { return run_analyze(*a, figures); }; });
 
   auto c = std::make_shared<CheckJob>();

@@ -33,22 +33,9 @@ using AnalyzeWithFigures = std::function<AnalyzeResult(const AnalyzeJob&, const 
 // What draws the figures a report's run folder lacks (magnav-render's; null in magnav).
 using ReportFigureDrawer = std::function<std::vector<ReportFigure>(const ReportRun&)>;
 
-// A declared numeric option (kSegmentRuleOptions, analysis_number_options) on the CLI:
-// --NAME with '-' for '_', checked against its bounds as CLI11 states them.
-CLI::Option* add_number_option(CLI::App& cmd, const std::string& name, double& into, const std::string& help,
-                               const Bounds& bounds, bool show_default);
-
-// The analyze options of analysis_number_options(), into `options`.
-void add_analysis_number_options(CLI::App& cmd, AnalysisOptions& options);
-
-// The --segment-* options of a command that loads a track: how a track that declares no
-// regions is segmented from its curvature (core/track_segments.hpp).
-void add_segment_options(CLI::App& cmd, SegmentRule& rule);
-// --closed and --line-width-mm: what a course does not say itself.
-void add_course_options(CLI::App& cmd, CourseOptions& course);
-
 void add_track_command(CLI::App& app, Action& action);
 void add_log_command(CLI::App& app, Action& action);
+void add_options_command(CLI::App& app, Action& action);
 void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures);
 // `draw_figures`: how a run whose folder lacks its figures gets them (magnav-render's;
 // none in the render-free magnav, which hands such a report to magnav-render).

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   magnav::cli::add_simulate_command(app, action);
   magnav::cli::add_sweep_command(app, action);
   magnav::cli::add_tune_command(app, action);
+  magnav::cli::add_options_command(app, action);
   magnav::cli::add_render_verb_listing(app);
   return magnav::cli::run_app(app, action, argc, argv);
 }

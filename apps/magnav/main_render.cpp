@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   magnav::cli::add_simulate_command(app, action);
   magnav::cli::add_sweep_command(app, action);
   magnav::cli::add_tune_command(app, action);
+  magnav::cli::add_options_command(app, action);
   magnav::cli::add_figures_commands(app, action);
   magnav::cli::add_studies_command(app, action);
   magnav::cli::add_validate_command(app, action);

@@ -20,8 +20,9 @@ from . import _magnav
 
 __all__ = ["Track", "Analysis", "Simulation", "analyze", "read_log", "simulate", "check"]
 
-_SEGMENT_OPTIONS = ("segment_corner_turn_deg", "segment_corner_length_mm", "segment_corner_before_mm",
-                    "segment_corner_after_mm", "segment_straight_radius_mm", "segment_curve_turn_deg", "segment_window_mm")
+# The keywords as the C++ tables declare them (docs/options.md), never copied here.
+_SEGMENT_OPTIONS = tuple(_magnav.option_names()["segment"])
+_COURSE_OPTIONS = tuple(_magnav.option_names()["course"])
 
 
 def _existing(path, what):
@@ -192,14 +193,12 @@ def analyze(log, track, name=None, **options):
 
     log: a telemetry CSV path, a pandas DataFrame or a dict of numpy arrays, its columns named
     as the CSV's (t_s, x_mm, ... or any unit suffix the CLI reads: t_ms, x_m, ...).
-    track: a Track or a path to one. options: `magnav analyze`'s, under Python names:
-    channel, lost_threshold_mm, lost_time_s, lost_distance_mm, fall_deg, steady_skip_mm,
-    completion_tolerance_mm, distance_gate_mm, heading_gate_deg, start_distance_mm, t_start,
-    t_end, rename ({NEW: OLD}), route ([branches]), route_end_tag, sensor_lead_mm,
-    max_speed_mm_s, and with a track given as a path the segment_* options, closed and
-    line_width_mm (as Track.load).
+    track: a Track or a path to one. options: `magnav analyze`'s, under Python names
+    (docs/options.md lists them with units, ranges and defaults): channel, rename
+    ({NEW: OLD}), route ([branches]), the numbers (lost_threshold_mm, t_start, ...), and with
+    a track given as a path the segment_* options, closed and line_width_mm (as Track.load).
     """
-    segment = {k: options.pop(k) for k in list(options) if k in _SEGMENT_OPTIONS + ("closed", "line_width_mm")}
+    segment = {k: options.pop(k) for k in list(options) if k in _SEGMENT_OPTIONS + _COURSE_OPTIONS}
     if not isinstance(track, Track):
         track = Track.load(track, **segment)
     elif segment:

@@ -1,4 +1,6 @@
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -29,6 +31,27 @@ TEST(Cli, BadTrackFileExits2NamingTheFile) {
   EXPECT_EQ(r.out, "");
   // One line only.
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+}
+
+// The declared tables, as the program prints them, are docs/options.md; and a field of
+// each table is an option of the verb that takes it, checked by its declared bounds.
+TEST(Cli, OptionsPrintsTheDeclaredTablesAndEachIsAnOption) {
+  const auto r = run_magnav("options");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(std::string(MAGNAV_SOURCE_DIR) + "/docs/options.md", std::ios::binary);
+  std::ostringstream doc;
+  doc << in.rdbuf();
+  EXPECT_TRUE(r.out == doc.str()) << "docs/options.md is not what `magnav options` prints";
+  const std::string help = run_magnav("analyze --help").out;
+  for (const char* flag : {"--lost-threshold-mm", "--route-end-tag", "--segment-window-mm", "--closed",
+                           "--line-width-mm", "--max-speed-mm-s", "--t-start"}) {
+    EXPECT_NE(help.find(flag), std::string::npos) << flag;
+  }
+  test::TempDir dir;
+  const std::string log = dir.write("log.csv", "t_s,x_mm,y_mm\n0,0,0\n");
+  const auto tag = run_magnav("analyze '" + log + "' --track /nonexistent.json --route-end-tag -1");
+  EXPECT_EQ(tag.exit_code, 2);
+  EXPECT_NE(tag.err.find("--route-end-tag"), std::string::npos) << tag.err;
 }
 
 TEST(Cli, UsageErrorsExit2AndHelpExits0) {

@@ -129,23 +129,24 @@ TEST(Scenario, EveryDeclaredFieldReadsBackWhatWasSet) {
   int checked = 0;
   for (const ScenarioField& f : scenario_fields()) {
     nlohmann::json v;
-    if (f.type == FieldType::real) {
+    const FieldKind kind = field_kind(f);
+    if (kind == FieldKind::real) {
       const double lo = f.bounds.ge ? *f.bounds.ge : f.bounds.gt ? *f.bounds.gt + 1 : 1.0;
       const double hi = f.bounds.le ? *f.bounds.le : lo + 10;
       v = lo + 0.37 * (hi - lo);
-    } else if (f.type == FieldType::integer || f.type == FieldType::seed) {
+    } else if (kind == FieldKind::integer || kind == FieldKind::unsigned64) {
       v = static_cast<long long>(*f.bounds.ge) + 2;
-    } else if (f.type == FieldType::boolean) {
-      v = !scenario_value(sc, f.path)->get<bool>();
-    } else if (f.type == FieldType::text) {
+    } else if (kind == FieldKind::boolean) {
+      v = !scenario_value(sc, f.name)->get<bool>();
+    } else if (kind == FieldKind::text) {
       v = "renamed";
     } else {
       continue;  // arrays: above
     }
     ScenarioSpec edited = sc;
-    set_scenario_value(edited, f.path, v, {"test", f.path});
-    EXPECT_EQ(*scenario_value(edited, f.path), v) << f.path;
-    EXPECT_NE(scenario_to_json(edited), scenario_to_json(sc)) << f.path << " is not part of the scenario's identity";
+    set_scenario_value(edited, f.name, v, {"test", f.name});
+    EXPECT_EQ(*scenario_value(edited, f.name), v) << f.name;
+    EXPECT_NE(scenario_to_json(edited), scenario_to_json(sc)) << f.name << " is not part of the scenario's identity";
     ++checked;
   }
   EXPECT_GT(checked, 80);
