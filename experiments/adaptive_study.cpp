@@ -38,18 +38,19 @@ struct Outcome {
 };
 
 // The scenario file with the case's and the variant's fields set.
-sim::Scenario case_scenario(const Case& c, const Variant& v) {
+sim::ScenarioSpec case_spec(const Case& c, const Variant& v) {
   sim::ScenarioSpec sc = sim::load_scenario_spec_file(c.scenario);
   for (const Fields* f : {&c.fields, &v.fields}) {
     for (const auto& [path, value] : *f) sim::set_scenario_value(sc, path, value, {"studies", path});
   }
-  return sim::compile_scenario(sc);
+  return sc;
 }
+sim::Scenario case_scenario(const Case& c, const Variant& v) { return sim::compile_scenario(case_spec(c, v)); }
 
 // The case with the variant over `seeds`.
 Outcome run_case(const Case& c, const Variant& v, const std::vector<uint64_t>& seeds, const StudyOptions& o,
                  const std::string& cache) {
-  const SweepSpec spec = make_sweep(c.name + ", " + v.name, case_scenario(c, v), seeds, {}, "studies");
+  const SweepSpec spec = make_sweep(c.name + ", " + v.name, case_spec(c, v), seeds, {}, "studies");
   const auto runs = expand_sweep(spec);
   SweepControl control;
   control.cache_dir = cache;
@@ -90,13 +91,13 @@ StudyResult adaptive_gains_study(const StudyOptions& o) {
   s.folder = "adaptive-gains";
   std::string md = "# The speed-scheduled steering gain over one run\n\n";
   md += "The paper run with its cruise speed stepped from " +
-        format("%g", base.robot.firmware.balance.cruise_speed_mm_s) +
+        format("%g", base.spec.robot.firmware.balance.cruise_speed_mm_s) +
         " to 250 mm/s half way round (seed 2001): the firmware's kp at every telemetry row, the ground speed, and the "
         "true lateral error, for the paper's fixed gains and for the speed schedule.\n\n";
   for (const Variant& v :
-       {Variant{"paper gains (fixed)", 0, {}}, speed_schedule(base.robot.firmware.balance.cruise_speed_mm_s)}) {
+       {Variant{"paper gains (fixed)", 0, {}}, speed_schedule(base.spec.robot.firmware.balance.cruise_speed_mm_s)}) {
     sim::Scenario sc = case_scenario(step, v);
-    sc.seed = 2001;
+    sc.spec.seed = 2001;
     const sim::RunResult run = sim::run_scenario(sc);
     const TelemetryTable& t = run.telemetry;
     const Column<double>& time = *t.column(TelemetryColumn::t_s);
@@ -127,9 +128,9 @@ StudyResult adaptive_gains_study(const StudyOptions& o) {
 StudyResult adaptive_steering_study(const StudyOptions& o) {
   const std::string paper = o.scenarios + "/paper-magnetic.json";
   const sim::Scenario base = sim::load_scenario_file(paper);
-  const double cruise = base.robot.firmware.balance.cruise_speed_mm_s;
+  const double cruise = base.spec.robot.firmware.balance.cruise_speed_mm_s;
   const double half_track = base.track.length_mm / 2;
-  const auto& plant = base.robot.plant;
+  const auto& plant = base.spec.robot.plant;
   // The cases, none of them the tuning's: the second half of the paper track at 250 mm/s;
   // a robot with 40 % more body mass carried a third higher; the figure-eight's loops and
   // crossing; the junction route (forks, a merge, a spur) with its tags.
@@ -186,7 +187,7 @@ StudyResult adaptive_steering_study(const StudyOptions& o) {
       "paper run. The schedule: kp = kp_paper v / %g mm/s (the paper run's cruise speed), held within "
       "[%g, %g] of it, kd unchanged. Each case on %s (2001–%d); medians over completed runs.\n\n",
       tuned.tuned[0], tuned.tuned[1], tuned.start[0], tuned.start[1], counted(train, "training seed").c_str(), cruise,
-      base.robot.firmware.steering.speed_scale_min, base.robot.firmware.steering.speed_scale_max,
+      base.spec.robot.firmware.steering.speed_scale_min, base.spec.robot.firmware.steering.speed_scale_max,
       counted(o.seeds, "held-out seed").c_str(), 2000 + o.seeds);
   md += "| case | ";
   for (const Variant& v : variants) md += v.name + " RMSE (mm) | completion | ";

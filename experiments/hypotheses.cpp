@@ -36,7 +36,7 @@ bool patch_applied(const Hypothesis& h, const std::vector<ValidationColumn>& col
     if (!h.applies_to(c.key)) continue;
     const sim::Scenario sc = sim::load_scenario_file(c.scenario);
     for (const auto& [path, value] : h.patch) {
-      const auto now = sim::scenario_value(sc, path);
+      const auto now = sim::scenario_value(sc.spec, path);
       if (!now || *now != value) return false;
     }
   }

@@ -15,17 +15,17 @@ namespace magnav::experiments {
 
 AnalysisOptions analysis_options_for(const sim::Scenario& sc) {
   AnalysisOptions opt;
-  opt.metrics.end = sc.end.rule;
+  opt.metrics.end = sc.spec.end.rule;
   return opt;
 }
 
 ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const std::string& telemetry,
                     AlignedRun* aligned) {
   ScoredRun out;
-  out.inputs = {sc.name, telemetry, sc.track_source};
+  out.inputs = {sc.spec.name, telemetry, sc.spec.track_source};
   const AnalysisOptions opt = analysis_options_for(sc);
   try {
-    AnalysedRun a = analyze_run(AnalysisInput::of_table(run.telemetry, sc.name), sc.track, opt);
+    AnalysedRun a = analyze_run(AnalysisInput::of_table(run.telemetry, sc.spec.name), sc.track, opt);
     out.metrics = std::move(a.metrics);
     if (aligned) *aligned = std::move(a.aligned);
   } catch (const InputError&) {
@@ -43,10 +43,10 @@ ScoredRun score_run(const sim::RunResult& run, const sim::Scenario& sc, const st
   // On a track with junctions: the route planned and the branches driven (a wrong turn
   // shows here as well as in the error along the planned route).
   if (!sc.layout.branches.empty())
-    out.metrics.route = RunMetrics::Route{sc.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
+    out.metrics.route = RunMetrics::Route{sc.spec.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
   SimulationSummary& s = out.simulation;
-  s.scenario = sc.source;
-  s.seed = sc.seed;
+  s.scenario = sc.spec.source;
+  s.seed = sc.spec.seed;
   s.end_reason = run.end_reason;
   s.duration_s = run.duration_s;
   s.full_steps_lost[0] = run.full_steps_lost[0];
@@ -106,12 +106,12 @@ ScoredRun write_run_folder(const std::string& dir, const sim::RunResult& run, co
   // The folder names its files relative to itself, as its scenario (a report finds them
   // from any working folder).
   ScoredRun scored = score_run(run, sc, "telemetry.csv", aligned);
-  scored.inputs.track = path_from_folder(dir, sc.track_source);
-  scored.simulation.scenario = path_from_folder(dir, sc.source);
+  scored.inputs.track = path_from_folder(dir, sc.spec.track_source);
+  scored.simulation.scenario = path_from_folder(dir, sc.spec.source);
   scored.simulation.sets = sets;
   write_telemetry_csv(dir + "/telemetry.csv", run.telemetry);
   write_file_atomically(dir + "/metrics.json", scored_run_to_json(scored).dump(2) + "\n");
-  write_file_atomically(dir + "/trace.json", sim::trace_to_json(run, sc).dump(1) + "\n");
+  write_file_atomically(dir + "/trace.json", sim::trace_to_json(run, sc.spec).dump(1) + "\n");
   return scored;
 }
 
@@ -128,7 +128,7 @@ RunMetrics metrics_along_rule(const AlignedRun& aligned, const sim::RunResult& r
   along.regions = regions_by_rule(along, rule);
   RunMetrics m = compute_run_metrics(aligned, along, analysis_options_for(sc).metrics);
   if (!sc.layout.branches.empty())
-    m.route = RunMetrics::Route{sc.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
+    m.route = RunMetrics::Route{sc.spec.route, branches_driven(TelemetryView::of(run.telemetry), sc.layout)};
   return m;
 }
 

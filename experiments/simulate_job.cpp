@@ -20,7 +20,7 @@ std::string run_simulate_job(const SimulateJob& job, const std::function<void(co
                      ": `record_hal`: the scenario's track has RFID tags, whose reads the HAL stream does not "
                      "record yet; record a run on a track without tags");
   }
-  log(format("simulate: %s (seed %llu)", sc.name.c_str(), static_cast<unsigned long long>(sc.seed)));
+  log(format("simulate: %s (seed %llu)", sc.spec.name.c_str(), static_cast<unsigned long long>(sc.spec.seed)));
   sim::HalRecording recording;
   const sim::RunResult run = sim::run_scenario(sc, job.record_hal ? &recording : nullptr);
   const ScoredRun scored = write_run_folder(job.out, run, sc, nullptr, job.sets);
@@ -28,9 +28,9 @@ std::string run_simulate_job(const SimulateJob& job, const std::function<void(co
   // "paper-ir: track_lost after 6.58 s (the simulator stopped it: track_lost), 809 of 2742 mm, RMSE 3.41 mm"
   const std::string status = run_status_name(scored.metrics.status), ended = sim::end_reason_name(run.end_reason);
   const auto& rmse = scored.metrics.primary.overall.rmse_mm;
-  return format("%s: %s after %.2f s%s, %.0f of %.0f mm, RMSE %s mm", sc.name.c_str(), status.c_str(), run.duration_s,
-                ended == status ? "" : (" (the simulator's end: " + ended + ")").c_str(), scored.metrics.distance_mm,
-                sc.track.length_mm, rmse ? format("%.2f", *rmse).c_str() : "-");
+  return format("%s: %s after %.2f s%s, %.0f of %.0f mm, RMSE %s mm", sc.spec.name.c_str(), status.c_str(),
+                run.duration_s, ended == status ? "" : (" (the simulator's end: " + ended + ")").c_str(),
+                scored.metrics.distance_mm, sc.track.length_mm, rmse ? format("%.2f", *rmse).c_str() : "-");
 }
 
 }  // namespace magnav::experiments

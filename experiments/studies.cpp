@@ -258,7 +258,7 @@ StudyResult tune_study(const StudyOptions& o) {
   std::string md = "# Auto-tuned steering: the paper's gains against tuned ones\n\n";
   {
     const sim::Scenario paper_sc = sim::load_scenario_file(sc);
-    const auto& st = paper_sc.robot.firmware.steering;
+    const auto& st = paper_sc.spec.robot.firmware.steering;
     md += format(
         "The paper's magnetic run; the start of each search is the paper robot's steering (kp %g, kd %g, fixed). ",
         st.kp_mm_s_per_mm, st.kd_mm_s_per_mm_per_s);

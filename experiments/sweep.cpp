@@ -121,7 +121,8 @@ SweepSpec load_sweep_file(const std::string& path) {
     }
   }
   o.finish();
-  SweepSpec spec = make_sweep(name, sim::load_scenario_file(scenario_file), std::move(seeds), std::move(grid), path);
+  SweepSpec spec =
+      make_sweep(name, sim::load_scenario_spec_file(scenario_file), std::move(seeds), std::move(grid), path);
   spec.columns = std::move(columns);
   return spec;
 }
@@ -144,7 +145,7 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
 
 sim::Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run) {
   sim::Scenario sc = spec.points[run.point];
-  sc.seed = run.seed;
+  sc.spec.seed = run.seed;
   return sc;
 }
 

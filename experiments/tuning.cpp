@@ -20,9 +20,9 @@ namespace {
 // What a run that does not complete scores: the error that counts as lost, held for the
 // whole metric (for IAE, over the time a completed run takes). Worse than any completed run.
 double penalty(Objective objective, const sim::Scenario& sc) {
-  const double e = sc.end.rule.lost_threshold_mm;
+  const double e = sc.spec.end.rule.lost_threshold_mm;
   if (objective != Objective::iae) return e;
-  return e * sc.track.length_mm / sc.robot.firmware.balance.cruise_speed_mm_s;
+  return e * sc.track.length_mm / sc.spec.robot.firmware.balance.cruise_speed_mm_s;
 }
 
 struct Scores {

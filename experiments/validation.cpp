@@ -201,7 +201,7 @@ std::vector<std::string> provenance_values(const ValidationSpec& spec, const std
     nlohmann::json by_column = nlohmann::json::object();
     bool same = true;
     for (std::size_t c = 0; c < columns.size(); ++c) {
-      by_column[columns[c].key] = *sim::scenario_value(base[c], p.path);
+      by_column[columns[c].key] = *sim::scenario_value(base[c].spec, p.path);
       same = same && by_column[columns[c].key] == by_column[columns.front().key];
     }
     out.push_back((same ? by_column[columns.front().key] : by_column).dump());
@@ -230,17 +230,17 @@ DesignRuns run_designs(const ValidationSpec& spec, const std::vector<sim::Scenar
   SweepSpec sweep;
   sweep.name = spec.name;
   sweep.source = spec.source;
-  sweep.scenario = base.front();
+  sweep.scenario = base.front().spec;
   std::vector<SweepRun> runs;
   const auto add = [&](const sim::Scenario& sc, uint64_t seed) {
     sweep.points.push_back(sc);
     runs.push_back({runs.size(), seed, runs.size(), {}});
   };
   for (const sim::Scenario& column : base) {
-    for (std::size_t i = 0; i < d.n; ++i) add(at_unit_point(column, spec, d.lhs[i]), kSampleSeed0 + i);
+    for (std::size_t i = 0; i < d.n; ++i) add(at_unit_point(column.spec, spec, d.lhs[i]), kSampleSeed0 + i);
     for (std::size_t t = 0; t < d.r; ++t) {
-      for (const auto& x : d.morris[t].points) add(at_unit_point(column, spec, x), kMorrisSeed0 + t);
-      add(at_unit_point(column, spec, d.morris[t].points.front()), kNoiseSeed0 + t);
+      for (const auto& x : d.morris[t].points) add(at_unit_point(column.spec, spec, x), kMorrisSeed0 + t);
+      add(at_unit_point(column.spec, spec, d.morris[t].points.front()), kNoiseSeed0 + t);
     }
   }
   SweepControl control;
@@ -271,7 +271,7 @@ std::vector<RunMetrics> run_alternatives(const ValidationSpec& spec, const std::
   parallel_for(base.size() * seeds, jobs, [&](std::size_t job) {
     const std::size_t c = job / seeds, s = job % seeds;
     sim::Scenario sc = base[c];
-    sc.seed = kSampleSeed0 + s;
+    sc.spec.seed = kSampleSeed0 + s;
     const sim::RunResult run = sim::run_scenario(sc);
     AlignedRun aligned;
     alt[job * rules] = score_run(run, sc, "(in memory)", &aligned).metrics;
@@ -328,7 +328,7 @@ ValidationResult run_validation(const ValidationSpec& spec, const std::vector<Va
   out.morris_trajectories = r;
   const std::vector<sim::Scenario> base = variant_scenarios(spec, columns, variant);
   for (const ValidationParameter& p : spec.parameters)
-    out.nominal.push_back(sim::scenario_value(base.front(), p.path)->get<double>());
+    out.nominal.push_back(sim::scenario_value(base.front().spec, p.path)->get<double>());
   out.provenance_values = provenance_values(spec, columns, base);
 
   d.lhs = latin_hypercube(n, k, sim::Rng(spec.seed).fork(1));

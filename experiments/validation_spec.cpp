@@ -51,8 +51,8 @@ ValidationParameter read_parameter(JsonObject o, const std::vector<sim::Scenario
   o.finish();
   // Both ends must be values the scenario accepts, in every column's scenario.
   for (const sim::Scenario& base : scenarios) {
-    if (!sim::scenario_value(base, p.path)) o.fail("path", "no scenario field \"" + p.path + "\"");
-    for (double v : {p.lo, p.hi}) check_settable(base, p.path, v, o, "uniform");
+    if (!sim::scenario_value(base.spec, p.path)) o.fail("path", "no scenario field \"" + p.path + "\"");
+    for (double v : {p.lo, p.hi}) check_settable(base.spec, p.path, v, o, "uniform");
   }
   return p;
 }
@@ -139,7 +139,7 @@ void read_provenance(ValidationSpec& s, JsonObject& o, const std::string& path,
   const std::filesystem::path at = std::filesystem::path(path).parent_path() / file;
   s.provenance = load_provenance(at.string());
   for (const ParameterSource& p : s.provenance.parameters) {
-    if (!sim::scenario_value(scenarios.front(), p.path)) {
+    if (!sim::scenario_value(scenarios.front().spec, p.path)) {
       throw InputError(s.provenance.source + ": " + p.path + ": no scenario field");
     }
     for (const std::string& cell : p.fitted_to) {
@@ -222,7 +222,7 @@ Hypothesis read_hypothesis(JsonObject h, const ValidationSpec& s, const std::vec
       q.hi = (*value)[1].get<double>();
       if (!(q.lo < q.hi)) priors->fail(key, "lo must be below hi");
       for (std::size_t c = 0; c < columns.size(); ++c) {
-        for (double v : {q.lo, q.hi}) check_settable(scenarios[c], key, v, *priors, key);
+        for (double v : {q.lo, q.hi}) check_settable(scenarios[c].spec, key, v, *priors, key);
       }
       q.source = "the variant's rule";
       out.priors.push_back(q);
@@ -239,7 +239,7 @@ Hypothesis read_hypothesis(JsonObject h, const ValidationSpec& s, const std::vec
                  "a fitted parameter: a variant may not re-fit it (list it under rederived when a blind rule sets it)");
     }
     for (std::size_t c = 0; c < columns.size(); ++c) {
-      if (out.applies_to(columns[c].key)) check_settable(scenarios[c], key, *value, patch, key);
+      if (out.applies_to(columns[c].key)) check_settable(scenarios[c].spec, key, *value, patch, key);
     }
     out.patch.emplace_back(key, *value);
   }

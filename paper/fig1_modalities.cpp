@@ -51,17 +51,17 @@ void top_view(Canvas& c, const render::Plot& p, double y0, double y1, double lin
 Fig1Data fig1_data(const sim::Scenario& ir, const sim::Scenario& magnetic) {
   Fig1Data d;
   d.tape_width_mm = ir.track.line_width_mm;
-  d.strip_width_mm = magnetic.environment.strip.width_mm;
+  d.strip_width_mm = magnetic.strip.width_mm;
   d.ambient_lux = ir.track.ambient_lux;
   d.spot_lux = brightest_lux(ir.track);
-  for (double y : ir.robot.geometry.ir_positions_mm) d.ir_right_mm.push_back(-y);
-  const sim::SensorGeometry& g = magnetic.robot.geometry;
+  for (double y : ir.spec.robot.geometry.ir_positions_mm) d.ir_right_mm.push_back(-y);
+  const sim::SensorGeometry& g = magnetic.spec.robot.geometry;
   for (int i = 0; i < g.hall_channels; ++i) d.hall_right_mm.push_back(-g.hall_positions_mm[i]);
   std::sort(d.ir_right_mm.begin(), d.ir_right_mm.end());
   std::sort(d.hall_right_mm.begin(), d.hall_right_mm.end());
 
   // The module's analog node, nominal (no noise, no potentiometer spread), across the tape.
-  sim::IrSensorParams ip = ir.robot.ir;
+  sim::IrSensorParams ip = ir.spec.robot.ir;
   ip.noise_v_rms = 0;
   ip.threshold_spread_v = 0;
   d.ir_threshold_v = ip.threshold_v;
@@ -69,8 +69,8 @@ Fig1Data fig1_data(const sim::Scenario& ir, const sim::Scenario& magnetic) {
   at_ambient.init(ip, sim::Rng(1));
   at_spot.init(ip, sim::Rng(1));
   // The SS49E's output across the strip at the air gap, nominal (no spread, no noise).
-  const sim::HallSensorParams& hp = magnetic.robot.hall;
-  const double gap = g.mount_height_mm - magnetic.environment.strip.thickness_mm;
+  const sim::HallSensorParams& hp = magnetic.spec.robot.hall;
+  const double gap = g.mount_height_mm - magnetic.strip.thickness_mm;
   const double sens = hp.sensitivity_mv_per_g_5v * 1e-3 * hp.supply_v / 5.0;
   d.hall_null_v = hp.supply_v / 2;
   for (double y = -kHalfSpanMm; y <= kHalfSpanMm + 1e-9; y += 0.25) {
@@ -79,7 +79,7 @@ Fig1Data fig1_data(const sim::Scenario& ir, const sim::Scenario& magnetic) {
     at_spot.update(y, d.tape_width_mm, d.spot_lux);
     d.ir_node_ambient_v.push_back(at_ambient.node_v());
     d.ir_node_spot_v.push_back(at_spot.node_v());
-    d.hall_v.push_back(d.hall_null_v + sens * sim::strip_bz_gauss(magnetic.environment.strip, y, gap));
+    d.hall_v.push_back(d.hall_null_v + sens * sim::strip_bz_gauss(magnetic.strip, y, gap));
   }
   return d;
 }

@@ -142,8 +142,8 @@ void free_body(Canvas& c, const Fig3Data& d, const cv::Rect2d& area, double size
 Fig3Data fig3_data(const sim::Scenario& sc) {
   Fig3Data d;
   d.look = robot_look_of(sc);
-  d.body_mass_kg = sc.robot.plant.body_mass_kg;
-  d.wheel_mass_kg = sc.robot.plant.wheel_mass_kg;
+  d.body_mass_kg = sc.spec.robot.plant.body_mass_kg;
+  d.wheel_mass_kg = sc.spec.robot.plant.wheel_mass_kg;
   return d;
 }
 

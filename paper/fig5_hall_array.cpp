@@ -13,18 +13,18 @@ namespace magnav::paper {
 using namespace render;
 
 Fig5Data fig5_data(const sim::Scenario& sc) {
-  const sim::SensorGeometry& g = sc.robot.geometry;
-  const sim::HallSensorParams& hp = sc.robot.hall;
-  const double gap = g.mount_height_mm - sc.environment.strip.thickness_mm;
+  const sim::SensorGeometry& g = sc.spec.robot.geometry;
+  const sim::HallSensorParams& hp = sc.spec.robot.hall;
+  const double gap = g.mount_height_mm - sc.strip.thickness_mm;
   const double sens = hp.sensitivity_mv_per_g_5v * 1e-3 * hp.supply_v / 5.0, null = hp.supply_v / 2;
   // Nominal sensors (no spread, no noise): what the formula sees in principle.
   Fig5Data d;
   d.volts.resize(static_cast<std::size_t>(g.hall_channels));
   for (int i = 0; i < g.hall_channels; ++i) d.channel_positions_mm.push_back(g.hall_positions_mm[i]);
-  fw::HallParams raw_p = sc.robot.firmware.hall, cal_p = sc.robot.firmware.hall;
+  fw::HallParams raw_p = sc.spec.robot.firmware.hall, cal_p = sc.spec.robot.firmware.hall;
   raw_p.mode = static_cast<int32_t>(fw::HallMode::raw);
   cal_p.mode = static_cast<int32_t>(fw::HallMode::calibrated);
-  const double peak = sim::strip_bz_gauss(sc.environment.strip, 0.0, gap);
+  const double peak = sim::strip_bz_gauss(sc.strip, 0.0, gap);
   for (int i = 0; i < g.hall_channels; ++i) {
     cal_p.null_v[i] = static_cast<float>(null);
     cal_p.gain_per_v[i] = static_cast<float>(1.0 / (sens * peak));
@@ -35,8 +35,7 @@ Fig5Data fig5_data(const sim::Scenario& sc) {
   for (double x = -30; x <= 30.001; x += 0.25) {
     float v[fw::kMaxHallChannels];
     for (int i = 0; i < g.hall_channels; ++i) {
-      v[i] =
-          static_cast<float>(null + sens * sim::strip_bz_gauss(sc.environment.strip, g.hall_positions_mm[i] - x, gap));
+      v[i] = static_cast<float>(null + sens * sim::strip_bz_gauss(sc.strip, g.hall_positions_mm[i] - x, gap));
       d.volts[static_cast<std::size_t>(i)].push_back(v[i]);
     }
     d.offset_mm.push_back(x);

@@ -11,11 +11,11 @@ namespace magnav::paper {
 
 Fig7Data fig7_data(const sim::Scenario& ir, const sim::Scenario& magnetic) {
   Fig7Data d;
-  d.ir_clearance_mm = ir.robot.geometry.mount_height_mm;
+  d.ir_clearance_mm = ir.spec.robot.geometry.mount_height_mm;
   d.tape_width_mm = ir.track.line_width_mm;
-  d.hall_clearance_mm = magnetic.robot.geometry.mount_height_mm;
-  d.strip_thickness_mm = magnetic.environment.strip.thickness_mm;
-  d.strip_width_mm = magnetic.environment.strip.width_mm;
+  d.hall_clearance_mm = magnetic.spec.robot.geometry.mount_height_mm;
+  d.strip_thickness_mm = magnetic.strip.thickness_mm;
+  d.strip_width_mm = magnetic.strip.width_mm;
   return d;
 }
 

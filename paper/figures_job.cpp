@@ -23,7 +23,7 @@ namespace {
 // Which model the table comes from: how the magnetic strip is laid at the vertices (the
 // variant magnav validate's declared rule picks; out/validation/hypotheses.md).
 std::string model_note(const sim::Scenario& magnetic) {
-  const sim::StripParams& strip = magnetic.environment.strip;
+  const sim::StripParams& strip = magnetic.strip;
   std::string how =
       strip.corner_radius_mm > 0 ? format("bent edgewise round each vertex on a %.0f mm radius", strip.corner_radius_mm)
       : strip.joint_gap_mm > 0   ? format("cut and butted at each vertex with a %.1f mm gap", strip.joint_gap_mm)
@@ -70,14 +70,15 @@ PaperRuns simulate_paper_runs(const FiguresJob& job, const Log& log) {
   PaperRuns p;
   p.ir_sc = sim::load_scenario_file(job.scenarios + "/" + kTableColumns[0].scenario);
   p.mag_sc = sim::load_scenario_file(job.scenarios + "/" + kTableColumns[1].scenario);
-  log("figures: simulating " + p.mag_sc.name + " and " + p.ir_sc.name);
+  log("figures: simulating " + p.mag_sc.spec.name + " and " + p.ir_sc.spec.name);
   p.mag = simulate(p.mag_sc);
   p.ir = simulate(p.ir_sc);
-  sim::ScenarioSpec single_sc = p.mag_sc;
+  sim::ScenarioSpec single_sc = p.mag_sc.spec;
   sim::set_scenario_value(single_sc, "robot.scheduler.dual_core", false, {"figures", "robot.scheduler.dual_core"});
   p.single_core = sim::run_scenario(sim::compile_scenario(single_sc));
   for (PaperRun* r : {&p.ir, &p.mag}) {
-    r->scored = experiments::write_run_folder(job.out + "/runs/" + r->scenario.name, r->run, r->scenario, &r->aligned);
+    r->scored =
+        experiments::write_run_folder(job.out + "/runs/" + r->scenario.spec.name, r->run, r->scenario, &r->aligned);
   }
   return p;
 }
@@ -91,7 +92,7 @@ ResultsTable write_table1(const FiguresJob& job, const PaperRuns& p) {
     const TableColumn& col = kTableColumns[columns.size()];
     const auto m = metrics_on_channel(r->scored.metrics, col.channel);
     if (!m)
-      throw InputError(r->scenario.name + ": the run has no " + channel_name(col.channel) +
+      throw InputError(r->scenario.spec.name + ": the run has no " + channel_name(col.channel) +
                        " error channel for Table I");
     columns.push_back(*m);
     names.push_back(col.name);
@@ -122,7 +123,8 @@ void write_paper_figures(const std::string& fig, const std::shared_ptr<render::F
   render::write_figure(
       fig, "fig3", 2150, 1000, font, [&](render::Canvas& c) { draw_fig3_pendulum(c, fig3); }, log);
   render::write_figure(
-      fig, "fig4", 2150, 1150, font, [&](render::Canvas& c) { draw_fig4_architecture(c, mag_sc.robot.firmware); }, log);
+      fig, "fig4", 2150, 1150, font, [&](render::Canvas& c) { draw_fig4_architecture(c, mag_sc.spec.robot.firmware); },
+      log);
   const Fig5Data fig5 = fig5_data(mag_sc);
   render::write_figure(
       fig, "fig5", 1050, 1300, font, [&](render::Canvas& c) { draw_fig5_hall_array(c, fig5); }, log);
@@ -131,7 +133,7 @@ void write_paper_figures(const std::string& fig, const std::shared_ptr<render::F
   const Fig7Data fig7 = fig7_data(ir_sc, mag_sc);
   render::write_figure(
       fig, "fig7", 2150, 640, font, [&](render::Canvas& c) { draw_fig7_mounting(c, fig7); }, log);
-  const TimelineRates rates{mag_sc.robot.firmware.balance.rate_hz, mag_sc.robot.firmware.steering.rate_hz};
+  const TimelineRates rates{mag_sc.spec.robot.firmware.balance.rate_hz, mag_sc.spec.robot.firmware.steering.rate_hz};
   render::write_figure(
       fig, "fig8", 2150, 1000, font,
       [&](render::Canvas& c) { draw_fig8_timeline(c, mag.run.trace, p.single_core.trace, rates); }, log);
@@ -162,10 +164,10 @@ void write_junction_figure(const FiguresJob& job, const std::string& fig, const 
   const std::string file = job.scenarios + "/junction-route.json";
   if (!std::filesystem::exists(file)) return;
   const sim::Scenario jsc = sim::load_scenario_file(file);
-  log("figures: simulating " + jsc.name);
+  log("figures: simulating " + jsc.spec.name);
   PaperRun j = simulate(jsc);
-  j.scored = experiments::write_run_folder(job.out + "/runs/" + jsc.name, j.run, jsc, &j.aligned);
-  const std::vector<views::RunSeries> route = {{jsc.name, &j.aligned, &j.scored.metrics}};
+  j.scored = experiments::write_run_folder(job.out + "/runs/" + jsc.spec.name, j.run, jsc, &j.aligned);
+  const std::vector<views::RunSeries> route = {{jsc.spec.name, &j.aligned, &j.scored.metrics}};
   const std::vector<const Track*> floor = views::floor_lines(jsc.layout);
   render::write_figure(
       fig, "junction-route", 1050, views::overlay_height_px(jsc.track, route, floor, 1050), font,
@@ -184,7 +186,7 @@ void write_paper_videos(const FiguresJob& job, const PaperRuns& p, const Log& lo
   std::vector<std::string> paths;
   for (const PaperRun* r : {&p.ir, &p.mag}) {
     plays.push_back(playback_of(r->scenario, r->run.telemetry, r->aligned));
-    paths.push_back(job.out + "/videos/" + r->scenario.name + ".mp4");
+    paths.push_back(job.out + "/videos/" + r->scenario.spec.name + ".mp4");
   }
   for (std::size_t i = 0; i < plays.size(); ++i) {
     const RunMetrics& m = (i == 0 ? p.ir : p.mag).scored.metrics;

@@ -4,14 +4,14 @@ namespace magnav::paper {
 
 render::RobotLook robot_look_of(const sim::Scenario& sc) {
   render::RobotLook k;
-  k.wheel_radius_mm = sc.robot.plant.wheel_radius_m * 1000;
-  k.track_width_mm = sc.robot.plant.track_width_m * 1000;
-  k.lookahead_mm = sc.robot.geometry.lookahead_mm;
-  k.sensor_height_mm = sc.robot.geometry.mount_height_mm;
-  k.com_height_mm = sc.robot.plant.com_height_m * 1000;
-  k.imu_height_mm = sc.robot.imu.height_m * 1000;
-  k.magnetic = sc.robot.firmware.modality == static_cast<int32_t>(fw::Modality::hall);
-  const sim::SensorGeometry& g = sc.robot.geometry;
+  k.wheel_radius_mm = sc.spec.robot.plant.wheel_radius_m * 1000;
+  k.track_width_mm = sc.spec.robot.plant.track_width_m * 1000;
+  k.lookahead_mm = sc.spec.robot.geometry.lookahead_mm;
+  k.sensor_height_mm = sc.spec.robot.geometry.mount_height_mm;
+  k.com_height_mm = sc.spec.robot.plant.com_height_m * 1000;
+  k.imu_height_mm = sc.spec.robot.imu.height_m * 1000;
+  k.magnetic = sc.spec.robot.firmware.modality == static_cast<int32_t>(fw::Modality::hall);
+  const sim::SensorGeometry& g = sc.spec.robot.geometry;
   k.hall_positions_mm.assign(g.hall_positions_mm, g.hall_positions_mm + g.hall_channels);
   k.ir_positions_mm.assign(g.ir_positions_mm, g.ir_positions_mm + 2);
   return k;
@@ -19,12 +19,13 @@ render::RobotLook robot_look_of(const sim::Scenario& sc) {
 
 render::RunPlayback playback_of(const sim::Scenario& sc, const TelemetryTable& t, const AlignedRun& aligned) {
   render::RunPlayback p;
-  p.name = sc.name;
+  p.name = sc.spec.name;
   p.track = sc.track;
   if (!sc.layout.branches.empty()) p.floor = sc.layout;  // the route's strip and the others
   p.look = robot_look_of(sc);
   p.magnetic_strip = p.look.magnetic;
-  const double steps_per_rev = static_cast<double>(sc.robot.stepper.full_steps_per_rev * sc.robot.stepper.microsteps);
+  const double steps_per_rev =
+      static_cast<double>(sc.spec.robot.stepper.full_steps_per_rev * sc.spec.robot.stepper.microsteps);
   p.poses = render::poses_from_telemetry(t, steps_per_rev);
   const auto* time = t.column(TelemetryColumn::t_s);
   const auto* sx = t.column(TelemetryColumn::sx_mm);

@@ -99,7 +99,7 @@ void draw_run_figure(Canvas& c, const PaperRun& r, const Filmstrip& frames, bool
   }
   if (ir) {
     p.step(s, e_est, palette::orange,
-           format("IR state x %.0f mm (belief)", r.scenario.robot.firmware.ir.error_step_mm));
+           format("IR state x %.0f mm (belief)", r.scenario.spec.robot.firmware.ir.error_step_mm));
     p.line(s, e_true, palette::black, "true error", 0.6);
   } else {
     p.line(s, e_true, palette::blue, "true lateral error");

@@ -17,7 +17,7 @@ std::string run_video_job(const RunVideoJob& job, const Log& log) {
   const experiments::ScoredRun scored = experiments::scored_run_from_json(metrics, job.run_dir + "/metrics.json");
   const sim::Scenario sc = experiments::scenario_of_run(scored.simulation, job.run_dir);
   const TelemetryTable telemetry = read_telemetry_csv(job.run_dir + "/telemetry.csv");
-  const AlignedRun aligned = analyze_run(AnalysisInput::of_table(telemetry, sc.name), sc.track,
+  const AlignedRun aligned = analyze_run(AnalysisInput::of_table(telemetry, sc.spec.name), sc.track,
                                          experiments::analysis_options_for(sc), AnalysisStage::aligned)
                                  .aligned;
   auto gl = render::OffscreenGl::create(job.video.width, job.video.height, job.msaa);

@@ -171,7 +171,7 @@ py::tuple simulate(const std::string& scenario_json, const std::string& source, 
   sim::ScenarioSpec spec = sim::scenario_spec_from_json(parse_json_text(scenario_json, source), source);
   for (const std::string& e : sets) sim::apply_scenario_assignment(spec, e, "`set`");
   sim::Scenario run_sc = sim::compile_scenario(spec);
-  if (seed) run_sc.seed = *seed;
+  if (seed) run_sc.spec.seed = *seed;
   sim::RunResult run;
   experiments::ScoredRun scored;
   {

@@ -15,7 +15,10 @@ namespace magnav::sim {
 
 class EndMonitor {
  public:
-  explicit EndMonitor(const Scenario& sc) : sc_(sc), loss_(sc.end.rule.lost_time_s) {}
+  // `end`'s rules; a robot still held after hold_time_max_s never armed; the run is over
+  // once the sensor has come track_length_mm along.
+  EndMonitor(const EndParams& end, double hold_time_max_s, double track_length_mm)
+      : end_(end), hold_time_max_s_(hold_time_max_s), track_length_mm_(track_length_mm), loss_(end.rule.lost_time_s) {}
   // Each telemetry row, at `now_s` after release: the loss rule on the robot's own flag and
   // the true error.
   void observe_row(double now_s, bool line_lost_flag, double e_true_mm);
@@ -24,7 +27,8 @@ class EndMonitor {
   std::optional<EndReason> check(const RobotPhysics& physics, double now_s, double release_s, double progress_mm) const;
 
  private:
-  const Scenario& sc_;
+  const EndParams end_;
+  const double hold_time_max_s_, track_length_mm_;
   LineLossDetector loss_;
   std::size_t rows_ = 0;
   std::optional<double> lost_at_s_;           // when the loss had lasted lost_time_s

@@ -5,8 +5,8 @@
 #pragma once
 
 #include "core/geometry.hpp"
+#include "core/track.hpp"
 #include "sim/robot_physics.hpp"
-#include "sim/scenario.hpp"
 
 namespace magnav::sim {
 
@@ -17,16 +17,19 @@ struct Truth {
 
 class GroundTruth {
  public:
-  explicit GroundTruth(const Scenario& sc) : sc_(sc), track_s_(sc.start_s_mm), progress_s_(sc.start_s_mm) {}
+  // The sensor `lookahead_mm` ahead of the axle, followed along `track` from start_s_mm.
+  GroundTruth(const Track& track, double lookahead_mm, double start_s_mm)
+      : track_(track), lookahead_mm_(lookahead_mm), track_s_mm_(start_s_mm), progress_s_mm_(start_s_mm) {}
   const Truth& capture(const RobotPhysics& physics);
   const Truth& last() const { return truth_; }
   // The farthest the leading sensor has got along the track, mm (a robot backing up keeps it).
-  double progress_mm() const { return progress_s_; }
+  double progress_mm() const { return progress_s_mm_; }
 
  private:
-  const Scenario& sc_;
-  double track_s_;     // where the sensor is along the track now
-  double progress_s_;  // the farthest it has been
+  const Track& track_;
+  const double lookahead_mm_;
+  double track_s_mm_;     // where the sensor is along the track now
+  double progress_s_mm_;  // the farthest it has been
   Truth truth_;
 };
 

@@ -16,8 +16,9 @@ namespace magnav::sim {
 
 class LineSensors {
  public:
-  // The random streams of the sensor units: 2 for the Hall array, 3 and 4 for the IR modules.
-  LineSensors(const Scenario& sc, const Rng& rng);
+  // The robot's sensors over `layout`'s lines, the magnetic ones laid as `strip`. The
+  // random streams of the sensor units: 2 for the Hall array, 3 and 4 for the IR modules.
+  LineSensors(const RobotModel& robot, const StripParams& strip, const Track& layout, const Rng& rng);
 
   // Samples the active array at the body's pose: the Hall fields (converted later, when
   // the firmware reads its ADC) or the IR comparators.
@@ -31,7 +32,9 @@ class LineSensors {
   bool calibrate_hall(fw::HallParams& hall);
 
  private:
-  const Scenario& sc_;
+  const SensorGeometry& geometry_;
+  const StripParams strip_;
+  const Track& layout_;
   HallArrayModel hall_;
   IrModuleModel ir_[2];
   uint32_t ir_bits_ = 0;

@@ -15,18 +15,19 @@ SinCos renormalised(const SinCos& a) {
 }
 }  // namespace
 
-RobotPhysics::RobotPhysics(const Scenario& sc, Rng imu_rng, Rng floor_rng)
-    : sc_(sc),
-      coefficients_(plant_coefficients(sc.robot.plant)),
-      angles_(sc.robot.stepper),
-      floor_(sc.environment.floor, floor_rng) {
-  imu_.init(sc.robot.imu, sc.robot.plant.gravity_m_s2, imu_rng);
-  const Pose2 start = track_pose_at(sc.track, sc.start_s_mm);
-  const double back_mm = sc.robot.geometry.lookahead_mm;
-  const Vec2 axle = start.position - back_mm * unit_from_heading(start.heading_rad);
+RobotPhysics::RobotPhysics(const RobotModel& robot, const FloorParams& floor, double physics_rate_hz,
+                           Pose2 sensor_start, Rng imu_rng, Rng floor_rng)
+    : robot_(robot),
+      physics_rate_hz_(physics_rate_hz),
+      coefficients_(plant_coefficients(robot.plant)),
+      angles_(robot.stepper),
+      floor_(floor, floor_rng) {
+  imu_.init(robot.imu, robot.plant.gravity_m_s2, imu_rng);
+  const double back_mm = robot.geometry.lookahead_mm;
+  const Vec2 axle = sensor_start.position - back_mm * unit_from_heading(sensor_start.heading_rad);
   x_.x = axle.x_mm / 1000.0;
   x_.y = axle.y_mm / 1000.0;
-  x_.psi = start.heading_rad;
+  x_.psi = sensor_start.heading_rad;
   refresh_trig();
 }
 
@@ -44,7 +45,7 @@ void RobotPhysics::command_drivers(bool enabled, double at_s) {
 }
 
 double RobotPhysics::electrical_lag_rad(int wheel) const {
-  return stepper_electrical_lag_rad(sc_.robot.stepper, angles_, stepper_[wheel], wheel == 0 ? x_.alpha_l : x_.alpha_r);
+  return stepper_electrical_lag_rad(robot_.stepper, angles_, stepper_[wheel], wheel == 0 ? x_.alpha_l : x_.alpha_r);
 }
 
 void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const {
@@ -84,8 +85,8 @@ void RobotPhysics::refresh_trig() {
 }
 
 MountedPoint RobotPhysics::mounted(double forward_mm, double lateral_mm) const {
-  const double r_mm = sc_.robot.plant.wheel_radius_m * 1000.0;
-  const double z = sc_.robot.geometry.mount_height_mm - r_mm;  // below the axle: negative
+  const double r_mm = robot_.plant.wheel_radius_m * 1000.0;
+  const double z = robot_.geometry.mount_height_mm - r_mm;  // below the axle: negative
   const SinCos& theta_sc = showing_ ? view_.theta_sc : theta_sc_;
   const SinCos& psi_sc = showing_ ? view_.psi_sc : psi_sc_;
   const double s = theta_sc.s, c = theta_sc.c;
@@ -102,9 +103,9 @@ void RobotPhysics::rk4_step(double dt, double view_after_s) {
   // The floor's unevenness acts as a radius mismatch that changes over centimetres: held
   // over the step (0.7 mm of travel in 5 ms at the paper's 130 mm/s, against its 20 mm correlation
   // length), the plant's own mismatch plus the floor's.
-  PlantParams pp = sc_.robot.plant;
+  PlantParams pp = robot_.plant;
   pp.wheel_radius_mismatch += floor_.radius_mismatch();
-  const double teeth = sc_.robot.stepper.rotor_teeth;
+  const double teeth = robot_.stepper.rotor_teeth;
   // Accelerations for the IMU as mean changes over the step: an RK stage's derivative is
   // not the motion's (with the stiff stepper spring it is biased).
   const double v0 = forward_speed_m_s(pp, x_), w0 = x_.theta_dot;
@@ -130,7 +131,7 @@ void RobotPhysics::rk4_step(double dt, double view_after_s) {
     cmd_rate_rad_s[m][2] = rate_after_sps(m, dt) * d;
   }
   constexpr int kCell[4] = {0, 1, 1, 2};
-  const StepperParams& sp = sc_.robot.stepper;
+  const StepperParams& sp = robot_.stepper;
   const auto torque = [&](int m, double alpha, double alpha0, double alpha_dot, int stage) {
     const int c = kCell[stage];
     const double moved = cmd_stage[m][c] - cmd0[m] - (alpha - alpha0);
@@ -186,7 +187,7 @@ void RobotPhysics::advance_to(double t_target) {
     if (t_target < t_s_ - 1e-12) throw std::logic_error("a capture inside a stretch already integrated past it");
     showing_ = false;
   }
-  const double h = 1.0 / sc_.physics_rate_hz;
+  const double h = 1.0 / physics_rate_hz_;
   // Equal steps that land on the target (no sliver steps before events), of at most h or
   // up to 1 % over it: the balance job's start jitters by microseconds, and a period a
   // little longer than h is one step, not two of half its length.

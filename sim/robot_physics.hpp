@@ -39,8 +39,10 @@ struct MountedPoint {
 
 class RobotPhysics {
  public:
-  // Upright, held, its active sensor on the line start_s_mm along the track.
-  RobotPhysics(const Scenario& sc, Rng imu_rng, Rng floor_rng);
+  // Upright, held, its active sensor (robot.geometry.lookahead_mm ahead of the axle) at
+  // `sensor_start`, on `floor`; integrated at physics_rate_hz's step or shorter.
+  RobotPhysics(const RobotModel& robot, const FloorParams& floor, double physics_rate_hz, Pose2 sensor_start,
+               Rng imu_rng, Rng floor_rng);
 
   // Integrates to t_s (simulated seconds since the start) in equal steps that land on it.
   void advance_to(double t_s);
@@ -89,7 +91,8 @@ class RobotPhysics {
   void refresh_trig();
   double electrical_lag_rad(int wheel) const;
 
-  const Scenario& sc_;
+  const RobotModel& robot_;
+  const double physics_rate_hz_;
   const PlantCoefficients coefficients_;
   const StepperAngleTable angles_;
   PlantState x_;

@@ -184,36 +184,37 @@ std::optional<nlohmann::json> scenario_value(const ScenarioSpec& sc, const std::
 }
 
 Scenario compile_scenario(const ScenarioSpec& spec) {
-  Scenario sc;
-  static_cast<ScenarioSpec&>(sc) = spec;
-  if (sc.robot.firmware.hall.channels != sc.robot.geometry.hall_channels) {
-    throw InputError(sc.source + ": /robot/firmware/hall/channels: " + std::to_string(sc.robot.firmware.hall.channels) +
-                     " channels, but the geometry has " + std::to_string(sc.robot.geometry.hall_channels));
+  Scenario sc{.spec = spec};
+  if (spec.robot.firmware.hall.channels != spec.robot.geometry.hall_channels) {
+    throw InputError(spec.source +
+                     ": /robot/firmware/hall/channels: " + std::to_string(spec.robot.firmware.hall.channels) +
+                     " channels, but the geometry has " + std::to_string(spec.robot.geometry.hall_channels));
   }
-  if (sc.start_s_mm >= sc.declared_track.length_mm) {
-    throw InputError(sc.source + ": /start_s_mm: must lie on the track (shorter than its length)");
+  if (spec.start_s_mm >= spec.declared_track.length_mm) {
+    throw InputError(spec.source + ": /start_s_mm: must lie on the track (shorter than its length)");
   }
-  // The strip is as wide as the track's line unless the scenario says otherwise.
-  const EnvironmentParams& env = sc.environment;
-  sc.environment.strip.width_mm = env.strip_width_mm > 0 ? env.strip_width_mm : sc.declared_track.line_width_mm;
+  const EnvironmentParams& env = spec.environment;
+  sc.strip = env.strip;
+  sc.strip.width_mm = env.strip_width_mm.value_or(spec.declared_track.line_width_mm);
   // The environment edits the track's light, so every consumer sees the same world.
-  sc.layout = sc.declared_track;
+  sc.layout = spec.declared_track;
   if (!env.light_zones_enabled) sc.layout.light_zones.clear();
-  if (env.light_zone_lux >= 0) {
-    for (LightZone& z : sc.layout.light_zones) z.lux = env.light_zone_lux;
+  if (env.light_zone_lux) {
+    for (LightZone& z : sc.layout.light_zones) z.lux = *env.light_zone_lux;
   }
-  if (env.ambient_lux >= 0) sc.layout.ambient_lux = env.ambient_lux;
-  for (std::size_t i = 0; i < sc.route.size(); ++i) {
-    if (!find_branch(sc.layout, sc.route[i])) {
-      throw InputError(sc.source + ": /route/" + std::to_string(i) + ": the track has no branch '" + sc.route[i] + "'");
+  if (env.ambient_lux) sc.layout.ambient_lux = *env.ambient_lux;
+  for (std::size_t i = 0; i < spec.route.size(); ++i) {
+    if (!find_branch(sc.layout, spec.route[i])) {
+      throw InputError(spec.source + ": /route/" + std::to_string(i) + ": the track has no branch '" + spec.route[i] +
+                       "'");
     }
   }
-  sc.track = sc.layout.branches.empty() ? sc.layout : route_track(sc.layout, sc.route);
-  if (sc.route_end_tag != 0) {
+  sc.track = sc.layout.branches.empty() ? sc.layout : route_track(sc.layout, spec.route);
+  if (spec.route_end_tag != 0) {
     const auto tag = std::find_if(sc.track.tags.begin(), sc.track.tags.end(),
-                                  [&](const TrackTag& t) { return t.id == sc.route_end_tag; });
+                                  [&](const TrackTag& t) { return t.id == spec.route_end_tag; });
     if (tag == sc.track.tags.end()) {
-      throw InputError(sc.source + ": /route_end_tag: tag " + std::to_string(sc.route_end_tag) +
+      throw InputError(spec.source + ": /route_end_tag: tag " + std::to_string(spec.route_end_tag) +
                        " is not on the route");
     }
     sc.track = track_up_to(sc.track, tag->at_s_mm);

@@ -55,11 +55,11 @@ struct RobotModel {
 };
 
 struct EnvironmentParams {
-  StripParams strip;             // strip.width_mm: derived by compile_scenario (unused in a spec)
-  double strip_width_mm = -1.0;  // as declared; <= 0: as wide as the track's line
+  StripParams strip;                     // width_mm is not read: the strip as laid is Scenario::strip
+  std::optional<double> strip_width_mm;  // unset: as wide as the track's line
   bool light_zones_enabled = true;
-  double light_zone_lux = -1.0;  // >= 0: override every zone's lux
-  double ambient_lux = -1.0;     // >= 0: override the track's ambient
+  std::optional<double> light_zone_lux;  // set: every zone's lux
+  std::optional<double> ambient_lux;     // set: the track's ambient
   FloorParams floor;
 };
 
@@ -104,16 +104,19 @@ struct ScenarioSpec {
   double start_s_mm = 30.0;
 };
 
-// A compiled scenario: its spec with what follows from it, checked (the fields that
+// A compiled scenario: its spec and what follows from it, checked (the fields that
 // constrain each other), as MuJoCo compiles its spec into a model. What a run takes; to
-// change it, edit a ScenarioSpec and compile that.
-struct Scenario : ScenarioSpec {
+// change it, edit the spec and compile that.
+struct Scenario {
+  ScenarioSpec spec;  // as declared
   // The floor: every strip and tag of the track, the environment's light applied. The
   // sensor models see this.
   Track layout;
   // What the run follows and is scored along: the layout, or on a track with junctions
   // the route through them.
   Track track;
+  // The strip as laid: the declared one, as wide as the track's line unless the spec says.
+  StripParams strip;
 };
 
 // Where a value came from, for errors: "FILE: JSON_PATH: why" ("sweep.json: /grid/x/0: ...",
@@ -138,11 +141,9 @@ Scenario compile_scenario(const ScenarioSpec& spec);
 
 // Sets the field at a dotted path to a JSON value, validated as a file's would be; an
 // object sets every field under a group. "track" loads that track file. Compile the spec
-// after the edits: a compiled Scenario is not edited (the overload is deleted).
+// after the edits.
 void set_scenario_value(ScenarioSpec& sc, const std::string& path, const nlohmann::json& value,
                         const ValueSource& where);
-void set_scenario_value(Scenario& sc, const std::string& path, const nlohmann::json& value,
-                        const ValueSource& where) = delete;
 
 // "PATH=VALUE" (a command line's or a Python list's edit): VALUE as JSON where it parses
 // (numbers, true/false, quoted text, arrays), else as the text itself ("error"). `label`

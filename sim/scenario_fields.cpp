@@ -127,8 +127,8 @@ std::vector<ScenarioField> make_table() {
       REAL("environment.strip.joint_gap_mm", "mm", range(0, 100), environment.strip.joint_gap_mm),
       REAL("environment.strip.width_mm", "mm", (B{.gt = 0.0, .le = 200.0}), environment.strip_width_mm),
       BOOL("environment.light_zones_enabled", environment.light_zones_enabled),
-      REAL("environment.light_zone_lux", "lux", (B{.ge = -1.0, .le = 1e6}), environment.light_zone_lux),
-      REAL("environment.ambient_lux", "lux", (B{.ge = -1.0, .le = 1e6}), environment.ambient_lux),
+      REAL("environment.light_zone_lux", "lux", range(0, 1e6), environment.light_zone_lux),
+      REAL("environment.ambient_lux", "lux", range(0, 1e6), environment.ambient_lux),
       REAL("environment.floor.roughness_slip_rms", "", range(0, 0.05), environment.floor.roughness_slip_rms),
       REAL("environment.floor.roughness_length_mm", "mm", range(1, 1000), environment.floor.roughness_length_mm),
 

@@ -15,6 +15,11 @@ namespace magnav::sim {
 
 namespace {
 
+// One telemetry row per balance tick up to the time limit.
+std::size_t rows_up_to_time_limit(const ScenarioSpec& spec) {
+  return static_cast<std::size_t>(spec.end.time_limit_s * spec.robot.firmware.balance.rate_hz) + 1;
+}
+
 // How long the navigation job runs: the estimator and PID plus the sensor reads, of which
 // the ADC polling (channels x oversample conversions) dominates.
 double nav_exec_us(const SchedulerParams& s, const fw::FirmwareParams& fw) {
@@ -106,18 +111,19 @@ void SimHal::emit_telemetry(const fw::TelemetryRecord& r) { sim_.hal_telemetry(r
 
 Simulation::Simulation(const Scenario& sc, HalRecording* recording)
     : sc_(sc),
-      rng_(sc.seed),
-      fw_params_(sc.robot.firmware),
-      modality_(static_cast<fw::Modality>(sc.robot.firmware.modality)),
-      physics_(sc, rng_.fork(1), rng_.fork(11)),
-      sensors_(sc, rng_),
-      truth_(sc),
+      rng_(sc.spec.seed),
+      fw_params_(sc.spec.robot.firmware),
+      modality_(static_cast<fw::Modality>(sc.spec.robot.firmware.modality)),
+      physics_(sc.spec.robot, sc.spec.environment.floor, sc.spec.physics_rate_hz,
+               track_pose_at(sc.track, sc.spec.start_s_mm), rng_.fork(1), rng_.fork(11)),
+      sensors_(sc.spec.robot, sc.strip, sc.layout, rng_),
+      truth_(sc.track, sc.spec.robot.geometry.lookahead_mm, sc.spec.start_s_mm),
       // One row per balance tick up to the time limit (pages are touched only as filled).
-      recorder_(static_cast<std::size_t>(sc.end.time_limit_s * sc.robot.firmware.balance.rate_hz) + 1),
-      end_(sc) {
+      recorder_(rows_up_to_time_limit(sc.spec)),
+      end_(sc.spec.end, sc.spec.hold_time_max_s, sc.track.length_mm) {
   hal_.recording_ = recording;
-  steering_kp_.reserve(static_cast<std::size_t>(sc.end.time_limit_s * sc.robot.firmware.balance.rate_hz) + 1);
-  tags_.init(sc.robot.tag_reader, sc.layout, rng_.fork(13));
+  steering_kp_.reserve(rows_up_to_time_limit(sc.spec));
+  tags_.init(sc.spec.robot.tag_reader, sc.layout, rng_.fork(13));
 }
 
 void Simulation::hal_telemetry(const fw::TelemetryRecord& r) {
@@ -136,12 +142,12 @@ void Simulation::hal_telemetry(const fw::TelemetryRecord& r) {
 void Simulation::release() {
   release_s_ = physics_.t_s();
   // The hand lets go with a little tilt: no two runs start exactly alike.
-  physics_.release(rng_.normal(0.0, sc_.initial_pitch_sigma_deg) / kRadToDeg);
+  physics_.release(rng_.normal(0.0, sc_.spec.initial_pitch_sigma_deg) / kRadToDeg);
 }
 
 RunResult Simulation::run() {
   RunResult result;
-  if (sc_.robot.calibrate_hall && modality_ == fw::Modality::hall)
+  if (sc_.spec.robot.calibrate_hall && modality_ == fw::Modality::hall)
     result.hall_calibrated = sensors_.calibrate_hall(fw_params_.hall);
   char why[200];
   if (hal_.recording_) hal_.recording_->params(fw_params_);
@@ -150,10 +156,10 @@ RunResult Simulation::run() {
     result.end_detail = why;
     return result;
   }
-  const SchedulerParams& sched = sc_.robot.scheduler;
+  const SchedulerParams& sched = sc_.spec.robot.scheduler;
   TaskTimeline timeline(sched, nav_exec_us(sched, fw_params_), firmware_.balance().period_us(),
-                        firmware_.navigation().period_us(), Rng(sc_.seed).fork(7));
-  timeline.reserve_for_s(sc_.hold_time_max_s + sc_.end.time_limit_s);
+                        firmware_.navigation().period_us(), Rng(sc_.spec.seed).fork(7));
+  timeline.reserve_for_s(sc_.spec.hold_time_max_s + sc_.spec.end.time_limit_s);
   timeline.schedule_balance_job();
   if (sched.dual_core) timeline.schedule_nav_job();
   EndReason reason = EndReason::time_limit;
@@ -185,7 +191,7 @@ RunResult Simulation::run() {
         sensors_.sample(physics_, modality_);
         hal_.digital_ = sensors_.ir_bits();
         if (!sc_.layout.tags.empty()) {
-          if (const uint32_t id = tags_.poll(physics_.mounted(sc_.robot.tag_reader.forward_mm, 0.0).floor))
+          if (const uint32_t id = tags_.poll(physics_.mounted(sc_.spec.robot.tag_reader.forward_mm, 0.0).floor))
             hal_.tag_ = id;
         }
         hal_.now_us_ = ev.t_us;
@@ -229,8 +235,8 @@ RunResult Simulation::run() {
   result.steering_kp = std::move(steering_kp_);
   // Keep the trace window only (the balance starts stay whole, for jitter figures).
   result.max_balance_period_jitter_us = timeline.max_balance_period_jitter_us();
-  const int64_t w0 = static_cast<int64_t>((release_s_ + sc_.trace.start_s) * 1e6);
-  const int64_t w1 = w0 + static_cast<int64_t>(sc_.trace.duration_s * 1e6);
+  const int64_t w0 = static_cast<int64_t>((release_s_ + sc_.spec.trace.start_s) * 1e6);
+  const int64_t w1 = w0 + static_cast<int64_t>(sc_.spec.trace.duration_s * 1e6);
   result.trace = timeline.take_trace(w0, w1);
   return result;
 }

@@ -2,7 +2,7 @@
 
 namespace magnav::sim {
 
-nlohmann::json trace_to_json(const RunResult& run, const Scenario& sc) {
+nlohmann::json trace_to_json(const RunResult& run, const ScenarioSpec& sc) {
   nlohmann::json spans = nlohmann::json::array();
   for (const TaskSpan& s : run.trace.spans) {
     spans.push_back({{"task", s.task == TaskId::balance ? "balance" : "navigation"},

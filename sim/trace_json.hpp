@@ -7,6 +7,6 @@
 
 namespace magnav::sim {
 
-nlohmann::json trace_to_json(const RunResult& run, const Scenario& scenario);
+nlohmann::json trace_to_json(const RunResult& run, const ScenarioSpec& scenario);
 
 }  // namespace magnav::sim

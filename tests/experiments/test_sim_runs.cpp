@@ -72,12 +72,12 @@ TEST(SimRuns, MagneticCompletesThePaperTrackBalanced) {
   EXPECT_TRUE(o.run.hall_calibrated);
   // The run takes about the line's length at the cruise speed (within 10 %: the robot cuts
   // the corners, and the start ramps up).
-  const double cruise = sc.robot.firmware.balance.cruise_speed_mm_s;
-  const double expected_s = (sc.track.length_mm - sc.start_s_mm) / cruise;
+  const double cruise = sc.spec.robot.firmware.balance.cruise_speed_mm_s;
+  const double expected_s = (sc.track.length_mm - sc.spec.start_s_mm) / cruise;
   EXPECT_NEAR(o.metrics.duration_s.value(), expected_s, 0.1 * expected_s);
   // It balances well inside the firmware's tilt clamp, and tracks inside the array's reach.
-  EXPECT_LT(*o.metrics.pitch_std_deg, sc.robot.firmware.balance.max_tilt_deg / 4);
-  EXPECT_LT(*o.metrics.primary.overall.max_abs_mm, sc.robot.geometry.hall_positions_mm[0]);
+  EXPECT_LT(*o.metrics.pitch_std_deg, sc.spec.robot.firmware.balance.max_tilt_deg / 4);
+  EXPECT_LT(*o.metrics.primary.overall.max_abs_mm, sc.spec.robot.geometry.hall_positions_mm[0]);
 }
 
 TEST(SimRuns, IrLosesTheTrackInTheLightZone) {
@@ -304,7 +304,7 @@ namespace {
 // strip into the merge; stop at the route's last tag. Each is driven as planned.
 TEST(JunctionRuns, EveryRouteOfTheBundledTrackIsTakenAsPlanned) {
   const sim::Scenario base = sim::load_scenario_file(test::source_path("scenarios/junction-route.json"));
-  const double axle_start = base.start_s_mm - base.robot.geometry.lookahead_mm;
+  const double axle_start = base.spec.start_s_mm - base.spec.robot.geometry.lookahead_mm;
   const auto side_of = [&](const TrackBranch& b) {
     // Left of the main line where it forks: its point 100 mm in lies at positive lateral offset.
     const Pose2 at = track_pose_at(base.layout, b.from_s_mm);
@@ -316,7 +316,7 @@ TEST(JunctionRuns, EveryRouteOfTheBundledTrackIsTakenAsPlanned) {
   };
   for (const std::vector<std::string>& route :
        std::vector<std::vector<std::string>>{{}, {"bypass"}, {"spur"}, {"bypass", "spur"}}) {
-    sim::ScenarioSpec spec = base;
+    sim::ScenarioSpec spec = base.spec;
     spec.route = route;
     const Track laid = route_track(base.layout, route);
     fw::RouteParams& table = spec.robot.firmware.route;
@@ -363,9 +363,9 @@ TEST(JunctionRuns, AWrongBranchIsDetectedAlongThePlannedRoute) {
   ASSERT_NE(spur, nullptr);
   EXPECT_GT(planned.metrics.distance_mm, sc.track.length_mm - spur->path.length_mm + 200.0);  // well onto the spur
   ASSERT_TRUE(planned.metrics.route.has_value());
-  EXPECT_EQ(planned.metrics.route->planned, sc.route);
-  EXPECT_EQ(planned.metrics.route->taken, sc.route);
-  sc.robot.firmware.route.action[0] = 0;  // at tag 1: straight on, not onto the bypass
+  EXPECT_EQ(planned.metrics.route->planned, sc.spec.route);
+  EXPECT_EQ(planned.metrics.route->taken, sc.spec.route);
+  sc.spec.robot.firmware.route.action[0] = 0;  // at tag 1: straight on, not onto the bypass
   const experiments::ScoredRun wrong = experiments::score_run(sim::run_scenario(sc), sc);
   EXPECT_EQ(wrong.metrics.status, RunStatus::track_lost);
   ASSERT_TRUE(wrong.metrics.route.has_value());

@@ -16,7 +16,7 @@
 namespace magnav::experiments {
 namespace {
 
-sim::Scenario ir() { return sim::load_scenario_file(test::source_path("scenarios/paper-ir.json")); }
+sim::ScenarioSpec ir() { return sim::load_scenario_spec_file(test::source_path("scenarios/paper-ir.json")); }
 
 TEST(Sweep, EachPointIsTheScenarioWithItsValuesLastAxisFastest) {
   const SweepSpec spec = make_sweep(
@@ -25,15 +25,15 @@ TEST(Sweep, EachPointIsTheScenarioWithItsValuesLastAxisFastest) {
       "s.json");
   ASSERT_EQ(spec.points.size(), 6u);
   EXPECT_DOUBLE_EQ(spec.points[0].track.light_zones[0].lux, 500);
-  EXPECT_EQ(spec.points[0].robot.firmware.steering.kp_mm_s_per_mm, 10.0f);
-  EXPECT_EQ(spec.points[1].robot.firmware.steering.kp_mm_s_per_mm, 20.0f);
+  EXPECT_EQ(spec.points[0].spec.robot.firmware.steering.kp_mm_s_per_mm, 10.0f);
+  EXPECT_EQ(spec.points[1].spec.robot.firmware.steering.kp_mm_s_per_mm, 20.0f);
   EXPECT_DOUBLE_EQ(spec.points[5].track.light_zones[0].lux, 20000);
-  EXPECT_EQ(spec.points[5].robot.firmware.steering.kp_mm_s_per_mm, 30.0f);
+  EXPECT_EQ(spec.points[5].spec.robot.firmware.steering.kp_mm_s_per_mm, 30.0f);
   const auto runs = expand_sweep(spec);
   ASSERT_EQ(runs.size(), 12u);
   EXPECT_EQ(runs[3].point, 1u);
   EXPECT_EQ(runs[3].seed, 8u);
-  EXPECT_EQ(sweep_scenario(spec, runs[3]).seed, 8u);
+  EXPECT_EQ(sweep_scenario(spec, runs[3]).spec.seed, 8u);
   EXPECT_EQ(runs[3].grid_values[1], 20);
   // A bad value is named by its place in the sweep.
   try {
@@ -65,8 +65,8 @@ TEST(Sweep, TheFingerprintFollowsWhatTheSweepComputes) {
 }
 
 TEST(RunCache, AScoredRunReadsBackAsWrittenAndOtherSweepsAreIgnored) {
-  sim::Scenario sc = ir();
-  sc.end.time_limit_s = 2.0;
+  sim::Scenario sc = sim::compile_scenario(ir());
+  sc.spec.end.time_limit_s = 2.0;
   const ScoredRun run = score_run(sim::run_scenario(sc), sc);
   test::TempDir dir;
   RunCache cache(dir.file("runs"), "abc");
@@ -84,8 +84,8 @@ TEST(RunCache, AScoredRunReadsBackAsWrittenAndOtherSweepsAreIgnored) {
 // A scored run's simulation block is read as strictly as its metrics: each bad field is
 // named by its JSON path.
 TEST(ScoredRunJson, ABadSimulationFieldIsNamedByItsPath) {
-  sim::Scenario sc = ir();
-  sc.end.time_limit_s = 2.0;
+  sim::Scenario sc = sim::compile_scenario(ir());
+  sc.spec.end.time_limit_s = 2.0;
   const nlohmann::json good = scored_run_to_json(score_run(sim::run_scenario(sc), sc));
   EXPECT_EQ(scored_run_to_json(scored_run_from_json(good, "run.json")), good);
   const auto error_of = [&](const char* key, const nlohmann::json& v) {
@@ -116,7 +116,7 @@ TEST(Scoring, MetricsAlongAnotherRuleFromTheAlignmentAreThoseOfScoringAfresh) {
   for (const char* name : {"paper-ir.json", "paper-magnetic.json", "junction-route.json"}) {
     cases.push_back(sim::load_scenario_file(test::source_path(std::string("scenarios/") + name)));
   }
-  sim::ScenarioSpec short_run = cases[0];
+  sim::ScenarioSpec short_run = cases[0].spec;
   sim::set_scenario_value(short_run, "end.time_limit_s", 0.1, {"test", ""});  // 20 samples: too few to align
   cases.push_back(sim::compile_scenario(short_run));
   std::size_t unaligned = 0;
@@ -129,7 +129,7 @@ TEST(Scoring, MetricsAlongAnotherRuleFromTheAlignmentAreThoseOfScoringAfresh) {
     unaligned += aligned.t_s.empty() ? 1 : 0;
     const RunMetrics again = metrics_along_rule(aligned, run, sc, wide);
     const RunMetrics fresh = score_run_with_rule(run, sc, wide).metrics;
-    EXPECT_EQ(metrics_to_json(again, RunInputs{}).dump(), metrics_to_json(fresh, RunInputs{}).dump()) << sc.name;
+    EXPECT_EQ(metrics_to_json(again, RunInputs{}).dump(), metrics_to_json(fresh, RunInputs{}).dump()) << sc.spec.name;
   }
   EXPECT_EQ(unaligned, 1u) << "the short run is the case that has no alignment";
 }
@@ -162,25 +162,25 @@ TEST(ThreadPool, EveryItemOnceAndTheFirstFailureRethrown) {
 // The simulator stops by the analysis's own rule (core/run_status.hpp): the rule over the
 // telemetry it wrote confirms the loss exactly after_loss_s before the run ended.
 TEST(EndRule, TheSimulatorStopsWhereTheRuleOverItsTelemetryConfirmsTheLoss) {
-  const sim::Scenario sc = ir();
+  const sim::Scenario sc = sim::compile_scenario(ir());
   const sim::RunResult run = sim::run_scenario(sc);
   ASSERT_EQ(run.end_reason, sim::EndReason::track_lost);
   EXPECT_EQ(score_run(run, sc).metrics.status, RunStatus::track_lost);
   const auto& t = *run.telemetry.column(TelemetryColumn::t_s);
   const auto& flag = *run.telemetry.column(TelemetryColumn::line_lost);
   const auto& e = *run.telemetry.column(TelemetryColumn::e_true_mm);
-  LineLossDetector loss(sc.end.rule.lost_time_s);
+  LineLossDetector loss(sc.spec.end.rule.lost_time_s);
   double confirmed = -1;
   for (std::size_t i = 0; i < t.size() && confirmed < 0; ++i) {
-    if (loss.update(i, t[i], line_lost_at(sc.end.rule, flag[i] != 0, e[i]))) confirmed = t[i];
+    if (loss.update(i, t[i], line_lost_at(sc.spec.end.rule, flag[i] != 0, e[i]))) confirmed = t[i];
   }
   ASSERT_GT(confirmed, 0);
   // The monitor sees each row when the balance task emits it, up to its execution time
   // after the row's stamp, and checks at the next event: one balance period later at most.
-  const auto& sched = sc.robot.scheduler;
-  const double slack_s = 1.0 / sc.robot.firmware.balance.rate_hz +
+  const auto& sched = sc.spec.robot.scheduler;
+  const double slack_s = 1.0 / sc.spec.robot.firmware.balance.rate_hz +
                          (sched.balance_exec_us + sched.balance_exec_jitter_us + sched.release_jitter_us) * 1e-6;
-  EXPECT_NEAR(run.duration_s, confirmed + sc.end.after_loss_s, slack_s);
+  EXPECT_NEAR(run.duration_s, confirmed + sc.spec.end.after_loss_s, slack_s);
 }
 
 }  // namespace

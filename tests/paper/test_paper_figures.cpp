@@ -28,22 +28,22 @@ TEST(Fig7, TheDimensionsDrawnAreTheScenariosMountHeightsAndStripThickness) {
   sim::Scenario ir = sim::load_scenario_file(test::source_path("scenarios/paper-ir.json"));
   sim::Scenario mag = sim::load_scenario_file(test::source_path("scenarios/paper-magnetic.json"));
   const Fig7Data d = fig7_data(ir, mag);
-  EXPECT_EQ(d.hall_clearance_mm, mag.robot.geometry.mount_height_mm);
-  EXPECT_EQ(d.ir_clearance_mm, ir.robot.geometry.mount_height_mm);
-  EXPECT_EQ(d.strip_thickness_mm, mag.environment.strip.thickness_mm);
-  EXPECT_EQ(d.air_gap_mm(), mag.robot.geometry.mount_height_mm - mag.environment.strip.thickness_mm);
+  EXPECT_EQ(d.hall_clearance_mm, mag.spec.robot.geometry.mount_height_mm);
+  EXPECT_EQ(d.ir_clearance_mm, ir.spec.robot.geometry.mount_height_mm);
+  EXPECT_EQ(d.strip_thickness_mm, mag.strip.thickness_mm);
+  EXPECT_EQ(d.air_gap_mm(), mag.spec.robot.geometry.mount_height_mm - mag.strip.thickness_mm);
 
   // Values of the test's own (none the paper's): the labels follow them.
   const std::string default_gap = format("%.1f mm air gap", d.air_gap_mm());
-  mag.robot.geometry.mount_height_mm = 9.7;
-  mag.environment.strip.thickness_mm = 1.3;
-  ir.robot.geometry.mount_height_mm = 11.0;
+  mag.spec.robot.geometry.mount_height_mm = 9.7;
+  mag.strip.thickness_mm = 1.3;
+  ir.spec.robot.geometry.mount_height_mm = 11.0;
   const Fig7Data changed = fig7_data(ir, mag);
   const std::string svg = fig7_svg(changed);
   EXPECT_NE(svg.find(format("%.1f mm air gap", changed.air_gap_mm())), std::string::npos);
-  EXPECT_NE(svg.find(format("%.1f mm strip", mag.environment.strip.thickness_mm)), std::string::npos);
-  EXPECT_NE(svg.find(format("%.1f mm", mag.robot.geometry.mount_height_mm)), std::string::npos);
-  EXPECT_NE(svg.find(format("%.1f mm", ir.robot.geometry.mount_height_mm)), std::string::npos);
+  EXPECT_NE(svg.find(format("%.1f mm strip", mag.strip.thickness_mm)), std::string::npos);
+  EXPECT_NE(svg.find(format("%.1f mm", mag.spec.robot.geometry.mount_height_mm)), std::string::npos);
+  EXPECT_NE(svg.find(format("%.1f mm", ir.spec.robot.geometry.mount_height_mm)), std::string::npos);
   EXPECT_EQ(svg.find(default_gap), std::string::npos);
 }
 
@@ -73,13 +73,13 @@ double ink_spread(int w, int h, Draw draw) {
 TEST(Fig3, TheDimensionsAreThePlantsComHeightAndWheelRadius) {
   sim::Scenario sc = paper_scenario("paper-magnetic.json");
   const Fig3Data d = fig3_data(sc);
-  EXPECT_EQ(d.look.com_height_mm, sc.robot.plant.com_height_m * 1000);
-  EXPECT_EQ(d.body_mass_kg, sc.robot.plant.body_mass_kg);
+  EXPECT_EQ(d.look.com_height_mm, sc.spec.robot.plant.com_height_m * 1000);
+  EXPECT_EQ(d.body_mass_kg, sc.spec.robot.plant.body_mass_kg);
   const std::string default_l = format("l = %.0f mm", d.look.com_height_mm);
   const std::string before = svg_of(2150, 1000, [&](render::Canvas& c) { draw_fig3_pendulum(c, d); });
   EXPECT_NE(before.find(default_l), std::string::npos);
-  sc.robot.plant.com_height_m = 0.058;  // the test's own values
-  sc.robot.plant.wheel_radius_m = 0.05;
+  sc.spec.robot.plant.com_height_m = 0.058;  // the test's own values
+  sc.spec.robot.plant.wheel_radius_m = 0.05;
   const std::string after = svg_of(2150, 1000, [&](render::Canvas& c) { draw_fig3_pendulum(c, fig3_data(sc)); });
   EXPECT_NE(after.find("l = 58 mm"), std::string::npos);
   EXPECT_NE(after.find("r = 50 mm"), std::string::npos);
@@ -91,7 +91,7 @@ TEST(Fig3, TheDimensionsAreThePlantsComHeightAndWheelRadius) {
 // in the scenario is the number drawn.
 TEST(Fig4, BlocksShowTheScenariosFirmwareParameters) {
   sim::Scenario sc = paper_scenario("paper-magnetic.json");
-  fw::FirmwareParams& p = sc.robot.firmware;
+  fw::FirmwareParams& p = sc.spec.robot.firmware;
   p.steering.kp_mm_s_per_mm = 31.5f;  // the test's own values
   p.balance.rate_hz = 333;
   p.balance.kd_mm_s2_per_dps = 17.25f;
@@ -125,7 +125,7 @@ TEST(Fig1, TheCurvesAreTheSensorModelsAcrossTheLine) {
   const auto peak = std::max_element(d.hall_v.begin(), d.hall_v.end()) - d.hall_v.begin();
   EXPECT_NEAR(d.lateral_mm[static_cast<std::size_t>(peak)], 0, 0.5);
   EXPECT_GT(d.hall_v[static_cast<std::size_t>(peak)], d.hall_null_v);
-  mag.environment.strip.width_mm = 21;
+  mag.strip.width_mm = 21;
   const std::string svg = svg_of(2150, 1100, [&](render::Canvas& c) { draw_fig1_modalities(c, fig1_data(ir, mag)); });
   EXPECT_NE(svg.find("strip, 21 mm"), std::string::npos);
   EXPECT_NE(svg.find("tape, 24 mm"), std::string::npos);

@@ -50,7 +50,7 @@ Stretch stretch(const RunResult& r, double from_mm, double to_mm) {
 
 TEST(AdaptiveSteering, TheCruiseSpeedStepsWhereTheOdometrySaysAndTheScheduledGainFollowsIt) {
   const RunResult fixed = stepped_run("fixed"), scheduled = stepped_run("speed");
-  const auto& fw = load_scenario_file(test::source_path("scenarios/paper-magnetic.json")).robot.firmware;
+  const auto& fw = load_scenario_file(test::source_path("scenarios/paper-magnetic.json")).spec.robot.firmware;
   const double cruise = fw.balance.cruise_speed_mm_s;
   const float kp_set = fw.steering.kp_mm_s_per_mm, lo_bound = fw.steering.speed_scale_min,
               hi_bound = fw.steering.speed_scale_max;

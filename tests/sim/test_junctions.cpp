@@ -46,8 +46,8 @@ Excursion excursion(const RunResult& r, double until_s) {
 // route, less where the axle starts: the file's numbers are the route's, not guesses.
 TEST(Junctions, TheRouteTablesTagPlacesAreTheRoutes) {
   const Scenario sc = junction_route();
-  const fw::RouteParams& r = sc.robot.firmware.route;
-  const double axle_start = sc.start_s_mm - sc.robot.geometry.lookahead_mm;
+  const fw::RouteParams& r = sc.spec.robot.firmware.route;
+  const double axle_start = sc.spec.start_s_mm - sc.spec.robot.geometry.lookahead_mm;
   for (int k = 0; k < r.entries; ++k) {
     const auto tag = std::find_if(sc.track.tags.begin(), sc.track.tags.end(),
                                   [&](const TrackTag& t) { return t.id == static_cast<int>(r.tag_id[k]); });
@@ -62,9 +62,9 @@ TEST(Junctions, TheRouteTablesTagPlacesAreTheRoutes) {
 TEST(Junctions, ARobotFollowsItsPlannedRouteByTags) {
   const Scenario sc = junction_route();
   const RunResult r = run_scenario(sc);
-  EXPECT_EQ(r.route_entries_done, sc.robot.firmware.route.entries);
+  EXPECT_EQ(r.route_entries_done, sc.spec.robot.firmware.route.entries);
   EXPECT_EQ(r.tag_reads_missed, 0);
-  EXPECT_GE(r.tag_passes, sc.robot.firmware.route.entries);
+  EXPECT_GE(r.tag_passes, sc.spec.robot.firmware.route.entries);
   const Excursion x = excursion(r, 1e9);
   EXPECT_GT(x.right_mm, 120.0);  // along the bypass
   EXPECT_GT(x.left_mm, 80.0);    // onto the spur
@@ -83,7 +83,7 @@ TEST(Junctions, MissedTagReadsAreActedOnByDeadReckoning) {
   const Scenario sc = junction_route_with("robot.tag_reader.miss_probability", 1.0);
   const RunResult r = run_scenario(sc);
   EXPECT_EQ(r.tag_reads_missed, r.tag_passes);
-  EXPECT_EQ(r.route_entries_done, sc.robot.firmware.route.entries);
+  EXPECT_EQ(r.route_entries_done, sc.spec.robot.firmware.route.entries);
   const Excursion x = excursion(r, 1e9);
   EXPECT_GT(x.right_mm, 120.0);
   EXPECT_GT(x.left_mm, 80.0);

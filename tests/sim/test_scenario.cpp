@@ -29,14 +29,15 @@ std::string error_of(Fn&& fn) {
 
 TEST(Scenario, ThePaperScenarioTakesItsRobotFileItsOverridesAndItsTrack) {
   const Scenario ir = load_scenario_file(paper("paper-ir.json"));
-  EXPECT_EQ(ir.name, "paper-ir");
-  EXPECT_EQ(ir.robot.firmware.modality, static_cast<int32_t>(fw::Modality::ir));                    // the override
-  EXPECT_DOUBLE_EQ(ir.robot.geometry.ir_positions_mm[0], 6.0);                                      // the robot file
-  EXPECT_EQ(ir.robot.firmware.steering.kp_mm_s_per_mm, static_cast<float>(test::robot_file_kp()));  // the robot file
+  EXPECT_EQ(ir.spec.name, "paper-ir");
+  EXPECT_EQ(ir.spec.robot.firmware.modality, static_cast<int32_t>(fw::Modality::ir));  // the override
+  EXPECT_DOUBLE_EQ(ir.spec.robot.geometry.ir_positions_mm[0], 6.0);                    // the robot file
+  EXPECT_EQ(ir.spec.robot.firmware.steering.kp_mm_s_per_mm,
+            static_cast<float>(test::robot_file_kp()));  // the robot file
   EXPECT_NEAR(ir.track.length_mm, 2742, 0.5);
-  EXPECT_EQ(ir.seed, 1u);
+  EXPECT_EQ(ir.spec.seed, 1u);
   // The strip is as wide as the line unless the scenario says otherwise.
-  EXPECT_DOUBLE_EQ(ir.environment.strip.width_mm, ir.track.line_width_mm);
+  EXPECT_DOUBLE_EQ(ir.strip.width_mm, ir.track.line_width_mm);
 }
 
 class ScenarioFiles : public ::testing::Test {
@@ -161,8 +162,8 @@ TEST(Scenario, TheEnvironmentSetsTheLightTheRunSees) {
   const Scenario sc = compile_scenario(spec);
   EXPECT_DOUBLE_EQ(sc.track.light_zones[0].lux, 30000);
   EXPECT_DOUBLE_EQ(sc.track.ambient_lux, 50);
-  EXPECT_DOUBLE_EQ(sc.environment.strip.width_mm, 25);
-  EXPECT_DOUBLE_EQ(sc.declared_track.light_zones[0].lux, 12000) << "the track file's own value is kept";
+  EXPECT_DOUBLE_EQ(sc.strip.width_mm, 25);
+  EXPECT_DOUBLE_EQ(sc.spec.declared_track.light_zones[0].lux, 12000) << "the track file's own value is kept";
   set_scenario_value(spec, "environment.light_zones_enabled", false, {"test", ""});
   EXPECT_TRUE(compile_scenario(spec).track.light_zones.empty());
   set_scenario_value(spec, "environment.light_zones_enabled", true, {"test", ""});
@@ -170,8 +171,8 @@ TEST(Scenario, TheEnvironmentSetsTheLightTheRunSees) {
   // The strip is as wide as the track's line unless the scenario says so; a compiled
   // scenario is its spec (the same identity).
   const ScenarioSpec plain = load_scenario_spec_file(paper("paper-magnetic.json"));
-  EXPECT_DOUBLE_EQ(compile_scenario(plain).environment.strip.width_mm, plain.declared_track.line_width_mm);
-  EXPECT_EQ(scenario_to_json(compile_scenario(spec)), scenario_to_json(spec));
+  EXPECT_DOUBLE_EQ(compile_scenario(plain).strip.width_mm, plain.declared_track.line_width_mm);
+  EXPECT_EQ(scenario_to_json(compile_scenario(spec).spec), scenario_to_json(spec));
 }
 
 }  // namespace

@@ -21,16 +21,25 @@
 namespace magnav::sim {
 namespace {
 
+// The robot's physics and its end monitor as the simulator makes them from a scenario.
+RobotPhysics physics_of(const Scenario& sc, Rng imu, Rng floor) {
+  return RobotPhysics(sc.spec.robot, sc.spec.environment.floor, sc.spec.physics_rate_hz,
+                      track_pose_at(sc.track, sc.spec.start_s_mm), imu, floor);
+}
+EndMonitor end_monitor_of(const Scenario& sc) {
+  return EndMonitor(sc.spec.end, sc.spec.hold_time_max_s, sc.track.length_mm);
+}
+
 const Scenario& magnetic() {
   static const Scenario sc = load_scenario_file(test::source_path("scenarios/paper-magnetic.json"));
   return sc;
 }
 
 TEST(RobotPhysics, HeldTheBodyStaysStillReleasedItFallsTheWayItLeans) {
-  RobotPhysics p(magnetic(), Rng(3), Rng(4));
+  RobotPhysics p = physics_of(magnetic(), Rng(3), Rng(4));
   const Vec2 start = p.axle_mm();
   // The active sensor starts on the line start_s_mm in, the axle lookahead behind it.
-  EXPECT_NEAR(start.x_mm, magnetic().start_s_mm - magnetic().robot.geometry.lookahead_mm, 1e-9);
+  EXPECT_NEAR(start.x_mm, magnetic().spec.start_s_mm - magnetic().spec.robot.geometry.lookahead_mm, 1e-9);
   p.advance_to(0.0317);
   EXPECT_DOUBLE_EQ(p.t_s(), 0.0317) << "steps land exactly on the target";
   EXPECT_EQ(p.plant().theta, 0.0);
@@ -41,7 +50,7 @@ TEST(RobotPhysics, HeldTheBodyStaysStillReleasedItFallsTheWayItLeans) {
   EXPECT_GT(p.plant().theta, 0.1);
   // The sensor point tilts forward and down with the body.
   const MountedPoint m = p.mounted(80, 0);
-  EXPECT_LT(m.height_mm, magnetic().robot.geometry.mount_height_mm);
+  EXPECT_LT(m.height_mm, magnetic().spec.robot.geometry.mount_height_mm);
 }
 
 // The analytic sub-step: a 5 ms step, which the STEP pulses cross up to a dozen times at
@@ -54,9 +63,9 @@ TEST(RobotPhysics, AFiveMillisecondStepFollowsTheStepStaircaseAsAFineOneDoes) {
     PlantState end[2];
     for (int fine = 0; fine < 2; ++fine) {
       Scenario sc = magnetic();
-      sc.environment.floor.roughness_slip_rms = 0.0;  // no random draws: the same motion twice
-      sc.physics_rate_hz = fine ? 20000.0 : 200.0;
-      RobotPhysics p(sc, Rng(3), Rng(4));
+      sc.spec.environment.floor.roughness_slip_rms = 0.0;  // no random draws: the same motion twice
+      sc.spec.physics_rate_hz = fine ? 20000.0 : 200.0;
+      RobotPhysics p = physics_of(sc, Rng(3), Rng(4));
       p.command_drivers(true, 0.0);
       p.release(0.0);
       double t = 0.0;
@@ -80,11 +89,11 @@ TEST(RobotPhysics, AFiveMillisecondStepFollowsTheStepStaircaseAsAFineOneDoes) {
 // break there reaches, and leaves the integration itself as it was without the capture.
 TEST(RobotPhysics, ACaptureInsideAStepReadsTheStateAFineIntegrationReaches) {
   Scenario sc = magnetic();
-  sc.environment.floor.roughness_slip_rms = 0.0;  // no random draws: the same motion each time
+  sc.spec.environment.floor.roughness_slip_rms = 0.0;  // no random draws: the same motion each time
   Scenario fine_sc = sc;
-  fine_sc.physics_rate_hz = 20000.0;
-  RobotPhysics shown(sc, Rng(3), Rng(4)), plain(sc, Rng(3), Rng(4)), fine(fine_sc, Rng(3), Rng(4)),
-      split(sc, Rng(3), Rng(4));
+  fine_sc.spec.physics_rate_hz = 20000.0;
+  RobotPhysics shown = physics_of(sc, Rng(3), Rng(4)), plain = physics_of(sc, Rng(3), Rng(4)),
+               fine = physics_of(fine_sc, Rng(3), Rng(4)), split = physics_of(sc, Rng(3), Rng(4));
   RobotPhysics* all[] = {&shown, &plain, &fine, &split};
   double worst_split = 0.0, worst_end = 0.0;
   for (RobotPhysics* p : all) p->command_drivers(true, 0.0), p->release(0.02);
@@ -204,9 +213,9 @@ TEST(TelemetryRecorder, EveryContractColumnAtFourDecimals) {
 // The loss rule is the analysis's; the run goes on after_loss_s past the confirmation.
 TEST(EndMonitor, TheLineLostLongEnoughEndsTheRunAfterLossTimeLater) {
   const Scenario& sc = magnetic();
-  RobotPhysics p(sc, Rng(1), Rng(2));
+  RobotPhysics p = physics_of(sc, Rng(1), Rng(2));
   p.release(0.0);
-  EndMonitor end(sc);
+  EndMonitor end = end_monitor_of(sc);
   const double onset = 0.2;
   double ended_at = -1;
   for (int k = 0; k <= 600 && ended_at < 0; ++k) {
@@ -218,8 +227,8 @@ TEST(EndMonitor, TheLineLostLongEnoughEndsTheRunAfterLossTimeLater) {
       ended_at = t;
     }
   }
-  EXPECT_NEAR(ended_at, onset + sc.end.rule.lost_time_s + sc.end.after_loss_s, 0.0051);
-  EndMonitor at_end(sc);
+  EXPECT_NEAR(ended_at, onset + sc.spec.end.rule.lost_time_s + sc.spec.end.after_loss_s, 0.0051);
+  EndMonitor at_end = end_monitor_of(sc);
   EXPECT_EQ(at_end.check(p, 0.0, 0.0, sc.track.length_mm), EndReason::completed);
   EXPECT_FALSE(at_end.check(p, 0.0, 0.0, sc.track.length_mm - 1).has_value());
 }
