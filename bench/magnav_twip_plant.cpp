@@ -18,17 +18,17 @@ class MagnavPlantEngine {
   const sim::PlantParams& params() const { return p_; }
   void reset() {
     s_ = sim::PlantState{};
-    s_.theta = bench::kInitialTiltRad;
+    s_.theta_rad = bench::kInitialTiltRad;
   }
   bench::TwipObservation observe() const {
     bench::TwipObservation o;
-    o.x_m = s_.x, o.y_m = s_.y, o.heading_rad = s_.psi, o.yaw_rate_rad_s = sim::yaw_rate_rad_s(p_, s_);
-    o.pitch_rad = s_.theta, o.pitch_rate_rad_s = s_.theta_dot, o.wheel_rate_rad_s = sim::plant_phi_dot(s_);
+    o.x_m = s_.x_m, o.y_m = s_.y_m, o.heading_rad = s_.psi_rad, o.yaw_rate_rad_s = sim::yaw_rate_rad_s(p_, s_);
+    o.pitch_rad = s_.theta_rad, o.pitch_rate_rad_s = s_.theta_dot_rad_s, o.wheel_rate_rad_s = sim::plant_phi_dot(s_);
     return o;
   }
   void step(double dt, bench::WheelTorques tau) {
     auto held = [&](const sim::PlantState&, int, double& tl, double& tr) { tl = tau.left_n_m, tr = tau.right_n_m; };
-    s_ = sim::plant_rk4_step(p_, k_, s_, sim::sincos_of(s_.theta), sim::sincos_of(s_.psi), dt, held);
+    s_ = sim::plant_rk4_step(p_, k_, s_, sim::sincos_of(s_.theta_rad), sim::sincos_of(s_.psi_rad), dt, held);
   }
 
  private:

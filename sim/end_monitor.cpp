@@ -17,8 +17,8 @@ std::optional<EndReason> EndMonitor::check(const RobotPhysics& physics, double n
   }
   const double now = now_s - release_s;
   const PlantState& x = physics.plant();
-  const bool finite = std::isfinite(x.theta) && std::isfinite(x.x) && std::isfinite(x.y);
-  if (!finite || fallen_at(end_.rule, x.theta * kRadToDeg)) return EndReason::fell;
+  const bool finite = std::isfinite(x.theta_rad) && std::isfinite(x.x_m) && std::isfinite(x.y_m);
+  if (!finite || fallen_at(end_.rule, x.theta_rad * kRadToDeg)) return EndReason::fell;
   if (progress_mm >= track_length_mm_ - 1e-6) {
     // At the end (a route's stop tag, say): on for after_end_s, the robot's halt in the run.
     if (!ended_at_s_) ended_at_s_ = now;

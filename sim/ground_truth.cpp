@@ -16,8 +16,8 @@ const Truth& GroundTruth::capture(const RobotPhysics& physics) {
   progress_s_mm_ = std::max(progress_s_mm_, pr.s_mm);
   truth_.axle = physics.axle_mm();
   truth_.sensor = sensor;
-  truth_.heading = physics.plant().psi;
-  truth_.pitch_deg = physics.plant().theta * kRadToDeg;
+  truth_.heading = physics.plant().psi_rad;
+  truth_.pitch_deg = physics.plant().theta_rad * kRadToDeg;
   // Past the end of an open line the sensor is off it, not beside it: no lateral error.
   truth_.e_true_mm = pr.beyond_end_mm > 0.0 ? NAN : pr.lateral_mm;
   truth_.s_mm = pr.s_mm;

@@ -23,31 +23,32 @@ PlantCoefficients plant_coefficients(const PlantParams& p) {
 }
 
 PlantAccel plant_accel(const PlantParams& p, const PlantState& s, double tau_l, double tau_r) {
-  return plant_accel(p, plant_coefficients(p), s, tau_l, tau_r, sincos_of(s.theta));
+  return plant_accel(p, plant_coefficients(p), s, tau_l, tau_r, sincos_of(s.theta_rad));
 }
 
 double pitch_accel_for_wheel_accel(const PlantParams& p, const PlantState& s, double alpha_bar_ddot) {
   const PlantCoefficients k = plant_coefficients(p);
-  const double sn = std::sin(s.theta), cs = std::cos(s.theta);
+  const double sn = std::sin(s.theta_rad), cs = std::cos(s.theta_rad);
   const double psi_dot = yaw_rate_rad_s(p, s);
-  const double rhs = k.mgl * sn + k.B * sn * (s.theta_dot * s.theta_dot + psi_dot * psi_dot) +
+  const double rhs = k.mgl * sn + k.B * sn * (s.theta_dot_rad_s * s.theta_dot_rad_s + psi_dot * psi_dot) +
                      k.I_tilt * psi_dot * psi_dot * sn * cs - (k.A + k.B * cs) * alpha_bar_ddot;
   return rhs / (k.A + 2 * k.B * cs + k.C);
 }
 
 double plant_energy_j(const PlantParams& p, const PlantState& s) {
   const PlantCoefficients k = plant_coefficients(p);
-  const double cs = std::cos(s.theta);
+  const double cs = std::cos(s.theta_rad);
   const double phi_dot = plant_phi_dot(s);
   const double psi_dot = yaw_rate_rad_s(p, s);
-  const double kinetic = 0.5 * k.A * phi_dot * phi_dot + k.B * cs * phi_dot * s.theta_dot +
-                         0.5 * k.C * s.theta_dot * s.theta_dot +
-                         0.5 * (plant_yaw_inertia(k, std::sin(s.theta), cs) + k.wheel_yaw_inertia) * psi_dot * psi_dot;
+  const double kinetic =
+      0.5 * k.A * phi_dot * phi_dot + k.B * cs * phi_dot * s.theta_dot_rad_s +
+      0.5 * k.C * s.theta_dot_rad_s * s.theta_dot_rad_s +
+      0.5 * (plant_yaw_inertia(k, std::sin(s.theta_rad), cs) + k.wheel_yaw_inertia) * psi_dot * psi_dot;
   return kinetic + k.mgl * cs;
 }
 
 PlantState plant_derivative(const PlantParams& p, const PlantState& s, double tau_l, double tau_r) {
-  return plant_derivative(p, plant_coefficients(p), s, tau_l, tau_r, sincos_of(s.theta), sincos_of(s.psi));
+  return plant_derivative(p, plant_coefficients(p), s, tau_l, tau_r, sincos_of(s.theta_rad), sincos_of(s.psi_rad));
 }
 
 }  // namespace magnav::sim

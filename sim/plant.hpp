@@ -39,17 +39,17 @@ struct PlantParams {
   double wheel_radius_mismatch = 0.0;
 };
 
-// x, y in metres, angles in radians.
+// The generalised coordinates above and their rates, in SI units as named.
 struct PlantState {
-  double x = 0, y = 0, psi = 0;
-  double theta = 0, theta_dot = 0;
-  double alpha_l = 0, alpha_r = 0;
-  double alpha_dot_l = 0, alpha_dot_r = 0;
+  double x_m = 0, y_m = 0, psi_rad = 0;
+  double theta_rad = 0, theta_dot_rad_s = 0;
+  double alpha_l_rad = 0, alpha_r_rad = 0;
+  double alpha_dot_l_rad_s = 0, alpha_dot_r_rad_s = 0;
 };
 
 struct PlantAccel {
-  double theta_ddot = 0;
-  double alpha_ddot_l = 0, alpha_ddot_r = 0;
+  double theta_ddot_rad_s2 = 0;
+  double alpha_ddot_l_rad_s2 = 0, alpha_ddot_r_rad_s2 = 0;
 };
 
 // The mass-matrix terms of the equations above, fixed by the parameters: computed once per
@@ -75,13 +75,15 @@ PlantAccel plant_accel(const PlantParams& p, const PlantCoefficients& k, const P
 double pitch_accel_for_wheel_accel(const PlantParams& p, const PlantState& s, double alpha_bar_ddot);
 
 // Mean absolute wheel rate.
-inline double plant_phi_dot(const PlantState& s) { return 0.5 * (s.alpha_dot_l + s.alpha_dot_r) + s.theta_dot; }
+inline double plant_phi_dot(const PlantState& s) {
+  return 0.5 * (s.alpha_dot_l_rad_s + s.alpha_dot_r_rad_s) + s.theta_dot_rad_s;
+}
 inline double forward_speed_m_s(const PlantParams& p, const PlantState& s) {
   return p.wheel_radius_m * plant_phi_dot(s);
 }
 // psi' = (r / d) (alpha_dot_R - alpha_dot_L), plus the radius mismatch's share of phi'.
 inline double plant_yaw_rate(const PlantParams& p, double r_over_d, const PlantState& s) {
-  const double differential = r_over_d * (s.alpha_dot_r - s.alpha_dot_l);
+  const double differential = r_over_d * (s.alpha_dot_r_rad_s - s.alpha_dot_l_rad_s);
   if (p.wheel_radius_mismatch == 0.0) return differential;
   return differential + p.wheel_radius_mismatch * r_over_d * plant_phi_dot(s);
 }
@@ -111,7 +113,7 @@ inline PlantAccel plant_accel(const PlantParams& p, const PlantCoefficients& k, 
   const double psi_dot = plant_yaw_rate(p, k.r_over_d, s);
   const double tau_sum = tau_l + tau_r;
   // [A, B cos; B cos, C] [phi''; th''] = [f1; f2]
-  const double f1 = tau_sum + k.B * sn * (s.theta_dot * s.theta_dot + psi_dot * psi_dot);
+  const double f1 = tau_sum + k.B * sn * (s.theta_dot_rad_s * s.theta_dot_rad_s + psi_dot * psi_dot);
   const double f2 = k.mgl * sn + k.I_tilt * sn * cs * psi_dot * psi_dot - tau_sum;
   const double m12 = k.B * cs;
   const double inv_det = 1.0 / (k.A * k.C - m12 * m12);
@@ -124,14 +126,14 @@ inline PlantAccel plant_accel(const PlantParams& p, const PlantCoefficients& k, 
   // m l sin(th) v psi' (the Chaplygin-sleigh coupling; the centrifugal force in f1 is its twin).
   const double v = p.wheel_radius_m * plant_phi_dot(s);
   const double psi_ddot =
-      ((tau_r - tau_l) * k.half_track_over_r - di_psi * s.theta_dot * psi_dot - k.ml * sn * v * psi_dot) /
+      ((tau_r - tau_l) * k.half_track_over_r - di_psi * s.theta_dot_rad_s * psi_dot - k.ml * sn * v * psi_dot) /
       (i_psi + k.wheel_yaw_inertia);
   // Absolute wheel accelerations from the mean and the yaw, then relative to the body.
   const double half_diff = psi_ddot * k.half_track_over_r;
   PlantAccel a;
-  a.theta_ddot = theta_ddot;
-  a.alpha_ddot_l = phi_ddot - half_diff - theta_ddot;
-  a.alpha_ddot_r = phi_ddot + half_diff - theta_ddot;
+  a.theta_ddot_rad_s2 = theta_ddot;
+  a.alpha_ddot_l_rad_s2 = phi_ddot - half_diff - theta_ddot;
+  a.alpha_ddot_r_rad_s2 = phi_ddot + half_diff - theta_ddot;
   return a;
 }
 
@@ -140,25 +142,26 @@ inline PlantState plant_derivative(const PlantParams& p, const PlantCoefficients
   const PlantAccel a = plant_accel(p, k, s, tau_l, tau_r, theta);
   const double v = forward_speed_m_s(p, s);
   PlantState d;
-  d.x = v * psi.c;
-  d.y = v * psi.s;
-  d.psi = plant_yaw_rate(p, k.r_over_d, s);
-  d.theta = s.theta_dot;
-  d.theta_dot = a.theta_ddot;
-  d.alpha_l = s.alpha_dot_l;
-  d.alpha_r = s.alpha_dot_r;
-  d.alpha_dot_l = a.alpha_ddot_l;
-  d.alpha_dot_r = a.alpha_ddot_r;
+  d.x_m = v * psi.c;
+  d.y_m = v * psi.s;
+  d.psi_rad = plant_yaw_rate(p, k.r_over_d, s);
+  d.theta_rad = s.theta_dot_rad_s;
+  d.theta_dot_rad_s = a.theta_ddot_rad_s2;
+  d.alpha_l_rad = s.alpha_dot_l_rad_s;
+  d.alpha_r_rad = s.alpha_dot_r_rad_s;
+  d.alpha_dot_l_rad_s = a.alpha_ddot_l_rad_s2;
+  d.alpha_dot_r_rad_s = a.alpha_ddot_r_rad_s2;
   return d;
 }
 
 // a + k b, component by component (for Runge-Kutta stages; inline, called at each).
 inline PlantState plant_add(const PlantState& a, const PlantState& b, double k) {
   PlantState r;
-  r.x = a.x + k * b.x, r.y = a.y + k * b.y, r.psi = a.psi + k * b.psi;
-  r.theta = a.theta + k * b.theta, r.theta_dot = a.theta_dot + k * b.theta_dot;
-  r.alpha_l = a.alpha_l + k * b.alpha_l, r.alpha_r = a.alpha_r + k * b.alpha_r;
-  r.alpha_dot_l = a.alpha_dot_l + k * b.alpha_dot_l, r.alpha_dot_r = a.alpha_dot_r + k * b.alpha_dot_r;
+  r.x_m = a.x_m + k * b.x_m, r.y_m = a.y_m + k * b.y_m, r.psi_rad = a.psi_rad + k * b.psi_rad;
+  r.theta_rad = a.theta_rad + k * b.theta_rad, r.theta_dot_rad_s = a.theta_dot_rad_s + k * b.theta_dot_rad_s;
+  r.alpha_l_rad = a.alpha_l_rad + k * b.alpha_l_rad, r.alpha_r_rad = a.alpha_r_rad + k * b.alpha_r_rad;
+  r.alpha_dot_l_rad_s = a.alpha_dot_l_rad_s + k * b.alpha_dot_l_rad_s,
+  r.alpha_dot_r_rad_s = a.alpha_dot_r_rad_s + k * b.alpha_dot_r_rad_s;
   return r;
 }
 
@@ -173,8 +176,8 @@ PlantState plant_rk4_step(const PlantParams& p, const PlantCoefficients& k, cons
   auto f = [&](const PlantState& x, int stage) {
     double tl = 0.0, tr = 0.0;
     torques(x, stage, tl, tr);
-    return plant_derivative(p, k, x, tl, tr, sincos_rotated(theta0, x.theta - s.theta),
-                            sincos_rotated(psi0, x.psi - s.psi));
+    return plant_derivative(p, k, x, tl, tr, sincos_rotated(theta0, x.theta_rad - s.theta_rad),
+                            sincos_rotated(psi0, x.psi_rad - s.psi_rad));
   };
   const PlantState k1 = f(s, 0), k2 = f(plant_add(s, k1, dt / 2), 1), k3 = f(plant_add(s, k2, dt / 2), 2),
                    k4 = f(plant_add(s, k3, dt), 3);
@@ -197,7 +200,7 @@ inline PlantState plant_rk4_dense(const PlantState& s, const PlantState stages[4
 
 template <class TorqueFn>
 PlantState plant_rk4_step(const PlantParams& p, const PlantState& s, double dt, TorqueFn torques) {
-  return plant_rk4_step(p, plant_coefficients(p), s, sincos_of(s.theta), sincos_of(s.psi), dt, torques);
+  return plant_rk4_step(p, plant_coefficients(p), s, sincos_of(s.theta_rad), sincos_of(s.psi_rad), dt, torques);
 }
 
 }  // namespace magnav::sim

@@ -25,9 +25,9 @@ RobotPhysics::RobotPhysics(const RobotModel& robot, const FloorParams& floor, do
   imu_.init(robot.imu, robot.plant.gravity_m_s2, imu_rng);
   const double back_mm = robot.geometry.lookahead_mm;
   const Vec2 axle = sensor_start.position - back_mm * unit_from_heading(sensor_start.heading_rad);
-  x_.x = axle.x_mm / 1000.0;
-  x_.y = axle.y_mm / 1000.0;
-  x_.psi = sensor_start.heading_rad;
+  x_.x_m = axle.x_mm / 1000.0;
+  x_.y_m = axle.y_mm / 1000.0;
+  x_.psi_rad = sensor_start.heading_rad;
   refresh_trig();
 }
 
@@ -45,7 +45,8 @@ void RobotPhysics::command_drivers(bool enabled, double at_s) {
 }
 
 double RobotPhysics::electrical_lag_rad(int wheel) const {
-  return stepper_electrical_lag_rad(robot_.stepper, angles_, stepper_[wheel], wheel == 0 ? x_.alpha_l : x_.alpha_r);
+  return stepper_electrical_lag_rad(robot_.stepper, angles_, stepper_[wheel],
+                                    wheel == 0 ? x_.alpha_l_rad : x_.alpha_r_rad);
 }
 
 void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const {
@@ -77,8 +78,8 @@ void RobotPhysics::stage_commands_rad(int wheel, double dt, double out[3]) const
 }
 
 void RobotPhysics::refresh_trig() {
-  theta_sc_ = sincos_of(x_.theta);
-  psi_sc_ = sincos_of(x_.psi);
+  theta_sc_ = sincos_of(x_.theta_rad);
+  psi_sc_ = sincos_of(x_.psi_rad);
   lag_sc_[0] = sincos_of(electrical_lag_rad(0));
   lag_sc_[1] = sincos_of(electrical_lag_rad(1));
   steps_since_refresh_ = 0;
@@ -108,7 +109,7 @@ void RobotPhysics::rk4_step(double dt, double view_after_s) {
   const double teeth = robot_.stepper.rotor_teeth;
   // Accelerations for the IMU as mean changes over the step: an RK stage's derivative is
   // not the motion's (with the stiff stepper spring it is biased).
-  const double v0 = forward_speed_m_s(pp, x_), w0 = x_.theta_dot;
+  const double v0 = forward_speed_m_s(pp, x_), w0 = x_.theta_dot_rad_s;
   // The STEP pulses land inside the step, many to a step at speed. RK4 weighs its stages at
   // 0, dt/2 (twice) and dt by 1/6, 4/6 and 1/6, as Simpson's rule weighs the cells [0, dt/6],
   // [dt/6, 5dt/6] and [5dt/6, dt]: each stage sees the phase's ramp at its own time plus the
@@ -143,31 +144,31 @@ void RobotPhysics::rk4_step(double dt, double view_after_s) {
   x_ = plant_rk4_step(
       pp, coefficients_, x_, theta_sc_, psi_sc_, dt,
       [&](const PlantState& s, int stage, double& tl, double& tr) {
-        tl = torque(0, s.alpha_l, x0.alpha_l, s.alpha_dot_l, stage);
-        tr = torque(1, s.alpha_r, x0.alpha_r, s.alpha_dot_r, stage);
+        tl = torque(0, s.alpha_l_rad, x0.alpha_l_rad, s.alpha_dot_l_rad_s, stage);
+        tr = torque(1, s.alpha_r_rad, x0.alpha_r_rad, s.alpha_dot_r_rad_s, stage);
       },
       view ? stages : nullptr);
   if (view) {
     view_.t_s = t_s_ + view_after_s;
     view_.x = plant_rk4_dense(x0, stages, dt, view_after_s / dt);
-    view_.theta_sc = sincos_of(view_.x.theta);
-    view_.psi_sc = sincos_of(view_.x.psi);
-    view_.lag_rad[0] = teeth * (commanded_after_rad(0, view_after_s) - view_.x.alpha_l);
-    view_.lag_rad[1] = teeth * (commanded_after_rad(1, view_after_s) - view_.x.alpha_r);
+    view_.theta_sc = sincos_of(view_.x.theta_rad);
+    view_.psi_sc = sincos_of(view_.x.psi_rad);
+    view_.lag_rad[0] = teeth * (commanded_after_rad(0, view_after_s) - view_.x.alpha_l_rad);
+    view_.lag_rad[1] = teeth * (commanded_after_rad(1, view_after_s) - view_.x.alpha_r_rad);
   }
-  theta_ddot_ = (x_.theta_dot - w0) / dt;
+  theta_ddot_ = (x_.theta_dot_rad_s - w0) / dt;
   axle_accel_ = (forward_speed_m_s(pp, x_) - v0) / dt;
   // Carry the trig to the step's end; the lag's with the command at the step's end (the
   // pulses stepper_advance is about to issue).
-  theta_sc_ = renormalised(sincos_rotated(theta_sc_, x_.theta - x0.theta));
-  psi_sc_ = renormalised(sincos_rotated(psi_sc_, x_.psi - x0.psi));
-  const double alpha_moved[2] = {x_.alpha_l - x0.alpha_l, x_.alpha_r - x0.alpha_r};
+  theta_sc_ = renormalised(sincos_rotated(theta_sc_, x_.theta_rad - x0.theta_rad));
+  psi_sc_ = renormalised(sincos_rotated(psi_sc_, x_.psi_rad - x0.psi_rad));
+  const double alpha_moved[2] = {x_.alpha_l_rad - x0.alpha_l_rad, x_.alpha_r_rad - x0.alpha_r_rad};
   for (int m = 0; m < 2; ++m) {
     const double moved = cmd_end[m] - cmd0[m] - alpha_moved[m];
     lag_sc_[m] = renormalised(sincos_rotated(lag_sc_[m], teeth * moved));
   }
   // What each wheel rolled (its angle over the floor: relative to the body plus the pitch).
-  const double r_mm = pp.wheel_radius_m * 1000.0, pitched = x_.theta - x0.theta;
+  const double r_mm = pp.wheel_radius_m * 1000.0, pitched = x_.theta_rad - x0.theta_rad;
   floor_.roll((alpha_moved[0] + pitched) * r_mm, (alpha_moved[1] + pitched) * r_mm);
 }
 
@@ -202,24 +203,24 @@ void RobotPhysics::advance_to(double t_target) {
     stepper_advance(stepper_[1], t_s_, dt);
     if (held_) {
       // Held upright by hand: the body does not move; the wheels follow their commands.
-      x_.alpha_l = angles_.commanded_rad(stepper_[0]);
-      x_.alpha_r = angles_.commanded_rad(stepper_[1]);
+      x_.alpha_l_rad = angles_.commanded_rad(stepper_[0]);
+      x_.alpha_r_rad = angles_.commanded_rad(stepper_[1]);
       axle_accel_ = theta_ddot_ = 0.0;
     } else if (++steps_since_refresh_ >= kTrigRefreshSteps) {
       refresh_trig();
     }
     t_s_ += dt;
-    imu_.update({x_.theta, x_.theta_dot, theta_ddot_, axle_accel_, stepper_[0].enabled, theta_sc_}, dt);
+    imu_.update({x_.theta_rad, x_.theta_dot_rad_s, theta_ddot_, axle_accel_, stepper_[0].enabled, theta_sc_}, dt);
   }
   t_s_ = t_target;
 }
 
 void RobotPhysics::release(double pitch_rad) {
   held_ = false;
-  x_.theta = pitch_rad;
+  x_.theta_rad = pitch_rad;
   stepper_[0].phase_steps = stepper_[1].phase_steps = 0.0;
   stepper_[0].steps = stepper_[1].steps = 0;
-  x_.alpha_l = x_.alpha_r = 0.0;
+  x_.alpha_l_rad = x_.alpha_r_rad = 0.0;
   refresh_trig();
 }
 

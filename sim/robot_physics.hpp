@@ -58,7 +58,7 @@ class RobotPhysics {
   double t_s() const { return showing_ ? view_.t_s : t_s_; }
   bool held() const { return held_; }
   const PlantState& plant() const { return showing_ ? view_.x : x_; }
-  Vec2 axle_mm() const { return {plant().x * 1000.0, plant().y * 1000.0}; }
+  Vec2 axle_mm() const { return {plant().x_m * 1000.0, plant().y_m * 1000.0}; }
   // A point forward_mm ahead of the axle and lateral_mm to its left, at the sensors'
   // mounting height, for the body's current pitch.
   MountedPoint mounted(double forward_mm, double lateral_mm) const;

@@ -90,12 +90,12 @@ const char* kMassless = "<inertial pos=\"0 0 0\" mass=\"1e-9\" diaginertia=\"1e-
 // orbit, radial, heading, pitch, alpha_l, alpha_r. `d` is the constraints' impedance.
 std::string instant_circle_mjcf(const PlantParams& p, const PlantState& s, double d) {
   const double r = p.wheel_radius_m, R = forward_speed_m_s(p, s) / yaw_rate_rad_s(p, s);
-  const double cx = s.x - R * std::sin(s.psi), cy = s.y + R * std::cos(s.psi);
+  const double cx = s.x_m - R * std::sin(s.psi_rad), cy = s.y_m + R * std::cos(s.psi_rad);
   const std::string soft = format("solimp=\"%.6f %.6f 0.001\" solref=\"-1 -1000\"", d, d);
   std::string x = "<mujoco>\n";
   x += format("<option timestep=\"1e-4\" gravity=\"0 0 %.17g\" iterations=\"200\" tolerance=\"1e-15\"/>\n<worldbody>\n",
               -p.gravity_m_s2);
-  x += format("<body name=\"hub\" pos=\"%.17g %.17g %.17g\" euler=\"0 0 %.17g\">\n", cx, cy, r, s.psi * kRadToDeg);
+  x += format("<body name=\"hub\" pos=\"%.17g %.17g %.17g\" euler=\"0 0 %.17g\">\n", cx, cy, r, s.psi_rad * kRadToDeg);
   x += std::string("<joint name=\"orbit\" type=\"hinge\" axis=\"0 0 1\"/>\n") + kMassless;
   x += format("<body name=\"slider\" pos=\"0 %.17g 0\">\n", -R);
   x += std::string("<joint name=\"radial\" type=\"slide\" axis=\"0 1 0\"/>\n") + kMassless;
@@ -110,7 +110,7 @@ std::string instant_circle_mjcf(const PlantParams& p, const PlantState& s, doubl
       "<joint joint=\"alpha_l\" coef=\"%.17g\"/><joint joint=\"alpha_r\" coef=\"%.17g\"/></fixed>\n</tendon>\n",
       r / p.track_width_m, -r / p.track_width_m);
   x += "<equality>\n" + format("<joint joint1=\"radial\" polycoef=\"0 0 0 0 0\" %s/>\n", soft.c_str());
-  x += format("<tendon tendon1=\"forward\" polycoef=\"%.17g 0 0 0 0\" %s/>\n", -r * s.theta, soft.c_str());
+  x += format("<tendon tendon1=\"forward\" polycoef=\"%.17g 0 0 0 0\" %s/>\n", -r * s.theta_rad, soft.c_str());
   x += format("<tendon tendon1=\"yaw\" polycoef=\"0 0 0 0 0\" %s/>\n</equality>\n", soft.c_str());
   return x + kActuators + "</mujoco>\n";
 }
@@ -118,9 +118,9 @@ std::string instant_circle_mjcf(const PlantParams& p, const PlantState& s, doubl
 PlantAccel mujoco_accel_at(const PlantParams& p, const PlantState& s, double tl, double tr, double d,
                            const test::TempDir& dir) {
   MjModelData mj(instant_circle_mjcf(p, s, d), dir);
-  mj.d->qpos[3] = s.theta;
+  mj.d->qpos[3] = s.theta_rad;
   mj.d->qvel[0] = yaw_rate_rad_s(p, s);
-  mj.d->qvel[3] = s.theta_dot, mj.d->qvel[4] = s.alpha_dot_l, mj.d->qvel[5] = s.alpha_dot_r;
+  mj.d->qvel[3] = s.theta_dot_rad_s, mj.d->qvel[4] = s.alpha_dot_l_rad_s, mj.d->qvel[5] = s.alpha_dot_r_rad_s;
   mj.d->ctrl[0] = tl, mj.d->ctrl[1] = tr;
   mj_forward(mj.m, mj.d);
   return {mj.d->qacc[3], mj.d->qacc[4], mj.d->qacc[5]};
@@ -135,17 +135,18 @@ TEST(MujocoCrossCheck, AccelerationsAgreeAtRandomStatesAndTorques) {
     // Driving forward or back while turning either way (the instant circle needs v and
     // psi' both non-zero), tilted, with any torques the steppers can give.
     PlantState s;
-    s.x = rng.uniform(-1, 1), s.y = rng.uniform(-1, 1), s.psi = rng.uniform(-3, 3);
-    s.theta = rng.uniform(-0.35, 0.35), s.theta_dot = rng.uniform(-2, 2);
+    s.x_m = rng.uniform(-1, 1), s.y_m = rng.uniform(-1, 1), s.psi_rad = rng.uniform(-3, 3);
+    s.theta_rad = rng.uniform(-0.35, 0.35), s.theta_dot_rad_s = rng.uniform(-2, 2);
     const double spin = rng.uniform(0.5, 6) * (rng.uniform() < 0.5 ? -1 : 1);
     const double turn = rng.uniform(0.2, 3) * (rng.uniform() < 0.5 ? -1 : 1);
-    s.alpha_dot_l = spin - turn - s.theta_dot, s.alpha_dot_r = spin + turn - s.theta_dot;
+    s.alpha_dot_l_rad_s = spin - turn - s.theta_dot_rad_s, s.alpha_dot_r_rad_s = spin + turn - s.theta_dot_rad_s;
     const double tl = rng.uniform(-0.3, 0.3), tr = rng.uniform(-0.3, 0.3);
     const PlantAccel a1 = mujoco_accel_at(p, s, tl, tr, 0.9999, dir), a2 = mujoco_accel_at(p, s, tl, tr, 0.9998, dir);
     const PlantAccel want = plant_accel(p, s, tl, tr);
-    const double got[3] = {2 * a1.theta_ddot - a2.theta_ddot, 2 * a1.alpha_ddot_l - a2.alpha_ddot_l,
-                           2 * a1.alpha_ddot_r - a2.alpha_ddot_r};
-    const double ref[3] = {want.theta_ddot, want.alpha_ddot_l, want.alpha_ddot_r};
+    const double got[3] = {2 * a1.theta_ddot_rad_s2 - a2.theta_ddot_rad_s2,
+                           2 * a1.alpha_ddot_l_rad_s2 - a2.alpha_ddot_l_rad_s2,
+                           2 * a1.alpha_ddot_r_rad_s2 - a2.alpha_ddot_r_rad_s2};
+    const double ref[3] = {want.theta_ddot_rad_s2, want.alpha_ddot_l_rad_s2, want.alpha_ddot_r_rad_s2};
     for (int k = 0; k < 3; ++k) {
       const double err = std::fabs(got[k] - ref[k]) / (1.0 + std::fabs(ref[k]));
       worst = std::max(worst, err);
@@ -184,18 +185,19 @@ class ContactTwip {
     mj_resetData(mj_.m, mj_.d);
     double* q = mj_.d->qpos;
     double* v = mj_.d->qvel;
-    q[kX] = s.x, q[kY] = s.y, q[kZ] = -kPenetration_m, q[kYaw] = s.psi, q[kPitch] = s.theta;
-    q[kAlphaL] = s.alpha_l, q[kAlphaR] = s.alpha_r;
+    q[kX] = s.x_m, q[kY] = s.y_m, q[kZ] = -kPenetration_m, q[kYaw] = s.psi_rad, q[kPitch] = s.theta_rad;
+    q[kAlphaL] = s.alpha_l_rad, q[kAlphaR] = s.alpha_r_rad;
     const double speed = forward_speed_m_s(p_, s);
-    v[kX] = speed * std::cos(s.psi), v[kY] = speed * std::sin(s.psi), v[kYaw] = yaw_rate_rad_s(p_, s);
-    v[kPitch] = s.theta_dot, v[kAlphaL] = s.alpha_dot_l, v[kAlphaR] = s.alpha_dot_r;
+    v[kX] = speed * std::cos(s.psi_rad), v[kY] = speed * std::sin(s.psi_rad), v[kYaw] = yaw_rate_rad_s(p_, s);
+    v[kPitch] = s.theta_dot_rad_s, v[kAlphaL] = s.alpha_dot_l_rad_s, v[kAlphaR] = s.alpha_dot_r_rad_s;
   }
   PlantState state() const {
     const double* q = mj_.d->qpos;
     const double* v = mj_.d->qvel;
     PlantState s;
-    s.x = q[kX], s.y = q[kY], s.psi = q[kYaw], s.theta = q[kPitch], s.alpha_l = q[kAlphaL], s.alpha_r = q[kAlphaR];
-    s.theta_dot = v[kPitch], s.alpha_dot_l = v[kAlphaL], s.alpha_dot_r = v[kAlphaR];
+    s.x_m = q[kX], s.y_m = q[kY], s.psi_rad = q[kYaw], s.theta_rad = q[kPitch], s.alpha_l_rad = q[kAlphaL],
+    s.alpha_r_rad = q[kAlphaR];
+    s.theta_dot_rad_s = v[kPitch], s.alpha_dot_l_rad_s = v[kAlphaL], s.alpha_dot_r_rad_s = v[kAlphaR];
     return s;
   }
   void step(double tl, double tr) {
@@ -218,8 +220,9 @@ PlantState plant_step(const PlantParams& p, const PlantState& s, double dt, doub
 // The upright's unstable rate with the wheels free: sqrt(d theta'' / d theta) at rest.
 double unstable_rate_per_s(const PlantParams& p) {
   PlantState up, tilted;
-  tilted.theta = 1e-6;
-  return std::sqrt((plant_accel(p, tilted, 0, 0).theta_ddot - plant_accel(p, up, 0, 0).theta_ddot) / 1e-6);
+  tilted.theta_rad = 1e-6;
+  return std::sqrt((plant_accel(p, tilted, 0, 0).theta_ddot_rad_s2 - plant_accel(p, up, 0, 0).theta_ddot_rad_s2) /
+                   1e-6);
 }
 
 TEST(MujocoCrossCheck, ShortOpenLoopTrajectoriesAgree) {
@@ -231,8 +234,8 @@ TEST(MujocoCrossCheck, ShortOpenLoopTrajectoriesAgree) {
   Rng rng(7);
   for (int trial = 0; trial < 10; ++trial) {
     PlantState s;
-    s.psi = rng.uniform(-3, 3), s.theta = rng.uniform(-0.05, 0.05), s.theta_dot = rng.uniform(-0.3, 0.3);
-    s.alpha_dot_l = rng.uniform(-3, 3), s.alpha_dot_r = s.alpha_dot_l + rng.uniform(-2, 2);
+    s.psi_rad = rng.uniform(-3, 3), s.theta_rad = rng.uniform(-0.05, 0.05), s.theta_dot_rad_s = rng.uniform(-0.3, 0.3);
+    s.alpha_dot_l_rad_s = rng.uniform(-3, 3), s.alpha_dot_r_rad_s = s.alpha_dot_l_rad_s + rng.uniform(-2, 2);
     const double tl = rng.uniform(-0.05, 0.05), tr = rng.uniform(-0.05, 0.05);
     mj.set_state(s);
     PlantState x = s;
@@ -243,14 +246,15 @@ TEST(MujocoCrossCheck, ShortOpenLoopTrajectoriesAgree) {
     }
     ASSERT_EQ(mj.contacts(), 2) << "both wheels stay on the floor";
     const PlantState m = mj.state();
-    EXPECT_NEAR(m.theta, x.theta, 1e-3) << "trial " << trial;
-    EXPECT_NEAR(m.psi, x.psi, 1e-3) << "trial " << trial;
+    EXPECT_NEAR(m.theta_rad, x.theta_rad, 1e-3) << "trial " << trial;
+    EXPECT_NEAR(m.psi_rad, x.psi_rad, 1e-3) << "trial " << trial;
     // Positions to the contacts' softness times the growth: 1e-4 x e^3 ~ 2e-3 of the way
     // driven (5e-3 allowed).
-    const double driven = std::hypot(x.x - s.x, x.y - s.y);
-    EXPECT_LT(std::hypot(m.x - x.x, m.y - x.y), 5e-3 * driven + 1e-6)
+    const double driven = std::hypot(x.x_m - s.x_m, x.y_m - s.y_m);
+    EXPECT_LT(std::hypot(m.x_m - x.x_m, m.y_m - x.y_m), 5e-3 * driven + 1e-6)
         << "trial " << trial << ", drove " << driven << " m";
-    EXPECT_NEAR(m.alpha_dot_l, x.alpha_dot_l, 1e-2 * (1 + std::fabs(x.alpha_dot_l))) << "trial " << trial;
+    EXPECT_NEAR(m.alpha_dot_l_rad_s, x.alpha_dot_l_rad_s, 1e-2 * (1 + std::fabs(x.alpha_dot_l_rad_s)))
+        << "trial " << trial;
   }
   std::printf("open loop: horizon %.3f s (3 / lambda, lambda = %.1f /s)\n", horizon_s, lambda);
 }
@@ -284,19 +288,19 @@ std::vector<PlantState> balance_with_firmware(Engine& engine, double seconds) {
   StepperState st[2];
   st[0].enabled = st[1].enabled = true;
   PlantState x;
-  x.theta = 1.0 / kRadToDeg;
+  x.theta_rad = 1.0 / kRadToDeg;
   engine.set_state(x);
   std::vector<PlantState> trace;
   const double dt = 1e-4;
   for (int k = 0; k < static_cast<int>(seconds * 200); ++k) {
     x = engine.state();
-    hal.set_pitch(x.theta * kRadToDeg, x.theta_dot * kRadToDeg);
+    hal.set_pitch(x.theta_rad * kRadToDeg, x.theta_dot_rad_s * kRadToDeg);
     run_tick();
     st[0].rate_sps = hal.step_rate[fw::kLeft], st[1].rate_sps = hal.step_rate[fw::kRight];
     for (int j = 0; j < 50; ++j) {
       const PlantState now = engine.state();
-      const double tl = stepper_torque_nm(sp, angles, st[0], now.alpha_l, now.alpha_dot_l);
-      const double tr = stepper_torque_nm(sp, angles, st[1], now.alpha_r, now.alpha_dot_r);
+      const double tl = stepper_torque_nm(sp, angles, st[0], now.alpha_l_rad, now.alpha_dot_l_rad_s);
+      const double tr = stepper_torque_nm(sp, angles, st[1], now.alpha_r_rad, now.alpha_dot_r_rad_s);
       engine.step(tl, tr);
       const double t = (k * 50 + j) * dt;
       stepper_advance(st[0], t, dt);
@@ -328,18 +332,18 @@ TEST(MujocoCrossCheck, TheFirmwareBalancesBothEnginesAlike) {
   ASSERT_EQ(a.size(), b.size());
   double worst_pitch_deg = 0, pitch_sq = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    const double dp = (a[i].theta - b[i].theta) * kRadToDeg;
+    const double dp = (a[i].theta_rad - b[i].theta_rad) * kRadToDeg;
     worst_pitch_deg = std::max(worst_pitch_deg, std::fabs(dp));
-    pitch_sq += b[i].theta * b[i].theta;
+    pitch_sq += b[i].theta_rad * b[i].theta_rad;
   }
   // It balanced and drove: upright within a few degrees, forward some way.
   EXPECT_LT(std::sqrt(pitch_sq / static_cast<double>(b.size())) * kRadToDeg, 3.0);
-  EXPECT_GT(b.back().x, 0.05);
+  EXPECT_GT(b.back().x_m, 0.05);
   EXPECT_LT(worst_pitch_deg, 0.05);
-  EXPECT_NEAR(a.back().x, b.back().x, 1e-3);
-  EXPECT_NEAR(a.back().y, b.back().y, 1e-3);
-  std::printf("closed loop: worst pitch difference %.3g deg, distance %.4f vs %.4f m\n", worst_pitch_deg, a.back().x,
-              b.back().x);
+  EXPECT_NEAR(a.back().x_m, b.back().x_m, 1e-3);
+  EXPECT_NEAR(a.back().y_m, b.back().y_m, 1e-3);
+  std::printf("closed loop: worst pitch difference %.3g deg, distance %.4f vs %.4f m\n", worst_pitch_deg, a.back().x_m,
+              b.back().x_m);
 }
 
 }  // namespace

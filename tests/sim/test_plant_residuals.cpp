@@ -93,8 +93,8 @@ Config config_rate(const PlantParams& p, const Config& q, const Speeds& u) {
 // the body). Rolling contact forces act where the wheel does not move: they drop out.
 std::array<double, 3> kane_residuals_nm(const PlantParams& p, const PlantState& s, const Speeds& du, double tau_l,
                                         double tau_r) {
-  const Config q{s.x, s.y, s.psi, s.theta, s.alpha_l + s.theta, s.alpha_r + s.theta};
-  const Speeds u{s.theta_dot, s.alpha_dot_l + s.theta_dot, s.alpha_dot_r + s.theta_dot};
+  const Config q{s.x_m, s.y_m, s.psi_rad, s.theta_rad, s.alpha_l_rad + s.theta_rad, s.alpha_r_rad + s.theta_rad};
+  const Speeds u{s.theta_dot_rad_s, s.alpha_dot_l_rad_s + s.theta_dot_rad_s, s.alpha_dot_r_rad_s + s.theta_dot_rad_s};
   // Steps: h for the stencils over positions (fourth order: truncation ~h^4, round-off
   // ~1e-16 / h^2), hq for q'' (second order, on speeds of order 1).
   constexpr double h = 2e-4, hq = 1e-6;
@@ -133,13 +133,14 @@ std::array<double, 3> kane_residuals_nm(const PlantParams& p, const PlantState& 
 
 Speeds plant_speed_rates(const PlantParams& p, const PlantState& s, double tau_l, double tau_r) {
   const PlantAccel a = plant_accel(p, s, tau_l, tau_r);
-  return {a.theta_ddot, a.alpha_ddot_l + a.theta_ddot, a.alpha_ddot_r + a.theta_ddot};
+  return {a.theta_ddot_rad_s2, a.alpha_ddot_l_rad_s2 + a.theta_ddot_rad_s2,
+          a.alpha_ddot_r_rad_s2 + a.theta_ddot_rad_s2};
 }
 
 PlantState random_state(Rng& rng) {
   PlantState s;
-  s.psi = rng.uniform(-3, 3), s.theta = rng.uniform(-0.6, 0.6), s.theta_dot = rng.uniform(-3, 3);
-  s.alpha_dot_l = rng.uniform(-8, 8), s.alpha_dot_r = rng.uniform(-8, 8);
+  s.psi_rad = rng.uniform(-3, 3), s.theta_rad = rng.uniform(-0.6, 0.6), s.theta_dot_rad_s = rng.uniform(-3, 3);
+  s.alpha_dot_l_rad_s = rng.uniform(-8, 8), s.alpha_dot_r_rad_s = rng.uniform(-8, 8);
   return s;
 }
 

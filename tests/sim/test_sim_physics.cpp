@@ -24,12 +24,12 @@ PlantState rk4(const PlantParams& p, const PlantState& s, double dt) {
 TEST(Plant, EnergyIsConservedWithoutTorque) {
   PlantParams p;
   PlantState s;
-  s.theta = 0.1;
-  s.alpha_dot_l = 2.0;  // rolling and yawing at once: every coupling term is exercised
-  s.alpha_dot_r = 5.0;
+  s.theta_rad = 0.1;
+  s.alpha_dot_l_rad_s = 2.0;  // rolling and yawing at once: every coupling term is exercised
+  s.alpha_dot_r_rad_s = 5.0;
   const double e0 = plant_energy_j(p, s);
-  for (int i = 0; i < 2000 && std::abs(s.theta) < 1.2; ++i) s = rk4(p, s, 2e-4);
-  EXPECT_GT(std::abs(s.theta), 0.5) << "it should have fallen a good way";
+  for (int i = 0; i < 2000 && std::abs(s.theta_rad) < 1.2; ++i) s = rk4(p, s, 2e-4);
+  EXPECT_GT(std::abs(s.theta_rad), 0.5) << "it should have fallen a good way";
   EXPECT_NEAR(plant_energy_j(p, s), e0, 1e-7 * std::abs(e0) + 1e-9);
 }
 
@@ -48,8 +48,8 @@ TEST(Plant, EnergyIsConservedWithTheWheelsLocked) {
   for (int i = 0; i < 5000; ++i) {
     auto acc = [&](double t, double v) {
       PlantState s;
-      s.theta = t;
-      s.theta_dot = v;
+      s.theta_rad = t;
+      s.theta_dot_rad_s = v;
       return pitch_accel_for_wheel_accel(p, s, 0.0);
     };
     double k1t = w, k1w = acc(th, w);
@@ -74,16 +74,17 @@ TEST(Plant, TorqueFormMatchesWheelAccelerationFormAndTheLinearModel) {
   for (double th : {-0.3, -0.01, 0.0, 0.002, 0.2}) {
     for (double tau : {-0.2, 0.0, 0.05, 0.3}) {
       PlantState s;
-      s.theta = th;
-      s.theta_dot = 0.4;
+      s.theta_rad = th;
+      s.theta_dot_rad_s = 0.4;
       PlantAccel a = plant_accel(p, s, tau / 2, tau / 2);
-      EXPECT_NEAR(a.alpha_ddot_l, a.alpha_ddot_r, 1e-12);
-      EXPECT_NEAR(pitch_accel_for_wheel_accel(p, s, a.alpha_ddot_l), a.theta_ddot, 1e-9);
+      EXPECT_NEAR(a.alpha_ddot_l_rad_s2, a.alpha_ddot_r_rad_s2, 1e-12);
+      EXPECT_NEAR(pitch_accel_for_wheel_accel(p, s, a.alpha_ddot_l_rad_s2), a.theta_ddot_rad_s2, 1e-9);
       if (std::abs(th) < 0.01) {
-        s.theta_dot = 0.0;
+        s.theta_dot_rad_s = 0.0;
         a = plant_accel(p, s, tau / 2, tau / 2);
-        const double x_ddot = r * (a.alpha_ddot_l + a.theta_ddot);
-        EXPECT_NEAR((B + C) * a.theta_ddot, m * 9.81 * l * th - (A + B) * x_ddot / r, 1e-3 * std::abs(tau) + 1e-6);
+        const double x_ddot = r * (a.alpha_ddot_l_rad_s2 + a.theta_ddot_rad_s2);
+        EXPECT_NEAR((B + C) * a.theta_ddot_rad_s2, m * 9.81 * l * th - (A + B) * x_ddot / r,
+                    1e-3 * std::abs(tau) + 1e-6);
       }
     }
   }
@@ -92,22 +93,22 @@ TEST(Plant, TorqueFormMatchesWheelAccelerationFormAndTheLinearModel) {
 TEST(Plant, LeftRightSymmetry) {
   PlantParams p;
   PlantState s;
-  s.theta = 0.05;
-  s.alpha_dot_l = 3.0;
-  s.alpha_dot_r = 5.0;
+  s.theta_rad = 0.05;
+  s.alpha_dot_l_rad_s = 3.0;
+  s.alpha_dot_r_rad_s = 5.0;
   PlantState m = s;
-  std::swap(m.alpha_dot_l, m.alpha_dot_r);
+  std::swap(m.alpha_dot_l_rad_s, m.alpha_dot_r_rad_s);
   PlantAccel a = plant_accel(p, s, 0.02, 0.1), b = plant_accel(p, m, 0.1, 0.02);
-  EXPECT_NEAR(a.theta_ddot, b.theta_ddot, 1e-12);
-  EXPECT_NEAR(a.alpha_ddot_l, b.alpha_ddot_r, 1e-12);
+  EXPECT_NEAR(a.theta_ddot_rad_s2, b.theta_ddot_rad_s2, 1e-12);
+  EXPECT_NEAR(a.alpha_ddot_l_rad_s2, b.alpha_ddot_r_rad_s2, 1e-12);
   EXPECT_NEAR(yaw_rate_rad_s(p, s), -yaw_rate_rad_s(p, m), 1e-12);
   // Equal torques, equal wheels: no yaw acceleration.
   PlantAccel e = plant_accel(p, PlantState{}, 0.1, 0.1);
-  EXPECT_NEAR(e.alpha_ddot_l, e.alpha_ddot_r, 1e-12);
+  EXPECT_NEAR(e.alpha_ddot_l_rad_s2, e.alpha_ddot_r_rad_s2, 1e-12);
   // Upright is unstable: a forward lean falls forward.
   PlantState lean;
-  lean.theta = 0.01;
-  EXPECT_GT(plant_accel(p, lean, 0, 0).theta_ddot, 0.0);
+  lean.theta_rad = 0.01;
+  EXPECT_GT(plant_accel(p, lean, 0, 0).theta_ddot_rad_s2, 0.0);
 }
 
 TEST(Stepper, PulloutTorqueQuantisationAndLostSteps) {
@@ -286,12 +287,12 @@ namespace {
 TEST(Plant, AWheelRadiusMismatchYawsARobotDrivenStraight) {
   PlantParams p;
   PlantState s;
-  s.alpha_dot_l = s.alpha_dot_r = 3.0;  // rad/s, both wheels alike
+  s.alpha_dot_l_rad_s = s.alpha_dot_r_rad_s = 3.0;  // rad/s, both wheels alike
   EXPECT_EQ(yaw_rate_rad_s(p, s), 0.0);
   p.wheel_radius_mismatch = 0.004;
   const double v = forward_speed_m_s(p, s);
   EXPECT_NEAR(yaw_rate_rad_s(p, s), 0.004 * v / p.track_width_m, 1e-15);
-  EXPECT_GT(plant_derivative(p, s, 0, 0).psi, 0.0) << "the bigger right wheel turns it left";
+  EXPECT_GT(plant_derivative(p, s, 0, 0).psi_rad, 0.0) << "the bigger right wheel turns it left";
 }
 
 // Microsteps off their ideal by a pattern over each full step; whole full steps exact.

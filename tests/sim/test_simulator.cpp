@@ -42,12 +42,12 @@ TEST(RobotPhysics, HeldTheBodyStaysStillReleasedItFallsTheWayItLeans) {
   EXPECT_NEAR(start.x_mm, magnetic().spec.start_s_mm - magnetic().spec.robot.geometry.lookahead_mm, 1e-9);
   p.advance_to(0.0317);
   EXPECT_DOUBLE_EQ(p.t_s(), 0.0317) << "steps land exactly on the target";
-  EXPECT_EQ(p.plant().theta, 0.0);
+  EXPECT_EQ(p.plant().theta_rad, 0.0);
   EXPECT_EQ(p.axle_mm().x_mm, start.x_mm);
   p.release(0.05);
   EXPECT_FALSE(p.held());
   p.advance_to(0.3);  // drivers off: nothing holds it up
-  EXPECT_GT(p.plant().theta, 0.1);
+  EXPECT_GT(p.plant().theta_rad, 0.1);
   // The sensor point tilts forward and down with the body.
   const MountedPoint m = p.mounted(80, 0);
   EXPECT_LT(m.height_mm, magnetic().spec.robot.geometry.mount_height_mm);
@@ -79,9 +79,9 @@ TEST(RobotPhysics, AFiveMillisecondStepFollowsTheStepStaircaseAsAFineOneDoes) {
       end[fine] = p.plant();
     }
     const PlantState &coarse = end[0], &ref = end[1];
-    EXPECT_NEAR(coarse.theta, ref.theta, 2e-3 * std::abs(ref.theta)) << base_sps << " sps";
-    EXPECT_NEAR(coarse.alpha_l, ref.alpha_l, 2e-3 * std::abs(ref.alpha_l)) << base_sps << " sps";
-    EXPECT_NEAR(coarse.alpha_r, ref.alpha_r, 2e-3 * std::abs(ref.alpha_r)) << base_sps << " sps";
+    EXPECT_NEAR(coarse.theta_rad, ref.theta_rad, 2e-3 * std::abs(ref.theta_rad)) << base_sps << " sps";
+    EXPECT_NEAR(coarse.alpha_l_rad, ref.alpha_l_rad, 2e-3 * std::abs(ref.alpha_l_rad)) << base_sps << " sps";
+    EXPECT_NEAR(coarse.alpha_r_rad, ref.alpha_r_rad, 2e-3 * std::abs(ref.alpha_r_rad)) << base_sps << " sps";
   }
 }
 
@@ -109,7 +109,7 @@ TEST(RobotPhysics, ACaptureInsideAStepReadsTheStateAFineIntegrationReaches) {
     worst_split = std::max(worst_split, norm(split.mounted(100.0, 20.0).floor - fine.mounted(100.0, 20.0).floor));
     EXPECT_EQ(shown.t_s(), t_view);
     const Vec2 before = shown.mounted(100.0, 20.0).floor;
-    worst_theta = std::max(worst_theta, std::abs(shown.plant().theta - fine.plant().theta));
+    worst_theta = std::max(worst_theta, std::abs(shown.plant().theta_rad - fine.plant().theta_rad));
     worst_mm = std::max(worst_mm, norm(before - fine.mounted(100.0, 20.0).floor));
     EXPECT_THROW(shown.command_step_rate(0, sps, t_view), std::logic_error) << "a command after the stretch's start";
     shown.advance_to(t_end);
@@ -119,9 +119,9 @@ TEST(RobotPhysics, ACaptureInsideAStepReadsTheStateAFineIntegrationReaches) {
     worst_end = std::max(worst_end, norm(plain.mounted(100.0, 20.0).floor - fine.mounted(100.0, 20.0).floor));
     moved_mm = std::max(moved_mm, norm(shown.mounted(100.0, 20.0).floor - before));
     // The stretch is integrated as one step whether a capture was shown inside it or not.
-    EXPECT_EQ(shown.plant().theta, plain.plant().theta);
-    EXPECT_EQ(shown.plant().alpha_l, plain.plant().alpha_l);
-    EXPECT_EQ(shown.plant().x, plain.plant().x);
+    EXPECT_EQ(shown.plant().theta_rad, plain.plant().theta_rad);
+    EXPECT_EQ(shown.plant().alpha_l_rad, plain.plant().alpha_l_rad);
+    EXPECT_EQ(shown.plant().x_m, plain.plant().x_m);
     t = t_end;
   }
   // The sensor point moves a few tenths of a millimetre in the 1.9 ms after the capture;
