@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "core/log_read.hpp"
+#include "core/option_names.hpp"
 
 namespace magnav {
 
@@ -19,6 +20,7 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
   const auto wanted = aligned_telemetry_columns();
   read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;
+  read.topic = options.topic;
   read.parallelism = options.parallelism;
   read.skip_when_present = aligned_telemetry_preferences();
   TelemetryTable log = read_log(path, read);
@@ -40,6 +42,9 @@ AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const An
   TelemetryTable read;  // a file's columns
   TelemetryView log;
   std::vector<std::vector<double>> converted;  // a table's or view's columns in other units, in the contract's
+  if (input.kind != AnalysisInput::Kind::file && !options.topic.empty()) {
+    throw InputError(input.source + ": " + option_ref("topic") + " picks a bag's pose topic, and this log is columns");
+  }
   switch (input.kind) {
     case AnalysisInput::Kind::file:
       read = read_aligned_columns(input.source, options);
@@ -106,6 +111,11 @@ std::span<const DeclaredField<AnalysisOptions>> analysis_option_fields() {
        "a pose whose closest point lies farther along the line than this speed (plus 50 mm) allows since the last one "
        "is too_fast (not scored)",
        field_of<O>(MAGNAV_MEMBER(align.max_speed_mm_s))},
+      {"topic",
+       "",
+       {},
+       "a bag's pose topic (default: the one topic whose messages carry a pose)",
+       field_of<O>(MAGNAV_MEMBER(topic))},
       {"route_end_tag", "", B::closed(0.0, 1 << 30),
        "track with junctions: the route ends at this tag, a stop (0: at the route's end)",
        field_of<O>(MAGNAV_MEMBER(route.end_tag))},

@@ -18,6 +18,7 @@ struct AnalysisOptions {
   MetricsOptions metrics;
   // NEW=OLD: the log's column OLD read as NEW (see TelemetryReadOptions::renames).
   std::vector<std::pair<std::string, std::string>> renames;
+  std::string topic;  // a bag's pose topic; "": the one topic whose messages carry a pose
   // A track with junctions: the plan and where the route ends (scoring_route).
   RouteRequest route;
   // The cores the analysis may use: the reading, the alignment and the metrics of a long

@@ -1,5 +1,6 @@
 add_library(magnav_core
   atomic_file.cpp
+  bag_poses.cpp
   concurrency.cpp
   file_bytes.cpp
   format.cpp
@@ -18,6 +19,8 @@ add_library(magnav_core
   telemetry_read.cpp
   csv_dialect.cpp
   log_read.cpp
+  mcap_read.cpp
+  ros2_message.cpp
   telemetry_write.cpp
   track.cpp
   track_json.cpp
@@ -25,5 +28,8 @@ add_library(magnav_core
 )
 target_include_directories(magnav_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
+# The bags' chunk compressions (Debian's libzstd and liblz4).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MAGNAV_BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4)
+target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads PkgConfig::MAGNAV_BAG_CODECS)
 magnav_warnings(magnav_core)

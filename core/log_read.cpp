@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/bag_poses.hpp"
 #include "core/csv_scan.hpp"
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
@@ -61,8 +62,31 @@ bool looks_like_tum(std::string_view head) {
 
 [[noreturn]] void refuse_bag(const std::string& path, LogFormat f) {
   throw InputError(path + ": a " + std::string(log_format_name(f)) +
-                   ": this version of MagNav does not read bags yet; export the pose topic to a CSV (t_s, x_m, y_m, "
-                   "heading_rad) or a TUM file and analyse that");
+                   ": this version of MagNav reads MCAP bags (and rosbag2 folders of them) but not these yet; "
+                   "`ros2 bag convert` makes an MCAP of it, or export the pose topic to a TUM file");
+}
+
+// A rosbag2 folder's MCAP file: the one .mcap beside its metadata.yaml.
+std::string folder_mcap(const std::string& folder) {
+  std::vector<std::string> found;
+  for (const auto& e : std::filesystem::directory_iterator(folder)) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".db3") refuse_bag(folder, LogFormat::rosbag2_db3);
+    if (ext == ".mcap") found.push_back(e.path().string());
+  }
+  if (found.empty()) throw InputError(folder + ": a rosbag2 folder with no .mcap file beside its metadata.yaml");
+  if (found.size() > 1) {
+    throw InputError(folder + ": a rosbag2 folder split into " + std::to_string(found.size()) +
+                     " files; give one of them, or `ros2 bag convert` them into one");
+  }
+  return found.front();
+}
+
+// A log that is no bag given a topic: the topic picks nothing there, which is said.
+void refuse_topic_outside_bag(const std::string& path, const TelemetryReadOptions& options, LogFormat f) {
+  if (!options.topic.empty()) {
+    throw InputError(path + ": `topic` picks a bag's pose topic, and this is a " + std::string(log_format_name(f)));
+  }
 }
 
 }  // namespace
@@ -132,9 +156,13 @@ TelemetryTable parse_tum_trajectory(std::string_view text, const std::string& so
 
 TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& options, LogFormat* format) {
   if (std::filesystem::is_directory(path)) {
-    if (std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml"))
-      refuse_bag(path, LogFormat::rosbag2_folder);
-    throw InputError(path + ": a folder, not a log file");
+    if (!std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml")) {
+      throw InputError(path + ": a folder, not a log file (a rosbag2 folder holds a metadata.yaml)");
+    }
+    if (format) *format = LogFormat::rosbag2_folder;
+    const std::string file = folder_mcap(path);
+    const FileBytes bytes(file);
+    return read_mcap_poses(bytes.view(), file, options.topic);
   }
   const FileBytes bytes(path);
   const std::string_view text = bytes.view();
@@ -142,21 +170,43 @@ TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& opt
   if (format) *format = f;
   switch (f) {
     case LogFormat::csv:
+      refuse_topic_outside_bag(path, options, f);
       return parse_telemetry_csv(text, path, options);
     case LogFormat::tum:
+      refuse_topic_outside_bag(path, options, f);
       return parse_tum_trajectory(text, path);
+    case LogFormat::mcap:
+      return read_mcap_poses(text, path, options.topic);
     default:
       refuse_bag(path, f);
   }
 }
 
-nlohmann::json log_info_json(const std::string& path) {
+nlohmann::json log_info_json(const std::string& path, const std::string& topic) {
+  nlohmann::json j;
+  j["file"] = path;
+  // A bag: its topics first, each said read or not; its pose topic's rows after, where it
+  // has one (or `topic` names one).
+  const bool folder = std::filesystem::is_directory(path);
+  const std::string file =
+      folder && std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml") ? folder_mcap(path) : path;
+  if (!folder || file != path) {
+    const FileBytes bytes(file);
+    if (detect_log_format(file, bytes.view().substr(0, 4096)) == LogFormat::mcap) {
+      j["format"] = log_format_name(folder ? LogFormat::rosbag2_folder : LogFormat::mcap);
+      j["topics"] = mcap_topics_json(bytes.view(), file);
+      std::size_t poses = 0;
+      for (const nlohmann::json& t : j["topics"]) {
+        poses += t["read_by_analyze"].get<bool>() && t["messages"].get<uint64_t>() > 0;
+      }
+      if (poses != 1 && topic.empty()) return j;  // analyze would ask for `topic`
+    }
+  }
   LogFormat f = LogFormat::csv;
   TelemetryReadOptions every_column;
   every_column.require_time = false;  // a log sampled by distance, or a course of points
+  every_column.topic = topic;
   const TelemetryTable t = read_log(path, every_column, &f);
-  nlohmann::json j;
-  j["file"] = path;
   j["format"] = log_format_name(f);
   j["rows"] = t.rows();
   const Column<double>* time = t.column(TelemetryColumn::t_s);

@@ -2,7 +2,8 @@
 // the file's first bytes (and its extension where the bytes leave it open), never from a
 // flag. Read here: telemetry CSV in its dialects (csv_dialect.hpp) and TUM trajectories
 // (`timestamp tx ty tz qx qy qz qw`, metres and seconds, as evo and the TUM RGB-D benchmark
-// write them). Bags (MCAP, rosbag2 db3, ROS 1) are recognised and refused with what to do.
+// write them), and ROS 2 MCAP bags and rosbag2 folders of one (bag_poses.hpp). db3 and ROS 1
+// bags are recognised and refused with what to do.
 #pragma once
 
 #include <string>
@@ -25,8 +26,10 @@ LogFormat detect_log_format(const std::string& path, std::string_view head);
 TelemetryTable parse_tum_trajectory(std::string_view text, const std::string& source);
 
 // What `magnav log info` prints: the format, the rows, the time span, each column found and
-// whether the analysis reads it (a contract column, in any unit spelling) or leaves it.
-nlohmann::json log_info_json(const std::string& path);
+// whether the analysis reads it (a contract column, in any unit spelling) or leaves it; for
+// a bag, each topic with its type, messages and span, and the pose topic's rows (`topic`,
+// or the one pose topic) where there is one.
+nlohmann::json log_info_json(const std::string& path, const std::string& topic = "");
 
 // The log at `path` read as its format says, into the columns `options` asks for (and the
 // format into `format`, where given). Throws InputError naming the file for one it cannot read.

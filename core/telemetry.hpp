@@ -103,6 +103,8 @@ struct TelemetryReadOptions {
   // suffix, e.g. {"x_m", "odom.x"}). A missing OLD is an error.
   std::vector<std::pair<std::string, std::string>> renames;
   bool require_time = true;  // false: a table of points (a track as a CSV of x, y)
+  // A bag's pose topic ("/odom"); "": the one topic whose messages carry a pose.
+  std::string topic;
   // Non-empty: only these contract columns (in any unit spelling) are parsed; every other
   // column is skipped unparsed, extra columns too (a reader that needs a few of many).
   std::vector<TelemetryColumn> columns;

@@ -16,7 +16,7 @@ endfunction()
 
 magnav_test_program(core LIBS magnav_core SOURCES
   core/test_csv_dialects.cpp core/test_json_path.cpp core/test_log_read.cpp core/test_nelder_mead.cpp core/test_run_status.cpp core/test_telemetry.cpp
-  core/test_declared_field.cpp core/test_option_names.cpp core/test_stats.cpp core/test_track.cpp core/test_track_json.cpp core/test_track_route.cpp)
+  core/test_bag_read.cpp core/test_declared_field.cpp core/test_option_names.cpp core/test_stats.cpp core/test_track.cpp core/test_track_json.cpp core/test_track_route.cpp)
 magnav_test_program(firmware LIBS magnav_firmware_params SOURCES
   firmware/test_firmware_control.cpp firmware/test_firmware_estimators.cpp firmware/test_firmware_tasks.cpp)
 magnav_test_program(sim LIBS magnav_sim magnav_firmware_stream SOURCES
@@ -54,7 +54,7 @@ if(MAGNAV_WITH_RENDER)
   magnav_test_program(render LIBS magnav_render SOURCES render/test_render.cpp render/test_robot_shape.cpp)
   magnav_test_program(views LIBS magnav_views SOURCES views/test_views.cpp)
   magnav_test_program(paper LIBS magnav_paper SOURCES paper/test_paper_figures.cpp)
-  magnav_test_program(cli LIBS magnav_core SOURCES cli/test_cli.cpp cli/test_cli_analyze.cpp cli/test_cli_courses.cpp)
+  magnav_test_program(cli LIBS magnav_core SOURCES cli/test_cli.cpp cli/test_cli_analyze.cpp cli/test_cli_courses.cpp cli/test_cli_bags.cpp)
   target_compile_definitions(magnav_cli_tests PRIVATE MAGNAV_BINARY="$<TARGET_FILE:magnav>")
   add_dependencies(magnav_cli_tests magnav magnav-render)
 

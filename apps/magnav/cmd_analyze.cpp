@@ -108,7 +108,10 @@ int run_check(const CheckJob& job, const std::string& html) {
 void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figures) {
   auto a = std::make_shared<AnalyzeArgs>();
   CLI::App* an = app.add_subcommand("analyze", "Deviation per track segment, Table I and metrics.json from telemetry");
-  an->add_option("LOGS", a->job.logs, "telemetry CSV files (one run each)")->required()->check(CLI::ExistingFile);
+  an->add_option("LOGS", a->job.logs,
+                 "logs, one run each: telemetry CSVs, TUM trajectories, MCAP bags or rosbag2 folders")
+      ->required()
+      ->check(CLI::ExistingPath);
   an->add_option("--track", a->job.track, "track JSON file, or a CSV of points (x_mm,y_mm)")->required();
   an->add_option("--name", a->job.names, "column name in Table I, once per log (default: file name)");
   an->add_option("--out", a->job.out, "folder for metrics.json and table1.{md,csv,tex}");

@@ -14,10 +14,13 @@ void add_log_command(CLI::App& app, Action& action) {
   CLI::App* info = log->add_subcommand(
       "info", "Print a log's format, rows, time span and columns (and which of them analyze reads) as JSON");
   auto path = std::make_shared<std::string>();
-  info->add_option("LOG", *path, "a telemetry CSV (any dialect) or a TUM trajectory")->required();
-  info->callback([&action, path] {
-    action = [path] {
-      const std::string text = log_info_json(*path).dump(2);
+  auto topic = std::make_shared<std::string>();
+  info->add_option("LOG", *path, "a telemetry CSV (any dialect), a TUM trajectory, an MCAP bag or a rosbag2 folder")
+      ->required();
+  info->add_option("--topic", *topic, "a bag's pose topic to read (default: the one that carries a pose)");
+  info->callback([&action, path, topic] {
+    action = [path, topic] {
+      const std::string text = log_info_json(*path, *topic).dump(2);
       std::printf("%s\n", text.c_str());
       return 0;
     };

@@ -176,16 +176,17 @@ def read_log(path, topic=None, frame=None):
     """A log file's columns as `magnav analyze` reads them, as a pandas DataFrame.
 
     Any format the reader tells apart by content: a telemetry CSV in any dialect (a '#'
-    header, ';', tab or whitespace, a BOM) or a TUM trajectory (t_s, x_mm, y_mm, heading_rad
-    from its quaternion's yaw); units converted to the CSV contract's (x_m -> x_mm). topic=
-    and frame= pick a bag's pose source: bags are recognised and refused for now.
+    header, ';', tab or whitespace, a BOM), a TUM trajectory, or a ROS 2 MCAP bag or rosbag2
+    folder of one (t_s, x_mm, y_mm, heading_rad from the pose's quaternion's yaw); units
+    converted to the CSV contract's (x_m -> x_mm). topic= picks a bag's pose topic (default:
+    the one that carries a pose); frame= (a tf frame pair) is not read yet.
     """
     import pandas as pd
 
     path = _existing(path, "log")
-    if topic is not None or frame is not None:
-        raise ValueError(f"{path}: topic= and frame= pick a bag's pose source; this version reads no bags yet")
-    return pd.DataFrame(_magnav.read_log(path))
+    if frame is not None:
+        raise ValueError(f"{path}: frame= picks a pose out of /tf; this version reads pose topics, not tf yet")
+    return pd.DataFrame(_magnav.read_log(path, topic or ""))
 
 
 def analyze(log, track, name=None, **options):

@@ -148,7 +148,8 @@ TEST(CliLogs, LogInfoSaysWhatALogHoldsAndWhatAnalyzeReads) {
   EXPECT_EQ(j["columns"][3], nlohmann::json({{"name", "speed"}, {"read_as", "speed"}, {"read_by_analyze", false}}));
   const auto bag = run_magnav("log info " + quoted(dir.write("run.mcap", std::string("\x89MCAP0\r\n", 8))));
   EXPECT_EQ(bag.exit_code, 2);
-  EXPECT_NE(bag.err.find("a MCAP bag"), std::string::npos) << bag.err;
+  EXPECT_NE(bag.err.find("truncated"), std::string::npos) << bag.err;
+  EXPECT_EQ(bag.err.find('\n'), bag.err.size() - 1) << "one line";
 }
 
 }  // namespace

@@ -97,14 +97,16 @@ TEST(LogRead, BadTumLinesAndBagsAreRefusedByName) {
   const std::string back = write("back.tum", "1 0 0 0 0 0 0 1\n0.5 0 0 0 0 0 0 1\n");
   EXPECT_NE(refusal(back).find(back + ":2: time goes backwards"), std::string::npos);
   const std::string mcap = write("run.mcap", std::string("\x89MCAP0\r\n", 8) + "rest");
-  EXPECT_NE(refusal(mcap).find(mcap + ": a MCAP bag: this version of MagNav does not read bags yet"),
-            std::string::npos);
+  EXPECT_NE(refusal(mcap).find(mcap + ": truncated: the MCAP ends at byte 12 without its footer"), std::string::npos)
+      << refusal(mcap);
   const std::string ros1 = write("run.bag", "#ROSBAG V2.0\nrest");
   EXPECT_NE(refusal(ros1).find(ros1 + ": a ROS 1 bag"), std::string::npos);
   const std::string db3 = write("run.db3", std::string("SQLite format 3\0rest", 20));
   EXPECT_NE(refusal(db3).find("rosbag2 SQLite (db3) bag"), std::string::npos);
   write("bag/metadata.yaml", "rosbag2_bagfile_information:\n");
-  EXPECT_NE(refusal((dir / "bag").string()).find("a rosbag2 folder"), std::string::npos);
+  EXPECT_NE(refusal((dir / "bag").string()).find("a rosbag2 folder with no .mcap file"), std::string::npos);
+  write("bag/run_0.db3", std::string("SQLite format 3\0rest", 20));
+  EXPECT_NE(refusal((dir / "bag").string()).find("rosbag2 SQLite (db3) bag"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

@@ -123,6 +123,22 @@ def test_read_log_gives_what_analyze_reads_in_any_dialect_and_as_tum(run_dir, tm
         magnav.read_log(tum, topic="/odom")
 
 
+def test_a_ros2_bag_reads_and_analyses_as_its_csv_twin():
+    # The bag @mcap/core wrote (tests/fixtures/bags/make_mcap.mjs) and the same run as a CSV.
+    bags = os.path.join(SRC, "tests", "fixtures", "bags")
+    course = magnav.Track.load(os.path.join(SRC, "tests", "fixtures", "competition-course.csv"))
+    bag, csv = os.path.join(bags, "odom-run.mcap"), os.path.join(bags, "odom-run.csv")
+    assert np.allclose(magnav.read_log(bag).to_numpy(), magnav.read_log(csv).to_numpy(), rtol=1e-12, atol=0)
+    from_bag = magnav.analyze(bag, course, name="run").metrics
+    from_csv = magnav.analyze(csv, course, name="run").metrics
+    assert from_bag["overall"]["rmse_mm"] == pytest.approx(from_csv["overall"]["rmse_mm"], rel=1e-9)
+    assert magnav.analyze(bag, course, topic="/odom").metrics["overall"] == from_bag["overall"]
+    with pytest.raises(ValueError, match="no topic /scan; the bag has /odom"):
+        magnav.read_log(bag, topic="/scan")
+    with pytest.raises(ValueError, match="carries no pose"):
+        magnav.analyze(bag, course, topic="/cmd_vel")
+
+
 def test_columns_in_other_names_and_units_are_read_as_the_cli_reads_them(run_dir):
     frame = pd.read_csv(run_dir / "telemetry.csv")
     plain = magnav.analyze(frame, PAPER).metrics
@@ -181,6 +197,9 @@ def test_every_analyze_option_of_the_cli_has_its_python_name():
                     magnav.analyze(log, PAPER, closed=True)
             else:
                 magnav.analyze(log, PAPER, **{py: value})
+        elif py == "topic":  # understood, and refused for a log that is no bag
+            with pytest.raises(ValueError, match="bag"):
+                magnav.analyze(log, track, topic="/odom")
         elif py in ("route", "route_end_tag"):  # understood, and refused on a track without junctions
             with pytest.raises(ValueError, match="junctions"):
                 magnav.analyze(log, track, **{py: defaults[py]})

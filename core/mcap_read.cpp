@@ -1,0 +1,385 @@
+#include "core/mcap_read.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include <lz4frame.h>
+#include <zstd.h>
+
+#include "core/error.hpp"
+
+namespace magnav::mcap {
+
+namespace {
+
+constexpr std::string_view kMagic("\x89MCAP0\r\n", 8);
+
+enum Op : uint8_t {
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kStatistics = 0x0B,
+  kDataEnd = 0x0F,
+};
+
+std::string hex_offset(uint64_t at) { return "byte " + std::to_string(at); }
+
+// Little-endian fields of one record's body, each read checked against the body's end.
+class Fields {
+ public:
+  Fields(std::string_view body, const std::string& source, uint64_t offset, const char* record)
+      : body_(body), source_(source), offset_(offset), record_(record) {}
+  template <class T>
+  T number() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, body_.data() + at_, sizeof(T));  // MCAP is little-endian, as are x86 and ARM
+    at_ += sizeof(T);
+    return v;
+  }
+  std::string_view bytes(uint64_t n) {
+    need(n);
+    const std::string_view v = body_.substr(at_, n);
+    at_ += n;
+    return v;
+  }
+  std::string text() { return std::string(bytes(number<uint32_t>())); }
+  std::string_view rest() { return bytes(body_.size() - at_); }
+  // A map<uint16, uint64> (its byte length first): a chunk index's or statistics' counts.
+  std::map<uint16_t, uint64_t> id_map() {
+    Fields m(bytes(number<uint32_t>()), source_, offset_, record_);
+    std::map<uint16_t, uint64_t> out;
+    while (!m.done()) {
+      const uint16_t id = m.number<uint16_t>();
+      out[id] = m.number<uint64_t>();
+    }
+    return out;
+  }
+  bool done() const { return at_ == body_.size(); }
+
+ private:
+  void need(uint64_t n) const {
+    if (n > body_.size() - at_) {
+      throw InputError(source_ + ": " + hex_offset(offset_) + ": a " + record_ +
+                       " record shorter than its fields (a damaged file)");
+    }
+  }
+  std::string_view body_;
+  const std::string& source_;
+  uint64_t offset_;
+  const char* record_;
+  std::size_t at_ = 0;
+};
+
+Schema schema_of(Fields f) {
+  Schema s;
+  s.id = f.number<uint16_t>();
+  s.name = f.text();
+  s.encoding = f.text();
+  s.data = f.text();
+  return s;
+}
+
+Channel channel_of(Fields f) {
+  Channel c;
+  c.id = f.number<uint16_t>();
+  c.schema_id = f.number<uint16_t>();
+  c.topic = f.text();
+  c.message_encoding = f.text();
+  return c;
+}
+
+// A zstd or lz4 (frame) stream decompressed into what it holds, which must be `size` bytes.
+// The output grows as the stream yields it, so a chunk that claims more than it holds
+// costs no more memory than it holds.
+std::string decompressed(const std::string& codec, std::string_view in, uint64_t size, const std::string& where) {
+  const auto damaged = [&] {
+    return InputError(where + "a " + codec + " chunk that does not decompress (a damaged file)");
+  };
+  if (size == 0) return {};
+  std::string out;
+  out.resize(static_cast<std::size_t>(std::min<uint64_t>(size, 4 * in.size() + 4096)));
+  std::size_t written = 0, read = 0;
+  ZSTD_DCtx* z = codec == "zstd" ? ZSTD_createDCtx() : nullptr;
+  LZ4F_dctx* l = nullptr;
+  if (codec == "lz4" && LZ4F_isError(LZ4F_createDecompressionContext(&l, LZ4F_VERSION))) throw damaged();
+  bool failed = false, finished = false;
+  while (!failed && !finished) {
+    if (written == out.size()) {
+      if (out.size() >= size) break;  // full, the stream not ended: more than it claims
+      out.resize(static_cast<std::size_t>(std::min<uint64_t>(size, 2 * out.size())));
+    }
+    std::size_t before_read = read, before_written = written;
+    if (z) {
+      ZSTD_inBuffer src{in.data(), in.size(), read};
+      ZSTD_outBuffer dst{out.data(), out.size(), written};
+      const std::size_t r = ZSTD_decompressStream(z, &dst, &src);
+      failed = ZSTD_isError(r);
+      finished = r == 0;
+      read = src.pos;
+      written = dst.pos;
+    } else {
+      std::size_t out_n = out.size() - written, in_n = in.size() - read;
+      const std::size_t r = LZ4F_decompress(l, out.data() + written, &out_n, in.data() + read, &in_n, nullptr);
+      failed = LZ4F_isError(r);
+      finished = r == 0;
+      read += in_n;
+      written += out_n;
+    }
+    if (!finished && read == before_read && written == before_written && written < out.size()) failed = true;
+  }
+  if (z) ZSTD_freeDCtx(z);
+  if (l) LZ4F_freeDecompressionContext(l);
+  if (failed || !finished || written != size) throw damaged();
+  return out;
+}
+
+std::array<uint32_t, 256> crc_table() {
+  std::array<uint32_t, 256> t{};
+  for (uint32_t i = 0; i < 256; ++i) {
+    uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    t[i] = c;
+  }
+  return t;
+}
+
+}  // namespace
+
+uint32_t crc32(std::string_view bytes, uint32_t crc) {
+  static const std::array<uint32_t, 256> table = crc_table();
+  crc = ~crc;
+  for (char ch : bytes) crc = table[(crc ^ static_cast<uint8_t>(ch)) & 0xFFu] ^ (crc >> 8);
+  return ~crc;
+}
+
+Reader::Reader(std::string_view bytes, std::string source) : bytes_(bytes), source_(std::move(source)) {
+  if (!bytes_.starts_with(kMagic))
+    throw InputError(source_ + ": not an MCAP file (its first bytes are not MCAP's magic)");
+  // The footer record (opcode, length, 20 bytes of fields) before the trailing magic.
+  constexpr std::size_t kFooterRecord = 1 + 8 + 8 + 8 + 4;
+  if (bytes_.size() < kMagic.size() * 2 + kFooterRecord || !bytes_.ends_with(kMagic) ||
+      static_cast<uint8_t>(bytes_[bytes_.size() - kMagic.size() - kFooterRecord]) != kFooter) {
+    throw InputError(source_ + ": truncated: the MCAP ends at " + hex_offset(bytes_.size()) +
+                     " without its footer (the recording was cut off); `mcap recover` rewrites what is whole");
+  }
+  Fields footer(bytes_.substr(bytes_.size() - kMagic.size() - kFooterRecord + 9, kFooterRecord - 9), source_,
+                bytes_.size() - kMagic.size() - kFooterRecord, "footer");
+  const uint64_t summary_start = footer.number<uint64_t>();
+  footer.number<uint64_t>();  // summary offset section
+  const uint32_t summary_crc = footer.number<uint32_t>();
+  if (summary_start != 0) {
+    if (summary_start >= bytes_.size()) throw InputError(source_ + ": the footer points past the file's end");
+    if (summary_crc != 0) {
+      // The summary's CRC runs over it and the footer up to the CRC itself.
+      const std::string_view covered = bytes_.substr(summary_start, bytes_.size() - kMagic.size() - 4 - summary_start);
+      if (crc32(covered) != summary_crc)
+        throw InputError(source_ + ": the summary's CRC does not match (a damaged file)");
+    }
+    read_summary(summary_start);
+  }
+  if (!indexed_) scan_data_section();
+}
+
+void Reader::walk_records(std::string_view records, uint64_t base_offset, bool in_chunk,
+                          const std::function<bool(uint8_t op, std::string_view body, uint64_t offset)>& each) const {
+  std::size_t at = 0;
+  while (at < records.size()) {
+    const uint64_t offset = base_offset + at;
+    if (records.size() - at < 9) {
+      throw InputError(source_ + ": " + hex_offset(offset) + ": a record cut short" + (in_chunk ? " in a chunk" : ""));
+    }
+    const uint8_t op = static_cast<uint8_t>(records[at]);
+    uint64_t length = 0;
+    std::memcpy(&length, records.data() + at + 1, 8);
+    if (length > records.size() - at - 9) {
+      throw InputError(source_ + ": " + hex_offset(offset) + ": a record longer than " +
+                       (in_chunk ? "its chunk" : "the file"));
+    }
+    if (!each(op, records.substr(at + 9, length), offset)) return;
+    at += 9 + length;
+  }
+}
+
+std::string_view Reader::data_section() const {
+  // After the leading magic, up to the footer; its DataEnd record ends the data proper.
+  constexpr std::size_t kFooterRecord = 1 + 8 + 8 + 8 + 4;
+  return bytes_.substr(kMagic.size(), bytes_.size() - 2 * kMagic.size() - kFooterRecord);
+}
+
+std::string Reader::decompressed_chunk(std::string_view body, uint64_t offset) const {
+  Fields f(body, source_, offset, "chunk");
+  f.number<uint64_t>();  // message start time
+  f.number<uint64_t>();  // message end time
+  const uint64_t size = f.number<uint64_t>();
+  const uint32_t crc = f.number<uint32_t>();
+  const std::string compression = f.text();
+  const std::string_view data = f.bytes(f.number<uint64_t>());
+  const std::string where = source_ + ": " + hex_offset(offset) + ": ";
+  std::string out;
+  if (compression.empty()) {
+    if (data.size() != size)
+      throw InputError(where + "an uncompressed chunk whose size is not its records' (a damaged file)");
+    out.assign(data);
+  } else if (compression == "zstd" || compression == "lz4") {
+    out = decompressed(compression, data, size, where);
+  } else {
+    throw InputError(where + "a chunk compressed as '" + compression + "': MCAP's are none, zstd and lz4");
+  }
+  if (crc != 0 && crc32(out) != crc) throw InputError(where + "a chunk whose CRC does not match (a damaged file)");
+  return out;
+}
+
+void Reader::read_summary(uint64_t summary_start) {
+  const std::string_view summary = bytes_.substr(summary_start, bytes_.size() - kMagic.size() - summary_start);
+  bool have_stats = false;
+  walk_records(summary, summary_start, false, [&](uint8_t op, std::string_view body, uint64_t offset) {
+    if (op == kSchema) {
+      Schema s = schema_of(Fields(body, source_, offset, "schema"));
+      schemas_[s.id] = std::move(s);
+    } else if (op == kChannel) {
+      Channel c = channel_of(Fields(body, source_, offset, "channel"));
+      channels_[c.id] = std::move(c);
+    } else if (op == kChunkIndex) {
+      Fields f(body, source_, offset, "chunk index");
+      f.number<uint64_t>();
+      f.number<uint64_t>();
+      ChunkRef c;
+      c.offset = f.number<uint64_t>();
+      c.length = f.number<uint64_t>();
+      c.channels = f.id_map();
+      if (c.offset >= summary_start || c.length > summary_start - c.offset) {
+        throw InputError(source_ + ": " + hex_offset(offset) + ": a chunk index that points outside the data section");
+      }
+      chunks_.push_back(std::move(c));
+    } else if (op == kStatistics) {
+      Fields f(body, source_, offset, "statistics");
+      f.number<uint64_t>();  // messages
+      f.number<uint16_t>();  // schemas
+      f.number<uint32_t>();  // channels
+      f.number<uint32_t>();  // attachments
+      f.number<uint32_t>();  // metadata
+      f.number<uint32_t>();  // chunks
+      f.number<uint64_t>();  // first
+      f.number<uint64_t>();  // last
+      for (const auto& [id, n] : f.id_map()) counted_[id].messages = n;
+      have_stats = true;
+    }
+    return true;
+  });
+  // Indexed: every chunk is listed, so the data section need not be scanned. A file that
+  // keeps messages outside chunks has no chunk indexes and is scanned.
+  indexed_ = !chunks_.empty() && !channels_.empty() && have_stats;
+}
+
+void Reader::scan_data_section() {
+  const auto count = [&](uint16_t channel, uint64_t t) {
+    ChannelSpan& s = counted_[channel];
+    if (s.messages == 0 || t < s.first_ns) s.first_ns = t;
+    if (s.messages == 0 || t > s.last_ns) s.last_ns = t;
+    ++s.messages;
+  };
+  // Every record up to DataEnd (what follows it, the summary, is not data), a chunk's inside.
+  const auto on_record = [&](uint8_t op, std::string_view body, uint64_t offset, const auto& self) -> bool {
+    if (op == kSchema) {
+      Schema s = schema_of(Fields(body, source_, offset, "schema"));
+      if (s.id != 0) schemas_[s.id] = std::move(s);
+    } else if (op == kChannel) {
+      Channel c = channel_of(Fields(body, source_, offset, "channel"));
+      channels_[c.id] = std::move(c);
+    } else if (op == kMessage) {
+      Fields f(body, source_, offset, "message");
+      const uint16_t channel = f.number<uint16_t>();
+      f.number<uint32_t>();
+      count(channel, f.number<uint64_t>());
+    } else if (op == kChunk) {
+      const std::string records = decompressed_chunk(body, offset);
+      walk_records(records, offset, true,
+                   [&](uint8_t o, std::string_view b, uint64_t) { return self(o, b, offset, self); });
+    } else if (op == kDataEnd) {
+      Fields f(body, source_, offset, "data end");
+      const uint32_t crc = f.number<uint32_t>();
+      if (crc != 0 && crc32(bytes_.substr(0, offset)) != crc) {
+        throw InputError(source_ + ": the data section's CRC does not match (a damaged file)");
+      }
+      return false;
+    }
+    return true;
+  };
+  walk_records(data_section(), kMagic.size(), false, [&](uint8_t op, std::string_view body, uint64_t offset) {
+    return on_record(op, body, offset, on_record);
+  });
+}
+
+std::map<uint16_t, ChannelSpan> Reader::channel_spans() const {
+  std::map<uint16_t, ChannelSpan> out = counted_;
+  if (!indexed_) return out;
+  // The statistics count; the spans are the message indexes' times (no chunk decompressed).
+  for (const ChunkRef& c : chunks_) {
+    for (const auto& [id, at] : c.channels) {
+      if (at >= bytes_.size() || bytes_.size() - at < 9 || static_cast<uint8_t>(bytes_[at]) != kMessageIndex) {
+        throw InputError(source_ + ": " + hex_offset(at) + ": the chunk index points at no message index");
+      }
+      uint64_t length = 0;
+      std::memcpy(&length, bytes_.data() + at + 1, 8);
+      if (length > bytes_.size() - at - 9)
+        throw InputError(source_ + ": " + hex_offset(at) + ": a message index longer than the file");
+      Fields f(bytes_.substr(at + 9, length), source_, at, "message index");
+      f.number<uint16_t>();
+      Fields entries(f.bytes(f.number<uint32_t>()), source_, at, "message index");
+      ChannelSpan& span = out[id];
+      bool first = span.first_ns == 0 && span.last_ns == 0;
+      while (!entries.done()) {
+        const uint64_t t = entries.number<uint64_t>();
+        entries.number<uint64_t>();
+        if (first || t < span.first_ns) span.first_ns = t;
+        if (first || t > span.last_ns) span.last_ns = t;
+        first = false;
+      }
+    }
+  }
+  return out;
+}
+
+void Reader::for_each_message(uint16_t channel,
+                              const std::function<void(uint64_t, std::span<const uint8_t>)>& each) const {
+  const auto on_message = [&](std::string_view body, uint64_t offset) {
+    Fields f(body, source_, offset, "message");
+    if (f.number<uint16_t>() != channel) return;
+    f.number<uint32_t>();
+    const uint64_t log_time = f.number<uint64_t>();
+    f.number<uint64_t>();
+    const std::string_view data = f.rest();
+    each(log_time, {reinterpret_cast<const uint8_t*>(data.data()), data.size()});
+  };
+  const auto in_chunk = [&](std::string_view body, uint64_t offset) {
+    const std::string records = decompressed_chunk(body, offset);
+    walk_records(records, offset, true, [&](uint8_t op, std::string_view b, uint64_t) {
+      if (op == kMessage) on_message(b, offset);
+      return true;
+    });
+  };
+  if (indexed_) {
+    for (const ChunkRef& c : chunks_) {
+      if (!c.channels.contains(channel)) continue;  // a chunk of other topics: not decompressed
+      if (c.length < 9 || static_cast<uint8_t>(bytes_[c.offset]) != kChunk) {
+        throw InputError(source_ + ": " + hex_offset(c.offset) + ": the chunk index points at no chunk");
+      }
+      in_chunk(bytes_.substr(c.offset + 9, c.length - 9), c.offset);
+    }
+    return;
+  }
+  walk_records(data_section(), kMagic.size(), false, [&](uint8_t op, std::string_view body, uint64_t offset) {
+    if (op == kMessage) on_message(body, offset);
+    if (op == kChunk) in_chunk(body, offset);
+    return op != kDataEnd;
+  });
+}
+
+}  // namespace magnav::mcap

@@ -1,0 +1,87 @@
+// An MCAP file (https://mcap.dev/spec, major version 0) read in place: its schemas and
+// channels, each channel's message count and time span, and the messages of the channels a
+// caller wants, in file order. Chunks are uncompressed, zstd or lz4 (frame format); each
+// chunk's CRC is checked where its writer computed one, and the data section's where the
+// whole section is read. With a summary (the chunk indexes a writer such as rosbag2 or
+// @mcap/core leaves), only the chunks that hold a wanted channel are decompressed, so a
+// pose topic beside gigabytes of camera images costs what the poses cost.
+//
+// A file cut off while it was written (no footer and trailing magic) is refused, with the
+// offset where it ends and the `mcap recover` that mends it: a partial read would score a
+// run shorter than the one driven without saying so.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace magnav::mcap {
+
+struct Schema {
+  uint16_t id = 0;
+  std::string name;      // "nav_msgs/msg/Odometry"
+  std::string encoding;  // "ros2msg", "ros1msg", ...
+  std::string data;      // the schema's text
+};
+
+struct Channel {
+  uint16_t id = 0;
+  uint16_t schema_id = 0;
+  std::string topic;
+  std::string message_encoding;  // "cdr", "ros1", ...
+};
+
+// What a channel holds: its messages' count and log-time span, ns.
+struct ChannelSpan {
+  uint64_t messages = 0;
+  uint64_t first_ns = 0, last_ns = 0;
+};
+
+class Reader {
+ public:
+  // `bytes` must outlive the reader; `source` names the file in messages. Throws
+  // InputError for a file that is no whole MCAP.
+  Reader(std::string_view bytes, std::string source);
+
+  const std::map<uint16_t, Schema>& schemas() const { return schemas_; }
+  const std::map<uint16_t, Channel>& channels() const { return channels_; }
+  // Each channel's count and span (from the summary's statistics and indexes, or a scan).
+  std::map<uint16_t, ChannelSpan> channel_spans() const;
+
+  // Every message of `channel`, in file order: its log time (ns) and its bytes. The bytes
+  // live until the callback returns.
+  void for_each_message(uint16_t channel,
+                        const std::function<void(uint64_t log_time_ns, std::span<const uint8_t> data)>& each) const;
+
+ private:
+  struct ChunkRef {  // a chunk record's place and the channels it holds (from its index)
+    uint64_t offset = 0, length = 0;
+    std::map<uint16_t, uint64_t> channels;
+  };
+  void read_summary(uint64_t summary_start);
+  void scan_data_section();
+  // The records in [at, end) of `records` (a chunk's, decompressed, or the data section).
+  // Each record of `records` (a chunk's, decompressed, or the data section) until `each`
+  // returns false; offsets count from the file's start (base_offset: the first record's).
+  void walk_records(std::string_view records, uint64_t base_offset, bool in_chunk,
+                    const std::function<bool(uint8_t op, std::string_view body, uint64_t offset)>& each) const;
+  std::string_view data_section() const;
+  std::string decompressed_chunk(std::string_view body, uint64_t offset) const;
+
+  std::string_view bytes_;
+  std::string source_;
+  std::map<uint16_t, Schema> schemas_;
+  std::map<uint16_t, Channel> channels_;
+  std::vector<ChunkRef> chunks_;  // from the summary; empty: scan
+  bool indexed_ = false;
+  std::map<uint16_t, ChannelSpan> counted_;  // from a scan or the statistics
+};
+
+// The CRC-32 of the spec (ISO-HDLC, zlib's), for tests and readers.
+uint32_t crc32(std::string_view bytes, uint32_t crc = 0);
+
+}  // namespace magnav::mcap

@@ -1,0 +1,64 @@
+// ROS 2 messages as a bag carries them: the type's definition from its `ros2msg` schema
+// text (the type's fields, then each type it uses after a line of '=' and "MSG: pkg/Type"),
+// and the values at a few field paths of a message serialised as CDR (XCDR1, either byte
+// order: what rosbag2 writes with Fast DDS or Cyclone DDS). Any message type whose schema
+// the bag holds can be read; nothing here knows a type by name.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace magnav::ros2 {
+
+struct FieldDef {
+  std::string type;  // a primitive ("float64", "string") or a message, as "pkg/Type"
+  std::string name;
+  enum class Array { none, fixed, bounded, sequence } array = Array::none;
+  uint32_t length = 0;  // fixed: the count; bounded: the bound
+};
+
+struct MessageDefs {
+  std::string root;  // "nav_msgs/Odometry"
+  std::map<std::string, std::vector<FieldDef>> types;
+};
+
+// "nav_msgs/msg/Odometry" -> "nav_msgs/Odometry".
+std::string normal_type_name(std::string_view name);
+
+// The definitions of `root_type` (e.g. "nav_msgs/msg/Odometry") from its schema. Throws
+// std::invalid_argument saying what does not parse (the caller names the file and topic).
+MessageDefs parse_ros2msg(std::string_view root_type, std::string_view text);
+
+// The type at a dotted field path of the root ("pose.pose" -> "geometry_msgs/Pose"), or ""
+// where there is no such field. A path does not pass through arrays.
+std::string type_at(const MessageDefs& defs, std::string_view path);
+
+// Reads the numbers at a few field paths of the root type out of a CDR message, walking
+// every field before them (strings and sequences have their lengths in the data).
+class CdrFields {
+ public:
+  // Throws std::invalid_argument for a path that is no number field of the type.
+  CdrFields(const MessageDefs& defs, const std::vector<std::string>& paths);
+  // The values, in the paths' order, into `out`; false for a message that is not CDR or
+  // is shorter than its type says.
+  bool decode(std::span<const uint8_t> message, double* out) const;
+
+ private:
+  struct Node {
+    enum class Kind { number, text, message, fixed_array, sequence } kind = Kind::number;
+    std::string primitive;       // number: its type
+    uint8_t size = 0;            // number: its bytes
+    int slot = -1;               // number: where its value goes, -1: not wanted
+    uint32_t count = 0;          // fixed_array
+    std::vector<Node> children;  // message: its fields; arrays: one element
+  };
+  static Node compile(const MessageDefs& defs, const FieldDef& field, const std::string& path,
+                      const std::vector<std::string>& paths, std::vector<bool>& found, int depth);
+  Node root_;
+};
+
+}  // namespace magnav::ros2

@@ -1,0 +1,89 @@
+// A ROS 2 bag through the magnav program, as a robot's user runs it: the bag the MCAP
+// reference writer made (tests/fixtures/bags) analysed with no --topic gives the figures of
+// the same run's CSV; log info lists its topics; a wrong topic is refused in one line.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/cli_support.hpp"
+
+namespace magnav {
+namespace {
+
+using test::run_magnav;
+
+const std::string kCourse = test::source_path("tests/fixtures/competition-course.csv");
+std::string bag_fixture(const std::string& name) { return test::source_path("tests/fixtures/bags/" + name); }
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+nlohmann::json metrics_of(const std::string& dir) {
+  std::ifstream in(dir + "/metrics.json");
+  return nlohmann::json::parse(in);
+}
+
+// Every number of `a` within 1e-9 (relative) of `b`'s, every other value equal, but for
+// what names the input (its file and the run's name, from the file's).
+void expect_same_figures(const nlohmann::json& a, const nlohmann::json& b, const std::string& path = "") {
+  if (path == "/inputs" || path == "/name") return;
+  ASSERT_EQ(a.type(), b.type()) << path;
+  if (a.is_object()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (auto it = a.begin(); it != a.end(); ++it)
+      expect_same_figures(it.value(), b.at(it.key()), path + "/" + it.key());
+  } else if (a.is_array()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (std::size_t i = 0; i < a.size(); ++i) expect_same_figures(a[i], b[i], path + "/" + std::to_string(i));
+  } else if (a.is_number_float()) {
+    EXPECT_NEAR(a.get<double>(), b.get<double>(), 1e-9 * std::max(1.0, std::abs(b.get<double>()))) << path;
+  } else {
+    EXPECT_EQ(a, b) << path;
+  }
+}
+
+TEST(CliBags, AnMcapBagIsAnalysedWithNoTopicAsItsCsvIs) {
+  test::TempDir dir;
+  const auto bag = run_magnav("analyze " + quoted(bag_fixture("odom-run.mcap")) + " --track " + quoted(kCourse) +
+                              " --out " + quoted(dir.file("bag")));
+  ASSERT_EQ(bag.exit_code, 0) << bag.err;
+  const auto csv = run_magnav("analyze " + quoted(bag_fixture("odom-run.csv")) + " --track " + quoted(kCourse) +
+                              " --out " + quoted(dir.file("csv")));
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const nlohmann::json a = metrics_of(dir.file("bag")), b = metrics_of(dir.file("csv"));
+  EXPECT_GT(a["overall"]["samples"].get<int>(), 200);
+  expect_same_figures(a, b);
+  // A rosbag2 folder of it (metadata.yaml beside the .mcap) reads the same.
+  const std::string folder = dir.file("rosbag2_run");
+  std::filesystem::create_directory(folder);
+  std::filesystem::copy_file(bag_fixture("odom-run.mcap"), folder + "/rosbag2_run_0.mcap");
+  std::ofstream(folder + "/metadata.yaml")
+      << "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: mcap\n";
+  const auto from_folder = run_magnav("analyze " + quoted(folder) + " --track " + quoted(kCourse) +
+                                      " --topic /odom --out " + quoted(dir.file("folder")));
+  ASSERT_EQ(from_folder.exit_code, 0) << from_folder.err;
+  expect_same_figures(metrics_of(dir.file("folder")), b);
+}
+
+TEST(CliBags, LogInfoListsTheTopicsAndAWrongTopicIsRefusedInOneLine) {
+  const auto info = run_magnav("log info " + quoted(bag_fixture("odom-run.mcap")));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["format"], "MCAP bag");
+  ASSERT_EQ(j["topics"].size(), 3u);
+  EXPECT_EQ(j["topics"][0]["topic"], "/odom");
+  EXPECT_TRUE(j["topics"][0]["read_by_analyze"].get<bool>());
+  EXPECT_EQ(j["rows"], 253);
+  test::TempDir dir;
+  const auto wrong = run_magnav("analyze " + quoted(bag_fixture("odom-run.mcap")) + " --track " + quoted(kCourse) +
+                                " --topic /scan --out " + quoted(dir.file("out")));
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_NE(wrong.err.find("no topic /scan; the bag has /odom (nav_msgs/msg/Odometry)"), std::string::npos)
+      << wrong.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out/metrics.json"))) << "nothing written";
+}
+
+}  // namespace
+}  // namespace magnav

@@ -1,0 +1,136 @@
+// The bag readers on files the formats' reference writers made (tests/fixtures/bags,
+// make_mcap.mjs: @mcap/core with @foxglove/rosmsg2-serialization), held against the same
+// run as a CSV; and each damaged file refused as its message says.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/bag_poses.hpp"
+#include "core/error.hpp"
+#include "core/file_bytes.hpp"
+#include "core/log_read.hpp"
+#include "core/mcap_read.hpp"
+#include "core/ros2_message.hpp"
+
+namespace magnav {
+namespace {
+
+std::string fixture(const std::string& name) { return std::string(MAGNAV_SOURCE_DIR) + "/tests/fixtures/bags/" + name; }
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string refusal(const std::string& bytes, const std::string& topic = "") {
+  try {
+    read_mcap_poses(bytes, "bag.mcap", topic);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(read)";
+}
+
+TEST(McapBags, TheReferenceWritersBagReadsAsItsCsvTwin) {
+  const TelemetryTable bag = read_log(fixture("odom-run.mcap"));
+  const TelemetryTable csv = read_log(fixture("odom-run.csv"));
+  ASSERT_EQ(bag.rows(), csv.rows());
+  ASSERT_GT(bag.rows(), 200u);
+  for (TelemetryColumn c :
+       {TelemetryColumn::t_s, TelemetryColumn::x_mm, TelemetryColumn::y_mm, TelemetryColumn::heading_rad}) {
+    const Column<double>& a = *bag.column(c);
+    const Column<double>& b = *csv.column(c);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_NEAR(a[i], b[i], 1e-9 * std::max(1.0, std::abs(b[i]))) << telemetry_column_name(c) << " row " << i;
+    }
+  }
+}
+
+TEST(McapBags, TopicsAreCountedAndOnlyThePoseTopicIsRead) {
+  const std::string bytes = bytes_of(fixture("odom-run.mcap"));
+  const nlohmann::json topics = mcap_topics_json(bytes, "bag.mcap");
+  ASSERT_EQ(topics.size(), 3u);
+  std::map<std::string, std::pair<uint64_t, bool>> by_topic;
+  for (const nlohmann::json& t : topics) by_topic[t["topic"]] = {t["messages"], t["read_by_analyze"]};
+  EXPECT_EQ(by_topic["/odom"], std::make_pair(uint64_t{253}, true));
+  EXPECT_EQ(by_topic["/cmd_vel"], std::make_pair(uint64_t{253}, false));
+  EXPECT_EQ(by_topic["/chatter"], std::make_pair(uint64_t{13}, false));
+  // The same poses through the summary's chunk index and through a linear scan.
+  const TelemetryTable plain = read_log(fixture("odom-plain.mcap"));
+  const TelemetryTable run = read_log(fixture("odom-run.mcap"));
+  ASSERT_EQ(plain.rows(), 12u);
+  for (std::size_t i = 0; i < plain.rows(); ++i)
+    EXPECT_EQ((*plain.column(TelemetryColumn::x_mm))[i], (*run.column(TelemetryColumn::x_mm))[i]);
+}
+
+TEST(McapBags, ADamagedOrWrongBagIsRefusedSayingWhy) {
+  const std::string good = bytes_of(fixture("odom-run.mcap"));
+  EXPECT_NE(refusal(good.substr(0, good.size() - 100)).find("truncated"), std::string::npos);
+  std::string magic = good;
+  magic[1] = 'X';
+  EXPECT_NE(refusal(magic).find("not an MCAP file"), std::string::npos);
+  EXPECT_NE(refusal(good, "/nope").find("no topic /nope; the bag has /odom (nav_msgs/msg/Odometry), /cmd_vel"),
+            std::string::npos);
+  EXPECT_NE(refusal(good, "/cmd_vel").find("carries no pose; the pose types read: nav_msgs/msg/Odometry"),
+            std::string::npos);
+  // An unknown compression: the chunk's own name of it (the first "zstd" after the header).
+  std::string squashed = good;
+  squashed.replace(squashed.find("zstd"), 4, "zstx");
+  EXPECT_NE(refusal(squashed).find("a chunk compressed as 'zstx'"), std::string::npos) << refusal(squashed);
+  // A byte of a message flipped inside an uncompressed chunk: its CRC no longer holds.
+  std::string plain = bytes_of(fixture("odom-plain.mcap"));
+  plain[plain.find("base_link") + 2] ^= 0x20;
+  EXPECT_NE(refusal(plain).find("CRC does not match"), std::string::npos) << refusal(plain);
+  // A summary changed: its CRC no longer holds.
+  std::string summary = good;
+  summary[summary.size() - 60] ^= 0x01;
+  EXPECT_NE(refusal(summary).find("CRC"), std::string::npos) << refusal(summary);
+  EXPECT_NE(refusal(bytes_of(fixture("odom-empty.mcap"))).find("topic /odom has no messages"), std::string::npos);
+}
+
+TEST(Ros2Messages, ASchemaIsParsedIntoItsTypesAndABadOneIsRefused) {
+  const ros2::MessageDefs d = ros2::parse_ros2msg(
+      "geometry_msgs/msg/PoseStamped",
+      "std_msgs/Header header\nPose pose\n"
+      "================================================================================\n"
+      "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n"
+      "================================================================================\n"
+      "MSG: geometry_msgs/Pose\nPoint position\nQuaternion orientation\n"
+      "================================================================================\n"
+      "MSG: geometry_msgs/Point\nfloat64 x\nfloat64 y\nfloat64 z\nuint8 ORIGIN=0  # a constant, no field\n"
+      "================================================================================\n"
+      "MSG: geometry_msgs/Quaternion\nfloat64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n");
+  EXPECT_EQ(ros2::type_at(d, "pose"), "geometry_msgs/Pose");
+  EXPECT_EQ(ros2::type_at(d, "header.stamp"), "builtin_interfaces/Time");
+  EXPECT_EQ(d.types.at("geometry_msgs/Point").size(), 3u);
+  EXPECT_THROW(ros2::parse_ros2msg("a/msg/B", "Missing thing"), std::invalid_argument);
+  EXPECT_THROW(ros2::parse_ros2msg("a/msg/B", "float64"), std::invalid_argument);
+  // A CDR message written by hand, big-endian: header (sec, nanosec, "map"), then the pose.
+  const ros2::CdrFields f(d, {"header.stamp.sec", "pose.position.y", "pose.orientation.w"});
+  std::vector<uint8_t> m = {0, 0, 0, 0, 0, 0, 0, 7, 0, 0, 0, 9, 0, 0, 0, 4, 'm', 'a', 'p', 0};
+  const auto put = [&](double v) {
+    uint64_t u;
+    std::memcpy(&u, &v, 8);
+    for (int i = 7; i >= 0; --i) m.push_back(static_cast<uint8_t>(u >> (8 * i)));
+  };
+  for (double v : {1.0, -2.5, 0.0, 0.0, 0.0, 0.0, 0.5}) put(v);
+  double out[3] = {};
+  ASSERT_TRUE(f.decode(m, out));
+  EXPECT_EQ(out[0], 7.0);
+  EXPECT_EQ(out[1], -2.5);
+  EXPECT_EQ(out[2], 0.5);
+  m.resize(m.size() - 1);
+  EXPECT_FALSE(f.decode(m, out)) << "a message shorter than its type";
+}
+
+TEST(McapBags, TheCrcIsZlibs) {
+  EXPECT_EQ(mcap::crc32("123456789"), 0xCBF43926u);  // the check value of CRC-32/ISO-HDLC
+  EXPECT_EQ(mcap::crc32(""), 0u);
+}
+
+}  // namespace
+}  // namespace magnav
