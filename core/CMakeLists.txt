@@ -20,7 +20,9 @@ add_library(magnav_core
   csv_dialect.cpp
   log_read.cpp
   mcap_read.cpp
+  ros2_known_types.cpp
   ros2_message.cpp
+  db3_read.cpp
   telemetry_write.cpp
   track.cpp
   track_json.cpp
@@ -28,8 +30,8 @@ add_library(magnav_core
 )
 target_include_directories(magnav_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-# The bags' chunk compressions (Debian's libzstd and liblz4).
+# The bags' chunk compressions (Debian's libzstd and liblz4) and rosbag2's SQLite files.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(MAGNAV_BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4)
+pkg_check_modules(MAGNAV_BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3)
 target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads PkgConfig::MAGNAV_BAG_CODECS)
 magnav_warnings(magnav_core)

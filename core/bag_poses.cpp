@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/huge_pages.hpp"
 #include "core/mcap_read.hpp"
+#include "core/ros2_known_types.hpp"
 #include "core/ros2_message.hpp"
 
 namespace magnav {
@@ -14,8 +15,8 @@ namespace magnav {
 namespace {
 
 constexpr const char* kPoseTypesRead =
-    "nav_msgs/msg/Odometry, geometry_msgs/msg/PoseStamped, geometry_msgs/msg/PoseWithCovarianceStamped, or any "
-    "message with a field 'pose' of geometry_msgs/Pose or PoseWithCovariance";
+    "nav_msgs/msg/Odometry, geometry_msgs/msg/PoseStamped, geometry_msgs/msg/PoseWithCovarianceStamped, or (with "
+    "its schema in the bag) any message with a field 'pose' of geometry_msgs/Pose or PoseWithCovariance";
 
 // The number paths a pose message is read at: stamp (where it has a header), position x, y
 // and the orientation's quaternion.
@@ -40,127 +41,173 @@ std::optional<PosePaths> pose_paths(const ros2::MessageDefs& defs) {
   return p;
 }
 
-struct Topic {
-  const mcap::Channel* channel;
-  const mcap::Schema* schema;  // null where the channel names none the bag holds
+// A topic as the pose reader sees it: its definitions (from the bag's schema, else a known
+// type's) and its pose paths, or why it has none.
+struct PoseTopic {
+  std::size_t index;
+  const BagTopic* topic;
   std::optional<ros2::MessageDefs> defs;
   std::optional<PosePaths> pose;
-  std::string why_not;  // where it is no pose topic: why
+  std::string why_not;
 };
 
-std::vector<Topic> topics_of(const mcap::Reader& bag, const std::string& source) {
-  std::vector<Topic> out;
-  for (const auto& [id, ch] : bag.channels()) {
-    Topic t{&ch, nullptr, std::nullopt, std::nullopt, ""};
-    const auto s = bag.schemas().find(ch.schema_id);
-    if (s != bag.schemas().end()) t.schema = &s->second;
-    if (!t.schema) {
-      t.why_not = "no schema";
-    } else if (t.schema->encoding != "ros2msg" || ch.message_encoding != "cdr") {
-      t.why_not = "a " + t.schema->encoding + " schema of " + ch.message_encoding + " messages (ROS 2 CDR is read)";
+std::vector<PoseTopic> pose_topics(const Bag& bag, const std::string& source) {
+  std::vector<PoseTopic> out;
+  for (std::size_t i = 0; i < bag.topics().size(); ++i) {
+    const BagTopic& t = bag.topics()[i];
+    PoseTopic p{i, &t, std::nullopt, std::nullopt, ""};
+    const std::string known = ros2::known_type_schema(t.type);
+    if (t.message_encoding != "cdr") {
+      p.why_not = t.message_encoding + " messages (ROS 2 CDR is read)";
+    } else if (!t.schema.empty() && t.schema_encoding != "ros2msg") {
+      p.why_not = "a " + t.schema_encoding + " schema (ros2msg is read)";
+    } else if (t.schema.empty() && known.empty()) {
+      p.why_not = "no schema in the bag, and not a pose type known without one";
     } else {
       try {
-        t.defs = ros2::parse_ros2msg(t.schema->name, t.schema->data);
+        p.defs = ros2::parse_ros2msg(t.type, t.schema.empty() ? known : t.schema);
       } catch (const std::invalid_argument& e) {
-        throw InputError(source + ": topic " + ch.topic + ": its schema " + t.schema->name +
-                         " does not parse: " + e.what());
+        throw InputError(source + ": topic " + t.name + ": its schema " + t.type + " does not parse: " + e.what());
       }
-      t.pose = pose_paths(*t.defs);
-      if (!t.pose) t.why_not = "no pose";
+      p.pose = pose_paths(*p.defs);
+      if (!p.pose) p.why_not = "no pose";
     }
-    out.push_back(std::move(t));
+    out.push_back(std::move(p));
   }
   return out;
 }
 
-std::string topic_list(const std::vector<Topic>& topics, bool poses_only) {
+std::string topic_list(const std::vector<PoseTopic>& topics, bool poses_only) {
   std::string out;
-  for (const Topic& t : topics) {
+  for (const PoseTopic& t : topics) {
     if (poses_only && !t.pose) continue;
-    out += (out.empty() ? "" : ", ") + t.channel->topic + " (" + (t.schema ? t.schema->name : "?") + ")";
+    out += (out.empty() ? "" : ", ") + t.topic->name + " (" + t.topic->type + ")";
   }
   return out.empty() ? "none" : out;
 }
 
-}  // namespace
-
-TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic) {
-  const mcap::Reader bag(bytes, source);
-  const std::vector<Topic> topics = topics_of(bag, source);
-  const Topic* chosen = nullptr;
+const PoseTopic& chosen_topic(const std::vector<PoseTopic>& topics, const std::string& source,
+                              const std::string& topic) {
+  const PoseTopic* chosen = nullptr;
   if (!topic.empty()) {
-    for (const Topic& t : topics) {
-      if (t.channel->topic == topic) chosen = &t;
+    for (const PoseTopic& t : topics) {
+      if (t.topic->name == topic) chosen = &t;
     }
     if (!chosen) throw InputError(source + ": no topic " + topic + "; the bag has " + topic_list(topics, false));
     if (!chosen->pose) {
-      const std::string why = chosen->why_not == "no pose" ? "" : " (" + chosen->why_not + ")";
-      throw InputError(source + ": topic " + topic + " (" + (chosen->schema ? chosen->schema->name : "?") +
-                       ") carries no pose" + why + "; the pose types read: " + kPoseTypesRead);
+      const std::string why =
+          chosen->why_not == "no pose" ? "carries no pose" : "is not read (" + chosen->why_not + ")";
+      throw InputError(source + ": topic " + topic + " (" + chosen->topic->type + ") " + why +
+                       "; the pose types read: " + kPoseTypesRead);
     }
-  } else {
-    for (const Topic& t : topics) {
-      if (!t.pose) continue;
-      if (chosen) {
-        throw InputError(source + ": several pose topics: " + topic_list(topics, true) + "; pick one with `topic`");
+    return *chosen;
+  }
+  for (const PoseTopic& t : topics) {
+    if (!t.pose) continue;
+    if (chosen) {
+      throw InputError(source + ": several pose topics: " + topic_list(topics, true) + "; pick one with `topic`");
+    }
+    chosen = &t;
+  }
+  if (!chosen) {
+    throw InputError(source + ": no topic carries a pose (the bag has " + topic_list(topics, false) +
+                     "); the pose types read: " + kPoseTypesRead);
+  }
+  return *chosen;
+}
+
+// An MCAP file as a Bag: its channels with their schemas and counts.
+class McapBag : public Bag {
+ public:
+  McapBag(std::string_view bytes, const std::string& source) : reader_(bytes, source) {
+    const auto spans = reader_.channel_spans();
+    for (const auto& [id, ch] : reader_.channels()) {
+      BagTopic t;
+      t.name = ch.topic;
+      t.message_encoding = ch.message_encoding;
+      if (const auto s = reader_.schemas().find(ch.schema_id); s != reader_.schemas().end()) {
+        t.type = s->second.name;
+        t.schema_encoding = s->second.encoding;
+        t.schema = s->second.data;
       }
-      chosen = &t;
-    }
-    if (!chosen) {
-      throw InputError(source + ": no topic carries a pose (the bag has " + topic_list(topics, false) +
-                       "); the pose types read: " + kPoseTypesRead);
+      if (const auto s = spans.find(id); s != spans.end()) {
+        t.messages = s->second.messages;
+        t.first_ns = s->second.first_ns;
+        t.last_ns = s->second.last_ns;
+      }
+      ids_.push_back(id);
+      topics_.push_back(std::move(t));
     }
   }
-  const PosePaths& p = *chosen->pose;
-  const ros2::CdrFields fields(*chosen->defs, p.paths);
+  const std::vector<BagTopic>& topics() const override { return topics_; }
+  void for_each_message(std::size_t topic,
+                        const std::function<void(uint64_t, std::span<const uint8_t>)>& each) const override {
+    reader_.for_each_message(ids_[topic], each);
+  }
+
+ private:
+  mcap::Reader reader_;
+  std::vector<uint16_t> ids_;
+  std::vector<BagTopic> topics_;
+};
+
+}  // namespace
+
+TelemetryTable read_bag_poses(const Bag& bag, const std::string& source, const std::string& topic) {
+  const std::vector<PoseTopic> topics = pose_topics(bag, source);
+  const PoseTopic& chosen = chosen_topic(topics, source, topic);
+  const PosePaths& p = *chosen.pose;
+  const ros2::CdrFields fields(*chosen.defs, p.paths);
   TelemetryTable t;
   const int ts = t.add_column("t_s"), x = t.add_column("x_mm"), y = t.add_column("y_mm"),
             h = t.add_column("heading_rad");
-  t.source_columns = {chosen->channel->topic};
-  const auto spans = bag.channel_spans();
-  const auto span = spans.find(chosen->channel->id);
-  if (span != spans.end()) {
-    for (Column<double>& c : t.columns) reserve_with_huge_pages(c, span->second.messages);
-  }
+  t.source_columns = {chosen.topic->name};
+  for (Column<double>& c : t.columns) reserve_with_huge_pages(c, chosen.topic->messages);
   std::size_t index = 0;
   double v[8];
-  bag.for_each_message(chosen->channel->id, [&](uint64_t log_time_ns, std::span<const uint8_t> data) {
+  bag.for_each_message(chosen.index, [&](uint64_t log_time_ns, std::span<const uint8_t> data) {
     if (!fields.decode(data, v)) {
-      throw InputError(source + ": topic " + chosen->channel->topic + ": message " + std::to_string(index) +
-                       " is not the CDR of its type " + chosen->schema->name + " (shorter, or not CDR)");
+      throw InputError(source + ": topic " + chosen.topic->name + ": message " + std::to_string(index) +
+                       " is not the CDR of its type " + chosen.topic->type + " (shorter, or not CDR)");
     }
-    const double* q = v + (p.stamped ? 4 : 2);
+    const double* pos = v + (p.stamped ? 2 : 0);
+    const double* q = pos + 2;
     // Seconds as the stamp's two integers say: sec + nanosec / 1e9.
     const double t_s = p.stamped ? v[0] + v[1] / 1e9 : static_cast<double>(log_time_ns) / 1e9;
     const double qx = q[0], qy = q[1], qz = q[2], qw = q[3];
     const double yaw = std::atan2(2.0 * (qw * qz + qx * qy), qw * qw + qx * qx - qy * qy - qz * qz);
-    const double* pos = v + (p.stamped ? 2 : 0);
     t.columns[static_cast<std::size_t>(ts)].push_back(t_s);
     t.columns[static_cast<std::size_t>(x)].push_back(pos[0] * 1000.0);
     t.columns[static_cast<std::size_t>(y)].push_back(pos[1] * 1000.0);
     t.columns[static_cast<std::size_t>(h)].push_back(yaw);
     ++index;
   });
-  if (t.rows() == 0) throw InputError(source + ": topic " + chosen->channel->topic + " has no messages");
+  if (t.rows() == 0) throw InputError(source + ": topic " + chosen.topic->name + " has no messages");
   return t;
 }
 
-nlohmann::json mcap_topics_json(std::string_view bytes, const std::string& source) {
-  const mcap::Reader bag(bytes, source);
-  const auto spans = bag.channel_spans();
+nlohmann::json bag_topics_json(const Bag& bag, const std::string& source) {
   nlohmann::json out = nlohmann::json::array();
-  for (const Topic& t : topics_of(bag, source)) {
-    const auto s = spans.find(t.channel->id);
-    const bool any = s != spans.end() && s->second.messages > 0;
-    out.push_back({{"topic", t.channel->topic},
-                   {"type", t.schema ? t.schema->name : ""},
-                   {"messages", any ? s->second.messages : 0},
-                   {"t_start_s", any ? nlohmann::json(static_cast<double>(s->second.first_ns) / 1e9) : nullptr},
-                   {"t_end_s", any ? nlohmann::json(static_cast<double>(s->second.last_ns) / 1e9) : nullptr},
-                   {"read_by_analyze", t.pose.has_value()},
-                   {"why_not", t.why_not}});
+  for (const PoseTopic& p : pose_topics(bag, source)) {
+    const BagTopic& t = *p.topic;
+    const bool any = t.messages > 0;
+    out.push_back({{"topic", t.name},
+                   {"type", t.type},
+                   {"messages", t.messages},
+                   {"t_start_s", any ? nlohmann::json(static_cast<double>(t.first_ns) / 1e9) : nullptr},
+                   {"t_end_s", any ? nlohmann::json(static_cast<double>(t.last_ns) / 1e9) : nullptr},
+                   {"read_by_analyze", p.pose.has_value()},
+                   {"why_not", p.why_not}});
   }
   return out;
+}
+
+TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic) {
+  return read_bag_poses(McapBag(bytes, source), source, topic);
+}
+
+nlohmann::json mcap_topics_json(std::string_view bytes, const std::string& source) {
+  return bag_topics_json(McapBag(bytes, source), source);
 }
 
 }  // namespace magnav

@@ -8,8 +8,12 @@
 // the orientation's yaw.
 #pragma once
 
+#include <cstdint>
+#include <functional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -17,12 +21,35 @@
 
 namespace magnav {
 
+// A bag's topic as its reader lists it: name, type, the schema it carries (`ros2msg` text,
+// or "" where the bag carries none, as a db3 of Humble), and its messages' count and span.
+struct BagTopic {
+  std::string name, type;  // "/odom", "nav_msgs/msg/Odometry"
+  std::string schema_encoding, schema;
+  std::string message_encoding;  // "cdr"
+  uint64_t messages = 0, first_ns = 0, last_ns = 0;
+};
+
+// What the pose reader needs of a bag, whatever its container (an MCAP file, a rosbag2
+// SQLite file): its topics, and one topic's messages in order with their log times (ns).
+class Bag {
+ public:
+  virtual ~Bag() = default;
+  virtual const std::vector<BagTopic>& topics() const = 0;
+  virtual void for_each_message(
+      std::size_t topic, const std::function<void(uint64_t log_time_ns, std::span<const uint8_t>)>& each) const = 0;
+};
+
 // Throws InputError naming the file (and the topic) for a bag it cannot read a path from:
 // no such topic (with those there are), none or several pose topics (with the list), a
-// schema that does not parse, a message shorter than its type, a bag with no messages.
-TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic);
-
+// schema that does not parse, a type it has no definition of, a message shorter than its
+// type, a pose topic with no messages.
+TelemetryTable read_bag_poses(const Bag& bag, const std::string& source, const std::string& topic);
 // Each topic of the bag: its type, messages, time span (s) and whether analyze reads it.
+nlohmann::json bag_topics_json(const Bag& bag, const std::string& source);
+
+// The same for the MCAP file in `bytes`.
+TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic);
 nlohmann::json mcap_topics_json(std::string_view bytes, const std::string& source);
 
 }  // namespace magnav

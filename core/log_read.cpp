@@ -8,6 +8,7 @@
 
 #include "core/bag_poses.hpp"
 #include "core/csv_scan.hpp"
+#include "core/db3_read.hpp"
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
 #include "core/huge_pages.hpp"
@@ -62,19 +63,20 @@ bool looks_like_tum(std::string_view head) {
 
 [[noreturn]] void refuse_bag(const std::string& path, LogFormat f) {
   throw InputError(path + ": a " + std::string(log_format_name(f)) +
-                   ": this version of MagNav reads MCAP bags (and rosbag2 folders of them) but not these yet; "
-                   "`ros2 bag convert` makes an MCAP of it, or export the pose topic to a TUM file");
+                   ": this version of MagNav reads ROS 2 bags (MCAP, db3 and rosbag2 folders) but not these yet; "
+                   "export the pose topic to a TUM file (evo_traj bag BAG TOPIC --save_as_tum)");
 }
 
-// A rosbag2 folder's MCAP file: the one .mcap beside its metadata.yaml.
-std::string folder_mcap(const std::string& folder) {
+// A rosbag2 folder's bag file: the one .mcap or .db3 beside its metadata.yaml.
+std::string folder_bag(const std::string& folder) {
   std::vector<std::string> found;
   for (const auto& e : std::filesystem::directory_iterator(folder)) {
     const std::string ext = e.path().extension().string();
-    if (ext == ".db3") refuse_bag(folder, LogFormat::rosbag2_db3);
-    if (ext == ".mcap") found.push_back(e.path().string());
+    if (ext == ".db3" || ext == ".mcap") found.push_back(e.path().string());
   }
-  if (found.empty()) throw InputError(folder + ": a rosbag2 folder with no .mcap file beside its metadata.yaml");
+  if (found.empty()) {
+    throw InputError(folder + ": a rosbag2 folder with no .mcap or .db3 file beside its metadata.yaml");
+  }
   if (found.size() > 1) {
     throw InputError(folder + ": a rosbag2 folder split into " + std::to_string(found.size()) +
                      " files; give one of them, or `ros2 bag convert` them into one");
@@ -160,9 +162,7 @@ TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& opt
       throw InputError(path + ": a folder, not a log file (a rosbag2 folder holds a metadata.yaml)");
     }
     if (format) *format = LogFormat::rosbag2_folder;
-    const std::string file = folder_mcap(path);
-    const FileBytes bytes(file);
-    return read_mcap_poses(bytes.view(), file, options.topic);
+    return read_log(folder_bag(path), options);
   }
   const FileBytes bytes(path);
   const std::string_view text = bytes.view();
@@ -177,6 +177,8 @@ TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& opt
       return parse_tum_trajectory(text, path);
     case LogFormat::mcap:
       return read_mcap_poses(text, path, options.topic);
+    case LogFormat::rosbag2_db3:
+      return read_bag_poses(Db3Bag(path), path, options.topic);
     default:
       refuse_bag(path, f);
   }
@@ -189,12 +191,13 @@ nlohmann::json log_info_json(const std::string& path, const std::string& topic) 
   // has one (or `topic` names one).
   const bool folder = std::filesystem::is_directory(path);
   const std::string file =
-      folder && std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml") ? folder_mcap(path) : path;
+      folder && std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml") ? folder_bag(path) : path;
   if (!folder || file != path) {
     const FileBytes bytes(file);
-    if (detect_log_format(file, bytes.view().substr(0, 4096)) == LogFormat::mcap) {
-      j["format"] = log_format_name(folder ? LogFormat::rosbag2_folder : LogFormat::mcap);
-      j["topics"] = mcap_topics_json(bytes.view(), file);
+    const LogFormat f = detect_log_format(file, bytes.view().substr(0, 4096));
+    if (f == LogFormat::mcap || f == LogFormat::rosbag2_db3) {
+      j["format"] = log_format_name(folder ? LogFormat::rosbag2_folder : f);
+      j["topics"] = f == LogFormat::mcap ? mcap_topics_json(bytes.view(), file) : bag_topics_json(Db3Bag(file), file);
       std::size_t poses = 0;
       for (const nlohmann::json& t : j["topics"]) {
         poses += t["read_by_analyze"].get<bool>() && t["messages"].get<uint64_t>() > 0;

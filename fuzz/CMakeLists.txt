@@ -9,14 +9,14 @@ set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_library(fuzz_sut STATIC
   ${root}/core/atomic_file.cpp ${root}/core/file_bytes.cpp ${root}/core/json_path.cpp ${root}/core/json_reader.cpp
   ${root}/core/telemetry.cpp ${root}/core/telemetry_read.cpp ${root}/core/csv_dialect.cpp ${root}/core/log_read.cpp
-  ${root}/core/bag_poses.cpp ${root}/core/mcap_read.cpp ${root}/core/ros2_message.cpp ${root}/core/telemetry_write.cpp
+  ${root}/core/bag_poses.cpp ${root}/core/mcap_read.cpp ${root}/core/ros2_message.cpp ${root}/core/ros2_known_types.cpp ${root}/core/db3_read.cpp ${root}/core/telemetry_write.cpp
   ${root}/core/track.cpp ${root}/core/track_json.cpp ${root}/core/region_rule.cpp ${root}/core/track_segments.cpp ${root}/core/track_crossings.cpp
   ${root}/analysis/limits.cpp ${root}/analysis/check_report.cpp ${root}/analysis/metric_registry.cpp ${root}/core/format.cpp
   ${root}/core/run_status.cpp
   ${root}/firmware/params.cpp ${root}/firmware/params_json.cpp ${root}/firmware/text.cpp)
 target_include_directories(fuzz_sut PUBLIC ${root})
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4)
+pkg_check_modules(BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3)
 target_link_libraries(fuzz_sut PUBLIC nlohmann_json::nlohmann_json PkgConfig::BAG_CODECS)
 target_compile_options(fuzz_sut PUBLIC -fsanitize=fuzzer-no-link,address,undefined -g -O1)
 foreach(t telemetry_csv log_text mcap track_json limits firmware_params)

@@ -184,7 +184,8 @@ std::optional<nlohmann::json> scenario_value(const ScenarioSpec& sc, const std::
 }
 
 Scenario compile_scenario(const ScenarioSpec& spec) {
-  Scenario sc{.spec = spec};
+  Scenario sc;
+  sc.spec = spec;
   if (spec.robot.firmware.hall.channels != spec.robot.geometry.hall_channels) {
     throw InputError(spec.source +
                      ": /robot/firmware/hall/channels: " + std::to_string(spec.robot.firmware.hall.channels) +

@@ -67,6 +67,21 @@ TEST(CliBags, AnMcapBagIsAnalysedWithNoTopicAsItsCsvIs) {
   expect_same_figures(metrics_of(dir.file("folder")), b);
 }
 
+TEST(CliBags, ARosbag2FolderOfADb3IsAnalysedAsItsCsvIs) {
+  test::TempDir dir;
+  const std::string folder = dir.file("rosbag2_db3");
+  std::filesystem::create_directory(folder);
+  std::filesystem::copy_file(bag_fixture("odom-run.db3"), folder + "/rosbag2_db3_0.db3");
+  std::ofstream(folder + "/metadata.yaml") << "rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n";
+  const auto bag =
+      run_magnav("analyze " + quoted(folder) + " --track " + quoted(kCourse) + " --out " + quoted(dir.file("bag")));
+  ASSERT_EQ(bag.exit_code, 0) << bag.err;
+  const auto csv = run_magnav("analyze " + quoted(bag_fixture("odom-run.csv")) + " --track " + quoted(kCourse) +
+                              " --out " + quoted(dir.file("csv")));
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  expect_same_figures(metrics_of(dir.file("bag")), metrics_of(dir.file("csv")));
+}
+
 TEST(CliBags, LogInfoListsTheTopicsAndAWrongTopicIsRefusedInOneLine) {
   const auto info = run_magnav("log info " + quoted(bag_fixture("odom-run.mcap")));
   ASSERT_EQ(info.exit_code, 0) << info.err;

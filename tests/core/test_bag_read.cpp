@@ -50,6 +50,35 @@ TEST(McapBags, TheReferenceWritersBagReadsAsItsCsvTwin) {
   }
 }
 
+// A rosbag2 SQLite bag of Humble: no schemas in it, so Odometry is decoded from the known
+// definition; the same CDR bytes as the MCAP's, the same rows as the CSV's.
+TEST(Db3Bags, AHumbleDb3ReadsAsItsCsvTwinAndItsOtherTopicIsSaidUnread) {
+  const TelemetryTable bag = read_log(fixture("odom-run.db3"));
+  const TelemetryTable csv = read_log(fixture("odom-run.csv"));
+  ASSERT_EQ(bag.rows(), csv.rows());
+  for (TelemetryColumn c :
+       {TelemetryColumn::t_s, TelemetryColumn::x_mm, TelemetryColumn::y_mm, TelemetryColumn::heading_rad}) {
+    for (std::size_t i = 0; i < bag.rows(); ++i) {
+      ASSERT_NEAR((*bag.column(c))[i], (*csv.column(c))[i], 1e-9 * std::max(1.0, std::abs((*csv.column(c))[i])));
+    }
+  }
+  const nlohmann::json info = log_info_json(fixture("odom-run.db3"));
+  EXPECT_EQ(info["format"], "rosbag2 SQLite (db3) bag");
+  ASSERT_EQ(info["topics"].size(), 2u);
+  EXPECT_EQ(info["topics"][0]["messages"], 253);
+  EXPECT_EQ(info["topics"][1]["why_not"], "no schema in the bag, and not a pose type known without one");
+  try {
+    TelemetryReadOptions o;
+    o.topic = "/chatter";
+    read_log(fixture("odom-run.db3"), o);
+    ADD_FAILURE() << "a topic of an unknown type was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("topic /chatter (std_msgs/msg/String) is not read (no schema in the bag"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(McapBags, TopicsAreCountedAndOnlyThePoseTopicIsRead) {
   const std::string bytes = bytes_of(fixture("odom-run.mcap"));
   const nlohmann::json topics = mcap_topics_json(bytes, "bag.mcap");

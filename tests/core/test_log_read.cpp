@@ -102,11 +102,12 @@ TEST(LogRead, BadTumLinesAndBagsAreRefusedByName) {
   const std::string ros1 = write("run.bag", "#ROSBAG V2.0\nrest");
   EXPECT_NE(refusal(ros1).find(ros1 + ": a ROS 1 bag"), std::string::npos);
   const std::string db3 = write("run.db3", std::string("SQLite format 3\0rest", 20));
-  EXPECT_NE(refusal(db3).find("rosbag2 SQLite (db3) bag"), std::string::npos);
+  EXPECT_NE(refusal(db3).find(db3 + ": "), std::string::npos) << refusal(db3);
+  EXPECT_NE(refusal(db3).find("SQLite"), std::string::npos) << refusal(db3);
   write("bag/metadata.yaml", "rosbag2_bagfile_information:\n");
-  EXPECT_NE(refusal((dir / "bag").string()).find("a rosbag2 folder with no .mcap file"), std::string::npos);
+  EXPECT_NE(refusal((dir / "bag").string()).find("a rosbag2 folder with no .mcap or .db3 file"), std::string::npos);
   write("bag/run_0.db3", std::string("SQLite format 3\0rest", 20));
-  EXPECT_NE(refusal((dir / "bag").string()).find("rosbag2 SQLite (db3) bag"), std::string::npos);
+  EXPECT_NE(refusal((dir / "bag").string()).find("run_0.db3: "), std::string::npos) << "the file inside is named";
   std::filesystem::remove_all(dir);
 }
 
