@@ -1,5 +1,6 @@
 #include "core/bag_poses.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -66,7 +67,7 @@ std::vector<PoseTopic> pose_topics(const Bag& bag, const std::string& source) {
     } else {
       try {
         p.defs = ros2::parse_ros2msg(t.type, t.schema.empty() ? known : t.schema);
-      } catch (const std::invalid_argument& e) {
+      } catch (const std::logic_error& e) {  // invalid_argument, or a count out of range
         throw InputError(source + ": topic " + t.name + ": its schema " + t.type + " does not parse: " + e.what());
       }
       p.pose = pose_paths(*p.defs);
@@ -157,12 +158,22 @@ TelemetryTable read_bag_poses(const Bag& bag, const std::string& source, const s
   const std::vector<PoseTopic> topics = pose_topics(bag, source);
   const PoseTopic& chosen = chosen_topic(topics, source, topic);
   const PosePaths& p = *chosen.pose;
-  const ros2::CdrFields fields(*chosen.defs, p.paths);
+  const ros2::CdrFields fields = [&] {
+    try {
+      return ros2::CdrFields(*chosen.defs, p.paths);
+    } catch (const std::invalid_argument& e) {  // a pose whose fields are not numbers
+      throw InputError(source + ": topic " + chosen.topic->name + ": its type " + chosen.topic->type +
+                       " cannot be read as a pose: " + e.what());
+    }
+  }();
   TelemetryTable t;
   const int ts = t.add_column("t_s"), x = t.add_column("x_mm"), y = t.add_column("y_mm"),
             h = t.add_column("heading_rad");
   t.source_columns = {chosen.topic->name};
-  for (Column<double>& c : t.columns) reserve_with_huge_pages(c, chosen.topic->messages);
+  // The bag's count sizes the columns once; a count larger than a few million (a damaged
+  // summary's, say) is not trusted with memory, and the columns grow past it as read.
+  const std::size_t expected = static_cast<std::size_t>(std::min<uint64_t>(chosen.topic->messages, 1u << 22));
+  for (Column<double>& c : t.columns) reserve_with_huge_pages(c, expected);
   std::size_t index = 0;
   double v[8];
   bag.for_each_message(chosen.index, [&](uint64_t log_time_ns, std::span<const uint8_t> data) {

@@ -1,6 +1,7 @@
 #include "core/ros2_message.hpp"
 
 #include <bit>
+#include <charconv>
 #include <cstring>
 #include <stdexcept>
 
@@ -55,7 +56,12 @@ FieldDef field_of_line(std::string_view line, const std::string& package) {
     } else {
       const bool bounded = inside.starts_with("<=");
       if (bounded) inside.remove_prefix(2);
-      f.length = static_cast<uint32_t>(std::stoul(std::string(inside)));
+      uint32_t n = 0;
+      const auto [end, ec] = std::from_chars(inside.data(), inside.data() + inside.size(), n);
+      if (ec != std::errc() || end != inside.data() + inside.size()) {
+        throw std::invalid_argument("an array bound that is no count: " + std::string(type));
+      }
+      f.length = n;
       f.array = bounded ? FieldDef::Array::bounded : FieldDef::Array::fixed;
     }
   }
