@@ -92,6 +92,13 @@ TEST(McapBags, TopicsAreCountedAndOnlyThePoseTopicIsRead) {
   const TelemetryTable plain = read_log(fixture("odom-plain.mcap"));
   const TelemetryTable run = read_log(fixture("odom-run.mcap"));
   ASSERT_EQ(plain.rows(), 12u);
+  // ... and through lz4 chunks (LZ4 frames).
+  ASSERT_NE(bytes_of(fixture("odom-lz4.mcap")).find("lz4"), std::string::npos);
+  const TelemetryTable lz4 = read_log(fixture("odom-lz4.mcap"));
+  ASSERT_EQ(lz4.rows(), 12u);
+  for (std::size_t i = 0; i < lz4.rows(); ++i) {
+    EXPECT_EQ((*lz4.column(TelemetryColumn::y_mm))[i], (*run.column(TelemetryColumn::y_mm))[i]) << i;
+  }
   for (std::size_t i = 0; i < plain.rows(); ++i)
     EXPECT_EQ((*plain.column(TelemetryColumn::x_mm))[i], (*run.column(TelemetryColumn::x_mm))[i]);
 }
