@@ -48,6 +48,22 @@ Db3Bag::Db3Bag(const std::string& path) : db_(std::make_unique<Database>()), pat
   if (sqlite3_open_v2(path.c_str(), &db_->handle, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
     throw InputError(path + ": cannot open as SQLite (" + std::string(sqlite3_errmsg(db_->handle)) + ")");
   }
+  read_topics();
+}
+
+Db3Bag::Db3Bag(std::string_view bytes, const std::string& source) : db_(std::make_unique<Database>()), path_(source) {
+  if (sqlite3_open_v2(":memory:", &db_->handle, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK ||
+      sqlite3_deserialize(db_->handle, "main",
+                          reinterpret_cast<unsigned char*>(const_cast<char*>(bytes.data())),  // read-only below
+                          static_cast<sqlite3_int64>(bytes.size()), static_cast<sqlite3_int64>(bytes.size()),
+                          SQLITE_DESERIALIZE_READONLY) != SQLITE_OK) {
+    throw InputError(source + ": cannot open as SQLite (" + std::string(sqlite3_errmsg(db_->handle)) + ")");
+  }
+  read_topics();
+}
+
+void Db3Bag::read_topics() {
+  const std::string& path = path_;
   if (!has_table(db_->handle, "topics", path) || !has_table(db_->handle, "messages", path)) {
     throw InputError(path + ": an SQLite file without rosbag2's topics and messages tables");
   }

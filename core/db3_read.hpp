@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "core/bag_poses.hpp"
 
@@ -15,6 +16,9 @@ class Db3Bag : public Bag {
  public:
   // Throws InputError naming the file for one that is no rosbag2 SQLite bag.
   explicit Db3Bag(const std::string& path);
+  // The same for a file's bytes already in memory (they must outlive the bag); `source`
+  // names it in messages.
+  Db3Bag(std::string_view bytes, const std::string& source);
   ~Db3Bag() override;
   Db3Bag(const Db3Bag&) = delete;
   Db3Bag& operator=(const Db3Bag&) = delete;
@@ -25,6 +29,7 @@ class Db3Bag : public Bag {
 
  private:
   struct Database;
+  void read_topics();
   std::unique_ptr<Database> db_;
   std::string path_;
   std::vector<BagTopic> topics_;

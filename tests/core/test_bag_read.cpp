@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/bag_poses.hpp"
+#include "core/db3_read.hpp"
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
 #include "core/log_read.hpp"
@@ -62,6 +63,10 @@ TEST(Db3Bags, AHumbleDb3ReadsAsItsCsvTwinAndItsOtherTopicIsSaidUnread) {
       ASSERT_NEAR((*bag.column(c))[i], (*csv.column(c))[i], 1e-9 * std::max(1.0, std::abs((*csv.column(c))[i])));
     }
   }
+  // The same file's bytes in memory (as the fuzz target reads them) give the same rows.
+  const std::string bytes = bytes_of(fixture("odom-run.db3"));
+  const TelemetryTable in_memory = read_bag_poses(Db3Bag(bytes, "odom-run.db3"), "odom-run.db3", "");
+  EXPECT_EQ(*in_memory.column(TelemetryColumn::x_mm), *bag.column(TelemetryColumn::x_mm));
   const nlohmann::json info = log_info_json(fixture("odom-run.db3"));
   EXPECT_EQ(info["format"], "rosbag2 SQLite (db3) bag");
   ASSERT_EQ(info["topics"].size(), 2u);
