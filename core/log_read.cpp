@@ -64,7 +64,7 @@ bool looks_like_tum(std::string_view head) {
 [[noreturn]] void refuse_bag(const std::string& path, LogFormat f) {
   throw InputError(path + ": a " + std::string(log_format_name(f)) +
                    ": this version of MagNav reads ROS 2 bags (MCAP, db3 and rosbag2 folders) but not these yet; "
-                   "export the pose topic to a TUM file (evo_traj bag BAG TOPIC --save_as_tum)");
+                   "export the pose topic to a TUM file (evo's evo_traj writes one from a ROS 1 bag)");
 }
 
 // A rosbag2 folder's bag file: the one .mcap or .db3 beside its metadata.yaml.

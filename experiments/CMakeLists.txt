@@ -16,7 +16,6 @@ add_library(magnav_experiments
   validation_spec.cpp
   provenance.cpp
   hypotheses.cpp
-  options_reference.cpp
 )
 target_link_libraries(magnav_experiments PUBLIC magnav_sim magnav_analysis PRIVATE Threads::Threads)
 magnav_warnings(magnav_experiments)

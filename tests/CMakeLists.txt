@@ -25,7 +25,7 @@ magnav_test_program(sim LIBS magnav_sim magnav_firmware_stream SOURCES
 magnav_test_program(analysis LIBS magnav_analysis SOURCES analysis/test_analysis.cpp analysis/test_analysis_invariants.cpp
   analysis/test_course_scale.cpp analysis/test_laps.cpp analysis/test_real_logs.cpp analysis/test_user_courses.cpp analysis/test_metric_sets.cpp)
 magnav_test_program(reporting LIBS magnav_reporting SOURCES reporting/test_html_report.cpp)
-magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp experiments/test_hypotheses.cpp experiments/test_options_reference.cpp)
+magnav_test_program(experiments LIBS magnav_experiments SOURCES experiments/test_sim_runs.cpp experiments/test_sweep.cpp experiments/test_validation.cpp experiments/test_hypotheses.cpp)
 
 # Its own program: it replaces the global operator new to count allocations.
 add_executable(magnav_firmware_heap_test firmware/test_firmware_heap.cpp)

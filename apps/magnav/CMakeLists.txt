@@ -2,7 +2,7 @@
 # executables behind one set of verbs: `magnav` links no renderer and starts in a few
 # milliseconds; `magnav-render` has every verb and is what magnav execs for the ones that
 # draw (render_forwarding.hpp).
-add_library(magnav_cli STATIC cli_main.cpp field_options.cpp render_forwarding.cpp cmd_track.cpp cmd_log.cpp cmd_options.cpp cmd_analyze.cpp cmd_simulate.cpp cmd_sweep.cpp
+add_library(magnav_cli STATIC cli_main.cpp field_options.cpp render_forwarding.cpp cmd_track.cpp cmd_log.cpp cmd_options.cpp options_page.cpp cmd_analyze.cpp cmd_simulate.cpp cmd_sweep.cpp
                               cmd_tune.cpp)
 target_link_libraries(magnav_cli PUBLIC magnav_experiments magnav_reporting CLI11::CLI11)
 target_include_directories(magnav_cli PUBLIC ${PROJECT_SOURCE_DIR})

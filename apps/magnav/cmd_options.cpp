@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "apps/magnav/commands.hpp"
-#include "experiments/options_reference.hpp"
+#include "apps/magnav/options_page.hpp"
 
 namespace magnav::cli {
 
@@ -13,7 +13,7 @@ void add_options_command(CLI::App& app, Action& action) {
       "options", "Print every option and scenario field with its unit, range and default (docs/options.md)");
   c->callback([&action] {
     action = [] {
-      std::fputs(options_reference_markdown().c_str(), stdout);
+      std::fputs(options_page_markdown().c_str(), stdout);
       return 0;
     };
   });

@@ -1,4 +1,4 @@
-#include "experiments/options_reference.hpp"
+#include "apps/magnav/options_page.hpp"
 
 #include <vector>
 
@@ -11,7 +11,7 @@
 #include "firmware/params_json.hpp"
 #include "sim/scenario_fields.hpp"
 
-namespace magnav {
+namespace magnav::cli {
 
 namespace {
 
@@ -58,10 +58,10 @@ std::string firmware_params_markdown() {
 
 }  // namespace
 
-std::string options_reference_markdown() {
+std::string options_page_markdown() {
   std::string md =
       "<!-- Made by `magnav options > docs/options.md` from the declared tables; "
-      "`Docs.OptionTablesAreTheDeclaredTables` fails when it differs. -->\n"
+      "`Cli.OptionsPrintsTheDeclaredTablesAndEachIsAnOption` fails when it differs. -->\n"
       "# Options and fields\n\n"
       "Every setting below is declared once, in a table of its name, unit, range and meaning,\n"
       "its default being its struct's own (`core/declared_field.hpp`). The same table reads\n"
@@ -98,4 +98,4 @@ std::string options_reference_markdown() {
   return md;
 }
 
-}  // namespace magnav
+}  // namespace magnav::cli
