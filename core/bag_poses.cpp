@@ -213,6 +213,10 @@ nlohmann::json bag_topics_json(const Bag& bag, const std::string& source) {
   return out;
 }
 
+std::unique_ptr<Bag> open_mcap_bag(std::string_view bytes, const std::string& source) {
+  return std::make_unique<McapBag>(bytes, source);
+}
+
 TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic) {
   return read_bag_poses(McapBag(bytes, source), source, topic);
 }

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -48,7 +49,9 @@ TelemetryTable read_bag_poses(const Bag& bag, const std::string& source, const s
 // Each topic of the bag: its type, messages, time span (s) and whether analyze reads it.
 nlohmann::json bag_topics_json(const Bag& bag, const std::string& source);
 
-// The same for the MCAP file in `bytes`.
+// The MCAP file in `bytes` (which must outlive it) as a Bag.
+std::unique_ptr<Bag> open_mcap_bag(std::string_view bytes, const std::string& source);
+// read_bag_poses and bag_topics_json of an MCAP file's bytes.
 TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic);
 nlohmann::json mcap_topics_json(std::string_view bytes, const std::string& source);
 

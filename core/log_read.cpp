@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <optional>
 
 #include "core/bag_poses.hpp"
 #include "core/csv_scan.hpp"
@@ -187,30 +189,37 @@ TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& opt
 nlohmann::json log_info_json(const std::string& path, const std::string& topic) {
   nlohmann::json j;
   j["file"] = path;
-  // A bag: its topics first, each said read or not; its pose topic's rows after, where it
-  // has one (or `topic` names one).
   const bool folder = std::filesystem::is_directory(path);
   const std::string file =
       folder && std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml") ? folder_bag(path) : path;
+  std::optional<TelemetryTable> read;
   if (!folder || file != path) {
     const FileBytes bytes(file);
     const LogFormat f = detect_log_format(file, bytes.view().substr(0, 4096));
     if (f == LogFormat::mcap || f == LogFormat::rosbag2_db3) {
+      // A bag, opened once: its topics first, each said read or not; its pose topic's rows
+      // after, where it has one (or `topic` names one).
+      const std::unique_ptr<Bag> bag =
+          f == LogFormat::mcap ? open_mcap_bag(bytes.view(), file) : std::make_unique<Db3Bag>(file);
       j["format"] = log_format_name(folder ? LogFormat::rosbag2_folder : f);
-      j["topics"] = f == LogFormat::mcap ? mcap_topics_json(bytes.view(), file) : bag_topics_json(Db3Bag(file), file);
+      j["topics"] = bag_topics_json(*bag, file);
       std::size_t poses = 0;
       for (const nlohmann::json& t : j["topics"]) {
         poses += t["read_by_analyze"].get<bool>() && t["messages"].get<uint64_t>() > 0;
       }
       if (poses != 1 && topic.empty()) return j;  // analyze would ask for `topic`
+      read = read_bag_poses(*bag, file, topic);
     }
   }
-  LogFormat f = LogFormat::csv;
-  TelemetryReadOptions every_column;
-  every_column.require_time = false;  // a log sampled by distance, or a course of points
-  every_column.topic = topic;
-  const TelemetryTable t = read_log(path, every_column, &f);
-  j["format"] = log_format_name(f);
+  if (!read) {
+    LogFormat f = LogFormat::csv;
+    TelemetryReadOptions every_column;
+    every_column.require_time = false;  // a log sampled by distance, or a course of points
+    every_column.topic = topic;
+    read = read_log(path, every_column, &f);
+    j["format"] = log_format_name(f);
+  }
+  const TelemetryTable& t = *read;
   j["rows"] = t.rows();
   const Column<double>* time = t.column(TelemetryColumn::t_s);
   if (time && !time->empty()) {

@@ -28,7 +28,10 @@ enum Op : uint8_t {
   kDataEnd = 0x0F,
 };
 
-std::string hex_offset(uint64_t at) { return "byte " + std::to_string(at); }
+// The footer record: opcode, length, and its 20 bytes of fields.
+constexpr std::size_t kFooterRecord = 1 + 8 + 8 + 8 + 4;
+
+std::string byte_at(uint64_t at) { return "byte " + std::to_string(at); }
 
 // Little-endian fields of one record's body, each read checked against the body's end.
 class Fields {
@@ -66,7 +69,7 @@ class Fields {
  private:
   void need(uint64_t n) const {
     if (n > body_.size() - at_) {
-      throw InputError(source_ + ": " + hex_offset(offset_) + ": a " + record_ +
+      throw InputError(source_ + ": " + byte_at(offset_) + ": a " + record_ +
                        " record shorter than its fields (a damaged file)");
     }
   }
@@ -162,11 +165,10 @@ uint32_t crc32(std::string_view bytes, uint32_t crc) {
 Reader::Reader(std::string_view bytes, std::string source) : bytes_(bytes), source_(std::move(source)) {
   if (!bytes_.starts_with(kMagic))
     throw InputError(source_ + ": not an MCAP file (its first bytes are not MCAP's magic)");
-  // The footer record (opcode, length, 20 bytes of fields) before the trailing magic.
-  constexpr std::size_t kFooterRecord = 1 + 8 + 8 + 8 + 4;
+  // The footer record before the trailing magic.
   if (bytes_.size() < kMagic.size() * 2 + kFooterRecord || !bytes_.ends_with(kMagic) ||
       static_cast<uint8_t>(bytes_[bytes_.size() - kMagic.size() - kFooterRecord]) != kFooter) {
-    throw InputError(source_ + ": truncated: the MCAP ends at " + hex_offset(bytes_.size()) +
+    throw InputError(source_ + ": truncated: the MCAP ends at " + byte_at(bytes_.size()) +
                      " without its footer (the recording was cut off); `mcap recover` rewrites what is whole");
   }
   Fields footer(bytes_.substr(bytes_.size() - kMagic.size() - kFooterRecord + 9, kFooterRecord - 9), source_,
@@ -193,13 +195,13 @@ void Reader::walk_records(std::string_view records, uint64_t base_offset, bool i
   while (at < records.size()) {
     const uint64_t offset = base_offset + at;
     if (records.size() - at < 9) {
-      throw InputError(source_ + ": " + hex_offset(offset) + ": a record cut short" + (in_chunk ? " in a chunk" : ""));
+      throw InputError(source_ + ": " + byte_at(offset) + ": a record cut short" + (in_chunk ? " in a chunk" : ""));
     }
     const uint8_t op = static_cast<uint8_t>(records[at]);
     uint64_t length = 0;
     std::memcpy(&length, records.data() + at + 1, 8);
     if (length > records.size() - at - 9) {
-      throw InputError(source_ + ": " + hex_offset(offset) + ": a record longer than " +
+      throw InputError(source_ + ": " + byte_at(offset) + ": a record longer than " +
                        (in_chunk ? "its chunk" : "the file"));
     }
     if (!each(op, records.substr(at + 9, length), offset)) return;
@@ -209,8 +211,19 @@ void Reader::walk_records(std::string_view records, uint64_t base_offset, bool i
 
 std::string_view Reader::data_section() const {
   // After the leading magic, up to the footer; its DataEnd record ends the data proper.
-  constexpr std::size_t kFooterRecord = 1 + 8 + 8 + 8 + 4;
   return bytes_.substr(kMagic.size(), bytes_.size() - 2 * kMagic.size() - kFooterRecord);
+}
+
+std::string_view Reader::record_at(uint64_t offset, uint8_t op, const char* what) const {
+  if (offset >= bytes_.size() || bytes_.size() - offset < 9 || static_cast<uint8_t>(bytes_[offset]) != op) {
+    throw InputError(source_ + ": " + byte_at(offset) + ": the index points at no " + what);
+  }
+  uint64_t length = 0;
+  std::memcpy(&length, bytes_.data() + offset + 1, 8);
+  if (length > bytes_.size() - offset - 9) {
+    throw InputError(source_ + ": " + byte_at(offset) + ": a " + what + " longer than the file");
+  }
+  return bytes_.substr(offset + 9, length);
 }
 
 std::string Reader::decompressed_chunk(std::string_view body, uint64_t offset) const {
@@ -221,7 +234,7 @@ std::string Reader::decompressed_chunk(std::string_view body, uint64_t offset) c
   const uint32_t crc = f.number<uint32_t>();
   const std::string compression = f.text();
   const std::string_view data = f.bytes(f.number<uint64_t>());
-  const std::string where = source_ + ": " + hex_offset(offset) + ": ";
+  const std::string where = source_ + ": " + byte_at(offset) + ": ";
   std::string out;
   if (compression.empty()) {
     if (data.size() != size)
@@ -252,10 +265,10 @@ void Reader::read_summary(uint64_t summary_start) {
       f.number<uint64_t>();
       ChunkRef c;
       c.offset = f.number<uint64_t>();
-      c.length = f.number<uint64_t>();
+      const uint64_t length = f.number<uint64_t>();
       c.channels = f.id_map();
-      if (c.offset >= summary_start || c.length > summary_start - c.offset) {
-        throw InputError(source_ + ": " + hex_offset(offset) + ": a chunk index that points outside the data section");
+      if (c.offset >= summary_start || length > summary_start - c.offset) {
+        throw InputError(source_ + ": " + byte_at(offset) + ": a chunk index that points outside the data section");
       }
       chunks_.push_back(std::move(c));
     } else if (op == kStatistics) {
@@ -279,12 +292,6 @@ void Reader::read_summary(uint64_t summary_start) {
 }
 
 void Reader::scan_data_section() {
-  const auto count = [&](uint16_t channel, uint64_t t) {
-    ChannelSpan& s = counted_[channel];
-    if (s.messages == 0 || t < s.first_ns) s.first_ns = t;
-    if (s.messages == 0 || t > s.last_ns) s.last_ns = t;
-    ++s.messages;
-  };
   // Every record up to DataEnd (what follows it, the summary, is not data), a chunk's inside.
   const auto on_record = [&](uint8_t op, std::string_view body, uint64_t offset, const auto& self) -> bool {
     if (op == kSchema) {
@@ -297,7 +304,9 @@ void Reader::scan_data_section() {
       Fields f(body, source_, offset, "message");
       const uint16_t channel = f.number<uint16_t>();
       f.number<uint32_t>();
-      count(channel, f.number<uint64_t>());
+      ChannelSpan& span = counted_[channel];
+      span.include(f.number<uint64_t>());
+      ++span.messages;
     } else if (op == kChunk) {
       const std::string records = decompressed_chunk(body, offset);
       walk_records(records, offset, true,
@@ -323,24 +332,13 @@ std::map<uint16_t, ChannelSpan> Reader::channel_spans() const {
   // The statistics count; the spans are the message indexes' times (no chunk decompressed).
   for (const ChunkRef& c : chunks_) {
     for (const auto& [id, at] : c.channels) {
-      if (at >= bytes_.size() || bytes_.size() - at < 9 || static_cast<uint8_t>(bytes_[at]) != kMessageIndex) {
-        throw InputError(source_ + ": " + hex_offset(at) + ": the chunk index points at no message index");
-      }
-      uint64_t length = 0;
-      std::memcpy(&length, bytes_.data() + at + 1, 8);
-      if (length > bytes_.size() - at - 9)
-        throw InputError(source_ + ": " + hex_offset(at) + ": a message index longer than the file");
-      Fields f(bytes_.substr(at + 9, length), source_, at, "message index");
+      Fields f(record_at(at, kMessageIndex, "message index"), source_, at, "message index");
       f.number<uint16_t>();
       Fields entries(f.bytes(f.number<uint32_t>()), source_, at, "message index");
       ChannelSpan& span = out[id];
-      bool first = span.first_ns == 0 && span.last_ns == 0;
       while (!entries.done()) {
-        const uint64_t t = entries.number<uint64_t>();
-        entries.number<uint64_t>();
-        if (first || t < span.first_ns) span.first_ns = t;
-        if (first || t > span.last_ns) span.last_ns = t;
-        first = false;
+        span.include(entries.number<uint64_t>());
+        entries.number<uint64_t>();  // the message's offset in the chunk
       }
     }
   }
@@ -368,10 +366,7 @@ void Reader::for_each_message(uint16_t channel,
   if (indexed_) {
     for (const ChunkRef& c : chunks_) {
       if (!c.channels.contains(channel)) continue;  // a chunk of other topics: not decompressed
-      if (c.length < 9 || static_cast<uint8_t>(bytes_[c.offset]) != kChunk) {
-        throw InputError(source_ + ": " + hex_offset(c.offset) + ": the chunk index points at no chunk");
-      }
-      in_chunk(bytes_.substr(c.offset + 9, c.length - 9), c.offset);
+      in_chunk(record_at(c.offset, kChunk, "chunk"), c.offset);
     }
     return;
   }

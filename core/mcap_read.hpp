@@ -39,6 +39,12 @@ struct Channel {
 struct ChannelSpan {
   uint64_t messages = 0;
   uint64_t first_ns = 0, last_ns = 0;
+  bool timed = false;  // first_ns and last_ns hold a message's time
+  void include(uint64_t t_ns) {
+    if (!timed || t_ns < first_ns) first_ns = t_ns;
+    if (!timed || t_ns > last_ns) last_ns = t_ns;
+    timed = true;
+  }
 };
 
 class Reader {
@@ -59,7 +65,7 @@ class Reader {
 
  private:
   struct ChunkRef {  // a chunk record's place and the channels it holds (from its index)
-    uint64_t offset = 0, length = 0;
+    uint64_t offset = 0;
     std::map<uint16_t, uint64_t> channels;
   };
   void read_summary(uint64_t summary_start);
@@ -70,6 +76,8 @@ class Reader {
   void walk_records(std::string_view records, uint64_t base_offset, bool in_chunk,
                     const std::function<bool(uint8_t op, std::string_view body, uint64_t offset)>& each) const;
   std::string_view data_section() const;
+  // The body of the record of opcode `op` at `offset`, which an index points at (`what`).
+  std::string_view record_at(uint64_t offset, uint8_t op, const char* what) const;
   std::string decompressed_chunk(std::string_view body, uint64_t offset) const;
 
   std::string_view bytes_;

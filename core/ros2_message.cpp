@@ -19,6 +19,19 @@ uint8_t primitive_size(std::string_view t) {
   if (t == "int64" || t == "uint64" || t == "float64") return 8;
   return 0;
 }
+CdrNumber number_type(std::string_view t) {
+  if (t == "float64") return CdrNumber::f64;
+  if (t == "float32") return CdrNumber::f32;
+  if (t == "int64") return CdrNumber::i64;
+  if (t == "uint64") return CdrNumber::u64;
+  if (t == "int32") return CdrNumber::i32;
+  if (t == "uint32") return CdrNumber::u32;
+  if (t == "int16") return CdrNumber::i16;
+  if (t == "uint16") return CdrNumber::u16;
+  if (t == "int8") return CdrNumber::i8;
+  return CdrNumber::u8;  // bool, byte, char, uint8
+}
+
 bool is_text(std::string_view t) {
   return t == "string" || t == "wstring" || t.starts_with("string<=") || t.starts_with("wstring<=");
 }
@@ -143,7 +156,7 @@ CdrFields::Node CdrFields::compile(const MessageDefs& defs, const FieldDef& fiel
   Node element;
   if (const uint8_t size = primitive_size(field.type)) {
     element.kind = Node::Kind::number;
-    element.primitive = field.type;
+    element.number = number_type(field.type);
     element.size = size;
     if (field.array == FieldDef::Array::none) {
       for (std::size_t i = 0; i < paths.size(); ++i) {
@@ -221,17 +234,30 @@ double number_at(const uint8_t* p, bool swap) {
   return static_cast<double>(v);
 }
 
-double value_of(const std::string& t, const uint8_t* p, bool swap) {
-  if (t == "float64") return number_at<double>(p, swap);
-  if (t == "float32") return number_at<float>(p, swap);
-  if (t == "int32") return number_at<int32_t>(p, swap);
-  if (t == "uint32") return number_at<uint32_t>(p, swap);
-  if (t == "int64") return number_at<int64_t>(p, swap);
-  if (t == "uint64") return number_at<uint64_t>(p, swap);
-  if (t == "int16") return number_at<int16_t>(p, swap);
-  if (t == "uint16") return number_at<uint16_t>(p, swap);
-  if (t == "int8") return number_at<int8_t>(p, swap);
-  return number_at<uint8_t>(p, swap);
+double value_of(CdrNumber n, const uint8_t* p, bool swap) {
+  switch (n) {
+    case CdrNumber::f64:
+      return number_at<double>(p, swap);
+    case CdrNumber::f32:
+      return number_at<float>(p, swap);
+    case CdrNumber::i64:
+      return number_at<int64_t>(p, swap);
+    case CdrNumber::u64:
+      return number_at<uint64_t>(p, swap);
+    case CdrNumber::i32:
+      return number_at<int32_t>(p, swap);
+    case CdrNumber::u32:
+      return number_at<uint32_t>(p, swap);
+    case CdrNumber::i16:
+      return number_at<int16_t>(p, swap);
+    case CdrNumber::u16:
+      return number_at<uint16_t>(p, swap);
+    case CdrNumber::i8:
+      return number_at<int8_t>(p, swap);
+    case CdrNumber::u8:
+      return number_at<uint8_t>(p, swap);
+  }
+  return 0.0;
 }
 
 }  // namespace
@@ -245,7 +271,7 @@ bool CdrFields::decode(std::span<const uint8_t> message, double* out) const {
     switch (n.kind) {
       case Node::Kind::number:
         if (!c.align(n.size) || c.size - c.at < n.size) return false;
-        if (n.slot >= 0) out[n.slot] = value_of(n.primitive, c.data + c.at, c.swap);
+        if (n.slot >= 0) out[n.slot] = value_of(n.number, c.data + c.at, c.swap);
         c.at += n.size;
         return true;
       case Node::Kind::text: {

@@ -37,6 +37,9 @@ MessageDefs parse_ros2msg(std::string_view root_type, std::string_view text);
 // where there is no such field. A path does not pass through arrays.
 std::string type_at(const MessageDefs& defs, std::string_view path);
 
+// A number's type in CDR.
+enum class CdrNumber : uint8_t { f64, f32, i64, u64, i32, u32, i16, u16, i8, u8 };
+
 // Reads the numbers at a few field paths of the root type out of a CDR message, walking
 // every field before them (strings and sequences have their lengths in the data).
 class CdrFields {
@@ -50,11 +53,11 @@ class CdrFields {
  private:
   struct Node {
     enum class Kind { number, text, message, fixed_array, sequence } kind = Kind::number;
-    std::string primitive;       // number: its type
-    uint8_t size = 0;            // number: its bytes
-    int slot = -1;               // number: where its value goes, -1: not wanted
-    uint32_t count = 0;          // fixed_array
-    std::vector<Node> children;  // message: its fields; arrays: one element
+    CdrNumber number = CdrNumber::f64;  // number: its type, decided once, not by name per message
+    uint8_t size = 0;                   // number: its bytes
+    int slot = -1;                      // number: where its value goes, -1: not wanted
+    uint32_t count = 0;                 // fixed_array
+    std::vector<Node> children;         // message: its fields; arrays: one element
   };
   static Node compile(const MessageDefs& defs, const FieldDef& field, const std::string& path,
                       const std::vector<std::string>& paths, std::vector<bool>& found, int depth);

@@ -1,13 +1,10 @@
 // magnav track info TRACK.json: the laid-out geometry as JSON on stdout.
-#include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 
 #include "apps/magnav/commands.hpp"
 #include "apps/magnav/field_options.hpp"
-#include "core/json_reader.hpp"
 #include "core/track_json.hpp"
 
 namespace magnav::cli {
