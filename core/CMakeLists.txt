@@ -30,8 +30,9 @@ add_library(magnav_core
 )
 target_include_directories(magnav_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-# The bags' chunk compressions (Debian's libzstd and liblz4) and rosbag2's SQLite files.
+# The bags' chunk compressions (Debian's libzstd and liblz4), their CRC (zlib's) and
+# rosbag2's SQLite files.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(MAGNAV_BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3)
+pkg_check_modules(MAGNAV_BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3 zlib)
 target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads PkgConfig::MAGNAV_BAG_CODECS)
 magnav_warnings(magnav_core)

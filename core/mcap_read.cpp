@@ -1,10 +1,10 @@
 #include "core/mcap_read.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cstring>
 
 #include <lz4frame.h>
+#include <zlib.h>
 #include <zstd.h>
 
 #include "core/error.hpp"
@@ -143,23 +143,16 @@ std::string decompressed(const std::string& codec, std::string_view in, uint64_t
   return out;
 }
 
-std::array<uint32_t, 256> crc_table() {
-  std::array<uint32_t, 256> t{};
-  for (uint32_t i = 0; i < 256; ++i) {
-    uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[i] = c;
-  }
-  return t;
-}
-
 }  // namespace
 
 uint32_t crc32(std::string_view bytes, uint32_t crc) {
-  static const std::array<uint32_t, 256> table = crc_table();
-  crc = ~crc;
-  for (char ch : bytes) crc = table[(crc ^ static_cast<uint8_t>(ch)) & 0xFFu] ^ (crc >> 8);
-  return ~crc;
+  // zlib's: the same CRC, several times faster than a byte-wise table over a chunk's megabytes.
+  while (!bytes.empty()) {
+    const std::size_t n = std::min<std::size_t>(bytes.size(), 1u << 30);
+    crc = static_cast<uint32_t>(::crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(n)));
+    bytes.remove_prefix(n);
+  }
+  return crc;
 }
 
 Reader::Reader(std::string_view bytes, std::string source) : bytes_(bytes), source_(std::move(source)) {

@@ -89,7 +89,7 @@ class Reader {
   std::map<uint16_t, ChannelSpan> counted_;  // from a scan or the statistics
 };
 
-// The CRC-32 of the spec (ISO-HDLC, zlib's), for tests and readers.
+// The CRC-32 of the spec (ISO-HDLC, zlib's; computed by zlib).
 uint32_t crc32(std::string_view bytes, uint32_t crc = 0);
 
 }  // namespace magnav::mcap
