@@ -11,6 +11,8 @@ add_library(magnav_analysis
   metric_registry.cpp
   metrics.cpp
   metric_sets.cpp
+  plausibility.cpp
+  set_membership.cpp
   report.cpp
 )
 find_package(Threads REQUIRED)

@@ -1,5 +1,9 @@
 #include "analysis/analyze.hpp"
 
+#include <future>
+#include <stdexcept>
+
+#include "core/concurrency.hpp"
 #include "core/error.hpp"
 #include "core/log_read.hpp"
 #include "core/option_names.hpp"
@@ -33,12 +37,8 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
   return log;
 }
 
-}  // namespace
-
-AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& given,
-                        AnalysisStage through) {
-  AnalysisOptions options = given;  // each stage as parallel as the analysis may be
-  options.align.parallelism = options.metrics.parallelism = given.parallelism;
+// One input read, routed and aligned (its metrics left to analyze_runs).
+AnalysedRun aligned_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& options) {
   TelemetryTable read;  // a file's columns
   TelemetryView log;
   std::vector<std::vector<double>> converted;  // a table's or view's columns in other units, in the contract's
@@ -60,19 +60,51 @@ AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const An
       break;
   }
   AnalysedRun r;
-  if (track.branches.empty()) {
-    r.scored_along = track;
-  } else {
-    ScoringRoute route = scoring_route(log, track, options.route, input.source);
-    r.route = std::move(route.route);
-    r.scored_along = std::move(route.track);
-  }
+  ScoringRoute route = scoring_route(log, track, options.route, input.source);
+  r.route = std::move(route.route);
+  r.scored_along = std::move(route.track);
   // A file read here is given away: its time and pitch columns become the run's.
   r.aligned = input.kind == AnalysisInput::Kind::file
                   ? align_telemetry(std::move(read), r.scored_along, options.align, input.source)
                   : align_telemetry(log, r.scored_along, options.align, input.source);
-  if (through == AnalysisStage::scored) score_aligned_run(r, options.metrics);
   return r;
+}
+
+}  // namespace
+
+std::vector<AnalysedRun> analyze_runs(std::span<const AnalysisInput> inputs, const Track& track,
+                                      std::span<const AnalysisOptions> options, const AnalysisHooks& hooks,
+                                      AnalysisStage through) {
+  if (options.size() != 1 && options.size() != inputs.size()) {
+    throw std::logic_error("analyze_runs: one set of options for all inputs, or one each");
+  }
+  const auto options_of = [&](std::size_t i) {
+    AnalysisOptions o = options[options.size() == 1 ? 0 : i];  // each stage as parallel as the analysis may be
+    o.align.parallelism = o.metrics.parallelism = o.parallelism;
+    return o;
+  };
+  std::vector<AnalysedRun> runs;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (hooks.reading) hooks.reading(i);
+    runs.push_back(aligned_run(inputs[i], track, options_of(i)));
+    if (hooks.aligned) hooks.aligned(i, runs.back());
+  }
+  if (through == AnalysisStage::aligned) return runs;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const AnalysisOptions o = options_of(i);
+    // The future joins in its destructor, also if the scoring throws.
+    std::future<void> beside;
+    if (hooks.beside_scoring) beside = start_beside(o.parallelism, [&] { hooks.beside_scoring(i, runs[i]); });
+    runs[i].metrics = compute_run_metrics(runs[i].aligned, runs[i].scored_along, o.metrics);
+    runs[i].metrics.route = runs[i].route;
+    if (beside.valid()) beside.get();
+  }
+  return runs;
+}
+
+AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& options,
+                        AnalysisStage through) {
+  return std::move(analyze_runs({&input, 1}, track, {&options, 1}, {}, through).front());
 }
 
 std::span<const DeclaredField<AnalysisOptions>> analysis_option_fields() {
@@ -121,19 +153,6 @@ std::span<const DeclaredField<AnalysisOptions>> analysis_option_fields() {
        field_of<O>(MAGNAV_MEMBER(route.end_tag))},
   };
   return kFields;
-}
-
-void score_aligned_run(AnalysedRun& r, const MetricsOptions& options) {
-  r.metrics = compute_run_metrics(r.aligned, r.scored_along, options);
-  r.metrics.route = r.route;
-}
-
-std::pair<std::string, std::string> parse_rename(const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
-    throw InputError("`rename` " + text + ": expected NEW=OLD, e.g. x_m=odom_x");
-  }
-  return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
 }  // namespace magnav

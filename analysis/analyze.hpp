@@ -1,6 +1,7 @@
 // The whole analysis of one run: telemetry (file or table) + track -> RunMetrics.
 #pragma once
 
+#include <functional>
 #include <span>
 #include <string>
 #include <utility>
@@ -56,21 +57,32 @@ struct AnalysisInput {
   }
 };
 
-// How far analyze_run goes: the log aligned (its metrics left to score_aligned_run, for a
-// caller with work to do in between: analyze writes deviation.csv while the metrics are
-// computed), or scored too.
+// How far the analysis goes: the logs aligned only (a caller that draws or records the
+// samples and needs no figures), or scored too.
 enum class AnalysisStage { aligned, scored };
 
-// The one way into the analysis of a run: the log read, on a track with junctions the route
-// it drove found (scoring_route; metrics.route says it), aligned along what it is scored
-// along, then scored. Throws InputError naming the input's source for a log it cannot
-// score; only the alignment refuses, so a log aligned is scored.
+// What a caller of analyze_runs hears, may refuse, and does beside the scoring. Each may be
+// empty; i is the input's index.
+struct AnalysisHooks {
+  std::function<void(std::size_t i)> reading;  // before input i is read
+  // Input i aligned, no input yet scored: a caller notes what the log left out, or throws
+  // InputError to refuse it before anything is scored or written.
+  std::function<void(std::size_t i, const AnalysedRun&)> aligned;
+  // Work that reads run i's aligned samples (analyze writes deviation.csv), done while its
+  // metrics are computed, on a second core where the options allow.
+  std::function<void(std::size_t i, const AnalysedRun&)> beside_scoring;
+};
+
+// The one way into the analysis: each input read, on a track with junctions the route it
+// drove found (scoring_route; metrics.route says it), aligned along what it is scored along,
+// then scored. Every input is aligned before any is scored, so a log that cannot be scored
+// is refused before a caller writes anything: only the alignment refuses (InputError naming
+// the input's source). `options`: one for every input, or one each.
+std::vector<AnalysedRun> analyze_runs(std::span<const AnalysisInput> inputs, const Track& track,
+                                      std::span<const AnalysisOptions> options, const AnalysisHooks& hooks = {},
+                                      AnalysisStage through = AnalysisStage::scored);
+// One input: analyze_runs of it alone.
 AnalysedRun analyze_run(const AnalysisInput& input, const Track& track, const AnalysisOptions& options,
                         AnalysisStage through = AnalysisStage::scored);
-// The metrics of a run analyze_run aligned, along r.scored_along, with its route.
-void score_aligned_run(AnalysedRun& r, const MetricsOptions& options);
-
-// "NEW=OLD" -> {NEW, OLD}; throws InputError naming --rename.
-std::pair<std::string, std::string> parse_rename(const std::string& text);
 
 }  // namespace magnav

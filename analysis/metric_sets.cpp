@@ -263,91 +263,127 @@ void add_order_statistics(ErrorStats& st, const AlignedRun& run, const Column<do
   });
 }
 
-}  // namespace
+// Sample i is scored on channel e: on the track, with a value.
+bool scored_on(const AlignedRun& run, const Column<double>& e, std::size_t i) {
+  return run.place[i] == Placement::on_track && std::isfinite(e[i]);
+}
 
-SetLayout layout_of_sets(const AlignedRun& run, const Track& track, std::size_t end) {
-  SetLayout layout;
-  layout.regions = track.regions.size();
-  if (!track.closed) return layout;
-  int lo = 1 << 30, hi = -(1 << 30);
+// A lap's ends on one channel: where the run crossed its start line going in and out (the
+// time there interpolated between the scored samples on either side of the line; without
+// a crossing, the first or last scored sample's), and whether it was driven from one
+// crossing to the next. A run that starts (or ends) within the completion tolerance of the
+// line counts as crossing it there: whatever the spacing of the samples, a lap is judged by
+// the line, not by a sample that happens to lie near it.
+struct LapSpan {
+  double t0 = NAN, t1 = NAN;  // s
+  bool scored = false, entered = false, left = false;
+};
+
+// Each lap's ends on channel e over the samples [0, end) (indexed as layout.lap(n) - 1).
+std::vector<LapSpan> lap_spans(const AlignedRun& run, const Column<double>& e, std::size_t end, const SetLayout& layout,
+                               double lap_length_mm, double tolerance_mm) {
+  std::vector<LapSpan> laps(layout.laps);
+  const auto span_of = [&](int lap) -> LapSpan& { return laps[layout.lap(lap) - 1]; };
+  std::size_t prev = end;  // the last scored sample so far
   for (std::size_t i = 0; i < end; ++i) {
-    if (run.place[i] == Placement::on_track) lo = std::min(lo, run.lap[i]), hi = std::max(hi, run.lap[i]);
+    if (!scored_on(run, e, i)) continue;
+    LapSpan& lap = span_of(run.lap[i]);
+    if (prev == end) {
+      lap.entered = run.s_in_lap_mm(i) <= tolerance_mm;
+    } else if (run.lap[i] == run.lap[prev] + 1) {
+      // Over the start line, forward: the time at s = the line, between the two samples.
+      const double line = run.lap[i] * lap_length_mm, ds = run.s_mm[i] - run.s_mm[prev];
+      const double f = ds > 0.0 ? (line - run.s_mm[prev]) / ds : 0.0;
+      const double t_line = run.t_s[prev] + f * (run.t_s[i] - run.t_s[prev]);
+      LapSpan& before = span_of(run.lap[prev]);
+      before.t1 = t_line;
+      before.left = true;
+      lap.t0 = t_line;
+      lap.entered = true;
+    }
+    if (!lap.scored) {
+      if (std::isnan(lap.t0)) lap.t0 = run.t_s[i];
+      lap.scored = true;
+    }
+    if (!lap.left) lap.t1 = run.t_s[i];
+    prev = i;
   }
-  if (lo <= hi) layout.first_lap = lo, layout.laps = static_cast<std::size_t>(hi - lo + 1);
-  return layout;
+  if (prev != end && run.s_in_lap_mm(prev) >= lap_length_mm - tolerance_mm) span_of(run.lap[prev]).left = true;
+  return laps;
 }
 
-void Membership::cut_at(std::size_t end) {
-  while (!runs.empty() && runs.back().begin >= end) runs.pop_back();
-  if (!runs.empty()) runs.back().stop = std::min(runs.back().stop, end);
+std::optional<double> abs_mean(const ErrorStats& s) {
+  if (!s.mean_signed_mm) return std::nullopt;
+  return std::abs(*s.mean_signed_mm);
 }
 
-Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout& layout, const Track& track,
-                         double steady_skip_mm) {
-  Membership m;
-  m.list_begin.push_back(0);
-  std::map<std::vector<uint32_t>, uint32_t> known;
-  std::vector<uint32_t> list, previous;
-  uint32_t previous_k = UINT32_MAX;  // the last list worked out
+// The kind's steady state over several curves (and laps): each curve's own |mean signed
+// error|, then their mean weighted by the span each was measured over. A pooled mean would
+// let a left-hand curve's offset to the outside cancel a right-hand one's (a figure-eight
+// reads 0); where every curve's offset has one sign this equals the pooled mean, so a track
+// of one curve, or of curves all one way, reads as before.
+std::optional<double> steady_state_over_curves(const std::vector<SegmentMetrics>& segments,
+                                               const std::vector<double>& steady_spans) {
+  double weighted = 0.0, span = 0.0, plain = 0.0;
+  std::size_t n = 0;
+  std::optional<double> only;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    if (segments[i].kind != RegionKind::curve || !segments[i].steady_state_mm) continue;
+    weighted += *segments[i].steady_state_mm * steady_spans[i];
+    span += steady_spans[i];
+    plain += *segments[i].steady_state_mm;
+    only = segments[i].steady_state_mm;
+    ++n;
+  }
+  if (n <= 1) return only;  // one curve's own figure, not its weighted mean of one (the same to rounding)
+  return span > 0.0 ? weighted / span : plain / static_cast<double>(n);  // spans of one sample each: unweighted
+}
+
+// One channel's metrics from its sets' figures (indexed as `layout`) and its laps' ends:
+// the whole run's, each region's in each lap, each lap's and each kind's.
+ChannelMetrics channel_from_sets(Channel name, const std::vector<ErrorStats>& stats, const SetLayout& layout,
+                                 const std::vector<LapSpan>& spans, const Track& track, double max_s) {
   const double L = track.length_mm;
-  // Every test below is of s_lap against a region's start, its steady start or its end, so
-  // between two neighbouring such points (and within one lap) the list stays the same: a
-  // sample strictly inside the previous one's cell takes its list without the tests.
-  std::vector<double> edges;
-  for (const TrackRegion& reg : track.regions) {
-    edges.insert(edges.end(), {reg.s_start_mm, reg.s_start_mm + steady_skip_mm, reg.s_end_mm});
-  }
-  std::sort(edges.begin(), edges.end());
-  double cell_lo = 0.0, cell_hi = 0.0;  // empty: no cell yet
-  int cell_lap = 0;
-  const auto join = [&](std::size_t i, uint32_t k) {
-    if (!m.runs.empty() && m.runs.back().stop == i && m.runs.back().list == k) {
-      ++m.runs.back().stop;
-    } else {
-      m.runs.push_back({i, i + 1, k});
-    }
-  };
-  for (std::size_t i = 0; i < end; ++i) {
-    if (run.place[i] != Placement::on_track) continue;
-    const int lap = run.lap[i];
-    const double s_lap = run.s_in_lap_mm(i);
-    if (previous_k != UINT32_MAX && lap == cell_lap && s_lap > cell_lo && s_lap < cell_hi) {
-      join(i, previous_k);
-      continue;
-    }
-    const auto at_or_above = std::lower_bound(edges.begin(), edges.end(), s_lap);
-    const bool on_edge = at_or_above != edges.end() && *at_or_above == s_lap;
-    cell_lo = on_edge ? s_lap : at_or_above == edges.begin() ? -INFINITY : *(at_or_above - 1);
-    cell_hi = on_edge ? s_lap : at_or_above == edges.end() ? INFINITY : *at_or_above;
-    cell_lap = lap;
-    list.clear();
-    const auto add = [&](std::size_t set) { list.push_back(static_cast<uint32_t>(set)); };
-    add(layout.overall());
-    if (track.closed) add(layout.lap(lap));
-    // Kinds once each, however many regions of the kind hold the sample.
-    bool kind_in[kRegionKindCount] = {};
+  ChannelMetrics m;
+  m.channel = name;
+  m.overall = stats[layout.overall()];
+  std::vector<double> steady_spans;  // by segment
+  for (std::size_t l = 0; l < (track.closed ? layout.laps : 1); ++l) {
+    const int lap_number = layout.first_lap + static_cast<int>(l);
     for (std::size_t r = 0; r < track.regions.size(); ++r) {
       const TrackRegion& reg = track.regions[r];
-      const std::size_t kind = static_cast<std::size_t>(reg.kind);
-      if (region_holds(reg, s_lap, L)) add(layout.region(lap, r)), kind_in[kind] = true;
-      if (window_holds(s_lap, reg.s_start_mm + steady_skip_mm, reg.s_end_mm, L)) add(layout.region_steady(lap, r));
+      SegmentMetrics seg;
+      seg.name = reg.name;
+      seg.kind = reg.kind;
+      seg.shape = reg.shape;
+      seg.lap = track.closed ? lap_number : -1;
+      seg.s_start_mm = reg.s_start_mm;
+      seg.s_end_mm = reg.s_end_mm;
+      seg.stats = stats[layout.region(lap_number, r)];
+      seg.completed = max_s >= (track.closed ? lap_number * L : 0.0) + reg.s_end_mm;
+      if (reg.kind == RegionKind::curve) seg.steady_state_mm = abs_mean(stats[layout.region_steady(lap_number, r)]);
+      m.segments.push_back(seg);
+      steady_spans.push_back(stats[layout.region_steady(lap_number, r)].span);
     }
-    for (std::size_t kind = 0; kind < kRegionKindCount; ++kind) {
-      if (kind_in[kind]) add(layout.kind(kind));
+    if (track.closed && spans[l].scored) {
+      LapMetrics lap;
+      lap.lap = lap_number;
+      lap.t_start_s = spans[l].t0;
+      lap.t_end_s = spans[l].t1;
+      lap.complete = spans[l].entered && spans[l].left;
+      lap.stats = stats[layout.lap(lap_number)];
+      m.laps.push_back(lap);
     }
-    if (previous_k == UINT32_MAX || list != previous) {
-      const auto [at, fresh] = known.try_emplace(list, static_cast<uint32_t>(known.size()));
-      if (fresh) {
-        m.entries.insert(m.entries.end(), list.begin(), list.end());
-        m.list_begin.push_back(static_cast<uint32_t>(m.entries.size()));
-      }
-      previous_k = at->second;
-      previous = list;
-    }
-    join(i, previous_k);
+  }
+  for (RegionKind kind : kRegionKinds) {
+    KindMetrics& km = m.kind(kind);
+    km.stats = stats[layout.kind(static_cast<std::size_t>(kind))];
+    if (kind == RegionKind::curve) km.steady_state_mm = steady_state_over_curves(m.segments, steady_spans);
   }
   return m;
 }
+
+}  // namespace
 
 std::vector<ErrorStats> set_figures(const AlignedRun& run, const Column<double>& e, const Membership& member,
                                     const SetLayout& layout, int threads) {
@@ -385,6 +421,15 @@ std::vector<ErrorStats> set_figures(const AlignedRun& run, const Column<double>&
     if (same.same_as[j] != j && wanted[same.same_as[j]]) figures[j] = figures[same.same_as[j]];
   }
   return figures;
+}
+
+ChannelMetrics channel_metrics(const AlignedRun& run, const Column<double>& e, Channel name, std::size_t end,
+                               double max_s_mm, const Membership& member, const SetLayout& layout, const Track& track,
+                               double completion_tolerance_mm, int threads) {
+  const std::vector<LapSpan> spans = track.closed
+                                         ? lap_spans(run, e, end, layout, track.length_mm, completion_tolerance_mm)
+                                         : std::vector<LapSpan>(layout.laps);
+  return channel_from_sets(name, set_figures(run, e, member, layout, threads), layout, spans, track, max_s_mm);
 }
 
 }  // namespace magnav::metric_sets

@@ -1,75 +1,35 @@
-// The sets of samples a run's error statistics are taken over, and each set's figures on
-// one channel (metrics.cpp builds the run's metrics from them). Sets: the whole run; each
-// lap; each (lap, region), and a curve's from steady_skip_mm in; each kind.
-//
-// Neighbouring samples share their sets until one crosses a region's edge or the start
-// line (or leaves the line), so a log that keeps to the line is a few hundred runs of
-// samples with one list of sets each, however long it is. One pass adds each sample's terms to the sums of its run's
-// sets; then each set's order statistics (median |e|, spread, the largest excursion) are read from the samples where
-// they lie, the sets shared out over the threads asked for. Sets that hold the very same samples (a kind with one
-// region, a one-lap log's lap) are worked out once. Every figure is the same to the bit however many threads. Internal
-// to analysis/.
+// Each set's figures on one channel, and the channel's metrics from them (the sets are
+// set_membership's: the whole run, each lap, each (lap, region) and a curve's steady part,
+// each kind). One pass adds each sample's terms to the sums of its run of samples' sets;
+// then each set's order statistics (median |e|, spread, the largest excursion) are read
+// from the samples where they lie, the sets shared out over the threads asked for. Sets
+// that hold the very same samples (a kind with one region, a one-lap log's lap) are worked
+// out once. Every figure is the same to the bit however many threads. Internal to
+// analysis/ (metrics.cpp's compute_run_metrics is the way in).
 #pragma once
 
 #include <cstddef>
-#include <cstdint>
-#include <span>
 #include <vector>
 
 #include "analysis/aligned_run.hpp"
 #include "analysis/error_stats.hpp"
+#include "analysis/metrics.hpp"
+#include "analysis/set_membership.hpp"
 #include "core/track.hpp"
 
 namespace magnav::metric_sets {
-
-// Where each set is in the list of sets (a closed track's laps first_lap, first_lap + 1, ...).
-struct SetLayout {
-  std::size_t regions = 0, laps = 1;
-  int first_lap = 0;
-  std::size_t overall() const { return 0; }
-  std::size_t lap(int lap_number) const { return 1 + static_cast<std::size_t>(lap_number - first_lap); }
-  std::size_t region(int lap_number, std::size_t r) const {
-    return 1 + laps + static_cast<std::size_t>(lap_number - first_lap) * regions + r;
-  }
-  std::size_t region_steady(int lap_number, std::size_t r) const { return region(lap_number, r) + laps * regions; }
-  std::size_t kind(std::size_t kind_index) const { return 1 + laps + 2 * laps * regions + kind_index; }
-  std::size_t count() const { return kind(0) + kRegionKindCount; }
-  // A steady set's figures are its sums' only (no order statistics: nothing reports them).
-  bool is_steady(std::size_t set) const {
-    const std::size_t region0 = region(first_lap, 0);
-    return set >= region0 + laps * regions && set < kind(0);
-  }
-  bool operator==(const SetLayout&) const = default;
-};
-
-// The layout of the samples [0, end) on the track: on a loop, the laps they are in.
-SetLayout layout_of_sets(const AlignedRun& run, const Track& track, std::size_t end);
-
-// The sets of each sample on the track, as runs of neighbouring samples with one list (a
-// run ends where the list changes or a sample is off the track), not a number a sample.
-struct Membership {
-  struct Run {
-    std::size_t begin, stop;  // samples [begin, stop), all on the track
-    uint32_t list;
-  };
-  std::vector<Run> runs;             // in sample order; samples off the track are in none
-  std::vector<uint32_t> list_begin;  // list k: entries [list_begin[k], list_begin[k + 1])
-  std::vector<uint32_t> entries;
-  std::span<const uint32_t> sets(uint32_t list) const {
-    return {entries.data() + list_begin[list], entries.data() + list_begin[list + 1]};
-  }
-  // The samples from `end` on left out: what membership_of(..., end, ...) gives with the
-  // same layout (its lists numbered alike; any list only later samples had goes unused).
-  void cut_at(std::size_t end);
-};
-
-// The sets of the samples [0, end) (the scored ones), worked out once for both channels.
-Membership membership_of(const AlignedRun& run, std::size_t end, const SetLayout& layout, const Track& track,
-                         double steady_skip_mm);
 
 // Every set's figures on channel e (indexed as SetLayout), with `threads` (1 or 2) sharing
 // the order statistics out.
 std::vector<ErrorStats> set_figures(const AlignedRun& run, const Column<double>& e, const Membership& member,
                                     const SetLayout& layout, int threads);
+
+// One channel's metrics over the scored samples [0, end) of a run that reached max_s_mm
+// (s over laps): the figures of the whole run, of each region in each lap, of each lap and
+// of each kind, with each lap's ends (a lap's start and end within completion_tolerance_mm
+// of its start line count as crossing it).
+ChannelMetrics channel_metrics(const AlignedRun& run, const Column<double>& e, Channel name, std::size_t end,
+                               double max_s_mm, const Membership& member, const SetLayout& layout, const Track& track,
+                               double completion_tolerance_mm, int threads);
 
 }  // namespace magnav::metric_sets

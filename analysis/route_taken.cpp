@@ -57,18 +57,27 @@ std::vector<std::string> branches_driven(const TelemetryView& log, const Track& 
 
 ScoringRoute scoring_route(const TelemetryView& log, const Track& layout, const RouteRequest& request,
                            const std::string& source) {
-  const bool has_pose = logged_path(log).x != nullptr;
   ScoringRoute out;
-  out.route.planned = request.planned;
+  if (layout.branches.empty()) {
+    if (request.planned || request.end_tag > 0) {
+      throw InputError(source + ": `route` and `route_end_tag` are for tracks with junctions; track '" + layout.name +
+                       "' has none");
+    }
+    out.track = layout;
+    return out;
+  }
+  const bool has_pose = logged_path(log).x != nullptr;
+  RunMetrics::Route& route = out.route.emplace();
+  route.planned = request.planned;
   if (has_pose) {
-    out.route.taken = branches_driven(log, layout);
+    route.taken = branches_driven(log, layout);
   } else if (!request.planned) {
     throw InputError(source + ": track '" + layout.name +
                      "' has junctions and the log has no pose (x_mm, y_mm), so which branches it drove is unknown: "
                      "give `route` BRANCH,... (the branches taken, in order; `route` none for the main line)");
   }
   try {
-    out.track = route_track(layout, out.route.taken ? *out.route.taken : *out.route.planned);
+    out.track = route_track(layout, route.taken ? *route.taken : *route.planned);
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }
@@ -84,12 +93,6 @@ ScoringRoute scoring_route(const TelemetryView& log, const Track& layout, const 
     out.track.name = name + " to tag " + std::to_string(request.end_tag);
   }
   return out;
-}
-
-void refuse_route_without_junctions(const Track& track, const RouteRequest& request, const std::string& track_source) {
-  if (track.branches.empty() && (request.planned || request.end_tag > 0)) {
-    throw InputError(track_source + ": `route` and `route_end_tag` are for tracks with junctions; this one has none");
-  }
 }
 
 }  // namespace magnav

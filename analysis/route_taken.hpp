@@ -20,18 +20,16 @@ struct RouteRequest {
   std::optional<std::vector<std::string>> planned;  // the branches the run was meant to take
   int end_tag = 0;                                  // > 0: the route ends at this tag (a stop)
 };
-// A plan or an end tag asked of a track without junctions is refused (InputError naming
-// `track_source`), not ignored.
-void refuse_route_without_junctions(const Track& track, const RouteRequest& request, const std::string& track_source);
-
 struct ScoringRoute {
-  Track track;              // the route as a track (route_track), cut at the end tag
-  RunMetrics::Route route;  // planned as requested; taken from the pose
+  Track track;                             // the route as a track (route_track), cut at the end tag; else the track
+  std::optional<RunMetrics::Route> route;  // on a track with junctions: planned as requested, taken from the pose
 };
-// A log with a pose is scored along the branches it drove (a wrong turn is then no lateral
-// error, and shows as taken != planned); one without, along the planned route, which it
-// must then be given. Throws InputError naming `source`: no pose and no plan, a plan or end
-// tag the layout does not have.
+// What a log is scored along. On a track without junctions, the track itself (a plan or an
+// end tag asked of it is refused, not ignored). On one with junctions, a log with a pose
+// along the branches it drove (a wrong turn is then no lateral error, and shows as taken !=
+// planned); one without, along the planned route, which it must then be given. Throws
+// InputError naming `source`: a route asked of a track without junctions, no pose and no
+// plan, a plan or end tag the layout does not have.
 ScoringRoute scoring_route(const TelemetryView& log, const Track& layout, const RouteRequest& request,
                            const std::string& source);
 

@@ -119,7 +119,6 @@ std::size_t aligned_bytes(const AlignedRun& a) {
 PyAnalysis analyze_file(const std::string& path, const PyTrack& t, const std::string& options_json,
                         const std::string& name) {
   const AnalyzeOptions o = options_of(options_json);
-  refuse_route_without_junctions(t.track, o.analysis.route, t.source);
   AnalysedRun r;
   {
     py::gil_scoped_release free;
@@ -135,7 +134,6 @@ PyAnalysis analyze_columns(const std::vector<std::string>& names,
                            const PyTrack& t, const std::string& options_json, const std::string& name,
                            const std::string& source) {
   const AnalyzeOptions o = options_of(options_json);
-  refuse_route_without_junctions(t.track, o.analysis.route, t.source);
   // The arrays read where they lie (a float64 column of a DataFrame is not copied); they
   // stay referenced by `arrays` while the GIL is released.
   TelemetryView view;

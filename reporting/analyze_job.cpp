@@ -2,7 +2,6 @@
 
 #include <cctype>
 #include <filesystem>
-#include <future>
 #include <optional>
 #include <set>
 
@@ -40,63 +39,38 @@ std::string file_stem(const std::string& path) {
   return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
 }
 
-// Every log read and aligned, nothing scored yet, so that a log the analysis refuses is
-// refused before anything is written: `progress` hears each log's name before it is read
-// and a line on the samples it left out. Names and the track filled in r.
-std::vector<AnalysedRun> align_logs(const AnalyzeJob& job, AnalyzeResult& r,
-                                    const std::function<void(const std::string&)>& progress) {
-  if (!job.names.empty() && job.names.size() != job.logs.size()) {
-    throw InputError("`name` given " + counted(static_cast<long long>(job.names.size()), "time") + " for " +
-                     counted(static_cast<long long>(job.logs.size()), "log") + ": give one name per log, or none");
+// What the run left out, and how it was weighted and projected: lines for `progress`.
+void note_aligned(const std::string& log, const AlignedRun& a,
+                  const std::function<void(const std::string&)>& progress) {
+  const OutsideCounts& o = a.outside;
+  std::string left_out;
+  const auto note = [&](std::size_t n, const char* what) {
+    if (n > 0) left_out += (left_out.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+  };
+  note(o.before_start, "behind the start");
+  note(o.after_end, "past the end");
+  note(o.off_line, "off the line");
+  note(o.against_heading, "against the line's heading");
+  note(o.no_position, "without a position");
+  note(o.too_fast, "farther along the line than `max_speed_mm_s` allows");
+  if (!left_out.empty()) progress(log + ": samples not on the track, left out: " + left_out);
+  if (a.weighting == Weighting::distance) progress(log + ": no clock (t_s): weighted by the distance travelled");
+  if (a.projection.off_perpendicular > 0) {
+    progress(log + ": warning: " + std::to_string(a.projection.off_perpendicular) +
+             " samples' offsets are not square to the line (a projection fault: please report it with the log)");
   }
-  if (!job.channels.empty() && job.channels.size() != job.logs.size()) {
-    throw InputError("`channel` given " + counted(static_cast<long long>(job.channels.size()), "time") + " for " +
-                     counted(static_cast<long long>(job.logs.size()), "log") +
-                     ": give one for all logs, or one per log");
+}
+
+// The track's notes, and where its line crosses itself (there the nearest point is
+// ambiguous: the alignment goes by the robot's progress along the line).
+void note_track(const std::string& source, const Track& track,
+                const std::function<void(const std::string&)>& progress) {
+  for (const std::string& note : track.load_notes) progress("warning: " + note);
+  for (const TrackCrossing& c : find_track_crossings(track)) {
+    progress(source + format(": note: the line crosses itself at (%.0f, %.0f) mm, s = %.0f and %.0f mm: samples "
+                             "there are placed by the robot's progress along the line",
+                             c.at.x_mm, c.at.y_mm, c.s_first_mm, c.s_second_mm));
   }
-  r.track = load_track_file(job.track, job.segments, job.course);
-  if (progress) {
-    for (const std::string& note : r.track.load_notes) progress("warning: " + note);
-    // Where the line crosses itself the nearest point is ambiguous: the alignment goes by
-    // the robot's progress along the line there.
-    for (const TrackCrossing& c : find_track_crossings(r.track)) {
-      progress(job.track +
-               format(": note: the line crosses itself at (%.0f, %.0f) mm, s = %.0f and %.0f mm: samples there "
-                      "are placed by the robot's progress along the line",
-                      c.at.x_mm, c.at.y_mm, c.s_first_mm, c.s_second_mm));
-    }
-  }
-  refuse_route_without_junctions(r.track, job.options.route, job.track);
-  std::vector<AnalysedRun> runs;
-  for (std::size_t i = 0; i < job.logs.size(); ++i) {
-    if (progress) progress(job.logs[i]);
-    AnalysisOptions options = job.options;
-    if (!job.channels.empty()) options.align.channel = job.channels[i];
-    runs.push_back(analyze_run(AnalysisInput::file(job.logs[i]), r.track, options, AnalysisStage::aligned));
-    if (progress) {
-      const OutsideCounts& o = runs.back().aligned.outside;
-      std::string left_out;
-      const auto note = [&](std::size_t n, const char* what) {
-        if (n > 0) left_out += (left_out.empty() ? "" : ", ") + std::to_string(n) + " " + what;
-      };
-      note(o.before_start, "behind the start");
-      note(o.after_end, "past the end");
-      note(o.off_line, "off the line");
-      note(o.against_heading, "against the line's heading");
-      note(o.no_position, "without a position");
-      note(o.too_fast, "farther along the line than `max_speed_mm_s` allows");
-      if (!left_out.empty()) progress(job.logs[i] + ": samples not on the track, left out: " + left_out);
-      const AlignedRun& a = runs.back().aligned;
-      if (a.weighting == Weighting::distance)
-        progress(job.logs[i] + ": no clock (t_s): weighted by the distance travelled");
-      if (a.projection.off_perpendicular > 0) {
-        progress(job.logs[i] + ": warning: " + std::to_string(a.projection.off_perpendicular) +
-                 " samples' offsets are not square to the line (a projection fault: please report it with the log)");
-      }
-    }
-    r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);
-  }
-  return runs;
 }
 
 // Each run's folder: job.out for one run, job.out/<slug of its name> for several.
@@ -116,16 +90,6 @@ std::vector<std::string> run_dirs(const AnalyzeJob& job, const std::vector<std::
   return dirs;
 }
 
-// The scored runs moved into r, and Table I.
-void collect(std::vector<AnalysedRun>& runs, AnalyzeResult& r) {
-  for (AnalysedRun& a : runs) {
-    r.runs.push_back(std::move(a.metrics));
-    r.aligned.push_back(std::move(a.aligned));
-    r.scored_along.push_back(std::move(a.scored_along));
-  }
-  r.table = build_results_table(r.runs, r.names, r.track);
-}
-
 // Every file but deviation.csv.
 void write_run_files(const AnalyzeJob& job, const AnalyzeResult& r) {
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
@@ -141,40 +105,52 @@ void write_run_files(const AnalyzeJob& job, const AnalyzeResult& r) {
 
 }  // namespace
 
-AnalyzeResult analyze_logs(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress) {
-  AnalyzeResult r;
-  std::vector<AnalysedRun> runs = align_logs(job, r, progress);
-  for (AnalysedRun& a : runs) score_aligned_run(a, job.options.metrics);
-  collect(runs, r);
-  return r;
-}
-
-void write_analysis(const AnalyzeJob& job, AnalyzeResult& r) {
-  r.dirs = run_dirs(job, r.names);
-  for (std::size_t i = 0; i < r.runs.size(); ++i)
-    write_deviation_csv(r.dirs[i] + "/deviation.csv", r.aligned[i], r.scored_along[i]);
-  write_run_files(job, r);
-}
-
-AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress) {
-  if (job.out.empty()) return analyze_logs(job, progress);
-  AnalyzeResult r;
-  std::vector<AnalysedRun> runs = align_logs(job, r, progress);
-  // Every log is aligned, so none will be refused: each run's deviation.csv is written on
-  // its own threads while its metrics are computed: both only read the aligned run, and
-  // the two fill each other's idle time (measured in bench/README.md's history). The
-  // future joins in its destructor, also if the scoring throws.
-  r.dirs = run_dirs(job, r.names);
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const AnalysedRun& a = runs[i];
-    std::future<void> deviation = start_beside(job.options.parallelism, [&] {
-      write_deviation_csv(r.dirs[i] + "/deviation.csv", a.aligned, a.scored_along, job.options.parallelism);
-    });
-    score_aligned_run(runs[i], job.options.metrics);
-    deviation.get();
+AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress,
+                              const RefuseAligned& refuse) {
+  if (!job.names.empty() && job.names.size() != job.logs.size()) {
+    throw InputError("`name` given " + counted(static_cast<long long>(job.names.size()), "time") + " for " +
+                     counted(static_cast<long long>(job.logs.size()), "log") + ": give one name per log, or none");
   }
-  collect(runs, r);
-  write_run_files(job, r);
+  if (!job.channels.empty() && job.channels.size() != job.logs.size()) {
+    throw InputError("`channel` given " + counted(static_cast<long long>(job.channels.size()), "time") + " for " +
+                     counted(static_cast<long long>(job.logs.size()), "log") +
+                     ": give one for all logs, or one per log");
+  }
+  AnalyzeResult r;
+  for (std::size_t i = 0; i < job.logs.size(); ++i)
+    r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);
+  if (!job.out.empty()) r.dirs = run_dirs(job, r.names);
+  r.track = load_track_file(job.track, job.segments, job.course);
+  if (progress) note_track(job.track, r.track, progress);
+  std::vector<AnalysisInput> inputs;
+  std::vector<AnalysisOptions> options;
+  for (std::size_t i = 0; i < job.logs.size(); ++i) {
+    inputs.push_back(AnalysisInput::file(job.logs[i]));
+    options.push_back(job.options);
+    if (!job.channels.empty()) options.back().align.channel = job.channels[i];
+  }
+  // Every log is aligned before any is scored, so a log refused (by the analysis or by
+  // `refuse`) leaves no file. Each run's deviation.csv is then written on its own threads
+  // while its metrics are computed: both only read the aligned run, and the two fill each
+  // other's idle time (measured in bench/README.md's history).
+  AnalysisHooks hooks;
+  if (progress) hooks.reading = [&](std::size_t i) { progress(job.logs[i]); };
+  hooks.aligned = [&](std::size_t i, const AnalysedRun& a) {
+    if (progress) note_aligned(job.logs[i], a.aligned, progress);
+    if (refuse) refuse(i, a.aligned);
+  };
+  if (!job.out.empty()) {
+    hooks.beside_scoring = [&](std::size_t i, const AnalysedRun& a) {
+      write_deviation_csv(r.dirs[i] + "/deviation.csv", a.aligned, a.scored_along, job.options.parallelism);
+    };
+  }
+  for (AnalysedRun& a : analyze_runs(inputs, r.track, options, hooks)) {
+    r.runs.push_back(std::move(a.metrics));
+    r.aligned.push_back(std::move(a.aligned));
+    r.scored_along.push_back(std::move(a.scored_along));
+  }
+  r.table = build_results_table(r.runs, r.names, r.track);
+  if (!job.out.empty()) write_run_files(job, r);
   return r;
 }
 

@@ -36,16 +36,19 @@ struct AnalyzeResult {
   ResultsTable table;
 };
 
+// Called for each log once aligned, before any is scored or a file written: throws
+// InputError to refuse the log (analyze with figures refuses a figure the log cannot
+// give).
+using RefuseAligned = std::function<void(std::size_t log, const AlignedRun&)>;
+
 // Reads and aligns every log before anything is written, so a log it refuses (a bad second
 // log) leaves no output; each run's deviation.csv is then written while its metrics are
-// computed. With `out`: out/metrics.json, regions.md, regions.csv and deviation.csv (one run) or
-// the same in out/<slug of name>/ (several), and out/table1.{md,csv,tex}. `progress` hears each log's name before it is
-// read, and a line on the samples it left out.
-AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress);
-// The two halves: every run computed (nothing written), then the files written into
-// job.out (the run folders noted in r.dirs).
-AnalyzeResult analyze_logs(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress);
-void write_analysis(const AnalyzeJob& job, AnalyzeResult& r);
+// computed. With `out`: out/metrics.json, regions.md, regions.csv and deviation.csv (one
+// run) or the same in out/<slug of name>/ (several), and out/table1.{md,csv,tex}.
+// `progress` hears each log's name before it is read, and a line on the samples it left
+// out.
+AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(const std::string&)>& progress,
+                              const RefuseAligned& refuse = {});
 
 struct CheckJob {
   std::string metrics;              // metrics.json to check

@@ -71,19 +71,18 @@ AnalyzeResult run_analyze_with_figures(const AnalyzeJob& job, const FigureReques
   if (figures.any() && job.out.empty()) throw InputError("`figures`: give `out` DIR for the figure files");
   std::shared_ptr<render::Font> font;
   if (figures.any()) font = render::Font::load_default();
-  // Analysed, and the named figures checked against the logs, before any file is written.
-  AnalyzeResult written = analyze_logs(job, log);
+  // The named figures checked against each log once aligned, before any file is written.
+  const auto refuse = [&](std::size_t i, const AlignedRun& aligned) {
+    for (const std::string& n : figures.names) {
+      if (const std::string why = figure_named(n)->cannot_draw({"", &aligned, nullptr}); !why.empty())
+        throw InputError(job.logs[i] + ": " + why);
+    }
+  };
+  const AnalyzeResult written = run_analyze_job(job, log, refuse);
+  if (job.out.empty()) return written;
   std::vector<RunSeries> runs;
   for (std::size_t i = 0; i < written.runs.size(); ++i)
     runs.push_back({written.names[i], &written.aligned[i], &written.runs[i]});
-  for (const std::string& n : figures.names) {
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (const std::string why = figure_named(n)->cannot_draw(runs[i]); !why.empty())
-        throw InputError(job.logs[i] + ": " + why);
-    }
-  }
-  if (job.out.empty()) return written;
-  write_analysis(job, written);
   for (const FigureKind& kind : kFigures) {
     const std::string figure = kind.name;
     if (!wanted(figures, figure)) continue;

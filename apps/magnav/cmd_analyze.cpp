@@ -43,14 +43,14 @@ std::vector<std::string> route_names(const std::string& text) {
 }
 
 int run_analyze(AnalyzeArgs a, const AnalyzeWithFigures& with_figures) {
-  for (const std::string& r : a.renames) a.job.options.renames.push_back(parse_rename(r));
   if (!a.route.empty()) a.job.options.route.planned = route_names(a.route);
-  const auto channel_of = [](const std::string& c) {
+  for (const std::string& r : a.renames) a.job.options.renames.push_back(parse_rename(r));
+  const auto error_channel_named = [](const std::string& c) {
     return c == "true" ? ErrorChannel::truth : c == "estimated" ? ErrorChannel::estimated : ErrorChannel::automatic;
   };
-  if (a.channels.size() == 1) a.job.options.align.channel = channel_of(a.channels.front());
+  if (a.channels.size() == 1) a.job.options.align.channel = error_channel_named(a.channels.front());
   if (a.channels.size() > 1) {
-    for (const std::string& c : a.channels) a.job.channels.push_back(channel_of(c));
+    for (const std::string& c : a.channels) a.job.channels.push_back(error_channel_named(c));
   }
   const auto log = [](const std::string& line) { log_to_stderr("analyze: " + line); };
   if (a.report && a.job.out.empty())

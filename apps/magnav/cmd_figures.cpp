@@ -10,6 +10,7 @@
 
 #include "analysis/analyze.hpp"
 #include "apps/magnav/commands.hpp"
+#include "apps/magnav/field_options.hpp"
 #include "apps/magnav/render_forwarding.hpp"
 #include "core/error.hpp"
 #include "paper/jobs.hpp"

@@ -3,9 +3,18 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "core/error.hpp"
 #include "core/json_reader.hpp"
 
 namespace magnav::cli {
+
+std::pair<std::string, std::string> parse_rename(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    throw InputError("--rename " + text + ": expected NEW=OLD, e.g. x_m=odom_x");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
 
 std::string flag_of(const char* declared_name) {
   std::string flag = "--" + std::string(declared_name);

@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 
@@ -18,6 +19,8 @@ namespace magnav::cli {
 std::string flag_of(const char* declared_name);
 // A check of a number's text against bounds (none where the bounds are open).
 void check_bounds(CLI::Option& option, const Bounds& bounds);
+// "NEW=OLD" (--rename) -> {NEW, OLD}; throws InputError naming --rename.
+std::pair<std::string, std::string> parse_rename(const std::string& text);
 // The help line: the field's help, its unit where the name does not end in it.
 std::string option_help(const char* help, const char* unit, const char* name);
 

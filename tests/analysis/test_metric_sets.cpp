@@ -161,31 +161,6 @@ TEST(MetricSets, EverySetsFiguresAreThoseOfItsSamplesGatheredOneByOne) {
   }
 }
 
-// The sets of all samples cut at a run's end are those of the samples before it, worked
-// out alone, wherever it ends (the run's sets are found for the whole log while its end is
-// sought, then cut).
-TEST(MetricSets, TheSetsOfAllSamplesCutAtTheEndAreThoseOfTheSamplesBeforeIt) {
-  std::mt19937 rng(8);
-  for (int trial = 0; trial < 8; ++trial) {
-    const Track track = random_regions_track(rng, trial % 2 == 0);
-    const AlignedRun run = random_run(rng, track, 6000);
-    const std::size_t n = run.t_s.size(), end = 1 + rng() % n;
-    const SetLayout layout = metric_sets::layout_of_sets(run, track, end);
-    metric_sets::Membership cut = metric_sets::membership_of(run, n, layout, track, 40.0);
-    cut.cut_at(end);
-    const metric_sets::Membership alone = metric_sets::membership_of(run, end, layout, track, 40.0);
-    const std::string what = "trial " + std::to_string(trial) + ", end " + std::to_string(end);
-    ASSERT_EQ(cut.runs.size(), alone.runs.size()) << what;
-    for (std::size_t k = 0; k < alone.runs.size(); ++k) {
-      EXPECT_EQ(cut.runs[k].begin, alone.runs[k].begin) << what;
-      EXPECT_EQ(cut.runs[k].stop, alone.runs[k].stop) << what;
-      const auto a = cut.sets(cut.runs[k].list), b = alone.sets(alone.runs[k].list);
-      EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << what << ", run " << k;
-    }
-    EXPECT_LE(cut.runs.empty() ? 0 : cut.runs.back().stop, end) << what;
-  }
-}
-
 // Every figure of two ErrorStats, to the bit.
 void expect_same_stats(const ErrorStats& a, const ErrorStats& b, const std::string& where) {
   EXPECT_EQ(a.samples, b.samples) << where;
