@@ -193,6 +193,53 @@ std::vector<TelemetryTable> logs_of_every_kind() {
   return logs;
 }
 
+// analyze_runs aligns every input before it scores any: the hooks hear each input read and
+// aligned, in order, before any work beside a scoring; each input's own options are its
+// (the channel), and each run is what analyze_run gives for it alone. A refusal from the
+// aligned hook stops the analysis before anything is scored.
+TEST(AnalyzeRuns, EveryInputIsAlignedBeforeAnyIsScoredWithItsOwnOptions) {
+  const std::vector<TelemetryTable> logs = logs_of_every_kind();
+  std::vector<AnalysisInput> inputs;
+  for (std::size_t i = 0; i < logs.size(); ++i)
+    inputs.push_back(AnalysisInput::of_table(logs[i], "log" + std::to_string(i)));
+  std::vector<AnalysisOptions> options(logs.size());
+  options[1].metrics.steady_skip_mm = 50.0;  // each input's options its own
+  for (const int threads : {1, 2}) {
+    for (AnalysisOptions& o : options) o.parallelism.threads = threads;
+    std::vector<std::string> heard;
+    AnalysisHooks hooks;
+    hooks.reading = [&](std::size_t i) { heard.push_back("read " + std::to_string(i)); };
+    hooks.aligned = [&](std::size_t i, const AnalysedRun& a) {
+      EXPECT_FALSE(a.aligned.t_s.empty() && a.aligned.s_mm.empty());
+      heard.push_back("aligned " + std::to_string(i));
+    };
+    // Beside a scoring (on another thread with two), each joined before the next input.
+    hooks.beside_scoring = [&](std::size_t i, const AnalysedRun& a) {
+      EXPECT_FALSE(a.aligned.s_mm.empty());
+      heard.push_back("beside " + std::to_string(i));
+    };
+    const std::vector<AnalysedRun> runs = analyze_runs(inputs, paper_track(), options, hooks);
+    EXPECT_EQ(heard, (std::vector<std::string>{"read 0", "aligned 0", "read 1", "aligned 1", "read 2", "aligned 2",
+                                               "beside 0", "beside 1", "beside 2"}));
+    ASSERT_EQ(runs.size(), logs.size());
+    EXPECT_EQ(runs[0].metrics.gates.metrics.steady_skip_mm, AnalysisOptions{}.metrics.steady_skip_mm);
+    EXPECT_EQ(runs[1].metrics.gates.metrics.steady_skip_mm, 50.0);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const RunMetrics alone = analyze_run(inputs[i], paper_track(), options[i]).metrics;
+      EXPECT_EQ(metrics_to_json(runs[i].metrics, {}), metrics_to_json(alone, {})) << "log " << i;
+    }
+  }
+  AnalysisHooks refusing;
+  int scored = 0;
+  refusing.aligned = [](std::size_t i, const AnalysedRun&) {
+    if (i == 1) throw InputError("log1: refused");
+  };
+  refusing.beside_scoring = [&](std::size_t, const AnalysedRun&) { ++scored; };
+  EXPECT_THROW(analyze_runs(inputs, paper_track(), options, refusing), InputError);
+  EXPECT_EQ(scored, 0);
+  EXPECT_THROW(analyze_runs(inputs, paper_track(), std::span(options).first(2)), std::logic_error);
+}
+
 // The registry's readings are metrics.json's: for runs that complete, get lost or have no
 // clock, every headline entry reads from RunMetrics what the file holds at its path (null
 // where it has none), and a lower-is-better figure is an error, a higher-is-better one a reach.

@@ -174,12 +174,10 @@ void expect_same_stats(const ErrorStats& a, const ErrorStats& b, const std::stri
   }
 }
 
-// A log long enough for its metrics to use both cores (its sets found for all its rows
-// while its end is sought, its sets' figures shared out) gives the figures, to the bit,
-// of its first rows alone, too few for a second core: on a loop driven for dozens of laps
-// whose line is lost part-way: for good; found again laps later (the sets worked out again
-// for the rows before the end); or lost by an error beyond reach, the robot on the line in
-// the same lap after the end (the sets of all rows cut at the end).
+// A log long enough for its metrics to use both cores (its sets' figures shared out) gives
+// the figures, to the bit, of its first rows alone, too few for a second core: on a loop
+// driven for dozens of laps whose line is lost part-way: for good; found again laps later;
+// or lost by an error beyond reach, the robot on the line in the same lap after the end.
 TEST(MetricSets, ALongLogGivesTheFiguresOfItsFirstRowsOnOneCore) {
   std::mt19937 rng(21);
   enum class Loss { for_good, found_again, beyond_reach };
