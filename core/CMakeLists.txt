@@ -20,6 +20,8 @@ add_library(magnav_core
   csv_dialect.cpp
   log_read.cpp
   mcap_read.cpp
+  decompress.cpp
+  ros1_bag.cpp
   ros2_known_types.cpp
   ros2_message.cpp
   db3_read.cpp
@@ -34,5 +36,7 @@ find_package(Threads REQUIRED)
 # rosbag2's SQLite files.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MAGNAV_BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3 zlib)
-target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads PkgConfig::MAGNAV_BAG_CODECS)
+find_package(BZip2 REQUIRED)  # ROS 1 bags' bz2 chunks
+target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads PkgConfig::MAGNAV_BAG_CODECS
+                                                                          BZip2::BZip2)
 magnav_warnings(magnav_core)

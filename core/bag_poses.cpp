@@ -16,8 +16,9 @@ namespace magnav {
 namespace {
 
 constexpr const char* kPoseTypesRead =
-    "nav_msgs/msg/Odometry, geometry_msgs/msg/PoseStamped, geometry_msgs/msg/PoseWithCovarianceStamped, or (with "
-    "its schema in the bag) any message with a field 'pose' of geometry_msgs/Pose or PoseWithCovariance";
+    "nav_msgs/msg/Odometry, geometry_msgs/msg/PoseStamped, geometry_msgs/msg/PoseWithCovarianceStamped (and their "
+    "ROS 1 types), or (with its schema in the bag) any message with a field 'pose' of geometry_msgs/Pose or "
+    "PoseWithCovariance";
 
 // The number paths a pose message is read at: stamp (where it has a header), position x, y
 // and the orientation's quaternion.
@@ -47,6 +48,7 @@ std::optional<PosePaths> pose_paths(const ros2::MessageDefs& defs) {
 struct PoseTopic {
   std::size_t index;
   const BagTopic* topic;
+  ros2::RosVersion ros = ros2::RosVersion::ros2;
   std::optional<ros2::MessageDefs> defs;
   std::optional<PosePaths> pose;
   std::string why_not;
@@ -56,17 +58,19 @@ std::vector<PoseTopic> pose_topics(const Bag& bag, const std::string& source) {
   std::vector<PoseTopic> out;
   for (std::size_t i = 0; i < bag.topics().size(); ++i) {
     const BagTopic& t = bag.topics()[i];
-    PoseTopic p{i, &t, std::nullopt, std::nullopt, ""};
-    const std::string known = ros2::known_type_schema(t.type);
-    if (t.message_encoding != "cdr") {
-      p.why_not = t.message_encoding + " messages (ROS 2 CDR is read)";
-    } else if (!t.schema.empty() && t.schema_encoding != "ros2msg") {
-      p.why_not = "a " + t.schema_encoding + " schema (ros2msg is read)";
+    const bool ros1 = t.message_encoding == "ros1";
+    PoseTopic p{i, &t, ros1 ? ros2::RosVersion::ros1 : ros2::RosVersion::ros2, std::nullopt, std::nullopt, ""};
+    // A type known without its schema is ROS 2's (a db3 of Humble carries none).
+    const std::string known = ros1 ? "" : ros2::known_type_schema(t.type);
+    if (t.message_encoding != "cdr" && !ros1) {
+      p.why_not = t.message_encoding + " messages (ROS 2 CDR and ROS 1 messages are read)";
+    } else if (!t.schema.empty() && t.schema_encoding != (ros1 ? "ros1msg" : "ros2msg")) {
+      p.why_not = "a " + t.schema_encoding + " schema of " + t.message_encoding + " messages";
     } else if (t.schema.empty() && known.empty()) {
       p.why_not = "no schema in the bag, and not a pose type known without one";
     } else {
       try {
-        p.defs = ros2::parse_ros2msg(t.type, t.schema.empty() ? known : t.schema);
+        p.defs = ros2::parse_ros2msg(t.type, t.schema.empty() ? known : t.schema, p.ros);
       } catch (const std::logic_error& e) {  // invalid_argument, or a count out of range
         throw InputError(source + ": topic " + t.name + ": its schema " + t.type + " does not parse: " + e.what());
       }
@@ -160,7 +164,7 @@ TelemetryTable read_bag_poses(const Bag& bag, const std::string& source, const s
   const PosePaths& p = *chosen.pose;
   const ros2::CdrFields fields = [&] {
     try {
-      return ros2::CdrFields(*chosen.defs, p.paths);
+      return ros2::CdrFields(*chosen.defs, p.paths, chosen.ros);
     } catch (const std::invalid_argument& e) {  // a pose whose fields are not numbers
       throw InputError(source + ": topic " + chosen.topic->name + ": its type " + chosen.topic->type +
                        " cannot be read as a pose: " + e.what());

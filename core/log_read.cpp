@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "core/bag_poses.hpp"
 #include "core/csv_scan.hpp"
@@ -14,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/file_bytes.hpp"
 #include "core/huge_pages.hpp"
+#include "core/ros1_bag.hpp"
 #include "core/text_lines.hpp"
 
 namespace magnav {
@@ -61,12 +63,6 @@ bool looks_like_tum(std::string_view head) {
   if (line.find_first_of(",;") != std::string_view::npos) return false;
   double v[kMaxFields];
   return numbers_of(line, v) == 8;
-}
-
-[[noreturn]] void refuse_bag(const std::string& path, LogFormat f) {
-  throw InputError(path + ": a " + std::string(log_format_name(f)) +
-                   ": this version of MagNav reads ROS 2 bags (MCAP, db3 and rosbag2 folders) but not these yet; "
-                   "export the pose topic to a TUM file (evo's evo_traj writes one from a ROS 1 bag)");
 }
 
 // A rosbag2 folder's bag file: the one .mcap or .db3 beside its metadata.yaml.
@@ -181,9 +177,12 @@ TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& opt
       return read_mcap_poses(text, path, options.topic);
     case LogFormat::rosbag2_db3:
       return read_bag_poses(Db3Bag(path), path, options.topic);
-    default:
-      refuse_bag(path, f);
+    case LogFormat::ros1_bag:
+      return read_bag_poses(*open_ros1_bag(text, path), path, options.topic);
+    case LogFormat::rosbag2_folder:
+      break;  // a folder is no file's format
   }
+  throw std::logic_error("read_log: a format with no reader");
 }
 
 nlohmann::json log_info_json(const std::string& path, const std::string& topic) {
@@ -196,11 +195,12 @@ nlohmann::json log_info_json(const std::string& path, const std::string& topic) 
   if (!folder || file != path) {
     const FileBytes bytes(file);
     const LogFormat f = detect_log_format(file, bytes.view().substr(0, 4096));
-    if (f == LogFormat::mcap || f == LogFormat::rosbag2_db3) {
+    if (f == LogFormat::mcap || f == LogFormat::rosbag2_db3 || f == LogFormat::ros1_bag) {
       // A bag, opened once: its topics first, each said read or not; its pose topic's rows
       // after, where it has one (or `topic` names one).
-      const std::unique_ptr<Bag> bag =
-          f == LogFormat::mcap ? open_mcap_bag(bytes.view(), file) : std::make_unique<Db3Bag>(file);
+      const std::unique_ptr<Bag> bag = f == LogFormat::mcap       ? open_mcap_bag(bytes.view(), file)
+                                       : f == LogFormat::ros1_bag ? open_ros1_bag(bytes.view(), file)
+                                                                  : std::make_unique<Db3Bag>(file);
       j["format"] = log_format_name(folder ? LogFormat::rosbag2_folder : f);
       j["topics"] = bag_topics_json(*bag, file);
       std::size_t poses = 0;

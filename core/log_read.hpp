@@ -2,8 +2,8 @@
 // the file's first bytes (and its extension where the bytes leave it open), never from a
 // flag. Read here: telemetry CSV in its dialects (csv_dialect.hpp) and TUM trajectories
 // (`timestamp tx ty tz qx qy qz qw`, metres and seconds, as evo and the TUM RGB-D benchmark
-// write them), and ROS 2 bags: MCAP, rosbag2 SQLite (db3) and rosbag2 folders of either
-// (bag_poses.hpp). ROS 1 bags are recognised and refused with what to do.
+// write them), ROS 2 bags: MCAP, rosbag2 SQLite (db3) and rosbag2 folders of either, and
+// ROS 1 bags of format 2.0 (bag_poses.hpp, ros1_bag.hpp).
 #pragma once
 
 #include <string>

@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cstring>
 
-#include <lz4frame.h>
 #include <zlib.h>
-#include <zstd.h>
 
+#include "core/decompress.hpp"
 #include "core/error.hpp"
 
 namespace magnav::mcap {
@@ -96,51 +95,6 @@ Channel channel_of(Fields f) {
   c.topic = f.text();
   c.message_encoding = f.text();
   return c;
-}
-
-// A zstd or lz4 (frame) stream decompressed into what it holds, which must be `size` bytes.
-// The output grows as the stream yields it, so a chunk that claims more than it holds
-// costs no more memory than it holds.
-std::string decompressed(const std::string& codec, std::string_view in, uint64_t size, const std::string& where) {
-  const auto damaged = [&] {
-    return InputError(where + "a " + codec + " chunk that does not decompress (a damaged file)");
-  };
-  if (size == 0) return {};
-  std::string out;
-  out.resize(static_cast<std::size_t>(std::min<uint64_t>(size, 4 * in.size() + 4096)));
-  std::size_t written = 0, read = 0;
-  ZSTD_DCtx* z = codec == "zstd" ? ZSTD_createDCtx() : nullptr;
-  LZ4F_dctx* l = nullptr;
-  if (codec == "lz4" && LZ4F_isError(LZ4F_createDecompressionContext(&l, LZ4F_VERSION))) throw damaged();
-  bool failed = false, finished = false;
-  while (!failed && !finished) {
-    if (written == out.size()) {
-      if (out.size() >= size) break;  // full, the stream not ended: more than it claims
-      out.resize(static_cast<std::size_t>(std::min<uint64_t>(size, 2 * out.size())));
-    }
-    std::size_t before_read = read, before_written = written;
-    if (z) {
-      ZSTD_inBuffer src{in.data(), in.size(), read};
-      ZSTD_outBuffer dst{out.data(), out.size(), written};
-      const std::size_t r = ZSTD_decompressStream(z, &dst, &src);
-      failed = ZSTD_isError(r);
-      finished = r == 0;
-      read = src.pos;
-      written = dst.pos;
-    } else {
-      std::size_t out_n = out.size() - written, in_n = in.size() - read;
-      const std::size_t r = LZ4F_decompress(l, out.data() + written, &out_n, in.data() + read, &in_n, nullptr);
-      failed = LZ4F_isError(r);
-      finished = r == 0;
-      read += in_n;
-      written += out_n;
-    }
-    if (!finished && read == before_read && written == before_written && written < out.size()) failed = true;
-  }
-  if (z) ZSTD_freeDCtx(z);
-  if (l) LZ4F_freeDecompressionContext(l);
-  if (failed || !finished || written != size) throw damaged();
-  return out;
 }
 
 }  // namespace

@@ -36,25 +36,32 @@ bool is_text(std::string_view t) {
   return t == "string" || t == "wstring" || t.starts_with("string<=") || t.starts_with("wstring<=");
 }
 
-// The time types a schema may use without defining them.
-const std::map<std::string, std::vector<FieldDef>>& builtin_types() {
-  static const std::map<std::string, std::vector<FieldDef>> kTypes = {
+// The time types a schema may use without defining them: ROS 2's builtin_interfaces, and
+// ROS 1's `time` (two uint32: secs, nsecs) and `duration` (two int32) under the same names.
+const std::map<std::string, std::vector<FieldDef>>& builtin_types(RosVersion ros) {
+  static const std::map<std::string, std::vector<FieldDef>> kRos2 = {
       {"builtin_interfaces/Time", {{"int32", "sec"}, {"uint32", "nanosec"}}},
       {"builtin_interfaces/Duration", {{"int32", "sec"}, {"uint32", "nanosec"}}},
   };
-  return kTypes;
+  static const std::map<std::string, std::vector<FieldDef>> kRos1 = {
+      {"builtin_interfaces/Time", {{"uint32", "sec"}, {"uint32", "nanosec"}}},
+      {"builtin_interfaces/Duration", {{"int32", "sec"}, {"int32", "nanosec"}}},
+  };
+  return ros == RosVersion::ros1 ? kRos1 : kRos2;
 }
 
 // A field's type as written in package `package`: a primitive as it is, a message with its
 // package ("Pose" in geometry_msgs is geometry_msgs/Pose; "Header" is std_msgs/Header).
-std::string resolved_type(std::string_view written, const std::string& package) {
+std::string resolved_type(std::string_view written, const std::string& package, RosVersion ros) {
   if (primitive_size(written) != 0 || is_text(written)) return std::string(written);
+  if (ros == RosVersion::ros1 && written == "time") return "builtin_interfaces/Time";
+  if (ros == RosVersion::ros1 && written == "duration") return "builtin_interfaces/Duration";
   if (written.find('/') != std::string_view::npos) return normal_type_name(written);
   if (written == "Header") return "std_msgs/Header";
   return package + "/" + std::string(written);
 }
 
-FieldDef field_of_line(std::string_view line, const std::string& package) {
+FieldDef field_of_line(std::string_view line, const std::string& package, RosVersion ros) {
   const std::vector<std::string_view> words = text::whitespace_fields(line);
   if (words.size() < 2) throw std::invalid_argument("a field line is `type name`, got \"" + std::string(line) + "\"");
   std::string_view type = words[0];
@@ -78,7 +85,7 @@ FieldDef field_of_line(std::string_view line, const std::string& package) {
       f.array = bounded ? FieldDef::Array::bounded : FieldDef::Array::fixed;
     }
   }
-  f.type = resolved_type(type, package);
+  f.type = resolved_type(type, package, ros);
   return f;
 }
 
@@ -92,7 +99,7 @@ std::string normal_type_name(std::string_view name) {
   return n;
 }
 
-MessageDefs parse_ros2msg(std::string_view root_type, std::string_view text) {
+MessageDefs parse_ros2msg(std::string_view root_type, std::string_view text, RosVersion ros) {
   MessageDefs defs;
   defs.root = normal_type_name(root_type);
   std::string current = defs.root;
@@ -117,18 +124,18 @@ MessageDefs parse_ros2msg(std::string_view root_type, std::string_view text) {
         (words[1].find('=') != std::string_view::npos || (words.size() > 2 && words[2].starts_with('=')))) {
       continue;
     }
-    defs.types[current].push_back(field_of_line(line, package_of(current)));
+    defs.types[current].push_back(field_of_line(line, package_of(current), ros));
   }
   // Every message type a field names is defined (or a built-in time type).
   for (const auto& [type, fields] : defs.types) {
     for (const FieldDef& f : fields) {
       if (primitive_size(f.type) != 0 || is_text(f.type) || defs.types.contains(f.type)) continue;
-      if (!builtin_types().contains(f.type)) {
+      if (!builtin_types(ros).contains(f.type)) {
         throw std::invalid_argument(type + "." + f.name + ": the schema does not define " + f.type);
       }
     }
   }
-  for (const auto& [type, fields] : builtin_types()) defs.types.emplace(type, fields);
+  for (const auto& [type, fields] : builtin_types(ros)) defs.types.emplace(type, fields);
   return defs;
 }
 
@@ -189,7 +196,7 @@ CdrFields::Node CdrFields::compile(const MessageDefs& defs, const FieldDef& fiel
   return array;
 }
 
-CdrFields::CdrFields(const MessageDefs& defs, const std::vector<std::string>& paths) {
+CdrFields::CdrFields(const MessageDefs& defs, const std::vector<std::string>& paths, RosVersion ros) : ros_(ros) {
   std::vector<bool> found(paths.size(), false);
   root_ = compile(defs, FieldDef{defs.root, ""}, "", paths, found, 0);
   for (std::size_t i = 0; i < paths.size(); ++i) {
@@ -201,9 +208,11 @@ namespace {
 
 struct Cursor {
   const uint8_t* data;
-  std::size_t size, at;  // `at` counts from the start of the payload (after the 4-byte header)
+  std::size_t size, at;  // `at` counts from the start of the payload (after CDR's 4-byte header)
   bool swap;
+  bool packed;  // ROS 1: no padding before a number
   bool align(std::size_t n) {
+    if (packed) return true;
     const std::size_t pad = (n - at % n) % n;
     if (pad > size - at) return false;
     at += pad;
@@ -263,10 +272,13 @@ double value_of(CdrNumber n, const uint8_t* p, bool swap) {
 }  // namespace
 
 bool CdrFields::decode(std::span<const uint8_t> message, double* out) const {
-  // The encapsulation: 0x00 0x00 big-endian CDR, 0x00 0x01 little-endian.
-  if (message.size() < 4 || message[0] != 0 || message[1] > 1) return false;
-  Cursor c{message.data() + 4, message.size() - 4, 0,
-           (message[1] == 1) != (std::endian::native == std::endian::little)};
+  constexpr bool little = std::endian::native == std::endian::little;
+  Cursor c{message.data(), message.size(), 0, !little, true};  // ROS 1: little-endian, packed
+  if (ros_ == RosVersion::ros2) {
+    // The encapsulation: 0x00 0x00 big-endian CDR, 0x00 0x01 little-endian.
+    if (message.size() < 4 || message[0] != 0 || message[1] > 1) return false;
+    c = {message.data() + 4, message.size() - 4, 0, (message[1] == 1) != little, false};
+  }
   const auto walk = [&](const Node& n, const auto& self) -> bool {
     switch (n.kind) {
       case Node::Kind::number:

@@ -241,7 +241,9 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source, cons
   std::vector<PieceSpec> specs;
   std::vector<std::string> notes;
   for (std::size_t i = 0; i < pieces.size(); ++i) {
-    if (!start_given && i == 0 && (!doc["pieces"][0].is_object() || doc["pieces"][0].value("kind", "") != "polyline")) {
+    const nlohmann::json& first = doc["pieces"][0];
+    const bool polyline_first = first.is_object() && first.contains("kind") && first["kind"] == "polyline";
+    if (!start_given && i == 0 && !polyline_first) {
       root.fail("start", "missing required key (only a track that begins with a polyline may leave it out)");
     }
     read_piece(pieces.object(i), specs, start, start_given, notes);

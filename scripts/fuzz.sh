@@ -28,6 +28,7 @@ run fuzz_telemetry_csv csv
 run fuzz_log_text logs
 run fuzz_mcap mcap
 run fuzz_db3 db3
+run fuzz_ros1 ros1
 run fuzz_track_json json
 run fuzz_limits limits
 run fuzz_firmware_params json

@@ -109,7 +109,7 @@ void add_analyze_commands(CLI::App& app, Action& action, AnalyzeWithFigures figu
   auto a = std::make_shared<AnalyzeArgs>();
   CLI::App* an = app.add_subcommand("analyze", "Deviation per track segment, Table I and metrics.json from telemetry");
   an->add_option("LOGS", a->job.logs,
-                 "logs, one run each: telemetry CSVs, TUM trajectories, MCAP bags or rosbag2 folders")
+                 "logs, one run each: telemetry CSVs, TUM trajectories, MCAP, db3 or ROS 1 bags, or rosbag2 folders")
       ->required()
       ->check(CLI::ExistingPath);
   an->add_option("--track", a->job.track, "track JSON file, or a CSV of points (x_mm,y_mm)")->required();

@@ -176,8 +176,8 @@ def read_log(path, topic=None, frame=None):
     """A log file's columns as `magnav analyze` reads them, as a pandas DataFrame.
 
     Any format the reader tells apart by content: a telemetry CSV in any dialect (a '#'
-    header, ';', tab or whitespace, a BOM), a TUM trajectory, or a ROS 2 bag (MCAP, db3, a
-    rosbag2 folder) (t_s, x_mm, y_mm, heading_rad from the pose's quaternion's yaw); units
+    header, ';', tab or whitespace, a BOM), a TUM trajectory, a ROS 2 bag (MCAP, db3, a
+    rosbag2 folder) or a ROS 1 bag (t_s, x_mm, y_mm, heading_rad from the pose's quaternion's yaw); units
     converted to the CSV contract's (x_m -> x_mm). topic= picks a bag's pose topic (default:
     the one that carries a pose); frame= (a tf frame pair) is not read yet.
     """

@@ -44,15 +44,18 @@ void expect_same_figures(const nlohmann::json& a, const nlohmann::json& b, const
   }
 }
 
+// metrics.json of `log` analysed along the course into dir/name (exit 0 asserted).
+nlohmann::json analysed(const test::TempDir& dir, const std::string& log, const std::string& name) {
+  const auto run =
+      run_magnav("analyze " + quoted(log) + " --track " + quoted(kCourse) + " --out " + quoted(dir.file(name)));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  return metrics_of(dir.file(name));
+}
+
 TEST(CliBags, AnMcapBagIsAnalysedWithNoTopicAsItsCsvIs) {
   test::TempDir dir;
-  const auto bag = run_magnav("analyze " + quoted(bag_fixture("odom-run.mcap")) + " --track " + quoted(kCourse) +
-                              " --out " + quoted(dir.file("bag")));
-  ASSERT_EQ(bag.exit_code, 0) << bag.err;
-  const auto csv = run_magnav("analyze " + quoted(bag_fixture("odom-run.csv")) + " --track " + quoted(kCourse) +
-                              " --out " + quoted(dir.file("csv")));
-  ASSERT_EQ(csv.exit_code, 0) << csv.err;
-  const nlohmann::json a = metrics_of(dir.file("bag")), b = metrics_of(dir.file("csv"));
+  const nlohmann::json a = analysed(dir, bag_fixture("odom-run.mcap"), "bag");
+  const nlohmann::json b = analysed(dir, bag_fixture("odom-run.csv"), "csv");
   EXPECT_GT(a["overall"]["samples"].get<int>(), 200);
   expect_same_figures(a, b);
   // A rosbag2 folder of it (metadata.yaml beside the .mcap) reads the same.
@@ -73,13 +76,15 @@ TEST(CliBags, ARosbag2FolderOfADb3IsAnalysedAsItsCsvIs) {
   std::filesystem::create_directory(folder);
   std::filesystem::copy_file(bag_fixture("odom-run.db3"), folder + "/rosbag2_db3_0.db3");
   std::ofstream(folder + "/metadata.yaml") << "rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n";
-  const auto bag =
-      run_magnav("analyze " + quoted(folder) + " --track " + quoted(kCourse) + " --out " + quoted(dir.file("bag")));
-  ASSERT_EQ(bag.exit_code, 0) << bag.err;
-  const auto csv = run_magnav("analyze " + quoted(bag_fixture("odom-run.csv")) + " --track " + quoted(kCourse) +
-                              " --out " + quoted(dir.file("csv")));
-  ASSERT_EQ(csv.exit_code, 0) << csv.err;
-  expect_same_figures(metrics_of(dir.file("bag")), metrics_of(dir.file("csv")));
+  expect_same_figures(analysed(dir, folder, "bag"), analysed(dir, bag_fixture("odom-run.csv"), "csv"));
+}
+
+// A ROS 1 bag python3-rosbag wrote (bz2 chunks, three topics) analysed with no --topic.
+TEST(CliBags, ARos1BagIsAnalysedWithNoTopicAsItsCsvIs) {
+  test::TempDir dir;
+  const nlohmann::json a = analysed(dir, bag_fixture("odom-run.bag"), "bag");
+  EXPECT_GT(a["overall"]["samples"].get<int>(), 200);
+  expect_same_figures(a, analysed(dir, bag_fixture("odom-run.csv"), "csv"));
 }
 
 TEST(CliBags, LogInfoListsTheTopicsAndAWrongTopicIsRefusedInOneLine) {

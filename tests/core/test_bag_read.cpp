@@ -1,6 +1,7 @@
-// The bag readers on files the formats' reference writers made (tests/fixtures/bags,
-// make_mcap.mjs: @mcap/core with @foxglove/rosmsg2-serialization), held against the same
-// run as a CSV; and each damaged file refused as its message says.
+// The bag readers on files the formats' reference writers made (tests/fixtures/bags:
+// make_mcap.mjs, @mcap/core with @foxglove/rosmsg2-serialization; make_ros1.py, Debian's
+// python3-rosbag), held against the same run as a CSV; and each damaged file refused as
+// its message says.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "core/file_bytes.hpp"
 #include "core/log_read.hpp"
 #include "core/mcap_read.hpp"
+#include "core/ros1_bag.hpp"
 #include "core/ros2_message.hpp"
 
 namespace magnav {
@@ -82,6 +84,87 @@ TEST(Db3Bags, AHumbleDb3ReadsAsItsCsvTwinAndItsOtherTopicIsSaidUnread) {
               std::string::npos)
         << e.what();
   }
+}
+
+// Every pose column of `bag` within 1e-9 (relative) of the CSV twin's.
+void expect_rows_of_csv(const TelemetryTable& bag, const TelemetryTable& csv, const std::string& what) {
+  ASSERT_LE(bag.rows(), csv.rows()) << what;
+  ASSERT_GT(bag.rows(), 0u) << what;
+  for (TelemetryColumn c :
+       {TelemetryColumn::t_s, TelemetryColumn::x_mm, TelemetryColumn::y_mm, TelemetryColumn::heading_rad}) {
+    for (std::size_t i = 0; i < bag.rows(); ++i) {
+      ASSERT_NEAR((*bag.column(c))[i], (*csv.column(c))[i], 1e-9 * std::max(1.0, std::abs((*csv.column(c))[i])))
+          << what << ": " << telemetry_column_name(c) << " row " << i;
+    }
+  }
+}
+
+std::string ros1_refusal(const std::string& bytes, const std::string& topic = "") {
+  try {
+    read_bag_poses(*open_ros1_bag(bytes, "run.bag"), "run.bag", topic);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(read)";
+}
+
+// python3-rosbag's bags (bz2, lz4 and uncompressed chunks): the ROS 1 Odometry decoded from
+// the definition each connection carries (std_msgs/Header with its seq, `time` stamps),
+// the rows the CSV's; the topics counted and timed from the index, none decompressed.
+TEST(Ros1Bags, ReferenceWrittenBagsReadAsTheirCsvTwinInEveryCompression) {
+  const TelemetryTable csv = read_log(fixture("odom-run.csv"));
+  const TelemetryTable bz2 = read_log(fixture("odom-run.bag"));
+  ASSERT_EQ(bz2.rows(), csv.rows());
+  expect_rows_of_csv(bz2, csv, "bz2");
+  ASSERT_NE(bytes_of(fixture("odom-lz4.bag")).find("compression=lz4"), std::string::npos);
+  ASSERT_NE(bytes_of(fixture("odom-run.bag")).find("compression=bz2"), std::string::npos);
+  for (const char* name : {"odom-lz4.bag", "odom-plain.bag"}) {
+    const TelemetryTable t = read_log(fixture(name));
+    EXPECT_EQ(t.rows(), 12u) << name;
+    expect_rows_of_csv(t, csv, name);
+  }
+  const nlohmann::json info = log_info_json(fixture("odom-run.bag"));
+  EXPECT_EQ(info["format"], "ROS 1 bag");
+  ASSERT_EQ(info["topics"].size(), 3u);
+  std::map<std::string, nlohmann::json> by_topic;
+  for (const nlohmann::json& t : info["topics"]) by_topic[t["topic"]] = t;
+  EXPECT_EQ(by_topic["/odom"]["messages"], 253);
+  EXPECT_EQ(by_topic["/odom"]["type"], "nav_msgs/Odometry");
+  EXPECT_TRUE(by_topic["/odom"]["read_by_analyze"].get<bool>());
+  EXPECT_EQ(by_topic["/chatter"]["messages"], 13);
+  EXPECT_FALSE(by_topic["/chatter"]["read_by_analyze"].get<bool>());
+  // /chatter was written 2 ms after every 20th pose: its span is its own messages', not
+  // its chunks'.
+  const Column<double>& t_s = *csv.column(TelemetryColumn::t_s);
+  EXPECT_NEAR(by_topic["/chatter"]["t_start_s"].get<double>(), t_s[0] + 0.002, 1e-6);
+  EXPECT_NEAR(by_topic["/chatter"]["t_end_s"].get<double>(), t_s[240] + 0.002, 1e-6);
+  EXPECT_NEAR(by_topic["/odom"]["t_end_s"].get<double>(), t_s.back(), 1e-6);
+}
+
+TEST(Ros1Bags, ADamagedOrWrongBagIsRefusedSayingWhy) {
+  const std::string good = bytes_of(fixture("odom-run.bag"));
+  EXPECT_EQ(ros1_refusal(good), "(read)");
+  std::string old = good;
+  old.replace(0, 13, "#ROSBAG V1.2\n");
+  EXPECT_NE(ros1_refusal(old).find("older format than 2.0"), std::string::npos) << ros1_refusal(old);
+  // Cut before its index (a recording stopped hard): refused with what mends it.
+  EXPECT_NE(ros1_refusal(good.substr(0, good.size() / 2)).find("without its index"), std::string::npos);
+  EXPECT_NE(ros1_refusal(good.substr(0, good.size() / 2)).find("rosbag reindex run.bag"), std::string::npos);
+  // Its index cut short: a record past the end, with the byte where.
+  EXPECT_NE(ros1_refusal(good.substr(0, good.size() - 10)).find("past the end (a damaged ROS 1 bag)"),
+            std::string::npos)
+      << ros1_refusal(good.substr(0, good.size() - 10));
+  std::string squashed = good;
+  squashed.replace(squashed.find("compression=bz2") + 12, 3, "xz2");
+  EXPECT_NE(ros1_refusal(squashed).find("compression 'xz2' (none, bz2 and lz4 are read)"), std::string::npos)
+      << ros1_refusal(squashed);
+  // A chunk's bz2 stream damaged.
+  std::string broken = good;
+  broken[broken.find("BZh") + 40] ^= 0x55;
+  EXPECT_NE(ros1_refusal(broken).find("does not decompress"), std::string::npos) << ros1_refusal(broken);
+  EXPECT_NE(ros1_refusal(good, "/scan").find("no topic /scan; the bag has /odom (nav_msgs/Odometry)"),
+            std::string::npos);
+  EXPECT_NE(ros1_refusal(good, "/cmd_vel").find("carries no pose"), std::string::npos);
 }
 
 TEST(McapBags, TopicsAreCountedAndOnlyThePoseTopicIsRead) {

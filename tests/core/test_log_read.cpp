@@ -100,7 +100,9 @@ TEST(LogRead, BadTumLinesAndBagsAreRefusedByName) {
   EXPECT_NE(refusal(mcap).find(mcap + ": truncated: the MCAP ends at byte 12 without its footer"), std::string::npos)
       << refusal(mcap);
   const std::string ros1 = write("run.bag", "#ROSBAG V2.0\nrest");
-  EXPECT_NE(refusal(ros1).find(ros1 + ": a ROS 1 bag"), std::string::npos);
+  EXPECT_NE(refusal(ros1).find(ros1 + ": byte 13: a record's header past the end (a damaged ROS 1 bag)"),
+            std::string::npos)
+      << refusal(ros1);
   const std::string db3 = write("run.db3", std::string("SQLite format 3\0rest", 20));
   EXPECT_NE(refusal(db3).find(db3 + ": "), std::string::npos) << refusal(db3);
   EXPECT_NE(refusal(db3).find("SQLite"), std::string::npos) << refusal(db3);

@@ -69,6 +69,9 @@ TEST(TrackJson, EachBadInputNamesFileAndPath) {
       {make_doc(R"({"kind": "vertex", "direction": "up", "angle_deg": 90})", kRegion),
        "t.json: /pieces/1/direction: must be one of left, right"},
       {"[1, 2]", "t.json: /: expected an object, got an array"},
+      // No start, and a first piece whose kind is no string (a fuzz find: it threw a JSON
+      // library error, not an InputError).
+      {R"({"name": "t", "pieces": [{"kind": 90}]})", "t.json: /start: missing required key"},
       {"{\n  \"start\": {\"x_mm\": 0,, }\n}", "t.json:2:"},
   };
   for (const Case& c : cases) {

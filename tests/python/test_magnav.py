@@ -137,6 +137,11 @@ def test_a_ros2_bag_reads_and_analyses_as_its_csv_twin():
         magnav.read_log(bag, topic="/scan")
     with pytest.raises(ValueError, match="carries no pose"):
         magnav.analyze(bag, course, topic="/cmd_vel")
+    # The ROS 1 bag python3-rosbag wrote of the same run (make_ros1.py).
+    ros1 = os.path.join(bags, "odom-run.bag")
+    assert np.allclose(magnav.read_log(ros1).to_numpy(), magnav.read_log(csv).to_numpy(), rtol=1e-12, atol=0)
+    from_ros1 = magnav.analyze(ros1, course, name="run").metrics
+    assert from_ros1["overall"]["rmse_mm"] == pytest.approx(from_csv["overall"]["rmse_mm"], rel=1e-9)
 
 
 def test_columns_in_other_names_and_units_are_read_as_the_cli_reads_them(run_dir):
