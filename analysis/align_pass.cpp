@@ -119,6 +119,18 @@ double AlignmentPass::heading_error_rad(std::size_t i, const SamplePoints& p, co
   return wrap_angle_rad(c_.heading[i] - tangent);
 }
 
+// How far along the line either way a pose is looked for, after the last one's place: the
+// margin, the pose's step (moved_mm), and twice the last pose's distance from the line. A
+// pose offset e inside a bend of radius R has its closest point advance R / (R - e) times
+// as fast as it moves, which is at most its step plus 2e wherever R >= e + step / 2; past
+// a vertex turning up to 90 degrees the closest point jumps at most 2e tan(45°) = 2e. So a
+// sparse log (5 m steps 3.3 m inside a chicane) is projected where its closest point is,
+// not on the nearer foot the window held. (The window only sizes the first try: one that
+// cuts the closest point is doubled, project_following.)
+double AlignmentPass::window_for_step_mm(double moved_mm, double offset_prev_mm) const {
+  return opt_.window_margin_mm + moved_mm + 2.0 * offset_prev_mm;
+}
+
 // One sample from the window the samples before it left (WindowState).
 SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
   const double L = track_.length_mm;
@@ -158,7 +170,7 @@ SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
     // Without a clock the pose's own step sizes the window, and no speed gates it (with
     // one, a pose that moved farther than the speed allows is found by the widening).
     const double moved_mm = timed_ ? opt_.max_speed_mm_s * std::max(0.0, clock_[i] - w.t_prev) : norm(q - w.q_prev);
-    const double window_mm = opt_.window_margin_mm + moved_mm;
+    const double window_mm = window_for_step_mm(moved_mm, w.offset_prev_mm);
     pr = project_following(track_, q, w.s_prev, window_mm);
     if (timed_) reach_mm = window_mm;
   }
@@ -186,7 +198,7 @@ SampleAlignment AlignmentPass::align_one(std::size_t i, WindowState& w) const {
     if (std::abs(pr.along_mm) > kPerpendicularToleranceMm) a.check |= kOffPerpendicular;
     if (pr.widenings > 0) a.check |= kWidened;
     // The window follows the robot both ways: one that backs up is measured where it is.
-    w = {true, a.s, clock_[i], q};
+    w = {true, a.s, clock_[i], q, std::abs(pr.distance_mm)};
   }
   return a;
 }
@@ -313,7 +325,7 @@ std::vector<WindowState> AlignmentPass::chunk_guesses(std::size_t chunks) const 
   const double L = track_.length_mm;
   std::vector<WindowState> guess(chunks, WindowState{});
   bool tracking = false;
-  double s_c = 0.0, t_c = 0.0;
+  double s_c = 0.0, t_c = 0.0, e_c = 0.0;
   Vec2 q_c;
   const auto follow = [&](std::size_t j) {
     SamplePoints points;
@@ -322,14 +334,14 @@ std::vector<WindowState> AlignmentPass::chunk_guesses(std::size_t chunks) const 
     TrackProjection pr;
     if (tracking) {
       // (On a loop less than half a lap each way: the same point a lap on is no nearer.)
-      double reach = opt_.window_margin_mm + (timed_ ? opt_.max_speed_mm_s * (clock_[j] - t_c) : norm(q - q_c));
+      double reach = window_for_step_mm(timed_ ? opt_.max_speed_mm_s * (clock_[j] - t_c) : norm(q - q_c), e_c);
       if (track_.closed) reach = std::min(reach, 0.45 * L);
       pr = project_to_track_near(track_, q, s_c - reach, s_c + reach);
     } else {
       pr = project_first(q);
     }
     if (pr.distance_mm > opt_.gate_distance_mm || pr.beyond_end_mm != 0.0) return false;
-    tracking = true, s_c = pr.s_mm, t_c = clock_[j], q_c = q;
+    tracking = true, s_c = pr.s_mm, t_c = clock_[j], q_c = q, e_c = std::abs(pr.distance_mm);
     return true;
   };
   std::size_t i = rows_.first;
@@ -339,7 +351,7 @@ std::vector<WindowState> AlignmentPass::chunk_guesses(std::size_t chunks) const 
     guess[k] = {true, 0.0, clock_[begin], {}};
     for (std::size_t g = begin; g < end; ++g) {
       if (follow(g)) {
-        guess[k] = {true, s_c, t_c, q_c};
+        guess[k] = {true, s_c, t_c, q_c, e_c};
         i = g + kStride;  // on through the chunk from there
         break;
       }

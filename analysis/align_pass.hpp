@@ -40,6 +40,7 @@ struct WindowState {
   bool started = false;
   double s_prev = 0.0, t_prev = 0.0;
   Vec2 q_prev;
+  double offset_prev_mm = 0.0;  // |the last pose's distance from the line|
 };
 
 // One sample's alignment (the run's columns hold what follows from it). `check`: what the
@@ -70,6 +71,7 @@ class AlignmentPass {
 
  private:
   TrackProjection project_first(Vec2 q) const;
+  double window_for_step_mm(double moved_mm, double offset_prev_mm) const;
   bool points_of(std::size_t i, SamplePoints& p) const;
   double heading_error_rad(std::size_t i, const SamplePoints& p, const TrackProjection& at_sensor) const;
   SampleAlignment align_one(std::size_t i, WindowState& w) const;

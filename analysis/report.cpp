@@ -64,7 +64,7 @@ Cell whole_run_cell(const RunMetrics& m, const std::optional<double>& value, con
 Cell completion_cell(const RunMetrics& m) {
   std::string d = format("%.0f", m.distance_mm);
   if (m.status == RunStatus::completed && m.closed) {
-    const std::string laps = format("%d laps, ", m.laps_completed);
+    const std::string laps = counted(m.laps_completed, "lap") + ", ";
     return {"Completed (" + laps + d + " mm)", "Completed (" + laps + "$" + d + "$ mm)"};
   }
   if (m.status == RunStatus::completed) {

@@ -23,6 +23,9 @@ std::span<const DeclaredField<SegmentRule>> segment_rule_fields() {
       {"segment_window_mm", "mm", B::non_negative(),
        "the curvature is averaged over this length (0: 100 mm, or 3 point spacings of a course of points where more)",
        field_of<R>(MAGNAV_MEMBER(window_mm))},
+      {"segment_length_scale", "", B::non_negative(),
+       "the four lengths above are multiplied by this (0: the line's width over 15 mm, at least 1)",
+       field_of<R>(MAGNAV_MEMBER(length_scale))},
   };
   return kFields;
 }

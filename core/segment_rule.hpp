@@ -9,6 +9,9 @@
 
 namespace magnav {
 
+// The lengths below are for the paper's 15 mm strip: a course whose line is wider (a road
+// of metres) has them scaled by length_scale, since each one's reason (the sensor array's
+// width, the robot's look-ahead, the turn window) grows with the vehicle its line is for.
 struct SegmentRule {
   // A turn this large within this length is a corner: 45 degrees is half the paper's
   // 90-degree corners; 40 mm is about the Hall array's width (five sensors 9 mm apart,
@@ -29,7 +32,14 @@ struct SegmentRule {
   // 15 mm apart bends the average by 1/2500 mm, under the straight's 1/2000). 0: from the
   // course (window_for_course_mm), as recorded in the track's segment_rule.
   double window_mm = 0.0;
+  // What the four lengths above are multiplied by. 0: from the course, its line's width
+  // over the strip's 15 mm, at least 1 (a 12 m road: 800; the strip itself: 1). The
+  // track's segment_rule records the lengths as used, scaled, and a scale of 1.
+  double length_scale = 0.0;
 };
+
+// The width of line the rule's lengths are written for (the paper's strip).
+inline constexpr double kSegmentRuleLineWidthMm = 15.0;
 
 // The window a course is segmented by when none is given: 100 mm, or three of its points'
 // median spacing where that is more, so that each window averages the turns of at least

@@ -96,5 +96,76 @@ TEST(CourseScale, ACircuitInMetresDeclaredALoopOfItsWidthIsTwoLaps) {
   std::filesystem::remove_all(dir);
 }
 
+// Monza as the TUMFTM racetrack database published it (tests/fixtures/tumftm, at commit
+// 1764427 of github.com/TUMFTM/racetrack-database): its centre line every 5 m under a
+// '# x_m,y_m' header, not closed, and the minimum-curvature raceline, driven twice with no
+// clock (the raceline's rows twice, then its first row again: two whole loops back to the
+// start line). Declared a loop 12 m wide: two laps, Table I says so, every scored sample
+// equals a brute-force closest point of the published centre line, and the segments are the
+// circuit's own corners and curves (its lengths scaled to a 12 m road: segment_rule).
+TEST(CourseScale, TheTumftmMonzaFilesAsPublishedAreTwoLapsProjectedExactly) {
+  const std::string dir = std::string(MAGNAV_SOURCE_DIR) + "/tests/fixtures/tumftm/";
+  const auto points_m = [](const std::string& path) {
+    std::ifstream f(path);
+    std::string line;
+    std::vector<Vec2> pts;
+    while (std::getline(f, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      const std::size_t comma = line.find(',');
+      pts.push_back({std::stod(line.substr(0, comma)), std::stod(line.substr(comma + 1))});
+    }
+    return pts;
+  };
+  const std::vector<Vec2> centre = points_m(dir + "Monza_centerline.csv");
+  const std::vector<Vec2> raceline = points_m(dir + "Monza_raceline.csv");
+  ASSERT_GT(std::hypot(centre.back().x_mm - centre.front().x_mm, centre.back().y_mm - centre.front().y_mm), 4.0)
+      << "as published: the last point is not back at the first";
+  const auto tmp = std::filesystem::temp_directory_path() / "magnav-monza";
+  std::filesystem::create_directories(tmp);
+  std::vector<Vec2> driven = raceline;
+  driven.insert(driven.end(), raceline.begin(), raceline.end());
+  driven.push_back(raceline.front());
+  {
+    std::ofstream f(tmp / "monza-twice.csv");
+    f << "# x_m,y_m\n";
+    f.precision(17);
+    for (const Vec2& p : driven) f << p.x_mm << "," << p.y_mm << "\n";
+  }
+  CourseOptions course;
+  course.closed = true;
+  course.line_width_mm = 12000.0;
+  const Track track = load_track_file(dir + "Monza_centerline.csv", {}, course);
+  ASSERT_TRUE(track.closed);
+  EXPECT_EQ(track.segment_rule->straight_radius_mm, 2000.0 * 12000.0 / 15.0);
+  std::size_t corners = 0, curves = 0;
+  for (const TrackRegion& r : track.regions)
+    corners += r.kind == RegionKind::corner, curves += r.kind == RegionKind::curve;
+  EXPECT_GE(corners, 4u) << "the chicanes";
+  EXPECT_GE(curves, 3u) << "Curva Grande, Lesmo, Parabolica";
+  const AnalysedRun run = test::analyze_file((tmp / "monza-twice.csv").string(), track, {});
+  EXPECT_EQ(run.metrics.laps_completed, 2);
+  const std::string table = table_to_markdown(build_results_table({run.metrics}, {"raceline"}, track));
+  EXPECT_NE(table.find("2 laps"), std::string::npos) << table;
+  RunMetrics one = run.metrics;
+  one.laps_completed = 1;
+  const std::string singular = table_to_markdown(build_results_table({one}, {"raceline"}, track));
+  EXPECT_NE(singular.find("Completed (1 lap, "), std::string::npos) << singular;
+
+  std::vector<Vec2> centre_mm;
+  for (const Vec2& p : centre) centre_mm.push_back({p.x_mm * 1000.0, p.y_mm * 1000.0});
+  const double L = track.length_mm;
+  std::size_t scored = 0;
+  for (std::size_t k = 0; k < run.aligned.s_mm.size(); ++k) {
+    if (run.aligned.place[k] != Placement::on_track) continue;
+    const Vec2 q = {driven[k].x_mm * 1000.0, driven[k].y_mm * 1000.0};
+    const auto [d, s] = brute_closest(centre_mm, q);
+    EXPECT_NEAR(std::abs(run.aligned.e_mm[k]), d, 1e-6 * d + 1e-6) << "sample " << k;
+    EXPECT_LT(std::abs(std::remainder(run.aligned.s_mm[k] - s, L)), 1e-3) << "sample " << k;
+    ++scored;
+  }
+  EXPECT_EQ(scored, driven.size());
+  std::filesystem::remove_all(tmp);
+}
+
 }  // namespace
 }  // namespace magnav
