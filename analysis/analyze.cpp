@@ -25,6 +25,7 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
   read.columns.assign(wanted.begin(), wanted.end());
   read.renames = options.renames;
   read.topic = options.topic;
+  read.frame = options.frame;
   read.parallelism = options.parallelism;
   read.skip_when_present = aligned_telemetry_preferences();
   TelemetryTable log = read_log(path, read);
@@ -44,6 +45,11 @@ AnalysedRun aligned_run(const AnalysisInput& input, const Track& track, const An
   std::vector<std::vector<double>> converted;  // a table's or view's columns in other units, in the contract's
   if (input.kind != AnalysisInput::Kind::file && !options.topic.empty()) {
     throw InputError(input.source + ": " + option_ref("topic") + " picks a bag's pose topic, and this log is columns");
+  }
+  if (input.kind != AnalysisInput::Kind::file && !options.frame.empty()) {
+    throw InputError(input.source + ": " + option_ref("frame") +
+                     " picks a path through a bag's transform tree, and "
+                     "this log is columns");
   }
   switch (input.kind) {
     case AnalysisInput::Kind::file:
@@ -148,6 +154,12 @@ std::span<const DeclaredField<AnalysisOptions>> analysis_option_fields() {
        {},
        "a bag's pose topic (default: the one topic whose messages carry a pose)",
        field_of<O>(MAGNAV_MEMBER(topic))},
+      {"frame",
+       "",
+       {},
+       "a bag's transform tree: the pose of CHILD in PARENT, PARENT:CHILD (e.g. map:base_link), composed through /tf "
+       "and /tf_static, read instead of a pose topic",
+       field_of<O>(MAGNAV_MEMBER(frame))},
       {"route_end_tag", "", B::closed(0.0, 1 << 30),
        "track with junctions: the route ends at this tag, a stop (0: at the route's end)",
        field_of<O>(MAGNAV_MEMBER(route.end_tag))},

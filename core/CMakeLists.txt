@@ -22,6 +22,7 @@ add_library(magnav_core
   mcap_read.cpp
   decompress.cpp
   ros1_bag.cpp
+  tf_poses.cpp
   ros2_known_types.cpp
   ros2_message.cpp
   db3_read.cpp

@@ -76,6 +76,9 @@ std::vector<PoseTopic> pose_topics(const Bag& bag, const std::string& source) {
       }
       p.pose = pose_paths(*p.defs);
       if (!p.pose) p.why_not = "no pose";
+      if (ros2::normal_type_name(t.type) == "tf2_msgs/TFMessage") {
+        p.why_not = "a transform tree: read with `frame` PARENT:CHILD";
+      }
     }
     out.push_back(std::move(p));
   }

@@ -17,6 +17,7 @@
 #include "core/huge_pages.hpp"
 #include "core/ros1_bag.hpp"
 #include "core/text_lines.hpp"
+#include "core/tf_poses.hpp"
 
 namespace magnav {
 
@@ -82,11 +83,24 @@ std::string folder_bag(const std::string& folder) {
   return found.front();
 }
 
-// A log that is no bag given a topic: the topic picks nothing there, which is said.
+// A log that is no bag given a topic or a frame: they pick nothing there, which is said.
 void refuse_topic_outside_bag(const std::string& path, const TelemetryReadOptions& options, LogFormat f) {
   if (!options.topic.empty()) {
     throw InputError(path + ": `topic` picks a bag's pose topic, and this is a " + std::string(log_format_name(f)));
   }
+  if (!options.frame.empty()) {
+    throw InputError(path + ": `frame` picks a path through a bag's transform tree, and this is a " +
+                     std::string(log_format_name(f)));
+  }
+}
+
+// A bag's poses: its pose topic's, or with `frame` its transform tree's.
+TelemetryTable bag_poses(const Bag& bag, const std::string& path, const TelemetryReadOptions& options) {
+  if (options.frame.empty()) return read_bag_poses(bag, path, options.topic);
+  if (!options.topic.empty()) {
+    throw InputError(path + ": `topic` and `frame` both given: a pose topic, or a path through /tf, not both");
+  }
+  return read_tf_poses(bag, path, options.frame);
 }
 
 }  // namespace
@@ -174,11 +188,11 @@ TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& opt
       refuse_topic_outside_bag(path, options, f);
       return parse_tum_trajectory(text, path);
     case LogFormat::mcap:
-      return read_mcap_poses(text, path, options.topic);
+      return bag_poses(*open_mcap_bag(text, path), path, options);
     case LogFormat::rosbag2_db3:
-      return read_bag_poses(Db3Bag(path), path, options.topic);
+      return bag_poses(Db3Bag(path), path, options);
     case LogFormat::ros1_bag:
-      return read_bag_poses(*open_ros1_bag(text, path), path, options.topic);
+      return bag_poses(*open_ros1_bag(text, path), path, options);
     case LogFormat::rosbag2_folder:
       break;  // a folder is no file's format
   }

@@ -105,6 +105,8 @@ struct TelemetryReadOptions {
   bool require_time = true;  // false: a table of points (a track as a CSV of x, y)
   // A bag's pose topic ("/odom"); "": the one topic whose messages carry a pose.
   std::string topic;
+  // A bag's transform-tree path "PARENT:CHILD" (tf_poses.hpp), read instead of a pose topic.
+  std::string frame;
   // Non-empty: only these contract columns (in any unit spelling) are parsed; every other
   // column is skipped unparsed, extra columns too (a reader that needs a few of many).
   std::vector<TelemetryColumn> columns;

@@ -10,7 +10,7 @@ add_library(fuzz_sut STATIC
   ${root}/core/atomic_file.cpp ${root}/core/file_bytes.cpp ${root}/core/json_path.cpp ${root}/core/json_reader.cpp
   ${root}/core/telemetry.cpp ${root}/core/telemetry_read.cpp ${root}/core/csv_dialect.cpp ${root}/core/log_read.cpp
   ${root}/core/bag_poses.cpp ${root}/core/mcap_read.cpp ${root}/core/ros2_message.cpp ${root}/core/ros2_known_types.cpp ${root}/core/db3_read.cpp ${root}/core/telemetry_write.cpp
-  ${root}/core/decompress.cpp ${root}/core/ros1_bag.cpp
+  ${root}/core/decompress.cpp ${root}/core/ros1_bag.cpp ${root}/core/tf_poses.cpp
   ${root}/core/track.cpp ${root}/core/track_json.cpp ${root}/core/region_rule.cpp ${root}/core/track_segments.cpp ${root}/core/track_crossings.cpp
   ${root}/analysis/limits.cpp ${root}/analysis/check_report.cpp ${root}/analysis/metric_registry.cpp ${root}/core/format.cpp
   ${root}/core/run_status.cpp

@@ -1,16 +1,22 @@
 // Any bytes as an MCAP bag: its topics listed and its poses read (the schema parsed, the
-// CDR decoded), or an InputError; never a crash, never a read past the bytes.
+// CDR decoded) and a path through its transform tree, or an InputError; never a crash,
+// never a read past the bytes.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
 #include "core/bag_poses.hpp"
 #include "core/error.hpp"
+#include "core/tf_poses.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   try {
     magnav::mcap_topics_json(bytes, "fuzz.mcap");
+  } catch (const magnav::InputError&) {
+  }
+  try {
+    magnav::read_tf_poses(*magnav::open_mcap_bag(bytes, "fuzz.mcap"), "fuzz.mcap", "map:base_link");
   } catch (const magnav::InputError&) {
   }
   try {

@@ -179,14 +179,13 @@ def read_log(path, topic=None, frame=None):
     header, ';', tab or whitespace, a BOM), a TUM trajectory, a ROS 2 bag (MCAP, db3, a
     rosbag2 folder) or a ROS 1 bag (t_s, x_mm, y_mm, heading_rad from the pose's quaternion's yaw); units
     converted to the CSV contract's (x_m -> x_mm). topic= picks a bag's pose topic (default:
-    the one that carries a pose); frame= (a tf frame pair) is not read yet.
+    the one that carries a pose); frame="PARENT:CHILD" reads instead the pose of CHILD in
+    PARENT through the bag's transform tree (/tf, /tf_static), e.g. frame="map:base_link".
     """
     import pandas as pd
 
     path = _existing(path, "log")
-    if frame is not None:
-        raise ValueError(f"{path}: frame= picks a pose out of /tf; this version reads pose topics, not tf yet")
-    return pd.DataFrame(_magnav.read_log(path, topic or ""))
+    return pd.DataFrame(_magnav.read_log(path, topic or "", frame or ""))
 
 
 def analyze(log, track, name=None, **options):

@@ -85,7 +85,7 @@ TEST(Laps, ALoopDrivenTwiceIsTwoLapsAtAnySpacing) {
     EXPECT_TRUE(midway.primary.laps[1].complete);
     EXPECT_FALSE(midway.primary.laps[2].complete);
     const ResultsTable table = build_results_table({midway}, {"run"}, track);
-    EXPECT_NE(table_to_markdown(table).find("1 laps"), std::string::npos) << table_to_markdown(table);
+    EXPECT_NE(table_to_markdown(table).find("Completed (1 lap, "), std::string::npos) << table_to_markdown(table);
   }
 }
 

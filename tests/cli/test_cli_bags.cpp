@@ -87,6 +87,24 @@ TEST(CliBags, ARos1BagIsAnalysedWithNoTopicAsItsCsvIs) {
   expect_same_figures(a, analysed(dir, bag_fixture("odom-run.csv"), "csv"));
 }
 
+// A robot that records only its transform tree: --frame odom:base_link reads its path (1 ms
+// after odom-run's stamps), scored as odom-run.csv is.
+TEST(CliBags, ABagsTransformTreeIsAnalysedWithFrame) {
+  test::TempDir dir;
+  const auto tf = run_magnav("analyze " + quoted(bag_fixture("tf-run.mcap")) + " --track " + quoted(kCourse) +
+                             " --frame odom:base_link --out " + quoted(dir.file("tf")));
+  ASSERT_EQ(tf.exit_code, 0) << tf.err;
+  const nlohmann::json a = metrics_of(dir.file("tf")), b = analysed(dir, bag_fixture("odom-run.csv"), "csv");
+  EXPECT_EQ(a["overall"]["samples"], b["overall"]["samples"]);
+  // The same positions; the clock 1 ms on, its steps rounded anew at 1.7e9 s (to 1e-7 s).
+  EXPECT_EQ(a["overall"]["max_abs_mm"], b["overall"]["max_abs_mm"]);
+  EXPECT_NEAR(a["overall"]["rmse_mm"].get<double>(), b["overall"]["rmse_mm"].get<double>(), 1e-7);
+  const auto bad = run_magnav("analyze " + quoted(bag_fixture("tf-run.mcap")) + " --track " + quoted(kCourse) +
+                              " --frame odom --out " + quoted(dir.file("bad")));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--frame odom: expected PARENT:CHILD"), std::string::npos) << bad.err;
+}
+
 TEST(CliBags, LogInfoListsTheTopicsAndAWrongTopicIsRefusedInOneLine) {
   const auto info = run_magnav("log info " + quoted(bag_fixture("odom-run.mcap")));
   ASSERT_EQ(info.exit_code, 0) << info.err;

@@ -141,6 +141,65 @@ TEST(Ros1Bags, ReferenceWrittenBagsReadAsTheirCsvTwinInEveryCompression) {
   EXPECT_NEAR(by_topic["/odom"]["t_end_s"].get<double>(), t_s.back(), 1e-6);
 }
 
+TelemetryTable read_frame(const std::string& path, const std::string& frame) {
+  TelemetryReadOptions o;
+  o.frame = frame;
+  return read_log(path, o);
+}
+
+std::string frame_refusal(const std::string& path, const std::string& frame, const std::string& topic = "") {
+  try {
+    TelemetryReadOptions o;
+    o.frame = frame;
+    o.topic = topic;
+    read_log(path, o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(read)";
+}
+
+// The pose of base_link in map through the transform tree (map -> odom at 1 Hz, odom ->
+// base_link at 20 Hz, a static base_link -> laser), composed here as make_tf.mjs composed
+// tf-run.csv with its own arithmetic; the same from the MCAP and the ROS 1 bag. Through
+// odom alone it is odom-run.csv's path.
+TEST(TfFrames, APathThroughTheTreeIsComposedAsItsWriterComposedIt) {
+  const TelemetryTable expected = read_log(fixture("tf-run.csv"));
+  for (const char* bag : {"tf-run.mcap", "tf-run.bag"}) {
+    const TelemetryTable got = read_frame(fixture(bag), "map:base_link");
+    ASSERT_EQ(got.rows(), expected.rows()) << bag;
+    expect_rows_of_csv(got, expected, bag);
+  }
+  const TelemetryTable odom = read_frame(fixture("tf-run.mcap"), "odom:base_link");
+  const TelemetryTable run = read_log(fixture("odom-run.csv"));
+  ASSERT_EQ(odom.rows(), run.rows());
+  for (std::size_t i = 0; i < run.rows(); ++i) {
+    ASSERT_NEAR((*odom.column(TelemetryColumn::x_mm))[i], (*run.column(TelemetryColumn::x_mm))[i], 1e-9);
+    ASSERT_NEAR((*odom.column(TelemetryColumn::t_s))[i], (*run.column(TelemetryColumn::t_s))[i] + 0.001, 1e-6);
+  }
+  // The static link composes: laser in map is base_link's pose 0.1 m ahead along its heading.
+  const TelemetryTable laser = read_frame(fixture("tf-run.mcap"), "map:laser");
+  ASSERT_EQ(laser.rows(), expected.rows());
+  for (std::size_t i = 0; i < laser.rows(); i += 37) {
+    const double h = (*expected.column(TelemetryColumn::heading_rad))[i];
+    EXPECT_NEAR((*laser.column(TelemetryColumn::x_mm))[i],
+                (*expected.column(TelemetryColumn::x_mm))[i] + 100 * std::cos(h), 1e-6);
+    EXPECT_NEAR((*laser.column(TelemetryColumn::y_mm))[i],
+                (*expected.column(TelemetryColumn::y_mm))[i] + 100 * std::sin(h), 1e-6);
+  }
+  EXPECT_NE(frame_refusal(fixture("tf-run.mcap"), "map").find("expected PARENT:CHILD, e.g. map:base_link"),
+            std::string::npos);
+  const std::string lost = frame_refusal(fixture("tf-run.bag"), "map:camera");
+  EXPECT_NE(lost.find("never joins map to camera"), std::string::npos) << lost;
+  EXPECT_NE(lost.find("map -> odom"), std::string::npos) << lost;
+  EXPECT_NE(frame_refusal(fixture("odom-run.mcap"), "map:base_link").find("no tf2_msgs/TFMessage topic"),
+            std::string::npos);
+  EXPECT_NE(frame_refusal(fixture("tf-run.mcap"), "map:base_link", "/tf").find("not both"), std::string::npos);
+  EXPECT_NE(frame_refusal(fixture("odom-run.csv"), "map:base_link").find("this is a telemetry CSV"), std::string::npos);
+  EXPECT_NE(log_info_json(fixture("tf-run.mcap"))["topics"][0]["why_not"].get<std::string>().find("`frame`"),
+            std::string::npos);
+}
+
 TEST(Ros1Bags, ADamagedOrWrongBagIsRefusedSayingWhy) {
   const std::string good = bytes_of(fixture("odom-run.bag"));
   EXPECT_EQ(ros1_refusal(good), "(read)");

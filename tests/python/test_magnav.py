@@ -137,6 +137,11 @@ def test_a_ros2_bag_reads_and_analyses_as_its_csv_twin():
         magnav.read_log(bag, topic="/scan")
     with pytest.raises(ValueError, match="carries no pose"):
         magnav.analyze(bag, course, topic="/cmd_vel")
+    # The transform tree of a robot with no odometry topic (make_tf.mjs): map -> base_link.
+    tf = magnav.read_log(os.path.join(bags, "tf-run.mcap"), frame="map:base_link")
+    assert np.allclose(tf.to_numpy(), magnav.read_log(os.path.join(bags, "tf-run.csv")).to_numpy(), rtol=1e-12, atol=1e-9)
+    with pytest.raises(ValueError, match="expected PARENT:CHILD"):
+        magnav.read_log(os.path.join(bags, "tf-run.mcap"), frame="map")
     # The ROS 1 bag python3-rosbag wrote of the same run (make_ros1.py).
     ros1 = os.path.join(bags, "odom-run.bag")
     assert np.allclose(magnav.read_log(ros1).to_numpy(), magnav.read_log(csv).to_numpy(), rtol=1e-12, atol=0)
@@ -202,9 +207,9 @@ def test_every_analyze_option_of_the_cli_has_its_python_name():
                     magnav.analyze(log, PAPER, closed=True)
             else:
                 magnav.analyze(log, PAPER, **{py: value})
-        elif py == "topic":  # understood, and refused for a log that is no bag
+        elif py in ("topic", "frame"):  # understood, and refused for a log that is no bag
             with pytest.raises(ValueError, match="bag"):
-                magnav.analyze(log, track, topic="/odom")
+                magnav.analyze(log, track, **{py: "/odom" if py == "topic" else "map:base_link"})
         elif py in ("route", "route_end_tag"):  # understood, and refused on a track without junctions
             with pytest.raises(ValueError, match="junctions"):
                 magnav.analyze(log, track, **{py: defaults[py]})
