@@ -26,6 +26,7 @@ TelemetryTable read_aligned_columns(const std::string& path, const AnalysisOptio
   read.renames = options.renames;
   read.topic = options.topic;
   read.frame = options.frame;
+  read.pitch_topic = options.pitch_topic;
   read.parallelism = options.parallelism;
   read.skip_when_present = aligned_telemetry_preferences();
   TelemetryTable log = read_log(path, read);
@@ -45,6 +46,11 @@ AnalysedRun aligned_run(const AnalysisInput& input, const Track& track, const An
   std::vector<std::vector<double>> converted;  // a table's or view's columns in other units, in the contract's
   if (input.kind != AnalysisInput::Kind::file && !options.topic.empty()) {
     throw InputError(input.source + ": " + option_ref("topic") + " picks a bag's pose topic, and this log is columns");
+  }
+  if (input.kind != AnalysisInput::Kind::file && !options.pitch_topic.empty()) {
+    throw InputError(input.source + ": " + option_ref("pitch_topic") +
+                     " picks a bag's IMU topic, and this log is "
+                     "columns");
   }
   if (input.kind != AnalysisInput::Kind::file && !options.frame.empty()) {
     throw InputError(input.source + ": " + option_ref("frame") +
@@ -160,6 +166,12 @@ std::span<const DeclaredField<AnalysisOptions>> analysis_option_fields() {
        "a bag's transform tree: the pose of CHILD in PARENT, PARENT:CHILD (e.g. map:base_link), composed through /tf "
        "and /tf_static, read instead of a pose topic",
        field_of<O>(MAGNAV_MEMBER(frame))},
+      {"pitch_topic",
+       "",
+       {},
+       "a bag's IMU topic (sensor_msgs/msg/Imu): its orientation's pitch, interpolated at each pose, is the log's "
+       "pitch_deg",
+       field_of<O>(MAGNAV_MEMBER(pitch_topic))},
       {"route_end_tag", "", B::closed(0.0, 1 << 30),
        "track with junctions: the route ends at this tag, a stop (0: at the route's end)",
        field_of<O>(MAGNAV_MEMBER(route.end_tag))},

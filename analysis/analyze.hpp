@@ -19,8 +19,9 @@ struct AnalysisOptions {
   MetricsOptions metrics;
   // NEW=OLD: the log's column OLD read as NEW (see TelemetryReadOptions::renames).
   std::vector<std::pair<std::string, std::string>> renames;
-  std::string topic;  // a bag's pose topic; "": the one topic whose messages carry a pose
-  std::string frame;  // a bag's transform-tree path "PARENT:CHILD", read instead of a pose topic
+  std::string topic;        // a bag's pose topic; "": the one topic whose messages carry a pose
+  std::string frame;        // a bag's transform-tree path "PARENT:CHILD", read instead of a pose topic
+  std::string pitch_topic;  // a bag's IMU topic, whose pitch becomes pitch_deg
   // A track with junctions: the plan and where the route ends (scoring_route).
   RouteRequest route;
   // The cores the analysis may use: the reading, the alignment and the metrics of a long

@@ -33,3 +33,10 @@ if(MAGNAV_BENCH_MUJOCO_LIBRARY AND MAGNAV_BENCH_MUJOCO_INCLUDE)
   target_link_libraries(magnav_bench_mujoco_plant PRIVATE ${MAGNAV_BENCH_MUJOCO_LIBRARY})
   magnav_warnings(magnav_bench_mujoco_plant)
 endif()
+
+# The bag benchmark's bag and its CSV twin, and the decompressor's own speed (scripts/bench.sh).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MAGNAV_BENCH_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+add_executable(magnav_bench_bag bench_bag.cpp)
+target_link_libraries(magnav_bench_bag PRIVATE magnav_core PkgConfig::MAGNAV_BENCH_ZSTD)
+magnav_warnings(magnav_bench_bag)

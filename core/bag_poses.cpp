@@ -204,6 +204,60 @@ TelemetryTable read_bag_poses(const Bag& bag, const std::string& source, const s
   return t;
 }
 
+void add_imu_pitch(TelemetryTable& poses, const Bag& bag, const std::string& source, const std::string& imu_topic) {
+  const std::vector<PoseTopic> topics = pose_topics(bag, source);
+  const PoseTopic* imu = nullptr;
+  for (const PoseTopic& t : topics) {
+    if (t.topic->name == imu_topic) imu = &t;
+  }
+  if (!imu) throw InputError(source + ": no topic " + imu_topic + "; the bag has " + topic_list(topics, false));
+  const std::string what = source + ": topic " + imu_topic + " (" + imu->topic->type + ")";
+  if (!imu->defs || ros2::type_at(*imu->defs, "orientation") != "geometry_msgs/Quaternion" ||
+      ros2::type_at(*imu->defs, "header.stamp") != "builtin_interfaces/Time") {
+    throw InputError(what + " has no stamped orientation to take a pitch from (sensor_msgs/msg/Imu has)");
+  }
+  const ros2::CdrFields fields(
+      *imu->defs,
+      {"header.stamp.sec", "header.stamp.nanosec", "orientation.x", "orientation.y", "orientation.z", "orientation.w"},
+      imu->ros);
+  std::vector<double> t_imu, pitch;
+  double v[6];
+  std::size_t index = 0;
+  bag.for_each_message(imu->index, [&](uint64_t, std::span<const uint8_t> data) {
+    if (!fields.decode(data, v)) {
+      throw InputError(what + ": message " + std::to_string(index) + " is shorter than its type");
+    }
+    ++index;
+    const double qx = v[2], qy = v[3], qz = v[4], qw = v[5];
+    const double n2 = qx * qx + qy * qy + qz * qz + qw * qw;
+    const double s = n2 > 0.0 ? 2.0 * (qw * qy - qz * qx) / n2 : NAN;  // sin(pitch), for any norm
+    t_imu.push_back(v[0] + v[1] / 1e9);
+    pitch.push_back(std::asin(std::clamp(s, -1.0, 1.0)) * 180.0 / M_PI);
+  });
+  if (t_imu.empty()) throw InputError(what + " has no messages");
+  // The column added first (adding it may move the others), its rows then written.
+  const std::size_t at = static_cast<std::size_t>(poses.add_column("pitch_deg"));
+  const Column<double>& t = *poses.column(TelemetryColumn::t_s);
+  Column<double>& out = poses.columns[at];
+  out.clear();
+  std::size_t k = 0;  // the IMU's sample at or before t[i], both in time order
+  constexpr double kGapS = 1.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    while (k + 1 < t_imu.size() && t_imu[k + 1] <= t[i]) ++k;
+    if (t[i] < t_imu.front() || t[i] > t_imu.back()) {
+      out.push_back(NAN);
+    } else if (k + 1 == t_imu.size() || t_imu[k] == t[i]) {
+      out.push_back(pitch[k]);
+    } else if (t_imu[k + 1] - t_imu[k] > kGapS) {
+      out.push_back(NAN);
+    } else {
+      const double f = (t[i] - t_imu[k]) / (t_imu[k + 1] - t_imu[k]);
+      out.push_back(pitch[k] + f * (pitch[k + 1] - pitch[k]));
+    }
+  }
+  poses.source_columns.push_back(imu_topic);
+}
+
 nlohmann::json bag_topics_json(const Bag& bag, const std::string& source) {
   nlohmann::json out = nlohmann::json::array();
   for (const PoseTopic& p : pose_topics(bag, source)) {

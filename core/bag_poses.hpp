@@ -46,6 +46,13 @@ class Bag {
 // schema that does not parse, a type it has no definition of, a message shorter than its
 // type, a pose topic with no messages.
 TelemetryTable read_bag_poses(const Bag& bag, const std::string& source, const std::string& topic);
+// The pitch of an IMU topic (sensor_msgs/msg/Imu, or any type with `orientation` of
+// geometry_msgs/Quaternion and a header) added to `poses` as pitch_deg: the orientation's
+// rotation about its y axis (REP 103: x forward, y left; the nose-down angle), in degrees,
+// interpolated linearly at each pose's t_s between the IMU's stamps (NaN outside its span,
+// or across a gap of more than a second). Throws InputError naming the file and topic: no
+// such topic (with those there are), a type with no orientation, an IMU with no messages.
+void add_imu_pitch(TelemetryTable& poses, const Bag& bag, const std::string& source, const std::string& imu_topic);
 // Each topic of the bag: its type, messages, time span (s) and whether analyze reads it.
 nlohmann::json bag_topics_json(const Bag& bag, const std::string& source);
 

@@ -92,15 +92,22 @@ void refuse_topic_outside_bag(const std::string& path, const TelemetryReadOption
     throw InputError(path + ": `frame` picks a path through a bag's transform tree, and this is a " +
                      std::string(log_format_name(f)));
   }
+  if (!options.pitch_topic.empty()) {
+    throw InputError(path + ": `pitch_topic` picks a bag's IMU topic, and this is a " +
+                     std::string(log_format_name(f)));
+  }
 }
 
-// A bag's poses: its pose topic's, or with `frame` its transform tree's.
+// A bag's poses: its pose topic's, or with `frame` its transform tree's; with
+// `pitch_topic`, the IMU's pitch at each.
 TelemetryTable bag_poses(const Bag& bag, const std::string& path, const TelemetryReadOptions& options) {
-  if (options.frame.empty()) return read_bag_poses(bag, path, options.topic);
-  if (!options.topic.empty()) {
+  if (!options.frame.empty() && !options.topic.empty()) {
     throw InputError(path + ": `topic` and `frame` both given: a pose topic, or a path through /tf, not both");
   }
-  return read_tf_poses(bag, path, options.frame);
+  TelemetryTable t =
+      options.frame.empty() ? read_bag_poses(bag, path, options.topic) : read_tf_poses(bag, path, options.frame);
+  if (!options.pitch_topic.empty()) add_imu_pitch(t, bag, path, options.pitch_topic);
+  return t;
 }
 
 }  // namespace

@@ -107,6 +107,8 @@ struct TelemetryReadOptions {
   std::string topic;
   // A bag's transform-tree path "PARENT:CHILD" (tf_poses.hpp), read instead of a pose topic.
   std::string frame;
+  // A bag's IMU topic whose orientation's pitch becomes pitch_deg (add_imu_pitch); "": none.
+  std::string pitch_topic;
   // Non-empty: only these contract columns (in any unit spelling) are parsed; every other
   // column is skipped unparsed, extra columns too (a reader that needs a few of many).
   std::vector<TelemetryColumn> columns;

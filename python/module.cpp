@@ -186,13 +186,15 @@ py::tuple simulate(const std::string& scenario_json, const std::string& source, 
 
 // A log file's columns as the reader makes them (any format it tells apart, units converted
 // to the contract's), by name.
-py::dict read_log_columns(const std::string& path, const std::string& topic, const std::string& frame) {
+py::dict read_log_columns(const std::string& path, const std::string& topic, const std::string& frame,
+                          const std::string& pitch_topic) {
   TelemetryTable t;
   {
     py::gil_scoped_release free;
     TelemetryReadOptions options;
     options.topic = topic;
     options.frame = frame;
+    options.pitch_topic = pitch_topic;
     t = read_log(path, options);
   }
   py::dict columns;
@@ -267,7 +269,7 @@ PYBIND11_MODULE(_magnav, m) {
   m.def("analyze_file", &analyze_file, py::arg("path"), py::arg("track"), py::arg("options_json"), py::arg("name"));
   m.def("analyze_columns", &analyze_columns, py::arg("names"), py::arg("arrays"), py::arg("track"),
         py::arg("options_json"), py::arg("name"), py::arg("source"));
-  m.def("read_log", &read_log_columns, py::arg("path"), py::arg("topic"), py::arg("frame"));
+  m.def("read_log", &read_log_columns, py::arg("path"), py::arg("topic"), py::arg("frame"), py::arg("pitch_topic"));
   // The declared keywords by group: what analyze and Track.load take (analyze_options.hpp).
   m.def("option_names", [] {
     const auto names = [](auto table) {

@@ -17,6 +17,10 @@
 #     max, RMSE and IAE, the deviation CSV; its agreement with magnav's numbers is printed),
 #     a 1,000-run sweep on 1 and 2 jobs, the main job's figures. Ratios are MagNav's speed
 #     over the peer's (> 1: MagNav faster);
+#   - a ROS 2 bag of the million-row log's poses (bench/bench_bag.cpp: nav_msgs/msg/Odometry
+#     in zstd chunks with their indexes) analysed beside its CSV twin as whole processes, by
+#     turns, with each one's peak memory; in process, the bag's read beside its chunks' zstd
+#     decompression alone (the floor under any reader of it);
 #   - the limits under them: a process that does nothing (/bin/true), the ceiling of any
 #     whole-process ratio; the log's bytes read from the page cache, the floor under any
 #     reader of it.
@@ -26,7 +30,7 @@
 # (default 21).
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-MAGNAV_SETUP_EXTRA_PACKAGES="python3-pandas python3-numpy python3-scipy" "$repo_root/scripts/setup.sh"
+MAGNAV_SETUP_EXTRA_PACKAGES="python3-pandas python3-numpy python3-scipy time" "$repo_root/scripts/setup.sh"
 build="${MAGNAV_BUILD_DIR:-"$repo_root/build"}"
 for b in "$build"/bench/magnav_bench_{sim,analysis,render}; do
   [ -x "$b" ] || continue
@@ -189,6 +193,23 @@ if "$python" -c "import pandas, numpy, scipy" 2>/dev/null && [ -f "$build/python
   printf '%-58s %10.1fms %10.1fms %9.2fx   (%s, %s)\n' "  the same as whole processes (pandas' read of the CSV in both)" \
     "$t_py" "$t_py_peer" "$r_py" "$("${A[@]}")" "$("${B[@]}")"
 fi
+
+# A ROS 2 bag of the same poses beside its CSV twin (the same figures: metrics.json equal),
+# as whole processes by turns (goal: the bag at most 1.5x the CSV); peak memory of each
+# (GNU time's maximum resident set); in process, the poses read from the bag over the zstd
+# decompression of its chunks alone.
+echo "== a ROS 2 bag ($(nproc) cores, $repeat runs of each by turns)"
+"$build/bench/magnav_bench_bag" --write "$work/million.csv" "$work/million.mcap" "$work/million-twin.csv"
+A=("$build/magnav" analyze "$work/million-twin.csv" --track "$sc/tracks/paper.json" --out "$work/twin")
+B=("$build/magnav" analyze "$work/million.mcap" --track "$sc/tracks/paper.json" --out "$work/bag")
+read -r t_twin t_bag r_bag <<<"$(paired_ms "$repeat")"
+peak_mib() { /usr/bin/time -f %M "$@" 2>&1 >/dev/null | tail -n 1 | awk '{ printf "%.1f", $1 / 1024 }'; }
+read -r t_bag_read t_zstd <<<"$("$build/bench/magnav_bench_bag" --read-ms "$work/million.mcap")"
+printf '%-58s %10.1fms %10.1fms %9.2fx   goal <= 1.5x: %s\n' "  analyze: 1 M Odometry as CSV, as an MCAP bag (bag/CSV)" \
+  "$t_twin" "$t_bag" "$r_bag" "$(awk -v r="$r_bag" 'BEGIN { print (r <= 1.5 ? "met" : sprintf("missed by %.2fx", r / 1.5)) }')"
+printf '%-58s %9.1fMiB %9.1fMiB\n' "  peak memory: the CSV's analyze, the bag's" "$(peak_mib "${A[@]}")" "$(peak_mib "${B[@]}")"
+printf '%-58s %10.1fms %10.1fms %9.2fx\n' "  in process: zstd alone, the bag's poses read (read/zstd)" "$t_zstd" "$t_bag_read" \
+  "$(awk -v a="$t_zstd" -v b="$t_bag_read" 'BEGIN { printf "%.2f", b / a }')"
 
 cat >"$work/sweep.json" <<JSON
 {"name": "bench", "scenario": "$sc/paper-magnetic.json",

@@ -172,7 +172,7 @@ def _columns_of(log):
     return [n for n, _ in items], arrays
 
 
-def read_log(path, topic=None, frame=None):
+def read_log(path, topic=None, frame=None, pitch_topic=None):
     """A log file's columns as `magnav analyze` reads them, as a pandas DataFrame.
 
     Any format the reader tells apart by content: a telemetry CSV in any dialect (a '#'
@@ -180,12 +180,13 @@ def read_log(path, topic=None, frame=None):
     rosbag2 folder) or a ROS 1 bag (t_s, x_mm, y_mm, heading_rad from the pose's quaternion's yaw); units
     converted to the CSV contract's (x_m -> x_mm). topic= picks a bag's pose topic (default:
     the one that carries a pose); frame="PARENT:CHILD" reads instead the pose of CHILD in
-    PARENT through the bag's transform tree (/tf, /tf_static), e.g. frame="map:base_link".
+    PARENT through the bag's transform tree (/tf, /tf_static), e.g. frame="map:base_link";
+    pitch_topic= names an IMU topic (sensor_msgs/msg/Imu) whose pitch becomes pitch_deg.
     """
     import pandas as pd
 
     path = _existing(path, "log")
-    return pd.DataFrame(_magnav.read_log(path, topic or "", frame or ""))
+    return pd.DataFrame(_magnav.read_log(path, topic or "", frame or "", pitch_topic or ""))
 
 
 def analyze(log, track, name=None, **options):

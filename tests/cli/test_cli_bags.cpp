@@ -105,6 +105,19 @@ TEST(CliBags, ABagsTransformTreeIsAnalysedWithFrame) {
   EXPECT_NE(bad.err.find("--frame odom: expected PARENT:CHILD"), std::string::npos) << bad.err;
 }
 
+// --pitch-topic: the IMU's pitch is scored as the log's (metrics.json's pitch figures).
+TEST(CliBags, AnImuTopicGivesTheRunItsPitch) {
+  test::TempDir dir;
+  const auto run = run_magnav("analyze " + quoted(bag_fixture("imu-run.mcap")) + " --track " + quoted(kCourse) +
+                              " --pitch-topic /imu --out " + quoted(dir.file("imu")));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json m = metrics_of(dir.file("imu"));
+  EXPECT_GT(m["pitch"]["max_abs_deg"].get<double>(), 1.9) << m["pitch"].dump();
+  EXPECT_LE(m["pitch"]["max_abs_deg"].get<double>(), 2.0);
+  const nlohmann::json plain = analysed(dir, bag_fixture("imu-run.mcap"), "plain");
+  EXPECT_TRUE(plain["pitch"]["max_abs_deg"].is_null()) << "no IMU named: no pitch";
+}
+
 TEST(CliBags, LogInfoListsTheTopicsAndAWrongTopicIsRefusedInOneLine) {
   const auto info = run_magnav("log info " + quoted(bag_fixture("odom-run.mcap")));
   ASSERT_EQ(info.exit_code, 0) << info.err;

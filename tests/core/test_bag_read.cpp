@@ -200,6 +200,42 @@ TEST(TfFrames, APathThroughTheTreeIsComposedAsItsWriterComposedIt) {
             std::string::npos);
 }
 
+// An IMU beside the pose topic (make_imu.mjs: /imu at 100 Hz, pitching 2 degrees at
+// 0.5 Hz on top of the heading): its pitch, interpolated at each pose's stamp, is the log's
+// pitch_deg, as the generator interpolated it with its own arithmetic (imu-run.csv); none
+// before the IMU's first sample.
+TEST(ImuPitch, AnImuTopicsPitchIsReadAtEachPose) {
+  TelemetryReadOptions o;
+  o.pitch_topic = "/imu";
+  const TelemetryTable got = read_log(fixture("imu-run.mcap"), o);
+  const TelemetryTable expected = read_log(fixture("imu-run.csv"));
+  ASSERT_EQ(got.rows(), expected.rows());
+  expect_rows_of_csv(got, expected, "imu-run");
+  const Column<double>& pitch = *got.column(TelemetryColumn::pitch_deg);
+  const Column<double>& want = *expected.column(TelemetryColumn::pitch_deg);
+  EXPECT_TRUE(std::isnan(pitch[0])) << "before the IMU's first sample";
+  double largest = 0.0;
+  for (std::size_t i = 1; i < pitch.size(); ++i) {
+    // To 1e-6 degree: a stamp of 1.7e9 s holds its time to 2.4e-7 s, the pitch moves 6e-3 degrees a ms.
+    ASSERT_NEAR(pitch[i], want[i], 1e-6) << "row " << i;
+    largest = std::max(largest, std::abs(pitch[i]));
+  }
+  EXPECT_GT(largest, 1.9);
+  EXPECT_LE(largest, 2.0);
+  const auto refusal = [&](const std::string& topic) {
+    try {
+      TelemetryReadOptions bad;
+      bad.pitch_topic = topic;
+      read_log(fixture("imu-run.mcap"), bad);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(read)");
+  };
+  EXPECT_NE(refusal("/imu0").find("no topic /imu0; the bag has /odom"), std::string::npos) << refusal("/imu0");
+  EXPECT_NE(refusal("/odom").find("has no stamped orientation"), std::string::npos) << refusal("/odom");
+}
+
 TEST(Ros1Bags, ADamagedOrWrongBagIsRefusedSayingWhy) {
   const std::string good = bytes_of(fixture("odom-run.bag"));
   EXPECT_EQ(ros1_refusal(good), "(read)");

@@ -142,6 +142,9 @@ def test_a_ros2_bag_reads_and_analyses_as_its_csv_twin():
     assert np.allclose(tf.to_numpy(), magnav.read_log(os.path.join(bags, "tf-run.csv")).to_numpy(), rtol=1e-12, atol=1e-9)
     with pytest.raises(ValueError, match="expected PARENT:CHILD"):
         magnav.read_log(os.path.join(bags, "tf-run.mcap"), frame="map")
+    # An IMU topic's pitch beside the poses (make_imu.mjs).
+    imu = magnav.read_log(os.path.join(bags, "imu-run.mcap"), pitch_topic="/imu")
+    assert 1.9 < np.nanmax(np.abs(imu["pitch_deg"].to_numpy())) <= 2.0
     # The ROS 1 bag python3-rosbag wrote of the same run (make_ros1.py).
     ros1 = os.path.join(bags, "odom-run.bag")
     assert np.allclose(magnav.read_log(ros1).to_numpy(), magnav.read_log(csv).to_numpy(), rtol=1e-12, atol=0)
@@ -207,9 +210,9 @@ def test_every_analyze_option_of_the_cli_has_its_python_name():
                     magnav.analyze(log, PAPER, closed=True)
             else:
                 magnav.analyze(log, PAPER, **{py: value})
-        elif py in ("topic", "frame"):  # understood, and refused for a log that is no bag
+        elif py in ("topic", "frame", "pitch_topic"):  # understood, and refused for a log that is no bag
             with pytest.raises(ValueError, match="bag"):
-                magnav.analyze(log, track, **{py: "/odom" if py == "topic" else "map:base_link"})
+                magnav.analyze(log, track, **{py: "map:base_link" if py == "frame" else "/odom"})
         elif py in ("route", "route_end_tag"):  # understood, and refused on a track without junctions
             with pytest.raises(ValueError, match="junctions"):
                 magnav.analyze(log, track, **{py: defaults[py]})
