@@ -33,10 +33,10 @@ add_library(magnav_core
 )
 target_include_directories(magnav_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-# The bags' chunk compressions (Debian's libzstd and liblz4), their CRC (zlib's) and
+# The bags' chunk compressions (Debian's libzstd and liblz4), their CRC (libdeflate's) and
 # rosbag2's SQLite files.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(MAGNAV_BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3 zlib)
+pkg_check_modules(MAGNAV_BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3 libdeflate)
 find_package(BZip2 REQUIRED)  # ROS 1 bags' bz2 chunks
 target_link_libraries(magnav_core PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads PkgConfig::MAGNAV_BAG_CODECS
                                                                           BZip2::BZip2)

@@ -127,7 +127,8 @@ const PoseTopic& chosen_topic(const std::vector<PoseTopic>& topics, const std::s
 // An MCAP file as a Bag: its channels with their schemas and counts.
 class McapBag : public Bag {
  public:
-  McapBag(std::string_view bytes, const std::string& source) : reader_(bytes, source) {
+  McapBag(std::string_view bytes, const std::string& source, Parallelism parallelism)
+      : reader_(bytes, source), parallelism_(parallelism) {
     const auto spans = reader_.channel_spans();
     for (const auto& [id, ch] : reader_.channels()) {
       BagTopic t;
@@ -150,11 +151,12 @@ class McapBag : public Bag {
   const std::vector<BagTopic>& topics() const override { return topics_; }
   void for_each_message(std::size_t topic,
                         const std::function<void(uint64_t, std::span<const uint8_t>)>& each) const override {
-    reader_.for_each_message(ids_[topic], each);
+    reader_.for_each_message(ids_[topic], each, parallelism_);
   }
 
  private:
   mcap::Reader reader_;
+  Parallelism parallelism_;
   std::vector<uint16_t> ids_;
   std::vector<BagTopic> topics_;
 };
@@ -274,16 +276,16 @@ nlohmann::json bag_topics_json(const Bag& bag, const std::string& source) {
   return out;
 }
 
-std::unique_ptr<Bag> open_mcap_bag(std::string_view bytes, const std::string& source) {
-  return std::make_unique<McapBag>(bytes, source);
+std::unique_ptr<Bag> open_mcap_bag(std::string_view bytes, const std::string& source, Parallelism parallelism) {
+  return std::make_unique<McapBag>(bytes, source, parallelism);
 }
 
 TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic) {
-  return read_bag_poses(McapBag(bytes, source), source, topic);
+  return read_bag_poses(McapBag(bytes, source, Parallelism{1}), source, topic);
 }
 
 nlohmann::json mcap_topics_json(std::string_view bytes, const std::string& source) {
-  return bag_topics_json(McapBag(bytes, source), source);
+  return bag_topics_json(McapBag(bytes, source, Parallelism{1}), source);
 }
 
 }  // namespace magnav

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/concurrency.hpp"
 #include "core/telemetry.hpp"
 
 namespace magnav {
@@ -56,8 +57,10 @@ void add_imu_pitch(TelemetryTable& poses, const Bag& bag, const std::string& sou
 // Each topic of the bag: its type, messages, time span (s) and whether analyze reads it.
 nlohmann::json bag_topics_json(const Bag& bag, const std::string& source);
 
-// The MCAP file in `bytes` (which must outlive it) as a Bag.
-std::unique_ptr<Bag> open_mcap_bag(std::string_view bytes, const std::string& source);
+// The MCAP file in `bytes` (which must outlive it) as a Bag; `parallelism`: whether its
+// chunks are decompressed on a second core while the first hands out messages.
+std::unique_ptr<Bag> open_mcap_bag(std::string_view bytes, const std::string& source,
+                                   Parallelism parallelism = Parallelism{1});
 // read_bag_poses and bag_topics_json of an MCAP file's bytes.
 TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic);
 nlohmann::json mcap_topics_json(std::string_view bytes, const std::string& source);

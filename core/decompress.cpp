@@ -73,14 +73,24 @@ class Decoder {
 }  // namespace
 
 std::string decompressed(std::string_view codec, std::string_view in, uint64_t size, const std::string& where) {
+  std::string out;
+  decompress_into(out, codec, in, size, where);
+  return out;
+}
+
+void decompress_into(std::string& out, std::string_view codec, std::string_view in, uint64_t size,
+                     const std::string& where) {
   const auto damaged = [&] {
     return InputError(where + "a " + std::string(codec) + " chunk that does not decompress (a damaged file)");
   };
-  if (size == 0) return {};
+  out.clear();
+  if (size == 0) return;
   Decoder decoder(codec);
   if (!decoder.ready()) throw damaged();
-  std::string out;
-  out.resize(static_cast<std::size_t>(std::min<uint64_t>(size, 4 * in.size() + 4096)));
+  // As much as the buffer already holds, else what the input is likely to hold: a chunk
+  // that claims more than it holds is not given that memory up front.
+  out.resize(
+      static_cast<std::size_t>(std::min<uint64_t>(size, std::max<uint64_t>(out.capacity(), 4 * in.size() + 4096))));
   std::size_t written = 0, read = 0;
   Decoder::Step step = Decoder::Step::more;
   while (step == Decoder::Step::more) {
@@ -95,7 +105,7 @@ std::string decompressed(std::string_view codec, std::string_view in, uint64_t s
     }
   }
   if (step != Decoder::Step::ended || written != size) throw damaged();
-  return out;
+  out.resize(written);
 }
 
 }  // namespace magnav

@@ -13,5 +13,9 @@ namespace magnav {
 // claims more than it holds costs no more memory than it holds. Throws InputError
 // beginning with `where` for a stream that does not decompress to `size` bytes.
 std::string decompressed(std::string_view codec, std::string_view in, uint64_t size, const std::string& where);
+// The same into `out`, whose memory is reused (a reader of many chunks touches fresh pages
+// once, not at every chunk).
+void decompress_into(std::string& out, std::string_view codec, std::string_view in, uint64_t size,
+                     const std::string& where);
 
 }  // namespace magnav

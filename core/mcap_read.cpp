@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <future>
 
-#include <zlib.h>
+#include <libdeflate.h>
 
 #include "core/decompress.hpp"
 #include "core/error.hpp"
@@ -100,13 +101,9 @@ Channel channel_of(Fields f) {
 }  // namespace
 
 uint32_t crc32(std::string_view bytes, uint32_t crc) {
-  // zlib's: the same CRC, several times faster than a byte-wise table over a chunk's megabytes.
-  while (!bytes.empty()) {
-    const std::size_t n = std::min<std::size_t>(bytes.size(), 1u << 30);
-    crc = static_cast<uint32_t>(::crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(n)));
-    bytes.remove_prefix(n);
-  }
-  return crc;
+  // libdeflate's: the same CRC, carry-less multiplication where the processor has it, over
+  // twice zlib's speed (a million Odometry messages are 750 MB of chunk records to check).
+  return libdeflate_crc32(crc, bytes.data(), bytes.size());
 }
 
 Reader::Reader(std::string_view bytes, std::string source) : bytes_(bytes), source_(std::move(source)) {
@@ -173,7 +170,12 @@ std::string_view Reader::record_at(uint64_t offset, uint8_t op, const char* what
   return bytes_.substr(offset + 9, length);
 }
 
-std::string Reader::decompressed_chunk(std::string_view body, uint64_t offset) const {
+const std::string& Reader::decompressed_chunk(std::string_view body, uint64_t offset) const {
+  decompress_chunk(body, offset, chunk_buffer_);
+  return chunk_buffer_;
+}
+
+void Reader::decompress_chunk(std::string_view body, uint64_t offset, std::string& out) const {
   Fields f(body, source_, offset, "chunk");
   f.number<uint64_t>();  // message start time
   f.number<uint64_t>();  // message end time
@@ -182,18 +184,16 @@ std::string Reader::decompressed_chunk(std::string_view body, uint64_t offset) c
   const std::string compression = f.text();
   const std::string_view data = f.bytes(f.number<uint64_t>());
   const std::string where = source_ + ": " + byte_at(offset) + ": ";
-  std::string out;
   if (compression.empty()) {
     if (data.size() != size)
       throw InputError(where + "an uncompressed chunk whose size is not its records' (a damaged file)");
     out.assign(data);
   } else if (compression == "zstd" || compression == "lz4") {
-    out = decompressed(compression, data, size, where);
+    decompress_into(out, compression, data, size, where);
   } else {
     throw InputError(where + "a chunk compressed as '" + compression + "': MCAP's are none, zstd and lz4");
   }
   if (crc != 0 && crc32(out) != crc) throw InputError(where + "a chunk whose CRC does not match (a damaged file)");
-  return out;
 }
 
 void Reader::read_summary(uint64_t summary_start) {
@@ -255,9 +255,14 @@ void Reader::scan_data_section() {
       span.include(f.number<uint64_t>());
       ++span.messages;
     } else if (op == kChunk) {
-      const std::string records = decompressed_chunk(body, offset);
-      walk_records(records, offset, true,
-                   [&](uint8_t o, std::string_view b, uint64_t) { return self(o, b, offset, self); });
+      const std::string& records = decompressed_chunk(body, offset);
+      walk_records(records, offset, true, [&](uint8_t o, std::string_view b, uint64_t) {
+        // A chunk holds schemas, channels and messages only (and its records live in the
+        // one chunk buffer, which a chunk inside would overwrite).
+        if (o == kChunk)
+          throw InputError(source_ + ": " + byte_at(offset) + ": a chunk inside a chunk (a damaged file)");
+        return self(o, b, offset, self);
+      });
     } else if (op == kDataEnd) {
       Fields f(body, source_, offset, "data end");
       const uint32_t crc = f.number<uint32_t>();
@@ -292,8 +297,8 @@ std::map<uint16_t, ChannelSpan> Reader::channel_spans() const {
   return out;
 }
 
-void Reader::for_each_message(uint16_t channel,
-                              const std::function<void(uint64_t, std::span<const uint8_t>)>& each) const {
+void Reader::for_each_message(uint16_t channel, const std::function<void(uint64_t, std::span<const uint8_t>)>& each,
+                              Parallelism parallelism) const {
   const auto on_message = [&](std::string_view body, uint64_t offset) {
     Fields f(body, source_, offset, "message");
     if (f.number<uint16_t>() != channel) return;
@@ -304,16 +309,32 @@ void Reader::for_each_message(uint16_t channel,
     each(log_time, {reinterpret_cast<const uint8_t*>(data.data()), data.size()});
   };
   const auto in_chunk = [&](std::string_view body, uint64_t offset) {
-    const std::string records = decompressed_chunk(body, offset);
+    const std::string& records = decompressed_chunk(body, offset);
     walk_records(records, offset, true, [&](uint8_t op, std::string_view b, uint64_t) {
       if (op == kMessage) on_message(b, offset);
       return true;
     });
   };
   if (indexed_) {
+    std::vector<const ChunkRef*> wanted;
     for (const ChunkRef& c : chunks_) {
-      if (!c.channels.contains(channel)) continue;  // a chunk of other topics: not decompressed
-      in_chunk(record_at(c.offset, kChunk, "chunk"), c.offset);
+      if (c.channels.contains(channel)) wanted.push_back(&c);  // a chunk of other topics: not decompressed
+    }
+    // Two buffers by turns: chunk k + 1 decompressed (beside, where allowed) while chunk k's
+    // messages are handed out. The future joins in its destructor, also if `each` throws.
+    std::string buffers[2];
+    const auto prepare = [&](std::size_t k) {
+      decompress_chunk(record_at(wanted[k]->offset, kChunk, "chunk"), wanted[k]->offset, buffers[k % 2]);
+    };
+    std::future<void> next;
+    if (!wanted.empty()) prepare(0);
+    for (std::size_t k = 0; k < wanted.size(); ++k) {
+      if (next.valid()) next.get();
+      if (k + 1 < wanted.size()) next = start_beside(parallelism, [&, k] { prepare(k + 1); });
+      walk_records(buffers[k % 2], wanted[k]->offset, true, [&](uint8_t op, std::string_view b, uint64_t) {
+        if (op == kMessage) on_message(b, wanted[k]->offset);
+        return true;
+      });
     }
     return;
   }

@@ -19,6 +19,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/concurrency.hpp"
+
 namespace magnav::mcap {
 
 struct Schema {
@@ -59,9 +61,11 @@ class Reader {
   std::map<uint16_t, ChannelSpan> channel_spans() const;
 
   // Every message of `channel`, in file order: its log time (ns) and its bytes. The bytes
-  // live until the callback returns.
+  // live until the callback returns. Where `parallelism` allows, the next chunk is
+  // decompressed and checked on a second core while this one's messages are handed out.
   void for_each_message(uint16_t channel,
-                        const std::function<void(uint64_t log_time_ns, std::span<const uint8_t> data)>& each) const;
+                        const std::function<void(uint64_t log_time_ns, std::span<const uint8_t> data)>& each,
+                        Parallelism parallelism = Parallelism{1}) const;
 
  private:
   struct ChunkRef {  // a chunk record's place and the channels it holds (from its index)
@@ -78,7 +82,10 @@ class Reader {
   std::string_view data_section() const;
   // The body of the record of opcode `op` at `offset`, which an index points at (`what`).
   std::string_view record_at(uint64_t offset, uint8_t op, const char* what) const;
-  std::string decompressed_chunk(std::string_view body, uint64_t offset) const;
+  // The chunk's records, decompressed into `out` (its memory reused), its CRC checked.
+  void decompress_chunk(std::string_view body, uint64_t offset, std::string& out) const;
+  // The same into chunk_buffer_ (valid until the next chunk).
+  const std::string& decompressed_chunk(std::string_view body, uint64_t offset) const;
 
   std::string_view bytes_;
   std::string source_;
@@ -87,9 +94,10 @@ class Reader {
   std::vector<ChunkRef> chunks_;  // from the summary; empty: scan
   bool indexed_ = false;
   std::map<uint16_t, ChannelSpan> counted_;  // from a scan or the statistics
+  mutable std::string chunk_buffer_;         // one chunk's records at a time: its memory reused (not thread-safe)
 };
 
-// The CRC-32 of the spec (ISO-HDLC, zlib's; computed by zlib).
+// The CRC-32 of the spec (ISO-HDLC, zlib's; computed by libdeflate).
 uint32_t crc32(std::string_view bytes, uint32_t crc = 0);
 
 }  // namespace magnav::mcap

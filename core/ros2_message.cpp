@@ -202,6 +202,7 @@ CdrFields::CdrFields(const MessageDefs& defs, const std::vector<std::string>& pa
   for (std::size_t i = 0; i < paths.size(); ++i) {
     if (!found[i]) throw std::invalid_argument(defs.root + " has no number field " + paths[i]);
   }
+  wanted_ = paths.size();
 }
 
 namespace {
@@ -279,11 +280,12 @@ bool CdrFields::decode(std::span<const uint8_t> message, double* out) const {
     if (message.size() < 4 || message[0] != 0 || message[1] > 1) return false;
     c = {message.data() + 4, message.size() - 4, 0, (message[1] == 1) != little, false};
   }
+  std::size_t remaining = wanted_;
   const auto walk = [&](const Node& n, const auto& self) -> bool {
     switch (n.kind) {
       case Node::Kind::number:
         if (!c.align(n.size) || c.size - c.at < n.size) return false;
-        if (n.slot >= 0) out[n.slot] = value_of(n.number, c.data + c.at, c.swap);
+        if (n.slot >= 0) out[n.slot] = value_of(n.number, c.data + c.at, c.swap), --remaining;
         c.at += n.size;
         return true;
       case Node::Kind::text: {
@@ -293,6 +295,7 @@ bool CdrFields::decode(std::span<const uint8_t> message, double* out) const {
       case Node::Kind::message:
         for (const Node& child : n.children) {
           if (!self(child, self)) return false;
+          if (remaining == 0) return true;  // every wanted field read: the rest is not walked
         }
         return true;
       case Node::Kind::fixed_array:

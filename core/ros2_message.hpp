@@ -54,7 +54,8 @@ class CdrFields {
   // the messages' serialisation (ROS 2's CDR, or ROS 1's).
   CdrFields(const MessageDefs& defs, const std::vector<std::string>& paths, RosVersion ros = RosVersion::ros2);
   // The values, in the paths' order, into `out`; false for a message that is not of its
-  // serialisation (no CDR header) or is shorter than its type says.
+  // serialisation (no CDR header) or is shorter than its type says up to its last wanted
+  // field (the fields after it are not walked).
   bool decode(std::span<const uint8_t> message, double* out) const;
 
  private:
@@ -70,6 +71,7 @@ class CdrFields {
                       const std::vector<std::string>& paths, std::vector<bool>& found, int depth);
   Node root_;
   RosVersion ros_ = RosVersion::ros2;
+  std::size_t wanted_ = 0;  // the paths: the walk stops once it has read them all
 };
 
 }  // namespace magnav::ros2

@@ -17,7 +17,7 @@ add_library(fuzz_sut STATIC
   ${root}/firmware/params.cpp ${root}/firmware/params_json.cpp ${root}/firmware/text.cpp)
 target_include_directories(fuzz_sut PUBLIC ${root})
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3 zlib)
+pkg_check_modules(BAG_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3 libdeflate)
 find_package(BZip2 REQUIRED)
 target_link_libraries(fuzz_sut PUBLIC nlohmann_json::nlohmann_json PkgConfig::BAG_CODECS BZip2::BZip2)
 target_compile_options(fuzz_sut PUBLIC -fsanitize=fuzzer-no-link,address,undefined -g -O1)

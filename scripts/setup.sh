@@ -11,7 +11,7 @@ build_dir=${MAGNAV_BUILD_DIR:-"$repo_root/build"}
 packages=(
   g++ cmake ninja-build pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev
-  libzstd-dev liblz4-dev libsqlite3-dev zlib1g-dev libbz2-dev
+  libzstd-dev liblz4-dev libsqlite3-dev libdeflate-dev libbz2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libegl-dev libgl-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev

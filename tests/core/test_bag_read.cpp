@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "core/bag_poses.hpp"
@@ -40,6 +41,13 @@ std::string refusal(const std::string& bytes, const std::string& topic = "") {
 
 TEST(McapBags, TheReferenceWritersBagReadsAsItsCsvTwin) {
   const TelemetryTable bag = read_log(fixture("odom-run.mcap"));
+  // Its chunks decompressed on a second core while the first reads: the same rows.
+  TelemetryReadOptions one, two;
+  one.parallelism.threads = 1, two.parallelism.threads = 2;
+  const TelemetryTable by_one = read_log(fixture("odom-run.mcap"), one),
+                       by_two = read_log(fixture("odom-run.mcap"), two);
+  EXPECT_EQ(by_one.columns, by_two.columns);
+  EXPECT_EQ(by_one.columns, bag.columns);
   const TelemetryTable csv = read_log(fixture("odom-run.csv"));
   ASSERT_EQ(bag.rows(), csv.rows());
   ASSERT_GT(bag.rows(), 200u);
@@ -346,9 +354,28 @@ TEST(Ros2Messages, ASchemaIsParsedIntoItsTypesAndABadOneIsRefused) {
   EXPECT_FALSE(f.decode(m, out)) << "a message shorter than its type";
 }
 
-TEST(McapBags, TheCrcIsZlibs) {
+// The CRC of random bytes of random lengths (some past a megabyte), whole and chained in
+// two parts, equals a bit-by-bit CRC-32/ISO-HDLC written here from its definition.
+TEST(McapBags, TheCrcIsTheSpecsCrc32) {
   EXPECT_EQ(mcap::crc32("123456789"), 0xCBF43926u);  // the check value of CRC-32/ISO-HDLC
   EXPECT_EQ(mcap::crc32(""), 0u);
+  const auto bitwise = [](std::string_view s) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (const char ch : s) {
+      c ^= static_cast<uint8_t>(ch);
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return ~c;
+  };
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 12; ++trial) {
+    std::string s(trial < 2 ? (1u << 20) + 13 + trial : rng() % 5000, '\0');
+    for (char& ch : s) ch = static_cast<char>(rng());
+    const std::size_t cut = s.empty() ? 0 : rng() % s.size();
+    EXPECT_EQ(mcap::crc32(s), bitwise(s)) << s.size();
+    EXPECT_EQ(mcap::crc32(std::string_view(s).substr(cut), mcap::crc32(std::string_view(s).substr(0, cut))),
+              bitwise(s));
+  }
 }
 
 }  // namespace
