@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "analysis/aligned_run.hpp"
+#include "analysis/channel_metrics.hpp"
 #include "analysis/error_stats.hpp"
-#include "analysis/metrics.hpp"
 #include "analysis/set_membership.hpp"
 #include "core/track.hpp"
 

@@ -91,7 +91,7 @@ std::string json_type_name(const nlohmann::json& v);
 
 // Checks a number against bounds; returns an empty string when it holds, else why not.
 std::string bounds_violation(double v, const Bounds& bounds);
-// The bounds as a reader of --help takes them: "> 0", ">= 0", "0 to 180".
+// The bounds as a reader of a command's help takes them: "> 0", ">= 0", "0 to 180".
 std::string bounds_text(const Bounds& bounds);
 // The same with the numbers written by `number` (every digit, for a table of fields).
 std::string bounds_text(const Bounds& bounds, std::string (*number)(double));

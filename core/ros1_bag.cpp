@@ -56,23 +56,31 @@ class Records {
     Record r;
     r.offset = offset;
     const std::string_view header = block(offset, "header");
-    for (std::size_t p = 0; p < header.size();) {
-      if (header.size() - p < 4) fail(offset, "a header field's length runs past its header");
-      const uint32_t n = little<uint32_t>(header, p);
-      p += 4;
-      if (n > header.size() - p) fail(offset, "a header field runs past its header");
-      const std::string_view field = header.substr(p, n);
-      p += n;
-      const std::size_t eq = field.find('=');
-      if (eq == std::string_view::npos) fail(offset, "a header field with no '='");
-      r.fields[field.substr(0, eq)] = field.substr(eq + 1);
-    }
+    r.fields = header_fields(header, offset, "header");
     const uint64_t data_at = offset + 4 + header.size();
     r.data = block(data_at, "data");
     r.end = data_at + 4 + r.data.size();
     const std::string_view op = field(r, "op", 1);
     r.op = static_cast<uint8_t>(op[0]);
     return r;
+  }
+  // The fields of a header block (a record's header, or a connection record's data): each a
+  // length, then name=value, the value binary.
+  std::map<std::string_view, std::string_view> header_fields(std::string_view block, uint64_t offset,
+                                                             const char* what) const {
+    std::map<std::string_view, std::string_view> fields;
+    for (std::size_t p = 0; p < block.size();) {
+      if (block.size() - p < 4) fail(offset, std::string("a ") + what + " field's length runs past its " + what);
+      const uint32_t n = little<uint32_t>(block, p);
+      p += 4;
+      if (n > block.size() - p) fail(offset, std::string("a ") + what + " field runs past its " + what);
+      const std::string_view field = block.substr(p, n);
+      p += n;
+      const std::size_t eq = field.find('=');
+      if (eq == std::string_view::npos) fail(offset, std::string("a ") + what + " field with no '='");
+      fields[field.substr(0, eq)] = field.substr(eq + 1);
+    }
+    return fields;
   }
   // A field of `r` that must be there, of `size` bytes (0: any).
   std::string_view field(const Record& r, std::string_view name, std::size_t size) const {
@@ -103,24 +111,6 @@ class Records {
   const std::string& source_;
   const char* where_;
 };
-
-// The fields of a connection record's data: a header block of its own (type, md5sum,
-// message_definition, ...).
-std::map<std::string_view, std::string_view> connection_fields(std::string_view data, const Records& file,
-                                                               uint64_t offset) {
-  std::map<std::string_view, std::string_view> out;
-  for (std::size_t p = 0; p < data.size();) {
-    if (data.size() - p < 4) file.fail(offset, "a connection field's length runs past its record");
-    const uint32_t n = little<uint32_t>(data, p);
-    p += 4;
-    if (n > data.size() - p) file.fail(offset, "a connection field runs past its record");
-    const std::string_view f = data.substr(p, n);
-    p += n;
-    const std::size_t eq = f.find('=');
-    if (eq != std::string_view::npos) out[f.substr(0, eq)] = f.substr(eq + 1);
-  }
-  return out;
-}
 
 class Ros1Bag : public Bag {
  public:
@@ -192,7 +182,7 @@ class Ros1Bag : public Bag {
 
   void add_connection(const Record& r, std::map<uint32_t, BagTopic>& connections) const {
     const uint32_t id = little<uint32_t>(file_.field(r, "conn", 4), 0);
-    const auto f = connection_fields(r.data, file_, r.offset);
+    const auto f = file_.header_fields(r.data, r.offset, "connection");
     BagTopic t;
     t.name = std::string(file_.field(r, "topic", 0));
     const auto type = f.find("type"), def = f.find("message_definition");

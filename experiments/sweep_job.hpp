@@ -27,7 +27,7 @@ struct SweepJobResult {
   std::vector<std::string> point_lines;  // "{grid}: N runs, completion P %", one per point
 };
 
-// Parses "i/n"; throws InputError naming --shard.
+// Parses "i/n"; throws InputError naming `shard`.
 std::pair<std::size_t, std::size_t> parse_shard(const std::string& text);
 
 // Runs the job; `log` hears progress lines (stderr in the CLI).

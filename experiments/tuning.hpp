@@ -27,7 +27,7 @@ struct TuneParam {
 enum class Objective { iae, rmse, curve_steady };
 
 struct TuneSpec {
-  sim::ScenarioSpec scenario;  // read once, fixed edits (--set) applied
+  sim::ScenarioSpec scenario;  // read once, fixed edits (`set`) applied
   std::vector<TuneParam> params;
   Objective objective = Objective::iae;
   std::vector<uint64_t> train_seeds, held_out_seeds;
@@ -52,13 +52,13 @@ struct TuneResult {
   std::vector<TuneCheck> checks;
 };
 
-// "iae" -> Objective::iae; throws InputError naming --objective.
+// "iae" -> Objective::iae; throws InputError naming `objective`.
 Objective parse_objective(const std::string& name);
 const char* objective_name(Objective o);
 // The metric an objective minimises.
 Metric objective_metric(Objective o);
 
-// A spec for a scenario file: --set edits ("PATH=VALUE", the value as JSON or else a
+// A spec for a scenario file: `set` edits ("PATH=VALUE", the value as JSON or else a
 // string) applied and checked to load, --param bounds parsed. Throws InputError.
 TuneSpec tune_spec_from(const std::string& scenario, const std::vector<std::string>& params,
                         const std::vector<std::string>& sets);

@@ -30,7 +30,7 @@ struct AnalyzeResult {
   std::vector<RunMetrics> runs;
   std::vector<AlignedRun> aligned;  // the samples behind each run's metrics
   std::vector<std::string> names;
-  std::vector<std::string> dirs;    // where each run's files went ("" without --out)
+  std::vector<std::string> dirs;    // where each run's files went (empty without `out`)
   Track track;                      // the track file's (on one with junctions: the layout)
   std::vector<Track> scored_along;  // each run's: the track, or the route it drove
   ResultsTable table;

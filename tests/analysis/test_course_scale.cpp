@@ -50,6 +50,24 @@ std::pair<double, double> brute_closest(const std::vector<Vec2>& line, Vec2 q) {
   return {best, best_s};
 }
 
+// Every sample of `run` on the track equals the brute-force closest point of the closed
+// polyline `centre_m` to the pose `driven_m[k]` (both in metres): its distance, and its s
+// on the lap. Returns how many samples were on the track.
+std::size_t expect_brute_force_projection(const AnalysedRun& run, const Track& track, const std::vector<Vec2>& centre_m,
+                                          const std::vector<Vec2>& driven_m) {
+  std::vector<Vec2> centre_mm;
+  for (const Vec2& p : centre_m) centre_mm.push_back({p.x_mm * 1000.0, p.y_mm * 1000.0});
+  std::size_t scored = 0;
+  for (std::size_t k = 0; k < run.aligned.s_mm.size(); ++k) {
+    if (run.aligned.place[k] != Placement::on_track) continue;
+    const auto [d, s] = brute_closest(centre_mm, {driven_m[k].x_mm * 1000.0, driven_m[k].y_mm * 1000.0});
+    EXPECT_NEAR(std::abs(run.aligned.e_mm[k]), d, 1e-6 * d + 1e-6) << "sample " << k;
+    EXPECT_LT(std::abs(std::remainder(run.aligned.s_mm[k] - s, track.length_mm)), 1e-3) << "sample " << k;
+    ++scored;
+  }
+  return scored;
+}
+
 TEST(CourseScale, ACircuitInMetresDeclaredALoopOfItsWidthIsTwoLaps) {
   const auto dir = std::filesystem::temp_directory_path() / "magnav-course-scale";
   std::filesystem::create_directories(dir);
@@ -79,20 +97,7 @@ TEST(CourseScale, ACircuitInMetresDeclaredALoopOfItsWidthIsTwoLaps) {
   const std::string table = table_to_markdown(build_results_table({run.metrics}, {"raceline"}, track));
   EXPECT_NE(table.find("2 laps"), std::string::npos) << table;
 
-  std::vector<Vec2> centre_mm;
-  for (const Vec2& p : centre) centre_mm.push_back({p.x_mm * 1000.0, p.y_mm * 1000.0});
-  const double L = track.length_mm;
-  std::size_t scored = 0;
-  for (std::size_t k = 0; k < run.aligned.s_mm.size(); ++k) {
-    if (run.aligned.place[k] != Placement::on_track) continue;
-    const Vec2 q = {raceline[k].x_mm * 1000.0, raceline[k].y_mm * 1000.0};
-    const auto [d, s] = brute_closest(centre_mm, q);
-    ASSERT_NEAR(std::abs(run.aligned.e_mm[k]), d, 1e-6 * d + 1e-6) << "sample " << k;
-    const double ds = std::remainder(run.aligned.s_mm[k] - s, L);
-    ASSERT_LT(std::abs(ds), 1e-3) << "sample " << k;
-    ++scored;
-  }
-  EXPECT_EQ(scored, raceline.size());
+  EXPECT_EQ(expect_brute_force_projection(run, track, centre, raceline), raceline.size());
   std::filesystem::remove_all(dir);
 }
 
@@ -151,19 +156,7 @@ TEST(CourseScale, TheTumftmMonzaFilesAsPublishedAreTwoLapsProjectedExactly) {
   const std::string singular = table_to_markdown(build_results_table({one}, {"raceline"}, track));
   EXPECT_NE(singular.find("Completed (1 lap, "), std::string::npos) << singular;
 
-  std::vector<Vec2> centre_mm;
-  for (const Vec2& p : centre) centre_mm.push_back({p.x_mm * 1000.0, p.y_mm * 1000.0});
-  const double L = track.length_mm;
-  std::size_t scored = 0;
-  for (std::size_t k = 0; k < run.aligned.s_mm.size(); ++k) {
-    if (run.aligned.place[k] != Placement::on_track) continue;
-    const Vec2 q = {driven[k].x_mm * 1000.0, driven[k].y_mm * 1000.0};
-    const auto [d, s] = brute_closest(centre_mm, q);
-    EXPECT_NEAR(std::abs(run.aligned.e_mm[k]), d, 1e-6 * d + 1e-6) << "sample " << k;
-    EXPECT_LT(std::abs(std::remainder(run.aligned.s_mm[k] - s, L)), 1e-3) << "sample " << k;
-    ++scored;
-  }
-  EXPECT_EQ(scored, driven.size());
+  EXPECT_EQ(expect_brute_force_projection(run, track, centre, driven), driven.size());
   std::filesystem::remove_all(tmp);
 }
 
