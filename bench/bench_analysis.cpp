@@ -20,7 +20,7 @@
 #include "analysis/metrics.hpp"
 #include "core/atomic_file.hpp"
 #include "core/telemetry.hpp"
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
 
 namespace {
 

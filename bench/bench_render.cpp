@@ -12,7 +12,7 @@
 
 #include <opencv2/videoio.hpp>
 
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
 #include "render/scene.hpp"
 
 namespace {

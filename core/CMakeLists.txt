@@ -29,6 +29,8 @@ add_library(magnav_core
   telemetry_write.cpp
   track.cpp
   track_json.cpp
+  track_file.cpp
+  track_points.cpp
   track_route.cpp
 )
 target_include_directories(magnav_core PUBLIC ${PROJECT_SOURCE_DIR})

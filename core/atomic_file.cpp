@@ -1,6 +1,5 @@
 #include "core/atomic_file.hpp"
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -101,32 +100,6 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   AtomicFileWriter out(path);
   out.append(contents);
   out.commit();
-}
-
-std::string read_file_to_string(const std::filesystem::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) fail(path, "open", errno);
-  // Sized once from the file's length and read straight into place: no regrowth and its
-  // copies (a pipe has no length: it grows as it is read).
-  struct stat st {};
-  std::string data;
-  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) data.resize(static_cast<std::size_t>(st.st_size));
-  std::size_t got = 0;
-  for (;;) {
-    if (got == data.size()) data.resize(std::max<std::size_t>(got + (1 << 16), got / 2 * 3));
-    const ssize_t n = ::read(fd, data.data() + got, data.size() - got);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      fail(path, "read", err);
-    }
-    got += static_cast<std::size_t>(n);
-    if (n == 0 || (S_ISREG(st.st_mode) && got == static_cast<std::size_t>(st.st_size))) break;
-  }
-  ::close(fd);
-  data.resize(got);
-  return data;
 }
 
 }  // namespace magnav

@@ -29,7 +29,4 @@ class AtomicFileWriter {
   int fd_ = -1;
 };
 
-// Reads a whole file. Throws InputError naming the path when it cannot be read.
-std::string read_file_to_string(const std::filesystem::path& path);
-
 }  // namespace magnav

@@ -5,9 +5,47 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "core/atomic_file.hpp"
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+#include "core/error.hpp"
 
 namespace magnav {
+
+namespace {
+
+[[noreturn]] void fail(const std::filesystem::path& path, const char* what, int err) {
+  throw InputError(path.string() + ": cannot " + what + ": " + std::strerror(err));
+}
+
+}  // namespace
+
+std::string read_file_to_string(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(path, "open", errno);
+  // Sized once from the file's length and read straight into place: no regrowth and its
+  // copies (a pipe has no length: it grows as it is read).
+  struct stat st {};
+  std::string data;
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) data.resize(static_cast<std::size_t>(st.st_size));
+  std::size_t got = 0;
+  for (;;) {
+    if (got == data.size()) data.resize(std::max<std::size_t>(got + (1 << 16), got / 2 * 3));
+    const ssize_t n = ::read(fd, data.data() + got, data.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      fail(path, "read", err);
+    }
+    got += static_cast<std::size_t>(n);
+    if (n == 0 || (S_ISREG(st.st_mode) && got == static_cast<std::size_t>(st.st_size))) break;
+  }
+  ::close(fd);
+  data.resize(got);
+  return data;
+}
 
 FileBytes::FileBytes(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);

@@ -10,6 +10,9 @@
 
 namespace magnav {
 
+// Reads a whole file. Throws InputError "PATH: cannot open: why" (or read).
+std::string read_file_to_string(const std::filesystem::path& path);
+
 class FileBytes {
  public:
   // Throws InputError "PATH: cannot open: why".

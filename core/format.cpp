@@ -1,5 +1,6 @@
 #include "core/format.hpp"
 
+#include <cctype>
 #include <cstdarg>
 #include <cstdio>
 #include <sstream>
@@ -64,6 +65,19 @@ std::string base64_encode(std::string_view bytes) {
     for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[(v >> (18 - 6 * k)) & 63] : '=';
   }
   return out;
+}
+
+std::string name_slug(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else if (!s.empty() && s.back() != '-') {
+      s += '-';
+    }
+  }
+  while (!s.empty() && s.back() == '-') s.pop_back();
+  return s.empty() ? "run" : s;
 }
 
 }  // namespace magnav

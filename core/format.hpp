@@ -22,4 +22,8 @@ std::string markup_escape(const std::string& s);
 // Bytes as base64 (RFC 4648, padded), for data: URIs (an SVG's image, a page's video).
 std::string base64_encode(std::string_view bytes);
 
+// "IR Optical (Control)" -> "ir-optical-control": a folder or anchor name for a run
+// ("run" for a name with no letter or digit).
+std::string name_slug(const std::string& name);
+
 }  // namespace magnav

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/file_bytes.hpp"
 #include "core/format.hpp"
 
 namespace magnav {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/format.hpp"
+
 namespace magnav {
 
 const char* piece_kind_name(PieceKind k) {
@@ -223,6 +225,58 @@ Track build_track(const std::string& name, Pose2 start, const std::vector<PieceS
   }
   t.length_mm = s;
   return t;
+}
+
+DistinctPoints distinct_points(std::span<const Vec2> given) {
+  // Closer than a micrometre is one point repeated: below what any course is drawn or
+  // measured to, and a segment that short has no heading to speak of.
+  constexpr double kRepeatedPointMm = 1e-3;
+  DistinctPoints d;
+  for (std::size_t k = 0; k < given.size(); ++k) {
+    if (d.points.empty() || norm(given[k] - d.points.back()) > kRepeatedPointMm) {
+      d.points.push_back(given[k]);
+    } else {
+      d.repeated.push_back(k);
+    }
+  }
+  return d;
+}
+
+std::string repeated_points_note(const std::vector<std::size_t>& repeated) {
+  if (repeated.size() == 1) return format("point %zu repeats the one before it (dropped)", repeated[0] + 1);
+  std::string list;
+  for (std::size_t k = 0; k < repeated.size() && k < 10; ++k) list += (k ? ", " : "") + std::to_string(repeated[k] + 1);
+  if (repeated.size() > 10) list += ", ...";
+  return format("%zu points repeat the one before them (dropped): ", repeated.size()) + list;
+}
+
+PolylinePieces polyline_pieces(std::span<const Vec2> points, double heading_rad) {
+  PolylinePieces out;
+  double heading = heading_rad;
+  for (std::size_t k = 1; k < points.size(); ++k) {
+    const Vec2 d = points[k] - points[k - 1];
+    const double h = std::atan2(d.y_mm, d.x_mm);
+    const double turn = wrap_angle_rad(h - heading);
+    if (std::abs(turn) >= kPi - 1e-9) {
+      out.turns_back_at = k - 1;
+      return out;
+    }
+    if (std::abs(turn) > 1e-9) out.pieces.push_back({PieceKind::vertex, 0.0, turn});
+    out.pieces.push_back({PieceKind::straight, norm(d), 0.0});
+    heading = h;
+  }
+  return out;
+}
+
+std::optional<std::string> loop_closure_fault(const Track& t) {
+  const Pose2 end = track_pose_at(t, t.length_mm);
+  const double gap = norm(end.position - t.start.position);
+  const double turn = std::abs(rad_to_deg(wrap_angle_rad(end.heading_rad - t.start.heading_rad)));
+  if (gap <= 1.0 && turn <= 0.1) return std::nullopt;
+  return format(
+      "the layout ends %.1f mm from its start and %.2f degrees off its heading (a loop must close within "
+      "1 mm and 0.1 degrees)",
+      gap, turn);
 }
 
 Pose2 track_pose_at(const Track& track, double s_mm) {

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <iterator>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -136,6 +137,31 @@ struct TrackBranch {
 // Lays the pieces out end to end from `start`. Regions and light zones are left empty; the
 // track is open (closed is set by the caller once the layout is checked to close).
 Track build_track(const std::string& name, Pose2 start, const std::vector<PieceSpec>& pieces);
+
+// A polyline's points with each point that repeats the one before it (within a micrometre)
+// dropped; `repeated` holds the dropped points' indices in the given list.
+struct DistinctPoints {
+  std::vector<Vec2> points;
+  std::vector<std::size_t> repeated;
+};
+DistinctPoints distinct_points(std::span<const Vec2> given);
+// "point 5 repeats the one before it (dropped)", or "3 points repeat the one before them
+// (dropped): 5, 9, 12": the indices of distinct_points, numbered from 1.
+std::string repeated_points_note(const std::vector<std::size_t>& repeated);
+
+// Straights joined by vertices through distinct `points`, the first leaving along
+// heading_rad. A polyline that turns back on itself has no layout: turns_back_at is then
+// the point (numbered from 0) where it does, and `pieces` stops there.
+struct PolylinePieces {
+  std::vector<PieceSpec> pieces;
+  std::optional<std::size_t> turns_back_at;
+};
+PolylinePieces polyline_pieces(std::span<const Vec2> points, double heading_rad);
+
+// Why a layout meant as a loop is not one: it ends more than 1 mm from its start or more
+// than 0.1 degrees off its start heading ("the layout ends 3.0 mm from its start and 0.00
+// degrees off its heading (...)"); nullopt when it closes.
+std::optional<std::string> loop_closure_fault(const Track& track);
 
 // Whether arc length s (within the lap) lies in a region: [start, end), so that a sample on
 // a boundary belongs to one region only; the track's end belongs to the region ending there.

@@ -17,21 +17,6 @@ namespace magnav {
 
 namespace {
 
-// Points of a course closer than this are one point repeated (a micrometre: below what any
-// course is drawn or measured to, and a segment that short has no heading to speak of).
-constexpr double kRepeatedPointMm = 1e-3;
-
-// "point 5 repeats the one before it (dropped)", or "3 points repeat the one before them
-// (dropped): 5, 9, 12"; numbered from 1 after `offset`.
-std::string repeated_points_note(const std::vector<std::size_t>& repeated, std::size_t offset) {
-  if (repeated.size() == 1) return format("point %zu repeats the one before it (dropped)", repeated[0] + 1 + offset);
-  std::string list;
-  for (std::size_t k = 0; k < repeated.size() && k < 10; ++k)
-    list += (k ? ", " : "") + std::to_string(repeated[k] + 1 + offset);
-  if (repeated.size() > 10) list += ", ...";
-  return format("%zu points repeat the one before them (dropped): ", repeated.size()) + list;
-}
-
 double signed_turn_rad(JsonObject& o) {
   double angle = deg_to_rad(o.number("angle_deg", {.gt = 0.0, .le = 360.0}));
   return o.choice("direction", {"left", "right"}) == "left" ? angle : -angle;
@@ -49,20 +34,14 @@ Pose2 end_pose(const Pose2& start, const std::vector<PieceSpec>& specs) {
 // before it is dropped, and `notes` hears which.
 void append_polyline(std::vector<PieceSpec>& specs, Pose2& start, bool start_given, const std::vector<Vec2>& given,
                      JsonObject& o, std::vector<std::string>& notes) {
-  std::vector<Vec2> pts;
-  std::vector<std::size_t> repeated;
-  for (std::size_t k = 0; k < given.size(); ++k) {
-    if (pts.empty() || norm(given[k] - pts.back()) > kRepeatedPointMm) {
-      pts.push_back(given[k]);
-    } else {
-      repeated.push_back(k);
-    }
-  }
+  const DistinctPoints distinct = distinct_points(given);
+  const std::vector<Vec2>& pts = distinct.points;
+  const std::vector<std::size_t>& repeated = distinct.repeated;
   if (pts.size() < 2) {
     o.fail("points_mm",
            format("a polyline needs at least two distinct points (got %zu of %zu)", pts.size(), given.size()));
   }
-  if (!repeated.empty()) notes.push_back(o.path() + "/points_mm: " + repeated_points_note(repeated, 0));
+  if (!repeated.empty()) notes.push_back(o.path() + "/points_mm: " + repeated_points_note(repeated));
   if (specs.empty() && !start_given) {
     start = {pts[0], std::atan2(pts[1].y_mm - pts[0].y_mm, pts[1].x_mm - pts[0].x_mm)};
   }
@@ -71,16 +50,11 @@ void append_polyline(std::vector<PieceSpec>& specs, Pose2& start, bool start_giv
     o.fail("points_mm", format("the first point is %.1f mm from where the layout has got to (%.1f, %.1f)", gap,
                                at.position.x_mm, at.position.y_mm));
   }
-  double heading = at.heading_rad;
-  for (std::size_t k = 1; k < pts.size(); ++k) {
-    const Vec2 d = pts[k] - pts[k - 1];
-    const double h = std::atan2(d.y_mm, d.x_mm);
-    const double turn = wrap_angle_rad(h - heading);
-    if (std::abs(turn) >= kPi - 1e-9) o.fail("points_mm", format("the line turns back on itself at point %zu", k - 1));
-    if (std::abs(turn) > 1e-9) specs.push_back({PieceKind::vertex, 0.0, turn});
-    specs.push_back({PieceKind::straight, norm(d), 0.0});
-    heading = h;
+  PolylinePieces laid = polyline_pieces(pts, at.heading_rad);
+  if (laid.turns_back_at) {
+    o.fail("points_mm", format("the line turns back on itself at point %zu", *laid.turns_back_at));
   }
+  specs.insert(specs.end(), laid.pieces.begin(), laid.pieces.end());
 }
 
 std::vector<Vec2> read_points(JsonArray a) {
@@ -120,18 +94,6 @@ void read_piece(JsonObject o, std::vector<PieceSpec>& specs, Pose2& start, bool 
   }
   o.finish();
   specs.push_back(spec);
-}
-
-// A loop must end where it starts: within 1 mm, and heading within 0.1 degrees (or turn
-// onto the start heading at a final vertex).
-void check_closes(const Track& t, const std::string& source) {
-  const Pose2 end = track_pose_at(t, t.length_mm);
-  const double gap = norm(end.position - t.start.position);
-  const double turn = std::abs(rad_to_deg(wrap_angle_rad(end.heading_rad - t.start.heading_rad)));
-  if (gap > 1.0 || turn > 0.1) {
-    throw InputError(source + ": /closed: the layout ends " + format("%.1f mm", gap) + " from its start and " +
-                     format("%.2f degrees", turn) + " off its heading (a loop must close within 1 mm and 0.1 degrees)");
-  }
 }
 
 TrackRegion read_region(JsonObject o, double length_mm) {
@@ -215,21 +177,6 @@ TrackTag read_tag(JsonObject o, const Track& main) {
 
 }  // namespace
 
-void segment_by_curvature(Track& track, const SegmentRule& rule) {
-  SegmentRule used = rule;
-  if (used.window_mm <= 0.0) used.window_mm = kSegmentWindowMm;
-  const double scale =
-      used.length_scale > 0.0 ? used.length_scale : std::max(1.0, track.line_width_mm / kSegmentRuleLineWidthMm);
-  for (double* length :
-       {&used.corner_length_mm, &used.corner_before_mm, &used.corner_after_mm, &used.straight_radius_mm}) {
-    *length *= scale;
-  }
-  used.length_scale = 1.0;  // the lengths as used
-  track.regions = segments_from_curvature(track, used);
-  track.regions_from = RegionSource::curvature;
-  track.segment_rule = used;
-}
-
 Track track_from_json(const nlohmann::json& doc, const std::string& source, const SegmentRule& segments) {
   JsonObject root(doc, source, "");
   std::string name = root.optional_string("name").value_or("track");
@@ -266,7 +213,10 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source, cons
   }
 
   Track track = build_track(name, start, specs);
-  if (closed) check_closes(track, source);
+  // A loop must end where it starts (or turn onto the start heading at a final vertex).
+  if (const auto fault = closed ? loop_closure_fault(track) : std::nullopt) {
+    throw InputError(source + ": /closed: " + *fault);
+  }
   track.closed = closed;
   for (const std::string& n : notes) track.load_notes.push_back(source + ": " + n);
   track.line_width_mm = root.number_or("line_width_mm", 15.0, Bounds::positive());
@@ -317,105 +267,9 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source, cons
   return track;
 }
 
-Track track_from_points_csv(const std::string& path, const SegmentRule& segments, const CourseOptions& course) {
-  TelemetryReadOptions xy = TelemetryReadOptions::contract_only();
-  xy.require_time = false;
-  const TelemetryTable t = read_telemetry_csv(path, xy);
-  const auto* x = t.column(TelemetryColumn::x_mm);
-  const auto* y = t.column(TelemetryColumn::y_mm);
-  if (!x || !y) {
-    throw InputError(path + ": a track of points needs columns x_mm and y_mm (or x_m and y_m); " +
-                     found_columns_text(t.source_columns, t.names));
-  }
-  std::vector<Vec2> pts;
-  for (std::size_t i = 0; i < x->size(); ++i) pts.push_back({(*x)[i], (*y)[i]});
-  return track_from_points(pts, std::filesystem::path(path).stem().string(), path, segments, course);
-}
-
-Track track_from_points(const std::vector<Vec2>& points, const std::string& name, const std::string& source,
-                        const SegmentRule& given_segments, const CourseOptions& course) {
-  std::vector<Vec2> pts;
-  std::vector<std::size_t> repeated;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!std::isfinite(points[i].x_mm) || !std::isfinite(points[i].y_mm)) {
-      throw InputError(source + ": point " + std::to_string(i + 1) + " has no x or y");
-    }
-    const Vec2 q = points[i];
-    if (!pts.empty() && norm(q - pts.back()) <= kRepeatedPointMm) {
-      repeated.push_back(i);
-      continue;
-    }
-    pts.push_back(q);
-  }
-  if (pts.size() < 2) {
-    throw InputError(source + format(": a track of points needs at least two distinct points (got %zu of %zu)",
-                                     pts.size(), points.size()));
-  }
-  // Declared a loop: back to its first point by one more segment.
-  if (course.closed && pts.size() >= 3 && norm(pts.back() - pts.front()) > 1.0) pts.push_back(pts.front());
-  // Back to its first point (within 1 mm): a loop, closed by a last segment and a corner.
-  const bool closed = pts.size() > 3 && norm(pts.back() - pts.front()) <= 1.0;
-  if (course.closed && !closed) {
-    throw InputError(source + ": `closed`: a loop needs at least three distinct points (got " +
-                     std::to_string(pts.size()) + ")");
-  }
-  SegmentRule segments = given_segments;
-  if (segments.window_mm <= 0.0) {
-    std::vector<double> spacing;
-    for (std::size_t i = 1; i < pts.size(); ++i) spacing.push_back(norm(pts[i] - pts[i - 1]));
-    std::nth_element(spacing.begin(), spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2), spacing.end());
-    segments.window_mm = window_for_course_mm(spacing[spacing.size() / 2]);
-  }
-  if (closed) pts.back() = pts.front();
-  nlohmann::json doc_points = nlohmann::json::array();
-  for (const Vec2& q : pts) doc_points.push_back({q.x_mm, q.y_mm});
-  nlohmann::json doc = {{"name", name}, {"pieces", {{{"kind", "polyline"}, {"points_mm", doc_points}}}}};
-  if (course.line_width_mm) doc["line_width_mm"] = *course.line_width_mm;
-  const std::string& path = source;
-  Track track = track_from_json(doc, path, segments);
-  if (!repeated.empty()) track.load_notes.push_back(path + ": " + repeated_points_note(repeated, 0));
-  if (closed) {
-    // Turn onto the start heading at the start point, so that the loop has no kink the
-    // projection would miss.
-    const Pose2 end = track_pose_at(track, track.length_mm);
-    const double turn = wrap_angle_rad(track.start.heading_rad - end.heading_rad);
-    std::vector<PieceSpec> specs;
-    for (const TrackPiece& p : track.pieces) specs.push_back({p.kind, p.s_end_mm - p.s_start_mm, p.turn_rad});
-    if (std::abs(turn) > 1e-9) specs.push_back({PieceKind::vertex, 0.0, turn});
-    Track loop = build_track(track.name, track.start, specs);
-    loop.line_width_mm = track.line_width_mm;
-    loop.ambient_lux = track.ambient_lux;
-    loop.load_notes = track.load_notes;
-    check_closes(loop, path);
-    loop.closed = true;
-    segment_by_curvature(loop, segments);
-    return loop;
-  }
-  return track;
-}
-
-std::span<const DeclaredField<CourseOptions>> course_option_fields() {
-  using C = CourseOptions;
-  static const DeclaredField<C> kFields[] = {
-      {"closed",
-       "",
-       {},
-       "a CSV course is a loop, though its last point is not its first",
-       field_of<C>(MAGNAV_MEMBER(closed))},
-      {"line_width_mm", "mm", Bounds::positive(),
-       "the line's width (a JSON track's own line_width_mm otherwise, 15 for a CSV course)",
-       field_of<C>(MAGNAV_MEMBER(line_width_mm))},
-  };
-  return kFields;
-}
-
-Track load_track_file(const std::string& path, const SegmentRule& segments, const CourseOptions& course) {
-  if (std::filesystem::path(path).extension() == ".csv") return track_from_points_csv(path, segments, course);
-  if (course.closed) {
-    throw InputError(path + ": `closed` is for a course of points (a CSV): a JSON track says \"closed\": true itself");
-  }
+Track track_from_json_file(const std::string& path, const SegmentRule& segments, std::optional<double> line_width_mm) {
   nlohmann::json doc = parse_json_file(path);
-  if (course.line_width_mm && doc.is_object()) doc["line_width_mm"] = *course.line_width_mm;
+  if (line_width_mm && doc.is_object()) doc["line_width_mm"] = *line_width_mm;
   return track_from_json(doc, path, segments);
 }
 

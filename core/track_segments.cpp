@@ -373,4 +373,19 @@ std::vector<TrackRegion> segments_from_curvature(const Track& t, const SegmentRu
   return out;
 }
 
+void segment_by_curvature(Track& track, const SegmentRule& rule) {
+  SegmentRule used = rule;
+  if (used.window_mm <= 0.0) used.window_mm = kSegmentWindowMm;
+  const double scale =
+      used.length_scale > 0.0 ? used.length_scale : std::max(1.0, track.line_width_mm / kSegmentRuleLineWidthMm);
+  for (double* length :
+       {&used.corner_length_mm, &used.corner_before_mm, &used.corner_after_mm, &used.straight_radius_mm}) {
+    *length *= scale;
+  }
+  used.length_scale = 1.0;  // the lengths as used
+  track.regions = segments_from_curvature(track, used);
+  track.regions_from = RegionSource::curvature;
+  track.segment_rule = used;
+}
+
 }  // namespace magnav

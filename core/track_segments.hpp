@@ -32,4 +32,9 @@ namespace magnav {
 // On a loop, a segment that runs across the start line is cut there.
 std::vector<TrackRegion> segments_from_curvature(const Track& track, const SegmentRule& rule);
 
+// The track's regions anew from its curvature by `rule` (its lengths scaled by the line's
+// width over 15 mm unless rule.length_scale says otherwise; a window of 100 mm unless it
+// gives one): regions_from = curvature, and segment_rule the rule as used.
+void segment_by_curvature(Track& track, const SegmentRule& rule);
+
 }  // namespace magnav

@@ -7,7 +7,7 @@
 
 #include "analysis/analyze.hpp"
 #include "core/segment_rule.hpp"
-#include "core/track_json.hpp"
+#include "core/track_points.hpp"
 
 namespace magnav::python {
 

@@ -22,6 +22,7 @@
 #include "core/json_reader.hpp"
 #include "core/log_read.hpp"
 #include "core/option_names.hpp"
+#include "core/track_file.hpp"
 #include "core/track_json.hpp"
 #include "experiments/scoring.hpp"
 #include "python/analyze_options.hpp"

@@ -4,6 +4,8 @@ add_library(magnav_reporting
   analyze_job.cpp
   html_report.cpp
   report_job.cpp
+  run_files.cpp
+  run_notes.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(magnav_reporting PUBLIC magnav_analysis PRIVATE Threads::Threads)

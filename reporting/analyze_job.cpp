@@ -1,34 +1,20 @@
 #include "reporting/analyze_job.hpp"
 
-#include <cctype>
 #include <filesystem>
 #include <optional>
 #include <set>
 
 #include "analysis/deviation.hpp"
 #include "analysis/limits.hpp"
-#include "analysis/metrics_json.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/json_reader.hpp"
-#include "core/track_crossings.hpp"
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
+#include "reporting/run_files.hpp"
+#include "reporting/run_notes.hpp"
 
 namespace magnav {
-
-std::string name_slug(const std::string& name) {
-  std::string s;
-  for (char c : name) {
-    if (std::isalnum(static_cast<unsigned char>(c))) {
-      s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    } else if (!s.empty() && s.back() != '-') {
-      s += '-';
-    }
-  }
-  while (!s.empty() && s.back() == '-') s.pop_back();
-  return s.empty() ? "run" : s;
-}
 
 namespace {
 
@@ -39,46 +25,13 @@ std::string file_stem(const std::string& path) {
   return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
 }
 
-// What the run left out, and how it was weighted and projected: lines for `progress`.
-void note_aligned(const std::string& log, const AlignedRun& a,
-                  const std::function<void(const std::string&)>& progress) {
-  const OutsideCounts& o = a.outside;
-  std::string left_out;
-  const auto note = [&](std::size_t n, const char* what) {
-    if (n > 0) left_out += (left_out.empty() ? "" : ", ") + std::to_string(n) + " " + what;
-  };
-  note(o.before_start, "behind the start");
-  note(o.after_end, "past the end");
-  note(o.off_line, "off the line");
-  note(o.against_heading, "against the line's heading");
-  note(o.no_position, "without a position");
-  note(o.too_fast, "farther along the line than `max_speed_mm_s` allows");
-  if (!left_out.empty()) progress(log + ": samples not on the track, left out: " + left_out);
-  if (a.weighting == Weighting::distance) progress(log + ": no clock (t_s): weighted by the distance travelled");
-  if (a.projection.off_perpendicular > 0) {
-    progress(log + ": warning: " + std::to_string(a.projection.off_perpendicular) +
-             " samples' offsets are not square to the line (a projection fault: please report it with the log)");
-  }
-}
-
-// The track's notes, and where its line crosses itself (there the nearest point is
-// ambiguous: the alignment goes by the robot's progress along the line).
-void note_track(const std::string& source, const Track& track,
-                const std::function<void(const std::string&)>& progress) {
-  for (const std::string& note : track.load_notes) progress("warning: " + note);
-  for (const TrackCrossing& c : find_track_crossings(track)) {
-    progress(source + format(": note: the line crosses itself at (%.0f, %.0f) mm, s = %.0f and %.0f mm: samples "
-                             "there are placed by the robot's progress along the line",
-                             c.at.x_mm, c.at.y_mm, c.s_first_mm, c.s_second_mm));
-  }
-}
-
-// Each run's folder: job.out for one run, job.out/<slug of its name> for several.
-std::vector<std::string> run_dirs(const AnalyzeJob& job, const std::vector<std::string>& names) {
+// Each run's folder: `out` for one run, out/<slug of its name> for several (-2, -3, ...
+// where two names make one slug).
+std::vector<std::string> run_dirs(const std::string& out, const std::vector<std::string>& names) {
   std::vector<std::string> dirs;
   std::set<std::string> used;
   for (const std::string& name : names) {
-    std::string dir = job.out;
+    std::string dir = out;
     if (names.size() > 1) {
       std::string s = name_slug(name);
       for (int k = 2; used.contains(s); ++k) s = name_slug(name) + "-" + std::to_string(k);
@@ -88,19 +41,6 @@ std::vector<std::string> run_dirs(const AnalyzeJob& job, const std::vector<std::
     dirs.push_back(dir);
   }
   return dirs;
-}
-
-// Every file but deviation.csv.
-void write_run_files(const AnalyzeJob& job, const AnalyzeResult& r) {
-  for (std::size_t i = 0; i < r.runs.size(); ++i) {
-    const nlohmann::json j = metrics_to_json(r.runs[i], {r.names[i], job.logs[i], job.track});
-    write_file_atomically(r.dirs[i] + "/metrics.json", j.dump(2) + "\n");
-    write_file_atomically(r.dirs[i] + "/regions.md", regions_to_markdown(r.runs[i]));
-    write_file_atomically(r.dirs[i] + "/regions.csv", regions_to_csv(r.runs[i]));
-  }
-  write_file_atomically(job.out + "/table1.md", table_to_markdown(r.table));
-  write_file_atomically(job.out + "/table1.csv", table_to_csv(r.table));
-  write_file_atomically(job.out + "/table1.tex", table_to_latex(r.table));
 }
 
 }  // namespace
@@ -119,9 +59,11 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   AnalyzeResult r;
   for (std::size_t i = 0; i < job.logs.size(); ++i)
     r.names.push_back(job.names.empty() ? file_stem(job.logs[i]) : job.names[i]);
-  if (!job.out.empty()) r.dirs = run_dirs(job, r.names);
+  if (!job.out.empty()) r.dirs = run_dirs(job.out, r.names);
   r.track = load_track_file(job.track, job.segments, job.course);
-  if (progress) note_track(job.track, r.track, progress);
+  if (progress) {
+    for (const std::string& line : track_notes(job.track, r.track)) progress(line);
+  }
   std::vector<AnalysisInput> inputs;
   std::vector<AnalysisOptions> options;
   for (std::size_t i = 0; i < job.logs.size(); ++i) {
@@ -136,7 +78,9 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
   AnalysisHooks hooks;
   if (progress) hooks.reading = [&](std::size_t i) { progress(job.logs[i]); };
   hooks.aligned = [&](std::size_t i, const AnalysedRun& a) {
-    if (progress) note_aligned(job.logs[i], a.aligned, progress);
+    if (progress) {
+      for (const std::string& line : aligned_notes(job.logs[i], a.aligned)) progress(line);
+    }
     if (refuse) refuse(i, a.aligned);
   };
   if (!job.out.empty()) {
@@ -150,7 +94,11 @@ AnalyzeResult run_analyze_job(const AnalyzeJob& job, const std::function<void(co
     r.scored_along.push_back(std::move(a.scored_along));
   }
   r.table = build_results_table(r.runs, r.names, r.track);
-  if (!job.out.empty()) write_run_files(job, r);
+  if (!job.out.empty()) {
+    std::vector<RunInputs> named;
+    for (std::size_t i = 0; i < r.runs.size(); ++i) named.push_back({r.names[i], job.logs[i], job.track});
+    write_run_files(job.out, r.dirs, r.runs, named, r.table);
+  }
   return r;
 }
 

@@ -11,7 +11,7 @@
 #include "analysis/analyze.hpp"
 #include "analysis/check_report.hpp"
 #include "analysis/report.hpp"
-#include "core/track_json.hpp"
+#include "core/track_points.hpp"
 
 namespace magnav {
 
@@ -69,8 +69,5 @@ CheckReport evaluate_check_job(const CheckJob& job);
 CheckReport check_metrics(const nlohmann::json& metrics, const std::string& metrics_name, const nlohmann::json* limits,
                           const std::string& limits_name, const nlohmann::json* baseline,
                           const std::string& baseline_name, double max_regression_pct);
-
-// "IR Optical (Control)" -> "ir-optical-control": a folder name for a run.
-std::string name_slug(const std::string& name);
 
 }  // namespace magnav

@@ -10,7 +10,6 @@
 #include "analysis/report.hpp"
 #include "core/format.hpp"
 #include "core/run_status.hpp"
-#include "reporting/analyze_job.hpp"
 
 namespace magnav {
 

@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
 #include "core/paths.hpp"
+#include "core/track_file.hpp"
 #include "core/track_json.hpp"
 #include "core/track_route.hpp"
 #include "firmware/params_json.hpp"

@@ -6,7 +6,7 @@
 #include "analysis/route_taken.hpp"
 #include "core/error.hpp"
 #include "core/log_read.hpp"
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
 #include "render/canvas.hpp"
 #include "render/figure_file.hpp"
 #include "render/offscreen_gl.hpp"

@@ -5,6 +5,7 @@
 
 #include "apps/magnav/commands.hpp"
 #include "apps/magnav/field_options.hpp"
+#include "core/track_file.hpp"
 #include "core/track_json.hpp"
 
 namespace magnav::cli {

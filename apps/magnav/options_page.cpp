@@ -6,7 +6,7 @@
 #include "core/declared_field_json.hpp"
 #include "core/format.hpp"
 #include "core/segment_rule.hpp"
-#include "core/track_json.hpp"
+#include "core/track_points.hpp"
 #include "firmware/params.hpp"
 #include "firmware/params_json.hpp"
 #include "sim/scenario_fields.hpp"

@@ -13,7 +13,7 @@
 #include "analysis/report.hpp"
 #include "core/error.hpp"
 #include "core/json_path.hpp"
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
 #include "tests/support/analysis_calls.hpp"
 #include "tests/support/synthetic_log.hpp"
 #include "tests/support/test_support.hpp"

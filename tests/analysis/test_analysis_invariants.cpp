@@ -16,6 +16,7 @@
 #include "analysis/deviation.hpp"
 #include "analysis/metrics_json.hpp"
 #include "core/format.hpp"
+#include "core/track_file.hpp"
 #include "core/track_json.hpp"
 #include "tests/support/analysis_calls.hpp"
 #include "tests/support/course_geometry.hpp"

@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "analysis/report.hpp"
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
 #include "tests/support/analysis_calls.hpp"
 
 namespace magnav {

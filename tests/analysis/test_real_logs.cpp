@@ -15,6 +15,7 @@
 #include "analysis/deviation.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/track_file.hpp"
 #include "core/track_json.hpp"
 #include "tests/support/analysis_calls.hpp"
 #include "tests/support/test_support.hpp"

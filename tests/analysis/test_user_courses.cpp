@@ -18,6 +18,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/track_crossings.hpp"
+#include "core/track_file.hpp"
 #include "core/track_json.hpp"
 #include "tests/support/analysis_calls.hpp"
 #include "tests/support/course_geometry.hpp"

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/format.hpp"
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
 #include "tests/support/cli_support.hpp"
 #include "tests/support/synthetic_log.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "core/declared_field_json.hpp"
 #include "core/segment_rule.hpp"
-#include "core/track_json.hpp"
+#include "core/track_points.hpp"
 
 namespace magnav {
 namespace {

@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
+#include "core/track_file.hpp"
 #include "core/track_json.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -139,6 +140,35 @@ TEST(TrackJson, AWindowAcrossTheStartOfALoopGoesOnOverIt) {
       EXPECT_TRUE(r.kind == RegionKind::turn90 || r.kind == RegionKind::corner) << r.name;
       EXPECT_TRUE(std::abs(r.s_start_mm - (L - 50)) < 1e-6 || std::abs(r.s_start_mm) < 1e-6) << r.s_start_mm;
     }
+  }
+}
+
+// A course of points is laid out as the same polyline whether it comes as points or as a
+// JSON track's polyline piece: the same pieces, to the last bit. A point that turns the
+// line back on itself is refused by its number in the list as given (repeats counted).
+TEST(TrackJson, PointsAndAJsonPolylineLayTheSameLineAndAFoldIsNamedByItsGivenNumber) {
+  const std::vector<Vec2> pts = {{0, 0}, {300, 20}, {300, 20}, {650, 260}, {700, 900}, {120, 1010}};
+  nlohmann::json doc_points = nlohmann::json::array();
+  for (const Vec2& q : pts) doc_points.push_back({q.x_mm, q.y_mm});
+  const nlohmann::json doc = {{"name", "p"}, {"pieces", {{{"kind", "polyline"}, {"points_mm", doc_points}}}}};
+  const Track from_json = track_from_json(doc, "p.json");
+  const Track from_points = track_from_points(pts, "p", "p.csv");
+  ASSERT_EQ(from_json.pieces.size(), from_points.pieces.size());
+  for (std::size_t i = 0; i < from_json.pieces.size(); ++i) {
+    EXPECT_EQ(from_json.pieces[i].kind, from_points.pieces[i].kind) << i;
+    EXPECT_EQ(from_json.pieces[i].s_end_mm, from_points.pieces[i].s_end_mm) << i;
+    EXPECT_EQ(from_json.pieces[i].turn_rad, from_points.pieces[i].turn_rad) << i;
+  }
+  ASSERT_EQ(from_points.load_notes.size(), 1u);
+  EXPECT_EQ(from_points.load_notes[0], "p.csv: point 3 repeats the one before it (dropped)");
+  // Back along the way it came at the 5th given point (the 4th distinct one).
+  std::vector<Vec2> folded = pts;
+  folded.insert(folded.begin() + 5, Vec2{650, 260});
+  try {
+    track_from_points(folded, "f", "f.csv");
+    ADD_FAILURE() << "a fold was laid out";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "f.csv: the line turns back on itself at point 5");
   }
 }
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/track_file.hpp"
 #include "core/track_json.hpp"
 #include "core/track_route.hpp"
 #include "tests/support/test_support.hpp"

@@ -10,7 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
 #include "render/canvas.hpp"
 #include "render/filmstrip.hpp"
 #include "render/label_layout.hpp"

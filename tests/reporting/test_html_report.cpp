@@ -12,6 +12,7 @@
 #include "analysis/limits.hpp"
 #include "analysis/metrics_json.hpp"
 #include "analysis/report.hpp"
+#include "core/track_file.hpp"
 #include "core/track_json.hpp"
 #include "reporting/html_report.hpp"
 #include "tests/support/analysis_calls.hpp"

@@ -5,7 +5,7 @@
 
 #include "core/telemetry.hpp"
 #include "core/track.hpp"
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace magnav::test {

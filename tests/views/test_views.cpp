@@ -10,7 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "core/track_json.hpp"
+#include "core/track_file.hpp"
 #include "tests/support/synthetic_log.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/video_frames.hpp"
