@@ -6,6 +6,7 @@ add_library(magnav_core
   format.cpp
   json_path.cpp
   declared_field_json.cpp
+  json_parse.cpp
   json_reader.cpp
   paths.cpp
   nelder_mead.cpp

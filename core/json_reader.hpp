@@ -17,12 +17,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/bounds.hpp"
+#include "core/json_parse.hpp"  // the documents it reads
 
 namespace magnav {
-
-// Parses a JSON document; syntax errors are reported as "FILE:LINE:COL: ...".
-nlohmann::json parse_json_file(const std::string& path);
-nlohmann::json parse_json_text(std::string_view text, const std::string& source_name);
 
 class JsonArray;
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/json_parse.hpp"
 #include "core/track_json.hpp"
 
 namespace magnav {
@@ -12,7 +13,9 @@ Track load_track_file(const std::string& path, const SegmentRule& segments, cons
   if (course.closed) {
     throw InputError(path + ": `closed` is for a course of points (a CSV): a JSON track says \"closed\": true itself");
   }
-  return track_from_json_file(path, segments, course.line_width_mm);
+  nlohmann::json doc = parse_json_file(path);
+  if (course.line_width_mm && doc.is_object()) doc["line_width_mm"] = *course.line_width_mm;
+  return track_from_json(doc, path, segments);
 }
 
 }  // namespace magnav

@@ -267,12 +267,6 @@ Track track_from_json(const nlohmann::json& doc, const std::string& source, cons
   return track;
 }
 
-Track track_from_json_file(const std::string& path, const SegmentRule& segments, std::optional<double> line_width_mm) {
-  nlohmann::json doc = parse_json_file(path);
-  if (line_width_mm && doc.is_object()) doc["line_width_mm"] = *line_width_mm;
-  return track_from_json(doc, path, segments);
-}
-
 void add_region_shape(nlohmann::json& e, const RegionShape& shape) {
   if (shape.turn_deg) {
     e["turn_deg"] = *shape.turn_deg;

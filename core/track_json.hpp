@@ -17,9 +17,6 @@ namespace magnav {
 // declares no regions (neither `regions` nor `region_rule`) and has no junctions is
 // segmented from its curvature by `segments`.
 Track track_from_json(const nlohmann::json& doc, const std::string& source_name, const SegmentRule& segments = {});
-// The same from a file; line_width_mm, where given, stands for the file's own.
-Track track_from_json_file(const std::string& path, const SegmentRule& segments = {},
-                           std::optional<double> line_width_mm = std::nullopt);
 
 // length_mm, pieces (kind, s range, geometry), regions (with where they came from and
 // their shapes) and light zones: the laid-out track (a scenario's identity holds it).

@@ -7,7 +7,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(nlohmann_json 3.10 REQUIRED)
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_library(fuzz_sut STATIC
-  ${root}/core/atomic_file.cpp ${root}/core/file_bytes.cpp ${root}/core/json_path.cpp ${root}/core/json_reader.cpp
+  ${root}/core/atomic_file.cpp ${root}/core/file_bytes.cpp ${root}/core/json_path.cpp ${root}/core/json_parse.cpp ${root}/core/json_reader.cpp
   ${root}/core/telemetry.cpp ${root}/core/telemetry_read.cpp ${root}/core/csv_dialect.cpp ${root}/core/log_read.cpp
   ${root}/core/bag_poses.cpp ${root}/core/mcap_read.cpp ${root}/core/ros2_message.cpp ${root}/core/ros2_known_types.cpp ${root}/core/db3_read.cpp ${root}/core/telemetry_write.cpp
   ${root}/core/decompress.cpp ${root}/core/ros1_bag.cpp ${root}/core/tf_poses.cpp
