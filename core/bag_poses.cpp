@@ -127,8 +127,8 @@ const PoseTopic& chosen_topic(const std::vector<PoseTopic>& topics, const std::s
 // An MCAP file as a Bag: its channels with their schemas and counts.
 class McapBag : public Bag {
  public:
-  McapBag(std::string_view bytes, const std::string& source, Parallelism parallelism)
-      : reader_(bytes, source), parallelism_(parallelism) {
+  McapBag(std::string_view bytes, const std::string& source, Parallelism parallelism, mcap::ReleaseBytes release = {})
+      : reader_(bytes, source, std::move(release)), parallelism_(parallelism) {
     const auto spans = reader_.channel_spans();
     for (const auto& [id, ch] : reader_.channels()) {
       BagTopic t;
@@ -276,8 +276,9 @@ nlohmann::json bag_topics_json(const Bag& bag, const std::string& source) {
   return out;
 }
 
-std::unique_ptr<Bag> open_mcap_bag(std::string_view bytes, const std::string& source, Parallelism parallelism) {
-  return std::make_unique<McapBag>(bytes, source, parallelism);
+std::unique_ptr<Bag> open_mcap_bag(std::string_view bytes, const std::string& source, Parallelism parallelism,
+                                   mcap::ReleaseBytes release) {
+  return std::make_unique<McapBag>(bytes, source, parallelism, std::move(release));
 }
 
 TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic) {

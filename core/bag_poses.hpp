@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/concurrency.hpp"
+#include "core/mcap_read.hpp"
 #include "core/telemetry.hpp"
 
 namespace magnav {
@@ -58,9 +59,10 @@ void add_imu_pitch(TelemetryTable& poses, const Bag& bag, const std::string& sou
 nlohmann::json bag_topics_json(const Bag& bag, const std::string& source);
 
 // The MCAP file in `bytes` (which must outlive it) as a Bag; `parallelism`: whether its
-// chunks are decompressed on a second core while the first hands out messages.
+// chunks are decompressed on a second core while the first hands out messages; `release`
+// hears of each chunk read (mcap::ReleaseBytes).
 std::unique_ptr<Bag> open_mcap_bag(std::string_view bytes, const std::string& source,
-                                   Parallelism parallelism = Parallelism{1});
+                                   Parallelism parallelism = Parallelism{1}, mcap::ReleaseBytes release = {});
 // read_bag_poses and bag_topics_json of an MCAP file's bytes.
 TelemetryTable read_mcap_poses(std::string_view bytes, const std::string& source, const std::string& topic);
 nlohmann::json mcap_topics_json(std::string_view bytes, const std::string& source);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 
 #include "core/error.hpp"
@@ -66,6 +67,16 @@ FileBytes::FileBytes(const std::filesystem::path& path) {
   // Not a regular file (a pipe), empty, or not mappable: the ordinary read, which also
   // reports why a file cannot be opened.
   if (!map_) copy_ = read_file_to_string(path);
+}
+
+void FileBytes::release(std::string_view part) const {
+  if (!map_ || part.empty()) return;
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto lo = (reinterpret_cast<std::uintptr_t>(part.data()) + page - 1) / page * page;
+  const auto hi = (reinterpret_cast<std::uintptr_t>(part.data()) + part.size()) / page * page;
+  const auto base = reinterpret_cast<std::uintptr_t>(map_);
+  if (lo < base || hi > base + size_ || hi <= lo) return;
+  ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_DONTNEED);
 }
 
 FileBytes::~FileBytes() {

@@ -21,6 +21,11 @@ class FileBytes {
   FileBytes(const FileBytes&) = delete;
   FileBytes& operator=(const FileBytes&) = delete;
 
+  // Lets the pages wholly inside `part` (of view()) go from this process's memory, for a
+  // reader done with them: a mapped file's pages stay in the page cache and come back if
+  // touched again; a copy is kept as it is.
+  void release(std::string_view part) const;
+
   std::string_view view() const {
     return map_ ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(copy_);
   }

@@ -195,7 +195,11 @@ TelemetryTable read_log(const std::string& path, const TelemetryReadOptions& opt
       refuse_topic_outside_bag(path, options, f);
       return parse_tum_trajectory(text, path);
     case LogFormat::mcap:
-      return bag_poses(*open_mcap_bag(text, path, options.parallelism), path, options);
+      // Each chunk's pages let go once read: a bag of camera frames beside the poses
+      // costs memory by the chunk, not by the file.
+      return bag_poses(
+          *open_mcap_bag(text, path, options.parallelism, [&bytes](std::string_view part) { bytes.release(part); }),
+          path, options);
     case LogFormat::rosbag2_db3:
       return bag_poses(Db3Bag(path), path, options);
     case LogFormat::ros1_bag:

@@ -106,7 +106,8 @@ uint32_t crc32(std::string_view bytes, uint32_t crc) {
   return libdeflate_crc32(crc, bytes.data(), bytes.size());
 }
 
-Reader::Reader(std::string_view bytes, std::string source) : bytes_(bytes), source_(std::move(source)) {
+Reader::Reader(std::string_view bytes, std::string source, ReleaseBytes release)
+    : bytes_(bytes), source_(std::move(source)), release_(std::move(release)) {
   if (!bytes_.starts_with(kMagic))
     throw InputError(source_ + ": not an MCAP file (its first bytes are not MCAP's magic)");
   // The footer record before the trailing magic.
@@ -214,6 +215,8 @@ void Reader::read_summary(uint64_t summary_start) {
       c.offset = f.number<uint64_t>();
       const uint64_t length = f.number<uint64_t>();
       c.channels = f.id_map();
+      c.region_end = c.offset + length + f.number<uint64_t>();  // the message indexes after it
+      c.uncompressed = f.text().empty();
       if (c.offset >= summary_start || length > summary_start - c.offset) {
         throw InputError(source_ + ": " + byte_at(offset) + ": a chunk index that points outside the data section");
       }
@@ -293,8 +296,46 @@ std::map<uint16_t, ChannelSpan> Reader::channel_spans() const {
         entries.number<uint64_t>();  // the message's offset in the chunk
       }
     }
+    release_region(c);
   }
   return out;
+}
+
+void Reader::release_region(const ChunkRef& c) const {
+  if (release_ && c.region_end > c.offset && c.region_end <= bytes_.size())
+    release_(bytes_.substr(c.offset, c.region_end - c.offset));
+}
+
+void Reader::for_each_indexed_message(const ChunkRef& c, uint16_t channel,
+                                      const std::function<void(std::string_view body)>& each) const {
+  Fields chunk(record_at(c.offset, kChunk, "chunk"), source_, c.offset, "chunk");
+  chunk.number<uint64_t>();  // message start time
+  chunk.number<uint64_t>();  // message end time
+  chunk.number<uint64_t>();  // the records' size
+  chunk.number<uint32_t>();  // their CRC
+  chunk.text();              // no compression
+  const std::string_view records = chunk.bytes(chunk.number<uint64_t>());
+  const uint64_t at_index = c.channels.at(channel);
+  Fields index(record_at(at_index, kMessageIndex, "message index"), source_, at_index, "message index");
+  index.number<uint16_t>();
+  Fields entries(index.bytes(index.number<uint32_t>()), source_, at_index, "message index");
+  std::vector<uint64_t> offsets;
+  while (!entries.done()) {
+    entries.number<uint64_t>();  // log time
+    offsets.push_back(entries.number<uint64_t>());
+  }
+  std::sort(offsets.begin(), offsets.end());  // file order, as a scan hands them out
+  const auto no_message = [&] {
+    return InputError(source_ + ": " + byte_at(at_index) + ": a message index that points at no message in its chunk");
+  };
+  for (const uint64_t at : offsets) {
+    if (at > records.size() || records.size() - at < 9 || static_cast<uint8_t>(records[at]) != kMessage)
+      throw no_message();
+    uint64_t length = 0;
+    std::memcpy(&length, records.data() + at + 1, 8);
+    if (length > records.size() - at - 9) throw no_message();
+    each(records.substr(at + 9, length));
+  }
 }
 
 void Reader::for_each_message(uint16_t channel, const std::function<void(uint64_t, std::span<const uint8_t>)>& each,
@@ -320,10 +361,15 @@ void Reader::for_each_message(uint16_t channel, const std::function<void(uint64_
     for (const ChunkRef& c : chunks_) {
       if (c.channels.contains(channel)) wanted.push_back(&c);  // a chunk of other topics: not decompressed
     }
+    // An uncompressed chunk that holds other channels too is read in place through its
+    // message index: its other messages (a camera's frames, say) are never touched, so
+    // neither is its CRC, which runs over them. Any other chunk is read whole, its CRC checked.
+    const auto in_place = [&](const ChunkRef& c) { return c.uncompressed && c.channels.size() > 1; };
     // Two buffers by turns: chunk k + 1 decompressed (beside, where allowed) while chunk k's
     // messages are handed out. The future joins in its destructor, also if `each` throws.
     std::string buffers[2];
     const auto prepare = [&](std::size_t k) {
+      if (in_place(*wanted[k])) return;
       decompress_chunk(record_at(wanted[k]->offset, kChunk, "chunk"), wanted[k]->offset, buffers[k % 2]);
     };
     std::future<void> next;
@@ -331,10 +377,17 @@ void Reader::for_each_message(uint16_t channel, const std::function<void(uint64_
     for (std::size_t k = 0; k < wanted.size(); ++k) {
       if (next.valid()) next.get();
       if (k + 1 < wanted.size()) next = start_beside(parallelism, [&, k] { prepare(k + 1); });
-      walk_records(buffers[k % 2], wanted[k]->offset, true, [&](uint8_t op, std::string_view b, uint64_t) {
-        if (op == kMessage) on_message(b, wanted[k]->offset);
-        return true;
-      });
+      const ChunkRef& c = *wanted[k];
+      const std::string_view chunk = record_at(c.offset, kChunk, "chunk");
+      if (in_place(c)) {
+        for_each_indexed_message(c, channel, [&](std::string_view b) { on_message(b, c.offset); });
+      } else {
+        walk_records(buffers[k % 2], c.offset, true, [&](uint8_t op, std::string_view b, uint64_t) {
+          if (op == kMessage) on_message(b, c.offset);
+          return true;
+        });
+      }
+      release_region(c);
     }
     return;
   }

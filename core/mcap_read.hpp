@@ -1,10 +1,13 @@
 // An MCAP file (https://mcap.dev/spec, major version 0) read in place: its schemas and
 // channels, each channel's message count and time span, and the messages of the channels a
 // caller wants, in file order. Chunks are uncompressed, zstd or lz4 (frame format); each
-// chunk's CRC is checked where its writer computed one, and the data section's where the
-// whole section is read. With a summary (the chunk indexes a writer such as rosbag2 or
-// @mcap/core leaves), only the chunks that hold a wanted channel are decompressed, so a
-// pose topic beside gigabytes of camera images costs what the poses cost.
+// chunk's CRC is checked where its writer computed one and the chunk is read whole, and the
+// data section's where the whole section is read. With a summary (the chunk indexes a
+// writer such as rosbag2 or @mcap/core leaves), only the chunks that hold a wanted channel
+// are decompressed, and an uncompressed chunk that holds other channels too is read through
+// its message index, so a pose topic beside gigabytes of camera images costs what the poses
+// cost (where the images share compressed chunks with the poses, those chunks must be
+// decompressed whole: the time then follows the file, the memory still the chunk).
 //
 // A file cut off while it was written (no footer and trailing magic) is refused, with the
 // offset where it ends and the `mcap recover` that mends it: a partial read would score a
@@ -49,11 +52,15 @@ struct ChannelSpan {
   }
 };
 
+// Told of a part of the file's bytes that the reader is done with (a chunk whose messages
+// were handed out), so that a mapped file's pages can be let go (FileBytes::release).
+using ReleaseBytes = std::function<void(std::string_view part)>;
+
 class Reader {
  public:
   // `bytes` must outlive the reader; `source` names the file in messages. Throws
   // InputError for a file that is no whole MCAP.
-  Reader(std::string_view bytes, std::string source);
+  Reader(std::string_view bytes, std::string source, ReleaseBytes release = {});
 
   const std::map<uint16_t, Schema>& schemas() const { return schemas_; }
   const std::map<uint16_t, Channel>& channels() const { return channels_; }
@@ -70,8 +77,16 @@ class Reader {
  private:
   struct ChunkRef {  // a chunk record's place and the channels it holds (from its index)
     uint64_t offset = 0;
-    std::map<uint16_t, uint64_t> channels;
+    std::map<uint16_t, uint64_t> channels;  // channel -> its message index's offset
+    uint64_t region_end = 0;                // the end of its message indexes (which follow it)
+    bool uncompressed = false;
   };
+  // Tells release_ the chunk's bytes and its indexes' are read.
+  void release_region(const ChunkRef& c) const;
+  // The messages of `channel` in an uncompressed chunk, read in place through its message
+  // index (in file order); the chunk's other messages are not touched.
+  void for_each_indexed_message(const ChunkRef& c, uint16_t channel,
+                                const std::function<void(std::string_view body)>& each) const;
   void read_summary(uint64_t summary_start);
   void scan_data_section();
   // The records in [at, end) of `records` (a chunk's, decompressed, or the data section).
@@ -94,7 +109,8 @@ class Reader {
   std::vector<ChunkRef> chunks_;  // from the summary; empty: scan
   bool indexed_ = false;
   std::map<uint16_t, ChannelSpan> counted_;  // from a scan or the statistics
-  mutable std::string chunk_buffer_;         // one chunk's records at a time: its memory reused (not thread-safe)
+  ReleaseBytes release_;
+  mutable std::string chunk_buffer_;  // one chunk's records at a time: its memory reused (not thread-safe)
 };
 
 // The CRC-32 of the spec (ISO-HDLC, zlib's; computed by libdeflate).

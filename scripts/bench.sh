@@ -20,7 +20,9 @@
 #   - a ROS 2 bag of the million-row log's poses (bench/bench_bag.cpp: nav_msgs/msg/Odometry
 #     in zstd chunks with their indexes) analysed beside its CSV twin as whole processes, by
 #     turns, with each one's peak memory; in process, the bag's read beside its chunks' zstd
-#     decompression alone (the floor under any reader of it);
+#     decompression alone (the floor under any reader of it); and the same poses beside
+#     1 GiB of camera frames in shared chunks (zstd and uncompressed), against the poses
+#     alone: time and peak memory;
 #   - the limits under them: a process that does nothing (/bin/true), the ceiling of any
 #     whole-process ratio; the log's bytes read from the page cache, the floor under any
 #     reader of it.
@@ -210,6 +212,33 @@ printf '%-58s %10.1fms %10.1fms %9.2fx   goal <= 1.5x: %s\n' "  analyze: 1 M Odo
 printf '%-58s %9.1fMiB %9.1fMiB\n' "  peak memory: the CSV's analyze, the bag's" "$(peak_mib "${A[@]}")" "$(peak_mib "${B[@]}")"
 printf '%-58s %10.1fms %10.1fms %9.2fx\n' "  in process: zstd alone, the bag's poses read (read/zstd)" "$t_zstd" "$t_bag_read" \
   "$(awk -v a="$t_zstd" -v b="$t_bag_read" 'BEGIN { printf "%.2f", b / a }')"
+
+# A robot's bag is mostly camera frames: 1 GiB of sensor_msgs/msg/CompressedImage at 30 Hz
+# beside the same /odom, in the chunks the poses share (as a recorder interleaves topics),
+# zstd-compressed and uncompressed (rosbag2's default for MCAP). Each against the pose-only
+# bag chunked the same way, by turns; peak memory of each. Goal: time and memory that follow
+# the pose topic, not the file (shared zstd chunks must be decompressed whole: their time
+# follows the file).
+echo "== a bag with 1 GiB of camera frames beside the poses ($repeat runs of each by turns)"
+"$build/bench/magnav_bench_bag" --write "$work/million.csv" "$work/camera-zstd.mcap" "$work/camera-twin.csv" \
+  --camera-mb 1024
+"$build/bench/magnav_bench_bag" --write "$work/million.csv" "$work/camera-none.mcap" "$work/camera-twin.csv" \
+  --camera-mb 1024 --chunks none
+"$build/bench/magnav_bench_bag" --write "$work/million.csv" "$work/poses-none.mcap" "$work/camera-twin.csv" \
+  --chunks none
+for codec in zstd none; do
+  poses="$work/million.mcap"
+  [ "$codec" = none ] && poses="$work/poses-none.mcap"
+  A=("$build/magnav" analyze "$poses" --track "$sc/tracks/paper.json" --out "$work/poses")
+  B=("$build/magnav" analyze "$work/camera-$codec.mcap" --track "$sc/tracks/paper.json" --out "$work/camera")
+  read -r t_poses t_cam r_cam <<<"$(paired_ms "$repeat")"
+  printf '%-58s %10.1fms %10.1fms %9.2fx   files %s / %s MiB\n' \
+    "  $codec chunks: the poses alone, beside the camera (camera/poses)" "$t_poses" "$t_cam" "$r_cam" \
+    "$(du -m "$poses" | cut -f1)" "$(du -m "$work/camera-$codec.mcap" | cut -f1)"
+  printf '%-58s %9.1fMiB %9.1fMiB\n' "  $codec chunks: peak memory, the poses alone, beside the camera" \
+    "$(peak_mib "${A[@]}")" "$(peak_mib "${B[@]}")"
+done
+rm -f "$work/camera-zstd.mcap" "$work/camera-none.mcap" "$work/poses-none.mcap"
 
 cat >"$work/sweep.json" <<JSON
 {"name": "bench", "scenario": "$sc/paper-magnetic.json",

@@ -294,6 +294,52 @@ TEST(McapBags, TopicsAreCountedAndOnlyThePoseTopicIsRead) {
     EXPECT_EQ((*plain.column(TelemetryColumn::x_mm))[i], (*run.column(TelemetryColumn::x_mm))[i]);
 }
 
+// rosbag2's default MCAP: uncompressed chunks that mix the topics, with the indexes. The
+// poses are taken in place through each chunk's message index: the rows are the run's,
+// a /chatter message damaged in such a chunk is never read (so its CRC, which covers it,
+// is not checked), and an index that points at no message is refused.
+TEST(McapBags, AnUncompressedMixedChunkIsReadThroughItsMessageIndex) {
+  const std::string indexed = bytes_of(fixture("odom-indexed-plain.mcap"));
+  const TelemetryTable run = read_log(fixture("odom-run.mcap"));
+  const TelemetryTable in_place = read_mcap_poses(indexed, "bag.mcap", "");
+  ASSERT_EQ(in_place.rows(), 60u);
+  for (TelemetryColumn c : {TelemetryColumn::t_s, TelemetryColumn::x_mm, TelemetryColumn::heading_rad}) {
+    for (std::size_t i = 0; i < in_place.rows(); ++i)
+      ASSERT_EQ((*in_place.column(c))[i], (*run.column(c))[i]) << telemetry_column_name(c) << " row " << i;
+  }
+  std::string chatter = indexed;
+  const std::size_t lap = chatter.find("lap timer 20");
+  ASSERT_NE(lap, std::string::npos);
+  chatter[lap] = 'L';
+  EXPECT_EQ(read_mcap_poses(chatter, "bag.mcap", "").columns, in_place.columns);
+  // The same file read by a scan (its summary offset cleared in the footer) checks every
+  // chunk's CRC, and refuses it.
+  std::string scanned = chatter;
+  std::fill_n(scanned.end() - 8 - 4 - 8 - 8, 8, '\0');
+  EXPECT_NE(refusal(scanned).find("CRC does not match"), std::string::npos) << refusal(scanned);
+  // An /odom message's record turned into another opcode: its index now points at no
+  // message. Its frame id "odom" lies 47 bytes into the record: opcode and length (9), the
+  // message's channel, sequence and two times (22), the CDR header, stamp and the string's
+  // length (16).
+  std::string pointless = indexed;
+  const std::size_t record = pointless.find(std::string("odom\0", 5)) - 47;
+  ASSERT_EQ(pointless[record], '\x05');
+  pointless[record] = '\x0C';
+  EXPECT_NE(refusal(pointless).find("a message index that points at no message"), std::string::npos)
+      << refusal(pointless);
+}
+
+// A part of a mapped file let go is read again as it was (the page cache keeps it).
+TEST(FileBytes, APartLetGoReadsTheSameBytesAgain) {
+  const std::string path = fixture("odom-indexed-plain.mcap");
+  const std::string expected = bytes_of(path);
+  const FileBytes bytes(path);
+  ASSERT_EQ(bytes.view(), expected);
+  bytes.release(bytes.view().substr(100, 40000));
+  bytes.release(bytes.view());
+  EXPECT_EQ(bytes.view(), expected);
+}
+
 TEST(McapBags, ADamagedOrWrongBagIsRefusedSayingWhy) {
   const std::string good = bytes_of(fixture("odom-run.mcap"));
   EXPECT_NE(refusal(good.substr(0, good.size() - 100)).find("truncated"), std::string::npos);
