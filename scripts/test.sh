@@ -11,10 +11,26 @@ repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # Python package's tests (tests/python) run under pytest with pandas: installed here; a
 # missing browser then fails those tests instead of skipping them. The docs' examples
 # (tests/docs) plot with matplotlib and make a venv, as a reader would.
+# Each stage's wall time, printed at the end (and where the test command stopped, if it did).
+stages=()
+stage() {
+  local name=$1 t0=$EPOCHREALTIME
+  shift
+  "$@"
+  stages+=("$(awk -v t0="$t0" -v t1="$EPOCHREALTIME" -v n="$name" 'BEGIN { printf "%-44s %6.0f s", n, t1 - t0 }')")
+}
+report_stages() {
+  local rc=$?
+  echo "== test command stages" >&2
+  printf '  %s\n' "${stages[@]}" >&2
+  ((rc == 0)) || echo "  (stopped in the stage after these, exit $rc)" >&2
+}
+trap report_stages EXIT
 MAGNAV_SETUP_EXTRA_PACKAGES="clang-format chromium chromium-driver python3-pytest python3-pandas python3-matplotlib python3-venv ${MAGNAV_SETUP_EXTRA_PACKAGES:-}" \
-  "$repo_root/scripts/setup.sh"
-"$repo_root/scripts/format-check.sh"
+  stage "install what is missing, configure, build" "$repo_root/scripts/setup.sh"
+stage "format check" "$repo_root/scripts/format-check.sh"
 export MAGNAV_REQUIRE_BROWSER=1
-(cd "${MAGNAV_BUILD_DIR:-"$repo_root/build"}" && ctest --output-on-failure --parallel "${MAGNAV_JOBS:-2}")
-FUZZ_SECONDS=${MAGNAV_FUZZ_SMOKE_SECONDS:-3} "$repo_root/scripts/fuzz.sh"
-"$repo_root/scripts/sanitize.sh" --inputs
+stage "CTest (the whole suite)" \
+  bash -c 'cd "$1" && ctest --output-on-failure --parallel "$2"' _ "${MAGNAV_BUILD_DIR:-"$repo_root/build"}" "${MAGNAV_JOBS:-2}"
+FUZZ_SECONDS=${MAGNAV_FUZZ_SMOKE_SECONDS:-3} stage "fuzz targets: build, run each a few seconds" "$repo_root/scripts/fuzz.sh"
+stage "input libraries' tests under ASan + UBSan" "$repo_root/scripts/sanitize.sh" --inputs

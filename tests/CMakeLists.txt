@@ -4,6 +4,15 @@ include(GoogleTest)
 # only and labelled with its name: `ctest -L firmware` runs the firmware's tests, which
 # build and run without OpenCV, Mesa or FreeType. tests/cli runs the magnav program as a
 # user would. The whole suite is the README's test command.
+#
+# The test code itself only drives the libraries (which keep the build's own optimisation),
+# so it is compiled at -O1, and with GoogleTest's and nlohmann-json's headers precompiled:
+# together a third of a fresh build's compile time (bench/README.md, "The test command").
+function(magnav_test_compile_fast target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <string> <vector>)
+endfunction()
+
 function(magnav_test_program name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(magnav_${name}_tests ${T_SOURCES})
@@ -11,6 +20,7 @@ function(magnav_test_program name)
   target_include_directories(magnav_${name}_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(magnav_${name}_tests PRIVATE MAGNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   magnav_warnings(magnav_${name}_tests)
+  magnav_test_compile_fast(magnav_${name}_tests)
   gtest_discover_tests(magnav_${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 

@@ -7,9 +7,18 @@ add_library(magnav_cli STATIC cli_main.cpp field_options.cpp render_forwarding.c
 target_link_libraries(magnav_cli PUBLIC magnav_experiments magnav_reporting CLI11::CLI11)
 target_include_directories(magnav_cli PUBLIC ${PROJECT_SOURCE_DIR})
 magnav_warnings(magnav_cli)
+# The verbs parse options and call the libraries (which keep the build's optimisation):
+# compiled at -O1, CLI11's and nlohmann-json's headers precompiled, which halves their
+# compile time (bench/README.md, "The test command").
+function(magnav_cli_compile_fast target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  target_precompile_headers(${target} PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <string> <vector>)
+endfunction()
+magnav_cli_compile_fast(magnav_cli)
 
 add_executable(magnav main.cpp)
 target_link_libraries(magnav PRIVATE magnav_cli)
+magnav_cli_compile_fast(magnav)
 magnav_warnings(magnav)
 # The C++ runtime linked in: at start-up the dynamic loader then resolves a few hundred
 # symbols of libc instead of thousands of libstdc++'s (6 -> 5 ms for `magnav --version`).
@@ -24,6 +33,7 @@ if(MAGNAV_WITH_RENDER)
   add_executable(magnav-render main_render.cpp cmd_figures.cpp cmd_studies.cpp cmd_validate.cpp)
   target_link_libraries(magnav-render PRIVATE magnav_cli magnav_paper)
   magnav_warnings(magnav-render)
+  magnav_cli_compile_fast(magnav-render)
   set_target_properties(magnav-render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   # Built with magnav, so that the verbs it forwards always find it.
   add_dependencies(magnav magnav-render)
@@ -35,5 +45,6 @@ endif()
 if(MAGNAV_FIRMWARE_FUSED)
   add_executable(magnav-fused-firmware main.cpp)
   target_link_libraries(magnav-fused-firmware PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,magnav_firmware_fused>" magnav_cli)
+  magnav_cli_compile_fast(magnav-fused-firmware)
   magnav_warnings(magnav-fused-firmware)
 endif()
