@@ -17,18 +17,28 @@ build="$repo_root/build-fuzz"
 [ -f "$build/build.ninja" ] || cmake -S "$repo_root/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ >/dev/null
 cmake --build "$build" --parallel "${MAGNAV_JOBS:-2}"
 seconds=${FUZZ_SECONDS:-60}
+# The targets run MAGNAV_JOBS at a time (2 by default), each one's last lines printed in
+# order once all are done; a target that finds a crash fails the script.
 run() {
   local target=$1 corpus=$2
-  local work="$build/corpus-$target"
+  local work="$build/corpus-$target" rc=0
   mkdir -p "$work"
-  echo "== $target for ${seconds}s"
-  (cd "$build" && "./$target" -max_total_time="$seconds" -max_len=65536 "$work" "$repo_root/fuzz/corpus/$corpus" 2>&1 | tail -3)
+  (cd "$build" && "./$target" -max_total_time="$seconds" -max_len=65536 "$work" "$repo_root/fuzz/corpus/$corpus" \
+    >"$build/$target.log" 2>&1) || rc=$?
+  echo "$rc" >"$build/$target.rc"
 }
-run fuzz_telemetry_csv csv
-run fuzz_log_text logs
-run fuzz_mcap mcap
-run fuzz_db3 db3
-run fuzz_ros1 ros1
-run fuzz_track_json json
-run fuzz_limits limits
-run fuzz_firmware_params json
+targets=(fuzz_telemetry_csv:csv fuzz_log_text:logs fuzz_mcap:mcap fuzz_db3:db3 fuzz_ros1:ros1 fuzz_track_json:json
+         fuzz_limits:limits fuzz_firmware_params:json)
+for entry in "${targets[@]}"; do
+  while (($(jobs -rp | wc -l) >= ${MAGNAV_JOBS:-2})); do wait -n || true; done
+  run "${entry%%:*}" "${entry#*:}" &
+done
+wait
+failed=0
+for entry in "${targets[@]}"; do
+  target=${entry%%:*}
+  echo "== $target for ${seconds}s"
+  tail -3 "$build/$target.log"
+  [ "$(cat "$build/$target.rc")" = 0 ] || { echo "fuzz: $target failed (its input is in $build/crash-*)" >&2; failed=1; }
+done
+exit "$failed"

@@ -20,8 +20,10 @@ if [ "${1:-}" = --inputs ]; then
   build="$repo_root/build-asan-inputs"
   programs=(magnav_core_tests magnav_analysis_tests magnav_firmware_tests)
   # -O1: the sanitizers' usual level, and half the compile time of a release build.
+  # The libraries under test instrumented, the test code that drives them plain.
   [ -f "$build/build.ninja" ] || cmake -S "$repo_root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-    -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DMAGNAV_WITH_RENDER=OFF -DMAGNAV_WITH_MUJOCO=OFF "${flags[@]}" >/dev/null
+    -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DMAGNAV_WITH_RENDER=OFF -DMAGNAV_WITH_MUJOCO=OFF -DMAGNAV_SANITIZE_TEST_CODE=OFF \
+    "${flags[@]}" >/dev/null
   cmake --build "$build" --parallel "${MAGNAV_JOBS:-2}" --target "${programs[@]}"
   for p in "${programs[@]}"; do
     echo "== $p under ASan + UBSan"

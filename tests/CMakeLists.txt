@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+# COST (below, on the long tests: their seconds on the reference machine) makes CTest start
+# them first, so that on a fresh build, with no timings of its own yet, the two slots finish
+# together instead of one long test running alone at the end.
+#
 # One test program per library, its sources in tests/<library>/, linking that library
 # only and labelled with its name: `ctest -L firmware` runs the firmware's tests, which
 # build and run without OpenCV, Mesa or FreeType. tests/cli runs the magnav program as a
@@ -8,8 +12,15 @@ include(GoogleTest)
 # The test code itself only drives the libraries (which keep the build's own optimisation),
 # so it is compiled at -O1, and with GoogleTest's and nlohmann-json's headers precompiled:
 # together a third of a fresh build's compile time (bench/README.md, "The test command").
+# Under the sanitizers (scripts/sanitize.sh --inputs) the libraries are instrumented and
+# the test code that drives them need not be: MAGNAV_SANITIZE_TEST_CODE=OFF compiles it
+# plain (linked with the sanitizers' runtimes all the same), which halves its compile time.
+option(MAGNAV_SANITIZE_TEST_CODE "Instrument the test programs' own code when CMAKE_CXX_FLAGS sanitizes" ON)
 function(magnav_test_compile_fast target)
   target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  if(NOT MAGNAV_SANITIZE_TEST_CODE)
+    target_compile_options(${target} PRIVATE -fno-sanitize=all)
+  endif()
   target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <string> <vector>)
 endfunction()
 
@@ -75,7 +86,7 @@ if(MAGNAV_WITH_RENDER)
   # The main job's figures (small): no label left across the data or another label.
   add_test(NAME Render.BundledFiguresHaveNoLabelOverTheDataOrAnotherLabel
            COMMAND ${PROJECT_SOURCE_DIR}/tests/render/bundled_figures_layout.sh $<TARGET_FILE:magnav>)
-  set_tests_properties(Render.BundledFiguresHaveNoLabelOverTheDataOrAnotherLabel PROPERTIES LABELS render TIMEOUT 300)
+  set_tests_properties(Render.BundledFiguresHaveNoLabelOverTheDataOrAnotherLabel PROPERTIES LABELS render TIMEOUT 300 COST 30)
 
   # magnav report's pages in headless Chromium, no network: every figure drawn, every number
   # equal to metrics.json, checks shown as they fall, no sideways overflow on a phone or in
@@ -84,7 +95,7 @@ if(MAGNAV_WITH_RENDER)
   add_test(NAME Report.BrowserCheckFailsOnABrokenPage
            COMMAND ${PROJECT_SOURCE_DIR}/tests/report/browser_check_catches_faults.sh $<TARGET_FILE:magnav>)
   set_tests_properties(Report.PagesHoldToTheirRunsInABrowser Report.BrowserCheckFailsOnABrokenPage
-                       PROPERTIES LABELS "cli;browser" TIMEOUT 300 SKIP_RETURN_CODE 77)
+                       PROPERTIES LABELS "cli;browser" TIMEOUT 300 SKIP_RETURN_CODE 77 COST 40)
 
   if(MAGNAV_WITH_PYTHON)
     # The Python package (python/) against the CLI and independent geometry, under pytest.
@@ -97,7 +108,7 @@ if(MAGNAV_WITH_RENDER)
     # Every example of README.md and docs/ run as written, from a scratch folder (tests/docs).
     add_test(NAME Docs.ExamplesRunAsWritten
              COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/docs/run_examples.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${Python_EXECUTABLE})
-    set_tests_properties(Docs.ExamplesRunAsWritten PROPERTIES LABELS "cli;docs" TIMEOUT 600)
+    set_tests_properties(Docs.ExamplesRunAsWritten PROPERTIES LABELS "cli;docs" TIMEOUT 600 COST 45)
   endif()
 
   # The model's own regression: the main job's outputs, byte for byte (tests/golden).
@@ -108,7 +119,7 @@ if(MAGNAV_WITH_RENDER)
   # (scripts/slurm-sweep.sh); skipped, saying why, where Slurm cannot start.
   add_test(NAME Slurm.ArraySweepMergesToTheSingleProcessBytes
            COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/single_node_sweep.sh $<TARGET_FILE:magnav>)
-  set_tests_properties(Slurm.ArraySweepMergesToTheSingleProcessBytes PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 400)
+  set_tests_properties(Slurm.ArraySweepMergesToTheSingleProcessBytes PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 400 COST 12)
 endif()
 
 # The firmware cross-built for a Cortex-M4F and run under QEMU on a replayed sensor stream,
@@ -116,7 +127,7 @@ endif()
 # toolchain or QEMU.
 add_test(NAME Target.FirmwareUnderQemuMatchesTheHost
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/target-check.sh --from-ctest ${CMAKE_BINARY_DIR})
-set_tests_properties(Target.FirmwareUnderQemuMatchesTheHost PROPERTIES LABELS firmware SKIP_RETURN_CODE 77 TIMEOUT 600
+set_tests_properties(Target.FirmwareUnderQemuMatchesTheHost PROPERTIES LABELS firmware SKIP_RETURN_CODE 77 TIMEOUT 600 COST 11
                      ENVIRONMENT "MAGNAV_TARGET_BUILD_DIR=${CMAKE_BINARY_DIR}/target")
 
 # The independent engine: the plant against MuJoCo (Debian's libmujoco-dev, installed by

@@ -12,6 +12,7 @@
 #include "analysis/report.hpp"
 #include "core/track_file.hpp"
 #include "tests/support/analysis_calls.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace magnav {
 namespace {
@@ -69,7 +70,8 @@ std::size_t expect_brute_force_projection(const AnalysedRun& run, const Track& t
 }
 
 TEST(CourseScale, ACircuitInMetresDeclaredALoopOfItsWidthIsTwoLaps) {
-  const auto dir = std::filesystem::temp_directory_path() / "magnav-course-scale";
+  const test::TempDir scratch_dir;  // a fresh folder of this process's own
+  const std::filesystem::path dir = scratch_dir.path();
   std::filesystem::create_directories(dir);
   const std::vector<Vec2> centre = oval_m(0.0, 0.0, 1.0 - 1e-3, 5.0);  // stops short of its start: not closed
   {
@@ -98,7 +100,6 @@ TEST(CourseScale, ACircuitInMetresDeclaredALoopOfItsWidthIsTwoLaps) {
   EXPECT_NE(table.find("2 laps"), std::string::npos) << table;
 
   EXPECT_EQ(expect_brute_force_projection(run, track, centre, raceline), raceline.size());
-  std::filesystem::remove_all(dir);
 }
 
 // Monza as the TUMFTM racetrack database published it (tests/fixtures/tumftm, at commit
@@ -125,7 +126,8 @@ TEST(CourseScale, TheTumftmMonzaFilesAsPublishedAreTwoLapsProjectedExactly) {
   const std::vector<Vec2> raceline = points_m(dir + "Monza_raceline.csv");
   ASSERT_GT(std::hypot(centre.back().x_mm - centre.front().x_mm, centre.back().y_mm - centre.front().y_mm), 4.0)
       << "as published: the last point is not back at the first";
-  const auto tmp = std::filesystem::temp_directory_path() / "magnav-monza";
+  const test::TempDir scratch_tmp;  // a fresh folder of this process's own
+  const std::filesystem::path tmp = scratch_tmp.path();
   std::filesystem::create_directories(tmp);
   std::vector<Vec2> driven = raceline;
   driven.insert(driven.end(), raceline.begin(), raceline.end());
@@ -157,7 +159,6 @@ TEST(CourseScale, TheTumftmMonzaFilesAsPublishedAreTwoLapsProjectedExactly) {
   EXPECT_NE(singular.find("Completed (1 lap, "), std::string::npos) << singular;
 
   EXPECT_EQ(expect_brute_force_projection(run, track, centre, driven), driven.size());
-  std::filesystem::remove_all(tmp);
 }
 
 }  // namespace

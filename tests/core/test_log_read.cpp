@@ -86,7 +86,8 @@ TEST(LogRead, ATiltedRobotsYawIsItsHeading) {
 }
 
 TEST(LogRead, BadTumLinesAndBagsAreRefusedByName) {
-  const auto dir = std::filesystem::temp_directory_path() / "magnav-log-read";
+  const test::TempDir scratch_dir;  // a fresh folder of this process's own
+  const std::filesystem::path dir = scratch_dir.path();
   std::filesystem::create_directories(dir / "bag");
   const auto write = [&](const std::string& name, const std::string& bytes) {
     std::ofstream(dir / name, std::ios::binary) << bytes;
