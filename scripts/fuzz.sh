@@ -2,6 +2,8 @@
 # Builds the libFuzzer targets with clang (build-fuzz/) and runs each for a bounded time
 # (FUZZ_SECONDS, default 60) from the corpora in fuzz/corpus. A crash leaves its input in
 # build-fuzz/crash-*; turn each into a regression test (tests/regressions/).
+#   scripts/fuzz.sh --build-only   builds the targets and runs none (the test command builds
+#                                  them beside CTest, then runs them)
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$repo_root/scripts/setup.sh" >/dev/null
@@ -16,6 +18,7 @@ fi
 build="$repo_root/build-fuzz"
 [ -f "$build/build.ninja" ] || cmake -S "$repo_root/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ >/dev/null
 cmake --build "$build" --parallel "${MAGNAV_JOBS:-2}"
+[ "${1:-}" = --build-only ] && exit 0
 seconds=${FUZZ_SECONDS:-60}
 # The targets run MAGNAV_JOBS at a time (2 by default), each one's last lines printed in
 # order once all are done; a target that finds a crash fails the script.

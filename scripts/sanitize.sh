@@ -5,6 +5,7 @@
 #   scripts/sanitize.sh --inputs  only the test programs of the libraries that read outside input
 #                                 (core, analysis, firmware) in build-asan-inputs/: what the README's
 #                                 test command runs on every change, so undefined behaviour cannot land
+#   scripts/sanitize.sh --inputs --build-only   the same built, not run
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$repo_root/scripts/setup.sh" >/dev/null
@@ -25,6 +26,7 @@ if [ "${1:-}" = --inputs ]; then
     -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DMAGNAV_WITH_RENDER=OFF -DMAGNAV_WITH_MUJOCO=OFF -DMAGNAV_SANITIZE_TEST_CODE=OFF \
     "${flags[@]}" >/dev/null
   cmake --build "$build" --parallel "${MAGNAV_JOBS:-2}" --target "${programs[@]}"
+  [ "${2:-}" = --build-only ] && exit 0
   for p in "${programs[@]}"; do
     echo "== $p under ASan + UBSan"
     "$build/tests/$p" --gtest_brief=1
