@@ -58,6 +58,12 @@ if(MAGNAV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+# The libFuzzer targets (fuzz/), for the sanitized clang build scripts/sanitized-build.sh makes.
+option(MAGNAV_FUZZ "Build the libFuzzer targets (clang, with -fsanitize=fuzzer-no-link in CMAKE_CXX_FLAGS)" OFF)
+if(MAGNAV_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 if(MAGNAV_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

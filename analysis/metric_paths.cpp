@@ -24,7 +24,7 @@ std::optional<StatReading> stat_at(std::string_view name) {
                                                              {"rebound_mm", &ErrorStats::rebound_mm},
                                                              {"settle_mm", &ErrorStats::settle_mm}};
   for (const auto& [n, field] : kOptional) {
-    if (n == name) return StatReading([field](const ErrorStats& s, Weighting) { return s.*field; });
+    if (n == name) return StatReading([f = field](const ErrorStats& s, Weighting) { return s.*f; });
   }
   if (name == "samples")
     return StatReading([](const ErrorStats& s, Weighting) { return static_cast<double>(s.samples); });
@@ -98,7 +98,7 @@ std::optional<RunFigure> run_figure_at(std::string_view path) {
   for (const auto& [name, field] : {std::pair<std::string_view, O>{"duration_s", &RunMetrics::duration_s},
                                     {"pitch.std_deg", &RunMetrics::pitch_std_deg},
                                     {"pitch.max_abs_deg", &RunMetrics::pitch_max_abs_deg}}) {
-    if (path == name) return RunFigure([field](const RunMetrics& m) { return m.*field; });
+    if (path == name) return RunFigure([f = field](const RunMetrics& m) { return m.*f; });
   }
   if (path == "heading_error.rms_deg" || path == "heading_error.max_abs_deg" || path == "heading_error.samples") {
     const int field = path == "heading_error.samples"   ? 0

@@ -3,9 +3,8 @@
 #   scripts/sanitize.sh           the whole suite in build-asan/, through CTest (several minutes on
 #                                 two cores; run it before calling hardening work done)
 #   scripts/sanitize.sh --inputs  only the test programs of the libraries that read outside input
-#                                 (core, analysis, firmware) in build-asan-inputs/: what the README's
+#                                 (core, analysis, firmware) in build-fuzz/, by clang: what the README's
 #                                 test command runs on every change, so undefined behaviour cannot land
-#   scripts/sanitize.sh --inputs --build-only   the same built, not run
 set -euo pipefail
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$repo_root/scripts/setup.sh" >/dev/null
@@ -18,18 +17,13 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$repo_root/scripts/lsan.supp}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 
 if [ "${1:-}" = --inputs ]; then
-  build="$repo_root/build-asan-inputs"
+  # The clang build the fuzz targets share (scripts/sanitized-build.sh): the libraries
+  # instrumented, the test code that drives them plain.
   programs=(magnav_core_tests magnav_analysis_tests magnav_firmware_tests)
-  # -O1: the sanitizers' usual level, and half the compile time of a release build.
-  # The libraries under test instrumented, the test code that drives them plain.
-  [ -f "$build/build.ninja" ] || cmake -S "$repo_root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-    -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DMAGNAV_WITH_RENDER=OFF -DMAGNAV_WITH_MUJOCO=OFF -DMAGNAV_SANITIZE_TEST_CODE=OFF \
-    "${flags[@]}" >/dev/null
-  cmake --build "$build" --parallel "${MAGNAV_JOBS:-2}" --target "${programs[@]}"
-  [ "${2:-}" = --build-only ] && exit 0
+  "$repo_root/scripts/sanitized-build.sh" "${programs[@]}"
   for p in "${programs[@]}"; do
     echo "== $p under ASan + UBSan"
-    "$build/tests/$p" --gtest_brief=1
+    "$repo_root/build-fuzz/tests/$p" --gtest_brief=1
   done
   exit 0
 fi

@@ -21,7 +21,6 @@ stage() {
 }
 report_stages() {
   local rc=$?
-  if [ -n "${beside:-}" ] && kill -0 "$beside" 2>/dev/null; then kill -- "-$beside" 2>/dev/null || true; fi
   echo "== test command stages" >&2
   printf '  %s\n' "${stages[@]}" >&2
   ((rc == 0)) || echo "  (stopped in the stage after these, exit $rc)" >&2
@@ -31,20 +30,7 @@ MAGNAV_SETUP_EXTRA_PACKAGES="clang-format chromium chromium-driver python3-pytes
   stage "install what is missing, configure, build" "$repo_root/scripts/setup.sh"
 stage "format check" "$repo_root/scripts/format-check.sh"
 export MAGNAV_REQUIRE_BROWSER=1
-# CTest keeps about one and a half of two cores busy (its long tests wait on a browser, a
-# scheduler, an emulator): the fuzz targets and the sanitized tests are built beside it, at
-# a lower priority, their output kept in a log that is shown if the build fails.
-# In a process group of its own, so that a test command stopped early stops it too.
-beside_log=$(mktemp)
-setsid bash -c 'nice -n 10 "$1/scripts/fuzz.sh" --build-only && nice -n 10 "$1/scripts/sanitize.sh" --inputs --build-only' \
-  _ "$repo_root" >"$beside_log" 2>&1 &
-beside=$!
-stage "CTest (the whole suite; fuzz and ASan builds beside it)" \
+stage "CTest (the whole suite)" \
   bash -c 'cd "$1" && ctest --output-on-failure --parallel "$2"' _ "${MAGNAV_BUILD_DIR:-"$repo_root/build"}" "${MAGNAV_JOBS:-2}"
-finish_beside() {
-  wait "$beside" || { cat "$beside_log" >&2; echo "test: the fuzz or sanitizer build failed" >&2; return 1; }
-}
-stage "the rest of the fuzz and ASan builds" finish_beside
-rm -f "$beside_log"
-FUZZ_SECONDS=${MAGNAV_FUZZ_SMOKE_SECONDS:-3} stage "fuzz targets: each run a few seconds" "$repo_root/scripts/fuzz.sh"
+FUZZ_SECONDS=${MAGNAV_FUZZ_SMOKE_SECONDS:-3} stage "fuzz targets: build, run each a few seconds" "$repo_root/scripts/fuzz.sh"
 stage "input libraries' tests under ASan + UBSan" "$repo_root/scripts/sanitize.sh" --inputs

@@ -24,7 +24,13 @@ TEST(ComplementaryFilter, TracksAKnownPitchWithCalibratedBias) {
   std::normal_distribution<float> vib(0.0f, 0.05f);
   GyroCalibrator cal;
   cal.configure({});
-  while (!cal.add(bias + gyro_noise(rng), vib(rng) * 0.05f, 1.0f + vib(rng) * 0.05f)) {
+  for (;;) {
+    // Drawn one by one: the order in which a call's arguments are evaluated is unspecified
+    // (GCC goes right to left, clang left to right), and the draws must not depend on it.
+    const float az = 1.0f + vib(rng) * 0.05f;
+    const float ax = vib(rng) * 0.05f;
+    const float gyro_dps = bias + gyro_noise(rng);
+    if (cal.add(gyro_dps, ax, az)) break;
   }
   EXPECT_NEAR(cal.bias_dps(), bias, 0.05f);
   EXPECT_NEAR(cal.held_tilt_deg(), 0.0f, 0.05f) << "held level, the accelerometer reads no tilt";
