@@ -21,11 +21,18 @@ if [ "${1:-}" = --inputs ]; then
   # instrumented, the test code that drives them plain.
   programs=(magnav_core_tests magnav_analysis_tests magnav_firmware_tests)
   "$repo_root/scripts/sanitized-build.sh" "${programs[@]}"
+  # All at once (each is one process), each one's report printed in order.
+  for p in "${programs[@]}"; do
+    ("$repo_root/build-fuzz/tests/$p" --gtest_brief=1 >"$repo_root/build-fuzz/$p.log" 2>&1; echo $? >"$repo_root/build-fuzz/$p.rc") &
+  done
+  wait
+  failed=0
   for p in "${programs[@]}"; do
     echo "== $p under ASan + UBSan"
-    "$repo_root/build-fuzz/tests/$p" --gtest_brief=1
+    cat "$repo_root/build-fuzz/$p.log"
+    [ "$(cat "$repo_root/build-fuzz/$p.rc")" = 0 ] || failed=1
   done
-  exit 0
+  exit "$failed"
 fi
 
 build="$repo_root/build-asan"
