@@ -3,8 +3,11 @@
 // python3-rosbag), held against the same run as a CSV; and each damaged file refused as
 // its message says.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -105,6 +108,30 @@ void expect_rows_of_csv(const TelemetryTable& bag, const TelemetryTable& csv, co
           << what << ": " << telemetry_column_name(c) << " row " << i;
     }
   }
+}
+
+// A rosbag2 SQLite bag of Jazzy (make_jazzy_db3.mjs): its pose topic is a robot's own type,
+// which only its message_definitions table defines. Read through that definition, its rows
+// are the run's; the same bag without the table has no way to decode it, and says so.
+TEST(Db3Bags, AJazzyDb3IsDecodedFromItsOwnMessageDefinitions) {
+  const TelemetryTable jazzy = read_log(fixture("odom-jazzy.db3"));
+  const TelemetryTable csv = read_log(fixture("odom-run.csv"));
+  ASSERT_EQ(jazzy.rows(), csv.rows());
+  expect_rows_of_csv(jazzy, csv, "odom-jazzy.db3");
+  const std::string copy =
+      (std::filesystem::temp_directory_path() / ("magnav-humble-" + std::to_string(::getpid()) + ".db3")).string();
+  std::filesystem::copy_file(fixture("odom-jazzy.db3"), copy, std::filesystem::copy_options::overwrite_existing);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE message_definitions", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  try {
+    read_log(copy);
+    ADD_FAILURE() << "a type with no definition was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot_msgs/msg/TrackedPose"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(copy);
 }
 
 std::string ros1_refusal(const std::string& bytes, const std::string& topic = "") {
