@@ -287,18 +287,22 @@ std::map<uint16_t, ChannelSpan> Reader::channel_spans() const {
   // The statistics count; the spans are the message indexes' times (no chunk decompressed).
   for (const ChunkRef& c : chunks_) {
     for (const auto& [id, at] : c.channels) {
-      Fields f(record_at(at, kMessageIndex, "message index"), source_, at, "message index");
-      f.number<uint16_t>();
-      Fields entries(f.bytes(f.number<uint32_t>()), source_, at, "message index");
       ChannelSpan& span = out[id];
-      while (!entries.done()) {
-        span.include(entries.number<uint64_t>());
-        entries.number<uint64_t>();  // the message's offset in the chunk
-      }
+      for_each_index_entry(at, [&](uint64_t log_time_ns, uint64_t) { span.include(log_time_ns); });
     }
     release_region(c);
   }
   return out;
+}
+
+void Reader::for_each_index_entry(uint64_t at, const std::function<void(uint64_t, uint64_t)>& each) const {
+  Fields f(record_at(at, kMessageIndex, "message index"), source_, at, "message index");
+  f.number<uint16_t>();  // its channel
+  Fields entries(f.bytes(f.number<uint32_t>()), source_, at, "message index");
+  while (!entries.done()) {
+    const uint64_t log_time_ns = entries.number<uint64_t>();
+    each(log_time_ns, entries.number<uint64_t>());
+  }
 }
 
 void Reader::release_region(const ChunkRef& c) const {
@@ -316,14 +320,8 @@ void Reader::for_each_indexed_message(const ChunkRef& c, uint16_t channel,
   chunk.text();              // no compression
   const std::string_view records = chunk.bytes(chunk.number<uint64_t>());
   const uint64_t at_index = c.channels.at(channel);
-  Fields index(record_at(at_index, kMessageIndex, "message index"), source_, at_index, "message index");
-  index.number<uint16_t>();
-  Fields entries(index.bytes(index.number<uint32_t>()), source_, at_index, "message index");
   std::vector<uint64_t> offsets;
-  while (!entries.done()) {
-    entries.number<uint64_t>();  // log time
-    offsets.push_back(entries.number<uint64_t>());
-  }
+  for_each_index_entry(at_index, [&](uint64_t, uint64_t offset) { offsets.push_back(offset); });
   std::sort(offsets.begin(), offsets.end());  // file order, as a scan hands them out
   const auto no_message = [&] {
     return InputError(source_ + ": " + byte_at(at_index) + ": a message index that points at no message in its chunk");
@@ -378,7 +376,6 @@ void Reader::for_each_message(uint16_t channel, const std::function<void(uint64_
       if (next.valid()) next.get();
       if (k + 1 < wanted.size()) next = start_beside(parallelism, [&, k] { prepare(k + 1); });
       const ChunkRef& c = *wanted[k];
-      const std::string_view chunk = record_at(c.offset, kChunk, "chunk");
       if (in_place(c)) {
         for_each_indexed_message(c, channel, [&](std::string_view b) { on_message(b, c.offset); });
       } else {

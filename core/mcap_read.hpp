@@ -81,6 +81,9 @@ class Reader {
     uint64_t region_end = 0;                // the end of its message indexes (which follow it)
     bool uncompressed = false;
   };
+  // Each entry of the message index record at `at`: a message's log time (ns) and its
+  // offset in its chunk's records, in the index's order.
+  void for_each_index_entry(uint64_t at, const std::function<void(uint64_t log_time_ns, uint64_t offset)>& each) const;
   // Tells release_ the chunk's bytes and its indexes' are read.
   void release_region(const ChunkRef& c) const;
   // The messages of `channel` in an uncompressed chunk, read in place through its message
